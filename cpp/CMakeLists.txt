@@ -1,0 +1,28 @@
+# becca::core - the S-Learning Engine: states, goals, the sequence library, learning rules,
+# persistence. Header templates over the state width, explicitly instantiated here for the
+# widths the Python module carries. No dependency beyond the standard library.
+add_library(becca_core STATIC
+  src/checksum.cpp
+  src/engine_instantiations.cpp
+)
+add_library(becca::core ALIAS becca_core)
+target_include_directories(becca_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_compile_features(becca_core PUBLIC cxx_std_17)
+set_target_properties(becca_core PROPERTIES EXPORT_NAME core POSITION_INDEPENDENT_CODE ON)
+
+# becca::arm - the World: a two-link human arm on ODE, sensed as the paper's 246-bit state.
+add_library(becca_arm STATIC
+  src/arm_world.cpp
+  src/sensor_layout.cpp
+  src/reaching_task.cpp
+)
+add_library(becca::arm ALIAS becca_arm)
+target_include_directories(becca_arm PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+# ODE stays private (no ODE header leaks into ours); a static library still hands it on to the
+# final link, which is why becca-config.cmake recreates PkgConfig::ODE.
+target_link_libraries(becca_arm PUBLIC becca_core Eigen3::Eigen PRIVATE PkgConfig::ODE)
+set_target_properties(becca_arm PROPERTIES EXPORT_NAME arm POSITION_INDEPENDENT_CODE ON)

@@ -1,0 +1,13 @@
+find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 3.0 CONFIG REQUIRED)
+
+pybind11_add_module(_core MODULE
+  module.cpp
+  bind_engine.cpp
+  bind_world.cpp
+)
+target_link_libraries(_core PRIVATE becca::core becca::arm)
+target_compile_definitions(_core PRIVATE BECCA_VERSION="${PROJECT_VERSION}")
+
+# The wheel holds only this component: the Python package and the compiled module.
+install(TARGETS _core LIBRARY DESTINATION becca_cpp COMPONENT python)

@@ -1,0 +1,15 @@
+// The compiled module becca_cpp._core. It only translates between numpy/Python and the C++
+// library; all behaviour lives in cpp/include/becca and cpp/src.
+#include <pybind11/pybind11.h>
+
+namespace py = pybind11;
+
+void bind_engine(py::module_& m);  // bind_engine.cpp: Goal, SequenceLibrary, Engine
+void bind_world(py::module_& m);   // bind_world.cpp: ArmWorld, its parameters and layout
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "C++ core of becca_cpp: the S-Learning Engine and the simulated arm world";
+  m.attr("__version__") = BECCA_VERSION;
+  bind_engine(m);
+  bind_world(m);
+}
