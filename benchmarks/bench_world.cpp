@@ -1,0 +1,110 @@
+// Speed of the arm World: movements per second (one movement = one BECCA iteration) and the
+// cost of one physics step, each the median of several repeats, for the default parameters and
+// a few alternatives. Prints its figures; see docs/benchmarks.md ("World").
+//
+//   cmake --build build/world --target bench_world && ./build/world/benchmarks/bench_world [repeats]
+#include "becca/arm_world.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <string>
+#include <vector>
+
+using namespace becca::arm;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// A fixed, varied command sequence (a Weyl sequence over the 16 command bits); the arm wanders
+// over its range and bounces off the stops like a babbling learner's.
+CommandBits command(std::size_t i) { return CommandBits((i * 40503u + 0x9e37u) & 0xffffu); }
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// CPU time of this thread: on a shared machine it leaves out the time other processes hold
+// the core (cache effects of sharing remain).
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+struct Figures {
+  double movements_per_second;      // wall clock
+  double movements_per_cpu_second;  // thread CPU time
+  double step_microseconds;  // one physics step (torques + ODE step), median
+  double sense_microseconds; // sensing and encoding a state
+};
+
+Figures measure(const ArmParams& params, int repeats) {
+  std::vector<double> rates, cpu_rates, steps, senses;
+  ArmWorld world(1, params);
+  const std::size_t movements = 1000;
+  for (std::size_t i = 0; i < 50; ++i) world.step(command(i));  // warm up
+  for (int r = 0; r < repeats; ++r) {
+    world.reset(static_cast<std::uint64_t>(r));
+    auto t0 = Clock::now();
+    const double cpu0 = thread_cpu_seconds();
+    for (std::size_t i = 0; i < movements; ++i) world.step(command(i));
+    rates.push_back(static_cast<double>(movements) / seconds_since(t0));
+    cpu_rates.push_back(static_cast<double>(movements) / (thread_cpu_seconds() - cpu0));
+
+    const std::size_t n_steps = 20000;
+    t0 = Clock::now();
+    world.simulate_steps(n_steps);
+    steps.push_back(seconds_since(t0) / static_cast<double>(n_steps) * 1e6);
+
+    const int n_sense = 20000;
+    std::size_t sink = 0;
+    t0 = Clock::now();
+    for (int i = 0; i < n_sense; ++i) sink += world.sense(command(static_cast<std::size_t>(i))).count();
+    senses.push_back(seconds_since(t0) / n_sense * 1e6);
+    if (sink == 0) std::printf("(unreachable)\n");  // keeps the loop from being optimised away
+  }
+  return {median(rates), median(cpu_rates), median(steps), median(senses)};
+}
+
+void report(const char* label, const ArmParams& p, int repeats) {
+  const Figures f = measure(p, repeats);
+  const double steps_per_movement = p.movement_time / p.time_step;
+  std::printf("%-46s %6.0f movements/s wall %6.0f /s cpu  %6.3f us/physics step  %5.3f us/sense  (%.0f steps)\n",
+              label, f.movements_per_second, f.movements_per_cpu_second, f.step_microseconds, f.sense_microseconds,
+              steps_per_movement);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int repeats = argc > 1 ? std::max(1, std::atoi(argv[1])) : 7;
+  std::printf("bench_world: median of %d repeats, 1000 movements each, one thread\n", repeats);
+  std::printf("command: %s %d\n", argv[0], repeats);
+
+  const ArmParams defaults;
+  report("defaults (dWorldStep, dt 1 ms, movement 0.4 s)", defaults, repeats);
+
+  ArmParams quick = defaults;
+  quick.use_quick_step = true;
+  report("dWorldQuickStep, 20 iterations", quick, repeats);
+
+  ArmParams short_movement = defaults;
+  short_movement.movement_time = 0.3;
+  report("movement_time 0.3 s", short_movement, repeats);
+
+  ArmParams coarse = defaults;
+  coarse.time_step = 0.002;
+  report("time_step 2 ms", coarse, repeats);
+
+  ArmParams no_stops = defaults;
+  no_stops.joint_limits_enabled = false;
+  report("no joint stops (no LCP rows for limits)", no_stops, repeats);
+  return 0;
+}

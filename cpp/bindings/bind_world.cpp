@@ -1,0 +1,439 @@
+// Python bindings of the World: ArmParams, ArmWorld, JointRange, SimulationError, SUBTASK_A/B.
+// Translation only: every parameter is validated by ArmParams::validate() in C++; here we only
+// turn Python values into C++ ones (raising ValueError for a wrong shape or type).
+#include "becca/arm_world.hpp"
+
+#include "state_conversion.hpp"
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <functional>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace py = pybind11;
+using namespace becca::arm;
+using becca_bindings::to_bitset;
+using becca_bindings::to_numpy;
+
+namespace {
+
+// --- Python value -> C++ value, with messages naming the parameter ---------------------------
+double to_double(const py::handle& v, const std::string& name) {
+  if (py::isinstance<py::bool_>(v)) throw py::value_error(name + ": expected a number, got a bool");
+  try {
+    return py::cast<double>(v);
+  } catch (const py::cast_error&) {
+    throw py::value_error(name + ": expected a number, got " + py::str(py::type::of(v)).cast<std::string>());
+  }
+}
+
+std::vector<double> to_doubles(const py::handle& v, std::size_t n, const std::string& name) {
+  auto arr = py::array_t<double, py::array::forcecast>::ensure(v);
+  if (!arr || arr.ndim() != 1 || static_cast<std::size_t>(arr.shape(0)) != n)
+    throw py::value_error(name + ": expected " + std::to_string(n) + " numbers");
+  std::vector<double> out(n);
+  for (std::size_t i = 0; i < n; ++i) out[i] = arr.at(static_cast<py::ssize_t>(i));
+  return out;
+}
+
+Eigen::Vector2d to_vec2(const py::handle& v, const std::string& name) {
+  const auto d = to_doubles(v, 2, name);
+  return {d[0], d[1]};
+}
+
+Eigen::Matrix2d to_mat2(const py::handle& v, const std::string& name) {
+  auto arr = py::array_t<double, py::array::forcecast>::ensure(v);
+  if (!arr || arr.ndim() != 2 || arr.shape(0) != 2 || arr.shape(1) != 2)
+    throw py::value_error(name + ": expected a 2x2 matrix");
+  Eigen::Matrix2d m;
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j) m(i, j) = arr.at(i, j);
+  return m;
+}
+
+JointRange to_range(const py::handle& v, const std::string& name) {
+  if (py::isinstance<JointRange>(v)) return v.cast<JointRange>();
+  const auto d = to_doubles(v, 2, name + " (lower, upper)");
+  return {d[0], d[1]};
+}
+
+template <std::size_t N>
+std::array<double, N> to_array(const py::handle& v, const std::string& name) {
+  const auto d = to_doubles(v, N, name);
+  std::array<double, N> a{};
+  std::copy(d.begin(), d.end(), a.begin());
+  return a;
+}
+
+py::array_t<double> vec2_to_numpy(const Eigen::Vector2d& v) {
+  py::array_t<double> a(2);
+  a.mutable_at(0) = v.x();
+  a.mutable_at(1) = v.y();
+  return a;
+}
+
+template <std::size_t N>
+py::array_t<double> array_to_numpy(const std::array<double, N>& v) {
+  py::array_t<double> a(static_cast<py::ssize_t>(N));
+  for (std::size_t i = 0; i < N; ++i) a.mutable_at(static_cast<py::ssize_t>(i)) = v[i];
+  return a;
+}
+
+py::array_t<double> mat2_to_numpy(const Eigen::Matrix2d& m) {
+  py::array_t<double> a({2, 2});
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j) a.mutable_at(i, j) = m(i, j);
+  return a;
+}
+
+// --- One table of the parameters, used by ArmParams' properties and the keyword arguments ----
+struct Field {
+  std::function<py::object(const ArmParams&)> get;
+  std::function<void(ArmParams&, const py::handle&)> set;
+  const char* doc;
+};
+
+const std::vector<std::pair<std::string, Field>>& fields() {
+  static const std::vector<std::pair<std::string, Field>> table = [] {
+    std::vector<std::pair<std::string, Field>> t;
+#define BECCA_DOUBLE(name, doc)                                                                    \
+  t.push_back({#name, {[](const ArmParams& p) { return py::object(py::float_(p.name)); },         \
+                       [](ArmParams& p, const py::handle& v) { p.name = to_double(v, #name); }, doc}})
+#define BECCA_VEC2(name, doc)                                                                      \
+  t.push_back({#name, {[](const ArmParams& p) { return py::object(vec2_to_numpy(p.name)); },      \
+                       [](ArmParams& p, const py::handle& v) { p.name = to_vec2(v, #name); }, doc}})
+#define BECCA_MAT2(name, doc)                                                                      \
+  t.push_back({#name, {[](const ArmParams& p) { return py::object(mat2_to_numpy(p.name)); },      \
+                       [](ArmParams& p, const py::handle& v) { p.name = to_mat2(v, #name); }, doc}})
+#define BECCA_RANGE(name, doc)                                                                     \
+  t.push_back({#name, {[](const ArmParams& p) { return py::cast(p.name); },                        \
+                       [](ArmParams& p, const py::handle& v) { p.name = to_range(v, #name); }, doc}})
+#define BECCA_ARRAY(name, doc)                                                                     \
+  t.push_back({#name, {[](const ArmParams& p) { return py::object(array_to_numpy(p.name)); },     \
+                       [](ArmParams& p, const py::handle& v) {                                     \
+                         p.name = to_array<std::tuple_size<decltype(p.name)>::value>(v, #name);    \
+                       },                                                                          \
+                       doc}})
+#define BECCA_BOOL(name, doc)                                                                      \
+  t.push_back({#name, {[](const ArmParams& p) { return py::object(py::bool_(p.name)); },          \
+                       [](ArmParams& p, const py::handle& v) {                                     \
+                         if (!py::isinstance<py::bool_>(v)) throw py::value_error(#name ": expected a bool"); \
+                         p.name = v.cast<bool>();                                                  \
+                       },                                                                          \
+                       doc}})
+    BECCA_VEC2(shoulder_position, "shoulder joint centre (x, y), m, body frame");
+    BECCA_DOUBLE(upper_arm_length, "m (Shadmehr & Mussa-Ivaldi 1994)");
+    BECCA_DOUBLE(forearm_length, "m, forearm + hand to the hand centre (S&MI 1994)");
+    BECCA_DOUBLE(upper_arm_mass, "kg (S&MI 1994)");
+    BECCA_DOUBLE(forearm_mass, "kg (S&MI 1994)");
+    BECCA_DOUBLE(upper_arm_com, "m from the shoulder (S&MI 1994)");
+    BECCA_DOUBLE(forearm_com, "m from the elbow (S&MI 1994)");
+    BECCA_DOUBLE(upper_arm_inertia, "kg m^2 about the COM (S&MI 1994)");
+    BECCA_DOUBLE(forearm_inertia, "kg m^2 about the COM (S&MI 1994)");
+    BECCA_RANGE(shoulder_range, "shoulder joint range (lower, upper), rad");
+    BECCA_RANGE(elbow_range, "elbow joint range (lower, upper), rad");
+    BECCA_BOOL(joint_limits_enabled, "hinge stops on (tests may turn them off)");
+    BECCA_MAT2(stiffness, "joint stiffness K, N m/rad (S&MI 1994)");
+    BECCA_MAT2(damping, "joint viscosity B, N m s/rad (S&MI 1994)");
+    BECCA_ARRAY(step_sizes, "equilibrium step of each command bit, rad");
+    BECCA_DOUBLE(movement_time, "simulated duration of one movement (one BECCA iteration), s");
+    BECCA_DOUBLE(transition_time, "minimum-jerk equilibrium transition at the start of a movement, s");
+    BECCA_DOUBLE(time_step, "ODE step, s");
+    BECCA_VEC2(rest_posture, "(shoulder, elbow) rad; reset() draws the posture around it");
+    BECCA_DOUBLE(posture_noise, "half-width of the uniform initial-posture draw, rad");
+    BECCA_DOUBLE(reach_tolerance, "m, target reached when the hand is closer than this");
+    BECCA_ARRAY(target_x_edges, "11 bin edges, m");
+    BECCA_ARRAY(target_y_edges, "11 bin edges, m");
+    BECCA_ARRAY(radial_error_edges, "11 bin edges, m; [1] must equal reach_tolerance");
+    BECCA_ARRAY(velocity_edges, "7 bin edges, rad/s");
+    BECCA_DOUBLE(max_joint_speed, "rad/s; faster means the simulation blew up");
+    BECCA_DOUBLE(constraint_erp, "ODE world ERP");
+    BECCA_DOUBLE(constraint_cfm, "ODE world CFM");
+    BECCA_BOOL(use_quick_step, "dWorldQuickStep instead of dWorldStep");
+    t.push_back({"quick_step_iterations",
+                 {[](const ArmParams& p) { return py::object(py::int_(p.quick_step_iterations)); },
+                  [](ArmParams& p, const py::handle& v) {
+                    if (py::isinstance<py::bool_>(v) || !py::isinstance<py::int_>(v))
+                      throw py::value_error("quick_step_iterations: expected an int");
+                    p.quick_step_iterations = v.cast<int>();
+                  },
+                  "dWorldQuickStep iterations"}});
+#undef BECCA_DOUBLE
+#undef BECCA_VEC2
+#undef BECCA_MAT2
+#undef BECCA_RANGE
+#undef BECCA_ARRAY
+#undef BECCA_BOOL
+    return t;
+  }();
+  return table;
+}
+
+const Field* find_field(const std::string& name) {
+  for (const auto& [n, f] : fields())
+    if (n == name) return &f;
+  return nullptr;
+}
+
+std::string field_names() {
+  std::string s;
+  for (const auto& [n, f] : fields()) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
+// Applies keyword arguments to `p`; an unknown name is a ValueError listing the known ones.
+void apply_kwargs(ArmParams& p, const py::kwargs& kwargs) {
+  for (const auto& [key, value] : kwargs) {
+    const std::string name = py::str(key);
+    const Field* f = find_field(name);
+    if (!f) throw py::value_error("unknown arm parameter '" + name + "'; known: " + field_names());
+    f->set(p, value);
+  }
+}
+
+py::dict params_dict(const ArmParams& p) {
+  py::dict d;
+  for (const auto& [n, f] : fields()) d[n.c_str()] = f.get(p);
+  return d;
+}
+
+py::dict info_dict(const StepInfo& i) {
+  py::dict d;
+  d["hand"] = vec2_to_numpy(i.hand);
+  d["elbow"] = vec2_to_numpy(i.elbow);
+  d["joint_angles"] = vec2_to_numpy(i.joint_angles);
+  d["joint_velocities"] = vec2_to_numpy(i.joint_velocities);
+  d["equilibrium"] = vec2_to_numpy(i.equilibrium);
+  d["target"] = vec2_to_numpy(i.target);
+  d["target_index"] = i.target_index;
+  d["reached"] = i.reached;
+  d["distance"] = i.distance;
+  d["iteration"] = i.iteration;
+  return d;
+}
+
+Targets to_targets(const py::handle& obj) {
+  auto arr = py::array_t<double, py::array::forcecast>::ensure(obj);
+  if (!arr || arr.ndim() != 2 || arr.shape(1) != 2)
+    throw py::value_error("targets: expected a list of (x, y) pairs in metres");
+  Targets t;
+  for (py::ssize_t i = 0; i < arr.shape(0); ++i) t.emplace_back(arr.at(i, 0), arr.at(i, 1));
+  return t;  // emptiness and finiteness: ReachingTask (InvalidParameter -> ValueError)
+}
+
+py::tuple targets_tuple(const Targets& targets) {
+  py::tuple t(targets.size());
+  for (std::size_t i = 0; i < targets.size(); ++i) t[i] = py::make_tuple(targets[i].x(), targets[i].y());
+  return t;
+}
+
+py::dict group_dict(const SensorGroup& g, const ArmParams& p) {
+  py::dict d;
+  d["name"] = g.name;
+  d["start"] = g.start;
+  d["stop"] = g.stop;
+  d["edges"] = py::cast(g.edges);
+  d["unit"] = g.unit;
+  d["kind"] = g.is_command ? "command" : "sensor";
+  if (g.is_command) d["step_sizes"] = py::cast(std::vector<double>(p.step_sizes.begin(), p.step_sizes.end()));
+  return d;
+}
+
+ArmState step_command(ArmWorld& w, const py::handle& command) {
+  if (command.is_none()) {
+    py::gil_scoped_release release;
+    return w.step(CommandBits{});
+  }
+  auto arr = py::array::ensure(command);
+  if (arr && arr.ndim() == 1 && arr.shape(0) == static_cast<py::ssize_t>(kCommandBits)) {
+    const CommandBits bits = to_bitset<kCommandBits>(command, kCommandBits, "command");
+    py::gil_scoped_release release;
+    return w.step(bits);
+  }
+  const ArmState state = to_bitset<kStateWidth>(command, kStateBits, "command");
+  py::gil_scoped_release release;
+  return w.step(state);
+}
+
+}  // namespace
+
+void bind_world(py::module_& m) {
+  // SimulationError derives from RuntimeError; InvalidParameter is a std::invalid_argument,
+  // which pybind11 already raises as ValueError.
+  py::register_exception<SimulationError>(m, "SimulationError", PyExc_RuntimeError);
+
+  py::class_<JointRange>(m, "JointRange", "A joint range [lower, upper] in rad.")
+      .def(py::init([](double lower, double upper) { return JointRange{lower, upper}; }), py::arg("lower"),
+           py::arg("upper"))
+      .def_readwrite("lower", &JointRange::lower)
+      .def_readwrite("upper", &JointRange::upper)
+      .def("__iter__", [](const JointRange& r) { return py::iter(py::make_tuple(r.lower, r.upper)); })
+      .def("__len__", [](const JointRange&) { return 2; })
+      .def("__getitem__",
+           [](const JointRange& r, int i) {
+             if (i == 0 || i == -2) return r.lower;
+             if (i == 1 || i == -1) return r.upper;
+             throw py::index_error("JointRange index out of range");
+           })
+      .def("__eq__", [](const JointRange& a, const JointRange& b) { return a.lower == b.lower && a.upper == b.upper; })
+      .def("__repr__", [](const JointRange& r) {
+        return "JointRange(lower=" + py::repr(py::float_(r.lower)).cast<std::string>() +
+               ", upper=" + py::repr(py::float_(r.upper)).cast<std::string>() + ")";
+      });
+
+  auto params = py::class_<ArmParams>(m, "ArmParams", R"doc(
+Parameters of the arm world; every field with its unit, default and source is in docs/world.md.
+ArmParams(**fields) starts from the defaults. Values are checked when a world is built (or by
+validate()): a bad one raises ValueError naming it.)doc");
+  params.def(py::init([](const py::kwargs& kwargs) {
+               ArmParams p;
+               apply_kwargs(p, kwargs);
+               return p;
+             }))
+      .def("validate", &ArmParams::validate, "Raise ValueError unless the parameters can be simulated.")
+      .def("to_dict", &params_dict, "The fields as a dict (numbers, numpy arrays, JointRange).")
+      .def("copy", [](const ArmParams& p) { return p; })
+      .def("replace",
+           [](const ArmParams& p, const py::kwargs& kwargs) {
+             ArmParams q = p;
+             apply_kwargs(q, kwargs);
+             return q;
+           },
+           "A copy with the given fields changed.")
+      .def_static("field_names", [] {
+        std::vector<std::string> names;
+        for (const auto& [n, f] : fields()) names.push_back(n);
+        return names;
+      })
+      .def("__repr__", [](const ArmParams& p) {
+        std::string s = "ArmParams(";
+        bool first = true;
+        for (const auto& [n, f] : fields()) {
+          s += (first ? "" : ", ") + n + "=" + py::repr(f.get(p)).cast<std::string>();
+          first = false;
+        }
+        return s + ")";
+      });
+  for (const auto& [name, field] : fields()) {
+    const Field* f = &field;
+    params.def_property(
+        name.c_str(), [f](const ArmParams& p) { return f->get(p); },
+        [f](ArmParams& p, const py::handle& v) { f->set(p, v); }, field.doc);
+  }
+
+  m.attr("SUBTASK_A") = targets_tuple(subtask_a());
+  m.attr("SUBTASK_B") = targets_tuple(subtask_b());
+
+  m.def(
+      "arm_forward_kinematics",
+      [](const ArmParams& p, const py::handle& angles) {
+        const ArmKinematics k = forward_kinematics(p, to_vec2(angles, "joint_angles"));
+        py::dict d;
+        d["shoulder"] = vec2_to_numpy(p.shoulder_position);
+        d["elbow"] = vec2_to_numpy(k.elbow);
+        d["hand"] = vec2_to_numpy(k.hand);
+        d["upper_arm_com"] = vec2_to_numpy(k.upper_arm_com);
+        d["forearm_com"] = vec2_to_numpy(k.forearm_com);
+        return d;
+      },
+      py::arg("params"), py::arg("joint_angles"),
+      "Shoulder, elbow, hand and the two centres of mass (m, body frame) for joint angles (rad).");
+
+  py::class_<ArmWorld>(m, "ArmWorld", R"doc(
+The World of the paper's reaching simulation: a two-link human arm on ODE, sensed as the
+246-bit state of Table I. ArmWorld(seed=0, params=None, **fields): fields override params (an
+ArmParams, default ArmParams()). One step() is one movement. See docs/world.md.)doc")
+      .def(py::init([](std::uint64_t seed, const py::object& params, const py::kwargs& kwargs) {
+             ArmParams p = params.is_none() ? ArmParams{} : params.cast<ArmParams>();
+             apply_kwargs(p, kwargs);
+             return std::make_unique<ArmWorld>(seed, p);
+           }),
+           py::arg("seed") = 0, py::arg("params") = py::none())
+      .def_property_readonly("n_bits", &ArmWorld::n_bits)
+      .def_property_readonly(
+          "command_mask", [](const ArmWorld& w) { return to_numpy<kStateWidth>(w.command_mask(), kStateBits); },
+          "True on the 16 command bits.")
+      .def("goal_mask", [](const ArmWorld& w) { return to_numpy<kStateWidth>(w.goal_mask(), kStateBits); },
+           "True on the one bit meaning 'hand within reach_tolerance of the target' (radial-error bin 0).")
+      .def("layout",
+           [](const ArmWorld& w) {
+             py::list groups;
+             for (const auto& g : w.layout().groups()) groups.append(group_dict(g, w.params()));
+             return groups;
+           },
+           "The groups of the state in Table I order: dicts with name, start, stop, edges, unit, kind.")
+      .def("group",
+           [](const ArmWorld& w, const std::string& name) {
+             for (const auto& g : w.layout().groups())
+               if (g.name == name) return py::slice(static_cast<py::ssize_t>(g.start), static_cast<py::ssize_t>(g.stop), 1);
+             throw py::key_error("no state group named '" + name + "'");
+           },
+           py::arg("name"), "The slice of the state holding group `name`.")
+      .def(
+          "reset",
+          [](ArmWorld& w, const py::object& seed) {
+            const ArmState s = seed.is_none() ? w.reset() : w.reset(seed.cast<std::uint64_t>());
+            return to_numpy<kStateWidth>(s, kStateBits);
+          },
+          py::arg("seed") = py::none(),
+          "New initial posture (from seed, else the last seed), task at its first target; returns the state.")
+      .def(
+          "step",
+          [](ArmWorld& w, const py::object& command) {
+            return to_numpy<kStateWidth>(step_command(w, command), kStateBits);
+          },
+          py::arg("command") = py::none(),
+          "One movement. command: bool array of 246 (only command bits set) or of the 16 command bits; None = no "
+          "command. Returns the state sensed at the end.")
+      .def_property_readonly("state", [](const ArmWorld& w) { return to_numpy<kStateWidth>(w.state(), kStateBits); })
+      .def_property_readonly("info", [](const ArmWorld& w) { return info_dict(w.info()); },
+                             "The last step: hand, elbow, joint_angles, joint_velocities, equilibrium, target, "
+                             "target_index, reached, distance, iteration.")
+      .def(
+          "set_task", [](ArmWorld& w, const py::handle& targets) { w.set_task(to_targets(targets)); },
+          py::arg("targets"), "Replace the task (list of (x, y) in m) and start at its first target.")
+      .def_property_readonly("task", [](const ArmWorld& w) { return targets_tuple(w.task().targets()); })
+      .def_property_readonly("target_index", [](const ArmWorld& w) { return w.task().target_index(); },
+                             "Index of the target the next step is judged against.")
+      .def_property_readonly("params", [](const ArmWorld& w) { return w.params(); }, "A copy of the parameters.")
+      .def_property_readonly("step_sizes", [](const ArmWorld& w) { return array_to_numpy(w.params().step_sizes); })
+      // Lower-level access (tests, drawing, analysis).
+      .def(
+          "sense",
+          [](const ArmWorld& w, const py::object& command) {
+            CommandBits bits;
+            if (!command.is_none()) bits = to_bitset<kCommandBits>(command, kCommandBits, "command");
+            return to_numpy<kStateWidth>(w.sense(bits), kStateBits);
+          },
+          py::arg("command") = py::none(), "The state sensed now (no movement), with the 16 given command bits.")
+      .def(
+          "set_joint_state",
+          [](ArmWorld& w, const py::handle& angles, const py::handle& velocities, const py::object& equilibrium) {
+            const Eigen::Vector2d q = to_vec2(angles, "angles");
+            const Eigen::Vector2d dq = to_vec2(velocities, "velocities");
+            const Eigen::Vector2d eq = equilibrium.is_none() ? q : to_vec2(equilibrium, "equilibrium");
+            w.set_joint_state(q, dq, eq);
+          },
+          py::arg("angles"), py::arg("velocities") = py::make_tuple(0.0, 0.0), py::arg("equilibrium") = py::none(),
+          "Put the arm at joint angles (rad) with velocities (rad/s); equilibrium defaults to the angles.")
+      .def(
+          "simulate_steps",
+          [](ArmWorld& w, std::size_t n) {
+            py::gil_scoped_release release;
+            w.simulate_steps(n);
+          },
+          py::arg("n"), "Advance n ODE steps with the equilibrium held.")
+      .def_property_readonly("joint_angles", [](const ArmWorld& w) { return vec2_to_numpy(w.joint_angles()); })
+      .def_property_readonly("joint_velocities",
+                             [](const ArmWorld& w) { return vec2_to_numpy(w.joint_velocities()); })
+      .def("kinetic_energy", &ArmWorld::kinetic_energy, "Kinetic energy of the two ODE bodies, J.")
+      .def("__repr__", [](const ArmWorld& w) {
+        return "<ArmWorld n_bits=246 iteration=" + std::to_string(w.info().iteration) +
+               " target_index=" + std::to_string(w.task().target_index()) + ">";
+      });
+}

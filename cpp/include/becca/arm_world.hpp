@@ -1,0 +1,109 @@
+// The World of the paper's reaching simulation (II.D): a planar two-link human arm (upper arm;
+// forearm + hand) in the horizontal plane, shoulder fixed to the torso, simulated with ODE and
+// driven by equilibrium-point control. One step() is one movement = one BECCA iteration; the
+// returned state is the 246-bit vector of Table I. ODE stays behind a pimpl: no ODE header here.
+#pragma once
+
+#include "becca/arm_params.hpp"
+#include "becca/reaching_task.hpp"
+#include "becca/sensor_layout.hpp"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+
+namespace becca::arm {
+
+// The simulation blew up (NaN, a joint faster than max_joint_speed) or ODE reported an error.
+// The world must be reset() before further use. Python sees it as becca_cpp.SimulationError
+// (a RuntimeError).
+class SimulationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// What happened in the last movement (or at reset).
+struct StepInfo {
+  Eigen::Vector2d hand{0.0, 0.0};              // m, hand centre at the end of the movement
+  Eigen::Vector2d elbow{0.0, 0.0};             // m
+  Eigen::Vector2d joint_angles{0.0, 0.0};      // rad (shoulder, elbow)
+  Eigen::Vector2d joint_velocities{0.0, 0.0};  // rad/s
+  Eigen::Vector2d equilibrium{0.0, 0.0};       // rad, where the command moved it
+  Eigen::Vector2d target{0.0, 0.0};            // m, the target the returned state shows
+  std::size_t target_index = 0;                // index of that target in the task
+  bool reached = false;                        // hand ended within the reach tolerance of it
+  double distance = 0.0;                       // m, hand to that target
+  std::uint64_t iteration = 0;                 // movements since reset
+};
+
+// Planar forward kinematics with the world's conventions (arm_params.hpp), Eigen only.
+struct ArmKinematics {
+  Eigen::Vector2d elbow;
+  Eigen::Vector2d hand;
+  Eigen::Vector2d upper_arm_com;
+  Eigen::Vector2d forearm_com;
+};
+ArmKinematics forward_kinematics(const ArmParams& params, const Eigen::Vector2d& joint_angles);
+
+class ArmWorld {
+ public:
+  // Validates params (InvalidParameter) and resets with `seed`.
+  explicit ArmWorld(std::uint64_t seed = 0, const ArmParams& params = ArmParams{});
+  ~ArmWorld();
+  ArmWorld(ArmWorld&&) noexcept;
+  ArmWorld& operator=(ArmWorld&&) noexcept;
+  ArmWorld(const ArmWorld&) = delete;
+  ArmWorld& operator=(const ArmWorld&) = delete;
+
+  std::size_t n_bits() const { return kStateBits; }
+  const ArmParams& params() const;
+  const SensorLayout& layout() const;
+  ArmState command_mask() const { return layout().command_mask(); }
+  ArmState goal_mask() const { return layout().goal_mask(); }
+
+  // A new initial posture drawn from `seed` (the constructor's seed if none is given), the task
+  // back at its first target. Returns the state sensed there (command bits clear).
+  ArmState reset();
+  ArmState reset(std::uint64_t seed);
+
+  // One movement. A state argument may have only command bits (0-15) set, else
+  // std::invalid_argument. Throws SimulationError if the simulation blows up.
+  ArmState step(const CommandBits& command);
+  ArmState step(const ArmState& command);
+
+  const StepInfo& info() const;
+  // The state returned by the last reset() or step().
+  const ArmState& state() const;
+  // Replaces the task (targets in m, body frame) and starts it at its first target; the next
+  // step() is judged against it. Throws InvalidParameter for an empty or non-finite list.
+  void set_task(const Targets& targets);
+  const ReachingTask& task() const;
+
+  // --- Lower-level access, for tests, benchmarks and drawing ---------------------------------
+  // The state the world would sense now for `command` (no simulation).
+  ArmState sense(const CommandBits& command = {}) const;
+  // Puts the arm at `angles` with `velocities` and the equilibrium at `equilibrium` (each
+  // angle must lie within its joint range when limits are enabled).
+  void set_joint_state(const Eigen::Vector2d& angles, const Eigen::Vector2d& velocities,
+                       const Eigen::Vector2d& equilibrium);
+  // Advances the physics by n ODE steps holding the equilibrium fixed.
+  void simulate_steps(std::size_t n);
+  Eigen::Vector2d joint_angles() const;
+  Eigen::Vector2d joint_velocities() const;
+  Eigen::Vector2d equilibrium() const;
+  // Kinetic energy of both bodies from ODE's velocities, J.
+  double kinetic_energy() const;
+  // Centres of mass of the two ODE bodies (upper arm, forearm), m, body frame.
+  Eigen::Vector2d upper_arm_body_position() const;
+  Eigen::Vector2d forearm_body_position() const;
+  // Equilibrium increment (rad, shoulder and elbow) a command asks for, before clamping.
+  Eigen::Vector2d command_increment(const CommandBits& command) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace becca::arm

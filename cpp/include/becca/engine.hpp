@@ -1,0 +1,194 @@
+// The S-Learning Engine (paper II.A/II.B): watches the stream of states, stores the sequences
+// that lead to a goal, and learns from the plans the Planner follows:
+//   - a goal reached with no plan being followed: the last N states are stored;
+//   - a followed plan that reaches the goal when expected (or earlier): the plan is
+//     reinforced and the intersection of the plan and what happened is stored;
+//   - a followed plan that does not: the plan is weakened (and dropped when weak enough) and
+//     what happened instead is stored, "allowing future prediction of the same failure".
+// The exact rules are in docs/algorithm.md. One observe() per state of the World.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "becca/goal.hpp"
+#include "becca/sequence_library.hpp"
+#include "becca/state.hpp"
+
+namespace becca {
+
+// What an observe() did.
+enum class Event {
+  none,       // nothing learned
+  stored,     // a goal was reached without a plan: the history was added to the library
+  following,  // a plan is being followed and has not yet succeeded or failed
+  success,    // the followed plan reached the goal in time: reinforced, intersection stored
+  failure,    // the followed plan did not: weakened, the observed sequence stored
+};
+
+inline const char* event_name(Event event) {
+  switch (event) {
+    case Event::none: return "none";
+    case Event::stored: return "stored";
+    case Event::following: return "following";
+    case Event::success: return "success";
+    case Event::failure: return "failure";
+  }
+  return "none";
+}
+
+// The plan being followed and what has been observed since follow() was called.
+template <std::size_t W>
+struct Expectation {
+  std::uint64_t plan_id = 0;
+  std::size_t steps_to_goal = 0;    // k: the goal is expected at most k states after follow()
+  std::vector<State<W>> plan;       // copy of the plan's states (it may be dropped meanwhile)
+  std::vector<State<W>> observed;   // observed[0] = the state current at follow()
+  std::size_t elapsed() const { return observed.size() - 1; }
+};
+
+namespace detail {
+template <std::size_t W>
+class EngineCodec;  // persistence.hpp
+}
+
+template <std::size_t W>
+class Engine {
+ public:
+  // Throws std::invalid_argument on a bad parameter or n_bits (see SequenceLibrary).
+  explicit Engine(LearningParams params = {}, std::size_t n_bits = W) : library_(params, n_bits) {}
+
+  const LearningParams& params() const { return library_.params(); }
+  std::size_t n_bits() const { return library_.n_bits(); }
+  SequenceLibrary<W>& library() { return library_; }
+  const SequenceLibrary<W>& library() const { return library_; }
+
+  // Takes in the newest state of the World and the current goal, and applies the learning
+  // rules (docs/algorithm.md, "observe"). Throws std::invalid_argument if `state` has a bit
+  // set at or above n_bits.
+  Event observe(const State<W>& state, const Goal<W>& goal) { return observe_impl(state, &goal); }
+  // The same with no goal active (nothing can be reached, so nothing is stored except on the
+  // failure of a followed plan).
+  Event observe(const State<W>& state) { return observe_impl(state, nullptr); }
+
+  // The library's plans from the last observed state. Throws std::logic_error if nothing has
+  // been observed since construction or reset_history().
+  std::vector<Plan<W>> plans(const Goal<W>& goal, bool include_failures = false) const {
+    return library_.plans(current_state("plans"), goal, include_failures);
+  }
+
+  // Starts following sequence `plan_id`, expecting the goal within `steps_to_goal` more
+  // states. Replaces any plan being followed (which is then neither reinforced nor weakened).
+  // Throws std::out_of_range for an unknown id, std::logic_error if nothing has been
+  // observed, std::invalid_argument if steps_to_goal is not in 1..length-1 or the plan's
+  // first element is not a subset of the current state.
+  void follow(std::uint64_t plan_id, std::size_t steps_to_goal) {
+    std::vector<State<W>> plan = library_.sequence(plan_id);
+    const State<W>& current = current_state("follow");
+    if (steps_to_goal < 1 || steps_to_goal > plan.size() - 1)
+      throw std::invalid_argument("steps_to_goal must be between 1 and " + std::to_string(plan.size() - 1) +
+                                  " (the length of sequence " + std::to_string(plan_id) + " minus one), got " +
+                                  std::to_string(steps_to_goal));
+    if (!is_subset<W>(plan.front(), current))
+      throw std::invalid_argument("sequence " + std::to_string(plan_id) +
+                                  " does not start from the current state (its first element is not a subset of "
+                                  "the last observed state)");
+    library_.record_use(plan_id);
+    Expectation<W> expectation;
+    expectation.plan_id = plan_id;
+    expectation.steps_to_goal = steps_to_goal;
+    expectation.plan = std::move(plan);
+    expectation.observed.push_back(current);
+    expectation_ = std::move(expectation);
+  }
+
+  // Stops following the current plan, if any, without reinforcing or weakening it.
+  void cancel() { expectation_.reset(); }
+
+  std::optional<std::uint64_t> following() const {
+    if (!expectation_) return std::nullopt;
+    return expectation_->plan_id;
+  }
+  // States observed since follow() (0 right after it, and when no plan is followed).
+  std::size_t steps_followed() const { return expectation_ ? expectation_->elapsed() : 0; }
+  const std::optional<Expectation<W>>& expectation() const { return expectation_; }
+
+  // The last max_length observed states, oldest first.
+  const std::deque<State<W>>& history() const { return history_; }
+
+  // Forgets the history and the plan being followed (e.g. between episodes); keeps the library.
+  void reset_history() {
+    history_.clear();
+    expectation_.reset();
+  }
+
+ private:
+  friend class detail::EngineCodec<W>;
+
+  const State<W>& current_state(const char* caller) const {
+    if (history_.empty()) throw std::logic_error(std::string(caller) + ": no state observed yet (call observe first)");
+    return history_.back();
+  }
+
+  Event observe_impl(const State<W>& state, const Goal<W>* goal) {
+    if (!fits_in<W>(state, n_bits()))
+      throw std::invalid_argument("state has a bit set at or above n_bits = " + std::to_string(n_bits()));
+    history_.push_back(state);
+    while (history_.size() > params().max_length) history_.pop_front();
+    const bool reached = goal != nullptr && goal->satisfied(state);
+
+    if (expectation_) {
+      Expectation<W>& e = *expectation_;
+      e.observed.push_back(state);
+      const std::size_t elapsed = e.elapsed();
+      if (reached && elapsed <= e.steps_to_goal) {
+        if (library_.contains(e.plan_id)) library_.reinforce(e.plan_id);
+        store_intersection(e);
+        expectation_.reset();
+        return Event::success;
+      }
+      if (elapsed >= e.steps_to_goal) {
+        if (library_.contains(e.plan_id)) library_.weaken(e.plan_id);
+        library_.add(e.observed);  // k + 1 states: predicts this failure next time
+        expectation_.reset();
+        return Event::failure;
+      }
+      return Event::following;
+    }
+
+    if (reached && history_.size() >= 2) {
+      const std::vector<State<W>> sequence(history_.begin(), history_.end());
+      library_.add(sequence);
+      return Event::stored;
+    }
+    return Event::none;
+  }
+
+  // Paper II.B: "the successful sequence is compared against the sequence used in prediction,
+  // and their common elements are used to form a new sequence". Both are aligned at the
+  // state where following began; the intersection is as long as what was observed.
+  void store_intersection(const Expectation<W>& e) {
+    const std::size_t length = e.observed.size();
+    if (length < 2) return;
+    std::vector<State<W>> intersection(length);
+    for (std::size_t i = 0; i < length; ++i) intersection[i] = e.plan[i] & e.observed[i];
+    if (intersection.front().none()) return;  // would match every state: carries no condition
+    if (intersection == e.plan) return;       // nothing new; adding would reinforce the plan twice
+    library_.add(intersection);
+  }
+
+  SequenceLibrary<W> library_;
+  std::deque<State<W>> history_;
+  std::optional<Expectation<W>> expectation_;
+};
+
+extern template class Engine<64>;
+extern template class Engine<256>;
+extern template class Engine<1024>;
+
+}  // namespace becca

@@ -1,0 +1,467 @@
+// Saving and loading sequence libraries and engines (byte layout: docs/file-formats.md).
+//
+// Files are versioned, little-endian, and end in a CRC-32 of everything before it. Loading
+// checks everything (magic, version, width, checksum, parameters, every count, length, id
+// and bit) and throws becca::FormatError on any problem; it builds a fresh object, so a bad
+// file never leaves a half-loaded one. Saving writes a temporary file next to the target and
+// renames it over the target, so a crash mid-save leaves the old file intact.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "becca/checksum.hpp"
+#include "becca/engine.hpp"
+#include "becca/sequence_library.hpp"
+#include "becca/state.hpp"
+
+namespace becca {
+
+// A file (or buffer) that is not a valid library or engine file of the expected width.
+class FormatError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A file that cannot be opened, read, written or renamed.
+class IoError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+inline constexpr std::uint32_t kFormatVersion = 1;
+inline constexpr char kLibraryMagic[8] = {'B', 'E', 'C', 'C', 'A', 'L', 'I', 'B'};
+inline constexpr char kEngineMagic[8] = {'B', 'E', 'C', 'C', 'A', 'E', 'N', 'G'};
+inline constexpr std::size_t kHeaderSize = 20;  // magic, version, width, n_bits
+
+enum class FileKind { library, engine };
+
+struct FileHeader {
+  FileKind kind = FileKind::library;
+  std::uint32_t version = 0;
+  std::uint32_t width = 0;   // W: bits per stored state
+  std::uint32_t n_bits = 0;  // bits in use
+};
+
+namespace detail {
+
+class ByteWriter {
+ public:
+  void u8(std::uint8_t v) { bytes_.push_back(v); }
+  void u32(std::uint32_t v) {
+    for (int i = 0; i < 4; ++i) bytes_.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+  }
+  void u64(std::uint64_t v) {
+    for (int i = 0; i < 8; ++i) bytes_.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+  }
+  void f64(double v) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    u64(bits);
+  }
+  void raw(const char* data, std::size_t n) { bytes_.insert(bytes_.end(), data, data + n); }
+  template <std::size_t W>
+  void state(const State<W>& s) {
+    for (const std::uint64_t word : to_words<W>(s)) u64(word);
+  }
+  void words(const std::uint64_t* w, std::size_t n) {
+    for (std::size_t j = 0; j < n; ++j) u64(w[j]);
+  }
+  std::vector<std::uint8_t> finish() {
+    u32(crc32(bytes_.data(), bytes_.size()));
+    return std::move(bytes_);
+  }
+
+ private:
+  std::vector<std::uint8_t> bytes_;
+};
+
+class ByteReader {
+ public:
+  ByteReader(const std::uint8_t* data, std::size_t size) : data_(data), size_(size) {}
+  std::size_t offset() const { return pos_; }
+  std::size_t remaining() const { return size_ - pos_; }
+  void need(std::size_t n, const char* what) const {
+    if (n > remaining())
+      throw FormatError(std::string("file truncated: ") + what + " needs " + std::to_string(n) + " bytes at offset " +
+                        std::to_string(pos_) + ", " + std::to_string(remaining()) + " left");
+  }
+  std::uint8_t u8(const char* what) {
+    need(1, what);
+    return data_[pos_++];
+  }
+  std::uint32_t u32(const char* what) {
+    need(4, what);
+    std::uint32_t v = 0;
+    for (int i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(data_[pos_++]) << (8 * i);
+    return v;
+  }
+  std::uint64_t u64(const char* what) {
+    need(8, what);
+    std::uint64_t v = 0;
+    for (int i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(data_[pos_++]) << (8 * i);
+    return v;
+  }
+  double f64(const char* what) {
+    const std::uint64_t bits = u64(what);
+    double v;
+    std::memcpy(&v, &bits, sizeof v);
+    return v;
+  }
+  void words(std::uint64_t* out, std::size_t n, const char* what) {
+    need(8 * n, what);
+    for (std::size_t j = 0; j < n; ++j) out[j] = u64(what);
+  }
+
+ private:
+  const std::uint8_t* data_;
+  std::size_t size_;
+  std::size_t pos_ = 0;
+};
+
+// Checks that no bit at or above n_bits is set in a state given as words.
+template <std::size_t W>
+void check_fits(const std::uint64_t* words, std::size_t n_bits, const std::string& what) {
+  for (std::size_t j = 0; j < kWordsPerState<W>; ++j) {
+    const std::size_t first_bit = 64 * j;
+    std::uint64_t allowed = ~std::uint64_t{0};
+    if (first_bit >= n_bits) allowed = 0;
+    else if (n_bits - first_bit < 64) allowed = (std::uint64_t{1} << (n_bits - first_bit)) - 1;
+    if (words[j] & ~allowed) throw FormatError(what + " has a bit set at or above n_bits = " + std::to_string(n_bits));
+  }
+}
+
+template <std::size_t W>
+State<W> read_state(ByteReader& in, std::size_t n_bits, const std::string& what) {
+  StateWords<W> words{};
+  in.words(words.data(), words.size(), what.c_str());
+  check_fits<W>(words.data(), n_bits, what);
+  return from_words<W>(words.data());
+}
+
+// Header checks shared by both kinds; `data` holds the whole file.
+inline FileHeader parse_header(const std::uint8_t* data, std::size_t size) {
+  if (size < kHeaderSize)
+    throw FormatError("file truncated: " + std::to_string(size) + " bytes, the header alone needs " +
+                      std::to_string(kHeaderSize));
+  FileHeader header;
+  if (std::memcmp(data, kLibraryMagic, 8) == 0) header.kind = FileKind::library;
+  else if (std::memcmp(data, kEngineMagic, 8) == 0) header.kind = FileKind::engine;
+  else throw FormatError("not a becca library or engine file (bad magic bytes)");
+  ByteReader in(data + 8, size - 8);
+  header.version = in.u32("format version");
+  header.width = in.u32("width");
+  header.n_bits = in.u32("n_bits");
+  if (header.version != kFormatVersion)
+    throw FormatError("unsupported format version " + std::to_string(header.version) + " (this build reads version " +
+                      std::to_string(kFormatVersion) + ")");
+  return header;
+}
+
+inline const char* kind_name(FileKind kind) { return kind == FileKind::library ? "library" : "engine"; }
+
+// Validates header, width, kind and checksum; returns a reader positioned after the header
+// whose size excludes the CRC trailer.
+template <std::size_t W>
+ByteReader open_payload(const std::uint8_t* data, std::size_t size, FileKind expected, FileHeader& header) {
+  header = parse_header(data, size);
+  if (header.kind != expected)
+    throw FormatError(std::string("this is an ") + kind_name(header.kind) + " file, expected a " + kind_name(expected) +
+                      " file");
+  if (header.width != W)
+    throw FormatError("the file holds " + std::to_string(header.width) + "-bit states, expected " + std::to_string(W));
+  if (header.n_bits < 1 || header.n_bits > W)
+    throw FormatError("n_bits in the file is " + std::to_string(header.n_bits) + ", must be between 1 and " +
+                      std::to_string(W));
+  if (size < kHeaderSize + 4) throw FormatError("file truncated: no room for the checksum");
+  std::uint32_t stored = 0;
+  for (int i = 0; i < 4; ++i) stored |= static_cast<std::uint32_t>(data[size - 4 + i]) << (8 * i);
+  if (crc32(data, size - 4) != stored) throw FormatError("checksum mismatch: the file is corrupted or truncated");
+  return ByteReader(data + kHeaderSize, size - 4 - kHeaderSize);
+}
+
+template <std::size_t W>
+class LibraryCodec {
+ public:
+  static constexpr std::size_t kWords = kWordsPerState<W>;
+
+  // Everything after the header (params, ids, sequences).
+  static void write_body(ByteWriter& out, const SequenceLibrary<W>& lib) {
+    const LearningParams& p = lib.params_;
+    out.u32(static_cast<std::uint32_t>(p.max_length));
+    out.f64(p.initial_weight);
+    out.f64(p.reinforce_amount);
+    out.f64(p.weaken_factor);
+    out.f64(p.drop_threshold);
+    out.u64(p.capacity);
+    out.u64(lib.next_id_);
+    out.u64(lib.size());
+    std::vector<std::size_t> slots(lib.size());
+    for (std::size_t s = 0; s < slots.size(); ++s) slots[s] = s;
+    lib.sort_slots_by_id(slots);
+    std::uint64_t first[kWords];
+    for (const std::size_t slot : slots) {
+      out.u64(lib.ids_[slot]);
+      out.u32(static_cast<std::uint32_t>(lib.lengths_[slot]));
+      out.f64(lib.weights_[slot]);
+      out.u64(lib.uses_[slot]);
+      out.u64(lib.successes_[slot]);
+      out.u64(lib.failures_[slot]);
+      lib.first_element(slot, first);
+      out.words(first, kWords);
+      out.words(lib.rest_element(slot, 1), (lib.lengths_[slot] - 1) * kWords);
+    }
+  }
+
+  static SequenceLibrary<W> read_body(ByteReader& in, std::size_t n_bits) {
+    LearningParams p;
+    p.max_length = in.u32("max_length");
+    p.initial_weight = in.f64("initial_weight");
+    p.reinforce_amount = in.f64("reinforce_amount");
+    p.weaken_factor = in.f64("weaken_factor");
+    p.drop_threshold = in.f64("drop_threshold");
+    const std::uint64_t capacity = in.u64("capacity");
+    if (capacity > SIZE_MAX) throw FormatError("capacity in the file does not fit this platform");
+    p.capacity = static_cast<std::size_t>(capacity);
+    try {
+      p.validate();
+    } catch (const std::invalid_argument& e) {
+      throw FormatError(std::string("invalid parameters in the file: ") + e.what());
+    }
+    SequenceLibrary<W> lib(p, n_bits);
+    const std::uint64_t next_id = in.u64("next_id");
+    const std::uint64_t count = in.u64("sequence count");
+    // Smallest record: id, length, weight, 3 counters, 2 states.
+    const std::size_t min_record = 8 + 4 + 8 + 3 * 8 + 2 * 8 * kWords;
+    if (count > in.remaining() / min_record)
+      throw FormatError("sequence count " + std::to_string(count) + " does not fit in the remaining " +
+                        std::to_string(in.remaining()) + " bytes");
+    if (p.capacity != 0 && count > p.capacity)
+      throw FormatError("the file holds " + std::to_string(count) + " sequences, more than its capacity " +
+                        std::to_string(p.capacity));
+    std::vector<std::uint64_t> words(p.max_length * kWords);
+    for (std::uint64_t n = 0; n < count; ++n) {
+      const std::string what = "sequence record " + std::to_string(n);
+      const std::uint64_t id = in.u64("sequence id");
+      if (id >= next_id) throw FormatError(what + ": id " + std::to_string(id) + " is not below next_id " + std::to_string(next_id));
+      if (n > 0 && id <= lib.ids_.back()) throw FormatError(what + ": ids are not strictly ascending");
+      const std::uint32_t length = in.u32("sequence length");
+      if (length < 2 || length > p.max_length)
+        throw FormatError(what + ": length " + std::to_string(length) + " is not between 2 and max_length " +
+                          std::to_string(p.max_length));
+      const double weight = in.f64("weight");
+      if (!(weight >= 0.0) || !std::isfinite(weight)) throw FormatError(what + ": weight is not a finite number >= 0");
+      SequenceInfo counters;
+      counters.uses = in.u64("uses");
+      counters.successes = in.u64("successes");
+      counters.failures = in.u64("failures");
+      in.words(words.data(), length * kWords, "sequence states");
+      for (std::uint32_t i = 0; i < length; ++i)
+        check_fits<W>(words.data() + i * kWords, n_bits, what + " state " + std::to_string(i));
+      const std::uint64_t hash = SequenceLibrary<W>::content_hash(words.data(), length);
+      if (lib.find_identical(words.data(), length, hash) != lib.size())
+        throw FormatError(what + ": duplicates an earlier sequence");
+      lib.insert(id, words.data(), length, weight, counters, hash);
+    }
+    lib.next_id_ = next_id;
+    return lib;
+  }
+};
+
+template <std::size_t W>
+class EngineCodec {
+ public:
+  static void write_body(ByteWriter& out, const Engine<W>& engine) {
+    LibraryCodec<W>::write_body(out, engine.library_);
+    out.u32(static_cast<std::uint32_t>(engine.history_.size()));
+    for (const State<W>& s : engine.history_) out.state<W>(s);
+    out.u8(engine.expectation_ ? 1 : 0);
+    if (engine.expectation_) {
+      const Expectation<W>& e = *engine.expectation_;
+      out.u64(e.plan_id);
+      out.u32(static_cast<std::uint32_t>(e.steps_to_goal));
+      out.u32(static_cast<std::uint32_t>(e.plan.size()));
+      for (const State<W>& s : e.plan) out.state<W>(s);
+      out.u32(static_cast<std::uint32_t>(e.observed.size()));
+      for (const State<W>& s : e.observed) out.state<W>(s);
+    }
+  }
+
+  static Engine<W> read_body(ByteReader& in, std::size_t n_bits) {
+    Engine<W> engine(LearningParams{}, n_bits);
+    engine.library_ = LibraryCodec<W>::read_body(in, n_bits);
+    const std::size_t max_length = engine.params().max_length;
+    const std::uint32_t history = in.u32("history length");
+    if (history > max_length)
+      throw FormatError("history holds " + std::to_string(history) + " states, more than max_length " +
+                        std::to_string(max_length));
+    for (std::uint32_t i = 0; i < history; ++i)
+      engine.history_.push_back(read_state<W>(in, n_bits, "history state " + std::to_string(i)));
+    const std::uint8_t has_expectation = in.u8("expectation flag");
+    if (has_expectation > 1) throw FormatError("expectation flag must be 0 or 1");
+    if (has_expectation) {
+      Expectation<W> e;
+      e.plan_id = in.u64("followed plan id");
+      if (e.plan_id >= engine.library_.next_id()) throw FormatError("followed plan id was never issued");
+      if (history == 0) throw FormatError("a plan is followed but the history is empty");
+      e.steps_to_goal = in.u32("steps_to_goal");
+      const std::uint32_t plan_length = in.u32("followed plan length");
+      if (plan_length < 2 || plan_length > max_length)
+        throw FormatError("followed plan length " + std::to_string(plan_length) + " is not between 2 and max_length");
+      if (e.steps_to_goal < 1 || e.steps_to_goal > plan_length - 1)
+        throw FormatError("steps_to_goal " + std::to_string(e.steps_to_goal) + " is not between 1 and plan length - 1");
+      for (std::uint32_t i = 0; i < plan_length; ++i)
+        e.plan.push_back(read_state<W>(in, n_bits, "followed plan state " + std::to_string(i)));
+      const std::uint32_t observed = in.u32("observed count");
+      // Between observes the plan has neither succeeded nor failed, so 1 <= observed <= k.
+      if (observed < 1 || observed > e.steps_to_goal)
+        throw FormatError("observed count " + std::to_string(observed) + " is not between 1 and steps_to_goal");
+      for (std::uint32_t i = 0; i < observed; ++i)
+        e.observed.push_back(read_state<W>(in, n_bits, "observed state " + std::to_string(i)));
+      engine.expectation_ = std::move(e);
+    }
+    return engine;
+  }
+};
+
+inline std::vector<std::uint8_t> read_all(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw IoError("cannot open '" + path + "' for reading");
+  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  if (file.bad()) throw IoError("error while reading '" + path + "'");
+  return bytes;
+}
+
+// Writes `bytes` to a temporary file beside `path`, then renames it over `path`.
+inline void write_atomically(const std::string& path, const std::vector<std::uint8_t>& bytes) {
+  std::random_device entropy;
+  const std::string tmp = path + ".tmp-" + std::to_string(entropy());
+  {
+    std::ofstream file(tmp, std::ios::binary | std::ios::trunc);
+    if (!file) throw IoError("cannot open '" + tmp + "' for writing");
+    file.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    file.flush();
+    if (!file) {
+      file.close();
+      std::error_code ignored;
+      std::filesystem::remove(tmp, ignored);
+      throw IoError("error while writing '" + tmp + "'");
+    }
+  }
+  std::error_code error;
+  std::filesystem::rename(tmp, path, error);
+  if (error) {
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw IoError("cannot rename '" + tmp + "' to '" + path + "': " + error.message());
+  }
+}
+
+}  // namespace detail
+
+// --- In memory -----------------------------------------------------------------------------
+
+template <std::size_t W>
+std::vector<std::uint8_t> serialize(const SequenceLibrary<W>& library) {
+  detail::ByteWriter out;
+  out.raw(kLibraryMagic, 8);
+  out.u32(kFormatVersion);
+  out.u32(static_cast<std::uint32_t>(W));
+  out.u32(static_cast<std::uint32_t>(library.n_bits()));
+  detail::LibraryCodec<W>::write_body(out, library);
+  return out.finish();
+}
+
+template <std::size_t W>
+std::vector<std::uint8_t> serialize(const Engine<W>& engine) {
+  detail::ByteWriter out;
+  out.raw(kEngineMagic, 8);
+  out.u32(kFormatVersion);
+  out.u32(static_cast<std::uint32_t>(W));
+  out.u32(static_cast<std::uint32_t>(engine.n_bits()));
+  detail::EngineCodec<W>::write_body(out, engine);
+  return out.finish();
+}
+
+// Throws FormatError on anything but a complete, valid library file of width W.
+template <std::size_t W>
+SequenceLibrary<W> deserialize_library(const std::uint8_t* data, std::size_t size) {
+  FileHeader header;
+  detail::ByteReader in = detail::open_payload<W>(data, size, FileKind::library, header);
+  SequenceLibrary<W> library = detail::LibraryCodec<W>::read_body(in, header.n_bits);
+  if (in.remaining() != 0) throw FormatError(std::to_string(in.remaining()) + " unexpected bytes after the last record");
+  return library;
+}
+
+template <std::size_t W>
+Engine<W> deserialize_engine(const std::uint8_t* data, std::size_t size) {
+  FileHeader header;
+  detail::ByteReader in = detail::open_payload<W>(data, size, FileKind::engine, header);
+  Engine<W> engine = detail::EngineCodec<W>::read_body(in, header.n_bits);
+  if (in.remaining() != 0) throw FormatError(std::to_string(in.remaining()) + " unexpected bytes after the last record");
+  return engine;
+}
+
+// Kind, version, width and n_bits of a serialized library or engine (to pick W before
+// loading). Throws FormatError if the header is missing, has bad magic or an unknown version.
+inline FileHeader read_header(const std::uint8_t* data, std::size_t size) { return detail::parse_header(data, size); }
+
+// --- Files -----------------------------------------------------------------------------------
+
+template <std::size_t W>
+void save(const SequenceLibrary<W>& library, const std::string& path) {
+  detail::write_atomically(path, serialize<W>(library));
+}
+
+template <std::size_t W>
+void save(const Engine<W>& engine, const std::string& path) {
+  detail::write_atomically(path, serialize<W>(engine));
+}
+
+// Throws IoError if the file cannot be read, FormatError if it is not a valid library file of
+// width W.
+template <std::size_t W>
+SequenceLibrary<W> load_library(const std::string& path) {
+  const std::vector<std::uint8_t> bytes = detail::read_all(path);
+  return deserialize_library<W>(bytes.data(), bytes.size());
+}
+
+template <std::size_t W>
+Engine<W> load_engine(const std::string& path) {
+  const std::vector<std::uint8_t> bytes = detail::read_all(path);
+  return deserialize_engine<W>(bytes.data(), bytes.size());
+}
+
+// Reads only the header of a file: which kind, version, width and n_bits it holds.
+inline FileHeader read_file_header(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw IoError("cannot open '" + path + "' for reading");
+  std::uint8_t bytes[kHeaderSize] = {};
+  file.read(reinterpret_cast<char*>(bytes), kHeaderSize);
+  return detail::parse_header(bytes, static_cast<std::size_t>(file.gcount()));
+}
+
+extern template std::vector<std::uint8_t> serialize<64>(const SequenceLibrary<64>&);
+extern template std::vector<std::uint8_t> serialize<256>(const SequenceLibrary<256>&);
+extern template std::vector<std::uint8_t> serialize<1024>(const SequenceLibrary<1024>&);
+extern template std::vector<std::uint8_t> serialize<64>(const Engine<64>&);
+extern template std::vector<std::uint8_t> serialize<256>(const Engine<256>&);
+extern template std::vector<std::uint8_t> serialize<1024>(const Engine<1024>&);
+extern template SequenceLibrary<64> deserialize_library<64>(const std::uint8_t*, std::size_t);
+extern template SequenceLibrary<256> deserialize_library<256>(const std::uint8_t*, std::size_t);
+extern template SequenceLibrary<1024> deserialize_library<1024>(const std::uint8_t*, std::size_t);
+extern template Engine<64> deserialize_engine<64>(const std::uint8_t*, std::size_t);
+extern template Engine<256> deserialize_engine<256>(const std::uint8_t*, std::size_t);
+extern template Engine<1024> deserialize_engine<1024>(const std::uint8_t*, std::size_t);
+
+}  // namespace becca

@@ -1,0 +1,593 @@
+// The sequence library κ of the S-Learning Engine (paper II.B): stored state sequences with a
+// weight each, queried for the sequences that begin with the current state and for those of
+// them that contain a goal state (the plans, χ̂π).
+//
+// The rules (add / duplicates / reinforce / weaken / drop / capacity) are specified in
+// docs/algorithm.md; each method below says which rule it carries.
+//
+// Storage (chosen for the hot query, "which first elements are subsets of this state"):
+//   - struct of arrays over dense slots 0..size()-1: ids, weights, lengths, counters;
+//   - first elements stored column-wise: column j holds word j of every first element, so a
+//     scan reads word 0 of all sequences contiguously and touches the other words only for
+//     the few that survive;
+//   - elements 1.. of each sequence in one word arena (holes left by removals are compacted
+//     when they make up half of it);
+//   - stable ids mapped to slots; removal moves the last slot into the hole (swap-remove);
+//   - exact duplicates found through a hash of the content;
+//   - an inverted index: each sequence is listed under one set bit of its first element (the
+//     bit that was rarest among first elements when it was added) or, if its first element is
+//     empty, in a separate list. A sequence can only match a state that has its index bit set,
+//     so a query verifies only the lists of the bits set in the state. The list entries carry
+//     a copy of the first element so verification reads them sequentially.
+// matching() uses the index when the lists it would verify are short compared with the
+// library, and the scan otherwise; matching_scan() is the reference both are tested against.
+//
+// Not thread-safe for concurrent mutation; concurrent const calls are safe.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "becca/goal.hpp"
+#include "becca/state.hpp"
+
+namespace becca {
+
+// Longest sequence the library accepts, in states (bounds LearningParams::max_length).
+inline constexpr std::size_t kMaxSequenceLength = 16;
+
+// Parameters of the learning rules. The paper gives only N = 5; the weight rules are
+// qualitative in the paper ("weighted more heavily", "decreased", "sufficiently weak that it
+// is dropped"), so their values are this project's choices (docs/algorithm.md, api.md).
+// Weights are unitless; only their ratios and the drop threshold matter.
+struct LearningParams {
+  // N: longest stored sequence, in states (paper II.B, Markov comparison: N = 5). 2..16.
+  std::size_t max_length = 5;
+  // Weight of a newly stored sequence (unitless; api.md default). > 0.
+  double initial_weight = 1.0;
+  // Added to the weight on a success or when an identical sequence is added again
+  // (unitless; api.md default: one success counts as much as one first sighting). >= 0.
+  double reinforce_amount = 1.0;
+  // Multiplies the weight on a failed prediction (api.md default: halve). In (0, 1).
+  double weaken_factor = 0.5;
+  // A weakened sequence whose weight falls below this is dropped (api.md default: with the
+  // other defaults a new sequence is dropped on its 3rd failure, 1 -> .5 -> .25 -> .125).
+  // >= 0 and < initial_weight.
+  double drop_threshold = 0.2;
+  // Most sequences kept; 0 = unlimited (api.md default). When full, adding a new sequence
+  // first evicts the one with the lowest weight (ties: lowest id).
+  std::size_t capacity = 0;
+
+  // Throws std::invalid_argument naming the first invalid parameter.
+  void validate() const {
+    auto fail = [](const std::string& message) { throw std::invalid_argument(message); };
+    if (max_length < 2 || max_length > kMaxSequenceLength)
+      fail("max_length must be between 2 and " + std::to_string(kMaxSequenceLength) + ", got " +
+           std::to_string(max_length));
+    if (!(initial_weight > 0.0) || !std::isfinite(initial_weight))
+      fail("initial_weight must be a finite number > 0, got " + std::to_string(initial_weight));
+    if (!(reinforce_amount >= 0.0) || !std::isfinite(reinforce_amount))
+      fail("reinforce_amount must be a finite number >= 0, got " + std::to_string(reinforce_amount));
+    if (!(weaken_factor > 0.0 && weaken_factor < 1.0))
+      fail("weaken_factor must be in (0, 1), got " + std::to_string(weaken_factor));
+    if (!(drop_threshold >= 0.0 && drop_threshold < initial_weight))
+      fail("drop_threshold must be >= 0 and < initial_weight (" + std::to_string(initial_weight) + "), got " +
+           std::to_string(drop_threshold));
+  }
+
+  bool operator==(const LearningParams& o) const {
+    return max_length == o.max_length && initial_weight == o.initial_weight &&
+           reinforce_amount == o.reinforce_amount && weaken_factor == o.weaken_factor &&
+           drop_threshold == o.drop_threshold && capacity == o.capacity;
+  }
+  bool operator!=(const LearningParams& o) const { return !(*this == o); }
+};
+
+// Weight and counters of one stored sequence.
+struct SequenceInfo {
+  std::uint64_t id = 0;
+  std::size_t length = 0;      // number of states
+  double weight = 0.0;
+  std::uint64_t uses = 0;      // times an engine followed it as a plan
+  std::uint64_t successes = 0; // times it was reinforced
+  std::uint64_t failures = 0;  // times it was weakened
+};
+
+// A matching sequence as the Planner sees it.
+template <std::size_t W>
+struct Plan {
+  std::uint64_t id = 0;
+  // Index of the first element (>= 1) that satisfies the goal; for a sequence that does not
+  // reach the goal (include_failures), length - 1: the horizon over which it predicts no goal.
+  std::size_t steps_to_goal = 0;
+  bool reaches_goal = false;
+  double weight = 0.0;
+  std::size_t length = 0;
+  std::uint64_t uses = 0;
+  std::uint64_t successes = 0;
+  std::uint64_t failures = 0;
+  State<W> next_state;  // element 1: the state the sequence predicts next
+};
+
+namespace detail {
+template <std::size_t W>
+class LibraryCodec;  // persistence.hpp: reads and writes the private storage
+
+inline unsigned lowest_set_bit(std::uint64_t word) {
+#if defined(__GNUC__) || defined(__clang__)
+  return static_cast<unsigned>(__builtin_ctzll(word));
+#else
+  unsigned bit = 0;
+  while (!(word & 1u)) { word >>= 1; ++bit; }
+  return bit;
+#endif
+}
+}  // namespace detail
+
+template <std::size_t W>
+class SequenceLibrary {
+  static_assert(W % 64 == 0, "state width must be a multiple of 64");
+
+ public:
+  using Id = std::uint64_t;
+  static constexpr std::size_t kWords = kWordsPerState<W>;
+
+  // n_bits: bits in use (1..W); states with a bit set at or above n_bits are rejected.
+  // Throws std::invalid_argument on a bad parameter or n_bits.
+  explicit SequenceLibrary(LearningParams params = {}, std::size_t n_bits = W)
+      : params_(params), n_bits_(n_bits), buckets_(W + 1), bit_count_(W, 0) {
+    params_.validate();
+    if (n_bits < 1 || n_bits > W)
+      throw std::invalid_argument("n_bits must be between 1 and " + std::to_string(W) + ", got " +
+                                  std::to_string(n_bits));
+  }
+
+  const LearningParams& params() const { return params_; }
+  std::size_t n_bits() const { return n_bits_; }
+  std::size_t max_length() const { return params_.max_length; }
+  std::size_t size() const { return ids_.size(); }
+  bool empty() const { return ids_.empty(); }
+  // The id the next new sequence will get (ids start at 0 and are never reused).
+  Id next_id() const { return next_id_; }
+
+  // Stores `states` (oldest first). If an identical sequence is present, reinforces its weight
+  // by reinforce_amount (counters unchanged) and returns its id; otherwise stores a new
+  // sequence with initial_weight, first evicting the lowest-weight sequence (ties: lowest id)
+  // if the library is at capacity. Throws std::invalid_argument unless 2 <= count <=
+  // max_length and every state fits in n_bits.
+  Id add(const State<W>* states, std::size_t count) {
+    if (count < 2 || count > params_.max_length)
+      throw std::invalid_argument("a sequence needs 2 to " + std::to_string(params_.max_length) +
+                                  " states (max_length), got " + std::to_string(count));
+    std::vector<std::uint64_t> words(count * kWords);
+    for (std::size_t i = 0; i < count; ++i) {
+      if (!fits_in<W>(states[i], n_bits_))
+        throw std::invalid_argument("state " + std::to_string(i) + " has a bit set at or above n_bits = " +
+                                    std::to_string(n_bits_));
+      const auto w = to_words<W>(states[i]);
+      std::copy(w.begin(), w.end(), words.begin() + i * kWords);
+    }
+    return add_words(words.data(), count);
+  }
+  Id add(const std::vector<State<W>>& states) { return add(states.data(), states.size()); }
+
+  // Ids of the sequences whose first element is a subset of `state`, ascending.
+  std::vector<Id> matching(const State<W>& state) const { return matching_impl(state, Strategy::automatic); }
+  // The same through a linear scan of all first elements (the reference implementation).
+  std::vector<Id> matching_scan(const State<W>& state) const { return matching_impl(state, Strategy::scan); }
+  // The same through the inverted index only.
+  std::vector<Id> matching_indexed(const State<W>& state) const { return matching_impl(state, Strategy::index); }
+
+  // The matching sequences that contain a goal element after their first, as plans with
+  // steps_to_goal = the index of the first such element; with include_failures also the
+  // matching sequences without one (reaches_goal = false, steps_to_goal = length - 1).
+  // Ascending id.
+  std::vector<Plan<W>> plans(const State<W>& state, const Goal<W>& goal, bool include_failures = false) const {
+    const auto state_words = to_words<W>(state);
+    std::vector<std::size_t> slots;
+    matching_slots(state_words.data(), Strategy::automatic, slots);
+    sort_slots_by_id(slots);
+    std::vector<Plan<W>> out;
+    for (const std::size_t slot : slots) {
+      const std::size_t length = lengths_[slot];
+      std::size_t steps = 0;
+      for (std::size_t i = 1; i < length; ++i) {
+        if (goal.satisfied_words(rest_element(slot, i))) {
+          steps = i;
+          break;
+        }
+      }
+      if (steps == 0 && !include_failures) continue;
+      Plan<W> plan;
+      plan.id = ids_[slot];
+      plan.reaches_goal = steps != 0;
+      plan.steps_to_goal = steps != 0 ? steps : length - 1;
+      plan.weight = weights_[slot];
+      plan.length = length;
+      plan.uses = uses_[slot];
+      plan.successes = successes_[slot];
+      plan.failures = failures_[slot];
+      plan.next_state = from_words<W>(rest_element(slot, 1));
+      out.push_back(std::move(plan));
+    }
+    return out;
+  }
+
+  // Success rule: weight += reinforce_amount, successes += 1. Throws std::out_of_range for an
+  // unknown id.
+  void reinforce(Id id) {
+    const std::size_t slot = slot_of(id);
+    weights_[slot] += params_.reinforce_amount;
+    ++successes_[slot];
+  }
+
+  // Failure rule: weight *= weaken_factor, failures += 1; a sequence whose weight falls below
+  // drop_threshold is removed. Returns whether it is still present. Throws std::out_of_range.
+  bool weaken(Id id) {
+    const std::size_t slot = slot_of(id);
+    weights_[slot] *= params_.weaken_factor;
+    ++failures_[slot];
+    if (weights_[slot] < params_.drop_threshold) {
+      erase_slot(slot);
+      return false;
+    }
+    return true;
+  }
+
+  // Counts one more use as a plan (the engine's follow()). Throws std::out_of_range.
+  void record_use(Id id) { ++uses_[slot_of(id)]; }
+
+  // Throws std::out_of_range for an unknown id.
+  void remove(Id id) { erase_slot(slot_of(id)); }
+
+  bool contains(Id id) const { return slot_by_id_.count(id) != 0; }
+
+  // All ids, ascending.
+  std::vector<Id> ids() const {
+    std::vector<Id> out(ids_.begin(), ids_.end());
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+
+  // The states of a sequence, oldest first. Throws std::out_of_range.
+  std::vector<State<W>> sequence(Id id) const {
+    const std::size_t slot = slot_of(id);
+    std::vector<State<W>> out;
+    out.reserve(lengths_[slot]);
+    std::uint64_t first[kWords];
+    first_element(slot, first);
+    out.push_back(from_words<W>(first));
+    for (std::size_t i = 1; i < lengths_[slot]; ++i) out.push_back(from_words<W>(rest_element(slot, i)));
+    return out;
+  }
+
+  // Throws std::out_of_range.
+  SequenceInfo info(Id id) const { return info_at(slot_of(id)); }
+  double weight(Id id) const { return weights_[slot_of(id)]; }
+
+  // Removes every sequence. Ids are still never reused.
+  void clear() {
+    ids_.clear();
+    weights_.clear();
+    lengths_.clear();
+    uses_.clear();
+    successes_.clear();
+    failures_.clear();
+    hashes_.clear();
+    rest_offset_.clear();
+    for (auto& column : first_) column.clear();
+    rest_.clear();
+    rest_garbage_ = 0;
+    slot_by_id_.clear();
+    by_hash_.clear();
+    for (auto& bucket : buckets_) bucket.clear();
+    std::fill(bit_count_.begin(), bit_count_.end(), 0u);
+    bucket_of_.clear();
+    pos_in_bucket_.clear();
+  }
+
+ private:
+  friend class detail::LibraryCodec<W>;
+  enum class Strategy { automatic, scan, index };
+
+  struct IndexEntry {
+    std::uint64_t first[kWords];  // copy of the first element, read sequentially on a query
+    std::size_t slot;
+  };
+
+  std::size_t slot_of(Id id) const {
+    const auto it = slot_by_id_.find(id);
+    if (it == slot_by_id_.end()) throw std::out_of_range("no sequence with id " + std::to_string(id) + " in the library");
+    return it->second;
+  }
+
+  SequenceInfo info_at(std::size_t slot) const {
+    return SequenceInfo{ids_[slot], lengths_[slot], weights_[slot], uses_[slot], successes_[slot], failures_[slot]};
+  }
+
+  const std::uint64_t* rest_element(std::size_t slot, std::size_t i) const {
+    return rest_.data() + rest_offset_[slot] + (i - 1) * kWords;
+  }
+
+  void first_element(std::size_t slot, std::uint64_t* out) const {
+    for (std::size_t j = 0; j < kWords; ++j) out[j] = first_[j][slot];
+  }
+
+  static std::uint64_t mix(std::uint64_t x) {  // splitmix64 finalizer
+    x ^= x >> 30;
+    x *= 0xBF58476D1CE4E5B9ull;
+    x ^= x >> 27;
+    x *= 0x94D049BB133111EBull;
+    x ^= x >> 31;
+    return x;
+  }
+
+  // Hash of a sequence given as `length` consecutive states of kWords words.
+  static std::uint64_t content_hash(const std::uint64_t* words, std::size_t length) {
+    std::uint64_t h = mix(length);
+    for (std::size_t k = 0; k < length * kWords; ++k) h = mix(h ^ words[k]) + k;
+    return h;
+  }
+
+  bool same_content(std::size_t slot, const std::uint64_t* words, std::size_t length) const {
+    if (lengths_[slot] != length) return false;
+    for (std::size_t j = 0; j < kWords; ++j)
+      if (first_[j][slot] != words[j]) return false;
+    return std::equal(words + kWords, words + length * kWords, rest_element(slot, 1));
+  }
+
+  // Slot of a stored sequence identical to `words`, or size() if none.
+  std::size_t find_identical(const std::uint64_t* words, std::size_t length, std::uint64_t hash) const {
+    const auto range = by_hash_.equal_range(hash);
+    for (auto it = range.first; it != range.second; ++it) {
+      const std::size_t slot = slot_by_id_.at(it->second);
+      if (same_content(slot, words, length)) return slot;
+    }
+    return size();
+  }
+
+  Id add_words(const std::uint64_t* words, std::size_t length) {
+    const std::uint64_t hash = content_hash(words, length);
+    const std::size_t existing = find_identical(words, length, hash);
+    if (existing != size()) {
+      weights_[existing] += params_.reinforce_amount;
+      return ids_[existing];
+    }
+    if (params_.capacity != 0 && size() >= params_.capacity) evict_weakest();
+    const Id id = next_id_++;
+    insert(id, words, length, params_.initial_weight, SequenceInfo{}, hash);
+    return id;
+  }
+
+  // Appends a slot; no duplicate or capacity check (callers do them).
+  void insert(Id id, const std::uint64_t* words, std::size_t length, double weight, const SequenceInfo& counters,
+              std::uint64_t hash) {
+    const std::size_t slot = size();
+    ids_.push_back(id);
+    weights_.push_back(weight);
+    lengths_.push_back(length);
+    uses_.push_back(counters.uses);
+    successes_.push_back(counters.successes);
+    failures_.push_back(counters.failures);
+    hashes_.push_back(hash);
+    for (std::size_t j = 0; j < kWords; ++j) first_[j].push_back(words[j]);
+    rest_offset_.push_back(rest_.size());
+    rest_.insert(rest_.end(), words + kWords, words + length * kWords);
+    slot_by_id_.emplace(id, slot);
+    by_hash_.emplace(hash, id);
+    index_insert(slot, words);
+  }
+
+  void evict_weakest() {
+    std::size_t weakest = 0;
+    for (std::size_t slot = 1; slot < size(); ++slot) {
+      if (weights_[slot] < weights_[weakest] || (weights_[slot] == weights_[weakest] && ids_[slot] < ids_[weakest]))
+        weakest = slot;
+    }
+    erase_slot(weakest);
+  }
+
+  void erase_slot(std::size_t slot) {
+    const Id id = ids_[slot];
+    slot_by_id_.erase(id);
+    const auto range = by_hash_.equal_range(hashes_[slot]);
+    for (auto it = range.first; it != range.second; ++it) {
+      if (it->second == id) {
+        by_hash_.erase(it);
+        break;
+      }
+    }
+    index_erase(slot);
+    rest_garbage_ += (lengths_[slot] - 1) * kWords;
+
+    const std::size_t last = size() - 1;
+    if (slot != last) {  // move the last slot into the hole
+      ids_[slot] = ids_[last];
+      weights_[slot] = weights_[last];
+      lengths_[slot] = lengths_[last];
+      uses_[slot] = uses_[last];
+      successes_[slot] = successes_[last];
+      failures_[slot] = failures_[last];
+      hashes_[slot] = hashes_[last];
+      rest_offset_[slot] = rest_offset_[last];
+      for (auto& column : first_) column[slot] = column[last];
+      bucket_of_[slot] = bucket_of_[last];
+      pos_in_bucket_[slot] = pos_in_bucket_[last];
+      buckets_[bucket_of_[slot]][pos_in_bucket_[slot]].slot = slot;
+      slot_by_id_[ids_[slot]] = slot;
+    }
+    ids_.pop_back();
+    weights_.pop_back();
+    lengths_.pop_back();
+    uses_.pop_back();
+    successes_.pop_back();
+    failures_.pop_back();
+    hashes_.pop_back();
+    rest_offset_.pop_back();
+    for (auto& column : first_) column.pop_back();
+    bucket_of_.pop_back();
+    pos_in_bucket_.pop_back();
+
+    // Compact once holes are half the arena (amortised O(1) per removal); small arenas are
+    // left alone.
+    if (rest_garbage_ > 4096 && rest_garbage_ * 2 > rest_.size()) compact_rest();
+  }
+
+  void compact_rest() {
+    std::vector<std::uint64_t> packed;
+    packed.reserve(rest_.size() - rest_garbage_);
+    for (std::size_t slot = 0; slot < size(); ++slot) {
+      const std::size_t begin = rest_offset_[slot];
+      rest_offset_[slot] = packed.size();
+      packed.insert(packed.end(), rest_.begin() + begin, rest_.begin() + begin + (lengths_[slot] - 1) * kWords);
+    }
+    rest_.swap(packed);
+    rest_garbage_ = 0;
+  }
+
+  // Lists the new slot under the set bit of its first element that is rarest among the first
+  // elements stored so far (ties: lowest bit), or under the empty-first list.
+  void index_insert(std::size_t slot, const std::uint64_t* first) {
+    std::size_t bucket = W;  // W = the list of empty first elements
+    std::uint32_t rarest = 0;
+    for (std::size_t j = 0; j < kWords; ++j) {
+      for (std::uint64_t word = first[j]; word; word &= word - 1) {
+        const std::size_t bit = 64 * j + detail::lowest_set_bit(word);
+        if (bucket == W || bit_count_[bit] < rarest) {
+          bucket = bit;
+          rarest = bit_count_[bit];
+        }
+        ++bit_count_[bit];
+      }
+    }
+    IndexEntry entry;
+    std::copy(first, first + kWords, entry.first);
+    entry.slot = slot;
+    bucket_of_.push_back(static_cast<std::uint32_t>(bucket));
+    pos_in_bucket_.push_back(buckets_[bucket].size());
+    buckets_[bucket].push_back(entry);
+  }
+
+  void index_erase(std::size_t slot) {
+    auto& bucket = buckets_[bucket_of_[slot]];
+    const std::size_t pos = pos_in_bucket_[slot];
+    for (std::size_t j = 0; j < kWords; ++j)
+      for (std::uint64_t word = bucket[pos].first[j]; word; word &= word - 1)
+        --bit_count_[64 * j + detail::lowest_set_bit(word)];
+    if (pos + 1 != bucket.size()) {
+      bucket[pos] = bucket.back();
+      pos_in_bucket_[bucket[pos].slot] = pos;
+    }
+    bucket.pop_back();
+  }
+
+  void sort_slots_by_id(std::vector<std::size_t>& slots) const {
+    std::sort(slots.begin(), slots.end(), [this](std::size_t a, std::size_t b) { return ids_[a] < ids_[b]; });
+  }
+
+  std::vector<Id> matching_impl(const State<W>& state, Strategy strategy) const {
+    const auto state_words = to_words<W>(state);
+    std::vector<std::size_t> slots;
+    matching_slots(state_words.data(), strategy, slots);
+    std::vector<Id> out;
+    out.reserve(slots.size());
+    for (const std::size_t slot : slots) out.push_back(ids_[slot]);
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+
+  // Appends the slots whose first element is a subset of `state` (in no particular order).
+  void matching_slots(const std::uint64_t* state, Strategy strategy, std::vector<std::size_t>& out) const {
+    if (strategy == Strategy::automatic) {
+      // An index entry costs about kWords + 1 words read, a scanned sequence about one (most
+      // fail on word 0); take the index when it reads less. See docs/algorithm.md.
+      std::size_t candidates = buckets_[W].size();
+      for (std::size_t j = 0; j < kWords; ++j)
+        for (std::uint64_t word = state[j]; word; word &= word - 1)
+          candidates += buckets_[64 * j + detail::lowest_set_bit(word)].size();
+      strategy = candidates * (kWords + 1) <= kIndexAdvantage * size() ? Strategy::index : Strategy::scan;
+    }
+    if (strategy == Strategy::scan) {
+      scan_slots(state, out);
+    } else {
+      verify_bucket(buckets_[W], state, out);
+      for (std::size_t j = 0; j < kWords; ++j)
+        for (std::uint64_t word = state[j]; word; word &= word - 1)
+          verify_bucket(buckets_[64 * j + detail::lowest_set_bit(word)], state, out);
+    }
+  }
+
+  void scan_slots(const std::uint64_t* state, std::vector<std::size_t>& out) const {
+    // Blocks of 64 slots: a branch-free pass over column 0 marks the survivors in one word,
+    // then each further column is read only at the survivors.
+    const std::size_t n = size();
+    const std::uint64_t* column0 = first_[0].data();
+    const std::uint64_t outside0 = ~state[0];
+    for (std::size_t base = 0; base < n; base += 64) {
+      const std::size_t count = std::min<std::size_t>(64, n - base);
+      std::uint64_t alive = 0;
+      for (std::size_t i = 0; i < count; ++i)
+        alive |= static_cast<std::uint64_t>((column0[base + i] & outside0) == 0) << i;
+      for (std::size_t j = 1; j < kWords && alive; ++j) {
+        const std::uint64_t* column = first_[j].data() + base;
+        const std::uint64_t outside = ~state[j];
+        for (std::uint64_t rest = alive; rest; rest &= rest - 1) {
+          const unsigned i = detail::lowest_set_bit(rest);
+          if (column[i] & outside) alive &= ~(std::uint64_t{1} << i);
+        }
+      }
+      for (; alive; alive &= alive - 1) out.push_back(base + detail::lowest_set_bit(alive));
+    }
+  }
+
+  static void verify_bucket(const std::vector<IndexEntry>& bucket, const std::uint64_t* state,
+                            std::vector<std::size_t>& out) {
+    for (const IndexEntry& entry : bucket)
+      if (words_subset(entry.first, state, kWords)) out.push_back(entry.slot);
+  }
+
+  // How many index-entry words cost as much as one scanned sequence. A rough figure from
+  // probes on the development machine (W = 256, 2 * 10^5 random sequences): the index won
+  // while its candidates were up to about half the library, the scan beyond (docs/algorithm.md,
+  // "Matching"). Only speed depends on it, never the result.
+  static constexpr std::size_t kIndexAdvantage = 3;
+
+  LearningParams params_;
+  std::size_t n_bits_;
+  Id next_id_ = 0;
+
+  // Per slot (struct of arrays).
+  std::vector<Id> ids_;
+  std::vector<double> weights_;
+  std::vector<std::size_t> lengths_;
+  std::vector<std::uint64_t> uses_, successes_, failures_;
+  std::vector<std::uint64_t> hashes_;
+  std::vector<std::size_t> rest_offset_;  // where elements 1.. start in rest_
+  std::array<std::vector<std::uint64_t>, kWords> first_;  // first_[j][slot] = word j of the first element
+
+  std::vector<std::uint64_t> rest_;  // elements 1.. of every sequence
+  std::size_t rest_garbage_ = 0;     // words of rest_ no sequence uses any more
+
+  std::unordered_map<Id, std::size_t> slot_by_id_;
+  std::unordered_multimap<std::uint64_t, Id> by_hash_;  // content hash -> id
+
+  // Inverted index: buckets_[b] lists sequences indexed under bit b; buckets_[W] those with
+  // an empty first element.
+  std::vector<std::vector<IndexEntry>> buckets_;
+  std::vector<std::uint32_t> bit_count_;      // first elements with bit b set
+  std::vector<std::uint32_t> bucket_of_;      // per slot
+  std::vector<std::size_t> pos_in_bucket_;    // per slot
+};
+
+extern template class SequenceLibrary<64>;
+extern template class SequenceLibrary<256>;
+extern template class SequenceLibrary<1024>;
+
+}  // namespace becca

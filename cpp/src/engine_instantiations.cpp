@@ -1,0 +1,27 @@
+// The one translation unit that instantiates the engine templates for the widths the Python
+// module carries (64, 256, 1024 bits); the headers declare them `extern template` so other
+// translation units link against these instead of compiling their own. Other widths (any
+// multiple of 64) still work from the headers alone.
+#include "becca/engine.hpp"
+#include "becca/goal.hpp"
+#include "becca/persistence.hpp"
+#include "becca/sequence_library.hpp"
+
+namespace becca {
+
+#define BECCA_INSTANTIATE(W)                                                              \
+  template class Goal<W>;                                                                 \
+  template class SequenceLibrary<W>;                                                      \
+  template class Engine<W>;                                                               \
+  template std::vector<std::uint8_t> serialize<W>(const SequenceLibrary<W>&);             \
+  template std::vector<std::uint8_t> serialize<W>(const Engine<W>&);                      \
+  template SequenceLibrary<W> deserialize_library<W>(const std::uint8_t*, std::size_t);   \
+  template Engine<W> deserialize_engine<W>(const std::uint8_t*, std::size_t);
+
+BECCA_INSTANTIATE(64)
+BECCA_INSTANTIATE(256)
+BECCA_INSTANTIATE(1024)
+
+#undef BECCA_INSTANTIATE
+
+}  // namespace becca

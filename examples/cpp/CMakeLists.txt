@@ -1,0 +1,17 @@
+# A C++ program using an installed becca-cpp (see README, "Using the C++ library"):
+#   cmake --install <build> --prefix <prefix>
+#   cmake -S examples/cpp -B build/consumer -DCMAKE_PREFIX_PATH=<prefix>
+#   cmake --build build/consumer && ./build/consumer/reach_controller --iterations 2000
+cmake_minimum_required(VERSION 3.18)
+project(becca_reach_example LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(becca CONFIG REQUIRED)
+
+add_executable(reach_controller reach_controller.cpp)
+target_link_libraries(reach_controller PRIVATE becca::core becca::arm)

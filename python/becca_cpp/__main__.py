@@ -1,0 +1,8 @@
+"""``python -m becca_cpp``: the ``becca`` command."""
+
+import sys
+
+from .cli import main
+
+if __name__ == "__main__":
+    sys.exit(main())

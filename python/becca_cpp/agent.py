@@ -1,0 +1,247 @@
+"""The Agent: sets goals and runs the S-Learning Engine and the Planner (paper, Fig. 1).
+
+Paper, II-A: "The Agent sets goals for the system. The goals are expressed in terms [of] the
+sensory state information available from the World. [...] Goals can change over time, and
+the Agent can use new state information to decide when and how to change them." Here the
+Agent owns one :class:`becca_cpp.Engine` (the learner) and one :class:`becca_cpp.Planner`
+(the decider); :meth:`Agent.step` is one pass of the BECCA loop on the agent's side.
+"""
+
+from __future__ import annotations
+
+import inspect
+from typing import Callable, Optional
+
+import numpy as np
+
+from ._core import Engine, Goal
+from .commands import as_command_mask, as_commands, single_bit_commands
+from .planner import Planner
+from .world import check_world
+
+__all__ = ["Agent"]
+
+# Keyword parameters that go to bc.Engine (defaults and their sources: docs/algorithm.md).
+ENGINE_PARAMS = ("max_length", "initial_weight", "reinforce_amount", "weaken_factor",
+                 "drop_threshold", "capacity")
+
+
+def _planner_params(planner_class) -> tuple:
+    """Names of the keyword parameters ``planner_class.__init__`` accepts."""
+    signature = inspect.signature(planner_class.__init__)
+    return tuple(name for name, p in signature.parameters.items()
+                 if name != "self" and p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY))
+
+
+class Agent:
+    """An S-Learning agent: observe a state, learn, plan, return the command to issue.
+
+    Parameters
+    ----------
+    n_bits : int
+        Length of the world's states (1..1024).
+    command_mask : bool array (n_bits,)
+        True on the command bits (the world's ``command_mask``).
+    goal : bc.Goal, or a bool mask (n_bits,), or a 2-D array / list of masks
+        What counts as success: satisfied when any mask's bits are all set in a state.
+    seed : int or None, default None
+        Seed of the agent's random generator (exploration). None draws fresh entropy.
+    planner : Planner instance or Planner subclass, default Planner
+        The decision rule. A class is instantiated with the planner parameters among
+        ``params``; an instance must come without them.
+    commands : (n_commands, n_bits) bool array, default single_bit_commands(command_mask)
+        The action set for exploration (the no-op plus each command bit by default).
+    goal_callback : callable (agent, state) -> goal or None, default None
+        Called by the default :meth:`set_goal_for` each step before the engine observes the
+        state; a non-None return value becomes the goal.
+    **params
+        Engine parameters (``max_length`` 5, ``initial_weight`` 1.0, ``reinforce_amount``
+        1.0, ``weaken_factor`` 0.5, ``drop_threshold`` 0.2, ``capacity`` 0; see
+        docs/algorithm.md) and the planner's parameters (for :class:`Planner`:
+        ``exploration``, ``discount``, ``failure_weight``, ``min_score``). Unknown names
+        raise ValueError.
+
+    Attributes
+    ----------
+    engine : bc.Engine
+        The S-Learning Engine (its ``library`` is the learned sequence library).
+    planner : Planner
+    goal : bc.Goal
+        Settable at any step (see the property).
+    commands : read-only (n_commands, n_bits) bool array
+    rng : numpy.random.Generator
+    last_event : str or None
+        The engine's event for the last observed state ("none", "stored", "following",
+        "success", "failure").
+    steps : int
+        Number of :meth:`step` calls.
+    """
+
+    def __init__(self, n_bits: int, command_mask, goal, seed: Optional[int] = None, planner=None,
+                 commands=None, goal_callback: Optional[Callable] = None, **params):
+        if not isinstance(n_bits, (int, np.integer)) or isinstance(n_bits, bool) or not 1 <= n_bits <= 1024:
+            raise ValueError(f"n_bits: expected an int in 1..1024, got {n_bits!r}")
+        self.n_bits = int(n_bits)
+        self.command_mask = as_command_mask(command_mask, self.n_bits)
+        self.command_mask.setflags(write=False)
+        self._non_command_bits = np.flatnonzero(~self.command_mask)
+        if commands is None:
+            commands = single_bit_commands(self.command_mask)
+        self.commands = as_commands(commands, self.command_mask)
+        if goal_callback is not None and not callable(goal_callback):
+            raise ValueError("goal_callback: expected a callable (agent, state) -> goal or None, "
+                             f"got {goal_callback!r}")
+        self.goal_callback = goal_callback
+
+        engine_params = {k: params.pop(k) for k in ENGINE_PARAMS if k in params}
+        planner_class = Planner if planner is None else planner
+        if isinstance(planner_class, type):
+            accepted = _planner_params(planner_class)
+            unknown = sorted(set(params) - set(accepted))
+            if unknown:
+                raise ValueError(f"unknown parameter(s) {', '.join(unknown)}: engine parameters are "
+                                 f"{', '.join(ENGINE_PARAMS)}; {planner_class.__name__} takes "
+                                 f"{', '.join(accepted) or 'none'}")
+            self.planner = planner_class(**params)
+        else:
+            if params:
+                raise ValueError(f"parameter(s) {', '.join(sorted(params))} given with a Planner instance: "
+                                 "pass them to the Planner, or pass its class instead")
+            if not callable(getattr(planner, "choose", None)):
+                raise ValueError(f"planner: expected a Planner (with choose(engine, state, goal, commands, rng)), "
+                                 f"got {planner!r}")
+            self.planner = planner
+        self.engine = Engine(self.n_bits, **engine_params)
+
+        if seed is not None and (not isinstance(seed, (int, np.integer)) or isinstance(seed, bool)):
+            raise ValueError(f"seed: expected an int or None, got {seed!r}")
+        self.seed = seed
+        self.rng = np.random.default_rng(seed)
+        self._goal = self._as_goal(goal)
+        self.last_event = None
+        self.steps = 0
+
+    # ------------------------------------------------------------------------------------
+
+    @classmethod
+    def for_world(cls, world, goal=None, seed: Optional[int] = None, **params) -> "Agent":
+        """An Agent for ``world``: n_bits and command_mask from it, goal from ``goal_mask()``.
+
+        ``goal`` defaults to ``world.goal_mask()`` (ArmWorld: the "hand within 4 cm of the
+        target" bit); a world without one needs an explicit goal (else ValueError). The
+        action set defaults to ``world.commands()`` when the world has that method.
+        """
+        check_world(world)
+        if goal is None:
+            if not callable(getattr(world, "goal_mask", None)):
+                raise ValueError(f"goal: {type(world).__name__} has no goal_mask(); pass goal=")
+            goal = world.goal_mask()
+        if "commands" not in params and callable(getattr(world, "commands", None)):
+            params["commands"] = world.commands()
+        return cls(int(world.n_bits), world.command_mask, goal, seed=seed, **params)
+
+    @classmethod
+    def load(cls, path, command_mask, goal, seed: Optional[int] = None, **params) -> "Agent":
+        """An Agent whose engine (library, history, expectation) is read from ``path``.
+
+        ``path`` is a file written by :meth:`save` (bc.Engine.save). The remaining arguments
+        are as for the constructor, minus the engine parameters, which come from the file.
+        """
+        given = sorted(set(params) & set(ENGINE_PARAMS))
+        if given:
+            raise ValueError(f"parameter(s) {', '.join(given)} come from the saved engine; do not pass them")
+        engine = Engine.load(path)
+        agent = cls(int(engine.library.n_bits), command_mask, goal, seed=seed, **params)
+        agent.engine = engine
+        return agent
+
+    def save(self, path) -> None:
+        """Write the engine (library, history, expectation) to ``path`` (bc.Engine.save)."""
+        self.engine.save(path)
+
+    # ------------------------------------------------------------------------------------
+
+    @property
+    def goal(self):
+        """The current goal (bc.Goal).
+
+        Set it at any step to a bc.Goal or a mask (or masks). If the new goal differs from the
+        old one, the plan being followed is cancelled: it was chosen for the old goal, and
+        judging it against the new one would reinforce or weaken it for the wrong reason.
+        """
+        return self._goal
+
+    @goal.setter
+    def goal(self, goal) -> None:
+        goal = self._as_goal(goal)
+        if goal is self._goal:
+            return
+        changed = not np.array_equal(np.asarray(goal.masks), np.asarray(self._goal.masks))
+        self._goal = goal
+        if changed and self.engine.following is not None:
+            self.engine.cancel()
+
+    @property
+    def last_decision(self) -> Optional[str]:
+        """The planner's last decision ("follow", "continue", "explore_...") if it reports one."""
+        return getattr(self.planner, "last_decision", None)
+
+    def set_goal_for(self, state):
+        """Hook: return a new goal for this state, or None to keep the current one.
+
+        Called at the start of every :meth:`step`, before the engine observes ``state``.
+        The default calls ``goal_callback(agent, state)`` if one was given, else keeps the
+        goal. Subclasses override it to set goals from the state (paper, II-A: "the Agent can
+        use new state information to decide when and how to change them").
+        """
+        if self.goal_callback is not None:
+            return self.goal_callback(self, state)
+        return None
+
+    def step(self, state) -> np.ndarray:
+        """One BECCA step: observe ``state``, learn, plan; return the command to issue.
+
+        ``state`` is the world's latest state (bool array of n_bits, its command bits holding
+        the command that produced it). Returns a bool array of n_bits with only command bits
+        set; it may be a read-only view, copy it before changing it.
+        """
+        new_goal = self.set_goal_for(state)
+        if new_goal is not None:
+            self.goal = new_goal
+        self.last_event = self.engine.observe(state, self._goal)
+        command = self.planner.choose(self.engine, state, self._goal, self.commands, self.rng)
+        if command.shape != (self.n_bits,) or command[self._non_command_bits].any():
+            raise ValueError(f"{type(self.planner).__name__}.choose returned a command with shape "
+                             f"{np.shape(command)} or with bits outside the command mask")
+        self.steps += 1
+        return command
+
+    def reset(self) -> None:
+        """Start a new episode: forget the engine's history and expectation, keep the library."""
+        self.engine.reset_history()
+        reset = getattr(self.planner, "reset", None)
+        if callable(reset):
+            reset()
+        self.last_event = None
+
+    # ------------------------------------------------------------------------------------
+
+    def _as_goal(self, goal):
+        """A bc.Goal of n_bits from a Goal, a mask, or a list / 2-D array of masks."""
+        if goal is None:
+            raise ValueError("goal: expected a bc.Goal or a bool mask of n_bits, got None")
+        if not isinstance(goal, Goal):
+            masks = np.asarray(goal)
+            if masks.ndim == 1:
+                masks = masks[np.newaxis, :]
+            if masks.ndim != 2 or masks.shape[1] != self.n_bits:
+                raise ValueError(f"goal: expected a mask of {self.n_bits} bits or a list of such masks, "
+                                 f"got shape {masks.shape}")
+            goal = Goal(masks)
+        if goal.n_bits != self.n_bits:
+            raise ValueError(f"goal: has {goal.n_bits} bits, the agent has {self.n_bits}")
+        return goal
+
+    def __repr__(self) -> str:
+        return (f"Agent(n_bits={self.n_bits}, commands={len(self.commands)}, "
+                f"library={len(self.engine.library)} sequences, steps={self.steps})")

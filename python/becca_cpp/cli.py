@@ -1,0 +1,164 @@
+"""The ``becca`` command (also ``python -m becca_cpp``).
+
+Subcommands:
+
+- ``becca reach``: the paper's reaching experiment (Sec. II.D, Fig. 4) with its baselines;
+  see :mod:`becca_cpp.experiments.reach`.
+
+Each subcommand is an ``add_<name>_parser(subparsers)`` function that registers its options
+and a ``run`` callable; adding a command means adding one such function to ``SUBCOMMANDS``.
+Bad arguments exit with status 2 and a message (argparse); an error during the run exits 1.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from typing import List, Optional
+
+__all__ = ["main", "build_parser"]
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}")
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {value}")
+    return value
+
+
+def _nonnegative_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {text!r}")
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {value}")
+    return value
+
+
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}")
+    if not (value > 0 and value < float("inf")):
+        raise argparse.ArgumentTypeError(f"expected a positive finite number, got {text}")
+    return value
+
+
+REACH_AGENTS = ("sl", "random", "qlearning", "qcoarse", "oracle")
+
+
+def _agent_list(text: str) -> List[str]:
+    names = [t.strip() for t in text.split(",") if t.strip()]
+    if not names:
+        raise argparse.ArgumentTypeError("expected an agent name")
+    if names == ["all"]:
+        return list(REACH_AGENTS)
+    bad = [n for n in names if n not in REACH_AGENTS]
+    if bad:
+        raise argparse.ArgumentTypeError(
+            f"unknown agent {bad[0]!r}; choose from {', '.join(REACH_AGENTS)}, all, or a comma-separated list")
+    return list(dict.fromkeys(names))
+
+
+def add_reach_parser(subparsers) -> None:
+    p = subparsers.add_parser(
+        "reach", help="the paper's reaching experiment (Fig. 4) with baselines",
+        description="Run the reaching experiment of Rohrer's S-Learning paper (Sec. II.D): "
+                    "10,000 iterations of subtask A, 5,000 of subtask B, 5,000 of A again, "
+                    "counting goals reached per 1000-iteration block, for several seeds in "
+                    "parallel. One agent instance per seed learns through all three epochs. "
+                    "Writes per-block goal counts (CSV), a JSON summary with the claim checks, "
+                    "the saved S-Learning engines and the figures (PNG) into --out.",
+        epilog="Agents: sl = S-Learning (the BECCA Agent); random = random exploration only; "
+               "qlearning = tabular Q-learning on the same bit state and commands; qcoarse = "
+               "the same Q-learning on a hand-picked coarse state (target position, 10-degree "
+               "joint angles); oracle = shortest command sequence from the world's internals "
+               "(the ceiling). "
+               "Example: becca reach --scale 0.1 --seeds 2 (a quick look, under a minute).")
+    p.add_argument("--agent", type=_agent_list, default=list(REACH_AGENTS), metavar="NAME[,NAME]",
+                   help="which agents to run: sl, random, qlearning, qcoarse, oracle, a comma-separated list, "
+                        "or all (default: all, so S-Learning and its baselines share one Fig. 4). "
+                        "Every agent costs about the same (the arm simulation dominates): all five "
+                        "agents x 10 seeds is 1,000,000 movements, 10-15 minutes on 2 cores; "
+                        "--agent sl alone is about a fifth of that")
+    p.add_argument("--seeds", type=_positive_int, default=10, metavar="N",
+                   help="number of independent seeds (default 10); seed k is ArmWorld(seed=k)")
+    p.add_argument("--first-seed", type=_nonnegative_int, default=0, metavar="K",
+                   help="seeds are K, K+1, ..., K+N-1 (default 0)")
+    p.add_argument("--out", default="reach-results", metavar="DIR",
+                   help="output folder, created if needed (default ./reach-results)")
+    p.add_argument("--scale", type=_positive_float, default=1.0, metavar="S",
+                   help="multiply every epoch's length by S, e.g. 0.1 for a quick look (default 1.0: "
+                        "the paper's protocol); without --block the block shrinks with it, keeping "
+                        "10 + 5 + 5 blocks")
+    p.add_argument("--block", type=_positive_int, default=None, metavar="N",
+                   help="iterations per block (default 1000 * scale); every epoch must be a multiple of it")
+    p.add_argument("--workers", type=_positive_int, default=None, metavar="N",
+                   help="worker processes (default: the number of CPUs); 1 runs in this process")
+    p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
+    p.add_argument("--quiet", action="store_true", help="no progress bar and no report")
+    p.set_defaults(run=_run_reach, parser=p)
+
+
+def _run_reach(args, argv) -> int:
+    from .experiments import reach
+
+    try:
+        protocol = reach.Protocol.paper(scale=args.scale, block=args.block)
+    except ValueError as error:
+        args.parser.error(str(error))
+    if os.path.exists(args.out) and not os.path.isdir(args.out):
+        args.parser.error(f"--out {args.out!r} exists and is not a folder")
+    seeds = list(range(args.first_seed, args.first_seed + args.seeds))
+    workers = args.workers or os.cpu_count() or 1
+    if not args.quiet:
+        print(f"becca reach: {', '.join(args.agent)} x {len(seeds)} seed(s), "
+              f"{' / '.join(f'{e.name} {e.iterations}' for e in protocol.epochs)} iterations, "
+              f"block {protocol.block}, {workers} worker(s) -> {args.out}", file=sys.stderr)
+    summary = reach.run_experiment(args.agent, seeds, args.out, protocol, workers=workers,
+                                   progress=not args.quiet, figures=not args.no_figures,
+                                   command_line=["becca"] + list(argv))
+    if not args.quiet:
+        print(reach.report(summary))
+    return 0
+
+
+SUBCOMMANDS = (add_reach_parser,)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    from . import __version__
+
+    parser = argparse.ArgumentParser(
+        prog="becca", description="becca-cpp: S-Learning (Rohrer) experiments and tools.")
+    parser.add_argument("--version", action="version", version=f"becca-cpp {__version__}")
+    subparsers = parser.add_subparsers(title="commands", dest="command", metavar="COMMAND")
+    subparsers.required = True
+    for add in SUBCOMMANDS:
+        add(subparsers)
+    return parser
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    """Entry point of the ``becca`` console script; returns the exit status."""
+    argv = sys.argv[1:] if argv is None else list(argv)
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.run(args, argv)
+    except KeyboardInterrupt:
+        print("becca: interrupted", file=sys.stderr)
+        return 130
+    except (ValueError, OSError) as error:
+        print(f"becca {args.command}: error: {error}", file=sys.stderr)
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""Experiments: programs that reproduce the paper's results (``becca <experiment>``)."""

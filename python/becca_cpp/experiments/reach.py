@@ -1,0 +1,669 @@
+"""The paper's reaching experiment (Sec. II.D, III, IV; Figs. 2-4), with baselines.
+
+Protocol (paper II.D): 10,000 iterations of subtask A, then 5,000 of subtask B, then 5,000 of
+subtask A again; one movement per iteration; goals reached counted per 1000-iteration block.
+One agent instance per seed lives through all three epochs: only the world's task changes at
+the epoch boundaries, the agent is neither reset nor told (paper IV: "a single, unmodified
+instance"). Each (agent, seed) pair is one job; jobs run in parallel worker processes.
+
+Agents: ``sl`` (the S-Learning Agent), and the baselines of :mod:`becca_cpp.baselines`:
+``random`` (exploration only), ``qlearning`` (tabular Q-learning) and ``oracle`` (shortest
+command sequence from the world's internals: the ceiling).
+
+The claim checks (:func:`claim_checks`) turn the paper's four statements about Fig. 4 into
+numbers computed from the per-block counts; the JSON summary holds them so docs/results.md
+quotes what the program measured. They are fixed in advance, never adjusted to a result.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import csv
+import io
+import json
+import math
+import multiprocessing
+import os
+import platform
+import queue
+import sys
+import tempfile
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Callable, Dict, List, Optional, Sequence
+
+import numpy as np
+
+__all__ = ["AGENTS", "AGENT_LABELS", "Epoch", "Protocol", "Job", "run_job", "run_experiment",
+           "claim_checks", "hand_paths", "atomic_write_text"]
+
+# Paper II.D: epochs (name, subtask, iterations) and the 1000-iteration block of Fig. 4.
+PAPER_EPOCHS = (("A1", "A", 10_000), ("B", "B", 5_000), ("A2", "A", 5_000))
+PAPER_BLOCK = 1000
+
+AGENTS = ("sl", "random", "qlearning", "qcoarse", "oracle")
+AGENT_LABELS = {"sl": "S-Learning", "random": "random exploration", "qlearning": "Q-learning",
+                "qcoarse": "Q-learning, coarse state", "oracle": "oracle (ceiling)"}
+# Longest jobs first, so the last jobs to start are short ones (better use of the workers).
+_JOB_ORDER = ("sl", "oracle", "qlearning", "qcoarse", "random")
+
+# The coarse state of the "qcoarse" baseline: the groups of Table I a person would pick as
+# enough to reach (where the target is, where the arm is, at 10 deg resolution). On the full
+# state every visit is to a new state (fine angles, velocities, fine angular error), so plain
+# tabular Q-learning cannot learn in 20,000 iterations; this variant shows what it does when
+# handed a compact state -- an advantage S-Learning is not given.
+COARSE_GROUPS = ("target_x", "target_y", "shoulder_coarse", "elbow_coarse")
+
+# Hand paths for Fig. 3: reaches ending in these blocks of epoch A1 (fractions of its length).
+PATH_STAGES = (("early", 0.0), ("mid", 0.5), ("late", 1.0))
+PATHS_PER_STAGE = 3  # typical paths kept per stage (those of median length)
+
+
+# --------------------------------------------------------------------------------------------
+# Protocol
+
+
+@dataclass(frozen=True)
+class Epoch:
+    name: str        # "A1", "B", "A2"
+    task: str        # "A" or "B" (paper II.D subtasks)
+    iterations: int
+
+
+@dataclass(frozen=True)
+class Protocol:
+    """Epochs and the block length; every epoch is a whole number of blocks."""
+
+    epochs: tuple
+    block: int = PAPER_BLOCK
+
+    def __post_init__(self):
+        if self.block < 1:
+            raise ValueError(f"block must be >= 1 iteration, got {self.block}")
+        if not self.epochs:
+            raise ValueError("a protocol needs at least one epoch")
+        for epoch in self.epochs:
+            if epoch.task not in ("A", "B"):
+                raise ValueError(f"epoch {epoch.name}: task must be 'A' or 'B', got {epoch.task!r}")
+            if epoch.iterations < self.block or epoch.iterations % self.block:
+                raise ValueError(f"epoch {epoch.name} has {epoch.iterations} iterations, which is not a "
+                                 f"positive multiple of the block length {self.block}")
+
+    @classmethod
+    def paper(cls, scale: float = 1.0, block: Optional[int] = None) -> "Protocol":
+        """The paper's protocol with every epoch ``scale`` times as long.
+
+        Without ``block`` the block shrinks with the scale (1000 * scale iterations, rounded),
+        so a scaled-down run still has the paper's 10 + 5 + 5 blocks. With ``block`` the epoch
+        lengths are 10,000 * scale etc. (rounded) and must be multiples of it.
+        """
+        if not (scale > 0 and math.isfinite(scale)):
+            raise ValueError(f"scale must be a positive number, got {scale}")
+        if block is None:
+            block = max(1, round(PAPER_BLOCK * scale))
+            epochs = tuple(Epoch(name, task, block * (n // PAPER_BLOCK)) for name, task, n in PAPER_EPOCHS)
+        else:
+            epochs = tuple(Epoch(name, task, max(1, round(n * scale))) for name, task, n in PAPER_EPOCHS)
+        return cls(epochs, int(block))
+
+    @property
+    def iterations(self) -> int:
+        return sum(e.iterations for e in self.epochs)
+
+    @property
+    def n_blocks(self) -> int:
+        return self.iterations // self.block
+
+    def block_epochs(self) -> List[str]:
+        """The epoch name of every block."""
+        return [e.name for e in self.epochs for _ in range(e.iterations // self.block)]
+
+    def epoch_blocks(self, name: str) -> slice:
+        """The blocks of epoch ``name``, as a slice of the per-block array."""
+        start = 0
+        for e in self.epochs:
+            n = e.iterations // self.block
+            if e.name == name:
+                return slice(start, start + n)
+            start += n
+        raise KeyError(name)
+
+    def to_dict(self) -> dict:
+        return {"block": self.block, "iterations": self.iterations, "n_blocks": self.n_blocks,
+                "epochs": [asdict(e) for e in self.epochs]}
+
+
+def task_targets(task: str):
+    """The targets (m, body frame) of subtask A or B."""
+    import becca_cpp as bc
+    return {"A": bc.SUBTASK_A, "B": bc.SUBTASK_B}[task]
+
+
+# --------------------------------------------------------------------------------------------
+# One job: one agent, one seed, the whole protocol
+
+
+@dataclass(frozen=True)
+class Job:
+    agent: str
+    seed: int
+    protocol: Protocol
+    engine_dir: Optional[str] = None   # where the S-Learning engine is saved (None: not saved)
+    record_paths: bool = True
+
+
+def agent_seed(seed: int, agent: str) -> int:
+    """The agent's random seed, independent of the world's (which is ``seed`` itself).
+
+    Every agent meets the same worlds (same initial postures) for the same seed, so the agents
+    are compared on paired runs; their own random streams differ."""
+    return int(np.random.SeedSequence([int(seed), AGENTS.index(agent) + 1]).generate_state(1)[0])
+
+
+def make_agent(name: str, world, seed: int):
+    """The controller for agent ``name`` on ``world``, and a dict of its parameters."""
+    import becca_cpp as bc
+    from becca_cpp import baselines
+
+    if name == "sl":
+        agent = bc.Agent.for_world(world, seed=seed)
+        return agent, _agent_parameters(agent)
+    if name == "random":
+        agent = baselines.RandomAgent(world.command_mask, seed=seed)
+        return agent, {"commands": int(len(agent.commands))}
+    if name == "qlearning":
+        agent = baselines.QLearningAgent(world.n_bits, world.command_mask, world.goal_mask(),
+                                         seed=seed)
+        return agent, {"alpha": agent.alpha, "gamma": agent.gamma, "epsilon": repr(agent.epsilon),
+                       "include_command_bits": agent.include_command_bits,
+                       "commands": int(len(agent.commands))}
+    if name == "qcoarse":
+        key_bits = np.zeros(world.n_bits, dtype=bool)
+        for group in COARSE_GROUPS:
+            key_bits[world.group(group)] = True
+        agent = baselines.QLearningAgent(world.n_bits, world.command_mask, world.goal_mask(),
+                                         seed=seed, key_bits=key_bits)
+        return agent, {"alpha": agent.alpha, "gamma": agent.gamma, "epsilon": repr(agent.epsilon),
+                       "state_groups": list(COARSE_GROUPS), "commands": int(len(agent.commands))}
+    if name == "oracle":
+        agent = baselines.OracleAgent(world)
+        return agent, {"max_steps_per_joint": agent.max_steps, "margin_m": agent.margin,
+                       "commands": int(len(agent.commands))}
+    raise ValueError(f"unknown agent {name!r}; choose from {', '.join(AGENTS)}")
+
+
+def _agent_parameters(agent) -> dict:
+    """What the S-Learning agent reports about its settings (engine and planner parameters)."""
+    out = {}
+    engine = getattr(agent, "engine", None)
+    library = getattr(engine, "library", None)
+    if library is not None and hasattr(library, "params"):
+        out["engine"] = {k: (v if isinstance(v, (int, float, bool, str)) else str(v))
+                         for k, v in dict(library.params).items()}
+    planner = getattr(agent, "planner", None)
+    if planner is not None:
+        out["planner"] = repr(planner)
+    return out
+
+
+# Progress of the jobs in this process: a callable(job_key, iterations_done) or a queue.
+_progress_sink: Optional[Callable] = None
+
+
+def _init_worker(progress_queue) -> None:
+    """Worker-process initializer: progress goes to the parent through the queue."""
+    global _progress_sink
+    _progress_sink = None if progress_queue is None else (lambda key, n: progress_queue.put((key, n)))
+
+
+def _report(key, n: int) -> None:
+    if _progress_sink is not None:
+        _progress_sink(key, n)
+
+
+def run_job(job: Job) -> dict:
+    """Runs one agent through the whole protocol on a fresh ArmWorld(seed); returns its record.
+
+    Top-level and given only picklable data, so it runs in a spawned worker process. The
+    BECCA loop is :func:`becca_cpp.run`, called once per block and continued from the last
+    state (``reset=False``), so the world and the agent run uninterrupted through all epochs.
+    """
+    import becca_cpp as bc
+    from becca_cpp.loop import run
+
+    started = time.perf_counter()
+    protocol = job.protocol
+    world = bc.ArmWorld(seed=job.seed)
+    world.set_task(task_targets(protocol.epochs[0].task))
+    state = world.reset(seed=job.seed)
+    agent, parameters = make_agent(job.agent, world, agent_seed(job.seed, job.agent))
+    initial = {"hand": np.asarray(world.info["hand"], dtype=float),
+               "joint_angles": np.asarray(world.info["joint_angles"], dtype=float)}
+
+    blocks = []   # RunRecord of every block
+    memory = []   # library size (sl) or Q-table size (qlearning) after each block
+    explored = []  # fraction of exploratory decisions per block (sl only)
+    for epoch in protocol.epochs:
+        # Only the world changes at an epoch boundary; the agent keeps everything (paper IV).
+        world.set_task(task_targets(epoch.task))
+        for _ in range(epoch.iterations // protocol.block):
+            record = run(world, agent, protocol.block, reset=False, state=state)
+            state = record.final_state
+            blocks.append(record)
+            memory.append(_memory_size(agent))
+            if record.decisions is not None:
+                explored.append(round(float(np.char.startswith(record.decisions, "explore").mean()), 4))
+            _report((job.agent, job.seed), protocol.block)
+
+    reached = np.concatenate([b.reached for b in blocks])
+    goals = reached.reshape(protocol.n_blocks, protocol.block).sum(axis=1)
+    engine_file = None
+    if job.agent == "sl" and job.engine_dir is not None:
+        Path(job.engine_dir).mkdir(parents=True, exist_ok=True)
+        engine_file = str(Path(job.engine_dir) / f"sl-seed{job.seed}.becca")
+        agent.save(engine_file)  # bc.Engine.save writes atomically (temp file + rename)
+
+    result = {
+        "agent": job.agent,
+        "seed": job.seed,
+        "agent_seed": agent_seed(job.seed, job.agent),
+        "parameters": parameters,
+        "goals_per_block": goals.astype(int).tolist(),
+        "memory_per_block": memory,
+        "explore_fraction_per_block": explored or None,
+        "engine_file": engine_file,
+        "seconds": time.perf_counter() - started,
+        "agent_seconds": sum(b.agent_seconds for b in blocks),
+        "world_seconds": sum(b.world_seconds for b in blocks),
+    }
+    if job.record_paths:
+        info = {name: np.concatenate([b.info[name] for b in blocks]) for name in ("hand", "target", "joint_angles")}
+        result.update(hand_paths(reached, info, initial, protocol))
+    return result
+
+
+def _memory_size(agent) -> Optional[int]:
+    """Sequences in the S-Learning library, or states in the Q table; None for the others."""
+    engine = getattr(agent, "engine", None)
+    if engine is not None:
+        return int(len(engine.library))
+    table = getattr(agent, "table", None)
+    return None if table is None else int(len(table))
+
+
+def hand_paths(reached: np.ndarray, info: Dict[str, np.ndarray], initial: Dict[str, np.ndarray],
+               protocol: Protocol) -> dict:
+    """Typical hand paths to the goal early, midway and late in epoch A1 (Fig. 3), and stats.
+
+    ``info`` holds per-iteration ``hand`` (T, 2), ``target`` (T, 2) and ``joint_angles``
+    (T, 2) at the end of each movement; ``initial`` the hand and joint angles after reset.
+    A path is the hand's end-of-movement positions from the one before a reach's first movement
+    (the previous reach's end, or the start) up to and including the reach. For each stage,
+    the reaches ending in one block of A1 (the first, the middle and the last block) are ranked
+    by how close their number of movements is to that block's median; the PATHS_PER_STAGE
+    closest are kept. Also per stage: the number of reaches, the median movements per reach and
+    the median path length (m), which quantify Fig. 3's "shorter paths".
+    """
+    hand, target, angles = info["hand"], info["target"], info["joint_angles"]
+    n_blocks = protocol.epochs[0].iterations // protocol.block
+    ends = np.flatnonzero(reached)
+    starts = np.concatenate([[0], ends[:-1] + 1]).astype(int) if ends.size else np.array([], int)
+
+    def before(s):  # hand and joint angles just before iteration s's movement
+        return (initial["hand"], initial["joint_angles"]) if s == 0 else (hand[s - 1], angles[s - 1])
+
+    paths, stats = {}, {}
+    for stage, fraction in PATH_STAGES:
+        block = min(n_blocks - 1, int(fraction * n_blocks))
+        lo, hi = block * protocol.block, (block + 1) * protocol.block
+        chosen = [(int(s), int(e)) for s, e in zip(starts, ends) if lo <= e < hi]
+        moves = np.array([e - s + 1 for s, e in chosen])
+        points = [np.vstack([before(s)[0], hand[s:e + 1]]) for s, e in chosen]
+        lengths = [float(np.linalg.norm(np.diff(p, axis=0), axis=1).sum()) for p in points]
+        stats[stage] = {"block": block + 1, "reaches": len(chosen),
+                        "median_movements": float(np.median(moves)) if chosen else None,
+                        "median_path_length_m": float(np.median(lengths)) if chosen else None}
+        paths[stage] = []
+        if chosen:
+            order = np.argsort(np.abs(moves - np.median(moves)), kind="stable")[:PATHS_PER_STAGE]
+            for k in sorted(order):
+                s, e = chosen[k]
+                paths[stage].append({"start_iteration": s, "end_iteration": e, "movements": e - s + 1,
+                                     "target": target[e].tolist(),
+                                     "start_joint_angles": before(s)[1].tolist(),
+                                     "end_joint_angles": angles[e].tolist(),
+                                     "hand": points[k].round(5).tolist()})
+    return {"paths": paths, "path_stats": stats}
+
+
+# --------------------------------------------------------------------------------------------
+# Claim checks (paper Fig. 4 caption and Sec. IV)
+
+
+def _paired(x: np.ndarray) -> dict:
+    """Summary of per-seed differences x: the claim 'x > 0' holds if mean(x) > 2 standard errors.
+
+    With one seed there is no spread to compare against; the sign alone decides and the entry
+    says so (``"seeds": 1``)."""
+    x = np.asarray(x, dtype=float)
+    n = x.size
+    mean = float(x.mean())
+    sd = float(x.std(ddof=1)) if n > 1 else 0.0
+    se = sd / math.sqrt(n) if n > 1 else 0.0
+    return {"mean": round(mean, 3), "sd": round(sd, 3), "seeds": int(n),
+            "seeds_positive": int((x > 0).sum()),
+            "holds": bool(mean > 0 and (n == 1 or mean > 2.0 * se))}
+
+
+def claim_checks(goals: np.ndarray, protocol: Protocol, baseline: Optional[np.ndarray] = None) -> dict:
+    """The paper's four claims about Fig. 4, evaluated on per-block goal counts.
+
+    ``goals`` is (seeds, blocks). ``baseline`` (same shape, e.g. the random agent on the same
+    seeds) is used by claim 4. Definitions (fixed before any run; a block is a 1000-iteration
+    block at scale 1):
+
+    1. "performance increased quickly during the first 6 blocks [of A1], slowing after that":
+       rise = block 6 - block 1 of A1 (> 0), and the rise per block over blocks 1-6 exceeds
+       the rise per block over blocks 6-10.
+    2. "Epoch B saw an initial drop in performance ..., but performance increased more rapidly
+       and to a higher level than in A1": drop = last block of A1 - first block of B (> 0);
+       faster = rise per block over B's first 3 blocks exceeds that over A1's first 3 blocks;
+       higher = last block of B - last block of A1 (> 0).
+    3. "[A2] started out at a higher level of performance than it showed when A1 terminated":
+       first block of A2 - last block of A1 (> 0).
+    4. "only a single, unmodified instance was needed to learn both tasks": one instance per
+       seed runs all epochs (true by construction of the experiment), and it learns both: in
+       each of A1, B and A2 its mean goals per block exceed the baseline's (or, without a
+       baseline, its own first block of A1).
+    Each entry has the mean and SD of the per-seed difference, the number of seeds, how many
+    seeds show it, and holds (mean > 2 standard errors of the mean).
+    """
+    goals = np.asarray(goals, dtype=float)
+    if goals.ndim != 2 or goals.shape[1] != protocol.n_blocks:
+        raise ValueError(f"goals: expected shape (seeds, {protocol.n_blocks}), got {goals.shape}")
+    names = [e.name for e in protocol.epochs]
+    if names != ["A1", "B", "A2"]:
+        return {"evaluated": False, "reason": "the claims are defined for the epochs A1, B, A2"}
+    a1, b, a2 = (goals[:, protocol.epoch_blocks(n)] for n in names)
+    if a1.shape[1] < 3 or b.shape[1] < 2:
+        return {"evaluated": False, "reason": "need >= 3 blocks in A1 and >= 2 in B"}
+    k = min(6, a1.shape[1] - 1)  # block 6 of 10 at the paper's block length (1-based)
+    n_a1 = a1.shape[1]
+    early_rate = (a1[:, k - 1] - a1[:, 0]) / (k - 1)
+    late_rate = (a1[:, -1] - a1[:, k - 1]) / (n_a1 - k)
+    # "More rapidly": the rise per block over the first 3 blocks of each epoch (fewer if B is
+    # shorter), where both curves are steep; later blocks saturate near the ceiling.
+    m = min(3, b.shape[1])
+    b_rate = (b[:, m - 1] - b[:, 0]) / (m - 1)
+    a1_rate = (a1[:, m - 1] - a1[:, 0]) / (m - 1)
+    claims = {
+        "1_quick_rise_in_A1": {
+            "statement": "A1: performance rises quickly over the first 6 blocks, slowing after",
+            "rise_blocks_1_to_6": _paired(a1[:, k - 1] - a1[:, 0]),
+            "slowing_rate_1_6_minus_rate_6_10": _paired(early_rate - late_rate),
+        },
+        "2_B_drops_then_learns_faster_and_higher": {
+            "statement": "B: initial drop, then faster learning and a higher level than A1",
+            "drop_last_A1_minus_first_B": _paired(a1[:, -1] - b[:, 0]),
+            "faster_rise_first_3_blocks_B_minus_A1": _paired(b_rate - a1_rate),
+            "higher_last_B_minus_last_A1": _paired(b[:, -1] - a1[:, -1]),
+        },
+        "3_A2_starts_above_end_of_A1": {
+            "statement": "A2 starts above where A1 ended",
+            "first_A2_minus_last_A1": _paired(a2[:, 0] - a1[:, -1]),
+        },
+    }
+    reference = "baseline" if baseline is not None else "first block of A1"
+    if baseline is not None:
+        baseline = np.asarray(baseline, dtype=float)
+        ref = {n: baseline[:, protocol.epoch_blocks(n)].mean(axis=1) for n in names}
+    else:
+        ref = {n: a1[:, 0] for n in names}
+    claims["4_single_instance_learns_both"] = {
+        "statement": "one unmodified instance learns both tasks",
+        "single_instance": True,  # run_job never resets or replaces the agent between epochs
+        "reference": reference,
+        **{f"{n}_mean_minus_reference": _paired(goals[:, protocol.epoch_blocks(n)].mean(axis=1) - ref[n])
+           for n in names},
+    }
+    for claim in claims.values():
+        parts = [v["holds"] for v in claim.values() if isinstance(v, dict)]
+        claim["holds"] = bool(all(parts)) and claim.get("single_instance", True)
+    claims["evaluated"] = True
+    return claims
+
+
+# --------------------------------------------------------------------------------------------
+# Files
+
+
+def atomic_write_text(path, text: str) -> None:
+    """Write ``text`` to ``path`` through a temporary file in the same folder + os.replace, so
+    a reader never sees a half-written file."""
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", newline="") as f:
+            f.write(text)
+        _umask_permissions(tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def _umask_permissions(path) -> None:
+    """Give a temporary file (mkstemp makes it 0600) the permissions a plain open() would."""
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(path, 0o666 & ~umask)
+
+
+def _goals_csv(records: Sequence[dict], protocol: Protocol) -> str:
+    out = io.StringIO()
+    writer = csv.writer(out, lineterminator="\n")
+    writer.writerow(["agent", "seed", "block", "epoch", "first_iteration", "goals"])
+    epochs = protocol.block_epochs()
+    for r in records:
+        for i, g in enumerate(r["goals_per_block"]):
+            writer.writerow([r["agent"], r["seed"], i + 1, epochs[i], i * protocol.block, g])
+    return out.getvalue()
+
+
+def _versions() -> dict:
+    import matplotlib
+    import becca_cpp
+    return {"becca_cpp": getattr(becca_cpp, "__version__", "unknown"), "numpy": np.__version__,
+            "matplotlib": matplotlib.__version__, "python": platform.python_version(),
+            "platform": platform.platform()}
+
+
+def _agent_summary(records: List[dict], protocol: Protocol, baseline: Optional[np.ndarray]) -> dict:
+    goals = np.array([r["goals_per_block"] for r in records], dtype=float)
+    n = goals.shape[0]
+    per_epoch = {e.name: goals[:, protocol.epoch_blocks(e.name)].mean(axis=1) for e in protocol.epochs}
+    summary = {
+        "label": AGENT_LABELS[records[0]["agent"]],
+        "seeds": [r["seed"] for r in records],
+        "parameters": records[0]["parameters"],
+        "goals_per_block_mean": goals.mean(axis=0).round(3).tolist(),
+        "goals_per_block_sd": (goals.std(axis=0, ddof=1) if n > 1 else np.zeros(goals.shape[1])).round(3).tolist(),
+        "epoch_mean_goals_per_block": {k: round(float(v.mean()), 3) for k, v in per_epoch.items()},
+        "total_goals_mean": round(float(goals.sum(axis=1).mean()), 3),
+        "seconds_per_seed": [round(r["seconds"], 3) for r in records],
+        "claims": claim_checks(goals, protocol, baseline),
+    }
+    memory = [r["memory_per_block"] for r in records]
+    if memory[0] and memory[0][0] is not None:
+        summary["memory_per_block_mean"] = np.mean(memory, axis=0).round(1).tolist()
+        summary["memory_per_block"] = memory
+        summary["memory_kind"] = "library sequences" if records[0]["agent"] == "sl" else "Q-table states"
+    if "path_stats" in records[0]:
+        stats = {}
+        for stage, _ in PATH_STAGES:
+            moves = [r["path_stats"][stage]["median_movements"] for r in records]
+            lengths = [r["path_stats"][stage]["median_path_length_m"] for r in records]
+            moves = [m for m in moves if m is not None]
+            lengths = [x for x in lengths if x is not None]
+            stats[stage] = {"block": records[0]["path_stats"][stage]["block"],
+                            "seeds_with_reaches": len(moves),
+                            "median_movements_per_reach": round(float(np.median(moves)), 2) if moves else None,
+                            "median_path_length_m": round(float(np.median(lengths)), 4) if lengths else None}
+        summary["hand_paths"] = stats
+    if records[0].get("explore_fraction_per_block"):
+        summary["explore_fraction_per_block_mean"] = np.mean(
+            [r["explore_fraction_per_block"] for r in records], axis=0).round(4).tolist()
+    summary["agent_seconds_per_seed"] = [round(r["agent_seconds"], 3) for r in records]
+    summary["world_seconds_per_seed"] = [round(r["world_seconds"], 3) for r in records]
+    engines = [f"engines/{Path(r['engine_file']).name}" for r in records if r.get("engine_file")]
+    if engines:
+        summary["engine_files"] = engines
+    return summary
+
+
+# --------------------------------------------------------------------------------------------
+# The experiment
+
+
+def run_experiment(agents: Sequence[str], seeds: Sequence[int], out, protocol: Protocol,
+                   workers: int = 1, progress: bool = True, figures: bool = True,
+                   command_line: Optional[List[str]] = None, log=print) -> dict:
+    """Runs every (agent, seed) job, writes the output folder, returns the summary dict.
+
+    Files in ``out``: goals_per_block.csv (long format: agent, seed, block, epoch,
+    first_iteration, goals), summary.json, hand_paths.json, engines/sl-seed<k>.becca (the
+    S-Learning engine after the run) and, unless ``figures`` is False, fig2_arm.png,
+    fig3_hand_paths.png and fig4_goals_per_block.png.
+    """
+    for a in agents:
+        if a not in AGENTS:
+            raise ValueError(f"unknown agent {a!r}; choose from {', '.join(AGENTS)}")
+    if workers < 1:
+        raise ValueError(f"workers must be >= 1, got {workers}")
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    engine_dir = str(out / "engines")
+    agents = [a for a in _JOB_ORDER if a in agents]
+    jobs = [Job(a, int(s), protocol, engine_dir if a == "sl" else None) for a in agents for s in seeds]
+    started = time.perf_counter()
+    records = _run_jobs(jobs, workers, progress)
+    wall = time.perf_counter() - started
+
+    by_agent: Dict[str, List[dict]] = {a: sorted((r for r in records if r["agent"] == a), key=lambda r: r["seed"])
+                                      for a in agents}
+    baseline = None
+    if "random" in by_agent:
+        baseline = np.array([r["goals_per_block"] for r in by_agent["random"]], dtype=float)
+    summary = {
+        "experiment": "reach",
+        "paper": "Rohrer, S-Learning, Sec. II.D and Fig. 4",
+        "command": command_line,
+        "protocol": protocol.to_dict(),
+        "targets_m": {"A": [list(t) for t in task_targets("A")], "B": [list(t) for t in task_targets("B")]},
+        "seeds": [int(s) for s in seeds],
+        "seed_note": "the world of seed k is ArmWorld(seed=k); each agent's own seed is derived "
+                     "from (k, agent) with numpy SeedSequence (see agent_seed in each result)",
+        "agents": agents,
+        "workers": workers,
+        "versions": _versions(),
+        "wall_seconds": round(wall, 2),
+        "results": {a: _agent_summary(rs, protocol, baseline if a != "random" else None)
+                    for a, rs in by_agent.items()},
+        "claims_definition": "becca_cpp.experiments.reach.claim_checks (docs/results.md)",
+        "out": str(out),
+        "files": {"goals_per_block": "goals_per_block.csv", "hand_paths": "hand_paths.json",
+                  "summary": "summary.json"},
+    }
+    for a, rs in by_agent.items():
+        summary["results"][a]["agent_seeds"] = [r["agent_seed"] for r in rs]
+
+    atomic_write_text(out / "goals_per_block.csv", _goals_csv([r for a in agents for r in by_agent[a]], protocol))
+    paths = {a: {str(r["seed"]): r.get("paths", {}) for r in rs} for a, rs in by_agent.items()}
+    atomic_write_text(out / "hand_paths.json", json.dumps(paths))
+    if figures:
+        from becca_cpp import figures as figs
+        fig_files = figs.reach_figures(summary, paths, protocol, out,
+                                       goals={a: np.array([r["goals_per_block"] for r in rs]) for a, rs in by_agent.items()})
+        summary["files"].update(fig_files)
+    atomic_write_text(out / "summary.json", json.dumps(summary, indent=1) + "\n")
+    return summary
+
+
+def _run_jobs(jobs: List[Job], workers: int, progress: bool) -> List[dict]:
+    """Runs the jobs (in this process when workers == 1, else in spawned processes)."""
+    total = sum(j.protocol.iterations for j in jobs)
+    bar = _progress_bar(total, progress)
+    global _progress_sink
+    try:
+        if workers == 1:
+            _progress_sink = lambda key, n: bar.update(n)
+            try:
+                return [run_job(j) for j in jobs]
+            finally:
+                _progress_sink = None
+        context = multiprocessing.get_context("spawn")
+        progress_queue = context.Queue()
+        records = []
+        with cf.ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=context,
+                                    initializer=_init_worker, initargs=(progress_queue,)) as pool:
+            pending = {pool.submit(run_job, j) for j in jobs}
+            try:
+                while pending:
+                    done, pending = cf.wait(pending, timeout=0.2, return_when=cf.FIRST_COMPLETED)
+                    _drain(progress_queue, bar)
+                    for f in done:
+                        records.append(f.result())
+            except BaseException:
+                for f in pending:
+                    f.cancel()
+                raise
+        _drain(progress_queue, bar)
+        return records
+    finally:
+        bar.close()
+
+
+def _drain(progress_queue, bar) -> None:
+    while True:
+        try:
+            _, n = progress_queue.get_nowait()
+        except queue.Empty:
+            return
+        bar.update(n)
+
+
+class _NoBar:
+    def update(self, n):
+        pass
+
+    def close(self):
+        pass
+
+
+def _progress_bar(total: int, enabled: bool):
+    if not enabled:
+        return _NoBar()
+    from tqdm import tqdm
+    return tqdm(total=total, unit="it", unit_scale=True, desc="becca reach", file=sys.stderr,
+                smoothing=0.1, mininterval=0.5)
+
+
+def report(summary: dict) -> str:
+    """A short plain-text account of a summary: goals per block, claims, timing."""
+    protocol = summary["protocol"]
+    epochs = ", ".join("{} {}".format(e["name"], e["iterations"]) for e in protocol["epochs"])
+    lines = [f"becca reach: {len(summary['seeds'])} seed(s), {protocol['iterations']} iterations "
+             f"({epochs}), block {protocol['block']}; {summary['wall_seconds']:.1f} s wall"]
+    for agent, r in summary["results"].items():
+        mean = r["goals_per_block_mean"]
+        lines.append(f"\n{r['label']} ({agent}): {np.mean(r['seconds_per_seed']):.1f} s per seed")
+        lines.append("  goals per block (mean): " + " ".join(f"{m:.0f}" for m in mean))
+        lines.append("  epoch means: " + ", ".join(f"{k} {v:.1f}" for k, v in r["epoch_mean_goals_per_block"].items()))
+        claims = r["claims"]
+        if claims.get("evaluated"):
+            lines.append("  claims: " + ", ".join(f"{k.split('_')[0]} {'holds' if v['holds'] else 'does not hold'}"
+                                                  for k, v in claims.items() if isinstance(v, dict)))
+    lines.append(f"\nFiles in {summary.get('out', '.')}: " + ", ".join(summary["files"].values()))
+    return "\n".join(lines)

@@ -1,0 +1,247 @@
+"""Figures of the reaching experiment, after the paper's Figs. 2-4 (matplotlib, PNG).
+
+- :func:`plot_arm` (Fig. 2): the simulated subject seen from above, the arm reaching, and the
+  targets of subtasks A and B with their 4 cm goal circles.
+- :func:`plot_hand_paths` (Fig. 3): typical hand paths to the goal early, midway and late in
+  learning.
+- :func:`plot_goals_per_block` (Fig. 4): goals reached per block, mean over seeds with a band
+  of one standard deviation, per agent, with the epochs A1, B, A2 marked.
+
+Every figure is written atomically (temporary file + os.replace). The Agg backend is used, so
+no display is needed.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+from typing import Dict, Optional, Sequence
+
+import numpy as np
+
+__all__ = ["plot_goals_per_block", "plot_hand_paths", "plot_arm", "reach_figures", "save_figure"]
+
+# One colour per agent, stable across figures; S-Learning black with a grey band as in Fig. 4.
+AGENT_STYLE = {
+    "sl": {"color": "black", "band": "0.6", "label": "S-Learning", "linestyle": "-", "marker": "o"},
+    "qlearning": {"color": "tab:orange", "band": "tab:orange", "label": "Q-learning", "linestyle": "-", "marker": "s"},
+    "qcoarse": {"color": "tab:red", "band": "tab:red", "label": "Q-learning, coarse state", "linestyle": "-.", "marker": "^"},
+    "random": {"color": "tab:gray", "band": "tab:gray", "label": "random exploration", "linestyle": ":", "marker": "."},
+    "oracle": {"color": "tab:blue", "band": "tab:blue", "label": "oracle (ceiling)", "linestyle": "--", "marker": None},
+}
+EPOCH_SHADE = {"A": "#eef3fb", "B": "#fbf1e6"}
+
+
+def _pyplot():
+    import matplotlib
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def save_figure(fig, path) -> str:
+    """Save ``fig`` as PNG at ``path`` via a temporary file and os.replace; returns the path."""
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".png.tmp", dir=path.parent)
+    os.close(fd)
+    try:
+        fig.savefig(tmp, format="png", dpi=150, bbox_inches="tight")
+        from becca_cpp.experiments.reach import _umask_permissions
+        _umask_permissions(tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    finally:
+        _pyplot().close(fig)
+    return str(path)
+
+
+# --------------------------------------------------------------------------------------------
+# Fig. 4
+
+
+def plot_goals_per_block(goals: Dict[str, np.ndarray], epochs: Sequence[dict], block: int, path,
+                         title: Optional[str] = None) -> str:
+    """Goals per block: mean over seeds (line) and +-1 SD (band) per agent; epochs shaded.
+
+    ``goals`` maps agent name -> (seeds, blocks) counts; ``epochs`` is a list of dicts with
+    ``name``, ``task`` and ``iterations`` (Protocol.to_dict()["epochs"])."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(8.0, 4.6))
+    start = 0
+    for e in epochs:
+        n = e["iterations"] // block
+        ax.axvspan(start + 0.5, start + n + 0.5, color=EPOCH_SHADE.get(e["task"], "white"), zorder=0)
+        if start > 0:
+            ax.axvline(start + 0.5, color="0.5", linewidth=0.8, zorder=1)
+        ax.text(start + 0.5 + n / 2, 1.01, f"{e['name']} (subtask {e['task']})", transform=ax.get_xaxis_transform(),
+                ha="center", va="bottom", fontsize=9)
+        start += n
+    order = [a for a in ("oracle", "sl", "qcoarse", "qlearning", "random") if a in goals]
+    for agent in order:
+        g = np.asarray(goals[agent], dtype=float)
+        x = np.arange(1, g.shape[1] + 1)
+        mean = g.mean(axis=0)
+        sd = g.std(axis=0, ddof=1) if g.shape[0] > 1 else np.zeros_like(mean)
+        style = AGENT_STYLE.get(agent, {"color": None, "band": None, "label": agent, "linestyle": "-", "marker": None})
+        ax.fill_between(x, mean - sd, mean + sd, color=style["band"], alpha=0.25, linewidth=0, zorder=2)
+        ax.plot(x, mean, color=style["color"], linestyle=style["linestyle"], marker=style["marker"],
+                markersize=4, linewidth=1.6, label=f"{style['label']} (n={g.shape[0]})", zorder=3)
+    ax.set_xlim(0.5, start + 0.5)
+    ax.set_ylim(bottom=0)
+    ax.set_xticks(np.arange(1, start + 1))
+    ax.set_xlabel(f"block ({block} iterations each)")
+    ax.set_ylabel(f"goals reached per {block}-iteration block")
+    ax.legend(loc="upper left", fontsize=8, framealpha=0.9)
+    ax.set_title(title or "Goals reached per block (mean and \u00b11 SD over seeds)", pad=18, fontsize=11)
+    ax.grid(axis="y", color="0.85", linewidth=0.6, zorder=1)
+    return save_figure(fig, path)
+
+
+# --------------------------------------------------------------------------------------------
+# Body and arm drawing (Figs. 2 and 3)
+
+
+def _draw_subject(ax, world, kinematics, angles):
+    """Top view of the subject (head, torso) with the right arm at ``angles`` (rad).
+
+    Uses :func:`becca_cpp.drawing.draw_arm` (the world's picture of Fig. 2) when it is there;
+    else a plain outline built from the arm geometry."""
+    drawing = _drawing_module()
+    if drawing is not None:
+        drawing.draw_arm(world, joint_angles=np.asarray(angles, dtype=float), ax=ax)
+        return
+    from matplotlib.patches import Circle, Ellipse
+    shoulder = kinematics.shoulder
+    half_width = abs(shoulder[0])
+    ax.add_patch(Ellipse((0.0, shoulder[1] - 0.03), 2 * half_width + 0.06, 0.22, facecolor="0.93",
+                         edgecolor="0.4", linewidth=1.0, zorder=1))  # torso
+    ax.add_patch(Circle((0.0, shoulder[1] - 0.01), 0.08, facecolor="0.85", edgecolor="0.4",
+                        linewidth=1.0, zorder=2))  # head, seen from above
+    _draw_arm_outline(ax, kinematics, angles, color="0.25", width=5)
+
+
+def _draw_arm_outline(ax, kinematics, angles, alpha=1.0, color="0.25", width=3):
+    """The arm as two line segments (a light second posture over the drawn subject)."""
+    shoulder = kinematics.shoulder
+    s, e = float(angles[0]), float(angles[1])
+    elbow = shoulder + kinematics.upper_arm * np.array([np.cos(s), np.sin(s)])
+    hand = elbow + kinematics.forearm * np.array([np.cos(s + e), np.sin(s + e)])
+    xs, ys = zip(shoulder, elbow, hand)
+    ax.plot(xs, ys, color=color, linewidth=width, solid_capstyle="round", alpha=alpha, zorder=4.5)
+    ax.plot(xs, ys, "o", color=color, markersize=4, alpha=alpha, zorder=4.6)
+
+
+def _drawing_module():
+    try:
+        from becca_cpp import drawing
+    except ImportError:
+        return None
+    return drawing if hasattr(drawing, "draw_arm") else None
+
+
+def _draw_targets(ax, targets, radius, color, label=None):
+    from matplotlib.patches import Circle
+    for i, (x, y) in enumerate(targets):
+        ax.add_patch(Circle((x, y), radius, facecolor="none", edgecolor=color, linewidth=1.2,
+                            linestyle="--", zorder=3, label=label if i == 0 else None))
+        ax.plot([x], [y], "x", color=color, markersize=6, zorder=3)
+
+
+def _frame(ax):
+    ax.set_aspect("equal")
+    ax.set_xlim(-0.3, 0.75)
+    ax.set_ylim(-0.2, 0.65)
+    ax.set_xlabel("x (m, to the subject's right)")
+    ax.set_ylabel("y (m, straight ahead)")
+    ax.grid(color="0.9", linewidth=0.5)
+
+
+def plot_arm(path, world=None, targets_a=None, targets_b=None) -> str:
+    """Fig. 2: the subject from above, the arm at rest and reaching to the far target of A."""
+    import becca_cpp as bc
+    from becca_cpp.baselines import arm_kinematics
+
+    plt = _pyplot()
+    world = bc.ArmWorld(seed=0) if world is None else world
+    kin = arm_kinematics(world)
+    targets_a = bc.SUBTASK_A if targets_a is None else targets_a
+    targets_b = bc.SUBTASK_B if targets_b is None else targets_b
+    fig, ax = plt.subplots(figsize=(5.5, 5.2))
+    rest = np.asarray(world.params.rest_posture, dtype=float)
+    reach = kin.inverse(targets_a[-1])
+    _draw_subject(ax, world, kin, reach[0] if reach else rest)
+    _draw_arm_outline(ax, kin, rest, alpha=0.35, color="0.3", width=4)
+    _draw_targets(ax, targets_a, kin.goal_radius, "tab:blue", "subtask A targets (4 cm)")
+    _draw_targets(ax, targets_b, kin.goal_radius, "tab:orange", "subtask B targets (4 cm)")
+    _frame(ax)
+    ax.legend(loc="upper right", fontsize=8)
+    ax.set_title("Simulated subject and arm, seen from above\n(arm reaching the far A target; grey line: rest posture)",
+                 fontsize=10)
+    return save_figure(fig, path)
+
+
+def plot_hand_paths(paths: Dict[str, list], path, world=None, title: Optional[str] = None) -> str:
+    """Fig. 3: hand paths to the goal early, midway and late in learning (one panel each).
+
+    ``paths`` maps stage ("early", "mid", "late") -> list of path dicts as written by
+    :func:`becca_cpp.experiments.reach.hand_paths` (hand points, target, joint angles)."""
+    import becca_cpp as bc
+    from becca_cpp.baselines import arm_kinematics
+
+    plt = _pyplot()
+    world = bc.ArmWorld(seed=0) if world is None else world
+    kin = arm_kinematics(world)
+    stages = [s for s in ("early", "mid", "late") if s in paths]
+    fig, axes = plt.subplots(1, len(stages), figsize=(4.6 * len(stages), 4.8), squeeze=False)
+    colors = ["tab:red", "tab:green", "tab:purple"]
+    for ax, stage in zip(axes[0], stages):
+        items = paths[stage]
+        _draw_subject(ax, world, kin, items[0]["start_joint_angles"] if items
+                      else np.asarray(world.params.rest_posture, dtype=float))
+        for i, p in enumerate(items):
+            h = np.asarray(p["hand"])
+            c = colors[i % len(colors)]
+            ax.plot(h[:, 0], h[:, 1], "-", color=c, linewidth=1.2, zorder=6,
+                    label=f"iter. {p['start_iteration']}-{p['end_iteration']} ({p['movements']} moves)")
+            ax.plot(h[:, 0], h[:, 1], ".", color=c, markersize=4, zorder=6)
+            ax.plot(h[0, 0], h[0, 1], "o", color=c, markerfacecolor="white", markersize=6, zorder=7)
+            _draw_targets(ax, [p["target"]], kin.goal_radius, c)
+        _frame(ax)
+        ax.set_title(f"{stage} (arm at the start of the first path)", fontsize=10)
+        if items:
+            ax.legend(loc="lower right", fontsize=7)
+        else:
+            ax.text(0.5, 0.5, "no reach in this block", transform=ax.transAxes, ha="center")
+    fig.suptitle(title or "Typical hand paths to the goal (open circle: start; dots: end of each movement)",
+                 fontsize=11)
+    return save_figure(fig, path)
+
+
+# --------------------------------------------------------------------------------------------
+
+
+def reach_figures(summary: dict, paths: Dict[str, Dict[str, dict]], protocol, out, goals) -> Dict[str, str]:
+    """The three figures of ``becca reach`` into ``out``; returns {figure: file name}."""
+    out = Path(out)
+    files = {}
+    block = protocol.block
+    seeds = summary["seeds"]
+    plot_goals_per_block(goals, protocol.to_dict()["epochs"], block, out / "fig4_goals_per_block.png",
+                         title=f"Goals reached per {block}-iteration block, mean \u00b11 SD over "
+                               f"{len(seeds)} seed{'s' if len(seeds) != 1 else ''}")
+    files["fig4"] = "fig4_goals_per_block.png"
+    agent = "sl" if "sl" in paths else next(iter(paths))
+    first_seed = str(min(int(s) for s in paths[agent]))
+    blocks = summary["results"][agent].get("hand_paths", {})
+    stage_blocks = ", ".join(f"{k} = block {v['block']}" for k, v in blocks.items())
+    plot_hand_paths(paths[agent][first_seed], out / "fig3_hand_paths.png",
+                    title=f"{summary['results'][agent]['label']}, seed {first_seed}: typical hand paths to the "
+                          f"goal in epoch A1 ({stage_blocks})")
+    files["fig3"] = "fig3_hand_paths.png"
+    plot_arm(out / "fig2_arm.png")
+    files["fig2"] = "fig2_arm.png"
+    return files

@@ -1,0 +1,338 @@
+"""The Planner: decides which command to issue at each step (the paper's "Planner", Fig. 1).
+
+Paper, II-A: "The Planner queries the S-Learning Engine in order to predict the results of
+possible courses of action. Exploratory actions are also considered, particularly if the
+current state is unfamiliar and the S-Learning Engine cannot predict a path to a goal
+state." This module writes that out as one documented rule (:class:`Planner`) with an
+exploration schedule (:class:`ExplorationSchedule`). docs/agent.md explains both at length.
+
+How a command is found in a plan: a World reports the command that produced a state in that
+state's command bits, so element ``i + 1`` of a sequence holds the command that was issued
+after element ``i``. The command that starts a plan is therefore ``element[1] & command
+bits``, and while a plan is followed the command for step ``j`` (``engine.steps_followed``)
+is ``element[j + 1] & command bits``.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from typing import Callable, Union
+
+import numpy as np
+
+__all__ = ["ExplorationSchedule", "Planner"]
+
+
+class ExplorationSchedule:
+    """Probability of exploring although a good plan is available, as a function of the step.
+
+    ``epsilon(step) = end + (start - end) * 0.5 ** (step / half_life)``: it starts at
+    ``start`` and halves its distance to ``end`` every ``half_life`` steps. ``step`` counts
+    the Planner's decisions (one per agent step) since the Planner was made.
+
+    This is only the *extra* exploration: the Planner always explores when the state is
+    unfamiliar or no plan is good enough, whatever the schedule says.
+
+    Parameters
+    ----------
+    start : float in [0, 1], default 0.3
+        Exploration probability at step 0. Early plans are few and short-sighted; nearly one
+        decision in three off-plan keeps finding other routes to the goal. On the corridor
+        test world (docs/agent.md, "Tuning") 0.3 reached as many goals late in the run as 0.1
+        and got stuck less often across seeds.
+    end : float in [0, 1], default 0.05
+        Long-run exploration probability: a little babbling never stops, so a plan that has
+        become worse than an alternative can still be found out (same measurement).
+    half_life : float > 0, steps, default 2000.0
+        Steps for the distance to ``end`` to halve; 2000 steps is two of the paper's
+        1000-iteration blocks, so exploration has mostly settled by the end of the paper's
+        10,000-iteration epoch A1.
+    """
+
+    def __init__(self, start: float = 0.3, end: float = 0.05, half_life: float = 2000.0):
+        for name, value in (("start", start), ("end", end)):
+            if not isinstance(value, numbers.Real) or not 0.0 <= float(value) <= 1.0:
+                raise ValueError(f"ExplorationSchedule.{name}: expected a probability in [0, 1], got {value!r}")
+        if not isinstance(half_life, numbers.Real) or not float(half_life) > 0.0 or math.isinf(half_life):
+            raise ValueError(f"ExplorationSchedule.half_life: expected a finite number of steps > 0, got {half_life!r}")
+        self.start = float(start)
+        self.end = float(end)
+        self.half_life = float(half_life)
+
+    @classmethod
+    def constant(cls, epsilon: float) -> "ExplorationSchedule":
+        """A schedule that is ``epsilon`` at every step."""
+        return cls(start=epsilon, end=epsilon, half_life=1.0)
+
+    def __call__(self, step: int) -> float:
+        """The exploration probability at decision number ``step`` (0-based)."""
+        if self.start == self.end:
+            return self.start
+        return self.end + (self.start - self.end) * 0.5 ** (step / self.half_life)
+
+    def __repr__(self) -> str:
+        return f"ExplorationSchedule(start={self.start}, end={self.end}, half_life={self.half_life})"
+
+
+def _as_schedule(exploration) -> Callable[[int], float]:
+    """Accept an ExplorationSchedule, a constant probability, or any callable step -> float."""
+    if exploration is None:
+        return ExplorationSchedule()
+    if isinstance(exploration, ExplorationSchedule):
+        return exploration
+    if isinstance(exploration, numbers.Real) and not isinstance(exploration, bool):
+        return ExplorationSchedule.constant(float(exploration))
+    if callable(exploration):
+        return exploration
+    raise ValueError(f"exploration: expected an ExplorationSchedule, a probability or a callable "
+                     f"step -> probability, got {exploration!r}")
+
+
+# Decisions, as reported in Planner.last_decision (plain strings so logs stay readable).
+FOLLOW = "follow"                          # started following a new plan
+CONTINUE = "continue"                      # issued the next command of the plan being followed
+EXPLORE_UNFAMILIAR = "explore_unfamiliar"  # no stored sequence starts with the current state
+EXPLORE_NO_PLAN = "explore_no_plan"        # sequences match, but no plan scores above min_score
+EXPLORE_EPSILON = "explore_epsilon"        # a good plan exists; the schedule chose to explore
+
+_MAX_LENGTH_LIMIT = 16  # the engine's largest max_length (docs/algorithm.md)
+
+
+class Planner:
+    """Choose the command to issue: follow the best plan, or explore.
+
+    The rule, applied by :meth:`choose` once per step after the engine has observed the state:
+
+    1. **Keep following.** If the engine is following a plan (``engine.following``), issue
+       the plan's next command (element ``steps_followed + 1``). A plan is followed until the
+       engine judges it (success when the goal comes within ``steps_to_goal`` steps, failure
+       otherwise); judging it is how the engine learns, so plans are not abandoned midway.
+    2. **Ask the engine.** Otherwise get every stored sequence that starts with the current
+       state (``engine.plan_table(goal, include_failures=True)``). If there is none, the state
+       is unfamiliar: explore.
+    3. **Weigh.** Each sequence gets a value (:meth:`plan_values`): a plan that reaches the
+       goal in ``k`` steps is worth ``weight * discount ** (k - 1)``; a sequence that predicts
+       no goal over its horizon is worth ``-failure_weight * weight``. Sequences are grouped
+       by the command they start with (element 1's command bits) and each command's score is
+       the sum of its sequences' values: the evidence that it leads to the goal soon, minus
+       the evidence that it does not.
+    4. **Choose.** The best command is the highest-scoring command that at least one plan
+       starts with (ties: the one whose first plan has the lowest id). If its score is not
+       above ``min_score``, no plan is good enough: explore. Else, with probability
+       ``exploration(step)``, explore anyway; otherwise follow that command's most valuable
+       plan (ties: lowest id) and tell the engine (``engine.follow``), which from then on
+       expects the goal within its ``steps_to_goal``.
+    5. **Explore** (:meth:`explore`, the paper's motor babbling): a command drawn uniformly
+       from the action set (``commands``: by default the no-op and each single command bit).
+
+    Parameters
+    ----------
+    exploration : ExplorationSchedule, float or callable, default ExplorationSchedule()
+        Probability of exploring although a good plan exists, per decision (a float means a
+        constant probability; a callable gets the decision count and returns a probability).
+    discount : float in (0, 1], default 0.8
+        Value kept per extra step to the goal: a plan reaching the goal in 4 steps is worth
+        0.8**3 = 0.51 of one reaching it next step, so shorter plans win unless the longer one
+        is clearly better established (its weight is higher). 0.8 makes a 4-step plan with
+        weight 2 (reinforced once) beat a 1-step plan seen once. A reasoned value: on the
+        corridor and the arm 0.5 and 0.95 gave the same results (docs/agent.md, "Tuning").
+    failure_weight : float >= 0, default 1.0
+        How much a failure prediction counts against a command, relative to a success plan of
+        the same weight reaching the goal next step. 1.0 (equal footing) means one recorded
+        failure (new sequence, weight 1) outweighs the plan it disproved (weight 1 -> 0.5
+        after weakening), so the engine's failure record (paper, II-B) changes the choice.
+        A reasoned value (0 and 3 measured the same on the corridor; docs/agent.md).
+    min_score : float, default 0.0
+        A command's net score must exceed this for its plan to be followed; 0 means "more
+        evidence for than against".
+
+    Subclassing
+    -----------
+    Override :meth:`plan_values` to weigh plans differently, :meth:`explore` to babble
+    differently, or :meth:`choose` to replace the rule. A Planner keeps per-engine caches (the
+    command each stored sequence starts with) and the plan it follows; one Planner serves one
+    Agent.
+    """
+
+    def __init__(self, exploration: Union[ExplorationSchedule, float, Callable[[int], float], None] = None,
+                 discount: float = 0.8, failure_weight: float = 1.0, min_score: float = 0.0):
+        if not isinstance(discount, numbers.Real) or not 0.0 < float(discount) <= 1.0:
+            raise ValueError(f"Planner.discount: expected a number in (0, 1], got {discount!r}")
+        if (not isinstance(failure_weight, numbers.Real) or not float(failure_weight) >= 0.0
+                or math.isinf(failure_weight)):
+            raise ValueError(f"Planner.failure_weight: expected a finite number >= 0, got {failure_weight!r}")
+        if not isinstance(min_score, numbers.Real) or math.isnan(min_score):
+            raise ValueError(f"Planner.min_score: expected a number, got {min_score!r}")
+        self.exploration = _as_schedule(exploration)
+        self.discount = float(discount)
+        self.failure_weight = float(failure_weight)
+        self.min_score = float(min_score)
+        # discount ** (k - 1) for k = 0..16, looked up by steps_to_goal (k >= 1 for plans).
+        self._discount_power = self.discount ** (np.arange(_MAX_LENGTH_LIMIT + 1, dtype=float) - 1.0)
+        self.steps = 0                    # decisions made so far (the schedule's clock)
+        self.last_decision = None         # one of the decision strings above
+        self.last_plan_id = None          # id of the plan started or continued, else None
+        self._engine = None
+        self._commands = None
+
+    # ------------------------------------------------------------------------------------
+    # The rule
+    # ------------------------------------------------------------------------------------
+
+    def choose(self, engine, state, goal, commands, rng) -> np.ndarray:
+        """Return the command to issue now (a read-only bool array of n_bits).
+
+        ``engine`` has already observed ``state``; ``goal`` is the Agent's current bc.Goal;
+        ``commands`` is the action set (``(n_commands, n_bits)`` bool; the union of its rows
+        is taken as the command bits); ``rng`` is a ``numpy.random.Generator``. See the class
+        docstring for the rule.
+        """
+        if engine is not self._engine or commands is not self._commands:
+            self._bind(engine, commands)
+        step = self.steps
+        self.steps = step + 1
+
+        # 1. Keep following the plan the engine holds an expectation for.
+        following = engine.following
+        if following is not None:
+            plan_commands = self._plan_commands.get(following)
+            if plan_commands is None:
+                plan_commands = self._load_plan(engine, following)
+            if plan_commands is not None:
+                self.last_decision = CONTINUE
+                self.last_plan_id = following
+                return self._rows[plan_commands[engine.steps_followed + 1]]
+            engine.cancel()  # its sequence is gone (evicted): nothing left to follow
+
+        # 2. Every stored sequence that starts with the current state.
+        table = engine.plan_table(goal, include_failures=True)
+        ids = table["id"]
+        self.last_plan_id = None
+        if ids.size == 0:
+            return self._explore(EXPLORE_UNFAMILIAR, commands, rng)
+        reaches = table["reaches_goal"]
+        if not reaches.any():
+            return self._explore(EXPLORE_NO_PLAN, commands, rng)
+
+        # 3. Weigh, grouped by the command each sequence starts with.
+        first_command = self._first_commands(engine, ids)
+        values = self.plan_values(table)
+        scores = np.bincount(first_command, weights=values, minlength=len(self._rows))
+        candidates = first_command[reaches]
+        best_command = candidates[np.argmax(scores[candidates])]
+
+        # 4. Follow it if it is good enough and the schedule does not call for exploring.
+        if not scores[best_command] > self.min_score:
+            return self._explore(EXPLORE_NO_PLAN, commands, rng)
+        epsilon = self.exploration(step)
+        if epsilon > 0.0 and rng.random() < epsilon:
+            return self._explore(EXPLORE_EPSILON, commands, rng)
+        among = np.flatnonzero(reaches & (first_command == best_command))
+        best = among[np.argmax(values[among])]
+        plan_id = int(ids[best])
+        engine.follow(plan_id, int(table["steps_to_goal"][best]))
+        self.last_decision = FOLLOW
+        self.last_plan_id = plan_id
+        return self._rows[best_command]
+
+    def plan_values(self, table) -> np.ndarray:
+        """Value of each sequence in ``table`` (engine.plan_table output), as a float array.
+
+        A plan (``reaches_goal``) reaching the goal in ``k`` steps: ``weight * discount **
+        (k - 1)``. A failure prediction: ``-failure_weight * weight``. Override to weigh
+        differently (e.g. by ``successes / uses``); keep it vectorized, it runs every step the
+        agent is not already following a plan.
+        """
+        weight = table["weight"]
+        success = weight * self._discount_power[table["steps_to_goal"]]
+        return np.where(table["reaches_goal"], success, -self.failure_weight * weight)
+
+    def explore(self, commands, rng) -> np.ndarray:
+        """An exploratory command: a row of ``commands`` drawn uniformly with ``rng``.
+
+        Override for another babbling scheme; return a bool array of n_bits.
+        """
+        return self._action_rows[int(rng.random() * len(self._action_rows))]
+
+    def reset(self) -> None:
+        """Forget the last decision (the Agent calls this between episodes).
+
+        Caches and the schedule's clock are kept: the library they describe is kept too.
+        """
+        self.last_decision = None
+        self.last_plan_id = None
+
+    # ------------------------------------------------------------------------------------
+    # Internals: command registry and per-sequence caches
+    # ------------------------------------------------------------------------------------
+
+    def _explore(self, decision, commands, rng):
+        self.last_decision = decision
+        self.last_plan_id = None
+        return self.explore(commands, rng)
+
+    def _bind(self, engine, commands) -> None:
+        """Start caches for a new engine or action set.
+
+        The command bits are the union of the action set's rows. Commands met in plans are
+        registered by their command bits; ``_rows[i]`` is command number ``i`` (read-only, so
+        returning it without a copy is safe). Sequences never change once stored and ids are
+        never reused, so "the command sequence ``id`` starts with" can be cached forever.
+        """
+        commands = np.asarray(commands, dtype=bool)
+        if commands.ndim != 2 or commands.shape[0] < 1:
+            raise ValueError(f"commands: expected a 2-D (n_commands >= 1, n_bits) array, got shape {commands.shape}")
+        self._engine = engine
+        self._commands = commands
+        self._n_bits = commands.shape[1]
+        self._command_bits = np.flatnonzero(commands.any(axis=0))
+        self._rows = []          # command index -> read-only bool (n_bits,)
+        self._row_index = {}     # bytes of the command bits -> command index
+        self._action_rows = [self._rows[self._register(row)] for row in commands]
+        self._first_command = np.full(1024, -1, dtype=np.intp)  # sequence id -> command index
+        self._plan_commands = {}  # sequence id -> tuple of command indices, one per element
+
+    def _register(self, state_or_command) -> int:
+        """Index of the command in the command bits of ``state_or_command`` (registering it)."""
+        bits = np.asarray(state_or_command, dtype=bool)[self._command_bits]
+        key = bits.tobytes()
+        index = self._row_index.get(key)
+        if index is None:
+            row = np.zeros(self._n_bits, dtype=bool)
+            row[self._command_bits] = bits
+            row.setflags(write=False)
+            index = len(self._rows)
+            self._rows.append(row)
+            self._row_index[key] = index
+        return index
+
+    def _load_plan(self, engine, sequence_id):
+        """Cache and return the command indices of every element of a stored sequence.
+
+        Returns None if the sequence is no longer in the library.
+        """
+        try:
+            elements = engine.library.sequence(sequence_id)
+        except KeyError:
+            return None
+        commands = tuple(self._register(element) for element in elements)
+        self._plan_commands[sequence_id] = commands
+        if sequence_id >= self._first_command.size:
+            grown = np.full(max(2 * self._first_command.size, sequence_id + 1), -1, dtype=np.intp)
+            grown[: self._first_command.size] = self._first_command
+            self._first_command = grown
+        self._first_command[sequence_id] = commands[1]
+        return commands
+
+    def _first_commands(self, engine, ids) -> np.ndarray:
+        """Command index each sequence in ``ids`` starts with (element 1), vectorized."""
+        if ids[-1] >= self._first_command.size:  # ids come in ascending order
+            self._load_plan(engine, int(ids[-1]))
+        first = self._first_command[ids]
+        unknown = np.flatnonzero(first < 0)
+        if unknown.size:
+            for position in unknown:
+                self._load_plan(engine, int(ids[position]))
+            first = self._first_command[ids]
+        return first

@@ -1,0 +1,175 @@
+"""The reaching experiment (``becca reach``): a short seeded run, its files, the claim checks."""
+
+import csv
+import json
+
+import numpy as np
+import pytest
+
+import becca_cpp as bc
+from becca_cpp.experiments import reach
+from becca_cpp.experiments.reach import Protocol, claim_checks, run_experiment
+
+PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.fixture(scope="module")
+def short_run(tmp_path_factory):
+    """S-Learning and random exploration, 2 seeds, 600 iterations each (scale 0.03: 20 blocks
+    of 30), in this process, with figures."""
+    out = tmp_path_factory.mktemp("reach")
+    protocol = Protocol.paper(scale=0.03)
+    summary = run_experiment(["sl", "random"], [0, 1], out, protocol, workers=1, progress=False,
+                             figures=True, command_line=["test"])
+    return out, protocol, summary
+
+
+def _csv_rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def test_scaled_protocol_keeps_the_papers_blocks():
+    protocol = Protocol.paper(scale=0.03)
+    assert protocol.block == 30
+    assert [(e.name, e.task, e.iterations) for e in protocol.epochs] == [("A1", "A", 300), ("B", "B", 150),
+                                                                          ("A2", "A", 150)]
+    assert protocol.block_epochs() == ["A1"] * 10 + ["B"] * 5 + ["A2"] * 5
+    full = Protocol.paper()
+    assert full.iterations == 20_000 and full.block == 1000 and full.n_blocks == 20
+
+
+def test_protocol_rejects_epochs_that_are_not_whole_blocks():
+    with pytest.raises(ValueError, match="multiple of the block length"):
+        Protocol.paper(scale=1.0, block=3000)
+    with pytest.raises(ValueError, match="scale"):
+        Protocol.paper(scale=0.0)
+
+
+def test_output_folder_holds_every_file(short_run):
+    out, _, summary = short_run
+    for name in ("goals_per_block.csv", "summary.json", "hand_paths.json", "fig2_arm.png",
+                 "fig3_hand_paths.png", "fig4_goals_per_block.png", "engines/sl-seed0.becca",
+                 "engines/sl-seed1.becca"):
+        assert (out / name).is_file(), name
+    for name in ("fig2_arm.png", "fig3_hand_paths.png", "fig4_goals_per_block.png"):
+        assert (out / name).read_bytes()[:8] == PNG_MAGIC
+    assert not list(out.glob("*.tmp")) and not list(out.glob(".*"))  # no temporary files left
+
+
+def test_csv_counts_agree_with_the_summary(short_run):
+    out, protocol, summary = short_run
+    rows = _csv_rows(out / "goals_per_block.csv")
+    assert len(rows) == 2 * 2 * protocol.n_blocks  # agents x seeds x blocks
+    for agent in ("sl", "random"):
+        per_seed = {s: [int(r["goals"]) for r in rows if r["agent"] == agent and int(r["seed"]) == s] for s in (0, 1)}
+        mean = np.mean([per_seed[0], per_seed[1]], axis=0)
+        np.testing.assert_allclose(summary["results"][agent]["goals_per_block_mean"], mean.round(3))
+        for counts in per_seed.values():
+            assert len(counts) == protocol.n_blocks
+            assert all(0 <= c <= protocol.block for c in counts)
+    epochs = [r["epoch"] for r in rows if r["agent"] == "sl" and r["seed"] == "0"]
+    assert epochs == protocol.block_epochs()
+
+
+def test_summary_records_parameters_versions_seeds_and_claims(short_run):
+    out, protocol, _ = short_run
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["protocol"] == protocol.to_dict()
+    assert summary["seeds"] == [0, 1]
+    assert summary["versions"]["becca_cpp"] == bc.__version__
+    assert summary["targets_m"]["B"] == [list(t) for t in bc.SUBTASK_B]
+    sl = summary["results"]["sl"]
+    assert "engine" in sl["parameters"] and sl["parameters"]["engine"]["max_length"] == 5
+    claims = sl["claims"]
+    assert claims["evaluated"] is True
+    for key in ("1_quick_rise_in_A1", "2_B_drops_then_learns_faster_and_higher",
+                "3_A2_starts_above_end_of_A1", "4_single_instance_learns_both"):
+        assert isinstance(claims[key]["holds"], bool)
+    assert claims["4_single_instance_learns_both"]["reference"] == "baseline"  # random ran too
+    assert sl["engine_files"] == ["engines/sl-seed0.becca", "engines/sl-seed1.becca"]
+
+
+def test_s_learning_learns_during_the_run(short_run):
+    out, protocol, summary = short_run
+    sl = summary["results"]["sl"]
+    rows = _csv_rows(out / "goals_per_block.csv")
+    for i, seed in enumerate(sl["seeds"]):
+        goals = sum(int(r["goals"]) for r in rows if r["agent"] == "sl" and int(r["seed"]) == seed)
+        library_sizes = sl["memory_per_block"][i]
+        # A goal reached without a plan stores the sequence that led to it: no goal, no memory.
+        assert (library_sizes[-1] > 0) == (goals > 0)
+        # The saved engine is the one that learned.
+        engine = bc.Engine.load(str(out / "engines" / f"sl-seed{seed}.becca"))
+        assert len(engine.library) == library_sizes[-1]
+    # Over both seeds something was learned: the library grew from empty.
+    assert max(sizes[-1] for sizes in sl["memory_per_block"]) > 0
+
+
+def test_hand_paths_are_reaches_that_end_on_the_target(short_run):
+    out, _, _ = short_run
+    paths = json.loads((out / "hand_paths.json").read_text())
+    found = 0
+    for agent in paths.values():
+        for stages in agent.values():
+            for items in stages.values():
+                for p in items:
+                    hand = np.array(p["hand"])
+                    assert hand.shape == (p["movements"] + 1, 2)
+                    assert np.hypot(*(hand[-1] - p["target"])) < 0.04  # the reach ends within 4 cm
+                    found += 1
+    assert found > 0
+
+
+def test_worker_processes_give_the_same_counts_as_one_process(tmp_path):
+    protocol = Protocol.paper(scale=0.01)
+    one = run_experiment(["random"], [3, 4], tmp_path / "one", protocol, workers=1, progress=False, figures=False)
+    two = run_experiment(["random"], [3, 4], tmp_path / "two", protocol, workers=2, progress=False, figures=False)
+    assert ((tmp_path / "one" / "goals_per_block.csv").read_text()
+            == (tmp_path / "two" / "goals_per_block.csv").read_text())
+    assert one["results"]["random"]["goals_per_block_mean"] == two["results"]["random"]["goals_per_block_mean"]
+
+
+# ---------------------------------------------------------------------------------------------
+# Claim checks on made-up curves (seeds x 20 blocks of the paper's protocol)
+
+
+def _curves(a1, b, a2, seeds=5, noise=0.0, seed=0):
+    rng = np.random.default_rng(seed)
+    base = np.concatenate([a1, b, a2]).astype(float)
+    return base + rng.normal(0.0, noise, size=(seeds, base.size))
+
+
+def test_claims_hold_for_a_curve_shaped_like_the_papers_fig4():
+    a1 = [5, 20, 35, 50, 60, 66, 68, 70, 71, 72]   # quick rise over 6 blocks, then slower
+    b = [40, 65, 80, 88, 92]                         # drop, then faster and higher than A1
+    a2 = [85, 88, 90, 91, 92]                        # starts above A1's end
+    claims = claim_checks(_curves(a1, b, a2, noise=2.0), Protocol.paper(),
+                          baseline=_curves([3] * 10, [3] * 5, [3] * 5, noise=1.0, seed=1))
+    for key in ("1_quick_rise_in_A1", "2_B_drops_then_learns_faster_and_higher",
+                "3_A2_starts_above_end_of_A1", "4_single_instance_learns_both"):
+        assert claims[key]["holds"], key
+
+
+def test_claims_fail_for_a_learner_that_has_to_start_over():
+    a1 = [5, 10, 15, 20, 25, 30, 35, 40, 45, 50]     # steady, no slowing
+    b = [5, 10, 15, 20, 25]                          # relearns B from scratch, no faster
+    a2 = [5, 10, 15, 20, 25]                         # forgot A
+    claims = claim_checks(_curves(a1, b, a2, noise=1.0), Protocol.paper())
+    assert not claims["1_quick_rise_in_A1"]["holds"]
+    assert not claims["2_B_drops_then_learns_faster_and_higher"]["holds"]
+    assert not claims["3_A2_starts_above_end_of_A1"]["holds"]
+
+
+def test_a_difference_within_the_seed_to_seed_spread_does_not_count():
+    rng = np.random.default_rng(7)
+    goals = rng.normal(50.0, 10.0, size=(4, 20))  # pure noise, no learning at all
+    goals[:, 15] = goals[:, 9] + np.array([8.0, -7.0, 6.0, -5.0])  # A2 vs A1: mean +0.5
+    claims = claim_checks(goals, Protocol.paper())
+    entry = claims["3_A2_starts_above_end_of_A1"]["first_A2_minus_last_A1"]
+    assert entry["mean"] > 0 and not entry["holds"]
+
+
+def test_agent_seeds_differ_between_agents_and_seeds():
+    seeds = {reach.agent_seed(s, a) for s in range(3) for a in reach.AGENTS}
+    assert len(seeds) == 3 * len(reach.AGENTS)
