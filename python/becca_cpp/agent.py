@@ -19,11 +19,28 @@ from .commands import as_command_mask, as_commands, single_bit_commands
 from .planner import Planner
 from .world import check_world
 
-__all__ = ["Agent"]
+__all__ = ["Agent", "CONTEXTS"]
 
 # Keyword parameters that go to bc.Engine (defaults and their sources: docs/algorithm.md).
 ENGINE_PARAMS = ("max_length", "initial_weight", "reinforce_amount", "weaken_factor",
                  "drop_threshold", "capacity")
+
+
+# Named context masks for Agent.for_world (groups of the paper's Table I, by the names of
+# world.layout()). Context projection is an interpretation beyond the paper: see
+# docs/agent.md, "Context projection".
+#   "vision":   where the target is (x, y) and where it is relative to the hand (radial and
+#               coarse angular error); Table I's fine angular error is left out, so the
+#               projected contexts recur more often.
+#   "relative": only where the target is relative to the hand; the absolute target position is
+#               left out, so contexts learnt for one target set may also occur for another.
+#   "relative_fine": "relative" plus the fine angular error (10-degree bins): the best of the
+#               measured variants on the full protocol (docs/agent.md), used by `becca reach`.
+CONTEXTS = {
+    "vision": ("target_x", "target_y", "target_radial_error", "target_angular_error"),
+    "relative": ("target_radial_error", "target_angular_error"),
+    "relative_fine": ("target_radial_error", "target_angular_error", "target_angular_error_fine"),
+}
 
 
 def _planner_params(planner_class) -> tuple:
@@ -54,6 +71,14 @@ class Agent:
     goal_callback : callable (agent, state) -> goal or None, default None
         Called by the default :meth:`set_goal_for` each step before the engine observes the
         state; a non-None return value becomes the goal.
+    context_mask : bool array (n_bits,) or None, default None
+        None (the default) is the paper's agent. A mask turns on *context projection*, an
+        interpretation beyond the paper (docs/agent.md): whenever the engine stores a
+        goal-reaching history (event "stored"), every tail of it of length >= 2 (all end at
+        the goal state) is also added to the library with its first element ANDed with the
+        mask; the later elements (commands, goal bits) are kept whole. A projected tail whose
+        first element has no bit left is skipped. ``library.add`` reinforces an exact
+        duplicate, so a context that recurs gains weight. At least one bit must be set.
     **params
         Engine parameters (``max_length`` 5, ``initial_weight`` 1.0, ``reinforce_amount``
         1.0, ``weaken_factor`` 0.5, ``drop_threshold`` 0.2, ``capacity`` 0; see
@@ -73,12 +98,16 @@ class Agent:
     last_event : str or None
         The engine's event for the last observed state ("none", "stored", "following",
         "success", "failure").
+    context_mask : read-only bool array (n_bits,) or None
+    projections_added : int
+        Number of projected tails passed to ``library.add`` (new ones and reinforced duplicates).
     steps : int
         Number of :meth:`step` calls.
     """
 
     def __init__(self, n_bits: int, command_mask, goal, seed: Optional[int] = None, planner=None,
-                 commands=None, goal_callback: Optional[Callable] = None, **params):
+                 commands=None, goal_callback: Optional[Callable] = None, context_mask=None,
+                 **params):
         if not isinstance(n_bits, (int, np.integer)) or isinstance(n_bits, bool) or not 1 <= n_bits <= 1024:
             raise ValueError(f"n_bits: expected an int in 1..1024, got {n_bits!r}")
         self.n_bits = int(n_bits)
@@ -92,6 +121,8 @@ class Agent:
             raise ValueError("goal_callback: expected a callable (agent, state) -> goal or None, "
                              f"got {goal_callback!r}")
         self.goal_callback = goal_callback
+        self.context_mask = self._as_context_mask(context_mask)
+        self.projections_added = 0
 
         engine_params = {k: params.pop(k) for k in ENGINE_PARAMS if k in params}
         planner_class = Planner if planner is None else planner
@@ -124,14 +155,24 @@ class Agent:
     # ------------------------------------------------------------------------------------
 
     @classmethod
-    def for_world(cls, world, goal=None, seed: Optional[int] = None, **params) -> "Agent":
+    def for_world(cls, world, goal=None, seed: Optional[int] = None, context=None,
+                  **params) -> "Agent":
         """An Agent for ``world``: n_bits and command_mask from it, goal from ``goal_mask()``.
 
         ``goal`` defaults to ``world.goal_mask()`` (ArmWorld: the "hand within 4 cm of the
         target" bit); a world without one needs an explicit goal (else ValueError). The
         action set defaults to ``world.commands()`` when the world has that method.
+
+        ``context`` sets the context mask (see the class docstring): None (default, the
+        paper's agent), a name of :data:`CONTEXTS` ("vision", "relative", "relative_fine"), a list/tuple of
+        group names of ``world.layout()``, or a bool mask of n_bits. Names need a world with
+        ``layout()`` and ``group(name)`` that has those groups (else ValueError).
         """
         check_world(world)
+        if context is not None:
+            if "context_mask" in params:
+                raise ValueError("pass either context= or context_mask=, not both")
+            params["context_mask"] = cls.context_mask_for(world, context)
         if goal is None:
             if not callable(getattr(world, "goal_mask", None)):
                 raise ValueError(f"goal: {type(world).__name__} has no goal_mask(); pass goal=")
@@ -139,6 +180,32 @@ class Agent:
         if "commands" not in params and callable(getattr(world, "commands", None)):
             params["commands"] = world.commands()
         return cls(int(world.n_bits), world.command_mask, goal, seed=seed, **params)
+
+    @staticmethod
+    def context_mask_for(world, context) -> np.ndarray:
+        """The bool mask (n_bits,) for ``context``: a CONTEXTS name, group names, or a mask."""
+        if isinstance(context, str):
+            if context not in CONTEXTS:
+                raise ValueError(f"context: unknown name {context!r}; choose from "
+                                 f"{', '.join(CONTEXTS)}, or pass group names or a mask")
+            names = CONTEXTS[context]
+        elif isinstance(context, (list, tuple)) and context and all(isinstance(n, str) for n in context):
+            names = tuple(context)
+        else:
+            return np.asarray(context)  # a mask; the constructor validates it
+        layout = getattr(world, "layout", None)
+        if not callable(layout) or not callable(getattr(world, "group", None)):
+            raise ValueError(f"context {context!r}: {type(world).__name__} has no layout()/group(); "
+                             "pass a bool mask of n_bits instead")
+        available = {g["name"] for g in layout()}
+        missing = [n for n in names if n not in available]
+        if missing:
+            raise ValueError(f"context {context!r}: {type(world).__name__} has no group(s) "
+                             f"{', '.join(missing)} (it has {', '.join(sorted(available))})")
+        mask = np.zeros(int(world.n_bits), dtype=bool)
+        for name in names:
+            mask[world.group(name)] = True
+        return mask
 
     @classmethod
     def load(cls, path, command_mask, goal, seed: Optional[int] = None, **params) -> "Agent":
@@ -209,6 +276,8 @@ class Agent:
         if new_goal is not None:
             self.goal = new_goal
         self.last_event = self.engine.observe(state, self._goal)
+        if self.context_mask is not None and self.last_event == "stored":
+            self._add_projections()
         command = self.planner.choose(self.engine, state, self._goal, self.commands, self.rng)
         if command.shape != (self.n_bits,) or command[self._non_command_bits].any():
             raise ValueError(f"{type(self.planner).__name__}.choose returned a command with shape "
@@ -225,6 +294,43 @@ class Agent:
         self.last_event = None
 
     # ------------------------------------------------------------------------------------
+
+    def _add_projections(self) -> None:
+        """Context projection of the goal-reaching history the engine has just stored.
+
+        Every tail (length 2..h, each ending at the goal state) goes to the library with its
+        first element reduced to the context bits. Why: full states of the arm almost never
+        recur, so the stored history's first element never matches again; its context part
+        (e.g. where the target is relative to the hand) does. At most N - 1 adds per stored
+        event, which happens once per goal reached.
+        """
+        history = np.array(self.engine.history(), dtype=bool)  # (h, n_bits), ends at the goal
+        library = self.engine.library
+        for start in range(history.shape[0] - 1):
+            tail = history[start:].copy()
+            tail[0] &= self.context_mask
+            if not tail[0].any():  # an empty first element would match every state
+                continue
+            library.add(tail)      # an exact duplicate is reinforced, not added again
+            self.projections_added += 1
+
+    def _as_context_mask(self, mask):
+        """Validated read-only bool mask of n_bits with a bit set, or None."""
+        if mask is None:
+            return None
+        array = np.asarray(mask)
+        if array.shape != (self.n_bits,):
+            raise ValueError(f"context_mask: expected a bool array of {self.n_bits} bits, "
+                             f"got shape {array.shape}")
+        if array.dtype != bool:
+            if not np.issubdtype(array.dtype, np.integer) or not np.isin(array, (0, 1)).all():
+                raise ValueError(f"context_mask: expected bool (or 0/1) values, got dtype {array.dtype}")
+            array = array.astype(bool)
+        if not array.any():
+            raise ValueError("context_mask: no bit set (every projected context would be empty)")
+        array = array.copy()
+        array.setflags(write=False)
+        return array
 
     def _as_goal(self, goal):
         """A bc.Goal of n_bits from a Goal, a mask, or a list / 2-D array of masks."""

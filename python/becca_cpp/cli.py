@@ -50,7 +50,7 @@ def _positive_float(text: str) -> float:
     return value
 
 
-REACH_AGENTS = ("sl", "random", "qlearning", "qcoarse", "oracle")
+REACH_AGENTS = ("sl", "slc", "random", "qlearning", "qcoarse", "oracle")
 
 
 def _agent_list(text: str) -> List[str]:
@@ -75,18 +75,21 @@ def add_reach_parser(subparsers) -> None:
                     "parallel. One agent instance per seed learns through all three epochs. "
                     "Writes per-block goal counts (CSV), a JSON summary with the claim checks, "
                     "the saved S-Learning engines and the figures (PNG) into --out.",
-        epilog="Agents: sl = S-Learning (the BECCA Agent); random = random exploration only; "
+        epilog="Agents: sl = S-Learning (the BECCA Agent, as in the paper); slc = S-Learning "
+               "with context projection (an interpretation beyond the paper: goal-reaching "
+               "sequences are also stored with their first state reduced to the target-vision "
+               "bits, engine max_length 16; docs/agent.md); random = random exploration only; "
                "qlearning = tabular Q-learning on the same bit state and commands; qcoarse = "
                "the same Q-learning on a hand-picked coarse state (target position, 10-degree "
                "joint angles); oracle = shortest command sequence from the world's internals "
                "(the ceiling). "
                "Example: becca reach --scale 0.1 --seeds 2 (a quick look, under a minute).")
     p.add_argument("--agent", type=_agent_list, default=list(REACH_AGENTS), metavar="NAME[,NAME]",
-                   help="which agents to run: sl, random, qlearning, qcoarse, oracle, a comma-separated list, "
+                   help="which agents to run: sl, slc, random, qlearning, qcoarse, oracle, a comma-separated list, "
                         "or all (default: all, so S-Learning and its baselines share one Fig. 4). "
-                        "Every agent costs about the same (the arm simulation dominates): all five "
-                        "agents x 10 seeds is 1,000,000 movements, 10-15 minutes on 2 cores; "
-                        "--agent sl alone is about a fifth of that")
+                        "Every agent costs about the same (the arm simulation dominates): all six "
+                        "agents x 10 seeds is 1,200,000 movements, 12-18 minutes on 2 cores; "
+                        "--agent sl alone is about a sixth of that")
     p.add_argument("--seeds", type=_positive_int, default=10, metavar="N",
                    help="number of independent seeds (default 10); seed k is ArmWorld(seed=k)")
     p.add_argument("--first-seed", type=_nonnegative_int, default=0, metavar="K",

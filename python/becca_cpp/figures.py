@@ -25,6 +25,8 @@ __all__ = ["plot_goals_per_block", "plot_hand_paths", "plot_arm", "reach_figures
 # One colour per agent, stable across figures; S-Learning black with a grey band as in Fig. 4.
 AGENT_STYLE = {
     "sl": {"color": "black", "band": "0.6", "label": "S-Learning", "linestyle": "-", "marker": "o"},
+    "slc": {"color": "tab:green", "band": "tab:green", "label": "S-Learning with context projection",
+            "linestyle": "-", "marker": "D"},
     "qlearning": {"color": "tab:orange", "band": "tab:orange", "label": "Q-learning", "linestyle": "-", "marker": "s"},
     "qcoarse": {"color": "tab:red", "band": "tab:red", "label": "Q-learning, coarse state", "linestyle": "-.", "marker": "^"},
     "random": {"color": "tab:gray", "band": "tab:gray", "label": "random exploration", "linestyle": ":", "marker": "."},
@@ -80,7 +82,7 @@ def plot_goals_per_block(goals: Dict[str, np.ndarray], epochs: Sequence[dict], b
         ax.text(start + 0.5 + n / 2, 1.01, f"{e['name']} (subtask {e['task']})", transform=ax.get_xaxis_transform(),
                 ha="center", va="bottom", fontsize=9)
         start += n
-    order = [a for a in ("oracle", "sl", "qcoarse", "qlearning", "random") if a in goals]
+    order = [a for a in ("oracle", "slc", "sl", "qcoarse", "qlearning", "random") if a in goals]
     for agent in order:
         g = np.asarray(goals[agent], dtype=float)
         x = np.arange(1, g.shape[1] + 1)

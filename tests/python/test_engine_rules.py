@@ -382,6 +382,7 @@ def test_duplicate_add_reinforces_and_returns_the_same_id():
     assert lib.add([s(0), s(1)]) == sid
     assert len(lib) == 1
     assert lib.weight(sid) == 1.25
+    assert lib.info(sid).successes == 0  # a repeat sighting is not a confirmed prediction
 
 
 def test_add_differing_in_one_element_is_a_new_sequence():

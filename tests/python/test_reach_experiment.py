@@ -15,11 +15,11 @@ PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
 @pytest.fixture(scope="module")
 def short_run(tmp_path_factory):
-    """S-Learning and random exploration, 2 seeds, 600 iterations each (scale 0.03: 20 blocks
-    of 30), in this process, with figures."""
+    """S-Learning (paper-literal and with context projection) and random exploration, 2 seeds,
+    600 iterations each (scale 0.03: 20 blocks of 30), in this process, with figures."""
     out = tmp_path_factory.mktemp("reach")
     protocol = Protocol.paper(scale=0.03)
-    summary = run_experiment(["sl", "random"], [0, 1], out, protocol, workers=1, progress=False,
+    summary = run_experiment(["sl", "slc", "random"], [0, 1], out, protocol, workers=1, progress=False,
                              figures=True, command_line=["test"])
     return out, protocol, summary
 
@@ -50,7 +50,7 @@ def test_output_folder_holds_every_file(short_run):
     out, _, summary = short_run
     for name in ("goals_per_block.csv", "summary.json", "hand_paths.json", "fig2_arm.png",
                  "fig3_hand_paths.png", "fig4_goals_per_block.png", "engines/sl-seed0.becca",
-                 "engines/sl-seed1.becca"):
+                 "engines/sl-seed1.becca", "engines/slc-seed0.becca", "engines/slc-seed1.becca"):
         assert (out / name).is_file(), name
     for name in ("fig2_arm.png", "fig3_hand_paths.png", "fig4_goals_per_block.png"):
         assert (out / name).read_bytes()[:8] == PNG_MAGIC
@@ -60,8 +60,8 @@ def test_output_folder_holds_every_file(short_run):
 def test_csv_counts_agree_with_the_summary(short_run):
     out, protocol, summary = short_run
     rows = _csv_rows(out / "goals_per_block.csv")
-    assert len(rows) == 2 * 2 * protocol.n_blocks  # agents x seeds x blocks
-    for agent in ("sl", "random"):
+    assert len(rows) == 3 * 2 * protocol.n_blocks  # agents x seeds x blocks
+    for agent in ("sl", "slc", "random"):
         per_seed = {s: [int(r["goals"]) for r in rows if r["agent"] == agent and int(r["seed"]) == s] for s in (0, 1)}
         mean = np.mean([per_seed[0], per_seed[1]], axis=0)
         np.testing.assert_allclose(summary["results"][agent]["goals_per_block_mean"], mean.round(3))
@@ -104,6 +104,28 @@ def test_s_learning_learns_during_the_run(short_run):
         assert len(engine.library) == library_sizes[-1]
     # Over both seeds something was learned: the library grew from empty.
     assert max(sizes[-1] for sizes in sl["memory_per_block"]) > 0
+
+
+def test_slc_is_context_projection_and_sl_stays_paper_literal(short_run):
+    out, _, summary = short_run
+    sl, slc = summary["results"]["sl"], summary["results"]["slc"]
+    assert "context" not in sl["parameters"]
+    assert slc["parameters"]["engine"]["max_length"] == reach.SLC_MAX_LENGTH
+    world = bc.ArmWorld(seed=0)
+    mask = bc.Agent.context_mask_for(world, reach.SLC_CONTEXT)
+    assert slc["parameters"]["context"]["bits"] == int(mask.sum())
+    assert slc["engine_files"] == ["engines/slc-seed0.becca", "engines/slc-seed1.becca"]
+    assert slc["claims"]["evaluated"] is True
+    projected = {"sl": 0, "slc": 0}
+    for agent in projected:
+        for i, seed in enumerate(summary["results"][agent]["seeds"]):
+            engine = bc.Engine.load(str(out / "engines" / f"{agent}-seed{seed}.becca"))
+            assert len(engine.library) == summary["results"][agent]["memory_per_block"][i][-1]
+            firsts = np.array([engine.library.sequence(k)[0] for k in engine.library.ids()],
+                              dtype=bool).reshape(-1, world.n_bits)
+            projected[agent] += int((~(firsts & ~mask).any(axis=1)).sum())  # first element inside the mask
+    # Only slc stores sequences whose first element holds nothing but context bits.
+    assert projected["sl"] == 0 and projected["slc"] > 0
 
 
 def test_hand_paths_are_reaches_that_end_on_the_target(short_run):

@@ -6,7 +6,9 @@ One agent instance per seed lives through all three epochs: only the world's tas
 the epoch boundaries, the agent is neither reset nor told (paper IV: "a single, unmodified
 instance"). Each (agent, seed) pair is one job; jobs run in parallel worker processes.
 
-Agents: ``sl`` (the S-Learning Agent), and the baselines of :mod:`becca_cpp.baselines`:
+Agents: ``sl`` (the S-Learning Agent exactly as in the paper), ``slc`` (S-Learning with context
+projection, an interpretation beyond the paper: see SLC_CONTEXT and docs/agent.md), and the
+baselines of :mod:`becca_cpp.baselines`:
 ``random`` (exploration only), ``qlearning`` (tabular Q-learning) and ``oracle`` (shortest
 command sequence from the world's internals: the ceiling).
 
@@ -42,11 +44,14 @@ __all__ = ["AGENTS", "AGENT_LABELS", "Epoch", "Protocol", "Job", "run_job", "run
 PAPER_EPOCHS = (("A1", "A", 10_000), ("B", "B", 5_000), ("A2", "A", 5_000))
 PAPER_BLOCK = 1000
 
-AGENTS = ("sl", "random", "qlearning", "qcoarse", "oracle")
-AGENT_LABELS = {"sl": "S-Learning", "random": "random exploration", "qlearning": "Q-learning",
+# "slc" comes last so the agent seeds of the others (agent_seed uses the index) are unchanged.
+AGENTS = ("sl", "random", "qlearning", "qcoarse", "oracle", "slc")
+# Agents that are S-Learning Agents (their engine is saved, their memory is a library).
+SL_AGENTS = ("sl", "slc")
+AGENT_LABELS = {"sl": "S-Learning", "slc": "S-Learning with context projection", "random": "random exploration", "qlearning": "Q-learning",
                 "qcoarse": "Q-learning, coarse state", "oracle": "oracle (ceiling)"}
 # Longest jobs first, so the last jobs to start are short ones (better use of the workers).
-_JOB_ORDER = ("sl", "oracle", "qlearning", "qcoarse", "random")
+_JOB_ORDER = ("slc", "sl", "oracle", "qlearning", "qcoarse", "random")
 
 # The coarse state of the "qcoarse" baseline: the groups of Table I a person would pick as
 # enough to reach (where the target is, where the arm is, at 10 deg resolution). On the full
@@ -54,6 +59,15 @@ _JOB_ORDER = ("sl", "oracle", "qlearning", "qcoarse", "random")
 # tabular Q-learning cannot learn in 20,000 iterations; this variant shows what it does when
 # handed a compact state -- an advantage S-Learning is not given.
 COARSE_GROUPS = ("target_x", "target_y", "shoulder_coarse", "elbow_coarse")
+
+# The "slc" agent: Agent.for_world(world, context=SLC_CONTEXT, max_length=SLC_MAX_LENGTH).
+# Chosen among five variants measured on the full protocol, seeds 0-2, by the criterion fixed
+# before the runs: the highest mean goals per block over all 20 blocks ("relative_fine", N 16:
+# 24.6; "vision" N 16: 19.6; "relative" N 16: 17.8, N 8: 17.9; "vision" N 8: 10.6; docs/agent.md,
+# "Context projection"). max_length 16 is the engine's upper limit (docs/algorithm.md) and
+# departs from the paper's N = 5.
+SLC_CONTEXT = "relative_fine"
+SLC_MAX_LENGTH = 16
 
 # Hand paths for Fig. 3: reaches ending in these blocks of epoch A1 (fractions of its length).
 PATH_STAGES = (("early", 0.0), ("mid", 0.5), ("late", 1.0))
@@ -166,9 +180,16 @@ def make_agent(name: str, world, seed: int):
     import becca_cpp as bc
     from becca_cpp import baselines
 
-    if name == "sl":
+    if name == "sl":  # paper-literal: no context projection, the engine's defaults (N = 5)
         agent = bc.Agent.for_world(world, seed=seed)
         return agent, _agent_parameters(agent)
+    if name == "slc":
+        agent = bc.Agent.for_world(world, seed=seed, context=SLC_CONTEXT, max_length=SLC_MAX_LENGTH)
+        parameters = _agent_parameters(agent)
+        context = SLC_CONTEXT if isinstance(SLC_CONTEXT, str) else list(SLC_CONTEXT)
+        parameters["context"] = {"name": context, "bits": int(agent.context_mask.sum()),
+                                 "groups": _context_groups(world, agent.context_mask)}
+        return agent, parameters
     if name == "random":
         agent = baselines.RandomAgent(world.command_mask, seed=seed)
         return agent, {"commands": int(len(agent.commands))}
@@ -191,6 +212,11 @@ def make_agent(name: str, world, seed: int):
         return agent, {"max_steps_per_joint": agent.max_steps, "margin_m": agent.margin,
                        "commands": int(len(agent.commands))}
     raise ValueError(f"unknown agent {name!r}; choose from {', '.join(AGENTS)}")
+
+
+def _context_groups(world, mask) -> List[str]:
+    """Names of the world's layout groups that lie inside the context mask."""
+    return [g["name"] for g in world.layout() if mask[g["start"]:g["stop"]].all()]
 
 
 def _agent_parameters(agent) -> dict:
@@ -259,9 +285,9 @@ def run_job(job: Job) -> dict:
     reached = np.concatenate([b.reached for b in blocks])
     goals = reached.reshape(protocol.n_blocks, protocol.block).sum(axis=1)
     engine_file = None
-    if job.agent == "sl" and job.engine_dir is not None:
+    if job.agent in SL_AGENTS and job.engine_dir is not None:
         Path(job.engine_dir).mkdir(parents=True, exist_ok=True)
-        engine_file = str(Path(job.engine_dir) / f"sl-seed{job.seed}.becca")
+        engine_file = str(Path(job.engine_dir) / f"{job.agent}-seed{job.seed}.becca")
         agent.save(engine_file)  # bc.Engine.save writes atomically (temp file + rename)
 
     result = {
@@ -499,7 +525,7 @@ def _agent_summary(records: List[dict], protocol: Protocol, baseline: Optional[n
     if memory[0] and memory[0][0] is not None:
         summary["memory_per_block_mean"] = np.mean(memory, axis=0).round(1).tolist()
         summary["memory_per_block"] = memory
-        summary["memory_kind"] = "library sequences" if records[0]["agent"] == "sl" else "Q-table states"
+        summary["memory_kind"] = "library sequences" if records[0]["agent"] in SL_AGENTS else "Q-table states"
     if "path_stats" in records[0]:
         stats = {}
         for stage, _ in PATH_STAGES:
@@ -533,9 +559,9 @@ def run_experiment(agents: Sequence[str], seeds: Sequence[int], out, protocol: P
     """Runs every (agent, seed) job, writes the output folder, returns the summary dict.
 
     Files in ``out``: goals_per_block.csv (long format: agent, seed, block, epoch,
-    first_iteration, goals), summary.json, hand_paths.json, engines/sl-seed<k>.becca (the
-    S-Learning engine after the run) and, unless ``figures`` is False, fig2_arm.png,
-    fig3_hand_paths.png and fig4_goals_per_block.png.
+    first_iteration, goals), summary.json, hand_paths.json, engines/sl-seed<k>.becca and
+    engines/slc-seed<k>.becca (the S-Learning engines after the run) and, unless ``figures``
+    is False, fig2_arm.png, fig3_hand_paths.png and fig4_goals_per_block.png.
     """
     for a in agents:
         if a not in AGENTS:
@@ -546,7 +572,7 @@ def run_experiment(agents: Sequence[str], seeds: Sequence[int], out, protocol: P
     out.mkdir(parents=True, exist_ok=True)
     engine_dir = str(out / "engines")
     agents = [a for a in _JOB_ORDER if a in agents]
-    jobs = [Job(a, int(s), protocol, engine_dir if a == "sl" else None) for a in agents for s in seeds]
+    jobs = [Job(a, int(s), protocol, engine_dir if a in SL_AGENTS else None) for a in agents for s in seeds]
     started = time.perf_counter()
     records = _run_jobs(jobs, workers, progress)
     wall = time.perf_counter() - started
