@@ -22,9 +22,8 @@ import statistics
 import sys
 import time
 
-import numpy as np
-
 import becca_cpp as bc
+import numpy as np
 
 # Table I of the paper: sizes of the 15 groups of the 246-bit state, in order.
 GROUP_SIZES = [4, 4, 4, 4, 10, 10, 10, 8, 36, 11, 13, 55, 65, 6, 6]
@@ -124,15 +123,15 @@ def main():
             assert seen == expected, "becca and numpy disagree"
             total_matches += len(got)
 
-        def numpy_match():
+        def numpy_match(packed=packed, packed_queries=packed_queries):
             for pq in packed_queries:
                 np.flatnonzero(((packed & ~pq) == 0).all(axis=1))
 
-        def becca_match():
+        def becca_match(lib=lib, queries=queries):
             for q in queries:
                 lib.matching(q)
 
-        def becca_plans():
+        def becca_plans(lib=lib, queries=queries):
             for q in queries:
                 lib.plan_table(q, goal)
 

@@ -6,30 +6,23 @@ the Agent, the Planner, the experiment loop and the baselines are Python on top 
 
 from ._core import __version__
 
-# --- S-Learning Engine (C++): states, goals, the sequence library, learning rules ---
-# (section owned by the engine; keep one name per line)
-from ._core import Goal
-from ._core import SequenceLibrary
-from ._core import Engine
-from ._core import Plan
-from ._core import SequenceInfo
+# S-Learning Engine (C++): states, goals, the sequence library, the learning rules.
+from ._core import Engine, Goal, Plan, SequenceInfo, SequenceLibrary
 
-# --- World (C++): the simulated arm and the reaching task ---
-# (section owned by the world; keep one name per line)
-from ._core import ArmWorld
-from ._core import ArmParams
-from ._core import JointRange
-from ._core import SUBTASK_A
-from ._core import SUBTASK_B
-from ._core import SimulationError
+# World (C++): the simulated arm and the reaching task.
+from ._core import SUBTASK_A, SUBTASK_B, ArmParams, ArmWorld, JointRange, SimulationError
 
-# --- Agent, Planner and the BECCA loop (Python) ---
-# (section owned by the Python layer; keep one name per line)
-from .world import World
-from .commands import single_bit_commands
-from .planner import ExplorationSchedule
-from .planner import Planner
+# Agent, Planner and the BECCA loop (Python).
 from .agent import Agent
-from .loop import RunRecord
-from .loop import goals_per_block
-from .loop import run
+from .commands import single_bit_commands
+from .loop import RunRecord, goals_per_block, run
+from .planner import ExplorationSchedule, Planner
+from .world import World
+
+__all__ = [
+    "__version__",
+    "Engine", "Goal", "Plan", "SequenceInfo", "SequenceLibrary",
+    "SUBTASK_A", "SUBTASK_B", "ArmParams", "ArmWorld", "JointRange", "SimulationError",
+    "Agent", "single_bit_commands", "RunRecord", "goals_per_block", "run",
+    "ExplorationSchedule", "Planner", "World",
+]

@@ -8,11 +8,11 @@ torso are for the picture only: the simulation has no body but the arm (docs/wor
 from __future__ import annotations
 
 import os
-import tempfile
 from typing import Optional, Sequence, Union
 
 import numpy as np
 
+from ._files import atomic_path
 from ._core import ArmParams, ArmWorld, arm_forward_kinematics
 
 __all__ = ["draw_arm", "save_arm_figure"]
@@ -139,14 +139,6 @@ def save_arm_figure(path: Union[str, os.PathLike], world_or_params: Union[ArmWor
     ax = figure.add_subplot()
     draw_arm(world_or_params, joint_angles, target=target, path=hand_path, ax=ax, title=title)
     figure.tight_layout()
-    directory = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix="." + fmt, dir=directory)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            figure.savefig(f, format=fmt, dpi=dpi)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    with atomic_path(path, suffix="." + fmt) as tmp:
+        figure.savefig(tmp, format=fmt, dpi=dpi)
     return path

@@ -13,12 +13,12 @@ no display is needed.
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 from typing import Dict, Optional, Sequence
 
 import numpy as np
+
+from ._files import atomic_path
 
 __all__ = ["plot_goals_per_block", "plot_hand_paths", "plot_arm", "reach_figures", "save_figure"]
 
@@ -45,17 +45,9 @@ def _pyplot():
 def save_figure(fig, path) -> str:
     """Save ``fig`` as PNG at ``path`` via a temporary file and os.replace; returns the path."""
     path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".png.tmp", dir=path.parent)
-    os.close(fd)
     try:
-        fig.savefig(tmp, format="png", dpi=150, bbox_inches="tight")
-        from becca_cpp.experiments.reach import _umask_permissions
-        _umask_permissions(tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+        with atomic_path(path, suffix=".png.tmp") as tmp:
+            fig.savefig(tmp, format="png", dpi=150, bbox_inches="tight")
     finally:
         _pyplot().close(fig)
     return str(path)

@@ -122,11 +122,11 @@ def test_q_learning_rejects_bad_parameters():
 def test_oracle_kinematics_agree_with_the_world():
     world = bc.ArmWorld(seed=2)
     kin = arm_kinematics(world)
-    state = world.reset()
+    world.reset()
     rng = np.random.default_rng(0)
     commands = bc.single_bit_commands(world.command_mask)
     for _ in range(30):
-        state = world.step(commands[rng.integers(len(commands))])
+        world.step(commands[rng.integers(len(commands))])
         info = world.info
         np.testing.assert_allclose(kin.hand(*info["joint_angles"]), info["hand"], atol=1e-9)
     # inverse kinematics lands on the target it was asked for

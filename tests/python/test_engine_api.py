@@ -8,15 +8,14 @@ leave the object unchanged; it must never crash the interpreter.
 
 import math
 
+import becca_cpp as bc
 import numpy as np
 import pytest
 
-import becca_cpp as bc
-
 PARAM_NAMES = ("max_length", "initial_weight", "reinforce_amount", "weaken_factor",
                "drop_threshold", "capacity")
-DEFAULTS = dict(max_length=5, initial_weight=1.0, reinforce_amount=1.0, weaken_factor=0.5,
-                drop_threshold=0.2, capacity=0)
+DEFAULTS = {"max_length": 5, "initial_weight": 1.0, "reinforce_amount": 1.0,
+            "weaken_factor": 0.5, "drop_threshold": 0.2, "capacity": 0}
 EVENTS = {"none", "stored", "following", "success", "failure"}
 WORKING_WIDTHS = [1, 64, 65, 246, 256, 257, 1024]
 
@@ -67,8 +66,8 @@ def test_library_defaults_are_the_documented_ones():
 
 
 def test_library_params_report_what_was_given():
-    given = dict(max_length=7, initial_weight=2.0, reinforce_amount=0.5, weaken_factor=0.25,
-                 drop_threshold=0.1, capacity=11)
+    given = {"max_length": 7, "initial_weight": 2.0, "reinforce_amount": 0.5,
+             "weaken_factor": 0.25, "drop_threshold": 0.1, "capacity": 11}
     lib = bc.SequenceLibrary(8, **given)
     assert lib.max_length == 7
     for name, value in given.items():

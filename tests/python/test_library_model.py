@@ -9,13 +9,18 @@ matches, duplicates, intersections and evictions happen often) and checks after 
 that ids, weights, counters, stored elements, matches, plans, events and the expectation agree.
 """
 
+import becca_cpp as bc
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, event, settings
 from hypothesis import strategies as st
-from hypothesis.stateful import RuleBasedStateMachine, initialize, invariant, precondition, rule
-
-import becca_cpp as bc
+from hypothesis.stateful import (
+    RuleBasedStateMachine,
+    initialize,
+    invariant,
+    precondition,
+    rule,
+)
 
 WEIGHT_TOLERANCE = 1e-12  # weights follow the same float operations in the same order
 
@@ -87,15 +92,14 @@ class ModelLibrary:
         for sid in self.matching(state):
             seq = self.sequences[sid]
             steps = next((k for k in range(1, len(seq.elements)) if goal.satisfied(seq.elements[k])), None)
-            if steps is not None:
-                out.append(dict(id=sid, steps_to_goal=steps, reaches_goal=True, weight=seq.weight,
-                                length=len(seq.elements), uses=seq.uses, successes=seq.successes,
-                                failures=seq.failures, next_state=seq.elements[1]))
-            elif include_failures:
-                out.append(dict(id=sid, steps_to_goal=len(seq.elements) - 1, reaches_goal=False,
-                                weight=seq.weight, length=len(seq.elements), uses=seq.uses,
-                                successes=seq.successes, failures=seq.failures,
-                                next_state=seq.elements[1]))
+            if steps is None and not include_failures:
+                continue
+            out.append({"id": sid,
+                        "steps_to_goal": steps if steps is not None else len(seq.elements) - 1,
+                        "reaches_goal": steps is not None, "weight": seq.weight,
+                        "length": len(seq.elements), "uses": seq.uses,
+                        "successes": seq.successes, "failures": seq.failures,
+                        "next_state": seq.elements[1]})
         return out
 
     def reinforce(self, sid):
@@ -162,8 +166,8 @@ class ModelEngine:
         if not is_subset(seq.elements[0], self.history[-1]):
             raise ValueError("plan does not match the current state")
         seq.uses += 1
-        self.expectation = dict(id=sid, elements=seq.elements, steps_to_goal=steps_to_goal,
-                                observed=[self.history[-1]])
+        self.expectation = {"id": sid, "elements": seq.elements, "steps_to_goal": steps_to_goal,
+                            "observed": [self.history[-1]]}
 
     def cancel(self):
         self.expectation = None

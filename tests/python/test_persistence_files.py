@@ -15,10 +15,9 @@ import struct
 import tempfile
 import zlib
 
+import becca_cpp as bc
 import numpy as np
 import pytest
-
-import becca_cpp as bc
 
 LOAD_ERRORS = (ValueError, OSError)
 
@@ -102,8 +101,8 @@ def test_library_round_trip_keeps_contents_at_every_width(tmp_path, n_bits):
 
 
 def test_library_round_trip_keeps_params(tmp_path):
-    params = dict(max_length=9, initial_weight=2.5, reinforce_amount=0.125, weaken_factor=0.3,
-                  drop_threshold=0.7, capacity=17)
+    params = {"max_length": 9, "initial_weight": 2.5, "reinforce_amount": 0.125,
+              "weaken_factor": 0.3, "drop_threshold": 0.7, "capacity": 17}
     lib = bc.SequenceLibrary(12, **params)
     path = tmp_path / "lib.bin"
     lib.save(str(path))
@@ -353,14 +352,14 @@ def parse_library_file(data):
     words = width // 64
     records = []
     for _ in range(params[-1]):
-        sid, length, weight, uses, successes, failures = RECORD.unpack_from(data, offset)
+        sid, length, weight, _uses, _successes, _failures = RECORD.unpack_from(data, offset)
         offset += RECORD.size
         states = struct.unpack_from(f"<{length * words}Q", data, offset)
         offset += 8 * length * words
         records.append((sid, length, weight, [states[i * words:(i + 1) * words] for i in range(length)]))
     assert offset == len(data) - 4
-    return dict(magic=magic, version=version, width=width, n_bits=n_bits, params=params,
-                records=records, records_at=HEADER.size + LIBRARY_PARAMS.size)
+    return {"magic": magic, "version": version, "width": width, "n_bits": n_bits,
+            "params": params, "records": records, "records_at": HEADER.size + LIBRARY_PARAMS.size}
 
 
 def test_library_file_has_the_documented_layout(tmp_path):

@@ -25,20 +25,20 @@ import io
 import json
 import math
 import multiprocessing
-import os
 import platform
 import queue
 import sys
-import tempfile
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Callable, Dict, List, Optional, Sequence
 
 import numpy as np
 
+from .._files import atomic_write_text
+
 __all__ = ["AGENTS", "AGENT_LABELS", "Epoch", "Protocol", "Job", "run_job", "run_experiment",
-           "claim_checks", "hand_paths", "atomic_write_text"]
+           "claim_checks", "hand_paths"]
 
 # Paper II.D: epochs (name, subtask, iterations) and the 1000-iteration block of Fig. 4.
 PAPER_EPOCHS = (("A1", "A", 10_000), ("B", "B", 5_000), ("A2", "A", 5_000))
@@ -462,29 +462,6 @@ def claim_checks(goals: np.ndarray, protocol: Protocol, baseline: Optional[np.nd
 
 # --------------------------------------------------------------------------------------------
 # Files
-
-
-def atomic_write_text(path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file in the same folder + os.replace, so
-    a reader never sees a half-written file."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", newline="") as f:
-            f.write(text)
-        _umask_permissions(tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
-def _umask_permissions(path) -> None:
-    """Give a temporary file (mkstemp makes it 0600) the permissions a plain open() would."""
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(path, 0o666 & ~umask)
 
 
 def _goals_csv(records: Sequence[dict], protocol: Protocol) -> str:
