@@ -52,6 +52,7 @@ class RandomAgent:
         self.rng = np.random.default_rng(seed)
 
     def step(self, state: np.ndarray) -> np.ndarray:
+        """A command drawn uniformly from the action set (``state`` is ignored)."""
         return self.commands[self.rng.integers(len(self.commands))].copy()
 
     def reset(self) -> None:
@@ -98,8 +99,8 @@ class QLearningAgent:
     and the arm's angles near the new targets), which is the contrast the paper draws.
 
     Exploration: with probability ``epsilon(step)`` a random command, else the greedy one.
-    ``epsilon`` defaults to the S-Learning Planner's :class:`ExplorationSchedule` (0.1 falling
-    to 0.02 with a half-life of 2000 steps); on top of it, a state never seen (or seen without
+    ``epsilon`` defaults to the S-Learning Planner's :class:`ExplorationSchedule` (0.3 falling
+    to 0.05 with a half-life of 2000 steps); on top of it, a state never seen (or seen without
     any reward behind it) has all values tied at 0 and so gets a random command -- the same
     "explore when nothing is known" rule the Planner follows. ``step`` counts the agent's whole
     life, not reset between tasks (the agent is not told the task changed).
@@ -170,6 +171,8 @@ class QLearningAgent:
         row[action] += self.alpha * (reward + self.gamma * future - row[action])
 
     def step(self, state: np.ndarray) -> np.ndarray:
+        """Learn from the transition into ``state`` (reward 1 if it satisfies the goal); return
+        an epsilon-greedy command for it."""
         key = self.key(state)
         reached = bool(self._satisfied(state))
         if self._last_key is not None:
@@ -315,6 +318,8 @@ class OracleAgent:
         return n, int(first_s[i] if count_s[i] > 0 else first_e[j])
 
     def step(self, state: np.ndarray) -> np.ndarray:
+        """The first command of the shortest plan to the current target (``state`` is not
+        needed: the oracle reads the world)."""
         equilibrium = np.asarray(self.world.info["equilibrium"], dtype=float)
         _, index = self.plan(equilibrium, self.current_target())
         return self.commands[index].copy()

@@ -51,6 +51,9 @@ def _positive_float(text: str) -> float:
 
 
 REACH_AGENTS = ("sl", "slc", "random", "qlearning", "qcoarse", "oracle")
+# Deep RL agents (stable-baselines3): accepted by name, never in the default set or in "all",
+# because they need the optional "rl" extra (torch, stable-baselines3, gymnasium).
+REACH_RL_AGENTS = ("dqn", "ppo")
 
 
 def _agent_list(text: str) -> List[str]:
@@ -59,10 +62,11 @@ def _agent_list(text: str) -> List[str]:
         raise argparse.ArgumentTypeError("expected an agent name")
     if names == ["all"]:
         return list(REACH_AGENTS)
-    bad = [n for n in names if n not in REACH_AGENTS]
+    bad = [n for n in names if n not in REACH_AGENTS + REACH_RL_AGENTS]
     if bad:
         raise argparse.ArgumentTypeError(
-            f"unknown agent {bad[0]!r}; choose from {', '.join(REACH_AGENTS)}, all, or a comma-separated list")
+            f"unknown agent {bad[0]!r}; choose from {', '.join(REACH_AGENTS + REACH_RL_AGENTS)}, "
+            f"all, or a comma-separated list")
     return list(dict.fromkeys(names))
 
 
@@ -82,11 +86,14 @@ def add_reach_parser(subparsers) -> None:
                "qlearning = tabular Q-learning on the same bit state and commands; qcoarse = "
                "the same Q-learning on a hand-picked coarse state (target position, 10-degree "
                "joint angles); oracle = shortest command sequence from the world's internals "
-               "(the ceiling). "
+               "(the ceiling); dqn, ppo = deep RL (stable-baselines3 DQN / PPO, MlpPolicy on the "
+               "same 246 bits and 17 commands; not in the default set, they need "
+               "pip install \"becca-cpp[rl]\"). "
                "Example: becca reach --scale 0.1 --seeds 2 (a quick look, under a minute).")
     p.add_argument("--agent", type=_agent_list, default=list(REACH_AGENTS), metavar="NAME[,NAME]",
-                   help="which agents to run: sl, slc, random, qlearning, qcoarse, oracle, a comma-separated list, "
-                        "or all (default: all, so S-Learning and its baselines share one Fig. 4). "
+                   help="which agents to run: sl, slc, random, qlearning, qcoarse, oracle, dqn, ppo, a "
+                        "comma-separated list, or all (default: all = the first six, so S-Learning and "
+                        "its baselines share one Fig. 4; dqn and ppo need the rl extra). "
                         "Every agent costs about the same (the arm simulation dominates): all six "
                         "agents x 10 seeds is 1,200,000 movements, 12-18 minutes on 2 cores; "
                         "--agent sl alone is about a sixth of that")
@@ -118,6 +125,11 @@ def _run_reach(args, argv) -> int:
         args.parser.error(str(error))
     if os.path.exists(args.out) and not os.path.isdir(args.out):
         args.parser.error(f"--out {args.out!r} exists and is not a folder")
+    if any(a in REACH_RL_AGENTS for a in args.agent):
+        from .experiments.deep_rl import missing_requirements
+        missing = missing_requirements()
+        if missing:
+            args.parser.error(missing)
     seeds = list(range(args.first_seed, args.first_seed + args.seeds))
     workers = args.workers or os.cpu_count() or 1
     if not args.quiet:
@@ -136,6 +148,7 @@ SUBCOMMANDS = (add_reach_parser,)
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The ``becca`` argument parser, one subcommand per entry of ``SUBCOMMANDS``."""
     from . import __version__
 
     parser = argparse.ArgumentParser(

@@ -31,6 +31,12 @@ AGENT_STYLE = {
     "qcoarse": {"color": "tab:red", "band": "tab:red", "label": "Q-learning, coarse state", "linestyle": "-.", "marker": "^"},
     "random": {"color": "tab:gray", "band": "tab:gray", "label": "random exploration", "linestyle": ":", "marker": "."},
     "oracle": {"color": "tab:blue", "band": "tab:blue", "label": "oracle (ceiling)", "linestyle": "--", "marker": None},
+    # Deep RL (stable-baselines3, `becca reach --agent dqn,ppo`): dashed, so they read as
+    # "what one would pick instead" next to S-Learning's solid line.
+    "dqn": {"color": "tab:purple", "band": "tab:purple", "label": "DQN (stable-baselines3)", "linestyle": "--",
+            "marker": "v"},
+    "ppo": {"color": "tab:brown", "band": "tab:brown", "label": "PPO (stable-baselines3)", "linestyle": "--",
+            "marker": "P"},
 }
 EPOCH_SHADE = {"A": "#eef3fb", "B": "#fbf1e6"}
 
@@ -74,7 +80,8 @@ def plot_goals_per_block(goals: Dict[str, np.ndarray], epochs: Sequence[dict], b
         ax.text(start + 0.5 + n / 2, 1.01, f"{e['name']} (subtask {e['task']})", transform=ax.get_xaxis_transform(),
                 ha="center", va="bottom", fontsize=9)
         start += n
-    order = [a for a in ("oracle", "slc", "sl", "qcoarse", "qlearning", "random") if a in goals]
+    order = [a for a in ("oracle", "slc", "sl", "dqn", "ppo", "qcoarse", "qlearning", "random") if a in goals]
+    order += [a for a in goals if a not in order]  # any other agent, in the default style
     for agent in order:
         g = np.asarray(goals[agent], dtype=float)
         x = np.arange(1, g.shape[1] + 1)
@@ -190,7 +197,8 @@ def plot_hand_paths(paths: Dict[str, list], path, world=None, title: Optional[st
     world = bc.ArmWorld(seed=0) if world is None else world
     kin = arm_kinematics(world)
     stages = [s for s in ("early", "mid", "late") if s in paths]
-    fig, axes = plt.subplots(1, len(stages), figsize=(4.6 * len(stages), 4.8), squeeze=False)
+    fig, axes = plt.subplots(1, len(stages), figsize=(4.6 * len(stages), 4.8), squeeze=False,
+                             constrained_layout=True)
     colors = ["tab:red", "tab:green", "tab:purple"]
     for ax, stage in zip(axes[0], stages):
         items = paths[stage]
@@ -228,7 +236,9 @@ def reach_figures(summary: dict, paths: Dict[str, Dict[str, dict]], protocol, ou
                          title=f"Goals reached per {block}-iteration block, mean \u00b11 SD over "
                                f"{len(seeds)} seed{'s' if len(seeds) != 1 else ''}")
     files["fig4"] = "fig4_goals_per_block.png"
-    agent = "sl" if "sl" in paths else next(iter(paths))
+    # The paths of the S-Learning agent that learns on the arm (see docs/results.md), else the
+    # paper-literal one, else whatever was run.
+    agent = next((a for a in ("slc", "sl") if a in paths), next(iter(paths)))
     first_seed = str(min(int(s) for s in paths[agent]))
     blocks = summary["results"][agent].get("hand_paths", {})
     stage_blocks = ", ".join(f"{k} = block {v['block']}" for k, v in blocks.items())

@@ -10,7 +10,9 @@ Agents: ``sl`` (the S-Learning Agent exactly as in the paper), ``slc`` (S-Learni
 projection, an interpretation beyond the paper: see SLC_CONTEXT and docs/agent.md), and the
 baselines of :mod:`becca_cpp.baselines`:
 ``random`` (exploration only), ``qlearning`` (tabular Q-learning) and ``oracle`` (shortest
-command sequence from the world's internals: the ceiling).
+command sequence from the world's internals: the ceiling). ``dqn`` and ``ppo`` are deep RL
+agents of stable-baselines3 on the same bits and commands (:mod:`.deep_rl`; the ``rl`` extra),
+run on the same protocol and world seeds but not part of the default set.
 
 The claim checks (:func:`claim_checks`) turn the paper's four statements about Fig. 4 into
 numbers computed from the per-block counts; the JSON summary holds them so docs/results.md
@@ -44,14 +46,17 @@ __all__ = ["AGENTS", "AGENT_LABELS", "Epoch", "Protocol", "Job", "run_job", "run
 PAPER_EPOCHS = (("A1", "A", 10_000), ("B", "B", 5_000), ("A2", "A", 5_000))
 PAPER_BLOCK = 1000
 
-# "slc" comes last so the agent seeds of the others (agent_seed uses the index) are unchanged.
-AGENTS = ("sl", "random", "qlearning", "qcoarse", "oracle", "slc")
+# New agents go last so the agent seeds of the others (agent_seed uses the index) are unchanged.
+AGENTS = ("sl", "random", "qlearning", "qcoarse", "oracle", "slc", "dqn", "ppo")
+# Agents run by stable-baselines3 through becca_cpp.gym.ArmReachEnv (experiments/deep_rl.py).
+RL_AGENTS = ("dqn", "ppo")
 # Agents that are S-Learning Agents (their engine is saved, their memory is a library).
 SL_AGENTS = ("sl", "slc")
 AGENT_LABELS = {"sl": "S-Learning", "slc": "S-Learning with context projection", "random": "random exploration", "qlearning": "Q-learning",
-                "qcoarse": "Q-learning, coarse state", "oracle": "oracle (ceiling)"}
+                "qcoarse": "Q-learning, coarse state", "oracle": "oracle (ceiling)",
+                "dqn": "DQN (stable-baselines3)", "ppo": "PPO (stable-baselines3)"}
 # Longest jobs first, so the last jobs to start are short ones (better use of the workers).
-_JOB_ORDER = ("slc", "sl", "oracle", "qlearning", "qcoarse", "random")
+_JOB_ORDER = ("dqn", "ppo", "slc", "sl", "oracle", "qlearning", "qcoarse", "random")
 
 # The coarse state of the "qcoarse" baseline: the groups of Table I a person would pick as
 # enough to reach (where the target is, where the arm is, at 10 deg resolution). On the full
@@ -123,10 +128,12 @@ class Protocol:
 
     @property
     def iterations(self) -> int:
+        """Total iterations over all epochs."""
         return sum(e.iterations for e in self.epochs)
 
     @property
     def n_blocks(self) -> int:
+        """Number of blocks over all epochs."""
         return self.iterations // self.block
 
     def block_epochs(self) -> List[str]:
@@ -144,6 +151,7 @@ class Protocol:
         raise KeyError(name)
 
     def to_dict(self) -> dict:
+        """The protocol as a JSON-ready dict (block, iterations, n_blocks, epochs)."""
         return {"block": self.block, "iterations": self.iterations, "n_blocks": self.n_blocks,
                 "epochs": [asdict(e) for e in self.epochs]}
 
@@ -257,6 +265,10 @@ def run_job(job: Job) -> dict:
     """
     import becca_cpp as bc
     from becca_cpp.loop import run
+
+    if job.agent in RL_AGENTS:  # SB3 runs its own loop; same protocol, world and record
+        from .deep_rl import run_rl_job
+        return run_rl_job(job, agent_seed(job.seed, job.agent), hand_paths, _report)
 
     started = time.perf_counter()
     protocol = job.protocol
@@ -475,12 +487,19 @@ def _goals_csv(records: Sequence[dict], protocol: Protocol) -> str:
     return out.getvalue()
 
 
-def _versions() -> dict:
+def _versions(agents: Sequence[str] = ()) -> dict:
     import matplotlib
     import becca_cpp
-    return {"becca_cpp": getattr(becca_cpp, "__version__", "unknown"), "numpy": np.__version__,
-            "matplotlib": matplotlib.__version__, "python": platform.python_version(),
-            "platform": platform.platform()}
+    versions = {"becca_cpp": getattr(becca_cpp, "__version__", "unknown"), "numpy": np.__version__,
+                "matplotlib": matplotlib.__version__, "python": platform.python_version(),
+                "platform": platform.platform()}
+    if any(a in RL_AGENTS for a in agents):
+        import gymnasium
+        import stable_baselines3
+        import torch
+        versions.update({"stable_baselines3": stable_baselines3.__version__,
+                         "gymnasium": gymnasium.__version__, "torch": torch.__version__})
+    return versions
 
 
 def _agent_summary(records: List[dict], protocol: Protocol, baseline: Optional[np.ndarray]) -> dict:
@@ -545,6 +564,11 @@ def run_experiment(agents: Sequence[str], seeds: Sequence[int], out, protocol: P
             raise ValueError(f"unknown agent {a!r}; choose from {', '.join(AGENTS)}")
     if workers < 1:
         raise ValueError(f"workers must be >= 1, got {workers}")
+    if any(a in RL_AGENTS for a in agents):
+        from .deep_rl import missing_requirements
+        missing = missing_requirements()
+        if missing:
+            raise ImportError(missing)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     engine_dir = str(out / "engines")
@@ -570,7 +594,7 @@ def run_experiment(agents: Sequence[str], seeds: Sequence[int], out, protocol: P
                      "from (k, agent) with numpy SeedSequence (see agent_seed in each result)",
         "agents": agents,
         "workers": workers,
-        "versions": _versions(),
+        "versions": _versions(agents),
         "wall_seconds": round(wall, 2),
         "results": {a: _agent_summary(rs, protocol, baseline if a != "random" else None)
                     for a, rs in by_agent.items()},

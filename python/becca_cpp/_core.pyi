@@ -1,0 +1,759 @@
+"""Type stubs of becca_cpp._core, the compiled module: the S-Learning Engine and the arm World.
+
+Written from the pybind11 bindings (cpp/bindings/); tests/python/test_typing.py checks that
+every public name of the compiled module is declared here.
+"""
+from __future__ import annotations
+
+import collections.abc
+import os
+import typing
+
+import numpy
+import numpy.typing
+
+# A state: a 1-D array (or sequence) of 0/1 of n_bits; bool, integer or float arrays of 0/1.
+_StateLike: typing.TypeAlias = numpy.typing.ArrayLike
+# Several states: a 2-D array (n, n_bits) or a sequence of states.
+_StatesLike: typing.TypeAlias = numpy.typing.ArrayLike
+# A goal: a Goal, one mask, or several masks.
+_GoalLike: typing.TypeAlias = typing.Union["Goal", numpy.typing.ArrayLike]
+_PathLike: typing.TypeAlias = typing.Union[str, "os.PathLike[str]"]
+# (x, y) or two angles.
+_Vec2Like: typing.TypeAlias = typing.Union[numpy.typing.ArrayLike, typing.Sequence[float]]
+# A list of (x, y) targets, m.
+_TargetsLike: typing.TypeAlias = typing.Union[numpy.typing.ArrayLike, typing.Sequence[typing.Sequence[float]]]
+__all__: list[str] = ['ArmParams', 'ArmWorld', 'Engine', 'Goal', 'JointRange', 'Plan', 'SUBTASK_A', 'SUBTASK_B', 'SequenceInfo', 'SequenceLibrary', 'SimulationError', 'arm_forward_kinematics']
+class SequenceInfo:
+    """
+    Weight and counters of one stored sequence (a snapshot).
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def failures(self) -> int:
+        """
+        Times it was weakened.
+        """
+    @property
+    def id(self) -> int:
+        """
+        The sequence's id.
+        """
+    @property
+    def length(self) -> int:
+        """
+        Number of states.
+        """
+    @property
+    def successes(self) -> int:
+        """
+        Times it was reinforced.
+        """
+    @property
+    def uses(self) -> int:
+        """
+        Times an engine followed it as a plan.
+        """
+    @property
+    def weight(self) -> float:
+        """
+        Current weight.
+        """
+class Plan:
+    """
+    A matching sequence offered as a plan (a snapshot taken by plans()).
+    
+    steps_to_goal is the index (>= 1) of the first element satisfying the goal; for a
+    sequence that does not reach it (reaches_goal False, include_failures=True) it is
+    length - 1, the horizon over which the sequence predicts no goal.
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def failures(self) -> int:
+        """
+        Times it was weakened.
+        """
+    @property
+    def id(self) -> int:
+        """
+        Id of the sequence.
+        """
+    @property
+    def length(self) -> int:
+        """
+        Number of states of the sequence.
+        """
+    @property
+    def next_state(self) -> numpy.typing.NDArray[numpy.bool_]:
+        """
+        Element 1, the state the sequence predicts next (bool array).
+        """
+    @property
+    def reaches_goal(self) -> bool:
+        """
+        Whether an element after the first satisfies the goal.
+        """
+    @property
+    def steps_to_goal(self) -> int:
+        """
+        States until the goal (see the class doc).
+        """
+    @property
+    def successes(self) -> int:
+        """
+        Times it was reinforced.
+        """
+    @property
+    def uses(self) -> int:
+        """
+        Times it was followed.
+        """
+    @property
+    def weight(self) -> float:
+        """
+        Weight of the sequence.
+        """
+class Goal:
+    """
+    A goal: one or more masks over the state bits; a state satisfies it when any mask is a
+    subset of the state (every bit of that mask is set).
+    """
+    def __init__(self, masks: _StatesLike) -> None:
+        """
+        Goal(masks): a list of 1-D 0/1 arrays of one length n_bits (1..1024), a 2-D array
+        (n_masks, n_bits), or a single 1-D mask. Each mask needs at least one bit set.
+        """
+    def __len__(self) -> int:
+        """
+        Number of masks.
+        """
+    def __repr__(self) -> str:
+        ...
+    def satisfied(self, state: _StateLike) -> bool:
+        """
+        Whether any mask is a subset of `state`.
+        """
+    @property
+    def masks(self) -> numpy.typing.NDArray[numpy.bool_]:
+        """
+        The masks as a (n_masks, n_bits) bool array (a copy).
+        """
+    @property
+    def n_bits(self) -> int:
+        """
+        Bits per mask.
+        """
+class SequenceLibrary:
+    """
+    The sequence library of the S-Learning Engine: stored state sequences with weights.
+    
+    Sequences have 2..max_length states and get ids 0, 1, ... that are never reused.
+    The rules are in docs/algorithm.md.
+    """
+    @staticmethod
+    def load(path: _PathLike) -> SequenceLibrary:
+        """
+        Reads a library saved with save(); the state width comes from the file. Raises
+        ValueError for a damaged or foreign file, OSError if it cannot be read.
+        """
+    def __contains__(self, id: object) -> bool:
+        """
+        Whether a sequence with this id is stored.
+        """
+    def __init__(self, n_bits: int, max_length: int = 5, initial_weight: float = 1.0, reinforce_amount: float = 1.0, weaken_factor: float = 0.5, drop_threshold: float = 0.2, capacity: int = 0) -> None:
+        """
+        An empty library. Raises ValueError naming a bad parameter.
+        
+            n_bits: bits per state, 1..1024.
+            max_length: longest stored sequence in states, 2..16 (paper: N = 5).
+            initial_weight: weight of a new sequence (> 0).
+            reinforce_amount: added to the weight on a success or when an identical sequence is added
+                again (>= 0).
+            weaken_factor: multiplies the weight on a failed prediction, in (0, 1).
+            drop_threshold: a weakened sequence whose weight falls below this is removed
+                (>= 0, < initial_weight).
+            capacity: most sequences kept, 0 = unlimited; when full, adding a new sequence first evicts
+                the lowest-weight one (ties: lowest id).
+        """
+    def __len__(self) -> int:
+        """
+        Number of stored sequences.
+        """
+    def __repr__(self) -> str:
+        ...
+    def add(self, states: _StatesLike) -> int:
+        """
+        Stores a sequence (a list of 1-D 0/1 arrays or a 2-D array, oldest state first) and
+        returns its id. An identical stored sequence is reinforced instead and its id returned.
+        Raises ValueError for a bad state or a length outside 2..max_length.
+        """
+    def clear(self) -> None:
+        """
+        Removes every sequence (ids are still never reused).
+        """
+    def ids(self) -> numpy.typing.NDArray[numpy.int64]:
+        """
+        All ids, ascending (int64 array).
+        """
+    def info(self, id: int) -> SequenceInfo:
+        """
+        SequenceInfo (id, length, weight, uses, successes, failures). KeyError if unknown.
+        """
+    def matching(self, state: _StateLike) -> numpy.typing.NDArray[numpy.int64]:
+        """
+        Ids (int64 array, ascending) of the sequences whose first element is a subset of `state`.
+        """
+    def plan_table(self, state: _StateLike, goal: _GoalLike, include_failures: bool = True) -> dict[str, numpy.typing.NDArray[typing.Any]]:
+        """
+        The plans as a dict of numpy arrays (keys id, steps_to_goal, reaches_goal, weight, length,
+        uses, successes, failures), one entry per plan in ascending id order. Note the default
+        include_failures=True, unlike plans().
+        """
+    def plans(self, state: _StateLike, goal: _GoalLike, include_failures: bool = False) -> list[Plan]:
+        """
+        Plans from `state` toward `goal` (a Goal or its masks): the matching sequences with an
+        element after the first that satisfies the goal, as a list of Plan in ascending id order.
+        include_failures=True adds the matching sequences that do not reach the goal.
+        """
+    def reinforce(self, id: int) -> None:
+        """
+        weight += reinforce_amount, successes += 1. KeyError if unknown.
+        """
+    def remove(self, id: int) -> None:
+        """
+        Removes a sequence. KeyError if unknown.
+        """
+    def save(self, path: _PathLike) -> None:
+        """
+        Writes the library to `path` atomically (docs/file-formats.md). OSError on failure.
+        """
+    def sequence(self, id: int) -> numpy.typing.NDArray[numpy.bool_]:
+        """
+        The states of a sequence as a (length, n_bits) bool array (a copy). KeyError if unknown.
+        """
+    def weaken(self, id: int) -> bool:
+        """
+        weight *= weaken_factor, failures += 1; removes the sequence if its weight falls below
+        drop_threshold. Returns whether it is still stored. KeyError if unknown.
+        """
+    def weight(self, id: int) -> float:
+        """
+        The weight of a sequence. KeyError if unknown.
+        """
+    @property
+    def max_length(self) -> int:
+        """
+        Longest sequence accepted, in states.
+        """
+    @property
+    def n_bits(self) -> int:
+        """
+        Bits per state.
+        """
+    @property
+    def params(self) -> dict[str, typing.Any]:
+        """
+        The learning parameters as a dict (keyword arguments of the constructor).
+        """
+class Engine:
+    """
+    The S-Learning Engine: watches one state per observe(), stores the sequences that reach
+    the goal and learns from the plans the Planner follows (docs/algorithm.md).
+    """
+    @staticmethod
+    def load(path: _PathLike) -> Engine:
+        """
+        Reads an engine saved with save(); the state width comes from the file. Raises
+        ValueError for a damaged or foreign file, OSError if it cannot be read.
+        """
+    def __init__(self, n_bits: int, max_length: int = 5, initial_weight: float = 1.0, reinforce_amount: float = 1.0, weaken_factor: float = 0.5, drop_threshold: float = 0.2, capacity: int = 0) -> None:
+        """
+        An engine with an empty library. Raises ValueError naming a bad parameter.
+        
+            n_bits: bits per state, 1..1024.
+            max_length: longest stored sequence in states, 2..16 (paper: N = 5).
+            initial_weight: weight of a new sequence (> 0).
+            reinforce_amount: added to the weight on a success or when an identical sequence is added
+                again (>= 0).
+            weaken_factor: multiplies the weight on a failed prediction, in (0, 1).
+            drop_threshold: a weakened sequence whose weight falls below this is removed
+                (>= 0, < initial_weight).
+            capacity: most sequences kept, 0 = unlimited; when full, adding a new sequence first evicts
+                the lowest-weight one (ties: lowest id).
+        """
+    def __repr__(self) -> str:
+        ...
+    def cancel(self) -> None:
+        """
+        Stops following the current plan, if any, without judging it.
+        """
+    @typing.overload
+    def follow(self, plan: Plan) -> None:
+        """
+        Starts following `plan` (a Plan from plans()), expecting the goal within
+        plan.steps_to_goal more states. Replaces any plan being followed, which is then neither
+        reinforced nor weakened. KeyError if the sequence is gone; ValueError if its first
+        element is not a subset of the current state; RuntimeError if nothing was observed.
+        """
+    @typing.overload
+    def follow(self, plan_id: int, steps_to_goal: int) -> None:
+        """
+        Starts following sequence `plan_id`, expecting the goal within `steps_to_goal`
+        (1..length-1) more states. Errors as for follow(plan); ValueError for bad steps_to_goal.
+        """
+    def history(self) -> numpy.typing.NDArray[numpy.bool_]:
+        """
+        The last max_length observed states, oldest first, as an (h, n_bits) bool array.
+        """
+    def observe(self, state: _StateLike, goal: _GoalLike | None) -> str:
+        """
+        Takes in the newest state and the current goal (a Goal, its masks, or None for no goal)
+        and applies the learning rules. Returns the event: 'none', 'stored', 'following',
+        'success' or 'failure'. A bad argument raises ValueError and changes nothing.
+        """
+    def plan_table(self, goal: _GoalLike, include_failures: bool = True) -> dict[str, numpy.typing.NDArray[typing.Any]]:
+        """
+        The plans from the last observed state as a dict of arrays (see SequenceLibrary.plan_table).
+        """
+    def plans(self, goal: _GoalLike, include_failures: bool = False) -> list[Plan]:
+        """
+        The library's plans from the last observed state (see SequenceLibrary.plans).
+        RuntimeError if nothing has been observed since construction or reset_history().
+        """
+    def reset_history(self) -> None:
+        """
+        Forgets the history and the plan being followed (e.g. between episodes); keeps the library.
+        """
+    def save(self, path: _PathLike) -> None:
+        """
+        Writes the engine (library, history, plan being followed) to `path` atomically.
+        """
+    @property
+    def following(self) -> int | None:
+        """
+        Id of the plan being followed, or None.
+        """
+    @property
+    def library(self) -> SequenceLibrary:
+        """
+        The engine's SequenceLibrary: a live view (changes through it change the engine)
+        that keeps the engine's data alive.
+        """
+    @property
+    def max_length(self) -> int:
+        """
+        Longest sequence stored, and the number of states of history kept.
+        """
+    @property
+    def n_bits(self) -> int:
+        """
+        Bits per state.
+        """
+    @property
+    def params(self) -> dict[str, typing.Any]:
+        """
+        The learning parameters as a dict.
+        """
+    @property
+    def steps_followed(self) -> int:
+        """
+        States observed since follow() (0 when no plan is followed).
+        """
+class SimulationError(RuntimeError):
+    """The arm simulation became unstable (a joint faster than ArmParams.max_joint_speed)."""
+class JointRange:
+    """
+    A joint range [lower, upper] in rad.
+    """
+    __hash__: typing.ClassVar[None]  # type: ignore[assignment]  # unhashable: it defines __eq__
+    def __eq__(self, other: object) -> bool:
+        ...
+    def __getitem__(self, index: int) -> float:
+        ...
+    def __init__(self, lower: float, upper: float) -> None:
+        """The range [lower, upper], rad."""
+    def __iter__(self) -> collections.abc.Iterator[float]:
+        ...
+    def __len__(self) -> int:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def lower(self) -> float:
+        """Lower limit, rad."""
+    @lower.setter
+    def lower(self, value: float) -> None:
+        ...
+    @property
+    def upper(self) -> float:
+        """Upper limit, rad."""
+    @upper.setter
+    def upper(self, value: float) -> None:
+        ...
+class ArmParams:
+    """
+    Parameters of the arm world; every field with its unit, default and source is in docs/world.md.
+    ArmParams(**fields) starts from the defaults. Values are checked when a world is built (or by
+    validate()): a bad one raises ValueError naming it.
+    """
+    @staticmethod
+    def field_names() -> list[str]:
+        """The names of all fields, in docs/world.md order."""
+    def __init__(self, **fields: typing.Any) -> None:
+        """The default parameters, with the given fields changed (ValueError for an unknown name)."""
+    def __repr__(self) -> str:
+        ...
+    def copy(self) -> ArmParams:
+        """An independent copy."""
+    def replace(self, **fields: typing.Any) -> ArmParams:
+        """
+        A copy with the given fields changed.
+        """
+    def to_dict(self) -> dict[str, typing.Any]:
+        """
+        The fields as a dict (numbers, numpy arrays, JointRange).
+        """
+    def validate(self) -> None:
+        """
+        Raise ValueError unless the parameters can be simulated.
+        """
+    @property
+    def constraint_cfm(self) -> float:
+        """
+        ODE world CFM
+        """
+    @constraint_cfm.setter
+    def constraint_cfm(self, value: float) -> None:
+        ...
+    @property
+    def constraint_erp(self) -> float:
+        """
+        ODE world ERP
+        """
+    @constraint_erp.setter
+    def constraint_erp(self, value: float) -> None:
+        ...
+    @property
+    def damping(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        joint viscosity B, N m s/rad (S&MI 1994)
+        """
+    @damping.setter
+    def damping(self, value: numpy.typing.ArrayLike) -> None:
+        ...
+    @property
+    def elbow_range(self) -> JointRange:
+        """
+        elbow joint range (lower, upper), rad
+        """
+    @elbow_range.setter
+    def elbow_range(self, value: JointRange | _Vec2Like) -> None:
+        ...
+    @property
+    def forearm_com(self) -> float:
+        """
+        m from the elbow (S&MI 1994)
+        """
+    @forearm_com.setter
+    def forearm_com(self, value: float) -> None:
+        ...
+    @property
+    def forearm_inertia(self) -> float:
+        """
+        kg m^2 about the COM (S&MI 1994)
+        """
+    @forearm_inertia.setter
+    def forearm_inertia(self, value: float) -> None:
+        ...
+    @property
+    def forearm_length(self) -> float:
+        """
+        m, forearm + hand to the hand centre (S&MI 1994)
+        """
+    @forearm_length.setter
+    def forearm_length(self, value: float) -> None:
+        ...
+    @property
+    def forearm_mass(self) -> float:
+        """
+        kg (S&MI 1994)
+        """
+    @forearm_mass.setter
+    def forearm_mass(self, value: float) -> None:
+        ...
+    @property
+    def joint_limits_enabled(self) -> bool:
+        """
+        hinge stops on (tests may turn them off)
+        """
+    @joint_limits_enabled.setter
+    def joint_limits_enabled(self, value: bool) -> None:
+        ...
+    @property
+    def max_joint_speed(self) -> float:
+        """
+        rad/s; faster means the simulation blew up
+        """
+    @max_joint_speed.setter
+    def max_joint_speed(self, value: float) -> None:
+        ...
+    @property
+    def movement_time(self) -> float:
+        """
+        simulated duration of one movement (one BECCA iteration), s
+        """
+    @movement_time.setter
+    def movement_time(self, value: float) -> None:
+        ...
+    @property
+    def posture_noise(self) -> float:
+        """
+        half-width of the uniform initial-posture draw, rad
+        """
+    @posture_noise.setter
+    def posture_noise(self, value: float) -> None:
+        ...
+    @property
+    def quick_step_iterations(self) -> int:
+        """
+        dWorldQuickStep iterations
+        """
+    @quick_step_iterations.setter
+    def quick_step_iterations(self, value: int) -> None:
+        ...
+    @property
+    def radial_error_edges(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        11 bin edges, m; [1] must equal reach_tolerance
+        """
+    @radial_error_edges.setter
+    def radial_error_edges(self, value: numpy.typing.ArrayLike) -> None:
+        ...
+    @property
+    def reach_tolerance(self) -> float:
+        """
+        m, target reached when the hand is closer than this
+        """
+    @reach_tolerance.setter
+    def reach_tolerance(self, value: float) -> None:
+        ...
+    @property
+    def rest_posture(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (shoulder, elbow) rad; reset() draws the posture around it
+        """
+    @rest_posture.setter
+    def rest_posture(self, value: _Vec2Like) -> None:
+        ...
+    @property
+    def shoulder_position(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        shoulder joint centre (x, y), m, body frame
+        """
+    @shoulder_position.setter
+    def shoulder_position(self, value: _Vec2Like) -> None:
+        ...
+    @property
+    def shoulder_range(self) -> JointRange:
+        """
+        shoulder joint range (lower, upper), rad
+        """
+    @shoulder_range.setter
+    def shoulder_range(self, value: JointRange | _Vec2Like) -> None:
+        ...
+    @property
+    def step_sizes(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        equilibrium step of each command bit, rad
+        """
+    @step_sizes.setter
+    def step_sizes(self, value: numpy.typing.ArrayLike) -> None:
+        ...
+    @property
+    def stiffness(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        joint stiffness K, N m/rad (S&MI 1994)
+        """
+    @stiffness.setter
+    def stiffness(self, value: numpy.typing.ArrayLike) -> None:
+        ...
+    @property
+    def target_x_edges(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        11 bin edges, m
+        """
+    @target_x_edges.setter
+    def target_x_edges(self, value: numpy.typing.ArrayLike) -> None:
+        ...
+    @property
+    def target_y_edges(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        11 bin edges, m
+        """
+    @target_y_edges.setter
+    def target_y_edges(self, value: numpy.typing.ArrayLike) -> None:
+        ...
+    @property
+    def time_step(self) -> float:
+        """
+        ODE step, s
+        """
+    @time_step.setter
+    def time_step(self, value: float) -> None:
+        ...
+    @property
+    def transition_time(self) -> float:
+        """
+        minimum-jerk equilibrium transition at the start of a movement, s
+        """
+    @transition_time.setter
+    def transition_time(self, value: float) -> None:
+        ...
+    @property
+    def upper_arm_com(self) -> float:
+        """
+        m from the shoulder (S&MI 1994)
+        """
+    @upper_arm_com.setter
+    def upper_arm_com(self, value: float) -> None:
+        ...
+    @property
+    def upper_arm_inertia(self) -> float:
+        """
+        kg m^2 about the COM (S&MI 1994)
+        """
+    @upper_arm_inertia.setter
+    def upper_arm_inertia(self, value: float) -> None:
+        ...
+    @property
+    def upper_arm_length(self) -> float:
+        """
+        m (Shadmehr & Mussa-Ivaldi 1994)
+        """
+    @upper_arm_length.setter
+    def upper_arm_length(self, value: float) -> None:
+        ...
+    @property
+    def upper_arm_mass(self) -> float:
+        """
+        kg (S&MI 1994)
+        """
+    @upper_arm_mass.setter
+    def upper_arm_mass(self, value: float) -> None:
+        ...
+    @property
+    def use_quick_step(self) -> bool:
+        """
+        dWorldQuickStep instead of dWorldStep
+        """
+    @use_quick_step.setter
+    def use_quick_step(self, value: bool) -> None:
+        ...
+    @property
+    def velocity_edges(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        7 bin edges, rad/s
+        """
+    @velocity_edges.setter
+    def velocity_edges(self, value: numpy.typing.ArrayLike) -> None:
+        ...
+class ArmWorld:
+    """
+    The World of the paper's reaching simulation: a two-link human arm on ODE, sensed as the
+    246-bit state of Table I. ArmWorld(seed=0, params=None, **fields): fields override params (an
+    ArmParams, default ArmParams()). One step() is one movement. See docs/world.md.
+    """
+    def __init__(self, seed: int = 0, params: ArmParams | None = None, **fields: typing.Any) -> None:
+        """A world seeded with `seed` (initial posture draws), parameters `params` with `fields` changed."""
+    def __repr__(self) -> str:
+        ...
+    def goal_mask(self) -> numpy.typing.NDArray[numpy.bool_]:
+        """
+        True on the one bit meaning 'hand within reach_tolerance of the target' (radial-error bin 0).
+        """
+    def group(self, name: str) -> slice:
+        """
+        The slice of the state holding group `name`.
+        """
+    def kinetic_energy(self) -> float:
+        """
+        Kinetic energy of the two ODE bodies, J.
+        """
+    def layout(self) -> list[dict[str, typing.Any]]:
+        """
+        The groups of the state in Table I order: dicts with name, start, stop, edges, unit, kind.
+        """
+    def reset(self, seed: int | None = None) -> numpy.typing.NDArray[numpy.bool_]:
+        """
+        New initial posture (from seed, else the last seed), task at its first target; returns the state.
+        """
+    def sense(self, command: _StateLike | None = None) -> numpy.typing.NDArray[numpy.bool_]:
+        """
+        The state sensed now (no movement), with the 16 given command bits.
+        """
+    def set_joint_state(self, angles: _Vec2Like, velocities: _Vec2Like = (0.0, 0.0), equilibrium: _Vec2Like | None = None) -> None:
+        """
+        Put the arm at joint angles (rad) with velocities (rad/s); equilibrium defaults to the angles.
+        """
+    def set_task(self, targets: _TargetsLike) -> None:
+        """
+        Replace the task (list of (x, y) in m) and start at its first target.
+        """
+    def simulate_steps(self, n: int) -> None:
+        """
+        Advance n ODE steps with the equilibrium held.
+        """
+    def step(self, command: _StateLike | None = None) -> numpy.typing.NDArray[numpy.bool_]:
+        """
+        One movement. command: bool array of 246 (only command bits set) or of the 16 command bits; None = no command. Returns the state sensed at the end.
+        """
+    @property
+    def command_mask(self) -> numpy.typing.NDArray[numpy.bool_]:
+        """
+        True on the 16 command bits.
+        """
+    @property
+    def info(self) -> dict[str, typing.Any]:
+        """
+        The last step: hand, elbow, joint_angles, joint_velocities, equilibrium, target, target_index, reached, distance, iteration.
+        """
+    @property
+    def joint_angles(self) -> numpy.typing.NDArray[numpy.float64]:
+        """(shoulder, elbow) now, rad."""
+    @property
+    def joint_velocities(self) -> numpy.typing.NDArray[numpy.float64]:
+        """(shoulder, elbow) now, rad/s."""
+    @property
+    def n_bits(self) -> int:
+        """Bits per state: 246."""
+    @property
+    def params(self) -> ArmParams:
+        """
+        A copy of the parameters.
+        """
+    @property
+    def state(self) -> numpy.typing.NDArray[numpy.bool_]:
+        """The last state returned by reset() or step() (bool array of 246)."""
+    @property
+    def step_sizes(self) -> numpy.typing.NDArray[numpy.float64]:
+        """The equilibrium step of each command bit's size (4,), rad."""
+    @property
+    def target_index(self) -> int:
+        """
+        Index of the target the next step is judged against.
+        """
+    @property
+    def task(self) -> tuple[tuple[float, float], ...]:
+        """The current task's targets, (x, y) in m."""
+def arm_forward_kinematics(params: ArmParams, joint_angles: _Vec2Like) -> dict[str, numpy.typing.NDArray[numpy.float64]]:
+    """
+    Shoulder, elbow, hand and the two centres of mass (m, body frame) for joint angles (rad).
+    """
+SUBTASK_A: tuple[tuple[float, float], ...]
+"""Subtask A of the paper: targets (0, 0.15) and (0, 0.45), m."""
+SUBTASK_B: tuple[tuple[float, float], ...]
+"""Subtask B of the paper: targets (0.10, 0.15) and (0.10, 0.45), m."""
+__version__: str
+"""The package version."""
