@@ -265,13 +265,16 @@ ArmState step_command(ArmWorld& w, const py::handle& command) {
 void bind_world(py::module_& m) {
   // SimulationError derives from RuntimeError; InvalidParameter is a std::invalid_argument,
   // which pybind11 already raises as ValueError.
-  py::register_exception<SimulationError>(m, "SimulationError", PyExc_RuntimeError);
+  auto simulation_error = py::register_exception<SimulationError>(m, "SimulationError", PyExc_RuntimeError);
+  simulation_error.attr("__doc__") =
+      "The arm simulation blew up (a NaN, or a joint faster than ArmParams.max_joint_speed); "
+      "the world must be reset before it is stepped again.";
 
   py::class_<JointRange>(m, "JointRange", "A joint range [lower, upper] in rad.")
       .def(py::init([](double lower, double upper) { return JointRange{lower, upper}; }), py::arg("lower"),
            py::arg("upper"))
-      .def_readwrite("lower", &JointRange::lower)
-      .def_readwrite("upper", &JointRange::upper)
+      .def_readwrite("lower", &JointRange::lower, "Lower joint limit, rad.")
+      .def_readwrite("upper", &JointRange::upper, "Upper joint limit, rad.")
       .def("__iter__", [](const JointRange& r) { return py::iter(py::make_tuple(r.lower, r.upper)); })
       .def("__len__", [](const JointRange&) { return 2; })
       .def("__getitem__",
@@ -297,7 +300,7 @@ validate()): a bad one raises ValueError naming it.)doc");
              }))
       .def("validate", &ArmParams::validate, "Raise ValueError unless the parameters can be simulated.")
       .def("to_dict", &params_dict, "The fields as a dict (numbers, numpy arrays, JointRange).")
-      .def("copy", [](const ArmParams& p) { return p; })
+      .def("copy", [](const ArmParams& p) { return p; }, "An independent copy of these parameters.")
       .def("replace",
            [](const ArmParams& p, const py::kwargs& kwargs) {
              ArmParams q = p;
@@ -354,7 +357,7 @@ ArmParams, default ArmParams()). One step() is one movement. See docs/world.md.)
              return std::make_unique<ArmWorld>(seed, p);
            }),
            py::arg("seed") = 0, py::arg("params") = py::none())
-      .def_property_readonly("n_bits", &ArmWorld::n_bits)
+      .def_property_readonly("n_bits", &ArmWorld::n_bits, "Bits in a state: 246 (paper, Table I).")
       .def_property_readonly(
           "command_mask", [](const ArmWorld& w) { return to_numpy<kStateWidth>(w.command_mask(), kStateBits); },
           "True on the 16 command bits.")
@@ -390,18 +393,24 @@ ArmParams, default ArmParams()). One step() is one movement. See docs/world.md.)
           py::arg("command") = py::none(),
           "One movement. command: bool array of 246 (only command bits set) or of the 16 command bits; None = no "
           "command. Returns the state sensed at the end.")
-      .def_property_readonly("state", [](const ArmWorld& w) { return to_numpy<kStateWidth>(w.state(), kStateBits); })
+      .def_property_readonly(
+          "state", [](const ArmWorld& w) { return to_numpy<kStateWidth>(w.state(), kStateBits); },
+          "The last sensed state (1-D bool array of n_bits), as reset()/step() returned it.")
       .def_property_readonly("info", [](const ArmWorld& w) { return info_dict(w.info()); },
                              "The last step: hand, elbow, joint_angles, joint_velocities, equilibrium, target, "
                              "target_index, reached, distance, iteration.")
       .def(
           "set_task", [](ArmWorld& w, const py::handle& targets) { w.set_task(to_targets(targets)); },
           py::arg("targets"), "Replace the task (list of (x, y) in m) and start at its first target.")
-      .def_property_readonly("task", [](const ArmWorld& w) { return targets_tuple(w.task().targets()); })
+      .def_property_readonly(
+          "task", [](const ArmWorld& w) { return targets_tuple(w.task().targets()); },
+          "The current task: a tuple of (x, y) targets in metres, body frame.")
       .def_property_readonly("target_index", [](const ArmWorld& w) { return w.task().target_index(); },
                              "Index of the target the next step is judged against.")
       .def_property_readonly("params", [](const ArmWorld& w) { return w.params(); }, "A copy of the parameters.")
-      .def_property_readonly("step_sizes", [](const ArmWorld& w) { return array_to_numpy(w.params().step_sizes); })
+      .def_property_readonly(
+          "step_sizes", [](const ArmWorld& w) { return array_to_numpy(w.params().step_sizes); },
+          "Equilibrium step of each of the 4 command bits per direction, rad.")
       // Lower-level access (tests, drawing, analysis).
       .def(
           "sense",
@@ -428,9 +437,12 @@ ArmParams, default ArmParams()). One step() is one movement. See docs/world.md.)
             w.simulate_steps(n);
           },
           py::arg("n"), "Advance n ODE steps with the equilibrium held.")
-      .def_property_readonly("joint_angles", [](const ArmWorld& w) { return vec2_to_numpy(w.joint_angles()); })
-      .def_property_readonly("joint_velocities",
-                             [](const ArmWorld& w) { return vec2_to_numpy(w.joint_velocities()); })
+      .def_property_readonly(
+          "joint_angles", [](const ArmWorld& w) { return vec2_to_numpy(w.joint_angles()); },
+          "Shoulder and elbow angles now, rad (world internals: for logging, not for the learner).")
+      .def_property_readonly(
+          "joint_velocities", [](const ArmWorld& w) { return vec2_to_numpy(w.joint_velocities()); },
+          "Shoulder and elbow angular velocities now, rad/s (world internals, like joint_angles).")
       .def("kinetic_energy", &ArmWorld::kinetic_energy, "Kinetic energy of the two ODE bodies, J.")
       .def("__repr__", [](const ArmWorld& w) {
         return "<ArmWorld n_bits=246 iteration=" + std::to_string(w.info().iteration) +

@@ -16,9 +16,7 @@ OPTIONAL = {"gymnasium", "stable_baselines3", "torch"}
 # Members of the compiled module whose pybind11 binding has no docstring yet (the stub,
 # _core.pyi, documents them for editors). Listed so that no new gap slips in; remove a name
 # here when its binding gets a docstring.
-CORE_GAPS = {"ArmParams.copy", "ArmWorld.n_bits", "ArmWorld.state", "ArmWorld.task", "ArmWorld.step_sizes",
-             "ArmWorld.joint_angles", "ArmWorld.joint_velocities", "JointRange.lower", "JointRange.upper",
-             "SimulationError"}
+CORE_GAPS: set = set()  # bindings known to lack a docstring (none now)
 
 
 def python_modules():
