@@ -142,7 +142,7 @@ def run_case(case: EnvCase, agent_name: str, seed: int, steps: int) -> dict:
         return None
 
     started = time.perf_counter()
-    bc.run(world, agent, steps, seed=seed, on_step=on_step)
+    bc.run(world, agent, steps, seed=seed, on_step=on_step, goal=bc.Goal([goal_mask]))
     seconds = time.perf_counter() - started
     world.close()
     hits = np.flatnonzero(success)

@@ -55,7 +55,8 @@ DQN_PARAMS = {
 }
 
 # PPO (Schulman et al. 2017) with SB3's defaults, MlpPolicy (64-64, tanh). n_steps 2048 gives
-# 9 policy updates over the 20,000 steps; nothing is changed for the protocol.
+# 9 policy updates over the 20,000 steps (the last 1,568 steps are collected but not trained
+# on); nothing is changed for the protocol.
 PPO_PARAMS = {
     "learning_rate": 3e-4,
     "n_steps": 2048,
@@ -175,7 +176,10 @@ def run_rl_job(job, agent_seed: int, hand_paths: Callable,
             if done in boundaries and epoch < len(protocol.epochs):
                 # Only the world changes; the model is neither reset nor told (paper IV).
                 env.unwrapped.set_task(protocol.epochs[epoch].task)
-            return True
+            # Stop at the protocol's end: PPO collects whole rollouts of n_steps and would
+            # otherwise run on to the next multiple of 2048 (the last partial rollout is not
+            # trained on).
+            return done < total
 
     model.learn(total_timesteps=total, callback=ProtocolCallback(), progress_bar=False)
     if model.num_timesteps != total:
