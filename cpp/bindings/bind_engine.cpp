@@ -1,4 +1,5 @@
-// Python bindings of the S-Learning Engine: Goal, SequenceLibrary, Engine, Plan, SequenceInfo.
+// Python bindings of the S-Learning Engine: Goal, SequenceLibrary, Engine, Plan, Chain,
+// SequenceInfo.
 //
 // Python never sees the state width W. Each Python object holds a type-erased interface
 // (AnyLibrary / AnyEngine) implemented by a template for W = 64, 256 or 1024, chosen as the
@@ -23,6 +24,7 @@
 #include <variant>
 #include <vector>
 
+#include "becca/chain_search.hpp"
 #include "becca/engine.hpp"
 #include "becca/goal.hpp"
 #include "becca/persistence.hpp"
@@ -63,6 +65,41 @@ becca::LearningParams make_params(std::int64_t max_length, double initial_weight
   p.capacity = static_cast<std::size_t>(capacity);
   p.validate();  // std::invalid_argument -> ValueError naming the parameter
   return p;
+}
+
+becca::RecordingParams make_recording(bool record, std::int64_t recurrence_threshold, std::int64_t candidate_capacity,
+                                      std::int64_t forget_after) {
+  if (recurrence_threshold < 1)
+    throw py::value_error("recurrence_threshold must be >= 1, got " + std::to_string(recurrence_threshold));
+  if (candidate_capacity < 1)
+    throw py::value_error("candidate_capacity must be >= 1, got " + std::to_string(candidate_capacity));
+  if (forget_after < 0) throw py::value_error("forget_after must be >= 0 (0 = never), got " + std::to_string(forget_after));
+  becca::RecordingParams r;
+  r.enabled = record;
+  r.recurrence_threshold = static_cast<std::size_t>(recurrence_threshold);
+  r.candidate_capacity = static_cast<std::size_t>(candidate_capacity);
+  r.forget_after = static_cast<std::uint64_t>(forget_after);
+  return r;
+}
+
+py::dict recording_dict(const becca::RecordingParams& r) {
+  py::dict d;
+  d["record"] = r.enabled;
+  d["recurrence_threshold"] = r.recurrence_threshold;
+  d["candidate_capacity"] = r.candidate_capacity;
+  d["forget_after"] = r.forget_after;
+  return d;
+}
+
+becca::ChainLimits make_limits(std::int64_t max_hops, std::int64_t node_budget, std::int64_t max_chains) {
+  if (max_hops < 1) throw py::value_error("max_hops must be >= 1, got " + std::to_string(max_hops));
+  if (node_budget < 1) throw py::value_error("node_budget must be >= 1, got " + std::to_string(node_budget));
+  if (max_chains < 1) throw py::value_error("max_chains must be >= 1, got " + std::to_string(max_chains));
+  becca::ChainLimits l;
+  l.max_hops = static_cast<std::size_t>(max_hops);
+  l.node_budget = static_cast<std::size_t>(node_budget);
+  l.max_chains = static_cast<std::size_t>(max_chains);
+  return l;
 }
 
 py::dict params_dict(const becca::LearningParams& p) {
@@ -310,6 +347,33 @@ py::dict plans_to_table(const std::vector<becca::Plan<W>>& plans) {
   return d;
 }
 
+// --- Chains --------------------------------------------------------------------------------
+
+struct PyChain {
+  std::vector<std::int64_t> ids;
+  std::vector<std::int64_t> hop_steps;
+  std::int64_t steps_to_goal;
+  double reliability;
+  py::array_t<bool> junctions;  // (hops - 1, n_bits)
+  py::array_t<bool> next_state;
+};
+
+template <std::size_t W>
+py::list chains_to_python(const std::vector<becca::Chain<W>>& chains, std::size_t n_bits) {
+  py::list out;
+  for (const auto& c : chains) {
+    PyChain p;
+    p.ids.assign(c.ids.begin(), c.ids.end());
+    p.hop_steps.assign(c.hop_steps.begin(), c.hop_steps.end());
+    p.steps_to_goal = static_cast<std::int64_t>(c.steps_to_goal);
+    p.reliability = c.reliability;
+    p.junctions = states_to_numpy<W>(c.junctions, n_bits);
+    p.next_state = to_numpy<W>(c.next_state, n_bits);
+    out.append(std::move(p));
+  }
+  return out;
+}
+
 // --- Library -------------------------------------------------------------------------------
 
 class AnyLibrary {
@@ -326,6 +390,7 @@ class AnyLibrary {
   virtual py::array_t<std::int64_t> matching(const py::handle& state) const = 0;
   virtual py::list plans(const py::handle& state, const PyGoal& goal, bool include_failures) const = 0;
   virtual py::dict plan_table(const py::handle& state, const PyGoal& goal, bool include_failures) const = 0;
+  virtual py::list chains(const py::handle& state, const PyGoal& goal, const becca::ChainLimits& limits) const = 0;
   virtual void reinforce(std::uint64_t id) = 0;
   virtual bool weaken(std::uint64_t id) = 0;
   virtual void remove(std::uint64_t id) = 0;
@@ -398,6 +463,17 @@ class LibraryImpl final : public AnyLibrary {
   }
   py::dict plan_table(const py::handle& state, const PyGoal& goal, bool include_failures) const override {
     return plans_to_table<W>(compute_plans(state, goal, include_failures));
+  }
+  py::list chains(const py::handle& state, const PyGoal& goal, const becca::ChainLimits& limits) const override {
+    const auto& g = goal.get<W>(n_bits());
+    const auto s = to_bitset<W>(state, n_bits(), "state");
+    std::vector<becca::Chain<W>> chains;
+    {
+      py::gil_scoped_release release;
+      std::lock_guard<std::mutex> lock(*mutex_);
+      chains = lib_->chains(s, g, limits);
+    }
+    return chains_to_python<W>(chains, n_bits());
   }
   void reinforce(std::uint64_t id) override {
     std::lock_guard<std::mutex> lock(*mutex_);
@@ -479,6 +555,10 @@ class AnyEngine {
   virtual std::string observe(const py::handle& state, const py::handle& goal) = 0;
   virtual py::list plans(const PyGoal& goal, bool include_failures) const = 0;
   virtual py::dict plan_table(const PyGoal& goal, bool include_failures) const = 0;
+  virtual py::list chains(const PyGoal& goal, const becca::ChainLimits& limits) const = 0;
+  virtual becca::RecordingParams recording() const = 0;
+  virtual std::uint64_t recorded() const = 0;
+  virtual std::size_t candidate_count() const = 0;
   virtual void follow(std::uint64_t id, std::int64_t steps_to_goal) = 0;
   virtual void cancel() = 0;
   virtual py::object following() const = 0;
@@ -519,6 +599,25 @@ class EngineImpl final : public AnyEngine {
   }
   py::dict plan_table(const PyGoal& goal, bool include_failures) const override {
     return plans_to_table<W>(compute_plans(goal, include_failures));
+  }
+  py::list chains(const PyGoal& goal, const becca::ChainLimits& limits) const override {
+    const auto& g = goal.get<W>(n_bits());
+    std::vector<becca::Chain<W>> chains;
+    {
+      py::gil_scoped_release release;
+      std::lock_guard<std::mutex> lock(shared_->mutex);
+      chains = engine().chains(g, limits);  // std::logic_error before any observe -> RuntimeError
+    }
+    return chains_to_python<W>(chains, n_bits());
+  }
+  becca::RecordingParams recording() const override { return engine().recording_params(); }
+  std::uint64_t recorded() const override {
+    std::lock_guard<std::mutex> lock(shared_->mutex);
+    return engine().recorded();
+  }
+  std::size_t candidate_count() const override {
+    std::lock_guard<std::mutex> lock(shared_->mutex);
+    return engine().recorder().candidate_count();
   }
   void follow(std::uint64_t id, std::int64_t steps_to_goal) override {
     if (steps_to_goal < 1)
@@ -576,11 +675,12 @@ class EngineImpl final : public AnyEngine {
   std::shared_ptr<GuardedEngine<W>> shared_;  // shared with the library views it hands out
 };
 
-std::shared_ptr<AnyEngine> make_engine(std::size_t n_bits, const becca::LearningParams& p) {
+std::shared_ptr<AnyEngine> make_engine(std::size_t n_bits, const becca::LearningParams& p,
+                                       const becca::RecordingParams& r) {
   switch (width_for(n_bits)) {
-    case 64: return std::make_shared<EngineImpl<64>>(becca::Engine<64>(p, n_bits));
-    case 256: return std::make_shared<EngineImpl<256>>(becca::Engine<256>(p, n_bits));
-    default: return std::make_shared<EngineImpl<1024>>(becca::Engine<1024>(p, n_bits));
+    case 64: return std::make_shared<EngineImpl<64>>(becca::Engine<64>(p, n_bits, r));
+    case 256: return std::make_shared<EngineImpl<256>>(becca::Engine<256>(p, n_bits, r));
+    default: return std::make_shared<EngineImpl<1024>>(becca::Engine<1024>(p, n_bits, r));
   }
 }
 
@@ -625,6 +725,26 @@ const char* kParamsDoc = R"doc(
         (>= 0, < initial_weight).
     capacity: most sequences kept, 0 = unlimited; when full, adding a new sequence first evicts
         the lowest-weight one (ties: lowest id).
+)doc";
+
+const char* kRecordingDoc = R"doc(
+    record: continual recording (off by default): windows of 2..max_length observed states
+        that recur are added to the library besides the goal-triggered storage.
+    recurrence_threshold: sightings after which a window is added (>= 1; default 2).
+    candidate_capacity: most candidate windows tracked (>= 1; default 4096); when full the
+        least recently seen is forgotten.
+    forget_after: a candidate not seen for more than this many observes is dropped
+        (>= 0; 0 = never).
+)doc";
+
+const char* kChainsDoc = R"doc(
+    Chains join stored sequences: the first starts from the state (its first element is a
+    subset of it), each next one starts from the previous one's last element (a junction,
+    i.e. a sub-goal), and the last reaches the goal. Best-first search by (steps_to_goal,
+    -reliability); reliability = product of weight / (weight + 1). max_hops: most sequences
+    per chain (>= 1); node_budget: most expansions (matching queries, the start included;
+    >= 1); max_chains: most chains returned (>= 1). Returns a list of Chain, best first.
+    A direct plan is a 1-hop chain.
 )doc";
 
 }  // namespace
@@ -672,6 +792,25 @@ void bind_engine(py::module_& m) {
                ", reaches_goal=" + (p.reaches_goal ? "True" : "False") + ", weight=" + fmt_double(p.weight) +
                ", length=" + std::to_string(p.length) + ", uses=" + std::to_string(p.uses) +
                ", successes=" + std::to_string(p.successes) + ", failures=" + std::to_string(p.failures) + ")";
+      });
+
+  py::class_<PyChain>(m, "Chain",
+                      "A chained plan (a snapshot taken by chains()): sequences joined end to start from\n"
+                      "the current state to a goal state. junctions are the last elements of every\n"
+                      "sequence but the final one: the sub-goals the route passes through.")
+      .def_readonly("ids", &PyChain::ids, "Ids of the sequences, in order (list of int).")
+      .def_readonly("hop_steps", &PyChain::hop_steps,
+                    "Steps each sequence contributes: length - 1, and for the last the index of its goal element.")
+      .def_readonly("steps_to_goal", &PyChain::steps_to_goal, "States until the goal: the sum of hop_steps.")
+      .def_readonly("reliability", &PyChain::reliability, "Product over the sequences of weight / (weight + 1).")
+      .def_readonly("junctions", &PyChain::junctions, "(hops - 1, n_bits) bool array: the sub-goals.")
+      .def_readonly("next_state", &PyChain::next_state, "Element 1 of the first sequence (bool array).")
+      .def_property_readonly("hops", [](const PyChain& c) { return c.ids.size(); }, "Number of sequences.")
+      .def("__repr__", [](const PyChain& c) {
+        std::string ids;
+        for (std::size_t i = 0; i < c.ids.size(); ++i) ids += (i ? ", " : "") + std::to_string(c.ids[i]);
+        return "Chain(ids=[" + ids + "], steps_to_goal=" + std::to_string(c.steps_to_goal) +
+               ", reliability=" + fmt_double(c.reliability) + ", hops=" + std::to_string(c.ids.size()) + ")";
       });
 
   py::class_<PyGoal, std::shared_ptr<PyGoal>>(
@@ -750,6 +889,15 @@ void bind_engine(py::module_& m) {
            "The plans as a dict of numpy arrays (keys id, steps_to_goal, reaches_goal, weight, length,\n"
            "uses, successes, failures), one entry per plan in ascending id order. Note the default\n"
            "include_failures=True, unlike plans().")
+      .def("chains",
+           [](const AnyLibrary& l, const py::object& state, const py::object& goal, std::int64_t max_hops,
+              std::int64_t node_budget, std::int64_t max_chains) {
+             return l.chains(state, *as_goal(goal), make_limits(max_hops, node_budget, max_chains));
+           },
+           py::arg("state"), py::arg("goal"), py::kw_only(), py::arg("max_hops") = 3, py::arg("node_budget") = 2000,
+           py::arg("max_chains") = 8,
+           (std::string("Chained plans from `state` toward `goal` (docs/algorithm.md, \"Chained plans\").\n") +
+            kChainsDoc).c_str())
       .def("reinforce", [](AnyLibrary& l, std::int64_t id) { l.reinforce(checked_id(id)); }, py::arg("id"),
            "weight += reinforce_amount, successes += 1. KeyError if unknown.")
       .def("weaken", [](AnyLibrary& l, std::int64_t id) { return l.weaken(checked_id(id)); }, py::arg("id"),
@@ -773,15 +921,20 @@ void bind_engine(py::module_& m) {
       "The S-Learning Engine: watches one state per observe(), stores the sequences that reach\n"
       "the goal and learns from the plans the Planner follows (docs/algorithm.md).")
       .def(py::init([](std::int64_t n_bits, std::int64_t max_length, double initial_weight, double reinforce_amount,
-                       double weaken_factor, double drop_threshold, std::int64_t capacity) {
+                       double weaken_factor, double drop_threshold, std::int64_t capacity, bool record,
+                       std::int64_t recurrence_threshold, std::int64_t candidate_capacity, std::int64_t forget_after) {
              const std::size_t bits = checked_n_bits(n_bits);
-             return make_engine(bits, make_params(max_length, initial_weight, reinforce_amount, weaken_factor,
-                                                  drop_threshold, capacity));
+             return make_engine(bits,
+                                make_params(max_length, initial_weight, reinforce_amount, weaken_factor,
+                                            drop_threshold, capacity),
+                                make_recording(record, recurrence_threshold, candidate_capacity, forget_after));
            }),
            py::arg("n_bits"), py::arg("max_length") = 5, py::arg("initial_weight") = 1.0,
            py::arg("reinforce_amount") = 1.0, py::arg("weaken_factor") = 0.5, py::arg("drop_threshold") = 0.2,
-           py::arg("capacity") = 0,
-           (std::string("An engine with an empty library. Raises ValueError naming a bad parameter.\n") + kParamsDoc).c_str())
+           py::arg("capacity") = 0, py::arg("record") = false, py::arg("recurrence_threshold") = 2,
+           py::arg("candidate_capacity") = 4096, py::arg("forget_after") = 0,
+           (std::string("An engine with an empty library. Raises ValueError naming a bad parameter.\n") + kParamsDoc +
+            kRecordingDoc).c_str())
       .def_property_readonly("n_bits", &AnyEngine::n_bits, "Bits per state.")
       .def_property_readonly("max_length", [](const AnyEngine& e) { return e.params().max_length; },
                              "Longest sequence stored, and the number of states of history kept.")
@@ -804,6 +957,24 @@ void bind_engine(py::module_& m) {
            },
            py::arg("goal"), py::arg("include_failures") = true,
            "The plans from the last observed state as a dict of arrays (see SequenceLibrary.plan_table).")
+      .def("chains",
+           [](const AnyEngine& e, const py::object& goal, std::int64_t max_hops, std::int64_t node_budget,
+              std::int64_t max_chains) {
+             return e.chains(*as_goal(goal), make_limits(max_hops, node_budget, max_chains));
+           },
+           py::arg("goal"), py::kw_only(), py::arg("max_hops") = 3, py::arg("node_budget") = 2000,
+           py::arg("max_chains") = 8,
+           (std::string("Chained plans from the last observed state (see SequenceLibrary.chains).\n"
+                        "RuntimeError if nothing has been observed since construction or reset_history().\n") +
+            kChainsDoc).c_str())
+      .def_property_readonly("recording", [](const AnyEngine& e) { return recording_dict(e.recording()); },
+                             "The recording parameters as a dict (record, recurrence_threshold,\n"
+                             "candidate_capacity, forget_after).")
+      .def_property_readonly("recorded", &AnyEngine::recorded,
+                             "New sequences added to the library by continual recording (duplicates that\n"
+                             "reinforced a stored sequence are not counted).")
+      .def_property_readonly("candidate_count", &AnyEngine::candidate_count,
+                             "Windows currently tracked by continual recording (<= candidate_capacity).")
       .def("follow", [](AnyEngine& e, const PyPlan& plan) { e.follow(checked_id(plan.id), plan.steps_to_goal); },
            py::arg("plan"),
            "Starts following `plan` (a Plan from plans()), expecting the goal within\n"

@@ -2,9 +2,11 @@
 // module carries (64, 256, 1024 bits); the headers declare them `extern template` so other
 // translation units link against these instead of compiling their own. Other widths (any
 // multiple of 64) still work from the headers alone.
+#include "becca/chain_search.hpp"
 #include "becca/engine.hpp"
 #include "becca/goal.hpp"
 #include "becca/persistence.hpp"
+#include "becca/recorder.hpp"
 #include "becca/sequence_library.hpp"
 
 namespace becca {
@@ -12,6 +14,8 @@ namespace becca {
 #define BECCA_INSTANTIATE(W)                                                              \
   template class Goal<W>;                                                                 \
   template class SequenceLibrary<W>;                                                      \
+  template class detail::ChainSearcher<W>;                                                \
+  template class Recorder<W>;                                                             \
   template class Engine<W>;                                                               \
   template std::vector<std::uint8_t> serialize<W>(const SequenceLibrary<W>&);             \
   template std::vector<std::uint8_t> serialize<W>(const Engine<W>&);                      \

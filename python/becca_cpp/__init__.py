@@ -7,7 +7,7 @@ the Agent, the Planner, the experiment loop and the baselines are Python on top 
 from ._core import __version__
 
 # S-Learning Engine (C++): states, goals, the sequence library, the learning rules.
-from ._core import Engine, Goal, Plan, SequenceInfo, SequenceLibrary
+from ._core import Chain, Engine, Goal, Plan, SequenceInfo, SequenceLibrary
 
 # World (C++): the simulated arm and the reaching task.
 from ._core import SUBTASK_A, SUBTASK_B, ArmParams, ArmWorld, JointRange, SimulationError
@@ -21,7 +21,7 @@ from .world import World
 
 __all__ = [
     "__version__",
-    "Engine", "Goal", "Plan", "SequenceInfo", "SequenceLibrary",
+    "Chain", "Engine", "Goal", "Plan", "SequenceInfo", "SequenceLibrary",
     "SUBTASK_A", "SUBTASK_B", "ArmParams", "ArmWorld", "JointRange", "SimulationError",
     "Agent", "single_bit_commands", "RunRecord", "goals_per_block", "run",
     "ExplorationSchedule", "Planner", "World",

@@ -23,7 +23,7 @@ _PathLike: typing.TypeAlias = typing.Union[str, "os.PathLike[str]"]
 _Vec2Like: typing.TypeAlias = typing.Union[numpy.typing.ArrayLike, typing.Sequence[float]]
 # A list of (x, y) targets, m.
 _TargetsLike: typing.TypeAlias = typing.Union[numpy.typing.ArrayLike, typing.Sequence[typing.Sequence[float]]]
-__all__: list[str] = ['ArmParams', 'ArmWorld', 'Engine', 'Goal', 'JointRange', 'Plan', 'SUBTASK_A', 'SUBTASK_B', 'SequenceInfo', 'SequenceLibrary', 'SimulationError', 'arm_forward_kinematics']
+__all__: list[str] = ['ArmParams', 'ArmWorld', 'Chain', 'Engine', 'Goal', 'JointRange', 'Plan', 'SUBTASK_A', 'SUBTASK_B', 'SequenceInfo', 'SequenceLibrary', 'SimulationError', 'arm_forward_kinematics']
 class SequenceInfo:
     """
     Weight and counters of one stored sequence (a snapshot).
@@ -145,6 +145,49 @@ class Goal:
         """
         Bits per mask.
         """
+class Chain:
+    """
+    A chained plan (a snapshot taken by chains()): sequences joined end to start from
+    the current state to a goal state. junctions are the last elements of every
+    sequence but the final one: the sub-goals the route passes through.
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def hop_steps(self) -> list[int]:
+        """
+        Steps each sequence contributes: length - 1, and for the last the index of its goal element.
+        """
+    @property
+    def hops(self) -> int:
+        """
+        Number of sequences.
+        """
+    @property
+    def ids(self) -> list[int]:
+        """
+        Ids of the sequences, in order (list of int).
+        """
+    @property
+    def junctions(self) -> numpy.typing.NDArray[numpy.bool_]:
+        """
+        (hops - 1, n_bits) bool array: the sub-goals.
+        """
+    @property
+    def next_state(self) -> numpy.typing.NDArray[numpy.bool_]:
+        """
+        Element 1 of the first sequence (bool array).
+        """
+    @property
+    def reliability(self) -> float:
+        """
+        Product over the sequences of weight / (weight + 1).
+        """
+    @property
+    def steps_to_goal(self) -> int:
+        """
+        States until the goal: the sum of hop_steps.
+        """
 class SequenceLibrary:
     """
     The sequence library of the S-Learning Engine: stored state sequences with weights.
@@ -211,6 +254,18 @@ class SequenceLibrary:
         uses, successes, failures), one entry per plan in ascending id order. Note the default
         include_failures=True, unlike plans().
         """
+    def chains(self, state: _StateLike, goal: _GoalLike, *, max_hops: int = 3, node_budget: int = 2000, max_chains: int = 8) -> list[Chain]:
+        """
+        Chained plans from `state` toward `goal` (docs/algorithm.md, "Chained plans").
+
+            Chains join stored sequences: the first starts from the state (its first element is a
+            subset of it), each next one starts from the previous one's last element (a junction,
+            i.e. a sub-goal), and the last reaches the goal. Best-first search by (steps_to_goal,
+            -reliability); reliability = product of weight / (weight + 1). max_hops: most sequences
+            per chain (>= 1); node_budget: most expansions (matching queries, the start included;
+            >= 1); max_chains: most chains returned (>= 1). Returns a list of Chain, best first.
+            A direct plan is a 1-hop chain.
+        """
     def plans(self, state: _StateLike, goal: _GoalLike, include_failures: bool = False) -> list[Plan]:
         """
         Plans from `state` toward `goal` (a Goal or its masks): the matching sequences with an
@@ -268,7 +323,7 @@ class Engine:
         Reads an engine saved with save(); the state width comes from the file. Raises
         ValueError for a damaged or foreign file, OSError if it cannot be read.
         """
-    def __init__(self, n_bits: int, max_length: int = 5, initial_weight: float = 1.0, reinforce_amount: float = 1.0, weaken_factor: float = 0.5, drop_threshold: float = 0.2, capacity: int = 0) -> None:
+    def __init__(self, n_bits: int, max_length: int = 5, initial_weight: float = 1.0, reinforce_amount: float = 1.0, weaken_factor: float = 0.5, drop_threshold: float = 0.2, capacity: int = 0, record: bool = False, recurrence_threshold: int = 2, candidate_capacity: int = 4096, forget_after: int = 0) -> None:
         """
         An engine with an empty library. Raises ValueError naming a bad parameter.
         
@@ -282,12 +337,49 @@ class Engine:
                 (>= 0, < initial_weight).
             capacity: most sequences kept, 0 = unlimited; when full, adding a new sequence first evicts
                 the lowest-weight one (ties: lowest id).
+            record: continual recording (off by default): windows of 2..max_length observed states
+                that recur are added to the library besides the goal-triggered storage.
+            recurrence_threshold: sightings after which a window is added (>= 1; default 2).
+            candidate_capacity: most candidate windows tracked (>= 1; default 4096); when full the
+                least recently seen is forgotten.
+            forget_after: a candidate not seen for more than this many observes is dropped
+                (>= 0; 0 = never).
         """
     def __repr__(self) -> str:
         ...
     def cancel(self) -> None:
         """
         Stops following the current plan, if any, without judging it.
+        """
+    @property
+    def candidate_count(self) -> int:
+        """
+        Windows currently tracked by continual recording (<= candidate_capacity).
+        """
+    def chains(self, goal: _GoalLike, *, max_hops: int = 3, node_budget: int = 2000, max_chains: int = 8) -> list[Chain]:
+        """
+        Chained plans from the last observed state (see SequenceLibrary.chains).
+        RuntimeError if nothing has been observed since construction or reset_history().
+
+            Chains join stored sequences: the first starts from the state (its first element is a
+            subset of it), each next one starts from the previous one's last element (a junction,
+            i.e. a sub-goal), and the last reaches the goal. Best-first search by (steps_to_goal,
+            -reliability); reliability = product of weight / (weight + 1). max_hops: most sequences
+            per chain (>= 1); node_budget: most expansions (matching queries, the start included;
+            >= 1); max_chains: most chains returned (>= 1). Returns a list of Chain, best first.
+            A direct plan is a 1-hop chain.
+        """
+    @property
+    def recorded(self) -> int:
+        """
+        New sequences added to the library by continual recording (duplicates that
+        reinforced a stored sequence are not counted).
+        """
+    @property
+    def recording(self) -> dict[str, typing.Any]:
+        """
+        The recording parameters as a dict (record, recurrence_threshold,
+        candidate_capacity, forget_after).
         """
     @typing.overload
     def follow(self, plan: Plan) -> None:

@@ -1,6 +1,6 @@
 """The Python API of the S-Learning Engine: Goal, SequenceLibrary, Engine, Plan.
 
-Every name of the contract (/work/brief/api.md, "Python API of the engine"), every state width
+Every name of the engine's Python API (README, docs/algorithm.md), every state width
 class the module carries, and every way a caller can pass something wrong. Wrong input must
 raise a Python exception a user can act on (ValueError, or KeyError for an unknown id) and must
 leave the object unchanged; it must never crash the interpreter.

@@ -1,4 +1,4 @@
-"""The S-Learning rules (paper II.B; exact form in /work/brief/api.md), one behaviour per test.
+"""The S-Learning rules (paper II.B; exact form in docs/algorithm.md), one behaviour per test.
 
 States are small (8 bits) and written as the set of their on bits, so each test reads as the
 story it checks: what was observed, which plan was followed, what the library holds after.

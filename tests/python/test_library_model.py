@@ -1,6 +1,6 @@
 """Property tests: the C++ SequenceLibrary and Engine against a plain Python model of the rules.
 
-The model below is written straight from the engine rules in /work/brief/api.md (and
+The model below is written straight from the engine rules in docs/algorithm.md (and
 docs/algorithm.md); it favours being obviously right over being fast. States are Python ints
 used as bit sets (bit i = state element i), so "a is a subset of b" is ``a & ~b == 0``.
 Hypothesis drives both sides with the same random operations on small states (6..12 bits,

@@ -5,6 +5,9 @@
 //     reinforced and the intersection of the plan and what happened is stored;
 //   - a followed plan that does not: the plan is weakened (and dropped when weak enough) and
 //     what happened instead is stored, "allowing future prediction of the same failure".
+// Optionally (RecordingParams::enabled, off by default) it also records the windows of the
+// stream that recur (recorder.hpp), and chains() joins stored sequences into multi-hop plans
+// (chain_search.hpp).
 // The exact rules are in docs/algorithm.md. One observe() per state of the World.
 #pragma once
 
@@ -16,7 +19,9 @@
 #include <string>
 #include <vector>
 
+#include "becca/chain_search.hpp"
 #include "becca/goal.hpp"
+#include "becca/recorder.hpp"
 #include "becca/sequence_library.hpp"
 #include "becca/state.hpp"
 
@@ -60,13 +65,19 @@ class EngineCodec;  // persistence.hpp
 template <std::size_t W>
 class Engine {
  public:
-  // Throws std::invalid_argument on a bad parameter or n_bits (see SequenceLibrary).
-  explicit Engine(LearningParams params = {}, std::size_t n_bits = W) : library_(params, n_bits) {}
+  // Throws std::invalid_argument on a bad parameter or n_bits (see SequenceLibrary) or a bad
+  // recording parameter (RecordingParams; recording is off by default).
+  explicit Engine(LearningParams params = {}, std::size_t n_bits = W, RecordingParams recording = {})
+      : library_(params, n_bits), recorder_(recording) {}
 
   const LearningParams& params() const { return library_.params(); }
   std::size_t n_bits() const { return library_.n_bits(); }
   SequenceLibrary<W>& library() { return library_; }
   const SequenceLibrary<W>& library() const { return library_; }
+  const RecordingParams& recording_params() const { return recorder_.params(); }
+  const Recorder<W>& recorder() const { return recorder_; }
+  // New sequences added by continual recording since construction.
+  std::uint64_t recorded() const { return recorder_.recorded(); }
 
   // Takes in the newest state of the World and the current goal, and applies the learning
   // rules (docs/algorithm.md, "observe"). Throws std::invalid_argument if `state` has a bit
@@ -80,6 +91,13 @@ class Engine {
   // been observed since construction or reset_history().
   std::vector<Plan<W>> plans(const Goal<W>& goal, bool include_failures = false) const {
     return library_.plans(current_state("plans"), goal, include_failures);
+  }
+
+  // Chained plans from the last observed state (SequenceLibrary::chains). Throws
+  // std::logic_error if nothing has been observed, std::invalid_argument for a bad limit.
+  std::vector<Chain<W>> chains(const Goal<W>& goal, const ChainLimits& limits = {},
+                               ChainSearchStats* stats = nullptr) const {
+    return library_.chains(current_state("chains"), goal, limits, stats);
   }
 
   // Starts following sequence `plan_id`, expecting the goal within `steps_to_goal` more
@@ -140,6 +158,15 @@ class Engine {
       throw std::invalid_argument("state has a bit set at or above n_bits = " + std::to_string(n_bits()));
     history_.push_back(state);
     while (history_.size() > params().max_length) history_.pop_front();
+    const Event event = learn(state, goal);
+    // After the goal-triggered rules, so their outcome (the event) is the same with or
+    // without recording; a no-op when recording is off.
+    recorder_.observe(history_, library_);
+    return event;
+  }
+
+  // The goal-triggered learning rules for the state just pushed into the history.
+  Event learn(const State<W>& state, const Goal<W>* goal) {
     const bool reached = goal != nullptr && goal->satisfied(state);
 
     if (expectation_) {
@@ -183,6 +210,7 @@ class Engine {
   }
 
   SequenceLibrary<W> library_;
+  Recorder<W> recorder_;
   std::deque<State<W>> history_;
   std::optional<Expectation<W>> expectation_;
 };

@@ -39,7 +39,12 @@ class IoError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Version of library files, and of engine files whose recorder is in its default state
+// (recording never configured or used): those are byte for byte the original version 1.
 inline constexpr std::uint32_t kFormatVersion = 1;
+// Engine files with a recording section (recording parameters, counters, candidate table).
+// Readers accept engine versions 1 and 2 (a version 1 engine loads with recording off).
+inline constexpr std::uint32_t kEngineRecordingFormatVersion = 2;
 inline constexpr char kLibraryMagic[8] = {'B', 'E', 'C', 'C', 'A', 'L', 'I', 'B'};
 inline constexpr char kEngineMagic[8] = {'B', 'E', 'C', 'C', 'A', 'E', 'N', 'G'};
 inline constexpr std::size_t kHeaderSize = 20;  // magic, version, width, n_bits
@@ -162,9 +167,10 @@ inline FileHeader parse_header(const std::uint8_t* data, std::size_t size) {
   header.version = in.u32("format version");
   header.width = in.u32("width");
   header.n_bits = in.u32("n_bits");
+  if (header.kind == FileKind::engine && header.version == kEngineRecordingFormatVersion) return header;
   if (header.version != kFormatVersion)
     throw FormatError("unsupported format version " + std::to_string(header.version) + " (this build reads version " +
-                      std::to_string(kFormatVersion) + ")");
+                      std::to_string(kFormatVersion) + ", and " + std::to_string(kEngineRecordingFormatVersion) + " for engine files)");
   return header;
 }
 
@@ -297,7 +303,84 @@ class EngineCodec {
     }
   }
 
-  static Engine<W> read_body(ByteReader& in, std::size_t n_bits) {
+  // Whether the engine needs the version 2 recording section: anything but a recorder in its
+  // default state (so engines that never use recording keep writing version 1 files).
+  static bool has_recording_state(const Engine<W>& engine) {
+    const Recorder<W>& r = engine.recorder_;
+    return r.params() != RecordingParams{} || r.step_ != 0 || r.recorded_ != 0 || !r.lru_.empty();
+  }
+
+  // Version 2 section, after the version 1 body.
+  static void write_recording(ByteWriter& out, const Engine<W>& engine) {
+    const Recorder<W>& r = engine.recorder_;
+    const RecordingParams& p = r.params();
+    out.u8(p.enabled ? 1 : 0);
+    out.u64(p.recurrence_threshold);
+    out.u64(p.candidate_capacity);
+    out.u64(p.forget_after);
+    out.u64(r.step_);
+    out.u64(r.recorded_);
+    const auto candidates = r.candidates();  // least recently seen first
+    out.u64(candidates.size());
+    for (const auto& c : candidates) {
+      out.u64(c.hash);
+      out.u64(c.count);
+      out.u64(c.last_seen);
+    }
+  }
+
+  static void read_recording(ByteReader& in, Engine<W>& engine) {
+    RecordingParams p;
+    const std::uint8_t enabled = in.u8("recording flag");
+    if (enabled > 1) throw FormatError("recording flag must be 0 or 1");
+    p.enabled = enabled == 1;
+    const std::uint64_t threshold = in.u64("recurrence_threshold");
+    const std::uint64_t capacity = in.u64("candidate_capacity");
+    if (threshold > SIZE_MAX || capacity > SIZE_MAX) throw FormatError("recording parameters do not fit this platform");
+    p.recurrence_threshold = static_cast<std::size_t>(threshold);
+    p.candidate_capacity = static_cast<std::size_t>(capacity);
+    p.forget_after = in.u64("forget_after");
+    try {
+      p.validate();
+    } catch (const std::invalid_argument& e) {
+      throw FormatError(std::string("invalid recording parameters in the file: ") + e.what());
+    }
+    Recorder<W> r(p);
+    r.step_ = in.u64("recording step");
+    r.recorded_ = in.u64("recorded count");
+    const std::uint64_t count = in.u64("candidate count");
+    if (count > in.remaining() / 24)
+      throw FormatError("candidate count " + std::to_string(count) + " does not fit in the remaining " +
+                        std::to_string(in.remaining()) + " bytes");
+    if (count > p.candidate_capacity)
+      throw FormatError("the file holds " + std::to_string(count) + " candidates, more than candidate_capacity " +
+                        std::to_string(p.candidate_capacity));
+    std::uint64_t previous_seen = 0;
+    for (std::uint64_t n = 0; n < count; ++n) {
+      const std::string what = "candidate " + std::to_string(n);
+      typename Recorder<W>::Candidate c;
+      c.hash = in.u64("candidate hash");
+      c.count = in.u64("candidate sightings");
+      c.last_seen = in.u64("candidate last seen");
+      if (c.count < 1 || c.count >= p.recurrence_threshold)
+        throw FormatError(what + ": sightings " + std::to_string(c.count) + " not between 1 and recurrence_threshold - 1");
+      if (c.last_seen > r.step_ || c.last_seen < previous_seen)
+        throw FormatError(what + ": last seen step out of order or after the recording step");
+      previous_seen = c.last_seen;
+      if (r.by_hash_.count(c.hash)) throw FormatError(what + ": duplicates an earlier candidate");
+      r.lru_.push_front(c);  // the file lists least recently seen first; the list keeps the newest in front
+      r.by_hash_.emplace(c.hash, r.lru_.begin());
+    }
+    engine.recorder_ = std::move(r);
+  }
+
+  static Engine<W> read_body(ByteReader& in, std::size_t n_bits, std::uint32_t version = kFormatVersion) {
+    Engine<W> engine = read_v1_body(in, n_bits);
+    if (version == kEngineRecordingFormatVersion) read_recording(in, engine);
+    return engine;
+  }
+
+  static Engine<W> read_v1_body(ByteReader& in, std::size_t n_bits) {
     Engine<W> engine(LearningParams{}, n_bits);
     engine.library_ = LibraryCodec<W>::read_body(in, n_bits);
     const std::size_t max_length = engine.params().max_length;
@@ -385,11 +468,13 @@ std::vector<std::uint8_t> serialize(const SequenceLibrary<W>& library) {
 template <std::size_t W>
 std::vector<std::uint8_t> serialize(const Engine<W>& engine) {
   detail::ByteWriter out;
+  const bool recording = detail::EngineCodec<W>::has_recording_state(engine);
   out.raw(kEngineMagic, 8);
-  out.u32(kFormatVersion);
+  out.u32(recording ? kEngineRecordingFormatVersion : kFormatVersion);
   out.u32(static_cast<std::uint32_t>(W));
   out.u32(static_cast<std::uint32_t>(engine.n_bits()));
   detail::EngineCodec<W>::write_body(out, engine);
+  if (recording) detail::EngineCodec<W>::write_recording(out, engine);
   return out.finish();
 }
 
@@ -407,7 +492,7 @@ template <std::size_t W>
 Engine<W> deserialize_engine(const std::uint8_t* data, std::size_t size) {
   FileHeader header;
   detail::ByteReader in = detail::open_payload<W>(data, size, FileKind::engine, header);
-  Engine<W> engine = detail::EngineCodec<W>::read_body(in, header.n_bits);
+  Engine<W> engine = detail::EngineCodec<W>::read_body(in, header.n_bits, header.version);
   if (in.remaining() != 0) throw FormatError(std::to_string(in.remaining()) + " unexpected bytes after the last record");
   return engine;
 }

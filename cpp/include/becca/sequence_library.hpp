@@ -35,6 +35,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "becca/chain_search.hpp"
 #include "becca/goal.hpp"
 #include "becca/state.hpp"
 
@@ -45,23 +46,23 @@ inline constexpr std::size_t kMaxSequenceLength = 16;
 
 // Parameters of the learning rules. The paper gives only N = 5; the weight rules are
 // qualitative in the paper ("weighted more heavily", "decreased", "sufficiently weak that it
-// is dropped"), so their values are this project's choices (docs/algorithm.md, api.md).
+// is dropped"), so their values are this project's choices (docs/algorithm.md).
 // Weights are unitless; only their ratios and the drop threshold matter.
 struct LearningParams {
   // N: longest stored sequence, in states (paper II.B, Markov comparison: N = 5). 2..16.
   std::size_t max_length = 5;
-  // Weight of a newly stored sequence (unitless; api.md default). > 0.
+  // Weight of a newly stored sequence (unitless). > 0.
   double initial_weight = 1.0;
   // Added to the weight on a success or when an identical sequence is added again
-  // (unitless; api.md default: one success counts as much as one first sighting). >= 0.
+  // (unitless: one success counts as much as one first sighting). >= 0.
   double reinforce_amount = 1.0;
-  // Multiplies the weight on a failed prediction (api.md default: halve). In (0, 1).
+  // Multiplies the weight on a failed prediction (halve). In (0, 1).
   double weaken_factor = 0.5;
-  // A weakened sequence whose weight falls below this is dropped (api.md default: with the
+  // A weakened sequence whose weight falls below this is dropped (with the
   // other defaults a new sequence is dropped on its 3rd failure, 1 -> .5 -> .25 -> .125).
   // >= 0 and < initial_weight.
   double drop_threshold = 0.2;
-  // Most sequences kept; 0 = unlimited (api.md default). When full, adding a new sequence
+  // Most sequences kept; 0 = unlimited. When full, adding a new sequence
   // first evicts the one with the lowest weight (ties: lowest id).
   std::size_t capacity = 0;
 
@@ -119,6 +120,8 @@ struct Plan {
 namespace detail {
 template <std::size_t W>
 class LibraryCodec;  // persistence.hpp: reads and writes the private storage
+template <std::size_t W>
+class ChainSearcher;  // chain_search.hpp: searches the private storage
 
 inline unsigned lowest_set_bit(std::uint64_t word) {
 #if defined(__GNUC__) || defined(__clang__)
@@ -220,6 +223,14 @@ class SequenceLibrary {
     return out;
   }
 
+  // Chained plans from `state` to `goal` (chain_search.hpp, docs/algorithm.md "Chained
+  // plans"), best first; each expansion uses the indexed matching of its junction. Throws
+  // std::invalid_argument for a bad limit.
+  std::vector<Chain<W>> chains(const State<W>& state, const Goal<W>& goal, const ChainLimits& limits = {},
+                               ChainSearchStats* stats = nullptr) const {
+    return detail::ChainSearcher<W>::run(*this, state, goal, limits, stats);
+  }
+
   // Success rule: weight += reinforce_amount, successes += 1. Throws std::out_of_range for an
   // unknown id.
   void reinforce(Id id) {
@@ -295,6 +306,7 @@ class SequenceLibrary {
 
  private:
   friend class detail::LibraryCodec<W>;
+  friend class detail::ChainSearcher<W>;
   enum class Strategy { automatic, scan, index };
 
   struct IndexEntry {

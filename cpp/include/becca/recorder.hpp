@@ -1,0 +1,220 @@
+// Continual recording: an engine mode beside goal-triggered storage (docs/algorithm.md,
+// "Continual recording"). The paper stores only "the sequence of events leading up to the
+// goal" (II.B); with recording on, windows of the observed stream that recur are stored too,
+// so the library also learns the routine transitions of the World, which chained plans
+// (chain_search.hpp) join into longer routes.
+//
+// Policy, at each observed state (the engine's history holds the last N states, newest last):
+//   for each window length L = 2 .. min(N, history size), the window = the last L states;
+//   windows whose first element is empty are skipped (they would match every state);
+//   the window's 64-bit hash is counted in a bounded candidate table (count, last-seen step);
+//   when its count reaches recurrence_threshold the window is added to the library
+//   (SequenceLibrary::add: a duplicate reinforces the stored copy) and the candidate is
+//   removed, so the next threshold sightings add (reinforce) it again.
+// The table is bounded: when full, the least recently seen candidate is forgotten; with
+// forget_after = F > 0, a candidate not seen for more than F steps is dropped.
+//
+// Cost per step: N - 1 window hashes built incrementally (N state hashes of W/64 words each),
+// N - 1 hash-table lookups, O(1) list moves; plus, for each window reaching the threshold, one
+// library add (a content hash, a duplicate lookup, an index insert; at library capacity also
+// the existing O(size) eviction scan). Memory: candidate_capacity entries of about 80 bytes.
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <list>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "becca/sequence_library.hpp"
+#include "becca/state.hpp"
+
+namespace becca {
+
+// Parameters of continual recording. None come from the paper (which has no recording); the
+// defaults (docs/algorithm.md, "Continual recording") are chosen so a window is trusted
+// once it has recurred and the table stays small next to a library.
+struct RecordingParams {
+  // Off by default: the engine then behaves exactly as without recording.
+  bool enabled = false;
+  // Sightings of a window (count) after which it is added to the library. >= 1; 1 stores
+  // every window at every step. Default 2: "seen again" (contract default).
+  std::size_t recurrence_threshold = 2;
+  // Most candidate windows tracked (count). >= 1. When full, the least recently seen one is
+  // forgotten. Default 4096 (contract default; about 320 KiB).
+  std::size_t candidate_capacity = 4096;
+  // Steps (observes) after which an unseen candidate is dropped: a candidate last seen at step
+  // s is gone at step s + forget_after + 1. 0 = never (contract default).
+  std::uint64_t forget_after = 0;
+
+  // Throws std::invalid_argument naming the first invalid parameter.
+  void validate() const {
+    if (recurrence_threshold < 1)
+      throw std::invalid_argument("recurrence_threshold must be >= 1, got " + std::to_string(recurrence_threshold));
+    if (candidate_capacity < 1)
+      throw std::invalid_argument("candidate_capacity must be >= 1, got " + std::to_string(candidate_capacity));
+  }
+
+  bool operator==(const RecordingParams& o) const {
+    return enabled == o.enabled && recurrence_threshold == o.recurrence_threshold &&
+           candidate_capacity == o.candidate_capacity && forget_after == o.forget_after;
+  }
+  bool operator!=(const RecordingParams& o) const { return !(*this == o); }
+};
+
+namespace detail {
+template <std::size_t W>
+class EngineCodec;  // persistence.hpp
+}
+
+// The candidate table and the recording rule. Owned by an Engine; usable on its own with any
+// history and library.
+template <std::size_t W>
+class Recorder {
+ public:
+  // One tracked window: the hash of its states (and length), sightings, last step seen.
+  struct Candidate {
+    std::uint64_t hash = 0;
+    std::uint64_t count = 0;
+    std::uint64_t last_seen = 0;
+  };
+
+  // Throws std::invalid_argument on a bad parameter.
+  explicit Recorder(RecordingParams params = {}) : params_(params) { params_.validate(); }
+
+  Recorder(const Recorder& other) : params_(other.params_), step_(other.step_), recorded_(other.recorded_),
+                                    lru_(other.lru_) {
+    rebuild_map();
+  }
+  Recorder& operator=(const Recorder& other) {
+    if (this != &other) {
+      params_ = other.params_;
+      step_ = other.step_;
+      recorded_ = other.recorded_;
+      lru_ = other.lru_;
+      rebuild_map();
+    }
+    return *this;
+  }
+  Recorder(Recorder&&) = default;  // list iterators stay valid when a std::list is moved
+  Recorder& operator=(Recorder&&) = default;
+
+  const RecordingParams& params() const { return params_; }
+  // Observes seen by observe() (the step counter the table's last_seen refers to).
+  std::uint64_t step() const { return step_; }
+  // New sequences the recorder has added to a library (reinforced duplicates not counted).
+  std::uint64_t recorded() const { return recorded_; }
+  std::size_t candidate_count() const { return lru_.size(); }
+  // The table, least recently seen first.
+  std::vector<Candidate> candidates() const { return std::vector<Candidate>(lru_.rbegin(), lru_.rend()); }
+
+  // Applies the recording rule for one new state; `history` holds the last observed states,
+  // oldest first, the new one last. Returns the number of new sequences added to `library`.
+  // Does nothing when recording is disabled.
+  std::size_t observe(const std::deque<State<W>>& history, SequenceLibrary<W>& library) {
+    if (!params_.enabled) return 0;
+    ++step_;
+    forget_stale();
+    const std::size_t longest = std::min(history.size(), library.max_length());
+    std::size_t added = 0;
+    std::uint64_t hash = 0;
+    for (std::size_t length = 1; length <= longest; ++length) {
+      const State<W>& first = history[history.size() - length];
+      hash = extend_hash(hash, first, length);
+      if (length < 2 || first.none()) continue;
+      if (!count_sighting(hash)) continue;
+      const std::vector<State<W>> window(history.end() - static_cast<std::ptrdiff_t>(length), history.end());
+      const auto next_id = library.next_id();
+      library.add(window);
+      if (library.next_id() != next_id) {
+        ++recorded_;
+        ++added;
+      }
+    }
+    return added;
+  }
+
+  // Forgets every candidate (the step counter and recorded count are kept).
+  void clear_candidates() {
+    lru_.clear();
+    by_hash_.clear();
+  }
+
+ private:
+  friend class detail::EngineCodec<W>;
+  using List = std::list<Candidate>;  // front = most recently seen
+
+  static std::uint64_t mix(std::uint64_t x) {  // splitmix64 finalizer
+    x ^= x >> 30;
+    x *= 0xBF58476D1CE4E5B9ull;
+    x ^= x >> 27;
+    x *= 0x94D049BB133111EBull;
+    x ^= x >> 31;
+    return x;
+  }
+
+  // Hash of the window of the last `length` states from that of the last length - 1: the
+  // older state is folded in front, with the length, so windows of different lengths or
+  // orders differ. Two distinct windows share a hash with probability about 2^-64 per pair;
+  // a collision only merges two candidates' counts (the window added is always a real one).
+  static std::uint64_t extend_hash(std::uint64_t hash, const State<W>& older, std::size_t length) {
+    std::uint64_t h = mix(hash + 0x9E3779B97F4A7C15ull * length);
+    for (const std::uint64_t word : to_words<W>(older)) h = mix(h ^ word);
+    return h;
+  }
+
+  void forget_stale() {
+    if (params_.forget_after == 0) return;
+    while (!lru_.empty() && step_ - lru_.back().last_seen > params_.forget_after) {
+      by_hash_.erase(lru_.back().hash);
+      lru_.pop_back();
+    }
+  }
+
+  // Counts one sighting of `hash`; returns true when it reached the threshold (the candidate
+  // is then removed: its window goes to the library).
+  bool count_sighting(std::uint64_t hash) {
+    const auto found = by_hash_.find(hash);
+    std::uint64_t count = 1;
+    if (found != by_hash_.end()) {
+      count = ++found->second->count;
+      if (count >= params_.recurrence_threshold) {
+        lru_.erase(found->second);
+        by_hash_.erase(found);
+        return true;
+      }
+      found->second->last_seen = step_;
+      lru_.splice(lru_.begin(), lru_, found->second);
+      return false;
+    }
+    if (count >= params_.recurrence_threshold) return true;  // threshold 1: store at once
+    if (lru_.size() >= params_.candidate_capacity) {
+      by_hash_.erase(lru_.back().hash);
+      lru_.pop_back();
+    }
+    lru_.push_front(Candidate{hash, count, step_});
+    by_hash_.emplace(hash, lru_.begin());
+    return false;
+  }
+
+  void rebuild_map() {
+    by_hash_.clear();
+    for (auto it = lru_.begin(); it != lru_.end(); ++it) by_hash_.emplace(it->hash, it);
+  }
+
+  RecordingParams params_;
+  std::uint64_t step_ = 0;
+  std::uint64_t recorded_ = 0;
+  List lru_;
+  std::unordered_map<std::uint64_t, typename List::iterator> by_hash_;
+};
+
+extern template class Recorder<64>;
+extern template class Recorder<256>;
+extern template class Recorder<1024>;
+
+}  // namespace becca

@@ -1,0 +1,231 @@
+// Specification of continual recording (docs/algorithm.md, "Continual recording"): which
+// windows of the stream are stored and when, how the candidate table is bounded, that
+// recording off changes nothing, and that an engine file keeps the recorder's state.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <initializer_list>
+#include <stdexcept>
+#include <vector>
+
+#include "becca/engine.hpp"
+#include "becca/persistence.hpp"
+#include "becca/recorder.hpp"
+
+namespace {
+
+using becca::Engine;
+using becca::Goal;
+using becca::LearningParams;
+using becca::RecordingParams;
+using S = becca::State<64>;
+
+S bits(std::initializer_list<int> set) {
+  S s;
+  for (int b : set) s.set(static_cast<std::size_t>(b));
+  return s;
+}
+
+RecordingParams recording(std::size_t threshold = 2, std::size_t capacity = 4096, std::uint64_t forget_after = 0) {
+  RecordingParams p;
+  p.enabled = true;
+  p.recurrence_threshold = threshold;
+  p.candidate_capacity = capacity;
+  p.forget_after = forget_after;
+  return p;
+}
+
+LearningParams max_length(std::size_t n) {
+  LearningParams p;
+  p.max_length = n;
+  return p;
+}
+
+const Goal<64> kGoal(bits({60}));
+
+void observe_all(Engine<64>& engine, const std::vector<S>& states) {
+  for (const S& s : states) engine.observe(s);
+}
+
+TEST(Recorder, AWindowIsStoredWhenItRecursThresholdTimesNotBefore) {
+  Engine<64> engine(max_length(2), 64, recording(3));
+  const S a = bits({1}), b = bits({2}), c = bits({3});
+  observe_all(engine, {a, b, c, a, b, c});  // (a, b) seen twice
+  EXPECT_EQ(engine.library().size(), 0u);
+  observe_all(engine, {a, b});  // the third sighting
+  ASSERT_EQ(engine.library().size(), 1u);
+  EXPECT_EQ(engine.library().sequence(engine.library().ids()[0]), (std::vector<S>{a, b}));
+  EXPECT_EQ(engine.recorded(), 1u);
+}
+
+TEST(Recorder, EveryWindowLengthUpToMaxLengthIsCounted) {
+  Engine<64> engine(max_length(3), 64, recording(2));
+  const S a = bits({1}), b = bits({2}), c = bits({3}), d = bits({4});
+  observe_all(engine, {a, b, c, d, a, b, c});
+  // Recurring windows ending at the second c: (b, c) and (a, b, c); (a, b) earlier.
+  const auto& lib = engine.library();
+  std::vector<std::vector<S>> stored;
+  for (const auto id : lib.ids()) stored.push_back(lib.sequence(id));
+  EXPECT_EQ(stored, (std::vector<std::vector<S>>{{a, b}, {b, c}, {a, b, c}}));
+}
+
+TEST(Recorder, AStoredWindowIsReinforcedAfterThresholdMoreSightings) {
+  Engine<64> engine(max_length(2), 64, recording(2));
+  const S a = bits({1}), b = bits({2});
+  observe_all(engine, {a, b, a, b});  // (a,b) twice -> stored; (b,a) once
+  const auto id = engine.library().ids()[0];
+  EXPECT_DOUBLE_EQ(engine.library().weight(id), 1.0);
+  observe_all(engine, {a, b});  // (b,a) stored at its 2nd sighting; (a,b) seen once more
+  EXPECT_DOUBLE_EQ(engine.library().weight(id), 1.0);
+  observe_all(engine, {a, b});  // (a,b) twice since being stored: reinforced
+  EXPECT_DOUBLE_EQ(engine.library().weight(id), 2.0);
+  EXPECT_EQ(engine.recorded(), 2u);
+}
+
+TEST(Recorder, ThresholdOneStoresEveryWindowAtOnce) {
+  Engine<64> engine(max_length(3), 64, recording(1));
+  observe_all(engine, {bits({1}), bits({2}), bits({3})});
+  EXPECT_EQ(engine.library().size(), 3u);  // (1,2), (2,3), (1,2,3)
+  EXPECT_EQ(engine.recorder().candidate_count(), 0u);
+}
+
+TEST(Recorder, WindowsStartingWithAnEmptyStateAreSkipped) {
+  Engine<64> engine(max_length(2), 64, recording(1));
+  observe_all(engine, {S(), bits({1})});
+  EXPECT_EQ(engine.library().size(), 0u);
+}
+
+TEST(Recorder, CandidateTableNeverExceedsItsCapacity) {
+  Engine<64> engine(max_length(3), 64, recording(100, 5));
+  for (int i = 0; i < 50; ++i) {
+    engine.observe(bits({i % 40}));
+    EXPECT_LE(engine.recorder().candidate_count(), 5u);
+  }
+  EXPECT_EQ(engine.recorder().candidate_count(), 5u);
+}
+
+TEST(Recorder, AFullTableForgetsTheLeastRecentlySeenCandidate) {
+  // Capacity 1: the window (a, b) is pushed out by (b, c) before it recurs, so it never
+  // reaches threshold 2, while with room it would.
+  const S a = bits({1}), b = bits({2}), c = bits({3});
+  Engine<64> small(max_length(2), 64, recording(2, 1));
+  observe_all(small, {a, b, c, a, b});
+  EXPECT_EQ(small.library().size(), 0u);
+  Engine<64> roomy(max_length(2), 64, recording(2, 3));
+  observe_all(roomy, {a, b, c, a, b});
+  EXPECT_EQ(roomy.library().size(), 1u);
+}
+
+TEST(Recorder, ForgetAfterDropsCandidatesUnseenForLonger) {
+  const S a = bits({1}), b = bits({2});
+  std::vector<S> stream = {a, b};
+  for (int i = 0; i < 4; ++i) stream.push_back(bits({10 + i}));
+  stream.push_back(a);
+  stream.push_back(b);  // (a, b) again 6 steps after its first sighting
+  Engine<64> forgetful(max_length(2), 64, recording(2, 4096, 5));
+  observe_all(forgetful, stream);
+  EXPECT_EQ(forgetful.library().size(), 0u);
+  Engine<64> patient(max_length(2), 64, recording(2, 4096, 6));
+  observe_all(patient, stream);
+  EXPECT_EQ(patient.library().size(), 1u);
+}
+
+TEST(Recorder, ForgetAfterBoundsTheTableByTheStepsItCovers) {
+  Engine<64> engine(max_length(2), 64, recording(100, 4096, 3));
+  for (int i = 0; i < 40; ++i) engine.observe(bits({i}));
+  // Each step adds one length-2 window; only those of the last 4 steps survive.
+  EXPECT_EQ(engine.recorder().candidate_count(), 4u);
+}
+
+TEST(Recorder, RecordingOffBehavesExactlyAsBefore) {
+  RecordingParams off = recording(1);
+  off.enabled = false;
+  Engine<64> plain, with_params_off(LearningParams{}, 64, off);
+  const std::vector<S> stream = {bits({1}), bits({2}), bits({1}), bits({2}), bits({3, 60}), bits({1}), bits({2})};
+  for (const S& s : stream) EXPECT_EQ(plain.observe(s, kGoal), with_params_off.observe(s, kGoal));
+  EXPECT_EQ(plain.history(), with_params_off.history());
+  EXPECT_EQ(plain.library().ids(), with_params_off.library().ids());
+  for (const auto id : plain.library().ids())
+    EXPECT_EQ(plain.library().sequence(id), with_params_off.library().sequence(id));
+  EXPECT_EQ(with_params_off.recorded(), 0u);
+  EXPECT_EQ(with_params_off.recorder().candidate_count(), 0u);
+}
+
+TEST(Recorder, RecordingDoesNotChangeTheEventsOfTheLearningRules) {
+  Engine<64> plain(max_length(3)), recording_on(max_length(3), 64, recording(2));
+  const std::vector<S> stream = {bits({1}), bits({2}), bits({3, 60}), bits({1}), bits({2}), bits({3, 60})};
+  for (const S& s : stream) EXPECT_EQ(plain.observe(s, kGoal), recording_on.observe(s, kGoal));
+  EXPECT_GT(recording_on.recorded(), 0u);
+}
+
+TEST(Recorder, InvalidParametersAreRejected) {
+  EXPECT_THROW(Engine<64>(LearningParams{}, 64, recording(0)), std::invalid_argument);
+  EXPECT_THROW(Engine<64>(LearningParams{}, 64, recording(2, 0)), std::invalid_argument);
+}
+
+TEST(RecorderPersistence, AnEngineWithoutRecordingWritesVersionOne) {
+  Engine<64> engine;
+  engine.observe(bits({1}));
+  const auto bytes = becca::serialize(engine);
+  EXPECT_EQ(becca::read_header(bytes.data(), bytes.size()).version, becca::kFormatVersion);
+}
+
+TEST(RecorderPersistence, RoundTripKeepsParametersCountersAndCandidates) {
+  Engine<64> engine(max_length(3), 64, recording(3, 10, 7));
+  observe_all(engine, {bits({1}), bits({2}), bits({1}), bits({2}), bits({1}), bits({2}), bits({5})});
+  const auto bytes = becca::serialize(engine);
+  EXPECT_EQ(becca::read_header(bytes.data(), bytes.size()).version, becca::kEngineRecordingFormatVersion);
+  Engine<64> loaded = becca::deserialize_engine<64>(bytes.data(), bytes.size());
+  EXPECT_EQ(loaded.recording_params(), engine.recording_params());
+  EXPECT_EQ(loaded.recorded(), engine.recorded());
+  EXPECT_EQ(loaded.recorder().step(), engine.recorder().step());
+  ASSERT_EQ(loaded.recorder().candidate_count(), engine.recorder().candidate_count());
+  const auto a = engine.recorder().candidates(), b = loaded.recorder().candidates();
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].hash, b[i].hash);
+    EXPECT_EQ(a[i].count, b[i].count);
+    EXPECT_EQ(a[i].last_seen, b[i].last_seen);
+  }
+  // Both continue identically.
+  for (const S& s : {bits({1}), bits({2}), bits({5}), bits({1})}) {
+    engine.observe(s);
+    loaded.observe(s);
+  }
+  EXPECT_EQ(loaded.library().ids(), engine.library().ids());
+  EXPECT_EQ(loaded.recorded(), engine.recorded());
+}
+
+TEST(RecorderPersistence, ACorruptedCandidateTableIsAFormatError) {
+  Engine<64> engine(max_length(2), 64, recording(3));
+  observe_all(engine, {bits({1}), bits({2})});  // one candidate, sightings 1
+  auto bytes = becca::serialize(engine);
+  // The candidate's sightings field sits 16 bytes before the last-seen field and the CRC.
+  const std::size_t sightings = bytes.size() - 4 - 16;
+  bytes[sightings] = 3;  // = threshold: invalid for a candidate
+  const std::uint32_t crc = becca::crc32(bytes.data(), bytes.size() - 4);
+  for (int i = 0; i < 4; ++i) bytes[bytes.size() - 4 + i] = static_cast<std::uint8_t>(crc >> (8 * i));
+  EXPECT_THROW(becca::deserialize_engine<64>(bytes.data(), bytes.size()), becca::FormatError);
+}
+
+TEST(RecorderPersistence, TruncatedRecordingSectionIsAFormatError) {
+  Engine<64> engine(max_length(2), 64, recording(3));
+  observe_all(engine, {bits({1}), bits({2})});
+  auto bytes = becca::serialize(engine);
+  bytes.erase(bytes.end() - 12, bytes.end() - 4);
+  const std::uint32_t crc = becca::crc32(bytes.data(), bytes.size() - 4);
+  for (int i = 0; i < 4; ++i) bytes[bytes.size() - 4 + i] = static_cast<std::uint8_t>(crc >> (8 * i));
+  EXPECT_THROW(becca::deserialize_engine<64>(bytes.data(), bytes.size()), becca::FormatError);
+}
+
+TEST(RecorderPersistence, LibraryFilesStayAtVersionOneAndRejectVersionTwo) {
+  becca::SequenceLibrary<64> lib;
+  lib.add({bits({1}), bits({2})});
+  auto bytes = becca::serialize(lib);
+  EXPECT_EQ(becca::read_header(bytes.data(), bytes.size()).version, 1u);
+  bytes[8] = 2;
+  const std::uint32_t crc = becca::crc32(bytes.data(), bytes.size() - 4);
+  for (int i = 0; i < 4; ++i) bytes[bytes.size() - 4 + i] = static_cast<std::uint8_t>(crc >> (8 * i));
+  EXPECT_THROW(becca::deserialize_library<64>(bytes.data(), bytes.size()), becca::FormatError);
+}
+
+}  // namespace
