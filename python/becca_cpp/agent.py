@@ -23,7 +23,9 @@ __all__ = ["Agent", "CONTEXTS"]
 
 # Keyword parameters that go to bc.Engine (defaults and their sources: docs/algorithm.md).
 ENGINE_PARAMS = ("max_length", "initial_weight", "reinforce_amount", "weaken_factor",
-                 "drop_threshold", "capacity")
+                 "drop_threshold", "capacity",
+                 # continual recording (docs/algorithm.md; off unless record=True)
+                 "record", "recurrence_threshold", "candidate_capacity", "forget_after")
 
 
 # Named context masks for Agent.for_world (groups of the paper's Table I, by the names of
@@ -68,6 +70,11 @@ class Agent:
         ``params``; an instance must come without them.
     commands : (n_commands, n_bits) bool array, default single_bit_commands(command_mask)
         The action set for exploration (the no-op plus each command bit by default).
+    observation_mask : bool array (n_bits,) or None, default None
+        None (the default) is the paper's agent. A mask makes the engine and the Planner see
+        ``state & (mask | command_mask)`` instead of the state: a coarser view whose states
+        recur, so continual recording finds recurring windows (an interpretation beyond the
+        paper, docs/agent.md "Chained plans"). Goals should use bits inside the mask.
     goal_callback : callable (agent, state) -> goal or None, default None
         Called by the default :meth:`set_goal_for` each step before the engine observes the
         state; a non-None return value becomes the goal.
@@ -81,10 +88,15 @@ class Agent:
         duplicate, so a context that recurs gains weight. At least one bit must be set.
     **params
         Engine parameters (``max_length`` 5, ``initial_weight`` 1.0, ``reinforce_amount``
-        1.0, ``weaken_factor`` 0.5, ``drop_threshold`` 0.2, ``capacity`` 0; see
-        docs/algorithm.md) and the planner's parameters (for :class:`Planner`:
-        ``exploration``, ``discount``, ``failure_weight``, ``min_score``). Unknown names
-        raise ValueError.
+        1.0, ``weaken_factor`` 0.5, ``drop_threshold`` 0.2, ``capacity`` 0; continual
+        recording ``record`` False, ``recurrence_threshold`` 2, ``candidate_capacity`` 4096,
+        ``forget_after`` 0; see docs/algorithm.md) and the planner's parameters (for
+        :class:`Planner`: ``exploration``, ``discount``, ``failure_weight``, ``min_score``,
+        ``chains`` False, ``max_hops``, ``node_budget``, ``max_chains``). Unknown names raise
+        ValueError. Chains and recording are off by default: measured on the arm they did not
+        help (docs/agent.md, "Chained plans"); on small worlds whose states recur they do.
+        While the Planner follows one sequence of a chain, the engine observes each state
+        against the Planner's ``subgoal`` instead of ``goal`` (see ``_observed_goal``).
 
     Attributes
     ----------
@@ -99,6 +111,9 @@ class Agent:
         The engine's event for the last observed state ("none", "stored", "following",
         "success", "failure").
     context_mask : read-only bool array (n_bits,) or None
+    observation_mask : read-only bool array (n_bits,) or None
+        The bits of each state the engine and the Planner see (the given mask plus the command
+        bits), or None (the default: the whole state, as in the paper).
     projections_added : int
         Number of projected tails passed to ``library.add`` (new ones and reinforced duplicates).
     steps : int
@@ -107,7 +122,7 @@ class Agent:
 
     def __init__(self, n_bits: int, command_mask, goal, seed: Optional[int] = None, planner=None,
                  commands=None, goal_callback: Optional[Callable] = None, context_mask=None,
-                 **params):
+                 observation_mask=None, **params):
         if not isinstance(n_bits, (int, np.integer)) or isinstance(n_bits, bool) or not 1 <= n_bits <= 1024:
             raise ValueError(f"n_bits: expected an int in 1..1024, got {n_bits!r}")
         self.n_bits = int(n_bits)
@@ -122,6 +137,13 @@ class Agent:
                              f"got {goal_callback!r}")
         self.goal_callback = goal_callback
         self.context_mask = self._as_context_mask(context_mask)
+        # Observation mask (beyond the paper; docs/agent.md "Chained plans"): the engine and the
+        # Planner see only these bits of each state. The command bits are always kept (plans
+        # carry their commands in them).
+        self.observation_mask = None
+        if observation_mask is not None:
+            self.observation_mask = self._as_context_mask(observation_mask, "observation_mask") | self.command_mask
+            self.observation_mask.setflags(write=False)
         self.projections_added = 0
 
         engine_params = {k: params.pop(k) for k in ENGINE_PARAMS if k in params}
@@ -245,8 +267,12 @@ class Agent:
             return
         changed = not np.array_equal(np.asarray(goal.masks), np.asarray(self._goal.masks))
         self._goal = goal
-        if changed and self.engine.following is not None:
-            self.engine.cancel()
+        if changed:
+            if self.engine.following is not None:
+                self.engine.cancel()
+            drop_chain = getattr(self.planner, "drop_chain", None)
+            if callable(drop_chain):
+                drop_chain()
 
     @property
     def last_decision(self) -> Optional[str]:
@@ -275,7 +301,9 @@ class Agent:
         new_goal = self.set_goal_for(state)
         if new_goal is not None:
             self.goal = new_goal
-        self.last_event = self.engine.observe(state, self._goal)
+        if self.observation_mask is not None:
+            state = np.asarray(state, dtype=bool) & self.observation_mask
+        self.last_event = self.engine.observe(state, self._observed_goal(state))
         if self.context_mask is not None and self.last_event == "stored":
             self._add_projections()
         command = self.planner.choose(self.engine, state, self._goal, self.commands, self.rng)
@@ -294,6 +322,23 @@ class Agent:
         self.last_event = None
 
     # ------------------------------------------------------------------------------------
+
+    def _observed_goal(self, state):
+        """The goal the engine judges this state against: the Planner's sub-goal while it
+        follows one sequence of a chained plan (docs/agent.md, "Chained plans"), else the goal.
+
+        If the real goal is reached on the way to a junction, the segment is abandoned
+        (``engine.cancel``: neither reinforced nor weakened) and the chain dropped, so the
+        engine sees the goal reached without a plan and stores the history as usual.
+        """
+        subgoal = getattr(self.planner, "subgoal", None)
+        if subgoal is None:
+            return self._goal
+        if self._goal.satisfied(state):
+            self.engine.cancel()
+            self.planner.drop_chain()
+            return self._goal
+        return subgoal
 
     def _add_projections(self) -> None:
         """Context projection of the goal-reaching history the engine has just stored.
@@ -314,20 +359,20 @@ class Agent:
             library.add(tail)      # an exact duplicate is reinforced, not added again
             self.projections_added += 1
 
-    def _as_context_mask(self, mask):
+    def _as_context_mask(self, mask, what="context_mask"):
         """Validated read-only bool mask of n_bits with a bit set, or None."""
         if mask is None:
             return None
         array = np.asarray(mask)
         if array.shape != (self.n_bits,):
-            raise ValueError(f"context_mask: expected a bool array of {self.n_bits} bits, "
+            raise ValueError(f"{what}: expected a bool array of {self.n_bits} bits, "
                              f"got shape {array.shape}")
         if array.dtype != bool:
             if not np.issubdtype(array.dtype, np.integer) or not np.isin(array, (0, 1)).all():
-                raise ValueError(f"context_mask: expected bool (or 0/1) values, got dtype {array.dtype}")
+                raise ValueError(f"{what}: expected bool (or 0/1) values, got dtype {array.dtype}")
             array = array.astype(bool)
         if not array.any():
-            raise ValueError("context_mask: no bit set (every projected context would be empty)")
+            raise ValueError(f"{what}: no bit set (every projected state would be empty)")
         array = array.copy()
         array.setflags(write=False)
         return array

@@ -4,6 +4,8 @@ Subcommands:
 
 - ``becca reach``: the paper's reaching experiment (Sec. II.D, Fig. 4) with its baselines;
   see :mod:`becca_cpp.experiments.reach`.
+- ``becca goals``: goals never rewarded (a joint configuration, a hand region, a new target)
+  after a learning period on the arm; see :mod:`becca_cpp.experiments.goals`.
 
 Each subcommand is an ``add_<name>_parser(subparsers)`` function that registers its options
 and a ``run`` callable; adding a command means adding one such function to ``SUBCOMMANDS``.
@@ -144,7 +146,71 @@ def _run_reach(args, argv) -> int:
     return 0
 
 
-SUBCOMMANDS = (add_reach_parser,)
+GOALS_AGENTS = ("slchain", "sl", "random", "qlearning", "slchain_coarse", "sl_coarse")
+
+
+def _goals_agent_list(text: str) -> List[str]:
+    names = [t.strip() for t in text.split(",") if t.strip()]
+    if names == ["all"]:
+        return list(GOALS_AGENTS)
+    bad = [n for n in names if n not in GOALS_AGENTS]
+    if not names or bad:
+        raise argparse.ArgumentTypeError(f"unknown agent {(bad or [text])[0]!r}; choose from "
+                                          f"{', '.join(GOALS_AGENTS)}, all, or a comma-separated list")
+    return list(dict.fromkeys(names))
+
+
+def add_goals_parser(subparsers) -> None:
+    p = subparsers.add_parser(
+        "goals", help="novel goals (never rewarded) after a learning period on the arm",
+        description="After a learning period on the arm (the reaching task, or free motor babbling), "
+                    "present goals the agent was never rewarded for: three joint configurations, three "
+                    "hand regions, two target positions never used. Measures iterations to the first "
+                    "reach and goals per 1000 iterations for each goal. Writes novel_goals.csv, "
+                    "summary.json and fig_novel_goals.png into --out.",
+        epilog="Agents: slchain = S-Learning with chained plans and continual recording; sl = S-Learning "
+               "without them (paper-literal); random = random exploration; qlearning = tabular Q-learning "
+               "keeping its table from the learning period; slchain_coarse / sl_coarse = S-Learning seeing "
+               "only a coarse view of the state (no fine angles, velocities, fine angular error), with "
+               "recording, with / without chains (beyond the paper). Default protocol: 5,000 learning iterations, "
+               "up to 2,000 per goal; about 15 s per agent and seed. "
+               "Example: becca goals --scale 0.1 --seeds 2")
+    p.add_argument("--agent", type=_goals_agent_list, default=list(GOALS_AGENTS), metavar="NAME[,NAME]",
+                   help="slchain, sl, random, qlearning, slchain_coarse, sl_coarse, a comma-separated list, "
+                        "or all (default: all)")
+    p.add_argument("--seeds", type=_positive_int, default=5, metavar="N",
+                   help="number of seeds (default 5); seed k is ArmWorld(seed=k)")
+    p.add_argument("--first-seed", type=_nonnegative_int, default=0, metavar="K",
+                   help="seeds are K, ..., K+N-1 (default 0)")
+    p.add_argument("--out", default="goals-results", metavar="DIR",
+                   help="output folder, created if needed (default ./goals-results)")
+    p.add_argument("--scale", type=_positive_float, default=1.0, metavar="S",
+                   help="multiply the learning period (5,000) and each goal phase (2,000) by S (default 1.0)")
+    p.add_argument("--learning", choices=("reach", "babble"), default="reach",
+                   help="learning period: the reaching task (subtask A) or free motor babbling (default reach)")
+    p.add_argument("--workers", type=_positive_int, default=None, metavar="N",
+                   help="worker processes (default: the number of CPUs); 1 runs in this process")
+    p.add_argument("--no-figures", action="store_true", help="skip the PNG figure")
+    p.add_argument("--quiet", action="store_true", help="no report")
+    p.set_defaults(run=_run_goals, parser=p)
+
+
+def _run_goals(args, argv) -> int:
+    from .experiments import goals
+
+    protocol = goals.GoalsProtocol.scaled(args.scale, args.learning)
+    if os.path.exists(args.out) and not os.path.isdir(args.out):
+        args.parser.error(f"--out {args.out!r} exists and is not a folder")
+    seeds = list(range(args.first_seed, args.first_seed + args.seeds))
+    workers = args.workers or os.cpu_count() or 1
+    summary = goals.run_goals_experiment(args.agent, seeds, args.out, protocol, workers=workers,
+                                         figures=not args.no_figures, command_line=["becca"] + list(argv))
+    if not args.quiet:
+        print(goals.report(summary))
+    return 0
+
+
+SUBCOMMANDS = (add_reach_parser, add_goals_parser)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -20,7 +20,8 @@ import numpy as np
 
 from ._files import atomic_path
 
-__all__ = ["plot_goals_per_block", "plot_hand_paths", "plot_arm", "reach_figures", "save_figure"]
+__all__ = ["plot_goals_per_block", "plot_hand_paths", "plot_arm", "reach_figures", "save_figure",
+           "plot_novel_goals"]
 
 # One colour per agent, stable across figures; S-Learning black with a grey band as in Fig. 4.
 AGENT_STYLE = {
@@ -35,6 +36,13 @@ AGENT_STYLE = {
     # "what one would pick instead" next to S-Learning's solid line.
     "dqn": {"color": "tab:purple", "band": "tab:purple", "label": "DQN (stable-baselines3)", "linestyle": "--",
             "marker": "v"},
+    # becca goals: S-Learning with chained plans and continual recording.
+    "slchain": {"color": "tab:green", "band": "tab:green", "label": "S-Learning with chains and recording",
+                "linestyle": "-", "marker": "D"},
+    "slchain_coarse": {"color": "tab:olive", "band": "tab:olive", "label": "S-Learning, coarse view, chains",
+                       "linestyle": "-", "marker": "D"},
+    "sl_coarse": {"color": "tab:cyan", "band": "tab:cyan", "label": "S-Learning, coarse view, no chains",
+                  "linestyle": "-", "marker": "o"},
     "ppo": {"color": "tab:brown", "band": "tab:brown", "label": "PPO (stable-baselines3)", "linestyle": "--",
             "marker": "P"},
 }
@@ -249,3 +257,34 @@ def reach_figures(summary: dict, paths: Dict[str, Dict[str, dict]], protocol, ou
     plot_arm(out / "fig2_arm.png")
     files["fig2"] = "fig2_arm.png"
     return files
+
+
+# --------------------------------------------------------------------------------------------
+# becca goals
+
+
+def plot_novel_goals(summary: dict, path) -> str:
+    """``becca goals``: median iterations to the first reach of each novel goal, per agent.
+
+    One group of bars per goal (log scale); a goal never reached within the goal phase counts
+    as its length (the dashed line), so bars at the line are lower bounds."""
+    plt = _pyplot()
+    results = summary["results"]
+    goal_names = list(next(iter(results.values()))["per_goal"])
+    cap = summary["protocol"]["goal_iterations"]
+    fig, ax = plt.subplots(figsize=(9.0, 4.4))
+    width = 0.8 / len(results)
+    for n, (agent, r) in enumerate(results.items()):
+        style = AGENT_STYLE.get(agent, {"color": None, "label": agent})
+        medians = [r["per_goal"][g]["median_first_reach"] for g in goal_names]
+        ax.bar(np.arange(len(goal_names)) + (n - (len(results) - 1) / 2) * width, medians, width,
+               color=style["color"], label=f"{style['label']} (median {r['median_first_reach']:.0f})")
+    ax.axhline(cap, color="0.4", linestyle="--", linewidth=0.8)
+    ax.set_yscale("log")
+    ax.set_xticks(np.arange(len(goal_names)))
+    ax.set_xticklabels(goal_names, rotation=30, ha="right", fontsize=8)
+    ax.set_ylabel("iterations to first reach (median over seeds)")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), framealpha=0.9)
+    ax.set_title(f"Novel goals after {summary['protocol']['learning_iterations']} learning iterations "
+                 f"({summary['protocol']['learning']}), {len(summary['seeds'])} seeds; dashed: never reached", fontsize=10)
+    return save_figure(fig, path)

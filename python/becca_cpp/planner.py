@@ -21,6 +21,8 @@ from typing import Callable, Union
 
 import numpy as np
 
+from ._core import Goal
+
 __all__ = ["ExplorationSchedule", "Planner"]
 
 
@@ -95,6 +97,7 @@ CONTINUE = "continue"                      # issued the next command of the plan
 EXPLORE_UNFAMILIAR = "explore_unfamiliar"  # no stored sequence starts with the current state
 EXPLORE_NO_PLAN = "explore_no_plan"        # sequences match, but no plan scores above min_score
 EXPLORE_EPSILON = "explore_epsilon"        # a good plan exists; the schedule chose to explore
+FOLLOW_CHAIN = "follow_chain"              # started following one sequence of a chained plan
 
 _MAX_LENGTH_LIMIT = 16  # the engine's largest max_length (docs/algorithm.md)
 
@@ -126,6 +129,20 @@ class Planner:
     5. **Explore** (:meth:`explore`, the paper's motor babbling): a command drawn uniformly
        from the action set (``commands``: by default the no-op and each single command bit).
 
+    **Chained plans** (``chains=True``; an extension beyond the paper, docs/agent.md "Chained
+    plans"). When step 3-4 finds no direct plan good enough, the Planner looks for a chain
+    (``engine.chains(goal, ...)``: sequences s1..sh, each starting inside the last element of
+    the one before, the last reaching the goal) before exploring. It takes the best chain of
+    at least two sequences, applies the same ``exploration`` draw, and follows s1 alone:
+    ``engine.follow(s1, len(s1) - 1)`` with the *sub-goal* = s2's first element (what must
+    hold for s2 to match, contained in the junction state). :attr:`subgoal` exposes it; the
+    Agent passes it to ``engine.observe`` instead of its goal while s1 is followed, so the
+    Engine reinforces / intersects s1 when the junction comes and weakens it if it does not
+    (a surprise). At the junction the Planner re-plans: a good direct plan to the real goal
+    first; else the rest of the chain (s2 next, with s3's first element as the sub-goal, or
+    the real goal for the last sequence); else a new chain. On a failure the chain is
+    dropped and the Planner re-plans from the current state.
+
     Parameters
     ----------
     exploration : ExplorationSchedule, float or callable, default ExplorationSchedule()
@@ -146,6 +163,17 @@ class Planner:
     min_score : float, default 0.0
         A command's net score must exceed this for its plan to be followed; 0 means "more
         evidence for than against".
+    chains : bool, default False
+        Look for chained plans when no direct plan is good enough (see above). Off by default:
+        on the arm it was measured not to help (docs/agent.md, "Chained plans"), and off keeps
+        the paper's Planner.
+    max_hops : int >= 2, default 3
+        Longest chain, in sequences (the Engine's ``chains`` default).
+    node_budget : int >= 1, default 2000
+        Search nodes the Engine may expand per chain query (its default): bounds the cost of
+        a step with no direct plan.
+    max_chains : int >= 1, default 8
+        Chains the Engine returns per query (its default); the best one of >= 2 hops is used.
 
     Subclassing
     -----------
@@ -156,7 +184,8 @@ class Planner:
     """
 
     def __init__(self, exploration: Union[ExplorationSchedule, float, Callable[[int], float], None] = None,
-                 discount: float = 0.8, failure_weight: float = 1.0, min_score: float = 0.0):
+                 discount: float = 0.8, failure_weight: float = 1.0, min_score: float = 0.0,
+                 chains: bool = False, max_hops: int = 3, node_budget: int = 2000, max_chains: int = 8):
         if not isinstance(discount, numbers.Real) or not 0.0 < float(discount) <= 1.0:
             raise ValueError(f"Planner.discount: expected a number in (0, 1], got {discount!r}")
         if (not isinstance(failure_weight, numbers.Real) or not float(failure_weight) >= 0.0
@@ -164,6 +193,16 @@ class Planner:
             raise ValueError(f"Planner.failure_weight: expected a finite number >= 0, got {failure_weight!r}")
         if not isinstance(min_score, numbers.Real) or math.isnan(min_score):
             raise ValueError(f"Planner.min_score: expected a number, got {min_score!r}")
+        for name, value, low in (("max_hops", max_hops, 2), ("node_budget", node_budget, 1),
+                                 ("max_chains", max_chains, 1)):
+            if not isinstance(value, numbers.Integral) or isinstance(value, bool) or value < low:
+                raise ValueError(f"Planner.{name}: expected an int >= {low}, got {value!r}")
+        if not isinstance(chains, (bool, np.bool_)):
+            raise ValueError(f"Planner.chains: expected True or False, got {chains!r}")
+        self.chains = bool(chains)
+        self.max_hops = int(max_hops)
+        self.node_budget = int(node_budget)
+        self.max_chains = int(max_chains)
         self.exploration = _as_schedule(exploration)
         self.discount = float(discount)
         self.failure_weight = float(failure_weight)
@@ -175,6 +214,19 @@ class Planner:
         self.last_plan_id = None          # id of the plan started or continued, else None
         self._engine = None
         self._commands = None
+        # The chain being followed: the sub-goal of the sequence now followed (a bc.Goal, or
+        # None when no chain segment is followed) and the ids / final steps_to_goal of the
+        # sequences still to come after it.
+        self.subgoal = None
+        self._chain_rest = ()
+        self._chain_final_steps = 0
+        self.chains_started = 0           # chains whose first sequence was followed
+        self.junctions_reached = 0        # sub-goals reached (segments that ended at their junction)
+
+    def __repr__(self) -> str:
+        return (f"Planner(exploration={self.exploration!r}, discount={self.discount}, "
+                f"failure_weight={self.failure_weight}, min_score={self.min_score}, chains={self.chains}, "
+                f"max_hops={self.max_hops}, node_budget={self.node_budget}, max_chains={self.max_chains})")
 
     # ------------------------------------------------------------------------------------
     # The rule
@@ -205,15 +257,25 @@ class Planner:
                 return self._rows[plan_commands[engine.steps_followed + 1]]
             engine.cancel()  # its sequence is gone (evicted): nothing left to follow
 
+        # A chain segment has ended (judged by the engine, or cancelled): at its junction the
+        # rest of the chain stays available; anywhere else (a surprise) the chain is dropped.
+        if self.subgoal is not None:
+            if self.subgoal.satisfied(state):
+                self.junctions_reached += 1
+            else:
+                self._chain_rest = ()
+            self.subgoal = None
+
         # 2. Every stored sequence that starts with the current state.
         table = engine.plan_table(goal, include_failures=True)
         ids = table["id"]
         self.last_plan_id = None
         if ids.size == 0:
+            self._chain_rest = ()
             return self._explore(EXPLORE_UNFAMILIAR, commands, rng)
         reaches = table["reaches_goal"]
         if not reaches.any():
-            return self._explore(EXPLORE_NO_PLAN, commands, rng)
+            return self._chain_or_explore(engine, state, goal, commands, rng, step)
 
         # 3. Weigh, grouped by the command each sequence starts with.
         first_command = self._first_commands(engine, ids)
@@ -224,7 +286,8 @@ class Planner:
 
         # 4. Follow it if it is good enough and the schedule does not call for exploring.
         if not scores[best_command] > self.min_score:
-            return self._explore(EXPLORE_NO_PLAN, commands, rng)
+            return self._chain_or_explore(engine, state, goal, commands, rng, step)
+        self._chain_rest = ()  # a direct plan to the real goal beats the rest of a chain
         epsilon = self.exploration(step)
         if epsilon > 0.0 and rng.random() < epsilon:
             return self._explore(EXPLORE_EPSILON, commands, rng)
@@ -256,12 +319,81 @@ class Planner:
         return self._action_rows[int(rng.random() * len(self._action_rows))]
 
     def reset(self) -> None:
-        """Forget the last decision (the Agent calls this between episodes).
+        """Forget the last decision and any chain (the Agent calls this between episodes).
 
         Caches and the schedule's clock are kept: the library they describe is kept too.
         """
         self.last_decision = None
         self.last_plan_id = None
+        self.drop_chain()
+
+    def drop_chain(self) -> None:
+        """Forget the chain being followed (the Agent calls this when its goal changes or is
+        reached on the way to a junction). The engine's expectation is the caller's business."""
+        self.subgoal = None
+        self._chain_rest = ()
+
+    # ------------------------------------------------------------------------------------
+    # Chained plans
+    # ------------------------------------------------------------------------------------
+
+    def _chain_or_explore(self, engine, state, goal, commands, rng, step):
+        """No good direct plan: follow the next sequence of a chain if there is one, else explore."""
+        if not self.chains:
+            return self._explore(EXPLORE_NO_PLAN, commands, rng)
+        rest, final_steps = self._chain_rest, self._chain_final_steps
+        self._chain_rest = ()
+        new_chain = False
+        if not (rest and self._starts_in(engine, rest[0], state)):
+            rest = ()
+            found = engine.chains(goal, max_hops=self.max_hops, node_budget=self.node_budget,
+                                  max_chains=self.max_chains)
+            # A 1-hop chain is a direct plan, already weighed (and found not good enough) above.
+            chain = next((c for c in found if c.hops >= 2), None)
+            if chain is not None:
+                ids = tuple(int(i) for i in chain.ids)
+                lengths = [self._load_plan(engine, i) for i in ids[:-1]]
+                if any(commands_ is None for commands_ in lengths):
+                    chain = None
+                else:
+                    rest = ids
+                    new_chain = True
+                    final_steps = int(chain.steps_to_goal) - sum(len(c) - 1 for c in lengths)
+        if not rest:
+            return self._explore(EXPLORE_NO_PLAN, commands, rng)
+        epsilon = self.exploration(step)
+        if epsilon > 0.0 and rng.random() < epsilon:
+            return self._explore(EXPLORE_EPSILON, commands, rng)
+        self.chains_started += new_chain
+        return self._follow_segment(engine, rest, final_steps)
+
+    def _follow_segment(self, engine, rest, final_steps):
+        """Follow ``rest[0]``: to its junction with ``rest[1]`` (sub-goal), or to the goal."""
+        sequence_id = rest[0]
+        plan_commands = self._plan_commands.get(sequence_id) or self._load_plan(engine, sequence_id)
+        if len(rest) == 1:  # the last sequence: judged against the real goal
+            engine.follow(sequence_id, final_steps)
+        else:
+            # Sub-goal: the next sequence's first element, which must hold for it to match
+            # (it is contained in the junction, this sequence's last element).
+            mask = np.asarray(engine.library.sequence(rest[1])[0], dtype=bool)
+            if not mask.any():
+                mask = np.asarray(engine.library.sequence(sequence_id)[-1], dtype=bool)
+            self.subgoal = Goal(mask[np.newaxis, :])
+            engine.follow(sequence_id, len(plan_commands) - 1)
+        self._chain_rest = tuple(rest[1:])
+        self._chain_final_steps = final_steps
+        self.last_decision = FOLLOW_CHAIN
+        self.last_plan_id = sequence_id
+        return self._rows[plan_commands[1]]
+
+    def _starts_in(self, engine, sequence_id, state) -> bool:
+        """The sequence is still stored and its first element is contained in ``state``."""
+        try:
+            first = np.asarray(engine.library.sequence(sequence_id)[0], dtype=bool)
+        except KeyError:
+            return False
+        return not (first & ~np.asarray(state, dtype=bool)).any()
 
     # ------------------------------------------------------------------------------------
     # Internals: command registry and per-sequence caches

@@ -1,0 +1,376 @@
+"""Novel goals on the arm (``becca goals``): goals the agent was never rewarded for.
+
+Protocol (one job = one agent, one seed; jobs run in parallel worker processes):
+
+1. **Learning period**: ``learning_iterations`` movements on ArmWorld(seed), either the paper's
+   reaching task (subtask A, the agent's goal the "hand within 4 cm" bit; ``learning="reach"``)
+   or free motor babbling (``learning="babble"``: the same agent and goal, but its exploration
+   forced to 1, so every command is a random one while it keeps learning).
+2. **Novel goals**, one after the other, on the same agent instance (what it learned before
+   and during the earlier goals is kept). For each goal: the world is reset (posture within
+   5 deg of rest, docs/world.md), the agent's history is forgotten (``reset``) and its goal set;
+   then up to ``goal_iterations`` movements. Whenever a state satisfies the goal the agent
+   observes it once more (so it learns from reaching; that command is not issued), and the
+   world and the agent's history are reset: an episode. Measured per goal: iterations to the
+   first reach (None if never; then counted as ``goal_iterations`` in medians, a lower bound)
+   and goals per 1000 iterations.
+
+The novel goals (:data:`NOVEL_GOALS`) are masks over what the agent senses (Table I):
+
+- ``joints``: a joint configuration, one ``shoulder_coarse`` bit and one ``elbow_coarse`` bit
+  (10-degree bins). Never a goal before.
+- ``hand``: the hand in a disc of the workspace. The hand position is not sensed, so the goal
+  is the union (one mask each) of the coarse (shoulder, elbow) bin pairs whose bin centre puts
+  the hand in the disc (forward kinematics of the arm's geometry). Never a goal before.
+- ``target``: a target position never used (``world.set_task([target])``), the goal the usual
+  "hand within 4 cm" bit. The *bit* was rewarded during learning (for subtask A's targets);
+  the target position and the states around it are new.
+
+Agents: ``slchain`` (S-Learning with chained plans and continual recording), ``sl``
+(S-Learning, paper-literal: no chains, no recording), ``random`` (exploration only),
+``qlearning`` (tabular Q-learning, the table learned in the learning period kept, its reward
+switched to the new goal), and ``slchain_coarse`` / ``sl_coarse``: S-Learning that sees only a
+coarse view of the state (:data:`COARSE_VIEW`, Agent ``observation_mask``; beyond the paper),
+with recording, with and without chains.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import csv
+import io
+import json
+import math
+import multiprocessing
+import platform
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import List, Optional, Sequence
+
+import numpy as np
+
+from .._files import atomic_write_text
+
+__all__ = ["AGENTS", "AGENT_LABELS", "NOVEL_GOALS", "GoalsProtocol", "GoalsJob", "goal_masks",
+           "run_goals_job", "run_goals_experiment", "report"]
+
+# New agents go last so the agent seeds of the others (_AGENT_STREAM uses the index) stay.
+AGENTS = ("slchain", "sl", "random", "qlearning", "slchain_coarse", "sl_coarse")
+AGENT_LABELS = {"slchain": "S-Learning with chains and recording", "sl": "S-Learning without chains",
+                "random": "random exploration", "qlearning": "Q-learning (table kept)",
+                "slchain_coarse": "S-Learning, coarse view, chains and recording",
+                "sl_coarse": "S-Learning, coarse view, recording, no chains"}
+# The "coarse view" of the *_coarse agents (Agent observation_mask, plus the command bits):
+# Table I without the fine joint angles, the velocities and the fine angular error, so that
+# states recur (5,000 random movements: 461 distinct such states, docs/agent.md "Tuning").
+COARSE_VIEW = ("target_x", "target_y", "target_radial_error", "target_angular_error",
+               "shoulder_coarse", "elbow_coarse")
+LEARNING = ("reach", "babble")
+
+# (name, kind, parameters). Joint angles in degrees (the centres of 10-degree coarse bins,
+# away from rest (45, 90) deg by 30-60 deg of shoulder and/or elbow); hand discs (centre x, y,
+# radius) and targets (x, y) in metres, body frame (docs/world.md), all inside the arm's reach
+# and away from subtask A's targets (0, 0.15) and (0, 0.45).
+NOVEL_GOALS = (
+    ("joints_15_125", "joints", (15.0, 125.0)),
+    ("joints_75_55", "joints", (75.0, 55.0)),
+    ("joints_5_85", "joints", (5.0, 85.0)),
+    ("hand_left", "hand", (-0.15, 0.30, 0.05)),
+    ("hand_right", "hand", (0.25, 0.30, 0.05)),
+    ("hand_far", "hand", (0.05, 0.55, 0.05)),
+    ("target_left", "target", (-0.10, 0.30)),
+    ("target_right", "target", (0.20, 0.25)),
+)
+
+# Seed offsets: the world of seed k is ArmWorld(seed=k); episode resets in the goal phases use
+# seeds derived from (k, goal index, episode) so every agent meets the same start postures.
+_AGENT_STREAM = {name: i + 101 for i, name in enumerate(AGENTS)}
+
+
+@dataclass(frozen=True)
+class GoalsProtocol:
+    """Lengths of the learning period and of each novel-goal phase (iterations), and the
+    kind of learning period ("reach": subtask A; "babble": exploration forced to 1)."""
+
+    learning_iterations: int = 5000   # the issue's suggestion: long enough for slc to learn A
+    goal_iterations: int = 2000       # per novel goal
+    learning: str = "reach"
+
+    def __post_init__(self):
+        if self.learning_iterations < 0 or self.goal_iterations < 1:
+            raise ValueError("learning_iterations must be >= 0 and goal_iterations >= 1")
+        if self.learning not in LEARNING:
+            raise ValueError(f"learning must be one of {', '.join(LEARNING)}, got {self.learning!r}")
+
+    @classmethod
+    def scaled(cls, scale: float = 1.0, learning: str = "reach") -> "GoalsProtocol":
+        """The default protocol (5,000 learning iterations, 2,000 per goal) times ``scale``."""
+        if not (scale > 0 and math.isfinite(scale)):
+            raise ValueError(f"scale must be a positive number, got {scale}")
+        return cls(max(0, round(5000 * scale)), max(1, round(2000 * scale)), learning)
+
+    def to_dict(self) -> dict:
+        """The protocol and the novel goals as a JSON-ready dict."""
+        return {"learning_iterations": self.learning_iterations, "goal_iterations": self.goal_iterations,
+                "learning": self.learning, "novel_goals": [list(g[:2]) + [list(g[2])] for g in NOVEL_GOALS]}
+
+
+@dataclass(frozen=True)
+class GoalsJob:
+    """One agent and one seed through the whole protocol (picklable, for worker processes)."""
+
+    agent: str
+    seed: int
+    protocol: GoalsProtocol
+
+
+def goal_masks(world, kind: str, parameters) -> np.ndarray:
+    """The goal masks (n_masks, n_bits) of a novel goal on ``world`` (see the module docstring)."""
+    from becca_cpp.baselines import arm_kinematics
+
+    shoulder, elbow = world.group("shoulder_coarse"), world.group("elbow_coarse")
+    edges = {g["name"]: np.asarray(g["edges"], dtype=float) for g in world.layout()}
+    s_edges, e_edges = edges["shoulder_coarse"], edges["elbow_coarse"]
+    s_centres, e_centres = (s_edges[:-1] + s_edges[1:]) / 2, (e_edges[:-1] + e_edges[1:]) / 2
+
+    def pair(i, j):
+        mask = np.zeros(world.n_bits, dtype=bool)
+        mask[shoulder.start + i] = True
+        mask[elbow.start + j] = True
+        return mask
+
+    if kind == "joints":
+        # The layout's edges are in rad (docs/world.md); np.digitize picks the bin holding the angle.
+        i = int(np.clip(np.digitize(math.radians(parameters[0]), s_edges) - 1, 0, len(s_centres) - 1))
+        j = int(np.clip(np.digitize(math.radians(parameters[1]), e_edges) - 1, 0, len(e_centres) - 1))
+        return pair(i, j)[np.newaxis, :]
+    if kind == "hand":
+        x, y, radius = parameters
+        kin = arm_kinematics(world)
+        s_grid, e_grid = np.meshgrid(s_centres, e_centres, indexing="ij")
+        hand = kin.hand(s_grid, e_grid)
+        inside = np.argwhere(np.hypot(hand[0] - x, hand[1] - y) <= radius)
+        if not len(inside):
+            raise ValueError(f"hand region ({x}, {y}, r {radius}) holds no coarse joint bin centre")
+        return np.array([pair(int(i), int(j)) for i, j in inside])
+    if kind == "target":
+        return np.asarray(world.goal_mask(), dtype=bool)[np.newaxis, :]
+    raise ValueError(f"unknown goal kind {kind!r}")
+
+
+def make_agent(name: str, world, seed: int):
+    """The controller for agent ``name`` and a dict of its parameters."""
+    import becca_cpp as bc
+    from becca_cpp import baselines
+
+    if name in ("slchain", "sl", "slchain_coarse", "sl_coarse"):
+        chains = name.startswith("slchain")
+        coarse = name.endswith("_coarse")
+        record = chains or coarse
+        view = None
+        if coarse:
+            view = np.zeros(world.n_bits, dtype=bool)
+            for group in COARSE_VIEW:
+                view[world.group(group)] = True
+        agent = bc.Agent.for_world(world, seed=seed, chains=chains, record=record, observation_mask=view)
+        return agent, {"chains": chains, "record": record, "planner": repr(agent.planner),
+                       "observation": list(COARSE_VIEW) if coarse else "whole state",
+                       "engine": {k: (v if isinstance(v, (int, float, bool, str)) else str(v))
+                                  for k, v in dict(agent.engine.library.params).items()}}
+    if name == "random":
+        agent = baselines.RandomAgent(world.command_mask, seed=seed)
+        return agent, {"commands": int(len(agent.commands))}
+    if name == "qlearning":
+        agent = baselines.QLearningAgent(world.n_bits, world.command_mask, world.goal_mask(), seed=seed)
+        return agent, {"alpha": agent.alpha, "gamma": agent.gamma, "epsilon": repr(agent.epsilon)}
+    raise ValueError(f"unknown agent {name!r}; choose from {', '.join(AGENTS)}")
+
+
+def _set_goal(agent, goal) -> None:
+    """Give a controller a new goal (bc.Goal); the random agent has none."""
+    if hasattr(agent, "engine"):
+        agent.goal = goal
+    elif hasattr(agent, "table"):
+        from becca_cpp.baselines import _goal_test
+        agent.goal = goal
+        agent._satisfied = _goal_test(goal)  # QLearningAgent's reward test (set at construction)
+
+
+def _set_babbling(agent, on: bool, saved=None):
+    """Force exploration to 1 (babbling) or restore it; returns what to restore."""
+    import becca_cpp as bc
+    owner, attribute = (agent.planner, "exploration") if hasattr(agent, "planner") else (agent, "epsilon")
+    if not hasattr(owner, attribute):
+        return None
+    if on:
+        saved = getattr(owner, attribute)
+        setattr(owner, attribute, bc.ExplorationSchedule.constant(1.0))
+        return saved
+    setattr(owner, attribute, saved)
+    return None
+
+
+def _episode_seed(seed: int, goal_index: int, episode: int) -> int:
+    return int(np.random.SeedSequence([int(seed), goal_index + 1, episode]).generate_state(1)[0] % (2 ** 31))
+
+
+def run_goals_job(job: GoalsJob) -> dict:
+    """One agent, one seed: the learning period, then every novel goal; returns the record."""
+    import becca_cpp as bc
+
+    started = time.perf_counter()
+    protocol = job.protocol
+    world = bc.ArmWorld(seed=job.seed)
+    world.set_task(bc.SUBTASK_A)
+    state = world.reset(seed=job.seed)
+    agent_seed = int(np.random.SeedSequence([int(job.seed), _AGENT_STREAM[job.agent]]).generate_state(1)[0])
+    agent, parameters = make_agent(job.agent, world, agent_seed)
+
+    saved = _set_babbling(agent, True) if protocol.learning == "babble" else None
+    learned_reaches = 0
+    for _ in range(protocol.learning_iterations):
+        state = world.step(agent.step(state))
+        learned_reaches += bool(world.info["reached"])
+    if protocol.learning == "babble":
+        _set_babbling(agent, False, saved)
+    learning_seconds = time.perf_counter() - started
+
+    goals = []
+    for index, (name, kind, parameters_) in enumerate(NOVEL_GOALS):
+        world.set_task([parameters_] if kind == "target" else bc.SUBTASK_A)
+        goal = bc.Goal(goal_masks(world, kind, parameters_))
+        _set_goal(agent, goal)
+        episode = 0
+        state = world.reset(seed=_episode_seed(job.seed, index, episode))
+        agent.reset()
+        first, reaches = None, 0
+        chains_before = getattr(getattr(agent, "planner", None), "chains_started", 0)
+        for t in range(1, protocol.goal_iterations + 1):
+            state = world.step(agent.step(state))
+            if goal.satisfied(state):
+                reaches += 1
+                first = t if first is None else first
+                agent.step(state)  # observe the goal state (learning); the command is not issued
+                episode += 1
+                state = world.reset(seed=_episode_seed(job.seed, index, episode))
+                agent.reset()
+        goals.append({"goal": name, "kind": kind, "masks": int(goal.masks.shape[0]),
+                      "first_reach": first, "reaches": reaches,
+                      "goals_per_1000": round(reaches * 1000.0 / protocol.goal_iterations, 3),
+                      "chains_started": getattr(getattr(agent, "planner", None), "chains_started", 0) - chains_before})
+    engine = getattr(agent, "engine", None)
+    return {"agent": job.agent, "seed": job.seed, "agent_seed": agent_seed, "parameters": parameters,
+            "learning_reaches": learned_reaches, "goals": goals,
+            "library_size": len(engine.library) if engine is not None else None,
+            "recorded": getattr(engine, "recorded", None) if engine is not None else None,
+            "learning_seconds": round(learning_seconds, 3),
+            "seconds": round(time.perf_counter() - started, 3)}
+
+
+def _run(jobs: List[GoalsJob], workers: int) -> List[dict]:
+    if workers == 1:
+        return [run_goals_job(j) for j in jobs]
+    context = multiprocessing.get_context("spawn")
+    with cf.ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=context) as pool:
+        return list(pool.map(run_goals_job, jobs))
+
+
+def _median_first(records: Sequence[dict], cap: int) -> float:
+    values = [g["first_reach"] if g["first_reach"] is not None else cap for r in records for g in r["goals"]]
+    return float(np.median(values))
+
+
+def _summary(records: List[dict], protocol: GoalsProtocol) -> dict:
+    cap = protocol.goal_iterations
+    firsts = [g["first_reach"] for r in records for g in r["goals"]]
+    per_goal = {}
+    for name, _, _ in NOVEL_GOALS:
+        rows = [g for r in records for g in r["goals"] if g["goal"] == name]
+        per_goal[name] = {
+            "first_reach": [g["first_reach"] for g in rows],
+            "median_first_reach": float(np.median([g["first_reach"] if g["first_reach"] is not None else cap
+                                                   for g in rows])),
+            "mean_goals_per_1000": round(float(np.mean([g["goals_per_1000"] for g in rows])), 3)}
+    return {"label": AGENT_LABELS[records[0]["agent"]], "seeds": [r["seed"] for r in records],
+            "parameters": records[0]["parameters"],
+            "median_first_reach": _median_first(records, cap),
+            "never_reached": int(sum(f is None for f in firsts)), "goal_runs": len(firsts),
+            "mean_goals_per_1000": round(float(np.mean([g["goals_per_1000"] for r in records for g in r["goals"]])), 3),
+            "learning_reaches": [r["learning_reaches"] for r in records],
+            "library_size": [r["library_size"] for r in records],
+            "recorded": [r["recorded"] for r in records],
+            "chains_started": int(sum(g["chains_started"] for r in records for g in r["goals"])),
+            "per_goal": per_goal, "seconds_per_seed": [r["seconds"] for r in records]}
+
+
+def _csv(records: Sequence[dict]) -> str:
+    out = io.StringIO()
+    writer = csv.writer(out, lineterminator="\n")
+    writer.writerow(["agent", "seed", "goal", "kind", "masks", "first_reach", "reaches", "goals_per_1000",
+                     "chains_started"])
+    for r in records:
+        for g in r["goals"]:
+            writer.writerow([r["agent"], r["seed"], g["goal"], g["kind"], g["masks"],
+                             "" if g["first_reach"] is None else g["first_reach"], g["reaches"],
+                             g["goals_per_1000"], g["chains_started"]])
+    return out.getvalue()
+
+
+def run_goals_experiment(agents: Sequence[str], seeds: Sequence[int], out, protocol: GoalsProtocol,
+                         workers: int = 1, figures: bool = True,
+                         command_line: Optional[List[str]] = None) -> dict:
+    """Runs every (agent, seed) job and writes novel_goals.csv, summary.json and the figure."""
+    for a in agents:
+        if a not in AGENTS:
+            raise ValueError(f"unknown agent {a!r}; choose from {', '.join(AGENTS)}")
+    if workers < 1:
+        raise ValueError(f"workers must be >= 1, got {workers}")
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    agents = [a for a in AGENTS if a in agents]
+    jobs = [GoalsJob(a, int(s), protocol) for a in agents for s in seeds]
+    started = time.perf_counter()
+    records = _run(jobs, workers)
+    by_agent = {a: sorted((r for r in records if r["agent"] == a), key=lambda r: r["seed"]) for a in agents}
+    import becca_cpp
+    summary = {
+        "experiment": "goals", "command": command_line, "protocol": protocol.to_dict(),
+        "seeds": [int(s) for s in seeds], "agents": agents, "workers": workers,
+        "versions": {"becca_cpp": getattr(becca_cpp, "__version__", "unknown"), "numpy": np.__version__,
+                     "python": platform.python_version()},
+        "wall_seconds": round(time.perf_counter() - started, 2),
+        "censoring": f"a goal never reached counts as {protocol.goal_iterations} iterations in medians "
+                     "(a lower bound)",
+        "results": {a: _summary(rs, protocol) for a, rs in by_agent.items()},
+        "out": str(out), "files": {"goals": "novel_goals.csv", "summary": "summary.json"},
+    }
+    results = summary["results"]
+    if "random" in results:
+        for a in agents:
+            if a != "random":
+                mine = results[a]["median_first_reach"]
+                results[a]["random_over_agent_median_first_reach"] = (
+                    round(results["random"]["median_first_reach"] / mine, 3) if mine > 0 else None)
+    atomic_write_text(out / "novel_goals.csv", _csv([r for a in agents for r in by_agent[a]]))
+    if figures:
+        from becca_cpp import figures as figs
+        figs.plot_novel_goals(summary, out / "fig_novel_goals.png")
+        summary["files"]["figure"] = "fig_novel_goals.png"
+    atomic_write_text(out / "summary.json", json.dumps(summary, indent=1) + "\n")
+    return summary
+
+
+def report(summary: dict) -> str:
+    """A short plain-text account of a ``becca goals`` summary."""
+    p = summary["protocol"]
+    lines = [f"becca goals: {len(summary['seeds'])} seed(s), learning {p['learning_iterations']} iterations "
+             f"({p['learning']}), {len(p['novel_goals'])} novel goals x up to {p['goal_iterations']} iterations; "
+             f"{summary['wall_seconds']:.1f} s wall"]
+    for agent, r in summary["results"].items():
+        ratio = r.get("random_over_agent_median_first_reach")
+        lines.append(f"  {r['label']} ({agent}): median iterations to first reach {r['median_first_reach']:.0f} "
+                     f"({r['never_reached']}/{r['goal_runs']} never reached), {r['mean_goals_per_1000']:.1f} goals "
+                     f"per 1000 iterations" + (f", random/this = {ratio}" if ratio else ""))
+    lines.append(f"Files in {summary['out']}: " + ", ".join(summary["files"].values()))
+    return "\n".join(lines)

@@ -1,0 +1,81 @@
+"""`becca goals`: a short seeded run writes its files; the goal masks; CLI errors."""
+
+import csv
+import json
+
+import becca_cpp as bc
+import numpy as np
+import pytest
+from becca_cpp.cli import main
+from becca_cpp.experiments import goals
+
+
+def test_joint_goal_is_one_shoulder_and_one_elbow_bin():
+    world = bc.ArmWorld(seed=0)
+    masks = goals.goal_masks(world, "joints", (15.0, 125.0))
+    assert masks.shape == (1, world.n_bits)
+    assert masks[0, world.group("shoulder_coarse")].sum() == 1
+    assert masks[0, world.group("elbow_coarse")].sum() == 1
+    assert masks.sum() == 2
+
+
+def test_hand_region_goal_holds_the_bin_pairs_whose_hand_lies_in_the_disc():
+    from becca_cpp.baselines import arm_kinematics
+    world = bc.ArmWorld(seed=0)
+    masks = goals.goal_masks(world, "hand", (-0.15, 0.30, 0.05))
+    assert masks.shape[0] >= 1
+    edges = {g["name"]: np.asarray(g["edges"]) for g in world.layout()}
+    kin = arm_kinematics(world)
+    for mask in masks:
+        i = np.flatnonzero(mask[world.group("shoulder_coarse")])[0]
+        j = np.flatnonzero(mask[world.group("elbow_coarse")])[0]
+        s = (edges["shoulder_coarse"][i] + edges["shoulder_coarse"][i + 1]) / 2
+        e = (edges["elbow_coarse"][j] + edges["elbow_coarse"][j + 1]) / 2
+        assert np.hypot(*(kin.hand(s, e) - np.array([-0.15, 0.30]))) <= 0.05
+
+
+def test_short_seeded_run_writes_csv_json_and_figure(tmp_path):
+    protocol = goals.GoalsProtocol(learning_iterations=100, goal_iterations=50)
+    summary = goals.run_goals_experiment(["slchain", "random"], [0], tmp_path, protocol, workers=1)
+    with open(tmp_path / "novel_goals.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == 2 * len(goals.NOVEL_GOALS)
+    saved = json.loads((tmp_path / "summary.json").read_text())
+    assert saved["results"]["random"]["goal_runs"] == len(goals.NOVEL_GOALS)
+    assert (tmp_path / "fig_novel_goals.png").stat().st_size > 1000
+    for row in rows:  # a first reach is within the goal phase, and counted among the reaches
+        if row["first_reach"]:
+            assert 1 <= int(row["first_reach"]) <= 50 and int(row["reaches"]) >= 1
+        else:
+            assert int(row["reaches"]) == 0
+    # Seeded: the same run gives the same numbers.
+    again = goals.run_goals_experiment(["random"], [0], tmp_path / "again", protocol, workers=1, figures=False)
+    assert again["results"]["random"]["per_goal"] == summary["results"]["random"]["per_goal"]
+
+
+def test_cli_runs_and_reports(tmp_path, capsys):
+    assert main(["goals", "--scale", "0.01", "--seeds", "1", "--agent", "sl,random", "--workers", "1",
+                 "--no-figures", "--out", str(tmp_path)]) == 0
+    assert "median iterations to first reach" in capsys.readouterr().out
+    assert (tmp_path / "summary.json").exists()
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["goals", "--agent", "nope"], "unknown agent"),
+    (["goals", "--seeds", "0"], "positive integer"),
+    (["goals", "--scale", "-1"], "positive"),
+    (["goals", "--learning", "sleep"], "invalid choice"),
+])
+def test_cli_rejects_bad_arguments(argv, message, capsys):
+    with pytest.raises(SystemExit) as exit_info:
+        main(argv)
+    assert exit_info.value.code == 2
+    assert message in capsys.readouterr().err
+
+
+def test_cli_rejects_an_out_path_that_is_a_file(tmp_path, capsys):
+    path = tmp_path / "file"
+    path.write_text("x")
+    with pytest.raises(SystemExit):
+        main(["goals", "--out", str(path), "--scale", "0.01", "--seeds", "1"])
+    assert "not a folder" in capsys.readouterr().err
