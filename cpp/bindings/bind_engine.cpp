@@ -398,15 +398,15 @@ class AnyLibrary {
   virtual void save(const std::string& path) const = 0;
 };
 
-// A library and the mutex that guards it, owned together.
-template <std::size_t W>
-struct GuardedLibrary {
+// An object (a library or an engine) and the mutex that guards it, owned together.
+template <class T>
+struct Guarded {
   std::mutex mutex;
-  becca::SequenceLibrary<W> library;
-  explicit GuardedLibrary(becca::SequenceLibrary<W> lib) : library(std::move(lib)) {}
+  T value;
+  explicit Guarded(T v) : value(std::move(v)) {}
 };
 
-// A view of a library owned by `owner_` (a GuardedLibrary or an engine), sharing its mutex.
+// A view of a library owned by `owner_` (a Guarded library or engine), sharing its mutex.
 template <std::size_t W>
 class LibraryImpl final : public AnyLibrary {
  public:
@@ -513,8 +513,8 @@ class LibraryImpl final : public AnyLibrary {
 
 template <std::size_t W>
 std::shared_ptr<AnyLibrary> wrap_library(becca::SequenceLibrary<W> lib) {
-  auto owner = std::make_shared<GuardedLibrary<W>>(std::move(lib));
-  auto* library = &owner->library;
+  auto owner = std::make_shared<Guarded<becca::SequenceLibrary<W>>>(std::move(lib));
+  auto* library = &owner->value;
   auto* mutex = &owner->mutex;
   return std::make_shared<LibraryImpl<W>>(std::move(owner), library, mutex);
 }
@@ -570,16 +570,9 @@ class AnyEngine {
 };
 
 template <std::size_t W>
-struct GuardedEngine {
-  std::mutex mutex;
-  becca::Engine<W> engine;
-  explicit GuardedEngine(becca::Engine<W> e) : engine(std::move(e)) {}
-};
-
-template <std::size_t W>
 class EngineImpl final : public AnyEngine {
  public:
-  explicit EngineImpl(becca::Engine<W> engine) : shared_(std::make_shared<GuardedEngine<W>>(std::move(engine))) {}
+  explicit EngineImpl(becca::Engine<W> engine) : shared_(std::make_shared<Guarded<becca::Engine<W>>>(std::move(engine))) {}
 
   std::size_t n_bits() const override { return engine().n_bits(); }
   becca::LearningParams params() const override { return engine().params(); }
@@ -653,7 +646,7 @@ class EngineImpl final : public AnyEngine {
     engine().reset_history();
   }
   std::shared_ptr<AnyLibrary> library() override {
-    return std::make_shared<LibraryImpl<W>>(shared_, &shared_->engine.library(), &shared_->mutex);
+    return std::make_shared<LibraryImpl<W>>(shared_, &shared_->value.library(), &shared_->mutex);
   }
   void save(const std::string& path) const override {
     py::gil_scoped_release release;
@@ -662,8 +655,8 @@ class EngineImpl final : public AnyEngine {
   }
 
  private:
-  becca::Engine<W>& engine() { return shared_->engine; }
-  const becca::Engine<W>& engine() const { return shared_->engine; }
+  becca::Engine<W>& engine() { return shared_->value; }
+  const becca::Engine<W>& engine() const { return shared_->value; }
 
   std::vector<becca::Plan<W>> compute_plans(const PyGoal& goal, bool include_failures) const {
     const auto& g = goal.get<W>(n_bits());
@@ -672,7 +665,7 @@ class EngineImpl final : public AnyEngine {
     return engine().plans(g, include_failures);  // std::logic_error before any observe -> RuntimeError
   }
 
-  std::shared_ptr<GuardedEngine<W>> shared_;  // shared with the library views it hands out
+  std::shared_ptr<Guarded<becca::Engine<W>>> shared_;  // shared with the library views it hands out
 };
 
 std::shared_ptr<AnyEngine> make_engine(std::size_t n_bits, const becca::LearningParams& p,

@@ -17,6 +17,8 @@
 #include "becca/engine.hpp"
 #include "becca/sequence_library.hpp"
 
+#include "test_states.hpp"
+
 namespace {
 
 using becca::Chain;
@@ -27,11 +29,7 @@ using becca::SequenceLibrary;
 using S = becca::State<64>;
 using Library = SequenceLibrary<64>;
 
-S bits(std::initializer_list<int> set) {
-  S s;
-  for (int b : set) s.set(static_cast<std::size_t>(b));
-  return s;
-}
+using becca_test::bits;
 
 const int kGoalBit = 60;
 const Goal<64> kGoal(bits({kGoalBit}));

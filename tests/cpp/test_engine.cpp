@@ -9,6 +9,8 @@
 
 #include "becca/engine.hpp"
 
+#include "test_states.hpp"
+
 namespace {
 
 using becca::Engine;
@@ -17,11 +19,7 @@ using becca::Goal;
 using becca::LearningParams;
 using S = becca::State<64>;
 
-S bits(std::initializer_list<int> set) {
-  S s;
-  for (int b : set) s.set(static_cast<std::size_t>(b));
-  return s;
-}
+using becca_test::bits;
 
 const int kGoalBit = 60;
 const Goal<64> kGoal(bits({kGoalBit}));

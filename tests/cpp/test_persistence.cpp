@@ -15,6 +15,8 @@
 #include "becca/checksum.hpp"
 #include "becca/persistence.hpp"
 
+#include "test_states.hpp"
+
 namespace {
 
 using becca::Engine;
@@ -25,12 +27,7 @@ using becca::LearningParams;
 using becca::SequenceLibrary;
 using Bytes = std::vector<std::uint8_t>;
 
-template <std::size_t W = 64>
-becca::State<W> bits(std::initializer_list<int> set) {
-  becca::State<W> s;
-  for (int b : set) s.set(static_cast<std::size_t>(b));
-  return s;
-}
+using becca_test::bits;
 
 // A library with removals (so next_id exceeds the largest id), varied lengths and counters.
 SequenceLibrary<64> sample_library() {

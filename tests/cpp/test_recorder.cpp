@@ -12,6 +12,8 @@
 #include "becca/persistence.hpp"
 #include "becca/recorder.hpp"
 
+#include "test_states.hpp"
+
 namespace {
 
 using becca::Engine;
@@ -20,11 +22,7 @@ using becca::LearningParams;
 using becca::RecordingParams;
 using S = becca::State<64>;
 
-S bits(std::initializer_list<int> set) {
-  S s;
-  for (int b : set) s.set(static_cast<std::size_t>(b));
-  return s;
-}
+using becca_test::bits;
 
 RecordingParams recording(std::size_t threshold = 2, std::size_t capacity = 4096, std::uint64_t forget_after = 0) {
   RecordingParams p;

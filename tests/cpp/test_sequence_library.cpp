@@ -14,6 +14,8 @@
 #include "becca/sequence_library.hpp"
 #include "becca/state.hpp"
 
+#include "test_states.hpp"
+
 namespace {
 
 using becca::Goal;
@@ -22,11 +24,7 @@ using becca::SequenceLibrary;
 using S = becca::State<64>;
 using Library = SequenceLibrary<64>;
 
-S bits(std::initializer_list<int> set) {
-  S s;
-  for (int b : set) s.set(static_cast<std::size_t>(b));
-  return s;
-}
+using becca_test::bits;
 
 LearningParams with_capacity(std::size_t capacity) {
   LearningParams p;
