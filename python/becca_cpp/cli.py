@@ -46,18 +46,26 @@ REACH_AGENTS = ("sl", "slc", "random", "qlearning", "qcoarse", "oracle")
 REACH_RL_AGENTS = ("dqn", "ppo")
 
 
-def _agent_list(text: str) -> List[str]:
-    names = [t.strip() for t in text.split(",") if t.strip()]
-    if not names:
-        raise argparse.ArgumentTypeError("expected an agent name")
-    if names == ["all"]:
-        return list(REACH_AGENTS)
-    bad = [n for n in names if n not in REACH_AGENTS + REACH_RL_AGENTS]
-    if bad:
-        raise argparse.ArgumentTypeError(
-            f"unknown agent {bad[0]!r}; choose from {', '.join(REACH_AGENTS + REACH_RL_AGENTS)}, "
-            f"all, or a comma-separated list")
-    return list(dict.fromkeys(names))
+def _agent_names(all_agents, extra_agents=()):
+    """An argparse type: a comma-separated list of agent names (or "all" = ``all_agents``);
+    ``extra_agents`` are accepted by name but not part of "all"."""
+    known = tuple(all_agents) + tuple(extra_agents)
+
+    def parse(text: str) -> List[str]:
+        names = [t.strip() for t in text.split(",") if t.strip()]
+        if not names:
+            raise argparse.ArgumentTypeError("expected an agent name")
+        if names == ["all"]:
+            return list(all_agents)
+        bad = [n for n in names if n not in known]
+        if bad:
+            raise argparse.ArgumentTypeError(
+                f"unknown agent {bad[0]!r}; choose from {', '.join(known)}, all, or a comma-separated list")
+        return list(dict.fromkeys(names))
+    return parse
+
+
+_agent_list = _agent_names(REACH_AGENTS, REACH_RL_AGENTS)
 
 
 def add_reach_parser(subparsers) -> None:
@@ -137,17 +145,6 @@ def _run_reach(args, argv) -> int:
 GOALS_AGENTS = ("slchain", "sl", "random", "qlearning", "slchain_coarse", "sl_coarse")
 
 
-def _goals_agent_list(text: str) -> List[str]:
-    names = [t.strip() for t in text.split(",") if t.strip()]
-    if names == ["all"]:
-        return list(GOALS_AGENTS)
-    bad = [n for n in names if n not in GOALS_AGENTS]
-    if not names or bad:
-        raise argparse.ArgumentTypeError(f"unknown agent {(bad or [text])[0]!r}; choose from "
-                                          f"{', '.join(GOALS_AGENTS)}, all, or a comma-separated list")
-    return list(dict.fromkeys(names))
-
-
 def add_goals_parser(subparsers) -> None:
     p = subparsers.add_parser(
         "goals", help="novel goals (never rewarded) after a learning period on the arm",
@@ -163,7 +160,7 @@ def add_goals_parser(subparsers) -> None:
                "recording, with / without chains (beyond the paper). Default protocol: 5,000 learning iterations, "
                "up to 2,000 per goal; about 15 s per agent and seed. "
                "Example: becca goals --scale 0.1 --seeds 2")
-    p.add_argument("--agent", type=_goals_agent_list, default=list(GOALS_AGENTS), metavar="NAME[,NAME]",
+    p.add_argument("--agent", type=_agent_names(GOALS_AGENTS), default=list(GOALS_AGENTS), metavar="NAME[,NAME]",
                    help="slchain, sl, random, qlearning, slchain_coarse, sl_coarse, a comma-separated list, "
                         "or all (default: all)")
     p.add_argument("--seeds", type=_positive_int, default=5, metavar="N",
