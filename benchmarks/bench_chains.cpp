@@ -13,7 +13,8 @@
 //
 // Recording: an Engine<256> fed a stream of --steps states drawn from a small set of visited
 // states (--stream-pool), so windows recur; time per observe with recording off and on
-// (threshold 2, capacity 4096, lengths 2..5), the library size and recorded count.
+// (threshold 2, capacity 4096, lengths 2..5), and on over a view (recorder.hpp), the library
+// size and recorded count.
 //
 // Run: build/<dir>/benchmarks/bench_chains [--sizes 1000,10000,100000] [--repeats 11]
 //      [--queries 64] [--steps 200000] [--stream-pool 64] [--seed 1]
@@ -144,18 +145,24 @@ int main(int argc, char** argv) {
   std::uniform_int_distribution<std::size_t> pick(0, std::min(stream_pool, pool.size()) - 1);
   for (std::size_t i = 0; i < steps; ++i) stream.push_back(pool[pick(rng)]);
   std::printf("%10s %12s %12s %12s %12s\n", "recording", "ns/step", "library", "recorded", "candidates");
-  for (const bool on : {false, true}) {
+  // "view": recording over a view (recorder.hpp), the first element keeping bits 0..127 and
+  // the others bits 0..135 (the shape of an Agent record_view plus command bits).
+  State view_first, view_rest;
+  for (std::size_t i = 0; i < 136 && i < kNBits; ++i) (i < 128 ? view_first : view_rest).set(i);
+  view_rest |= view_first;
+  for (const char* mode : {"off", "on", "view"}) {
     becca::RecordingParams r;
-    r.enabled = on;
+    r.enabled = std::string(mode) != "off";
     std::size_t library_size = 0, recorded = 0, candidates = 0;
     const double t = bench::median_seconds(std::max<std::size_t>(3, repeats / 3), [&] {
       becca::Engine<W> engine(becca::LearningParams{}, kNBits, r);
+      if (std::string(mode) == "view") engine.set_recording_view(view_first, view_rest);
       for (const State& s : stream) engine.observe(s);
       library_size = engine.library().size();
       recorded = engine.recorded();
       candidates = engine.recorder().candidate_count();
     });
-    std::printf("%10s %12.0f %12zu %12zu %12zu\n", on ? "on" : "off", 1e9 * t / double(steps), library_size,
+    std::printf("%10s %12.0f %12zu %12zu %12zu\n", mode, 1e9 * t / double(steps), library_size,
                 recorded, candidates);
   }
   return 0;

@@ -68,17 +68,20 @@ becca::LearningParams make_params(std::int64_t max_length, double initial_weight
 }
 
 becca::RecordingParams make_recording(bool record, std::int64_t recurrence_threshold, std::int64_t candidate_capacity,
-                                      std::int64_t forget_after) {
+                                      std::int64_t forget_after, std::int64_t max_window) {
   if (recurrence_threshold < 1)
     throw py::value_error("recurrence_threshold must be >= 1, got " + std::to_string(recurrence_threshold));
   if (candidate_capacity < 1)
     throw py::value_error("candidate_capacity must be >= 1, got " + std::to_string(candidate_capacity));
   if (forget_after < 0) throw py::value_error("forget_after must be >= 0 (0 = never), got " + std::to_string(forget_after));
+  if (max_window < 0 || max_window == 1 || max_window > 16)
+    throw py::value_error("max_window must be 0 (= max_length) or 2..16, got " + std::to_string(max_window));
   becca::RecordingParams r;
   r.enabled = record;
   r.recurrence_threshold = static_cast<std::size_t>(recurrence_threshold);
   r.candidate_capacity = static_cast<std::size_t>(candidate_capacity);
   r.forget_after = static_cast<std::uint64_t>(forget_after);
+  r.max_window = static_cast<std::size_t>(max_window);
   return r;
 }
 
@@ -88,6 +91,7 @@ py::dict recording_dict(const becca::RecordingParams& r) {
   d["recurrence_threshold"] = r.recurrence_threshold;
   d["candidate_capacity"] = r.candidate_capacity;
   d["forget_after"] = r.forget_after;
+  d["max_window"] = r.max_window;
   return d;
 }
 
@@ -559,6 +563,8 @@ class AnyEngine {
   virtual becca::RecordingParams recording() const = 0;
   virtual std::uint64_t recorded() const = 0;
   virtual std::size_t candidate_count() const = 0;
+  virtual void set_recording_view(const py::handle& first, const py::handle& rest) = 0;
+  virtual py::object recording_view() const = 0;
   virtual void follow(std::uint64_t id, std::int64_t steps_to_goal) = 0;
   virtual void cancel() = 0;
   virtual py::object following() const = 0;
@@ -611,6 +617,22 @@ class EngineImpl final : public AnyEngine {
   std::size_t candidate_count() const override {
     std::lock_guard<std::mutex> lock(shared_->mutex);
     return engine().recorder().candidate_count();
+  }
+  void set_recording_view(const py::handle& first, const py::handle& rest) override {
+    const auto r = to_bitset<W>(rest, n_bits(), "record_view");
+    const auto f = first.is(rest) ? r : to_bitset<W>(first, n_bits(), "record_first_view");
+    if (f.none()) throw py::value_error("record_first_view: no bit set (no window could be recorded)");
+    std::lock_guard<std::mutex> lock(shared_->mutex);
+    engine().set_recording_view(f, r);
+  }
+  py::object recording_view() const override {
+    std::lock_guard<std::mutex> lock(shared_->mutex);
+    const becca::RecordingView<W>* view = engine().recording_view();
+    if (view == nullptr) return py::none();
+    py::dict d;
+    d["first"] = to_numpy<W>(view->first, n_bits());
+    d["rest"] = to_numpy<W>(view->rest, n_bits());
+    return d;
   }
   void follow(std::uint64_t id, std::int64_t steps_to_goal) override {
     if (steps_to_goal < 1)
@@ -728,6 +750,11 @@ const char* kRecordingDoc = R"doc(
         least recently seen is forgotten.
     forget_after: a candidate not seen for more than this many observes is dropped
         (>= 0; 0 = never).
+    max_window: longest window recorded, in states (0 = max_length, the default; else 2..16).
+    record_view: None (default: windows of whole states) or a bool mask of n_bits: recorded
+        windows keep only these bits of each observed state (counted and stored as such).
+    record_first_view: mask for a window's first element (default: record_view); it needs
+        a bit set. Dropping the command bits there lets a window start after any command.
 )doc";
 
 const char* kChainsDoc = R"doc(
@@ -915,17 +942,28 @@ void bind_engine(py::module_& m) {
       "the goal and learns from the plans the Planner follows (docs/algorithm.md).")
       .def(py::init([](std::int64_t n_bits, std::int64_t max_length, double initial_weight, double reinforce_amount,
                        double weaken_factor, double drop_threshold, std::int64_t capacity, bool record,
-                       std::int64_t recurrence_threshold, std::int64_t candidate_capacity, std::int64_t forget_after) {
+                       std::int64_t recurrence_threshold, std::int64_t candidate_capacity, std::int64_t forget_after,
+                       std::int64_t max_window, const py::object& record_view, const py::object& record_first_view) {
              const std::size_t bits = checked_n_bits(n_bits);
-             return make_engine(bits,
-                                make_params(max_length, initial_weight, reinforce_amount, weaken_factor,
-                                            drop_threshold, capacity),
-                                make_recording(record, recurrence_threshold, candidate_capacity, forget_after));
+             auto engine = make_engine(bits,
+                                       make_params(max_length, initial_weight, reinforce_amount, weaken_factor,
+                                                   drop_threshold, capacity),
+                                       make_recording(record, recurrence_threshold, candidate_capacity, forget_after,
+                                                      max_window));
+             if (!record_view.is_none() && !record)
+               throw py::value_error("record_view is given but record is False (the view is for continual recording)");
+             if (!record_view.is_none())
+               engine->set_recording_view(record_first_view.is_none() ? record_view : record_first_view, record_view);
+             else if (!record_first_view.is_none())
+               throw py::value_error("record_first_view needs record_view (the mask of the other elements)");
+             return engine;
            }),
            py::arg("n_bits"), py::arg("max_length") = 5, py::arg("initial_weight") = 1.0,
            py::arg("reinforce_amount") = 1.0, py::arg("weaken_factor") = 0.5, py::arg("drop_threshold") = 0.2,
            py::arg("capacity") = 0, py::arg("record") = false, py::arg("recurrence_threshold") = 2,
-           py::arg("candidate_capacity") = 4096, py::arg("forget_after") = 0,
+           py::arg("candidate_capacity") = 4096, py::arg("forget_after") = 0, py::arg("max_window") = 0,
+           py::arg("record_view") = py::none(),
+           py::arg("record_first_view") = py::none(),
            (std::string("An engine with an empty library. Raises ValueError naming a bad parameter.\n") + kParamsDoc +
             kRecordingDoc).c_str())
       .def_property_readonly("n_bits", &AnyEngine::n_bits, "Bits per state.")
@@ -962,10 +1000,13 @@ void bind_engine(py::module_& m) {
             kChainsDoc).c_str())
       .def_property_readonly("recording", [](const AnyEngine& e) { return recording_dict(e.recording()); },
                              "The recording parameters as a dict (record, recurrence_threshold,\n"
-                             "candidate_capacity, forget_after).")
+                             "candidate_capacity, forget_after, max_window).")
       .def_property_readonly("recorded", &AnyEngine::recorded,
                              "New sequences added to the library by continual recording (duplicates that\n"
                              "reinforced a stored sequence are not counted).")
+      .def_property_readonly("recording_view", &AnyEngine::recording_view,
+                             "None (windows of whole states), or a dict with the bool masks 'first' (a\n"
+                             "recorded window's first element) and 'rest' (its other elements).")
       .def_property_readonly("candidate_count", &AnyEngine::candidate_count,
                              "Windows currently tracked by continual recording (<= candidate_capacity).")
       .def("follow", [](AnyEngine& e, const PyPlan& plan) { e.follow(checked_id(plan.id), plan.steps_to_goal); },

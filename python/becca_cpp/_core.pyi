@@ -323,7 +323,7 @@ class Engine:
         Reads an engine saved with save(); the state width comes from the file. Raises
         ValueError for a damaged or foreign file, OSError if it cannot be read.
         """
-    def __init__(self, n_bits: int, max_length: int = 5, initial_weight: float = 1.0, reinforce_amount: float = 1.0, weaken_factor: float = 0.5, drop_threshold: float = 0.2, capacity: int = 0, record: bool = False, recurrence_threshold: int = 2, candidate_capacity: int = 4096, forget_after: int = 0) -> None:
+    def __init__(self, n_bits: int, max_length: int = 5, initial_weight: float = 1.0, reinforce_amount: float = 1.0, weaken_factor: float = 0.5, drop_threshold: float = 0.2, capacity: int = 0, record: bool = False, recurrence_threshold: int = 2, candidate_capacity: int = 4096, forget_after: int = 0, max_window: int = 0, record_view: _StateLike | None = None, record_first_view: _StateLike | None = None) -> None:
         """
         An engine with an empty library. Raises ValueError naming a bad parameter.
         
@@ -344,6 +344,11 @@ class Engine:
                 least recently seen is forgotten.
             forget_after: a candidate not seen for more than this many observes is dropped
                 (>= 0; 0 = never).
+            max_window: longest window recorded, in states (0 = max_length, the default; else 2..16).
+            record_view: None (default: windows of whole states) or a bool mask of n_bits: recorded
+                windows keep only these bits of each observed state (counted and stored as such).
+            record_first_view: mask for a window's first element (default: record_view); it needs
+                a bit set. Dropping the command bits there lets a window start after any command.
         """
     def __repr__(self) -> str:
         ...
@@ -379,7 +384,13 @@ class Engine:
     def recording(self) -> dict[str, typing.Any]:
         """
         The recording parameters as a dict (record, recurrence_threshold,
-        candidate_capacity, forget_after).
+        candidate_capacity, forget_after, max_window).
+        """
+    @property
+    def recording_view(self) -> dict[str, numpy.typing.NDArray[numpy.bool_]] | None:
+        """
+        None (windows of whole states), or a dict with the bool masks 'first' (a
+        recorded window's first element) and 'rest' (its other elements).
         """
     @typing.overload
     def follow(self, plan: Plan) -> None:

@@ -19,13 +19,13 @@ from .commands import as_command_mask, as_commands, single_bit_commands
 from .planner import Planner
 from .world import check_world
 
-__all__ = ["Agent", "CONTEXTS"]
+__all__ = ["Agent", "CONTEXTS", "PRESETS"]
 
 # Keyword parameters that go to bc.Engine (defaults and their sources: docs/algorithm.md).
 ENGINE_PARAMS = ("max_length", "initial_weight", "reinforce_amount", "weaken_factor",
                  "drop_threshold", "capacity",
                  # continual recording (docs/algorithm.md; off unless record=True)
-                 "record", "recurrence_threshold", "candidate_capacity", "forget_after")
+                 "record", "recurrence_threshold", "candidate_capacity", "forget_after", "max_window")
 
 
 # Named context masks for Agent.for_world (groups of the paper's Table I, by the names of
@@ -42,6 +42,23 @@ CONTEXTS = {
     "vision": ("target_x", "target_y", "target_radial_error", "target_angular_error"),
     "relative": ("target_radial_error", "target_angular_error"),
     "relative_fine": ("target_radial_error", "target_angular_error", "target_angular_error_fine"),
+    # "joints": the coarse joint angles (10-degree bins). As a record_view (below) it makes
+    # continual recording learn the arm's routine moves, which chained plans join into routes
+    # to novel goals (docs/agent.md, "Recording view").
+    "joints": ("shoulder_coarse", "elbow_coarse"),
+}
+
+
+# Configurations for Agent.for_world(preset=...) (docs/agent.md, "Defaults").
+#   "paper": the paper's agent: whole states, goal-triggered storage only, direct plans only.
+#   "best":  the best configuration measured on the arm (docs/results.md): the context
+#            projection of `becca reach`'s slc agent (relative_fine, N = 16), continual
+#            recording of windows of up to 5 states over the coarse joint angles, and chained
+#            plans. It needs a world with
+#            the Table I groups these name (ArmWorld's layout()).
+PRESETS = {
+    "paper": {},
+    "best": {"context": "relative_fine", "max_length": 16, "max_window": 5, "record_view": "joints", "chains": True},
 }
 
 
@@ -75,6 +92,15 @@ class Agent:
         ``state & (mask | command_mask)`` instead of the state: a coarser view whose states
         recur, so continual recording finds recurring windows (an interpretation beyond the
         paper, docs/agent.md "Chained plans"). Goals should use bits inside the mask.
+    record_view : bool array (n_bits,) or None, default None
+        None (the default) records whole observed states (when ``record`` is on). A mask
+        turns continual recording on (``record`` defaults to True with it) over a *view* of
+        the states, an interpretation beyond the paper (docs/agent.md, "Recording view"): a
+        recorded window keeps ``mask`` in its first element and ``mask | command_mask`` in
+        the others. The first element's command bits are dropped (they say how that state
+        was reached, not what follows), so a window can start after any command. The
+        recorded windows match whole states by subset, so they give direct and chained plans
+        from any state whose view they start with. At least one bit outside the command bits.
     goal_callback : callable (agent, state) -> goal or None, default None
         Called by the default :meth:`set_goal_for` each step before the engine observes the
         state; a non-None return value becomes the goal.
@@ -90,7 +116,7 @@ class Agent:
         Engine parameters (``max_length`` 5, ``initial_weight`` 1.0, ``reinforce_amount``
         1.0, ``weaken_factor`` 0.5, ``drop_threshold`` 0.2, ``capacity`` 0; continual
         recording ``record`` False, ``recurrence_threshold`` 2, ``candidate_capacity`` 4096,
-        ``forget_after`` 0; see docs/algorithm.md) and the planner's parameters (for
+        ``forget_after`` 0, ``max_window`` 0 (= max_length); see docs/algorithm.md) and the planner's parameters (for
         :class:`Planner`: ``exploration``, ``discount``, ``failure_weight``, ``min_score``,
         ``chains`` False, ``max_hops``, ``node_budget``, ``max_chains``). Unknown names raise
         ValueError. Chains and recording are off by default: measured on the arm they did not
@@ -111,6 +137,8 @@ class Agent:
         The engine's event for the last observed state ("none", "stored", "following",
         "success", "failure").
     context_mask : read-only bool array (n_bits,) or None
+    record_view : read-only bool array (n_bits,) or None
+        The recording view as given (without the command bits), or None.
     observation_mask : read-only bool array (n_bits,) or None
         The bits of each state the engine and the Planner see (the given mask plus the command
         bits), or None (the default: the whole state, as in the paper).
@@ -122,7 +150,7 @@ class Agent:
 
     def __init__(self, n_bits: int, command_mask, goal, seed: Optional[int] = None, planner=None,
                  commands=None, goal_callback: Optional[Callable] = None, context_mask=None,
-                 observation_mask=None, **params):
+                 observation_mask=None, record_view=None, **params):
         if not isinstance(n_bits, (int, np.integer)) or isinstance(n_bits, bool) or not 1 <= n_bits <= 1024:
             raise ValueError(f"n_bits: expected an int in 1..1024, got {n_bits!r}")
         self.n_bits = int(n_bits)
@@ -145,8 +173,20 @@ class Agent:
             self.observation_mask = self._as_context_mask(observation_mask, "observation_mask") | self.command_mask
             self.observation_mask.setflags(write=False)
         self.projections_added = 0
+        self.preset = None  # the for_world preset this agent was made with, if any
 
         engine_params = {k: params.pop(k) for k in ENGINE_PARAMS if k in params}
+        self.record_view = None
+        if record_view is not None:
+            view = self._as_context_mask(record_view, "record_view") & ~self.command_mask
+            if not view.any():
+                raise ValueError("record_view: no bit set outside the command bits (a recorded window's "
+                                 "first element would be empty)")
+            view.setflags(write=False)
+            self.record_view = view
+            engine_params.setdefault("record", True)
+            engine_params["record_view"] = view | self.command_mask
+            engine_params["record_first_view"] = view
         planner_class = Planner if planner is None else planner
         if isinstance(planner_class, type):
             accepted = _planner_params(planner_class)
@@ -178,7 +218,7 @@ class Agent:
 
     @classmethod
     def for_world(cls, world, goal=None, seed: Optional[int] = None, context=None,
-                  **params) -> "Agent":
+                  preset: str = "auto", **params) -> "Agent":
         """An Agent for ``world``: n_bits and command_mask from it, goal from ``goal_mask()``.
 
         ``goal`` defaults to ``world.goal_mask()`` (ArmWorld: the "hand within 4 cm of the
@@ -186,22 +226,54 @@ class Agent:
         action set defaults to ``world.commands()`` when the world has that method.
 
         ``context`` sets the context mask (see the class docstring): None (default, the
-        paper's agent), a name of :data:`CONTEXTS` ("vision", "relative", "relative_fine"), a list/tuple of
+        paper's agent), a name of :data:`CONTEXTS` ("vision", "relative", "relative_fine", "joints"), a list/tuple of
         group names of ``world.layout()``, or a bool mask of n_bits. Names need a world with
         ``layout()`` and ``group(name)`` that has those groups (else ValueError).
+        ``record_view`` (see the class docstring) takes the same forms, e.g. "joints".
+
+        ``preset`` picks the starting configuration (:data:`PRESETS`); explicit arguments
+        override its entries. "auto" (the default) is "best" for a world whose ``layout()`` has
+        the groups "best" names (ArmWorld), else "paper"; "best" on another world raises
+        ValueError. The chosen name is kept as ``agent.preset``.
         """
         check_world(world)
+        preset = cls._resolve_preset(world, preset)
+        for key, value in PRESETS[preset].items():
+            if key == "context":
+                if context is None and "context_mask" not in params:
+                    context = value
+            else:
+                params.setdefault(key, value)
         if context is not None:
             if "context_mask" in params:
                 raise ValueError("pass either context= or context_mask=, not both")
             params["context_mask"] = cls.context_mask_for(world, context)
+        view = params.get("record_view")
+        if isinstance(view, str) or (isinstance(view, (list, tuple)) and view and isinstance(view[0], str)):
+            params["record_view"] = cls.context_mask_for(world, view)
         if goal is None:
             if not callable(getattr(world, "goal_mask", None)):
                 raise ValueError(f"goal: {type(world).__name__} has no goal_mask(); pass goal=")
             goal = world.goal_mask()
         if "commands" not in params and callable(getattr(world, "commands", None)):
             params["commands"] = world.commands()
-        return cls(int(world.n_bits), world.command_mask, goal, seed=seed, **params)
+        agent = cls(int(world.n_bits), world.command_mask, goal, seed=seed, **params)
+        agent.preset = preset
+        return agent
+
+    @staticmethod
+    def _resolve_preset(world, preset) -> str:
+        """The preset name for_world applies: "auto" becomes "best" if the world has its groups."""
+        if preset not in PRESETS and preset != "auto":
+            raise ValueError(f"preset: unknown name {preset!r}; choose from auto, {', '.join(PRESETS)}")
+        if preset != "auto":
+            return preset
+        layout = getattr(world, "layout", None)
+        if not callable(layout) or not callable(getattr(world, "group", None)):
+            return "paper"
+        available = {g["name"] for g in layout()}
+        needed = set(CONTEXTS[PRESETS["best"]["context"]]) | set(CONTEXTS[PRESETS["best"]["record_view"]])
+        return "best" if needed <= available else "paper"
 
     @staticmethod
     def context_mask_for(world, context) -> np.ndarray:
@@ -236,12 +308,16 @@ class Agent:
         ``path`` is a file written by :meth:`save` (bc.Engine.save). The remaining arguments
         are as for the constructor, minus the engine parameters, which come from the file.
         """
-        given = sorted(set(params) & set(ENGINE_PARAMS))
+        given = sorted(set(params) & (set(ENGINE_PARAMS) | {"record_view"}))
         if given:
             raise ValueError(f"parameter(s) {', '.join(given)} come from the saved engine; do not pass them")
         engine = Engine.load(path)
         agent = cls(int(engine.library.n_bits), command_mask, goal, seed=seed, **params)
         agent.engine = engine
+        view = engine.recording_view
+        if view is not None:
+            agent.record_view = np.asarray(view["first"], dtype=bool) & ~agent.command_mask
+            agent.record_view.setflags(write=False)
         return agent
 
     def save(self, path) -> None:

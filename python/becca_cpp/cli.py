@@ -142,7 +142,7 @@ def _run_reach(args, argv) -> int:
     return 0
 
 
-GOALS_AGENTS = ("slchain", "sl", "random", "qlearning", "slchain_coarse", "sl_coarse")
+GOALS_AGENTS = ("slchain_view", "sl_view", "slchain", "sl", "random", "qlearning", "slchain_coarse", "sl_coarse")
 
 
 def add_goals_parser(subparsers) -> None:
@@ -153,7 +153,9 @@ def add_goals_parser(subparsers) -> None:
                     "hand regions, two target positions never used. Measures iterations to the first "
                     "reach and goals per 1000 iterations for each goal. Writes novel_goals.csv, "
                     "summary.json and fig_novel_goals.png into --out.",
-        epilog="Agents: slchain = S-Learning with chained plans and continual recording; sl = S-Learning "
+        epilog="Agents: slchain_view / sl_view = S-Learning recording windows over the coarse joint angles "
+               "(record_view joints) with the reach experiment's context projection, with / without chained "
+               "plans (beyond the paper; the best measured); slchain = S-Learning with chained plans and continual recording; sl = S-Learning "
                "without them (paper-literal); random = random exploration; qlearning = tabular Q-learning "
                "keeping its table from the learning period; slchain_coarse / sl_coarse = S-Learning seeing "
                "only a coarse view of the state (no fine angles, velocities, fine angular error), with "
@@ -161,7 +163,8 @@ def add_goals_parser(subparsers) -> None:
                "up to 2,000 per goal; about 15 s per agent and seed. "
                "Example: becca goals --scale 0.1 --seeds 2")
     p.add_argument("--agent", type=_agent_names(GOALS_AGENTS), default=list(GOALS_AGENTS), metavar="NAME[,NAME]",
-                   help="slchain, sl, random, qlearning, slchain_coarse, sl_coarse, a comma-separated list, "
+                   help="slchain_view, sl_view, slchain, sl, random, qlearning, slchain_coarse, sl_coarse, "
+                        "a comma-separated list, "
                         "or all (default: all)")
     p.add_argument("--seeds", type=_positive_int, default=5, metavar="N",
                    help="number of seeds (default 5); seed k is ArmWorld(seed=k)")

@@ -37,12 +37,16 @@ AGENT_STYLE = {
     "dqn": {"color": "tab:purple", "band": "tab:purple", "label": "DQN (stable-baselines3)", "linestyle": "--",
             "marker": "v"},
     # becca goals: S-Learning with chained plans and continual recording.
-    "slchain": {"color": "tab:green", "band": "tab:green", "label": "S-Learning with chains and recording",
+    "slchain": {"color": "darkgreen", "band": "darkgreen", "label": "S-Learning with chains and recording",
                 "linestyle": "-", "marker": "D"},
     "slchain_coarse": {"color": "tab:olive", "band": "tab:olive", "label": "S-Learning, coarse view, chains",
                        "linestyle": "-", "marker": "D"},
     "sl_coarse": {"color": "tab:cyan", "band": "tab:cyan", "label": "S-Learning, coarse view, no chains",
                   "linestyle": "-", "marker": "o"},
+    "slchain_view": {"color": "tab:green", "band": "tab:green", "label": "S-Learning, joints recording view, chains",
+                     "linestyle": "-", "marker": "*"},
+    "sl_view": {"color": "tab:pink", "band": "tab:pink", "label": "S-Learning, joints recording view, no chains",
+                "linestyle": "-", "marker": "x"},
     "ppo": {"color": "tab:brown", "band": "tab:brown", "label": "PPO (stable-baselines3)", "linestyle": "--",
             "marker": "P"},
 }

@@ -161,6 +161,123 @@ TEST(Recorder, InvalidParametersAreRejected) {
   EXPECT_THROW(Engine<64>(LearningParams{}, 64, recording(2, 0)), std::invalid_argument);
 }
 
+TEST(Recorder, MaxWindowBoundsTheRecordedLengthBelowMaxLength) {
+  RecordingParams p = recording(1);
+  p.max_window = 2;
+  Engine<64> engine(max_length(4), 64, p);
+  observe_all(engine, {bits({1}), bits({2}), bits({3}), bits({4})});
+  for (const auto id : engine.library().ids()) EXPECT_EQ(engine.library().sequence(id).size(), 2u);
+  EXPECT_EQ(engine.library().size(), 3u);  // (1,2), (2,3), (3,4)
+  p.max_window = 1;
+  EXPECT_THROW(Engine<64>(LearningParams{}, 64, p), std::invalid_argument);
+}
+
+TEST(RecorderPersistence, MaxWindowAloneWritesVersionThreeAndRoundTrips) {
+  RecordingParams p = recording(2);
+  p.max_window = 3;
+  Engine<64> engine(max_length(5), 64, p);
+  observe_all(engine, {bits({1}), bits({2})});
+  const auto bytes = becca::serialize(engine);
+  EXPECT_EQ(becca::read_header(bytes.data(), bytes.size()).version, becca::kEngineViewFormatVersion);
+  const Engine<64> loaded = becca::deserialize_engine<64>(bytes.data(), bytes.size());
+  EXPECT_EQ(loaded.recording_params(), engine.recording_params());
+  EXPECT_EQ(loaded.recording_view(), nullptr);
+}
+
+// --- Recording view ------------------------------------------------------------------------
+// Bits 0-7 are "the view" (what recurs), 8-9 commands, 20+ detail that never recurs.
+
+void set_view(Engine<64>& engine) {
+  engine.set_recording_view(bits({0, 1, 2, 3, 4, 5, 6, 7}), bits({0, 1, 2, 3, 4, 5, 6, 7, 8, 9}));
+}
+
+TEST(RecorderView, WindowsAreCountedAndStoredOverTheProjectedStates) {
+  Engine<64> engine(max_length(2), 64, recording(2));
+  set_view(engine);
+  // The view (1 then 2, command 8) recurs; the detail bits (20+) never do.
+  observe_all(engine, {bits({1, 20}), bits({2, 8, 21}), bits({1, 22}), bits({2, 8, 23})});
+  ASSERT_EQ(engine.library().size(), 1u);
+  EXPECT_EQ(engine.library().sequence(engine.library().ids()[0]), (std::vector<S>{bits({1}), bits({2, 8})}));
+}
+
+TEST(RecorderView, TheFirstElementKeepsOnlyItsOwnMask) {
+  Engine<64> engine(max_length(2), 64, recording(2));
+  set_view(engine);
+  // The command bit that led into state 1 (9, then 8) differs; the first mask drops it, so
+  // the two windows are sightings of one candidate.
+  observe_all(engine, {bits({1, 9}), bits({2, 8}), bits({1, 8}), bits({2, 8})});
+  ASSERT_EQ(engine.library().size(), 1u);
+  EXPECT_EQ(engine.library().sequence(engine.library().ids()[0]), (std::vector<S>{bits({1}), bits({2, 8})}));
+}
+
+TEST(RecorderView, AWindowWhoseProjectedFirstElementIsEmptyIsSkipped) {
+  Engine<64> engine(max_length(2), 64, recording(1));
+  set_view(engine);
+  observe_all(engine, {bits({8, 20}), bits({2, 8})});  // first element: only command + detail
+  EXPECT_EQ(engine.library().size(), 0u);
+}
+
+TEST(RecorderView, WithoutAViewWholeStatesAreRecordedAsBefore) {
+  Engine<64> engine(max_length(2), 64, recording(2));
+  observe_all(engine, {bits({1, 20}), bits({2, 8, 21}), bits({1, 22}), bits({2, 8, 23})});
+  EXPECT_EQ(engine.library().size(), 0u);  // the detail bits make every window distinct
+  EXPECT_EQ(engine.recording_view(), nullptr);
+}
+
+TEST(RecorderView, SettingOrClearingTheViewClearsTheCandidates) {
+  Engine<64> engine(max_length(3), 64, recording(5));
+  observe_all(engine, {bits({1}), bits({2}), bits({3})});
+  EXPECT_GT(engine.recorder().candidate_count(), 0u);
+  set_view(engine);
+  EXPECT_EQ(engine.recorder().candidate_count(), 0u);
+  ASSERT_NE(engine.recording_view(), nullptr);
+  EXPECT_EQ(engine.recording_view()->first, bits({0, 1, 2, 3, 4, 5, 6, 7}));
+  engine.observe(bits({1}));
+  engine.observe(bits({2}));
+  EXPECT_GT(engine.recorder().candidate_count(), 0u);
+  engine.clear_recording_view();
+  EXPECT_EQ(engine.recorder().candidate_count(), 0u);
+  EXPECT_EQ(engine.recording_view(), nullptr);
+}
+
+TEST(RecorderView, BadMasksAreRejected) {
+  Engine<64> engine(LearningParams{}, 10, recording(2));
+  EXPECT_THROW(engine.set_recording_view(S(), bits({1})), std::invalid_argument);        // empty first
+  EXPECT_THROW(engine.set_recording_view(bits({1, 12}), bits({1})), std::invalid_argument);  // bit >= n_bits
+  EXPECT_THROW(engine.set_recording_view(bits({1}), bits({11})), std::invalid_argument);
+  EXPECT_EQ(engine.recording_view(), nullptr);
+}
+
+TEST(RecorderPersistence, AnEngineWithAViewWritesVersionThreeAndRoundTrips) {
+  Engine<64> engine(max_length(3), 64, recording(3, 10, 7));
+  set_view(engine);
+  observe_all(engine, {bits({1, 20}), bits({2, 8}), bits({1, 21}), bits({2, 8}), bits({5})});
+  const auto bytes = becca::serialize(engine);
+  EXPECT_EQ(becca::read_header(bytes.data(), bytes.size()).version, becca::kEngineViewFormatVersion);
+  Engine<64> loaded = becca::deserialize_engine<64>(bytes.data(), bytes.size());
+  ASSERT_NE(loaded.recording_view(), nullptr);
+  EXPECT_EQ(*loaded.recording_view(), *engine.recording_view());
+  EXPECT_EQ(loaded.recorder().candidate_count(), engine.recorder().candidate_count());
+  for (const S& s : {bits({1, 22}), bits({2, 8}), bits({1, 23}), bits({2, 8})}) {
+    engine.observe(s);
+    loaded.observe(s);
+  }
+  EXPECT_EQ(loaded.library().ids(), engine.library().ids());
+  EXPECT_EQ(loaded.recorded(), engine.recorded());
+  EXPECT_GT(engine.recorded(), 0u);
+}
+
+TEST(RecorderPersistence, AViewWithAnEmptyFirstMaskInTheFileIsAFormatError) {
+  Engine<64> engine(max_length(2), 64, recording(2));
+  set_view(engine);
+  auto bytes = becca::serialize(engine);
+  // The view's two masks (8 bytes each for W = 64) end just before the CRC: zero the first one.
+  for (std::size_t i = bytes.size() - 4 - 16; i < bytes.size() - 4 - 8; ++i) bytes[i] = 0;
+  const std::uint32_t crc = becca::crc32(bytes.data(), bytes.size() - 4);
+  for (int i = 0; i < 4; ++i) bytes[bytes.size() - 4 + i] = static_cast<std::uint8_t>(crc >> (8 * i));
+  EXPECT_THROW(becca::deserialize_engine<64>(bytes.data(), bytes.size()), becca::FormatError);
+}
+
 TEST(RecorderPersistence, AnEngineWithoutRecordingWritesVersionOne) {
   Engine<64> engine;
   engine.observe(bits({1}));

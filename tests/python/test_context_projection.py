@@ -186,7 +186,7 @@ def test_for_world_context_names_and_masks(arm):
     assert a.engine.library.max_length == 8
     mask = group_mask(arm, ["elbow_coarse"])
     assert np.array_equal(bc.Agent.for_world(arm, context=mask).context_mask, mask)
-    assert bc.Agent.for_world(arm).context_mask is None
+    assert bc.Agent.for_world(arm, preset="paper").context_mask is None
 
 
 def test_for_world_rejects_unknown_or_unavailable_contexts(arm):

@@ -30,7 +30,7 @@ def feed(eng, bits, goal=None):
 def test_recording_is_off_by_default():
     eng = bc.Engine(N_BITS)
     assert eng.recording == {"record": False, "recurrence_threshold": 2, "candidate_capacity": 4096,
-                             "forget_after": 0}
+                             "forget_after": 0, "max_window": 0}
     feed(eng, [1, 2, 1, 2, 1, 2])
     assert len(eng.library) == 0 and eng.recorded == 0 and eng.candidate_count == 0
 

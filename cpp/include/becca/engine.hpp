@@ -14,6 +14,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <deque>
+#include <initializer_list>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -78,6 +79,21 @@ class Engine {
   const Recorder<W>& recorder() const { return recorder_; }
   // New sequences added by continual recording since construction.
   std::uint64_t recorded() const { return recorder_.recorded(); }
+  // Continual recording over projections of the observed states (recorder.hpp, "Recording
+  // view"): a recorded window keeps the bits of `first` in its first element and those of
+  // `rest` in the others. Clears the candidate table. Throws std::invalid_argument if a mask
+  // has a bit at or above n_bits or `first` has none.
+  void set_recording_view(const State<W>& first, const State<W>& rest) {
+    for (const State<W>* mask : {&first, &rest})
+      if (!fits_in<W>(*mask, n_bits()))
+        throw std::invalid_argument("recording view mask has a bit set at or above n_bits = " +
+                                    std::to_string(n_bits()));
+    recorder_.set_view(RecordingView<W>{first, rest});
+  }
+  // Back to recording whole states (the default). Clears the candidate table.
+  void clear_recording_view() { recorder_.clear_view(); }
+  // The recording view, or nullptr when windows keep whole states.
+  const RecordingView<W>* recording_view() const { return recorder_.view(); }
 
   // Takes in the newest state of the World and the current goal, and applies the learning
   // rules (docs/algorithm.md, "observe"). Throws std::invalid_argument if `state` has a bit

@@ -43,8 +43,11 @@ class IoError : public std::runtime_error {
 // (recording never configured or used): those are byte for byte the original version 1.
 inline constexpr std::uint32_t kFormatVersion = 1;
 // Engine files with a recording section (recording parameters, counters, candidate table).
-// Readers accept engine versions 1 and 2 (a version 1 engine loads with recording off).
 inline constexpr std::uint32_t kEngineRecordingFormatVersion = 2;
+// Engine files whose recorder has a view (recorder.hpp): version 2 plus the two view masks.
+// Readers accept engine versions 1, 2 and 3 (a version 1 engine loads with recording off, a
+// version 2 engine with no view); each engine is written in the oldest version that holds it.
+inline constexpr std::uint32_t kEngineViewFormatVersion = 3;
 inline constexpr char kLibraryMagic[8] = {'B', 'E', 'C', 'C', 'A', 'L', 'I', 'B'};
 inline constexpr char kEngineMagic[8] = {'B', 'E', 'C', 'C', 'A', 'E', 'N', 'G'};
 inline constexpr std::size_t kHeaderSize = 20;  // magic, version, width, n_bits
@@ -167,10 +170,13 @@ inline FileHeader parse_header(const std::uint8_t* data, std::size_t size) {
   header.version = in.u32("format version");
   header.width = in.u32("width");
   header.n_bits = in.u32("n_bits");
-  if (header.kind == FileKind::engine && header.version == kEngineRecordingFormatVersion) return header;
+  if (header.kind == FileKind::engine &&
+      (header.version == kEngineRecordingFormatVersion || header.version == kEngineViewFormatVersion))
+    return header;
   if (header.version != kFormatVersion)
     throw FormatError("unsupported format version " + std::to_string(header.version) + " (this build reads version " +
-                      std::to_string(kFormatVersion) + ", and " + std::to_string(kEngineRecordingFormatVersion) + " for engine files)");
+                      std::to_string(kFormatVersion) + ", and " + std::to_string(kEngineRecordingFormatVersion) + " and " +
+                      std::to_string(kEngineViewFormatVersion) + " for engine files)");
   return header;
 }
 
@@ -307,7 +313,39 @@ class EngineCodec {
   // default state (so engines that never use recording keep writing version 1 files).
   static bool has_recording_state(const Engine<W>& engine) {
     const Recorder<W>& r = engine.recorder_;
-    return r.params() != RecordingParams{} || r.step_ != 0 || r.recorded_ != 0 || !r.lru_.empty();
+    return r.params() != RecordingParams{} || r.step_ != 0 || r.recorded_ != 0 || !r.lru_.empty() ||
+           r.view_.has_value();
+  }
+
+  static std::uint32_t version_for(const Engine<W>& engine) {
+    if (engine.recorder_.view_ || engine.recorder_.params().max_window != 0) return kEngineViewFormatVersion;
+    return has_recording_state(engine) ? kEngineRecordingFormatVersion : kFormatVersion;
+  }
+
+  // Version 3 section, after the recording section: max_window, a view flag, and the view's
+  // first and rest masks when the flag is 1.
+  static void write_view(ByteWriter& out, const Engine<W>& engine) {
+    out.u64(engine.recorder_.params().max_window);
+    out.u8(engine.recorder_.view_ ? 1 : 0);
+    if (!engine.recorder_.view_) return;
+    out.state<W>(engine.recorder_.view_->first);
+    out.state<W>(engine.recorder_.view_->rest);
+  }
+
+  static void read_view(ByteReader& in, Engine<W>& engine, std::size_t n_bits) {
+    const std::uint64_t max_window = in.u64("max_window");
+    if (max_window == 1 || max_window > kMaxSequenceLength)
+      throw FormatError("max_window " + std::to_string(max_window) + " is not 0 or 2.." +
+                        std::to_string(kMaxSequenceLength));
+    engine.recorder_.params_.max_window = static_cast<std::size_t>(max_window);
+    const std::uint8_t has_view = in.u8("view flag");
+    if (has_view > 1) throw FormatError("view flag must be 0 or 1");
+    if (has_view == 0) return;
+    RecordingView<W> view;
+    view.first = read_state<W>(in, n_bits, "recording view first mask");
+    view.rest = read_state<W>(in, n_bits, "recording view rest mask");
+    if (view.first.none()) throw FormatError("recording view first mask has no bit set");
+    engine.recorder_.view_ = view;  // directly: set_view would clear the candidates just read
   }
 
   // Version 2 section, after the version 1 body.
@@ -376,7 +414,8 @@ class EngineCodec {
 
   static Engine<W> read_body(ByteReader& in, std::size_t n_bits, std::uint32_t version = kFormatVersion) {
     Engine<W> engine = read_v1_body(in, n_bits);
-    if (version == kEngineRecordingFormatVersion) read_recording(in, engine);
+    if (version >= kEngineRecordingFormatVersion) read_recording(in, engine);
+    if (version >= kEngineViewFormatVersion) read_view(in, engine, n_bits);
     return engine;
   }
 
@@ -468,13 +507,14 @@ std::vector<std::uint8_t> serialize(const SequenceLibrary<W>& library) {
 template <std::size_t W>
 std::vector<std::uint8_t> serialize(const Engine<W>& engine) {
   detail::ByteWriter out;
-  const bool recording = detail::EngineCodec<W>::has_recording_state(engine);
+  const std::uint32_t version = detail::EngineCodec<W>::version_for(engine);
   out.raw(kEngineMagic, 8);
-  out.u32(recording ? kEngineRecordingFormatVersion : kFormatVersion);
+  out.u32(version);
   out.u32(static_cast<std::uint32_t>(W));
   out.u32(static_cast<std::uint32_t>(engine.n_bits()));
   detail::EngineCodec<W>::write_body(out, engine);
-  if (recording) detail::EngineCodec<W>::write_recording(out, engine);
+  if (version >= kEngineRecordingFormatVersion) detail::EngineCodec<W>::write_recording(out, engine);
+  if (version >= kEngineViewFormatVersion) detail::EngineCodec<W>::write_view(out, engine);
   return out.finish();
 }
 

@@ -5,7 +5,7 @@
 // (chain_search.hpp) join into longer routes.
 //
 // Policy, at each observed state (the engine's history holds the last N states, newest last):
-//   for each window length L = 2 .. min(N, history size), the window = the last L states;
+//   for each window length L = 2 .. min(N, max_window, history size), the window = the last L states;
 //   windows whose first element is empty are skipped (they would match every state);
 //   the window's 64-bit hash is counted in a bounded candidate table (count, last-seen step);
 //   when its count reaches recurrence_threshold the window is added to the library
@@ -13,6 +13,14 @@
 //   removed, so the next threshold sightings add (reinforce) it again.
 // The table is bounded: when full, the least recently seen candidate is forgotten; with
 // forget_after = F > 0, a candidate not seen for more than F steps is dropped.
+//
+// Recording view (optional; set_view): the window is recorded over projections of the
+// observed states, `first` masking its first element and `rest` masking the others. The
+// hash is built from the masked states, so windows whose projections agree are sightings of
+// one candidate. An Agent uses it to record the part of the state that recurs (e.g. coarse
+// joint angles plus the command bits, with the command bits dropped from the first element:
+// they say how that state was reached, not what follows it). Without a view the windows are
+// the observed states as they are.
 //
 // Cost per step: N - 1 window hashes built incrementally (N state hashes of W/64 words each),
 // N - 1 hash-table lookups, O(1) list moves; plus, for each window reaching the threshold, one
@@ -25,6 +33,7 @@
 #include <cstdint>
 #include <deque>
 #include <list>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -50,6 +59,10 @@ struct RecordingParams {
   // Steps (observes) after which an unseen candidate is dropped: a candidate last seen at step
   // s is gone at step s + forget_after + 1. 0 = never (contract default).
   std::uint64_t forget_after = 0;
+  // Longest window recorded, in states: windows of 2..min(max_window, N). 0 = N (max_length;
+  // contract default). Lets goal-triggered storage keep long sequences (e.g. N = 16) while
+  // the routine moves are recorded as short ones, which recur more and chain more finely.
+  std::size_t max_window = 0;
 
   // Throws std::invalid_argument naming the first invalid parameter.
   void validate() const {
@@ -57,13 +70,26 @@ struct RecordingParams {
       throw std::invalid_argument("recurrence_threshold must be >= 1, got " + std::to_string(recurrence_threshold));
     if (candidate_capacity < 1)
       throw std::invalid_argument("candidate_capacity must be >= 1, got " + std::to_string(candidate_capacity));
+    if (max_window == 1)
+      throw std::invalid_argument("max_window must be 0 (= max_length) or >= 2, got 1");
   }
 
   bool operator==(const RecordingParams& o) const {
     return enabled == o.enabled && recurrence_threshold == o.recurrence_threshold &&
-           candidate_capacity == o.candidate_capacity && forget_after == o.forget_after;
+           candidate_capacity == o.candidate_capacity && forget_after == o.forget_after &&
+           max_window == o.max_window;
   }
   bool operator!=(const RecordingParams& o) const { return !(*this == o); }
+};
+
+// Which bits of the observed states a recorded window keeps (see the policy above).
+template <std::size_t W>
+struct RecordingView {
+  State<W> first;  // bits kept in a window's first element (at least one set)
+  State<W> rest;   // bits kept in its other elements
+
+  bool operator==(const RecordingView& o) const { return first == o.first && rest == o.rest; }
+  bool operator!=(const RecordingView& o) const { return !(*this == o); }
 };
 
 namespace detail {
@@ -86,13 +112,14 @@ class Recorder {
   // Throws std::invalid_argument on a bad parameter.
   explicit Recorder(RecordingParams params = {}) : params_(params) { params_.validate(); }
 
-  Recorder(const Recorder& other) : params_(other.params_), step_(other.step_), recorded_(other.recorded_),
-                                    lru_(other.lru_) {
+  Recorder(const Recorder& other) : params_(other.params_), view_(other.view_), step_(other.step_),
+                                    recorded_(other.recorded_), lru_(other.lru_) {
     rebuild_map();
   }
   Recorder& operator=(const Recorder& other) {
     if (this != &other) {
       params_ = other.params_;
+      view_ = other.view_;
       step_ = other.step_;
       recorded_ = other.recorded_;
       lru_ = other.lru_;
@@ -119,15 +146,24 @@ class Recorder {
     if (!params_.enabled) return 0;
     ++step_;
     forget_stale();
-    const std::size_t longest = std::min(history.size(), library.max_length());
+    std::size_t longest = std::min(history.size(), library.max_length());
+    if (params_.max_window != 0) longest = std::min(longest, params_.max_window);
     std::size_t added = 0;
-    std::uint64_t hash = 0;
+    // rest_hash covers the window's elements after the first (masked by view_->rest); without
+    // a view both masks are "everything" and the two hashes coincide, as before views existed.
+    std::uint64_t rest_hash = 0;
     for (std::size_t length = 1; length <= longest; ++length) {
-      const State<W>& first = history[history.size() - length];
-      hash = extend_hash(hash, first, length);
+      const State<W>& observed = history[history.size() - length];
+      const State<W> first = view_ ? (observed & view_->first) : observed;
+      const std::uint64_t hash = extend_hash(rest_hash, first, length);
+      rest_hash = view_ ? extend_hash(rest_hash, observed & view_->rest, length) : hash;
       if (length < 2 || first.none()) continue;
       if (!count_sighting(hash)) continue;
-      const std::vector<State<W>> window(history.end() - static_cast<std::ptrdiff_t>(length), history.end());
+      std::vector<State<W>> window(history.end() - static_cast<std::ptrdiff_t>(length), history.end());
+      if (view_) {
+        window.front() = first;
+        for (std::size_t i = 1; i < window.size(); ++i) window[i] &= view_->rest;
+      }
       const auto next_id = library.next_id();
       library.add(window);
       if (library.next_id() != next_id) {
@@ -136,6 +172,22 @@ class Recorder {
       }
     }
     return added;
+  }
+
+  // The recording view, or nullptr when windows keep the whole observed states.
+  const RecordingView<W>* view() const { return view_ ? &*view_ : nullptr; }
+  // Records windows over projections from now on (see the policy above); clears the
+  // candidate table, whose counts were of other projections. Throws std::invalid_argument if
+  // `first` has no bit set (no window could be recorded).
+  void set_view(const RecordingView<W>& view) {
+    if (view.first.none()) throw std::invalid_argument("the recording view's first-element mask has no bit set");
+    view_ = view;
+    clear_candidates();
+  }
+  // Back to whole states; clears the candidate table.
+  void clear_view() {
+    view_.reset();
+    clear_candidates();
   }
 
   // Forgets every candidate (the step counter and recorded count are kept).
@@ -207,6 +259,7 @@ class Recorder {
   }
 
   RecordingParams params_;
+  std::optional<RecordingView<W>> view_;
   std::uint64_t step_ = 0;
   std::uint64_t recorded_ = 0;
   List lru_;

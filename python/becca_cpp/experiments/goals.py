@@ -56,16 +56,21 @@ __all__ = ["AGENTS", "AGENT_LABELS", "NOVEL_GOALS", "GoalsProtocol", "GoalsJob",
            "run_goals_job", "run_goals_experiment", "report"]
 
 # New agents go last so the agent seeds of the others (_AGENT_STREAM uses the index) stay.
-AGENTS = ("slchain", "sl", "random", "qlearning", "slchain_coarse", "sl_coarse")
+AGENTS = ("slchain", "sl", "random", "qlearning", "slchain_coarse", "sl_coarse", "slchain_view", "sl_view")
 AGENT_LABELS = {"slchain": "S-Learning with chains and recording", "sl": "S-Learning without chains",
                 "random": "random exploration", "qlearning": "Q-learning (table kept)",
                 "slchain_coarse": "S-Learning, coarse view, chains and recording",
-                "sl_coarse": "S-Learning, coarse view, recording, no chains"}
+                "sl_coarse": "S-Learning, coarse view, recording, no chains",
+                "slchain_view": "S-Learning, joints recording view, chains",
+                "sl_view": "S-Learning, joints recording view, no chains"}
 # The "coarse view" of the *_coarse agents (Agent observation_mask, plus the command bits):
 # Table I without the fine joint angles, the velocities and the fine angular error, so that
 # states recur (5,000 random movements: 461 distinct such states, docs/agent.md "Tuning").
 COARSE_VIEW = ("target_x", "target_y", "target_radial_error", "target_angular_error",
                "shoulder_coarse", "elbow_coarse")
+# The *_view agents (beyond the paper) are Agent.for_world(preset="best"): they see the whole
+# state, record windows of up to 5 states over the coarse joint angles (record_view "joints")
+# and use the context projection of `becca reach`'s slc agent; sl_view has chains turned off.
 LEARNING = ("reach", "babble")
 
 # (name, kind, parameters). Joint angles in degrees (the centres of 10-degree coarse bins,
@@ -164,6 +169,15 @@ def make_agent(name: str, world, seed: int):
     import becca_cpp as bc
     from becca_cpp import baselines
 
+    if name in ("slchain_view", "sl_view"):
+        chains = name == "slchain_view"
+        agent = bc.Agent.for_world(world, seed=seed, preset="best", chains=chains)
+        return agent, {"preset": "best", "chains": chains, "record": True,
+                       "record_view": bc.agent.PRESETS["best"]["record_view"],
+                       "context": bc.agent.PRESETS["best"]["context"], "planner": repr(agent.planner),
+                       "observation": "whole state", "recording": dict(agent.engine.recording),
+                       "engine": {k: (v if isinstance(v, (int, float, bool, str)) else str(v))
+                                  for k, v in dict(agent.engine.library.params).items()}}
     if name in ("slchain", "sl", "slchain_coarse", "sl_coarse"):
         chains = name.startswith("slchain")
         coarse = name.endswith("_coarse")
@@ -173,7 +187,8 @@ def make_agent(name: str, world, seed: int):
             view = np.zeros(world.n_bits, dtype=bool)
             for group in COARSE_VIEW:
                 view[world.group(group)] = True
-        agent = bc.Agent.for_world(world, seed=seed, chains=chains, record=record, observation_mask=view)
+        agent = bc.Agent.for_world(world, seed=seed, preset="paper", chains=chains, record=record,
+                                   observation_mask=view)
         return agent, {"chains": chains, "record": record, "planner": repr(agent.planner),
                        "observation": list(COARSE_VIEW) if coarse else "whole state",
                        "engine": {k: (v if isinstance(v, (int, float, bool, str)) else str(v))

@@ -189,10 +189,11 @@ def make_agent(name: str, world, seed: int):
     from becca_cpp import baselines
 
     if name == "sl":  # paper-literal: no context projection, the engine's defaults (N = 5)
-        agent = bc.Agent.for_world(world, seed=seed)
+        agent = bc.Agent.for_world(world, seed=seed, preset="paper")
         return agent, _agent_parameters(agent)
     if name == "slc":
-        agent = bc.Agent.for_world(world, seed=seed, context=SLC_CONTEXT, max_length=SLC_MAX_LENGTH)
+        agent = bc.Agent.for_world(world, seed=seed, preset="paper", context=SLC_CONTEXT,
+                                   max_length=SLC_MAX_LENGTH)
         parameters = _agent_parameters(agent)
         context = SLC_CONTEXT if isinstance(SLC_CONTEXT, str) else list(SLC_CONTEXT)
         parameters["context"] = {"name": context, "bits": int(agent.context_mask.sum()),
