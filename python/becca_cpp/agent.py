@@ -119,8 +119,10 @@ class Agent:
         ``forget_after`` 0, ``max_window`` 0 (= max_length); see docs/algorithm.md) and the planner's parameters (for
         :class:`Planner`: ``exploration``, ``discount``, ``failure_weight``, ``min_score``,
         ``chains`` False, ``max_hops``, ``node_budget``, ``max_chains``). Unknown names raise
-        ValueError. Chains and recording are off by default: measured on the arm they did not
-        help (docs/agent.md, "Chained plans"); on small worlds whose states recur they do.
+        ValueError. Chains and recording are off in this constructor (the paper's agent); with
+        whole states they did not help on the arm, with a ``record_view`` they do, and
+        :meth:`for_world`'s default preset turns them on for the arm (docs/agent.md,
+        "Defaults and presets"); on small worlds whose states recur they help as they are.
         While the Planner follows one sequence of a chain, the engine observes each state
         against the Planner's ``subgoal`` instead of ``goal`` (see ``_observed_goal``).
 

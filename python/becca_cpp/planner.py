@@ -164,9 +164,10 @@ class Planner:
         A command's net score must exceed this for its plan to be followed; 0 means "more
         evidence for than against".
     chains : bool, default False
-        Look for chained plans when no direct plan is good enough (see above). Off by default:
-        on the arm it was measured not to help (docs/agent.md, "Chained plans"), and off keeps
-        the paper's Planner.
+        Look for chained plans when no direct plan is good enough (see above). Off by default,
+        which keeps the paper's Planner; ``Agent.for_world``'s "best" preset (the arm's
+        default) turns it on, with continual recording over a view of the state that recurs
+        (docs/agent.md, "Defaults and presets"): without such a view it changed nothing on the arm.
     max_hops : int >= 2, default 3
         Longest chain, in sequences (the Engine's ``chains`` default).
     node_budget : int >= 1, default 2000
