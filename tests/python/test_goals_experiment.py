@@ -79,3 +79,23 @@ def test_cli_rejects_an_out_path_that_is_a_file(tmp_path, capsys):
     with pytest.raises(SystemExit):
         main(["goals", "--out", str(path), "--scale", "0.01", "--seeds", "1"])
     assert "not a folder" in capsys.readouterr().err
+
+
+def test_the_default_agent_reaches_novel_goals_sooner_and_more_often_than_random():
+    """A short seeded version of `becca goals` (scale 0.2: 1,000 learning iterations, 400 per
+    goal, world seed 0): the Agent's default on the arm (preset "best", agent slchain_view)
+    against random exploration on the same worlds and start postures. The full run's
+    difference (docs/results.md) must show already: a lower median first reach and several
+    times more reaches."""
+    protocol = goals.GoalsProtocol.scaled(0.2)
+    runs = {name: goals.run_goals_job(goals.GoalsJob(name, 0, protocol)) for name in ("slchain_view", "random")}
+
+    def median_first(run):
+        return np.median([g["first_reach"] or protocol.goal_iterations for g in run["goals"]])
+
+    def reaches(run):
+        return sum(g["reaches"] for g in run["goals"])
+
+    assert median_first(runs["slchain_view"]) < median_first(runs["random"])
+    assert reaches(runs["slchain_view"]) > 5 * reaches(runs["random"])
+    assert sum(g["chains_started"] for g in runs["slchain_view"]["goals"]) > 0
