@@ -200,14 +200,7 @@ class Recorder {
   friend class detail::EngineCodec<W>;
   using List = std::list<Candidate>;  // front = most recently seen
 
-  static std::uint64_t mix(std::uint64_t x) {  // splitmix64 finalizer
-    x ^= x >> 30;
-    x *= 0xBF58476D1CE4E5B9ull;
-    x ^= x >> 27;
-    x *= 0x94D049BB133111EBull;
-    x ^= x >> 31;
-    return x;
-  }
+  static std::uint64_t mix(std::uint64_t x) { return mix64(x); }
 
   // Hash of the window of the last `length` states from that of the last length - 1: the
   // older state is folded in front, with the length, so windows of different lengths or

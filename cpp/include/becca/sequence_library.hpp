@@ -332,14 +332,7 @@ class SequenceLibrary {
     for (std::size_t j = 0; j < kWords; ++j) out[j] = first_[j][slot];
   }
 
-  static std::uint64_t mix(std::uint64_t x) {  // splitmix64 finalizer
-    x ^= x >> 30;
-    x *= 0xBF58476D1CE4E5B9ull;
-    x ^= x >> 27;
-    x *= 0x94D049BB133111EBull;
-    x ^= x >> 31;
-    return x;
-  }
+  static std::uint64_t mix(std::uint64_t x) { return mix64(x); }
 
   // Hash of a sequence given as `length` consecutive states of kWords words.
   static std::uint64_t content_hash(const std::uint64_t* words, std::size_t length) {

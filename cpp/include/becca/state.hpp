@@ -17,6 +17,17 @@ namespace becca {
 template <std::size_t W>
 using State = std::bitset<W>;
 
+// The splitmix64 finalizer: a 64-bit mixing function for the hashes of states and windows
+// (the library's duplicate index, the recorder's candidate table).
+inline std::uint64_t mix64(std::uint64_t x) {
+  x ^= x >> 30;
+  x *= 0xBF58476D1CE4E5B9ull;
+  x ^= x >> 27;
+  x *= 0x94D049BB133111EBull;
+  x ^= x >> 31;
+  return x;
+}
+
 // Number of 64-bit words of a W-bit state (the library requires W to be a multiple of 64).
 template <std::size_t W>
 inline constexpr std::size_t kWordsPerState = W / 64;
