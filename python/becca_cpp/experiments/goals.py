@@ -128,6 +128,7 @@ class GoalsJob:
     agent: str
     seed: int
     protocol: GoalsProtocol
+    agent_options: tuple = ()  # (name, value) pairs for make_agent's overrides (becca sweep)
 
 
 def goal_masks(world, kind: str, parameters) -> np.ndarray:
@@ -164,14 +165,15 @@ def goal_masks(world, kind: str, parameters) -> np.ndarray:
     raise ValueError(f"unknown goal kind {kind!r}")
 
 
-def make_agent(name: str, world, seed: int):
-    """The controller for agent ``name`` and a dict of its parameters."""
+def make_agent(name: str, world, seed: int, **overrides):
+    """The controller for agent ``name`` and a dict of its parameters; ``overrides`` are keyword
+    arguments of its constructor replacing the defaults (``becca sweep`` tunes through them)."""
     import becca_cpp as bc
     from becca_cpp import baselines
 
     if name in ("slchain_view", "sl_view"):
         chains = name == "slchain_view"
-        agent = bc.Agent.for_world(world, seed=seed, preset="best", chains=chains)
+        agent = bc.Agent.for_world(world, seed=seed, preset="best", **{"chains": chains, **overrides})
         return agent, {"preset": "best", "chains": chains, "record": True,
                        "record_view": bc.agent.PRESETS["best"]["record_view"],
                        "context": bc.agent.PRESETS["best"]["context"], "planner": repr(agent.planner),
@@ -187,17 +189,17 @@ def make_agent(name: str, world, seed: int):
             view = np.zeros(world.n_bits, dtype=bool)
             for group in COARSE_VIEW:
                 view[world.group(group)] = True
-        agent = bc.Agent.for_world(world, seed=seed, preset="paper", chains=chains, record=record,
-                                   observation_mask=view)
+        agent = bc.Agent.for_world(world, seed=seed, preset="paper",
+                                   **{"chains": chains, "record": record, "observation_mask": view, **overrides})
         return agent, {"chains": chains, "record": record, "planner": repr(agent.planner),
                        "observation": list(COARSE_VIEW) if coarse else "whole state",
                        "engine": {k: (v if isinstance(v, (int, float, bool, str)) else str(v))
                                   for k, v in dict(agent.engine.library.params).items()}}
     if name == "random":
-        agent = baselines.RandomAgent(world.command_mask, seed=seed)
+        agent = baselines.RandomAgent(world.command_mask, seed=seed, **overrides)
         return agent, {"commands": int(len(agent.commands))}
     if name == "qlearning":
-        agent = baselines.QLearningAgent(world.n_bits, world.command_mask, world.goal_mask(), seed=seed)
+        agent = baselines.QLearningAgent(world.n_bits, world.command_mask, world.goal_mask(), seed=seed, **overrides)
         return agent, {"alpha": agent.alpha, "gamma": agent.gamma, "epsilon": repr(agent.epsilon)}
     raise ValueError(f"unknown agent {name!r}; choose from {', '.join(AGENTS)}")
 
@@ -240,7 +242,7 @@ def run_goals_job(job: GoalsJob) -> dict:
     world.set_task(bc.SUBTASK_A)
     state = world.reset(seed=job.seed)
     agent_seed = int(np.random.SeedSequence([int(job.seed), _AGENT_STREAM[job.agent]]).generate_state(1)[0])
-    agent, parameters = make_agent(job.agent, world, agent_seed)
+    agent, parameters = make_agent(job.agent, world, agent_seed, **dict(job.agent_options))
 
     saved = _set_babbling(agent, True) if protocol.learning == "babble" else None
     learned_reaches = 0

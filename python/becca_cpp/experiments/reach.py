@@ -173,6 +173,7 @@ class Job:
     protocol: Protocol
     engine_dir: Optional[str] = None   # where the S-Learning engine is saved (None: not saved)
     record_paths: bool = True
+    agent_options: tuple = ()          # (name, value) pairs for make_agent's overrides (becca sweep)
 
 
 def agent_seed(seed: int, agent: str) -> int:
@@ -183,28 +184,31 @@ def agent_seed(seed: int, agent: str) -> int:
     return int(np.random.SeedSequence([int(seed), AGENTS.index(agent) + 1]).generate_state(1)[0])
 
 
-def make_agent(name: str, world, seed: int):
-    """The controller for agent ``name`` on ``world``, and a dict of its parameters."""
+def make_agent(name: str, world, seed: int, **overrides):
+    """The controller for agent ``name`` on ``world``, and a dict of its parameters.
+
+    ``overrides`` are keyword arguments of the agent's constructor that replace its defaults
+    here (``becca sweep`` tunes agents through them); none gives the agents described above."""
     import becca_cpp as bc
     from becca_cpp import baselines
 
     if name == "sl":  # paper-literal: no context projection, the engine's defaults (N = 5)
-        agent = bc.Agent.for_world(world, seed=seed, preset="paper")
+        agent = bc.Agent.for_world(world, seed=seed, preset="paper", **overrides)
         return agent, _agent_parameters(agent)
     if name == "slc":
-        agent = bc.Agent.for_world(world, seed=seed, preset="paper", context=SLC_CONTEXT,
-                                   max_length=SLC_MAX_LENGTH)
+        agent = bc.Agent.for_world(world, seed=seed, preset="paper",
+                                   **{"context": SLC_CONTEXT, "max_length": SLC_MAX_LENGTH, **overrides})
         parameters = _agent_parameters(agent)
         context = SLC_CONTEXT if isinstance(SLC_CONTEXT, str) else list(SLC_CONTEXT)
         parameters["context"] = {"name": context, "bits": int(agent.context_mask.sum()),
                                  "groups": _context_groups(world, agent.context_mask)}
         return agent, parameters
     if name == "random":
-        agent = baselines.RandomAgent(world.command_mask, seed=seed)
+        agent = baselines.RandomAgent(world.command_mask, seed=seed, **overrides)
         return agent, {"commands": int(len(agent.commands))}
     if name == "qlearning":
         agent = baselines.QLearningAgent(world.n_bits, world.command_mask, world.goal_mask(),
-                                         seed=seed)
+                                         seed=seed, **overrides)
         return agent, {"alpha": agent.alpha, "gamma": agent.gamma, "epsilon": repr(agent.epsilon),
                        "include_command_bits": agent.include_command_bits,
                        "commands": int(len(agent.commands))}
@@ -213,11 +217,11 @@ def make_agent(name: str, world, seed: int):
         for group in COARSE_GROUPS:
             key_bits[world.group(group)] = True
         agent = baselines.QLearningAgent(world.n_bits, world.command_mask, world.goal_mask(),
-                                         seed=seed, key_bits=key_bits)
+                                         seed=seed, **{"key_bits": key_bits, **overrides})
         return agent, {"alpha": agent.alpha, "gamma": agent.gamma, "epsilon": repr(agent.epsilon),
                        "state_groups": list(COARSE_GROUPS), "commands": int(len(agent.commands))}
     if name == "oracle":
-        agent = baselines.OracleAgent(world)
+        agent = baselines.OracleAgent(world, **overrides)
         return agent, {"max_steps_per_joint": agent.max_steps, "margin_m": agent.margin,
                        "commands": int(len(agent.commands))}
     raise ValueError(f"unknown agent {name!r}; choose from {', '.join(AGENTS)}")
@@ -276,7 +280,7 @@ def run_job(job: Job) -> dict:
     world = bc.ArmWorld(seed=job.seed)
     world.set_task(task_targets(protocol.epochs[0].task))
     state = world.reset(seed=job.seed)
-    agent, parameters = make_agent(job.agent, world, agent_seed(job.seed, job.agent))
+    agent, parameters = make_agent(job.agent, world, agent_seed(job.seed, job.agent), **dict(job.agent_options))
     initial = {"hand": np.asarray(world.info["hand"], dtype=float),
                "joint_angles": np.asarray(world.info["joint_angles"], dtype=float)}
 

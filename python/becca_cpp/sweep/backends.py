@@ -1,0 +1,189 @@
+"""Where the jobs run: a local process pool, or Ray (the ``[ray]`` extra).
+
+A backend takes a list of jobs and calls ``on_result(job, result)`` in the driver as each one
+finishes (the runner writes the job file there). Both run the same :func:`.jobs.execute`, so
+the numbers depend only on the jobs, not on the backend. A job that raises is reported in the
+returned failures and the others go on. Ctrl-C (KeyboardInterrupt) stops the workers and
+propagates; the job files written until then stay, so the sweep resumes.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import multiprocessing
+import os
+import signal
+import sys
+from typing import Callable, List, Optional, Tuple
+
+from .jobs import SweepJob, execute
+
+__all__ = ["LocalBackend", "RayBackend", "open_backend", "RAY_MAX_RETRIES"]
+
+# Ray retries a task whose worker process died (killed, out of memory, os._exit) up to this
+# many times; an exception raised by the job itself is not retried (it would fail again).
+RAY_MAX_RETRIES = 3
+
+Failures = List[Tuple[SweepJob, str]]
+
+
+def _ignore_sigint() -> None:
+    """Pool workers leave Ctrl-C to the driver, which stops them."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+class LocalBackend:
+    """A pool of ``workers`` spawned processes (``workers == 1``: this process, no pool)."""
+
+    name = "local"
+
+    def __init__(self, workers: Optional[int] = None):
+        self.workers = workers or os.cpu_count() or 1
+        self._pool: Optional[cf.ProcessPoolExecutor] = None
+
+    def describe(self) -> str:
+        return f"local, {self.workers} worker process(es)" if self.workers > 1 else "local, in this process"
+
+    def run(self, jobs: List[SweepJob], on_result: Callable) -> Failures:
+        failures: Failures = []
+        if self.workers == 1:
+            for job in jobs:
+                try:
+                    result = execute(job)
+                except Exception as error:  # a failing job must not stop the others
+                    failures.append((job, f"{type(error).__name__}: {error}"))
+                    continue
+                on_result(job, result)
+            return failures
+        if self._pool is None:
+            self._pool = cf.ProcessPoolExecutor(max_workers=self.workers, mp_context=multiprocessing.get_context("spawn"),
+                                                initializer=_ignore_sigint)
+        futures = {self._pool.submit(execute, job): job for job in jobs}
+        try:
+            for future in cf.as_completed(futures):
+                job = futures[future]
+                try:
+                    result = future.result()
+                except cf.process.BrokenProcessPool:
+                    raise
+                except Exception as error:
+                    failures.append((job, f"{type(error).__name__}: {error}"))
+                    continue
+                on_result(job, result)
+        except BaseException:
+            self._terminate()
+            raise
+        return failures
+
+    def _terminate(self) -> None:
+        pool, self._pool = self._pool, None
+        if pool is None:
+            return
+        pool.shutdown(wait=False, cancel_futures=True)
+        terminate = getattr(pool, "terminate_workers", None)  # Python 3.14+
+        if terminate is not None:
+            terminate()
+            return
+        for process in list(getattr(pool, "_processes", {}).values()):
+            process.terminate()
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=True)
+            self._pool = None
+
+
+def _import_ray():
+    try:
+        import ray
+    except ImportError:
+        raise ImportError("--backend ray needs Ray: pip install \"becca-cpp[ray]\"") from None
+    return ray
+
+
+def _driver_paths() -> List[str]:
+    """The driver's import paths that a fresh worker would not have (e.g. a folder of kinds)."""
+    prefixes = tuple({sys.prefix, sys.base_prefix, sys.exec_prefix})
+    paths = [os.getcwd()] + [os.path.abspath(p) for p in sys.path if p]
+    out = []
+    for p in paths:
+        if os.path.isdir(p) and not p.startswith(prefixes) and p not in out:
+            out.append(p)
+    return out
+
+
+class RayBackend:
+    """Plain Ray tasks, one per job, each retried up to ``max_retries`` times if its worker dies.
+
+    If Ray is already initialised in this process that session is used; else ``address``
+    connects to an existing cluster; else a local Ray with ``workers`` CPUs is started for the
+    run (and shut down by :meth:`close`), its workers given the driver's extra import paths.
+    """
+
+    name = "ray"
+
+    def __init__(self, workers: Optional[int] = None, address: Optional[str] = None,
+                 max_retries: int = RAY_MAX_RETRIES):
+        ray = _import_ray()
+        self._ray = ray
+        self.started = False
+        if not ray.is_initialized():
+            if address:
+                ray.init(address=address, log_to_driver=False)
+            else:
+                extra = _driver_paths()
+                env = {"PYTHONPATH": os.pathsep.join(extra + [os.environ.get("PYTHONPATH", "")]).rstrip(os.pathsep)}
+                ray.init(num_cpus=workers or os.cpu_count() or 1, include_dashboard=False,
+                         runtime_env={"env_vars": env} if extra else None, log_to_driver=False)
+            self.started = True
+        self._remote = ray.remote(num_cpus=1, max_retries=max_retries)(execute)
+
+    def describe(self) -> str:
+        cpus = self._ray.cluster_resources().get("CPU", 0)
+        return f"ray, {cpus:g} CPU(s){' (started for this run)' if self.started else ''}"
+
+    def run(self, jobs: List[SweepJob], on_result: Callable) -> Failures:
+        ray = self._ray
+        failures: Failures = []
+        refs = {self._remote.remote(job): job for job in jobs}
+        pending = list(refs)
+        try:
+            while pending:
+                done, pending = ray.wait(pending, num_returns=1)
+                if pending:
+                    more, pending = ray.wait(pending, num_returns=len(pending), timeout=0)
+                    done += more
+                for ref in done:
+                    job = refs.pop(ref)
+                    try:
+                        result = ray.get(ref)
+                    except ray.exceptions.RayError as error:
+                        # RayTaskError: the job raised; WorkerCrashedError etc.: retries exhausted
+                        cause = getattr(error, "cause", None)
+                        failures.append((job, f"{type(cause or error).__name__}: {cause or error}"))
+                        continue
+                    on_result(job, result)
+        except BaseException:
+            for ref in pending:
+                try:
+                    ray.cancel(ref, force=True)
+                except Exception:  # already finished or gone
+                    pass
+            raise
+        return failures
+
+    def close(self) -> None:
+        if self.started:
+            self._ray.shutdown()
+            self.started = False
+
+
+def open_backend(name: str, workers: Optional[int] = None, address: Optional[str] = None):
+    """A backend by name: "local" or "ray" (``address`` only for ray)."""
+    if name == "local":
+        if address:
+            raise ValueError("--address is for --backend ray")
+        return LocalBackend(workers)
+    if name == "ray":
+        return RayBackend(workers, address)
+    raise ValueError(f"unknown backend {name!r}; choose local or ray")

@@ -1,0 +1,110 @@
+"""Sweep jobs, their keys, and the job files that make a sweep resumable.
+
+A job is one (experiment, options, agent, parameters, seed). Its key is a hash of exactly
+those inputs (and the kind's version), so the same job always has the same key, wherever and
+whenever it runs. A finished job is one file ``DIR/jobs/<key>.json`` holding its inputs and
+rows, written atomically by the driver as the job's result arrives; a sweep run again reads
+the files it finds and runs only the jobs without one. The table is assembled from these
+files, one per key, so a job retried by Ray (or run twice by two interrupted sweeps) is
+counted once.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import socket
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, List, Mapping, Optional
+
+from .._files import atomic_write_text
+
+__all__ = ["SweepJob", "job_key", "execute", "JobStore"]
+
+JOB_FILE_VERSION = 1
+
+
+def job_key(experiment: str, kind_version: str, options: Mapping, agent: str, parameters: Mapping,
+            seed: int) -> str:
+    """20 hex digits of the SHA-256 of the job's inputs (canonical JSON)."""
+    text = json.dumps({"experiment": experiment, "kind_version": kind_version, "options": dict(options),
+                       "agent": agent, "parameters": dict(parameters), "seed": int(seed)},
+                      sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()[:20]
+
+
+@dataclass(frozen=True)
+class SweepJob:
+    """Everything a worker needs to run one job (picklable: ``run`` is a top-level function)."""
+
+    key: str
+    experiment: str
+    run: Callable
+    config: dict      # {"agent", "parameters", "options"}
+    seed: int
+
+    def inputs(self) -> dict:
+        return {"experiment": self.experiment, "agent": self.config["agent"],
+                "parameters": self.config["parameters"], "options": self.config["options"], "seed": self.seed}
+
+
+def execute(job: SweepJob) -> dict:
+    """Runs one job (in a worker) and returns its result: key, rows, seconds, where it ran."""
+    started = time.perf_counter()
+    rows = job.run(job.config, job.seed)
+    if not isinstance(rows, list) or not all(isinstance(r, dict) and isinstance(r.get("block"), int) for r in rows):
+        raise TypeError(f"experiment {job.experiment!r}: a job must return a list of dicts with an int 'block'")
+    rows = [{str(k): _plain(v) for k, v in r.items()} for r in rows]
+    return {"key": job.key, "rows": rows, "seconds": round(time.perf_counter() - started, 4),
+            "host": socket.gethostname(), "pid": os.getpid()}
+
+
+def _plain(value):
+    """NumPy scalars as Python ones (for JSON); lists and dicts element by element."""
+    if hasattr(value, "item") and hasattr(value, "dtype") and getattr(value, "ndim", 1) == 0:
+        return value.item()
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    return value
+
+
+class JobStore:
+    """The folder of job files, ``DIR/jobs``."""
+
+    def __init__(self, out: Path):
+        self.folder = Path(out) / "jobs"
+        self.folder.mkdir(parents=True, exist_ok=True)
+
+    def path(self, key: str) -> Path:
+        return self.folder / f"{key}.json"
+
+    def load(self, key: str) -> Optional[dict]:
+        """The finished job's file, or None if there is none (or it is unreadable: rerun it)."""
+        try:
+            data = json.loads(self.path(key).read_text())
+        except (OSError, ValueError):
+            return None
+        if not isinstance(data, dict) or data.get("key") != key or not isinstance(data.get("rows"), list):
+            return None
+        return data
+
+    def save(self, job: SweepJob, result: dict) -> None:
+        """Write the job's file atomically (a crash leaves either no file or the whole file)."""
+        data = {"version": JOB_FILE_VERSION, "key": job.key, "job": job.inputs(), "rows": result["rows"],
+                "seconds": result["seconds"], "host": result.get("host"), "pid": result.get("pid"),
+                "finished": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
+        atomic_write_text(self.path(job.key), json.dumps(data, allow_nan=True) + "\n")
+
+    def pending(self, jobs: List[SweepJob]) -> List[SweepJob]:
+        """The jobs without a file (each key once)."""
+        seen, out = set(), []
+        for job in jobs:
+            if job.key not in seen and self.load(job.key) is None:
+                out.append(job)
+            seen.add(job.key)
+        return out

@@ -1,0 +1,260 @@
+"""Experiment kinds a sweep can run: a registry of ``(config, seed) -> rows`` functions.
+
+An :class:`ExperimentKind` is everything the sweep needs to know about an experiment:
+
+- ``run(config, seed) -> list of row dicts``: one job. ``config`` is ``{"agent": name,
+  "parameters": {...}, "options": {...}}``; every row has an int ``block`` (1-based) and the
+  kind's metric columns. It must be a top-level function (it is pickled to worker processes
+  and to Ray workers) and deterministic: its numbers depend only on ``config`` and ``seed``.
+- ``agents``: the agent names it knows; ``metrics``: the numeric row columns a selection
+  criterion may use; ``options``: name -> (default, check) for the ``[options]`` table.
+- ``check(config)`` (optional): refuse bad agent parameters before any job runs (cheap).
+
+Built in: ``reach`` (the paper's reaching experiment, :mod:`becca_cpp.experiments.reach`),
+``goals`` (novel goals, :mod:`becca_cpp.experiments.goals`) and ``corridor`` (a 1-D corridor
+world, seconds per job; :mod:`.corridor`). More kinds come in with :func:`register_kind`, or
+from a sweep file naming ``experiment = "package.module:attribute"`` (an ExperimentKind).
+"""
+
+from __future__ import annotations
+
+import importlib
+import math
+from dataclasses import dataclass, field
+from typing import Any, Callable, Dict, List, Mapping, Optional, Tuple
+
+import numpy as np
+
+from .spec import SpecError
+
+__all__ = ["ExperimentKind", "KINDS", "register_kind", "get_kind"]
+
+
+def _check_options(given: Mapping, definitions: Mapping[str, Tuple[Any, Callable]]) -> dict:
+    """``given`` completed with the defaults, each value passed through its check."""
+    for name in given:
+        if name not in definitions:
+            raise SpecError(f"options.{name}: unknown option (expected one of: {', '.join(definitions)})")
+    out = {}
+    for name, (default, check) in definitions.items():
+        if name in given:
+            try:
+                out[name] = check(given[name])
+            except (TypeError, ValueError) as error:
+                raise SpecError(f"options.{name}: {error}") from None
+        elif default is not None:
+            out[name] = default
+    return out
+
+
+@dataclass(frozen=True)
+class ExperimentKind:
+    name: str
+    run: Callable[[dict, int], List[dict]]
+    agents: Tuple[str, ...]
+    metrics: Tuple[str, ...] = ("goals",)
+    options: Dict[str, Tuple[Any, Callable]] = field(default_factory=dict)
+    check: Callable[[dict], None] = lambda config: None
+    version: str = "1"   # part of every job's key: bump it when the rows of a job change
+    description: str = ""
+
+    def resolve_options(self, given: Mapping) -> dict:
+        """The options with their defaults filled in; SpecError names a bad one."""
+        return _check_options(given, self.options)
+
+
+KINDS: Dict[str, ExperimentKind] = {}
+
+
+def register_kind(kind: ExperimentKind, replace: bool = False) -> ExperimentKind:
+    """Add ``kind`` to the registry under ``kind.name`` (ValueError if taken, unless ``replace``)."""
+    if not isinstance(kind, ExperimentKind):
+        raise TypeError(f"expected an ExperimentKind, got {kind!r}")
+    if kind.name in KINDS and not replace:
+        raise ValueError(f"an experiment kind named {kind.name!r} is already registered")
+    KINDS[kind.name] = kind
+    return kind
+
+
+def get_kind(name: str) -> ExperimentKind:
+    """The registered kind ``name``, or the ExperimentKind at ``"module:attribute"``."""
+    if ":" in name:
+        module, _, attribute = name.partition(":")
+        try:
+            kind = getattr(importlib.import_module(module), attribute)
+        except ImportError as error:
+            raise ImportError(f"cannot import {module!r} for the experiment {name!r}: {error}") from None
+        except AttributeError:
+            raise AttributeError(f"module {module!r} has no attribute {attribute!r}") from None
+        if not isinstance(kind, ExperimentKind):
+            raise TypeError(f"{name!r} is not an ExperimentKind")
+        return kind
+    if name not in KINDS:
+        raise KeyError(f"unknown experiment {name!r}; registered: {', '.join(sorted(KINDS))}, "
+                       "or \"module:attribute\" naming an ExperimentKind")
+    return KINDS[name]
+
+
+# --------------------------------------------------------------------------------------------
+# Option checks
+
+
+def positive_number(value) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not (value > 0 and math.isfinite(value)):
+        raise ValueError(f"expected a positive number, got {value!r}")
+    return float(value)
+
+
+def positive_int(value) -> int:
+    if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+        raise ValueError(f"expected a positive integer, got {value!r}")
+    return int(value)
+
+
+def one_of(*choices):
+    def check(value):
+        if value not in choices:
+            raise ValueError(f"expected one of {', '.join(map(repr, choices))}, got {value!r}")
+        return value
+    return check
+
+
+def _overrides(config: Mapping) -> tuple:
+    return tuple(sorted(dict(config["parameters"]).items()))
+
+
+# --------------------------------------------------------------------------------------------
+# reach: the paper's reaching experiment (experiments/reach.py), one row per block
+
+
+def run_reach(config: dict, seed: int) -> List[dict]:
+    """One (agent, seed) job of ``becca reach``: goals, memory and exploration per block."""
+    from ..experiments import reach
+
+    options = config["options"]
+    protocol = reach.Protocol.paper(scale=options["scale"], block=options.get("block"))
+    job = reach.Job(config["agent"], int(seed), protocol, engine_dir=None, record_paths=False,
+                    agent_options=_overrides(config))
+    record = reach.run_job(job)
+    epochs = protocol.block_epochs()
+    explored = record.get("explore_fraction_per_block") or [None] * protocol.n_blocks
+    return [{"block": i + 1, "epoch": epochs[i], "first_iteration": i * protocol.block,
+             "goals": int(goals), "memory": record["memory_per_block"][i], "explore_fraction": explored[i]}
+            for i, goals in enumerate(record["goals_per_block"])]
+
+
+def _check_reach(config: dict) -> None:
+    import becca_cpp as bc
+    from ..experiments import reach
+
+    world = bc.ArmWorld(seed=0)
+    reach.make_agent(config["agent"], world, 0, **dict(config["parameters"]))
+
+
+def _reach_block(value) -> int:
+    return positive_int(value)
+
+
+# --------------------------------------------------------------------------------------------
+# goals: novel goals after a learning period (experiments/goals.py), one row per novel goal
+
+
+def run_goals(config: dict, seed: int) -> List[dict]:
+    """One (agent, seed) job of ``becca goals``; block k is the k-th novel goal's phase."""
+    from ..experiments import goals
+
+    options = config["options"]
+    protocol = goals.GoalsProtocol.scaled(options["scale"], options["learning"])
+    record = goals.run_goals_job(goals.GoalsJob(config["agent"], int(seed), protocol,
+                                                agent_options=_overrides(config)))
+    return [{"block": i + 1, "goal": g["goal"], "goal_kind": g["kind"], "goals": int(g["reaches"]),
+             "goals_per_1000": g["goals_per_1000"],
+             # never reached: censored at the phase length (a lower bound), flagged by reached_once
+             "first_reach": g["first_reach"] if g["first_reach"] is not None else protocol.goal_iterations,
+             "reached_once": g["first_reach"] is not None,
+             "learning_reaches": record["learning_reaches"], "library_size": record["library_size"]}
+            for i, g in enumerate(record["goals"])]
+
+
+def _check_goals(config: dict) -> None:
+    import becca_cpp as bc
+    from ..experiments import goals
+
+    world = bc.ArmWorld(seed=0)
+    goals.make_agent(config["agent"], world, 0, **dict(config["parameters"]))
+
+
+# --------------------------------------------------------------------------------------------
+# corridor: a 1-D corridor (sweep/corridor.py); seconds per job, for quick sweeps and tests
+
+CORRIDOR_AGENTS = ("sl", "random", "qlearning")
+
+
+def _corridor_agent(name: str, world, seed: int, parameters: Mapping):
+    import becca_cpp as bc
+    from becca_cpp import baselines
+
+    if name == "sl":
+        return bc.Agent.for_world(world, seed=seed, preset="paper", **parameters)
+    if name == "random":
+        return baselines.RandomAgent(world.command_mask, seed=seed, **parameters)
+    if name == "qlearning":
+        return baselines.QLearningAgent(world.n_bits, world.command_mask, world.goal_mask(), seed=seed, **parameters)
+    raise ValueError(f"unknown agent {name!r}; choose from {', '.join(CORRIDOR_AGENTS)}")
+
+
+def run_corridor(config: dict, seed: int) -> List[dict]:
+    """One (agent, seed) job on the corridor: goals per block of ``block`` iterations."""
+    from becca_cpp.loop import run
+    from .corridor import Corridor
+
+    options = config["options"]
+    world = Corridor(options["cells"])
+    # The same rule as becca reach: the agent's own seed from (seed, agent index).
+    agent_seed = int(np.random.SeedSequence([int(seed), CORRIDOR_AGENTS.index(config["agent"]) + 1]).generate_state(1)[0])
+    agent = _corridor_agent(config["agent"], world, agent_seed, config["parameters"])
+    state = world.reset(seed=int(seed))
+    rows = []
+    for i in range(options["iterations"] // options["block"]):
+        record = run(world, agent, options["block"], reset=False, state=state)
+        state = record.final_state
+        rows.append({"block": i + 1, "first_iteration": i * options["block"], "goals": int(record.reached.sum())})
+    return rows
+
+
+def _check_corridor(config: dict) -> None:
+    from .corridor import Corridor
+
+    options = config["options"]
+    if options["iterations"] % options["block"]:
+        raise ValueError("options.iterations must be a multiple of options.block")
+    _corridor_agent(config["agent"], Corridor(options["cells"]), 0, config["parameters"])
+
+
+def _builtin_kinds() -> None:
+    from ..experiments import goals, reach
+
+    register_kind(ExperimentKind(
+        "reach", run_reach, tuple(a for a in reach.AGENTS if a not in reach.RL_AGENTS),
+        metrics=("goals", "memory", "explore_fraction"),
+        # scale 1.0 and block 1000 * scale: the paper's protocol (Sec. II.D), as `becca reach`
+        options={"scale": (1.0, positive_number), "block": (None, _reach_block)},
+        check=_check_reach,
+        description="the paper's reaching experiment (A1 / B / A2), one row per block"), replace=True)
+    register_kind(ExperimentKind(
+        "goals", run_goals, tuple(goals.AGENTS),
+        metrics=("goals", "goals_per_1000", "first_reach"),
+        # scale 1.0: 5,000 learning iterations and 2,000 per goal, as `becca goals`
+        options={"scale": (1.0, positive_number), "learning": ("reach", one_of(*goals.LEARNING))},
+        check=_check_goals,
+        description="novel goals after a learning period, one row per novel goal"), replace=True)
+    register_kind(ExperimentKind(
+        "corridor", run_corridor, CORRIDOR_AGENTS, metrics=("goals",),
+        # 5 cells: the tests' corridor; 2,000 iterations in blocks of 200: 10 blocks, about a
+        # second per job for the S-Learning agent
+        options={"cells": (5, positive_int), "iterations": (2000, positive_int), "block": (200, positive_int)},
+        check=_check_corridor,
+        description="a 1-D corridor (goal at the far end), one row per block"), replace=True)
+
+
+_builtin_kinds()

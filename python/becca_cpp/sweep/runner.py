@@ -1,0 +1,296 @@
+"""Running a sweep: tune on the tuning seeds, test on the held-out seeds, one table.
+
+1. **Tuning phase**: every configuration of every ``[[tune]]`` agent on every tuning seed
+   (with, in the same batch, the baselines on the test seeds: they need no choice).
+2. **Selection**: per tuned agent, the configuration with the best criterion on the tuning
+   seeds (:class:`.spec.Criterion`).
+3. **Test phase**: the chosen configurations on the test seeds.
+
+Then, from the job files: ``results.parquet`` (or ``results.csv``), ``summary.json`` and the
+figures ``fig_tune.png`` and ``fig_test.png``. Jobs that have a file are not run again.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, Dict, List, Optional, Sequence
+
+import numpy as np
+
+from .._files import atomic_path, atomic_write_text
+from .backends import open_backend
+from .jobs import JobStore, SweepJob, job_key
+from .kinds import get_kind
+from .spec import SweepSpec, config_id
+
+__all__ = ["SweepError", "run_sweep", "table_rows", "write_table", "LEADING_COLUMNS"]
+
+# The first columns of the table, in this order; then param_<name> (agent parameters),
+# option_<name> (experiment options), the job's row columns, job_seconds and job.
+LEADING_COLUMNS = ("experiment", "phase", "label", "agent", "config", "seed", "block")
+
+
+class SweepError(RuntimeError):
+    """A sweep that ran but could not finish (jobs failed, a criterion found no rows)."""
+
+
+@dataclass(frozen=True)
+class _Entry:
+    """One job as the sweep uses it: the job, and under which label and phase it counts."""
+
+    job: SweepJob
+    phase: str       # "tune" or "test"
+    label: str
+    config: str      # config_id(parameters)
+
+
+def _entries(spec: SweepSpec, label: str, agent: str, parameters: dict, seeds: Sequence[int], phase: str) -> List[_Entry]:
+    kind = get_kind(spec.experiment)
+    out = []
+    for seed in seeds:
+        key = job_key(spec.experiment, kind.version, spec.options, agent, parameters, seed)
+        config = {"agent": agent, "parameters": dict(parameters), "options": dict(spec.options)}
+        out.append(_Entry(SweepJob(key, spec.experiment, kind.run, config, int(seed)), phase, label, config_id(parameters)))
+    return out
+
+
+def _run_entries(entries: List[_Entry], store: JobStore, backend, progress: bool, log: Callable, what: str) -> dict:
+    """Runs the entries' jobs that have no file yet; returns counts."""
+    jobs = store.pending([e.job for e in entries])
+    unique = len({e.job.key for e in entries})
+    log(f"becca sweep: {what}: {unique} job(s), {unique - len(jobs)} already done, {len(jobs)} to run")
+    if not jobs:
+        return {"jobs": unique, "ran": 0}
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(total=len(jobs), unit="job", desc=f"becca sweep {what}", file=sys.stderr, mininterval=0.5)
+
+    def on_result(job: SweepJob, result: dict) -> None:
+        store.save(job, result)
+        if bar is not None:
+            bar.update(1)
+
+    try:
+        failures = backend.run(jobs, on_result)
+    finally:
+        if bar is not None:
+            bar.close()
+    if failures:
+        job, error = failures[0]
+        raise SweepError(f"{len(failures)} job(s) failed (the others are saved; rerun to retry the failed ones); "
+                         f"first: {job.config['agent']} {job.config['parameters'] or ''} seed {job.seed}: {error}")
+    return {"jobs": unique, "ran": len(jobs)}
+
+
+def _score(rows: List[dict], criterion) -> float:
+    """The criterion's per-seed score: the mean of the metric over the chosen blocks."""
+    values = [r.get(criterion.metric) for r in rows
+              if criterion.first <= r["block"] and (criterion.last is None or r["block"] <= criterion.last)]
+    values = [float(v) for v in values if isinstance(v, (int, float)) and not isinstance(v, bool) and not math.isnan(v)]
+    return float(np.mean(values)) if values else math.nan
+
+
+def _stats(scores: Sequence[float]) -> dict:
+    x = np.array([s for s in scores if not math.isnan(s)], dtype=float)
+    n = int(x.size)
+    mean = float(x.mean()) if n else None
+    se = float(x.std(ddof=1) / math.sqrt(n)) if n > 1 else None
+    return {"mean": None if mean is None else round(mean, 4), "se": None if se is None else round(se, 4), "n": n}
+
+
+def _better(a: float, b: float, mode: str) -> bool:
+    if math.isnan(a):
+        return False
+    if math.isnan(b):
+        return True
+    return a > b if mode == "max" else a < b
+
+
+def run_sweep(spec: SweepSpec, out, backend: str = "local", workers: Optional[int] = None,
+              address: Optional[str] = None, figures: bool = True, progress: bool = True,
+              log: Callable = lambda message: print(message, file=sys.stderr)) -> dict:
+    """Runs (or resumes) the sweep into the folder ``out``; returns the summary dict."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    store = JobStore(out)
+    if spec.source is not None:
+        atomic_write_text(out / "spec.toml", spec.source)
+    started = time.perf_counter()
+    tune_entries: Dict[str, List[List[_Entry]]] = {}
+    for t in spec.tuned:
+        tune_entries[t.label] = [_entries(spec, t.label, t.agent, p, spec.tune_seeds, "tune") for p in t.configurations]
+    baseline_entries = [e for b in spec.baselines for e in _entries(spec, b, b, {}, spec.test_seeds, "test")]
+    first_batch = [e for groups in tune_entries.values() for g in groups for e in g] + baseline_entries
+    runner = open_backend(backend, workers, address)
+    counts = []
+    try:
+        log(f"becca sweep: {spec.experiment} on {runner.describe()} -> {out}")
+        counts.append(_run_entries(first_batch, store, runner, progress, log, "tuning phase"))
+        tuning, chosen_entries = {}, []
+        for t in spec.tuned:
+            configurations = []
+            best = None
+            for parameters, group in zip(t.configurations, tune_entries[t.label]):
+                per_seed = {e.job.seed: _score(store.load(e.job.key)["rows"], spec.criterion) for e in group}
+                stats = _stats(list(per_seed.values()))
+                score = math.nan if stats["mean"] is None else float(np.mean([s for s in per_seed.values() if not math.isnan(s)]))
+                configurations.append({"config": config_id(parameters), "parameters": parameters,
+                                       "score": None if math.isnan(score) else round(score, 4), "se": stats["se"],
+                                       "n": stats["n"], "per_seed": {str(k): _round(v) for k, v in per_seed.items()}})
+                if best is None or _better(score, best[0], spec.criterion.mode):
+                    best = (score, parameters)
+            if math.isnan(best[0]):
+                raise SweepError(f"select: no configuration of {t.label!r} has a value of {spec.criterion.metric!r} "
+                                 f"in blocks {spec.criterion.to_dict()['blocks']} (check select.blocks and select.metric)")
+            tuning[t.label] = {"agent": t.agent, "search": t.search, "configurations": configurations,
+                               "chosen": {"config": config_id(best[1]), "parameters": best[1], "score": round(best[0], 4)}}
+            chosen_entries += _entries(spec, t.label, t.agent, best[1], spec.test_seeds, "test")
+        if chosen_entries:
+            counts.append(_run_entries(chosen_entries, store, runner, progress, log, "test phase"))
+        description = runner.describe()
+    except KeyboardInterrupt:
+        done = len(list(store.folder.glob("*.json")))
+        log(f"becca sweep: interrupted; {done} finished job file(s) in {store.folder}; "
+            "run the same command again to resume")
+        raise
+    finally:
+        runner.close()
+
+    all_entries = first_batch + chosen_entries
+    rows = table_rows(spec, all_entries, store)
+    table_file = write_table(rows, out)
+    test = {}
+    for label in spec.labels():
+        group = [e for e in all_entries if e.phase == "test" and e.label == label]
+        per_seed = {e.job.seed: _score(store.load(e.job.key)["rows"], spec.criterion) for e in group}
+        blocks = _per_block_mean([store.load(e.job.key)["rows"] for e in group], spec.criterion.metric)
+        test[label] = {"agent": group[0].job.config["agent"], "tuned": label in tuning,
+                       "config": group[0].config, "parameters": group[0].job.config["parameters"],
+                       **_stats(list(per_seed.values())),
+                       "per_seed": {str(k): _round(v) for k, v in per_seed.items()},
+                       "per_block_mean": blocks}
+    summary = {
+        "experiment": spec.experiment, "description": spec.description, "options": spec.options,
+        "criterion": spec.criterion.to_dict(),
+        "seeds": {"tune": list(spec.tune_seeds), "test": list(spec.test_seeds)},
+        "seed_rule": "a job's numbers depend only on (experiment, options, agent, parameters, seed): the world "
+                     "of seed k is seeded with k, the agent's own seed is derived from (k, agent) by the "
+                     "experiment (numpy SeedSequence), on any backend",
+        "backend": description,
+        "wall_seconds": round(time.perf_counter() - started, 2),
+        "jobs": {"total": len({e.job.key for e in all_entries}), "run_now": sum(c["ran"] for c in counts),
+                 "rows": len(rows)},
+        "tuning": tuning,
+        "test": test,
+        "test_statistic": f"per seed, the criterion's score ({spec.criterion.metric}, blocks "
+                          f"{spec.criterion.to_dict()['blocks']}); mean, standard error (SD / sqrt n) and n over the test seeds",
+        "out": str(out),
+        "files": {"table": table_file, "summary": "summary.json", "jobs": "jobs/"},
+    }
+    if figures:
+        from .figures import sweep_figures
+        summary["files"].update(sweep_figures(rows, spec, tuning, out))
+    atomic_write_text(out / "summary.json", json.dumps(summary, indent=1) + "\n")
+    return summary
+
+
+def _round(value: float):
+    return None if math.isnan(value) else round(value, 4)
+
+
+def _per_block_mean(jobs_rows: List[List[dict]], metric: str) -> Dict[str, float]:
+    by_block: Dict[int, List[float]] = {}
+    for rows in jobs_rows:
+        for r in rows:
+            v = r.get(metric)
+            if isinstance(v, (int, float)) and not isinstance(v, bool):
+                by_block.setdefault(r["block"], []).append(float(v))
+    return {str(b): round(float(np.mean(v)), 4) for b, v in sorted(by_block.items())}
+
+
+def _cell(value):
+    """Lists and dicts become JSON text so that every column holds scalars."""
+    return json.dumps(value, sort_keys=True) if isinstance(value, (list, dict)) else value
+
+
+def table_rows(spec: SweepSpec, entries: Sequence[_Entry], store: JobStore) -> List[dict]:
+    """The long table: one row per (entry, block), every parameter and option a column."""
+    parameter_names = sorted({name for e in entries for name in e.job.config["parameters"]})
+    option_names = sorted(spec.options)
+    rows = []
+    seen = set()
+    for e in entries:
+        ident = (e.phase, e.label, e.job.key)
+        if ident in seen:  # the same job listed twice under one label: count it once
+            continue
+        seen.add(ident)
+        data = store.load(e.job.key)
+        if data is None:
+            raise SweepError(f"job file {store.path(e.job.key)} is missing or unreadable; rerun the sweep")
+        parameters = e.job.config["parameters"]
+        for r in data["rows"]:
+            row = {"experiment": spec.experiment, "phase": e.phase, "label": e.label, "agent": e.job.config["agent"],
+                   "config": e.config, "seed": e.job.seed, "block": r["block"]}
+            row.update({f"param_{n}": _cell(parameters.get(n)) for n in parameter_names})
+            row.update({f"option_{n}": _cell(spec.options[n]) for n in option_names})
+            row.update({k: _cell(v) for k, v in r.items() if k != "block"})
+            row["job_seconds"] = data.get("seconds")
+            row["job"] = e.job.key
+            rows.append(row)
+    return rows
+
+
+def _columns(rows: List[dict]) -> List[str]:
+    columns: Dict[str, None] = {}
+    for r in rows:
+        for k in r:
+            columns.setdefault(k, None)
+    return list(columns)
+
+
+def write_table(rows: List[dict], out: Path, format: Optional[str] = None) -> str:
+    """Writes ``results.parquet`` (pyarrow installed) or ``results.csv``; returns the name."""
+    columns = _columns(rows)
+    if format is None:
+        try:
+            import pyarrow  # noqa: F401
+            format = "parquet"
+        except ImportError:
+            format = "csv"
+    if format == "parquet":
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+        arrays = {}
+        for c in columns:
+            values = [r.get(c) for r in rows]
+            present = [v for v in values if v is not None]
+            if present and all(isinstance(v, bool) for v in present):
+                kind = pa.bool_()
+            elif present and all(isinstance(v, int) and not isinstance(v, bool) for v in present):
+                kind = pa.int64()
+            elif present and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in present):
+                kind = pa.float64()
+                values = [None if v is None else float(v) for v in values]
+            else:
+                kind = pa.string()
+                values = [None if v is None else (v if isinstance(v, str) else json.dumps(v)) for v in values]
+            arrays[c] = pa.array(values, type=kind)
+        table = pa.table(arrays)
+        with atomic_path(out / "results.parquet") as tmp:
+            pq.write_table(table, tmp)
+        return "results.parquet"
+    import csv
+    import io
+    text = io.StringIO()
+    writer = csv.DictWriter(text, fieldnames=columns, lineterminator="\n")
+    writer.writeheader()
+    for r in rows:
+        writer.writerow({k: ("" if v is None else v) for k, v in r.items()})
+    atomic_write_text(out / "results.csv", text.getvalue())
+    return "results.csv"
