@@ -6,6 +6,8 @@ Subcommands:
   see :mod:`becca_cpp.experiments.reach`.
 - ``becca goals``: goals never rewarded (a joint configuration, a hand region, a new target)
   after a learning period on the arm; see :mod:`becca_cpp.experiments.goals`.
+- ``becca sweep``: seeds x agents x parameters from a sweep file, tuned on tuning seeds and
+  tested on held-out ones, on a process pool or Ray; see :mod:`becca_cpp.sweep`.
 
 Each subcommand is an ``add_<name>_parser(subparsers)`` function that registers its options
 and a ``run`` callable; adding a command means adding one such function to ``SUBCOMMANDS``.
@@ -198,7 +200,58 @@ def _run_goals(args, argv) -> int:
     return 0
 
 
-SUBCOMMANDS = (add_reach_parser, add_goals_parser)
+def add_sweep_parser(subparsers) -> None:
+    p = subparsers.add_parser(
+        "sweep", help="seeds x agents x parameters: tune, then test on held-out seeds (local or Ray)",
+        description="Run the sweep described by a TOML sweep file (docs/sweeps.md): the tuning phase "
+                    "runs every configuration of the tuned agents on the tuning seeds and picks the best "
+                    "by the file's criterion; the test phase runs the chosen configurations and the "
+                    "baselines on the held-out seeds. Writes results.parquet (results.csv without "
+                    "pyarrow; one row per agent, configuration, seed and block), summary.json, "
+                    "fig_tune.png, fig_test.png and one file per finished job under DIR/jobs/. Rerunning "
+                    "the same command skips the finished jobs, so an interrupted sweep resumes.",
+        epilog="Example: becca sweep examples/sweeps/small.toml --out small-sweep (about a minute on 2 cores).")
+    p.add_argument("spec", metavar="SPEC", help="the sweep file (TOML)")
+    p.add_argument("--backend", choices=("local", "ray"), default="local",
+                   help="local: a process pool on this machine (default); ray: Ray tasks, on a local Ray "
+                        "started for the run or on the cluster at --address (pip install \"becca-cpp[ray]\")")
+    p.add_argument("--out", default="sweep-results", metavar="DIR",
+                   help="output folder, created if needed (default ./sweep-results)")
+    p.add_argument("--address", default=None, metavar="ADDR",
+                   help="with --backend ray: the address of an existing Ray cluster (e.g. auto or host:6379)")
+    p.add_argument("--workers", type=_positive_int, default=None, metavar="N",
+                   help="local: worker processes, 1 runs in this process; ray: CPUs of the local Ray "
+                        "started for the run (default: the number of CPUs)")
+    p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
+    p.add_argument("--quiet", action="store_true", help="no progress and no report")
+    p.set_defaults(run=_run_sweep, parser=p)
+
+
+def _run_sweep(args, argv) -> int:
+    from . import sweep
+
+    if args.address and args.backend != "ray":
+        args.parser.error("--address is for --backend ray")
+    if os.path.exists(args.out) and not os.path.isdir(args.out):
+        args.parser.error(f"--out {args.out!r} exists and is not a folder")
+    try:
+        spec = sweep.load_spec(args.spec)
+    except sweep.SpecError as error:
+        print(f"becca sweep: error: {error}", file=sys.stderr)
+        return 2
+    log = (lambda message: None) if args.quiet else (lambda message: print(message, file=sys.stderr))
+    try:
+        summary = sweep.run_sweep(spec, args.out, backend=args.backend, workers=args.workers, address=args.address,
+                                  figures=not args.no_figures, progress=not args.quiet, log=log)
+    except (sweep.SweepError, ImportError) as error:
+        print(f"becca sweep: error: {error}", file=sys.stderr)
+        return 1
+    if not args.quiet:
+        print(sweep.report(summary))
+    return 0
+
+
+SUBCOMMANDS = (add_reach_parser, add_goals_parser, add_sweep_parser)
 
 
 def build_parser() -> argparse.ArgumentParser:

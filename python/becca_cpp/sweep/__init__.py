@@ -10,9 +10,9 @@ job is a file, so a sweep resumes where it stopped; the results are one long tab
 from .backends import LocalBackend, RayBackend, open_backend
 from .jobs import JobStore, SweepJob, execute, job_key
 from .kinds import KINDS, ExperimentKind, get_kind, register_kind
-from .runner import SweepError, run_sweep, write_table
+from .runner import SweepError, report, run_sweep, write_table
 from .spec import Criterion, SpecError, SweepSpec, TunedAgent, load_spec, parse_spec
 
 __all__ = ["Criterion", "ExperimentKind", "JobStore", "KINDS", "LocalBackend", "RayBackend", "SpecError",
            "SweepError", "SweepJob", "SweepSpec", "TunedAgent", "execute", "get_kind", "job_key", "load_spec",
-           "open_backend", "parse_spec", "register_kind", "run_sweep", "write_table"]
+           "open_backend", "parse_spec", "register_kind", "report", "run_sweep", "write_table"]

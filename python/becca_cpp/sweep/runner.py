@@ -28,7 +28,7 @@ from .jobs import JobStore, SweepJob, job_key
 from .kinds import get_kind
 from .spec import SweepSpec, config_id
 
-__all__ = ["SweepError", "run_sweep", "table_rows", "write_table", "LEADING_COLUMNS"]
+__all__ = ["SweepError", "report", "run_sweep", "table_rows", "write_table", "LEADING_COLUMNS"]
 
 # The first columns of the table, in this order; then param_<name> (agent parameters),
 # option_<name> (experiment options), the job's row columns, job_seconds and job.
@@ -294,3 +294,22 @@ def write_table(rows: List[dict], out: Path, format: Optional[str] = None) -> st
         writer.writerow({k: ("" if v is None else v) for k, v in r.items()})
     atomic_write_text(out / "results.csv", text.getvalue())
     return "results.csv"
+
+
+def report(summary: dict) -> str:
+    """A short plain-text account of a sweep's summary: the choices and the test phase."""
+    c = summary["criterion"]
+    lines = [f"becca sweep: {summary['experiment']}, criterion {c['mode']} mean {c['metric']} over blocks "
+             f"{c['blocks']}; {summary['jobs']['total']} jobs ({summary['jobs']['run_now']} run now), "
+             f"{summary['wall_seconds']:.1f} s wall on {summary['backend']}"]
+    for label, t in summary["tuning"].items():
+        chosen = t["chosen"]
+        lines.append(f"  tuning {label}: {len(t['configurations'])} configuration(s) on {len(summary['seeds']['tune'])} "
+                     f"seed(s); chosen {chosen['parameters']} (score {chosen['score']})")
+    lines.append(f"  test phase, {len(summary['seeds']['test'])} held-out seed(s), mean +- SE (n):")
+    for label, t in summary["test"].items():
+        se = "n/a" if t["se"] is None else f"{t['se']:.3f}"
+        mean = "n/a" if t["mean"] is None else f"{t['mean']:.3f}"
+        lines.append(f"    {label}{' (tuned)' if t['tuned'] else ''}: {mean} +- {se} ({t['n']})")
+    lines.append(f"Files in {summary['out']}: " + ", ".join(summary["files"].values()))
+    return "\n".join(lines)
