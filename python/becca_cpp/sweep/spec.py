@@ -312,6 +312,8 @@ def parse_spec(data: Mapping) -> SweepSpec:
         _fail("options", "expected a table")
     try:
         options = kind.resolve_options(dict(options))
+    except SpecError:
+        raise
     except (KeyError, ValueError) as error:
         _fail("options", str(error.args[0]) if error.args else repr(error))
     for needed in ("tune_seeds", "test_seeds"):
