@@ -4,6 +4,7 @@ The fast experiment kinds of tests/python/sweep_kinds.py count their executions;
 tests share one local Ray session (num_cpus=2) and skip when Ray is not installed.
 """
 
+import csv
 import json
 import os
 import signal
@@ -21,8 +22,10 @@ from becca_cpp.sweep.jobs import job_key
 import sweep_kinds
 
 HERE = Path(__file__).resolve().parent
-pyarrow = pytest.importorskip("pyarrow")
-import pyarrow.parquet as pq  # noqa: E402
+try:
+    import pyarrow.parquet as pq
+except ImportError:  # the sweep writes results.csv instead
+    pq = None
 
 
 def write(tmp_path, text, name="sweep.toml"):
@@ -49,8 +52,22 @@ x = [0, 1, 2, 3]
 """)
 
 
+def _value(text):
+    for convert in (int, float):
+        try:
+            return convert(text)
+        except ValueError:
+            pass
+    return None if text == "" else text
+
+
 def table(out):
-    rows = pq.read_table(Path(out) / "results.parquet").to_pylist()
+    """The sweep's table as a list of dicts (from results.parquet, else results.csv)."""
+    if pq is not None:
+        rows = pq.read_table(Path(out) / "results.parquet").to_pylist()
+    else:
+        with open(Path(out) / "results.csv", newline="") as f:
+            rows = [{k: _value(v) for k, v in r.items()} for r in csv.DictReader(f)]
     return sorted(rows, key=lambda r: (r["phase"], r["label"], r["config"], r["seed"], r["block"]))
 
 

@@ -42,9 +42,11 @@ class LocalBackend:
         self._pool: Optional[cf.ProcessPoolExecutor] = None
 
     def describe(self) -> str:
+        """The backend in a few words (for the log and summary.json)."""
         return f"local, {self.workers} worker process(es)" if self.workers > 1 else "local, in this process"
 
     def run(self, jobs: List[SweepJob], on_result: Callable) -> Failures:
+        """Runs the jobs, calling ``on_result(job, result)`` as each finishes; returns the failures."""
         failures: Failures = []
         if self.workers == 1:
             for job in jobs:
@@ -91,6 +93,7 @@ class LocalBackend:
             process.join(5)
 
     def close(self) -> None:
+        """Shut the worker processes down."""
         if self._pool is not None:
             self._pool.shutdown(wait=True)
             self._pool = None
@@ -142,10 +145,12 @@ class RayBackend:
         self._remote = ray.remote(num_cpus=1, max_retries=max_retries)(execute)
 
     def describe(self) -> str:
+        """The backend in a few words: the cluster's CPUs, and whether the run started it."""
         cpus = self._ray.cluster_resources().get("CPU", 0)
         return f"ray, {cpus:g} CPU(s){' (started for this run)' if self.started else ''}"
 
     def run(self, jobs: List[SweepJob], on_result: Callable) -> Failures:
+        """Submits one task per job and calls ``on_result(job, result)`` as each arrives."""
         ray = self._ray
         failures: Failures = []
         refs = {self._remote.remote(job): job for job in jobs}
@@ -176,6 +181,7 @@ class RayBackend:
         return failures
 
     def close(self) -> None:
+        """Stop the local Ray if this backend started it (a cluster or a session found is kept)."""
         if self.started:
             self._ray.shutdown()
             self.started = False

@@ -47,6 +47,7 @@ class SweepJob:
     seed: int
 
     def inputs(self) -> dict:
+        """What the job's key is made of, as a JSON-ready dict (stored in its job file)."""
         return {"experiment": self.experiment, "agent": self.config["agent"],
                 "parameters": self.config["parameters"], "options": self.config["options"], "seed": self.seed}
 
@@ -81,6 +82,7 @@ class JobStore:
         self.folder.mkdir(parents=True, exist_ok=True)
 
     def path(self, key: str) -> Path:
+        """The job file of the job ``key``."""
         return self.folder / f"{key}.json"
 
     def load(self, key: str) -> Optional[dict]:

@@ -47,14 +47,20 @@ def _check_options(given: Mapping, definitions: Mapping[str, Tuple[Any, Callable
     return out
 
 
+def no_check(config: dict) -> None:
+    """The default ``check``: accept every configuration (the jobs report bad ones)."""
+
+
 @dataclass(frozen=True)
 class ExperimentKind:
+    """An experiment a sweep can run (see the module docstring for each field)."""
+
     name: str
     run: Callable[[dict, int], List[dict]]
     agents: Tuple[str, ...]
     metrics: Tuple[str, ...] = ("goals",)
     options: Dict[str, Tuple[Any, Callable]] = field(default_factory=dict)
-    check: Callable[[dict], None] = lambda config: None
+    check: Callable[[dict], None] = no_check
     version: str = "1"   # part of every job's key: bump it when the rows of a job change
     description: str = ""
 

@@ -62,6 +62,7 @@ class Criterion:
     mode: str = "max"
 
     def to_dict(self) -> dict:
+        """The criterion as a JSON-ready dict, with its definition in words."""
         return {"metric": self.metric, "blocks": "all" if (self.first, self.last) == (1, None)
                 else [self.first, self.last], "mode": self.mode,
                 "definition": f"per seed, the mean of {self.metric!r} over the chosen blocks; "
