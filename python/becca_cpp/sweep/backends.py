@@ -132,8 +132,10 @@ class RayBackend:
                  max_retries: int = RAY_MAX_RETRIES):
         ray = _import_ray()
         self._ray = ray
-        self.started = False
+        self.started = False     # a local Ray was started for the run
+        self._connected = False  # this backend called ray.init (so close() disconnects)
         if not ray.is_initialized():
+            self._connected = True
             if address:
                 ray.init(address=address, log_to_driver=False)
             else:
@@ -141,13 +143,14 @@ class RayBackend:
                 env = {"PYTHONPATH": os.pathsep.join(extra + [os.environ.get("PYTHONPATH", "")]).rstrip(os.pathsep)}
                 ray.init(num_cpus=workers or os.cpu_count() or 1, include_dashboard=False,
                          runtime_env={"env_vars": env} if extra else None, log_to_driver=False)
-            self.started = True
+                self.started = True
         self._remote = ray.remote(num_cpus=1, max_retries=max_retries)(execute)
 
     def describe(self) -> str:
         """The backend in a few words: the cluster's CPUs, and whether the run started it."""
         cpus = self._ray.cluster_resources().get("CPU", 0)
-        return f"ray, {cpus:g} CPU(s){' (started for this run)' if self.started else ''}"
+        where = " (started for this run)" if self.started else (" (cluster at --address)" if self._connected else "")
+        return f"ray, {cpus:g} CPU(s){where}"
 
     def run(self, jobs: List[SweepJob], on_result: Callable) -> Failures:
         """Submits one task per job and calls ``on_result(job, result)`` as each arrives."""
@@ -181,10 +184,11 @@ class RayBackend:
         return failures
 
     def close(self) -> None:
-        """Stop the local Ray if this backend started it (a cluster or a session found is kept)."""
-        if self.started:
+        """Stop the local Ray if this backend started it, or disconnect from the cluster it
+        joined; a session that was already running in this process is left as it was."""
+        if self._connected:
             self._ray.shutdown()
-            self.started = False
+            self._connected = False
 
 
 def open_backend(name: str, workers: Optional[int] = None, address: Optional[str] = None):
