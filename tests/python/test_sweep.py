@@ -261,6 +261,18 @@ def test_an_interrupted_sweep_resumes_without_repeating_its_finished_jobs(tmp_pa
     assert len(table(tmp_path / "out")) == 14 * 3
 
 
+def test_an_unreadable_job_file_is_run_again(tmp_path):
+    spec = sweep.load_spec(counting_spec(tmp_path, tmp_path))
+    sweep.run_sweep(spec, tmp_path / "out", workers=1, figures=False, progress=False, log=lambda m: None)
+    victim = sorted((tmp_path / "out" / "jobs").glob("*.json"))[0]
+    inputs = json.loads(victim.read_text())["job"]
+    victim.write_text('{"key": "trunc')
+    n = len(sweep_kinds.executions(tmp_path))
+    summary = sweep.run_sweep(spec, tmp_path / "out", workers=1, figures=False, progress=False, log=lambda m: None)
+    assert summary["jobs"]["run_now"] == 1
+    assert sweep_kinds.executions(tmp_path)[n:] == [(inputs["agent"], inputs["parameters"].get("x", 0), inputs["seed"])]
+
+
 def test_ctrl_c_on_becca_sweep_exits_130_and_leaves_a_sweep_that_resumes(tmp_path):
     path = counting_spec(tmp_path, tmp_path, sleep=0.4, tune_seeds="[0, 1, 2]")
     out = tmp_path / "out"
