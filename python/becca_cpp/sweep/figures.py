@@ -36,6 +36,7 @@ def sweep_figures(rows: List[dict], spec, tuning: dict, out: Path) -> Dict[str, 
     from becca_cpp.figures import _pyplot, save_figure
 
     plt = _pyplot()
+    from matplotlib.ticker import MaxNLocator
     metric = spec.criterion.metric
     files = {}
     if tuning:
@@ -52,6 +53,7 @@ def sweep_figures(rows: List[dict], spec, tuning: dict, out: Path) -> Dict[str, 
             ax.set_title(f"tuning: {label} ({len(t['configurations'])} configurations, "
                          f"{len(spec.tune_seeds)} seeds)", fontsize=9)
             ax.set_xlabel("block")
+            ax.xaxis.set_major_locator(MaxNLocator(integer=True))
             ax.set_ylabel(f"{metric} (mean over seeds)")
             if len(t["configurations"]) <= 12:
                 ax.legend(fontsize=6)
@@ -64,6 +66,7 @@ def sweep_figures(rows: List[dict], spec, tuning: dict, out: Path) -> Dict[str, 
         ax.fill_between(blocks, mean - se, mean + se, color=line.get_color(), alpha=0.2, lw=0)
     ax.set_title(f"test phase: {len(spec.test_seeds)} held-out seeds, mean +- 1 SE", fontsize=9)
     ax.set_xlabel("block")
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     ax.set_ylabel(metric)
     ax.legend(fontsize=7)
     files["figure_test"] = Path(save_figure(fig, Path(out) / "fig_test.png")).name

@@ -256,8 +256,8 @@ def _builtin_kinds() -> None:
         description="novel goals after a learning period, one row per novel goal"), replace=True)
     register_kind(ExperimentKind(
         "corridor", run_corridor, CORRIDOR_AGENTS, metrics=("goals",),
-        # 5 cells: the tests' corridor; 2,000 iterations in blocks of 200: 10 blocks, about a
-        # second per job for the S-Learning agent
+        # 5 cells: the tests' corridor; 2,000 iterations in blocks of 200: 10 blocks, 0.1-0.2 s
+        # per job (measured: sl 0.22 s, qlearning 0.13 s, random 0.07 s on a loaded core)
         options={"cells": (5, positive_int), "iterations": (2000, positive_int), "block": (200, positive_int)},
         check=_check_corridor,
         description="a 1-D corridor (goal at the far end), one row per block"), replace=True)

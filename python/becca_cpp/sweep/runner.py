@@ -88,6 +88,13 @@ def _run_entries(entries: List[_Entry], store: JobStore, backend, progress: bool
     return {"jobs": unique, "ran": len(jobs)}
 
 
+def _job_rows(store: JobStore, key: str) -> List[dict]:
+    data = store.load(key)
+    if data is None:
+        raise SweepError(f"job file {store.path(key)} is missing or unreadable; rerun the sweep")
+    return data["rows"]
+
+
 def _score(rows: List[dict], criterion) -> float:
     """The criterion's per-seed score: the mean of the metric over the chosen blocks."""
     values = [r.get(criterion.metric) for r in rows
@@ -137,7 +144,7 @@ def run_sweep(spec: SweepSpec, out, backend: str = "local", workers: Optional[in
             configurations = []
             best = None
             for parameters, group in zip(t.configurations, tune_entries[t.label]):
-                per_seed = {e.job.seed: _score(store.load(e.job.key)["rows"], spec.criterion) for e in group}
+                per_seed = {e.job.seed: _score(_job_rows(store, e.job.key), spec.criterion) for e in group}
                 stats = _stats(list(per_seed.values()))
                 score = math.nan if stats["mean"] is None else float(np.mean([s for s in per_seed.values() if not math.isnan(s)]))
                 configurations.append({"config": config_id(parameters), "parameters": parameters,
@@ -168,8 +175,8 @@ def run_sweep(spec: SweepSpec, out, backend: str = "local", workers: Optional[in
     test = {}
     for label in spec.labels():
         group = [e for e in all_entries if e.phase == "test" and e.label == label]
-        per_seed = {e.job.seed: _score(store.load(e.job.key)["rows"], spec.criterion) for e in group}
-        blocks = _per_block_mean([store.load(e.job.key)["rows"] for e in group], spec.criterion.metric)
+        per_seed = {e.job.seed: _score(_job_rows(store, e.job.key), spec.criterion) for e in group}
+        blocks = _per_block_mean([_job_rows(store, e.job.key) for e in group], spec.criterion.metric)
         test[label] = {"agent": group[0].job.config["agent"], "tuned": label in tuning,
                        "config": group[0].config, "parameters": group[0].job.config["parameters"],
                        **_stats(list(per_seed.values())),
@@ -232,7 +239,8 @@ def table_rows(spec: SweepSpec, entries: Sequence[_Entry], store: JobStore) -> L
         seen.add(ident)
         data = store.load(e.job.key)
         if data is None:
-            raise SweepError(f"job file {store.path(e.job.key)} is missing or unreadable; rerun the sweep")
+            _job_rows(store, e.job.key)  # raises SweepError
+            continue
         parameters = e.job.config["parameters"]
         for r in data["rows"]:
             row = {"experiment": spec.experiment, "phase": e.phase, "label": e.label, "agent": e.job.config["agent"],
