@@ -110,7 +110,7 @@ def _import_ray():
 def _driver_paths() -> List[str]:
     """The driver's import paths that a fresh worker would not have (e.g. a folder of kinds)."""
     prefixes = tuple({sys.prefix, sys.base_prefix, sys.exec_prefix})
-    paths = [os.getcwd()] + [os.path.abspath(p) for p in sys.path if p]
+    paths = [os.path.abspath(p or os.curdir) for p in sys.path]  # "" is the working folder
     out = []
     for p in paths:
         if os.path.isdir(p) and not p.startswith(prefixes) and p not in out:
