@@ -211,7 +211,7 @@ def test_reach_rows_are_the_goals_per_block_of_becca_reach_for_the_same_seed():
     assert [r["block"] for r in rows] == list(range(1, 21))
 
 
-def test_a_tuned_parameter_reaches_the_agent():
+def test_a_tuned_parameter_reaches_the_agent(monkeypatch):
     seen = []
     original = sweep.kinds._corridor_agent
 
@@ -220,13 +220,26 @@ def test_a_tuned_parameter_reaches_the_agent():
         seen.append(agent.alpha)
         return agent
 
-    sweep.kinds._corridor_agent = spy
-    try:
-        sweep.kinds.run_corridor({"agent": "qlearning", "parameters": {"alpha": 0.25},
-                                  "options": {"cells": 5, "iterations": 20, "block": 10}}, 0)
-    finally:
-        sweep.kinds._corridor_agent = original
+    monkeypatch.setattr(sweep.kinds, "_corridor_agent", spy)
+    sweep.kinds.run_corridor({"agent": "qlearning", "parameters": {"alpha": 0.25},
+                              "options": {"cells": 5, "iterations": 20, "block": 10}}, 0)
     assert seen == [0.25]
+
+
+def test_a_tuned_parameter_reaches_the_reach_agents_engine(monkeypatch):
+    from becca_cpp.experiments import reach
+
+    seen = []
+    original = reach.make_agent
+
+    def spy(name, world, seed, **overrides):
+        agent, parameters = original(name, world, seed, **overrides)
+        seen.append(dict(agent.engine.library.params)["max_length"])
+        return agent, parameters
+
+    monkeypatch.setattr(reach, "make_agent", spy)
+    sweep.kinds.run_reach({"agent": "sl", "parameters": {"max_length": 3}, "options": {"scale": 0.005}}, 0)
+    assert seen == [3]
 
 
 # --------------------------------------------------------------------------------------------
@@ -276,7 +289,7 @@ def test_an_unreadable_job_file_is_run_again(tmp_path):
 def test_ctrl_c_on_becca_sweep_exits_130_and_leaves_a_sweep_that_resumes(tmp_path):
     path = counting_spec(tmp_path, tmp_path, sleep=0.4, tune_seeds="[0, 1, 2]")
     out = tmp_path / "out"
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(HERE), os.environ.get("PYTHONPATH", "")])}
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(filter(None, [str(HERE), os.environ.get("PYTHONPATH")]))}
     process = subprocess.Popen([sys.executable, "-m", "becca_cpp", "sweep", str(path), "--out", str(out),
                                 "--workers", "2", "--quiet", "--no-figures"], env=env, stderr=subprocess.PIPE)
     deadline = time.monotonic() + 120
@@ -340,7 +353,7 @@ def test_a_process_pool_gives_the_numbers_of_a_run_in_this_process(tmp_path):
 def ray_session():
     ray = pytest.importorskip("ray")
     ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False,
-             runtime_env={"env_vars": {"PYTHONPATH": os.pathsep.join([str(HERE), os.environ.get("PYTHONPATH", "")])}})
+             runtime_env={"env_vars": {"PYTHONPATH": os.pathsep.join(filter(None, [str(HERE), os.environ.get("PYTHONPATH")]))}})
     yield ray
     ray.shutdown()
 
