@@ -214,7 +214,18 @@ class OracleAgent:
     are tabulated once; a plan is one vectorised forward-kinematics pass over all offset pairs,
     which is an exhaustive breadth-first search to depth ``2 * max_steps``. Inverse kinematics
     tells whether a target is reachable at all (if not, the oracle rests).
+
+    Memo: a plan depends only on (equilibrium, target), and the oracle meets few of them (it
+    shuttles between a task's targets over the same lattice points: 10-17 distinct pairs in
+    5,000 movements of subtask A or B). :meth:`step` therefore keeps each plan's first command
+    under the exact bytes of the equilibrium and the target, so a repeat costs a dict look-up
+    instead of a search, and the commands are the same as without it. At most
+    ``memo_size`` entries (default 65,536: a few MB); when full it starts afresh. Change
+    ``margin``, ``radius`` or the kinematics after construction only together with
+    :meth:`clear_plans`.
     """
+
+    memo_size = 65_536  # plans kept by step() (see "Memo" above); far above the 10-17 measured
 
     def __init__(self, world, max_steps: int = 4, margin: float = 0.01,
                  commands: Optional[np.ndarray] = None, targets: Optional[Sequence] = None):
@@ -238,6 +249,7 @@ class OracleAgent:
         rests = np.flatnonzero(~self.commands.any(axis=1))
         self._rest = int(rests[0]) if rests.size else None
         self._offsets = [self._joint_offsets(deltas, joint) for joint in range(2)]
+        self._plans: dict = {}  # (equilibrium bytes, target bytes) -> index of the first command
 
     def _joint_offsets(self, deltas: np.ndarray, joint: int):
         """Breadth-first search over one joint's offsets using the commands that move only it.
@@ -321,11 +333,23 @@ class OracleAgent:
         """The first command of the shortest plan to the current target (``state`` is not
         needed: the oracle reads the world)."""
         equilibrium = np.asarray(self.world.info["equilibrium"], dtype=float)
-        _, index = self.plan(equilibrium, self.current_target())
+        target = self.current_target()
+        key = (equilibrium.tobytes(), target.tobytes())
+        index = self._plans.get(key)
+        if index is None:
+            _, index = self.plan(equilibrium, target)
+            if len(self._plans) >= self.memo_size:
+                self._plans.clear()
+            self._plans[key] = index
         return self.commands[index].copy()
 
+    def clear_plans(self) -> None:
+        """Forget the memoised plans (needed only after changing the model, e.g. ``margin``)."""
+        self._plans.clear()
+
     def reset(self) -> None:
-        """Nothing to forget: the oracle replans from the world every step."""
+        """Nothing to forget: the oracle replans from the world every step (the plan memo is
+        kept: it depends only on the equilibrium and the target)."""
 
 
 def arm_kinematics(world) -> "ArmKinematics":

@@ -163,3 +163,44 @@ def test_oracle_rests_when_the_equilibrium_already_puts_the_hand_on_the_target()
     assert n == 0 and not oracle.commands[index].any()
     n, _ = oracle.plan(angles, np.array([5.0, 5.0]))  # out of the arm's reach
     assert n is None
+
+
+def _unmemoised_command(oracle, world):
+    """The reference: the oracle's command from a fresh search (plan), no memo involved."""
+    equilibrium = np.asarray(world.info["equilibrium"], dtype=float)
+    _, index = oracle.plan(equilibrium, oracle.current_target())
+    return oracle.commands[index]
+
+
+def test_oracle_memo_issues_the_same_commands_as_a_fresh_search_every_step():
+    world = bc.ArmWorld(seed=3)
+    world.set_task(bc.SUBTASK_A)
+    state = world.reset(seed=3)
+    oracle = OracleAgent(world)
+    reference = OracleAgent(world)
+    rng = np.random.default_rng(0)
+    random_commands = bc.single_bit_commands(world.command_mask)
+    for t in range(400):
+        if t == 200:
+            world.set_task(bc.SUBTASK_B)  # new targets: memo keys with new target bytes
+        expected = _unmemoised_command(reference, world)
+        command = oracle.step(state)
+        np.testing.assert_array_equal(command, expected)
+        # Every fifth movement is random, so the oracle also replans from unplanned postures.
+        state = world.step(random_commands[rng.integers(len(random_commands))] if t % 5 == 4 else command)
+    assert 0 < len(oracle._plans) < 400  # plans were memoised and reused
+
+
+def test_oracle_memo_starts_afresh_when_full():
+    world = bc.ArmWorld(seed=0)
+    state = world.reset(seed=0)
+    oracle = OracleAgent(world)
+    oracle.memo_size = 2
+    rng = np.random.default_rng(1)
+    random_commands = bc.single_bit_commands(world.command_mask)
+    for _ in range(30):
+        np.testing.assert_array_equal(oracle.step(state), _unmemoised_command(oracle, world))
+        state = world.step(random_commands[rng.integers(len(random_commands))])
+        assert len(oracle._plans) <= 2
+    oracle.clear_plans()
+    assert not oracle._plans
