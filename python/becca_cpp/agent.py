@@ -159,6 +159,7 @@ class Agent:
         self.command_mask = as_command_mask(command_mask, self.n_bits)
         self.command_mask.setflags(write=False)
         self._non_command_bits = np.flatnonzero(~self.command_mask)
+        self._checked_commands = set()  # bytes of bool commands step() has checked (see _is_command)
         if commands is None:
             commands = single_bit_commands(self.command_mask)
         self.commands = as_commands(commands, self.command_mask)
@@ -385,7 +386,7 @@ class Agent:
         if self.context_mask is not None and self.last_event == "stored":
             self._add_projections()
         command = self.planner.choose(self.engine, state, self._goal, self.commands, self.rng)
-        if command.shape != (self.n_bits,) or command[self._non_command_bits].any():
+        if command.shape != (self.n_bits,) or not self._is_command(command):
             raise ValueError(f"{type(self.planner).__name__}.choose returned a command with shape "
                              f"{np.shape(command)} or with bits outside the command mask")
         self.steps += 1
@@ -400,6 +401,25 @@ class Agent:
         self.last_event = None
 
     # ------------------------------------------------------------------------------------
+
+    def _is_command(self, command) -> bool:
+        """No bit of ``command`` (shape (n_bits,)) is set outside the command mask.
+
+        A Planner returns the same few commands over and over, so a bool array's bytes are
+        remembered once checked: a repeat costs a set look-up, not a masked scan (about 1 us
+        per step). The set is bounded (cleared at 4,096 entries).
+        """
+        if type(command) is not np.ndarray or command.dtype.kind != "b":
+            return not command[self._non_command_bits].any()
+        key = command.tobytes()
+        if key in self._checked_commands:
+            return True
+        if command[self._non_command_bits].any():
+            return False
+        if len(self._checked_commands) >= 4096:
+            self._checked_commands.clear()
+        self._checked_commands.add(key)
+        return True
 
     def _observed_goal(self, state):
         """The goal the engine judges this state against: the Planner's sub-goal while it

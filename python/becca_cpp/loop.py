@@ -8,6 +8,7 @@ baselines), and returns what happened at every iteration as numpy arrays.
 
 from __future__ import annotations
 
+import logging
 import numbers
 import sys
 import time
@@ -19,6 +20,10 @@ import numpy as np
 from .world import check_world
 
 __all__ = ["RunRecord", "run", "goals_per_block"]
+
+# Diagnostics go to this logger (a child of "becca_cpp"), never to print, so an application
+# can silence or route them: logging.getLogger("becca_cpp").setLevel(logging.ERROR).
+_log = logging.getLogger(__name__)
 
 
 def goals_per_block(reached, block: int = 1000) -> np.ndarray:
@@ -100,6 +105,13 @@ def _info_arrays(info, iterations):
     return arrays
 
 
+def _progress_bar(iterations: int):
+    """The tqdm bar of ``run(..., progress=...)`` (stderr, like ``becca reach``'s)."""
+    from tqdm import tqdm
+    return tqdm(total=iterations, unit="it", unit_scale=True, desc="becca run", file=sys.stderr,
+                smoothing=0.1, mininterval=0.5)
+
+
 def run(world, agent, iterations: int, *, seed: Optional[int] = None, reset: bool = True,
         progress=False, on_step: Optional[Callable] = None, goal=None, state=None) -> RunRecord:
     """Run the BECCA loop for ``iterations`` iterations and record every one.
@@ -121,7 +133,8 @@ def run(world, agent, iterations: int, *, seed: Optional[int] = None, reset: boo
         continues from ``state`` (or ``world.state`` if the world has it): use this to chain
         runs on one world, e.g. the paper's A1 / B / A2 epochs.
     progress : bool or int, keyword, default False
-        Print a line to stderr every 1000 iterations (or every ``progress`` iterations).
+        Show a progress bar (tqdm, on stderr) with the goals reached in the last 1000
+        iterations; an int updates it every ``progress`` iterations instead of every 1000.
     on_step : callable (t, state, command) -> bool or None, keyword, default None
         Called after each world step with the new state; returning True stops the run early
         (the record then has the iterations done so far).
@@ -181,60 +194,80 @@ def run(world, agent, iterations: int, *, seed: Optional[int] = None, reset: boo
     commands = np.zeros((iterations, n_bits), dtype=bool)
     has_event = hasattr(agent, "last_event")
     has_decision = hasattr(agent, "last_decision")
-    events = np.full(iterations, "", dtype="<U16") if has_event else None
-    decisions = np.full(iterations, "", dtype="<U20") if has_decision else None
+    # Events and decisions are gathered in lists (an append is cheaper than a numpy string
+    # store) and become arrays at the end; strings are immutable, so nothing is aliased.
+    events, decisions = [], []
+    info_fields = None  # [(name, array)] of the numeric info fields, set at the first iteration
     info_arrays = None
+    info_problems = set()
     reached_from_info = False
+    bar = _progress_bar(iterations) if progress_every else None
 
+    agent_step, world_step = agent.step, world.step
     clock = time.perf_counter
     start = clock()
     world_seconds = agent_seconds = 0.0
     done = iterations
-    for t in range(iterations):
-        t0 = clock()
-        command = agent.step(state)
-        t1 = clock()
-        state = world.step(command)
-        t2 = clock()
-        agent_seconds += t1 - t0
-        world_seconds += t2 - t1
-        commands[t] = command
-        if has_event:
-            events[t] = agent.last_event or ""
-        if has_decision:
-            decisions[t] = agent.last_decision or ""
+    try:
+        for t in range(iterations):
+            t0 = clock()
+            command = agent_step(state)
+            t1 = clock()
+            state = world_step(command)
+            t2 = clock()
+            agent_seconds += t1 - t0
+            world_seconds += t2 - t1
+            commands[t] = command
+            if has_event:
+                events.append(agent.last_event or "")
+            if has_decision:
+                decisions.append(agent.last_decision or "")
 
-        info = getattr(world, "info", None)
-        if info_arrays is None:  # first iteration: decide where "reached" comes from
-            info_arrays = _info_arrays(info, iterations) if isinstance(info, dict) else {}
-            reached_from_info = isinstance(info, dict) and "reached" in info
-            if not reached_from_info and goal is None and not agent_has_goal:
-                raise ValueError("run: cannot tell when the goal is reached: world.info has no 'reached' "
-                                 "and neither goal= nor agent.goal is given")
-        if info_arrays and isinstance(info, dict):
-            for name, array in info_arrays.items():
-                try:
-                    array[t] = info[name]
-                except (KeyError, ValueError, TypeError):
-                    pass  # missing or changed shape: leave NaN / 0
-        if reached_from_info:
-            reached[t] = bool(info["reached"])
-        else:
-            reached[t] = (agent.goal if agent_has_goal else goal).satisfied(state)
+            info = getattr(world, "info", None)
+            if info_arrays is None:  # first iteration: decide where "reached" comes from
+                info_arrays = _info_arrays(info, iterations) if isinstance(info, dict) else {}
+                info_fields = list(info_arrays.items())
+                reached_from_info = isinstance(info, dict) and "reached" in info
+                if not reached_from_info and goal is None and not agent_has_goal:
+                    raise ValueError("run: cannot tell when the goal is reached: world.info has no 'reached' "
+                                     "and neither goal= nor agent.goal is given")
+                if isinstance(info, dict) and len(info_arrays) < len(info):
+                    _log.debug("run: world.info fields not recorded (not numeric): %s",
+                               ", ".join(str(name) for name in info if name not in info_arrays))
+            if info_fields and isinstance(info, dict):
+                for name, array in info_fields:
+                    try:
+                        array[t] = info[name]
+                    except (KeyError, ValueError, TypeError):
+                        # missing or changed shape: leave NaN / 0 (and say so once per field)
+                        if name not in info_problems:
+                            info_problems.add(name)
+                            _log.debug("run: world.info[%r] is missing or not of its first shape at "
+                                       "iteration %d; recorded as NaN (float) / 0 there", name, t)
+            if reached_from_info:
+                reached[t] = bool(info["reached"])
+            else:
+                reached[t] = (agent.goal if agent_has_goal else goal).satisfied(state)
 
-        if progress_every and (t + 1) % progress_every == 0:
-            recent = int(reached[t + 1 - progress_every: t + 1].sum())
-            print(f"iteration {t + 1}/{iterations}: {recent} goals in the last {progress_every}, "
-                  f"{clock() - start:.1f} s", file=sys.stderr, flush=True)
-        if on_step is not None and on_step(t, state, command):
-            done = t + 1
-            break
+            if bar is not None and (t + 1) % progress_every == 0:
+                recent = int(reached[t + 1 - progress_every: t + 1].sum())
+                bar.set_postfix_str(f"{recent} goals in the last {progress_every}", refresh=False)
+                bar.update(progress_every)
+            if on_step is not None and on_step(t, state, command):
+                done = t + 1
+                break
+    finally:
+        if bar is not None:
+            bar.close()
 
+    seconds = clock() - start
     record = RunRecord(
         reached=reached[:done], commands=commands[:done],
-        events=None if events is None else events[:done],
-        decisions=None if decisions is None else decisions[:done],
+        events=np.array(events, dtype="<U16") if has_event else None,
+        decisions=np.array(decisions, dtype="<U20") if has_decision else None,
         info={name: array[:done] for name, array in (info_arrays or {}).items()},
         final_state=np.array(state, dtype=bool),
-        seconds=clock() - start, world_seconds=world_seconds, agent_seconds=agent_seconds)
+        seconds=seconds, world_seconds=world_seconds, agent_seconds=agent_seconds)
+    _log.debug("run: %d iterations in %.3f s (world %.3f s, agent %.3f s), %d goals reached",
+               done, seconds, world_seconds, agent_seconds, int(record.reached.sum()))
     return record

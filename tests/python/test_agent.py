@@ -162,6 +162,30 @@ def test_a_planner_returning_non_command_bits_is_refused(world):
         agent.step(world.reset())
 
 
+def test_a_planner_turning_bad_after_good_commands_is_refused(world):
+    # Checked commands are remembered by content; a new one is checked again.
+    class Turning(bc.Planner):
+        def __init__(self):
+            super().__init__()
+            self.calls = 0
+
+        def choose(self, engine, state, goal, commands, rng):
+            self.calls += 1
+            if self.calls <= 3:
+                return commands[2]
+            bad = np.array(commands[2])
+            bad[0] = True  # a cell bit
+            return bad if self.calls == 4 else bad.astype(np.int8)
+
+    agent = bc.Agent.for_world(world, seed=0, planner=Turning())
+    for _ in range(3):
+        agent.step(world.reset())
+    with pytest.raises(ValueError, match="outside the command mask"):
+        agent.step(world.reset())
+    with pytest.raises(ValueError, match="outside the command mask"):
+        agent.step(world.reset())  # an int array takes the unremembered path
+
+
 def test_same_seed_same_commands(world):
     first, _ = drive(world, bc.Agent.for_world(world, seed=7), 400)
     second, _ = drive(Corridor(5), bc.Agent.for_world(Corridor(5), seed=7), 400)

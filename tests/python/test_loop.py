@@ -1,5 +1,7 @@
 """bc.run (the BECCA loop) and goals_per_block: what gets recorded, and argument checks."""
 
+import logging
+
 import numpy as np
 import pytest
 
@@ -146,3 +148,46 @@ def test_bad_world_or_agent_raise_value_error():
 def test_goals_per_block_rejects_bad_blocks(block):
     with pytest.raises(ValueError):
         bc.goals_per_block(np.zeros(10, dtype=bool), block)
+
+
+def test_progress_shows_a_tqdm_bar_with_recent_goals_on_stderr(capsys):
+    world = Corridor(5)
+    bc.run(world, AlwaysRight(world), 300, progress=100)
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    assert "becca run" in captured.err and "300/300" in captured.err
+    assert "goals in the last 100" in captured.err
+
+
+def test_without_progress_nothing_is_printed(capsys):
+    world = Corridor(5)
+    bc.run(world, bc.Agent.for_world(world, seed=0), 300)
+    assert capsys.readouterr() == ("", "")
+
+
+def test_diagnostics_go_to_the_becca_cpp_logger(caplog):
+    world = Corridor(5)
+    with caplog.at_level(logging.DEBUG, logger="becca_cpp"):
+        bc.run(world, AlwaysRight(world), 12)
+    messages = [r.getMessage() for r in caplog.records if r.name.startswith("becca_cpp")]
+    assert any("not numeric" in m and "label" in m for m in messages)
+    assert any("12 iterations" in m and "2 goals" in m for m in messages)
+
+
+class LosingField(Corridor):
+    """The corridor whose info loses its "xy" field from iteration 3 on."""
+
+    def step(self, command):
+        state = super().step(command)
+        if self.iteration > 3:
+            self._info = {k: v for k, v in self._info.items() if k != "xy"}
+        return state
+
+
+def test_a_field_missing_later_is_nan_and_logged_once(caplog):
+    world = LosingField(5)
+    with caplog.at_level(logging.DEBUG, logger="becca_cpp"):
+        record = bc.run(world, AlwaysRight(world), 8)
+    assert np.isnan(record.info["xy"][3:]).all() and not np.isnan(record.info["xy"][:3]).any()
+    missing = [r for r in caplog.records if "'xy'" in r.getMessage()]
+    assert len(missing) == 1 and "iteration 3" in missing[0].getMessage()
