@@ -99,3 +99,11 @@ def test_the_default_agent_reaches_novel_goals_sooner_and_more_often_than_random
     assert median_first(runs["slchain_view"]) < median_first(runs["random"])
     assert reaches(runs["slchain_view"]) > 5 * reaches(runs["random"])
     assert sum(g["chains_started"] for g in runs["slchain_view"]["goals"]) > 0
+
+
+def test_jobs_start_with_the_costliest_agent_and_keep_the_seed_order():
+    protocol = goals.GoalsProtocol(learning_iterations=10, goal_iterations=5)
+    jobs = [goals.GoalsJob(a, s, protocol) for a in ("random", "sl", "slchain_view") for s in (0, 1)]
+    order = [(j.agent, j.seed) for j in goals._longest_first(jobs)]
+    assert order == [("slchain_view", 0), ("slchain_view", 1), ("sl", 0), ("sl", 1), ("random", 0), ("random", 1)]
+    assert set(goals._AGENT_MS) == set(goals.AGENTS)  # every agent has a cost estimate

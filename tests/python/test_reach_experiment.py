@@ -195,3 +195,31 @@ def test_a_difference_within_the_seed_to_seed_spread_does_not_count():
 def test_agent_seeds_differ_between_agents_and_seeds():
     seeds = {reach.agent_seed(s, a) for s in range(3) for a in reach.AGENTS}
     assert len(seeds) == 3 * len(reach.AGENTS)
+
+
+def test_jobs_start_longest_first_and_keep_the_seed_order_within_an_agent():
+    protocol = Protocol.paper(scale=0.01)
+    jobs = [reach.Job(a, s, protocol) for a in ("random", "sl", "oracle", "slc") for s in (0, 1)]
+    order = [(j.agent, j.seed) for j in reach._longest_first(jobs)]
+    assert order == [("slc", 0), ("slc", 1), ("sl", 0), ("sl", 1), ("oracle", 0), ("oracle", 1),
+                     ("random", 0), ("random", 1)]
+    # a longer protocol outweighs a costlier agent
+    long_random = reach.Job("random", 5, Protocol.paper(scale=0.1))
+    assert reach._longest_first(jobs + [long_random])[0] is long_random
+
+
+def test_a_jobs_result_does_not_depend_on_the_jobs_run_before_it():
+    protocol = Protocol.paper(scale=0.01)
+    jobs = [reach.Job(a, 2, protocol, record_paths=False) for a in ("sl", "oracle", "qlearning")]
+    fields = ("goals_per_block", "memory_per_block", "explore_fraction_per_block")
+
+    def results(order):
+        return {j.agent: [reach.run_job(j)[f] for f in fields] for j in order}
+
+    forward = results(jobs)
+    assert sum(forward["oracle"][0]) > 0
+    assert forward == results(reversed(jobs))
+
+
+def test_every_agent_has_a_cost_estimate():
+    assert set(reach._AGENT_MS) == set(reach.AGENTS)

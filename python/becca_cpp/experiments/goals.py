@@ -283,7 +283,22 @@ def run_goals_job(job: GoalsJob) -> dict:
             "seconds": round(time.perf_counter() - started, 3)}
 
 
+# Agent-side milliseconds per step, one seed of the default protocol (docs/benchmarks.md,
+# "Scheduling"; measured on a loaded machine, so only their ratios matter): _run starts the
+# costliest agents first. Every job steps the same ArmWorld about as often.
+_AGENT_MS = {"slchain_view": 0.78, "slchain": 0.117, "sl_view": 0.116, "sl": 0.093, "slchain_coarse": 0.092,
+             "qlearning": 0.076, "sl_coarse": 0.065, "random": 0.032}
+
+
+def _longest_first(jobs: List[GoalsJob]) -> List[GoalsJob]:
+    """The jobs in the order to start them: longest first, so the last to start are short and
+    no worker idles long at the end. A job's result depends on its agent and seed alone, so
+    only the order of execution changes. Ties keep the given order."""
+    return sorted(jobs, key=lambda j: _AGENT_MS.get(j.agent, 0.0), reverse=True)
+
+
 def _run(jobs: List[GoalsJob], workers: int) -> List[dict]:
+    jobs = _longest_first(jobs)
     if workers == 1:
         return [run_goals_job(j) for j in jobs]
     context = multiprocessing.get_context("spawn")

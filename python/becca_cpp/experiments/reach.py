@@ -55,8 +55,15 @@ SL_AGENTS = ("sl", "slc")
 AGENT_LABELS = {"sl": "S-Learning", "slc": "S-Learning with context projection", "random": "random exploration", "qlearning": "Q-learning",
                 "qcoarse": "Q-learning, coarse state", "oracle": "oracle (ceiling)",
                 "dqn": "DQN (stable-baselines3)", "ppo": "PPO (stable-baselines3)"}
-# Longest jobs first, so the last jobs to start are short ones (better use of the workers).
+# The order of the agents in the outputs (summary, CSV, figures).
 _JOB_ORDER = ("dqn", "ppo", "slc", "sl", "oracle", "qlearning", "qcoarse", "random")
+# The jobs start in order of estimated cost (_longest_first), longest first. Agent-side
+# milliseconds per iteration (docs/benchmarks.md, "Scheduling": bc.run's agent timer on the
+# protocol; dqn and ppo: SB3's share of a seed, docs/results.md). The world's cost (one
+# ArmWorld movement, ODE) is the same for every agent.
+_WORLD_MS = 0.56
+_AGENT_MS = {"ppo": 2.2, "dqn": 1.6, "slc": 0.058, "qcoarse": 0.039, "qlearning": 0.036, "sl": 0.024,
+             "oracle": 0.006, "random": 0.0055}
 
 # The coarse state of the "qcoarse" baseline: the groups of Table I a person would pick as
 # enough to reach (where the target is, where the arm is, at 10 deg resolution). On the full
@@ -576,7 +583,7 @@ def run_experiment(agents: Sequence[str], seeds: Sequence[int], out, protocol: P
     agents = [a for a in _JOB_ORDER if a in agents]
     jobs = [Job(a, int(s), protocol, engine_dir if a in SL_AGENTS else None) for a in agents for s in seeds]
     started = time.perf_counter()
-    records = _run_jobs(jobs, workers, progress)
+    records = _run_jobs(_longest_first(jobs), workers, progress)
     wall = time.perf_counter() - started
 
     by_agent: Dict[str, List[dict]] = {a: sorted((r for r in records if r["agent"] == a), key=lambda r: r["seed"])
@@ -617,6 +624,15 @@ def run_experiment(agents: Sequence[str], seeds: Sequence[int], out, protocol: P
         summary["files"].update(fig_files)
     atomic_write_text(out / "summary.json", json.dumps(summary, indent=1) + "\n")
     return summary
+
+
+def _longest_first(jobs: List[Job]) -> List[Job]:
+    """The jobs in the order to start them: longest first (iterations x estimated cost per
+    iteration), so the last jobs to start are short and no worker idles long at the end.
+    Only the order of execution changes: a job's result depends on its agent and seed alone.
+    Ties keep the given order."""
+    return sorted(jobs, key=lambda j: j.protocol.iterations * (_WORLD_MS + _AGENT_MS.get(j.agent, 0.0)),
+                  reverse=True)
 
 
 def _run_jobs(jobs: List[Job], workers: int, progress: bool) -> List[dict]:
