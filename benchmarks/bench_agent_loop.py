@@ -9,7 +9,8 @@ Prints, per agent: the wall time of one seed of the full protocol (10,000 A + 5,
 from a second run under cProfile, the split of the agent's time into the C++ engine calls
 (observe, plan_table, sequence, follow) and the Python around them. Then the wall time of
 ``becca reach --agent sl --seeds 10`` (parallel worker processes). Targets (issue #4): one
-seed <= 30 s, 10 seeds <= 3 minutes on 2 cores.
+seed <= 30 s, 10 seeds <= 3 minutes on 2 cores. The per-iteration cost outside the world
+(median, p99; paper agent, oracle vs random) is bench_loop_overhead.py's.
 """
 
 from __future__ import annotations
