@@ -256,6 +256,8 @@ def run(world, agent, iterations: int, *, seed: Optional[int] = None, reset: boo
             if on_step is not None and on_step(t, state, command):
                 done = t + 1
                 break
+        if bar is not None:
+            bar.update(done - bar.n)  # the iterations after the last full update
     finally:
         if bar is not None:
             bar.close()

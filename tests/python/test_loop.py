@@ -152,10 +152,10 @@ def test_goals_per_block_rejects_bad_blocks(block):
 
 def test_progress_shows_a_tqdm_bar_with_recent_goals_on_stderr(capsys):
     world = Corridor(5)
-    bc.run(world, AlwaysRight(world), 300, progress=100)
+    bc.run(world, AlwaysRight(world), 350, progress=100)
     captured = capsys.readouterr()
     assert captured.out == ""
-    assert "becca run" in captured.err and "300/300" in captured.err
+    assert "becca run" in captured.err and "350/350" in captured.err
     assert "goals in the last 100" in captured.err
 
 
