@@ -1,6 +1,6 @@
 // Speed of the arm World: movements per second (one movement = one BECCA iteration) and the
 // cost of one physics step, each the median of several repeats, for the default parameters and
-// a few alternatives. Prints its figures; see docs/benchmarks.md ("World").
+// a few alternatives, the ODE reference and the eigen physics side by side. Prints its figures; see docs/benchmarks.md ("World").
 //
 //   cmake --build build/world --target bench_world && ./build/world/benchmarks/bench_world [repeats]
 #include "becca/arm_world.hpp"
@@ -88,8 +88,29 @@ int main(int argc, char** argv) {
   std::printf("bench_world: median of %d repeats, 1000 movements each, one thread\n", repeats);
   std::printf("command: %s %d\n", argv[0], repeats);
 
-  const ArmParams defaults;
-  report("defaults (dWorldStep, dt 1 ms, movement 0.4 s)", defaults, repeats);
+  // The two physics side by side, interleaved (this machine is shared: compare within a run).
+  ArmParams ode_params, eigen_params;
+  ode_params.physics = Physics::ode;
+  eigen_params.physics = Physics::eigen;
+  std::vector<double> ode_rates, eigen_rates, ratios;
+  for (int r = 0; r < 3; ++r) {
+    const Figures fo = measure(ode_params, repeats);
+    const Figures fe = measure(eigen_params, repeats);
+    ode_rates.push_back(fo.movements_per_cpu_second);
+    eigen_rates.push_back(fe.movements_per_cpu_second);
+    ratios.push_back(fe.movements_per_cpu_second / fo.movements_per_cpu_second);
+    std::printf("round %d: ode %7.0f movements/s cpu (%6.0f wall, %.3f us/step)   eigen %7.0f movements/s cpu "
+                "(%6.0f wall, %.3f us/step)   ratio %.1f\n",
+                r, fo.movements_per_cpu_second, fo.movements_per_second, fo.step_microseconds,
+                fe.movements_per_cpu_second, fe.movements_per_second, fe.step_microseconds, ratios.back());
+  }
+  std::printf("median over the rounds: ode %.0f movements/s, eigen %.0f movements/s (target >= 40000), eigen/ode %.1fx\n\n",
+              median(ode_rates), median(eigen_rates), median(ratios));
+
+  ArmParams defaults;
+  defaults.physics = Physics::ode;
+  report("ode (dWorldStep, dt 1 ms, movement 0.4 s)", defaults, repeats);
+  report("eigen (dt 1 ms, movement 0.4 s)", eigen_params, repeats);
 
   ArmParams quick = defaults;
   quick.use_quick_step = true;
@@ -106,5 +127,9 @@ int main(int argc, char** argv) {
   ArmParams no_stops = defaults;
   no_stops.joint_limits_enabled = false;
   report("no joint stops (no LCP rows for limits)", no_stops, repeats);
+
+  ArmParams eigen_no_stops = eigen_params;
+  eigen_no_stops.joint_limits_enabled = false;
+  report("eigen, no joint stops", eigen_no_stops, repeats);
   return 0;
 }

@@ -15,6 +15,8 @@ set_target_properties(becca_core PROPERTIES EXPORT_NAME core POSITION_INDEPENDEN
 # becca::arm - the World: a two-link human arm on ODE, sensed as the paper's 246-bit state.
 add_library(becca_arm STATIC
   src/arm_world.cpp
+  src/arm_dynamics.cpp
+  src/arm_batch.cpp
   src/sensor_layout.cpp
   src/reaching_task.cpp
 )

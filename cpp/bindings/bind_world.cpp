@@ -3,6 +3,7 @@
 // turn Python values into C++ ones (raising ValueError for a wrong shape or type).
 #include "becca/arm_world.hpp"
 
+#include "arm_conversion.hpp"
 #include "state_conversion.hpp"
 
 #include <pybind11/numpy.h>
@@ -126,6 +127,13 @@ const std::vector<std::pair<std::string, Field>>& fields() {
                          p.name = v.cast<bool>();                                                  \
                        },                                                                          \
                        doc}})
+    t.push_back({"physics",
+                 {[](const ArmParams& p) { return py::object(py::str(physics_name(p.physics))); },
+                  [](ArmParams& p, const py::handle& v) {
+                    if (!py::isinstance<py::str>(v)) throw py::value_error("physics: expected 'eigen' or 'ode'");
+                    p.physics = parse_physics(v.cast<std::string>());
+                  },
+                  "'eigen' (closed-form dynamics) or 'ode' (ODE's dWorldStep, the reference); docs/world.md"}});
     BECCA_VEC2(shoulder_position, "shoulder joint centre (x, y), m, body frame");
     BECCA_DOUBLE(upper_arm_length, "m (Shadmehr & Mussa-Ivaldi 1994)");
     BECCA_DOUBLE(forearm_length, "m, forearm + hand to the hand centre (S&MI 1994)");
@@ -196,6 +204,13 @@ void apply_kwargs(ArmParams& p, const py::kwargs& kwargs) {
   }
 }
 
+// An ArmParams argument; one made by ArmParams.__new__ without __init__ holds nothing.
+const ArmParams& checked(const ArmParams* p) {
+  if (!p) throw py::type_error("ArmParams was never initialised (made with __new__?); create it with bc.ArmParams(...)");
+  return *p;
+}
+ArmParams& checked(ArmParams* p) { return const_cast<ArmParams&>(checked(static_cast<const ArmParams*>(p))); }
+
 py::dict params_dict(const ArmParams& p) {
   py::dict d;
   for (const auto& [n, f] : fields()) d[n.c_str()] = f.get(p);
@@ -244,20 +259,93 @@ py::dict group_dict(const SensorGroup& g, const ArmParams& p) {
   return d;
 }
 
-ArmState step_command(ArmWorld& w, const py::handle& command) {
-  if (command.is_none()) {
-    py::gil_scoped_release release;
-    return w.step(CommandBits{});
-  }
+// What step() accepts: None, the 16 command bits, or a 246-bit state with only those set.
+struct Command {
+  bool full_state = false;
+  CommandBits bits;
+  ArmState state;
+};
+
+Command to_command(const py::handle& command) {
+  Command c;
+  if (command.is_none()) return c;
   auto arr = py::array::ensure(command);
   if (arr && arr.ndim() == 1 && arr.shape(0) == static_cast<py::ssize_t>(kCommandBits)) {
-    const CommandBits bits = to_bitset<kCommandBits>(command, kCommandBits, "command");
-    py::gil_scoped_release release;
-    return w.step(bits);
+    c.bits = to_bitset<kCommandBits>(command, kCommandBits, "command");
+    return c;
   }
-  const ArmState state = to_bitset<kStateWidth>(command, kStateBits, "command");
-  py::gil_scoped_release release;
-  return w.step(state);
+  c.full_state = true;
+  c.state = to_bitset<kStateWidth>(command, kStateBits, "command");
+  return c;
+}
+
+}  // namespace
+
+namespace becca_bindings {
+
+std::uint64_t to_seed(const py::handle& seed, const char* what) {
+  if (py::isinstance<py::bool_>(seed) || !py::isinstance<py::int_>(seed)) {
+    auto index = py::reinterpret_steal<py::object>(PyNumber_Index(seed.ptr()));
+    if (!index || py::isinstance<py::bool_>(seed)) {
+      PyErr_Clear();
+      throw py::type_error(std::string(what) + ": expected an int in [0, 2**64), got " +
+                           py::str(py::type::of(seed).attr("__name__")).cast<std::string>());
+    }
+    return to_seed(index, what);
+  }
+  const py::int_ value = py::reinterpret_borrow<py::int_>(seed);
+  if (value < py::int_(0) || value >= py::int_(1).attr("__lshift__")(64))
+    throw py::value_error(std::string(what) + ": expected an int in [0, 2**64), got " +
+                          py::repr(value).cast<std::string>());
+  return value.cast<std::uint64_t>();
+}
+
+ArmParams params_from(const py::object& params, const py::kwargs& kwargs) {
+  ArmParams p;
+  if (!params.is_none()) {
+    if (!py::isinstance<ArmParams>(params))
+      throw py::type_error("params: expected an ArmParams or None, got " +
+                           py::str(py::type::of(params).attr("__name__")).cast<std::string>());
+    const ArmParams* given = params.cast<const ArmParams*>();
+    if (!given) throw py::type_error("params: this ArmParams was never initialised; create it with bc.ArmParams()");
+    p = *given;
+  }
+  apply_kwargs(p, kwargs);
+  return p;
+}
+
+Locked::Locked(std::mutex& mutex) : lock_(mutex, std::try_to_lock) {
+  if (!lock_.owns_lock()) {
+    py::gil_scoped_release release;
+    lock_.lock();
+  }
+}
+
+py::dict arm_info_dict(const StepInfo& info) { return info_dict(info); }
+Targets arm_targets(const py::handle& targets) { return to_targets(targets); }
+py::tuple arm_targets_tuple(const Targets& targets) { return targets_tuple(targets); }
+
+}  // namespace becca_bindings
+
+namespace {
+
+using becca_bindings::Locked;
+using becca_bindings::params_from;
+using becca_bindings::to_seed;
+
+// An ArmWorld and the mutex that makes it safe to call from any Python thread. Every method
+// takes the mutex; none waits for it while holding the GIL (Locked), and step() runs with
+// the GIL released.
+struct GuardedWorld {
+  ArmWorld world;
+  std::mutex mutex;
+  GuardedWorld(std::uint64_t seed, const ArmParams& params) : world(seed, params) {}
+};
+
+// `self` of a method; an instance made by ArmWorld.__new__ without __init__ holds no world.
+GuardedWorld& get(GuardedWorld* w) {
+  if (!w) throw py::type_error("ArmWorld was never initialised (made with __new__?); create it with bc.ArmWorld(...)");
+  return *w;
 }
 
 }  // namespace
@@ -298,12 +386,14 @@ validate()): a bad one raises ValueError naming it.)doc");
                apply_kwargs(p, kwargs);
                return p;
              }))
-      .def("validate", &ArmParams::validate, "Raise ValueError unless the parameters can be simulated.")
-      .def("to_dict", &params_dict, "The fields as a dict (numbers, numpy arrays, JointRange).")
-      .def("copy", [](const ArmParams& p) { return p; }, "An independent copy of these parameters.")
+      .def("validate", [](const ArmParams* p) { checked(p).validate(); },
+           "Raise ValueError unless the parameters can be simulated.")
+      .def("to_dict", [](const ArmParams* p) { return params_dict(checked(p)); },
+           "The fields as a dict (numbers, numpy arrays, JointRange).")
+      .def("copy", [](const ArmParams* p) { return checked(p); }, "An independent copy of these parameters.")
       .def("replace",
-           [](const ArmParams& p, const py::kwargs& kwargs) {
-             ArmParams q = p;
+           [](const ArmParams* p, const py::kwargs& kwargs) {
+             ArmParams q = checked(p);
              apply_kwargs(q, kwargs);
              return q;
            },
@@ -313,7 +403,9 @@ validate()): a bad one raises ValueError naming it.)doc");
         for (const auto& [n, f] : fields()) names.push_back(n);
         return names;
       })
-      .def("__repr__", [](const ArmParams& p) {
+      .def("__repr__", [](const ArmParams* ptr) {
+        if (!ptr) return std::string("<ArmParams (not initialised)>");
+        const ArmParams& p = *ptr;
         std::string s = "ArmParams(";
         bool first = true;
         for (const auto& [n, f] : fields()) {
@@ -325,8 +417,8 @@ validate()): a bad one raises ValueError naming it.)doc");
   for (const auto& [name, field] : fields()) {
     const Field* f = &field;
     params.def_property(
-        name.c_str(), [f](const ArmParams& p) { return f->get(p); },
-        [f](ArmParams& p, const py::handle& v) { f->set(p, v); }, field.doc);
+        name.c_str(), [f](const ArmParams* p) { return f->get(checked(p)); },
+        [f](ArmParams* p, const py::handle& v) { f->set(checked(p), v); }, field.doc);
   }
 
   m.attr("SUBTASK_A") = targets_tuple(subtask_a());
@@ -334,7 +426,8 @@ validate()): a bad one raises ValueError naming it.)doc");
 
   m.def(
       "arm_forward_kinematics",
-      [](const ArmParams& p, const py::handle& angles) {
+      [](const ArmParams* params, const py::handle& angles) {
+        const ArmParams& p = checked(params);
         const ArmKinematics k = forward_kinematics(p, to_vec2(angles, "joint_angles"));
         py::dict d;
         d["shoulder"] = vec2_to_numpy(p.shoulder_position);
@@ -347,105 +440,187 @@ validate()): a bad one raises ValueError naming it.)doc");
       py::arg("params"), py::arg("joint_angles"),
       "Shoulder, elbow, hand and the two centres of mass (m, body frame) for joint angles (rad).");
 
-  py::class_<ArmWorld>(m, "ArmWorld", R"doc(
-The World of the paper's reaching simulation: a two-link human arm on ODE, sensed as the
-246-bit state of Table I. ArmWorld(seed=0, params=None, **fields): fields override params (an
-ArmParams, default ArmParams()). One step() is one movement. See docs/world.md.)doc")
-      .def(py::init([](std::uint64_t seed, const py::object& params, const py::kwargs& kwargs) {
-             ArmParams p = params.is_none() ? ArmParams{} : params.cast<ArmParams>();
-             apply_kwargs(p, kwargs);
-             return std::make_unique<ArmWorld>(seed, p);
+  py::class_<GuardedWorld>(m, "ArmWorld", R"doc(
+The World of the paper's reaching simulation: a two-link human arm, sensed as the 246-bit state
+of Table I. ArmWorld(seed=0, params=None, **fields): fields override params (an ArmParams,
+default ArmParams()); physics="eigen" (closed-form) or "ode" (the reference) picks the
+integration. One step() is one movement. Safe to call from any thread (one lock per world;
+step() releases the GIL). See docs/world.md.)doc")
+      .def(py::init([](const py::handle& seed, const py::object& params, const py::kwargs& kwargs) {
+             const std::uint64_t s = to_seed(seed, "seed");
+             const ArmParams p = params_from(params, kwargs);
+             py::gil_scoped_release release;  // an ODE world is built under ODE's lock
+             return std::make_unique<GuardedWorld>(s, p);
            }),
            py::arg("seed") = 0, py::arg("params") = py::none())
-      .def_property_readonly("n_bits", &ArmWorld::n_bits, "Bits in a state: 246 (paper, Table I).")
+      .def_property_readonly("n_bits", [](GuardedWorld* w) { return get(w).world.n_bits(); },
+                             "Bits in a state: 246 (paper, Table I).")
       .def_property_readonly(
-          "command_mask", [](const ArmWorld& w) { return to_numpy<kStateWidth>(w.command_mask(), kStateBits); },
+          "command_mask",
+          [](GuardedWorld* w) { return to_numpy<kStateWidth>(get(w).world.command_mask(), kStateBits); },
           "True on the 16 command bits.")
-      .def("goal_mask", [](const ArmWorld& w) { return to_numpy<kStateWidth>(w.goal_mask(), kStateBits); },
+      .def("goal_mask", [](GuardedWorld* w) { return to_numpy<kStateWidth>(get(w).world.goal_mask(), kStateBits); },
            "True on the one bit meaning 'hand within reach_tolerance of the target' (radial-error bin 0).")
       .def("layout",
-           [](const ArmWorld& w) {
+           [](GuardedWorld* w) {
+             const ArmWorld& world = get(w).world;  // layout and params never change
              py::list groups;
-             for (const auto& g : w.layout().groups()) groups.append(group_dict(g, w.params()));
+             for (const auto& g : world.layout().groups()) groups.append(group_dict(g, world.params()));
              return groups;
            },
            "The groups of the state in Table I order: dicts with name, start, stop, edges, unit, kind.")
       .def("group",
-           [](const ArmWorld& w, const std::string& name) {
-             for (const auto& g : w.layout().groups())
+           [](GuardedWorld* w, const std::string& name) {
+             for (const auto& g : get(w).world.layout().groups())
                if (g.name == name) return py::slice(static_cast<py::ssize_t>(g.start), static_cast<py::ssize_t>(g.stop), 1);
              throw py::key_error("no state group named '" + name + "'");
            },
            py::arg("name"), "The slice of the state holding group `name`.")
       .def(
           "reset",
-          [](ArmWorld& w, const py::object& seed) {
-            const ArmState s = seed.is_none() ? w.reset() : w.reset(seed.cast<std::uint64_t>());
-            return to_numpy<kStateWidth>(s, kStateBits);
+          [](GuardedWorld* w, const py::object& seed) {
+            GuardedWorld& g = get(w);
+            const bool given = !seed.is_none();
+            const std::uint64_t s = given ? to_seed(seed, "seed") : 0;
+            ArmState state;
+            {
+              py::gil_scoped_release release;
+              std::lock_guard<std::mutex> lock(g.mutex);
+              state = given ? g.world.reset(s) : g.world.reset();
+            }
+            return to_numpy<kStateWidth>(state, kStateBits);
           },
           py::arg("seed") = py::none(),
-          "New initial posture (from seed, else the last seed), task at its first target; returns the state.")
+          "New initial posture (from seed, an int in [0, 2**64), else the last seed), task at its first target; "
+          "returns the state.")
       .def(
           "step",
-          [](ArmWorld& w, const py::object& command) {
-            return to_numpy<kStateWidth>(step_command(w, command), kStateBits);
+          [](GuardedWorld* w, const py::object& command) {
+            GuardedWorld& g = get(w);
+            const Command c = to_command(command);
+            ArmState state;
+            {
+              py::gil_scoped_release release;
+              std::lock_guard<std::mutex> lock(g.mutex);
+              state = c.full_state ? g.world.step(c.state) : g.world.step(c.bits);
+            }
+            return to_numpy<kStateWidth>(state, kStateBits);
           },
           py::arg("command") = py::none(),
           "One movement. command: bool array of 246 (only command bits set) or of the 16 command bits; None = no "
           "command. Returns the state sensed at the end.")
       .def_property_readonly(
-          "state", [](const ArmWorld& w) { return to_numpy<kStateWidth>(w.state(), kStateBits); },
+          "state",
+          [](GuardedWorld* w) {
+            GuardedWorld& g = get(w);
+            Locked lock(g.mutex);
+            return to_numpy<kStateWidth>(g.world.state(), kStateBits);
+          },
           "The last sensed state (1-D bool array of n_bits), as reset()/step() returned it.")
-      .def_property_readonly("info", [](const ArmWorld& w) { return info_dict(w.info()); },
-                             "The last step: hand, elbow, joint_angles, joint_velocities, equilibrium, target, "
-                             "target_index, reached, distance, iteration.")
+      .def_property_readonly(
+          "info",
+          [](GuardedWorld* w) {
+            GuardedWorld& g = get(w);
+            Locked lock(g.mutex);
+            return info_dict(g.world.info());
+          },
+          "The last step: hand, elbow, joint_angles, joint_velocities, equilibrium, target, target_index, reached, "
+          "distance, iteration.")
       .def(
-          "set_task", [](ArmWorld& w, const py::handle& targets) { w.set_task(to_targets(targets)); },
+          "set_task",
+          [](GuardedWorld* w, const py::handle& targets) {
+            GuardedWorld& g = get(w);
+            const Targets t = to_targets(targets);
+            Locked lock(g.mutex);
+            g.world.set_task(t);
+          },
           py::arg("targets"), "Replace the task (list of (x, y) in m) and start at its first target.")
       .def_property_readonly(
-          "task", [](const ArmWorld& w) { return targets_tuple(w.task().targets()); },
+          "task",
+          [](GuardedWorld* w) {
+            GuardedWorld& g = get(w);
+            Locked lock(g.mutex);
+            return targets_tuple(g.world.task().targets());
+          },
           "The current task: a tuple of (x, y) targets in metres, body frame.")
-      .def_property_readonly("target_index", [](const ArmWorld& w) { return w.task().target_index(); },
-                             "Index of the target the next step is judged against.")
-      .def_property_readonly("params", [](const ArmWorld& w) { return w.params(); }, "A copy of the parameters.")
       .def_property_readonly(
-          "step_sizes", [](const ArmWorld& w) { return array_to_numpy(w.params().step_sizes); },
+          "target_index",
+          [](GuardedWorld* w) {
+            GuardedWorld& g = get(w);
+            Locked lock(g.mutex);
+            return g.world.task().target_index();
+          },
+          "Index of the target the next step is judged against.")
+      .def_property_readonly("params", [](GuardedWorld* w) { return get(w).world.params(); },
+                             "A copy of the parameters.")
+      .def_property_readonly(
+          "physics", [](GuardedWorld* w) { return std::string(physics_name(get(w).world.params().physics)); },
+          "How the dynamics are integrated: 'eigen' (closed-form) or 'ode' (the reference).")
+      .def_property_readonly(
+          "step_sizes", [](GuardedWorld* w) { return array_to_numpy(get(w).world.params().step_sizes); },
           "Equilibrium step of each of the 4 command bits per direction, rad.")
       // Lower-level access (tests, drawing, analysis).
       .def(
           "sense",
-          [](const ArmWorld& w, const py::object& command) {
+          [](GuardedWorld* w, const py::object& command) {
+            GuardedWorld& g = get(w);
             CommandBits bits;
             if (!command.is_none()) bits = to_bitset<kCommandBits>(command, kCommandBits, "command");
-            return to_numpy<kStateWidth>(w.sense(bits), kStateBits);
+            Locked lock(g.mutex);
+            return to_numpy<kStateWidth>(g.world.sense(bits), kStateBits);
           },
           py::arg("command") = py::none(), "The state sensed now (no movement), with the 16 given command bits.")
       .def(
           "set_joint_state",
-          [](ArmWorld& w, const py::handle& angles, const py::handle& velocities, const py::object& equilibrium) {
+          [](GuardedWorld* w, const py::handle& angles, const py::handle& velocities, const py::object& equilibrium) {
+            GuardedWorld& g = get(w);
             const Eigen::Vector2d q = to_vec2(angles, "angles");
             const Eigen::Vector2d dq = to_vec2(velocities, "velocities");
             const Eigen::Vector2d eq = equilibrium.is_none() ? q : to_vec2(equilibrium, "equilibrium");
-            w.set_joint_state(q, dq, eq);
+            py::gil_scoped_release release;
+            std::lock_guard<std::mutex> lock(g.mutex);
+            g.world.set_joint_state(q, dq, eq);
           },
           py::arg("angles"), py::arg("velocities") = py::make_tuple(0.0, 0.0), py::arg("equilibrium") = py::none(),
           "Put the arm at joint angles (rad) with velocities (rad/s); equilibrium defaults to the angles.")
       .def(
           "simulate_steps",
-          [](ArmWorld& w, std::size_t n) {
+          [](GuardedWorld* w, std::size_t n) {
+            GuardedWorld& g = get(w);
             py::gil_scoped_release release;
-            w.simulate_steps(n);
+            std::lock_guard<std::mutex> lock(g.mutex);
+            g.world.simulate_steps(n);
           },
-          py::arg("n"), "Advance n ODE steps with the equilibrium held.")
+          py::arg("n"), "Advance n physics steps (of time_step) with the equilibrium held.")
       .def_property_readonly(
-          "joint_angles", [](const ArmWorld& w) { return vec2_to_numpy(w.joint_angles()); },
+          "joint_angles",
+          [](GuardedWorld* w) {
+            GuardedWorld& g = get(w);
+            Locked lock(g.mutex);
+            return vec2_to_numpy(g.world.joint_angles());
+          },
           "Shoulder and elbow angles now, rad (world internals: for logging, not for the learner).")
       .def_property_readonly(
-          "joint_velocities", [](const ArmWorld& w) { return vec2_to_numpy(w.joint_velocities()); },
+          "joint_velocities",
+          [](GuardedWorld* w) {
+            GuardedWorld& g = get(w);
+            Locked lock(g.mutex);
+            return vec2_to_numpy(g.world.joint_velocities());
+          },
           "Shoulder and elbow angular velocities now, rad/s (world internals, like joint_angles).")
-      .def("kinetic_energy", &ArmWorld::kinetic_energy, "Kinetic energy of the two ODE bodies, J.")
-      .def("__repr__", [](const ArmWorld& w) {
-        return "<ArmWorld n_bits=246 iteration=" + std::to_string(w.info().iteration) +
-               " target_index=" + std::to_string(w.task().target_index()) + ">";
+      .def(
+          "kinetic_energy",
+          [](GuardedWorld* w) {
+            GuardedWorld& g = get(w);
+            Locked lock(g.mutex);
+            return g.world.kinetic_energy();
+          },
+          "Kinetic energy of the two links, J (from ODE's bodies, or 1/2 q'^T M q' with eigen).")
+      .def("__repr__", [](GuardedWorld* w) {
+        if (!w) return std::string("<ArmWorld (not initialised)>");
+        Locked lock(w->mutex);
+        return "<ArmWorld n_bits=246 physics=" + std::string(physics_name(w->world.params().physics)) +
+               " iteration=" + std::to_string(w->world.info().iteration) +
+               " target_index=" + std::to_string(w->world.task().target_index()) + ">";
       });
 }

@@ -1,8 +1,10 @@
 #include "becca/arm_world.hpp"
 
+#include "becca/arm_dynamics.hpp"
 #include "becca/minimum_jerk.hpp"
 
 #include <ode/ode.h>
+#include <ode/threading_impl.h>
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +12,7 @@
 #include <cstdio>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <string>
 #include <utility>
@@ -53,6 +56,34 @@ void ensure_ode_initialised() {
   });
 }
 
+// --- ODE and threads -------------------------------------------------------------------------
+// ODE keeps process-wide state that its step uses: without a threading implementation of its
+// own, every world steps through one shared default job list (concurrent dWorldStep calls in
+// two threads then corrupt it: the assertions and segfaults of issue 15), and some data is
+// per thread (dAllocateODEDataForThread). So each ODE world gets its own self-threaded
+// implementation, every thread that touches ODE allocates its data once, and all ODE calls of
+// all worlds are serialised by one process-wide mutex (ODE is the slow reference physics; the
+// eigen physics calls no ODE and runs in parallel).
+std::mutex& ode_mutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+// Holds the process-wide ODE lock and makes sure this thread's ODE data exists.
+class OdeLock {
+ public:
+  OdeLock() : lock_(ode_mutex()) {
+    thread_local bool allocated = false;
+    if (!allocated) {
+      if (!dAllocateODEDataForThread(dAllocateMaskAll)) throw SimulationError("ODE: dAllocateODEDataForThread failed");
+      allocated = true;
+    }
+  }
+
+ private:
+  std::lock_guard<std::mutex> lock_;
+};
+
 // --- Parameter validation ------------------------------------------------------------------
 void require(bool ok, const std::string& name, const std::string& rule) {
   if (!ok) throw InvalidParameter(name + ": " + rule);
@@ -72,7 +103,24 @@ double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11)
 
 }  // namespace
 
+const char* physics_name(Physics physics) {
+  switch (physics) {
+    case Physics::ode:
+      return "ode";
+    case Physics::eigen:
+      return "eigen";
+  }
+  return "?";
+}
+
+Physics parse_physics(const std::string& name) {
+  if (name == "ode") return Physics::ode;
+  if (name == "eigen") return Physics::eigen;
+  throw InvalidParameter("physics: expected 'ode' or 'eigen', got '" + name + "'");
+}
+
 void ArmParams::validate() const {
+  require(physics == Physics::ode || physics == Physics::eigen, "physics", "must be ode or eigen");
   require(shoulder_position.allFinite(), "shoulder_position", "must be finite (m)");
   require(positive_finite(upper_arm_length), "upper_arm_length", "must be positive and finite (m)");
   require(positive_finite(forearm_length), "forearm_length", "must be positive and finite (m)");
@@ -147,6 +195,15 @@ struct ArmWorld::Impl {
   StepInfo info;
   ArmState last_state;
 
+  // eigen physics: the joint state itself, stepped by `dynamics`.
+  TwoLinkDynamics dynamics;
+  Eigen::Vector2d angles{0.0, 0.0};
+  Eigen::Vector2d velocities{0.0, 0.0};
+  Eigen::Vector2d momentum{0.0, 0.0};  // M(angles) velocities, carried between steps
+
+  // ode physics.
+  bool use_ode;
+  dThreadingImplementationID threading = nullptr;
   dWorldID world = nullptr;
   dBodyID upper_arm = nullptr;
   dBodyID forearm = nullptr;
@@ -160,25 +217,46 @@ struct ArmWorld::Impl {
   bool broken = false;  // set after a SimulationError until reset()
 
   Impl(std::uint64_t seed_, const ArmParams& p)
-      : params((p.validate(), p)), layout(params), task(subtask_a(), params.reach_tolerance), seed(seed_) {
-    ensure_ode_initialised();
+      : params((p.validate(), p)),
+        layout(params),
+        task(subtask_a(), params.reach_tolerance),
+        seed(seed_),
+        dynamics(params),
+        use_ode(params.physics == Physics::ode) {
+    if (use_ode) ensure_ode_initialised();
     steps_per_movement = static_cast<std::size_t>(std::llround(params.movement_time / params.time_step));
   }
-  ~Impl() { destroy(); }
+  ~Impl() {
+    if (!world) return;
+    try {
+      OdeLock lock;
+      destroy();
+    } catch (...) {  // destructors must not throw; ODE's memory is then leaked, not corrupted
+    }
+  }
 
+  // Caller holds the OdeLock.
   void destroy() {
-    if (world) dWorldDestroy(world);  // destroys its bodies and joints too
+    if (world) {
+      dWorldSetStepThreadingImplementation(world, nullptr, nullptr);
+      dWorldDestroy(world);  // destroys its bodies and joints too
+    }
+    if (threading) dThreadingFreeImplementation(threading);
     world = nullptr;
+    threading = nullptr;
     upper_arm = forearm = nullptr;
     shoulder = elbow = nullptr;
   }
 
   // A fresh ODE world (so no solver state - e.g. dWorldQuickStep's warm start - carries over a
   // reset). Bodies are built at zero joint angles, where ODE takes the hinge angles' zero.
+  // Caller holds the OdeLock.
   void build() {
     destroy();
-    dAllocateODEDataForThread(dAllocateMaskAll);
     world = dWorldCreate();
+    threading = dThreadingAllocateSelfThreadedImplementation();
+    if (!threading) throw SimulationError("ODE: dThreadingAllocateSelfThreadedImplementation failed");
+    dWorldSetStepThreadingImplementation(world, dThreadingImplementationGetFunctions(threading), threading);
     // Horizontal plane, arm supported (as on a manipulandum): no gravity in the plane.
     dWorldSetGravity(world, 0, 0, 0);
     dWorldSetERP(world, params.constraint_erp);
@@ -225,6 +303,14 @@ struct ArmWorld::Impl {
   }
 
   void set_joint_state(const Eigen::Vector2d& q, const Eigen::Vector2d& dq, const Eigen::Vector2d& eq) {
+    if (!use_ode) {
+      angles = q;
+      velocities = dq;
+      momentum = dynamics.momentum_of(q, dq);
+      equilibrium = eq;
+      return;
+    }
+    OdeLock lock;
     const ArmKinematics k = forward_kinematics(params, q);
     dMatrix3 r;
     dRFromAxisAndAngle(r, 0, 0, 1, q.x());
@@ -249,6 +335,7 @@ struct ArmWorld::Impl {
   }
 
   Eigen::Vector2d read_angles() {
+    if (!use_ode) return angles;
     const Eigen::Vector2d raw(dJointGetHingeAngle(shoulder), dJointGetHingeAngle(elbow));
     for (int j = 0; j < 2; ++j) {
       // Continue from the last angle by the shortest way round.
@@ -259,6 +346,7 @@ struct ArmWorld::Impl {
   }
 
   Eigen::Vector2d read_velocities() const {
+    if (!use_ode) return velocities;
     return Eigen::Vector2d(dJointGetHingeAngleRate(shoulder), dJointGetHingeAngleRate(elbow));
   }
 
@@ -276,12 +364,17 @@ struct ArmWorld::Impl {
     }
   }
 
-  // One ODE step with the equilibrium-point torques for equilibrium `eq`.
+  // One physics step with the equilibrium-point torques for equilibrium `eq`. With ODE the
+  // caller holds the OdeLock.
   void physics_step(const Eigen::Vector2d& eq) {
     const Eigen::Vector2d q = read_angles();
     const Eigen::Vector2d dq = read_velocities();
     check(q, dq);
     const Eigen::Vector2d torque = params.stiffness * (eq - q) - params.damping * dq;
+    if (!use_ode) {
+      dynamics.step(angles, velocities, momentum, torque);
+      return;
+    }
     dJointAddHingeTorque(shoulder, torque.x());
     dJointAddHingeTorque(elbow, torque.y());
     try {
@@ -334,7 +427,10 @@ struct ArmWorld::Impl {
     for (int j = 0; j < 2; ++j) q[j] += params.posture_noise * (2.0 * uniform01(rng) - 1.0);
     q.x() = std::clamp(q.x(), params.shoulder_range.lower, params.shoulder_range.upper);
     q.y() = std::clamp(q.y(), params.elbow_range.lower, params.elbow_range.upper);
-    build();
+    if (use_ode) {
+      OdeLock lock;
+      build();
+    }
     set_joint_state(q, Eigen::Vector2d::Zero(), q);
     task.restart();
     broken = false;
@@ -366,11 +462,14 @@ struct ArmWorld::Impl {
       end.y() = std::clamp(end.y(), params.elbow_range.lower, params.elbow_range.upper);
     }
     const Eigen::Vector2d delta = end - start;
+    std::optional<OdeLock> lock;
+    if (use_ode) lock.emplace();
     for (std::size_t i = 0; i < steps_per_movement; ++i) {
       const double t = static_cast<double>(i) * params.time_step;
       const double fraction = params.transition_time > 0.0 ? minimum_jerk_fraction(t, params.transition_time) : 1.0;
       physics_step(start + fraction * delta);
     }
+    lock.reset();
     equilibrium = end;
     const ArmState state = sense(command);
     ++info.iteration;
@@ -440,6 +539,8 @@ void ArmWorld::set_joint_state(const Eigen::Vector2d& angles, const Eigen::Vecto
 
 void ArmWorld::simulate_steps(std::size_t n) {
   impl_->require_usable();
+  std::optional<OdeLock> lock;
+  if (impl_->use_ode) lock.emplace();
   for (std::size_t i = 0; i < n; ++i) impl_->physics_step(impl_->equilibrium);
 }
 
@@ -448,6 +549,7 @@ Eigen::Vector2d ArmWorld::joint_velocities() const { return impl_->read_velociti
 Eigen::Vector2d ArmWorld::equilibrium() const { return impl_->equilibrium; }
 
 double ArmWorld::kinetic_energy() const {
+  if (!impl_->use_ode) return impl_->dynamics.kinetic_energy(impl_->angles, impl_->velocities);
   double energy = 0.0;
   for (dBodyID b : {impl_->upper_arm, impl_->forearm}) {
     const dReal* v = dBodyGetLinearVel(b);
@@ -471,11 +573,13 @@ double ArmWorld::kinetic_energy() const {
 }
 
 Eigen::Vector2d ArmWorld::upper_arm_body_position() const {
+  if (!impl_->use_ode) return forward_kinematics(impl_->params, impl_->angles).upper_arm_com;
   const dReal* p = dBodyGetPosition(impl_->upper_arm);
   return {p[0], p[1]};
 }
 
 Eigen::Vector2d ArmWorld::forearm_body_position() const {
+  if (!impl_->use_ode) return forward_kinematics(impl_->params, impl_->angles).forearm_com;
   const dReal* p = dBodyGetPosition(impl_->forearm);
   return {p[0], p[1]};
 }

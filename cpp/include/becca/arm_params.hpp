@@ -26,7 +26,23 @@ struct JointRange {
 
 constexpr double kDegree = 3.14159265358979323846 / 180.0;
 
+// How the arm's dynamics are integrated (docs/world.md, "Physics").
+//  - ode:   ODE 0.16's dWorldStep on two rigid bodies joined by hinges (the reference).
+//  - eigen: the closed-form two-link equations of motion in joint coordinates, stepped with
+//           the same first-order semi-implicit scheme and the same stop constraint as ODE's
+//           dWorldStep (becca/arm_dynamics.hpp); no ODE call at all.
+enum class Physics { ode, eigen };
+
+// "ode" / "eigen"; parse_physics throws InvalidParameter for any other name.
+const char* physics_name(Physics physics);
+Physics parse_physics(const std::string& name);
+
 struct ArmParams {
+  // --- Integration ---------------------------------------------------------------------------
+  // ode is the reference; eigen reproduces its trajectories (docs/world.md, "Physics": the
+  // validation figures) about 20-40 times faster.
+  Physics physics = Physics::eigen;
+
   // --- Body frame and segments -------------------------------------------------------------
   // Origin at the sternum, x to the subject's right, y straight ahead; metres. The right
   // shoulder joint centre: 17 cm lateral (about half the biacromial breadth of an adult, less
