@@ -7,6 +7,8 @@
 
 #include <cstdint>
 #include <mutex>
+#include <string>
+#include <typeinfo>
 
 namespace becca_bindings {
 
@@ -29,6 +31,21 @@ class Locked {
  private:
   std::unique_lock<std::mutex> lock_;
 };
+
+// The C++ object of `self`, an instance of a bound class T. An instance made by
+// T.__new__(T) without __init__ holds uninitialised memory: TypeError naming `what` instead.
+template <class T>
+T& initialised(py::handle self, const char* what) {
+  auto* inst = reinterpret_cast<py::detail::instance*>(self.ptr());
+  const py::detail::type_info* type = py::detail::get_type_info(typeid(T));
+  if (!type || !py::isinstance(self, py::handle(reinterpret_cast<PyObject*>(type->type))))
+    throw py::type_error(std::string(what) + ": expected a " + what);
+  auto vh = inst->get_value_and_holder(type);
+  if (!vh.holder_constructed())
+    throw py::type_error(std::string(what) + " was never initialised (made with __new__?); create it with bc." + what +
+                         "(...)");
+  return *static_cast<T*>(vh.value_ptr());
+}
 
 py::dict arm_info_dict(const becca::arm::StepInfo& info);
 becca::arm::Targets arm_targets(const py::handle& targets);

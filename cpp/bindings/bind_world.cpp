@@ -205,11 +205,7 @@ void apply_kwargs(ArmParams& p, const py::kwargs& kwargs) {
 }
 
 // An ArmParams argument; one made by ArmParams.__new__ without __init__ holds nothing.
-const ArmParams& checked(const ArmParams* p) {
-  if (!p) throw py::type_error("ArmParams was never initialised (made with __new__?); create it with bc.ArmParams(...)");
-  return *p;
-}
-ArmParams& checked(ArmParams* p) { return const_cast<ArmParams&>(checked(static_cast<const ArmParams*>(p))); }
+ArmParams& checked(py::handle p) { return becca_bindings::initialised<ArmParams>(p, "ArmParams"); }
 
 py::dict params_dict(const ArmParams& p) {
   py::dict d;
@@ -306,9 +302,7 @@ ArmParams params_from(const py::object& params, const py::kwargs& kwargs) {
     if (!py::isinstance<ArmParams>(params))
       throw py::type_error("params: expected an ArmParams or None, got " +
                            py::str(py::type::of(params).attr("__name__")).cast<std::string>());
-    const ArmParams* given = params.cast<const ArmParams*>();
-    if (!given) throw py::type_error("params: this ArmParams was never initialised; create it with bc.ArmParams()");
-    p = *given;
+    p = initialised<ArmParams>(params, "ArmParams");
   }
   apply_kwargs(p, kwargs);
   return p;
@@ -343,10 +337,7 @@ struct GuardedWorld {
 };
 
 // `self` of a method; an instance made by ArmWorld.__new__ without __init__ holds no world.
-GuardedWorld& get(GuardedWorld* w) {
-  if (!w) throw py::type_error("ArmWorld was never initialised (made with __new__?); create it with bc.ArmWorld(...)");
-  return *w;
-}
+GuardedWorld& get(py::handle w) { return becca_bindings::initialised<GuardedWorld>(w, "ArmWorld"); }
 
 }  // namespace
 
@@ -386,13 +377,13 @@ validate()): a bad one raises ValueError naming it.)doc");
                apply_kwargs(p, kwargs);
                return p;
              }))
-      .def("validate", [](const ArmParams* p) { checked(p).validate(); },
+      .def("validate", [](py::handle p) { checked(p).validate(); },
            "Raise ValueError unless the parameters can be simulated.")
-      .def("to_dict", [](const ArmParams* p) { return params_dict(checked(p)); },
+      .def("to_dict", [](py::handle p) { return params_dict(checked(p)); },
            "The fields as a dict (numbers, numpy arrays, JointRange).")
-      .def("copy", [](const ArmParams* p) { return checked(p); }, "An independent copy of these parameters.")
+      .def("copy", [](py::handle p) { return checked(p); }, "An independent copy of these parameters.")
       .def("replace",
-           [](const ArmParams* p, const py::kwargs& kwargs) {
+           [](py::handle p, const py::kwargs& kwargs) {
              ArmParams q = checked(p);
              apply_kwargs(q, kwargs);
              return q;
@@ -403,9 +394,8 @@ validate()): a bad one raises ValueError naming it.)doc");
         for (const auto& [n, f] : fields()) names.push_back(n);
         return names;
       })
-      .def("__repr__", [](const ArmParams* ptr) {
-        if (!ptr) return std::string("<ArmParams (not initialised)>");
-        const ArmParams& p = *ptr;
+      .def("__repr__", [](py::handle self) {
+        const ArmParams& p = checked(self);
         std::string s = "ArmParams(";
         bool first = true;
         for (const auto& [n, f] : fields()) {
@@ -417,8 +407,8 @@ validate()): a bad one raises ValueError naming it.)doc");
   for (const auto& [name, field] : fields()) {
     const Field* f = &field;
     params.def_property(
-        name.c_str(), [f](const ArmParams* p) { return f->get(checked(p)); },
-        [f](ArmParams* p, const py::handle& v) { f->set(checked(p), v); }, field.doc);
+        name.c_str(), [f](py::handle p) { return f->get(checked(p)); },
+        [f](py::handle p, const py::handle& v) { f->set(checked(p), v); }, field.doc);
   }
 
   m.attr("SUBTASK_A") = targets_tuple(subtask_a());
@@ -426,7 +416,7 @@ validate()): a bad one raises ValueError naming it.)doc");
 
   m.def(
       "arm_forward_kinematics",
-      [](const ArmParams* params, const py::handle& angles) {
+      [](py::handle params, const py::handle& angles) {
         const ArmParams& p = checked(params);
         const ArmKinematics k = forward_kinematics(p, to_vec2(angles, "joint_angles"));
         py::dict d;
@@ -453,16 +443,16 @@ step() releases the GIL). See docs/world.md.)doc")
              return std::make_unique<GuardedWorld>(s, p);
            }),
            py::arg("seed") = 0, py::arg("params") = py::none())
-      .def_property_readonly("n_bits", [](GuardedWorld* w) { return get(w).world.n_bits(); },
+      .def_property_readonly("n_bits", [](py::handle w) { return get(w).world.n_bits(); },
                              "Bits in a state: 246 (paper, Table I).")
       .def_property_readonly(
           "command_mask",
-          [](GuardedWorld* w) { return to_numpy<kStateWidth>(get(w).world.command_mask(), kStateBits); },
+          [](py::handle w) { return to_numpy<kStateWidth>(get(w).world.command_mask(), kStateBits); },
           "True on the 16 command bits.")
-      .def("goal_mask", [](GuardedWorld* w) { return to_numpy<kStateWidth>(get(w).world.goal_mask(), kStateBits); },
+      .def("goal_mask", [](py::handle w) { return to_numpy<kStateWidth>(get(w).world.goal_mask(), kStateBits); },
            "True on the one bit meaning 'hand within reach_tolerance of the target' (radial-error bin 0).")
       .def("layout",
-           [](GuardedWorld* w) {
+           [](py::handle w) {
              const ArmWorld& world = get(w).world;  // layout and params never change
              py::list groups;
              for (const auto& g : world.layout().groups()) groups.append(group_dict(g, world.params()));
@@ -470,7 +460,7 @@ step() releases the GIL). See docs/world.md.)doc")
            },
            "The groups of the state in Table I order: dicts with name, start, stop, edges, unit, kind.")
       .def("group",
-           [](GuardedWorld* w, const std::string& name) {
+           [](py::handle w, const std::string& name) {
              for (const auto& g : get(w).world.layout().groups())
                if (g.name == name) return py::slice(static_cast<py::ssize_t>(g.start), static_cast<py::ssize_t>(g.stop), 1);
              throw py::key_error("no state group named '" + name + "'");
@@ -478,7 +468,7 @@ step() releases the GIL). See docs/world.md.)doc")
            py::arg("name"), "The slice of the state holding group `name`.")
       .def(
           "reset",
-          [](GuardedWorld* w, const py::object& seed) {
+          [](py::handle w, const py::object& seed) {
             GuardedWorld& g = get(w);
             const bool given = !seed.is_none();
             const std::uint64_t s = given ? to_seed(seed, "seed") : 0;
@@ -495,7 +485,7 @@ step() releases the GIL). See docs/world.md.)doc")
           "returns the state.")
       .def(
           "step",
-          [](GuardedWorld* w, const py::object& command) {
+          [](py::handle w, const py::object& command) {
             GuardedWorld& g = get(w);
             const Command c = to_command(command);
             ArmState state;
@@ -511,7 +501,7 @@ step() releases the GIL). See docs/world.md.)doc")
           "command. Returns the state sensed at the end.")
       .def_property_readonly(
           "state",
-          [](GuardedWorld* w) {
+          [](py::handle w) {
             GuardedWorld& g = get(w);
             Locked lock(g.mutex);
             return to_numpy<kStateWidth>(g.world.state(), kStateBits);
@@ -519,7 +509,7 @@ step() releases the GIL). See docs/world.md.)doc")
           "The last sensed state (1-D bool array of n_bits), as reset()/step() returned it.")
       .def_property_readonly(
           "info",
-          [](GuardedWorld* w) {
+          [](py::handle w) {
             GuardedWorld& g = get(w);
             Locked lock(g.mutex);
             return info_dict(g.world.info());
@@ -528,7 +518,7 @@ step() releases the GIL). See docs/world.md.)doc")
           "distance, iteration.")
       .def(
           "set_task",
-          [](GuardedWorld* w, const py::handle& targets) {
+          [](py::handle w, const py::handle& targets) {
             GuardedWorld& g = get(w);
             const Targets t = to_targets(targets);
             Locked lock(g.mutex);
@@ -537,7 +527,7 @@ step() releases the GIL). See docs/world.md.)doc")
           py::arg("targets"), "Replace the task (list of (x, y) in m) and start at its first target.")
       .def_property_readonly(
           "task",
-          [](GuardedWorld* w) {
+          [](py::handle w) {
             GuardedWorld& g = get(w);
             Locked lock(g.mutex);
             return targets_tuple(g.world.task().targets());
@@ -545,24 +535,24 @@ step() releases the GIL). See docs/world.md.)doc")
           "The current task: a tuple of (x, y) targets in metres, body frame.")
       .def_property_readonly(
           "target_index",
-          [](GuardedWorld* w) {
+          [](py::handle w) {
             GuardedWorld& g = get(w);
             Locked lock(g.mutex);
             return g.world.task().target_index();
           },
           "Index of the target the next step is judged against.")
-      .def_property_readonly("params", [](GuardedWorld* w) { return get(w).world.params(); },
+      .def_property_readonly("params", [](py::handle w) { return get(w).world.params(); },
                              "A copy of the parameters.")
       .def_property_readonly(
-          "physics", [](GuardedWorld* w) { return std::string(physics_name(get(w).world.params().physics)); },
+          "physics", [](py::handle w) { return std::string(physics_name(get(w).world.params().physics)); },
           "How the dynamics are integrated: 'eigen' (closed-form) or 'ode' (the reference).")
       .def_property_readonly(
-          "step_sizes", [](GuardedWorld* w) { return array_to_numpy(get(w).world.params().step_sizes); },
+          "step_sizes", [](py::handle w) { return array_to_numpy(get(w).world.params().step_sizes); },
           "Equilibrium step of each of the 4 command bits per direction, rad.")
       // Lower-level access (tests, drawing, analysis).
       .def(
           "sense",
-          [](GuardedWorld* w, const py::object& command) {
+          [](py::handle w, const py::object& command) {
             GuardedWorld& g = get(w);
             CommandBits bits;
             if (!command.is_none()) bits = to_bitset<kCommandBits>(command, kCommandBits, "command");
@@ -572,7 +562,7 @@ step() releases the GIL). See docs/world.md.)doc")
           py::arg("command") = py::none(), "The state sensed now (no movement), with the 16 given command bits.")
       .def(
           "set_joint_state",
-          [](GuardedWorld* w, const py::handle& angles, const py::handle& velocities, const py::object& equilibrium) {
+          [](py::handle w, const py::handle& angles, const py::handle& velocities, const py::object& equilibrium) {
             GuardedWorld& g = get(w);
             const Eigen::Vector2d q = to_vec2(angles, "angles");
             const Eigen::Vector2d dq = to_vec2(velocities, "velocities");
@@ -585,7 +575,7 @@ step() releases the GIL). See docs/world.md.)doc")
           "Put the arm at joint angles (rad) with velocities (rad/s); equilibrium defaults to the angles.")
       .def(
           "simulate_steps",
-          [](GuardedWorld* w, std::size_t n) {
+          [](py::handle w, std::size_t n) {
             GuardedWorld& g = get(w);
             py::gil_scoped_release release;
             std::lock_guard<std::mutex> lock(g.mutex);
@@ -594,7 +584,7 @@ step() releases the GIL). See docs/world.md.)doc")
           py::arg("n"), "Advance n physics steps (of time_step) with the equilibrium held.")
       .def_property_readonly(
           "joint_angles",
-          [](GuardedWorld* w) {
+          [](py::handle w) {
             GuardedWorld& g = get(w);
             Locked lock(g.mutex);
             return vec2_to_numpy(g.world.joint_angles());
@@ -602,7 +592,7 @@ step() releases the GIL). See docs/world.md.)doc")
           "Shoulder and elbow angles now, rad (world internals: for logging, not for the learner).")
       .def_property_readonly(
           "joint_velocities",
-          [](GuardedWorld* w) {
+          [](py::handle w) {
             GuardedWorld& g = get(w);
             Locked lock(g.mutex);
             return vec2_to_numpy(g.world.joint_velocities());
@@ -610,17 +600,17 @@ step() releases the GIL). See docs/world.md.)doc")
           "Shoulder and elbow angular velocities now, rad/s (world internals, like joint_angles).")
       .def(
           "kinetic_energy",
-          [](GuardedWorld* w) {
+          [](py::handle w) {
             GuardedWorld& g = get(w);
             Locked lock(g.mutex);
             return g.world.kinetic_energy();
           },
           "Kinetic energy of the two links, J (from ODE's bodies, or 1/2 q'^T M q' with eigen).")
-      .def("__repr__", [](GuardedWorld* w) {
-        if (!w) return std::string("<ArmWorld (not initialised)>");
-        Locked lock(w->mutex);
-        return "<ArmWorld n_bits=246 physics=" + std::string(physics_name(w->world.params().physics)) +
-               " iteration=" + std::to_string(w->world.info().iteration) +
-               " target_index=" + std::to_string(w->world.task().target_index()) + ">";
+      .def("__repr__", [](py::handle w) {
+        GuardedWorld& g = get(w);
+        Locked lock(g.mutex);
+        return "<ArmWorld n_bits=246 physics=" + std::string(physics_name(g.world.params().physics)) +
+               " iteration=" + std::to_string(g.world.info().iteration) +
+               " target_index=" + std::to_string(g.world.task().target_index()) + ">";
       });
 }

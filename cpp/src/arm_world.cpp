@@ -204,6 +204,7 @@ struct ArmWorld::Impl {
   // ode physics.
   bool use_ode;
   dThreadingImplementationID threading = nullptr;
+  bool threading_dirty = false;  // an ODE error left a step unfinished
   dWorldID world = nullptr;
   dBodyID upper_arm = nullptr;
   dBodyID forearm = nullptr;
@@ -241,7 +242,10 @@ struct ArmWorld::Impl {
       dWorldSetStepThreadingImplementation(world, nullptr, nullptr);
       dWorldDestroy(world);  // destroys its bodies and joints too
     }
-    if (threading) dThreadingFreeImplementation(threading);
+    // After an ODE error inside a step its job list is left mid-step; freeing it would trip an
+    // ODE check inside an ODE destructor (std::terminate). That implementation is leaked.
+    if (threading && !threading_dirty) dThreadingFreeImplementation(threading);
+    threading_dirty = false;
     world = nullptr;
     threading = nullptr;
     upper_arm = forearm = nullptr;
@@ -384,6 +388,7 @@ struct ArmWorld::Impl {
         dWorldStep(world, params.time_step);
     } catch (...) {
       broken = true;
+      threading_dirty = true;
       throw;
     }
   }

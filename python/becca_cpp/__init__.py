@@ -10,7 +10,7 @@ from ._core import __version__
 from ._core import Chain, Engine, Goal, Plan, SequenceInfo, SequenceLibrary
 
 # World (C++): the simulated arm and the reaching task.
-from ._core import SUBTASK_A, SUBTASK_B, ArmParams, ArmWorld, JointRange, SimulationError
+from ._core import SUBTASK_A, SUBTASK_B, ArmBatch, ArmParams, ArmWorld, JointRange, SimulationError
 
 # Agent, Planner and the BECCA loop (Python).
 from .agent import Agent
@@ -22,7 +22,7 @@ from .world import World
 __all__ = [
     "__version__",
     "Chain", "Engine", "Goal", "Plan", "SequenceInfo", "SequenceLibrary",
-    "SUBTASK_A", "SUBTASK_B", "ArmParams", "ArmWorld", "JointRange", "SimulationError",
+    "SUBTASK_A", "SUBTASK_B", "ArmBatch", "ArmParams", "ArmWorld", "JointRange", "SimulationError",
     "Agent", "single_bit_commands", "RunRecord", "goals_per_block", "run",
     "ExplorationSchedule", "Planner", "World",
 ]

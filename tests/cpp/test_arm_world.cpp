@@ -31,8 +31,14 @@ CommandBits bits(std::initializer_list<int> set) {
   return c;
 }
 
-ArmParams free_arm() {
+ArmParams with_physics(Physics physics) {
   ArmParams p;
+  p.physics = physics;
+  return p;
+}
+
+ArmParams free_arm(Physics physics = Physics::ode) {
+  ArmParams p = with_physics(physics);
   p.stiffness.setZero();
   p.damping.setZero();
   p.joint_limits_enabled = false;  // free rotation never stops, so no stop may take energy out
@@ -66,7 +72,8 @@ TEST(MinimumJerk, StartsAndEndsAtRestAndIsMonotone) {
 
 TEST(ArmWorld, KineticEnergyIsConservedWithoutControl) {
   // K = B = 0, no stops, no gravity: only the hinge constraints act, and they do no work.
-  ArmWorld world(0, free_arm());
+  // (ODE's bodies; the eigen physics' energy is compared with ODE's in test_arm_physics.cpp.)
+  ArmWorld world(0, free_arm(Physics::ode));
   world.set_joint_state({0.5, 1.2}, {2.0, -3.0}, {0.5, 1.2});
   const double e0 = world.kinetic_energy();
   ASSERT_GT(e0, 0.1);
@@ -162,7 +169,7 @@ TEST(ArmWorld, JointLimitsHold) {
 }
 
 TEST(ArmWorld, OdeBodiesAgreeWithEigenForwardKinematics) {
-  ArmWorld world(4);
+  ArmWorld world(4, with_physics(Physics::ode));
   for (int i = 0; i < 60; ++i) {
     world.step(CommandBits((i * 2654435761u) & 0xffffu));
     const ArmKinematics k = forward_kinematics(world.params(), world.joint_angles());
@@ -338,7 +345,7 @@ TEST(ArmWorld, ABlownUpSimulationRaisesUntilReset) {
 }
 
 TEST(ArmWorld, OdeErrorsBecomeExceptionsNotAborts) {
-  ArmWorld world(0);  // installs the handlers
+  ArmWorld world(0, with_physics(Physics::ode));  // installs the handlers
   EXPECT_THROW(dDebug(1, "test of the debug handler %d", 42), SimulationError);
   EXPECT_THROW(dError(2, "test of the error handler"), SimulationError);
   try {
@@ -357,7 +364,7 @@ TEST(ArmWorld, AnOdeInternalCheckInsideAStepBecomesAnException) {
 #endif
   // A degenerate but "valid" body (vanishing inertia) trips an ODE internal check in the first
   // step: we get an exception, the process lives on.
-  ArmParams p;
+  ArmParams p = with_physics(Physics::ode);
   p.upper_arm_inertia = 1e-200;
   EXPECT_THROW(
       {
