@@ -5,8 +5,9 @@ on the same 246 state bits, choosing among the same 17 commands (``becca_cpp.gym
 Each job runs the paper's protocol exactly as :func:`becca_cpp.experiments.reach.run_job` does
 for the other agents:
 
-- the world is ``ArmWorld`` reset with the job's seed (the same initial posture as every other
-  agent of that seed; the seed SB3 passes to ``reset`` is replaced by it, see _WorldSeedReset);
+- the world is the job's arm reset with the job's seed (the same initial posture as every other
+  agent of that seed; the seed SB3 passes to ``reset`` is replaced by it, see _make_env), as a
+  one-arm ``ArmReachVectorEnv`` that SB3 steps directly (``becca_cpp.gym.sb3_vec_env``);
 - the arm is never reset: the environment never terminates and has no time limit, so SB3 sees
   one endless episode (DQN and PPO both handle that: DQN bootstraps every transition, PPO
   bootstraps the value at the end of each rollout);
@@ -84,47 +85,20 @@ def missing_requirements() -> Optional[str]:
 
 
 def _make_env(seed: int, first_task: str):
-    """ArmReachEnv on the job's world, wrapped in _ProtocolEnv (see there)."""
-    import gymnasium
+    """The job's arm as a one-arm ArmReachVectorEnv seen by SB3 (becca_cpp.gym.sb3_vec_env).
 
-    from becca_cpp.gym import ArmReachEnv
+    SB3 seeds the environment's first reset with the model seed; the other agents of the
+    protocol meet ArmWorld reset with the world seed, so the world is reset with that
+    (``world_seeds``). The arm is reset once (SB3's first reset) and never again (no episode
+    ends). The adapter's ``world_seconds`` adds up the time spent in the arm's steps, as
+    reach.run_job reports it for the other agents; ``reset_infos_`` holds the hand and joint
+    angles after the reset (the start of the first hand path of Fig. 3). One C++ call steps the
+    arm (bc.ArmBatch), without Gymnasium's wrappers or SB3's DummyVecEnv in between; the
+    transitions SB3 sees are those of ArmReachEnv (tests/python/test_arm_vector_env.py).
+    """
+    from becca_cpp.gym import ArmReachVectorEnv, sb3_vec_env
 
-    class _ProtocolEnv(gymnasium.Wrapper):
-        """Resets the world with the job's world seed; times the world; notes the start.
-
-        SB3 seeds the environment's first reset with the model seed; the other agents of the
-        protocol meet ArmWorld reset with the world seed, so the world is reset with it. The arm is
-        reset once (SB3's first reset) and never again (no episode ends). ``world_seconds``
-        adds up the time spent in the environment's step (the arm simulation), as reach.run_job
-        reports it for the other agents; ``initial`` is the hand and joint angles after reset
-        (the start of the first hand path of Fig. 3)."""
-
-        def __init__(self, env, world_seed: int):
-            super().__init__(env)
-            self.world_seed = int(world_seed)
-            self.world_seconds = 0.0
-            self.initial: Dict[str, np.ndarray] = {}
-
-        def reset(self, *, seed=None, options=None):
-            _, info = self.env.reset(seed=self.world_seed, options=options)
-            # ArmReachEnv draws the world's reset seed from its own generator; the protocol's
-            # world is ArmWorld reset with the world seed itself (reach.run_job), so reset the
-            # world once more with that seed (same task, set by the reset above).
-            world = self.env.unwrapped.world
-            state = world.reset(seed=self.world_seed)
-            info = {**info, **world.info, "reached": False, "target_reached": False}
-            self.initial = {"hand": np.asarray(world.info["hand"], dtype=float),
-                            "joint_angles": np.asarray(world.info["joint_angles"], dtype=float)}
-            return np.asarray(state, dtype=np.int8), info
-
-        def step(self, action):
-            started = time.perf_counter()
-            try:
-                return self.env.step(action)
-            finally:
-                self.world_seconds += time.perf_counter() - started
-
-    return _ProtocolEnv(ArmReachEnv(task=first_task, max_episode_steps=None), seed)
+    return sb3_vec_env(ArmReachVectorEnv(1, task=first_task, max_episode_steps=None), world_seeds=[seed])
 
 
 def _model(name: str, env, seed: int):
@@ -175,7 +149,7 @@ def run_rl_job(job, agent_seed: int, hand_paths: Callable,
             epoch = int(np.searchsorted(boundaries, done, side="right"))
             if done in boundaries and epoch < len(protocol.epochs):
                 # Only the world changes; the model is neither reset nor told (paper IV).
-                env.unwrapped.set_task(protocol.epochs[epoch].task)
+                env.vector_env.set_task(protocol.epochs[epoch].task)
             # Stop at the protocol's end: PPO collects whole rollouts of n_steps and would
             # otherwise run on to the next multiple of 2048 (the last partial rollout is not
             # trained on).
@@ -213,5 +187,6 @@ def run_rl_job(job, agent_seed: int, hand_paths: Callable,
         "world_seconds": env.world_seconds,
     }
     if job.record_paths:
-        result.update(hand_paths(reached, info, env.initial, protocol))
+        initial = {name: np.asarray(env.reset_infos_[name][0], dtype=float) for name in ("hand", "joint_angles")}
+        result.update(hand_paths(reached, info, initial, protocol))
     return result

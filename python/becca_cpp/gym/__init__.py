@@ -4,6 +4,8 @@ environment as a World for the S-Learning Agent (docs/gym.md).
 - :class:`ArmReachEnv`, registered as ``becca_cpp/ArmReach-v0``: the paper's reaching task
   (bc.ArmWorld) with a MultiBinary observation of the 246 sensor bits and a Discrete action
   over the 17 commands, so any Gymnasium agent can learn it.
+- :class:`ArmReachVectorEnv`: many arms as one ``gymnasium.vector.VectorEnv`` stepped in one
+  C++ call (``bc.ArmBatch``); :func:`sb3_vec_env` hands it to stable-baselines3.
 - :class:`GymWorld`: wraps a Gymnasium environment as a :class:`becca_cpp.World` (the protocol
   :func:`becca_cpp.run` and :class:`becca_cpp.Agent` use): observations, reward and episode
   end encoded as bits, actions as command bits.
@@ -24,9 +26,10 @@ except ImportError as error:  # pragma: no cover - exercised only without gymnas
         'pip install "becca-cpp[gym]"  (or: pip install "gymnasium>=1.0")') from error
 
 from .arm_reach import ArmReachEnv
+from .arm_reach_vector import ArmReachVectorEnv, sb3_vec_env
 from .gym_world import GymWorld
 
-__all__ = ["ArmReachEnv", "GymWorld", "register_envs", "ARM_REACH_ID"]
+__all__ = ["ArmReachEnv", "ArmReachVectorEnv", "sb3_vec_env", "GymWorld", "register_envs", "ARM_REACH_ID"]
 
 #: The registered id of :class:`ArmReachEnv` (with a 200-step TimeLimit).
 ARM_REACH_ID = "becca_cpp/ArmReach-v0"
@@ -44,7 +47,10 @@ def register_envs() -> None:
 
     if ARM_REACH_ID in registry:
         return
+    # vector_entry_point: gymnasium.make_vec(ARM_REACH_ID, num_envs=n,
+    # vectorization_mode="vector_entry_point") builds ArmReachVectorEnv (n arms in one C++ call).
     register(id=ARM_REACH_ID, entry_point="becca_cpp.gym.arm_reach:ArmReachEnv",
+             vector_entry_point="becca_cpp.gym.arm_reach_vector:ArmReachVectorEnv",
              max_episode_steps=ARM_REACH_EPISODE_STEPS)
 
 
