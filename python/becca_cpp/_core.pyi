@@ -23,7 +23,7 @@ _PathLike: typing.TypeAlias = typing.Union[str, "os.PathLike[str]"]
 _Vec2Like: typing.TypeAlias = typing.Union[numpy.typing.ArrayLike, typing.Sequence[float]]
 # A list of (x, y) targets, m.
 _TargetsLike: typing.TypeAlias = typing.Union[numpy.typing.ArrayLike, typing.Sequence[typing.Sequence[float]]]
-__all__: list[str] = ['ArmParams', 'ArmWorld', 'Chain', 'Engine', 'Goal', 'JointRange', 'Plan', 'SUBTASK_A', 'SUBTASK_B', 'SequenceInfo', 'SequenceLibrary', 'SimulationError', 'arm_forward_kinematics']
+__all__: list[str] = ['ArmBatch', 'ArmParams', 'ArmWorld', 'Chain', 'Engine', 'Goal', 'JointRange', 'Plan', 'SUBTASK_A', 'SUBTASK_B', 'SequenceInfo', 'SequenceLibrary', 'SimulationError', 'arm_forward_kinematics']
 class SequenceInfo:
     """
     Weight and counters of one stored sequence (a snapshot).
@@ -523,6 +523,14 @@ class ArmParams:
         Raise ValueError unless the parameters can be simulated.
         """
     @property
+    def physics(self) -> typing.Literal["eigen", "ode"]:
+        """
+        'eigen' (closed-form dynamics, the default) or 'ode' (ODE's dWorldStep, the reference); docs/world.md
+        """
+    @physics.setter
+    def physics(self, value: typing.Literal["eigen", "ode"]) -> None:
+        ...
+    @property
     def constraint_cfm(self) -> float:
         """
         ODE world CFM
@@ -764,9 +772,11 @@ class ArmParams:
         ...
 class ArmWorld:
     """
-    The World of the paper's reaching simulation: a two-link human arm on ODE, sensed as the
-    246-bit state of Table I. ArmWorld(seed=0, params=None, **fields): fields override params (an
-    ArmParams, default ArmParams()). One step() is one movement. See docs/world.md.
+    The World of the paper's reaching simulation: a two-link human arm, sensed as the 246-bit state
+    of Table I. ArmWorld(seed=0, params=None, **fields): fields override params (an ArmParams,
+    default ArmParams()); physics="eigen" (closed-form) or "ode" (the reference) picks the
+    integration. One step() is one movement. Safe to call from any thread (one lock per world;
+    step() releases the GIL). See docs/world.md.
     """
     def __init__(self, seed: int = 0, params: ArmParams | None = None, **fields: typing.Any) -> None:
         """A world seeded with `seed` (initial posture draws), parameters `params` with `fields` changed."""
@@ -782,7 +792,7 @@ class ArmWorld:
         """
     def kinetic_energy(self) -> float:
         """
-        Kinetic energy of the two ODE bodies, J.
+        Kinetic energy of the two links, J (from ODE's bodies, or 1/2 q'^T M q' with eigen).
         """
     def layout(self) -> list[dict[str, typing.Any]]:
         """
@@ -790,7 +800,7 @@ class ArmWorld:
         """
     def reset(self, seed: int | None = None) -> numpy.typing.NDArray[numpy.bool_]:
         """
-        New initial posture (from seed, else the last seed), task at its first target; returns the state.
+        New initial posture (from seed, an int in [0, 2**64), else the last seed), task at its first target; returns the state.
         """
     def sense(self, command: _StateLike | None = None) -> numpy.typing.NDArray[numpy.bool_]:
         """
@@ -806,7 +816,7 @@ class ArmWorld:
         """
     def simulate_steps(self, n: int) -> None:
         """
-        Advance n ODE steps with the equilibrium held.
+        Advance n physics steps (of time_step) with the equilibrium held.
         """
     def step(self, command: _StateLike | None = None) -> numpy.typing.NDArray[numpy.bool_]:
         """
@@ -816,6 +826,11 @@ class ArmWorld:
     def command_mask(self) -> numpy.typing.NDArray[numpy.bool_]:
         """
         True on the 16 command bits.
+        """
+    @property
+    def physics(self) -> typing.Literal["eigen", "ode"]:
+        """
+        How the dynamics are integrated: 'eigen' (closed-form) or 'ode' (the reference).
         """
     @property
     def info(self) -> dict[str, typing.Any]:
@@ -850,6 +865,77 @@ class ArmWorld:
     @property
     def task(self) -> tuple[tuple[float, float], ...]:
         """The current task's targets, (x, y) in m."""
+class ArmBatch:
+    """
+    n independent arm worlds stepped in one call. ArmBatch(seeds, params=None, **fields): seeds is
+    a sequence of seeds (arm i is ArmWorld(seeds[i], params)) or a number n (seeds 0..n-1). step()
+    takes an (n, 16) array of command bits and returns the (n, 246) states; arm i's row is exactly
+    what ArmWorld(seeds[i]).step would return. Safe to call from any thread. docs/world.md.
+    """
+    def __init__(self, seeds: int | typing.Sequence[int], params: ArmParams | None = None, **fields: typing.Any) -> None:
+        """One arm per seed (or seeds 0..n-1 for a number n), all with `params` and `fields` changed."""
+    def __len__(self) -> int:
+        """
+        The number of arms.
+        """
+    def __repr__(self) -> str:
+        ...
+    def arm_info(self, arm: int) -> dict[str, typing.Any]:
+        """
+        ArmWorld.info of one arm.
+        """
+    def reset(self, seeds: typing.Sequence[int] | None = None) -> numpy.typing.NDArray[numpy.bool_]:
+        """
+        Reset every arm (with new seeds, one per arm, else each arm's last seed); returns the (n, 246) states.
+        """
+    def reset_arm(self, arm: int, seed: int | None = None) -> numpy.typing.NDArray[numpy.bool_]:
+        """
+        Reset one arm (with seed, else its last seed); returns its state.
+        """
+    def set_task(self, targets: _TargetsLike, arm: int | None = None) -> None:
+        """
+        Replace the task (list of (x, y) in m) of every arm, or of one arm; it starts at its first target.
+        """
+    def step(self, commands: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.bool_]:
+        """
+        One movement of every arm: commands (n, 16) command bits (or (n, 246) with only those set); returns the (n, 246) states. If an arm blows up, every other arm still moves, then SimulationError names it.
+        """
+    @property
+    def info(self) -> dict[str, numpy.typing.NDArray[typing.Any]]:
+        """
+        The last step of every arm as arrays with one row per arm: hand, elbow, joint_angles, joint_velocities, equilibrium, target (n, 2); target_index, reached, distance, iteration (n,).
+        """
+    @property
+    def n_arms(self) -> int:
+        """
+        The number of arms.
+        """
+    @property
+    def n_bits(self) -> int:
+        """
+        Bits in a state: 246.
+        """
+    @property
+    def params(self) -> ArmParams:
+        """
+        A copy of the parameters (the same for every arm).
+        """
+    @property
+    def physics(self) -> typing.Literal["eigen", "ode"]:
+        """
+        'eigen' or 'ode' (the same for every arm).
+        """
+    @property
+    def reached(self) -> numpy.typing.NDArray[numpy.bool_]:
+        """
+        (n,) bool: whether each arm's last movement ended within reach_tolerance of its target.
+        """
+    @property
+    def target_index(self) -> numpy.typing.NDArray[numpy.int64]:
+        """
+        (n,) index of the target each arm's next step is judged against.
+        """
+
 def arm_forward_kinematics(params: ArmParams, joint_angles: _Vec2Like) -> dict[str, numpy.typing.NDArray[numpy.float64]]:
     """
     Shoulder, elbow, hand and the two centres of mass (m, body frame) for joint angles (rad).

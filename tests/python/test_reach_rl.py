@@ -81,11 +81,12 @@ def test_dqn_meets_the_same_world_and_switches_the_task_at_the_epoch_boundaries(
     from becca_cpp.experiments import reach
     from becca_cpp.experiments.deep_rl import _make_env
 
-    env = _make_env(3, "A")
-    observation, _ = env.reset(seed=999)  # SB3 would pass its own seed; the world seed wins
+    env = _make_env(3, "A")  # an SB3 VecEnv of one arm
+    env.seed(999)  # SB3 passes its own seed; the world seed wins
+    observation = env.reset()
     world = bc.ArmWorld(seed=3)
     world.set_task(bc.SUBTASK_A)
-    assert np.array_equal(observation.astype(bool), world.reset(seed=3))
+    assert np.array_equal(observation[0].astype(bool), world.reset(seed=3))
 
     record = reach.run_job(reach.Job("dqn", 0, reach.Protocol.paper(scale=0.02)))
     shown = record["epoch_targets"]
