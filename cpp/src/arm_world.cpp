@@ -195,11 +195,8 @@ struct ArmWorld::Impl {
   StepInfo info;
   ArmState last_state;
 
-  // eigen physics: the joint state itself, stepped by `dynamics`.
-  TwoLinkDynamics dynamics;
-  Eigen::Vector2d angles{0.0, 0.0};
-  Eigen::Vector2d velocities{0.0, 0.0};
-  Eigen::Vector2d momentum{0.0, 0.0};  // M(angles) velocities, carried between steps
+  // eigen physics: the two bodies as ODE steps them, without ODE.
+  RigidArm rigid;
 
   // ode physics.
   bool use_ode;
@@ -222,7 +219,7 @@ struct ArmWorld::Impl {
         layout(params),
         task(subtask_a(), params.reach_tolerance),
         seed(seed_),
-        dynamics(params),
+        rigid(params),
         use_ode(params.physics == Physics::ode) {
     if (use_ode) ensure_ode_initialised();
     steps_per_movement = static_cast<std::size_t>(std::llround(params.movement_time / params.time_step));
@@ -308,9 +305,8 @@ struct ArmWorld::Impl {
 
   void set_joint_state(const Eigen::Vector2d& q, const Eigen::Vector2d& dq, const Eigen::Vector2d& eq) {
     if (!use_ode) {
-      angles = q;
-      velocities = dq;
-      momentum = dynamics.momentum_of(q, dq);
+      rigid.set(q, dq);
+      unwrapped = q;
       equilibrium = eq;
       return;
     }
@@ -339,7 +335,7 @@ struct ArmWorld::Impl {
   }
 
   Eigen::Vector2d read_angles() {
-    if (!use_ode) return angles;
+    if (!use_ode) return rigid.angles();
     const Eigen::Vector2d raw(dJointGetHingeAngle(shoulder), dJointGetHingeAngle(elbow));
     for (int j = 0; j < 2; ++j) {
       // Continue from the last angle by the shortest way round.
@@ -350,7 +346,7 @@ struct ArmWorld::Impl {
   }
 
   Eigen::Vector2d read_velocities() const {
-    if (!use_ode) return velocities;
+    if (!use_ode) return rigid.velocities();
     return Eigen::Vector2d(dJointGetHingeAngleRate(shoulder), dJointGetHingeAngleRate(elbow));
   }
 
@@ -376,7 +372,7 @@ struct ArmWorld::Impl {
     check(q, dq);
     const Eigen::Vector2d torque = params.stiffness * (eq - q) - params.damping * dq;
     if (!use_ode) {
-      dynamics.step(angles, velocities, momentum, torque);
+      rigid.step(torque);
       return;
     }
     dJointAddHingeTorque(shoulder, torque.x());
@@ -554,7 +550,7 @@ Eigen::Vector2d ArmWorld::joint_velocities() const { return impl_->read_velociti
 Eigen::Vector2d ArmWorld::equilibrium() const { return impl_->equilibrium; }
 
 double ArmWorld::kinetic_energy() const {
-  if (!impl_->use_ode) return impl_->dynamics.kinetic_energy(impl_->angles, impl_->velocities);
+  if (!impl_->use_ode) return impl_->rigid.kinetic_energy();
   double energy = 0.0;
   for (dBodyID b : {impl_->upper_arm, impl_->forearm}) {
     const dReal* v = dBodyGetLinearVel(b);
@@ -578,13 +574,13 @@ double ArmWorld::kinetic_energy() const {
 }
 
 Eigen::Vector2d ArmWorld::upper_arm_body_position() const {
-  if (!impl_->use_ode) return forward_kinematics(impl_->params, impl_->angles).upper_arm_com;
+  if (!impl_->use_ode) return impl_->rigid.body_position(0);
   const dReal* p = dBodyGetPosition(impl_->upper_arm);
   return {p[0], p[1]};
 }
 
 Eigen::Vector2d ArmWorld::forearm_body_position() const {
-  if (!impl_->use_ode) return forward_kinematics(impl_->params, impl_->angles).forearm_com;
+  if (!impl_->use_ode) return impl_->rigid.body_position(1);
   const dReal* p = dBodyGetPosition(impl_->forearm);
   return {p[0], p[1]};
 }

@@ -76,18 +76,47 @@ TEST(ArmPhysics, EigenMatchesOdeOnAThousandRandomMovements) {
       worst_hand = std::max(worst_hand, (ode_infos[i].hand - eigen_infos[i].hand).norm());
     }
   }
-  EXPECT_LT(worst_angle, 0.1 * kDegree);
+  EXPECT_LT(worst_angle, 0.1 * kDegree);  // the criteria
   EXPECT_LT(worst_hand, 1e-3);
+  EXPECT_LT(worst_angle, 1e-6 * kDegree);  // in fact rounding: measured 7e-11 deg
+  EXPECT_LT(worst_hand, 1e-9);
   EXPECT_GE(static_cast<double>(identical), 0.995 * static_cast<double>(total));
 }
 
-TEST(ArmPhysics, EigenFreeMotionKeepsItsEnergyWithinAFactorOfOdes) {
-  // Free motion (K = B = 0, no stops) for 10 s, the energy taken from the joint angles and
-  // rates for both: measured ODE 1.5e-3, eigen 2.0e-3 (docs/world.md, "Physics").
+TEST(ArmPhysics, EigenFreeMotionKeepsTheEnergyAsOdeDoes) {
+  // Free motion (K = B = 0, no stops) for 10 s. From the joint angles and rates: 1.52e-3 for
+  // both; of the bodies (kinetic_energy()): 8.3e-5 for both (docs/world.md, "Physics").
   const double ode = joint_energy_deviation(Physics::ode);
   const double eigen = joint_energy_deviation(Physics::eigen);
-  EXPECT_LT(eigen, 1.4 * ode);
-  EXPECT_LT(eigen, 3e-3);
+  EXPECT_LE(eigen, ode * (1.0 + 1e-6));
+  for (Physics physics : {Physics::ode, Physics::eigen}) {
+    ArmParams p = with_physics(physics);
+    p.stiffness.setZero();
+    p.damping.setZero();
+    p.joint_limits_enabled = false;
+    ArmWorld world(0, p);
+    world.set_joint_state({0.5, 1.2}, {2.0, -3.0}, {0.5, 1.2});
+    const double e0 = world.kinetic_energy();
+    double worst = 0.0;
+    for (int i = 0; i < 10000; ++i) {
+      world.simulate_steps(1);
+      worst = std::max(worst, std::abs(world.kinetic_energy() / e0 - 1.0));
+    }
+    EXPECT_LT(worst, 1e-4) << physics_name(physics);
+  }
+}
+
+TEST(ArmPhysics, EigenBodiesFollowOdesBodiesIncludingTheirDrift) {
+  // The bodies' centres of mass drift micrometres off the links in ODE (constraint
+  // stabilisation); the eigen physics reproduces that drift, not just the joint angles.
+  ArmWorld ode(4, with_physics(Physics::ode)), eigen(4, with_physics(Physics::eigen));
+  for (int i = 0; i < 60; ++i) {
+    const CommandBits c((i * 2654435761u) & 0xffffu);
+    ode.step(c);
+    eigen.step(c);
+    EXPECT_LT((ode.upper_arm_body_position() - eigen.upper_arm_body_position()).norm(), 1e-12) << i;
+    EXPECT_LT((ode.forearm_body_position() - eigen.forearm_body_position()).norm(), 1e-12) << i;
+  }
 }
 
 TEST(ArmPhysics, EigenJointLimitsHoldLikeOdes) {
@@ -118,7 +147,7 @@ TEST(ArmPhysics, EigenStopsAgreeWithOdesAfterAThrowIntoThem) {
     world.simulate_steps(300);
     end[physics == Physics::eigen] = world.joint_angles();
   }
-  EXPECT_LT((end[0] - end[1]).cwiseAbs().maxCoeff(), 1e-3 * kDegree);
+  EXPECT_LT((end[0] - end[1]).cwiseAbs().maxCoeff(), 1e-9 * kDegree);
 }
 
 TEST(ArmPhysics, TheMassMatrixGivesTheKineticEnergyOfTheTwoBodies) {

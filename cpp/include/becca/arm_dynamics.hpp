@@ -8,17 +8,9 @@
 //     M = [[a + d + 2 b cos q2, d + b cos q2], [d + b cos q2, d]],
 //     C = (-b sin q2 (2 q1' q2' + q2'^2), b sin q2 q1'^2).
 //
-// The integrator reproduces what ODE's dWorldStep computes for the same arm built from two
-// rigid bodies and two hinges (arm_world.cpp), so that the two physics give the same
-// trajectories (docs/world.md, "Physics", has the validation):
-//  - first-order semi-implicit (symplectic) Euler: the torques and C are taken at the start of
-//    the step, the velocities are updated first, the angles then move with the new velocities;
-//  - each body's rotation advances as ODE's quaternion update does (q += h/2 w q, normalised),
-//    that is by 2 atan(h w / 2) instead of h w;
-//  - a joint stop is ODE's hinge limit: when a joint is at or beyond a stop at the start of a
-//    step, a one-sided velocity constraint asks for the joint rate erp (stop - angle) / h (back
-//    towards the range, bounce 0) with constraint force mixing cfm, solved as ODE's LCP is, but
-//    in joint space (for two stops at once, the 2x2 LCP by enumeration).
+// TwoLinkDynamics gives M, C and the kinetic energy in joint coordinates (for checks and
+// analysis). The integrator of the eigen physics is RigidArm below: it steps the same arm as
+// ODE models it, two rigid bodies held by hinge constraints, with ODE's own scheme.
 #pragma once
 
 #include "becca/arm_params.hpp"
@@ -29,8 +21,7 @@ namespace becca::arm {
 
 class TwoLinkDynamics {
  public:
-  // Uses the inertial parameters, the joint ranges (if joint_limits_enabled), the time step
-  // and the constraint ERP/CFM of `params` (which it does not validate).
+  // Uses the inertial parameters of `params` (which it does not validate).
   explicit TwoLinkDynamics(const ArmParams& params);
 
   // M(q) for elbow angle q2 (rad), kg m^2.
@@ -40,22 +31,52 @@ class TwoLinkDynamics {
   // 1/2 q'^T M q', J.
   double kinetic_energy(const Eigen::Vector2d& angles, const Eigen::Vector2d& velocities) const;
 
-  // Advances angles (rad) and velocities (rad/s) by one time step with the joint torques
-  // `torque` (N m) held over it. momentum = M(angles) velocities (kg m^2/s) is carried from
-  // step to step (set it with momentum_of when the state is set); step() updates all three.
-  void step(Eigen::Vector2d& angles, Eigen::Vector2d& velocities, Eigen::Vector2d& momentum,
-            const Eigen::Vector2d& torque) const;
-  Eigen::Vector2d momentum_of(const Eigen::Vector2d& angles, const Eigen::Vector2d& velocities) const {
-    return mass_matrix(angles.y()) * velocities;
-  }
-
  private:
   double a_, b_, d_;  // the inertia constants of the header comment, kg m^2
-  double dt_;
+};
+
+// The arm as ODE sees it: two rigid bodies in the plane (upper arm, forearm), each with a
+// position, a rotation and linear and angular velocities, held together by the shoulder and
+// elbow hinges as velocity constraints with ODE's constraint stabilisation (ERP, CFM), the
+// joint stops as ODE's hinge limits. step() is what ODE's dWorldStep computes for this
+// system, written out for it: the same rows, right-hand sides and LCP, solved in closed form
+// (a 4x4 system, or up to 6x6 with both stops touched) instead of ODE's general machinery.
+// The bodies' centres of mass may drift a few micrometres off the links as they do in ODE;
+// that drift and its correction are part of ODE's trajectories, which this reproduces
+// (docs/world.md, "Physics").
+class RigidArm {
+ public:
+  explicit RigidArm(const ArmParams& params);
+
+  // Bodies placed exactly on the links at joint angles q (rad), moving with joint rates u.
+  void set(const Eigen::Vector2d& angles, const Eigen::Vector2d& velocities);
+  // One time step with joint torques `torque` (N m).
+  void step(const Eigen::Vector2d& torque);
+
+  // Hinge angles (shoulder: upper arm from +x; elbow: forearm relative to it), rad, and rates.
+  Eigen::Vector2d angles() const { return {angle_[0], angle_[1] - angle_[0]}; }
+  Eigen::Vector2d velocities() const { return {w_[0], w_[1] - w_[0]}; }
+  // Centres of mass of the bodies (upper arm 0, forearm 1), m.
+  Eigen::Vector2d body_position(int body) const { return x_[body]; }
+  // Of both bodies: 1/2 m v^2 + 1/2 I w^2, J.
+  double kinetic_energy() const;
+
+ private:
+  double mass_[2], inertia_[2];
+  double upper_com_, forearm_com_, upper_length_;
+  Eigen::Vector2d shoulder_;
+  double dt_, erp_rate_, cfm_;  // erp / dt (1/s); cfm / dt
   bool limits_;
   double lower_[2], upper_[2];
-  double stop_rate_;  // erp / dt, 1/s
-  double cfm_;        // cfm / dt, as ODE scales it
+  double inv_mass_[2], inv_inertia_[2], inv_dt_;
+
+  Eigen::Vector2d x_[2], v_[2];
+  double w_[2];
+  double angle_[2];     // absolute angles of the bodies, rad
+  double cos_[2], sin_[2];
+
+  void step_between_stops(const Eigen::Vector2d& torque);
+  void step_with_stops(const Eigen::Vector2d& torque);
 };
 
 }  // namespace becca::arm
