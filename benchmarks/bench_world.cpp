@@ -3,6 +3,7 @@
 // a few alternatives, the ODE reference and the eigen physics side by side. Prints its figures; see docs/benchmarks.md ("World").
 //
 //   cmake --build build/world --target bench_world && ./build/world/benchmarks/bench_world [repeats]
+#include "becca/arm_batch.hpp"
 #include "becca/arm_world.hpp"
 
 #include <algorithm>
@@ -73,6 +74,25 @@ Figures measure(const ArmParams& params, int repeats) {
   return {median(rates), median(cpu_rates), median(steps), median(senses)};
 }
 
+// Movements per CPU second of an ArmBatch of n arms, `steps` batch steps, median of repeats.
+double batch_rate(const ArmParams& params, std::size_t n, std::size_t steps, int repeats) {
+  std::vector<std::uint64_t> seeds(n);
+  for (std::size_t i = 0; i < n; ++i) seeds[i] = i;
+  ArmBatch batch(seeds, params);
+  std::vector<CommandBits> commands(n);
+  std::vector<ArmState> states;
+  std::vector<double> rates;
+  for (int r = 0; r < repeats; ++r) {
+    const double cpu0 = thread_cpu_seconds();
+    for (std::size_t s = 0; s < steps; ++s) {
+      for (std::size_t i = 0; i < n; ++i) commands[i] = command(s * n + i);
+      batch.step(commands, states);
+    }
+    rates.push_back(static_cast<double>(n * steps) / (thread_cpu_seconds() - cpu0));
+  }
+  return median(rates);
+}
+
 void report(const char* label, const ArmParams& p, int repeats) {
   const Figures f = measure(p, repeats);
   const double steps_per_movement = p.movement_time / p.time_step;
@@ -106,6 +126,10 @@ int main(int argc, char** argv) {
   }
   std::printf("median over the rounds: ode %.0f movements/s, eigen %.0f movements/s (target >= 40000), eigen/ode %.1fx\n\n",
               median(ode_rates), median(eigen_rates), median(ratios));
+
+  std::printf("ArmBatch, eigen: %.0f movements/s cpu with 64 arms x 200 steps, %.0f with 1024 arms x 20 steps\n",
+              batch_rate(eigen_params, 64, 200, repeats), batch_rate(eigen_params, 1024, 20, repeats));
+  std::printf("ArmBatch, ode:   %.0f movements/s cpu with 64 arms x 20 steps\n\n", batch_rate(ode_params, 64, 20, repeats));
 
   ArmParams defaults;
   defaults.physics = Physics::ode;
