@@ -349,21 +349,34 @@ void bind_world(py::module_& m) {
       "The arm simulation blew up (a NaN, or a joint faster than ArmParams.max_joint_speed); "
       "the world must be reset before it is stepped again.";
 
+  const auto range = [](py::handle self) -> JointRange& {
+    return becca_bindings::initialised<JointRange>(self, "JointRange");
+  };
   py::class_<JointRange>(m, "JointRange", "A joint range [lower, upper] in rad.")
       .def(py::init([](double lower, double upper) { return JointRange{lower, upper}; }), py::arg("lower"),
            py::arg("upper"))
-      .def_readwrite("lower", &JointRange::lower, "Lower joint limit, rad.")
-      .def_readwrite("upper", &JointRange::upper, "Upper joint limit, rad.")
-      .def("__iter__", [](const JointRange& r) { return py::iter(py::make_tuple(r.lower, r.upper)); })
-      .def("__len__", [](const JointRange&) { return 2; })
+      .def_property(
+          "lower", [range](py::handle r) { return range(r).lower; },
+          [range](py::handle r, double v) { range(r).lower = v; }, "Lower joint limit, rad.")
+      .def_property(
+          "upper", [range](py::handle r) { return range(r).upper; },
+          [range](py::handle r, double v) { range(r).upper = v; }, "Upper joint limit, rad.")
+      .def("__iter__", [range](py::handle r) { return py::iter(py::make_tuple(range(r).lower, range(r).upper)); })
+      .def("__len__", [](py::handle) { return 2; })
       .def("__getitem__",
-           [](const JointRange& r, int i) {
+           [range](py::handle self, int i) {
+             const JointRange& r = range(self);
              if (i == 0 || i == -2) return r.lower;
              if (i == 1 || i == -1) return r.upper;
              throw py::index_error("JointRange index out of range");
            })
-      .def("__eq__", [](const JointRange& a, const JointRange& b) { return a.lower == b.lower && a.upper == b.upper; })
-      .def("__repr__", [](const JointRange& r) {
+      .def("__eq__",
+           [range](py::handle a, py::handle b) {
+             if (!py::isinstance<JointRange>(b)) return false;
+             return range(a).lower == range(b).lower && range(a).upper == range(b).upper;
+           })
+      .def("__repr__", [range](py::handle self) {
+        const JointRange& r = range(self);
         return "JointRange(lower=" + py::repr(py::float_(r.lower)).cast<std::string>() +
                ", upper=" + py::repr(py::float_(r.upper)).cast<std::string>() + ")";
       });

@@ -61,6 +61,10 @@ RigidArm::RigidArm(const ArmParams& p)
       inv_mass_{1.0 / p.upper_arm_mass, 1.0 / p.forearm_mass},
       inv_inertia_{1.0 / p.upper_arm_inertia, 1.0 / p.forearm_inertia},
       inv_dt_(1.0 / p.time_step) {
+  const double alpha = inv_mass_[0] + cfm_;
+  const double beta = inv_inertia_[0] * upper_com_ * upper_com_;
+  shoulder_inv_a_ = 1.0 / alpha;
+  shoulder_inv_b_ = beta / (alpha * (alpha + beta));
   set({0.0, 0.0}, {0.0, 0.0});
 }
 
@@ -129,12 +133,16 @@ void RigidArm::step(const Eigen::Vector2d& torque) {
     step_between_stops(torque);
   // ODE's dxStepBody: positions move with the new velocities; each rotation (a unit
   // quaternion q <- normalise(q + h/2 [0, w] q)) turns by exactly 2 atan(h w / 2).
+  const double half_turn[2] = {0.5 * dt_ * w_[0], 0.5 * dt_ * w_[1]};
+  const double norm[2] = {1.0 + half_turn[0] * half_turn[0], 1.0 + half_turn[1] * half_turn[1]};
+  const double inv_both = 1.0 / (norm[0] * norm[1]);  // one division for both bodies
+  const double inv_norm[2] = {norm[1] * inv_both, norm[0] * inv_both};
   for (int b = 0; b < 2; ++b) {
     x_[b] += dt_ * v_[b];
-    const double half = 0.5 * dt_ * w_[b];
+    const double half = half_turn[b];
     angle_[b] += ode_rotation(half);
     // cos, sin of the new angle: rotation by 2 atan(t) is ((1 - t^2), 2 t) / (1 + t^2).
-    const double inv = 1.0 / (1.0 + half * half);
+    const double inv = inv_norm[b];
     const double cr = (1.0 - half * half) * inv, sr = 2.0 * half * inv;
     const double c0 = cos_[b], s0 = sin_[b];
     cos_[b] = c0 * cr - s0 * sr;
@@ -162,13 +170,14 @@ void RigidArm::step_between_stops(const Eigen::Vector2d& torque) {
   const Eigen::Vector2d r_e = erp_rate_ * inv_dt * ((x_[0] + a_eu) - (x_[1] + a_ef)) -
                               ((fv1 + p_ef * fw1) - (fv0 + p_eu * fw0));
   // A = [[A_ss, A_se], [A_se^T, A_ee]] + cfm/h.
-  const Sym2 A_ss{im0 + ii0 * p_s.x() * p_s.x() + cfm_, ii0 * p_s.x() * p_s.y(), im0 + ii0 * p_s.y() * p_s.y() + cfm_};
   const Sym2 A_ee{im0 + im1 + ii0 * p_eu.x() * p_eu.x() + ii1 * p_ef.x() * p_ef.x() + cfm_,
                   ii0 * p_eu.x() * p_eu.y() + ii1 * p_ef.x() * p_ef.y(),
                   im0 + im1 + ii0 * p_eu.y() * p_eu.y() + ii1 * p_ef.y() * p_ef.y() + cfm_};
   const Mat2 minus_A_se = point_coupling(im0, ii0, p_s, p_eu);  // A_se = -(...)
-  // Schur complement on the elbow rows.
-  const Sym2 inv_ss = A_ss.inverse();
+  // Schur complement on the elbow rows. A_ss = alpha I + beta n n^T (n the upper arm's unit
+  // normal), whose inverse is (I - beta / (alpha + beta) n n^T) / alpha: constants, no division.
+  const Sym2 inv_ss{shoulder_inv_a_ - shoulder_inv_b_ * sin_[0] * sin_[0], shoulder_inv_b_ * sin_[0] * cos_[0],
+                    shoulder_inv_a_ - shoulder_inv_b_ * cos_[0] * cos_[0]};
   // X = A_ss^-1 A_se = -inv_ss * minus_A_se (column by column).
   const Eigen::Vector2d col0 = inv_ss * Eigen::Vector2d(minus_A_se.m00, minus_A_se.m10);
   const Eigen::Vector2d col1 = inv_ss * Eigen::Vector2d(minus_A_se.m01, minus_A_se.m11);

@@ -99,6 +99,14 @@ def test_an_instance_made_with_new_raises_typeerror_instead_of_crashing(cls):
         repr(bare)
 
 
+def test_a_jointrange_made_with_new_raises_typeerror_instead_of_reading_garbage():
+    bare = bc.JointRange.__new__(bc.JointRange)
+    with pytest.raises(TypeError, match="never initialised"):
+        _ = bare.lower
+    with pytest.raises(TypeError, match="never initialised"):
+        list(bare)
+
+
 def test_armparams_made_with_new_raises_typeerror_instead_of_reading_garbage():
     bare = bc.ArmParams.__new__(bc.ArmParams)
     with pytest.raises(TypeError, match="never initialised"):

@@ -69,6 +69,7 @@ class RigidArm {
   bool limits_;
   double lower_[2], upper_[2];
   double inv_mass_[2], inv_inertia_[2], inv_dt_;
+  double shoulder_inv_a_, shoulder_inv_b_;  // the shoulder rows' inverse (step_between_stops)
 
   Eigen::Vector2d x_[2], v_[2];
   double w_[2];
