@@ -85,7 +85,7 @@ double batch_rate(const ArmParams& params, std::size_t n, std::size_t steps, int
   for (int r = 0; r < repeats; ++r) {
     const double cpu0 = thread_cpu_seconds();
     for (std::size_t s = 0; s < steps; ++s) {
-      for (std::size_t i = 0; i < n; ++i) commands[i] = command(s * n + i);
+      for (std::size_t i = 0; i < n; ++i) commands[i] = command(s);  // as measure(): arms differ by seed
       batch.step(commands, states);
     }
     rates.push_back(static_cast<double>(n * steps) / (thread_cpu_seconds() - cpu0));
