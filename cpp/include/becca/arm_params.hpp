@@ -28,9 +28,8 @@ constexpr double kDegree = 3.14159265358979323846 / 180.0;
 
 // How the arm's dynamics are integrated (docs/world.md, "Physics").
 //  - ode:   ODE 0.16's dWorldStep on two rigid bodies joined by hinges (the reference).
-//  - eigen: the closed-form two-link equations of motion in joint coordinates, stepped with
-//           the same first-order semi-implicit scheme and the same stop constraint as ODE's
-//           dWorldStep (becca/arm_dynamics.hpp); no ODE call at all.
+//  - eigen: RigidArm (becca/arm_dynamics.hpp): the same two bodies, hinge rows, stop rows and
+//           ERP/CFM as ODE's dWorldStep, solved in closed form with Eigen; no ODE call at all.
 enum class Physics { ode, eigen };
 
 // "ode" / "eigen"; parse_physics throws InvalidParameter for any other name.
@@ -39,8 +38,8 @@ Physics parse_physics(const std::string& name);
 
 struct ArmParams {
   // --- Integration ---------------------------------------------------------------------------
-  // ode is the reference; eigen reproduces its trajectories (docs/world.md, "Physics": the
-  // validation figures) about 20-40 times faster.
+  // ode is the reference; eigen (the default) reproduces its trajectories to rounding, about 20
+  // times faster (docs/world.md, "Physics", has the validation; docs/benchmarks.md the speed).
   Physics physics = Physics::eigen;
 
   // --- Body frame and segments -------------------------------------------------------------

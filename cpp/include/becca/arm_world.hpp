@@ -1,7 +1,13 @@
 // The World of the paper's reaching simulation (II.D): a planar two-link human arm (upper arm;
-// forearm + hand) in the horizontal plane, shoulder fixed to the torso, simulated with ODE and
-// driven by equilibrium-point control. One step() is one movement = one BECCA iteration; the
-// returned state is the 246-bit vector of Table I. ODE stays behind a pimpl: no ODE header here.
+// forearm + hand) in the horizontal plane, shoulder fixed to the torso, simulated as two rigid
+// bodies joined by hinges (ArmParams::physics: ODE itself, or RigidArm, a closed-form replica
+// of ODE's step) and driven by equilibrium-point control. One step() is one movement = one
+// BECCA iteration; the returned state is the 246-bit vector of Table I. ODE stays behind a
+// pimpl: no ODE header here.
+//
+// Threads: one ArmWorld must not be used from two threads at once (the Python binding locks
+// each world); separate worlds may. ODE worlds serialise their ODE calls on one process-wide
+// mutex (ODE shares state between worlds); eigen worlds share nothing.
 #pragma once
 
 #include "becca/arm_params.hpp"
@@ -88,14 +94,14 @@ class ArmWorld {
   // angle must lie within its joint range when limits are enabled).
   void set_joint_state(const Eigen::Vector2d& angles, const Eigen::Vector2d& velocities,
                        const Eigen::Vector2d& equilibrium);
-  // Advances the physics by n ODE steps holding the equilibrium fixed.
+  // Advances the physics by n steps of time_step holding the equilibrium fixed.
   void simulate_steps(std::size_t n);
   Eigen::Vector2d joint_angles() const;
   Eigen::Vector2d joint_velocities() const;
   Eigen::Vector2d equilibrium() const;
-  // Kinetic energy of both bodies from ODE's velocities, J.
+  // Kinetic energy of both bodies from their velocities (ODE's, or RigidArm's), J.
   double kinetic_energy() const;
-  // Centres of mass of the two ODE bodies (upper arm, forearm), m, body frame.
+  // Centres of mass of the two bodies (upper arm, forearm), m, body frame.
   Eigen::Vector2d upper_arm_body_position() const;
   Eigen::Vector2d forearm_body_position() const;
   // Equilibrium increment (rad, shoulder and elbow) a command asks for, before clamping.
