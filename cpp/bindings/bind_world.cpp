@@ -151,7 +151,7 @@ const std::vector<std::pair<std::string, Field>>& fields() {
     BECCA_ARRAY(step_sizes, "equilibrium step of each command bit, rad");
     BECCA_DOUBLE(movement_time, "simulated duration of one movement (one BECCA iteration), s");
     BECCA_DOUBLE(transition_time, "minimum-jerk equilibrium transition at the start of a movement, s");
-    BECCA_DOUBLE(time_step, "ODE step, s");
+    BECCA_DOUBLE(time_step, "physics step (ODE and eigen), s");
     BECCA_VEC2(rest_posture, "(shoulder, elbow) rad; reset() draws the posture around it");
     BECCA_DOUBLE(posture_noise, "half-width of the uniform initial-posture draw, rad");
     BECCA_DOUBLE(reach_tolerance, "m, target reached when the hand is closer than this");
@@ -160,9 +160,9 @@ const std::vector<std::pair<std::string, Field>>& fields() {
     BECCA_ARRAY(radial_error_edges, "11 bin edges, m; [1] must equal reach_tolerance");
     BECCA_ARRAY(velocity_edges, "7 bin edges, rad/s");
     BECCA_DOUBLE(max_joint_speed, "rad/s; faster means the simulation blew up");
-    BECCA_DOUBLE(constraint_erp, "ODE world ERP");
-    BECCA_DOUBLE(constraint_cfm, "ODE world CFM");
-    BECCA_BOOL(use_quick_step, "dWorldQuickStep instead of dWorldStep");
+    BECCA_DOUBLE(constraint_erp, "constraint ERP of the hinges and stops (both physics)");
+    BECCA_DOUBLE(constraint_cfm, "constraint CFM of the hinges and stops (both physics)");
+    BECCA_BOOL(use_quick_step, "dWorldQuickStep instead of dWorldStep (ODE physics only)");
     t.push_back({"quick_step_iterations",
                  {[](const ArmParams& p) { return py::object(py::int_(p.quick_step_iterations)); },
                   [](ArmParams& p, const py::handle& v) {

@@ -533,7 +533,7 @@ class ArmParams:
     @property
     def constraint_cfm(self) -> float:
         """
-        ODE world CFM
+        constraint CFM of the hinges and stops (both physics)
         """
     @constraint_cfm.setter
     def constraint_cfm(self, value: float) -> None:
@@ -541,7 +541,7 @@ class ArmParams:
     @property
     def constraint_erp(self) -> float:
         """
-        ODE world ERP
+        constraint ERP of the hinges and stops (both physics)
         """
     @constraint_erp.setter
     def constraint_erp(self, value: float) -> None:
@@ -709,7 +709,7 @@ class ArmParams:
     @property
     def time_step(self) -> float:
         """
-        ODE step, s
+        physics step (ODE and eigen), s
         """
     @time_step.setter
     def time_step(self, value: float) -> None:
@@ -757,7 +757,7 @@ class ArmParams:
     @property
     def use_quick_step(self) -> bool:
         """
-        dWorldQuickStep instead of dWorldStep
+        dWorldQuickStep instead of dWorldStep (ODE physics only)
         """
     @use_quick_step.setter
     def use_quick_step(self, value: bool) -> None:
