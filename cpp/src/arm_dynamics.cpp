@@ -1,7 +1,5 @@
 #include "becca/arm_dynamics.hpp"
 
-#include <Eigen/Dense>
-
 #include <cmath>
 
 namespace becca::arm {
@@ -125,12 +123,7 @@ Mat2 point_coupling(double inv_mass, double inv_inertia, const Eigen::Vector2d& 
 }  // namespace
 
 void RigidArm::step(const Eigen::Vector2d& torque) {
-  const bool at_stop = limits_ && (angle_[0] <= lower_[0] || angle_[0] >= upper_[0] ||
-                                   angle_[1] - angle_[0] <= lower_[1] || angle_[1] - angle_[0] >= upper_[1]);
-  if (at_stop)
-    step_with_stops(torque);
-  else
-    step_between_stops(torque);
+  step_constrained(torque);
   // ODE's dxStepBody: positions move with the new velocities; each rotation (a unit
   // quaternion q <- normalise(q + h/2 [0, w] q)) turns by exactly 2 atan(h w / 2).
   const double half_turn[2] = {0.5 * dt_ * w_[0], 0.5 * dt_ * w_[1]};
@@ -150,178 +143,136 @@ void RigidArm::step(const Eigen::Vector2d& torque) {
   }
 }
 
-// The usual case, no stop touched: only the four hinge rows (the two anchor points in the
-// plane), solved by block elimination of the 2x2 blocks, as ODE's factorisation would.
-void RigidArm::step_between_stops(const Eigen::Vector2d& torque) {
+// ODE's dWorldStep for the two bodies. The four hinge rows (the two anchor points in the
+// plane) are solved by block elimination of their 2x2 blocks; the stop rows, when a joint is at
+// or beyond a stop, by their Schur complement on top of that (1x1 or 2x2) and the LCP's active
+// set by enumeration (a positive definite LCP has one solution).
+void RigidArm::step_constrained(const Eigen::Vector2d& torque) {
+  using Vec2 = Eigen::Vector2d;
   const double im0 = inv_mass_[0], ii0 = inv_inertia_[0];
   const double im1 = inv_mass_[1], ii1 = inv_inertia_[1];
-  const Eigen::Vector2d e0(cos_[0], sin_[0]), e1(cos_[1], sin_[1]);
-  const Eigen::Vector2d a_s = -upper_com_ * e0;
-  const Eigen::Vector2d a_eu = (upper_length_ - upper_com_) * e0;
-  const Eigen::Vector2d a_ef = -forearm_com_ * e1;
-  const Eigen::Vector2d p_s = perp(a_s), p_eu = perp(a_eu), p_ef = perp(a_ef);
+  const Vec2 e0(cos_[0], sin_[0]), e1(cos_[1], sin_[1]);
+  const Vec2 a_s = -upper_com_ * e0;
+  const Vec2 a_eu = (upper_length_ - upper_com_) * e0;
+  const Vec2 a_ef = -forearm_com_ * e1;
+  const Vec2 p_s = perp(a_s), p_eu = perp(a_eu), p_ef = perp(a_ef);
   // f = V/h + W fe (external: torque.x - torque.y on the upper arm, torque.y on the forearm).
   const double inv_dt = inv_dt_;
-  const Eigen::Vector2d fv0 = v_[0] * inv_dt, fv1 = v_[1] * inv_dt;
+  const Vec2 fv0 = v_[0] * inv_dt, fv1 = v_[1] * inv_dt;
   const double fw0 = w_[0] * inv_dt + ii0 * (torque.x() - torque.y());
   const double fw1 = w_[1] * inv_dt + ii1 * torque.y();
-  // Right-hand sides c/h - J f.
-  const Eigen::Vector2d r_s = erp_rate_ * inv_dt * (shoulder_ - (x_[0] + a_s)) - (fv0 + p_s * fw0);
-  const Eigen::Vector2d r_e = erp_rate_ * inv_dt * ((x_[0] + a_eu) - (x_[1] + a_ef)) -
-                              ((fv1 + p_ef * fw1) - (fv0 + p_eu * fw0));
-  // A = [[A_ss, A_se], [A_se^T, A_ee]] + cfm/h.
+  // Right-hand sides c/h - J f of the hinge rows.
+  const Vec2 r_s = erp_rate_ * inv_dt * (shoulder_ - (x_[0] + a_s)) - (fv0 + p_s * fw0);
+  const Vec2 r_e = erp_rate_ * inv_dt * ((x_[0] + a_eu) - (x_[1] + a_ef)) - ((fv1 + p_ef * fw1) - (fv0 + p_eu * fw0));
+  // A_hh = [[A_ss, A_se], [A_se^T, A_ee]] + cfm/h.
   const Sym2 A_ee{im0 + im1 + ii0 * p_eu.x() * p_eu.x() + ii1 * p_ef.x() * p_ef.x() + cfm_,
                   ii0 * p_eu.x() * p_eu.y() + ii1 * p_ef.x() * p_ef.y(),
                   im0 + im1 + ii0 * p_eu.y() * p_eu.y() + ii1 * p_ef.y() * p_ef.y() + cfm_};
   const Mat2 minus_A_se = point_coupling(im0, ii0, p_s, p_eu);  // A_se = -(...)
-  // Schur complement on the elbow rows. A_ss = alpha I + beta n n^T (n the upper arm's unit
-  // normal), whose inverse is (I - beta / (alpha + beta) n n^T) / alpha: constants, no division.
+  // A_ss = alpha I + beta n n^T (n the upper arm's unit normal), whose inverse is
+  // (I - beta / (alpha + beta) n n^T) / alpha: constants, no division.
   const Sym2 inv_ss{shoulder_inv_a_ - shoulder_inv_b_ * sin_[0] * sin_[0], shoulder_inv_b_ * sin_[0] * cos_[0],
                     shoulder_inv_a_ - shoulder_inv_b_ * cos_[0] * cos_[0]};
-  // X = A_ss^-1 A_se = -inv_ss * minus_A_se (column by column).
-  const Eigen::Vector2d col0 = inv_ss * Eigen::Vector2d(minus_A_se.m00, minus_A_se.m10);
-  const Eigen::Vector2d col1 = inv_ss * Eigen::Vector2d(minus_A_se.m01, minus_A_se.m11);
-  // S = A_ee - A_se^T A_ss^-1 A_se = A_ee - minus_A_se^T (inv_ss minus_A_se).
-  const Sym2 S{A_ee.a - (minus_A_se.m00 * col0.x() + minus_A_se.m10 * col0.y()),
-               A_ee.b - (minus_A_se.m00 * col1.x() + minus_A_se.m10 * col1.y()),
-               A_ee.d - (minus_A_se.m01 * col1.x() + minus_A_se.m11 * col1.y())};
-  const Eigen::Vector2d y_s = inv_ss * r_s;
-  // r_e - A_se^T A_ss^-1 r_s = r_e + minus_A_se^T y_s.
-  const Eigen::Vector2d lambda_e = S.inverse() * (r_e + minus_A_se.transposed_times(y_s));
-  // lambda_s = A_ss^-1 (r_s - A_se lambda_e) = A_ss^-1 (r_s + minus_A_se lambda_e).
-  const Eigen::Vector2d lambda_s = inv_ss * (r_s + minus_A_se * lambda_e);
-  // V += h W (fe + J^T lambda).
-  const Eigen::Vector2d force0 = lambda_s - lambda_e;
-  const double torque0 = torque.x() - torque.y() + p_s.dot(lambda_s) - p_eu.dot(lambda_e);
-  const double torque1 = torque.y() + p_ef.dot(lambda_e);
-  v_[0] += dt_ * im0 * force0;
-  w_[0] += dt_ * ii0 * torque0;
-  v_[1] += dt_ * im1 * lambda_e;
-  w_[1] += dt_ * ii1 * torque1;
-}
+  // Schur complement on the elbow rows: S = A_ee - A_se^T A_ss^-1 A_se.
+  const Vec2 col0 = inv_ss * Vec2(minus_A_se.m00, minus_A_se.m10);
+  const Vec2 col1 = inv_ss * Vec2(minus_A_se.m01, minus_A_se.m11);
+  const Sym2 inv_S = Sym2{A_ee.a - (minus_A_se.m00 * col0.x() + minus_A_se.m10 * col0.y()),
+                          A_ee.b - (minus_A_se.m00 * col1.x() + minus_A_se.m10 * col1.y()),
+                          A_ee.d - (minus_A_se.m01 * col1.x() + minus_A_se.m11 * col1.y())}
+                         .inverse();
+  // A_hh^-1 [b_s; b_e].
+  const auto solve_hinges = [&](const Vec2& b_s, const Vec2& b_e, Vec2& l_s, Vec2& l_e) {
+    l_e = inv_S * (b_e + minus_A_se.transposed_times(inv_ss * b_s));
+    l_s = inv_ss * (b_s + minus_A_se * l_e);
+  };
+  Vec2 lambda_s, lambda_e;
+  solve_hinges(r_s, r_e, lambda_s, lambda_e);
 
-// A stop is touched: the hinge rows and one or two limit rows, the LCP by enumeration.
-void RigidArm::step_with_stops(const Eigen::Vector2d& torque) {
-  // Generalised velocity V = (v0x, v0y, w0, v1x, v1y, w1); mobility W = M^-1 (diagonal).
-  using Vec6 = Eigen::Matrix<double, 6, 1>;
-  Vec6 V;
-  V << v_[0].x(), v_[0].y(), w_[0], v_[1].x(), v_[1].y(), w_[1];
-  Vec6 W;
-  W << 1.0 / mass_[0], 1.0 / mass_[0], 1.0 / inertia_[0], 1.0 / mass_[1], 1.0 / mass_[1], 1.0 / inertia_[1];
-  // External forces: the shoulder torque on the upper arm, the elbow torque on the forearm and
-  // its reaction on the upper arm (dJointAddHingeTorque).
-  Vec6 fe;
-  fe << 0.0, 0.0, torque.x() - torque.y(), 0.0, 0.0, torque.y();
-
-  // Anchor offsets from the centres of mass, world frame (R * local offset).
-  const Eigen::Vector2d e0(cos_[0], sin_[0]), e1(cos_[1], sin_[1]);
-  const Eigen::Vector2d a_shoulder = -upper_com_ * e0;                 // on the upper arm
-  const Eigen::Vector2d a_elbow_upper = (upper_length_ - upper_com_) * e0;
-  const Eigen::Vector2d a_elbow_fore = -forearm_com_ * e1;             // on the forearm
-  // Rows: point velocity v + w x a, with w x a = w (-a_y, a_x).
-  Eigen::Matrix<double, 6, 6> J = Eigen::Matrix<double, 6, 6>::Zero();
-  Vec6 c = Vec6::Zero();
-  // Shoulder (ODE: the upper arm's anchor point must stay on the fixed anchor).
-  J(0, 0) = 1.0;
-  J(0, 2) = -a_shoulder.y();
-  J(1, 1) = 1.0;
-  J(1, 2) = a_shoulder.x();
-  const Eigen::Vector2d shoulder_error = shoulder_ - (x_[0] + a_shoulder);
-  c(0) = erp_rate_ * shoulder_error.x();
-  c(1) = erp_rate_ * shoulder_error.y();
-  // Elbow: forearm (ODE's body 1) point minus upper-arm (body 2) point.
-  J(2, 3) = 1.0;
-  J(2, 5) = -a_elbow_fore.y();
-  J(2, 0) = -1.0;
-  J(2, 2) = a_elbow_upper.y();
-  J(3, 4) = 1.0;
-  J(3, 5) = a_elbow_fore.x();
-  J(3, 1) = -1.0;
-  J(3, 2) = -a_elbow_upper.x();
-  const Eigen::Vector2d elbow_error = (x_[0] + a_elbow_upper) - (x_[1] + a_elbow_fore);
-  c(2) = erp_rate_ * elbow_error.x();
-  c(3) = erp_rate_ * elbow_error.y();
-  // Joint stops (ODE's hinge limit rows): active at or beyond a stop.
-  int m = 4;
-  int side[2] = {0, 0};  // +1: lower stop (lambda >= 0), -1: upper stop (lambda <= 0)
-  int row_of[2] = {-1, -1};
+  // Stop rows (ODE's hinge limit: testRotationalLimit, then one row per joint at a stop):
+  // J = (upper arm, forearm) angular coefficients (1, 0) for the shoulder, (-1, 1) for the
+  // elbow; c = erp/h (stop - angle); lambda >= 0 at a lower stop, <= 0 at an upper one.
+  double stop_torque0 = 0.0, stop_torque1 = 0.0;
   if (limits_) {
+    int n = 0;
+    int side[2];
+    double coef0[2], coef1[2], r_l[2];
     const double q[2] = {angle_[0], angle_[1] - angle_[0]};
     for (int j = 0; j < 2; ++j) {
-      double stop = 0.0;
+      double stop;
       if (q[j] <= lower_[j]) {
-        side[j] = 1;
+        side[n] = 1;
         stop = lower_[j];
       } else if (q[j] >= upper_[j]) {
-        side[j] = -1;
+        side[n] = -1;
         stop = upper_[j];
       } else {
         continue;
       }
-      row_of[j] = m;
-      if (j == 0) {
-        J(m, 2) = 1.0;
-      } else {
-        J(m, 5) = 1.0;
-        J(m, 2) = -1.0;
+      coef0[n] = j == 0 ? 1.0 : -1.0;
+      coef1[n] = j == 0 ? 0.0 : 1.0;
+      r_l[n] = erp_rate_ * inv_dt * (stop - q[j]) - (coef0[n] * fw0 + coef1[n] * fw1);
+      ++n;
+    }
+    if (n > 0) {
+      // Column k of A_hl (= row k of A_lh) and A_hh^-1 times it.
+      Vec2 cs[2], ce[2], gs[2], ge[2];
+      for (int k = 0; k < n; ++k) {
+        cs[k] = p_s * (ii0 * coef0[k]);
+        ce[k] = p_ef * (ii1 * coef1[k]) - p_eu * (ii0 * coef0[k]);
+        solve_hinges(cs[k], ce[k], gs[k], ge[k]);
       }
-      c(m) = erp_rate_ * (stop - q[j]);
-      ++m;
+      // G mu = t on the active stop rows, w = G mu - t on the others.
+      double G[2][2], t[2];
+      for (int k = 0; k < n; ++k) {
+        t[k] = r_l[k] - (cs[k].dot(lambda_s) + ce[k].dot(lambda_e));
+        for (int m = 0; m < n; ++m)
+          G[k][m] = ii0 * coef0[k] * coef0[m] + ii1 * coef1[k] * coef1[m] + (k == m ? cfm_ : 0.0) -
+                    (cs[k].dot(gs[m]) + ce[k].dot(ge[m]));
+      }
+      double mu[2] = {0.0, 0.0};
+      for (int mask = (1 << n) - 1; mask >= 0; --mask) {  // all rows active first, as before
+        double cand[2] = {0.0, 0.0};
+        if (mask == 3) {
+          const double det = G[0][0] * G[1][1] - G[0][1] * G[1][0];
+          cand[0] = (G[1][1] * t[0] - G[0][1] * t[1]) / det;
+          cand[1] = (G[0][0] * t[1] - G[1][0] * t[0]) / det;
+        } else if (mask != 0) {
+          const int k = mask == 1 ? 0 : 1;
+          cand[k] = t[k] / G[k][k];
+        }
+        bool ok = true;
+        for (int k = 0; k < n && ok; ++k) {
+          if (mask & (1 << k)) {
+            ok = side[k] * cand[k] >= 0.0;
+          } else {
+            double w = -t[k];
+            for (int m = 0; m < n; ++m) w += G[k][m] * cand[m];
+            ok = side[k] * w >= 0.0;
+          }
+        }
+        if (ok) {
+          mu[0] = cand[0];
+          mu[1] = cand[1];
+          break;
+        }
+      }
+      for (int k = 0; k < n; ++k) {
+        lambda_s -= mu[k] * gs[k];
+        lambda_e -= mu[k] * ge[k];
+        stop_torque0 += mu[k] * coef0[k];
+        stop_torque1 += mu[k] * coef1[k];
+      }
     }
   }
 
-  // ODE: A = J W J^T + cfm/h, rhs = c/h - J (V/h + W fe); lambda solves the (mixed) LCP;
-  // V <- V + h W (fe + J^T lambda).
-  const double inv_dt = 1.0 / dt_;
-  const Vec6 free_velocity = V * inv_dt + W.cwiseProduct(fe);
-  Eigen::Matrix<double, 6, 6> A = J * W.asDiagonal() * J.transpose();
-  A.diagonal().array() += cfm_;
-  const Vec6 rhs = c * inv_dt - J * free_velocity;
-
-  Vec6 lambda = Vec6::Zero();
-  {
-    // The limit rows by enumeration of their active set (the LCP of a positive definite A has
-    // one solution): all limit rows active first, then each subset, the equality rows always.
-    const int n_limits = m - 4;
-    bool solved = false;
-    for (int mask = (1 << n_limits) - 1; mask >= 0 && !solved; --mask) {
-      int rows[6] = {0, 1, 2, 3, 0, 0};
-      int n = 4;
-      for (int k = 0; k < n_limits; ++k)
-        if (mask & (1 << k)) rows[n++] = 4 + k;
-      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6> As(n, n);
-      Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1> bs(n);
-      for (int i = 0; i < n; ++i) {
-        bs(i) = rhs(rows[i]);
-        for (int k = 0; k < n; ++k) As(i, k) = A(rows[i], rows[k]);
-      }
-      const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1> ls = As.llt().solve(bs);
-      Vec6 candidate = Vec6::Zero();
-      for (int i = 0; i < n; ++i) candidate(rows[i]) = ls(i);
-      // Check the limit rows: active ones push the right way, inactive ones are not violated.
-      const Vec6 w = A * candidate - rhs;
-      bool ok = true;
-      for (int j = 0; j < 2 && ok; ++j) {
-        if (row_of[j] < 0) continue;
-        const int r = row_of[j];
-        const bool active = mask & (1 << (r - 4));
-        if (active)
-          ok = side[j] * candidate(r) >= 0.0;
-        else
-          ok = side[j] * w(r) >= 0.0;
-      }
-      if (ok) {
-        lambda = candidate;
-        solved = true;
-      }
-    }
-  }
-
-  V += dt_ * W.cwiseProduct(fe + J.transpose() * lambda);
-  v_[0] = {V(0), V(1)};
-  w_[0] = V(2);
-  v_[1] = {V(3), V(4)};
-  w_[1] = V(5);
+  // V += h W (fe + J^T lambda).
+  const Vec2 force0 = lambda_s - lambda_e;
+  const double torque0 = torque.x() - torque.y() + p_s.dot(lambda_s) - p_eu.dot(lambda_e) + stop_torque0;
+  const double torque1 = torque.y() + p_ef.dot(lambda_e) + stop_torque1;
+  v_[0] += dt_ * im0 * force0;
+  w_[0] += dt_ * ii0 * torque0;
+  v_[1] += dt_ * im1 * lambda_e;
+  w_[1] += dt_ * ii1 * torque1;
 }
 
 }  // namespace becca::arm

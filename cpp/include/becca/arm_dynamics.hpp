@@ -40,7 +40,8 @@ class TwoLinkDynamics {
 // elbow hinges as velocity constraints with ODE's constraint stabilisation (ERP, CFM), the
 // joint stops as ODE's hinge limits. step() is what ODE's dWorldStep computes for this
 // system, written out for it: the same rows, right-hand sides and LCP, solved in closed form
-// (a 4x4 system, or up to 6x6 with both stops touched) instead of ODE's general machinery.
+// (the 4x4 hinge system by 2x2 blocks, the stop rows by their 1x1 or 2x2 Schur complement)
+// instead of ODE's general machinery.
 // The bodies' centres of mass may drift a few micrometres off the links as they do in ODE;
 // that drift and its correction are part of ODE's trajectories, which this reproduces
 // (docs/world.md, "Physics").
@@ -76,8 +77,7 @@ class RigidArm {
   double angle_[2];     // absolute angles of the bodies, rad
   double cos_[2], sin_[2];
 
-  void step_between_stops(const Eigen::Vector2d& torque);
-  void step_with_stops(const Eigen::Vector2d& torque);
+  void step_constrained(const Eigen::Vector2d& torque);
 };
 
 }  // namespace becca::arm
