@@ -26,7 +26,22 @@ struct JointRange {
 
 constexpr double kDegree = 3.14159265358979323846 / 180.0;
 
+// How the arm's dynamics are integrated (docs/world.md, "Physics").
+//  - ode:   ODE 0.16's dWorldStep on two rigid bodies joined by hinges (the reference).
+//  - eigen: RigidArm (becca/arm_dynamics.hpp): the same two bodies, hinge rows, stop rows and
+//           ERP/CFM as ODE's dWorldStep, solved in closed form with Eigen; no ODE call at all.
+enum class Physics { ode, eigen };
+
+// "ode" / "eigen"; parse_physics throws InvalidParameter for any other name.
+const char* physics_name(Physics physics);
+Physics parse_physics(const std::string& name);
+
 struct ArmParams {
+  // --- Integration ---------------------------------------------------------------------------
+  // ode is the reference; eigen (the default) reproduces its trajectories to rounding, about 20
+  // times faster (docs/world.md, "Physics", has the validation; docs/benchmarks.md the speed).
+  Physics physics = Physics::eigen;
+
   // --- Body frame and segments -------------------------------------------------------------
   // Origin at the sternum, x to the subject's right, y straight ahead; metres. The right
   // shoulder joint centre: 17 cm lateral (about half the biacromial breadth of an adult, less
