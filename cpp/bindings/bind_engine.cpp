@@ -39,6 +39,59 @@ namespace {
 
 constexpr std::int64_t kMaxBits = 1024;
 
+// --- Locks ---------------------------------------------------------------------------------
+
+// Locks an object's mutex for a caller that holds the GIL: at once when it is free, else with
+// the GIL released while waiting, so a thread waiting for a busy object (one that another
+// thread is saving or querying with the GIL released) never stalls the other Python threads.
+// (Code that has released the GIL already takes the mutex with a plain std::lock_guard.)
+class GilLock {
+ public:
+  explicit GilLock(std::mutex& mutex) : lock_(mutex, std::try_to_lock) {
+    if (!lock_.owns_lock()) {
+      py::gil_scoped_release release;
+      lock_.lock();
+    }
+  }
+
+ private:
+  std::unique_lock<std::mutex> lock_;
+};
+
+// --- Uninitialised objects ------------------------------------------------------------------
+
+// `Class.__new__(Class)` makes a Python object whose C++ part was never built (pickle does
+// that before __setstate__). pybind11 hands such an object to a method taking `T&` or `T*`
+// as freshly allocated, unconstructed memory, so every method of the bound classes takes its
+// object as the holder (std::shared_ptr<T>) instead: pybind11 refuses to make a holder from
+// an object that has none (a cast_error, turned into TypeError in bind_engine).
+// held(f) adapts a member function, or a callable whose first parameter is the object.
+template <class C, class R, class... A>
+auto held(R (C::*f)(A...) const) {
+  return [f](const std::shared_ptr<C>& self, A... args) -> R { return ((*self).*f)(std::forward<A>(args)...); };
+}
+template <class C, class R, class... A>
+auto held(R (C::*f)(A...)) {
+  return [f](const std::shared_ptr<C>& self, A... args) -> R { return ((*self).*f)(std::forward<A>(args)...); };
+}
+template <class F, class L, class R, class S, class... A>
+auto held_callable(F f, R (L::*)(S, A...) const) {
+  using C = std::remove_cv_t<std::remove_reference_t<S>>;
+  return [f](const std::shared_ptr<C>& self, A... args) -> R { return f(*self, std::forward<A>(args)...); };
+}
+template <class F>
+auto held(F f) {
+  return held_callable(f, &F::operator());
+}
+// A read-only data member of a snapshot struct (Plan, Chain, SequenceInfo), read through the holder.
+template <class C, class D>
+auto held_field(D C::*member) {
+  return [member](const std::shared_ptr<C>& self) -> D { return (*self).*member; };
+}
+
+constexpr const char* kUninitialisedMessage =
+    "this object was never initialised (made with __new__ without __init__ or __setstate__)";
+
 // --- Argument checks ---------------------------------------------------------------------
 
 std::size_t checked_n_bits(std::int64_t n_bits) {
@@ -155,9 +208,6 @@ becca::FileHeader header_of(const std::string& path) {
     py::gil_scoped_release release;
     header = becca::read_file_header(path);
   }
-  if (header.width != 64 && header.width != 256 && header.width != 1024)
-    throw becca::FormatError("the file holds " + std::to_string(header.width) +
-                             "-bit states; this module reads 64, 256 and 1024");
   return header;
 }
 
@@ -177,15 +227,28 @@ py::array_t<std::int64_t> ids_to_numpy(const std::vector<std::uint64_t>& ids) {
   return out;
 }
 
-// A sequence of states from Python: a 2-D array (n_states, n_bits) or a list/tuple of 1-D arrays.
+// Checks the number of states of a sequence before any of them is converted (a huge array
+// must not cost its conversion before the length error).
+void check_sequence_length(std::size_t count, std::size_t max_length) {
+  if (count < 2 || count > max_length)
+    throw py::value_error("a sequence needs 2 to " + std::to_string(max_length) + " states (max_length), got " +
+                          std::to_string(count));
+}
+
+// A sequence of 2..max_length states from Python: a 2-D array (n_states, n_bits) or a
+// list/tuple of 1-D arrays. Shape and length are checked before anything is converted.
 template <std::size_t W>
-std::vector<becca::State<W>> states_from_python(const py::handle& obj, std::size_t n_bits) {
+std::vector<becca::State<W>> states_from_python(const py::handle& obj, std::size_t n_bits, std::size_t max_length) {
   std::vector<becca::State<W>> states;
   if (py::isinstance<py::array>(obj)) {
     auto arr = py::reinterpret_borrow<py::array>(obj);
     if (arr.ndim() != 2)
       throw py::value_error("states: expected a 2-D array (n_states, " + std::to_string(n_bits) + ") or a list of " +
                             "1-D arrays, got a " + std::to_string(arr.ndim()) + "-D array");
+    check_sequence_length(static_cast<std::size_t>(arr.shape(0)), max_length);
+    if (static_cast<std::size_t>(arr.shape(1)) != n_bits)
+      throw py::value_error("states: expected a 2-D array (n_states, " + std::to_string(n_bits) + "), got shape (" +
+                            std::to_string(arr.shape(0)) + ", " + std::to_string(arr.shape(1)) + ")");
     for (py::ssize_t i = 0; i < arr.shape(0); ++i) {
       const std::string what = "states[" + std::to_string(i) + "]";
       states.push_back(to_bitset<W>(arr[py::int_(i)], n_bits, what.c_str()));
@@ -197,6 +260,7 @@ std::vector<becca::State<W>> states_from_python(const py::handle& obj, std::size
                           " or a 2-D array (n_states, " + std::to_string(n_bits) + "), got " +
                           py::str(py::type::handle_of(obj)).cast<std::string>());
   auto seq = py::reinterpret_borrow<py::sequence>(obj);
+  check_sequence_length(seq.size(), max_length);
   for (std::size_t i = 0; i < seq.size(); ++i) {
     const std::string what = "states[" + std::to_string(i) + "]";
     states.push_back(to_bitset<W>(seq[i], n_bits, what.c_str()));
@@ -400,6 +464,7 @@ class AnyLibrary {
   virtual void remove(std::uint64_t id) = 0;
   virtual void clear() = 0;
   virtual void save(const std::string& path) const = 0;
+  virtual std::vector<std::uint8_t> serialize() const = 0;  // a library file's bytes
 };
 
 // An object (a library or an engine) and the mutex that guards it, owned together.
@@ -420,22 +485,22 @@ class LibraryImpl final : public AnyLibrary {
   std::size_t n_bits() const override { return lib_->n_bits(); }
   becca::LearningParams params() const override { return lib_->params(); }
   std::size_t size() const override {
-    std::lock_guard<std::mutex> lock(*mutex_);
+    GilLock lock(*mutex_);
     return lib_->size();
   }
   bool contains(std::uint64_t id) const override {
-    std::lock_guard<std::mutex> lock(*mutex_);
+    GilLock lock(*mutex_);
     return lib_->contains(id);
   }
   std::uint64_t add(const py::handle& obj) override {
-    const auto states = states_from_python<W>(obj, n_bits());
-    std::lock_guard<std::mutex> lock(*mutex_);
+    const auto states = states_from_python<W>(obj, n_bits(), lib_->max_length());
+    GilLock lock(*mutex_);
     return lib_->add(states);
   }
   py::array_t<std::int64_t> ids() const override {
     std::vector<std::uint64_t> ids;
     {
-      std::lock_guard<std::mutex> lock(*mutex_);
+      GilLock lock(*mutex_);
       ids = lib_->ids();
     }
     return ids_to_numpy(ids);
@@ -443,13 +508,13 @@ class LibraryImpl final : public AnyLibrary {
   py::array_t<bool> sequence(std::uint64_t id) const override {
     std::vector<becca::State<W>> states;
     {
-      std::lock_guard<std::mutex> lock(*mutex_);
+      GilLock lock(*mutex_);
       states = with_key_error([&] { return lib_->sequence(id); });
     }
     return states_to_numpy<W>(states, n_bits());
   }
   becca::SequenceInfo info(std::uint64_t id) const override {
-    std::lock_guard<std::mutex> lock(*mutex_);
+    GilLock lock(*mutex_);
     return with_key_error([&] { return lib_->info(id); });
   }
   py::array_t<std::int64_t> matching(const py::handle& state) const override {
@@ -480,25 +545,30 @@ class LibraryImpl final : public AnyLibrary {
     return chains_to_python<W>(chains, n_bits());
   }
   void reinforce(std::uint64_t id) override {
-    std::lock_guard<std::mutex> lock(*mutex_);
+    GilLock lock(*mutex_);
     with_key_error([&] { lib_->reinforce(id); });
   }
   bool weaken(std::uint64_t id) override {
-    std::lock_guard<std::mutex> lock(*mutex_);
+    GilLock lock(*mutex_);
     return with_key_error([&] { return lib_->weaken(id); });
   }
   void remove(std::uint64_t id) override {
-    std::lock_guard<std::mutex> lock(*mutex_);
+    GilLock lock(*mutex_);
     with_key_error([&] { lib_->remove(id); });
   }
   void clear() override {
-    std::lock_guard<std::mutex> lock(*mutex_);
+    GilLock lock(*mutex_);
     lib_->clear();
   }
   void save(const std::string& path) const override {
     py::gil_scoped_release release;
     std::lock_guard<std::mutex> lock(*mutex_);
     becca::save(*lib_, path);
+  }
+  std::vector<std::uint8_t> serialize() const override {
+    py::gil_scoped_release release;
+    std::lock_guard<std::mutex> lock(*mutex_);
+    return becca::serialize(*lib_);
   }
 
  private:
@@ -542,7 +612,12 @@ std::shared_ptr<AnyLibrary> load_library(const py::object& path_obj) {
   const becca::FileHeader header = header_of(path);
   if (header.kind != becca::FileKind::library)
     throw becca::FormatError("'" + path + "' is an engine file; load it with Engine.load");
-  switch (header.width) {
+  // The width that carries n_bits (the one a new library of n_bits gets), whatever width the
+  // file was written at, so goals made for n_bits fit it.
+  if (header.n_bits < 1 || header.n_bits > kMaxBits)
+    throw becca::FormatError("n_bits in the file is " + std::to_string(header.n_bits) + ", must be between 1 and " +
+                             std::to_string(kMaxBits));
+  switch (width_for(header.n_bits)) {
     case 64: return load_library_at<64>(path);
     case 256: return load_library_at<256>(path);
     default: return load_library_at<1024>(path);
@@ -573,6 +648,7 @@ class AnyEngine {
   virtual void reset_history() = 0;
   virtual std::shared_ptr<AnyLibrary> library() = 0;
   virtual void save(const std::string& path) const = 0;
+  virtual std::vector<std::uint8_t> serialize() const = 0;  // an engine file's bytes
 };
 
 template <std::size_t W>
@@ -589,7 +665,7 @@ class EngineImpl final : public AnyEngine {
     if (!goal_obj.is_none()) goal = as_goal(goal_obj);
     const becca::Goal<W>* g = goal ? &goal->get<W>(n_bits()) : nullptr;
     const auto s = to_bitset<W>(state, n_bits(), "state");
-    std::lock_guard<std::mutex> lock(shared_->mutex);
+    GilLock lock(shared_->mutex);
     const becca::Event event = g ? engine().observe(s, *g) : engine().observe(s);
     return becca::event_name(event);
   }
@@ -611,22 +687,22 @@ class EngineImpl final : public AnyEngine {
   }
   becca::RecordingParams recording() const override { return engine().recording_params(); }
   std::uint64_t recorded() const override {
-    std::lock_guard<std::mutex> lock(shared_->mutex);
+    GilLock lock(shared_->mutex);
     return engine().recorded();
   }
   std::size_t candidate_count() const override {
-    std::lock_guard<std::mutex> lock(shared_->mutex);
+    GilLock lock(shared_->mutex);
     return engine().recorder().candidate_count();
   }
   void set_recording_view(const py::handle& first, const py::handle& rest) override {
     const auto r = to_bitset<W>(rest, n_bits(), "record_view");
     const auto f = first.is(rest) ? r : to_bitset<W>(first, n_bits(), "record_first_view");
     if (f.none()) throw py::value_error("record_first_view: no bit set (no window could be recorded)");
-    std::lock_guard<std::mutex> lock(shared_->mutex);
+    GilLock lock(shared_->mutex);
     engine().set_recording_view(f, r);
   }
   py::object recording_view() const override {
-    std::lock_guard<std::mutex> lock(shared_->mutex);
+    GilLock lock(shared_->mutex);
     const becca::RecordingView<W>* view = engine().recording_view();
     if (view == nullptr) return py::none();
     py::dict d;
@@ -638,33 +714,33 @@ class EngineImpl final : public AnyEngine {
     if (steps_to_goal < 1)
       throw py::value_error("steps_to_goal must be >= 1 (the index of the goal element), got " +
                             std::to_string(steps_to_goal));
-    std::lock_guard<std::mutex> lock(shared_->mutex);
+    GilLock lock(shared_->mutex);
     with_key_error([&] { engine().follow(id, static_cast<std::size_t>(steps_to_goal)); });
   }
   void cancel() override {
-    std::lock_guard<std::mutex> lock(shared_->mutex);
+    GilLock lock(shared_->mutex);
     engine().cancel();
   }
   py::object following() const override {
-    std::lock_guard<std::mutex> lock(shared_->mutex);
+    GilLock lock(shared_->mutex);
     const auto id = engine().following();
     if (!id) return py::none();
     return py::int_(*id);
   }
   std::size_t steps_followed() const override {
-    std::lock_guard<std::mutex> lock(shared_->mutex);
+    GilLock lock(shared_->mutex);
     return engine().steps_followed();
   }
   py::array_t<bool> history() const override {
     std::vector<becca::State<W>> states;
     {
-      std::lock_guard<std::mutex> lock(shared_->mutex);
+      GilLock lock(shared_->mutex);
       states.assign(engine().history().begin(), engine().history().end());
     }
     return states_to_numpy<W>(states, n_bits());
   }
   void reset_history() override {
-    std::lock_guard<std::mutex> lock(shared_->mutex);
+    GilLock lock(shared_->mutex);
     engine().reset_history();
   }
   std::shared_ptr<AnyLibrary> library() override {
@@ -674,6 +750,11 @@ class EngineImpl final : public AnyEngine {
     py::gil_scoped_release release;
     std::lock_guard<std::mutex> lock(shared_->mutex);
     becca::save(engine(), path);
+  }
+  std::vector<std::uint8_t> serialize() const override {
+    py::gil_scoped_release release;
+    std::lock_guard<std::mutex> lock(shared_->mutex);
+    return becca::serialize(engine());
   }
 
  private:
@@ -710,11 +791,58 @@ std::shared_ptr<AnyEngine> load_engine(const py::object& path_obj) {
   const becca::FileHeader header = header_of(path);
   if (header.kind != becca::FileKind::engine)
     throw becca::FormatError("'" + path + "' is a library file; load it with SequenceLibrary.load");
-  switch (header.width) {
+  if (header.n_bits < 1 || header.n_bits > kMaxBits)
+    throw becca::FormatError("n_bits in the file is " + std::to_string(header.n_bits) + ", must be between 1 and " +
+                             std::to_string(kMaxBits));
+  switch (width_for(header.n_bits)) {  // see load_library
     case 64: return load_engine_at<64>(path);
     case 256: return load_engine_at<256>(path);
     default: return load_engine_at<1024>(path);
   }
+}
+
+// --- In memory (pickle, copy, the agent file) -------------------------------------------------
+
+// The header of serialized bytes, with n_bits checked; `kind` is what the caller expects.
+becca::FileHeader header_of_bytes(const std::string& data, becca::FileKind kind) {
+  const auto* bytes = reinterpret_cast<const std::uint8_t*>(data.data());
+  const becca::FileHeader header = becca::read_header(bytes, data.size());
+  if (header.kind != kind)
+    throw becca::FormatError(std::string("these are the bytes of ") +
+                             (header.kind == becca::FileKind::engine ? "an engine" : "a library") + ", expected " +
+                             (kind == becca::FileKind::engine ? "an engine" : "a library"));
+  if (header.n_bits < 1 || header.n_bits > kMaxBits)
+    throw becca::FormatError("n_bits in the bytes is " + std::to_string(header.n_bits) + ", must be between 1 and " +
+                             std::to_string(kMaxBits));
+  return header;
+}
+
+std::shared_ptr<AnyLibrary> library_from_bytes(const py::bytes& data_obj) {
+  const std::string data = data_obj;
+  const becca::FileHeader header = header_of_bytes(data, becca::FileKind::library);
+  const auto* bytes = reinterpret_cast<const std::uint8_t*>(data.data());
+  py::gil_scoped_release release;
+  switch (width_for(header.n_bits)) {
+    case 64: return wrap_library<64>(becca::deserialize_library<64>(bytes, data.size()));
+    case 256: return wrap_library<256>(becca::deserialize_library<256>(bytes, data.size()));
+    default: return wrap_library<1024>(becca::deserialize_library<1024>(bytes, data.size()));
+  }
+}
+
+std::shared_ptr<AnyEngine> engine_from_bytes(const py::bytes& data_obj) {
+  const std::string data = data_obj;
+  const becca::FileHeader header = header_of_bytes(data, becca::FileKind::engine);
+  const auto* bytes = reinterpret_cast<const std::uint8_t*>(data.data());
+  py::gil_scoped_release release;
+  switch (width_for(header.n_bits)) {
+    case 64: return std::make_shared<EngineImpl<64>>(becca::deserialize_engine<64>(bytes, data.size()));
+    case 256: return std::make_shared<EngineImpl<256>>(becca::deserialize_engine<256>(bytes, data.size()));
+    default: return std::make_shared<EngineImpl<1024>>(becca::deserialize_engine<1024>(bytes, data.size()));
+  }
+}
+
+py::bytes to_pybytes(const std::vector<std::uint8_t>& bytes) {
+  return py::bytes(reinterpret_cast<const char*>(bytes.data()), bytes.size());
 }
 
 // --- repr helpers ----------------------------------------------------------------------------
@@ -777,61 +905,84 @@ void bind_engine(py::module_& m) {
       PyErr_SetString(PyExc_ValueError, e.what());
     } catch (const becca::IoError& e) {
       PyErr_SetString(PyExc_OSError, e.what());
+    } catch (const py::cast_error& e) {
+      // A method called on an object made with __new__ alone (see held()); other cast errors
+      // stay RuntimeError, as pybind11 makes them.
+      const std::string what = e.what();
+      if (what.rfind("Unable to cast from non-held to held instance", 0) == 0)
+        PyErr_SetString(PyExc_TypeError, kUninitialisedMessage);
+      else
+        PyErr_SetString(PyExc_RuntimeError, e.what());
     }
   });
 
-  py::class_<becca::SequenceInfo>(m, "SequenceInfo", "Weight and counters of one stored sequence (a snapshot).")
-      .def_readonly("id", &becca::SequenceInfo::id, "The sequence's id.")
-      .def_readonly("length", &becca::SequenceInfo::length, "Number of states.")
-      .def_readonly("weight", &becca::SequenceInfo::weight, "Current weight.")
-      .def_readonly("uses", &becca::SequenceInfo::uses, "Times an engine followed it as a plan.")
-      .def_readonly("successes", &becca::SequenceInfo::successes, "Times it was reinforced.")
-      .def_readonly("failures", &becca::SequenceInfo::failures, "Times it was weakened.")
-      .def("__repr__", [](const becca::SequenceInfo& i) {
+  m.def(
+      "_write_file",
+      [](const py::object& path, const py::bytes& data) {
+        const std::string target = fspath(path);
+        const std::string content = data;
+        const std::vector<std::uint8_t> bytes(content.begin(), content.end());
+        py::gil_scoped_release release;
+        becca::detail::write_atomically(target, bytes);
+      },
+      py::arg("path"), py::arg("data"),
+      "Writes `data` to `path` as SequenceLibrary.save and Engine.save write their files: through\n"
+      "a temporary file beside it, flushed to the disk and renamed over it. Refuses (OSError) a\n"
+      "target that is not a regular file, and (ValueError) a path with a NUL byte. For the\n"
+      "Python layer's own files (the agent file).");
+
+  py::class_<becca::SequenceInfo, std::shared_ptr<becca::SequenceInfo>>(m, "SequenceInfo", "Weight and counters of one stored sequence (a snapshot).")
+      .def_property_readonly("id", held_field(&becca::SequenceInfo::id), "The sequence's id.")
+      .def_property_readonly("length", held_field(&becca::SequenceInfo::length), "Number of states.")
+      .def_property_readonly("weight", held_field(&becca::SequenceInfo::weight), "Current weight.")
+      .def_property_readonly("uses", held_field(&becca::SequenceInfo::uses), "Times an engine followed it as a plan.")
+      .def_property_readonly("successes", held_field(&becca::SequenceInfo::successes), "Times it was reinforced.")
+      .def_property_readonly("failures", held_field(&becca::SequenceInfo::failures), "Times it was weakened.")
+      .def("__repr__", held([](const becca::SequenceInfo& i) {
         return "SequenceInfo(id=" + std::to_string(i.id) + ", length=" + std::to_string(i.length) +
                ", weight=" + fmt_double(i.weight) + ", uses=" + std::to_string(i.uses) +
                ", successes=" + std::to_string(i.successes) + ", failures=" + std::to_string(i.failures) + ")";
-      });
+      }));
 
-  py::class_<PyPlan>(m, "Plan",
+  py::class_<PyPlan, std::shared_ptr<PyPlan>>(m, "Plan",
                      "A matching sequence offered as a plan (a snapshot taken by plans()).\n\n"
                      "steps_to_goal is the index (>= 1) of the first element satisfying the goal; for a\n"
                      "sequence that does not reach it (reaches_goal False, include_failures=True) it is\n"
                      "length - 1, the horizon over which the sequence predicts no goal.")
-      .def_readonly("id", &PyPlan::id, "Id of the sequence.")
-      .def_readonly("steps_to_goal", &PyPlan::steps_to_goal, "States until the goal (see the class doc).")
-      .def_readonly("reaches_goal", &PyPlan::reaches_goal, "Whether an element after the first satisfies the goal.")
-      .def_readonly("weight", &PyPlan::weight, "Weight of the sequence.")
-      .def_readonly("length", &PyPlan::length, "Number of states of the sequence.")
-      .def_readonly("uses", &PyPlan::uses, "Times it was followed.")
-      .def_readonly("successes", &PyPlan::successes, "Times it was reinforced.")
-      .def_readonly("failures", &PyPlan::failures, "Times it was weakened.")
-      .def_readonly("next_state", &PyPlan::next_state, "Element 1, the state the sequence predicts next (bool array).")
-      .def("__repr__", [](const PyPlan& p) {
+      .def_property_readonly("id", held_field(&PyPlan::id), "Id of the sequence.")
+      .def_property_readonly("steps_to_goal", held_field(&PyPlan::steps_to_goal), "States until the goal (see the class doc).")
+      .def_property_readonly("reaches_goal", held_field(&PyPlan::reaches_goal), "Whether an element after the first satisfies the goal.")
+      .def_property_readonly("weight", held_field(&PyPlan::weight), "Weight of the sequence.")
+      .def_property_readonly("length", held_field(&PyPlan::length), "Number of states of the sequence.")
+      .def_property_readonly("uses", held_field(&PyPlan::uses), "Times it was followed.")
+      .def_property_readonly("successes", held_field(&PyPlan::successes), "Times it was reinforced.")
+      .def_property_readonly("failures", held_field(&PyPlan::failures), "Times it was weakened.")
+      .def_property_readonly("next_state", held_field(&PyPlan::next_state), "Element 1, the state the sequence predicts next (bool array).")
+      .def("__repr__", held([](const PyPlan& p) {
         return "Plan(id=" + std::to_string(p.id) + ", steps_to_goal=" + std::to_string(p.steps_to_goal) +
                ", reaches_goal=" + (p.reaches_goal ? "True" : "False") + ", weight=" + fmt_double(p.weight) +
                ", length=" + std::to_string(p.length) + ", uses=" + std::to_string(p.uses) +
                ", successes=" + std::to_string(p.successes) + ", failures=" + std::to_string(p.failures) + ")";
-      });
+      }));
 
-  py::class_<PyChain>(m, "Chain",
+  py::class_<PyChain, std::shared_ptr<PyChain>>(m, "Chain",
                       "A chained plan (a snapshot taken by chains()): sequences joined end to start from\n"
                       "the current state to a goal state. junctions are the last elements of every\n"
                       "sequence but the final one: the sub-goals the route passes through.")
-      .def_readonly("ids", &PyChain::ids, "Ids of the sequences, in order (list of int).")
-      .def_readonly("hop_steps", &PyChain::hop_steps,
+      .def_property_readonly("ids", held_field(&PyChain::ids), "Ids of the sequences, in order (list of int).")
+      .def_property_readonly("hop_steps", held_field(&PyChain::hop_steps),
                     "Steps each sequence contributes: length - 1, and for the last the index of its goal element.")
-      .def_readonly("steps_to_goal", &PyChain::steps_to_goal, "States until the goal: the sum of hop_steps.")
-      .def_readonly("reliability", &PyChain::reliability, "Product over the sequences of weight / (weight + 1).")
-      .def_readonly("junctions", &PyChain::junctions, "(hops - 1, n_bits) bool array: the sub-goals.")
-      .def_readonly("next_state", &PyChain::next_state, "Element 1 of the first sequence (bool array).")
-      .def_property_readonly("hops", [](const PyChain& c) { return c.ids.size(); }, "Number of sequences.")
-      .def("__repr__", [](const PyChain& c) {
+      .def_property_readonly("steps_to_goal", held_field(&PyChain::steps_to_goal), "States until the goal: the sum of hop_steps.")
+      .def_property_readonly("reliability", held_field(&PyChain::reliability), "Product over the sequences of weight / (weight + 1).")
+      .def_property_readonly("junctions", held_field(&PyChain::junctions), "(hops - 1, n_bits) bool array: the sub-goals.")
+      .def_property_readonly("next_state", held_field(&PyChain::next_state), "Element 1 of the first sequence (bool array).")
+      .def_property_readonly("hops", held([](const PyChain& c) { return c.ids.size(); }), "Number of sequences.")
+      .def("__repr__", held([](const PyChain& c) {
         std::string ids;
         for (std::size_t i = 0; i < c.ids.size(); ++i) ids += (i ? ", " : "") + std::to_string(c.ids[i]);
         return "Chain(ids=[" + ids + "], steps_to_goal=" + std::to_string(c.steps_to_goal) +
                ", reliability=" + fmt_double(c.reliability) + ", hops=" + std::to_string(c.ids.size()) + ")";
-      });
+      }));
 
   py::class_<PyGoal, std::shared_ptr<PyGoal>>(
       m, "Goal",
@@ -840,13 +991,16 @@ void bind_engine(py::module_& m) {
       .def(py::init<const py::object&>(), py::arg("masks"),
            "Goal(masks): a list of 1-D 0/1 arrays of one length n_bits (1..1024), a 2-D array\n"
            "(n_masks, n_bits), or a single 1-D mask. Each mask needs at least one bit set.")
-      .def_property_readonly("n_bits", &PyGoal::n_bits, "Bits per mask.")
-      .def_property_readonly("masks", &PyGoal::masks, "The masks as a (n_masks, n_bits) bool array (a copy).")
-      .def("satisfied", &PyGoal::satisfied, py::arg("state"), "Whether any mask is a subset of `state`.")
-      .def("__len__", &PyGoal::n_masks, "Number of masks.")
-      .def("__repr__", [](const PyGoal& g) {
+      .def_property_readonly("n_bits", held(&PyGoal::n_bits), "Bits per mask.")
+      .def_property_readonly("masks", held(&PyGoal::masks), "The masks as a (n_masks, n_bits) bool array (a copy).")
+      .def("satisfied", held(&PyGoal::satisfied), py::arg("state"), "Whether any mask is a subset of `state`.")
+      .def("__len__", held(&PyGoal::n_masks), "Number of masks.")
+      .def(py::pickle(held([](const PyGoal& g) { return g.masks(); }),
+                      [](const py::object& masks) { return std::make_shared<PyGoal>(masks); }),
+           "Pickles as its masks (so copy.deepcopy and multiprocessing work).")
+      .def("__repr__", held([](const PyGoal& g) {
         return "Goal(n_masks=" + std::to_string(g.n_masks()) + ", n_bits=" + std::to_string(g.n_bits()) + ")";
-      });
+      }));
 
   py::class_<AnyLibrary, std::shared_ptr<AnyLibrary>>(
       m, "SequenceLibrary",
@@ -862,18 +1016,18 @@ void bind_engine(py::module_& m) {
            py::arg("n_bits"), py::arg("max_length") = 5, py::arg("initial_weight") = 1.0,
            py::arg("reinforce_amount") = 1.0, py::arg("weaken_factor") = 0.5, py::arg("drop_threshold") = 0.2,
            py::arg("capacity") = 0, (std::string("An empty library. Raises ValueError naming a bad parameter.\n") + kParamsDoc).c_str())
-      .def_property_readonly("n_bits", &AnyLibrary::n_bits, "Bits per state.")
-      .def_property_readonly("max_length", [](const AnyLibrary& l) { return l.params().max_length; },
+      .def_property_readonly("n_bits", held(&AnyLibrary::n_bits), "Bits per state.")
+      .def_property_readonly("max_length", held([](const AnyLibrary& l) { return l.params().max_length; }),
                              "Longest sequence accepted, in states.")
-      .def_property_readonly("params", [](const AnyLibrary& l) { return params_dict(l.params()); },
+      .def_property_readonly("params", held([](const AnyLibrary& l) { return params_dict(l.params()); }),
                              "The learning parameters as a dict (keyword arguments of the constructor).")
-      .def("add", &AnyLibrary::add, py::arg("states"),
+      .def("add", held(&AnyLibrary::add), py::arg("states"),
            "Stores a sequence (a list of 1-D 0/1 arrays or a 2-D array, oldest state first) and\n"
            "returns its id. An identical stored sequence is reinforced instead and its id returned.\n"
            "Raises ValueError for a bad state or a length outside 2..max_length.")
-      .def("__len__", &AnyLibrary::size, "Number of stored sequences.")
+      .def("__len__", held(&AnyLibrary::size), "Number of stored sequences.")
       .def("__contains__",
-           [](const AnyLibrary& l, const py::object& id) {
+           held([](const AnyLibrary& l, const py::object& id) {
              if (!PyIndex_Check(id.ptr()) || py::isinstance<py::bool_>(id)) return false;
              const auto value = py::reinterpret_steal<py::int_>(PyNumber_Index(id.ptr()));
              if (!value) {
@@ -882,59 +1036,68 @@ void bind_engine(py::module_& m) {
              }
              if (value < py::int_(0) || value > py::int_(UINT64_MAX)) return false;
              return l.contains(value.cast<std::uint64_t>());
-           },
+           }),
            py::arg("id"), "Whether a sequence with this id is stored.")
-      .def("ids", &AnyLibrary::ids, "All ids, ascending (int64 array).")
-      .def("sequence", [](const AnyLibrary& l, std::int64_t id) { return l.sequence(checked_id(id)); }, py::arg("id"),
+      .def("ids", held(&AnyLibrary::ids), "All ids, ascending (int64 array).")
+      .def("sequence", held([](const AnyLibrary& l, std::int64_t id) { return l.sequence(checked_id(id)); }), py::arg("id"),
            "The states of a sequence as a (length, n_bits) bool array (a copy). KeyError if unknown.")
-      .def("weight", [](const AnyLibrary& l, std::int64_t id) { return l.info(checked_id(id)).weight; },
+      .def("weight", held([](const AnyLibrary& l, std::int64_t id) { return l.info(checked_id(id)).weight; }),
            py::arg("id"), "The weight of a sequence. KeyError if unknown.")
-      .def("info", [](const AnyLibrary& l, std::int64_t id) { return l.info(checked_id(id)); }, py::arg("id"),
+      .def("info", held([](const AnyLibrary& l, std::int64_t id) { return l.info(checked_id(id)); }), py::arg("id"),
            "SequenceInfo (id, length, weight, uses, successes, failures). KeyError if unknown.")
-      .def("matching", &AnyLibrary::matching, py::arg("state"),
+      .def("matching", held(&AnyLibrary::matching), py::arg("state"),
            "Ids (int64 array, ascending) of the sequences whose first element is a subset of `state`.")
       .def("plans",
-           [](const AnyLibrary& l, const py::object& state, const py::object& goal, bool include_failures) {
+           held([](const AnyLibrary& l, const py::object& state, const py::object& goal, bool include_failures) {
              return l.plans(state, *as_goal(goal), include_failures);
-           },
+           }),
            py::arg("state"), py::arg("goal"), py::arg("include_failures") = false,
            "Plans from `state` toward `goal` (a Goal or its masks): the matching sequences with an\n"
            "element after the first that satisfies the goal, as a list of Plan in ascending id order.\n"
            "include_failures=True adds the matching sequences that do not reach the goal.")
       .def("plan_table",
-           [](const AnyLibrary& l, const py::object& state, const py::object& goal, bool include_failures) {
+           held([](const AnyLibrary& l, const py::object& state, const py::object& goal, bool include_failures) {
              return l.plan_table(state, *as_goal(goal), include_failures);
-           },
+           }),
            py::arg("state"), py::arg("goal"), py::arg("include_failures") = true,
            "The plans as a dict of numpy arrays (keys id, steps_to_goal, reaches_goal, weight, length,\n"
            "uses, successes, failures), one entry per plan in ascending id order. Note the default\n"
            "include_failures=True, unlike plans().")
       .def("chains",
-           [](const AnyLibrary& l, const py::object& state, const py::object& goal, std::int64_t max_hops,
+           held([](const AnyLibrary& l, const py::object& state, const py::object& goal, std::int64_t max_hops,
               std::int64_t node_budget, std::int64_t max_chains) {
              return l.chains(state, *as_goal(goal), make_limits(max_hops, node_budget, max_chains));
-           },
+           }),
            py::arg("state"), py::arg("goal"), py::kw_only(), py::arg("max_hops") = 3, py::arg("node_budget") = 2000,
            py::arg("max_chains") = 8,
            (std::string("Chained plans from `state` toward `goal` (docs/algorithm.md, \"Chained plans\").\n") +
             kChainsDoc).c_str())
-      .def("reinforce", [](AnyLibrary& l, std::int64_t id) { l.reinforce(checked_id(id)); }, py::arg("id"),
+      .def("reinforce", held([](AnyLibrary& l, std::int64_t id) { l.reinforce(checked_id(id)); }), py::arg("id"),
            "weight += reinforce_amount, successes += 1. KeyError if unknown.")
-      .def("weaken", [](AnyLibrary& l, std::int64_t id) { return l.weaken(checked_id(id)); }, py::arg("id"),
+      .def("weaken", held([](AnyLibrary& l, std::int64_t id) { return l.weaken(checked_id(id)); }), py::arg("id"),
            "weight *= weaken_factor, failures += 1; removes the sequence if its weight falls below\n"
            "drop_threshold. Returns whether it is still stored. KeyError if unknown.")
-      .def("remove", [](AnyLibrary& l, std::int64_t id) { l.remove(checked_id(id)); }, py::arg("id"),
+      .def("remove", held([](AnyLibrary& l, std::int64_t id) { l.remove(checked_id(id)); }), py::arg("id"),
            "Removes a sequence. KeyError if unknown.")
-      .def("clear", &AnyLibrary::clear, "Removes every sequence (ids are still never reused).")
-      .def("save", [](const AnyLibrary& l, const py::object& path) { l.save(fspath(path)); }, py::arg("path"),
+      .def("clear", held(&AnyLibrary::clear), "Removes every sequence (ids are still never reused).")
+      .def("save", held([](const AnyLibrary& l, const py::object& path) { l.save(fspath(path)); }), py::arg("path"),
            "Writes the library to `path` atomically (docs/file-formats.md). OSError on failure.")
       .def_static("load", &load_library, py::arg("path"),
-                  "Reads a library saved with save(); the state width comes from the file. Raises\n"
-                  "ValueError for a damaged or foreign file, OSError if it cannot be read.")
-      .def("__repr__", [](const AnyLibrary& l) {
+                  "Reads a library saved with save(). Raises ValueError for a damaged or foreign\n"
+                  "file, OSError if it cannot be read or is not a regular file. The file is streamed,\n"
+                  "never read whole, and may have been written at any width that holds its n_bits.")
+      .def("to_bytes", held([](const AnyLibrary& l) { return to_pybytes(l.serialize()); }),
+           "The library as the bytes save() writes (docs/file-formats.md).")
+      .def_static("from_bytes", &library_from_bytes, py::arg("data"),
+                  "A library from bytes made by to_bytes() (or read from a saved file). ValueError if\n"
+                  "they are not a valid library file.")
+      .def(py::pickle(held([](const AnyLibrary& l) { return to_pybytes(l.serialize()); }),
+                      [](const py::bytes& data) { return library_from_bytes(data); }),
+           "Pickles as its file bytes (so copy.deepcopy and multiprocessing work).")
+      .def("__repr__", held([](const AnyLibrary& l) {
         return "SequenceLibrary(n_bits=" + std::to_string(l.n_bits()) + ", " + params_repr(l.params()) +
                ", size=" + std::to_string(l.size()) + ")";
-      });
+      }));
 
   py::class_<AnyEngine, std::shared_ptr<AnyEngine>>(
       m, "Engine",
@@ -966,81 +1129,93 @@ void bind_engine(py::module_& m) {
            py::arg("record_first_view") = py::none(),
            (std::string("An engine with an empty library. Raises ValueError naming a bad parameter.\n") + kParamsDoc +
             kRecordingDoc).c_str())
-      .def_property_readonly("n_bits", &AnyEngine::n_bits, "Bits per state.")
-      .def_property_readonly("max_length", [](const AnyEngine& e) { return e.params().max_length; },
+      .def_property_readonly("n_bits", held(&AnyEngine::n_bits), "Bits per state.")
+      .def_property_readonly("max_length", held([](const AnyEngine& e) { return e.params().max_length; }),
                              "Longest sequence stored, and the number of states of history kept.")
-      .def_property_readonly("params", [](const AnyEngine& e) { return params_dict(e.params()); },
+      .def_property_readonly("params", held([](const AnyEngine& e) { return params_dict(e.params()); }),
                              "The learning parameters as a dict.")
-      .def("observe", &AnyEngine::observe, py::arg("state"), py::arg("goal"),
+      .def("observe", held(&AnyEngine::observe), py::arg("state"), py::arg("goal"),
            "Takes in the newest state and the current goal (a Goal, its masks, or None for no goal)\n"
            "and applies the learning rules. Returns the event: 'none', 'stored', 'following',\n"
            "'success' or 'failure'. A bad argument raises ValueError and changes nothing.")
       .def("plans",
-           [](const AnyEngine& e, const py::object& goal, bool include_failures) {
+           held([](const AnyEngine& e, const py::object& goal, bool include_failures) {
              return e.plans(*as_goal(goal), include_failures);
-           },
+           }),
            py::arg("goal"), py::arg("include_failures") = false,
            "The library's plans from the last observed state (see SequenceLibrary.plans).\n"
            "RuntimeError if nothing has been observed since construction or reset_history().")
       .def("plan_table",
-           [](const AnyEngine& e, const py::object& goal, bool include_failures) {
+           held([](const AnyEngine& e, const py::object& goal, bool include_failures) {
              return e.plan_table(*as_goal(goal), include_failures);
-           },
+           }),
            py::arg("goal"), py::arg("include_failures") = true,
            "The plans from the last observed state as a dict of arrays (see SequenceLibrary.plan_table).")
       .def("chains",
-           [](const AnyEngine& e, const py::object& goal, std::int64_t max_hops, std::int64_t node_budget,
+           held([](const AnyEngine& e, const py::object& goal, std::int64_t max_hops, std::int64_t node_budget,
               std::int64_t max_chains) {
              return e.chains(*as_goal(goal), make_limits(max_hops, node_budget, max_chains));
-           },
+           }),
            py::arg("goal"), py::kw_only(), py::arg("max_hops") = 3, py::arg("node_budget") = 2000,
            py::arg("max_chains") = 8,
            (std::string("Chained plans from the last observed state (see SequenceLibrary.chains).\n"
                         "RuntimeError if nothing has been observed since construction or reset_history().\n") +
             kChainsDoc).c_str())
-      .def_property_readonly("recording", [](const AnyEngine& e) { return recording_dict(e.recording()); },
+      .def_property_readonly("recording", held([](const AnyEngine& e) { return recording_dict(e.recording()); }),
                              "The recording parameters as a dict (record, recurrence_threshold,\n"
                              "candidate_capacity, forget_after, max_window).")
-      .def_property_readonly("recorded", &AnyEngine::recorded,
+      .def_property_readonly("recorded", held(&AnyEngine::recorded),
                              "New sequences added to the library by continual recording (duplicates that\n"
                              "reinforced a stored sequence are not counted).")
-      .def_property_readonly("recording_view", &AnyEngine::recording_view,
+      .def_property_readonly("recording_view", held(&AnyEngine::recording_view),
                              "None (windows of whole states), or a dict with the bool masks 'first' (a\n"
                              "recorded window's first element) and 'rest' (its other elements).")
-      .def_property_readonly("candidate_count", &AnyEngine::candidate_count,
+      .def_property_readonly("candidate_count", held(&AnyEngine::candidate_count),
                              "Windows currently tracked by continual recording (<= candidate_capacity).")
-      .def("follow", [](AnyEngine& e, const PyPlan& plan) { e.follow(checked_id(plan.id), plan.steps_to_goal); },
+      .def("follow", held([](AnyEngine& e, const std::shared_ptr<PyPlan>& plan) {
+             e.follow(checked_id(plan->id), plan->steps_to_goal);
+           }),
            py::arg("plan"),
            "Starts following `plan` (a Plan from plans()), expecting the goal within\n"
            "plan.steps_to_goal more states. Replaces any plan being followed, which is then neither\n"
            "reinforced nor weakened. KeyError if the sequence is gone; ValueError if its first\n"
            "element is not a subset of the current state; RuntimeError if nothing was observed.")
       .def("follow",
-           [](AnyEngine& e, std::int64_t plan_id, std::int64_t steps_to_goal) {
+           held([](AnyEngine& e, std::int64_t plan_id, std::int64_t steps_to_goal) {
              e.follow(checked_id(plan_id), steps_to_goal);
-           },
+           }),
            py::arg("plan_id"), py::arg("steps_to_goal"),
            "Starts following sequence `plan_id`, expecting the goal within `steps_to_goal`\n"
            "(1..length-1) more states. Errors as for follow(plan); ValueError for bad steps_to_goal.")
-      .def("cancel", &AnyEngine::cancel, "Stops following the current plan, if any, without judging it.")
-      .def_property_readonly("following", &AnyEngine::following, "Id of the plan being followed, or None.")
-      .def_property_readonly("steps_followed", &AnyEngine::steps_followed,
+      .def("cancel", held(&AnyEngine::cancel), "Stops following the current plan, if any, without judging it.")
+      .def_property_readonly("following", held(&AnyEngine::following), "Id of the plan being followed, or None.")
+      .def_property_readonly("steps_followed", held(&AnyEngine::steps_followed),
                              "States observed since follow() (0 when no plan is followed).")
-      .def("history", &AnyEngine::history, "The last max_length observed states, oldest first, as an (h, n_bits) bool array.")
-      .def("reset_history", &AnyEngine::reset_history,
+      .def("history", held(&AnyEngine::history), "The last max_length observed states, oldest first, as an (h, n_bits) bool array.")
+      .def("reset_history", held(&AnyEngine::reset_history),
            "Forgets the history and the plan being followed (e.g. between episodes); keeps the library.")
-      .def_property_readonly("library", &AnyEngine::library,
+      .def_property_readonly("library", held(&AnyEngine::library),
                              "The engine's SequenceLibrary: a live view (changes through it change the engine)\n"
                              "that keeps the engine's data alive.")
-      .def("save", [](const AnyEngine& e, const py::object& path) { e.save(fspath(path)); }, py::arg("path"),
+      .def("save", held([](const AnyEngine& e, const py::object& path) { e.save(fspath(path)); }), py::arg("path"),
            "Writes the engine (library, history, plan being followed) to `path` atomically.")
       .def_static("load", &load_engine, py::arg("path"),
-                  "Reads an engine saved with save(); the state width comes from the file. Raises\n"
-                  "ValueError for a damaged or foreign file, OSError if it cannot be read.")
-      .def("__repr__", [](AnyEngine& e) {
+                  "Reads an engine saved with save(). Raises ValueError for a damaged or foreign\n"
+                  "file, OSError if it cannot be read or is not a regular file (streamed; any width\n"
+                  "that holds its n_bits, as SequenceLibrary.load).")
+      .def("to_bytes", held([](const AnyEngine& e) { return to_pybytes(e.serialize()); }),
+           "The engine as the bytes save() writes (docs/file-formats.md).")
+      .def_static("from_bytes", &engine_from_bytes, py::arg("data"),
+                  "An engine from bytes made by to_bytes() (or read from a saved file). ValueError if\n"
+                  "they are not a valid engine file.")
+      .def(py::pickle(held([](const AnyEngine& e) { return to_pybytes(e.serialize()); }),
+                      [](const py::bytes& data) { return engine_from_bytes(data); }),
+           "Pickles as its file bytes (so copy.deepcopy and multiprocessing work). A pickled\n"
+           "library view (engine.library) comes back as a library of its own.")
+      .def("__repr__", held([](AnyEngine& e) {
         const py::object following = e.following();
         return "Engine(n_bits=" + std::to_string(e.n_bits()) + ", " + params_repr(e.params()) +
                ", library_size=" + std::to_string(e.library()->size()) +
                ", following=" + py::repr(following).cast<std::string>() + ")";
-      });
+      }));
 }

@@ -11,7 +11,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <random>
@@ -19,6 +18,17 @@
 #include <string>
 #include <system_error>
 #include <vector>
+
+#include <dirent.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdlib>
 
 #include "becca/checksum.hpp"
 #include "becca/engine.hpp"
@@ -51,6 +61,9 @@ inline constexpr std::uint32_t kEngineViewFormatVersion = 3;
 inline constexpr char kLibraryMagic[8] = {'B', 'E', 'C', 'C', 'A', 'L', 'I', 'B'};
 inline constexpr char kEngineMagic[8] = {'B', 'E', 'C', 'C', 'A', 'E', 'N', 'G'};
 inline constexpr std::size_t kHeaderSize = 20;  // magic, version, width, n_bits
+// Widest state a file may hold, in bits (files hold states of 64..kMaxFileWidth bits, in
+// multiples of 64). A file is read into any width W >= its n_bits, not only its own width.
+inline constexpr std::size_t kMaxFileWidth = 1024;
 
 enum class FileKind { library, engine };
 
@@ -94,30 +107,68 @@ class ByteWriter {
   std::vector<std::uint8_t> bytes_;
 };
 
+// Reads the little-endian fields of a file, either from memory or streamed from a file. In
+// stream mode the bytes are read in chunks (a file is never held whole in memory) and their
+// CRC-32 is accumulated as they go, to be compared with the trailer at the end.
 class ByteReader {
  public:
+  // `size` bytes at `data`.
   ByteReader(const std::uint8_t* data, std::size_t size) : data_(data), size_(size) {}
+  // The next `size` bytes of `stream`.
+  ByteReader(std::istream& stream, std::size_t size) : size_(size), stream_(&stream), chunk_(kChunkSize) {}
+
   std::size_t offset() const { return pos_; }
   std::size_t remaining() const { return size_ - pos_; }
+  // Words (64 bits) per stored state in this file: the file's width / 64 (set from the header).
+  std::size_t state_words() const { return state_words_; }
+  void set_state_words(std::size_t n) { state_words_ = n; }
+  // CRC-32 of the bytes read so far (stream mode).
+  std::uint32_t crc() const { return crc_; }
+
   void need(std::size_t n, const char* what) const {
     if (n > remaining())
       throw FormatError(std::string("file truncated: ") + what + " needs " + std::to_string(n) + " bytes at offset " +
                         std::to_string(pos_) + ", " + std::to_string(remaining()) + " left");
   }
+  void bytes(std::uint8_t* out, std::size_t n, const char* what) {
+    need(n, what);
+    if (stream_ == nullptr) {
+      std::memcpy(out, data_ + pos_, n);
+      pos_ += n;
+      return;
+    }
+    while (n > 0) {
+      if (chunk_pos_ == chunk_end_) refill();
+      const std::size_t k = std::min(n, chunk_end_ - chunk_pos_);
+      std::memcpy(out, chunk_.data() + chunk_pos_, k);
+      chunk_pos_ += k;
+      pos_ += k;
+      out += k;
+      n -= k;
+    }
+  }
+  // Reads (and checksums) everything left, e.g. to tell a damaged file from a malformed one.
+  void skip_rest() {
+    std::uint8_t sink[4096];
+    while (remaining() > 0) bytes(sink, std::min(sizeof sink, remaining()), "rest");
+  }
   std::uint8_t u8(const char* what) {
-    need(1, what);
-    return data_[pos_++];
+    std::uint8_t b;
+    bytes(&b, 1, what);
+    return b;
   }
   std::uint32_t u32(const char* what) {
-    need(4, what);
+    std::uint8_t b[4];
+    bytes(b, 4, what);
     std::uint32_t v = 0;
-    for (int i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(data_[pos_++]) << (8 * i);
+    for (int i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(b[i]) << (8 * i);
     return v;
   }
   std::uint64_t u64(const char* what) {
-    need(8, what);
+    std::uint8_t b[8];
+    bytes(b, 8, what);
     std::uint64_t v = 0;
-    for (int i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(data_[pos_++]) << (8 * i);
+    for (int i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(b[i]) << (8 * i);
     return v;
   }
   double f64(const char* what) {
@@ -132,15 +183,32 @@ class ByteReader {
   }
 
  private:
-  const std::uint8_t* data_;
+  static constexpr std::size_t kChunkSize = 1 << 16;
+
+  void refill() {
+    const std::size_t want = std::min(chunk_.size(), size_ - pos_);
+    stream_->read(reinterpret_cast<char*>(chunk_.data()), static_cast<std::streamsize>(want));
+    const auto got = static_cast<std::size_t>(stream_->gcount());
+    if (got != want) throw IoError("error while reading the file (it changed or shrank while being read)");
+    crc_ = crc32(chunk_.data(), got, crc_);
+    chunk_pos_ = 0;
+    chunk_end_ = got;
+  }
+
+  const std::uint8_t* data_ = nullptr;
   std::size_t size_;
   std::size_t pos_ = 0;
+  std::size_t state_words_ = 0;
+  std::istream* stream_ = nullptr;
+  std::vector<std::uint8_t> chunk_;
+  std::size_t chunk_pos_ = 0, chunk_end_ = 0;
+  std::uint32_t crc_ = 0;
 };
 
-// Checks that no bit at or above n_bits is set in a state given as words.
-template <std::size_t W>
-void check_fits(const std::uint64_t* words, std::size_t n_bits, const std::string& what) {
-  for (std::size_t j = 0; j < kWordsPerState<W>; ++j) {
+// Checks that no bit at or above n_bits is set in a state given as `n_words` words.
+inline void check_fits_words(const std::uint64_t* words, std::size_t n_words, std::size_t n_bits,
+                             const std::string& what) {
+  for (std::size_t j = 0; j < n_words; ++j) {
     const std::size_t first_bit = 64 * j;
     std::uint64_t allowed = ~std::uint64_t{0};
     if (first_bit >= n_bits) allowed = 0;
@@ -150,10 +218,26 @@ void check_fits(const std::uint64_t* words, std::size_t n_bits, const std::strin
 }
 
 template <std::size_t W>
+void check_fits(const std::uint64_t* words, std::size_t n_bits, const std::string& what) {
+  check_fits_words(words, kWordsPerState<W>, n_bits, what);
+}
+
+// Reads one state of the file's width into kWordsPerState<W> words. The file may be wider
+// than W (a file written at a larger width than its n_bits needs): the words beyond W are
+// then zero, since n_bits <= W and no bit at or above n_bits may be set.
+template <std::size_t W>
+void read_state_words(ByteReader& in, std::size_t n_bits, std::uint64_t* out, const std::string& what) {
+  std::uint64_t words[kMaxFileWidth / 64];
+  const std::size_t n = in.state_words();
+  in.words(words, n, what.c_str());
+  check_fits_words(words, n, n_bits, what);
+  for (std::size_t j = 0; j < kWordsPerState<W>; ++j) out[j] = j < n ? words[j] : 0;
+}
+
+template <std::size_t W>
 State<W> read_state(ByteReader& in, std::size_t n_bits, const std::string& what) {
   StateWords<W> words{};
-  in.words(words.data(), words.size(), what.c_str());
-  check_fits<W>(words.data(), n_bits, what);
+  read_state_words<W>(in, n_bits, words.data(), what);
   return from_words<W>(words.data());
 }
 
@@ -182,24 +266,37 @@ inline FileHeader parse_header(const std::uint8_t* data, std::size_t size) {
 
 inline const char* kind_name(FileKind kind) { return kind == FileKind::library ? "library" : "engine"; }
 
-// Validates header, width, kind and checksum; returns a reader positioned after the header
-// whose size excludes the CRC trailer.
+// Header checks for loading into width W: kind, width (any multiple of 64 up to
+// kMaxFileWidth) and n_bits (1..min(width, W)).
 template <std::size_t W>
-ByteReader open_payload(const std::uint8_t* data, std::size_t size, FileKind expected, FileHeader& header) {
-  header = parse_header(data, size);
+void check_header(const FileHeader& header, FileKind expected) {
   if (header.kind != expected)
     throw FormatError(std::string("this is an ") + kind_name(header.kind) + " file, expected a " + kind_name(expected) +
                       " file");
-  if (header.width != W)
-    throw FormatError("the file holds " + std::to_string(header.width) + "-bit states, expected " + std::to_string(W));
-  if (header.n_bits < 1 || header.n_bits > W)
-    throw FormatError("n_bits in the file is " + std::to_string(header.n_bits) + ", must be between 1 and " +
-                      std::to_string(W));
+  if (header.width < 64 || header.width > kMaxFileWidth || header.width % 64 != 0)
+    throw FormatError("the file holds " + std::to_string(header.width) + "-bit states; widths are multiples of 64 up to " +
+                      std::to_string(kMaxFileWidth));
+  if (header.n_bits < 1 || header.n_bits > header.width)
+    throw FormatError("n_bits in the file is " + std::to_string(header.n_bits) + ", must be between 1 and its width " +
+                      std::to_string(header.width));
+  if (header.n_bits > W)
+    throw FormatError("the file has n_bits " + std::to_string(header.n_bits) + ", more than this width " +
+                      std::to_string(W) + " holds");
+}
+
+// Validates header, width, kind and checksum of a file held in memory; returns a reader
+// positioned after the header whose size excludes the CRC trailer.
+template <std::size_t W>
+ByteReader open_payload(const std::uint8_t* data, std::size_t size, FileKind expected, FileHeader& header) {
+  header = parse_header(data, size);
+  check_header<W>(header, expected);
   if (size < kHeaderSize + 4) throw FormatError("file truncated: no room for the checksum");
   std::uint32_t stored = 0;
   for (int i = 0; i < 4; ++i) stored |= static_cast<std::uint32_t>(data[size - 4 + i]) << (8 * i);
   if (crc32(data, size - 4) != stored) throw FormatError("checksum mismatch: the file is corrupted or truncated");
-  return ByteReader(data + kHeaderSize, size - 4 - kHeaderSize);
+  ByteReader in(data + kHeaderSize, size - 4 - kHeaderSize);
+  in.set_state_words(header.width / 64);
+  return in;
 }
 
 template <std::size_t W>
@@ -252,9 +349,11 @@ class LibraryCodec {
     }
     SequenceLibrary<W> lib(p, n_bits);
     const std::uint64_t next_id = in.u64("next_id");
+    if (next_id > kMaxId)
+      throw FormatError("next_id " + std::to_string(next_id) + " is above the largest id " + std::to_string(kMaxId));
     const std::uint64_t count = in.u64("sequence count");
-    // Smallest record: id, length, weight, 3 counters, 2 states.
-    const std::size_t min_record = 8 + 4 + 8 + 3 * 8 + 2 * 8 * kWords;
+    // Smallest record: id, length, weight, 3 counters, 2 states (of the file's width).
+    const std::size_t min_record = 8 + 4 + 8 + 3 * 8 + 2 * 8 * in.state_words();
     if (count > in.remaining() / min_record)
       throw FormatError("sequence count " + std::to_string(count) + " does not fit in the remaining " +
                         std::to_string(in.remaining()) + " bytes");
@@ -277,9 +376,10 @@ class LibraryCodec {
       counters.uses = in.u64("uses");
       counters.successes = in.u64("successes");
       counters.failures = in.u64("failures");
-      in.words(words.data(), length * kWords, "sequence states");
+      if (counters.uses > kMaxCount || counters.successes > kMaxCount || counters.failures > kMaxCount)
+        throw FormatError(what + ": a counter is above " + std::to_string(kMaxCount));
       for (std::uint32_t i = 0; i < length; ++i)
-        check_fits<W>(words.data() + i * kWords, n_bits, what + " state " + std::to_string(i));
+        read_state_words<W>(in, n_bits, words.data() + i * kWords, what + " state " + std::to_string(i));
       const std::uint64_t hash = SequenceLibrary<W>::content_hash(words.data(), length);
       if (lib.find_identical(words.data(), length, hash) != lib.size())
         throw FormatError(what + ": duplicates an earlier sequence");
@@ -386,6 +486,8 @@ class EngineCodec {
     Recorder<W> r(p);
     r.step_ = in.u64("recording step");
     r.recorded_ = in.u64("recorded count");
+    if (r.step_ > kMaxCount || r.recorded_ > kMaxCount)
+      throw FormatError("recording step or recorded count is above " + std::to_string(kMaxCount));
     const std::uint64_t count = in.u64("candidate count");
     if (count > in.remaining() / 24)
       throw FormatError("candidate count " + std::to_string(count) + " does not fit in the remaining " +
@@ -456,36 +558,165 @@ class EngineCodec {
   }
 };
 
-inline std::vector<std::uint8_t> read_all(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw IoError("cannot open '" + path + "' for reading");
-  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-  if (file.bad()) throw IoError("error while reading '" + path + "'");
-  return bytes;
+// --- Paths and files (POSIX) ------------------------------------------------------------------
+
+// Throws std::invalid_argument for a path no file can have: empty, or with a NUL byte (the
+// C library would silently cut the path there).
+inline void check_path(const std::string& path) {
+  if (path.empty()) throw std::invalid_argument("the path is empty");
+  if (path.find('\0') != std::string::npos)
+    throw std::invalid_argument("the path contains a NUL byte: '" + path.substr(0, path.find('\0')) + "\\0...'");
 }
 
-// Writes `bytes` to a temporary file beside `path`, then renames it over `path`.
-inline void write_atomically(const std::string& path, const std::vector<std::uint8_t>& bytes) {
-  std::random_device entropy;
-  const std::string tmp = path + ".tmp-" + std::to_string(entropy());
-  {
-    std::ofstream file(tmp, std::ios::binary | std::ios::trunc);
-    if (!file) throw IoError("cannot open '" + tmp + "' for writing");
-    file.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    file.flush();
-    if (!file) {
-      file.close();
-      std::error_code ignored;
-      std::filesystem::remove(tmp, ignored);
-      throw IoError("error while writing '" + tmp + "'");
-    }
+inline std::string errno_text() { return std::strerror(errno); }
+
+inline const char* file_type_name(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISLNK(mode)) return "a symbolic link";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISFIFO(mode)) return "a named pipe";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+// An open file to read, checked to be a regular file; its size in bytes.
+struct InputFile {
+  std::ifstream stream;
+  std::size_t size = 0;
+};
+
+inline void open_input(const std::string& path, InputFile& file) {
+  check_path(path);
+  struct stat info;
+  if (::stat(path.c_str(), &info) != 0) throw IoError("cannot open '" + path + "' for reading: " + errno_text());
+  if (!S_ISREG(info.st_mode))
+    throw IoError("cannot load '" + path + "': it is " + file_type_name(info.st_mode) + ", not a regular file");
+  file.stream.open(path, std::ios::binary);
+  if (!file.stream) throw IoError("cannot open '" + path + "' for reading");
+  file.size = static_cast<std::size_t>(info.st_size);
+}
+
+// Temporary files of a save are named ".<name>.becca-tmp-<pid>-<random>" beside the target;
+// one left by a save that was killed (its process is gone) is removed by the next save to
+// the same target.
+inline std::string temp_prefix(const std::string& name) { return "." + name + ".becca-tmp-"; }
+
+inline void remove_stale_temps(const std::string& dir, const std::string& name) {
+  const std::string prefix = temp_prefix(name);
+  DIR* listing = ::opendir(dir.c_str());
+  if (listing == nullptr) return;
+  std::vector<std::string> stale;
+  while (const dirent* entry = ::readdir(listing)) {
+    const std::string entry_name = entry->d_name;
+    if (entry_name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string rest = entry_name.substr(prefix.size());
+    char* end = nullptr;
+    const long pid = std::strtol(rest.c_str(), &end, 10);
+    if (pid <= 0 || end == rest.c_str() || *end != '-') continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == -1 && errno == ESRCH) stale.push_back(dir + "/" + entry_name);
   }
-  std::error_code error;
-  std::filesystem::rename(tmp, path, error);
-  if (error) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw IoError("cannot rename '" + tmp + "' to '" + path + "': " + error.message());
+  ::closedir(listing);
+  for (const std::string& path : stale) ::unlink(path.c_str());
+}
+
+// Writes `bytes` to a temporary file beside `path`, flushes it to the disk (fsync), renames it
+// over `path` and flushes the directory, so after a crash or power cut `path` holds either the
+// old or the new content. Refuses (IoError) a target that exists but is not a regular file
+// (a symbolic link, a device, a directory, ...): replacing it would destroy something that is
+// not a saved file. Throws std::invalid_argument for an empty path or one with a NUL byte.
+inline void write_atomically(const std::string& path, const std::vector<std::uint8_t>& bytes) {
+  check_path(path);
+  struct stat info;
+  if (::lstat(path.c_str(), &info) == 0) {
+    if (!S_ISREG(info.st_mode))
+      throw IoError("refusing to save to '" + path + "': it is " + file_type_name(info.st_mode) +
+                    ", not a regular file");
+  } else if (errno != ENOENT) {
+    throw IoError("cannot save to '" + path + "': " + errno_text());
+  }
+  const std::size_t slash = path.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
+  const std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
+  if (name.empty() || name == "." || name == "..")
+    throw IoError("cannot save to '" + path + "': it names a directory, not a file");
+  remove_stale_temps(dir, name);
+
+  std::random_device entropy;
+  const std::string tmp = (slash == std::string::npos ? std::string() : path.substr(0, slash + 1)) + temp_prefix(name) +
+                          std::to_string(::getpid()) + "-" + std::to_string(entropy());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd < 0) throw IoError("cannot open '" + tmp + "' for writing: " + errno_text());
+  auto fail = [&](const std::string& what) {
+    const std::string reason = errno_text();
+    ::unlink(tmp.c_str());
+    throw IoError(what + ": " + reason);
+  };
+  std::size_t written = 0;
+  while (written < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      ::close(fd);
+      fail("error while writing '" + tmp + "'");
+    }
+    written += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0) {
+    ::close(fd);
+    fail("cannot flush '" + tmp + "' to the disk");
+  }
+  if (::close(fd) != 0) fail("error while closing '" + tmp + "'");
+  if (::rename(tmp.c_str(), path.c_str()) != 0) fail("cannot rename '" + tmp + "' to '" + path + "'");
+  const int dir_fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dir_fd >= 0) {  // the rename is done; a directory that cannot be flushed is not an error
+    ::fsync(dir_fd);
+    ::close(dir_fd);
+  }
+}
+
+// Loads a file by streaming it: header first, then the body field by field, the CRC-32
+// accumulated on the way and compared with the trailer at the end. Memory use is that of the
+// object built, never that of the whole file; a file whose counts promise more than it holds
+// is refused before anything is allocated for them. A body that does not parse is reported as
+// a checksum mismatch when the checksum does not match either (the file was damaged), so the
+// errors are the same as for deserialize_*.
+template <class T, class Parse>
+T load_streamed(const std::string& path, FileKind expected, Parse parse) {
+  InputFile file;
+  open_input(path, file);
+  if (file.size < kHeaderSize)
+    throw FormatError("file truncated: " + std::to_string(file.size) + " bytes, the header alone needs " +
+                      std::to_string(kHeaderSize));
+  if (file.size < kHeaderSize + 4) throw FormatError("file truncated: no room for the checksum");
+  ByteReader in(file.stream, file.size - 4);
+  std::uint8_t header_bytes[kHeaderSize];
+  in.bytes(header_bytes, kHeaderSize, "header");
+  FileHeader header = parse_header(header_bytes, kHeaderSize);
+  int trailer_ok = -1;  // -1: not read yet
+  auto check_trailer = [&] {
+    if (trailer_ok < 0) {
+      std::uint8_t trailer[4];
+      file.stream.read(reinterpret_cast<char*>(trailer), 4);
+      if (file.stream.gcount() != 4) throw IoError("error while reading '" + path + "'");
+      std::uint32_t stored = 0;
+      for (int i = 0; i < 4; ++i) stored |= static_cast<std::uint32_t>(trailer[i]) << (8 * i);
+      trailer_ok = stored == in.crc() ? 1 : 0;
+    }
+    return trailer_ok == 1;
+  };
+  try {
+    T value = parse(in, header);
+    if (in.remaining() != 0)
+      throw FormatError(std::to_string(in.remaining()) + " unexpected bytes after the last record");
+    if (!check_trailer()) throw FormatError("checksum mismatch: the file is corrupted or truncated");
+    return value;
+  } catch (const FormatError&) {
+    if (trailer_ok < 0) {
+      in.skip_rest();
+      if (!check_trailer()) throw FormatError("checksum mismatch: the file is corrupted or truncated");
+    }
+    throw;
   }
 }
 
@@ -553,27 +784,35 @@ void save(const Engine<W>& engine, const std::string& path) {
   detail::write_atomically(path, serialize<W>(engine));
 }
 
-// Throws IoError if the file cannot be read, FormatError if it is not a valid library file of
-// width W.
+// Throws IoError if the file cannot be read (or is not a regular file), FormatError if it is
+// not a valid library file with n_bits <= W, std::invalid_argument for a path with a NUL byte.
+// The file is streamed (see detail::load_streamed); it may have been written at any width.
 template <std::size_t W>
 SequenceLibrary<W> load_library(const std::string& path) {
-  const std::vector<std::uint8_t> bytes = detail::read_all(path);
-  return deserialize_library<W>(bytes.data(), bytes.size());
+  return detail::load_streamed<SequenceLibrary<W>>(
+      path, FileKind::library, [](detail::ByteReader& in, const FileHeader& header) {
+        detail::check_header<W>(header, FileKind::library);
+        in.set_state_words(header.width / 64);
+        return detail::LibraryCodec<W>::read_body(in, header.n_bits);
+      });
 }
 
 template <std::size_t W>
 Engine<W> load_engine(const std::string& path) {
-  const std::vector<std::uint8_t> bytes = detail::read_all(path);
-  return deserialize_engine<W>(bytes.data(), bytes.size());
+  return detail::load_streamed<Engine<W>>(path, FileKind::engine, [](detail::ByteReader& in, const FileHeader& header) {
+    detail::check_header<W>(header, FileKind::engine);
+    in.set_state_words(header.width / 64);
+    return detail::EngineCodec<W>::read_body(in, header.n_bits, header.version);
+  });
 }
 
 // Reads only the header of a file: which kind, version, width and n_bits it holds.
 inline FileHeader read_file_header(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw IoError("cannot open '" + path + "' for reading");
+  detail::InputFile file;
+  detail::open_input(path, file);
   std::uint8_t bytes[kHeaderSize] = {};
-  file.read(reinterpret_cast<char*>(bytes), kHeaderSize);
-  return detail::parse_header(bytes, static_cast<std::size_t>(file.gcount()));
+  file.stream.read(reinterpret_cast<char*>(bytes), kHeaderSize);
+  return detail::parse_header(bytes, static_cast<std::size_t>(file.stream.gcount()));
 }
 
 extern template std::vector<std::uint8_t> serialize<64>(const SequenceLibrary<64>&);

@@ -144,7 +144,7 @@ class Recorder {
   // Does nothing when recording is disabled.
   std::size_t observe(const std::deque<State<W>>& history, SequenceLibrary<W>& library) {
     if (!params_.enabled) return 0;
-    ++step_;
+    saturating_increment(step_);  // saturates at kMaxCount (2^63 - 1 observes), as files require
     forget_stale();
     std::size_t longest = std::min(history.size(), library.max_length());
     if (params_.max_window != 0) longest = std::min(longest, params_.max_window);
@@ -167,7 +167,7 @@ class Recorder {
       const auto next_id = library.next_id();
       library.add(window);
       if (library.next_id() != next_id) {
-        ++recorded_;
+        saturating_increment(recorded_);
         ++added;
       }
     }

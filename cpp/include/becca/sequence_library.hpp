@@ -30,6 +30,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -43,6 +44,25 @@ namespace becca {
 
 // Longest sequence the library accepts, in states (bounds LearningParams::max_length).
 inline constexpr std::size_t kMaxSequenceLength = 16;
+
+// Bounds that keep every number representable everywhere it goes (files, int64 in numpy and
+// Python): ids are below kMaxId = 2^63 - 1 (next_id <= kMaxId; at 10^9 new sequences a second
+// that takes 292 years to reach), the counters saturate at kMaxCount = 2^63 - 1, and weights
+// saturate at the largest finite double, so a weight never becomes inf and a saved library
+// always loads again. Loading refuses files beyond these bounds.
+inline constexpr std::uint64_t kMaxId = 0x7FFFFFFFFFFFFFFFull;
+inline constexpr std::uint64_t kMaxCount = 0x7FFFFFFFFFFFFFFFull;
+inline constexpr double kMaxWeight = std::numeric_limits<double>::max();
+
+// a + b for weights, saturating at kMaxWeight instead of overflowing to inf.
+inline double saturating_add(double a, double b) {
+  const double sum = a + b;
+  return sum > kMaxWeight ? kMaxWeight : sum;
+}
+// ++counter, saturating at kMaxCount.
+inline void saturating_increment(std::uint64_t& counter) {
+  if (counter < kMaxCount) ++counter;
+}
 
 // Parameters of the learning rules. The paper gives only N = 5; the weight rules are
 // qualitative in the paper ("weighted more heavily", "decreased", "sufficiently weak that it
@@ -163,8 +183,9 @@ class SequenceLibrary {
   // Stores `states` (oldest first). If an identical sequence is present, reinforces its weight
   // by reinforce_amount (counters unchanged) and returns its id; otherwise stores a new
   // sequence with initial_weight, first evicting the lowest-weight sequence (ties: lowest id)
-  // if the library is at capacity. Throws std::invalid_argument unless 2 <= count <=
-  // max_length and every state fits in n_bits.
+  // if the library is at capacity. Weights saturate at kMaxWeight. Throws
+  // std::invalid_argument unless 2 <= count <= max_length and every state fits in n_bits, and
+  // std::overflow_error once next_id has reached kMaxId.
   Id add(const State<W>* states, std::size_t count) {
     if (count < 2 || count > params_.max_length)
       throw std::invalid_argument("a sequence needs 2 to " + std::to_string(params_.max_length) +
@@ -235,8 +256,8 @@ class SequenceLibrary {
   // unknown id.
   void reinforce(Id id) {
     const std::size_t slot = slot_of(id);
-    weights_[slot] += params_.reinforce_amount;
-    ++successes_[slot];
+    weights_[slot] = saturating_add(weights_[slot], params_.reinforce_amount);
+    saturating_increment(successes_[slot]);
   }
 
   // Failure rule: weight *= weaken_factor, failures += 1; a sequence whose weight falls below
@@ -244,7 +265,7 @@ class SequenceLibrary {
   bool weaken(Id id) {
     const std::size_t slot = slot_of(id);
     weights_[slot] *= params_.weaken_factor;
-    ++failures_[slot];
+    saturating_increment(failures_[slot]);
     if (weights_[slot] < params_.drop_threshold) {
       erase_slot(slot);
       return false;
@@ -253,7 +274,7 @@ class SequenceLibrary {
   }
 
   // Counts one more use as a plan (the engine's follow()). Throws std::out_of_range.
-  void record_use(Id id) { ++uses_[slot_of(id)]; }
+  void record_use(Id id) { saturating_increment(uses_[slot_of(id)]); }
 
   // Throws std::out_of_range for an unknown id.
   void remove(Id id) { erase_slot(slot_of(id)); }
@@ -362,9 +383,12 @@ class SequenceLibrary {
     const std::uint64_t hash = content_hash(words, length);
     const std::size_t existing = find_identical(words, length, hash);
     if (existing != size()) {
-      weights_[existing] += params_.reinforce_amount;
+      weights_[existing] = saturating_add(weights_[existing], params_.reinforce_amount);
       return ids_[existing];
     }
+    if (next_id_ >= kMaxId)
+      throw std::overflow_error("the library has issued every id up to " + std::to_string(kMaxId) +
+                                "; no new sequence can be stored");
     if (params_.capacity != 0 && size() >= params_.capacity) evict_weakest();
     const Id id = next_id_++;
     insert(id, words, length, params_.initial_weight, SequenceInfo{}, hash);
