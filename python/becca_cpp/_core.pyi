@@ -125,6 +125,8 @@ class Goal:
         Goal(masks): a list of 1-D 0/1 arrays of one length n_bits (1..1024), a 2-D array
         (n_masks, n_bits), or a single 1-D mask. Each mask needs at least one bit set.
         """
+    def __getstate__(self) -> numpy.typing.NDArray[numpy.bool_]: ...
+    def __setstate__(self, state: numpy.typing.ArrayLike) -> None: ...
     def __len__(self) -> int:
         """
         Number of masks.
@@ -198,9 +200,22 @@ class SequenceLibrary:
     @staticmethod
     def load(path: _PathLike) -> SequenceLibrary:
         """
-        Reads a library saved with save(); the state width comes from the file. Raises
-        ValueError for a damaged or foreign file, OSError if it cannot be read.
+        Reads a library saved with save(). Raises ValueError for a damaged or foreign
+        file, OSError if it cannot be read or is not a regular file. The file is streamed,
+        never read whole, and may have been written at any width that holds its n_bits.
         """
+    @staticmethod
+    def from_bytes(data: bytes) -> SequenceLibrary:
+        """
+        A library from bytes made by to_bytes() (or read from a saved file). ValueError if
+        they are not a valid library file.
+        """
+    def to_bytes(self) -> bytes:
+        """
+        The library as the bytes save() writes (docs/file-formats.md).
+        """
+    def __getstate__(self) -> bytes: ...
+    def __setstate__(self, state: bytes) -> None: ...
     def __contains__(self, id: object) -> bool:
         """
         Whether a sequence with this id is stored.
@@ -320,9 +335,22 @@ class Engine:
     @staticmethod
     def load(path: _PathLike) -> Engine:
         """
-        Reads an engine saved with save(); the state width comes from the file. Raises
-        ValueError for a damaged or foreign file, OSError if it cannot be read.
+        Reads an engine saved with save(). Raises ValueError for a damaged or foreign
+        file, OSError if it cannot be read or is not a regular file (streamed; any width
+        that holds its n_bits, as SequenceLibrary.load).
         """
+    @staticmethod
+    def from_bytes(data: bytes) -> Engine:
+        """
+        An engine from bytes made by to_bytes() (or read from a saved file). ValueError if
+        they are not a valid engine file.
+        """
+    def to_bytes(self) -> bytes:
+        """
+        The engine as the bytes save() writes (docs/file-formats.md).
+        """
+    def __getstate__(self) -> bytes: ...
+    def __setstate__(self, state: bytes) -> None: ...
     def __init__(self, n_bits: int, max_length: int = 5, initial_weight: float = 1.0, reinforce_amount: float = 1.0, weaken_factor: float = 0.5, drop_threshold: float = 0.2, capacity: int = 0, record: bool = False, recurrence_threshold: int = 2, candidate_capacity: int = 4096, forget_after: int = 0, max_window: int = 0, record_view: _StateLike | None = None, record_first_view: _StateLike | None = None) -> None:
         """
         An engine with an empty library. Raises ValueError naming a bad parameter.
@@ -850,6 +878,11 @@ class ArmWorld:
     @property
     def task(self) -> tuple[tuple[float, float], ...]:
         """The current task's targets, (x, y) in m."""
+def _write_file(path: _PathLike, data: bytes) -> None:
+    """
+    Writes `data` to `path` as SequenceLibrary.save and Engine.save write their files (a
+    temporary file beside it, flushed and renamed over it). For the agent file.
+    """
 def arm_forward_kinematics(params: ArmParams, joint_angles: _Vec2Like) -> dict[str, numpy.typing.NDArray[numpy.float64]]:
     """
     Shoulder, elbow, hand and the two centres of mass (m, body frame) for joint angles (rad).

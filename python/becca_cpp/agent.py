@@ -14,7 +14,8 @@ from typing import Callable, Optional
 
 import numpy as np
 
-from ._core import Engine, Goal
+from . import _agent_file
+from ._core import Engine, Goal, _write_file
 from .commands import as_command_mask, as_commands, single_bit_commands
 from .planner import Planner
 from .world import check_world
@@ -153,6 +154,10 @@ class Agent:
     def __init__(self, n_bits: int, command_mask, goal, seed: Optional[int] = None, planner=None,
                  commands=None, goal_callback: Optional[Callable] = None, context_mask=None,
                  observation_mask=None, record_view=None, **params):
+        # The constructor's arguments, every one of them (a parameter added to the signature is
+        # included without further ado): the agent file stores them to rebuild the agent.
+        self._init_arguments = {k: v for k, v in locals().items() if k not in ("self", "params", "__class__")}
+        self._init_arguments.update(params)
         if not isinstance(n_bits, (int, np.integer)) or isinstance(n_bits, bool) or not 1 <= n_bits <= 1024:
             raise ValueError(f"n_bits: expected an int in 1..1024, got {n_bits!r}")
         self.n_bits = int(n_bits)
@@ -303,16 +308,46 @@ class Agent:
             mask[world.group(name)] = True
         return mask
 
-    @classmethod
-    def load(cls, path, command_mask, goal, seed: Optional[int] = None, **params) -> "Agent":
-        """An Agent whose engine (library, history, expectation) is read from ``path``.
+    # Attributes holding the agent's stateful parts. Each part's state is saved through its
+    # get_state() -> dict and restored with set_state(dict) (JSON-able values, or arrays /
+    # goals; docs/agent.md "Saving an agent"). A new component joins by adding its attribute
+    # name here and implementing the two methods; the file format does not change.
+    STATE_PARTS = ("planner",)
 
-        ``path`` is a file written by :meth:`save` (bc.Engine.save). The remaining arguments
-        are as for the constructor, minus the engine parameters, which come from the file.
+    @classmethod
+    def load(cls, path, command_mask=None, goal=None, seed: Optional[int] = None, **params) -> "Agent":
+        """The Agent saved at ``path`` by :meth:`save`, continuing exactly where it stopped.
+
+        An agent file (docs/file-formats.md) needs nothing else: the configuration, the
+        engine, the Planner's state, the step counters and the random generator's state all
+        come from it. Arguments given anyway must agree with the file (``command_mask``,
+        ``seed``), replace the goal (``goal``), or replace a constructor argument that a file
+        cannot hold (``goal_callback``, a ``planner`` class or instance, a custom
+        ``exploration`` callable; loading raises ValueError naming it when it is missing).
+        Engine parameters come from the file and may not be given.
+
+        ``path`` may also be an engine file (bc.Engine.save, or :meth:`save` before agent
+        files existed): then only the engine is read, and ``command_mask`` and ``goal`` are
+        needed (the rest as for the constructor).
         """
-        given = sorted(set(params) & (set(ENGINE_PARAMS) | {"record_view"}))
+        given = sorted(set(params) & (set(ENGINE_PARAMS) | {"record_view", "context_mask", "observation_mask"}))
         if given:
-            raise ValueError(f"parameter(s) {', '.join(given)} come from the saved engine; do not pass them")
+            raise ValueError(f"parameter(s) {', '.join(given)} come from the saved file; do not pass them")
+        with open(path, "rb") as f:
+            head = f.read(8)
+        if _agent_file.is_agent_file(head):
+            agent = cls.from_bytes(_agent_file.read(path), **params)
+            if command_mask is not None and not np.array_equal(
+                    as_command_mask(command_mask, agent.n_bits), agent.command_mask):
+                raise ValueError("command_mask: differs from the saved agent's")
+            if seed is not None and seed != agent.seed:
+                raise ValueError(f"seed: the saved agent was made with seed {agent.seed!r}; its random "
+                                 "generator's state comes from the file")
+            if goal is not None:
+                agent.goal = goal
+            return agent
+        if command_mask is None or goal is None:
+            raise ValueError(f"'{path}' is not an agent file (an engine file?): pass command_mask and goal")
         engine = Engine.load(path)
         agent = cls(int(engine.library.n_bits), command_mask, goal, seed=seed, **params)
         agent.engine = engine
@@ -323,8 +358,93 @@ class Agent:
         return agent
 
     def save(self, path) -> None:
-        """Write the engine (library, history, expectation) to ``path`` (bc.Engine.save)."""
-        self.engine.save(path)
+        """Write the whole agent to ``path`` as an agent file (docs/file-formats.md): engine,
+        configuration, Planner state, counters and the random generator's state.
+
+        Written as the engine's files are (a temporary file, flushed and renamed; a target
+        that is not a regular file is refused with OSError). :meth:`load` reads it back.
+        Callables among the constructor arguments (``goal_callback``) are recorded by name
+        only; pass them again to :meth:`load`.
+        """
+        _write_file(path, self.to_bytes())
+
+    def to_bytes(self, callables: Optional[dict] = None) -> bytes:
+        """The agent file's bytes (see :meth:`save`). Values a file cannot hold (callables)
+        are recorded by name and, if ``callables`` is a dict, put into it under that name."""
+        collector = _agent_file.Callables()
+        description = {
+            "agent_class": f"{type(self).__module__}:{type(self).__qualname__}",
+            "config": _agent_file.encode(self._init_arguments, "config", collector),
+            "state": _agent_file.encode(self.get_state(), "state", collector),
+        }
+        if callables is not None:
+            callables.update(collector)
+        return _agent_file.pack(description, self.engine.to_bytes())
+
+    @classmethod
+    def from_bytes(cls, data: bytes, callables: Optional[dict] = None, **overrides) -> "Agent":
+        """The Agent whose agent-file bytes are ``data`` (see :meth:`load`); ``overrides``
+        replace constructor arguments, ``callables`` supplies values recorded by name."""
+        description, engine_bytes = _agent_file.unpack(data)
+        callables = dict(callables or {})
+        for name, value in overrides.items():
+            callables[f"config.{name}"] = value
+        missing = []
+        config = _agent_file.decode(description["config"], callables, missing)
+        config.update(overrides)
+        missing = [m for m in missing if m.split(".")[1] not in overrides]
+        state = _agent_file.decode(description["state"], callables, missing)
+        if missing:
+            raise ValueError(f"the saved agent had {', '.join(missing)} (a callable, not storable in a "
+                             "file): pass it again, e.g. Agent.load(path, goal_callback=...)")
+        agent = cls(**config)
+        agent.engine = Engine.from_bytes(engine_bytes)
+        agent.set_state(state)
+        return agent
+
+    def get_state(self) -> dict:
+        """What the agent has changed since it was made (the engine aside): the goal, the
+        counters, the random generator's state and each part's get_state() (STATE_PARTS)."""
+        parts = {}
+        for name in self.STATE_PARTS:
+            part = getattr(self, name, None)
+            if part is None:
+                continue
+            get_state = getattr(part, "get_state", None)
+            if not callable(get_state) or not callable(getattr(part, "set_state", None)):
+                raise ValueError(f"{name}: {type(part).__name__} has no get_state()/set_state(); "
+                                 "the agent cannot be saved without its state")
+            parts[name] = get_state()
+        return {"goal": np.asarray(self._goal.masks, dtype=bool), "steps": self.steps,
+                "projections_added": self.projections_added, "last_event": self.last_event,
+                "preset": self.preset, "rng": self.rng.bit_generator.state, "parts": parts}
+
+    def set_state(self, state: dict) -> None:
+        """Restore what :meth:`get_state` returned (on an agent made with the same config)."""
+        self._goal = self._as_goal(state["goal"])
+        self.steps = int(state["steps"])
+        self.projections_added = int(state["projections_added"])
+        self.last_event = state["last_event"]
+        self.preset = state["preset"]
+        rng_state = state["rng"]
+        if rng_state["bit_generator"] != type(self.rng.bit_generator).__name__:
+            generator = getattr(np.random, rng_state["bit_generator"], None)
+            if not isinstance(generator, type) or not issubclass(generator, np.random.BitGenerator):
+                raise ValueError(f"rng: unknown bit generator {rng_state['bit_generator']!r}")
+            self.rng = np.random.Generator(generator())
+        self.rng.bit_generator.state = rng_state
+        for name, part_state in state["parts"].items():
+            part = getattr(self, name, None)
+            if part is None or not callable(getattr(part, "set_state", None)):
+                raise ValueError(f"the saved agent has state for a part {name!r} this agent lacks")
+            part.set_state(part_state)
+
+    def __reduce__(self):
+        # pickle and copy.deepcopy go through the agent file's bytes; callables travel beside
+        # them (pickled by pickle itself).
+        callables = {}
+        data = self.to_bytes(callables)
+        return (_agent_from_bytes, (type(self), data, callables))
 
     # ------------------------------------------------------------------------------------
 
@@ -474,3 +594,8 @@ class Agent:
     def __repr__(self) -> str:
         return (f"Agent(n_bits={self.n_bits}, commands={len(self.commands)}, "
                 f"library={len(self.engine.library)} sequences, steps={self.steps})")
+
+
+def _agent_from_bytes(cls, data, callables):
+    """Unpickling helper (see Agent.__reduce__)."""
+    return cls.from_bytes(data, callables=callables)

@@ -100,6 +100,9 @@ EXPLORE_EPSILON = "explore_epsilon"        # a good plan exists; the schedule ch
 FOLLOW_CHAIN = "follow_chain"              # started following one sequence of a chained plan
 
 _MAX_LENGTH_LIMIT = 16  # the engine's largest max_length (docs/algorithm.md)
+# Cached sequences below which the Planner's caches are never swept (see _prune_caches): a
+# sweep costs one pass over the library's ids, not worth it for small caches.
+_MIN_CACHE_LIMIT = 256
 
 
 class Planner:
@@ -223,6 +226,43 @@ class Planner:
         self._chain_final_steps = 0
         self.chains_started = 0           # chains whose first sequence was followed
         self.junctions_reached = 0        # sub-goals reached (segments that ended at their junction)
+
+    # ------------------------------------------------------------------------------------
+    # Persistence hook (the agent file, pickle; docs/agent.md "Saving an agent")
+    # ------------------------------------------------------------------------------------
+
+    def get_config(self) -> dict:
+        """The constructor arguments that rebuild this Planner (``type(self)(**config)``).
+
+        A subclass with constructor parameters of its own extends the dict.
+        """
+        return {"exploration": self.exploration, "discount": self.discount,
+                "failure_weight": self.failure_weight, "min_score": self.min_score,
+                "chains": self.chains, "max_hops": self.max_hops, "node_budget": self.node_budget,
+                "max_chains": self.max_chains}
+
+    def get_state(self) -> dict:
+        """What the Planner has changed since it was made: the schedule's clock, the last
+        decision and the chain being followed. The caches are left out: they are rebuilt from
+        the library on the next :meth:`choose`. A subclass with state of its own extends it."""
+        return {"steps": self.steps, "last_decision": self.last_decision,
+                "last_plan_id": self.last_plan_id,
+                "subgoal": None if self.subgoal is None else np.asarray(self.subgoal.masks, dtype=bool),
+                "chain_rest": [int(i) for i in self._chain_rest],
+                "chain_final_steps": int(self._chain_final_steps),
+                "chains_started": self.chains_started, "junctions_reached": self.junctions_reached}
+
+    def set_state(self, state: dict) -> None:
+        """Restore what :meth:`get_state` returned (on a Planner made with the same config)."""
+        self.steps = int(state["steps"])
+        self.last_decision = state["last_decision"]
+        self.last_plan_id = None if state["last_plan_id"] is None else int(state["last_plan_id"])
+        subgoal = state["subgoal"]
+        self.subgoal = None if subgoal is None else Goal(np.asarray(subgoal, dtype=bool))
+        self._chain_rest = tuple(int(i) for i in state["chain_rest"])
+        self._chain_final_steps = int(state["chain_final_steps"])
+        self.chains_started = int(state["chains_started"])
+        self.junctions_reached = int(state["junctions_reached"])
 
     def __repr__(self) -> str:
         return (f"Planner(exploration={self.exploration!r}, discount={self.discount}, "
@@ -423,8 +463,9 @@ class Planner:
         self._rows = []          # command index -> read-only bool (n_bits,)
         self._row_index = {}     # bytes of the command bits -> command index
         self._action_rows = [self._rows[self._register(row)] for row in commands]
-        self._first_command = np.full(1024, -1, dtype=np.intp)  # sequence id -> command index
+        self._first_command = {}  # sequence id -> command index (element 1's command)
         self._plan_commands = {}  # sequence id -> tuple of command indices, one per element
+        self._cache_limit = _MIN_CACHE_LIMIT  # see _prune_caches
 
     def _register(self, state_or_command) -> int:
         """Index of the command in the command bits of ``state_or_command`` (registering it)."""
@@ -450,22 +491,39 @@ class Planner:
         except KeyError:
             return None
         commands = tuple(self._register(element) for element in elements)
+        if len(self._plan_commands) >= self._cache_limit:
+            self._prune_caches(engine)
         self._plan_commands[sequence_id] = commands
-        if sequence_id >= self._first_command.size:
-            grown = np.full(max(2 * self._first_command.size, sequence_id + 1), -1, dtype=np.intp)
-            grown[: self._first_command.size] = self._first_command
-            self._first_command = grown
         self._first_command[sequence_id] = commands[1]
         return commands
 
+    def _prune_caches(self, engine) -> None:
+        """Forget the cached sequences the library no longer holds (dropped or evicted).
+
+        Ids are never reused, so an entry of a dropped id is never needed again; without this
+        the caches grow with every sequence ever stored, past the library's capacity. Called
+        when a cache reaches ``_cache_limit``, which then becomes twice what is left (at least
+        ``_MIN_CACHE_LIMIT``): the caches stay below about twice the library's size, and the
+        O(library size) sweep is paid once per that many new entries (amortised O(1)).
+        """
+        stored = set(engine.library.ids().tolist())
+        for cache in (self._plan_commands, self._first_command):
+            for sequence_id in [i for i in cache if i not in stored]:
+                del cache[sequence_id]
+        self._cache_limit = max(_MIN_CACHE_LIMIT, 2 * len(self._plan_commands))
+
+    @property
+    def cached_sequences(self) -> int:
+        """Number of sequences whose commands the Planner has cached (at most about twice the
+        library's size, see ``_prune_caches``)."""
+        return len(getattr(self, "_plan_commands", ()))
+
     def _first_commands(self, engine, ids) -> np.ndarray:
-        """Command index each sequence in ``ids`` starts with (element 1), vectorized."""
-        if ids[-1] >= self._first_command.size:  # ids come in ascending order
-            self._load_plan(engine, int(ids[-1]))
-        first = self._first_command[ids]
-        unknown = np.flatnonzero(first < 0)
-        if unknown.size:
-            for position in unknown:
-                self._load_plan(engine, int(ids[position]))
-            first = self._first_command[ids]
-        return first
+        """Command index each sequence in ``ids`` starts with (element 1)."""
+        first_command = self._first_command
+        first = [first_command.get(i) for i in ids.tolist()]
+        if None in first:
+            first = [c if c is not None else self._load_plan(engine, i)[1]
+                     for i, c in zip(ids.tolist(), first)]
+            # _load_plan returns None only for an id not in the library; plan_table's ids are.
+        return np.array(first, dtype=np.intp)

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "becca/checksum.hpp"
 #include "becca/persistence.hpp"
 
@@ -237,11 +239,64 @@ TEST(Persistence, WrongVersionIsAFormatErrorNamingTheVersion) {
   EXPECT_NE(message_of_load(bytes).find("version 2"), std::string::npos) << message_of_load(bytes);
 }
 
-TEST(Persistence, WrongWidthIsAFormatError) {
-  const Bytes bytes = becca::serialize(sample_library());
-  EXPECT_THROW(becca::deserialize_library<256>(bytes.data(), bytes.size()), FormatError);
-  const Bytes engine_bytes = becca::serialize(sample_engine());
-  EXPECT_THROW(becca::deserialize_engine<1024>(engine_bytes.data(), engine_bytes.size()), FormatError);
+TEST(Persistence, AFileLoadsIntoAnyWidthThatHoldsItsNBits) {
+  const Bytes bytes = becca::serialize(sample_library());  // width 64, n_bits 50
+  const auto wide = becca::deserialize_library<256>(bytes.data(), bytes.size());
+  EXPECT_EQ(wide.n_bits(), 50u);
+  EXPECT_EQ(wide.ids(), sample_library().ids());
+  // Back at width 64 the bytes are the original ones.
+  const auto back = becca::deserialize_library<64>(becca::serialize(wide).data(), becca::serialize(wide).size());
+  EXPECT_EQ(becca::serialize(back), bytes);
+}
+
+TEST(Persistence, AWideFileLoadsAtItsNarrowestWidthAndPlansThere) {
+  // Issue 15 item 5: SequenceLibrary<1024> with n_bits 8, loaded at width 64.
+  SequenceLibrary<1024> lib(LearningParams{}, 8);
+  lib.add({becca::State<1024>().set(1), becca::State<1024>().set(2)});
+  const Bytes bytes = becca::serialize(lib);
+  const auto narrow = becca::deserialize_library<64>(bytes.data(), bytes.size());
+  const auto plans = narrow.plans(bits({1}), Goal<64>(bits({2})));
+  ASSERT_EQ(plans.size(), 1u);
+  EXPECT_EQ(plans[0].steps_to_goal, 1u);
+}
+
+TEST(Persistence, AWidthTooNarrowForNBitsIsAFormatError) {
+  SequenceLibrary<256> lib(LearningParams{}, 100);
+  const Bytes bytes = becca::serialize(lib);
+  EXPECT_THROW(becca::deserialize_library<64>(bytes.data(), bytes.size()), FormatError);
+  const Bytes engine_bytes = becca::serialize(Engine<256>(LearningParams{}, 100));
+  EXPECT_THROW(becca::deserialize_engine<64>(engine_bytes.data(), engine_bytes.size()), FormatError);
+}
+
+TEST(Persistence, WeightsSaturateSoTheSavedFileLoads) {
+  LearningParams p;
+  p.initial_weight = 1e308;
+  p.reinforce_amount = 1e308;
+  SequenceLibrary<64> lib(p, 8);
+  const auto id = lib.add({bits({1}), bits({2})});
+  lib.reinforce(id);
+  lib.add({bits({1}), bits({2})});  // a duplicate reinforces too
+  EXPECT_EQ(lib.weight(id), becca::kMaxWeight);
+  const Bytes bytes = becca::serialize(lib);
+  EXPECT_EQ(becca::deserialize_library<64>(bytes.data(), bytes.size()).weight(id), becca::kMaxWeight);
+}
+
+TEST(Persistence, NextIdAboveTheLargestIdIsAFormatError) {
+  Bytes bytes = becca::serialize(sample_library());
+  const std::size_t next_id_offset = 20 + 4 + 4 * 8 + 8;
+  for (int i = 0; i < 8; ++i) bytes[next_id_offset + i] = 0xFF;  // 2^64 - 1
+  fix_checksum(bytes);
+  EXPECT_NE(message_of_load(bytes).find("next_id"), std::string::npos);
+}
+
+TEST(Persistence, TheLastIdIsRefusedInsteadOfWrapping) {
+  Bytes bytes = becca::serialize(SequenceLibrary<64>(LearningParams{}, 8));
+  const std::size_t next_id_offset = 20 + 4 + 4 * 8 + 8;
+  for (int i = 0; i < 8; ++i) bytes[next_id_offset + i] = static_cast<std::uint8_t>(becca::kMaxId >> (8 * i));
+  fix_checksum(bytes);
+  auto lib = becca::deserialize_library<64>(bytes.data(), bytes.size());
+  EXPECT_THROW(lib.add({bits({1}), bits({2})}), std::overflow_error);
+  EXPECT_EQ(lib.size(), 0u);
 }
 
 TEST(Persistence, EngineFileIsNotALibraryFileAndViceVersa) {
@@ -307,6 +362,7 @@ TEST(Persistence, HugeSequenceCountWithAValidChecksumIsAFormatError) {
 // --- Files --------------------------------------------------------------------------------
 
 class PersistenceFiles : public TempDir {};
+constexpr std::size_t kHeaderSizeForTests = 20;
 
 TEST_F(PersistenceFiles, SaveThenLoadRoundTrips) {
   const auto lib = sample_library();
@@ -350,6 +406,51 @@ TEST_F(PersistenceFiles, HeaderTellsKindWidthAndNBits) {
   EXPECT_EQ(header.version, becca::kFormatVersion);
   EXPECT_EQ(header.width, 64u);
   EXPECT_EQ(header.n_bits, 62u);
+}
+
+TEST_F(PersistenceFiles, SavingOverASymlinkIsRefusedAndKeepsTheLink) {
+  becca::save(sample_library(), path("real.bin"));
+  std::filesystem::create_symlink(path("real.bin"), path("link.bin"));
+  EXPECT_THROW(becca::save(sample_library(), path("link.bin")), becca::IoError);
+  EXPECT_TRUE(std::filesystem::is_symlink(path("link.bin")));
+}
+
+TEST_F(PersistenceFiles, SavingOverADirectoryOrDeviceIsRefused) {
+  std::filesystem::create_directory(path("dir.bin"));
+  EXPECT_THROW(becca::save(sample_library(), path("dir.bin")), becca::IoError);
+  EXPECT_THROW(becca::save(sample_library(), "/dev/null"), becca::IoError);
+}
+
+TEST_F(PersistenceFiles, APathWithANulByteIsRefused) {
+  EXPECT_THROW(becca::save(sample_library(), path("a") + std::string(1, '\0') + "b"), std::invalid_argument);
+}
+
+TEST_F(PersistenceFiles, ATemporaryFileOfAKilledSaveIsRemovedByTheNextSave) {
+  // A pid that cannot be running (above the kernel's pid_max of 2^22).
+  const std::string stale = path(".lib.bin.becca-tmp-99999999-1");
+  std::ofstream(stale) << "half a file";
+  const std::string live = path(".lib.bin.becca-tmp-" + std::to_string(::getpid()) + "-1");
+  std::ofstream(live) << "a save in progress";
+  becca::save(sample_library(), path("lib.bin"));
+  EXPECT_FALSE(std::filesystem::exists(stale));
+  EXPECT_TRUE(std::filesystem::exists(live));
+}
+
+TEST_F(PersistenceFiles, LoadingADeviceIsAnIoError) {
+  EXPECT_THROW(becca::load_library<64>("/dev/zero"), becca::IoError);
+}
+
+TEST_F(PersistenceFiles, AStreamedLoadReportsADamagedFileAsAChecksumMismatch) {
+  Bytes bytes = becca::serialize(sample_library());
+  bytes[kHeaderSizeForTests + 2] ^= 0x40;  // max_length: a field error, and a wrong checksum
+  std::ofstream(path("bad.bin"), std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()),
+                                                         static_cast<std::streamsize>(bytes.size()));
+  try {
+    becca::load_library<64>(path("bad.bin"));
+    FAIL() << "a damaged file loaded";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("checksum"), std::string::npos) << e.what();
+  }
 }
 
 TEST_F(PersistenceFiles, TruncatedFileIsAFormatError) {
