@@ -185,8 +185,12 @@ auto with_key_error(F&& f) -> decltype(f()) {
   }
 }
 
+// A path argument (str, bytes or os.PathLike) as a string; ValueError for an empty one or one
+// with a NUL byte (becca::detail::check_path), before anything touches the file system.
 std::string fspath(const py::object& path) {
-  return py::module_::import("os").attr("fspath")(path).cast<std::string>();
+  const std::string text = py::module_::import("os").attr("fspath")(path).cast<std::string>();
+  becca::detail::check_path(text);  // std::invalid_argument -> ValueError
+  return text;
 }
 
 void check_loadable(const std::string& path) {

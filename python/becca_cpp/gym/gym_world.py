@@ -47,6 +47,14 @@ def _per_dim(value, n: int, name: str, integer: bool) -> np.ndarray:
     return array.astype(np.int64) if integer else array
 
 
+def _check_bits(count: int, name: str) -> None:
+    """Refuse an encoding of more than MAX_BITS bits before anything of that size is built
+    (a huge ``bins`` or Discrete(n) must raise ValueError, not MemoryError)."""
+    if count > MAX_BITS:
+        raise ValueError(f"GymWorld: {name} alone needs {count} bits, more than the engine's {MAX_BITS}; "
+                         "use fewer bins or a smaller observation (e.g. a gymnasium observation wrapper)")
+
+
 class _Encoder:
     """One observation leaf: how many bits it takes, its layout groups, how to encode it."""
 
@@ -64,6 +72,7 @@ class _DiscreteEncoder(_Encoder):
     def __init__(self, space: spaces.Discrete, name: str):
         self.start = int(space.start)
         n = int(space.n)
+        _check_bits(n, f"observation {name!r}")
         super().__init__(n, [{"name": name, "start": 0, "stop": n, "kind": "sensor",
                               "encoding": "one-hot", "values": list(range(self.start, self.start + n))}])
 
@@ -76,6 +85,7 @@ class _MultiDiscreteEncoder(_Encoder):
 
     def __init__(self, space: spaces.MultiDiscrete, name: str):
         self.nvec = np.asarray(space.nvec, dtype=np.int64).reshape(-1)
+        _check_bits(int(self.nvec.sum()), f"observation {name!r}")
         self.start = np.asarray(getattr(space, "start", np.zeros_like(space.nvec)), dtype=np.int64).reshape(-1)
         self.offsets = np.concatenate([[0], np.cumsum(self.nvec)[:-1]])
         groups = [{"name": f"{name}[{i}]", "start": int(o), "stop": int(o + n), "kind": "sensor",
@@ -92,6 +102,7 @@ class _MultiBinaryEncoder(_Encoder):
 
     def __init__(self, space: spaces.MultiBinary, name: str):
         n = int(np.prod(space.shape))
+        _check_bits(n, f"observation {name!r}")
         super().__init__(n, [{"name": name, "start": 0, "stop": n, "kind": "sensor", "encoding": "bits"}])
 
     def encode(self, value, out):
@@ -131,6 +142,8 @@ class _BoxEncoder(_Encoder):
             raise ValueError(f"GymWorld: Box observation {name!r}: high must exceed low in dimension(s) {bad}")
         self.bins = _per_dim(bins, n, "bins", integer=True)
         self.fine_bins = None if fine_bins is None else _per_dim(fine_bins, n, "fine_bins", integer=True)
+        _check_bits(int(self.bins.sum()) + (0 if self.fine_bins is None else int(self.fine_bins.sum())),
+                    f"observation {name!r} with bins={bins!r}, fine_bins={fine_bins!r}")
         groups, offset = [], 0
         coarse_offsets: List[int] = []
         fine_offsets: List[int] = []
@@ -340,7 +353,12 @@ class GymWorld:
         command = np.asarray(command)
         if command.shape != (self.n_bits,):
             raise ValueError(f"command: expected {self.n_bits} bits, got shape {command.shape}")
-        command = command.astype(bool)
+        if command.dtype != bool:
+            # As the engine: 0/1 values only (bool, integer, or floats equal to 0.0 / 1.0).
+            if command.dtype.kind not in "iuf" or not np.isin(command, (0, 1)).all():
+                raise ValueError(f"command: expected a bool array (or 0/1 values), got dtype {command.dtype} "
+                                 "with values other than 0 and 1")
+            command = command.astype(bool)
         if np.any(command & ~self.command_mask):
             raise ValueError("command: sets bits outside the command mask")
         if self._needs_reset:
