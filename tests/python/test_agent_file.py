@@ -1,0 +1,181 @@
+"""The agent file (docs/file-formats.md, "Agent files"): a whole Agent in one file.
+
+A loaded agent must continue exactly where the saved one stopped: the same commands, step for
+step, from the same world state. The same holds for pickle and copy.deepcopy, which go through
+the same bytes. A damaged agent file raises ValueError.
+"""
+
+import copy
+import pickle
+
+import becca_cpp as bc
+import numpy as np
+import pytest
+
+from file_layout import with_crc
+from grid import Grid
+
+
+def drive(world, agent, state, steps):
+    """(last state, (steps, n_bits) commands) of ``steps`` agent steps on ``world``."""
+    commands = []
+    for _ in range(steps):
+        command = agent.step(state)
+        commands.append(np.array(command))
+        state = world.step(command)
+    return state, np.array(commands)
+
+
+# The default agent on a world without a layout (preset "paper"), and one with recording,
+# chains and a capacity (the Planner then has a chain in its state).
+CONFIGS = {
+    "paper": {},
+    "recording_chains": {"record": True, "chains": True, "capacity": 400},
+}
+
+
+@pytest.mark.parametrize("config", CONFIGS)
+def test_a_loaded_agent_issues_the_same_commands_as_the_original(tmp_path, config):
+    world = Grid(size=4)
+    agent = bc.Agent.for_world(world, seed=3, **CONFIGS[config])
+    state, _ = drive(world, agent, world.reset(), 2000)
+    agent.save(tmp_path / "agent.becca")
+    loaded = bc.Agent.load(tmp_path / "agent.becca")
+    twin = copy.deepcopy(world)
+    _, original = drive(world, agent, state, 1000)
+    _, restored = drive(twin, loaded, state, 1000)
+    np.testing.assert_array_equal(original, restored)
+    assert loaded.steps == agent.steps and loaded.preset == agent.preset
+
+
+def test_the_agent_file_keeps_the_configuration(tmp_path):
+    world = Grid(size=3)
+    context = np.zeros(world.n_bits, dtype=bool)
+    context[: world.n_cells] = True
+    agent = bc.Agent.for_world(world, seed=1, context_mask=context, record=True, chains=True, max_length=7,
+                               exploration=bc.ExplorationSchedule(0.2, 0.01, 500.0), discount=0.7)
+    agent.save(tmp_path / "agent.becca")
+    loaded = bc.Agent.load(tmp_path / "agent.becca")
+    np.testing.assert_array_equal(loaded.context_mask, agent.context_mask)
+    assert loaded.engine.params == agent.engine.params and loaded.engine.recording == agent.engine.recording
+    assert repr(loaded.planner) == repr(agent.planner)
+    np.testing.assert_array_equal(loaded.commands, agent.commands)
+    np.testing.assert_array_equal(loaded.goal.masks, agent.goal.masks)
+
+
+@pytest.mark.parametrize("copier", [copy.deepcopy, lambda a: pickle.loads(pickle.dumps(a))])
+def test_a_copied_agent_continues_like_the_original(copier):
+    world = Grid(size=4)
+    agent = bc.Agent.for_world(world, seed=5, record=True, chains=True)
+    state, _ = drive(world, agent, world.reset(), 500)
+    clone, twin = copier(agent), copy.deepcopy(world)
+    _, original = drive(world, agent, state, 300)
+    _, copied = drive(twin, clone, state, 300)
+    np.testing.assert_array_equal(original, copied)
+    assert clone.engine is not agent.engine
+
+
+def test_a_goal_callback_travels_with_pickle_and_must_be_passed_to_load(tmp_path):
+    world = Grid(size=3)
+    agent = bc.Agent.for_world(world, seed=0, goal_callback=_corner_goal)
+    assert pickle.loads(pickle.dumps(agent)).goal_callback is _corner_goal
+    agent.save(tmp_path / "agent.becca")
+    with pytest.raises(ValueError, match="goal_callback"):
+        bc.Agent.load(tmp_path / "agent.becca")
+    assert bc.Agent.load(tmp_path / "agent.becca", goal_callback=_corner_goal).goal_callback is _corner_goal
+
+
+def _corner_goal(agent, state):
+    return None
+
+
+def test_load_still_reads_an_engine_file_with_its_arguments(tmp_path):
+    world = Grid(size=3)
+    agent = bc.Agent.for_world(world, seed=0)
+    drive(world, agent, world.reset(), 200)
+    agent.engine.save(tmp_path / "engine.bin")
+    loaded = bc.Agent.load(tmp_path / "engine.bin", world.command_mask, world.goal_mask(), seed=0)
+    np.testing.assert_array_equal(loaded.engine.library.ids(), agent.engine.library.ids())
+    with pytest.raises(ValueError, match="command_mask and goal"):
+        bc.Agent.load(tmp_path / "engine.bin")
+
+
+def test_arguments_given_to_load_must_agree_with_the_agent_file(tmp_path):
+    world = Grid(size=3)
+    bc.Agent.for_world(world, seed=0).save(tmp_path / "agent.becca")
+    other_mask = np.zeros(world.n_bits, dtype=bool)
+    other_mask[-1] = True
+    with pytest.raises(ValueError, match="command_mask"):
+        bc.Agent.load(tmp_path / "agent.becca", other_mask)
+    with pytest.raises(ValueError, match="seed"):
+        bc.Agent.load(tmp_path / "agent.becca", seed=1)
+    with pytest.raises(ValueError, match="max_length"):
+        bc.Agent.load(tmp_path / "agent.becca", max_length=3)
+    corner = world.cell_mask(0, 2)
+    np.testing.assert_array_equal(bc.Agent.load(tmp_path / "agent.becca", goal=corner).goal.masks[0], corner)
+
+
+def test_every_changed_byte_of_an_agent_file_raises_value_error(tmp_path):
+    world = Grid(size=2)
+    agent = bc.Agent.for_world(world, seed=0)
+    drive(world, agent, world.reset(), 50)
+    data = agent.to_bytes()
+    for offset in range(0, len(data), 7):
+        damaged = bytearray(data)
+        damaged[offset] ^= 0x20
+        with pytest.raises(ValueError):
+            bc.Agent.from_bytes(bytes(damaged))
+
+
+def test_a_truncated_or_padded_agent_file_is_refused_by_its_size(tmp_path):
+    world = Grid(size=2)
+    data = bc.Agent.for_world(world, seed=0).to_bytes()
+    path = tmp_path / "agent.becca"
+    for bad in (data[:-1], data + b"\0", data[:30]):
+        path.write_bytes(bad)
+        with pytest.raises(ValueError, match="truncated|header"):
+            bc.Agent.load(path)
+
+
+def test_an_agent_file_naming_a_module_not_imported_is_refused():
+    # Loading never imports a module named by a file (a file must not choose code to run).
+    world = Grid(size=2)
+    data = bc.Agent.for_world(world, seed=0, planner=bc.Planner).to_bytes()
+    forged = data.replace(b"becca_cpp.planner:Planner", b"zzzzzzzzz.planner:Planner")  # same length
+    assert forged != data
+    with pytest.raises(ValueError, match="not imported"):
+        bc.Agent.from_bytes(with_crc(forged[:-4]))
+
+
+class CountingPart:
+    """A stand-in for a new stateful component: joins the file through STATE_PARTS."""
+
+    def __init__(self):
+        self.count = 0
+
+    def get_state(self):
+        return {"count": self.count}
+
+    def set_state(self, state):
+        self.count = state["count"]
+
+
+class AgentWithAPart(bc.Agent):
+    STATE_PARTS = bc.Agent.STATE_PARTS + ("counter",)
+
+    def __init__(self, *args, **kwargs):
+        self.counter = CountingPart()
+        super().__init__(*args, **kwargs)
+
+    def step(self, state):
+        self.counter.count += 1
+        return super().step(state)
+
+
+def test_a_new_stateful_part_joins_the_file_through_its_hook(tmp_path):
+    world = Grid(size=3)
+    agent = AgentWithAPart.for_world(world, seed=0)
+    drive(world, agent, world.reset(), 40)
+    agent.save(tmp_path / "agent.becca")
+    loaded = AgentWithAPart.load(tmp_path / "agent.becca")
+    assert isinstance(loaded, AgentWithAPart) and loaded.counter.count == 40
