@@ -56,10 +56,16 @@ CONTEXTS = {
 #            projection of `becca reach`'s slc agent (relative_fine, N = 16), continual
 #            recording of windows of up to 5 states over the coarse joint angles, and chained
 #            plans. It needs a world with
-#            the Table I groups these name (ArmWorld's layout()).
+#            the Table I groups these name (ArmWorld's layout()). Its library is bounded at
+#            10,000 sequences (capacity, count; docs/agent.md "Memory bound"): about twice what
+#            it stores in the paper's 20,000-iteration protocol on the arm (4,554, seed 0), so
+#            no documented experiment reaches the bound, while memory and step time stay
+#            bounded on a robot that runs for good. The "paper" preset has no capacity (the
+#            paper names none).
 PRESETS = {
     "paper": {},
-    "best": {"context": "relative_fine", "max_length": 16, "max_window": 5, "record_view": "joints", "chains": True},
+    "best": {"context": "relative_fine", "max_length": 16, "max_window": 5, "record_view": "joints", "chains": True,
+             "capacity": 10_000},
 }
 
 

@@ -463,7 +463,7 @@ class Planner:
         self._rows = []          # command index -> read-only bool (n_bits,)
         self._row_index = {}     # bytes of the command bits -> command index
         self._action_rows = [self._rows[self._register(row)] for row in commands]
-        self._first_command = {}  # sequence id -> command index (element 1's command)
+        self._first_command = _IdTable()  # sequence id -> command index (element 1's command)
         self._plan_commands = {}  # sequence id -> tuple of command indices, one per element
         self._cache_limit = _MIN_CACHE_LIMIT  # see _prune_caches
 
@@ -494,7 +494,7 @@ class Planner:
         if len(self._plan_commands) >= self._cache_limit:
             self._prune_caches(engine)
         self._plan_commands[sequence_id] = commands
-        self._first_command[sequence_id] = commands[1]
+        self._first_command.set(sequence_id, commands[1])
         return commands
 
     def _prune_caches(self, engine) -> None:
@@ -506,10 +506,11 @@ class Planner:
         ``_MIN_CACHE_LIMIT``): the caches stay below about twice the library's size, and the
         O(library size) sweep is paid once per that many new entries (amortised O(1)).
         """
-        stored = set(engine.library.ids().tolist())
-        for cache in (self._plan_commands, self._first_command):
-            for sequence_id in [i for i in cache if i not in stored]:
-                del cache[sequence_id]
+        ids = engine.library.ids()
+        stored = set(ids.tolist())
+        for sequence_id in [i for i in self._plan_commands if i not in stored]:
+            del self._plan_commands[sequence_id]
+        self._first_command.keep(ids)
         self._cache_limit = max(_MIN_CACHE_LIMIT, 2 * len(self._plan_commands))
 
     @property
@@ -519,11 +520,86 @@ class Planner:
         return len(getattr(self, "_plan_commands", ()))
 
     def _first_commands(self, engine, ids) -> np.ndarray:
-        """Command index each sequence in ``ids`` starts with (element 1)."""
-        first_command = self._first_command
-        first = [first_command.get(i) for i in ids.tolist()]
-        if None in first:
-            first = [c if c is not None else self._load_plan(engine, i)[1]
-                     for i, c in zip(ids.tolist(), first)]
-            # _load_plan returns None only for an id not in the library; plan_table's ids are.
-        return np.array(first, dtype=np.intp)
+        """Command index each sequence in ``ids`` starts with (element 1), vectorized."""
+        first = self._first_command.lookup(ids)
+        unknown = np.flatnonzero(first < 0)
+        if unknown.size:
+            for position in unknown:  # plan_table's ids are in the library, so each loads
+                first[position] = self._load_plan(engine, int(ids[position]))[1]
+        return first
+
+
+class _IdTable:
+    """A map from sequence ids to small ints with a vectorized lookup and no per-id array.
+
+    Ids are kept in one sorted array (with their values beside it): new sequences get ever
+    larger ids, so they are appended; the rare id below the largest (e.g. after loading a
+    library) waits in a small dict until the next merge. :meth:`lookup` is one
+    ``numpy.searchsorted``. Memory is proportional to the entries, which :meth:`keep` prunes,
+    never to the largest id (an id of 2^33 costs one entry, not a 64 GiB array).
+    """
+
+    def __init__(self):
+        self._ids = np.empty(256, dtype=np.int64)
+        self._values = np.empty(256, dtype=np.intp)
+        self._n = 0
+        self._pending = {}  # id -> value for ids that arrived below the largest one
+
+    def __len__(self) -> int:
+        return self._n + len(self._pending)
+
+    def set(self, sequence_id: int, value: int) -> None:
+        n = self._n
+        if n == 0 or sequence_id > self._ids[n - 1]:
+            if n == self._ids.size:
+                self._ids = np.concatenate([self._ids, np.empty(n, dtype=np.int64)])
+                self._values = np.concatenate([self._values, np.empty(n, dtype=np.intp)])
+            self._ids[n] = sequence_id
+            self._values[n] = value
+            self._n = n + 1
+            return
+        position = int(np.searchsorted(self._ids[:n], sequence_id))
+        if self._ids[position] == sequence_id:
+            self._values[position] = value
+            return
+        self._pending[sequence_id] = value
+        if len(self._pending) > 64 + n // 8:
+            self._merge()
+
+    def lookup(self, ids: np.ndarray) -> np.ndarray:
+        """The values of ``ids`` (an int array), -1 where an id is not in the table."""
+        out = np.full(ids.shape, -1, dtype=np.intp)
+        n = self._n
+        if n:
+            positions = np.minimum(np.searchsorted(self._ids[:n], ids), n - 1)
+            hit = self._ids[positions] == ids
+            out[hit] = self._values[positions[hit]]
+        if self._pending:
+            for position in np.flatnonzero(out < 0):
+                out[position] = self._pending.get(int(ids[position]), -1)
+        return out
+
+    def keep(self, live_ids: np.ndarray) -> None:
+        """Forget every id not in ``live_ids``."""
+        self._merge()
+        n = self._n
+        alive = np.isin(self._ids[:n], live_ids)
+        kept = int(alive.sum())
+        self._ids[:kept] = self._ids[:n][alive]
+        self._values[:kept] = self._values[:n][alive]
+        self._n = kept
+        size = max(256, 2 * kept)
+        if self._ids.size > 2 * size:  # give memory back after a big prune
+            self._ids = self._ids[:size].copy()
+            self._values = self._values[:size].copy()
+
+    def _merge(self) -> None:
+        if not self._pending:
+            return
+        ids = np.concatenate([self._ids[:self._n], np.fromiter(self._pending, dtype=np.int64)])
+        values = np.concatenate([self._values[:self._n], np.fromiter(self._pending.values(), dtype=np.intp)])
+        order = np.argsort(ids, kind="stable")
+        self._n = ids.size
+        self._ids = np.concatenate([ids[order], np.empty(max(256, ids.size), dtype=np.int64)])
+        self._values = np.concatenate([values[order], np.empty(max(256, ids.size), dtype=np.intp)])
+        self._pending = {}
