@@ -8,3 +8,11 @@ foreach(name IN ITEMS test_sequence_library test_engine test_persistence test_ar
   target_link_libraries(${name} PRIVATE becca::core becca::arm GTest::gtest GTest::gtest_main)
   gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# The fuzz target of the file parsers (tests/fuzz/fuzz_persistence.cpp), standalone: a bounded
+# run over the corpus with the CRC-recomputing mutator is part of ctest (so CI runs it under
+# ASan/UBSan); tests/fuzz/run.sh runs a longer campaign.
+add_executable(fuzz_persistence ../fuzz/fuzz_persistence.cpp)
+target_link_libraries(fuzz_persistence PRIVATE becca::core)
+add_test(NAME fuzz_persistence.bounded
+         COMMAND fuzz_persistence ${CMAKE_CURRENT_SOURCE_DIR}/../fuzz/corpus 1500 1)

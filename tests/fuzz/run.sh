@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Fuzzes the library and engine file parsers (tests/fuzz/fuzz_persistence.cpp) under
+# AddressSanitizer + UndefinedBehaviorSanitizer, for a bounded number of cases:
+#   bash tests/fuzz/run.sh [CASES] [SEED]        (defaults: 20000 cases, seed 1)
+# The standalone driver (any compiler) mutates the corpus in tests/fuzz/corpus/ with a
+# CRC-recomputing mutator. If clang++ is installed, the same target is also built with
+# libFuzzer (coverage-guided, with the CRC-fixing custom mutator) and run for CASES runs on a
+# scratch copy of the corpus. Exits non-zero on any crash, sanitizer report or violated property.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+CASES=${1:-20000}
+SEED=${2:-1}
+JOBS=${JOBS:-$(nproc)}
+
+cmake -S . -B build/fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBECCA_SANITIZERS="address;undefined" \
+  -DBECCA_BUILD_TESTS=ON -DBECCA_BUILD_BENCHMARKS=OFF -DBECCA_INSTALL=OFF > /dev/null
+cmake --build build/fuzz -j "$JOBS" --target fuzz_persistence
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ./build/fuzz/tests/cpp/fuzz_persistence tests/fuzz/corpus "$CASES" "$SEED"
+
+if command -v clang++ > /dev/null; then
+  out=build/fuzz-libfuzzer
+  mkdir -p "$out"
+  clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -DBECCA_FUZZ_LIBFUZZER \
+    -Icpp/include tests/fuzz/fuzz_persistence.cpp cpp/src/checksum.cpp -o "$out/fuzz_persistence"
+  scratch=$(mktemp -d)
+  cp tests/fuzz/corpus/* "$scratch"
+  ASAN_OPTIONS=detect_leaks=1 "$out/fuzz_persistence" -runs="$CASES" -seed="$SEED" -max_len=65536 "$scratch"
+  rm -rf "$scratch"
+else
+  echo "fuzz: clang++ not found; the libFuzzer build is skipped (the standalone run above covers CI)"
+fi
