@@ -223,3 +223,31 @@ def test_tuple_observation_blackjack():
     assert names[:3] == ["observation[0]", "observation[1]", "observation[2]"]
     state = world.reset()
     assert state[:32 + 11 + 2].sum() == 3  # one-hot per part
+
+
+def test_huge_bins_raise_value_error_before_anything_is_built():
+    # Issue 15: bins=10**8 once raised MemoryError before the 1024-bit check.
+    start = __import__("time").perf_counter()
+    with pytest.raises(ValueError, match="1024"):
+        GymWorld(gymnasium.make("MountainCar-v0"), bins=10**8)
+    assert __import__("time").perf_counter() - start < 1.0
+
+
+def test_a_huge_discrete_observation_raises_value_error():
+    class HugeEnv(gymnasium.Env):
+        observation_space = spaces.Discrete(10**9)
+        action_space = spaces.Discrete(2)
+
+    with pytest.raises(ValueError, match="1024"):
+        GymWorld(HugeEnv())
+
+
+@pytest.mark.parametrize("bad", [2, -1, 0.5])
+def test_step_refuses_command_values_other_than_0_and_1_as_the_engine_does(bad):
+    world = GymWorld(frozen_lake(), seed=0)
+    world.reset()
+    command_ = command(world, 1).astype(float)
+    command_[np.flatnonzero(command_)[0]] = bad
+    with pytest.raises(ValueError, match="0 and 1"):
+        world.step(command_)
+    world.step(command(world, 1).astype(np.int8))  # 0/1 integers are fine

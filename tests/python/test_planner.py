@@ -223,3 +223,26 @@ def test_bad_planner_parameters_raise_value_error(kwargs):
 def test_bad_schedule_parameters_raise_value_error(kwargs):
     with pytest.raises(ValueError):
         bc.ExplorationSchedule(**kwargs)
+
+
+def test_the_planner_caches_stay_bounded_by_the_library():
+    # Issue 15: 3,438 cached plans for a library of 300 after 120,000 steps. Here 3,000
+    # sequences are stored, planned with and dropped one after the other: the caches must
+    # follow the library (at most max(256, 2 x its size) entries), not every id ever seen.
+    command_mask = np.array([False, False, False, True, True])
+    engine = bc.Engine(5)
+    planner = bc.Planner(exploration=0.0)
+    commands = bc.single_bit_commands(command_mask)
+    goal = bc.Goal(np.array([False, False, True, False, False]))
+    start = np.array([True, False, False, False, False])
+    engine.observe(start, None)
+    most = 0
+    for n in range(3000):
+        step = np.array([False, n % 2 == 0, True, n % 2 == 0, n % 2 == 1])
+        sequence_id = engine.library.add([start | np.array([False] * 4 + [n % 3 == 0]), step])
+        planner.choose(engine, start, goal, commands, np.random.default_rng(0))
+        engine.cancel()
+        engine.library.remove(sequence_id)
+        most = max(most, planner.cached_sequences)
+    assert sequence_id >= 2999
+    assert most <= 2 * 256
