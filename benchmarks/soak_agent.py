@@ -14,7 +14,9 @@ recording view, max_length 16, max_window 5, chains, and the preset's library ca
 
 Prints, every ``--sample-every`` iterations: the resident set size (RSS, from
 /proc/self/statm), the library size, the Planner's cached sequences, the recorder's candidate
-count, and the goals reached in that block. The target: RSS flat after warm-up.
+count, "goals": the iterations of the block whose state satisfied the goal (the walker stays
+on a reached corner until the goal moves), and the time per iteration. The target: RSS flat
+after warm-up.
 """
 
 from __future__ import annotations

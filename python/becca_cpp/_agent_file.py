@@ -13,7 +13,8 @@ Layout (little-endian)::
 ``config`` holds the Agent's constructor arguments and ``state`` what changed since (the
 goal, the step counters, the random generator's state, and ``parts``: the state of each
 stateful part, e.g. the Planner, through its ``get_state()`` / ``set_state(dict)`` hook).
-Values that JSON cannot carry are tagged objects (:func:`encode`): arrays, goals,
+Values that JSON cannot carry are tagged objects (:func:`encode`): arrays (bool arrays
+packed 8 bits a byte, base64), goals,
 exploration schedules, classes, and parts given as objects (their class and ``get_config()``).
 A callable (e.g. ``goal_callback``) cannot be stored in a file: it is recorded by name and
 must be passed again to ``Agent.load``; pickling an Agent carries it along instead.
@@ -25,6 +26,7 @@ a huge one is refused without being read.
 
 from __future__ import annotations
 
+import base64
 import json
 import numbers
 import struct
@@ -62,6 +64,9 @@ def encode(value, name: str, callables: Optional[Callables]):
     if isinstance(value, numbers.Real):
         return float(value)
     if isinstance(value, np.ndarray):
+        if value.dtype == bool:  # masks and action sets: packed, 8 bits a byte, base64
+            packed = base64.b64encode(np.packbits(value.ravel()).tobytes()).decode("ascii")
+            return {"__array__": {"dtype": "|b1", "shape": list(value.shape), "bits": packed}}
         return {"__array__": {"dtype": value.dtype.str, "shape": list(value.shape),
                               "data": value.ravel().tolist()}}
     if isinstance(value, Goal):
@@ -122,8 +127,17 @@ def decode(value, callables: Dict[str, Any], missing: list):
         raise ValueError("agent file: malformed description (an untagged object)")
     (tag, body), = value.items()
     if tag == "__array__":
-        array = np.array(body["data"], dtype=np.dtype(body["dtype"]))
-        return array.reshape([int(n) for n in body["shape"]])
+        shape = [int(n) for n in body["shape"]]
+        if "bits" in body:
+            packed = np.frombuffer(base64.b64decode(body["bits"], validate=True), dtype=np.uint8)
+            count = int(np.prod(shape))
+            if packed.size != (count + 7) // 8:
+                raise ValueError("agent file: a packed array does not match its shape")
+            return np.unpackbits(packed, count=count).astype(bool).reshape(shape)
+        dtype = np.dtype(body["dtype"])
+        if dtype.kind not in "biuf":
+            raise ValueError(f"agent file: arrays of dtype {dtype} are not stored in agent files")
+        return np.array(body["data"], dtype=dtype).reshape(shape)
     if tag == "__goal__":
         return Goal(decode(body, callables, missing))
     if tag == "__schedule__":

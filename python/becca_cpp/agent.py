@@ -9,6 +9,7 @@ Agent owns one :class:`becca_cpp.Engine` (the learner) and one :class:`becca_cpp
 
 from __future__ import annotations
 
+import binascii
 import inspect
 from typing import Callable, Optional
 
@@ -396,16 +397,21 @@ class Agent:
         for name, value in overrides.items():
             callables[f"config.{name}"] = value
         missing = []
-        config = _agent_file.decode(description["config"], callables, missing)
-        config.update(overrides)
-        missing = [m for m in missing if m.split(".")[1] not in overrides]
-        state = _agent_file.decode(description["state"], callables, missing)
-        if missing:
-            raise ValueError(f"the saved agent had {', '.join(missing)} (a callable, not storable in a "
-                             "file): pass it again, e.g. Agent.load(path, goal_callback=...)")
-        agent = cls(**config)
-        agent.engine = Engine.from_bytes(engine_bytes)
-        agent.set_state(state)
+        try:
+            config = _agent_file.decode(description["config"], callables, missing)
+            config.update(overrides)
+            missing = [m for m in missing if m.split(".")[1] not in overrides]
+            state = _agent_file.decode(description["state"], callables, missing)
+            if missing:
+                raise ValueError(f"the saved agent had {', '.join(missing)} (a callable, not storable in a "
+                                 "file): pass it again, e.g. Agent.load(path, goal_callback=...)")
+            agent = cls(**config)
+            agent.engine = Engine.from_bytes(engine_bytes)
+            agent.set_state(state)
+        except (KeyError, TypeError, AttributeError, IndexError, binascii.Error) as error:
+            # Only a crafted file gets here (a damaged one fails its checksum): a description
+            # whose fields are missing or of the wrong kind.
+            raise ValueError(f"agent file: malformed description ({type(error).__name__}: {error})") from None
         return agent
 
     def get_state(self) -> dict:

@@ -1,4 +1,4 @@
-"""Writes the seed corpus of the file-parser fuzz target (tests/fuzz/corpus/).
+"""Writes the seed corpora of the fuzz targets (tests/fuzz/corpus/, tests/fuzz/corpus_agent/).
 
     python3 tests/fuzz/make_corpus.py
 
@@ -58,6 +58,23 @@ def main():
     for name, data in files.items():
         (OUT / name).write_bytes(data)
         print(f"{name}: {len(data)} bytes")
+    # The agent file target's corpus (tests/fuzz/fuzz_agent_file.py): a few small agents.
+    agents = OUT.parent / "corpus_agent"
+    agents.mkdir(exist_ok=True)
+    for name, params in {"paper": {}, "chains": {"record": True, "chains": True, "capacity": 30}}.items():
+        command_mask = np.zeros(12, dtype=bool)
+        command_mask[8:] = True
+        goal = np.zeros(12, dtype=bool)
+        goal[3] = True
+        agent = bc.Agent(12, command_mask, goal, seed=0, **params)
+        rng = np.random.default_rng(0)
+        state = np.zeros(12, dtype=bool)
+        for _ in range(60):
+            command = agent.step(state)
+            state = (rng.random(12) < 0.3) & ~command_mask | command
+        data = agent.to_bytes()
+        (agents / f"agent_{name}.becca").write_bytes(data)
+        print(f"corpus_agent/agent_{name}.becca: {len(data)} bytes")
 
 
 if __name__ == "__main__":

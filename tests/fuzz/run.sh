@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Fuzzes the library and engine file parsers (tests/fuzz/fuzz_persistence.cpp) under
-# AddressSanitizer + UndefinedBehaviorSanitizer, for a bounded number of cases:
+# AddressSanitizer + UndefinedBehaviorSanitizer, and the agent file's Python parser
+# (tests/fuzz/fuzz_agent_file.py, atheris; PYTHON names the interpreter with becca_cpp
+# installed), for a bounded number of cases:
 #   bash tests/fuzz/run.sh [CASES] [SEED]        (defaults: 20000 cases, seed 1)
 # The standalone driver (any compiler) mutates the corpus in tests/fuzz/corpus/ with a
 # CRC-recomputing mutator. If clang++ is installed, the same target is also built with
@@ -17,6 +19,14 @@ cmake -S . -B build/fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBECCA_SANITIZERS="a
 cmake --build build/fuzz -j "$JOBS" --target fuzz_persistence
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ./build/fuzz/tests/cpp/fuzz_persistence tests/fuzz/corpus "$CASES" "$SEED"
+
+# The agent file (Python: the container, its JSON description, the engine inside) with atheris,
+# on a scratch copy of its corpus (libFuzzer adds what it finds to the corpus directory).
+PYTHON=${PYTHON:-python3}
+scratch=$(mktemp -d)
+cp tests/fuzz/corpus_agent/* "$scratch"
+"$PYTHON" tests/fuzz/fuzz_agent_file.py -runs="$CASES" -seed="$SEED" -max_len=65536 "$scratch"
+rm -rf "$scratch"
 
 if command -v clang++ > /dev/null; then
   out=build/fuzz-libfuzzer
