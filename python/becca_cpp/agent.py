@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import binascii
 import inspect
+import os
+import stat
 from typing import Callable, Optional
 
 import numpy as np
@@ -340,6 +342,9 @@ class Agent:
         given = sorted(set(params) & (set(ENGINE_PARAMS) | {"record_view", "context_mask", "observation_mask"}))
         if given:
             raise ValueError(f"parameter(s) {', '.join(given)} come from the saved file; do not pass them")
+        mode = os.stat(path).st_mode
+        if not stat.S_ISREG(mode):  # a pipe would block open(), a device never end
+            raise OSError(f"cannot load '{os.fspath(path)}': it is not a regular file")
         with open(path, "rb") as f:
             head = f.read(8)
         if _agent_file.is_agent_file(head):

@@ -179,3 +179,17 @@ def test_a_new_stateful_part_joins_the_file_through_its_hook(tmp_path):
     agent.save(tmp_path / "agent.becca")
     loaded = AgentWithAPart.load(tmp_path / "agent.becca")
     assert isinstance(loaded, AgentWithAPart) and loaded.counter.count == 40
+
+
+def test_an_agent_is_not_loaded_from_a_pipe_or_saved_over_a_symlink(tmp_path):
+    import os
+
+    os.mkfifo(tmp_path / "pipe")
+    with pytest.raises(OSError, match="not a regular file"):
+        bc.Agent.load(tmp_path / "pipe")
+    world = Grid(size=2)
+    agent = bc.Agent.for_world(world, seed=0)
+    agent.save(tmp_path / "agent.becca")
+    (tmp_path / "link.becca").symlink_to(tmp_path / "agent.becca")
+    with pytest.raises(OSError, match="symbolic link"):
+        agent.save(tmp_path / "link.becca")
