@@ -593,3 +593,42 @@ def test_failed_save_leaves_the_old_file_intact(readonly_dir, kind):
     assert error[1], "error without a message"
     assert path.read_bytes() == before
     assert os.listdir(directory) == ["data.bin"]
+
+
+# ---------------------------------------------------------------------------------------------
+# In memory: to_bytes / from_bytes, pickle, copy (issue 15)
+# ---------------------------------------------------------------------------------------------
+
+
+def test_to_bytes_are_the_saved_file(tmp_path):
+    lib = small_library()
+    lib.save(tmp_path / "lib.bin")
+    assert lib.to_bytes() == (tmp_path / "lib.bin").read_bytes()
+    assert bc.SequenceLibrary.from_bytes(lib.to_bytes()).to_bytes() == lib.to_bytes()
+
+
+@pytest.mark.parametrize("copier", ["pickle", "deepcopy", "copy"])
+def test_library_engine_and_goal_copy_through_their_bytes(copier):
+    import copy
+    import pickle
+
+    make = {"pickle": lambda x: pickle.loads(pickle.dumps(x)), "deepcopy": copy.deepcopy, "copy": copy.copy}[copier]
+    lib = small_library(n_bits=300)
+    assert make(lib).to_bytes() == lib.to_bytes()
+    engine, _ = engine_mid_plan()
+    clone = make(engine)
+    assert clone.to_bytes() == engine.to_bytes() and clone.following == engine.following
+    goal = bc.Goal(np.eye(100, dtype=bool)[[3, 7]])
+    np.testing.assert_array_equal(make(goal).masks, goal.masks)
+    view = engine.library  # a view of the engine's library copies as a library of its own
+    assert make(view).to_bytes() == view.to_bytes()
+
+
+def test_from_bytes_refuses_the_other_kind_and_junk():
+    engine_bytes = engine_mid_plan()[0].to_bytes()
+    with pytest.raises(ValueError, match="engine"):
+        bc.SequenceLibrary.from_bytes(engine_bytes)
+    with pytest.raises(ValueError, match="library"):
+        bc.Engine.from_bytes(small_library().to_bytes())
+    with pytest.raises(ValueError):
+        bc.Engine.from_bytes(b"junk")
