@@ -15,6 +15,7 @@
 #include <pybind11/stl.h>
 
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <mutex>
@@ -790,8 +791,40 @@ std::shared_ptr<AnyEngine> load_engine_at(const std::string& path) {
   return std::make_shared<EngineImpl<W>>(becca::load_engine<W>(path));
 }
 
+std::shared_ptr<AnyEngine> engine_from_bytes(const py::bytes& data_obj);  // below
+
+// The engine inside an agent file (docs/file-formats.md, "Agent file"; written by Agent.save),
+// or null if `path` is not one. The container's lengths are checked against the file's size
+// before the engine (checksummed on its own) is read.
+std::shared_ptr<AnyEngine> engine_of_agent_file(const std::string& path) {
+  becca::detail::InputFile file;
+  becca::detail::open_input(path, file);
+  std::uint8_t head[28] = {};
+  file.stream.read(reinterpret_cast<char*>(head), sizeof head);
+  if (file.stream.gcount() < 8 || std::memcmp(head, "BECCAAGT", 8) != 0) return nullptr;
+  if (file.stream.gcount() != sizeof head) throw becca::FormatError("agent file truncated: no room for its header");
+  auto u64_at = [&](std::size_t at) {
+    std::uint64_t v = 0;
+    for (int i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(head[at + i]) << (8 * i);
+    return v;
+  };
+  const std::uint32_t version = static_cast<std::uint32_t>(u64_at(8) & 0xFFFFFFFFu);
+  if (version != 1) throw becca::FormatError("unsupported agent file version " + std::to_string(version));
+  const std::uint64_t json_length = u64_at(12), engine_length = u64_at(20);
+  if (json_length > file.size || engine_length > file.size || 28 + json_length + engine_length + 4 != file.size)
+    throw becca::FormatError("agent file: its header does not match its size (truncated or damaged)");
+  std::string engine(static_cast<std::size_t>(engine_length), '\0');
+  file.stream.seekg(static_cast<std::streamoff>(28 + json_length));
+  file.stream.read(&engine[0], static_cast<std::streamsize>(engine_length));
+  if (static_cast<std::uint64_t>(file.stream.gcount()) != engine_length)
+    throw becca::IoError("error while reading '" + path + "'");
+  return engine_from_bytes(py::bytes(engine));
+}
+
 std::shared_ptr<AnyEngine> load_engine(const py::object& path_obj) {
   const std::string path = fspath(path_obj);
+  check_loadable(path);
+  if (auto engine = engine_of_agent_file(path)) return engine;
   const becca::FileHeader header = header_of(path);
   if (header.kind != becca::FileKind::engine)
     throw becca::FormatError("'" + path + "' is a library file; load it with SequenceLibrary.load");
@@ -1206,7 +1239,8 @@ void bind_engine(py::module_& m) {
       .def_static("load", &load_engine, py::arg("path"),
                   "Reads an engine saved with save(). Raises ValueError for a damaged or foreign\n"
                   "file, OSError if it cannot be read or is not a regular file (streamed; any width\n"
-                  "that holds its n_bits, as SequenceLibrary.load).")
+                  "that holds its n_bits, as SequenceLibrary.load). An agent file (Agent.save) gives\n"
+                  "the agent's engine.")
       .def("to_bytes", held([](const AnyEngine& e) { return to_pybytes(e.serialize()); }),
            "The engine as the bytes save() writes (docs/file-formats.md).")
       .def_static("from_bytes", &engine_from_bytes, py::arg("data"),

@@ -337,7 +337,8 @@ class Engine:
         """
         Reads an engine saved with save(). Raises ValueError for a damaged or foreign
         file, OSError if it cannot be read or is not a regular file (streamed; any width
-        that holds its n_bits, as SequenceLibrary.load).
+        that holds its n_bits, as SequenceLibrary.load). An agent file (Agent.save) gives
+        the agent's engine.
         """
     @staticmethod
     def from_bytes(data: bytes) -> Engine:

@@ -193,3 +193,17 @@ def test_an_agent_is_not_loaded_from_a_pipe_or_saved_over_a_symlink(tmp_path):
     (tmp_path / "link.becca").symlink_to(tmp_path / "agent.becca")
     with pytest.raises(OSError, match="symbolic link"):
         agent.save(tmp_path / "link.becca")
+
+
+def test_engine_load_reads_the_engine_of_an_agent_file(tmp_path):
+    # Files written by Agent.save before agent files existed were engine files; readers that
+    # load them with bc.Engine.load keep working on agent files.
+    world = Grid(size=3)
+    agent = bc.Agent.for_world(world, seed=0)
+    drive(world, agent, world.reset(), 200)
+    agent.save(tmp_path / "agent.becca")
+    assert bc.Engine.load(tmp_path / "agent.becca").to_bytes() == agent.engine.to_bytes()
+    data = (tmp_path / "agent.becca").read_bytes()
+    (tmp_path / "cut.becca").write_bytes(data[:-1])
+    with pytest.raises(ValueError, match="size"):
+        bc.Engine.load(tmp_path / "cut.becca")
