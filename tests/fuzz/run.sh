@@ -14,11 +14,13 @@ CASES=${1:-20000}
 SEED=${2:-1}
 JOBS=${JOBS:-$(nproc)}
 
-cmake -S . -B build/fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBECCA_SANITIZERS="address;undefined" \
+# BUILD_DIR: a sanitizer build to reuse (CI passes its ASan/UBSan build, build/asan).
+BUILD_DIR=${BUILD_DIR:-build/fuzz}
+cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBECCA_SANITIZERS="address;undefined" \
   -DBECCA_BUILD_TESTS=ON -DBECCA_BUILD_BENCHMARKS=OFF -DBECCA_INSTALL=OFF > /dev/null
-cmake --build build/fuzz -j "$JOBS" --target fuzz_persistence
+cmake --build "$BUILD_DIR" -j "$JOBS" --target fuzz_persistence
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ./build/fuzz/tests/cpp/fuzz_persistence tests/fuzz/corpus "$CASES" "$SEED"
+  "./$BUILD_DIR/tests/cpp/fuzz_persistence" tests/fuzz/corpus "$CASES" "$SEED"
 
 # The agent file (Python: the container, its JSON description, the engine inside) with atheris,
 # on a scratch copy of its corpus (libFuzzer adds what it finds to the corpus directory).
