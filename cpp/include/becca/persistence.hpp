@@ -1,10 +1,15 @@
 // Saving and loading sequence libraries and engines (byte layout: docs/file-formats.md).
 //
 // Files are versioned, little-endian, and end in a CRC-32 of everything before it. Loading
-// checks everything (magic, version, width, checksum, parameters, every count, length, id
-// and bit) and throws becca::FormatError on any problem; it builds a fresh object, so a bad
-// file never leaves a half-loaded one. Saving writes a temporary file next to the target and
-// renames it over the target, so a crash mid-save leaves the old file intact.
+// checks everything (magic, version, width, checksum, parameters, every count, length, id,
+// bound and bit) and throws becca::FormatError on any problem; it builds a fresh object, so a
+// bad file never leaves a half-loaded one. A file loads into any width W >= its n_bits.
+// Loading from a path streams the file (it is never held whole in memory) and refuses
+// anything but a regular file. Saving writes a temporary file next to the target, flushes it
+// to the disk, renames it over the target and flushes the directory, so a crash or power cut
+// mid-save leaves the old file intact; it refuses a target that exists but is not a regular
+// file (a symlink, a device), and removes the temporary files of saves that were killed.
+// The file functions use POSIX calls (stat, open, fsync, rename).
 #pragma once
 
 #include <cmath>
