@@ -6,10 +6,14 @@
 // smallest width that holds n_bits. Everything a caller passes is validated here; the C++
 // core decides, this file only translates.
 //
-// Threads: calls that can take long over a big library (matching, plans, plan_table, save,
-// load) release the GIL. Each library (or engine, which owns its library) has one mutex, held
-// for every access, so two Python threads can never touch it at once; a thread holding the
-// mutex never waits for the GIL, so the two locks cannot deadlock.
+// Threads: calls that can take long over a big library (matching, plans, plan_table, chains,
+// save, load, to_bytes) release the GIL. Each library (or engine, which owns its library) has
+// one mutex, held for every access, so two Python threads can never touch it at once. No
+// thread ever blocks on a mutex while holding the GIL (GilLock releases it to wait), so the
+// two locks cannot deadlock and a busy object never stalls the other Python threads.
+//
+// Objects made with __new__ alone (pickle does that) have no C++ part: every method takes its
+// object as the holder (held()), which pybind11 refuses to make for them: TypeError, no crash.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
