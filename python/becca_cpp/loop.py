@@ -29,14 +29,18 @@ _log = logging.getLogger(__name__)
 def goals_per_block(reached, block: int = 1000) -> np.ndarray:
     """Number of goals reached in each complete block of ``block`` iterations (paper, Fig. 4).
 
-    ``reached`` is a 1-D bool array (one entry per iteration). An incomplete last block is
-    left out, so every count covers the same number of iterations. Returns an int array.
+    ``reached`` is a 1-D bool array (or 0/1 values; anything else is a ValueError), one entry
+    per iteration. An incomplete last block is left out, so every count covers the same
+    number of iterations. Returns an int array.
     """
     reached = np.asarray(reached)
     if reached.ndim != 1:
         raise ValueError(f"reached: expected a 1-D array, got shape {reached.shape}")
     if not isinstance(block, numbers.Integral) or isinstance(block, bool) or block < 1:
         raise ValueError(f"block: expected a positive int (iterations), got {block!r}")
+    if reached.dtype != bool and not np.isin(reached, (0, 1)).all():
+        # NaN or counts would otherwise turn into nonsense sums (NaN cast to int64 is INT64_MIN)
+        raise ValueError("reached: expected bools or 0/1 values (one per iteration)")
     n_blocks = reached.size // block
     return reached[: n_blocks * block].reshape(n_blocks, block).sum(axis=1, dtype=np.int64)
 

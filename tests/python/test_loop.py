@@ -116,6 +116,16 @@ def test_goals_per_block_counts_complete_blocks_only():
     np.testing.assert_array_equal(bc.goals_per_block(reached, 500), [1, 1, 3, 0, 1])
 
 
+@pytest.mark.parametrize("reached", [[0.0, np.nan, 1.0], [0, 2, 1], [0.5, 0.5, 0.0]])
+def test_goals_per_block_refuses_values_other_than_0_and_1(reached):
+    with pytest.raises(ValueError, match="0/1"):
+        bc.goals_per_block(np.array(reached), 1)
+
+
+def test_goals_per_block_accepts_0_1_integers_as_bools():
+    np.testing.assert_array_equal(bc.goals_per_block(np.array([1, 0, 1, 1]), 2), [1, 2])
+
+
 def test_record_goals_per_block_matches_the_function():
     world = Corridor(5)
     record = bc.run(world, UniformRandomController(world, seed=0), 2000)
