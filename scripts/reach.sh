@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# The main job: install becca-cpp (system packages included) and run the paper's reaching
-# experiment with its defaults. Extra arguments go to `becca reach` (see `becca reach --help`).
+# The main job: install becca-cpp (system packages and the project environment .venv/
+# included, see scripts/python-env.sh) and run the paper's reaching experiment with its
+# defaults. Extra arguments go to `becca reach` (see `becca reach --help`); e.g. a second run
+# into the same folder needs `--force` (or `--out another-folder`).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-PYTHON=${PYTHON:-python3}
-bash scripts/install-system-deps.sh
+. scripts/python-env.sh
 "$PYTHON" -m pip install --quiet .
 "$PYTHON" -m becca_cpp reach "$@"

@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
-# Installs everything the tests need (system packages included), builds, and runs the C++
-# tests (ctest) and the Python tests (pytest). Safe to rerun.
+# Installs everything the tests need (system packages and the project environment .venv/
+# included, see scripts/python-env.sh), builds, and runs the C++ tests (ctest) and the
+# Python tests (pytest). Safe to rerun. Extra arguments go to pytest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-PYTHON=${PYTHON:-python3}
 JOBS=${JOBS:-$(nproc)}
-bash scripts/install-system-deps.sh
+. scripts/python-env.sh
 
 # C++ library and its GoogleTest tests.
 cmake -S . -B build/cpp -DCMAKE_BUILD_TYPE=Release -DBECCA_BUILD_TESTS=ON -DBECCA_BUILD_BENCHMARKS=ON

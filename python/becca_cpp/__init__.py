@@ -2,7 +2,13 @@
 
 The S-Learning Engine and the simulated arm world are C++ (the compiled module ``_core``);
 the Agent, the Planner, the experiment loop and the baselines are Python on top of them.
+
+The submodules (``bc.baselines``, ``bc.agent``, ``bc.figures``, ``bc.experiments``, ``bc.gym``,
+...) are reachable as attributes after ``import becca_cpp``; each is imported on first use,
+so ``import becca_cpp`` stays light (``bc.gym`` needs the optional gymnasium).
 """
+
+import importlib as _importlib
 
 from ._core import __version__
 
@@ -26,3 +32,18 @@ __all__ = [
     "Agent", "single_bit_commands", "RunRecord", "goals_per_block", "run",
     "ExplorationSchedule", "Planner", "World",
 ]
+
+# Submodules imported on first attribute access (PEP 562), so documented names such as
+# bc.baselines.OracleAgent work after a plain `import becca_cpp`.
+_SUBMODULES = ("agent", "baselines", "cli", "commands", "drawing", "experiments", "figures", "gym",
+               "loop", "planner", "world")
+
+
+def __getattr__(name):
+    if name in _SUBMODULES:
+        return _importlib.import_module(f"{__name__}.{name}")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_SUBMODULES))

@@ -8,14 +8,19 @@ Subcommands:
   after a learning period on the arm; see :mod:`becca_cpp.experiments.goals`.
 
 Each subcommand is an ``add_<name>_parser(subparsers)`` function that registers its options
-and a ``run`` callable; adding a command means adding one such function to ``SUBCOMMANDS``.
-Bad arguments exit with status 2 and a message (argparse); an error during the run exits 1.
+and a ``run`` callable; adding a command means adding one such function to ``SUBCOMMANDS``
+(make its parser with :func:`add_command`, so option abbreviations stay off: ``--seed`` is
+an error, not a prefix of ``--seeds``).
+Bad arguments exit with status 2 and a message (argparse); an error during the run exits 1;
+Ctrl-C exits 130 and SIGTERM 143, both after ending the worker processes and removing the
+run's partial output.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import signal
 import sys
 from typing import List, Optional
 
@@ -35,9 +40,46 @@ def _number(convert, accept, expected: str):
     return parse
 
 
+# Bounds of the options (sane ranges, so a typo is an error message, not a traceback or a
+# run of days). Seeds: ArmWorld takes a 64-bit unsigned seed.
+MAX_SEED = 2**64 - 1
+MAX_SEEDS = 1000          # seeds per run; each costs one job per agent
+MAX_WORKERS = 256
+# --scale: at least 0.001, so a block (1000 * scale iterations in `becca reach`) and a goal
+# phase (2000 * scale in `becca goals`) are at least one iteration; at most 100 (2,000,000
+# iterations per seed and agent in `becca reach`).
+MIN_SCALE = 0.001
+MAX_SCALE = 100.0
+
 _positive_int = _number(int, lambda v: v >= 1, "a positive integer")
-_nonnegative_int = _number(int, lambda v: v >= 0, "an integer >= 0")
-_positive_float = _number(float, lambda v: 0 < v < float("inf"), "a positive finite number")
+_seed_count = _number(int, lambda v: 1 <= v <= MAX_SEEDS, f"an integer from 1 to {MAX_SEEDS}")
+_first_seed = _number(int, lambda v: 0 <= v <= MAX_SEED, "an integer from 0 to 2**64 - 1")
+_workers = _number(int, lambda v: 1 <= v <= MAX_WORKERS, f"an integer from 1 to {MAX_WORKERS}")
+_scale = _number(float, lambda v: MIN_SCALE <= v <= MAX_SCALE,
+                 f"a number from {MIN_SCALE} to {MAX_SCALE:g} (smaller leaves less than one iteration "
+                 "per block)")
+
+
+def _folder(text: str) -> str:
+    """An argparse type: a non-empty folder path."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("expected a folder name, got an empty path")
+    return text
+
+
+def add_command(subparsers, name: str, **kwargs) -> argparse.ArgumentParser:
+    """A subcommand's parser, with option abbreviations turned off."""
+    return subparsers.add_parser(name, allow_abbrev=False, **kwargs)
+
+
+def _add_output_options(p, default: str) -> None:
+    p.add_argument("--out", type=_folder, default=default, metavar="DIR",
+                   help=f"output folder (default ./{default}); it must not exist or be empty. The run "
+                        "writes into a hidden folder beside it and renames it to DIR when every file "
+                        "is written, so an interrupted run leaves nothing that looks complete")
+    p.add_argument("--force", action="store_true",
+                   help="replace DIR if it holds an earlier becca run (its summary.json); without "
+                        "--force a non-empty DIR is refused")
 
 
 REACH_AGENTS = ("sl", "slc", "random", "qlearning", "qcoarse", "oracle")
@@ -69,8 +111,8 @@ _agent_list = _agent_names(REACH_AGENTS, REACH_RL_AGENTS)
 
 
 def add_reach_parser(subparsers) -> None:
-    p = subparsers.add_parser(
-        "reach", help="the paper's reaching experiment (Fig. 4) with baselines",
+    p = add_command(
+        subparsers, "reach", help="the paper's reaching experiment (Fig. 4) with baselines",
         description="Run the reaching experiment of Rohrer's S-Learning paper (Sec. II.D): "
                     "10,000 iterations of subtask A, 5,000 of subtask B, 5,000 of A again, "
                     "counting goals reached per 1000-iteration block, for several seeds in "
@@ -92,23 +134,24 @@ def add_reach_parser(subparsers) -> None:
                    help="which agents to run: sl, slc, random, qlearning, qcoarse, oracle, dqn, ppo, a "
                         "comma-separated list, or all (default: all = the first six, so S-Learning and "
                         "its baselines share one Fig. 4; dqn and ppo need the rl extra). "
-                        "Every agent costs about the same (the arm simulation dominates): all six "
-                        "agents x 10 seeds is 1,200,000 movements, 12-18 minutes on 2 cores; "
-                        "--agent sl alone is about a sixth of that")
-    p.add_argument("--seeds", type=_positive_int, default=10, metavar="N",
-                   help="number of independent seeds (default 10); seed k is ArmWorld(seed=k)")
-    p.add_argument("--first-seed", type=_nonnegative_int, default=0, metavar="K",
-                   help="seeds are K, K+1, ..., K+N-1 (default 0)")
-    p.add_argument("--out", default="reach-results", metavar="DIR",
-                   help="output folder, created if needed (default ./reach-results)")
-    p.add_argument("--scale", type=_positive_float, default=1.0, metavar="S",
-                   help="multiply every epoch's length by S, e.g. 0.1 for a quick look (default 1.0: "
-                        "the paper's protocol); without --block the block shrinks with it, keeping "
-                        "10 + 5 + 5 blocks")
+                        "Every agent costs about the same (the arm simulation dominates), so the run "
+                        "time grows with agents x seeds; measured run times: docs/benchmarks.md, "
+                        "\"Run times\"")
+    p.add_argument("--seeds", type=_seed_count, default=10, metavar="N",
+                   help=f"number of independent seeds, 1 to {MAX_SEEDS} (default 10); seed k is "
+                        "ArmWorld(seed=k). Claim verdicts need at least 5 seeds")
+    p.add_argument("--first-seed", type=_first_seed, default=0, metavar="K",
+                   help="seeds are K, K+1, ..., K+N-1 (default 0; K+N-1 at most 2**64 - 1)")
+    _add_output_options(p, "reach-results")
+    p.add_argument("--scale", type=_scale, default=1.0, metavar="S",
+                   help=f"multiply every epoch's length by S, {MIN_SCALE} to {MAX_SCALE:g}, e.g. 0.1 for a "
+                        "quick look (default 1.0: the paper's protocol); without --block the block "
+                        "shrinks with it (1000 * S iterations), keeping 10 + 5 + 5 blocks")
     p.add_argument("--block", type=_positive_int, default=None, metavar="N",
                    help="iterations per block (default 1000 * scale); every epoch must be a multiple of it")
-    p.add_argument("--workers", type=_positive_int, default=None, metavar="N",
-                   help="worker processes (default: the number of CPUs); 1 runs in this process")
+    p.add_argument("--workers", type=_workers, default=None, metavar="N",
+                   help=f"worker processes, at most {MAX_WORKERS} (default: the number of CPUs); "
+                        "1 runs in this process")
     p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
     p.add_argument("--quiet", action="store_true", help="no progress bar and no report")
     p.set_defaults(run=_run_reach, parser=p)
@@ -121,8 +164,7 @@ def _run_reach(args, argv) -> int:
         protocol = reach.Protocol.paper(scale=args.scale, block=args.block)
     except ValueError as error:
         args.parser.error(str(error))
-    if os.path.exists(args.out) and not os.path.isdir(args.out):
-        args.parser.error(f"--out {args.out!r} exists and is not a folder")
+    _check_common(args)
     if any(a in REACH_RL_AGENTS for a in args.agent):
         from .experiments.deep_rl import missing_requirements
         missing = missing_requirements()
@@ -136,18 +178,31 @@ def _run_reach(args, argv) -> int:
               f"block {protocol.block}, {workers} worker(s) -> {args.out}", file=sys.stderr)
     summary = reach.run_experiment(args.agent, seeds, args.out, protocol, workers=workers,
                                    progress=not args.quiet, figures=not args.no_figures,
-                                   command_line=["becca"] + list(argv))
+                                   command_line=["becca"] + list(argv), force=args.force)
     if not args.quiet:
         print(reach.report(summary))
     return 0
+
+
+def _check_common(args) -> None:
+    """Checks shared by the experiment commands, before anything runs (exit 2 on failure)."""
+    from .experiments._output import check_output_folder
+
+    if args.first_seed + args.seeds - 1 > MAX_SEED:
+        args.parser.error(f"--first-seed {args.first_seed} with --seeds {args.seeds} goes past the largest "
+                          "seed, 2**64 - 1")
+    try:
+        check_output_folder(args.out, force=args.force)
+    except (ValueError, OSError) as error:
+        args.parser.error(f"--out: {error}")
 
 
 GOALS_AGENTS = ("slchain_view", "sl_view", "slchain", "sl", "random", "qlearning", "slchain_coarse", "sl_coarse")
 
 
 def add_goals_parser(subparsers) -> None:
-    p = subparsers.add_parser(
-        "goals", help="novel goals (never rewarded) after a learning period on the arm",
+    p = add_command(
+        subparsers, "goals", help="novel goals (never rewarded) after a learning period on the arm",
         description="After a learning period on the arm (the reaching task, or free motor babbling), "
                     "present goals the agent was never rewarded for: three joint configurations, three "
                     "hand regions, two target positions never used. Measures iterations to the first "
@@ -160,26 +215,27 @@ def add_goals_parser(subparsers) -> None:
                "keeping its table from the learning period; slchain_coarse / sl_coarse = S-Learning seeing "
                "only a coarse view of the state (no fine angles, velocities, fine angular error), with "
                "recording, with / without chains (beyond the paper). Default protocol: 5,000 learning iterations, "
-               "up to 2,000 per goal; about 15 s per agent and seed. "
+               "up to 2,000 per goal; measured run times: docs/benchmarks.md, \"Run times\". "
                "Example: becca goals --scale 0.1 --seeds 2")
     p.add_argument("--agent", type=_agent_names(GOALS_AGENTS), default=list(GOALS_AGENTS), metavar="NAME[,NAME]",
                    help="slchain_view, sl_view, slchain, sl, random, qlearning, slchain_coarse, sl_coarse, "
                         "a comma-separated list, "
                         "or all (default: all)")
-    p.add_argument("--seeds", type=_positive_int, default=5, metavar="N",
-                   help="number of seeds (default 5); seed k is ArmWorld(seed=k)")
-    p.add_argument("--first-seed", type=_nonnegative_int, default=0, metavar="K",
-                   help="seeds are K, ..., K+N-1 (default 0)")
-    p.add_argument("--out", default="goals-results", metavar="DIR",
-                   help="output folder, created if needed (default ./goals-results)")
-    p.add_argument("--scale", type=_positive_float, default=1.0, metavar="S",
-                   help="multiply the learning period (5,000) and each goal phase (2,000) by S (default 1.0)")
+    p.add_argument("--seeds", type=_seed_count, default=5, metavar="N",
+                   help=f"number of seeds, 1 to {MAX_SEEDS} (default 5); seed k is ArmWorld(seed=k)")
+    p.add_argument("--first-seed", type=_first_seed, default=0, metavar="K",
+                   help="seeds are K, ..., K+N-1 (default 0; K+N-1 at most 2**64 - 1)")
+    _add_output_options(p, "goals-results")
+    p.add_argument("--scale", type=_scale, default=1.0, metavar="S",
+                   help=f"multiply the learning period (5,000) and each goal phase (2,000) by S, {MIN_SCALE} "
+                        f"to {MAX_SCALE:g} (default 1.0)")
     p.add_argument("--learning", choices=("reach", "babble"), default="reach",
                    help="learning period: the reaching task (subtask A) or free motor babbling (default reach)")
-    p.add_argument("--workers", type=_positive_int, default=None, metavar="N",
-                   help="worker processes (default: the number of CPUs); 1 runs in this process")
+    p.add_argument("--workers", type=_workers, default=None, metavar="N",
+                   help=f"worker processes, at most {MAX_WORKERS} (default: the number of CPUs); "
+                        "1 runs in this process")
     p.add_argument("--no-figures", action="store_true", help="skip the PNG figure")
-    p.add_argument("--quiet", action="store_true", help="no report")
+    p.add_argument("--quiet", action="store_true", help="no progress bar and no report")
     p.set_defaults(run=_run_goals, parser=p)
 
 
@@ -187,12 +243,16 @@ def _run_goals(args, argv) -> int:
     from .experiments import goals
 
     protocol = goals.GoalsProtocol.scaled(args.scale, args.learning)
-    if os.path.exists(args.out) and not os.path.isdir(args.out):
-        args.parser.error(f"--out {args.out!r} exists and is not a folder")
+    _check_common(args)
     seeds = list(range(args.first_seed, args.first_seed + args.seeds))
     workers = args.workers or os.cpu_count() or 1
+    if not args.quiet:
+        print(f"becca goals: {', '.join(args.agent)} x {len(seeds)} seed(s), learning {protocol.learning_iterations} "
+              f"iterations ({protocol.learning}), {len(goals.NOVEL_GOALS)} goals x up to {protocol.goal_iterations}, "
+              f"{workers} worker(s) -> {args.out}", file=sys.stderr)
     summary = goals.run_goals_experiment(args.agent, seeds, args.out, protocol, workers=workers,
-                                         figures=not args.no_figures, command_line=["becca"] + list(argv))
+                                         figures=not args.no_figures, command_line=["becca"] + list(argv),
+                                         progress=not args.quiet, force=args.force)
     if not args.quiet:
         print(goals.report(summary))
     return 0
@@ -206,7 +266,7 @@ def build_parser() -> argparse.ArgumentParser:
     from . import __version__
 
     parser = argparse.ArgumentParser(
-        prog="becca", description="becca-cpp: S-Learning (Rohrer) experiments and tools.")
+        prog="becca", description="becca-cpp: S-Learning (Rohrer) experiments and tools.", allow_abbrev=False)
     parser.add_argument("--version", action="version", version=f"becca-cpp {__version__}")
     subparsers = parser.add_subparsers(title="commands", dest="command", metavar="COMMAND")
     subparsers.required = True
@@ -220,14 +280,40 @@ def main(argv: Optional[List[str]] = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     parser = build_parser()
     args = parser.parse_args(argv)
+    previous = _handle_sigterm()
     try:
         return args.run(args, argv)
     except KeyboardInterrupt:
-        print("becca: interrupted", file=sys.stderr)
+        print(f"becca {args.command}: interrupted; worker processes ended, partial output removed",
+              file=sys.stderr)
         return 130
+    except Terminated:
+        print(f"becca {args.command}: terminated (SIGTERM); worker processes ended, partial output removed",
+              file=sys.stderr)
+        return 128 + signal.SIGTERM
     except (ValueError, OSError) as error:
         print(f"becca {args.command}: error: {error}", file=sys.stderr)
         return 1
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+class Terminated(BaseException):
+    """SIGTERM arrived: unwinds the run like Ctrl-C does (workers ended, partial output removed)."""
+
+
+def _on_sigterm(signum, frame):
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)  # one clean-up, even if SIGTERM comes again
+    raise Terminated()
+
+
+def _handle_sigterm():
+    """Turn SIGTERM into :class:`Terminated` while a command runs (main thread only)."""
+    import threading
+    if threading.current_thread() is not threading.main_thread():
+        return None
+    return signal.signal(signal.SIGTERM, _on_sigterm)
 
 
 if __name__ == "__main__":

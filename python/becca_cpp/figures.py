@@ -5,7 +5,11 @@
 - :func:`plot_hand_paths` (Fig. 3): typical hand paths to the goal early, midway and late in
   learning.
 - :func:`plot_goals_per_block` (Fig. 4): goals reached per block, mean over seeds with a band
-  of one standard deviation, per agent, with the epochs A1, B, A2 marked.
+  of one standard error (the statistic of the claim tests), per agent, with the epochs A1, B,
+  A2 marked; a log y-axis, so the near-random agents (about 3 per block) and the oracle
+  (about 250) are both readable; the legend outside the plot.
+- :func:`plot_novel_goals` (``becca goals``): iterations to the first reach of each novel goal,
+  one point per seed, the median marked, never-reached runs marked at the cap.
 
 Every figure is written atomically (temporary file + os.replace). The Agg backend is used, so
 no display is needed.
@@ -37,9 +41,9 @@ AGENT_STYLE = {
     "dqn": {"color": "tab:purple", "band": "tab:purple", "label": "DQN (stable-baselines3)", "linestyle": "--",
             "marker": "v"},
     # becca goals: S-Learning with chained plans and continual recording.
-    "slchain": {"color": "darkgreen", "band": "darkgreen", "label": "S-Learning with chains and recording",
+    "slchain": {"color": "tab:purple", "band": "tab:purple", "label": "S-Learning with chains and recording",
                 "linestyle": "-", "marker": "D"},
-    "slchain_coarse": {"color": "tab:olive", "band": "tab:olive", "label": "S-Learning, coarse view, chains",
+    "slchain_coarse": {"color": "tab:blue", "band": "tab:blue", "label": "S-Learning, coarse view, chains",
                        "linestyle": "-", "marker": "D"},
     "sl_coarse": {"color": "tab:cyan", "band": "tab:cyan", "label": "S-Learning, coarse view, no chains",
                   "linestyle": "-", "marker": "o"},
@@ -77,12 +81,15 @@ def save_figure(fig, path) -> str:
 
 def plot_goals_per_block(goals: Dict[str, np.ndarray], epochs: Sequence[dict], block: int, path,
                          title: Optional[str] = None) -> str:
-    """Goals per block: mean over seeds (line) and +-1 SD (band) per agent; epochs shaded.
+    """Goals per block: mean over seeds (line) and +-1 standard error (band) per agent.
 
     ``goals`` maps agent name -> (seeds, blocks) counts; ``epochs`` is a list of dicts with
-    ``name``, ``task`` and ``iterations`` (Protocol.to_dict()["epochs"])."""
+    ``name``, ``task`` and ``iterations`` (Protocol.to_dict()["epochs"]). The y-axis is
+    logarithmic above 1 goal per block and linear below (matplotlib's "symlog"), so a block
+    mean of 0 still has a place; the band is the standard error of the mean (SD / sqrt(n)),
+    the quantity the claim tests of :func:`becca_cpp.experiments.reach.claim_checks` use."""
     plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(8.0, 4.6))
+    fig, ax = plt.subplots(figsize=(9.6, 4.8))
     start = 0
     for e in epochs:
         n = e["iterations"] // block
@@ -94,23 +101,31 @@ def plot_goals_per_block(goals: Dict[str, np.ndarray], epochs: Sequence[dict], b
         start += n
     order = [a for a in ("oracle", "slc", "sl", "dqn", "ppo", "qcoarse", "qlearning", "random") if a in goals]
     order += [a for a in goals if a not in order]  # any other agent, in the default style
+    top = 1.0
     for agent in order:
         g = np.asarray(goals[agent], dtype=float)
         x = np.arange(1, g.shape[1] + 1)
         mean = g.mean(axis=0)
-        sd = g.std(axis=0, ddof=1) if g.shape[0] > 1 else np.zeros_like(mean)
+        se = g.std(axis=0, ddof=1) / np.sqrt(g.shape[0]) if g.shape[0] > 1 else np.zeros_like(mean)
+        top = max(top, float((mean + se).max()))
         style = AGENT_STYLE.get(agent, {"color": None, "band": None, "label": agent, "linestyle": "-", "marker": None})
-        ax.fill_between(x, mean - sd, mean + sd, color=style["band"], alpha=0.25, linewidth=0, zorder=2)
+        ax.fill_between(x, np.maximum(mean - se, 0.0), mean + se, color=style["band"], alpha=0.25, linewidth=0,
+                        zorder=2)
         ax.plot(x, mean, color=style["color"], linestyle=style["linestyle"], marker=style["marker"],
                 markersize=4, linewidth=1.6, label=f"{style['label']} (n={g.shape[0]})", zorder=3)
     ax.set_xlim(0.5, start + 0.5)
-    ax.set_ylim(bottom=0)
+    ax.set_yscale("symlog", linthresh=1.0, linscale=0.4)
+    ax.set_ylim(0.0, top * 1.6)
+    ticks = [t for t in (0, 1, 2, 5, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000) if t <= top * 1.6]
+    ax.set_yticks(ticks)
+    ax.set_yticklabels([str(t) for t in ticks])
+    ax.minorticks_off()
     ax.set_xticks(np.arange(1, start + 1))
     ax.set_xlabel(f"block ({block} iterations each)")
-    ax.set_ylabel(f"goals reached per {block}-iteration block")
-    ax.legend(loc="upper left", fontsize=8, framealpha=0.9)
-    ax.set_title(title or "Goals reached per block (mean and \u00b11 SD over seeds)", pad=18, fontsize=11)
-    ax.grid(axis="y", color="0.85", linewidth=0.6, zorder=1)
+    ax.set_ylabel(f"goals reached per {block}-iteration block\n(log scale above 1)")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, framealpha=0.9, borderaxespad=0.0)
+    ax.set_title(title or "Goals reached per block (mean \u00b11 standard error over seeds)", pad=18, fontsize=11)
+    ax.grid(axis="y", which="both", color="0.88", linewidth=0.6, zorder=1)
     return save_figure(fig, path)
 
 
@@ -245,7 +260,7 @@ def reach_figures(summary: dict, paths: Dict[str, Dict[str, dict]], protocol, ou
     block = protocol.block
     seeds = summary["seeds"]
     plot_goals_per_block(goals, protocol.to_dict()["epochs"], block, out / "fig4_goals_per_block.png",
-                         title=f"Goals reached per {block}-iteration block, mean \u00b11 SD over "
+                         title=f"Goals reached per {block}-iteration block: mean \u00b11 standard error over "
                                f"{len(seeds)} seed{'s' if len(seeds) != 1 else ''}")
     files["fig4"] = "fig4_goals_per_block.png"
     # The paths of the S-Learning agent that learns on the arm (see docs/results.md), else the
@@ -268,27 +283,61 @@ def reach_figures(summary: dict, paths: Dict[str, Dict[str, dict]], protocol, ou
 
 
 def plot_novel_goals(summary: dict, path) -> str:
-    """``becca goals``: median iterations to the first reach of each novel goal, per agent.
+    """``becca goals``: iterations to the first reach of each novel goal, per agent and seed.
 
-    One group of bars per goal (log scale); a goal never reached within the goal phase counts
-    as its length (the dashed line), so bars at the line are lower bounds."""
+    One column of points per (goal, agent), one point per seed, on a log axis; a short
+    horizontal bar marks the Kaplan-Meier median over the seeds (none when half or more never
+    reached the goal). A run that never reached its goal is drawn as an open triangle at the
+    goal phase's length (the dashed line): its true time is longer. The first group, "all
+    goals", pools every goal."""
     plt = _pyplot()
+    from becca_cpp.experiments.statistics import kaplan_meier_median
+
     results = summary["results"]
     goal_names = list(next(iter(results.values()))["per_goal"])
+    groups = ["all goals"] + goal_names
     cap = summary["protocol"]["goal_iterations"]
-    fig, ax = plt.subplots(figsize=(9.0, 4.4))
-    width = 0.8 / len(results)
-    for n, (agent, r) in enumerate(results.items()):
+    agents = list(results)
+    fig, ax = plt.subplots(figsize=(11.0, 4.8))
+    width = 0.8 / len(agents)
+    rng = np.random.default_rng(0)  # jitter only, so overlapping points stay visible
+    for n, agent in enumerate(agents):
+        r = results[agent]
         style = AGENT_STYLE.get(agent, {"color": None, "label": agent})
-        medians = [r["per_goal"][g]["median_first_reach"] for g in goal_names]
-        ax.bar(np.arange(len(goal_names)) + (n - (len(results) - 1) / 2) * width, medians, width,
-               color=style["color"], label=f"{style['label']} (median {r['median_first_reach']:.0f})")
-    ax.axhline(cap, color="0.4", linestyle="--", linewidth=0.8)
+        color = style["color"]
+        for k, group in enumerate(groups):
+            if group == "all goals":
+                firsts = [f for g in goal_names for f in r["per_goal"][g]["first_reach"]]
+            else:
+                firsts = r["per_goal"][group]["first_reach"]
+            times = np.array([cap if f is None else f for f in firsts], dtype=float)
+            censored = np.array([f is None for f in firsts], dtype=bool)
+            x0 = k + (n - (len(agents) - 1) / 2) * width
+            x = x0 + rng.uniform(-0.3, 0.3, size=times.size) * width
+            ax.scatter(x[~censored], times[~censored], s=10, color=color, alpha=0.75, linewidths=0, zorder=3)
+            if censored.any():
+                ax.scatter(x[censored], times[censored], s=22, marker="^", facecolors="none", edgecolors=color,
+                           linewidths=0.9, zorder=3)
+            median = kaplan_meier_median(times, censored) if times.size else None
+            if median is not None:
+                ax.plot([x0 - 0.45 * width, x0 + 0.45 * width], [median, median], color=color, linewidth=2.2,
+                        solid_capstyle="butt", zorder=4)
+        median = r["median_first_reach"]
+        ax.scatter([], [], s=14, color=color,
+                   label=f"{style['label']} (median {'> %d' % cap if median is None else '%g' % median})")
+    ax.axhline(cap, color="0.4", linestyle="--", linewidth=0.8, zorder=2)
+    ax.scatter([], [], s=22, marker="^", facecolors="none", edgecolors="0.3", label=f"never reached (> {cap})")
+    ax.plot([], [], color="0.3", linewidth=2.2, label="median over seeds (Kaplan-Meier)")
     ax.set_yscale("log")
-    ax.set_xticks(np.arange(len(goal_names)))
-    ax.set_xticklabels(goal_names, rotation=30, ha="right", fontsize=8)
-    ax.set_ylabel("iterations to first reach (median over seeds)")
-    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), framealpha=0.9)
+    ax.set_ylim(0.8, cap * 1.8)
+    for k in range(1, len(groups)):
+        ax.axvline(k - 0.5, color="0.85", linewidth=0.6, zorder=1)
+    ax.set_xlim(-0.5, len(groups) - 0.5)
+    ax.set_xticks(np.arange(len(groups)))
+    ax.set_xticklabels(groups, rotation=30, ha="right", fontsize=8)
+    ax.set_ylabel("iterations to first reach (one point per seed)")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), framealpha=0.9, borderaxespad=0.0)
     ax.set_title(f"Novel goals after {summary['protocol']['learning_iterations']} learning iterations "
-                 f"({summary['protocol']['learning']}), {len(summary['seeds'])} seeds; dashed: never reached", fontsize=10)
+                 f"({summary['protocol']['learning']}), {len(summary['seeds'])} seed(s); dashed: the goal phase's "
+                 f"length ({cap})", fontsize=10)
     return save_figure(fig, path)

@@ -55,6 +55,7 @@ def test_output_folder_holds_every_file(short_run):
     for name in ("fig2_arm.png", "fig3_hand_paths.png", "fig4_goals_per_block.png"):
         assert (out / name).read_bytes()[:8] == PNG_MAGIC
     assert not list(out.glob("*.tmp")) and not list(out.glob(".*"))  # no temporary files left
+    assert not list(out.parent.glob(f".{out.name}.*"))  # the staging folder became the output
 
 
 def test_csv_counts_agree_with_the_summary(short_run):
@@ -85,7 +86,10 @@ def test_summary_records_parameters_versions_seeds_and_claims(short_run):
     assert claims["evaluated"] is True
     for key in ("1_quick_rise_in_A1", "2_B_drops_then_learns_faster_and_higher",
                 "3_A2_starts_above_end_of_A1", "4_single_instance_learns_both"):
-        assert isinstance(claims[key]["holds"], bool)
+        # Two seeds are too few for a verdict; the summary says so and still stores n and p.
+        assert claims[key]["holds"] is None
+        assert claims[key]["n"] == 2
+        assert "not tested" in claims[key]["verdict"]
     assert claims["4_single_instance_learns_both"]["reference"] == "baseline"  # random ran too
     assert sl["engine_files"] == ["engines/sl-seed0.becca", "engines/sl-seed1.becca"]
 
@@ -185,11 +189,45 @@ def test_claims_fail_for_a_learner_that_has_to_start_over():
 
 def test_a_difference_within_the_seed_to_seed_spread_does_not_count():
     rng = np.random.default_rng(7)
-    goals = rng.normal(50.0, 10.0, size=(4, 20))  # pure noise, no learning at all
-    goals[:, 15] = goals[:, 9] + np.array([8.0, -7.0, 6.0, -5.0])  # A2 vs A1: mean +0.5
+    goals = rng.normal(50.0, 10.0, size=(6, 20))  # pure noise, no learning at all
+    goals[:, 15] = goals[:, 9] + np.array([8.0, -7.0, 6.0, -5.0, 2.0, -1.0])  # A2 vs A1: mean +0.5
     claims = claim_checks(goals, Protocol.paper())
     entry = claims["3_A2_starts_above_end_of_A1"]["first_A2_minus_last_A1"]
-    assert entry["mean"] > 0 and not entry["holds"]
+    assert entry["mean"] > 0 and entry["holds"] is False
+    assert entry["p"] > 0.3
+
+
+def test_every_claim_part_stores_a_one_sided_t_test_with_its_p_value_and_n():
+    from scipy import stats
+    rng = np.random.default_rng(3)
+    goals = rng.poisson(3.0, size=(10, 20)).astype(float)
+    claims = claim_checks(goals, Protocol.paper())
+    part = claims["3_A2_starts_above_end_of_A1"]["first_A2_minus_last_A1"]
+    difference = goals[:, 15] - goals[:, 9]
+    expected = stats.ttest_1samp(difference, 0.0, alternative="greater").pvalue
+    assert part["n"] == 10 and part["p"] == pytest.approx(expected, rel=1e-3)
+    assert part["holds"] is bool(expected < 0.05)
+    claim = claims["2_B_drops_then_learns_faster_and_higher"]
+    parts = [v for v in claim.values() if isinstance(v, dict)]
+    assert claim["p"] == max(v["p"] for v in parts)  # all parts must hold: the largest p decides
+    assert claim["n"] == 10
+
+
+def test_fewer_than_five_seeds_give_no_verdict():
+    a1 = [5, 20, 35, 50, 60, 66, 68, 70, 71, 72]
+    claims = claim_checks(_curves(a1, [40, 65, 80, 88, 92], [85, 88, 90, 91, 92], seeds=4, noise=2.0),
+                          Protocol.paper())
+    claim = claims["1_quick_rise_in_A1"]
+    assert claim["holds"] is None and claim["n"] == 4
+    assert "at least 5" in claim["verdict"]
+
+
+def test_the_random_agent_gets_no_verdict_with_two_seeds_in_the_report(short_run):
+    _, _, summary = short_run
+    text = reach.report(summary)
+    assert "holds" not in text.replace("does not hold", "")  # no verdict at all with 2 seeds
+    assert "not tested (n 2)" in text
+    assert "needs at least 5 seeds" in text
 
 
 def test_agent_seeds_differ_between_agents_and_seeds():

@@ -12,8 +12,10 @@ Protocol (one job = one agent, one seed; jobs run in parallel worker processes):
    then up to ``goal_iterations`` movements. Whenever a state satisfies the goal the agent
    observes it once more (so it learns from reaching; that command is not issued), and the
    world and the agent's history are reset: an episode. Measured per goal: iterations to the
-   first reach (None if never; then counted as ``goal_iterations`` in medians, a lower bound)
-   and goals per 1000 iterations.
+   first reach (None if never) and goals per 1000 iterations. A goal not reached within its phase is *censored* at
+   ``goal_iterations``: novel_goals.csv says so in its ``censored`` column, and medians are
+   Kaplan-Meier medians (:mod:`.statistics`), "more than goal_iterations" when half or more of
+   the runs never reached the goal.
 
 The novel goals (:data:`NOVEL_GOALS`) are masks over what the agent senses (Table I):
 
@@ -36,12 +38,10 @@ with recording, with and without chains.
 
 from __future__ import annotations
 
-import concurrent.futures as cf
 import csv
 import io
 import json
 import math
-import multiprocessing
 import platform
 import time
 from dataclasses import dataclass
@@ -51,6 +51,9 @@ from typing import List, Optional, Sequence
 import numpy as np
 
 from .._files import atomic_write_text
+from ._jobs import report_progress, run_jobs
+from ._output import staged_output_folder
+from .statistics import ALPHA, MIN_SEEDS, kaplan_meier_median, sign_test
 
 __all__ = ["AGENTS", "AGENT_LABELS", "NOVEL_GOALS", "GoalsProtocol", "GoalsJob", "goal_masks",
            "run_goals_job", "run_goals_experiment", "report"]
@@ -91,6 +94,9 @@ NOVEL_GOALS = (
 # Seed offsets: the world of seed k is ArmWorld(seed=k); episode resets in the goal phases use
 # seeds derived from (k, goal index, episode) so every agent meets the same start postures.
 _AGENT_STREAM = {name: i + 101 for i, name in enumerate(AGENTS)}
+
+# Iterations between two progress reports of a job (a report is a queue message to the parent).
+PROGRESS_EVERY = 500
 
 
 @dataclass(frozen=True)
@@ -244,9 +250,12 @@ def run_goals_job(job: GoalsJob) -> dict:
 
     saved = _set_babbling(agent, True) if protocol.learning == "babble" else None
     learned_reaches = 0
-    for _ in range(protocol.learning_iterations):
+    key = (job.agent, job.seed)
+    for t in range(1, protocol.learning_iterations + 1):
         state = world.step(agent.step(state))
         learned_reaches += bool(world.info["reached"])
+        if t % PROGRESS_EVERY == 0 or t == protocol.learning_iterations:
+            report_progress(key, PROGRESS_EVERY if t % PROGRESS_EVERY == 0 else t % PROGRESS_EVERY)
     if protocol.learning == "babble":
         _set_babbling(agent, False, saved)
     learning_seconds = time.perf_counter() - started
@@ -270,6 +279,8 @@ def run_goals_job(job: GoalsJob) -> dict:
                 episode += 1
                 state = world.reset(seed=_episode_seed(job.seed, index, episode))
                 agent.reset()
+            if t % PROGRESS_EVERY == 0 or t == protocol.goal_iterations:
+                report_progress(key, PROGRESS_EVERY if t % PROGRESS_EVERY == 0 else t % PROGRESS_EVERY)
         goals.append({"goal": name, "kind": kind, "masks": int(goal.masks.shape[0]),
                       "first_reach": first, "reaches": reaches,
                       "goals_per_1000": round(reaches * 1000.0 / protocol.goal_iterations, 3),
@@ -283,91 +294,135 @@ def run_goals_job(job: GoalsJob) -> dict:
             "seconds": round(time.perf_counter() - started, 3)}
 
 
-def _run(jobs: List[GoalsJob], workers: int) -> List[dict]:
-    if workers == 1:
-        return [run_goals_job(j) for j in jobs]
-    context = multiprocessing.get_context("spawn")
-    with cf.ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=context) as pool:
-        return list(pool.map(run_goals_job, jobs))
+def _first_reach_times(rows: Sequence[dict], cap: int):
+    """(times, censored) of goal runs: a never-reached goal is censored at ``cap``."""
+    times = [cap if g["first_reach"] is None else g["first_reach"] for g in rows]
+    return times, [g["first_reach"] is None for g in rows]
 
 
-def _median_first(records: Sequence[dict], cap: int) -> float:
-    values = [g["first_reach"] if g["first_reach"] is not None else cap for r in records for g in r["goals"]]
-    return float(np.median(values))
+def _median_first(rows: Sequence[dict], cap: int) -> Optional[float]:
+    """Kaplan-Meier median iterations to the first reach; None: more than ``cap``."""
+    return kaplan_meier_median(*_first_reach_times(rows, cap))
 
 
 def _summary(records: List[dict], protocol: GoalsProtocol) -> dict:
     cap = protocol.goal_iterations
-    firsts = [g["first_reach"] for r in records for g in r["goals"]]
+    runs = [g for r in records for g in r["goals"]]
     per_goal = {}
     for name, _, _ in NOVEL_GOALS:
-        rows = [g for r in records for g in r["goals"] if g["goal"] == name]
+        rows = [g for g in runs if g["goal"] == name]
         per_goal[name] = {
             "first_reach": [g["first_reach"] for g in rows],
-            "median_first_reach": float(np.median([g["first_reach"] if g["first_reach"] is not None else cap
-                                                   for g in rows])),
+            "median_first_reach": _median_first(rows, cap),
+            "never_reached": int(sum(g["first_reach"] is None for g in rows)),
             "mean_goals_per_1000": round(float(np.mean([g["goals_per_1000"] for g in rows])), 3)}
     return {"label": AGENT_LABELS[records[0]["agent"]], "seeds": [r["seed"] for r in records],
             "parameters": records[0]["parameters"],
-            "median_first_reach": _median_first(records, cap),
-            "never_reached": int(sum(f is None for f in firsts)), "goal_runs": len(firsts),
-            "mean_goals_per_1000": round(float(np.mean([g["goals_per_1000"] for r in records for g in r["goals"]])), 3),
+            "median_first_reach": _median_first(runs, cap),
+            "never_reached": int(sum(g["first_reach"] is None for g in runs)), "goal_runs": len(runs),
+            "mean_goals_per_1000": round(float(np.mean([g["goals_per_1000"] for g in runs])), 3),
             "learning_reaches": [r["learning_reaches"] for r in records],
             "library_size": [r["library_size"] for r in records],
             "recorded": [r["recorded"] for r in records],
-            "chains_started": int(sum(g["chains_started"] for r in records for g in r["goals"])),
+            "chains_started": int(sum(g["chains_started"] for g in runs)),
             "per_goal": per_goal, "seconds_per_seed": [r["seconds"] for r in records]}
 
 
-def _csv(records: Sequence[dict]) -> str:
+def faster_than(records: Sequence[dict], reference: Sequence[dict], cap: int) -> dict:
+    """Paired comparison of first-reach times against a reference agent on the same seeds.
+
+    A pair is one (seed, goal): the same world, goal and start postures. The agent wins a
+    pair when it reaches the goal first (sooner, or the reference never does), loses in the
+    reverse case, and ties on equal times or when neither reaches it. The order of a pair is
+    known even under censoring, so a one-sided sign test is exact here
+    (:func:`.statistics.sign_test`); a rank test would need the censored times' sizes."""
+    mine = {(r["seed"], g["goal"]): g["first_reach"] for r in records for g in r["goals"]}
+    theirs = {(r["seed"], g["goal"]): g["first_reach"] for r in reference for g in r["goals"]}
+    wins = losses = ties = 0
+    for key in sorted(set(mine) & set(theirs)):
+        a = cap + 1 if mine[key] is None else mine[key]      # never reached: after the cap
+        b = cap + 1 if theirs[key] is None else theirs[key]
+        wins += a < b
+        losses += a > b
+        ties += a == b
+    entry = sign_test(wins, losses)
+    entry["ties"] = int(ties)
+    entry["pairs"] = int(wins + losses + ties)
+    return entry
+
+
+def _csv(records: Sequence[dict], cap: int) -> str:
+    """novel_goals.csv: one row per (agent, seed, goal). ``first_reach`` is the iteration of
+    the first reach, or ``cap`` with ``censored`` 1 when the goal was never reached within its
+    ``cap`` iterations (then the true time is more than ``cap``)."""
     out = io.StringIO()
     writer = csv.writer(out, lineterminator="\n")
-    writer.writerow(["agent", "seed", "goal", "kind", "masks", "first_reach", "reaches", "goals_per_1000",
-                     "chains_started"])
+    writer.writerow(["agent", "seed", "goal", "kind", "masks", "first_reach", "censored", "goal_iterations",
+                     "reaches", "goals_per_1000", "chains_started"])
     for r in records:
         for g in r["goals"]:
+            censored = g["first_reach"] is None
             writer.writerow([r["agent"], r["seed"], g["goal"], g["kind"], g["masks"],
-                             "" if g["first_reach"] is None else g["first_reach"], g["reaches"],
+                             cap if censored else g["first_reach"], int(censored), cap, g["reaches"],
                              g["goals_per_1000"], g["chains_started"]])
     return out.getvalue()
 
 
 def run_goals_experiment(agents: Sequence[str], seeds: Sequence[int], out, protocol: GoalsProtocol,
                          workers: int = 1, figures: bool = True,
-                         command_line: Optional[List[str]] = None) -> dict:
-    """Runs every (agent, seed) job and writes novel_goals.csv, summary.json and the figure."""
+                         command_line: Optional[List[str]] = None, progress: bool = False,
+                         force: bool = False) -> dict:
+    """Runs every (agent, seed) job and writes novel_goals.csv, summary.json and the figure.
+
+    ``out`` is handled as in :func:`.reach.run_experiment`: missing or empty (with ``force``
+    an earlier becca output, replaced), written under a hidden name and renamed at the end.
+    ``progress`` shows a tqdm bar (iterations of all jobs, with an ETA) on stderr."""
     for a in agents:
         if a not in AGENTS:
             raise ValueError(f"unknown agent {a!r}; choose from {', '.join(AGENTS)}")
     if workers < 1:
         raise ValueError(f"workers must be >= 1, got {workers}")
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    final = Path(out)
+    with staged_output_folder(final, force=force) as staging:
+        return _run_goals_experiment(agents, seeds, staging, final, protocol, workers, figures,
+                                     command_line, progress)
+
+
+def _run_goals_experiment(agents, seeds, out: Path, final: Path, protocol: GoalsProtocol, workers: int,
+                          figures: bool, command_line, progress: bool) -> dict:
     agents = [a for a in AGENTS if a in agents]
     jobs = [GoalsJob(a, int(s), protocol) for a in agents for s in seeds]
+    per_job = protocol.learning_iterations + len(NOVEL_GOALS) * protocol.goal_iterations
     started = time.perf_counter()
-    records = _run(jobs, workers)
+    records = run_jobs(run_goals_job, jobs, workers, per_job * len(jobs), "becca goals", progress)
     by_agent = {a: sorted((r for r in records if r["agent"] == a), key=lambda r: r["seed"]) for a in agents}
     import becca_cpp
+    cap = protocol.goal_iterations
     summary = {
         "experiment": "goals", "command": command_line, "protocol": protocol.to_dict(),
         "seeds": [int(s) for s in seeds], "agents": agents, "workers": workers,
         "versions": {"becca_cpp": getattr(becca_cpp, "__version__", "unknown"), "numpy": np.__version__,
                      "python": platform.python_version()},
         "wall_seconds": round(time.perf_counter() - started, 2),
-        "censoring": f"a goal never reached counts as {protocol.goal_iterations} iterations in medians "
-                     "(a lower bound)",
+        "censoring": f"a goal not reached within its {cap} iterations is censored at {cap} (novel_goals.csv: "
+                     "censored = 1, first_reach = the cap); medians are Kaplan-Meier medians, null when half or "
+                     f"more of the runs are censored (the median is then more than {cap})",
+        "test": {"faster_than_random": "one-sided sign test over paired (seed, goal) runs: the agent reaches "
+                                       "the goal first vs random does; ties (equal, or neither reaches) left out",
+                 "alpha": ALPHA, "min_pairs": MIN_SEEDS},
         "results": {a: _summary(rs, protocol) for a, rs in by_agent.items()},
-        "out": str(out), "files": {"goals": "novel_goals.csv", "summary": "summary.json"},
+        "out": str(final), "files": {"goals": "novel_goals.csv", "summary": "summary.json"},
     }
     results = summary["results"]
     if "random" in results:
         for a in agents:
-            if a != "random":
-                mine = results[a]["median_first_reach"]
-                results[a]["random_over_agent_median_first_reach"] = (
-                    round(results["random"]["median_first_reach"] / mine, 3) if mine > 0 else None)
-    atomic_write_text(out / "novel_goals.csv", _csv([r for a in agents for r in by_agent[a]]))
+            if a == "random":
+                continue
+            mine, theirs = results[a]["median_first_reach"], results["random"]["median_first_reach"]
+            results[a]["random_over_agent_median_first_reach"] = (
+                round(theirs / mine, 3) if mine and theirs else None)
+            results[a]["faster_than_random"] = faster_than(by_agent[a], by_agent["random"], cap)
+    atomic_write_text(out / "novel_goals.csv", _csv([r for a in agents for r in by_agent[a]], cap))
     if figures:
         from becca_cpp import figures as figs
         figs.plot_novel_goals(summary, out / "fig_novel_goals.png")
@@ -376,16 +431,28 @@ def run_goals_experiment(agents: Sequence[str], seeds: Sequence[int], out, proto
     return summary
 
 
+def _median_text(median: Optional[float], cap: int) -> str:
+    return f"> {cap}" if median is None else f"{median:g}"
+
+
 def report(summary: dict) -> str:
     """A short plain-text account of a ``becca goals`` summary."""
     p = summary["protocol"]
+    cap = p["goal_iterations"]
     lines = [f"becca goals: {len(summary['seeds'])} seed(s), learning {p['learning_iterations']} iterations "
-             f"({p['learning']}), {len(p['novel_goals'])} novel goals x up to {p['goal_iterations']} iterations; "
+             f"({p['learning']}), {len(p['novel_goals'])} novel goals x up to {cap} iterations; "
              f"{summary['wall_seconds']:.1f} s wall"]
     for agent, r in summary["results"].items():
         ratio = r.get("random_over_agent_median_first_reach")
-        lines.append(f"  {r['label']} ({agent}): median iterations to first reach {r['median_first_reach']:.0f} "
-                     f"({r['never_reached']}/{r['goal_runs']} never reached), {r['mean_goals_per_1000']:.1f} goals "
-                     f"per 1000 iterations" + (f", random/this = {ratio}" if ratio else ""))
+        line = (f"  {r['label']} ({agent}): median iterations to first reach "
+                f"{_median_text(r['median_first_reach'], cap)} (Kaplan-Meier; {r['never_reached']}/{r['goal_runs']} "
+                f"never reached, censored at {cap}), {r['mean_goals_per_1000']:.1f} goals per 1000 iterations"
+                + (f", random/this = {ratio}" if ratio else ""))
+        test = r.get("faster_than_random")
+        if test is not None:
+            line += (f"; faster than random in {test['wins']}/{test['pairs']} paired runs ("
+                     + (f"not tested: {test['n']} untied pairs" if test["holds"] is None
+                        else f"sign test p {test['p']:.3g}: {test['verdict']}") + ")")
+        lines.append(line)
     lines.append(f"Files in {summary['out']}: " + ", ".join(summary["files"].values()))
     return "\n".join(lines)

@@ -21,23 +21,22 @@ quotes what the program measured. They are fixed in advance, never adjusted to a
 
 from __future__ import annotations
 
-import concurrent.futures as cf
 import csv
 import io
 import json
 import math
-import multiprocessing
 import platform
-import queue
-import sys
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Callable, Dict, List, Optional, Sequence
+from typing import Dict, List, Optional, Sequence
 
 import numpy as np
 
 from .._files import atomic_write_text
+from ._jobs import report_progress, run_jobs
+from ._output import staged_output_folder
+from .statistics import ALPHA, MIN_SEEDS, one_sided_paired_test
 
 __all__ = ["AGENTS", "AGENT_LABELS", "Epoch", "Protocol", "Job", "run_job", "run_experiment",
            "claim_checks", "hand_paths"]
@@ -242,19 +241,9 @@ def _agent_parameters(agent) -> dict:
     return out
 
 
-# Progress of the jobs in this process: a callable(job_key, iterations_done) or a queue.
-_progress_sink: Optional[Callable] = None
-
-
-def _init_worker(progress_queue) -> None:
-    """Worker-process initializer: progress goes to the parent through the queue."""
-    global _progress_sink
-    _progress_sink = None if progress_queue is None else (lambda key, n: progress_queue.put((key, n)))
-
-
 def _report(key, n: int) -> None:
-    if _progress_sink is not None:
-        _progress_sink(key, n)
+    """Progress of a job (``n`` more iterations done) to the run's progress bar."""
+    report_progress(key, n)
 
 
 def run_job(job: Job) -> dict:
@@ -381,18 +370,12 @@ def hand_paths(reached: np.ndarray, info: Dict[str, np.ndarray], initial: Dict[s
 
 
 def _paired(x: np.ndarray) -> dict:
-    """Summary of per-seed differences x: the claim 'x > 0' holds if mean(x) > 2 standard errors.
-
-    With one seed there is no spread to compare against; the sign alone decides and the entry
-    says so (``"seeds": 1``)."""
-    x = np.asarray(x, dtype=float)
-    n = x.size
-    mean = float(x.mean())
-    sd = float(x.std(ddof=1)) if n > 1 else 0.0
-    se = sd / math.sqrt(n) if n > 1 else 0.0
-    return {"mean": round(mean, 3), "sd": round(sd, 3), "seeds": int(n),
-            "seeds_positive": int((x > 0).sum()),
-            "holds": bool(mean > 0 and (n == 1 or mean > 2.0 * se))}
+    """The claim "x > 0" for per-seed differences x: a one-sided paired t-test at ALPHA,
+    no verdict below MIN_SEEDS seeds (:func:`.statistics.one_sided_paired_test`). ``seeds``
+    repeats ``n`` under the name earlier summaries used."""
+    entry = one_sided_paired_test(x)
+    entry["seeds"] = entry["n"]
+    return entry
 
 
 def claim_checks(goals: np.ndarray, protocol: Protocol, baseline: Optional[np.ndarray] = None) -> dict:
@@ -415,8 +398,12 @@ def claim_checks(goals: np.ndarray, protocol: Protocol, baseline: Optional[np.nd
        seed runs all epochs (true by construction of the experiment), and it learns both: in
        each of A1, B and A2 its mean goals per block exceed the baseline's (or, without a
        baseline, its own first block of A1).
-    Each entry has the mean and SD of the per-seed difference, the number of seeds, how many
-    seeds show it, and holds (mean > 2 standard errors of the mean).
+    Each entry has the mean, SD and standard error of the per-seed difference, ``n`` (seeds),
+    how many seeds show it, and a one-sided paired t-test of "mean > 0": ``t``, ``p`` and
+    ``holds`` (p < ALPHA = 0.05; None = no verdict, fewer than MIN_SEEDS = 5 seeds). A claim
+    with several parts holds when every part does (an intersection-union test: each part at
+    the 5% level is a 5% test of the whole, no correction needed); its ``p`` is the largest
+    of its parts' and ``holds`` is None when any part has no verdict.
     """
     goals = np.asarray(goals, dtype=float)
     if goals.ndim != 2 or goals.shape[1] != protocol.n_blocks:
@@ -467,9 +454,19 @@ def claim_checks(goals: np.ndarray, protocol: Protocol, baseline: Optional[np.nd
            for n in names},
     }
     for claim in claims.values():
-        parts = [v["holds"] for v in claim.values() if isinstance(v, dict)]
-        claim["holds"] = bool(all(parts)) and claim.get("single_instance", True)
+        parts = [v for v in claim.values() if isinstance(v, dict)]
+        verdicts = [v["holds"] for v in parts]
+        claim["n"] = parts[0]["n"]
+        claim["p"] = None if any(v["p"] is None for v in parts) else max(v["p"] for v in parts)
+        if any(v is None for v in verdicts):
+            claim["holds"] = None
+            claim["verdict"] = parts[0]["verdict"]
+        else:
+            claim["holds"] = bool(all(verdicts)) and claim.get("single_instance", True)
+            claim["verdict"] = "holds" if claim["holds"] else "does not hold"
     claims["evaluated"] = True
+    claims["test"] = (f"each part: one-sided paired t-test over seeds, alpha {ALPHA}; a claim holds when "
+                      f"all its parts do; no verdict with fewer than {MIN_SEEDS} seeds")
     return claims
 
 
@@ -552,13 +549,18 @@ def _agent_summary(records: List[dict], protocol: Protocol, baseline: Optional[n
 
 def run_experiment(agents: Sequence[str], seeds: Sequence[int], out, protocol: Protocol,
                    workers: int = 1, progress: bool = True, figures: bool = True,
-                   command_line: Optional[List[str]] = None, log=print) -> dict:
+                   command_line: Optional[List[str]] = None, log=print, force: bool = False) -> dict:
     """Runs every (agent, seed) job, writes the output folder, returns the summary dict.
 
     Files in ``out``: goals_per_block.csv (long format: agent, seed, block, epoch,
     first_iteration, goals), summary.json, hand_paths.json, engines/sl-seed<k>.becca and
     engines/slc-seed<k>.becca (the S-Learning engines after the run) and, unless ``figures``
     is False, fig2_arm.png, fig3_hand_paths.png and fig4_goals_per_block.png.
+
+    ``out`` must be missing or empty (with ``force``: an earlier becca output folder, which is
+    replaced). The run writes into a hidden folder beside it, renamed to ``out`` only once
+    every file is written; a failed or interrupted run leaves ``out`` as it was
+    (:mod:`._output`).
     """
     for a in agents:
         if a not in AGENTS:
@@ -570,13 +572,19 @@ def run_experiment(agents: Sequence[str], seeds: Sequence[int], out, protocol: P
         missing = missing_requirements()
         if missing:
             raise ImportError(missing)
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    final = Path(out)
+    with staged_output_folder(final, force=force) as staging:
+        return _run_experiment(agents, seeds, staging, final, protocol, workers, progress, figures,
+                               command_line)
+
+
+def _run_experiment(agents, seeds, out: Path, final: Path, protocol: Protocol, workers: int,
+                    progress: bool, figures: bool, command_line) -> dict:
     engine_dir = str(out / "engines")
     agents = [a for a in _JOB_ORDER if a in agents]
     jobs = [Job(a, int(s), protocol, engine_dir if a in SL_AGENTS else None) for a in agents for s in seeds]
     started = time.perf_counter()
-    records = _run_jobs(jobs, workers, progress)
+    records = run_jobs(run_job, jobs, workers, sum(j.protocol.iterations for j in jobs), "becca reach", progress)
     wall = time.perf_counter() - started
 
     by_agent: Dict[str, List[dict]] = {a: sorted((r for r in records if r["agent"] == a), key=lambda r: r["seed"])
@@ -600,7 +608,10 @@ def run_experiment(agents: Sequence[str], seeds: Sequence[int], out, protocol: P
         "results": {a: _agent_summary(rs, protocol, baseline if a != "random" else None)
                     for a, rs in by_agent.items()},
         "claims_definition": "becca_cpp.experiments.reach.claim_checks (docs/results.md)",
-        "out": str(out),
+        "claims_test": {"test": "one-sided paired t-test per claim part (scipy.stats.ttest_1samp, "
+                                "alternative 'greater'); a claim holds when all its parts do",
+                        "alpha": ALPHA, "min_seeds": MIN_SEEDS},
+        "out": str(final),
         "files": {"goals_per_block": "goals_per_block.csv", "hand_paths": "hand_paths.json",
                   "summary": "summary.json"},
     }
@@ -619,63 +630,11 @@ def run_experiment(agents: Sequence[str], seeds: Sequence[int], out, protocol: P
     return summary
 
 
-def _run_jobs(jobs: List[Job], workers: int, progress: bool) -> List[dict]:
-    """Runs the jobs (in this process when workers == 1, else in spawned processes)."""
-    total = sum(j.protocol.iterations for j in jobs)
-    bar = _progress_bar(total, progress)
-    global _progress_sink
-    try:
-        if workers == 1:
-            _progress_sink = lambda key, n: bar.update(n)
-            try:
-                return [run_job(j) for j in jobs]
-            finally:
-                _progress_sink = None
-        context = multiprocessing.get_context("spawn")
-        progress_queue = context.Queue()
-        records = []
-        with cf.ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=context,
-                                    initializer=_init_worker, initargs=(progress_queue,)) as pool:
-            pending = {pool.submit(run_job, j) for j in jobs}
-            try:
-                while pending:
-                    done, pending = cf.wait(pending, timeout=0.2, return_when=cf.FIRST_COMPLETED)
-                    _drain(progress_queue, bar)
-                    for f in done:
-                        records.append(f.result())
-            except BaseException:
-                for f in pending:
-                    f.cancel()
-                raise
-        _drain(progress_queue, bar)
-        return records
-    finally:
-        bar.close()
-
-
-def _drain(progress_queue, bar) -> None:
-    while True:
-        try:
-            _, n = progress_queue.get_nowait()
-        except queue.Empty:
-            return
-        bar.update(n)
-
-
-class _NoBar:
-    def update(self, n):
-        pass
-
-    def close(self):
-        pass
-
-
-def _progress_bar(total: int, enabled: bool):
-    if not enabled:
-        return _NoBar()
-    from tqdm import tqdm
-    return tqdm(total=total, unit="it", unit_scale=True, desc="becca reach", file=sys.stderr,
-                smoothing=0.1, mininterval=0.5)
+def _claim_text(key: str, claim: dict) -> str:
+    number = key.split("_")[0]
+    if claim["holds"] is None:
+        return f"{number} not tested (n {claim['n']})"
+    return f"{number} {claim['verdict']} (p {claim['p']:.3g}, n {claim['n']})"
 
 
 def report(summary: dict) -> str:
@@ -687,11 +646,20 @@ def report(summary: dict) -> str:
     for agent, r in summary["results"].items():
         mean = r["goals_per_block_mean"]
         lines.append(f"\n{r['label']} ({agent}): {np.mean(r['seconds_per_seed']):.1f} s per seed")
-        lines.append("  goals per block (mean): " + " ".join(f"{m:.0f}" for m in mean))
+        lines.append("  goals per block (mean): " + " ".join(f"{m:.3g}" for m in mean))
         lines.append("  epoch means: " + ", ".join(f"{k} {v:.1f}" for k, v in r["epoch_mean_goals_per_block"].items()))
         claims = r["claims"]
         if claims.get("evaluated"):
-            lines.append("  claims: " + ", ".join(f"{k.split('_')[0]} {'holds' if v['holds'] else 'does not hold'}"
-                                                  for k, v in claims.items() if isinstance(v, dict)))
+            lines.append("  claims: " + "; ".join(_claim_text(k, v) for k, v in claims.items() if isinstance(v, dict)))
+        else:
+            lines.append(f"  claims: not evaluated ({claims.get('reason')})")
+    untested = [a for a, r in summary["results"].items()
+                if any(isinstance(v, dict) and v.get("holds") is None for v in r["claims"].values())]
+    if untested:
+        lines.append(f"\nNo claim verdicts for {', '.join(untested)}: a one-sided test needs at least "
+                     f"{MIN_SEEDS} seeds (--seeds {MIN_SEEDS} or more).")
+    else:
+        lines.append(f"\nClaim verdicts: one-sided paired t-tests over seeds at the {ALPHA:.0%} level "
+                     "(p is the largest over a claim's parts; docs/results.md).")
     lines.append(f"\nFiles in {summary.get('out', '.')}: " + ", ".join(summary["files"].values()))
     return "\n".join(lines)

@@ -1,0 +1,91 @@
+"""Output folders of the experiments: a run never mixes with another, and never looks complete
+before it is.
+
+A run writes into a fresh hidden folder beside the target (``.<name>.partial-XXXX``) and
+renames it to the target only when every file is written. An interrupted or failed run
+removes its partial folder. The target must be missing or empty; with ``force`` an earlier
+becca output folder (one holding a ``summary.json``) is replaced as a whole, so no file of
+the earlier run survives beside the new ones.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import shutil
+import tempfile
+import time
+from pathlib import Path
+from typing import Iterator, Union
+
+__all__ = ["check_output_folder", "staged_output_folder"]
+
+
+def check_output_folder(out: Union[str, os.PathLike], force: bool = False) -> Path:
+    """The target folder as a Path, or ValueError / FileExistsError saying why it is refused.
+
+    Refused: an empty path; a path that is a file; the current folder or one of its parents;
+    a non-empty folder unless ``force`` (and with ``force``, a non-empty folder that is not an
+    earlier becca output, i.e. holds no ``summary.json``)."""
+    if str(out) == "":
+        raise ValueError("the output folder is an empty path; give a folder name, e.g. --out reach-results")
+    path = Path(out)
+    if path.exists() and not path.is_dir():
+        raise FileExistsError(f"{str(out)!r} exists and is not a folder")
+    resolved = path.resolve()
+    cwd = Path.cwd().resolve()
+    if resolved == cwd or resolved in cwd.parents:
+        raise ValueError(f"the output folder {str(out)!r} is the current folder or one of its parents; "
+                         "give a folder of its own, e.g. --out reach-results")
+    if path.is_dir() and any(path.iterdir()):
+        if not force:
+            raise FileExistsError(f"the output folder {str(out)!r} is not empty (it holds an earlier run?); "
+                                  "choose a new folder, or pass --force to replace it")
+        if not _is_becca_output(path):
+            raise FileExistsError(f"refusing to replace {str(out)!r} with --force: it holds no summary.json, "
+                                  "so it is not the output of an earlier becca run; remove it yourself")
+    return path
+
+
+@contextlib.contextmanager
+def staged_output_folder(out: Union[str, os.PathLike], force: bool = False) -> Iterator[Path]:
+    """Yields a fresh folder to write the run into; on success it becomes ``out``.
+
+    On an exception (KeyboardInterrupt and SystemExit included) the fresh folder is removed
+    and ``out`` is left as it was."""
+    target = check_output_folder(out, force)
+    parent = target.resolve().parent
+    parent.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(prefix=f".{target.name}.partial-", dir=parent))
+    try:
+        yield staging
+    except BaseException:
+        shutil.rmtree(staging, ignore_errors=True)
+        raise
+    _move_into_place(staging, target, force)
+
+
+def _move_into_place(staging: Path, target: Path, force: bool) -> None:
+    old = None
+    if target.is_dir():
+        if not any(target.iterdir()):
+            target.rmdir()
+        elif force and _is_becca_output(target):
+            old = Path(tempfile.mkdtemp(prefix=f".{target.name}.old-", dir=staging.parent))
+            os.replace(target, old / target.name)
+        else:  # something wrote into the target while this run ran: keep both, say where
+            kept = staging.with_name(f"{target.name}.new-{time.strftime('%Y%m%d-%H%M%S')}")
+            os.replace(staging, kept)
+            raise FileExistsError(f"{str(target)!r} was filled by someone else during the run; "
+                                  f"this run's complete output is in {str(kept)!r}")
+    os.replace(staging, target)
+    if old is not None:
+        shutil.rmtree(old, ignore_errors=True)
+
+
+def _is_becca_output(path: Path) -> bool:
+    try:
+        return "experiment" in json.loads((path / "summary.json").read_text())
+    except (OSError, ValueError, TypeError):
+        return False
