@@ -213,7 +213,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     try:
         import gymnasium
     except ImportError:
-        parser.error('this benchmark needs gymnasium: pip install "becca-cpp[gym]"')
+        parser.error('this benchmark needs gymnasium: pip install ".[gym]"')
     cases = [c for c in ENVS if args.envs is None or c.env_id in args.envs.split(",")]
     agents = [a for a in args.agents.split(",") if a]
     for a in agents:

@@ -56,8 +56,7 @@ _seed_count = _number(int, lambda v: 1 <= v <= MAX_SEEDS, f"an integer from 1 to
 _first_seed = _number(int, lambda v: 0 <= v <= MAX_SEED, "an integer from 0 to 2**64 - 1")
 _workers = _number(int, lambda v: 1 <= v <= MAX_WORKERS, f"an integer from 1 to {MAX_WORKERS}")
 _scale = _number(float, lambda v: MIN_SCALE <= v <= MAX_SCALE,
-                 f"a number from {MIN_SCALE} to {MAX_SCALE:g} (smaller leaves less than one iteration "
-                 "per block)")
+                 f"a number from {MIN_SCALE} (blocks of one iteration) to {MAX_SCALE:g}")
 
 
 def _folder(text: str) -> str:
@@ -128,8 +127,9 @@ def add_reach_parser(subparsers) -> None:
                "joint angles); oracle = shortest command sequence from the world's internals "
                "(the ceiling); dqn, ppo = deep RL (stable-baselines3 DQN / PPO, MlpPolicy on the "
                "same 246 bits and 17 commands; not in the default set, they need "
-               "pip install \"becca-cpp[rl]\"). "
-               "Example: becca reach --scale 0.1 --seeds 2 (a quick look, under a minute).")
+               "pip install \".[rl]\"). "
+               "Example: becca reach --scale 0.1 --seeds 2 (a quick look; 5 or more seeds for claim "
+               "verdicts). Measured run times: docs/benchmarks.md, \"Run times\".")
     p.add_argument("--agent", type=_agent_list, default=list(REACH_AGENTS), metavar="NAME[,NAME]",
                    help="which agents to run: sl, slc, random, qlearning, qcoarse, oracle, dqn, ppo, a "
                         "comma-separated list, or all (default: all = the first six, so S-Learning and "

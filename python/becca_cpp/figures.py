@@ -330,6 +330,10 @@ def plot_novel_goals(summary: dict, path) -> str:
     ax.plot([], [], color="0.3", linewidth=2.2, label="median over seeds (Kaplan-Meier)")
     ax.set_yscale("log")
     ax.set_ylim(0.8, cap * 1.8)
+    ticks = [t for t in (1, 2, 5, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000, 10000, 20000) if t <= cap * 1.8]
+    ax.set_yticks(ticks)
+    ax.set_yticklabels([str(t) for t in ticks])
+    ax.minorticks_off()
     for k in range(1, len(groups)):
         ax.axvline(k - 0.5, color="0.85", linewidth=0.6, zorder=1)
     ax.set_xlim(-0.5, len(groups) - 0.5)

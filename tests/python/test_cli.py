@@ -94,8 +94,8 @@ def test_every_parser_turns_abbreviations_off():
 @pytest.mark.parametrize("option, value, message", [
     ("--seeds", "1000000000", "from 1 to 1000"),
     ("--first-seed", str(2**64), "2**64 - 1"),
-    ("--scale", "1e9", "from 0.001 to 100"),
-    ("--scale", "1e-9", "less than one iteration"),
+    ("--scale", "1e9", "to 100"),
+    ("--scale", "1e-9", "from 0.001 (blocks of one iteration)"),
     ("--workers", "100000", "from 1 to 256"),
     ("--out", "", "empty path"),
 ])

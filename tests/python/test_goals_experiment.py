@@ -44,10 +44,12 @@ def test_short_seeded_run_writes_csv_json_and_figure(tmp_path):
     assert saved["results"]["random"]["goal_runs"] == len(goals.NOVEL_GOALS)
     assert (tmp_path / "fig_novel_goals.png").stat().st_size > 1000
     for row in rows:  # a first reach is within the goal phase, and counted among the reaches
-        if row["first_reach"]:
+        assert int(row["goal_iterations"]) == 50
+        if row["censored"] == "0":
             assert 1 <= int(row["first_reach"]) <= 50 and int(row["reaches"]) >= 1
         else:
-            assert int(row["reaches"]) == 0
+            assert row["censored"] == "1"
+            assert int(row["first_reach"]) == 50 and int(row["reaches"]) == 0
     # Seeded: the same run gives the same numbers.
     again = goals.run_goals_experiment(["random"], [0], tmp_path / "again", protocol, workers=1, figures=False)
     assert again["results"]["random"]["per_goal"] == summary["results"]["random"]["per_goal"]
@@ -62,8 +64,8 @@ def test_cli_runs_and_reports(tmp_path, capsys):
 
 @pytest.mark.parametrize("argv, message", [
     (["goals", "--agent", "nope"], "unknown agent"),
-    (["goals", "--seeds", "0"], "positive integer"),
-    (["goals", "--scale", "-1"], "positive"),
+    (["goals", "--seeds", "0"], "from 1 to 1000"),
+    (["goals", "--scale", "-1"], "from 0.001"),
     (["goals", "--learning", "sleep"], "invalid choice"),
 ])
 def test_cli_rejects_bad_arguments(argv, message, capsys):
@@ -99,3 +101,43 @@ def test_the_default_agent_reaches_novel_goals_sooner_and_more_often_than_random
     assert median_first(runs["slchain_view"]) < median_first(runs["random"])
     assert reaches(runs["slchain_view"]) > 5 * reaches(runs["random"])
     assert sum(g["chains_started"] for g in runs["slchain_view"]["goals"]) > 0
+
+
+def _record(agent, seed, firsts):
+    return {"agent": agent, "seed": seed, "goals": [{"goal": f"g{i}", "first_reach": f} for i, f in enumerate(firsts)]}
+
+
+def test_csv_marks_never_reached_goals_as_censored_at_the_cap():
+    rows = list(csv.DictReader(goals._csv([{"agent": "sl", "seed": 0, "goals": [
+        {"goal": "a", "kind": "joints", "masks": 1, "first_reach": None, "reaches": 0, "goals_per_1000": 0.0,
+         "chains_started": 0},
+        {"goal": "b", "kind": "joints", "masks": 1, "first_reach": 7, "reaches": 3, "goals_per_1000": 1.5,
+         "chains_started": 0}]}], cap=2000).splitlines()))
+    assert [(r["first_reach"], r["censored"]) for r in rows] == [("2000", "1"), ("7", "0")]
+    # pandas or any reader now gets the same median as the report, with censoring explicit.
+
+
+def test_medians_are_kaplan_meier_and_undefined_when_most_runs_never_reach():
+    rows = [{"first_reach": f} for f in (5, 9, None, None, None)]
+    assert goals._median_first(rows, cap=100) is None
+    rows = [{"first_reach": f} for f in (5, 9, 12, None)]
+    assert goals._median_first(rows, cap=100) == 9.0  # numpy would average 9 and 12
+
+
+def test_faster_than_random_is_a_sign_test_over_paired_runs_with_censoring_ordered():
+    agent = [_record("a", s, [3, 4, None, 10]) for s in range(3)]
+    random = [_record("random", s, [30, None, None, 5]) for s in range(3)]
+    test = goals.faster_than(agent, random, cap=100)
+    # Per seed: win (3 < 30), win (4 reached, random never), tie (neither), loss (10 > 5).
+    assert (test["wins"], test["losses"], test["ties"], test["pairs"]) == (6, 3, 3, 12)
+    assert test["n"] == 9 and 0 < test["p"] < 1 and test["holds"] is False
+
+
+def test_summary_json_stores_the_test_p_value_and_n_against_random(tmp_path):
+    protocol = goals.GoalsProtocol(learning_iterations=50, goal_iterations=20)
+    goals.run_goals_experiment(["sl", "random"], [0], tmp_path / "out", protocol, workers=1, figures=False)
+    saved = json.loads((tmp_path / "out" / "summary.json").read_text())
+    test = saved["results"]["sl"]["faster_than_random"]
+    assert test["pairs"] == len(goals.NOVEL_GOALS)
+    assert set(test) >= {"p", "n", "wins", "losses", "ties", "holds", "test"}
+    assert "Kaplan-Meier" in saved["censoring"]

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-gymnasium = pytest.importorskip("gymnasium", reason='needs the optional extra: pip install "becca-cpp[gym]"')
+gymnasium = pytest.importorskip("gymnasium", reason='needs the optional extra: pip install ".[gym]"')
 
 from gymnasium import spaces  # noqa: E402
 

@@ -8,7 +8,7 @@ import warnings
 import numpy as np
 import pytest
 
-gymnasium = pytest.importorskip("gymnasium", reason='needs the optional extra: pip install "becca-cpp[gym]"')
+gymnasium = pytest.importorskip("gymnasium", reason='needs the optional extra: pip install ".[gym]"')
 
 from gymnasium.utils.env_checker import check_env  # noqa: E402
 

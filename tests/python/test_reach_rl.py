@@ -20,7 +20,7 @@ def _have(module):
 
 
 needs_rl = pytest.mark.skipif(not (_have("stable_baselines3") and _have("gymnasium") and _have("torch")),
-                              reason='needs the rl extra: pip install "becca-cpp[rl]"')
+                              reason='needs the rl extra: pip install ".[rl]"')
 
 
 def _hide_modules(monkeypatch, names):
@@ -41,7 +41,7 @@ def test_dqn_without_stable_baselines3_exits_2_naming_the_extra(monkeypatch, tmp
         main(["reach", "--agent", "dqn", "--scale", "0.02", "--seeds", "1", "--out", str(tmp_path / "out")])
     err = capsys.readouterr().err
     assert raised.value.code == 2
-    assert 'pip install "becca-cpp[rl]"' in err
+    assert 'pip install ".[rl]"' in err
     assert "stable_baselines3" in err
     assert not (tmp_path / "out").exists()  # refused before anything ran
 

@@ -17,7 +17,7 @@ for the other agents:
 Hyperparameters are fixed in DQN_PARAMS and PPO_PARAMS below, chosen before any run from SB3's
 defaults and the usual small-problem settings; they were not tuned on this protocol.
 
-Needs the ``rl`` extra: ``pip install "becca-cpp[rl]"`` (stable-baselines3, gymnasium, torch).
+Needs the ``rl`` extra: ``pip install ".[rl]"`` in a checkout (stable-baselines3, gymnasium, torch).
 """
 
 from __future__ import annotations
@@ -32,7 +32,7 @@ __all__ = ["RL_AGENTS", "RL_LABELS", "DQN_PARAMS", "PPO_PARAMS", "missing_requir
 
 RL_AGENTS = ("dqn", "ppo")
 RL_LABELS = {"dqn": "DQN (stable-baselines3)", "ppo": "PPO (stable-baselines3)"}
-INSTALL_HINT = 'pip install "becca-cpp[rl]"'
+INSTALL_HINT = 'pip install ".[rl]" in the becca-cpp checkout'
 
 # DQN (Mnih et al. 2015) as in SB3, MlpPolicy (two hidden layers of 64, ReLU: SB3's default).
 # The protocol is 20,000 steps in all, so the values are scaled to that budget:

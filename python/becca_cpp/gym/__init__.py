@@ -8,7 +8,7 @@ environment as a World for the S-Learning Agent (docs/gym.md).
   :func:`becca_cpp.run` and :class:`becca_cpp.Agent` use): observations, reward and episode
   end encoded as bits, actions as command bits.
 
-Needs the optional dependency gymnasium (``pip install "becca-cpp[gym]"``). Importing this
+Needs the optional dependency gymnasium (``pip install ".[gym]"`` in a checkout). Importing this
 module registers the environment id; ``gymnasium.make("becca_cpp.gym:becca_cpp/ArmReach-v0")``
 imports it for you (gymnasium 1.x loads environment modules by that ``module:id`` form; it
 has no plugin entry points).
@@ -21,7 +21,7 @@ try:
 except ImportError as error:  # pragma: no cover - exercised only without gymnasium
     raise ImportError(
         "becca_cpp.gym needs gymnasium (>= 1.0), which is an optional dependency: "
-        'pip install "becca-cpp[gym]"  (or: pip install "gymnasium>=1.0")') from error
+        'pip install ".[gym]" in the becca-cpp checkout  (or: pip install "gymnasium>=1.0")') from error
 
 from .arm_reach import ArmReachEnv
 from .gym_world import GymWorld
