@@ -116,7 +116,8 @@ def add_reach_parser(subparsers) -> None:
                     "10,000 iterations of subtask A, 5,000 of subtask B, 5,000 of A again, "
                     "counting goals reached per 1000-iteration block, for several seeds in "
                     "parallel. One agent instance per seed learns through all three epochs. "
-                    "Writes per-block goal counts (CSV), a JSON summary with the claim checks, "
+                    "Writes per-block goal counts (CSV), a JSON summary with the claim checks "
+                    "(one-sided paired t-tests over seeds, with p and n; no verdict below 5 seeds), "
                     "the saved S-Learning engines and the figures (PNG) into --out.",
         epilog="Agents: sl = S-Learning (the BECCA Agent, as in the paper); slc = S-Learning "
                "with context projection (an interpretation beyond the paper: goal-reaching "

@@ -40,6 +40,13 @@ def test_force_does_not_replace_a_folder_that_is_not_a_becca_output(tmp_path):
     assert (out / "thesis.txt").read_text() == "precious"
 
 
+def test_the_output_folder_gets_the_permissions_of_a_plain_mkdir(tmp_path):
+    import os
+    (tmp_path / "plain").mkdir()
+    _run(tmp_path / "out")
+    assert os.stat(tmp_path / "out").st_mode & 0o777 == os.stat(tmp_path / "plain").st_mode & 0o777
+
+
 def test_an_existing_empty_folder_is_used(tmp_path):
     (tmp_path / "out").mkdir()
     _run(tmp_path / "out")

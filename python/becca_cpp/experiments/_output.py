@@ -58,6 +58,9 @@ def staged_output_folder(out: Union[str, os.PathLike], force: bool = False) -> I
     parent = target.resolve().parent
     parent.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(prefix=f".{target.name}.partial-", dir=parent))
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(staging, 0o777 & ~umask)  # mkdtemp makes it 0700; the output gets a plain mkdir's mode
     try:
         yield staging
     except BaseException:
