@@ -262,8 +262,8 @@ def _run_goals(args, argv) -> int:
 
 
 def add_sweep_parser(subparsers) -> None:
-    p = subparsers.add_parser(
-        "sweep", help="seeds x agents x parameters: tune, then test on held-out seeds (local or Ray)",
+    p = add_command(
+        subparsers, "sweep", help="seeds x agents x parameters: tune, then test on held-out seeds (local or Ray)",
         description="Run the sweep described by a TOML sweep file (docs/sweeps.md): the tuning phase "
                     "runs every configuration of the tuned agents on the tuning seeds and picks the best "
                     "by the file's criterion; the test phase runs the chosen configurations and the "
@@ -275,7 +275,7 @@ def add_sweep_parser(subparsers) -> None:
     p.add_argument("spec", metavar="SPEC", help="the sweep file (TOML)")
     p.add_argument("--backend", choices=("local", "ray"), default="local",
                    help="local: a process pool on this machine (default); ray: Ray tasks, on a local Ray "
-                        "started for the run or on the cluster at --address (pip install \"becca-cpp[ray]\")")
+                        "started for the run or on the cluster at --address (pip install \".[ray]\" from the checkout)")
     p.add_argument("--out", default="sweep-results", metavar="DIR",
                    help="output folder, created if needed (default ./sweep-results)")
     p.add_argument("--address", default=None, metavar="ADDR",

@@ -103,7 +103,7 @@ def _import_ray():
     try:
         import ray
     except ImportError:
-        raise ImportError("--backend ray needs Ray: pip install \"becca-cpp[ray]\"") from None
+        raise ImportError("--backend ray needs Ray: pip install \".[ray]\" (from the becca-cpp checkout)") from None
     return ray
 
 
