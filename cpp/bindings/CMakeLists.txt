@@ -5,6 +5,7 @@ pybind11_add_module(_core MODULE
   module.cpp
   bind_engine.cpp
   bind_world.cpp
+  bind_bit_statistics.cpp
 )
 target_link_libraries(_core PRIVATE becca::core becca::arm)
 target_compile_definitions(_core PRIVATE BECCA_VERSION="${PROJECT_VERSION}")

@@ -6,10 +6,12 @@ namespace py = pybind11;
 
 void bind_engine(py::module_& m);  // bind_engine.cpp: Goal, SequenceLibrary, Engine
 void bind_world(py::module_& m);   // bind_world.cpp: ArmWorld, its parameters and layout
+void bind_bit_statistics(py::module_& m);  // bind_bit_statistics.cpp: BitStatistics
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "C++ core of becca_cpp: the S-Learning Engine and the simulated arm world";
   m.attr("__version__") = BECCA_VERSION;
   bind_engine(m);
   bind_world(m);
+  bind_bit_statistics(m);
 }

@@ -9,6 +9,9 @@ from ._core import __version__
 # S-Learning Engine (C++): states, goals, the sequence library, the learning rules.
 from ._core import Chain, Engine, Goal, Plan, SequenceInfo, SequenceLibrary
 
+# Learned projection (C++, beyond the paper): bit statistics of the state stream.
+from ._core import BitStatistics
+
 # World (C++): the simulated arm and the reaching task.
 from ._core import SUBTASK_A, SUBTASK_B, ArmParams, ArmWorld, JointRange, SimulationError
 
@@ -21,7 +24,7 @@ from .world import World
 
 __all__ = [
     "__version__",
-    "Chain", "Engine", "Goal", "Plan", "SequenceInfo", "SequenceLibrary",
+    "Chain", "Engine", "Goal", "Plan", "SequenceInfo", "SequenceLibrary", "BitStatistics",
     "SUBTASK_A", "SUBTASK_B", "ArmParams", "ArmWorld", "JointRange", "SimulationError",
     "Agent", "single_bit_commands", "RunRecord", "goals_per_block", "run",
     "ExplorationSchedule", "Planner", "World",

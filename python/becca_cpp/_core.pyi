@@ -850,6 +850,39 @@ class ArmWorld:
     @property
     def task(self) -> tuple[tuple[float, float], ...]:
         """The current task's targets, (x, y) in m."""
+class BitStatistics:
+    """How often each state bit is set, over every observed state and over the states of
+    goal-reaching histories; its projections are the learned projection (docs/algorithm.md)."""
+
+    def __init__(self, n_bits: int) -> None:
+        """Empty statistics over n_bits bits (1..1024)."""
+    @property
+    def n_bits(self) -> int:
+        """Bits per state."""
+    @property
+    def states(self) -> int:
+        """States observed so far."""
+    @property
+    def goal_states(self) -> int:
+        """States of goal-reaching histories counted so far."""
+    def observe(self, state: _StateLike) -> None:
+        """Counts one state of the stream."""
+    def observe_goal_history(self, states: _StatesLike) -> None:
+        """Counts the states of a goal-reaching history (2-D, oldest first), all but the last."""
+    def frequencies(self) -> numpy.typing.NDArray[numpy.float64]:
+        """Fraction of observed states with each bit set."""
+    def lifts(self) -> numpy.typing.NDArray[numpy.float64]:
+        """Each bit's frequency among goal-history states over its frequency among all states."""
+    def project(self, state: _StateLike, min_frequency: float = 0.0, min_recurrence: float = 0.0,
+                min_lift: float = 0.0, exclude: typing.Optional[_StateLike] = None) -> numpy.typing.NDArray[numpy.bool_]:
+        """The bits of ``state`` the projection rule keeps (may be empty)."""
+    def projected_tails(self, history: _StatesLike, min_frequency: float = 0.0, min_recurrence: float = 0.0,
+                        min_lift: float = 0.0, exclude: typing.Optional[_StateLike] = None) -> list[numpy.typing.NDArray[numpy.bool_]]:
+        """Every tail (length >= 2) of a goal-reaching history with its first element projected."""
+    def get_state(self) -> dict[str, typing.Any]:
+        """The counts as a dict (for set_state)."""
+    def set_state(self, state: dict[str, typing.Any]) -> None:
+        """Restores counts written by get_state."""
 def arm_forward_kinematics(params: ArmParams, joint_angles: _Vec2Like) -> dict[str, numpy.typing.NDArray[numpy.float64]]:
     """
     Shoulder, elbow, hand and the two centres of mass (m, body frame) for joint angles (rad).
@@ -860,3 +893,4 @@ SUBTASK_B: tuple[tuple[float, float], ...]
 """Subtask B of the paper: targets (0.10, 0.15) and (0.10, 0.45), m."""
 __version__: str
 """The package version."""
+

@@ -14,12 +14,12 @@ from typing import Callable, Optional
 
 import numpy as np
 
-from ._core import Engine, Goal
+from ._core import BitStatistics, Engine, Goal
 from .commands import as_command_mask, as_commands, single_bit_commands
 from .planner import Planner
 from .world import check_world
 
-__all__ = ["Agent", "CONTEXTS", "PRESETS"]
+__all__ = ["Agent", "CONTEXTS", "PRESETS", "LEARNED_CONTEXT"]
 
 # Keyword parameters that go to bc.Engine (defaults and their sources: docs/algorithm.md).
 ENGINE_PARAMS = ("max_length", "initial_weight", "reinforce_amount", "weaken_factor",
@@ -59,7 +59,17 @@ CONTEXTS = {
 PRESETS = {
     "paper": {},
     "best": {"context": "relative_fine", "max_length": 16, "max_window": 5, "record_view": "joints", "chains": True},
+    # "learned": the data-driven agent (docs/agent.md, "The default agent"): nothing but n_bits,
+    # command_mask, the goal and the state stream. Every tail of a goal-reaching history is
+    # stored with its first element reduced to the bits the learned projection keeps
+    # (LEARNED_CONTEXT, bit statistics counted in C++, bc.BitStatistics), N = 16.
+    "learned": {"learned_context": "default", "max_length": 16},
 }
+
+# The learned projection of the "learned" preset (bc.BitStatistics.project arguments; chosen
+# on seeds 0-4 by the criterion of docs/results.md, "The worlds suite"; the variants measured
+# are in docs/agent.md).
+LEARNED_CONTEXT = {"min_frequency": 0.0, "min_recurrence": 0.01, "min_lift": 1.0}
 
 
 def _planner_params(planner_class) -> tuple:
@@ -152,7 +162,7 @@ class Agent:
 
     def __init__(self, n_bits: int, command_mask, goal, seed: Optional[int] = None, planner=None,
                  commands=None, goal_callback: Optional[Callable] = None, context_mask=None,
-                 observation_mask=None, record_view=None, **params):
+                 observation_mask=None, record_view=None, learned_context=None, **params):
         if not isinstance(n_bits, (int, np.integer)) or isinstance(n_bits, bool) or not 1 <= n_bits <= 1024:
             raise ValueError(f"n_bits: expected an int in 1..1024, got {n_bits!r}")
         self.n_bits = int(n_bits)
@@ -176,6 +186,9 @@ class Agent:
             self.observation_mask.setflags(write=False)
         self.projections_added = 0
         self.preset = None  # the for_world preset this agent was made with, if any
+        # Learned projection (beyond the paper; docs/agent.md, "The default agent").
+        self.learned_context = self._as_learned_context(learned_context)
+        self.bit_statistics = BitStatistics(self.n_bits) if self.learned_context is not None else None
 
         engine_params = {k: params.pop(k) for k in ENGINE_PARAMS if k in params}
         self.record_view = None
@@ -381,9 +394,13 @@ class Agent:
             self.goal = new_goal
         if self.observation_mask is not None:
             state = np.asarray(state, dtype=bool) & self.observation_mask
+        if self.bit_statistics is not None:
+            self.bit_statistics.observe(state)
         self.last_event = self.engine.observe(state, self._observed_goal(state))
         if self.context_mask is not None and self.last_event == "stored":
             self._add_projections()
+        if self.bit_statistics is not None and self.last_event in ("stored", "success"):
+            self._add_learned_projections()
         command = self.planner.choose(self.engine, state, self._goal, self.commands, self.rng)
         if command.shape != (self.n_bits,) or command[self._non_command_bits].any():
             raise ValueError(f"{type(self.planner).__name__}.choose returned a command with shape "
@@ -436,6 +453,54 @@ class Agent:
                 continue
             library.add(tail)      # an exact duplicate is reinforced, not added again
             self.projections_added += 1
+
+    def _add_learned_projections(self) -> None:
+        """Learned projection of the goal-reaching history the engine has just judged.
+
+        On "stored" (goal reached without a plan) and "success" (a followed plan reached it):
+        the history's states count as goal-history states (bc.BitStatistics), and on "stored"
+        (or on both with ``tails_on_success``) every tail of it goes to the library with its
+        first element reduced to the bits the learned projection keeps (the command bits
+        excluded). At most N - 1 adds per event.
+        """
+        history = np.array(self.engine.history(), dtype=bool)
+        if history.shape[0] < 2:
+            return
+        rule = self.learned_context
+        self.bit_statistics.observe_goal_history(history)
+        if self.last_event == "success" and not rule.get("tails_on_success", False):
+            return
+        library = self.engine.library
+        for tail in self.bit_statistics.projected_tails(
+                history, rule["min_frequency"], rule["min_recurrence"], rule["min_lift"], self.command_mask):
+            library.add(tail)
+            self.projections_added += 1
+
+    @staticmethod
+    def _as_learned_context(value):
+        """The learned projection's rule as a dict, or None (off)."""
+        if value is None or value is False:
+            return None
+        if value is True or value == "default":
+            value = LEARNED_CONTEXT
+        if not isinstance(value, dict):
+            raise ValueError(f"learned_context: expected None, 'default' or a dict of min_frequency, "
+                             f"min_recurrence, min_lift (, tails_on_success), got {value!r}")
+        allowed = {"min_frequency", "min_recurrence", "min_lift", "tails_on_success"}
+        unknown = sorted(set(value) - allowed)
+        if unknown:
+            raise ValueError(f"learned_context: unknown key(s) {', '.join(unknown)}; expected {', '.join(sorted(allowed))}")
+        rule = {"min_frequency": 0.0, "min_recurrence": 0.0, "min_lift": 0.0, "tails_on_success": False}
+        rule.update(value)
+        for key in ("min_frequency", "min_recurrence", "min_lift"):
+            v = rule[key]
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not (0.0 <= float(v)) or \
+                    (key != "min_lift" and float(v) > 1.0) or not np.isfinite(v):
+                raise ValueError(f"learned_context[{key!r}]: expected a number in "
+                                 f"{'[0, inf)' if key == 'min_lift' else '[0, 1]'}, got {v!r}")
+            rule[key] = float(v)
+        rule["tails_on_success"] = bool(rule["tails_on_success"])
+        return rule
 
     def _as_context_mask(self, mask, what="context_mask"):
         """Validated read-only bool mask of n_bits with a bit set, or None."""

@@ -1,0 +1,236 @@
+// Python bindings of the bit statistics and the learned projection (bit_statistics.hpp):
+// bc.BitStatistics. One width (1024 bits, the engine's limit) serves every n_bits; the counts
+// are per bit, so the width costs only in the state conversions.
+//
+// Threads: each object has a mutex held for every access; no call waits for the GIL while
+// holding it.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cstdint>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "becca/bit_statistics.hpp"
+#include "state_conversion.hpp"
+
+namespace py = pybind11;
+using becca_bindings::to_bitset;
+using becca_bindings::to_numpy;
+
+namespace {
+
+constexpr std::size_t kWidth = 1024;
+using Stats = becca::BitStatistics<kWidth>;
+using S = becca::State<kWidth>;
+
+becca::ProjectionRule make_rule(double min_frequency, double min_recurrence, double min_lift) {
+  becca::ProjectionRule rule;
+  rule.min_frequency = min_frequency;
+  rule.min_recurrence = min_recurrence;
+  rule.min_lift = min_lift;
+  try {
+    rule.validate();
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(e.what());
+  }
+  return rule;
+}
+
+class PyBitStatistics {
+ public:
+  explicit PyBitStatistics(std::int64_t n_bits) : stats_(checked(n_bits)) {}
+
+  std::size_t n_bits() const { return stats_.n_bits(); }
+
+  void observe(const py::handle& state) {
+    const S s = to_bitset<kWidth>(state, n_bits(), "state");
+    std::lock_guard<std::mutex> lock(mutex_);
+    stats_.observe(s);
+  }
+
+  void observe_goal_history(const py::handle& states) {
+    const std::vector<S> history = to_states(states, "states");
+    std::lock_guard<std::mutex> lock(mutex_);
+    stats_.observe_goal_history(history.begin(), history.end());
+  }
+
+  std::uint64_t states() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return stats_.states();
+  }
+  std::uint64_t goal_states() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return stats_.goal_states();
+  }
+
+  py::array_t<double> frequencies() const {
+    py::array_t<double> out(static_cast<py::ssize_t>(n_bits()));
+    auto w = out.mutable_unchecked<1>();
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (std::size_t b = 0; b < n_bits(); ++b) w(b) = stats_.frequency(b);
+    return out;
+  }
+  py::array_t<double> lifts() const {
+    py::array_t<double> out(static_cast<py::ssize_t>(n_bits()));
+    auto w = out.mutable_unchecked<1>();
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (std::size_t b = 0; b < n_bits(); ++b) w(b) = stats_.lift(b);
+    return out;
+  }
+
+  py::array_t<bool> project(const py::handle& state, double min_frequency, double min_recurrence, double min_lift,
+                            const py::handle& exclude) const {
+    const becca::ProjectionRule rule = make_rule(min_frequency, min_recurrence, min_lift);
+    const S s = to_bitset<kWidth>(state, n_bits(), "state");
+    const S x = exclude.is_none() ? S{} : to_bitset<kWidth>(exclude, n_bits(), "exclude");
+    S out;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      out = stats_.project(s, rule, x);
+    }
+    return to_numpy<kWidth>(out, n_bits());
+  }
+
+  py::list projected_tails(const py::handle& history, double min_frequency, double min_recurrence, double min_lift,
+                           const py::handle& exclude) const {
+    const becca::ProjectionRule rule = make_rule(min_frequency, min_recurrence, min_lift);
+    const std::vector<S> states = to_states(history, "history");
+    const S x = exclude.is_none() ? S{} : to_bitset<kWidth>(exclude, n_bits(), "exclude");
+    std::vector<std::vector<S>> tails;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      tails = becca::projected_tails<kWidth>(states, stats_, rule, x);
+    }
+    py::list out;
+    for (const auto& tail : tails) {
+      py::array_t<bool> a({static_cast<py::ssize_t>(tail.size()), static_cast<py::ssize_t>(n_bits())});
+      auto w = a.mutable_unchecked<2>();
+      for (std::size_t i = 0; i < tail.size(); ++i)
+        for (std::size_t b = 0; b < n_bits(); ++b) w(i, b) = tail[i][b];
+      out.append(a);
+    }
+    return out;
+  }
+
+  py::dict get_state() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    py::dict d;
+    d["n_bits"] = n_bits();
+    d["states"] = stats_.states();
+    d["goal_states"] = stats_.goal_states();
+    d["counts"] = py::array_t<std::uint64_t>(static_cast<py::ssize_t>(n_bits()), stats_.counts().data());
+    d["goal_counts"] = py::array_t<std::uint64_t>(static_cast<py::ssize_t>(n_bits()), stats_.goal_counts().data());
+    return d;
+  }
+
+  void set_state(const py::dict& d) {
+    for (const char* key : {"n_bits", "states", "goal_states", "counts", "goal_counts"})
+      if (!d.contains(key)) throw py::value_error(std::string("BitStatistics.set_state: missing key '") + key + "'");
+    if (d["n_bits"].cast<std::int64_t>() != static_cast<std::int64_t>(n_bits()))
+      throw py::value_error("BitStatistics.set_state: n_bits " + py::str(d["n_bits"]).cast<std::string>() +
+                            " differs from this object's " + std::to_string(n_bits()));
+    const auto read = [&](const char* key) {
+      auto a = py::array_t<std::int64_t, py::array::forcecast>::ensure(d[key]);
+      if (!a || a.ndim() != 1 || static_cast<std::size_t>(a.shape(0)) != n_bits())
+        throw py::value_error(std::string("BitStatistics.set_state: '") + key + "' must be " +
+                              std::to_string(n_bits()) + " counts");
+      std::vector<std::uint64_t> out(n_bits());
+      auto r = a.unchecked<1>();
+      for (std::size_t b = 0; b < n_bits(); ++b) {
+        if (r(b) < 0) throw py::value_error(std::string("BitStatistics.set_state: negative count in '") + key + "'");
+        out[b] = static_cast<std::uint64_t>(r(b));
+      }
+      return out;
+    };
+    const std::int64_t states = d["states"].cast<std::int64_t>(), goal_states = d["goal_states"].cast<std::int64_t>();
+    if (states < 0 || goal_states < 0) throw py::value_error("BitStatistics.set_state: negative total");
+    auto counts = read("counts");
+    auto goal_counts = read("goal_counts");
+    std::lock_guard<std::mutex> lock(mutex_);
+    try {
+      stats_.set_counts(static_cast<std::uint64_t>(states), std::move(counts), static_cast<std::uint64_t>(goal_states),
+                        std::move(goal_counts));
+    } catch (const std::invalid_argument& e) {
+      throw py::value_error(e.what());
+    }
+  }
+
+ private:
+  static std::size_t checked(std::int64_t n_bits) {
+    if (n_bits < 1 || n_bits > static_cast<std::int64_t>(kWidth))
+      throw py::value_error("n_bits must be between 1 and " + std::to_string(kWidth) + ", got " +
+                            std::to_string(n_bits));
+    return static_cast<std::size_t>(n_bits);
+  }
+
+  std::vector<S> to_states(const py::handle& obj, const char* what) const {
+    auto arr = py::array_t<bool, py::array::forcecast>::ensure(obj);
+    if (!arr || arr.ndim() != 2 || static_cast<std::size_t>(arr.shape(1)) != n_bits())
+      throw py::value_error(std::string(what) + ": expected a 2-D array (states, " + std::to_string(n_bits()) +
+                            ") of 0/1");
+    std::vector<S> out;
+    out.reserve(static_cast<std::size_t>(arr.shape(0)));
+    auto r = arr.unchecked<2>();
+    for (py::ssize_t i = 0; i < arr.shape(0); ++i) {
+      S s;
+      for (std::size_t b = 0; b < n_bits(); ++b)
+        if (r(i, b)) s.set(b);
+      out.push_back(s);
+    }
+    return out;
+  }
+
+  Stats stats_;
+  mutable std::mutex mutex_;
+};
+
+constexpr const char* kRuleDoc =
+    "min_frequency: bits set in fewer than this fraction of observed states are dropped (0 = off).\n"
+    "min_recurrence: bits are kept, highest lift first when min_lift > 0 else most frequent first, while the\n"
+    "  product of their frequencies (the context's expected recurrence rate) stays >= this; a bit that would\n"
+    "  take it below is skipped (0 = off).\n"
+    "min_lift: bits whose lift (frequency among goal-history states / frequency among all) is below this are\n"
+    "  dropped (0 = off).\n"
+    "exclude: a mask of bits never kept (e.g. the command bits), or None.";
+
+}  // namespace
+
+void bind_bit_statistics(py::module_& m) {
+  py::class_<PyBitStatistics>(
+      m, "BitStatistics",
+      "How often each state bit is set: over every observed state, and over the states of goal-reaching\n"
+      "histories. Its projections keep the bits of a state that recur (and, with min_lift, that are more\n"
+      "common before the goal than elsewhere): the learned projection of docs/algorithm.md.")
+      .def(py::init<std::int64_t>(), py::arg("n_bits"), "Empty statistics over n_bits bits (1..1024).")
+      .def_property_readonly("n_bits", &PyBitStatistics::n_bits, "Bits per state.")
+      .def_property_readonly("states", &PyBitStatistics::states, "States observed so far.")
+      .def_property_readonly("goal_states", &PyBitStatistics::goal_states,
+                             "States of goal-reaching histories counted so far.")
+      .def("observe", &PyBitStatistics::observe, py::arg("state"), "Counts one state of the stream.")
+      .def("observe_goal_history", &PyBitStatistics::observe_goal_history, py::arg("states"),
+           "Counts the states of a goal-reaching history (2-D, oldest first), all but the last (the goal state).")
+      .def("frequencies", &PyBitStatistics::frequencies,
+           "Fraction of observed states with each bit set (float array of n_bits; zeros before any state).")
+      .def("lifts", &PyBitStatistics::lifts,
+           "Each bit's frequency among goal-history states over its frequency among all states, with one\n"
+           "pseudo-state at the overall frequency (float array; 1 for a bit never seen).")
+      .def("project", &PyBitStatistics::project, py::arg("state"), py::arg("min_frequency") = 0.0,
+           py::arg("min_recurrence") = 0.0, py::arg("min_lift") = 0.0, py::arg("exclude") = py::none(),
+           (std::string("The bits of `state` the rule keeps (bool array; may be empty).\n") + kRuleDoc).c_str())
+      .def("projected_tails", &PyBitStatistics::projected_tails, py::arg("history"), py::arg("min_frequency") = 0.0,
+           py::arg("min_recurrence") = 0.0, py::arg("min_lift") = 0.0, py::arg("exclude") = py::none(),
+           (std::string("Every tail (length >= 2) of a goal-reaching history with its first element projected;\n"
+                        "tails whose projection is empty are left out. A list of 2-D bool arrays, longest first.\n") +
+            kRuleDoc)
+               .c_str())
+      .def("get_state", &PyBitStatistics::get_state, "The counts as a dict (for set_state, e.g. in a saved agent).")
+      .def("set_state", &PyBitStatistics::set_state, py::arg("state"),
+           "Restores counts written by get_state. Raises ValueError on a mismatch.")
+      .def("__repr__", [](const PyBitStatistics& s) {
+        return "BitStatistics(n_bits=" + std::to_string(s.n_bits()) + ", states=" + std::to_string(s.states()) +
+               ", goal_states=" + std::to_string(s.goal_states()) + ")";
+      });
+}

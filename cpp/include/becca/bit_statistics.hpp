@@ -1,0 +1,219 @@
+// Bit statistics and the learned projection (beyond the paper; docs/algorithm.md, "Learned
+// projection").
+//
+// The paper's engine matches a stored sequence only when its first element is contained in
+// the current state. Where whole states do not recur (the arm: fine angles, velocities; a
+// grid with random distractor bits) nothing ever matches. The context projection keeps, of a
+// goal-reaching history's first element, only the bits that recur. Which bits those are is
+// learned here from the stream of states alone: BitStatistics counts how often each bit is
+// set over every observed state, and over the states of the goal-reaching histories; a
+// ProjectionRule turns those counts into the projection of one state.
+//
+// add_projected_tails() is the learning rule that uses it: every tail (length >= 2, each ends
+// at the goal) of a goal-reaching history is added to the library with its first element
+// projected. A projected first element that recurs gains weight (library.add reinforces an
+// exact duplicate).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <iterator>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "becca/sequence_library.hpp"
+#include "becca/state.hpp"
+
+namespace becca {
+
+// How the projection of a state is chosen from the bit statistics. The defaults keep every
+// bit (no rule on); docs/algorithm.md gives the values the default agent uses and why.
+struct ProjectionRule {
+  // Bits set in fewer than this fraction of the observed states are dropped. [0, 1]; 0 = off.
+  double min_frequency = 0.0;
+  // Expected recurrence: bits are taken in order (highest lift first when min_lift > 0, else
+  // most frequent first; ties: lowest bit) and kept while the product of their frequencies,
+  // the rate at which the projected context would recur if bits were independent, stays at or
+  // above this; a bit that would take it below is skipped. [0, 1]; 0 = off.
+  double min_recurrence = 0.0;
+  // Bits whose lift, (frequency among goal-history states) / (frequency among all states), is
+  // below this are dropped: a bit as common before the goal as anywhere says nothing about
+  // reaching it. >= 0; 0 = off.
+  double min_lift = 0.0;
+
+  void validate() const {
+    if (!(min_frequency >= 0.0 && min_frequency <= 1.0))
+      throw std::invalid_argument("min_frequency must be in [0, 1], got " + std::to_string(min_frequency));
+    if (!(min_recurrence >= 0.0 && min_recurrence <= 1.0))
+      throw std::invalid_argument("min_recurrence must be in [0, 1], got " + std::to_string(min_recurrence));
+    if (!(min_lift >= 0.0) || !std::isfinite(min_lift))
+      throw std::invalid_argument("min_lift must be a finite number >= 0, got " + std::to_string(min_lift));
+  }
+};
+
+template <std::size_t W>
+class BitStatistics {
+ public:
+  // Throws std::invalid_argument unless 1 <= n_bits <= W.
+  explicit BitStatistics(std::size_t n_bits = W) : n_bits_(n_bits), counts_(n_bits, 0), goal_counts_(n_bits, 0) {
+    if (n_bits < 1 || n_bits > W)
+      throw std::invalid_argument("n_bits must be between 1 and " + std::to_string(W) + ", got " +
+                                  std::to_string(n_bits));
+  }
+
+  std::size_t n_bits() const { return n_bits_; }
+  // States observed so far.
+  std::uint64_t states() const { return states_; }
+  // States of goal-reaching histories counted so far.
+  std::uint64_t goal_states() const { return goal_states_; }
+  std::uint64_t count(std::size_t bit) const { return counts_.at(bit); }
+  std::uint64_t goal_count(std::size_t bit) const { return goal_counts_.at(bit); }
+
+  // Counts one state of the stream. Throws std::invalid_argument for a bit at or above n_bits.
+  void observe(const State<W>& state) {
+    check(state);
+    ++states_;
+    for_each_bit(state, [&](std::size_t b) { ++counts_[b]; });
+  }
+
+  // Counts the states of a goal-reaching history (all but the last, the goal state itself).
+  template <class It>
+  void observe_goal_history(It begin, It end) {
+    if (begin == end) return;
+    --end;
+    for (It it = begin; it != end; ++it) check(*it);
+    for (It it = begin; it != end; ++it) {
+      ++goal_states_;
+      for_each_bit(*it, [&](std::size_t b) { ++goal_counts_[b]; });
+    }
+  }
+
+  // Fraction of observed states with the bit set (0 before any state).
+  double frequency(std::size_t bit) const {
+    return states_ == 0 ? 0.0 : static_cast<double>(counts_.at(bit)) / static_cast<double>(states_);
+  }
+
+  // Lift of a bit: its frequency among goal-history states over its frequency among all
+  // states, with one pseudo-state at the overall frequency added to the goal-history counts
+  // (so an unseen bit has lift 1 and a single sighting does not make it huge). 1 before any
+  // goal history.
+  double lift(std::size_t bit) const {
+    const double f = frequency(bit);
+    if (f <= 0.0) return 1.0;
+    const double g = (static_cast<double>(goal_counts_.at(bit)) + f) / (static_cast<double>(goal_states_) + 1.0);
+    return g / f;
+  }
+
+  // The projection of `state` under `rule`, ignoring the bits of `exclude` (e.g. the command
+  // bits, which say how the state was reached, not what follows). May be empty.
+  State<W> project(const State<W>& state, const ProjectionRule& rule, const State<W>& exclude = {}) const {
+    check(state);
+    struct Candidate {
+      std::size_t bit;
+      double frequency, lift;
+    };
+    std::vector<Candidate> kept;
+    for_each_bit(state & ~exclude, [&](std::size_t b) {
+      const double f = frequency(b);
+      if (f < rule.min_frequency) return;
+      const double l = rule.min_lift > 0.0 ? lift(b) : 1.0;
+      if (l < rule.min_lift) return;
+      kept.push_back({b, f, l});
+    });
+    State<W> out;
+    if (rule.min_recurrence <= 0.0) {
+      for (const Candidate& c : kept) out.set(c.bit);
+      return out;
+    }
+    const bool by_lift = rule.min_lift > 0.0;
+    std::sort(kept.begin(), kept.end(), [by_lift](const Candidate& a, const Candidate& b) {
+      const double ka = by_lift ? a.lift : a.frequency, kb = by_lift ? b.lift : b.frequency;
+      if (ka != kb) return ka > kb;
+      return a.bit < b.bit;
+    });
+    double recurrence = 1.0;
+    for (const Candidate& c : kept) {
+      if (recurrence * c.frequency < rule.min_recurrence) continue;
+      recurrence *= c.frequency;
+      out.set(c.bit);
+    }
+    return out;
+  }
+
+  void clear() {
+    std::fill(counts_.begin(), counts_.end(), 0);
+    std::fill(goal_counts_.begin(), goal_counts_.end(), 0);
+    states_ = goal_states_ = 0;
+  }
+
+  // Restores counts (e.g. from a saved agent). Throws std::invalid_argument if the sizes are
+  // not n_bits or a count exceeds its total.
+  void set_counts(std::uint64_t states, std::vector<std::uint64_t> counts, std::uint64_t goal_states,
+                  std::vector<std::uint64_t> goal_counts) {
+    if (counts.size() != n_bits_ || goal_counts.size() != n_bits_)
+      throw std::invalid_argument("bit statistics: expected " + std::to_string(n_bits_) + " counts per table");
+    for (std::size_t b = 0; b < n_bits_; ++b)
+      if (counts[b] > states || goal_counts[b] > goal_states)
+        throw std::invalid_argument("bit statistics: count of bit " + std::to_string(b) + " exceeds its total");
+    states_ = states;
+    goal_states_ = goal_states;
+    counts_ = std::move(counts);
+    goal_counts_ = std::move(goal_counts);
+  }
+  const std::vector<std::uint64_t>& counts() const { return counts_; }
+  const std::vector<std::uint64_t>& goal_counts() const { return goal_counts_; }
+
+ private:
+  void check(const State<W>& state) const {
+    if (!fits_in<W>(state, n_bits_))
+      throw std::invalid_argument("state has a bit set at or above n_bits = " + std::to_string(n_bits_));
+  }
+
+  template <class F>
+  static void for_each_bit(const State<W>& state, F&& f) {
+    const auto words = to_words<W>(state);
+    for (std::size_t j = 0; j < words.size(); ++j)
+      for (std::uint64_t w = words[j]; w; w &= w - 1) f(64 * j + detail::lowest_set_bit(w));
+  }
+
+  std::size_t n_bits_;
+  std::uint64_t states_ = 0, goal_states_ = 0;
+  std::vector<std::uint64_t> counts_, goal_counts_;
+};
+
+// The projected tails of a goal-reaching history (oldest state first, the last one the goal
+// state): for each start 0..h-2 the tail history[start..] with its first element projected
+// (BitStatistics::project); tails whose projected first element is empty are left out (they
+// would match every state). Later elements are kept whole: they carry the commands and the
+// goal.
+template <std::size_t W>
+std::vector<std::vector<State<W>>> projected_tails(const std::vector<State<W>>& history,
+                                                   const BitStatistics<W>& statistics, const ProjectionRule& rule,
+                                                   const State<W>& exclude = {}) {
+  rule.validate();
+  std::vector<std::vector<State<W>>> out;
+  for (std::size_t start = 0; start + 1 < history.size(); ++start) {
+    std::vector<State<W>> tail(history.begin() + static_cast<std::ptrdiff_t>(start), history.end());
+    tail.front() = statistics.project(tail.front(), rule, exclude);
+    if (tail.front().none()) continue;
+    out.push_back(std::move(tail));
+  }
+  return out;
+}
+
+// The learning rule: adds the projected tails of `history` to `library` (an exact duplicate
+// is reinforced). Returns the number of tails passed to library.add.
+template <std::size_t W>
+std::size_t add_projected_tails(SequenceLibrary<W>& library, const std::vector<State<W>>& history,
+                                const BitStatistics<W>& statistics, const ProjectionRule& rule,
+                                const State<W>& exclude = {}) {
+  const auto tails = projected_tails(history, statistics, rule, exclude);
+  for (const auto& tail : tails) library.add(tail);
+  return tails.size();
+}
+
+}  // namespace becca

@@ -1,0 +1,237 @@
+"""The worlds suite: the default agent against tabular Q-learning (docs/results.md, "The worlds suite").
+
+    python -m becca_cpp.experiments.worlds --seeds 10-19                 # final table
+    python -m becca_cpp.experiments.worlds --seeds 0-4 --agents default,qlearning --worlds grid,corridor
+
+Protocol (fixed before any tuning run; docs/results.md): every world of
+:data:`becca_cpp.worlds.SUITE` for its budget (10^4 steps for the grids and toy-text tasks,
+3 * 10^4 for the classic-control tasks), one reset at the start, episodes back to back. The
+metric is the mean reward per step: goal reaches (``world.info["reached"]``) divided by the
+budget. Every agent meets the same world seeds; its own seed is derived from the world seed and
+its name. The selection criterion: the geometric mean over the suite's worlds of
+``(R_agent + 1/T) / (R_qlearning + 1/T)`` (``T`` the budget: one reach per run, so a world where
+both score nothing counts 1), ties broken by the number of worlds won (R_agent > R_qlearning).
+The held-out world (:data:`becca_cpp.worlds.HELD_OUT`) is run and reported apart.
+
+Agents (:data:`AGENTS`): ``default`` (``bc.Agent.for_world(world)``, nothing else), ``paper``
+(``preset="paper"``), ``qlearning`` (:class:`becca_cpp.baselines.QLearningAgent` on the same
+bits, goal and action set), ``random``, and the tuning variants of :data:`VARIANTS` (each
+``bc.Agent.for_world(world, preset="paper", **params)``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import multiprocessing
+import os
+import sys
+import time
+import zlib
+from typing import Dict, List, Optional, Sequence
+
+import numpy as np
+
+__all__ = ["AGENTS", "VARIANTS", "make_agent", "run_one", "run_suite", "criterion", "table", "main"]
+
+# Tuning variants (docs/agent.md, "The default agent"): for_world(preset="paper", **params).
+VARIANTS: Dict[str, dict] = {
+    "recchain": {"record": True, "chains": True},
+    "lead": {"learned_context": {"min_frequency": 0.1}, "max_length": 16},
+    "rec01": {"learned_context": {"min_recurrence": 0.01}, "max_length": 16},
+    "rec001": {"learned_context": {"min_recurrence": 0.001}, "max_length": 16},
+    "lift1_rec01": {"learned_context": {"min_recurrence": 0.01, "min_lift": 1.0}, "max_length": 16},
+    "lift1_rec001": {"learned_context": {"min_recurrence": 0.001, "min_lift": 1.0}, "max_length": 16},
+    "lift15_rec001": {"learned_context": {"min_recurrence": 0.001, "min_lift": 1.5}, "max_length": 16},
+    "all16": {"learned_context": {}, "max_length": 16},
+}
+
+AGENTS = ("default", "paper", "qlearning", "random") + tuple(VARIANTS)
+
+
+def agent_seed(seed: int, agent: str) -> int:
+    """The agent's own seed: from the world seed and the agent's name."""
+    return int(np.random.SeedSequence([int(seed), zlib.crc32(agent.encode())]).generate_state(1)[0])
+
+
+def make_agent(name: str, world, seed: int):
+    """The controller ``name`` for ``world`` with its own seed ``seed``."""
+    import becca_cpp as bc
+    from becca_cpp import baselines
+
+    commands = world.commands() if callable(getattr(world, "commands", None)) else None
+    if name == "default":
+        return bc.Agent.for_world(world, seed=seed)
+    if name == "paper":
+        return bc.Agent.for_world(world, seed=seed, preset="paper")
+    if name == "qlearning":
+        return baselines.QLearningAgent(world.n_bits, world.command_mask, world.goal_mask(), seed=seed,
+                                        commands=commands)
+    if name == "random":
+        return baselines.RandomAgent(world.command_mask, seed=seed, commands=commands)
+    if name in VARIANTS:
+        return bc.Agent.for_world(world, seed=seed, preset="paper", **VARIANTS[name])
+    raise ValueError(f"unknown agent {name!r}; choose from {', '.join(AGENTS)}")
+
+
+def run_one(job) -> dict:
+    """One agent on one world for its budget: ``job`` = (world, agent, seed, budget or None)."""
+    from becca_cpp import worlds
+
+    world_name, agent_name, seed, budget = job
+    case = worlds.CASES[world_name]
+    steps = int(budget or case.budget)
+    world = case.make(seed)
+    agent = make_agent(agent_name, world, agent_seed(seed, agent_name))
+    state = world.reset(seed=seed)
+    reset = getattr(agent, "reset", None)
+    if callable(reset):
+        reset()
+    reached = 0
+    times = np.empty(steps)
+    started = time.perf_counter()
+    clock = time.perf_counter
+    for t in range(steps):
+        t0 = clock()
+        command = agent.step(state)
+        times[t] = clock() - t0
+        state = world.step(command)
+        reached += bool(world.info.get("reached", False))
+    seconds = time.perf_counter() - started
+    close = getattr(world, "close", None)
+    if callable(close):
+        close()
+    engine = getattr(agent, "engine", None)
+    return {"world": world_name, "agent": agent_name, "seed": int(seed), "steps": steps, "reached": int(reached),
+            "reward_per_step": reached / steps, "seconds": seconds,
+            "step_us_median": float(np.median(times) * 1e6), "step_us_p99": float(np.percentile(times, 99) * 1e6),
+            "library": int(len(engine.library)) if engine is not None else None}
+
+
+def run_suite(world_names: Sequence[str], agents: Sequence[str], seeds: Sequence[int], workers: int = 2,
+              budget: Optional[int] = None, progress: bool = True) -> List[dict]:
+    """Every (world, agent, seed) job, over ``workers`` processes (niced)."""
+    jobs = [(w, a, int(s), budget) for w in world_names for a in agents for s in seeds]
+    # Longest first, so the two workers finish together.
+    from becca_cpp import worlds
+    jobs.sort(key=lambda j: -(j[3] or worlds.CASES[j[0]].budget))
+    out = []
+    if workers <= 1:
+        for job in jobs:
+            out.append(run_one(job))
+            if progress:
+                print(f"  {job[0]} {job[1]} {job[2]}: {out[-1]['reward_per_step']:.4f}", file=sys.stderr)
+        return out
+    ctx = multiprocessing.get_context("spawn")
+    with ctx.Pool(workers, initializer=os.nice, initargs=(10,)) as pool:
+        for record in pool.imap_unordered(run_one, jobs):
+            out.append(record)
+            if progress:
+                print(f"  {record['world']} {record['agent']} {record['seed']}: "
+                      f"{record['reward_per_step']:.4f} ({record['seconds']:.1f} s)", file=sys.stderr)
+    return out
+
+
+def _means(records: List[dict]) -> Dict[str, Dict[str, float]]:
+    by: Dict[str, Dict[str, List[float]]] = {}
+    for r in records:
+        by.setdefault(r["world"], {}).setdefault(r["agent"], []).append(r["reward_per_step"])
+    return {w: {a: float(np.mean(v)) for a, v in d.items()} for w, d in by.items()}
+
+
+def criterion(records: List[dict], agent: str, reference: str = "qlearning",
+              world_names: Optional[Sequence[str]] = None) -> dict:
+    """The selection criterion: geometric mean over worlds of (R + 1/T) / (R_ref + 1/T), and wins."""
+    from becca_cpp import worlds
+
+    means = _means(records)
+    names = [w for w in (world_names or means) if agent in means.get(w, {}) and reference in means.get(w, {})]
+    logs, wins, losses = [], 0, 0
+    for w in names:
+        eps = 1.0 / worlds.CASES[w].budget
+        a, q = means[w][agent], means[w][reference]
+        logs.append(math.log((a + eps) / (q + eps)))
+        wins += a > q
+        losses += a < q
+    return {"agent": agent, "reference": reference, "worlds": len(names),
+            "geometric_mean_ratio": float(math.exp(np.mean(logs))) if logs else float("nan"),
+            "wins": int(wins), "losses": int(losses)}
+
+
+def table(records: List[dict], agents: Sequence[str], world_names: Sequence[str]) -> str:
+    """Markdown: mean reward per step (x 1000) per world and agent, SD over seeds, ratio to Q-learning."""
+    by: Dict[tuple, List[float]] = {}
+    for r in records:
+        by.setdefault((r["world"], r["agent"]), []).append(r["reward_per_step"])
+    header = "| world | " + " | ".join(agents) + (" | ratio default / Q |" if "default" in agents and "qlearning" in agents else " |")
+    lines = [header, "|" + "---|" * (len(agents) + 1 + ("default" in agents and "qlearning" in agents))]
+    from becca_cpp import worlds
+    for w in world_names:
+        cells = []
+        for a in agents:
+            v = by.get((w, a))
+            cells.append("-" if not v else f"{1000 * np.mean(v):.1f} ({1000 * np.std(v):.1f})")
+        line = f"| {w} | " + " | ".join(cells) + " |"
+        if "default" in agents and "qlearning" in agents and by.get((w, "default")) and by.get((w, "qlearning")):
+            eps = 1.0 / worlds.CASES[w].budget
+            ratio = (np.mean(by[(w, "default")]) + eps) / (np.mean(by[(w, "qlearning")]) + eps)
+            line += f" {ratio:.2f} |"
+        lines.append(line)
+    return "\n".join(lines)
+
+
+def _seeds(text: str) -> List[int]:
+    out: List[int] = []
+    for part in text.split(","):
+        if "-" in part:
+            lo, hi = part.split("-")
+            out.extend(range(int(lo), int(hi) + 1))
+        elif part:
+            out.append(int(part))
+    return out
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    from becca_cpp import worlds
+
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--seeds", default="0-4", help="world seeds, e.g. 0-4 or 10-19 (default 0-4: tuning)")
+    parser.add_argument("--agents", default="default,qlearning,random,paper")
+    parser.add_argument("--worlds", default="suite", help="comma-separated names, 'suite', 'held_out' or 'all'")
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--budget", type=int, default=None, help="override every world's budget (steps)")
+    parser.add_argument("--json", default=None, help="write the records here")
+    args = parser.parse_args(argv)
+    if args.worlds == "suite":
+        names = list(worlds.SUITE)
+    elif args.worlds == "held_out":
+        names = list(worlds.HELD_OUT)
+    elif args.worlds == "all":
+        names = list(worlds.SUITE) + list(worlds.HELD_OUT)
+    else:
+        names = [n for n in args.worlds.split(",") if n]
+    agents = [a for a in args.agents.split(",") if a]
+    seeds = _seeds(args.seeds)
+    started = time.perf_counter()
+    records = run_suite(names, agents, seeds, workers=args.workers, budget=args.budget)
+    print(f"Mean reward per step x 1000 (SD over seeds {args.seeds}); budgets: "
+          + ", ".join(f"{n} {worlds.CASES[n].budget if args.budget is None else args.budget}" for n in names))
+    print(table(records, agents, names))
+    suite_names = [n for n in names if n in worlds.SUITE]
+    for a in agents:
+        if a not in ("qlearning",):
+            c = criterion(records, a, world_names=suite_names)
+            if c["worlds"]:
+                print(f"criterion {a}: geometric mean ratio to Q-learning {c['geometric_mean_ratio']:.3f} over "
+                      f"{c['worlds']} suite worlds; wins {c['wins']}, losses {c['losses']}")
+    print(f"wall {time.perf_counter() - started:.0f} s; command: python -m becca_cpp.experiments.worlds "
+          + " ".join(argv if argv is not None else sys.argv[1:]))
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(records, f, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
