@@ -115,6 +115,23 @@ class PyBitStatistics {
     return out;
   }
 
+  py::array_t<bool> erase_loops(const py::handle& history, double min_frequency, double min_recurrence,
+                                double min_lift, const py::handle& exclude) const {
+    const becca::ProjectionRule rule = make_rule(min_frequency, min_recurrence, min_lift);
+    const std::vector<S> states = to_states(history, "history");
+    const S x = exclude.is_none() ? S{} : to_bitset<kWidth>(exclude, n_bits(), "exclude");
+    std::vector<S> kept;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      kept = becca::erase_loops<kWidth>(states, stats_, rule, x);
+    }
+    py::array_t<bool> a({static_cast<py::ssize_t>(kept.size()), static_cast<py::ssize_t>(n_bits())});
+    auto w = a.mutable_unchecked<2>();
+    for (std::size_t i = 0; i < kept.size(); ++i)
+      for (std::size_t b = 0; b < n_bits(); ++b) w(i, b) = kept[i][b];
+    return a;
+  }
+
   py::dict get_state() const {
     std::lock_guard<std::mutex> lock(mutex_);
     py::dict d;
@@ -224,6 +241,13 @@ void bind_bit_statistics(py::module_& m) {
            py::arg("min_recurrence") = 0.0, py::arg("min_lift") = 0.0, py::arg("exclude") = py::none(),
            (std::string("Every tail (length >= 2) of a goal-reaching history with its first element projected;\n"
                         "tails whose projection is empty are left out. A list of 2-D bool arrays, longest first.\n") +
+            kRuleDoc)
+               .c_str())
+      .def("erase_loops", &PyBitStatistics::erase_loops, py::arg("history"), py::arg("min_frequency") = 0.0,
+           py::arg("min_recurrence") = 0.0, py::arg("min_lift") = 0.0, py::arg("exclude") = py::none(),
+           (std::string("Loop erasure of a goal-reaching history (2-D, oldest first): where it returns to a state\n"
+                        "with the same projection, the detour is cut (docs/algorithm.md, \"Loop erasure\"). The kept\n"
+                        "states as a 2-D bool array; the goal state is never cut.\n") +
             kRuleDoc)
                .c_str())
       .def("get_state", &PyBitStatistics::get_state, "The counts as a dict (for set_state, e.g. in a saved agent).")

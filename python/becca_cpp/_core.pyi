@@ -879,6 +879,9 @@ class BitStatistics:
     def projected_tails(self, history: _StatesLike, min_frequency: float = 0.0, min_recurrence: float = 0.0,
                         min_lift: float = 0.0, exclude: typing.Optional[_StateLike] = None) -> list[numpy.typing.NDArray[numpy.bool_]]:
         """Every tail (length >= 2) of a goal-reaching history with its first element projected."""
+    def erase_loops(self, history: _StatesLike, min_frequency: float = 0.0, min_recurrence: float = 0.0,
+                    min_lift: float = 0.0, exclude: typing.Optional[_StateLike] = None) -> numpy.typing.NDArray[numpy.bool_]:
+        """Loop erasure of a goal-reaching history: detours back to a state with the same projection are cut."""
     def get_state(self) -> dict[str, typing.Any]:
         """The counts as a dict (for set_state)."""
     def set_state(self, state: dict[str, typing.Any]) -> None:

@@ -471,8 +471,12 @@ class Agent:
         if self.last_event == "success" and not rule.get("tails_on_success", False):
             return
         library = self.engine.library
-        for tail in self.bit_statistics.projected_tails(
-                history, rule["min_frequency"], rule["min_recurrence"], rule["min_lift"], self.command_mask):
+        args = (rule["min_frequency"], rule["min_recurrence"], rule["min_lift"], self.command_mask)
+        if rule["erase_loops"]:
+            history = self.bit_statistics.erase_loops(history, *args)
+            if history.shape[0] < 2:
+                return
+        for tail in self.bit_statistics.projected_tails(history, *args):
             library.add(tail)
             self.projections_added += 1
 
@@ -485,12 +489,13 @@ class Agent:
             value = LEARNED_CONTEXT
         if not isinstance(value, dict):
             raise ValueError(f"learned_context: expected None, 'default' or a dict of min_frequency, "
-                             f"min_recurrence, min_lift (, tails_on_success), got {value!r}")
-        allowed = {"min_frequency", "min_recurrence", "min_lift", "tails_on_success"}
+                             f"min_recurrence, min_lift (, tails_on_success, erase_loops), got {value!r}")
+        allowed = {"min_frequency", "min_recurrence", "min_lift", "tails_on_success", "erase_loops"}
         unknown = sorted(set(value) - allowed)
         if unknown:
             raise ValueError(f"learned_context: unknown key(s) {', '.join(unknown)}; expected {', '.join(sorted(allowed))}")
-        rule = {"min_frequency": 0.0, "min_recurrence": 0.0, "min_lift": 0.0, "tails_on_success": False}
+        rule = {"min_frequency": 0.0, "min_recurrence": 0.0, "min_lift": 0.0, "tails_on_success": False,
+                "erase_loops": False}
         rule.update(value)
         for key in ("min_frequency", "min_recurrence", "min_lift"):
             v = rule[key]
@@ -500,6 +505,7 @@ class Agent:
                                  f"{'[0, inf)' if key == 'min_lift' else '[0, 1]'}, got {v!r}")
             rule[key] = float(v)
         rule["tails_on_success"] = bool(rule["tails_on_success"])
+        rule["erase_loops"] = bool(rule["erase_loops"])
         return rule
 
     def _as_context_mask(self, mask, what="context_mask"):

@@ -175,6 +175,17 @@ class Planner:
         a step with no direct plan.
     max_chains : int >= 1, default 8
         Chains the Engine returns per query (its default); the best one of >= 2 hops is used.
+    replan : bool, default False
+        Closed-loop planning (beyond the paper; docs/agent.md, "The default agent"): while a
+        direct plan is followed, each step also asks the Engine for plans from the current
+        state; if one reaches the goal in fewer steps than the followed plan still needs (and
+        its command's score is above ``min_score``), the followed plan is cancelled (neither
+        reinforced nor weakened) and that one is followed instead. Off: the paper's
+        commitment to a plan until the Engine judges it.
+    chain_cache : bool, default False
+        Skip the chain search in a state where it found nothing, until the library's size
+        changes (a speed measure for chains; results differ only when sequences were both
+        added and removed in between).
 
     Subclassing
     -----------
@@ -186,7 +197,8 @@ class Planner:
 
     def __init__(self, exploration: Union[ExplorationSchedule, float, Callable[[int], float], None] = None,
                  discount: float = 0.8, failure_weight: float = 1.0, min_score: float = 0.0,
-                 chains: bool = False, max_hops: int = 3, node_budget: int = 2000, max_chains: int = 8):
+                 chains: bool = False, max_hops: int = 3, node_budget: int = 2000, max_chains: int = 8,
+                 replan: bool = False, chain_cache: bool = False):
         if not isinstance(discount, numbers.Real) or not 0.0 < float(discount) <= 1.0:
             raise ValueError(f"Planner.discount: expected a number in (0, 1], got {discount!r}")
         if (not isinstance(failure_weight, numbers.Real) or not float(failure_weight) >= 0.0
@@ -198,8 +210,14 @@ class Planner:
                                  ("max_chains", max_chains, 1)):
             if not isinstance(value, numbers.Integral) or isinstance(value, bool) or value < low:
                 raise ValueError(f"Planner.{name}: expected an int >= {low}, got {value!r}")
-        if not isinstance(chains, (bool, np.bool_)):
-            raise ValueError(f"Planner.chains: expected True or False, got {chains!r}")
+        for name, value in (("chains", chains), ("replan", replan), ("chain_cache", chain_cache)):
+            if not isinstance(value, (bool, np.bool_)):
+                raise ValueError(f"Planner.{name}: expected True or False, got {value!r}")
+        self.replan = bool(replan)
+        self.chain_cache = bool(chain_cache)
+        self._no_chain = {}               # state bytes -> library size when a search found nothing
+        self._follow_steps = 0            # steps_to_goal of the direct plan being followed
+        self.replans = 0                  # followed plans replaced by a shorter one (replan)
         self.chains = bool(chains)
         self.max_hops = int(max_hops)
         self.node_budget = int(node_budget)
@@ -227,7 +245,9 @@ class Planner:
     def __repr__(self) -> str:
         return (f"Planner(exploration={self.exploration!r}, discount={self.discount}, "
                 f"failure_weight={self.failure_weight}, min_score={self.min_score}, chains={self.chains}, "
-                f"max_hops={self.max_hops}, node_budget={self.node_budget}, max_chains={self.max_chains})")
+                f"max_hops={self.max_hops}, node_budget={self.node_budget}, max_chains={self.max_chains}"
+                + (f", replan={self.replan}" if self.replan else "")
+                + (f", chain_cache={self.chain_cache}" if self.chain_cache else "") + ")")
 
     # ------------------------------------------------------------------------------------
     # The rule
@@ -253,6 +273,10 @@ class Planner:
             if plan_commands is None:
                 plan_commands = self._load_plan(engine, following)
             if plan_commands is not None:
+                if self.replan and self.subgoal is None:
+                    command = self._replan(engine, goal, commands)
+                    if command is not None:
+                        return command
                 self.last_decision = CONTINUE
                 self.last_plan_id = following
                 return self._rows[plan_commands[engine.steps_followed + 1]]
@@ -296,6 +320,38 @@ class Planner:
         best = among[np.argmax(values[among])]
         plan_id = int(ids[best])
         engine.follow(plan_id, int(table["steps_to_goal"][best]))
+        self._follow_steps = int(table["steps_to_goal"][best])
+        self.last_decision = FOLLOW
+        self.last_plan_id = plan_id
+        return self._rows[best_command]
+
+    def _replan(self, engine, goal, commands):
+        """Closed-loop step (``replan``): a shorter plan from here replaces the followed one."""
+        remaining = self._follow_steps - engine.steps_followed
+        if remaining <= 1:
+            return None
+        table = engine.plan_table(goal, include_failures=True)
+        ids = table["id"]
+        if ids.size == 0:
+            return None
+        steps = table["steps_to_goal"]
+        shorter = table["reaches_goal"] & (steps < remaining)
+        if not shorter.any():
+            return None
+        first_command = self._first_commands(engine, ids)
+        values = self.plan_values(table)
+        scores = np.bincount(first_command, weights=values, minlength=len(self._rows))
+        candidates = first_command[shorter]
+        best_command = candidates[np.argmax(scores[candidates])]
+        if not scores[best_command] > self.min_score:
+            return None
+        among = np.flatnonzero(shorter & (first_command == best_command))
+        best = among[np.argmax(values[among])]
+        engine.cancel()
+        plan_id = int(ids[best])
+        engine.follow(plan_id, int(steps[best]))
+        self._follow_steps = int(steps[best])
+        self.replans += 1
         self.last_decision = FOLLOW
         self.last_plan_id = plan_id
         return self._rows[best_command]
@@ -333,6 +389,7 @@ class Planner:
         reached on the way to a junction). The engine's expectation is the caller's business."""
         self.subgoal = None
         self._chain_rest = ()
+        self._no_chain.clear()  # the goal may have changed: cached empty searches were for the old one
 
     # ------------------------------------------------------------------------------------
     # Chained plans
@@ -347,8 +404,17 @@ class Planner:
         new_chain = False
         if not (rest and self._starts_in(engine, rest[0], state)):
             rest = ()
+            key = None
+            if self.chain_cache:
+                key = np.asarray(state, dtype=bool).tobytes()
+                if self._no_chain.get(key) == len(engine.library):
+                    return self._explore(EXPLORE_NO_PLAN, commands, rng)
             found = engine.chains(goal, max_hops=self.max_hops, node_budget=self.node_budget,
                                   max_chains=self.max_chains)
+            if key is not None and not any(c.hops >= 2 for c in found):
+                if len(self._no_chain) >= 65536:
+                    self._no_chain.clear()
+                self._no_chain[key] = len(engine.library)
             # A 1-hop chain is a direct plan, already weighed (and found not good enough) above.
             chain = next((c for c in found if c.hops >= 2), None)
             if chain is not None:

@@ -205,6 +205,39 @@ std::vector<std::vector<State<W>>> projected_tails(const std::vector<State<W>>& 
   return out;
 }
 
+// Loop erasure of a goal-reaching history (beyond the paper; docs/algorithm.md, "Loop
+// erasure"): where the history comes back to a state it was in before (same projection under
+// `rule`, ignoring `exclude`; a state whose projection is empty never counts as a return), the
+// detour is cut: from the first visit the history continues with the state that followed the
+// last visit (which holds the command issued there). In a world whose next state depends only
+// on the projected state and the command this is a shorter route to the same goal; elsewhere
+// it is a hypothesis the engine judges like any plan. The goal state (last) is never cut.
+// Returns the kept states, oldest first; a history without returns comes back unchanged.
+template <std::size_t W>
+std::vector<State<W>> erase_loops(const std::vector<State<W>>& history, const BitStatistics<W>& statistics,
+                                  const ProjectionRule& rule, const State<W>& exclude = {}) {
+  rule.validate();
+  const std::size_t n = history.size();
+  std::vector<State<W>> keys(n);
+  for (std::size_t i = 0; i < n; ++i) keys[i] = statistics.project(history[i], rule, exclude);
+  std::vector<State<W>> out;
+  out.reserve(n);
+  std::size_t i = 0;
+  while (i < n) {
+    out.push_back(history[i]);
+    if (i + 1 >= n) break;
+    std::size_t last = i;
+    if (keys[i].any())
+      for (std::size_t j = n - 2; j > i; --j)
+        if (keys[j] == keys[i]) {
+          last = j;
+          break;
+        }
+    i = last + 1;
+  }
+  return out;
+}
+
 // The learning rule: adds the projected tails of `history` to `library` (an exact duplicate
 // is reinforced). Returns the number of tails passed to library.add.
 template <std::size_t W>

@@ -124,13 +124,20 @@ def run_suite(world_names: Sequence[str], agents: Sequence[str], seeds: Sequence
                 print(f"  {job[0]} {job[1]} {job[2]}: {out[-1]['reward_per_step']:.4f}", file=sys.stderr)
         return out
     ctx = multiprocessing.get_context("spawn")
-    with ctx.Pool(workers, initializer=os.nice, initargs=(10,)) as pool:
+    with ctx.Pool(workers, initializer=_nice_worker) as pool:
         for record in pool.imap_unordered(run_one, jobs):
             out.append(record)
             if progress:
                 print(f"  {record['world']} {record['agent']} {record['seed']}: "
                       f"{record['reward_per_step']:.4f} ({record['seconds']:.1f} s)", file=sys.stderr)
     return out
+
+
+def _nice_worker() -> None:
+    """Run a worker at niceness 10 at least (the machine is shared), not more."""
+    current = os.nice(0)
+    if current < 10:
+        os.nice(10 - current)
 
 
 def _means(records: List[dict]) -> Dict[str, Dict[str, float]]:

@@ -1,0 +1,192 @@
+// Specification of the bit statistics and the learned projection (docs/algorithm.md, "Learned
+// projection" and "Loop erasure"): counting, the three projection rules, projected tails and
+// their learning rule, loop erasure.
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+#include <vector>
+
+#include "becca/bit_statistics.hpp"
+#include "becca/sequence_library.hpp"
+
+#include "test_states.hpp"
+
+namespace {
+
+using becca::BitStatistics;
+using becca::ProjectionRule;
+using S = becca::State<64>;
+using becca_test::bits;
+
+ProjectionRule rule(double min_frequency, double min_recurrence, double min_lift) {
+  ProjectionRule r;
+  r.min_frequency = min_frequency;
+  r.min_recurrence = min_recurrence;
+  r.min_lift = min_lift;
+  return r;
+}
+
+TEST(BitStatistics, CountsTheFrequencyOfEachBitOverObservedStates) {
+  BitStatistics<64> stats(8);
+  stats.observe(bits({0, 1}));
+  stats.observe(bits({0}));
+  stats.observe(bits({0, 2}));
+  stats.observe(bits({0, 1}));
+  EXPECT_EQ(stats.states(), 4u);
+  EXPECT_DOUBLE_EQ(stats.frequency(0), 1.0);
+  EXPECT_DOUBLE_EQ(stats.frequency(1), 0.5);
+  EXPECT_DOUBLE_EQ(stats.frequency(2), 0.25);
+  EXPECT_DOUBLE_EQ(stats.frequency(3), 0.0);
+}
+
+TEST(BitStatistics, RejectsAStateWithABitAtOrAboveNBits) {
+  BitStatistics<64> stats(4);
+  EXPECT_THROW(stats.observe(bits({5})), std::invalid_argument);
+  EXPECT_THROW(BitStatistics<64>(0), std::invalid_argument);
+  EXPECT_THROW(BitStatistics<64>(65), std::invalid_argument);
+}
+
+TEST(BitStatistics, GoalHistoriesCountEveryStateButTheGoalState) {
+  BitStatistics<64> stats(8);
+  const std::vector<S> history{bits({1}), bits({2}), bits({3})};
+  stats.observe_goal_history(history.begin(), history.end());
+  EXPECT_EQ(stats.goal_states(), 2u);
+  EXPECT_EQ(stats.goal_count(1), 1u);
+  EXPECT_EQ(stats.goal_count(2), 1u);
+  EXPECT_EQ(stats.goal_count(3), 0u);
+}
+
+TEST(BitStatistics, LiftIsAboveOneForABitCommonerBeforeTheGoalThanElsewhere) {
+  BitStatistics<64> stats(8);
+  for (int i = 0; i < 10; ++i) stats.observe(i < 2 ? bits({1, 5}) : bits({2, 5}));  // bit 1: 0.2, bit 5: 1.0
+  const std::vector<S> history{bits({1, 5}), bits({1, 5}), bits({3})};
+  stats.observe_goal_history(history.begin(), history.end());
+  EXPECT_GT(stats.lift(1), 2.0);           // (2 + 0.2) / 3 / 0.2 = 3.67
+  EXPECT_NEAR(stats.lift(5), 1.0, 1e-12);  // always on: no information
+  EXPECT_LT(stats.lift(2), 1.0);           // common elsewhere, never before the goal
+}
+
+TEST(ProjectionRule, MinFrequencyDropsRareBits) {
+  BitStatistics<64> stats(8);
+  for (int i = 0; i < 10; ++i) stats.observe(i == 0 ? bits({0, 1}) : bits({0}));
+  EXPECT_EQ(stats.project(bits({0, 1}), rule(0.5, 0.0, 0.0)), bits({0}));
+  EXPECT_EQ(stats.project(bits({0, 1}), rule(0.0, 0.0, 0.0)), bits({0, 1}));
+}
+
+TEST(ProjectionRule, MinRecurrenceKeepsTheMostFrequentBitsWhileTheProductStaysAboveTheRate) {
+  BitStatistics<64> stats(8);
+  // Frequencies: bit 0 1.0, bit 1 0.5, bit 2 0.25, bit 3 0.1.
+  for (int i = 0; i < 20; ++i) {
+    S s = bits({0});
+    if (i % 2 == 0) s.set(1);
+    if (i % 4 == 0) s.set(2);
+    if (i % 10 == 0) s.set(3);
+    stats.observe(s);
+  }
+  const S all = bits({0, 1, 2, 3});
+  // 1.0 * 0.5 = 0.5 >= 0.2; * 0.25 = 0.125 < 0.2: bit 2 skipped; * 0.1 < 0.2: bit 3 skipped.
+  EXPECT_EQ(stats.project(all, rule(0.0, 0.2, 0.0)), bits({0, 1}));
+  // 0.125 >= 0.1 keeps bit 2; bit 3 would make it 0.0125.
+  EXPECT_EQ(stats.project(all, rule(0.0, 0.1, 0.0)), bits({0, 1, 2}));
+}
+
+TEST(ProjectionRule, MinLiftDropsBitsAsCommonBeforeTheGoalAsAnywhereAndOrdersByLift) {
+  BitStatistics<64> stats(8);
+  // Bit 4 is a distractor (on every other state); bit 1 (rare) comes before the goal.
+  for (int i = 0; i < 40; ++i) {
+    S s = bits({i % 8 == 0 ? 1 : 2});
+    if (i % 2 == 0) s.set(4);
+    stats.observe(s);
+  }
+  const std::vector<S> history{bits({1}), bits({1, 4}), bits({2}), bits({7})};
+  stats.observe_goal_history(history.begin(), history.end());
+  EXPECT_EQ(stats.project(bits({1, 4}), rule(0.0, 0.0, 1.5)), bits({1}));
+  // By lift first: bit 1 (0.125) fits a rate of 0.1, the distractor (0.5) would not.
+  EXPECT_EQ(stats.project(bits({1, 4}), rule(0.0, 0.1, 0.5)), bits({1}));
+  // By frequency first the distractor would have come first.
+  EXPECT_EQ(stats.project(bits({1, 4}), rule(0.0, 0.1, 0.0)), bits({4}));
+}
+
+TEST(ProjectionRule, ExcludedBitsAreNeverKept) {
+  BitStatistics<64> stats(8);
+  stats.observe(bits({0, 6}));
+  EXPECT_EQ(stats.project(bits({0, 6}), rule(0.0, 0.0, 0.0), bits({6})), bits({0}));
+}
+
+TEST(ProjectionRule, RejectsOutOfRangeValues) {
+  EXPECT_THROW(rule(1.5, 0.0, 0.0).validate(), std::invalid_argument);
+  EXPECT_THROW(rule(0.0, -0.1, 0.0).validate(), std::invalid_argument);
+  EXPECT_THROW(rule(0.0, 0.0, -1.0).validate(), std::invalid_argument);
+}
+
+TEST(ProjectedTails, EveryTailEndsAtTheGoalWithItsFirstElementProjected) {
+  BitStatistics<64> stats(8);
+  for (int i = 0; i < 10; ++i) stats.observe(bits({0, i % 2 ? 1 : 2}));
+  const std::vector<S> history{bits({0, 1, 6}), bits({0, 2, 7}), bits({3, 6})};
+  const auto tails = becca::projected_tails<64>(history, stats, rule(0.0, 0.0, 0.0), bits({6, 7}));
+  ASSERT_EQ(tails.size(), 2u);
+  EXPECT_EQ(tails[0], (std::vector<S>{bits({0, 1}), bits({0, 2, 7}), bits({3, 6})}));
+  EXPECT_EQ(tails[1], (std::vector<S>{bits({0, 2}), bits({3, 6})}));
+}
+
+TEST(ProjectedTails, ATailWhoseProjectionIsEmptyIsLeftOut) {
+  BitStatistics<64> stats(8);
+  stats.observe(bits({0}));
+  const std::vector<S> history{bits({5}), bits({0}), bits({3})};  // bit 5 never observed: frequency 0
+  const auto tails = becca::projected_tails<64>(history, stats, rule(0.5, 0.0, 0.0));
+  ASSERT_EQ(tails.size(), 1u);
+  EXPECT_EQ(tails[0].front(), bits({0}));
+}
+
+TEST(AddProjectedTails, AddsEachTailAndReinforcesARecurringOne) {
+  BitStatistics<64> stats(8);
+  stats.observe(bits({0, 1}));
+  becca::LearningParams params;
+  params.max_length = 4;
+  becca::SequenceLibrary<64> library(params, 8);
+  const std::vector<S> history{bits({0, 1}), bits({0, 6}), bits({3})};
+  EXPECT_EQ(becca::add_projected_tails<64>(library, history, stats, rule(0.0, 0.0, 0.0)), 2u);
+  EXPECT_EQ(library.size(), 2u);
+  becca::add_projected_tails<64>(library, history, stats, rule(0.0, 0.0, 0.0));
+  EXPECT_EQ(library.size(), 2u);  // the same tails again: reinforced, not added
+  for (const auto id : library.ids()) EXPECT_DOUBLE_EQ(library.weight(id), 2.0);
+}
+
+TEST(EraseLoops, CutsTheDetourBackToAStateAlreadyVisited) {
+  BitStatistics<64> stats(16);
+  // Cells 0..3 as bits 0..3, commands as bits 10 (right) and 11 (left).
+  const S right = bits({10}), left = bits({11});
+  const std::vector<S> history{bits({0}), bits({1}) | right, bits({0}) | left, bits({1}) | right,
+                               bits({2}) | right, bits({3}) | right};
+  for (const S& s : history) stats.observe(s);
+  const auto kept = becca::erase_loops<64>(history, stats, rule(0.0, 0.0, 0.0), right | left);
+  // 0 -> 1 -> 0 -> 1: from the first visit of cell 0 straight on to what followed its last.
+  EXPECT_EQ(kept, (std::vector<S>{bits({0}), bits({1}) | right, bits({2}) | right, bits({3}) | right}));
+}
+
+TEST(EraseLoops, LeavesAHistoryWithoutReturnsUnchangedAndNeverCutsTheGoal) {
+  BitStatistics<64> stats(8);
+  const std::vector<S> straight{bits({0}), bits({1}), bits({2})};
+  EXPECT_EQ(becca::erase_loops<64>(straight, stats, rule(0.0, 0.0, 0.0)), straight);
+  // The goal state equals the first state's projection: it is kept, not cut to.
+  const std::vector<S> ring{bits({0}), bits({1}), bits({0})};
+  EXPECT_EQ(becca::erase_loops<64>(ring, stats, rule(0.0, 0.0, 0.0)), ring);
+}
+
+TEST(EraseLoops, StatesWithAnEmptyProjectionNeverCountAsReturns) {
+  BitStatistics<64> stats(8);
+  stats.observe(bits({1}));
+  // Bits 4 never observed: with min_frequency 0.5 the first and third states project to nothing.
+  const std::vector<S> history{bits({4}), bits({1}), bits({4}), bits({2})};
+  EXPECT_EQ(becca::erase_loops<64>(history, stats, rule(0.5, 0.0, 0.0)), history);
+}
+
+TEST(BitStatistics, SetCountsRestoresAndRejectsInconsistentCounts) {
+  BitStatistics<64> stats(2);
+  stats.set_counts(4, {4, 1}, 2, {1, 0});
+  EXPECT_DOUBLE_EQ(stats.frequency(1), 0.25);
+  EXPECT_THROW(stats.set_counts(1, {2, 0}, 0, {0, 0}), std::invalid_argument);
+  EXPECT_THROW(stats.set_counts(1, {1}, 0, {0, 0}), std::invalid_argument);
+}
+
+}  // namespace
