@@ -26,8 +26,9 @@ constexpr std::size_t kWidth = 1024;
 using Stats = becca::BitStatistics<kWidth>;
 using S = becca::State<kWidth>;
 
-becca::ProjectionRule make_rule(double min_frequency, double min_recurrence, double min_lift) {
+becca::ProjectionRule make_rule(double min_frequency, double min_recurrence, double min_lift, bool by_lift) {
   becca::ProjectionRule rule;
+  rule.by_lift = by_lift;
   rule.min_frequency = min_frequency;
   rule.min_recurrence = min_recurrence;
   rule.min_lift = min_lift;
@@ -82,8 +83,8 @@ class PyBitStatistics {
   }
 
   py::array_t<bool> project(const py::handle& state, double min_frequency, double min_recurrence, double min_lift,
-                            const py::handle& exclude) const {
-    const becca::ProjectionRule rule = make_rule(min_frequency, min_recurrence, min_lift);
+                            const py::handle& exclude, bool by_lift) const {
+    const becca::ProjectionRule rule = make_rule(min_frequency, min_recurrence, min_lift, by_lift);
     const S s = to_bitset<kWidth>(state, n_bits(), "state");
     const S x = exclude.is_none() ? S{} : to_bitset<kWidth>(exclude, n_bits(), "exclude");
     S out;
@@ -95,8 +96,8 @@ class PyBitStatistics {
   }
 
   py::list projected_tails(const py::handle& history, double min_frequency, double min_recurrence, double min_lift,
-                           const py::handle& exclude) const {
-    const becca::ProjectionRule rule = make_rule(min_frequency, min_recurrence, min_lift);
+                           const py::handle& exclude, bool by_lift) const {
+    const becca::ProjectionRule rule = make_rule(min_frequency, min_recurrence, min_lift, by_lift);
     const std::vector<S> states = to_states(history, "history");
     const S x = exclude.is_none() ? S{} : to_bitset<kWidth>(exclude, n_bits(), "exclude");
     std::vector<std::vector<S>> tails;
@@ -116,8 +117,8 @@ class PyBitStatistics {
   }
 
   py::array_t<bool> erase_loops(const py::handle& history, double min_frequency, double min_recurrence,
-                                double min_lift, const py::handle& exclude) const {
-    const becca::ProjectionRule rule = make_rule(min_frequency, min_recurrence, min_lift);
+                                double min_lift, const py::handle& exclude, bool by_lift) const {
+    const becca::ProjectionRule rule = make_rule(min_frequency, min_recurrence, min_lift, by_lift);
     const std::vector<S> states = to_states(history, "history");
     const S x = exclude.is_none() ? S{} : to_bitset<kWidth>(exclude, n_bits(), "exclude");
     std::vector<S> kept;
@@ -206,12 +207,13 @@ class PyBitStatistics {
 
 constexpr const char* kRuleDoc =
     "min_frequency: bits set in fewer than this fraction of observed states are dropped (0 = off).\n"
-    "min_recurrence: bits are kept, highest lift first when min_lift > 0 else most frequent first, while the\n"
+    "min_recurrence: bits are kept, highest lift first with by_lift else most frequent first, while the\n"
     "  product of their frequencies (the context's expected recurrence rate) stays >= this; a bit that would\n"
     "  take it below is skipped (0 = off).\n"
     "min_lift: bits whose lift (frequency among goal-history states / frequency among all) is below this are\n"
     "  dropped (0 = off).\n"
-    "exclude: a mask of bits never kept (e.g. the command bits), or None.";
+    "exclude: a mask of bits never kept (e.g. the command bits), or None.\n"
+    "by_lift: the order in which min_recurrence takes bits: by lift (True) or by frequency (False).";
 
 }  // namespace
 
@@ -235,16 +237,16 @@ void bind_bit_statistics(py::module_& m) {
            "Each bit's frequency among goal-history states over its frequency among all states, with one\n"
            "pseudo-state at the overall frequency (float array; 1 for a bit never seen).")
       .def("project", &PyBitStatistics::project, py::arg("state"), py::arg("min_frequency") = 0.0,
-           py::arg("min_recurrence") = 0.0, py::arg("min_lift") = 0.0, py::arg("exclude") = py::none(),
+           py::arg("min_recurrence") = 0.0, py::arg("min_lift") = 0.0, py::arg("exclude") = py::none(), py::arg("by_lift") = false,
            (std::string("The bits of `state` the rule keeps (bool array; may be empty).\n") + kRuleDoc).c_str())
       .def("projected_tails", &PyBitStatistics::projected_tails, py::arg("history"), py::arg("min_frequency") = 0.0,
-           py::arg("min_recurrence") = 0.0, py::arg("min_lift") = 0.0, py::arg("exclude") = py::none(),
+           py::arg("min_recurrence") = 0.0, py::arg("min_lift") = 0.0, py::arg("exclude") = py::none(), py::arg("by_lift") = false,
            (std::string("Every tail (length >= 2) of a goal-reaching history with its first element projected;\n"
                         "tails whose projection is empty are left out. A list of 2-D bool arrays, longest first.\n") +
             kRuleDoc)
                .c_str())
       .def("erase_loops", &PyBitStatistics::erase_loops, py::arg("history"), py::arg("min_frequency") = 0.0,
-           py::arg("min_recurrence") = 0.0, py::arg("min_lift") = 0.0, py::arg("exclude") = py::none(),
+           py::arg("min_recurrence") = 0.0, py::arg("min_lift") = 0.0, py::arg("exclude") = py::none(), py::arg("by_lift") = false,
            (std::string("Loop erasure of a goal-reaching history (2-D, oldest first): where it returns to a state\n"
                         "with the same projection, the detour is cut (docs/algorithm.md, \"Loop erasure\"). The kept\n"
                         "states as a 2-D bool array; the goal state is never cut.\n") +

@@ -874,13 +874,16 @@ class BitStatistics:
     def lifts(self) -> numpy.typing.NDArray[numpy.float64]:
         """Each bit's frequency among goal-history states over its frequency among all states."""
     def project(self, state: _StateLike, min_frequency: float = 0.0, min_recurrence: float = 0.0,
-                min_lift: float = 0.0, exclude: typing.Optional[_StateLike] = None) -> numpy.typing.NDArray[numpy.bool_]:
+                min_lift: float = 0.0, exclude: typing.Optional[_StateLike] = None,
+                by_lift: bool = False) -> numpy.typing.NDArray[numpy.bool_]:
         """The bits of ``state`` the projection rule keeps (may be empty)."""
     def projected_tails(self, history: _StatesLike, min_frequency: float = 0.0, min_recurrence: float = 0.0,
-                        min_lift: float = 0.0, exclude: typing.Optional[_StateLike] = None) -> list[numpy.typing.NDArray[numpy.bool_]]:
+                        min_lift: float = 0.0, exclude: typing.Optional[_StateLike] = None,
+                by_lift: bool = False) -> list[numpy.typing.NDArray[numpy.bool_]]:
         """Every tail (length >= 2) of a goal-reaching history with its first element projected."""
     def erase_loops(self, history: _StatesLike, min_frequency: float = 0.0, min_recurrence: float = 0.0,
-                    min_lift: float = 0.0, exclude: typing.Optional[_StateLike] = None) -> numpy.typing.NDArray[numpy.bool_]:
+                    min_lift: float = 0.0, exclude: typing.Optional[_StateLike] = None,
+                by_lift: bool = False) -> numpy.typing.NDArray[numpy.bool_]:
         """Loop erasure of a goal-reaching history: detours back to a state with the same projection are cut."""
     def get_state(self) -> dict[str, typing.Any]:
         """The counts as a dict (for set_state)."""

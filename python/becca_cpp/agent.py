@@ -63,13 +63,14 @@ PRESETS = {
     # command_mask, the goal and the state stream. Every tail of a goal-reaching history is
     # stored with its first element reduced to the bits the learned projection keeps
     # (LEARNED_CONTEXT, bit statistics counted in C++, bc.BitStatistics), N = 16.
-    "learned": {"learned_context": "default", "max_length": 16},
+    "learned": {"learned_context": "default", "max_length": 16, "replan": True},
 }
 
 # The learned projection of the "learned" preset (bc.BitStatistics.project arguments; chosen
 # on seeds 0-4 by the criterion of docs/results.md, "The worlds suite"; the variants measured
 # are in docs/agent.md).
-LEARNED_CONTEXT = {"min_frequency": 0.0, "min_recurrence": 0.01, "min_lift": 1.0}
+LEARNED_CONTEXT = {"min_frequency": 0.0, "min_recurrence": 0.001, "min_lift": 0.0, "by_lift": True,
+                   "tails_on_success": True, "erase_loops": True}
 
 
 def _planner_params(planner_class) -> tuple:
@@ -122,6 +123,18 @@ class Agent:
         mask; the later elements (commands, goal bits) are kept whole. A projected tail whose
         first element has no bit left is skipped. ``library.add`` reinforces an exact
         duplicate, so a context that recurs gains weight. At least one bit must be set.
+    learned_context : None, "default" or dict, default None
+        None (the default) is the paper's agent. Otherwise the *learned projection*, beyond the
+        paper (docs/agent.md, "The default agent"): the agent counts how often each bit is set
+        (``bc.BitStatistics``, C++) over every state and over goal-reaching histories; when the
+        engine stores a goal-reaching history (and, with ``tails_on_success``, when a followed
+        plan succeeds) every tail of it goes to the library with its first element reduced to
+        the bits ``bc.BitStatistics.project`` keeps (the command bits never). Keys (all
+        optional): ``min_frequency``, ``min_recurrence``, ``min_lift`` (numbers, 0 = off),
+        ``by_lift`` (order of the recurrence rule; default: ``min_lift > 0``),
+        ``tails_on_success`` (False), ``erase_loops`` (False: cut detours back to a state with
+        the same projection before the tails are taken). "default" is
+        :data:`LEARNED_CONTEXT`.
     **params
         Engine parameters (``max_length`` 5, ``initial_weight`` 1.0, ``reinforce_amount``
         1.0, ``weaken_factor`` 0.5, ``drop_threshold`` 0.2, ``capacity`` 0; continual
@@ -156,6 +169,10 @@ class Agent:
         bits), or None (the default: the whole state, as in the paper).
     projections_added : int
         Number of projected tails passed to ``library.add`` (new ones and reinforced duplicates).
+    learned_context : dict or None
+        The learned projection's rule (see the parameter), or None.
+    bit_statistics : bc.BitStatistics or None
+        The bit counts of the learned projection (``get_state()`` / ``set_state()`` carry them).
     steps : int
         Number of :meth:`step` calls.
     """
@@ -247,9 +264,11 @@ class Agent:
         ``record_view`` (see the class docstring) takes the same forms, e.g. "joints".
 
         ``preset`` picks the starting configuration (:data:`PRESETS`); explicit arguments
-        override its entries. "auto" (the default) is "best" for a world whose ``layout()`` has
-        the groups "best" names (ArmWorld), else "paper"; "best" on another world raises
-        ValueError. The chosen name is kept as ``agent.preset``.
+        override its entries. "auto" (the default) is "learned" on every world: the agent that
+        learns from the bits alone (n_bits, command_mask, the goal and the state stream; no
+        ``layout()``, no group names; docs/agent.md, "The default agent"). "paper" is the
+        paper's agent; "best" (the arm's named masks, the former arm default) needs a world
+        with ArmWorld's groups (else ValueError). The chosen name is kept as ``agent.preset``.
         """
         check_world(world)
         preset = cls._resolve_preset(world, preset)
@@ -278,17 +297,16 @@ class Agent:
 
     @staticmethod
     def _resolve_preset(world, preset) -> str:
-        """The preset name for_world applies: "auto" becomes "best" if the world has its groups."""
+        """The preset name for_world applies: "auto" becomes "learned" (the data-driven default)."""
         if preset not in PRESETS and preset != "auto":
             raise ValueError(f"preset: unknown name {preset!r}; choose from auto, {', '.join(PRESETS)}")
-        if preset != "auto":
-            return preset
-        layout = getattr(world, "layout", None)
-        if not callable(layout) or not callable(getattr(world, "group", None)):
-            return "paper"
-        available = {g["name"] for g in layout()}
-        needed = set(CONTEXTS[PRESETS["best"]["context"]]) | set(CONTEXTS[PRESETS["best"]["record_view"]])
-        return "best" if needed <= available else "paper"
+        if preset == "best":
+            layout = getattr(world, "layout", None)
+            if not callable(layout) or not callable(getattr(world, "group", None)):
+                raise ValueError(f"preset 'best': {type(world).__name__} has no layout()/group() with the arm's "
+                                 "groups; use preset='auto' (the learned default) on other worlds")
+        # "auto" is the data-driven agent on every world: it reads no layout and no group name.
+        return "learned" if preset == "auto" else preset
 
     @staticmethod
     def context_mask_for(world, context) -> np.ndarray:
@@ -471,7 +489,7 @@ class Agent:
         if self.last_event == "success" and not rule.get("tails_on_success", False):
             return
         library = self.engine.library
-        args = (rule["min_frequency"], rule["min_recurrence"], rule["min_lift"], self.command_mask)
+        args = (rule["min_frequency"], rule["min_recurrence"], rule["min_lift"], self.command_mask, rule["by_lift"])
         if rule["erase_loops"]:
             history = self.bit_statistics.erase_loops(history, *args)
             if history.shape[0] < 2:
@@ -489,8 +507,8 @@ class Agent:
             value = LEARNED_CONTEXT
         if not isinstance(value, dict):
             raise ValueError(f"learned_context: expected None, 'default' or a dict of min_frequency, "
-                             f"min_recurrence, min_lift (, tails_on_success, erase_loops), got {value!r}")
-        allowed = {"min_frequency", "min_recurrence", "min_lift", "tails_on_success", "erase_loops"}
+                             f"min_recurrence, min_lift (, by_lift, tails_on_success, erase_loops), got {value!r}")
+        allowed = {"min_frequency", "min_recurrence", "min_lift", "by_lift", "tails_on_success", "erase_loops"}
         unknown = sorted(set(value) - allowed)
         if unknown:
             raise ValueError(f"learned_context: unknown key(s) {', '.join(unknown)}; expected {', '.join(sorted(allowed))}")
@@ -506,6 +524,8 @@ class Agent:
             rule[key] = float(v)
         rule["tails_on_success"] = bool(rule["tails_on_success"])
         rule["erase_loops"] = bool(rule["erase_loops"])
+        # The recurrence order: by lift when asked, or when min_lift filters by it.
+        rule["by_lift"] = bool(value.get("by_lift", rule["min_lift"] > 0.0))
         return rule
 
     def _as_context_mask(self, mask, what="context_mask"):

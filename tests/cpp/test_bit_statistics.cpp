@@ -18,11 +18,12 @@ using becca::ProjectionRule;
 using S = becca::State<64>;
 using becca_test::bits;
 
-ProjectionRule rule(double min_frequency, double min_recurrence, double min_lift) {
+ProjectionRule rule(double min_frequency, double min_recurrence, double min_lift, bool by_lift = false) {
   ProjectionRule r;
   r.min_frequency = min_frequency;
   r.min_recurrence = min_recurrence;
   r.min_lift = min_lift;
+  r.by_lift = by_lift;
   return r;
 }
 
@@ -90,7 +91,7 @@ TEST(ProjectionRule, MinRecurrenceKeepsTheMostFrequentBitsWhileTheProductStaysAb
   EXPECT_EQ(stats.project(all, rule(0.0, 0.1, 0.0)), bits({0, 1, 2}));
 }
 
-TEST(ProjectionRule, MinLiftDropsBitsAsCommonBeforeTheGoalAsAnywhereAndOrdersByLift) {
+TEST(ProjectionRule, MinLiftDropsBitsAsCommonBeforeTheGoalAsAnywhereAndByLiftOrdersByIt) {
   BitStatistics<64> stats(8);
   // Bit 4 is a distractor (on every other state); bit 1 (rare) comes before the goal.
   for (int i = 0; i < 40; ++i) {
@@ -102,7 +103,8 @@ TEST(ProjectionRule, MinLiftDropsBitsAsCommonBeforeTheGoalAsAnywhereAndOrdersByL
   stats.observe_goal_history(history.begin(), history.end());
   EXPECT_EQ(stats.project(bits({1, 4}), rule(0.0, 0.0, 1.5)), bits({1}));
   // By lift first: bit 1 (0.125) fits a rate of 0.1, the distractor (0.5) would not.
-  EXPECT_EQ(stats.project(bits({1, 4}), rule(0.0, 0.1, 0.5)), bits({1}));
+  EXPECT_EQ(stats.project(bits({1, 4}), rule(0.0, 0.1, 0.5, true)), bits({1}));
+  EXPECT_EQ(stats.project(bits({1, 4}), rule(0.0, 0.1, 0.0, true)), bits({1}));
   // By frequency first the distractor would have come first.
   EXPECT_EQ(stats.project(bits({1, 4}), rule(0.0, 0.1, 0.0)), bits({4}));
 }

@@ -35,8 +35,8 @@ namespace becca {
 struct ProjectionRule {
   // Bits set in fewer than this fraction of the observed states are dropped. [0, 1]; 0 = off.
   double min_frequency = 0.0;
-  // Expected recurrence: bits are taken in order (highest lift first when min_lift > 0, else
-  // most frequent first; ties: lowest bit) and kept while the product of their frequencies,
+  // Expected recurrence: bits are taken in order (highest lift first with by_lift, else most
+  // frequent first; ties: lowest bit) and kept while the product of their frequencies,
   // the rate at which the projected context would recur if bits were independent, stays at or
   // above this; a bit that would take it below is skipped. [0, 1]; 0 = off.
   double min_recurrence = 0.0;
@@ -44,6 +44,8 @@ struct ProjectionRule {
   // below this are dropped: a bit as common before the goal as anywhere says nothing about
   // reaching it. >= 0; 0 = off.
   double min_lift = 0.0;
+  // The order in which min_recurrence takes bits: by lift (true) or by frequency (false).
+  bool by_lift = false;
 
   void validate() const {
     if (!(min_frequency >= 0.0 && min_frequency <= 1.0))
@@ -120,7 +122,7 @@ class BitStatistics {
     for_each_bit(state & ~exclude, [&](std::size_t b) {
       const double f = frequency(b);
       if (f < rule.min_frequency) return;
-      const double l = rule.min_lift > 0.0 ? lift(b) : 1.0;
+      const double l = (rule.min_lift > 0.0 || rule.by_lift) ? lift(b) : 1.0;
       if (l < rule.min_lift) return;
       kept.push_back({b, f, l});
     });
@@ -129,7 +131,7 @@ class BitStatistics {
       for (const Candidate& c : kept) out.set(c.bit);
       return out;
     }
-    const bool by_lift = rule.min_lift > 0.0;
+    const bool by_lift = rule.by_lift;
     std::sort(kept.begin(), kept.end(), [by_lift](const Candidate& a, const Candidate& b) {
       const double ka = by_lift ? a.lift : a.frequency, kb = by_lift ? b.lift : b.frequency;
       if (ka != kb) return ka > kb;

@@ -37,7 +37,33 @@ __all__ = ["AGENTS", "VARIANTS", "make_agent", "run_one", "run_suite", "criterio
 
 # Tuning variants (docs/agent.md, "The default agent"): for_world(preset="paper", **params).
 VARIANTS: Dict[str, dict] = {
-    "recchain": {"record": True, "chains": True},
+    "recchain": {"record": True, "chains": True, "chain_cache": True},
+    "loops_rec001": {"learned_context": {"min_recurrence": 0.001, "erase_loops": True}, "max_length": 16},
+    "loops_all": {"learned_context": {"erase_loops": True}, "max_length": 16},
+    "loops_all_replan": {"learned_context": {"erase_loops": True}, "max_length": 16, "replan": True},
+    "all_replan": {"learned_context": {}, "max_length": 16, "replan": True},
+    # tails also after a followed plan's success (the history then holds the way to the plan)
+    "all_s": {"learned_context": {"tails_on_success": True}, "max_length": 16},
+    "loops_all_s": {"learned_context": {"tails_on_success": True, "erase_loops": True}, "max_length": 16},
+    "loops_all_replan_s": {"learned_context": {"tails_on_success": True, "erase_loops": True}, "max_length": 16,
+                           "replan": True},
+    "all_replan_s": {"learned_context": {"tails_on_success": True}, "max_length": 16, "replan": True},
+    "lift1_rec001_s": {"learned_context": {"min_recurrence": 0.001, "min_lift": 1.0, "tails_on_success": True},
+                       "max_length": 16},
+    "lead_s": {"learned_context": {"min_frequency": 0.1, "tails_on_success": True}, "max_length": 16},
+    "rec001_s_lr": {"learned_context": {"min_recurrence": 0.001, "tails_on_success": True, "erase_loops": True},
+                    "max_length": 16, "replan": True},
+    "lift1_rec001_s_lr": {"learned_context": {"min_recurrence": 0.001, "min_lift": 1.0, "tails_on_success": True,
+                                              "erase_loops": True}, "max_length": 16, "replan": True},
+    "rec01_s_lr": {"learned_context": {"min_recurrence": 0.01, "tails_on_success": True, "erase_loops": True},
+                   "max_length": 16, "replan": True},
+    "liftorder_rec001_s_lr": {"learned_context": {"min_recurrence": 0.001, "by_lift": True, "tails_on_success": True,
+                                                  "erase_loops": True}, "max_length": 16, "replan": True},
+    "liftorder_rec0001_s_lr": {"learned_context": {"min_recurrence": 0.0001, "by_lift": True,
+                                                   "tails_on_success": True, "erase_loops": True},
+                               "max_length": 16, "replan": True},
+    "lift1_rec01_s_lr": {"learned_context": {"min_recurrence": 0.01, "min_lift": 1.0, "tails_on_success": True,
+                                             "erase_loops": True}, "max_length": 16, "replan": True},
     "lead": {"learned_context": {"min_frequency": 0.1}, "max_length": 16},
     "rec01": {"learned_context": {"min_recurrence": 0.01}, "max_length": 16},
     "rec001": {"learned_context": {"min_recurrence": 0.001}, "max_length": 16},
@@ -90,11 +116,13 @@ def run_one(job) -> dict:
         reset()
     reached = 0
     times = np.empty(steps)
+    cpu = np.empty(steps)
     started = time.perf_counter()
-    clock = time.perf_counter
+    clock, cpu_clock = time.perf_counter, time.thread_time
     for t in range(steps):
-        t0 = clock()
+        t0, c0 = clock(), cpu_clock()
         command = agent.step(state)
+        cpu[t] = cpu_clock() - c0
         times[t] = clock() - t0
         state = world.step(command)
         reached += bool(world.info.get("reached", False))
@@ -106,6 +134,7 @@ def run_one(job) -> dict:
     return {"world": world_name, "agent": agent_name, "seed": int(seed), "steps": steps, "reached": int(reached),
             "reward_per_step": reached / steps, "seconds": seconds,
             "step_us_median": float(np.median(times) * 1e6), "step_us_p99": float(np.percentile(times, 99) * 1e6),
+            "cpu_us_median": float(np.median(cpu) * 1e6), "cpu_us_p99": float(np.percentile(cpu, 99) * 1e6),
             "library": int(len(engine.library)) if engine is not None else None}
 
 
@@ -131,6 +160,182 @@ def run_suite(world_names: Sequence[str], agents: Sequence[str], seeds: Sequence
                 print(f"  {record['world']} {record['agent']} {record['seed']}: "
                       f"{record['reward_per_step']:.4f} ({record['seconds']:.1f} s)", file=sys.stderr)
     return out
+
+
+# The paper's protocol on the arm (becca reach): 10,000 iterations of subtask A, 5,000 of B,
+# 5,000 of A again, the agent never reset; goals counted per 1000-iteration block.
+ARM_EPOCHS = (("A1", "A", 10_000), ("B", "B", 5_000), ("A2", "A", 5_000))
+ARM_BLOCK = 1000
+
+
+def run_arm(job) -> dict:
+    """One agent through the arm protocol on :class:`becca_cpp.worlds.BitsOnlyArm`:
+    ``job`` = (agent, seed, scale). Returns goals per block and the step times."""
+    import becca_cpp as bc
+    from becca_cpp import worlds
+
+    agent_name, seed, scale = job
+    world = worlds.BitsOnlyArm(seed=seed)
+    world.set_task(bc.SUBTASK_A)
+    state = world.reset(seed=seed)
+    agent = make_agent(agent_name, world, agent_seed(seed, agent_name))
+    block = max(1, int(round(ARM_BLOCK * scale)))
+    goals, times, cpu = [], [], []
+    clock, cpu_clock = time.perf_counter, time.thread_time
+    started = clock()
+    for _, task, iterations in ARM_EPOCHS:
+        world.set_task(bc.SUBTASK_A if task == "A" else bc.SUBTASK_B)
+        for _ in range(int(round(iterations * scale)) // block):
+            count = 0
+            for _ in range(block):
+                t0, c0 = clock(), cpu_clock()
+                command = agent.step(state)
+                cpu.append(cpu_clock() - c0)
+                times.append(clock() - t0)
+                state = world.step(command)
+                count += world.info["reached"]
+            goals.append(int(count))
+    times, cpu = np.asarray(times), np.asarray(cpu)
+    engine = getattr(agent, "engine", None)
+    return {"world": "arm", "agent": agent_name, "seed": int(seed), "goals_per_block": goals,
+            "seconds": clock() - started, "step_us_median": float(np.median(times) * 1e6),
+            "step_us_p99": float(np.percentile(times, 99) * 1e6),
+            "cpu_us_median": float(np.median(cpu) * 1e6), "cpu_us_p99": float(np.percentile(cpu, 99) * 1e6),
+            "library": int(len(engine.library)) if engine is not None else None}
+
+
+def run_arm_protocol(agents: Sequence[str], seeds: Sequence[int], workers: int = 2, scale: float = 1.0,
+                     progress: bool = True) -> List[dict]:
+    """The arm protocol for every (agent, seed), over ``workers`` processes."""
+    jobs = [(a, int(s), scale) for a in agents for s in seeds]
+    out = []
+    ctx = multiprocessing.get_context("spawn")
+    with ctx.Pool(max(1, workers), initializer=_nice_worker) as pool:
+        for record in pool.imap_unordered(run_arm, jobs):
+            out.append(record)
+            if progress:
+                g = record["goals_per_block"]
+                print(f"  arm {record['agent']} {record['seed']}: {g} mean {np.mean(g):.1f} "
+                      f"({record['seconds']:.0f} s)", file=sys.stderr)
+    return out
+
+
+def arm_table(records: List[dict], agents: Sequence[str]) -> str:
+    """Markdown: mean goals per block over seeds, A1 / B / A2 means, the 20-block mean, the
+    lowest block of the seed means."""
+    lines = ["| agent | seeds | A1 | B | A2 | mean of blocks | lowest block (seed mean) | first B block | "
+             "median step CPU (us) | p99 step CPU (us) |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for a in agents:
+        rs = [r for r in records if r["agent"] == a]
+        if not rs:
+            continue
+        g = np.array([r["goals_per_block"] for r in rs], dtype=float)  # seeds x blocks
+        m = g.mean(axis=0)
+        n1 = len(m) * 10 // 20
+        n2 = n1 + len(m) * 5 // 20
+        lines.append(f"| {a} | {len(rs)} | {m[:n1].mean():.1f} | {m[n1:n2].mean():.1f} | {m[n2:].mean():.1f} | "
+                     f"{m.mean():.1f} | {m.min():.1f} | {m[n1]:.1f} | "
+                     f"{np.median([r.get('cpu_us_median', np.nan) for r in rs]):.0f} | "
+                     f"{np.median([r.get('cpu_us_p99', np.nan) for r in rs]):.0f} |")
+    return "\n".join(lines)
+
+
+# Novel goals (issue 13, goal 2): after a learning period on the world's own goal, goals
+# never rewarded before, one after the other on the same agent; per goal, the iterations to
+# the first reach (a goal never reached counts as the phase length, a lower bound).
+NOVEL_LEARNING = 5000
+NOVEL_PHASE = 2000
+
+
+def _novel_setup(world_name: str, seed: int):
+    """(world, goal masks by name) for a novel-goals run."""
+    import becca_cpp as bc
+    from becca_cpp import worlds
+    from . import goals as arm_goals
+
+    if world_name == "corridor20":
+        world = worlds.Corridor(20, seed=seed)
+        return world, {f"cell_{c}": world.cell_mask(0, c)[np.newaxis] for c in (7, 13, 17)}
+    if world_name == "grid":
+        world = worlds.GridWorld(5, 5, seed=seed)
+        return world, {f"cell_{r}_{c}": world.cell_mask(r, c)[np.newaxis] for r, c in ((0, 4), (4, 0), (2, 2), (1, 3))}
+    if world_name == "arm":
+        world = worlds.BitsOnlyArm(seed=seed)
+        full = bc.ArmWorld(seed=seed)  # the experimenter's side: masks from the layout
+        masks = {}
+        for name, kind, parameters in arm_goals.NOVEL_GOALS:
+            if kind == "target":
+                continue  # a target never used changes the world's task, not a mask of the state
+            masks[name] = arm_goals.goal_masks(full, kind, parameters)
+        return world, masks
+    raise ValueError(f"unknown novel-goals world {world_name!r}; choose from corridor20, grid, arm")
+
+
+def run_novel(job) -> dict:
+    """``job`` = (world name, agent, seed): the learning period, then every novel goal."""
+    import becca_cpp as bc
+
+    world_name, agent_name, seed = job
+    world, goal_masks = _novel_setup(world_name, seed)
+    if world_name == "arm":
+        world.set_task(bc.SUBTASK_A)
+    state = world.reset(seed=seed)
+    agent = make_agent(agent_name, world, agent_seed(seed, agent_name))
+    for _ in range(NOVEL_LEARNING):
+        state = world.step(agent.step(state))
+    out = []
+    for index, (name, masks) in enumerate(goal_masks.items()):
+        goal = bc.Goal(masks)
+        if hasattr(agent, "engine"):
+            agent.goal = goal
+        episode = 0
+        state = world.reset(seed=int(np.random.SeedSequence([seed, index + 1, episode]).generate_state(1)[0] % 2**31))
+        if hasattr(agent, "reset"):
+            agent.reset()
+        first, reaches = None, 0
+        for t in range(1, NOVEL_PHASE + 1):
+            state = world.step(agent.step(state))
+            if goal.satisfied(state):
+                reaches += 1
+                first = t if first is None else first
+                agent.step(state)  # observe the goal state; the command is not issued
+                episode += 1
+                state = world.reset(seed=int(np.random.SeedSequence([seed, index + 1, episode]).generate_state(1)[0]
+                                             % 2**31))
+                if hasattr(agent, "reset"):
+                    agent.reset()
+        out.append({"goal": name, "first_reach": first, "reaches": reaches})
+    return {"world": world_name, "agent": agent_name, "seed": int(seed), "goals": out}
+
+
+def run_novel_goals(world_names: Sequence[str], agents: Sequence[str], seeds: Sequence[int],
+                    workers: int = 2) -> List[dict]:
+    jobs = [(w, a, int(s)) for w in world_names for a in agents for s in seeds]
+    ctx = multiprocessing.get_context("spawn")
+    with ctx.Pool(max(1, workers), initializer=_nice_worker) as pool:
+        return list(pool.imap_unordered(run_novel, jobs))
+
+
+def novel_table(records: List[dict], agents: Sequence[str], world_names: Sequence[str]) -> str:
+    """Markdown: median first reach per world and agent, never reached, ratio random / agent."""
+    lines = ["| world | agent | goals x seeds | median first reach | never reached | goals per 1000 | "
+             "random / agent median |", "|---|---|---|---|---|---|---|"]
+    for w in world_names:
+        medians = {}
+        for a in agents:
+            firsts = [g["first_reach"] if g["first_reach"] is not None else NOVEL_PHASE
+                      for r in records if r["world"] == w and r["agent"] == a for g in r["goals"]]
+            if firsts:
+                medians[a] = float(np.median(firsts))
+        for a in agents:
+            rs = [g for r in records if r["world"] == w and r["agent"] == a for g in r["goals"]]
+            if not rs:
+                continue
+            never = sum(g["first_reach"] is None for g in rs)
+            rate = 1000.0 * np.mean([g["reaches"] for g in rs]) / NOVEL_PHASE
+            ratio = medians.get("random", float("nan")) / medians[a] if medians[a] > 0 else float("inf")
+            lines.append(f"| {w} | {a} | {len(rs)} | {medians[a]:.1f} | {never} | {rate:.1f} | {ratio:.1f} |")
+    return "\n".join(lines)
 
 
 def _nice_worker() -> None:
@@ -209,7 +414,35 @@ def main(argv: Optional[List[str]] = None) -> int:
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--budget", type=int, default=None, help="override every world's budget (steps)")
     parser.add_argument("--json", default=None, help="write the records here")
+    parser.add_argument("--arm", action="store_true",
+                        help="run the arm protocol on the bits-only arm instead of the suite")
+    parser.add_argument("--arm-scale", type=float, default=1.0, help="arm protocol length factor (1 = full)")
+    parser.add_argument("--novel", default=None,
+                        help="novel goals instead of the suite on these worlds (corridor20,grid,arm)")
     args = parser.parse_args(argv)
+    if args.novel:
+        agents = [a for a in args.agents.split(",") if a]
+        names = [n for n in args.novel.split(",") if n]
+        started = time.perf_counter()
+        records = run_novel_goals(names, agents, _seeds(args.seeds), workers=args.workers)
+        print(f"Novel goals after {NOVEL_LEARNING} learning steps, {NOVEL_PHASE} per goal (seeds {args.seeds})")
+        print(novel_table(records, agents, names))
+        print(f"wall {time.perf_counter() - started:.0f} s")
+        if args.json:
+            with open(args.json, "w") as f:
+                json.dump(records, f, indent=1)
+        return 0
+    if args.arm:
+        agents = [a for a in args.agents.split(",") if a]
+        started = time.perf_counter()
+        records = run_arm_protocol(agents, _seeds(args.seeds), workers=args.workers, scale=args.arm_scale)
+        print(f"Bits-only arm, protocol x {args.arm_scale}: goals per block (seeds {args.seeds})")
+        print(arm_table(records, agents))
+        print(f"wall {time.perf_counter() - started:.0f} s")
+        if args.json:
+            with open(args.json, "w") as f:
+                json.dump(records, f, indent=1)
+        return 0
     if args.worlds == "suite":
         names = list(worlds.SUITE)
     elif args.worlds == "held_out":

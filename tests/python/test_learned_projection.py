@@ -1,0 +1,226 @@
+"""The learned projection (bc.BitStatistics, Agent(learned_context=...)), loop erasure and the
+Planner's closed-loop option: beyond the paper, docs/agent.md "The default agent"."""
+
+import numpy as np
+import pytest
+
+import becca_cpp as bc
+from becca_cpp import worlds
+from becca_cpp.baselines import QLearningAgent
+
+N_BITS = 8
+COMMANDS = np.array([1, 1, 0, 0, 0, 0, 0, 0], dtype=bool)
+GOAL = np.eye(N_BITS, dtype=bool)[7]
+
+
+def bits(*on, n=N_BITS):
+    state = np.zeros(n, dtype=bool)
+    state[list(on)] = True
+    return state
+
+
+class StillPlanner:
+    """Never follows a plan and always issues the no-op, so the test drives the engine."""
+
+    def choose(self, engine, state, goal, commands, rng):
+        return np.zeros(N_BITS, dtype=bool)
+
+
+# --- bc.BitStatistics -----------------------------------------------------------------------
+
+def test_bit_statistics_counts_frequencies_over_observed_states():
+    stats = bc.BitStatistics(4)
+    for state in (bits(0, 1, n=4), bits(0, n=4), bits(0, 2, n=4), bits(0, 1, n=4)):
+        stats.observe(state)
+    assert stats.states == 4
+    np.testing.assert_allclose(stats.frequencies(), [1.0, 0.5, 0.25, 0.0])
+
+
+def test_bit_statistics_projection_keeps_frequent_bits_while_recurrence_stays_above_the_rate():
+    stats = bc.BitStatistics(4)
+    for i in range(8):
+        stats.observe(bits(*([0] + ([1] if i % 2 == 0 else []) + ([2] if i % 4 == 0 else [])), n=4))
+    # frequencies 1, 0.5, 0.25: 1 * 0.5 = 0.5 >= 0.3, * 0.25 < 0.3
+    assert np.flatnonzero(stats.project(bits(0, 1, 2, n=4), min_recurrence=0.3)).tolist() == [0, 1]
+
+
+def test_bit_statistics_min_lift_drops_a_bit_as_common_before_the_goal_as_anywhere():
+    stats = bc.BitStatistics(8)
+    for i in range(40):
+        stats.observe(bits(1 if i % 8 == 0 else 2, *([4] if i % 2 == 0 else [])))
+    stats.observe_goal_history(np.array([bits(1), bits(1, 4), bits(2), bits(7)]))
+    assert stats.goal_states == 3
+    assert np.flatnonzero(stats.project(bits(1, 4), min_lift=1.5)).tolist() == [1]
+
+
+def test_bit_statistics_projected_tails_end_at_the_goal_and_exclude_command_bits():
+    stats = bc.BitStatistics(N_BITS)
+    history = np.array([bits(0, 2, 3), bits(1, 4), bits(0, 7)])
+    for state in history:
+        stats.observe(state)
+    tails = stats.projected_tails(history, exclude=COMMANDS)
+    assert [t.shape[0] for t in tails] == [3, 2]
+    assert np.flatnonzero(tails[0][0]).tolist() == [2, 3]
+    assert np.array_equal(tails[0][1:], history[1:])
+
+
+def test_bit_statistics_erase_loops_cuts_a_detour():
+    stats = bc.BitStatistics(N_BITS)
+    # cells as bits 2..5, commands bits 0 (left) and 1 (right)
+    history = np.array([bits(2), bits(3, 1), bits(2, 0), bits(3, 1), bits(4, 1), bits(7, 1)])
+    kept = stats.erase_loops(history, exclude=COMMANDS)
+    assert [np.flatnonzero(s).tolist() for s in kept] == [[2], [1, 3], [1, 4], [1, 7]]
+
+
+def test_bit_statistics_state_round_trips_and_bad_input_raises():
+    stats = bc.BitStatistics(4)
+    stats.observe(bits(0, 3, n=4))
+    copy = bc.BitStatistics(4)
+    copy.set_state(stats.get_state())
+    np.testing.assert_allclose(copy.frequencies(), stats.frequencies())
+    with pytest.raises(ValueError):
+        bc.BitStatistics(0)
+    with pytest.raises(ValueError):
+        stats.observe(np.zeros(5, dtype=bool))
+    with pytest.raises(ValueError):
+        stats.project(bits(0, n=4), min_recurrence=2.0)
+    with pytest.raises(ValueError):
+        bc.BitStatistics(3).set_state(stats.get_state())
+
+
+# --- Agent(learned_context=...) --------------------------------------------------------------
+
+def test_learned_context_adds_projected_tails_when_a_history_is_stored():
+    agent = bc.Agent(N_BITS, COMMANDS, GOAL, seed=0, planner=StillPlanner(), learned_context={},
+                     max_length=4)
+    for state in (bits(0, 2, 3), bits(1, 4), bits(0, 7)):
+        agent.step(state)
+    assert agent.last_event == "stored"
+    assert agent.projections_added == 2
+    firsts = sorted(tuple(np.flatnonzero(agent.engine.library.sequence(i)[0])) for i in agent.engine.library.ids())
+    # the engine's own stored history (first element whole) and the two tails (command bits dropped)
+    assert firsts == [(0, 2, 3), (2, 3), (4,)]
+
+
+def test_learned_context_off_is_the_paper_agent():
+    paper = bc.Agent(N_BITS, COMMANDS, GOAL, seed=0, planner=StillPlanner())
+    assert paper.bit_statistics is None and paper.learned_context is None
+
+
+def test_learned_context_rejects_unknown_keys_and_bad_values():
+    with pytest.raises(ValueError, match="unknown key"):
+        bc.Agent(N_BITS, COMMANDS, GOAL, learned_context={"rate": 0.1})
+    with pytest.raises(ValueError, match="min_recurrence"):
+        bc.Agent(N_BITS, COMMANDS, GOAL, learned_context={"min_recurrence": 1.5})
+
+
+def test_default_agent_uses_no_layout_and_no_hand_picked_mask():
+    world = bc.ArmWorld(seed=0)
+    agent = bc.Agent.for_world(world, seed=0)
+    assert agent.preset == "learned"
+    assert agent.context_mask is None and agent.record_view is None and agent.observation_mask is None
+    assert agent.bit_statistics is not None
+
+
+def test_paper_preset_is_unchanged():
+    agent = bc.Agent.for_world(bc.ArmWorld(seed=0), seed=0, preset="paper")
+    assert agent.bit_statistics is None and agent.engine.library.max_length == 5
+    assert not agent.planner.replan and not agent.planner.chains
+
+
+# --- Planner(replan=True) --------------------------------------------------------------------
+
+def test_replan_switches_to_a_shorter_plan_from_the_current_state():
+    # Corridor of 4 cells (bits 2..5), right = bit 1, goal bit 7 with cell 5.
+    engine_states = {"long": [bits(2), bits(1, 3), bits(1, 4), bits(1, 3), bits(1, 4), bits(1, 5, 7)],
+                     "short": [bits(3), bits(1, 4), bits(1, 5, 7)]}
+    agent = bc.Agent(N_BITS, COMMANDS, GOAL, seed=0, max_length=8, replan=True, exploration=0.0)
+    library = agent.engine.library
+    long_id = library.add(np.array(engine_states["long"]))
+    short_id = library.add(np.array(engine_states["short"]))
+    agent.step(bits(2))
+    assert agent.engine.following == long_id
+    agent.step(bits(1, 3))  # from cell 3 the short plan needs 2 steps, the long one 4 more
+    assert agent.engine.following == short_id
+    assert agent.planner.replans == 1
+
+
+def test_without_replan_the_followed_plan_is_kept():
+    agent = bc.Agent(N_BITS, COMMANDS, GOAL, seed=0, max_length=8, exploration=0.0)
+    library = agent.engine.library
+    long_id = library.add(np.array([bits(2), bits(1, 3), bits(1, 4), bits(1, 3), bits(1, 4), bits(1, 5, 7)]))
+    library.add(np.array([bits(3), bits(1, 4), bits(1, 5, 7)]))
+    agent.step(bits(2))
+    agent.step(bits(1, 3))
+    assert agent.engine.following == long_id
+
+
+def test_chain_cache_skips_a_search_that_found_nothing_until_the_library_changes():
+    planner = bc.Planner(chains=True, chain_cache=True)
+    agent = bc.Agent(N_BITS, COMMANDS, GOAL, seed=0, planner=planner)
+    calls = []
+    real = agent.engine.chains
+
+    class Spy:
+        def __getattr__(self, name):
+            return getattr(agent.engine, name)
+
+        def chains(self, *args, **kwargs):
+            calls.append(1)
+            return real(*args, **kwargs)
+
+    spy = Spy()
+    agent.engine.library.add(np.array([bits(4), bits(1, 5)]))  # matches nothing reached below
+    state = bits(2)
+    agent.engine.observe(state, agent.goal)
+    agent.engine.library.add(np.array([bits(2), bits(1, 6)]))  # a failure-only table: no direct plan
+    for _ in range(3):
+        planner.choose(spy, state, agent.goal, agent.commands, agent.rng)
+    assert len(calls) == 1
+    agent.engine.library.add(np.array([bits(3), bits(1, 6)]))
+    planner.choose(spy, state, agent.goal, agent.commands, agent.rng)
+    assert len(calls) == 2
+
+
+# --- Seeded behaviour on small worlds ---------------------------------------------------------
+
+def _reward(world, agent, steps, seed):
+    state = world.reset(seed=seed)
+    reached = 0
+    for _ in range(steps):
+        state = world.step(agent.step(state))
+        reached += world.info["reached"]
+    return reached
+
+
+def test_default_agent_beats_q_learning_on_a_grid_with_distractor_bits():
+    seed = 3
+    world = worlds.GridWorld(4, 4, distractors=4, seed=seed)
+    default = _reward(world, bc.Agent.for_world(world, seed=seed), 3000, seed)
+    world = worlds.GridWorld(4, 4, distractors=4, seed=seed)
+    q = _reward(world, QLearningAgent(world.n_bits, world.command_mask, world.goal_mask(), seed=seed), 3000, seed)
+    assert default > 1.5 * q, (default, q)
+
+
+def test_default_agent_reaches_a_never_rewarded_cell_sooner_than_random():
+    from becca_cpp.baselines import RandomAgent
+
+    def first_reach(agent, world, goal_mask):
+        state = world.reset(seed=5)
+        if hasattr(agent, "goal"):
+            agent.goal = goal_mask
+            agent.reset()
+        goal = bc.Goal([goal_mask])
+        for t in range(1, 3001):
+            state = world.step(agent.step(state))
+            if goal.satisfied(state):
+                return t
+        return 3001
+
+    world = worlds.Corridor(20, seed=5)
+    agent = bc.Agent.for_world(world, seed=5)
+    _reward(world, agent, 3000, 5)
+    novel = world.cell_mask(0, 13)
+    learned = first_reach(agent, world, novel)
+    random = first_reach(RandomAgent(world.command_mask, seed=5), worlds.Corridor(20, seed=5), novel)
+    assert learned * 5 <= random, (learned, random)
