@@ -272,7 +272,10 @@ class Agent:
         """
         check_world(world)
         preset = cls._resolve_preset(world, preset)
+        planner_instance = params.get("planner") is not None and not isinstance(params.get("planner"), type)
         for key, value in PRESETS[preset].items():
+            if planner_instance and key in ("replan", "chains"):
+                continue  # a Planner instance comes configured; the preset's planner entries do not apply
             if key == "context":
                 if context is None and "context_mask" not in params:
                     context = value

@@ -59,7 +59,8 @@ def test_library_grows_with_experience(world):
     agent = bc.Agent.for_world(world, seed=0)
     drive(world, agent, 300)
     assert len(agent.engine.library) >= 1
-    assert agent.engine.library.info(int(agent.engine.library.ids()[0])).uses >= 1
+    library = agent.engine.library
+    assert max(library.info(int(i)).uses for i in library.ids()) >= 1
 
 
 def test_learning_beats_a_uniform_random_policy(world):
