@@ -33,7 +33,8 @@ from typing import Dict, List, Optional, Sequence
 
 import numpy as np
 
-__all__ = ["AGENTS", "VARIANTS", "make_agent", "run_one", "run_suite", "criterion", "table", "main"]
+__all__ = ["AGENTS", "VARIANTS", "make_agent", "run_one", "run_suite", "criterion", "table", "run_arm",
+           "run_arm_protocol", "arm_table", "run_novel", "run_novel_goals", "novel_table", "main"]
 
 # Tuning variants (docs/agent.md, "The default agent"): for_world(preset="paper", **params).
 VARIANTS: Dict[str, dict] = {
@@ -310,6 +311,7 @@ def run_novel(job) -> dict:
 
 def run_novel_goals(world_names: Sequence[str], agents: Sequence[str], seeds: Sequence[int],
                     workers: int = 2) -> List[dict]:
+    """Every (world, agent, seed) novel-goals job, over ``workers`` processes."""
     jobs = [(w, a, int(s)) for w in world_names for a in agents for s in seeds]
     ctx = multiprocessing.get_context("spawn")
     with ctx.Pool(max(1, workers), initializer=_nice_worker) as pool:
@@ -405,6 +407,7 @@ def _seeds(text: str) -> List[int]:
 
 
 def main(argv: Optional[List[str]] = None) -> int:
+    """The command line: the suite (default), ``--arm`` or ``--novel``; prints markdown tables."""
     from becca_cpp import worlds
 
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])

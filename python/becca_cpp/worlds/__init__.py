@@ -102,6 +102,7 @@ class GridWorld:
         return [(r, c) for r in range(self.rows) for c in range(self.cols) if (r, c) not in self.walls]
 
     def reset(self, seed: Optional[int] = None) -> np.ndarray:
+        """Back to ``start`` (reseeding the noise, distractors and target if ``seed`` is given)."""
         if seed is not None:
             self.rng = np.random.default_rng(seed)
         self.position = self.start
@@ -116,6 +117,7 @@ class GridWorld:
         self.target = cells[int(self.rng.integers(len(cells)))]
 
     def step(self, command) -> np.ndarray:
+        """Carry out the move of the lowest set command bit (none: stay); return the new state."""
         command = np.asarray(command, dtype=bool)
         if command.shape != (self.n_bits,) or (command & ~self.command_mask).any():
             raise ValueError("GridWorld.step: expected a command of n_bits with command bits only")
@@ -195,23 +197,28 @@ class GoalBitWorld:
         self.info: Dict = {}
 
     def goal_mask(self) -> np.ndarray:
+        """The chosen goal bit."""
         return self._goal.copy()
 
     def commands(self) -> np.ndarray:
+        """The wrapped world's action set."""
         return self._world.commands()
 
     def reset(self, seed: Optional[int] = None) -> np.ndarray:
+        """Reset the wrapped world."""
         state = self._world.reset(seed=seed)
         self.info = {"reached": False}
         return state
 
     def step(self, command) -> np.ndarray:
+        """Step the wrapped world; ``info["reached"]`` from the success test."""
         state = self._world.step(command)
         info = self._world.info
         self.info = {"reached": bool(self._success(info))}
         return state
 
     def close(self) -> None:
+        """Close the wrapped world (a Gymnasium environment)."""
         close = getattr(self._world, "close", None)
         if callable(close):
             close()
@@ -278,17 +285,21 @@ class BitsOnlyArm:
         self.state = None
 
     def goal_mask(self) -> np.ndarray:
+        """The arm's "hand within 4 cm of the target" bit, as a mask."""
         return self._goal.copy()
 
     def set_task(self, targets) -> None:
+        """Change the targets (the experiment's side: the protocol's subtasks)."""
         self._world.set_task(targets)
 
     def reset(self, seed: Optional[int] = None) -> np.ndarray:
+        """Reset the arm; return its state bits."""
         self.state = np.asarray(self._world.reset(seed=seed), dtype=bool)
         self.info = {"reached": False}
         return self.state
 
     def step(self, command) -> np.ndarray:
+        """One movement of the arm; return its state bits."""
         self.state = np.asarray(self._world.step(command), dtype=bool)
         self.info = {"reached": bool(self._world.info["reached"])}
         return self.state
