@@ -125,7 +125,7 @@ def novel_goal_run(seed, record_view):
     """Babble 1500 moves on the noisy grid, then aim for the cell opposite the walker."""
     world = NoisyGrid(seed=seed)
     view = world.cells_view() if record_view else None
-    agent = bc.Agent.for_world(world, seed=seed, max_length=3, record=True, record_view=view, chains=True,
+    agent = bc.Agent.for_world(world, seed=seed, preset="paper", max_length=3, record=True, record_view=view, chains=True,
                                max_hops=5, exploration=1.0)
     state = world.reset()
     for _ in range(1500):
