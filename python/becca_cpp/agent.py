@@ -144,8 +144,10 @@ class Agent:
         ``chains`` False, ``max_hops``, ``node_budget``, ``max_chains``). Unknown names raise
         ValueError. Chains and recording are off in this constructor (the paper's agent); with
         whole states they did not help on the arm, with a ``record_view`` they do, and
-        :meth:`for_world`'s default preset turns them on for the arm (docs/agent.md,
+        :meth:`for_world`'s "best" preset turns them on for the arm (docs/agent.md,
         "Defaults and presets"); on small worlds whose states recur they help as they are.
+        :meth:`for_world`'s default ("learned") leaves them off and uses ``learned_context``
+        and the Planner's ``replan`` instead (docs/agent.md, "The default agent").
         While the Planner follows one sequence of a chain, the engine observes each state
         against the Planner's ``subgoal`` instead of ``goal`` (see ``_observed_goal``).
 
