@@ -63,6 +63,8 @@ VARIANTS: Dict[str, dict] = {
     "liftorder_rec0001_s_lr": {"learned_context": {"min_recurrence": 0.0001, "by_lift": True,
                                                    "tails_on_success": True, "erase_loops": True},
                                "max_length": 16, "replan": True},
+    # after the final tables: the default plus continual recording (windows up to 5) and chains
+    "learned_chains": {"preset": "learned", "record": True, "max_window": 5, "chains": True, "chain_cache": True},
     "lift1_rec01_s_lr": {"learned_context": {"min_recurrence": 0.01, "min_lift": 1.0, "tails_on_success": True,
                                              "erase_loops": True}, "max_length": 16, "replan": True},
     "lead": {"learned_context": {"min_frequency": 0.1}, "max_length": 16},
@@ -98,7 +100,8 @@ def make_agent(name: str, world, seed: int):
     if name == "random":
         return baselines.RandomAgent(world.command_mask, seed=seed, commands=commands)
     if name in VARIANTS:
-        return bc.Agent.for_world(world, seed=seed, preset="paper", **VARIANTS[name])
+        params = dict(VARIANTS[name])
+        return bc.Agent.for_world(world, seed=seed, preset=params.pop("preset", "paper"), **params)
     raise ValueError(f"unknown agent {name!r}; choose from {', '.join(AGENTS)}")
 
 
