@@ -1,6 +1,7 @@
 """Soak test of a long-lived agent: memory must stay flat once the library is full.
 
     nice python3 benchmarks/soak_agent.py                        # 10^6 iterations, the default bound
+    nice python3 benchmarks/soak_agent.py --preset learned       # the learned default agent
     nice python3 benchmarks/soak_agent.py --iterations 200000 --capacity 0   # unbounded, for contrast
 
 The world is a fast pure-Python one built to behave like the arm for memory: a 5x5 grid
@@ -10,7 +11,9 @@ the library keeps meeting new sequences. The goal moves to the next corner every
 iterations (the novel-goals setting of ``becca goals``). The agent has the configuration of
 ``Agent.for_world``'s "best" preset, translated to this world: the cell bits as context and
 recording view, max_length 16, max_window 5, chains, and the preset's library capacity
-(``PRESETS["best"]["capacity"]``; docs/agent.md, "Memory bound").
+(``PRESETS["best"]["capacity"]``; docs/agent.md, "Memory bound"). ``--preset learned`` runs
+the learned default instead (``Agent.for_world(world)``: it reads only the bits, the command
+mask and the goal) with its own bound (``PRESETS["learned"]["capacity"]``).
 
 Prints, every ``--sample-every`` iterations: the resident set size (RSS, from
 /proc/self/statm), the library size, the Planner's cached sequences, the recorder's candidate
@@ -88,18 +91,25 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--iterations", type=int, default=1_000_000)
     parser.add_argument("--sample-every", type=int, default=50_000)
-    parser.add_argument("--capacity", type=int, default=PRESETS["best"]["capacity"],
-                        help="library capacity (default: the 'best' preset's; 0 = unbounded)")
+    parser.add_argument("--preset", choices=("best", "learned"), default="best",
+                        help="the agent: 'best' translated to this world (default), or the learned default")
+    parser.add_argument("--capacity", type=int, default=None,
+                        help="library capacity (default: the preset's; 0 = unbounded)")
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
+    if args.capacity is None:
+        args.capacity = PRESETS[args.preset]["capacity"]
 
     world = NoisyGrid(args.seed)
     cells = np.zeros(world.n_bits, dtype=bool)
     cells[: world.n_cells] = True
     corners = [world.cell_mask(r, c) for r, c in ((CELLS - 1, CELLS - 1), (0, CELLS - 1), (CELLS - 1, 0), (0, 0))]
-    agent = bc.Agent(world.n_bits, world.command_mask, corners[0], seed=args.seed, context_mask=cells,
-                     record_view=cells, max_length=16, max_window=5, chains=True, capacity=args.capacity)
-    print(f"# soak: {args.iterations} iterations, capacity {args.capacity}, seed {args.seed}")
+    if args.preset == "learned":
+        agent = bc.Agent.for_world(world, goal=corners[0], seed=args.seed, capacity=args.capacity)
+    else:
+        agent = bc.Agent(world.n_bits, world.command_mask, corners[0], seed=args.seed, context_mask=cells,
+                         record_view=cells, max_length=16, max_window=5, chains=True, capacity=args.capacity)
+    print(f"# soak: {args.iterations} iterations, preset {args.preset}, capacity {args.capacity}, seed {args.seed}")
     print(f"# {'iteration':>10} {'RSS MiB':>8} {'library':>8} {'cached':>7} {'candidates':>10} "
           f"{'goals':>6} {'us/iter':>8}")
     state = world.reset()

@@ -18,12 +18,12 @@ from typing import Callable, Optional
 import numpy as np
 
 from . import _agent_file
-from ._core import Engine, Goal, _write_file
+from ._core import BitStatistics, Engine, Goal, _write_file
 from .commands import as_command_mask, as_commands, single_bit_commands
 from .planner import Planner
 from .world import check_world
 
-__all__ = ["Agent", "CONTEXTS", "PRESETS"]
+__all__ = ["Agent", "CONTEXTS", "PRESETS", "LEARNED_CONTEXT"]
 
 # Keyword parameters that go to bc.Engine (defaults and their sources: docs/algorithm.md).
 ENGINE_PARAMS = ("max_length", "initial_weight", "reinforce_amount", "weaken_factor",
@@ -69,7 +69,22 @@ PRESETS = {
     "paper": {},
     "best": {"context": "relative_fine", "max_length": 16, "max_window": 5, "record_view": "joints", "chains": True,
              "capacity": 10_000},
+    # "learned": the data-driven agent (docs/agent.md, "The default agent"): nothing but n_bits,
+    # command_mask, the goal and the state stream. Every tail of a goal-reaching history is
+    # stored with its first element reduced to the bits the learned projection keeps
+    # (LEARNED_CONTEXT, bit statistics counted in C++, bc.BitStatistics), N = 16. Its library
+    # is bounded at 50,000 sequences (docs/agent.md "Memory bound"): above the largest final
+    # library of any seed of the documented runs (39,526, the worlds suite's seeds 10-19), so
+    # none of those results depends on the bound, while a robot that runs for good keeps its
+    # memory and step time bounded.
+    "learned": {"learned_context": "default", "max_length": 16, "replan": True, "capacity": 50_000},
 }
+
+# The learned projection of the "learned" preset (bc.BitStatistics.project arguments; chosen
+# on seeds 0-4 by the criterion of docs/results.md, "The worlds suite"; the variants measured
+# are in docs/agent.md).
+LEARNED_CONTEXT = {"min_frequency": 0.0, "min_recurrence": 0.001, "min_lift": 0.0, "by_lift": True,
+                   "tails_on_success": True, "erase_loops": True}
 
 
 def _planner_params(planner_class) -> tuple:
@@ -122,6 +137,18 @@ class Agent:
         mask; the later elements (commands, goal bits) are kept whole. A projected tail whose
         first element has no bit left is skipped. ``library.add`` reinforces an exact
         duplicate, so a context that recurs gains weight. At least one bit must be set.
+    learned_context : None, "default" or dict, default None
+        None (the default) is the paper's agent. Otherwise the *learned projection*, beyond the
+        paper (docs/agent.md, "The default agent"): the agent counts how often each bit is set
+        (``bc.BitStatistics``, C++) over every state and over goal-reaching histories; when the
+        engine stores a goal-reaching history (and, with ``tails_on_success``, when a followed
+        plan succeeds) every tail of it goes to the library with its first element reduced to
+        the bits ``bc.BitStatistics.project`` keeps (the command bits never). Keys (all
+        optional): ``min_frequency``, ``min_recurrence``, ``min_lift`` (numbers, 0 = off),
+        ``by_lift`` (order of the recurrence rule; default: ``min_lift > 0``),
+        ``tails_on_success`` (False), ``erase_loops`` (False: cut detours back to a state with
+        the same projection before the tails are taken). "default" is
+        :data:`LEARNED_CONTEXT`.
     **params
         Engine parameters (``max_length`` 5, ``initial_weight`` 1.0, ``reinforce_amount``
         1.0, ``weaken_factor`` 0.5, ``drop_threshold`` 0.2, ``capacity`` 0; continual
@@ -131,8 +158,10 @@ class Agent:
         ``chains`` False, ``max_hops``, ``node_budget``, ``max_chains``). Unknown names raise
         ValueError. Chains and recording are off in this constructor (the paper's agent); with
         whole states they did not help on the arm, with a ``record_view`` they do, and
-        :meth:`for_world`'s default preset turns them on for the arm (docs/agent.md,
+        :meth:`for_world`'s "best" preset turns them on for the arm (docs/agent.md,
         "Defaults and presets"); on small worlds whose states recur they help as they are.
+        :meth:`for_world`'s default ("learned") leaves them off and uses ``learned_context``
+        and the Planner's ``replan`` instead (docs/agent.md, "The default agent").
         While the Planner follows one sequence of a chain, the engine observes each state
         against the Planner's ``subgoal`` instead of ``goal`` (see ``_observed_goal``).
 
@@ -156,13 +185,17 @@ class Agent:
         bits), or None (the default: the whole state, as in the paper).
     projections_added : int
         Number of projected tails passed to ``library.add`` (new ones and reinforced duplicates).
+    learned_context : dict or None
+        The learned projection's rule (see the parameter), or None.
+    bit_statistics : bc.BitStatistics or None
+        The bit counts of the learned projection (``get_state()`` / ``set_state()`` carry them).
     steps : int
         Number of :meth:`step` calls.
     """
 
     def __init__(self, n_bits: int, command_mask, goal, seed: Optional[int] = None, planner=None,
                  commands=None, goal_callback: Optional[Callable] = None, context_mask=None,
-                 observation_mask=None, record_view=None, **params):
+                 observation_mask=None, record_view=None, learned_context=None, **params):
         # The constructor's arguments, every one of them (a parameter added to the signature is
         # included without further ado): the agent file stores them to rebuild the agent.
         self._init_arguments = {k: v for k, v in locals().items() if k not in ("self", "params", "__class__")}
@@ -191,6 +224,9 @@ class Agent:
             self.observation_mask.setflags(write=False)
         self.projections_added = 0
         self.preset = None  # the for_world preset this agent was made with, if any
+        # Learned projection (beyond the paper; docs/agent.md, "The default agent").
+        self.learned_context = self._as_learned_context(learned_context)
+        self.bit_statistics = BitStatistics(self.n_bits) if self.learned_context is not None else None
 
         engine_params = {k: params.pop(k) for k in ENGINE_PARAMS if k in params}
         self.record_view = None
@@ -249,13 +285,18 @@ class Agent:
         ``record_view`` (see the class docstring) takes the same forms, e.g. "joints".
 
         ``preset`` picks the starting configuration (:data:`PRESETS`); explicit arguments
-        override its entries. "auto" (the default) is "best" for a world whose ``layout()`` has
-        the groups "best" names (ArmWorld), else "paper"; "best" on another world raises
-        ValueError. The chosen name is kept as ``agent.preset``.
+        override its entries. "auto" (the default) is "learned" on every world: the agent that
+        learns from the bits alone (n_bits, command_mask, the goal and the state stream; no
+        ``layout()``, no group names; docs/agent.md, "The default agent"). "paper" is the
+        paper's agent; "best" (the arm's named masks, the former arm default) needs a world
+        with ArmWorld's groups (else ValueError). The chosen name is kept as ``agent.preset``.
         """
         check_world(world)
         preset = cls._resolve_preset(world, preset)
+        planner_instance = params.get("planner") is not None and not isinstance(params.get("planner"), type)
         for key, value in PRESETS[preset].items():
+            if planner_instance and key in ("replan", "chains"):
+                continue  # a Planner instance comes configured; the preset's planner entries do not apply
             if key == "context":
                 if context is None and "context_mask" not in params:
                     context = value
@@ -280,17 +321,16 @@ class Agent:
 
     @staticmethod
     def _resolve_preset(world, preset) -> str:
-        """The preset name for_world applies: "auto" becomes "best" if the world has its groups."""
+        """The preset name for_world applies: "auto" becomes "learned" (the data-driven default)."""
         if preset not in PRESETS and preset != "auto":
             raise ValueError(f"preset: unknown name {preset!r}; choose from auto, {', '.join(PRESETS)}")
-        if preset != "auto":
-            return preset
-        layout = getattr(world, "layout", None)
-        if not callable(layout) or not callable(getattr(world, "group", None)):
-            return "paper"
-        available = {g["name"] for g in layout()}
-        needed = set(CONTEXTS[PRESETS["best"]["context"]]) | set(CONTEXTS[PRESETS["best"]["record_view"]])
-        return "best" if needed <= available else "paper"
+        if preset == "best":
+            layout = getattr(world, "layout", None)
+            if not callable(layout) or not callable(getattr(world, "group", None)):
+                raise ValueError(f"preset 'best': {type(world).__name__} has no layout()/group() with the arm's "
+                                 "groups; use preset='auto' (the learned default) on other worlds")
+        # "auto" is the data-driven agent on every world: it reads no layout and no group name.
+        return "learned" if preset == "auto" else preset
 
     @staticmethod
     def context_mask_for(world, context) -> np.ndarray:
@@ -322,7 +362,7 @@ class Agent:
     # get_state() -> dict and restored with set_state(dict) (JSON-able values, or arrays /
     # goals; docs/agent.md "Saving an agent"). A new component joins by adding its attribute
     # name here and implementing the two methods; the file format does not change.
-    STATE_PARTS = ("planner",)
+    STATE_PARTS = ("planner", "bit_statistics")
 
     @classmethod
     def load(cls, path, command_mask=None, goal=None, seed: Optional[int] = None, **params) -> "Agent":
@@ -519,9 +559,13 @@ class Agent:
             self.goal = new_goal
         if self.observation_mask is not None:
             state = np.asarray(state, dtype=bool) & self.observation_mask
+        if self.bit_statistics is not None:
+            self.bit_statistics.observe(state)
         self.last_event = self.engine.observe(state, self._observed_goal(state))
         if self.context_mask is not None and self.last_event == "stored":
             self._add_projections()
+        if self.bit_statistics is not None and self.last_event in ("stored", "success"):
+            self._add_learned_projections()
         command = self.planner.choose(self.engine, state, self._goal, self.commands, self.rng)
         if command.shape != (self.n_bits,) or not self._is_command(command):
             raise ValueError(f"{type(self.planner).__name__}.choose returned a command with shape "
@@ -593,6 +637,62 @@ class Agent:
                 continue
             library.add(tail)      # an exact duplicate is reinforced, not added again
             self.projections_added += 1
+
+    def _add_learned_projections(self) -> None:
+        """Learned projection of the goal-reaching history the engine has just judged.
+
+        On "stored" (goal reached without a plan) and "success" (a followed plan reached it):
+        the history's states count as goal-history states (bc.BitStatistics), and on "stored"
+        (or on both with ``tails_on_success``) every tail of it goes to the library with its
+        first element reduced to the bits the learned projection keeps (the command bits
+        excluded). At most N - 1 adds per event.
+        """
+        history = np.array(self.engine.history(), dtype=bool)
+        if history.shape[0] < 2:
+            return
+        rule = self.learned_context
+        self.bit_statistics.observe_goal_history(history)
+        if self.last_event == "success" and not rule.get("tails_on_success", False):
+            return
+        library = self.engine.library
+        args = (rule["min_frequency"], rule["min_recurrence"], rule["min_lift"], self.command_mask, rule["by_lift"])
+        if rule["erase_loops"]:
+            history = self.bit_statistics.erase_loops(history, *args)
+            if history.shape[0] < 2:
+                return
+        for tail in self.bit_statistics.projected_tails(history, *args):
+            library.add(tail)
+            self.projections_added += 1
+
+    @staticmethod
+    def _as_learned_context(value):
+        """The learned projection's rule as a dict, or None (off)."""
+        if value is None or value is False:
+            return None
+        if value is True or value == "default":
+            value = LEARNED_CONTEXT
+        if not isinstance(value, dict):
+            raise ValueError(f"learned_context: expected None, 'default' or a dict of min_frequency, "
+                             f"min_recurrence, min_lift (, by_lift, tails_on_success, erase_loops), got {value!r}")
+        allowed = {"min_frequency", "min_recurrence", "min_lift", "by_lift", "tails_on_success", "erase_loops"}
+        unknown = sorted(set(value) - allowed)
+        if unknown:
+            raise ValueError(f"learned_context: unknown key(s) {', '.join(unknown)}; expected {', '.join(sorted(allowed))}")
+        rule = {"min_frequency": 0.0, "min_recurrence": 0.0, "min_lift": 0.0, "tails_on_success": False,
+                "erase_loops": False}
+        rule.update(value)
+        for key in ("min_frequency", "min_recurrence", "min_lift"):
+            v = rule[key]
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not (0.0 <= float(v)) or \
+                    (key != "min_lift" and float(v) > 1.0) or not np.isfinite(v):
+                raise ValueError(f"learned_context[{key!r}]: expected a number in "
+                                 f"{'[0, inf)' if key == 'min_lift' else '[0, 1]'}, got {v!r}")
+            rule[key] = float(v)
+        rule["tails_on_success"] = bool(rule["tails_on_success"])
+        rule["erase_loops"] = bool(rule["erase_loops"])
+        # The recurrence order: by lift when asked, or when min_lift filters by it.
+        rule["by_lift"] = bool(value.get("by_lift", rule["min_lift"] > 0.0))
+        return rule
 
     def _as_context_mask(self, mask, what="context_mask"):
         """Validated read-only bool mask of n_bits with a bit set, or None."""

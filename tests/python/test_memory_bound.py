@@ -4,10 +4,16 @@ import becca_cpp as bc
 from becca_cpp.agent import PRESETS
 
 
-def test_the_arms_default_agent_bounds_its_library():
+def test_the_default_agent_bounds_its_library_on_every_world():
     world = bc.ArmWorld(seed=0)
     agent = bc.Agent.for_world(world, seed=0)
-    assert agent.preset == "best"
+    assert agent.preset == "learned"
+    assert agent.engine.params["capacity"] == PRESETS["learned"]["capacity"] == 50_000
+
+
+def test_the_best_preset_bounds_its_library():
+    world = bc.ArmWorld(seed=0)
+    agent = bc.Agent.for_world(world, seed=0, preset="best")
     assert agent.engine.params["capacity"] == PRESETS["best"]["capacity"] == 10_000
 
 
