@@ -118,7 +118,9 @@ def add_reach_parser(subparsers) -> None:
                     "10,000 iterations of subtask A, 5,000 of subtask B, 5,000 of A again, "
                     "counting goals reached per 1000-iteration block, for several seeds in "
                     "parallel. One agent instance per seed learns through all three epochs. "
-                    "Writes per-block goal counts (CSV), a JSON summary with the claim checks "
+                    "Writes results.csv (the long table of becca sweep: one row per agent, seed and "
+                    "block), per-block goal counts (goals_per_block.csv, a view of it), a JSON summary "
+                    "with the claim checks "
                     "(one-sided paired t-tests over seeds, with p and n; no verdict below 5 seeds), "
                     "the saved S-Learning engines and the figures (PNG) into --out.",
         epilog="Agents: sl = S-Learning (the BECCA Agent, as in the paper); slc = S-Learning "
@@ -209,7 +211,8 @@ def add_goals_parser(subparsers) -> None:
         description="After a learning period on the arm (the reaching task, or free motor babbling), "
                     "present goals the agent was never rewarded for: three joint configurations, three "
                     "hand regions, two target positions never used. Measures iterations to the first "
-                    "reach and goals per 1000 iterations for each goal. Writes novel_goals.csv, "
+                    "reach and goals per 1000 iterations for each goal. Writes results.csv (the long table "
+                    "of becca sweep: one row per agent, seed and goal), novel_goals.csv (a view of it), "
                     "summary.json and fig_novel_goals.png into --out.",
         epilog="Agents: slchain_view / sl_view = S-Learning recording windows over the coarse joint angles "
                "(record_view joints) with the reach experiment's context projection, with / without chained "

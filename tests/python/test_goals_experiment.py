@@ -55,6 +55,24 @@ def test_short_seeded_run_writes_csv_json_and_figure(tmp_path):
     assert again["results"]["random"]["per_goal"] == summary["results"]["random"]["per_goal"]
 
 
+def test_novel_goals_csv_holds_the_rows_of_the_long_table(tmp_path):
+    protocol = goals.GoalsProtocol.scaled(0.02)  # 100 learning iterations, 40 per goal
+    summary = goals.run_goals_experiment(["sl", "random"], [0, 1], tmp_path, protocol, workers=1, figures=False)
+    with open(tmp_path / "results.csv", newline="") as f:
+        table = list(csv.DictReader(f))
+    with open(tmp_path / "novel_goals.csv", newline="") as f:
+        view = list(csv.DictReader(f))
+    assert len(table) == len(view) == 2 * 2 * len(goals.NOVEL_GOALS)
+    assert {(r["experiment"], r["phase"], r["option_scale"], r["option_learning"]) for r in table} == {
+        ("goals", "run", "0.02", "reach")}
+    from_table = [(r["agent"], r["seed"], r["goal"], r["goal_kind"], r["first_reach"], str(int(r["reached_once"] == "False")),
+                   r["goals"], r["goals_per_1000"]) for r in table]
+    from_view = [(r["agent"], r["seed"], r["goal"], r["kind"], r["first_reach"], r["censored"], r["reaches"],
+                  r["goals_per_1000"]) for r in view]
+    assert from_table == from_view
+    assert summary["files"]["table"] == "results.csv"
+
+
 def test_cli_runs_and_reports(tmp_path, capsys):
     assert main(["goals", "--scale", "0.01", "--seeds", "1", "--agent", "sl,random", "--workers", "1",
                  "--no-figures", "--out", str(tmp_path)]) == 0

@@ -48,7 +48,7 @@ def test_protocol_rejects_epochs_that_are_not_whole_blocks():
 
 def test_output_folder_holds_every_file(short_run):
     out, _, summary = short_run
-    for name in ("goals_per_block.csv", "summary.json", "hand_paths.json", "fig2_arm.png",
+    for name in ("results.csv", "goals_per_block.csv", "summary.json", "hand_paths.json", "fig2_arm.png",
                  "fig3_hand_paths.png", "fig4_goals_per_block.png", "engines/sl-seed0.becca",
                  "engines/sl-seed1.becca", "engines/slc-seed0.becca", "engines/slc-seed1.becca"):
         assert (out / name).is_file(), name
@@ -56,6 +56,19 @@ def test_output_folder_holds_every_file(short_run):
         assert (out / name).read_bytes()[:8] == PNG_MAGIC
     assert not list(out.glob("*.tmp")) and not list(out.glob(".*"))  # no temporary files left
     assert not list(out.parent.glob(f".{out.name}.*"))  # the staging folder became the output
+
+
+def test_goals_per_block_csv_is_the_long_table_pivoted_to_agent_seed_and_block(short_run):
+    out, protocol, summary = short_run
+    table = _csv_rows(out / "results.csv")
+    assert {r["experiment"] for r in table} == {"reach"} and {r["phase"] for r in table} == {"run"}
+    assert len(table) == 3 * 2 * protocol.n_blocks  # one row per (agent, seed, block)
+    view = {(r["agent"], r["seed"], r["block"]): (r["epoch"], r["first_iteration"], r["goals"]) for r in table}
+    assert len(view) == len(table)
+    goals_csv = {(r["agent"], r["seed"], r["block"]): (r["epoch"], r["first_iteration"], r["goals"])
+                 for r in _csv_rows(out / "goals_per_block.csv")}
+    assert view == goals_csv
+    assert summary["files"]["table"] == "results.csv"
 
 
 def test_csv_counts_agree_with_the_summary(short_run):

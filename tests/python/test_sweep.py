@@ -211,6 +211,26 @@ def test_reach_rows_are_the_goals_per_block_of_becca_reach_for_the_same_seed():
     assert [r["block"] for r in rows] == list(range(1, 21))
 
 
+def test_becca_reach_writes_the_rows_a_sweep_of_the_same_agent_and_seed_has(tmp_path):
+    from becca_cpp.experiments import reach
+
+    spec = sweep.load_spec(write(tmp_path, 'experiment = "reach"\ntune_seeds = [0]\ntest_seeds = [4]\n'
+                                           'baselines = ["sl"]\n[options]\nscale = 0.01\n'))
+    sweep.run_sweep(spec, tmp_path / "sweep", workers=1, figures=False, progress=False, log=lambda m: None)
+    reach.run_experiment(["sl"], [4], tmp_path / "reach", reach.Protocol.paper(scale=0.01), workers=1,
+                         progress=False, figures=False)
+    with open(tmp_path / "reach" / "results.csv", newline="") as f:
+        ran = [{k: _value(v) for k, v in r.items()} for r in csv.DictReader(f)]
+    swept = table(tmp_path / "sweep")
+    assert [r["goals"] for r in ran] == [r["goals"] for r in swept] and len(ran) == 20
+    assert sum(r["goals"] for r in ran) > 0  # a comparison of counts, not of empty blocks
+    # Every column but the phase, the label and the wall time is the same, the job key included.
+    assert list(ran[0]) == list(swept[0].keys())
+    drop = ("phase", "label", "job_seconds")
+    assert [{k: v for k, v in r.items() if k not in drop} for r in ran] == \
+        [{k: v for k, v in r.items() if k not in drop} for r in swept]
+
+
 def test_a_tuned_parameter_reaches_the_agent(monkeypatch):
     seen = []
     original = sweep.kinds._corridor_agent

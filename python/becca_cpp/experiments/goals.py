@@ -389,7 +389,9 @@ def run_goals_experiment(agents: Sequence[str], seeds: Sequence[int], out, proto
                          workers: int = 1, figures: bool = True,
                          command_line: Optional[List[str]] = None, progress: bool = False,
                          force: bool = False) -> dict:
-    """Runs every (agent, seed) job and writes novel_goals.csv, summary.json and the figure.
+    """Runs every (agent, seed) job and writes results.csv (the long table of ``becca sweep``,
+    one row per agent, seed and novel goal), novel_goals.csv (a view of it), summary.json and
+    the figure.
 
     ``out`` is handled as in :func:`.reach.run_experiment`: missing or empty (with ``force``
     an earlier becca output, replaced), written under a hidden name and renamed at the end.
@@ -428,7 +430,7 @@ def _run_goals_experiment(agents, seeds, out: Path, final: Path, protocol: Goals
                                        "the goal first vs random does; ties (equal, or neither reaches) left out",
                  "alpha": ALPHA, "min_pairs": MIN_SEEDS},
         "results": {a: _summary(rs, protocol) for a, rs in by_agent.items()},
-        "out": str(final), "files": {"goals": "novel_goals.csv", "summary": "summary.json"},
+        "out": str(final), "files": {"table": "results.csv", "goals": "novel_goals.csv", "summary": "summary.json"},
     }
     results = summary["results"]
     if "random" in results:
@@ -439,7 +441,10 @@ def _run_goals_experiment(agents, seeds, out: Path, final: Path, protocol: Goals
             results[a]["random_over_agent_median_first_reach"] = (
                 round(theirs / mine, 3) if mine and theirs else None)
             results[a]["faster_than_random"] = faster_than(by_agent[a], by_agent["random"], cap)
-    atomic_write_text(out / "novel_goals.csv", _csv([r for a in agents for r in by_agent[a]], cap))
+    from ..sweep.runner import run_table, write_table
+    ordered = [r for a in agents for r in by_agent[a]]
+    write_table(run_table("goals", ordered, protocol), out, format="csv")  # the long table, as becca sweep's
+    atomic_write_text(out / "novel_goals.csv", _csv(ordered, cap))
     if figures:
         from becca_cpp import figures as figs
         figs.plot_novel_goals(summary, out / "fig_novel_goals.png")

@@ -564,8 +564,9 @@ def run_experiment(agents: Sequence[str], seeds: Sequence[int], out, protocol: P
                    command_line: Optional[List[str]] = None, log=print, force: bool = False) -> dict:
     """Runs every (agent, seed) job, writes the output folder, returns the summary dict.
 
-    Files in ``out``: goals_per_block.csv (long format: agent, seed, block, epoch,
-    first_iteration, goals), summary.json, hand_paths.json, engines/sl-seed<k>.becca and
+    Files in ``out``: results.csv (the long table of ``becca sweep``: one row per agent, seed
+    and block, :func:`becca_cpp.sweep.runner.run_table`), goals_per_block.csv (a view of it:
+    agent, seed, block, epoch, first_iteration, goals), summary.json, hand_paths.json, engines/sl-seed<k>.becca and
     engines/slc-seed<k>.becca (the S-Learning engines after the run) and, unless ``figures``
     is False, fig2_arm.png, fig3_hand_paths.png and fig4_goals_per_block.png.
 
@@ -624,13 +625,16 @@ def _run_experiment(agents, seeds, out: Path, final: Path, protocol: Protocol, w
                                 "alternative 'greater'); a claim holds when all its parts do",
                         "alpha": ALPHA, "min_seeds": MIN_SEEDS},
         "out": str(final),
-        "files": {"goals_per_block": "goals_per_block.csv", "hand_paths": "hand_paths.json",
-                  "summary": "summary.json"},
+        "files": {"table": "results.csv", "goals_per_block": "goals_per_block.csv",
+                  "hand_paths": "hand_paths.json", "summary": "summary.json"},
     }
     for a, rs in by_agent.items():
         summary["results"][a]["agent_seeds"] = [r["agent_seed"] for r in rs]
 
-    atomic_write_text(out / "goals_per_block.csv", _goals_csv([r for a in agents for r in by_agent[a]], protocol))
+    from ..sweep.runner import run_table, write_table
+    ordered = [r for a in agents for r in by_agent[a]]
+    write_table(run_table("reach", ordered, protocol), out, format="csv")  # the long table, as becca sweep's
+    atomic_write_text(out / "goals_per_block.csv", _goals_csv(ordered, protocol))
     paths = {a: {str(r["seed"]): r.get("paths", {}) for r in rs} for a, rs in by_agent.items()}
     atomic_write_text(out / "hand_paths.json", json.dumps(paths))
     if figures:

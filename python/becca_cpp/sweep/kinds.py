@@ -141,12 +141,34 @@ def run_reach(config: dict, seed: int) -> List[dict]:
     protocol = reach.Protocol.paper(scale=options["scale"], block=options.get("block"))
     job = reach.Job(config["agent"], int(seed), protocol, engine_dir=None, record_paths=False,
                     agent_options=_overrides(config))
-    record = reach.run_job(job)
+    return reach_rows(reach.run_job(job), protocol)
+
+
+def reach_rows(record: dict, protocol) -> List[dict]:
+    """The rows of one ``becca reach`` job record (:func:`.reach.run_job`), one per block."""
     epochs = protocol.block_epochs()
     explored = record.get("explore_fraction_per_block") or [None] * protocol.n_blocks
     return [{"block": i + 1, "epoch": epochs[i], "first_iteration": i * protocol.block,
              "goals": int(goals), "memory": record["memory_per_block"][i], "explore_fraction": explored[i]}
             for i, goals in enumerate(record["goals_per_block"])]
+
+
+def reach_options(protocol) -> Optional[dict]:
+    """The ``reach`` options that give ``protocol``, or None if no options do.
+
+    ``{"scale": s}`` when ``Protocol.paper(scale=s) == protocol``, else ``{"scale": s, "block": b}``
+    when ``Protocol.paper(scale=s, block=b)`` is it; ``s`` is read off the first epoch or the block."""
+    from ..experiments import reach
+
+    first = protocol.epochs[0].iterations
+    scales = (first / 10_000, protocol.block / 1000)
+    for scale, block in [(s, None) for s in scales] + [(s, protocol.block) for s in scales]:
+        try:
+            if reach.Protocol.paper(scale=scale, block=block) == protocol:
+                return {"scale": scale} if block is None else {"scale": scale, "block": block}
+        except ValueError:
+            pass
+    return None
 
 
 def _check_reach(config: dict) -> None:
@@ -173,6 +195,11 @@ def run_goals(config: dict, seed: int) -> List[dict]:
     protocol = goals.GoalsProtocol.scaled(options["scale"], options["learning"])
     record = goals.run_goals_job(goals.GoalsJob(config["agent"], int(seed), protocol,
                                                 agent_options=_overrides(config)))
+    return goals_rows(record, protocol)
+
+
+def goals_rows(record: dict, protocol) -> List[dict]:
+    """The rows of one ``becca goals`` job record (:func:`.goals.run_goals_job`), one per novel goal."""
     return [{"block": i + 1, "goal": g["goal"], "goal_kind": g["kind"], "goals": int(g["reaches"]),
              "goals_per_1000": g["goals_per_1000"],
              # never reached: censored at the phase length (a lower bound), flagged by reached_once
@@ -180,6 +207,19 @@ def run_goals(config: dict, seed: int) -> List[dict]:
              "reached_once": g["first_reach"] is not None,
              "learning_reaches": record["learning_reaches"], "library_size": record["library_size"]}
             for i, g in enumerate(record["goals"])]
+
+
+def goals_options(protocol) -> Optional[dict]:
+    """The ``goals`` options that give ``protocol`` (``GoalsProtocol.scaled``), or None."""
+    from ..experiments import goals
+
+    for scale in (protocol.goal_iterations / 2000, protocol.learning_iterations / 5000):
+        try:
+            if goals.GoalsProtocol.scaled(scale, protocol.learning) == protocol:
+                return {"scale": scale, "learning": protocol.learning}
+        except ValueError:
+            pass
+    return None
 
 
 def _check_goals(config: dict) -> None:

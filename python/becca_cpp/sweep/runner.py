@@ -18,7 +18,7 @@ import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable, Dict, List, Optional, Sequence
+from typing import Callable, Dict, List, Mapping, Optional, Sequence
 
 import numpy as np
 
@@ -28,7 +28,8 @@ from .jobs import JobStore, SweepJob, job_key
 from .kinds import get_kind
 from .spec import SweepSpec, config_id
 
-__all__ = ["SweepError", "report", "run_sweep", "table_rows", "write_table", "LEADING_COLUMNS"]
+__all__ = ["SweepError", "report", "run_sweep", "table_rows", "job_table_rows", "run_table", "write_table",
+           "LEADING_COLUMNS"]
 
 # The first columns of the table, in this order; then param_<name> (agent parameters),
 # option_<name> (experiment options), the job's row columns, job_seconds and job.
@@ -230,7 +231,7 @@ def table_rows(spec: SweepSpec, entries: Sequence[_Entry], store: JobStore) -> L
     """The long table: one row per (entry, block), every parameter and option a column."""
     parameter_names = sorted({name for e in entries for name in e.job.config["parameters"]})
     option_names = sorted(spec.options)
-    rows = []
+    rows: List[dict] = []
     seen = set()
     for e in entries:
         ident = (e.phase, e.label, e.job.key)
@@ -241,16 +242,52 @@ def table_rows(spec: SweepSpec, entries: Sequence[_Entry], store: JobStore) -> L
         if data is None:
             _job_rows(store, e.job.key)  # raises SweepError
             continue
-        parameters = e.job.config["parameters"]
-        for r in data["rows"]:
-            row = {"experiment": spec.experiment, "phase": e.phase, "label": e.label, "agent": e.job.config["agent"],
-                   "config": e.config, "seed": e.job.seed, "block": r["block"]}
-            row.update({f"param_{n}": _cell(parameters.get(n)) for n in parameter_names})
-            row.update({f"option_{n}": _cell(spec.options[n]) for n in option_names})
-            row.update({k: _cell(v) for k, v in r.items() if k != "block"})
-            row["job_seconds"] = data.get("seconds")
-            row["job"] = e.job.key
-            rows.append(row)
+        rows += job_table_rows(spec.experiment, e.phase, e.label, e.job.config["agent"], e.config, e.job.seed,
+                               e.job.config["parameters"], parameter_names, spec.options, option_names,
+                               data["rows"], data.get("seconds"), e.job.key)
+    return rows
+
+
+def job_table_rows(experiment: str, phase: str, label: str, agent: str, config: str, seed: int,
+                   parameters: Mapping, parameter_names: Sequence[str], options: Mapping,
+                   option_names: Sequence[str], job_rows: Sequence[dict], seconds, key) -> List[dict]:
+    """The table rows of one job: its row dicts (each with a ``block``) under the leading
+    columns, then ``param_<name>`` and ``option_<name>`` for the given names, the job's own
+    columns, ``job_seconds`` and ``job`` (its key)."""
+    rows = []
+    for r in job_rows:
+        row = {"experiment": experiment, "phase": phase, "label": label, "agent": agent,
+               "config": config, "seed": seed, "block": r["block"]}
+        row.update({f"param_{n}": _cell(parameters.get(n)) for n in parameter_names})
+        row.update({f"option_{n}": _cell(options[n]) for n in option_names})
+        row.update({k: _cell(v) for k, v in r.items() if k != "block"})
+        row["job_seconds"] = seconds
+        row["job"] = key
+        rows.append(row)
+    return rows
+
+
+def run_table(experiment: str, records: Sequence[dict], protocol) -> List[dict]:
+    """The long table of a ``becca reach`` or ``becca goals`` run, from its job records.
+
+    The same rows and columns a sweep has for the same jobs (the rows by the kind's own
+    record-to-rows function), with ``phase`` "run", ``label`` the agent, ``config``
+    "default" and no ``param_`` columns. The ``option_`` columns and the ``job`` key are those
+    of a sweep with the options that give ``protocol``; for a protocol that no options give
+    (built by hand, not by ``--scale``/``--block``) there are no ``option_`` columns and
+    ``job`` is empty."""
+    from .jobs import _plain
+    from .kinds import goals_options, goals_rows, reach_options, reach_rows
+
+    to_rows, to_options = {"reach": (reach_rows, reach_options), "goals": (goals_rows, goals_options)}[experiment]
+    options = to_options(protocol)
+    version = get_kind(experiment).version
+    rows = []
+    for r in records:
+        key = None if options is None else job_key(experiment, version, options, r["agent"], {}, r["seed"])
+        job_rows = [{str(k): _plain(v) for k, v in row.items()} for row in to_rows(r, protocol)]
+        rows += job_table_rows(experiment, "run", r["agent"], r["agent"], config_id({}), int(r["seed"]), {}, (),
+                               options or {}, sorted(options or {}), job_rows, round(float(r["seconds"]), 4), key)
     return rows
 
 
