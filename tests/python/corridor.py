@@ -1,77 +1,15 @@
-"""A tiny pure-Python World for the Agent / Planner / loop tests: a 1-D corridor.
+"""The 1-D corridor World of the Agent / Planner / loop tests.
 
-State bits: ``n_cells`` one-hot position bits, then two command bits (left, right) holding
-the command that produced the state (as every World must report it). The goal is the last
-cell. One step after the goal cell is reached the walker is put back at cell 0 (like the arm
-world, which presents the next target after a reach), so a good policy reaches the goal
-once every ``n_cells`` steps: 0 -> 1 -> ... -> n_cells - 1 -> (back to 0).
+The World itself is the package's (``becca_cpp.sweep.corridor``, also the sweep's
+``corridor`` experiment), so the tests exercise the class that worker processes import.
+Here: the babbling-only baseline the tests compare against.
 """
 
 import numpy as np
 
-LEFT, RIGHT = 0, 1  # index into the two command bits
+from becca_cpp.sweep.corridor import LEFT, RIGHT, Corridor
 
-
-class Corridor:
-    """The corridor World (see the module docstring). ``with_info=False`` drops ``info``."""
-
-    def __init__(self, n_cells=5, with_info=True):
-        self.n_cells = n_cells
-        self.n_bits = n_cells + 2
-        self.command_mask = np.zeros(self.n_bits, dtype=bool)
-        self.command_mask[n_cells:] = True
-        self.position = 0
-        self._reached = False
-        self.iteration = 0
-        self.with_info = with_info
-        self._info = {}
-
-    def __getattr__(self, name):
-        # ``info`` exists only with with_info=True, so run() sees a world without info.
-        if name == "info" and self.__dict__.get("with_info"):
-            return self._info
-        raise AttributeError(name)
-
-    def goal_mask(self):
-        mask = np.zeros(self.n_bits, dtype=bool)
-        mask[self.n_cells - 1] = True
-        return mask
-
-    def cell_mask(self, cell):
-        mask = np.zeros(self.n_bits, dtype=bool)
-        mask[cell] = True
-        return mask
-
-    def command(self, *moves):
-        command = np.zeros(self.n_bits, dtype=bool)
-        for move in moves:
-            command[self.n_cells + move] = True
-        return command
-
-    def state_at(self, cell, *moves):
-        return self.cell_mask(cell) | self.command(*moves)
-
-    def reset(self, seed=None):
-        self.position = 0
-        self._reached = False
-        self.iteration = 0
-        return self.state_at(0)
-
-    def step(self, command):
-        command = np.asarray(command, dtype=bool)
-        assert command.shape == (self.n_bits,) and not (command & ~self.command_mask).any()
-        if self._reached:
-            self.position = 0  # the next "target" is presented: start over
-        else:
-            move = int(command[self.n_cells + RIGHT]) - int(command[self.n_cells + LEFT])
-            self.position = min(max(self.position + move, 0), self.n_cells - 1)
-        self._reached = self.position == self.n_cells - 1
-        self.iteration += 1
-        self._info = {"reached": self._reached, "position": self.position,
-                      "xy": np.array([float(self.position), 0.0]), "label": "corridor"}
-        state = self.cell_mask(self.position)
-        state[self.n_cells:] = command[self.n_cells:]
-        return state
+__all__ = ["LEFT", "RIGHT", "Corridor", "UniformRandomController"]
 
 
 class UniformRandomController:

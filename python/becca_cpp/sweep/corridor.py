@@ -1,7 +1,7 @@
 """A 1-D corridor World for quick sweeps (``experiment = "corridor"``, docs/sweeps.md).
 
-A copy of the tests' corridor (tests/python/corridor.py), kept in the package so that worker
-processes and Ray workers can import it. State bits: ``n_cells`` one-hot position bits, then
+Kept in the package so that worker processes and Ray workers can import it; the Agent,
+Planner and loop tests use it too (tests/python/corridor.py). State bits: ``n_cells`` one-hot position bits, then
 two command bits (left, right) holding the command that produced the state. The goal is the
 last cell. One step after it is reached the walker is put back at cell 0, so the best policy
 reaches the goal once every ``n_cells`` steps.
