@@ -103,12 +103,18 @@ def _make_env(seed: int, first_task: str):
 
 def _model(name: str, env, seed: int):
     import stable_baselines3 as sb3
+    from stable_baselines3.common.logger import Logger
 
     if name == "dqn":
-        return sb3.DQN("MlpPolicy", env, seed=seed, device="cpu", verbose=0, **DQN_PARAMS)
-    if name == "ppo":
-        return sb3.PPO("MlpPolicy", env, seed=seed, device="cpu", verbose=0, **PPO_PARAMS)
-    raise ValueError(f"unknown deep-RL agent {name!r}; choose from {', '.join(RL_AGENTS)}")
+        model = sb3.DQN("MlpPolicy", env, seed=seed, device="cpu", verbose=0, **DQN_PARAMS)
+    elif name == "ppo":
+        model = sb3.PPO("MlpPolicy", env, seed=seed, device="cpu", verbose=0, **PPO_PARAMS)
+    else:
+        raise ValueError(f"unknown deep-RL agent {name!r}; choose from {', '.join(RL_AGENTS)}")
+    # A logger with no outputs: without one, SB3's learn() makes an empty SB3-<date> folder in
+    # the temp directory on every call. It writes nothing and draws no random numbers.
+    model.set_logger(Logger(folder=None, output_formats=[]))
+    return model
 
 
 def run_rl_job(job, agent_seed: int, hand_paths: Callable,
