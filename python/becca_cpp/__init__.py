@@ -9,8 +9,13 @@ so ``import becca_cpp`` stays light (``bc.gym`` needs the optional gymnasium).
 """
 
 import importlib as _importlib
+import logging as _logging
 
 from ._core import __version__
+
+# Diagnostics go to the "becca_cpp" logger (e.g. becca_cpp.loop); as a library it adds no
+# output of its own: an application configures logging, or sees nothing.
+_logging.getLogger(__name__).addHandler(_logging.NullHandler())
 
 # S-Learning Engine (C++): states, goals, the sequence library, the learning rules.
 from ._core import Chain, Engine, Goal, Plan, SequenceInfo, SequenceLibrary
