@@ -213,6 +213,9 @@ struct ArmWorld::Impl {
   Eigen::Vector2d unwrapped{0.0, 0.0};
   std::size_t steps_per_movement = 0;
   bool broken = false;  // set after a SimulationError until reset()
+  // The calls since the last reset (for copies); history_failed: one of them threw part-way.
+  ArmHistory history;
+  bool history_failed = false;
 
   Impl(std::uint64_t seed_, const ArmParams& p)
       : params((p.validate(), p)),
@@ -423,6 +426,18 @@ struct ArmWorld::Impl {
   }
 
   ArmState reset(std::uint64_t s) {
+    history = ArmHistory{};
+    history.seed = s;
+    history_failed = false;
+    try {
+      return reset_impl(s);
+    } catch (...) {
+      history_failed = true;
+      throw;
+    }
+  }
+
+  ArmState reset_impl(std::uint64_t s) {
     std::mt19937_64 rng(s);
     Eigen::Vector2d q = params.rest_posture;
     for (int j = 0; j < 2; ++j) q[j] += params.posture_noise * (2.0 * uniform01(rng) - 1.0);
@@ -454,6 +469,21 @@ struct ArmWorld::Impl {
 
   ArmState step(const CommandBits& command) {
     require_usable();
+    ArmState state;
+    try {
+      state = step_impl(command);
+    } catch (...) {
+      history_failed = true;
+      throw;
+    }
+    std::uint16_t packed = 0;
+    for (std::size_t i = 0; i < kCommandBits; ++i)
+      if (command[i]) packed = static_cast<std::uint16_t>(packed | (1u << i));
+    history.commands.push_back(packed);
+    return state;
+  }
+
+  ArmState step_impl(const CommandBits& command) {
     const Eigen::Vector2d start = equilibrium;
     Eigen::Vector2d end = start + command_increment(command);
     if (params.joint_limits_enabled) {
@@ -514,7 +544,14 @@ ArmState ArmWorld::step(const ArmState& command) {
   return impl_->step(bits);
 }
 
-void ArmWorld::set_task(const Targets& targets) { impl_->task = ReachingTask(targets, impl_->params.reach_tolerance); }
+void ArmWorld::set_task(const Targets& targets) {
+  impl_->task = ReachingTask(targets, impl_->params.reach_tolerance);
+  ArmEvent e;
+  e.kind = ArmEvent::Kind::set_task;
+  e.at = impl_->history.commands.size();
+  e.targets = targets;
+  impl_->history.events.push_back(std::move(e));
+}
 
 ArmState ArmWorld::sense(const CommandBits& command) const {
   // sense() refreshes info; keep the caller's view of the last step intact.
@@ -534,15 +571,37 @@ void ArmWorld::set_joint_state(const Eigen::Vector2d& angles, const Eigen::Vecto
                         angles.y() >= p.elbow_range.lower && angles.y() <= p.elbow_range.upper;
     if (!inside) throw std::invalid_argument("set_joint_state: angles must lie within the joint ranges");
   }
-  impl_->set_joint_state(angles, velocities, equilibrium);
+  try {
+    impl_->set_joint_state(angles, velocities, equilibrium);
+  } catch (...) {
+    impl_->history_failed = true;
+    throw;
+  }
   impl_->broken = false;
+  ArmEvent e;
+  e.kind = ArmEvent::Kind::set_joint_state;
+  e.at = impl_->history.commands.size();
+  e.angles = angles;
+  e.velocities = velocities;
+  e.equilibrium = equilibrium;
+  impl_->history.events.push_back(std::move(e));
 }
 
 void ArmWorld::simulate_steps(std::size_t n) {
   impl_->require_usable();
   std::optional<OdeLock> lock;
   if (impl_->use_ode) lock.emplace();
-  for (std::size_t i = 0; i < n; ++i) impl_->physics_step(impl_->equilibrium);
+  try {
+    for (std::size_t i = 0; i < n; ++i) impl_->physics_step(impl_->equilibrium);
+  } catch (...) {
+    impl_->history_failed = true;
+    throw;
+  }
+  ArmEvent e;
+  e.kind = ArmEvent::Kind::simulate_steps;
+  e.at = impl_->history.commands.size();
+  e.steps = n;
+  impl_->history.events.push_back(std::move(e));
 }
 
 Eigen::Vector2d ArmWorld::joint_angles() const { return impl_->read_angles(); }
@@ -587,6 +646,51 @@ Eigen::Vector2d ArmWorld::forearm_body_position() const {
 
 Eigen::Vector2d ArmWorld::command_increment(const CommandBits& command) const {
   return impl_->command_increment(command);
+}
+
+ArmHistory ArmWorld::history() const {
+  if (impl_->history_failed)
+    throw SimulationError("this world's simulation failed since its last reset(); it cannot be copied or pickled "
+                          "(a failed movement stops part-way) - reset() it first");
+  return impl_->history;
+}
+
+ArmWorld ArmWorld::replay(const ArmParams& params, const ArmHistory& history) {
+  std::size_t previous = 0;
+  for (const ArmEvent& e : history.events) {
+    if (e.at < previous || e.at > history.commands.size())
+      throw std::invalid_argument("history: event positions must be non-decreasing and at most the number of steps");
+    previous = e.at;
+    if (e.kind != ArmEvent::Kind::set_task && e.kind != ArmEvent::Kind::set_joint_state &&
+        e.kind != ArmEvent::Kind::simulate_steps)
+      throw std::invalid_argument("history: unknown event kind");
+  }
+  ArmWorld world(history.seed, params);
+  std::size_t next = 0;
+  const auto apply_events_at = [&](std::size_t i) {
+    for (; next < history.events.size() && history.events[next].at == i; ++next) {
+      const ArmEvent& e = history.events[next];
+      switch (e.kind) {
+        case ArmEvent::Kind::set_task:
+          world.set_task(e.targets);
+          break;
+        case ArmEvent::Kind::set_joint_state:
+          world.set_joint_state(e.angles, e.velocities, e.equilibrium);
+          break;
+        case ArmEvent::Kind::simulate_steps:
+          world.simulate_steps(e.steps);
+          break;
+      }
+    }
+  };
+  for (std::size_t i = 0; i < history.commands.size(); ++i) {
+    apply_events_at(i);
+    CommandBits bits;
+    for (std::size_t b = 0; b < kCommandBits; ++b) bits[b] = ((history.commands[i] >> b) & 1u) != 0;
+    world.step(bits);
+  }
+  apply_events_at(history.commands.size());
+  return world;
 }
 
 }  // namespace becca::arm

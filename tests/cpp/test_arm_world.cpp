@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <vector>
 
 using namespace becca::arm;
@@ -372,4 +373,75 @@ TEST(ArmWorld, AnOdeInternalCheckInsideAStepBecomesAnException) {
         for (int i = 0; i < 5; ++i) bad.step(bits({3}));
       },
       SimulationError);
+}
+
+// --- Copies by replay ---------------------------------------------------------------------------
+namespace {
+
+void expect_same_info(const StepInfo& a, const StepInfo& b) {
+  EXPECT_EQ(a.hand, b.hand);
+  EXPECT_EQ(a.joint_angles, b.joint_angles);
+  EXPECT_EQ(a.joint_velocities, b.joint_velocities);
+  EXPECT_EQ(a.equilibrium, b.equilibrium);
+  EXPECT_EQ(a.target_index, b.target_index);
+  EXPECT_EQ(a.iteration, b.iteration);
+}
+
+void drive(ArmWorld& world, std::uint64_t seed, int n) {
+  std::mt19937_64 rng(seed);
+  for (int i = 0; i < n; ++i) world.step(bits({static_cast<int>(rng() % 16)}));
+}
+
+}  // namespace
+
+class ArmWorldReplay : public ::testing::TestWithParam<Physics> {};
+
+TEST_P(ArmWorldReplay, ReplayedWorldContinuesBitForBitLikeTheOriginal) {
+  ArmWorld world(7, with_physics(GetParam()));
+  drive(world, 1, 60);
+  world.set_task(subtask_b());
+  world.simulate_steps(5);
+  world.set_joint_state({0.6, 1.2}, {0.1, -0.2}, {0.7, 1.1});
+  drive(world, 2, 40);
+  ArmWorld copy = ArmWorld::replay(world.params(), world.history());
+  EXPECT_EQ(copy.state(), world.state());
+  expect_same_info(copy.info(), world.info());
+  std::mt19937_64 rng(3);
+  for (int i = 0; i < 60; ++i) {
+    const CommandBits c = bits({static_cast<int>(rng() % 16)});
+    ASSERT_EQ(world.step(c), copy.step(c)) << "step " << i;
+    expect_same_info(copy.info(), world.info());
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(BothPhysics, ArmWorldReplay, ::testing::Values(Physics::eigen, Physics::ode));
+
+TEST(ArmWorldHistory, ResetStartsAnEmptyHistoryWithItsSeed) {
+  ArmWorld world(3);
+  drive(world, 1, 5);
+  EXPECT_EQ(world.history().commands.size(), 5u);
+  world.reset(11);
+  EXPECT_EQ(world.history().seed, 11u);
+  EXPECT_TRUE(world.history().commands.empty());
+  EXPECT_TRUE(world.history().events.empty());
+}
+
+TEST(ArmWorldHistory, ReplayRejectsEventsOutOfOrder) {
+  ArmHistory h;
+  h.commands = {1, 2};
+  ArmEvent e;
+  e.kind = ArmEvent::Kind::simulate_steps;
+  e.at = 3;
+  h.events.push_back(e);
+  EXPECT_THROW(ArmWorld::replay(ArmParams{}, h), std::invalid_argument);
+}
+
+TEST(ArmWorldHistory, AWorldWhoseSimulationFailedHasNoHistory) {
+  ArmParams p;
+  p.max_joint_speed = 1e-6;  // any movement is "too fast"
+  ArmWorld world(0, p);
+  EXPECT_THROW(world.step(bits({0})), SimulationError);
+  EXPECT_THROW(world.history(), SimulationError);
+  world.reset();
+  EXPECT_NO_THROW(world.history());
 }

@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <memory>
 #include <stdexcept>
+#include <vector>
 
 namespace becca::arm {
 
@@ -52,6 +53,25 @@ struct ArmKinematics {
   Eigen::Vector2d forearm_com;
 };
 ArmKinematics forward_kinematics(const ArmParams& params, const Eigen::Vector2d& joint_angles);
+
+// The state-changing calls since the last reset(), enough to rebuild a world exactly
+// (ArmWorld::replay): the physics' internal state (ODE's bodies, RigidArm's) cannot be set from
+// joint angles alone, but the world is deterministic given its params, the reset seed and the
+// calls that followed. 2 bytes per step; the rarer calls are listed in `events`.
+struct ArmEvent {
+  enum class Kind : std::uint8_t { set_task, set_joint_state, simulate_steps };
+  Kind kind = Kind::set_task;
+  std::size_t at = 0;  // the number of steps (entries of ArmHistory::commands) before this call
+  Targets targets;     // set_task
+  Eigen::Vector2d angles{0.0, 0.0}, velocities{0.0, 0.0}, equilibrium{0.0, 0.0};  // set_joint_state
+  std::size_t steps = 0;                                                            // simulate_steps
+};
+
+struct ArmHistory {
+  std::uint64_t seed = 0;               // of the last reset (or the constructor)
+  std::vector<std::uint16_t> commands;  // one per step(): bit i = command bit i
+  std::vector<ArmEvent> events;         // in call order; `at` non-decreasing, <= commands.size()
+};
 
 class ArmWorld {
  public:
@@ -106,6 +126,17 @@ class ArmWorld {
   Eigen::Vector2d forearm_body_position() const;
   // Equilibrium increment (rad, shoulder and elbow) a command asks for, before clamping.
   Eigen::Vector2d command_increment(const CommandBits& command) const;
+
+  // --- Copies (pickle, deepcopy) -----------------------------------------------------------
+  // The calls since the last reset(). Throws SimulationError if the simulation failed since
+  // then (a failed movement stops part-way; such a world is not copied: reset() it first).
+  ArmHistory history() const;
+  // A world built with (history.seed, params) that has replayed `history`: it continues
+  // bit-for-bit like the world the history came from (with use_quick_step, ODE's solver draws
+  // from a process-wide random generator, so exactness then needs the same draws). Throws
+  // std::invalid_argument (InvalidParameter) for a malformed history or params and
+  // SimulationError if the replay blows up. Cost: one movement per logged step.
+  static ArmWorld replay(const ArmParams& params, const ArmHistory& history);
 
  private:
   struct Impl;
