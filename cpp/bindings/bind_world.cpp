@@ -213,6 +213,37 @@ py::dict params_dict(const ArmParams& p) {
   return d;
 }
 
+// The fields as plain Python values (float, bool, int, str, lists, (lower, upper) tuples): the
+// pickled form of ArmParams and of an ArmWorld's parameters.
+py::dict params_plain(const ArmParams& p) {
+  py::dict d;
+  for (const auto& [n, f] : fields()) {
+    py::object v = f.get(p);
+    if (py::isinstance<py::array>(v))
+      v = v.attr("tolist")();
+    else if (py::isinstance<JointRange>(v))
+      v = py::make_tuple(v.cast<JointRange>().lower, v.cast<JointRange>().upper);
+    d[n.c_str()] = v;
+  }
+  return d;
+}
+
+// The inverse of params_plain (fields missing from `state` keep their defaults).
+ArmParams params_from_plain(const py::handle& state) {
+  if (!py::isinstance<py::dict>(state))
+    throw py::type_error("ArmParams state: expected a dict of fields, got " +
+                         py::str(py::type::of(state).attr("__name__")).cast<std::string>());
+  ArmParams p;
+  for (const auto& [key, value] : py::reinterpret_borrow<py::dict>(state)) {
+    if (!py::isinstance<py::str>(key)) throw py::type_error("ArmParams state: field names must be str");
+    const std::string name = py::str(key);
+    const Field* f = find_field(name);
+    if (!f) throw py::value_error("ArmParams state: unknown arm parameter '" + name + "'");
+    f->set(p, value);
+  }
+  return p;
+}
+
 py::dict info_dict(const StepInfo& i) {
   py::dict d;
   d["hand"] = vec2_to_numpy(i.hand);
@@ -334,7 +365,117 @@ struct GuardedWorld {
   ArmWorld world;
   std::mutex mutex;
   GuardedWorld(std::uint64_t seed, const ArmParams& params) : world(seed, params) {}
+  explicit GuardedWorld(ArmWorld&& w) : world(std::move(w)) {}
 };
+
+// --- Copies and pickles: replay of the history since the last reset (docs/world.md) ---------
+// Pickled state: (1, params as plain values, seed, commands as little-endian uint16 bytes,
+// events as (kind, at, payload) tuples).
+constexpr int kWorldStateVersion = 1;
+
+const char* event_name(ArmEvent::Kind k) {
+  switch (k) {
+    case ArmEvent::Kind::set_task:
+      return "set_task";
+    case ArmEvent::Kind::set_joint_state:
+      return "set_joint_state";
+    case ArmEvent::Kind::simulate_steps:
+      return "simulate_steps";
+  }
+  return "?";
+}
+
+// The world's params and history, taken under its lock (Locked: no wait with the GIL held).
+std::pair<ArmParams, ArmHistory> snapshot(GuardedWorld& g) {
+  Locked lock(g.mutex);
+  return {g.world.params(), g.world.history()};  // history(): SimulationError if it failed
+}
+
+py::tuple world_state(const ArmParams& params, const ArmHistory& h) {
+  std::string bytes(2 * h.commands.size(), '\0');
+  for (std::size_t i = 0; i < h.commands.size(); ++i) {
+    bytes[2 * i] = static_cast<char>(h.commands[i] & 0xFFu);
+    bytes[2 * i + 1] = static_cast<char>(h.commands[i] >> 8);
+  }
+  py::list events;
+  for (const ArmEvent& e : h.events) {
+    py::object payload;
+    if (e.kind == ArmEvent::Kind::set_task)
+      payload = targets_tuple(e.targets);
+    else if (e.kind == ArmEvent::Kind::set_joint_state)
+      payload = py::make_tuple(e.angles.x(), e.angles.y(), e.velocities.x(), e.velocities.y(), e.equilibrium.x(),
+                               e.equilibrium.y());
+    else
+      payload = py::int_(e.steps);
+    events.append(py::make_tuple(event_name(e.kind), e.at, payload));
+  }
+  return py::make_tuple(kWorldStateVersion, params_plain(params), h.seed, py::bytes(bytes), events);
+}
+
+std::string type_name(const py::handle& v) { return py::str(py::type::of(v).attr("__name__")).cast<std::string>(); }
+
+std::pair<ArmParams, ArmHistory> parse_world_state(const py::handle& state) {
+  if (!py::isinstance<py::tuple>(state))
+    throw py::type_error("ArmWorld state: expected a tuple, got " + type_name(state));
+  const auto t = py::reinterpret_borrow<py::tuple>(state);
+  if (t.size() != 5) throw py::value_error("ArmWorld state: expected 5 items, got " + std::to_string(t.size()));
+  if (py::isinstance<py::bool_>(t[0]) || !py::isinstance<py::int_>(t[0]) || t[0].cast<py::int_>() != py::int_(kWorldStateVersion))
+    throw py::value_error("ArmWorld state: unknown version " + py::repr(t[0]).cast<std::string>());
+  ArmParams params = params_from_plain(t[1]);
+  params.validate();
+  ArmHistory h;
+  h.seed = to_seed(t[2], "ArmWorld state seed");
+  if (!py::isinstance<py::bytes>(t[3]))
+    throw py::type_error("ArmWorld state commands: expected bytes, got " + type_name(t[3]));
+  const std::string bytes = t[3].cast<std::string>();
+  if (bytes.size() % 2 != 0) throw py::value_error("ArmWorld state commands: odd number of bytes (2 per step)");
+  h.commands.resize(bytes.size() / 2);
+  for (std::size_t i = 0; i < h.commands.size(); ++i)
+    h.commands[i] = static_cast<std::uint16_t>(static_cast<unsigned char>(bytes[2 * i]) |
+                                               (static_cast<unsigned char>(bytes[2 * i + 1]) << 8));
+  if (!py::isinstance<py::list>(t[4]) && !py::isinstance<py::tuple>(t[4]))
+    throw py::type_error("ArmWorld state events: expected a list, got " + type_name(t[4]));
+  for (const py::handle item : t[4]) {
+    if (!py::isinstance<py::tuple>(item) || py::len(item) != 3)
+      throw py::type_error("ArmWorld state events: each event must be a (kind, at, payload) tuple");
+    const auto ev = py::reinterpret_borrow<py::tuple>(item);
+    if (!py::isinstance<py::str>(ev[0])) throw py::type_error("ArmWorld state events: kind must be a str");
+    const std::string kind = ev[0].cast<std::string>();
+    ArmEvent e;
+    e.at = static_cast<std::size_t>(to_seed(ev[1], "ArmWorld state event position"));
+    if (kind == "set_task") {
+      e.kind = ArmEvent::Kind::set_task;
+      e.targets = to_targets(ev[2]);
+    } else if (kind == "set_joint_state") {
+      e.kind = ArmEvent::Kind::set_joint_state;
+      const auto d = to_doubles(ev[2], 6, "ArmWorld state set_joint_state");
+      e.angles = {d[0], d[1]};
+      e.velocities = {d[2], d[3]};
+      e.equilibrium = {d[4], d[5]};
+    } else if (kind == "simulate_steps") {
+      e.kind = ArmEvent::Kind::simulate_steps;
+      e.steps = static_cast<std::size_t>(to_seed(ev[2], "ArmWorld state simulate_steps"));
+    } else {
+      throw py::value_error("ArmWorld state events: unknown kind '" + kind + "'");
+    }
+    h.events.push_back(std::move(e));
+  }
+  return {std::move(params), std::move(h)};
+}
+
+// Rebuilds a world by replay, with the GIL released (an ODE replay takes ~0.5 ms per step).
+std::unique_ptr<GuardedWorld> replayed(const ArmParams& params, const ArmHistory& history) {
+  std::string failure;
+  {
+    py::gil_scoped_release release;
+    try {
+      return std::make_unique<GuardedWorld>(ArmWorld::replay(params, history));
+    } catch (const SimulationError& e) {
+      failure = e.what();
+    }
+  }
+  throw py::value_error("ArmWorld state does not replay: " + failure);
+}
 
 // `self` of a method; an instance made by ArmWorld.__new__ without __init__ holds no world.
 GuardedWorld& get(py::handle w) { return becca_bindings::initialised<GuardedWorld>(w, "ArmWorld"); }
@@ -402,6 +543,8 @@ validate()): a bad one raises ValueError naming it.)doc");
              return q;
            },
            "A copy with the given fields changed.")
+      .def(py::pickle([](py::handle p) { return params_plain(checked(p)); },
+                      [](const py::object& state) { return params_from_plain(state); }))
       .def_static("field_names", [] {
         std::vector<std::string> names;
         for (const auto& [n, f] : fields()) names.push_back(n);
@@ -619,6 +762,29 @@ step() releases the GIL). See docs/world.md.)doc")
             return g.world.kinetic_energy();
           },
           "Kinetic energy of the two links, J (from ODE's bodies, or 1/2 q'^T M q' with eigen).")
+      .def(py::pickle(
+          [](py::handle w) {
+            const auto [params, history] = snapshot(get(w));
+            return world_state(params, history);
+          },
+          [](const py::object& state) {
+            const auto [params, history] = parse_world_state(state);
+            return replayed(params, history);
+          }))
+      .def(
+          "__copy__",
+          [](py::handle w) {
+            const auto [params, history] = snapshot(get(w));
+            return replayed(params, history);
+          },
+          "An independent world that continues exactly like this one (replay of the calls since reset).")
+      .def(
+          "__deepcopy__",
+          [](py::handle w, const py::handle&) {
+            const auto [params, history] = snapshot(get(w));
+            return replayed(params, history);
+          },
+          py::arg("memo"), "Same as __copy__: a world owns no Python objects.")
       .def("__repr__", [](py::handle w) {
         GuardedWorld& g = get(w);
         Locked lock(g.mutex);
