@@ -537,6 +537,10 @@ class ArmParams:
         """The default parameters, with the given fields changed (ValueError for an unknown name)."""
     def __repr__(self) -> str:
         ...
+    def __getstate__(self) -> dict[str, typing.Any]:
+        """The fields as plain Python values (pickle; copy.copy and copy.deepcopy go through it)."""
+    def __setstate__(self, state: dict[str, typing.Any]) -> None:
+        """Rebuild from __getstate__'s dict (TypeError/ValueError for a bad one)."""
     def copy(self) -> ArmParams:
         """An independent copy."""
     def replace(self, **fields: typing.Any) -> ArmParams:
@@ -811,6 +815,17 @@ class ArmWorld:
         """A world seeded with `seed` (initial posture draws), parameters `params` with `fields` changed."""
     def __repr__(self) -> str:
         ...
+    def __copy__(self) -> ArmWorld:
+        """An independent world that continues exactly like this one (replay of the calls since reset)."""
+    def __deepcopy__(self, memo: dict[int, typing.Any]) -> ArmWorld:
+        """Same as __copy__: a world owns no Python objects."""
+    def __getstate__(self) -> tuple[int, dict[str, typing.Any], int, bytes, list[tuple[str, int, typing.Any]]]:
+        """
+        (version, params, reset seed, step commands as 2 bytes each, other calls since reset): pickle.
+        Raises SimulationError if the simulation failed since the last reset.
+        """
+    def __setstate__(self, state: tuple[int, dict[str, typing.Any], int, bytes, list[tuple[str, int, typing.Any]]]) -> None:
+        """Rebuild by replaying __getstate__'s tuple (TypeError/ValueError for a bad one)."""
     def goal_mask(self) -> numpy.typing.NDArray[numpy.bool_]:
         """
         True on the one bit meaning 'hand within reach_tolerance of the target' (radial-error bin 0).

@@ -180,3 +180,22 @@ def test_a_world_crosses_a_spawned_process_and_continues_alike():
     for command, state in zip(commands, states):
         np.testing.assert_array_equal(state, world.step(command))
     assert_same_info(info, world.info)
+
+
+def test_copies_taken_while_another_thread_steps_are_consistent_snapshots():
+    import threading
+
+    commands = single_bit_commands(300, seed=11)
+    world = bc.ArmWorld(seed=4)
+    stepper = threading.Thread(target=lambda: [world.step(c) for c in commands])
+    stepper.start()
+    copies = []
+    while stepper.is_alive() or not copies:
+        copies.append(copy.deepcopy(world))
+    stepper.join()
+    for copied in copies[:: max(1, len(copies) // 10)]:
+        reference = bc.ArmWorld(seed=4)
+        for command in commands[: copied.info["iteration"]]:
+            reference.step(command)
+        np.testing.assert_array_equal(copied.state, reference.state)
+        assert_same_info(copied.info, reference.info)

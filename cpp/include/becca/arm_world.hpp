@@ -132,8 +132,8 @@ class ArmWorld {
   // then (a failed movement stops part-way; such a world is not copied: reset() it first).
   ArmHistory history() const;
   // A world built with (history.seed, params) that has replayed `history`: it continues
-  // bit-for-bit like the world the history came from (with use_quick_step, ODE's solver draws
-  // from a process-wide random generator, so exactness then needs the same draws). Throws
+  // bit-for-bit like the world the history came from (not with use_quick_step: ODE's quick
+  // step does not repeat itself even for the same seed and commands). Throws
   // std::invalid_argument (InvalidParameter) for a malformed history or params and
   // SimulationError if the replay blows up. Cost: one movement per logged step.
   static ArmWorld replay(const ArmParams& params, const ArmHistory& history);
