@@ -26,10 +26,12 @@ def drive(world, agent, state, steps):
     return state, np.array(commands)
 
 
-# The default agent on a world without a layout (preset "paper"), and one with recording,
-# chains and a capacity (the Planner then has a chain in its state).
+# The default agent (preset "learned": its bit statistics and re-planning state travel in the
+# file), the paper's agent, and one with recording, chains and a capacity (the Planner then
+# has a chain in its state).
 CONFIGS = {
-    "paper": {},
+    "default": {},
+    "paper": {"preset": "paper"},
     "recording_chains": {"record": True, "chains": True, "capacity": 400},
 }
 
@@ -46,6 +48,8 @@ def test_a_loaded_agent_issues_the_same_commands_as_the_original(tmp_path, confi
     _, restored = drive(twin, loaded, state, 1000)
     np.testing.assert_array_equal(original, restored)
     assert loaded.steps == agent.steps and loaded.preset == agent.preset
+    if agent.bit_statistics is not None:
+        assert loaded.bit_statistics.states == agent.bit_statistics.states > 0
 
 
 def test_the_agent_file_keeps_the_configuration(tmp_path):
