@@ -64,9 +64,14 @@ def one_sided_paired_test(differences: Sequence[float], alpha: float = ALPHA,
     entry = {"mean": round(mean, 3), "sd": round(sd, 3), "se": round(se, 3), "n": n,
              "seeds_positive": int((x > 0).sum()), "test": T_TEST, "alpha": alpha,
              "t": None if t is None else round(t, 3), "p": None if p is None else _round_p(p)}
-    if n < min_seeds:
+    return _with_verdict(entry, p, alpha, n, min_seeds, "seed(s)")
+
+
+def _with_verdict(entry: dict, p, alpha: float, n: int, min_n: int, unit: str) -> dict:
+    """``entry`` with ``holds`` and ``verdict``: None / "not tested" below ``min_n``."""
+    if n < min_n:
         entry["holds"] = None
-        entry["verdict"] = f"not tested: {n} seed(s), a verdict needs at least {min_seeds}"
+        entry["verdict"] = f"not tested: {n} {unit}, a verdict needs at least {min_n}"
     else:
         assert p is not None
         entry["holds"] = bool(p < alpha)
@@ -89,14 +94,7 @@ def sign_test(wins: int, losses: int, alpha: float = ALPHA, min_pairs: int = MIN
     entry = {"wins": int(wins), "losses": int(losses), "n": n, "alpha": alpha,
              "test": "one-sided sign test (H1: wins more likely than losses), scipy.stats.binomtest",
              "p": None if p is None else _round_p(p)}
-    if n < min_pairs:
-        entry["holds"] = None
-        entry["verdict"] = f"not tested: {n} untied pair(s), a verdict needs at least {min_pairs}"
-    else:
-        assert p is not None
-        entry["holds"] = bool(p < alpha)
-        entry["verdict"] = "holds" if entry["holds"] else "does not hold"
-    return entry
+    return _with_verdict(entry, p, alpha, n, min_pairs, "untied pair(s)")
 
 
 def _round_p(p: float) -> float:
