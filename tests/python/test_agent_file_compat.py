@@ -1,0 +1,53 @@
+"""Agent files written by earlier code still load and continue exactly.
+
+tests/python/data/agent_*.bca were written by the code at main fd435a9 (before the Planner
+returned decisions and the Agent took grouped parameters), with
+tests/python/data/make_agent_files.py; beside each file are the world state it was saved at
+and, in agent_files_continuation.json, the 200 commands, decisions and events the saved agent
+produced next. Loading a file with today's code must give the same 200 steps.
+"""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import becca_cpp as bc
+from corridor import Corridor
+from grid import Grid
+
+DATA = Path(__file__).parent / "data"
+EXPECTED = json.loads((DATA / "agent_files_continuation.json").read_text())
+WORLDS = {"paper": lambda: Corridor(5), "learned": lambda: Corridor(5), "chains": lambda: Grid(size=4),
+          "planner_object": lambda: Corridor(5)}
+
+
+def _set_world(world, state):
+    """Put a test world into the state an agent file was saved at."""
+    if isinstance(world, Corridor):
+        world.position = int(np.flatnonzero(state[:world.n_cells])[0])
+    else:
+        cell = int(np.flatnonzero(state[:world.n_cells])[0])
+        world.position = divmod(cell, world.size)
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED))
+def test_an_agent_file_of_the_earlier_layout_loads_and_continues_exactly(name):
+    agent = bc.Agent.load(DATA / f"agent_{name}.bca")
+    state = np.load(DATA / f"agent_{name}_state.npy")
+    world = WORLDS[name]()
+    world.reset(seed=0)
+    _set_world(world, state)
+    expected = EXPECTED[name]
+    commands, decisions, events = [], [], []
+    for _ in range(len(expected["commands"])):
+        command = agent.step(state)
+        commands.append(np.flatnonzero(command).tolist())
+        decisions.append(agent.last_decision)
+        events.append(agent.last_event)
+        state = world.step(command)
+    assert commands == expected["commands"]
+    assert decisions == expected["decisions"]
+    assert events == expected["events"]
+    assert len(agent.engine.library) == expected["library"]
