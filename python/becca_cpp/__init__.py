@@ -30,7 +30,7 @@ from ._core import SUBTASK_A, SUBTASK_B, ArmBatch, ArmParams, ArmWorld, JointRan
 from .agent import Agent
 from .commands import single_bit_commands
 from .loop import RunRecord, goals_per_block, run
-from .planner import ExplorationSchedule, Planner
+from .planner import Decision, ExplorationSchedule, Planner
 from .world import World
 
 __all__ = [
@@ -38,7 +38,7 @@ __all__ = [
     "Chain", "Engine", "Goal", "Plan", "SequenceInfo", "SequenceLibrary", "BitStatistics",
     "SUBTASK_A", "SUBTASK_B", "ArmBatch", "ArmParams", "ArmWorld", "JointRange", "SimulationError",
     "Agent", "single_bit_commands", "RunRecord", "goals_per_block", "run",
-    "ExplorationSchedule", "Planner", "World",
+    "Decision", "ExplorationSchedule", "Planner", "World",
 ]
 
 # Submodules imported on first attribute access (PEP 562), so documented names such as

@@ -10,7 +10,6 @@ Agent owns one :class:`becca_cpp.Engine` (the learner) and one :class:`becca_cpp
 from __future__ import annotations
 
 import binascii
-import inspect
 import os
 import stat
 from typing import Callable, Optional
@@ -20,16 +19,24 @@ import numpy as np
 from . import _agent_file
 from ._core import BitStatistics, Engine, Goal, _write_file
 from .commands import as_command_mask, as_commands, single_bit_commands
-from .planner import Planner
+from .planner import Decision, Planner
 from .world import check_world
 
-__all__ = ["Agent", "CONTEXTS", "PRESETS", "LEARNED_CONTEXT"]
+__all__ = ["Agent", "CONTEXTS", "PRESETS", "LEARNED_CONTEXT", "ENGINE_PARAMS", "TRANSFORM_KEYWORDS",
+           "ObservationMask", "RecordingView", "ContextProjection", "LearnedProjection"]
 
-# Keyword parameters that go to bc.Engine (defaults and their sources: docs/algorithm.md).
+# How the Agent's parameters are grouped (docs/agent.md, "Parameters"). The engine's and the
+# Planner's parameters are two groups: ``Agent(..., engine={...}, planner=Planner or {...})``.
+# Flat keywords (``Agent(..., max_length=16, chains=True)``, the presets, agent files) stay
+# accepted and are routed by _route: the names below go to bc.Engine (defaults and their
+# sources: docs/algorithm.md), every other name to the Planner, whose constructor checks it.
 ENGINE_PARAMS = ("max_length", "initial_weight", "reinforce_amount", "weaken_factor",
                  "drop_threshold", "capacity",
                  # continual recording (docs/algorithm.md; off unless record=True)
                  "record", "recurrence_threshold", "candidate_capacity", "forget_after", "max_window")
+
+# The Agent's own keywords for its state transforms (the pipeline below), in pipeline order.
+TRANSFORM_KEYWORDS = ("observation_mask", "learned_context", "context_mask", "record_view")
 
 
 # Named context masks for Agent.for_world (groups of the paper's Table I, by the names of
@@ -87,11 +94,127 @@ LEARNED_CONTEXT = {"min_frequency": 0.0, "min_recurrence": 0.001, "min_lift": 0.
                    "tails_on_success": True, "erase_loops": True}
 
 
-def _planner_params(planner_class) -> tuple:
-    """Names of the keyword parameters ``planner_class.__init__`` accepts."""
-    signature = inspect.signature(planner_class.__init__)
-    return tuple(name for name, p in signature.parameters.items()
-                 if name != "self" and p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY))
+def _route(name: str) -> str:
+    """Which group a keyword of :class:`Agent` / :meth:`Agent.for_world` belongs to: "agent"
+    (the state transforms and ``context``), "engine" (:data:`ENGINE_PARAMS`) or "planner"
+    (every other name; the Planner's constructor checks it). The one routing rule."""
+    if name in TRANSFORM_KEYWORDS or name == "context":
+        return "agent"
+    return "engine" if name in ENGINE_PARAMS else "planner"
+
+
+# ----------------------------------------------------------------------------------------
+# The state transforms: the named steps of the Agent's pipeline (docs/agent.md, "One
+# iteration"). Each is off (None) unless its constructor keyword is given; all are beyond the
+# paper. Agent.step applies them in this fixed order:
+#   1. ObservationMask.view(state)             the state the engine and the Planner see
+#   2. LearnedProjection.before_observe(state)  count the bits of every state
+#   3. (engine.observe; RecordingView has configured the engine's continual recording)
+#   4. ContextProjection.after_observe(...)     projected tails of a stored history
+#   5. LearnedProjection.after_observe(...)     learned-projection tails of a judged history
+# ----------------------------------------------------------------------------------------
+
+class ObservationMask:
+    """The engine and the Planner see ``state & mask`` instead of the state (keyword
+    ``observation_mask``; docs/agent.md, "Observation mask"). ``mask`` includes the command
+    bits (plans carry their commands in them)."""
+
+    def __init__(self, mask: np.ndarray):
+        self.mask = mask
+
+    def view(self, state) -> np.ndarray:
+        """The state as the engine and the Planner see it (a new bool array)."""
+        return np.asarray(state, dtype=bool) & self.mask
+
+
+class RecordingView:
+    """Continual recording over a view of the states (keyword ``record_view``; docs/agent.md,
+    "Recording view"): a recorded window keeps ``view`` in its first element and ``view |
+    command_mask`` in the others. Applied by the engine; this step only configures it."""
+
+    def __init__(self, view: np.ndarray, command_mask: np.ndarray):
+        self.view = view
+        self.command_mask = command_mask
+
+    def engine_params(self) -> dict:
+        """The bc.Engine keywords that turn this view on (``record_view``, ``record_first_view``)."""
+        return {"record_view": self.view | self.command_mask, "record_first_view": self.view}
+
+
+class ContextProjection:
+    """Projected tails of every goal-reaching history the engine stores (keyword
+    ``context_mask``; docs/agent.md, "Context projection").
+
+    Every tail (length 2..h, each ending at the goal state) goes to the library with its first
+    element reduced to the context bits. Why: full states of the arm almost never recur, so
+    the stored history's first element never matches again; its context part (e.g. where the
+    target is relative to the hand) does. At most N - 1 adds per stored event, which happens
+    once per goal reached.
+    """
+
+    def __init__(self, mask: np.ndarray):
+        self.mask = mask
+
+    def after_observe(self, engine, event) -> int:
+        """Add the tails if ``event`` is "stored"; return how many were passed to ``add``."""
+        if event != "stored":
+            return 0
+        history = np.array(engine.history(), dtype=bool)  # (h, n_bits), ends at the goal
+        library = engine.library
+        added = 0
+        for start in range(history.shape[0] - 1):
+            tail = history[start:].copy()
+            tail[0] &= self.mask
+            if not tail[0].any():  # an empty first element would match every state
+                continue
+            library.add(tail)      # an exact duplicate is reinforced, not added again
+            added += 1
+        return added
+
+
+class LearnedProjection:
+    """The learned projection (keyword ``learned_context``; docs/agent.md, "The default agent").
+
+    :meth:`before_observe` counts every state's bits (``statistics``, a bc.BitStatistics).
+    :meth:`after_observe`, on "stored" (goal reached without a plan) and "success" (a followed
+    plan reached it): the history's states count as goal-history states, and on "stored" (or
+    on both with ``tails_on_success``) every tail of it goes to the library with its first
+    element reduced to the bits the learned projection keeps (the command bits excluded). At
+    most N - 1 adds per event.
+    """
+
+    def __init__(self, rule: dict, n_bits: int, command_mask: np.ndarray):
+        self.rule = rule
+        self.command_mask = command_mask
+        self.statistics = BitStatistics(n_bits)
+
+    def before_observe(self, state) -> None:
+        """Count the bits of ``state`` (as the engine is about to observe it)."""
+        self.statistics.observe(state)
+
+    def after_observe(self, engine, event) -> int:
+        """Learn from the history the engine has just judged (see the class docstring);
+        return how many tails were passed to ``library.add``."""
+        if event != "stored" and event != "success":
+            return 0
+        history = np.array(engine.history(), dtype=bool)
+        if history.shape[0] < 2:
+            return 0
+        rule, statistics = self.rule, self.statistics
+        statistics.observe_goal_history(history)
+        if event == "success" and not rule.get("tails_on_success", False):
+            return 0
+        library = engine.library
+        args = (rule["min_frequency"], rule["min_recurrence"], rule["min_lift"], self.command_mask, rule["by_lift"])
+        if rule["erase_loops"]:
+            history = statistics.erase_loops(history, *args)
+            if history.shape[0] < 2:
+                return 0
+        added = 0
+        for tail in statistics.projected_tails(history, *args):
+            library.add(tail)
+            added += 1
+        return added
 
 
 class Agent:
@@ -107,9 +230,15 @@ class Agent:
         What counts as success: satisfied when any mask's bits are all set in a state.
     seed : int or None, default None
         Seed of the agent's random generator (exploration). None draws fresh entropy.
-    planner : Planner instance or Planner subclass, default Planner
-        The decision rule. A class is instantiated with the planner parameters among
-        ``params``; an instance must come without them.
+    planner : Planner class, Planner instance, or dict, default Planner
+        The decision rule and its parameters (the Planner's group). A class is instantiated
+        with the planner parameters (``planner=bc.Planner, chains=True``); a dict is the
+        parameters of :class:`Planner` (``planner={"chains": True}``); an instance comes
+        configured, without planner keywords. A :class:`Planner` returns a
+        :class:`~becca_cpp.planner.Decision` that the Agent carries out (:meth:`carry_out`).
+        Any other object with ``choose(engine, state, goal, commands, rng) -> command`` is a
+        bare controller: its command is issued and nothing is followed on its behalf (its
+        ``reset()``, if it has one, is called by :meth:`reset`).
     commands : (n_commands, n_bits) bool array, default single_bit_commands(command_mask)
         The action set for exploration (the no-op plus each command bit by default).
     observation_mask : bool array (n_bits,) or None, default None
@@ -149,14 +278,19 @@ class Agent:
         ``tails_on_success`` (False), ``erase_loops`` (False: cut detours back to a state with
         the same projection before the tails are taken). "default" is
         :data:`LEARNED_CONTEXT`.
+    engine : dict or None, default None
+        The engine's parameters (the engine's group, passed to bc.Engine), e.g.
+        ``engine={"max_length": 16, "capacity": 10_000}``: the names of :data:`ENGINE_PARAMS`.
     **params
-        Engine parameters (``max_length`` 5, ``initial_weight`` 1.0, ``reinforce_amount``
+        The same parameters as flat keywords, routed by name (:data:`ENGINE_PARAMS` to the
+        engine, every other name to the Planner class): engine parameters (``max_length`` 5, ``initial_weight`` 1.0, ``reinforce_amount``
         1.0, ``weaken_factor`` 0.5, ``drop_threshold`` 0.2, ``capacity`` 0; continual
         recording ``record`` False, ``recurrence_threshold`` 2, ``candidate_capacity`` 4096,
         ``forget_after`` 0, ``max_window`` 0 (= max_length); see docs/algorithm.md) and the planner's parameters (for
         :class:`Planner`: ``exploration``, ``discount``, ``failure_weight``, ``min_score``,
-        ``chains`` False, ``max_hops``, ``node_budget``, ``max_chains``). Unknown names raise
-        ValueError. Chains and recording are off in this constructor (the paper's agent); with
+        ``chains`` False, ``max_hops``, ``node_budget``, ``max_chains``, ``replan``,
+        ``chain_cache``). Unknown names raise ValueError, and so does a name given both flat
+        and in its group. Chains and recording are off in this constructor (the paper's agent); with
         whole states they did not help on the arm, with a ``record_view`` they do, and
         :meth:`for_world`'s "best" preset turns them on for the arm (docs/agent.md,
         "Defaults and presets"); on small worlds whose states recur they help as they are.
@@ -165,11 +299,18 @@ class Agent:
         While the Planner follows one sequence of a chain, the engine observes each state
         against the Planner's ``subgoal`` instead of ``goal`` (see ``_observed_goal``).
 
+    The pipeline of :meth:`step`, in its fixed order (docs/agent.md, "One iteration"): the goal
+    (:meth:`set_goal_for`); :class:`ObservationMask` (``observation_mask``); the counts of
+    :class:`LearnedProjection` (``learned_context``); ``engine.observe`` (whose continual
+    recording :class:`RecordingView`, ``record_view``, has configured); the tails of
+    :class:`ContextProjection` (``context_mask``), then of :class:`LearnedProjection`; the
+    Planner's decision; :meth:`carry_out`. A transform whose keyword is None is not in it.
+
     Attributes
     ----------
     engine : bc.Engine
         The S-Learning Engine (its ``library`` is the learned sequence library).
-    planner : Planner
+    planner : Planner (or the bare controller given)
     goal : bc.Goal
         Settable at any step (see the property).
     commands : read-only (n_commands, n_bits) bool array
@@ -195,11 +336,13 @@ class Agent:
 
     def __init__(self, n_bits: int, command_mask, goal, seed: Optional[int] = None, planner=None,
                  commands=None, goal_callback: Optional[Callable] = None, context_mask=None,
-                 observation_mask=None, record_view=None, learned_context=None, **params):
+                 observation_mask=None, record_view=None, learned_context=None, engine=None, **params):
         # The constructor's arguments, every one of them (a parameter added to the signature is
         # included without further ado): the agent file stores them to rebuild the agent.
         self._init_arguments = {k: v for k, v in locals().items() if k not in ("self", "params", "__class__")}
         self._init_arguments.update(params)
+        if engine is None:  # not stored when not given: the file of an agent made without it stays the same
+            del self._init_arguments["engine"]
         if not isinstance(n_bits, (int, np.integer)) or isinstance(n_bits, bool) or not 1 <= n_bits <= 1024:
             raise ValueError(f"n_bits: expected an int in 1..1024, got {n_bits!r}")
         self.n_bits = int(n_bits)
@@ -214,49 +357,34 @@ class Agent:
             raise ValueError("goal_callback: expected a callable (agent, state) -> goal or None, "
                              f"got {goal_callback!r}")
         self.goal_callback = goal_callback
-        self.context_mask = self._as_context_mask(context_mask)
-        # Observation mask (beyond the paper; docs/agent.md "Chained plans"): the engine and the
-        # Planner see only these bits of each state. The command bits are always kept (plans
-        # carry their commands in them).
-        self.observation_mask = None
-        if observation_mask is not None:
-            self.observation_mask = self._as_context_mask(observation_mask, "observation_mask") | self.command_mask
-            self.observation_mask.setflags(write=False)
         self.projections_added = 0
         self.preset = None  # the for_world preset this agent was made with, if any
-        # Learned projection (beyond the paper; docs/agent.md, "The default agent").
-        self.learned_context = self._as_learned_context(learned_context)
-        self.bit_statistics = BitStatistics(self.n_bits) if self.learned_context is not None else None
 
-        engine_params = {k: params.pop(k) for k in ENGINE_PARAMS if k in params}
-        self.record_view = None
+        # The state transforms (module comment above "class ObservationMask"), each None when off.
+        self._observation = None
+        if observation_mask is not None:
+            mask = self._as_context_mask(observation_mask, "observation_mask") | self.command_mask
+            mask.setflags(write=False)
+            self._observation = ObservationMask(mask)
+        rule = self._as_learned_context(learned_context)
+        self._learned = None if rule is None else LearnedProjection(rule, self.n_bits, self.command_mask)
+        mask = self._as_context_mask(context_mask)
+        self._context = None if mask is None else ContextProjection(mask)
+        self._recording = None
         if record_view is not None:
             view = self._as_context_mask(record_view, "record_view") & ~self.command_mask
             if not view.any():
                 raise ValueError("record_view: no bit set outside the command bits (a recorded window's "
                                  "first element would be empty)")
             view.setflags(write=False)
-            self.record_view = view
+            self._recording = RecordingView(view, self.command_mask)
+        self._set_pipeline()
+
+        engine_params, planner_params = self._parameter_groups(engine, planner, params)
+        if self._recording is not None:
             engine_params.setdefault("record", True)
-            engine_params["record_view"] = view | self.command_mask
-            engine_params["record_first_view"] = view
-        planner_class = Planner if planner is None else planner
-        if isinstance(planner_class, type):
-            accepted = _planner_params(planner_class)
-            unknown = sorted(set(params) - set(accepted))
-            if unknown:
-                raise ValueError(f"unknown parameter(s) {', '.join(unknown)}: engine parameters are "
-                                 f"{', '.join(ENGINE_PARAMS)}; {planner_class.__name__} takes "
-                                 f"{', '.join(accepted) or 'none'}")
-            self.planner = planner_class(**params)
-        else:
-            if params:
-                raise ValueError(f"parameter(s) {', '.join(sorted(params))} given with a Planner instance: "
-                                 "pass them to the Planner, or pass its class instead")
-            if not callable(getattr(planner, "choose", None)):
-                raise ValueError(f"planner: expected a Planner (with choose(engine, state, goal, commands, rng)), "
-                                 f"got {planner!r}")
-            self.planner = planner
+            engine_params.update(self._recording.engine_params())
+        self.planner = self._make_planner(planner, planner_params)
         self.engine = Engine(self.n_bits, **engine_params)
 
         if seed is not None and (not isinstance(seed, (int, np.integer)) or isinstance(seed, bool)):
@@ -266,6 +394,87 @@ class Agent:
         self._goal = self._as_goal(goal)
         self.last_event = None
         self.steps = 0
+
+    def _set_pipeline(self) -> None:
+        """The steps step() applies around engine.observe, in the documented order."""
+        self._before_observe = tuple(t for t in (self._learned,) if t is not None)
+        self._after_observe = tuple(t for t in (self._context, self._learned) if t is not None)
+
+    @staticmethod
+    def _parameter_groups(engine, planner, params):
+        """The engine's and the Planner's parameters: the ``engine`` dict and (when ``planner``
+        is a dict) the ``planner`` dict, plus the flat keywords routed by :func:`_route`."""
+        if engine is not None and not isinstance(engine, dict):
+            raise ValueError(f"engine: expected a dict of engine parameters ({', '.join(ENGINE_PARAMS)}), "
+                             f"got {engine!r}")
+        engine_params = dict(engine or {})
+        unknown = sorted(set(engine_params) - set(ENGINE_PARAMS))
+        if unknown:
+            raise ValueError(f"engine: unknown parameter(s) {', '.join(unknown)}; engine parameters are "
+                             f"{', '.join(ENGINE_PARAMS)}")
+        planner_params = dict(planner) if isinstance(planner, dict) else {}
+        for name, value in params.items():
+            group = engine_params if _route(name) == "engine" else planner_params
+            if name in group:
+                raise ValueError(f"{name}: given both as a keyword and in the "
+                                 f"{'engine' if group is engine_params else 'planner'} group")
+            group[name] = value
+        return engine_params, planner_params
+
+    @staticmethod
+    def _make_planner(planner, planner_params):
+        """The Planner: ``planner`` (None or a dict: bc.Planner; a class; an instance)."""
+        if planner is None or isinstance(planner, dict):
+            planner = Planner
+        if isinstance(planner, type):
+            try:
+                return planner(**planner_params)
+            except TypeError as error:
+                if "unexpected keyword argument" not in str(error):
+                    raise
+                raise ValueError(f"unknown parameter ({error}): engine parameters are {', '.join(ENGINE_PARAMS)}; "
+                                 f"the other keywords go to {planner.__name__}") from None
+        if planner_params:
+            raise ValueError(f"parameter(s) {', '.join(sorted(planner_params))} given with a Planner instance: "
+                             "pass them to the Planner, or pass its class instead")
+        if not callable(getattr(planner, "choose", None)):
+            raise ValueError(f"planner: expected a Planner (with choose(engine, state, goal, commands, rng)), "
+                             f"got {planner!r}")
+        return planner
+
+    @property
+    def _decides(self) -> bool:
+        """The planner is a bc.Planner: it returns Decisions and has the chain state and hooks
+        (``subgoal``, ``drop_chain``, ``reset``, ``last_decision``); else a bare controller."""
+        return isinstance(self.planner, Planner)
+
+    # The state transforms' settings, read-only (None when the transform is off).
+
+    @property
+    def observation_mask(self):
+        """The bits of each state the engine and the Planner see (the given mask plus the
+        command bits), or None (the whole state, as in the paper)."""
+        return None if self._observation is None else self._observation.mask
+
+    @property
+    def context_mask(self):
+        """The context projection's mask, or None."""
+        return None if self._context is None else self._context.mask
+
+    @property
+    def record_view(self):
+        """The recording view as given (without the command bits), or None."""
+        return None if self._recording is None else self._recording.view
+
+    @property
+    def learned_context(self):
+        """The learned projection's rule (a dict), or None."""
+        return None if self._learned is None else self._learned.rule
+
+    @property
+    def bit_statistics(self):
+        """The learned projection's bit counts (bc.BitStatistics), or None."""
+        return None if self._learned is None else self._learned.statistics
 
     # ------------------------------------------------------------------------------------
 
@@ -290,17 +499,26 @@ class Agent:
         ``layout()``, no group names; docs/agent.md, "The default agent"). "paper" is the
         paper's agent; "best" (the arm's named masks, the former arm default) needs a world
         with ArmWorld's groups (else ValueError). The chosen name is kept as ``agent.preset``.
+
+        ``params`` are the constructor's keywords, flat or grouped (``engine={...}``,
+        ``planner={...}``); a preset's entry joins its group when the group is given as a
+        dict, and its planner entries are left out when ``planner`` is an instance.
         """
         check_world(world)
         preset = cls._resolve_preset(world, preset)
-        planner_instance = params.get("planner") is not None and not isinstance(params.get("planner"), type)
         for key, value in PRESETS[preset].items():
-            if planner_instance and key in ("replan", "chains"):
-                continue  # a Planner instance comes configured; the preset's planner entries do not apply
             if key == "context":
                 if context is None and "context_mask" not in params:
                     context = value
-            else:
+                continue
+            group = _route(key)
+            given = params.get(group) if group != "agent" else None
+            if isinstance(given, dict):  # the group was passed as a dict: the entry joins it
+                if key not in given and key not in params:
+                    params[group] = {**given, key: value}
+            elif group == "planner" and given is not None and not isinstance(given, type):
+                continue  # a Planner instance comes configured; the preset's planner entries do not apply
+            elif not (group == "engine" and isinstance(params.get("engine"), dict)):
                 params.setdefault(key, value)
         if context is not None:
             if "context_mask" in params:
@@ -380,7 +598,7 @@ class Agent:
         files existed): then only the engine is read, and ``command_mask`` and ``goal`` are
         needed (the rest as for the constructor).
         """
-        given = sorted(set(params) & (set(ENGINE_PARAMS) | {"record_view", "context_mask", "observation_mask"}))
+        given = sorted(set(params) & (set(ENGINE_PARAMS) | {"engine", "record_view", "context_mask", "observation_mask"}))
         if given:
             raise ValueError(f"parameter(s) {', '.join(given)} come from the saved file; do not pass them")
         mode = os.stat(path).st_mode
@@ -406,8 +624,9 @@ class Agent:
         agent.engine = engine
         view = engine.recording_view
         if view is not None:
-            agent.record_view = np.asarray(view["first"], dtype=bool) & ~agent.command_mask
-            agent.record_view.setflags(write=False)
+            first = np.asarray(view["first"], dtype=bool) & ~agent.command_mask
+            first.setflags(write=False)
+            agent._recording = RecordingView(first, agent.command_mask)
         return agent
 
     def save(self, path) -> None:
@@ -526,13 +745,17 @@ class Agent:
         if changed:
             if self.engine.following is not None:
                 self.engine.cancel()
-            drop_chain = getattr(self.planner, "drop_chain", None)
-            if callable(drop_chain):
-                drop_chain()
+            if self._decides:
+                self.planner.drop_chain()
 
     @property
     def last_decision(self) -> Optional[str]:
-        """The planner's last decision ("follow", "continue", "explore_...") if it reports one."""
+        """The Planner's last decision (:data:`becca_cpp.planner.DECISIONS`: "follow",
+        "continue", "follow_chain", "explore_unfamiliar", "explore_no_plan",
+        "explore_epsilon"), or None (before the first step, after :meth:`reset`, or with a
+        bare controller that does not report one)."""
+        if self._decides:
+            return self.planner.last_decision
         return getattr(self.planner, "last_decision", None)
 
     def set_goal_for(self, state):
@@ -553,32 +776,58 @@ class Agent:
         ``state`` is the world's latest state (bool array of n_bits, its command bits holding
         the command that produced it). Returns a bool array of n_bits with only command bits
         set; it may be a read-only view, copy it before changing it.
+
+        The pipeline, in this order (docs/agent.md, "One iteration"): the goal
+        (:meth:`set_goal_for`); the observation mask; the learned projection's counts; the
+        engine observes (against the Planner's sub-goal on a chain segment); the context
+        projection and the learned projection add their tails; the Planner decides; the Agent
+        carries the decision out (:meth:`carry_out`).
         """
         new_goal = self.set_goal_for(state)
         if new_goal is not None:
             self.goal = new_goal
-        if self.observation_mask is not None:
-            state = np.asarray(state, dtype=bool) & self.observation_mask
-        if self.bit_statistics is not None:
-            self.bit_statistics.observe(state)
+        if self._observation is not None:
+            state = self._observation.view(state)
+        for transform in self._before_observe:
+            transform.before_observe(state)
         self.last_event = self.engine.observe(state, self._observed_goal(state))
-        if self.context_mask is not None and self.last_event == "stored":
-            self._add_projections()
-        if self.bit_statistics is not None and self.last_event in ("stored", "success"):
-            self._add_learned_projections()
-        command = self.planner.choose(self.engine, state, self._goal, self.commands, self.rng)
+        for transform in self._after_observe:
+            self.projections_added += transform.after_observe(self.engine, self.last_event)
+        decision = self.planner.choose(self.engine, state, self._goal, self.commands, self.rng)
+        command = decision.command if isinstance(decision, Decision) else decision
         if command.shape != (self.n_bits,) or not self._is_command(command):
             raise ValueError(f"{type(self.planner).__name__}.choose returned a command with shape "
                              f"{np.shape(command)} or with bits outside the command mask")
+        if isinstance(decision, Decision):
+            self.carry_out(self.engine, decision)
         self.steps += 1
         return command
+
+    @staticmethod
+    def carry_out(engine, decision: Decision) -> np.ndarray:
+        """Carry out a Planner's :class:`~becca_cpp.planner.Decision` on ``engine``; return its command.
+
+        The one place where a decision reaches the Engine (besides it, only the Agent's own
+        goal handling cancels a plan: a goal change, or the goal reached on the way to a
+        junction): cancel the followed plan if the decision says so, then start following the
+        decision's plan ("follow", "follow_chain") with its ``steps_to_goal``. "continue" and
+        the explorations leave the Engine as it is.
+        """
+        if decision.cancel:
+            engine.cancel()
+        if decision.starts_plan:
+            engine.follow(decision.plan, decision.steps_to_goal)
+        return decision.command
 
     def reset(self) -> None:
         """Start a new episode: forget the engine's history and expectation, keep the library."""
         self.engine.reset_history()
-        reset = getattr(self.planner, "reset", None)
-        if callable(reset):
-            reset()
+        if self._decides:
+            self.planner.reset()
+        else:
+            reset = getattr(self.planner, "reset", None)  # a bare controller may have one
+            if callable(reset):
+                reset()
         self.last_event = None
 
     # ------------------------------------------------------------------------------------
@@ -610,7 +859,7 @@ class Agent:
         (``engine.cancel``: neither reinforced nor weakened) and the chain dropped, so the
         engine sees the goal reached without a plan and stores the history as usual.
         """
-        subgoal = getattr(self.planner, "subgoal", None)
+        subgoal = self.planner.subgoal if self._decides else None
         if subgoal is None:
             return self._goal
         if self._goal.satisfied(state):
@@ -618,51 +867,6 @@ class Agent:
             self.planner.drop_chain()
             return self._goal
         return subgoal
-
-    def _add_projections(self) -> None:
-        """Context projection of the goal-reaching history the engine has just stored.
-
-        Every tail (length 2..h, each ending at the goal state) goes to the library with its
-        first element reduced to the context bits. Why: full states of the arm almost never
-        recur, so the stored history's first element never matches again; its context part
-        (e.g. where the target is relative to the hand) does. At most N - 1 adds per stored
-        event, which happens once per goal reached.
-        """
-        history = np.array(self.engine.history(), dtype=bool)  # (h, n_bits), ends at the goal
-        library = self.engine.library
-        for start in range(history.shape[0] - 1):
-            tail = history[start:].copy()
-            tail[0] &= self.context_mask
-            if not tail[0].any():  # an empty first element would match every state
-                continue
-            library.add(tail)      # an exact duplicate is reinforced, not added again
-            self.projections_added += 1
-
-    def _add_learned_projections(self) -> None:
-        """Learned projection of the goal-reaching history the engine has just judged.
-
-        On "stored" (goal reached without a plan) and "success" (a followed plan reached it):
-        the history's states count as goal-history states (bc.BitStatistics), and on "stored"
-        (or on both with ``tails_on_success``) every tail of it goes to the library with its
-        first element reduced to the bits the learned projection keeps (the command bits
-        excluded). At most N - 1 adds per event.
-        """
-        history = np.array(self.engine.history(), dtype=bool)
-        if history.shape[0] < 2:
-            return
-        rule = self.learned_context
-        self.bit_statistics.observe_goal_history(history)
-        if self.last_event == "success" and not rule.get("tails_on_success", False):
-            return
-        library = self.engine.library
-        args = (rule["min_frequency"], rule["min_recurrence"], rule["min_lift"], self.command_mask, rule["by_lift"])
-        if rule["erase_loops"]:
-            history = self.bit_statistics.erase_loops(history, *args)
-            if history.shape[0] < 2:
-                return
-        for tail in self.bit_statistics.projected_tails(history, *args):
-            library.add(tail)
-            self.projections_added += 1
 
     @staticmethod
     def _as_learned_context(value):

@@ -17,13 +17,13 @@ from __future__ import annotations
 
 import math
 import numbers
-from typing import Callable, Union
+from typing import Callable, NamedTuple, Optional, Tuple, Union
 
 import numpy as np
 
 from ._core import Goal
 
-__all__ = ["ExplorationSchedule", "Planner"]
+__all__ = ["Decision", "ExplorationSchedule", "Planner"]
 
 
 class ExplorationSchedule:
@@ -98,6 +98,52 @@ EXPLORE_UNFAMILIAR = "explore_unfamiliar"  # no stored sequence starts with the 
 EXPLORE_NO_PLAN = "explore_no_plan"        # sequences match, but no plan scores above min_score
 EXPLORE_EPSILON = "explore_epsilon"        # a good plan exists; the schedule chose to explore
 FOLLOW_CHAIN = "follow_chain"              # started following one sequence of a chained plan
+DECISIONS = (FOLLOW, CONTINUE, FOLLOW_CHAIN, EXPLORE_UNFAMILIAR, EXPLORE_NO_PLAN, EXPLORE_EPSILON)
+
+
+class Decision(NamedTuple):
+    """What :meth:`Planner.choose` decided at one step. The Agent carries it out
+    (:meth:`becca_cpp.Agent.carry_out`): it is the only object that tells the Engine to follow
+    or to cancel a plan; the Planner only reads the Engine.
+
+    Attributes
+    ----------
+    command : read-only bool array (n_bits,)
+        The command to issue now (only command bits set).
+    kind : str
+        One of :data:`DECISIONS`: "follow" (start following ``plan``), "continue" (the plan
+        the Engine follows goes on), "follow_chain" (start following ``plan``, one sequence of
+        a chained plan), "explore_unfamiliar", "explore_no_plan", "explore_epsilon".
+    plan : int or None
+        The sequence started ("follow", "follow_chain") or continued ("continue"); None when
+        exploring.
+    steps_to_goal : int or None
+        For "follow" / "follow_chain": the horizon the Engine is to expect the (sub-)goal
+        within (``engine.follow(plan, steps_to_goal)``); else None.
+    subgoal : bc.Goal or None
+        For a chain segment ("follow_chain", or "continue" along one): the junction the Engine
+        judges the segment against instead of the goal (docs/agent.md, "Chained plans").
+    chain : tuple of int
+        Ids of the chain's sequences still to come after ``plan`` (empty off a chain).
+    cancel : bool
+        The plan the Engine follows is to be cancelled (neither reinforced nor weakened)
+        before anything else: it was evicted from the library, or a shorter plan replaces it
+        (``replan``).
+    """
+
+    command: np.ndarray
+    kind: str
+    plan: Optional[int] = None
+    steps_to_goal: Optional[int] = None
+    subgoal: Optional[Goal] = None
+    chain: Tuple[int, ...] = ()
+    cancel: bool = False
+
+    @property
+    def starts_plan(self) -> bool:
+        """True when the Engine is to start following ``plan`` ("follow", "follow_chain")."""
+        return self.kind == FOLLOW or self.kind == FOLLOW_CHAIN
+
 
 _MAX_LENGTH_LIMIT = 16  # the engine's largest max_length (docs/algorithm.md)
 # Cached sequences below which the Planner's caches are never swept (see _prune_caches): a
@@ -108,7 +154,10 @@ _MIN_CACHE_LIMIT = 256
 class Planner:
     """Choose the command to issue: follow the best plan, or explore.
 
-    The rule, applied by :meth:`choose` once per step after the engine has observed the state:
+    The rule, applied by :meth:`choose` once per step after the engine has observed the state.
+    :meth:`choose` returns a :class:`Decision` (the command, and the plan or chain segment to
+    follow with its sub-goal); it only reads the Engine. The Agent carries the decision out
+    (:meth:`becca_cpp.Agent.carry_out`): it alone calls ``engine.follow`` and ``engine.cancel``.
 
     1. **Keep following.** If the engine is following a plan (``engine.following``), issue
        the plan's next command (element ``steps_followed + 1``). A plan is followed until the
@@ -127,8 +176,9 @@ class Planner:
        starts with (ties: the one whose first plan has the lowest id). If its score is not
        above ``min_score``, no plan is good enough: explore. Else, with probability
        ``exploration(step)``, explore anyway; otherwise follow that command's most valuable
-       plan (ties: lowest id) and tell the engine (``engine.follow``), which from then on
-       expects the goal within its ``steps_to_goal``.
+       plan (ties: lowest id): decision "follow", with the plan and its ``steps_to_goal``,
+       which the Agent passes to ``engine.follow``; from then on the engine expects the goal
+       within that many steps.
     5. **Explore** (:meth:`explore`, the paper's motor babbling): a command drawn uniformly
        from the action set (``commands``: by default the no-op and each single command bit).
 
@@ -136,15 +186,23 @@ class Planner:
     plans"). When step 3-4 finds no direct plan good enough, the Planner looks for a chain
     (``engine.chains(goal, ...)``: sequences s1..sh, each starting inside the last element of
     the one before, the last reaching the goal) before exploring. It takes the best chain of
-    at least two sequences, applies the same ``exploration`` draw, and follows s1 alone:
-    ``engine.follow(s1, len(s1) - 1)`` with the *sub-goal* = s2's first element (what must
-    hold for s2 to match, contained in the junction state). :attr:`subgoal` exposes it; the
-    Agent passes it to ``engine.observe`` instead of its goal while s1 is followed, so the
+    at least two sequences, applies the same ``exploration`` draw, and follows s1 alone
+    (decision "follow_chain": ``engine.follow(s1, len(s1) - 1)``) with the *sub-goal* = s2's
+    first element (what must hold for s2 to match, contained in the junction state). The
+    decision and :attr:`subgoal` carry it; the Agent passes it to ``engine.observe`` instead
+    of its goal while s1 is followed, so the
     Engine reinforces / intersects s1 when the junction comes and weakens it if it does not
     (a surprise). At the junction the Planner re-plans: a good direct plan to the real goal
     first; else the rest of the chain (s2 next, with s3's first element as the sub-goal, or
     the real goal for the last sequence); else a new chain. On a failure the chain is
     dropped and the Planner re-plans from the current state.
+
+    **Chain state** (public, saved by :meth:`get_state`): :attr:`subgoal` (the sub-goal of the
+    chain segment being followed, or None), :attr:`chain_rest` (the ids still to come after
+    it), :attr:`chain_final_steps` (the last sequence's steps to the goal),
+    :attr:`chains_started`, :attr:`junctions_reached`. The Agent reads :attr:`subgoal` before
+    the engine observes a state, and calls :meth:`drop_chain` when it abandons the chain (its
+    goal changed, or was reached on the way to a junction).
 
     Parameters
     ----------
@@ -257,7 +315,7 @@ class Planner:
         return {"exploration": self.exploration, "discount": self.discount,
                 "failure_weight": self.failure_weight, "min_score": self.min_score,
                 "chains": self.chains, "max_hops": self.max_hops, "node_budget": self.node_budget,
-                "max_chains": self.max_chains}
+                "max_chains": self.max_chains, "replan": self.replan, "chain_cache": self.chain_cache}
 
     def get_state(self) -> dict:
         """What the Planner has changed since it was made: the schedule's clock, the last
@@ -297,13 +355,16 @@ class Planner:
     # The rule
     # ------------------------------------------------------------------------------------
 
-    def choose(self, engine, state, goal, commands, rng) -> np.ndarray:
-        """Return the command to issue now (a read-only bool array of n_bits).
+    def choose(self, engine, state, goal, commands, rng) -> Decision:
+        """Decide what to do now; return a :class:`Decision` (its ``command`` is a read-only
+        bool array of n_bits).
 
         ``engine`` has already observed ``state``; ``goal`` is the Agent's current bc.Goal;
         ``commands`` is the action set (``(n_commands, n_bits)`` bool; the union of its rows
         is taken as the command bits); ``rng`` is a ``numpy.random.Generator``. See the class
-        docstring for the rule.
+        docstring for the rule. The Engine is only read: starting or cancelling the plan the
+        decision names is the caller's (the Agent's, :meth:`becca_cpp.Agent.carry_out`). The
+        Planner's own state (the schedule's clock, the chain state, the caches) is updated.
         """
         if engine is not self._engine or commands is not self._commands:
             self._bind(engine, commands)
@@ -312,19 +373,19 @@ class Planner:
 
         # 1. Keep following the plan the engine holds an expectation for.
         following = engine.following
+        cancel = False
         if following is not None:
             plan_commands = self._plan_commands.get(following)
             if plan_commands is None:
                 plan_commands = self._load_plan(engine, following)
             if plan_commands is not None:
                 if self.replan and self.subgoal is None:
-                    command = self._replan(engine, goal, commands)
-                    if command is not None:
-                        return command
-                self.last_decision = CONTINUE
-                self.last_plan_id = following
-                return self._rows[plan_commands[engine.steps_followed + 1]]
-            engine.cancel()  # its sequence is gone (evicted): nothing left to follow
+                    decision = self._replan(engine, goal)
+                    if decision is not None:
+                        return decision
+                return self._decided(Decision(self._rows[plan_commands[engine.steps_followed + 1]], CONTINUE,
+                                              following, subgoal=self.subgoal, chain=self._chain_rest))
+            cancel = True  # its sequence is gone (evicted): nothing left to follow
 
         # A chain segment has ended (judged by the engine, or cancelled): at its junction the
         # rest of the chain stays available; anywhere else (a surprise) the chain is dropped.
@@ -341,35 +402,46 @@ class Planner:
         self.last_plan_id = None
         if ids.size == 0:
             self._chain_rest = ()
-            return self._explore(EXPLORE_UNFAMILIAR, commands, rng)
+            return self._explore(EXPLORE_UNFAMILIAR, commands, rng, cancel)
         reaches = table["reaches_goal"]
         if not reaches.any():
-            return self._chain_or_explore(engine, state, goal, commands, rng, step)
+            return self._chain_or_explore(engine, state, goal, commands, rng, step, cancel)
 
-        # 3. Weigh, grouped by the command each sequence starts with.
+        # 3-4. Weigh, grouped by the command each sequence starts with; the best command if it
+        # is good enough.
         first_command = self._first_commands(engine, ids)
         values = self.plan_values(table)
-        scores = np.bincount(first_command, weights=values, minlength=len(self._rows))
-        candidates = first_command[reaches]
-        best_command = candidates[np.argmax(scores[candidates])]
-
-        # 4. Follow it if it is good enough and the schedule does not call for exploring.
-        if not scores[best_command] > self.min_score:
-            return self._chain_or_explore(engine, state, goal, commands, rng, step)
+        best = self._best_plan(first_command, values, reaches)
+        if best is None:
+            return self._chain_or_explore(engine, state, goal, commands, rng, step, cancel)
+        # Follow it unless the schedule calls for exploring.
         self._chain_rest = ()  # a direct plan to the real goal beats the rest of a chain
         epsilon = self.exploration(step)
         if epsilon > 0.0 and rng.random() < epsilon:
-            return self._explore(EXPLORE_EPSILON, commands, rng)
-        among = np.flatnonzero(reaches & (first_command == best_command))
-        best = among[np.argmax(values[among])]
-        plan_id = int(ids[best])
-        engine.follow(plan_id, int(table["steps_to_goal"][best]))
-        self._follow_steps = int(table["steps_to_goal"][best])
-        self.last_decision = FOLLOW
-        self.last_plan_id = plan_id
-        return self._rows[best_command]
+            return self._explore(EXPLORE_EPSILON, commands, rng, cancel)
+        best_command, row = best
+        steps = int(table["steps_to_goal"][row])
+        self._follow_steps = steps
+        return self._decided(Decision(self._rows[best_command], FOLLOW, int(ids[row]), steps, cancel=cancel))
 
-    def _replan(self, engine, goal, commands):
+    def _best_plan(self, first_command, values, eligible):
+        """Steps 3-4 of the rule, shared by :meth:`choose` and re-planning.
+
+        Each command's score is the sum of the values of the sequences starting with it
+        (``first_command``, ``values``: one entry per plan_table row). Among the commands some
+        ``eligible`` row starts with, the best is the highest-scoring (ties: the first met);
+        if its score is above ``min_score``, returns ``(command index, row)`` with ``row`` its
+        most valuable eligible sequence (ties: the first row, the lowest id), else None.
+        """
+        scores = np.bincount(first_command, weights=values, minlength=len(self._rows))
+        candidates = first_command[eligible]
+        best_command = candidates[np.argmax(scores[candidates])]
+        if not scores[best_command] > self.min_score:
+            return None
+        among = np.flatnonzero(eligible & (first_command == best_command))
+        return best_command, among[np.argmax(values[among])]
+
+    def _replan(self, engine, goal):
         """Closed-loop step (``replan``): a shorter plan from here replaces the followed one."""
         remaining = self._follow_steps - engine.steps_followed
         if remaining <= 1:
@@ -382,23 +454,14 @@ class Planner:
         shorter = table["reaches_goal"] & (steps < remaining)
         if not shorter.any():
             return None
-        first_command = self._first_commands(engine, ids)
-        values = self.plan_values(table)
-        scores = np.bincount(first_command, weights=values, minlength=len(self._rows))
-        candidates = first_command[shorter]
-        best_command = candidates[np.argmax(scores[candidates])]
-        if not scores[best_command] > self.min_score:
+        best = self._best_plan(self._first_commands(engine, ids), self.plan_values(table), shorter)
+        if best is None:
             return None
-        among = np.flatnonzero(shorter & (first_command == best_command))
-        best = among[np.argmax(values[among])]
-        engine.cancel()
-        plan_id = int(ids[best])
-        engine.follow(plan_id, int(steps[best]))
-        self._follow_steps = int(steps[best])
+        best_command, row = best
+        self._follow_steps = int(steps[row])
         self.replans += 1
-        self.last_decision = FOLLOW
-        self.last_plan_id = plan_id
-        return self._rows[best_command]
+        return self._decided(Decision(self._rows[best_command], FOLLOW, int(ids[row]), int(steps[row]),
+                                      cancel=True))
 
     def plan_values(self, table) -> np.ndarray:
         """Value of each sequence in ``table`` (engine.plan_table output), as a float array.
@@ -428,6 +491,17 @@ class Planner:
         self.last_plan_id = None
         self.drop_chain()
 
+    @property
+    def chain_rest(self) -> Tuple[int, ...]:
+        """Ids of the chain's sequences still to come after the segment being followed
+        (empty off a chain)."""
+        return self._chain_rest
+
+    @property
+    def chain_final_steps(self) -> int:
+        """Steps to the real goal of the chain's last sequence (meaningful on a chain)."""
+        return self._chain_final_steps
+
     def drop_chain(self) -> None:
         """Forget the chain being followed (the Agent calls this when its goal changes or is
         reached on the way to a junction). The engine's expectation is the caller's business."""
@@ -439,10 +513,10 @@ class Planner:
     # Chained plans
     # ------------------------------------------------------------------------------------
 
-    def _chain_or_explore(self, engine, state, goal, commands, rng, step):
+    def _chain_or_explore(self, engine, state, goal, commands, rng, step, cancel):
         """No good direct plan: follow the next sequence of a chain if there is one, else explore."""
         if not self.chains:
-            return self._explore(EXPLORE_NO_PLAN, commands, rng)
+            return self._explore(EXPLORE_NO_PLAN, commands, rng, cancel)
         rest, final_steps = self._chain_rest, self._chain_final_steps
         self._chain_rest = ()
         new_chain = False
@@ -452,7 +526,7 @@ class Planner:
             if self.chain_cache:
                 key = np.asarray(state, dtype=bool).tobytes()
                 if self._no_chain.get(key) == len(engine.library):
-                    return self._explore(EXPLORE_NO_PLAN, commands, rng)
+                    return self._explore(EXPLORE_NO_PLAN, commands, rng, cancel)
             found = engine.chains(goal, max_hops=self.max_hops, node_budget=self.node_budget,
                                   max_chains=self.max_chains)
             if key is not None and not any(c.hops >= 2 for c in found):
@@ -471,19 +545,19 @@ class Planner:
                     new_chain = True
                     final_steps = int(chain.steps_to_goal) - sum(len(c) - 1 for c in lengths)
         if not rest:
-            return self._explore(EXPLORE_NO_PLAN, commands, rng)
+            return self._explore(EXPLORE_NO_PLAN, commands, rng, cancel)
         epsilon = self.exploration(step)
         if epsilon > 0.0 and rng.random() < epsilon:
-            return self._explore(EXPLORE_EPSILON, commands, rng)
+            return self._explore(EXPLORE_EPSILON, commands, rng, cancel)
         self.chains_started += new_chain
-        return self._follow_segment(engine, rest, final_steps)
+        return self._follow_segment(engine, rest, final_steps, cancel)
 
-    def _follow_segment(self, engine, rest, final_steps):
+    def _follow_segment(self, engine, rest, final_steps, cancel):
         """Follow ``rest[0]``: to its junction with ``rest[1]`` (sub-goal), or to the goal."""
         sequence_id = rest[0]
         plan_commands = self._plan_commands.get(sequence_id) or self._load_plan(engine, sequence_id)
         if len(rest) == 1:  # the last sequence: judged against the real goal
-            engine.follow(sequence_id, final_steps)
+            steps = final_steps
         else:
             # Sub-goal: the next sequence's first element, which must hold for it to match
             # (it is contained in the junction, this sequence's last element).
@@ -491,12 +565,11 @@ class Planner:
             if not mask.any():
                 mask = np.asarray(engine.library.sequence(sequence_id)[-1], dtype=bool)
             self.subgoal = Goal(mask[np.newaxis, :])
-            engine.follow(sequence_id, len(plan_commands) - 1)
+            steps = len(plan_commands) - 1
         self._chain_rest = tuple(rest[1:])
         self._chain_final_steps = final_steps
-        self.last_decision = FOLLOW_CHAIN
-        self.last_plan_id = sequence_id
-        return self._rows[plan_commands[1]]
+        return self._decided(Decision(self._rows[plan_commands[1]], FOLLOW_CHAIN, sequence_id, steps,
+                                      subgoal=self.subgoal, chain=self._chain_rest, cancel=cancel))
 
     def _starts_in(self, engine, sequence_id, state) -> bool:
         """The sequence is still stored and its first element is contained in ``state``."""
@@ -510,10 +583,14 @@ class Planner:
     # Internals: command registry and per-sequence caches
     # ------------------------------------------------------------------------------------
 
-    def _explore(self, decision, commands, rng):
-        self.last_decision = decision
-        self.last_plan_id = None
-        return self.explore(commands, rng)
+    def _explore(self, kind, commands, rng, cancel=False):
+        return self._decided(Decision(self.explore(commands, rng), kind, cancel=cancel))
+
+    def _decided(self, decision: Decision) -> Decision:
+        """Record ``decision`` as the last one (:attr:`last_decision`, :attr:`last_plan_id`)."""
+        self.last_decision = decision.kind
+        self.last_plan_id = decision.plan
+        return decision
 
     def _bind(self, engine, commands) -> None:
         """Start caches for a new engine or action set.

@@ -269,3 +269,57 @@ def test_for_world_without_goal_mask_needs_a_goal(world):
     with pytest.raises(ValueError):
         bc.Agent.for_world(NoGoal())
     assert bc.Agent.for_world(NoGoal(), goal=world.goal_mask()).n_bits == world.n_bits
+
+
+# --- Parameter groups (docs/agent.md, "Parameters") --------------------------------------
+
+def test_grouped_parameters_make_the_same_agent_as_flat_keywords(world):
+    flat = bc.Agent(world.n_bits, world.command_mask, world.goal_mask(), seed=4, max_length=3,
+                    exploration=0.1, discount=0.9)
+    grouped = bc.Agent(world.n_bits, world.command_mask, world.goal_mask(), seed=4,
+                       engine={"max_length": 3}, planner={"exploration": 0.1, "discount": 0.9})
+    assert grouped.engine.params == flat.engine.params and grouped.engine.params["max_length"] == 3
+    assert repr(grouped.planner) == repr(flat.planner)
+    first, _ = drive(world, flat, 300)
+    second, _ = drive(Corridor(5), grouped, 300)
+    assert all(np.array_equal(a, b) for a, b in zip(first, second))
+
+
+def test_for_world_merges_a_preset_into_the_given_groups(world):
+    agent = bc.Agent.for_world(world, seed=0, engine={"capacity": 7}, planner={"discount": 0.7})
+    assert agent.preset == "learned"
+    assert agent.engine.params["capacity"] == 7 and agent.engine.params["max_length"] == 16
+    assert agent.planner.replan and agent.planner.discount == 0.7
+
+
+@pytest.mark.parametrize("change", [
+    {"engine": {"no_such_parameter": 1}},
+    {"engine": {"discount": 0.5}},                      # a planner parameter in the engine's group
+    {"engine": [("max_length", 3)]},
+    {"engine": {"max_length": 3}, "max_length": 4},     # both flat and in its group
+    {"planner": {"discount": 0.5}, "discount": 0.6},
+    {"planner": {"no_such_parameter": 1}},
+])
+def test_bad_parameter_groups_raise_value_error(world, change):
+    with pytest.raises(ValueError):
+        bc.Agent(world.n_bits, world.command_mask, world.goal_mask(), seed=0, **change)
+
+
+def test_a_bare_controller_is_issued_and_never_followed(world):
+    class Controller:
+        def __init__(self):
+            self.resets = 0
+
+        def choose(self, engine, state, goal, commands, rng):
+            return commands[2]
+
+        def reset(self):
+            self.resets += 1
+
+    controller = Controller()
+    agent = bc.Agent(world.n_bits, world.command_mask, world.goal_mask(), seed=0, planner=controller)
+    commands, _ = drive(world, agent, 30)
+    assert all(np.array_equal(c, world.command(RIGHT)) for c in commands)
+    assert agent.last_decision is None and agent.engine.following is None
+    agent.reset()
+    assert controller.resets == 1

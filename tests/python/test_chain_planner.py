@@ -50,13 +50,18 @@ def test_with_chains_the_planner_follows_the_first_sequence_toward_the_junction(
     planner = bc.Planner(exploration=0.0, chains=True)
     goal = corner_goal(world)
     engine.observe(at(world, 0, 0), goal)
-    command = planner.choose(engine, at(world, 0, 0), goal, bc.single_bit_commands(world.command_mask),
-                             np.random.default_rng(0))
-    assert planner.last_decision == "follow_chain"
-    np.testing.assert_array_equal(command, at(world, 0, 0, RIGHT) & world.command_mask)
+    decision = planner.choose(engine, at(world, 0, 0), goal, bc.single_bit_commands(world.command_mask),
+                              np.random.default_rng(0))
+    assert planner.last_decision == decision.kind == "follow_chain"
+    np.testing.assert_array_equal(decision.command, at(world, 0, 0, RIGHT) & world.command_mask)
+    assert (decision.plan, decision.steps_to_goal, decision.chain) == (first, 2, (second,))
+    assert planner.chain_rest == (second,)
+    assert engine.following is None  # the Planner only reads the engine
+    bc.Agent.carry_out(engine, decision)
     assert engine.following == first
     # The sub-goal is the next sequence's first element (contained in the junction).
     np.testing.assert_array_equal(planner.subgoal.masks[0], engine.library.sequence(second)[0])
+    assert decision.subgoal is planner.subgoal
 
 
 def test_agent_reaches_the_corner_through_the_chain_and_reinforces_both_sequences(world):

@@ -25,10 +25,14 @@ def make_engine(world, *sequences):
 
 
 def choose(planner, engine, world, state, rng=None):
+    """Observe ``state``, let the Planner decide, carry the decision out as the Agent does;
+    return the command."""
     goal = bc.Goal([world.goal_mask()])
     engine.observe(state, goal)
     commands = bc.single_bit_commands(world.command_mask)
-    return planner.choose(engine, state, goal, commands, rng or np.random.default_rng(0))
+    decision = planner.choose(engine, state, goal, commands, rng or np.random.default_rng(0))
+    assert isinstance(decision, bc.Decision) and decision.kind == planner.last_decision
+    return bc.Agent.carry_out(engine, decision)
 
 
 def test_follows_the_plan_starting_with_the_current_state(world):
@@ -38,6 +42,39 @@ def test_follows_the_plan_starting_with_the_current_state(world):
     np.testing.assert_array_equal(command, world.command(RIGHT))
     assert planner.last_decision == "follow"
     assert engine.following == plan  # the engine was told which plan is followed
+
+
+def test_the_planner_only_reads_the_engine_and_returns_what_to_follow(world):
+    # The decision names the plan and its horizon; the Engine follows it only once the
+    # decision is carried out (the Agent's part).
+    engine, (plan,) = make_engine(world, [world.state_at(2), world.state_at(3, RIGHT), world.state_at(4, RIGHT)])
+    goal = bc.Goal([world.goal_mask()])
+    engine.observe(world.state_at(2), goal)
+    decision = bc.Planner(exploration=0.0).choose(engine, world.state_at(2), goal,
+                                                  bc.single_bit_commands(world.command_mask),
+                                                  np.random.default_rng(0))
+    assert (decision.kind, decision.plan, decision.steps_to_goal, decision.cancel) == ("follow", plan, 2, False)
+    assert decision.starts_plan and decision.subgoal is None and decision.chain == ()
+    assert not decision.command.flags.writeable
+    assert engine.following is None
+    bc.Agent.carry_out(engine, decision)
+    assert engine.following == plan
+
+
+def test_a_plan_evicted_while_followed_is_cancelled_by_the_decision(world):
+    engine, (plan,) = make_engine(world, [world.state_at(2), world.state_at(3, RIGHT), world.state_at(4, RIGHT)])
+    planner = bc.Planner(exploration=0.0)
+    choose(planner, engine, world, world.state_at(2))
+    assert engine.following == plan
+    engine.library.remove(plan)
+    goal = bc.Goal([world.goal_mask()])
+    engine.observe(world.state_at(3, RIGHT), goal)
+    decision = planner.choose(engine, world.state_at(3, RIGHT), goal, bc.single_bit_commands(world.command_mask),
+                              np.random.default_rng(0))
+    assert decision.cancel and decision.kind == "explore_unfamiliar"
+    assert engine.following == plan  # until the decision is carried out
+    bc.Agent.carry_out(engine, decision)
+    assert engine.following is None
 
 
 def test_continues_a_plan_with_the_command_of_its_next_element(world):
@@ -97,9 +134,9 @@ def test_predicted_failures_count_against_a_command(world):
     # Without counting failures the one-step plan through right would have been chosen.
     engine.cancel()
     lenient = bc.Planner(exploration=0.0, failure_weight=0.0)
-    command = lenient.choose(engine, world.state_at(3), goal, bc.single_bit_commands(world.command_mask),
-                             np.random.default_rng(0))
-    np.testing.assert_array_equal(command, world.command(RIGHT))
+    decision = lenient.choose(engine, world.state_at(3), goal, bc.single_bit_commands(world.command_mask),
+                              np.random.default_rng(0))
+    np.testing.assert_array_equal(decision.command, world.command(RIGHT))
 
 
 def test_heavier_plan_wins_at_equal_length(world):
