@@ -128,8 +128,7 @@ class QLearningAgent:
         if command_mask.shape != (self.n_bits,):
             raise ValueError(f"command_mask: expected shape ({self.n_bits},), got {command_mask.shape}")
         self.commands = _command_set(command_mask, commands)
-        self.goal = goal
-        self._satisfied = _goal_test(goal)
+        self.goal = goal  # the property below: also sets the reward test
         self.alpha = float(alpha)
         self.gamma = float(gamma)
         self.epsilon = _as_schedule(epsilon)
@@ -145,6 +144,28 @@ class QLearningAgent:
         self.steps = 0
         self._last_key: Optional[bytes] = None
         self._last_action: Optional[int] = None
+
+    @property
+    def goal(self):
+        """The goal (a bc.Goal or a bit mask) whose satisfaction is the reward; assigning a
+        new one switches the reward at once (the table is kept)."""
+        return self._goal
+
+    @goal.setter
+    def goal(self, goal) -> None:
+        satisfied = _goal_test(goal)
+        self._goal, self._satisfied = goal, satisfied
+
+    @property
+    def exploration(self):
+        """The exploration schedule (step -> probability of a random command), ``epsilon``
+        under the name the S-Learning Planner uses; assign a schedule, a probability or a
+        callable."""
+        return self.epsilon
+
+    @exploration.setter
+    def exploration(self, schedule) -> None:
+        self.epsilon = _as_schedule(schedule)
 
     def key(self, state: np.ndarray) -> bytes:
         """The table key of a state: its (non-command) bits, packed."""

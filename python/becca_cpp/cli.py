@@ -83,10 +83,17 @@ def _add_output_options(p, default: str) -> None:
                         "--force a non-empty DIR is refused")
 
 
-REACH_AGENTS = ("sl", "slc", "random", "qlearning", "qcoarse", "oracle")
-# Deep RL agents (stable-baselines3): accepted by name, never in the default set or in "all",
-# because they need the optional "rl" extra (torch, stable-baselines3, gymnasium).
-REACH_RL_AGENTS = ("dqn", "ppo")
+def _registry():
+    from .experiments import agents
+    return agents
+
+
+# The agent names come from the agent registry (becca_cpp.experiments.agents). Deep RL agents
+# (stable-baselines3) are accepted by name, never in the default set or in "all", because they
+# need the optional "rl" extra (torch, stable-baselines3, gymnasium).
+REACH_AGENTS = _registry().agent_names("reach", default_only=True)
+REACH_RL_AGENTS = _registry().agent_names("reach", family="rl")
+GOALS_AGENTS = _registry().agent_names("goals", default_only=True)
 
 
 def _agent_names(all_agents, extra_agents=()):
@@ -123,22 +130,14 @@ def add_reach_parser(subparsers) -> None:
                     "with the claim checks "
                     "(one-sided paired t-tests over seeds, with p and n; no verdict below 5 seeds), "
                     "the saved S-Learning engines and the figures (PNG) into --out.",
-        epilog="Agents: sl = S-Learning (the BECCA Agent, as in the paper); slc = S-Learning "
-               "with context projection (an interpretation beyond the paper: goal-reaching "
-               "sequences are also stored with their first state reduced to the target-vision "
-               "bits, engine max_length 16; docs/agent.md); random = random exploration only; "
-               "qlearning = tabular Q-learning on the same bit state and commands; qcoarse = "
-               "the same Q-learning on a hand-picked coarse state (target position, 10-degree "
-               "joint angles); oracle = shortest command sequence from the world's internals "
-               "(the ceiling); dqn, ppo = deep RL (stable-baselines3 DQN / PPO, MlpPolicy on the "
-               "same 246 bits and 17 commands; not in the default set, they need "
-               "pip install \".[rl]\"). "
+        epilog="Agents: " + _registry().describe("reach") + ". "
                "Example: becca reach --scale 0.1 --seeds 2 (a quick look; 5 or more seeds for claim "
                "verdicts). Measured run times: docs/benchmarks.md, \"Run times\".")
     p.add_argument("--agent", type=_agent_list, default=list(REACH_AGENTS), metavar="NAME[,NAME]",
-                   help="which agents to run: sl, slc, random, qlearning, qcoarse, oracle, dqn, ppo, a "
-                        "comma-separated list, or all (default: all = the first six, so S-Learning and "
-                        "its baselines share one Fig. 4; dqn and ppo need the rl extra). "
+                   help=f"which agents to run: {', '.join(REACH_AGENTS + REACH_RL_AGENTS)}, a "
+                        f"comma-separated list, or all (default: all = {', '.join(REACH_AGENTS)}, so "
+                        f"S-Learning and its baselines share one Fig. 4; {', '.join(REACH_RL_AGENTS)} need "
+                        "the rl extra). "
                         "Every agent costs about the same (the arm simulation dominates), so the run "
                         "time grows with agents x seeds; measured run times: docs/benchmarks.md, "
                         "\"Run times\"")
@@ -202,9 +201,6 @@ def _check_common(args) -> None:
         args.parser.error(f"--out: {error}")
 
 
-GOALS_AGENTS = ("slchain_view", "sl_view", "slchain", "sl", "random", "qlearning", "slchain_coarse", "sl_coarse")
-
-
 def add_goals_parser(subparsers) -> None:
     p = add_command(
         subparsers, "goals", help="novel goals (never rewarded) after a learning period on the arm",
@@ -214,19 +210,11 @@ def add_goals_parser(subparsers) -> None:
                     "reach and goals per 1000 iterations for each goal. Writes results.csv (the long table "
                     "of becca sweep: one row per agent, seed and goal), novel_goals.csv (a view of it), "
                     "summary.json and fig_novel_goals.png into --out.",
-        epilog="Agents: slchain_view / sl_view = S-Learning recording windows over the coarse joint angles "
-               "(record_view joints) with the reach experiment's context projection, with / without chained "
-               "plans (beyond the paper; the best measured); slchain = S-Learning with chained plans and continual recording; sl = S-Learning "
-               "without them (paper-literal); random = random exploration; qlearning = tabular Q-learning "
-               "keeping its table from the learning period; slchain_coarse / sl_coarse = S-Learning seeing "
-               "only a coarse view of the state (no fine angles, velocities, fine angular error), with "
-               "recording, with / without chains (beyond the paper). Default protocol: 5,000 learning iterations, "
+        epilog="Agents: " + _registry().describe("goals") + ". Default protocol: 5,000 learning iterations, "
                "up to 2,000 per goal; measured run times: docs/benchmarks.md, \"Run times\". "
                "Example: becca goals --scale 0.1 --seeds 2")
     p.add_argument("--agent", type=_agent_names(GOALS_AGENTS), default=list(GOALS_AGENTS), metavar="NAME[,NAME]",
-                   help="slchain_view, sl_view, slchain, sl, random, qlearning, slchain_coarse, sl_coarse, "
-                        "a comma-separated list, "
-                        "or all (default: all)")
+                   help=f"{', '.join(GOALS_AGENTS)}, a comma-separated list, or all (default: all)")
     p.add_argument("--seeds", type=_seed_count, default=5, metavar="N",
                    help=f"number of seeds, 1 to {MAX_SEEDS} (default 5); seed k is ArmWorld(seed=k)")
     p.add_argument("--first-seed", type=_first_seed, default=0, metavar="K",

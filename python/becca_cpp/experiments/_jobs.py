@@ -28,10 +28,16 @@ def report_progress(key, n: int) -> None:
         _progress_sink(key, n)
 
 
-def _init_worker(progress_queue) -> None:
-    """Worker-process initializer: progress goes to the parent; Ctrl-C is the parent's."""
+def _init_worker(progress_queue, nice: int = 0) -> None:
+    """Worker-process initializer: progress goes to the parent; Ctrl-C is the parent's; the
+    worker runs at niceness ``nice`` at least (a shared machine), never lower than it was."""
     global _progress_sink
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if nice > 0:
+        import os
+        current = os.nice(0)
+        if current < nice:
+            os.nice(nice - current)
     _progress_sink = None if progress_queue is None else (lambda key, n: progress_queue.put((key, n)))
 
 
@@ -53,12 +59,14 @@ def progress_bar(total: int, desc: str, enabled: bool = True):
 
 
 def run_jobs(function: Callable, jobs: Sequence, workers: int, total: int, desc: str,
-             progress: bool = True) -> List:
+             progress: bool = True, nice: int = 0, on_result: Optional[Callable] = None) -> List:
     """``[function(job) for job in jobs]``, in ``min(workers, len(jobs))`` processes.
 
     ``total`` is the number of iterations the jobs report through :func:`report_progress`.
     Results come back in the order of ``jobs``. The first job to fail stops the run: its
-    exception is raised here after the other workers are terminated.
+    exception is raised here after the other workers are terminated. ``nice``: the worker
+    processes' niceness (at least). ``on_result(result)`` is called in this process for every
+    finished job, as it finishes.
     """
     global _progress_sink
     bar = progress_bar(total, desc, progress)
@@ -66,28 +74,42 @@ def run_jobs(function: Callable, jobs: Sequence, workers: int, total: int, desc:
         if workers <= 1 or len(jobs) <= 1:
             _progress_sink = lambda key, n: bar.update(n)
             try:
-                return [function(job) for job in jobs]
+                values = []
+                for job in jobs:
+                    values.append(function(job))
+                    if on_result is not None:
+                        on_result(values[-1])
+                return values
             finally:
                 _progress_sink = None
-        return _run_in_pool(function, jobs, workers, bar)
+        return _run_in_pool(function, jobs, workers, bar, nice, on_result)
     finally:
         bar.close()
 
 
-def _run_in_pool(function, jobs, workers, bar) -> List:
+def _run_in_pool(function, jobs, workers, bar, nice=0, on_result=None) -> List:
     context = multiprocessing.get_context("spawn")
     progress_queue = context.Queue()
-    pool = context.Pool(min(workers, len(jobs)), initializer=_init_worker, initargs=(progress_queue,))
+    pool = context.Pool(min(workers, len(jobs)), initializer=_init_worker, initargs=(progress_queue, nice))
     finished = False
     try:
         results = [pool.apply_async(function, (job,)) for job in jobs]
+        told = set()
+
+        def tell():
+            for i, other in enumerate(results):
+                if other.ready() and not other.successful():
+                    other.get()  # a failed job anywhere stops the run at once
+                if on_result is not None and i not in told and other.ready():
+                    told.add(i)
+                    on_result(other.get())
+
         for result in results:
             while not result.ready():
                 result.wait(0.2)
                 _drain(progress_queue, bar)
-                for other in results:  # a failed job anywhere stops the run at once
-                    if other.ready() and not other.successful():
-                        other.get()
+                tell()
+        tell()
         values = [result.get() for result in results]
         _drain(progress_queue, bar)
         pool.close()

@@ -31,8 +31,11 @@ import numpy as np
 __all__ = ["RL_AGENTS", "RL_LABELS", "DQN_PARAMS", "PPO_PARAMS", "missing_requirements",
            "INSTALL_HINT", "run_rl_job"]
 
-RL_AGENTS = ("dqn", "ppo")
-RL_LABELS = {"dqn": "DQN (stable-baselines3)", "ppo": "PPO (stable-baselines3)"}
+from .agents import agent_names as _agent_names, agents as _agents
+
+# The deep-RL entries of the agent registry (experiments/agents.py, family "rl").
+RL_AGENTS = _agent_names("reach", family="rl")
+RL_LABELS = {s.name: s.label for s in _agents("reach") if s.family == "rl"}
 INSTALL_HINT = 'pip install ".[rl]" in the becca-cpp checkout'
 
 # DQN (Mnih et al. 2015) as in SB3, MlpPolicy (two hidden layers of 64, ReLU: SB3's default).

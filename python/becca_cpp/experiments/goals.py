@@ -52,28 +52,21 @@ import numpy as np
 
 from .._files import atomic_write_text
 from ._jobs import report_progress, run_jobs
+from . import agents as registry
 from ._output import staged_output_folder
+from .agents import COARSE_VIEW, agent_names, episode_seed  # noqa: F401 (public names)
 from .statistics import ALPHA, MIN_SEEDS, kaplan_meier_median, sign_test
 
 __all__ = ["AGENTS", "AGENT_LABELS", "NOVEL_GOALS", "GoalsProtocol", "GoalsJob", "goal_masks",
            "run_goals_job", "run_goals_experiment", "report"]
 
-# New agents go last so the agent seeds of the others (_AGENT_STREAM uses the index) stay.
-AGENTS = ("slchain", "sl", "random", "qlearning", "slchain_coarse", "sl_coarse", "slchain_view", "sl_view")
-AGENT_LABELS = {"slchain": "S-Learning with chains and recording", "sl": "S-Learning without chains",
-                "random": "random exploration", "qlearning": "Q-learning (table kept)",
-                "slchain_coarse": "S-Learning, coarse view, chains and recording",
-                "sl_coarse": "S-Learning, coarse view, recording, no chains",
-                "slchain_view": "S-Learning, joints recording view, chains",
-                "sl_view": "S-Learning, joints recording view, no chains"}
-# The "coarse view" of the *_coarse agents (Agent observation_mask, plus the command bits):
-# Table I without the fine joint angles, the velocities and the fine angular error, so that
-# states recur (5,000 random movements: 461 distinct such states, docs/agent.md "Tuning").
-COARSE_VIEW = ("target_x", "target_y", "target_radial_error", "target_angular_error",
-               "shoulder_coarse", "elbow_coarse")
-# The *_view agents (beyond the paper) are Agent.for_world(preset="best"): they see the whole
-# state, record windows of up to 5 states over the coarse joint angles (record_view "joints")
-# and use the context projection of `becca reach`'s slc agent; sl_view has chains turned off.
+# The agents (labels, factories, seed streams) are entries of the registry (.agents,
+# experiment "goals"); the names below are views of it. The *_view agents (beyond the paper)
+# are Agent.for_world(preset="best"): they see the whole state, record windows of up to 5
+# states over the coarse joint angles (record_view "joints") and use the context projection
+# of `becca reach`'s slc agent; sl_view has chains turned off.
+AGENTS = agent_names("goals")
+AGENT_LABELS = {s.name: s.label for s in registry.agents("goals")}
 LEARNING = ("reach", "babble")
 
 # (name, kind, parameters). Joint angles in degrees (the centres of 10-degree coarse bins,
@@ -91,9 +84,9 @@ NOVEL_GOALS = (
     ("target_right", "target", (0.20, 0.25)),
 )
 
-# Seed offsets: the world of seed k is ArmWorld(seed=k); episode resets in the goal phases use
-# seeds derived from (k, goal index, episode) so every agent meets the same start postures.
-_AGENT_STREAM = {name: i + 101 for i, name in enumerate(AGENTS)}
+# Seeds: the world of seed k is ArmWorld(seed=k); the agent's own seed and the episode resets
+# of the goal phases are derived from k by the experiments' one rule (.agents.derive_seed), so
+# every agent meets the same start postures.
 
 # Iterations between two progress reports of a job (a report is a queue message to the parent).
 PROGRESS_EVERY = 500
@@ -174,68 +167,73 @@ def goal_masks(world, kind: str, parameters) -> np.ndarray:
 def make_agent(name: str, world, seed: int, **overrides):
     """The controller for agent ``name`` and a dict of its parameters; ``overrides`` are keyword
     arguments of its constructor replacing the defaults (``becca sweep`` tunes through them)."""
-    import becca_cpp as bc
-    from becca_cpp import baselines
-
-    if name in ("slchain_view", "sl_view"):
-        chains = name == "slchain_view"
-        agent = bc.Agent.for_world(world, seed=seed, preset="best", **{"chains": chains, **overrides})
-        return agent, {"preset": "best", "chains": chains, "record": True,
-                       "record_view": bc.agent.PRESETS["best"]["record_view"],
-                       "context": bc.agent.PRESETS["best"]["context"], "planner": repr(agent.planner),
-                       "observation": "whole state", "recording": dict(agent.engine.recording),
-                       "engine": {k: (v if isinstance(v, (int, float, bool, str)) else str(v))
-                                  for k, v in dict(agent.engine.library.params).items()}}
-    if name in ("slchain", "sl", "slchain_coarse", "sl_coarse"):
-        chains = name.startswith("slchain")
-        coarse = name.endswith("_coarse")
-        record = chains or coarse
-        view = None
-        if coarse:
-            view = np.zeros(world.n_bits, dtype=bool)
-            for group in COARSE_VIEW:
-                view[world.group(group)] = True
-        agent = bc.Agent.for_world(world, seed=seed, preset="paper",
-                                   **{"chains": chains, "record": record, "observation_mask": view, **overrides})
-        return agent, {"chains": chains, "record": record, "planner": repr(agent.planner),
-                       "observation": list(COARSE_VIEW) if coarse else "whole state",
-                       "engine": {k: (v if isinstance(v, (int, float, bool, str)) else str(v))
-                                  for k, v in dict(agent.engine.library.params).items()}}
-    if name == "random":
-        agent = baselines.RandomAgent(world.command_mask, seed=seed, **overrides)
-        return agent, {"commands": int(len(agent.commands))}
-    if name == "qlearning":
-        agent = baselines.QLearningAgent(world.n_bits, world.command_mask, world.goal_mask(), seed=seed, **overrides)
-        return agent, {"alpha": agent.alpha, "gamma": agent.gamma, "epsilon": repr(agent.epsilon)}
-    raise ValueError(f"unknown agent {name!r}; choose from {', '.join(AGENTS)}")
+    return registry.make_agent("goals", name, world, seed, **overrides)
 
 
 def _set_goal(agent, goal) -> None:
     """Give a controller a new goal (bc.Goal); the random agent has none."""
-    if hasattr(agent, "engine"):
+    if hasattr(agent, "goal"):
         agent.goal = goal
-    elif hasattr(agent, "table"):
-        from becca_cpp.baselines import _goal_test
-        agent.goal = goal
-        agent._satisfied = _goal_test(goal)  # QLearningAgent's reward test (set at construction)
+
+
+def _exploration_owner(agent):
+    """The object whose ``exploration`` schedule drives the agent's random commands, or None:
+    the S-Learning Agent's Planner, a baseline itself (QLearningAgent.exploration)."""
+    owner = getattr(agent, "planner", agent)
+    return owner if hasattr(owner, "exploration") else None
 
 
 def _set_babbling(agent, on: bool, saved=None):
     """Force exploration to 1 (babbling) or restore it; returns what to restore."""
     import becca_cpp as bc
-    owner, attribute = (agent.planner, "exploration") if hasattr(agent, "planner") else (agent, "epsilon")
-    if not hasattr(owner, attribute):
+    owner = _exploration_owner(agent)
+    if owner is None:
         return None
     if on:
-        saved = getattr(owner, attribute)
-        setattr(owner, attribute, bc.ExplorationSchedule.constant(1.0))
+        saved = owner.exploration
+        owner.exploration = bc.ExplorationSchedule.constant(1.0)
         return saved
-    setattr(owner, attribute, saved)
+    owner.exploration = saved
     return None
 
 
-def _episode_seed(seed: int, goal_index: int, episode: int) -> int:
-    return int(np.random.SeedSequence([int(seed), goal_index + 1, episode]).generate_state(1)[0] % (2 ** 31))
+def _run(world, agent, iterations: int, state, key, on_step=None):
+    """``bc.run`` for ``iterations`` from ``state`` (never resetting), in pieces of at most
+    PROGRESS_EVERY iterations so the job reports its progress; stops early where ``on_step``
+    returns True. Returns (records, the last state)."""
+    from becca_cpp.loop import run
+
+    records, done = [], 0
+    while done < iterations:
+        n = min(PROGRESS_EVERY - done % PROGRESS_EVERY, iterations - done)
+        record = run(world, agent, n, reset=False, state=state, on_step=on_step)
+        records.append(record)
+        state = record.final_state
+        done += len(record)
+        report_progress(key, len(record))
+        if len(record) < n:
+            break
+    return records, state
+
+
+def _goal_phase(world, agent, goal, state, iterations: int, reset_seed, key):
+    """One novel goal's phase: up to ``iterations`` movements with ``bc.run``. Whenever a state
+    satisfies ``goal`` the agent observes it once more (it learns from reaching; that command is
+    not issued) and the world (``reset_seed(episode)``, episodes counted from 1) and the agent's
+    history are reset. Returns (iteration of the first reach or None, number of reaches)."""
+    first, reaches, done = None, 0, 0
+    stop = lambda t, state, command: goal.satisfied(state)  # noqa: E731
+    while done < iterations:
+        records, state = _run(world, agent, iterations - done, state, key, on_step=stop)
+        done += sum(len(r) for r in records)
+        if not goal.satisfied(state):
+            break  # the phase ended without another reach
+        reaches += 1
+        first = done if first is None else first
+        agent.step(state)  # observe the goal state (learning); the command is not issued
+        state = world.reset(seed=reset_seed(reaches))
+        agent.reset()
+    return first, reaches
 
 
 def run_goals_job(job: GoalsJob) -> dict:
@@ -247,17 +245,13 @@ def run_goals_job(job: GoalsJob) -> dict:
     world = bc.ArmWorld(seed=job.seed)
     world.set_task(bc.SUBTASK_A)
     state = world.reset(seed=job.seed)
-    agent_seed = int(np.random.SeedSequence([int(job.seed), _AGENT_STREAM[job.agent]]).generate_state(1)[0])
+    agent_seed = registry.agent_seed("goals", job.agent, job.seed)
     agent, parameters = make_agent(job.agent, world, agent_seed, **dict(job.agent_options))
 
     saved = _set_babbling(agent, True) if protocol.learning == "babble" else None
-    learned_reaches = 0
     key = (job.agent, job.seed)
-    for t in range(1, protocol.learning_iterations + 1):
-        state = world.step(agent.step(state))
-        learned_reaches += bool(world.info["reached"])
-        if t % PROGRESS_EVERY == 0 or t == protocol.learning_iterations:
-            report_progress(key, PROGRESS_EVERY if t % PROGRESS_EVERY == 0 else t % PROGRESS_EVERY)
+    records, state = _run(world, agent, protocol.learning_iterations, state, key)
+    learned_reaches = int(sum(int(r.reached.sum()) for r in records))
     if protocol.learning == "babble":
         _set_babbling(agent, False, saved)
     learning_seconds = time.perf_counter() - started
@@ -267,22 +261,11 @@ def run_goals_job(job: GoalsJob) -> dict:
         world.set_task([parameters_] if kind == "target" else bc.SUBTASK_A)
         goal = bc.Goal(goal_masks(world, kind, parameters_))
         _set_goal(agent, goal)
-        episode = 0
-        state = world.reset(seed=_episode_seed(job.seed, index, episode))
+        state = world.reset(seed=episode_seed(job.seed, index, 0))
         agent.reset()
-        first, reaches = None, 0
         chains_before = getattr(getattr(agent, "planner", None), "chains_started", 0)
-        for t in range(1, protocol.goal_iterations + 1):
-            state = world.step(agent.step(state))
-            if goal.satisfied(state):
-                reaches += 1
-                first = t if first is None else first
-                agent.step(state)  # observe the goal state (learning); the command is not issued
-                episode += 1
-                state = world.reset(seed=_episode_seed(job.seed, index, episode))
-                agent.reset()
-            if t % PROGRESS_EVERY == 0 or t == protocol.goal_iterations:
-                report_progress(key, PROGRESS_EVERY if t % PROGRESS_EVERY == 0 else t % PROGRESS_EVERY)
+        first, reaches = _goal_phase(world, agent, goal, state, protocol.goal_iterations,
+                                     lambda episode: episode_seed(job.seed, index, episode), key)
         goals.append({"goal": name, "kind": kind, "masks": int(goal.masks.shape[0]),
                       "first_reach": first, "reaches": reaches,
                       "goals_per_1000": round(reaches * 1000.0 / protocol.goal_iterations, 3),
@@ -296,11 +279,10 @@ def run_goals_job(job: GoalsJob) -> dict:
             "seconds": round(time.perf_counter() - started, 3)}
 
 
-# Agent-side milliseconds per step, one seed of the default protocol (docs/benchmarks.md,
-# "Scheduling"; measured on a loaded machine, so only their ratios matter): _run starts the
-# costliest agents first. Every job steps the same ArmWorld about as often.
-_AGENT_MS = {"slchain_view": 0.78, "slchain": 0.117, "sl_view": 0.116, "sl": 0.093, "slchain_coarse": 0.092,
-             "qlearning": 0.076, "sl_coarse": 0.065, "random": 0.032}
+# Agent-side milliseconds per step, one seed of the default protocol (AgentSpec.cost_ms;
+# docs/benchmarks.md, "Scheduling"; measured on a loaded machine, so only their ratios
+# matter): _run starts the costliest agents first. Every job steps the same ArmWorld about as often.
+_AGENT_MS = {s.name: s.cost_ms for s in registry.agents("goals")}
 
 
 def _longest_first(jobs: List[GoalsJob]) -> List[GoalsJob]:

@@ -35,7 +35,9 @@ import numpy as np
 
 from .._files import atomic_write_text
 from ._jobs import report_progress, run_jobs
+from . import agents as registry
 from ._output import staged_output_folder
+from .agents import COARSE_GROUPS, SLC_CONTEXT, SLC_MAX_LENGTH, agent_names  # noqa: F401 (public names)
 from .statistics import ALPHA, MIN_SEEDS, one_sided_paired_test
 
 __all__ = ["AGENTS", "AGENT_LABELS", "Epoch", "Protocol", "Job", "run_job", "run_experiment",
@@ -45,41 +47,21 @@ __all__ = ["AGENTS", "AGENT_LABELS", "Epoch", "Protocol", "Job", "run_job", "run
 PAPER_EPOCHS = (("A1", "A", 10_000), ("B", "B", 5_000), ("A2", "A", 5_000))
 PAPER_BLOCK = 1000
 
-# New agents go last so the agent seeds of the others (agent_seed uses the index) are unchanged.
-AGENTS = ("sl", "random", "qlearning", "qcoarse", "oracle", "slc", "dqn", "ppo")
-# Agents run by stable-baselines3 through becca_cpp.gym.ArmReachEnv (experiments/deep_rl.py).
-RL_AGENTS = ("dqn", "ppo")
-# Agents that are S-Learning Agents (their engine is saved, their memory is a library).
-SL_AGENTS = ("sl", "slc")
-AGENT_LABELS = {"sl": "S-Learning", "slc": "S-Learning with context projection", "random": "random exploration", "qlearning": "Q-learning",
-                "qcoarse": "Q-learning, coarse state", "oracle": "oracle (ceiling)",
-                "dqn": "DQN (stable-baselines3)", "ppo": "PPO (stable-baselines3)"}
-# The order of the agents in the outputs (summary, CSV, figures).
-_JOB_ORDER = ("dqn", "ppo", "slc", "sl", "oracle", "qlearning", "qcoarse", "random")
+# The agents (their labels, factories and seed streams) are entries of the registry
+# (.agents, experiment "reach"); the names below are views of it.
+AGENTS = agent_names("reach")                        # in the order of the outputs
+RL_AGENTS = agent_names("reach", family="rl")        # run by stable-baselines3 (.deep_rl)
+SL_AGENTS = agent_names("reach", family="sl")        # S-Learning Agents (engine saved, memory a library)
+DEFAULT_AGENTS = agent_names("reach", default_only=True)
+AGENT_LABELS = {s.name: s.label for s in registry.agents("reach")}
 # The jobs start in order of estimated cost (_longest_first), longest first. Agent-side
-# milliseconds per iteration (docs/benchmarks.md, "Scheduling": bc.run's agent timer on the
-# protocol; dqn and ppo: SB3's share of a seed, docs/results.md). The world's cost (one
-# ArmWorld movement from Python with the default eigen physics: 1.5 s per 20,000-iteration
-# seed in a full `becca reach` run, world_seconds_per_seed) is the same for every agent.
+# milliseconds per iteration (AgentSpec.cost_ms; docs/benchmarks.md, "Scheduling": bc.run's
+# agent timer on the protocol; dqn and ppo: SB3's share of a seed, docs/results.md). The
+# world's cost (one ArmWorld movement from Python with the default eigen physics: 1.5 s per
+# 20,000-iteration seed in a full `becca reach` run, world_seconds_per_seed) is the same for
+# every agent.
 _WORLD_MS = 0.075
-_AGENT_MS = {"ppo": 2.2, "dqn": 1.6, "slc": 0.058, "qcoarse": 0.039, "qlearning": 0.036, "sl": 0.024,
-             "oracle": 0.006, "random": 0.0055}
-
-# The coarse state of the "qcoarse" baseline: the groups of Table I a person would pick as
-# enough to reach (where the target is, where the arm is, at 10 deg resolution). On the full
-# state every visit is to a new state (fine angles, velocities, fine angular error), so plain
-# tabular Q-learning cannot learn in 20,000 iterations; this variant shows what it does when
-# handed a compact state -- an advantage S-Learning is not given.
-COARSE_GROUPS = ("target_x", "target_y", "shoulder_coarse", "elbow_coarse")
-
-# The "slc" agent: Agent.for_world(world, context=SLC_CONTEXT, max_length=SLC_MAX_LENGTH).
-# Chosen among five variants measured on the full protocol, seeds 0-2, by the criterion fixed
-# before the runs: the highest mean goals per block over all 20 blocks ("relative_fine", N 16:
-# 24.6; "vision" N 16: 19.6; "relative" N 16: 17.8, N 8: 17.9; "vision" N 8: 10.6; docs/agent.md,
-# "Context projection"). max_length 16 is the engine's upper limit (docs/algorithm.md) and
-# departs from the paper's N = 5.
-SLC_CONTEXT = "relative_fine"
-SLC_MAX_LENGTH = 16
+_AGENT_MS = {s.name: s.cost_ms for s in registry.agents("reach")}
 
 # Hand paths for Fig. 3: reaches ending in these blocks of epoch A1 (fractions of its length).
 PATH_STAGES = (("early", 0.0), ("mid", 0.5), ("late", 1.0))
@@ -187,8 +169,8 @@ def agent_seed(seed: int, agent: str) -> int:
     """The agent's random seed, independent of the world's (which is ``seed`` itself).
 
     Every agent meets the same worlds (same initial postures) for the same seed, so the agents
-    are compared on paired runs; their own random streams differ."""
-    return int(np.random.SeedSequence([int(seed), AGENTS.index(agent) + 1]).generate_state(1)[0])
+    are compared on paired runs; their own random streams differ (:func:`.agents.agent_seed`)."""
+    return registry.agent_seed("reach", agent, seed)
 
 
 def make_agent(name: str, world, seed: int, **overrides):
@@ -196,61 +178,11 @@ def make_agent(name: str, world, seed: int, **overrides):
 
     ``overrides`` are keyword arguments of the agent's constructor that replace its defaults
     here (``becca sweep`` tunes agents through them); none gives the agents described above."""
-    import becca_cpp as bc
-    from becca_cpp import baselines
-
-    if name == "sl":  # paper-literal: no context projection, the engine's defaults (N = 5)
-        agent = bc.Agent.for_world(world, seed=seed, preset="paper", **overrides)
-        return agent, _agent_parameters(agent)
-    if name == "slc":
-        agent = bc.Agent.for_world(world, seed=seed, preset="paper",
-                                   **{"context": SLC_CONTEXT, "max_length": SLC_MAX_LENGTH, **overrides})
-        parameters = _agent_parameters(agent)
-        context = SLC_CONTEXT if isinstance(SLC_CONTEXT, str) else list(SLC_CONTEXT)
-        parameters["context"] = {"name": context, "bits": int(agent.context_mask.sum()),
-                                 "groups": _context_groups(world, agent.context_mask)}
-        return agent, parameters
-    if name == "random":
-        agent = baselines.RandomAgent(world.command_mask, seed=seed, **overrides)
-        return agent, {"commands": int(len(agent.commands))}
-    if name == "qlearning":
-        agent = baselines.QLearningAgent(world.n_bits, world.command_mask, world.goal_mask(),
-                                         seed=seed, **overrides)
-        return agent, {"alpha": agent.alpha, "gamma": agent.gamma, "epsilon": repr(agent.epsilon),
-                       "include_command_bits": agent.include_command_bits,
-                       "commands": int(len(agent.commands))}
-    if name == "qcoarse":
-        key_bits = np.zeros(world.n_bits, dtype=bool)
-        for group in COARSE_GROUPS:
-            key_bits[world.group(group)] = True
-        agent = baselines.QLearningAgent(world.n_bits, world.command_mask, world.goal_mask(),
-                                         seed=seed, **{"key_bits": key_bits, **overrides})
-        return agent, {"alpha": agent.alpha, "gamma": agent.gamma, "epsilon": repr(agent.epsilon),
-                       "state_groups": list(COARSE_GROUPS), "commands": int(len(agent.commands))}
-    if name == "oracle":
-        agent = baselines.OracleAgent(world, **overrides)
-        return agent, {"max_steps_per_joint": agent.max_steps, "margin_m": agent.margin,
-                       "commands": int(len(agent.commands))}
-    raise ValueError(f"unknown agent {name!r}; choose from {', '.join(AGENTS)}")
-
-
-def _context_groups(world, mask) -> List[str]:
-    """Names of the world's layout groups that lie inside the context mask."""
-    return [g["name"] for g in world.layout() if mask[g["start"]:g["stop"]].all()]
-
-
-def _agent_parameters(agent) -> dict:
-    """What the S-Learning agent reports about its settings (engine and planner parameters)."""
-    out = {}
-    engine = getattr(agent, "engine", None)
-    library = getattr(engine, "library", None)
-    if library is not None and hasattr(library, "params"):
-        out["engine"] = {k: (v if isinstance(v, (int, float, bool, str)) else str(v))
-                         for k, v in dict(library.params).items()}
-    planner = getattr(agent, "planner", None)
-    if planner is not None:
-        out["planner"] = repr(planner)
-    return out
+    spec = registry.get("reach", name)
+    if spec.make is None:
+        raise ValueError(f"unknown agent {name!r}; choose from "
+                         f"{', '.join(n for n in AGENTS if n not in RL_AGENTS)}")
+    return spec.make(world, seed, **overrides)
 
 
 def _report(key, n: int) -> None:
@@ -594,7 +526,7 @@ def run_experiment(agents: Sequence[str], seeds: Sequence[int], out, protocol: P
 def _run_experiment(agents, seeds, out: Path, final: Path, protocol: Protocol, workers: int,
                     progress: bool, figures: bool, command_line) -> dict:
     engine_dir = str(out / "engines")
-    agents = [a for a in _JOB_ORDER if a in agents]
+    agents = [a for a in AGENTS if a in agents]
     jobs = [Job(a, int(s), protocol, engine_dir if a in SL_AGENTS else None) for a in agents for s in seeds]
     started = time.perf_counter()
     records = run_jobs(run_job, _longest_first(jobs), workers, sum(j.protocol.iterations for j in jobs), "becca reach", progress)

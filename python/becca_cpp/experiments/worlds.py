@@ -24,11 +24,8 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import multiprocessing
-import os
 import sys
 import time
-import zlib
 from typing import Dict, List, Optional, Sequence
 
 import numpy as np
@@ -76,33 +73,19 @@ VARIANTS: Dict[str, dict] = {
     "all16": {"learned_context": {}, "max_length": 16},
 }
 
-AGENTS = ("default", "paper", "qlearning", "random") + tuple(VARIANTS)
+AGENTS = ("default", "paper", "qlearning", "random") + tuple(VARIANTS)  # the registry's "worlds" entries
 
 
 def agent_seed(seed: int, agent: str) -> int:
-    """The agent's own seed: from the world seed and the agent's name."""
-    return int(np.random.SeedSequence([int(seed), zlib.crc32(agent.encode())]).generate_state(1)[0])
+    """The agent's own seed: from the world seed and the agent's name (.agents.name_stream)."""
+    from . import agents as registry
+    return registry.agent_seed("worlds", agent, seed)
 
 
 def make_agent(name: str, world, seed: int):
     """The controller ``name`` for ``world`` with its own seed ``seed``."""
-    import becca_cpp as bc
-    from becca_cpp import baselines
-
-    commands = world.commands() if callable(getattr(world, "commands", None)) else None
-    if name == "default":
-        return bc.Agent.for_world(world, seed=seed)
-    if name == "paper":
-        return bc.Agent.for_world(world, seed=seed, preset="paper")
-    if name == "qlearning":
-        return baselines.QLearningAgent(world.n_bits, world.command_mask, world.goal_mask(), seed=seed,
-                                        commands=commands)
-    if name == "random":
-        return baselines.RandomAgent(world.command_mask, seed=seed, commands=commands)
-    if name in VARIANTS:
-        params = dict(VARIANTS[name])
-        return bc.Agent.for_world(world, seed=seed, preset=params.pop("preset", "paper"), **params)
-    raise ValueError(f"unknown agent {name!r}; choose from {', '.join(AGENTS)}")
+    from . import agents as registry
+    return registry.make_agent("worlds", name, world, seed)[0]
 
 
 def run_one(job) -> dict:
@@ -149,21 +132,18 @@ def run_suite(world_names: Sequence[str], agents: Sequence[str], seeds: Sequence
     # Longest first, so the two workers finish together.
     from becca_cpp import worlds
     jobs.sort(key=lambda j: -(j[3] or worlds.CASES[j[0]].budget))
-    out = []
-    if workers <= 1:
-        for job in jobs:
-            out.append(run_one(job))
-            if progress:
-                print(f"  {job[0]} {job[1]} {job[2]}: {out[-1]['reward_per_step']:.4f}", file=sys.stderr)
-        return out
-    ctx = multiprocessing.get_context("spawn")
-    with ctx.Pool(workers, initializer=_nice_worker) as pool:
-        for record in pool.imap_unordered(run_one, jobs):
-            out.append(record)
-            if progress:
-                print(f"  {record['world']} {record['agent']} {record['seed']}: "
-                      f"{record['reward_per_step']:.4f} ({record['seconds']:.1f} s)", file=sys.stderr)
-    return out
+    return _run_jobs(run_one, jobs, workers, progress,
+                     lambda r: f"{r['world']} {r['agent']} {r['seed']}: {r['reward_per_step']:.4f} "
+                               f"({r['seconds']:.1f} s)")
+
+
+def _run_jobs(function, jobs, workers: int, progress: bool, line=None) -> List[dict]:
+    """The experiments' job runner (._jobs.run_jobs) in niced workers; ``line(record)`` is
+    printed to stderr for every finished job when ``progress``."""
+    from ._jobs import run_jobs
+
+    return run_jobs(function, jobs, max(1, workers), len(jobs), "worlds", progress=False, nice=10,
+                    on_result=(lambda r: print("  " + line(r), file=sys.stderr)) if progress and line else None)
 
 
 # The paper's protocol on the arm (becca reach): 10,000 iterations of subtask A, 5,000 of B,
@@ -212,16 +192,9 @@ def run_arm_protocol(agents: Sequence[str], seeds: Sequence[int], workers: int =
                      progress: bool = True) -> List[dict]:
     """The arm protocol for every (agent, seed), over ``workers`` processes."""
     jobs = [(a, int(s), scale) for a in agents for s in seeds]
-    out = []
-    ctx = multiprocessing.get_context("spawn")
-    with ctx.Pool(max(1, workers), initializer=_nice_worker) as pool:
-        for record in pool.imap_unordered(run_arm, jobs):
-            out.append(record)
-            if progress:
-                g = record["goals_per_block"]
-                print(f"  arm {record['agent']} {record['seed']}: {g} mean {np.mean(g):.1f} "
-                      f"({record['seconds']:.0f} s)", file=sys.stderr)
-    return out
+    return _run_jobs(run_arm, jobs, workers, progress,
+                     lambda r: f"arm {r['agent']} {r['seed']}: {r['goals_per_block']} mean "
+                               f"{np.mean(r['goals_per_block']):.1f} ({r['seconds']:.0f} s)")
 
 
 def arm_table(records: List[dict], agents: Sequence[str]) -> str:
@@ -279,6 +252,8 @@ def run_novel(job) -> dict:
     """``job`` = (world name, agent, seed): the learning period, then every novel goal."""
     import becca_cpp as bc
 
+    from .agents import episode_seed
+
     world_name, agent_name, seed = job
     world, goal_masks = _novel_setup(world_name, seed)
     if world_name == "arm":
@@ -293,7 +268,7 @@ def run_novel(job) -> dict:
         if hasattr(agent, "engine"):
             agent.goal = goal
         episode = 0
-        state = world.reset(seed=int(np.random.SeedSequence([seed, index + 1, episode]).generate_state(1)[0] % 2**31))
+        state = world.reset(seed=episode_seed(seed, index, episode))
         if hasattr(agent, "reset"):
             agent.reset()
         first, reaches = None, 0
@@ -304,8 +279,7 @@ def run_novel(job) -> dict:
                 first = t if first is None else first
                 agent.step(state)  # observe the goal state; the command is not issued
                 episode += 1
-                state = world.reset(seed=int(np.random.SeedSequence([seed, index + 1, episode]).generate_state(1)[0]
-                                             % 2**31))
+                state = world.reset(seed=episode_seed(seed, index, episode))
                 if hasattr(agent, "reset"):
                     agent.reset()
         out.append({"goal": name, "first_reach": first, "reaches": reaches})
@@ -316,9 +290,7 @@ def run_novel_goals(world_names: Sequence[str], agents: Sequence[str], seeds: Se
                     workers: int = 2) -> List[dict]:
     """Every (world, agent, seed) novel-goals job, over ``workers`` processes."""
     jobs = [(w, a, int(s)) for w in world_names for a in agents for s in seeds]
-    ctx = multiprocessing.get_context("spawn")
-    with ctx.Pool(max(1, workers), initializer=_nice_worker) as pool:
-        return list(pool.imap_unordered(run_novel, jobs))
+    return _run_jobs(run_novel, jobs, workers, False)
 
 
 def novel_table(records: List[dict], agents: Sequence[str], world_names: Sequence[str]) -> str:
@@ -341,13 +313,6 @@ def novel_table(records: List[dict], agents: Sequence[str], world_names: Sequenc
             ratio = medians.get("random", float("nan")) / medians[a] if medians[a] > 0 else float("inf")
             lines.append(f"| {w} | {a} | {len(rs)} | {medians[a]:.1f} | {never} | {rate:.1f} | {ratio:.1f} |")
     return "\n".join(lines)
-
-
-def _nice_worker() -> None:
-    """Run a worker at niceness 10 at least (the machine is shared), not more."""
-    current = os.nice(0)
-    if current < 10:
-        os.nice(10 - current)
 
 
 def _means(records: List[dict]) -> Dict[str, Dict[str, float]]:

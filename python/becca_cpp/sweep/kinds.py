@@ -23,8 +23,6 @@ import math
 from dataclasses import dataclass, field
 from typing import Any, Callable, Dict, List, Mapping, Optional, Tuple
 
-import numpy as np
-
 from .spec import SpecError
 
 __all__ = ["ExperimentKind", "KINDS", "register_kind", "get_kind"]
@@ -233,20 +231,17 @@ def _check_goals(config: dict) -> None:
 # --------------------------------------------------------------------------------------------
 # corridor: a 1-D corridor (sweep/corridor.py); seconds per job, for quick sweeps and tests
 
-CORRIDOR_AGENTS = ("sl", "random", "qlearning")
+def _corridor_agents():
+    from ..experiments.agents import agent_names
+    return agent_names("corridor")
+
+
+CORRIDOR_AGENTS = _corridor_agents()  # the registry's "corridor" entries (experiments/agents.py)
 
 
 def _corridor_agent(name: str, world, seed: int, parameters: Mapping):
-    import becca_cpp as bc
-    from becca_cpp import baselines
-
-    if name == "sl":
-        return bc.Agent.for_world(world, seed=seed, preset="paper", **parameters)
-    if name == "random":
-        return baselines.RandomAgent(world.command_mask, seed=seed, **parameters)
-    if name == "qlearning":
-        return baselines.QLearningAgent(world.n_bits, world.command_mask, world.goal_mask(), seed=seed, **parameters)
-    raise ValueError(f"unknown agent {name!r}; choose from {', '.join(CORRIDOR_AGENTS)}")
+    from ..experiments.agents import make_agent
+    return make_agent("corridor", name, world, seed, **parameters)[0]
 
 
 def run_corridor(config: dict, seed: int) -> List[dict]:
@@ -256,8 +251,9 @@ def run_corridor(config: dict, seed: int) -> List[dict]:
 
     options = config["options"]
     world = Corridor(options["cells"])
-    # The same rule as becca reach: the agent's own seed from (seed, agent index).
-    agent_seed = int(np.random.SeedSequence([int(seed), CORRIDOR_AGENTS.index(config["agent"]) + 1]).generate_state(1)[0])
+    # The experiments' one rule: the agent's own seed from (seed, its stream; experiments/agents.py).
+    from ..experiments.agents import agent_seed as registry_seed
+    agent_seed = registry_seed("corridor", config["agent"], seed)
     agent = _corridor_agent(config["agent"], world, agent_seed, config["parameters"])
     state = world.reset(seed=int(seed))
     rows = []
@@ -281,7 +277,7 @@ def _builtin_kinds() -> None:
     from ..experiments import goals, reach
 
     register_kind(ExperimentKind(
-        "reach", run_reach, tuple(a for a in reach.AGENTS if a not in reach.RL_AGENTS),
+        "reach", run_reach, tuple(a for a in reach.AGENTS if a not in reach.RL_AGENTS),  # from the registry
         metrics=("goals", "memory", "explore_fraction"),
         # scale 1.0 and block 1000 * scale: the paper's protocol (Sec. II.D), as `becca reach`
         options={"scale": (1.0, positive_number), "block": (None, _reach_block)},

@@ -1,0 +1,400 @@
+"""The agents of the experiments, in one registry, and the rule that seeds them.
+
+Every experiment (``becca reach``, ``becca goals``, the worlds suite, the sweep's corridor)
+runs agents by name. Each name is an :class:`AgentSpec`: its label (tables, figures), a
+one-line description (the CLI's help), its factory, its seed stream, its family and whether
+it belongs to the experiment's default set. The CLI's choices and help, the experiments'
+agent tables, the sweep kinds' agent lists and the scheduling estimates are all read from
+here, so a new agent is one entry of :data:`EXPERIMENTS`.
+
+Seeds (one rule, :func:`derive_seed`): every seed an experiment derives from a world seed
+``k`` is the first 32-bit word of ``numpy.random.SeedSequence([k, *key])``. An agent's key is
+its *stream*, a fixed integer per (experiment, agent): the agents of ``reach``, ``goals`` and
+``corridor`` keep the streams they were first run with (``reach``: 1 + their position in the
+original agent list, ``goals``: 101 + theirs, ``corridor``: 1 + theirs), so their published
+numbers stay reproducible; every other agent's stream is :func:`name_stream` (the CRC-32 of
+its name), as in the worlds suite. The episode resets of ``becca goals`` use the key
+``(goal index + 1, episode)`` (:func:`episode_seed`). Every agent meets the same worlds for the
+same ``k``; their own random streams differ.
+"""
+
+from __future__ import annotations
+
+import zlib
+from dataclasses import dataclass, field
+from typing import Callable, Dict, List, Optional, Tuple
+
+import numpy as np
+
+__all__ = ["AgentSpec", "EXPERIMENTS", "agents", "agent_names", "get", "make_agent", "agent_seed",
+           "derive_seed", "episode_seed", "name_stream", "describe",
+           "SLC_CONTEXT", "SLC_MAX_LENGTH", "COARSE_GROUPS", "COARSE_VIEW"]
+
+
+# --------------------------------------------------------------------------------------------
+# Seeds
+
+
+def derive_seed(world_seed: int, *key: int) -> int:
+    """The seed derived from ``world_seed`` and ``key``: the first 32-bit word of
+    ``SeedSequence([world_seed, *key])`` (the one derivation rule of the experiments)."""
+    return int(np.random.SeedSequence([int(world_seed), *(int(k) for k in key)]).generate_state(1)[0])
+
+
+def name_stream(name: str) -> int:
+    """The seed stream of an agent without a pinned one: the CRC-32 of its name."""
+    return zlib.crc32(name.encode())
+
+
+def episode_seed(world_seed: int, goal_index: int, episode: int) -> int:
+    """The world's reset seed for episode ``episode`` of novel goal ``goal_index`` (31 bits)."""
+    return derive_seed(world_seed, goal_index + 1, episode) % (2 ** 31)
+
+
+# --------------------------------------------------------------------------------------------
+# The registry
+
+
+@dataclass(frozen=True)
+class AgentSpec:
+    """One agent of one experiment.
+
+    ``make(world, seed, **overrides) -> (controller, parameters)``: the controller (anything
+    with ``step(state) -> command``) and a JSON-ready dict of its settings; ``overrides`` are
+    keyword arguments of its constructor (``becca sweep`` tunes through them). None for the
+    deep-RL agents, whose jobs run their own loop (:mod:`.deep_rl`). ``stream``: the seed
+    stream (module docstring); None means :func:`name_stream`. ``family``: ``"sl"`` (an
+    S-Learning Agent: its engine is saved, its memory is a library), ``"baseline"`` or ``"rl"``
+    (stable-baselines3, the ``rl`` extra). ``default``: part of the experiment's default set and
+    of ``all`` on the command line. ``cost_ms``: estimated agent-side milliseconds per
+    iteration, to start the longest jobs first (docs/benchmarks.md, "Scheduling")."""
+
+    name: str
+    label: str
+    description: str
+    make: Optional[Callable]
+    stream: Optional[int] = None
+    family: str = "baseline"
+    default: bool = True
+    cost_ms: float = 0.0
+    aliases: Tuple[str, ...] = field(default=())
+
+    @property
+    def seed_stream(self) -> int:
+        return name_stream(self.name) if self.stream is None else int(self.stream)
+
+
+# The "slc" agent of becca reach: Agent.for_world(world, preset="paper", context=SLC_CONTEXT,
+# max_length=SLC_MAX_LENGTH). Chosen among five variants measured on the full protocol, seeds
+# 0-2, by the criterion fixed before the runs: the highest mean goals per block over all 20
+# blocks ("relative_fine", N 16: 24.6; "vision" N 16: 19.6; "relative" N 16: 17.8, N 8: 17.9;
+# "vision" N 8: 10.6; docs/agent.md, "Context projection"). max_length 16 is the engine's upper
+# limit (docs/algorithm.md) and departs from the paper's N = 5.
+SLC_CONTEXT = "relative_fine"
+SLC_MAX_LENGTH = 16
+
+# The coarse state of the "qcoarse" baseline: the groups of Table I a person would pick as
+# enough to reach (where the target is, where the arm is, at 10 deg resolution). On the full
+# state every visit is to a new state (fine angles, velocities, fine angular error), so plain
+# tabular Q-learning cannot learn in 20,000 iterations; this variant shows what it does when
+# handed a compact state -- an advantage S-Learning is not given.
+COARSE_GROUPS = ("target_x", "target_y", "shoulder_coarse", "elbow_coarse")
+
+# The "coarse view" of becca goals' *_coarse agents (Agent observation_mask, plus the command
+# bits): Table I without the fine joint angles, the velocities and the fine angular error, so
+# that states recur (5,000 random movements: 461 distinct such states, docs/agent.md "Tuning").
+COARSE_VIEW = ("target_x", "target_y", "target_radial_error", "target_angular_error",
+               "shoulder_coarse", "elbow_coarse")
+
+
+def _engine_parameters(agent) -> dict:
+    return {k: (v if isinstance(v, (int, float, bool, str)) else str(v))
+            for k, v in dict(agent.engine.library.params).items()}
+
+
+def _group_mask(world, groups) -> np.ndarray:
+    mask = np.zeros(world.n_bits, dtype=bool)
+    for group in groups:
+        mask[world.group(group)] = True
+    return mask
+
+
+def _context_groups(world, mask) -> List[str]:
+    """Names of the world's layout groups that lie inside the context mask."""
+    return [g["name"] for g in world.layout() if mask[g["start"]:g["stop"]].all()]
+
+
+def _reach_sl_parameters(agent) -> dict:
+    """What an S-Learning agent of becca reach reports (engine and planner parameters)."""
+    out = {}
+    library = getattr(getattr(agent, "engine", None), "library", None)
+    if library is not None and hasattr(library, "params"):
+        out["engine"] = _engine_parameters(agent)
+    planner = getattr(agent, "planner", None)
+    if planner is not None:
+        out["planner"] = repr(planner)
+    return out
+
+
+# --- becca reach ------------------------------------------------------------------------------
+
+
+def _reach_paper(world, seed, **overrides):
+    import becca_cpp as bc
+    agent = bc.Agent.for_world(world, seed=seed, preset="paper", **overrides)
+    return agent, _reach_sl_parameters(agent)
+
+
+def _reach_slc(world, seed, **overrides):
+    import becca_cpp as bc
+    agent = bc.Agent.for_world(world, seed=seed, preset="paper",
+                               **{"context": SLC_CONTEXT, "max_length": SLC_MAX_LENGTH, **overrides})
+    parameters = _reach_sl_parameters(agent)
+    context = SLC_CONTEXT if isinstance(SLC_CONTEXT, str) else list(SLC_CONTEXT)
+    parameters["context"] = {"name": context, "bits": int(agent.context_mask.sum()),
+                             "groups": _context_groups(world, agent.context_mask)}
+    return agent, parameters
+
+
+def _random(world, seed, **overrides):
+    from becca_cpp import baselines
+    agent = baselines.RandomAgent(world.command_mask, seed=seed, **overrides)
+    return agent, {"commands": int(len(agent.commands))}
+
+
+def _reach_qlearning(world, seed, **overrides):
+    from becca_cpp import baselines
+    agent = baselines.QLearningAgent(world.n_bits, world.command_mask, world.goal_mask(), seed=seed, **overrides)
+    return agent, {"alpha": agent.alpha, "gamma": agent.gamma, "epsilon": repr(agent.exploration),
+                   "include_command_bits": agent.include_command_bits, "commands": int(len(agent.commands))}
+
+
+def _reach_qcoarse(world, seed, **overrides):
+    from becca_cpp import baselines
+    agent = baselines.QLearningAgent(world.n_bits, world.command_mask, world.goal_mask(), seed=seed,
+                                     **{"key_bits": _group_mask(world, COARSE_GROUPS), **overrides})
+    return agent, {"alpha": agent.alpha, "gamma": agent.gamma, "epsilon": repr(agent.exploration),
+                   "state_groups": list(COARSE_GROUPS), "commands": int(len(agent.commands))}
+
+
+def _oracle(world, seed, **overrides):
+    from becca_cpp import baselines
+    agent = baselines.OracleAgent(world, **overrides)
+    return agent, {"max_steps_per_joint": agent.max_steps, "margin_m": agent.margin,
+                   "commands": int(len(agent.commands))}
+
+
+# In the order of the outputs (summary, CSV, figures). Streams: 1 + the position in the
+# original list (sl, random, qlearning, qcoarse, oracle, slc, dqn, ppo).
+_REACH = (
+    AgentSpec("dqn", "DQN (stable-baselines3)",
+              "deep RL: stable-baselines3 DQN, MlpPolicy on the same 246 bits and 17 commands "
+              "(not in the default set; needs pip install \".[rl]\")",
+              None, stream=7, family="rl", default=False, cost_ms=1.6),
+    AgentSpec("ppo", "PPO (stable-baselines3)",
+              "deep RL: stable-baselines3 PPO, MlpPolicy (not in the default set; needs the rl extra)",
+              None, stream=8, family="rl", default=False, cost_ms=2.2),
+    AgentSpec("slc", "S-Learning with context projection",
+              "S-Learning with context projection (an interpretation beyond the paper: goal-reaching "
+              "sequences are also stored with their first state reduced to the target-vision bits, "
+              "engine max_length 16; docs/agent.md)",
+              _reach_slc, stream=6, family="sl", cost_ms=0.058),
+    AgentSpec("sl", "S-Learning",
+              "S-Learning, the BECCA Agent exactly as in the paper (preset=\"paper\")",
+              _reach_paper, stream=1, family="sl", cost_ms=0.024),
+    AgentSpec("oracle", "oracle (ceiling)",
+              "shortest command sequence from the world's internals (the ceiling)",
+              _oracle, stream=5, cost_ms=0.006),
+    AgentSpec("qlearning", "Q-learning", "tabular Q-learning on the same bit state and commands",
+              _reach_qlearning, stream=3, cost_ms=0.036),
+    AgentSpec("qcoarse", "Q-learning, coarse state",
+              "the same Q-learning on a hand-picked coarse state (target position, 10-degree joint angles)",
+              _reach_qcoarse, stream=4, cost_ms=0.039),
+    AgentSpec("random", "random exploration", "random exploration only", _random, stream=2, cost_ms=0.0055),
+)
+
+
+# --- becca goals ------------------------------------------------------------------------------
+
+
+def _goals_view(chains: bool):
+    def make(world, seed, **overrides):
+        import becca_cpp as bc
+        agent = bc.Agent.for_world(world, seed=seed, preset="best", **{"chains": chains, **overrides})
+        return agent, {"preset": "best", "chains": chains, "record": True,
+                       "record_view": bc.agent.PRESETS["best"]["record_view"],
+                       "context": bc.agent.PRESETS["best"]["context"], "planner": repr(agent.planner),
+                       "observation": "whole state", "recording": dict(agent.engine.recording),
+                       "engine": _engine_parameters(agent)}
+    return make
+
+
+def _goals_sl(chains: bool, coarse: bool):
+    def make(world, seed, **overrides):
+        import becca_cpp as bc
+        record = chains or coarse
+        view = _group_mask(world, COARSE_VIEW) if coarse else None
+        agent = bc.Agent.for_world(world, seed=seed, preset="paper",
+                                   **{"chains": chains, "record": record, "observation_mask": view, **overrides})
+        return agent, {"chains": chains, "record": record, "planner": repr(agent.planner),
+                       "observation": list(COARSE_VIEW) if coarse else "whole state",
+                       "engine": _engine_parameters(agent)}
+    return make
+
+
+def _goals_qlearning(world, seed, **overrides):
+    from becca_cpp import baselines
+    agent = baselines.QLearningAgent(world.n_bits, world.command_mask, world.goal_mask(), seed=seed, **overrides)
+    return agent, {"alpha": agent.alpha, "gamma": agent.gamma, "epsilon": repr(agent.exploration)}
+
+
+# In the order of the outputs; streams: 101 + the position in this (original) list.
+_GOALS = (
+    AgentSpec("slchain", "S-Learning with chains and recording",
+              "S-Learning with chained plans and continual recording", _goals_sl(True, False),
+              stream=101, family="sl", cost_ms=0.117),
+    AgentSpec("sl", "S-Learning without chains", "S-Learning without them (paper-literal)",
+              _goals_sl(False, False), stream=102, family="sl", cost_ms=0.093),
+    AgentSpec("random", "random exploration", "random exploration", _random, stream=103, cost_ms=0.032),
+    AgentSpec("qlearning", "Q-learning (table kept)",
+              "tabular Q-learning keeping its table from the learning period", _goals_qlearning,
+              stream=104, cost_ms=0.076),
+    AgentSpec("slchain_coarse", "S-Learning, coarse view, chains and recording",
+              "S-Learning seeing only a coarse view of the state (no fine angles, velocities, fine "
+              "angular error), with recording and chains (beyond the paper)",
+              _goals_sl(True, True), stream=105, family="sl", cost_ms=0.092),
+    AgentSpec("sl_coarse", "S-Learning, coarse view, recording, no chains",
+              "the same coarse view, with recording, without chains", _goals_sl(False, True),
+              stream=106, family="sl", cost_ms=0.065),
+    AgentSpec("slchain_view", "S-Learning, joints recording view, chains",
+              "S-Learning preset \"best\": recording windows over the coarse joint angles (record_view "
+              "joints) with the reach experiment's context projection, with chained plans (beyond the "
+              "paper; the best measured)", _goals_view(True), stream=107, family="sl", cost_ms=0.78),
+    AgentSpec("sl_view", "S-Learning, joints recording view, no chains",
+              "the same without chained plans", _goals_view(False), stream=108, family="sl", cost_ms=0.116),
+)
+
+
+# --- the worlds suite (experiments/worlds.py) and the sweep's corridor --------------------------
+
+
+def _world_commands(world):
+    return world.commands() if callable(getattr(world, "commands", None)) else None
+
+
+def _worlds_default(world, seed, **overrides):
+    import becca_cpp as bc
+    return bc.Agent.for_world(world, seed=seed, **overrides), {"preset": "default"}
+
+
+def _worlds_paper(world, seed, **overrides):
+    import becca_cpp as bc
+    return bc.Agent.for_world(world, seed=seed, preset="paper", **overrides), {"preset": "paper"}
+
+
+def _worlds_qlearning(world, seed, **overrides):
+    from becca_cpp import baselines
+    agent = baselines.QLearningAgent(world.n_bits, world.command_mask, world.goal_mask(), seed=seed,
+                                     commands=_world_commands(world), **overrides)
+    return agent, {}
+
+
+def _worlds_random(world, seed, **overrides):
+    from becca_cpp import baselines
+    return baselines.RandomAgent(world.command_mask, seed=seed, commands=_world_commands(world), **overrides), {}
+
+
+def _worlds_variant(params: dict):
+    def make(world, seed, **overrides):
+        import becca_cpp as bc
+        p = {**params, **overrides}
+        return bc.Agent.for_world(world, seed=seed, preset=p.pop("preset", "paper"), **p), dict(params)
+    return make
+
+
+def _worlds_specs() -> Tuple[AgentSpec, ...]:
+    from .worlds import VARIANTS
+    base = (
+        AgentSpec("default", "S-Learning, the default agent", "bc.Agent.for_world(world), nothing else",
+                  _worlds_default, family="sl"),
+        AgentSpec("paper", "S-Learning as in the paper", "bc.Agent.for_world(world, preset=\"paper\")",
+                  _worlds_paper, family="sl"),
+        AgentSpec("qlearning", "Q-learning", "tabular Q-learning on the same bits, goal and action set",
+                  _worlds_qlearning),
+        AgentSpec("random", "random exploration", "random exploration", _worlds_random),
+    )
+    variants = tuple(AgentSpec(name, name, f"tuning variant: for_world(world, **{params!r})",
+                               _worlds_variant(params), family="sl", default=False)
+                     for name, params in VARIANTS.items())
+    return base + variants
+
+
+def _corridor_sl(world, seed, **parameters):
+    import becca_cpp as bc
+    return bc.Agent.for_world(world, seed=seed, preset="paper", **parameters), {}
+
+
+def _corridor_qlearning(world, seed, **parameters):
+    from becca_cpp import baselines
+    return baselines.QLearningAgent(world.n_bits, world.command_mask, world.goal_mask(), seed=seed,
+                                    **parameters), {}
+
+
+# Streams: 1 + the position in this (original) list, as becca reach's rule was.
+_CORRIDOR = (
+    AgentSpec("sl", "S-Learning", "S-Learning as in the paper", _corridor_sl, stream=1, family="sl"),
+    AgentSpec("random", "random exploration", "random exploration", _random, stream=2),
+    AgentSpec("qlearning", "Q-learning", "tabular Q-learning", _corridor_qlearning, stream=3),
+)
+
+
+class _Registry(dict):
+    """experiment name -> its AgentSpecs in output order (the worlds suite's built on first use,
+    since its variants live in experiments/worlds.py)."""
+
+    def __missing__(self, key):
+        if key == "worlds":
+            self[key] = _worlds_specs()
+            return self[key]
+        raise KeyError(f"unknown experiment {key!r}; the registry holds {', '.join(sorted(set(self) | {'worlds'}))}")
+
+
+EXPERIMENTS: Dict[str, Tuple[AgentSpec, ...]] = _Registry(reach=_REACH, goals=_GOALS, corridor=_CORRIDOR)
+
+
+def agents(experiment: str) -> Tuple[AgentSpec, ...]:
+    """The AgentSpecs of ``experiment``, in the order of its outputs."""
+    return EXPERIMENTS[experiment]
+
+
+def agent_names(experiment: str, *, default_only: bool = False, family: Optional[str] = None) -> Tuple[str, ...]:
+    """The agent names of ``experiment`` (output order), optionally only its default set or one family."""
+    return tuple(s.name for s in agents(experiment)
+                 if (s.default or not default_only) and (family is None or s.family == family))
+
+
+def get(experiment: str, name: str) -> AgentSpec:
+    """The AgentSpec ``name`` (or an alias of it) of ``experiment``; ValueError naming the choices."""
+    for spec in agents(experiment):
+        if name == spec.name or name in spec.aliases:
+            return spec
+    raise ValueError(f"unknown agent {name!r}; choose from {', '.join(agent_names(experiment))}")
+
+
+def make_agent(experiment: str, name: str, world, seed: int, **overrides):
+    """``(controller, parameters)`` of agent ``name`` of ``experiment`` on ``world``."""
+    spec = get(experiment, name)
+    if spec.make is None:
+        raise ValueError(f"agent {name!r} runs its own loop (the {spec.family} family); it has no controller here")
+    return spec.make(world, seed, **overrides)
+
+
+def agent_seed(experiment: str, name: str, world_seed: int) -> int:
+    """The own seed of agent ``name`` in ``experiment`` for world seed ``world_seed``
+    (:func:`derive_seed` with the agent's stream)."""
+    return derive_seed(world_seed, get(experiment, name).seed_stream)
+
+
+def describe(experiment: str) -> str:
+    """"name = description; ..." for every agent of ``experiment`` (the CLI's help)."""
+    return "; ".join(f"{s.name} = {s.description}" for s in agents(experiment))
