@@ -7,6 +7,7 @@ pybind11_add_module(_core MODULE
   bind_world.cpp
   bind_arm_batch.cpp
   bind_bit_statistics.cpp
+  bind_arm_geometry.cpp
 )
 target_link_libraries(_core PRIVATE becca::core becca::arm)
 target_compile_definitions(_core PRIVATE BECCA_VERSION="${PROJECT_VERSION}")

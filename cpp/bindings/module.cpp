@@ -8,6 +8,7 @@ void bind_engine(py::module_& m);  // bind_engine.cpp: Goal, SequenceLibrary, En
 void bind_world(py::module_& m);   // bind_world.cpp: ArmWorld, its parameters and layout
 void bind_arm_batch(py::module_& m);  // bind_arm_batch.cpp: ArmBatch, many arms per call
 void bind_bit_statistics(py::module_& m);  // bind_bit_statistics.cpp: BitStatistics
+void bind_arm_geometry(py::module_& m);  // bind_arm_geometry.cpp: arm kinematics, command increments
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "C++ core of becca_cpp: the S-Learning Engine and the simulated arm world";
@@ -16,4 +17,5 @@ PYBIND11_MODULE(_core, m) {
   bind_world(m);
   bind_arm_batch(m);
   bind_bit_statistics(m);
+  bind_arm_geometry(m);
 }

@@ -3,7 +3,7 @@
 The S-Learning Engine and the simulated arm world are C++ (the compiled module ``_core``);
 the Agent, the Planner, the experiment loop and the baselines are Python on top of them.
 
-The submodules (``bc.baselines``, ``bc.agent``, ``bc.figures``, ``bc.experiments``, ``bc.gym``,
+The submodules (``bc.arm``, ``bc.baselines``, ``bc.agent``, ``bc.figures``, ``bc.experiments``, ``bc.gym``,
 ...) are reachable as attributes after ``import becca_cpp``; each is imported on first use,
 so ``import becca_cpp`` stays light (``bc.gym`` needs the optional gymnasium).
 """
@@ -43,7 +43,7 @@ __all__ = [
 
 # Submodules imported on first attribute access (PEP 562), so documented names such as
 # bc.baselines.OracleAgent work after a plain `import becca_cpp`.
-_SUBMODULES = ("agent", "baselines", "cli", "commands", "drawing", "experiments", "figures", "gym",
+_SUBMODULES = ("agent", "arm", "baselines", "cli", "commands", "drawing", "experiments", "figures", "gym",
                "loop", "planner", "world")
 
 

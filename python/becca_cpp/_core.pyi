@@ -23,7 +23,7 @@ _PathLike: typing.TypeAlias = typing.Union[str, "os.PathLike[str]"]
 _Vec2Like: typing.TypeAlias = typing.Union[numpy.typing.ArrayLike, typing.Sequence[float]]
 # A list of (x, y) targets, m.
 _TargetsLike: typing.TypeAlias = typing.Union[numpy.typing.ArrayLike, typing.Sequence[typing.Sequence[float]]]
-__all__: list[str] = ['ArmBatch', 'ArmParams', 'ArmWorld', 'Chain', 'Engine', 'Goal', 'JointRange', 'Plan', 'SUBTASK_A', 'SUBTASK_B', 'SequenceInfo', 'SequenceLibrary', 'SimulationError', 'arm_forward_kinematics']
+__all__: list[str] = ['ArmBatch', 'ArmParams', 'ArmWorld', 'Chain', 'Engine', 'Goal', 'JointRange', 'Plan', 'SUBTASK_A', 'SUBTASK_B', 'SequenceInfo', 'SequenceLibrary', 'SimulationError', 'arm_command_increments', 'arm_forward_kinematics', 'arm_hand_positions']
 class SequenceInfo:
     """
     Weight and counters of one stored sequence (a snapshot).
@@ -1027,6 +1027,14 @@ class BitStatistics:
 def arm_forward_kinematics(params: ArmParams, joint_angles: _Vec2Like) -> dict[str, numpy.typing.NDArray[numpy.float64]]:
     """
     Shoulder, elbow, hand and the two centres of mass (m, body frame) for joint angles (rad).
+    """
+def arm_hand_positions(params: ArmParams, shoulder: numpy.typing.ArrayLike, elbow: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    Hand centres (m, body frame) for joint angles (rad): shoulder and elbow are 1-D arrays of one length n; returns a (2, n) array (x, y). The world's forward kinematics (arm_world.hpp).
+    """
+def arm_command_increments(params: ArmParams) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    Equilibrium increment (rad; shoulder, elbow) each command bit asks for, before clamping: a (16, 2) array, row i for command bit i (ArmWorld::command_increment).
     """
 SUBTASK_A: tuple[tuple[float, float], ...]
 """Subtask A of the paper: targets (0, 0.15) and (0, 0.45), m."""

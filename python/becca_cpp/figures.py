@@ -136,7 +136,7 @@ def plot_goals_per_block(goals: Dict[str, np.ndarray], epochs: Sequence[dict], b
 def _draw_subject(ax, world, kinematics, angles):
     """Top view of the subject (head, torso) with the right arm at ``angles`` (rad).
 
-    Uses :func:`becca_cpp.drawing.draw_arm` (the world's picture of Fig. 2) when it is there;
+    Uses :func:`becca_cpp.arm.drawing.draw_arm` (the world's picture of Fig. 2) when it is there;
     else a plain outline built from the arm geometry."""
     drawing = _drawing_module()
     if drawing is not None:
@@ -154,18 +154,13 @@ def _draw_subject(ax, world, kinematics, angles):
 
 def _draw_arm_outline(ax, kinematics, angles, alpha=1.0, color="0.25", width=3):
     """The arm as two line segments (a light second posture over the drawn subject)."""
-    shoulder = kinematics.shoulder
-    s, e = float(angles[0]), float(angles[1])
-    elbow = shoulder + kinematics.upper_arm * np.array([np.cos(s), np.sin(s)])
-    hand = elbow + kinematics.forearm * np.array([np.cos(s + e), np.sin(s + e)])
-    xs, ys = zip(shoulder, elbow, hand)
-    ax.plot(xs, ys, color=color, linewidth=width, solid_capstyle="round", alpha=alpha, zorder=4.5)
-    ax.plot(xs, ys, "o", color=color, markersize=4, alpha=alpha, zorder=4.6)
+    from becca_cpp.arm.drawing import draw_arm_outline
+    draw_arm_outline(ax, kinematics.params, angles, alpha=alpha, color=color, width=width)
 
 
 def _drawing_module():
     try:
-        from becca_cpp import drawing
+        from becca_cpp.arm import drawing
     except ImportError:
         return None
     return drawing if hasattr(drawing, "draw_arm") else None
@@ -191,7 +186,7 @@ def _frame(ax):
 def plot_arm(path, world=None, targets_a=None, targets_b=None) -> str:
     """Fig. 2: the subject from above, the arm at rest and reaching to the far target of A."""
     import becca_cpp as bc
-    from becca_cpp.baselines import arm_kinematics
+    from becca_cpp.arm import arm_kinematics
 
     plt = _pyplot()
     world = bc.ArmWorld(seed=0) if world is None else world
@@ -218,7 +213,7 @@ def plot_hand_paths(paths: Dict[str, list], path, world=None, title: Optional[st
     ``paths`` maps stage ("early", "mid", "late") -> list of path dicts as written by
     :func:`becca_cpp.experiments.reach.hand_paths` (hand points, target, joint angles)."""
     import becca_cpp as bc
-    from becca_cpp.baselines import arm_kinematics
+    from becca_cpp.arm import arm_kinematics
 
     plt = _pyplot()
     world = bc.ArmWorld(seed=0) if world is None else world

@@ -81,6 +81,7 @@ class AgentSpec:
 
     @property
     def seed_stream(self) -> int:
+        """The key of the agent's own seed (:func:`derive_seed`): ``stream``, or the name's CRC-32."""
         return name_stream(self.name) if self.stream is None else int(self.stream)
 
 

@@ -132,7 +132,7 @@ class GoalsJob:
 
 def goal_masks(world, kind: str, parameters) -> np.ndarray:
     """The goal masks (n_masks, n_bits) of a novel goal on ``world`` (see the module docstring)."""
-    from becca_cpp.baselines import arm_kinematics
+    from becca_cpp.arm import arm_kinematics
 
     shoulder, elbow = world.group("shoulder_coarse"), world.group("elbow_coarse")
     edges = {g["name"]: np.asarray(g["edges"], dtype=float) for g in world.layout()}

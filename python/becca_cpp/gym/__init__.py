@@ -25,8 +25,8 @@ except ImportError as error:  # pragma: no cover - exercised only without gymnas
         "becca_cpp.gym needs gymnasium (>= 1.0), which is an optional dependency: "
         'pip install ".[gym]" in the becca-cpp checkout  (or: pip install "gymnasium>=1.0")') from error
 
-from .arm_reach import ArmReachEnv
-from .arm_reach_vector import ArmReachVectorEnv, sb3_vec_env
+from ..arm.gym_env import ArmReachEnv
+from ..arm.gym_vector_env import ArmReachVectorEnv, sb3_vec_env
 from .gym_world import GymWorld
 
 __all__ = ["ArmReachEnv", "ArmReachVectorEnv", "sb3_vec_env", "GymWorld", "register_envs", "ARM_REACH_ID"]
@@ -49,8 +49,8 @@ def register_envs() -> None:
         return
     # vector_entry_point: gymnasium.make_vec(ARM_REACH_ID, num_envs=n,
     # vectorization_mode="vector_entry_point") builds ArmReachVectorEnv (n arms in one C++ call).
-    register(id=ARM_REACH_ID, entry_point="becca_cpp.gym.arm_reach:ArmReachEnv",
-             vector_entry_point="becca_cpp.gym.arm_reach_vector:ArmReachVectorEnv",
+    register(id=ARM_REACH_ID, entry_point="becca_cpp.arm.gym_env:ArmReachEnv",
+             vector_entry_point="becca_cpp.arm.gym_vector_env:ArmReachVectorEnv",
              max_episode_steps=ARM_REACH_EPISODE_STEPS)
 
 

@@ -1,0 +1,30 @@
+"""Baselines for the reaching experiment: what S-Learning is measured against.
+
+Each baseline is a controller with ``step(state) -> command`` (like the Agent), so the loop and
+``becca reach`` run all of them the same way, on the same world, with the same commands:
+
+- :class:`RandomAgent`: exploration only (motor babbling that never learns). The floor.
+- :class:`QLearningAgent`: tabular Q-learning on the same bit state, same commands, reward 1
+  when the goal is reached. The paper's contrast (Sec. IV): a static TD learner has to relearn
+  when the task changes, where S-Learning should transfer.
+- :class:`OracleAgent`: a planner that cheats -- it reads the world's joint angles, the
+  equilibrium and the target, and issues the shortest command sequence it can find to the
+  target. The ceiling: how many goals per block the commands and movement times allow at all.
+
+
+The package holds one module per baseline (random_agent, qlearning, oracle); the arm's
+geometry the oracle plans with is :mod:`becca_cpp.arm` (``ArmKinematics`` is also importable
+from here, where it used to live).
+"""
+
+from __future__ import annotations
+
+from ..arm.kinematics import ArmKinematics, arm_kinematics
+from ._actions import _command_set  # noqa: F401 (shared by the baselines)
+from .oracle import OracleAgent
+from .qlearning import QLearningAgent, _as_schedule, _goal_test  # noqa: F401
+from .random_agent import RandomAgent
+
+__all__ = ["RandomAgent", "QLearningAgent", "OracleAgent", "ArmKinematics", "arm_kinematics"]
+
+
