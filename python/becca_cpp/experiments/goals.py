@@ -33,7 +33,10 @@ Agents: ``slchain`` (S-Learning with chained plans and continual recording), ``s
 ``qlearning`` (tabular Q-learning, the table learned in the learning period kept, its reward
 switched to the new goal), and ``slchain_coarse`` / ``sl_coarse``: S-Learning that sees only a
 coarse view of the state (:data:`COARSE_VIEW`, Agent ``observation_mask``; beyond the paper),
-with recording, with and without chains.
+with recording, with and without chains; ``slchain_view`` / ``sl_view``: ``preset="best"``,
+recording windows over the coarse joint angles (``record_view="joints"``) with ``becca reach``'s
+context projection, with and without chains (beyond the paper; the best measured). The agents
+are entries of the registry :mod:`.agents` (experiment ``"goals"``).
 """
 
 from __future__ import annotations
