@@ -100,6 +100,8 @@ def _agent_names(all_agents, extra_agents=()):
     """An argparse type: a comma-separated list of agent names (or "all" = ``all_agents``);
     ``extra_agents`` are accepted by name but not part of "all"."""
     known = tuple(all_agents) + tuple(extra_agents)
+    aliases = {alias: spec.name for experiment in ("reach", "goals") for spec in _registry().agents(experiment)
+               for alias in spec.aliases if spec.name in known}
 
     def parse(text: str) -> List[str]:
         names = [t.strip() for t in text.split(",") if t.strip()]
@@ -107,6 +109,7 @@ def _agent_names(all_agents, extra_agents=()):
             raise argparse.ArgumentTypeError("expected an agent name")
         if names == ["all"]:
             return list(all_agents)
+        names = [aliases.get(n, n) for n in names]
         bad = [n for n in names if n not in known]
         if bad:
             raise argparse.ArgumentTypeError(

@@ -30,6 +30,9 @@ __all__ = ["plot_goals_per_block", "plot_hand_paths", "plot_arm", "reach_figures
 # One colour per agent, stable across figures; S-Learning black with a grey band as in Fig. 4.
 AGENT_STYLE = {
     "sl": {"color": "black", "band": "0.6", "label": "S-Learning", "linestyle": "-", "marker": "o"},
+    "paper": {"color": "black", "band": "0.6", "label": "S-Learning as in the paper", "linestyle": "-", "marker": "o"},
+    "default": {"color": "tab:brown", "band": "tab:brown", "label": "S-Learning, the default agent",
+                "linestyle": "-", "marker": "P"},
     "slc": {"color": "tab:green", "band": "tab:green", "label": "S-Learning with context projection",
             "linestyle": "-", "marker": "D"},
     "qlearning": {"color": "tab:orange", "band": "tab:orange", "label": "Q-learning", "linestyle": "-", "marker": "s"},
@@ -99,7 +102,7 @@ def plot_goals_per_block(goals: Dict[str, np.ndarray], epochs: Sequence[dict], b
         ax.text(start + 0.5 + n / 2, 1.01, f"{e['name']} (subtask {e['task']})", transform=ax.get_xaxis_transform(),
                 ha="center", va="bottom", fontsize=9)
         start += n
-    order = [a for a in ("oracle", "slc", "sl", "dqn", "ppo", "qcoarse", "qlearning", "random") if a in goals]
+    order = [a for a in ("oracle", "default", "slc", "paper", "sl", "dqn", "ppo", "qcoarse", "qlearning", "random") if a in goals]
     order += [a for a in goals if a not in order]  # any other agent, in the default style
     top = 1.0
     for agent in order:
@@ -258,9 +261,9 @@ def reach_figures(summary: dict, paths: Dict[str, Dict[str, dict]], protocol, ou
                          title=f"Goals reached per {block}-iteration block: mean \u00b11 standard error over "
                                f"{len(seeds)} seed{'s' if len(seeds) != 1 else ''}")
     files["fig4"] = "fig4_goals_per_block.png"
-    # The paths of the S-Learning agent that learns on the arm (see docs/results.md), else the
+    # The paths of the default S-Learning agent, else the one with context projection, else the
     # paper-literal one, else whatever was run.
-    agent = next((a for a in ("slc", "sl") if a in paths), next(iter(paths)))
+    agent = next((a for a in ("default", "slc", "paper", "sl") if a in paths), next(iter(paths)))
     first_seed = str(min(int(s) for s in paths[agent]))
     blocks = summary["results"][agent].get("hand_paths", {})
     stage_blocks = ", ".join(f"{k} = block {v['block']}" for k, v in blocks.items())

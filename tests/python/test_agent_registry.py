@@ -49,3 +49,19 @@ def test_qlearning_goal_setter_switches_the_reward():
     assert max(float(row.max()) for row in agent.table.values()) == pytest.approx(agent.alpha)
     agent.exploration = 1.0
     assert agent.exploration(10) == 1.0 and agent.epsilon is agent.exploration
+
+
+def test_default_and_paper_are_the_agents_a_user_gets():
+    world = bc.ArmWorld(seed=0)
+    default, _ = reach.make_agent("default", world, 0)
+    user = bc.Agent.for_world(bc.ArmWorld(seed=0), seed=0)
+    assert repr(default.planner) == repr(user.planner)
+    assert dict(default.engine.library.params) == dict(user.engine.library.params)
+    goals_default, _ = goals.make_agent("default", world, 0)
+    assert repr(goals_default.planner) == repr(user.planner)
+    # "paper" is the former "sl": the same factory and the same seed stream, and "sl" still names it
+    assert agents.get("reach", "sl").name == "paper"
+    assert reach.agent_seed(3, "paper") == int(np.random.SeedSequence([3, 1]).generate_state(1)[0])
+    assert {"default", "paper", "slc"} <= set(cli.REACH_AGENTS)
+    parse = cli._agent_names(cli.REACH_AGENTS, cli.REACH_RL_AGENTS)
+    assert parse("sl,random") == ["paper", "random"]

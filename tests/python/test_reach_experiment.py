@@ -19,7 +19,7 @@ def short_run(tmp_path_factory):
     600 iterations each (scale 0.03: 20 blocks of 30), in this process, with figures."""
     out = tmp_path_factory.mktemp("reach")
     protocol = Protocol.paper(scale=0.03)
-    summary = run_experiment(["sl", "slc", "random"], [0, 1], out, protocol, workers=1, progress=False,
+    summary = run_experiment(["paper", "slc", "random"], [0, 1], out, protocol, workers=1, progress=False,
                              figures=True, command_line=["test"])
     return out, protocol, summary
 
@@ -49,8 +49,8 @@ def test_protocol_rejects_epochs_that_are_not_whole_blocks():
 def test_output_folder_holds_every_file(short_run):
     out, _, summary = short_run
     for name in ("results.csv", "goals_per_block.csv", "summary.json", "hand_paths.json", "fig2_arm.png",
-                 "fig3_hand_paths.png", "fig4_goals_per_block.png", "engines/sl-seed0.becca",
-                 "engines/sl-seed1.becca", "engines/slc-seed0.becca", "engines/slc-seed1.becca"):
+                 "fig3_hand_paths.png", "fig4_goals_per_block.png", "engines/paper-seed0.becca",
+                 "engines/paper-seed1.becca", "engines/slc-seed0.becca", "engines/slc-seed1.becca"):
         assert (out / name).is_file(), name
     for name in ("fig2_arm.png", "fig3_hand_paths.png", "fig4_goals_per_block.png"):
         assert (out / name).read_bytes()[:8] == PNG_MAGIC
@@ -75,14 +75,14 @@ def test_csv_counts_agree_with_the_summary(short_run):
     out, protocol, summary = short_run
     rows = _csv_rows(out / "goals_per_block.csv")
     assert len(rows) == 3 * 2 * protocol.n_blocks  # agents x seeds x blocks
-    for agent in ("sl", "slc", "random"):
+    for agent in ("paper", "slc", "random"):
         per_seed = {s: [int(r["goals"]) for r in rows if r["agent"] == agent and int(r["seed"]) == s] for s in (0, 1)}
         mean = np.mean([per_seed[0], per_seed[1]], axis=0)
         np.testing.assert_allclose(summary["results"][agent]["goals_per_block_mean"], mean.round(3))
         for counts in per_seed.values():
             assert len(counts) == protocol.n_blocks
             assert all(0 <= c <= protocol.block for c in counts)
-    epochs = [r["epoch"] for r in rows if r["agent"] == "sl" and r["seed"] == "0"]
+    epochs = [r["epoch"] for r in rows if r["agent"] == "paper" and r["seed"] == "0"]
     assert epochs == protocol.block_epochs()
 
 
@@ -93,7 +93,7 @@ def test_summary_records_parameters_versions_seeds_and_claims(short_run):
     assert summary["seeds"] == [0, 1]
     assert summary["versions"]["becca_cpp"] == bc.__version__
     assert summary["targets_m"]["B"] == [list(t) for t in bc.SUBTASK_B]
-    sl = summary["results"]["sl"]
+    sl = summary["results"]["paper"]
     assert "engine" in sl["parameters"] and sl["parameters"]["engine"]["max_length"] == 5
     claims = sl["claims"]
     assert claims["evaluated"] is True
@@ -104,20 +104,20 @@ def test_summary_records_parameters_versions_seeds_and_claims(short_run):
         assert claims[key]["n"] == 2
         assert "not tested" in claims[key]["verdict"]
     assert claims["4_single_instance_learns_both"]["reference"] == "baseline"  # random ran too
-    assert sl["engine_files"] == ["engines/sl-seed0.becca", "engines/sl-seed1.becca"]
+    assert sl["engine_files"] == ["engines/paper-seed0.becca", "engines/paper-seed1.becca"]
 
 
 def test_s_learning_learns_during_the_run(short_run):
     out, protocol, summary = short_run
-    sl = summary["results"]["sl"]
+    sl = summary["results"]["paper"]
     rows = _csv_rows(out / "goals_per_block.csv")
     for i, seed in enumerate(sl["seeds"]):
-        goals = sum(int(r["goals"]) for r in rows if r["agent"] == "sl" and int(r["seed"]) == seed)
+        goals = sum(int(r["goals"]) for r in rows if r["agent"] == "paper" and int(r["seed"]) == seed)
         library_sizes = sl["memory_per_block"][i]
         # A goal reached without a plan stores the sequence that led to it: no goal, no memory.
         assert (library_sizes[-1] > 0) == (goals > 0)
         # The saved engine is the one that learned.
-        engine = bc.Engine.load(str(out / "engines" / f"sl-seed{seed}.becca"))
+        engine = bc.Engine.load(str(out / "engines" / f"paper-seed{seed}.becca"))
         assert len(engine.library) == library_sizes[-1]
     # Over both seeds something was learned: the library grew from empty.
     assert max(sizes[-1] for sizes in sl["memory_per_block"]) > 0
@@ -125,7 +125,7 @@ def test_s_learning_learns_during_the_run(short_run):
 
 def test_slc_is_context_projection_and_sl_stays_paper_literal(short_run):
     out, _, summary = short_run
-    sl, slc = summary["results"]["sl"], summary["results"]["slc"]
+    sl, slc = summary["results"]["paper"], summary["results"]["slc"]
     assert "context" not in sl["parameters"]
     assert slc["parameters"]["engine"]["max_length"] == reach.SLC_MAX_LENGTH
     world = bc.ArmWorld(seed=0)
@@ -133,7 +133,7 @@ def test_slc_is_context_projection_and_sl_stays_paper_literal(short_run):
     assert slc["parameters"]["context"]["bits"] == int(mask.sum())
     assert slc["engine_files"] == ["engines/slc-seed0.becca", "engines/slc-seed1.becca"]
     assert slc["claims"]["evaluated"] is True
-    projected = {"sl": 0, "slc": 0}
+    projected = {"paper": 0, "slc": 0}
     for agent in projected:
         for i, seed in enumerate(summary["results"][agent]["seeds"]):
             engine = bc.Engine.load(str(out / "engines" / f"{agent}-seed{seed}.becca"))
@@ -142,7 +142,7 @@ def test_slc_is_context_projection_and_sl_stays_paper_literal(short_run):
                               dtype=bool).reshape(-1, world.n_bits)
             projected[agent] += int((~(firsts & ~mask).any(axis=1)).sum())  # first element inside the mask
     # Only slc stores sequences whose first element holds nothing but context bits.
-    assert projected["sl"] == 0 and projected["slc"] > 0
+    assert projected["paper"] == 0 and projected["slc"] > 0
 
 
 def test_hand_paths_are_reaches_that_end_on_the_target(short_run):
@@ -250,9 +250,9 @@ def test_agent_seeds_differ_between_agents_and_seeds():
 
 def test_jobs_start_longest_first_and_keep_the_seed_order_within_an_agent():
     protocol = Protocol.paper(scale=0.01)
-    jobs = [reach.Job(a, s, protocol) for a in ("random", "sl", "oracle", "slc") for s in (0, 1)]
+    jobs = [reach.Job(a, s, protocol) for a in ("random", "paper", "oracle", "slc") for s in (0, 1)]
     order = [(j.agent, j.seed) for j in reach._longest_first(jobs)]
-    assert order == [("slc", 0), ("slc", 1), ("sl", 0), ("sl", 1), ("oracle", 0), ("oracle", 1),
+    assert order == [("slc", 0), ("slc", 1), ("paper", 0), ("paper", 1), ("oracle", 0), ("oracle", 1),
                      ("random", 0), ("random", 1)]
     # a longer protocol outweighs a costlier agent
     long_random = reach.Job("random", 5, Protocol.paper(scale=0.1))
@@ -261,7 +261,7 @@ def test_jobs_start_longest_first_and_keep_the_seed_order_within_an_agent():
 
 def test_a_jobs_result_does_not_depend_on_the_jobs_run_before_it():
     protocol = Protocol.paper(scale=0.01)
-    jobs = [reach.Job(a, 2, protocol, record_paths=False) for a in ("sl", "oracle", "qlearning")]
+    jobs = [reach.Job(a, 2, protocol, record_paths=False) for a in ("paper", "oracle", "qlearning")]
     fields = ("goals_per_block", "memory_per_block", "explore_fraction_per_block")
 
     def results(order):

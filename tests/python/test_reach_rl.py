@@ -50,7 +50,7 @@ def test_the_default_and_all_agent_sets_leave_out_the_deep_rl_agents():
     parser = build_parser()
     for argv in (["reach"], ["reach", "--agent", "all"]):
         agents = parser.parse_args(argv).agent
-        assert "sl" in agents
+        assert "default" in agents and "paper" in agents
         assert "dqn" not in agents and "ppo" not in agents
 
 

@@ -215,9 +215,9 @@ def test_becca_reach_writes_the_rows_a_sweep_of_the_same_agent_and_seed_has(tmp_
     from becca_cpp.experiments import reach
 
     spec = sweep.load_spec(write(tmp_path, 'experiment = "reach"\ntune_seeds = [0]\ntest_seeds = [4]\n'
-                                           'baselines = ["sl"]\n[options]\nscale = 0.01\n'))
+                                           'baselines = ["paper"]\n[options]\nscale = 0.01\n'))
     sweep.run_sweep(spec, tmp_path / "sweep", workers=1, figures=False, progress=False, log=lambda m: None)
-    reach.run_experiment(["sl"], [4], tmp_path / "reach", reach.Protocol.paper(scale=0.01), workers=1,
+    reach.run_experiment(["paper"], [4], tmp_path / "reach", reach.Protocol.paper(scale=0.01), workers=1,
                          progress=False, figures=False)
     with open(tmp_path / "reach" / "results.csv", newline="") as f:
         ran = [{k: _value(v) for k, v in r.items()} for r in csv.DictReader(f)]

@@ -146,6 +146,12 @@ def _reach_paper(world, seed, **overrides):
     return agent, _reach_sl_parameters(agent)
 
 
+def _reach_default(world, seed, **overrides):
+    import becca_cpp as bc
+    agent = bc.Agent.for_world(world, seed=seed, **overrides)
+    return agent, {"preset": "default (Agent.for_world(world))", **_reach_sl_parameters(agent)}
+
+
 def _reach_slc(world, seed, **overrides):
     import becca_cpp as bc
     agent = bc.Agent.for_world(world, seed=seed, preset="paper",
@@ -195,14 +201,19 @@ _REACH = (
     AgentSpec("ppo", "PPO (stable-baselines3)",
               "deep RL: stable-baselines3 PPO, MlpPolicy (not in the default set; needs the rl extra)",
               None, stream=8, family="rl", default=False, cost_ms=2.2),
+    AgentSpec("default", "S-Learning, the default agent",
+              "S-Learning as a user gets it: bc.Agent.for_world(ArmWorld(seed)), the learned default "
+              "preset (beyond the paper; docs/agent.md, \"The default agent\")",
+              _reach_default, family="sl", cost_ms=0.1),
     AgentSpec("slc", "S-Learning with context projection",
               "S-Learning with context projection (an interpretation beyond the paper: goal-reaching "
               "sequences are also stored with their first state reduced to the target-vision bits, "
               "engine max_length 16; docs/agent.md)",
               _reach_slc, stream=6, family="sl", cost_ms=0.058),
-    AgentSpec("sl", "S-Learning",
-              "S-Learning, the BECCA Agent exactly as in the paper (preset=\"paper\")",
-              _reach_paper, stream=1, family="sl", cost_ms=0.024),
+    AgentSpec("paper", "S-Learning as in the paper",
+              "S-Learning, the BECCA Agent exactly as in the paper (preset=\"paper\"; also accepted as sl, "
+              "its earlier name)",
+              _reach_paper, stream=1, family="sl", cost_ms=0.024, aliases=("sl",)),
     AgentSpec("oracle", "oracle (ceiling)",
               "shortest command sequence from the world's internals (the ceiling)",
               _oracle, stream=5, cost_ms=0.006),
@@ -249,8 +260,19 @@ def _goals_qlearning(world, seed, **overrides):
     return agent, {"alpha": agent.alpha, "gamma": agent.gamma, "epsilon": repr(agent.exploration)}
 
 
-# In the order of the outputs; streams: 101 + the position in this (original) list.
+def _goals_default(world, seed, **overrides):
+    import becca_cpp as bc
+    agent = bc.Agent.for_world(world, seed=seed, **overrides)
+    return agent, {"preset": "default (Agent.for_world(world))", "planner": repr(agent.planner),
+                   "engine": _engine_parameters(agent)}
+
+
+# In the order of the outputs; streams: 101 + the position in the original list (the agents
+# before "default"), name_stream for the later ones.
 _GOALS = (
+    AgentSpec("default", "S-Learning, the default agent",
+              "S-Learning as a user gets it: bc.Agent.for_world(ArmWorld(seed)), the learned default preset, "
+              "the same agent as becca reach's default", _goals_default, family="sl", cost_ms=0.15),
     AgentSpec("slchain", "S-Learning with chains and recording",
               "S-Learning with chained plans and continual recording", _goals_sl(True, False),
               stream=101, family="sl", cost_ms=0.117),

@@ -28,7 +28,8 @@ The novel goals (:data:`NOVEL_GOALS`) are masks over what the agent senses (Tabl
   "hand within 4 cm" bit. The *bit* was rewarded during learning (for subtask A's targets);
   the target position and the states around it are new.
 
-Agents: ``slchain`` (S-Learning with chained plans and continual recording), ``sl``
+Agents: ``default`` (``bc.Agent.for_world(ArmWorld(seed))``, the learned default preset, the
+same agent as ``becca reach``'s ``default``), ``slchain`` (S-Learning with chained plans and continual recording), ``sl``
 (S-Learning, paper-literal: no chains, no recording), ``random`` (exploration only),
 ``qlearning`` (tabular Q-learning, the table learned in the learning period kept, its reward
 switched to the new goal), and ``slchain_coarse`` / ``sl_coarse``: S-Learning that sees only a

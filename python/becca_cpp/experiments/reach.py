@@ -6,9 +6,11 @@ One agent instance per seed lives through all three epochs: only the world's tas
 the epoch boundaries, the agent is neither reset nor told (paper IV: "a single, unmodified
 instance"). Each (agent, seed) pair is one job; jobs run in parallel worker processes.
 
-Agents: ``sl`` (the S-Learning Agent exactly as in the paper), ``slc`` (S-Learning with context
-projection, an interpretation beyond the paper: see SLC_CONTEXT and docs/agent.md), and the
-baselines of :mod:`becca_cpp.baselines`:
+Agents (the registry :mod:`.agents`, experiment ``"reach"``): ``default`` (what a user gets,
+``bc.Agent.for_world(ArmWorld(seed))``: the learned default preset), ``paper`` (the S-Learning
+Agent exactly as in the paper; ``sl``, its earlier name, is accepted), ``slc`` (S-Learning with
+context projection, an interpretation beyond the paper: see SLC_CONTEXT and docs/agent.md),
+and the baselines of :mod:`becca_cpp.baselines`:
 ``random`` (exploration only), ``qlearning`` (tabular Q-learning) and ``oracle`` (shortest
 command sequence from the world's internals: the ceiling). ``dqn`` and ``ppo`` are deep RL
 agents of stable-baselines3 on the same bits and commands (:mod:`.deep_rl`; the ``rl`` extra),
@@ -178,7 +180,7 @@ def make_agent(name: str, world, seed: int, **overrides):
 
     ``overrides`` are keyword arguments of the agent's constructor that replace its defaults
     here (``becca sweep`` tunes agents through them); none gives the agents described above."""
-    spec = registry.get("reach", name)
+    spec = registry.get("reach", name)  # "sl" is accepted for "paper"
     if spec.make is None:
         raise ValueError(f"unknown agent {name!r}; choose from "
                          f"{', '.join(n for n in AGENTS if n not in RL_AGENTS)}")
@@ -200,7 +202,8 @@ def run_job(job: Job) -> dict:
     import becca_cpp as bc
     from becca_cpp.loop import run
 
-    if job.agent in RL_AGENTS:  # SB3 runs its own loop; same protocol, world and record
+    family = registry.get("reach", job.agent).family
+    if family == "rl":  # SB3 runs its own loop; same protocol, world and record
         from .deep_rl import run_rl_job
         return run_rl_job(job, agent_seed(job.seed, job.agent), hand_paths, _report)
 
@@ -231,7 +234,7 @@ def run_job(job: Job) -> dict:
     reached = np.concatenate([b.reached for b in blocks])
     goals = reached.reshape(protocol.n_blocks, protocol.block).sum(axis=1)
     engine_file = None
-    if job.agent in SL_AGENTS and job.engine_dir is not None:
+    if family == "sl" and job.engine_dir is not None:
         Path(job.engine_dir).mkdir(parents=True, exist_ok=True)
         engine_file = str(Path(job.engine_dir) / f"{job.agent}-seed{job.seed}.becca")
         agent.save(engine_file)  # bc.Engine.save writes atomically (temp file + rename)
@@ -507,9 +510,7 @@ def run_experiment(agents: Sequence[str], seeds: Sequence[int], out, protocol: P
     every file is written; a failed or interrupted run leaves ``out`` as it was
     (:mod:`._output`).
     """
-    for a in agents:
-        if a not in AGENTS:
-            raise ValueError(f"unknown agent {a!r}; choose from {', '.join(AGENTS)}")
+    agents = list(dict.fromkeys(registry.get("reach", a).name for a in agents))  # "sl" -> "paper"
     if workers < 1:
         raise ValueError(f"workers must be >= 1, got {workers}")
     if any(a in RL_AGENTS for a in agents):

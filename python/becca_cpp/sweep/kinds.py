@@ -277,7 +277,7 @@ def _builtin_kinds() -> None:
     from ..experiments import goals, reach
 
     register_kind(ExperimentKind(
-        "reach", run_reach, tuple(a for a in reach.AGENTS if a not in reach.RL_AGENTS),  # from the registry
+        "reach", run_reach, tuple(a for a in reach.AGENTS if a not in reach.RL_AGENTS) + ("sl",),  # "sl": paper
         metrics=("goals", "memory", "explore_fraction"),
         # scale 1.0 and block 1000 * scale: the paper's protocol (Sec. II.D), as `becca reach`
         options={"scale": (1.0, positive_number), "block": (None, _reach_block)},
