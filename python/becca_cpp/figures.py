@@ -30,6 +30,9 @@ __all__ = ["plot_goals_per_block", "plot_hand_paths", "plot_arm", "reach_figures
 # One colour per agent, stable across figures; S-Learning black with a grey band as in Fig. 4.
 AGENT_STYLE = {
     "sl": {"color": "black", "band": "0.6", "label": "S-Learning", "linestyle": "-", "marker": "o"},
+    "paper": {"color": "black", "band": "0.6", "label": "S-Learning as in the paper", "linestyle": "-", "marker": "o"},
+    "default": {"color": "tab:brown", "band": "tab:brown", "label": "S-Learning, the default agent",
+                "linestyle": "-", "marker": "P"},
     "slc": {"color": "tab:green", "band": "tab:green", "label": "S-Learning with context projection",
             "linestyle": "-", "marker": "D"},
     "qlearning": {"color": "tab:orange", "band": "tab:orange", "label": "Q-learning", "linestyle": "-", "marker": "s"},
@@ -99,7 +102,7 @@ def plot_goals_per_block(goals: Dict[str, np.ndarray], epochs: Sequence[dict], b
         ax.text(start + 0.5 + n / 2, 1.01, f"{e['name']} (subtask {e['task']})", transform=ax.get_xaxis_transform(),
                 ha="center", va="bottom", fontsize=9)
         start += n
-    order = [a for a in ("oracle", "slc", "sl", "dqn", "ppo", "qcoarse", "qlearning", "random") if a in goals]
+    order = [a for a in ("oracle", "default", "slc", "paper", "sl", "dqn", "ppo", "qcoarse", "qlearning", "random") if a in goals]
     order += [a for a in goals if a not in order]  # any other agent, in the default style
     top = 1.0
     for agent in order:
@@ -136,7 +139,7 @@ def plot_goals_per_block(goals: Dict[str, np.ndarray], epochs: Sequence[dict], b
 def _draw_subject(ax, world, kinematics, angles):
     """Top view of the subject (head, torso) with the right arm at ``angles`` (rad).
 
-    Uses :func:`becca_cpp.drawing.draw_arm` (the world's picture of Fig. 2) when it is there;
+    Uses :func:`becca_cpp.arm.drawing.draw_arm` (the world's picture of Fig. 2) when it is there;
     else a plain outline built from the arm geometry."""
     drawing = _drawing_module()
     if drawing is not None:
@@ -154,18 +157,13 @@ def _draw_subject(ax, world, kinematics, angles):
 
 def _draw_arm_outline(ax, kinematics, angles, alpha=1.0, color="0.25", width=3):
     """The arm as two line segments (a light second posture over the drawn subject)."""
-    shoulder = kinematics.shoulder
-    s, e = float(angles[0]), float(angles[1])
-    elbow = shoulder + kinematics.upper_arm * np.array([np.cos(s), np.sin(s)])
-    hand = elbow + kinematics.forearm * np.array([np.cos(s + e), np.sin(s + e)])
-    xs, ys = zip(shoulder, elbow, hand)
-    ax.plot(xs, ys, color=color, linewidth=width, solid_capstyle="round", alpha=alpha, zorder=4.5)
-    ax.plot(xs, ys, "o", color=color, markersize=4, alpha=alpha, zorder=4.6)
+    from becca_cpp.arm.drawing import draw_arm_outline
+    draw_arm_outline(ax, kinematics.params, angles, alpha=alpha, color=color, width=width)
 
 
 def _drawing_module():
     try:
-        from becca_cpp import drawing
+        from becca_cpp.arm import drawing
     except ImportError:
         return None
     return drawing if hasattr(drawing, "draw_arm") else None
@@ -191,7 +189,7 @@ def _frame(ax):
 def plot_arm(path, world=None, targets_a=None, targets_b=None) -> str:
     """Fig. 2: the subject from above, the arm at rest and reaching to the far target of A."""
     import becca_cpp as bc
-    from becca_cpp.baselines import arm_kinematics
+    from becca_cpp.arm import arm_kinematics
 
     plt = _pyplot()
     world = bc.ArmWorld(seed=0) if world is None else world
@@ -218,7 +216,7 @@ def plot_hand_paths(paths: Dict[str, list], path, world=None, title: Optional[st
     ``paths`` maps stage ("early", "mid", "late") -> list of path dicts as written by
     :func:`becca_cpp.experiments.reach.hand_paths` (hand points, target, joint angles)."""
     import becca_cpp as bc
-    from becca_cpp.baselines import arm_kinematics
+    from becca_cpp.arm import arm_kinematics
 
     plt = _pyplot()
     world = bc.ArmWorld(seed=0) if world is None else world
@@ -263,9 +261,9 @@ def reach_figures(summary: dict, paths: Dict[str, Dict[str, dict]], protocol, ou
                          title=f"Goals reached per {block}-iteration block: mean \u00b11 standard error over "
                                f"{len(seeds)} seed{'s' if len(seeds) != 1 else ''}")
     files["fig4"] = "fig4_goals_per_block.png"
-    # The paths of the S-Learning agent that learns on the arm (see docs/results.md), else the
+    # The paths of the default S-Learning agent, else the one with context projection, else the
     # paper-literal one, else whatever was run.
-    agent = next((a for a in ("slc", "sl") if a in paths), next(iter(paths)))
+    agent = next((a for a in ("default", "slc", "paper", "sl") if a in paths), next(iter(paths)))
     first_seed = str(min(int(s) for s in paths[agent]))
     blocks = summary["results"][agent].get("hand_paths", {})
     stage_blocks = ", ".join(f"{k} = block {v['block']}" for k, v in blocks.items())
