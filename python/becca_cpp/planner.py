@@ -247,6 +247,15 @@ class Planner:
         Skip the chain search in a state where it found nothing, until the library's size
         changes (a speed measure for chains; results differ only when sequences were both
         added and removed in between).
+    chain_backoff : int >= 0, default 0
+        Exponential back-off of empty chain searches (a speed measure for chains; 0 = off):
+        after the n-th search in a row that found no chain, the next ``min(2 ** (n - 1),
+        chain_backoff)`` occasions to search are skipped (explored instead). A search that
+        finds a chain, or a new goal (:meth:`drop_chain`), ends the run of empty searches. Where
+        the library grows almost every step (continual recording on a world whose states
+        rarely recur) the state cache above rarely applies; the back-off bounds the share of
+        steps that pay for a search to about ``1 / chain_backoff`` while no chain exists, and
+        delays finding one that appears by at most ``chain_backoff`` occasions.
 
     Subclassing
     -----------
@@ -259,7 +268,7 @@ class Planner:
     def __init__(self, exploration: Union[ExplorationSchedule, float, Callable[[int], float], None] = None,
                  discount: float = 0.8, failure_weight: float = 1.0, min_score: float = 0.0,
                  chains: bool = False, max_hops: int = 3, node_budget: int = 2000, max_chains: int = 8,
-                 replan: bool = False, chain_cache: bool = False):
+                 replan: bool = False, chain_cache: bool = False, chain_backoff: int = 0):
         if not isinstance(discount, numbers.Real) or not 0.0 < float(discount) <= 1.0:
             raise ValueError(f"Planner.discount: expected a number in (0, 1], got {discount!r}")
         if (not isinstance(failure_weight, numbers.Real) or not float(failure_weight) >= 0.0
@@ -268,7 +277,7 @@ class Planner:
         if not isinstance(min_score, numbers.Real) or math.isnan(min_score):
             raise ValueError(f"Planner.min_score: expected a number, got {min_score!r}")
         for name, value, low in (("max_hops", max_hops, 2), ("node_budget", node_budget, 1),
-                                 ("max_chains", max_chains, 1)):
+                                 ("max_chains", max_chains, 1), ("chain_backoff", chain_backoff, 0)):
             if not isinstance(value, numbers.Integral) or isinstance(value, bool) or value < low:
                 raise ValueError(f"Planner.{name}: expected an int >= {low}, got {value!r}")
         for name, value in (("chains", chains), ("replan", replan), ("chain_cache", chain_cache)):
@@ -277,6 +286,9 @@ class Planner:
         self.replan = bool(replan)
         self.chain_cache = bool(chain_cache)
         self._no_chain = {}               # state bytes -> library size when a search found nothing
+        self.chain_backoff = int(chain_backoff)
+        self._empty_searches = 0          # chain searches in a row that found nothing (chain_backoff)
+        self._skip_searches = 0           # occasions to search still to skip (chain_backoff)
         self._follow_steps = 0            # steps_to_goal of the direct plan being followed
         self.replans = 0                  # followed plans replaced by a shorter one (replan)
         self.chains = bool(chains)
@@ -315,7 +327,8 @@ class Planner:
         return {"exploration": self.exploration, "discount": self.discount,
                 "failure_weight": self.failure_weight, "min_score": self.min_score,
                 "chains": self.chains, "max_hops": self.max_hops, "node_budget": self.node_budget,
-                "max_chains": self.max_chains, "replan": self.replan, "chain_cache": self.chain_cache}
+                "max_chains": self.max_chains, "replan": self.replan, "chain_cache": self.chain_cache,
+                "chain_backoff": self.chain_backoff}
 
     def get_state(self) -> dict:
         """What the Planner has changed since it was made: the schedule's clock, the last
@@ -327,7 +340,8 @@ class Planner:
                 "chain_rest": [int(i) for i in self._chain_rest],
                 "chain_final_steps": int(self._chain_final_steps),
                 "chains_started": self.chains_started, "junctions_reached": self.junctions_reached,
-                "follow_steps": int(self._follow_steps), "replans": int(self.replans)}
+                "follow_steps": int(self._follow_steps), "replans": int(self.replans),
+                "empty_searches": int(self._empty_searches), "skip_searches": int(self._skip_searches)}
 
     def set_state(self, state: dict) -> None:
         """Restore what :meth:`get_state` returned (on a Planner made with the same config)."""
@@ -343,13 +357,17 @@ class Planner:
         # added with re-planning; files written before it hold neither
         self._follow_steps = int(state.get("follow_steps", 0))
         self.replans = int(state.get("replans", 0))
+        # added with the chain back-off
+        self._empty_searches = int(state.get("empty_searches", 0))
+        self._skip_searches = int(state.get("skip_searches", 0))
 
     def __repr__(self) -> str:
         return (f"Planner(exploration={self.exploration!r}, discount={self.discount}, "
                 f"failure_weight={self.failure_weight}, min_score={self.min_score}, chains={self.chains}, "
                 f"max_hops={self.max_hops}, node_budget={self.node_budget}, max_chains={self.max_chains}"
                 + (f", replan={self.replan}" if self.replan else "")
-                + (f", chain_cache={self.chain_cache}" if self.chain_cache else "") + ")")
+                + (f", chain_cache={self.chain_cache}" if self.chain_cache else "")
+                + (f", chain_backoff={self.chain_backoff}" if self.chain_backoff else "") + ")")
 
     # ------------------------------------------------------------------------------------
     # The rule
@@ -508,6 +526,7 @@ class Planner:
         self.subgoal = None
         self._chain_rest = ()
         self._no_chain.clear()  # the goal may have changed: cached empty searches were for the old one
+        self._empty_searches = self._skip_searches = 0
 
     # ------------------------------------------------------------------------------------
     # Chained plans
@@ -527,8 +546,17 @@ class Planner:
                 key = np.asarray(state, dtype=bool).tobytes()
                 if self._no_chain.get(key) == len(engine.library):
                     return self._explore(EXPLORE_NO_PLAN, commands, rng, cancel)
+            if self._skip_searches > 0:
+                self._skip_searches -= 1
+                return self._explore(EXPLORE_NO_PLAN, commands, rng, cancel)
             found = engine.chains(goal, max_hops=self.max_hops, node_budget=self.node_budget,
                                   max_chains=self.max_chains)
+            if self.chain_backoff:
+                if any(c.hops >= 2 for c in found):
+                    self._empty_searches = 0
+                else:
+                    self._empty_searches += 1
+                    self._skip_searches = min(2 ** min(self._empty_searches - 1, 30), self.chain_backoff)
             if key is not None and not any(c.hops >= 2 for c in found):
                 if len(self._no_chain) >= 65536:
                     self._no_chain.clear()

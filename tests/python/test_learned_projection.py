@@ -182,6 +182,38 @@ def test_chain_cache_skips_a_search_that_found_nothing_until_the_library_changes
     assert len(calls) == 2
 
 
+def test_chain_backoff_skips_searches_exponentially_after_empty_ones_and_resets_on_a_new_goal():
+    planner = bc.Planner(chains=True, chain_backoff=4)
+    agent = bc.Agent(N_BITS, COMMANDS, GOAL, seed=0, planner=planner)
+    calls = []
+    real = agent.engine.chains
+
+    class Spy:
+        def __getattr__(self, name):
+            return getattr(agent.engine, name)
+
+        def chains(self, *args, **kwargs):
+            calls.append(planner.steps)
+            return real(*args, **kwargs)
+
+    spy = Spy()
+    state = bits(2)
+    agent.engine.observe(state, agent.goal)
+    agent.engine.library.add(np.array([bits(2), bits(1, 6)]))  # a failure-only table: no direct plan
+    for _ in range(16):
+        decision = planner.choose(spy, state, agent.goal, agent.commands, agent.rng)
+        assert decision.kind == "explore_no_plan"
+    # searches at decisions 1, 3 (1 skipped), 6 (2 skipped), 11 and 16 (4 skipped: the cap)
+    assert calls == [1, 3, 6, 11, 16], calls
+    state_ = planner.get_state()
+    assert state_["empty_searches"] == 5 and state_["skip_searches"] == 4
+    planner.drop_chain()  # a new goal: the run of empty searches ends
+    planner.choose(spy, state, agent.goal, agent.commands, agent.rng)
+    assert calls[-1] == 17
+    with pytest.raises(ValueError, match="chain_backoff"):
+        bc.Planner(chains=True, chain_backoff=-1)
+
+
 # --- Seeded behaviour on small worlds ---------------------------------------------------------
 
 def _reward(world, agent, steps, seed):

@@ -62,6 +62,11 @@ VARIANTS: Dict[str, dict] = {
                                "max_length": 16, "replan": True},
     # after the final tables: the default plus continual recording (windows up to 5) and chains
     "learned_chains": {"preset": "learned", "record": True, "max_window": 5, "chains": True, "chain_cache": True},
+    # the same with the chain search's exponential back-off (Planner chain_backoff)
+    "learned_chains_bo16": {"preset": "learned", "record": True, "max_window": 5, "chains": True, "chain_cache": True,
+                            "chain_backoff": 16},
+    "learned_chains_bo64": {"preset": "learned", "record": True, "max_window": 5, "chains": True, "chain_cache": True,
+                            "chain_backoff": 64},
     "lift1_rec01_s_lr": {"learned_context": {"min_recurrence": 0.01, "min_lift": 1.0, "tails_on_success": True,
                                              "erase_loops": True}, "max_length": 16, "replan": True},
     "lead": {"learned_context": {"min_frequency": 0.1}, "max_length": 16},
