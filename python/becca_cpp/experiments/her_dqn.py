@@ -538,6 +538,7 @@ def run_her_dqn(seed: int, protocol=None, *, scale: float = 1.0, learning: str =
                         "first_reach": first, "reaches": reaches,
                         "goals_per_1000": round(reaches * 1000.0 / protocol.goal_iterations, 3),
                         "chains_started": 0, "gradient_steps": agent.updates - updates_before})
+    agent.reset()  # store the last goal phase's pending transition
     return {"agent": AGENT, "seed": seed, "agent_seed": agent_seed, "parameters": agent.parameters(),
             "learning_reaches": learned_reaches, "goals": records,
             "library_size": None, "recorded": None,

@@ -1,0 +1,140 @@
+"""DQN + HER for `becca goals` (experiments/her_dqn.py): the goal environment's reward and
+spaces, and a short seeded run through the novel-goals protocol (the rl extra)."""
+
+import numpy as np
+import pytest
+
+import becca_cpp as bc
+
+
+def _have(module):
+    try:
+        __import__(module)
+    except ImportError:
+        return False
+    return True
+
+
+pytestmark = pytest.mark.skipif(not (_have("stable_baselines3") and _have("gymnasium") and _have("torch")),
+                                reason='needs the rl extra: pip install ".[rl]"')
+
+N = 246
+
+
+def _env(**kwargs):
+    from becca_cpp.experiments.her_dqn import ArmGoalEnv
+    return ArmGoalEnv(**kwargs)
+
+
+def _mask(*bits):
+    m = np.zeros(N, dtype=bool)
+    m[list(bits)] = True
+    return m
+
+
+def test_compute_reward_single_pair_on_hand_built_masks():
+    env = _env(goal=[_mask(93, 111)])
+    state = _mask(3, 36, 93, 111, 120)
+    obs = env.goal_observation(state)
+    assert obs["desired_goal"].shape == (3 * N,)
+    assert float(env.compute_reward(obs["achieved_goal"], obs["desired_goal"], {})) == 0.0
+    missing_one = env.goal_observation(_mask(3, 36, 93, 120))  # elbow bit 111 not set
+    assert float(env.compute_reward(missing_one["achieved_goal"], obs["desired_goal"], {})) == -1.0
+    assert env.satisfied(state) and not env.satisfied(_mask(3, 36, 93, 120))
+
+
+def test_compute_reward_is_vectorised_and_any_slot_counts():
+    env = _env(goal=[_mask(100, 107), _mask(100, 108)])  # a two-mask goal (hand_left's form)
+    desired = env.goal_observation(np.zeros(N, bool))["desired_goal"]
+    states = np.array([_mask(100, 108, 5), _mask(100, 107), _mask(100, 109), _mask(107, 108), np.zeros(N, bool)])
+    achieved = np.tile(states.astype(np.int8), (1, 3))
+    rewards = env.compute_reward(achieved, np.tile(desired, (len(states), 1)), [{}] * len(states))
+    assert rewards.shape == (5,) and rewards.dtype == np.float32
+    assert rewards.tolist() == [0.0, 0.0, -1.0, -1.0, -1.0]
+    # A relabeled goal (a whole state in every slot) is reached by any superset of that state.
+    relabeled = np.tile(_mask(1, 2, 3).astype(np.int8), 3)
+    assert env.compute_reward(np.tile(_mask(1, 2, 3, 4).astype(np.int8), 3), relabeled, {}) == 0.0
+    assert env.compute_reward(np.tile(_mask(1, 2).astype(np.int8), 3), relabeled, {}) == -1.0
+    with pytest.raises(ValueError, match="desired_goal"):
+        env.compute_reward(achieved, np.zeros((5, 10)), {})
+
+
+def test_dict_spaces_and_goal_validation():
+    from gymnasium import spaces
+    env = _env()
+    assert isinstance(env.observation_space, spaces.Dict)
+    assert set(env.observation_space.spaces) == {"observation", "achieved_goal", "desired_goal"}
+    assert env.observation_space["observation"].n == N
+    assert env.observation_space["achieved_goal"].n == env.observation_space["desired_goal"].n == 3 * N
+    assert env.action_space.n == 17
+    # Default goal: the reaching bit ("hand within 4 cm"), in every slot.
+    assert np.flatnonzero(env.masks).tolist() == np.flatnonzero(env.world.goal_mask()).tolist()
+    obs, info = env.reset(seed=3)
+    assert env.observation_space.contains(obs) and obs["achieved_goal"].tolist() == np.tile(obs["observation"], 3).tolist()
+    with pytest.raises(ValueError, match="goal"):
+        env.set_goal(np.zeros((4, N), bool))  # more masks than slots
+    with pytest.raises(ValueError, match="goal"):
+        env.set_goal(np.zeros((1, 10), bool))
+    with pytest.raises(ValueError, match="action"):
+        env.step(17)
+
+
+def test_env_time_limit_does_not_reset_the_arm():
+    env = _env(max_episode_steps=5)
+    env.reset(seed=1)
+    for k in range(5):
+        obs, reward, terminated, truncated, info = env.step(1)  # flex the shoulder
+    assert truncated and not terminated and reward == -1.0
+    angles = env.world.info["joint_angles"].copy()
+    obs2, _ = env.reset()
+    assert np.array_equal(obs2["observation"], obs["observation"])
+    assert np.allclose(env.world.info["joint_angles"], angles)
+
+
+def test_episode_seed_is_the_goals_protocols():
+    from becca_cpp.experiments import goals, her_dqn
+    if not hasattr(goals, "_episode_seed"):
+        pytest.skip("goals.py no longer defines _episode_seed")
+    for args in [(0, 0, 0), (3, 5, 17), (12, 7, 1)]:
+        assert her_dqn._episode_seed(*args) == goals._episode_seed(*args)
+
+
+def _short_run(seed):
+    from becca_cpp.experiments.goals import NOVEL_GOALS, GoalsProtocol
+    from becca_cpp.experiments.her_dqn import run_her_dqn
+    goals = [NOVEL_GOALS[0], NOVEL_GOALS[3], NOVEL_GOALS[6]]  # a joints, a hand and a target goal
+    return run_her_dqn(seed, GoalsProtocol(150, 40), goals=goals, report=lambda key, n: None)
+
+
+def test_short_seeded_run_records_and_determinism():
+    first, again = _short_run(4), _short_run(4)
+    assert [g["goal"] for g in first["goals"]] == ["joints_15_125", "hand_left", "target_left"]
+    for g in first["goals"]:
+        assert set(g) >= {"goal", "kind", "masks", "first_reach", "reaches", "goals_per_1000"}
+        assert g["first_reach"] is None or 1 <= g["first_reach"] <= 40
+        assert (g["first_reach"] is None) == (g["reaches"] == 0)
+        assert g["goals_per_1000"] == round(g["reaches"] * 1000 / 40, 3)
+    assert first["goals"][1]["masks"] == 2
+    # One transition per movement, but for the command in flight when a phase starts (a new
+    # goal ends the episode and drops it); a reach adds the goal state's terminal transition
+    # and loses the command after it (the world is reset): 4 phases, 150 + 3 x 40 movements.
+    assert first["transitions"] == 150 + 3 * 40 - 4
+    assert first["episodes"] >= 4
+    assert first["gradient_steps"] > 0  # it trained (learning_starts 50 here)
+    strip = lambda r: {k: v for k, v in r.items() if not k.endswith("seconds")}
+    assert strip(first) == strip(again)
+
+
+def test_agent_babbling_and_bad_parameters():
+    from becca_cpp.experiments.her_dqn import HerDQNAgent
+    world = bc.ArmWorld(seed=0)
+    agent = HerDQNAgent(world, seed=1, learning_iterations=100, total_steps=200)
+    assert agent.epsilon() == 1.0
+    agent.babbling = True
+    state = world.reset(seed=0)
+    command = agent.step(state)
+    assert command.shape == (N,) and command[~world.command_mask].sum() == 0 and command.sum() <= 1
+    with pytest.raises(TypeError, match="unknown parameter"):
+        HerDQNAgent(world, seed=1, no_such_parameter=3)
+    with pytest.raises(ValueError, match="episode_steps"):
+        HerDQNAgent(world, seed=1, episode_steps=0)
