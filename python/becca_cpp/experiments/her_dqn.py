@@ -62,6 +62,15 @@ observations); epsilon falls linearly from 1 to 0.05 over the learning period (d
 at least one episode. HER: ``n_sampled_goal`` = 4 (4 of 5 sampled transitions relabeled),
 ``goal_selection_strategy`` = "future".
 
+Choosing between variants
+-------------------------
+The variants measured (the relabeling, :data:`RELABEL_MODES`, and the episode length) are
+judged by one criterion, fixed before any of them was run: the pooled Kaplan-Meier median
+iterations to the first reach of a novel goal over world seeds 0 and 1 at full scale (16 goal
+runs, never-reached goals censored at ``goal_iterations``), lower is better; ties are broken by
+the mean goals per 1000 iterations (higher is better). The chosen variant is then run once on
+seeds 10-14, never used in the choice.
+
 Needs the ``rl`` extra: ``pip install ".[rl]"`` in a checkout (stable-baselines3, gymnasium, torch).
 """
 
