@@ -138,3 +138,59 @@ def test_agent_babbling_and_bad_parameters():
         HerDQNAgent(world, seed=1, no_such_parameter=3)
     with pytest.raises(ValueError, match="episode_steps"):
         HerDQNAgent(world, seed=1, episode_steps=0)
+
+
+def test_subset_goals_on_hand_built_states():
+    from becca_cpp.experiments.her_dqn import subset_goals
+    env = _env()
+    goal_bits = np.ones(N, bool)
+    goal_bits[:16] = False  # the command bits are never kept
+    states = np.array([_mask(2, 20, 93, 111, 120, 200), _mask(5, 40), _mask(7, 8, 9)])
+    achieved = np.tile(states.astype(np.int8), (1, 3))
+    rng = np.random.default_rng(0)
+    counts = []
+    for _ in range(200):
+        goals = subset_goals(achieved, N, 3, (1, 3), goal_bits, rng)
+        assert goals.shape == achieved.shape and goals.dtype == achieved.dtype
+        slots = goals.reshape(3, 3, N) != 0
+        assert (slots == slots[:, :1]).all()  # one mask, repeated in every slot
+        mask = slots[:, 0]
+        assert not (mask & ~states).any()  # contained in the future state
+        assert not mask[:2, :16].any()  # rows with sensed bits keep no command bit
+        n = mask.sum(axis=1)
+        assert 1 <= n[0] <= 3 and n[1] == 1 and np.array_equal(mask[1], _mask(40))
+        assert np.array_equal(mask[2], states[2])  # no sensed bit set: the whole state is kept
+        counts.append(n[0])
+        # The relabeled goal is reached by its own future state: reward 0.
+        assert env.compute_reward(achieved, goals, [{}] * 3).tolist() == [0.0, 0.0, 0.0]
+    assert set(counts) == {1, 2, 3}
+    # Without the future state's bits the goal is not reached.
+    assert env.compute_reward(np.zeros_like(achieved), goals, [{}] * 3).tolist() == [-1.0, -1.0, -1.0]
+    with pytest.raises(ValueError, match="subset_bits"):
+        subset_goals(achieved, N, 3, (0, 2))
+    with pytest.raises(ValueError, match="achieved_goals"):
+        subset_goals(achieved[:, :N], N, 3)
+
+
+def test_subset_relabeling_in_the_replay_buffer():
+    from becca_cpp.experiments.her_dqn import HerDQNAgent
+    world = bc.ArmWorld(seed=0)
+    agent = HerDQNAgent(world, seed=1, learning_iterations=100, total_steps=300, relabel="subset")
+    assert type(agent.model.replay_buffer).__name__ == "SubsetHerReplayBuffer"
+    assert agent.parameters()["relabel"] == "subset" and agent.parameters()["subset_bits"] == [1, 3]
+    state = world.reset(seed=0)
+    for _ in range(120):
+        state = world.step(agent.step(state))
+    samples = agent.model.replay_buffer.sample(256)
+    desired = samples.observations["desired_goal"].numpy()[:, :N] != 0
+    achieved = samples.next_observations["achieved_goal"].numpy()[:, :N] != 0
+    sizes = desired.sum(axis=1)
+    # The real goal here is the reaching bit (1 bit); relabeled goals have 1..3 sensed bits.
+    assert sizes.min() >= 1 and sizes.max() <= 3 and (sizes > 1).any()
+    assert not desired[:, world.command_mask].any()
+    reached = ~(desired & ~achieved).any(axis=1)
+    assert np.array_equal(samples.rewards.numpy().ravel(), np.where(reached, 0.0, -1.0))
+    with pytest.raises(ValueError, match="relabel"):
+        HerDQNAgent(world, seed=1, relabel="bits")
+    with pytest.raises(ValueError, match="subset_bits"):
+        HerDQNAgent(world, seed=1, relabel="subset", subset_bits=(3, 1))

@@ -17,8 +17,21 @@ when every bit of one of its masks is set in the state. Here:
   repeats its masks cyclically; the hand-region goals have up to 3, so ``goal_slots`` = 3);
 - the reward (:meth:`ArmGoalEnv.compute_reward`, vectorised over transitions) is 0 when a
   slot's mask is contained in the matching slot of ``achieved_goal`` (all its bits set), else
-  -1. A relabeled goal is a whole later state repeated in every slot: reached when that state's
-  bits are all set again.
+  -1.
+
+Relabeling (``relabel``, :data:`RELABEL_MODES`)
+----------------------------------------------
+HER replaces a stored transition's goal by one achieved later in its episode. What that goal
+looks like is a choice:
+
+- ``"state"``: SB3's own relabeling, the whole later state (its 11 or so set bits) repeated in
+  every slot, reached when all of that state's bits are set again;
+- ``"subset"`` (:class:`SubsetHerReplayBuffer`): a random subset of the later state's set bits,
+  ``k`` of them with ``k`` uniform in ``subset_bits`` (default 1..3, fewer if the state has
+  fewer), drawn from the sensed bits only (the command bits are left out: a command bit is set
+  by the agent's own last command, not reached), one mask repeated in every slot. The novel
+  goals are masks of 1 or 2 bits, so these relabeled goals look like the goals met later,
+  where a whole-state goal (11 bits) does not.
 
 The Q-network sees ``observation`` and ``desired_goal`` (``achieved_goal`` only repeats the
 state, :class:`StateAndGoalExtractor`), through SB3's MLP of 64-64 ReLU units, 17 outputs.
@@ -83,12 +96,13 @@ import numpy as np
 
 import importlib.util
 
-__all__ = ["AGENT", "LABEL", "EPISODE_STEPS", "GOAL_SLOTS", "HER_PARAMS", "her_dqn_params",
+__all__ = ["AGENT", "LABEL", "EPISODE_STEPS", "GOAL_SLOTS", "HER_PARAMS", "RELABEL_MODES", "SUBSET_BITS",
+           "her_dqn_params", "subset_goals",
            "HerDQNAgent", "run_her_dqn", "run_her_dqn_job"]
 # ArmGoalEnv (a gymnasium.Env) and StateAndGoalExtractor (an SB3 extractor) are built on first
 # access, so that this module imports without the rl extra; public when the extra is installed.
 if all(importlib.util.find_spec(m) is not None for m in ("gymnasium", "stable_baselines3", "torch")):
-    __all__ += ["ArmGoalEnv", "StateAndGoalExtractor"]
+    __all__ += ["ArmGoalEnv", "StateAndGoalExtractor", "SubsetHerReplayBuffer"]
 
 AGENT = "her_dqn"
 LABEL = "DQN + HER (stable-baselines3), goal-conditioned"
@@ -99,6 +113,10 @@ EPISODE_STEPS = 50
 GOAL_SLOTS = 3
 #: Hindsight relabeling (SB3's HerReplayBuffer arguments).
 HER_PARAMS = {"n_sampled_goal": 4, "goal_selection_strategy": "future"}
+#: What a relabeled goal is (module docstring, "Relabeling").
+RELABEL_MODES = ("state", "subset")
+#: Bits of a ``"subset"`` relabeled goal: k uniform in this inclusive range.
+SUBSET_BITS = (1, 3)
 #: Exploration after the learning period (deep_rl's exploration_final_eps).
 FINAL_EPSILON = 0.05
 
@@ -141,6 +159,80 @@ def _goal_masks(goal, n_bits: int) -> np.ndarray:
     if masks.ndim != 2 or masks.shape[1] != n_bits or masks.shape[0] < 1:
         raise ValueError(f"goal: expected a bc.Goal or masks of shape (k, {n_bits}), got shape {masks.shape}")
     return masks != 0
+
+
+def _check_subset_bits(subset_bits) -> tuple:
+    try:
+        lo, hi = (int(b) for b in subset_bits)
+    except (TypeError, ValueError):
+        raise ValueError(f"subset_bits: expected (low, high) ints, got {subset_bits!r}") from None
+    if not 1 <= lo <= hi:
+        raise ValueError(f"subset_bits: expected 1 <= low <= high, got {subset_bits!r}")
+    return lo, hi
+
+
+def subset_goals(achieved_goals, n_bits: int, goal_slots: int, subset_bits=SUBSET_BITS,
+                 goal_bits=None, rng=None) -> np.ndarray:
+    """Relabeled goals made of random subsets of achieved states' bits.
+
+    ``achieved_goals`` is a (batch, goal_slots x n_bits) array of ``achieved_goal`` rows (the
+    state repeated in every slot; the first slot is read). For each row, ``k`` of the state's
+    set bits among ``goal_bits`` (a bool mask of n_bits, default all bits) are kept, ``k``
+    uniform in ``subset_bits`` (inclusive) and at most the number of such bits; the mask is
+    repeated in every slot. A row with none of ``goal_bits`` set keeps its whole state. ``rng``:
+    a numpy Generator or the ``numpy.random`` module (default, the generator SB3 seeds).
+    Returns an array of the input's shape and dtype."""
+    lo, hi = _check_subset_bits(subset_bits)
+    achieved = np.asarray(achieved_goals)
+    if achieved.ndim != 2 or achieved.shape[1] != goal_slots * n_bits:
+        raise ValueError(f"achieved_goals: expected shape (batch, {goal_slots * n_bits}), got {achieved.shape}")
+    rng = np.random if rng is None else rng
+    state = achieved[:, :n_bits] != 0
+    candidates = state if goal_bits is None else state & np.asarray(goal_bits, dtype=bool)[np.newaxis, :]
+    available = candidates.sum(axis=1)
+    batch = achieved.shape[0]
+    k = lo + np.floor(rng.random(batch) * (hi - lo + 1)).astype(np.int64)
+    k = np.minimum(k, available)
+    # A random order of each row's candidate bits (the others last); keep the first k.
+    keys = np.where(candidates, rng.random((batch, n_bits)), np.inf)
+    rank = np.argsort(np.argsort(keys, axis=1, kind="stable"), axis=1, kind="stable")
+    masks = candidates & (rank < k[:, np.newaxis])
+    masks[available == 0] = state[available == 0]
+    return np.tile(masks, (1, goal_slots)).astype(achieved.dtype)
+
+
+_BUFFER_CLASS = None
+
+
+def _buffer_class():
+    global _BUFFER_CLASS
+    if _BUFFER_CLASS is not None:
+        return _BUFFER_CLASS
+    from stable_baselines3 import HerReplayBuffer
+
+    class SubsetHerReplayBuffer(HerReplayBuffer):
+        """SB3's HerReplayBuffer whose relabeled goals are random subsets of the future state's
+        bits (:func:`subset_goals`) instead of the whole state; rewards are recomputed for them
+        by the environment's ``compute_reward`` as before.
+
+        Extra parameters: ``subset_bits`` ((low, high), default SUBSET_BITS) and ``goal_bits``
+        (bool mask of the state bits a goal may use, default all)."""
+
+        def __init__(self, *args, subset_bits=SUBSET_BITS, goal_bits=None, **kwargs):
+            self.subset_bits = _check_subset_bits(subset_bits)
+            super().__init__(*args, **kwargs)
+            self.n_bits = int(self.obs_shape["observation"][0])
+            self.goal_slots = int(self.obs_shape["desired_goal"][0]) // self.n_bits
+            self.goal_bits = None if goal_bits is None else np.asarray(goal_bits, dtype=bool).copy()
+            if self.goal_bits is not None and self.goal_bits.shape != (self.n_bits,):
+                raise ValueError(f"goal_bits: expected {self.n_bits} bools, got shape {self.goal_bits.shape}")
+
+        def _sample_goals(self, batch_indices: np.ndarray, env_indices: np.ndarray) -> np.ndarray:
+            future = super()._sample_goals(batch_indices, env_indices)
+            return subset_goals(future, self.n_bits, self.goal_slots, self.subset_bits, self.goal_bits)
+
+    _BUFFER_CLASS = SubsetHerReplayBuffer
+    return _BUFFER_CLASS
 
 
 def _make_env_class():
@@ -282,6 +374,8 @@ def __getattr__(name):  # ArmGoalEnv subclasses gymnasium.Env: built on first us
         return _ENV_CLASS
     if name == "StateAndGoalExtractor":
         return _extractor_class()
+    if name == "SubsetHerReplayBuffer":
+        return _buffer_class()
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
@@ -336,13 +430,18 @@ class HerDQNAgent:
         The protocol's learning period and length in movements (:func:`her_dqn_params`).
     goal : bc.Goal or masks, default the world's reaching goal
     episode_steps, goal_slots : int
+    relabel : one of RELABEL_MODES, default "state"
+        What a relabeled goal is (module docstring, "Relabeling").
+    subset_bits : (int, int), default SUBSET_BITS
+        The range of a ``"subset"`` goal's bit count (ignored for ``"state"``).
     **overrides
         Replace entries of :func:`her_dqn_params` (DQN arguments, ``exploration_steps``,
         ``exploration_initial_eps``, ``exploration_final_eps``) or of HER_PARAMS.
     """
 
     def __init__(self, world, seed: int, learning_iterations: int = 5000, total_steps: int = 21000,
-                 goal=None, episode_steps: int = EPISODE_STEPS, goal_slots: int = GOAL_SLOTS, **overrides):
+                 goal=None, episode_steps: int = EPISODE_STEPS, goal_slots: int = GOAL_SLOTS,
+                 relabel: str = "state", subset_bits=SUBSET_BITS, **overrides):
         import stable_baselines3 as sb3
         import torch
         from stable_baselines3.common.logger import Logger
@@ -351,6 +450,9 @@ class HerDQNAgent:
         torch.set_num_threads(1)  # 2 shared cores; one job per worker process
         if not isinstance(episode_steps, (int, np.integer)) or isinstance(episode_steps, bool) or episode_steps < 1:
             raise ValueError(f"episode_steps: expected a positive int, got {episode_steps!r}")
+        if relabel not in RELABEL_MODES:
+            raise ValueError(f"relabel: expected one of {RELABEL_MODES}, got {relabel!r}")
+        subset_bits = _check_subset_bits(subset_bits)
         params = her_dqn_params(int(learning_iterations), int(total_steps))
         her = dict(HER_PARAMS)
         for key, value in overrides.items():
@@ -360,7 +462,13 @@ class HerDQNAgent:
                 params[key] = value
             else:
                 raise TypeError(f"HerDQNAgent: unknown parameter {key!r}")
-        self.params = {**params, **her}
+        self.params = {**params, **her, "relabel": relabel}
+        buffer_class = sb3.HerReplayBuffer
+        if relabel == "subset":
+            self.params["subset_bits"] = list(subset_bits)
+            buffer_class = _buffer_class()
+            her["subset_bits"] = subset_bits
+            her["goal_bits"] = ~np.asarray(world.command_mask, dtype=bool)
         self._eps = (float(params.pop("exploration_initial_eps")), float(params.pop("exploration_final_eps")),
                      int(params.pop("exploration_steps")))
         env_class = __getattr__("ArmGoalEnv")
@@ -368,7 +476,7 @@ class HerDQNAgent:
         self.episode_steps = int(episode_steps)
         vec = DummyVecEnv([lambda: self.env])
         self.model = sb3.DQN("MultiInputPolicy", vec, seed=int(seed), device="cpu", verbose=0,
-                             replay_buffer_class=sb3.HerReplayBuffer, replay_buffer_kwargs=her,
+                             replay_buffer_class=buffer_class, replay_buffer_kwargs=her,
                              policy_kwargs={"features_extractor_class": _extractor_class(),
                                             "net_arch": [64, 64]},
                              exploration_fraction=1.0, exploration_initial_eps=self._eps[0],
@@ -472,7 +580,7 @@ class HerDQNAgent:
         import torch
         return {"library": f"stable-baselines3 {sb3.__version__}, torch {torch.__version__}",
                 "policy": "MultiInputPolicy, input observation + desired_goal", "net_arch": [64, 64],
-                "replay_buffer": "HerReplayBuffer", "episode_steps": self.episode_steps,
+                "replay_buffer": type(self.model.replay_buffer).__name__, "episode_steps": self.episode_steps,
                 "goal_slots": self.env.goal_slots, "reward": "0 if a goal mask is contained in the state, else -1",
                 "online_in_goal_phases": True, "torch_threads": 1, **self.params}
 
