@@ -84,6 +84,18 @@ runs, never-reached goals censored at ``goal_iterations``), lower is better; tie
 the mean goals per 1000 iterations (higher is better). The chosen variant is then run once on
 seeds 10-14, never used in the choice.
 
+Measured on seeds 0-1 (median first reach; never-reached goal runs of 16; goals per 1000):
+
+- ``relabel="state"``, 50-movement episodes: 940; 2; 1.59 -- **chosen, the default**;
+- ``relabel="subset"``, 50-movement episodes: more than 2000; 9; 3.97 (many reaches of a few
+  goals on seed 1, none of most others);
+- ``relabel="state"``, ``episode_steps=20``: 1025; 3; 1.59;
+- ``relabel="subset"``, ``episode_steps=20``: 965; 6; 0.72.
+
+Relabeled goals shaped like the novel ones (1-3 bits) did not shorten the first reach: with
+them the agent reached a few goals often and most others never (the three joint goals and
+hand_right on neither seed).
+
 Needs the ``rl`` extra: ``pip install ".[rl]"`` in a checkout (stable-baselines3, gymnasium, torch).
 """
 
