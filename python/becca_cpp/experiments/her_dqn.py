@@ -96,6 +96,10 @@ Relabeled goals shaped like the novel ones (1-3 bits) did not shorten the first 
 them the agent reached a few goals often and most others never (the three joint goals and
 hand_right on neither seed).
 
+On seeds 10-14 the chosen variant's median first reach is 588 (9 of 40 goal runs never
+reached, 1.89 goals per 1000); the random agent's on the same seeds is 280 (none never
+reached, 2.93), and random reaches first on 29 of the 40 goal runs.
+
 Needs the ``rl`` extra: ``pip install ".[rl]"`` in a checkout (stable-baselines3, gymnasium, torch).
 """
 
