@@ -94,6 +94,7 @@ def _registry():
 REACH_AGENTS = _registry().agent_names("reach", default_only=True)
 REACH_RL_AGENTS = _registry().agent_names("reach", family="rl")
 GOALS_AGENTS = _registry().agent_names("goals", default_only=True)
+GOALS_RL_AGENTS = _registry().agent_names("goals", family="rl")
 
 
 def _agent_names(all_agents, extra_agents=()):
@@ -216,8 +217,10 @@ def add_goals_parser(subparsers) -> None:
         epilog="Agents: " + _registry().describe("goals") + ". Default protocol: 5,000 learning iterations, "
                "up to 2,000 per goal; measured run times: docs/benchmarks.md, \"Run times\". "
                "Example: becca goals --scale 0.1 --seeds 2")
-    p.add_argument("--agent", type=_agent_names(GOALS_AGENTS), default=list(GOALS_AGENTS), metavar="NAME[,NAME]",
-                   help=f"{', '.join(GOALS_AGENTS)}, a comma-separated list, or all (default: all)")
+    p.add_argument("--agent", type=_agent_names(GOALS_AGENTS, GOALS_RL_AGENTS), default=list(GOALS_AGENTS),
+                   metavar="NAME[,NAME]",
+                   help=f"{', '.join(GOALS_AGENTS + GOALS_RL_AGENTS)}, a comma-separated list, or all (default: "
+                        f"all = the first {len(GOALS_AGENTS)}; {', '.join(GOALS_RL_AGENTS)} needs the rl extra)")
     p.add_argument("--seeds", type=_seed_count, default=5, metavar="N",
                    help=f"number of seeds, 1 to {MAX_SEEDS} (default 5); seed k is ArmWorld(seed=k)")
     p.add_argument("--first-seed", type=_first_seed, default=0, metavar="K",
@@ -241,6 +244,11 @@ def _run_goals(args, argv) -> int:
 
     protocol = goals.GoalsProtocol.scaled(args.scale, args.learning)
     _check_common(args)
+    if any(a in GOALS_RL_AGENTS for a in args.agent):
+        from .experiments.deep_rl import missing_requirements
+        missing = missing_requirements()
+        if missing:
+            args.parser.error(missing)
     seeds = list(range(args.first_seed, args.first_seed + args.seeds))
     workers = args.workers or os.cpu_count() or 1
     if not args.quiet:

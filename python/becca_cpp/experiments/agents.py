@@ -295,6 +295,10 @@ _GOALS = (
               "paper; the best measured)", _goals_view(True), stream=107, family="sl", cost_ms=0.78),
     AgentSpec("sl_view", "S-Learning, joints recording view, no chains",
               "the same without chained plans", _goals_view(False), stream=108, family="sl", cost_ms=0.116),
+    AgentSpec("her_dqn", "DQN + HER (stable-baselines3)",
+              "goal-conditioned deep RL: stable-baselines3 DQN with HerReplayBuffer, goals as masks over the "
+              "state bits, trained in the learning period and online during the goal phases (not in the "
+              "default set; needs the rl extra)", None, stream=201, family="rl", default=False, cost_ms=4.5),
 )
 
 

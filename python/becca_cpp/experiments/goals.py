@@ -244,6 +244,10 @@ def run_goals_job(job: GoalsJob) -> dict:
     """One agent, one seed: the learning period, then every novel goal; returns the record."""
     import becca_cpp as bc
 
+    if registry.get("goals", job.agent).family == "rl":  # stable-baselines3 runs its own loop
+        from .her_dqn import run_her_dqn_job
+        return run_her_dqn_job(job)
+
     started = time.perf_counter()
     protocol = job.protocol
     world = bc.ArmWorld(seed=job.seed)
