@@ -194,3 +194,19 @@ def test_subset_relabeling_in_the_replay_buffer():
         HerDQNAgent(world, seed=1, relabel="bits")
     with pytest.raises(ValueError, match="subset_bits"):
         HerDQNAgent(world, seed=1, relabel="subset", subset_bits=(3, 1))
+
+
+def test_becca_goals_runs_her_dqn_by_name_through_the_registry(tmp_path):
+    from becca_cpp.cli import main
+    from becca_cpp.experiments import goals
+
+    job = goals.GoalsJob("her_dqn", 0, goals.GoalsProtocol.scaled(0.02))
+    record = goals.run_goals_job(job)
+    assert record["agent"] == "her_dqn" and len(record["goals"]) == len(goals.NOVEL_GOALS)
+    assert record["gradient_steps"] > 0  # it trained (learning starts at a fifth of the learning period)
+    # the command line accepts it by name, and "all" does not include it (it needs the rl extra)
+    assert main(["goals", "--agent", "her_dqn", "--seeds", "1", "--scale", "0.01", "--workers", "1",
+                 "--quiet", "--no-figures", "--out", str(tmp_path / "g")]) == 0
+    assert "her_dqn" in (tmp_path / "g" / "novel_goals.csv").read_text()
+    from becca_cpp.cli import GOALS_AGENTS
+    assert "her_dqn" not in GOALS_AGENTS
