@@ -18,11 +18,11 @@
 //
 // Run: build/<dir>/benchmarks/bench_chains [--sizes 1000,10000,100000] [--repeats 11]
 //      [--queries 64] [--steps 200000] [--stream-pool 64] [--seed 1]
-#include <becca/chain_search.hpp>
-#include <becca/engine.hpp>
-#include <becca/goal.hpp>
-#include <becca/recorder.hpp>
-#include <becca/sequence_library.hpp>
+#include <becca/core/chain_search.hpp>
+#include <becca/core/engine.hpp>
+#include <becca/core/goal.hpp>
+#include <becca/core/recorder.hpp>
+#include <becca/core/sequence_library.hpp>
 
 #include "workload.hpp"
 

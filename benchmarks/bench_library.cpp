@@ -14,9 +14,9 @@
 //
 // Run: build/<dir>/benchmarks/bench_library [--sizes 1000,10000,100000,1000000]
 //      [--repeats 21] [--queries 16] [--seed 1]
-#include <becca/goal.hpp>
-#include <becca/sequence_library.hpp>
-#include <becca/state.hpp>
+#include <becca/core/goal.hpp>
+#include <becca/core/sequence_library.hpp>
+#include <becca/core/state.hpp>
 
 #include "workload.hpp"
 

@@ -3,8 +3,8 @@
 // a few alternatives, the ODE reference and the eigen physics side by side. Prints its figures; see docs/benchmarks.md ("World").
 //
 //   cmake --build build/world --target bench_world && ./build/world/benchmarks/bench_world [repeats]
-#include "becca/arm_batch.hpp"
-#include "becca/arm_world.hpp"
+#include "becca/arm/arm_batch.hpp"
+#include "becca/arm/arm_world.hpp"
 
 #include <algorithm>
 #include <chrono>

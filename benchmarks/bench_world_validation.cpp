@@ -3,8 +3,8 @@
 // the energy of free motion. Prints the figures of docs/world.md ("Physics: validation").
 //
 //   ./build/cpp/benchmarks/bench_world_validation [seeds] [movements_per_seed]   (10 x 1000)
-#include "becca/arm_dynamics.hpp"
-#include "becca/arm_world.hpp"
+#include "becca/arm/arm_dynamics.hpp"
+#include "becca/arm/arm_world.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -7,8 +7,8 @@
 // the goal ("hand within 4 cm", radial-error bin 0).
 #pragma once
 
-#include <becca/sequence_library.hpp>
-#include <becca/state.hpp>
+#include <becca/core/sequence_library.hpp>
+#include <becca/core/state.hpp>
 
 #include <algorithm>
 #include <array>

@@ -2,8 +2,8 @@
 # persistence. Header templates over the state width, explicitly instantiated here for the
 # widths the Python module carries. No dependency beyond the standard library.
 add_library(becca_core STATIC
-  src/checksum.cpp
-  src/engine_instantiations.cpp
+  src/core/checksum.cpp
+  src/core/engine_instantiations.cpp
 )
 add_library(becca::core ALIAS becca_core)
 target_include_directories(becca_core PUBLIC
@@ -14,11 +14,11 @@ set_target_properties(becca_core PROPERTIES EXPORT_NAME core POSITION_INDEPENDEN
 
 # becca::arm - the World: a two-link human arm on ODE, sensed as the paper's 246-bit state.
 add_library(becca_arm STATIC
-  src/arm_world.cpp
-  src/arm_dynamics.cpp
-  src/arm_batch.cpp
-  src/sensor_layout.cpp
-  src/reaching_task.cpp
+  src/arm/arm_world.cpp
+  src/arm/arm_dynamics.cpp
+  src/arm/arm_batch.cpp
+  src/arm/sensor_layout.cpp
+  src/arm/reaching_task.cpp
 )
 add_library(becca::arm ALIAS becca_arm)
 target_include_directories(becca_arm PUBLIC

@@ -1,7 +1,7 @@
 // Conversions and locking shared by the arm bindings (bind_world.cpp, bind_arm_batch.cpp).
 #pragma once
 
-#include "becca/arm_world.hpp"
+#include "becca/arm/arm_world.hpp"
 
 #include <pybind11/pybind11.h>
 

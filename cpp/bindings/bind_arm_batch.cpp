@@ -1,6 +1,6 @@
 // Python binding of ArmBatch: n independent arm Worlds stepped in one call (numpy in, numpy
 // out), for vectorised learners (python/becca_cpp/gym/arm_reach_vector.py).
-#include "becca/arm_batch.hpp"
+#include "becca/arm/arm_batch.hpp"
 
 #include "arm_conversion.hpp"
 

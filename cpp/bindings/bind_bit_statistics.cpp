@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "becca/bit_statistics.hpp"
+#include "becca/core/bit_statistics.hpp"
 #include "state_conversion.hpp"
 
 namespace py = pybind11;

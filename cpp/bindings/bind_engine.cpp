@@ -29,11 +29,11 @@
 #include <variant>
 #include <vector>
 
-#include "becca/chain_search.hpp"
-#include "becca/engine.hpp"
-#include "becca/goal.hpp"
-#include "becca/persistence.hpp"
-#include "becca/sequence_library.hpp"
+#include "becca/core/chain_search.hpp"
+#include "becca/core/engine.hpp"
+#include "becca/core/goal.hpp"
+#include "becca/core/persistence.hpp"
+#include "becca/core/sequence_library.hpp"
 #include "state_conversion.hpp"
 
 namespace py = pybind11;

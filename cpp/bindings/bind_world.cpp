@@ -1,7 +1,7 @@
 // Python bindings of the World: ArmParams, ArmWorld, JointRange, SimulationError, SUBTASK_A/B.
 // Translation only: every parameter is validated by ArmParams::validate() in C++; here we only
 // turn Python values into C++ ones (raising ValueError for a wrong shape or type).
-#include "becca/arm_world.hpp"
+#include "becca/arm/arm_world.hpp"
 
 #include "arm_conversion.hpp"
 #include "state_conversion.hpp"

@@ -1,5 +1,5 @@
 // The compiled module becca_cpp._core. It only translates between numpy/Python and the C++
-// library; all behaviour lives in cpp/include/becca and cpp/src.
+// library; all behaviour lives in cpp/include/becca/{core,arm} and cpp/src/{core,arm}.
 #include <pybind11/pybind11.h>
 
 namespace py = pybind11;

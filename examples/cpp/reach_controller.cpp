@@ -7,8 +7,8 @@
 // from every state (observe), as in the paper's Fig. 1. Prints goals reached per block.
 //
 //   reach_controller [--iterations N] [--seed S] [--explore P] [--block B] [--subtask A|B]
-#include "becca/arm_world.hpp"
-#include "becca/engine.hpp"
+#include "becca/arm/arm_world.hpp"
+#include "becca/core/engine.hpp"
 
 #include <cstdint>
 #include <cstdio>

@@ -1,8 +1,8 @@
 // Specification of the two physics of the arm World (ODE, the reference, and the closed-form
 // eigen integration), of ArmBatch, and of worlds stepped from several threads.
-#include "becca/arm_batch.hpp"
-#include "becca/arm_dynamics.hpp"
-#include "becca/arm_world.hpp"
+#include "becca/arm/arm_batch.hpp"
+#include "becca/arm/arm_dynamics.hpp"
+#include "becca/arm/arm_world.hpp"
 
 #include <gtest/gtest.h>
 
@@ -76,7 +76,7 @@ TEST(ArmPhysics, EigenMatchesOdeOnAThousandRandomMovements) {
       worst_hand = std::max(worst_hand, (ode_infos[i].hand - eigen_infos[i].hand).norm());
     }
   }
-  EXPECT_LT(worst_angle, 0.1 * kDegree);  // the criteria
+  EXPECT_LT(worst_angle, 0.1 * kDegree);  // the required agreement of the two physics
   EXPECT_LT(worst_hand, 1e-3);
   EXPECT_LT(worst_angle, 1e-6 * kDegree);  // in fact rounding: measured 7e-11 deg
   EXPECT_LT(worst_hand, 1e-9);

@@ -1,6 +1,6 @@
 // Specification of the arm World: physics, control, commands, the task, errors, determinism.
-#include "becca/arm_world.hpp"
-#include "becca/minimum_jerk.hpp"
+#include "becca/arm/arm_world.hpp"
+#include "becca/arm/minimum_jerk.hpp"
 
 #include <gtest/gtest.h>
 #include <ode/ode.h>  // only to call ODE's error entry points in the handler test

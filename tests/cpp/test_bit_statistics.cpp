@@ -6,8 +6,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "becca/bit_statistics.hpp"
-#include "becca/sequence_library.hpp"
+#include "becca/core/bit_statistics.hpp"
+#include "becca/core/sequence_library.hpp"
 
 #include "test_states.hpp"
 

@@ -13,9 +13,9 @@
 #include <tuple>
 #include <vector>
 
-#include "becca/chain_search.hpp"
-#include "becca/engine.hpp"
-#include "becca/sequence_library.hpp"
+#include "becca/core/chain_search.hpp"
+#include "becca/core/engine.hpp"
+#include "becca/core/sequence_library.hpp"
 
 #include "test_states.hpp"
 

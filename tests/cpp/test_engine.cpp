@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "becca/engine.hpp"
+#include "becca/core/engine.hpp"
 
 #include "test_states.hpp"
 

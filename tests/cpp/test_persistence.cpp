@@ -14,8 +14,8 @@
 
 #include <unistd.h>
 
-#include "becca/checksum.hpp"
-#include "becca/persistence.hpp"
+#include "becca/core/checksum.hpp"
+#include "becca/core/persistence.hpp"
 
 #include "test_states.hpp"
 

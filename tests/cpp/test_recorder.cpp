@@ -8,9 +8,9 @@
 #include <stdexcept>
 #include <vector>
 
-#include "becca/engine.hpp"
-#include "becca/persistence.hpp"
-#include "becca/recorder.hpp"
+#include "becca/core/engine.hpp"
+#include "becca/core/persistence.hpp"
+#include "becca/core/recorder.hpp"
 
 #include "test_states.hpp"
 

@@ -1,6 +1,6 @@
 // Specification of the 246-bit state (paper Table I) and its binning (docs/world.md).
-#include "becca/arm_world.hpp"
-#include "becca/sensor_layout.hpp"
+#include "becca/arm/arm_world.hpp"
+#include "becca/arm/sensor_layout.hpp"
 
 #include <gtest/gtest.h>
 

@@ -10,9 +10,9 @@
 #include <stdexcept>
 #include <vector>
 
-#include "becca/goal.hpp"
-#include "becca/sequence_library.hpp"
-#include "becca/state.hpp"
+#include "becca/core/goal.hpp"
+#include "becca/core/sequence_library.hpp"
+#include "becca/core/state.hpp"
 
 #include "test_states.hpp"
 

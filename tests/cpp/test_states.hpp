@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <initializer_list>
 
-#include "becca/state.hpp"
+#include "becca/core/state.hpp"
 
 namespace becca_test {
 

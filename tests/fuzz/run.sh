@@ -34,7 +34,7 @@ if command -v clang++ > /dev/null; then
   out=build/fuzz-libfuzzer
   mkdir -p "$out"
   clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -DBECCA_FUZZ_LIBFUZZER \
-    -Icpp/include tests/fuzz/fuzz_persistence.cpp cpp/src/checksum.cpp -o "$out/fuzz_persistence"
+    -Icpp/include tests/fuzz/fuzz_persistence.cpp cpp/src/core/checksum.cpp -o "$out/fuzz_persistence"
   scratch=$(mktemp -d)
   cp tests/fuzz/corpus/* "$scratch"
   ASAN_OPTIONS=detect_leaks=1 "$out/fuzz_persistence" -runs="$CASES" -seed="$SEED" -max_len=65536 "$scratch"

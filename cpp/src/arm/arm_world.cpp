@@ -1,7 +1,7 @@
-#include "becca/arm_world.hpp"
+#include "becca/arm/arm_world.hpp"
 
-#include "becca/arm_dynamics.hpp"
-#include "becca/minimum_jerk.hpp"
+#include "becca/arm/arm_dynamics.hpp"
+#include "becca/arm/minimum_jerk.hpp"
 
 #include <ode/ode.h>
 #include <ode/threading_impl.h>
@@ -59,7 +59,7 @@ void ensure_ode_initialised() {
 // --- ODE and threads -------------------------------------------------------------------------
 // ODE keeps process-wide state that its step uses: without a threading implementation of its
 // own, every world steps through one shared default job list (concurrent dWorldStep calls in
-// two threads then corrupt it: the assertions and segfaults of issue 15), and some data is
+// two threads then corrupt it, with assertions and segfaults), and some data is
 // per thread (dAllocateODEDataForThread). So each ODE world gets its own self-threaded
 // implementation, every thread that touches ODE allocates its data once, and all ODE calls of
 // all worlds are serialised by one process-wide mutex (ODE is the slow reference physics; the

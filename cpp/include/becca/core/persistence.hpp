@@ -35,10 +35,10 @@
 #include <cerrno>
 #include <cstdlib>
 
-#include "becca/checksum.hpp"
-#include "becca/engine.hpp"
-#include "becca/sequence_library.hpp"
-#include "becca/state.hpp"
+#include "becca/core/checksum.hpp"
+#include "becca/core/engine.hpp"
+#include "becca/core/sequence_library.hpp"
+#include "becca/core/state.hpp"
 
 namespace becca {
 

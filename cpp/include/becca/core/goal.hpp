@@ -13,7 +13,7 @@
 #include <utility>
 #include <vector>
 
-#include "becca/state.hpp"
+#include "becca/core/state.hpp"
 
 namespace becca {
 

@@ -25,8 +25,8 @@
 #include <utility>
 #include <vector>
 
-#include "becca/sequence_library.hpp"
-#include "becca/state.hpp"
+#include "becca/core/sequence_library.hpp"
+#include "becca/core/state.hpp"
 
 namespace becca {
 

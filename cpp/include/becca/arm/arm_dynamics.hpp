@@ -13,7 +13,7 @@
 // ODE models it, two rigid bodies held by hinge constraints, with ODE's own scheme.
 #pragma once
 
-#include "becca/arm_params.hpp"
+#include "becca/arm/arm_params.hpp"
 
 #include <Eigen/Core>
 

@@ -30,8 +30,8 @@
 #include <unordered_map>
 #include <vector>
 
-#include "becca/goal.hpp"
-#include "becca/state.hpp"
+#include "becca/core/goal.hpp"
+#include "becca/core/state.hpp"
 
 namespace becca {
 
@@ -136,7 +136,7 @@ class ChainSearcher {
   // Matching slots of `junction`, ascending id; queries the library once per distinct junction.
   const std::vector<std::size_t>& matches(const std::uint64_t* junction) {
     std::uint64_t h = 0x9E3779B97F4A7C15ull;
-    for (std::size_t j = 0; j < kWords; ++j) h = SequenceLibrary<W>::mix(h ^ junction[j]);
+    for (std::size_t j = 0; j < kWords; ++j) h = mix64(h ^ junction[j]);
     auto& bucket = cache_[h];
     for (const std::size_t entry : bucket)
       if (std::equal(junction, junction + kWords, cached_[entry].junction.begin())) return cached_[entry].slots;
@@ -253,4 +253,4 @@ extern template class detail::ChainSearcher<1024>;
 
 }  // namespace becca
 
-#include "becca/sequence_library.hpp"
+#include "becca/core/sequence_library.hpp"

@@ -1,4 +1,4 @@
-#include "becca/checksum.hpp"
+#include "becca/core/checksum.hpp"
 
 #include <array>
 

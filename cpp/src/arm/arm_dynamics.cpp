@@ -1,4 +1,4 @@
-#include "becca/arm_dynamics.hpp"
+#include "becca/arm/arm_dynamics.hpp"
 
 #include <cmath>
 

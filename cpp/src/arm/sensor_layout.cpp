@@ -1,4 +1,4 @@
-#include "becca/sensor_layout.hpp"
+#include "becca/arm/sensor_layout.hpp"
 
 #include <algorithm>
 #include <cmath>

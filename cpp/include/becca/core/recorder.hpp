@@ -39,8 +39,8 @@
 #include <unordered_map>
 #include <vector>
 
-#include "becca/sequence_library.hpp"
-#include "becca/state.hpp"
+#include "becca/core/sequence_library.hpp"
+#include "becca/core/state.hpp"
 
 namespace becca {
 
@@ -51,17 +51,18 @@ struct RecordingParams {
   // Off by default: the engine then behaves exactly as without recording.
   bool enabled = false;
   // Sightings of a window (count) after which it is added to the library. >= 1; 1 stores
-  // every window at every step. Default 2: "seen again" (contract default).
+  // every window at every step. Default 2: a window is trusted once it is seen again.
   std::size_t recurrence_threshold = 2;
   // Most candidate windows tracked (count). >= 1. When full, the least recently seen one is
-  // forgotten. Default 4096 (contract default; about 320 KiB).
+  // forgotten. Default 4096 (about 320 KiB).
   std::size_t candidate_capacity = 4096;
   // Steps (observes) after which an unseen candidate is dropped: a candidate last seen at step
-  // s is gone at step s + forget_after + 1. 0 = never (contract default).
+  // s is gone at step s + forget_after + 1. Default 0 = never.
   std::uint64_t forget_after = 0;
-  // Longest window recorded, in states: windows of 2..min(max_window, N). 0 = N (max_length;
-  // contract default). Lets goal-triggered storage keep long sequences (e.g. N = 16) while
-  // the routine moves are recorded as short ones, which recur more and chain more finely.
+  // Longest window recorded, in states: windows of 2..min(max_window, N). Default 0 = N
+  // (max_length), else 2..kMaxSequenceLength. Lets goal-triggered storage keep long sequences
+  // (e.g. N = 16) while the routine moves are recorded as short ones, which recur more and
+  // chain more finely.
   std::size_t max_window = 0;
 
   // Throws std::invalid_argument naming the first invalid parameter.
@@ -70,8 +71,9 @@ struct RecordingParams {
       throw std::invalid_argument("recurrence_threshold must be >= 1, got " + std::to_string(recurrence_threshold));
     if (candidate_capacity < 1)
       throw std::invalid_argument("candidate_capacity must be >= 1, got " + std::to_string(candidate_capacity));
-    if (max_window == 1)
-      throw std::invalid_argument("max_window must be 0 (= max_length) or >= 2, got 1");
+    if (max_window == 1 || max_window > kMaxSequenceLength)
+      throw std::invalid_argument("max_window must be 0 (= max_length) or 2.." + std::to_string(kMaxSequenceLength) +
+                                  ", got " + std::to_string(max_window));
   }
 
   bool operator==(const RecordingParams& o) const {
@@ -164,9 +166,7 @@ class Recorder {
         window.front() = first;
         for (std::size_t i = 1; i < window.size(); ++i) window[i] &= view_->rest;
       }
-      const auto next_id = library.next_id();
-      library.add(window);
-      if (library.next_id() != next_id) {
+      if (library.add(window).inserted) {
         saturating_increment(recorded_);
         ++added;
       }
@@ -200,15 +200,13 @@ class Recorder {
   friend class detail::EngineCodec<W>;
   using List = std::list<Candidate>;  // front = most recently seen
 
-  static std::uint64_t mix(std::uint64_t x) { return mix64(x); }
-
   // Hash of the window of the last `length` states from that of the last length - 1: the
   // older state is folded in front, with the length, so windows of different lengths or
   // orders differ. Two distinct windows share a hash with probability about 2^-64 per pair;
   // a collision only merges two candidates' counts (the window added is always a real one).
   static std::uint64_t extend_hash(std::uint64_t hash, const State<W>& older, std::size_t length) {
-    std::uint64_t h = mix(hash + 0x9E3779B97F4A7C15ull * length);
-    for (const std::uint64_t word : to_words<W>(older)) h = mix(h ^ word);
+    std::uint64_t h = mix64(hash + 0x9E3779B97F4A7C15ull * length);
+    for (const std::uint64_t word : to_words<W>(older)) h = mix64(h ^ word);
     return h;
   }
 

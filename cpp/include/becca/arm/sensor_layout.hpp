@@ -3,8 +3,8 @@
 // group is one-hot: exactly one bit, the bin its value falls into. docs/world.md lists the bins.
 #pragma once
 
-#include "becca/arm_params.hpp"
-#include "becca/state.hpp"
+#include "becca/arm/arm_params.hpp"
+#include "becca/core/state.hpp"
 
 #include <Eigen/Core>
 

@@ -2,12 +2,12 @@
 // module carries (64, 256, 1024 bits); the headers declare them `extern template` so other
 // translation units link against these instead of compiling their own. Other widths (any
 // multiple of 64) still work from the headers alone.
-#include "becca/chain_search.hpp"
-#include "becca/engine.hpp"
-#include "becca/goal.hpp"
-#include "becca/persistence.hpp"
-#include "becca/recorder.hpp"
-#include "becca/sequence_library.hpp"
+#include "becca/core/chain_search.hpp"
+#include "becca/core/engine.hpp"
+#include "becca/core/goal.hpp"
+#include "becca/core/persistence.hpp"
+#include "becca/core/recorder.hpp"
+#include "becca/core/sequence_library.hpp"
 
 namespace becca {
 

@@ -1,4 +1,4 @@
-#include "becca/arm_batch.hpp"
+#include "becca/arm/arm_batch.hpp"
 
 #include <stdexcept>
 #include <string>

@@ -5,7 +5,7 @@
 // batch instead of one per arm is what keeps Python's overhead out of the loop.
 #pragma once
 
-#include "becca/arm_world.hpp"
+#include "becca/arm/arm_world.hpp"
 
 #include <cstdint>
 #include <vector>

@@ -1,6 +1,6 @@
-#include "becca/reaching_task.hpp"
+#include "becca/arm/reaching_task.hpp"
 
-#include "becca/arm_params.hpp"
+#include "becca/arm/arm_params.hpp"
 
 #include <cmath>
 #include <string>

@@ -10,9 +10,9 @@
 // mutex (ODE shares state between worlds); eigen worlds share nothing.
 #pragma once
 
-#include "becca/arm_params.hpp"
-#include "becca/reaching_task.hpp"
-#include "becca/sensor_layout.hpp"
+#include "becca/arm/arm_params.hpp"
+#include "becca/arm/reaching_task.hpp"
+#include "becca/arm/sensor_layout.hpp"
 
 #include <Eigen/Core>
 
@@ -89,8 +89,8 @@ class ArmWorld {
   ArmState command_mask() const { return layout().command_mask(); }
   ArmState goal_mask() const { return layout().goal_mask(); }
 
-  // A new initial posture drawn from `seed` (the constructor's seed if none is given), the task
-  // back at its first target. Returns the state sensed there (command bits clear).
+  // A new initial posture drawn from `seed` (if none is given, the seed of the last reset, or
+  // the constructor's before any), the task back at its first target. Returns the state sensed there (command bits clear).
   ArmState reset();
   ArmState reset(std::uint64_t seed);
 

@@ -20,11 +20,11 @@
 #include <string>
 #include <vector>
 
-#include "becca/chain_search.hpp"
-#include "becca/goal.hpp"
-#include "becca/recorder.hpp"
-#include "becca/sequence_library.hpp"
-#include "becca/state.hpp"
+#include "becca/core/chain_search.hpp"
+#include "becca/core/goal.hpp"
+#include "becca/core/recorder.hpp"
+#include "becca/core/sequence_library.hpp"
+#include "becca/core/state.hpp"
 
 namespace becca {
 

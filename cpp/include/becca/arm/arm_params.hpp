@@ -28,7 +28,7 @@ constexpr double kDegree = 3.14159265358979323846 / 180.0;
 
 // How the arm's dynamics are integrated (docs/world.md, "Physics").
 //  - ode:   ODE 0.16's dWorldStep on two rigid bodies joined by hinges (the reference).
-//  - eigen: RigidArm (becca/arm_dynamics.hpp): the same two bodies, hinge rows, stop rows and
+//  - eigen: RigidArm (becca/arm/arm_dynamics.hpp): the same two bodies, hinge rows, stop rows and
 //           ERP/CFM as ODE's dWorldStep, solved in closed form with Eigen; no ODE call at all.
 enum class Physics { ode, eigen };
 

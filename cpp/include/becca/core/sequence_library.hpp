@@ -36,9 +36,9 @@
 #include <unordered_map>
 #include <vector>
 
-#include "becca/chain_search.hpp"
-#include "becca/goal.hpp"
-#include "becca/state.hpp"
+#include "becca/core/chain_search.hpp"
+#include "becca/core/goal.hpp"
+#include "becca/core/state.hpp"
 
 namespace becca {
 
@@ -180,13 +180,21 @@ class SequenceLibrary {
   // The id the next new sequence will get (ids start at 0 and are never reused).
   Id next_id() const { return next_id_; }
 
+  // What add() did: the id of the sequence, and whether it is new (false: an identical
+  // sequence was stored already and was reinforced). Converts to the id.
+  struct Added {
+    Id id;
+    bool inserted;
+    operator Id() const { return id; }
+  };
+
   // Stores `states` (oldest first). If an identical sequence is present, reinforces its weight
   // by reinforce_amount (counters unchanged) and returns its id; otherwise stores a new
   // sequence with initial_weight, first evicting the lowest-weight sequence (ties: lowest id)
   // if the library is at capacity. Weights saturate at kMaxWeight. Throws
   // std::invalid_argument unless 2 <= count <= max_length and every state fits in n_bits, and
   // std::overflow_error once next_id has reached kMaxId.
-  Id add(const State<W>* states, std::size_t count) {
+  Added add(const State<W>* states, std::size_t count) {
     if (count < 2 || count > params_.max_length)
       throw std::invalid_argument("a sequence needs 2 to " + std::to_string(params_.max_length) +
                                   " states (max_length), got " + std::to_string(count));
@@ -200,7 +208,7 @@ class SequenceLibrary {
     }
     return add_words(words.data(), count);
   }
-  Id add(const std::vector<State<W>>& states) { return add(states.data(), states.size()); }
+  Added add(const std::vector<State<W>>& states) { return add(states.data(), states.size()); }
 
   // Ids of the sequences whose first element is a subset of `state`, ascending.
   std::vector<Id> matching(const State<W>& state) const { return matching_impl(state, Strategy::automatic); }
@@ -306,23 +314,13 @@ class SequenceLibrary {
 
   // Removes every sequence. Ids are still never reused.
   void clear() {
-    ids_.clear();
-    weights_.clear();
-    lengths_.clear();
-    uses_.clear();
-    successes_.clear();
-    failures_.clear();
-    hashes_.clear();
-    rest_offset_.clear();
-    for (auto& column : first_) column.clear();
+    for_each_slot_array([](auto& array) { array.clear(); });
     rest_.clear();
     rest_garbage_ = 0;
     slot_by_id_.clear();
     by_hash_.clear();
     for (auto& bucket : buckets_) bucket.clear();
     std::fill(bit_count_.begin(), bit_count_.end(), 0u);
-    bucket_of_.clear();
-    pos_in_bucket_.clear();
   }
 
  private:
@@ -353,12 +351,10 @@ class SequenceLibrary {
     for (std::size_t j = 0; j < kWords; ++j) out[j] = first_[j][slot];
   }
 
-  static std::uint64_t mix(std::uint64_t x) { return mix64(x); }
-
   // Hash of a sequence given as `length` consecutive states of kWords words.
   static std::uint64_t content_hash(const std::uint64_t* words, std::size_t length) {
-    std::uint64_t h = mix(length);
-    for (std::size_t k = 0; k < length * kWords; ++k) h = mix(h ^ words[k]) + k;
+    std::uint64_t h = mix64(length);
+    for (std::size_t k = 0; k < length * kWords; ++k) h = mix64(h ^ words[k]) + k;
     return h;
   }
 
@@ -379,12 +375,12 @@ class SequenceLibrary {
     return size();
   }
 
-  Id add_words(const std::uint64_t* words, std::size_t length) {
+  Added add_words(const std::uint64_t* words, std::size_t length) {
     const std::uint64_t hash = content_hash(words, length);
     const std::size_t existing = find_identical(words, length, hash);
     if (existing != size()) {
       weights_[existing] = saturating_add(weights_[existing], params_.reinforce_amount);
-      return ids_[existing];
+      return {ids_[existing], false};
     }
     if (next_id_ >= kMaxId)
       throw std::overflow_error("the library has issued every id up to " + std::to_string(kMaxId) +
@@ -392,7 +388,7 @@ class SequenceLibrary {
     if (params_.capacity != 0 && size() >= params_.capacity) evict_weakest();
     const Id id = next_id_++;
     insert(id, words, length, params_.initial_weight, SequenceInfo{}, hash);
-    return id;
+    return {id, true};
   }
 
   // Appends a slot; no duplicate or capacity check (callers do them).
@@ -438,31 +434,11 @@ class SequenceLibrary {
 
     const std::size_t last = size() - 1;
     if (slot != last) {  // move the last slot into the hole
-      ids_[slot] = ids_[last];
-      weights_[slot] = weights_[last];
-      lengths_[slot] = lengths_[last];
-      uses_[slot] = uses_[last];
-      successes_[slot] = successes_[last];
-      failures_[slot] = failures_[last];
-      hashes_[slot] = hashes_[last];
-      rest_offset_[slot] = rest_offset_[last];
-      for (auto& column : first_) column[slot] = column[last];
-      bucket_of_[slot] = bucket_of_[last];
-      pos_in_bucket_[slot] = pos_in_bucket_[last];
+      for_each_slot_array([&](auto& array) { array[slot] = array[last]; });
       buckets_[bucket_of_[slot]][pos_in_bucket_[slot]].slot = slot;
       slot_by_id_[ids_[slot]] = slot;
     }
-    ids_.pop_back();
-    weights_.pop_back();
-    lengths_.pop_back();
-    uses_.pop_back();
-    successes_.pop_back();
-    failures_.pop_back();
-    hashes_.pop_back();
-    rest_offset_.pop_back();
-    for (auto& column : first_) column.pop_back();
-    bucket_of_.pop_back();
-    pos_in_bucket_.pop_back();
+    for_each_slot_array([](auto& array) { array.pop_back(); });
 
     // Compact once holes are half the arena (amortised O(1) per removal); small arenas are
     // left alone.
@@ -592,7 +568,9 @@ class SequenceLibrary {
   std::size_t n_bits_;
   Id next_id_ = 0;
 
-  // Per slot (struct of arrays).
+  // Per slot (struct of arrays): every array below up to first_, and bucket_of_ and
+  // pos_in_bucket_, has one entry per slot. for_each_slot_array lists them, for the
+  // operations that treat them all alike (clear, swap-remove); insert() gives each its value.
   std::vector<Id> ids_;
   std::vector<double> weights_;
   std::vector<std::size_t> lengths_;
@@ -613,6 +591,21 @@ class SequenceLibrary {
   std::vector<std::uint32_t> bit_count_;      // first elements with bit b set
   std::vector<std::uint32_t> bucket_of_;      // per slot
   std::vector<std::size_t> pos_in_bucket_;    // per slot
+
+  template <class F>
+  void for_each_slot_array(F&& f) {
+    f(ids_);
+    f(weights_);
+    f(lengths_);
+    f(uses_);
+    f(successes_);
+    f(failures_);
+    f(hashes_);
+    f(rest_offset_);
+    for (auto& column : first_) f(column);
+    f(bucket_of_);
+    f(pos_in_bucket_);
+  }
 };
 
 extern template class SequenceLibrary<64>;
