@@ -3,10 +3,14 @@ find_package(pybind11 3.0 CONFIG REQUIRED)
 
 pybind11_add_module(_core MODULE
   module.cpp
+  bind_params.cpp
+  bind_goal.cpp
+  bind_library.cpp
   bind_engine.cpp
+  bind_persistence.cpp
+  bind_bit_statistics.cpp
   bind_world.cpp
   bind_arm_batch.cpp
-  bind_bit_statistics.cpp
 )
 target_link_libraries(_core PRIVATE becca::core becca::arm)
 target_compile_definitions(_core PRIVATE BECCA_VERSION="${PROJECT_VERSION}")

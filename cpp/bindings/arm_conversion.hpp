@@ -2,13 +2,12 @@
 #pragma once
 
 #include "becca/arm/arm_world.hpp"
+#include "common.hpp"
 
 #include <pybind11/pybind11.h>
 
 #include <cstdint>
-#include <mutex>
 #include <string>
-#include <typeinfo>
 
 namespace becca_bindings {
 
@@ -22,29 +21,20 @@ std::uint64_t to_seed(const py::handle& seed, const char* what);
 // applied (ValueError naming an unknown or badly typed field).
 becca::arm::ArmParams params_from(const py::object& params, const py::kwargs& kwargs);
 
-// Takes `mutex` without waiting for it while holding the GIL: tries first, and if the mutex is
-// busy releases the GIL while it waits. Construct it with the GIL held.
-class Locked {
- public:
-  explicit Locked(std::mutex& mutex);
-
- private:
-  std::unique_lock<std::mutex> lock_;
-};
-
-// The C++ object of `self`, an instance of a bound class T. An instance made by
-// T.__new__(T) without __init__ holds uninitialised memory: TypeError naming `what` instead.
-template <class T>
-T& initialised(py::handle self, const char* what) {
-  auto* inst = reinterpret_cast<py::detail::instance*>(self.ptr());
-  const py::detail::type_info* type = py::detail::get_type_info(typeid(T));
-  if (!type || !py::isinstance(self, py::handle(reinterpret_cast<PyObject*>(type->type))))
-    throw py::type_error(std::string(what) + ": expected a " + what);
-  auto vh = inst->get_value_and_holder(type);
-  if (!vh.holder_constructed())
-    throw py::type_error(std::string(what) + " was never initialised (made with __new__?); create it with bc." + what +
-                         "(...)");
-  return *static_cast<T*>(vh.value_ptr());
+// A method of an arm object bound by value as a Guarded<T> (ArmWorld, ArmBatch): runs
+// f(T&, args...) under the object's mutex, taken without waiting with the GIL held (Locked).
+// `what` names the class for an instance made by __new__ alone (TypeError).
+template <class T, class F, class L, class R, class S, class... A>
+auto locked_method(const char* what, F f, R (L::*)(S, A...) const) {
+  return [what, f](py::handle self, A... args) -> R {
+    Guarded<T>& g = initialised<Guarded<T>>(self, what);
+    Locked lock(g.mutex);
+    return f(g.value, std::forward<A>(args)...);
+  };
+}
+template <class T, class F>
+auto locked(const char* what, F f) {
+  return locked_method<T>(what, f, &F::operator());
 }
 
 py::dict arm_info_dict(const becca::arm::StepInfo& info);

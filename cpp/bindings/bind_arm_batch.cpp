@@ -18,11 +18,7 @@ using becca_bindings::Locked;
 namespace {
 
 // An ArmBatch and the mutex that makes it safe to call from any Python thread (as ArmWorld).
-struct GuardedBatch {
-  ArmBatch batch;
-  std::mutex mutex;
-  GuardedBatch(const std::vector<std::uint64_t>& seeds, const ArmParams& params) : batch(seeds, params) {}
-};
+using GuardedBatch = becca_bindings::Guarded<ArmBatch>;
 
 GuardedBatch& get(py::handle b) { return becca_bindings::initialised<GuardedBatch>(b, "ArmBatch"); }
 
@@ -138,13 +134,13 @@ what ArmWorld(seeds[i]).step would return. Safe to call from any thread. docs/wo
              return std::make_unique<GuardedBatch>(s, p);
            }),
            py::arg("seeds"), py::arg("params") = py::none())
-      .def("__len__", [](py::handle b) { return get(b).batch.size(); }, "The number of arms.")
-      .def_property_readonly("n_arms", [](py::handle b) { return get(b).batch.size(); }, "The number of arms.")
+      .def("__len__", [](py::handle b) { return get(b).value.size(); }, "The number of arms.")
+      .def_property_readonly("n_arms", [](py::handle b) { return get(b).value.size(); }, "The number of arms.")
       .def_property_readonly("n_bits", [](py::handle) { return kStateBits; }, "Bits in a state: 246.")
       .def_property_readonly("physics",
-                             [](py::handle b) { return std::string(physics_name(get(b).batch.params().physics)); },
+                             [](py::handle b) { return std::string(physics_name(get(b).value.params().physics)); },
                              "'eigen' or 'ode' (the same for every arm).")
-      .def_property_readonly("params", [](py::handle b) { return get(b).batch.params(); },
+      .def_property_readonly("params", [](py::handle b) { return get(b).value.params(); },
                              "A copy of the parameters (the same for every arm).")
       .def(
           "reset",
@@ -157,9 +153,9 @@ what ArmWorld(seeds[i]).step would return. Safe to call from any thread. docs/wo
               py::gil_scoped_release release;
               std::lock_guard<std::mutex> lock(g.mutex);
               if (given)
-                g.batch.reset(s, states);
+                g.value.reset(s, states);
               else
-                g.batch.reset(states);
+                g.value.reset(states);
             }
             return states_to_numpy(states);
           },
@@ -167,14 +163,14 @@ what ArmWorld(seeds[i]).step would return. Safe to call from any thread. docs/wo
           "Reset every arm (with new seeds, one per arm, else each arm's last seed); returns the (n, 246) states.")
       .def(
           "reset_arm",
-          [](py::handle b, std::int64_t i, const py::object& seed) {
+          [](py::handle b, std::int64_t i, const becca_bindings::OptionalSeedArg& seed) {
             GuardedBatch& g = get(b);
             const bool given = !seed.is_none();
             const std::uint64_t s = given ? becca_bindings::to_seed(seed, "seed") : 0;
             ArmState state;
             {
               Locked lock(g.mutex);
-              ArmWorld& arm = g.batch.arm(arm_index(g.batch, i));
+              ArmWorld& arm = g.value.arm(arm_index(g.value, i));
               py::gil_scoped_release release;
               state = given ? arm.reset(s) : arm.reset();
             }
@@ -187,12 +183,12 @@ what ArmWorld(seeds[i]).step would return. Safe to call from any thread. docs/wo
           "step",
           [](py::handle b, const py::handle& commands) {
             GuardedBatch& g = get(b);
-            const std::vector<CommandBits> c = to_commands(commands, g.batch.size());
+            const std::vector<CommandBits> c = to_commands(commands, g.value.size());
             std::vector<ArmState> states;
             {
               py::gil_scoped_release release;
               std::lock_guard<std::mutex> lock(g.mutex);
-              g.batch.step(c, states);
+              g.value.step(c, states);
             }
             return states_to_numpy(states);
           },
@@ -201,19 +197,11 @@ what ArmWorld(seeds[i]).step would return. Safe to call from any thread. docs/wo
           "(n, 246) states. If an arm blows up, every other arm still moves, then SimulationError names it.")
       .def_property_readonly(
           "reached",
-          [](py::handle b) {
-            GuardedBatch& g = get(b);
-            Locked lock(g.mutex);
-            return reached(g.batch);
-          },
+          becca_bindings::locked<ArmBatch>("ArmBatch", [](ArmBatch& batch) { return reached(batch); }),
           "(n,) bool: whether each arm's last movement ended within reach_tolerance of its target.")
       .def_property_readonly(
           "info",
-          [](py::handle b) {
-            GuardedBatch& g = get(b);
-            Locked lock(g.mutex);
-            return infos(g.batch);
-          },
+          becca_bindings::locked<ArmBatch>("ArmBatch", [](ArmBatch& batch) { return infos(batch); }),
           "The last step of every arm as arrays with one row per arm: hand, elbow, joint_angles, joint_velocities, "
           "equilibrium, target (n, 2); target_index, reached, distance, iteration (n,).")
       .def(
@@ -221,7 +209,7 @@ what ArmWorld(seeds[i]).step would return. Safe to call from any thread. docs/wo
           [](py::handle b, std::int64_t i) {
             GuardedBatch& g = get(b);
             Locked lock(g.mutex);
-            return becca_bindings::arm_info_dict(g.batch.arm(arm_index(g.batch, i)).info());
+            return becca_bindings::arm_info_dict(g.value.arm(arm_index(g.value, i)).info());
           },
           py::arg("arm"), "ArmWorld.info of one arm.")
       .def(
@@ -231,9 +219,9 @@ what ArmWorld(seeds[i]).step would return. Safe to call from any thread. docs/wo
             const Targets t = becca_bindings::arm_targets(targets);
             Locked lock(g.mutex);
             if (arm.is_none())
-              g.batch.set_task(t);
+              g.value.set_task(t);
             else
-              g.batch.arm(arm_index(g.batch, arm.cast<std::int64_t>())).set_task(t);
+              g.value.arm(arm_index(g.value, arm.cast<std::int64_t>())).set_task(t);
           },
           py::arg("targets"), py::arg("arm") = py::none(),
           "Replace the task (list of (x, y) in m) of every arm, or of one arm; it starts at its first target.")
@@ -242,15 +230,15 @@ what ArmWorld(seeds[i]).step would return. Safe to call from any thread. docs/wo
           [](py::handle b) {
             GuardedBatch& g = get(b);
             Locked lock(g.mutex);
-            py::array_t<std::int64_t> out(static_cast<py::ssize_t>(g.batch.size()));
-            for (std::size_t i = 0; i < g.batch.size(); ++i)
-              out.mutable_at(static_cast<py::ssize_t>(i)) = static_cast<std::int64_t>(g.batch.arm(i).task().target_index());
+            py::array_t<std::int64_t> out(static_cast<py::ssize_t>(g.value.size()));
+            for (std::size_t i = 0; i < g.value.size(); ++i)
+              out.mutable_at(static_cast<py::ssize_t>(i)) = static_cast<std::int64_t>(g.value.arm(i).task().target_index());
             return out;
           },
           "(n,) index of the target each arm's next step is judged against.")
       .def("__repr__", [](py::handle b) {
         GuardedBatch& g = get(b);
-        return "<ArmBatch n_arms=" + std::to_string(g.batch.size()) +
-               " physics=" + physics_name(g.batch.params().physics) + ">";
+        return "<ArmBatch n_arms=" + std::to_string(g.value.size()) +
+               " physics=" + physics_name(g.value.params().physics) + ">";
       });
 }

@@ -1,6 +1,7 @@
 // Python bindings of the bit statistics and the learned projection (bit_statistics.hpp):
-// bc.BitStatistics. One width (1024 bits, the engine's limit) serves every n_bits; the counts
-// are per bit, so the width costs only in the state conversions.
+// bc.BitStatistics. One width (the widest, kMaxBits: the engine's limit) serves every n_bits;
+// the counts are per bit, so the width costs only in the state conversions. The projection
+// rule's arguments default to ProjectionRule's defaults and are checked by its validate().
 //
 // Threads: each object has a mutex held for every access; no call waits for the GIL while
 // holding it.
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "becca/core/bit_statistics.hpp"
+#include "common.hpp"
 #include "state_conversion.hpp"
 
 namespace py = pybind11;
@@ -22,7 +24,7 @@ using becca_bindings::to_numpy;
 
 namespace {
 
-constexpr std::size_t kWidth = 1024;
+constexpr std::size_t kWidth = becca_bindings::kMaxBits;
 using Stats = becca::BitStatistics<kWidth>;
 using S = becca::State<kWidth>;
 
@@ -218,12 +220,13 @@ constexpr const char* kRuleDoc =
 }  // namespace
 
 void bind_bit_statistics(py::module_& m) {
+  const becca::ProjectionRule kRule{};  // the defaults: every bit kept
   py::class_<PyBitStatistics>(
       m, "BitStatistics",
       "How often each state bit is set: over every observed state, and over the states of goal-reaching\n"
       "histories. Its projections keep the bits of a state that recur (and, with min_lift, that are more\n"
       "common before the goal than elsewhere): the learned projection of docs/algorithm.md.")
-      .def(py::init<std::int64_t>(), py::arg("n_bits"), "Empty statistics over n_bits bits (1..1024).")
+      .def(py::init<std::int64_t>(), py::arg("n_bits"), "Empty statistics over n_bits bits (1..MAX_BITS).")
       .def_property_readonly("n_bits", &PyBitStatistics::n_bits, "Bits per state.")
       .def_property_readonly("states", &PyBitStatistics::states, "States observed so far.")
       .def_property_readonly("goal_states", &PyBitStatistics::goal_states,
@@ -236,17 +239,20 @@ void bind_bit_statistics(py::module_& m) {
       .def("lifts", &PyBitStatistics::lifts,
            "Each bit's frequency among goal-history states over its frequency among all states, with one\n"
            "pseudo-state at the overall frequency (float array; 1 for a bit never seen).")
-      .def("project", &PyBitStatistics::project, py::arg("state"), py::arg("min_frequency") = 0.0,
-           py::arg("min_recurrence") = 0.0, py::arg("min_lift") = 0.0, py::arg("exclude") = py::none(), py::arg("by_lift") = false,
+      .def("project", &PyBitStatistics::project, py::arg("state"), py::arg("min_frequency") = kRule.min_frequency,
+           py::arg("min_recurrence") = kRule.min_recurrence, py::arg("min_lift") = kRule.min_lift, py::arg("exclude") = py::none(),
+           py::arg("by_lift") = kRule.by_lift,
            (std::string("The bits of `state` the rule keeps (bool array; may be empty).\n") + kRuleDoc).c_str())
-      .def("projected_tails", &PyBitStatistics::projected_tails, py::arg("history"), py::arg("min_frequency") = 0.0,
-           py::arg("min_recurrence") = 0.0, py::arg("min_lift") = 0.0, py::arg("exclude") = py::none(), py::arg("by_lift") = false,
+      .def("projected_tails", &PyBitStatistics::projected_tails, py::arg("history"), py::arg("min_frequency") = kRule.min_frequency,
+           py::arg("min_recurrence") = kRule.min_recurrence, py::arg("min_lift") = kRule.min_lift, py::arg("exclude") = py::none(),
+           py::arg("by_lift") = kRule.by_lift,
            (std::string("Every tail (length >= 2) of a goal-reaching history with its first element projected;\n"
                         "tails whose projection is empty are left out. A list of 2-D bool arrays, longest first.\n") +
             kRuleDoc)
                .c_str())
-      .def("erase_loops", &PyBitStatistics::erase_loops, py::arg("history"), py::arg("min_frequency") = 0.0,
-           py::arg("min_recurrence") = 0.0, py::arg("min_lift") = 0.0, py::arg("exclude") = py::none(), py::arg("by_lift") = false,
+      .def("erase_loops", &PyBitStatistics::erase_loops, py::arg("history"), py::arg("min_frequency") = kRule.min_frequency,
+           py::arg("min_recurrence") = kRule.min_recurrence, py::arg("min_lift") = kRule.min_lift, py::arg("exclude") = py::none(),
+           py::arg("by_lift") = kRule.by_lift,
            (std::string("Loop erasure of a goal-reaching history (2-D, oldest first): where it returns to a state\n"
                         "with the same projection, the detour is cut (docs/algorithm.md, \"Loop erasure\"). The kept\n"
                         "states as a 2-D bool array; the goal state is never cut.\n") +

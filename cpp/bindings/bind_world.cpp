@@ -4,6 +4,7 @@
 #include "becca/arm/arm_world.hpp"
 
 #include "arm_conversion.hpp"
+#include "fields.hpp"
 #include "state_conversion.hpp"
 
 #include <pybind11/numpy.h>
@@ -92,48 +93,46 @@ py::array_t<double> mat2_to_numpy(const Eigen::Matrix2d& m) {
   return a;
 }
 
-// --- One table of the parameters, used by ArmParams' properties and the keyword arguments ----
-struct Field {
-  std::function<py::object(const ArmParams&)> get;
-  std::function<void(ArmParams&, const py::handle&)> set;
-  const char* doc;
-};
+// --- One table of the parameters (fields.hpp), used by ArmParams' properties, keyword
+// arguments, repr, to_dict and pickled form ----------------------------------------------------
+using becca_bindings::Field;
+using becca_bindings::Fields;
 
-const std::vector<std::pair<std::string, Field>>& fields() {
-  static const std::vector<std::pair<std::string, Field>> table = [] {
-    std::vector<std::pair<std::string, Field>> t;
+const Fields<ArmParams>& fields() {
+  static const Fields<ArmParams> table = [] {
+    Fields<ArmParams> t;
 #define BECCA_DOUBLE(name, doc)                                                                    \
-  t.push_back({#name, {[](const ArmParams& p) { return py::object(py::float_(p.name)); },         \
-                       [](ArmParams& p, const py::handle& v) { p.name = to_double(v, #name); }, doc}})
+  t.push_back({#name, [](const ArmParams& p) { return py::object(py::float_(p.name)); },         \
+                       [](ArmParams& p, const py::handle& v) { p.name = to_double(v, #name); }, doc})
 #define BECCA_VEC2(name, doc)                                                                      \
-  t.push_back({#name, {[](const ArmParams& p) { return py::object(vec2_to_numpy(p.name)); },      \
-                       [](ArmParams& p, const py::handle& v) { p.name = to_vec2(v, #name); }, doc}})
+  t.push_back({#name, [](const ArmParams& p) { return py::object(vec2_to_numpy(p.name)); },      \
+                       [](ArmParams& p, const py::handle& v) { p.name = to_vec2(v, #name); }, doc})
 #define BECCA_MAT2(name, doc)                                                                      \
-  t.push_back({#name, {[](const ArmParams& p) { return py::object(mat2_to_numpy(p.name)); },      \
-                       [](ArmParams& p, const py::handle& v) { p.name = to_mat2(v, #name); }, doc}})
+  t.push_back({#name, [](const ArmParams& p) { return py::object(mat2_to_numpy(p.name)); },      \
+                       [](ArmParams& p, const py::handle& v) { p.name = to_mat2(v, #name); }, doc})
 #define BECCA_RANGE(name, doc)                                                                     \
-  t.push_back({#name, {[](const ArmParams& p) { return py::cast(p.name); },                        \
-                       [](ArmParams& p, const py::handle& v) { p.name = to_range(v, #name); }, doc}})
+  t.push_back({#name, [](const ArmParams& p) { return py::cast(p.name); },                        \
+                       [](ArmParams& p, const py::handle& v) { p.name = to_range(v, #name); }, doc})
 #define BECCA_ARRAY(name, doc)                                                                     \
-  t.push_back({#name, {[](const ArmParams& p) { return py::object(array_to_numpy(p.name)); },     \
+  t.push_back({#name, [](const ArmParams& p) { return py::object(array_to_numpy(p.name)); },     \
                        [](ArmParams& p, const py::handle& v) {                                     \
                          p.name = to_array<std::tuple_size<decltype(p.name)>::value>(v, #name);    \
                        },                                                                          \
-                       doc}})
+                       doc})
 #define BECCA_BOOL(name, doc)                                                                      \
-  t.push_back({#name, {[](const ArmParams& p) { return py::object(py::bool_(p.name)); },          \
+  t.push_back({#name, [](const ArmParams& p) { return py::object(py::bool_(p.name)); },          \
                        [](ArmParams& p, const py::handle& v) {                                     \
                          if (!py::isinstance<py::bool_>(v)) throw py::value_error(#name ": expected a bool"); \
                          p.name = v.cast<bool>();                                                  \
                        },                                                                          \
-                       doc}})
+                       doc})
     t.push_back({"physics",
-                 {[](const ArmParams& p) { return py::object(py::str(physics_name(p.physics))); },
+                 [](const ArmParams& p) { return py::object(py::str(physics_name(p.physics))); },
                   [](ArmParams& p, const py::handle& v) {
                     if (!py::isinstance<py::str>(v)) throw py::value_error("physics: expected 'eigen' or 'ode'");
                     p.physics = parse_physics(v.cast<std::string>());
                   },
-                  "'eigen' (closed-form dynamics) or 'ode' (ODE's dWorldStep, the reference); docs/world.md"}});
+                  "'eigen' (closed-form dynamics) or 'ode' (ODE's dWorldStep, the reference); docs/world.md"});
     BECCA_VEC2(shoulder_position, "shoulder joint centre (x, y), m, body frame");
     BECCA_DOUBLE(upper_arm_length, "m (Shadmehr & Mussa-Ivaldi 1994)");
     BECCA_DOUBLE(forearm_length, "m, forearm + hand to the hand centre (S&MI 1994)");
@@ -164,13 +163,13 @@ const std::vector<std::pair<std::string, Field>>& fields() {
     BECCA_DOUBLE(constraint_cfm, "constraint CFM of the hinges and stops (both physics)");
     BECCA_BOOL(use_quick_step, "dWorldQuickStep instead of dWorldStep (ODE physics only)");
     t.push_back({"quick_step_iterations",
-                 {[](const ArmParams& p) { return py::object(py::int_(p.quick_step_iterations)); },
+                 [](const ArmParams& p) { return py::object(py::int_(p.quick_step_iterations)); },
                   [](ArmParams& p, const py::handle& v) {
                     if (py::isinstance<py::bool_>(v) || !py::isinstance<py::int_>(v))
                       throw py::value_error("quick_step_iterations: expected an int");
                     p.quick_step_iterations = v.cast<int>();
                   },
-                  "dWorldQuickStep iterations"}});
+                  "dWorldQuickStep iterations"});
 #undef BECCA_DOUBLE
 #undef BECCA_VEC2
 #undef BECCA_MAT2
@@ -182,48 +181,25 @@ const std::vector<std::pair<std::string, Field>>& fields() {
   return table;
 }
 
-const Field* find_field(const std::string& name) {
-  for (const auto& [n, f] : fields())
-    if (n == name) return &f;
-  return nullptr;
-}
-
-std::string field_names() {
-  std::string s;
-  for (const auto& [n, f] : fields()) s += (s.empty() ? "" : ", ") + n;
-  return s;
-}
-
 // Applies keyword arguments to `p`; an unknown name is a ValueError listing the known ones.
-void apply_kwargs(ArmParams& p, const py::kwargs& kwargs) {
-  for (const auto& [key, value] : kwargs) {
-    const std::string name = py::str(key);
-    const Field* f = find_field(name);
-    if (!f) throw py::value_error("unknown arm parameter '" + name + "'; known: " + field_names());
-    f->set(p, value);
-  }
+void apply_arm_kwargs(ArmParams& p, const py::kwargs& kwargs) {
+  becca_bindings::apply_kwargs(fields(), p, kwargs, "arm parameter");
 }
 
 // An ArmParams argument; one made by ArmParams.__new__ without __init__ holds nothing.
 ArmParams& checked(py::handle p) { return becca_bindings::initialised<ArmParams>(p, "ArmParams"); }
 
-py::dict params_dict(const ArmParams& p) {
-  py::dict d;
-  for (const auto& [n, f] : fields()) d[n.c_str()] = f.get(p);
-  return d;
-}
-
 // The fields as plain Python values (float, bool, int, str, lists, (lower, upper) tuples): the
 // pickled form of ArmParams and of an ArmWorld's parameters.
 py::dict params_plain(const ArmParams& p) {
   py::dict d;
-  for (const auto& [n, f] : fields()) {
+  for (const auto& f : fields()) {
     py::object v = f.get(p);
     if (py::isinstance<py::array>(v))
       v = v.attr("tolist")();
     else if (py::isinstance<JointRange>(v))
       v = py::make_tuple(v.cast<JointRange>().lower, v.cast<JointRange>().upper);
-    d[n.c_str()] = v;
+    d[f.name.c_str()] = v;
   }
   return d;
 }
@@ -237,7 +213,7 @@ ArmParams params_from_plain(const py::handle& state) {
   for (const auto& [key, value] : py::reinterpret_borrow<py::dict>(state)) {
     if (!py::isinstance<py::str>(key)) throw py::type_error("ArmParams state: field names must be str");
     const std::string name = py::str(key);
-    const Field* f = find_field(name);
+    const Field<ArmParams>* f = becca_bindings::find_field(fields(), name);
     if (!f) throw py::value_error("ArmParams state: unknown arm parameter '" + name + "'");
     f->set(p, value);
   }
@@ -335,15 +311,8 @@ ArmParams params_from(const py::object& params, const py::kwargs& kwargs) {
                            py::str(py::type::of(params).attr("__name__")).cast<std::string>());
     p = initialised<ArmParams>(params, "ArmParams");
   }
-  apply_kwargs(p, kwargs);
+  apply_arm_kwargs(p, kwargs);
   return p;
-}
-
-Locked::Locked(std::mutex& mutex) : lock_(mutex, std::try_to_lock) {
-  if (!lock_.owns_lock()) {
-    py::gil_scoped_release release;
-    lock_.lock();
-  }
 }
 
 py::dict arm_info_dict(const StepInfo& info) { return info_dict(info); }
@@ -361,12 +330,7 @@ using becca_bindings::to_seed;
 // An ArmWorld and the mutex that makes it safe to call from any Python thread. Every method
 // takes the mutex; none waits for it while holding the GIL (Locked), and step() runs with
 // the GIL released.
-struct GuardedWorld {
-  ArmWorld world;
-  std::mutex mutex;
-  GuardedWorld(std::uint64_t seed, const ArmParams& params) : world(seed, params) {}
-  explicit GuardedWorld(ArmWorld&& w) : world(std::move(w)) {}
-};
+using GuardedWorld = becca_bindings::Guarded<ArmWorld>;
 
 // --- Copies and pickles: replay of the history since the last reset (docs/world.md) ---------
 // Pickled state: (1, params as plain values, seed, commands as little-endian uint16 bytes,
@@ -388,7 +352,7 @@ const char* event_name(ArmEvent::Kind k) {
 // The world's params and history, taken under its lock (Locked: no wait with the GIL held).
 std::pair<ArmParams, ArmHistory> snapshot(GuardedWorld& g) {
   Locked lock(g.mutex);
-  return {g.world.params(), g.world.history()};  // history(): SimulationError if it failed
+  return {g.value.params(), g.value.history()};  // history(): SimulationError if it failed
 }
 
 py::tuple world_state(const ArmParams& params, const ArmHistory& h) {
@@ -493,15 +457,20 @@ void bind_world(py::module_& m) {
   const auto range = [](py::handle self) -> JointRange& {
     return becca_bindings::initialised<JointRange>(self, "JointRange");
   };
-  py::class_<JointRange>(m, "JointRange", "A joint range [lower, upper] in rad.")
+  py::class_<JointRange> joint_range(m, "JointRange", "A joint range [lower, upper] in rad.");
+  joint_range
       .def(py::init([](double lower, double upper) { return JointRange{lower, upper}; }), py::arg("lower"),
            py::arg("upper"))
       .def_property(
           "lower", [range](py::handle r) { return range(r).lower; },
-          [range](py::handle r, double v) { range(r).lower = v; }, "Lower joint limit, rad.")
+          py::cpp_function([range](py::handle r, double v) { range(r).lower = v; }, py::is_method(joint_range),
+                           py::arg("value")),
+          "Lower joint limit, rad.")
       .def_property(
           "upper", [range](py::handle r) { return range(r).upper; },
-          [range](py::handle r, double v) { range(r).upper = v; }, "Upper joint limit, rad.")
+          py::cpp_function([range](py::handle r, double v) { range(r).upper = v; }, py::is_method(joint_range),
+                           py::arg("value")),
+          "Upper joint limit, rad.")
       .def("__iter__", [range](py::handle r) { return py::iter(py::make_tuple(range(r).lower, range(r).upper)); })
       .def("__len__", [](py::handle) { return 2; })
       .def("__getitem__",
@@ -510,12 +479,14 @@ void bind_world(py::module_& m) {
              if (i == 0 || i == -2) return r.lower;
              if (i == 1 || i == -1) return r.upper;
              throw py::index_error("JointRange index out of range");
-           })
+           },
+           py::arg("index"))
       .def("__eq__",
            [range](py::handle a, py::handle b) {
              if (!py::isinstance<JointRange>(b)) return false;
              return range(a).lower == range(b).lower && range(a).upper == range(b).upper;
-           })
+           },
+           py::arg("other"))
       .def("__repr__", [range](py::handle self) {
         const JointRange& r = range(self);
         return "JointRange(lower=" + py::repr(py::float_(r.lower)).cast<std::string>() +
@@ -528,44 +499,21 @@ ArmParams(**fields) starts from the defaults. Values are checked when a world is
 validate()): a bad one raises ValueError naming it.)doc");
   params.def(py::init([](const py::kwargs& kwargs) {
                ArmParams p;
-               apply_kwargs(p, kwargs);
+               apply_arm_kwargs(p, kwargs);
                return p;
              }))
-      .def("validate", [](py::handle p) { checked(p).validate(); },
-           "Raise ValueError unless the parameters can be simulated.")
-      .def("to_dict", [](py::handle p) { return params_dict(checked(p)); },
-           "The fields as a dict (numbers, numpy arrays, JointRange).")
       .def("copy", [](py::handle p) { return checked(p); }, "An independent copy of these parameters.")
       .def("replace",
            [](py::handle p, const py::kwargs& kwargs) {
              ArmParams q = checked(p);
-             apply_kwargs(q, kwargs);
+             apply_arm_kwargs(q, kwargs);
              return q;
            },
            "A copy with the given fields changed.")
       .def(py::pickle([](py::handle p) { return params_plain(checked(p)); },
-                      [](const py::object& state) { return params_from_plain(state); }))
-      .def_static("field_names", [] {
-        std::vector<std::string> names;
-        for (const auto& [n, f] : fields()) names.push_back(n);
-        return names;
-      })
-      .def("__repr__", [](py::handle self) {
-        const ArmParams& p = checked(self);
-        std::string s = "ArmParams(";
-        bool first = true;
-        for (const auto& [n, f] : fields()) {
-          s += (first ? "" : ", ") + n + "=" + py::repr(f.get(p)).cast<std::string>();
-          first = false;
-        }
-        return s + ")";
-      });
-  for (const auto& [name, field] : fields()) {
-    const Field* f = &field;
-    params.def_property(
-        name.c_str(), [f](py::handle p) { return f->get(checked(p)); },
-        [f](py::handle p, const py::handle& v) { f->set(checked(p), v); }, field.doc);
-  }
+                      [](const py::object& state) { return params_from_plain(state); }),
+           py::arg("state"));
+  becca_bindings::def_fields(params, &fields(), "ArmParams");
 
   m.attr("SUBTASK_A") = targets_tuple(subtask_a());
   m.attr("SUBTASK_B") = targets_tuple(subtask_b());
@@ -592,24 +540,24 @@ of Table I. ArmWorld(seed=0, params=None, **fields): fields override params (an 
 default ArmParams()); physics="eigen" (closed-form) or "ode" (the reference) picks the
 integration. One step() is one movement. Safe to call from any thread (one lock per world;
 step() releases the GIL). See docs/world.md.)doc")
-      .def(py::init([](const py::handle& seed, const py::object& params, const py::kwargs& kwargs) {
+      .def(py::init([](const becca_bindings::SeedArg& seed, const py::object& params, const py::kwargs& kwargs) {
              const std::uint64_t s = to_seed(seed, "seed");
              const ArmParams p = params_from(params, kwargs);
              py::gil_scoped_release release;  // an ODE world is built under ODE's lock
              return std::make_unique<GuardedWorld>(s, p);
            }),
            py::arg("seed") = 0, py::arg("params") = py::none())
-      .def_property_readonly("n_bits", [](py::handle w) { return get(w).world.n_bits(); },
+      .def_property_readonly("n_bits", [](py::handle w) { return get(w).value.n_bits(); },
                              "Bits in a state: 246 (paper, Table I).")
       .def_property_readonly(
           "command_mask",
-          [](py::handle w) { return to_numpy<kStateWidth>(get(w).world.command_mask(), kStateBits); },
+          [](py::handle w) { return to_numpy<kStateWidth>(get(w).value.command_mask(), kStateBits); },
           "True on the 16 command bits.")
-      .def("goal_mask", [](py::handle w) { return to_numpy<kStateWidth>(get(w).world.goal_mask(), kStateBits); },
+      .def("goal_mask", [](py::handle w) { return to_numpy<kStateWidth>(get(w).value.goal_mask(), kStateBits); },
            "True on the one bit meaning 'hand within reach_tolerance of the target' (radial-error bin 0).")
       .def("layout",
            [](py::handle w) {
-             const ArmWorld& world = get(w).world;  // layout and params never change
+             const ArmWorld& world = get(w).value;  // layout and params never change
              py::list groups;
              for (const auto& g : world.layout().groups()) groups.append(group_dict(g, world.params()));
              return groups;
@@ -617,14 +565,14 @@ step() releases the GIL). See docs/world.md.)doc")
            "The groups of the state in Table I order: dicts with name, start, stop, edges, unit, kind.")
       .def("group",
            [](py::handle w, const std::string& name) {
-             for (const auto& g : get(w).world.layout().groups())
+             for (const auto& g : get(w).value.layout().groups())
                if (g.name == name) return py::slice(static_cast<py::ssize_t>(g.start), static_cast<py::ssize_t>(g.stop), 1);
              throw py::key_error("no state group named '" + name + "'");
            },
            py::arg("name"), "The slice of the state holding group `name`.")
       .def(
           "reset",
-          [](py::handle w, const py::object& seed) {
+          [](py::handle w, const becca_bindings::OptionalSeedArg& seed) {
             GuardedWorld& g = get(w);
             const bool given = !seed.is_none();
             const std::uint64_t s = given ? to_seed(seed, "seed") : 0;
@@ -632,7 +580,7 @@ step() releases the GIL). See docs/world.md.)doc")
             {
               py::gil_scoped_release release;
               std::lock_guard<std::mutex> lock(g.mutex);
-              state = given ? g.world.reset(s) : g.world.reset();
+              state = given ? g.value.reset(s) : g.value.reset();
             }
             return to_numpy<kStateWidth>(state, kStateBits);
           },
@@ -648,7 +596,7 @@ step() releases the GIL). See docs/world.md.)doc")
             {
               py::gil_scoped_release release;
               std::lock_guard<std::mutex> lock(g.mutex);
-              state = c.full_state ? g.world.step(c.state) : g.world.step(c.bits);
+              state = c.full_state ? g.value.step(c.state) : g.value.step(c.bits);
             }
             return to_numpy<kStateWidth>(state, kStateBits);
           },
@@ -657,19 +605,11 @@ step() releases the GIL). See docs/world.md.)doc")
           "command. Returns the state sensed at the end.")
       .def_property_readonly(
           "state",
-          [](py::handle w) {
-            GuardedWorld& g = get(w);
-            Locked lock(g.mutex);
-            return to_numpy<kStateWidth>(g.world.state(), kStateBits);
-          },
+          becca_bindings::locked<ArmWorld>("ArmWorld", [](ArmWorld& world) { return to_numpy<kStateWidth>(world.state(), kStateBits); }),
           "The last sensed state (1-D bool array of n_bits), as reset()/step() returned it.")
       .def_property_readonly(
           "info",
-          [](py::handle w) {
-            GuardedWorld& g = get(w);
-            Locked lock(g.mutex);
-            return info_dict(g.world.info());
-          },
+          becca_bindings::locked<ArmWorld>("ArmWorld", [](ArmWorld& world) { return info_dict(world.info()); }),
           "The last step: hand, elbow, joint_angles, joint_velocities, equilibrium, target, target_index, reached, "
           "distance, iteration.")
       .def(
@@ -678,32 +618,24 @@ step() releases the GIL). See docs/world.md.)doc")
             GuardedWorld& g = get(w);
             const Targets t = to_targets(targets);
             Locked lock(g.mutex);
-            g.world.set_task(t);
+            g.value.set_task(t);
           },
           py::arg("targets"), "Replace the task (list of (x, y) in m) and start at its first target.")
       .def_property_readonly(
           "task",
-          [](py::handle w) {
-            GuardedWorld& g = get(w);
-            Locked lock(g.mutex);
-            return targets_tuple(g.world.task().targets());
-          },
+          becca_bindings::locked<ArmWorld>("ArmWorld", [](ArmWorld& world) { return targets_tuple(world.task().targets()); }),
           "The current task: a tuple of (x, y) targets in metres, body frame.")
       .def_property_readonly(
           "target_index",
-          [](py::handle w) {
-            GuardedWorld& g = get(w);
-            Locked lock(g.mutex);
-            return g.world.task().target_index();
-          },
+          becca_bindings::locked<ArmWorld>("ArmWorld", [](ArmWorld& world) { return world.task().target_index(); }),
           "Index of the target the next step is judged against.")
-      .def_property_readonly("params", [](py::handle w) { return get(w).world.params(); },
+      .def_property_readonly("params", [](py::handle w) { return get(w).value.params(); },
                              "A copy of the parameters.")
       .def_property_readonly(
-          "physics", [](py::handle w) { return std::string(physics_name(get(w).world.params().physics)); },
+          "physics", [](py::handle w) { return std::string(physics_name(get(w).value.params().physics)); },
           "How the dynamics are integrated: 'eigen' (closed-form) or 'ode' (the reference).")
       .def_property_readonly(
-          "step_sizes", [](py::handle w) { return array_to_numpy(get(w).world.params().step_sizes); },
+          "step_sizes", [](py::handle w) { return array_to_numpy(get(w).value.params().step_sizes); },
           "Equilibrium step of each of the 4 command bits per direction, rad.")
       // Lower-level access (tests, drawing, analysis).
       .def(
@@ -713,7 +645,7 @@ step() releases the GIL). See docs/world.md.)doc")
             CommandBits bits;
             if (!command.is_none()) bits = to_bitset<kCommandBits>(command, kCommandBits, "command");
             Locked lock(g.mutex);
-            return to_numpy<kStateWidth>(g.world.sense(bits), kStateBits);
+            return to_numpy<kStateWidth>(g.value.sense(bits), kStateBits);
           },
           py::arg("command") = py::none(), "The state sensed now (no movement), with the 16 given command bits.")
       .def(
@@ -725,7 +657,7 @@ step() releases the GIL). See docs/world.md.)doc")
             const Eigen::Vector2d eq = equilibrium.is_none() ? q : to_vec2(equilibrium, "equilibrium");
             py::gil_scoped_release release;
             std::lock_guard<std::mutex> lock(g.mutex);
-            g.world.set_joint_state(q, dq, eq);
+            g.value.set_joint_state(q, dq, eq);
           },
           py::arg("angles"), py::arg("velocities") = py::make_tuple(0.0, 0.0), py::arg("equilibrium") = py::none(),
           "Put the arm at joint angles (rad) with velocities (rad/s); equilibrium defaults to the angles.")
@@ -735,32 +667,20 @@ step() releases the GIL). See docs/world.md.)doc")
             GuardedWorld& g = get(w);
             py::gil_scoped_release release;
             std::lock_guard<std::mutex> lock(g.mutex);
-            g.world.simulate_steps(n);
+            g.value.simulate_steps(n);
           },
           py::arg("n"), "Advance n physics steps (of time_step) with the equilibrium held.")
       .def_property_readonly(
           "joint_angles",
-          [](py::handle w) {
-            GuardedWorld& g = get(w);
-            Locked lock(g.mutex);
-            return vec2_to_numpy(g.world.joint_angles());
-          },
+          becca_bindings::locked<ArmWorld>("ArmWorld", [](ArmWorld& world) { return vec2_to_numpy(world.joint_angles()); }),
           "Shoulder and elbow angles now, rad (world internals: for logging, not for the learner).")
       .def_property_readonly(
           "joint_velocities",
-          [](py::handle w) {
-            GuardedWorld& g = get(w);
-            Locked lock(g.mutex);
-            return vec2_to_numpy(g.world.joint_velocities());
-          },
+          becca_bindings::locked<ArmWorld>("ArmWorld", [](ArmWorld& world) { return vec2_to_numpy(world.joint_velocities()); }),
           "Shoulder and elbow angular velocities now, rad/s (world internals, like joint_angles).")
       .def(
           "kinetic_energy",
-          [](py::handle w) {
-            GuardedWorld& g = get(w);
-            Locked lock(g.mutex);
-            return g.world.kinetic_energy();
-          },
+          becca_bindings::locked<ArmWorld>("ArmWorld", [](ArmWorld& world) { return world.kinetic_energy(); }),
           "Kinetic energy of the two links, J (from ODE's bodies, or 1/2 q'^T M q' with eigen).")
       .def(py::pickle(
           [](py::handle w) {
@@ -770,7 +690,8 @@ step() releases the GIL). See docs/world.md.)doc")
           [](const py::object& state) {
             const auto [params, history] = parse_world_state(state);
             return replayed(params, history);
-          }))
+          }),
+          py::arg("state"))
       .def(
           "__copy__",
           [](py::handle w) {
@@ -785,11 +706,7 @@ step() releases the GIL). See docs/world.md.)doc")
             return replayed(params, history);
           },
           py::arg("memo"), "Same as __copy__: a world owns no Python objects.")
-      .def("__repr__", [](py::handle w) {
-        GuardedWorld& g = get(w);
-        Locked lock(g.mutex);
-        return "<ArmWorld n_bits=246 physics=" + std::string(physics_name(g.world.params().physics)) +
-               " iteration=" + std::to_string(g.world.info().iteration) +
-               " target_index=" + std::to_string(g.world.task().target_index()) + ">";
-      });
+      .def("__repr__", becca_bindings::locked<ArmWorld>("ArmWorld", [](ArmWorld& world) { return "<ArmWorld n_bits=246 physics=" + std::string(physics_name(world.params().physics)) +
+               " iteration=" + std::to_string(world.info().iteration) +
+               " target_index=" + std::to_string(world.task().target_index()) + ">"; }));
 }

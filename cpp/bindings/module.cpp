@@ -1,19 +1,51 @@
 // The compiled module becca_cpp._core. It only translates between numpy/Python and the C++
 // library; all behaviour lives in cpp/include/becca/{core,arm} and cpp/src/{core,arm}.
+// One file per bound concept; the order below registers each type before a signature names it.
 #include <pybind11/pybind11.h>
+
+#include <exception>
+#include <string>
+
+#include "becca/core/persistence.hpp"
+#include "common.hpp"
 
 namespace py = pybind11;
 
-void bind_engine(py::module_& m);  // bind_engine.cpp: Goal, SequenceLibrary, Engine
-void bind_world(py::module_& m);   // bind_world.cpp: ArmWorld, its parameters and layout
-void bind_arm_batch(py::module_& m);  // bind_arm_batch.cpp: ArmBatch, many arms per call
+void bind_params(py::module_& m);       // bind_params.cpp: LearningParams, RecordingParams, ChainLimits, limits
+void bind_goal(py::module_& m);         // bind_goal.cpp: Goal
+void bind_library(py::module_& m);      // bind_library.cpp: SequenceLibrary, SequenceInfo, Plan, Chain
+void bind_engine(py::module_& m);       // bind_engine.cpp: Engine
+void bind_persistence(py::module_& m);  // bind_persistence.cpp: save/load/bytes/pickle of both
 void bind_bit_statistics(py::module_& m);  // bind_bit_statistics.cpp: BitStatistics
+void bind_world(py::module_& m);        // bind_world.cpp: ArmWorld, its parameters and layout
+void bind_arm_batch(py::module_& m);    // bind_arm_batch.cpp: ArmBatch, many arms per call
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "C++ core of becca_cpp: the S-Learning Engine and the simulated arm world";
   m.attr("__version__") = BECCA_VERSION;
+  py::register_local_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const becca::FormatError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const becca::IoError& e) {
+      PyErr_SetString(PyExc_OSError, e.what());
+    } catch (const py::cast_error& e) {
+      // A method called on an object made with __new__ alone (see held()); other cast errors
+      // stay RuntimeError, as pybind11 makes them.
+      const std::string what = e.what();
+      if (what.rfind("Unable to cast from non-held to held instance", 0) == 0)
+        PyErr_SetString(PyExc_TypeError, becca_bindings::kUninitialisedMessage);
+      else
+        PyErr_SetString(PyExc_RuntimeError, e.what());
+    }
+  });
+  bind_params(m);
+  bind_goal(m);
+  bind_library(m);
   bind_engine(m);
+  bind_persistence(m);
+  bind_bit_statistics(m);
   bind_world(m);
   bind_arm_batch(m);
-  bind_bit_statistics(m);
 }

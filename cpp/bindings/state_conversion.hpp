@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace becca_bindings {
 
@@ -65,6 +66,65 @@ py::array_t<bool> to_numpy(const std::bitset<W>& bits, std::size_t n_bits) {
   auto w = out.mutable_unchecked<1>();
   for (std::size_t i = 0; i < n_bits; ++i) w(i) = bits[i];
   return out;
+}
+
+// Several states as a fresh (count, n_bits) bool array.
+template <std::size_t W>
+py::array_t<bool> states_to_numpy(const std::vector<std::bitset<W>>& states, std::size_t n_bits) {
+  py::array_t<bool> out({static_cast<py::ssize_t>(states.size()), static_cast<py::ssize_t>(n_bits)});
+  auto w = out.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < states.size(); ++i)
+    for (std::size_t b = 0; b < n_bits; ++b) w(i, b) = states[i][b];
+  return out;
+}
+
+// Sequence ids as a fresh int64 array.
+inline py::array_t<std::int64_t> ids_to_numpy(const std::vector<std::uint64_t>& ids) {
+  py::array_t<std::int64_t> out(static_cast<py::ssize_t>(ids.size()));
+  auto w = out.mutable_unchecked<1>();
+  for (std::size_t i = 0; i < ids.size(); ++i) w(i) = static_cast<std::int64_t>(ids[i]);
+  return out;
+}
+
+// Checks the number of states of a sequence before any of them is converted (a huge array
+// must not cost its conversion before the length error).
+inline void check_sequence_length(std::size_t count, std::size_t max_length) {
+  if (count < 2 || count > max_length)
+    throw py::value_error("a sequence needs 2 to " + std::to_string(max_length) + " states (max_length), got " +
+                          std::to_string(count));
+}
+
+// A sequence of 2..max_length states from Python: a 2-D array (n_states, n_bits) or a
+// list/tuple of 1-D arrays. Shape and length are checked before anything is converted.
+template <std::size_t W>
+std::vector<std::bitset<W>> states_from_python(const py::handle& obj, std::size_t n_bits, std::size_t max_length) {
+  std::vector<std::bitset<W>> states;
+  if (py::isinstance<py::array>(obj)) {
+    auto arr = py::reinterpret_borrow<py::array>(obj);
+    if (arr.ndim() != 2)
+      throw py::value_error("states: expected a 2-D array (n_states, " + std::to_string(n_bits) + ") or a list of " +
+                            "1-D arrays, got a " + std::to_string(arr.ndim()) + "-D array");
+    check_sequence_length(static_cast<std::size_t>(arr.shape(0)), max_length);
+    if (static_cast<std::size_t>(arr.shape(1)) != n_bits)
+      throw py::value_error("states: expected a 2-D array (n_states, " + std::to_string(n_bits) + "), got shape (" +
+                            std::to_string(arr.shape(0)) + ", " + std::to_string(arr.shape(1)) + ")");
+    for (py::ssize_t i = 0; i < arr.shape(0); ++i) {
+      const std::string what = "states[" + std::to_string(i) + "]";
+      states.push_back(to_bitset<W>(arr[py::int_(i)], n_bits, what.c_str()));
+    }
+    return states;
+  }
+  if (!py::isinstance<py::sequence>(obj) || py::isinstance<py::str>(obj) || py::isinstance<py::bytes>(obj))
+    throw py::value_error("states: expected a list of 1-D arrays of length " + std::to_string(n_bits) +
+                          " or a 2-D array (n_states, " + std::to_string(n_bits) + "), got " +
+                          py::str(py::type::handle_of(obj)).cast<std::string>());
+  auto seq = py::reinterpret_borrow<py::sequence>(obj);
+  check_sequence_length(seq.size(), max_length);
+  for (std::size_t i = 0; i < seq.size(); ++i) {
+    const std::string what = "states[" + std::to_string(i) + "]";
+    states.push_back(to_bitset<W>(seq[i], n_bits, what.c_str()));
+  }
+  return states;
 }
 
 }  // namespace becca_bindings

@@ -19,6 +19,9 @@ _logging.getLogger(__name__).addHandler(_logging.NullHandler())
 
 # S-Learning Engine (C++): states, goals, the sequence library, the learning rules.
 from ._core import Chain, Engine, Goal, Plan, SequenceInfo, SequenceLibrary
+# Their parameters (validated in C++) and limits: states of 1..MAX_BITS bits, sequences of
+# 2..MAX_SEQUENCE_LENGTH states.
+from ._core import MAX_BITS, MAX_SEQUENCE_LENGTH, ChainLimits, LearningParams, RecordingParams
 
 # Learned projection (C++, beyond the paper): bit statistics of the state stream.
 from ._core import BitStatistics
@@ -36,6 +39,7 @@ from .world import World
 __all__ = [
     "__version__",
     "Chain", "Engine", "Goal", "Plan", "SequenceInfo", "SequenceLibrary", "BitStatistics",
+    "MAX_BITS", "MAX_SEQUENCE_LENGTH", "ChainLimits", "LearningParams", "RecordingParams",
     "SUBTASK_A", "SUBTASK_B", "ArmBatch", "ArmParams", "ArmWorld", "JointRange", "SimulationError",
     "Agent", "single_bit_commands", "RunRecord", "goals_per_block", "run",
     "ExplorationSchedule", "Planner", "World",

@@ -1,29 +1,277 @@
-"""Type stubs of becca_cpp._core, the compiled module: the S-Learning Engine and the arm World.
-
-Written from the pybind11 bindings (cpp/bindings/); tests/python/test_typing.py checks that
-every public name of the compiled module is declared here.
+"""
+C++ core of becca_cpp: the S-Learning Engine and the simulated arm world
 """
 from __future__ import annotations
-
 import collections.abc
-import os
-import typing
-
 import numpy
 import numpy.typing
-
-# A state: a 1-D array (or sequence) of 0/1 of n_bits; bool, integer or float arrays of 0/1.
-_StateLike: typing.TypeAlias = numpy.typing.ArrayLike
-# Several states: a 2-D array (n, n_bits) or a sequence of states.
-_StatesLike: typing.TypeAlias = numpy.typing.ArrayLike
-# A goal: a Goal, one mask, or several masks.
-_GoalLike: typing.TypeAlias = typing.Union["Goal", numpy.typing.ArrayLike]
-_PathLike: typing.TypeAlias = typing.Union[str, "os.PathLike[str]"]
-# (x, y) or two angles.
-_Vec2Like: typing.TypeAlias = typing.Union[numpy.typing.ArrayLike, typing.Sequence[float]]
-# A list of (x, y) targets, m.
-_TargetsLike: typing.TypeAlias = typing.Union[numpy.typing.ArrayLike, typing.Sequence[typing.Sequence[float]]]
-__all__: list[str] = ['ArmBatch', 'ArmParams', 'ArmWorld', 'Chain', 'Engine', 'Goal', 'JointRange', 'Plan', 'SUBTASK_A', 'SUBTASK_B', 'SequenceInfo', 'SequenceLibrary', 'SimulationError', 'arm_forward_kinematics']
+import typing
+__all__: list[str] = ['ArmBatch', 'ArmParams', 'ArmWorld', 'BitStatistics', 'Chain', 'ChainLimits', 'Engine', 'Goal', 'JointRange', 'LearningParams', 'MAX_BITS', 'MAX_SEQUENCE_LENGTH', 'Plan', 'RecordingParams', 'SUBTASK_A', 'SUBTASK_B', 'SequenceInfo', 'SequenceLibrary', 'SimulationError', 'arm_forward_kinematics']
+class LearningParams:
+    """
+    Parameters of the learning rules of a SequenceLibrary or Engine (docs/algorithm.md). The
+    constructors of both take these fields as keyword arguments.
+    
+    Fields (keyword arguments):
+        max_length: longest stored sequence in states, 2..16 (paper: N = 5).
+        initial_weight: weight of a new sequence (> 0).
+        reinforce_amount: added to the weight on a success or when an identical sequence is added again (>= 0).
+        weaken_factor: multiplies the weight on a failed prediction, in (0, 1).
+        drop_threshold: a weakened sequence whose weight falls below this is removed (>= 0, < initial_weight).
+        capacity: most sequences kept, 0 = unlimited; when full, adding a new sequence first evicts the
+            lowest-weight one (ties: lowest id).
+    """
+    __hash__: typing.ClassVar[None] = None  # type: ignore[assignment]
+    @staticmethod
+    def field_names() -> list[str]:
+        """
+        The names of the fields, in order.
+        """
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> dict:
+        ...
+    def __init__(self, *, max_length: typing.SupportsInt | typing.SupportsIndex = 5, initial_weight: typing.SupportsFloat | typing.SupportsIndex = 1.0, reinforce_amount: typing.SupportsFloat | typing.SupportsIndex = 1.0, weaken_factor: typing.SupportsFloat | typing.SupportsIndex = 0.5, drop_threshold: typing.SupportsFloat | typing.SupportsIndex = 0.2, capacity: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+        """
+        Validated: ValueError naming the first field out of range.
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: dict) -> None:
+        ...
+    def to_dict(self) -> dict:
+        """
+        The fields as a dict (the keyword arguments of the constructor).
+        """
+    def validate(self) -> None:
+        """
+        Raise ValueError naming the first field that is out of range.
+        """
+    @property
+    def capacity(self) -> int:
+        """
+        most sequences kept, 0 = unlimited; when full, adding a new sequence first evicts the
+                lowest-weight one (ties: lowest id).
+        """
+    @capacity.setter
+    def capacity(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def drop_threshold(self) -> float:
+        """
+        a weakened sequence whose weight falls below this is removed (>= 0, < initial_weight).
+        """
+    @drop_threshold.setter
+    def drop_threshold(self, value: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def initial_weight(self) -> float:
+        """
+        weight of a new sequence (> 0).
+        """
+    @initial_weight.setter
+    def initial_weight(self, value: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_length(self) -> int:
+        """
+        longest stored sequence in states, 2..16 (paper: N = 5).
+        """
+    @max_length.setter
+    def max_length(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def reinforce_amount(self) -> float:
+        """
+        added to the weight on a success or when an identical sequence is added again (>= 0).
+        """
+    @reinforce_amount.setter
+    def reinforce_amount(self, value: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def weaken_factor(self) -> float:
+        """
+        multiplies the weight on a failed prediction, in (0, 1).
+        """
+    @weaken_factor.setter
+    def weaken_factor(self, value: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class RecordingParams:
+    """
+    Parameters of an Engine's continual recording (docs/algorithm.md, "Continual recording").
+    Engine() takes these fields as keyword arguments.
+    
+    Fields (keyword arguments):
+        record: continual recording (off by default): windows of 2..max_window states (max_length if
+            max_window is 0) that recur are added to the library besides goal-triggered storage.
+        recurrence_threshold: sightings after which a window is added (>= 1).
+        candidate_capacity: most candidate windows tracked (>= 1); when full the least recently seen is forgotten.
+        forget_after: a candidate not seen for more than this many observes is dropped (0 = never).
+        max_window: longest window recorded, in states (0 = max_length; else 2..16).
+    """
+    __hash__: typing.ClassVar[None] = None  # type: ignore[assignment]
+    @staticmethod
+    def field_names() -> list[str]:
+        """
+        The names of the fields, in order.
+        """
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> dict:
+        ...
+    def __init__(self, *, record: bool = False, recurrence_threshold: typing.SupportsInt | typing.SupportsIndex = 2, candidate_capacity: typing.SupportsInt | typing.SupportsIndex = 4096, forget_after: typing.SupportsInt | typing.SupportsIndex = 0, max_window: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+        """
+        Validated: ValueError naming the first field out of range.
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: dict) -> None:
+        ...
+    def to_dict(self) -> dict:
+        """
+        The fields as a dict (the keyword arguments of the constructor).
+        """
+    def validate(self) -> None:
+        """
+        Raise ValueError naming the first field that is out of range.
+        """
+    @property
+    def candidate_capacity(self) -> int:
+        """
+        most candidate windows tracked (>= 1); when full the least recently seen is forgotten.
+        """
+    @candidate_capacity.setter
+    def candidate_capacity(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def forget_after(self) -> int:
+        """
+        a candidate not seen for more than this many observes is dropped (0 = never).
+        """
+    @forget_after.setter
+    def forget_after(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_window(self) -> int:
+        """
+        longest window recorded, in states (0 = max_length; else 2..16).
+        """
+    @max_window.setter
+    def max_window(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def record(self) -> bool:
+        """
+        continual recording (off by default): windows of 2..max_window states (max_length if
+                max_window is 0) that recur are added to the library besides goal-triggered storage.
+        """
+    @record.setter
+    def record(self, value: bool) -> None:
+        ...
+    @property
+    def recurrence_threshold(self) -> int:
+        """
+        sightings after which a window is added (>= 1).
+        """
+    @recurrence_threshold.setter
+    def recurrence_threshold(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+class ChainLimits:
+    """
+    Bounds of one chain search (docs/algorithm.md, "Chained plans"). The chains() methods
+    take these fields as keyword arguments.
+    
+    Fields (keyword arguments):
+        max_hops: most sequences per chain (>= 1; 1 = direct plans only).
+        node_budget: most expansions (matching queries, the start included; >= 1).
+        max_chains: most chains returned (>= 1).
+    """
+    __hash__: typing.ClassVar[None] = None  # type: ignore[assignment]
+    @staticmethod
+    def field_names() -> list[str]:
+        """
+        The names of the fields, in order.
+        """
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> dict:
+        ...
+    def __init__(self, *, max_hops: typing.SupportsInt | typing.SupportsIndex = 3, node_budget: typing.SupportsInt | typing.SupportsIndex = 2000, max_chains: typing.SupportsInt | typing.SupportsIndex = 8) -> None:
+        """
+        Validated: ValueError naming the first field out of range.
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: dict) -> None:
+        ...
+    def to_dict(self) -> dict:
+        """
+        The fields as a dict (the keyword arguments of the constructor).
+        """
+    def validate(self) -> None:
+        """
+        Raise ValueError naming the first field that is out of range.
+        """
+    @property
+    def max_chains(self) -> int:
+        """
+        most chains returned (>= 1).
+        """
+    @max_chains.setter
+    def max_chains(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_hops(self) -> int:
+        """
+        most sequences per chain (>= 1; 1 = direct plans only).
+        """
+    @max_hops.setter
+    def max_hops(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def node_budget(self) -> int:
+        """
+        most expansions (matching queries, the start included; >= 1).
+        """
+    @node_budget.setter
+    def node_budget(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+class Goal:
+    """
+    A goal: one or more masks over the state bits; a state satisfies it when any mask is a
+    subset of the state (every bit of that mask is set).
+    """
+    def __getstate__(self) -> numpy.typing.NDArray[numpy.bool]:
+        ...
+    def __init__(self, masks: typing.Any) -> None:
+        """
+        Goal(masks): a list of 1-D 0/1 arrays of one length n_bits (1..1024), a 2-D array
+        (n_masks, n_bits), or a single 1-D mask. Each mask needs at least one bit set.
+        """
+    def __len__(self) -> int:
+        """
+        Number of masks.
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.Any) -> None:
+        """
+        Pickles as its masks (so copy.deepcopy and multiprocessing work).
+        """
+    def satisfied(self, state: typing.Any) -> bool:
+        """
+        Whether any mask is a subset of `state`.
+        """
+    @property
+    def masks(self) -> numpy.typing.NDArray[numpy.bool]:
+        """
+        The masks as a (n_masks, n_bits) bool array (a copy).
+        """
+    @property
+    def n_bits(self) -> int:
+        """
+        Bits per mask.
+        """
 class SequenceInfo:
     """
     Weight and counters of one stored sequence (a snapshot).
@@ -86,7 +334,7 @@ class Plan:
         Number of states of the sequence.
         """
     @property
-    def next_state(self) -> numpy.typing.NDArray[numpy.bool_]:
+    def next_state(self) -> numpy.typing.NDArray[numpy.bool]:
         """
         Element 1, the state the sequence predicts next (bool array).
         """
@@ -115,38 +363,6 @@ class Plan:
         """
         Weight of the sequence.
         """
-class Goal:
-    """
-    A goal: one or more masks over the state bits; a state satisfies it when any mask is a
-    subset of the state (every bit of that mask is set).
-    """
-    def __init__(self, masks: _StatesLike) -> None:
-        """
-        Goal(masks): a list of 1-D 0/1 arrays of one length n_bits (1..1024), a 2-D array
-        (n_masks, n_bits), or a single 1-D mask. Each mask needs at least one bit set.
-        """
-    def __getstate__(self) -> numpy.typing.NDArray[numpy.bool_]: ...
-    def __setstate__(self, state: numpy.typing.ArrayLike) -> None: ...
-    def __len__(self) -> int:
-        """
-        Number of masks.
-        """
-    def __repr__(self) -> str:
-        ...
-    def satisfied(self, state: _StateLike) -> bool:
-        """
-        Whether any mask is a subset of `state`.
-        """
-    @property
-    def masks(self) -> numpy.typing.NDArray[numpy.bool_]:
-        """
-        The masks as a (n_masks, n_bits) bool array (a copy).
-        """
-    @property
-    def n_bits(self) -> int:
-        """
-        Bits per mask.
-        """
 class Chain:
     """
     A chained plan (a snapshot taken by chains()): sequences joined end to start from
@@ -171,12 +387,12 @@ class Chain:
         Ids of the sequences, in order (list of int).
         """
     @property
-    def junctions(self) -> numpy.typing.NDArray[numpy.bool_]:
+    def junctions(self) -> numpy.typing.NDArray[numpy.bool]:
         """
         (hops - 1, n_bits) bool array: the sub-goals.
         """
     @property
-    def next_state(self) -> numpy.typing.NDArray[numpy.bool_]:
+    def next_state(self) -> numpy.typing.NDArray[numpy.bool]:
         """
         Element 1 of the first sequence (bool array).
         """
@@ -198,42 +414,36 @@ class SequenceLibrary:
     The rules are in docs/algorithm.md.
     """
     @staticmethod
-    def load(path: _PathLike) -> SequenceLibrary:
-        """
-        Reads a library saved with save(). Raises ValueError for a damaged or foreign
-        file, OSError if it cannot be read or is not a regular file. The file is streamed,
-        never read whole, and may have been written at any width that holds its n_bits.
-        """
-    @staticmethod
     def from_bytes(data: bytes) -> SequenceLibrary:
         """
         A library from bytes made by to_bytes() (or read from a saved file). ValueError if
         they are not a valid library file.
         """
-    def to_bytes(self) -> bytes:
+    @staticmethod
+    def load(path: typing.Any) -> SequenceLibrary:
         """
-        The library as the bytes save() writes (docs/file-formats.md).
+        Reads a library saved with save(). Raises ValueError for a damaged or foreign
+        file, OSError if it cannot be read or is not a regular file. The file is streamed,
+        never read whole, and may have been written at any width that holds its n_bits.
         """
-    def __getstate__(self) -> bytes: ...
-    def __setstate__(self, state: bytes) -> None: ...
-    def __contains__(self, id: object) -> bool:
+    def __contains__(self, id: typing.Any) -> bool:
         """
         Whether a sequence with this id is stored.
         """
-    def __init__(self, n_bits: int, max_length: int = 5, initial_weight: float = 1.0, reinforce_amount: float = 1.0, weaken_factor: float = 0.5, drop_threshold: float = 0.2, capacity: int = 0) -> None:
+    def __getstate__(self) -> bytes:
+        ...
+    def __init__(self, n_bits: typing.SupportsInt | typing.SupportsIndex, max_length: typing.SupportsInt | typing.SupportsIndex = 5, initial_weight: typing.SupportsFloat | typing.SupportsIndex = 1.0, reinforce_amount: typing.SupportsFloat | typing.SupportsIndex = 1.0, weaken_factor: typing.SupportsFloat | typing.SupportsIndex = 0.5, drop_threshold: typing.SupportsFloat | typing.SupportsIndex = 0.2, capacity: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
         """
         An empty library. Raises ValueError naming a bad parameter.
         
             n_bits: bits per state, 1..1024.
             max_length: longest stored sequence in states, 2..16 (paper: N = 5).
             initial_weight: weight of a new sequence (> 0).
-            reinforce_amount: added to the weight on a success or when an identical sequence is added
-                again (>= 0).
+            reinforce_amount: added to the weight on a success or when an identical sequence is added again (>= 0).
             weaken_factor: multiplies the weight on a failed prediction, in (0, 1).
-            drop_threshold: a weakened sequence whose weight falls below this is removed
-                (>= 0, < initial_weight).
-            capacity: most sequences kept, 0 = unlimited; when full, adding a new sequence first evicts
-                the lowest-weight one (ties: lowest id).
+            drop_threshold: a weakened sequence whose weight falls below this is removed (>= 0, < initial_weight).
+            capacity: most sequences kept, 0 = unlimited; when full, adding a new sequence first evicts the
+                lowest-weight one (ties: lowest id).
         """
     def __len__(self) -> int:
         """
@@ -241,11 +451,28 @@ class SequenceLibrary:
         """
     def __repr__(self) -> str:
         ...
-    def add(self, states: _StatesLike) -> int:
+    def __setstate__(self, state: bytes) -> None:
+        """
+        Pickles as its file bytes (so copy.deepcopy and multiprocessing work).
+        """
+    def add(self, states: typing.Any) -> int:
         """
         Stores a sequence (a list of 1-D 0/1 arrays or a 2-D array, oldest state first) and
         returns its id. An identical stored sequence is reinforced instead and its id returned.
         Raises ValueError for a bad state or a length outside 2..max_length.
+        """
+    def chains(self, state: typing.Any, goal: typing.Any, *, max_hops: typing.SupportsInt | typing.SupportsIndex = 3, node_budget: typing.SupportsInt | typing.SupportsIndex = 2000, max_chains: typing.SupportsInt | typing.SupportsIndex = 8) -> list:
+        """
+        Chained plans from `state` toward `goal` (docs/algorithm.md, "Chained plans").
+        
+            Chains join stored sequences: the first starts from the state (its first element is a
+            subset of it), each next one starts from the previous one's last element (a junction,
+            i.e. a sub-goal), and the last reaches the goal. Best-first search by (steps_to_goal,
+            -reliability); reliability = product of weight / (weight + 1). Returns a list of Chain,
+            best first. A direct plan is a 1-hop chain. Limits (keyword-only; ChainLimits):
+            max_hops: most sequences per chain (>= 1; 1 = direct plans only).
+            node_budget: most expansions (matching queries, the start included; >= 1).
+            max_chains: most chains returned (>= 1).
         """
     def clear(self) -> None:
         """
@@ -255,60 +482,52 @@ class SequenceLibrary:
         """
         All ids, ascending (int64 array).
         """
-    def info(self, id: int) -> SequenceInfo:
+    def info(self, id: typing.SupportsInt | typing.SupportsIndex) -> SequenceInfo:
         """
         SequenceInfo (id, length, weight, uses, successes, failures). KeyError if unknown.
         """
-    def matching(self, state: _StateLike) -> numpy.typing.NDArray[numpy.int64]:
+    def matching(self, state: typing.Any) -> numpy.typing.NDArray[numpy.int64]:
         """
         Ids (int64 array, ascending) of the sequences whose first element is a subset of `state`.
         """
-    def plan_table(self, state: _StateLike, goal: _GoalLike, include_failures: bool = True) -> dict[str, numpy.typing.NDArray[typing.Any]]:
+    def plan_table(self, state: typing.Any, goal: typing.Any, include_failures: bool = True) -> dict:
         """
         The plans as a dict of numpy arrays (keys id, steps_to_goal, reaches_goal, weight, length,
         uses, successes, failures), one entry per plan in ascending id order. Note the default
         include_failures=True, unlike plans().
         """
-    def chains(self, state: _StateLike, goal: _GoalLike, *, max_hops: int = 3, node_budget: int = 2000, max_chains: int = 8) -> list[Chain]:
-        """
-        Chained plans from `state` toward `goal` (docs/algorithm.md, "Chained plans").
-
-            Chains join stored sequences: the first starts from the state (its first element is a
-            subset of it), each next one starts from the previous one's last element (a junction,
-            i.e. a sub-goal), and the last reaches the goal. Best-first search by (steps_to_goal,
-            -reliability); reliability = product of weight / (weight + 1). max_hops: most sequences
-            per chain (>= 1); node_budget: most expansions (matching queries, the start included;
-            >= 1); max_chains: most chains returned (>= 1). Returns a list of Chain, best first.
-            A direct plan is a 1-hop chain.
-        """
-    def plans(self, state: _StateLike, goal: _GoalLike, include_failures: bool = False) -> list[Plan]:
+    def plans(self, state: typing.Any, goal: typing.Any, include_failures: bool = False) -> list:
         """
         Plans from `state` toward `goal` (a Goal or its masks): the matching sequences with an
         element after the first that satisfies the goal, as a list of Plan in ascending id order.
         include_failures=True adds the matching sequences that do not reach the goal.
         """
-    def reinforce(self, id: int) -> None:
+    def reinforce(self, id: typing.SupportsInt | typing.SupportsIndex) -> None:
         """
         weight += reinforce_amount, successes += 1. KeyError if unknown.
         """
-    def remove(self, id: int) -> None:
+    def remove(self, id: typing.SupportsInt | typing.SupportsIndex) -> None:
         """
         Removes a sequence. KeyError if unknown.
         """
-    def save(self, path: _PathLike) -> None:
+    def save(self, path: typing.Any) -> None:
         """
         Writes the library to `path` atomically (docs/file-formats.md). OSError on failure.
         """
-    def sequence(self, id: int) -> numpy.typing.NDArray[numpy.bool_]:
+    def sequence(self, id: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.bool]:
         """
         The states of a sequence as a (length, n_bits) bool array (a copy). KeyError if unknown.
         """
-    def weaken(self, id: int) -> bool:
+    def to_bytes(self) -> bytes:
+        """
+        The library as the bytes save() writes (docs/file-formats.md).
+        """
+    def weaken(self, id: typing.SupportsInt | typing.SupportsIndex) -> bool:
         """
         weight *= weaken_factor, failures += 1; removes the sequence if its weight falls below
         drop_threshold. Returns whether it is still stored. KeyError if unknown.
         """
-    def weight(self, id: int) -> float:
+    def weight(self, id: typing.SupportsInt | typing.SupportsIndex) -> float:
         """
         The weight of a sequence. KeyError if unknown.
         """
@@ -323,7 +542,7 @@ class SequenceLibrary:
         Bits per state.
         """
     @property
-    def params(self) -> dict[str, typing.Any]:
+    def params(self) -> dict:
         """
         The learning parameters as a dict (keyword arguments of the constructor).
         """
@@ -333,93 +552,70 @@ class Engine:
     the goal and learns from the plans the Planner follows (docs/algorithm.md).
     """
     @staticmethod
-    def load(path: _PathLike) -> Engine:
+    def from_bytes(data: bytes) -> Engine:
+        """
+        An engine from bytes made by to_bytes() (or read from a saved file). ValueError if
+        they are not a valid engine file.
+        """
+    @staticmethod
+    def load(path: typing.Any) -> Engine:
         """
         Reads an engine saved with save(). Raises ValueError for a damaged or foreign
         file, OSError if it cannot be read or is not a regular file (streamed; any width
         that holds its n_bits, as SequenceLibrary.load). An agent file (Agent.save) gives
         the agent's engine.
         """
-    @staticmethod
-    def from_bytes(data: bytes) -> Engine:
-        """
-        An engine from bytes made by to_bytes() (or read from a saved file). ValueError if
-        they are not a valid engine file.
-        """
-    def to_bytes(self) -> bytes:
-        """
-        The engine as the bytes save() writes (docs/file-formats.md).
-        """
-    def __getstate__(self) -> bytes: ...
-    def __setstate__(self, state: bytes) -> None: ...
-    def __init__(self, n_bits: int, max_length: int = 5, initial_weight: float = 1.0, reinforce_amount: float = 1.0, weaken_factor: float = 0.5, drop_threshold: float = 0.2, capacity: int = 0, record: bool = False, recurrence_threshold: int = 2, candidate_capacity: int = 4096, forget_after: int = 0, max_window: int = 0, record_view: _StateLike | None = None, record_first_view: _StateLike | None = None) -> None:
+    def __getstate__(self) -> bytes:
+        ...
+    def __init__(self, n_bits: typing.SupportsInt | typing.SupportsIndex, max_length: typing.SupportsInt | typing.SupportsIndex = 5, initial_weight: typing.SupportsFloat | typing.SupportsIndex = 1.0, reinforce_amount: typing.SupportsFloat | typing.SupportsIndex = 1.0, weaken_factor: typing.SupportsFloat | typing.SupportsIndex = 0.5, drop_threshold: typing.SupportsFloat | typing.SupportsIndex = 0.2, capacity: typing.SupportsInt | typing.SupportsIndex = 0, record: bool = False, recurrence_threshold: typing.SupportsInt | typing.SupportsIndex = 2, candidate_capacity: typing.SupportsInt | typing.SupportsIndex = 4096, forget_after: typing.SupportsInt | typing.SupportsIndex = 0, max_window: typing.SupportsInt | typing.SupportsIndex = 0, record_view: typing.Any = None, record_first_view: typing.Any = None) -> None:
         """
         An engine with an empty library. Raises ValueError naming a bad parameter.
         
             n_bits: bits per state, 1..1024.
             max_length: longest stored sequence in states, 2..16 (paper: N = 5).
             initial_weight: weight of a new sequence (> 0).
-            reinforce_amount: added to the weight on a success or when an identical sequence is added
-                again (>= 0).
+            reinforce_amount: added to the weight on a success or when an identical sequence is added again (>= 0).
             weaken_factor: multiplies the weight on a failed prediction, in (0, 1).
-            drop_threshold: a weakened sequence whose weight falls below this is removed
-                (>= 0, < initial_weight).
-            capacity: most sequences kept, 0 = unlimited; when full, adding a new sequence first evicts
-                the lowest-weight one (ties: lowest id).
-            record: continual recording (off by default): windows of 2..max_length observed states
-                that recur are added to the library besides the goal-triggered storage.
-            recurrence_threshold: sightings after which a window is added (>= 1; default 2).
-            candidate_capacity: most candidate windows tracked (>= 1; default 4096); when full the
-                least recently seen is forgotten.
-            forget_after: a candidate not seen for more than this many observes is dropped
-                (>= 0; 0 = never).
-            max_window: longest window recorded, in states (0 = max_length, the default; else 2..16).
+            drop_threshold: a weakened sequence whose weight falls below this is removed (>= 0, < initial_weight).
+            capacity: most sequences kept, 0 = unlimited; when full, adding a new sequence first evicts the
+                lowest-weight one (ties: lowest id).
+            record: continual recording (off by default): windows of 2..max_window states (max_length if
+                max_window is 0) that recur are added to the library besides goal-triggered storage.
+            recurrence_threshold: sightings after which a window is added (>= 1).
+            candidate_capacity: most candidate windows tracked (>= 1); when full the least recently seen is forgotten.
+            forget_after: a candidate not seen for more than this many observes is dropped (0 = never).
+            max_window: longest window recorded, in states (0 = max_length; else 2..16).
             record_view: None (default: windows of whole states) or a bool mask of n_bits: recorded
                 windows keep only these bits of each observed state (counted and stored as such).
+                Needs record=True (ValueError otherwise).
             record_first_view: mask for a window's first element (default: record_view); it needs
-                a bit set. Dropping the command bits there lets a window start after any command.
+                a bit set, and record_view. Dropping the command bits there lets a window start
+                after any command.
         """
     def __repr__(self) -> str:
         ...
+    def __setstate__(self, state: bytes) -> None:
+        """
+        Pickles as its file bytes (so copy.deepcopy and multiprocessing work). A pickled
+        library view (engine.library) comes back as a library of its own.
+        """
     def cancel(self) -> None:
         """
         Stops following the current plan, if any, without judging it.
         """
-    @property
-    def candidate_count(self) -> int:
-        """
-        Windows currently tracked by continual recording (<= candidate_capacity).
-        """
-    def chains(self, goal: _GoalLike, *, max_hops: int = 3, node_budget: int = 2000, max_chains: int = 8) -> list[Chain]:
+    def chains(self, goal: typing.Any, *, max_hops: typing.SupportsInt | typing.SupportsIndex = 3, node_budget: typing.SupportsInt | typing.SupportsIndex = 2000, max_chains: typing.SupportsInt | typing.SupportsIndex = 8) -> list:
         """
         Chained plans from the last observed state (see SequenceLibrary.chains).
         RuntimeError if nothing has been observed since construction or reset_history().
-
+        
             Chains join stored sequences: the first starts from the state (its first element is a
             subset of it), each next one starts from the previous one's last element (a junction,
             i.e. a sub-goal), and the last reaches the goal. Best-first search by (steps_to_goal,
-            -reliability); reliability = product of weight / (weight + 1). max_hops: most sequences
-            per chain (>= 1); node_budget: most expansions (matching queries, the start included;
-            >= 1); max_chains: most chains returned (>= 1). Returns a list of Chain, best first.
-            A direct plan is a 1-hop chain.
-        """
-    @property
-    def recorded(self) -> int:
-        """
-        New sequences added to the library by continual recording (duplicates that
-        reinforced a stored sequence are not counted).
-        """
-    @property
-    def recording(self) -> dict[str, typing.Any]:
-        """
-        The recording parameters as a dict (record, recurrence_threshold,
-        candidate_capacity, forget_after, max_window).
-        """
-    @property
-    def recording_view(self) -> dict[str, numpy.typing.NDArray[numpy.bool_]] | None:
-        """
-        None (windows of whole states), or a dict with the bool masks 'first' (a
-        recorded window's first element) and 'rest' (its other elements).
+            -reliability); reliability = product of weight / (weight + 1). Returns a list of Chain,
+            best first. A direct plan is a 1-hop chain. Limits (keyword-only; ChainLimits):
+            max_hops: most sequences per chain (>= 1; 1 = direct plans only).
+            node_budget: most expansions (matching queries, the start included; >= 1).
+            max_chains: most chains returned (>= 1).
         """
     @typing.overload
     def follow(self, plan: Plan) -> None:
@@ -430,26 +626,26 @@ class Engine:
         element is not a subset of the current state; RuntimeError if nothing was observed.
         """
     @typing.overload
-    def follow(self, plan_id: int, steps_to_goal: int) -> None:
+    def follow(self, plan_id: typing.SupportsInt | typing.SupportsIndex, steps_to_goal: typing.SupportsInt | typing.SupportsIndex) -> None:
         """
         Starts following sequence `plan_id`, expecting the goal within `steps_to_goal`
         (1..length-1) more states. Errors as for follow(plan); ValueError for bad steps_to_goal.
         """
-    def history(self) -> numpy.typing.NDArray[numpy.bool_]:
+    def history(self) -> numpy.typing.NDArray[numpy.bool]:
         """
         The last max_length observed states, oldest first, as an (h, n_bits) bool array.
         """
-    def observe(self, state: _StateLike, goal: _GoalLike | None) -> str:
+    def observe(self, state: typing.Any, goal: typing.Any) -> str:
         """
         Takes in the newest state and the current goal (a Goal, its masks, or None for no goal)
         and applies the learning rules. Returns the event: 'none', 'stored', 'following',
         'success' or 'failure'. A bad argument raises ValueError and changes nothing.
         """
-    def plan_table(self, goal: _GoalLike, include_failures: bool = True) -> dict[str, numpy.typing.NDArray[typing.Any]]:
+    def plan_table(self, goal: typing.Any, include_failures: bool = True) -> dict:
         """
         The plans from the last observed state as a dict of arrays (see SequenceLibrary.plan_table).
         """
-    def plans(self, goal: _GoalLike, include_failures: bool = False) -> list[Plan]:
+    def plans(self, goal: typing.Any, include_failures: bool = False) -> list:
         """
         The library's plans from the last observed state (see SequenceLibrary.plans).
         RuntimeError if nothing has been observed since construction or reset_history().
@@ -458,12 +654,22 @@ class Engine:
         """
         Forgets the history and the plan being followed (e.g. between episodes); keeps the library.
         """
-    def save(self, path: _PathLike) -> None:
+    def save(self, path: typing.Any) -> None:
         """
-        Writes the engine (library, history, plan being followed) to `path` atomically.
+        Writes the engine to `path` atomically: its library, history and plan being followed,
+        and its recording (parameters, candidate table, recording view). docs/file-formats.md.
+        """
+    def to_bytes(self) -> bytes:
+        """
+        The engine as the bytes save() writes (docs/file-formats.md).
         """
     @property
-    def following(self) -> int | None:
+    def candidate_count(self) -> int:
+        """
+        Windows currently tracked by continual recording (<= candidate_capacity).
+        """
+    @property
+    def following(self) -> typing.Any:
         """
         Id of the plan being followed, or None.
         """
@@ -484,29 +690,140 @@ class Engine:
         Bits per state.
         """
     @property
-    def params(self) -> dict[str, typing.Any]:
+    def params(self) -> dict:
         """
         The learning parameters as a dict.
+        """
+    @property
+    def recorded(self) -> int:
+        """
+        New sequences added to the library by continual recording (duplicates that
+        reinforced a stored sequence are not counted).
+        """
+    @property
+    def recording(self) -> dict:
+        """
+        The recording parameters as a dict (record, recurrence_threshold,
+        candidate_capacity, forget_after, max_window).
+        """
+    @property
+    def recording_view(self) -> typing.Any:
+        """
+        None (windows of whole states), or a dict with the bool masks 'first' (a
+        recorded window's first element) and 'rest' (its other elements).
         """
     @property
     def steps_followed(self) -> int:
         """
         States observed since follow() (0 when no plan is followed).
         """
+class BitStatistics:
+    """
+    How often each state bit is set: over every observed state, and over the states of goal-reaching
+    histories. Its projections keep the bits of a state that recur (and, with min_lift, that are more
+    common before the goal than elsewhere): the learned projection of docs/algorithm.md.
+    """
+    def __init__(self, n_bits: typing.SupportsInt | typing.SupportsIndex) -> None:
+        """
+        Empty statistics over n_bits bits (1..MAX_BITS).
+        """
+    def __repr__(self) -> str:
+        ...
+    def erase_loops(self, history: typing.Any, min_frequency: typing.SupportsFloat | typing.SupportsIndex = 0.0, min_recurrence: typing.SupportsFloat | typing.SupportsIndex = 0.0, min_lift: typing.SupportsFloat | typing.SupportsIndex = 0.0, exclude: typing.Any = None, by_lift: bool = False) -> numpy.typing.NDArray[numpy.bool]:
+        """
+        Loop erasure of a goal-reaching history (2-D, oldest first): where it returns to a state
+        with the same projection, the detour is cut (docs/algorithm.md, "Loop erasure"). The kept
+        states as a 2-D bool array; the goal state is never cut.
+        min_frequency: bits set in fewer than this fraction of observed states are dropped (0 = off).
+        min_recurrence: bits are kept, highest lift first with by_lift else most frequent first, while the
+          product of their frequencies (the context's expected recurrence rate) stays >= this; a bit that would
+          take it below is skipped (0 = off).
+        min_lift: bits whose lift (frequency among goal-history states / frequency among all) is below this are
+          dropped (0 = off).
+        exclude: a mask of bits never kept (e.g. the command bits), or None.
+        by_lift: the order in which min_recurrence takes bits: by lift (True) or by frequency (False).
+        """
+    def frequencies(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Fraction of observed states with each bit set (float array of n_bits; zeros before any state).
+        """
+    def get_state(self) -> dict:
+        """
+        The counts as a dict (for set_state, e.g. in a saved agent).
+        """
+    def lifts(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Each bit's frequency among goal-history states over its frequency among all states, with one
+        pseudo-state at the overall frequency (float array; 1 for a bit never seen).
+        """
+    def observe(self, state: typing.Any) -> None:
+        """
+        Counts one state of the stream.
+        """
+    def observe_goal_history(self, states: typing.Any) -> None:
+        """
+        Counts the states of a goal-reaching history (2-D, oldest first), all but the last (the goal state).
+        """
+    def project(self, state: typing.Any, min_frequency: typing.SupportsFloat | typing.SupportsIndex = 0.0, min_recurrence: typing.SupportsFloat | typing.SupportsIndex = 0.0, min_lift: typing.SupportsFloat | typing.SupportsIndex = 0.0, exclude: typing.Any = None, by_lift: bool = False) -> numpy.typing.NDArray[numpy.bool]:
+        """
+        The bits of `state` the rule keeps (bool array; may be empty).
+        min_frequency: bits set in fewer than this fraction of observed states are dropped (0 = off).
+        min_recurrence: bits are kept, highest lift first with by_lift else most frequent first, while the
+          product of their frequencies (the context's expected recurrence rate) stays >= this; a bit that would
+          take it below is skipped (0 = off).
+        min_lift: bits whose lift (frequency among goal-history states / frequency among all) is below this are
+          dropped (0 = off).
+        exclude: a mask of bits never kept (e.g. the command bits), or None.
+        by_lift: the order in which min_recurrence takes bits: by lift (True) or by frequency (False).
+        """
+    def projected_tails(self, history: typing.Any, min_frequency: typing.SupportsFloat | typing.SupportsIndex = 0.0, min_recurrence: typing.SupportsFloat | typing.SupportsIndex = 0.0, min_lift: typing.SupportsFloat | typing.SupportsIndex = 0.0, exclude: typing.Any = None, by_lift: bool = False) -> list:
+        """
+        Every tail (length >= 2) of a goal-reaching history with its first element projected;
+        tails whose projection is empty are left out. A list of 2-D bool arrays, longest first.
+        min_frequency: bits set in fewer than this fraction of observed states are dropped (0 = off).
+        min_recurrence: bits are kept, highest lift first with by_lift else most frequent first, while the
+          product of their frequencies (the context's expected recurrence rate) stays >= this; a bit that would
+          take it below is skipped (0 = off).
+        min_lift: bits whose lift (frequency among goal-history states / frequency among all) is below this are
+          dropped (0 = off).
+        exclude: a mask of bits never kept (e.g. the command bits), or None.
+        by_lift: the order in which min_recurrence takes bits: by lift (True) or by frequency (False).
+        """
+    def set_state(self, state: dict) -> None:
+        """
+        Restores counts written by get_state. Raises ValueError on a mismatch.
+        """
+    @property
+    def goal_states(self) -> int:
+        """
+        States of goal-reaching histories counted so far.
+        """
+    @property
+    def n_bits(self) -> int:
+        """
+        Bits per state.
+        """
+    @property
+    def states(self) -> int:
+        """
+        States observed so far.
+        """
 class SimulationError(RuntimeError):
-    """The arm simulation became unstable (a joint faster than ArmParams.max_joint_speed)."""
+    """
+    The arm simulation blew up (a NaN, or a joint faster than ArmParams.max_joint_speed); the world must be reset before it is stepped again.
+    """
 class JointRange:
     """
     A joint range [lower, upper] in rad.
     """
-    __hash__: typing.ClassVar[None]  # type: ignore[assignment]  # unhashable: it defines __eq__
-    def __eq__(self, other: object) -> bool:
+    __hash__: typing.ClassVar[None] = None  # type: ignore[assignment]
+    def __eq__(self, other: typing.Any) -> bool:
         ...
-    def __getitem__(self, index: int) -> float:
+    def __getitem__(self, index: typing.SupportsInt | typing.SupportsIndex) -> float:
         ...
-    def __init__(self, lower: float, upper: float) -> None:
-        """The range [lower, upper], rad."""
-    def __iter__(self) -> collections.abc.Iterator[float]:
+    def __init__(self, lower: typing.SupportsFloat | typing.SupportsIndex, upper: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    def __iter__(self) -> collections.abc.Iterator:
         ...
     def __len__(self) -> int:
         ...
@@ -514,15 +831,19 @@ class JointRange:
         ...
     @property
     def lower(self) -> float:
-        """Lower limit, rad."""
+        """
+        Lower joint limit, rad.
+        """
     @lower.setter
-    def lower(self, value: float) -> None:
+    def lower(self, value: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def upper(self) -> float:
-        """Upper limit, rad."""
+        """
+        Upper joint limit, rad.
+        """
     @upper.setter
-    def upper(self, value: float) -> None:
+    def upper(self, value: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
 class ArmParams:
     """
@@ -532,276 +853,280 @@ class ArmParams:
     """
     @staticmethod
     def field_names() -> list[str]:
-        """The names of all fields, in docs/world.md order."""
-    def __init__(self, **fields: typing.Any) -> None:
-        """The default parameters, with the given fields changed (ValueError for an unknown name)."""
+        """
+        The names of the fields, in order.
+        """
+    def __getstate__(self) -> dict:
+        ...
+    def __init__(self, **kwargs) -> None:
+        ...
     def __repr__(self) -> str:
         ...
-    def __getstate__(self) -> dict[str, typing.Any]:
-        """The fields as plain Python values (pickle; copy.copy and copy.deepcopy go through it)."""
-    def __setstate__(self, state: dict[str, typing.Any]) -> None:
-        """Rebuild from __getstate__'s dict (TypeError/ValueError for a bad one)."""
+    def __setstate__(self, state: typing.Any) -> None:
+        ...
     def copy(self) -> ArmParams:
-        """An independent copy."""
-    def replace(self, **fields: typing.Any) -> ArmParams:
+        """
+        An independent copy of these parameters.
+        """
+    def replace(self, **kwargs) -> ArmParams:
         """
         A copy with the given fields changed.
         """
-    def to_dict(self) -> dict[str, typing.Any]:
+    def to_dict(self) -> dict:
         """
-        The fields as a dict (numbers, numpy arrays, JointRange).
+        The fields as a dict (the keyword arguments of the constructor).
         """
     def validate(self) -> None:
         """
-        Raise ValueError unless the parameters can be simulated.
+        Raise ValueError naming the first field that is out of range.
         """
     @property
-    def physics(self) -> typing.Literal["eigen", "ode"]:
-        """
-        'eigen' (closed-form dynamics, the default) or 'ode' (ODE's dWorldStep, the reference); docs/world.md
-        """
-    @physics.setter
-    def physics(self, value: typing.Literal["eigen", "ode"]) -> None:
-        ...
-    @property
-    def constraint_cfm(self) -> float:
+    def constraint_cfm(self) -> typing.Any:
         """
         constraint CFM of the hinges and stops (both physics)
         """
     @constraint_cfm.setter
-    def constraint_cfm(self, value: float) -> None:
+    def constraint_cfm(self, value: typing.Any) -> None:
         ...
     @property
-    def constraint_erp(self) -> float:
+    def constraint_erp(self) -> typing.Any:
         """
         constraint ERP of the hinges and stops (both physics)
         """
     @constraint_erp.setter
-    def constraint_erp(self, value: float) -> None:
+    def constraint_erp(self, value: typing.Any) -> None:
         ...
     @property
-    def damping(self) -> numpy.typing.NDArray[numpy.float64]:
+    def damping(self) -> typing.Any:
         """
         joint viscosity B, N m s/rad (S&MI 1994)
         """
     @damping.setter
-    def damping(self, value: numpy.typing.ArrayLike) -> None:
+    def damping(self, value: typing.Any) -> None:
         ...
     @property
-    def elbow_range(self) -> JointRange:
+    def elbow_range(self) -> typing.Any:
         """
         elbow joint range (lower, upper), rad
         """
     @elbow_range.setter
-    def elbow_range(self, value: JointRange | _Vec2Like) -> None:
+    def elbow_range(self, value: typing.Any) -> None:
         ...
     @property
-    def forearm_com(self) -> float:
+    def forearm_com(self) -> typing.Any:
         """
         m from the elbow (S&MI 1994)
         """
     @forearm_com.setter
-    def forearm_com(self, value: float) -> None:
+    def forearm_com(self, value: typing.Any) -> None:
         ...
     @property
-    def forearm_inertia(self) -> float:
+    def forearm_inertia(self) -> typing.Any:
         """
         kg m^2 about the COM (S&MI 1994)
         """
     @forearm_inertia.setter
-    def forearm_inertia(self, value: float) -> None:
+    def forearm_inertia(self, value: typing.Any) -> None:
         ...
     @property
-    def forearm_length(self) -> float:
+    def forearm_length(self) -> typing.Any:
         """
         m, forearm + hand to the hand centre (S&MI 1994)
         """
     @forearm_length.setter
-    def forearm_length(self, value: float) -> None:
+    def forearm_length(self, value: typing.Any) -> None:
         ...
     @property
-    def forearm_mass(self) -> float:
+    def forearm_mass(self) -> typing.Any:
         """
         kg (S&MI 1994)
         """
     @forearm_mass.setter
-    def forearm_mass(self, value: float) -> None:
+    def forearm_mass(self, value: typing.Any) -> None:
         ...
     @property
-    def joint_limits_enabled(self) -> bool:
+    def joint_limits_enabled(self) -> typing.Any:
         """
         hinge stops on (tests may turn them off)
         """
     @joint_limits_enabled.setter
-    def joint_limits_enabled(self, value: bool) -> None:
+    def joint_limits_enabled(self, value: typing.Any) -> None:
         ...
     @property
-    def max_joint_speed(self) -> float:
+    def max_joint_speed(self) -> typing.Any:
         """
         rad/s; faster means the simulation blew up
         """
     @max_joint_speed.setter
-    def max_joint_speed(self, value: float) -> None:
+    def max_joint_speed(self, value: typing.Any) -> None:
         ...
     @property
-    def movement_time(self) -> float:
+    def movement_time(self) -> typing.Any:
         """
         simulated duration of one movement (one BECCA iteration), s
         """
     @movement_time.setter
-    def movement_time(self, value: float) -> None:
+    def movement_time(self, value: typing.Any) -> None:
         ...
     @property
-    def posture_noise(self) -> float:
+    def physics(self) -> typing.Any:
+        """
+        'eigen' (closed-form dynamics) or 'ode' (ODE's dWorldStep, the reference); docs/world.md
+        """
+    @physics.setter
+    def physics(self, value: typing.Any) -> None:
+        ...
+    @property
+    def posture_noise(self) -> typing.Any:
         """
         half-width of the uniform initial-posture draw, rad
         """
     @posture_noise.setter
-    def posture_noise(self, value: float) -> None:
+    def posture_noise(self, value: typing.Any) -> None:
         ...
     @property
-    def quick_step_iterations(self) -> int:
+    def quick_step_iterations(self) -> typing.Any:
         """
         dWorldQuickStep iterations
         """
     @quick_step_iterations.setter
-    def quick_step_iterations(self, value: int) -> None:
+    def quick_step_iterations(self, value: typing.Any) -> None:
         ...
     @property
-    def radial_error_edges(self) -> numpy.typing.NDArray[numpy.float64]:
+    def radial_error_edges(self) -> typing.Any:
         """
         11 bin edges, m; [1] must equal reach_tolerance
         """
     @radial_error_edges.setter
-    def radial_error_edges(self, value: numpy.typing.ArrayLike) -> None:
+    def radial_error_edges(self, value: typing.Any) -> None:
         ...
     @property
-    def reach_tolerance(self) -> float:
+    def reach_tolerance(self) -> typing.Any:
         """
         m, target reached when the hand is closer than this
         """
     @reach_tolerance.setter
-    def reach_tolerance(self, value: float) -> None:
+    def reach_tolerance(self, value: typing.Any) -> None:
         ...
     @property
-    def rest_posture(self) -> numpy.typing.NDArray[numpy.float64]:
+    def rest_posture(self) -> typing.Any:
         """
         (shoulder, elbow) rad; reset() draws the posture around it
         """
     @rest_posture.setter
-    def rest_posture(self, value: _Vec2Like) -> None:
+    def rest_posture(self, value: typing.Any) -> None:
         ...
     @property
-    def shoulder_position(self) -> numpy.typing.NDArray[numpy.float64]:
+    def shoulder_position(self) -> typing.Any:
         """
         shoulder joint centre (x, y), m, body frame
         """
     @shoulder_position.setter
-    def shoulder_position(self, value: _Vec2Like) -> None:
+    def shoulder_position(self, value: typing.Any) -> None:
         ...
     @property
-    def shoulder_range(self) -> JointRange:
+    def shoulder_range(self) -> typing.Any:
         """
         shoulder joint range (lower, upper), rad
         """
     @shoulder_range.setter
-    def shoulder_range(self, value: JointRange | _Vec2Like) -> None:
+    def shoulder_range(self, value: typing.Any) -> None:
         ...
     @property
-    def step_sizes(self) -> numpy.typing.NDArray[numpy.float64]:
+    def step_sizes(self) -> typing.Any:
         """
         equilibrium step of each command bit, rad
         """
     @step_sizes.setter
-    def step_sizes(self, value: numpy.typing.ArrayLike) -> None:
+    def step_sizes(self, value: typing.Any) -> None:
         ...
     @property
-    def stiffness(self) -> numpy.typing.NDArray[numpy.float64]:
+    def stiffness(self) -> typing.Any:
         """
         joint stiffness K, N m/rad (S&MI 1994)
         """
     @stiffness.setter
-    def stiffness(self, value: numpy.typing.ArrayLike) -> None:
+    def stiffness(self, value: typing.Any) -> None:
         ...
     @property
-    def target_x_edges(self) -> numpy.typing.NDArray[numpy.float64]:
+    def target_x_edges(self) -> typing.Any:
         """
         11 bin edges, m
         """
     @target_x_edges.setter
-    def target_x_edges(self, value: numpy.typing.ArrayLike) -> None:
+    def target_x_edges(self, value: typing.Any) -> None:
         ...
     @property
-    def target_y_edges(self) -> numpy.typing.NDArray[numpy.float64]:
+    def target_y_edges(self) -> typing.Any:
         """
         11 bin edges, m
         """
     @target_y_edges.setter
-    def target_y_edges(self, value: numpy.typing.ArrayLike) -> None:
+    def target_y_edges(self, value: typing.Any) -> None:
         ...
     @property
-    def time_step(self) -> float:
+    def time_step(self) -> typing.Any:
         """
         physics step (ODE and eigen), s
         """
     @time_step.setter
-    def time_step(self, value: float) -> None:
+    def time_step(self, value: typing.Any) -> None:
         ...
     @property
-    def transition_time(self) -> float:
+    def transition_time(self) -> typing.Any:
         """
         minimum-jerk equilibrium transition at the start of a movement, s
         """
     @transition_time.setter
-    def transition_time(self, value: float) -> None:
+    def transition_time(self, value: typing.Any) -> None:
         ...
     @property
-    def upper_arm_com(self) -> float:
+    def upper_arm_com(self) -> typing.Any:
         """
         m from the shoulder (S&MI 1994)
         """
     @upper_arm_com.setter
-    def upper_arm_com(self, value: float) -> None:
+    def upper_arm_com(self, value: typing.Any) -> None:
         ...
     @property
-    def upper_arm_inertia(self) -> float:
+    def upper_arm_inertia(self) -> typing.Any:
         """
         kg m^2 about the COM (S&MI 1994)
         """
     @upper_arm_inertia.setter
-    def upper_arm_inertia(self, value: float) -> None:
+    def upper_arm_inertia(self, value: typing.Any) -> None:
         ...
     @property
-    def upper_arm_length(self) -> float:
+    def upper_arm_length(self) -> typing.Any:
         """
         m (Shadmehr & Mussa-Ivaldi 1994)
         """
     @upper_arm_length.setter
-    def upper_arm_length(self, value: float) -> None:
+    def upper_arm_length(self, value: typing.Any) -> None:
         ...
     @property
-    def upper_arm_mass(self) -> float:
+    def upper_arm_mass(self) -> typing.Any:
         """
         kg (S&MI 1994)
         """
     @upper_arm_mass.setter
-    def upper_arm_mass(self, value: float) -> None:
+    def upper_arm_mass(self, value: typing.Any) -> None:
         ...
     @property
-    def use_quick_step(self) -> bool:
+    def use_quick_step(self) -> typing.Any:
         """
         dWorldQuickStep instead of dWorldStep (ODE physics only)
         """
     @use_quick_step.setter
-    def use_quick_step(self, value: bool) -> None:
+    def use_quick_step(self, value: typing.Any) -> None:
         ...
     @property
-    def velocity_edges(self) -> numpy.typing.NDArray[numpy.float64]:
+    def velocity_edges(self) -> typing.Any:
         """
         7 bin edges, rad/s
         """
     @velocity_edges.setter
-    def velocity_edges(self, value: numpy.typing.ArrayLike) -> None:
+    def velocity_edges(self, value: typing.Any) -> None:
         ...
 class ArmWorld:
     """
@@ -811,22 +1136,23 @@ class ArmWorld:
     integration. One step() is one movement. Safe to call from any thread (one lock per world;
     step() releases the GIL). See docs/world.md.
     """
-    def __init__(self, seed: int = 0, params: ArmParams | None = None, **fields: typing.Any) -> None:
-        """A world seeded with `seed` (initial posture draws), parameters `params` with `fields` changed."""
+    def __copy__(self) -> ArmWorld:
+        """
+        An independent world that continues exactly like this one (replay of the calls since reset).
+        """
+    def __deepcopy__(self, memo: typing.Any) -> ArmWorld:
+        """
+        Same as __copy__: a world owns no Python objects.
+        """
+    def __getstate__(self) -> tuple:
+        ...
+    def __init__(self, seed: typing.SupportsIndex = 0, params: typing.Any = None, **kwargs) -> None:
+        ...
     def __repr__(self) -> str:
         ...
-    def __copy__(self) -> ArmWorld:
-        """An independent world that continues exactly like this one (replay of the calls since reset)."""
-    def __deepcopy__(self, memo: dict[int, typing.Any]) -> ArmWorld:
-        """Same as __copy__: a world owns no Python objects."""
-    def __getstate__(self) -> tuple[int, dict[str, typing.Any], int, bytes, list[tuple[str, int, typing.Any]]]:
-        """
-        (version, params, reset seed, step commands as 2 bytes each, other calls since reset): pickle.
-        Raises SimulationError if the simulation failed since the last reset.
-        """
-    def __setstate__(self, state: tuple[int, dict[str, typing.Any], int, bytes, list[tuple[str, int, typing.Any]]]) -> None:
-        """Rebuild by replaying __getstate__'s tuple (TypeError/ValueError for a bad one)."""
-    def goal_mask(self) -> numpy.typing.NDArray[numpy.bool_]:
+    def __setstate__(self, state: typing.Any) -> None:
+        ...
+    def goal_mask(self) -> numpy.typing.NDArray[numpy.bool]:
         """
         True on the one bit meaning 'hand within reach_tolerance of the target' (radial-error bin 0).
         """
@@ -838,77 +1164,89 @@ class ArmWorld:
         """
         Kinetic energy of the two links, J (from ODE's bodies, or 1/2 q'^T M q' with eigen).
         """
-    def layout(self) -> list[dict[str, typing.Any]]:
+    def layout(self) -> list:
         """
         The groups of the state in Table I order: dicts with name, start, stop, edges, unit, kind.
         """
-    def reset(self, seed: int | None = None) -> numpy.typing.NDArray[numpy.bool_]:
+    def reset(self, seed: typing.SupportsIndex | None = None) -> numpy.typing.NDArray[numpy.bool]:
         """
         New initial posture (from seed, an int in [0, 2**64), else the last seed), task at its first target; returns the state.
         """
-    def sense(self, command: _StateLike | None = None) -> numpy.typing.NDArray[numpy.bool_]:
+    def sense(self, command: typing.Any = None) -> numpy.typing.NDArray[numpy.bool]:
         """
         The state sensed now (no movement), with the 16 given command bits.
         """
-    def set_joint_state(self, angles: _Vec2Like, velocities: _Vec2Like = (0.0, 0.0), equilibrium: _Vec2Like | None = None) -> None:
+    def set_joint_state(self, angles: typing.Any, velocities: typing.Any = (0.0, 0.0), equilibrium: typing.Any = None) -> None:
         """
         Put the arm at joint angles (rad) with velocities (rad/s); equilibrium defaults to the angles.
         """
-    def set_task(self, targets: _TargetsLike) -> None:
+    def set_task(self, targets: typing.Any) -> None:
         """
         Replace the task (list of (x, y) in m) and start at its first target.
         """
-    def simulate_steps(self, n: int) -> None:
+    def simulate_steps(self, n: typing.SupportsInt | typing.SupportsIndex) -> None:
         """
         Advance n physics steps (of time_step) with the equilibrium held.
         """
-    def step(self, command: _StateLike | None = None) -> numpy.typing.NDArray[numpy.bool_]:
+    def step(self, command: typing.Any = None) -> numpy.typing.NDArray[numpy.bool]:
         """
         One movement. command: bool array of 246 (only command bits set) or of the 16 command bits; None = no command. Returns the state sensed at the end.
         """
     @property
-    def command_mask(self) -> numpy.typing.NDArray[numpy.bool_]:
+    def command_mask(self) -> numpy.typing.NDArray[numpy.bool]:
         """
         True on the 16 command bits.
         """
     @property
-    def physics(self) -> typing.Literal["eigen", "ode"]:
-        """
-        How the dynamics are integrated: 'eigen' (closed-form) or 'ode' (the reference).
-        """
-    @property
-    def info(self) -> dict[str, typing.Any]:
+    def info(self) -> dict:
         """
         The last step: hand, elbow, joint_angles, joint_velocities, equilibrium, target, target_index, reached, distance, iteration.
         """
     @property
     def joint_angles(self) -> numpy.typing.NDArray[numpy.float64]:
-        """(shoulder, elbow) now, rad."""
+        """
+        Shoulder and elbow angles now, rad (world internals: for logging, not for the learner).
+        """
     @property
     def joint_velocities(self) -> numpy.typing.NDArray[numpy.float64]:
-        """(shoulder, elbow) now, rad/s."""
+        """
+        Shoulder and elbow angular velocities now, rad/s (world internals, like joint_angles).
+        """
     @property
     def n_bits(self) -> int:
-        """Bits per state: 246."""
+        """
+        Bits in a state: 246 (paper, Table I).
+        """
     @property
     def params(self) -> ArmParams:
         """
         A copy of the parameters.
         """
     @property
-    def state(self) -> numpy.typing.NDArray[numpy.bool_]:
-        """The last state returned by reset() or step() (bool array of 246)."""
+    def physics(self) -> str:
+        """
+        How the dynamics are integrated: 'eigen' (closed-form) or 'ode' (the reference).
+        """
+    @property
+    def state(self) -> numpy.typing.NDArray[numpy.bool]:
+        """
+        The last sensed state (1-D bool array of n_bits), as reset()/step() returned it.
+        """
     @property
     def step_sizes(self) -> numpy.typing.NDArray[numpy.float64]:
-        """The equilibrium step of each command bit's size (4,), rad."""
+        """
+        Equilibrium step of each of the 4 command bits per direction, rad.
+        """
     @property
     def target_index(self) -> int:
         """
         Index of the target the next step is judged against.
         """
     @property
-    def task(self) -> tuple[tuple[float, float], ...]:
-        """The current task's targets, (x, y) in m."""
+    def task(self) -> tuple:
+        """
+        The current task: a tuple of (x, y) targets in metres, body frame.
+        """
 class ArmBatch:
     """
     n independent arm worlds stepped in one call. ArmBatch(seeds, params=None, **fields): seeds is
@@ -916,36 +1254,36 @@ class ArmBatch:
     takes an (n, 16) array of command bits and returns the (n, 246) states; arm i's row is exactly
     what ArmWorld(seeds[i]).step would return. Safe to call from any thread. docs/world.md.
     """
-    def __init__(self, seeds: int | typing.Sequence[int], params: ArmParams | None = None, **fields: typing.Any) -> None:
-        """One arm per seed (or seeds 0..n-1 for a number n), all with `params` and `fields` changed."""
+    def __init__(self, seeds: typing.Any, params: typing.Any = None, **kwargs) -> None:
+        ...
     def __len__(self) -> int:
         """
         The number of arms.
         """
     def __repr__(self) -> str:
         ...
-    def arm_info(self, arm: int) -> dict[str, typing.Any]:
+    def arm_info(self, arm: typing.SupportsInt | typing.SupportsIndex) -> dict:
         """
         ArmWorld.info of one arm.
         """
-    def reset(self, seeds: typing.Sequence[int] | None = None) -> numpy.typing.NDArray[numpy.bool_]:
+    def reset(self, seeds: typing.Any = None) -> numpy.typing.NDArray[numpy.bool]:
         """
         Reset every arm (with new seeds, one per arm, else each arm's last seed); returns the (n, 246) states.
         """
-    def reset_arm(self, arm: int, seed: int | None = None) -> numpy.typing.NDArray[numpy.bool_]:
+    def reset_arm(self, arm: typing.SupportsInt | typing.SupportsIndex, seed: typing.SupportsIndex | None = None) -> numpy.typing.NDArray[numpy.bool]:
         """
         Reset one arm (with seed, else its last seed); returns its state.
         """
-    def set_task(self, targets: _TargetsLike, arm: int | None = None) -> None:
+    def set_task(self, targets: typing.Any, arm: typing.Any = None) -> None:
         """
         Replace the task (list of (x, y) in m) of every arm, or of one arm; it starts at its first target.
         """
-    def step(self, commands: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.bool_]:
+    def step(self, commands: typing.Any) -> numpy.typing.NDArray[numpy.bool]:
         """
         One movement of every arm: commands (n, 16) command bits (or (n, 246) with only those set); returns the (n, 246) states. If an arm blows up, every other arm still moves, then SimulationError names it.
         """
     @property
-    def info(self) -> dict[str, numpy.typing.NDArray[typing.Any]]:
+    def info(self) -> dict:
         """
         The last step of every arm as arrays with one row per arm: hand, elbow, joint_angles, joint_velocities, equilibrium, target (n, 2); target_index, reached, distance, iteration (n,).
         """
@@ -965,12 +1303,12 @@ class ArmBatch:
         A copy of the parameters (the same for every arm).
         """
     @property
-    def physics(self) -> typing.Literal["eigen", "ode"]:
+    def physics(self) -> str:
         """
         'eigen' or 'ode' (the same for every arm).
         """
     @property
-    def reached(self) -> numpy.typing.NDArray[numpy.bool_]:
+    def reached(self) -> numpy.typing.NDArray[numpy.bool]:
         """
         (n,) bool: whether each arm's last movement ended within reach_tolerance of its target.
         """
@@ -979,59 +1317,19 @@ class ArmBatch:
         """
         (n,) index of the target each arm's next step is judged against.
         """
-
-def _write_file(path: _PathLike, data: bytes) -> None:
+def _write_file(path: typing.Any, data: bytes) -> None:
     """
-    Writes `data` to `path` as SequenceLibrary.save and Engine.save write their files (a
-    temporary file beside it, flushed and renamed over it). For the agent file.
+    Writes `data` to `path` as SequenceLibrary.save and Engine.save write their files: through
+    a temporary file beside it, flushed to the disk and renamed over it. Refuses (OSError) a
+    target that is not a regular file, and (ValueError) a path with a NUL byte. For the
+    Python layer's own files (the agent file).
     """
-class BitStatistics:
-    """How often each state bit is set, over every observed state and over the states of
-    goal-reaching histories; its projections are the learned projection (docs/algorithm.md)."""
-
-    def __init__(self, n_bits: int) -> None:
-        """Empty statistics over n_bits bits (1..1024)."""
-    @property
-    def n_bits(self) -> int:
-        """Bits per state."""
-    @property
-    def states(self) -> int:
-        """States observed so far."""
-    @property
-    def goal_states(self) -> int:
-        """States of goal-reaching histories counted so far."""
-    def observe(self, state: _StateLike) -> None:
-        """Counts one state of the stream."""
-    def observe_goal_history(self, states: _StatesLike) -> None:
-        """Counts the states of a goal-reaching history (2-D, oldest first), all but the last."""
-    def frequencies(self) -> numpy.typing.NDArray[numpy.float64]:
-        """Fraction of observed states with each bit set."""
-    def lifts(self) -> numpy.typing.NDArray[numpy.float64]:
-        """Each bit's frequency among goal-history states over its frequency among all states."""
-    def project(self, state: _StateLike, min_frequency: float = 0.0, min_recurrence: float = 0.0,
-                min_lift: float = 0.0, exclude: typing.Optional[_StateLike] = None,
-                by_lift: bool = False) -> numpy.typing.NDArray[numpy.bool_]:
-        """The bits of ``state`` the projection rule keeps (may be empty)."""
-    def projected_tails(self, history: _StatesLike, min_frequency: float = 0.0, min_recurrence: float = 0.0,
-                        min_lift: float = 0.0, exclude: typing.Optional[_StateLike] = None,
-                by_lift: bool = False) -> list[numpy.typing.NDArray[numpy.bool_]]:
-        """Every tail (length >= 2) of a goal-reaching history with its first element projected."""
-    def erase_loops(self, history: _StatesLike, min_frequency: float = 0.0, min_recurrence: float = 0.0,
-                    min_lift: float = 0.0, exclude: typing.Optional[_StateLike] = None,
-                by_lift: bool = False) -> numpy.typing.NDArray[numpy.bool_]:
-        """Loop erasure of a goal-reaching history: detours back to a state with the same projection are cut."""
-    def get_state(self) -> dict[str, typing.Any]:
-        """The counts as a dict (for set_state)."""
-    def set_state(self, state: dict[str, typing.Any]) -> None:
-        """Restores counts written by get_state."""
-def arm_forward_kinematics(params: ArmParams, joint_angles: _Vec2Like) -> dict[str, numpy.typing.NDArray[numpy.float64]]:
+def arm_forward_kinematics(params: typing.Any, joint_angles: typing.Any) -> dict:
     """
     Shoulder, elbow, hand and the two centres of mass (m, body frame) for joint angles (rad).
     """
-SUBTASK_A: tuple[tuple[float, float], ...]
-"""Subtask A of the paper: targets (0, 0.15) and (0, 0.45), m."""
-SUBTASK_B: tuple[tuple[float, float], ...]
-"""Subtask B of the paper: targets (0.10, 0.15) and (0.10, 0.45), m."""
-__version__: str
-"""The package version."""
-
+MAX_BITS: int = 1024
+MAX_SEQUENCE_LENGTH: int = 16
+SUBTASK_A: tuple = ((0.0, 0.15), (0.0, 0.45))
+SUBTASK_B: tuple = ((0.1, 0.15), (0.1, 0.45))
+__version__: str = '0.1.0'

@@ -18,7 +18,7 @@ from typing import Callable, Optional
 import numpy as np
 
 from . import _agent_file
-from ._core import BitStatistics, Engine, Goal, _write_file
+from ._core import MAX_BITS, BitStatistics, Engine, Goal, _write_file
 from .commands import as_command_mask, as_commands, single_bit_commands
 from .planner import Planner
 from .world import check_world
@@ -100,7 +100,7 @@ class Agent:
     Parameters
     ----------
     n_bits : int
-        Length of the world's states (1..1024).
+        Length of the world's states (1..MAX_BITS, 1024).
     command_mask : bool array (n_bits,)
         True on the command bits (the world's ``command_mask``).
     goal : bc.Goal, or a bool mask (n_bits,), or a 2-D array / list of masks
@@ -200,8 +200,8 @@ class Agent:
         # included without further ado): the agent file stores them to rebuild the agent.
         self._init_arguments = {k: v for k, v in locals().items() if k not in ("self", "params", "__class__")}
         self._init_arguments.update(params)
-        if not isinstance(n_bits, (int, np.integer)) or isinstance(n_bits, bool) or not 1 <= n_bits <= 1024:
-            raise ValueError(f"n_bits: expected an int in 1..1024, got {n_bits!r}")
+        if not isinstance(n_bits, (int, np.integer)) or isinstance(n_bits, bool) or not 1 <= n_bits <= MAX_BITS:
+            raise ValueError(f"n_bits: expected an int in 1..{MAX_BITS}, got {n_bits!r}")
         self.n_bits = int(n_bits)
         self.command_mask = as_command_mask(command_mask, self.n_bits)
         self.command_mask.setflags(write=False)

@@ -21,7 +21,7 @@ from typing import Callable, Union
 
 import numpy as np
 
-from ._core import Goal
+from ._core import MAX_SEQUENCE_LENGTH, ChainLimits, Goal
 
 __all__ = ["ExplorationSchedule", "Planner"]
 
@@ -99,7 +99,7 @@ EXPLORE_NO_PLAN = "explore_no_plan"        # sequences match, but no plan scores
 EXPLORE_EPSILON = "explore_epsilon"        # a good plan exists; the schedule chose to explore
 FOLLOW_CHAIN = "follow_chain"              # started following one sequence of a chained plan
 
-_MAX_LENGTH_LIMIT = 16  # the engine's largest max_length (docs/algorithm.md)
+_MAX_LENGTH_LIMIT = MAX_SEQUENCE_LENGTH  # the engine's largest max_length (docs/algorithm.md)
 # Cached sequences below which the Planner's caches are never swept (see _prune_caches): a
 # sweep costs one pass over the library's ids, not worth it for small caches.
 _MIN_CACHE_LIMIT = 256
@@ -171,8 +171,10 @@ class Planner:
         which keeps the paper's Planner; ``Agent.for_world``'s "best" preset (the arm's
         default) turns it on, with continual recording over a view of the state that recurs
         (docs/agent.md, "Defaults and presets"): without such a view it changed nothing on the arm.
-    max_hops : int >= 2, default 3
-        Longest chain, in sequences (the Engine's ``chains`` default).
+    max_hops : int >= 1, default 3
+        Longest chain, in sequences (the Engine's ``chains`` default; its limits,
+        ``bc.ChainLimits``, are the ones checked). 1 finds only direct plans, so chains
+        change nothing.
     node_budget : int >= 1, default 2000
         Search nodes the Engine may expand per chain query (its default): bounds the cost of
         a step with no direct plan.
@@ -209,10 +211,13 @@ class Planner:
             raise ValueError(f"Planner.failure_weight: expected a finite number >= 0, got {failure_weight!r}")
         if not isinstance(min_score, numbers.Real) or math.isnan(min_score):
             raise ValueError(f"Planner.min_score: expected a number, got {min_score!r}")
-        for name, value, low in (("max_hops", max_hops, 2), ("node_budget", node_budget, 1),
-                                 ("max_chains", max_chains, 1)):
-            if not isinstance(value, numbers.Integral) or isinstance(value, bool) or value < low:
-                raise ValueError(f"Planner.{name}: expected an int >= {low}, got {value!r}")
+        for name, value in (("max_hops", max_hops), ("node_budget", node_budget), ("max_chains", max_chains)):
+            if not isinstance(value, numbers.Integral) or isinstance(value, bool):
+                raise ValueError(f"Planner.{name}: expected an int, got {value!r}")
+        try:  # the engine's limits (ChainLimits.validate in C++) are the only range check
+            ChainLimits(max_hops=int(max_hops), node_budget=int(node_budget), max_chains=int(max_chains))
+        except ValueError as error:
+            raise ValueError(f"Planner.{error}") from None
         for name, value in (("chains", chains), ("replan", replan), ("chain_cache", chain_cache)):
             if not isinstance(value, (bool, np.bool_)):
                 raise ValueError(f"Planner.{name}: expected True or False, got {value!r}")

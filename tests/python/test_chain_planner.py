@@ -104,7 +104,7 @@ def test_changing_the_goal_drops_the_chain(world):
     assert agent.planner.subgoal is None and agent.engine.following is None
 
 
-@pytest.mark.parametrize("name, value", [("max_hops", 1), ("node_budget", 0), ("max_chains", 0), ("chains", 1)])
+@pytest.mark.parametrize("name, value", [("max_hops", 0), ("node_budget", 0), ("max_chains", 0), ("chains", 1)])
 def test_bad_chain_parameters_are_rejected(name, value):
     with pytest.raises(ValueError, match=name):
         bc.Planner(**{name: value})
@@ -162,3 +162,12 @@ def test_observation_mask_makes_the_engine_see_only_those_bits_and_the_commands(
     np.testing.assert_array_equal(seen, world.command_mask & at(world, 1, 1, RIGHT))
     with pytest.raises(ValueError, match="observation_mask"):
         bc.Agent.for_world(world, observation_mask=np.zeros(world.n_bits, dtype=bool))
+
+
+def test_the_planner_takes_the_engines_chain_limits():
+    # One definition of the limits (bc.ChainLimits, checked in C++): max_hops=1 (direct plans
+    # only) is valid for the Engine, so for the Planner too.
+    planner = bc.Planner(chains=True, max_hops=1)
+    assert planner.max_hops == 1
+    with pytest.raises(ValueError, match="max_hops"):
+        bc.ChainLimits(max_hops=0)

@@ -1,8 +1,17 @@
-"""The type stubs of the compiled module (python/becca_cpp/_core.pyi) and the py.typed marker."""
+"""The type stubs of the compiled module (python/becca_cpp/_core.pyi) and the py.typed marker.
+
+The stub is generated from the module by pybind11-stubgen (the names, types and defaults of
+the bindings' py::arg and docstrings):
+
+    python scripts/generate_stub.py
+
+test_the_committed_stub_is_the_generated_one fails when the committed stub is stale.
+"""
 
 import ast
 import inspect
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -60,6 +69,40 @@ def test_the_stub_documents_every_public_function_and_class():
             if not is_setter and not ast.get_docstring(node):
                 undocumented.append(node.name)
     assert undocumented == []
+
+
+GENERATOR = Path(__file__).resolve().parents[2] / "scripts" / "generate_stub.py"
+
+
+@pytest.mark.skipif(__import__("importlib").util.find_spec("pybind11_stubgen") is None,
+                    reason='needs pybind11-stubgen: pip install ".[typing]"')
+def test_the_committed_stub_is_the_generated_one(tmp_path):
+    result = subprocess.run([sys.executable, str(GENERATOR), "--out", str(tmp_path)], capture_output=True,
+                            text=True, cwd=tmp_path, timeout=300)
+    assert result.returncode == 0, result.stdout + result.stderr
+    generated = (tmp_path / "becca_cpp" / "_core.pyi").read_text()
+    assert generated == STUB.read_text(), "python/becca_cpp/_core.pyi is stale: python scripts/generate_stub.py"
+
+
+@pytest.mark.skipif(__import__("importlib").util.find_spec("mypy") is None, reason='needs mypy: pip install ".[typing]"')
+def test_mypy_accepts_the_stub_itself(tmp_path):
+    result = subprocess.run([sys.executable, "-m", "mypy", "--follow-imports=silent", "--no-incremental", str(STUB)],
+                            capture_output=True, text=True, cwd=tmp_path, timeout=300)
+    assert result.returncode == 0, result.stdout
+
+
+def test_the_stub_names_every_parameter():
+    # py::arg names in the bindings: no pybind11 placeholder names (arg0, arg1, ...).
+    assert re.search(r"\barg[0-9]+\b", STUB.read_text()) is None
+
+
+def test_snapshot_classes_have_no_constructor_in_the_stub():
+    tree = ast.parse(STUB.read_text())
+    for node in tree.body:
+        if isinstance(node, ast.ClassDef) and node.name in ("Plan", "Chain", "SequenceInfo"):
+            assert "__init__" not in {n.name for n in node.body if isinstance(n, ast.FunctionDef)}, node.name
+            with pytest.raises(TypeError):
+                getattr(_core, node.name)()
 
 
 SNIPPET = """

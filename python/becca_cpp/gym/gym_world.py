@@ -13,6 +13,8 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
+# MAX_BITS: the engine's limit on state length (n_bits 1..MAX_BITS), also an attribute here.
+from .._core import MAX_BITS
 from ..commands import as_command_mask, single_bit_commands
 
 __all__ = ["GymWorld", "SUPPORTED_OBSERVATION_SPACES", "SUPPORTED_ACTION_SPACES", "REWARD_BITS"]
@@ -27,8 +29,6 @@ REWARD_BITS = {
     "zero": lambda r: r == 0,
 }
 
-# The engine's limit on state length (docs/algorithm.md: n_bits 1..1024).
-MAX_BITS = 1024
 
 
 def _space_name(space: spaces.Space) -> str:
