@@ -8,6 +8,8 @@
 
 #include <cstdint>
 #include <string>
+#include <tuple>
+#include <utility>
 
 namespace becca_bindings {
 
@@ -35,6 +37,18 @@ auto locked_method(const char* what, F f, R (L::*)(S, A...) const) {
 template <class T, class F>
 auto locked(const char* what, F f) {
   return locked_method<T>(what, f, &F::operator());
+}
+
+// The fields of StepInfo as Python sees them, in order: ArmWorld.info (one value each) and
+// ArmBatch.info (one row per arm) are both built from this list.
+inline const auto& step_info_fields() {
+  using I = becca::arm::StepInfo;
+  static const auto fields = std::make_tuple(
+      std::pair{"hand", &I::hand}, std::pair{"elbow", &I::elbow}, std::pair{"joint_angles", &I::joint_angles},
+      std::pair{"joint_velocities", &I::joint_velocities}, std::pair{"equilibrium", &I::equilibrium},
+      std::pair{"target", &I::target}, std::pair{"target_index", &I::target_index}, std::pair{"reached", &I::reached},
+      std::pair{"distance", &I::distance}, std::pair{"iteration", &I::iteration});
+  return fields;
 }
 
 py::dict arm_info_dict(const becca::arm::StepInfo& info);

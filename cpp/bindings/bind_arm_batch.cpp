@@ -71,15 +71,26 @@ std::vector<CommandBits> to_commands(const py::handle& obj, std::size_t n) {
   return out;
 }
 
-py::array_t<double> column2(const ArmBatch& batch, Eigen::Vector2d StepInfo::*field) {
-  py::array_t<double> out({static_cast<py::ssize_t>(batch.size()), py::ssize_t{2}});
-  auto w = out.mutable_unchecked<2>();
-  for (std::size_t i = 0; i < batch.size(); ++i) {
-    const Eigen::Vector2d& v = batch.arm(i).info().*field;
-    w(static_cast<py::ssize_t>(i), 0) = v.x();
-    w(static_cast<py::ssize_t>(i), 1) = v.y();
+// One StepInfo field of every arm: an (n, 2) array for a vector, else (n,) of its type
+// (bool, int64 for the counts, float).
+template <class M>
+py::array column(const ArmBatch& batch, M StepInfo::*field) {
+  const auto n = static_cast<py::ssize_t>(batch.size());
+  if constexpr (std::is_same_v<M, Eigen::Vector2d>) {
+    py::array_t<double> out({n, py::ssize_t{2}});
+    auto w = out.mutable_unchecked<2>();
+    for (py::ssize_t i = 0; i < n; ++i) {
+      const Eigen::Vector2d& v = batch.arm(static_cast<std::size_t>(i)).info().*field;
+      w(i, 0) = v.x();
+      w(i, 1) = v.y();
+    }
+    return out;
+  } else {
+    using V = std::conditional_t<std::is_same_v<M, bool>, bool, std::conditional_t<std::is_integral_v<M>, std::int64_t, double>>;
+    py::array_t<V> out(n);
+    for (py::ssize_t i = 0; i < n; ++i) out.mutable_at(i) = static_cast<V>(batch.arm(static_cast<std::size_t>(i)).info().*field);
+    return out;
   }
-  return out;
 }
 
 py::array_t<bool> reached(const ArmBatch& batch) {
@@ -89,27 +100,11 @@ py::array_t<bool> reached(const ArmBatch& batch) {
   return out;
 }
 
+// ArmWorld.info's fields (step_info_fields), one row per arm.
 py::dict infos(const ArmBatch& batch) {
-  const auto n = static_cast<py::ssize_t>(batch.size());
-  py::array_t<std::int64_t> target_index(n), iteration(n);
-  py::array_t<double> distance(n);
-  for (py::ssize_t i = 0; i < n; ++i) {
-    const StepInfo& info = batch.arm(static_cast<std::size_t>(i)).info();
-    target_index.mutable_at(i) = static_cast<std::int64_t>(info.target_index);
-    iteration.mutable_at(i) = static_cast<std::int64_t>(info.iteration);
-    distance.mutable_at(i) = info.distance;
-  }
   py::dict d;
-  d["hand"] = column2(batch, &StepInfo::hand);
-  d["elbow"] = column2(batch, &StepInfo::elbow);
-  d["joint_angles"] = column2(batch, &StepInfo::joint_angles);
-  d["joint_velocities"] = column2(batch, &StepInfo::joint_velocities);
-  d["equilibrium"] = column2(batch, &StepInfo::equilibrium);
-  d["target"] = column2(batch, &StepInfo::target);
-  d["target_index"] = target_index;
-  d["reached"] = reached(batch);
-  d["distance"] = distance;
-  d["iteration"] = iteration;
+  std::apply([&](const auto&... field) { ((d[field.first] = column(batch, field.second)), ...); },
+             becca_bindings::step_info_fields());
   return d;
 }
 

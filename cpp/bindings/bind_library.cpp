@@ -73,6 +73,16 @@ std::vector<becca::Plan<W>> compute_plans(const LibraryView<W>& v, const py::han
   return released(v, [&](const auto& lib) { return lib.plans(s, g, include_failures); });
 }
 
+// SequenceLibrary(n_bits, <LearningParams fields>): n_bits is checked first, then the fields.
+template <class... M>
+auto library_init(const Table<becca::LearningParams, M...>& t) {
+  return [t](std::int64_t n_bits, py_type<M>... values) {
+    const std::size_t bits = checked_n_bits(n_bits);
+    const becca::LearningParams p = t.make(values...);
+    return at_width(bits, [&](auto width) { return wrap_library(becca::SequenceLibrary<decltype(width)::value>(p, bits)); });
+  };
+}
+
 }  // namespace
 
 void bind_library(py::module_& m) {
@@ -144,15 +154,7 @@ void bind_library(py::module_& m) {
       "    n_bits: bits per state, 1..1024.\n" + learning_table().doc();
   std::apply(
       [&](auto&&... a) {
-        cls.def(py::init(with_params<std::int64_t>(learning_table(),
-                                                   [](std::int64_t n_bits, const becca::LearningParams& p) {
-                                                     const std::size_t bits = checked_n_bits(n_bits);
-                                                     return at_width(bits, [&](auto width) {
-                                                       return wrap_library(
-                                                           becca::SequenceLibrary<decltype(width)::value>(p, bits));
-                                                     });
-                                                   })),
-                py::arg("n_bits"), a..., init_doc.c_str());
+        cls.def(py::init(library_init(learning_table())), py::arg("n_bits"), a..., init_doc.c_str());
       },
       learning_table().args());
   cls.def_property_readonly("n_bits", held(&P::n_bits), "Bits per state.")

@@ -222,16 +222,17 @@ ArmParams params_from_plain(const py::handle& state) {
 
 py::dict info_dict(const StepInfo& i) {
   py::dict d;
-  d["hand"] = vec2_to_numpy(i.hand);
-  d["elbow"] = vec2_to_numpy(i.elbow);
-  d["joint_angles"] = vec2_to_numpy(i.joint_angles);
-  d["joint_velocities"] = vec2_to_numpy(i.joint_velocities);
-  d["equilibrium"] = vec2_to_numpy(i.equilibrium);
-  d["target"] = vec2_to_numpy(i.target);
-  d["target_index"] = i.target_index;
-  d["reached"] = i.reached;
-  d["distance"] = i.distance;
-  d["iteration"] = i.iteration;
+  std::apply(
+      [&](const auto&... field) {
+        ((d[field.first] = [&] {
+           if constexpr (std::is_same_v<std::decay_t<decltype(i.*field.second)>, Eigen::Vector2d>)
+             return py::object(vec2_to_numpy(i.*field.second));
+           else
+             return py::object(py::cast(i.*field.second));
+         }()),
+         ...);
+      },
+      becca_bindings::step_info_fields());
   return d;
 }
 

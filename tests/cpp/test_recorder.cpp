@@ -344,3 +344,15 @@ TEST(RecorderPersistence, LibraryFilesStayAtVersionOneAndRejectVersionTwo) {
 }
 
 }  // namespace
+
+TEST(RecordingParams, MaxWindowIsZeroOrTwoToTheLongestSequence) {
+  RecordingParams p;
+  for (std::size_t ok : {std::size_t{0}, std::size_t{2}, becca::kMaxSequenceLength}) {
+    p.max_window = ok;
+    EXPECT_NO_THROW(p.validate()) << ok;
+  }
+  for (std::size_t bad : {std::size_t{1}, becca::kMaxSequenceLength + 1}) {
+    p.max_window = bad;
+    EXPECT_THROW(p.validate(), std::invalid_argument) << bad;
+  }
+}

@@ -652,3 +652,16 @@ TEST(SequenceLibrary, BehavesLikeTheNaiveModelUnderRandomOperations) {
 }
 
 }  // namespace
+
+TEST(SequenceLibrary, AddSaysWhetherItInsertedANewSequence) {
+  Library lib;
+  const auto first = lib.add({bits({1}), bits({2})});
+  EXPECT_TRUE(first.inserted);
+  const auto again = lib.add({bits({1}), bits({2})});  // identical: reinforced, not inserted
+  EXPECT_FALSE(again.inserted);
+  EXPECT_EQ(again.id, first.id);
+  EXPECT_DOUBLE_EQ(lib.weight(first.id), lib.params().initial_weight + lib.params().reinforce_amount);
+  const auto other = lib.add({bits({1}), bits({3})});
+  EXPECT_TRUE(other.inserted);
+  EXPECT_NE(other.id, first.id);
+}
