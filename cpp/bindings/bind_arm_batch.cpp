@@ -1,6 +1,6 @@
 // Python binding of ArmBatch: n independent arm Worlds stepped in one call (numpy in, numpy
 // out), for vectorised learners (python/becca_cpp/gym/arm_reach_vector.py).
-#include "becca/arm_batch.hpp"
+#include "becca/arm/arm_batch.hpp"
 
 #include "arm_conversion.hpp"
 
@@ -18,11 +18,7 @@ using becca_bindings::Locked;
 namespace {
 
 // An ArmBatch and the mutex that makes it safe to call from any Python thread (as ArmWorld).
-struct GuardedBatch {
-  ArmBatch batch;
-  std::mutex mutex;
-  GuardedBatch(const std::vector<std::uint64_t>& seeds, const ArmParams& params) : batch(seeds, params) {}
-};
+using GuardedBatch = becca_bindings::Guarded<ArmBatch>;
 
 GuardedBatch& get(py::handle b) { return becca_bindings::initialised<GuardedBatch>(b, "ArmBatch"); }
 
@@ -75,15 +71,26 @@ std::vector<CommandBits> to_commands(const py::handle& obj, std::size_t n) {
   return out;
 }
 
-py::array_t<double> column2(const ArmBatch& batch, Eigen::Vector2d StepInfo::*field) {
-  py::array_t<double> out({static_cast<py::ssize_t>(batch.size()), py::ssize_t{2}});
-  auto w = out.mutable_unchecked<2>();
-  for (std::size_t i = 0; i < batch.size(); ++i) {
-    const Eigen::Vector2d& v = batch.arm(i).info().*field;
-    w(static_cast<py::ssize_t>(i), 0) = v.x();
-    w(static_cast<py::ssize_t>(i), 1) = v.y();
+// One StepInfo field of every arm: an (n, 2) array for a vector, else (n,) of its type
+// (bool, int64 for the counts, float).
+template <class M>
+py::array column(const ArmBatch& batch, M StepInfo::*field) {
+  const auto n = static_cast<py::ssize_t>(batch.size());
+  if constexpr (std::is_same_v<M, Eigen::Vector2d>) {
+    py::array_t<double> out({n, py::ssize_t{2}});
+    auto w = out.mutable_unchecked<2>();
+    for (py::ssize_t i = 0; i < n; ++i) {
+      const Eigen::Vector2d& v = batch.arm(static_cast<std::size_t>(i)).info().*field;
+      w(i, 0) = v.x();
+      w(i, 1) = v.y();
+    }
+    return out;
+  } else {
+    using V = std::conditional_t<std::is_same_v<M, bool>, bool, std::conditional_t<std::is_integral_v<M>, std::int64_t, double>>;
+    py::array_t<V> out(n);
+    for (py::ssize_t i = 0; i < n; ++i) out.mutable_at(i) = static_cast<V>(batch.arm(static_cast<std::size_t>(i)).info().*field);
+    return out;
   }
-  return out;
 }
 
 py::array_t<bool> reached(const ArmBatch& batch) {
@@ -93,27 +100,11 @@ py::array_t<bool> reached(const ArmBatch& batch) {
   return out;
 }
 
+// ArmWorld.info's fields (step_info_fields), one row per arm.
 py::dict infos(const ArmBatch& batch) {
-  const auto n = static_cast<py::ssize_t>(batch.size());
-  py::array_t<std::int64_t> target_index(n), iteration(n);
-  py::array_t<double> distance(n);
-  for (py::ssize_t i = 0; i < n; ++i) {
-    const StepInfo& info = batch.arm(static_cast<std::size_t>(i)).info();
-    target_index.mutable_at(i) = static_cast<std::int64_t>(info.target_index);
-    iteration.mutable_at(i) = static_cast<std::int64_t>(info.iteration);
-    distance.mutable_at(i) = info.distance;
-  }
   py::dict d;
-  d["hand"] = column2(batch, &StepInfo::hand);
-  d["elbow"] = column2(batch, &StepInfo::elbow);
-  d["joint_angles"] = column2(batch, &StepInfo::joint_angles);
-  d["joint_velocities"] = column2(batch, &StepInfo::joint_velocities);
-  d["equilibrium"] = column2(batch, &StepInfo::equilibrium);
-  d["target"] = column2(batch, &StepInfo::target);
-  d["target_index"] = target_index;
-  d["reached"] = reached(batch);
-  d["distance"] = distance;
-  d["iteration"] = iteration;
+  std::apply([&](const auto&... field) { ((d[field.first] = column(batch, field.second)), ...); },
+             becca_bindings::step_info_fields());
   return d;
 }
 
@@ -138,13 +129,13 @@ what ArmWorld(seeds[i]).step would return. Safe to call from any thread. docs/wo
              return std::make_unique<GuardedBatch>(s, p);
            }),
            py::arg("seeds"), py::arg("params") = py::none())
-      .def("__len__", [](py::handle b) { return get(b).batch.size(); }, "The number of arms.")
-      .def_property_readonly("n_arms", [](py::handle b) { return get(b).batch.size(); }, "The number of arms.")
+      .def("__len__", [](py::handle b) { return get(b).value.size(); }, "The number of arms.")
+      .def_property_readonly("n_arms", [](py::handle b) { return get(b).value.size(); }, "The number of arms.")
       .def_property_readonly("n_bits", [](py::handle) { return kStateBits; }, "Bits in a state: 246.")
       .def_property_readonly("physics",
-                             [](py::handle b) { return std::string(physics_name(get(b).batch.params().physics)); },
+                             [](py::handle b) { return std::string(physics_name(get(b).value.params().physics)); },
                              "'eigen' or 'ode' (the same for every arm).")
-      .def_property_readonly("params", [](py::handle b) { return get(b).batch.params(); },
+      .def_property_readonly("params", [](py::handle b) { return get(b).value.params(); },
                              "A copy of the parameters (the same for every arm).")
       .def(
           "reset",
@@ -157,9 +148,9 @@ what ArmWorld(seeds[i]).step would return. Safe to call from any thread. docs/wo
               py::gil_scoped_release release;
               std::lock_guard<std::mutex> lock(g.mutex);
               if (given)
-                g.batch.reset(s, states);
+                g.value.reset(s, states);
               else
-                g.batch.reset(states);
+                g.value.reset(states);
             }
             return states_to_numpy(states);
           },
@@ -167,14 +158,14 @@ what ArmWorld(seeds[i]).step would return. Safe to call from any thread. docs/wo
           "Reset every arm (with new seeds, one per arm, else each arm's last seed); returns the (n, 246) states.")
       .def(
           "reset_arm",
-          [](py::handle b, std::int64_t i, const py::object& seed) {
+          [](py::handle b, std::int64_t i, const becca_bindings::OptionalSeedArg& seed) {
             GuardedBatch& g = get(b);
             const bool given = !seed.is_none();
             const std::uint64_t s = given ? becca_bindings::to_seed(seed, "seed") : 0;
             ArmState state;
             {
               Locked lock(g.mutex);
-              ArmWorld& arm = g.batch.arm(arm_index(g.batch, i));
+              ArmWorld& arm = g.value.arm(arm_index(g.value, i));
               py::gil_scoped_release release;
               state = given ? arm.reset(s) : arm.reset();
             }
@@ -187,12 +178,12 @@ what ArmWorld(seeds[i]).step would return. Safe to call from any thread. docs/wo
           "step",
           [](py::handle b, const py::handle& commands) {
             GuardedBatch& g = get(b);
-            const std::vector<CommandBits> c = to_commands(commands, g.batch.size());
+            const std::vector<CommandBits> c = to_commands(commands, g.value.size());
             std::vector<ArmState> states;
             {
               py::gil_scoped_release release;
               std::lock_guard<std::mutex> lock(g.mutex);
-              g.batch.step(c, states);
+              g.value.step(c, states);
             }
             return states_to_numpy(states);
           },
@@ -201,19 +192,11 @@ what ArmWorld(seeds[i]).step would return. Safe to call from any thread. docs/wo
           "(n, 246) states. If an arm blows up, every other arm still moves, then SimulationError names it.")
       .def_property_readonly(
           "reached",
-          [](py::handle b) {
-            GuardedBatch& g = get(b);
-            Locked lock(g.mutex);
-            return reached(g.batch);
-          },
+          becca_bindings::locked<ArmBatch>("ArmBatch", [](ArmBatch& batch) { return reached(batch); }),
           "(n,) bool: whether each arm's last movement ended within reach_tolerance of its target.")
       .def_property_readonly(
           "info",
-          [](py::handle b) {
-            GuardedBatch& g = get(b);
-            Locked lock(g.mutex);
-            return infos(g.batch);
-          },
+          becca_bindings::locked<ArmBatch>("ArmBatch", [](ArmBatch& batch) { return infos(batch); }),
           "The last step of every arm as arrays with one row per arm: hand, elbow, joint_angles, joint_velocities, "
           "equilibrium, target (n, 2); target_index, reached, distance, iteration (n,).")
       .def(
@@ -221,7 +204,7 @@ what ArmWorld(seeds[i]).step would return. Safe to call from any thread. docs/wo
           [](py::handle b, std::int64_t i) {
             GuardedBatch& g = get(b);
             Locked lock(g.mutex);
-            return becca_bindings::arm_info_dict(g.batch.arm(arm_index(g.batch, i)).info());
+            return becca_bindings::arm_info_dict(g.value.arm(arm_index(g.value, i)).info());
           },
           py::arg("arm"), "ArmWorld.info of one arm.")
       .def(
@@ -231,9 +214,9 @@ what ArmWorld(seeds[i]).step would return. Safe to call from any thread. docs/wo
             const Targets t = becca_bindings::arm_targets(targets);
             Locked lock(g.mutex);
             if (arm.is_none())
-              g.batch.set_task(t);
+              g.value.set_task(t);
             else
-              g.batch.arm(arm_index(g.batch, arm.cast<std::int64_t>())).set_task(t);
+              g.value.arm(arm_index(g.value, arm.cast<std::int64_t>())).set_task(t);
           },
           py::arg("targets"), py::arg("arm") = py::none(),
           "Replace the task (list of (x, y) in m) of every arm, or of one arm; it starts at its first target.")
@@ -242,15 +225,15 @@ what ArmWorld(seeds[i]).step would return. Safe to call from any thread. docs/wo
           [](py::handle b) {
             GuardedBatch& g = get(b);
             Locked lock(g.mutex);
-            py::array_t<std::int64_t> out(static_cast<py::ssize_t>(g.batch.size()));
-            for (std::size_t i = 0; i < g.batch.size(); ++i)
-              out.mutable_at(static_cast<py::ssize_t>(i)) = static_cast<std::int64_t>(g.batch.arm(i).task().target_index());
+            py::array_t<std::int64_t> out(static_cast<py::ssize_t>(g.value.size()));
+            for (std::size_t i = 0; i < g.value.size(); ++i)
+              out.mutable_at(static_cast<py::ssize_t>(i)) = static_cast<std::int64_t>(g.value.arm(i).task().target_index());
             return out;
           },
           "(n,) index of the target each arm's next step is judged against.")
       .def("__repr__", [](py::handle b) {
         GuardedBatch& g = get(b);
-        return "<ArmBatch n_arms=" + std::to_string(g.batch.size()) +
-               " physics=" + physics_name(g.batch.params().physics) + ">";
+        return "<ArmBatch n_arms=" + std::to_string(g.value.size()) +
+               " physics=" + physics_name(g.value.params().physics) + ">";
       });
 }

@@ -5,9 +5,9 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
-#include "becca/arm_params.hpp"
-#include "becca/arm_world.hpp"
-#include "becca/sensor_layout.hpp"
+#include "becca/arm/arm_params.hpp"
+#include "becca/arm/arm_world.hpp"
+#include "becca/arm/sensor_layout.hpp"
 
 #include <string>
 
