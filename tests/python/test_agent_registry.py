@@ -24,7 +24,9 @@ def test_every_seed_follows_the_one_rule():
 def test_the_cli_and_the_experiments_read_the_registry():
     assert cli.REACH_AGENTS == agents.agent_names("reach", default_only=True)
     assert set(cli.REACH_RL_AGENTS) == set(reach.RL_AGENTS) == {"dqn", "ppo"}
-    assert cli.GOALS_AGENTS == goals.AGENTS == agents.agent_names("goals")
+    assert cli.GOALS_AGENTS == agents.agent_names("goals", default_only=True)
+    assert cli.GOALS_AGENTS + cli.GOALS_RL_AGENTS == goals.AGENTS == agents.agent_names("goals")
+    assert cli.GOALS_RL_AGENTS == ("her_dqn",)
     assert set(reach.AGENT_LABELS) == set(reach.AGENTS)
     help_text = cli.build_parser()._subparsers._group_actions[0].choices["reach"].format_help()
     for name in reach.AGENTS:
