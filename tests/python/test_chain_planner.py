@@ -128,8 +128,10 @@ def novel_goal_run(seed, chains):
     """Babble 1500 moves on a 5x5 grid with recording, then aim for the cell opposite the
     walker; returns (moves to reach it, shortest distance, chains started)."""
     world = Grid(size=5)
+    # the chain mechanism itself: a search at every occasion (no back-off, no cache) and
+    # recorded windows up to max_length, whatever the default preset sets
     agent = bc.Agent.for_world(world, seed=seed, max_length=3, record=True, chains=chains, max_hops=5,
-                               exploration=1.0)
+                               exploration=1.0, chain_backoff=0, chain_cache=False, max_window=0)
     state = world.reset()
     for _ in range(1500):
         state = world.step(agent.step(state))

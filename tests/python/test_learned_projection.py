@@ -256,3 +256,37 @@ def test_default_agent_reaches_a_never_rewarded_cell_sooner_than_random():
     learned = first_reach(agent, world, novel)
     random = first_reach(RandomAgent(world.command_mask, seed=5), worlds.Corridor(20, seed=5), novel)
     assert learned * 2 <= random, (learned, random)
+
+
+def test_default_agent_chains_its_way_to_a_never_rewarded_cell():
+    """After 3,000 steps toward the corridor's far end, a cell 13 moves from the start that was
+    never a goal: the default agent (recording, chains) plans a chain of recorded windows to it
+    and walks there in the shortest number of moves, at least 5x sooner than random, on each
+    of three seeds."""
+    from becca_cpp.baselines import RandomAgent
+
+    for seed in (5, 6, 7):
+        world = worlds.Corridor(20, seed=seed)
+        agent = bc.Agent.for_world(world, seed=seed)
+        _reward(world, agent, 3000, seed)
+        novel = world.cell_mask(0, 13)
+        state = world.reset(seed=seed)
+        agent.goal = novel
+        agent.reset()
+        chains_before, chain_steps = agent.planner.chains_started, 0
+        goal = bc.Goal([novel])
+        for moves in range(1, 3001):
+            state = world.step(agent.step(state))
+            chain_steps += agent.last_decision == "follow_chain"
+            if goal.satisfied(state):
+                break
+        assert agent.planner.chains_started > chains_before and chain_steps >= 1
+        assert moves == 13, moves  # the start is cell 0: the shortest way
+        random_world = worlds.Corridor(20, seed=seed)
+        state = random_world.reset(seed=seed)
+        walker = RandomAgent(random_world.command_mask, seed=seed)
+        for random_moves in range(1, 3001):
+            state = random_world.step(walker.step(state))
+            if goal.satisfied(state):
+                break
+        assert random_moves >= 5 * moves, (seed, random_moves)
