@@ -83,7 +83,9 @@ PRESETS = {
     # is bounded at 50,000 sequences (docs/agent.md "Memory bound"): above the largest final
     # library of any seed of the documented runs (39,526, the worlds suite's seeds 10-19), so
     # none of those results depends on the bound, while a robot that runs for good keeps its
-    # memory and step time bounded.
+    # memory and step time bounded. It also records the recurring windows of the stream (up to 5
+    # states) and plans chains over them, for goals never rewarded; the chain cache and a
+    # back-off of 16 bound what empty chain searches cost.
     "learned": {"learned_context": "default", "max_length": 16, "replan": True, "capacity": 50_000,
                 "record": True, "max_window": 5, "chains": True, "chain_cache": True, "chain_backoff": 16},
 }
@@ -295,8 +297,9 @@ class Agent:
         whole states they did not help on the arm, with a ``record_view`` they do, and
         :meth:`for_world`'s "best" preset turns them on for the arm (docs/agent.md,
         "Defaults and presets"); on small worlds whose states recur they help as they are.
-        :meth:`for_world`'s default ("learned") leaves them off and uses ``learned_context``
-        and the Planner's ``replan`` instead (docs/agent.md, "The default agent").
+        :meth:`for_world`'s default ("learned") turns both on over whole states, beside
+        ``learned_context`` and the Planner's ``replan``, with the Planner's ``chain_cache`` and
+        ``chain_backoff`` bounding the cost of chain searches (docs/agent.md, "The default agent").
         While the Planner follows one sequence of a chain, the engine observes each state
         against the Planner's ``subgoal`` instead of ``goal`` (see ``_observed_goal``).
 
@@ -488,8 +491,8 @@ class Agent:
         target" bit); a world without one needs an explicit goal (else ValueError). The
         action set defaults to ``world.commands()`` when the world has that method.
 
-        ``context`` sets the context mask (see the class docstring): None (default, the
-        paper's agent), a name of :data:`CONTEXTS` ("vision", "relative", "relative_fine", "joints"), a list/tuple of
+        ``context`` sets the context mask (see the class docstring): None (default: no context
+        mask beyond what the preset sets; the presets "paper" and "learned" set none), a name of :data:`CONTEXTS` ("vision", "relative", "relative_fine", "joints"), a list/tuple of
         group names of ``world.layout()``, or a bool mask of n_bits. Names need a world with
         ``layout()`` and ``group(name)`` that has those groups (else ValueError).
         ``record_view`` (see the class docstring) takes the same forms, e.g. "joints".
