@@ -155,21 +155,25 @@ def test_without_replan_the_followed_plan_is_kept():
     assert agent.engine.following == long_id
 
 
+class _ChainSearchSpy:
+    """The agent's engine, with every chains() call noted (the Planner's decision count)."""
+
+    def __init__(self, agent):
+        self._agent, self.calls = agent, []
+
+    def __getattr__(self, name):
+        return getattr(self._agent.engine, name)
+
+    def chains(self, *args, **kwargs):
+        self.calls.append(self._agent.planner.steps)
+        return self._agent.engine.chains(*args, **kwargs)
+
+
 def test_chain_cache_skips_a_search_that_found_nothing_until_the_library_changes():
     planner = bc.Planner(chains=True, chain_cache=True)
     agent = bc.Agent(N_BITS, COMMANDS, GOAL, seed=0, planner=planner)
-    calls = []
-    real = agent.engine.chains
-
-    class Spy:
-        def __getattr__(self, name):
-            return getattr(agent.engine, name)
-
-        def chains(self, *args, **kwargs):
-            calls.append(1)
-            return real(*args, **kwargs)
-
-    spy = Spy()
+    spy = _ChainSearchSpy(agent)
+    calls = spy.calls
     agent.engine.library.add(np.array([bits(4), bits(1, 5)]))  # matches nothing reached below
     state = bits(2)
     agent.engine.observe(state, agent.goal)
@@ -185,18 +189,8 @@ def test_chain_cache_skips_a_search_that_found_nothing_until_the_library_changes
 def test_chain_backoff_skips_searches_exponentially_after_empty_ones_and_resets_on_a_new_goal():
     planner = bc.Planner(chains=True, chain_backoff=4)
     agent = bc.Agent(N_BITS, COMMANDS, GOAL, seed=0, planner=planner)
-    calls = []
-    real = agent.engine.chains
-
-    class Spy:
-        def __getattr__(self, name):
-            return getattr(agent.engine, name)
-
-        def chains(self, *args, **kwargs):
-            calls.append(planner.steps)
-            return real(*args, **kwargs)
-
-    spy = Spy()
+    spy = _ChainSearchSpy(agent)
+    calls = spy.calls
     state = bits(2)
     agent.engine.observe(state, agent.goal)
     agent.engine.library.add(np.array([bits(2), bits(1, 6)]))  # a failure-only table: no direct plan
