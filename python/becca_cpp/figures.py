@@ -31,7 +31,7 @@ __all__ = ["plot_goals_per_block", "plot_hand_paths", "plot_arm", "reach_figures
 AGENT_STYLE = {
     "sl": {"color": "black", "band": "0.6", "label": "S-Learning", "linestyle": "-", "marker": "o"},
     "paper": {"color": "black", "band": "0.6", "label": "S-Learning as in the paper", "linestyle": "-", "marker": "o"},
-    "default": {"color": "tab:brown", "band": "tab:brown", "label": "S-Learning, the default agent",
+    "default": {"color": "tab:cyan", "band": "tab:cyan", "label": "S-Learning, the default agent",
                 "linestyle": "-", "marker": "P"},
     "slc": {"color": "tab:green", "band": "tab:green", "label": "S-Learning with context projection",
             "linestyle": "-", "marker": "D"},
@@ -55,7 +55,9 @@ AGENT_STYLE = {
     "sl_view": {"color": "tab:pink", "band": "tab:pink", "label": "S-Learning, joints recording view, no chains",
                 "linestyle": "-", "marker": "x"},
     "ppo": {"color": "tab:brown", "band": "tab:brown", "label": "PPO (stable-baselines3)", "linestyle": "--",
-            "marker": "P"},
+            "marker": "X"},
+    "her_dqn": {"color": "tab:olive", "band": "tab:olive", "label": "DQN + HER (stable-baselines3)",
+                "linestyle": "--", "marker": "v"},
 }
 EPOCH_SHADE = {"A": "#eef3fb", "B": "#fbf1e6"}
 
