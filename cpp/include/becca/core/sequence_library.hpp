@@ -31,6 +31,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -264,7 +265,7 @@ class SequenceLibrary {
   // unknown id.
   void reinforce(Id id) {
     const std::size_t slot = slot_of(id);
-    weights_[slot] = saturating_add(weights_[slot], params_.reinforce_amount);
+    set_weight(slot, saturating_add(weights_[slot], params_.reinforce_amount));
     saturating_increment(successes_[slot]);
   }
 
@@ -272,7 +273,7 @@ class SequenceLibrary {
   // drop_threshold is removed. Returns whether it is still present. Throws std::out_of_range.
   bool weaken(Id id) {
     const std::size_t slot = slot_of(id);
-    weights_[slot] *= params_.weaken_factor;
+    set_weight(slot, weights_[slot] * params_.weaken_factor);
     saturating_increment(failures_[slot]);
     if (weights_[slot] < params_.drop_threshold) {
       erase_slot(slot);
@@ -319,6 +320,7 @@ class SequenceLibrary {
     rest_garbage_ = 0;
     slot_by_id_.clear();
     by_hash_.clear();
+    by_weight_.clear();
     for (auto& bucket : buckets_) bucket.clear();
     std::fill(bit_count_.begin(), bit_count_.end(), 0u);
   }
@@ -379,7 +381,7 @@ class SequenceLibrary {
     const std::uint64_t hash = content_hash(words, length);
     const std::size_t existing = find_identical(words, length, hash);
     if (existing != size()) {
-      weights_[existing] = saturating_add(weights_[existing], params_.reinforce_amount);
+      set_weight(existing, saturating_add(weights_[existing], params_.reinforce_amount));
       return {ids_[existing], false};
     }
     if (next_id_ >= kMaxId)
@@ -408,19 +410,26 @@ class SequenceLibrary {
     slot_by_id_.emplace(id, slot);
     by_hash_.emplace(hash, id);
     index_insert(slot, words);
+    if (params_.capacity != 0) by_weight_.emplace(weight, id);
   }
 
-  void evict_weakest() {
-    std::size_t weakest = 0;
-    for (std::size_t slot = 1; slot < size(); ++slot) {
-      if (weights_[slot] < weights_[weakest] || (weights_[slot] == weights_[weakest] && ids_[slot] < ids_[weakest]))
-        weakest = slot;
+  // Every change of a stored weight goes through here, so the eviction order stays current.
+  void set_weight(std::size_t slot, double weight) {
+    if (params_.capacity != 0 && weight != weights_[slot]) {
+      by_weight_.erase({weights_[slot], ids_[slot]});
+      by_weight_.emplace(weight, ids_[slot]);
     }
-    erase_slot(weakest);
+    weights_[slot] = weight;
   }
+
+  // The lowest weight, ties the lowest id: the first entry of the ordered (weight, id) set,
+  // kept only for a bounded library (capacity != 0), so an eviction costs O(log n) instead of
+  // a scan over every slot.
+  void evict_weakest() { erase_slot(slot_of(by_weight_.begin()->second)); }
 
   void erase_slot(std::size_t slot) {
     const Id id = ids_[slot];
+    if (params_.capacity != 0) by_weight_.erase({weights_[slot], id});
     slot_by_id_.erase(id);
     const auto range = by_hash_.equal_range(hashes_[slot]);
     for (auto it = range.first; it != range.second; ++it) {
@@ -584,6 +593,8 @@ class SequenceLibrary {
 
   std::unordered_map<Id, std::size_t> slot_by_id_;
   std::unordered_multimap<std::uint64_t, Id> by_hash_;  // content hash -> id
+  // (weight, id) of every slot, ascending: the eviction order (only when capacity != 0).
+  std::set<std::pair<double, Id>> by_weight_;
 
   // Inverted index: buckets_[b] lists sequences indexed under bit b; buckets_[W] those with
   // an empty first element.
