@@ -307,7 +307,9 @@ def test_an_unreadable_job_file_is_run_again(tmp_path):
 
 
 def test_ctrl_c_on_becca_sweep_exits_130_and_leaves_a_sweep_that_resumes(tmp_path):
-    path = counting_spec(tmp_path, tmp_path, sleep=0.4, tune_seeds="[0, 1, 2]")
+    # 1 s per job: 18 jobs take >= 9 s on 2 workers, so even a loaded machine sees the first
+    # job files well before the sweep could finish
+    path = counting_spec(tmp_path, tmp_path, sleep=1.0, tune_seeds="[0, 1, 2]")
     out = tmp_path / "out"
     env = {**os.environ, "PYTHONPATH": os.pathsep.join(filter(None, [str(HERE), os.environ.get("PYTHONPATH")]))}
     process = subprocess.Popen([sys.executable, "-m", "becca_cpp", "sweep", str(path), "--out", str(out),

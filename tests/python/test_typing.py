@@ -86,7 +86,12 @@ def test_the_committed_stub_is_the_generated_one(tmp_path):
 
 @pytest.mark.skipif(__import__("importlib").util.find_spec("mypy") is None, reason='needs mypy: pip install ".[typing]"')
 def test_mypy_accepts_the_stub_itself(tmp_path):
-    result = subprocess.run([sys.executable, "-m", "mypy", "--follow-imports=silent", "--no-incremental", str(STUB)],
+    # A copy outside site-packages: mypy given a file inside site-packages takes that folder as
+    # a source root, and every module installed there then "shadows" itself.
+    copy = tmp_path / "becca_cpp_core_stub" / "_core.pyi"
+    copy.parent.mkdir()
+    shutil.copy(STUB, copy)
+    result = subprocess.run([sys.executable, "-m", "mypy", "--follow-imports=silent", "--no-incremental", str(copy)],
                             capture_output=True, text=True, cwd=tmp_path, timeout=300)
     assert result.returncode == 0, result.stdout
 
