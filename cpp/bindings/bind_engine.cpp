@@ -160,7 +160,53 @@ void bind_engine(py::module_& m) {
              return e.visit([&](const auto& s) { return plans_to_table(compute_plans(s, *g, include_failures)); });
            }),
            py::arg("goal"), py::arg("include_failures") = true,
-           "The plans from the last observed state as a dict of arrays (see SequenceLibrary.plan_table).");
+           "The plans from the last observed state as a dict of arrays (see SequenceLibrary.plan_table).")
+      .def("plan_choice",
+           held([](const P& e, const py::object& goal, const py::handle& command_mask, const py::handle& discount_power,
+                   double failure_weight, const py::object& max_steps) {
+             const auto g = as_goal(goal);
+             becca::PlanWeighing weighing;
+             weighing.failure_weight = failure_weight;
+             const auto powers = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(discount_power);
+             if (!powers || powers.ndim() != 1)
+               throw py::value_error("discount_power: expected a 1-D array of floats");
+             weighing.discount_power.assign(powers.data(), powers.data() + powers.size());
+             if (!max_steps.is_none()) {
+               const auto bound = max_steps.cast<std::int64_t>();
+               if (bound < 0) throw py::value_error("max_steps must be >= 0 or None, got " + std::to_string(bound));
+               weighing.max_steps = static_cast<std::size_t>(bound);
+             }
+             return e.visit([&](const auto& s) -> py::tuple {
+               constexpr std::size_t W = width_of_v<decltype(s)>;
+               const std::size_t n_bits = s.engine().n_bits();
+               const auto& gw = g->get<W>(n_bits);
+               const auto mask = to_bitset<W>(command_mask, n_bits, "command_mask");
+               // std::logic_error before any observe -> RuntimeError, std::invalid_argument -> ValueError
+               const becca::PlanChoice<W> c =
+                   released(s, [&](const auto& en) { return en.plan_choice(gw, mask, weighing); });
+               py::object chosen = py::none();
+               if (c.chosen)
+                 chosen = py::make_tuple(to_numpy<W>(c.command, n_bits), static_cast<std::int64_t>(c.id),
+                                         static_cast<std::int64_t>(c.steps_to_goal), c.score, c.value);
+               return py::make_tuple(static_cast<std::int64_t>(c.matches), static_cast<std::int64_t>(c.reaching),
+                                     std::move(chosen));
+             });
+           }),
+           py::arg("goal"), py::arg("command_mask"), py::arg("discount_power"), py::arg("failure_weight") = 1.0,
+           py::arg("max_steps") = py::none(),
+           "The Planner's choice among the plans from the last observed state, in one C++ pass\n"
+           "(bit-identical with Planner.plan_values + its NumPy grouping; docs/agent.md):\n"
+           "every matching sequence is valued (weight * discount_power[steps_to_goal] if it\n"
+           "reaches the goal, -failure_weight * weight if not) and each command (element 1 &\n"
+           "command_mask) scores the sum of its sequences' values, in ascending id order. The\n"
+           "command chosen is the highest-scoring one that an eligible plan (reaching the goal,\n"
+           "steps_to_goal < max_steps; None = no bound) starts with, the first met on ties; its\n"
+           "plan is its most valuable eligible one (ties: lowest id).\n"
+           "Returns (matches, reaching, chosen): the numbers of matching sequences and of those\n"
+           "reaching the goal, and None when no plan is eligible, else (command, id,\n"
+           "steps_to_goal, score, value) with command a bool array of n_bits.\n"
+           "ValueError for a bad argument or a discount_power too short for a steps_to_goal;\n"
+           "RuntimeError if nothing has been observed since construction or reset_history().");
   static const std::string chains_doc =
       std::string("Chained plans from the last observed state (see SequenceLibrary.chains).\n"
                   "RuntimeError if nothing has been observed since construction or reset_history().\n") +

@@ -641,6 +641,22 @@ class Engine:
         and applies the learning rules. Returns the event: 'none', 'stored', 'following',
         'success' or 'failure'. A bad argument raises ValueError and changes nothing.
         """
+    def plan_choice(self, goal: typing.Any, command_mask: typing.Any, discount_power: typing.Any, failure_weight: typing.SupportsFloat | typing.SupportsIndex = 1.0, max_steps: typing.Any = None) -> tuple:
+        """
+        The Planner's choice among the plans from the last observed state, in one C++ pass
+        (bit-identical with Planner.plan_values + its NumPy grouping; docs/agent.md):
+        every matching sequence is valued (weight * discount_power[steps_to_goal] if it
+        reaches the goal, -failure_weight * weight if not) and each command (element 1 &
+        command_mask) scores the sum of its sequences' values, in ascending id order. The
+        command chosen is the highest-scoring one that an eligible plan (reaching the goal,
+        steps_to_goal < max_steps; None = no bound) starts with, the first met on ties; its
+        plan is its most valuable eligible one (ties: lowest id).
+        Returns (matches, reaching, chosen): the numbers of matching sequences and of those
+        reaching the goal, and None when no plan is eligible, else (command, id,
+        steps_to_goal, score, value) with command a bool array of n_bits.
+        ValueError for a bad argument or a discount_power too short for a steps_to_goal;
+        RuntimeError if nothing has been observed since construction or reset_history().
+        """
     def plan_table(self, goal: typing.Any, include_failures: bool = True) -> dict:
         """
         The plans from the last observed state as a dict of arrays (see SequenceLibrary.plan_table).

@@ -2,6 +2,7 @@
 // stores, how followed plans succeed and fail, and what follow() accepts.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <initializer_list>
 #include <stdexcept>
@@ -322,6 +323,105 @@ TEST(Engine, ResetHistoryForgetsHistoryAndPlanButKeepsTheLibrary) {
   EXPECT_FALSE(f.engine.following());
   EXPECT_EQ(f.engine.library().size(), 1u);
   EXPECT_THROW(f.engine.plans(kGoal), std::logic_error);
+}
+
+// --- The Planner's choice (plan_choice.hpp) -------------------------------------------------
+
+// Sequences from state {0}; command bits 10, 11, 12; element 1 holds the command issued.
+struct Choosing {
+  Engine<64> engine;
+  std::uint64_t a, b, c, d;
+  const S mask = bits({10, 11, 12});
+  becca::PlanWeighing weighing;
+  Choosing() {
+    auto& lib = engine.library();
+    a = lib.add(std::vector<S>{bits({0}), bits({1, 10}), bits({kGoalBit})}).id;  // 10, goal in 2
+    b = lib.add(std::vector<S>{bits({0}), bits({kGoalBit, 11})}).id;             // 11, goal in 1
+    c = lib.add(std::vector<S>{bits({0}), bits({2, 10}), bits({kGoalBit})}).id;  // 10, goal in 2
+    d = lib.add(std::vector<S>{bits({0}), bits({1, 11}), bits({2})}).id;         // 11, no goal
+    engine.observe(bits({0}), kGoal);
+    for (int k = 0; k <= 16; ++k) weighing.discount_power.push_back(std::pow(0.8, k - 1));
+  }
+};
+
+TEST(PlanChoice, CommandsScoreTheSumOfTheirSequencesValues) {
+  Choosing t;
+  const auto choice = t.engine.plan_choice(kGoal, t.mask, t.weighing);
+  EXPECT_EQ(choice.matches, 4u);
+  EXPECT_EQ(choice.reaching, 3u);
+  EXPECT_EQ(choice.eligible, 3u);
+  EXPECT_EQ(choice.commands, 2u);
+  ASSERT_TRUE(choice.chosen);
+  // command 10: 0.8 + 0.8; command 11: 1 - 1 (the failure counts against it)
+  EXPECT_EQ(choice.command, bits({10}));
+  EXPECT_EQ(choice.score, 0.0 + 0.8 + 0.8);
+  EXPECT_EQ(choice.id, t.a);  // a and c are worth the same: the lowest id
+  EXPECT_EQ(choice.steps_to_goal, 2u);
+  EXPECT_EQ(choice.value, 0.8);
+}
+
+TEST(PlanChoice, TheFailureWeightScalesTheEvidenceAgainst) {
+  Choosing t;
+  t.weighing.failure_weight = 0.0;  // command 11 now scores 1 - 0 < 1.6: still 10
+  EXPECT_EQ(t.engine.plan_choice(kGoal, t.mask, t.weighing).score, 1.6);
+  t.engine.library().reinforce(t.b);  // b weighs 2: command 11 scores 2 > 1.6
+  const auto choice = t.engine.plan_choice(kGoal, t.mask, t.weighing);
+  EXPECT_EQ(choice.command, bits({11}));
+  EXPECT_EQ(choice.id, t.b);
+  EXPECT_EQ(choice.score, 2.0);
+}
+
+TEST(PlanChoice, TiedCommandsGoToTheFirstEligiblePlan) {
+  Choosing t;
+  t.engine.library().remove(t.c);
+  t.engine.library().remove(t.d);
+  t.weighing.discount_power.assign(17, 1.0);  // a and b both worth 1
+  const auto choice = t.engine.plan_choice(kGoal, t.mask, t.weighing);
+  EXPECT_EQ(choice.command, bits({10}));
+  EXPECT_EQ(choice.id, t.a);
+}
+
+TEST(PlanChoice, MaxStepsRestrictsThePlansButNotTheScores) {
+  Choosing t;
+  t.weighing.max_steps = 2;  // only b (1 step) is eligible; command 11 still counts d
+  const auto choice = t.engine.plan_choice(kGoal, t.mask, t.weighing);
+  EXPECT_EQ(choice.eligible, 1u);
+  ASSERT_TRUE(choice.chosen);
+  EXPECT_EQ(choice.command, bits({11}));
+  EXPECT_EQ(choice.id, t.b);
+  EXPECT_EQ(choice.score, 0.0);
+  t.weighing.max_steps = 1;
+  EXPECT_FALSE(t.engine.plan_choice(kGoal, t.mask, t.weighing).chosen);
+}
+
+TEST(PlanChoice, NoPlanReachingTheGoalOrNoMatchChoosesNothing) {
+  Choosing t;
+  const auto failures = t.engine.plan_choice(Goal<64>(bits({61})), t.mask, t.weighing);
+  EXPECT_EQ(failures.matches, 4u);
+  EXPECT_EQ(failures.reaching, 0u);
+  EXPECT_FALSE(failures.chosen);
+  t.engine.observe(bits({5}), kGoal);
+  const auto none = t.engine.plan_choice(kGoal, t.mask, t.weighing);
+  EXPECT_EQ(none.matches, 0u);
+  EXPECT_EQ(none.commands, 0u);
+  EXPECT_FALSE(none.chosen);
+}
+
+TEST(PlanChoice, BadInputThrows) {
+  Choosing t;
+  t.weighing.discount_power.resize(2);  // a and c need index 2
+  EXPECT_THROW(t.engine.plan_choice(kGoal, t.mask, t.weighing), std::invalid_argument);
+  Engine<64> fresh;
+  EXPECT_THROW(fresh.plan_choice(kGoal, t.mask, t.weighing), std::logic_error);
+}
+
+TEST(PlanChoice, ArgmaxRuleIsNumpys) {
+  const double nan = std::nan("");
+  EXPECT_TRUE(becca::detail::argmax_replaces(2.0, 1.0));
+  EXPECT_FALSE(becca::detail::argmax_replaces(1.0, 1.0));  // ties: the first
+  EXPECT_FALSE(becca::detail::argmax_replaces(-0.0, 0.0));
+  EXPECT_TRUE(becca::detail::argmax_replaces(nan, 1.0));   // a NaN wins ...
+  EXPECT_FALSE(becca::detail::argmax_replaces(5.0, nan));  // ... and stays
 }
 
 TEST(Engine, EventNamesAreTheContractStrings) {

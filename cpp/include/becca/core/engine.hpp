@@ -22,6 +22,7 @@
 
 #include "becca/core/chain_search.hpp"
 #include "becca/core/goal.hpp"
+#include "becca/core/plan_choice.hpp"
 #include "becca/core/recorder.hpp"
 #include "becca/core/sequence_library.hpp"
 #include "becca/core/state.hpp"
@@ -107,6 +108,14 @@ class Engine {
   // been observed since construction or reset_history().
   std::vector<Plan<W>> plans(const Goal<W>& goal, bool include_failures = false) const {
     return library_.plans(current_state("plans"), goal, include_failures);
+  }
+
+  // The Planner's choice among the plans from the last observed state (plan_choice.hpp):
+  // every matching sequence weighed and grouped by the command its element 1 holds. Throws
+  // std::logic_error if nothing has been observed, std::invalid_argument when
+  // weighing.discount_power is too short.
+  PlanChoice<W> plan_choice(const Goal<W>& goal, const State<W>& command_mask, const PlanWeighing& weighing) const {
+    return choose_plan(library_.plans(current_state("plan_choice"), goal, true), command_mask, weighing);
   }
 
   // Chained plans from the last observed state (SequenceLibrary::chains). Throws

@@ -1,0 +1,140 @@
+// The Planner's choice among the plans from a state (python/becca_cpp/planner.py, steps 3-4
+// of its rule; docs/agent.md), computed in one pass over the plans instead of as NumPy
+// columns. It is the same arithmetic as the Planner's reference path, in the same order, so
+// the results are bit-identical with it:
+//
+//   value of a plan reaching the goal in k steps = weight * discount_power[k]
+//   value of a sequence that does not reach it  = (-failure_weight) * weight
+//   score of a command = the sum of the values of the sequences whose element 1 holds that
+//     command (its bits under the command mask), added in ascending id order starting from
+//     +0.0 (what numpy.bincount does with the plan_table rows);
+//   eligible plans = the plans reaching the goal, with steps_to_goal < max_steps;
+//   chosen command = the highest-scoring command some eligible plan starts with, taken in
+//     the order of the eligible plans (numpy.argmax: the first maximum; a NaN wins at once);
+//   chosen plan = that command's most valuable eligible plan (numpy.argmax again: ties go to
+//     the lowest id).
+//
+// The products and sums are written as separate statements and the library is built with
+// -std=c++17 (no GNU extensions), where GCC does not contract a * b + c into a fused
+// multiply-add; a fused one would round differently from NumPy.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "becca/core/sequence_library.hpp"
+#include "becca/core/state.hpp"
+
+namespace becca {
+
+// How plans are weighed (the Planner's parameters).
+struct PlanWeighing {
+  // Value per unit weight of a plan reaching the goal in k steps, indexed by k (the Planner's
+  // discount ** (k - 1)). Must have an entry for every steps_to_goal met (also for the
+  // sequences that do not reach the goal, whose steps_to_goal is length - 1).
+  std::vector<double> discount_power;
+  // A sequence that does not reach the goal is worth -failure_weight * weight.
+  double failure_weight = 1.0;
+  // Only plans with steps_to_goal < max_steps are eligible (re-planning: shorter than what
+  // the followed plan still needs). The scores still count every sequence.
+  std::size_t max_steps = std::numeric_limits<std::size_t>::max();
+};
+
+// The outcome of choose_plan.
+template <std::size_t W>
+struct PlanChoice {
+  std::size_t matches = 0;   // sequences weighed (the plans given)
+  std::size_t reaching = 0;  // of them, those reaching the goal
+  std::size_t eligible = 0;  // of those, the ones with steps_to_goal < max_steps
+  std::size_t commands = 0;  // distinct commands the sequences start with
+  bool chosen = false;       // eligible > 0: the fields below are set
+  State<W> command;          // the chosen command: element 1 of its plans & command mask
+  double score = 0.0;        // its score (sum of its sequences' values)
+  std::uint64_t id = 0;      // its most valuable eligible plan
+  std::size_t steps_to_goal = 0;
+  double value = 0.0;        // that plan's value
+};
+
+namespace detail {
+// numpy.argmax's rule for "candidate replaces the maximum so far": strictly greater, or NaN
+// (a NaN maximum is never replaced, as NumPy stops at the first NaN).
+inline bool argmax_replaces(double candidate, double best) {
+  return !std::isnan(best) && !(candidate <= best);
+}
+}  // namespace detail
+
+// Applies the rule above to `plans` (SequenceLibrary::plans with include_failures = true, in
+// ascending id order). Throws std::invalid_argument when a steps_to_goal has no entry in
+// weighing.discount_power.
+template <std::size_t W>
+PlanChoice<W> choose_plan(const std::vector<Plan<W>>& plans, const State<W>& command_mask,
+                          const PlanWeighing& weighing) {
+  PlanChoice<W> out;
+  out.matches = plans.size();
+  const std::size_t n = plans.size();
+  const double neg_failure = -weighing.failure_weight;
+  std::vector<double> values(n);
+  std::vector<std::size_t> group(n);  // index of the command in `bits` / `scores`
+  std::vector<State<W>> bits;
+  std::vector<double> scores;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Plan<W>& p = plans[i];
+    if (p.steps_to_goal >= weighing.discount_power.size())
+      throw std::invalid_argument("discount_power has " + std::to_string(weighing.discount_power.size()) +
+                                  " entries, a plan needs index " + std::to_string(p.steps_to_goal));
+    double value;
+    if (p.reaches_goal) {
+      value = p.weight * weighing.discount_power[p.steps_to_goal];
+    } else {
+      value = neg_failure * p.weight;
+    }
+    values[i] = value;
+    const State<W> command = p.next_state & command_mask;
+    std::size_t g = 0;
+    while (g < bits.size() && bits[g] != command) ++g;
+    if (g == bits.size()) {
+      bits.push_back(command);
+      scores.push_back(0.0);
+    }
+    group[i] = g;
+    const double sum = scores[g] + value;
+    scores[g] = sum;
+  }
+  out.commands = bits.size();
+
+  // The command: first maximum of the scores, over the eligible plans in order.
+  bool found = false;
+  std::size_t best_group = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Plan<W>& p = plans[i];
+    if (!p.reaches_goal) continue;
+    ++out.reaching;
+    if (p.steps_to_goal >= weighing.max_steps) continue;
+    ++out.eligible;
+    if (!found || detail::argmax_replaces(scores[group[i]], scores[best_group])) best_group = group[i];
+    found = true;
+  }
+  if (!found) return out;
+
+  // Its plan: first maximum of the values of its eligible plans.
+  std::size_t best_row = n;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Plan<W>& p = plans[i];
+    if (group[i] != best_group || !p.reaches_goal || p.steps_to_goal >= weighing.max_steps) continue;
+    if (best_row == n || detail::argmax_replaces(values[i], values[best_row])) best_row = i;
+  }
+  out.chosen = true;
+  out.command = bits[best_group];
+  out.score = scores[best_group];
+  out.id = plans[best_row].id;
+  out.steps_to_goal = plans[best_row].steps_to_goal;
+  out.value = values[best_row];
+  return out;
+}
+
+}  // namespace becca
