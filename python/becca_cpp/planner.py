@@ -421,6 +421,9 @@ class Planner:
                 self._chain_rest = ()
             self.subgoal = None
 
+        if type(self).plan_values is Planner.plan_values:
+            return self._choose_fast(engine, state, goal, commands, rng, step, cancel)
+
         # 2. Every stored sequence that starts with the current state.
         table = engine.plan_table(goal, include_failures=True)
         ids = table["id"]
@@ -449,6 +452,27 @@ class Planner:
         self._follow_steps = steps
         return self._decided(Decision(self._rows[best_command], FOLLOW, int(ids[row]), steps, cancel=cancel))
 
+    def _choose_fast(self, engine, state, goal, commands, rng, step, cancel):
+        """Steps 2-4 of :meth:`choose` in one Engine query (``engine.plan_choice``), for a
+        Planner whose :meth:`plan_values` is this class's: the Engine weighs the plans and
+        groups them by command in C++, with the arithmetic of :meth:`plan_values` and
+        :meth:`_best_plan` in the same order, so the decision is the same, bit for bit."""
+        matches, reaching, chosen = engine.plan_choice(goal, self._command_mask, self._discount_power,
+                                                       self.failure_weight)
+        self.last_plan_id = None
+        if matches == 0:
+            self._chain_rest = ()
+            return self._explore(EXPLORE_UNFAMILIAR, commands, rng, cancel)
+        if chosen is None or not chosen[3] > self.min_score:
+            return self._chain_or_explore(engine, state, goal, commands, rng, step, cancel)
+        self._chain_rest = ()
+        epsilon = self.exploration(step)
+        if epsilon > 0.0 and rng.random() < epsilon:
+            return self._explore(EXPLORE_EPSILON, commands, rng, cancel)
+        command, plan, steps = chosen[0], chosen[1], chosen[2]
+        self._follow_steps = steps
+        return self._decided(Decision(self._rows[self._register(command)], FOLLOW, plan, steps, cancel=cancel))
+
     def _best_plan(self, first_command, values, eligible):
         """Steps 3-4 of the rule, shared by :meth:`choose` and re-planning.
 
@@ -471,6 +495,15 @@ class Planner:
         remaining = self._follow_steps - engine.steps_followed
         if remaining <= 1:
             return None
+        if type(self).plan_values is Planner.plan_values:  # the same choice in one Engine query
+            _, _, chosen = engine.plan_choice(goal, self._command_mask, self._discount_power,
+                                              self.failure_weight, remaining)
+            if chosen is None or not chosen[3] > self.min_score:
+                return None
+            command, plan, steps = chosen[0], chosen[1], chosen[2]
+            self._follow_steps = steps
+            self.replans += 1
+            return self._decided(Decision(self._rows[self._register(command)], FOLLOW, plan, steps, cancel=True))
         table = engine.plan_table(goal, include_failures=True)
         ids = table["id"]
         if ids.size == 0:
@@ -642,6 +675,7 @@ class Planner:
         self._commands = commands
         self._n_bits = commands.shape[1]
         self._command_bits = np.flatnonzero(commands.any(axis=0))
+        self._command_mask = commands.any(axis=0)  # the command bits as a mask (engine.plan_choice)
         self._rows = []          # command index -> read-only bool (n_bits,)
         self._row_index = {}     # bytes of the command bits -> command index
         self._action_rows = [self._rows[self._register(row)] for row in commands]

@@ -266,9 +266,15 @@ def test_the_planner_caches_stay_bounded_by_the_library():
     # Issue 15: 3,438 cached plans for a library of 300 after 120,000 steps. Here 3,000
     # sequences are stored, planned with and dropped one after the other: the caches must
     # follow the library (at most max(256, 2 x its size) entries), not every id ever seen.
+    # The NumPy path (a plan_values override) caches every sequence it weighs; the default
+    # Planner's C++ query caches only the plans it continues, so it is the stricter case.
+    class NumpyPathPlanner(bc.Planner):
+        def plan_values(self, table):
+            return super().plan_values(table)
+
     command_mask = np.array([False, False, False, True, True])
     engine = bc.Engine(5)
-    planner = bc.Planner(exploration=0.0)
+    planner = NumpyPathPlanner(exploration=0.0)
     commands = bc.single_bit_commands(command_mask)
     goal = bc.Goal(np.array([False, False, True, False, False]))
     start = np.array([True, False, False, False, False])
@@ -282,4 +288,4 @@ def test_the_planner_caches_stay_bounded_by_the_library():
         engine.library.remove(sequence_id)
         most = max(most, planner.cached_sequences)
     assert sequence_id >= 2999
-    assert most <= 2 * 256
+    assert 256 <= most <= 2 * 256  # the cache filled up, and was swept
