@@ -262,7 +262,10 @@ class Planner:
     Subclassing
     -----------
     Override :meth:`plan_values` to weigh plans differently, :meth:`explore` to babble
-    differently, or :meth:`choose` to replace the rule. A Planner keeps per-engine caches (the
+    differently, or :meth:`choose` to replace the rule. With the base :meth:`plan_values`,
+    steps 2-4 are one Engine query (``engine.plan_choice``, C++); overriding it switches them
+    to the NumPy path (``plan_table``, :meth:`plan_values`, ``numpy.bincount``), which decides
+    the same, bit for bit, for the base formula. A Planner keeps per-engine caches (the
     command each stored sequence starts with) and the plan it follows; one Planner serves one
     Agent.
     """
