@@ -172,7 +172,18 @@ void bind_engine(py::module_& m) {
                throw py::value_error("discount_power: expected a 1-D array of floats");
              weighing.discount_power.assign(powers.data(), powers.data() + powers.size());
              if (!max_steps.is_none()) {
-               const auto bound = max_steps.cast<std::int64_t>();
+               PyObject* index = PyNumber_Index(max_steps.ptr());
+               if (!index) {
+                 PyErr_Clear();
+                 throw py::type_error("max_steps: expected an int or None, got " +
+                                      py::repr(max_steps).cast<std::string>());
+               }
+               const long long bound = PyLong_AsLongLong(index);
+               Py_DECREF(index);
+               if (bound == -1 && PyErr_Occurred()) {
+                 PyErr_Clear();
+                 throw py::value_error("max_steps: out of range");
+               }
                if (bound < 0) throw py::value_error("max_steps must be >= 0 or None, got " + std::to_string(bound));
                weighing.max_steps = static_cast<std::size_t>(bound);
              }

@@ -255,6 +255,11 @@ def test_plan_choice_bad_arguments():
         engine.plan_choice(goal, mask, np.ones((2, 17)))
     with pytest.raises(ValueError, match="max_steps"):
         engine.plan_choice(goal, mask, powers, 1.0, -1)
+    with pytest.raises(TypeError, match="max_steps"):
+        engine.plan_choice(goal, mask, powers, 1.0, 2.5)
+    with pytest.raises(ValueError, match="max_steps"):
+        engine.plan_choice(goal, mask, powers, 1.0, 2 ** 70)
+    assert engine.plan_choice(goal, mask, powers, 1.0, np.int64(1))[2] is None  # 1 step is not < 1
     with pytest.raises(ValueError, match="command_mask"):
         engine.plan_choice(goal, mask[:-1], powers)
     matches, reaching, chosen = engine.plan_choice(goal, mask, powers)
