@@ -307,13 +307,15 @@ def test_an_unreadable_job_file_is_run_again(tmp_path):
 
 
 def test_ctrl_c_on_becca_sweep_exits_130_and_leaves_a_sweep_that_resumes(tmp_path):
-    # 1 s per job: 18 jobs take >= 9 s on 2 workers, so even a loaded machine sees the first
-    # job files well before the sweep could finish
-    path = counting_spec(tmp_path, tmp_path, sleep=1.0, tune_seeds="[0, 1, 2]")
+    path = counting_spec(tmp_path, tmp_path, sleep=0.4, tune_seeds="[0, 1, 2]")
     out = tmp_path / "out"
     env = {**os.environ, "PYTHONPATH": os.pathsep.join(filter(None, [str(HERE), os.environ.get("PYTHONPATH")]))}
+    # SIGINT back to its default in the child: a test run started in the background of a
+    # non-interactive shell (nohup ... &) inherits SIGINT ignored, and Python then never
+    # raises KeyboardInterrupt
     process = subprocess.Popen([sys.executable, "-m", "becca_cpp", "sweep", str(path), "--out", str(out),
-                                "--workers", "2", "--quiet", "--no-figures"], env=env, stderr=subprocess.PIPE)
+                                "--workers", "2", "--quiet", "--no-figures"], env=env, stderr=subprocess.PIPE,
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 120
     while len(list((out / "jobs").glob("*.json"))) < 3 and time.monotonic() < deadline and process.poll() is None:
         time.sleep(0.05)
