@@ -677,7 +677,7 @@ class Agent:
             agent = cls(**config)
             agent.engine = Engine.from_bytes(engine_bytes)
             agent.set_state(state)
-        except (KeyError, TypeError, AttributeError, IndexError, binascii.Error) as error:
+        except (KeyError, TypeError, AttributeError, IndexError, OverflowError, binascii.Error) as error:
             # Only a crafted file gets here (a damaged one fails its checksum): a description
             # whose fields are missing or of the wrong kind.
             raise ValueError(f"agent file: malformed description ({type(error).__name__}: {error})") from None

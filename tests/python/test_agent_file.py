@@ -211,3 +211,14 @@ def test_engine_load_reads_the_engine_of_an_agent_file(tmp_path):
     (tmp_path / "cut.becca").write_bytes(data[:-1])
     with pytest.raises(ValueError, match="size"):
         bc.Engine.load(tmp_path / "cut.becca")
+
+
+def test_a_random_generator_state_out_of_range_is_a_value_error():
+    # Found by the agent-file fuzzer: numpy raises OverflowError for a PCG64 state above 2**128.
+    from becca_cpp import _agent_file
+
+    agent = bc.Agent.for_world(Grid(size=2), seed=0, preset="paper")
+    description, engine = _agent_file.unpack(agent.to_bytes())
+    description["state"]["__dict__"]["rng"]["__dict__"]["state"]["__dict__"]["state"] = 2 ** 200
+    with pytest.raises(ValueError, match="malformed description"):
+        bc.Agent.from_bytes(_agent_file.pack(description, engine))
