@@ -5,18 +5,10 @@ import numpy as np
 import pytest
 
 import becca_cpp as bc
+from becca_cpp.experiments.deep_rl import missing_requirements
 
 
-def _have(module):
-    try:
-        __import__(module)
-    except ImportError:
-        return False
-    return True
-
-
-pytestmark = pytest.mark.skipif(not (_have("stable_baselines3") and _have("gymnasium") and _have("torch")),
-                                reason='needs the rl extra: pip install ".[rl]"')
+pytestmark = pytest.mark.skipif(missing_requirements() is not None, reason=str(missing_requirements()))
 
 N = 246
 
@@ -91,14 +83,6 @@ def test_env_time_limit_does_not_reset_the_arm():
     assert np.allclose(env.world.info["joint_angles"], angles)
 
 
-def test_episode_seed_is_the_goals_protocols():
-    from becca_cpp.experiments import goals, her_dqn
-    if not hasattr(goals, "_episode_seed"):
-        pytest.skip("goals.py no longer defines _episode_seed")
-    for args in [(0, 0, 0), (3, 5, 17), (12, 7, 1)]:
-        assert her_dqn._episode_seed(*args) == goals._episode_seed(*args)
-
-
 def _short_run(seed):
     from becca_cpp.experiments.goals import NOVEL_GOALS, GoalsProtocol
     from becca_cpp.experiments.her_dqn import run_her_dqn
@@ -123,6 +107,9 @@ def test_short_seeded_run_records_and_determinism():
     assert first["gradient_steps"] > 0  # it trained (learning_starts 50 here)
     strip = lambda r: {k: v for k, v in r.items() if not k.endswith("seconds")}
     assert strip(first) == strip(again)
+    # seeded by the registry's one rule, as every agent of becca goals
+    from becca_cpp.experiments import agents
+    assert first["agent_seed"] == agents.agent_seed("goals", "her_dqn", 4)
 
 
 def test_agent_babbling_and_bad_parameters():

@@ -8,19 +8,11 @@ import numpy as np
 import pytest
 
 import becca_cpp as bc
+from becca_cpp.experiments.deep_rl import missing_requirements
 from becca_cpp.cli import build_parser, main
 
 
-def _have(module):
-    try:
-        __import__(module)
-    except ImportError:
-        return False
-    return True
-
-
-needs_rl = pytest.mark.skipif(not (_have("stable_baselines3") and _have("gymnasium") and _have("torch")),
-                              reason='needs the rl extra: pip install ".[rl]"')
+needs_rl = pytest.mark.skipif(missing_requirements() is not None, reason=str(missing_requirements()))
 
 
 def _hide_modules(monkeypatch, names):

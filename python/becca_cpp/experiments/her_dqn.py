@@ -136,8 +136,6 @@ SUBSET_BITS = (1, 3)
 #: Exploration after the learning period (deep_rl's exploration_final_eps).
 FINAL_EPSILON = 0.05
 
-# The agent seed stream (as goals._AGENT_STREAM, which numbers the other agents from 101).
-_SEED_STREAM = 201
 
 
 def her_dqn_params(learning_iterations: int, total_steps: int) -> Dict[str, Any]:
@@ -601,12 +599,6 @@ class HerDQNAgent:
                 "online_in_goal_phases": True, "torch_threads": 1, **self.params}
 
 
-def _episode_seed(seed: int, goal_index: int, episode: int) -> int:
-    """The seed of a goal phase's episode reset: the same as becca goals uses for every agent
-    (tests/python/test_her_dqn.py checks it against goals.py)."""
-    return int(np.random.SeedSequence([int(seed), goal_index + 1, episode]).generate_state(1)[0] % (2 ** 31))
-
-
 def run_her_dqn(seed: int, protocol=None, *, scale: float = 1.0, learning: str = "reach",
                 goals: Optional[Sequence] = None, agent_seed: Optional[int] = None,
                 report: Optional[Callable[[Any, int], None]] = None, **overrides) -> dict:
@@ -622,13 +614,14 @@ def run_her_dqn(seed: int, protocol=None, *, scale: float = 1.0, learning: str =
     import becca_cpp as bc
     from ._jobs import report_progress
     from .goals import NOVEL_GOALS, PROGRESS_EVERY, GoalsProtocol, goal_masks
+    from . import agents as registry
 
     started = time.perf_counter()
     protocol = GoalsProtocol.scaled(scale, learning) if protocol is None else protocol
     goals = NOVEL_GOALS if goals is None else tuple(goals)
     report = report_progress if report is None else report
     if agent_seed is None:
-        agent_seed = int(np.random.SeedSequence([int(seed), _SEED_STREAM]).generate_state(1)[0])
+        agent_seed = registry.agent_seed("goals", AGENT, seed)
     world = bc.ArmWorld(seed=seed)
     world.set_task(bc.SUBTASK_A)
     state = world.reset(seed=seed)
@@ -652,7 +645,7 @@ def run_her_dqn(seed: int, protocol=None, *, scale: float = 1.0, learning: str =
         goal = bc.Goal(goal_masks(world, kind, parameters))
         agent.goal = goal
         episode = 0
-        state = world.reset(seed=_episode_seed(seed, index, episode))
+        state = world.reset(seed=registry.episode_seed(seed, index, episode))
         agent.reset()
         first, reaches = None, 0
         updates_before = agent.updates
@@ -663,7 +656,7 @@ def run_her_dqn(seed: int, protocol=None, *, scale: float = 1.0, learning: str =
                 first = t if first is None else first
                 agent.step(state)  # observe the goal state (stored, trained on); not issued
                 episode += 1
-                state = world.reset(seed=_episode_seed(seed, index, episode))
+                state = world.reset(seed=registry.episode_seed(seed, index, episode))
                 agent.reset()
             if t % PROGRESS_EVERY == 0 or t == protocol.goal_iterations:
                 report(key, PROGRESS_EVERY if t % PROGRESS_EVERY == 0 else t % PROGRESS_EVERY)
