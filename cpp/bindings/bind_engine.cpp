@@ -271,6 +271,34 @@ void bind_engine(py::module_& m) {
                              }),
                              "None (windows of whole states), or a dict with the bool masks 'first' (a\n"
                              "recorded window's first element) and 'rest' (its other elements).")
+      .def("set_recording_view",
+           held([](P& e, const py::object& record_view, const py::object& record_first_view) {
+             e.visit([&](const auto& s) {
+               constexpr std::size_t W = width_of_v<decltype(s)>;
+               const std::size_t bits = s.engine().n_bits();
+               // The masks are read from Python objects before the lock is taken.
+               const auto rest = to_bitset<W>(record_view, bits, "record_view");
+               const auto first =
+                   record_first_view.is_none() ? rest : to_bitset<W>(record_first_view, bits, "record_first_view");
+               if (first.none()) throw py::value_error("record_first_view: no bit set (no window could be recorded)");
+               Locked lock(s.mutex());
+               if (!s.engine().recording_params().enabled)
+                 throw py::value_error("set_recording_view: recording is off (record=False)");
+               s.engine().set_recording_view(first, rest);
+             });
+           }),
+           py::arg("record_view"), py::arg("record_first_view") = py::none(),
+           "Records windows over a view from now on (as the constructor's record_view and\n"
+           "record_first_view; the first element's mask defaults to record_view). Clears the\n"
+           "candidate table, whose counts were of the old view; the library is kept. ValueError if\n"
+           "recording is off, a mask has a bit at or above n_bits, or the first mask has no bit set.")
+      .def("clear_recording_view", held([](P& e) {
+             e.visit([](const auto& s) {
+               Locked lock(s.mutex());
+               s.engine().clear_recording_view();
+             });
+           }),
+           "Records windows of whole states from now on; clears the candidate table.")
       .def_property_readonly("candidate_count", held([](const P& e) {
                                return e.visit([](const auto& s) {
                                  Locked lock(s.mutex());

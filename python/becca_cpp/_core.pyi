@@ -617,6 +617,10 @@ class Engine:
             node_budget: most expansions (matching queries, the start included; >= 1).
             max_chains: most chains returned (>= 1).
         """
+    def clear_recording_view(self) -> None:
+        """
+        Records windows of whole states from now on; clears the candidate table.
+        """
     @typing.overload
     def follow(self, plan: Plan) -> None:
         """
@@ -674,6 +678,13 @@ class Engine:
         """
         Writes the engine to `path` atomically: its library, history and plan being followed,
         and its recording (parameters, candidate table, recording view). docs/file-formats.md.
+        """
+    def set_recording_view(self, record_view: typing.Any, record_first_view: typing.Any = None) -> None:
+        """
+        Records windows over a view from now on (as the constructor's record_view and
+        record_first_view; the first element's mask defaults to record_view). Clears the
+        candidate table, whose counts were of the old view; the library is kept. ValueError if
+        recording is off, a mask has a bit at or above n_bits, or the first mask has no bit set.
         """
     def to_bytes(self) -> bytes:
         """

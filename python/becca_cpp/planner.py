@@ -424,7 +424,7 @@ class Planner:
                 self._chain_rest = ()
             self.subgoal = None
 
-        if type(self).plan_values is Planner.plan_values:
+        if self._fast_query():
             return self._choose_fast(engine, state, goal, commands, rng, step, cancel)
 
         # 2. Every stored sequence that starts with the current state.
@@ -454,6 +454,15 @@ class Planner:
         steps = int(table["steps_to_goal"][row])
         self._follow_steps = steps
         return self._decided(Decision(self._rows[best_command], FOLLOW, int(ids[row]), steps, cancel=cancel))
+
+    def _fast_query(self) -> bool:
+        """Whether steps 2-4 may be the one Engine query: only when the methods whose arithmetic
+        it reproduces (:meth:`plan_values`, and the helpers :meth:`_best_plan` and
+        :meth:`_first_commands`) are this class's; a subclass overriding any of them is given
+        the NumPy path, which calls them."""
+        cls = type(self)
+        return (cls.plan_values is Planner.plan_values and cls._best_plan is Planner._best_plan
+                and cls._first_commands is Planner._first_commands)
 
     def _choose_fast(self, engine, state, goal, commands, rng, step, cancel):
         """Steps 2-4 of :meth:`choose` in one Engine query (``engine.plan_choice``), for a
@@ -498,7 +507,7 @@ class Planner:
         remaining = self._follow_steps - engine.steps_followed
         if remaining <= 1:
             return None
-        if type(self).plan_values is Planner.plan_values:  # the same choice in one Engine query
+        if self._fast_query():  # the same choice in one Engine query
             _, _, chosen = engine.plan_choice(goal, self._command_mask, self._discount_power,
                                               self.failure_weight, remaining)
             if chosen is None or not chosen[3] > self.min_score:

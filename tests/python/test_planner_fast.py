@@ -97,6 +97,31 @@ def test_the_fast_path_is_taken_only_without_an_override():
     assert calls == ["plan_choice", "plan_table"]
 
 
+def test_a_subclass_overriding_a_helper_of_the_rule_gets_the_numpy_path():
+    # The fast query reproduces _best_plan and _first_commands too: a subclass that changes
+    # either must see its method called, not bypassed by the Engine query.
+    engine = random_engine(np.random.default_rng(0), 30, random_state(np.random.default_rng(1), commands=False))
+    goal = bc.Goal(np.eye(N_BITS, dtype=bool)[GOAL_BIT])
+    commands = bc.single_bit_commands(np.isin(np.arange(N_BITS), COMMAND_BITS))
+    called = []
+
+    class OwnBest(Planner):
+        def _best_plan(self, first_command, values, eligible):
+            called.append("_best_plan")
+            return super()._best_plan(first_command, values, eligible)
+
+    class OwnFirst(Planner):
+        def _first_commands(self, engine, ids):
+            called.append("_first_commands")
+            return super()._first_commands(engine, ids)
+
+    assert Planner()._fast_query() and not OwnBest()._fast_query() and not OwnFirst()._fast_query()
+    for cls in (OwnBest, OwnFirst):
+        assert_same(decide(Planner(exploration=0.0), engine, goal, commands, 0),
+                    decide(cls(exploration=0.0), engine, goal, commands, 0))
+    assert called.count("_best_plan") >= 1 and called.count("_first_commands") >= 1
+
+
 @pytest.mark.parametrize("discount,failure_weight,min_score", PARAMS)
 def test_fast_and_reference_paths_decide_the_same_on_random_libraries(discount, failure_weight, min_score):
     rng = np.random.default_rng(int(discount * 100 + failure_weight * 10))

@@ -94,6 +94,39 @@ def test_bad_views_are_rejected(kwargs, match):
         bc.Engine(8, **kwargs)
 
 
+def test_a_view_set_later_records_over_it_and_clears_the_candidates(tmp_path):
+    view, first = bits(8, 0, 1, 2, 3), bits(8, 0, 1, 2)
+    engine = bc.Engine(8, max_length=2, record=True)
+    engine.observe(bits(8, 0, 4), None)
+    engine.observe(bits(8, 1, 3, 5), None)
+    assert engine.candidate_count > 0 and engine.recording_view is None
+    engine.set_recording_view(view, first)
+    assert engine.candidate_count == 0  # counts of whole-state windows mean nothing under a view
+    for state in (bits(8, 0, 4), bits(8, 1, 3, 5), bits(8, 0, 3, 6), bits(8, 1, 3, 7)):
+        engine.observe(state, None)
+    assert engine.recorded == 1
+    np.testing.assert_array_equal(engine.library.sequence(engine.library.ids()[0]), [bits(8, 0), bits(8, 1, 3)])
+    engine.save(tmp_path / "engine.bin")
+    np.testing.assert_array_equal(bc.Engine.load(tmp_path / "engine.bin").recording_view["first"], first)
+    engine.set_recording_view(view)  # the first element's mask defaults to the view
+    np.testing.assert_array_equal(engine.recording_view["first"], view)
+    engine.clear_recording_view()
+    assert engine.recording_view is None and engine.candidate_count == 0
+
+
+@pytest.mark.parametrize("engine_kwargs, args, match", [
+    ({}, (bits(8, 0),), "recording is off"),
+    ({"record": True}, (bits(8, 0), bits(8)), "no bit set"),
+    ({"record": True}, (bits(9, 0),), "record_view"),
+    ({"record": True}, (bits(8, 0), bits(7, 0)), "record_first_view"),
+])
+def test_bad_views_set_later_are_rejected_and_change_nothing(engine_kwargs, args, match):
+    engine = bc.Engine(8, **engine_kwargs)
+    with pytest.raises(ValueError, match=match):
+        engine.set_recording_view(*args)
+    assert engine.recording_view is None
+
+
 # --- Agent ----------------------------------------------------------------------------------
 
 def test_the_agent_view_keeps_the_commands_after_the_first_element():
