@@ -19,7 +19,7 @@ import numpy as np
 from . import _agent_file
 from ._core import MAX_BITS, BitStatistics, Engine, Goal, _write_file
 from .commands import as_command_mask, as_commands, single_bit_commands
-from .planner import Decision, Planner
+from .planner import Decision, ExplorationSchedule, Planner
 from .world import check_world
 
 __all__ = ["Agent", "CONTEXTS", "PRESETS", "LEARNED_CONTEXT", "ENGINE_PARAMS", "TRANSFORM_KEYWORDS",
@@ -85,9 +85,12 @@ PRESETS = {
     # none of those results depends on the bound, while a robot that runs for good keeps its
     # memory and step time bounded. It also records the recurring windows of the stream (up to 5
     # states) and plans chains over them, for goals never rewarded; the chain cache and a
-    # back-off of 16 bound what empty chain searches cost.
+    # back-off of 16 bound what empty chain searches cost. Its extra exploration falls from 0.3
+    # to nothing (half-life 2000 steps): once a good plan exists it is followed, and the agent
+    # explores where it knows no plan (docs/agent.md, "Third round").
     "learned": {"learned_context": "default", "max_length": 16, "replan": True, "capacity": 50_000,
-                "record": True, "max_window": 5, "chains": True, "chain_cache": True, "chain_backoff": 16},
+                "record": True, "max_window": 5, "chains": True, "chain_cache": True, "chain_backoff": 16,
+                "exploration": ExplorationSchedule(start=0.3, end=0.0, half_life=2000.0)},
 }
 
 # The learned projection of the "learned" preset (bc.BitStatistics.project arguments; chosen

@@ -326,6 +326,13 @@ def _worlds_qlearning(world, seed, **overrides):
     return agent, {}
 
 
+def _worlds_qlearning_schedule(end: float):
+    def make(world, seed, **overrides):
+        from becca_cpp.planner import ExplorationSchedule
+        return _worlds_qlearning(world, seed, epsilon=ExplorationSchedule(0.3, end, 2000.0), **overrides)
+    return make
+
+
 def _worlds_random(world, seed, **overrides):
     from becca_cpp import baselines
     return baselines.RandomAgent(world.command_mask, seed=seed, commands=_world_commands(world), **overrides), {}
@@ -335,6 +342,8 @@ def _worlds_variant(params: dict):
     def make(world, seed, **overrides):
         import becca_cpp as bc
         p = {**params, **overrides}
+        if isinstance(p.get("exploration"), dict):  # a schedule's parameters
+            p["exploration"] = bc.ExplorationSchedule(**p["exploration"])
         return bc.Agent.for_world(world, seed=seed, preset=p.pop("preset", "paper"), **p), dict(params)
     return make
 
@@ -349,6 +358,15 @@ def _worlds_specs() -> Tuple[AgentSpec, ...]:
         AgentSpec("qlearning", "Q-learning", "tabular Q-learning on the same bits, goal and action set",
                   _worlds_qlearning),
         AgentSpec("random", "random exploration", "random exploration", _worlds_random),
+        AgentSpec("qlearning_end0", "Q-learning, exploration to 0",
+                  "tabular Q-learning with the schedule 0.3 -> 0 (half-life 2000)",
+                  _worlds_qlearning_schedule(0.0), default=False),
+        AgentSpec("qlearning_end001", "Q-learning, exploration to 0.01",
+                  "tabular Q-learning with the schedule 0.3 -> 0.01 (half-life 2000)",
+                  _worlds_qlearning_schedule(0.01), default=False),
+        AgentSpec("qlearning_end002", "Q-learning, exploration to 0.02",
+                  "tabular Q-learning with the schedule 0.3 -> 0.02 (half-life 2000)",
+                  _worlds_qlearning_schedule(0.02), default=False),
     )
     variants = tuple(AgentSpec(name, name, f"tuning variant: for_world(world, **{params!r})",
                                _worlds_variant(params), family="sl", default=False)

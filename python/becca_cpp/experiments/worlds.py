@@ -65,6 +65,10 @@ VARIANTS: Dict[str, dict] = {
     # the same with the chain search's exponential back-off (Planner chain_backoff)
     "learned_chains_bo16": {"preset": "learned", "record": True, "max_window": 5, "chains": True, "chain_cache": True,
                             "chain_backoff": 16},
+    # third round (issue 14's screen, docs/agent.md): the default with a lower long-run exploration
+    "learned_end0": {"preset": "learned", "exploration": {"start": 0.3, "end": 0.0, "half_life": 2000.0}},
+    "learned_end002": {"preset": "learned", "exploration": {"start": 0.3, "end": 0.02, "half_life": 2000.0}},
+    "learned_end001": {"preset": "learned", "exploration": {"start": 0.3, "end": 0.01, "half_life": 2000.0}},
     "learned_chains_bo64": {"preset": "learned", "record": True, "max_window": 5, "chains": True, "chain_cache": True,
                             "chain_backoff": 64},
     "lift1_rec01_s_lr": {"learned_context": {"min_recurrence": 0.01, "min_lift": 1.0, "tails_on_success": True,
