@@ -11,6 +11,9 @@
 
 namespace becca {
 
+// The chain search memoises each slot's goal index (< max_length) in one byte, 0xFF = unknown.
+static_assert(kMaxSequenceLength < 0xFF, "ChainSearcher's goal-index memo needs indices below 0xFF");
+
 #define BECCA_INSTANTIATE(W)                                                              \
   template class Goal<W>;                                                                 \
   template class SequenceLibrary<W>;                                                      \

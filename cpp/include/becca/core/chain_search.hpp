@@ -15,8 +15,10 @@
 // sequence appears twice in a chain. The search stops when node_budget expansions are done,
 // the frontier is empty, or max_chains chains are held and no partial chain can beat the
 // worst of them (steps are added along a chain and reliability only falls, so the order is
-// exact). Cost: at most node_budget matching queries plus, per query, one goal check per
-// match (<= max_length elements x goal masks x W/64 words) and a heap push.
+// exact). Cost: at most node_budget expansions; the matches of a junction are queried, valued
+// (weight / (weight + 1), the goal index) and bounded once per search, the goal index of a
+// sequence is computed once per search, and an expansion whose junction's bounds (fewest
+// steps, highest evidence) cannot beat the worst held chain looks at no match.
 //
 // Included by sequence_library.hpp (SequenceLibrary::chains); it can be included first too.
 #pragma once
@@ -24,13 +26,14 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
-#include <queue>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "becca/core/goal.hpp"
+#include "becca/core/sort_runs.hpp"
 #include "becca/core/state.hpp"
 
 namespace becca {
@@ -59,6 +62,7 @@ struct ChainLimits {
 struct ChainSearchStats {
   std::size_t expanded = 0;        // matching queries run (<= node_budget)
   std::size_t generated = 0;       // partial chains pushed on the frontier
+  std::size_t scanned = 0;         // matches looked at over all expansions
   bool budget_exhausted = false;   // stopped by node_budget with work left
 };
 
@@ -102,7 +106,7 @@ class ChainSearcher {
   };
 
   ChainSearcher(const SequenceLibrary<W>& lib, const Goal<W>& goal, const ChainLimits& limits)
-      : lib_(lib), goal_(goal), limits_(limits) {}
+      : lib_(lib), goal_(goal), limits_(limits), goal_memo_(lib.size(), kUnknown) {}
 
   // a before b in the frontier and in the results: fewer steps, then higher reliability, then
   // found earlier (deterministic).
@@ -133,20 +137,74 @@ class ChainSearcher {
     return 0;
   }
 
-  // Matching slots of `junction`, ascending id; queries the library once per distinct junction.
-  const std::vector<std::size_t>& matches(const std::uint64_t* junction) {
+  // One matching sequence of a junction, with what the expansion loop needs of it, so the loop
+  // reads one compact array instead of the library's per-slot arrays and elements.
+  struct MatchEntry {
+    std::uint64_t id;
+    std::size_t slot;
+    double evidence;     // weight / (weight + 1): the factor it multiplies a reliability by
+    std::uint32_t cost;  // fewest steps it adds to any chain through it: k if it reaches the
+                         // goal (at index k), else its length (length - 1 steps + at least one more)
+    bool reaches;        // k != 0
+  };
+
+  // The matches of one junction and bounds over them, computed once per search. The entries
+  // are put in ascending id order the first time an expansion scans them (many junctions'
+  // lists are only ever skipped by their bounds).
+  struct CachedMatch {
+    StateWords<W> junction{};
+    std::vector<MatchEntry> entries;
+    bool sorted = false;
+    // Per kind (reaching the goal / not): the smallest cost and the largest evidence, or
+    // count 0. A chain through an entry has at least node.steps + cost steps and at most
+    // node.reliability * evidence reliability; beats_worst is monotone in both, so when the
+    // bound fails no entry of that kind can be kept.
+    std::size_t reaching = 0, others = 0;
+    std::uint32_t reaching_cost = 0, other_cost = 0;
+    double reaching_evidence = 0.0, other_evidence = 0.0;
+  };
+
+  // The goal_index of `slot`, computed once per search.
+  std::size_t memo_goal_index(std::size_t slot) {
+    std::uint8_t& memo = goal_memo_[slot];
+    if (memo == kUnknown) memo = static_cast<std::uint8_t>(goal_index(slot));
+    return memo;
+  }
+
+  // Matching slots of `junction`; queries the library once per distinct junction.
+  CachedMatch& matches(const std::uint64_t* junction) {
     std::uint64_t h = 0x9E3779B97F4A7C15ull;
     for (std::size_t j = 0; j < kWords; ++j) h = mix64(h ^ junction[j]);
     auto& bucket = cache_[h];
     for (const std::size_t entry : bucket)
-      if (std::equal(junction, junction + kWords, cached_[entry].junction.begin())) return cached_[entry].slots;
+      if (std::equal(junction, junction + kWords, cached_[entry].junction.begin())) return cached_[entry];
     CachedMatch m;
     std::copy(junction, junction + kWords, m.junction.begin());
-    lib_.matching_slots(junction, SequenceLibrary<W>::Strategy::automatic, m.slots);
-    lib_.sort_slots_by_id(m.slots);
+    lib_.matching_slots(junction, SequenceLibrary<W>::Strategy::automatic, slots_);
+    m.entries.reserve(slots_.size());
+    for (const std::size_t slot : slots_) {
+      const double weight = lib_.weights_[slot];
+      const std::size_t k = memo_goal_index(slot);
+      const MatchEntry e{lib_.ids_[slot], slot, weight / (weight + 1.0),
+                         static_cast<std::uint32_t>(k != 0 ? k : lib_.lengths_[slot]), k != 0};
+      if (e.reaches) {
+        if (m.reaching++ == 0 || e.cost < m.reaching_cost) m.reaching_cost = e.cost;
+        m.reaching_evidence = std::max(m.reaching_evidence, e.evidence);
+      } else {
+        if (m.others++ == 0 || e.cost < m.other_cost) m.other_cost = e.cost;
+        m.other_evidence = std::max(m.other_evidence, e.evidence);
+      }
+      m.entries.push_back(e);
+    }
+    slots_.clear();
     bucket.push_back(cached_.size());
     cached_.push_back(std::move(m));
-    return cached_.back().slots;
+    return cached_.back();
+  }
+
+  void sort_by_id(CachedMatch& m) {
+    detail::sort_runs_by_key(m.entries, entry_scratch_, [](const MatchEntry& e) { return e.id; });
+    m.sorted = true;
   }
 
   void offer_result(std::size_t node) {
@@ -157,13 +215,43 @@ class ChainSearcher {
     results_.insert(at, node);
   }
 
+  // Expanding `node` (index `top`): each match m of its junction, in ascending id order, that is
+  // not in the chain already and (results not full, or) may beat the worst result:
+  //   reaches the goal at k   -> a complete chain (steps + k, reliability * evidence), offered;
+  //   does not, hops allow it -> a partial chain (steps + length - 1), pushed on the frontier.
+  // A chain through m has at least node.steps + cost(m) steps (for a partial chain, the step
+  // its completion needs at least), so "may beat the worst" is beats_worst(steps + cost, r):
+  // for a complete chain that is its own test, for a partial one the test of its completion.
+  void expand(std::size_t top, const Node& node, CachedMatch& found) {
+    const bool extend = node.hops + 1 < limits_.max_hops;
+    const bool any_reaching = found.reaching != 0 && beats_worst(node.steps + found.reaching_cost,
+                                                                 node.reliability * found.reaching_evidence);
+    const bool any_other = extend && found.others != 0 &&
+                           beats_worst(node.steps + found.other_cost, node.reliability * found.other_evidence);
+    if (!any_reaching && !any_other) return;
+    if (!found.sorted) sort_by_id(found);
+    for (const MatchEntry& e : found.entries) {
+      if (!e.reaches && !extend) continue;
+      const double reliability = node.reliability * e.evidence;
+      if (!beats_worst(node.steps + e.cost, reliability)) continue;
+      if (in_chain(top, e.slot)) continue;
+      if (e.reaches) {
+        nodes_.push_back(Node{top, e.slot, node.hops + 1, node.steps + e.cost, reliability});
+        offer_result(nodes_.size() - 1);
+      } else {
+        nodes_.push_back(Node{top, e.slot, node.hops + 1, node.steps + e.cost - 1, reliability});
+        frontier_.push_back(FrontierItem{node.steps + e.cost - 1, reliability, nodes_.size() - 1});
+        std::push_heap(frontier_.begin(), frontier_.end(), FrontierItem::worse);
+        ++stats_.generated;
+      }
+    }
+  }
+
   void search(const std::uint64_t* root) {
-    auto worse = [this](std::size_t a, std::size_t b) { return better(b, a); };
-    std::priority_queue<std::size_t, std::vector<std::size_t>, decltype(worse)> frontier(worse);
     nodes_.push_back(Node{kNone, kNone, 0, 0, 1.0});
-    frontier.push(0);
-    while (!frontier.empty()) {
-      const std::size_t top = frontier.top();
+    frontier_.push_back(FrontierItem{0, 1.0, 0});
+    while (!frontier_.empty()) {
+      const std::size_t top = frontier_.front().node;
       const Node node = nodes_[top];
       // Any completion of `node` has at least one more step and no higher reliability.
       if (!beats_worst(node.steps + 1, node.reliability)) break;
@@ -171,29 +259,15 @@ class ChainSearcher {
         stats_.budget_exhausted = true;
         break;
       }
-      frontier.pop();
+      std::pop_heap(frontier_.begin(), frontier_.end(), FrontierItem::worse);
+      frontier_.pop_back();
       ++stats_.expanded;
       const std::uint64_t* junction =
           node.slot == kNone ? root : lib_.rest_element(node.slot, lib_.lengths_[node.slot] - 1);
-      // A reference into the cache: nothing is added to the cache inside the loop.
-      const std::vector<std::size_t>& found = matches(junction);
-      for (const std::size_t slot : found) {
-        if (in_chain(top, slot)) continue;
-        const double weight = lib_.weights_[slot];
-        const double reliability = node.reliability * (weight / (weight + 1.0));
-        const std::size_t k = goal_index(slot);
-        if (k != 0) {
-          if (!beats_worst(node.steps + k, reliability)) continue;
-          nodes_.push_back(Node{top, slot, node.hops + 1, node.steps + k, reliability});
-          offer_result(nodes_.size() - 1);
-        } else if (node.hops + 1 < limits_.max_hops) {
-          const std::size_t steps = node.steps + lib_.lengths_[slot] - 1;
-          if (!beats_worst(steps + 1, reliability)) continue;
-          nodes_.push_back(Node{top, slot, node.hops + 1, steps, reliability});
-          frontier.push(nodes_.size() - 1);
-          ++stats_.generated;
-        }
-      }
+      // A reference into the cache: nothing is added to the cache inside expand().
+      CachedMatch& found = matches(junction);
+      stats_.scanned += found.entries.size();
+      expand(top, node, found);
     }
   }
 
@@ -222,17 +296,30 @@ class ChainSearcher {
     return out;
   }
 
-  struct CachedMatch {
-    StateWords<W> junction{};
-    std::vector<std::size_t> slots;
-  };
-
   const SequenceLibrary<W>& lib_;
   const Goal<W>& goal_;
   const ChainLimits& limits_;
   std::vector<Node> nodes_;
   std::vector<std::size_t> results_;  // complete chains (node indices), best first
   std::vector<CachedMatch> cached_;
+  std::vector<std::size_t> slots_;  // scratch for matching queries
+  std::vector<MatchEntry> entry_scratch_;  // scratch for sort_by_id
+  static constexpr std::uint8_t kUnknown = 0xFF;
+  std::vector<std::uint8_t> goal_memo_;  // per slot: goal_index, or kUnknown before its first use
+  // The frontier: a binary heap (std::push_heap / pop_heap), best on top. An item holds the
+  // node's steps and reliability so the comparisons read no node: worse(a, b) is
+  // better(b.node, a.node).
+  struct FrontierItem {
+    std::size_t steps;
+    double reliability;
+    std::size_t node;
+    static bool worse(const FrontierItem& a, const FrontierItem& b) {
+      if (a.steps != b.steps) return b.steps < a.steps;
+      if (a.reliability != b.reliability) return b.reliability > a.reliability;
+      return b.node < a.node;
+    }
+  };
+  std::vector<FrontierItem> frontier_;
   std::unordered_map<std::uint64_t, std::vector<std::size_t>> cache_;  // junction hash -> cached_ entries
   ChainSearchStats stats_;
 };

@@ -35,10 +35,12 @@
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "becca/core/chain_search.hpp"
 #include "becca/core/goal.hpp"
+#include "becca/core/sort_runs.hpp"
 #include "becca/core/state.hpp"
 
 namespace becca {
@@ -503,7 +505,11 @@ class SequenceLibrary {
   }
 
   void sort_slots_by_id(std::vector<std::size_t>& slots) const {
-    std::sort(slots.begin(), slots.end(), [this](std::size_t a, std::size_t b) { return ids_[a] < ids_[b]; });
+    std::vector<std::pair<Id, std::size_t>> keyed, scratch;
+    keyed.reserve(slots.size());
+    for (const std::size_t slot : slots) keyed.emplace_back(ids_[slot], slot);
+    detail::sort_runs_by_key(keyed, scratch, [](const std::pair<Id, std::size_t>& p) { return p.first; });
+    for (std::size_t i = 0; i < keyed.size(); ++i) slots[i] = keyed[i].second;
   }
 
   std::vector<Id> matching_impl(const State<W>& state, Strategy strategy) const {
