@@ -76,7 +76,7 @@ int run(const std::string& library_path, std::size_t n_bits, const std::vector<s
   for (std::size_t k = 0; k <= lib.params().max_length; ++k) weighing.discount_power.push_back(1.0 / double(k + 1));
   std::vector<double> chain_us, plan_us;
   std::uint64_t chain_sum = 0, plan_sum = 0;
-  std::size_t expanded = 0, exhausted = 0, found = 0, scanned = 0, plan_matches = 0;
+  std::size_t expanded = 0, exhausted = 0, found = 0, scanned = 0, generated = 0, plan_matches = 0;
   for (const Query& q : queries) {
     const State state = make(q.state);
     std::vector<State> masks;
@@ -92,6 +92,7 @@ int run(const std::string& library_path, std::size_t n_bits, const std::vector<s
         if (r == 0) {
           expanded += stats.expanded;
           scanned += stats.scanned;
+          generated += stats.generated;
           exhausted += stats.budget_exhausted;
           found += chains.size();
           for (const auto& c : chains) {
@@ -131,8 +132,10 @@ int run(const std::string& library_path, std::size_t n_bits, const std::vector<s
               static_cast<unsigned long long>(plan_sum));
   if (!plan_us.empty()) std::printf("plans: mean matching sequences %.1f\n", double(plan_matches) / double(plan_us.size()));
   if (!chain_us.empty())
-    std::printf("chains: mean expanded %.1f, matches scanned %.0f, budget hit %.0f%%, mean chains found %.2f\n",
-                double(expanded) / double(chain_us.size()), double(scanned) / double(chain_us.size()), 100.0 * double(exhausted) / double(chain_us.size()),
+    std::printf("chains: mean expanded %.1f, partial chains generated %.0f, matches scanned %.0f, budget hit %.0f%%, "
+                "mean chains found %.2f\n",
+                double(expanded) / double(chain_us.size()), double(generated) / double(chain_us.size()),
+                double(scanned) / double(chain_us.size()), 100.0 * double(exhausted) / double(chain_us.size()),
                 double(found) / double(chain_us.size()));
   return 0;
 }

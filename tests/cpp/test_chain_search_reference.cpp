@@ -12,6 +12,7 @@
 #include <functional>
 #include <queue>
 #include <random>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -220,6 +221,60 @@ TEST(ChainSearchReference, SameChainsAndStatisticsAsTheStraightforwardSearch256)
   EXPECT_EQ(c.compared, 240);
   EXPECT_GT(c.budget_exhausted, 0);
   EXPECT_GT(c.multi_hop, 0);
+}
+
+// A search keeps per-thread buffers between calls: searches on several threads at once, and
+// searches alternating between libraries of different sizes on one thread, give the results
+// of the reference.
+TEST(ChainSearchReference, ConcurrentAndAlternatingSearchesKeepTheirResults) {
+  std::mt19937_64 rng(5);
+  std::vector<becca::SequenceLibrary<64>> libraries;
+  for (const int size : {300, 20, 150}) {
+    becca::LearningParams params;
+    params.max_length = 5;
+    becca::SequenceLibrary<64> lib(params, 10);
+    for (int i = 0; i < size; ++i) {
+      std::vector<becca::State<64>> seq{random_state<64>(rng, 10, 2)};
+      for (int k = 1; k < 4; ++k) seq.push_back(random_state<64>(rng, 10, 4));
+      lib.add(seq);
+    }
+    libraries.push_back(std::move(lib));
+  }
+  becca::State<64> mask;
+  mask.set(3);
+  const Goal<64> goal(mask);
+  ChainLimits limits;
+  limits.node_budget = 200;
+  std::vector<becca::State<64>> starts;
+  for (int q = 0; q < 20; ++q) starts.push_back(random_state<64>(rng, 10, 5));
+  std::vector<std::vector<std::vector<std::uint64_t>>> expected(libraries.size());
+  for (std::size_t l = 0; l < libraries.size(); ++l)
+    for (const auto& start : starts) {
+      std::vector<std::uint64_t> flat;
+      for (const auto& c : reference_chains(libraries[l], start, goal, limits).chains)
+        flat.insert(flat.end(), c.ids.begin(), c.ids.end()), flat.push_back(0);
+      expected[l].push_back(flat);
+    }
+  int with_chains = 0;
+  for (const auto& per_library : expected)
+    for (const auto& flat : per_library) with_chains += !flat.empty();
+  EXPECT_GT(with_chains, 20);  // of 60 searches: the comparison is not between empty results
+  std::vector<int> mismatches(4, 0);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      for (int round = 0; round < 5; ++round)
+        for (std::size_t q = 0; q < starts.size(); ++q)
+          for (std::size_t l = 0; l < libraries.size(); ++l) {
+            const std::size_t which = (l + static_cast<std::size_t>(t)) % libraries.size();
+            std::vector<std::uint64_t> flat;
+            for (const auto& c : libraries[which].chains(starts[q], goal, limits))
+              flat.insert(flat.end(), c.ids.begin(), c.ids.end()), flat.push_back(0);
+            mismatches[static_cast<std::size_t>(t)] += flat != expected[which][q];
+          }
+    });
+  for (auto& thread : threads) thread.join();
+  EXPECT_EQ(mismatches, std::vector<int>(4, 0));
 }
 
 TEST(SortRuns, GivesTheOrderOfStdSortOnRunsAndOnShuffledInput) {

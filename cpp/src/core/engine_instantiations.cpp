@@ -13,6 +13,8 @@ namespace becca {
 
 // The chain search memoises each slot's goal index (< max_length) in one byte, 0xFF = unknown.
 static_assert(kMaxSequenceLength < 0xFF, "ChainSearcher's goal-index memo needs indices below 0xFF");
+// Its per-junction cost order counts costs (<= kMaxSequenceLength) in 32 slots.
+static_assert(kMaxSequenceLength < 31, "ChainSearcher's cost order needs costs below 31");
 
 #define BECCA_INSTANTIATE(W)                                                              \
   template class Goal<W>;                                                                 \

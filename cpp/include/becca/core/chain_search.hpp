@@ -105,8 +105,64 @@ class ChainSearcher {
     double reliability;
   };
 
+  // The frontier: a binary heap (std::push_heap / pop_heap), best on top. An item holds the
+  // node's steps and reliability so the comparisons read no node: FrontierWorse(a, b) is
+  // better(b.node, a.node).
+  struct FrontierItem {
+    std::size_t steps;
+    double reliability;
+    std::size_t node;
+  };
+  struct FrontierWorse {
+    bool operator()(const FrontierItem& a, const FrontierItem& b) const {
+      if (a.steps != b.steps) return b.steps < a.steps;
+      if (a.reliability != b.reliability) return b.reliability > a.reliability;
+      return b.node < a.node;
+    }
+  };
+
+  // What a search knows of a slot: valid when stamp is the search's generation.
+  struct SlotMemo {
+    std::uint32_t stamp;
+    std::uint32_t junction;  // cached_ index of the matches of its last element, or kNoJunction
+    std::uint8_t goal;       // goal_index
+  };
+  static constexpr std::uint32_t kNoJunction = static_cast<std::uint32_t>(-1);
+
+  // Buffers kept from one search to the next on a thread (a search runs on one thread and
+  // calls nothing that searches), so a search neither allocates nor clears per-slot arrays:
+  // the slot memo is invalidated by a new generation number.
+  struct Scratch {
+    std::vector<SlotMemo> memo;
+    std::uint32_t generation = 0;
+    std::vector<Node> nodes;
+    std::vector<FrontierItem> frontier;
+  };
+  static Scratch& thread_scratch() {
+    thread_local Scratch scratch;
+    return scratch;
+  }
+  static Scratch& begin_search(std::size_t n_slots) {
+    Scratch& s = thread_scratch();
+    if (s.memo.size() < n_slots) s.memo.resize(n_slots, SlotMemo{0, kNoJunction, 0});
+    if (++s.generation == 0) {  // wrapped: no stamp may look current
+      for (SlotMemo& m : s.memo) m.stamp = 0;
+      s.generation = 1;
+    }
+    s.nodes.clear();
+    s.frontier.clear();
+    return s;
+  }
+
   ChainSearcher(const SequenceLibrary<W>& lib, const Goal<W>& goal, const ChainLimits& limits)
-      : lib_(lib), goal_(goal), limits_(limits), goal_memo_(lib.size(), kUnknown) {}
+      : lib_(lib),
+        goal_(goal),
+        limits_(limits),
+        scratch_(begin_search(lib.size())),
+        generation_(scratch_.generation),
+        memo_(scratch_.memo),
+        nodes_(scratch_.nodes),
+        frontier_(scratch_.frontier) {}
 
   // a before b in the frontier and in the results: fewer steps, then higher reliability, then
   // found earlier (deterministic).
@@ -155,6 +211,9 @@ class ChainSearcher {
     StateWords<W> junction{};
     std::vector<MatchEntry> entries;
     bool sorted = false;
+    // Positions in `entries` (once sorted) in ascending cost, ascending position within a
+    // cost: with a full result list, the entries that may beat the worst are a prefix.
+    std::vector<std::uint32_t> by_cost;
     // Per kind (reaching the goal / not): the smallest cost and the largest evidence, or
     // count 0. A chain through an entry has at least node.steps + cost steps and at most
     // node.reliability * evidence reliability; beats_worst is monotone in both, so when the
@@ -164,27 +223,27 @@ class ChainSearcher {
     double reaching_evidence = 0.0, other_evidence = 0.0;
   };
 
-  // The goal_index of `slot`, computed once per search.
-  std::size_t memo_goal_index(std::size_t slot) {
-    std::uint8_t& memo = goal_memo_[slot];
-    if (memo == kUnknown) memo = static_cast<std::uint8_t>(goal_index(slot));
-    return memo;
+  // The memo of `slot` for this search (goal_index computed on its first use).
+  SlotMemo& slot_memo(std::size_t slot) {
+    SlotMemo& m = memo_[slot];
+    if (m.stamp != generation_) m = SlotMemo{generation_, kNoJunction, static_cast<std::uint8_t>(goal_index(slot))};
+    return m;
   }
 
-  // Matching slots of `junction`; queries the library once per distinct junction.
-  CachedMatch& matches(const std::uint64_t* junction) {
+  // Index in cached_ of the matches of `junction`; queries the library once per distinct junction.
+  std::size_t matches(const std::uint64_t* junction) {
     std::uint64_t h = 0x9E3779B97F4A7C15ull;
     for (std::size_t j = 0; j < kWords; ++j) h = mix64(h ^ junction[j]);
     auto& bucket = cache_[h];
     for (const std::size_t entry : bucket)
-      if (std::equal(junction, junction + kWords, cached_[entry].junction.begin())) return cached_[entry];
+      if (std::equal(junction, junction + kWords, cached_[entry].junction.begin())) return entry;
     CachedMatch m;
     std::copy(junction, junction + kWords, m.junction.begin());
     lib_.matching_slots(junction, SequenceLibrary<W>::Strategy::automatic, slots_);
     m.entries.reserve(slots_.size());
     for (const std::size_t slot : slots_) {
       const double weight = lib_.weights_[slot];
-      const std::size_t k = memo_goal_index(slot);
+      const std::size_t k = slot_memo(slot).goal;
       const MatchEntry e{lib_.ids_[slot], slot, weight / (weight + 1.0),
                          static_cast<std::uint32_t>(k != 0 ? k : lib_.lengths_[slot]), k != 0};
       if (e.reaches) {
@@ -199,12 +258,37 @@ class ChainSearcher {
     slots_.clear();
     bucket.push_back(cached_.size());
     cached_.push_back(std::move(m));
-    return cached_.back();
+    return cached_.size() - 1;
   }
 
   void sort_by_id(CachedMatch& m) {
     detail::sort_runs_by_key(m.entries, entry_scratch_, [](const MatchEntry& e) { return e.id; });
     m.sorted = true;
+    // Counting sort by cost (1 .. kMaxSequenceLength), stable.
+    std::uint32_t count[kCostSlots + 1] = {};
+    for (const MatchEntry& e : m.entries) ++count[std::min<std::uint32_t>(e.cost, kCostSlots - 1) + 1];
+    for (std::size_t c = 1; c <= kCostSlots; ++c) count[c] += count[c - 1];
+    m.by_cost.resize(m.entries.size());
+    for (std::uint32_t i = 0; i < m.entries.size(); ++i)
+      m.by_cost[count[std::min<std::uint32_t>(m.entries[i].cost, kCostSlots - 1)]++] = i;
+  }
+
+  // Keeps match `e` of the expansion of `node` (index `top`) when it passes the tests of
+  // expand() (below): a complete chain is offered, a partial one pushed on the frontier.
+  void consider(std::size_t top, const Node& node, bool extend, const MatchEntry& e) {
+    if (!e.reaches && !extend) return;
+    const double reliability = node.reliability * e.evidence;
+    if (!beats_worst(node.steps + e.cost, reliability)) return;
+    if (in_chain(top, e.slot)) return;
+    if (e.reaches) {
+      nodes_.push_back(Node{top, e.slot, node.hops + 1, node.steps + e.cost, reliability});
+      offer_result(nodes_.size() - 1);
+    } else {
+      nodes_.push_back(Node{top, e.slot, node.hops + 1, node.steps + e.cost - 1, reliability});
+      frontier_.push_back(FrontierItem{node.steps + e.cost - 1, reliability, nodes_.size() - 1});
+      std::push_heap(frontier_.begin(), frontier_.end(), FrontierWorse{});
+      ++stats_.generated;
+    }
   }
 
   void offer_result(std::size_t node) {
@@ -230,21 +314,24 @@ class ChainSearcher {
                            beats_worst(node.steps + found.other_cost, node.reliability * found.other_evidence);
     if (!any_reaching && !any_other) return;
     if (!found.sorted) sort_by_id(found);
-    for (const MatchEntry& e : found.entries) {
-      if (!e.reaches && !extend) continue;
-      const double reliability = node.reliability * e.evidence;
-      if (!beats_worst(node.steps + e.cost, reliability)) continue;
-      if (in_chain(top, e.slot)) continue;
-      if (e.reaches) {
-        nodes_.push_back(Node{top, e.slot, node.hops + 1, node.steps + e.cost, reliability});
-        offer_result(nodes_.size() - 1);
-      } else {
-        nodes_.push_back(Node{top, e.slot, node.hops + 1, node.steps + e.cost - 1, reliability});
-        frontier_.push_back(FrontierItem{node.steps + e.cost - 1, reliability, nodes_.size() - 1});
-        std::push_heap(frontier_.begin(), frontier_.end(), FrontierItem::worse);
-        ++stats_.generated;
-      }
+    if (results_.size() < limits_.max_chains) {
+      for (const MatchEntry& e : found.entries) consider(top, node, extend, e);
+      return;
     }
+    // A full result list only gets stricter while the matches are looked at (a kept chain
+    // replaces the worst), so the matches that pass the tests now are a superset of those
+    // kept; they are gathered from the cost order (cost <= the worst's steps - node.steps)
+    // and then looked at in id order, as the plain loop would.
+    const std::size_t worst_steps = nodes_[results_.back()].steps;
+    candidates_.clear();
+    for (const std::uint32_t position : found.by_cost) {
+      const MatchEntry& e = found.entries[position];
+      if (node.steps + e.cost > worst_steps) break;
+      if (!e.reaches && !extend) continue;
+      if (beats_worst(node.steps + e.cost, node.reliability * e.evidence)) candidates_.push_back(position);
+    }
+    std::sort(candidates_.begin(), candidates_.end());
+    for (const std::uint32_t position : candidates_) consider(top, node, extend, found.entries[position]);
   }
 
   void search(const std::uint64_t* root) {
@@ -259,13 +346,22 @@ class ChainSearcher {
         stats_.budget_exhausted = true;
         break;
       }
-      std::pop_heap(frontier_.begin(), frontier_.end(), FrontierItem::worse);
+      std::pop_heap(frontier_.begin(), frontier_.end(), FrontierWorse{});
       frontier_.pop_back();
       ++stats_.expanded;
-      const std::uint64_t* junction =
-          node.slot == kNone ? root : lib_.rest_element(node.slot, lib_.lengths_[node.slot] - 1);
+      // The junction's matches; a slot's junction is looked up once per search (every
+      // expanded slot was met as a match first, so its memo is current).
+      std::size_t list;
+      if (node.slot == kNone) {
+        list = matches(root);
+      } else {
+        SlotMemo& m = memo_[node.slot];
+        if (m.junction == kNoJunction)
+          m.junction = static_cast<std::uint32_t>(matches(lib_.rest_element(node.slot, lib_.lengths_[node.slot] - 1)));
+        list = m.junction;
+      }
       // A reference into the cache: nothing is added to the cache inside expand().
-      CachedMatch& found = matches(junction);
+      CachedMatch& found = cached_[list];
       stats_.scanned += found.entries.size();
       expand(top, node, found);
     }
@@ -299,27 +395,19 @@ class ChainSearcher {
   const SequenceLibrary<W>& lib_;
   const Goal<W>& goal_;
   const ChainLimits& limits_;
-  std::vector<Node> nodes_;
+  Scratch& scratch_;
+  const std::uint32_t generation_;
+  std::vector<SlotMemo>& memo_;
+  std::vector<Node>& nodes_;
+  std::vector<FrontierItem>& frontier_;
   std::vector<std::size_t> results_;  // complete chains (node indices), best first
   std::vector<CachedMatch> cached_;
   std::vector<std::size_t> slots_;  // scratch for matching queries
   std::vector<MatchEntry> entry_scratch_;  // scratch for sort_by_id
-  static constexpr std::uint8_t kUnknown = 0xFF;
-  std::vector<std::uint8_t> goal_memo_;  // per slot: goal_index, or kUnknown before its first use
-  // The frontier: a binary heap (std::push_heap / pop_heap), best on top. An item holds the
-  // node's steps and reliability so the comparisons read no node: worse(a, b) is
-  // better(b.node, a.node).
-  struct FrontierItem {
-    std::size_t steps;
-    double reliability;
-    std::size_t node;
-    static bool worse(const FrontierItem& a, const FrontierItem& b) {
-      if (a.steps != b.steps) return b.steps < a.steps;
-      if (a.reliability != b.reliability) return b.reliability > a.reliability;
-      return b.node < a.node;
-    }
-  };
-  std::vector<FrontierItem> frontier_;
+  std::vector<std::uint32_t> candidates_;  // scratch for expand
+  // Costs counted apart in by_cost; every cost is <= kMaxSequenceLength < kCostSlots - 1
+  // (checked in engine_instantiations.cpp), the cap only keeps the count in bounds.
+  static constexpr std::uint32_t kCostSlots = 32;
   std::unordered_map<std::uint64_t, std::vector<std::size_t>> cache_;  // junction hash -> cached_ entries
   ChainSearchStats stats_;
 };
