@@ -102,7 +102,7 @@ int run(const std::string& library_path, std::size_t n_bits, const std::vector<s
           chain_sum = mix(chain_sum, 0xC4A1);
         }
       } else {
-        const auto choice = becca::choose_plan(lib.plans(state, goal, true), mask, weighing);
+        const auto choice = becca::choose_plan(lib, state, goal, mask, weighing);
         best = std::min(best, std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
         if (r == 0) {
           plan_sum = mix(plan_sum, choice.matches);

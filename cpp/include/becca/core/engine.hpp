@@ -115,7 +115,7 @@ class Engine {
   // std::logic_error if nothing has been observed, std::invalid_argument when
   // weighing.discount_power is too short.
   PlanChoice<W> plan_choice(const Goal<W>& goal, const State<W>& command_mask, const PlanWeighing& weighing) const {
-    return choose_plan(library_.plans(current_state("plan_choice"), goal, true), command_mask, weighing);
+    return choose_plan(library_, current_state("plan_choice"), goal, command_mask, weighing);
   }
 
   // Chained plans from the last observed state (SequenceLibrary::chains). Throws

@@ -137,4 +137,82 @@ PlanChoice<W> choose_plan(const std::vector<Plan<W>>& plans, const State<W>& com
   return out;
 }
 
+// choose_plan(library.plans(state, goal, true), command_mask, weighing) in one pass over the
+// matching sequences, without building the Plan list: the same values, scores, order and
+// exceptions (tests/cpp/test_engine.cpp compares the two).
+template <std::size_t W>
+PlanChoice<W> choose_plan(const SequenceLibrary<W>& library, const State<W>& state, const Goal<W>& goal,
+                          const State<W>& command_mask, const PlanWeighing& weighing) {
+  struct Row {
+    std::uint64_t id;
+    double value;
+    std::size_t group;
+    std::size_t steps_to_goal;
+    bool reaches_goal;
+  };
+  PlanChoice<W> out;
+  const double neg_failure = -weighing.failure_weight;
+  const auto mask = to_words<W>(command_mask);
+  constexpr std::size_t kWords = kWordsPerState<W>;
+  // Kept between calls on a thread (a call runs on one thread and calls nothing that chooses).
+  thread_local std::vector<Row> rows;
+  rows.clear();
+  std::vector<StateWords<W>> bits;  // the distinct commands, as words
+  std::vector<double> scores;
+  library.visit_plans(state, goal, [&](std::uint64_t id, bool reaches_goal, std::size_t steps_to_goal, double weight,
+                                       const std::uint64_t* next_state) {
+    if (steps_to_goal >= weighing.discount_power.size())
+      throw std::invalid_argument("discount_power has " + std::to_string(weighing.discount_power.size()) +
+                                  " entries, a plan needs index " + std::to_string(steps_to_goal));
+    double value;
+    if (reaches_goal) {
+      value = weight * weighing.discount_power[steps_to_goal];
+    } else {
+      value = neg_failure * weight;
+    }
+    StateWords<W> command;
+    for (std::size_t j = 0; j < kWords; ++j) command[j] = next_state[j] & mask[j];
+    std::size_t g = 0;
+    while (g < bits.size() && bits[g] != command) ++g;
+    if (g == bits.size()) {
+      bits.push_back(command);
+      scores.push_back(0.0);
+    }
+    const double sum = scores[g] + value;
+    scores[g] = sum;
+    rows.push_back(Row{id, value, g, steps_to_goal, reaches_goal});
+  });
+  const std::size_t n = rows.size();
+  out.matches = n;
+  out.commands = bits.size();
+
+  // The command: first maximum of the scores, over the eligible plans in order.
+  bool found = false;
+  std::size_t best_group = 0;
+  for (const Row& r : rows) {
+    if (!r.reaches_goal) continue;
+    ++out.reaching;
+    if (r.steps_to_goal >= weighing.max_steps) continue;
+    ++out.eligible;
+    if (!found || detail::argmax_replaces(scores[r.group], scores[best_group])) best_group = r.group;
+    found = true;
+  }
+  if (!found) return out;
+
+  // Its plan: first maximum of the values of its eligible plans.
+  std::size_t best_row = n;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Row& r = rows[i];
+    if (r.group != best_group || !r.reaches_goal || r.steps_to_goal >= weighing.max_steps) continue;
+    if (best_row == n || detail::argmax_replaces(r.value, rows[best_row].value)) best_row = i;
+  }
+  out.chosen = true;
+  out.command = from_words<W>(bits[best_group].data());
+  out.score = scores[best_group];
+  out.id = rows[best_row].id;
+  out.steps_to_goal = rows[best_row].steps_to_goal;
+  out.value = rows[best_row].value;
+  return out;
+}
+
 }  // namespace becca

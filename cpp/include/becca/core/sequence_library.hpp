@@ -225,21 +225,10 @@ class SequenceLibrary {
   // matching sequences without one (reaches_goal = false, steps_to_goal = length - 1).
   // Ascending id.
   std::vector<Plan<W>> plans(const State<W>& state, const Goal<W>& goal, bool include_failures = false) const {
-    const auto state_words = to_words<W>(state);
-    std::vector<std::size_t> slots;
-    matching_slots(state_words.data(), Strategy::automatic, slots);
-    sort_slots_by_id(slots);
     std::vector<Plan<W>> out;
-    for (const std::size_t slot : slots) {
+    visit_matches(state, goal, [&](std::size_t slot, std::size_t steps) {
+      if (steps == 0 && !include_failures) return;
       const std::size_t length = lengths_[slot];
-      std::size_t steps = 0;
-      for (std::size_t i = 1; i < length; ++i) {
-        if (goal.satisfied_words(rest_element(slot, i))) {
-          steps = i;
-          break;
-        }
-      }
-      if (steps == 0 && !include_failures) continue;
       Plan<W> plan;
       plan.id = ids_[slot];
       plan.reaches_goal = steps != 0;
@@ -251,8 +240,18 @@ class SequenceLibrary {
       plan.failures = failures_[slot];
       plan.next_state = from_words<W>(rest_element(slot, 1));
       out.push_back(std::move(plan));
-    }
+    });
     return out;
+  }
+
+  // What plans(state, goal, true) gives, field by field, without building the Plan objects:
+  // visit(id, reaches_goal, steps_to_goal, weight, element 1 as kWordsPerState<W> words) for
+  // every matching sequence, ascending id (plan_choice.hpp's one-pass choice).
+  template <class Visit>
+  void visit_plans(const State<W>& state, const Goal<W>& goal, Visit&& visit) const {
+    visit_matches(state, goal, [&](std::size_t slot, std::size_t steps) {
+      visit(ids_[slot], steps != 0, steps != 0 ? steps : lengths_[slot] - 1, weights_[slot], rest_element(slot, 1));
+    });
   }
 
   // Chained plans from `state` to `goal` (chain_search.hpp, docs/algorithm.md "Chained
@@ -505,11 +504,33 @@ class SequenceLibrary {
   }
 
   void sort_slots_by_id(std::vector<std::size_t>& slots) const {
-    std::vector<std::pair<Id, std::size_t>> keyed, scratch;
-    keyed.reserve(slots.size());
+    // Buffers kept between calls on a thread (a call runs on one thread and calls nothing).
+    thread_local std::vector<std::pair<Id, std::size_t>> keyed, scratch;
+    keyed.clear();
     for (const std::size_t slot : slots) keyed.emplace_back(ids_[slot], slot);
     detail::sort_runs_by_key(keyed, scratch, [](const std::pair<Id, std::size_t>& p) { return p.first; });
     for (std::size_t i = 0; i < keyed.size(); ++i) slots[i] = keyed[i].second;
+  }
+
+  // visit(slot, index of the first goal element after the first, or 0) for each sequence
+  // whose first element is a subset of `state`, ascending id.
+  template <class Visit>
+  void visit_matches(const State<W>& state, const Goal<W>& goal, Visit&& visit) const {
+    const auto state_words = to_words<W>(state);
+    std::vector<std::size_t> slots;
+    matching_slots(state_words.data(), Strategy::automatic, slots);
+    sort_slots_by_id(slots);
+    for (const std::size_t slot : slots) {
+      const std::size_t length = lengths_[slot];
+      std::size_t steps = 0;
+      for (std::size_t i = 1; i < length; ++i) {
+        if (goal.satisfied_words(rest_element(slot, i))) {
+          steps = i;
+          break;
+        }
+      }
+      visit(slot, steps);
+    }
   }
 
   std::vector<Id> matching_impl(const State<W>& state, Strategy strategy) const {
