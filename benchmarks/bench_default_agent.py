@@ -10,6 +10,10 @@ thread's CPU time (``time.thread_time``). On a shared machine the wall-clock p99
 the scheduler (a step descheduled for a time slice of several ms); the CPU time is what the step
 costs. Printed: median and p99 of both, in microseconds, and the library size at the end.
 Targets (issue 13): median <= 50 us and p99 <= 1 ms.
+
+``--node-budget N`` runs the default agent with the Planner's chain-search budget N instead of
+its default (2000): a different agent (its chains, and so its decisions, can differ), to measure
+what a smaller budget buys; the table then also gives the goals reached per 1000 steps.
 """
 
 from __future__ import annotations
@@ -21,16 +25,38 @@ from becca_cpp import worlds
 from becca_cpp.experiments.worlds import run_arm, run_one
 
 
+def goals(record) -> str:
+    """Goals reached per 1000 steps of a record (suite world or arm), or '-'."""
+    if "reward_per_step" in record:
+        return f"{1000 * record['reward_per_step']:.1f}"
+    if record.get("goals_per_block"):  # the arm: goals per block of 1000 movements
+        return f"{sum(record['goals_per_block']) / len(record['goals_per_block']):.1f}"
+    return "-"
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--worlds", default="suite", help="comma-separated names, or 'suite'")
     parser.add_argument("--seed", type=int, default=10)
     parser.add_argument("--arm-scale", type=float, default=1.0, help="arm protocol length (1 = 20,000 iterations)")
     parser.add_argument("--no-arm", action="store_true")
+    parser.add_argument("--node-budget", type=int, default=None,
+                        help="the Planner's node_budget (default: the default agent's, 2000); changes the agent")
     args = parser.parse_args(argv)
+    if args.node_budget is not None:
+        if args.node_budget < 1:
+            parser.error("--node-budget must be >= 1")
+        from becca_cpp.experiments import agents as registry
+        from becca_cpp.experiments import worlds as experiments_worlds
+
+        budget = args.node_budget
+        # run_one / run_arm build their agent through this module-level function.
+        experiments_worlds.make_agent = lambda name, world, seed: registry.make_agent(
+            "worlds", name, world, seed, planner={"node_budget": budget})[0]
     names = list(worlds.SUITE) if args.worlds == "suite" else [n for n in args.worlds.split(",") if n]
-    print("| world | steps | median step CPU (us) | p99 step CPU (us) | median wall (us) | p99 wall (us) | library |")
-    print("|---|---|---|---|---|---|---|")
+    print("| world | steps | median step CPU (us) | p99 step CPU (us) | median wall (us) | p99 wall (us) | library "
+          "| goals / 1000 |")
+    print("|---|---|---|---|---|---|---|---|")
     rows = [run_one((name, "default", args.seed, None)) for name in names]
     if not args.no_arm:
         arm = run_arm(("default", args.seed, args.arm_scale))
@@ -38,7 +64,7 @@ def main(argv=None) -> int:
         rows.append(arm)
     for r in rows:
         print(f"| {r['world']} | {r['steps']} | {r['cpu_us_median']:.0f} | {r['cpu_us_p99']:.0f} | "
-              f"{r['step_us_median']:.0f} | {r['step_us_p99']:.0f} | {r['library']} |")
+              f"{r['step_us_median']:.0f} | {r['step_us_p99']:.0f} | {r['library']} | {goals(r)} |")
     print("command: python3 benchmarks/bench_default_agent.py " + " ".join(argv if argv is not None else sys.argv[1:]))
     return 0
 
