@@ -591,8 +591,9 @@ class Planner:
         rest, final_steps = self._chain_rest, self._chain_final_steps
         self._chain_rest = ()
         new_chain = False
-        if not (rest and self._starts_in(engine, rest[0], state)):
-            rest = ()
+        if not (rest and self._starts_in(engine, rest[0], state)
+                and all(sequence_id in engine.library for sequence_id in rest[1:])):
+            rest = ()  # none, or it no longer applies here, or a later sequence was evicted
             key = None
             if self.chain_cache:
                 key = np.asarray(state, dtype=bool).tobytes()

@@ -98,6 +98,26 @@ def test_a_surprise_on_the_way_to_the_junction_weakens_the_segment_and_drops_the
     assert agent.last_decision == "explore_unfamiliar"
 
 
+def test_a_chain_whose_later_sequence_was_evicted_is_dropped_at_the_junction(world):
+    # (0,0) -> (0,1) -> (0,2) -> (1,2) -> (2,2) as three sequences; the third is removed (as a
+    # bounded library evicts) while the first is followed: at the junction the chain no longer
+    # exists, and the Planner searches again instead of reading the missing sequence.
+    engine = bc.Engine(world.n_bits, max_length=3)
+    first = engine.library.add(np.array([at(world, 0, 0), at(world, 0, 1, RIGHT)]))
+    second = engine.library.add(np.array([at(world, 0, 1, RIGHT), at(world, 0, 2, RIGHT)]))
+    third = engine.library.add(np.array([at(world, 0, 2, RIGHT), at(world, 1, 2, DOWN), at(world, 2, 2, DOWN)]))
+    agent = bc.Agent(world.n_bits, world.command_mask, corner_goal(world), seed=0,
+                     exploration=0.0, chains=True, max_length=3)
+    agent.engine = engine
+    agent.step(at(world, 0, 0))
+    assert agent.last_decision == "follow_chain" and agent.planner.chain_rest == (second, third)
+    engine.library.remove(third)
+    agent.step(at(world, 0, 1, RIGHT))   # the junction: the rest of the chain is gone
+    assert agent.planner.chain_rest == ()
+    assert agent.last_decision == "explore_no_plan"  # no chain reaches the goal any more
+    assert third not in engine.library and agent.planner.subgoal is None
+
+
 def test_changing_the_goal_drops_the_chain(world):
     engine, _, _ = two_hop_library(world)
     agent = bc.Agent(world.n_bits, world.command_mask, corner_goal(world), seed=0,
