@@ -28,9 +28,11 @@ constexpr std::size_t kWidth = becca_bindings::kMaxBits;
 using Stats = becca::BitStatistics<kWidth>;
 using S = becca::State<kWidth>;
 
-becca::ProjectionRule make_rule(double min_frequency, double min_recurrence, double min_lift, bool by_lift) {
+becca::ProjectionRule make_rule(double min_frequency, double min_recurrence, double min_lift, bool by_lift,
+                                double max_frequency) {
   becca::ProjectionRule rule;
   rule.by_lift = by_lift;
+  rule.max_frequency = max_frequency;
   rule.min_frequency = min_frequency;
   rule.min_recurrence = min_recurrence;
   rule.min_lift = min_lift;
@@ -85,8 +87,8 @@ class PyBitStatistics {
   }
 
   py::array_t<bool> project(const py::handle& state, double min_frequency, double min_recurrence, double min_lift,
-                            const py::handle& exclude, bool by_lift) const {
-    const becca::ProjectionRule rule = make_rule(min_frequency, min_recurrence, min_lift, by_lift);
+                            const py::handle& exclude, bool by_lift, double max_frequency) const {
+    const becca::ProjectionRule rule = make_rule(min_frequency, min_recurrence, min_lift, by_lift, max_frequency);
     const S s = to_bitset<kWidth>(state, n_bits(), "state");
     const S x = exclude.is_none() ? S{} : to_bitset<kWidth>(exclude, n_bits(), "exclude");
     S out;
@@ -98,8 +100,8 @@ class PyBitStatistics {
   }
 
   py::list projected_tails(const py::handle& history, double min_frequency, double min_recurrence, double min_lift,
-                           const py::handle& exclude, bool by_lift) const {
-    const becca::ProjectionRule rule = make_rule(min_frequency, min_recurrence, min_lift, by_lift);
+                           const py::handle& exclude, bool by_lift, double max_frequency) const {
+    const becca::ProjectionRule rule = make_rule(min_frequency, min_recurrence, min_lift, by_lift, max_frequency);
     const std::vector<S> states = to_states(history, "history");
     const S x = exclude.is_none() ? S{} : to_bitset<kWidth>(exclude, n_bits(), "exclude");
     std::vector<std::vector<S>> tails;
@@ -119,8 +121,9 @@ class PyBitStatistics {
   }
 
   py::array_t<bool> erase_loops(const py::handle& history, double min_frequency, double min_recurrence,
-                                double min_lift, const py::handle& exclude, bool by_lift) const {
-    const becca::ProjectionRule rule = make_rule(min_frequency, min_recurrence, min_lift, by_lift);
+                                double min_lift, const py::handle& exclude, bool by_lift,
+                                double max_frequency) const {
+    const becca::ProjectionRule rule = make_rule(min_frequency, min_recurrence, min_lift, by_lift, max_frequency);
     const std::vector<S> states = to_states(history, "history");
     const S x = exclude.is_none() ? S{} : to_bitset<kWidth>(exclude, n_bits(), "exclude");
     std::vector<S> kept;
@@ -215,7 +218,9 @@ constexpr const char* kRuleDoc =
     "min_lift: bits whose lift (frequency among goal-history states / frequency among all) is below this are\n"
     "  dropped (0 = off).\n"
     "exclude: a mask of bits never kept (e.g. the command bits), or None.\n"
-    "by_lift: the order in which min_recurrence takes bits: by lift (True) or by frequency (False).";
+    "by_lift: the order in which min_recurrence takes bits: by lift (True) or by frequency (False).\n"
+    "max_frequency: bits set in more than this fraction of observed states are dropped (1 = off): a bit\n"
+    "  that is nearly always on tells states apart no better than none.";
 
 }  // namespace
 
@@ -241,18 +246,18 @@ void bind_bit_statistics(py::module_& m) {
            "pseudo-state at the overall frequency (float array; 1 for a bit never seen).")
       .def("project", &PyBitStatistics::project, py::arg("state"), py::arg("min_frequency") = kRule.min_frequency,
            py::arg("min_recurrence") = kRule.min_recurrence, py::arg("min_lift") = kRule.min_lift, py::arg("exclude") = py::none(),
-           py::arg("by_lift") = kRule.by_lift,
+           py::arg("by_lift") = kRule.by_lift, py::arg("max_frequency") = kRule.max_frequency,
            (std::string("The bits of `state` the rule keeps (bool array; may be empty).\n") + kRuleDoc).c_str())
       .def("projected_tails", &PyBitStatistics::projected_tails, py::arg("history"), py::arg("min_frequency") = kRule.min_frequency,
            py::arg("min_recurrence") = kRule.min_recurrence, py::arg("min_lift") = kRule.min_lift, py::arg("exclude") = py::none(),
-           py::arg("by_lift") = kRule.by_lift,
+           py::arg("by_lift") = kRule.by_lift, py::arg("max_frequency") = kRule.max_frequency,
            (std::string("Every tail (length >= 2) of a goal-reaching history with its first element projected;\n"
                         "tails whose projection is empty are left out. A list of 2-D bool arrays, longest first.\n") +
             kRuleDoc)
                .c_str())
       .def("erase_loops", &PyBitStatistics::erase_loops, py::arg("history"), py::arg("min_frequency") = kRule.min_frequency,
            py::arg("min_recurrence") = kRule.min_recurrence, py::arg("min_lift") = kRule.min_lift, py::arg("exclude") = py::none(),
-           py::arg("by_lift") = kRule.by_lift,
+           py::arg("by_lift") = kRule.by_lift, py::arg("max_frequency") = kRule.max_frequency,
            (std::string("Loop erasure of a goal-reaching history (2-D, oldest first): where it returns to a state\n"
                         "with the same projection, the detour is cut (docs/algorithm.md, \"Loop erasure\"). The kept\n"
                         "states as a 2-D bool array; the goal state is never cut.\n") +

@@ -756,7 +756,7 @@ class BitStatistics:
         """
     def __repr__(self) -> str:
         ...
-    def erase_loops(self, history: typing.Any, min_frequency: typing.SupportsFloat | typing.SupportsIndex = 0.0, min_recurrence: typing.SupportsFloat | typing.SupportsIndex = 0.0, min_lift: typing.SupportsFloat | typing.SupportsIndex = 0.0, exclude: typing.Any = None, by_lift: bool = False) -> numpy.typing.NDArray[numpy.bool]:
+    def erase_loops(self, history: typing.Any, min_frequency: typing.SupportsFloat | typing.SupportsIndex = 0.0, min_recurrence: typing.SupportsFloat | typing.SupportsIndex = 0.0, min_lift: typing.SupportsFloat | typing.SupportsIndex = 0.0, exclude: typing.Any = None, by_lift: bool = False, max_frequency: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> numpy.typing.NDArray[numpy.bool]:
         """
         Loop erasure of a goal-reaching history (2-D, oldest first): where it returns to a state
         with the same projection, the detour is cut (docs/algorithm.md, "Loop erasure"). The kept
@@ -769,6 +769,8 @@ class BitStatistics:
           dropped (0 = off).
         exclude: a mask of bits never kept (e.g. the command bits), or None.
         by_lift: the order in which min_recurrence takes bits: by lift (True) or by frequency (False).
+        max_frequency: bits set in more than this fraction of observed states are dropped (1 = off): a bit
+          that is nearly always on tells states apart no better than none.
         """
     def frequencies(self) -> numpy.typing.NDArray[numpy.float64]:
         """
@@ -791,7 +793,7 @@ class BitStatistics:
         """
         Counts the states of a goal-reaching history (2-D, oldest first), all but the last (the goal state).
         """
-    def project(self, state: typing.Any, min_frequency: typing.SupportsFloat | typing.SupportsIndex = 0.0, min_recurrence: typing.SupportsFloat | typing.SupportsIndex = 0.0, min_lift: typing.SupportsFloat | typing.SupportsIndex = 0.0, exclude: typing.Any = None, by_lift: bool = False) -> numpy.typing.NDArray[numpy.bool]:
+    def project(self, state: typing.Any, min_frequency: typing.SupportsFloat | typing.SupportsIndex = 0.0, min_recurrence: typing.SupportsFloat | typing.SupportsIndex = 0.0, min_lift: typing.SupportsFloat | typing.SupportsIndex = 0.0, exclude: typing.Any = None, by_lift: bool = False, max_frequency: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> numpy.typing.NDArray[numpy.bool]:
         """
         The bits of `state` the rule keeps (bool array; may be empty).
         min_frequency: bits set in fewer than this fraction of observed states are dropped (0 = off).
@@ -802,8 +804,10 @@ class BitStatistics:
           dropped (0 = off).
         exclude: a mask of bits never kept (e.g. the command bits), or None.
         by_lift: the order in which min_recurrence takes bits: by lift (True) or by frequency (False).
+        max_frequency: bits set in more than this fraction of observed states are dropped (1 = off): a bit
+          that is nearly always on tells states apart no better than none.
         """
-    def projected_tails(self, history: typing.Any, min_frequency: typing.SupportsFloat | typing.SupportsIndex = 0.0, min_recurrence: typing.SupportsFloat | typing.SupportsIndex = 0.0, min_lift: typing.SupportsFloat | typing.SupportsIndex = 0.0, exclude: typing.Any = None, by_lift: bool = False) -> list:
+    def projected_tails(self, history: typing.Any, min_frequency: typing.SupportsFloat | typing.SupportsIndex = 0.0, min_recurrence: typing.SupportsFloat | typing.SupportsIndex = 0.0, min_lift: typing.SupportsFloat | typing.SupportsIndex = 0.0, exclude: typing.Any = None, by_lift: bool = False, max_frequency: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> list:
         """
         Every tail (length >= 2) of a goal-reaching history with its first element projected;
         tails whose projection is empty are left out. A list of 2-D bool arrays, longest first.
@@ -815,6 +819,8 @@ class BitStatistics:
           dropped (0 = off).
         exclude: a mask of bits never kept (e.g. the command bits), or None.
         by_lift: the order in which min_recurrence takes bits: by lift (True) or by frequency (False).
+        max_frequency: bits set in more than this fraction of observed states are dropped (1 = off): a bit
+          that is nearly always on tells states apart no better than none.
         """
     def set_state(self, state: dict) -> None:
         """

@@ -212,12 +212,13 @@ class LearnedProjection:
             return 0
         library = engine.library
         args = (rule["min_frequency"], rule["min_recurrence"], rule["min_lift"], self.command_mask, rule["by_lift"])
+        max_frequency = rule.get("max_frequency", 1.0)
         if rule["erase_loops"]:
-            history = statistics.erase_loops(history, *args)
+            history = statistics.erase_loops(history, *args, max_frequency=max_frequency)
             if history.shape[0] < 2:
                 return 0
         added = 0
-        for tail in statistics.projected_tails(history, *args):
+        for tail in statistics.projected_tails(history, *args, max_frequency=max_frequency):
             library.add(tail)
             added += 1
         return added
@@ -280,6 +281,7 @@ class Agent:
         plan succeeds) every tail of it goes to the library with its first element reduced to
         the bits ``bc.BitStatistics.project`` keeps (the command bits never). Keys (all
         optional): ``min_frequency``, ``min_recurrence``, ``min_lift`` (numbers, 0 = off),
+        ``max_frequency`` (bits set in more of the states than this are never kept; 1 = off),
         ``by_lift`` (order of the recurrence rule; default: ``min_lift > 0``),
         ``tails_on_success`` (False), ``erase_loops`` (False: cut detours back to a state with
         the same projection before the tails are taken). "default" is
@@ -884,15 +886,19 @@ class Agent:
             value = LEARNED_CONTEXT
         if not isinstance(value, dict):
             raise ValueError(f"learned_context: expected None, 'default' or a dict of min_frequency, "
-                             f"min_recurrence, min_lift (, by_lift, tails_on_success, erase_loops), got {value!r}")
-        allowed = {"min_frequency", "min_recurrence", "min_lift", "by_lift", "tails_on_success", "erase_loops"}
+                             f"min_recurrence, min_lift (, max_frequency, by_lift, tails_on_success, erase_loops), "
+                             f"got {value!r}")
+        allowed = {"min_frequency", "min_recurrence", "min_lift", "by_lift", "tails_on_success", "erase_loops",
+                   "max_frequency"}
         unknown = sorted(set(value) - allowed)
         if unknown:
             raise ValueError(f"learned_context: unknown key(s) {', '.join(unknown)}; expected {', '.join(sorted(allowed))}")
         rule = {"min_frequency": 0.0, "min_recurrence": 0.0, "min_lift": 0.0, "tails_on_success": False,
                 "erase_loops": False}
         rule.update(value)
-        for key in ("min_frequency", "min_recurrence", "min_lift"):
+        for key in ("min_frequency", "min_recurrence", "min_lift", "max_frequency"):
+            if key not in rule:  # max_frequency is kept only when given (1 = off)
+                continue
             v = rule[key]
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not (0.0 <= float(v)) or \
                     (key != "min_lift" and float(v) > 1.0) or not np.isfinite(v):

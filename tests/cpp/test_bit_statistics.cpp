@@ -74,6 +74,26 @@ TEST(ProjectionRule, MinFrequencyDropsRareBits) {
   EXPECT_EQ(stats.project(bits({0, 1}), rule(0.0, 0.0, 0.0)), bits({0, 1}));
 }
 
+TEST(ProjectionRule, MaxFrequencyDropsBitsThatAreNearlyAlwaysOn) {
+  BitStatistics<64> stats(8);
+  // Frequencies: bit 0 1.0 (always on), bit 1 0.9, bit 2 0.5.
+  for (int i = 0; i < 10; ++i) {
+    S s = bits({0});
+    if (i != 0) s.set(1);
+    if (i % 2 == 0) s.set(2);
+    stats.observe(s);
+  }
+  ProjectionRule r = rule(0.0, 0.0, 0.0);
+  EXPECT_EQ(stats.project(bits({0, 1, 2}), r), bits({0, 1, 2}));  // 1 = off
+  r.max_frequency = 0.9;  // at the cap is kept, above it dropped
+  EXPECT_EQ(stats.project(bits({0, 1, 2}), r), bits({1, 2}));
+  r.max_frequency = 0.6;
+  EXPECT_EQ(stats.project(bits({0, 1, 2}), r), bits({2}));
+  // A dropped bit does not use the recurrence budget: with min_recurrence 0.5, bit 2 is kept.
+  r.min_recurrence = 0.5;
+  EXPECT_EQ(stats.project(bits({0, 1, 2}), r), bits({2}));
+}
+
 TEST(ProjectionRule, MinRecurrenceKeepsTheMostFrequentBitsWhileTheProductStaysAboveTheRate) {
   BitStatistics<64> stats(8);
   // Frequencies: bit 0 1.0, bit 1 0.5, bit 2 0.25, bit 3 0.1.
@@ -119,6 +139,11 @@ TEST(ProjectionRule, RejectsOutOfRangeValues) {
   EXPECT_THROW(rule(1.5, 0.0, 0.0).validate(), std::invalid_argument);
   EXPECT_THROW(rule(0.0, -0.1, 0.0).validate(), std::invalid_argument);
   EXPECT_THROW(rule(0.0, 0.0, -1.0).validate(), std::invalid_argument);
+  ProjectionRule r = rule(0.0, 0.0, 0.0);
+  r.max_frequency = 1.5;
+  EXPECT_THROW(r.validate(), std::invalid_argument);
+  r.max_frequency = -0.1;
+  EXPECT_THROW(r.validate(), std::invalid_argument);
 }
 
 TEST(ProjectedTails, EveryTailEndsAtTheGoalWithItsFirstElementProjected) {

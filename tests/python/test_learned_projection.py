@@ -44,6 +44,18 @@ def test_bit_statistics_projection_keeps_frequent_bits_while_recurrence_stays_ab
     assert np.flatnonzero(stats.project(bits(0, 1, 2, n=4), min_recurrence=0.3)).tolist() == [0, 1]
 
 
+def test_bit_statistics_max_frequency_drops_a_bit_that_is_always_on():
+    stats = bc.BitStatistics(4)
+    for i in range(8):
+        stats.observe(bits(0, 1 if i % 2 else 2, n=4))  # bit 0 always on; bits 1 and 2 half the time
+    assert np.flatnonzero(stats.project(bits(0, 1, n=4))).tolist() == [0, 1]
+    assert np.flatnonzero(stats.project(bits(0, 1, n=4), max_frequency=0.9)).tolist() == [1]
+    tails = stats.projected_tails(np.array([bits(0, 1, n=4), bits(0, 2, n=4), bits(0, 3, n=4)]), max_frequency=0.9)
+    assert [np.flatnonzero(t[0]).tolist() for t in tails] == [[1], [2]]
+    with pytest.raises(ValueError, match="max_frequency"):
+        stats.project(bits(0, n=4), max_frequency=1.5)
+
+
 def test_bit_statistics_min_lift_drops_a_bit_as_common_before_the_goal_as_anywhere():
     stats = bc.BitStatistics(8)
     for i in range(40):
@@ -112,6 +124,27 @@ def test_learned_context_rejects_unknown_keys_and_bad_values():
         bc.Agent(N_BITS, COMMANDS, GOAL, learned_context={"rate": 0.1})
     with pytest.raises(ValueError, match="min_recurrence"):
         bc.Agent(N_BITS, COMMANDS, GOAL, learned_context={"min_recurrence": 1.5})
+    with pytest.raises(ValueError, match="max_frequency"):
+        bc.Agent(N_BITS, COMMANDS, GOAL, learned_context={"max_frequency": -0.5})
+
+
+def test_learned_context_max_frequency_leaves_an_always_on_bit_out_of_the_tails():
+    # Bit 6 is on in every state (like a target's position within one task): with
+    # max_frequency it is not part of any stored tail's first element, without it it is.
+    firsts = {}
+    for rule in ({}, {"max_frequency": 0.9}):
+        agent = bc.Agent(N_BITS, COMMANDS, GOAL, seed=0, planner=StillPlanner(), learned_context=rule, max_length=4)
+        for state in (bits(2, 3, 6), bits(1, 4, 6), bits(0, 6, 7)):
+            agent.step(state)
+        assert agent.last_event == "stored" and agent.projections_added == 2
+        library = agent.engine.library
+        firsts[len(rule)] = sorted(tuple(np.flatnonzero(library.sequence(i)[0]).tolist()) for i in library.ids())
+    # the engine's own stored history (first element whole) and the tails; without the cap the
+    # longest tail equals the stored history (reinforced, not added again)
+    assert firsts[0] == [(2, 3, 6), (4, 6)]
+    assert firsts[1] == [(2, 3), (2, 3, 6), (4,)]
+    assert bc.Agent(N_BITS, COMMANDS, GOAL, learned_context={"max_frequency": 0.9}).learned_context["max_frequency"] == 0.9
+    assert "max_frequency" not in bc.Agent(N_BITS, COMMANDS, GOAL, learned_context="default").learned_context
 
 
 def test_default_agent_uses_no_layout_and_no_hand_picked_mask():

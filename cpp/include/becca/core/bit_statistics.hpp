@@ -46,6 +46,11 @@ struct ProjectionRule {
   double min_lift = 0.0;
   // The order in which min_recurrence takes bits: by lift (true) or by frequency (false).
   bool by_lift = false;
+  // Bits set in more than this fraction of the observed states are dropped: a bit that is
+  // (nearly) always on tells states apart no better than no bit, and a context that carries it
+  // stops matching when it changes (e.g. a target's position, constant within a task). [0, 1];
+  // 1 = off.
+  double max_frequency = 1.0;
 
   void validate() const {
     if (!(min_frequency >= 0.0 && min_frequency <= 1.0))
@@ -54,6 +59,8 @@ struct ProjectionRule {
       throw std::invalid_argument("min_recurrence must be in [0, 1], got " + std::to_string(min_recurrence));
     if (!(min_lift >= 0.0) || !std::isfinite(min_lift))
       throw std::invalid_argument("min_lift must be a finite number >= 0, got " + std::to_string(min_lift));
+    if (!(max_frequency >= 0.0 && max_frequency <= 1.0))
+      throw std::invalid_argument("max_frequency must be in [0, 1], got " + std::to_string(max_frequency));
   }
 };
 
@@ -121,7 +128,7 @@ class BitStatistics {
     std::vector<Candidate> kept;
     for_each_bit(state & ~exclude, [&](std::size_t b) {
       const double f = frequency(b);
-      if (f < rule.min_frequency) return;
+      if (f < rule.min_frequency || f > rule.max_frequency) return;
       const double l = (rule.min_lift > 0.0 || rule.by_lift) ? lift(b) : 1.0;
       if (l < rule.min_lift) return;
       kept.push_back({b, f, l});
