@@ -7,9 +7,11 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <bitset>
 #include <cstdint>
 #include <mutex>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common.hpp"
@@ -58,6 +60,17 @@ void follow(const PyEngine& engine, std::uint64_t id, std::int64_t steps_to_goal
   });
 }
 
+// A recording view's masks (first element, other elements) from Python objects: the first
+// element's mask defaults to record_view and needs a bit set.
+template <std::size_t W>
+std::pair<std::bitset<W>, std::bitset<W>> view_masks(const py::object& record_view,
+                                                     const py::object& record_first_view, std::size_t bits) {
+  const auto rest = to_bitset<W>(record_view, bits, "record_view");
+  const auto first = record_first_view.is_none() ? rest : to_bitset<W>(record_first_view, bits, "record_first_view");
+  if (first.none()) throw py::value_error("record_first_view: no bit set (no window could be recorded)");
+  return {first, rest};
+}
+
 std::shared_ptr<PyEngine> make_engine(std::int64_t n_bits, const becca::LearningParams& p,
                                       const becca::RecordingParams& r, const py::object& record_view,
                                       const py::object& record_first_view) {
@@ -70,11 +83,8 @@ std::shared_ptr<PyEngine> make_engine(std::int64_t n_bits, const becca::Learning
     constexpr std::size_t W = decltype(width)::value;
     auto engine = wrap_engine(becca::Engine<W>(p, bits, r));
     if (!record_view.is_none()) {
-      const py::handle first = record_first_view.is_none() ? record_view : record_first_view;
-      const auto rest = to_bitset<W>(record_view, bits, "record_view");
-      const auto f = first.is(record_view) ? rest : to_bitset<W>(first, bits, "record_first_view");
-      if (f.none()) throw py::value_error("record_first_view: no bit set (no window could be recorded)");
-      std::get<EngineSlot<W>>(engine->slot).engine().set_recording_view(f, rest);
+      const auto [first, rest] = view_masks<W>(record_view, record_first_view, bits);
+      std::get<EngineSlot<W>>(engine->slot).engine().set_recording_view(first, rest);
     }
     return engine;
   });
@@ -275,12 +285,8 @@ void bind_engine(py::module_& m) {
            held([](P& e, const py::object& record_view, const py::object& record_first_view) {
              e.visit([&](const auto& s) {
                constexpr std::size_t W = width_of_v<decltype(s)>;
-               const std::size_t bits = s.engine().n_bits();
                // The masks are read from Python objects before the lock is taken.
-               const auto rest = to_bitset<W>(record_view, bits, "record_view");
-               const auto first =
-                   record_first_view.is_none() ? rest : to_bitset<W>(record_first_view, bits, "record_first_view");
-               if (first.none()) throw py::value_error("record_first_view: no bit set (no window could be recorded)");
+               const auto [first, rest] = view_masks<W>(record_view, record_first_view, s.engine().n_bits());
                Locked lock(s.mutex());
                if (!s.engine().recording_params().enabled)
                  throw py::value_error("set_recording_view: recording is off (record=False)");
