@@ -250,6 +250,9 @@ def test_replanning_restriction_agrees(discount, failure_weight, min_score):
 def test_agents_with_either_path_run_the_same(world_name):
     from becca_cpp import worlds
 
+    if world_name == "taxi":  # a Gymnasium world
+        pytest.importorskip("gymnasium")
+
     traces = []
     for planner in (Planner, ReferencePlanner):
         world = worlds.make(world_name, seed=4)

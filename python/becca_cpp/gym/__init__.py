@@ -23,7 +23,8 @@ try:
 except ImportError as error:  # pragma: no cover - exercised only without gymnasium
     raise ImportError(
         "becca_cpp.gym needs gymnasium (>= 1.0), which is an optional dependency: "
-        'pip install ".[gym]" in the becca-cpp checkout  (or: pip install "gymnasium>=1.0")') from error
+        'pip install ".[gym]" in the becca-cpp checkout  (or: pip install "gymnasium>=1.0")',
+        name="gymnasium") from error  # name: the missing module, as a plain ImportError gives it
 
 from ..arm.gym_env import ArmReachEnv
 from ..arm.gym_vector_env import ArmReachVectorEnv, sb3_vec_env
