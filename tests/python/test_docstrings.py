@@ -27,7 +27,12 @@ def python_modules():
 
 def public_objects(module):
     for name in getattr(module, "__all__", []):
-        obj = getattr(module, name)
+        try:
+            obj = getattr(module, name)  # a lazily imported name may need an optional dependency
+        except ImportError as error:
+            if error.name and error.name.split(".")[0] in OPTIONAL:
+                continue  # its own module is checked (or skipped) by its own case
+            raise
         if (inspect.isclass(obj) or inspect.isfunction(obj)) and obj.__module__.startswith("becca_cpp") \
                 and not obj.__module__.startswith("becca_cpp._core"):
             yield name, obj

@@ -131,10 +131,8 @@ bc.ArmWorld(seed="one")
 """
 
 
-@pytest.mark.skipif(shutil.which("mypy") is None and
-                    __import__("importlib").util.find_spec("mypy") is None,
-                    reason='needs mypy: pip install ".[typing]"')
-def test_mypy_accepts_correct_use_and_rejects_wrong_types(tmp_path):
+@pytest.mark.skipif(__import__("importlib").util.find_spec("mypy") is None, reason='needs mypy: pip install ".[typing]"')
+def test_mypy_accepts_correct_use_and_rejects_wrong_types(tmp_path):  # runs `python -m mypy`
     env = dict(os.environ)
     if PACKAGE.parent.name not in ("site-packages", "dist-packages"):
         env["MYPYPATH"] = str(PACKAGE.parent)  # a source checkout on PYTHONPATH
