@@ -87,17 +87,21 @@ PRESETS = {
     # states) and plans chains over them, for goals never rewarded; the chain cache and a
     # back-off of 16 bound what empty chain searches cost. Its extra exploration falls from 0.3
     # to nothing (half-life 2000 steps): once a good plan exists it is followed, and the agent
-    # explores where it knows no plan (docs/agent.md, "Third round").
+    # explores where it knows no plan (docs/agent.md, "Third round"). A plan that fails keeps a tenth
+    # of its weight (the paper's rule halves it), so plans that stop working give way quickly
+    # (docs/agent.md, "Fourth round").
     "learned": {"learned_context": "default", "max_length": 16, "replan": True, "capacity": 50_000,
                 "record": True, "max_window": 5, "chains": True, "chain_cache": True, "chain_backoff": 16,
-                "exploration": ExplorationSchedule(start=0.3, end=0.0, half_life=2000.0)},
+                "exploration": ExplorationSchedule(start=0.3, end=0.0, half_life=2000.0), "weaken_factor": 0.1},
 }
 
 # The learned projection of the "learned" preset (bc.BitStatistics.project arguments; chosen
 # on seeds 0-4 by the criterion of docs/results.md, "The worlds suite"; the variants measured
-# are in docs/agent.md).
+# are in docs/agent.md). max_frequency 0.8 leaves out the bits set in more than 80% of the
+# states seen so far (on the arm: the target's position while it stays put), so contexts carry
+# over when such a bit changes (docs/agent.md, "Fourth round").
 LEARNED_CONTEXT = {"min_frequency": 0.0, "min_recurrence": 0.001, "min_lift": 0.0, "by_lift": True,
-                   "tails_on_success": True, "erase_loops": True}
+                   "tails_on_success": True, "erase_loops": True, "max_frequency": 0.8}
 
 
 def _route(name: str) -> str:

@@ -33,7 +33,13 @@ import numpy as np
 __all__ = ["AGENTS", "VARIANTS", "make_agent", "run_one", "run_suite", "criterion", "table", "run_arm",
            "run_arm_protocol", "arm_table", "run_novel", "run_novel_goals", "novel_table", "main"]
 
+# The third round's learned projection (LEARNED_CONTEXT before the fourth round added max_frequency).
+_ROUND3_CONTEXT = {"min_frequency": 0.0, "min_recurrence": 0.001, "min_lift": 0.0, "by_lift": True,
+                   "tails_on_success": True, "erase_loops": True}
+
 # Tuning variants (docs/agent.md, "The default agent"): for_world(preset="paper", **params).
+# A variant with "preset": "learned" is relative to today's preset; the ones of the third and fourth
+# rounds pin what the preset has changed since, so they still run the agents measured then.
 VARIANTS: Dict[str, dict] = {
     "recchain": {"record": True, "chains": True, "chain_cache": True},
     "loops_rec001": {"learned_context": {"min_recurrence": 0.001, "erase_loops": True}, "max_length": 16},
@@ -66,9 +72,17 @@ VARIANTS: Dict[str, dict] = {
     "learned_chains_bo16": {"preset": "learned", "record": True, "max_window": 5, "chains": True, "chain_cache": True,
                             "chain_backoff": 16},
     # third round (issue 14's screen, docs/agent.md): the default with a lower long-run exploration
-    "learned_end0": {"preset": "learned", "exploration": {"start": 0.3, "end": 0.0, "half_life": 2000.0}},
-    "learned_end002": {"preset": "learned", "exploration": {"start": 0.3, "end": 0.02, "half_life": 2000.0}},
-    "learned_end001": {"preset": "learned", "exploration": {"start": 0.3, "end": 0.01, "half_life": 2000.0}},
+    **{f"learned_end{name}": {"preset": "learned", "learned_context": _ROUND3_CONTEXT, "weaken_factor": 0.5,
+                              "exploration": {"start": 0.3, "end": end, "half_life": 2000.0}}
+       for name, end in (("0", 0.0), ("002", 0.02), ("001", 0.01))},
+    # fourth round (issue 14's transfer screen, docs/agent.md): the learned projection also leaves out the bits
+    # seen in more than a fraction of the states (learned_context's max_frequency)
+    **{f"learned_maxf{str(f).replace('.', '')}": {"preset": "learned", "weaken_factor": 0.5,
+                                                  "learned_context": {**_ROUND3_CONTEXT, "max_frequency": f}}
+       for f in (0.5, 0.6, 0.7, 0.8, 0.85, 0.9)},
+    # ... and a failed plan's weight multiplied by 0.1 instead of 0.5: the default since the fourth round
+    "learned_maxf08_w01": {"preset": "learned", "weaken_factor": 0.1,
+                           "learned_context": {**_ROUND3_CONTEXT, "max_frequency": 0.8}},
     "learned_chains_bo64": {"preset": "learned", "record": True, "max_window": 5, "chains": True, "chain_cache": True,
                             "chain_backoff": 64},
     "lift1_rec01_s_lr": {"learned_context": {"min_recurrence": 0.01, "min_lift": 1.0, "tails_on_success": True,
