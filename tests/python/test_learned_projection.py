@@ -144,7 +144,9 @@ def test_learned_context_max_frequency_leaves_an_always_on_bit_out_of_the_tails(
     assert firsts[0] == [(2, 3, 6), (4, 6)]
     assert firsts[1] == [(2, 3), (2, 3, 6), (4,)]
     assert bc.Agent(N_BITS, COMMANDS, GOAL, learned_context={"max_frequency": 0.9}).learned_context["max_frequency"] == 0.9
-    assert "max_frequency" not in bc.Agent(N_BITS, COMMANDS, GOAL, learned_context="default").learned_context
+    # the default rule sets it (fourth round); a rule that does not name it is kept without it
+    assert bc.Agent(N_BITS, COMMANDS, GOAL, learned_context="default").learned_context["max_frequency"] == 0.8
+    assert "max_frequency" not in bc.Agent(N_BITS, COMMANDS, GOAL, learned_context={"min_recurrence": 0.001}).learned_context
 
 
 def test_default_agent_uses_no_layout_and_no_hand_picked_mask():
