@@ -88,7 +88,7 @@ PRESETS = {
     # back-off of 16 bound what empty chain searches cost. Its extra exploration falls from 0.3
     # to nothing (half-life 2000 steps): once a good plan exists it is followed, and the agent
     # explores where it knows no plan (docs/agent.md, "Third round"). A plan that fails keeps a tenth
-    # of its weight (the paper's rule halves it), so plans that stop working give way quickly
+    # of its weight (the engine's default halves it), so plans that stop working give way quickly
     # (docs/agent.md, "Fourth round").
     "learned": {"learned_context": "default", "max_length": 16, "replan": True, "capacity": 50_000,
                 "record": True, "max_window": 5, "chains": True, "chain_cache": True, "chain_backoff": 16,

@@ -155,6 +155,9 @@ def test_default_agent_uses_no_layout_and_no_hand_picked_mask():
     assert agent.preset == "learned"
     assert agent.context_mask is None and agent.record_view is None and agent.observation_mask is None
     assert agent.bit_statistics is not None
+    # the fourth round's choices (docs/agent.md): failures cost a plan nine tenths of its weight
+    assert agent.engine.params["weaken_factor"] == 0.1 and agent.learned_context["max_frequency"] == 0.8
+    assert bc.Agent.for_world(world, seed=0, preset="paper").engine.params["weaken_factor"] == 0.5
 
 
 def test_paper_preset_is_unchanged():
