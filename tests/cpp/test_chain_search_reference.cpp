@@ -20,6 +20,8 @@
 #include "becca/core/sequence_library.hpp"
 #include "becca/core/sort_runs.hpp"
 
+#include "test_states.hpp"
+
 namespace {
 
 using becca::Chain;
@@ -123,13 +125,7 @@ Reference<W> reference_chains(const becca::SequenceLibrary<W>& lib, const becca:
   return out;
 }
 
-template <std::size_t W>
-becca::State<W> random_state(std::mt19937_64& rng, std::size_t n_bits, std::size_t most_bits) {
-  becca::State<W> s;
-  const std::size_t count = std::uniform_int_distribution<std::size_t>(0, most_bits)(rng);
-  for (std::size_t i = 0; i < count; ++i) s.set(std::uniform_int_distribution<std::size_t>(0, n_bits - 1)(rng));
-  return s;
-}
+using becca_test::random_state;
 
 // What the compared searches went through: the cases the bounds and the memo are for.
 struct Coverage {

@@ -16,15 +16,11 @@
 #include "becca/core/plan_choice.hpp"
 #include "becca/core/sequence_library.hpp"
 
+#include "test_states.hpp"
+
 namespace {
 
-template <std::size_t W>
-becca::State<W> random_state(std::mt19937_64& rng, std::size_t n_bits, std::size_t most_bits) {
-  becca::State<W> s;
-  const std::size_t count = std::uniform_int_distribution<std::size_t>(0, most_bits)(rng);
-  for (std::size_t i = 0; i < count; ++i) s.set(std::uniform_int_distribution<std::size_t>(0, n_bits - 1)(rng));
-  return s;
-}
+using becca_test::random_state;
 
 template <std::size_t W>
 void compare(std::uint64_t seed, int trials) {
