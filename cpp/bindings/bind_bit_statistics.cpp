@@ -1,5 +1,5 @@
 // Python bindings of the bit statistics and the learned projection (bit_statistics.hpp):
-// bc.BitStatistics. One width (the widest, kMaxBits: the engine's limit) serves every n_bits;
+// bc.BitStatistics; and of the co-activation counts (co_activation.hpp): bc.CoActivation. One width (the widest, kMaxBits: the engine's limit) serves every n_bits;
 // the counts are per bit, so the width costs only in the state conversions. The projection
 // rule's arguments default to ProjectionRule's defaults and are checked by its validate().
 //
@@ -9,12 +9,14 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <mutex>
 #include <string>
 #include <vector>
 
 #include "becca/core/bit_statistics.hpp"
+#include "becca/core/co_activation.hpp"
 #include "common.hpp"
 #include "state_conversion.hpp"
 
@@ -210,6 +212,102 @@ class PyBitStatistics {
   mutable std::mutex mutex_;
 };
 
+class PyCoActivation {
+ public:
+  explicit PyCoActivation(std::int64_t n_bits) : counts_(checked_bits(n_bits)) {}
+
+  std::size_t n_bits() const { return counts_.n_bits(); }
+
+  void observe(const py::handle& state) {
+    const S s = to_bitset<kWidth>(state, n_bits(), "state");
+    std::lock_guard<std::mutex> lock(mutex_);
+    counts_.observe(s);
+  }
+
+  std::uint64_t states() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return counts_.states();
+  }
+
+  py::array_t<std::uint64_t> pairs() const {
+    const auto n = static_cast<py::ssize_t>(n_bits());
+    py::array_t<std::uint64_t> out({n, n});
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::copy(counts_.pairs().begin(), counts_.pairs().end(), out.mutable_data());
+    return out;
+  }
+
+  py::array_t<bool> coarse_view(const py::handle& exclude, std::int64_t min_support, double max_frequency) const {
+    if (min_support < 1) throw py::value_error("min_support must be an int >= 1, got " + std::to_string(min_support));
+    const S x = exclude.is_none() ? S{} : to_bitset<kWidth>(exclude, n_bits(), "exclude");
+    S out;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      try {
+        out = counts_.coarse_view(x, static_cast<std::uint64_t>(min_support), max_frequency);
+      } catch (const std::invalid_argument& e) {
+        throw py::value_error(e.what());
+      }
+    }
+    return to_numpy<kWidth>(out, n_bits());
+  }
+
+  py::dict get_state() const {
+    const auto n = static_cast<py::ssize_t>(n_bits());
+    py::array_t<std::uint64_t> pairs({n, n});
+    std::uint64_t states = 0;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);  // one lock: the total and the counters agree
+      states = counts_.states();
+      std::copy(counts_.pairs().begin(), counts_.pairs().end(), pairs.mutable_data());
+    }
+    py::dict d;
+    d["n_bits"] = n_bits();
+    d["states"] = states;
+    d["pairs"] = pairs;
+    return d;
+  }
+
+  void set_state(const py::dict& d) {
+    for (const char* key : {"n_bits", "states", "pairs"})
+      if (!d.contains(key)) throw py::value_error(std::string("CoActivation.set_state: missing key '") + key + "'");
+    if (d["n_bits"].cast<std::int64_t>() != static_cast<std::int64_t>(n_bits()))
+      throw py::value_error("CoActivation.set_state: n_bits " + py::str(d["n_bits"]).cast<std::string>() +
+                            " differs from this object's " + std::to_string(n_bits()));
+    const std::int64_t states = d["states"].cast<std::int64_t>();
+    if (states < 0) throw py::value_error("CoActivation.set_state: negative total");
+    auto a = py::array_t<std::int64_t, py::array::forcecast>::ensure(d["pairs"]);
+    const auto n = static_cast<py::ssize_t>(n_bits());
+    if (!a || a.ndim() != 2 || a.shape(0) != n || a.shape(1) != n)
+      throw py::value_error("CoActivation.set_state: 'pairs' must be a " + std::to_string(n) + " x " +
+                            std::to_string(n) + " array of counts");
+    std::vector<std::uint64_t> pairs(static_cast<std::size_t>(n * n));
+    auto r = a.unchecked<2>();
+    for (py::ssize_t i = 0; i < n; ++i)
+      for (py::ssize_t j = 0; j < n; ++j) {
+        if (r(i, j) < 0) throw py::value_error("CoActivation.set_state: negative count in 'pairs'");
+        pairs[static_cast<std::size_t>(i * n + j)] = static_cast<std::uint64_t>(r(i, j));
+      }
+    std::lock_guard<std::mutex> lock(mutex_);
+    try {
+      counts_.set_counts(static_cast<std::uint64_t>(states), std::move(pairs));
+    } catch (const std::invalid_argument& e) {
+      throw py::value_error(e.what());
+    }
+  }
+
+ private:
+  static std::size_t checked_bits(std::int64_t n_bits) {
+    if (n_bits < 1 || n_bits > static_cast<std::int64_t>(kWidth))
+      throw py::value_error("n_bits must be between 1 and " + std::to_string(kWidth) + ", got " +
+                            std::to_string(n_bits));
+    return static_cast<std::size_t>(n_bits);
+  }
+
+  becca::CoActivation<kWidth> counts_;
+  mutable std::mutex mutex_;
+};
+
 constexpr const char* kRuleDoc =
     "min_frequency: bits set in fewer than this fraction of observed states are dropped (0 = off).\n"
     "min_recurrence: bits are kept, highest lift first with by_lift else most frequent first, while the\n"
@@ -269,5 +367,31 @@ void bind_bit_statistics(py::module_& m) {
       .def("__repr__", [](const PyBitStatistics& s) {
         return "BitStatistics(n_bits=" + std::to_string(s.n_bits()) + ", states=" + std::to_string(s.states()) +
                ", goal_states=" + std::to_string(s.goal_states()) + ")";
+      });
+
+  py::class_<PyCoActivation>(
+      m, "CoActivation",
+      "How often each pair of state bits is set together, over every observed state (n_bits^2 counters).\n"
+      "Its coarse_view leaves out the bits that only refine a coarser bit: the coarse recording view of\n"
+      "docs/algorithm.md.")
+      .def(py::init<std::int64_t>(), py::arg("n_bits"), "Empty counts over n_bits bits (1..MAX_BITS).")
+      .def_property_readonly("n_bits", &PyCoActivation::n_bits, "Bits per state.")
+      .def_property_readonly("states", &PyCoActivation::states, "States observed so far.")
+      .def("observe", &PyCoActivation::observe, py::arg("state"), "Counts one state of the stream.")
+      .def("pairs", &PyCoActivation::pairs,
+           "The counters as an (n_bits, n_bits) uint64 array: entry [a, b] counts the states with both bits\n"
+           "set; the diagonal counts each bit.")
+      .def("coarse_view", &PyCoActivation::coarse_view, py::arg("exclude") = py::none(), py::arg("min_support") = 30,
+           py::arg("max_frequency") = 0.8,
+           "Every bit outside `exclude` (a mask, e.g. the command bits, or None) except the bits that refine a\n"
+           "coarser one: bit a, seen at least min_support times, refines bit b when b is on in every state\n"
+           "where a is on and b is exactly the union of such bits (never on together, their counts adding\n"
+           "up to b's); b must be outside `exclude` and set in at most max_frequency of the states. A bool\n"
+           "array of n_bits.")
+      .def("get_state", &PyCoActivation::get_state, "The counts as a dict (for set_state, e.g. in a saved agent).")
+      .def("set_state", &PyCoActivation::set_state, py::arg("state"),
+           "Restores counts written by get_state. Raises ValueError on a mismatch or inconsistent counts.")
+      .def("__repr__", [](const PyCoActivation& c) {
+        return "CoActivation(n_bits=" + std::to_string(c.n_bits()) + ", states=" + std::to_string(c.states()) + ")";
       });
 }

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArmBatch', 'ArmParams', 'ArmWorld', 'BitStatistics', 'Chain', 'ChainLimits', 'Engine', 'Goal', 'JointRange', 'LearningParams', 'MAX_BITS', 'MAX_SEQUENCE_LENGTH', 'Plan', 'RecordingParams', 'SUBTASK_A', 'SUBTASK_B', 'SequenceInfo', 'SequenceLibrary', 'SimulationError', 'arm_command_increments', 'arm_forward_kinematics', 'arm_hand_positions']
+__all__: list[str] = ['ArmBatch', 'ArmParams', 'ArmWorld', 'BitStatistics', 'Chain', 'ChainLimits', 'CoActivation', 'Engine', 'Goal', 'JointRange', 'LearningParams', 'MAX_BITS', 'MAX_SEQUENCE_LENGTH', 'Plan', 'RecordingParams', 'SUBTASK_A', 'SUBTASK_B', 'SequenceInfo', 'SequenceLibrary', 'SimulationError', 'arm_command_increments', 'arm_forward_kinematics', 'arm_hand_positions']
 class LearningParams:
     """
     Parameters of the learning rules of a SequenceLibrary or Engine (docs/algorithm.md). The
@@ -830,6 +830,53 @@ class BitStatistics:
     def goal_states(self) -> int:
         """
         States of goal-reaching histories counted so far.
+        """
+    @property
+    def n_bits(self) -> int:
+        """
+        Bits per state.
+        """
+    @property
+    def states(self) -> int:
+        """
+        States observed so far.
+        """
+class CoActivation:
+    """
+    How often each pair of state bits is set together, over every observed state (n_bits^2 counters).
+    Its coarse_view leaves out the bits that only refine a coarser bit: the coarse recording view of
+    docs/algorithm.md.
+    """
+    def __init__(self, n_bits: typing.SupportsInt | typing.SupportsIndex) -> None:
+        """
+        Empty counts over n_bits bits (1..MAX_BITS).
+        """
+    def __repr__(self) -> str:
+        ...
+    def coarse_view(self, exclude: typing.Any = None, min_support: typing.SupportsInt | typing.SupportsIndex = 30, max_frequency: typing.SupportsFloat | typing.SupportsIndex = 0.8) -> numpy.typing.NDArray[numpy.bool]:
+        """
+        Every bit outside `exclude` (a mask, e.g. the command bits, or None) except the bits that refine a
+        coarser one: bit a, seen at least min_support times, refines bit b when b is on in every state
+        where a is on and b is exactly the union of such bits (never on together, their counts adding
+        up to b's); b must be outside `exclude` and set in at most max_frequency of the states. A bool
+        array of n_bits.
+        """
+    def get_state(self) -> dict:
+        """
+        The counts as a dict (for set_state, e.g. in a saved agent).
+        """
+    def observe(self, state: typing.Any) -> None:
+        """
+        Counts one state of the stream.
+        """
+    def pairs(self) -> numpy.typing.NDArray[numpy.uint64]:
+        """
+        The counters as an (n_bits, n_bits) uint64 array: entry [a, b] counts the states with both bits
+        set; the diagonal counts each bit.
+        """
+    def set_state(self, state: dict) -> None:
+        """
+        Restores counts written by get_state. Raises ValueError on a mismatch or inconsistent counts.
         """
     @property
     def n_bits(self) -> int:

@@ -17,12 +17,12 @@ from typing import Callable, Optional
 import numpy as np
 
 from . import _agent_file
-from ._core import MAX_BITS, BitStatistics, Engine, Goal, _write_file
+from ._core import MAX_BITS, BitStatistics, CoActivation, Engine, Goal, _write_file
 from .commands import as_command_mask, as_commands, single_bit_commands
 from .planner import Decision, ExplorationSchedule, Planner
 from .world import check_world
 
-__all__ = ["Agent", "CONTEXTS", "PRESETS", "LEARNED_CONTEXT", "ENGINE_PARAMS", "TRANSFORM_KEYWORDS",
+__all__ = ["Agent", "CONTEXTS", "PRESETS", "LEARNED_CONTEXT", "COARSE_RECORD_VIEW", "ENGINE_PARAMS", "TRANSFORM_KEYWORDS",
            "ObservationMask", "RecordingView", "ContextProjection", "LearnedProjection"]
 
 # How the Agent's parameters are grouped (docs/agent.md, "Parameters"). The engine's and the
@@ -36,7 +36,7 @@ ENGINE_PARAMS = ("max_length", "initial_weight", "reinforce_amount", "weaken_fac
                  "record", "recurrence_threshold", "candidate_capacity", "forget_after", "max_window")
 
 # The Agent's own keywords for its state transforms (the pipeline below), in pipeline order.
-TRANSFORM_KEYWORDS = ("observation_mask", "learned_context", "context_mask", "record_view")
+TRANSFORM_KEYWORDS = ("observation_mask", "learned_context", "context_mask", "record_view", "coarse_record_view")
 
 
 # Named context masks for Agent.for_world (groups of the paper's Table I, by the names of
@@ -104,6 +104,13 @@ LEARNED_CONTEXT = {"min_frequency": 0.0, "min_recurrence": 0.001, "min_lift": 0.
                    "tails_on_success": True, "erase_loops": True, "max_frequency": 0.8}
 
 
+# The coarse recording view's rule ("coarse_record_view": "default"; bc.CoActivation.coarse_view
+# arguments; docs/agent.md, "Fifth round"): a bit is a refinement once seen min_support times,
+# the coarser bit may be set in at most max_frequency of the states, and the view is recomputed
+# at steps first_update, 2 x first_update, 4 x first_update, ...
+COARSE_RECORD_VIEW = {"min_support": 30, "max_frequency": 0.8, "first_update": 1000}
+
+
 def _route(name: str) -> str:
     """Which group a keyword of :class:`Agent` / :meth:`Agent.for_world` belongs to: "agent"
     (the state transforms and ``context``), "engine" (:data:`ENGINE_PARAMS`) or "planner"
@@ -119,6 +126,7 @@ def _route(name: str) -> str:
 # paper. Agent.step applies them in this fixed order:
 #   1. ObservationMask.view(state)             the state the engine and the Planner see
 #   2. LearnedProjection.before_observe(state)  count the bits of every state
+#      CoarseRecordingView.before_observe(...)  count bit pairs; now and then set the view
 #   3. (engine.observe; RecordingView has configured the engine's continual recording)
 #   4. ContextProjection.after_observe(...)     projected tails of a stored history
 #   5. LearnedProjection.after_observe(...)     learned-projection tails of a judged history
@@ -149,6 +157,39 @@ class RecordingView:
     def engine_params(self) -> dict:
         """The bc.Engine keywords that turn this view on (``record_view``, ``record_first_view``)."""
         return {"record_view": self.view | self.command_mask, "record_first_view": self.view}
+
+
+class CoarseRecordingView:
+    """Continual recording over the coarse view, learned from the data (keyword
+    ``coarse_record_view``; docs/agent.md, "Coarse recording view"): the agent counts how often
+    each pair of bits is on together (``counts``, a bc.CoActivation); at steps ``first_update``,
+    2 x, 4 x ... it sets the engine's recording view to every non-command bit except those that
+    refine a coarser bit (bc.CoActivation.coarse_view), when that view differs from the
+    engine's. Until the first update windows keep whole states."""
+
+    def __init__(self, rule: dict, n_bits: int, command_mask: np.ndarray):
+        self.rule = rule
+        self.command_mask = command_mask
+        self.counts = CoActivation(n_bits)
+
+    def due(self, steps: int) -> bool:
+        """True at the steps where the view is recomputed: first_update x 2**k."""
+        first = self.rule["first_update"]
+        if steps < first or steps % first:
+            return False
+        k = steps // first
+        return k & (k - 1) == 0
+
+    def before_observe(self, state, engine, steps: int) -> None:
+        """Count ``state``'s bit pairs; at a due step, set the engine's recording view."""
+        self.counts.observe(state)
+        if not self.due(steps):
+            return
+        rule = self.rule
+        view = self.counts.coarse_view(self.command_mask, rule["min_support"], rule["max_frequency"])
+        current = engine.recording_view
+        if view.any() and (current is None or not np.array_equal(np.asarray(current["first"], dtype=bool), view)):
+            engine.set_recording_view(view | self.command_mask, view)
 
 
 class ContextProjection:
@@ -290,6 +331,16 @@ class Agent:
         ``tails_on_success`` (False), ``erase_loops`` (False: cut detours back to a state with
         the same projection before the tails are taken). "default" is
         :data:`LEARNED_CONTEXT`.
+    coarse_record_view : None, "default" or dict, default None
+        None (the default) records whole states (or ``record_view``). Otherwise continual
+        recording over the *coarse view*, learned from the data, beyond the paper (docs/agent.md,
+        "Coarse recording view"): the agent counts how often each pair of bits is on together
+        (``bc.CoActivation``, C++) and at steps ``first_update`` x 1, 2, 4, ... sets the
+        recording view to every non-command bit except those that refine a coarser bit (a bit
+        seen ``min_support`` times that is only ever on with a coarser bit which is exactly the
+        union of such finer bits, and set in at most ``max_frequency`` of the states). Turns
+        ``record`` on. Keys (all optional): ``min_support`` (int), ``max_frequency``,
+        ``first_update`` (int). "default" is :data:`COARSE_RECORD_VIEW`. Not with ``record_view``.
     engine : dict or None, default None
         The engine's parameters (the engine's group, passed to bc.Engine), e.g.
         ``engine={"max_length": 16, "capacity": 10_000}``: the names of :data:`ENGINE_PARAMS`.
@@ -349,7 +400,8 @@ class Agent:
 
     def __init__(self, n_bits: int, command_mask, goal, seed: Optional[int] = None, planner=None,
                  commands=None, goal_callback: Optional[Callable] = None, context_mask=None,
-                 observation_mask=None, record_view=None, learned_context=None, engine=None, **params):
+                 observation_mask=None, record_view=None, learned_context=None, coarse_record_view=None,
+                 engine=None, **params):
         # The constructor's arguments, every one of them (a parameter added to the signature is
         # included without further ado): the agent file stores them to rebuild the agent.
         self._init_arguments = {k: v for k, v in locals().items() if k not in ("self", "params", "__class__")}
@@ -381,6 +433,10 @@ class Agent:
             self._observation = ObservationMask(mask)
         rule = self._as_learned_context(learned_context)
         self._learned = None if rule is None else LearnedProjection(rule, self.n_bits, self.command_mask)
+        rule = self._as_coarse_record_view(coarse_record_view)
+        if rule is not None and record_view is not None:
+            raise ValueError("pass either record_view= or coarse_record_view=, not both")
+        self._coarse = None if rule is None else CoarseRecordingView(rule, self.n_bits, self.command_mask)
         mask = self._as_context_mask(context_mask)
         self._context = None if mask is None else ContextProjection(mask)
         self._recording = None
@@ -397,6 +453,9 @@ class Agent:
         if self._recording is not None:
             engine_params.setdefault("record", True)
             engine_params.update(self._recording.engine_params())
+        if self._coarse is not None:
+            if not engine_params.setdefault("record", True):
+                raise ValueError("coarse_record_view: needs continual recording (record=True)")
         self.planner = self._make_planner(planner, planner_params)
         self.engine = Engine(self.n_bits, **engine_params)
 
@@ -488,6 +547,16 @@ class Agent:
     def bit_statistics(self):
         """The learned projection's bit counts (bc.BitStatistics), or None."""
         return None if self._learned is None else self._learned.statistics
+
+    @property
+    def coarse_record_view(self):
+        """The coarse recording view's rule (a dict), or None."""
+        return None if self._coarse is None else self._coarse.rule
+
+    @property
+    def co_activation(self):
+        """The coarse recording view's bit-pair counts (bc.CoActivation), or None."""
+        return None if self._coarse is None else self._coarse.counts
 
     # ------------------------------------------------------------------------------------
 
@@ -593,7 +662,7 @@ class Agent:
     # get_state() -> dict and restored with set_state(dict) (JSON-able values, or arrays /
     # goals; docs/agent.md "Saving an agent"). A new component joins by adding its attribute
     # name here and implementing the two methods; the file format does not change.
-    STATE_PARTS = ("planner", "bit_statistics")
+    STATE_PARTS = ("planner", "bit_statistics", "co_activation")
 
     @classmethod
     def load(cls, path, command_mask=None, goal=None, seed: Optional[int] = None, **params) -> "Agent":
@@ -611,7 +680,7 @@ class Agent:
         files existed): then only the engine is read, and ``command_mask`` and ``goal`` are
         needed (the rest as for the constructor).
         """
-        given = sorted(set(params) & (set(ENGINE_PARAMS) | {"engine", "record_view", "context_mask", "observation_mask"}))
+        given = sorted(set(params) & (set(ENGINE_PARAMS) | {"engine", "record_view", "coarse_record_view", "context_mask", "observation_mask"}))
         if given:
             raise ValueError(f"parameter(s) {', '.join(given)} come from the saved file; do not pass them")
         mode = os.stat(path).st_mode
@@ -803,6 +872,8 @@ class Agent:
             state = self._observation.view(state)
         for transform in self._before_observe:
             transform.before_observe(state)
+        if self._coarse is not None:
+            self._coarse.before_observe(state, self.engine, self.steps)
         self.last_event = self.engine.observe(state, self._observed_goal(state))
         for transform in self._after_observe:
             self.projections_added += transform.after_observe(self.engine, self.last_event)
@@ -880,6 +951,32 @@ class Agent:
             self.planner.drop_chain()
             return self._goal
         return subgoal
+
+    @staticmethod
+    def _as_coarse_record_view(value):
+        """The coarse recording view's rule as a dict, or None (off)."""
+        if value is None or value is False:
+            return None
+        if value is True or value == "default":
+            value = COARSE_RECORD_VIEW
+        if not isinstance(value, dict):
+            raise ValueError("coarse_record_view: expected None, 'default' or a dict of min_support, "
+                             f"max_frequency, first_update, got {value!r}")
+        unknown = sorted(set(value) - set(COARSE_RECORD_VIEW))
+        if unknown:
+            raise ValueError(f"coarse_record_view: unknown key(s) {', '.join(unknown)}; expected "
+                             f"{', '.join(COARSE_RECORD_VIEW)}")
+        rule = {**COARSE_RECORD_VIEW, **value}
+        for key in ("min_support", "first_update"):
+            v = rule[key]
+            if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
+                raise ValueError(f"coarse_record_view[{key!r}]: expected an int >= 1, got {v!r}")
+            rule[key] = int(v)
+        v = rule["max_frequency"]
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0.0 <= float(v) <= 1.0:
+            raise ValueError(f"coarse_record_view['max_frequency']: expected a number in [0, 1], got {v!r}")
+        rule["max_frequency"] = float(v)
+        return rule
 
     @staticmethod
     def _as_learned_context(value):

@@ -83,6 +83,12 @@ VARIANTS: Dict[str, dict] = {
     # ... and a failed plan's weight multiplied by 0.1 instead of 0.5: the default since the fourth round
     "learned_maxf08_w01": {"preset": "learned", "weaken_factor": 0.1,
                            "learned_context": {**_ROUND3_CONTEXT, "max_frequency": 0.8}},
+    # fifth round (issue 13's arm novel goals, docs/agent.md): continual recording over the coarse view learned
+    # from co-activation counts (coarse_record_view), min_support 30 / 10
+    **{f"learned_coarse{m}": {"preset": "learned", "weaken_factor": 0.1,
+                              "learned_context": {**_ROUND3_CONTEXT, "max_frequency": 0.8},
+                              "coarse_record_view": {"min_support": m, "max_frequency": 0.8, "first_update": 1000}}
+       for m in (10, 30)},
     "learned_chains_bo64": {"preset": "learned", "record": True, "max_window": 5, "chains": True, "chain_cache": True,
                             "chain_backoff": 64},
     "lift1_rec01_s_lr": {"learned_context": {"min_recurrence": 0.01, "min_lift": 1.0, "tails_on_success": True,

@@ -1,0 +1,144 @@
+// Co-activation counts and the coarse recording view (beyond the paper; docs/algorithm.md,
+// "Coarse recording view").
+//
+// Continual recording stores windows of the stream that recur. Over whole states of a world
+// that senses one quantity at several resolutions (the arm: each joint angle in 10-degree and
+// in 2-degree bins), windows rarely recur, because the finest bins rarely repeat. The coarse
+// view leaves out every bit that only refines a coarser bit of the same state, found from the
+// data alone: bit a refines bit b when b is on in every observed state where a is on (and b
+// is on more often), and b is covered by its refiners, i.e. they are never on together and
+// their counts add up to b's, so b is exactly the union of its finer bins. A thermometer code
+// ("x > 0.2" is on whenever "x > 0.3" is) is not a refinement in this sense: the finer bit
+// does not cover the coarser one, and both stay.
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "becca/core/sequence_library.hpp"  // detail::lowest_set_bit
+#include "becca/core/state.hpp"
+
+namespace becca {
+
+template <std::size_t W>
+class CoActivation {
+ public:
+  // Throws std::invalid_argument unless 1 <= n_bits <= W. Holds n_bits^2 counters.
+  explicit CoActivation(std::size_t n_bits = W) : n_bits_(n_bits) {
+    if (n_bits < 1 || n_bits > W)
+      throw std::invalid_argument("n_bits must be between 1 and " + std::to_string(W) + ", got " +
+                                  std::to_string(n_bits));
+    pairs_.assign(n_bits * n_bits, 0);
+  }
+
+  std::size_t n_bits() const { return n_bits_; }
+  // States observed so far.
+  std::uint64_t states() const { return states_; }
+  // States in which `bit` was set.
+  std::uint64_t count(std::size_t bit) const { return together(bit, bit); }
+  // States in which both bits were set. Throws std::out_of_range for a bit at or above n_bits.
+  std::uint64_t together(std::size_t a, std::size_t b) const {
+    if (a >= n_bits_ || b >= n_bits_) throw std::out_of_range("co-activation: bit index out of range");
+    return pairs_[a * n_bits_ + b];
+  }
+
+  // Counts one state. Throws std::invalid_argument for a bit at or above n_bits.
+  void observe(const State<W>& state) {
+    if (!fits_in<W>(state, n_bits_))
+      throw std::invalid_argument("state has a bit set at or above n_bits = " + std::to_string(n_bits_));
+    bits_.clear();
+    const auto words = to_words<W>(state);
+    for (std::size_t j = 0; j < words.size(); ++j)
+      for (std::uint64_t w = words[j]; w; w &= w - 1) bits_.push_back(64 * j + detail::lowest_set_bit(w));
+    for (std::size_t a : bits_) {
+      std::uint64_t* row = pairs_.data() + a * n_bits_;
+      for (std::size_t b : bits_) ++row[b];
+    }
+    ++states_;
+  }
+
+  // The coarse view: every bit outside `exclude` except those that refine a coarser bit (see
+  // the file comment). A refining bit a must have been seen at least `min_support` times (a
+  // bit seen a few times is on only with the bits of those few states, which proves nothing);
+  // the coarser bit b must be outside `exclude` and set in at most `max_frequency` of the
+  // states (a bit that is always on is implied by every bit and refined by none of them).
+  // Throws std::invalid_argument for min_support < 1 or max_frequency outside [0, 1].
+  State<W> coarse_view(const State<W>& exclude, std::uint64_t min_support, double max_frequency) const {
+    if (min_support < 1) throw std::invalid_argument("min_support must be >= 1");
+    if (!(max_frequency >= 0.0 && max_frequency <= 1.0))
+      throw std::invalid_argument("max_frequency must be in [0, 1], got " + std::to_string(max_frequency));
+    const std::size_t n = n_bits_;
+    std::vector<char> dropped(n, 0);
+    std::vector<std::size_t> refiners;
+    for (std::size_t b = 0; b < n; ++b) {
+      const std::uint64_t nb = count(b);
+      if (exclude[b] || nb == 0 ||
+          static_cast<double>(nb) / static_cast<double>(states_) > max_frequency)
+        continue;
+      refiners.clear();
+      std::uint64_t covered = 0;
+      for (std::size_t a = 0; a < n; ++a) {
+        const std::uint64_t na = count(a);
+        if (a == b || exclude[a] || na < min_support || na >= nb || pairs_[a * n + b] != na) continue;
+        refiners.push_back(a);
+        covered += na;
+      }
+      if (refiners.empty() || covered != nb || !exclusive(refiners)) continue;
+      for (std::size_t a : refiners) dropped[a] = 1;
+    }
+    State<W> out;
+    for (std::size_t b = 0; b < n; ++b)
+      if (!exclude[b] && !dropped[b]) out.set(b);
+    return out;
+  }
+
+  void clear() {
+    std::fill(pairs_.begin(), pairs_.end(), 0);
+    states_ = 0;
+  }
+
+  // The counters, row-major (n_bits x n_bits; entry a * n_bits + b = together(a, b)).
+  const std::vector<std::uint64_t>& pairs() const { return pairs_; }
+
+  // Restores counts (e.g. from a saved agent). Throws std::invalid_argument unless `pairs`
+  // holds n_bits^2 counters that counting could have produced: symmetric, no pair above
+  // either bit's count and no count above `states`.
+  void set_counts(std::uint64_t states, std::vector<std::uint64_t> pairs) {
+    const std::size_t n = n_bits_;
+    if (pairs.size() != n * n)
+      throw std::invalid_argument("co-activation: expected " + std::to_string(n * n) + " counters");
+    for (std::size_t a = 0; a < n; ++a) {
+      const std::uint64_t na = pairs[a * n + a];
+      if (na > states)
+        throw std::invalid_argument("co-activation: count of bit " + std::to_string(a) + " exceeds the states");
+      for (std::size_t b = 0; b < n; ++b) {
+        const std::uint64_t ab = pairs[a * n + b];
+        if (ab != pairs[b * n + a] || ab > na)
+          throw std::invalid_argument("co-activation: counters of bits " + std::to_string(a) + " and " +
+                                      std::to_string(b) + " are inconsistent");
+      }
+    }
+    states_ = states;
+    pairs_ = std::move(pairs);
+  }
+
+ private:
+  bool exclusive(const std::vector<std::size_t>& bits) const {
+    for (std::size_t i = 0; i < bits.size(); ++i)
+      for (std::size_t j = i + 1; j < bits.size(); ++j)
+        if (pairs_[bits[i] * n_bits_ + bits[j]] != 0) return false;
+    return true;
+  }
+
+  std::size_t n_bits_;
+  std::uint64_t states_ = 0;
+  std::vector<std::uint64_t> pairs_;
+  std::vector<std::size_t> bits_;  // scratch for observe()
+};
+
+}  // namespace becca
