@@ -40,6 +40,8 @@ def main(argv=None) -> int:
     parser.add_argument("--seed", type=int, default=10)
     parser.add_argument("--arm-scale", type=float, default=1.0, help="arm protocol length (1 = 20,000 iterations)")
     parser.add_argument("--no-arm", action="store_true")
+    parser.add_argument("--agent", default="default",
+                        help="an agent of `python -m becca_cpp.experiments.worlds` (a tuning variant); default: the default")
     parser.add_argument("--node-budget", type=int, default=None,
                         help="the Planner's node_budget (default: the default agent's, 2000); changes the agent")
     args = parser.parse_args(argv)
@@ -57,9 +59,9 @@ def main(argv=None) -> int:
     print("| world | steps | median step CPU (us) | p99 step CPU (us) | median wall (us) | p99 wall (us) | library "
           "| goals / 1000 |")
     print("|---|---|---|---|---|---|---|---|")
-    rows = [run_one((name, "default", args.seed, None)) for name in names]
+    rows = [run_one((name, args.agent, args.seed, None)) for name in names]
     if not args.no_arm:
-        arm = run_arm(("default", args.seed, args.arm_scale))
+        arm = run_arm((args.agent, args.seed, args.arm_scale))
         arm["steps"] = int(round(20000 * args.arm_scale))
         rows.append(arm)
     for r in rows:

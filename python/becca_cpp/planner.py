@@ -258,6 +258,13 @@ class Planner:
         rarely recur) the state cache above rarely applies; the back-off bounds the share of
         steps that pay for a search to about ``1 / chain_backoff`` while no chain exists, and
         delays finding one that appears by at most ``chain_backoff`` occasions.
+    chain_interval : int >= 0, default 0
+        At most one chain search per ``chain_interval`` steps (a speed measure for chains; 0 =
+        off): after a search at step t (found or not), the occasions to search before step
+        t + ``chain_interval`` explore instead. A new goal or an episode reset
+        (:meth:`drop_chain`) clears the wait. Where chains are found but fail (a slippery
+        world) the back-off never applies; this bounds the share of steps that pay for a search
+        to about ``1 / chain_interval`` in every case.
 
     Subclassing
     -----------
@@ -273,7 +280,8 @@ class Planner:
     def __init__(self, exploration: Union[ExplorationSchedule, float, Callable[[int], float], None] = None,
                  discount: float = 0.8, failure_weight: float = 1.0, min_score: float = 0.0,
                  chains: bool = False, max_hops: int = 3, node_budget: int = 2000, max_chains: int = 8,
-                 replan: bool = False, chain_cache: bool = False, chain_backoff: int = 0):
+                 replan: bool = False, chain_cache: bool = False, chain_backoff: int = 0,
+                 chain_interval: int = 0):
         if not isinstance(discount, numbers.Real) or not 0.0 < float(discount) <= 1.0:
             raise ValueError(f"Planner.discount: expected a number in (0, 1], got {discount!r}")
         if (not isinstance(failure_weight, numbers.Real) or not float(failure_weight) >= 0.0
@@ -290,6 +298,8 @@ class Planner:
             raise ValueError(f"Planner.{error}") from None
         if not isinstance(chain_backoff, numbers.Integral) or isinstance(chain_backoff, bool) or chain_backoff < 0:
             raise ValueError(f"Planner.chain_backoff: expected an int >= 0, got {chain_backoff!r}")
+        if not isinstance(chain_interval, numbers.Integral) or isinstance(chain_interval, bool) or chain_interval < 0:
+            raise ValueError(f"Planner.chain_interval: expected an int >= 0, got {chain_interval!r}")
         for name, value in (("chains", chains), ("replan", replan), ("chain_cache", chain_cache)):
             if not isinstance(value, (bool, np.bool_)):
                 raise ValueError(f"Planner.{name}: expected True or False, got {value!r}")
@@ -298,6 +308,8 @@ class Planner:
         self._no_chain = {}               # state bytes -> library size when a search found nothing
         self.chain_backoff = int(chain_backoff)
         self._empty_searches = 0          # chain searches in a row that found nothing (chain_backoff)
+        self.chain_interval = int(chain_interval)
+        self._next_search = 0             # no chain search before this step (chain_interval)
         self._skip_searches = 0           # occasions to search still to skip (chain_backoff)
         self._follow_steps = 0            # steps_to_goal of the direct plan being followed
         self.replans = 0                  # followed plans replaced by a shorter one (replan)
@@ -338,7 +350,7 @@ class Planner:
                 "failure_weight": self.failure_weight, "min_score": self.min_score,
                 "chains": self.chains, "max_hops": self.max_hops, "node_budget": self.node_budget,
                 "max_chains": self.max_chains, "replan": self.replan, "chain_cache": self.chain_cache,
-                "chain_backoff": self.chain_backoff}
+                "chain_backoff": self.chain_backoff, "chain_interval": self.chain_interval}
 
     def get_state(self) -> dict:
         """What the Planner has changed since it was made: the schedule's clock, the last
@@ -351,7 +363,8 @@ class Planner:
                 "chain_final_steps": int(self._chain_final_steps),
                 "chains_started": self.chains_started, "junctions_reached": self.junctions_reached,
                 "follow_steps": int(self._follow_steps), "replans": int(self.replans),
-                "empty_searches": int(self._empty_searches), "skip_searches": int(self._skip_searches)}
+                "empty_searches": int(self._empty_searches), "skip_searches": int(self._skip_searches),
+                "next_search": int(self._next_search)}
 
     def set_state(self, state: dict) -> None:
         """Restore what :meth:`get_state` returned (on a Planner made with the same config)."""
@@ -370,6 +383,8 @@ class Planner:
         # added with the chain back-off
         self._empty_searches = int(state.get("empty_searches", 0))
         self._skip_searches = int(state.get("skip_searches", 0))
+        # added with the chain interval
+        self._next_search = int(state.get("next_search", 0))
 
     def __repr__(self) -> str:
         return (f"Planner(exploration={self.exploration!r}, discount={self.discount}, "
@@ -377,7 +392,8 @@ class Planner:
                 f"max_hops={self.max_hops}, node_budget={self.node_budget}, max_chains={self.max_chains}"
                 + (f", replan={self.replan}" if self.replan else "")
                 + (f", chain_cache={self.chain_cache}" if self.chain_cache else "")
-                + (f", chain_backoff={self.chain_backoff}" if self.chain_backoff else "") + ")")
+                + (f", chain_backoff={self.chain_backoff}" if self.chain_backoff else "")
+                + (f", chain_interval={self.chain_interval}" if self.chain_interval else "") + ")")
 
     # ------------------------------------------------------------------------------------
     # The rule
@@ -579,6 +595,7 @@ class Planner:
         self._chain_rest = ()
         self._no_chain.clear()  # the goal may have changed: cached empty searches were for the old one
         self._empty_searches = self._skip_searches = 0
+        self._next_search = 0
 
     # ------------------------------------------------------------------------------------
     # Chained plans
@@ -602,8 +619,12 @@ class Planner:
             if self._skip_searches > 0:
                 self._skip_searches -= 1
                 return self._explore(EXPLORE_NO_PLAN, commands, rng, cancel)
+            if step < self._next_search:
+                return self._explore(EXPLORE_NO_PLAN, commands, rng, cancel)
             found = engine.chains(goal, max_hops=self.max_hops, node_budget=self.node_budget,
                                   max_chains=self.max_chains)
+            if self.chain_interval:
+                self._next_search = step + self.chain_interval
             if self.chain_backoff:
                 if any(c.hops >= 2 for c in found):
                     self._empty_searches = 0

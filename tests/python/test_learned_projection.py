@@ -246,6 +246,31 @@ def test_chain_backoff_skips_searches_exponentially_after_empty_ones_and_resets_
         bc.Planner(chains=True, chain_backoff=-1)
 
 
+def test_chain_interval_allows_one_search_per_interval_and_clears_on_a_new_goal():
+    planner = bc.Planner(chains=True, chain_interval=5)
+    agent = bc.Agent(N_BITS, COMMANDS, GOAL, seed=0, planner=planner)
+    spy = _ChainSearchSpy(agent)
+    calls = spy.calls
+    state = bits(2)
+    agent.engine.observe(state, agent.goal)
+    agent.engine.library.add(np.array([bits(2), bits(1, 6)]))  # a failure-only table: no direct plan
+    for _ in range(12):
+        decision = planner.choose(spy, state, agent.goal, agent.commands, agent.rng)
+        assert decision.kind == "explore_no_plan"
+    assert calls == [1, 6, 11], calls  # spy records the clock after choose() advanced it
+    assert planner.get_state()["next_search"] == 15
+    restored = bc.Planner(**planner.get_config())
+    restored.set_state(planner.get_state())
+    assert restored.chain_interval == 5 and restored.get_state()["next_search"] == 15
+    planner.drop_chain()  # a new goal: no wait
+    planner.choose(spy, state, agent.goal, agent.commands, agent.rng)
+    assert calls[-1] == 13
+    assert "chain_interval=5" in repr(planner)
+    for bad in (-1, 2.5, True):
+        with pytest.raises(ValueError, match="chain_interval"):
+            bc.Planner(chains=True, chain_interval=bad)
+
+
 # --- Seeded behaviour on small worlds ---------------------------------------------------------
 
 def _reward(world, agent, steps, seed):

@@ -88,3 +88,21 @@ def test_the_suite_has_at_least_ten_worlds_and_one_held_out():
     for name in ("corridor", "grid", "grid_noisy", "grid_distractors", "grid_delayed", "grid_moving"):
         world = worlds.make(name, seed=0)
         assert world.goal_mask().sum() == 1 and world.command_mask.any()
+
+
+def test_novel_goal_repeats_keep_the_world_and_change_only_the_agent_seed():
+    from becca_cpp.experiments import worlds as experiments
+
+    assert experiments.novel_agent_seed(3, "default", 0) == experiments.agent_seed(3, "default")
+    seeds = {experiments.novel_agent_seed(3, "default", k) for k in range(4)}
+    assert len(seeds) == 4
+    records = experiments.run_novel_goals(["corridor20"], ["random"], [3], workers=1, repeats=2)
+    assert [r["repeat"] for r in records] == [0, 1]
+    assert [g["goal"] for g in records[0]["goals"]] == [g["goal"] for g in records[1]["goals"]]
+    # Repeat 0 is the run without repeats, step for step.
+    assert experiments.run_novel(("corridor20", "random", 3)) == records[0]
+    assert records[0]["goals"] != records[1]["goals"]  # random's own draws differ
+    table = experiments.novel_table(records, ["random"], ["corridor20"])
+    assert "| corridor20 | random | 6 |" in table  # 3 goals x 2 runs, pooled
+    with pytest.raises(ValueError, match="repeats"):
+        experiments.run_novel_goals(["corridor20"], ["random"], [3], workers=1, repeats=0)

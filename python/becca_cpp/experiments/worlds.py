@@ -89,6 +89,8 @@ VARIANTS: Dict[str, dict] = {
                               "learned_context": {**_ROUND3_CONTEXT, "max_frequency": 0.8},
                               "coarse_record_view": {"min_support": m, "max_frequency": 0.8, "first_update": 1000}}
        for m in (10, 30)},
+    # round 5c (speed, docs/agent.md): at most one chain search per k steps (Planner chain_interval)
+    **{f"learned_ci{k}": {"preset": "learned", "chain_interval": k} for k in (10, 30, 100)},
     "learned_chains_bo64": {"preset": "learned", "record": True, "max_window": 5, "chains": True, "chain_cache": True,
                             "chain_backoff": 64},
     "lift1_rec01_s_lr": {"learned_context": {"min_recurrence": 0.01, "min_lift": 1.0, "tails_on_success": True,
@@ -277,18 +279,31 @@ def _novel_setup(world_name: str, seed: int):
     raise ValueError(f"unknown novel-goals world {world_name!r}; choose from corridor20, grid, arm")
 
 
+def novel_agent_seed(seed: int, agent: str, repeat: int = 0) -> int:
+    """The agent's own seed in repeat ``repeat`` of a novel-goals run on world seed ``seed``:
+    :func:`agent_seed` for repeat 0 (so one repeat is the run as it always was), else derived
+    from the world seed, the agent's seed stream and the repeat."""
+    if repeat == 0:
+        return agent_seed(seed, agent)
+    from . import agents as registry
+    return registry.derive_seed(seed, registry.get("worlds", agent).seed_stream, repeat)
+
+
 def run_novel(job) -> dict:
-    """``job`` = (world name, agent, seed): the learning period, then every novel goal."""
+    """``job`` = (world name, agent, seed[, repeat]): the learning period, then every novel goal.
+    The world (its seeds, its resets) is the same in every repeat; the agent's own seed is
+    :func:`novel_agent_seed`."""
     import becca_cpp as bc
 
     from .agents import episode_seed
 
-    world_name, agent_name, seed = job
+    world_name, agent_name, seed = job[:3]
+    repeat = int(job[3]) if len(job) > 3 else 0
     world, goal_masks = _novel_setup(world_name, seed)
     if world_name == "arm":
         world.set_task(bc.SUBTASK_A)
     state = world.reset(seed=seed)
-    agent = make_agent(agent_name, world, agent_seed(seed, agent_name))
+    agent = make_agent(agent_name, world, novel_agent_seed(seed, agent_name, repeat))
     for _ in range(NOVEL_LEARNING):
         state = world.step(agent.step(state))
     out = []
@@ -312,19 +327,23 @@ def run_novel(job) -> dict:
                 if hasattr(agent, "reset"):
                     agent.reset()
         out.append({"goal": name, "first_reach": first, "reaches": reaches})
-    return {"world": world_name, "agent": agent_name, "seed": int(seed), "goals": out}
+    return {"world": world_name, "agent": agent_name, "seed": int(seed), "repeat": repeat, "goals": out}
 
 
 def run_novel_goals(world_names: Sequence[str], agents: Sequence[str], seeds: Sequence[int],
-                    workers: int = 2) -> List[dict]:
-    """Every (world, agent, seed) novel-goals job, over ``workers`` processes."""
-    jobs = [(w, a, int(s)) for w in world_names for a in agents for s in seeds]
+                    workers: int = 2, repeats: int = 1) -> List[dict]:
+    """Every (world, agent, seed, repeat) novel-goals job, over ``workers`` processes. With
+    ``repeats`` > 1 every agent meets the same worlds with ``repeats`` seeds of its own, so
+    agents are compared on the same worlds over several draws of their own randomness."""
+    if not isinstance(repeats, int) or isinstance(repeats, bool) or repeats < 1:
+        raise ValueError(f"repeats: expected an int >= 1, got {repeats!r}")
+    jobs = [(w, a, int(s), k) for w in world_names for a in agents for s in seeds for k in range(repeats)]
     return _run_jobs(run_novel, jobs, workers, False)
 
 
 def novel_table(records: List[dict], agents: Sequence[str], world_names: Sequence[str]) -> str:
     """Markdown: median first reach per world and agent, never reached, ratio random / agent."""
-    lines = ["| world | agent | goals x seeds | median first reach | never reached | goals per 1000 | "
+    lines = ["| world | agent | goals x runs | median first reach | never reached | goals per 1000 | "
              "random / agent median |", "|---|---|---|---|---|---|---|"]
     for w in world_names:
         medians = {}
@@ -419,13 +438,16 @@ def main(argv: Optional[List[str]] = None) -> int:
     parser.add_argument("--arm-scale", type=float, default=1.0, help="arm protocol length factor (1 = full)")
     parser.add_argument("--novel", default=None,
                         help="novel goals instead of the suite on these worlds (corridor20,grid,arm)")
+    parser.add_argument("--agent-seeds", type=int, default=1,
+                        help="novel goals: seeds of its own per agent and world seed (default 1)")
     args = parser.parse_args(argv)
     if args.novel:
         agents = [a for a in args.agents.split(",") if a]
         names = [n for n in args.novel.split(",") if n]
         started = time.perf_counter()
-        records = run_novel_goals(names, agents, _seeds(args.seeds), workers=args.workers)
-        print(f"Novel goals after {NOVEL_LEARNING} learning steps, {NOVEL_PHASE} per goal (seeds {args.seeds})")
+        records = run_novel_goals(names, agents, _seeds(args.seeds), workers=args.workers, repeats=args.agent_seeds)
+        print(f"Novel goals after {NOVEL_LEARNING} learning steps, {NOVEL_PHASE} per goal (seeds {args.seeds}, "
+              f"{args.agent_seeds} agent seed(s) each)")
         print(novel_table(records, agents, names))
         print(f"wall {time.perf_counter() - started:.0f} s")
         if args.json:
