@@ -237,14 +237,15 @@ class PyCoActivation {
     return out;
   }
 
-  py::array_t<bool> coarse_view(const py::handle& exclude, std::int64_t min_support, double max_frequency) const {
+  py::array_t<bool> coarse_view(const py::handle& exclude, std::int64_t min_support, double max_frequency,
+                                bool require_cover) const {
     if (min_support < 1) throw py::value_error("min_support must be an int >= 1, got " + std::to_string(min_support));
     const S x = exclude.is_none() ? S{} : to_bitset<kWidth>(exclude, n_bits(), "exclude");
     S out;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       try {
-        out = counts_.coarse_view(x, static_cast<std::uint64_t>(min_support), max_frequency);
+        out = counts_.coarse_view(x, static_cast<std::uint64_t>(min_support), max_frequency, require_cover);
       } catch (const std::invalid_argument& e) {
         throw py::value_error(e.what());
       }
@@ -382,12 +383,13 @@ void bind_bit_statistics(py::module_& m) {
            "The counters as an (n_bits, n_bits) uint64 array: entry [a, b] counts the states with both bits\n"
            "set; the diagonal counts each bit.")
       .def("coarse_view", &PyCoActivation::coarse_view, py::arg("exclude") = py::none(), py::arg("min_support") = 30,
-           py::arg("max_frequency") = 0.8,
+           py::arg("max_frequency") = 0.8, py::arg("require_cover") = true,
            "Every bit outside `exclude` (a mask, e.g. the command bits, or None) except the bits that refine a\n"
            "coarser one: bit a, seen at least min_support times, refines bit b when b is on in every state\n"
            "where a is on and b is exactly the union of such bits (never on together, their counts adding\n"
-           "up to b's); b must be outside `exclude` and set in at most max_frequency of the states. A bool\n"
-           "array of n_bits.")
+           "up to b's); b must be outside `exclude` and set in at most max_frequency of the states. With\n"
+           "require_cover=False the last condition is dropped: every bit that is only ever on with a coarser\n"
+           "bit is left out. A bool array of n_bits.")
       .def("get_state", &PyCoActivation::get_state, "The counts as a dict (for set_state, e.g. in a saved agent).")
       .def("set_state", &PyCoActivation::set_state, py::arg("state"),
            "Restores counts written by get_state. Raises ValueError on a mismatch or inconsistent counts.")

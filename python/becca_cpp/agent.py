@@ -106,9 +106,11 @@ LEARNED_CONTEXT = {"min_frequency": 0.0, "min_recurrence": 0.001, "min_lift": 0.
 
 # The coarse recording view's rule ("coarse_record_view": "default"; bc.CoActivation.coarse_view
 # arguments; docs/agent.md, "Fifth round"): a bit is a refinement once seen min_support times,
-# the coarser bit may be set in at most max_frequency of the states, and the view is recomputed
-# at steps first_update, 2 x first_update, 4 x first_update, ...
-COARSE_RECORD_VIEW = {"min_support": 30, "max_frequency": 0.8, "first_update": 1000}
+# the coarser bit may be set in at most max_frequency of the states, the refining bits must
+# partition it (require_cover), and the view is recomputed at steps first_update, 2 x, 4 x ...;
+# with only_if_refined the view is set only when it leaves out a bit (else whole states).
+COARSE_RECORD_VIEW = {"min_support": 30, "max_frequency": 0.8, "first_update": 1000, "require_cover": True,
+                      "only_if_refined": False}
 
 
 def _route(name: str) -> str:
@@ -186,8 +188,14 @@ class CoarseRecordingView:
         if not self.due(steps):
             return
         rule = self.rule
-        view = self.counts.coarse_view(self.command_mask, rule["min_support"], rule["max_frequency"])
+        view = self.counts.coarse_view(self.command_mask, rule["min_support"], rule["max_frequency"],
+                                       rule["require_cover"])
         current = engine.recording_view
+        if rule["only_if_refined"] and view.sum() == (~self.command_mask).sum():
+            # nothing refines anything: record whole states, as without the view
+            if current is not None:
+                engine.clear_recording_view()
+            return
         if view.any() and (current is None or not np.array_equal(np.asarray(current["first"], dtype=bool), view)):
             engine.set_recording_view(view | self.command_mask, view)
 
@@ -340,7 +348,10 @@ class Agent:
         seen ``min_support`` times that is only ever on with a coarser bit which is exactly the
         union of such finer bits, and set in at most ``max_frequency`` of the states). Turns
         ``record`` on. Keys (all optional): ``min_support`` (int), ``max_frequency``,
-        ``first_update`` (int). "default" is :data:`COARSE_RECORD_VIEW`. Not with ``record_view``.
+        ``first_update`` (int), ``require_cover`` (True: the finer bits must partition the
+        coarser one; False: every bit only ever on with a coarser one goes), ``only_if_refined``
+        (False; True: the view is set only when it leaves out a bit, else whole states are
+        recorded). "default" is :data:`COARSE_RECORD_VIEW`. Not with ``record_view``.
     engine : dict or None, default None
         The engine's parameters (the engine's group, passed to bc.Engine), e.g.
         ``engine={"max_length": 16, "capacity": 10_000}``: the names of :data:`ENGINE_PARAMS`.
@@ -976,6 +987,10 @@ class Agent:
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0.0 <= float(v) <= 1.0:
             raise ValueError(f"coarse_record_view['max_frequency']: expected a number in [0, 1], got {v!r}")
         rule["max_frequency"] = float(v)
+        for key in ("require_cover", "only_if_refined"):
+            if not isinstance(rule[key], (bool, np.bool_)):
+                raise ValueError(f"coarse_record_view[{key!r}]: expected True or False, got {rule[key]!r}")
+            rule[key] = bool(rule[key])
         return rule
 
     @staticmethod

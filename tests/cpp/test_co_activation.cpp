@@ -91,6 +91,30 @@ TEST(CoActivation, AThermometerCodeIsNotARefinement) {
   EXPECT_EQ(counts.coarse_view({}, 5, 0.8), bits({0, 1}));
 }
 
+TEST(CoActivation, WithoutTheCoverConditionEveryImpliedBitGoes) {
+  // The thermometer code of the test above: bit 1 implies bit 0 without covering it.
+  CoActivation<64> counts(2);
+  for (int r = 0; r < 30; ++r) {
+    const int x = r % 3;
+    S s;
+    if (x > 0) s.set(0);
+    if (x > 1) s.set(1);
+    counts.observe(s);
+  }
+  EXPECT_EQ(counts.coarse_view({}, 5, 0.8, /*require_cover=*/false), bits({0}));
+  // A bin straddling two coarse bins implies neither and stays: bits 0, 1 coarse; 2 inside 0;
+  // 3 straddles (on with 0 or with 1); 4 inside 1.
+  CoActivation<64> straddle(5);
+  for (int r = 0; r < 10; ++r) {
+    straddle.observe(bits({0, 2}));
+    straddle.observe(bits({0, 3}));
+    straddle.observe(bits({1, 3}));
+    straddle.observe(bits({1, 4}));
+  }
+  EXPECT_EQ(straddle.coarse_view({}, 5, 0.8, false), bits({0, 1, 3}));
+  EXPECT_EQ(straddle.coarse_view({}, 5, 0.8, true), bits({0, 1, 2, 3, 4}));  // no partition
+}
+
 TEST(CoActivation, RefinersMustNeverBeOnTogether) {
   // Bits 1 and 2 are each only on with bit 0 and their counts add up to bit 0's, but they are on
   // together once (and bit 0 is on alone once): not a partition of bit 0, so both stay.

@@ -130,7 +130,8 @@ def test_agent_sets_the_coarse_view_at_the_update_steps():
     view = agent.engine.recording_view
     np.testing.assert_array_equal(view["first"], mask(14, 0, 1, 2, 3))
     np.testing.assert_array_equal(view["rest"], mask(14, 0, 1, 2, 3, 12, 13))
-    assert agent.coarse_record_view == {"min_support": 5, "max_frequency": 0.8, "first_update": 300}
+    assert agent.coarse_record_view == {"min_support": 5, "max_frequency": 0.8, "first_update": 300,
+                                        "require_cover": True, "only_if_refined": False}
     due = [s for s in range(1, 5000) if agent._coarse.due(s)]
     assert due == [300, 600, 1200, 2400, 4800]
 
@@ -156,7 +157,8 @@ def test_saved_agent_with_the_coarse_view_continues_exactly(tmp_path):
 
 def test_coarse_record_view_rejects_bad_values_and_conflicts():
     world = TwoResolutionWorld()
-    for bad in ({"min_support": 0}, {"first_update": 2.5}, {"max_frequency": 2}, {"spam": 1}, "coarse"):
+    for bad in ({"min_support": 0}, {"first_update": 2.5}, {"max_frequency": 2}, {"spam": 1}, "coarse",
+                {"require_cover": 1}, {"only_if_refined": "yes"}):
         with pytest.raises(ValueError, match="coarse_record_view"):
             bc.Agent.for_world(world, coarse_record_view=bad)
     with pytest.raises(ValueError, match="not both"):
@@ -164,3 +166,35 @@ def test_coarse_record_view_rejects_bad_values_and_conflicts():
     with pytest.raises(ValueError, match="record=True"):
         bc.Agent.for_world(world, preset="paper", coarse_record_view="default", record=False)
     assert bc.Agent.for_world(world).coarse_record_view is None  # off unless asked for
+
+
+def test_without_cover_every_bit_only_on_with_a_coarser_one_is_left_out():
+    # A thermometer code: "x > 0" (bit 0) is on whenever "x > 1" (bit 1) is, but bit 1 does not
+    # cover it. The partition rule keeps both; without the cover condition bit 1 goes.
+    counts = bc.CoActivation(3)
+    for r in range(60):
+        x = r % 3
+        counts.observe(mask(3, *([0] if x > 0 else []), *([1] if x > 1 else []), 2))
+    exclude = mask(3, 2)
+    np.testing.assert_array_equal(counts.coarse_view(exclude, min_support=5), mask(3, 0, 1))
+    np.testing.assert_array_equal(counts.coarse_view(exclude, min_support=5, require_cover=False), mask(3, 0))
+
+
+class OneResolutionWorld(TwoResolutionWorld):
+    """The ring sensed once (the fine bins only): nothing refines anything."""
+
+    def state(self, command=None):
+        s = mask(14, 4 + self.cell)
+        if command is not None:
+            s |= command & self.command_mask
+        return s
+
+
+def test_only_if_refined_keeps_whole_states_where_nothing_is_refined():
+    rule = {"min_support": 5, "first_update": 100, "only_if_refined": True}
+    flat = bc.Agent.for_world(OneResolutionWorld(), seed=2, coarse_record_view=rule)
+    run(flat, OneResolutionWorld(), 401)
+    assert flat.engine.recording_view is None  # three updates, nothing left out: whole states
+    nested = bc.Agent.for_world(TwoResolutionWorld(), seed=2, coarse_record_view=rule)
+    run(nested, TwoResolutionWorld(), 401)
+    np.testing.assert_array_equal(nested.engine.recording_view["first"], mask(14, 0, 1, 2, 3))

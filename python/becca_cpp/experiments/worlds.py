@@ -91,6 +91,12 @@ VARIANTS: Dict[str, dict] = {
        for m in (10, 30)},
     # round 5c (speed, docs/agent.md): at most one chain search per k steps (Planner chain_interval)
     **{f"learned_ci{k}": {"preset": "learned", "chain_interval": k} for k in (10, 30, 100)},
+    # round 5e: the view set only when it leaves out a bit; with / without the cover condition
+    **{f"learned_coarse30{tag}": {"preset": "learned", "weaken_factor": 0.1,
+                                  "learned_context": {**_ROUND3_CONTEXT, "max_frequency": 0.8},
+                                  "coarse_record_view": {"min_support": 30, "max_frequency": 0.8, "first_update": 1000,
+                                                         "require_cover": cover, "only_if_refined": True}}
+       for tag, cover in (("r", True), ("i", False))},
     "learned_chains_bo64": {"preset": "learned", "record": True, "max_window": 5, "chains": True, "chain_cache": True,
                             "chain_backoff": 64},
     "lift1_rec01_s_lr": {"learned_context": {"min_recurrence": 0.01, "min_lift": 1.0, "tails_on_success": True,

@@ -67,8 +67,12 @@ class CoActivation {
   // bit seen a few times is on only with the bits of those few states, which proves nothing);
   // the coarser bit b must be outside `exclude` and set in at most `max_frequency` of the
   // states (a bit that is always on is implied by every bit and refined by none of them).
+  // With require_cover false, every bit that is on only with a coarser bit is left out,
+  // partition or not: fine bins inside a coarse bin go, bins that straddle two coarse bins stay
+  // (no single coarser bit holds them), and the finer bit of a thermometer code goes too.
   // Throws std::invalid_argument for min_support < 1 or max_frequency outside [0, 1].
-  State<W> coarse_view(const State<W>& exclude, std::uint64_t min_support, double max_frequency) const {
+  State<W> coarse_view(const State<W>& exclude, std::uint64_t min_support, double max_frequency,
+                       bool require_cover = true) const {
     if (min_support < 1) throw std::invalid_argument("min_support must be >= 1");
     if (!(max_frequency >= 0.0 && max_frequency <= 1.0))
       throw std::invalid_argument("max_frequency must be in [0, 1], got " + std::to_string(max_frequency));
@@ -88,7 +92,7 @@ class CoActivation {
         refiners.push_back(a);
         covered += na;
       }
-      if (refiners.empty() || covered != nb || !exclusive(refiners)) continue;
+      if (refiners.empty() || (require_cover && (covered != nb || !exclusive(refiners)))) continue;
       for (std::size_t a : refiners) dropped[a] = 1;
     }
     State<W> out;
