@@ -89,10 +89,13 @@ PRESETS = {
     # to nothing (half-life 2000 steps): once a good plan exists it is followed, and the agent
     # explores where it knows no plan (docs/agent.md, "Third round"). A plan that fails keeps a tenth
     # of its weight (the engine's default halves it), so plans that stop working give way quickly
-    # (docs/agent.md, "Fourth round").
+    # (docs/agent.md, "Fourth round"). Where a bit only ever refines a coarser one (the arm's fine
+    # joint bins), the recorded windows leave it out, found from bit-pair counts
+    # (COARSE_RECORD_VIEW; docs/agent.md, "Fifth round").
     "learned": {"learned_context": "default", "max_length": 16, "replan": True, "capacity": 50_000,
                 "record": True, "max_window": 5, "chains": True, "chain_cache": True, "chain_backoff": 16,
-                "exploration": ExplorationSchedule(start=0.3, end=0.0, half_life=2000.0), "weaken_factor": 0.1},
+                "exploration": ExplorationSchedule(start=0.3, end=0.0, half_life=2000.0), "weaken_factor": 0.1,
+                "coarse_record_view": "default"},
 }
 
 # The learned projection of the "learned" preset (bc.BitStatistics.project arguments; chosen
@@ -104,13 +107,15 @@ LEARNED_CONTEXT = {"min_frequency": 0.0, "min_recurrence": 0.001, "min_lift": 0.
                    "tails_on_success": True, "erase_loops": True, "max_frequency": 0.8}
 
 
-# The coarse recording view's rule ("coarse_record_view": "default"; bc.CoActivation.coarse_view
-# arguments; docs/agent.md, "Fifth round"): a bit is a refinement once seen min_support times,
-# the coarser bit may be set in at most max_frequency of the states, the refining bits must
-# partition it (require_cover), and the view is recomputed at steps first_update, 2 x, 4 x ...;
-# with only_if_refined the view is set only when it leaves out a bit (else whole states).
-COARSE_RECORD_VIEW = {"min_support": 30, "max_frequency": 0.8, "first_update": 1000, "require_cover": True,
-                      "only_if_refined": False}
+# The coarse recording view's rule ("coarse_record_view": "default", the "learned" preset's;
+# bc.CoActivation.coarse_view arguments; chosen in docs/agent.md, "Fifth round"): a bit seen
+# min_support times that is only ever on with a coarser bit (set in at most max_frequency of the
+# states) is left out of the recorded windows (require_cover False: the finer bits need not
+# partition the coarser one); the view is recomputed at steps first_update, 2 x, 4 x ..., and
+# set only when it leaves out a bit (only_if_refined), so a world without refinements records
+# whole states.
+COARSE_RECORD_VIEW = {"min_support": 30, "max_frequency": 0.8, "first_update": 1000, "require_cover": False,
+                      "only_if_refined": True}
 
 
 def _route(name: str) -> str:
@@ -604,6 +609,8 @@ class Agent:
                 if context is None and "context_mask" not in params:
                     context = value
                 continue
+            if key == "coarse_record_view" and params.get("record_view") is not None:
+                continue  # a recording view given by the caller replaces the learned one
             group = _route(key)
             given = params.get(group) if group != "agent" else None
             if isinstance(given, dict):  # the group was passed as a dict: the entry joins it

@@ -121,7 +121,9 @@ def run(agent, world, steps):
 
 def test_agent_sets_the_coarse_view_at_the_update_steps():
     world = TwoResolutionWorld()
-    agent = bc.Agent.for_world(world, seed=1, coarse_record_view={"min_support": 5, "first_update": 300})
+    agent = bc.Agent.for_world(world, seed=1, preset="paper", record=True,
+                               coarse_record_view={"min_support": 5, "first_update": 300, "require_cover": True,
+                                                   "only_if_refined": False})
     assert agent.engine.recording["record"]
     run(agent, world, 300)
     assert agent.engine.recording_view is None  # windows of whole states until the first update
@@ -132,6 +134,8 @@ def test_agent_sets_the_coarse_view_at_the_update_steps():
     np.testing.assert_array_equal(view["rest"], mask(14, 0, 1, 2, 3, 12, 13))
     assert agent.coarse_record_view == {"min_support": 5, "max_frequency": 0.8, "first_update": 300,
                                         "require_cover": True, "only_if_refined": False}
+    default = bc.Agent.for_world(world, seed=1)  # the default agent's rule
+    assert default.coarse_record_view == bc.agent.COARSE_RECORD_VIEW
     due = [s for s in range(1, 5000) if agent._coarse.due(s)]
     assert due == [300, 600, 1200, 2400, 4800]
 
@@ -165,7 +169,8 @@ def test_coarse_record_view_rejects_bad_values_and_conflicts():
         bc.Agent.for_world(world, coarse_record_view="default", record_view=mask(14, 0, 1))
     with pytest.raises(ValueError, match="record=True"):
         bc.Agent.for_world(world, preset="paper", coarse_record_view="default", record=False)
-    assert bc.Agent.for_world(world).coarse_record_view is None  # off unless asked for
+    assert bc.Agent.for_world(world, preset="paper").coarse_record_view is None  # off in the paper's agent
+    assert bc.Agent(world.n_bits, world.command_mask, world.goal_mask()).coarse_record_view is None
 
 
 def test_without_cover_every_bit_only_on_with_a_coarser_one_is_left_out():

@@ -158,6 +158,13 @@ def test_default_agent_uses_no_layout_and_no_hand_picked_mask():
     # the fourth round's choices (docs/agent.md): failures cost a plan nine tenths of its weight
     assert agent.engine.params["weaken_factor"] == 0.1 and agent.learned_context["max_frequency"] == 0.8
     assert bc.Agent.for_world(world, seed=0, preset="paper").engine.params["weaken_factor"] == 0.5
+    # the fifth round's: the recorded windows leave out bits that only refine a coarser one
+    assert agent.coarse_record_view == bc.agent.COARSE_RECORD_VIEW
+    assert agent.coarse_record_view["require_cover"] is False and agent.coarse_record_view["only_if_refined"]
+    assert bc.Agent.for_world(world, seed=0, preset="paper").coarse_record_view is None
+    # a recording view given by the caller replaces it
+    named = bc.Agent.for_world(world, seed=0, record_view="joints")
+    assert named.coarse_record_view is None and named.record_view is not None
 
 
 def test_paper_preset_is_unchanged():

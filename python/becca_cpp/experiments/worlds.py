@@ -73,25 +73,27 @@ VARIANTS: Dict[str, dict] = {
                             "chain_backoff": 16},
     # third round (issue 14's screen, docs/agent.md): the default with a lower long-run exploration
     **{f"learned_end{name}": {"preset": "learned", "learned_context": _ROUND3_CONTEXT, "weaken_factor": 0.5,
+                              "coarse_record_view": None,
                               "exploration": {"start": 0.3, "end": end, "half_life": 2000.0}}
        for name, end in (("0", 0.0), ("002", 0.02), ("001", 0.01))},
     # fourth round (issue 14's transfer screen, docs/agent.md): the learned projection also leaves out the bits
     # seen in more than a fraction of the states (learned_context's max_frequency)
-    **{f"learned_maxf{str(f).replace('.', '')}": {"preset": "learned", "weaken_factor": 0.5,
+    **{f"learned_maxf{str(f).replace('.', '')}": {"preset": "learned", "weaken_factor": 0.5, "coarse_record_view": None,
                                                   "learned_context": {**_ROUND3_CONTEXT, "max_frequency": f}}
        for f in (0.5, 0.6, 0.7, 0.8, 0.85, 0.9)},
     # ... and a failed plan's weight multiplied by 0.1 instead of 0.5: the default since the fourth round
-    "learned_maxf08_w01": {"preset": "learned", "weaken_factor": 0.1,
+    "learned_maxf08_w01": {"preset": "learned", "weaken_factor": 0.1, "coarse_record_view": None,
                            "learned_context": {**_ROUND3_CONTEXT, "max_frequency": 0.8}},
     # fifth round (issue 13's arm novel goals, docs/agent.md): continual recording over the coarse view learned
     # from co-activation counts (coarse_record_view), min_support 30 / 10
     **{f"learned_coarse{m}": {"preset": "learned", "weaken_factor": 0.1,
                               "learned_context": {**_ROUND3_CONTEXT, "max_frequency": 0.8},
-                              "coarse_record_view": {"min_support": m, "max_frequency": 0.8, "first_update": 1000}}
+                              "coarse_record_view": {"min_support": m, "max_frequency": 0.8, "first_update": 1000,
+                                                     "require_cover": True, "only_if_refined": False}}
        for m in (10, 30)},
     # round 5c (speed, docs/agent.md): at most one chain search per k steps (Planner chain_interval)
-    **{f"learned_ci{k}": {"preset": "learned", "chain_interval": k} for k in (10, 30, 100)},
-    # round 5e: the view set only when it leaves out a bit; with / without the cover condition
+    **{f"learned_ci{k}": {"preset": "learned", "chain_interval": k, "coarse_record_view": None} for k in (10, 30, 100)},
+    # round 5e: the view set only when it leaves out a bit; with / without the cover condition (i: the default since)
     **{f"learned_coarse30{tag}": {"preset": "learned", "weaken_factor": 0.1,
                                   "learned_context": {**_ROUND3_CONTEXT, "max_frequency": 0.8},
                                   "coarse_record_view": {"min_support": 30, "max_frequency": 0.8, "first_update": 1000,
