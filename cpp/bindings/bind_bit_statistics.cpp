@@ -46,6 +46,36 @@ becca::ProjectionRule make_rule(double min_frequency, double min_recurrence, dou
   return rule;
 }
 
+// An integer field of a set_state dict: an int (or an object with __index__, e.g. a numpy int)
+// that fits in int64; anything else (a float, a string, a huge int) raises ValueError.
+std::int64_t int_field(const py::dict& d, const char* key, const char* owner) {
+  py::object value = d[key];
+  if (py::isinstance<py::bool_>(value))
+    throw py::value_error(std::string(owner) + ".set_state: '" + key + "' must be an int, got a bool");
+  PyObject* index = PyNumber_Index(value.ptr());
+  if (!index) {
+    PyErr_Clear();
+    throw py::value_error(std::string(owner) + ".set_state: '" + key + "' must be an int, got " +
+                          py::repr(value).cast<std::string>());
+  }
+  const long long out = PyLong_AsLongLong(index);
+  Py_DECREF(index);
+  if (out == -1 && PyErr_Occurred()) {
+    PyErr_Clear();
+    throw py::value_error(std::string(owner) + ".set_state: '" + key + "' is out of range");
+  }
+  return out;
+}
+
+// A counts array of a set_state dict, as int64: refused unless its dtype is an integer type (a
+// float array would be cut down to integers without a word).
+py::array_t<std::int64_t> int_array_field(const py::dict& d, const char* key, const char* owner) {
+  py::array a = py::array::ensure(d[key]);
+  if (!a || (a.dtype().kind() != 'i' && a.dtype().kind() != 'u'))
+    throw py::value_error(std::string(owner) + ".set_state: '" + key + "' must be an array of integer counts");
+  return py::array_t<std::int64_t, py::array::forcecast>::ensure(a);
+}
+
 class PyBitStatistics {
  public:
   explicit PyBitStatistics(std::int64_t n_bits) : stats_(checked(n_bits)) {}
@@ -154,11 +184,11 @@ class PyBitStatistics {
   void set_state(const py::dict& d) {
     for (const char* key : {"n_bits", "states", "goal_states", "counts", "goal_counts"})
       if (!d.contains(key)) throw py::value_error(std::string("BitStatistics.set_state: missing key '") + key + "'");
-    if (d["n_bits"].cast<std::int64_t>() != static_cast<std::int64_t>(n_bits()))
+    if (int_field(d, "n_bits", "BitStatistics") != static_cast<std::int64_t>(n_bits()))
       throw py::value_error("BitStatistics.set_state: n_bits " + py::str(d["n_bits"]).cast<std::string>() +
                             " differs from this object's " + std::to_string(n_bits()));
     const auto read = [&](const char* key) {
-      auto a = py::array_t<std::int64_t, py::array::forcecast>::ensure(d[key]);
+      auto a = int_array_field(d, key, "BitStatistics");
       if (!a || a.ndim() != 1 || static_cast<std::size_t>(a.shape(0)) != n_bits())
         throw py::value_error(std::string("BitStatistics.set_state: '") + key + "' must be " +
                               std::to_string(n_bits()) + " counts");
@@ -170,7 +200,8 @@ class PyBitStatistics {
       }
       return out;
     };
-    const std::int64_t states = d["states"].cast<std::int64_t>(), goal_states = d["goal_states"].cast<std::int64_t>();
+    const std::int64_t states = int_field(d, "states", "BitStatistics"),
+                       goal_states = int_field(d, "goal_states", "BitStatistics");
     if (states < 0 || goal_states < 0) throw py::value_error("BitStatistics.set_state: negative total");
     auto counts = read("counts");
     auto goal_counts = read("goal_counts");
@@ -272,12 +303,12 @@ class PyCoActivation {
   void set_state(const py::dict& d) {
     for (const char* key : {"n_bits", "states", "pairs"})
       if (!d.contains(key)) throw py::value_error(std::string("CoActivation.set_state: missing key '") + key + "'");
-    if (d["n_bits"].cast<std::int64_t>() != static_cast<std::int64_t>(n_bits()))
+    if (int_field(d, "n_bits", "CoActivation") != static_cast<std::int64_t>(n_bits()))
       throw py::value_error("CoActivation.set_state: n_bits " + py::str(d["n_bits"]).cast<std::string>() +
                             " differs from this object's " + std::to_string(n_bits()));
-    const std::int64_t states = d["states"].cast<std::int64_t>();
+    const std::int64_t states = int_field(d, "states", "CoActivation");
     if (states < 0) throw py::value_error("CoActivation.set_state: negative total");
-    auto a = py::array_t<std::int64_t, py::array::forcecast>::ensure(d["pairs"]);
+    auto a = int_array_field(d, "pairs", "CoActivation");
     const auto n = static_cast<py::ssize_t>(n_bits());
     if (!a || a.ndim() != 2 || a.shape(0) != n || a.shape(1) != n)
       throw py::value_error("CoActivation.set_state: 'pairs' must be a " + std::to_string(n) + " x " +

@@ -853,13 +853,14 @@ class CoActivation:
         """
     def __repr__(self) -> str:
         ...
-    def coarse_view(self, exclude: typing.Any = None, min_support: typing.SupportsInt | typing.SupportsIndex = 30, max_frequency: typing.SupportsFloat | typing.SupportsIndex = 0.8) -> numpy.typing.NDArray[numpy.bool]:
+    def coarse_view(self, exclude: typing.Any = None, min_support: typing.SupportsInt | typing.SupportsIndex = 30, max_frequency: typing.SupportsFloat | typing.SupportsIndex = 0.8, require_cover: bool = True) -> numpy.typing.NDArray[numpy.bool]:
         """
         Every bit outside `exclude` (a mask, e.g. the command bits, or None) except the bits that refine a
         coarser one: bit a, seen at least min_support times, refines bit b when b is on in every state
         where a is on and b is exactly the union of such bits (never on together, their counts adding
-        up to b's); b must be outside `exclude` and set in at most max_frequency of the states. A bool
-        array of n_bits.
+        up to b's); b must be outside `exclude` and set in at most max_frequency of the states. With
+        require_cover=False the last condition is dropped: every bit that is only ever on with a coarser
+        bit is left out. A bool array of n_bits.
         """
     def get_state(self) -> dict:
         """

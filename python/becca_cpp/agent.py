@@ -168,7 +168,7 @@ class RecordingView:
 
 class CoarseRecordingView:
     """Continual recording over the coarse view, learned from the data (keyword
-    ``coarse_record_view``; docs/agent.md, "Coarse recording view"): the agent counts how often
+    ``coarse_record_view``; docs/algorithm.md, "Coarse recording view"): the agent counts how often
     each pair of bits is on together (``counts``, a bc.CoActivation); at steps ``first_update``,
     2 x, 4 x ... it sets the engine's recording view to every non-command bit except those that
     refine a coarser bit (bc.CoActivation.coarse_view), when that view differs from the
@@ -345,18 +345,19 @@ class Agent:
         the same projection before the tails are taken). "default" is
         :data:`LEARNED_CONTEXT`.
     coarse_record_view : None, "default" or dict, default None
-        None (the default) records whole states (or ``record_view``). Otherwise continual
-        recording over the *coarse view*, learned from the data, beyond the paper (docs/agent.md,
-        "Coarse recording view"): the agent counts how often each pair of bits is on together
-        (``bc.CoActivation``, C++) and at steps ``first_update`` x 1, 2, 4, ... sets the
-        recording view to every non-command bit except those that refine a coarser bit (a bit
-        seen ``min_support`` times that is only ever on with a coarser bit which is exactly the
-        union of such finer bits, and set in at most ``max_frequency`` of the states). Turns
-        ``record`` on. Keys (all optional): ``min_support`` (int), ``max_frequency``,
-        ``first_update`` (int), ``require_cover`` (True: the finer bits must partition the
-        coarser one; False: every bit only ever on with a coarser one goes), ``only_if_refined``
-        (False; True: the view is set only when it leaves out a bit, else whole states are
-        recorded). "default" is :data:`COARSE_RECORD_VIEW`. Not with ``record_view``.
+        None (the bare constructor's default) records whole states (or ``record_view``).
+        Otherwise continual recording over the *coarse view*, learned from the data, beyond the
+        paper (docs/algorithm.md, "Coarse recording view"): the agent counts how often each pair
+        of bits is on together (``bc.CoActivation``, C++) and at steps ``first_update`` x 1, 2,
+        4, ... sets the recording view to every non-command bit except those that refine a
+        coarser bit (a bit seen ``min_support`` times that is only ever on with a coarser bit set
+        in at most ``max_frequency`` of the states). Turns ``record`` on. Keys (all optional;
+        missing ones come from :data:`COARSE_RECORD_VIEW`, the default agent's rule):
+        ``min_support`` (int, 30), ``max_frequency`` (0.8), ``first_update`` (int, 1000),
+        ``require_cover`` (False; True: the finer bits must also partition the coarser one,
+        never on together and adding up to it), ``only_if_refined`` (True: the view is set only
+        when it leaves out a bit, else whole states are recorded). "default" is
+        :data:`COARSE_RECORD_VIEW`. Not with ``record_view``.
     engine : dict or None, default None
         The engine's parameters (the engine's group, passed to bc.Engine), e.g.
         ``engine={"max_length": 16, "capacity": 10_000}``: the names of :data:`ENGINE_PARAMS`.
@@ -609,8 +610,12 @@ class Agent:
                 if context is None and "context_mask" not in params:
                     context = value
                 continue
-            if key == "coarse_record_view" and params.get("record_view") is not None:
-                continue  # a recording view given by the caller replaces the learned one
+            if key == "coarse_record_view":
+                engine_group = params.get("engine") if isinstance(params.get("engine"), dict) else {}
+                if params.get("record_view") is not None:
+                    continue  # a recording view given by the caller replaces the learned one
+                if not params.get("record", engine_group.get("record", True)):
+                    continue  # recording turned off by the caller: no recording view either
             group = _route(key)
             given = params.get(group) if group != "agent" else None
             if isinstance(given, dict):  # the group was passed as a dict: the entry joins it

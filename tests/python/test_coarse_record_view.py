@@ -52,6 +52,12 @@ def test_co_activation_state_round_trips_and_bad_input_raises():
         bc.CoActivation(8).set_state(counts.get_state())
     with pytest.raises(ValueError, match="missing key"):
         restored.set_state({"n_bits": 9})
+    for key, value in (("n_bits", "9"), ("n_bits", 9.0), ("states", 2 ** 70), ("states", True)):
+        with pytest.raises(ValueError, match=key):
+            restored.set_state({**counts.get_state(), key: value})
+    with pytest.raises(ValueError, match="integer counts"):
+        restored.set_state({**counts.get_state(), "pairs": counts.get_state()["pairs"] + 0.7})
+    restored.set_state({**counts.get_state(), "states": np.int64(counts.states)})  # a numpy int is an int
     with pytest.raises(ValueError):
         bc.CoActivation(0)
     with pytest.raises(ValueError):
@@ -63,7 +69,9 @@ def test_co_activation_state_round_trips_and_bad_input_raises():
     np.testing.assert_array_equal(restored.pairs(), counts.pairs())  # refused restores changed nothing
 
 
-def test_co_activation_is_safe_to_share_between_threads():
+def test_co_activation_shared_between_threads_stays_consistent():
+    # A smoke test: the bound methods hold the GIL (and the object's mutex), so the calls of the
+    # four threads are serialized; what is checked is that nothing is lost or torn.
     counts = bc.CoActivation(9)
     states = list(two_resolution_states(25))
 
@@ -203,3 +211,9 @@ def test_only_if_refined_keeps_whole_states_where_nothing_is_refined():
     nested = bc.Agent.for_world(TwoResolutionWorld(), seed=2, coarse_record_view=rule)
     run(nested, TwoResolutionWorld(), 401)
     np.testing.assert_array_equal(nested.engine.recording_view["first"], mask(14, 0, 1, 2, 3))
+
+
+def test_default_agent_without_recording_has_no_recording_view():
+    world = TwoResolutionWorld()
+    for agent in (bc.Agent.for_world(world, record=False), bc.Agent.for_world(world, engine={"record": False})):
+        assert agent.coarse_record_view is None and not agent.engine.recording["record"]

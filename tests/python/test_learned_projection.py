@@ -98,6 +98,11 @@ def test_bit_statistics_state_round_trips_and_bad_input_raises():
         stats.project(bits(0, n=4), min_recurrence=2.0)
     with pytest.raises(ValueError):
         bc.BitStatistics(3).set_state(stats.get_state())
+    for key, value in (("states", "1"), ("goal_states", 1.5), ("n_bits", 2 ** 80)):
+        with pytest.raises(ValueError, match=key):
+            copy.set_state({**stats.get_state(), key: value})
+    with pytest.raises(ValueError, match="integer counts"):
+        copy.set_state({**stats.get_state(), "counts": np.array([1.0, 0.0, 0.0, 1.0])})
 
 
 # --- Agent(learned_context=...) --------------------------------------------------------------
