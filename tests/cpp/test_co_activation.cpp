@@ -32,6 +32,19 @@ CoActivation<64> two_resolutions(int repeats) {
 
 S command_bits() { return bits({8}); }
 
+// x in 0..2, 10 times each, as a thermometer code: "x > 0" (bit 0) and "x > 1" (bit 1).
+CoActivation<64> thermometer() {
+  CoActivation<64> counts(2);
+  for (int r = 0; r < 30; ++r) {
+    const int x = r % 3;
+    S s;
+    if (x > 0) s.set(0);
+    if (x > 1) s.set(1);
+    counts.observe(s);
+  }
+  return counts;
+}
+
 TEST(CoActivation, CountsEachPairOfBitsSetTogether) {
   CoActivation<64> counts(4);
   counts.observe(bits({0, 1}));
@@ -79,28 +92,14 @@ TEST(CoActivation, ABitThatIsAlwaysOnIsRefinedByNone) {
 }
 
 TEST(CoActivation, AThermometerCodeIsNotARefinement) {
-  // x in 0..2 as "x > 0" (bit 0) and "x > 1" (bit 1): bit 1 implies bit 0 but does not cover it.
-  CoActivation<64> counts(2);
-  for (int r = 0; r < 30; ++r) {
-    const int x = r % 3;
-    S s;
-    if (x > 0) s.set(0);
-    if (x > 1) s.set(1);
-    counts.observe(s);
-  }
+  // Bit 1 ("x > 1") implies bit 0 ("x > 0") but does not cover it.
+  const auto counts = thermometer();
   EXPECT_EQ(counts.coarse_view({}, 5, 0.8), bits({0, 1}));
 }
 
 TEST(CoActivation, WithoutTheCoverConditionEveryImpliedBitGoes) {
   // The thermometer code of the test above: bit 1 implies bit 0 without covering it.
-  CoActivation<64> counts(2);
-  for (int r = 0; r < 30; ++r) {
-    const int x = r % 3;
-    S s;
-    if (x > 0) s.set(0);
-    if (x > 1) s.set(1);
-    counts.observe(s);
-  }
+  const auto counts = thermometer();
   EXPECT_EQ(counts.coarse_view({}, 5, 0.8, /*require_cover=*/false), bits({0}));
   // A bin straddling two coarse bins implies neither and stays: bits 0, 1 coarse; 2 inside 0;
   // 3 straddles (on with 0 or with 1); 4 inside 1.

@@ -219,6 +219,18 @@ class _ChainSearchSpy:
         return self._agent.engine.chains(*args, **kwargs)
 
 
+def _no_direct_plan(planner):
+    """An agent with ``planner`` whose engine has observed bits(2), where the only stored sequence
+    is a failure-only plan: every choose() is an occasion to search for a chain. Returns (agent,
+    chain-search spy, state)."""
+    agent = bc.Agent(N_BITS, COMMANDS, GOAL, seed=0, planner=planner)
+    spy = _ChainSearchSpy(agent)
+    state = bits(2)
+    agent.engine.observe(state, agent.goal)
+    agent.engine.library.add(np.array([bits(2), bits(1, 6)]))  # a failure-only table: no direct plan
+    return agent, spy, state
+
+
 def test_chain_cache_skips_a_search_that_found_nothing_until_the_library_changes():
     planner = bc.Planner(chains=True, chain_cache=True)
     agent = bc.Agent(N_BITS, COMMANDS, GOAL, seed=0, planner=planner)
@@ -238,12 +250,8 @@ def test_chain_cache_skips_a_search_that_found_nothing_until_the_library_changes
 
 def test_chain_backoff_skips_searches_exponentially_after_empty_ones_and_resets_on_a_new_goal():
     planner = bc.Planner(chains=True, chain_backoff=4)
-    agent = bc.Agent(N_BITS, COMMANDS, GOAL, seed=0, planner=planner)
-    spy = _ChainSearchSpy(agent)
+    agent, spy, state = _no_direct_plan(planner)
     calls = spy.calls
-    state = bits(2)
-    agent.engine.observe(state, agent.goal)
-    agent.engine.library.add(np.array([bits(2), bits(1, 6)]))  # a failure-only table: no direct plan
     for _ in range(16):
         decision = planner.choose(spy, state, agent.goal, agent.commands, agent.rng)
         assert decision.kind == "explore_no_plan"
@@ -260,12 +268,8 @@ def test_chain_backoff_skips_searches_exponentially_after_empty_ones_and_resets_
 
 def test_chain_interval_allows_one_search_per_interval_and_clears_on_a_new_goal():
     planner = bc.Planner(chains=True, chain_interval=5)
-    agent = bc.Agent(N_BITS, COMMANDS, GOAL, seed=0, planner=planner)
-    spy = _ChainSearchSpy(agent)
+    agent, spy, state = _no_direct_plan(planner)
     calls = spy.calls
-    state = bits(2)
-    agent.engine.observe(state, agent.goal)
-    agent.engine.library.add(np.array([bits(2), bits(1, 6)]))  # a failure-only table: no direct plan
     for _ in range(12):
         decision = planner.choose(spy, state, agent.goal, agent.commands, agent.rng)
         assert decision.kind == "explore_no_plan"
