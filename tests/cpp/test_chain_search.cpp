@@ -146,12 +146,30 @@ TEST(ChainSearch, ExpansionsNeverExceedTheBudgetOnABranchyLibrary) {
   std::mt19937_64 rng(3);
   std::uniform_int_distribution<int> bit(0, 11);
   for (int i = 0; i < 400; ++i) lib.add({bits({bit(rng)}), bits({bit(rng)}), bits({bit(rng)})});
+  // The goal only after a first element no junction holds: unreachable, but only a search finds out.
+  lib.add({bits({20}), bits({kGoalBit})});
   for (const std::size_t budget : {1u, 5u, 37u}) {
     ChainSearchStats stats;
-    lib.chains(bits({0}), kGoal, limits(8, budget), &stats);  // no goal anywhere: searches until stopped
+    lib.chains(bits({0}), kGoal, limits(8, budget), &stats);  // searches until stopped
     EXPECT_EQ(stats.expanded, budget);
     EXPECT_TRUE(stats.budget_exhausted);
   }
+}
+
+TEST(ChainSearch, AGoalNoSequenceReachesEndsTheSearchAtOnce) {
+  ThreeHops t;
+  const int elsewhere = kGoalBit + 1;
+  t.lib.add({bits({elsewhere}), bits({1})});  // that goal's bit only in a first element
+  ChainSearchStats stats;
+  stats.expanded = 99;
+  EXPECT_TRUE(t.lib.chains(bits({1}), Goal<64>(bits({elsewhere})), limits(3, 2000), &stats).empty());
+  EXPECT_TRUE(stats.goal_unreachable);
+  EXPECT_EQ(stats.expanded, 0u);
+  EXPECT_FALSE(stats.budget_exhausted);
+  // A reachable goal is searched as before.
+  EXPECT_EQ(t.lib.chains(bits({1}), kGoal, limits(3, 2000), &stats).size(), 1u);
+  EXPECT_FALSE(stats.goal_unreachable);
+  EXPECT_GE(stats.expanded, 3u);
 }
 
 TEST(ChainSearch, BudgetOneGivesExactlyTheDirectPlans) {

@@ -3,7 +3,9 @@
 // plans") with no cache, no memo and no bounds. On random libraries (small bit spaces, so
 // junctions match many sequences; weights changed and sequences dropped, so slot order is not
 // id order), every limit and one- or two-mask goals, both must give the same chains (ids,
-// steps, reliability, junctions, next state) in the same order and the same search statistics.
+// steps, reliability, junctions, next state) in the same order and the same search statistics;
+// where the search ends at once because no sequence can reach the goal (stats.goal_unreachable),
+// the reference must find no chain.
 // Also: the run-merging sort the matching queries use (sort_runs.hpp) gives std::sort's order.
 #include <gtest/gtest.h>
 
@@ -129,12 +131,12 @@ using becca_test::random_state;
 
 // What the compared searches went through: the cases the bounds and the memo are for.
 struct Coverage {
-  int compared = 0, budget_exhausted = 0, full_results = 0, multi_hop = 0;
+  int compared = 0, budget_exhausted = 0, full_results = 0, multi_hop = 0, unreachable = 0;
 };
 
 // Random libraries and queries, each search compared with the reference.
 template <std::size_t W>
-Coverage compare_on_random_libraries(std::uint64_t seed, int trials) {
+Coverage compare_on_random_libraries(std::uint64_t seed, int trials, std::size_t max_budget = 120) {
   std::mt19937_64 rng(seed);
   Coverage coverage;
   for (int trial = 0; trial < trials; ++trial) {
@@ -143,12 +145,15 @@ Coverage compare_on_random_libraries(std::uint64_t seed, int trials) {
     params.max_length = std::uniform_int_distribution<std::size_t>(2, 6)(rng);
     becca::SequenceLibrary<W> lib(params, n_bits);
     const int size = std::uniform_int_distribution<int>(5, 400)(rng);
+    const std::size_t later_bits = trial % 3 == 0 ? n_bits - 1 : n_bits;
     std::vector<std::uint64_t> ids;
     for (int i = 0; i < size; ++i) {
       std::vector<becca::State<W>> seq;
       const std::size_t length = std::uniform_int_distribution<std::size_t>(2, params.max_length)(rng);
       seq.push_back(random_state<W>(rng, n_bits, 2));  // small first elements: many matches
-      for (std::size_t k = 1; k < length; ++k) seq.push_back(random_state<W>(rng, n_bits, 4));
+      // In every third library the last bit is never after a first element, so goals on it are
+      // unreachable (the search's early exit) while states still hold it.
+      for (std::size_t k = 1; k < length; ++k) seq.push_back(random_state<W>(rng, later_bits, 4));
       ids.push_back(lib.add(seq).id);
     }
     // Reinforce some, weaken (and so drop) others: weights differ and slots move.
@@ -174,17 +179,25 @@ Coverage compare_on_random_libraries(std::uint64_t seed, int trials) {
       const becca::State<W> start = random_state<W>(rng, n_bits, 5);
       ChainLimits limits;
       limits.max_hops = std::uniform_int_distribution<std::size_t>(1, 4)(rng);
-      limits.node_budget = std::uniform_int_distribution<std::size_t>(1, 120)(rng);
+      limits.node_budget = std::uniform_int_distribution<std::size_t>(1, max_budget)(rng);
       limits.max_chains = std::uniform_int_distribution<std::size_t>(1, 10)(rng);
       ChainSearchStats stats;
       const auto found = lib.chains(start, goal, limits, &stats);
       const auto expected = reference_chains(lib, start, goal, limits);
       const std::string where = "seed " + std::to_string(seed) + " trial " + std::to_string(trial) + " query " +
                                 std::to_string(query);
-      EXPECT_EQ(stats.expanded, expected.stats.expanded) << where;
-      EXPECT_EQ(stats.generated, expected.stats.generated) << where;
-      EXPECT_EQ(stats.scanned, expected.stats.scanned) << where;
-      EXPECT_EQ(stats.budget_exhausted, expected.stats.budget_exhausted) << where;
+      if (stats.goal_unreachable) {
+        // Nothing searched: no stored sequence reaches the goal, so the reference found nothing.
+        EXPECT_TRUE(expected.chains.empty()) << where;
+        EXPECT_EQ(stats.expanded + stats.generated + stats.scanned, 0u) << where;
+        EXPECT_FALSE(stats.budget_exhausted) << where;
+        ++coverage.unreachable;
+      } else {
+        EXPECT_EQ(stats.expanded, expected.stats.expanded) << where;
+        EXPECT_EQ(stats.generated, expected.stats.generated) << where;
+        EXPECT_EQ(stats.scanned, expected.stats.scanned) << where;
+        EXPECT_EQ(stats.budget_exhausted, expected.stats.budget_exhausted) << where;
+      }
       EXPECT_EQ(found.size(), expected.chains.size()) << where;
       for (std::size_t i = 0; i < std::min(found.size(), expected.chains.size()); ++i) {
         EXPECT_EQ(found[i].ids, expected.chains[i].ids) << where << " chain " << i;
@@ -210,6 +223,16 @@ TEST(ChainSearchReference, SameChainsAndStatisticsAsTheStraightforwardSearch64) 
   EXPECT_GT(c.budget_exhausted, 20);
   EXPECT_GT(c.full_results, 50);
   EXPECT_GT(c.multi_hop, 50);
+  EXPECT_GT(c.unreachable, 10);
+}
+
+// Budgets of up to 300 expansions on the same kind of libraries, more of them: longer searches,
+// with frontiers of hundreds of partial chains when the budget stops them.
+TEST(ChainSearchReference, SameChainsAndStatisticsWithLargerBudgets) {
+  const Coverage c = compare_on_random_libraries<64>(3, 600, 300);
+  EXPECT_EQ(c.compared, 3600);
+  EXPECT_GT(c.budget_exhausted, 10);
+  EXPECT_GT(c.unreachable, 50);
 }
 
 TEST(ChainSearchReference, SameChainsAndStatisticsAsTheStraightforwardSearch256) {

@@ -506,6 +506,38 @@ TEST(SequenceLibrary, ContentSurvivesManyRemovalsAndArenaCompaction) {
 
 // --- capacity -----------------------------------------------------------------------------
 
+TEST(SequenceLibrary, MayReachIsFalseOnlyWhenNoElementAfterAFirstCanHoldTheGoal) {
+  Library lib;
+  const Goal<64> goal(bits({5}));
+  EXPECT_FALSE(lib.may_reach(goal));  // empty library
+  lib.add({bits({5}), bits({1})});    // the goal bit in a first element does not count
+  EXPECT_FALSE(lib.may_reach(goal));
+  const auto reaching = lib.add({bits({1}), bits({2}), bits({5, 6})});
+  EXPECT_TRUE(lib.may_reach(goal));
+  lib.remove(reaching);
+  EXPECT_FALSE(lib.may_reach(goal));
+  // A two-bit mask whose bits are in different sequences: "maybe" (true) though none holds both.
+  lib.add({bits({1}), bits({7})});
+  lib.add({bits({1}), bits({8})});
+  EXPECT_TRUE(lib.may_reach(Goal<64>(bits({7, 8}))));
+  EXPECT_FALSE(lib.may_reach(Goal<64>(bits({7, 9}))));
+  // Any mask of the goal suffices.
+  EXPECT_TRUE(lib.may_reach(Goal<64>(std::vector<S>{bits({9}), bits({8})})));
+  lib.clear();
+  EXPECT_FALSE(lib.may_reach(Goal<64>(bits({7}))));
+}
+
+TEST(SequenceLibrary, MayReachFollowsEvictionAndSlotMoves) {
+  Library lib(with_capacity(2));
+  lib.add({bits({1}), bits({3})});         // id 0, evicted below
+  const auto kept = lib.add({bits({1}), bits({4})});
+  lib.reinforce(kept);
+  lib.add({bits({1}), bits({2})});         // evicts id 0 (lowest weight)
+  EXPECT_FALSE(lib.may_reach(Goal<64>(bits({3}))));
+  EXPECT_TRUE(lib.may_reach(Goal<64>(bits({4}))));
+  EXPECT_TRUE(lib.may_reach(Goal<64>(bits({2}))));
+}
+
 TEST(SequenceLibrary, AtCapacityANewSequenceEvictsTheLowestWeight) {
   Library lib(with_capacity(3));
   const auto a = lib.add({bits({1}), bits({2})});
@@ -639,6 +671,11 @@ TEST(SequenceLibrary, BehavesLikeTheNaiveModelUnderRandomOperations) {
         ASSERT_EQ(plans[i].reaches_goal, k != 0);
         ASSERT_EQ(plans[i].steps_to_goal, k ? k : r.states.size() - 1);
       }
+      // For a one-bit mask may_reach is exact: some stored sequence has the bit after its first.
+      bool reached = false;
+      for (const auto& [id, r] : model.records)
+        for (std::size_t e = 1; e < r.states.size(); ++e) reached = reached || (goal_mask & ~r.states[e]).none();
+      ASSERT_EQ(lib.may_reach(Goal<64>(goal_mask)), reached);
     } else {
       ASSERT_EQ(lib.size(), model.records.size());
       for (const auto& [id, r] : model.records) {

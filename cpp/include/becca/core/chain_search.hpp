@@ -18,7 +18,8 @@
 // exact). Cost: at most node_budget expansions; the matches of a junction are queried, valued
 // (weight / (weight + 1), the goal index) and bounded once per search, the goal index of a
 // sequence is computed once per search, and an expansion whose junction's bounds (fewest
-// steps, highest evidence) cannot beat the worst held chain looks at no match.
+// steps, highest evidence) cannot beat the worst held chain looks at no match. A search
+// toward a goal that no stored sequence reaches (SequenceLibrary::may_reach) returns at once.
 //
 // Included by sequence_library.hpp (SequenceLibrary::chains); it can be included first too.
 #pragma once
@@ -64,6 +65,9 @@ struct ChainSearchStats {
   std::size_t generated = 0;       // partial chains pushed on the frontier
   std::size_t scanned = 0;         // matches looked at over all expansions
   bool budget_exhausted = false;   // stopped by node_budget with work left
+  // No stored sequence can reach the goal (SequenceLibrary::may_reach is false), so nothing
+  // was searched and no chain exists: the other fields are 0.
+  bool goal_unreachable = false;
 };
 
 template <std::size_t W>
@@ -86,6 +90,13 @@ class ChainSearcher {
   static std::vector<Chain<W>> run(const SequenceLibrary<W>& lib, const State<W>& state, const Goal<W>& goal,
                                    const ChainLimits& limits, ChainSearchStats* stats_out) {
     limits.validate();
+    if (!lib.may_reach(goal)) {  // no sequence reaches the goal, so no chain does
+      if (stats_out) {
+        *stats_out = ChainSearchStats{};
+        stats_out->goal_unreachable = true;
+      }
+      return {};
+    }
     ChainSearcher searcher(lib, goal, limits);
     const auto root_words = to_words<W>(state);
     searcher.search(root_words.data());

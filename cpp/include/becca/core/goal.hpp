@@ -52,6 +52,8 @@ class Goal {
 
   const std::vector<State<W>>& masks() const { return masks_; }
   std::size_t size() const { return masks_.size(); }
+  // Mask m (< size()) as kWordsPerState<W> words.
+  const std::uint64_t* mask_words(std::size_t m) const { return mask_words_.data() + m * kWordsPerState<W>; }
 
  private:
   std::vector<State<W>> masks_;

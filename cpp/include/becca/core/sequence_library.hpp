@@ -168,7 +168,7 @@ class SequenceLibrary {
   // n_bits: bits in use (1..W); states with a bit set at or above n_bits are rejected.
   // Throws std::invalid_argument on a bad parameter or n_bits.
   explicit SequenceLibrary(LearningParams params = {}, std::size_t n_bits = W)
-      : params_(params), n_bits_(n_bits), buckets_(W + 1), bit_count_(W, 0) {
+      : params_(params), n_bits_(n_bits), buckets_(W + 1), bit_count_(W, 0), later_bit_count_(W, 0) {
     params_.validate();
     if (n_bits < 1 || n_bits > W)
       throw std::invalid_argument("n_bits must be between 1 and " + std::to_string(W) + ", got " +
@@ -310,6 +310,22 @@ class SequenceLibrary {
     return out;
   }
 
+  // False when no stored sequence can have an element after its first that satisfies `goal`:
+  // every mask has a bit that no such element has (counted per bit, so true only means
+  // "maybe"). O(bits of the goal's masks). A chain search toward such a goal ends at once
+  // (chain_search.hpp).
+  bool may_reach(const Goal<W>& goal) const {
+    for (std::size_t m = 0; m < goal.size(); ++m) {
+      const std::uint64_t* mask = goal.mask_words(m);
+      bool every_bit = true;
+      for (std::size_t j = 0; j < kWords && every_bit; ++j)
+        for (std::uint64_t word = mask[j]; word && every_bit; word &= word - 1)
+          every_bit = later_bit_count_[64 * j + detail::lowest_set_bit(word)] != 0;
+      if (every_bit) return true;
+    }
+    return false;
+  }
+
   // Throws std::out_of_range.
   SequenceInfo info(Id id) const { return info_at(slot_of(id)); }
   double weight(Id id) const { return weights_[slot_of(id)]; }
@@ -324,6 +340,7 @@ class SequenceLibrary {
     by_weight_.clear();
     for (auto& bucket : buckets_) bucket.clear();
     std::fill(bit_count_.begin(), bit_count_.end(), 0u);
+    std::fill(later_bit_count_.begin(), later_bit_count_.end(), 0u);
   }
 
  private:
@@ -408,6 +425,7 @@ class SequenceLibrary {
     for (std::size_t j = 0; j < kWords; ++j) first_[j].push_back(words[j]);
     rest_offset_.push_back(rest_.size());
     rest_.insert(rest_.end(), words + kWords, words + length * kWords);
+    count_later_bits(slot, true);
     slot_by_id_.emplace(id, slot);
     by_hash_.emplace(hash, id);
     index_insert(slot, words);
@@ -440,6 +458,7 @@ class SequenceLibrary {
       }
     }
     index_erase(slot);
+    count_later_bits(slot, false);
     rest_garbage_ += (lengths_[slot] - 1) * kWords;
 
     const std::size_t last = size() - 1;
@@ -501,6 +520,19 @@ class SequenceLibrary {
       pos_in_bucket_[bucket[pos].slot] = pos;
     }
     bucket.pop_back();
+  }
+
+  // Counts (add) or uncounts the bits set in some element after the first of `slot` in
+  // later_bit_count_.
+  void count_later_bits(std::size_t slot, bool add) {
+    for (std::size_t j = 0; j < kWords; ++j) {
+      std::uint64_t any = 0;
+      for (std::size_t i = 1; i < lengths_[slot]; ++i) any |= rest_element(slot, i)[j];
+      for (; any; any &= any - 1) {
+        std::uint32_t& count = later_bit_count_[64 * j + detail::lowest_set_bit(any)];
+        count = add ? count + 1 : count - 1;
+      }
+    }
   }
 
   void sort_slots_by_id(std::vector<std::size_t>& slots) const {
@@ -627,6 +659,7 @@ class SequenceLibrary {
   // an empty first element.
   std::vector<std::vector<IndexEntry>> buckets_;
   std::vector<std::uint32_t> bit_count_;      // first elements with bit b set
+  std::vector<std::uint32_t> later_bit_count_;  // sequences with bit b set after their first element (may_reach)
   std::vector<std::uint32_t> bucket_of_;      // per slot
   std::vector<std::size_t> pos_in_bucket_;    // per slot
 
