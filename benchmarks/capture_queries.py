@@ -7,9 +7,11 @@ Runs the default agent of ``python -m becca_cpp.experiments.worlds`` (or ``--age
 suite world, seed ``--seed``, for ``--skip`` steps, saves its sequence library to ``OUT.lib``,
 then runs ``--steps`` more steps and writes every ``engine.chains`` and ``engine.plan_choice``
 call the Planner makes, with its state (the engine's last observed state) and goal, to
-``OUT.queries`` in the replay format (bench_chain_replay.cpp's header). Only the queries'
-inputs are kept: the library changes during the recorded steps, so the replay times the same
-questions asked of the library as it was at ``--skip``.
+``OUT.queries`` in the replay format (bench_chain_replay.cpp's header). Only the states and
+goals are kept: the replay asks them of the library as it was at ``--skip`` (it changes during
+the recorded steps), with its own limits (``--max-hops`` 3, ``--node-budget`` 2000,
+``--max-chains`` 8 by default: the default Planner's) and its own plan weighing, so a plan
+query's choice can differ from the agent's; the times are what the replay compares.
 """
 
 from __future__ import annotations
@@ -70,8 +72,11 @@ def main(argv=None) -> int:
     agent.engine.library.save(args.out + ".lib")
     saved = len(agent.engine.library)
     lines = [f"N {agent.n_bits}", "M " + bits(world.command_mask)]
+    # One wrapper for the whole run: the Planner rebinds its caches when the engine it is
+    # given changes identity.
+    recording = RecordingEngine(agent.engine, lines)
     choose = agent.planner.choose
-    agent.planner.choose = lambda engine, *rest: choose(RecordingEngine(engine, lines), *rest)
+    agent.planner.choose = lambda engine, *rest: choose(recording, *rest)
     for _ in range(args.steps):
         state = world.step(agent.step(state))
     with open(args.out + ".queries", "w") as f:

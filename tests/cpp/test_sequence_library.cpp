@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "becca/core/goal.hpp"
+#include "becca/core/persistence.hpp"
 #include "becca/core/sequence_library.hpp"
 #include "becca/core/state.hpp"
 
@@ -536,6 +537,60 @@ TEST(SequenceLibrary, MayReachFollowsEvictionAndSlotMoves) {
   EXPECT_FALSE(lib.may_reach(Goal<64>(bits({3}))));
   EXPECT_TRUE(lib.may_reach(Goal<64>(bits({4}))));
   EXPECT_TRUE(lib.may_reach(Goal<64>(bits({2}))));
+}
+
+// may_reach against a brute-force answer while sequences come and go (eviction at capacity,
+// drops on weakening, saving and loading), at every width: one rare bit is held after a first
+// element only now and then, so its answer keeps changing in both directions.
+template <std::size_t W>
+void may_reach_under_random_operations(std::uint64_t seed) {
+  using State = becca::State<W>;
+  std::mt19937_64 rng(seed);
+  LearningParams p;
+  p.max_length = 6;
+  p.capacity = 60;
+  SequenceLibrary<W> lib(p, W);
+  const std::size_t rare = W - 1;
+  int rare_true = 0, rare_false = 0;
+  auto held_later = [&](const State& mask) {
+    for (const auto id : lib.ids()) {
+      const auto states = lib.sequence(id);
+      for (std::size_t e = 1; e < states.size(); ++e)
+        if ((mask & ~states[e]).none()) return true;
+    }
+    return false;
+  };
+  for (int step = 0; step < 1500; ++step) {
+    std::vector<State> states(2 + rng() % 5);
+    for (auto& state : states)
+      for (int k = static_cast<int>(rng() % 3); k > 0; --k) state.set(rng() % (W - 1));
+    if (rng() % 40 == 0) states[1 + rng() % (states.size() - 1)].set(rare);
+    if (rng() % 10 == 0) states[0].set(rare);  // in a first element it does not count
+    const auto added = lib.add(states);
+    if (rng() % 3 == 0) lib.weaken(added.id);
+    if (step % 97 == 0) {
+      const auto bytes = becca::serialize<W>(lib);
+      lib = becca::deserialize_library<W>(bytes.data(), bytes.size());
+    }
+    State rare_mask, other, pair;
+    rare_mask.set(rare);
+    other.set(rng() % W);
+    pair.set(rng() % W);
+    pair.set(rng() % W);
+    const bool rare_held = held_later(rare_mask);
+    ASSERT_EQ(lib.may_reach(Goal<W>(rare_mask)), rare_held) << "step " << step;
+    ASSERT_EQ(lib.may_reach(Goal<W>(other)), held_later(other)) << "step " << step;
+    if (held_later(pair)) ASSERT_TRUE(lib.may_reach(Goal<W>(pair))) << "step " << step;  // never a false "no"
+    (rare_held ? rare_true : rare_false) += 1;
+  }
+  EXPECT_GT(rare_true, 50);
+  EXPECT_GT(rare_false, 50);
+}
+
+TEST(SequenceLibrary, MayReachMatchesABruteForceAnswerUnderRandomOperations) {
+  may_reach_under_random_operations<64>(1);
+  may_reach_under_random_operations<256>(2);
+  may_reach_under_random_operations<1024>(3);
 }
 
 TEST(SequenceLibrary, AtCapacityANewSequenceEvictsTheLowestWeight) {

@@ -27,7 +27,8 @@ def test_capture_writes_the_library_and_every_query_of_the_recorded_steps(tmp_pa
     assert lines[0].startswith("N ") and n_bits == library.n_bits
     assert lines[1].startswith("M ")
     queries = lines[2:]
-    # At most one plan query per step (none while a plan is continued), chain searches on some.
+    # At most one plan query per step (the closed-loop step's while a plan is followed), chain
+    # searches on some steps.
     assert 0 < sum(q.startswith("P ") for q in queries) <= 200
     assert all(q[0] in "CP" for q in queries)
     for q in queries:
@@ -48,8 +49,8 @@ def test_recording_leaves_the_run_unchanged(tmp_path):
         lines = []
         if record:
             choose = agent.planner.choose
-            engine_class = load_script().RecordingEngine
-            agent.planner.choose = lambda engine, *rest: choose(engine_class(engine, lines), *rest)
+            recording = load_script().RecordingEngine(agent.engine, lines)
+            agent.planner.choose = lambda engine, *rest: choose(recording, *rest)
         state = world.reset(seed=10)
         out = []
         for _ in range(400):
