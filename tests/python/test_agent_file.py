@@ -67,6 +67,20 @@ def test_the_agent_file_keeps_the_configuration(tmp_path):
     np.testing.assert_array_equal(loaded.goal.masks, agent.goal.masks)
 
 
+def test_the_agent_file_holds_the_learned_rules_themselves_not_their_name(tmp_path, monkeypatch):
+    # The default preset names its rules "default"; the file must hold the rules, so a later
+    # version with other defaults still loads the agent that was saved.
+    world = Grid(size=4)
+    agent = bc.Agent.for_world(world, seed=3)
+    saved_view, saved_context = dict(agent.coarse_record_view), dict(agent.learned_context)
+    agent.save(tmp_path / "agent.becca")
+    monkeypatch.setattr(bc.agent, "COARSE_RECORD_VIEW", {**bc.agent.COARSE_RECORD_VIEW, "min_support": 7})
+    monkeypatch.setattr(bc.agent, "LEARNED_CONTEXT", {**bc.agent.LEARNED_CONTEXT, "min_frequency": 0.5})
+    loaded = bc.Agent.load(tmp_path / "agent.becca")
+    assert loaded.coarse_record_view == saved_view and loaded.learned_context == saved_context
+    assert bc.Agent.for_world(world, seed=3).coarse_record_view["min_support"] == 7  # the patch is in effect
+
+
 @pytest.mark.parametrize("copier", [copy.deepcopy, lambda a: pickle.loads(pickle.dumps(a))])
 def test_a_copied_agent_continues_like_the_original(copier):
     world = Grid(size=4)
