@@ -39,10 +39,9 @@ class RecordingEngine:
     def __getattr__(self, name):
         return getattr(self._engine, name)
 
-    def _record(self, kind, goal):
-        masks = goal.masks if hasattr(goal, "masks") else np.atleast_2d(np.asarray(goal, dtype=bool))
+    def _record(self, kind, goal):  # the Planner passes the Agent's bc.Goal
         state = self._engine.history()[-1]
-        self._lines.append(f"{kind} {bits(state)} ; " + " | ".join(bits(m) for m in masks))
+        self._lines.append(f"{kind} {bits(state)} ; " + " | ".join(bits(m) for m in goal.masks))
 
     def chains(self, goal, **limits):
         self._record("C", goal)

@@ -450,15 +450,13 @@ class Agent:
             self._observation = ObservationMask(mask)
         rule = self._as_learned_context(learned_context)
         self._learned = None if rule is None else LearnedProjection(rule, self.n_bits, self.command_mask)
-        if isinstance(learned_context, str) or isinstance(learned_context, bool):
-            # an agent file holds the rule itself: a later version's "default" may differ
-            self._init_arguments["learned_context"] = None if rule is None else dict(rule)
+        # An agent file holds the rules in effect, not "default": a later version's may differ.
+        self._init_arguments["learned_context"] = None if rule is None else dict(rule)
         rule = self._as_coarse_record_view(coarse_record_view)
         if rule is not None and record_view is not None:
             raise ValueError("pass either record_view= or coarse_record_view=, not both")
         self._coarse = None if rule is None else CoarseRecordingView(rule, self.n_bits, self.command_mask)
-        if isinstance(coarse_record_view, str) or isinstance(coarse_record_view, bool):
-            self._init_arguments["coarse_record_view"] = None if rule is None else dict(rule)
+        self._init_arguments["coarse_record_view"] = None if rule is None else dict(rule)
         mask = self._as_context_mask(context_mask)
         self._context = None if mask is None else ContextProjection(mask)
         self._recording = None
