@@ -609,12 +609,12 @@ class Planner:
         self._chain_rest = ()
         new_chain = False
         if not (rest and self._starts_in(engine, rest[0], state)
-                and all(sequence_id in engine.library for sequence_id in rest[1:])):
+                and all(sequence_id in self._library for sequence_id in rest[1:])):
             rest = ()  # none, or it no longer applies here, or a later sequence was evicted
             key = None
             if self.chain_cache:
                 key = np.asarray(state, dtype=bool).tobytes()
-                if self._no_chain.get(key) == len(engine.library):
+                if self._no_chain.get(key) == len(self._library):
                     return self._explore(EXPLORE_NO_PLAN, commands, rng, cancel)
             if self._skip_searches > 0:
                 self._skip_searches -= 1
@@ -634,7 +634,7 @@ class Planner:
             if key is not None and not any(c.hops >= 2 for c in found):
                 if len(self._no_chain) >= 65536:
                     self._no_chain.clear()
-                self._no_chain[key] = len(engine.library)
+                self._no_chain[key] = len(self._library)
             # A 1-hop chain is a direct plan, already weighed (and found not good enough) above.
             chain = next((c for c in found if c.hops >= 2), None)
             if chain is not None:
@@ -663,9 +663,9 @@ class Planner:
         else:
             # Sub-goal: the next sequence's first element, which must hold for it to match
             # (it is contained in the junction, this sequence's last element).
-            mask = np.asarray(engine.library.sequence(rest[1])[0], dtype=bool)
+            mask = np.asarray(self._library.sequence(rest[1])[0], dtype=bool)
             if not mask.any():
-                mask = np.asarray(engine.library.sequence(sequence_id)[-1], dtype=bool)
+                mask = np.asarray(self._library.sequence(sequence_id)[-1], dtype=bool)
             self.subgoal = Goal(mask[np.newaxis, :])
             steps = len(plan_commands) - 1
         self._chain_rest = tuple(rest[1:])
@@ -676,7 +676,7 @@ class Planner:
     def _starts_in(self, engine, sequence_id, state) -> bool:
         """The sequence is still stored and its first element is contained in ``state``."""
         try:
-            first = np.asarray(engine.library.sequence(sequence_id)[0], dtype=bool)
+            first = np.asarray(self._library.sequence(sequence_id)[0], dtype=bool)
         except KeyError:
             return False
         return not (first & ~np.asarray(state, dtype=bool)).any()
@@ -706,6 +706,7 @@ class Planner:
         if commands.ndim != 2 or commands.shape[0] < 1:
             raise ValueError(f"commands: expected a 2-D (n_commands >= 1, n_bits) array, got shape {commands.shape}")
         self._engine = engine
+        self._library = engine.library  # a live view; each engine.library makes a new wrapper
         self._commands = commands
         self._n_bits = commands.shape[1]
         self._command_bits = np.flatnonzero(commands.any(axis=0))
@@ -737,7 +738,7 @@ class Planner:
         Returns None if the sequence is no longer in the library.
         """
         try:
-            elements = engine.library.sequence(sequence_id)
+            elements = self._library.sequence(sequence_id)
         except KeyError:
             return None
         commands = tuple(self._register(element) for element in elements)
@@ -756,7 +757,7 @@ class Planner:
         ``_MIN_CACHE_LIMIT``): the caches stay below about twice the library's size, and the
         O(library size) sweep is paid once per that many new entries (amortised O(1)).
         """
-        ids = engine.library.ids()
+        ids = self._library.ids()
         stored = set(ids.tolist())
         for sequence_id in [i for i in self._plan_commands if i not in stored]:
             del self._plan_commands[sequence_id]

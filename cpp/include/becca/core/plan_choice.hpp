@@ -156,9 +156,11 @@ PlanChoice<W> choose_plan(const SequenceLibrary<W>& library, const State<W>& sta
   constexpr std::size_t kWords = kWordsPerState<W>;
   // Kept between calls on a thread (a call runs on one thread and calls nothing that chooses).
   thread_local std::vector<Row> rows;
+  thread_local std::vector<StateWords<W>> bits;  // the distinct commands, as words
+  thread_local std::vector<double> scores;
   rows.clear();
-  std::vector<StateWords<W>> bits;  // the distinct commands, as words
-  std::vector<double> scores;
+  bits.clear();
+  scores.clear();
   library.visit_plans(state, goal, [&](std::uint64_t id, bool reaches_goal, std::size_t steps_to_goal, double weight,
                                        const std::uint64_t* next_state) {
     if (steps_to_goal >= weighing.discount_power.size())
@@ -173,14 +175,20 @@ PlanChoice<W> choose_plan(const SequenceLibrary<W>& library, const State<W>& sta
     StateWords<W> command;
     for (std::size_t j = 0; j < kWords; ++j) command[j] = next_state[j] & mask[j];
     std::size_t g = 0;
-    while (g < bits.size() && bits[g] != command) ++g;
+    while (g < bits.size() && !words_equal(bits[g].data(), command.data(), kWords)) ++g;
     if (g == bits.size()) {
       bits.push_back(command);
       scores.push_back(0.0);
     }
     const double sum = scores[g] + value;
     scores[g] = sum;
-    rows.push_back(Row{id, value, g, steps_to_goal, reaches_goal});
+    rows.emplace_back();  // filled field by field: cheaper than copying a Row built aside
+    Row& row = rows.back();
+    row.id = id;
+    row.value = value;
+    row.group = g;
+    row.steps_to_goal = steps_to_goal;
+    row.reaches_goal = reaches_goal;
   });
   const std::size_t n = rows.size();
   out.matches = n;

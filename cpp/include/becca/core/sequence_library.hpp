@@ -552,8 +552,11 @@ class SequenceLibrary {
     std::vector<std::size_t> slots;
     matching_slots(state_words.data(), Strategy::automatic, slots);
     sort_slots_by_id(slots);
+    // When no stored sequence has every bit of a goal mask after its first element, no match
+    // reaches the goal: the per-element goal checks are skipped (the same answers, cheaper).
+    const bool reachable = may_reach(goal);
     for (const std::size_t slot : slots) {
-      const std::size_t length = lengths_[slot];
+      const std::size_t length = reachable ? lengths_[slot] : 0;
       std::size_t steps = 0;
       for (std::size_t i = 1; i < length; ++i) {
         if (goal.satisfied_words(rest_element(slot, i))) {

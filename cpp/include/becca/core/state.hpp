@@ -49,6 +49,14 @@ inline bool words_subset(const std::uint64_t* part, const std::uint64_t* whole, 
   return true;
 }
 
+// True when the two word arrays of `n_words` words are equal (an inline loop: std::array's
+// operator== calls memcmp, which costs more than the compare for one to sixteen words).
+inline bool words_equal(const std::uint64_t* a, const std::uint64_t* b, std::size_t n_words) {
+  for (std::size_t j = 0; j < n_words; ++j)
+    if (a[j] != b[j]) return false;
+  return true;
+}
+
 inline bool words_any(const std::uint64_t* words, std::size_t n_words) {
   for (std::size_t j = 0; j < n_words; ++j)
     if (words[j]) return true;
