@@ -116,19 +116,46 @@ class ChainSearcher {
     double reliability;
   };
 
-  // The frontier: a binary heap (std::push_heap / pop_heap), best on top. An item holds the
-  // node's steps and reliability so the comparisons read no node: FrontierWorse(a, b) is
-  // better(b.node, a.node).
+  // Partial chains are generated lazily. An expansion's partial chains (its batch) go to
+  // `children` in the order they are found; its best (fewer steps, higher reliability, found
+  // earlier) is moved to its front by one pass. The frontier (a binary heap, best on top)
+  // holds one item per batch, its best partial chain not yet expanded; popping it makes that
+  // chain a node and puts the batch's next best in its place. The rest of a batch is made a
+  // heap of its own only when its first one is popped: most batches never are. The order of expansion is the one of a heap
+  // holding every partial chain, with ties broken by the order they were found in (an earlier
+  // batch first, then the batch's own order), and the heap stays as small as the number of
+  // expansions, not of partial chains (a measured saving: most partial chains are never
+  // expanded).
+  struct Child {
+    std::size_t steps;
+    double reliability;
+    std::size_t slot;
+    std::size_t order;  // found order within the batch
+  };
+  struct ChildWorse {  // heap order of a batch: a below b
+    bool operator()(const Child& a, const Child& b) const {
+      if (a.steps != b.steps) return b.steps < a.steps;
+      if (a.reliability != b.reliability) return b.reliability > a.reliability;
+      return b.order < a.order;
+    }
+  };
+  struct Batch {
+    std::size_t parent;  // the node expanded
+    std::size_t hops;    // of its partial chains
+    std::size_t begin;   // children[begin, end): the batch's partial chains not yet expanded,
+    std::size_t end;     // the best at begin
+    bool heap;           // children[begin, end) is a heap (else only its first is the best)
+  };
   struct FrontierItem {
     std::size_t steps;
     double reliability;
-    std::size_t node;
+    std::size_t batch;
   };
   struct FrontierWorse {
     bool operator()(const FrontierItem& a, const FrontierItem& b) const {
       if (a.steps != b.steps) return b.steps < a.steps;
       if (a.reliability != b.reliability) return b.reliability > a.reliability;
-      return b.node < a.node;
+      return b.batch < a.batch;
     }
   };
 
@@ -148,6 +175,8 @@ class ChainSearcher {
     std::uint32_t generation = 0;
     std::vector<Node> nodes;
     std::vector<FrontierItem> frontier;
+    std::vector<Child> children;
+    std::vector<Batch> batches;
   };
   static Scratch& thread_scratch() {
     thread_local Scratch scratch;
@@ -162,6 +191,8 @@ class ChainSearcher {
     }
     s.nodes.clear();
     s.frontier.clear();
+    s.children.clear();
+    s.batches.clear();
     return s;
   }
 
@@ -173,7 +204,9 @@ class ChainSearcher {
         generation_(scratch_.generation),
         memo_(scratch_.memo),
         nodes_(scratch_.nodes),
-        frontier_(scratch_.frontier) {}
+        frontier_(scratch_.frontier),
+        children_(scratch_.children),
+        batches_(scratch_.batches) {}
 
   // a before b in the frontier and in the results: fewer steps, then higher reliability, then
   // found earlier (deterministic).
@@ -187,13 +220,13 @@ class ChainSearcher {
   // Whether a chain with `steps` and `reliability` would enter a full result list.
   bool beats_worst(std::size_t steps, double reliability) const {
     if (results_.size() < limits_.max_chains) return true;
-    const Node& worst = nodes_[results_.back()];
-    return steps < worst.steps || (steps == worst.steps && reliability > worst.reliability);
+    return steps < worst_steps_ || (steps == worst_steps_ && reliability > worst_reliability_);
   }
 
-  bool in_chain(std::size_t node, std::size_t slot) const {
-    for (; node != kNone; node = nodes_[node].parent)
-      if (nodes_[node].slot == slot) return true;
+  // Whether `slot` is in the chain being expanded (its slots are in path_, see expand()).
+  bool in_chain(std::size_t slot) const {
+    for (const std::size_t s : path_)
+      if (s == slot) return true;
     return false;
   }
 
@@ -285,21 +318,51 @@ class ChainSearcher {
   }
 
   // Keeps match `e` of the expansion of `node` (index `top`) when it passes the tests of
-  // expand() (below): a complete chain is offered, a partial one pushed on the frontier.
-  void consider(std::size_t top, const Node& node, bool extend, const MatchEntry& e) {
+  // expand() (below): a complete chain is offered, a partial one joins the batch (children_
+  // from `begin` on). Records are written field by field in place: building one aside and
+  // copying it in made the copy wait on the separate stores (a measured hot spot).
+  void consider(std::size_t top, const Node& node, bool extend, const MatchEntry& e, std::size_t begin) {
     if (!e.reaches && !extend) return;
     const double reliability = node.reliability * e.evidence;
     if (!beats_worst(node.steps + e.cost, reliability)) return;
-    if (in_chain(top, e.slot)) return;
+    if (in_chain(e.slot)) return;
     if (e.reaches) {
-      nodes_.push_back(Node{top, e.slot, node.hops + 1, node.steps + e.cost, reliability});
+      Node& child = nodes_.emplace_back();
+      child.parent = top;
+      child.slot = e.slot;
+      child.hops = node.hops + 1;
+      child.steps = node.steps + e.cost;
+      child.reliability = reliability;
       offer_result(nodes_.size() - 1);
     } else {
-      nodes_.push_back(Node{top, e.slot, node.hops + 1, node.steps + e.cost - 1, reliability});
-      frontier_.push_back(FrontierItem{node.steps + e.cost - 1, reliability, nodes_.size() - 1});
-      std::push_heap(frontier_.begin(), frontier_.end(), FrontierWorse{});
+      Child& child = children_.emplace_back();
+      child.steps = node.steps + e.cost - 1;
+      child.reliability = reliability;
+      child.slot = e.slot;
+      child.order = children_.size() - 1 - begin;
       ++stats_.generated;
     }
+  }
+
+  // Moves the best of the batch children_[begin, ..) to its front and puts it on the frontier.
+  void close_batch(std::size_t top, const Node& node, std::size_t begin) {
+    const std::size_t end = children_.size();
+    if (begin == end) return;
+    std::size_t best = begin;
+    for (std::size_t i = begin + 1; i < end; ++i)
+      if (ChildWorse{}(children_[best], children_[i])) best = i;
+    std::swap(children_[begin], children_[best]);
+    batches_.push_back(Batch{top, node.hops + 1, begin, end, false});
+    push_item(batches_.size() - 1);
+  }
+
+  void push_item(std::size_t batch) {
+    const Child& best = children_[batches_[batch].begin];
+    FrontierItem& item = frontier_.emplace_back();
+    item.steps = best.steps;
+    item.reliability = best.reliability;
+    item.batch = batch;
+    std::push_heap(frontier_.begin(), frontier_.end(), FrontierWorse{});
   }
 
   void offer_result(std::size_t node) {
@@ -308,6 +371,9 @@ class ChainSearcher {
     const auto at = std::upper_bound(results_.begin(), results_.end(), node,
                                      [this](std::size_t a, std::size_t b) { return better(a, b); });
     results_.insert(at, node);
+    const Node& worst = nodes_[results_.back()];
+    worst_steps_ = worst.steps;
+    worst_reliability_ = worst.reliability;
   }
 
   // Expanding `node` (index `top`): each match m of its junction, in ascending id order, that is
@@ -318,6 +384,14 @@ class ChainSearcher {
   // its completion needs at least), so "may beat the worst" is beats_worst(steps + cost, r):
   // for a complete chain that is its own test, for a partial one the test of its completion.
   void expand(std::size_t top, const Node& node, CachedMatch& found) {
+    const std::size_t begin = children_.size();
+    path_.clear();
+    for (std::size_t n = top; n != kNone; n = nodes_[n].parent) path_.push_back(nodes_[n].slot);
+    expand_matches(top, node, found, begin);
+    close_batch(top, node, begin);
+  }
+
+  void expand_matches(std::size_t top, const Node& node, CachedMatch& found, std::size_t begin) {
     const bool extend = node.hops + 1 < limits_.max_hops;
     const bool any_reaching = found.reaching != 0 && beats_worst(node.steps + found.reaching_cost,
                                                                  node.reliability * found.reaching_evidence);
@@ -326,7 +400,7 @@ class ChainSearcher {
     if (!any_reaching && !any_other) return;
     if (!found.sorted) sort_by_id(found);
     if (results_.size() < limits_.max_chains) {
-      for (const MatchEntry& e : found.entries) consider(top, node, extend, e);
+      for (const MatchEntry& e : found.entries) consider(top, node, extend, e, begin);
       return;
     }
     // A full result list only gets stricter while the matches are looked at (a kept chain
@@ -342,23 +416,15 @@ class ChainSearcher {
       if (beats_worst(node.steps + e.cost, node.reliability * e.evidence)) candidates_.push_back(position);
     }
     std::sort(candidates_.begin(), candidates_.end());
-    for (const std::uint32_t position : candidates_) consider(top, node, extend, found.entries[position]);
+    for (const std::uint32_t position : candidates_) consider(top, node, extend, found.entries[position], begin);
   }
 
   void search(const std::uint64_t* root) {
+    // The root is expanded first: with no chain held and node_budget >= 1 nothing stops it.
     nodes_.push_back(Node{kNone, kNone, 0, 0, 1.0});
-    frontier_.push_back(FrontierItem{0, 1.0, 0});
-    while (!frontier_.empty()) {
-      const std::size_t top = frontier_.front().node;
-      const Node node = nodes_[top];
-      // Any completion of `node` has at least one more step and no higher reliability.
-      if (!beats_worst(node.steps + 1, node.reliability)) break;
-      if (stats_.expanded == limits_.node_budget) {
-        stats_.budget_exhausted = true;
-        break;
-      }
-      std::pop_heap(frontier_.begin(), frontier_.end(), FrontierWorse{});
-      frontier_.pop_back();
+    std::size_t top = 0;
+    for (;;) {
+      const Node node = nodes_[top];  // a copy: expand() may grow nodes_
       ++stats_.expanded;
       // The junction's matches; a slot's junction is looked up once per search (every
       // expanded slot was met as a match first, so its memo is current).
@@ -375,8 +441,40 @@ class ChainSearcher {
       CachedMatch& found = cached_[list];
       stats_.scanned += found.entries.size();
       expand(top, node, found);
+
+      if (frontier_.empty()) break;
+      const FrontierItem best = frontier_.front();
+      // Any completion of the best partial chain has at least one more step and no higher
+      // reliability.
+      if (!beats_worst(best.steps + 1, best.reliability)) break;
+      if (stats_.expanded == limits_.node_budget) {
+        stats_.budget_exhausted = true;
+        break;
+      }
+      std::pop_heap(frontier_.begin(), frontier_.end(), FrontierWorse{});
+      frontier_.pop_back();
+      Batch& batch = batches_[best.batch];
+      const Child& child = children_[batch.begin];
+      Node& next = nodes_.emplace_back();
+      next.parent = batch.parent;
+      next.slot = child.slot;
+      next.hops = batch.hops;
+      next.steps = child.steps;
+      next.reliability = child.reliability;
+      top = nodes_.size() - 1;
+      const auto last = children_.begin() + static_cast<std::ptrdiff_t>(batch.end);
+      if (batch.heap) {
+        std::pop_heap(children_.begin() + static_cast<std::ptrdiff_t>(batch.begin), last, ChildWorse{});
+        --batch.end;
+      } else {
+        ++batch.begin;
+        std::make_heap(children_.begin() + static_cast<std::ptrdiff_t>(batch.begin), last, ChildWorse{});
+        batch.heap = true;
+      }
+      if (batch.end > batch.begin) push_item(best.batch);
     }
   }
+
 
   std::vector<Chain<W>> chains() const {
     std::vector<Chain<W>> out;
@@ -411,7 +509,12 @@ class ChainSearcher {
   std::vector<SlotMemo>& memo_;
   std::vector<Node>& nodes_;
   std::vector<FrontierItem>& frontier_;
+  std::vector<Child>& children_;
+  std::vector<Batch>& batches_;
   std::vector<std::size_t> results_;  // complete chains (node indices), best first
+  std::size_t worst_steps_ = 0;       // of results_.back(), when results_ is not empty
+  double worst_reliability_ = 0.0;
+  std::vector<std::size_t> path_;     // slots of the chain being expanded (the root's is kNone)
   std::vector<CachedMatch> cached_;
   std::vector<std::size_t> slots_;  // scratch for matching queries
   std::vector<MatchEntry> entry_scratch_;  // scratch for sort_by_id
