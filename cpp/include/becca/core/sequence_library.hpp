@@ -423,6 +423,11 @@ class SequenceLibrary {
     failures_.push_back(counters.failures);
     hashes_.push_back(hash);
     for (std::size_t j = 0; j < kWords; ++j) first_[j].push_back(words[j]);
+    for (std::size_t j = 0; j < kWords; ++j) {
+      std::uint64_t any = 0;
+      for (std::size_t i = 1; i < length; ++i) any |= words[i * kWords + j];
+      later_[j].push_back(any);
+    }
     rest_offset_.push_back(rest_.size());
     rest_.insert(rest_.end(), words + kWords, words + length * kWords);
     count_later_bits(slot, true);
@@ -445,6 +450,19 @@ class SequenceLibrary {
   // kept only for a bounded library (capacity != 0), so an eviction costs O(log n) instead of
   // a scan over every slot.
   void evict_weakest() { erase_slot(slot_of(by_weight_.begin()->second)); }
+
+  // False when no goal mask is contained in the union of the elements after the first of the
+  // sequence in `slot` (then none of those elements satisfies the goal); a quick test before
+  // the per-element goal checks, reading one word per W/64 bits instead of the elements.
+  bool slot_may_reach(std::size_t slot, const Goal<W>& goal) const {
+    for (std::size_t m = 0; m < goal.size(); ++m) {
+      const std::uint64_t* mask = goal.mask_words(m);
+      bool contained = true;
+      for (std::size_t j = 0; j < kWords && contained; ++j) contained = (mask[j] & ~later_[j][slot]) == 0;
+      if (contained) return true;
+    }
+    return false;
+  }
 
   void erase_slot(std::size_t slot) {
     const Id id = ids_[slot];
@@ -526,9 +544,7 @@ class SequenceLibrary {
   // later_bit_count_.
   void count_later_bits(std::size_t slot, bool add) {
     for (std::size_t j = 0; j < kWords; ++j) {
-      std::uint64_t any = 0;
-      for (std::size_t i = 1; i < lengths_[slot]; ++i) any |= rest_element(slot, i)[j];
-      for (; any; any &= any - 1) {
+      for (std::uint64_t any = later_[j][slot]; any; any &= any - 1) {
         std::uint32_t& count = later_bit_count_[64 * j + detail::lowest_set_bit(any)];
         count = add ? count + 1 : count - 1;
       }
@@ -556,7 +572,7 @@ class SequenceLibrary {
     // reaches the goal: the per-element goal checks are skipped (the same answers, cheaper).
     const bool reachable = may_reach(goal);
     for (const std::size_t slot : slots) {
-      const std::size_t length = reachable ? lengths_[slot] : 0;
+      const std::size_t length = reachable && slot_may_reach(slot, goal) ? lengths_[slot] : 0;
       std::size_t steps = 0;
       for (std::size_t i = 1; i < length; ++i) {
         if (goal.satisfied_words(rest_element(slot, i))) {
@@ -649,6 +665,8 @@ class SequenceLibrary {
   std::vector<std::uint64_t> hashes_;
   std::vector<std::size_t> rest_offset_;  // where elements 1.. start in rest_
   std::array<std::vector<std::uint64_t>, kWords> first_;  // first_[j][slot] = word j of the first element
+  // later_[j][slot] = word j of the union of elements 1.. (slot_may_reach, count_later_bits)
+  std::array<std::vector<std::uint64_t>, kWords> later_;
 
   std::vector<std::uint64_t> rest_;  // elements 1.. of every sequence
   std::size_t rest_garbage_ = 0;     // words of rest_ no sequence uses any more
@@ -677,6 +695,7 @@ class SequenceLibrary {
     f(hashes_);
     f(rest_offset_);
     for (auto& column : first_) f(column);
+    for (auto& column : later_) f(column);
     f(bucket_of_);
     f(pos_in_bucket_);
   }
