@@ -286,7 +286,17 @@ class ChainSearcher {
     std::copy(junction, junction + kWords, m.junction.begin());
     lib_.matching_slots(junction, SequenceLibrary<W>::Strategy::automatic, slots_);
     m.entries.reserve(slots_.size());
-    for (const std::size_t slot : slots_) {
+    const std::size_t n = slots_.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      // As in SequenceLibrary::visit_matches: the memory of the slots a few matches ahead.
+      if (i + SequenceLibrary<W>::kPrefetchFields < n) {
+        lib_.prefetch_fields(slots_[i + SequenceLibrary<W>::kPrefetchFields]);
+#if defined(__GNUC__) || defined(__clang__)
+        __builtin_prefetch(memo_.data() + slots_[i + SequenceLibrary<W>::kPrefetchFields]);
+#endif
+      }
+      if (i + SequenceLibrary<W>::kPrefetchElements < n) lib_.prefetch_elements(slots_[i + SequenceLibrary<W>::kPrefetchElements]);
+      const std::size_t slot = slots_[i];
       const double weight = lib_.weights_[slot];
       const std::size_t k = slot_memo(slot).goal;
       const MatchEntry e{lib_.ids_[slot], slot, weight / (weight + 1.0),

@@ -363,6 +363,26 @@ class SequenceLibrary {
     return SequenceInfo{ids_[slot], lengths_[slot], weights_[slot], uses_[slot], successes_[slot], failures_[slot]};
   }
 
+  static constexpr std::size_t kPrefetchFields = 16, kPrefetchElements = 8;
+  void prefetch_fields(std::size_t slot) const {
+#if defined(__GNUC__) || defined(__clang__)
+    __builtin_prefetch(ids_.data() + slot);
+    __builtin_prefetch(weights_.data() + slot);
+    __builtin_prefetch(lengths_.data() + slot);
+    __builtin_prefetch(rest_offset_.data() + slot);
+    __builtin_prefetch(later_[0].data() + slot);
+#else
+    (void)slot;
+#endif
+  }
+  void prefetch_elements(std::size_t slot) const {
+#if defined(__GNUC__) || defined(__clang__)
+    __builtin_prefetch(rest_.data() + rest_offset_[slot]);
+#else
+    (void)slot;
+#endif
+  }
+
   const std::uint64_t* rest_element(std::size_t slot, std::size_t i) const {
     return rest_.data() + rest_offset_[slot] + (i - 1) * kWords;
   }
@@ -555,7 +575,11 @@ class SequenceLibrary {
     // Buffers kept between calls on a thread (a call runs on one thread and calls nothing).
     thread_local std::vector<std::pair<Id, std::size_t>> keyed, scratch;
     keyed.clear();
-    for (const std::size_t slot : slots) keyed.emplace_back(ids_[slot], slot);
+    const std::size_t n = slots.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      if (k + kPrefetchFields < n) prefetch_fields(slots[k + kPrefetchFields]);
+      keyed.emplace_back(ids_[slots[k]], slots[k]);
+    }
     detail::sort_runs_by_key(keyed, scratch, [](const std::pair<Id, std::size_t>& p) { return p.first; });
     for (std::size_t i = 0; i < keyed.size(); ++i) slots[i] = keyed[i].second;
   }
@@ -571,7 +595,14 @@ class SequenceLibrary {
     // When no stored sequence has every bit of a goal mask after its first element, no match
     // reaches the goal: the per-element goal checks are skipped (the same answers, cheaper).
     const bool reachable = may_reach(goal);
-    for (const std::size_t slot : slots) {
+    const std::size_t n = slots.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      // The slots are in id order, scattered over the arrays: ask for the memory of the ones
+      // a few iterations ahead (the per-slot fields first, the elements once their offset is
+      // near). Only speed depends on it.
+      if (k + kPrefetchFields < n) prefetch_fields(slots[k + kPrefetchFields]);
+      if (k + kPrefetchElements < n) prefetch_elements(slots[k + kPrefetchElements]);
+      const std::size_t slot = slots[k];
       const std::size_t length = reachable && slot_may_reach(slot, goal) ? lengths_[slot] : 0;
       std::size_t steps = 0;
       for (std::size_t i = 1; i < length; ++i) {
