@@ -327,6 +327,7 @@ class Planner:
         self.last_decision = None         # one of the decision strings above
         self.last_plan_id = None          # id of the plan started or continued, else None
         self._engine = None
+        self._library = None
         self._commands = None
         # The chain being followed: the sub-goal of the sequence now followed (a bc.Goal, or
         # None when no chain segment is followed) and the ids / final steps_to_goal of the

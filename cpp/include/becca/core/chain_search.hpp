@@ -121,11 +121,11 @@ class ChainSearcher {
   // earlier) is moved to its front by one pass. The frontier (a binary heap, best on top)
   // holds one item per batch, its best partial chain not yet expanded; popping it makes that
   // chain a node and puts the batch's next best in its place. The rest of a batch is made a
-  // heap of its own only when its first one is popped: most batches never are. The order of expansion is the one of a heap
-  // holding every partial chain, with ties broken by the order they were found in (an earlier
-  // batch first, then the batch's own order), and the heap stays as small as the number of
-  // expansions, not of partial chains (a measured saving: most partial chains are never
-  // expanded).
+  // heap of its own only when its first one is popped (a batch never popped costs one pass).
+  // The order of expansion is the one of a heap holding every partial chain, with ties broken
+  // by the order they were found in (an earlier batch first, then the batch's own order), and
+  // the frontier stays as small as the number of expansions, not of partial chains (a
+  // measured saving: most partial chains are never expanded).
   struct Child {
     std::size_t steps;
     double reliability;
@@ -485,7 +485,6 @@ class ChainSearcher {
       if (batch.end > batch.begin) push_item(best.batch);
     }
   }
-
 
   std::vector<Chain<W>> chains() const {
     std::vector<Chain<W>> out;

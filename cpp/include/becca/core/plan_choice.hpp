@@ -182,13 +182,7 @@ PlanChoice<W> choose_plan(const SequenceLibrary<W>& library, const State<W>& sta
     }
     const double sum = scores[g] + value;
     scores[g] = sum;
-    rows.emplace_back();  // filled field by field: cheaper than copying a Row built aside
-    Row& row = rows.back();
-    row.id = id;
-    row.value = value;
-    row.group = g;
-    row.steps_to_goal = steps_to_goal;
-    row.reaches_goal = reaches_goal;
+    rows.push_back(Row{id, value, g, steps_to_goal, reaches_goal});
   });
   const std::size_t n = rows.size();
   out.matches = n;
