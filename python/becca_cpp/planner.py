@@ -422,7 +422,7 @@ class Planner:
         if following is not None:
             plan_commands = self._plan_commands.get(following)
             if plan_commands is None:
-                plan_commands = self._load_plan(engine, following)
+                plan_commands = self._load_plan(following)
             if plan_commands is not None:
                 if self.replan and self.subgoal is None:
                     decision = self._replan(engine, goal)
@@ -609,7 +609,7 @@ class Planner:
         rest, final_steps = self._chain_rest, self._chain_final_steps
         self._chain_rest = ()
         new_chain = False
-        if not (rest and self._starts_in(engine, rest[0], state)
+        if not (rest and self._starts_in(rest[0], state)
                 and all(sequence_id in self._library for sequence_id in rest[1:])):
             rest = ()  # none, or it no longer applies here, or a later sequence was evicted
             key = None
@@ -640,7 +640,7 @@ class Planner:
             chain = next((c for c in found if c.hops >= 2), None)
             if chain is not None:
                 ids = tuple(int(i) for i in chain.ids)
-                lengths = [self._load_plan(engine, i) for i in ids[:-1]]
+                lengths = [self._load_plan(i) for i in ids[:-1]]
                 if any(commands_ is None for commands_ in lengths):
                     chain = None
                 else:
@@ -658,7 +658,7 @@ class Planner:
     def _follow_segment(self, engine, rest, final_steps, cancel):
         """Follow ``rest[0]``: to its junction with ``rest[1]`` (sub-goal), or to the goal."""
         sequence_id = rest[0]
-        plan_commands = self._plan_commands.get(sequence_id) or self._load_plan(engine, sequence_id)
+        plan_commands = self._plan_commands.get(sequence_id) or self._load_plan(sequence_id)
         if len(rest) == 1:  # the last sequence: judged against the real goal
             steps = final_steps
         else:
@@ -674,7 +674,7 @@ class Planner:
         return self._decided(Decision(self._rows[plan_commands[1]], FOLLOW_CHAIN, sequence_id, steps,
                                       subgoal=self.subgoal, chain=self._chain_rest, cancel=cancel))
 
-    def _starts_in(self, engine, sequence_id, state) -> bool:
+    def _starts_in(self, sequence_id, state) -> bool:
         """The sequence is still stored and its first element is contained in ``state``."""
         try:
             first = np.asarray(self._library.sequence(sequence_id)[0], dtype=bool)
@@ -733,7 +733,7 @@ class Planner:
             self._row_index[key] = index
         return index
 
-    def _load_plan(self, engine, sequence_id):
+    def _load_plan(self, sequence_id):
         """Cache and return the command indices of every element of a stored sequence.
 
         Returns None if the sequence is no longer in the library.
@@ -744,12 +744,12 @@ class Planner:
             return None
         commands = tuple(self._register(element) for element in elements)
         if len(self._plan_commands) >= self._cache_limit:
-            self._prune_caches(engine)
+            self._prune_caches()
         self._plan_commands[sequence_id] = commands
         self._first_command.set(sequence_id, commands[1])
         return commands
 
-    def _prune_caches(self, engine) -> None:
+    def _prune_caches(self) -> None:
         """Forget the cached sequences the library no longer holds (dropped or evicted).
 
         Ids are never reused, so an entry of a dropped id is never needed again; without this
@@ -777,7 +777,7 @@ class Planner:
         unknown = np.flatnonzero(first < 0)
         if unknown.size:
             for position in unknown:  # plan_table's ids are in the library, so each loads
-                first[position] = self._load_plan(engine, int(ids[position]))[1]
+                first[position] = self._load_plan(int(ids[position]))[1]
         return first
 
 

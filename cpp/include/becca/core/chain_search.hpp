@@ -281,7 +281,7 @@ class ChainSearcher {
     for (std::size_t j = 0; j < kWords; ++j) h = mix64(h ^ junction[j]);
     auto& bucket = cache_[h];
     for (const std::size_t entry : bucket)
-      if (std::equal(junction, junction + kWords, cached_[entry].junction.begin())) return entry;
+      if (words_equal(junction, cached_[entry].junction.data(), kWords)) return entry;
     CachedMatch m;
     std::copy(junction, junction + kWords, m.junction.begin());
     lib_.matching_slots(junction, SequenceLibrary<W>::Strategy::automatic, slots_);
@@ -291,9 +291,7 @@ class ChainSearcher {
       // As in SequenceLibrary::visit_matches: the memory of the slots a few matches ahead.
       if (i + SequenceLibrary<W>::kPrefetchFields < n) {
         lib_.prefetch_fields(slots_[i + SequenceLibrary<W>::kPrefetchFields]);
-#if defined(__GNUC__) || defined(__clang__)
-        __builtin_prefetch(memo_.data() + slots_[i + SequenceLibrary<W>::kPrefetchFields]);
-#endif
+        detail::prefetch(memo_.data() + slots_[i + SequenceLibrary<W>::kPrefetchFields]);
       }
       if (i + SequenceLibrary<W>::kPrefetchElements < n) lib_.prefetch_elements(slots_[i + SequenceLibrary<W>::kPrefetchElements]);
       const std::size_t slot = slots_[i];

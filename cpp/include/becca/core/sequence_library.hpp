@@ -365,23 +365,13 @@ class SequenceLibrary {
 
   static constexpr std::size_t kPrefetchFields = 16, kPrefetchElements = 8;
   void prefetch_fields(std::size_t slot) const {
-#if defined(__GNUC__) || defined(__clang__)
-    __builtin_prefetch(ids_.data() + slot);
-    __builtin_prefetch(weights_.data() + slot);
-    __builtin_prefetch(lengths_.data() + slot);
-    __builtin_prefetch(rest_offset_.data() + slot);
-    __builtin_prefetch(later_[0].data() + slot);
-#else
-    (void)slot;
-#endif
+    detail::prefetch(ids_.data() + slot);
+    detail::prefetch(weights_.data() + slot);
+    detail::prefetch(lengths_.data() + slot);
+    detail::prefetch(rest_offset_.data() + slot);
+    detail::prefetch(later_[0].data() + slot);
   }
-  void prefetch_elements(std::size_t slot) const {
-#if defined(__GNUC__) || defined(__clang__)
-    __builtin_prefetch(rest_.data() + rest_offset_[slot]);
-#else
-    (void)slot;
-#endif
-  }
+  void prefetch_elements(std::size_t slot) const { detail::prefetch(rest_.data() + rest_offset_[slot]); }
 
   const std::uint64_t* rest_element(std::size_t slot, std::size_t i) const {
     return rest_.data() + rest_offset_[slot] + (i - 1) * kWords;

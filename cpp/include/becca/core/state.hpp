@@ -57,6 +57,18 @@ inline bool words_equal(const std::uint64_t* a, const std::uint64_t* b, std::siz
   return true;
 }
 
+namespace detail {
+// A hint to fetch the memory at `address` into the caches (no effect where unsupported, and
+// never a fault); used by the library's scans to ask for the matches ahead.
+inline void prefetch(const void* address) {
+#if defined(__GNUC__) || defined(__clang__)
+  __builtin_prefetch(address);
+#else
+  (void)address;
+#endif
+}
+}  // namespace detail
+
 inline bool words_any(const std::uint64_t* words, std::size_t n_words) {
   for (std::size_t j = 0; j < n_words; ++j)
     if (words[j]) return true;
