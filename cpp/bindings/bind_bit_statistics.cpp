@@ -284,6 +284,21 @@ class PyCoActivation {
     return to_numpy<kWidth>(out, n_bits());
   }
 
+  py::array_t<bool> one_hot_group(std::int64_t bit, const py::handle& exclude, std::int64_t node_budget) const {
+    if (bit < 0 || bit >= static_cast<std::int64_t>(n_bits()))
+      throw py::index_error("bit " + std::to_string(bit) + " out of range for n_bits = " + std::to_string(n_bits()));
+    if (node_budget < 1) throw py::value_error("node_budget must be an int >= 1, got " + std::to_string(node_budget));
+    const S x = exclude.is_none() ? S{} : to_bitset<kWidth>(exclude, n_bits(), "exclude");
+    std::vector<std::size_t> group;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      group = counts_.one_hot_group(static_cast<std::size_t>(bit), x, static_cast<std::size_t>(node_budget));
+    }
+    S out;
+    for (std::size_t b : group) out.set(b);
+    return to_numpy<kWidth>(out, n_bits());
+  }
+
   py::dict get_state() const {
     const auto n = static_cast<py::ssize_t>(n_bits());
     py::array_t<std::uint64_t> pairs({n, n});
@@ -421,6 +436,13 @@ void bind_bit_statistics(py::module_& m) {
            "up to b's); b must be outside `exclude` and set in at most max_frequency of the states. With\n"
            "require_cover=False the last condition is dropped: every bit that is only ever on with a coarser\n"
            "bit is left out. A bool array of n_bits.")
+      .def("one_hot_group", &PyCoActivation::one_hot_group, py::arg("bit"), py::arg("exclude") = py::none(),
+           py::arg("node_budget") = 100000,
+           "The one-hot group holding `bit` (a bool array of n_bits; all False if none is found): bits outside\n"
+           "`exclude`, `bit` among them, never set together, whose counts add up to the states observed, so\n"
+           "that exactly one was set in every state (the bins of one sensor). Found by an exact depth-first\n"
+           "search (most counted bits first) of at most node_budget nodes. All False also when `bit` was never\n"
+           "seen or is in `exclude`. Raises IndexError for a bit outside 0..n_bits-1.")
       .def("get_state", &PyCoActivation::get_state, "The counts as a dict (for set_state, e.g. in a saved agent).")
       .def("set_state", &PyCoActivation::set_state, py::arg("state"),
            "Restores counts written by get_state. Raises ValueError on a mismatch or inconsistent counts.")

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "becca/core/recorder.hpp"
 #include "common.hpp"
 #include "goal.hpp"
 #include "library.hpp"
@@ -175,6 +176,40 @@ void bind_library(py::module_& m) {
            "Stores a sequence (a list of 1-D 0/1 arrays or a 2-D array, oldest state first) and\n"
            "returns its id. An identical stored sequence is reinforced instead and its id returned.\n"
            "Raises ValueError for a bad state or a length outside 2..max_length.")
+      .def("replay_windows",
+           held([](P& l, const py::handle& states, const py::handle& first_view, const py::handle& rest_view,
+                   std::int64_t max_window, std::int64_t threshold, const py::handle& episode_starts) {
+             if (max_window < 2) throw py::value_error("max_window must be an int >= 2, got " + std::to_string(max_window));
+             if (threshold < 1) throw py::value_error("threshold must be an int >= 1, got " + std::to_string(threshold));
+             return l.visit([&](const auto& v) -> std::size_t {
+               constexpr std::size_t W = width_of_v<decltype(v)>;
+               const std::size_t n = v.library->n_bits();
+               if (static_cast<std::size_t>(max_window) > v.library->max_length())
+                 throw py::value_error("max_window " + std::to_string(max_window) + " exceeds the library's max_length " +
+                                       std::to_string(v.library->max_length()));
+               const auto stream = stream_from_python<W>(states, n);
+               const auto first = to_bitset<W>(first_view, n, "first_view");
+               const auto rest = to_bitset<W>(rest_view, n, "rest_view");
+               std::vector<bool> starts;
+               if (!episode_starts.is_none()) {
+                 const auto flags = to_bools(episode_starts, stream.size(), "episode_starts");
+                 starts.assign(flags.begin(), flags.end());
+               }
+               return released(v, [&](auto& lib) {
+                 return becca::replay_windows<W>(stream, starts, first, rest, static_cast<std::size_t>(max_window),
+                                                 static_cast<std::size_t>(threshold), lib);
+               });
+             });
+           }),
+           py::arg("states"), py::arg("first_view"), py::arg("rest_view"), py::arg("max_window") = 5,
+           py::arg("threshold") = 2, py::arg("episode_starts") = py::none(),
+           "Replays a stream of states (a 2-D array, oldest first) through the continual-recording rule over\n"
+           "the view (first_view on a window's first element, rest_view on the others), as if it had been\n"
+           "recorded over that view all along and no candidate were forgotten: every threshold-th sighting of a\n"
+           "window of 2..max_window states is add()-ed (a stored window is reinforced). episode_starts (None or\n"
+           "a 1-D bool array, one flag per state) marks where episodes begin: no window spans one. Returns the\n"
+           "number of adds. The goal-group replay of docs/algorithm.md. Raises ValueError for a bad array or mask,\n"
+           "max_window < 2 or above max_length, threshold < 1.")
       .def("__len__", held([](const P& l) {
              return l.visit([](const auto& v) {
                Locked lock(*v.mutex);

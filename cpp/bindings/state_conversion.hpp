@@ -127,4 +127,65 @@ std::vector<std::bitset<W>> states_from_python(const py::handle& obj, std::size_
   return states;
 }
 
+// A 1-D array of `count` flags (bool, or integers / floats equal to 0 or 1).
+inline std::vector<bool> to_bools(const py::handle& obj, std::size_t count, const char* what) {
+  auto arr = py::array::ensure(obj);
+  if (!arr || arr.ndim() != 1 || static_cast<std::size_t>(arr.shape(0)) != count)
+    throw py::value_error(std::string(what) + ": expected a 1-D array of " + std::to_string(count) + " flags");
+  const char kind = arr.dtype().kind();
+  if (kind != 'b' && kind != 'i' && kind != 'u' && kind != 'f')
+    throw py::value_error(std::string(what) + ": expected a bool or integer array, got dtype " +
+                          py::str(arr.dtype()).cast<std::string>());
+  auto a = py::array_t<double, py::array::forcecast>::ensure(arr);
+  auto r = a.unchecked<1>();
+  std::vector<bool> out(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const double v = r(static_cast<py::ssize_t>(i));
+    if (v != 0.0 && v != 1.0)
+      throw py::value_error(std::string(what) + ": entries must be 0 or 1, got " +
+                            py::str(py::float_(v)).cast<std::string>() + " at index " + std::to_string(i));
+    out[i] = v == 1.0;
+  }
+  return out;
+}
+
+// A stream of states from Python: a 2-D array (n_states, n_bits) of 0/1 (bool, integer, or
+// floats equal to 0.0/1.0), any number of rows, converted row by row without a Python object
+// per row.
+template <std::size_t W>
+std::vector<std::bitset<W>> stream_from_python(const py::handle& obj, std::size_t n_bits, const char* what = "states") {
+  auto arr = py::array::ensure(obj);
+  if (!arr || arr.ndim() != 2 || static_cast<std::size_t>(arr.shape(1)) != n_bits)
+    throw py::value_error(std::string(what) + ": expected a 2-D array (n_states, " + std::to_string(n_bits) +
+                          ") of zeros and ones");
+  const char kind = arr.dtype().kind();
+  std::vector<std::bitset<W>> out(static_cast<std::size_t>(arr.shape(0)));
+  if (kind == 'b') {
+    auto a = py::array_t<bool, py::array::forcecast>::ensure(arr);
+    auto r = a.unchecked<2>();
+    for (py::ssize_t i = 0; i < r.shape(0); ++i)
+      for (std::size_t b = 0; b < n_bits; ++b)
+        if (r(i, static_cast<py::ssize_t>(b))) out[static_cast<std::size_t>(i)].set(b);
+    return out;
+  }
+  if (kind == 'i' || kind == 'u' || kind == 'f') {
+    auto a = py::array_t<double, py::array::forcecast>::ensure(arr);
+    auto r = a.unchecked<2>();
+    for (py::ssize_t i = 0; i < r.shape(0); ++i)
+      for (std::size_t b = 0; b < n_bits; ++b) {
+        const double v = r(i, static_cast<py::ssize_t>(b));
+        if (v == 1.0) {
+          out[static_cast<std::size_t>(i)].set(b);
+        } else if (v != 0.0) {
+          throw py::value_error(std::string(what) + ": entries must be 0 or 1, got " +
+                                py::str(py::float_(v)).cast<std::string>() + " at [" + std::to_string(i) + ", " +
+                                std::to_string(b) + "]");
+        }
+      }
+    return out;
+  }
+  throw py::value_error(std::string(what) + ": expected a bool or integer array, got dtype " +
+                        py::str(arr.dtype()).cast<std::string>());
+}
+
 }  // namespace becca_bindings

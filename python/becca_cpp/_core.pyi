@@ -510,6 +510,16 @@ class SequenceLibrary:
         """
         Removes a sequence. KeyError if unknown.
         """
+    def replay_windows(self, states: typing.Any, first_view: typing.Any, rest_view: typing.Any, max_window: typing.SupportsInt | typing.SupportsIndex = 5, threshold: typing.SupportsInt | typing.SupportsIndex = 2, episode_starts: typing.Any = None) -> int:
+        """
+        Replays a stream of states (a 2-D array, oldest first) through the continual-recording rule over
+        the view (first_view on a window's first element, rest_view on the others), as if it had been
+        recorded over that view all along and no candidate were forgotten: every threshold-th sighting of a
+        window of 2..max_window states is add()-ed (a stored window is reinforced). episode_starts (None or
+        a 1-D bool array, one flag per state) marks where episodes begin: no window spans one. Returns the
+        number of adds. The goal-group replay of docs/algorithm.md. Raises ValueError for a bad array or mask,
+        max_window < 2 or above max_length, threshold < 1.
+        """
     def save(self, path: typing.Any) -> None:
         """
         Writes the library to `path` atomically (docs/file-formats.md). OSError on failure.
@@ -869,6 +879,14 @@ class CoActivation:
     def observe(self, state: typing.Any) -> None:
         """
         Counts one state of the stream.
+        """
+    def one_hot_group(self, bit: typing.SupportsInt | typing.SupportsIndex, exclude: typing.Any = None, node_budget: typing.SupportsInt | typing.SupportsIndex = 100000) -> numpy.typing.NDArray[numpy.bool]:
+        """
+        The one-hot group holding `bit` (a bool array of n_bits; all False if none is found): bits outside
+        `exclude`, `bit` among them, never set together, whose counts add up to the states observed, so
+        that exactly one was set in every state (the bins of one sensor). Found by an exact depth-first
+        search (most counted bits first) of at most node_budget nodes. All False also when `bit` was never
+        seen or is in `exclude`. Raises IndexError for a bit outside 0..n_bits-1.
         """
     def pairs(self) -> numpy.typing.NDArray[numpy.uint64]:
         """

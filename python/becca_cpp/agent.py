@@ -36,7 +36,8 @@ ENGINE_PARAMS = ("max_length", "initial_weight", "reinforce_amount", "weaken_fac
                  "record", "recurrence_threshold", "candidate_capacity", "forget_after", "max_window")
 
 # The Agent's own keywords for its state transforms (the pipeline below), in pipeline order.
-TRANSFORM_KEYWORDS = ("observation_mask", "learned_context", "context_mask", "record_view", "coarse_record_view")
+TRANSFORM_KEYWORDS = ("observation_mask", "learned_context", "context_mask", "record_view", "coarse_record_view",
+                      "goal_replay")
 
 
 # Named context masks for Agent.for_world (groups of the paper's Table I, by the names of
@@ -91,11 +92,13 @@ PRESETS = {
     # of its weight (the engine's default halves it), so plans that stop working give way quickly
     # (docs/agent.md, "Fourth round"). Where a bit only ever refines a coarser one (the arm's fine
     # joint bins), the recorded windows leave it out, found from bit-pair counts
-    # (COARSE_RECORD_VIEW; docs/agent.md, "Fifth round").
+    # (COARSE_RECORD_VIEW; docs/agent.md, "Fifth round"). When its goal changes, it records the
+    # last 8,192 states again over the goal bits' one-hot groups and records over them from then
+    # on (GOAL_REPLAY; docs/agent.md, "Eighth round").
     "learned": {"learned_context": "default", "max_length": 16, "replan": True, "capacity": 50_000,
                 "record": True, "max_window": 5, "chains": True, "chain_cache": True, "chain_backoff": 16,
                 "exploration": ExplorationSchedule(start=0.3, end=0.0, half_life=2000.0), "weaken_factor": 0.1,
-                "coarse_record_view": "default"},
+                "coarse_record_view": "default", "goal_replay": "default"},
 }
 
 # The learned projection of the "learned" preset (bc.BitStatistics.project arguments; chosen
@@ -116,6 +119,16 @@ LEARNED_CONTEXT = {"min_frequency": 0.0, "min_recurrence": 0.001, "min_lift": 0.
 # whole states.
 COARSE_RECORD_VIEW = {"min_support": 30, "max_frequency": 0.8, "first_update": 1000, "require_cover": False,
                       "only_if_refined": True}
+
+
+# The goal-group replay's rule ("goal_replay": "default", the "learned" preset's; chosen in
+# docs/agent.md, "Eighth round"): the agent keeps the last `history` states it observed; when
+# its goal changes, each goal bit's one-hot group is found from the bit-pair counts
+# (bc.CoActivation.one_hot_group, at most `node_budget` search nodes per bit), and the kept
+# states are recorded again over the union G of those groups (bc.SequenceLibrary.replay_windows,
+# with the engine's window length and recurrence threshold); with `set_view` the engine records
+# over G from then on (until the coarse recording view's next update replaces it).
+GOAL_REPLAY = {"history": 8192, "node_budget": 100_000, "set_view": True}
 
 
 def _route(name: str) -> str:
@@ -203,6 +216,131 @@ class CoarseRecordingView:
             return
         if view.any() and (current is None or not np.array_equal(np.asarray(current["first"], dtype=bool), view)):
             engine.set_recording_view(view | self.command_mask, view)
+
+
+class GoalReplay:
+    """When the goal changes, the recent stream is recorded again over the goal's one-hot groups
+    (keyword ``goal_replay``; docs/algorithm.md, "Goal-group replay").
+
+    The bits of a goal mask belong to sensors (one-hot groups of bits: one of them is on in
+    every state). Windows over those groups alone recur far more often than windows over whole
+    states, so chained plans over them reach states never rewarded before. The agent keeps the
+    last ``history`` states and where episodes began (:meth:`reset`); at a goal change it finds
+    each goal bit's group from the bit-pair counts (a bit whose group is not found stays alone),
+    and, if their union G differs from the last one replayed, adds every recurring window of the
+    kept states over G (first element G, the others G plus the command bits) to the library. With
+    ``set_view`` the engine's recording view becomes G too. ``counts`` are the coarse recording
+    view's (shared) or, without one, this step's own (it then counts every state).
+    """
+
+    def __init__(self, rule: dict, n_bits: int, command_mask: np.ndarray, counts=None):
+        self.rule = rule
+        self.command_mask = command_mask
+        self.own_counts = counts is None
+        self.counts = CoActivation(n_bits) if counts is None else counts
+        history = rule["history"]
+        self._states = np.zeros((history, n_bits), dtype=bool)
+        self._starts = np.zeros(history, dtype=bool)
+        self._seen = 0            # states observed so far (the ring holds the last `history`)
+        self._next_starts = True  # the next state begins an episode
+        self.view = None          # the last replayed G, or None
+
+    def before_observe(self, state) -> None:
+        """Keep ``state`` (and count it, with own counts)."""
+        i = self._seen % self._states.shape[0]
+        self._states[i] = state
+        self._starts[i] = self._next_starts
+        self._next_starts = False
+        self._seen += 1
+        if self.own_counts:
+            self.counts.observe(state)
+
+    def reset(self) -> None:
+        """An episode ends: no replayed window spans this point."""
+        self._next_starts = True
+
+    def recent(self):
+        """The kept states, oldest first, and their episode-start flags (two arrays)."""
+        size = self._states.shape[0]
+        if self._seen <= size:
+            return self._states[:self._seen], self._starts[:self._seen]
+        order = np.roll(np.arange(size), -(self._seen % size))
+        return self._states[order], self._starts[order]
+
+    def groups(self, masks) -> np.ndarray:
+        """G: the union of the one-hot groups of the bits set in ``masks`` (a goal bit whose group
+        is not found counts alone)."""
+        masks = np.asarray(masks, dtype=bool).reshape(-1, self.command_mask.size)
+        view = np.zeros(self.command_mask.size, dtype=bool)
+        for bit in np.flatnonzero(masks.any(axis=0) & ~self.command_mask):
+            if view[bit]:
+                continue
+            group = self.counts.one_hot_group(int(bit), self.command_mask, self.rule["node_budget"])
+            view |= group
+            view[bit] = True
+        return view
+
+    def on_goal(self, goal, engine) -> int:
+        """The replay for a new goal; returns the number of windows added (0 before two states
+        were kept, or if G is empty or the last one replayed)."""
+        if self._seen < 2:
+            return 0  # nothing to replay, and no counts to find groups from
+        view = self.groups(goal.masks)
+        if not view.any() or (self.view is not None and np.array_equal(view, self.view)):
+            return 0
+        self.view = view
+        recording = engine.recording
+        max_window = min(int(recording["max_window"]) or engine.max_length, engine.max_length)
+        states, starts = self.recent()
+        added = 0
+        if max_window >= 2 and len(states):
+            added = engine.library.replay_windows(states, view, view | self.command_mask, max_window,
+                                                  int(recording["recurrence_threshold"]), starts)
+        if self.rule["set_view"]:
+            engine.set_recording_view(view | self.command_mask, view)
+        return added
+
+    def get_state(self) -> dict:
+        """The kept states (oldest first), their episode-start flags, the last G and, with own
+        counts, the counts (for :meth:`set_state`, in a saved agent)."""
+        states, starts = self.recent()
+        state = {"states": states.copy(), "starts": starts.copy(), "seen": self._seen,
+                 "next_starts": self._next_starts, "view": None if self.view is None else self.view.copy()}
+        if self.own_counts:
+            state["counts"] = self.counts.get_state()
+        return state
+
+    def set_state(self, state: dict) -> None:
+        """Restore what :meth:`get_state` returned. Raises ValueError on shapes or values that
+        do not fit this agent."""
+        n_bits, size = self.command_mask.size, self._states.shape[0]
+        states = np.asarray(state["states"])
+        starts = np.asarray(state["starts"])
+        seen = state["seen"]
+        if not isinstance(seen, (int, np.integer)) or isinstance(seen, bool) or seen < 0:
+            raise ValueError(f"goal_replay: 'seen' must be an int >= 0, got {seen!r}")
+        kept = min(int(seen), size)
+        if states.dtype != bool or states.shape != (kept, n_bits) or starts.dtype != bool or starts.shape != (kept,):
+            raise ValueError(f"goal_replay: expected {kept} kept states of {n_bits} bits and {kept} flags, got "
+                             f"arrays of shape {states.shape} and {starts.shape}")
+        view = state["view"]
+        if view is not None:
+            view = np.asarray(view)
+            if view.dtype != bool or view.shape != (n_bits,):
+                raise ValueError(f"goal_replay: 'view' must be None or a bool array of {n_bits}")
+        if not isinstance(state["next_starts"], (bool, np.bool_)):
+            raise ValueError("goal_replay: 'next_starts' must be True or False")
+        if self.own_counts:
+            self.counts.set_state(state["counts"])
+        self._states[:] = False
+        self._starts[:] = False
+        # stored oldest first; put them back where the ring would hold them
+        positions = (np.arange(int(seen) - kept, int(seen)) % size) if kept else np.zeros(0, dtype=int)
+        self._states[positions] = states
+        self._starts[positions] = starts
+        self._seen = int(seen)
+        self._next_starts = bool(state["next_starts"])
+        self.view = None if view is None else view.copy()
 
 
 class ContextProjection:
@@ -358,6 +496,15 @@ class Agent:
         never on together and adding up to it), ``only_if_refined`` (True: the view is set only
         when it leaves out a bit, else whole states are recorded). "default" is
         :data:`COARSE_RECORD_VIEW`. Not with ``record_view``.
+    goal_replay : None, "default" or dict, default None
+        None (the bare constructor's default) does nothing at a goal change. Otherwise the
+        goal-group replay, beyond the paper (:class:`GoalReplay`; docs/algorithm.md, "Goal-group
+        replay"): the agent keeps its last ``history`` states; when its goal changes it records
+        them again over the goal bits' one-hot groups, found from bit-pair counts, so that chained
+        plans over those groups can reach the new goal. Needs continual recording (``record``).
+        Keys (all optional; missing ones come from :data:`GOAL_REPLAY`): ``history`` (int, 8192),
+        ``node_budget`` (int, 100000: the group search's bound per goal bit), ``set_view`` (True:
+        the engine records over the groups from then on). "default" is :data:`GOAL_REPLAY`.
     engine : dict or None, default None
         The engine's parameters (the engine's group, passed to bc.Engine), e.g.
         ``engine={"max_length": 16, "capacity": 10_000}``: the names of :data:`ENGINE_PARAMS`.
@@ -418,7 +565,7 @@ class Agent:
     def __init__(self, n_bits: int, command_mask, goal, seed: Optional[int] = None, planner=None,
                  commands=None, goal_callback: Optional[Callable] = None, context_mask=None,
                  observation_mask=None, record_view=None, learned_context=None, coarse_record_view=None,
-                 engine=None, **params):
+                 goal_replay=None, engine=None, **params):
         # The constructor's arguments, every one of them (a parameter added to the signature is
         # included without further ado): the agent file stores them to rebuild the agent.
         self._init_arguments = {k: v for k, v in locals().items() if k not in ("self", "params", "__class__")}
@@ -457,6 +604,10 @@ class Agent:
             raise ValueError("pass either record_view= or coarse_record_view=, not both")
         self._coarse = None if rule is None else CoarseRecordingView(rule, self.n_bits, self.command_mask)
         self._init_arguments["coarse_record_view"] = None if rule is None else dict(rule)
+        rule = self._as_goal_replay(goal_replay)
+        self._goal_replay = None if rule is None else GoalReplay(
+            rule, self.n_bits, self.command_mask, None if self._coarse is None else self._coarse.counts)
+        self._init_arguments["goal_replay"] = None if rule is None else dict(rule)
         mask = self._as_context_mask(context_mask)
         self._context = None if mask is None else ContextProjection(mask)
         self._recording = None
@@ -476,6 +627,9 @@ class Agent:
         if self._coarse is not None:
             if not engine_params.setdefault("record", True):
                 raise ValueError("coarse_record_view: needs continual recording (record=True)")
+        if self._goal_replay is not None:
+            if not engine_params.setdefault("record", True):
+                raise ValueError("goal_replay: needs continual recording (record=True)")
         self.planner = self._make_planner(planner, planner_params)
         self.engine = Engine(self.n_bits, **engine_params)
 
@@ -578,6 +732,12 @@ class Agent:
         """The coarse recording view's bit-pair counts (bc.CoActivation), or None."""
         return None if self._coarse is None else self._coarse.counts
 
+    @property
+    def goal_replay(self):
+        """The goal-group replay (:class:`GoalReplay`: its ``rule``, the last replayed groups
+        ``view``, the kept states ``recent()``), or None."""
+        return self._goal_replay
+
     # ------------------------------------------------------------------------------------
 
     @classmethod
@@ -619,6 +779,10 @@ class Agent:
                     continue  # a recording view given by the caller replaces the learned one
                 if not params.get("record", engine_group.get("record", True)):
                     continue  # recording turned off by the caller: no recording view either
+            if key == "goal_replay":
+                engine_group = params.get("engine") if isinstance(params.get("engine"), dict) else {}
+                if not params.get("record", engine_group.get("record", True)):
+                    continue  # recording turned off by the caller: nothing to replay into
             group = _route(key)
             given = params.get(group) if group != "agent" else None
             if isinstance(given, dict):  # the group was passed as a dict: the entry joins it
@@ -688,7 +852,7 @@ class Agent:
     # get_state() -> dict and restored with set_state(dict) (JSON-able values, or arrays /
     # goals; docs/agent.md "Saving an agent"). A new component joins by adding its attribute
     # name here and implementing the two methods; the file format does not change.
-    STATE_PARTS = ("planner", "bit_statistics", "co_activation")
+    STATE_PARTS = ("planner", "bit_statistics", "co_activation", "goal_replay")
 
     @classmethod
     def load(cls, path, command_mask=None, goal=None, seed: Optional[int] = None, **params) -> "Agent":
@@ -706,7 +870,8 @@ class Agent:
         files existed): then only the engine is read, and ``command_mask`` and ``goal`` are
         needed (the rest as for the constructor).
         """
-        given = sorted(set(params) & (set(ENGINE_PARAMS) | {"engine", "record_view", "coarse_record_view", "context_mask", "observation_mask"}))
+        given = sorted(set(params) & (set(ENGINE_PARAMS) | {"engine", "record_view", "coarse_record_view", "goal_replay",
+                                                            "context_mask", "observation_mask"}))
         if given:
             raise ValueError(f"parameter(s) {', '.join(given)} come from the saved file; do not pass them")
         mode = os.stat(path).st_mode
@@ -855,6 +1020,8 @@ class Agent:
                 self.engine.cancel()
             if self._decides:
                 self.planner.drop_chain()
+            if self._goal_replay is not None:
+                self._goal_replay.on_goal(goal, self.engine)
 
     @property
     def last_decision(self) -> Optional[str]:
@@ -900,6 +1067,8 @@ class Agent:
             transform.before_observe(state)
         if self._coarse is not None:
             self._coarse.before_observe(state, self.engine, self.steps)
+        if self._goal_replay is not None:
+            self._goal_replay.before_observe(state)
         self.last_event = self.engine.observe(state, self._observed_goal(state))
         for transform in self._after_observe:
             self.projections_added += transform.after_observe(self.engine, self.last_event)
@@ -932,6 +1101,8 @@ class Agent:
     def reset(self) -> None:
         """Start a new episode: forget the engine's history and expectation, keep the library."""
         self.engine.reset_history()
+        if self._goal_replay is not None:
+            self._goal_replay.reset()
         if self._decides:
             self.planner.reset()
         else:
@@ -1006,6 +1177,31 @@ class Agent:
             if not isinstance(rule[key], (bool, np.bool_)):
                 raise ValueError(f"coarse_record_view[{key!r}]: expected True or False, got {rule[key]!r}")
             rule[key] = bool(rule[key])
+        return rule
+
+    @staticmethod
+    def _as_goal_replay(value):
+        """The goal-group replay's rule as a dict, or None (off)."""
+        if value is None:
+            return None
+        if isinstance(value, str) and value == "default":
+            return dict(GOAL_REPLAY)
+        if not isinstance(value, dict):
+            raise ValueError(f"goal_replay: expected None, 'default' or a dict of {', '.join(GOAL_REPLAY)}, "
+                             f"got {value!r}")
+        unknown = sorted(set(value) - set(GOAL_REPLAY))
+        if unknown:
+            raise ValueError(f"goal_replay: unknown key(s) {', '.join(map(str, unknown))}; expected "
+                             f"{', '.join(GOAL_REPLAY)}")
+        rule = {**GOAL_REPLAY, **value}
+        for key in ("history", "node_budget"):
+            v = rule[key]
+            if not isinstance(v, (int, np.integer)) or isinstance(v, bool) or v < 1:
+                raise ValueError(f"goal_replay[{key!r}]: expected an int >= 1, got {v!r}")
+            rule[key] = int(v)
+        if not isinstance(rule["set_view"], (bool, np.bool_)):
+            raise ValueError(f"goal_replay['set_view']: expected True or False, got {rule['set_view']!r}")
+        rule["set_view"] = bool(rule["set_view"])
         return rule
 
     @staticmethod

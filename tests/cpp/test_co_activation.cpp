@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -158,6 +159,104 @@ TEST(CoActivation, SetCountsRestoresAndRejectsImpossibleCounts) {
   EXPECT_THROW(restored.set_counts(counts.states(), above), std::invalid_argument);
   EXPECT_THROW(restored.set_counts(counts.states(), std::vector<std::uint64_t>(80, 0)), std::invalid_argument);
   EXPECT_EQ(restored.pairs(), counts.pairs());  // a refused restore leaves the counts as they were
+}
+
+
+// ---- One-hot groups (one_hot_group; docs/algorithm.md, "Goal-group replay") ----
+
+std::vector<std::size_t> group_of(const CoActivation<64>& counts, std::size_t bit, const S& exclude = {},
+                                  std::size_t budget = 100000) {
+  return counts.one_hot_group(bit, exclude, budget);
+}
+
+TEST(OneHotGroup, TheBinsOfEachSensorAreFound) {
+  const auto counts = two_resolutions(10);
+  // Coarse bins 0, 1 are a group; so is the pair 6, 7.
+  EXPECT_EQ(group_of(counts, 0, command_bits()), (std::vector<std::size_t>{0, 1}));
+  EXPECT_EQ(group_of(counts, 7, command_bits()), (std::vector<std::size_t>{6, 7}));
+  // A fine bin's answer mixes resolutions: most counted first, coarse bin 0 and the fine bins of
+  // coarse bin 1 are also one on in every state, and that set is found before the fine bins alone.
+  EXPECT_EQ(group_of(counts, 4, command_bits()), (std::vector<std::size_t>{0, 4, 5}));
+  EXPECT_EQ(group_of(counts, 4, command_bits() | bits({0, 1})), (std::vector<std::size_t>{2, 3, 4, 5}));
+  // Bit 8 (on in every state) is a group of its own, unless excluded.
+  EXPECT_EQ(group_of(counts, 8), (std::vector<std::size_t>{8}));
+  EXPECT_TRUE(group_of(counts, 8, command_bits()).empty());
+}
+
+TEST(OneHotGroup, ABitOfAnotherSensorNeverSeenWithTheGoalBitDoesNotMisleadTheSearch) {
+  // Sensor A: bits 0, 1, 2 (one on in every state). Sensor B: bits 3, 4. Bit 3 is never on with
+  // bit 0 and is counted more than bits 1, 2, so the most counted exclusive bit first would take
+  // it and then find no group; the exact search backs out of it.
+  CoActivation<64> counts(5);
+  for (int r = 0; r < 10; ++r) counts.observe(bits({0, 4}));
+  for (int r = 0; r < 15; ++r) counts.observe(bits({1, 3}));
+  for (int r = 0; r < 15; ++r) counts.observe(bits({2, 3}));
+  for (int r = 0; r < 5; ++r) counts.observe(bits({1, 4}));
+  ASSERT_GT(counts.count(3), counts.count(1));
+  ASSERT_EQ(counts.together(0, 3), 0u);
+  EXPECT_EQ(group_of(counts, 0), (std::vector<std::size_t>{0, 1, 2}));
+  EXPECT_EQ(group_of(counts, 3), (std::vector<std::size_t>{3, 4}));
+}
+
+TEST(OneHotGroup, NoGroupForABitNeverSeenExcludedOrBeyondTheBudget) {
+  CoActivation<64> counts(5);
+  for (int r = 0; r < 10; ++r) counts.observe(bits({0, 4}));
+  for (int r = 0; r < 15; ++r) counts.observe(bits({1, 3}));
+  for (int r = 0; r < 15; ++r) counts.observe(bits({2, 3}));
+  for (int r = 0; r < 5; ++r) counts.observe(bits({1, 4}));
+  EXPECT_TRUE(CoActivation<64>(4).one_hot_group(0, {}).empty());  // nothing counted
+  EXPECT_TRUE(group_of(counts, 0, bits({0})).empty());
+  EXPECT_TRUE(group_of(counts, 0, {}, 2).empty());  // the search needs more nodes than 2
+  // A bit whose exclusive bits cannot add up to the states: no group.
+  CoActivation<64> partial(3);
+  for (int r = 0; r < 5; ++r) partial.observe(bits({0}));
+  for (int r = 0; r < 5; ++r) partial.observe(bits({1, 2}));
+  partial.observe(bits({}));
+  EXPECT_TRUE(group_of(partial, 0).empty());
+  EXPECT_THROW(counts.one_hot_group(5, {}), std::out_of_range);
+}
+
+// On random streams of planted one-hot sensors plus noise bits, every group found is a valid
+// one (pairwise never together, counts adding up to the states), and each planted sensor whose
+// bins were all seen is found from each of its bins.
+TEST(OneHotGroup, RandomPlantedSensorsAreFoundAndEveryAnswerIsAOneHotGroup) {
+  std::mt19937_64 rng(11);
+  for (int trial = 0; trial < 30; ++trial) {
+    const std::size_t sizes[3] = {2 + rng() % 4, 2 + rng() % 5, 2 + rng() % 3};
+    std::vector<std::vector<std::size_t>> sensors;
+    std::size_t next = 0;
+    for (std::size_t size : sizes) {
+      std::vector<std::size_t> g;
+      for (std::size_t i = 0; i < size; ++i) g.push_back(next++);
+      sensors.push_back(g);
+    }
+    const std::size_t noise = next, n_bits = next + 4;
+    CoActivation<64> counts(n_bits);
+    for (int t = 0; t < 200; ++t) {
+      S s;
+      for (const auto& g : sensors) s.set(g[rng() % g.size()]);
+      for (std::size_t b = noise; b < n_bits; ++b)
+        if (rng() % 4 == 0) s.set(b);
+      counts.observe(s);
+    }
+    for (std::size_t bit = 0; bit < n_bits; ++bit) {
+      const auto group = group_of(counts, bit);
+      if (group.empty()) continue;
+      std::uint64_t total = 0;
+      for (std::size_t a : group) {
+        total += counts.count(a);
+        for (std::size_t b : group)
+          if (a != b) EXPECT_EQ(counts.together(a, b), 0u);
+      }
+      EXPECT_EQ(total, counts.states()) << "trial " << trial << " bit " << bit;
+    }
+    for (const auto& g : sensors) {
+      bool all_seen = true;
+      for (std::size_t b : g) all_seen = all_seen && counts.count(b) > 0;
+      if (!all_seen) continue;
+      for (std::size_t b : g) EXPECT_EQ(group_of(counts, b), g) << "trial " << trial << " bit " << b;
+    }
+  }
 }
 
 }  // namespace

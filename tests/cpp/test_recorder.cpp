@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <initializer_list>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -341,6 +342,97 @@ TEST(RecorderPersistence, LibraryFilesStayAtVersionOneAndRejectVersionTwo) {
   const std::uint32_t crc = becca::crc32(bytes.data(), bytes.size() - 4);
   for (int i = 0; i < 4; ++i) bytes[bytes.size() - 4 + i] = static_cast<std::uint8_t>(crc >> (8 * i));
   EXPECT_THROW(becca::deserialize_library<64>(bytes.data(), bytes.size()), becca::FormatError);
+}
+
+
+// ---- Replaying a stream over a view (replay_windows; docs/algorithm.md, "Goal-group replay") ----
+
+std::vector<std::vector<S>> replayed(const std::vector<S>& stream, const std::vector<bool>& starts, const S& first,
+                                     const S& rest, std::size_t max_window, std::size_t threshold) {
+  std::vector<std::vector<S>> out;
+  becca::replay_windows<64>(stream, starts, first, rest, max_window, threshold,
+                            [&](const std::vector<S>& w) { out.push_back(w); });
+  return out;
+}
+
+TEST(ReplayWindows, EveryThresholdthSightingOfAProjectedWindowIsAdded) {
+  const S first = bits({0, 1, 2}), rest = bits({0, 1, 2, 8});
+  // 1 -> 2 (command 8) three times, the detail bits (20+) never repeat.
+  const std::vector<S> stream{bits({1, 20}), bits({2, 8, 21}), bits({1, 22}), bits({2, 8, 23}),
+                              bits({1, 24}), bits({2, 8, 25})};
+  const auto adds = replayed(stream, {}, first, rest, 2, 2);
+  // (1, 2+8) is seen at t = 1, 3, 5: added at its second sighting only (the third starts a new count);
+  // (2, 1) is seen at t = 2, 4: added at t = 4.
+  ASSERT_EQ(adds.size(), 2u);
+  EXPECT_EQ(adds[0], (std::vector<S>{bits({1}), bits({2, 8})}));
+  EXPECT_EQ(adds[1], (std::vector<S>{bits({2}), bits({1})}));
+}
+
+TEST(ReplayWindows, NoWindowSpansAnEpisodeStart) {
+  const S all = bits({0, 1, 2, 3});
+  const std::vector<S> stream{bits({1}), bits({2}), bits({1}), bits({2})};
+  EXPECT_EQ(replayed(stream, {}, all, all, 2, 1).size(), 3u);  // (1,2), (2,1), (1,2)
+  // An episode begins at index 2: the window (2, 1) across it is not counted.
+  const auto adds = replayed(stream, {true, false, true, false}, all, all, 2, 1);
+  ASSERT_EQ(adds.size(), 2u);
+  EXPECT_EQ(adds[0], (std::vector<S>{bits({1}), bits({2})}));
+  EXPECT_EQ(adds[1], (std::vector<S>{bits({1}), bits({2})}));
+}
+
+TEST(ReplayWindows, AWindowWhoseProjectedFirstElementIsEmptyIsSkipped) {
+  const std::vector<S> stream{bits({8, 20}), bits({2, 8}), bits({8, 20}), bits({2, 8})};
+  const auto adds = replayed(stream, {}, bits({2}), bits({2, 8}), 2, 1);
+  ASSERT_EQ(adds.size(), 1u);  // only (2, 8) -> (8) from index 1; the windows starting at 8+20 are empty
+  EXPECT_EQ(adds[0], (std::vector<S>{bits({2}), bits({8})}));
+}
+
+TEST(ReplayWindows, BadArgumentsAreRejected) {
+  const std::vector<S> stream{bits({1}), bits({2})};
+  EXPECT_THROW(replayed(stream, {}, bits({1}), bits({1}), 1, 2), std::invalid_argument);
+  EXPECT_THROW(replayed(stream, {}, bits({1}), bits({1}), 2, 0), std::invalid_argument);
+  EXPECT_THROW(replayed(stream, {true}, bits({1}), bits({1}), 2, 2), std::invalid_argument);
+  becca::SequenceLibrary<64> library(max_length(3), 64);
+  EXPECT_THROW(becca::replay_windows<64>(stream, {}, bits({1}), bits({1}), 4, 2, library), std::invalid_argument);
+}
+
+// The reference: an engine recording over the same view from the start, with a candidate table
+// that never forgets, stores exactly the library the replay builds (random streams, several
+// views, episode resets).
+TEST(ReplayWindows, EqualsRecordingOverTheViewAllAlong) {
+  std::mt19937_64 rng(7);
+  for (int trial = 0; trial < 40; ++trial) {
+    const std::size_t max_window = 2 + trial % 4, threshold = 1 + trial % 3;
+    // few distinct states, so windows recur
+    std::vector<S> stream;
+    std::vector<bool> starts;
+    for (int t = 0; t < 300; ++t) {
+      S s;
+      s.set(std::uniform_int_distribution<int>(0, 3)(rng));
+      s.set(4 + std::uniform_int_distribution<int>(0, 2)(rng));
+      if (rng() % 3 == 0) s.set(10 + rng() % 5);  // bits outside the view, mostly
+      s.set(20 + rng() % 2);                       // the "command"
+      stream.push_back(s);
+      starts.push_back(t == 0 || rng() % 40 == 0);
+    }
+    const S first = trial % 2 ? bits({0, 1, 2, 3}) : bits({0, 1, 2, 3, 4, 5, 6});
+    const S rest = first | bits({20, 21});
+    RecordingParams params = recording(threshold, 1u << 20);
+    params.max_window = max_window;
+    Engine<64> engine(max_length(max_window), 64, params);
+    engine.set_recording_view(first, rest);
+    becca::SequenceLibrary<64> library(max_length(max_window), 64);
+    for (std::size_t t = 0; t < stream.size(); ++t) {
+      if (starts[t]) engine.reset_history();
+      engine.observe(stream[t]);
+    }
+    const std::size_t adds = becca::replay_windows<64>(stream, starts, first, rest, max_window, threshold, library);
+    EXPECT_GT(adds, 0u);
+    ASSERT_EQ(library.size(), engine.library().size()) << "trial " << trial;
+    for (auto id : engine.library().ids()) {
+      EXPECT_EQ(library.sequence(id), engine.library().sequence(id)) << "trial " << trial;
+      EXPECT_EQ(library.weight(id), engine.library().weight(id)) << "trial " << trial;
+    }
+  }
 }
 
 }  // namespace

@@ -10,6 +10,9 @@
 // their counts add up to b's, so b is exactly the union of its finer bins. A thermometer code
 // ("x > 0.2" is on whenever "x > 0.3" is) is not a refinement in this sense: the finer bit
 // does not cover the coarser one, and both stay.
+//
+// The same counts also find a bit's one-hot group (one_hot_group): the bins of the sensor the
+// bit belongs to, used by the goal-group replay (docs/algorithm.md, "Goal-group replay").
 #pragma once
 
 #include <algorithm>
@@ -101,6 +104,48 @@ class CoActivation {
     return out;
   }
 
+  // The one-hot group holding `bit`: bits outside `exclude`, `bit` among them, never on two
+  // together and whose counts add up to the states observed, so that in every state exactly
+  // one of them was on (the bins of one sensor). Found by a depth-first search over the bits
+  // never on with `bit` (most counted first; ties: lower index): a branch takes a bit only if
+  // it was never on with any bit taken so far, and ends when the bits it may still take cannot
+  // add up to the states not yet covered. The first exact set found, ascending. A greedy
+  // choice would fail where a bit of another sensor is never on with `bit` by chance of the
+  // data (on the arm, target-angle bins never seen with one shoulder bin) and is counted
+  // more than the sensor's own bins. Empty when `bit` is in `exclude` or was never seen, or
+  // when no set is found within `node_budget` search nodes. Throws std::out_of_range for a
+  // bit at or above n_bits.
+  std::vector<std::size_t> one_hot_group(std::size_t bit, const State<W>& exclude,
+                                         std::size_t node_budget = 100000) const {
+    if (bit >= n_bits_) throw std::out_of_range("co-activation: bit index out of range");
+    const std::uint64_t seen = count(bit);
+    if (exclude[bit] || seen == 0) return {};
+    if (seen == states_) return {bit};
+    GroupSearch search;
+    for (std::size_t c = 0; c < n_bits_; ++c)
+      if (c != bit && !exclude[c] && count(c) > 0 && pairs_[bit * n_bits_ + c] == 0) search.candidates.push_back(c);
+    std::stable_sort(search.candidates.begin(), search.candidates.end(),
+                     [&](std::size_t a, std::size_t b) { return count(a) > count(b); });
+    const std::size_t k = search.candidates.size();
+    search.words = (k + 63) / 64;
+    search.counts.resize(k);
+    search.compatible.assign(k * search.words, 0);
+    for (std::size_t i = 0; i < k; ++i) {
+      search.counts[i] = count(search.candidates[i]);
+      for (std::size_t j = 0; j < k; ++j)
+        if (j != i && pairs_[search.candidates[i] * n_bits_ + search.candidates[j]] == 0)
+          search.compatible[i * search.words + j / 64] |= std::uint64_t{1} << (j % 64);
+    }
+    search.budget = node_budget;
+    std::vector<std::uint64_t> allowed(search.words, 0);
+    for (std::size_t j = 0; j < k; ++j) allowed[j / 64] |= std::uint64_t{1} << (j % 64);
+    if (!search.extend(states_ - seen, allowed)) return {};
+    std::vector<std::size_t> group{bit};
+    for (std::size_t i : search.chosen) group.push_back(search.candidates[i]);
+    std::sort(group.begin(), group.end());
+    return group;
+  }
+
   void clear() {
     std::fill(pairs_.begin(), pairs_.end(), 0);
     states_ = 0;
@@ -132,6 +177,48 @@ class CoActivation {
   }
 
  private:
+  // The depth-first search of one_hot_group over its candidates (indices into `candidates`,
+  // most counted first); `compatible` row i has bit j set when candidates i and j were never on
+  // together.
+  struct GroupSearch {
+    std::vector<std::size_t> candidates;
+    std::vector<std::uint64_t> counts;
+    std::vector<std::uint64_t> compatible;
+    std::size_t words = 0;
+    std::size_t budget = 0;
+    std::size_t nodes = 0;
+    std::vector<std::size_t> chosen;
+
+    // True once the chosen candidates cover `remaining` states exactly, taking candidates from
+    // `allowed` only.
+    bool extend(std::uint64_t remaining, const std::vector<std::uint64_t>& allowed) {
+      ++nodes;
+      if (remaining == 0) return true;
+      if (nodes > budget) return false;
+      std::uint64_t reachable = 0;
+      for (std::size_t w = 0; w < words; ++w)
+        for (std::uint64_t m = allowed[w]; m; m &= m - 1) reachable += counts[64 * w + detail::lowest_set_bit(m)];
+      if (reachable < remaining) return false;
+      std::vector<std::uint64_t> next(words);
+      for (std::size_t w = 0; w < words; ++w)
+        for (std::uint64_t m = allowed[w]; m; m &= m - 1) {
+          const std::size_t i = 64 * w + detail::lowest_set_bit(m);
+          if (counts[i] <= remaining) {
+            // the next level: candidates after i, never on with i
+            for (std::size_t v = 0; v < words; ++v) {
+              std::uint64_t after = v > w ? ~std::uint64_t{0} : v < w ? 0 : (i % 64 == 63 ? 0 : ~std::uint64_t{0} << (i % 64 + 1));
+              next[v] = allowed[v] & compatible[i * words + v] & after;
+            }
+            chosen.push_back(i);
+            if (extend(remaining - counts[i], next)) return true;
+            chosen.pop_back();
+          }
+          if (nodes > budget) return false;
+        }
+      return false;
+    }
+  };
+
   bool exclusive(const std::vector<std::size_t>& bits) const {
     for (std::size_t i = 0; i < bits.size(); ++i)
       for (std::size_t j = i + 1; j < bits.size(); ++j)

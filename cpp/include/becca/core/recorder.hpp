@@ -257,6 +257,77 @@ class Recorder {
   std::unordered_map<std::uint64_t, typename List::iterator> by_hash_;
 };
 
+// Replaying a stream over a view (beyond the paper; docs/algorithm.md, "Goal-group replay"):
+// the windows that the recording rule above would have stored from `stream` (oldest first)
+// with the view (first, rest), had it recorded over that view all along and never forgotten a
+// candidate. `episode_starts` is empty or holds one flag per state, true where an episode
+// begins (the engine's history is reset there, so no window spans it). For each state in turn,
+// for each window length 2..max_window in turn (within its episode), the window ending at that
+// state is masked (`first` on its first element, `rest` on the others); a
+// window whose first element is empty is skipped; otherwise its sighting is counted, keyed by
+// its masked contents (no hash collisions), and at `threshold` sightings `add(window)` is called
+// and its count starts again. Returns the number of add calls. Cost: O(|stream| x max_window)
+// window builds and hash-map lookups; memory: one entry per distinct window. Throws
+// std::invalid_argument for max_window < 2, threshold < 1, or episode_starts of another size.
+template <std::size_t W, class Add>
+std::size_t replay_windows(const std::vector<State<W>>& stream, const std::vector<bool>& episode_starts,
+                           const State<W>& first, const State<W>& rest, std::size_t max_window,
+                           std::size_t threshold, Add&& add) {
+  if (max_window < 2) throw std::invalid_argument("max_window must be >= 2, got " + std::to_string(max_window));
+  if (threshold < 1) throw std::invalid_argument("threshold must be >= 1, got " + std::to_string(threshold));
+  if (!episode_starts.empty() && episode_starts.size() != stream.size())
+    throw std::invalid_argument("episode_starts: " + std::to_string(episode_starts.size()) + " flags for " +
+                                std::to_string(stream.size()) + " states");
+  struct WordsHash {
+    std::size_t operator()(const std::vector<std::uint64_t>& words) const {
+      std::uint64_t h = words.size();
+      for (const std::uint64_t w : words) h = mix64(h ^ w);
+      return static_cast<std::size_t>(h);
+    }
+  };
+  constexpr std::size_t kWords = (W + 63) / 64;
+  std::unordered_map<std::vector<std::uint64_t>, std::size_t, WordsHash> sightings;
+  std::vector<State<W>> window;
+  std::vector<std::uint64_t> key;
+  std::size_t adds = 0;
+  std::size_t episode = 0;  // index of the current episode's first state
+  for (std::size_t t = 0; t < stream.size(); ++t) {
+    if (!episode_starts.empty() && episode_starts[t]) episode = t;
+    for (std::size_t length = 2; length <= max_window && length <= t + 1 - episode; ++length) {
+      const std::size_t start = t + 1 - length;
+      const State<W> head = stream[start] & first;
+      if (head.none()) continue;
+      window.assign(1, head);
+      for (std::size_t i = start + 1; i <= t; ++i) window.push_back(stream[i] & rest);
+      key.clear();
+      key.reserve(length * kWords);
+      for (const State<W>& s : window) {
+        const auto words = to_words<W>(s);
+        key.insert(key.end(), words.begin(), words.end());
+      }
+      std::size_t& count = sightings[key];
+      if (++count < threshold) continue;
+      count = 0;
+      add(static_cast<const std::vector<State<W>>&>(window));
+      ++adds;
+    }
+  }
+  return adds;
+}
+
+// The same into a library: each window is SequenceLibrary::add-ed (a window already stored is
+// reinforced). Throws std::invalid_argument also for max_window above the library's max_length.
+template <std::size_t W>
+std::size_t replay_windows(const std::vector<State<W>>& stream, const std::vector<bool>& episode_starts,
+                           const State<W>& first, const State<W>& rest, std::size_t max_window,
+                           std::size_t threshold, SequenceLibrary<W>& library) {
+  if (max_window > library.max_length())
+    throw std::invalid_argument("max_window " + std::to_string(max_window) + " exceeds the library's max_length " +
+                                std::to_string(library.max_length()));
+  return replay_windows<W>(stream, episode_starts, first, rest, max_window, threshold,
+                           [&](const std::vector<State<W>>& window) { library.add(window); });
+}
+
 extern template class Recorder<64>;
 extern template class Recorder<256>;
 extern template class Recorder<1024>;
