@@ -301,10 +301,11 @@ class GoalReplay:
         return added
 
     def get_state(self) -> dict:
-        """The kept states (oldest first), their episode-start flags, the last G and, with own
-        counts, the counts (for :meth:`set_state`, in a saved agent)."""
+        """The kept states (oldest first, bits packed as by ``np.packbits(axis=1)``), their
+        episode-start flags, the states seen, the last G and, with own counts, the counts (for
+        :meth:`set_state`, in a saved agent)."""
         states, starts = self.recent()
-        state = {"states": states.copy(), "starts": starts.copy(), "seen": self._seen,
+        state = {"states": np.packbits(states, axis=1), "starts": starts.copy(), "seen": self._seen,
                  "next_starts": self._next_starts, "view": None if self.view is None else self.view.copy()}
         if self.own_counts:
             state["counts"] = self.counts.get_state()
@@ -314,15 +315,20 @@ class GoalReplay:
         """Restore what :meth:`get_state` returned. Raises ValueError on shapes or values that
         do not fit this agent."""
         n_bits, size = self.command_mask.size, self._states.shape[0]
-        states = np.asarray(state["states"])
+        packed = np.asarray(state["states"])
         starts = np.asarray(state["starts"])
         seen = state["seen"]
         if not isinstance(seen, (int, np.integer)) or isinstance(seen, bool) or seen < 0:
             raise ValueError(f"goal_replay: 'seen' must be an int >= 0, got {seen!r}")
         kept = min(int(seen), size)
-        if states.dtype != bool or states.shape != (kept, n_bits) or starts.dtype != bool or starts.shape != (kept,):
-            raise ValueError(f"goal_replay: expected {kept} kept states of {n_bits} bits and {kept} flags, got "
-                             f"arrays of shape {states.shape} and {starts.shape}")
+        row = (n_bits + 7) // 8
+        if packed.dtype != np.uint8 or packed.shape != (kept, row) or starts.dtype != bool or starts.shape != (kept,):
+            raise ValueError(f"goal_replay: expected {kept} kept states ({kept} x {row} uint8, bits packed) and "
+                             f"{kept} flags, got arrays of shape {packed.shape} and {starts.shape}")
+        states = np.unpackbits(packed, axis=1, count=row * 8).astype(bool)
+        if states[:, n_bits:].any():
+            raise ValueError(f"goal_replay: a kept state has a bit set at or above n_bits = {n_bits}")
+        states = states[:, :n_bits]
         view = state["view"]
         if view is not None:
             view = np.asarray(view)

@@ -221,7 +221,9 @@ def test_goal_replay_rejects_bad_rules_and_hostile_states():
     agent = grid_agent(world, goal_replay={"history": 16})
     run(agent, world, 20)
     good = agent.goal_replay.get_state()
-    for key, value in (("states", good["states"][:3]), ("states", good["states"].astype(int)),
+    high = good["states"].copy()
+    high[0, -1] |= 1  # bit 15 of 15: beyond n_bits
+    for key, value in (("states", good["states"][:3]), ("states", good["states"].astype(int)), ("states", high),
                        ("starts", good["starts"][1:]), ("seen", -1), ("seen", True), ("view", np.ones(3, bool)),
                        ("next_starts", 1)):
         with pytest.raises(ValueError, match="goal_replay"):
