@@ -127,8 +127,9 @@ COARSE_RECORD_VIEW = {"min_support": 30, "max_frequency": 0.8, "first_update": 1
 # (bc.CoActivation.one_hot_group, at most `node_budget` search nodes per bit), and the kept
 # states are recorded again over the union G of those groups (bc.SequenceLibrary.replay_windows,
 # with the engine's window length and recurrence threshold); with `set_view` the engine records
-# over G from then on (until the coarse recording view's next update replaces it).
-GOAL_REPLAY = {"history": 8192, "node_budget": 100_000, "set_view": True}
+# over G from then on, and with `hold_view` the coarse recording view's later updates leave that
+# view in place (docs/agent.md, round 8c).
+GOAL_REPLAY = {"history": 8192, "node_budget": 100_000, "set_view": True, "hold_view": True}
 
 
 def _route(name: str) -> str:
@@ -191,6 +192,7 @@ class CoarseRecordingView:
         self.rule = rule
         self.command_mask = command_mask
         self.counts = CoActivation(n_bits)
+        self.held = False  # set by the goal replay (hold_view): the view is no longer updated
 
     def due(self, steps: int) -> bool:
         """True at the steps where the view is recomputed: first_update x 2**k."""
@@ -203,7 +205,7 @@ class CoarseRecordingView:
     def before_observe(self, state, engine, steps: int) -> None:
         """Count ``state``'s bit pairs; at a due step, set the engine's recording view."""
         self.counts.observe(state)
-        if not self.due(steps):
+        if self.held or not self.due(steps):
             return
         rule = self.rule
         view = self.counts.coarse_view(self.command_mask, rule["min_support"], rule["max_frequency"],
@@ -229,7 +231,8 @@ class GoalReplay:
     each goal bit's group from the bit-pair counts (a bit whose group is not found stays alone),
     and, if their union G differs from the last one replayed, adds every recurring window of the
     kept states over G (first element G, the others G plus the command bits) to the library. With
-    ``set_view`` the engine's recording view becomes G too. ``counts`` are the coarse recording
+    ``set_view`` the engine's recording view becomes G too, and with ``hold_view`` the coarse
+    recording view (``coarse``) stops updating it from then on. ``counts`` are the coarse recording
     view's (shared) or, without one, this step's own (it then counts every state).
     """
 
@@ -238,6 +241,7 @@ class GoalReplay:
         self.command_mask = command_mask
         self.own_counts = counts is None
         self.counts = CoActivation(n_bits) if counts is None else counts
+        self.coarse = None  # the coarse recording view whose counts these are, if any (hold_view)
         history = rule["history"]
         self._states = np.zeros((history, n_bits), dtype=bool)
         self._starts = np.zeros(history, dtype=bool)
@@ -298,15 +302,18 @@ class GoalReplay:
                                                   int(recording["recurrence_threshold"]), starts)
         if self.rule["set_view"]:
             engine.set_recording_view(view | self.command_mask, view)
+            if self.rule["hold_view"] and self.coarse is not None:
+                self.coarse.held = True  # its updates no longer replace the goal's view
         return added
 
     def get_state(self) -> dict:
         """The kept states (oldest first, bits packed as by ``np.packbits(axis=1)``), their
-        episode-start flags, the states seen, the last G and, with own counts, the counts (for
-        :meth:`set_state`, in a saved agent)."""
+        episode-start flags, the states seen, the last G, whether the coarse view is held and,
+        with own counts, the counts (for :meth:`set_state`, in a saved agent)."""
         states, starts = self.recent()
         state = {"states": np.packbits(states, axis=1), "starts": starts.copy(), "seen": self._seen,
-                 "next_starts": self._next_starts, "view": None if self.view is None else self.view.copy()}
+                 "next_starts": self._next_starts, "view": None if self.view is None else self.view.copy(),
+                 "coarse_held": bool(self.coarse is not None and self.coarse.held)}
         if self.own_counts:
             state["counts"] = self.counts.get_state()
         return state
@@ -336,6 +343,9 @@ class GoalReplay:
                 raise ValueError(f"goal_replay: 'view' must be None or a bool array of {n_bits}")
         if not isinstance(state["next_starts"], (bool, np.bool_)):
             raise ValueError("goal_replay: 'next_starts' must be True or False")
+        held = state.get("coarse_held", False)  # absent in files written before hold_view
+        if not isinstance(held, (bool, np.bool_)) or (held and self.coarse is None):
+            raise ValueError("goal_replay: 'coarse_held' must be True or False (True only with a coarse recording view)")
         if self.own_counts:
             self.counts.set_state(state["counts"])
         self._states[:] = False
@@ -346,6 +356,8 @@ class GoalReplay:
         self._starts[positions] = starts
         self._seen = int(seen)
         self._next_starts = bool(state["next_starts"])
+        if self.coarse is not None:
+            self.coarse.held = bool(held)
         self.view = None if view is None else view.copy()
 
 
@@ -510,7 +522,8 @@ class Agent:
         plans over those groups can reach the new goal. Needs continual recording (``record``).
         Keys (all optional; missing ones come from :data:`GOAL_REPLAY`): ``history`` (int, 8192),
         ``node_budget`` (int, 100000: the group search's bound per goal bit), ``set_view`` (True:
-        the engine records over the groups from then on). "default" is :data:`GOAL_REPLAY`.
+        the engine records over the groups from then on), ``hold_view`` (True: the coarse recording
+        view's later updates no longer replace that view). "default" is :data:`GOAL_REPLAY`.
     engine : dict or None, default None
         The engine's parameters (the engine's group, passed to bc.Engine), e.g.
         ``engine={"max_length": 16, "capacity": 10_000}``: the names of :data:`ENGINE_PARAMS`.
@@ -613,6 +626,8 @@ class Agent:
         rule = self._as_goal_replay(goal_replay)
         self._goal_replay = None if rule is None else GoalReplay(
             rule, self.n_bits, self.command_mask, None if self._coarse is None else self._coarse.counts)
+        if self._goal_replay is not None:
+            self._goal_replay.coarse = self._coarse
         self._init_arguments["goal_replay"] = None if rule is None else dict(rule)
         mask = self._as_context_mask(context_mask)
         self._context = None if mask is None else ContextProjection(mask)
@@ -1205,9 +1220,10 @@ class Agent:
             if not isinstance(v, (int, np.integer)) or isinstance(v, bool) or v < 1:
                 raise ValueError(f"goal_replay[{key!r}]: expected an int >= 1, got {v!r}")
             rule[key] = int(v)
-        if not isinstance(rule["set_view"], (bool, np.bool_)):
-            raise ValueError(f"goal_replay['set_view']: expected True or False, got {rule['set_view']!r}")
-        rule["set_view"] = bool(rule["set_view"])
+        for key in ("set_view", "hold_view"):
+            if not isinstance(rule[key], (bool, np.bool_)):
+                raise ValueError(f"goal_replay[{key!r}]: expected True or False, got {rule[key]!r}")
+            rule[key] = bool(rule[key])
         return rule
 
     @staticmethod

@@ -225,7 +225,7 @@ def test_goal_replay_rejects_bad_rules_and_hostile_states():
     high[0, -1] |= 1  # bit 15 of 15: beyond n_bits
     for key, value in (("states", good["states"][:3]), ("states", good["states"].astype(int)), ("states", high),
                        ("starts", good["starts"][1:]), ("seen", -1), ("seen", True), ("view", np.ones(3, bool)),
-                       ("next_starts", 1)):
+                       ("next_starts", 1), ("coarse_held", True), ("coarse_held", "no")):
         with pytest.raises(ValueError, match="goal_replay"):
             agent.goal_replay.set_state({**good, key: value})
     np.testing.assert_array_equal(agent.goal_replay.get_state()["states"], good["states"])
@@ -268,3 +268,27 @@ def test_the_default_reaches_the_arms_joint_goals_sooner_with_the_replay():
     with_replay, without = first_reaches(), first_reaches(goal_replay=None)
     assert np.median(with_replay) * 5 <= np.median(without)
     assert max(with_replay) <= 100
+
+
+def test_hold_view_keeps_the_goal_view_through_the_coarse_views_updates():
+    """With a coarse recording view (updated at steps 1000, 2000, 4000, ...), the goal's view
+    set at a goal change stays with hold_view (the default) and is replaced at the next update
+    without it; an agent file keeps the hold."""
+    world = TwoSensorGrid()
+    rows_cols = mask(15, 0, 1, 2, 3, 4, 5, 6, 7)
+    views = {}
+    for hold in (True, False):
+        agent = grid_agent(world, coarse_record_view={"first_update": 100, "only_if_refined": False},
+                           goal_replay={"hold_view": hold})
+        state = run(agent, world, 150)
+        agent.goal = world.cell_mask(1, 2)
+        np.testing.assert_array_equal(agent.engine.recording_view["first"], rows_cols)
+        if hold:
+            copy = bc.Agent.from_bytes(agent.to_bytes())
+            assert copy.goal_replay.get_state()["coarse_held"] is True
+            run(copy, world, 300, state=state)
+            np.testing.assert_array_equal(copy.engine.recording_view["first"], rows_cols)
+        run(agent, world, 300, state=state)  # past the update at step 400
+        views[hold] = np.asarray(agent.engine.recording_view["first"])
+    np.testing.assert_array_equal(views[True], rows_cols)
+    assert views[False][8:11].any()  # the coarse view again: the distractor's bits are back
