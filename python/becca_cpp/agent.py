@@ -148,6 +148,8 @@ def _route(name: str) -> str:
 #   1. ObservationMask.view(state)             the state the engine and the Planner see
 #   2. LearnedProjection.before_observe(state)  count the bits of every state
 #      CoarseRecordingView.before_observe(...)  count bit pairs; now and then set the view
+#      GoalReplay.before_observe(state)         keep the state (GoalReplay.on_goal runs when
+#                                               the goal changes: Agent.goal's setter)
 #   3. (engine.observe; RecordingView has configured the engine's continual recording)
 #   4. ContextProjection.after_observe(...)     projected tails of a stored history
 #   5. LearnedProjection.after_observe(...)     learned-projection tails of a judged history
@@ -547,8 +549,10 @@ class Agent:
         against the Planner's ``subgoal`` instead of ``goal`` (see ``_observed_goal``).
 
     The pipeline of :meth:`step`, in its fixed order (docs/agent.md, "One iteration"): the goal
-    (:meth:`set_goal_for`); :class:`ObservationMask` (``observation_mask``); the counts of
-    :class:`LearnedProjection` (``learned_context``); ``engine.observe`` (whose continual
+    (:meth:`set_goal_for`; a new goal runs :class:`GoalReplay`, ``goal_replay``);
+    :class:`ObservationMask` (``observation_mask``); the counts of :class:`LearnedProjection`
+    (``learned_context``) and :class:`CoarseRecordingView`, the state kept by
+    :class:`GoalReplay`; ``engine.observe`` (whose continual
     recording :class:`RecordingView`, ``record_view``, has configured); the tails of
     :class:`ContextProjection` (``context_mask``), then of :class:`LearnedProjection`; the
     Planner's decision; :meth:`carry_out`. A transform whose keyword is None is not in it.
