@@ -25,7 +25,8 @@
 // Cost per step: N - 1 window hashes built incrementally (N state hashes of W/64 words each),
 // N - 1 hash-table lookups, O(1) list moves; plus, for each window reaching the threshold, one
 // library add (a content hash, a duplicate lookup, an index insert; at library capacity also
-// the existing O(size) eviction scan). Memory: candidate_capacity entries of about 80 bytes.
+// an eviction, O(log n) through the library's weight order). Memory: candidate_capacity
+// entries of about 80 bytes.
 #pragma once
 
 #include <algorithm>
