@@ -210,6 +210,20 @@ void bind_library(py::module_& m) {
            "a 1-D bool array, one flag per state) marks where episodes begin: no window spans one. Returns the\n"
            "number of adds. The goal-group replay of docs/algorithm.md. Raises ValueError for a bad array or mask,\n"
            "max_window < 2 or above max_length, threshold < 1.")
+      .def("remove_within",
+           held([](P& l, const py::handle& first_view, const py::handle& rest_view) {
+             return l.visit([&](const auto& v) -> std::size_t {
+               constexpr std::size_t W = width_of_v<decltype(v)>;
+               const std::size_t n = v.library->n_bits();
+               const auto first = to_bitset<W>(first_view, n, "first_view");
+               const auto rest = to_bitset<W>(rest_view, n, "rest_view");
+               return released(v, [&](auto& lib) { return lib.remove_within(first, rest); });
+             });
+           }),
+           py::arg("first_view"), py::arg("rest_view"),
+           "Removes every sequence lying within a view (first element a subset of first_view, each later one a\n"
+           "subset of rest_view: the windows recorded over that recording view) and returns how many. Raises\n"
+           "ValueError for a bad mask.")
       .def("__len__", held([](const P& l) {
              return l.visit([](const auto& v) {
                Locked lock(*v.mutex);

@@ -510,6 +510,12 @@ class SequenceLibrary:
         """
         Removes a sequence. KeyError if unknown.
         """
+    def remove_within(self, first_view: typing.Any, rest_view: typing.Any) -> int:
+        """
+        Removes every sequence lying within a view (first element a subset of first_view, each later one a
+        subset of rest_view: the windows recorded over that recording view) and returns how many. Raises
+        ValueError for a bad mask.
+        """
     def replay_windows(self, states: typing.Any, first_view: typing.Any, rest_view: typing.Any, max_window: typing.SupportsInt | typing.SupportsIndex = 5, threshold: typing.SupportsInt | typing.SupportsIndex = 2, episode_starts: typing.Any = None) -> int:
         """
         Replays a stream of states (a 2-D array, oldest first) through the continual-recording rule over

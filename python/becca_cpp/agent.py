@@ -129,7 +129,7 @@ COARSE_RECORD_VIEW = {"min_support": 30, "max_frequency": 0.8, "first_update": 1
 # with the engine's window length and recurrence threshold); with `set_view` the engine records
 # over G from then on, and with `hold_view` the coarse recording view's later updates leave that
 # view in place (docs/agent.md, round 8c).
-GOAL_REPLAY = {"history": 8192, "node_budget": 100_000, "set_view": True, "hold_view": True}
+GOAL_REPLAY = {"history": 8192, "node_budget": 100_000, "set_view": True, "hold_view": True, "scoped": True}
 
 
 def _route(name: str) -> str:
@@ -209,6 +209,11 @@ class CoarseRecordingView:
         self.counts.observe(state)
         if self.held or not self.due(steps):
             return
+        self.update(engine)
+
+    def update(self, engine) -> None:
+        """Set the engine's recording view to the coarse view of the counts so far (or back to
+        whole states, with only_if_refined, when nothing refines anything)."""
         rule = self.rule
         view = self.counts.coarse_view(self.command_mask, rule["min_support"], rule["max_frequency"],
                                        rule["require_cover"])
@@ -250,6 +255,8 @@ class GoalReplay:
         self._seen = 0            # states observed so far (the ring holds the last `history`)
         self._next_starts = True  # the next state begins an episode
         self.view = None          # the last replayed G, or None
+        self.reached = []         # with scoped: the goals (masks) an observed state satisfied
+        self._goal_reached = None  # whether the current goal is among them (None: not yet known)
 
     def before_observe(self, state) -> None:
         """Keep ``state`` (and count it, with own counts)."""
@@ -264,6 +271,33 @@ class GoalReplay:
     def reset(self) -> None:
         """An episode ends: no replayed window spans this point."""
         self._next_starts = True
+
+    MAX_REACHED = 256  # goals remembered as reached (scoped), the most recent
+
+    def after_observe(self, state, goal) -> None:
+        """With ``scoped``: note ``goal`` as reached once ``state`` satisfies it."""
+        if not self.rule["scoped"] or self._goal_reached:
+            return
+        if goal.satisfied(state):
+            self.reached.append(np.asarray(goal.masks, dtype=bool).copy())
+            del self.reached[:-self.MAX_REACHED]
+            self._goal_reached = True
+
+    def _was_reached(self, goal) -> bool:
+        masks = np.asarray(goal.masks, dtype=bool)
+        return any(r.shape == masks.shape and np.array_equal(r, masks) for r in self.reached)
+
+    def _leave(self, engine) -> None:
+        """Scoped: undo the last replay's view: drop the windows lying within it and give the
+        recording back to the coarse view (or to whole states)."""
+        view = self.view
+        self.view = None
+        engine.library.remove_within(view, view | self.command_mask)
+        if self.coarse is not None:
+            self.coarse.held = False
+            self.coarse.update(engine)
+        elif engine.recording_view is not None:
+            engine.clear_recording_view()
 
     def recent(self):
         """The kept states, oldest first, and their episode-start flags (two arrays)."""
@@ -289,6 +323,12 @@ class GoalReplay:
     def on_goal(self, goal, engine) -> int:
         """The replay for a new goal; returns the number of windows added (0 before two states
         were kept, or if G is empty or the last one replayed)."""
+        if self.rule["scoped"]:
+            if self.view is not None:
+                self._leave(engine)
+            self._goal_reached = self._was_reached(goal)
+            if self._goal_reached:
+                return 0  # reached before: its own plans are stored; a replay would crowd them
         if self._seen < 2:
             return 0  # nothing to replay, and no counts to find groups from
         view = self.groups(goal.masks)
@@ -315,7 +355,8 @@ class GoalReplay:
         states, starts = self.recent()
         state = {"states": np.packbits(states, axis=1), "starts": starts.copy(), "seen": self._seen,
                  "next_starts": self._next_starts, "view": None if self.view is None else self.view.copy(),
-                 "coarse_held": bool(self.coarse is not None and self.coarse.held)}
+                 "coarse_held": bool(self.coarse is not None and self.coarse.held),
+                 "reached": [r.copy() for r in self.reached], "goal_reached": self._goal_reached}
         if self.own_counts:
             state["counts"] = self.counts.get_state()
         return state
@@ -348,8 +389,17 @@ class GoalReplay:
         held = state.get("coarse_held", False)  # absent in files written before hold_view
         if not isinstance(held, (bool, np.bool_)) or (held and self.coarse is None):
             raise ValueError("goal_replay: 'coarse_held' must be True or False (True only with a coarse recording view)")
+        reached = state.get("reached", [])  # absent in files written before scoped
+        if not isinstance(reached, list) or any(np.asarray(r).dtype != bool or np.asarray(r).ndim != 2
+                                                or np.asarray(r).shape[1] != n_bits for r in reached):
+            raise ValueError(f"goal_replay: 'reached' must be a list of (masks, {n_bits}) bool arrays")
+        goal_reached = state.get("goal_reached")
+        if goal_reached is not None and not isinstance(goal_reached, (bool, np.bool_)):
+            raise ValueError("goal_replay: 'goal_reached' must be None, True or False")
         if self.own_counts:
             self.counts.set_state(state["counts"])
+        self.reached = [np.asarray(r, dtype=bool).copy() for r in reached][-self.MAX_REACHED:]
+        self._goal_reached = None if goal_reached is None else bool(goal_reached)
         self._states[:] = False
         self._starts[:] = False
         # stored oldest first; put them back where the ring would hold them
@@ -1095,6 +1145,8 @@ class Agent:
         if self._goal_replay is not None:
             self._goal_replay.before_observe(state)
         self.last_event = self.engine.observe(state, self._observed_goal(state))
+        if self._goal_replay is not None:
+            self._goal_replay.after_observe(state, self._goal)
         for transform in self._after_observe:
             self.projections_added += transform.after_observe(self.engine, self.last_event)
         decision = self.planner.choose(self.engine, state, self._goal, self.commands, self.rng)
@@ -1224,7 +1276,7 @@ class Agent:
             if not isinstance(v, (int, np.integer)) or isinstance(v, bool) or v < 1:
                 raise ValueError(f"goal_replay[{key!r}]: expected an int >= 1, got {v!r}")
             rule[key] = int(v)
-        for key in ("set_view", "hold_view"):
+        for key in ("set_view", "hold_view", "scoped"):
             if not isinstance(rule[key], (bool, np.bool_)):
                 raise ValueError(f"goal_replay[{key!r}]: expected True or False, got {rule[key]!r}")
             rule[key] = bool(rule[key])

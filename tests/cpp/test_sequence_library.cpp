@@ -743,6 +743,27 @@ TEST(SequenceLibrary, BehavesLikeTheNaiveModelUnderRandomOperations) {
   }
 }
 
+
+// --- Removing the windows of a view (remove_within; docs/algorithm.md, "Goal-group replay") ---
+
+TEST(SequenceLibrary, RemoveWithinDropsExactlyTheSequencesInsideTheView) {
+  Library lib(LearningParams{}, 64);
+  const S first = bits({0, 1}), rest = bits({0, 1, 8});
+  const auto inside1 = lib.add({bits({0}), bits({1, 8})}).id;
+  const auto inside2 = lib.add({bits({1}), bits({0, 8}), bits({1})}).id;
+  const auto first_outside = lib.add({bits({0, 5}), bits({1, 8})}).id;  // first element leaves the view
+  const auto later_outside = lib.add({bits({0}), bits({1, 9})}).id;     // a later element does
+  const auto later_outside2 = lib.add({bits({1}), bits({0}), bits({2})}).id;
+  EXPECT_EQ(lib.remove_within(first, rest), 2u);
+  EXPECT_FALSE(lib.contains(inside1));
+  EXPECT_FALSE(lib.contains(inside2));
+  for (auto id : {first_outside, later_outside, later_outside2}) EXPECT_TRUE(lib.contains(id));
+  // The index agrees with a scan after the removals.
+  for (const S& s : {bits({0}), bits({0, 5}), bits({1}), bits({0, 1, 5})})
+    EXPECT_EQ(lib.matching(s), lib.matching_scan(s));
+  EXPECT_EQ(lib.remove_within(first, rest), 0u);
+}
+
 }  // namespace
 
 TEST(SequenceLibrary, AddSaysWhetherItInsertedANewSequence) {

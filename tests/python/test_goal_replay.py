@@ -154,11 +154,15 @@ def test_a_goal_change_replays_the_kept_states_over_the_goal_groups():
     view = agent.engine.recording_view
     np.testing.assert_array_equal(view["first"], rows_cols)
     np.testing.assert_array_equal(view["rest"], rows_cols | world.command_mask)
-    # Another goal over the same groups replays nothing again.
+    # Scoped (the default): another goal over the same groups drops the windows and replays them
+    # again from the same kept states. Unscoped, it replays nothing.
     size = len(agent.engine.library)
-    assert agent.goal_replay.on_goal(bc.Goal(world.cell_mask(2, 0)), agent.engine) == 0
     agent.goal = world.cell_mask(2, 0)
     assert len(agent.engine.library) == size
+    unscoped = grid_agent(world, goal_replay={"scoped": False})
+    run(unscoped, world, 600)
+    unscoped.goal = world.cell_mask(1, 2)
+    assert unscoped.goal_replay.on_goal(bc.Goal(world.cell_mask(2, 0)), unscoped.engine) == 0
 
 
 def test_the_replay_is_the_recording_rule_over_the_kept_states():
@@ -292,3 +296,44 @@ def test_hold_view_keeps_the_goal_view_through_the_coarse_views_updates():
         views[hold] = np.asarray(agent.engine.recording_view["first"])
     np.testing.assert_array_equal(views[True], rows_cols)
     assert views[False][8:11].any()  # the coarse view again: the distractor's bits are back
+
+
+def test_scoped_a_new_goal_undoes_the_last_replay_and_a_goal_reached_before_replays_nothing():
+    """Scoped (the default): leaving a goal drops the windows lying within its view and gives
+    the recording back to the coarse view; a goal the agent has reached before (here the first
+    goal) replays nothing."""
+    world = TwoSensorGrid()
+    agent = grid_agent(world, coarse_record_view={"first_update": 100, "only_if_refined": False})
+    home = agent.goal
+    state = run(agent, world, 2000)
+    assert agent.goal_replay._was_reached(home)  # the first goal was reached in the 2000 steps
+    coarse_view = np.asarray(agent.engine.recording_view["first"]).copy()
+    agent.goal = world.cell_mask(1, 2)
+    rows_cols = mask(15, 0, 1, 2, 3, 4, 5, 6, 7)
+    np.testing.assert_array_equal(agent.engine.recording_view["first"], rows_cols)
+    state = run(agent, world, 200, state=state)
+
+    def within_view(library):
+        return [i for i in library.ids()
+                if not (library.sequence(i)[0] & ~rows_cols).any()
+                and not (library.sequence(i)[1:] & ~(rows_cols | world.command_mask)).any()]
+
+    assert within_view(agent.engine.library)
+    agent.goal = home
+    assert within_view(agent.engine.library) == []       # the novel goal's windows are gone
+    assert agent.goal_replay.view is None                 # and the home goal replayed nothing
+    np.testing.assert_array_equal(agent.engine.recording_view["first"], coarse_view)
+    assert not agent.co_activation is None and not agent._coarse.held
+    # The state round-trips, the reached goals with it.
+    copy = bc.Agent.from_bytes(agent.to_bytes())
+    assert copy.goal_replay._was_reached(home) and copy.goal_replay.get_state()["goal_reached"] is True
+
+
+def test_library_remove_within():
+    library = bc.SequenceLibrary(6, max_length=3)
+    library.add(np.eye(6, dtype=bool)[[0, 1]])
+    keep = library.add(np.eye(6, dtype=bool)[[0, 4]])
+    assert library.remove_within(mask(6, 0, 1), mask(6, 0, 1)) == 1
+    assert library.ids().tolist() == [keep]
+    with pytest.raises(ValueError, match="first_view"):
+        library.remove_within(mask(5, 0), mask(6, 0))

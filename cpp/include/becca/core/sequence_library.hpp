@@ -289,6 +289,28 @@ class SequenceLibrary {
   // Throws std::out_of_range for an unknown id.
   void remove(Id id) { erase_slot(slot_of(id)); }
 
+  // Removes every sequence that lies within a view: its first element a subset of `first` and
+  // each later element a subset of `rest` (the windows recorded over that recording view).
+  // Returns how many were removed. O(size x length x W/64).
+  std::size_t remove_within(const State<W>& first, const State<W>& rest) {
+    const auto first_words = to_words<W>(first);
+    const auto rest_words = to_words<W>(rest);
+    std::vector<Id> doomed;
+    std::uint64_t element[kWords];
+    for (std::size_t slot = 0; slot < size(); ++slot) {
+      first_element(slot, element);
+      bool within = true;
+      for (std::size_t j = 0; j < kWords && within; ++j) within = (element[j] & ~first_words[j]) == 0;
+      for (std::size_t i = 1; i < lengths_[slot] && within; ++i) {
+        const std::uint64_t* later = rest_element(slot, i);
+        for (std::size_t j = 0; j < kWords && within; ++j) within = (later[j] & ~rest_words[j]) == 0;
+      }
+      if (within) doomed.push_back(ids_[slot]);
+    }
+    for (Id id : doomed) remove(id);
+    return doomed.size();
+  }
+
   bool contains(Id id) const { return slot_by_id_.count(id) != 0; }
 
   // All ids, ascending.
