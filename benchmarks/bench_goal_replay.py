@@ -10,6 +10,8 @@ arm. Then, for the joint-configuration novel goals of ``becca_cpp.experiments.go
 - the replay of the kept states over those groups (``SequenceLibrary.replay_windows``) into a
   copy of the agent's library (a fresh copy each repeat, so each replay starts alike);
 - the goal change as the agent makes it (``agent.goal = ...``: the search, the replay, the view);
+- the change back to the first goal (reached before): the replay's windows dropped
+  (``SequenceLibrary.remove_within``), the coarse view set again, no replay;
 - the per-step part: ``GoalReplay.before_observe`` (copying a state into the kept stream).
 
 Printed: median and max over ``--repeats`` (per-step: median over 10,000 calls), in
@@ -82,6 +84,19 @@ def main(argv=None) -> int:
         changes.append(time.perf_counter() - t0)
     print(f"goal change (search, replay, view): median {1e3 * statistics.median(changes):.1f} ms, "
           f"max {1e3 * max(changes):.1f} ms")
+
+    home = agent.goal
+    agent.goal = bc.Goal(masks)
+    leaving = []
+    for _ in range(args.repeats):
+        other = copy.deepcopy(agent)
+        before = len(other.engine.library)
+        t0 = time.perf_counter()
+        other.goal = home  # reached before: the replay's windows dropped, the coarse view back, no replay
+        leaving.append(time.perf_counter() - t0)
+    print(f"back to the first goal (drop the view's windows, coarse view): median "
+          f"{1e3 * statistics.median(leaving):.1f} ms, max {1e3 * max(leaving):.1f} ms; library {before} -> "
+          f"{len(other.engine.library)}")
 
     probe = bc.agent.GoalReplay(replay.rule, agent.n_bits, cm, counts=agent.co_activation)
     s = np.asarray(state, dtype=bool)
