@@ -337,3 +337,30 @@ def test_library_remove_within():
     assert library.ids().tolist() == [keep]
     with pytest.raises(ValueError, match="first_view"):
         library.remove_within(mask(5, 0), mask(6, 0))
+
+
+def test_after_a_novel_goal_the_default_reaches_its_first_goal_as_before():
+    """Seeded (world seed 0): the arm seen as bits, 5,000 steps toward the "within 4 cm" goal,
+    1,000 toward a joint posture, then 4,000 toward the first goal again. Measured goals in those
+    4,000 steps: 940 with the (scoped) replay, 1,169 without a replay, 54 for round 8c (unscoped)."""
+    from becca_cpp import worlds
+    from becca_cpp.experiments import goals as arm_goals
+
+    def returned(**kwargs):
+        world = worlds.BitsOnlyArm(seed=0)
+        world.set_task(bc.SUBTASK_A)
+        agent = bc.Agent.for_world(world, seed=0, **kwargs)
+        home = agent.goal
+        state = run(agent, world, 5000, state=world.reset(seed=0))
+        agent.goal = bc.Goal(arm_goals.goal_masks(bc.ArmWorld(seed=0), "joints", (75.0, 55.0)))
+        state = run(agent, world, 1000, state=state)
+        agent.goal = home
+        reached = 0
+        for _ in range(4000):
+            state = world.step(agent.step(state))
+            reached += bool(world.info.get("reached", False))
+        return reached
+
+    scoped, none, unscoped = returned(), returned(goal_replay=None), returned(goal_replay={"scoped": False})
+    assert scoped >= 0.5 * none
+    assert unscoped < 0.1 * none
