@@ -128,7 +128,8 @@ COARSE_RECORD_VIEW = {"min_support": 30, "max_frequency": 0.8, "first_update": 1
 # states are recorded again over the union G of those groups (bc.SequenceLibrary.replay_windows,
 # with the engine's window length and recurrence threshold); with `set_view` the engine records
 # over G from then on, and with `hold_view` the coarse recording view's later updates leave that
-# view in place (docs/agent.md, round 8c).
+# view in place (docs/agent.md, round 8c); with `scoped` the next goal change undoes it (drops the
+# sequences within G, the coarse view again) and a goal reached before replays nothing (round 8d).
 GOAL_REPLAY = {"history": 8192, "node_budget": 100_000, "set_view": True, "hold_view": True, "scoped": True}
 
 
@@ -239,8 +240,11 @@ class GoalReplay:
     and, if their union G differs from the last one replayed, adds every recurring window of the
     kept states over G (first element G, the others G plus the command bits) to the library. With
     ``set_view`` the engine's recording view becomes G too, and with ``hold_view`` the coarse
-    recording view (``coarse``) stops updating it from then on. ``counts`` are the coarse recording
-    view's (shared) or, without one, this step's own (it then counts every state).
+    recording view (``coarse``) stops updating it from then on. With ``scoped``, the next goal
+    change first drops the sequences lying within G and gives the recording back to the coarse
+    view, and a goal that an observed state satisfied while it was the goal (:attr:`reached`)
+    replays nothing. ``counts`` are the coarse recording view's (shared) or, without one, this
+    step's own (it then counts every state).
     """
 
     def __init__(self, rule: dict, n_bits: int, command_mask: np.ndarray, counts=None):
@@ -575,7 +579,9 @@ class Agent:
         Keys (all optional; missing ones come from :data:`GOAL_REPLAY`): ``history`` (int, 8192),
         ``node_budget`` (int, 100000: the group search's bound per goal bit), ``set_view`` (True:
         the engine records over the groups from then on), ``hold_view`` (True: the coarse recording
-        view's later updates no longer replace that view). "default" is :data:`GOAL_REPLAY`.
+        view's later updates no longer replace that view), ``scoped`` (True: the next goal change
+        drops the windows lying within that view and gives the recording back to the coarse view,
+        and a goal reached before replays nothing). "default" is :data:`GOAL_REPLAY`.
     engine : dict or None, default None
         The engine's parameters (the engine's group, passed to bc.Engine), e.g.
         ``engine={"max_length": 16, "capacity": 10_000}``: the names of :data:`ENGINE_PARAMS`.
