@@ -253,6 +253,7 @@ class GoalReplay:
         self.own_counts = counts is None
         self.counts = CoActivation(n_bits) if counts is None else counts
         self.coarse = None  # the coarse recording view whose counts these are, if any (hold_view)
+        self.base_view = None  # a recording view given by the caller (RecordingView), restored on leaving
         history = rule["history"]
         self._states = np.zeros((history, n_bits), dtype=bool)
         self._starts = np.zeros(history, dtype=bool)
@@ -293,13 +294,17 @@ class GoalReplay:
 
     def _leave(self, engine) -> None:
         """Scoped: undo the last replay's view: drop the windows lying within it and give the
-        recording back to the coarse view (or to whole states)."""
+        recording back to the coarse view, or to the caller's ``record_view``, or to whole
+        states."""
         view = self.view
         self.view = None
         engine.library.remove_within(view, view | self.command_mask)
         if self.coarse is not None:
             self.coarse.held = False
             self.coarse.update(engine)
+        elif self.base_view is not None:
+            params = self.base_view.engine_params()
+            engine.set_recording_view(params["record_view"], params["record_first_view"])
         elif engine.recording_view is not None:
             engine.clear_recording_view()
 
@@ -699,6 +704,8 @@ class Agent:
                                  "first element would be empty)")
             view.setflags(write=False)
             self._recording = RecordingView(view, self.command_mask)
+        if self._goal_replay is not None:
+            self._goal_replay.base_view = self._recording
         self._set_pipeline()
 
         engine_params, planner_params = self._parameter_groups(engine, planner, params)

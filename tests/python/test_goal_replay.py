@@ -364,3 +364,16 @@ def test_after_a_novel_goal_the_default_reaches_its_first_goal_as_before():
     scoped, none, unscoped = returned(), returned(goal_replay=None), returned(goal_replay={"scoped": False})
     assert scoped >= 0.5 * none
     assert unscoped < 0.1 * none
+
+
+def test_scoped_leaving_restores_a_recording_view_given_by_the_caller():
+    world = TwoSensorGrid()
+    given = mask(15, 0, 1, 2, 3, 8, 9, 10)  # rows and the distractor, as a caller might choose
+    agent = grid_agent(world, record_view=given)
+    assert agent.goal_replay.own_counts  # no coarse view: the replay counts the pairs itself
+    run(agent, world, 300)
+    agent.goal = world.cell_mask(1, 2)
+    np.testing.assert_array_equal(agent.engine.recording_view["first"], mask(15, 0, 1, 2, 3, 4, 5, 6, 7))
+    agent.goal = world.goal_mask()  # the first goal, reached before: leaving, no replay
+    np.testing.assert_array_equal(agent.engine.recording_view["first"], given)
+    np.testing.assert_array_equal(agent.engine.recording_view["rest"], given | world.command_mask)
