@@ -133,6 +133,27 @@ COARSE_RECORD_VIEW = {"min_support": 30, "max_frequency": 0.8, "first_update": 1
 GOAL_REPLAY = {"history": 8192, "node_budget": 100_000, "set_view": True, "hold_view": True, "scoped": True}
 
 
+def _checked_rule(keyword: str, value: dict, defaults: dict, int_keys, bool_keys) -> dict:
+    """``value`` over ``defaults`` as a new dict, with ``int_keys`` checked as ints >= 1 and
+    ``bool_keys`` as True / False (ValueError naming ``keyword`` and the key otherwise, and for a
+    key ``defaults`` does not have)."""
+    unknown = sorted(set(value) - set(defaults))
+    if unknown:
+        raise ValueError(f"{keyword}: unknown key(s) {', '.join(map(str, unknown))}; expected "
+                         f"{', '.join(defaults)}")
+    rule = {**defaults, **value}
+    for key in int_keys:
+        v = rule[key]
+        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
+            raise ValueError(f"{keyword}[{key!r}]: expected an int >= 1, got {v!r}")
+        rule[key] = int(v)
+    for key in bool_keys:
+        if not isinstance(rule[key], (bool, np.bool_)):
+            raise ValueError(f"{keyword}[{key!r}]: expected True or False, got {rule[key]!r}")
+        rule[key] = bool(rule[key])
+    return rule
+
+
 def _route(name: str) -> str:
     """Which group a keyword of :class:`Agent` / :meth:`Agent.for_world` belongs to: "agent"
     (the state transforms and ``context``), "engine" (:data:`ENGINE_PARAMS`) or "planner"
@@ -1249,24 +1270,12 @@ class Agent:
         if not isinstance(value, dict):
             raise ValueError("coarse_record_view: expected None, 'default' or a dict of min_support, "
                              f"max_frequency, first_update, got {value!r}")
-        unknown = sorted(set(value) - set(COARSE_RECORD_VIEW))
-        if unknown:
-            raise ValueError(f"coarse_record_view: unknown key(s) {', '.join(unknown)}; expected "
-                             f"{', '.join(COARSE_RECORD_VIEW)}")
-        rule = {**COARSE_RECORD_VIEW, **value}
-        for key in ("min_support", "first_update"):
-            v = rule[key]
-            if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
-                raise ValueError(f"coarse_record_view[{key!r}]: expected an int >= 1, got {v!r}")
-            rule[key] = int(v)
+        rule = _checked_rule("coarse_record_view", value, COARSE_RECORD_VIEW, ("min_support", "first_update"),
+                             ("require_cover", "only_if_refined"))
         v = rule["max_frequency"]
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0.0 <= float(v) <= 1.0:
             raise ValueError(f"coarse_record_view['max_frequency']: expected a number in [0, 1], got {v!r}")
         rule["max_frequency"] = float(v)
-        for key in ("require_cover", "only_if_refined"):
-            if not isinstance(rule[key], (bool, np.bool_)):
-                raise ValueError(f"coarse_record_view[{key!r}]: expected True or False, got {rule[key]!r}")
-            rule[key] = bool(rule[key])
         return rule
 
     @staticmethod
@@ -1279,21 +1288,8 @@ class Agent:
         if not isinstance(value, dict):
             raise ValueError(f"goal_replay: expected None, 'default' or a dict of {', '.join(GOAL_REPLAY)}, "
                              f"got {value!r}")
-        unknown = sorted(set(value) - set(GOAL_REPLAY))
-        if unknown:
-            raise ValueError(f"goal_replay: unknown key(s) {', '.join(map(str, unknown))}; expected "
-                             f"{', '.join(GOAL_REPLAY)}")
-        rule = {**GOAL_REPLAY, **value}
-        for key in ("history", "node_budget"):
-            v = rule[key]
-            if not isinstance(v, (int, np.integer)) or isinstance(v, bool) or v < 1:
-                raise ValueError(f"goal_replay[{key!r}]: expected an int >= 1, got {v!r}")
-            rule[key] = int(v)
-        for key in ("set_view", "hold_view", "scoped"):
-            if not isinstance(rule[key], (bool, np.bool_)):
-                raise ValueError(f"goal_replay[{key!r}]: expected True or False, got {rule[key]!r}")
-            rule[key] = bool(rule[key])
-        return rule
+        return _checked_rule("goal_replay", value, GOAL_REPLAY, ("history", "node_budget"),
+                             ("set_view", "hold_view", "scoped"))
 
     @staticmethod
     def _as_learned_context(value):

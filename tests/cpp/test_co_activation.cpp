@@ -183,15 +183,21 @@ TEST(OneHotGroup, TheBinsOfEachSensorAreFound) {
   EXPECT_TRUE(group_of(counts, 8, command_bits()).empty());
 }
 
-TEST(OneHotGroup, ABitOfAnotherSensorNeverSeenWithTheGoalBitDoesNotMisleadTheSearch) {
-  // Sensor A: bits 0, 1, 2 (one on in every state). Sensor B: bits 3, 4. Bit 3 is never on with
-  // bit 0 and is counted more than bits 1, 2, so the most counted exclusive bit first would take
-  // it and then find no group; the exact search backs out of it.
+// Sensor A: bits 0, 1, 2 (one on in every state). Sensor B: bits 3, 4. Bit 3 is never on with
+// bit 0 and is counted more than bits 1, 2.
+CoActivation<64> two_sensors() {
   CoActivation<64> counts(5);
   for (int r = 0; r < 10; ++r) counts.observe(bits({0, 4}));
   for (int r = 0; r < 15; ++r) counts.observe(bits({1, 3}));
   for (int r = 0; r < 15; ++r) counts.observe(bits({2, 3}));
   for (int r = 0; r < 5; ++r) counts.observe(bits({1, 4}));
+  return counts;
+}
+
+TEST(OneHotGroup, ABitOfAnotherSensorNeverSeenWithTheGoalBitDoesNotMisleadTheSearch) {
+  // The most counted exclusive bit first would take bit 3 for bit 0's group and then find no
+  // group; the exact search backs out of it.
+  const auto counts = two_sensors();
   ASSERT_GT(counts.count(3), counts.count(1));
   ASSERT_EQ(counts.together(0, 3), 0u);
   EXPECT_EQ(group_of(counts, 0), (std::vector<std::size_t>{0, 1, 2}));
@@ -199,11 +205,7 @@ TEST(OneHotGroup, ABitOfAnotherSensorNeverSeenWithTheGoalBitDoesNotMisleadTheSea
 }
 
 TEST(OneHotGroup, NoGroupForABitNeverSeenExcludedOrBeyondTheBudget) {
-  CoActivation<64> counts(5);
-  for (int r = 0; r < 10; ++r) counts.observe(bits({0, 4}));
-  for (int r = 0; r < 15; ++r) counts.observe(bits({1, 3}));
-  for (int r = 0; r < 15; ++r) counts.observe(bits({2, 3}));
-  for (int r = 0; r < 5; ++r) counts.observe(bits({1, 4}));
+  const auto counts = two_sensors();
   EXPECT_TRUE(CoActivation<64>(4).one_hot_group(0, {}).empty());  // nothing counted
   EXPECT_TRUE(group_of(counts, 0, bits({0})).empty());
   EXPECT_TRUE(group_of(counts, 0, {}, 2).empty());  // the search needs more nodes than 2
