@@ -15,7 +15,7 @@
 // choices), so two builds can be compared for identical results.
 //
 // Run: build/<dir>/benchmarks/bench_chain_replay LIBRARY QUERIES [--repeats 3] [--max-hops 3]
-//      [--node-budget 2000] [--max-chains 8]
+//      [--node-budget 2000] [--max-chains 8] [--work-budget 0]
 #include <becca/core/chain_search.hpp>
 #include <becca/core/goal.hpp>
 #include <becca/core/persistence.hpp>
@@ -76,7 +76,8 @@ int run(const std::string& library_path, std::size_t n_bits, const std::vector<s
   for (std::size_t k = 0; k <= lib.params().max_length; ++k) weighing.discount_power.push_back(1.0 / double(k + 1));
   std::vector<double> chain_us, plan_us;
   std::uint64_t chain_sum = 0, plan_sum = 0;
-  std::size_t expanded = 0, exhausted = 0, found = 0, scanned = 0, generated = 0, plan_matches = 0;
+  std::size_t expanded = 0, exhausted = 0, found = 0, scanned = 0, generated = 0, work = 0, plan_matches = 0;
+  std::vector<double> chain_work;
   for (const Query& q : queries) {
     const State state = make(q.state);
     std::vector<State> masks;
@@ -93,6 +94,8 @@ int run(const std::string& library_path, std::size_t n_bits, const std::vector<s
           expanded += stats.expanded;
           scanned += stats.scanned;
           generated += stats.generated;
+          work += stats.work;
+          chain_work.push_back(double(stats.work));
           exhausted += stats.budget_exhausted;
           found += chains.size();
           for (const auto& c : chains) {
@@ -118,8 +121,9 @@ int run(const std::string& library_path, std::size_t n_bits, const std::vector<s
     for (const double x : v) s += x;
     return v.empty() ? 0.0 : s / double(v.size());
   };
-  std::printf("library %zu sequences, n_bits %zu (W %zu); limits max_hops %zu node_budget %zu max_chains %zu\n",
-              lib.size(), n_bits, W, limits.max_hops, limits.node_budget, limits.max_chains);
+  std::printf("library %zu sequences, n_bits %zu (W %zu); limits max_hops %zu node_budget %zu max_chains %zu "
+              "work_budget %zu\n",
+              lib.size(), n_bits, W, limits.max_hops, limits.node_budget, limits.max_chains, limits.work_budget);
   std::printf("%8s %8s %10s %10s %10s %10s %18s\n", "kind", "queries", "mean us", "median us", "p99 us", "max us",
               "checksum");
   std::printf("%8s %8zu %10.1f %10.1f %10.1f %10.1f %18llx\n", "chains", chain_us.size(), mean(chain_us),
@@ -137,6 +141,10 @@ int run(const std::string& library_path, std::size_t n_bits, const std::vector<s
                 double(expanded) / double(chain_us.size()), double(generated) / double(chain_us.size()),
                 double(scanned) / double(chain_us.size()), 100.0 * double(exhausted) / double(chain_us.size()),
                 double(found) / double(chain_us.size()));
+  if (!chain_us.empty())
+    std::printf("chains: work units mean %.0f, median %.0f, p99 %.0f, max %.0f\n", double(work) / double(chain_us.size()),
+                percentile(chain_work, 0.5), percentile(chain_work, 0.99),
+                *std::max_element(chain_work.begin(), chain_work.end()));
   return 0;
 }
 
@@ -144,7 +152,8 @@ int run(const std::string& library_path, std::size_t n_bits, const std::vector<s
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: %s LIBRARY QUERIES [--repeats N] [--max-hops N] [--node-budget N] [--max-chains N]\n",
+    std::fprintf(stderr, "usage: %s LIBRARY QUERIES [--repeats N] [--max-hops N] [--node-budget N] [--max-chains N] "
+                 "[--work-budget N]\n",
                  argv[0]);
     return 2;
   }
@@ -157,6 +166,7 @@ int main(int argc, char** argv) {
     else if (key == "--max-hops") limits.max_hops = value;
     else if (key == "--node-budget") limits.node_budget = value;
     else if (key == "--max-chains") limits.max_chains = value;
+    else if (key == "--work-budget") limits.work_budget = value;
     else {
       std::fprintf(stderr, "unknown option %s\n", key.c_str());
       return 2;

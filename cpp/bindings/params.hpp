@@ -46,7 +46,9 @@ inline const auto& chain_table() {
   static const auto t =
       table(member("max_hops", &P::max_hops, "most sequences per chain (>= 1; 1 = direct plans only)."),
             member("node_budget", &P::node_budget, "most expansions (matching queries, the start included; >= 1)."),
-            member("max_chains", &P::max_chains, "most chains returned (>= 1)."));
+            member("max_chains", &P::max_chains, "most chains returned (>= 1)."),
+            member("work_budget", &P::work_budget,
+                   "most work units per search (matches valued or looked at, partial chains ordered; 0 = no bound)."));
   return t;
 }
 

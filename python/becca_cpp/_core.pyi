@@ -185,6 +185,7 @@ class ChainLimits:
         max_hops: most sequences per chain (>= 1; 1 = direct plans only).
         node_budget: most expansions (matching queries, the start included; >= 1).
         max_chains: most chains returned (>= 1).
+        work_budget: most work units per search (matches valued or looked at, partial chains ordered; 0 = no bound).
     """
     __hash__: typing.ClassVar[None] = None  # type: ignore[assignment]
     @staticmethod
@@ -196,7 +197,7 @@ class ChainLimits:
         ...
     def __getstate__(self) -> dict:
         ...
-    def __init__(self, *, max_hops: typing.SupportsInt | typing.SupportsIndex = 3, node_budget: typing.SupportsInt | typing.SupportsIndex = 2000, max_chains: typing.SupportsInt | typing.SupportsIndex = 8) -> None:
+    def __init__(self, *, max_hops: typing.SupportsInt | typing.SupportsIndex = 3, node_budget: typing.SupportsInt | typing.SupportsIndex = 2000, max_chains: typing.SupportsInt | typing.SupportsIndex = 8, work_budget: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
         """
         Validated: ValueError naming the first field out of range.
         """
@@ -235,6 +236,14 @@ class ChainLimits:
         """
     @node_budget.setter
     def node_budget(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def work_budget(self) -> int:
+        """
+        most work units per search (matches valued or looked at, partial chains ordered; 0 = no bound).
+        """
+    @work_budget.setter
+    def work_budget(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
 class Goal:
     """
@@ -461,7 +470,7 @@ class SequenceLibrary:
         returns its id. An identical stored sequence is reinforced instead and its id returned.
         Raises ValueError for a bad state or a length outside 2..max_length.
         """
-    def chains(self, state: typing.Any, goal: typing.Any, *, max_hops: typing.SupportsInt | typing.SupportsIndex = 3, node_budget: typing.SupportsInt | typing.SupportsIndex = 2000, max_chains: typing.SupportsInt | typing.SupportsIndex = 8) -> list:
+    def chains(self, state: typing.Any, goal: typing.Any, *, max_hops: typing.SupportsInt | typing.SupportsIndex = 3, node_budget: typing.SupportsInt | typing.SupportsIndex = 2000, max_chains: typing.SupportsInt | typing.SupportsIndex = 8, work_budget: typing.SupportsInt | typing.SupportsIndex = 0) -> list:
         """
         Chained plans from `state` toward `goal` (docs/algorithm.md, "Chained plans").
         
@@ -473,6 +482,7 @@ class SequenceLibrary:
             max_hops: most sequences per chain (>= 1; 1 = direct plans only).
             node_budget: most expansions (matching queries, the start included; >= 1).
             max_chains: most chains returned (>= 1).
+            work_budget: most work units per search (matches valued or looked at, partial chains ordered; 0 = no bound).
         """
     def clear(self) -> None:
         """
@@ -619,7 +629,7 @@ class Engine:
         """
         Stops following the current plan, if any, without judging it.
         """
-    def chains(self, goal: typing.Any, *, max_hops: typing.SupportsInt | typing.SupportsIndex = 3, node_budget: typing.SupportsInt | typing.SupportsIndex = 2000, max_chains: typing.SupportsInt | typing.SupportsIndex = 8) -> list:
+    def chains(self, goal: typing.Any, *, max_hops: typing.SupportsInt | typing.SupportsIndex = 3, node_budget: typing.SupportsInt | typing.SupportsIndex = 2000, max_chains: typing.SupportsInt | typing.SupportsIndex = 8, work_budget: typing.SupportsInt | typing.SupportsIndex = 0) -> list:
         """
         Chained plans from the last observed state (see SequenceLibrary.chains).
         RuntimeError if nothing has been observed since construction or reset_history().
@@ -632,6 +642,7 @@ class Engine:
             max_hops: most sequences per chain (>= 1; 1 = direct plans only).
             node_budget: most expansions (matching queries, the start included; >= 1).
             max_chains: most chains returned (>= 1).
+            work_budget: most work units per search (matches valued or looked at, partial chains ordered; 0 = no bound).
         """
     def clear_recording_view(self) -> None:
         """

@@ -238,6 +238,11 @@ class Planner:
         a step with no direct plan.
     max_chains : int >= 1, default 8
         Chains the Engine returns per query (its default); the best one of >= 2 hops is used.
+    work_budget : int >= 0, default 0
+        Work units the Engine may spend per chain query (``bc.ChainLimits.work_budget``: a
+        match valued or looked at, a partial chain ordered, 16 per expansion; 0 = no bound, the
+        Engine's default). Bounds a search's time where ``node_budget`` does not: a search
+        costs about 10 ns per unit (docs/benchmarks.md).
     replan : bool, default False
         Closed-loop planning (beyond the paper; docs/agent.md, "The default agent"): while a
         direct plan is followed, each step also asks the Engine for plans from the current
@@ -281,7 +286,7 @@ class Planner:
                  discount: float = 0.8, failure_weight: float = 1.0, min_score: float = 0.0,
                  chains: bool = False, max_hops: int = 3, node_budget: int = 2000, max_chains: int = 8,
                  replan: bool = False, chain_cache: bool = False, chain_backoff: int = 0,
-                 chain_interval: int = 0):
+                 chain_interval: int = 0, work_budget: int = 0):
         if not isinstance(discount, numbers.Real) or not 0.0 < float(discount) <= 1.0:
             raise ValueError(f"Planner.discount: expected a number in (0, 1], got {discount!r}")
         if (not isinstance(failure_weight, numbers.Real) or not float(failure_weight) >= 0.0
@@ -289,11 +294,15 @@ class Planner:
             raise ValueError(f"Planner.failure_weight: expected a finite number >= 0, got {failure_weight!r}")
         if not isinstance(min_score, numbers.Real) or math.isnan(min_score):
             raise ValueError(f"Planner.min_score: expected a number, got {min_score!r}")
-        for name, value in (("max_hops", max_hops), ("node_budget", node_budget), ("max_chains", max_chains)):
+        for name, value in (("max_hops", max_hops), ("node_budget", node_budget), ("max_chains", max_chains),
+                            ("work_budget", work_budget)):
             if not isinstance(value, numbers.Integral) or isinstance(value, bool):
                 raise ValueError(f"Planner.{name}: expected an int, got {value!r}")
+        if work_budget < 0:
+            raise ValueError(f"Planner.work_budget: expected an int >= 0, got {work_budget!r}")
         try:  # the engine's limits (ChainLimits.validate in C++) are the only range check
-            ChainLimits(max_hops=int(max_hops), node_budget=int(node_budget), max_chains=int(max_chains))
+            ChainLimits(max_hops=int(max_hops), node_budget=int(node_budget), max_chains=int(max_chains),
+                        work_budget=int(work_budget))
         except ValueError as error:
             raise ValueError(f"Planner.{error}") from None
         if not isinstance(chain_backoff, numbers.Integral) or isinstance(chain_backoff, bool) or chain_backoff < 0:
@@ -317,6 +326,7 @@ class Planner:
         self.max_hops = int(max_hops)
         self.node_budget = int(node_budget)
         self.max_chains = int(max_chains)
+        self.work_budget = int(work_budget)
         self.exploration = _as_schedule(exploration)
         self.discount = float(discount)
         self.failure_weight = float(failure_weight)
@@ -351,7 +361,8 @@ class Planner:
                 "failure_weight": self.failure_weight, "min_score": self.min_score,
                 "chains": self.chains, "max_hops": self.max_hops, "node_budget": self.node_budget,
                 "max_chains": self.max_chains, "replan": self.replan, "chain_cache": self.chain_cache,
-                "chain_backoff": self.chain_backoff, "chain_interval": self.chain_interval}
+                "chain_backoff": self.chain_backoff, "chain_interval": self.chain_interval,
+                "work_budget": self.work_budget}
 
     def get_state(self) -> dict:
         """What the Planner has changed since it was made: the schedule's clock, the last
@@ -394,7 +405,8 @@ class Planner:
                 + (f", replan={self.replan}" if self.replan else "")
                 + (f", chain_cache={self.chain_cache}" if self.chain_cache else "")
                 + (f", chain_backoff={self.chain_backoff}" if self.chain_backoff else "")
-                + (f", chain_interval={self.chain_interval}" if self.chain_interval else "") + ")")
+                + (f", chain_interval={self.chain_interval}" if self.chain_interval else "")
+                + (f", work_budget={self.work_budget}" if self.work_budget else "") + ")")
 
     # ------------------------------------------------------------------------------------
     # The rule
@@ -623,7 +635,7 @@ class Planner:
             if step < self._next_search:
                 return self._explore(EXPLORE_NO_PLAN, commands, rng, cancel)
             found = engine.chains(goal, max_hops=self.max_hops, node_budget=self.node_budget,
-                                  max_chains=self.max_chains)
+                                  max_chains=self.max_chains, work_budget=self.work_budget)
             if self.chain_interval:
                 self._next_search = step + self.chain_interval
             if self.chain_backoff:

@@ -1,6 +1,6 @@
 // Specification of chained plans (docs/algorithm.md, "Chained plans"): on small hand-built
 // libraries, a chain that exists is found with its steps, junctions and reliability, one that
-// does not is not, the limits (hops, node budget, chain count) are respected, and the result
+// does not is not, the limits (hops, node budget, work budget, chain count) are respected, and the result
 // agrees with a brute-force enumeration on random libraries.
 #include <gtest/gtest.h>
 
@@ -154,6 +154,82 @@ TEST(ChainSearch, ExpansionsNeverExceedTheBudgetOnABranchyLibrary) {
     EXPECT_EQ(stats.expanded, budget);
     EXPECT_TRUE(stats.budget_exhausted);
   }
+}
+
+// The library of ExpansionsNeverExceedTheBudgetOnABranchyLibrary, with a reachable goal too.
+Library branchy_library(std::uint64_t seed) {
+  Library lib;
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<int> bit(0, 11);
+  std::bernoulli_distribution reaches(0.05);
+  for (int i = 0; i < 400; ++i) {
+    S last = bits({bit(rng)});
+    if (reaches(rng)) last.set(kGoalBit);
+    lib.add({bits({bit(rng)}), bits({bit(rng)}), last});
+  }
+  return lib;
+}
+
+TEST(ChainSearch, WorkBudgetStopsAfterTheExpansionThatReachesIt) {
+  for (const std::uint64_t seed : {3u, 4u, 5u}) {
+    const Library lib = branchy_library(seed);
+    ChainSearchStats unbounded;
+    const auto all = lib.chains(bits({0}), kGoal, limits(3, 2000), &unbounded);
+    ASSERT_GT(unbounded.expanded, 3u);
+    for (const std::size_t work : {std::size_t{1}, std::size_t{500}, unbounded.work / 2}) {
+      ChainLimits bounded = limits(3, 2000);
+      bounded.work_budget = work;
+      ChainSearchStats stats;
+      const auto found = lib.chains(bits({0}), kGoal, bounded, &stats);
+      EXPECT_TRUE(stats.budget_exhausted);
+      EXPECT_GE(stats.work, work);
+      EXPECT_LT(stats.expanded, unbounded.expanded);
+      // The same search cut after the same number of expansions: the same chains, and the
+      // expansions before the last had spent less than the bound.
+      ChainSearchStats cut;
+      const auto same = lib.chains(bits({0}), kGoal, limits(3, stats.expanded), &cut);
+      EXPECT_EQ(cut.work, stats.work);
+      ASSERT_EQ(same.size(), found.size());
+      for (std::size_t i = 0; i < found.size(); ++i) EXPECT_EQ(same[i].ids, found[i].ids);
+      if (stats.expanded > 1) {
+        ChainSearchStats before;
+        lib.chains(bits({0}), kGoal, limits(3, stats.expanded - 1), &before);
+        EXPECT_LT(before.work, work);
+      }
+    }
+    // A bound the search never reaches, and 0 (no bound), change nothing.
+    for (const std::size_t work : {std::size_t{0}, unbounded.work + 1}) {
+      ChainLimits l = limits(3, 2000);
+      l.work_budget = work;
+      ChainSearchStats stats;
+      const auto found = lib.chains(bits({0}), kGoal, l, &stats);
+      EXPECT_EQ(stats.expanded, unbounded.expanded);
+      EXPECT_EQ(stats.work, unbounded.work);
+      EXPECT_EQ(stats.budget_exhausted, unbounded.budget_exhausted);
+      ASSERT_EQ(found.size(), all.size());
+      for (std::size_t i = 0; i < found.size(); ++i) EXPECT_EQ(found[i].ids, all[i].ids);
+    }
+  }
+}
+
+TEST(ChainSearch, WorkCountsMatchesAndExpansions) {
+  // The root's expansion over n matches: n valued, n looked at (no chain held yet), plus the
+  // expansion's own units.
+  Library lib;
+  for (int i = 0; i < 5; ++i) lib.add({bits({1}), bits({2 + i})});
+  lib.add({bits({30}), bits({kGoalBit})});  // the goal is reachable, from nowhere the root leads
+  ChainSearchStats stats;
+  EXPECT_TRUE(lib.chains(bits({1}), kGoal, limits(2, 1), &stats).empty());
+  EXPECT_EQ(stats.expanded, 1u);
+  EXPECT_EQ(stats.work, ChainLimits::kExpansionWork + 2 * 5);
+  ThreeHops t;
+  ChainLimits one = limits(3);
+  one.work_budget = 1;  // any expansion reaches it: the root only, so the direct plans only
+  const auto direct = t.lib.add({bits({1}), bits({kGoalBit})});
+  const auto chains = t.lib.chains(bits({1}), kGoal, one, &stats);
+  ASSERT_EQ(chains.size(), 1u);
+  EXPECT_EQ(chains[0].ids, (std::vector<std::uint64_t>{direct}));
+  EXPECT_EQ(stats.expanded, 1u);
 }
 
 TEST(ChainSearch, AGoalNoSequenceReachesEndsTheSearchAtOnce) {

@@ -64,6 +64,19 @@ def test_with_chains_the_planner_follows_the_first_sequence_toward_the_junction(
     assert decision.subgoal is planner.subgoal
 
 
+@pytest.mark.parametrize("work_budget, kind", [(0, "follow_chain"), (10**6, "follow_chain"), (1, "explore_no_plan")])
+def test_the_planner_passes_its_work_budget_to_the_chain_search(world, work_budget, kind):
+    # The chain needs two expansions; a work budget of 1 unit stops the search after the first.
+    engine, _, _ = two_hop_library(world)
+    planner = bc.Planner(exploration=0.0, chains=True, work_budget=work_budget)
+    assert planner.get_config()["work_budget"] == work_budget
+    assert bc.Planner(**planner.get_config()).work_budget == work_budget
+    engine.observe(at(world, 0, 0), corner_goal(world))
+    planner.choose(engine, at(world, 0, 0), corner_goal(world), bc.single_bit_commands(world.command_mask),
+                   np.random.default_rng(0))
+    assert planner.last_decision == kind
+
+
 def test_agent_reaches_the_corner_through_the_chain_and_reinforces_both_sequences(world):
     engine, first, second = two_hop_library(world)
     agent = bc.Agent(world.n_bits, world.command_mask, corner_goal(world), seed=0,
@@ -129,7 +142,8 @@ def test_changing_the_goal_drops_the_chain(world):
     assert agent.planner.subgoal is None and agent.engine.following is None
 
 
-@pytest.mark.parametrize("name, value", [("max_hops", 0), ("node_budget", 0), ("max_chains", 0), ("chains", 1)])
+@pytest.mark.parametrize("name, value", [("max_hops", 0), ("node_budget", 0), ("max_chains", 0), ("chains", 1),
+                                         ("work_budget", -1), ("work_budget", True), ("work_budget", 2.5)])
 def test_bad_chain_parameters_are_rejected(name, value):
     with pytest.raises(ValueError, match=name):
         bc.Planner(**{name: value})
@@ -148,10 +162,12 @@ def novel_goal_run(seed, chains):
     """Babble 1500 moves on a 5x5 grid with recording, then aim for the cell opposite the
     walker; returns (moves to reach it, shortest distance, chains started)."""
     world = Grid(size=5)
-    # the chain mechanism itself: a search at every occasion (no back-off, no cache) and
-    # recorded windows up to max_length, whatever the default preset sets
+    # the chain mechanism itself: a search at every occasion (no back-off, no cache), no work
+    # bound (5-hop searches over a library of many near-equal windows run long) and recorded
+    # windows up to max_length, whatever the default preset sets
     agent = bc.Agent.for_world(world, seed=seed, max_length=3, record=True, chains=chains, max_hops=5,
-                               exploration=1.0, chain_backoff=0, chain_cache=False, max_window=0)
+                               exploration=1.0, chain_backoff=0, chain_cache=False, max_window=0,
+                               work_budget=0)
     state = world.reset()
     for _ in range(1500):
         state = world.step(agent.step(state))

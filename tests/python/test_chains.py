@@ -97,6 +97,18 @@ def test_node_budget_is_respected():
     assert len(lib.chains(state(1), GOAL, max_hops=3, node_budget=3)) == 1
 
 
+def test_work_budget_cuts_the_search_like_a_node_budget():
+    lib, *_ = three_hop_library()
+    direct = lib.add([state(1), state(12), state(GOAL_BIT)])
+    # Any expansion spends at least 16 units: a bound of 1 stops after the state's own.
+    assert [c.ids for c in lib.chains(state(1), GOAL, max_hops=3, work_budget=1)] == [[direct]]
+    whole = [c.ids for c in lib.chains(state(1), GOAL, max_hops=3)]
+    assert len(whole) == 2
+    assert [c.ids for c in lib.chains(state(1), GOAL, max_hops=3, work_budget=0)] == whole
+    assert [c.ids for c in lib.chains(state(1), GOAL, max_hops=3, work_budget=10**6)] == whole
+    assert bc.ChainLimits().work_budget == 0
+
+
 def test_a_budget_of_one_gives_the_direct_plans():
     lib, *_ = three_hop_library()
     direct = lib.add([state(1), state(12), state(GOAL_BIT)])
@@ -191,7 +203,8 @@ def test_engine_chains_start_from_the_last_observed_state():
     assert eng.chains(GOAL, max_hops=1) == []
 
 
-@pytest.mark.parametrize("kwargs", [{"max_hops": 0}, {"node_budget": 0}, {"max_chains": 0}, {"max_hops": -1}])
+@pytest.mark.parametrize("kwargs", [{"max_hops": 0}, {"node_budget": 0}, {"max_chains": 0}, {"max_hops": -1},
+                                    {"work_budget": -1}])
 def test_bad_limits_raise_value_error_naming_them(kwargs):
     lib, *_ = two_hop_library()
     with pytest.raises(ValueError, match=next(iter(kwargs))):

@@ -99,6 +99,8 @@ VARIANTS: Dict[str, dict] = {
                                   "coarse_record_view": {"min_support": 30, "max_frequency": 0.8, "first_update": 1000,
                                                          "require_cover": cover, "only_if_refined": True}}
        for tag, cover in (("r", True), ("i", False))},
+    # session 9, round 9a (speed, docs/agent.md): the chain search's work budget (Planner work_budget)
+    **{f"learned_wb{k}k": {"preset": "learned", "work_budget": k * 1000} for k in (20, 40, 80)},
     "learned_chains_bo64": {"preset": "learned", "record": True, "max_window": 5, "chains": True, "chain_cache": True,
                             "chain_backoff": 64},
     "lift1_rec01_s_lr": {"learned_context": {"min_recurrence": 0.01, "min_lift": 1.0, "tails_on_success": True,

@@ -12,8 +12,8 @@
 // query state for the root) and a goal check of each match. A match that reaches the goal
 // completes a chain (which is not extended further: any extension has more steps and a lower
 // reliability); one that does not becomes a new partial chain if the hop limit allows. No
-// sequence appears twice in a chain. The search stops when node_budget expansions are done,
-// the frontier is empty, or max_chains chains are held and no partial chain can beat the
+// sequence appears twice in a chain. The search stops when node_budget expansions are done
+// or work_budget units are spent (ChainLimits), the frontier is empty, or max_chains chains are held and no partial chain can beat the
 // worst of them (steps are added along a chain and reliability only falls, so the order is
 // exact). Cost: at most node_budget expansions; the matches of a junction are queried, valued
 // (weight / (weight + 1), the goal index) and bounded once per search, the goal index of a
@@ -51,6 +51,14 @@ struct ChainLimits {
   std::size_t node_budget = 2000;
   // Most chains returned. >= 1. Default 8.
   std::size_t max_chains = 8;
+  // Most work units per search, 0 = no bound. A unit is one match of a junction valued (once
+  // per search) or looked at by an expansion, or one partial chain put in heap order; an
+  // expansion itself counts kExpansionWork units (about its fixed cost: replayed searches take
+  // about 10 ns per match and 200 ns per expansion, docs/benchmarks.md). The search stops
+  // after the expansion that reaches the bound, as after node_budget expansions, so a search
+  // costs at most about work_budget x 10 ns plus one junction's matches. Default 0: no bound.
+  std::size_t work_budget = 0;
+  static constexpr std::size_t kExpansionWork = 16;
 
   void validate() const {
     if (max_hops < 1) throw std::invalid_argument("max_hops must be >= 1, got " + std::to_string(max_hops));
@@ -64,7 +72,8 @@ struct ChainSearchStats {
   std::size_t expanded = 0;        // matching queries run (<= node_budget)
   std::size_t generated = 0;       // partial chains pushed on the frontier
   std::size_t scanned = 0;         // matches looked at over all expansions
-  bool budget_exhausted = false;   // stopped by node_budget with work left
+  std::size_t work = 0;            // work units (ChainLimits::work_budget)
+  bool budget_exhausted = false;   // stopped by node_budget or work_budget with work left
   // No stored sequence can reach the goal (SequenceLibrary::may_reach is false), so nothing
   // was searched and no chain exists: the other fields are 0.
   bool goal_unreachable = false;
@@ -287,6 +296,7 @@ class ChainSearcher {
     lib_.matching_slots(junction, SequenceLibrary<W>::Strategy::automatic, slots_);
     m.entries.reserve(slots_.size());
     const std::size_t n = slots_.size();
+    stats_.work += n;
     for (std::size_t i = 0; i < n; ++i) {
       // As in SequenceLibrary::visit_matches: the memory of the slots a few matches ahead.
       if (i + SequenceLibrary<W>::kPrefetchFields < n) {
@@ -409,6 +419,7 @@ class ChainSearcher {
     if (!any_reaching && !any_other) return;
     if (!found.sorted) sort_by_id(found);
     if (results_.size() < limits_.max_chains) {
+      stats_.work += found.entries.size();
       for (const MatchEntry& e : found.entries) consider(top, node, extend, e, begin);
       return;
     }
@@ -420,11 +431,13 @@ class ChainSearcher {
     candidates_.clear();
     for (const std::uint32_t position : found.by_cost) {
       const MatchEntry& e = found.entries[position];
+      ++stats_.work;
       if (node.steps + e.cost > worst_steps) break;
       if (!e.reaches && !extend) continue;
       if (beats_worst(node.steps + e.cost, node.reliability * e.evidence)) candidates_.push_back(position);
     }
     std::sort(candidates_.begin(), candidates_.end());
+    stats_.work += candidates_.size();
     for (const std::uint32_t position : candidates_) consider(top, node, extend, found.entries[position], begin);
   }
 
@@ -435,6 +448,7 @@ class ChainSearcher {
     for (;;) {
       const Node node = nodes_[top];  // a copy: expand() may grow nodes_
       ++stats_.expanded;
+      stats_.work += ChainLimits::kExpansionWork;
       // The junction's matches; a slot's junction is looked up once per search (every
       // expanded slot was met as a match first, so its memo is current).
       std::size_t list;
@@ -456,7 +470,8 @@ class ChainSearcher {
       // Any completion of the best partial chain has at least one more step and no higher
       // reliability.
       if (!beats_worst(best.steps + 1, best.reliability)) break;
-      if (stats_.expanded == limits_.node_budget) {
+      if (stats_.expanded == limits_.node_budget ||
+          (limits_.work_budget != 0 && stats_.work >= limits_.work_budget)) {
         stats_.budget_exhausted = true;
         break;
       }
@@ -477,6 +492,7 @@ class ChainSearcher {
         --batch.end;
       } else {
         ++batch.begin;
+        stats_.work += batch.end - batch.begin;
         std::make_heap(children_.begin() + static_cast<std::ptrdiff_t>(batch.begin), last, ChildWorse{});
         batch.heap = true;
       }
