@@ -76,7 +76,7 @@ int run(const std::string& library_path, std::size_t n_bits, const std::vector<s
   for (std::size_t k = 0; k <= lib.params().max_length; ++k) weighing.discount_power.push_back(1.0 / double(k + 1));
   std::vector<double> chain_us, plan_us;
   std::uint64_t chain_sum = 0, plan_sum = 0;
-  std::size_t expanded = 0, exhausted = 0, found = 0, scanned = 0, generated = 0, work = 0, plan_matches = 0;
+  std::size_t expanded = 0, exhausted = 0, found = 0, scanned = 0, generated = 0, work = 0, reads = 0, plan_matches = 0;
   std::vector<double> chain_work;
   for (const Query& q : queries) {
     const State state = make(q.state);
@@ -95,6 +95,7 @@ int run(const std::string& library_path, std::size_t n_bits, const std::vector<s
           scanned += stats.scanned;
           generated += stats.generated;
           work += stats.work;
+          reads += stats.query_reads;
           chain_work.push_back(double(stats.work));
           exhausted += stats.budget_exhausted;
           found += chains.size();
@@ -142,7 +143,8 @@ int run(const std::string& library_path, std::size_t n_bits, const std::vector<s
                 double(scanned) / double(chain_us.size()), 100.0 * double(exhausted) / double(chain_us.size()),
                 double(found) / double(chain_us.size()));
   if (!chain_us.empty())
-    std::printf("chains: work units mean %.0f, median %.0f, p99 %.0f, max %.0f\n", double(work) / double(chain_us.size()),
+    std::printf("chains: query reads mean %.0f; work units mean %.0f, median %.0f, p99 %.0f, max %.0f\n",
+                double(reads) / double(chain_us.size()), double(work) / double(chain_us.size()),
                 percentile(chain_work, 0.5), percentile(chain_work, 0.99),
                 *std::max_element(chain_work.begin(), chain_work.end()));
   return 0;

@@ -44,17 +44,26 @@ def main(argv=None) -> int:
                         help="an agent of `python -m becca_cpp.experiments.worlds` (a tuning variant); default: the default")
     parser.add_argument("--node-budget", type=int, default=None,
                         help="the Planner's node_budget (default: the default agent's, 2000); changes the agent")
+    parser.add_argument("--work-budget", type=int, default=None,
+                        help="the Planner's work_budget (default: the default agent's, 40000; 0 = no bound, the "
+                             "default before the ninth round); changes the agent")
     args = parser.parse_args(argv)
+    planner = {}
     if args.node_budget is not None:
         if args.node_budget < 1:
             parser.error("--node-budget must be >= 1")
+        planner["node_budget"] = args.node_budget
+    if args.work_budget is not None:
+        if args.work_budget < 0:
+            parser.error("--work-budget must be >= 0")
+        planner["work_budget"] = args.work_budget
+    if planner:
         from becca_cpp.experiments import agents as registry
         from becca_cpp.experiments import worlds as experiments_worlds
 
-        budget = args.node_budget
         # run_one / run_arm build their agent through this module-level function.
         experiments_worlds.make_agent = lambda name, world, seed: registry.make_agent(
-            "worlds", name, world, seed, planner={"node_budget": budget})[0]
+            "worlds", name, world, seed, planner=dict(planner))[0]
     names = list(worlds.SUITE) if args.worlds == "suite" else [n for n in args.worlds.split(",") if n]
     print("| world | steps | median step CPU (us) | p99 step CPU (us) | median wall (us) | p99 wall (us) | library "
           "| goals / 1000 |")

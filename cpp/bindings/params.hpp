@@ -48,7 +48,8 @@ inline const auto& chain_table() {
             member("node_budget", &P::node_budget, "most expansions (matching queries, the start included; >= 1)."),
             member("max_chains", &P::max_chains, "most chains returned (>= 1)."),
             member("work_budget", &P::work_budget,
-                   "most work units per search (matches valued or looked at, partial chains ordered; 0 = no bound)."));
+                   "most work units per search (matches valued or looked at, partial chains ordered, 16 per "
+                   "expansion, 1 per 16 words a junction query reads; 0 = no bound)."));
   return t;
 }
 

@@ -185,7 +185,7 @@ class ChainLimits:
         max_hops: most sequences per chain (>= 1; 1 = direct plans only).
         node_budget: most expansions (matching queries, the start included; >= 1).
         max_chains: most chains returned (>= 1).
-        work_budget: most work units per search (matches valued or looked at, partial chains ordered; 0 = no bound).
+        work_budget: most work units per search (matches valued or looked at, partial chains ordered, 16 per expansion, 1 per 16 words a junction query reads; 0 = no bound).
     """
     __hash__: typing.ClassVar[None] = None  # type: ignore[assignment]
     @staticmethod
@@ -240,7 +240,7 @@ class ChainLimits:
     @property
     def work_budget(self) -> int:
         """
-        most work units per search (matches valued or looked at, partial chains ordered; 0 = no bound).
+        most work units per search (matches valued or looked at, partial chains ordered, 16 per expansion, 1 per 16 words a junction query reads; 0 = no bound).
         """
     @work_budget.setter
     def work_budget(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
@@ -482,7 +482,7 @@ class SequenceLibrary:
             max_hops: most sequences per chain (>= 1; 1 = direct plans only).
             node_budget: most expansions (matching queries, the start included; >= 1).
             max_chains: most chains returned (>= 1).
-            work_budget: most work units per search (matches valued or looked at, partial chains ordered; 0 = no bound).
+            work_budget: most work units per search (matches valued or looked at, partial chains ordered, 16 per expansion, 1 per 16 words a junction query reads; 0 = no bound).
         """
     def clear(self) -> None:
         """
@@ -642,7 +642,7 @@ class Engine:
             max_hops: most sequences per chain (>= 1; 1 = direct plans only).
             node_budget: most expansions (matching queries, the start included; >= 1).
             max_chains: most chains returned (>= 1).
-            work_budget: most work units per search (matches valued or looked at, partial chains ordered; 0 = no bound).
+            work_budget: most work units per search (matches valued or looked at, partial chains ordered, 16 per expansion, 1 per 16 words a junction query reads; 0 = no bound).
         """
     def clear_recording_view(self) -> None:
         """

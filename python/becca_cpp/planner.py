@@ -240,9 +240,9 @@ class Planner:
         Chains the Engine returns per query (its default); the best one of >= 2 hops is used.
     work_budget : int >= 0, default 0
         Work units the Engine may spend per chain query (``bc.ChainLimits.work_budget``: a
-        match valued or looked at, a partial chain ordered, 16 per expansion; 0 = no bound, the
-        Engine's default). Bounds a search's time where ``node_budget`` does not: a search
-        costs about 10 ns per unit (docs/benchmarks.md).
+        match valued or looked at, a partial chain ordered, 16 per expansion, 1 per 16 words a
+        junction's matching query reads; 0 = no bound, the Engine's default). Bounds a search's
+        time where ``node_budget`` does not: a unit costs about 11 ns (docs/benchmarks.md).
     replan : bool, default False
         Closed-loop planning (beyond the paper; docs/agent.md, "The default agent"): while a
         direct plan is followed, each step also asks the Engine for plans from the current

@@ -213,15 +213,27 @@ TEST(ChainSearch, WorkBudgetStopsAfterTheExpansionThatReachesIt) {
 }
 
 TEST(ChainSearch, WorkCountsMatchesAndExpansions) {
-  // The root's expansion over n matches: n valued, n looked at (no chain held yet), plus the
-  // expansion's own units.
+  // The root's expansion over n matches: n valued, n looked at (no chain held yet), the
+  // expansion's own units and its query's reads.
   Library lib;
   for (int i = 0; i < 5; ++i) lib.add({bits({1}), bits({2 + i})});
   lib.add({bits({30}), bits({kGoalBit})});  // the goal is reachable, from nowhere the root leads
   ChainSearchStats stats;
   EXPECT_TRUE(lib.chains(bits({1}), kGoal, limits(2, 1), &stats).empty());
   EXPECT_EQ(stats.expanded, 1u);
-  EXPECT_EQ(stats.work, ChainLimits::kExpansionWork + 2 * 5);
+  EXPECT_GT(stats.query_reads, 0u);
+  EXPECT_EQ(stats.work, ChainLimits::kExpansionWork + 2 * 5 + stats.query_reads / ChainLimits::kReadsPerWork);
+  // A junction query counts what it reads, matches or not: 500 sequences indexed under bits the
+  // state holds, none matching (each also needs bit 59, which it lacks), cost units and give
+  // nothing.
+  Library wide;
+  for (int k = 0; k < 50; ++k)
+    for (int j = 0; j < 10; ++j) wide.add({bits({k, 59}), bits({kGoalBit, 50 + j})});
+  S state;
+  for (std::size_t k = 0; k < 50; ++k) state.set(k);
+  EXPECT_TRUE(wide.chains(state, kGoal, limits(2, 1), &stats).empty());
+  EXPECT_GE(stats.query_reads, 500u);
+  EXPECT_EQ(stats.work, ChainLimits::kExpansionWork + stats.query_reads / ChainLimits::kReadsPerWork);
   ThreeHops t;
   ChainLimits one = limits(3);
   one.work_budget = 1;  // any expansion reaches it: the root only, so the direct plans only

@@ -53,12 +53,15 @@ struct ChainLimits {
   std::size_t max_chains = 8;
   // Most work units per search, 0 = no bound. A unit is one match of a junction valued (once
   // per search) or looked at by an expansion, or one partial chain put in heap order; an
-  // expansion itself counts kExpansionWork units (about its fixed cost: replayed searches take
-  // about 10 ns per match and 200 ns per expansion, docs/benchmarks.md). The search stops
-  // after the expansion that reaches the bound, as after node_budget expansions, so a search
-  // costs at most about work_budget x 10 ns plus one junction's matches. Default 0: no bound.
+  // expansion itself counts kExpansionWork units (about its fixed cost), and a junction's
+  // matching query 1 per kReadsPerWork words it reads (SequenceLibrary::matching_slots). A
+  // least-squares fit over replayed searches gave about 11 ns per unit and 0.8 ns per read
+  // (docs/benchmarks.md). The search stops after the expansion that reaches the bound, as after
+  // node_budget expansions, so a search costs at most about work_budget x 11 ns plus one
+  // expansion. Default 0: no bound.
   std::size_t work_budget = 0;
   static constexpr std::size_t kExpansionWork = 16;
+  static constexpr std::size_t kReadsPerWork = 16;
 
   void validate() const {
     if (max_hops < 1) throw std::invalid_argument("max_hops must be >= 1, got " + std::to_string(max_hops));
@@ -73,6 +76,7 @@ struct ChainSearchStats {
   std::size_t generated = 0;       // partial chains pushed on the frontier
   std::size_t scanned = 0;         // matches looked at over all expansions
   std::size_t work = 0;            // work units (ChainLimits::work_budget)
+  std::size_t query_reads = 0;     // the junction queries' cost (SequenceLibrary::matching_slots)
   bool budget_exhausted = false;   // stopped by node_budget or work_budget with work left
   // No stored sequence can reach the goal (SequenceLibrary::may_reach is false), so nothing
   // was searched and no chain exists: the other fields are 0.
@@ -293,7 +297,10 @@ class ChainSearcher {
       if (words_equal(junction, cached_[entry].junction.data(), kWords)) return entry;
     CachedMatch m;
     std::copy(junction, junction + kWords, m.junction.begin());
-    lib_.matching_slots(junction, SequenceLibrary<W>::Strategy::automatic, slots_);
+    std::size_t reads = 0;
+    lib_.matching_slots(junction, SequenceLibrary<W>::Strategy::automatic, slots_, &reads);
+    stats_.query_reads += reads;
+    stats_.work += reads / ChainLimits::kReadsPerWork;
     m.entries.reserve(slots_.size());
     const std::size_t n = slots_.size();
     stats_.work += n;

@@ -639,7 +639,10 @@ class SequenceLibrary {
   }
 
   // Appends the slots whose first element is a subset of `state` (in no particular order).
-  void matching_slots(const std::uint64_t* state, Strategy strategy, std::vector<std::size_t>& out) const {
+  // With `reads`, adds the query's cost in the units of the choice below (index entries x
+  // (kWords + 1), or kIndexAdvantage x the sequences scanned); with Strategy::automatic only.
+  void matching_slots(const std::uint64_t* state, Strategy strategy, std::vector<std::size_t>& out,
+                      std::size_t* reads = nullptr) const {
     if (strategy == Strategy::automatic) {
       // An index entry costs about kWords + 1 words read, a scanned sequence about one (most
       // fail on word 0); take the index when it reads less. See docs/algorithm.md.
@@ -647,7 +650,9 @@ class SequenceLibrary {
       for (std::size_t j = 0; j < kWords; ++j)
         for (std::uint64_t word = state[j]; word; word &= word - 1)
           candidates += buckets_[64 * j + detail::lowest_set_bit(word)].size();
-      strategy = candidates * (kWords + 1) <= kIndexAdvantage * size() ? Strategy::index : Strategy::scan;
+      const std::size_t index_reads = candidates * (kWords + 1), scan_reads = kIndexAdvantage * size();
+      strategy = index_reads <= scan_reads ? Strategy::index : Strategy::scan;
+      if (reads) *reads += std::min(index_reads, scan_reads);
     }
     if (strategy == Strategy::scan) {
       scan_slots(state, out);
