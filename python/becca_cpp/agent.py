@@ -95,7 +95,8 @@ PRESETS = {
     # (COARSE_RECORD_VIEW; docs/agent.md, "Fifth round"). When its goal changes, it records the
     # last 8,192 states again over the goal bits' one-hot groups and records over them from then
     # on (GOAL_REPLAY; docs/agent.md, "Eighth round"). A chain search stops once it has spent 40,000
-    # work units (about 0.4 ms replayed; docs/agent.md, "Ninth round"), so no step waits on a long one.
+    # work units (about 0.45 ms replayed, up to twice that in the agent's loop; docs/agent.md,
+    # "Ninth round"), so no step waits on a long search.
     "learned": {"learned_context": "default", "max_length": 16, "replan": True, "capacity": 50_000,
                 "record": True, "max_window": 5, "chains": True, "chain_cache": True, "chain_backoff": 16,
                 "work_budget": 40_000,

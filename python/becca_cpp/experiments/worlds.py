@@ -99,7 +99,8 @@ VARIANTS: Dict[str, dict] = {
                                   "coarse_record_view": {"min_support": 30, "max_frequency": 0.8, "first_update": 1000,
                                                          "require_cover": cover, "only_if_refined": True}}
        for tag, cover in (("r", True), ("i", False))},
-    # session 9, round 9a (speed, docs/agent.md): the chain search's work budget (Planner work_budget)
+    # ninth round (speed, docs/agent.md): the chain search's work budget (Planner work_budget; 40k is the
+    # default's since; rounds 9a/9b measured these names with the unit before it counted query reads)
     **{f"learned_wb{k}k": {"preset": "learned", "work_budget": k * 1000} for k in (20, 40, 80)},
     "learned_chains_bo64": {"preset": "learned", "record": True, "max_window": 5, "chains": True, "chain_cache": True,
                             "chain_backoff": 64},

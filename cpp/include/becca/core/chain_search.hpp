@@ -13,9 +13,9 @@
 // completes a chain (which is not extended further: any extension has more steps and a lower
 // reliability); one that does not becomes a new partial chain if the hop limit allows. No
 // sequence appears twice in a chain. The search stops when node_budget expansions are done
-// or work_budget units are spent (ChainLimits), the frontier is empty, or max_chains chains are held and no partial chain can beat the
-// worst of them (steps are added along a chain and reliability only falls, so the order is
-// exact). Cost: at most node_budget expansions; the matches of a junction are queried, valued
+// or work_budget units are spent (ChainLimits), the frontier is empty, or max_chains chains
+// are held and no partial chain can beat the worst of them (steps are added along a chain and
+// reliability only falls, so the order is exact). Cost: at most node_budget expansions; the matches of a junction are queried, valued
 // (weight / (weight + 1), the goal index) and bounded once per search, the goal index of a
 // sequence is computed once per search, and an expansion whose junction's bounds (fewest
 // steps, highest evidence) cannot beat the worst held chain looks at no match. A search
