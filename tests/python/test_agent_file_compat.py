@@ -51,6 +51,9 @@ def test_an_agent_file_of_the_earlier_layout_loads_and_continues_exactly(name):
     assert decisions == expected["decisions"]
     assert events == expected["events"]
     assert len(agent.engine.library) == expected["library"]
+    # written before the chain search's work budget: no bound, as the agent searched then
+    if isinstance(agent.planner, bc.Planner):
+        assert agent.planner.work_budget == 0
 
 
 def test_a_planner_object_keeps_replan_and_chain_cache_through_a_file():
@@ -58,7 +61,8 @@ def test_a_planner_object_keeps_replan_and_chain_cache_through_a_file():
     # configured Planner object is rebuilt with the same configuration.
     world = Corridor(5)
     agent = bc.Agent(world.n_bits, world.command_mask, world.goal_mask(), seed=0,
-                     planner=bc.Planner(replan=True, chains=True, chain_cache=True, discount=0.7))
+                     planner=bc.Planner(replan=True, chains=True, chain_cache=True, discount=0.7, work_budget=500))
     loaded = bc.Agent.from_bytes(agent.to_bytes())
     assert (loaded.planner.replan, loaded.planner.chain_cache, loaded.planner.discount) == (True, True, 0.7)
+    assert loaded.planner.work_budget == 500
     assert repr(loaded.planner) == repr(agent.planner)
