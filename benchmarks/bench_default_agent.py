@@ -14,6 +14,9 @@ Targets (issue 13): median <= 50 us and p99 <= 1 ms.
 ``--node-budget N`` runs the default agent with the Planner's chain-search budget N instead of
 its default (2000): a different agent (its chains, and so its decisions, can differ), to measure
 what a smaller budget buys; the table then also gives the goals reached per 1000 steps.
+``--work-budget N`` does the same for the chain search's work budget (the default's 40,000 units;
+0 = no bound, the default before the ninth round: docs/benchmarks.md, "The chain search's work
+budget").
 """
 
 from __future__ import annotations
