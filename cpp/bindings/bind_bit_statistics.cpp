@@ -18,6 +18,7 @@
 #include "becca/core/bit_statistics.hpp"
 #include "becca/core/co_activation.hpp"
 #include "common.hpp"
+#include "library.hpp"
 #include "state_conversion.hpp"
 
 namespace py = pybind11;
@@ -168,6 +169,25 @@ class PyBitStatistics {
     for (std::size_t i = 0; i < kept.size(); ++i)
       for (std::size_t b = 0; b < n_bits(); ++b) w(i, b) = kept[i][b];
     return a;
+  }
+
+  // becca::learn_from_goal_history on the engine's history and library. Both mutexes are
+  // taken together (std::scoped_lock: no lock-order deadlock) with the GIL released.
+  std::size_t learn_from_goal_history(const becca_bindings::PyEngine& engine, bool add_tails, bool erase_loops,
+                                      double min_frequency, double min_recurrence, double min_lift,
+                                      const py::handle& exclude, bool by_lift, double max_frequency) {
+    const becca::ProjectionRule rule = make_rule(min_frequency, min_recurrence, min_lift, by_lift, max_frequency);
+    if (engine.n_bits() != n_bits())
+      throw py::value_error("the engine has n_bits = " + std::to_string(engine.n_bits()) +
+                            ", these statistics " + std::to_string(n_bits()));
+    const S x = exclude.is_none() ? S{} : to_bitset<kWidth>(exclude, n_bits(), "exclude");
+    return engine.visit([&](const auto& slot) {
+      py::gil_scoped_release release;
+      std::scoped_lock lock(mutex_, slot.mutex());
+      auto& e = slot.engine();
+      return becca::learn_from_goal_history(e.library(), e.history().begin(), e.history().end(), stats_, rule, x,
+                                            add_tails, erase_loops);
+    });
   }
 
   py::dict get_state() const {
@@ -406,6 +426,19 @@ void bind_bit_statistics(py::module_& m) {
            (std::string("Loop erasure of a goal-reaching history (2-D, oldest first): where it returns to a state\n"
                         "with the same projection, the detour is cut (docs/algorithm.md, \"Loop erasure\"). The kept\n"
                         "states as a 2-D bool array; the goal state is never cut.\n") +
+            kRuleDoc)
+               .c_str())
+      .def("learn_from_goal_history", &PyBitStatistics::learn_from_goal_history, py::arg("engine"),
+           py::arg("add_tails") = true, py::arg("erase_loops") = false, py::arg("min_frequency") = kRule.min_frequency,
+           py::arg("min_recurrence") = kRule.min_recurrence, py::arg("min_lift") = kRule.min_lift,
+           py::arg("exclude") = py::none(), py::arg("by_lift") = kRule.by_lift,
+           py::arg("max_frequency") = kRule.max_frequency,
+           (std::string("The learned projection's step on the history `engine` has just judged (its history(),\n"
+                        "oldest first, the last state the goal state), in one call: a history of fewer than 2\n"
+                        "states is ignored; otherwise its states are counted (observe_goal_history), and with\n"
+                        "add_tails it is loop-erased (with erase_loops) and its projected tails are added to\n"
+                        "engine.library. Returns the number of tails added (an identical stored sequence is\n"
+                        "reinforced instead). Raises ValueError if the engine's n_bits differs.\n") +
             kRuleDoc)
                .c_str())
       .def("get_state", &PyBitStatistics::get_state, "The counts as a dict (for set_state, e.g. in a saved agent).")

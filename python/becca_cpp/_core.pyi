@@ -807,6 +807,25 @@ class BitStatistics:
         """
         The counts as a dict (for set_state, e.g. in a saved agent).
         """
+    def learn_from_goal_history(self, engine: Engine, add_tails: bool = True, erase_loops: bool = False, min_frequency: typing.SupportsFloat | typing.SupportsIndex = 0.0, min_recurrence: typing.SupportsFloat | typing.SupportsIndex = 0.0, min_lift: typing.SupportsFloat | typing.SupportsIndex = 0.0, exclude: typing.Any = None, by_lift: bool = False, max_frequency: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> int:
+        """
+        The learned projection's step on the history `engine` has just judged (its history(),
+        oldest first, the last state the goal state), in one call: a history of fewer than 2
+        states is ignored; otherwise its states are counted (observe_goal_history), and with
+        add_tails it is loop-erased (with erase_loops) and its projected tails are added to
+        engine.library. Returns the number of tails added (an identical stored sequence is
+        reinforced instead). Raises ValueError if the engine's n_bits differs.
+        min_frequency: bits set in fewer than this fraction of observed states are dropped (0 = off).
+        min_recurrence: bits are kept, highest lift first with by_lift else most frequent first, while the
+          product of their frequencies (the context's expected recurrence rate) stays >= this; a bit that would
+          take it below is skipped (0 = off).
+        min_lift: bits whose lift (frequency among goal-history states / frequency among all) is below this are
+          dropped (0 = off).
+        exclude: a mask of bits never kept (e.g. the command bits), or None.
+        by_lift: the order in which min_recurrence takes bits: by lift (True) or by frequency (False).
+        max_frequency: bits set in more than this fraction of observed states are dropped (1 = off): a bit
+          that is nearly always on tells states apart no better than none.
+        """
     def lifts(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         Each bit's frequency among goal-history states over its frequency among all states, with one

@@ -499,28 +499,20 @@ class LearnedProjection:
 
     def after_observe(self, engine, event) -> int:
         """Learn from the history the engine has just judged (see the class docstring);
-        return how many tails were passed to ``library.add``."""
+        return how many tails were passed to ``library.add``.
+
+        One C++ call (``BitStatistics.learn_from_goal_history``: count the history, erase its
+        loops, add its projected tails), the same rule in the same order as the three calls it
+        replaced (observe_goal_history, erase_loops, projected_tails and one library.add per
+        tail), without the round trips through NumPy.
+        """
         if event != "stored" and event != "success":
             return 0
-        history = np.array(engine.history(), dtype=bool)
-        if history.shape[0] < 2:
-            return 0
-        rule, statistics = self.rule, self.statistics
-        statistics.observe_goal_history(history)
-        if event == "success" and not rule.get("tails_on_success", False):
-            return 0
-        library = engine.library
-        args = (rule["min_frequency"], rule["min_recurrence"], rule["min_lift"], self.command_mask, rule["by_lift"])
-        max_frequency = rule.get("max_frequency", 1.0)
-        if rule["erase_loops"]:
-            history = statistics.erase_loops(history, *args, max_frequency=max_frequency)
-            if history.shape[0] < 2:
-                return 0
-        added = 0
-        for tail in statistics.projected_tails(history, *args, max_frequency=max_frequency):
-            library.add(tail)
-            added += 1
-        return added
+        rule = self.rule
+        return self.statistics.learn_from_goal_history(
+            engine, event == "stored" or rule.get("tails_on_success", False), rule["erase_loops"],
+            rule["min_frequency"], rule["min_recurrence"], rule["min_lift"], self.command_mask, rule["by_lift"],
+            rule.get("max_frequency", 1.0))
 
 
 class Agent:

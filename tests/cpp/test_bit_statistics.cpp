@@ -179,6 +179,62 @@ TEST(AddProjectedTails, AddsEachTailAndReinforcesARecurringOne) {
   for (const auto id : library.ids()) EXPECT_DOUBLE_EQ(library.weight(id), 2.0);
 }
 
+TEST(LearnFromGoalHistory, CountsErasesAndAddsTheTailsAsTheSeparateSteps) {
+  // Cells as bits 0..3, commands bits 10 and 11; the history returns to cell 0 once.
+  const S right = bits({10}), left = bits({11}), exclude = right | left;
+  const std::vector<S> history{bits({0}), bits({1}) | right, bits({0}) | left, bits({1}) | right,
+                               bits({2}) | right, bits({3}) | right};
+  BitStatistics<64> stats(16), expected_stats(16);
+  for (const S& s : history) {
+    stats.observe(s);
+    expected_stats.observe(s);
+  }
+  becca::LearningParams params;
+  params.max_length = 8;
+  becca::SequenceLibrary<64> library(params, 16), expected(params, 16);
+  const ProjectionRule r = rule(0.0, 0.0, 0.0);
+  EXPECT_EQ(becca::learn_from_goal_history(library, history.begin(), history.end(), stats, r, exclude, true, true), 3u);
+  expected_stats.observe_goal_history(history.begin(), history.end());
+  const auto kept = becca::erase_loops<64>(history, expected_stats, r, exclude);
+  ASSERT_EQ(kept.size(), 4u);
+  EXPECT_EQ(becca::add_projected_tails<64>(expected, kept, expected_stats, r, exclude), 3u);
+  EXPECT_EQ(stats.goal_states(), expected_stats.goal_states());
+  ASSERT_EQ(library.ids(), expected.ids());
+  for (const auto id : library.ids()) EXPECT_EQ(library.sequence(id), expected.sequence(id));
+}
+
+TEST(LearnFromGoalHistory, WithoutTailsOnlyCountsAndAShortHistoryIsIgnored) {
+  BitStatistics<64> stats(8);
+  becca::SequenceLibrary<64> library({}, 8);
+  const std::vector<S> history{bits({0}), bits({1}), bits({2})};
+  EXPECT_EQ(becca::learn_from_goal_history(library, history.begin(), history.end(), stats, {}, S{}, false, false), 0u);
+  EXPECT_EQ(stats.goal_states(), 2u);
+  EXPECT_EQ(library.size(), 0u);
+  EXPECT_EQ(becca::learn_from_goal_history(library, history.begin(), history.begin() + 1, stats, {}, S{}, true, false),
+            0u);
+  EXPECT_EQ(stats.goal_states(), 2u);  // one state: not counted
+}
+
+TEST(LearnFromGoalHistory, StatisticsWiderThanTheLibraryGiveTheSameTails) {
+  // The Python bindings keep their statistics at the widest width; the library is narrower.
+  const std::vector<S> history{bits({0, 5}), bits({1, 6}), bits({2, 7})};
+  BitStatistics<64> narrow(8);
+  BitStatistics<1024> wide(8);
+  for (const S& s : history) {
+    narrow.observe(s);
+    wide.observe(becca::resize_state<1024>(s));
+  }
+  becca::SequenceLibrary<64> a({}, 8), b({}, 8);
+  const ProjectionRule r = rule(0.0, 0.0, 0.0);
+  becca::learn_from_goal_history(a, history.begin(), history.end(), narrow, r, bits({5, 6, 7}), true, false);
+  becca::learn_from_goal_history(b, history.begin(), history.end(), wide, r,
+                                 becca::resize_state<1024>(bits({5, 6, 7})), true, false);
+  ASSERT_EQ(a.size(), 2u);
+  ASSERT_EQ(a.ids(), b.ids());
+  for (const auto id : a.ids()) EXPECT_EQ(a.sequence(id), b.sequence(id));
+  EXPECT_EQ(wide.goal_states(), narrow.goal_states());
+}
+
 TEST(EraseLoops, CutsTheDetourBackToAStateAlreadyVisited) {
   BitStatistics<64> stats(16);
   // Cells 0..3 as bits 0..3, commands as bits 10 (right) and 11 (left).

@@ -84,6 +84,71 @@ def test_bit_statistics_erase_loops_cuts_a_detour():
     assert [np.flatnonzero(s).tolist() for s in kept] == [[2], [1, 3], [1, 4], [1, 7]]
 
 
+def _learn_in_steps(stats, engine, add_tails, erase, **rule):
+    """The learned projection's step as the separate calls it was before learn_from_goal_history."""
+    history = np.array(engine.history(), dtype=bool)
+    if history.shape[0] < 2:
+        return 0
+    stats.observe_goal_history(history)
+    if not add_tails:
+        return 0
+    if erase:
+        history = stats.erase_loops(history, **rule)
+        if history.shape[0] < 2:
+            return 0
+    tails = stats.projected_tails(history, **rule)
+    for tail in tails:
+        engine.library.add(tail)
+    return len(tails)
+
+
+@pytest.mark.parametrize("add_tails,erase", [(True, True), (True, False), (False, False)])
+def test_learn_from_goal_history_is_the_separate_calls_in_one(add_tails, erase):
+    # Two engines see the same random stream (a small world with recurring cells, so loops and
+    # duplicates happen); after each observe one learns in one call, the other in the separate
+    # calls. Their libraries (ids, contents, weights) and counts stay equal.
+    n, commands = 12, np.zeros(12, dtype=bool)
+    commands[:2] = True
+    rule = dict(min_frequency=0.05, min_recurrence=0.01, min_lift=0.0, exclude=commands, by_lift=True,
+                max_frequency=0.9)
+    engines = [bc.Engine(n, max_length=6, capacity=30) for _ in range(2)]
+    stats = [bc.BitStatistics(n) for _ in range(2)]
+    rng = np.random.default_rng(3)
+    added = [0, 0]
+    for t in range(400):
+        state = np.zeros(n, dtype=bool)
+        state[rng.integers(0, 2)] = True
+        state[2 + rng.integers(0, 6)] = True
+        state[8 + rng.integers(0, 4)] = rng.random() < 0.7
+        for k in range(2):
+            stats[k].observe(state)
+            engines[k].observe(state, bc.Goal(np.eye(n, dtype=bool)[7]))
+        added[0] += stats[0].learn_from_goal_history(engines[0], add_tails, erase, **rule)
+        added[1] += _learn_in_steps(stats[1], engines[1], add_tails, erase, **rule)
+    assert added[0] == added[1] and (added[0] > 0) == add_tails
+    a, b = engines[0].library, engines[1].library
+    assert np.array_equal(a.ids(), b.ids()) and len(a) > 0
+    for i in a.ids():
+        assert np.array_equal(a.sequence(i), b.sequence(i)) and a.weight(i) == b.weight(i)
+    assert stats[0].get_state()["goal_states"] == stats[1].get_state()["goal_states"] > 0
+    assert np.array_equal(stats[0].get_state()["goal_counts"], stats[1].get_state()["goal_counts"])
+
+
+def test_learn_from_goal_history_ignores_a_short_history_and_checks_its_arguments():
+    engine, stats = bc.Engine(4), bc.BitStatistics(4)
+    engine.observe(bits(0, n=4), bc.Goal(bits(3, n=4)))
+    assert stats.learn_from_goal_history(engine) == 0  # one state: nothing counted
+    assert stats.goal_states == 0
+    with pytest.raises(ValueError, match="n_bits"):
+        bc.BitStatistics(5).learn_from_goal_history(engine)
+    with pytest.raises(ValueError, match="min_recurrence"):
+        stats.learn_from_goal_history(engine, min_recurrence=2.0)
+    with pytest.raises(ValueError):
+        stats.learn_from_goal_history(engine, exclude=np.zeros(3, dtype=bool))
+    with pytest.raises(TypeError):
+        stats.learn_from_goal_history(engine.library)
+
+
 def test_bit_statistics_state_round_trips_and_bad_input_raises():
     stats = bc.BitStatistics(4)
     stats.observe(bits(0, 3, n=4))

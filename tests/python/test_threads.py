@@ -135,3 +135,33 @@ def test_one_engine_observed_from_several_threads_stays_consistent():
     # Whatever the interleaving, the engine is whole: it saves, loads and saves the same bytes.
     data = engine.to_bytes()
     assert bc.Engine.from_bytes(data).to_bytes() == data
+
+
+def test_one_engine_and_statistics_shared_by_learning_threads_stay_consistent():
+    # learn_from_goal_history takes the statistics' and the engine's locks together, with the
+    # GIL released; threads observing, counting and learning at once must neither deadlock nor
+    # see a half-changed object.
+    n_bits = 100
+    engine, stats = bc.Engine(n_bits, max_length=6, capacity=200), bc.BitStatistics(n_bits)
+    goal = bc.Goal(np.eye(n_bits, dtype=bool)[0])
+    errors, added = [], []
+
+    def learner(seed):
+        rng = np.random.default_rng(seed)
+        try:
+            total = 0
+            for _ in range(300):
+                state = rng.random(n_bits) < 0.1
+                stats.observe(state)
+                engine.observe(state, goal)
+                total += stats.learn_from_goal_history(engine, True, True, min_frequency=0.05)
+                stats.get_state()
+            added.append(total)
+        except Exception as error:  # noqa: BLE001
+            errors.append(error)
+
+    run_in_threads(learner, [(seed,) for seed in range(4)])
+    assert errors == []
+    assert sum(added) > 0 and stats.states == 1200
+    data = engine.to_bytes()
+    assert bc.Engine.from_bytes(data).to_bytes() == data

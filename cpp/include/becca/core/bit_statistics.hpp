@@ -12,7 +12,8 @@
 // add_projected_tails() is the learning rule that uses it: every tail (length >= 2, each ends
 // at the goal) of a goal-reaching history is added to the library with its first element
 // projected. A projected first element that recurs gains weight (library.add reinforces an
-// exact duplicate).
+// exact duplicate). learn_from_goal_history() is the whole step the default agent takes with a
+// judged history: count it, erase its loops, add its projected tails.
 #pragma once
 
 #include <algorithm>
@@ -255,6 +256,41 @@ std::size_t add_projected_tails(SequenceLibrary<W>& library, const std::vector<S
                                 const State<W>& exclude = {}) {
   const auto tails = projected_tails(history, statistics, rule, exclude);
   for (const auto& tail : tails) library.add(tail);
+  return tails.size();
+}
+
+// The learned projection's rule for one judged goal-reaching history, as the default agent
+// applies it after the engine stores a history or a followed plan succeeds (docs/agent.md,
+// "The default agent"). `begin`..`end` is the history, oldest first, its last state the goal
+// state. A history of fewer than 2 states is ignored. Otherwise its states are counted
+// (observe_goal_history); then, with `add_tails`, it is loop-erased (with `erase`; nothing more
+// if fewer than 2 states are left) and its projected tails are added to `library`. Returns the
+// number of tails passed to library.add.
+//
+// The statistics may have another width than the library (SW != W: the Python bindings keep
+// their statistics at the widest width); the states cross between the two with
+// resize_state, so the history must fit in the narrower one (a library's states fit in n_bits).
+template <std::size_t W, std::size_t SW, class It>
+std::size_t learn_from_goal_history(SequenceLibrary<W>& library, It begin, It end, BitStatistics<SW>& statistics,
+                                    const ProjectionRule& rule, const State<SW>& exclude, bool add_tails,
+                                    bool erase) {
+  rule.validate();
+  std::vector<State<SW>> history;
+  for (It it = begin; it != end; ++it) history.push_back(resize_state<SW>(*it));
+  if (history.size() < 2) return 0;
+  statistics.observe_goal_history(history.begin(), history.end());
+  if (!add_tails) return 0;
+  if (erase) {
+    history = erase_loops(history, statistics, rule, exclude);
+    if (history.size() < 2) return 0;
+  }
+  const auto tails = projected_tails(history, statistics, rule, exclude);
+  std::vector<State<W>> tail;
+  for (const auto& t : tails) {
+    tail.clear();
+    for (const auto& s : t) tail.push_back(resize_state<W>(s));
+    library.add(tail);
+  }
   return tails.size();
 }
 

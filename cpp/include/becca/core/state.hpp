@@ -98,6 +98,21 @@ State<W> from_words(const std::uint64_t* words) {
   return state;
 }
 
+// `state` at another width: bits [0, min(To, From)) copied, any others zero. Costs one bit
+// test per bit of the narrower width.
+template <std::size_t To, std::size_t From>
+State<To> resize_state(const State<From>& state) {
+  if constexpr (To == From) {
+    return state;
+  } else {
+    State<To> out;
+    constexpr std::size_t n = To < From ? To : From;
+    for (std::size_t i = 0; i < n; ++i)
+      if (state[i]) out.set(i);
+    return out;
+  }
+}
+
 // A mask of bits [0, n_bits): used to check that nothing is set at or above n_bits.
 template <std::size_t W>
 State<W> low_bits_mask(std::size_t n_bits) {
