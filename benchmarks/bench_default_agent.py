@@ -14,7 +14,7 @@ Targets (issue 13): median <= 50 us and p99 <= 1 ms.
 ``--node-budget N`` runs the default agent with the Planner's chain-search budget N instead of
 its default (2000): a different agent (its chains, and so its decisions, can differ), to measure
 what a smaller budget buys; the table then also gives the goals reached per 1000 steps.
-``--work-budget N`` does the same for the chain search's work budget (the default's 40,000 units;
+``--work-budget N`` does the same for the chain search's work budget (the default's 20,000 units;
 0 = no bound, the default before the ninth round: docs/benchmarks.md, "The chain search's work
 budget").
 """
@@ -48,7 +48,7 @@ def main(argv=None) -> int:
     parser.add_argument("--node-budget", type=int, default=None,
                         help="the Planner's node_budget (default: the default agent's, 2000); changes the agent")
     parser.add_argument("--work-budget", type=int, default=None,
-                        help="the Planner's work_budget (default: the default agent's, 40000; 0 = no bound, the "
+                        help="the Planner's work_budget (default: the default agent's, 20000; 0 = no bound, the "
                              "default before the ninth round); changes the agent")
     args = parser.parse_args(argv)
     planner = {}

@@ -94,12 +94,12 @@ PRESETS = {
     # joint bins), the recorded windows leave it out, found from bit-pair counts
     # (COARSE_RECORD_VIEW; docs/agent.md, "Fifth round"). When its goal changes, it records the
     # last 8,192 states again over the goal bits' one-hot groups and records over them from then
-    # on (GOAL_REPLAY; docs/agent.md, "Eighth round"). A chain search stops once it has spent 40,000
-    # work units (about 0.45 ms replayed, up to twice that in the agent's loop; docs/agent.md,
-    # "Ninth round"), so no step waits on a long search.
+    # on (GOAL_REPLAY; docs/agent.md, "Eighth round"). A chain search stops once it has spent 20,000
+    # work units (about 0.25 ms replayed, up to twice that in the agent's loop; docs/agent.md,
+    # "Ninth round" and "Tenth round"), so no step waits on a long search.
     "learned": {"learned_context": "default", "max_length": 16, "replan": True, "capacity": 50_000,
                 "record": True, "max_window": 5, "chains": True, "chain_cache": True, "chain_backoff": 16,
-                "work_budget": 40_000,
+                "work_budget": 20_000,
                 "exploration": ExplorationSchedule(start=0.3, end=0.0, half_life=2000.0), "weaken_factor": 0.1,
                 "coarse_record_view": "default", "goal_replay": "default"},
 }

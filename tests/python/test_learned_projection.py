@@ -232,8 +232,8 @@ def test_default_agent_uses_no_layout_and_no_hand_picked_mask():
     assert agent.coarse_record_view == bc.agent.COARSE_RECORD_VIEW
     assert agent.coarse_record_view["require_cover"] is False and agent.coarse_record_view["only_if_refined"]
     assert bc.Agent.for_world(world, seed=0, preset="paper").coarse_record_view is None
-    # the ninth round's: a chain search stops after 40,000 work units (the Planner's own default: none)
-    assert agent.planner.work_budget == 40_000 and bc.Planner().work_budget == 0
+    # the tenth round's: a chain search stops after 20,000 work units (the Planner's own default: none)
+    assert agent.planner.work_budget == 20_000 and bc.Planner().work_budget == 0
     assert bc.Agent.for_world(world, seed=0, work_budget=0).planner.work_budget == 0
     # a recording view given by the caller replaces it
     named = bc.Agent.for_world(world, seed=0, record_view="joints")

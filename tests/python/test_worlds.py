@@ -106,3 +106,27 @@ def test_novel_goal_repeats_keep_the_world_and_change_only_the_agent_seed():
     assert "| corridor20 | random | 6 |" in table  # 3 goals x 2 runs, pooled
     with pytest.raises(ValueError, match="repeats"):
         experiments.run_novel_goals(["corridor20"], ["random"], [3], workers=1, repeats=0)
+
+
+def test_paired_runs_give_every_agent_the_named_agents_seed():
+    from becca_cpp.experiments import worlds as experiments
+
+    # learned_wb20k is the default's parameters under another name (the default's work budget
+    # is 20,000 since the tenth round): paired with the default it is the default, step for step.
+    assert experiments.make_agent("learned_wb20k", worlds.make("grid_noisy", seed=0), 1).planner.work_budget == \
+        experiments.make_agent("default", worlds.make("grid_noisy", seed=0), 1).planner.work_budget
+    paired = experiments.run_suite(["grid_noisy"], ["default", "learned_wb20k"], [0], workers=1, budget=1500,
+                                   progress=False, paired="default")
+    assert [r["seeded_as"] for r in paired] == ["default", "default"]
+    assert paired[0]["reached"] == paired[1]["reached"] and paired[0]["library"] == paired[1]["library"]
+    own = experiments.run_suite(["grid_noisy"], ["learned_wb20k"], [0], workers=1, budget=1500, progress=False)
+    assert own[0]["seeded_as"] == "learned_wb20k"
+    assert experiments.agent_seed(0, "learned_wb20k") != experiments.agent_seed(0, "default")
+    arm = experiments.run_arm(("random", 3, 0.01, "default"))
+    assert arm["seeded_as"] == "default"
+    novel = experiments.run_novel(("corridor20", "random", 3, 0, "default"))
+    assert novel["seeded_as"] == "default"
+    with pytest.raises(ValueError, match="unknown agent"):
+        experiments.run_suite(["grid"], ["default"], [0], workers=1, budget=10, paired="nobody")
+    with pytest.raises(SystemExit):
+        experiments.main(["--paired", "nobody", "--worlds", "grid"])

@@ -8,7 +8,8 @@ Protocol (fixed before any tuning run; docs/results.md): every world of
 3 * 10^4 for the classic-control tasks), one reset at the start, episodes back to back. The
 metric is the mean reward per step: goal reaches (``world.info["reached"]``) divided by the
 budget. Every agent meets the same world seeds; its own seed is derived from the world seed and
-its name. The selection criterion: the geometric mean over the suite's worlds of
+its name (with ``--paired NAME``, from NAME's: every agent then draws the random numbers NAME
+would, so two variants of one agent differ by their parameters only). The selection criterion: the geometric mean over the suite's worlds of
 ``(R_agent + 1/T) / (R_qlearning + 1/T)`` (``T`` the budget: one reach per run, so a world where
 both score nothing counts 1), ties broken by the number of worlds won (R_agent > R_qlearning).
 The held-out world (:data:`becca_cpp.worlds.HELD_OUT`) is run and reported apart.
@@ -130,15 +131,23 @@ def make_agent(name: str, world, seed: int):
     return registry.make_agent("worlds", name, world, seed)[0]
 
 
+def _seeded_as(job, index: int, agent_name: str) -> str:
+    """The name whose agent seed a job uses: its element ``index`` if given (``--paired``), else
+    the agent's own name."""
+    return job[index] if len(job) > index and job[index] is not None else agent_name
+
+
 def run_one(job) -> dict:
-    """One agent on one world for its budget: ``job`` = (world, agent, seed, budget or None)."""
+    """One agent on one world for its budget: ``job`` = (world, agent, seed, budget or None[,
+    seeded_as]); ``seeded_as`` (default: the agent's name) is the name whose agent seed it uses."""
     from becca_cpp import worlds
 
-    world_name, agent_name, seed, budget = job
+    world_name, agent_name, seed, budget = job[:4]
+    seeded_as = _seeded_as(job, 4, agent_name)
     case = worlds.CASES[world_name]
     steps = int(budget or case.budget)
     world = case.make(seed)
-    agent = make_agent(agent_name, world, agent_seed(seed, agent_name))
+    agent = make_agent(agent_name, world, agent_seed(seed, seeded_as))
     state = world.reset(seed=seed)
     reset = getattr(agent, "reset", None)
     if callable(reset):
@@ -160,17 +169,27 @@ def run_one(job) -> dict:
     if callable(close):
         close()
     engine = getattr(agent, "engine", None)
-    return {"world": world_name, "agent": agent_name, "seed": int(seed), "steps": steps, "reached": int(reached),
+    return {"world": world_name, "agent": agent_name, "seed": int(seed), "seeded_as": seeded_as, "steps": steps,
+            "reached": int(reached),
             "reward_per_step": reached / steps, "seconds": seconds,
             "step_us_median": float(np.median(times) * 1e6), "step_us_p99": float(np.percentile(times, 99) * 1e6),
             "cpu_us_median": float(np.median(cpu) * 1e6), "cpu_us_p99": float(np.percentile(cpu, 99) * 1e6),
             "library": int(len(engine.library)) if engine is not None else None}
 
 
+def _check_paired(paired: Optional[str]) -> None:
+    """ValueError unless ``paired`` is None or the name of an agent of this experiment."""
+    if paired is not None:
+        from . import agents as registry
+        registry.get("worlds", paired)  # ValueError naming the agents for an unknown name
+
+
 def run_suite(world_names: Sequence[str], agents: Sequence[str], seeds: Sequence[int], workers: int = 2,
-              budget: Optional[int] = None, progress: bool = True) -> List[dict]:
-    """Every (world, agent, seed) job, over ``workers`` processes (niced)."""
-    jobs = [(w, a, int(s), budget) for w in world_names for a in agents for s in seeds]
+              budget: Optional[int] = None, progress: bool = True, paired: Optional[str] = None) -> List[dict]:
+    """Every (world, agent, seed) job, over ``workers`` processes (niced). With ``paired`` (an
+    agent's name) every agent uses that agent's seed instead of its own."""
+    _check_paired(paired)
+    jobs = [(w, a, int(s), budget, paired) for w in world_names for a in agents for s in seeds]
     # Longest first, so the two workers finish together.
     from becca_cpp import worlds
     jobs.sort(key=lambda j: -(j[3] or worlds.CASES[j[0]].budget))
@@ -196,15 +215,17 @@ ARM_BLOCK = 1000
 
 def run_arm(job) -> dict:
     """One agent through the arm protocol on :class:`becca_cpp.worlds.BitsOnlyArm`:
-    ``job`` = (agent, seed, scale). Returns goals per block and the step times."""
+    ``job`` = (agent, seed, scale[, seeded_as]), ``seeded_as`` as in :func:`run_one`. Returns
+    goals per block and the step times."""
     import becca_cpp as bc
     from becca_cpp import worlds
 
-    agent_name, seed, scale = job
+    agent_name, seed, scale = job[:3]
+    seeded_as = _seeded_as(job, 3, agent_name)
     world = worlds.BitsOnlyArm(seed=seed)
     world.set_task(bc.SUBTASK_A)
     state = world.reset(seed=seed)
-    agent = make_agent(agent_name, world, agent_seed(seed, agent_name))
+    agent = make_agent(agent_name, world, agent_seed(seed, seeded_as))
     block = max(1, int(round(ARM_BLOCK * scale)))
     goals, times, cpu = [], [], []
     clock, cpu_clock = time.perf_counter, time.thread_time
@@ -223,7 +244,7 @@ def run_arm(job) -> dict:
             goals.append(int(count))
     times, cpu = np.asarray(times), np.asarray(cpu)
     engine = getattr(agent, "engine", None)
-    return {"world": "arm", "agent": agent_name, "seed": int(seed), "goals_per_block": goals,
+    return {"world": "arm", "agent": agent_name, "seed": int(seed), "seeded_as": seeded_as, "goals_per_block": goals,
             "seconds": clock() - started, "step_us_median": float(np.median(times) * 1e6),
             "step_us_p99": float(np.percentile(times, 99) * 1e6),
             "cpu_us_median": float(np.median(cpu) * 1e6), "cpu_us_p99": float(np.percentile(cpu, 99) * 1e6),
@@ -231,9 +252,11 @@ def run_arm(job) -> dict:
 
 
 def run_arm_protocol(agents: Sequence[str], seeds: Sequence[int], workers: int = 2, scale: float = 1.0,
-                     progress: bool = True) -> List[dict]:
-    """The arm protocol for every (agent, seed), over ``workers`` processes."""
-    jobs = [(a, int(s), scale) for a in agents for s in seeds]
+                     progress: bool = True, paired: Optional[str] = None) -> List[dict]:
+    """The arm protocol for every (agent, seed), over ``workers`` processes; ``paired`` as in
+    :func:`run_suite`."""
+    _check_paired(paired)
+    jobs = [(a, int(s), scale, paired) for a in agents for s in seeds]
     return _run_jobs(run_arm, jobs, workers, progress,
                      lambda r: f"arm {r['agent']} {r['seed']}: {r['goals_per_block']} mean "
                                f"{np.mean(r['goals_per_block']):.1f} ({r['seconds']:.0f} s)")
@@ -290,7 +313,7 @@ def _novel_setup(world_name: str, seed: int):
     raise ValueError(f"unknown novel-goals world {world_name!r}; choose from corridor20, grid, arm")
 
 
-def novel_agent_seed(seed: int, agent: str, repeat: int = 0) -> int:
+def novel_agent_seed(seed: int, agent: str, repeat: int = 0) -> int:  # agent: the name seeded as
     """The agent's own seed in repeat ``repeat`` of a novel-goals run on world seed ``seed``:
     :func:`agent_seed` for repeat 0 (so one repeat is the run as it always was), else derived
     from the world seed, the agent's seed stream and the repeat."""
@@ -301,20 +324,21 @@ def novel_agent_seed(seed: int, agent: str, repeat: int = 0) -> int:
 
 
 def run_novel(job) -> dict:
-    """``job`` = (world name, agent, seed[, repeat]): the learning period, then every novel goal.
-    The world (its seeds, its resets) is the same in every repeat; the agent's own seed is
-    :func:`novel_agent_seed`."""
+    """``job`` = (world name, agent, seed[, repeat[, seeded_as]]): the learning period, then
+    every novel goal. The world (its seeds, its resets) is the same in every repeat; the agent's
+    own seed is :func:`novel_agent_seed` of ``seeded_as`` (as in :func:`run_one`)."""
     import becca_cpp as bc
 
     from .agents import episode_seed
 
     world_name, agent_name, seed = job[:3]
     repeat = int(job[3]) if len(job) > 3 else 0
+    seeded_as = _seeded_as(job, 4, agent_name)
     world, goal_masks = _novel_setup(world_name, seed)
     if world_name == "arm":
         world.set_task(bc.SUBTASK_A)
     state = world.reset(seed=seed)
-    agent = make_agent(agent_name, world, novel_agent_seed(seed, agent_name, repeat))
+    agent = make_agent(agent_name, world, novel_agent_seed(seed, seeded_as, repeat))
     for _ in range(NOVEL_LEARNING):
         state = world.step(agent.step(state))
     out = []
@@ -338,17 +362,20 @@ def run_novel(job) -> dict:
                 if hasattr(agent, "reset"):
                     agent.reset()
         out.append({"goal": name, "first_reach": first, "reaches": reaches})
-    return {"world": world_name, "agent": agent_name, "seed": int(seed), "repeat": repeat, "goals": out}
+    return {"world": world_name, "agent": agent_name, "seed": int(seed), "repeat": repeat, "seeded_as": seeded_as,
+            "goals": out}
 
 
 def run_novel_goals(world_names: Sequence[str], agents: Sequence[str], seeds: Sequence[int],
-                    workers: int = 2, repeats: int = 1) -> List[dict]:
+                    workers: int = 2, repeats: int = 1, paired: Optional[str] = None) -> List[dict]:
     """Every (world, agent, seed, repeat) novel-goals job, over ``workers`` processes. With
     ``repeats`` > 1 every agent meets the same worlds with ``repeats`` seeds of its own, so
-    agents are compared on the same worlds over several draws of their own randomness."""
+    agents are compared on the same worlds over several draws of their own randomness;
+    ``paired`` as in :func:`run_suite`."""
     if not isinstance(repeats, int) or isinstance(repeats, bool) or repeats < 1:
         raise ValueError(f"repeats: expected an int >= 1, got {repeats!r}")
-    jobs = [(w, a, int(s), k) for w in world_names for a in agents for s in seeds for k in range(repeats)]
+    _check_paired(paired)
+    jobs = [(w, a, int(s), k, paired) for w in world_names for a in agents for s in seeds for k in range(repeats)]
     return _run_jobs(run_novel, jobs, workers, False)
 
 
@@ -451,12 +478,20 @@ def main(argv: Optional[List[str]] = None) -> int:
                         help="novel goals instead of the suite on these worlds (corridor20,grid,arm)")
     parser.add_argument("--agent-seeds", type=int, default=1,
                         help="novel goals: seeds of its own per agent and world seed (default 1)")
+    parser.add_argument("--paired", default=None, metavar="AGENT",
+                        help="give every agent the agent seed AGENT gets (e.g. --paired default), so variants "
+                             "of one agent differ by their parameters only; default: each its own")
     args = parser.parse_args(argv)
+    try:
+        _check_paired(args.paired)
+    except ValueError as error:
+        parser.error(f"--paired: {error}")
     if args.novel:
         agents = [a for a in args.agents.split(",") if a]
         names = [n for n in args.novel.split(",") if n]
         started = time.perf_counter()
-        records = run_novel_goals(names, agents, _seeds(args.seeds), workers=args.workers, repeats=args.agent_seeds)
+        records = run_novel_goals(names, agents, _seeds(args.seeds), workers=args.workers, repeats=args.agent_seeds,
+                                  paired=args.paired)
         print(f"Novel goals after {NOVEL_LEARNING} learning steps, {NOVEL_PHASE} per goal (seeds {args.seeds}, "
               f"{args.agent_seeds} agent seed(s) each)")
         print(novel_table(records, agents, names))
@@ -468,7 +503,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     if args.arm:
         agents = [a for a in args.agents.split(",") if a]
         started = time.perf_counter()
-        records = run_arm_protocol(agents, _seeds(args.seeds), workers=args.workers, scale=args.arm_scale)
+        records = run_arm_protocol(agents, _seeds(args.seeds), workers=args.workers, scale=args.arm_scale,
+                                   paired=args.paired)
         print(f"Bits-only arm, protocol x {args.arm_scale}: goals per block (seeds {args.seeds})")
         print(arm_table(records, agents))
         print(f"wall {time.perf_counter() - started:.0f} s")
@@ -487,7 +523,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     agents = [a for a in args.agents.split(",") if a]
     seeds = _seeds(args.seeds)
     started = time.perf_counter()
-    records = run_suite(names, agents, seeds, workers=args.workers, budget=args.budget)
+    records = run_suite(names, agents, seeds, workers=args.workers, budget=args.budget, paired=args.paired)
     print(f"Mean reward per step x 1000 (SD over seeds {args.seeds}); budgets: "
           + ", ".join(f"{n} {worlds.CASES[n].budget if args.budget is None else args.budget}" for n in names))
     print(table(records, agents, names))
