@@ -25,7 +25,7 @@ using becca_test::random_state;
 template <std::size_t W>
 void compare(std::uint64_t seed, int trials) {
   std::mt19937_64 rng(seed);
-  int chosen = 0, compared = 0;
+  int chosen = 0, compared = 0, unreachable = 0;
   for (int trial = 0; trial < trials; ++trial) {
     const std::size_t n_bits = std::uniform_int_distribution<std::size_t>(8, 20)(rng);
     becca::LearningParams params;
@@ -76,7 +76,10 @@ void compare(std::uint64_t seed, int trials) {
       EXPECT_EQ(found.matches, expected.matches);
       EXPECT_EQ(found.reaching, expected.reaching);
       EXPECT_EQ(found.eligible, expected.eligible);
-      EXPECT_EQ(found.commands, expected.commands);
+      // When no stored sequence can reach the goal the one pass only counts the matches.
+      const bool reachable = lib.may_reach(goal);
+      EXPECT_EQ(found.commands, reachable ? expected.commands : 0u);
+      unreachable += !reachable && expected.matches > 0;
       EXPECT_EQ(found.chosen, expected.chosen);
       EXPECT_EQ(found.command, expected.command);
       // Bit-identical doubles (memcmp also tells -0.0 from +0.0).
@@ -88,8 +91,9 @@ void compare(std::uint64_t seed, int trials) {
       ++compared;
     }
   }
-  // The comparisons covered choices made, not only empty ones.
+  // The comparisons covered choices made, not only empty ones, and the shortcut with matches.
   EXPECT_GT(chosen, compared / 5);
+  EXPECT_GT(unreachable, 0);
 }
 
 TEST(PlanChoiceOnePass, SameChoiceAsOverThePlanList64) { compare<64>(21, 120); }

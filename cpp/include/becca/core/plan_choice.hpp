@@ -51,7 +51,7 @@ struct PlanChoice {
   std::size_t matches = 0;   // sequences weighed (the plans given)
   std::size_t reaching = 0;  // of them, those reaching the goal
   std::size_t eligible = 0;  // of those, the ones with steps_to_goal < max_steps
-  std::size_t commands = 0;  // distinct commands the sequences start with
+  std::size_t commands = 0;  // distinct commands the weighed sequences start with (see below)
   bool chosen = false;       // eligible > 0: the fields below are set
   State<W> command;          // the chosen command: element 1 of its plans & command mask
   double score = 0.0;        // its score (sum of its sequences' values)
@@ -139,10 +139,19 @@ PlanChoice<W> choose_plan(const std::vector<Plan<W>>& plans, const State<W>& com
 
 // choose_plan(library.plans(state, goal, true), command_mask, weighing) in one pass over the
 // matching sequences, without building the Plan list: the same values, scores, order and
-// exceptions (tests/cpp/test_engine.cpp compares the two).
+// exceptions (tests/cpp/test_plan_choice_one_pass.cpp compares the two). One shortcut: when no
+// stored sequence holds every bit of a goal mask after its first element
+// (SequenceLibrary::may_reach), no match can reach the goal and nothing can be chosen, so the
+// matches are only counted; nothing is weighed and `commands` is 0. (Only when discount_power
+// covers every length the library holds, so that the full pass could not have thrown.)
 template <std::size_t W>
 PlanChoice<W> choose_plan(const SequenceLibrary<W>& library, const State<W>& state, const Goal<W>& goal,
                           const State<W>& command_mask, const PlanWeighing& weighing) {
+  if (weighing.discount_power.size() >= library.max_length() && !library.may_reach(goal)) {
+    PlanChoice<W> out;
+    out.matches = library.count_matching(state);
+    return out;
+  }
   struct Row {
     std::uint64_t id;
     double value;

@@ -215,6 +215,14 @@ class SequenceLibrary {
 
   // Ids of the sequences whose first element is a subset of `state`, ascending.
   std::vector<Id> matching(const State<W>& state) const { return matching_impl(state, Strategy::automatic); }
+  // How many sequences matching(state) would list (no sort, no list).
+  std::size_t count_matching(const State<W>& state) const {
+    const auto state_words = to_words<W>(state);
+    thread_local std::vector<std::size_t> slots;  // a call runs on one thread and calls nothing
+    slots.clear();
+    matching_slots(state_words.data(), Strategy::automatic, slots);
+    return slots.size();
+  }
   // The same through a linear scan of all first elements (the reference implementation).
   std::vector<Id> matching_scan(const State<W>& state) const { return matching_impl(state, Strategy::scan); }
   // The same through the inverted index only.
