@@ -9,9 +9,10 @@ Protocol (fixed before any tuning run; docs/results.md): every world of
 metric is the mean reward per step: goal reaches (``world.info["reached"]``) divided by the
 budget. Every agent meets the same world seeds; its own seed is derived from the world seed and
 its name (with ``--paired NAME``, from NAME's: every agent then draws the random numbers NAME
-would, so two variants of one agent differ by their parameters only). The selection criterion: the geometric mean over the suite's worlds of
-``(R_agent + 1/T) / (R_qlearning + 1/T)`` (``T`` the budget: one reach per run, so a world where
-both score nothing counts 1), ties broken by the number of worlds won (R_agent > R_qlearning).
+would, so two variants of one agent differ by their parameters only). The selection criterion:
+the geometric mean over the suite's worlds of ``(R_agent + 1/T) / (R_qlearning + 1/T)``
+(``T`` the budget: one reach per run, so a world where both score nothing counts 1), ties
+broken by the number of worlds won (R_agent > R_qlearning).
 The held-out world (:data:`becca_cpp.worlds.HELD_OUT`) is run and reported apart.
 
 Agents (:data:`AGENTS`): ``default`` (``bc.Agent.for_world(world)``, nothing else), ``paper``
@@ -313,10 +314,11 @@ def _novel_setup(world_name: str, seed: int):
     raise ValueError(f"unknown novel-goals world {world_name!r}; choose from corridor20, grid, arm")
 
 
-def novel_agent_seed(seed: int, agent: str, repeat: int = 0) -> int:  # agent: the name seeded as
-    """The agent's own seed in repeat ``repeat`` of a novel-goals run on world seed ``seed``:
-    :func:`agent_seed` for repeat 0 (so one repeat is the run as it always was), else derived
-    from the world seed, the agent's seed stream and the repeat."""
+def novel_agent_seed(seed: int, agent: str, repeat: int = 0) -> int:
+    """The own seed of ``agent`` (the name an agent is seeded as) in repeat ``repeat`` of a
+    novel-goals run on world seed ``seed``: :func:`agent_seed` for repeat 0 (so one repeat is
+    the run as it always was), else derived from the world seed, the agent's seed stream and the
+    repeat."""
     if repeat == 0:
         return agent_seed(seed, agent)
     from . import agents as registry
