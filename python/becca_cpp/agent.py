@@ -95,8 +95,9 @@ PRESETS = {
     # (COARSE_RECORD_VIEW; docs/agent.md, "Fifth round"). When its goal changes, it records the
     # last 8,192 states again over the goal bits' one-hot groups and records over them from then
     # on (GOAL_REPLAY; docs/agent.md, "Eighth round"). A chain search stops once it has spent 20,000
-    # work units (about 0.25 ms replayed, up to twice that in the agent's loop; docs/agent.md,
-    # "Ninth round" and "Tenth round"), so no step waits on a long search.
+    # work units (about 0.2 ms replayed; in the agent's loop, on a large library whose memory is
+    # cold, up to about 1 ms; docs/agent.md, "Ninth round" and "Tenth round"), so no step waits
+    # on a long search.
     "learned": {"learned_context": "default", "max_length": 16, "replan": True, "capacity": 50_000,
                 "record": True, "max_window": 5, "chains": True, "chain_cache": True, "chain_backoff": 16,
                 "work_budget": 20_000,

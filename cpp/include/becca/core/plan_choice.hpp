@@ -48,7 +48,7 @@ struct PlanWeighing {
 // The outcome of choose_plan.
 template <std::size_t W>
 struct PlanChoice {
-  std::size_t matches = 0;   // sequences weighed (the plans given)
+  std::size_t matches = 0;   // matching sequences (the plans given)
   std::size_t reaching = 0;  // of them, those reaching the goal
   std::size_t eligible = 0;  // of those, the ones with steps_to_goal < max_steps
   std::size_t commands = 0;  // distinct commands the weighed sequences start with (see below)
