@@ -116,8 +116,9 @@ def main(argv=None) -> int:
         close()
 
     decisions = np.array([str(d) for d in decisions])
+    p99 = np.percentile(totals, 99)
     print(f"{args.world}, seed {args.seed}, {steps} steps, library {len(agent.engine.library)}: step median "
-          f"{np.median(totals):.1f} us, p99 {np.percentile(totals, 99):.0f} us (wall, with the wrappers)")
+          f"{np.median(totals):.1f} us, p99 {p99:.0f} us (wall, with the wrappers)")
     print()
     print("| decision | steps | step | " + " | ".join(PARTS) + " |")
     print("|---|---:|---:|" + "---:|" * len(PARTS))
@@ -126,9 +127,9 @@ def main(argv=None) -> int:
         cells = " | ".join(f"{np.median(parts[key][mask]):.1f}" for key in PARTS)
         print(f"| {kind} | {100 * mask.mean():.1f}% | {np.median(totals[mask]):.1f} | {cells} |")
     print("(medians in us over the steps of each decision; a part's median and the step's need not add up)")
-    slow = np.flatnonzero(totals >= np.percentile(totals, 99))
+    slow = np.flatnonzero(totals >= p99)
     print()
-    print(f"The slowest 1% ({len(slow)} steps, >= {np.percentile(totals, 99):.0f} us): decisions "
+    print(f"The slowest 1% ({len(slow)} steps, >= {p99:.0f} us): decisions "
           + ", ".join(f"{k} {n}" for k, n in collections.Counter(decisions[slow]).most_common())
           + "; engine events " + ", ".join(f"{k} {n}" for k, n in collections.Counter(events[i] for i in slow).most_common())
           + f"; Planner median {np.median(parts['planner'][slow]):.0f} us, the rest {np.median(totals[slow] - parts['planner'][slow]):.0f} us; "

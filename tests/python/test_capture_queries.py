@@ -1,20 +1,16 @@
 """benchmarks/capture_queries.py writes a library and query file bench_chain_replay can read."""
 
-import importlib.util
 from pathlib import Path
 
 import numpy as np
 
 import becca_cpp as bc
 
-SCRIPT = Path(__file__).resolve().parents[2] / "benchmarks" / "capture_queries.py"
+import benchmark_scripts
 
 
 def load_script():
-    spec = importlib.util.spec_from_file_location("capture_queries", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return benchmark_scripts.load("capture_queries")
 
 
 def test_capture_writes_the_library_and_every_query_of_the_recorded_steps(tmp_path):

@@ -1,20 +1,14 @@
 """benchmarks/profile_default_step.py runs the default agent unchanged and prints its step's parts."""
 
-import importlib.util
-from pathlib import Path
-
 import pytest
 
 from becca_cpp.experiments.worlds import run_one
 
-SCRIPT = Path(__file__).resolve().parents[2] / "benchmarks" / "profile_default_step.py"
+import benchmark_scripts
 
 
 def load_script():
-    spec = importlib.util.spec_from_file_location("profile_default_step", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return benchmark_scripts.load("profile_default_step")
 
 
 def test_profile_prints_every_decision_with_its_parts(capsys):

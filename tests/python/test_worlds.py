@@ -121,6 +121,8 @@ def test_paired_runs_give_every_agent_the_named_agents_seed():
     assert paired[0]["reached"] == paired[1]["reached"] and paired[0]["library"] == paired[1]["library"]
     own = experiments.run_suite(["grid_noisy"], ["learned_wb20k"], [0], workers=1, budget=1500, progress=False)
     assert own[0]["seeded_as"] == "learned_wb20k"
+    # Its own seed draws other random numbers: unpaired, the same parameters give another run.
+    assert (own[0]["reached"], own[0]["library"]) != (paired[0]["reached"], paired[0]["library"])
     assert experiments.agent_seed(0, "learned_wb20k") != experiments.agent_seed(0, "default")
     arm = experiments.run_arm(("random", 3, 0.01, "default"))
     assert arm["seeded_as"] == "default"

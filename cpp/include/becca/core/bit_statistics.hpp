@@ -195,6 +195,33 @@ class BitStatistics {
   std::vector<std::uint64_t> counts_, goal_counts_;
 };
 
+namespace detail {
+// Loop erasure on the projections `keys` of a history's states (erase_loops, below): the
+// indices of the states kept, ascending. From a state whose projection recurs later (not in
+// the last state, and never for an empty projection) the history jumps to the state after
+// its last recurrence.
+template <std::size_t W>
+std::vector<std::size_t> kept_after_loop_erasure(const std::vector<State<W>>& keys) {
+  const std::size_t n = keys.size();
+  std::vector<std::size_t> out;
+  out.reserve(n);
+  std::size_t i = 0;
+  while (i < n) {
+    out.push_back(i);
+    if (i + 1 >= n) break;
+    std::size_t last = i;
+    if (keys[i].any())
+      for (std::size_t j = n - 2; j > i; --j)
+        if (keys[j] == keys[i]) {
+          last = j;
+          break;
+        }
+    i = last + 1;
+  }
+  return out;
+}
+}  // namespace detail
+
 // The projected tails of a goal-reaching history (oldest state first, the last one the goal
 // state): for each start 0..h-2 the tail history[start..] with its first element projected
 // (BitStatistics::project); tails whose projected first element is empty are left out (they
@@ -227,24 +254,10 @@ template <std::size_t W>
 std::vector<State<W>> erase_loops(const std::vector<State<W>>& history, const BitStatistics<W>& statistics,
                                   const ProjectionRule& rule, const State<W>& exclude = {}) {
   rule.validate();
-  const std::size_t n = history.size();
-  std::vector<State<W>> keys(n);
-  for (std::size_t i = 0; i < n; ++i) keys[i] = statistics.project(history[i], rule, exclude);
+  std::vector<State<W>> keys(history.size());
+  for (std::size_t i = 0; i < history.size(); ++i) keys[i] = statistics.project(history[i], rule, exclude);
   std::vector<State<W>> out;
-  out.reserve(n);
-  std::size_t i = 0;
-  while (i < n) {
-    out.push_back(history[i]);
-    if (i + 1 >= n) break;
-    std::size_t last = i;
-    if (keys[i].any())
-      for (std::size_t j = n - 2; j > i; --j)
-        if (keys[j] == keys[i]) {
-          last = j;
-          break;
-        }
-    i = last + 1;
-  }
+  for (const std::size_t i : detail::kept_after_loop_erasure(keys)) out.push_back(history[i]);
   return out;
 }
 
@@ -280,18 +293,27 @@ std::size_t learn_from_goal_history(SequenceLibrary<W>& library, It begin, It en
   if (history.size() < 2) return 0;
   statistics.observe_goal_history(history.begin(), history.end());
   if (!add_tails) return 0;
+  // Each state is projected once: the same projections serve the loop erasure and the tails'
+  // first elements (as erase_loops then projected_tails would compute them).
+  std::vector<State<SW>> keys(history.size());
+  for (std::size_t i = 0; i < history.size(); ++i) keys[i] = statistics.project(history[i], rule, exclude);
+  std::vector<std::size_t> kept;
   if (erase) {
-    history = erase_loops(history, statistics, rule, exclude);
-    if (history.size() < 2) return 0;
+    kept = detail::kept_after_loop_erasure(keys);
+  } else {
+    for (std::size_t i = 0; i < history.size(); ++i) kept.push_back(i);
   }
-  const auto tails = projected_tails(history, statistics, rule, exclude);
+  std::size_t added = 0;
   std::vector<State<W>> tail;
-  for (const auto& t : tails) {
+  for (std::size_t start = 0; start + 1 < kept.size(); ++start) {
+    if (keys[kept[start]].none()) continue;  // an empty first element would match every state
     tail.clear();
-    for (const auto& s : t) tail.push_back(resize_state<W>(s));
+    tail.push_back(resize_state<W>(keys[kept[start]]));
+    for (std::size_t k = start + 1; k < kept.size(); ++k) tail.push_back(resize_state<W>(history[kept[k]]));
     library.add(tail);
+    ++added;
   }
-  return tails.size();
+  return added;
 }
 
 }  // namespace becca
