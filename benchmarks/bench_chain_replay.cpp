@@ -14,8 +14,13 @@
 // best of --repeats passes per query, and a checksum of the results (chain ids and order; plan
 // choices), so two builds can be compared for identical results.
 //
+// A replay asks its queries back to back, so the library's memory stays in the caches; in an
+// agent's loop the Python code between two queries evicts much of it. --evict KB writes a
+// buffer of KB kilobytes before every timed pass (outside the timing), so each query starts
+// with cold caches, as in the loop (e.g. --evict 4096 with --repeats 1).
+//
 // Run: build/<dir>/benchmarks/bench_chain_replay LIBRARY QUERIES [--repeats 3] [--max-hops 3]
-//      [--node-budget 2000] [--max-chains 8] [--work-budget 0]
+//      [--node-budget 2000] [--max-chains 8] [--work-budget 0] [--evict 0]
 #include <becca/core/chain_search.hpp>
 #include <becca/core/goal.hpp>
 #include <becca/core/persistence.hpp>
@@ -63,7 +68,8 @@ double percentile(std::vector<double> v, double p) {
 
 template <std::size_t W>
 int run(const std::string& library_path, std::size_t n_bits, const std::vector<std::size_t>& mask_bits,
-        const std::vector<Query>& queries, std::size_t repeats, const becca::ChainLimits& limits) {
+        const std::vector<Query>& queries, std::size_t repeats, const becca::ChainLimits& limits,
+        std::size_t evict_kb) {
   using State = becca::State<W>;
   const auto lib = becca::load_library<W>(library_path);
   auto make = [](const std::vector<std::size_t>& bits) {
@@ -78,6 +84,9 @@ int run(const std::string& library_path, std::size_t n_bits, const std::vector<s
   std::uint64_t chain_sum = 0, plan_sum = 0;
   std::size_t expanded = 0, exhausted = 0, found = 0, scanned = 0, generated = 0, work = 0, reads = 0, plan_matches = 0;
   std::vector<double> chain_work;
+  std::vector<std::uint64_t> evict(evict_kb * 1024 / sizeof(std::uint64_t));
+  volatile std::uint64_t* const evict_words = evict.data();  // volatile: the writes are kept
+  std::uint64_t evict_count = 0;
   for (const Query& q : queries) {
     const State state = make(q.state);
     std::vector<State> masks;
@@ -85,6 +94,7 @@ int run(const std::string& library_path, std::size_t n_bits, const std::vector<s
     const becca::Goal<W> goal(masks);
     double best = 1e300;
     for (std::size_t r = 0; r < repeats; ++r) {
+      for (std::size_t k = 0; k < evict.size(); ++k) evict_words[k] = evict_count++;
       const auto t0 = Clock::now();
       if (q.kind == 'C') {
         becca::ChainSearchStats stats;
@@ -123,8 +133,9 @@ int run(const std::string& library_path, std::size_t n_bits, const std::vector<s
     return v.empty() ? 0.0 : s / double(v.size());
   };
   std::printf("library %zu sequences, n_bits %zu (W %zu); limits max_hops %zu node_budget %zu max_chains %zu "
-              "work_budget %zu\n",
-              lib.size(), n_bits, W, limits.max_hops, limits.node_budget, limits.max_chains, limits.work_budget);
+              "work_budget %zu; evict %zu KB before each pass\n",
+              lib.size(), n_bits, W, limits.max_hops, limits.node_budget, limits.max_chains, limits.work_budget,
+              evict_kb);
   std::printf("%8s %8s %10s %10s %10s %10s %18s\n", "kind", "queries", "mean us", "median us", "p99 us", "max us",
               "checksum");
   std::printf("%8s %8zu %10.1f %10.1f %10.1f %10.1f %18llx\n", "chains", chain_us.size(), mean(chain_us),
@@ -155,11 +166,11 @@ int run(const std::string& library_path, std::size_t n_bits, const std::vector<s
 int main(int argc, char** argv) {
   if (argc < 3) {
     std::fprintf(stderr, "usage: %s LIBRARY QUERIES [--repeats N] [--max-hops N] [--node-budget N] [--max-chains N] "
-                 "[--work-budget N]\n",
+                 "[--work-budget N] [--evict KB]\n",
                  argv[0]);
     return 2;
   }
-  std::size_t repeats = 3;
+  std::size_t repeats = 3, evict_kb = 0;
   becca::ChainLimits limits;
   for (int i = 3; i + 1 < argc; i += 2) {
     const std::string key = argv[i];
@@ -169,6 +180,7 @@ int main(int argc, char** argv) {
     else if (key == "--node-budget") limits.node_budget = value;
     else if (key == "--max-chains") limits.max_chains = value;
     else if (key == "--work-budget") limits.work_budget = value;
+    else if (key == "--evict") evict_kb = value;
     else {
       std::fprintf(stderr, "unknown option %s\n", key.c_str());
       return 2;
@@ -202,7 +214,7 @@ int main(int argc, char** argv) {
       queries.push_back(std::move(q));
     }
   }
-  if (n_bits <= 64) return run<64>(argv[1], n_bits, mask, queries, repeats, limits);
-  if (n_bits <= 256) return run<256>(argv[1], n_bits, mask, queries, repeats, limits);
-  return run<1024>(argv[1], n_bits, mask, queries, repeats, limits);
+  if (n_bits <= 64) return run<64>(argv[1], n_bits, mask, queries, repeats, limits, evict_kb);
+  if (n_bits <= 256) return run<256>(argv[1], n_bits, mask, queries, repeats, limits, evict_kb);
+  return run<1024>(argv[1], n_bits, mask, queries, repeats, limits, evict_kb);
 }

@@ -246,7 +246,7 @@ class ChainSearcher {
   // Index (>= 1) of the first goal element of the sequence in `slot`, or 0.
   std::size_t goal_index(std::size_t slot) const {
     if (!lib_.slot_may_reach(slot, goal_)) return 0;
-    for (std::size_t i = 1; i < lib_.lengths_[slot]; ++i)
+    for (std::size_t i = 1; i < lib_.records_[slot].length; ++i)
       if (goal_.satisfied_words(lib_.rest_element(slot, i))) return i;
     return 0;
   }
@@ -312,10 +312,10 @@ class ChainSearcher {
       }
       if (i + SequenceLibrary<W>::kPrefetchElements < n) lib_.prefetch_elements(slots_[i + SequenceLibrary<W>::kPrefetchElements]);
       const std::size_t slot = slots_[i];
-      const double weight = lib_.weights_[slot];
+      const double weight = lib_.records_[slot].weight;
       const std::size_t k = slot_memo(slot).goal;
-      const MatchEntry e{lib_.ids_[slot], slot, weight / (weight + 1.0),
-                         static_cast<std::uint32_t>(k != 0 ? k : lib_.lengths_[slot]), k != 0};
+      const MatchEntry e{lib_.records_[slot].id, slot, weight / (weight + 1.0),
+                         static_cast<std::uint32_t>(k != 0 ? k : lib_.records_[slot].length), k != 0};
       if (e.reaches) {
         if (m.reaching++ == 0 || e.cost < m.reaching_cost) m.reaching_cost = e.cost;
         m.reaching_evidence = std::max(m.reaching_evidence, e.evidence);
@@ -464,7 +464,7 @@ class ChainSearcher {
       } else {
         SlotMemo& m = memo_[node.slot];
         if (m.junction == kNoJunction)
-          m.junction = static_cast<std::uint32_t>(matches(lib_.rest_element(node.slot, lib_.lengths_[node.slot] - 1)));
+          m.junction = static_cast<std::uint32_t>(matches(lib_.rest_element(node.slot, lib_.records_[node.slot].length - 1)));
         list = m.junction;
       }
       // A reference into the cache: nothing is added to the cache inside expand().
@@ -520,11 +520,11 @@ class ChainSearcher {
       std::size_t previous_steps = 0;
       for (std::size_t i = 0; i < path.size(); ++i) {
         const Node& n = nodes_[path[i]];
-        chain.ids.push_back(lib_.ids_[n.slot]);
+        chain.ids.push_back(lib_.records_[n.slot].id);
         chain.hop_steps.push_back(n.steps - previous_steps);
         previous_steps = n.steps;
         if (i + 1 < path.size())
-          chain.junctions.push_back(from_words<W>(lib_.rest_element(n.slot, lib_.lengths_[n.slot] - 1)));
+          chain.junctions.push_back(from_words<W>(lib_.rest_element(n.slot, lib_.records_[n.slot].length - 1)));
       }
       chain.next_state = from_words<W>(lib_.rest_element(nodes_[path.front()].slot, 1));
       out.push_back(std::move(chain));

@@ -325,15 +325,15 @@ class LibraryCodec {
     lib.sort_slots_by_id(slots);
     std::uint64_t first[kWords];
     for (const std::size_t slot : slots) {
-      out.u64(lib.ids_[slot]);
-      out.u32(static_cast<std::uint32_t>(lib.lengths_[slot]));
-      out.f64(lib.weights_[slot]);
+      out.u64(lib.records_[slot].id);
+      out.u32(static_cast<std::uint32_t>(lib.records_[slot].length));
+      out.f64(lib.records_[slot].weight);
       out.u64(lib.uses_[slot]);
       out.u64(lib.successes_[slot]);
       out.u64(lib.failures_[slot]);
       lib.first_element(slot, first);
       out.words(first, kWords);
-      out.words(lib.rest_element(slot, 1), (lib.lengths_[slot] - 1) * kWords);
+      out.words(lib.rest_element(slot, 1), (lib.records_[slot].length - 1) * kWords);
     }
   }
 
@@ -370,7 +370,7 @@ class LibraryCodec {
       const std::string what = "sequence record " + std::to_string(n);
       const std::uint64_t id = in.u64("sequence id");
       if (id >= next_id) throw FormatError(what + ": id " + std::to_string(id) + " is not below next_id " + std::to_string(next_id));
-      if (n > 0 && id <= lib.ids_.back()) throw FormatError(what + ": ids are not strictly ascending");
+      if (n > 0 && id <= lib.records_.back().id) throw FormatError(what + ": ids are not strictly ascending");
       const std::uint32_t length = in.u32("sequence length");
       if (length < 2 || length > p.max_length)
         throw FormatError(what + ": length " + std::to_string(length) + " is not between 2 and max_length " +

@@ -6,7 +6,8 @@
 // docs/algorithm.md; each method below says which rule it carries.
 //
 // Storage (chosen for the hot query, "which first elements are subsets of this state"):
-//   - struct of arrays over dense slots 0..size()-1: ids, weights, lengths, counters;
+//   - arrays over dense slots 0..size()-1: one record per slot of the fields every query reads
+//     for a match (id, weight, length, offset of its elements), the counters apart;
 //   - first elements stored column-wise: column j holds word j of every first element, so a
 //     scan reads word 0 of all sequences contiguously and touches the other words only for
 //     the few that survive;
@@ -178,8 +179,8 @@ class SequenceLibrary {
   const LearningParams& params() const { return params_; }
   std::size_t n_bits() const { return n_bits_; }
   std::size_t max_length() const { return params_.max_length; }
-  std::size_t size() const { return ids_.size(); }
-  bool empty() const { return ids_.empty(); }
+  std::size_t size() const { return records_.size(); }
+  bool empty() const { return records_.empty(); }
   // The id the next new sequence will get (ids start at 0 and are never reused).
   Id next_id() const { return next_id_; }
 
@@ -236,12 +237,12 @@ class SequenceLibrary {
     std::vector<Plan<W>> out;
     visit_matches(state, goal, [&](std::size_t slot, std::size_t steps) {
       if (steps == 0 && !include_failures) return;
-      const std::size_t length = lengths_[slot];
+      const std::size_t length = records_[slot].length;
       Plan<W> plan;
-      plan.id = ids_[slot];
+      plan.id = records_[slot].id;
       plan.reaches_goal = steps != 0;
       plan.steps_to_goal = steps != 0 ? steps : length - 1;
-      plan.weight = weights_[slot];
+      plan.weight = records_[slot].weight;
       plan.length = length;
       plan.uses = uses_[slot];
       plan.successes = successes_[slot];
@@ -258,7 +259,7 @@ class SequenceLibrary {
   template <class Visit>
   void visit_plans(const State<W>& state, const Goal<W>& goal, Visit&& visit) const {
     visit_matches(state, goal, [&](std::size_t slot, std::size_t steps) {
-      visit(ids_[slot], steps != 0, steps != 0 ? steps : lengths_[slot] - 1, weights_[slot], rest_element(slot, 1));
+      visit(records_[slot].id, steps != 0, steps != 0 ? steps : records_[slot].length - 1, records_[slot].weight, rest_element(slot, 1));
     });
   }
 
@@ -274,7 +275,7 @@ class SequenceLibrary {
   // unknown id.
   void reinforce(Id id) {
     const std::size_t slot = slot_of(id);
-    set_weight(slot, saturating_add(weights_[slot], params_.reinforce_amount));
+    set_weight(slot, saturating_add(records_[slot].weight, params_.reinforce_amount));
     saturating_increment(successes_[slot]);
   }
 
@@ -282,9 +283,9 @@ class SequenceLibrary {
   // drop_threshold is removed. Returns whether it is still present. Throws std::out_of_range.
   bool weaken(Id id) {
     const std::size_t slot = slot_of(id);
-    set_weight(slot, weights_[slot] * params_.weaken_factor);
+    set_weight(slot, records_[slot].weight * params_.weaken_factor);
     saturating_increment(failures_[slot]);
-    if (weights_[slot] < params_.drop_threshold) {
+    if (records_[slot].weight < params_.drop_threshold) {
       erase_slot(slot);
       return false;
     }
@@ -309,11 +310,11 @@ class SequenceLibrary {
       first_element(slot, element);
       bool within = true;
       for (std::size_t j = 0; j < kWords && within; ++j) within = (element[j] & ~first_words[j]) == 0;
-      for (std::size_t i = 1; i < lengths_[slot] && within; ++i) {
+      for (std::size_t i = 1; i < records_[slot].length && within; ++i) {
         const std::uint64_t* later = rest_element(slot, i);
         for (std::size_t j = 0; j < kWords && within; ++j) within = (later[j] & ~rest_words[j]) == 0;
       }
-      if (within) doomed.push_back(ids_[slot]);
+      if (within) doomed.push_back(records_[slot].id);
     }
     for (Id id : doomed) remove(id);
     return doomed.size();
@@ -323,7 +324,9 @@ class SequenceLibrary {
 
   // All ids, ascending.
   std::vector<Id> ids() const {
-    std::vector<Id> out(ids_.begin(), ids_.end());
+    std::vector<Id> out;
+    out.reserve(size());
+    for (const SlotRecord& record : records_) out.push_back(record.id);
     std::sort(out.begin(), out.end());
     return out;
   }
@@ -332,11 +335,11 @@ class SequenceLibrary {
   std::vector<State<W>> sequence(Id id) const {
     const std::size_t slot = slot_of(id);
     std::vector<State<W>> out;
-    out.reserve(lengths_[slot]);
+    out.reserve(records_[slot].length);
     std::uint64_t first[kWords];
     first_element(slot, first);
     out.push_back(from_words<W>(first));
-    for (std::size_t i = 1; i < lengths_[slot]; ++i) out.push_back(from_words<W>(rest_element(slot, i)));
+    for (std::size_t i = 1; i < records_[slot].length; ++i) out.push_back(from_words<W>(rest_element(slot, i)));
     return out;
   }
 
@@ -358,7 +361,7 @@ class SequenceLibrary {
 
   // Throws std::out_of_range.
   SequenceInfo info(Id id) const { return info_at(slot_of(id)); }
-  double weight(Id id) const { return weights_[slot_of(id)]; }
+  double weight(Id id) const { return records_[slot_of(id)].weight; }
 
   // Removes every sequence. Ids are still never reused.
   void clear() {
@@ -378,6 +381,15 @@ class SequenceLibrary {
   friend class detail::ChainSearcher<W>;
   enum class Strategy { automatic, scan, index };
 
+  // The per-slot fields a query reads for every match, together: one aligned 32-byte record
+  // sits in one cache line, where four separate arrays cost four lines per match.
+  struct alignas(32) SlotRecord {
+    Id id;
+    double weight;
+    std::size_t length;       // states
+    std::size_t rest_offset;  // where elements 1.. start in rest_
+  };
+
   struct IndexEntry {
     std::uint64_t first[kWords];  // copy of the first element, read sequentially on a query
     std::size_t slot;
@@ -390,21 +402,18 @@ class SequenceLibrary {
   }
 
   SequenceInfo info_at(std::size_t slot) const {
-    return SequenceInfo{ids_[slot], lengths_[slot], weights_[slot], uses_[slot], successes_[slot], failures_[slot]};
+    return SequenceInfo{records_[slot].id, records_[slot].length, records_[slot].weight, uses_[slot], successes_[slot], failures_[slot]};
   }
 
   static constexpr std::size_t kPrefetchFields = 16, kPrefetchElements = 8;
   void prefetch_fields(std::size_t slot) const {
-    detail::prefetch(ids_.data() + slot);
-    detail::prefetch(weights_.data() + slot);
-    detail::prefetch(lengths_.data() + slot);
-    detail::prefetch(rest_offset_.data() + slot);
-    detail::prefetch(later_[0].data() + slot);
+    detail::prefetch(records_.data() + slot);
+    detail::prefetch(later_.data() + slot);
   }
-  void prefetch_elements(std::size_t slot) const { detail::prefetch(rest_.data() + rest_offset_[slot]); }
+  void prefetch_elements(std::size_t slot) const { detail::prefetch(rest_.data() + records_[slot].rest_offset); }
 
   const std::uint64_t* rest_element(std::size_t slot, std::size_t i) const {
-    return rest_.data() + rest_offset_[slot] + (i - 1) * kWords;
+    return rest_.data() + records_[slot].rest_offset + (i - 1) * kWords;
   }
 
   void first_element(std::size_t slot, std::uint64_t* out) const {
@@ -419,7 +428,7 @@ class SequenceLibrary {
   }
 
   bool same_content(std::size_t slot, const std::uint64_t* words, std::size_t length) const {
-    if (lengths_[slot] != length) return false;
+    if (records_[slot].length != length) return false;
     for (std::size_t j = 0; j < kWords; ++j)
       if (first_[j][slot] != words[j]) return false;
     return std::equal(words + kWords, words + length * kWords, rest_element(slot, 1));
@@ -439,8 +448,8 @@ class SequenceLibrary {
     const std::uint64_t hash = content_hash(words, length);
     const std::size_t existing = find_identical(words, length, hash);
     if (existing != size()) {
-      set_weight(existing, saturating_add(weights_[existing], params_.reinforce_amount));
-      return {ids_[existing], false};
+      set_weight(existing, saturating_add(records_[existing].weight, params_.reinforce_amount));
+      return {records_[existing].id, false};
     }
     if (next_id_ >= kMaxId)
       throw std::overflow_error("the library has issued every id up to " + std::to_string(kMaxId) +
@@ -455,20 +464,16 @@ class SequenceLibrary {
   void insert(Id id, const std::uint64_t* words, std::size_t length, double weight, const SequenceInfo& counters,
               std::uint64_t hash) {
     const std::size_t slot = size();
-    ids_.push_back(id);
-    weights_.push_back(weight);
-    lengths_.push_back(length);
+    records_.push_back(SlotRecord{id, weight, length, rest_.size()});
     uses_.push_back(counters.uses);
     successes_.push_back(counters.successes);
     failures_.push_back(counters.failures);
     hashes_.push_back(hash);
     for (std::size_t j = 0; j < kWords; ++j) first_[j].push_back(words[j]);
-    for (std::size_t j = 0; j < kWords; ++j) {
-      std::uint64_t any = 0;
-      for (std::size_t i = 1; i < length; ++i) any |= words[i * kWords + j];
-      later_[j].push_back(any);
-    }
-    rest_offset_.push_back(rest_.size());
+    StateWords<W> later{};
+    for (std::size_t j = 0; j < kWords; ++j)
+      for (std::size_t i = 1; i < length; ++i) later[j] |= words[i * kWords + j];
+    later_.push_back(later);
     rest_.insert(rest_.end(), words + kWords, words + length * kWords);
     count_later_bits(slot, true);
     slot_by_id_.emplace(id, slot);
@@ -479,11 +484,11 @@ class SequenceLibrary {
 
   // Every change of a stored weight goes through here, so the eviction order stays current.
   void set_weight(std::size_t slot, double weight) {
-    if (params_.capacity != 0 && weight != weights_[slot]) {
-      by_weight_.erase({weights_[slot], ids_[slot]});
-      by_weight_.emplace(weight, ids_[slot]);
+    if (params_.capacity != 0 && weight != records_[slot].weight) {
+      by_weight_.erase({records_[slot].weight, records_[slot].id});
+      by_weight_.emplace(weight, records_[slot].id);
     }
-    weights_[slot] = weight;
+    records_[slot].weight = weight;
   }
 
   // The lowest weight, ties the lowest id: the first entry of the ordered (weight, id) set,
@@ -498,15 +503,15 @@ class SequenceLibrary {
     for (std::size_t m = 0; m < goal.size(); ++m) {
       const std::uint64_t* mask = goal.mask_words(m);
       bool contained = true;
-      for (std::size_t j = 0; j < kWords && contained; ++j) contained = (mask[j] & ~later_[j][slot]) == 0;
+      for (std::size_t j = 0; j < kWords && contained; ++j) contained = (mask[j] & ~later_[slot][j]) == 0;
       if (contained) return true;
     }
     return false;
   }
 
   void erase_slot(std::size_t slot) {
-    const Id id = ids_[slot];
-    if (params_.capacity != 0) by_weight_.erase({weights_[slot], id});
+    const Id id = records_[slot].id;
+    if (params_.capacity != 0) by_weight_.erase({records_[slot].weight, id});
     slot_by_id_.erase(id);
     const auto range = by_hash_.equal_range(hashes_[slot]);
     for (auto it = range.first; it != range.second; ++it) {
@@ -517,13 +522,13 @@ class SequenceLibrary {
     }
     index_erase(slot);
     count_later_bits(slot, false);
-    rest_garbage_ += (lengths_[slot] - 1) * kWords;
+    rest_garbage_ += (records_[slot].length - 1) * kWords;
 
     const std::size_t last = size() - 1;
     if (slot != last) {  // move the last slot into the hole
       for_each_slot_array([&](auto& array) { array[slot] = array[last]; });
       buckets_[bucket_of_[slot]][pos_in_bucket_[slot]].slot = slot;
-      slot_by_id_[ids_[slot]] = slot;
+      slot_by_id_[records_[slot].id] = slot;
     }
     for_each_slot_array([](auto& array) { array.pop_back(); });
 
@@ -536,9 +541,9 @@ class SequenceLibrary {
     std::vector<std::uint64_t> packed;
     packed.reserve(rest_.size() - rest_garbage_);
     for (std::size_t slot = 0; slot < size(); ++slot) {
-      const std::size_t begin = rest_offset_[slot];
-      rest_offset_[slot] = packed.size();
-      packed.insert(packed.end(), rest_.begin() + begin, rest_.begin() + begin + (lengths_[slot] - 1) * kWords);
+      const std::size_t begin = records_[slot].rest_offset;
+      records_[slot].rest_offset = packed.size();
+      packed.insert(packed.end(), rest_.begin() + begin, rest_.begin() + begin + (records_[slot].length - 1) * kWords);
     }
     rest_.swap(packed);
     rest_garbage_ = 0;
@@ -584,7 +589,7 @@ class SequenceLibrary {
   // later_bit_count_.
   void count_later_bits(std::size_t slot, bool add) {
     for (std::size_t j = 0; j < kWords; ++j) {
-      for (std::uint64_t any = later_[j][slot]; any; any &= any - 1) {
+      for (std::uint64_t any = later_[slot][j]; any; any &= any - 1) {
         std::uint32_t& count = later_bit_count_[64 * j + detail::lowest_set_bit(any)];
         count = add ? count + 1 : count - 1;
       }
@@ -598,7 +603,7 @@ class SequenceLibrary {
     const std::size_t n = slots.size();
     for (std::size_t k = 0; k < n; ++k) {
       if (k + kPrefetchFields < n) prefetch_fields(slots[k + kPrefetchFields]);
-      keyed.emplace_back(ids_[slots[k]], slots[k]);
+      keyed.emplace_back(records_[slots[k]].id, slots[k]);
     }
     detail::sort_runs_by_key(keyed, scratch, [](const std::pair<Id, std::size_t>& p) { return p.first; });
     for (std::size_t i = 0; i < keyed.size(); ++i) slots[i] = keyed[i].second;
@@ -623,7 +628,7 @@ class SequenceLibrary {
       if (k + kPrefetchFields < n) prefetch_fields(slots[k + kPrefetchFields]);
       if (k + kPrefetchElements < n) prefetch_elements(slots[k + kPrefetchElements]);
       const std::size_t slot = slots[k];
-      const std::size_t length = reachable && slot_may_reach(slot, goal) ? lengths_[slot] : 0;
+      const std::size_t length = reachable && slot_may_reach(slot, goal) ? records_[slot].length : 0;
       std::size_t steps = 0;
       for (std::size_t i = 1; i < length; ++i) {
         if (goal.satisfied_words(rest_element(slot, i))) {
@@ -641,7 +646,7 @@ class SequenceLibrary {
     matching_slots(state_words.data(), strategy, slots);
     std::vector<Id> out;
     out.reserve(slots.size());
-    for (const std::size_t slot : slots) out.push_back(ids_[slot]);
+    for (const std::size_t slot : slots) out.push_back(records_[slot].id);
     std::sort(out.begin(), out.end());
     return out;
   }
@@ -711,18 +716,16 @@ class SequenceLibrary {
   std::size_t n_bits_;
   Id next_id_ = 0;
 
-  // Per slot (struct of arrays): every array below up to first_, and bucket_of_ and
+  // Per slot: every array below up to later_, and bucket_of_ and
   // pos_in_bucket_, has one entry per slot. for_each_slot_array lists them, for the
   // operations that treat them all alike (clear, swap-remove); insert() gives each its value.
-  std::vector<Id> ids_;
-  std::vector<double> weights_;
-  std::vector<std::size_t> lengths_;
+  std::vector<SlotRecord> records_;  // id, weight, length, where elements 1.. start in rest_
   std::vector<std::uint64_t> uses_, successes_, failures_;
   std::vector<std::uint64_t> hashes_;
-  std::vector<std::size_t> rest_offset_;  // where elements 1.. start in rest_
   std::array<std::vector<std::uint64_t>, kWords> first_;  // first_[j][slot] = word j of the first element
-  // later_[j][slot] = word j of the union of elements 1.. (slot_may_reach, count_later_bits)
-  std::array<std::vector<std::uint64_t>, kWords> later_;
+  // later_[slot] = the union of elements 1.., as words (slot_may_reach, count_later_bits); one
+  // slot's words together, as they are read
+  std::vector<StateWords<W>> later_;
 
   std::vector<std::uint64_t> rest_;  // elements 1.. of every sequence
   std::size_t rest_garbage_ = 0;     // words of rest_ no sequence uses any more
@@ -742,16 +745,13 @@ class SequenceLibrary {
 
   template <class F>
   void for_each_slot_array(F&& f) {
-    f(ids_);
-    f(weights_);
-    f(lengths_);
+    f(records_);
     f(uses_);
     f(successes_);
     f(failures_);
     f(hashes_);
-    f(rest_offset_);
     for (auto& column : first_) f(column);
-    for (auto& column : later_) f(column);
+    f(later_);
     f(bucket_of_);
     f(pos_in_bucket_);
   }
