@@ -11,6 +11,8 @@
 #include <bitset>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
+#include <type_traits>
 
 namespace becca {
 
@@ -75,6 +77,45 @@ inline bool words_any(const std::uint64_t* words, std::size_t n_words) {
   return false;
 }
 
+namespace detail {
+// Whether a State<W>'s object representation is its words, little-endian (bit i of the state
+// is bit i % 64 of word i / 64), as in libstdc++ and libc++ on 64-bit targets. The standard
+// does not promise it, so it is checked once, on a state with bits in both words and at their
+// edges; where it fails, the conversions below take the portable path.
+inline bool bitset_is_words() {
+  static const bool native = [] {
+    if (sizeof(State<128>) != 2 * sizeof(std::uint64_t) || !std::is_trivially_copyable<State<128>>::value)
+      return false;
+    State<128> probe;
+    for (const std::size_t bit : {0, 1, 63, 64, 66, 127}) probe.set(bit);
+    std::uint64_t words[2];
+    std::memcpy(words, &probe, sizeof words);
+    return words[0] == (std::uint64_t{1} | std::uint64_t{2} | (std::uint64_t{1} << 63)) &&
+           words[1] == (std::uint64_t{1} | std::uint64_t{4} | (std::uint64_t{1} << 63));
+  }();
+  return native;
+}
+
+template <std::size_t W>
+constexpr bool kBitsetSizeIsWords = sizeof(State<W>) == sizeof(StateWords<W>) &&
+                                    std::is_trivially_copyable<State<W>>::value;
+
+// The portable conversions (std::bitset exposes no word access): (W/64)^2 word operations.
+template <std::size_t W>
+StateWords<W> to_words_portable(const State<W>& state) {
+  StateWords<W> words{};
+  const State<W> low(~std::uint64_t{0});
+  for (std::size_t j = 0; j < words.size(); ++j) words[j] = ((state >> (64 * j)) & low).to_ullong();
+  return words;
+}
+template <std::size_t W>
+State<W> from_words_portable(const std::uint64_t* words) {
+  State<W> state;
+  for (std::size_t j = 0; j < kWordsPerState<W>; ++j) state |= State<W>(words[j]) << (64 * j);
+  return state;
+}
+}  // namespace detail
+
 template <std::size_t W>
 StateWords<W> to_words(const State<W>& state) {
   static_assert(W % 64 == 0, "state width must be a multiple of 64");
@@ -82,10 +123,13 @@ StateWords<W> to_words(const State<W>& state) {
   if constexpr (W == 64) {
     words[0] = state.to_ullong();
   } else {
-    // Portable: std::bitset exposes no word access. Cost (W/64)^2 word operations, paid once
-    // per state crossing the API, never inside a scan.
-    const State<W> low(~std::uint64_t{0});
-    for (std::size_t j = 0; j < words.size(); ++j) words[j] = ((state >> (64 * j)) & low).to_ullong();
+    if constexpr (detail::kBitsetSizeIsWords<W>) {
+      if (detail::bitset_is_words()) {  // a copy: W / 64 words
+        std::memcpy(words.data(), &state, sizeof words);
+        return words;
+      }
+    }
+    words = detail::to_words_portable<W>(state);
   }
   return words;
 }
@@ -94,22 +138,32 @@ template <std::size_t W>
 State<W> from_words(const std::uint64_t* words) {
   static_assert(W % 64 == 0, "state width must be a multiple of 64");
   State<W> state;
-  for (std::size_t j = 0; j < kWordsPerState<W>; ++j) state |= State<W>(words[j]) << (64 * j);
+  if constexpr (W == 64) {
+    state = State<W>(words[0]);
+  } else {
+    if constexpr (detail::kBitsetSizeIsWords<W>) {
+      if (detail::bitset_is_words()) {
+        std::memcpy(static_cast<void*>(&state), words, sizeof(StateWords<W>));
+        return state;
+      }
+    }
+    state = detail::from_words_portable<W>(words);
+  }
   return state;
 }
 
-// `state` at another width: bits [0, min(To, From)) copied, any others zero. Costs one bit
-// test per bit of the narrower width.
+// `state` at another width: bits [0, min(To, From)) copied, any others zero. Word by word
+// (min(To, From) / 64 words).
 template <std::size_t To, std::size_t From>
 State<To> resize_state(const State<From>& state) {
   if constexpr (To == From) {
     return state;
   } else {
-    State<To> out;
-    constexpr std::size_t n = To < From ? To : From;
-    for (std::size_t i = 0; i < n; ++i)
-      if (state[i]) out.set(i);
-    return out;
+    const auto from = to_words<From>(state);
+    std::uint64_t words[kWordsPerState<To>] = {};
+    constexpr std::size_t n = (To < From ? To : From) / 64;
+    for (std::size_t j = 0; j < n; ++j) words[j] = from[j];
+    return from_words<To>(words);
   }
 }
 
@@ -125,7 +179,11 @@ State<W> low_bits_mask(std::size_t n_bits) {
 template <std::size_t W>
 bool fits_in(const State<W>& state, std::size_t n_bits) {
   if (n_bits >= W) return true;
-  return (state >> n_bits).none();
+  const auto words = to_words<W>(state);
+  if (words[n_bits / 64] >> (n_bits % 64)) return false;  // the bits of n_bits' word from it on
+  for (std::size_t j = n_bits / 64 + 1; j < words.size(); ++j)
+    if (words[j]) return false;
+  return true;
 }
 
 }  // namespace becca
