@@ -14,7 +14,9 @@
 //   - elements 1.. of each sequence in one word arena (holes left by removals are compacted
 //     when they make up half of it);
 //   - stable ids mapped to slots; removal moves the last slot into the hole (swap-remove);
-//   - exact duplicates found through a hash of the content;
+//   - exact duplicates found through a hash of the content; the id and hash maps and the
+//     eviction order are flat arrays (flat_index.hpp), so an add allocates nothing once
+//     they have grown;
 //   - an inverted index: each sequence is listed under one set bit of its first element (the
 //     bit that was rarest among first elements when it was added) or, if its first element is
 //     empty, in a separate list. A sequence can only match a state that has its index bit set,
@@ -32,14 +34,13 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
-#include <set>
 #include <stdexcept>
 #include <string>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
 #include "becca/core/chain_search.hpp"
+#include "becca/core/flat_index.hpp"
 #include "becca/core/goal.hpp"
 #include "becca/core/sort_runs.hpp"
 #include "becca/core/state.hpp"
@@ -320,7 +321,7 @@ class SequenceLibrary {
     return doomed.size();
   }
 
-  bool contains(Id id) const { return slot_by_id_.count(id) != 0; }
+  bool contains(Id id) const { return slot_by_id_.find(id) != detail::U64Map::kEmpty; }
 
   // All ids, ascending.
   std::vector<Id> ids() const {
@@ -396,9 +397,10 @@ class SequenceLibrary {
   };
 
   std::size_t slot_of(Id id) const {
-    const auto it = slot_by_id_.find(id);
-    if (it == slot_by_id_.end()) throw std::out_of_range("no sequence with id " + std::to_string(id) + " in the library");
-    return it->second;
+    const std::uint64_t slot = slot_by_id_.find(id);
+    if (slot == detail::U64Map::kEmpty)
+      throw std::out_of_range("no sequence with id " + std::to_string(id) + " in the library");
+    return static_cast<std::size_t>(slot);
   }
 
   SequenceInfo info_at(std::size_t slot) const {
@@ -436,12 +438,13 @@ class SequenceLibrary {
 
   // Slot of a stored sequence identical to `words`, or size() if none.
   std::size_t find_identical(const std::uint64_t* words, std::size_t length, std::uint64_t hash) const {
-    const auto range = by_hash_.equal_range(hash);
-    for (auto it = range.first; it != range.second; ++it) {
-      const std::size_t slot = slot_by_id_.at(it->second);
-      if (same_content(slot, words, length)) return slot;
-    }
-    return size();
+    std::size_t found = size();
+    by_hash_.find_each(hash, [&](std::uint64_t slot) {
+      if (!same_content(static_cast<std::size_t>(slot), words, length)) return false;
+      found = static_cast<std::size_t>(slot);
+      return true;
+    });
+    return found;
   }
 
   Added add_words(const std::uint64_t* words, std::size_t length) {
@@ -476,25 +479,22 @@ class SequenceLibrary {
     later_.push_back(later);
     rest_.insert(rest_.end(), words + kWords, words + length * kWords);
     count_later_bits(slot, true);
-    slot_by_id_.emplace(id, slot);
-    by_hash_.emplace(hash, id);
+    slot_by_id_.insert(id, slot);
+    by_hash_.insert(hash, slot);
     index_insert(slot, words);
-    if (params_.capacity != 0) by_weight_.emplace(weight, id);
+    if (params_.capacity != 0) by_weight_.push(slot, weight, id);
   }
 
   // Every change of a stored weight goes through here, so the eviction order stays current.
   void set_weight(std::size_t slot, double weight) {
-    if (params_.capacity != 0 && weight != records_[slot].weight) {
-      by_weight_.erase({records_[slot].weight, records_[slot].id});
-      by_weight_.emplace(weight, records_[slot].id);
-    }
+    if (params_.capacity != 0 && weight != records_[slot].weight) by_weight_.update(slot, weight);
     records_[slot].weight = weight;
   }
 
-  // The lowest weight, ties the lowest id: the first entry of the ordered (weight, id) set,
-  // kept only for a bounded library (capacity != 0), so an eviction costs O(log n) instead of
-  // a scan over every slot.
-  void evict_weakest() { erase_slot(slot_of(by_weight_.begin()->second)); }
+  // The lowest weight, ties the lowest id: the top of the (weight, id) heap, kept only for a
+  // bounded library (capacity != 0), so an eviction costs O(log n) instead of a scan over
+  // every slot.
+  void evict_weakest() { erase_slot(by_weight_.top_slot()); }
 
   // False when no goal mask is contained in the union of the elements after the first of the
   // sequence in `slot` (then none of those elements satisfies the goal); a quick test before
@@ -511,15 +511,9 @@ class SequenceLibrary {
 
   void erase_slot(std::size_t slot) {
     const Id id = records_[slot].id;
-    if (params_.capacity != 0) by_weight_.erase({records_[slot].weight, id});
-    slot_by_id_.erase(id);
-    const auto range = by_hash_.equal_range(hashes_[slot]);
-    for (auto it = range.first; it != range.second; ++it) {
-      if (it->second == id) {
-        by_hash_.erase(it);
-        break;
-      }
-    }
+    if (params_.capacity != 0) by_weight_.erase(slot);
+    slot_by_id_.erase(id, slot);
+    by_hash_.erase(hashes_[slot], slot);
     index_erase(slot);
     count_later_bits(slot, false);
     rest_garbage_ += (records_[slot].length - 1) * kWords;
@@ -528,7 +522,9 @@ class SequenceLibrary {
     if (slot != last) {  // move the last slot into the hole
       for_each_slot_array([&](auto& array) { array[slot] = array[last]; });
       buckets_[bucket_of_[slot]][pos_in_bucket_[slot]].slot = slot;
-      slot_by_id_[records_[slot].id] = slot;
+      slot_by_id_.replace(records_[slot].id, last, slot);
+      by_hash_.replace(hashes_[slot], last, slot);
+      if (params_.capacity != 0) by_weight_.move_slot(last, slot);
     }
     for_each_slot_array([](auto& array) { array.pop_back(); });
 
@@ -730,10 +726,10 @@ class SequenceLibrary {
   std::vector<std::uint64_t> rest_;  // elements 1.. of every sequence
   std::size_t rest_garbage_ = 0;     // words of rest_ no sequence uses any more
 
-  std::unordered_map<Id, std::size_t> slot_by_id_;
-  std::unordered_multimap<std::uint64_t, Id> by_hash_;  // content hash -> id
-  // (weight, id) of every slot, ascending: the eviction order (only when capacity != 0).
-  std::set<std::pair<double, Id>> by_weight_;
+  detail::U64Map slot_by_id_;  // id -> slot
+  detail::U64Map by_hash_;     // content hash -> slot (a hash may repeat)
+  // (weight, id) of every slot: the eviction order (only when capacity != 0).
+  detail::WeightHeap by_weight_;
 
   // Inverted index: buckets_[b] lists sequences indexed under bit b; buckets_[W] those with
   // an empty first element.
