@@ -34,7 +34,7 @@ inline const auto& recording_table() {
              "        max_window is 0) that recur are added to the library besides goal-triggered storage."),
       member("recurrence_threshold", &P::recurrence_threshold, "sightings after which a window is added (>= 1)."),
       member("candidate_capacity", &P::candidate_capacity,
-             "most candidate windows tracked (>= 1); when full the least recently seen is forgotten."),
+             "most candidate windows tracked (1..2^31); when full the least recently seen is forgotten."),
       member("forget_after", &P::forget_after,
              "a candidate not seen for more than this many observes is dropped (0 = never)."),
       member("max_window", &P::max_window, "longest window recorded, in states (0 = max_length; else 2..16)."));

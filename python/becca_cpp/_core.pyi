@@ -105,7 +105,7 @@ class RecordingParams:
         record: continual recording (off by default): windows of 2..max_window states (max_length if
             max_window is 0) that recur are added to the library besides goal-triggered storage.
         recurrence_threshold: sightings after which a window is added (>= 1).
-        candidate_capacity: most candidate windows tracked (>= 1); when full the least recently seen is forgotten.
+        candidate_capacity: most candidate windows tracked (1..2^31); when full the least recently seen is forgotten.
         forget_after: a candidate not seen for more than this many observes is dropped (0 = never).
         max_window: longest window recorded, in states (0 = max_length; else 2..16).
     """
@@ -138,7 +138,7 @@ class RecordingParams:
     @property
     def candidate_capacity(self) -> int:
         """
-        most candidate windows tracked (>= 1); when full the least recently seen is forgotten.
+        most candidate windows tracked (1..2^31); when full the least recently seen is forgotten.
         """
     @candidate_capacity.setter
     def candidate_capacity(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
@@ -608,7 +608,7 @@ class Engine:
             record: continual recording (off by default): windows of 2..max_window states (max_length if
                 max_window is 0) that recur are added to the library besides goal-triggered storage.
             recurrence_threshold: sightings after which a window is added (>= 1).
-            candidate_capacity: most candidate windows tracked (>= 1); when full the least recently seen is forgotten.
+            candidate_capacity: most candidate windows tracked (1..2^31); when full the least recently seen is forgotten.
             forget_after: a candidate not seen for more than this many observes is dropped (0 = never).
             max_window: longest window recorded, in states (0 = max_length; else 2..16).
             record_view: None (default: windows of whole states) or a bool mask of n_bits: recorded

@@ -160,6 +160,49 @@ TEST(Recorder, RecordingDoesNotChangeTheEventsOfTheLearningRules) {
 TEST(Recorder, InvalidParametersAreRejected) {
   EXPECT_THROW(Engine<64>(LearningParams{}, 64, recording(0)), std::invalid_argument);
   EXPECT_THROW(Engine<64>(LearningParams{}, 64, recording(2, 0)), std::invalid_argument);
+  EXPECT_THROW(Engine<64>(LearningParams{}, 64, recording(2, (std::size_t{1} << 31) + 1)), std::invalid_argument);
+  EXPECT_NO_THROW(Engine<64>(LearningParams{}, 64, recording(2, std::size_t{1} << 31)));
+}
+
+// A long random stream through a small table, with forgetting: candidates come and go, their
+// places in the table are reused, and the table stays an LRU list of distinct windows whose
+// last sightings run from oldest to newest; a saved engine reads back with the same table and
+// goes on exactly as the original.
+TEST(Recorder, TheTableStaysConsistentOverALongStreamOfArrivalsAndRemovals) {
+  std::mt19937_64 rng(11);
+  Engine<64> engine(max_length(4), 64, recording(3, 16, 25));
+  std::vector<S> stream;
+  for (int i = 0; i < 3000; ++i) stream.push_back(bits({static_cast<int>(rng() % 6), 8 + static_cast<int>(rng() % 3)}));
+  for (std::size_t t = 0; t < stream.size(); ++t) {
+    engine.observe(stream[t]);
+    const auto table = engine.recorder().candidates();
+    ASSERT_LE(table.size(), 16u);
+    ASSERT_EQ(table.size(), engine.recorder().candidate_count());
+    for (std::size_t i = 0; i < table.size(); ++i) {
+      ASSERT_GE(table[i].count, 1u);
+      ASSERT_LT(table[i].count, 3u);
+      ASSERT_LE(engine.recorder().step() - table[i].last_seen, 25u);
+      if (i > 0) ASSERT_LE(table[i - 1].last_seen, table[i].last_seen) << "step " << t;
+      for (std::size_t j = 0; j < i; ++j) ASSERT_NE(table[i].hash, table[j].hash);
+    }
+    if (t == 1500) {
+      const auto bytes = becca::serialize(engine);
+      Engine<64> copy = becca::deserialize_engine<64>(bytes.data(), bytes.size());
+      for (std::size_t u = t + 1; u < stream.size(); ++u) {
+        ASSERT_EQ(engine.observe(stream[u]), copy.observe(stream[u]));
+        const auto a = engine.recorder().candidates(), b = copy.recorder().candidates();
+        ASSERT_EQ(a.size(), b.size());
+        for (std::size_t i = 0; i < a.size(); ++i) {
+          ASSERT_EQ(a[i].hash, b[i].hash);
+          ASSERT_EQ(a[i].count, b[i].count);
+          ASSERT_EQ(a[i].last_seen, b[i].last_seen);
+        }
+      }
+      EXPECT_EQ(engine.library().ids(), copy.library().ids());
+      EXPECT_GT(engine.recorded(), 0u);
+      return;
+    }
+  }
 }
 
 TEST(Recorder, MaxWindowBoundsTheRecordedLengthBelowMaxLength) {

@@ -418,7 +418,7 @@ class EngineCodec {
   // default state (so engines that never use recording keep writing version 1 files).
   static bool has_recording_state(const Engine<W>& engine) {
     const Recorder<W>& r = engine.recorder_;
-    return r.params() != RecordingParams{} || r.step_ != 0 || r.recorded_ != 0 || !r.lru_.empty() ||
+    return r.params() != RecordingParams{} || r.step_ != 0 || r.recorded_ != 0 || r.candidate_count() != 0 ||
            r.view_.has_value();
   }
 
@@ -512,9 +512,8 @@ class EngineCodec {
       if (c.last_seen > r.step_ || c.last_seen < previous_seen)
         throw FormatError(what + ": last seen step out of order or after the recording step");
       previous_seen = c.last_seen;
-      if (r.by_hash_.count(c.hash)) throw FormatError(what + ": duplicates an earlier candidate");
-      r.lru_.push_front(c);  // the file lists least recently seen first; the list keeps the newest in front
-      r.by_hash_.emplace(c.hash, r.lru_.begin());
+      if (r.has_candidate(c.hash)) throw FormatError(what + ": duplicates an earlier candidate");
+      r.push_front(c);  // the file lists least recently seen first; the list keeps the newest in front
     }
     engine.recorder_ = std::move(r);
   }

@@ -23,23 +23,23 @@
 // the observed states as they are.
 //
 // Cost per step: N - 1 window hashes built incrementally (N state hashes of W/64 words each),
-// N - 1 hash-table lookups, O(1) list moves; plus, for each window reaching the threshold, one
+// N - 1 lookups in a flat hash table, O(1) moves in an index-linked LRU list kept in one array
+// (nothing is allocated once the table is full); plus, for each window reaching the threshold, one
 // library add (a content hash, a duplicate lookup, an index insert; at library capacity also
 // an eviction, O(log n) through the library's weight order). Memory: candidate_capacity
-// entries of about 80 bytes.
+// entries of about 64 bytes.
 #pragma once
 
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <deque>
-#include <list>
 #include <optional>
 #include <stdexcept>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
+#include "becca/core/flat_index.hpp"
 #include "becca/core/sequence_library.hpp"
 #include "becca/core/state.hpp"
 
@@ -55,7 +55,7 @@ struct RecordingParams {
   // every window at every step. Default 2: a window is trusted once it is seen again.
   std::size_t recurrence_threshold = 2;
   // Most candidate windows tracked (count). >= 1. When full, the least recently seen one is
-  // forgotten. Default 4096 (about 320 KiB).
+  // forgotten. At most 2^31. Default 4096 (about 256 KiB).
   std::size_t candidate_capacity = 4096;
   // Steps (observes) after which an unseen candidate is dropped: a candidate last seen at step
   // s is gone at step s + forget_after + 1. Default 0 = never.
@@ -70,8 +70,9 @@ struct RecordingParams {
   void validate() const {
     if (recurrence_threshold < 1)
       throw std::invalid_argument("recurrence_threshold must be >= 1, got " + std::to_string(recurrence_threshold));
-    if (candidate_capacity < 1)
-      throw std::invalid_argument("candidate_capacity must be >= 1, got " + std::to_string(candidate_capacity));
+    if (candidate_capacity < 1 || candidate_capacity > (std::size_t{1} << 31))
+      throw std::invalid_argument("candidate_capacity must be between 1 and 2^31, got " +
+                                  std::to_string(candidate_capacity));
     if (max_window == 1 || max_window > kMaxSequenceLength)
       throw std::invalid_argument("max_window must be 0 (= max_length) or 2.." + std::to_string(kMaxSequenceLength) +
                                   ", got " + std::to_string(max_window));
@@ -115,32 +116,19 @@ class Recorder {
   // Throws std::invalid_argument on a bad parameter.
   explicit Recorder(RecordingParams params = {}) : params_(params) { params_.validate(); }
 
-  Recorder(const Recorder& other) : params_(other.params_), view_(other.view_), step_(other.step_),
-                                    recorded_(other.recorded_), lru_(other.lru_) {
-    rebuild_map();
-  }
-  Recorder& operator=(const Recorder& other) {
-    if (this != &other) {
-      params_ = other.params_;
-      view_ = other.view_;
-      step_ = other.step_;
-      recorded_ = other.recorded_;
-      lru_ = other.lru_;
-      rebuild_map();
-    }
-    return *this;
-  }
-  Recorder(Recorder&&) = default;  // list iterators stay valid when a std::list is moved
-  Recorder& operator=(Recorder&&) = default;
-
   const RecordingParams& params() const { return params_; }
   // Observes seen by observe() (the step counter the table's last_seen refers to).
   std::uint64_t step() const { return step_; }
   // New sequences the recorder has added to a library (reinforced duplicates not counted).
   std::uint64_t recorded() const { return recorded_; }
-  std::size_t candidate_count() const { return lru_.size(); }
+  std::size_t candidate_count() const { return count_; }
   // The table, least recently seen first.
-  std::vector<Candidate> candidates() const { return std::vector<Candidate>(lru_.rbegin(), lru_.rend()); }
+  std::vector<Candidate> candidates() const {
+    std::vector<Candidate> out;
+    out.reserve(count_);
+    for (std::uint32_t i = tail_; i != kNil; i = nodes_[i].prev) out.push_back(nodes_[i].candidate);
+    return out;
+  }
 
   // Applies the recording rule for one new state; `history` holds the last observed states,
   // oldest first, the new one last. Returns the number of new sequences added to `library`.
@@ -193,13 +181,24 @@ class Recorder {
 
   // Forgets every candidate (the step counter and recorded count are kept).
   void clear_candidates() {
-    lru_.clear();
+    nodes_.clear();
+    free_.clear();
+    head_ = tail_ = kNil;
+    count_ = 0;
     by_hash_.clear();
   }
 
  private:
   friend class detail::EngineCodec<W>;
-  using List = std::list<Candidate>;  // front = most recently seen
+
+  // The LRU list: candidates in nodes_, linked by index, most recently seen at head_; slots
+  // of removed candidates are reused (free_).
+  static constexpr std::uint32_t kNil = ~std::uint32_t{0};
+  struct Node {
+    Candidate candidate;
+    std::uint32_t prev = kNil;  // towards the most recent
+    std::uint32_t next = kNil;  // towards the least recent
+  };
 
   // Hash of the window of the last `length` states from that of the last length - 1: the
   // older state is folded in front, with the length, so windows of different lengths or
@@ -213,49 +212,83 @@ class Recorder {
 
   void forget_stale() {
     if (params_.forget_after == 0) return;
-    while (!lru_.empty() && step_ - lru_.back().last_seen > params_.forget_after) {
-      by_hash_.erase(lru_.back().hash);
-      lru_.pop_back();
-    }
+    while (tail_ != kNil && step_ - nodes_[tail_].candidate.last_seen > params_.forget_after) remove(tail_);
   }
 
   // Counts one sighting of `hash`; returns true when it reached the threshold (the candidate
   // is then removed: its window goes to the library).
   bool count_sighting(std::uint64_t hash) {
-    const auto found = by_hash_.find(hash);
-    std::uint64_t count = 1;
-    if (found != by_hash_.end()) {
-      count = ++found->second->count;
-      if (count >= params_.recurrence_threshold) {
-        lru_.erase(found->second);
-        by_hash_.erase(found);
+    const std::uint64_t found = by_hash_.find(hash);
+    if (found != detail::U64Map::kEmpty) {
+      const auto i = static_cast<std::uint32_t>(found);
+      Candidate& c = nodes_[i].candidate;
+      if (++c.count >= params_.recurrence_threshold) {
+        remove(i);
         return true;
       }
-      found->second->last_seen = step_;
-      lru_.splice(lru_.begin(), lru_, found->second);
+      c.last_seen = step_;
+      unlink(i);
+      link_front(i);
       return false;
     }
-    if (count >= params_.recurrence_threshold) return true;  // threshold 1: store at once
-    if (lru_.size() >= params_.candidate_capacity) {
-      by_hash_.erase(lru_.back().hash);
-      lru_.pop_back();
-    }
-    lru_.push_front(Candidate{hash, count, step_});
-    by_hash_.emplace(hash, lru_.begin());
+    if (params_.recurrence_threshold <= 1) return true;  // threshold 1: store at once
+    if (count_ >= params_.candidate_capacity) remove(tail_);
+    push_front(Candidate{hash, 1, step_});
     return false;
   }
 
-  void rebuild_map() {
-    by_hash_.clear();
-    for (auto it = lru_.begin(); it != lru_.end(); ++it) by_hash_.emplace(it->hash, it);
+  bool has_candidate(std::uint64_t hash) const { return by_hash_.find(hash) != detail::U64Map::kEmpty; }
+
+  // Adds a candidate as the most recently seen one (its hash must not be in the table).
+  void push_front(const Candidate& c) {
+    std::uint32_t i;
+    if (free_.empty()) {
+      i = static_cast<std::uint32_t>(nodes_.size());
+      nodes_.emplace_back();
+    } else {
+      i = free_.back();
+      free_.pop_back();
+    }
+    nodes_[i].candidate = c;
+    link_front(i);
+    by_hash_.insert(c.hash, i);
+    ++count_;
+  }
+
+  void remove(std::uint32_t i) {
+    unlink(i);
+    by_hash_.erase(nodes_[i].candidate.hash, i);
+    free_.push_back(i);
+    --count_;
+  }
+
+  void unlink(std::uint32_t i) {
+    Node& n = nodes_[i];
+    if (n.prev != kNil) nodes_[n.prev].next = n.next;
+    else head_ = n.next;
+    if (n.next != kNil) nodes_[n.next].prev = n.prev;
+    else tail_ = n.prev;
+    n.prev = n.next = kNil;
+  }
+
+  void link_front(std::uint32_t i) {
+    Node& n = nodes_[i];
+    n.prev = kNil;
+    n.next = head_;
+    if (head_ != kNil) nodes_[head_].prev = i;
+    head_ = i;
+    if (tail_ == kNil) tail_ = i;
   }
 
   RecordingParams params_;
   std::optional<RecordingView<W>> view_;
   std::uint64_t step_ = 0;
   std::uint64_t recorded_ = 0;
-  List lru_;
-  std::unordered_map<std::uint64_t, typename List::iterator> by_hash_;
+  std::vector<Node> nodes_;
+  std::vector<std::uint32_t> free_;
+  std::uint32_t head_ = kNil, tail_ = kNil;
+  std::size_t count_ = 0;
+  detail::U64Map by_hash_;  // candidate hash -> index in nodes_
 };
 
 // Replaying a stream over a view (beyond the paper; docs/algorithm.md, "Goal-group replay"):
