@@ -463,8 +463,10 @@ class ChainSearcher {
         list = matches(root);
       } else {
         SlotMemo& m = memo_[node.slot];
-        if (m.junction == kNoJunction)
-          m.junction = static_cast<std::uint32_t>(matches(lib_.rest_element(node.slot, lib_.records_[node.slot].length - 1)));
+        if (m.junction == kNoJunction) {
+          const std::size_t last = lib_.records_[node.slot].length - 1;
+          m.junction = static_cast<std::uint32_t>(matches(lib_.rest_element(node.slot, last)));
+        }
         list = m.junction;
       }
       // A reference into the cache: nothing is added to the cache inside expand().

@@ -238,12 +238,13 @@ class SequenceLibrary {
     std::vector<Plan<W>> out;
     visit_matches(state, goal, [&](std::size_t slot, std::size_t steps) {
       if (steps == 0 && !include_failures) return;
-      const std::size_t length = records_[slot].length;
+      const SlotRecord& r = records_[slot];
+      const std::size_t length = r.length;
       Plan<W> plan;
-      plan.id = records_[slot].id;
+      plan.id = r.id;
       plan.reaches_goal = steps != 0;
       plan.steps_to_goal = steps != 0 ? steps : length - 1;
-      plan.weight = records_[slot].weight;
+      plan.weight = r.weight;
       plan.length = length;
       plan.uses = uses_[slot];
       plan.successes = successes_[slot];
@@ -260,7 +261,8 @@ class SequenceLibrary {
   template <class Visit>
   void visit_plans(const State<W>& state, const Goal<W>& goal, Visit&& visit) const {
     visit_matches(state, goal, [&](std::size_t slot, std::size_t steps) {
-      visit(records_[slot].id, steps != 0, steps != 0 ? steps : records_[slot].length - 1, records_[slot].weight, rest_element(slot, 1));
+      const SlotRecord& r = records_[slot];
+      visit(r.id, steps != 0, steps != 0 ? steps : r.length - 1, r.weight, rest_element(slot, 1));
     });
   }
 
@@ -404,7 +406,8 @@ class SequenceLibrary {
   }
 
   SequenceInfo info_at(std::size_t slot) const {
-    return SequenceInfo{records_[slot].id, records_[slot].length, records_[slot].weight, uses_[slot], successes_[slot], failures_[slot]};
+    const SlotRecord& r = records_[slot];
+    return SequenceInfo{r.id, r.length, r.weight, uses_[slot], successes_[slot], failures_[slot]};
   }
 
   static constexpr std::size_t kPrefetchFields = 16, kPrefetchElements = 8;
