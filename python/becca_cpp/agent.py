@@ -1180,11 +1180,12 @@ class Agent:
         for transform in self._after_observe:
             self.projections_added += transform.after_observe(self.engine, self.last_event)
         decision = self.planner.choose(self.engine, state, self._goal, self.commands, self.rng)
-        command = decision.command if isinstance(decision, Decision) else decision
+        is_decision = isinstance(decision, Decision)
+        command = decision.command if is_decision else decision
         if command.shape != (self.n_bits,) or not self._is_command(command):
             raise ValueError(f"{type(self.planner).__name__}.choose returned a command with shape "
                              f"{np.shape(command)} or with bits outside the command mask")
-        if isinstance(decision, Decision):
+        if is_decision:
             self.carry_out(self.engine, decision)
         self.steps += 1
         return command

@@ -440,8 +440,10 @@ class Planner:
                     decision = self._replan(engine, goal)
                     if decision is not None:
                         return decision
+                # (Decision's fields given by position here and below: the hot paths, where the
+                # keyword form costs about twice as much.)
                 return self._decided(Decision(self._rows[plan_commands[engine.steps_followed + 1]], CONTINUE,
-                                              following, subgoal=self.subgoal, chain=self._chain_rest))
+                                              following, None, self.subgoal, self._chain_rest))
             cancel = True  # its sequence is gone (evicted): nothing left to follow
 
         # A chain segment has ended (judged by the engine, or cancelled): at its junction the
@@ -512,7 +514,7 @@ class Planner:
             return self._explore(EXPLORE_EPSILON, commands, rng, cancel)
         command, plan, steps = chosen[0], chosen[1], chosen[2]
         self._follow_steps = steps
-        return self._decided(Decision(self._rows[self._register(command)], FOLLOW, plan, steps, cancel=cancel))
+        return self._decided(Decision(self._command_row(command), FOLLOW, plan, steps, None, (), cancel))
 
     def _best_plan(self, first_command, values, eligible):
         """Steps 3-4 of the rule, shared by :meth:`choose` and re-planning.
@@ -544,7 +546,7 @@ class Planner:
             command, plan, steps = chosen[0], chosen[1], chosen[2]
             self._follow_steps = steps
             self.replans += 1
-            return self._decided(Decision(self._rows[self._register(command)], FOLLOW, plan, steps, cancel=True))
+            return self._decided(Decision(self._command_row(command), FOLLOW, plan, steps, None, (), True))
         table = engine.plan_table(goal, include_failures=True)
         ids = table["id"]
         if ids.size == 0:
@@ -699,7 +701,7 @@ class Planner:
     # ------------------------------------------------------------------------------------
 
     def _explore(self, kind, commands, rng, cancel=False):
-        return self._decided(Decision(self.explore(commands, rng), kind, cancel=cancel))
+        return self._decided(Decision(self.explore(commands, rng), kind, None, None, None, (), cancel))
 
     def _decided(self, decision: Decision) -> Decision:
         """Record ``decision`` as the last one (:attr:`last_decision`, :attr:`last_plan_id`)."""
@@ -726,6 +728,7 @@ class Planner:
         self._command_mask = commands.any(axis=0)  # the command bits as a mask (engine.plan_choice)
         self._rows = []          # command index -> read-only bool (n_bits,)
         self._row_index = {}     # bytes of the command bits -> command index
+        self._row_by_bytes = {}  # bytes of a whole row -> that row (_command_row)
         self._action_rows = [self._rows[self._register(row)] for row in commands]
         self._first_command = _IdTable()  # sequence id -> command index (element 1's command)
         self._plan_commands = {}  # sequence id -> tuple of command indices, one per element
@@ -743,7 +746,14 @@ class Planner:
             index = len(self._rows)
             self._rows.append(row)
             self._row_index[key] = index
+            self._row_by_bytes[row.tobytes()] = row
         return index
+
+    def _command_row(self, command) -> np.ndarray:
+        """The registered row of ``command``, a bool array of n_bits with only command bits set
+        (``engine.plan_choice``'s choice): one look-up by its bytes, registering it if new."""
+        row = self._row_by_bytes.get(command.tobytes())
+        return row if row is not None else self._rows[self._register(command)]
 
     def _load_plan(self, sequence_id):
         """Cache and return the command indices of every element of a stored sequence.
