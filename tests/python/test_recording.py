@@ -151,7 +151,7 @@ def test_an_engine_without_recording_still_writes_format_version_1(tmp_path):
 
 
 @pytest.mark.parametrize("kwargs", [{"recurrence_threshold": 0}, {"candidate_capacity": 0},
-                                    {"forget_after": -1}])
+                                    {"candidate_capacity": 2**31 + 1}, {"forget_after": -1}])
 def test_bad_recording_parameters_raise_value_error_naming_them(kwargs):
     with pytest.raises(ValueError, match=next(iter(kwargs))):
         bc.Engine(N_BITS, record=True, **kwargs)
