@@ -24,10 +24,10 @@
 //
 // Cost per step: N - 1 window hashes built incrementally (N state hashes of W/64 words each),
 // N - 1 lookups in a flat hash table, O(1) moves in an index-linked LRU list kept in one array
-// (nothing is allocated once the table is full); plus, for each window reaching the threshold, one
-// library add (a content hash, a duplicate lookup, an index insert; at library capacity also
-// an eviction, O(log n) through the library's weight order). Memory: candidate_capacity
-// entries of about 64 bytes.
+// (nothing is allocated once the table is full); plus, for each window reaching the
+// threshold, one library add (a content hash, a duplicate lookup, an index insert; at library
+// capacity also an eviction, O(log n) through the library's weight order). Memory:
+// candidate_capacity entries of about 64 bytes.
 #pragma once
 
 #include <algorithm>
@@ -54,8 +54,8 @@ struct RecordingParams {
   // Sightings of a window (count) after which it is added to the library. >= 1; 1 stores
   // every window at every step. Default 2: a window is trusted once it is seen again.
   std::size_t recurrence_threshold = 2;
-  // Most candidate windows tracked (count). >= 1. When full, the least recently seen one is
-  // forgotten. At most 2^31. Default 4096 (about 256 KiB).
+  // Most candidate windows tracked (count), 1..2^31. When full, the least recently seen one is
+  // forgotten. Default 4096 (about 256 KiB).
   std::size_t candidate_capacity = 4096;
   // Steps (observes) after which an unseen candidate is dropped: a candidate last seen at step
   // s is gone at step s + forget_after + 1. Default 0 = never.
