@@ -411,8 +411,9 @@ class SequenceLibrary {
   }
 
   static constexpr std::size_t kPrefetchFields = 16, kPrefetchElements = 8;
+  void prefetch_record(std::size_t slot) const { detail::prefetch(records_.data() + slot); }
   void prefetch_fields(std::size_t slot) const {
-    detail::prefetch(records_.data() + slot);
+    prefetch_record(slot);
     detail::prefetch(later_.data() + slot);
   }
   void prefetch_elements(std::size_t slot) const { detail::prefetch(rest_.data() + records_[slot].rest_offset); }
@@ -601,7 +602,7 @@ class SequenceLibrary {
     keyed.clear();
     const std::size_t n = slots.size();
     for (std::size_t k = 0; k < n; ++k) {
-      if (k + kPrefetchFields < n) prefetch_fields(slots[k + kPrefetchFields]);
+      if (k + kPrefetchFields < n) prefetch_record(slots[k + kPrefetchFields]);  // the sort reads only the id
       keyed.emplace_back(records_[slots[k]].id, slots[k]);
     }
     detail::sort_runs_by_key(keyed, scratch, [](const std::pair<Id, std::size_t>& p) { return p.first; });
