@@ -173,10 +173,11 @@ void bind_engine(py::module_& m) {
            "The plans from the last observed state as a dict of arrays (see SequenceLibrary.plan_table).")
       .def("plan_choice",
            held([](const P& e, const py::object& goal, const py::handle& command_mask, const py::handle& discount_power,
-                   double failure_weight, const py::object& max_steps) {
+                   double failure_weight, const py::object& max_steps, bool counts) {
              const auto g = as_goal(goal);
              becca::PlanWeighing weighing;
              weighing.failure_weight = failure_weight;
+             weighing.counts = counts;
              const auto powers = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(discount_power);
              if (!powers || powers.ndim() != 1)
                throw py::value_error("discount_power: expected a 1-D array of floats");
@@ -209,12 +210,13 @@ void bind_engine(py::module_& m) {
                if (c.chosen)
                  chosen = py::make_tuple(to_numpy<W>(c.command, n_bits), static_cast<std::int64_t>(c.id),
                                          static_cast<std::int64_t>(c.steps_to_goal), c.score, c.value);
-               return py::make_tuple(static_cast<std::int64_t>(c.matches), static_cast<std::int64_t>(c.reaching),
-                                     std::move(chosen));
+               py::object reaching = py::none();
+               if (c.counted) reaching = py::int_(static_cast<std::int64_t>(c.reaching));
+               return py::make_tuple(static_cast<std::int64_t>(c.matches), std::move(reaching), std::move(chosen));
              });
            }),
            py::arg("goal"), py::arg("command_mask"), py::arg("discount_power"), py::arg("failure_weight") = 1.0,
-           py::arg("max_steps") = py::none(),
+           py::arg("max_steps") = py::none(), py::arg("counts") = true,
            "The Planner's choice among the plans from the last observed state, in one C++ pass\n"
            "(bit-identical with Planner.plan_values + its NumPy grouping; docs/agent.md):\n"
            "every matching sequence is valued (weight * discount_power[steps_to_goal] if it\n"
@@ -226,6 +228,9 @@ void bind_engine(py::module_& m) {
            "Returns (matches, reaching, chosen): the numbers of matching sequences and of those\n"
            "reaching the goal, and None when no plan is eligible, else (command, id,\n"
            "steps_to_goal, score, value) with command a bool array of n_bits.\n"
+           "counts=False (with max_steps): the caller wants only the choice; the matches are\n"
+           "first searched for an eligible plan and, when there is none, nothing is weighed and\n"
+           "reaching is returned as None (matches is still counted). The choice is the same.\n"
            "ValueError for a bad argument or a discount_power too short for a steps_to_goal;\n"
            "RuntimeError if nothing has been observed since construction or reset_history().");
   static const std::string chains_doc =

@@ -672,7 +672,7 @@ class Engine:
         and applies the learning rules. Returns the event: 'none', 'stored', 'following',
         'success' or 'failure'. A bad argument raises ValueError and changes nothing.
         """
-    def plan_choice(self, goal: typing.Any, command_mask: typing.Any, discount_power: typing.Any, failure_weight: typing.SupportsFloat | typing.SupportsIndex = 1.0, max_steps: typing.Any = None) -> tuple:
+    def plan_choice(self, goal: typing.Any, command_mask: typing.Any, discount_power: typing.Any, failure_weight: typing.SupportsFloat | typing.SupportsIndex = 1.0, max_steps: typing.Any = None, counts: bool = True) -> tuple:
         """
         The Planner's choice among the plans from the last observed state, in one C++ pass
         (bit-identical with Planner.plan_values + its NumPy grouping; docs/agent.md):
@@ -685,6 +685,9 @@ class Engine:
         Returns (matches, reaching, chosen): the numbers of matching sequences and of those
         reaching the goal, and None when no plan is eligible, else (command, id,
         steps_to_goal, score, value) with command a bool array of n_bits.
+        counts=False (with max_steps): the caller wants only the choice; the matches are
+        first searched for an eligible plan and, when there is none, nothing is weighed and
+        reaching is returned as None (matches is still counted). The choice is the same.
         ValueError for a bad argument or a discount_power too short for a steps_to_goal;
         RuntimeError if nothing has been observed since construction or reset_history().
         """

@@ -539,8 +539,10 @@ class Planner:
         if remaining <= 1:
             return None
         if self._fast_query():  # the same choice in one Engine query
+            # counts=False: only the choice is used, so the engine may skip weighing when no
+            # plan is short enough (most re-planning queries; the same choice either way).
             _, _, chosen = engine.plan_choice(goal, self._command_mask, self._discount_power,
-                                              self.failure_weight, remaining)
+                                              self.failure_weight, remaining, False)
             if chosen is None or not chosen[3] > self.min_score:
                 return None
             command, plan, steps = chosen[0], chosen[1], chosen[2]

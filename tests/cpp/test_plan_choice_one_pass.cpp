@@ -3,11 +3,14 @@
 // of SequenceLibrary::plans(state, goal, true): on random libraries (sequences dropped, so slot
 // order is not id order; weights of every size; several commands; bounds on steps), every field
 // of the result is the same, bit for bit, and so is the exception for a short discount table.
+// With PlanWeighing::counts = false the choice is the same too, and the counts are skipped only
+// when no plan is eligible (SequenceLibrary::has_plan_within, checked against the plan list).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstring>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <stdexcept>
 #include <vector>
@@ -25,7 +28,7 @@ using becca_test::random_state;
 template <std::size_t W>
 void compare(std::uint64_t seed, int trials) {
   std::mt19937_64 rng(seed);
-  int chosen = 0, compared = 0, unreachable = 0;
+  int chosen = 0, compared = 0, unreachable = 0, skipped = 0, bounded_chosen = 0;
   for (int trial = 0; trial < trials; ++trial) {
     const std::size_t n_bits = std::uniform_int_distribution<std::size_t>(8, 20)(rng);
     becca::LearningParams params;
@@ -59,8 +62,8 @@ void compare(std::uint64_t seed, int trials) {
       const std::size_t entries = params.max_length - (query == 7 ? 1 : 0);
       for (std::size_t k = 0; k < entries; ++k) weighing.discount_power.push_back(std::pow(0.9, double(k) - 1.0));
       if (query % 3 == 1) weighing.max_steps = std::uniform_int_distribution<std::size_t>(0, params.max_length)(rng);
-      bool reference_threw = false, one_pass_threw = false;
-      becca::PlanChoice<W> expected, found;
+      bool reference_threw = false, one_pass_threw = false, uncounted_threw = false;
+      becca::PlanChoice<W> expected, found, uncounted;
       try {
         expected = becca::choose_plan(lib.plans(state, goal, true), mask, weighing);
       } catch (const std::invalid_argument&) {
@@ -71,7 +74,15 @@ void compare(std::uint64_t seed, int trials) {
       } catch (const std::invalid_argument&) {
         one_pass_threw = true;
       }
+      becca::PlanWeighing choice_only = weighing;
+      choice_only.counts = false;
+      try {
+        uncounted = becca::choose_plan(lib, state, goal, mask, choice_only);
+      } catch (const std::invalid_argument&) {
+        uncounted_threw = true;
+      }
       ASSERT_EQ(one_pass_threw, reference_threw) << "trial " << trial << " query " << query;
+      ASSERT_EQ(uncounted_threw, reference_threw) << "trial " << trial << " query " << query;
       if (reference_threw) continue;
       EXPECT_EQ(found.matches, expected.matches);
       EXPECT_EQ(found.reaching, expected.reaching);
@@ -87,6 +98,33 @@ void compare(std::uint64_t seed, int trials) {
       EXPECT_EQ(found.id, expected.id);
       EXPECT_EQ(found.steps_to_goal, expected.steps_to_goal);
       EXPECT_EQ(std::memcmp(&found.value, &expected.value, sizeof(double)), 0);
+      // counts = false: the same choice; the counts are skipped only when nothing is eligible.
+      EXPECT_EQ(uncounted.matches, expected.matches);
+      EXPECT_EQ(uncounted.chosen, expected.chosen);
+      EXPECT_EQ(uncounted.command, expected.command);
+      EXPECT_EQ(std::memcmp(&uncounted.score, &expected.score, sizeof(double)), 0);
+      EXPECT_EQ(uncounted.id, expected.id);
+      EXPECT_EQ(uncounted.steps_to_goal, expected.steps_to_goal);
+      EXPECT_EQ(std::memcmp(&uncounted.value, &expected.value, sizeof(double)), 0);
+      if (uncounted.counted) {
+        EXPECT_EQ(uncounted.reaching, expected.reaching);
+        EXPECT_EQ(uncounted.eligible, expected.eligible);
+      } else {
+        EXPECT_NE(weighing.max_steps, std::numeric_limits<std::size_t>::max());
+        EXPECT_EQ(expected.eligible, 0u);
+        EXPECT_EQ(uncounted.reaching, 0u);
+        ++skipped;
+      }
+      // has_plan_within against the plan list: a plan reaching the goal in fewer steps.
+      const std::size_t bound = weighing.max_steps == std::numeric_limits<std::size_t>::max()
+                                    ? params.max_length
+                                    : weighing.max_steps;
+      bool within = false;
+      for (const auto& plan : lib.plans(state, goal, true)) within |= plan.reaches_goal && plan.steps_to_goal < bound;
+      std::vector<std::size_t> slots;
+      lib.matching_slots_of(state, slots);
+      EXPECT_EQ(lib.has_plan_within(slots, goal, bound), within) << "trial " << trial << " query " << query;
+      bounded_chosen += expected.chosen && weighing.max_steps != std::numeric_limits<std::size_t>::max();
       chosen += expected.chosen;
       ++compared;
     }
@@ -94,6 +132,9 @@ void compare(std::uint64_t seed, int trials) {
   // The comparisons covered choices made, not only empty ones, and the shortcut with matches.
   EXPECT_GT(chosen, compared / 5);
   EXPECT_GT(unreachable, 0);
+  // counts = false took its shortcut, and also chose under a bound.
+  EXPECT_GT(skipped, 0);
+  EXPECT_GT(bounded_chosen, 0);
 }
 
 TEST(PlanChoiceOnePass, SameChoiceAsOverThePlanList64) { compare<64>(21, 120); }

@@ -153,7 +153,7 @@ def test_fast_and_reference_paths_decide_the_same_on_random_libraries(discount, 
 def test_plan_choice_scores_equal_numpy_bincount_bit_for_bit():
     rng = np.random.default_rng(5)
     mask = np.isin(np.arange(N_BITS), COMMAND_BITS)
-    checked = command_ties = plan_ties = 0
+    checked = command_ties = plan_ties = uncounted = 0
     for trial in range(200):
         current = random_state(rng, p=0.5, commands=False)
         if trial % 3 == 0:  # few sequences of weight 1, every value 1 or 0: tied commands
@@ -166,10 +166,18 @@ def test_plan_choice_scores_equal_numpy_bincount_bit_for_bit():
         max_steps = None if rng.random() < 0.5 else int(rng.integers(0, 6))
         matches, reaching, chosen = engine.plan_choice(goal, mask, planner._discount_power,
                                                        planner.failure_weight, max_steps)
+        # counts=False (re-planning): the same choice; reaching is None only when nothing is eligible.
+        only = engine.plan_choice(goal, mask, planner._discount_power, planner.failure_weight, max_steps, False)
+        assert only[0] == matches and repr(only[2]) == repr(chosen)
         table = engine.plan_table(goal, include_failures=True)
         assert matches == table["id"].size
         assert reaching == int(table["reaches_goal"].sum())
         eligible = table["reaches_goal"] & (table["steps_to_goal"] < (max_steps if max_steps is not None else 99))
+        if only[1] is None:
+            assert max_steps is not None and not eligible.any()
+        else:
+            assert only[1] == reaching
+        uncounted += only[1] is None
         if not eligible.any():
             assert chosen is None
             continue
@@ -190,7 +198,8 @@ def test_plan_choice_scores_equal_numpy_bincount_bit_for_bit():
         assert (plan, steps) == (int(table["id"][row]), int(table["steps_to_goal"][row]))
         assert score.hex() == float(scores[best]).hex() and value.hex() == float(values[row]).hex()
         checked += 1
-    assert checked > 50 and command_ties > 5 and plan_ties > 5, (checked, command_ties, plan_ties)
+    assert checked > 50 and command_ties > 5 and plan_ties > 5 and uncounted > 5, (checked, command_ties, plan_ties,
+                                                                                     uncounted)
 
 
 def test_failure_only_and_empty_tables():

@@ -244,12 +244,7 @@ class ChainSearcher {
   }
 
   // Index (>= 1) of the first goal element of the sequence in `slot`, or 0.
-  std::size_t goal_index(std::size_t slot) const {
-    if (!lib_.slot_may_reach(slot, goal_)) return 0;
-    for (std::size_t i = 1; i < lib_.records_[slot].length; ++i)
-      if (goal_.satisfied_words(lib_.rest_element(slot, i))) return i;
-    return 0;
-  }
+  std::size_t goal_index(std::size_t slot) const { return lib_.goal_index(slot, goal_, lib_.records_[slot].length); }
 
   // One matching sequence of a junction, with what the expansion loop needs of it, so the loop
   // reads one compact array instead of the library's per-slot arrays and elements.

@@ -43,6 +43,11 @@ struct PlanWeighing {
   // Only plans with steps_to_goal < max_steps are eligible (re-planning: shorter than what
   // the followed plan still needs). The scores still count every sequence.
   std::size_t max_steps = std::numeric_limits<std::size_t>::max();
+  // False: the caller wants only the choice. With a max_steps bound, the library's matches are
+  // then first searched for an eligible plan (SequenceLibrary::has_plan_within), and when there
+  // is none the weighing pass is skipped: `matches` is set, `counted` is false and the other
+  // counts are left 0. The choice is the same either way.
+  bool counts = true;
 };
 
 // The outcome of choose_plan.
@@ -52,6 +57,7 @@ struct PlanChoice {
   std::size_t reaching = 0;  // of them, those reaching the goal
   std::size_t eligible = 0;  // of those, the ones with steps_to_goal < max_steps
   std::size_t commands = 0;  // distinct commands the weighed sequences start with (see below)
+  bool counted = true;       // false: reaching, eligible and commands were not counted (PlanWeighing::counts)
   bool chosen = false;       // eligible > 0: the fields below are set
   State<W> command;          // the chosen command: element 1 of its plans & command mask
   double score = 0.0;        // its score (sum of its sequences' values)
@@ -159,19 +165,37 @@ PlanChoice<W> choose_plan(const SequenceLibrary<W>& library, const State<W>& sta
     std::size_t steps_to_goal;
     bool reaches_goal;
   };
+  // Kept between calls on a thread (a call runs on one thread and calls nothing that chooses).
+  // Reached through one reference: each use of a thread_local in a shared library is a call.
+  struct Scratch {
+    std::vector<std::size_t> slots;
+    std::vector<Row> rows;
+    std::vector<StateWords<W>> bits;  // the distinct commands, as words
+    std::vector<double> scores;
+  };
+  thread_local Scratch thread_scratch;
+  Scratch& scratch = thread_scratch;
+  std::vector<Row>& rows = scratch.rows;
+  std::vector<StateWords<W>>& bits = scratch.bits;
+  std::vector<double>& scores = scratch.scores;
   PlanChoice<W> out;
+  library.matching_slots_of(state, scratch.slots);
+  if (!weighing.counts && weighing.max_steps != std::numeric_limits<std::size_t>::max() &&
+      weighing.discount_power.size() >= library.max_length() &&
+      !library.has_plan_within(scratch.slots, goal, weighing.max_steps)) {
+    // Nothing eligible, and (as above) the full pass could not have thrown: only the count.
+    out.matches = scratch.slots.size();
+    out.counted = false;
+    return out;
+  }
   const double neg_failure = -weighing.failure_weight;
   const auto mask = to_words<W>(command_mask);
   constexpr std::size_t kWords = kWordsPerState<W>;
-  // Kept between calls on a thread (a call runs on one thread and calls nothing that chooses).
-  thread_local std::vector<Row> rows;
-  thread_local std::vector<StateWords<W>> bits;  // the distinct commands, as words
-  thread_local std::vector<double> scores;
   rows.clear();
   bits.clear();
   scores.clear();
-  library.visit_plans(state, goal, [&](std::uint64_t id, bool reaches_goal, std::size_t steps_to_goal, double weight,
-                                       const std::uint64_t* next_state) {
+  library.visit_plans_in(scratch.slots, goal, [&](std::uint64_t id, bool reaches_goal, std::size_t steps_to_goal,
+                                                  double weight, const std::uint64_t* next_state) {
     if (steps_to_goal >= weighing.discount_power.size())
       throw std::invalid_argument("discount_power has " + std::to_string(weighing.discount_power.size()) +
                                   " entries, a plan needs index " + std::to_string(steps_to_goal));

@@ -260,10 +260,41 @@ class SequenceLibrary {
   // every matching sequence, ascending id (plan_choice.hpp's one-pass choice).
   template <class Visit>
   void visit_plans(const State<W>& state, const Goal<W>& goal, Visit&& visit) const {
-    visit_matches(state, goal, [&](std::size_t slot, std::size_t steps) {
+    std::vector<std::size_t> slots;
+    matching_slots_of(state, slots);
+    visit_plans_in(slots, goal, visit);
+  }
+
+  // The same over `slots`, the slots matching_slots_of listed (sorted here, in place).
+  template <class Visit>
+  void visit_plans_in(std::vector<std::size_t>& slots, const Goal<W>& goal, Visit&& visit) const {
+    visit_matches_in(slots, goal, [&](std::size_t slot, std::size_t steps) {
       const SlotRecord& r = records_[slot];
       visit(r.id, steps != 0, steps != 0 ? steps : r.length - 1, r.weight, rest_element(slot, 1));
     });
+  }
+
+  // Replaces `slots` with the slots of the sequences whose first element is a subset of
+  // `state`, in no particular order (for has_plan_within and visit_plans_in).
+  void matching_slots_of(const State<W>& state, std::vector<std::size_t>& slots) const {
+    const auto state_words = to_words<W>(state);
+    slots.clear();
+    matching_slots(state_words.data(), Strategy::automatic, slots);
+  }
+
+  // Whether one of the sequences in `slots` (matching_slots_of's list) has a goal element at
+  // an index 1 .. max_steps - 1: a plan with steps_to_goal < max_steps. Stops at the first;
+  // sorts nothing and reads no id, so it costs less than a pass over the plans.
+  bool has_plan_within(const std::vector<std::size_t>& slots, const Goal<W>& goal, std::size_t max_steps) const {
+    if (max_steps < 2 || !may_reach(goal)) return false;
+    const std::size_t n = slots.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      if (k + kPrefetchFields < n) prefetch_fields(slots[k + kPrefetchFields]);
+      if (k + kPrefetchElements < n) prefetch_elements(slots[k + kPrefetchElements]);
+      const std::size_t slot = slots[k];
+      if (goal_index(slot, goal, std::min<std::size_t>(records_[slot].length, max_steps)) != 0) return true;
+    }
+    return false;
   }
 
   // Chained plans from `state` to `goal` (chain_search.hpp, docs/algorithm.md "Chained
@@ -420,6 +451,14 @@ class SequenceLibrary {
 
   const std::uint64_t* rest_element(std::size_t slot, std::size_t i) const {
     return rest_.data() + records_[slot].rest_offset + (i - 1) * kWords;
+  }
+  // Index (>= 1, < end) of the first element of the sequence in `slot` after its first that
+  // satisfies `goal`, or 0.
+  std::size_t goal_index(std::size_t slot, const Goal<W>& goal, std::size_t end) const {
+    if (!slot_may_reach(slot, goal)) return 0;
+    for (std::size_t i = 1; i < end; ++i)
+      if (goal.satisfied_words(rest_element(slot, i))) return i;
+    return 0;
   }
 
   void first_element(std::size_t slot, std::uint64_t* out) const {
@@ -597,8 +636,12 @@ class SequenceLibrary {
   }
 
   void sort_slots_by_id(std::vector<std::size_t>& slots) const {
-    // Buffers kept between calls on a thread (a call runs on one thread and calls nothing).
-    thread_local std::vector<std::pair<Id, std::size_t>> keyed, scratch;
+    // Buffers kept between calls on a thread (a call runs on one thread and calls nothing),
+    // reached through references: each use of a thread_local in a shared library is a call.
+    using Keyed = std::vector<std::pair<Id, std::size_t>>;
+    thread_local std::pair<Keyed, Keyed> buffers;
+    Keyed& keyed = buffers.first;
+    Keyed& scratch = buffers.second;
     keyed.clear();
     const std::size_t n = slots.size();
     for (std::size_t k = 0; k < n; ++k) {
@@ -613,9 +656,14 @@ class SequenceLibrary {
   // whose first element is a subset of `state`, ascending id.
   template <class Visit>
   void visit_matches(const State<W>& state, const Goal<W>& goal, Visit&& visit) const {
-    const auto state_words = to_words<W>(state);
     std::vector<std::size_t> slots;
-    matching_slots(state_words.data(), Strategy::automatic, slots);
+    matching_slots_of(state, slots);
+    visit_matches_in(slots, goal, visit);
+  }
+
+  // The same over `slots` (matching_slots_of's list; sorted here, in place).
+  template <class Visit>
+  void visit_matches_in(std::vector<std::size_t>& slots, const Goal<W>& goal, Visit&& visit) const {
     sort_slots_by_id(slots);
     // When no stored sequence has every bit of a goal mask after its first element, no match
     // reaches the goal: the per-element goal checks are skipped (the same answers, cheaper).
@@ -628,15 +676,7 @@ class SequenceLibrary {
       if (k + kPrefetchFields < n) prefetch_fields(slots[k + kPrefetchFields]);
       if (k + kPrefetchElements < n) prefetch_elements(slots[k + kPrefetchElements]);
       const std::size_t slot = slots[k];
-      const std::size_t length = reachable && slot_may_reach(slot, goal) ? records_[slot].length : 0;
-      std::size_t steps = 0;
-      for (std::size_t i = 1; i < length; ++i) {
-        if (goal.satisfied_words(rest_element(slot, i))) {
-          steps = i;
-          break;
-        }
-      }
-      visit(slot, steps);
+      visit(slot, reachable ? goal_index(slot, goal, records_[slot].length) : 0);
     }
   }
 
