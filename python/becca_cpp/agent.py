@@ -19,7 +19,7 @@ import numpy as np
 from . import _agent_file
 from ._core import MAX_BITS, BitStatistics, CoActivation, Engine, Goal, _write_file
 from .commands import as_command_mask, as_commands, single_bit_commands
-from .planner import Decision, ExplorationSchedule, Planner
+from .planner import FOLLOW, FOLLOW_CHAIN, Decision, ExplorationSchedule, Planner
 from .world import check_world
 
 __all__ = ["Agent", "CONTEXTS", "PRESETS", "LEARNED_CONTEXT", "COARSE_RECORD_VIEW", "ENGINE_PARAMS", "TRANSFORM_KEYWORDS",
@@ -233,7 +233,8 @@ class CoarseRecordingView:
     def before_observe(self, state, engine, steps: int) -> None:
         """Count ``state``'s bit pairs; at a due step, set the engine's recording view."""
         self.counts.observe(state)
-        if self.held or not self.due(steps):
+        # steps % first_update first: it rules out all but one step in first_update at once
+        if self.held or steps % self.rule["first_update"] or not self.due(steps):
             return
         self.update(engine)
 
@@ -458,6 +459,8 @@ class ContextProjection:
     once per goal reached.
     """
 
+    events = ("stored",)  # the engine events after_observe acts on (Agent.step calls it on these only)
+
     def __init__(self, mask: np.ndarray):
         self.mask = mask
 
@@ -488,6 +491,8 @@ class LearnedProjection:
     element reduced to the bits the learned projection keeps (the command bits excluded). At
     most N - 1 adds per event.
     """
+
+    events = ("stored", "success")  # the engine events after_observe acts on
 
     def __init__(self, rule: dict, n_bits: int, command_mask: np.ndarray):
         self.rule = rule
@@ -683,6 +688,7 @@ class Agent:
         if commands is None:
             commands = single_bit_commands(self.command_mask)
         self.commands = as_commands(commands, self.command_mask)
+        self._valid_commands = self.commands  # validated: a bc.Planner's commands come from these rows
         if goal_callback is not None and not callable(goal_callback):
             raise ValueError("goal_callback: expected a callable (agent, state) -> goal or None, "
                              f"got {goal_callback!r}")
@@ -1163,6 +1169,8 @@ class Agent:
         projection and the learned projection add their tails; the Planner decides; the Agent
         carries the decision out (:meth:`carry_out`).
         """
+        # (Written out for speed: the step runs every iteration, and each Python call it saves
+        # costs about a microsecond in the loop. The calls it skips would do nothing.)
         new_goal = self.set_goal_for(state)
         if new_goal is not None:
             self.goal = new_goal
@@ -1170,23 +1178,37 @@ class Agent:
             state = self._observation.view(state)
         for transform in self._before_observe:
             transform.before_observe(state)
+        engine, planner = self.engine, self.planner
         if self._coarse is not None:
-            self._coarse.before_observe(state, self.engine, self.steps)
-        if self._goal_replay is not None:
-            self._goal_replay.before_observe(state)
-        self.last_event = self.engine.observe(state, self._observed_goal(state))
-        if self._goal_replay is not None:
-            self._goal_replay.after_observe(state, self._goal)
+            self._coarse.before_observe(state, engine, self.steps)
+        replay = self._goal_replay
+        if replay is not None:
+            replay.before_observe(state)
+        goal = self._goal
+        # The goal the engine judges this state against: the sub-goal on a chain segment.
+        event = engine.observe(state, goal if getattr(planner, "subgoal", None) is None or not self._decides
+                               else self._observed_goal(state))
+        self.last_event = event
+        if replay is not None and replay.rule["scoped"]:
+            replay.after_observe(state, goal)
         for transform in self._after_observe:
-            self.projections_added += transform.after_observe(self.engine, self.last_event)
-        decision = self.planner.choose(self.engine, state, self._goal, self.commands, self.rng)
-        is_decision = isinstance(decision, Decision)
-        command = decision.command if is_decision else decision
-        if command.shape != (self.n_bits,) or not self._is_command(command):
-            raise ValueError(f"{type(self.planner).__name__}.choose returned a command with shape "
-                             f"{np.shape(command)} or with bits outside the command mask")
-        if is_decision:
-            self.carry_out(self.engine, decision)
+            if event in transform.events:
+                self.projections_added += transform.after_observe(engine, event)
+        commands = self.commands
+        decision = planner.choose(engine, state, goal, commands, self.rng)
+        if type(decision) is Decision and type(planner) is Planner and commands is self._valid_commands:
+            # bc.Planner's own commands: rows of the validated action set, or plan commands
+            # masked to its command bits; nothing to check.
+            command = decision.command
+            self.carry_out(engine, decision)
+        else:
+            is_decision = isinstance(decision, Decision)
+            command = decision.command if is_decision else decision
+            if command.shape != (self.n_bits,) or not self._is_command(command):
+                raise ValueError(f"{type(planner).__name__}.choose returned a command with shape "
+                                 f"{np.shape(command)} or with bits outside the command mask")
+            if is_decision:
+                self.carry_out(engine, decision)
         self.steps += 1
         return command
 
@@ -1202,7 +1224,8 @@ class Agent:
         """
         if decision.cancel:
             engine.cancel()
-        if decision.starts_plan:
+        kind = decision.kind
+        if kind == FOLLOW or kind == FOLLOW_CHAIN:  # decision.starts_plan
             engine.follow(decision.plan, decision.steps_to_goal)
         return decision.command
 

@@ -455,7 +455,7 @@ class Planner:
                 self._chain_rest = ()
             self.subgoal = None
 
-        if self._fast_query():
+        if self._fast:
             return self._choose_fast(engine, state, goal, commands, rng, step, cancel)
 
         # 2. Every stored sequence that starts with the current state.
@@ -538,7 +538,7 @@ class Planner:
         remaining = self._follow_steps - engine.steps_followed
         if remaining <= 1:
             return None
-        if self._fast_query():  # the same choice in one Engine query
+        if self._fast:  # the same choice in one Engine query
             # counts=False: only the choice is used, so the engine may skip weighing when no
             # plan is short enough (most re-planning queries; the same choice either way).
             _, _, chosen = engine.plan_choice(goal, self._command_mask, self._discount_power,
@@ -723,6 +723,7 @@ class Planner:
         if commands.ndim != 2 or commands.shape[0] < 1:
             raise ValueError(f"commands: expected a 2-D (n_commands >= 1, n_bits) array, got shape {commands.shape}")
         self._engine = engine
+        self._fast = self._fast_query()
         self._library = engine.library  # a live view; each engine.library makes a new wrapper
         self._commands = commands
         self._n_bits = commands.shape[1]

@@ -187,6 +187,30 @@ def test_a_planner_turning_bad_after_good_commands_is_refused(world):
         agent.step(world.reset())  # an int array takes the unremembered path
 
 
+def test_the_command_check_is_skipped_only_for_the_planners_own_commands(world):
+    # bc.Planner's commands are rows of the validated action set (or plan commands masked to
+    # them), so step() does not check them; a subclass's, or those drawn from an action set
+    # put in place of the validated one, are checked.
+    class Exploring(bc.Planner):
+        def explore(self, commands, rng):
+            bad = np.array(commands[0])
+            bad[0] = True  # a cell bit
+            return bad
+
+    agent = bc.Agent.for_world(world, seed=0, planner=Exploring())
+    with pytest.raises(ValueError, match="outside the command mask"):
+        agent.step(world.reset())  # nothing stored yet: the first step explores
+    agent = bc.Agent.for_world(world, seed=0)
+    bad = np.array(agent.commands)
+    bad[:, 0] = True
+    agent.commands = bad
+    with pytest.raises(ValueError, match="outside the command mask"):
+        agent.step(world.reset())
+    agent = bc.Agent.for_world(world, seed=0)
+    drive(world, agent, 200)  # the validated action set: no check, no error
+    assert agent.steps == 200
+
+
 def test_same_seed_same_commands(world):
     first, _ = drive(world, bc.Agent.for_world(world, seed=7), 400)
     second, _ = drive(Corridor(5), bc.Agent.for_world(Corridor(5), seed=7), 400)
