@@ -680,7 +680,7 @@ class Planner:
         else:
             # Sub-goal: the next sequence's first element, which must hold for it to match
             # (it is contained in the junction, this sequence's last element).
-            mask = np.asarray(self._library.sequence(rest[1])[0], dtype=bool)
+            mask = self._first_of(rest[1])
             if not mask.any():
                 mask = np.asarray(self._library.sequence(sequence_id)[-1], dtype=bool)
             self.subgoal = Goal(mask[np.newaxis, :])
@@ -692,11 +692,19 @@ class Planner:
 
     def _starts_in(self, sequence_id, state) -> bool:
         """The sequence is still stored and its first element is contained in ``state``."""
-        try:
-            first = np.asarray(self._library.sequence(sequence_id)[0], dtype=bool)
-        except KeyError:
+        if sequence_id not in self._library:
             return False
-        return not (first & ~np.asarray(state, dtype=bool)).any()
+        return not (self._first_of(sequence_id) & ~np.asarray(state, dtype=bool)).any()
+
+    def _first_of(self, sequence_id) -> np.ndarray:
+        """A stored sequence's first element, a bool array of n_bits (cached with its commands
+        by :meth:`_load_plan`; do not modify). KeyError if it is not stored."""
+        first = self._first_rows.get(sequence_id)
+        if first is None:
+            if self._load_plan(sequence_id) is None:
+                raise KeyError(sequence_id)
+            first = self._first_rows[sequence_id]
+        return first
 
     # ------------------------------------------------------------------------------------
     # Internals: command registry and per-sequence caches
@@ -728,6 +736,8 @@ class Planner:
         self._commands = commands
         self._n_bits = commands.shape[1]
         self._command_bits = np.flatnonzero(commands.any(axis=0))
+        bits = self._command_bits  # (lo, hi) when they are the run lo..hi-1 (_load_plan)
+        self._command_span = (int(bits[0]), int(bits[-1]) + 1) if bits.size and bits[-1] - bits[0] + 1 == bits.size else None
         self._command_mask = commands.any(axis=0)  # the command bits as a mask (engine.plan_choice)
         self._rows = []          # command index -> read-only bool (n_bits,)
         self._row_index = {}     # bytes of the command bits -> command index
@@ -735,6 +745,7 @@ class Planner:
         self._action_rows = [self._rows[self._register(row)] for row in commands]
         self._first_command = _IdTable()  # sequence id -> command index (element 1's command)
         self._plan_commands = {}  # sequence id -> tuple of command indices, one per element
+        self._first_rows = {}     # sequence id -> its first element (_first_of)
         self._cache_limit = _MIN_CACHE_LIMIT  # see _prune_caches
 
     def _register(self, state_or_command) -> int:
@@ -767,11 +778,27 @@ class Planner:
             elements = self._library.sequence(sequence_id)
         except KeyError:
             return None
-        commands = tuple(self._register(element) for element in elements)
+        # One look-up per element by the bytes of its command bits (the key _register uses),
+        # cut from one copy of the sequence; only commands not met before are registered.
+        length = len(elements)
+        if self._command_span is not None:  # the command bits are one run: cut from the rows
+            lo, hi = self._command_span
+            raw, width = elements.tobytes(), self._n_bits
+        else:
+            raw, width = elements[:, self._command_bits].tobytes(), len(self._command_bits)
+            lo, hi = 0, width
+        known = self._row_index.get
+        commands = []
+        for i in range(length):
+            index = known(raw[i * width + lo:i * width + hi])
+            commands.append(index if index is not None else self._register(elements[i]))
+        commands = tuple(commands)
         if len(self._plan_commands) >= self._cache_limit:
             self._prune_caches()
         self._plan_commands[sequence_id] = commands
-        self._first_command.set(sequence_id, commands[1])
+        self._first_rows[sequence_id] = elements[0].copy()  # a copy: a view would keep every element
+        if not self._fast:  # read only by _first_commands, which the fast query does not use
+            self._first_command.set(sequence_id, commands[1])
         return commands
 
     def _prune_caches(self) -> None:
@@ -787,6 +814,7 @@ class Planner:
         stored = set(ids.tolist())
         for sequence_id in [i for i in self._plan_commands if i not in stored]:
             del self._plan_commands[sequence_id]
+            self._first_rows.pop(sequence_id, None)
         self._first_command.keep(ids)
         self._cache_limit = max(_MIN_CACHE_LIMIT, 2 * len(self._plan_commands))
 

@@ -301,3 +301,30 @@ def test_plan_choice_bad_arguments():
         engine.plan_choice(goal, mask[:-1], powers)
     matches, reaching, chosen = engine.plan_choice(goal, mask, powers)
     assert (matches, reaching) == (1, 1) and chosen[1:3] == (0, 1) and chosen[3] == 1.0
+
+
+@pytest.mark.parametrize("command_bits", [[8, 9, 10, 11], [1, 4, 9, 11]])
+def test_loaded_plans_register_each_elements_command(command_bits):
+    # _load_plan cuts every element's command bits from one copy of the sequence (from the rows
+    # when the command bits are one run): the same indices as registering element by element,
+    # and the first element cached as a copy.
+    rng = np.random.default_rng(11)
+    engine = bc.Engine(N_BITS)
+    mask = np.isin(np.arange(N_BITS), command_bits)
+    ids = [engine.library.add(rng.random((int(rng.integers(2, 6)), N_BITS)) < 0.5) for _ in range(40)]
+    engine.observe(np.zeros(N_BITS, dtype=bool), None)
+    planner = Planner()
+    planner._bind(engine, bc.single_bit_commands(mask))
+    assert (planner._command_span is not None) == (command_bits == [8, 9, 10, 11])
+    reference = Planner()
+    reference._bind(engine, bc.single_bit_commands(mask))
+    for sequence_id in ids:
+        elements = engine.library.sequence(sequence_id)
+        loaded = planner._load_plan(sequence_id)
+        expected = tuple(reference._register(element) for element in elements)
+        assert [planner._rows[i].tobytes() for i in loaded] == [reference._rows[i].tobytes() for i in expected]
+        first = planner._first_of(sequence_id)
+        assert np.array_equal(first, elements[0]) and first.base is None
+    assert len(planner._rows) > 4  # commands beyond the action set's were registered
+    with pytest.raises(KeyError):
+        planner._first_of(10 ** 9)
