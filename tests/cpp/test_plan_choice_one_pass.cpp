@@ -121,9 +121,7 @@ void compare(std::uint64_t seed, int trials) {
                                     : weighing.max_steps;
       bool within = false;
       for (const auto& plan : lib.plans(state, goal, true)) within |= plan.reaches_goal && plan.steps_to_goal < bound;
-      std::vector<std::size_t> slots;
-      lib.matching_slots_of(state, slots);
-      EXPECT_EQ(lib.has_plan_within(slots, goal, bound), within) << "trial " << trial << " query " << query;
+      EXPECT_EQ(lib.has_plan_within(state, goal, bound), within) << "trial " << trial << " query " << query;
       bounded_chosen += expected.chosen && weighing.max_steps != std::numeric_limits<std::size_t>::max();
       chosen += expected.chosen;
       ++compared;

@@ -72,6 +72,24 @@ namespace detail {
 inline bool argmax_replaces(double candidate, double best) {
   return !std::isnan(best) && !(candidate <= best);
 }
+
+// The library's private steps over one list of matches, for choose_plan below: the list is
+// made once and serves both the search for an eligible plan and the weighing.
+template <std::size_t W>
+struct PlanQuery {
+  static void matches(const SequenceLibrary<W>& library, const State<W>& state, std::vector<std::size_t>& slots) {
+    library.matching_slots_of(state, slots);
+  }
+  static bool has_plan_within(const SequenceLibrary<W>& library, const std::vector<std::size_t>& slots,
+                              const Goal<W>& goal, std::size_t max_steps) {
+    return library.has_plan_within(slots, goal, max_steps);
+  }
+  template <class Visit>
+  static void visit_plans(const SequenceLibrary<W>& library, std::vector<std::size_t>& slots, const Goal<W>& goal,
+                          Visit&& visit) {
+    library.visit_plans_in(slots, goal, visit);
+  }
+};
 }  // namespace detail
 
 // Applies the rule above to `plans` (SequenceLibrary::plans with include_failures = true, in
@@ -179,10 +197,11 @@ PlanChoice<W> choose_plan(const SequenceLibrary<W>& library, const State<W>& sta
   std::vector<StateWords<W>>& bits = scratch.bits;
   std::vector<double>& scores = scratch.scores;
   PlanChoice<W> out;
-  library.matching_slots_of(state, scratch.slots);
+  using Query = detail::PlanQuery<W>;
+  Query::matches(library, state, scratch.slots);
   if (!weighing.counts && weighing.max_steps != std::numeric_limits<std::size_t>::max() &&
       weighing.discount_power.size() >= library.max_length() &&
-      !library.has_plan_within(scratch.slots, goal, weighing.max_steps)) {
+      !Query::has_plan_within(library, scratch.slots, goal, weighing.max_steps)) {
     // Nothing eligible, and (as above) the full pass could not have thrown: only the count.
     out.matches = scratch.slots.size();
     out.counted = false;
@@ -194,8 +213,8 @@ PlanChoice<W> choose_plan(const SequenceLibrary<W>& library, const State<W>& sta
   rows.clear();
   bits.clear();
   scores.clear();
-  library.visit_plans_in(scratch.slots, goal, [&](std::uint64_t id, bool reaches_goal, std::size_t steps_to_goal,
-                                                  double weight, const std::uint64_t* next_state) {
+  Query::visit_plans(library, scratch.slots, goal, [&](std::uint64_t id, bool reaches_goal, std::size_t steps_to_goal,
+                                                       double weight, const std::uint64_t* next_state) {
     if (steps_to_goal >= weighing.discount_power.size())
       throw std::invalid_argument("discount_power has " + std::to_string(weighing.discount_power.size()) +
                                   " entries, a plan needs index " + std::to_string(steps_to_goal));

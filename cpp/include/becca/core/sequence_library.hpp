@@ -147,6 +147,8 @@ template <std::size_t W>
 class LibraryCodec;  // persistence.hpp: reads and writes the private storage
 template <std::size_t W>
 class ChainSearcher;  // chain_search.hpp: searches the private storage
+template <std::size_t W>
+struct PlanQuery;  // plan_choice.hpp: the one-pass plan choice's steps over the matches
 
 inline unsigned lowest_set_bit(std::uint64_t word) {
 #if defined(__GNUC__) || defined(__clang__)
@@ -265,36 +267,14 @@ class SequenceLibrary {
     visit_plans_in(slots, goal, visit);
   }
 
-  // The same over `slots`, the slots matching_slots_of listed (sorted here, in place).
-  template <class Visit>
-  void visit_plans_in(std::vector<std::size_t>& slots, const Goal<W>& goal, Visit&& visit) const {
-    visit_matches_in(slots, goal, [&](std::size_t slot, std::size_t steps) {
-      const SlotRecord& r = records_[slot];
-      visit(r.id, steps != 0, steps != 0 ? steps : r.length - 1, r.weight, rest_element(slot, 1));
-    });
-  }
-
-  // Replaces `slots` with the slots of the sequences whose first element is a subset of
-  // `state`, in no particular order (for has_plan_within and visit_plans_in).
-  void matching_slots_of(const State<W>& state, std::vector<std::size_t>& slots) const {
-    const auto state_words = to_words<W>(state);
-    slots.clear();
-    matching_slots(state_words.data(), Strategy::automatic, slots);
-  }
-
-  // Whether one of the sequences in `slots` (matching_slots_of's list) has a goal element at
-  // an index 1 .. max_steps - 1: a plan with steps_to_goal < max_steps. Stops at the first;
-  // sorts nothing and reads no id, so it costs less than a pass over the plans.
-  bool has_plan_within(const std::vector<std::size_t>& slots, const Goal<W>& goal, std::size_t max_steps) const {
-    if (max_steps < 2 || !may_reach(goal)) return false;
-    const std::size_t n = slots.size();
-    for (std::size_t k = 0; k < n; ++k) {
-      if (k + kPrefetchFields < n) prefetch_fields(slots[k + kPrefetchFields]);
-      if (k + kPrefetchElements < n) prefetch_elements(slots[k + kPrefetchElements]);
-      const std::size_t slot = slots[k];
-      if (goal_index(slot, goal, std::min<std::size_t>(records_[slot].length, max_steps)) != 0) return true;
-    }
-    return false;
+  // Whether a sequence whose first element is a subset of `state` has a goal element at an
+  // index 1 .. max_steps - 1: whether plans(state, goal) holds a plan with steps_to_goal <
+  // max_steps. Stops at the first; sorts nothing and reads no id, so it costs less than a
+  // pass over the plans.
+  bool has_plan_within(const State<W>& state, const Goal<W>& goal, std::size_t max_steps) const {
+    std::vector<std::size_t> slots;
+    matching_slots_of(state, slots);
+    return has_plan_within(slots, goal, max_steps);
   }
 
   // Chained plans from `state` to `goal` (chain_search.hpp, docs/algorithm.md "Chained
@@ -413,6 +393,7 @@ class SequenceLibrary {
  private:
   friend class detail::LibraryCodec<W>;
   friend class detail::ChainSearcher<W>;
+  friend struct detail::PlanQuery<W>;
   enum class Strategy { automatic, scan, index };
 
   // The per-slot fields a query reads for every match, together: one aligned 32-byte record
@@ -452,6 +433,36 @@ class SequenceLibrary {
   const std::uint64_t* rest_element(std::size_t slot, std::size_t i) const {
     return rest_.data() + records_[slot].rest_offset + (i - 1) * kWords;
   }
+  // visit_plans over `slots`, matching_slots_of's list (sorted here, in place).
+  template <class Visit>
+  void visit_plans_in(std::vector<std::size_t>& slots, const Goal<W>& goal, Visit&& visit) const {
+    visit_matches_in(slots, goal, [&](std::size_t slot, std::size_t steps) {
+      const SlotRecord& r = records_[slot];
+      visit(r.id, steps != 0, steps != 0 ? steps : r.length - 1, r.weight, rest_element(slot, 1));
+    });
+  }
+
+  // Replaces `slots` with the slots of the sequences whose first element is a subset of
+  // `state`, in no particular order.
+  void matching_slots_of(const State<W>& state, std::vector<std::size_t>& slots) const {
+    const auto state_words = to_words<W>(state);
+    slots.clear();
+    matching_slots(state_words.data(), Strategy::automatic, slots);
+  }
+
+  // has_plan_within over `slots`, matching_slots_of's list.
+  bool has_plan_within(const std::vector<std::size_t>& slots, const Goal<W>& goal, std::size_t max_steps) const {
+    if (max_steps < 2 || !may_reach(goal)) return false;
+    const std::size_t n = slots.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      if (k + kPrefetchFields < n) prefetch_fields(slots[k + kPrefetchFields]);
+      if (k + kPrefetchElements < n) prefetch_elements(slots[k + kPrefetchElements]);
+      const std::size_t slot = slots[k];
+      if (goal_index(slot, goal, std::min<std::size_t>(records_[slot].length, max_steps)) != 0) return true;
+    }
+    return false;
+  }
+
   // Index (>= 1, < end) of the first element of the sequence in `slot` after its first that
   // satisfies `goal`, or 0.
   std::size_t goal_index(std::size_t slot, const Goal<W>& goal, std::size_t end) const {
