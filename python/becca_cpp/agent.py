@@ -1186,8 +1186,7 @@ class Agent:
             replay.before_observe(state)
         goal = self._goal
         # The goal the engine judges this state against: the sub-goal on a chain segment.
-        event = engine.observe(state, goal if getattr(planner, "subgoal", None) is None or not self._decides
-                               else self._observed_goal(state))
+        event = engine.observe(state, goal if getattr(planner, "subgoal", None) is None else self._observed_goal(state))
         self.last_event = event
         if replay is not None and replay.rule["scoped"]:
             replay.after_observe(state, goal)

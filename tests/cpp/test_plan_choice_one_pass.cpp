@@ -25,6 +25,17 @@ namespace {
 
 using becca_test::random_state;
 
+// The choice's fields, the doubles bit-identical (memcmp also tells -0.0 from +0.0).
+template <std::size_t W>
+void expect_same_choice(const becca::PlanChoice<W>& found, const becca::PlanChoice<W>& expected) {
+  EXPECT_EQ(found.chosen, expected.chosen);
+  EXPECT_EQ(found.command, expected.command);
+  EXPECT_EQ(std::memcmp(&found.score, &expected.score, sizeof(double)), 0);
+  EXPECT_EQ(found.id, expected.id);
+  EXPECT_EQ(found.steps_to_goal, expected.steps_to_goal);
+  EXPECT_EQ(std::memcmp(&found.value, &expected.value, sizeof(double)), 0);
+}
+
 template <std::size_t W>
 void compare(std::uint64_t seed, int trials) {
   std::mt19937_64 rng(seed);
@@ -91,21 +102,10 @@ void compare(std::uint64_t seed, int trials) {
       const bool reachable = lib.may_reach(goal);
       EXPECT_EQ(found.commands, reachable ? expected.commands : 0u);
       unreachable += !reachable && expected.matches > 0;
-      EXPECT_EQ(found.chosen, expected.chosen);
-      EXPECT_EQ(found.command, expected.command);
-      // Bit-identical doubles (memcmp also tells -0.0 from +0.0).
-      EXPECT_EQ(std::memcmp(&found.score, &expected.score, sizeof(double)), 0);
-      EXPECT_EQ(found.id, expected.id);
-      EXPECT_EQ(found.steps_to_goal, expected.steps_to_goal);
-      EXPECT_EQ(std::memcmp(&found.value, &expected.value, sizeof(double)), 0);
+      expect_same_choice(found, expected);
       // counts = false: the same choice; the counts are skipped only when nothing is eligible.
       EXPECT_EQ(uncounted.matches, expected.matches);
-      EXPECT_EQ(uncounted.chosen, expected.chosen);
-      EXPECT_EQ(uncounted.command, expected.command);
-      EXPECT_EQ(std::memcmp(&uncounted.score, &expected.score, sizeof(double)), 0);
-      EXPECT_EQ(uncounted.id, expected.id);
-      EXPECT_EQ(uncounted.steps_to_goal, expected.steps_to_goal);
-      EXPECT_EQ(std::memcmp(&uncounted.value, &expected.value, sizeof(double)), 0);
+      expect_same_choice(uncounted, expected);
       if (uncounted.counted) {
         EXPECT_EQ(uncounted.reaching, expected.reaching);
         EXPECT_EQ(uncounted.eligible, expected.eligible);

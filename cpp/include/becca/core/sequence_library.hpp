@@ -257,16 +257,6 @@ class SequenceLibrary {
     return out;
   }
 
-  // What plans(state, goal, true) gives, field by field, without building the Plan objects:
-  // visit(id, reaches_goal, steps_to_goal, weight, element 1 as kWordsPerState<W> words) for
-  // every matching sequence, ascending id (plan_choice.hpp's one-pass choice).
-  template <class Visit>
-  void visit_plans(const State<W>& state, const Goal<W>& goal, Visit&& visit) const {
-    std::vector<std::size_t> slots;
-    matching_slots_of(state, slots);
-    visit_plans_in(slots, goal, visit);
-  }
-
   // Whether a sequence whose first element is a subset of `state` has a goal element at an
   // index 1 .. max_steps - 1: whether plans(state, goal) holds a plan with steps_to_goal <
   // max_steps. Stops at the first; sorts nothing and reads no id, so it costs less than a
@@ -433,7 +423,10 @@ class SequenceLibrary {
   const std::uint64_t* rest_element(std::size_t slot, std::size_t i) const {
     return rest_.data() + records_[slot].rest_offset + (i - 1) * kWords;
   }
-  // visit_plans over `slots`, matching_slots_of's list (sorted here, in place).
+  // What plans(state, goal, true) gives over `slots` (matching_slots_of's list, sorted here in
+  // place), field by field, without building the Plan objects: visit(id, reaches_goal,
+  // steps_to_goal, weight, element 1 as kWordsPerState<W> words) for every slot, ascending id
+  // (plan_choice.hpp's one-pass choice).
   template <class Visit>
   void visit_plans_in(std::vector<std::size_t>& slots, const Goal<W>& goal, Visit&& visit) const {
     visit_matches_in(slots, goal, [&](std::size_t slot, std::size_t steps) {
