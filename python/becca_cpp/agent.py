@@ -12,7 +12,7 @@ from __future__ import annotations
 import binascii
 import os
 import stat
-from typing import Callable, Optional
+from typing import Callable, Dict, Optional
 
 import numpy as np
 
@@ -109,9 +109,11 @@ PRESETS = {
 # on seeds 0-4 by the criterion of docs/results.md, "The worlds suite"; the variants measured
 # are in docs/agent.md). max_frequency 0.8 leaves out the bits set in more than 80% of the
 # states seen so far (on the arm: the target's position while it stays put), so contexts carry
-# over when such a bit changes (docs/agent.md, "Fourth round").
+# over when such a bit changes (docs/agent.md, "Fourth round"). per_goal counts the
+# goal-reaching histories of each goal apart, so a new goal's contexts are chosen by what
+# precedes that goal, not the goals before it (docs/agent.md, "Thirteenth round").
 LEARNED_CONTEXT = {"min_frequency": 0.0, "min_recurrence": 0.001, "min_lift": 0.0, "by_lift": True,
-                   "tails_on_success": True, "erase_loops": True, "max_frequency": 0.8}
+                   "tails_on_success": True, "erase_loops": True, "max_frequency": 0.8, "per_goal": True}
 
 
 # The coarse recording view's rule ("coarse_record_view": "default", the "learned" preset's;
@@ -490,14 +492,88 @@ class LearnedProjection:
     on both with ``tails_on_success``) every tail of it goes to the library with its first
     element reduced to the bits the learned projection keeps (the command bits excluded). At
     most N - 1 adds per event.
+
+    With the rule's ``per_goal``, the goal-history counts are those of the current goal: when
+    the goal changes (:meth:`on_goal`), the counts so far are set aside under the old goal and
+    the new goal's are taken up again (none, for a goal never set before), so a bit's lift
+    says how much commoner it is before *this* goal. The counts of every state stay shared.
+    The counts of at most :attr:`MAX_GOALS` goals are set aside; beyond that, the goal left
+    longest ago is forgotten.
     """
 
     events = ("stored", "success")  # the engine events after_observe acts on
+    MAX_GOALS = 256
 
     def __init__(self, rule: dict, n_bits: int, command_mask: np.ndarray):
         self.rule = rule
         self.command_mask = command_mask
         self.statistics = BitStatistics(n_bits)
+        # goal key -> (packed masks, goal-history states, goal-history counts); oldest first
+        self._set_aside: Dict[bytes, tuple] = {}
+
+    @staticmethod
+    def _goal_key(masks: np.ndarray):
+        """(key, packed masks) of a goal: its masks' packed rows, sorted, so the same set of
+        masks in another order is the same goal."""
+        packed = np.unique(np.packbits(np.asarray(masks, dtype=bool).reshape(-1, masks.shape[-1]), axis=1), axis=0)
+        return packed.tobytes() + packed.shape[0].to_bytes(4, "little"), packed
+
+    def on_goal(self, old_masks: np.ndarray, new_masks: np.ndarray) -> None:
+        """The goal changed from ``old_masks`` to ``new_masks`` (bool arrays (k, n_bits)): with
+        ``per_goal``, set the goal-history counts aside under the old goal and take up the new
+        goal's (see the class docstring). Nothing without ``per_goal``."""
+        if not self.rule.get("per_goal", False):
+            return
+        old_key, old_packed = self._goal_key(old_masks)
+        new_key, _ = self._goal_key(new_masks)
+        if old_key == new_key:
+            return
+        state = self.statistics.get_state()
+        aside = self._set_aside
+        aside.pop(old_key, None)
+        aside[old_key] = (old_packed, int(state["goal_states"]), state["goal_counts"])
+        _, goal_states, goal_counts = aside.pop(new_key, (None, 0, np.zeros_like(state["goal_counts"])))
+        while len(aside) > self.MAX_GOALS:
+            del aside[next(iter(aside))]
+        state["goal_states"], state["goal_counts"] = goal_states, goal_counts
+        self.statistics.set_state(state)
+
+    def get_state(self) -> dict:
+        """The goal-history counts set aside (``per_goal``), oldest first: for each goal its
+        masks (packed as by ``np.packbits(axis=1)``), ``goal_states`` and ``goal_counts``. The
+        current counts are ``statistics.get_state()``'s (the agent's ``bit_statistics`` part)."""
+        return {"goals": [{"masks": packed.copy(), "goal_states": goal_states, "goal_counts": counts.copy()}
+                          for packed, goal_states, counts in self._set_aside.values()]}
+
+    def set_state(self, state: dict) -> None:
+        """Restore what :meth:`get_state` returned. ValueError for anything that does not fit
+        this agent (shapes, dtypes, a bit at or above n_bits, a count above its total, more
+        than MAX_GOALS goals)."""
+        goals = state.get("goals") if isinstance(state, dict) else None
+        if not isinstance(goals, list) or len(goals) > self.MAX_GOALS:
+            raise ValueError(f"learned_projection: 'goals' must be a list of at most {self.MAX_GOALS} goals")
+        n_bits = self.command_mask.size
+        row = (n_bits + 7) // 8
+        aside = {}
+        for goal in goals:
+            if not isinstance(goal, dict):
+                raise ValueError("learned_projection: each goal must be a dict")
+            packed, goal_states, counts = goal.get("masks"), goal.get("goal_states"), goal.get("goal_counts")
+            if not (isinstance(packed, np.ndarray) and packed.dtype == np.uint8 and packed.ndim == 2
+                    and packed.shape[0] >= 1 and packed.shape[1] == row):
+                raise ValueError(f"learned_projection: a goal's masks must be a uint8 array (k >= 1, {row})")
+            if np.unpackbits(packed, axis=1)[:, n_bits:].any():
+                raise ValueError(f"learned_projection: a goal mask has a bit at or above n_bits = {n_bits}")
+            if not isinstance(goal_states, (int, np.integer)) or isinstance(goal_states, bool) or goal_states < 0:
+                raise ValueError(f"learned_projection: 'goal_states' must be an int >= 0, got {goal_states!r}")
+            if not (isinstance(counts, np.ndarray) and counts.dtype == np.uint64 and counts.shape == (n_bits,)):
+                raise ValueError(f"learned_projection: 'goal_counts' must be a uint64 array ({n_bits},)")
+            if (counts > np.uint64(goal_states)).any():
+                raise ValueError("learned_projection: a goal-history count exceeds its goal_states")
+            masks = np.unpackbits(packed, axis=1)[:, :n_bits].astype(bool)
+            key, canonical = self._goal_key(masks)
+            aside[key] = (canonical, int(goal_states), counts.copy())
+        self._set_aside = aside
 
     def before_observe(self, state) -> None:
         """Count the bits of ``state`` (as the engine is about to observe it)."""
@@ -581,8 +657,10 @@ class Agent:
         ``max_frequency`` (bits set in more of the states than this are never kept; 1 = off),
         ``by_lift`` (order of the recurrence rule; default: ``min_lift > 0``),
         ``tails_on_success`` (False), ``erase_loops`` (False: cut detours back to a state with
-        the same projection before the tails are taken). "default" is
-        :data:`LEARNED_CONTEXT`.
+        the same projection before the tails are taken), ``per_goal`` (False: goal-reaching
+        histories are counted together whatever the goal; True: each goal's apart, so lift is
+        measured against the current goal's histories, see :class:`LearnedProjection`).
+        "default" is :data:`LEARNED_CONTEXT`.
     coarse_record_view : None, "default" or dict, default None
         None (the bare constructor's default) records whole states (or ``record_view``).
         Otherwise continual recording over the *coarse view*, learned from the data, beyond the
@@ -664,6 +742,9 @@ class Agent:
         The learned projection's rule (see the parameter), or None.
     bit_statistics : bc.BitStatistics or None
         The bit counts of the learned projection (``get_state()`` / ``set_state()`` carry them).
+    learned_projection : LearnedProjection or None
+        The learned projection itself (with ``per_goal``, it holds the goal-history counts of
+        the goals set before the current one).
     steps : int
         Number of :meth:`step` calls.
     """
@@ -834,6 +915,12 @@ class Agent:
         return None if self._learned is None else self._learned.statistics
 
     @property
+    def learned_projection(self):
+        """The learned projection (:class:`LearnedProjection`: its rule, its ``statistics`` and,
+        with ``per_goal``, the goal-history counts of other goals), or None."""
+        return self._learned
+
+    @property
     def coarse_record_view(self):
         """The coarse recording view's rule (a dict), or None."""
         return None if self._coarse is None else self._coarse.rule
@@ -963,7 +1050,7 @@ class Agent:
     # get_state() -> dict and restored with set_state(dict) (JSON-able values, or arrays /
     # goals; docs/agent.md "Saving an agent"). A new component joins by adding its attribute
     # name here and implementing the two methods; the file format does not change.
-    STATE_PARTS = ("planner", "bit_statistics", "co_activation", "goal_replay")
+    STATE_PARTS = ("planner", "bit_statistics", "learned_projection", "co_activation", "goal_replay")
 
     @classmethod
     def load(cls, path, command_mask=None, goal=None, seed: Optional[int] = None, **params) -> "Agent":
@@ -1125,12 +1212,14 @@ class Agent:
         if goal is self._goal:
             return
         changed = not np.array_equal(np.asarray(goal.masks), np.asarray(self._goal.masks))
-        self._goal = goal
+        old, self._goal = self._goal, goal
         if changed:
             if self.engine.following is not None:
                 self.engine.cancel()
             if self._decides:
                 self.planner.drop_chain()
+            if self._learned is not None:
+                self._learned.on_goal(np.asarray(old.masks), np.asarray(goal.masks))
             if self._goal_replay is not None:
                 self._goal_replay.on_goal(goal, self.engine)
 
@@ -1319,15 +1408,16 @@ class Agent:
             value = LEARNED_CONTEXT
         if not isinstance(value, dict):
             raise ValueError(f"learned_context: expected None, 'default' or a dict of min_frequency, "
-                             f"min_recurrence, min_lift (, max_frequency, by_lift, tails_on_success, erase_loops), "
+                             f"min_recurrence, min_lift (, max_frequency, by_lift, tails_on_success, erase_loops, "
+                             f"per_goal), "
                              f"got {value!r}")
         allowed = {"min_frequency", "min_recurrence", "min_lift", "by_lift", "tails_on_success", "erase_loops",
-                   "max_frequency"}
+                   "max_frequency", "per_goal"}
         unknown = sorted(set(value) - allowed)
         if unknown:
             raise ValueError(f"learned_context: unknown key(s) {', '.join(unknown)}; expected {', '.join(sorted(allowed))}")
         rule = {"min_frequency": 0.0, "min_recurrence": 0.0, "min_lift": 0.0, "tails_on_success": False,
-                "erase_loops": False}
+                "erase_loops": False, "per_goal": False}
         rule.update(value)
         for key in ("min_frequency", "min_recurrence", "min_lift", "max_frequency"):
             if key not in rule:  # max_frequency is kept only when given (1 = off)
@@ -1340,6 +1430,9 @@ class Agent:
             rule[key] = float(v)
         rule["tails_on_success"] = bool(rule["tails_on_success"])
         rule["erase_loops"] = bool(rule["erase_loops"])
+        if not isinstance(rule["per_goal"], (bool, np.bool_)):
+            raise ValueError(f"learned_context['per_goal']: expected True or False, got {rule['per_goal']!r}")
+        rule["per_goal"] = bool(rule["per_goal"])
         # The recurrence order: by lift when asked, or when min_lift filters by it.
         rule["by_lift"] = bool(value.get("by_lift", rule["min_lift"] > 0.0))
         return rule

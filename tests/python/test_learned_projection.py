@@ -219,6 +219,115 @@ def test_learned_context_max_frequency_leaves_an_always_on_bit_out_of_the_tails(
     assert "max_frequency" not in bc.Agent(N_BITS, COMMANDS, GOAL, learned_context={"min_recurrence": 0.001}).learned_context
 
 
+# --- learned_context per_goal: goal-history counts per goal --------------------------------
+
+def per_goal_agent(planner=None, **rule):
+    return bc.Agent(N_BITS, COMMANDS, GOAL, seed=0, planner=planner or StillPlanner(), max_length=4,
+                    learned_context={"per_goal": True, **rule})
+
+
+def reach(agent, *states):
+    """Observe ``states`` from an empty history; the last one satisfies the agent's goal, so the
+    engine stores the history (``states``)."""
+    agent.reset()
+    for state in states:
+        agent.step(state)
+    assert agent.last_event == "stored"
+
+
+def goal_counts(agent):
+    state = agent.bit_statistics.get_state()
+    return int(state["goal_states"]), state["goal_counts"].tolist()
+
+
+def test_per_goal_sets_a_goals_counts_aside_and_takes_them_up_again():
+    agent = per_goal_agent()
+    reach(agent, bits(2), bits(3), bits(7))
+    first = goal_counts(agent)
+    assert first == (2, [0, 0, 1, 1, 0, 0, 0, 0])
+    other = bits(6)
+    agent.goal = other
+    assert goal_counts(agent) == (0, [0] * N_BITS)   # a goal never set before: no goal histories
+    assert agent.bit_statistics.states == 3           # the counts of every state stay shared
+    reach(agent, bits(4), bits(6))
+    second = goal_counts(agent)
+    assert second == (1, [0, 0, 0, 0, 1, 0, 0, 0])
+    agent.goal = GOAL
+    assert goal_counts(agent) == first
+    agent.goal = other
+    assert goal_counts(agent) == second
+    # The same masks in another order are the same goal: nothing is set aside or taken up.
+    agent.goal = np.array([bits(6), bits(5)])
+    reach(agent, bits(1), bits(5))
+    aside = len(agent.learned_projection.get_state()["goals"])
+    agent.goal = np.array([bits(5), bits(6)])
+    assert len(agent.learned_projection.get_state()["goals"]) == aside
+
+
+def test_without_per_goal_every_goals_histories_count_together():
+    agent = per_goal_agent(per_goal=False)
+    reach(agent, bits(2), bits(3), bits(7))
+    agent.goal = bits(6)
+    reach(agent, bits(4), bits(6))
+    assert goal_counts(agent) == (3, [0, 0, 1, 1, 1, 0, 0, 0])
+    assert agent.learned_projection.get_state() == {"goals": []}
+    assert bc.Agent.for_world(worlds.GridWorld()).learned_context["per_goal"] is True  # the default does
+    with pytest.raises(ValueError, match="per_goal"):
+        per_goal_agent(per_goal="yes")
+
+
+def test_per_goal_changes_nothing_while_the_goal_stays():
+    world = worlds.GridWorld(seed=3)
+    a = bc.Agent.for_world(world, seed=5)
+    b = bc.Agent.for_world(world, seed=5, learned_context={**a.learned_context, "per_goal": False})
+    state = world.reset(seed=3)
+    for _ in range(1500):
+        command = a.step(state)
+        np.testing.assert_array_equal(b.step(state), command)
+        state = world.step(command)
+    assert a.bit_statistics.goal_states == b.bit_statistics.goal_states > 0
+
+
+def test_per_goal_keeps_at_most_max_goals_forgetting_the_one_left_longest_ago():
+    agent = per_goal_agent()
+    agent.learned_projection.MAX_GOALS = 2
+    for goal in (1, 2, 3, 4):  # each reached once, then left for the next
+        agent.goal = bits(goal)
+        reach(agent, bits(5), bits(goal))
+    kept = agent.learned_projection.get_state()["goals"]
+    kept_goals = [np.flatnonzero(np.unpackbits(g["masks"], axis=1)[0, :N_BITS]).tolist() for g in kept]
+    assert kept_goals == [[2], [3]]  # goal 7 (the first) and goal 1 are forgotten; 4 is current
+    agent.goal = bits(1)
+    assert goal_counts(agent) == (0, [0] * N_BITS)
+    agent.goal = bits(3)
+    assert goal_counts(agent) == (1, [0, 0, 0, 0, 0, 1, 0, 0])
+
+
+def test_per_goal_counts_round_trip_through_an_agent_file_and_hostile_states_raise():
+    agent = per_goal_agent(planner=bc.Planner)  # a Planner has a state; the test's StillPlanner none
+    reach(agent, bits(2), bits(3), bits(7))
+    agent.goal = bits(6)
+    reach(agent, bits(4), bits(6))
+    copy = bc.Agent.from_bytes(agent.to_bytes())
+    assert goal_counts(copy) == goal_counts(agent)
+    for goal in (GOAL, bits(6)):
+        agent.goal, copy.goal = goal, goal
+        assert goal_counts(copy) == goal_counts(agent)
+    good = agent.learned_projection.get_state()
+    one = good["goals"][0]
+    wide = np.packbits(np.ones((1, 16), dtype=bool), axis=1)   # 16 bits for an 8-bit agent
+    for bad in ({"goals": "none"}, {"goals": [one] * 300}, {"goals": [1]},
+                {"goals": [{**one, "masks": one["masks"].astype(int)}]}, {"goals": [{**one, "masks": wide}]},
+                {"goals": [{**one, "goal_states": -1}]}, {"goals": [{**one, "goal_states": True}]},
+                {"goals": [{**one, "goal_counts": one["goal_counts"][:3]}]},
+                {"goals": [{**one, "goal_counts": one["goal_counts"] + np.uint64(10)}]}):
+        with pytest.raises(ValueError, match="learned_projection"):
+            agent.learned_projection.set_state(bad)
+    after = agent.learned_projection.get_state()["goals"]  # a refused state changes nothing
+    assert len(after) == len(good["goals"]) and all(
+        np.array_equal(a["goal_counts"], b["goal_counts"]) for a, b in zip(after, good["goals"]))
+
+
 def test_default_agent_uses_no_layout_and_no_hand_picked_mask():
     world = bc.ArmWorld(seed=0)
     agent = bc.Agent.for_world(world, seed=0)
