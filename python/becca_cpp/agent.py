@@ -515,7 +515,8 @@ class LearnedProjection:
     def _goal_key(masks: np.ndarray):
         """(key, packed masks) of a goal: its masks' packed rows, sorted, so the same set of
         masks in another order is the same goal."""
-        packed = np.unique(np.packbits(np.asarray(masks, dtype=bool).reshape(-1, masks.shape[-1]), axis=1), axis=0)
+        masks = np.asarray(masks, dtype=bool)
+        packed = np.unique(np.packbits(masks.reshape(-1, masks.shape[-1]), axis=1), axis=0)
         return packed.tobytes() + packed.shape[0].to_bytes(4, "little"), packed
 
     def on_goal(self, old_masks: np.ndarray, new_masks: np.ndarray) -> None:
