@@ -516,8 +516,10 @@ class LearnedProjection:
         """(key, packed masks) of a goal: its masks' packed rows, sorted, so the same set of
         masks in another order is the same goal."""
         masks = np.asarray(masks, dtype=bool)
-        packed = np.unique(np.packbits(masks.reshape(-1, masks.shape[-1]), axis=1), axis=0)
-        return packed.tobytes() + packed.shape[0].to_bytes(4, "little"), packed
+        packed = np.packbits(masks.reshape(-1, masks.shape[-1]), axis=1)
+        rows = sorted({row.tobytes() for row in packed})  # a few rows: cheaper than np.unique(axis=0)
+        joined = b"".join(rows)
+        return joined + len(rows).to_bytes(4, "little"), np.frombuffer(joined, dtype=np.uint8).reshape(len(rows), -1)
 
     def on_goal(self, old_masks: np.ndarray, new_masks: np.ndarray) -> None:
         """The goal changed from ``old_masks`` to ``new_masks`` (bool arrays (k, n_bits)): with
