@@ -12,6 +12,8 @@ arm. Then, for the joint-configuration novel goals of ``becca_cpp.experiments.go
 - the goal change as the agent makes it (``agent.goal = ...``: the search, the replay, the view);
 - the change back to the first goal (reached before): the replay's windows dropped
   (``SequenceLibrary.remove_within``), the coarse view set again, no replay;
+- the learned projection's part of a goal change (``per_goal``, ``LearnedProjection.on_goal``:
+  the goal-history counts set aside and the other goal's taken up; 2,000 changes);
 - the per-step part: ``GoalReplay.before_observe`` (copying a state into the kept stream).
 
 Printed: median and max over ``--repeats`` (per-step: median over 10,000 calls), in
@@ -97,6 +99,18 @@ def main(argv=None) -> int:
     print(f"back to the first goal (drop the view's windows, coarse view): median "
           f"{1e3 * statistics.median(leaving):.1f} ms, max {1e3 * max(leaving):.1f} ms; library {before} -> "
           f"{len(other.engine.library)}")
+
+    # The learned projection's part of a goal change (per_goal): set the goal-history counts
+    # aside and take up the other goal's, back and forth between the two goals.
+    projection = copy.deepcopy(agent).learned_projection
+    goals = (np.asarray(home.masks), np.asarray(masks))
+    swaps = []
+    for i in range(2_000):
+        t0 = time.perf_counter()
+        projection.on_goal(goals[i % 2], goals[1 - i % 2])
+        swaps.append(time.perf_counter() - t0)
+    print(f"goal-history counts per goal (LearnedProjection.on_goal): median {1e6 * statistics.median(swaps):.1f} us, "
+          f"max {1e6 * max(swaps):.1f} us")
 
     probe = bc.agent.GoalReplay(replay.rule, agent.n_bits, cm, counts=agent.co_activation)
     s = np.asarray(state, dtype=bool)
