@@ -1205,7 +1205,10 @@ class Agent:
 
         Set it at any step to a bc.Goal or a mask (or masks). If the new goal differs from the
         old one, the plan being followed is cancelled: it was chosen for the old goal, and
-        judging it against the new one would reinforce or weaken it for the wrong reason.
+        judging it against the new one would reinforce or weaken it for the wrong reason. With
+        the learned projection's ``per_goal`` (the default agent's), the goal-history counts
+        switch to the new goal's (:meth:`LearnedProjection.on_goal`); with a goal replay, the
+        kept states are replayed over the new goal's groups.
         """
         return self._goal
 
