@@ -1207,8 +1207,9 @@ class Agent:
         old one, the plan being followed is cancelled: it was chosen for the old goal, and
         judging it against the new one would reinforce or weaken it for the wrong reason. With
         the learned projection's ``per_goal`` (the default agent's), the goal-history counts
-        switch to the new goal's (:meth:`LearnedProjection.on_goal`); with a goal replay, the
-        kept states are replayed over the new goal's groups.
+        switch to the new goal's (:meth:`LearnedProjection.on_goal`); with the goal replay, a
+        goal not reached before has the kept states replayed over its groups (docs/agent.md,
+        "Eighth round").
         """
         return self._goal
 
