@@ -111,9 +111,12 @@ PRESETS = {
 # states seen so far (on the arm: the target's position while it stays put), so contexts carry
 # over when such a bit changes (docs/agent.md, "Fourth round"). per_goal counts the
 # goal-reaching histories of each goal apart, so a new goal's contexts are chosen by what
-# precedes that goal, not the goals before it (docs/agent.md, "Thirteenth round").
+# precedes that goal, not the goals before it; narrow_after 3: a plan that succeeded 3 times and
+# then fails from a state lacking bits its successes all had gets a copy that requires them
+# (docs/agent.md, "Thirteenth round").
 LEARNED_CONTEXT = {"min_frequency": 0.0, "min_recurrence": 0.001, "min_lift": 0.0, "by_lift": True,
-                   "tails_on_success": True, "erase_loops": True, "max_frequency": 0.8, "per_goal": True}
+                   "tails_on_success": True, "erase_loops": True, "max_frequency": 0.8, "per_goal": True,
+                   "narrow_after": 3}
 
 
 # The coarse recording view's rule ("coarse_record_view": "default", the "learned" preset's;
@@ -499,6 +502,14 @@ class LearnedProjection:
     says how much commoner it is before *this* goal. The counts of every state stay shared.
     The counts of at most :attr:`MAX_GOALS` goals are set aside; beyond that, the goal left
     longest ago is forgotten.
+
+    With the rule's ``narrow_after`` (k >= 1; 0 = off), failures *narrow* plans: for each direct
+    plan the agent follows, the bits common to every state it succeeded from are kept. When a
+    plan with at least k such successes fails from a state that lacks some of those bits, a copy
+    of the plan is added whose first element also requires them, with the weight the plan had
+    when it was followed (the plan itself is weakened by the engine as usual). Where the missing
+    bits are back, the narrowed copy matches at full weight; where they are missing, it does not.
+    :meth:`after_decision` does this, once per step, after the Planner's decision.
     """
 
     events = ("stored", "success")  # the engine events after_observe acts on
@@ -510,6 +521,49 @@ class LearnedProjection:
         self.statistics = BitStatistics(n_bits)
         # goal key -> (packed masks, goal-history states, goal-history counts); oldest first
         self._set_aside: Dict[bytes, tuple] = {}
+        # narrow_after: plan id -> (successes, bits common to its start states); the plan being
+        # followed as (id, weight when followed, start state), or None
+        self.narrow_after = int(rule.get("narrow_after", 0))
+        self._not_command = ~np.asarray(command_mask, dtype=bool)
+        self._starts: Dict[int, tuple] = {}
+        self._followed = None
+        self.narrowed = 0  # narrowed copies added
+
+    def after_decision(self, engine, followed, event, decision, state) -> None:
+        """``narrow_after``: learn from the judgement of the plan followed before this step
+        (``followed``: its id, or None; ``event``: the engine's event for ``state``), then note
+        the plan ``decision`` starts. Called by :meth:`Agent.step` after the decision is carried
+        out, so a narrowed copy is first matched at the next step."""
+        current = self._followed
+        if current is not None and followed == current[0] and (event == "success" or event == "failure"):
+            self._judged(engine, event, current)
+        kind = getattr(decision, "kind", None)
+        if kind == FOLLOW:
+            self._followed = (decision.plan, engine.library.weight(decision.plan), np.array(state, dtype=bool))
+        elif kind == FOLLOW_CHAIN:
+            self._followed = None  # chain segments are judged against junctions: not narrowed
+
+    def _judged(self, engine, event, followed) -> None:
+        plan, weight, start = followed
+        record = self._starts.get(plan)
+        if event == "success":
+            self._starts[plan] = (1, start) if record is None else (record[0] + 1, record[1] & start)
+            library = engine.library
+            if len(self._starts) > 2 * max(len(library), 1024):  # forget plans no longer stored
+                self._starts = {k: v for k, v in self._starts.items() if k in library}
+            return
+        if record is None or record[0] < self.narrow_after:
+            return
+        missing = record[1] & ~start & self._not_command
+        library = engine.library
+        if not missing.any() or plan not in library:  # nothing to tell the states apart, or dropped
+            return
+        sequence = library.sequence(plan).copy()
+        sequence[0] |= missing
+        copy = library.add(sequence)
+        for _ in range(max(0, int(round(weight - library.weight(copy))))):
+            library.reinforce(copy)
+        self.narrowed += 1
 
     @staticmethod
     def _goal_key(masks: np.ndarray):
@@ -545,8 +599,19 @@ class LearnedProjection:
         """The goal-history counts set aside (``per_goal``), oldest first: for each goal its
         masks (packed as by ``np.packbits(axis=1)``), ``goal_states`` and ``goal_counts``. The
         current counts are ``statistics.get_state()``'s (the agent's ``bit_statistics`` part)."""
-        return {"goals": [{"masks": packed.copy(), "goal_states": goal_states, "goal_counts": counts.copy()}
-                          for packed, goal_states, counts in self._set_aside.values()]}
+        state = {"goals": [{"masks": packed.copy(), "goal_states": goal_states, "goal_counts": counts.copy()}
+                           for packed, goal_states, counts in self._set_aside.values()]}
+        if self.narrow_after:
+            ids = np.fromiter(self._starts, dtype=np.int64, count=len(self._starts))
+            state["narrowing"] = {
+                "plans": ids, "successes": np.array([v[0] for v in self._starts.values()], dtype=np.int64),
+                "starts": np.packbits(np.array([v[1] for v in self._starts.values()], dtype=bool).reshape(
+                    len(ids), self._not_command.size), axis=1),
+                "followed": None if self._followed is None else {
+                    "plan": int(self._followed[0]), "weight": float(self._followed[1]),
+                    "state": np.packbits(self._followed[2])},
+                "narrowed": self.narrowed}
+        return state
 
     def set_state(self, state: dict) -> None:
         """Restore what :meth:`get_state` returned. ValueError for anything that does not fit
@@ -576,7 +641,46 @@ class LearnedProjection:
             masks = np.unpackbits(packed, axis=1)[:, :n_bits].astype(bool)
             key, canonical = self._goal_key(masks)
             aside[key] = (canonical, int(goal_states), counts.copy())
+        starts, followed, narrowed = self._narrowing_from(state.get("narrowing"), n_bits, row)
         self._set_aside = aside
+        self._starts, self._followed, self.narrowed = starts, followed, narrowed
+
+    @staticmethod
+    def _narrowing_from(part, n_bits: int, row: int):
+        """The narrowing's (starts, followed, narrowed) from a saved state's "narrowing" (None:
+        nothing yet); ValueError for anything that does not fit."""
+        if part is None:
+            return {}, None, 0
+        if not isinstance(part, dict):
+            raise ValueError("learned_projection: 'narrowing' must be a dict")
+        plans, successes, packed = part.get("plans"), part.get("successes"), part.get("starts")
+        k = plans.shape[0] if isinstance(plans, np.ndarray) and plans.ndim == 1 else -1
+        if not (k >= 0 and plans.dtype == np.int64 and isinstance(successes, np.ndarray)
+                and successes.dtype == np.int64 and successes.shape == (k,) and isinstance(packed, np.ndarray)
+                and packed.dtype == np.uint8 and packed.shape == (k, row)):
+            raise ValueError(f"learned_projection: 'narrowing' needs plans and successes (int64, k) and starts "
+                             f"(uint8, k x {row})")
+        if k and ((plans < 0).any() or (successes < 1).any() or len(np.unique(plans)) != k):
+            raise ValueError("learned_projection: narrowing plan ids must be distinct and >= 0, successes >= 1")
+        bits = np.unpackbits(packed, axis=1)
+        if bits[:, n_bits:].any():
+            raise ValueError(f"learned_projection: a narrowing start state has a bit at or above n_bits = {n_bits}")
+        starts = {int(p): (int(n), bits[i, :n_bits].astype(bool)) for i, (p, n) in enumerate(zip(plans, successes))}
+        followed = part.get("followed")
+        if followed is not None:
+            plan, weight, state = (followed.get("plan"), followed.get("weight"), followed.get("state")) \
+                if isinstance(followed, dict) else (None, None, None)
+            if (not isinstance(plan, (int, np.integer)) or isinstance(plan, bool) or plan < 0
+                    or not isinstance(weight, (int, float)) or isinstance(weight, bool) or not np.isfinite(weight)
+                    or not isinstance(state, np.ndarray) or state.dtype != np.uint8 or state.shape != (row,)
+                    or np.unpackbits(state)[n_bits:].any()):
+                raise ValueError("learned_projection: 'followed' must be None or a plan id, a finite weight and "
+                                 f"a packed state of {row} bytes")
+            followed = (int(plan), float(weight), np.unpackbits(state)[:n_bits].astype(bool))
+        narrowed = part.get("narrowed", 0)
+        if not isinstance(narrowed, (int, np.integer)) or isinstance(narrowed, bool) or narrowed < 0:
+            raise ValueError(f"learned_projection: 'narrowed' must be an int >= 0, got {narrowed!r}")
+        return starts, followed, int(narrowed)
 
     def before_observe(self, state) -> None:
         """Count the bits of ``state`` (as the engine is about to observe it)."""
@@ -662,8 +766,10 @@ class Agent:
         ``tails_on_success`` (False), ``erase_loops`` (False: cut detours back to a state with
         the same projection before the tails are taken), ``per_goal`` (False: goal-reaching
         histories are counted together whatever the goal; True: each goal's apart, so lift is
-        measured against the current goal's histories, see :class:`LearnedProjection`).
-        "default" is :data:`LEARNED_CONTEXT`.
+        measured against the current goal's histories, see :class:`LearnedProjection`),
+        ``narrow_after`` (0: off; k >= 1: a followed plan that succeeded k times and then fails
+        from a state lacking bits common to its successes gets a narrowed copy requiring them,
+        see :class:`LearnedProjection`). "default" is :data:`LEARNED_CONTEXT`.
     coarse_record_view : None, "default" or dict, default None
         None (the bare constructor's default) records whole states (or ``record_view``).
         Otherwise continual recording over the *coarse view*, learned from the data, beyond the
@@ -788,6 +894,7 @@ class Agent:
             self._observation = ObservationMask(mask)
         rule = self._as_learned_context(learned_context)
         self._learned = None if rule is None else LearnedProjection(rule, self.n_bits, self.command_mask)
+        self._narrowing = self._learned if rule is not None and rule["narrow_after"] else None
         # An agent file holds the rules in effect, not "default": a later version's may differ.
         self._init_arguments["learned_context"] = None if rule is None else dict(rule)
         rule = self._as_coarse_record_view(coarse_record_view)
@@ -1281,6 +1388,8 @@ class Agent:
         if replay is not None:
             replay.before_observe(state)
         goal = self._goal
+        narrowing = self._narrowing
+        followed = engine.following if narrowing is not None else None  # the plan this state judges
         # The goal the engine judges this state against: the sub-goal on a chain segment.
         event = engine.observe(state, goal if getattr(planner, "subgoal", None) is None else self._observed_goal(state))
         self.last_event = event
@@ -1304,6 +1413,8 @@ class Agent:
                                  f"{np.shape(command)} or with bits outside the command mask")
             if is_decision:
                 self.carry_out(engine, decision)
+        if narrowing is not None:
+            narrowing.after_decision(engine, followed, event, decision, state)
         self.steps += 1
         return command
 
@@ -1416,15 +1527,15 @@ class Agent:
         if not isinstance(value, dict):
             raise ValueError(f"learned_context: expected None, 'default' or a dict of min_frequency, "
                              f"min_recurrence, min_lift (, max_frequency, by_lift, tails_on_success, erase_loops, "
-                             f"per_goal), "
+                             f"per_goal, narrow_after), "
                              f"got {value!r}")
         allowed = {"min_frequency", "min_recurrence", "min_lift", "by_lift", "tails_on_success", "erase_loops",
-                   "max_frequency", "per_goal"}
+                   "max_frequency", "per_goal", "narrow_after"}
         unknown = sorted(set(value) - allowed)
         if unknown:
             raise ValueError(f"learned_context: unknown key(s) {', '.join(unknown)}; expected {', '.join(sorted(allowed))}")
         rule = {"min_frequency": 0.0, "min_recurrence": 0.0, "min_lift": 0.0, "tails_on_success": False,
-                "erase_loops": False, "per_goal": False}
+                "erase_loops": False, "per_goal": False, "narrow_after": 0}
         rule.update(value)
         for key in ("min_frequency", "min_recurrence", "min_lift", "max_frequency"):
             if key not in rule:  # max_frequency is kept only when given (1 = off)
@@ -1440,6 +1551,10 @@ class Agent:
         if not isinstance(rule["per_goal"], (bool, np.bool_)):
             raise ValueError(f"learned_context['per_goal']: expected True or False, got {rule['per_goal']!r}")
         rule["per_goal"] = bool(rule["per_goal"])
+        v = rule["narrow_after"]
+        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 0:
+            raise ValueError(f"learned_context['narrow_after']: expected an int >= 0 (0 = off), got {v!r}")
+        rule["narrow_after"] = int(v)
         # The recurrence order: by lift when asked, or when min_lift filters by it.
         rule["by_lift"] = bool(value.get("by_lift", rule["min_lift"] > 0.0))
         return rule

@@ -328,6 +328,114 @@ def test_per_goal_counts_round_trip_through_an_agent_file_and_hostile_states_rai
         np.array_equal(a["goal_counts"], b["goal_counts"]) for a, b in zip(after, good["goals"]))
 
 
+# --- learned_context narrow_after: a failed plan's narrowed copy ----------------------------
+
+def narrowing_setup(narrow_after=3):
+    """A LearnedProjection and an engine holding one plan P: bits(2) -> command bit 0 -> the goal."""
+    rule = bc.Agent(N_BITS, COMMANDS, GOAL, learned_context={"narrow_after": narrow_after}).learned_context
+    projection = bc.agent.LearnedProjection(rule, N_BITS, COMMANDS)
+    engine = bc.Engine(N_BITS, max_length=4)
+    plan = engine.library.add(np.array([bits(2), bits(0, 3), bits(7)]))
+    return projection, engine, plan
+
+
+def follow_once(projection, engine, plan, start, reached):
+    """Follow ``plan`` from ``start`` as the Agent would (decision, then the engine's judgement two
+    states later); return the engine's event."""
+    from becca_cpp.planner import CONTINUE, FOLLOW, Decision
+    noop = np.zeros(N_BITS, dtype=bool)
+    engine.reset_history()
+    engine.observe(start, GOAL)
+    projection.after_decision(engine, None, "none", Decision(noop, FOLLOW, plan, 2), start)
+    engine.follow(plan, 2)
+    event = None
+    for state in (bits(0, 3), bits(0, 7) if reached else bits(0, 5)):
+        followed = engine.following
+        event = engine.observe(state, GOAL)
+        projection.after_decision(engine, followed, event, Decision(noop, CONTINUE, plan), state)
+    return event
+
+
+def firsts(engine):
+    return {tuple(np.flatnonzero(engine.library.sequence(i)[0])): engine.library.weight(i)
+            for i in engine.library.ids()}
+
+
+def test_narrowing_adds_a_copy_requiring_the_bits_every_success_started_with():
+    projection, engine, plan = narrowing_setup()
+    for start in (bits(2, 4, 5), bits(2, 4, 6), bits(2, 4)):  # common to every start: bits 2 and 4
+        assert follow_once(projection, engine, plan, start, reached=True) == "success"
+    weight = engine.library.weight(plan)
+    assert follow_once(projection, engine, plan, bits(2, 5), reached=False) == "failure"  # bit 4 missing
+    assert projection.narrowed == 1
+    found = firsts(engine)
+    assert found[(2, 4)] == weight            # the narrowed copy, at the weight the plan had when followed
+    assert found[(2,)] < weight               # the plan itself, weakened by the engine
+    narrowed = [i for i in engine.library.ids() if np.flatnonzero(engine.library.sequence(i)[0]).tolist() == [2, 4]]
+    np.testing.assert_array_equal(engine.library.sequence(narrowed[0])[1:], engine.library.sequence(plan)[1:])
+
+
+def test_narrowing_needs_enough_successes_and_a_missing_bit():
+    projection, engine, plan = narrowing_setup()
+    for start in (bits(2, 4), bits(2, 4)):  # two successes: fewer than 3
+        follow_once(projection, engine, plan, start, reached=True)
+    follow_once(projection, engine, plan, bits(2, 5), reached=False)
+    assert projection.narrowed == 0
+    follow_once(projection, engine, plan, bits(2, 4), reached=True)
+    follow_once(projection, engine, plan, bits(2, 4, 6), reached=False)  # has every common bit
+    assert projection.narrowed == 0 and (2, 4) not in firsts(engine)  # (the engine's own failure records aside)
+    off, engine, plan = narrowing_setup(narrow_after=0)
+    assert bc.Agent(N_BITS, COMMANDS, GOAL, learned_context={})._narrowing is None
+    for start in (bits(2, 4), bits(2, 4), bits(2, 4), bits(2, 4)):
+        follow_once(off, engine, plan, start, reached=True)
+    assert off.get_state() == {"goals": []}  # off: nothing counted, nothing saved
+
+
+def test_narrowing_state_round_trips_and_hostile_states_raise():
+    projection, engine, plan = narrowing_setup()
+    for start in (bits(2, 4, 5), bits(2, 4, 6), bits(2, 4)):
+        follow_once(projection, engine, plan, start, reached=True)
+    good = projection.get_state()
+    part = good["narrowing"]
+    assert part["plans"].tolist() == [plan] and part["successes"].tolist() == [3]
+    copy, _, _ = narrowing_setup()
+    copy.set_state(good)
+    again = copy.get_state()["narrowing"]
+    for key in ("plans", "successes", "starts"):
+        np.testing.assert_array_equal(again[key], part[key])
+    byte = np.packbits(np.ones(N_BITS, dtype=bool))  # a valid packed state of the 8 bits
+    for bad in ({**part, "plans": part["plans"].astype(float)}, {**part, "successes": np.array([0], np.int64)},
+                {**part, "starts": part["starts"][:, :0]}, {**part, "plans": np.array([-1], np.int64)},
+                {**part, "followed": {"plan": 1, "weight": float("nan"), "state": byte}},
+                {**part, "followed": {"plan": True, "weight": 1.0, "state": byte}},
+                {**part, "narrowed": -2}, "none"):
+        with pytest.raises(ValueError, match="learned_projection"):
+            copy.set_state({"goals": [], "narrowing": bad})
+    np.testing.assert_array_equal(copy.get_state()["narrowing"]["starts"], part["starts"])  # unchanged
+    for value in (-1, True, 1.5):
+        with pytest.raises(ValueError, match="narrow_after"):
+            bc.Agent(N_BITS, COMMANDS, GOAL, learned_context={"narrow_after": value})
+    assert bc.Agent.for_world(worlds.GridWorld()).learned_context["narrow_after"] == 3
+
+
+def test_a_default_agent_saved_mid_run_narrows_and_goes_on_as_the_original():
+    world = worlds.GridWorld(seed=1)
+    agent = bc.Agent.for_world(world, seed=2)
+    state = world.reset(seed=1)
+    for _ in range(2000):
+        state = world.step(agent.step(state))
+    part = agent.learned_projection.get_state()["narrowing"]
+    assert part["plans"].size > 0  # followed plans with successes are being kept
+    copy = bc.Agent.from_bytes(agent.to_bytes())
+    for key in ("plans", "successes", "starts"):
+        np.testing.assert_array_equal(copy.learned_projection.get_state()["narrowing"][key], part[key])
+    for _ in range(300):
+        command = agent.step(state)
+        np.testing.assert_array_equal(copy.step(state), command)
+        state = world.step(command)
+    assert copy.learned_projection.narrowed == agent.learned_projection.narrowed
+
+
 def test_default_agent_uses_no_layout_and_no_hand_picked_mask():
     world = bc.ArmWorld(seed=0)
     agent = bc.Agent.for_world(world, seed=0)
