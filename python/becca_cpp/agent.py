@@ -111,12 +111,12 @@ PRESETS = {
 # states seen so far (on the arm: the target's position while it stays put), so contexts carry
 # over when such a bit changes (docs/agent.md, "Fourth round"). per_goal counts the
 # goal-reaching histories of each goal apart, so a new goal's contexts are chosen by what
-# precedes that goal, not the goals before it; narrow_after 3: a plan that succeeded 3 times and
-# then fails from a state lacking bits its successes all had gets a copy that requires them
-# (docs/agent.md, "Thirteenth round").
+# precedes that goal, not the goals before it (docs/agent.md, "Thirteenth round"). narrow_after
+# (narrowing failed plans) is off: it makes A2 start above A1's end on the arm but slows
+# Pendulum's step past the 50 us budget (the same section).
 LEARNED_CONTEXT = {"min_frequency": 0.0, "min_recurrence": 0.001, "min_lift": 0.0, "by_lift": True,
                    "tails_on_success": True, "erase_loops": True, "max_frequency": 0.8, "per_goal": True,
-                   "narrow_after": 3}
+                   "narrow_after": 0}
 
 
 # The coarse recording view's rule ("coarse_record_view": "default", the "learned" preset's;
@@ -1414,7 +1414,12 @@ class Agent:
             if is_decision:
                 self.carry_out(engine, decision)
         if narrowing is not None:
-            narrowing.after_decision(engine, followed, event, decision, state)
+            # Only a judgement of the followed plan or the start of a plan concerns it (most
+            # steps continue a plan or explore: no call).
+            kind = decision.kind if type(decision) is Decision else None
+            if kind == FOLLOW or kind == FOLLOW_CHAIN or (
+                    followed is not None and (event == "success" or event == "failure")):
+                narrowing.after_decision(engine, followed, event, decision, state)
         self.steps += 1
         return command
 

@@ -415,12 +415,12 @@ def test_narrowing_state_round_trips_and_hostile_states_raise():
     for value in (-1, True, 1.5):
         with pytest.raises(ValueError, match="narrow_after"):
             bc.Agent(N_BITS, COMMANDS, GOAL, learned_context={"narrow_after": value})
-    assert bc.Agent.for_world(worlds.GridWorld()).learned_context["narrow_after"] == 3
+    assert bc.Agent.for_world(worlds.GridWorld()).learned_context["narrow_after"] == 0  # off in the default
 
 
-def test_a_default_agent_saved_mid_run_narrows_and_goes_on_as_the_original():
+def test_an_agent_saved_mid_run_narrows_and_goes_on_as_the_original():
     world = worlds.GridWorld(seed=1)
-    agent = bc.Agent.for_world(world, seed=2)
+    agent = bc.Agent.for_world(world, seed=2, learned_context={**bc.agent.LEARNED_CONTEXT, "narrow_after": 3})
     state = world.reset(seed=1)
     for _ in range(2000):
         state = world.step(agent.step(state))
