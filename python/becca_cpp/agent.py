@@ -509,7 +509,8 @@ class LearnedProjection:
     of the plan is added whose first element also requires them, with the weight the plan had
     when it was followed (the plan itself is weakened by the engine as usual). Where the missing
     bits are back, the narrowed copy matches at full weight; where they are missing, it does not.
-    :meth:`after_decision` does this, once per step, after the Planner's decision.
+    :meth:`after_decision` does this after the Planner's decision (:meth:`Agent.step` calls it on
+    the steps that start a plan or judge the one followed).
     """
 
     events = ("stored", "success")  # the engine events after_observe acts on
