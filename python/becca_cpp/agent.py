@@ -530,15 +530,15 @@ class LearnedProjection:
         self._followed = None
         self.narrowed = 0  # narrowed copies added
 
-    def after_decision(self, engine, followed, event, decision, state) -> None:
+    def after_decision(self, engine, followed, event, decision, kind, state) -> None:
         """``narrow_after``: learn from the judgement of the plan followed before this step
         (``followed``: its id, or None; ``event``: the engine's event for ``state``), then note
-        the plan ``decision`` starts. Called by :meth:`Agent.step` after the decision is carried
-        out, so a narrowed copy is first matched at the next step."""
+        the plan ``decision`` starts (``kind``: its kind, None for a bare command). Called by
+        :meth:`Agent.step` after the decision is carried out, so a narrowed copy is first
+        matched at the next step."""
         current = self._followed
         if current is not None and followed == current[0] and (event == "success" or event == "failure"):
             self._judged(engine, event, current)
-        kind = getattr(decision, "kind", None)
         if kind == FOLLOW:
             self._followed = (decision.plan, engine.library.weight(decision.plan), np.array(state, dtype=bool))
         elif kind == FOLLOW_CHAIN:
@@ -631,7 +631,8 @@ class LearnedProjection:
             if not (isinstance(packed, np.ndarray) and packed.dtype == np.uint8 and packed.ndim == 2
                     and packed.shape[0] >= 1 and packed.shape[1] == row):
                 raise ValueError(f"learned_projection: a goal's masks must be a uint8 array (k >= 1, {row})")
-            if np.unpackbits(packed, axis=1)[:, n_bits:].any():
+            unpacked = np.unpackbits(packed, axis=1)
+            if unpacked[:, n_bits:].any():
                 raise ValueError(f"learned_projection: a goal mask has a bit at or above n_bits = {n_bits}")
             if not isinstance(goal_states, (int, np.integer)) or isinstance(goal_states, bool) or goal_states < 0:
                 raise ValueError(f"learned_projection: 'goal_states' must be an int >= 0, got {goal_states!r}")
@@ -639,8 +640,7 @@ class LearnedProjection:
                 raise ValueError(f"learned_projection: 'goal_counts' must be a uint64 array ({n_bits},)")
             if (counts > np.uint64(goal_states)).any():
                 raise ValueError("learned_projection: a goal-history count exceeds its goal_states")
-            masks = np.unpackbits(packed, axis=1)[:, :n_bits].astype(bool)
-            key, canonical = self._goal_key(masks)
+            key, canonical = self._goal_key(unpacked[:, :n_bits].astype(bool))
             aside[key] = (canonical, int(goal_states), counts.copy())
         starts, followed, narrowed = self._narrowing_from(state.get("narrowing"), n_bits, row)
         self._set_aside = aside
@@ -1420,7 +1420,7 @@ class Agent:
             kind = decision.kind if type(decision) is Decision else None
             if kind == FOLLOW or kind == FOLLOW_CHAIN or (
                     followed is not None and (event == "success" or event == "failure")):
-                narrowing.after_decision(engine, followed, event, decision, state)
+                narrowing.after_decision(engine, followed, event, decision, kind, state)
         self.steps += 1
         return command
 

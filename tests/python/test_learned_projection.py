@@ -346,13 +346,13 @@ def follow_once(projection, engine, plan, start, reached):
     noop = np.zeros(N_BITS, dtype=bool)
     engine.reset_history()
     engine.observe(start, GOAL)
-    projection.after_decision(engine, None, "none", Decision(noop, FOLLOW, plan, 2), start)
+    projection.after_decision(engine, None, "none", Decision(noop, FOLLOW, plan, 2), FOLLOW, start)
     engine.follow(plan, 2)
     event = None
     for state in (bits(0, 3), bits(0, 7) if reached else bits(0, 5)):
         followed = engine.following
         event = engine.observe(state, GOAL)
-        projection.after_decision(engine, followed, event, Decision(noop, CONTINUE, plan), state)
+        projection.after_decision(engine, followed, event, Decision(noop, CONTINUE, plan), CONTINUE, state)
     return event
 
 
