@@ -11,12 +11,14 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <iterator>
 #include <mutex>
 #include <string>
 #include <vector>
 
 #include "becca/core/bit_statistics.hpp"
 #include "becca/core/co_activation.hpp"
+#include "becca/core/narrowing.hpp"
 #include "common.hpp"
 #include "library.hpp"
 #include "state_conversion.hpp"
@@ -190,14 +192,43 @@ class PyBitStatistics {
     });
   }
 
+  void end_interval() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stats_.end_interval();
+  }
+
+  std::uint64_t intervals() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return stats_.intervals();
+  }
+
+  py::array_t<bool> slow_bits(std::int64_t min_intervals, double min_share) const {
+    if (min_intervals < 0) throw py::value_error("min_intervals must be an int >= 0, got " + std::to_string(min_intervals));
+    if (!(min_share >= 0.0 && min_share <= 1.0))
+      throw py::value_error("min_share must be in [0, 1], got " + std::to_string(min_share));
+    S out;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      out = stats_.slow_bits(static_cast<std::uint64_t>(min_intervals), min_share);
+    }
+    return to_numpy<kWidth>(out, n_bits());
+  }
+
   py::dict get_state() const {
     std::lock_guard<std::mutex> lock(mutex_);
+    const auto n = static_cast<py::ssize_t>(n_bits());
     py::dict d;
     d["n_bits"] = n_bits();
     d["states"] = stats_.states();
     d["goal_states"] = stats_.goal_states();
-    d["counts"] = py::array_t<std::uint64_t>(static_cast<py::ssize_t>(n_bits()), stats_.counts().data());
-    d["goal_counts"] = py::array_t<std::uint64_t>(static_cast<py::ssize_t>(n_bits()), stats_.goal_counts().data());
+    d["counts"] = py::array_t<std::uint64_t>(n, stats_.counts().data());
+    d["goal_counts"] = py::array_t<std::uint64_t>(n, stats_.goal_counts().data());
+    d["intervals"] = stats_.intervals();
+    d["interval_counts"] = py::array_t<std::uint64_t>(n, stats_.interval_counts().data());
+    d["throughout_counts"] = py::array_t<std::uint64_t>(n, stats_.throughout_counts().data());
+    d["interval_states"] = stats_.body_states();
+    d["interval_any"] = to_numpy<kWidth>(stats_.body_any(), n_bits());
+    d["interval_all"] = to_numpy<kWidth>(stats_.body_all(), n_bits());
     return d;
   }
 
@@ -225,10 +256,44 @@ class PyBitStatistics {
     if (states < 0 || goal_states < 0) throw py::value_error("BitStatistics.set_state: negative total");
     auto counts = read("counts");
     auto goal_counts = read("goal_counts");
+    // The goal intervals: all six keys, or none (a state written before they were counted:
+    // no interval yet).
+    static constexpr const char* kIntervalKeys[] = {"intervals",       "interval_counts", "throughout_counts",
+                                                    "interval_states", "interval_any",    "interval_all"};
+    std::size_t present = 0;
+    for (const char* key : kIntervalKeys) present += d.contains(key) ? 1 : 0;
+    if (present != 0 && present != std::size(kIntervalKeys))
+      throw py::value_error("BitStatistics.set_state: the goal intervals need all of intervals, interval_counts, "
+                            "throughout_counts, interval_states, interval_any and interval_all");
+    std::int64_t intervals = 0, interval_states = 0;
+    std::vector<std::uint64_t> interval_counts(n_bits(), 0), throughout_counts(n_bits(), 0);
+    S interval_any, interval_all;
+    if (present != 0) {
+      intervals = int_field(d, "intervals", "BitStatistics");
+      interval_states = int_field(d, "interval_states", "BitStatistics");
+      if (intervals < 0 || interval_states < 0) throw py::value_error("BitStatistics.set_state: negative total");
+      interval_counts = read("interval_counts");
+      throughout_counts = read("throughout_counts");
+      const auto bits = [&](const char* key) {
+        py::array a = py::array::ensure(d[key]);
+        if (!a || a.dtype().kind() != 'b' || a.ndim() != 1 || static_cast<std::size_t>(a.shape(0)) != n_bits())
+          throw py::value_error(std::string("BitStatistics.set_state: '") + key + "' must be a bool array of " +
+                                std::to_string(n_bits()));
+        return to_bitset<kWidth>(a, n_bits(), key);
+      };
+      interval_any = bits("interval_any");
+      interval_all = bits("interval_all");
+    }
     std::lock_guard<std::mutex> lock(mutex_);
     try {
-      stats_.set_counts(static_cast<std::uint64_t>(states), std::move(counts), static_cast<std::uint64_t>(goal_states),
-                        std::move(goal_counts));
+      // Both checked before either is applied: a refused state changes nothing.
+      Stats next(n_bits());
+      next.set_counts(static_cast<std::uint64_t>(states), std::move(counts), static_cast<std::uint64_t>(goal_states),
+                      std::move(goal_counts));
+      next.set_intervals(static_cast<std::uint64_t>(intervals), std::move(interval_counts),
+                         std::move(throughout_counts), static_cast<std::uint64_t>(interval_states), interval_any,
+                         interval_all);
+      stats_ = std::move(next);
     } catch (const std::invalid_argument& e) {
       throw py::value_error(e.what());
     }
@@ -259,7 +324,175 @@ class PyBitStatistics {
     return out;
   }
 
+ public:
+  // For PyPlanNarrowing, which reads the slow bits under this mutex.
+  const Stats& stats() const { return stats_; }
+  std::mutex& mutex() const { return mutex_; }
+
+ private:
   Stats stats_;
+  mutable std::mutex mutex_;
+};
+
+// bc.PlanNarrowing: becca::PlanNarrowing at the widest width, fed from an engine's judgements.
+class PyPlanNarrowing {
+ public:
+  using Core = becca::PlanNarrowing<kWidth>;
+
+  PyPlanNarrowing(std::int64_t n_bits, std::int64_t after, const py::handle& command_mask, bool slow,
+                  std::int64_t min_intervals, double min_share)
+      : n_bits_(checked_bits(n_bits)),
+        core_(checked_after(after)),
+        slow_(slow),
+        min_intervals_(static_cast<std::uint64_t>(min_intervals)),
+        min_share_(min_share) {
+    if (min_intervals < 0) throw py::value_error("min_intervals must be an int >= 0, got " + std::to_string(min_intervals));
+    if (!(min_share >= 0.0 && min_share <= 1.0))
+      throw py::value_error("min_share must be in [0, 1], got " + std::to_string(min_share));
+    const S commands = command_mask.is_none() ? S{} : to_bitset<kWidth>(command_mask, n_bits_, "command_mask");
+    not_command_ = ~commands & becca::low_bits_mask<kWidth>(n_bits_);
+  }
+
+  std::size_t n_bits() const { return n_bits_; }
+  std::uint64_t narrowed() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return core_.narrowed();
+  }
+  bool tracking() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return core_.followed().has_value();
+  }
+
+  // After the engine observed a state and the agent carried out its decision: the plan the
+  // engine judged (engine.last_judgement) is passed on, then `follow` (a plan id) starts being
+  // followed from the engine's current state, or with `chain` the narrowing stops following.
+  bool after_step(const becca_bindings::PyEngine& engine, const py::object& statistics, const py::object& follow,
+                  bool chain) {
+    if (engine.n_bits() != n_bits_)
+      throw py::value_error("the engine has n_bits = " + std::to_string(engine.n_bits()) + ", this narrowing " +
+                            std::to_string(n_bits_));
+    const PyBitStatistics* stats = statistics.is_none() ? nullptr : &statistics.cast<const PyBitStatistics&>();
+    if (slow_ && stats == nullptr) throw py::value_error("after_step: a slow-bit narrowing needs the bit statistics");
+    if (stats != nullptr && stats->n_bits() != n_bits_)
+      throw py::value_error("the bit statistics have n_bits = " + std::to_string(stats->n_bits()) +
+                            ", this narrowing " + std::to_string(n_bits_));
+    std::optional<std::uint64_t> plan;
+    if (!follow.is_none()) {
+      const auto id = follow.cast<std::int64_t>();
+      if (id < 0) throw py::value_error("after_step: follow must be a plan id >= 0, got " + std::to_string(id));
+      plan = static_cast<std::uint64_t>(id);
+    }
+    return engine.visit([&](const auto& slot) {
+      py::gil_scoped_release release;
+      std::mutex dummy;  // when no statistics are given
+      std::scoped_lock lock(mutex_, slot.mutex(), stats != nullptr ? stats->mutex() : dummy);
+      auto& e = slot.engine();
+      auto& library = e.library();
+      bool added = false;
+      if (const auto& j = e.last_judgement()) {
+        added = core_.judged(library, j->plan_id, j->success, [&] {
+          return slow_ ? (not_command_ & stats->stats().slow_bits(min_intervals_, min_share_)) : not_command_;
+        });
+      }
+      if (plan) {
+        if (e.history().empty()) throw std::logic_error("after_step: the engine has observed no state");
+        if (!library.contains(*plan)) throw std::out_of_range("after_step: no plan " + std::to_string(*plan));
+        core_.follow(library, *plan, becca::resize_state<kWidth>(e.history().back()));
+      } else if (chain) {
+        core_.stop();
+      }
+      return added;
+    });
+  }
+
+  py::dict get_state() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<std::uint64_t> ids;
+    for (const auto& [id, record] : core_.records()) ids.push_back(id);
+    std::sort(ids.begin(), ids.end());
+    const auto k = static_cast<py::ssize_t>(ids.size()), n = static_cast<py::ssize_t>(n_bits_);
+    py::array_t<std::int64_t> plans(k), successes(k);
+    py::array_t<bool> starts({k, n});
+    auto p = plans.mutable_unchecked<1>();
+    auto c = successes.mutable_unchecked<1>();
+    auto w = starts.mutable_unchecked<2>();
+    for (py::ssize_t i = 0; i < k; ++i) {
+      const auto& record = core_.records().at(ids[static_cast<std::size_t>(i)]);
+      p(i) = static_cast<std::int64_t>(ids[static_cast<std::size_t>(i)]);
+      c(i) = static_cast<std::int64_t>(record.successes);
+      for (py::ssize_t b = 0; b < n; ++b) w(i, b) = record.common[static_cast<std::size_t>(b)];
+    }
+    py::dict d;
+    d["plans"] = plans;
+    d["successes"] = successes;
+    d["starts"] = starts;
+    if (const auto& f = core_.followed()) {
+      py::dict followed;
+      followed["plan"] = static_cast<std::int64_t>(f->plan);
+      followed["weight"] = f->weight;
+      followed["state"] = to_numpy<kWidth>(f->start, n_bits_);
+      d["followed"] = followed;
+    } else {
+      d["followed"] = py::none();
+    }
+    d["narrowed"] = core_.narrowed();
+    return d;
+  }
+
+  // Restores what get_state returned (the caller has checked the dict's layout; the arrays are
+  // checked again here).
+  void set_state(const py::array_t<std::int64_t, py::array::forcecast>& plans,
+                 const py::array_t<std::int64_t, py::array::forcecast>& successes,
+                 const py::array_t<bool, py::array::forcecast>& starts, const py::object& followed_plan,
+                 double followed_weight, const py::object& followed_state, std::int64_t narrowed) {
+    const auto n = static_cast<py::ssize_t>(n_bits_);
+    if (plans.ndim() != 1 || successes.ndim() != 1 || starts.ndim() != 2 || successes.shape(0) != plans.shape(0) ||
+        starts.shape(0) != plans.shape(0) || starts.shape(1) != n)
+      throw py::value_error("PlanNarrowing.set_state: plans, successes (k) and starts (k x n_bits) do not fit");
+    if (narrowed < 0) throw py::value_error("PlanNarrowing.set_state: narrowed must be >= 0");
+    std::unordered_map<std::uint64_t, Core::Record> records;
+    auto p = plans.unchecked<1>();
+    auto c = successes.unchecked<1>();
+    auto r = starts.unchecked<2>();
+    for (py::ssize_t i = 0; i < plans.shape(0); ++i) {
+      if (p(i) < 0 || c(i) < 1)
+        throw py::value_error("PlanNarrowing.set_state: plan ids must be >= 0 and successes >= 1");
+      Core::Record record{static_cast<std::uint64_t>(c(i)), S{}};
+      for (py::ssize_t b = 0; b < n; ++b)
+        if (r(i, b)) record.common.set(static_cast<std::size_t>(b));
+      if (!records.emplace(static_cast<std::uint64_t>(p(i)), record).second)
+        throw py::value_error("PlanNarrowing.set_state: plan ids must be distinct");
+    }
+    std::optional<Core::Followed> followed;
+    if (!followed_plan.is_none()) {
+      const auto id = followed_plan.cast<std::int64_t>();
+      if (id < 0 || !std::isfinite(followed_weight))
+        throw py::value_error("PlanNarrowing.set_state: the followed plan needs an id >= 0 and a finite weight");
+      followed = Core::Followed{static_cast<std::uint64_t>(id), followed_weight,
+                                to_bitset<kWidth>(followed_state, n_bits_, "followed state")};
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    core_.set_state(std::move(records), std::move(followed), static_cast<std::uint64_t>(narrowed));
+  }
+
+ private:
+  static std::size_t checked_bits(std::int64_t n_bits) {
+    if (n_bits < 1 || n_bits > static_cast<std::int64_t>(kWidth))
+      throw py::value_error("n_bits must be between 1 and " + std::to_string(kWidth) + ", got " +
+                            std::to_string(n_bits));
+    return static_cast<std::size_t>(n_bits);
+  }
+  static std::uint64_t checked_after(std::int64_t after) {
+    if (after < 1) throw py::value_error("after must be an int >= 1, got " + std::to_string(after));
+    return static_cast<std::uint64_t>(after);
+  }
+
+  std::size_t n_bits_;
+  Core core_;
+  bool slow_;
+  std::uint64_t min_intervals_;
+  double min_share_;
+  S not_command_;
   mutable std::mutex mutex_;
 };
 
@@ -435,18 +668,61 @@ void bind_bit_statistics(py::module_& m) {
            py::arg("max_frequency") = kRule.max_frequency,
            (std::string("The learned projection's step on the history `engine` has just judged (its history(),\n"
                         "oldest first, the last state the goal state), in one call: a history of fewer than 2\n"
-                        "states is ignored; otherwise its states are counted (observe_goal_history), and with\n"
+                        "states is ignored (the goal interval ends either way: end_interval); otherwise its states\n"
+                        "are counted (observe_goal_history), and with\n"
                         "add_tails it is loop-erased (with erase_loops) and its projected tails are added to\n"
                         "engine.library. Returns the number of tails added (an identical stored sequence is\n"
                         "reinforced instead). Raises ValueError if the engine's n_bits differs.\n") +
             kRuleDoc)
                .c_str())
+      .def("end_interval", &PyBitStatistics::end_interval,
+           "Ends the current goal interval (the states observed since the last call): each bit set in one of\n"
+           "its states counts an interval, each bit set in all of them an interval throughout. An interval\n"
+           "with no state is not counted. learn_from_goal_history calls it first, on every goal event.")
+      .def_property_readonly("intervals", &PyBitStatistics::intervals, "Goal intervals ended so far (non-empty).")
+      .def("slow_bits", &PyBitStatistics::slow_bits, py::arg("min_intervals") = 20, py::arg("min_share") = 0.95,
+           "The bits set in at least min_intervals goal intervals and set throughout at least min_share of\n"
+           "them (bool array): bits that change between goals but not within them (docs/algorithm.md,\n"
+           "\"Slow bits\").")
       .def("get_state", &PyBitStatistics::get_state, "The counts as a dict (for set_state, e.g. in a saved agent).")
       .def("set_state", &PyBitStatistics::set_state, py::arg("state"),
            "Restores counts written by get_state. Raises ValueError on a mismatch.")
       .def("__repr__", [](const PyBitStatistics& s) {
         return "BitStatistics(n_bits=" + std::to_string(s.n_bits()) + ", states=" + std::to_string(s.states()) +
                ", goal_states=" + std::to_string(s.goal_states()) + ")";
+      });
+
+  py::class_<PyPlanNarrowing>(
+      m, "PlanNarrowing",
+      "Narrowing failed plans (docs/algorithm.md, \"Narrowing failed plans\"): for each plan followed, the bits\n"
+      "common to every state it succeeded from. When a plan with at least `after` successes fails from a\n"
+      "state lacking some of those bits (non-command bits; with slow=True only the slow bits of the bit\n"
+      "statistics, BitStatistics.slow_bits(min_intervals, min_share)), a copy whose first element also\n"
+      "requires them is added to the engine's library with the weight the plan had when followed.")
+      .def(py::init<std::int64_t, std::int64_t, const py::handle&, bool, std::int64_t, double>(), py::arg("n_bits"),
+           py::arg("after"), py::arg("command_mask") = py::none(), py::arg("slow") = false,
+           py::arg("min_intervals") = 20, py::arg("min_share") = 0.95,
+           "Empty bookkeeping over n_bits bits; after >= 1; command_mask: the bits never required (or None).")
+      .def_property_readonly("n_bits", &PyPlanNarrowing::n_bits, "Bits per state.")
+      .def_property_readonly("narrowed", &PyPlanNarrowing::narrowed, "Narrowed copies added so far.")
+      .def_property_readonly("tracking", &PyPlanNarrowing::tracking,
+                             "True while a followed plan waits for its judgement.")
+      .def("after_step", &PyPlanNarrowing::after_step, py::arg("engine"), py::arg("statistics") = py::none(),
+           py::arg("follow") = py::none(), py::arg("chain") = false,
+           "One step, after engine.observe and the agent's decision: the plan the engine just judged\n"
+           "(engine.last_judgement) updates its record or is narrowed; then `follow` (a plan id in the\n"
+           "library) starts being followed from the engine's current state, or with chain=True nothing is\n"
+           "followed (a chain segment). `statistics` (a BitStatistics) is needed with slow=True. Returns\n"
+           "whether a narrowed copy was added.")
+      .def("get_state", &PyPlanNarrowing::get_state,
+           "The bookkeeping as a dict: plans, successes (int64, k, by plan id), starts (bool, k x n_bits),\n"
+           "followed (None or plan, weight, state) and narrowed.")
+      .def("set_state", &PyPlanNarrowing::set_state, py::arg("plans"), py::arg("successes"), py::arg("starts"),
+           py::arg("followed_plan") = py::none(), py::arg("followed_weight") = 0.0,
+           py::arg("followed_state") = py::none(), py::arg("narrowed") = 0,
+           "Restores the bookkeeping get_state returned. Raises ValueError on a mismatch.")
+      .def("__repr__", [](const PyPlanNarrowing& n) {
+        return "PlanNarrowing(n_bits=" + std::to_string(n.n_bits()) + ", narrowed=" + std::to_string(n.narrowed()) + ")";
       });
 
   py::class_<PyCoActivation>(

@@ -347,6 +347,16 @@ void bind_engine(py::module_& m) {
                                });
                              }),
                              "Id of the plan being followed, or None.")
+      .def_property_readonly("last_judgement", held([](const P& e) {
+                               return e.visit([](const auto& s) -> py::object {
+                                 Locked lock(s.mutex());
+                                 const auto& j = s.engine().last_judgement();
+                                 if (!j) return py::none();
+                                 return py::make_tuple(py::int_(j->plan_id), py::bool_(j->success));
+                               });
+                             }),
+                             "The plan the last observe() judged, as (plan id, succeeded), or None (it judged\n"
+                             "none; also after reset_history and in an engine loaded from bytes).")
       .def_property_readonly("steps_followed", held([](const P& e) {
                                return e.visit([](const auto& s) {
                                  Locked lock(s.mutex());

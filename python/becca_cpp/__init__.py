@@ -24,7 +24,7 @@ from ._core import Chain, Engine, Goal, Plan, SequenceInfo, SequenceLibrary
 from ._core import MAX_BITS, MAX_SEQUENCE_LENGTH, ChainLimits, LearningParams, RecordingParams
 
 # Learned projection (C++, beyond the paper): bit statistics of the state stream.
-from ._core import BitStatistics, CoActivation
+from ._core import BitStatistics, CoActivation, PlanNarrowing
 
 # World (C++): the simulated arm and the reaching task.
 from ._core import SUBTASK_A, SUBTASK_B, ArmBatch, ArmParams, ArmWorld, JointRange, SimulationError
@@ -38,7 +38,7 @@ from .world import World
 
 __all__ = [
     "__version__",
-    "Chain", "Engine", "Goal", "Plan", "SequenceInfo", "SequenceLibrary", "BitStatistics", "CoActivation",
+    "Chain", "Engine", "Goal", "Plan", "SequenceInfo", "SequenceLibrary", "BitStatistics", "CoActivation", "PlanNarrowing",
     "MAX_BITS", "MAX_SEQUENCE_LENGTH", "ChainLimits", "LearningParams", "RecordingParams",
     "SUBTASK_A", "SUBTASK_B", "ArmBatch", "ArmParams", "ArmWorld", "JointRange", "SimulationError",
     "Agent", "single_bit_commands", "RunRecord", "goals_per_block", "run",

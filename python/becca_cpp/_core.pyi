@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArmBatch', 'ArmParams', 'ArmWorld', 'BitStatistics', 'Chain', 'ChainLimits', 'CoActivation', 'Engine', 'Goal', 'JointRange', 'LearningParams', 'MAX_BITS', 'MAX_SEQUENCE_LENGTH', 'Plan', 'RecordingParams', 'SUBTASK_A', 'SUBTASK_B', 'SequenceInfo', 'SequenceLibrary', 'SimulationError', 'arm_command_increments', 'arm_forward_kinematics', 'arm_hand_positions']
+__all__: list[str] = ['ArmBatch', 'ArmParams', 'ArmWorld', 'BitStatistics', 'Chain', 'ChainLimits', 'CoActivation', 'Engine', 'Goal', 'JointRange', 'LearningParams', 'MAX_BITS', 'MAX_SEQUENCE_LENGTH', 'Plan', 'PlanNarrowing', 'RecordingParams', 'SUBTASK_A', 'SUBTASK_B', 'SequenceInfo', 'SequenceLibrary', 'SimulationError', 'arm_command_increments', 'arm_forward_kinematics', 'arm_hand_positions']
 class LearningParams:
     """
     Parameters of the learning rules of a SequenceLibrary or Engine (docs/algorithm.md). The
@@ -731,6 +731,12 @@ class Engine:
         Id of the plan being followed, or None.
         """
     @property
+    def last_judgement(self) -> typing.Any:
+        """
+        The plan the last observe() judged, as (plan id, succeeded), or None (it judged
+        none; also after reset_history and in an engine loaded from bytes).
+        """
+    @property
     def library(self) -> SequenceLibrary:
         """
         The engine's SequenceLibrary: a live view (changes through it change the engine)
@@ -786,6 +792,12 @@ class BitStatistics:
         """
     def __repr__(self) -> str:
         ...
+    def end_interval(self) -> None:
+        """
+        Ends the current goal interval (the states observed since the last call): each bit set in one of
+        its states counts an interval, each bit set in all of them an interval throughout. An interval
+        with no state is not counted. learn_from_goal_history calls it first, on every goal event.
+        """
     def erase_loops(self, history: typing.Any, min_frequency: typing.SupportsFloat | typing.SupportsIndex = 0.0, min_recurrence: typing.SupportsFloat | typing.SupportsIndex = 0.0, min_lift: typing.SupportsFloat | typing.SupportsIndex = 0.0, exclude: typing.Any = None, by_lift: bool = False, max_frequency: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> numpy.typing.NDArray[numpy.bool]:
         """
         Loop erasure of a goal-reaching history (2-D, oldest first): where it returns to a state
@@ -814,7 +826,8 @@ class BitStatistics:
         """
         The learned projection's step on the history `engine` has just judged (its history(),
         oldest first, the last state the goal state), in one call: a history of fewer than 2
-        states is ignored; otherwise its states are counted (observe_goal_history), and with
+        states is ignored (the goal interval ends either way: end_interval); otherwise its states
+        are counted (observe_goal_history), and with
         add_tails it is loop-erased (with erase_loops) and its projected tails are added to
         engine.library. Returns the number of tails added (an identical stored sequence is
         reinforced instead). Raises ValueError if the engine's n_bits differs.
@@ -875,10 +888,21 @@ class BitStatistics:
         """
         Restores counts written by get_state. Raises ValueError on a mismatch.
         """
+    def slow_bits(self, min_intervals: typing.SupportsInt | typing.SupportsIndex = 20, min_share: typing.SupportsFloat | typing.SupportsIndex = 0.95) -> numpy.typing.NDArray[numpy.bool]:
+        """
+        The bits set in at least min_intervals goal intervals and set throughout at least min_share of
+        them (bool array): bits that change between goals but not within them (docs/algorithm.md,
+        "Slow bits").
+        """
     @property
     def goal_states(self) -> int:
         """
         States of goal-reaching histories counted so far.
+        """
+    @property
+    def intervals(self) -> int:
+        """
+        Goal intervals ended so far (non-empty).
         """
     @property
     def n_bits(self) -> int:
@@ -889,6 +913,52 @@ class BitStatistics:
     def states(self) -> int:
         """
         States observed so far.
+        """
+class PlanNarrowing:
+    """
+    Narrowing failed plans (docs/algorithm.md, "Narrowing failed plans"): for each plan followed, the bits
+    common to every state it succeeded from. When a plan with at least `after` successes fails from a
+    state lacking some of those bits (non-command bits; with slow=True only the slow bits of the bit
+    statistics, BitStatistics.slow_bits(min_intervals, min_share)), a copy whose first element also
+    requires them is added to the engine's library with the weight the plan had when followed.
+    """
+    def __init__(self, n_bits: typing.SupportsInt | typing.SupportsIndex, after: typing.SupportsInt | typing.SupportsIndex, command_mask: typing.Any = None, slow: bool = False, min_intervals: typing.SupportsInt | typing.SupportsIndex = 20, min_share: typing.SupportsFloat | typing.SupportsIndex = 0.95) -> None:
+        """
+        Empty bookkeeping over n_bits bits; after >= 1; command_mask: the bits never required (or None).
+        """
+    def __repr__(self) -> str:
+        ...
+    def after_step(self, engine: Engine, statistics: typing.Any = None, follow: typing.Any = None, chain: bool = False) -> bool:
+        """
+        One step, after engine.observe and the agent's decision: the plan the engine just judged
+        (engine.last_judgement) updates its record or is narrowed; then `follow` (a plan id in the
+        library) starts being followed from the engine's current state, or with chain=True nothing is
+        followed (a chain segment). `statistics` (a BitStatistics) is needed with slow=True. Returns
+        whether a narrowed copy was added.
+        """
+    def get_state(self) -> dict:
+        """
+        The bookkeeping as a dict: plans, successes (int64, k, by plan id), starts (bool, k x n_bits),
+        followed (None or plan, weight, state) and narrowed.
+        """
+    def set_state(self, plans: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], successes: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], starts: typing.Annotated[numpy.typing.ArrayLike, numpy.bool], followed_plan: typing.Any = None, followed_weight: typing.SupportsFloat | typing.SupportsIndex = 0.0, followed_state: typing.Any = None, narrowed: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+        """
+        Restores the bookkeeping get_state returned. Raises ValueError on a mismatch.
+        """
+    @property
+    def n_bits(self) -> int:
+        """
+        Bits per state.
+        """
+    @property
+    def narrowed(self) -> int:
+        """
+        Narrowed copies added so far.
+        """
+    @property
+    def tracking(self) -> bool:
+        """
+        True while a followed plan waits for its judgement.
         """
 class CoActivation:
     """

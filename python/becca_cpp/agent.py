@@ -17,7 +17,7 @@ from typing import Callable, Dict, Optional
 import numpy as np
 
 from . import _agent_file
-from ._core import MAX_BITS, BitStatistics, CoActivation, Engine, Goal, _write_file
+from ._core import MAX_BITS, BitStatistics, CoActivation, Engine, Goal, PlanNarrowing, _write_file
 from .commands import as_command_mask, as_commands, single_bit_commands
 from .planner import FOLLOW, FOLLOW_CHAIN, Decision, ExplorationSchedule, Planner
 from .world import check_world
@@ -116,7 +116,7 @@ PRESETS = {
 # Pendulum's step past the 50 us budget (the same section).
 LEARNED_CONTEXT = {"min_frequency": 0.0, "min_recurrence": 0.001, "min_lift": 0.0, "by_lift": True,
                    "tails_on_success": True, "erase_loops": True, "max_frequency": 0.8, "per_goal": True,
-                   "narrow_after": 0}
+                   "narrow_after": 0, "narrow_slow": False}
 
 
 # The coarse recording view's rule ("coarse_record_view": "default", the "learned" preset's;
@@ -510,11 +510,17 @@ class LearnedProjection:
     when it was followed (the plan itself is weakened by the engine as usual). Where the missing
     bits are back, the narrowed copy matches at full weight; where they are missing, it does not.
     :meth:`after_decision` does this after the Planner's decision (:meth:`Agent.step` calls it on
-    the steps that start a plan or judge the one followed).
+    the steps that start a plan or judge the one followed). With ``narrow_slow``, only the
+    missing bits that are *slow* count: set throughout most of the goal intervals they appear in
+    (:data:`SLOW_MIN_INTERVALS`, :data:`SLOW_MIN_SHARE`), i.e. a condition of the world that
+    holds from one goal to the next (on the arm, the target), not a passing detail of the start.
     """
 
     events = ("stored", "success")  # the engine events after_observe acts on
     MAX_GOALS = 256
+    # narrow_slow: a slow bit was set in at least this many goal intervals, and throughout at
+    # least this share of them (bc.BitStatistics.slow_bits; docs/algorithm.md, "Slow bits").
+    SLOW_MIN_INTERVALS, SLOW_MIN_SHARE = 20, 0.95
 
     def __init__(self, rule: dict, n_bits: int, command_mask: np.ndarray):
         self.rule = rule
@@ -522,49 +528,27 @@ class LearnedProjection:
         self.statistics = BitStatistics(n_bits)
         # goal key -> (packed masks, goal-history states, goal-history counts); oldest first
         self._set_aside: Dict[bytes, tuple] = {}
-        # narrow_after: plan id -> (successes, bits common to its start states); the plan being
-        # followed as (id, weight when followed, start state), or None
+        # narrow_after: the bookkeeping, in C++ (bc.PlanNarrowing), or None
         self.narrow_after = int(rule.get("narrow_after", 0))
-        self._not_command = ~np.asarray(command_mask, dtype=bool)
-        self._starts: Dict[int, tuple] = {}
-        self._followed = None
-        self.narrowed = 0  # narrowed copies added
+        self.narrow_slow = bool(rule.get("narrow_slow", False))
+        self.narrowing = PlanNarrowing(n_bits, self.narrow_after, command_mask, self.narrow_slow,
+                                       self.SLOW_MIN_INTERVALS, self.SLOW_MIN_SHARE) if self.narrow_after else None
 
-    def after_decision(self, engine, followed, event, decision, kind, state) -> None:
-        """``narrow_after``: learn from the judgement of the plan followed before this step
-        (``followed``: its id, or None; ``event``: the engine's event for ``state``), then note
-        the plan ``decision`` starts (``kind``: its kind, None for a bare command). Called by
+    @property
+    def narrowed(self) -> int:
+        """Narrowed copies added so far (0 without ``narrow_after``)."""
+        return 0 if self.narrowing is None else self.narrowing.narrowed
+
+    def after_decision(self, engine, decision, kind) -> None:
+        """``narrow_after``: learn from the plan the engine has just judged
+        (``engine.last_judgement``), then note the plan ``decision`` starts (``kind``: its kind,
+        None for a bare command). One C++ call (``bc.PlanNarrowing.after_step``). Called by
         :meth:`Agent.step` after the decision is carried out, so a narrowed copy is first
-        matched at the next step."""
-        current = self._followed
-        if current is not None and followed == current[0] and (event == "success" or event == "failure"):
-            self._judged(engine, event, current)
-        if kind == FOLLOW:
-            self._followed = (decision.plan, engine.library.weight(decision.plan), np.array(state, dtype=bool))
-        elif kind == FOLLOW_CHAIN:
-            self._followed = None  # chain segments are judged against junctions: not narrowed
-
-    def _judged(self, engine, event, followed) -> None:
-        plan, weight, start = followed
-        record = self._starts.get(plan)
-        if event == "success":
-            self._starts[plan] = (1, start) if record is None else (record[0] + 1, record[1] & start)
-            library = engine.library
-            if len(self._starts) > 2 * max(len(library), 1024):  # forget plans no longer stored
-                self._starts = {k: v for k, v in self._starts.items() if k in library}
+        matched at the next step. Nothing without ``narrow_after``."""
+        if self.narrowing is None:
             return
-        if record is None or record[0] < self.narrow_after:
-            return
-        missing = record[1] & ~start & self._not_command
-        library = engine.library
-        if not missing.any() or plan not in library:  # nothing to tell the states apart, or dropped
-            return
-        sequence = library.sequence(plan).copy()
-        sequence[0] |= missing
-        copy = library.add(sequence)
-        for _ in range(max(0, int(round(weight - library.weight(copy))))):
-            library.reinforce(copy)
-        self.narrowed += 1
+        self.narrowing.after_step(engine, self.statistics if self.narrow_slow else None,
+                                  decision.plan if kind == FOLLOW else None, kind == FOLLOW_CHAIN)
 
     @staticmethod
     def _goal_key(masks: np.ndarray):
@@ -602,16 +586,15 @@ class LearnedProjection:
         current counts are ``statistics.get_state()``'s (the agent's ``bit_statistics`` part)."""
         state = {"goals": [{"masks": packed.copy(), "goal_states": goal_states, "goal_counts": counts.copy()}
                            for packed, goal_states, counts in self._set_aside.values()]}
-        if self.narrow_after:
-            ids = np.fromiter(self._starts, dtype=np.int64, count=len(self._starts))
+        if self.narrowing is not None:
+            part = self.narrowing.get_state()
+            followed = part["followed"]
             state["narrowing"] = {
-                "plans": ids, "successes": np.array([v[0] for v in self._starts.values()], dtype=np.int64),
-                "starts": np.packbits(np.array([v[1] for v in self._starts.values()], dtype=bool).reshape(
-                    len(ids), self._not_command.size), axis=1),
-                "followed": None if self._followed is None else {
-                    "plan": int(self._followed[0]), "weight": float(self._followed[1]),
-                    "state": np.packbits(self._followed[2])},
-                "narrowed": self.narrowed}
+                "plans": part["plans"], "successes": part["successes"], "starts": np.packbits(part["starts"], axis=1),
+                "followed": None if followed is None else {
+                    "plan": int(followed["plan"]), "weight": float(followed["weight"]),
+                    "state": np.packbits(followed["state"])},
+                "narrowed": int(part["narrowed"])}
         return state
 
     def set_state(self, state: dict) -> None:
@@ -642,16 +625,21 @@ class LearnedProjection:
                 raise ValueError("learned_projection: a goal-history count exceeds its goal_states")
             key, canonical = self._goal_key(unpacked[:, :n_bits].astype(bool))
             aside[key] = (canonical, int(goal_states), counts.copy())
-        starts, followed, narrowed = self._narrowing_from(state.get("narrowing"), n_bits, row)
+        narrowing = self._narrowing_from(state.get("narrowing"), n_bits, row)
+        if self.narrowing is not None:
+            self.narrowing.set_state(*narrowing)
+        elif narrowing[0].size or narrowing[3] is not None or narrowing[6]:
+            raise ValueError("learned_projection: the state has a narrowing, this agent's rule has no narrow_after")
         self._set_aside = aside
-        self._starts, self._followed, self.narrowed = starts, followed, narrowed
 
     @staticmethod
     def _narrowing_from(part, n_bits: int, row: int):
-        """The narrowing's (starts, followed, narrowed) from a saved state's "narrowing" (None:
+        """The narrowing's bc.PlanNarrowing.set_state arguments (plans, successes, starts,
+        followed plan, weight and state, narrowed) from a saved state's "narrowing" (None:
         nothing yet); ValueError for anything that does not fit."""
         if part is None:
-            return {}, None, 0
+            return (np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64), np.zeros((0, n_bits), dtype=bool),
+                    None, 0.0, None, 0)
         if not isinstance(part, dict):
             raise ValueError("learned_projection: 'narrowing' must be a dict")
         plans, successes, packed = part.get("plans"), part.get("successes"), part.get("starts")
@@ -666,7 +654,7 @@ class LearnedProjection:
         bits = np.unpackbits(packed, axis=1)
         if bits[:, n_bits:].any():
             raise ValueError(f"learned_projection: a narrowing start state has a bit at or above n_bits = {n_bits}")
-        starts = {int(p): (int(n), bits[i, :n_bits].astype(bool)) for i, (p, n) in enumerate(zip(plans, successes))}
+        starts = np.ascontiguousarray(bits[:, :n_bits].astype(bool))
         followed = part.get("followed")
         if followed is not None:
             plan, weight, state = (followed.get("plan"), followed.get("weight"), followed.get("state")) \
@@ -678,10 +666,12 @@ class LearnedProjection:
                 raise ValueError("learned_projection: 'followed' must be None or a plan id, a finite weight and "
                                  f"a packed state of {row} bytes")
             followed = (int(plan), float(weight), np.unpackbits(state)[:n_bits].astype(bool))
+        else:
+            followed = (None, 0.0, None)
         narrowed = part.get("narrowed", 0)
         if not isinstance(narrowed, (int, np.integer)) or isinstance(narrowed, bool) or narrowed < 0:
             raise ValueError(f"learned_projection: 'narrowed' must be an int >= 0, got {narrowed!r}")
-        return starts, followed, int(narrowed)
+        return (plans, successes, starts) + followed + (int(narrowed),)
 
     def before_observe(self, state) -> None:
         """Count the bits of ``state`` (as the engine is about to observe it)."""
@@ -770,7 +760,9 @@ class Agent:
         measured against the current goal's histories, see :class:`LearnedProjection`),
         ``narrow_after`` (0: off; k >= 1: a followed plan that succeeded k times and then fails
         from a state lacking bits common to its successes gets a narrowed copy requiring them,
-        see :class:`LearnedProjection`). "default" is :data:`LEARNED_CONTEXT`.
+        see :class:`LearnedProjection`), ``narrow_slow`` (False; True: the narrowing requires
+        only missing *slow* bits, ``bc.BitStatistics.slow_bits``). "default" is
+        :data:`LEARNED_CONTEXT`.
     coarse_record_view : None, "default" or dict, default None
         None (the bare constructor's default) records whole states (or ``record_view``).
         Otherwise continual recording over the *coarse view*, learned from the data, beyond the
@@ -1390,7 +1382,6 @@ class Agent:
             replay.before_observe(state)
         goal = self._goal
         narrowing = self._narrowing
-        followed = engine.following if narrowing is not None else None  # the plan this state judges
         # The goal the engine judges this state against: the sub-goal on a chain segment.
         event = engine.observe(state, goal if getattr(planner, "subgoal", None) is None else self._observed_goal(state))
         self.last_event = event
@@ -1418,9 +1409,8 @@ class Agent:
             # Only a judgement of the followed plan or the start of a plan concerns it (most
             # steps continue a plan or explore: no call).
             kind = decision.kind if type(decision) is Decision else None
-            if kind == FOLLOW or kind == FOLLOW_CHAIN or (
-                    followed is not None and (event == "success" or event == "failure")):
-                narrowing.after_decision(engine, followed, event, decision, kind, state)
+            if kind == FOLLOW or kind == FOLLOW_CHAIN or event == "success" or event == "failure":
+                narrowing.after_decision(engine, decision, kind)
         self.steps += 1
         return command
 
@@ -1533,15 +1523,15 @@ class Agent:
         if not isinstance(value, dict):
             raise ValueError(f"learned_context: expected None, 'default' or a dict of min_frequency, "
                              f"min_recurrence, min_lift (, max_frequency, by_lift, tails_on_success, erase_loops, "
-                             f"per_goal, narrow_after), "
+                             f"per_goal, narrow_after, narrow_slow), "
                              f"got {value!r}")
         allowed = {"min_frequency", "min_recurrence", "min_lift", "by_lift", "tails_on_success", "erase_loops",
-                   "max_frequency", "per_goal", "narrow_after"}
+                   "max_frequency", "per_goal", "narrow_after", "narrow_slow"}
         unknown = sorted(set(value) - allowed)
         if unknown:
             raise ValueError(f"learned_context: unknown key(s) {', '.join(unknown)}; expected {', '.join(sorted(allowed))}")
         rule = {"min_frequency": 0.0, "min_recurrence": 0.0, "min_lift": 0.0, "tails_on_success": False,
-                "erase_loops": False, "per_goal": False, "narrow_after": 0}
+                "erase_loops": False, "per_goal": False, "narrow_after": 0, "narrow_slow": False}
         rule.update(value)
         for key in ("min_frequency", "min_recurrence", "min_lift", "max_frequency"):
             if key not in rule:  # max_frequency is kept only when given (1 = off)
@@ -1561,6 +1551,9 @@ class Agent:
         if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 0:
             raise ValueError(f"learned_context['narrow_after']: expected an int >= 0 (0 = off), got {v!r}")
         rule["narrow_after"] = int(v)
+        if not isinstance(rule["narrow_slow"], (bool, np.bool_)):
+            raise ValueError(f"learned_context['narrow_slow']: expected True or False, got {rule['narrow_slow']!r}")
+        rule["narrow_slow"] = bool(rule["narrow_slow"])
         # The recurrence order: by lift when asked, or when min_lift filters by it.
         rule["by_lift"] = bool(value.get("by_lift", rule["min_lift"] > 0.0))
         return rule

@@ -346,13 +346,12 @@ def follow_once(projection, engine, plan, start, reached):
     noop = np.zeros(N_BITS, dtype=bool)
     engine.reset_history()
     engine.observe(start, GOAL)
-    projection.after_decision(engine, None, "none", Decision(noop, FOLLOW, plan, 2), FOLLOW, start)
     engine.follow(plan, 2)
+    projection.after_decision(engine, Decision(noop, FOLLOW, plan, 2), FOLLOW)
     event = None
     for state in (bits(0, 3), bits(0, 7) if reached else bits(0, 5)):
-        followed = engine.following
         event = engine.observe(state, GOAL)
-        projection.after_decision(engine, followed, event, Decision(noop, CONTINUE, plan), CONTINUE, state)
+        projection.after_decision(engine, Decision(noop, CONTINUE, plan), CONTINUE)
     return event
 
 

@@ -69,7 +69,12 @@ template <std::size_t W>
 class BitStatistics {
  public:
   // Throws std::invalid_argument unless 1 <= n_bits <= W.
-  explicit BitStatistics(std::size_t n_bits = W) : n_bits_(n_bits), counts_(n_bits, 0), goal_counts_(n_bits, 0) {
+  explicit BitStatistics(std::size_t n_bits = W)
+      : n_bits_(n_bits),
+        counts_(n_bits, 0),
+        goal_counts_(n_bits, 0),
+        interval_counts_(n_bits, 0),
+        throughout_counts_(n_bits, 0) {
     if (n_bits < 1 || n_bits > W)
       throw std::invalid_argument("n_bits must be between 1 and " + std::to_string(W) + ", got " +
                                   std::to_string(n_bits));
@@ -83,12 +88,59 @@ class BitStatistics {
   std::uint64_t count(std::size_t bit) const { return counts_.at(bit); }
   std::uint64_t goal_count(std::size_t bit) const { return goal_counts_.at(bit); }
 
-  // Counts one state of the stream. Throws std::invalid_argument for a bit at or above n_bits.
+  // Counts one state of the stream (and adds it to the current goal interval, below). Throws
+  // std::invalid_argument for a bit at or above n_bits.
   void observe(const State<W>& state) {
     check(state);
     ++states_;
     for_each_bit(state, [&](std::size_t b) { ++counts_[b]; });
+    body_all_ = body_states_ == 0 ? state : (body_all_ & state);
+    body_any_ |= state;
+    ++body_states_;
   }
+
+  // Goal intervals (for the narrowing's slow bits; docs/algorithm.md, "Slow bits"): the states
+  // observed since the last end_interval() (or the start) form the current interval. This
+  // ends it: each bit set in one of its states counts one interval, and each bit set in all of
+  // them one interval "throughout". An empty interval (two calls with no state between) is not
+  // counted. learn_from_goal_history() calls it on every goal event, so an interval runs from
+  // the state after one goal state up to and including the next.
+  void end_interval() {
+    if (body_states_ > 0) {
+      ++intervals_;
+      for_each_bit(body_any_, [&](std::size_t b) { ++interval_counts_[b]; });
+      for_each_bit(body_all_, [&](std::size_t b) { ++throughout_counts_[b]; });
+    }
+    body_states_ = 0;
+    body_any_.reset();
+    body_all_.reset();
+  }
+
+  // The slow bits: those set in at least `min_intervals` goal intervals and set throughout at
+  // least `min_share` of those (bits that change between goals, not within them: on the arm, the
+  // target's). Throws std::invalid_argument unless 0 <= min_share <= 1.
+  State<W> slow_bits(std::uint64_t min_intervals = 20, double min_share = 0.95) const {
+    if (!(min_share >= 0.0 && min_share <= 1.0))
+      throw std::invalid_argument("min_share must be in [0, 1], got " + std::to_string(min_share));
+    State<W> out;
+    for (std::size_t b = 0; b < n_bits_; ++b) {
+      const std::uint64_t n = interval_counts_[b];
+      if (n > 0 && n >= min_intervals &&
+          static_cast<double>(throughout_counts_[b]) >= min_share * static_cast<double>(n))
+        out.set(b);
+    }
+    return out;
+  }
+
+  // Goal intervals ended so far (non-empty ones).
+  std::uint64_t intervals() const { return intervals_; }
+  std::uint64_t interval_count(std::size_t bit) const { return interval_counts_.at(bit); }
+  std::uint64_t throughout_count(std::size_t bit) const { return throughout_counts_.at(bit); }
+  // The current (unfinished) interval: its states, the bits set in any / all of them (both
+  // empty when it has no state).
+  std::uint64_t body_states() const { return body_states_; }
+  const State<W>& body_any() const { return body_any_; }
+  const State<W>& body_all() const { return body_all_; }
 
   // Counts the states of a goal-reaching history (all but the last, the goal state itself).
   template <class It>
@@ -158,6 +210,11 @@ class BitStatistics {
     std::fill(counts_.begin(), counts_.end(), 0);
     std::fill(goal_counts_.begin(), goal_counts_.end(), 0);
     states_ = goal_states_ = 0;
+    std::fill(interval_counts_.begin(), interval_counts_.end(), 0);
+    std::fill(throughout_counts_.begin(), throughout_counts_.end(), 0);
+    intervals_ = body_states_ = 0;
+    body_any_.reset();
+    body_all_.reset();
   }
 
   // Restores counts (e.g. from a saved agent). Throws std::invalid_argument if the sizes are
@@ -177,6 +234,34 @@ class BitStatistics {
   const std::vector<std::uint64_t>& counts() const { return counts_; }
   const std::vector<std::uint64_t>& goal_counts() const { return goal_counts_; }
 
+  // Restores the goal intervals (e.g. from a saved agent). Throws std::invalid_argument if the
+  // sizes are not n_bits, a bit is at or above n_bits, a throughout count exceeds its bit's
+  // interval count or an interval count `intervals`, or the current interval is inconsistent
+  // (bits set in all its states but not in any; bits with no state).
+  void set_intervals(std::uint64_t intervals, std::vector<std::uint64_t> interval_counts,
+                     std::vector<std::uint64_t> throughout_counts, std::uint64_t body_states,
+                     const State<W>& body_any, const State<W>& body_all) {
+    if (interval_counts.size() != n_bits_ || throughout_counts.size() != n_bits_)
+      throw std::invalid_argument("bit statistics: expected " + std::to_string(n_bits_) + " interval counts");
+    for (std::size_t b = 0; b < n_bits_; ++b)
+      if (interval_counts[b] > intervals || throughout_counts[b] > interval_counts[b])
+        throw std::invalid_argument("bit statistics: interval count of bit " + std::to_string(b) +
+                                    " exceeds its total");
+    check(body_any);
+    if ((body_all & ~body_any).any())
+      throw std::invalid_argument("bit statistics: the current interval has bits set throughout but never set");
+    if (body_states == 0 && body_any.any())
+      throw std::invalid_argument("bit statistics: the current interval has bits but no state");
+    intervals_ = intervals;
+    interval_counts_ = std::move(interval_counts);
+    throughout_counts_ = std::move(throughout_counts);
+    body_states_ = body_states;
+    body_any_ = body_any;
+    body_all_ = body_all;
+  }
+  const std::vector<std::uint64_t>& interval_counts() const { return interval_counts_; }
+  const std::vector<std::uint64_t>& throughout_counts() const { return throughout_counts_; }
+
  private:
   void check(const State<W>& state) const {
     if (!fits_in<W>(state, n_bits_))
@@ -193,6 +278,9 @@ class BitStatistics {
   std::size_t n_bits_;
   std::uint64_t states_ = 0, goal_states_ = 0;
   std::vector<std::uint64_t> counts_, goal_counts_;
+  std::uint64_t intervals_ = 0, body_states_ = 0;
+  std::vector<std::uint64_t> interval_counts_, throughout_counts_;
+  State<W> body_any_, body_all_;
 };
 
 namespace detail {
@@ -275,7 +363,8 @@ std::size_t add_projected_tails(SequenceLibrary<W>& library, const std::vector<S
 // The learned projection's rule for one judged goal-reaching history, as the default agent
 // applies it after the engine stores a history or a followed plan succeeds (docs/agent.md,
 // "The default agent"). `begin`..`end` is the history, oldest first, its last state the goal
-// state. A history of fewer than 2 states is ignored. Otherwise its states are counted
+// state. The statistics' goal interval ends (end_interval). A history of fewer than 2 states is
+// then ignored. Otherwise its states are counted
 // (observe_goal_history); then, with `add_tails`, it is loop-erased (with `erase`; nothing more
 // if fewer than 2 states are left) and its projected tails are added to `library`. Returns the
 // number of tails passed to library.add.
@@ -288,6 +377,7 @@ std::size_t learn_from_goal_history(SequenceLibrary<W>& library, It begin, It en
                                     const ProjectionRule& rule, const State<SW>& exclude, bool add_tails,
                                     bool erase) {
   rule.validate();
+  statistics.end_interval();
   std::vector<State<SW>> history;
   for (It it = begin; it != end; ++it) history.push_back(resize_state<SW>(*it));
   if (history.size() < 2) return 0;

@@ -49,6 +49,12 @@ inline const char* event_name(Event event) {
   return "none";
 }
 
+// A plan judged by an observe(): its id and whether it succeeded.
+struct Judgement {
+  std::uint64_t plan_id = 0;
+  bool success = false;
+};
+
 // The plan being followed and what has been observed since follow() was called.
 template <std::size_t W>
 struct Expectation {
@@ -157,6 +163,9 @@ class Engine {
     if (!expectation_) return std::nullopt;
     return expectation_->plan_id;
   }
+  // The plan the last observe() judged ("success" or "failure"), or none (that observe
+  // judged no plan; also after reset_history and in a copy loaded from a file).
+  const std::optional<Judgement>& last_judgement() const { return last_judgement_; }
   // States observed since follow() (0 right after it, and when no plan is followed).
   std::size_t steps_followed() const { return expectation_ ? expectation_->elapsed() : 0; }
   const std::optional<Expectation<W>>& expectation() const { return expectation_; }
@@ -168,6 +177,7 @@ class Engine {
   void reset_history() {
     history_.clear();
     expectation_.reset();
+    last_judgement_.reset();
   }
 
  private:
@@ -193,6 +203,7 @@ class Engine {
   // The goal-triggered learning rules for the state just pushed into the history.
   Event learn(const State<W>& state, const Goal<W>* goal) {
     const bool reached = goal != nullptr && goal->satisfied(state);
+    last_judgement_.reset();
 
     if (expectation_) {
       Expectation<W>& e = *expectation_;
@@ -201,12 +212,14 @@ class Engine {
       if (reached && elapsed <= e.steps_to_goal) {
         if (library_.contains(e.plan_id)) library_.reinforce(e.plan_id);
         store_intersection(e);
+        last_judgement_ = Judgement{e.plan_id, true};
         expectation_.reset();
         return Event::success;
       }
       if (elapsed >= e.steps_to_goal) {
         if (library_.contains(e.plan_id)) library_.weaken(e.plan_id);
         library_.add(e.observed);  // k + 1 states: predicts this failure next time
+        last_judgement_ = Judgement{e.plan_id, false};
         expectation_.reset();
         return Event::failure;
       }
@@ -238,6 +251,7 @@ class Engine {
   Recorder<W> recorder_;
   std::deque<State<W>> history_;
   std::optional<Expectation<W>> expectation_;
+  std::optional<Judgement> last_judgement_;
 };
 
 extern template class Engine<64>;
