@@ -112,11 +112,12 @@ PRESETS = {
 # over when such a bit changes (docs/agent.md, "Fourth round"). per_goal counts the
 # goal-reaching histories of each goal apart, so a new goal's contexts are chosen by what
 # precedes that goal, not the goals before it (docs/agent.md, "Thirteenth round"). narrow_after
-# (narrowing failed plans) is off: it makes A2 start above A1's end on the arm but slows
-# Pendulum's step past the 50 us budget (the same section).
+# with narrow_slow narrows a plan that succeeded 3 times and then fails where a slow bit of
+# its successful starts is missing (on the arm: the target moved), so the plan learned for the
+# old condition waits for it to come back (docs/agent.md, "Fourteenth round").
 LEARNED_CONTEXT = {"min_frequency": 0.0, "min_recurrence": 0.001, "min_lift": 0.0, "by_lift": True,
                    "tails_on_success": True, "erase_loops": True, "max_frequency": 0.8, "per_goal": True,
-                   "narrow_after": 0, "narrow_slow": False}
+                   "narrow_after": 3, "narrow_slow": True}
 
 
 # The coarse recording view's rule ("coarse_record_view": "default", the "learned" preset's;

@@ -272,4 +272,57 @@ TEST(BitStatistics, SetCountsRestoresAndRejectsInconsistentCounts) {
   EXPECT_THROW(stats.set_counts(1, {1}, 0, {0, 0}), std::invalid_argument);
 }
 
+TEST(BitStatistics, GoalIntervalsCountBitsSetInAnyAndInEveryState) {
+  BitStatistics<64> stats(8);
+  stats.observe(bits({1, 2}));
+  stats.observe(bits({1, 3}));
+  stats.end_interval();
+  stats.end_interval();  // no state since the last: not counted
+  stats.observe(bits({1}));
+  stats.end_interval();
+  EXPECT_EQ(stats.intervals(), 2u);
+  EXPECT_EQ(stats.interval_count(1), 2u);
+  EXPECT_EQ(stats.throughout_count(1), 2u);
+  EXPECT_EQ(stats.interval_count(2), 1u);
+  EXPECT_EQ(stats.throughout_count(2), 0u);
+  EXPECT_EQ(stats.body_states(), 0u);
+}
+
+TEST(BitStatistics, SlowBitsAreSetThroughoutMostOfTheirIntervals) {
+  BitStatistics<64> stats(8);
+  for (int i = 0; i < 20; ++i) {
+    stats.observe(bits({1, 2}));
+    stats.observe(i == 0 ? bits({1, 2}) : bits({1, 3}));
+    stats.end_interval();
+  }
+  EXPECT_EQ(stats.slow_bits(20, 0.95), bits({1}));
+  EXPECT_EQ(stats.slow_bits(21, 0.95), S{});
+  EXPECT_EQ(stats.slow_bits(1, 0.05), bits({1, 2}));
+  EXPECT_THROW(stats.slow_bits(1, 1.5), std::invalid_argument);
+}
+
+TEST(BitStatistics, LearnFromGoalHistoryEndsTheGoalInterval) {
+  becca::SequenceLibrary<64> library(becca::LearningParams{}, 8);
+  BitStatistics<64> stats(8);
+  const std::vector<S> history{bits({2}), bits({2, 7})};
+  for (const S& s : history) stats.observe(s);
+  becca::learn_from_goal_history(library, history.begin(), history.end(), stats, ProjectionRule{}, S{}, true, false);
+  EXPECT_EQ(stats.intervals(), 1u);
+  EXPECT_EQ(stats.throughout_count(2), 1u);
+  EXPECT_EQ(stats.throughout_count(7), 0u);
+}
+
+TEST(BitStatistics, SetIntervalsRefusesInconsistentCounts) {
+  BitStatistics<64> stats(2);
+  EXPECT_THROW(stats.set_intervals(1, {2, 0}, {0, 0}, 0, S{}, S{}), std::invalid_argument);  // above the total
+  EXPECT_THROW(stats.set_intervals(1, {1, 0}, {0, 1}, 0, S{}, S{}), std::invalid_argument);  // throughout > count
+  EXPECT_THROW(stats.set_intervals(1, {1}, {0, 0}, 0, S{}, S{}), std::invalid_argument);     // sizes
+  EXPECT_THROW(stats.set_intervals(0, {0, 0}, {0, 0}, 1, bits({0}), bits({1})), std::invalid_argument);
+  EXPECT_THROW(stats.set_intervals(0, {0, 0}, {0, 0}, 0, bits({0}), S{}), std::invalid_argument);
+  EXPECT_THROW(stats.set_intervals(0, {0, 0}, {0, 0}, 1, bits({5}), S{}), std::invalid_argument);
+  stats.set_intervals(3, {2, 1}, {1, 0}, 2, bits({0, 1}), bits({0}));
+  EXPECT_EQ(stats.intervals(), 3u);
+  EXPECT_EQ(stats.slow_bits(1, 0.5), bits({0}));
+}
+
 }  // namespace

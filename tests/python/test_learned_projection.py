@@ -414,7 +414,41 @@ def test_narrowing_state_round_trips_and_hostile_states_raise():
     for value in (-1, True, 1.5):
         with pytest.raises(ValueError, match="narrow_after"):
             bc.Agent(N_BITS, COMMANDS, GOAL, learned_context={"narrow_after": value})
-    assert bc.Agent.for_world(worlds.GridWorld()).learned_context["narrow_after"] == 0  # off in the default
+    rule = bc.Agent.for_world(worlds.GridWorld()).learned_context
+    assert rule["narrow_after"] == 3 and rule["narrow_slow"] is True  # the default: on slow bits
+    for value in (1, "yes", None):
+        with pytest.raises(ValueError, match="narrow_slow"):
+            bc.Agent(N_BITS, COMMANDS, GOAL, learned_context={"narrow_after": 3, "narrow_slow": value})
+
+
+def slow_narrowing_setup():
+    rule = bc.Agent(N_BITS, COMMANDS, GOAL, learned_context={"narrow_after": 3, "narrow_slow": True}).learned_context
+    projection = bc.agent.LearnedProjection(rule, N_BITS, COMMANDS)
+    engine = bc.Engine(N_BITS, max_length=4)
+    plan = engine.library.add(np.array([bits(2), bits(0, 3), bits(7)]))
+    return projection, engine, plan
+
+
+def make_slow(statistics, *slow):
+    """Count 20 goal intervals in which the bits ``slow`` stay on throughout (and bit 5 comes and
+    goes), so they are the statistics' slow bits."""
+    for _ in range(bc.agent.LearnedProjection.SLOW_MIN_INTERVALS):
+        statistics.observe(bits(*slow, 5))
+        statistics.observe(bits(*slow))
+        statistics.end_interval()
+
+
+def test_slow_narrowing_requires_only_the_missing_bits_that_are_slow():
+    projection, engine, plan = slow_narrowing_setup()
+    for start in (bits(2, 4, 6), bits(2, 4, 6), bits(2, 4, 6)):
+        follow_once(projection, engine, plan, start, reached=True)
+    follow_once(projection, engine, plan, bits(2), reached=False)  # bits 4 and 6 missing, neither slow yet
+    assert projection.narrowed == 0
+    make_slow(projection.statistics, 4)
+    np.testing.assert_array_equal(np.flatnonzero(projection.statistics.slow_bits()), [4])
+    follow_once(projection, engine, plan, bits(2), reached=False)
+    assert projection.narrowed == 1
+    assert (2, 4) in firsts(engine) and (2, 4, 6) not in firsts(engine)  # only the slow bit is required
 
 
 def test_an_agent_saved_mid_run_narrows_and_goes_on_as_the_original():
