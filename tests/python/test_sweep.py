@@ -306,6 +306,33 @@ def test_an_unreadable_job_file_is_run_again(tmp_path):
     assert sweep_kinds.executions(tmp_path)[n:] == [(inputs["agent"], inputs["parameters"].get("x", 0), inputs["seed"])]
 
 
+def test_ctrl_c_while_the_local_pool_is_being_fed_stops_its_workers(tmp_path, monkeypatch):
+    # Ctrl-C between two submissions (the backend's loop that queues the jobs): the pool must
+    # be stopped there and then, not left for close() to wait until every queued job has run
+    import concurrent.futures as cf
+
+    from becca_cpp.sweep.backends import LocalBackend
+    from becca_cpp.sweep.runner import _entries
+
+    spec = sweep.load_spec(counting_spec(tmp_path, tmp_path, sleep=0.3))
+    jobs = [e.job for e in _entries(spec, "a", "a", {"x": 0}, [0, 1, 2, 3, 4, 5], "test")]
+    submit, pools = cf.ProcessPoolExecutor.submit, []
+
+    def interrupted_submit(pool, *args, **kwargs):
+        pools.append(pool)
+        if len(pools) == 3:
+            raise KeyboardInterrupt
+        return submit(pool, *args, **kwargs)
+
+    monkeypatch.setattr(cf.ProcessPoolExecutor, "submit", interrupted_submit)
+    backend = LocalBackend(workers=2)
+    with pytest.raises(KeyboardInterrupt):
+        backend.run(jobs, lambda job, result: None)
+    assert backend._pool is None  # stopped, nothing left for close() to wait on
+    assert not [p for p in (pools[0]._processes or {}).values() if p.is_alive()]
+    backend.close()
+
+
 def test_ctrl_c_on_becca_sweep_exits_130_and_leaves_a_sweep_that_resumes(tmp_path):
     path = counting_spec(tmp_path, tmp_path, sleep=0.4, tune_seeds="[0, 1, 2]")
     out = tmp_path / "out"

@@ -57,11 +57,16 @@ class LocalBackend:
                     continue
                 on_result(job, result)
             return failures
-        if self._pool is None:
-            self._pool = cf.ProcessPoolExecutor(max_workers=self.workers, mp_context=multiprocessing.get_context("spawn"),
-                                                initializer=_ignore_sigint)
-        futures = {self._pool.submit(execute, job): job for job in jobs}
         try:
+            # the submissions inside the try: a Ctrl-C while they are queued must stop the
+            # workers too, not leave close() waiting for every queued job to run
+            if self._pool is None:
+                self._pool = cf.ProcessPoolExecutor(max_workers=self.workers,
+                                                    mp_context=multiprocessing.get_context("spawn"),
+                                                    initializer=_ignore_sigint)
+            futures = {}
+            for job in jobs:
+                futures[self._pool.submit(execute, job)] = job
             for future in cf.as_completed(futures):
                 job = futures[future]
                 try:
@@ -156,9 +161,13 @@ class RayBackend:
         """Submits one task per job and calls ``on_result(job, result)`` as each arrives."""
         ray = self._ray
         failures: Failures = []
-        refs = {self._remote.remote(job): job for job in jobs}
-        pending = list(refs)
+        refs: dict = {}
+        pending: list = []
         try:
+            for job in jobs:  # inside the try: a Ctrl-C while submitting cancels what was submitted
+                ref = self._remote.remote(job)
+                refs[ref] = job
+                pending.append(ref)
             while pending:
                 done, pending = ray.wait(pending, num_returns=1)
                 if pending:
