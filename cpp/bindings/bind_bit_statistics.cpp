@@ -396,7 +396,7 @@ class PyPlanNarrowing {
       }
       if (plan) {
         if (e.history().empty()) throw std::logic_error("after_step: the engine has observed no state");
-        if (!library.contains(*plan)) throw std::out_of_range("after_step: no plan " + std::to_string(*plan));
+        if (!library.contains(*plan)) throw py::key_error("after_step: no plan " + std::to_string(*plan) + " in the library");
         core_.follow(library, *plan, becca::resize_state<kWidth>(e.history().back()));
       } else if (chain) {
         core_.stop();
@@ -713,7 +713,8 @@ void bind_bit_statistics(py::module_& m) {
            "(engine.last_judgement) updates its record or is narrowed; then `follow` (a plan id in the\n"
            "library) starts being followed from the engine's current state, or with chain=True nothing is\n"
            "followed (a chain segment). `statistics` (a BitStatistics) is needed with slow=True. Returns\n"
-           "whether a narrowed copy was added.")
+           "whether a narrowed copy was added. Raises KeyError if `follow` is not in the library,\n"
+           "ValueError for a mismatched engine or statistics.")
       .def("get_state", &PyPlanNarrowing::get_state,
            "The bookkeeping as a dict: plans, successes (int64, k, by plan id), starts (bool, k x n_bits),\n"
            "followed (None or plan, weight, state) and narrowed.")

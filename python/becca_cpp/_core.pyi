@@ -934,7 +934,8 @@ class PlanNarrowing:
         (engine.last_judgement) updates its record or is narrowed; then `follow` (a plan id in the
         library) starts being followed from the engine's current state, or with chain=True nothing is
         followed (a chain segment). `statistics` (a BitStatistics) is needed with slow=True. Returns
-        whether a narrowed copy was added.
+        whether a narrowed copy was added. Raises KeyError if `follow` is not in the library,
+        ValueError for a mismatched engine or statistics.
         """
     def get_state(self) -> dict:
         """

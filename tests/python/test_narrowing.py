@@ -194,7 +194,7 @@ def test_plan_narrowing_state_round_trips_and_bad_arguments_raise():
         narrowing.after_step(bc.Engine(N_BITS + 1))
     with pytest.raises(ValueError, match="n_bits"):
         narrowing.after_step(engine, bc.BitStatistics(N_BITS + 1))
-    with pytest.raises(IndexError):
+    with pytest.raises(KeyError, match="no plan 12345"):
         narrowing.after_step(engine, follow=12345)
     with pytest.raises(ValueError):
         narrowing.after_step(engine, follow=-1)
@@ -220,11 +220,11 @@ def test_plan_narrowing_shared_by_threads_stays_whole():
                     try:
                         engine.follow(plan, 2)
                         started = plan
-                    except (ValueError, IndexError):
-                        pass  # the plan was weakened out of the library
+                    except (KeyError, ValueError):
+                        pass  # the plan was weakened out of the library, or does not match the state
                 try:
                     narrowing.after_step(engine, stats, follow=started)
-                except IndexError:
+                except KeyError:
                     assert plan not in engine.library  # dropped by another thread meanwhile
                 narrowing.get_state()
         except Exception as error:  # noqa: BLE001
