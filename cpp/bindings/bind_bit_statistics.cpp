@@ -81,7 +81,7 @@ py::array_t<std::int64_t> int_array_field(const py::dict& d, const char* key, co
 
 class PyBitStatistics {
  public:
-  explicit PyBitStatistics(std::int64_t n_bits) : stats_(checked(n_bits)) {}
+  explicit PyBitStatistics(std::int64_t n_bits) : stats_(becca_bindings::checked_n_bits(n_bits)) {}
 
   std::size_t n_bits() const { return stats_.n_bits(); }
 
@@ -300,12 +300,6 @@ class PyBitStatistics {
   }
 
  private:
-  static std::size_t checked(std::int64_t n_bits) {
-    if (n_bits < 1 || n_bits > static_cast<std::int64_t>(kWidth))
-      throw py::value_error("n_bits must be between 1 and " + std::to_string(kWidth) + ", got " +
-                            std::to_string(n_bits));
-    return static_cast<std::size_t>(n_bits);
-  }
 
   std::vector<S> to_states(const py::handle& obj, const char* what) const {
     auto arr = py::array_t<bool, py::array::forcecast>::ensure(obj);
@@ -341,7 +335,7 @@ class PyPlanNarrowing {
 
   PyPlanNarrowing(std::int64_t n_bits, std::int64_t after, const py::handle& command_mask, bool slow,
                   std::int64_t min_intervals, double min_share)
-      : n_bits_(checked_bits(n_bits)),
+      : n_bits_(becca_bindings::checked_n_bits(n_bits)),
         core_(checked_after(after)),
         slow_(slow),
         min_intervals_(static_cast<std::uint64_t>(min_intervals)),
@@ -476,12 +470,6 @@ class PyPlanNarrowing {
   }
 
  private:
-  static std::size_t checked_bits(std::int64_t n_bits) {
-    if (n_bits < 1 || n_bits > static_cast<std::int64_t>(kWidth))
-      throw py::value_error("n_bits must be between 1 and " + std::to_string(kWidth) + ", got " +
-                            std::to_string(n_bits));
-    return static_cast<std::size_t>(n_bits);
-  }
   static std::uint64_t checked_after(std::int64_t after) {
     if (after < 1) throw py::value_error("after must be an int >= 1, got " + std::to_string(after));
     return static_cast<std::uint64_t>(after);
@@ -498,7 +486,7 @@ class PyPlanNarrowing {
 
 class PyCoActivation {
  public:
-  explicit PyCoActivation(std::int64_t n_bits) : counts_(checked_bits(n_bits)) {}
+  explicit PyCoActivation(std::int64_t n_bits) : counts_(becca_bindings::checked_n_bits(n_bits)) {}
 
   std::size_t n_bits() const { return counts_.n_bits(); }
 
@@ -597,12 +585,6 @@ class PyCoActivation {
   }
 
  private:
-  static std::size_t checked_bits(std::int64_t n_bits) {
-    if (n_bits < 1 || n_bits > static_cast<std::int64_t>(kWidth))
-      throw py::value_error("n_bits must be between 1 and " + std::to_string(kWidth) + ", got " +
-                            std::to_string(n_bits));
-    return static_cast<std::size_t>(n_bits);
-  }
 
   becca::CoActivation<kWidth> counts_;
   mutable std::mutex mutex_;
