@@ -42,7 +42,71 @@ VARIANTS = {
     "angular": allowed("target_angular_error", "target_angular_error_fine"),
     "relvel": allowed(*RELATIVE, "shoulder_velocity", "elbow_velocity"),
 }
+XCONDS = {"xcond20": (20, 0.5), "xlabel": (10**9, 0.0)}  # variant -> (min_judgements, share)
+DISJOINT = {"disjoint1": 1, "disjoint2": 2}  # variant -> further disjoint contexts per tail
+XCONDS.update({name: (10**9, 0.0) for name in DISJOINT})  # (the Python path; nothing excluded)
+VARIANTS.update({name: None for name in XCONDS})
+VARIANT = None
 EXTRA = None  # the current variant's exclude function
+XCOND = None  # (min_judgements, share) of the cross-condition rule, or None
+
+
+# --- xcond: bits whose plans fail when used under another condition are left out of contexts.
+# A condition is the slow bits of a state (bc.BitStatistics.slow_bits, as the narrowing's); a
+# tail's condition is that of the history's last state before the goal; a followed direct plan
+# is judged "across conditions" when the state it was started from has another condition. For
+# every bit of such a plan's context the cross judgements and their successes are counted; a bit
+# with at least min_judgements of them whose success rate (Laplace) is below share x the rate of
+# all cross judgements is excluded from the contexts of later tails.
+def _lab(self):
+    d = self.__dict__
+    if "_x" not in d:
+        n = self.command_mask.size
+        d["_x"] = {"slow": np.zeros(n, bool), "slow_at": -1, "t": 0, "stored": {}, "started": {},
+                   "xn": np.zeros(n), "xs": np.zeros(n), "Xn": 0, "Xs": 0, "max_id": -1}
+    return d["_x"]
+
+
+def _slow(self, x):
+    if x["t"] - x["slow_at"] >= 100:
+        x["slow"] = np.asarray(self.statistics.slow_bits(self.SLOW_MIN_INTERVALS, self.SLOW_MIN_SHARE), bool)
+        x["slow_at"] = x["t"]
+    return x["slow"]
+
+
+def xcond_exclude(self):
+    x = _lab(self)
+    min_n, share = XCOND
+    rate = (x["Xs"] + 1) / (x["Xn"] + 2)
+    bits = (x["xn"] >= min_n) & ((x["xs"] + 1) / (x["xn"] + 2) < share * rate)
+    return bits
+
+
+_orig_before = LearnedProjection.before_observe
+def _before_observe(self, state):
+    _orig_before(self, state)
+    if XCOND is not None:
+        _lab(self)["t"] += 1
+LearnedProjection.before_observe = _before_observe
+
+_orig_decision = LearnedProjection.after_decision
+def _after_decision(self, engine, decision, kind):
+    _orig_decision(self, engine, decision, kind)
+    if XCOND is None:
+        return
+    x = _lab(self)
+    slow = _slow(self, x)
+    j = engine.last_judgement
+    if j is not None and j[0] in x["started"]:
+        cond, ctx, stored = x["started"].pop(j[0])
+        if cond != stored:
+            x["xn"] += ctx; x["xs"] += ctx * bool(j[1]); x["Xn"] += 1; x["Xs"] += bool(j[1])
+    if kind == "follow" and decision.plan in x["stored"]:
+        state = np.asarray(engine.history()[-1], bool)
+        cond = np.packbits(state & slow).tobytes()
+        ctx = np.asarray(engine.library.sequence(int(decision.plan))[0], bool)
+        x["started"][decision.plan] = (cond, ctx, x["stored"][decision.plan])
+LearnedProjection.after_decision = _after_decision
 
 
 def _after_observe(self, engine, event):
@@ -50,18 +114,60 @@ def _after_observe(self, engine, event):
         return 0
     rule = self.rule
     exclude = self.command_mask if EXTRA is None else (self.command_mask | EXTRA(self))
-    return self.statistics.learn_from_goal_history(
-        engine, event == "stored" or rule.get("tails_on_success", False), rule["erase_loops"],
-        rule["min_frequency"], rule["min_recurrence"], rule["min_lift"], exclude, rule["by_lift"],
-        rule.get("max_frequency", 1.0))
+    if XCOND is None:
+        return self.statistics.learn_from_goal_history(
+            engine, event == "stored" or rule.get("tails_on_success", False), rule["erase_loops"],
+            rule["min_frequency"], rule["min_recurrence"], rule["min_lift"], exclude, rule["by_lift"],
+            rule.get("max_frequency", 1.0))
+    # The same step in Python, so that each new tail is labelled with the condition of its own
+    # first state (a history holds the last N states and may start under the previous target).
+    x = _lab(self)
+    args = (rule["min_frequency"], rule["min_recurrence"], rule["min_lift"], exclude, rule["by_lift"],
+            rule.get("max_frequency", 1.0))
+    self.statistics.learn_from_goal_history(engine, False, False, *args)  # counts, ends the interval
+    if not (event == "stored" or rule.get("tails_on_success", False)):
+        return 0
+    h = np.asarray(engine.history(), bool)
+    if len(h) < 2:
+        return 0
+    if rule["erase_loops"]:
+        h = np.asarray(self.statistics.erase_loops(h, *args), bool)
+    slow = _slow(self, x)
+    lib = engine.library
+    added = 0
+    for tail in self.statistics.projected_tails(h, *args):
+        first = h[len(h) - len(tail)]
+        tails = [tail]
+        used = np.asarray(tail[0], bool).copy()
+        for _ in range(DISJOINT.get(VARIANT, 0)):
+            # another context for the same tail, from the bits no earlier context of it used
+            ctx = np.asarray(self.statistics.project(first, args[0], args[1], args[2], exclude | used,
+                                                     args[4], args[5]), bool)
+            if not ctx.any():
+                break
+            other = np.array(tail, bool, copy=True)
+            other[0] = ctx
+            tails.append(other)
+            used |= ctx
+        for t in tails:
+            before = len(lib)
+            i = lib.add(t)
+            added += 1
+            if len(lib) > before and i not in x["stored"]:
+                x["stored"][int(i)] = np.packbits(first & slow).tobytes()
+    return added
 
 
 LearnedProjection.after_observe = _after_observe
 
 
 def one(variant, seed):
-    global EXTRA
+    global EXTRA, XCOND, VARIANT
+    VARIANT = variant
     EXTRA = VARIANTS[variant]
+    XCOND = XCONDS.get(variant)
+    if XCOND is not None:
+        EXTRA = xcond_exclude
     job = reach.Job("default", seed, reach.Protocol.paper(), record_paths=False)
     return reach.run_job(job)["goals_per_block"]
 
