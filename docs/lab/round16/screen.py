@@ -43,6 +43,10 @@ VARIANTS = {
     "relvel": allowed(*RELATIVE, "shoulder_velocity", "elbow_velocity"),
 }
 XCONDS = {"xcond20": (20, 0.5), "xlabel": (10**9, 0.0)}  # variant -> (min_judgements, share)
+BLAME = {"blame20", "gblame30", "gblame30_w1"}
+GROUPED = {"gxcond30", "gblame30", "gblame30_w1"}
+FRESH = {"gblame30_w1"}  # the copies start at the library's initial weight
+XCONDS.update({"blame20": (20, 0.5), "gxcond30": (30, 0.5), "gblame30": (30, 0.5), "gblame30_w1": (30, 0.5)})
 DISJOINT = {"disjoint1": 1, "disjoint2": 2}  # variant -> further disjoint contexts per tail
 XCONDS.update({name: (10**9, 0.0) for name in DISJOINT})  # (the Python path; nothing excluded)
 VARIANTS.update({name: None for name in XCONDS})
@@ -76,10 +80,63 @@ def _slow(self, x):
 
 def xcond_exclude(self):
     x = _lab(self)
+    if VARIANT in GROUPED:
+        return group_exclude(self, x)
     min_n, share = XCOND
     rate = (x["Xs"] + 1) / (x["Xn"] + 2)
     bits = (x["xn"] >= min_n) & ((x["xs"] + 1) / (x["xn"] + 2) < share * rate)
     return bits
+
+
+# --- the grouped variants: the cross judgements are pooled over each bit's one-hot group, found
+# from the agent's bit-pair counts (bc.CoActivation.one_hot_group, the counts the coarse recording
+# view keeps); a group is blamed when at least min_judgements cross judgements had a context with
+# one of its bits and their success rate is below share x the rate of the cross judgements
+# without it.
+import becca_cpp.agent as _agent_module
+COUNTS = {}
+_orig_coarse_init = _agent_module.CoarseRecordingView.__init__
+def _coarse_init(self, *a, **k):
+    _orig_coarse_init(self, *a, **k)
+    COUNTS["current"] = self.counts
+_agent_module.CoarseRecordingView.__init__ = _coarse_init
+
+
+def _group_of(x, bit, command_mask):
+    groups = x.setdefault("groups", {})
+    g = groups.get(bit)
+    if g is None or x["t"] - g[1] >= 2000:
+        mask = np.asarray(COUNTS["current"].one_hot_group(int(bit), command_mask, 100_000), bool)
+        if not mask.any():
+            mask = np.zeros(command_mask.size, bool); mask[bit] = True
+        g = (int(np.flatnonzero(mask)[0]), x["t"], mask)
+        groups[bit] = g
+    return g
+
+
+def _count_group(self, x, ctx, success):
+    seen = set()
+    gn, gs, gm = x.setdefault("gn", {}), x.setdefault("gs", {}), x.setdefault("gm", {})
+    for bit in np.flatnonzero(ctx):
+        key, _, mask = _group_of(x, int(bit), self.command_mask)
+        if key in seen:
+            continue
+        seen.add(key)
+        gn[key] = gn.get(key, 0) + 1; gs[key] = gs.get(key, 0) + success; gm[key] = mask
+
+
+def group_exclude(self, x):
+    min_n, share = XCOND
+    out = np.zeros(self.command_mask.size, bool)
+    for key, n in x.get("gn", {}).items():
+        if n < min_n:
+            continue
+        s = x["gs"][key]
+        with_rate = (s + 1) / (n + 2)
+        without = (x["Xs"] - s + 1) / (x["Xn"] - n + 2)
+        if with_rate < share * without:
+            out |= x["gm"][key]
+    return out
 
 
 _orig_before = LearnedProjection.before_observe
@@ -101,12 +158,51 @@ def _after_decision(self, engine, decision, kind):
         cond, ctx, stored = x["started"].pop(j[0])
         if cond != stored:
             x["xn"] += ctx; x["xs"] += ctx * bool(j[1]); x["Xn"] += 1; x["Xs"] += bool(j[1])
+            if VARIANT in GROUPED:
+                _count_group(self, x, ctx, bool(j[1]))
+            if VARIANT in BLAME:
+                _blame_pass(self, engine, x)
     if kind == "follow" and decision.plan in x["stored"]:
         state = np.asarray(engine.history()[-1], bool)
         cond = np.packbits(state & slow).tobytes()
         ctx = np.asarray(engine.library.sequence(int(decision.plan))[0], bool)
         x["started"][decision.plan] = (cond, ctx, x["stored"][decision.plan])
 LearnedProjection.after_decision = _after_decision
+
+
+def _blame_pass(self, engine, x):
+    """blame: when the blamed set has grown (at most once per 100 steps), copy every labelled
+    plan whose context holds a blamed bit with those bits dropped (label and weight kept)."""
+    blamed = xcond_exclude(self)
+    done = x.setdefault("blamed_done", np.zeros_like(blamed))
+    if not (blamed & ~done).any() or x["t"] - x.get("last_pass", -10**9) < 100:
+        return
+    x["blamed_done"] = done | blamed
+    x["last_pass"] = x["t"]
+    x["passes"] = x.get("passes", 0) + 1
+    lib = engine.library
+    copies = {}
+    for pid, label in list(x["stored"].items()):
+        if pid not in lib:
+            del x["stored"][pid]
+            continue
+        seq = np.array(lib.sequence(pid), bool, copy=True)
+        if not (seq[0] & blamed).any():
+            continue
+        ctx = seq[0] & ~blamed
+        if not ctx.any():
+            continue
+        seq[0] = ctx
+        weight = lib.weight(pid)
+        before = len(lib)
+        copy = lib.add(seq)
+        if len(lib) > before:
+            if VARIANT not in FRESH:
+                for _ in range(max(0, round(weight - lib.weight(copy)))):
+                    lib.reinforce(copy)
+            copies[int(copy)] = label
+    x["stored"].update(copies)
+    x["copies"] = x.get("copies", 0) + len(copies)
 
 
 def _after_observe(self, engine, event):
