@@ -43,10 +43,12 @@ VARIANTS = {
     "relvel": allowed(*RELATIVE, "shoulder_velocity", "elbow_velocity"),
 }
 XCONDS = {"xcond20": (20, 0.5), "xlabel": (10**9, 0.0)}  # variant -> (min_judgements, share)
-BLAME = {"blame20", "gblame30", "gblame30_w1"}
-GROUPED = {"gxcond30", "gblame30", "gblame30_w1"}
+BLAME = {"blame20", "gblame30", "gblame30_w1", "gblame30_full"}
+GROUPED = {"gxcond30", "gblame30", "gblame30_w1", "gblame30_full"}
+FULL = {"gblame30_full"}  # the copies' contexts are projected anew from the whole first state
 FRESH = {"gblame30_w1"}  # the copies start at the library's initial weight
-XCONDS.update({"blame20": (20, 0.5), "gxcond30": (30, 0.5), "gblame30": (30, 0.5), "gblame30_w1": (30, 0.5)})
+XCONDS.update({"blame20": (20, 0.5), "gxcond30": (30, 0.5), "gblame30": (30, 0.5), "gblame30_w1": (30, 0.5),
+               "gblame30_full": (30, 0.5)})
 DISJOINT = {"disjoint1": 1, "disjoint2": 2}  # variant -> further disjoint contexts per tail
 XCONDS.update({name: (10**9, 0.0) for name in DISJOINT})  # (the Python path; nothing excluded)
 VARIANTS.update({name: None for name in XCONDS})
@@ -189,8 +191,18 @@ def _blame_pass(self, engine, x):
         seq = np.array(lib.sequence(pid), bool, copy=True)
         if not (seq[0] & blamed).any():
             continue
-        ctx = seq[0] & ~blamed
-        if not ctx.any():
+        if VARIANT in FULL:
+            # a context projected anew from the plan's whole first state, without the blamed bits
+            full = x.get("first", {}).get(pid)
+            if full is None:
+                continue
+            rule = self.rule
+            ctx = np.asarray(self.statistics.project(full, rule["min_frequency"], rule["min_recurrence"],
+                                                     rule["min_lift"], self.command_mask | blamed, rule["by_lift"],
+                                                     rule.get("max_frequency", 1.0)), bool)
+        else:
+            ctx = seq[0] & ~blamed
+        if not ctx.any() or np.array_equal(ctx, seq[0]):
             continue
         seq[0] = ctx
         weight = lib.weight(pid)
@@ -251,6 +263,8 @@ def _after_observe(self, engine, event):
             added += 1
             if len(lib) > before and i not in x["stored"]:
                 x["stored"][int(i)] = np.packbits(first & slow).tobytes()
+                if VARIANT in FULL:
+                    x.setdefault("first", {})[int(i)] = first.copy()
     return added
 
 
