@@ -526,6 +526,9 @@ class LearnedProjection:
     def __init__(self, rule: dict, n_bits: int, command_mask: np.ndarray):
         self.rule = rule
         self.command_mask = command_mask
+        # The bits a context may never keep: the command bits, and those outside ``within``.
+        within = rule.get("within")
+        self.exclude = command_mask if within is None else (command_mask | ~within)
         self.statistics = BitStatistics(n_bits)
         # goal key -> (packed masks, goal-history states, goal-history counts); oldest first
         self._set_aside: Dict[bytes, tuple] = {}
@@ -692,7 +695,7 @@ class LearnedProjection:
         rule = self.rule
         return self.statistics.learn_from_goal_history(
             engine, event == "stored" or rule.get("tails_on_success", False), rule["erase_loops"],
-            rule["min_frequency"], rule["min_recurrence"], rule["min_lift"], self.command_mask, rule["by_lift"],
+            rule["min_frequency"], rule["min_recurrence"], rule["min_lift"], self.exclude, rule["by_lift"],
             rule.get("max_frequency", 1.0))
 
 
@@ -762,8 +765,11 @@ class Agent:
         ``narrow_after`` (0: off; k >= 1: a followed plan that succeeded k times and then fails
         from a state lacking bits common to its successes gets a narrowed copy requiring them,
         see :class:`LearnedProjection`), ``narrow_slow`` (False; True: the narrowing requires
-        only missing *slow* bits, ``bc.BitStatistics.slow_bits``). "default" is
-        :data:`LEARNED_CONTEXT`.
+        only missing *slow* bits, ``bc.BitStatistics.slow_bits``), ``within`` (None: any bit;
+        a bool mask (n_bits,): the contexts keep only bits of the mask, a prior the caller gives,
+        e.g. the sensors that say where the goal is relative to the agent; with
+        :meth:`for_world`, also CONTEXTS names or group names). "default" is
+        :data:`LEARNED_CONTEXT` (no ``within``: it needs no names).
     coarse_record_view : None, "default" or dict, default None
         None (the bare constructor's default) records whole states (or ``record_view``).
         Otherwise continual recording over the *coarse view*, learned from the data, beyond the
@@ -887,6 +893,13 @@ class Agent:
             mask.setflags(write=False)
             self._observation = ObservationMask(mask)
         rule = self._as_learned_context(learned_context)
+        if rule is not None and rule.get("within") is not None:
+            within = self._as_context_mask(rule["within"], "learned_context['within']")
+            if not (within & ~self.command_mask).any():
+                raise ValueError("learned_context['within']: no bit set outside the command bits "
+                                 "(every context would be empty)")
+            within.setflags(write=False)
+            rule["within"] = within
         self._learned = None if rule is None else LearnedProjection(rule, self.n_bits, self.command_mask)
         self._narrowing = self._learned if rule is not None and rule["narrow_after"] else None
         # An agent file holds the rules in effect, not "default": a later version's may differ.
@@ -1101,6 +1114,10 @@ class Agent:
         view = params.get("record_view")
         if isinstance(view, str) or (isinstance(view, (list, tuple)) and view and isinstance(view[0], str)):
             params["record_view"] = cls.context_mask_for(world, view)
+        learned = params.get("learned_context")
+        within = learned.get("within") if isinstance(learned, dict) else None
+        if isinstance(within, str) or (isinstance(within, (list, tuple)) and within and isinstance(within[0], str)):
+            params["learned_context"] = {**learned, "within": cls.context_mask_for(world, within)}
         if goal is None:
             if not callable(getattr(world, "goal_mask", None)):
                 raise ValueError(f"goal: {type(world).__name__} has no goal_mask(); pass goal=")
@@ -1524,10 +1541,10 @@ class Agent:
         if not isinstance(value, dict):
             raise ValueError(f"learned_context: expected None, 'default' or a dict of min_frequency, "
                              f"min_recurrence, min_lift (, max_frequency, by_lift, tails_on_success, erase_loops, "
-                             f"per_goal, narrow_after, narrow_slow), "
+                             f"per_goal, narrow_after, narrow_slow, within), "
                              f"got {value!r}")
         allowed = {"min_frequency", "min_recurrence", "min_lift", "by_lift", "tails_on_success", "erase_loops",
-                   "max_frequency", "per_goal", "narrow_after", "narrow_slow"}
+                   "max_frequency", "per_goal", "narrow_after", "narrow_slow", "within"}
         unknown = sorted(set(value) - allowed)
         if unknown:
             raise ValueError(f"learned_context: unknown key(s) {', '.join(unknown)}; expected {', '.join(sorted(allowed))}")

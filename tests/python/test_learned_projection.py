@@ -219,6 +219,55 @@ def test_learned_context_max_frequency_leaves_an_always_on_bit_out_of_the_tails(
     assert "max_frequency" not in bc.Agent(N_BITS, COMMANDS, GOAL, learned_context={"min_recurrence": 0.001}).learned_context
 
 
+def test_learned_context_within_keeps_the_contexts_inside_the_mask():
+    # The same history as test_learned_context_adds_projected_tails_when_a_history_is_stored:
+    # with within = bits 3 and 4 the tails' first elements keep only those bits.
+    within = bits(3, 4)
+    agent = bc.Agent(N_BITS, COMMANDS, GOAL, seed=0, planner=StillPlanner(), learned_context={"within": within},
+                     max_length=4)
+    for state in (bits(0, 2, 3), bits(1, 4), bits(0, 7)):
+        agent.step(state)
+    assert agent.last_event == "stored" and agent.projections_added == 2
+    firsts = sorted(tuple(np.flatnonzero(agent.engine.library.sequence(i)[0])) for i in agent.engine.library.ids())
+    assert firsts == [(0, 2, 3), (3,), (4,)]
+    rule = agent.learned_context
+    assert rule["within"].dtype == bool and not rule["within"].flags.writeable
+    assert np.array_equal(rule["within"], within)
+    # a tail whose first state has no bit inside the mask is left out
+    agent = bc.Agent(N_BITS, COMMANDS, GOAL, seed=0, planner=StillPlanner(), learned_context={"within": bits(5)},
+                     max_length=4)
+    for state in (bits(0, 2, 3), bits(1, 4), bits(0, 7)):
+        agent.step(state)
+    assert agent.last_event == "stored" and agent.projections_added == 0
+
+
+def test_learned_context_within_is_checked_and_round_trips_through_an_agent_file():
+    for bad, message in ((np.ones(5, dtype=bool), "8 bits"), (np.full(N_BITS, 2), "bool"),
+                         (np.zeros(N_BITS, dtype=bool), "no bit set"), (COMMANDS, "outside the command bits"),
+                         ("relative", "bool")):
+        with pytest.raises(ValueError, match=message):
+            bc.Agent(N_BITS, COMMANDS, GOAL, learned_context={"within": bad})
+    agent = bc.Agent(N_BITS, COMMANDS, GOAL, seed=0, planner=bc.Planner, learned_context={"within": bits(3, 4)},
+                     max_length=4)
+    for state in (bits(0, 2, 3), bits(1, 4), bits(0, 7)):
+        agent.step(state)
+    copy = bc.Agent.from_bytes(agent.to_bytes())
+    assert np.array_equal(copy.learned_context["within"], bits(3, 4))
+    assert sorted(copy.engine.library.ids()) == sorted(agent.engine.library.ids())
+
+
+def test_for_world_resolves_group_names_in_within():
+    world = bc.ArmWorld(0)
+    agent = bc.Agent.for_world(world, seed=0, learned_context={**bc.agent.LEARNED_CONTEXT, "within": "relative_fine"})
+    assert np.array_equal(agent.learned_context["within"], bc.Agent.context_mask_for(world, "relative_fine"))
+    agent = bc.Agent.for_world(world, seed=0, learned_context={"within": ["target_radial_error"]})
+    assert agent.learned_context["within"].sum() == len(world.group("target_radial_error"))
+    with pytest.raises(ValueError, match="no group"):
+        bc.Agent.for_world(world, learned_context={"within": ["hand_x"]})
+    # the default agent names no group
+    assert bc.Agent.for_world(world).learned_context.get("within") is None
+
+
 # --- learned_context per_goal: goal-history counts per goal --------------------------------
 
 def per_goal_agent(planner=None, **rule):
