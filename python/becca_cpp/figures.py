@@ -33,6 +33,8 @@ AGENT_STYLE = {
     "paper": {"color": "black", "band": "0.6", "label": "S-Learning as in the paper", "linestyle": "-", "marker": "o"},
     "default": {"color": "tab:cyan", "band": "tab:cyan", "label": "S-Learning, the default agent",
                 "linestyle": "-", "marker": "P"},
+    "default_rel": {"color": "tab:olive", "band": "tab:olive", "label": "S-Learning, the default with a relative context",
+                    "linestyle": "-", "marker": "h"},
     "slc": {"color": "tab:green", "band": "tab:green", "label": "S-Learning with context projection",
             "linestyle": "-", "marker": "D"},
     "qlearning": {"color": "tab:orange", "band": "tab:orange", "label": "Q-learning", "linestyle": "-", "marker": "s"},
@@ -104,7 +106,7 @@ def plot_goals_per_block(goals: Dict[str, np.ndarray], epochs: Sequence[dict], b
         ax.text(start + 0.5 + n / 2, 1.01, f"{e['name']} (subtask {e['task']})", transform=ax.get_xaxis_transform(),
                 ha="center", va="bottom", fontsize=9)
         start += n
-    order = [a for a in ("oracle", "default", "slc", "paper", "sl", "dqn", "ppo", "qcoarse", "qlearning", "random") if a in goals]
+    order = [a for a in ("oracle", "default", "default_rel", "slc", "paper", "sl", "dqn", "ppo", "qcoarse", "qlearning", "random") if a in goals]
     order += [a for a in goals if a not in order]  # any other agent, in the default style
     top = 1.0
     for agent in order:

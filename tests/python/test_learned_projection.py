@@ -261,7 +261,8 @@ def test_for_world_resolves_group_names_in_within():
     agent = bc.Agent.for_world(world, seed=0, learned_context={**bc.agent.LEARNED_CONTEXT, "within": "relative_fine"})
     assert np.array_equal(agent.learned_context["within"], bc.Agent.context_mask_for(world, "relative_fine"))
     agent = bc.Agent.for_world(world, seed=0, learned_context={"within": ["target_radial_error"]})
-    assert agent.learned_context["within"].sum() == len(world.group("target_radial_error"))
+    group = world.group("target_radial_error")
+    assert agent.learned_context["within"].sum() == group.stop - group.start
     with pytest.raises(ValueError, match="no group"):
         bc.Agent.for_world(world, learned_context={"within": ["hand_x"]})
     # the default agent names no group

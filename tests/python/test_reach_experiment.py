@@ -244,8 +244,12 @@ def test_the_random_agent_gets_no_verdict_with_two_seeds_in_the_report(short_run
 
 
 def test_agent_seeds_differ_between_agents_and_seeds():
-    seeds = {reach.agent_seed(s, a) for s in range(3) for a in reach.AGENTS}
-    assert len(seeds) == 3 * len(reach.AGENTS)
+    # default_rel shares the default's stream on purpose (the two differ only by the prior);
+    # every other agent has a seed of its own.
+    own = [a for a in reach.AGENTS if a != "default_rel"]
+    seeds = {reach.agent_seed(s, a) for s in range(3) for a in own}
+    assert len(seeds) == 3 * len(own)
+    assert all(reach.agent_seed(s, "default_rel") == reach.agent_seed(s, "default") for s in range(3))
 
 
 def test_jobs_start_longest_first_and_keep_the_seed_order_within_an_agent():

@@ -1,12 +1,17 @@
 """The sixteenth round's screen (docs/agent.md, "Sixteenth round"; the rule: CRITERION.md): the
-default agent on the arm protocol with one change per variant, the `exclude` mask its learned
-projection passes to bc.BitStatistics.learn_from_goal_history (a lab patch of
-LearnedProjection.after_observe; nothing here is in the library).
+default agent on the arm protocol with one change per variant (lab patches of
+LearnedProjection; nothing here is in the library):
+- the named diagnostics and noslow: the `exclude` mask passed to
+  bc.BitStatistics.learn_from_goal_history;
+- xlabel, disjoint*, xcond*, blame*, gxcond*, gblame*: the same step done in Python, so that each
+  new tail is labelled with the condition (slow bits) of its own first state; xlabel adds nothing
+  and gives the default's blocks exactly.
 
     python screen.py default,rel 0,1,2 out.jsonl    # variants, seeds, output (appended)
     python ../round15/analyse.py out.jsonl          # the rule's table against "default"
 
 Each line of the output: {"variant", "seed", "goals": goals per 1000-iteration block (20)}.
+The look_*.py scripts are the looks at learned signals the addenda name (statistics of one run).
 """
 import json, sys
 import numpy as np

@@ -152,6 +152,29 @@ def _reach_default(world, seed, **overrides):
     return agent, {"preset": "default (Agent.for_world(world))", **_reach_sl_parameters(agent)}
 
 
+# The "default_rel" agent of becca reach: the default agent whose learned contexts may hold only
+# the bits that say where the target is relative to the hand (CONTEXTS[DEFAULT_REL_CONTEXT]), a
+# prior named by hand. It is not the default (which names nothing): it measures what the default
+# would gain from contexts in relative terms, which it does not find in the bits by itself
+# (docs/agent.md, "Sixteenth round"). It shares the default's seed stream, so the two differ only
+# by the prior.
+DEFAULT_REL_CONTEXT = "relative_fine"
+
+
+def _reach_default_rel(world, seed, **overrides):
+    import becca_cpp as bc
+    from becca_cpp.agent import LEARNED_CONTEXT
+    overrides.setdefault("learned_context", {**LEARNED_CONTEXT, "within": DEFAULT_REL_CONTEXT})
+    agent = bc.Agent.for_world(world, seed=seed, **overrides)
+    parameters = {"preset": f"default (Agent.for_world(world)), contexts within {DEFAULT_REL_CONTEXT}",
+                  **_reach_sl_parameters(agent)}
+    within = (agent.learned_context or {}).get("within")
+    if within is not None:
+        parameters["within"] = {"name": DEFAULT_REL_CONTEXT, "bits": int(within.sum()),
+                                "groups": _context_groups(world, within)}
+    return agent, parameters
+
+
 def _reach_slc(world, seed, **overrides):
     import becca_cpp as bc
     agent = bc.Agent.for_world(world, seed=seed, preset="paper",
@@ -205,6 +228,11 @@ _REACH = (
               "S-Learning as a user gets it: bc.Agent.for_world(ArmWorld(seed)), the learned default "
               "preset (beyond the paper; docs/agent.md, \"The default agent\")",
               _reach_default, family="sl", cost_ms=0.1),
+    AgentSpec("default_rel", "S-Learning, the default with a relative context",
+              "the default agent with its learned contexts restricted to the bits of where the target is "
+              "relative to the hand (learned_context within relative_fine; a prior named by hand, so not "
+              "the default; docs/agent.md, \"Sixteenth round\")",
+              _reach_default_rel, stream=name_stream("default"), family="sl", cost_ms=0.1),
     AgentSpec("slc", "S-Learning with context projection",
               "S-Learning with context projection (an interpretation beyond the paper: goal-reaching "
               "sequences are also stored with their first state reduced to the target-vision bits, "

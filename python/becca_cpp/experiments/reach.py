@@ -7,7 +7,9 @@ the epoch boundaries, the agent is neither reset nor told (paper IV: "a single, 
 instance"). Each (agent, seed) pair is one job; jobs run in parallel worker processes.
 
 Agents (the registry :mod:`.agents`, experiment ``"reach"``): ``default`` (what a user gets,
-``bc.Agent.for_world(ArmWorld(seed))``: the learned default preset), ``paper`` (the S-Learning
+``bc.Agent.for_world(ArmWorld(seed))``: the learned default preset), ``default_rel`` (the same
+agent with its contexts restricted to the target-relative bits, a prior named by hand: what the
+default would gain from contexts it does not learn; DEFAULT_REL_CONTEXT), ``paper`` (the S-Learning
 Agent exactly as in the paper; ``sl``, its earlier name, is accepted), ``slc`` (S-Learning with
 context projection, an interpretation beyond the paper: see SLC_CONTEXT and docs/agent.md),
 and the baselines of :mod:`becca_cpp.baselines`:
@@ -39,7 +41,7 @@ from .._files import atomic_write_text
 from ._jobs import report_progress, run_jobs
 from . import agents as registry
 from ._output import staged_output_folder
-from .agents import COARSE_GROUPS, SLC_CONTEXT, SLC_MAX_LENGTH, agent_names  # noqa: F401 (public names)
+from .agents import COARSE_GROUPS, DEFAULT_REL_CONTEXT, SLC_CONTEXT, SLC_MAX_LENGTH, agent_names  # noqa: F401 (public names)
 from .statistics import ALPHA, MIN_SEEDS, one_sided_paired_test
 
 __all__ = ["AGENTS", "AGENT_LABELS", "Epoch", "Protocol", "Job", "run_job", "run_experiment",
