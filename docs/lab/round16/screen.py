@@ -50,10 +50,16 @@ VARIANTS = {
 XCONDS = {"xcond20": (20, 0.5), "xlabel": (10**9, 0.0)}  # variant -> (min_judgements, share)
 BLAME = {"blame20", "gblame30", "gblame30_w1", "gblame30_full"}
 GROUPED = {"gxcond30", "gblame30", "gblame30_w1", "gblame30_full"}
-FULL = {"gblame30_full"}  # the copies' contexts are projected anew from the whole first state
+FULL = {"gblame30_full", "credit_full", "credit_full_w1"}  # copies projected anew from the whole first state
 FRESH = {"gblame30_w1"}  # the copies start at the library's initial weight
 XCONDS.update({"blame20": (20, 0.5), "gxcond30": (30, 0.5), "gblame30": (30, 0.5), "gblame30_w1": (30, 0.5),
                "gblame30_full": (30, 0.5)})
+CREDIT = {"credit", "credit_full", "credit_full_w1"}
+CREDIT_MIN = 100
+BLAME |= {"credit_full", "credit_full_w1"}
+GROUPED |= CREDIT
+FRESH |= {"credit_full_w1"}
+XCONDS.update({name: (30, 1.0) for name in CREDIT})
 DISJOINT = {"disjoint1": 1, "disjoint2": 2}  # variant -> further disjoint contexts per tail
 XCONDS.update({name: (10**9, 0.0) for name in DISJOINT})  # (the Python path; nothing excluded)
 VARIANTS.update({name: None for name in XCONDS})
@@ -132,7 +138,29 @@ def _count_group(self, x, ctx, success):
         gn[key] = gn.get(key, 0) + 1; gs[key] = gs.get(key, 0) + success; gm[key] = mask
 
 
+def credit_exclude(self, x):
+    """credit: once there are CREDIT_MIN cross judgements, the contexts keep only the groups
+    whose plans did at least as well across conditions as the plans without them (at least
+    min_judgements each); nothing is excluded before, or when no group qualifies."""
+    min_n, _ = XCOND
+    out = np.zeros(self.command_mask.size, bool)
+    if x["Xn"] < CREDIT_MIN:
+        return out
+    keep = np.zeros(self.command_mask.size, bool)
+    for key, n in x.get("gn", {}).items():
+        if n < min_n or x["Xn"] - n < min_n:
+            continue
+        s = x["gs"][key]
+        if (s + 1) / (n + 2) >= (x["Xs"] - s + 1) / (x["Xn"] - n + 2):
+            keep |= x["gm"][key]
+    if not (keep & ~self.command_mask).any():
+        return out
+    return ~keep
+
+
 def group_exclude(self, x):
+    if VARIANT in CREDIT:
+        return credit_exclude(self, x)
     min_n, share = XCOND
     out = np.zeros(self.command_mask.size, bool)
     for key, n in x.get("gn", {}).items():
