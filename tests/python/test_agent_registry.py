@@ -53,6 +53,19 @@ def test_qlearning_goal_setter_switches_the_reward():
     assert agent.exploration(10) == 1.0 and agent.epsilon is agent.exploration
 
 
+def test_default_rel_is_the_default_with_contexts_within_the_relative_bits():
+    world = bc.ArmWorld(seed=0)
+    rel, parameters = reach.make_agent("default_rel", world, 0)
+    default, _ = reach.make_agent("default", world, 0)
+    mask = bc.Agent.context_mask_for(world, reach.DEFAULT_REL_CONTEXT)
+    assert np.array_equal(rel.learned_context["within"], mask)
+    assert parameters["within"]["bits"] == int(mask.sum())
+    assert {k: v for k, v in rel.learned_context.items() if k != "within"} == default.learned_context
+    assert repr(rel.planner) == repr(default.planner)
+    assert dict(rel.engine.library.params) == dict(default.engine.library.params)
+    assert "default_rel" in cli.REACH_AGENTS
+
+
 def test_default_and_paper_are_the_agents_a_user_gets():
     world = bc.ArmWorld(seed=0)
     default, _ = reach.make_agent("default", world, 0)
