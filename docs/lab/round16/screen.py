@@ -60,6 +60,9 @@ BLAME |= {"credit_full", "credit_full_w1"}
 GROUPED |= CREDIT
 FRESH |= {"credit_full_w1"}
 XCONDS.update({name: (30, 1.0) for name in CREDIT})
+SWITCH = {"switch", "switch_w"}
+FULL |= SWITCH
+XCONDS.update({name: (10**9, 0.0) for name in SWITCH})  # (the Python path; nothing excluded by xcond)
 DISJOINT = {"disjoint1": 1, "disjoint2": 2}  # variant -> further disjoint contexts per tail
 XCONDS.update({name: (10**9, 0.0) for name in DISJOINT})  # (the Python path; nothing excluded)
 VARIANTS.update({name: None for name in XCONDS})
@@ -174,6 +177,68 @@ def group_exclude(self, x):
     return out
 
 
+# --- switch: after a condition never seen before (once two are known), the next SWITCH_N cross
+# judgements are pooled by one-hot group; the groups whose plans did worse than the plans without
+# them are blamed, and every labelled tail whose context holds a blamed bit gets a copy projected
+# anew from its whole first state without the blamed groups, at the library's initial weight
+# (switch_w: at the original's weight). Once per change.
+SWITCH_N = 60
+
+
+def _switch_count(self, engine, x, ctx, success):
+    w = x["since"]
+    w["n"] += 1; w["s"] += success
+    seen = set()
+    for bit in np.flatnonzero(ctx):
+        key, _, mask = _group_of(x, int(bit), self.command_mask)
+        if key in seen:
+            continue
+        seen.add(key)
+        w["gn"][key] = w["gn"].get(key, 0) + 1; w["gs"][key] = w["gs"].get(key, 0) + success; w["gm"][key] = mask
+    if w["n"] < SWITCH_N:
+        return
+    blamed = np.zeros(self.command_mask.size, bool)
+    for key, n in w["gn"].items():
+        if n < 10 or w["n"] - n < 10:
+            continue
+        sk = w["gs"][key]
+        if (sk + 1) / (n + 2) < (w["s"] - sk + 1) / (w["n"] - n + 2):
+            blamed |= w["gm"][key]
+    x["since"] = None
+    x.setdefault("switch_blamed", []).append(blamed.copy())
+    if not blamed.any():
+        return
+    lib = engine.library
+    rule = self.rule
+    copies = {}
+    for pid, label in list(x["stored"].items()):
+        if pid not in lib:
+            del x["stored"][pid]
+            continue
+        seq = np.array(lib.sequence(pid), bool, copy=True)
+        if not (seq[0] & blamed).any():
+            continue
+        full = x.get("first", {}).get(pid)
+        if full is None:
+            continue
+        ctx2 = np.asarray(self.statistics.project(full, rule["min_frequency"], rule["min_recurrence"], rule["min_lift"],
+                                                  self.command_mask | blamed, rule["by_lift"],
+                                                  rule.get("max_frequency", 1.0)), bool)
+        if not ctx2.any() or np.array_equal(ctx2, seq[0]):
+            continue
+        seq[0] = ctx2
+        weight = lib.weight(pid)
+        before = len(lib)
+        copy = lib.add(seq)
+        if len(lib) > before:
+            if VARIANT == "switch_w":
+                for _ in range(max(0, round(weight - lib.weight(copy)))):
+                    lib.reinforce(copy)
+            copies[int(copy)] = label
+    x["stored"].update(copies)
+    x["copies"] = x.get("copies", 0) + len(copies)
+
+
 _orig_before = LearnedProjection.before_observe
 def _before_observe(self, state):
     _orig_before(self, state)
@@ -195,8 +260,18 @@ def _after_decision(self, engine, decision, kind):
             x["xn"] += ctx; x["xs"] += ctx * bool(j[1]); x["Xn"] += 1; x["Xs"] += bool(j[1])
             if VARIANT in GROUPED:
                 _count_group(self, x, ctx, bool(j[1]))
+            if VARIANT in SWITCH and x.get("since") is not None:
+                _switch_count(self, engine, x, ctx, bool(j[1]))
             if VARIANT in BLAME:
                 _blame_pass(self, engine, x)
+    if VARIANT in SWITCH and slow.any():
+        cond_now = np.packbits(np.asarray(engine.history()[-1], bool) & slow).tobytes()
+        seen = x.setdefault("conditions", set())
+        if cond_now not in seen:
+            if len(seen) >= 2:  # a condition never seen before, after the first ones: a change
+                x["since"] = {"n": 0, "s": 0, "gn": {}, "gs": {}, "gm": {}}
+                x["switches"] = x.get("switches", 0) + 1
+            seen.add(cond_now)
     if kind == "follow" and decision.plan in x["stored"]:
         state = np.asarray(engine.history()[-1], bool)
         cond = np.packbits(state & slow).tobytes()
