@@ -60,7 +60,8 @@ BLAME |= {"credit_full", "credit_full_w1"}
 GROUPED |= CREDIT
 FRESH |= {"credit_full_w1"}
 XCONDS.update({name: (30, 1.0) for name in CREDIT})
-SWITCH = {"switch", "switch_w"}
+SWITCH = {"switch", "switch_w", "cswitch_w", "cswitch_w1"}
+CSWITCH = {"cswitch_w", "cswitch_w1"}  # the cluster trigger, blame accumulated over the change, passes repeated
 FULL |= SWITCH
 XCONDS.update({name: (10**9, 0.0) for name in SWITCH})  # (the Python path; nothing excluded by xcond)
 DISJOINT = {"disjoint1": 1, "disjoint2": 2}  # variant -> further disjoint contexts per tail
@@ -185,6 +186,33 @@ def group_exclude(self, x):
 SWITCH_N = 60
 
 
+def _cluster_trigger(self, engine, x):
+    """cswitch: round 15's cluster trigger. A narrowing's missing slow bits are noted; when 3
+    narrowings within 500 steps share one, the condition has changed: the counting starts."""
+    j = engine.last_judgement
+    if j is None:
+        return
+    st = self.narrowing.get_state()
+    plans, starts = np.asarray(st["plans"]), np.asarray(st["starts"], bool)
+    row = np.nonzero(plans == j[0])[0]
+    if len(row) == 0:
+        return
+    slow = np.asarray(self.statistics.slow_bits(self.SLOW_MIN_INTERVALS, self.SLOW_MIN_SHARE), bool)
+    missing = starts[row[0]] & slow & ~np.asarray(engine.history()[-1], bool)
+    if not missing.any():
+        return
+    now = x["t"]
+    events = x.setdefault("events", [])
+    events[:] = [(t, b) for t, b in events if now - t <= 500]
+    events.append((now, missing))
+    if not any(sum(1 for _, b2 in events if (b2 & b).any()) >= 3 for _, b in events):
+        return
+    events.clear()
+    x["since"] = {"n": 0, "s": 0, "gn": {}, "gs": {}, "gm": {}}
+    x["switches"] = x.get("switches", 0) + 1
+    x.setdefault("switch_at", []).append(now)
+
+
 def _switch_count(self, engine, x, ctx, success):
     w = x["since"]
     w["n"] += 1; w["s"] += success
@@ -195,7 +223,7 @@ def _switch_count(self, engine, x, ctx, success):
             continue
         seen.add(key)
         w["gn"][key] = w["gn"].get(key, 0) + 1; w["gs"][key] = w["gs"].get(key, 0) + success; w["gm"][key] = mask
-    if w["n"] < SWITCH_N:
+    if w["n"] < w.get("next", SWITCH_N):
         return
     blamed = np.zeros(self.command_mask.size, bool)
     for key, n in w["gn"].items():
@@ -204,8 +232,20 @@ def _switch_count(self, engine, x, ctx, success):
         sk = w["gs"][key]
         if (sk + 1) / (n + 2) < (w["s"] - sk + 1) / (w["n"] - n + 2):
             blamed |= w["gm"][key]
-    x["since"] = None
-    x.setdefault("switch_blamed", []).append(blamed.copy())
+    if VARIANT in CSWITCH:
+        # keep counting; judge again at twice as many judgements, and copy only when the blamed
+        # set has grown since the last pass
+        w["next"] = 2 * w.get("next", SWITCH_N)
+        if w["next"] > (SWITCH_N if VARIANT == "cswitch_w1" else 16 * SWITCH_N):
+            x["since"] = None
+        grown = (blamed & ~w.get("blamed", np.zeros_like(blamed))).any()
+        w["blamed"] = w.get("blamed", np.zeros_like(blamed)) | blamed
+        x.setdefault("switch_blamed", []).append(blamed.copy())
+        if not grown:
+            return
+    else:
+        x["since"] = None
+        x.setdefault("switch_blamed", []).append(blamed.copy())
     if not blamed.any():
         return
     lib = engine.library
@@ -231,7 +271,7 @@ def _switch_count(self, engine, x, ctx, success):
         before = len(lib)
         copy = lib.add(seq)
         if len(lib) > before:
-            if VARIANT == "switch_w":
+            if VARIANT in ("switch_w", "cswitch_w", "cswitch_w1"):
                 for _ in range(max(0, round(weight - lib.weight(copy)))):
                     lib.reinforce(copy)
             copies[int(copy)] = label
@@ -248,10 +288,13 @@ LearnedProjection.before_observe = _before_observe
 
 _orig_decision = LearnedProjection.after_decision
 def _after_decision(self, engine, decision, kind):
+    before = self.narrowing.narrowed if self.narrowing is not None else 0
     _orig_decision(self, engine, decision, kind)
     if XCOND is None:
         return
     x = _lab(self)
+    if VARIANT in CSWITCH and self.narrowing is not None and self.narrowing.narrowed > before:
+        _cluster_trigger(self, engine, x)
     slow = _slow(self, x)
     j = engine.last_judgement
     if j is not None and j[0] in x["started"]:
@@ -264,7 +307,7 @@ def _after_decision(self, engine, decision, kind):
                 _switch_count(self, engine, x, ctx, bool(j[1]))
             if VARIANT in BLAME:
                 _blame_pass(self, engine, x)
-    if VARIANT in SWITCH and slow.any():
+    if VARIANT in SWITCH and VARIANT not in CSWITCH and slow.any():
         cond_now = np.packbits(np.asarray(engine.history()[-1], bool) & slow).tobytes()
         seen = x.setdefault("conditions", set())
         if cond_now not in seen:
