@@ -64,6 +64,8 @@ SWITCH = {"switch", "switch_w", "cswitch_w", "cswitch_w1"}
 CSWITCH = {"cswitch_w", "cswitch_w1"}  # the cluster trigger, blame accumulated over the change, passes repeated
 FULL |= SWITCH
 XCONDS.update({name: (10**9, 0.0) for name in SWITCH})  # (the Python path; nothing excluded by xcond)
+LOO = {"loo"}  # leave-one-group-out contexts per tail (from step 1000, once groups can be found)
+XCONDS.update({name: (10**9, 0.0) for name in LOO})
 DISJOINT = {"disjoint1": 1, "disjoint2": 2}  # variant -> further disjoint contexts per tail
 XCONDS.update({name: (10**9, 0.0) for name in DISJOINT})  # (the Python path; nothing excluded)
 VARIANTS.update({name: None for name in XCONDS})
@@ -398,6 +400,21 @@ def _after_observe(self, engine, event):
         first = h[len(h) - len(tail)]
         tails = [tail]
         used = np.asarray(tail[0], bool).copy()
+        if VARIANT in LOO and COUNTS.get("current") is not None and COUNTS["current"].states >= 1000:
+            # leave-one-group-out: for each one-hot group the first context uses, another
+            # context projected from the same first state without that group
+            seen = set()
+            for bit in np.flatnonzero(tail[0]):
+                key, _, mask = _group_of(x, int(bit), self.command_mask)
+                if key in seen:
+                    continue
+                seen.add(key)
+                ctx = np.asarray(self.statistics.project(first, args[0], args[1], args[2], exclude | mask,
+                                                         args[4], args[5]), bool)
+                if ctx.any() and not np.array_equal(ctx, tail[0]):
+                    other = np.array(tail, bool, copy=True)
+                    other[0] = ctx
+                    tails.append(other)
         for _ in range(DISJOINT.get(VARIANT, 0)):
             # another context for the same tail, from the bits no earlier context of it used
             ctx = np.asarray(self.statistics.project(first, args[0], args[1], args[2], exclude | used,
