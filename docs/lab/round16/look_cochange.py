@@ -1,3 +1,5 @@
+"""Look (addendum 1): how often each bit flips at a step where a slow bit flips, against its
+usual rate (the default agent, seed 0; the statistics only)."""
 import numpy as np, becca_cpp as bc
 from becca_cpp.agent import LearnedProjection
 from becca_cpp.experiments import reach

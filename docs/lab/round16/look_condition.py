@@ -1,3 +1,5 @@
+"""Look (addendum 1): per-condition lift and goal-history frequency of each group (the target's
+bits as the condition, read by name for this look only). python look_condition.py SEED STEPS"""
 import numpy as np, becca_cpp as bc, sys
 from becca_cpp.agent import LearnedProjection
 from becca_cpp.experiments import reach

@@ -1,6 +1,6 @@
 """Look: what the default's stored contexts are made of at the end of A1, and how the plans
 judged in B's first block fare by whether their context holds a posture bit (seed argv[1])."""
-import sys; sys.path.insert(0, "/work/main/docs/lab/round16")
+import sys; sys.path.insert(0, __import__("os").path.dirname(__import__("os").path.abspath(__file__)))
 import numpy as np, screen
 from collections import Counter
 from becca_cpp.agent import LearnedProjection

@@ -1,4 +1,6 @@
-import sys; sys.path.insert(0, "/work/main/docs/lab/round16")
+"""Look (addenda 2-3): cross-condition judgements per group for a variant of screen.py, at a few
+steps. python look_cross.py VARIANT SEED"""
+import sys; sys.path.insert(0, __import__("os").path.dirname(__import__("os").path.abspath(__file__)))
 import numpy as np, screen
 from becca_cpp.agent import LearnedProjection
 SNAP = {}

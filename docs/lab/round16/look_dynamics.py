@@ -1,5 +1,5 @@
 """Look: does a bit's transition under a command depend on the condition (slow bits)?"""
-import sys; sys.path.insert(0, "/work/main/docs/lab/round16")
+import sys; sys.path.insert(0, __import__("os").path.dirname(__import__("os").path.abspath(__file__)))
 import numpy as np, screen
 from becca_cpp.agent import LearnedProjection
 STOP = int(sys.argv[2])

@@ -1,5 +1,5 @@
 """Look: which bits turn off when the condition (slow bits) changes, against their usual rate?"""
-import sys; sys.path.insert(0, "/work/main/docs/lab/round16")
+import sys; sys.path.insert(0, __import__("os").path.dirname(__import__("os").path.abspath(__file__)))
 import numpy as np, screen
 from becca_cpp.agent import LearnedProjection
 STOP = int(sys.argv[2])
