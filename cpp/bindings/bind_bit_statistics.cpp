@@ -300,7 +300,6 @@ class PyBitStatistics {
   }
 
  private:
-
   std::vector<S> to_states(const py::handle& obj, const char* what) const {
     auto arr = py::array_t<bool, py::array::forcecast>::ensure(obj);
     if (!arr || arr.ndim() != 2 || static_cast<std::size_t>(arr.shape(1)) != n_bits())
@@ -585,7 +584,6 @@ class PyCoActivation {
   }
 
  private:
-
   becca::CoActivation<kWidth> counts_;
   mutable std::mutex mutex_;
 };

@@ -143,6 +143,12 @@ COARSE_RECORD_VIEW = {"min_support": 30, "max_frequency": 0.8, "first_update": 1
 GOAL_REPLAY = {"history": 8192, "node_budget": 100_000, "set_view": True, "hold_view": True, "scoped": True}
 
 
+def _names_groups(value) -> bool:
+    """Whether ``value`` names groups for :meth:`Agent.context_mask_for` (a CONTEXTS name or a
+    list of group names) rather than giving a mask."""
+    return isinstance(value, str) or (isinstance(value, (list, tuple)) and bool(value) and isinstance(value[0], str))
+
+
 def _checked_rule(keyword: str, value: dict, defaults: dict, int_keys, bool_keys) -> dict:
     """``value`` over ``defaults`` as a new dict, with ``int_keys`` checked as ints >= 1 and
     ``bool_keys`` as True / False (ValueError naming ``keyword`` and the key otherwise, and for a
@@ -1112,11 +1118,11 @@ class Agent:
                 raise ValueError("pass either context= or context_mask=, not both")
             params["context_mask"] = cls.context_mask_for(world, context)
         view = params.get("record_view")
-        if isinstance(view, str) or (isinstance(view, (list, tuple)) and view and isinstance(view[0], str)):
+        if _names_groups(view):
             params["record_view"] = cls.context_mask_for(world, view)
         learned = params.get("learned_context")
         within = learned.get("within") if isinstance(learned, dict) else None
-        if isinstance(within, str) or (isinstance(within, (list, tuple)) and within and isinstance(within[0], str)):
+        if _names_groups(within):
             params["learned_context"] = {**learned, "within": cls.context_mask_for(world, within)}
         if goal is None:
             if not callable(getattr(world, "goal_mask", None)):
