@@ -3,6 +3,7 @@
 //
 // Every method is one lambda over the engine's ByWidth slot (library.hpp). Calls that can
 // take long (plans, plan_table, chains) release the GIL; the others lock with Locked.
+#include <cmath>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -182,6 +183,11 @@ void bind_engine(py::module_& m) {
              if (!powers || powers.ndim() != 1)
                throw py::value_error("discount_power: expected a 1-D array of floats");
              weighing.discount_power.assign(powers.data(), powers.data() + powers.size());
+             // A NaN or infinite value would make every score NaN and the choice meaningless.
+             if (!(failure_weight >= 0.0) || std::isinf(failure_weight))
+               throw py::value_error("failure_weight: expected a finite number >= 0, got " + std::to_string(failure_weight));
+             for (const double power : weighing.discount_power)
+               if (!std::isfinite(power)) throw py::value_error("discount_power: expected finite values, got " + std::to_string(power));
              if (!max_steps.is_none()) {
                PyObject* index = PyNumber_Index(max_steps.ptr());
                if (!index) {
@@ -231,7 +237,8 @@ void bind_engine(py::module_& m) {
            "counts=False (with max_steps): the caller wants only the choice; the matches are\n"
            "first searched for an eligible plan and, when there is none, nothing is weighed and\n"
            "reaching is returned as None (matches is still counted). The choice is the same.\n"
-           "ValueError for a bad argument or a discount_power too short for a steps_to_goal;\n"
+           "ValueError for a bad argument (failure_weight not finite and >= 0, discount_power not\n"
+           "finite) or a discount_power too short for a steps_to_goal;\n"
            "RuntimeError if nothing has been observed since construction or reset_history().");
   static const std::string chains_doc =
       std::string("Chained plans from the last observed state (see SequenceLibrary.chains).\n"

@@ -420,6 +420,9 @@ std::pair<ArmParams, ArmHistory> parse_world_state(const py::handle& state) {
     } else if (kind == "simulate_steps") {
       e.kind = ArmEvent::Kind::simulate_steps;
       e.steps = static_cast<std::size_t>(to_seed(ev[2], "ArmWorld state simulate_steps"));
+      if (e.steps > ArmWorld::kMaxSimulateSteps)
+        throw py::value_error("ArmWorld state simulate_steps: " + std::to_string(e.steps) + " steps, above the limit of " +
+                              std::to_string(ArmWorld::kMaxSimulateSteps));
     } else {
       throw py::value_error("ArmWorld state events: unknown kind '" + kind + "'");
     }
@@ -670,7 +673,8 @@ step() releases the GIL). See docs/world.md.)doc")
             std::lock_guard<std::mutex> lock(g.mutex);
             g.value.simulate_steps(n);
           },
-          py::arg("n"), "Advance n physics steps (of time_step) with the equilibrium held.")
+          py::arg("n"), "Advance n physics steps (of time_step) with the equilibrium held; n is at most\n"
+          "10,000,000 (ValueError above: the call cannot be interrupted).")
       .def_property_readonly(
           "joint_angles",
           becca_bindings::locked<ArmWorld>("ArmWorld", [](ArmWorld& world) { return vec2_to_numpy(world.joint_angles()); }),

@@ -93,12 +93,17 @@ def encode(value, name: str, callables: Optional[Callables]):
     raise ValueError(f"{name}: {type(value).__name__} values cannot be stored in an agent file")
 
 
-def resolve_class(path: str):
-    """The class named ``module:qualname``, from a module that is already imported.
+def resolve_class(path: str, config: bool = False):
+    """The planner class named ``module:qualname``, from a module that is already imported.
 
-    Loading a file never imports a module (a hostile file must not choose code to run); a
-    custom class's module must have been imported by the caller.
+    Loading a file never imports a module, and it makes only planners (a hostile file must not
+    choose code to run): the class must be a bc.Planner or have a ``choose`` method, the
+    controller protocol, and with ``config`` (an object given by its constructor arguments)
+    also a ``get_config`` method. A custom class's module must have been imported by the
+    caller. ValueError otherwise.
     """
+    if not isinstance(path, str):
+        raise ValueError(f"agent file: a class is named by a str, got {type(path).__name__}")
     module_name, _, qualname = path.partition(":")
     module = sys.modules.get(module_name)
     if module is None:
@@ -111,6 +116,12 @@ def resolve_class(path: str):
             raise ValueError(f"the agent file names the class {path}, which does not exist")
     if not isinstance(obj, type):
         raise ValueError(f"the agent file names {path}, which is not a class")
+    from .planner import Planner  # local: planner imports nothing from here
+
+    needed = ("choose", "get_config") if config else ("choose",)
+    if not issubclass(obj, Planner) and not all(callable(getattr(obj, name, None)) for name in needed):
+        raise ValueError(f"the agent file names the class {path}, which is not a planner (a bc.Planner, or a "
+                         f"class with {' and '.join(needed)}); an agent file makes no other objects")
     return obj
 
 
@@ -149,7 +160,7 @@ def decode(value, callables: Dict[str, Any], missing: list):
     if tag == "__dict__":
         return {k: decode(v, callables, missing) for k, v in body.items()}
     if tag == "__object__":
-        cls = resolve_class(body["class"])
+        cls = resolve_class(body["class"], config=True)
         return cls(**decode(body["config"], callables, missing))
     if tag == "__callable__":
         if body in callables:
@@ -201,6 +212,8 @@ def unpack(data: bytes) -> Tuple[dict, bytes]:
         description = json.loads(data[start:start + json_length].decode("utf-8"))
     except (UnicodeDecodeError, json.JSONDecodeError) as error:
         raise ValueError(f"agent file: the description is not valid JSON ({error})") from None
+    except RecursionError:  # nested deeper than the parser's stack allows: no agent is that deep
+        raise ValueError("agent file: the description is nested too deeply") from None
     if not isinstance(description, dict) or not {"config", "state"} <= set(description):
         raise ValueError("agent file: the description lacks its config or state")
     return description, data[start + json_length:start + json_length + engine_length]

@@ -688,7 +688,8 @@ class Engine:
         counts=False (with max_steps): the caller wants only the choice; the matches are
         first searched for an eligible plan and, when there is none, nothing is weighed and
         reaching is returned as None (matches is still counted). The choice is the same.
-        ValueError for a bad argument or a discount_power too short for a steps_to_goal;
+        ValueError for a bad argument (failure_weight not finite and >= 0, discount_power not
+        finite) or a discount_power too short for a steps_to_goal;
         RuntimeError if nothing has been observed since construction or reset_history().
         """
     def plan_table(self, goal: typing.Any, include_failures: bool = True) -> dict:
@@ -1395,7 +1396,8 @@ class ArmWorld:
         """
     def simulate_steps(self, n: typing.SupportsInt | typing.SupportsIndex) -> None:
         """
-        Advance n physics steps (of time_step) with the equilibrium held.
+        Advance n physics steps (of time_step) with the equilibrium held; n is at most
+        10,000,000 (ValueError above: the call cannot be interrupted).
         """
     def step(self, command: typing.Any = None) -> numpy.typing.NDArray[numpy.bool]:
         """

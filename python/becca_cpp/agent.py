@@ -12,6 +12,7 @@ from __future__ import annotations
 import binascii
 import os
 import stat
+import threading
 from typing import Callable, Dict, Optional
 
 import numpy as np
@@ -141,6 +142,7 @@ COARSE_RECORD_VIEW = {"min_support": 30, "max_frequency": 0.8, "first_update": 1
 # view in place (docs/agent.md, round 8c); with `scoped` the next goal change undoes it (drops the
 # sequences within G, the coarse view again) and a goal reached before replays nothing (round 8d).
 GOAL_REPLAY = {"history": 8192, "node_budget": 100_000, "set_view": True, "hold_view": True, "scoped": True}
+GOAL_REPLAY_MAX_HISTORY = 1 << 20  # the largest "history" (states kept for the replay)
 
 
 def _names_groups(value) -> bool:
@@ -149,19 +151,25 @@ def _names_groups(value) -> bool:
     return isinstance(value, str) or (isinstance(value, (list, tuple)) and bool(value) and isinstance(value[0], str))
 
 
-def _checked_rule(keyword: str, value: dict, defaults: dict, int_keys, bool_keys) -> dict:
-    """``value`` over ``defaults`` as a new dict, with ``int_keys`` checked as ints >= 1 and
-    ``bool_keys`` as True / False (ValueError naming ``keyword`` and the key otherwise, and for a
-    key ``defaults`` does not have)."""
-    unknown = sorted(set(value) - set(defaults))
+# The largest count a rule may hold (the C++ side takes it as a signed 32-bit int or wider).
+_MAX_COUNT = 2**31 - 1
+
+
+def _checked_rule(keyword: str, value: dict, defaults: dict, int_keys, bool_keys, int_limits=None) -> dict:
+    """``value`` over ``defaults`` as a new dict, with ``int_keys`` checked as ints from 1 to
+    ``int_limits[key]`` (default 2**31 - 1) and ``bool_keys`` as True / False (ValueError naming
+    ``keyword`` and the key otherwise, and for a key ``defaults`` does not have)."""
+    int_limits = int_limits or {}
+    unknown = sorted(set(value) - set(defaults), key=repr)
     if unknown:
-        raise ValueError(f"{keyword}: unknown key(s) {', '.join(map(str, unknown))}; expected "
+        raise ValueError(f"{keyword}: unknown key(s) {', '.join(map(repr, unknown))}; expected "
                          f"{', '.join(defaults)}")
     rule = {**defaults, **value}
     for key in int_keys:
         v = rule[key]
-        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
-            raise ValueError(f"{keyword}[{key!r}]: expected an int >= 1, got {v!r}")
+        top = int_limits.get(key, _MAX_COUNT)
+        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or not 1 <= v <= top:
+            raise ValueError(f"{keyword}[{key!r}]: expected an int from 1 to {top:,}, got {v!r}")
         rule[key] = int(v)
     for key in bool_keys:
         if not isinstance(rule[key], (bool, np.bool_)):
@@ -872,6 +880,10 @@ class Agent:
         # included without further ado): the agent file stores them to rebuild the agent.
         self._init_arguments = {k: v for k, v in locals().items() if k not in ("self", "params", "__class__")}
         self._init_arguments.update(params)
+        # One lock serializes the methods that change or read the whole agent (step, the goal,
+        # reset, get_state / set_state, to_bytes and so save and pickle), so an agent used from
+        # several threads is never saved half-way through a step. Re-entrant: step sets the goal.
+        self._lock = threading.RLock()
         if engine is None:  # not stored when not given: the file of an agent made without it stays the same
             del self._init_arguments["engine"]
         if not isinstance(n_bits, (int, np.integer)) or isinstance(n_bits, bool) or not 1 <= n_bits <= MAX_BITS:
@@ -1241,15 +1253,16 @@ class Agent:
     def to_bytes(self, callables: Optional[dict] = None) -> bytes:
         """The agent file's bytes (see :meth:`save`). Values a file cannot hold (callables)
         are recorded by name and, if ``callables`` is a dict, put into it under that name."""
-        collector = _agent_file.Callables()
-        description = {
-            "agent_class": f"{type(self).__module__}:{type(self).__qualname__}",
-            "config": _agent_file.encode(self._init_arguments, "config", collector),
-            "state": _agent_file.encode(self.get_state(), "state", collector),
-        }
-        if callables is not None:
-            callables.update(collector)
-        return _agent_file.pack(description, self.engine.to_bytes())
+        with self._lock:
+            collector = _agent_file.Callables()
+            description = {
+                "agent_class": f"{type(self).__module__}:{type(self).__qualname__}",
+                "config": _agent_file.encode(self._init_arguments, "config", collector),
+                "state": _agent_file.encode(self.get_state(), "state", collector),
+            }
+            if callables is not None:
+                callables.update(collector)
+            return _agent_file.pack(description, self.engine.to_bytes())
 
     @classmethod
     def from_bytes(cls, data: bytes, callables: Optional[dict] = None, **overrides) -> "Agent":
@@ -1269,9 +1282,14 @@ class Agent:
                 raise ValueError(f"the saved agent had {', '.join(missing)} (a callable, not storable in a "
                                  "file): pass it again, e.g. Agent.load(path, goal_callback=...)")
             agent = cls(**config)
-            agent.engine = Engine.from_bytes(engine_bytes)
+            engine = Engine.from_bytes(engine_bytes)
+            if engine.n_bits != agent.n_bits:
+                raise ValueError(f"agent file: its engine has {engine.n_bits} bits per state, its agent "
+                                 f"{agent.n_bits}")
+            agent.engine = engine
             agent.set_state(state)
-        except (KeyError, TypeError, AttributeError, IndexError, OverflowError, binascii.Error) as error:
+        except (KeyError, TypeError, AttributeError, IndexError, OverflowError, RecursionError,
+                binascii.Error) as error:
             # Only a crafted file gets here (a damaged one fails its checksum): a description
             # whose fields are missing or of the wrong kind.
             raise ValueError(f"agent file: malformed description ({type(error).__name__}: {error})") from None
@@ -1280,39 +1298,41 @@ class Agent:
     def get_state(self) -> dict:
         """What the agent has changed since it was made (the engine aside): the goal, the
         counters, the random generator's state and each part's get_state() (STATE_PARTS)."""
-        parts = {}
-        for name in self.STATE_PARTS:
-            part = getattr(self, name, None)
-            if part is None:
-                continue
-            get_state = getattr(part, "get_state", None)
-            if not callable(get_state) or not callable(getattr(part, "set_state", None)):
-                raise ValueError(f"{name}: {type(part).__name__} has no get_state()/set_state(); "
-                                 "the agent cannot be saved without its state")
-            parts[name] = get_state()
-        return {"goal": np.asarray(self._goal.masks, dtype=bool), "steps": self.steps,
-                "projections_added": self.projections_added, "last_event": self.last_event,
-                "preset": self.preset, "rng": self.rng.bit_generator.state, "parts": parts}
+        with self._lock:
+            parts = {}
+            for name in self.STATE_PARTS:
+                part = getattr(self, name, None)
+                if part is None:
+                    continue
+                get_state = getattr(part, "get_state", None)
+                if not callable(get_state) or not callable(getattr(part, "set_state", None)):
+                    raise ValueError(f"{name}: {type(part).__name__} has no get_state()/set_state(); "
+                                     "the agent cannot be saved without its state")
+                parts[name] = get_state()
+            return {"goal": np.asarray(self._goal.masks, dtype=bool), "steps": self.steps,
+                    "projections_added": self.projections_added, "last_event": self.last_event,
+                    "preset": self.preset, "rng": self.rng.bit_generator.state, "parts": parts}
 
     def set_state(self, state: dict) -> None:
         """Restore what :meth:`get_state` returned (on an agent made with the same config)."""
-        self._goal = self._as_goal(state["goal"])
-        self.steps = int(state["steps"])
-        self.projections_added = int(state["projections_added"])
-        self.last_event = state["last_event"]
-        self.preset = state["preset"]
-        rng_state = state["rng"]
-        if rng_state["bit_generator"] != type(self.rng.bit_generator).__name__:
-            generator = getattr(np.random, rng_state["bit_generator"], None)
-            if not isinstance(generator, type) or not issubclass(generator, np.random.BitGenerator):
-                raise ValueError(f"rng: unknown bit generator {rng_state['bit_generator']!r}")
-            self.rng = np.random.Generator(generator())
-        self.rng.bit_generator.state = rng_state
-        for name, part_state in state["parts"].items():
-            part = getattr(self, name, None)
-            if part is None or not callable(getattr(part, "set_state", None)):
-                raise ValueError(f"the saved agent has state for a part {name!r} this agent lacks")
-            part.set_state(part_state)
+        with self._lock:
+            self._goal = self._as_goal(state["goal"])
+            self.steps = int(state["steps"])
+            self.projections_added = int(state["projections_added"])
+            self.last_event = state["last_event"]
+            self.preset = state["preset"]
+            rng_state = state["rng"]
+            if rng_state["bit_generator"] != type(self.rng.bit_generator).__name__:
+                generator = getattr(np.random, rng_state["bit_generator"], None)
+                if not isinstance(generator, type) or not issubclass(generator, np.random.BitGenerator):
+                    raise ValueError(f"rng: unknown bit generator {rng_state['bit_generator']!r}")
+                self.rng = np.random.Generator(generator())
+            self.rng.bit_generator.state = rng_state
+            for name, part_state in state["parts"].items():
+                part = getattr(self, name, None)
+                if part is None or not callable(getattr(part, "set_state", None)):
+                    raise ValueError(f"the saved agent has state for a part {name!r} this agent lacks")
+                part.set_state(part_state)
 
     def __reduce__(self):
         # pickle and copy.deepcopy go through the agent file's bytes; callables travel beside
@@ -1339,20 +1359,21 @@ class Agent:
 
     @goal.setter
     def goal(self, goal) -> None:
-        goal = self._as_goal(goal)
-        if goal is self._goal:
-            return
-        changed = not np.array_equal(np.asarray(goal.masks), np.asarray(self._goal.masks))
-        old, self._goal = self._goal, goal
-        if changed:
-            if self.engine.following is not None:
-                self.engine.cancel()
-            if self._decides:
-                self.planner.drop_chain()
-            if self._learned is not None:
-                self._learned.on_goal(np.asarray(old.masks), np.asarray(goal.masks))
-            if self._goal_replay is not None:
-                self._goal_replay.on_goal(goal, self.engine)
+        with self._lock:
+            goal = self._as_goal(goal)
+            if goal is self._goal:
+                return
+            changed = not np.array_equal(np.asarray(goal.masks), np.asarray(self._goal.masks))
+            old, self._goal = self._goal, goal
+            if changed:
+                if self.engine.following is not None:
+                    self.engine.cancel()
+                if self._decides:
+                    self.planner.drop_chain()
+                if self._learned is not None:
+                    self._learned.on_goal(np.asarray(old.masks), np.asarray(goal.masks))
+                if self._goal_replay is not None:
+                    self._goal_replay.on_goal(goal, self.engine)
 
     @property
     def last_decision(self) -> Optional[str]:
@@ -1389,54 +1410,55 @@ class Agent:
         projection and the learned projection add their tails; the Planner decides; the Agent
         carries the decision out (:meth:`carry_out`).
         """
-        # (Written out for speed: the step runs every iteration, and each Python call it saves
-        # costs about a microsecond in the loop. The calls it skips would do nothing.)
-        new_goal = self.set_goal_for(state)
-        if new_goal is not None:
-            self.goal = new_goal
-        if self._observation is not None:
-            state = self._observation.view(state)
-        for transform in self._before_observe:
-            transform.before_observe(state)
-        engine, planner = self.engine, self.planner
-        if self._coarse is not None:
-            self._coarse.before_observe(state, engine, self.steps)
-        replay = self._goal_replay
-        if replay is not None:
-            replay.before_observe(state)
-        goal = self._goal
-        narrowing = self._narrowing
-        # The goal the engine judges this state against: the sub-goal on a chain segment.
-        event = engine.observe(state, goal if getattr(planner, "subgoal", None) is None else self._observed_goal(state))
-        self.last_event = event
-        if replay is not None and replay.rule["scoped"]:
-            replay.after_observe(state, goal)
-        for transform in self._after_observe:
-            if event in transform.events:
-                self.projections_added += transform.after_observe(engine, event)
-        commands = self.commands
-        decision = planner.choose(engine, state, goal, commands, self.rng)
-        if type(decision) is Decision and type(planner) is Planner and commands is self._valid_commands:
-            # bc.Planner's own commands: rows of the validated action set, or plan commands
-            # masked to its command bits; nothing to check.
-            command = decision.command
-            self.carry_out(engine, decision)
-        else:
-            is_decision = isinstance(decision, Decision)
-            command = decision.command if is_decision else decision
-            if command.shape != (self.n_bits,) or not self._is_command(command):
-                raise ValueError(f"{type(planner).__name__}.choose returned a command with shape "
-                                 f"{np.shape(command)} or with bits outside the command mask")
-            if is_decision:
+        with self._lock:
+            # (Written out for speed: the step runs every iteration, and each Python call it saves
+            # costs about a microsecond in the loop. The calls it skips would do nothing.)
+            new_goal = self.set_goal_for(state)
+            if new_goal is not None:
+                self.goal = new_goal
+            if self._observation is not None:
+                state = self._observation.view(state)
+            for transform in self._before_observe:
+                transform.before_observe(state)
+            engine, planner = self.engine, self.planner
+            if self._coarse is not None:
+                self._coarse.before_observe(state, engine, self.steps)
+            replay = self._goal_replay
+            if replay is not None:
+                replay.before_observe(state)
+            goal = self._goal
+            narrowing = self._narrowing
+            # The goal the engine judges this state against: the sub-goal on a chain segment.
+            event = engine.observe(state, goal if getattr(planner, "subgoal", None) is None else self._observed_goal(state))
+            self.last_event = event
+            if replay is not None and replay.rule["scoped"]:
+                replay.after_observe(state, goal)
+            for transform in self._after_observe:
+                if event in transform.events:
+                    self.projections_added += transform.after_observe(engine, event)
+            commands = self.commands
+            decision = planner.choose(engine, state, goal, commands, self.rng)
+            if type(decision) is Decision and type(planner) is Planner and commands is self._valid_commands:
+                # bc.Planner's own commands: rows of the validated action set, or plan commands
+                # masked to its command bits; nothing to check.
+                command = decision.command
                 self.carry_out(engine, decision)
-        if narrowing is not None:
-            # Only a judgement of the followed plan or the start of a plan concerns it (most
-            # steps continue a plan or explore: no call).
-            kind = decision.kind if type(decision) is Decision else None
-            if kind == FOLLOW or kind == FOLLOW_CHAIN or event == "success" or event == "failure":
-                narrowing.after_decision(engine, decision, kind)
-        self.steps += 1
-        return command
+            else:
+                is_decision = isinstance(decision, Decision)
+                command = decision.command if is_decision else decision
+                if command.shape != (self.n_bits,) or not self._is_command(command):
+                    raise ValueError(f"{type(planner).__name__}.choose returned a command with shape "
+                                     f"{np.shape(command)} or with bits outside the command mask")
+                if is_decision:
+                    self.carry_out(engine, decision)
+            if narrowing is not None:
+                # Only a judgement of the followed plan or the start of a plan concerns it (most
+                # steps continue a plan or explore: no call).
+                kind = decision.kind if type(decision) is Decision else None
+                if kind == FOLLOW or kind == FOLLOW_CHAIN or event == "success" or event == "failure":
+                    narrowing.after_decision(engine, decision, kind)
+            self.steps += 1
+            return command
 
     @staticmethod
     def carry_out(engine, decision: Decision) -> np.ndarray:
@@ -1457,16 +1479,17 @@ class Agent:
 
     def reset(self) -> None:
         """Start a new episode: forget the engine's history and expectation, keep the library."""
-        self.engine.reset_history()
-        if self._goal_replay is not None:
-            self._goal_replay.reset()
-        if self._decides:
-            self.planner.reset()
-        else:
-            reset = getattr(self.planner, "reset", None)  # a bare controller may have one
-            if callable(reset):
-                reset()
-        self.last_event = None
+        with self._lock:
+            self.engine.reset_history()
+            if self._goal_replay is not None:
+                self._goal_replay.reset()
+            if self._decides:
+                self.planner.reset()
+            else:
+                reset = getattr(self.planner, "reset", None)  # a bare controller may have one
+                if callable(reset):
+                    reset()
+            self.last_event = None
 
     # ------------------------------------------------------------------------------------
 
@@ -1534,8 +1557,9 @@ class Agent:
         if not isinstance(value, dict):
             raise ValueError(f"goal_replay: expected None, 'default' or a dict of {', '.join(GOAL_REPLAY)}, "
                              f"got {value!r}")
+        # history: the states kept, n_bits bools each, allocated at once
         return _checked_rule("goal_replay", value, GOAL_REPLAY, ("history", "node_budget"),
-                             ("set_view", "hold_view", "scoped"))
+                             ("set_view", "hold_view", "scoped"), {"history": GOAL_REPLAY_MAX_HISTORY})
 
     @staticmethod
     def _as_learned_context(value):
@@ -1551,9 +1575,10 @@ class Agent:
                              f"got {value!r}")
         allowed = {"min_frequency", "min_recurrence", "min_lift", "by_lift", "tails_on_success", "erase_loops",
                    "max_frequency", "per_goal", "narrow_after", "narrow_slow", "within"}
-        unknown = sorted(set(value) - allowed)
+        unknown = sorted(set(value) - allowed, key=repr)
         if unknown:
-            raise ValueError(f"learned_context: unknown key(s) {', '.join(unknown)}; expected {', '.join(sorted(allowed))}")
+            raise ValueError(f"learned_context: unknown key(s) {', '.join(map(repr, unknown))}; "
+                             f"expected {', '.join(sorted(allowed))}")
         rule = {"min_frequency": 0.0, "min_recurrence": 0.0, "min_lift": 0.0, "tails_on_success": False,
                 "erase_loops": False, "per_goal": False, "narrow_after": 0, "narrow_slow": False}
         rule.update(value)
@@ -1561,25 +1586,25 @@ class Agent:
             if key not in rule:  # max_frequency is kept only when given (1 = off)
                 continue
             v = rule[key]
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not (0.0 <= float(v)) or \
-                    (key != "min_lift" and float(v) > 1.0) or not np.isfinite(v):
+            try:
+                number = float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else None
+            except OverflowError:  # an int beyond a float's range
+                number = None
+            if number is None or not 0.0 <= number < np.inf or (key != "min_lift" and number > 1.0):
                 raise ValueError(f"learned_context[{key!r}]: expected a number in "
                                  f"{'[0, inf)' if key == 'min_lift' else '[0, 1]'}, got {v!r}")
-            rule[key] = float(v)
-        rule["tails_on_success"] = bool(rule["tails_on_success"])
-        rule["erase_loops"] = bool(rule["erase_loops"])
-        if not isinstance(rule["per_goal"], (bool, np.bool_)):
-            raise ValueError(f"learned_context['per_goal']: expected True or False, got {rule['per_goal']!r}")
-        rule["per_goal"] = bool(rule["per_goal"])
-        v = rule["narrow_after"]
-        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 0:
-            raise ValueError(f"learned_context['narrow_after']: expected an int >= 0 (0 = off), got {v!r}")
-        rule["narrow_after"] = int(v)
-        if not isinstance(rule["narrow_slow"], (bool, np.bool_)):
-            raise ValueError(f"learned_context['narrow_slow']: expected True or False, got {rule['narrow_slow']!r}")
-        rule["narrow_slow"] = bool(rule["narrow_slow"])
+            rule[key] = number
         # The recurrence order: by lift when asked, or when min_lift filters by it.
-        rule["by_lift"] = bool(value.get("by_lift", rule["min_lift"] > 0.0))
+        rule.setdefault("by_lift", rule["min_lift"] > 0.0)
+        for key in ("tails_on_success", "erase_loops", "per_goal", "narrow_slow", "by_lift"):
+            if not isinstance(rule[key], (bool, np.bool_)):
+                raise ValueError(f"learned_context[{key!r}]: expected True or False, got {rule[key]!r}")
+            rule[key] = bool(rule[key])
+        v = rule["narrow_after"]
+        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or not 0 <= v <= _MAX_COUNT:
+            raise ValueError(f"learned_context['narrow_after']: expected an int from 0 (off) to {_MAX_COUNT:,}, "
+                             f"got {v!r}")
+        rule["narrow_after"] = int(v)
         return rule
 
     def _as_context_mask(self, mask, what="context_mask"):

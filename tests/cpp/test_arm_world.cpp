@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
 using namespace becca::arm;
@@ -86,6 +87,15 @@ TEST(ArmWorld, KineticEnergyIsConservedWithoutControl) {
   EXPECT_LT(worst, 1e-3);  // measured 8e-5 with ODE's default ERP 0.2 (docs/world.md)
   // The arm really moved: the shoulder turned many times round.
   EXPECT_GT(std::abs(world.joint_angles().x() - 0.5), 10.0);
+}
+
+TEST(ArmWorld, SimulateStepsBeyondItsLimitThrowsBeforeAnyStep) {
+  // The loop cannot be interrupted, so one call is bounded (as a movement is).
+  ArmWorld world(0);
+  const Eigen::Vector2d before = world.joint_angles();
+  EXPECT_THROW(world.simulate_steps(ArmWorld::kMaxSimulateSteps + 1), std::invalid_argument);
+  EXPECT_EQ(world.joint_angles(), before);
+  world.simulate_steps(5);  // still usable
 }
 
 TEST(ArmWorld, SettlesAtTheEquilibriumUnderControl) {

@@ -6,6 +6,7 @@ the same bytes. A damaged agent file raises ValueError.
 """
 
 import copy
+import json
 import pickle
 
 import becca_cpp as bc
@@ -236,3 +237,61 @@ def test_a_random_generator_state_out_of_range_is_a_value_error():
     description["state"]["__dict__"]["rng"]["__dict__"]["state"]["__dict__"]["state"] = 2 ** 200
     with pytest.raises(ValueError, match="malformed description"):
         bc.Agent.from_bytes(_agent_file.pack(description, engine))
+
+
+def forged(agent, change):
+    """An agent file with a valid checksum whose description ``change(description)`` rewrote."""
+    from becca_cpp import _agent_file
+
+    description, engine = _agent_file.unpack(agent.to_bytes())
+    change(description)
+    return _agent_file.pack(description, engine)
+
+
+@pytest.mark.parametrize("tag,name", [("__object__", "io:FileIO"), ("__class__", "io:FileIO"),
+                                      ("__object__", "becca_cpp:Goal"), ("__class__", "builtins:dict")])
+def test_an_agent_file_makes_no_object_but_a_planner(tmp_path, tag, name):
+    # A file that named any class of an imported module could run its constructor with
+    # arguments of its choosing (io.FileIO would empty a file) before the load failed.
+    victim = tmp_path / "precious.txt"
+    victim.write_bytes(b"precious data\n")
+    agent = bc.Agent.for_world(Grid(size=2), seed=0)
+
+    def to_file_io(description):
+        body = {"class": name, "config": {"__dict__": {"file": str(victim), "mode": "w"}}}
+        description["config"]["__dict__"]["planner"] = {tag: body if tag == "__object__" else name}
+
+    with pytest.raises(ValueError, match="not a planner"):
+        bc.Agent.from_bytes(forged(agent, to_file_io))
+    assert victim.read_bytes() == b"precious data\n"
+
+
+def test_a_planner_object_or_class_still_loads_from_its_file():
+    world = Grid(size=2)
+    for planner in (bc.Planner(discount=0.7), bc.Planner):
+        agent = bc.Agent.for_world(world, seed=0, planner=planner)
+        loaded = bc.Agent.from_bytes(agent.to_bytes())
+        assert type(loaded.planner) is bc.Planner and repr(loaded.planner) == repr(agent.planner)
+
+
+def test_a_description_nested_too_deeply_is_a_value_error():
+    from becca_cpp import _agent_file
+
+    data = bc.Agent.for_world(Grid(size=2), seed=0).to_bytes()
+    description, engine = _agent_file.unpack(data)
+    text = json.dumps(description).replace('"steps":', '"deep": ' + "[" * 100_000 + "]" * 100_000 + ', "steps":', 1)
+    raw = text.encode()
+    head = _agent_file._HEADER.pack(_agent_file.AGENT_FILE_MAGIC, _agent_file.AGENT_FILE_VERSION, len(raw), len(engine))
+    body = head + raw + engine
+    with pytest.raises(ValueError, match="nested too deeply"):
+        bc.Agent.from_bytes(with_crc(body))
+
+
+def test_an_agent_file_whose_engine_has_other_bits_is_refused():
+    from becca_cpp import _agent_file
+
+    agent = bc.Agent.for_world(Grid(size=2), seed=0)
+    description, _ = _agent_file.unpack(agent.to_bytes())
+    other = bc.Engine(agent.n_bits + 3).to_bytes()
+    with pytest.raises(ValueError, match="bits per state"):
+        bc.Agent.from_bytes(_agent_file.pack(description, other))

@@ -198,6 +198,32 @@ def test_learned_context_rejects_unknown_keys_and_bad_values():
         bc.Agent(N_BITS, COMMANDS, GOAL, learned_context={"max_frequency": -0.5})
 
 
+@pytest.mark.parametrize("rule,match", [
+    ({"tails_on_success": "no"}, "tails_on_success"),  # a str is not a switch (it used to be read as True)
+    ({"erase_loops": 1}, "erase_loops"),
+    ({"by_lift": None}, "by_lift"),
+    ({1: 2}, "unknown key"),  # a key that is not a str is named, not a TypeError of the message
+    ({"narrow_after": 2 ** 70}, "narrow_after"),  # beyond the C++ counter: refused here, not by pybind11
+    ({"min_lift": 10 ** 400}, "min_lift"),  # beyond a float: a ValueError, not an OverflowError
+    ({"min_lift": float("inf")}, "min_lift"),
+])
+def test_learned_context_values_of_the_wrong_kind_or_size_are_value_errors(rule, match):
+    with pytest.raises(ValueError, match=match):
+        bc.Agent(N_BITS, COMMANDS, GOAL, learned_context=rule)
+
+
+@pytest.mark.parametrize("keyword,rule,match", [
+    ("goal_replay", {"history": 2 ** 70}, "history"),  # the states kept are allocated at once
+    ("goal_replay", {"history": (1 << 20) + 1}, "history"),
+    ("goal_replay", {"node_budget": 2 ** 70}, "node_budget"),
+    ("goal_replay", {1: 2}, "unknown key"),
+    ("coarse_record_view", {"min_support": 2 ** 64}, "min_support"),
+])
+def test_rules_with_counts_out_of_range_are_value_errors(keyword, rule, match):
+    with pytest.raises(ValueError, match=match):
+        bc.Agent(N_BITS, COMMANDS, GOAL, **{keyword: rule})
+
+
 def test_learned_context_max_frequency_leaves_an_always_on_bit_out_of_the_tails():
     # Bit 6 is on in every state (like a target's position within one task): with
     # max_frequency it is not part of any stored tail's first element, without it it is.

@@ -328,3 +328,18 @@ def test_loaded_plans_register_each_elements_command(command_bits):
     assert len(planner._rows) > 4  # commands beyond the action set's were registered
     with pytest.raises(KeyError):
         planner._first_of(10 ** 9)
+
+
+@pytest.mark.parametrize("power,failure_weight,match", [
+    (float("nan"), 1.0, "discount_power"), (float("inf"), 1.0, "discount_power"),
+    (0.8, float("nan"), "failure_weight"), (0.8, float("inf"), "failure_weight"), (0.8, -1.0, "failure_weight"),
+])
+def test_plan_choice_refuses_values_that_would_make_every_score_nan(power, failure_weight, match):
+    commands = bc.single_bit_commands(np.isin(np.arange(N_BITS), COMMAND_BITS))
+    rng = np.random.default_rng(9)
+    engine = random_engine(rng, 40, random_state(rng, p=0.6, commands=False))
+    goal = bc.Goal(np.eye(N_BITS, dtype=bool)[GOAL_BIT])
+    powers = np.array(Planner()._discount_power)
+    powers[1] = power
+    with pytest.raises(ValueError, match=match):
+        engine.plan_choice(goal, commands.any(axis=0), powers, failure_weight)

@@ -165,3 +165,46 @@ def test_one_engine_and_statistics_shared_by_learning_threads_stay_consistent():
     assert sum(added) > 0 and stats.states == 1200
     data = engine.to_bytes()
     assert bc.Engine.from_bytes(data).to_bytes() == data
+
+
+class PausingPlanner(bc.Planner):
+    """A Planner that, once armed, stops inside choose() until released (a step in progress)."""
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.armed = False
+        self.inside = threading.Event()
+        self.release = threading.Event()
+
+    def choose(self, engine, state, goal, commands, rng):
+        if self.armed:
+            self.inside.set()
+            assert self.release.wait(10)
+        return super().choose(engine, state, goal, commands, rng)
+
+
+def test_an_agent_is_not_saved_half_way_through_a_step_of_another_thread():
+    # A save from one thread while another steps the agent used to mix the states of two
+    # steps (the reviewer's case: the goal replay's kept states one count off), so the file
+    # did not load. The Agent's lock makes the save wait for the step.
+    world = Grid(size=3)
+    planner = PausingPlanner()
+    agent = bc.Agent.for_world(world, seed=0, planner=planner)
+    state = world.reset()
+    for _ in range(50):
+        state = world.step(agent.step(state))
+    planner.armed = True
+    stepping = threading.Thread(target=agent.step, args=(state,))
+    stepping.start()
+    assert planner.inside.wait(10)
+    saved = []
+    saving = threading.Thread(target=lambda: saved.append(agent.to_bytes()))
+    saving.start()
+    saving.join(0.3)
+    waited = saving.is_alive()  # still waiting for the step to end
+    planner.release.set()
+    stepping.join()
+    saving.join()
+    assert waited
+    loaded = bc.Agent.from_bytes(saved[0], planner=bc.Planner)
+    assert loaded.steps == agent.steps == 51

@@ -147,6 +147,8 @@ def state_with(index, value):
         (state_with(4, [("set_joint_state", 0, (9.0, 9.0, 0.0, 0.0, 9.0, 9.0))]), ValueError),
         (state_with(4, [("simulate_steps", 0, -3)]), ValueError),
         (state_with(4, [("simulate_steps", -1, 3)]), ValueError),
+        # a replay that would run for hours, uninterruptibly (the limit: 10**7 physics steps a call)
+        (state_with(4, [("simulate_steps", 0, 2 ** 62)]), ValueError),
     ],
 )
 def test_a_hostile_world_state_raises_instead_of_crashing(state, error):

@@ -146,3 +146,15 @@ def test_numpy_integer_seeds_are_accepted():
 def test_an_unknown_physics_raises_valueerror():
     with pytest.raises(ValueError, match="physics"):
         bc.ArmWorld(physics="bullet")
+
+
+@pytest.mark.parametrize("physics", ["eigen", "ode"])
+def test_simulate_steps_beyond_its_limit_is_refused_before_it_starts(physics):
+    # The loop cannot be interrupted (it runs without the GIL, and with ODE holds ODE's lock),
+    # so a call is bounded: at most 10**7 physics steps, as a movement is.
+    world = bc.ArmWorld(seed=0, physics=physics)
+    before = world.joint_angles
+    with pytest.raises(ValueError, match="limit"):
+        world.simulate_steps(10_000_001)
+    np.testing.assert_array_equal(world.joint_angles, before)
+    world.simulate_steps(10)  # still usable

@@ -589,6 +589,9 @@ void ArmWorld::set_joint_state(const Eigen::Vector2d& angles, const Eigen::Vecto
 
 void ArmWorld::simulate_steps(std::size_t n) {
   impl_->require_usable();
+  if (n > kMaxSimulateSteps)
+    throw std::invalid_argument("simulate_steps: n = " + std::to_string(n) + " is above the limit of " +
+                                std::to_string(kMaxSimulateSteps) + " physics steps per call");
   std::optional<OdeLock> lock;
   if (impl_->use_ode) lock.emplace();
   try {

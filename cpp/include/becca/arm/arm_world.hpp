@@ -114,7 +114,10 @@ class ArmWorld {
   // angle must lie within its joint range when limits are enabled).
   void set_joint_state(const Eigen::Vector2d& angles, const Eigen::Vector2d& velocities,
                        const Eigen::Vector2d& equilibrium);
-  // Advances the physics by n steps of time_step holding the equilibrium fixed.
+  // Advances the physics by n steps of time_step holding the equilibrium fixed. The call
+  // cannot be interrupted, so n is bounded (as ArmParams bounds a movement):
+  // std::invalid_argument above kMaxSimulateSteps.
+  static constexpr std::size_t kMaxSimulateSteps = 10'000'000;
   void simulate_steps(std::size_t n);
   Eigen::Vector2d joint_angles() const;
   Eigen::Vector2d joint_velocities() const;
