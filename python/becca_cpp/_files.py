@@ -19,8 +19,10 @@ __all__ = ["atomic_path", "atomic_write_text"]
 def atomic_path(path: Union[str, os.PathLike], suffix: str = ".tmp") -> Iterator[str]:
     """Yields a temporary path beside ``path``; write it completely inside the ``with``.
 
-    On normal exit the temporary file gets the permissions a plain ``open()`` would give and
-    replaces ``path``; on an exception it is removed and ``path`` is left as it was.
+    On normal exit the temporary file gets the permissions a plain ``open()`` would give, is
+    flushed to the disk and replaces ``path`` (the folder is flushed too, so that after a power
+    cut ``path`` is the old file or the new one, never an empty one); on an exception it is
+    removed and ``path`` is left as it was.
     """
     path = Path(path)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=suffix, dir=path.parent)
@@ -30,11 +32,22 @@ def atomic_path(path: Union[str, os.PathLike], suffix: str = ".tmp") -> Iterator
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)  # mkstemp creates 0600
+        _fsync(tmp)
         os.replace(tmp, path)
+        _fsync(path.parent)
     except BaseException:
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
+
+
+def _fsync(path) -> None:
+    """Flush a file's or a folder's data to the disk (Linux fsyncs a read-only descriptor)."""
+    fd = os.open(path, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
 
 
 def atomic_write_text(path: Union[str, os.PathLike], text: str) -> None:

@@ -106,3 +106,13 @@ def test_cli_refuses_an_empty_out(command, capsys):
         main([command, "--out", "", "--quiet"])
     assert raised.value.code == 2
     assert "empty path" in capsys.readouterr().err
+
+
+def test_a_folder_that_cannot_be_made_is_named_as_asked(tmp_path):
+    # Not by the hidden staging folder beside it, which the user never asked for.
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    with pytest.raises(OSError, match="cannot write the output folder") as caught:
+        with staged_output_folder(blocker / "out"):
+            pass
+    assert str(blocker / "out") in str(caught.value) and "partial" not in str(caught.value)

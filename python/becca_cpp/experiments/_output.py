@@ -56,8 +56,12 @@ def staged_output_folder(out: Union[str, os.PathLike], force: bool = False) -> I
     and ``out`` is left as it was."""
     target = check_output_folder(out, force)
     parent = target.resolve().parent
-    parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{target.name}.partial-", dir=parent))
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+        staging = Path(tempfile.mkdtemp(prefix=f".{target.name}.partial-", dir=parent))
+    except OSError as error:  # named by the folder asked for, not by the hidden one beside it
+        raise OSError(error.errno, f"cannot write the output folder {str(out)!r} "
+                                   f"({error.strerror or error})") from None
     umask = os.umask(0)
     os.umask(umask)
     os.chmod(staging, 0o777 & ~umask)  # mkdtemp makes it 0700; the output gets a plain mkdir's mode
