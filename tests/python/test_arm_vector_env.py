@@ -121,3 +121,26 @@ def test_the_sb3_adapter_gives_the_same_dqn_run_as_sb3_over_ArmReachEnv():
         model.learn(total_timesteps=600, callback=log)
         runs.append(np.array(log.hands))
     np.testing.assert_array_equal(runs[0], runs[1])
+
+
+def test_a_reset_arms_infos_are_its_reset_info_as_in_gymnasium():
+    vector = ArmReachVectorEnv(2, max_episode_steps=2)
+    vector.reset(seed=0)
+    vector.step(np.array([1, 2]))
+    _, _, _, truncations, infos = vector.step(np.array([1, 2]))
+    assert truncations.all()
+    np.testing.assert_array_equal(infos["iteration"], [0, 0])  # the new episodes'
+    np.testing.assert_array_equal(infos["final_info"]["iteration"], [2, 2])  # the last step's
+    assert not infos["reached"].any() and not infos["target_reached"].any()
+
+
+@pytest.mark.parametrize("seed", ["12", [1.9, 2.9], 1.5, True, [True, False]])
+def test_reset_refuses_seeds_that_are_not_ints(seed):
+    # A str used to be split into digits, floats truncated.
+    with pytest.raises(TypeError, match="seed"):
+        ArmReachVectorEnv(2).reset(seed=seed)
+
+
+def test_num_envs_is_bounded():
+    with pytest.raises(ValueError, match="num_envs"):
+        ArmReachVectorEnv(10 ** 9)

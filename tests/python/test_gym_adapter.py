@@ -251,3 +251,55 @@ def test_step_refuses_command_values_other_than_0_and_1_as_the_engine_does(bad):
     with pytest.raises(ValueError, match="0 and 1"):
         world.step(command_)
     world.step(command(world, 1).astype(np.int8))  # 0/1 integers are fine
+
+
+class ReadingEnv(gymnasium.Env):
+    """Hands out the observations of a list in turn (any space); the action is ignored."""
+
+    action_space = spaces.Discrete(2)
+
+    def __init__(self, observation_space, observations):
+        self.observation_space = observation_space
+        self.observations = list(observations)
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        self.t = 0
+        return self.observations[0], {}
+
+    def step(self, action):
+        self.t += 1
+        return self.observations[self.t % len(self.observations)], 0.0, False, False, {}
+
+
+def test_a_nan_reading_sets_no_bit_of_its_dimension():
+    # It used to fall into the lowest bin, indistinguishable from a real low value.
+    space = spaces.Box(-1.0, 1.0, shape=(2,))
+    world = GymWorld(ReadingEnv(space, [np.array([np.nan, 0.95])]), bins=4, fine_bins=8)
+    bits = world.encode_observation(np.array([np.nan, 0.95]))
+    # per dimension its 4 coarse bits, then its 8 fine ones: dimension 1's coarse bin 3, fine bin 7
+    assert np.flatnonzero(bits).tolist() == [15, 23]
+    assert np.flatnonzero(world.encode_observation(np.array([-0.99, 0.95]))).tolist() == [0, 4, 15, 23]
+
+
+@pytest.mark.parametrize("space,bad", [(spaces.Discrete(4), -1), (spaces.Discrete(4, start=2), 6),
+                                       (spaces.MultiDiscrete([3, 3]), np.array([0, -1])),
+                                       (spaces.MultiDiscrete([3, 3]), np.array([0, 3]))])
+def test_a_discrete_observation_outside_its_space_is_a_value_error(space, bad):
+    # A negative index used to set another value's bit (or another entry's group).
+    world = GymWorld(ReadingEnv(space, [space.sample()]))
+    with pytest.raises(ValueError, match="outside its space"):
+        world.encode_observation(bad)
+
+
+@pytest.mark.parametrize("bins", [2 ** 70, float("inf"), [2 ** 63, 2], 1025])
+def test_bins_beyond_the_engines_bits_are_refused_before_any_cast(bins):
+    space = spaces.Box(-1.0, 1.0, shape=(2,))
+    with pytest.raises(ValueError, match="at most 1024"):
+        GymWorld(ReadingEnv(space, [np.zeros(2)]), bins=bins)
+
+
+def test_box_bounds_whose_span_overflows_are_refused():
+    space = spaces.Box(-1e308, 1e308, shape=(1,), dtype=np.float64)
+    with pytest.raises(ValueError, match="overflows"):
+        GymWorld(ReadingEnv(space, [np.zeros(1)]))

@@ -197,3 +197,13 @@ def test_becca_goals_runs_her_dqn_by_name_through_the_registry(tmp_path):
     assert "her_dqn" in (tmp_path / "g" / "novel_goals.csv").read_text()
     from becca_cpp.cli import GOALS_AGENTS
     assert "her_dqn" not in GOALS_AGENTS
+
+
+def test_a_seeded_reset_of_the_goal_env_is_reproducible():
+    # Gymnasium's check: the same seed and actions give the same observations, also on a
+    # second reset (the arm used to stay where the first episode left it).
+    env = _env()
+    first = [env.reset(seed=123)[0]["observation"]] + [env.step(5)[0]["observation"] for _ in range(3)]
+    second = [env.reset(seed=123)[0]["observation"]] + [env.step(5)[0]["observation"] for _ in range(3)]
+    for a, b in zip(first, second):
+        np.testing.assert_array_equal(a, b)

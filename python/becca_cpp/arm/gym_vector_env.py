@@ -32,13 +32,16 @@ _INFO_KEYS = ("hand", "elbow", "joint_angles", "joint_velocities", "equilibrium"
               "target_index", "reached", "distance", "iteration")
 
 
+MAX_ENVS = 65_536  # arms in one vector env (each holds a world; a typo of 10**9 must not exhaust memory)
+
+
 class ArmReachVectorEnv(gymnasium.vector.VectorEnv):
     """``num_envs`` reaching arms (bc.ArmBatch) as a Gymnasium vector environment.
 
     Parameters
     ----------
     num_envs : int
-        Number of arms (>= 1). Each has its own posture, target and episode.
+        Number of arms (1 to 65,536). Each has its own posture, target and episode.
     task : "A", "B" or a list of (x, y) targets in m, default "A"
         As for :class:`~becca_cpp.gym.ArmReachEnv`; the same task for every arm
         (:meth:`set_task` changes it, for all arms or one).
@@ -46,7 +49,8 @@ class ArmReachVectorEnv(gymnasium.vector.VectorEnv):
         Truncate each arm's episode after this many steps (None: the paper's continuing task).
         A truncated arm is reset in the same step (Gymnasium's ``SAME_STEP`` autoreset): the
         returned observation is its new first one, and ``infos["final_obs"]`` /
-        ``infos["final_info"]`` hold the last ones (masks ``"_final_obs"``, ``"_final_info"``).
+        ``infos["final_info"]`` hold the last ones (masks ``"_final_obs"``, ``"_final_info"``);
+        its row of ``infos`` is then its reset info, as in Gymnasium's own vector envs.
     **world_params
         Passed to :class:`becca_cpp.ArmBatch` (``params=`` an ArmParams, or ArmParams fields).
 
@@ -61,8 +65,8 @@ class ArmReachVectorEnv(gymnasium.vector.VectorEnv):
 
     def __init__(self, num_envs: int, task: Task = "A", max_episode_steps: Optional[int] = None,
                  **world_params: Any):
-        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
-            raise ValueError(f"num_envs: expected a positive int, got {num_envs!r}")
+        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or not 1 <= num_envs <= MAX_ENVS:
+            raise ValueError(f"num_envs: expected an int from 1 to {MAX_ENVS:,}, got {num_envs!r}")
         if max_episode_steps is not None and (not isinstance(max_episode_steps, (int, np.integer))
                                               or isinstance(max_episode_steps, bool) or max_episode_steps < 1):
             raise ValueError(f"max_episode_steps: expected a positive int or None, got {max_episode_steps!r}")
@@ -107,7 +111,12 @@ class ArmReachVectorEnv(gymnasium.vector.VectorEnv):
         task first.
         """
         world_seeds = None
+        if isinstance(seed, (bool, np.bool_)) or not (seed is None or isinstance(seed, (int, np.integer))
+                                                     or isinstance(seed, (list, tuple, np.ndarray))):
+            raise TypeError(f"seed: expected None, an int or {self.num_envs} ints (one per arm), got {seed!r}")
         if seed is not None and not isinstance(seed, (int, np.integer)):
+            if any(isinstance(s, (bool, np.bool_)) or not isinstance(s, (int, np.integer)) for s in seed):
+                raise TypeError(f"seed: expected {self.num_envs} ints (one per arm), got {seed!r}")
             world_seeds = [int(s) for s in seed]
             if len(world_seeds) != self.num_envs:
                 raise ValueError(f"seed: expected an int or {self.num_envs} ints (one per arm), got {len(world_seeds)}")
@@ -146,15 +155,22 @@ class ArmReachVectorEnv(gymnasium.vector.VectorEnv):
             truncations = self._steps >= self.max_episode_steps
         observations = states.astype(np.int8)
         if truncations.any():
+            final_info = {k: v.copy() for k, v in infos.items()}
             final_obs = np.empty(self.num_envs, dtype=object)
             for i in np.flatnonzero(truncations):
                 final_obs[i] = observations[i].copy()
                 observations[i] = self.batch.reset_arm(int(i), self._world_seeds(1)[0]).astype(np.int8)
                 self._steps[i] = 0
+            # As Gymnasium's SAME_STEP autoreset: a reset arm's row of infos is its reset info
+            # (its new episode, nothing judged yet), the step's is in final_info.
+            fresh = self._infos()
+            for key, values in fresh.items():
+                infos[key][truncations] = values[truncations]
+            infos["reached"][truncations] = False
+            infos["target_reached"][truncations] = False
             infos["final_obs"] = final_obs
             infos["_final_obs"] = truncations.copy()
-            infos["final_info"] = {k: v.copy() for k, v in infos.items() if not k.startswith("_")
-                                   and k not in ("final_obs",)}
+            infos["final_info"] = final_info
             infos["_final_info"] = truncations.copy()
         return observations, rewards, terminations, truncations, infos
 
@@ -224,7 +240,8 @@ def _sb3_class():
             self.world_seconds += time.perf_counter() - started
             dones = terminations | truncations
             per_arm = [{k: infos[k][i] for k in _INFO_KEYS + ("target_reached",)} for i in range(self.num_envs)]
-            for i in np.flatnonzero(dones):
+            for i in np.flatnonzero(dones):  # SB3's info of a finished episode is its last step's
+                per_arm[i] = {k: infos["final_info"][k][i] for k in _INFO_KEYS + ("target_reached",)}
                 per_arm[i]["terminal_observation"] = infos["final_obs"][i]
                 per_arm[i]["TimeLimit.truncated"] = bool(truncations[i] and not terminations[i])
             return obs, rewards.astype(np.float32), dones, per_arm

@@ -342,12 +342,15 @@ def _make_env_class():
         # -- gymnasium -----------------------------------------------------------------------
         def reset(self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None):
             """Start an episode. The arm is reset (with ``seed``, else from the environment's
-            generator) on the first reset, after a reached goal when ``reset_arm_on_success``,
-            or with ``options={"reset_arm": True}``; otherwise it stays where it is."""
+            generator) on the first reset, on every reset given a ``seed`` (so that a seeded reset
+            is reproducible, as Gymnasium asks), after a reached goal when
+            ``reset_arm_on_success``, or with ``options={"reset_arm": True}``; otherwise it stays
+            where it is."""
             super().reset(seed=seed)
             if options and "goal" in options:
                 self.set_goal(options["goal"])
-            if self._state is None or self._reset_arm_next or (options and options.get("reset_arm")):
+            if (seed is not None or self._state is None or self._reset_arm_next
+                    or (options and options.get("reset_arm"))):
                 world_seed = seed if seed is not None else int(self.np_random.integers(0, 2 ** 31 - 1))
                 self._state = self.world.reset(seed=int(world_seed))
             self._reset_arm_next = False

@@ -42,8 +42,10 @@ def _per_dim(value, n: int, name: str, integer: bool) -> np.ndarray:
         array = np.full(n, array[0])
     if array.size != n:
         raise ValueError(f"{name}: expected one value or {n} (one per Box dimension), got {array.size}")
-    if integer and (np.any(array != np.round(array)) or np.any(array < 1)):
-        raise ValueError(f"{name}: expected positive integers, got {value!r}")
+    if integer and (not np.all(np.isfinite(array)) or np.any(array != np.round(array)) or np.any(array < 1)
+                    or np.any(array > MAX_BITS)):
+        raise ValueError(f"{name}: expected positive integers of at most {MAX_BITS} (the engine's bits), "
+                         f"got {value!r}")
     return array.astype(np.int64) if integer else array
 
 
@@ -77,7 +79,11 @@ class _DiscreteEncoder(_Encoder):
                               "encoding": "one-hot", "values": list(range(self.start, self.start + n))}])
 
     def encode(self, value, out):
-        out[int(value) - self.start] = True
+        index = int(value) - self.start
+        if not 0 <= index < out.size:  # a negative index would set another value's bit
+            raise ValueError(f"GymWorld: observation {self.groups[0]['name']!r}: {value!r} is outside its "
+                             f"space ({self.start}..{self.start + out.size - 1})")
+        out[index] = True
 
 
 class _MultiDiscreteEncoder(_Encoder):
@@ -94,7 +100,12 @@ class _MultiDiscreteEncoder(_Encoder):
         super().__init__(int(self.nvec.sum()), groups)
 
     def encode(self, value, out):
-        out[self.offsets + np.asarray(value, dtype=np.int64).reshape(-1) - self.start] = True
+        index = np.asarray(value, dtype=np.int64).reshape(-1) - self.start
+        if index.shape != self.nvec.shape or np.any(index < 0) or np.any(index >= self.nvec):
+            # out of range, an entry would set a bit of another entry's group
+            raise ValueError(f"GymWorld: MultiDiscrete observation {value!r} is outside its space "
+                             f"(nvec {self.nvec.tolist()}, start {self.start.tolist()})")
+        out[self.offsets + index] = True
 
 
 class _MultiBinaryEncoder(_Encoder):
@@ -140,6 +151,11 @@ class _BoxEncoder(_Encoder):
         if np.any(self.high <= self.low):
             bad = np.flatnonzero(self.high <= self.low).tolist()
             raise ValueError(f"GymWorld: Box observation {name!r}: high must exceed low in dimension(s) {bad}")
+        with np.errstate(over="ignore"):
+            wide = np.flatnonzero(~np.isfinite(self.high - self.low))
+        if wide.size:  # the bins' edges would be NaN and every value fall in bin 0
+            raise ValueError(f"GymWorld: Box observation {name!r}: high - low overflows a float in dimension(s) "
+                             f"{wide.tolist()}; give narrower bounds with low=/high=")
         self.bins = _per_dim(bins, n, "bins", integer=True)
         self.fine_bins = None if fine_bins is None else _per_dim(fine_bins, n, "fine_bins", integer=True)
         _check_bits(int(self.bins.sum()) + (0 if self.fine_bins is None else int(self.fine_bins.sum())),
@@ -171,9 +187,15 @@ class _BoxEncoder(_Encoder):
 
     def encode(self, value, out):
         x = np.asarray(value, dtype=float).reshape(-1)
-        out[self.coarse_offsets + self._bin(x, self.bins)] = True
+        known = ~np.isnan(x)  # a NaN reading sets no bit of its dimension (not the lowest bin's)
+        if known.all():
+            out[self.coarse_offsets + self._bin(x, self.bins)] = True
+            if self.fine_bins is not None:
+                out[self.fine_offsets + self._bin(x, self.fine_bins)] = True
+            return
+        out[(self.coarse_offsets + self._bin(x, self.bins))[known]] = True
         if self.fine_bins is not None:
-            out[self.fine_offsets + self._bin(x, self.fine_bins)] = True
+            out[(self.fine_offsets + self._bin(x, self.fine_bins))[known]] = True
 
 
 class _CompositeEncoder(_Encoder):
