@@ -70,6 +70,21 @@ def test_bad_grid_parameters_raise():
         worlds.GridWorld(3, 3, target=(5, 5))
     with pytest.raises(ValueError):
         worlds.make("no_such_world")
+    with pytest.raises(ValueError, match="rows must be an int"):
+        worlds.GridWorld(2.5, 3)
+
+
+@pytest.mark.parametrize("value", [float("nan"), 2.0, -1])
+def test_a_grid_command_with_values_other_than_0_and_1_is_refused(value):
+    # A NaN or a 2 used to count as a set bit; GymWorld and the engine refuse them.
+    world = worlds.GridWorld(3, 3)
+    world.reset()
+    command = np.zeros(world.n_bits)
+    command[np.flatnonzero(world.command_mask)[0]] = value
+    with pytest.raises(ValueError, match="0 and 1"):
+        world.step(command)
+    command[np.flatnonzero(world.command_mask)[0]] = 1.0
+    world.step(command)  # 0/1 floats are a command
 
 
 def test_bits_only_arm_exposes_no_layout_groups_or_commands():

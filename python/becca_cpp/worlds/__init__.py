@@ -51,6 +51,9 @@ class GridWorld:
     def __init__(self, rows: int = 5, cols: int = 5, start=(0, 0), target=None, noise: float = 0.0,
                  distractors: int = 0, delay: int = 0, moving_target: bool = False, walls=(),
                  seed: Optional[int] = None):
+        for name, value in (("rows", rows), ("cols", cols), ("distractors", distractors), ("delay", delay)):
+            if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+                raise ValueError(f"GridWorld: {name} must be an int, got {value!r}")
         if rows < 1 or cols < 2 and rows < 2:
             raise ValueError("GridWorld: needs at least two cells")
         if not 0.0 <= noise < 1.0:
@@ -118,7 +121,11 @@ class GridWorld:
 
     def step(self, command) -> np.ndarray:
         """Carry out the move of the lowest set command bit (none: stay); return the new state."""
-        command = np.asarray(command, dtype=bool)
+        command = np.asarray(command)
+        if command.dtype != bool:  # 0/1 values only, as the engine takes them (NaN or 2 is no bit)
+            if command.shape != (self.n_bits,) or not np.isin(command, (0, 1)).all():
+                raise ValueError("GridWorld.step: expected a command of n_bits with values 0 and 1 only")
+            command = command.astype(bool)
         if command.shape != (self.n_bits,) or (command & ~self.command_mask).any():
             raise ValueError("GridWorld.step: expected a command of n_bits with command bits only")
         if self._restart:
