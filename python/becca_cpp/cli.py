@@ -340,11 +340,11 @@ def main(argv: Optional[List[str]] = None) -> int:
     try:
         return args.run(args, argv)
     except KeyboardInterrupt:
-        print(f"becca {args.command}: interrupted; worker processes ended, partial output removed",
+        print(f"becca {args.command}: interrupted; worker processes ended, {_left_behind(args.command)}",
               file=sys.stderr)
         return 130
     except Terminated:
-        print(f"becca {args.command}: terminated (SIGTERM); worker processes ended, partial output removed",
+        print(f"becca {args.command}: terminated (SIGTERM); worker processes ended, {_left_behind(args.command)}",
               file=sys.stderr)
         return 128 + signal.SIGTERM
     except (ValueError, OSError) as error:
@@ -353,6 +353,13 @@ def main(argv: Optional[List[str]] = None) -> int:
     finally:
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)
+
+
+def _left_behind(command: str) -> str:
+    """What an interrupted run leaves: a sweep keeps its finished jobs to resume from."""
+    if command == "sweep":
+        return "finished job files kept (run the same command again to resume)"
+    return "partial output removed"
 
 
 class Terminated(BaseException):

@@ -116,3 +116,21 @@ def test_a_folder_that_cannot_be_made_is_named_as_asked(tmp_path):
         with staged_output_folder(blocker / "out"):
             pass
     assert str(blocker / "out") in str(caught.value) and "partial" not in str(caught.value)
+
+
+@pytest.mark.parametrize("summary", ['"no experiment here"', '["experiment"]', "[" * 100_000, "fifo"])
+def test_force_reads_a_summary_json_as_hostile_input(tmp_path, summary):
+    # A JSON str or list holding "experiment" used to count as a becca output, so --force
+    # deleted the folder; a pipe blocked the read; deep nesting raised RecursionError.
+    import os
+
+    out = tmp_path / "documents"
+    out.mkdir()
+    (out / "thesis.txt").write_text("precious")
+    if summary == "fifo":
+        os.mkfifo(out / "summary.json")
+    else:
+        (out / "summary.json").write_text(summary)
+    with pytest.raises(FileExistsError, match="not the output of an earlier becca run"):
+        check_output_folder(out, force=True)
+    assert (out / "thesis.txt").read_text() == "precious"

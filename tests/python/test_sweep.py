@@ -306,6 +306,92 @@ def test_an_unreadable_job_file_is_run_again(tmp_path):
     assert sweep_kinds.executions(tmp_path)[n:] == [(inputs["agent"], inputs["parameters"].get("x", 0), inputs["seed"])]
 
 
+DAMAGED_ROWS = {
+    "a block that is a str": lambda rows: [dict(r, block="1") for r in rows],
+    "no rows": lambda rows: [],
+    "rows of ints": lambda rows: [1, 2],
+    "an infinite score": lambda rows: [dict(r, goals=float("inf")) for r in rows],
+    "a score beyond int64": lambda rows: [dict(r, goals=10 ** 400) for r in rows],
+    "a score that is a str": lambda rows: [dict(r, goals="7") for r in rows],
+    "a nested value": lambda rows: [dict(r, goals=[[1]]) for r in rows],
+}
+
+
+@pytest.mark.parametrize("damage", sorted(DAMAGED_ROWS))
+def test_a_job_file_with_rows_no_job_writes_is_run_again(tmp_path, damage):
+    # A job file is hostile input: such rows used to crash the resume with a traceback, or
+    # (an infinite score) win the selection with "score": Infinity in summary.json.
+    spec = sweep.load_spec(counting_spec(tmp_path, tmp_path))
+    first = sweep.run_sweep(spec, tmp_path / "out", workers=1, figures=False, progress=False, log=lambda m: None)
+    victim = sorted((tmp_path / "out" / "jobs").glob("*.json"))[0]
+    data = json.loads(victim.read_text())
+    data["rows"] = DAMAGED_ROWS[damage](data["rows"])
+    victim.write_text(json.dumps(data, allow_nan=True))
+    summary = sweep.run_sweep(spec, tmp_path / "out", workers=1, figures=False, progress=False, log=lambda m: None)
+    assert summary["jobs"]["run_now"] == 1
+    assert summary["tuning"] == first["tuning"] and summary["test"] == first["test"]
+
+
+def test_a_sweep_writes_only_into_a_new_an_empty_or_its_own_folder(tmp_path, monkeypatch):
+    spec = sweep.load_spec(counting_spec(tmp_path, tmp_path))
+    foreign = tmp_path / "thesis"
+    foreign.mkdir()
+    (foreign / "summary.json").write_text('{"experiment": "mine"}')
+    with pytest.raises(FileExistsError, match="no earlier sweep"):
+        sweep.run_sweep(spec, foreign, workers=1, figures=False, progress=False, log=lambda m: None)
+    assert (foreign / "summary.json").read_text() == '{"experiment": "mine"}'
+    monkeypatch.chdir(tmp_path)
+    for out in ("", ".", "/"):
+        with pytest.raises(ValueError, match="output folder"):
+            sweep.run_sweep(spec, out, workers=1, figures=False, progress=False, log=lambda m: None)
+
+
+def test_a_rerun_into_a_sweep_folder_removes_the_old_summary_before_it_starts(tmp_path, monkeypatch):
+    # An interrupted rerun with another spec used to leave the first run's summary.json beside
+    # the second run's spec.toml, a folder that looked complete.
+    spec = sweep.load_spec(counting_spec(tmp_path, tmp_path))
+    sweep.run_sweep(spec, tmp_path / "out", workers=1, figures=False, progress=False, log=lambda m: None)
+    assert (tmp_path / "out" / "summary.json").exists()
+    other = sweep.load_spec(counting_spec(tmp_path, tmp_path, tune_seeds="[3, 4]"))
+    monkeypatch.setenv("SWEEP_TEST_INTERRUPT_AT", "3")
+    with pytest.raises(KeyboardInterrupt):
+        sweep.run_sweep(other, tmp_path / "out", workers=1, figures=False, progress=False, log=lambda m: None)
+    assert not (tmp_path / "out" / "summary.json").exists()
+    assert "[3, 4]" in (tmp_path / "out" / "spec.toml").read_text()
+
+
+@pytest.mark.parametrize("text,match", [
+    ("tune_seeds = { first = 0, count = 100000000000 }", "tune_seeds.count"),
+    ("tune_seeds = { first = 9223372036854775807, count = 2 }", "below 2\\*\\*63"),
+])
+def test_seed_ranges_beyond_their_bounds_are_spec_errors(tmp_path, text, match):
+    source = f'experiment = "corridor"\n{text}\ntest_seeds = [1]\nbaselines = ["random"]\n'
+    with pytest.raises(sweep.SpecError, match=match):
+        sweep.load_spec(write(tmp_path, source))
+
+
+def test_a_grid_or_a_random_search_too_large_is_a_spec_error(tmp_path):
+    grid = ", ".join(str(i) for i in range(10))
+    params = "\n".join(f"p{k} = [{grid}]" for k in range(5))  # 10**5 combinations
+    source = ('experiment = "sweep_kinds:COUNTING"\ntune_seeds = [0]\ntest_seeds = [1]\n'
+              f'[[tune]]\nagent = "a"\n[tune.parameters]\n{params}\n')
+    with pytest.raises(sweep.SpecError, match="combinations"):
+        sweep.load_spec(write(tmp_path, source))
+    source = ('experiment = "corridor"\ntune_seeds = [0]\ntest_seeds = [1]\n[[tune]]\nagent = "qlearning"\n'
+              'search = "random"\nsamples = 1000000000000\nparameters = { alpha = { low = 0.1, high = 0.9 } }\n')
+    with pytest.raises(sweep.SpecError, match="samples"):
+        sweep.load_spec(write(tmp_path, source))
+
+
+def test_a_sweep_file_nested_too_deeply_or_not_text_is_a_spec_error(tmp_path):
+    with pytest.raises(sweep.SpecError, match="nested too deeply"):
+        sweep.load_spec(write(tmp_path, "x = " + "[" * 100_000 + "]" * 100_000 + "\n"))
+    path = tmp_path / "binary.toml"
+    path.write_bytes(b"\xff\xfe\x00garbage")
+    with pytest.raises(sweep.SpecError, match="not a text file"):
+        sweep.load_spec(path)
+
+
 def test_ctrl_c_while_the_local_pool_is_being_fed_stops_its_workers(tmp_path, monkeypatch):
     # Ctrl-C between two submissions (the backend's loop that queues the jobs): the pool must
     # be stopped there and then, not left for close() to wait until every queued job has run

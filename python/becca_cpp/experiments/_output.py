@@ -14,12 +14,29 @@ import contextlib
 import json
 import os
 import shutil
+import stat
 import tempfile
 import time
 from pathlib import Path
 from typing import Iterator, Union
 
-__all__ = ["check_output_folder", "staged_output_folder"]
+__all__ = ["check_output_folder", "check_target", "staged_output_folder"]
+
+
+def check_target(out: Union[str, os.PathLike], example: str = "reach-results") -> Path:
+    """``out`` as a Path, or ValueError / FileExistsError: an empty path, a path that is a
+    file, the current folder or one of its parents (the root among them), or the root."""
+    if str(out) == "":
+        raise ValueError(f"the output folder is an empty path; give a folder name, e.g. --out {example}")
+    path = Path(out)
+    if path.exists() and not path.is_dir():
+        raise FileExistsError(f"{str(out)!r} exists and is not a folder")
+    resolved = path.resolve()
+    cwd = Path.cwd().resolve()
+    if resolved == cwd or resolved in cwd.parents or resolved == Path(resolved.anchor):
+        raise ValueError(f"the output folder {str(out)!r} is the current folder, one of its parents or the "
+                         f"root; give a folder of its own, e.g. --out {example}")
+    return path
 
 
 def check_output_folder(out: Union[str, os.PathLike], force: bool = False) -> Path:
@@ -28,23 +45,14 @@ def check_output_folder(out: Union[str, os.PathLike], force: bool = False) -> Pa
     Refused: an empty path; a path that is a file; the current folder or one of its parents;
     a non-empty folder unless ``force`` (and with ``force``, a non-empty folder that is not an
     earlier becca output, i.e. holds no ``summary.json``)."""
-    if str(out) == "":
-        raise ValueError("the output folder is an empty path; give a folder name, e.g. --out reach-results")
-    path = Path(out)
-    if path.exists() and not path.is_dir():
-        raise FileExistsError(f"{str(out)!r} exists and is not a folder")
-    resolved = path.resolve()
-    cwd = Path.cwd().resolve()
-    if resolved == cwd or resolved in cwd.parents:
-        raise ValueError(f"the output folder {str(out)!r} is the current folder or one of its parents; "
-                         "give a folder of its own, e.g. --out reach-results")
+    path = check_target(out)
     if path.is_dir() and any(path.iterdir()):
         if not force:
             raise FileExistsError(f"the output folder {str(out)!r} is not empty (it holds an earlier run?); "
                                   "choose a new folder, or pass --force to replace it")
         if not _is_becca_output(path):
-            raise FileExistsError(f"refusing to replace {str(out)!r} with --force: it holds no summary.json, "
-                                  "so it is not the output of an earlier becca run; remove it yourself")
+            raise FileExistsError(f"refusing to replace {str(out)!r} with --force: it holds no summary.json of a "
+                                  "becca run, so it is not the output of an earlier becca run; remove it yourself")
     return path
 
 
@@ -91,8 +99,20 @@ def _move_into_place(staging: Path, target: Path, force: bool) -> None:
         shutil.rmtree(old, ignore_errors=True)
 
 
+# The largest summary.json read to tell a becca output (a summary is tens of KB; a bigger file
+# is not one of ours).
+_MAX_SUMMARY_BYTES = 64 << 20
+
+
 def _is_becca_output(path: Path) -> bool:
+    """Whether ``path`` holds a summary.json that a becca run wrote: a regular file (a pipe
+    would block the read) holding a JSON object with an "experiment" entry."""
+    summary = path / "summary.json"
     try:
-        return "experiment" in json.loads((path / "summary.json").read_text())
-    except (OSError, ValueError, TypeError):
+        info = os.lstat(summary)
+        if not stat.S_ISREG(info.st_mode) or info.st_size > _MAX_SUMMARY_BYTES:
+            return False
+        data = json.loads(summary.read_text())
+    except (OSError, ValueError, TypeError, RecursionError):
         return False
+    return isinstance(data, dict) and isinstance(data.get("experiment"), str)

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 import os
 import socket
 import time
@@ -74,6 +75,45 @@ def _plain(value):
     return value
 
 
+# Largest block number and largest integer a job row may hold (a file is hostile input: a
+# huge or infinite number would overflow the table or win the selection).
+_MAX_BLOCK = 10 ** 9
+_MAX_INT = 2 ** 63 - 1
+
+
+# The built-in kinds' numeric columns (kinds.py): a str there would silently drop the seed.
+_NUMERIC = {"first_iteration", "goals", "memory", "explore_fraction", "goals_per_1000", "first_reach",
+            "learning_reaches", "library_size"}
+
+
+def _valid_rows(rows) -> bool:
+    """Whether ``rows`` is what a job writes: a non-empty list of dicts of str keys, each with an
+    int ``block`` from 1 to 10**9, the numeric columns numbers (or null), and every number
+    finite (or NaN, a missing value) and within the int64 range."""
+    if not isinstance(rows, list) or not rows:
+        return False
+    for row in rows:
+        if not isinstance(row, dict) or not all(isinstance(k, str) for k in row):
+            return False
+        if any(isinstance(row.get(k), (bool, str)) for k in _NUMERIC):
+            return False
+        block = row.get("block")
+        if isinstance(block, bool) or not isinstance(block, int) or not 1 <= block <= _MAX_BLOCK:
+            return False
+        for value in row.values():
+            if isinstance(value, bool) or value is None or isinstance(value, str):
+                continue
+            if isinstance(value, int):
+                if abs(value) > _MAX_INT:
+                    return False
+            elif isinstance(value, float):
+                if math.isinf(value):
+                    return False
+            else:  # a list or an object: no job writes one
+                return False
+    return True
+
+
 class JobStore:
     """The folder of job files, ``DIR/jobs``."""
 
@@ -86,12 +126,13 @@ class JobStore:
         return self.folder / f"{key}.json"
 
     def load(self, key: str) -> Optional[dict]:
-        """The finished job's file, or None if there is none (or it is unreadable: rerun it)."""
+        """The finished job's file, or None if there is none, or it is unreadable or its rows are
+        not what a job writes (see :func:`_valid_rows`): the job is then run again."""
         try:
             data = json.loads(self.path(key).read_text())
-        except (OSError, ValueError):
+        except (OSError, ValueError, RecursionError):
             return None
-        if not isinstance(data, dict) or data.get("key") != key or not isinstance(data.get("rows"), list):
+        if not isinstance(data, dict) or data.get("key") != key or not _valid_rows(data.get("rows")):
             return None
         return data
 

@@ -84,6 +84,8 @@ def get_kind(name: str) -> ExperimentKind:
     """The registered kind ``name``, or the ExperimentKind at ``"module:attribute"``."""
     if ":" in name:
         module, _, attribute = name.partition(":")
+        if not module or not attribute:
+            raise ImportError(f"the experiment {name!r} names no module or no attribute; expected \"module:attribute\"")
         try:
             kind = getattr(importlib.import_module(module), attribute)
         except ImportError as error:
@@ -113,6 +115,16 @@ def positive_int(value) -> int:
     if isinstance(value, bool) or not isinstance(value, int) or value < 1:
         raise ValueError(f"expected a positive integer, got {value!r}")
     return int(value)
+
+
+def corridor_cells(value) -> int:
+    """A corridor's cells: its state is cells + 2 bits, within the engine's MAX_BITS."""
+    from .._core import MAX_BITS
+
+    cells = positive_int(value)
+    if not 2 <= cells <= MAX_BITS - 2:
+        raise ValueError(f"expected 2 to {MAX_BITS - 2} cells (the state holds cells + 2 bits), got {value!r}")
+    return cells
 
 
 def one_of(*choices):
@@ -294,7 +306,7 @@ def _builtin_kinds() -> None:
         "corridor", run_corridor, CORRIDOR_AGENTS, metrics=("goals",),
         # 5 cells: the tests' corridor; 2,000 iterations in blocks of 200: 10 blocks, 0.1-0.2 s
         # per job (measured: sl 0.22 s, qlearning 0.13 s, random 0.07 s on a loaded core)
-        options={"cells": (5, positive_int), "iterations": (2000, positive_int), "block": (200, positive_int)},
+        options={"cells": (5, corridor_cells), "iterations": (2000, positive_int), "block": (200, positive_int)},
         check=_check_corridor,
         description="a 1-D corridor (goal at the far end), one row per block"), replace=True)
 

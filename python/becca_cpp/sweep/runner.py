@@ -23,6 +23,7 @@ from typing import Callable, Dict, List, Mapping, Optional, Sequence
 import numpy as np
 
 from .._files import atomic_path, atomic_write_text
+from ..experiments._output import check_target
 from .backends import open_backend
 from .jobs import JobStore, SweepJob, job_key
 from .kinds import get_kind
@@ -120,13 +121,28 @@ def _better(a: float, b: float, mode: str) -> bool:
     return a > b if mode == "max" else a < b
 
 
+def check_sweep_folder(out) -> Path:
+    """``out`` as a Path if a sweep may write into it (see :func:`run_sweep`), else ValueError
+    or FileExistsError saying why."""
+    path = check_target(out, "sweep-results")
+    if path.is_dir() and any(path.iterdir()) and not (path / "jobs").is_dir():
+        raise FileExistsError(f"the output folder {str(out)!r} is not empty and holds no earlier sweep (no jobs/ "
+                              "folder); choose a new folder")
+    return path
+
+
 def run_sweep(spec: SweepSpec, out, backend: str = "local", workers: Optional[int] = None,
               address: Optional[str] = None, figures: bool = True, progress: bool = True,
               log: Callable = lambda message: print(message, file=sys.stderr)) -> dict:
-    """Runs (or resumes) the sweep into the folder ``out``; returns the summary dict."""
-    out = Path(out)
+    """Runs (or resumes) the sweep into the folder ``out``; returns the summary dict.
+
+    ``out`` must be a new or empty folder, or an earlier sweep's (it holds ``jobs/``): its job
+    files are reused. Its summary.json is removed first, so that the folder never shows the
+    summary of another run beside this run's spec.toml (an interrupted run leaves none)."""
+    out = check_sweep_folder(out)
     out.mkdir(parents=True, exist_ok=True)
     store = JobStore(out)
+    (out / "summary.json").unlink(missing_ok=True)
     if spec.source is not None:
         atomic_write_text(out / "spec.toml", spec.source)
     started = time.perf_counter()

@@ -96,6 +96,12 @@ class SweepSpec:
         return [t.label for t in self.tuned] + list(self.baselines)
 
 
+# Bounds on what a sweep file may ask for (a file is hostile input: a count of 10**11 seeds or a
+# grid of 10**10 combinations must be refused, not fill the memory).
+MAX_SEEDS = 10_000
+MAX_CONFIGURATIONS = 10_000
+
+
 def load_spec(path: Union[str, Path]) -> SweepSpec:
     """Read and check a TOML sweep file (see the module docstring)."""
     try:
@@ -108,13 +114,17 @@ def load_spec(path: Union[str, Path]) -> SweepSpec:
                             "(pip install tomli)") from None
     path = Path(path)
     try:
-        text = path.read_text()
+        text = path.read_text(encoding="utf-8")
     except OSError as error:
         raise SpecError(f"{path}: cannot read the sweep file ({error.strerror or error})") from None
+    except UnicodeDecodeError as error:
+        raise SpecError(f"{path}: not a text file (TOML is UTF-8: {error})") from None
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
         raise SpecError(f"{path}: not valid TOML: {error}") from None
+    except RecursionError:
+        raise SpecError(f"{path}: nested too deeply to be a sweep file") from None
     try:
         spec = parse_spec(data)
     except SpecError as error:
@@ -143,11 +153,15 @@ def _seeds(value, key: str) -> Tuple[int, ...]:
         first, count = value.get("first", 0), value.get("count")
         if not _is_int(first) or first < 0:
             _fail(f"{key}.first", f"expected an integer >= 0, got {first!r}")
-        if not _is_int(count) or count < 1:
-            _fail(f"{key}.count", f"expected a positive integer, got {count!r}")
+        if not _is_int(count) or not 1 <= count <= MAX_SEEDS:
+            _fail(f"{key}.count", f"expected an integer from 1 to {MAX_SEEDS:,}, got {count!r}")
+        if first + count > 2 ** 63:
+            _fail(key, f"the seeds must stay below 2**63, got first = {first}, count = {count}")
         return tuple(range(first, first + count))
     if not isinstance(value, list) or not value:
         _fail(key, f"expected a non-empty list of seeds or {{ first = K, count = N }}, got {value!r}")
+    if len(value) > MAX_SEEDS:
+        _fail(key, f"at most {MAX_SEEDS:,} seeds, got {len(value):,}")
     for i, seed in enumerate(value):
         if not _is_int(seed) or not 0 <= seed < 2 ** 63:
             _fail(f"{key}[{i}]", f"expected an integer >= 0, got {seed!r}")
@@ -201,6 +215,10 @@ def expand_search(search: str, parameters: Mapping, key: str, samples: Optional[
             for i, item in enumerate(v):
                 _check_value(item, f"{key}.{name}[{i}]")
             values.append(v)
+        size = math.prod(len(vs) for vs in values)
+        if size > MAX_CONFIGURATIONS:
+            _fail(key, f"the grid has {size:,} combinations, more than {MAX_CONFIGURATIONS:,}; tune fewer "
+                       "values, or use search = \"random\"")
         configurations = [{}]
         for name, vs in zip(names, values):
             configurations = [{**c, name: v} for c in configurations for v in vs]
@@ -279,8 +297,9 @@ def _tuned(entry, index: int, agents: Sequence[str]) -> TunedAgent:
         _fail(f"{key}.parameters", "expected a table with at least one parameter to tune")
     samples, seed = entry.get("samples"), entry.get("seed", 0)
     if search == "random":
-        if not _is_int(samples) or samples < 1:
-            _fail(f"{key}.samples", f"a random search needs samples = a positive integer, got {samples!r}")
+        if not _is_int(samples) or not 1 <= samples <= MAX_CONFIGURATIONS:
+            _fail(f"{key}.samples", f"a random search needs samples = an integer from 1 to "
+                                    f"{MAX_CONFIGURATIONS:,}, got {samples!r}")
         if not _is_int(seed) or seed < 0:
             _fail(f"{key}.seed", f"expected an integer >= 0, got {seed!r}")
     else:
