@@ -160,10 +160,7 @@ def _checked_rule(keyword: str, value: dict, defaults: dict, int_keys, bool_keys
     ``int_limits[key]`` (default 2**31 - 1) and ``bool_keys`` as True / False (ValueError naming
     ``keyword`` and the key otherwise, and for a key ``defaults`` does not have)."""
     int_limits = int_limits or {}
-    unknown = sorted(set(value) - set(defaults), key=repr)
-    if unknown:
-        raise ValueError(f"{keyword}: unknown key(s) {', '.join(map(repr, unknown))}; expected "
-                         f"{', '.join(defaults)}")
+    _refuse_unknown_keys(keyword, value, defaults)
     rule = {**defaults, **value}
     for key in int_keys:
         v = rule[key]
@@ -171,11 +168,26 @@ def _checked_rule(keyword: str, value: dict, defaults: dict, int_keys, bool_keys
         if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or not 1 <= v <= top:
             raise ValueError(f"{keyword}[{key!r}]: expected an int from 1 to {top:,}, got {v!r}")
         rule[key] = int(v)
-    for key in bool_keys:
+    _check_switches(keyword, rule, bool_keys)
+    return rule
+
+
+def _refuse_unknown_keys(keyword: str, value: dict, allowed) -> None:
+    """ValueError naming the keys of ``value`` not in ``allowed`` (of any type: a key that is
+    not a str is named too)."""
+    unknown = sorted(set(value) - set(allowed), key=repr)
+    if unknown:
+        raise ValueError(f"{keyword}: unknown key(s) {', '.join(map(repr, unknown))}; expected "
+                         f"{', '.join(allowed)}")
+
+
+def _check_switches(keyword: str, rule: dict, keys) -> None:
+    """``rule[key]`` as a bool for each key, ValueError unless it is True or False (a str such as
+    "no" is not read as a switch)."""
+    for key in keys:
         if not isinstance(rule[key], (bool, np.bool_)):
             raise ValueError(f"{keyword}[{key!r}]: expected True or False, got {rule[key]!r}")
         rule[key] = bool(rule[key])
-    return rule
 
 
 def _route(name: str) -> str:
@@ -1575,10 +1587,7 @@ class Agent:
                              f"got {value!r}")
         allowed = {"min_frequency", "min_recurrence", "min_lift", "by_lift", "tails_on_success", "erase_loops",
                    "max_frequency", "per_goal", "narrow_after", "narrow_slow", "within"}
-        unknown = sorted(set(value) - allowed, key=repr)
-        if unknown:
-            raise ValueError(f"learned_context: unknown key(s) {', '.join(map(repr, unknown))}; "
-                             f"expected {', '.join(sorted(allowed))}")
+        _refuse_unknown_keys("learned_context", value, sorted(allowed))
         rule = {"min_frequency": 0.0, "min_recurrence": 0.0, "min_lift": 0.0, "tails_on_success": False,
                 "erase_loops": False, "per_goal": False, "narrow_after": 0, "narrow_slow": False}
         rule.update(value)
@@ -1596,10 +1605,8 @@ class Agent:
             rule[key] = number
         # The recurrence order: by lift when asked, or when min_lift filters by it.
         rule.setdefault("by_lift", rule["min_lift"] > 0.0)
-        for key in ("tails_on_success", "erase_loops", "per_goal", "narrow_slow", "by_lift"):
-            if not isinstance(rule[key], (bool, np.bool_)):
-                raise ValueError(f"learned_context[{key!r}]: expected True or False, got {rule[key]!r}")
-            rule[key] = bool(rule[key])
+        _check_switches("learned_context", rule, ("tails_on_success", "erase_loops", "per_goal", "narrow_slow",
+                                                  "by_lift"))
         v = rule["narrow_after"]
         if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or not 0 <= v <= _MAX_COUNT:
             raise ValueError(f"learned_context['narrow_after']: expected an int from 0 (off) to {_MAX_COUNT:,}, "

@@ -81,21 +81,20 @@ _MAX_BLOCK = 10 ** 9
 _MAX_INT = 2 ** 63 - 1
 
 
-# The built-in kinds' numeric columns (kinds.py): a str there would silently drop the seed.
-_NUMERIC = {"first_iteration", "goals", "memory", "explore_fraction", "goals_per_1000", "first_reach",
-            "learning_reaches", "library_size"}
-
-
 def _valid_rows(rows) -> bool:
     """Whether ``rows`` is what a job writes: a non-empty list of dicts of str keys, each with an
-    int ``block`` from 1 to 10**9, the numeric columns numbers (or null), and every number
-    finite (or NaN, a missing value) and within the int64 range."""
+    int ``block`` from 1 to 10**9, the registered kinds' metrics numbers (or null: a str there
+    would silently drop the seed from a selection), and every number finite (or NaN, a missing
+    value) and within the int64 range."""
+    from .kinds import KINDS
+
     if not isinstance(rows, list) or not rows:
         return False
+    metrics = {m for kind in KINDS.values() for m in kind.metrics}
     for row in rows:
         if not isinstance(row, dict) or not all(isinstance(k, str) for k in row):
             return False
-        if any(isinstance(row.get(k), (bool, str)) for k in _NUMERIC):
+        if any(isinstance(row.get(k), (bool, str)) for k in metrics):
             return False
         block = row.get("block")
         if isinstance(block, bool) or not isinstance(block, int) or not 1 <= block <= _MAX_BLOCK:
