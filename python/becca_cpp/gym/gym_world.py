@@ -187,15 +187,12 @@ class _BoxEncoder(_Encoder):
 
     def encode(self, value, out):
         x = np.asarray(value, dtype=float).reshape(-1)
-        known = ~np.isnan(x)  # a NaN reading sets no bit of its dimension (not the lowest bin's)
-        if known.all():
-            out[self.coarse_offsets + self._bin(x, self.bins)] = True
-            if self.fine_bins is not None:
-                out[self.fine_offsets + self._bin(x, self.fine_bins)] = True
-            return
-        out[(self.coarse_offsets + self._bin(x, self.bins))[known]] = True
+        bits = [self.coarse_offsets + self._bin(x, self.bins)]
         if self.fine_bins is not None:
-            out[(self.fine_offsets + self._bin(x, self.fine_bins))[known]] = True
+            bits.append(self.fine_offsets + self._bin(x, self.fine_bins))
+        nan = np.isnan(x)
+        for on in bits:
+            out[on[~nan] if nan.any() else on] = True  # a NaN reading sets no bit of its dimension
 
 
 class _CompositeEncoder(_Encoder):
