@@ -194,7 +194,7 @@ def _run_reach(args, argv) -> int:
 
 def _check_common(args) -> None:
     """Checks shared by the experiment commands, before anything runs (exit 2 on failure)."""
-    from .experiments._output import check_output_folder
+    from .results.folders import check_output_folder
 
     if args.first_seed + args.seeds - 1 > MAX_SEED:
         args.parser.error(f"--first-seed {args.first_seed} with --seeds {args.seeds} goes past the largest "

@@ -22,7 +22,12 @@ from typing import Dict, Optional, Sequence
 
 import numpy as np
 
+import becca_cpp as bc
+
 from ._files import atomic_path
+from .arm import arm_kinematics, drawing
+from .arm.drawing import draw_arm_outline
+from .experiments.statistics import kaplan_meier_median
 
 __all__ = ["plot_goals_per_block", "plot_hand_paths", "plot_arm", "reach_figures", "save_figure",
            "plot_novel_goals"]
@@ -161,15 +166,10 @@ def _draw_subject(ax, world, kinematics, angles):
 
 def _draw_arm_outline(ax, kinematics, angles, alpha=1.0, color="0.25", width=3):
     """The arm as two line segments (a light second posture over the drawn subject)."""
-    from becca_cpp.arm.drawing import draw_arm_outline
     draw_arm_outline(ax, kinematics.params, angles, alpha=alpha, color=color, width=width)
 
 
 def _drawing_module():
-    try:
-        from becca_cpp.arm import drawing
-    except ImportError:
-        return None
     return drawing if hasattr(drawing, "draw_arm") else None
 
 
@@ -192,9 +192,6 @@ def _frame(ax):
 
 def plot_arm(path, world=None, targets_a=None, targets_b=None) -> str:
     """Fig. 2: the subject from above, the arm at rest and reaching to the far target of A."""
-    import becca_cpp as bc
-    from becca_cpp.arm import arm_kinematics
-
     plt = _pyplot()
     world = bc.ArmWorld(seed=0) if world is None else world
     kin = arm_kinematics(world)
@@ -219,9 +216,6 @@ def plot_hand_paths(paths: Dict[str, list], path, world=None, title: Optional[st
 
     ``paths`` maps stage ("early", "mid", "late") -> list of path dicts as written by
     :func:`becca_cpp.experiments.reach.hand_paths` (hand points, target, joint angles)."""
-    import becca_cpp as bc
-    from becca_cpp.arm import arm_kinematics
-
     plt = _pyplot()
     world = bc.ArmWorld(seed=0) if world is None else world
     kin = arm_kinematics(world)
@@ -293,7 +287,6 @@ def plot_novel_goals(summary: dict, path) -> str:
     goal phase's length (the dashed line): its true time is longer. The first group, "all
     goals", pools every goal."""
     plt = _pyplot()
-    from becca_cpp.experiments.statistics import kaplan_meier_median
 
     results = summary["results"]
     goal_names = list(next(iter(results.values()))["per_goal"])

@@ -1,13 +1,15 @@
 """The 1-D corridor World of the Agent / Planner / loop tests.
 
-The World itself is the package's (``becca_cpp.sweep.corridor``, also the sweep's
-``corridor`` experiment), so the tests exercise the class that worker processes import.
+The World itself is the package's (``becca_cpp.worlds.BareCorridor``, also the world of the
+sweep's ``corridor`` experiment), so the tests exercise the class that worker processes import.
 Here: the babbling-only baseline the tests compare against.
 """
 
 import numpy as np
 
-from becca_cpp.sweep.corridor import LEFT, RIGHT, Corridor
+from becca_cpp.worlds import BareCorridor as Corridor
+
+LEFT, RIGHT = Corridor.LEFT, Corridor.RIGHT
 
 __all__ = ["LEFT", "RIGHT", "Corridor", "UniformRandomController"]
 

@@ -6,7 +6,7 @@ import pytest
 
 from becca_cpp.cli import main
 from becca_cpp.experiments import goals, reach
-from becca_cpp.experiments._output import check_output_folder, staged_output_folder
+from becca_cpp.results.folders import check_output_folder, staged_output_folder
 
 TINY = reach.Protocol.paper(scale=0.005)  # blocks of 5 iterations: 100 iterations in all
 

@@ -206,7 +206,7 @@ def test_reach_rows_are_the_goals_per_block_of_becca_reach_for_the_same_seed():
 
     protocol = reach.Protocol.paper(scale=0.01)
     expected = reach.run_job(reach.Job("sl", 4, protocol, record_paths=False))["goals_per_block"]
-    rows = sweep.kinds.run_reach({"agent": "sl", "parameters": {}, "options": {"scale": 0.01}}, 4)
+    rows = reach.sweep_job({"agent": "sl", "parameters": {}, "options": {"scale": 0.01}}, 4)
     assert [r["goals"] for r in rows] == expected
     assert [r["block"] for r in rows] == list(range(1, 21))
 
@@ -232,17 +232,19 @@ def test_becca_reach_writes_the_rows_a_sweep_of_the_same_agent_and_seed_has(tmp_
 
 
 def test_a_tuned_parameter_reaches_the_agent(monkeypatch):
+    from becca_cpp.experiments import corridor
+
     seen = []
-    original = sweep.kinds._corridor_agent
+    original = corridor._agent
 
     def spy(name, world, seed, parameters):
         agent = original(name, world, seed, parameters)
         seen.append(agent.alpha)
         return agent
 
-    monkeypatch.setattr(sweep.kinds, "_corridor_agent", spy)
-    sweep.kinds.run_corridor({"agent": "qlearning", "parameters": {"alpha": 0.25},
-                              "options": {"cells": 5, "iterations": 20, "block": 10}}, 0)
+    monkeypatch.setattr(corridor, "_agent", spy)
+    corridor.sweep_job({"agent": "qlearning", "parameters": {"alpha": 0.25},
+                        "options": {"cells": 5, "iterations": 20, "block": 10}}, 0)
     assert seen == [0.25]
 
 
@@ -258,7 +260,7 @@ def test_a_tuned_parameter_reaches_the_reach_agents_engine(monkeypatch):
         return agent, parameters
 
     monkeypatch.setattr(reach, "make_agent", spy)
-    sweep.kinds.run_reach({"agent": "sl", "parameters": {"max_length": 3}, "options": {"scale": 0.005}}, 0)
+    reach.sweep_job({"agent": "sl", "parameters": {"max_length": 3}, "options": {"scale": 0.005}}, 0)
     assert seen == [3]
 
 

@@ -26,6 +26,13 @@ from typing import Callable, Dict, List, Optional, Tuple
 
 import numpy as np
 
+import becca_cpp as bc
+
+from .. import baselines
+from ..agent import LEARNED_CONTEXT
+from ..planner import ExplorationSchedule
+from .variants import VARIANTS
+
 __all__ = ["AgentSpec", "EXPERIMENTS", "agents", "agent_names", "get", "make_agent", "agent_seed",
            "derive_seed", "episode_seed", "name_stream", "describe",
            "SLC_CONTEXT", "SLC_MAX_LENGTH", "COARSE_GROUPS", "COARSE_VIEW"]
@@ -141,13 +148,11 @@ def _reach_sl_parameters(agent) -> dict:
 
 
 def _reach_paper(world, seed, **overrides):
-    import becca_cpp as bc
     agent = bc.Agent.for_world(world, seed=seed, preset="paper", **overrides)
     return agent, _reach_sl_parameters(agent)
 
 
 def _reach_default(world, seed, **overrides):
-    import becca_cpp as bc
     agent = bc.Agent.for_world(world, seed=seed, **overrides)
     return agent, {"preset": "default (Agent.for_world(world))", **_reach_sl_parameters(agent)}
 
@@ -162,8 +167,6 @@ DEFAULT_REL_CONTEXT = "relative_fine"
 
 
 def _reach_default_rel(world, seed, **overrides):
-    import becca_cpp as bc
-    from becca_cpp.agent import LEARNED_CONTEXT
     overrides.setdefault("learned_context", {**LEARNED_CONTEXT, "within": DEFAULT_REL_CONTEXT})
     agent = bc.Agent.for_world(world, seed=seed, **overrides)
     parameters = {"preset": f"default (Agent.for_world(world)), contexts within {DEFAULT_REL_CONTEXT}",
@@ -176,7 +179,6 @@ def _reach_default_rel(world, seed, **overrides):
 
 
 def _reach_slc(world, seed, **overrides):
-    import becca_cpp as bc
     agent = bc.Agent.for_world(world, seed=seed, preset="paper",
                                **{"context": SLC_CONTEXT, "max_length": SLC_MAX_LENGTH, **overrides})
     parameters = _reach_sl_parameters(agent)
@@ -187,20 +189,17 @@ def _reach_slc(world, seed, **overrides):
 
 
 def _random(world, seed, **overrides):
-    from becca_cpp import baselines
     agent = baselines.RandomAgent(world.command_mask, seed=seed, **overrides)
     return agent, {"commands": int(len(agent.commands))}
 
 
 def _reach_qlearning(world, seed, **overrides):
-    from becca_cpp import baselines
     agent = baselines.QLearningAgent(world.n_bits, world.command_mask, world.goal_mask(), seed=seed, **overrides)
     return agent, {"alpha": agent.alpha, "gamma": agent.gamma, "epsilon": repr(agent.exploration),
                    "include_command_bits": agent.include_command_bits, "commands": int(len(agent.commands))}
 
 
 def _reach_qcoarse(world, seed, **overrides):
-    from becca_cpp import baselines
     agent = baselines.QLearningAgent(world.n_bits, world.command_mask, world.goal_mask(), seed=seed,
                                      **{"key_bits": _group_mask(world, COARSE_GROUPS), **overrides})
     return agent, {"alpha": agent.alpha, "gamma": agent.gamma, "epsilon": repr(agent.exploration),
@@ -208,7 +207,6 @@ def _reach_qcoarse(world, seed, **overrides):
 
 
 def _oracle(world, seed, **overrides):
-    from becca_cpp import baselines
     agent = baselines.OracleAgent(world, **overrides)
     return agent, {"max_steps_per_joint": agent.max_steps, "margin_m": agent.margin,
                    "commands": int(len(agent.commands))}
@@ -259,7 +257,6 @@ _REACH = (
 
 def _goals_view(chains: bool):
     def make(world, seed, **overrides):
-        import becca_cpp as bc
         agent = bc.Agent.for_world(world, seed=seed, preset="best", **{"chains": chains, **overrides})
         return agent, {"preset": "best", "chains": chains, "record": True,
                        "record_view": bc.agent.PRESETS["best"]["record_view"],
@@ -271,7 +268,6 @@ def _goals_view(chains: bool):
 
 def _goals_sl(chains: bool, coarse: bool):
     def make(world, seed, **overrides):
-        import becca_cpp as bc
         record = chains or coarse
         view = _group_mask(world, COARSE_VIEW) if coarse else None
         agent = bc.Agent.for_world(world, seed=seed, preset="paper",
@@ -283,13 +279,11 @@ def _goals_sl(chains: bool, coarse: bool):
 
 
 def _goals_qlearning(world, seed, **overrides):
-    from becca_cpp import baselines
     agent = baselines.QLearningAgent(world.n_bits, world.command_mask, world.goal_mask(), seed=seed, **overrides)
     return agent, {"alpha": agent.alpha, "gamma": agent.gamma, "epsilon": repr(agent.exploration)}
 
 
 def _goals_default(world, seed, **overrides):
-    import becca_cpp as bc
     agent = bc.Agent.for_world(world, seed=seed, **overrides)
     return agent, {"preset": "default (Agent.for_world(world))", "planner": repr(agent.planner),
                    "engine": _engine_parameters(agent)}
@@ -338,17 +332,14 @@ def _world_commands(world):
 
 
 def _worlds_default(world, seed, **overrides):
-    import becca_cpp as bc
     return bc.Agent.for_world(world, seed=seed, **overrides), {"preset": "default"}
 
 
 def _worlds_paper(world, seed, **overrides):
-    import becca_cpp as bc
     return bc.Agent.for_world(world, seed=seed, preset="paper", **overrides), {"preset": "paper"}
 
 
 def _worlds_qlearning(world, seed, **overrides):
-    from becca_cpp import baselines
     agent = baselines.QLearningAgent(world.n_bits, world.command_mask, world.goal_mask(), seed=seed,
                                      commands=_world_commands(world), **overrides)
     return agent, {}
@@ -356,19 +347,16 @@ def _worlds_qlearning(world, seed, **overrides):
 
 def _worlds_qlearning_schedule(end: float):
     def make(world, seed, **overrides):
-        from becca_cpp.planner import ExplorationSchedule
         return _worlds_qlearning(world, seed, epsilon=ExplorationSchedule(0.3, end, 2000.0), **overrides)
     return make
 
 
 def _worlds_random(world, seed, **overrides):
-    from becca_cpp import baselines
     return baselines.RandomAgent(world.command_mask, seed=seed, commands=_world_commands(world), **overrides), {}
 
 
 def _worlds_variant(params: dict):
     def make(world, seed, **overrides):
-        import becca_cpp as bc
         p = {**params, **overrides}
         if isinstance(p.get("exploration"), dict):  # a schedule's parameters
             p["exploration"] = bc.ExplorationSchedule(**p["exploration"])
@@ -377,7 +365,6 @@ def _worlds_variant(params: dict):
 
 
 def _worlds_specs() -> Tuple[AgentSpec, ...]:
-    from .worlds import VARIANTS
     base = (
         AgentSpec("default", "S-Learning, the default agent", "bc.Agent.for_world(world), nothing else",
                   _worlds_default, family="sl"),
@@ -403,12 +390,10 @@ def _worlds_specs() -> Tuple[AgentSpec, ...]:
 
 
 def _corridor_sl(world, seed, **parameters):
-    import becca_cpp as bc
     return bc.Agent.for_world(world, seed=seed, preset="paper", **parameters), {}
 
 
 def _corridor_qlearning(world, seed, **parameters):
-    from becca_cpp import baselines
     return baselines.QLearningAgent(world.n_bits, world.command_mask, world.goal_mask(), seed=seed,
                                     **parameters), {}
 

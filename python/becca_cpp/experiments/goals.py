@@ -45,20 +45,26 @@ from __future__ import annotations
 import csv
 import io
 import json
-import math
 import platform
 import time
-from dataclasses import dataclass
 from pathlib import Path
 from typing import List, Optional, Sequence
 
 import numpy as np
 
+import becca_cpp as bc
+
+from .. import figures as figs
 from .._files import atomic_write_text
-from ._jobs import report_progress, run_jobs
+from ..loop import run
+from ..results.folders import staged_output_folder
+from ..results.kinds import ExperimentKind, agent_options, one_of, positive_number
+from ..results.pool import report_progress, run_jobs
+from ..results.table import run_table, write_table
 from . import agents as registry
-from ._output import staged_output_folder
 from .agents import COARSE_VIEW, agent_names, episode_seed  # noqa: F401 (public names)
+from .her_dqn import run_her_dqn_job
+from .novel_goals import LEARNING, NOVEL_GOALS, PROGRESS_EVERY, GoalsJob, GoalsProtocol, goal_masks
 from .statistics import ALPHA, MIN_SEEDS, kaplan_meier_median, sign_test
 
 __all__ = ["AGENTS", "AGENT_LABELS", "NOVEL_GOALS", "GoalsProtocol", "GoalsJob", "goal_masks",
@@ -71,103 +77,6 @@ __all__ = ["AGENTS", "AGENT_LABELS", "NOVEL_GOALS", "GoalsProtocol", "GoalsJob",
 # of `becca reach`'s slc agent; sl_view has chains turned off.
 AGENTS = agent_names("goals")
 AGENT_LABELS = {s.name: s.label for s in registry.agents("goals")}
-LEARNING = ("reach", "babble")
-
-# (name, kind, parameters). Joint angles in degrees (the centres of 10-degree coarse bins,
-# away from rest (45, 90) deg by 30-60 deg of shoulder and/or elbow); hand discs (centre x, y,
-# radius) and targets (x, y) in metres, body frame (docs/world.md), all inside the arm's reach
-# and away from subtask A's targets (0, 0.15) and (0, 0.45).
-NOVEL_GOALS = (
-    ("joints_15_125", "joints", (15.0, 125.0)),
-    ("joints_75_55", "joints", (75.0, 55.0)),
-    ("joints_5_85", "joints", (5.0, 85.0)),
-    ("hand_left", "hand", (-0.15, 0.30, 0.05)),
-    ("hand_right", "hand", (0.25, 0.30, 0.05)),
-    ("hand_far", "hand", (0.05, 0.55, 0.05)),
-    ("target_left", "target", (-0.10, 0.30)),
-    ("target_right", "target", (0.20, 0.25)),
-)
-
-# Seeds: the world of seed k is ArmWorld(seed=k); the agent's own seed and the episode resets
-# of the goal phases are derived from k by the experiments' one rule (.agents.derive_seed), so
-# every agent meets the same start postures.
-
-# Iterations between two progress reports of a job (a report is a queue message to the parent).
-PROGRESS_EVERY = 500
-
-
-@dataclass(frozen=True)
-class GoalsProtocol:
-    """Lengths of the learning period and of each novel-goal phase (iterations), and the
-    kind of learning period ("reach": subtask A; "babble": exploration forced to 1)."""
-
-    learning_iterations: int = 5000   # the issue's suggestion: long enough for slc to learn A
-    goal_iterations: int = 2000       # per novel goal
-    learning: str = "reach"
-
-    def __post_init__(self):
-        if self.learning_iterations < 0 or self.goal_iterations < 1:
-            raise ValueError("learning_iterations must be >= 0 and goal_iterations >= 1")
-        if self.learning not in LEARNING:
-            raise ValueError(f"learning must be one of {', '.join(LEARNING)}, got {self.learning!r}")
-
-    @classmethod
-    def scaled(cls, scale: float = 1.0, learning: str = "reach") -> "GoalsProtocol":
-        """The default protocol (5,000 learning iterations, 2,000 per goal) times ``scale``."""
-        if not (scale > 0 and math.isfinite(scale)):
-            raise ValueError(f"scale must be a positive number, got {scale}")
-        return cls(max(0, round(5000 * scale)), max(1, round(2000 * scale)), learning)
-
-    def to_dict(self) -> dict:
-        """The protocol and the novel goals as a JSON-ready dict."""
-        return {"learning_iterations": self.learning_iterations, "goal_iterations": self.goal_iterations,
-                "learning": self.learning, "novel_goals": [list(g[:2]) + [list(g[2])] for g in NOVEL_GOALS]}
-
-
-@dataclass(frozen=True)
-class GoalsJob:
-    """One agent and one seed through the whole protocol (picklable, for worker processes)."""
-
-    agent: str
-    seed: int
-    protocol: GoalsProtocol
-    agent_options: tuple = ()  # (name, value) pairs for make_agent's overrides (becca sweep)
-
-
-def goal_masks(world, kind: str, parameters) -> np.ndarray:
-    """The goal masks (n_masks, n_bits) of a novel goal on ``world`` (see the module docstring)."""
-    from becca_cpp.arm import arm_kinematics
-
-    shoulder, elbow = world.group("shoulder_coarse"), world.group("elbow_coarse")
-    edges = {g["name"]: np.asarray(g["edges"], dtype=float) for g in world.layout()}
-    s_edges, e_edges = edges["shoulder_coarse"], edges["elbow_coarse"]
-    s_centres, e_centres = (s_edges[:-1] + s_edges[1:]) / 2, (e_edges[:-1] + e_edges[1:]) / 2
-
-    def pair(i, j):
-        mask = np.zeros(world.n_bits, dtype=bool)
-        mask[shoulder.start + i] = True
-        mask[elbow.start + j] = True
-        return mask
-
-    if kind == "joints":
-        # The layout's edges are in rad (docs/world.md); np.digitize picks the bin holding the angle.
-        i = int(np.clip(np.digitize(math.radians(parameters[0]), s_edges) - 1, 0, len(s_centres) - 1))
-        j = int(np.clip(np.digitize(math.radians(parameters[1]), e_edges) - 1, 0, len(e_centres) - 1))
-        return pair(i, j)[np.newaxis, :]
-    if kind == "hand":
-        x, y, radius = parameters
-        kin = arm_kinematics(world)
-        s_grid, e_grid = np.meshgrid(s_centres, e_centres, indexing="ij")
-        hand = kin.hand(s_grid, e_grid)
-        inside = np.argwhere(np.hypot(hand[0] - x, hand[1] - y) <= radius)
-        if not len(inside):
-            raise ValueError(f"hand region ({x}, {y}, r {radius}) holds no coarse joint bin centre")
-        return np.array([pair(int(i), int(j)) for i, j in inside])
-    if kind == "target":
-        return np.asarray(world.goal_mask(), dtype=bool)[np.newaxis, :]
-    raise ValueError(f"unknown goal kind {kind!r}")
-
-
 def make_agent(name: str, world, seed: int, **overrides):
     """The controller for agent ``name`` and a dict of its parameters; ``overrides`` are keyword
     arguments of its constructor replacing the defaults (``becca sweep`` tunes through them)."""
@@ -189,7 +98,6 @@ def _exploration_owner(agent):
 
 def _set_babbling(agent, on: bool, saved=None):
     """Force exploration to 1 (babbling) or restore it; returns what to restore."""
-    import becca_cpp as bc
     owner = _exploration_owner(agent)
     if owner is None:
         return None
@@ -205,8 +113,6 @@ def _run(world, agent, iterations: int, state, key, on_step=None):
     """``bc.run`` for ``iterations`` from ``state`` (never resetting), in pieces of at most
     PROGRESS_EVERY iterations so the job reports its progress; stops early where ``on_step``
     returns True. Returns (records, the last state)."""
-    from becca_cpp.loop import run
-
     records, done = [], 0
     while done < iterations:
         n = min(PROGRESS_EVERY - done % PROGRESS_EVERY, iterations - done)
@@ -242,10 +148,7 @@ def _goal_phase(world, agent, goal, state, iterations: int, reset_seed, key):
 
 def run_goals_job(job: GoalsJob) -> dict:
     """One agent, one seed: the learning period, then every novel goal; returns the record."""
-    import becca_cpp as bc
-
     if registry.get("goals", job.agent).family == "rl":  # stable-baselines3 runs its own loop
-        from .her_dqn import run_her_dqn_job
         return run_her_dqn_job(job)
 
     started = time.perf_counter()
@@ -405,12 +308,11 @@ def _run_goals_experiment(agents, seeds, out: Path, final: Path, protocol: Goals
     started = time.perf_counter()
     records = run_jobs(run_goals_job, _longest_first(jobs), workers, per_job * len(jobs), "becca goals", progress)
     by_agent = {a: sorted((r for r in records if r["agent"] == a), key=lambda r: r["seed"]) for a in agents}
-    import becca_cpp
     cap = protocol.goal_iterations
     summary = {
         "experiment": "goals", "command": command_line, "protocol": protocol.to_dict(),
         "seeds": [int(s) for s in seeds], "agents": agents, "workers": workers,
-        "versions": {"becca_cpp": getattr(becca_cpp, "__version__", "unknown"), "numpy": np.__version__,
+        "versions": {"becca_cpp": getattr(bc, "__version__", "unknown"), "numpy": np.__version__,
                      "python": platform.python_version()},
         "wall_seconds": round(time.perf_counter() - started, 2),
         "censoring": f"a goal not reached within its {cap} iterations is censored at {cap} (novel_goals.csv: "
@@ -431,12 +333,11 @@ def _run_goals_experiment(agents, seeds, out: Path, final: Path, protocol: Goals
             results[a]["random_over_agent_median_first_reach"] = (
                 round(theirs / mine, 3) if mine and theirs else None)
             results[a]["faster_than_random"] = faster_than(by_agent[a], by_agent["random"], cap)
-    from ..sweep.runner import run_table, write_table
     ordered = [r for a in agents for r in by_agent[a]]
-    write_table(run_table("goals", ordered, protocol), out, format="csv")  # the long table, as becca sweep's
+    table = run_table("goals", KIND.version, ordered, lambda r: job_rows(r, protocol), protocol_options(protocol))
+    write_table(table, out, format="csv")  # the long table, as becca sweep's
     atomic_write_text(out / "novel_goals.csv", _csv(ordered, cap))
     if figures:
-        from becca_cpp import figures as figs
         figs.plot_novel_goals(summary, out / "fig_novel_goals.png")
         summary["files"]["figure"] = "fig_novel_goals.png"
     atomic_write_text(out / "summary.json", json.dumps(summary, indent=1) + "\n")
@@ -468,3 +369,51 @@ def report(summary: dict) -> str:
         lines.append(line)
     lines.append(f"Files in {summary['out']}: " + ", ".join(summary["files"].values()))
     return "\n".join(lines)
+
+
+# --------------------------------------------------------------------------------------------
+# The sweep's kind "goals" (becca_cpp.results.kinds): one (agent, seed) job, one row per goal
+
+
+def sweep_job(config: dict, seed: int) -> List[dict]:
+    """One (agent, seed) job of ``becca goals``; block k is the k-th novel goal's phase."""
+    options = config["options"]
+    protocol = GoalsProtocol.scaled(options["scale"], options["learning"])
+    record = run_goals_job(GoalsJob(config["agent"], int(seed), protocol, agent_options=agent_options(config)))
+    return job_rows(record, protocol)
+
+
+def job_rows(record: dict, protocol: GoalsProtocol) -> List[dict]:
+    """The rows of one job record (:func:`run_goals_job`), one per novel goal."""
+    return [{"block": i + 1, "goal": g["goal"], "goal_kind": g["kind"], "goals": int(g["reaches"]),
+             "goals_per_1000": g["goals_per_1000"],
+             # never reached: censored at the phase length (a lower bound), flagged by reached_once
+             "first_reach": g["first_reach"] if g["first_reach"] is not None else protocol.goal_iterations,
+             "reached_once": g["first_reach"] is not None,
+             "learning_reaches": record["learning_reaches"], "library_size": record["library_size"]}
+            for i, g in enumerate(record["goals"])]
+
+
+def protocol_options(protocol: GoalsProtocol) -> Optional[dict]:
+    """The kind's options that give ``protocol`` (``GoalsProtocol.scaled``), or None."""
+    for scale in (protocol.goal_iterations / 2000, protocol.learning_iterations / 5000):
+        try:
+            if GoalsProtocol.scaled(scale, protocol.learning) == protocol:
+                return {"scale": scale, "learning": protocol.learning}
+        except ValueError:
+            pass
+    return None
+
+
+def check_config(config: dict) -> None:
+    """Refuse bad agent parameters before a sweep runs (builds the agent once)."""
+    make_agent(config["agent"], bc.ArmWorld(seed=0), 0, **dict(config["parameters"]))
+
+
+KIND = ExperimentKind(
+    "goals", sweep_job, tuple(AGENTS),
+    metrics=("goals", "goals_per_1000", "first_reach"),
+    # scale 1.0: 5,000 learning iterations and 2,000 per goal, as `becca goals`
+    options={"scale": (1.0, positive_number), "learning": ("reach", one_of(*LEARNING))},
+    check=check_config,
+    description="novel goals after a learning period, one row per novel goal")

@@ -105,12 +105,18 @@ Needs the ``rl`` extra: ``pip install ".[rl]"`` in a checkout (stable-baselines3
 
 from __future__ import annotations
 
+import importlib.util
 import time
 from typing import Any, Callable, Dict, Optional, Sequence
 
 import numpy as np
 
-import importlib.util
+import becca_cpp as bc
+
+from ..results.pool import report_progress
+from . import agents as registry
+from .deep_rl import DQN_PARAMS
+from .novel_goals import NOVEL_GOALS, PROGRESS_EVERY, GoalsProtocol, goal_masks
 
 __all__ = ["AGENT", "LABEL", "EPISODE_STEPS", "GOAL_SLOTS", "HER_PARAMS", "RELABEL_MODES", "SUBSET_BITS",
            "her_dqn_params", "subset_goals",
@@ -142,8 +148,6 @@ def her_dqn_params(learning_iterations: int, total_steps: int) -> Dict[str, Any]
     """The DQN hyperparameters for a protocol of ``learning_iterations`` learning movements and
     ``total_steps`` movements in all: deep_rl's DQN_PARAMS with the buffer, the start of
     learning and the exploration horizon fitted to the protocol (module docstring)."""
-    from .deep_rl import DQN_PARAMS
-
     params = {k: v for k, v in DQN_PARAMS.items() if not k.startswith("exploration_")}
     # Every movement stores one transition, and each reach in a goal phase one more (the goal
     # state observed); a reach takes at least one movement, so at most twice as many. Half
@@ -281,8 +285,6 @@ def _make_env_class():
 
         def __init__(self, world=None, goal=None, goal_slots: int = GOAL_SLOTS,
                      max_episode_steps: Optional[int] = EPISODE_STEPS, reset_arm_on_success: bool = False):
-            import becca_cpp as bc
-
             if not isinstance(goal_slots, (int, np.integer)) or isinstance(goal_slots, bool) or goal_slots < 1:
                 raise ValueError(f"goal_slots: expected a positive int, got {goal_slots!r}")
             if max_episode_steps is not None and (not isinstance(max_episode_steps, (int, np.integer))
@@ -614,11 +616,6 @@ def run_her_dqn(seed: int, protocol=None, *, scale: float = 1.0, learning: str =
     :data:`.goals.NOVEL_GOALS`); ``agent_seed`` SB3's seed (default derived from ``seed``);
     ``report(key, n)`` is told every 500 iterations (default: the worker's progress queue);
     ``overrides`` go to :class:`HerDQNAgent`."""
-    import becca_cpp as bc
-    from ._jobs import report_progress
-    from .goals import NOVEL_GOALS, PROGRESS_EVERY, GoalsProtocol, goal_masks
-    from . import agents as registry
-
     started = time.perf_counter()
     protocol = GoalsProtocol.scaled(scale, learning) if protocol is None else protocol
     goals = NOVEL_GOALS if goals is None else tuple(goals)

@@ -37,10 +37,17 @@ from typing import Dict, List, Optional, Sequence
 
 import numpy as np
 
+import becca_cpp as bc
+
+from .. import figures as figs
 from .._files import atomic_write_text
-from ._jobs import report_progress, run_jobs
+from ..loop import run
+from ..results.folders import staged_output_folder
+from ..results.kinds import ExperimentKind, agent_options, positive_int, positive_number
+from ..results.pool import report_progress, run_jobs
+from ..results.table import run_table, write_table
 from . import agents as registry
-from ._output import staged_output_folder
+from .deep_rl import missing_requirements, run_rl_job
 from .agents import COARSE_GROUPS, DEFAULT_REL_CONTEXT, SLC_CONTEXT, SLC_MAX_LENGTH, agent_names  # noqa: F401 (public names)
 from .statistics import ALPHA, MIN_SEEDS, one_sided_paired_test
 
@@ -151,7 +158,6 @@ class Protocol:
 
 def task_targets(task: str):
     """The targets (m, body frame) of subtask A or B."""
-    import becca_cpp as bc
     return {"A": bc.SUBTASK_A, "B": bc.SUBTASK_B}[task]
 
 
@@ -201,12 +207,8 @@ def run_job(job: Job) -> dict:
     BECCA loop is :func:`becca_cpp.run`, called once per block and continued from the last
     state (``reset=False``), so the world and the agent run uninterrupted through all epochs.
     """
-    import becca_cpp as bc
-    from becca_cpp.loop import run
-
     family = registry.get("reach", job.agent).family
     if family == "rl":  # SB3 runs its own loop; same protocol, world and record
-        from .deep_rl import run_rl_job
         return run_rl_job(job, agent_seed(job.seed, job.agent), hand_paths, _report)
 
     started = time.perf_counter()
@@ -436,8 +438,7 @@ def _goals_csv(records: Sequence[dict], protocol: Protocol) -> str:
 
 def _versions(agents: Sequence[str] = ()) -> dict:
     import matplotlib
-    import becca_cpp
-    versions = {"becca_cpp": getattr(becca_cpp, "__version__", "unknown"), "numpy": np.__version__,
+    versions = {"becca_cpp": getattr(bc, "__version__", "unknown"), "numpy": np.__version__,
                 "matplotlib": matplotlib.__version__, "python": platform.python_version(),
                 "platform": platform.platform()}
     if any(a in RL_AGENTS for a in agents):
@@ -502,7 +503,7 @@ def run_experiment(agents: Sequence[str], seeds: Sequence[int], out, protocol: P
     """Runs every (agent, seed) job, writes the output folder, returns the summary dict.
 
     Files in ``out``: results.csv (the long table of ``becca sweep``: one row per agent, seed
-    and block, :func:`becca_cpp.sweep.runner.run_table`), goals_per_block.csv (a view of it:
+    and block, :func:`becca_cpp.results.table.run_table`), goals_per_block.csv (a view of it:
     agent, seed, block, epoch, first_iteration, goals), summary.json, hand_paths.json, engines/sl-seed<k>.becca and
     engines/slc-seed<k>.becca (the S-Learning engines after the run) and, unless ``figures``
     is False, fig2_arm.png, fig3_hand_paths.png and fig4_goals_per_block.png.
@@ -510,13 +511,12 @@ def run_experiment(agents: Sequence[str], seeds: Sequence[int], out, protocol: P
     ``out`` must be missing or empty (with ``force``: an earlier becca output folder, which is
     replaced). The run writes into a hidden folder beside it, renamed to ``out`` only once
     every file is written; a failed or interrupted run leaves ``out`` as it was
-    (:mod:`._output`).
+    (:mod:`becca_cpp.results.folders`).
     """
     agents = list(dict.fromkeys(registry.get("reach", a).name for a in agents))  # "sl" -> "paper"
     if workers < 1:
         raise ValueError(f"workers must be >= 1, got {workers}")
     if any(a in RL_AGENTS for a in agents):
-        from .deep_rl import missing_requirements
         missing = missing_requirements()
         if missing:
             raise ImportError(missing)
@@ -566,14 +566,13 @@ def _run_experiment(agents, seeds, out: Path, final: Path, protocol: Protocol, w
     for a, rs in by_agent.items():
         summary["results"][a]["agent_seeds"] = [r["agent_seed"] for r in rs]
 
-    from ..sweep.runner import run_table, write_table
     ordered = [r for a in agents for r in by_agent[a]]
-    write_table(run_table("reach", ordered, protocol), out, format="csv")  # the long table, as becca sweep's
+    table = run_table("reach", KIND.version, ordered, lambda r: job_rows(r, protocol), protocol_options(protocol))
+    write_table(table, out, format="csv")  # the long table, as becca sweep's
     atomic_write_text(out / "goals_per_block.csv", _goals_csv(ordered, protocol))
     paths = {a: {str(r["seed"]): r.get("paths", {}) for r in rs} for a, rs in by_agent.items()}
     atomic_write_text(out / "hand_paths.json", json.dumps(paths))
     if figures:
-        from becca_cpp import figures as figs
         fig_files = figs.reach_figures(summary, paths, protocol, out,
                                        goals={a: np.array([r["goals_per_block"] for r in rs]) for a, rs in by_agent.items()})
         summary["files"].update(fig_files)
@@ -624,3 +623,55 @@ def report(summary: dict) -> str:
                      "(p is the largest over a claim's parts; docs/results.md).")
     lines.append(f"\nFiles in {summary.get('out', '.')}: " + ", ".join(summary["files"].values()))
     return "\n".join(lines)
+
+
+# --------------------------------------------------------------------------------------------
+# The sweep's kind "reach" (becca_cpp.results.kinds): one (agent, seed) job, one row per block
+
+
+def sweep_job(config: dict, seed: int) -> List[dict]:
+    """One (agent, seed) job of ``becca reach``: goals, memory and exploration per block."""
+    options = config["options"]
+    protocol = Protocol.paper(scale=options["scale"], block=options.get("block"))
+    job = Job(config["agent"], int(seed), protocol, engine_dir=None, record_paths=False,
+              agent_options=agent_options(config))
+    return job_rows(run_job(job), protocol)
+
+
+def job_rows(record: dict, protocol: Protocol) -> List[dict]:
+    """The rows of one job record (:func:`run_job`), one per block."""
+    epochs = protocol.block_epochs()
+    explored = record.get("explore_fraction_per_block") or [None] * protocol.n_blocks
+    return [{"block": i + 1, "epoch": epochs[i], "first_iteration": i * protocol.block,
+             "goals": int(goals), "memory": record["memory_per_block"][i], "explore_fraction": explored[i]}
+            for i, goals in enumerate(record["goals_per_block"])]
+
+
+def protocol_options(protocol: Protocol) -> Optional[dict]:
+    """The kind's options that give ``protocol``, or None if no options do.
+
+    ``{"scale": s}`` when ``Protocol.paper(scale=s) == protocol``, else ``{"scale": s, "block": b}``
+    when ``Protocol.paper(scale=s, block=b)`` is it; ``s`` is read off the first epoch or the block."""
+    first = protocol.epochs[0].iterations
+    scales = (first / 10_000, protocol.block / 1000)
+    for scale, block in [(s, None) for s in scales] + [(s, protocol.block) for s in scales]:
+        try:
+            if Protocol.paper(scale=scale, block=block) == protocol:
+                return {"scale": scale} if block is None else {"scale": scale, "block": block}
+        except ValueError:
+            pass
+    return None
+
+
+def check_config(config: dict) -> None:
+    """Refuse bad agent parameters before a sweep runs (builds the agent once)."""
+    make_agent(config["agent"], bc.ArmWorld(seed=0), 0, **dict(config["parameters"]))
+
+
+KIND = ExperimentKind(
+    "reach", sweep_job, tuple(a for a in AGENTS if a not in RL_AGENTS) + ("sl",),  # "sl": paper
+    metrics=("goals", "memory", "explore_fraction"),
+    # scale 1.0 and block 1000 * scale: the paper's protocol (Sec. II.D), as `becca reach`
+    options={"scale": (1.0, positive_number), "block": (None, positive_int)},
+    check=check_config,
+    description="the paper's reaching experiment (A1 / B / A2), one row per block")

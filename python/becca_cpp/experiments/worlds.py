@@ -32,103 +32,28 @@ from typing import Dict, List, Optional, Sequence
 
 import numpy as np
 
+import becca_cpp as bc
+
+from .. import worlds
+from ..results.pool import run_jobs
+from . import agents as registry
+from . import goals as arm_goals
+from .agents import episode_seed
+from .variants import VARIANTS
+
 __all__ = ["AGENTS", "VARIANTS", "make_agent", "run_one", "run_suite", "criterion", "table", "run_arm",
            "run_arm_protocol", "arm_table", "run_novel", "run_novel_goals", "novel_table", "main"]
-
-# The third round's learned projection (LEARNED_CONTEXT before the fourth round added max_frequency).
-_ROUND3_CONTEXT = {"min_frequency": 0.0, "min_recurrence": 0.001, "min_lift": 0.0, "by_lift": True,
-                   "tails_on_success": True, "erase_loops": True}
-
-# Tuning variants (docs/agent.md, "The default agent"): for_world(preset="paper", **params).
-# A variant with "preset": "learned" is relative to today's preset; the ones of the third and fourth
-# rounds pin what the preset has changed since, so they still run the agents measured then.
-VARIANTS: Dict[str, dict] = {
-    "recchain": {"record": True, "chains": True, "chain_cache": True},
-    "loops_rec001": {"learned_context": {"min_recurrence": 0.001, "erase_loops": True}, "max_length": 16},
-    "loops_all": {"learned_context": {"erase_loops": True}, "max_length": 16},
-    "loops_all_replan": {"learned_context": {"erase_loops": True}, "max_length": 16, "replan": True},
-    "all_replan": {"learned_context": {}, "max_length": 16, "replan": True},
-    # tails also after a followed plan's success (the history then holds the way to the plan)
-    "all_s": {"learned_context": {"tails_on_success": True}, "max_length": 16},
-    "loops_all_s": {"learned_context": {"tails_on_success": True, "erase_loops": True}, "max_length": 16},
-    "loops_all_replan_s": {"learned_context": {"tails_on_success": True, "erase_loops": True}, "max_length": 16,
-                           "replan": True},
-    "all_replan_s": {"learned_context": {"tails_on_success": True}, "max_length": 16, "replan": True},
-    "lift1_rec001_s": {"learned_context": {"min_recurrence": 0.001, "min_lift": 1.0, "tails_on_success": True},
-                       "max_length": 16},
-    "lead_s": {"learned_context": {"min_frequency": 0.1, "tails_on_success": True}, "max_length": 16},
-    "rec001_s_lr": {"learned_context": {"min_recurrence": 0.001, "tails_on_success": True, "erase_loops": True},
-                    "max_length": 16, "replan": True},
-    "lift1_rec001_s_lr": {"learned_context": {"min_recurrence": 0.001, "min_lift": 1.0, "tails_on_success": True,
-                                              "erase_loops": True}, "max_length": 16, "replan": True},
-    "rec01_s_lr": {"learned_context": {"min_recurrence": 0.01, "tails_on_success": True, "erase_loops": True},
-                   "max_length": 16, "replan": True},
-    "liftorder_rec001_s_lr": {"learned_context": {"min_recurrence": 0.001, "by_lift": True, "tails_on_success": True,
-                                                  "erase_loops": True}, "max_length": 16, "replan": True},
-    "liftorder_rec0001_s_lr": {"learned_context": {"min_recurrence": 0.0001, "by_lift": True,
-                                                   "tails_on_success": True, "erase_loops": True},
-                               "max_length": 16, "replan": True},
-    # after the final tables: the default plus continual recording (windows up to 5) and chains
-    "learned_chains": {"preset": "learned", "record": True, "max_window": 5, "chains": True, "chain_cache": True},
-    # the same with the chain search's exponential back-off (Planner chain_backoff)
-    "learned_chains_bo16": {"preset": "learned", "record": True, "max_window": 5, "chains": True, "chain_cache": True,
-                            "chain_backoff": 16},
-    # third round (issue 14's screen, docs/agent.md): the default with a lower long-run exploration
-    **{f"learned_end{name}": {"preset": "learned", "learned_context": _ROUND3_CONTEXT, "weaken_factor": 0.5,
-                              "coarse_record_view": None,
-                              "exploration": {"start": 0.3, "end": end, "half_life": 2000.0}}
-       for name, end in (("0", 0.0), ("002", 0.02), ("001", 0.01))},
-    # fourth round (issue 14's transfer screen, docs/agent.md): the learned projection also leaves out the bits
-    # seen in more than a fraction of the states (learned_context's max_frequency)
-    **{f"learned_maxf{str(f).replace('.', '')}": {"preset": "learned", "weaken_factor": 0.5, "coarse_record_view": None,
-                                                  "learned_context": {**_ROUND3_CONTEXT, "max_frequency": f}}
-       for f in (0.5, 0.6, 0.7, 0.8, 0.85, 0.9)},
-    # ... and a failed plan's weight multiplied by 0.1 instead of 0.5: the default since the fourth round
-    "learned_maxf08_w01": {"preset": "learned", "weaken_factor": 0.1, "coarse_record_view": None,
-                           "learned_context": {**_ROUND3_CONTEXT, "max_frequency": 0.8}},
-    # fifth round (issue 13's arm novel goals, docs/agent.md): continual recording over the coarse view learned
-    # from co-activation counts (coarse_record_view), min_support 30 / 10
-    **{f"learned_coarse{m}": {"preset": "learned", "weaken_factor": 0.1,
-                              "learned_context": {**_ROUND3_CONTEXT, "max_frequency": 0.8},
-                              "coarse_record_view": {"min_support": m, "max_frequency": 0.8, "first_update": 1000,
-                                                     "require_cover": True, "only_if_refined": False}}
-       for m in (10, 30)},
-    # round 5c (speed, docs/agent.md): at most one chain search per k steps (Planner chain_interval)
-    **{f"learned_ci{k}": {"preset": "learned", "chain_interval": k, "coarse_record_view": None} for k in (10, 30, 100)},
-    # round 5e: the view set only when it leaves out a bit; with / without the cover condition (i: the default since)
-    **{f"learned_coarse30{tag}": {"preset": "learned", "weaken_factor": 0.1,
-                                  "learned_context": {**_ROUND3_CONTEXT, "max_frequency": 0.8},
-                                  "coarse_record_view": {"min_support": 30, "max_frequency": 0.8, "first_update": 1000,
-                                                         "require_cover": cover, "only_if_refined": True}}
-       for tag, cover in (("r", True), ("i", False))},
-    # ninth round (speed, docs/agent.md): the chain search's work budget (Planner work_budget; 40k is the
-    # default's since; rounds 9a/9b measured these names with the unit before it counted query reads)
-    **{f"learned_wb{k}k": {"preset": "learned", "work_budget": k * 1000} for k in (20, 40, 80)},
-    "learned_chains_bo64": {"preset": "learned", "record": True, "max_window": 5, "chains": True, "chain_cache": True,
-                            "chain_backoff": 64},
-    "lift1_rec01_s_lr": {"learned_context": {"min_recurrence": 0.01, "min_lift": 1.0, "tails_on_success": True,
-                                             "erase_loops": True}, "max_length": 16, "replan": True},
-    "lead": {"learned_context": {"min_frequency": 0.1}, "max_length": 16},
-    "rec01": {"learned_context": {"min_recurrence": 0.01}, "max_length": 16},
-    "rec001": {"learned_context": {"min_recurrence": 0.001}, "max_length": 16},
-    "lift1_rec01": {"learned_context": {"min_recurrence": 0.01, "min_lift": 1.0}, "max_length": 16},
-    "lift1_rec001": {"learned_context": {"min_recurrence": 0.001, "min_lift": 1.0}, "max_length": 16},
-    "lift15_rec001": {"learned_context": {"min_recurrence": 0.001, "min_lift": 1.5}, "max_length": 16},
-    "all16": {"learned_context": {}, "max_length": 16},
-}
 
 AGENTS = ("default", "paper", "qlearning", "random") + tuple(VARIANTS)  # the registry's "worlds" entries
 
 
 def agent_seed(seed: int, agent: str) -> int:
     """The agent's own seed: from the world seed and the agent's name (.agents.name_stream)."""
-    from . import agents as registry
     return registry.agent_seed("worlds", agent, seed)
 
 
 def make_agent(name: str, world, seed: int):
     """The controller ``name`` for ``world`` with its own seed ``seed``."""
-    from . import agents as registry
     return registry.make_agent("worlds", name, world, seed)[0]
 
 
@@ -141,8 +66,6 @@ def _seeded_as(job, index: int, agent_name: str) -> str:
 def run_one(job) -> dict:
     """One agent on one world for its budget: ``job`` = (world, agent, seed, budget or None[,
     seeded_as]); ``seeded_as`` (default: the agent's name) is the name whose agent seed it uses."""
-    from becca_cpp import worlds
-
     world_name, agent_name, seed, budget = job[:4]
     seeded_as = _seeded_as(job, 4, agent_name)
     case = worlds.CASES[world_name]
@@ -181,7 +104,6 @@ def run_one(job) -> dict:
 def _check_paired(paired: Optional[str]) -> None:
     """ValueError unless ``paired`` is None or the name of an agent of this experiment."""
     if paired is not None:
-        from . import agents as registry
         registry.get("worlds", paired)  # ValueError naming the agents for an unknown name
 
 
@@ -192,7 +114,6 @@ def run_suite(world_names: Sequence[str], agents: Sequence[str], seeds: Sequence
     _check_paired(paired)
     jobs = [(w, a, int(s), budget, paired) for w in world_names for a in agents for s in seeds]
     # Longest first, so the two workers finish together.
-    from becca_cpp import worlds
     jobs.sort(key=lambda j: -(j[3] or worlds.CASES[j[0]].budget))
     return _run_jobs(run_one, jobs, workers, progress,
                      lambda r: f"{r['world']} {r['agent']} {r['seed']}: {r['reward_per_step']:.4f} "
@@ -202,8 +123,6 @@ def run_suite(world_names: Sequence[str], agents: Sequence[str], seeds: Sequence
 def _run_jobs(function, jobs, workers: int, progress: bool, line=None) -> List[dict]:
     """The experiments' job runner (._jobs.run_jobs) in niced workers; ``line(record)`` is
     printed to stderr for every finished job when ``progress``."""
-    from ._jobs import run_jobs
-
     return run_jobs(function, jobs, max(1, workers), len(jobs), "worlds", progress=False, nice=10,
                     on_result=(lambda r: print("  " + line(r), file=sys.stderr)) if progress and line else None)
 
@@ -218,9 +137,6 @@ def run_arm(job) -> dict:
     """One agent through the arm protocol on :class:`becca_cpp.worlds.BitsOnlyArm`:
     ``job`` = (agent, seed, scale[, seeded_as]), ``seeded_as`` as in :func:`run_one`. Returns
     goals per block and the step times."""
-    import becca_cpp as bc
-    from becca_cpp import worlds
-
     agent_name, seed, scale = job[:3]
     seeded_as = _seeded_as(job, 3, agent_name)
     world = worlds.BitsOnlyArm(seed=seed)
@@ -292,10 +208,6 @@ NOVEL_PHASE = 2000
 
 def _novel_setup(world_name: str, seed: int):
     """(world, goal masks by name) for a novel-goals run."""
-    import becca_cpp as bc
-    from becca_cpp import worlds
-    from . import goals as arm_goals
-
     if world_name == "corridor20":
         world = worlds.Corridor(20, seed=seed)
         return world, {f"cell_{c}": world.cell_mask(0, c)[np.newaxis] for c in (7, 13, 17)}
@@ -321,7 +233,6 @@ def novel_agent_seed(seed: int, agent: str, repeat: int = 0) -> int:
     repeat."""
     if repeat == 0:
         return agent_seed(seed, agent)
-    from . import agents as registry
     return registry.derive_seed(seed, registry.get("worlds", agent).seed_stream, repeat)
 
 
@@ -329,10 +240,6 @@ def run_novel(job) -> dict:
     """``job`` = (world name, agent, seed[, repeat[, seeded_as]]): the learning period, then
     every novel goal. The world (its seeds, its resets) is the same in every repeat; the agent's
     own seed is :func:`novel_agent_seed` of ``seeded_as`` (as in :func:`run_one`)."""
-    import becca_cpp as bc
-
-    from .agents import episode_seed
-
     world_name, agent_name, seed = job[:3]
     repeat = int(job[3]) if len(job) > 3 else 0
     seeded_as = _seeded_as(job, 4, agent_name)
@@ -413,8 +320,6 @@ def _means(records: List[dict]) -> Dict[str, Dict[str, float]]:
 def criterion(records: List[dict], agent: str, reference: str = "qlearning",
               world_names: Optional[Sequence[str]] = None) -> dict:
     """The selection criterion: geometric mean over worlds of (R + 1/T) / (R_ref + 1/T), and wins."""
-    from becca_cpp import worlds
-
     means = _means(records)
     names = [w for w in (world_names or means) if agent in means.get(w, {}) and reference in means.get(w, {})]
     logs, wins, losses = [], 0, 0
@@ -436,7 +341,6 @@ def table(records: List[dict], agents: Sequence[str], world_names: Sequence[str]
         by.setdefault((r["world"], r["agent"]), []).append(r["reward_per_step"])
     header = "| world | " + " | ".join(agents) + (" | ratio default / Q |" if "default" in agents and "qlearning" in agents else " |")
     lines = [header, "|" + "---|" * (len(agents) + 1 + ("default" in agents and "qlearning" in agents))]
-    from becca_cpp import worlds
     for w in world_names:
         cells = []
         for a in agents:
@@ -464,8 +368,6 @@ def _seeds(text: str) -> List[int]:
 
 def main(argv: Optional[List[str]] = None) -> int:
     """The command line: the suite (default), ``--arm`` or ``--novel``; prints markdown tables."""
-    from becca_cpp import worlds
-
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--seeds", default="0-4", help="world seeds, e.g. 0-4 or 10-19 (default 0-4: tuning)")
     parser.add_argument("--agents", default="default,qlearning,random,paper")

@@ -14,6 +14,8 @@ from typing import Dict, List
 
 import numpy as np
 
+from ..figures import _pyplot, save_figure
+
 __all__ = ["sweep_figures"]
 
 
@@ -33,8 +35,6 @@ def _curve(rows: List[dict], metric: str):
 
 def sweep_figures(rows: List[dict], spec, tuning: dict, out: Path) -> Dict[str, str]:
     """Writes the figures into ``out``; returns {name: file name} of those written."""
-    from becca_cpp.figures import _pyplot, save_figure
-
     plt = _pyplot()
     from matplotlib.ticker import MaxNLocator
     metric = spec.criterion.metric

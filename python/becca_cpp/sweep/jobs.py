@@ -1,17 +1,16 @@
 """Sweep jobs, their keys, and the job files that make a sweep resumable.
 
-A job is one (experiment, options, agent, parameters, seed). Its key is a hash of exactly
-those inputs (and the kind's version), so the same job always has the same key, wherever and
-whenever it runs. A finished job is one file ``DIR/jobs/<key>.json`` holding its inputs and
-rows, written atomically by the driver as the job's result arrives; a sweep run again reads
-the files it finds and runs only the jobs without one. The table is assembled from these
-files, one per key, so a job retried by Ray (or run twice by two interrupted sweeps) is
-counted once.
+A job is one (experiment, options, agent, parameters, seed); its key
+(:func:`becca_cpp.results.jobs.job_key`) is a hash of exactly those inputs, so the same job
+always has the same key, wherever and whenever it runs. A finished job is one file
+``DIR/jobs/<key>.json`` holding its inputs and rows, written atomically by the driver as the
+job's result arrives; a sweep run again reads the files it finds and runs only the jobs
+without one. The table is assembled from these files, one per key, so a job retried by Ray
+(or run twice by two interrupted sweeps) is counted once.
 """
 
 from __future__ import annotations
 
-import hashlib
 import json
 import math
 import os
@@ -19,22 +18,16 @@ import socket
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable, List, Mapping, Optional
+from typing import Callable, List, Optional
 
 from .._files import atomic_write_text
+from ..results.jobs import job_key
+from ..results.jobs import plain as _plain
+from ..results.kinds import KINDS
 
 __all__ = ["SweepJob", "job_key", "execute", "JobStore"]
 
 JOB_FILE_VERSION = 1
-
-
-def job_key(experiment: str, kind_version: str, options: Mapping, agent: str, parameters: Mapping,
-            seed: int) -> str:
-    """20 hex digits of the SHA-256 of the job's inputs (canonical JSON)."""
-    text = json.dumps({"experiment": experiment, "kind_version": kind_version, "options": dict(options),
-                       "agent": agent, "parameters": dict(parameters), "seed": int(seed)},
-                      sort_keys=True, separators=(",", ":"))
-    return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
 @dataclass(frozen=True)
@@ -64,17 +57,6 @@ def execute(job: SweepJob) -> dict:
             "host": socket.gethostname(), "pid": os.getpid()}
 
 
-def _plain(value):
-    """NumPy scalars as Python ones (for JSON); lists and dicts element by element."""
-    if hasattr(value, "item") and hasattr(value, "dtype") and getattr(value, "ndim", 1) == 0:
-        return value.item()
-    if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
-    if isinstance(value, dict):
-        return {str(k): _plain(v) for k, v in value.items()}
-    return value
-
-
 # Largest block number and largest integer a job row may hold (a file is hostile input: a
 # huge or infinite number would overflow the table or win the selection).
 _MAX_BLOCK = 10 ** 9
@@ -86,8 +68,6 @@ def _valid_rows(rows) -> bool:
     int ``block`` from 1 to 10**9, the registered kinds' metrics numbers (or null: a str there
     would silently drop the seed from a selection), and every number finite (or NaN, a missing
     value) and within the int64 range."""
-    from .kinds import KINDS
-
     if not isinstance(rows, list) or not rows:
         return False
     metrics = {m for kind in KINDS.values() for m in kind.metrics}

@@ -6,8 +6,8 @@
    seeds (:class:`.spec.Criterion`).
 3. **Test phase**: the chosen configurations on the test seeds.
 
-Then, from the job files: ``results.parquet`` (or ``results.csv``), ``summary.json`` and the
-figures ``fig_tune.png`` and ``fig_test.png``. Jobs that have a file are not run again.
+Then, from the job files: ``results.parquet`` (or ``results.csv``; :mod:`becca_cpp.results.table`),
+``summary.json`` and the figures ``fig_tune.png`` and ``fig_test.png``. Jobs that have a file are not run again.
 """
 
 from __future__ import annotations
@@ -18,24 +18,20 @@ import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable, Dict, List, Mapping, Optional, Sequence
+from typing import Callable, Dict, List, Optional, Sequence
 
 import numpy as np
 
-from .._files import atomic_path, atomic_write_text
-from ..experiments._output import check_target
+from .._files import atomic_write_text
+from ..results.folders import check_target
+from ..results.table import LEADING_COLUMNS, job_table_rows, write_table
 from .backends import open_backend
+from .figures import sweep_figures
 from .jobs import JobStore, SweepJob, job_key
 from .kinds import get_kind
 from .spec import SweepSpec, config_id
 
-__all__ = ["SweepError", "report", "run_sweep", "table_rows", "job_table_rows", "run_table", "write_table",
-           "LEADING_COLUMNS"]
-
-# The first columns of the table, in this order; then param_<name> (agent parameters),
-# option_<name> (experiment options), the job's row columns, job_seconds and job.
-LEADING_COLUMNS = ("experiment", "phase", "label", "agent", "config", "seed", "block")
-
+__all__ = ["SweepError", "report", "run_sweep", "table_rows", "job_table_rows", "write_table", "LEADING_COLUMNS"]
 
 class SweepError(RuntimeError):
     """A sweep that ran but could not finish (jobs failed, a criterion found no rows)."""
@@ -218,7 +214,6 @@ def run_sweep(spec: SweepSpec, out, backend: str = "local", workers: Optional[in
         "files": {"table": table_file, "summary": "summary.json", "jobs": "jobs/"},
     }
     if figures:
-        from .figures import sweep_figures
         summary["files"].update(sweep_figures(rows, spec, tuning, out))
     atomic_write_text(out / "summary.json", json.dumps(summary, indent=1) + "\n")
     return summary
@@ -236,11 +231,6 @@ def _per_block_mean(jobs_rows: List[List[dict]], metric: str) -> Dict[str, float
             if isinstance(v, (int, float)) and not isinstance(v, bool):
                 by_block.setdefault(r["block"], []).append(float(v))
     return {str(b): round(float(np.mean(v)), 4) for b, v in sorted(by_block.items())}
-
-
-def _cell(value):
-    """Lists and dicts become JSON text so that every column holds scalars."""
-    return json.dumps(value, sort_keys=True) if isinstance(value, (list, dict)) else value
 
 
 def table_rows(spec: SweepSpec, entries: Sequence[_Entry], store: JobStore) -> List[dict]:
@@ -262,99 +252,6 @@ def table_rows(spec: SweepSpec, entries: Sequence[_Entry], store: JobStore) -> L
                                e.job.config["parameters"], parameter_names, spec.options, option_names,
                                data["rows"], data.get("seconds"), e.job.key)
     return rows
-
-
-def job_table_rows(experiment: str, phase: str, label: str, agent: str, config: str, seed: int,
-                   parameters: Mapping, parameter_names: Sequence[str], options: Mapping,
-                   option_names: Sequence[str], job_rows: Sequence[dict], seconds, key) -> List[dict]:
-    """The table rows of one job: its row dicts (each with a ``block``) under the leading
-    columns, then ``param_<name>`` and ``option_<name>`` for the given names, the job's own
-    columns, ``job_seconds`` and ``job`` (its key)."""
-    rows = []
-    for r in job_rows:
-        row = {"experiment": experiment, "phase": phase, "label": label, "agent": agent,
-               "config": config, "seed": seed, "block": r["block"]}
-        row.update({f"param_{n}": _cell(parameters.get(n)) for n in parameter_names})
-        row.update({f"option_{n}": _cell(options[n]) for n in option_names})
-        row.update({k: _cell(v) for k, v in r.items() if k != "block"})
-        row["job_seconds"] = seconds
-        row["job"] = key
-        rows.append(row)
-    return rows
-
-
-def run_table(experiment: str, records: Sequence[dict], protocol) -> List[dict]:
-    """The long table of a ``becca reach`` or ``becca goals`` run, from its job records.
-
-    The same rows and columns a sweep has for the same jobs (the rows by the kind's own
-    record-to-rows function), with ``phase`` "run", ``label`` the agent, ``config``
-    "default" and no ``param_`` columns. The ``option_`` columns and the ``job`` key are those
-    of a sweep with the options that give ``protocol``; for a protocol that no options give
-    (built by hand, not by ``--scale``/``--block``) there are no ``option_`` columns and
-    ``job`` is empty."""
-    from .jobs import _plain
-    from .kinds import goals_options, goals_rows, reach_options, reach_rows
-
-    to_rows, to_options = {"reach": (reach_rows, reach_options), "goals": (goals_rows, goals_options)}[experiment]
-    options = to_options(protocol)
-    version = get_kind(experiment).version
-    rows = []
-    for r in records:
-        key = None if options is None else job_key(experiment, version, options, r["agent"], {}, r["seed"])
-        job_rows = [{str(k): _plain(v) for k, v in row.items()} for row in to_rows(r, protocol)]
-        rows += job_table_rows(experiment, "run", r["agent"], r["agent"], config_id({}), int(r["seed"]), {}, (),
-                               options or {}, sorted(options or {}), job_rows, round(float(r["seconds"]), 4), key)
-    return rows
-
-
-def _columns(rows: List[dict]) -> List[str]:
-    columns: Dict[str, None] = {}
-    for r in rows:
-        for k in r:
-            columns.setdefault(k, None)
-    return list(columns)
-
-
-def write_table(rows: List[dict], out: Path, format: Optional[str] = None) -> str:
-    """Writes ``results.parquet`` (pyarrow installed) or ``results.csv``; returns the name."""
-    columns = _columns(rows)
-    if format is None:
-        try:
-            import pyarrow  # noqa: F401
-            format = "parquet"
-        except ImportError:
-            format = "csv"
-    if format == "parquet":
-        import pyarrow as pa
-        import pyarrow.parquet as pq
-        arrays = {}
-        for c in columns:
-            values = [r.get(c) for r in rows]
-            present = [v for v in values if v is not None]
-            if present and all(isinstance(v, bool) for v in present):
-                kind = pa.bool_()
-            elif present and all(isinstance(v, int) and not isinstance(v, bool) for v in present):
-                kind = pa.int64()
-            elif present and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in present):
-                kind = pa.float64()
-                values = [None if v is None else float(v) for v in values]
-            else:
-                kind = pa.string()
-                values = [None if v is None else (v if isinstance(v, str) else json.dumps(v)) for v in values]
-            arrays[c] = pa.array(values, type=kind)
-        table = pa.table(arrays)
-        with atomic_path(out / "results.parquet") as tmp:
-            pq.write_table(table, tmp)
-        return "results.parquet"
-    import csv
-    import io
-    text = io.StringIO()
-    writer = csv.DictWriter(text, fieldnames=columns, lineterminator="\n")
-    writer.writeheader()
-    for r in rows:
-        writer.writerow({k: ("" if v is None else v) for k, v in r.items()})
-    atomic_write_text(out / "results.csv", text.getvalue())
-    return "results.csv"
 
 
 def report(summary: dict) -> str:

@@ -29,6 +29,7 @@ message starts with the path of the bad key (``tune[0].parameters.alpha: ...``).
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 from dataclasses import dataclass, field
@@ -37,6 +38,9 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
+from ..results.kinds import SpecError
+from .kinds import get_kind
+
 __all__ = ["SpecError", "SweepSpec", "TunedAgent", "Criterion", "load_spec", "parse_spec",
            "expand_search", "config_id"]
 
@@ -44,10 +48,6 @@ _TOP_KEYS = ("experiment", "description", "tune_seeds", "test_seeds", "baselines
 _SELECT_KEYS = ("metric", "blocks", "mode")
 _TUNE_KEYS = ("agent", "label", "search", "samples", "seed", "parameters")
 _RANGE_KEYS = ("low", "high", "log", "integer")
-
-
-class SpecError(ValueError):
-    """A sweep file that cannot be run; the message names the bad key."""
 
 
 @dataclass(frozen=True)
@@ -273,7 +273,6 @@ def config_id(parameters: Mapping) -> str:
     """A short stable name of a parameter dict: "default" for none, else 8 hex digits of a hash."""
     if not parameters:
         return "default"
-    import hashlib
     text = json.dumps(parameters, sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()[:8]
 
@@ -312,8 +311,6 @@ def _tuned(entry, index: int, agents: Sequence[str]) -> TunedAgent:
 
 def parse_spec(data: Mapping) -> SweepSpec:
     """Check a parsed sweep file (a dict) against the registered experiment kinds."""
-    from .kinds import get_kind
-
     _unknown(data, _TOP_KEYS, "")
     if "experiment" not in data:
         _fail("experiment", "missing (the experiment kind to run, e.g. \"reach\")")

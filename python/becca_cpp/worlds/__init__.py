@@ -6,7 +6,8 @@ nothing else: no layout, no group names.
 
 - :class:`Corridor`, :class:`GridWorld` (with options for a noisy sensor, random distractor
   bits, a delayed reward and a moving target) and :class:`TwoRooms` (the held-out world) are
-  written here in plain Python;
+  written here in plain Python; so is :class:`BareCorridor` (no reward bit, the goal the far
+  cell's bit: the tests' and quick sweeps' corridor, not part of the suite);
 - :func:`gym_world` wraps a Gymnasium task through :class:`becca_cpp.gym.GymWorld` and picks its
   goal bit (:class:`GoalBitWorld`);
 - :class:`BitsOnlyArm` shows the agent only the bits of :class:`becca_cpp.ArmWorld`.
@@ -22,7 +23,9 @@ from typing import Callable, Dict, Optional, Tuple
 
 import numpy as np
 
-__all__ = ["Corridor", "GridWorld", "TwoRooms", "GoalBitWorld", "BitsOnlyArm", "WorldCase",
+from .._core import ArmWorld
+
+__all__ = ["BareCorridor", "Corridor", "GridWorld", "TwoRooms", "GoalBitWorld", "BitsOnlyArm", "WorldCase",
            "SUITE", "HELD_OUT", "CASES", "make", "gym_world"]
 
 _MOVES = ((-1, 0), (1, 0), (0, -1), (0, 1))  # up, down, left, right
@@ -180,6 +183,84 @@ class Corridor(GridWorld):
         super().__init__(rows=1, cols=n_cells, start=(0, 0), target=(0, n_cells - 1), **kwargs)
 
 
+class BareCorridor:
+    """A 1-D corridor with nothing but position and command bits: the corridor of the tests
+    and of quick sweeps (``experiment = "corridor"``, :mod:`becca_cpp.experiments.corridor`).
+
+    State bits: ``n_cells`` one-hot position bits, then two command bits (left, right) holding
+    the command that produced the state. The goal is the last cell's bit (there is no reward
+    bit, unlike :class:`Corridor`). One step after it is reached the walker is put back at
+    cell 0, so the best policy reaches the goal once every ``n_cells`` steps.
+    ``with_info=False`` drops ``info`` (a world without it, for the loop's tests)."""
+
+    LEFT, RIGHT = 0, 1  # index into the two command bits
+
+    def __init__(self, n_cells=5, with_info=True):
+        self.n_cells = n_cells
+        self.n_bits = n_cells + 2
+        self.command_mask = np.zeros(self.n_bits, dtype=bool)
+        self.command_mask[n_cells:] = True
+        self.position = 0
+        self._reached = False
+        self.iteration = 0
+        self.with_info = with_info
+        self._info = {}
+
+    def __getattr__(self, name):
+        # ``info`` exists only with with_info=True, so run() sees a world without info.
+        if name == "info" and self.__dict__.get("with_info"):
+            return self._info
+        raise AttributeError(name)
+
+    def goal_mask(self):
+        """The far cell's bit."""
+        mask = np.zeros(self.n_bits, dtype=bool)
+        mask[self.n_cells - 1] = True
+        return mask
+
+    def cell_mask(self, cell):
+        """The bit of ``cell`` alone."""
+        mask = np.zeros(self.n_bits, dtype=bool)
+        mask[cell] = True
+        return mask
+
+    def command(self, *moves):
+        """The command of ``moves`` (LEFT, RIGHT; none: the no-op)."""
+        command = np.zeros(self.n_bits, dtype=bool)
+        for move in moves:
+            command[self.n_cells + move] = True
+        return command
+
+    def state_at(self, cell, *moves):
+        """The state at ``cell`` after the command of ``moves``."""
+        return self.cell_mask(cell) | self.command(*moves)
+
+    def reset(self, seed=None):
+        """Back to cell 0 (``seed`` is accepted and unused: the corridor is deterministic)."""
+        self.position = 0
+        self._reached = False
+        self.iteration = 0
+        return self.state_at(0)
+
+    def step(self, command):
+        """Carry out ``command`` (right minus left, clipped to the corridor); the new state."""
+        command = np.asarray(command, dtype=bool)
+        if command.shape != (self.n_bits,) or (command & ~self.command_mask).any():
+            raise ValueError(f"command: expected {self.n_bits} bits with only the two command bits set")
+        if self._reached:
+            self.position = 0  # the next "target" is presented: start over
+        else:
+            move = int(command[self.n_cells + self.RIGHT]) - int(command[self.n_cells + self.LEFT])
+            self.position = min(max(self.position + move, 0), self.n_cells - 1)
+        self._reached = self.position == self.n_cells - 1
+        self.iteration += 1
+        self._info = {"reached": self._reached, "position": self.position,
+                      "xy": np.array([float(self.position), 0.0]), "label": "corridor"}
+        state = self.cell_mask(self.position)
+        state[self.n_cells:] = command[self.n_cells:]
+        return state
+
+
 class TwoRooms(GridWorld):
     """The held-out world: two 4 x 4 rooms side by side joined by a one-cell door, with a
     noisy sensor (5%) and two distractor bits; start in the top-left corner of the left room,
@@ -283,8 +364,7 @@ class BitsOnlyArm:
     agent never calls it."""
 
     def __init__(self, seed: Optional[int] = None):
-        import becca_cpp as bc
-        self._world = bc.ArmWorld(seed=seed)
+        self._world = ArmWorld(seed=seed)
         self.n_bits = int(self._world.n_bits)
         self.command_mask = np.asarray(self._world.command_mask, dtype=bool)
         self._goal = np.asarray(self._world.goal_mask(), dtype=bool)
