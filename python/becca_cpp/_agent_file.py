@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import base64
 import json
+import math
 import numbers
 import struct
 import sys
@@ -138,17 +139,34 @@ def decode(value, callables: Dict[str, Any], missing: list):
         raise ValueError("agent file: malformed description (an untagged object)")
     (tag, body), = value.items()
     if tag == "__array__":
-        shape = [int(n) for n in body["shape"]]
+        shape = body["shape"]
+        if not isinstance(shape, list) or not all(type(n) is int and n >= 0 for n in shape):
+            raise ValueError(f"agent file: an array's shape must be a list of ints >= 0, got {shape!r}")
+        count = math.prod(shape)
         if "bits" in body:
+            if body.get("dtype") != "|b1":
+                raise ValueError("agent file: only bool arrays are stored packed (dtype |b1)")
             packed = np.frombuffer(base64.b64decode(body["bits"], validate=True), dtype=np.uint8)
-            count = int(np.prod(shape))
             if packed.size != (count + 7) // 8:
                 raise ValueError("agent file: a packed array does not match its shape")
             return np.unpackbits(packed, count=count).astype(bool).reshape(shape)
         dtype = np.dtype(body["dtype"])
         if dtype.kind not in "biuf":
             raise ValueError(f"agent file: arrays of dtype {dtype} are not stored in agent files")
-        return np.array(body["data"], dtype=dtype).reshape(shape)
+        data = body["data"]
+        if not isinstance(data, list) or len(data) != count:
+            raise ValueError(f"agent file: an array's data does not match its shape {shape}")
+        if dtype.kind in "iu":  # ints only, each within the dtype (a float would be cut silently)
+            info = np.iinfo(dtype)
+            if not all(type(v) is int and info.min <= v <= info.max for v in data):
+                raise ValueError(f"agent file: an array of dtype {dtype} holds a value that is not an int "
+                                 f"from {info.min} to {info.max}")
+        elif dtype.kind == "b":
+            if not all(type(v) is bool for v in data):
+                raise ValueError("agent file: a bool array holds a value that is not true or false")
+        elif not all(type(v) in (int, float) for v in data):
+            raise ValueError(f"agent file: an array of dtype {dtype} holds a value that is not a number")
+        return np.array(data, dtype=dtype).reshape(shape)
     if tag == "__goal__":
         return Goal(decode(body, callables, missing))
     if tag == "__schedule__":

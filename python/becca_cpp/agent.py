@@ -213,6 +213,14 @@ def _route(name: str) -> str:
 #   5. LearnedProjection.after_observe(...)     learned-projection tails of a judged history
 # ----------------------------------------------------------------------------------------
 
+# Bounds of a saved agent's state (set_state): ids are the engine's int64s; a counter may be
+# at most 2**62, which leaves 2**62 steps before it could leave the int64 range. And the
+# events Engine.observe returns.
+_MAX_STATE_INT = 2 ** 63 - 1
+_MAX_COUNTER = 2 ** 62
+ENGINE_EVENTS = ("none", "stored", "following", "success", "failure")
+
+
 class ObservationMask:
     """The engine and the Planner see ``state & mask`` instead of the state (keyword
     ``observation_mask``; docs/agent.md, "Observation mask"). ``mask`` includes the command
@@ -435,8 +443,8 @@ class GoalReplay:
         packed = np.asarray(state["states"])
         starts = np.asarray(state["starts"])
         seen = state["seen"]
-        if not isinstance(seen, (int, np.integer)) or isinstance(seen, bool) or seen < 0:
-            raise ValueError(f"goal_replay: 'seen' must be an int >= 0, got {seen!r}")
+        if not isinstance(seen, (int, np.integer)) or isinstance(seen, bool) or not 0 <= seen <= _MAX_COUNTER:
+            raise ValueError(f"goal_replay: 'seen' must be an int from 0 to {_MAX_COUNTER}, got {seen!r}")
         kept = min(int(seen), size)
         row = (n_bits + 7) // 8
         if packed.dtype != np.uint8 or packed.shape != (kept, row) or starts.dtype != bool or starts.shape != (kept,):
@@ -647,8 +655,10 @@ class LearnedProjection:
             unpacked = np.unpackbits(packed, axis=1)
             if unpacked[:, n_bits:].any():
                 raise ValueError(f"learned_projection: a goal mask has a bit at or above n_bits = {n_bits}")
-            if not isinstance(goal_states, (int, np.integer)) or isinstance(goal_states, bool) or goal_states < 0:
-                raise ValueError(f"learned_projection: 'goal_states' must be an int >= 0, got {goal_states!r}")
+            if (not isinstance(goal_states, (int, np.integer)) or isinstance(goal_states, bool)
+                    or not 0 <= goal_states <= _MAX_COUNTER):
+                raise ValueError(f"learned_projection: 'goal_states' must be an int from 0 to {_MAX_COUNTER}, "
+                                 f"got {goal_states!r}")
             if not (isinstance(counts, np.ndarray) and counts.dtype == np.uint64 and counts.shape == (n_bits,)):
                 raise ValueError(f"learned_projection: 'goal_counts' must be a uint64 array ({n_bits},)")
             if (counts > np.uint64(goal_states)).any():
@@ -679,8 +689,10 @@ class LearnedProjection:
                 and packed.dtype == np.uint8 and packed.shape == (k, row)):
             raise ValueError(f"learned_projection: 'narrowing' needs plans and successes (int64, k) and starts "
                              f"(uint8, k x {row})")
-        if k and ((plans < 0).any() or (successes < 1).any() or len(np.unique(plans)) != k):
-            raise ValueError("learned_projection: narrowing plan ids must be distinct and >= 0, successes >= 1")
+        if k and ((plans < 0).any() or (successes < 1).any() or (successes > _MAX_COUNTER).any()
+                  or len(np.unique(plans)) != k):
+            raise ValueError(f"learned_projection: narrowing plan ids must be distinct and >= 0, successes from 1 "
+                             f"to {_MAX_COUNTER}")
         bits = np.unpackbits(packed, axis=1)
         if bits[:, n_bits:].any():
             raise ValueError(f"learned_projection: a narrowing start state has a bit at or above n_bits = {n_bits}")
@@ -689,18 +701,18 @@ class LearnedProjection:
         if followed is not None:
             plan, weight, state = (followed.get("plan"), followed.get("weight"), followed.get("state")) \
                 if isinstance(followed, dict) else (None, None, None)
-            if (not isinstance(plan, (int, np.integer)) or isinstance(plan, bool) or plan < 0
+            if (not isinstance(plan, (int, np.integer)) or isinstance(plan, bool) or not 0 <= plan <= _MAX_STATE_INT
                     or not isinstance(weight, (int, float)) or isinstance(weight, bool) or not np.isfinite(weight)
                     or not isinstance(state, np.ndarray) or state.dtype != np.uint8 or state.shape != (row,)
                     or np.unpackbits(state)[n_bits:].any()):
-                raise ValueError("learned_projection: 'followed' must be None or a plan id, a finite weight and "
-                                 f"a packed state of {row} bytes")
+                raise ValueError(f"learned_projection: 'followed' must be None or a plan id (0 to {_MAX_STATE_INT}), "
+                                 f"a finite weight and a packed state of {row} bytes")
             followed = (int(plan), float(weight), np.unpackbits(state)[:n_bits].astype(bool))
         else:
             followed = (None, 0.0, None)
         narrowed = part.get("narrowed", 0)
-        if not isinstance(narrowed, (int, np.integer)) or isinstance(narrowed, bool) or narrowed < 0:
-            raise ValueError(f"learned_projection: 'narrowed' must be an int >= 0, got {narrowed!r}")
+        if not isinstance(narrowed, (int, np.integer)) or isinstance(narrowed, bool) or not 0 <= narrowed <= _MAX_COUNTER:
+            raise ValueError(f"learned_projection: 'narrowed' must be an int from 0 to {_MAX_COUNTER}, got {narrowed!r}")
         return (plans, successes, starts) + followed + (int(narrowed),)
 
     def before_observe(self, state) -> None:
@@ -1326,25 +1338,91 @@ class Agent:
                     "preset": self.preset, "rng": self.rng.bit_generator.state, "parts": parts}
 
     def set_state(self, state: dict) -> None:
-        """Restore what :meth:`get_state` returned (on an agent made with the same config)."""
+        """Restore what :meth:`get_state` returned (on an agent made with the same config).
+
+        Every field is checked against this agent (docs/file-formats.md, "What loading
+        checks"): the goal's width, the counters (ints from 0 to 2**62), ``last_event``
+        (None or an engine event), ``preset``, the random generator's state, and each part's
+        state by the part's own set_state; the Planner's sub-goal and chain also against this
+        agent's width and engine (:meth:`_check_planner_state`). ValueError naming the field."""
         with self._lock:
-            self._goal = self._as_goal(state["goal"])
-            self.steps = int(state["steps"])
-            self.projections_added = int(state["projections_added"])
-            self.last_event = state["last_event"]
-            self.preset = state["preset"]
+            if not isinstance(state, dict):
+                raise ValueError(f"agent state: expected a dict, got {type(state).__name__}")
+            goal = self._as_goal(state["goal"])
+            counters = {}
+            for key in ("steps", "projections_added"):
+                value = state[key]
+                if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) \
+                        or not 0 <= value <= _MAX_COUNTER:
+                    raise ValueError(f"agent state: {key!r} must be an int from 0 to {_MAX_COUNTER}, got {value!r}")
+                counters[key] = int(value)
+            last_event = state["last_event"]
+            if last_event is not None and (not isinstance(last_event, str) or last_event not in ENGINE_EVENTS):
+                raise ValueError(f"agent state: 'last_event' must be None or one of {', '.join(ENGINE_EVENTS)}, "
+                                 f"got {last_event!r}")
+            preset = state["preset"]
+            if preset is not None and (not isinstance(preset, str) or preset not in PRESETS):
+                raise ValueError(f"agent state: 'preset' must be None or one of {', '.join(PRESETS)}, got {preset!r}")
+            parts = state["parts"]
+            if not isinstance(parts, dict):
+                raise ValueError("agent state: 'parts' must be a dict")
+            for name in parts:
+                part = getattr(self, name, None) if name in self.STATE_PARTS else None
+                if part is None or not callable(getattr(part, "set_state", None)):
+                    raise ValueError(f"the saved agent has state for a part {name!r} this agent lacks")
+            if isinstance(self.planner, Planner) and "planner" in parts:
+                self._check_planner_state(parts["planner"])
+            for name in ("bit_statistics", "co_activation"):  # C++ counts: bounded here, with headroom
+                counts = parts.get(name)
+                if isinstance(counts, dict):
+                    for key, value in counts.items():
+                        if isinstance(value, (int, np.integer)) and not isinstance(value, bool) and value > _MAX_COUNTER:
+                            raise ValueError(f"{name}: {key!r} must be at most {_MAX_COUNTER}, got {value!r}")
             rng_state = state["rng"]
-            if rng_state["bit_generator"] != type(self.rng.bit_generator).__name__:
+            if not isinstance(rng_state, dict) or not isinstance(rng_state.get("bit_generator"), str):
+                raise ValueError("agent state: 'rng' must be a bit generator's state (a dict naming its bit_generator)")
+            rng = self.rng
+            if rng_state["bit_generator"] != type(rng.bit_generator).__name__:
                 generator = getattr(np.random, rng_state["bit_generator"], None)
                 if not isinstance(generator, type) or not issubclass(generator, np.random.BitGenerator):
                     raise ValueError(f"rng: unknown bit generator {rng_state['bit_generator']!r}")
-                self.rng = np.random.Generator(generator())
-            self.rng.bit_generator.state = rng_state
-            for name, part_state in state["parts"].items():
-                part = getattr(self, name, None)
-                if part is None or not callable(getattr(part, "set_state", None)):
-                    raise ValueError(f"the saved agent has state for a part {name!r} this agent lacks")
-                part.set_state(part_state)
+                rng = np.random.Generator(generator())
+            try:
+                rng.bit_generator.state = rng_state
+            except (TypeError, ValueError, OverflowError) as error:
+                raise ValueError(f"agent state: 'rng' is not a valid {rng_state['bit_generator']} state ({error})") from None
+            self._goal = goal
+            self.steps = counters["steps"]
+            self.projections_added = counters["projections_added"]
+            self.last_event = last_event
+            self.preset = preset
+            self.rng = rng
+            for name, part_state in parts.items():
+                try:
+                    getattr(self, name).set_state(part_state)
+                except (KeyError, TypeError, AttributeError, IndexError) as error:
+                    raise ValueError(f"{name}: malformed saved state ({type(error).__name__}: {error})") from None
+
+    def _check_planner_state(self, state) -> None:
+        """What a Planner's saved state cannot check itself (it knows neither the width nor
+        the engine): its sub-goal has this agent's n_bits, and a chain's last sequence, if it
+        is still stored, reaches the goal in ``chain_final_steps`` (1 to its length - 1; the
+        engine follows it with that many steps). ValueError naming the field."""
+        if not isinstance(state, dict):
+            return  # Planner.set_state says what is wrong
+        subgoal = state.get("subgoal")
+        if isinstance(subgoal, np.ndarray) and (subgoal.ndim != 2 or subgoal.shape[1] != self.n_bits):
+            raise ValueError(f"planner state: 'subgoal' has masks of shape {subgoal.shape[1:]}, the agent has "
+                             f"{self.n_bits} bits")
+        rest, final = state.get("chain_rest"), state.get("chain_final_steps")
+        if isinstance(rest, (list, tuple)) and 0 < len(rest) < self.planner.max_hops and isinstance(final, int):
+            last = rest[-1]
+            library = self.engine.library
+            if isinstance(last, int) and not isinstance(last, bool) and 0 <= last <= _MAX_STATE_INT and last in library:
+                length = library.info(last).length
+                if not 1 <= final <= length - 1:
+                    raise ValueError(f"planner state: 'chain_final_steps' is {final}; the chain's last sequence "
+                                     f"({last}, {length} states) reaches the goal in 1 to {length - 1} steps")
 
     def __reduce__(self):
         # pickle and copy.deepcopy go through the agent file's bytes; callables travel beside

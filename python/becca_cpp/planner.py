@@ -91,6 +91,29 @@ def _as_schedule(exploration) -> Callable[[int], float]:
                      f"step -> probability, got {exploration!r}")
 
 
+# Bounds of a saved Planner's state (set_state): ids are the engine's int64s; a counter may
+# be at most 2**62, which leaves 2**62 steps before it could leave the int64 range.
+_MAX_STATE_INT = 2 ** 63 - 1
+_MAX_COUNTER = 2 ** 62
+_MISSING = object()
+
+
+def _checked_int(value, name: str, low: int, high: int) -> int:
+    """``value`` as an int if it is one (not a bool) from ``low`` to ``high``; else ValueError."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral) or not low <= value <= high:
+        raise ValueError(f"planner state: {name!r} must be an int from {low} to {high}, got {value!r}")
+    return int(value)
+
+
+def _state_int(state: dict, key: str, default=_MISSING, high: int = _MAX_COUNTER) -> int:
+    """The counter ``state[key]`` (an int from 0 to ``high``); ``default`` if it is absent and
+    one is given, else ValueError."""
+    value = state.get(key, default)
+    if value is _MISSING:
+        raise ValueError(f"planner state: {key!r} is missing")
+    return _checked_int(value, key, 0, high)
+
+
 # Decisions, as reported in Planner.last_decision (plain strings so logs stay readable).
 FOLLOW = "follow"                          # started following a new plan
 CONTINUE = "continue"                      # issued the next command of the plan being followed
@@ -379,24 +402,62 @@ class Planner:
                 "next_search": int(self._next_search)}
 
     def set_state(self, state: dict) -> None:
-        """Restore what :meth:`get_state` returned (on a Planner made with the same config)."""
-        self.steps = int(state["steps"])
-        self.last_decision = state["last_decision"]
-        self.last_plan_id = None if state["last_plan_id"] is None else int(state["last_plan_id"])
-        subgoal = state["subgoal"]
-        self.subgoal = None if subgoal is None else Goal(np.asarray(subgoal, dtype=bool))
-        self._chain_rest = tuple(int(i) for i in state["chain_rest"])
-        self._chain_final_steps = int(state["chain_final_steps"])
-        self.chains_started = int(state["chains_started"])
-        self.junctions_reached = int(state["junctions_reached"])
-        # added with re-planning; files written before it hold neither
-        self._follow_steps = int(state.get("follow_steps", 0))
-        self.replans = int(state.get("replans", 0))
-        # added with the chain back-off
-        self._empty_searches = int(state.get("empty_searches", 0))
-        self._skip_searches = int(state.get("skip_searches", 0))
-        # added with the chain interval
-        self._next_search = int(state.get("next_search", 0))
+        """Restore what :meth:`get_state` returned (on a Planner made with the same config).
+
+        Every field is checked first (nothing is changed on an error): the counters are ints
+        from 0 to 2**62, ``chain_final_steps`` at most the longest sequence, ids ints from
+        0 to 2**63 - 1 (the engine's), ``chain_rest`` at most ``max_hops - 1`` ids, ``last_decision`` None or one of :data:`DECISIONS`,
+        ``subgoal`` None or a bool array (k >= 1, n_bits). ValueError naming the field. The
+        width of ``subgoal`` and the chain against the library are checked by the Agent, which
+        knows them (:meth:`becca_cpp.Agent.set_state`).
+        """
+        if not isinstance(state, dict):
+            raise ValueError(f"planner state: expected a dict, got {type(state).__name__}")
+        counters = {}
+        for key in ("steps", "chains_started", "junctions_reached"):
+            counters[key] = _state_int(state, key)
+        # added with re-planning, the chain back-off and the chain interval: files written
+        # before them hold none of these
+        for key in ("follow_steps", "replans", "empty_searches", "skip_searches", "next_search"):
+            counters[key] = _state_int(state, key, default=0)
+        final_steps = _state_int(state, "chain_final_steps", high=MAX_SEQUENCE_LENGTH)
+        last_decision = state.get("last_decision", _MISSING)
+        if last_decision is _MISSING:
+            raise ValueError("planner state: 'last_decision' is missing")
+        if last_decision is not None and (not isinstance(last_decision, str) or last_decision not in DECISIONS):
+            raise ValueError(f"planner state: 'last_decision' must be None or one of {', '.join(DECISIONS)}, "
+                             f"got {last_decision!r}")
+        last_plan_id = state.get("last_plan_id", _MISSING)
+        if last_plan_id is _MISSING:
+            raise ValueError("planner state: 'last_plan_id' is missing")
+        if last_plan_id is not None:
+            last_plan_id = _state_int(state, "last_plan_id", high=_MAX_STATE_INT)
+        rest = state.get("chain_rest")
+        if not isinstance(rest, (list, tuple)) or len(rest) > max(self.max_hops - 1, 0):
+            raise ValueError(f"planner state: 'chain_rest' must be a list of at most max_hops - 1 = "
+                             f"{max(self.max_hops - 1, 0)} sequence ids")
+        rest = tuple(_checked_int(i, "chain_rest", 0, _MAX_STATE_INT) for i in rest)
+        subgoal = state.get("subgoal", _MISSING)
+        if subgoal is _MISSING:
+            raise ValueError("planner state: 'subgoal' is missing")
+        if subgoal is not None:
+            if (not isinstance(subgoal, np.ndarray) or subgoal.dtype != bool or subgoal.ndim != 2
+                    or subgoal.shape[0] < 1 or subgoal.shape[1] < 1):
+                raise ValueError("planner state: 'subgoal' must be None or a bool array of masks (k >= 1, n_bits)")
+            subgoal = Goal(subgoal)
+        self.steps = counters["steps"]
+        self.last_decision = last_decision
+        self.last_plan_id = last_plan_id
+        self.subgoal = subgoal
+        self._chain_rest = rest
+        self._chain_final_steps = final_steps
+        self.chains_started = counters["chains_started"]
+        self.junctions_reached = counters["junctions_reached"]
+        self._follow_steps = counters["follow_steps"]
+        self.replans = counters["replans"]
+        self._empty_searches = counters["empty_searches"]
+        self._skip_searches = counters["skip_searches"]
+        self._next_search = counters["next_search"]
 
     def __repr__(self) -> str:
         return (f"Planner(exploration={self.exploration!r}, discount={self.discount}, "

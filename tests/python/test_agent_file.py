@@ -235,7 +235,7 @@ def test_a_random_generator_state_out_of_range_is_a_value_error():
     agent = bc.Agent.for_world(Grid(size=2), seed=0, preset="paper")
     description, engine = _agent_file.unpack(agent.to_bytes())
     description["state"]["__dict__"]["rng"]["__dict__"]["state"]["__dict__"]["state"] = 2 ** 200
-    with pytest.raises(ValueError, match="malformed description"):
+    with pytest.raises(ValueError, match="not a valid PCG64 state"):
         bc.Agent.from_bytes(_agent_file.pack(description, engine))
 
 
