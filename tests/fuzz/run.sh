@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Fuzzes the library and engine file parsers (tests/fuzz/fuzz_persistence.cpp) under
 # AddressSanitizer + UndefinedBehaviorSanitizer, and the agent file's Python parser
-# (tests/fuzz/fuzz_agent_file.py, atheris; PYTHON names the interpreter with becca_cpp
+# (tests/fuzz/fuzz_agent_file.py, atheris, on bytes; tests/fuzz/fuzz_agent_structure.py,
+# atheris, on the decoded description; PYTHON names the interpreter with becca_cpp
 # installed), for a bounded number of cases:
 #   bash tests/fuzz/run.sh [CASES] [SEED]        (defaults: 20000 cases, seed 1)
 # The standalone driver (any compiler) mutates the corpus in tests/fuzz/corpus/ with a
@@ -29,6 +30,13 @@ scratch=$(mktemp -d)
 cp tests/fuzz/corpus_agent/* "$scratch"
 "$PYTHON" tests/fuzz/fuzz_agent_file.py -runs="$CASES" -seed="$SEED" -max_len=65536 "$scratch"
 rm -rf "$scratch"
+
+# The agent file, structure-aware (tests/fuzz/fuzz_agent_structure.py): decoded descriptions of
+# six agents mutated field by field, packed with valid checksums, then loaded, stepped 50 times
+# and saved and loaded again. Slower per case (each loads and steps an agent): a tenth of CASES
+# unless STRUCTURE_CASES says otherwise.
+STRUCTURE_CASES=${STRUCTURE_CASES:-$((CASES / 10))}
+"$PYTHON" tests/fuzz/fuzz_agent_structure.py -runs="$STRUCTURE_CASES" -seed="$SEED" -max_len=512 -len_control=0
 
 if command -v clang++ > /dev/null; then
   out=build/fuzz-libfuzzer
