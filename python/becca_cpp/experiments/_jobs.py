@@ -4,13 +4,16 @@ Jobs are top-level functions of picklable data (one agent, one seed). With sever
 run in a ``spawn`` pool; the workers report progress through a queue to the parent's tqdm bar.
 Whatever stops the parent (an error, Ctrl-C, SIGTERM turned into an exception by the CLI) ends
 the workers at once (``Pool.terminate``): no worker outlives the run, and the queue is closed,
-so multiprocessing's resource tracker exits with the parent too. The workers ignore SIGINT, so
+so multiprocessing's resource tracker exits with the parent too. A parent killed outright
+(SIGKILL) runs nothing: then the workers end themselves (a parent-death signal and a watchdog,
+becca_cpp._worker), and the tracker with them. The workers ignore SIGINT, so
 Ctrl-C in a terminal (which signals the whole process group) is handled once, by the parent.
 """
 
 from __future__ import annotations
 
 import multiprocessing
+import os
 import queue
 import signal
 import sys
@@ -28,13 +31,16 @@ def report_progress(key, n: int) -> None:
         _progress_sink(key, n)
 
 
-def _init_worker(progress_queue, nice: int = 0) -> None:
+def _init_worker(progress_queue, nice: int = 0, parent: Optional[int] = None) -> None:
     """Worker-process initializer: progress goes to the parent; Ctrl-C is the parent's; the
-    worker runs at niceness ``nice`` at least (a shared machine), never lower than it was."""
+    worker runs at niceness ``nice`` at least (a shared machine), never lower than it was, and
+    dies with the process ``parent`` if that is killed outright (becca_cpp._worker)."""
     global _progress_sink
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if parent is not None:
+        from .._worker import die_with_parent
+        die_with_parent(parent)
     if nice > 0:
-        import os
         current = os.nice(0)
         if current < nice:
             os.nice(nice - current)
@@ -90,7 +96,8 @@ def run_jobs(function: Callable, jobs: Sequence, workers: int, total: int, desc:
 def _run_in_pool(function, jobs, workers, bar, nice=0, on_result=None) -> List:
     context = multiprocessing.get_context("spawn")
     progress_queue = context.Queue()
-    pool = context.Pool(min(workers, len(jobs)), initializer=_init_worker, initargs=(progress_queue, nice))
+    pool = context.Pool(min(workers, len(jobs)), initializer=_init_worker,
+                        initargs=(progress_queue, nice, os.getpid()))
     finished = False
     try:
         results = [pool.apply_async(function, (job,)) for job in jobs]

@@ -4,7 +4,9 @@ A backend takes a list of jobs and calls ``on_result(job, result)`` in the drive
 finishes (the runner writes the job file there). Both run the same :func:`.jobs.execute`, so
 the numbers depend only on the jobs, not on the backend. A job that raises is reported in the
 returned failures and the others go on. Ctrl-C (KeyboardInterrupt) stops the workers and
-propagates; the job files written until then stay, so the sweep resumes.
+propagates; the job files written until then stay, so the sweep resumes. The local pool's
+workers also die with the driver when it is killed outright (SIGKILL): a parent-death signal
+and a watchdog (:mod:`becca_cpp._worker`).
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ import signal
 import sys
 from typing import Callable, List, Optional, Tuple
 
+from .._worker import die_with_parent
 from .jobs import SweepJob, execute
 
 __all__ = ["LocalBackend", "RayBackend", "open_backend", "RAY_MAX_RETRIES"]
@@ -27,9 +30,11 @@ RAY_MAX_RETRIES = 3
 Failures = List[Tuple[SweepJob, str]]
 
 
-def _ignore_sigint() -> None:
-    """Pool workers leave Ctrl-C to the driver, which stops them."""
+def _init_worker(driver: int) -> None:
+    """Pool workers leave Ctrl-C to the driver, which stops them, and die with the driver
+    (``driver``: its pid) if it is killed outright (:func:`becca_cpp._worker.die_with_parent`)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    die_with_parent(driver)
 
 
 class LocalBackend:
@@ -63,7 +68,7 @@ class LocalBackend:
             if self._pool is None:
                 self._pool = cf.ProcessPoolExecutor(max_workers=self.workers,
                                                     mp_context=multiprocessing.get_context("spawn"),
-                                                    initializer=_ignore_sigint)
+                                                    initializer=_init_worker, initargs=(os.getpid(),))
             futures = {}
             for job in jobs:
                 futures[self._pool.submit(execute, job)] = job
