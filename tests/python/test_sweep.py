@@ -17,7 +17,7 @@ import pytest
 
 from becca_cpp import sweep
 from becca_cpp.cli import main
-from becca_cpp.sweep.jobs import job_key
+from becca_cpp.sweep.jobs import _checksum, job_key
 
 import sweep_kinds
 
@@ -184,7 +184,7 @@ def test_the_table_has_one_row_per_label_configuration_seed_and_block_with_param
         assert r["goals"] == sweep_kinds.goals(r["seed"], r["param_x"] or 0, r["block"])
         assert r["option_log_dir"] == str(tmp_path)
     assert {r["param_x"] for r in rows if r["label"] == "b"} == {None}
-    assert summary["jobs"] == {"total": 14, "run_now": 14, "rows": len(rows)}
+    assert summary["jobs"] == {"total": 14, "run_now": 14, "rows": len(rows), "bad_files_run_again": 0}
 
 
 def test_the_figures_are_written(tmp_path):
@@ -326,6 +326,7 @@ def test_a_job_file_with_rows_no_job_writes_is_run_again(tmp_path, damage):
     victim = sorted((tmp_path / "out" / "jobs").glob("*.json"))[0]
     data = json.loads(victim.read_text())
     data["rows"] = DAMAGED_ROWS[damage](data["rows"])
+    data["checksum"] = _checksum(data)  # signed again: the rows themselves must be refused
     victim.write_text(json.dumps(data, allow_nan=True))
     summary = sweep.run_sweep(spec, tmp_path / "out", workers=1, figures=False, progress=False, log=lambda m: None)
     assert summary["jobs"]["run_now"] == 1

@@ -133,3 +133,116 @@ def test_a_killed_experiment_driver_leaves_no_worker_behind(tmp_path):
         for pid in left:
             if running(pid):
                 os.kill(pid, signal.SIGKILL)
+
+
+# --------------------------------------------------------------------------------------------
+# Job files checked on resume
+
+def _sweep(tmp_path, messages=None):
+    from becca_cpp import sweep
+
+    spec = sweep.load_spec(spec_path(tmp_path))
+    log = (lambda m: None) if messages is None else messages.append
+    return sweep.run_sweep(spec, tmp_path / "out", workers=1, figures=False, progress=False, log=log)
+
+
+def spec_path(tmp_path):
+    path = tmp_path / "sweep.toml"
+    if not path.exists():
+        spec(tmp_path, sleep=0.0, seeds=[10, 11])
+    return path
+
+
+def _resume_with(tmp_path, change, sign=True):
+    """Runs the sweep, changes one job file (signed again with a valid checksum unless
+    ``sign`` is False), runs it again; returns (first summary, second summary, messages, key)."""
+    import json
+
+    from becca_cpp.sweep.jobs import _checksum
+
+    first = _sweep(tmp_path)
+    victim = sorted((tmp_path / "out" / "jobs").glob("*.json"))[0]
+    data = json.loads(victim.read_text())
+    change(data)
+    if sign:
+        data["checksum"] = _checksum(data)
+    victim.write_text(json.dumps(data, allow_nan=True))
+    messages = []
+    second = _sweep(tmp_path, messages)
+    return first, second, messages, data["key"]
+
+
+def _assert_run_again(first, second, messages, key, reason):
+    assert second["jobs"]["run_now"] == 1 and second["jobs"]["bad_files_run_again"] == 1
+    assert reason in second["bad_job_files"][key]
+    assert any(key in m and reason in m and "run again" in m for m in messages), messages
+    assert second["jobs"]["rows"] == first["jobs"]["rows"]  # nothing counted twice
+    assert second["tuning"] == first["tuning"] and second["test"] == first["test"]
+
+
+def test_a_job_file_with_a_duplicated_row_is_run_again_and_counted_once(tmp_path):
+    first, second, messages, key = _resume_with(tmp_path, lambda d: d["rows"].append(dict(d["rows"][0])))
+    _assert_run_again(first, second, messages, key, "holds a block twice")
+
+
+def test_a_job_file_with_a_block_beyond_the_kinds_range_is_run_again(tmp_path):
+    import sweep_kinds
+
+    def block_999(data):
+        data["rows"][-1]["block"] = 999
+
+    # COUNTING says nothing of its blocks: a kind that does (ExperimentKind.blocks) is held to them
+    original = sweep_kinds.COUNTING
+    from dataclasses import replace
+    sweep_kinds.COUNTING = replace(original, blocks=lambda options: sweep_kinds.BLOCKS)
+    try:
+        first, second, messages, key = _resume_with(tmp_path, block_999)
+    finally:
+        sweep_kinds.COUNTING = original
+    _assert_run_again(first, second, messages, key, "not blocks 1-3")
+
+
+def test_a_job_file_whose_numbers_were_edited_fails_its_checksum_and_is_run_again(tmp_path):
+    def edit(data):
+        data["rows"][0]["goals"] += 1
+
+    first, second, messages, key = _resume_with(tmp_path, edit, sign=False)
+    _assert_run_again(first, second, messages, key, "checksum does not match")
+
+
+def test_a_job_file_whose_seed_was_edited_is_run_again(tmp_path):
+    def edit(data):
+        data["job"]["seed"] += 100
+
+    first, second, messages, key = _resume_with(tmp_path, edit)
+    _assert_run_again(first, second, messages, key, "not the job's")
+
+
+def test_an_old_job_file_without_a_checksum_is_unverified_and_run_again(tmp_path):
+    def old(data):
+        del data["checksum"]
+        data["version"] = 1
+
+    first, second, messages, key = _resume_with(tmp_path, old, sign=False)
+    _assert_run_again(first, second, messages, key, "no checksum")
+    assert "unverified" in second["bad_job_files"][key]
+
+
+def test_a_resumed_sweep_with_sound_job_files_runs_nothing_again(tmp_path):
+    first = _sweep(tmp_path)
+    second = _sweep(tmp_path)
+    assert second["jobs"]["run_now"] == 0 and second["jobs"]["bad_files_run_again"] == 0
+    assert second["bad_job_files"] == {} and second["test"] == first["test"]
+
+
+def test_the_built_in_kinds_say_how_many_blocks_a_job_writes():
+    from becca_cpp.experiments.goals import NOVEL_GOALS
+    from becca_cpp.sweep.kinds import get_kind
+
+    corridor = get_kind("corridor")
+    options = corridor.resolve_options({"iterations": 200, "block": 50})
+    rows = corridor.run({"agent": corridor.agents[0], "parameters": {}, "options": options}, 0)
+    assert [r["block"] for r in rows] == list(range(1, corridor.blocks(options) + 1)) == [1, 2, 3, 4]
+    # the paper's protocol: A1, B and A2 (20,000 iterations) in 20 blocks at every scale
+    assert get_kind("reach").blocks({"scale": 0.1}) == get_kind("reach").blocks({"scale": 1.0}) == 20
+    assert get_kind("goals").blocks({"scale": 1.0, "learning": "reach"}) == len(NOVEL_GOALS)

@@ -6,7 +6,9 @@ whenever it runs. A finished job is one file ``DIR/jobs/<key>.json`` holding its
 rows, written atomically by the driver as the job's result arrives; a sweep run again reads
 the files it finds and runs only the jobs without one. The table is assembled from these
 files, one per key, so a job retried by Ray (or run twice by two interrupted sweeps) is
-counted once.
+counted once. A job file carries a checksum of its content; on resume a file is trusted only
+if the checksum, its key and inputs, and its rows (blocks in the kind's range, each once)
+check out (:func:`job_file_problem`); otherwise its job is run again and the sweep says so.
 """
 
 from __future__ import annotations
@@ -19,13 +21,13 @@ import socket
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable, List, Mapping, Optional
+from typing import Callable, Dict, List, Mapping, Optional
 
 from .._files import atomic_write_text
 
-__all__ = ["SweepJob", "job_key", "execute", "JobStore"]
+__all__ = ["SweepJob", "job_key", "execute", "JobStore", "job_file_problem"]
 
-JOB_FILE_VERSION = 1
+JOB_FILE_VERSION = 2  # 2: with a checksum
 
 
 def job_key(experiment: str, kind_version: str, options: Mapping, agent: str, parameters: Mapping,
@@ -113,40 +115,106 @@ def _valid_rows(rows) -> bool:
     return True
 
 
+def _checksum(data: Mapping) -> str:
+    """SHA-256 of a job file's content without its ``checksum`` (canonical JSON, NaN as NaN)."""
+    body = {k: v for k, v in data.items() if k != "checksum"}
+    return hashlib.sha256(json.dumps(body, sort_keys=True, separators=(",", ":"), allow_nan=True).encode()).hexdigest()
+
+
+def _blocks_of(job: SweepJob) -> Optional[int]:
+    """How many blocks the job's kind writes under its options (None: the kind does not say)."""
+    from .kinds import get_kind
+
+    try:
+        blocks = get_kind(job.experiment).blocks
+        return None if blocks is None else int(blocks(job.config["options"]))
+    except Exception:  # a kind that cannot say: its rows get the general checks only
+        return None
+
+
+def job_file_problem(data, key: str, job: Optional[SweepJob] = None) -> Optional[str]:
+    """Why the content ``data`` of the job file of ``key`` cannot be trusted, or None if it can.
+
+    Checked: the file's own checksum (a file without one, written before checksums, is
+    unverified), its key, with ``job`` its inputs (agent, parameters, options and seed) and,
+    that no block appears twice (the table has one row per job and block) and, if the kind
+    says how many blocks a job writes (``ExperimentKind.blocks``), that its rows are blocks
+    1..n. And that its rows are what a job writes (:func:`_valid_rows`)."""
+    if not isinstance(data, dict):
+        return "not a JSON object"
+    if "checksum" not in data:
+        return ("no checksum (written by an older becca, before job files had one): unverified, so the job is "
+                "run again")
+    if data["checksum"] != _checksum(data):
+        return "its checksum does not match its content (edited or damaged)"
+    if data.get("key") != key:
+        return "it holds another job's key"
+    if job is not None and data.get("job") != json.loads(json.dumps(job.inputs())):
+        return "its inputs (agent, parameters, options, seed) are not the job's"
+    rows = data.get("rows")
+    if not _valid_rows(rows):
+        return "its rows are not what a job writes"
+    blocks = sorted(r["block"] for r in rows)
+    if len(set(blocks)) != len(blocks):  # the table has one row per (job, block)
+        return "it holds a block twice"
+    n = None if job is None else _blocks_of(job)
+    if n is not None and blocks != list(range(1, n + 1)):
+        return f"its rows are not blocks 1-{n} (the kind's blocks for these options)"
+    return None
+
+
 class JobStore:
-    """The folder of job files, ``DIR/jobs``."""
+    """The folder of job files, ``DIR/jobs``. ``rejected`` collects, by key, why a job file
+    found was not trusted (its job is run again)."""
 
     def __init__(self, out: Path):
         self.folder = Path(out) / "jobs"
         self.folder.mkdir(parents=True, exist_ok=True)
+        self.rejected: Dict[str, str] = {}
 
     def path(self, key: str) -> Path:
         """The job file of the job ``key``."""
         return self.folder / f"{key}.json"
 
-    def load(self, key: str) -> Optional[dict]:
-        """The finished job's file, or None if there is none, or it is unreadable or its rows are
-        not what a job writes (see :func:`_valid_rows`): the job is then run again."""
+    def load(self, key: str, job: Optional[SweepJob] = None) -> Optional[dict]:
+        """The finished job's file, or None if there is none or it cannot be trusted
+        (:func:`job_file_problem`, with ``job`` its inputs and blocks too; the reason is
+        kept in :attr:`rejected`): the job is then run again."""
+        path = self.path(key)
         try:
-            data = json.loads(self.path(key).read_text())
-        except (OSError, ValueError, RecursionError):
+            text = path.read_text()
+        except FileNotFoundError:
             return None
-        if not isinstance(data, dict) or data.get("key") != key or not _valid_rows(data.get("rows")):
+        except (OSError, ValueError) as error:
+            self.rejected[key] = f"unreadable ({type(error).__name__})"
+            return None
+        try:
+            data = json.loads(text)
+        except (ValueError, RecursionError):
+            self.rejected[key] = "not valid JSON"
+            return None
+        problem = job_file_problem(data, key, job)
+        if problem is not None:
+            self.rejected[key] = problem
             return None
         return data
 
     def save(self, job: SweepJob, result: dict) -> None:
-        """Write the job's file atomically (a crash leaves either no file or the whole file)."""
+        """Write the job's file atomically (a crash leaves either no file or the whole file),
+        with its checksum."""
         data = {"version": JOB_FILE_VERSION, "key": job.key, "job": job.inputs(), "rows": result["rows"],
                 "seconds": result["seconds"], "host": result.get("host"), "pid": result.get("pid"),
                 "finished": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
+        data = json.loads(json.dumps(data, allow_nan=True))  # the checksum is of what is read back
+        data["checksum"] = _checksum(data)
         atomic_write_text(self.path(job.key), json.dumps(data, allow_nan=True) + "\n")
+        self.rejected.pop(job.key, None)
 
     def pending(self, jobs: List[SweepJob]) -> List[SweepJob]:
-        """The jobs without a file (each key once)."""
+        """The jobs without a file that can be trusted (each key once)."""
         seen, out = set(), []
         for job in jobs:
-            if job.key not in seen and self.load(job.key) is None:
+            if job.key not in seen and self.load(job.key, job) is None:
                 out.append(job)
             seen.add(job.key)
         return out

@@ -9,6 +9,9 @@ An :class:`ExperimentKind` is everything the sweep needs to know about an experi
 - ``agents``: the agent names it knows; ``metrics``: the numeric row columns a selection
   criterion may use; ``options``: name -> (default, check) for the ``[options]`` table.
 - ``check(config)`` (optional): refuse bad agent parameters before any job runs (cheap).
+- ``blocks(options)`` (optional): how many blocks a job writes under the (resolved) options;
+  a job's rows are then blocks 1..n, one row each, and a job file whose rows are not is run
+  again on resume (:meth:`.jobs.JobStore.load`).
 
 Built in: ``reach`` (the paper's reaching experiment, :mod:`becca_cpp.experiments.reach`),
 ``goals`` (novel goals, :mod:`becca_cpp.experiments.goals`) and ``corridor`` (a 1-D corridor
@@ -61,6 +64,7 @@ class ExperimentKind:
     check: Callable[[dict], None] = no_check
     version: str = "1"   # part of every job's key: bump it when the rows of a job change
     description: str = ""
+    blocks: Optional[Callable[[Mapping], int]] = None
 
     def resolve_options(self, given: Mapping) -> dict:
         """The options with their defaults filled in; SpecError names a bad one."""
@@ -193,6 +197,13 @@ def _reach_block(value) -> int:
     return positive_int(value)
 
 
+def reach_blocks(options: Mapping) -> int:
+    """The blocks of one ``reach`` job (one row each)."""
+    from ..experiments import reach
+
+    return reach.Protocol.paper(scale=options["scale"], block=options.get("block")).n_blocks
+
+
 # --------------------------------------------------------------------------------------------
 # goals: novel goals after a learning period (experiments/goals.py), one row per novel goal
 
@@ -230,6 +241,13 @@ def goals_options(protocol) -> Optional[dict]:
         except ValueError:
             pass
     return None
+
+
+def goals_blocks(options: Mapping) -> int:
+    """The blocks of one ``goals`` job: one per novel goal."""
+    from ..experiments import goals
+
+    return len(goals.NOVEL_GOALS)
 
 
 def _check_goals(config: dict) -> None:
@@ -276,6 +294,11 @@ def run_corridor(config: dict, seed: int) -> List[dict]:
     return rows
 
 
+def corridor_blocks(options: Mapping) -> int:
+    """The blocks of one ``corridor`` job."""
+    return options["iterations"] // options["block"]
+
+
 def _check_corridor(config: dict) -> None:
     from .corridor import Corridor
 
@@ -293,21 +316,21 @@ def _builtin_kinds() -> None:
         metrics=("goals", "memory", "explore_fraction"),
         # scale 1.0 and block 1000 * scale: the paper's protocol (Sec. II.D), as `becca reach`
         options={"scale": (1.0, positive_number), "block": (None, _reach_block)},
-        check=_check_reach,
+        check=_check_reach, blocks=reach_blocks,
         description="the paper's reaching experiment (A1 / B / A2), one row per block"), replace=True)
     register_kind(ExperimentKind(
         "goals", run_goals, tuple(goals.AGENTS),
         metrics=("goals", "goals_per_1000", "first_reach"),
         # scale 1.0: 5,000 learning iterations and 2,000 per goal, as `becca goals`
         options={"scale": (1.0, positive_number), "learning": ("reach", one_of(*goals.LEARNING))},
-        check=_check_goals,
+        check=_check_goals, blocks=goals_blocks,
         description="novel goals after a learning period, one row per novel goal"), replace=True)
     register_kind(ExperimentKind(
         "corridor", run_corridor, CORRIDOR_AGENTS, metrics=("goals",),
         # 5 cells: the tests' corridor; 2,000 iterations in blocks of 200: 10 blocks, 0.1-0.2 s
         # per job (measured: sl 0.22 s, qlearning 0.13 s, random 0.07 s on a loaded core)
         options={"cells": (5, corridor_cells), "iterations": (2000, positive_int), "block": (200, positive_int)},
-        check=_check_corridor,
+        check=_check_corridor, blocks=corridor_blocks,
         description="a 1-D corridor (goal at the far end), one row per block"), replace=True)
 
 

@@ -65,9 +65,13 @@ def _run_entries(entries: List[_Entry], store: JobStore, backend, progress: bool
     """Runs the entries' jobs that have no file yet; returns counts."""
     jobs = store.pending([e.job for e in entries])
     unique = len({e.job.key for e in entries})
-    log(f"becca sweep: {what}: {unique} job(s), {unique - len(jobs)} already done, {len(jobs)} to run")
+    bad = {job.key: store.rejected[job.key] for job in jobs if job.key in store.rejected}
+    log(f"becca sweep: {what}: {unique} job(s), {unique - len(jobs)} already done, {len(jobs)} to run"
+        + (f" ({len(bad)} of them again: their job files failed the checks)" if bad else ""))
+    for key, reason in bad.items():
+        log(f"becca sweep: job file {store.path(key)} is not trusted and its job is run again: {reason}")
     if not jobs:
-        return {"jobs": unique, "ran": 0}
+        return {"jobs": unique, "ran": 0, "bad_files": bad}
     bar = None
     if progress:
         from tqdm import tqdm
@@ -87,13 +91,14 @@ def _run_entries(entries: List[_Entry], store: JobStore, backend, progress: bool
         job, error = failures[0]
         raise SweepError(f"{len(failures)} job(s) failed (the others are saved; rerun to retry the failed ones); "
                          f"first: {job.config['agent']} {job.config['parameters'] or ''} seed {job.seed}: {error}")
-    return {"jobs": unique, "ran": len(jobs)}
+    return {"jobs": unique, "ran": len(jobs), "bad_files": bad}
 
 
-def _job_rows(store: JobStore, key: str) -> List[dict]:
-    data = store.load(key)
+def _job_rows(store: JobStore, job: SweepJob) -> List[dict]:
+    data = store.load(job.key, job)
     if data is None:
-        raise SweepError(f"job file {store.path(key)} is missing or unreadable; rerun the sweep")
+        reason = store.rejected.get(job.key, "missing")
+        raise SweepError(f"job file {store.path(job.key)} cannot be used ({reason}); rerun the sweep")
     return data["rows"]
 
 
@@ -161,7 +166,7 @@ def run_sweep(spec: SweepSpec, out, backend: str = "local", workers: Optional[in
             configurations = []
             best = None
             for parameters, group in zip(t.configurations, tune_entries[t.label]):
-                per_seed = {e.job.seed: _score(_job_rows(store, e.job.key), spec.criterion) for e in group}
+                per_seed = {e.job.seed: _score(_job_rows(store, e.job), spec.criterion) for e in group}
                 stats = _stats(list(per_seed.values()))
                 score = math.nan if stats["mean"] is None else float(np.mean([s for s in per_seed.values() if not math.isnan(s)]))
                 configurations.append({"config": config_id(parameters), "parameters": parameters,
@@ -187,13 +192,14 @@ def run_sweep(spec: SweepSpec, out, backend: str = "local", workers: Optional[in
         runner.close()
 
     all_entries = first_batch + chosen_entries
+    bad_files = {key: reason for c in counts for key, reason in c["bad_files"].items()}
     rows = table_rows(spec, all_entries, store)
     table_file = write_table(rows, out)
     test = {}
     for label in spec.labels():
         group = [e for e in all_entries if e.phase == "test" and e.label == label]
-        per_seed = {e.job.seed: _score(_job_rows(store, e.job.key), spec.criterion) for e in group}
-        blocks = _per_block_mean([_job_rows(store, e.job.key) for e in group], spec.criterion.metric)
+        per_seed = {e.job.seed: _score(_job_rows(store, e.job), spec.criterion) for e in group}
+        blocks = _per_block_mean([_job_rows(store, e.job) for e in group], spec.criterion.metric)
         test[label] = {"agent": group[0].job.config["agent"], "tuned": label in tuning,
                        "config": group[0].config, "parameters": group[0].job.config["parameters"],
                        **_stats(list(per_seed.values())),
@@ -209,7 +215,9 @@ def run_sweep(spec: SweepSpec, out, backend: str = "local", workers: Optional[in
         "backend": description,
         "wall_seconds": round(time.perf_counter() - started, 2),
         "jobs": {"total": len({e.job.key for e in all_entries}), "run_now": sum(c["ran"] for c in counts),
-                 "rows": len(rows)},
+                 "rows": len(rows), "bad_files_run_again": len(bad_files)},
+        # job files found but not trusted (checksum, inputs, blocks; docs/sweeps.md): key -> why
+        "bad_job_files": bad_files,
         "tuning": tuning,
         "test": test,
         "test_statistic": f"per seed, the criterion's score ({spec.criterion.metric}, blocks "
@@ -254,9 +262,9 @@ def table_rows(spec: SweepSpec, entries: Sequence[_Entry], store: JobStore) -> L
         if ident in seen:  # the same job listed twice under one label: count it once
             continue
         seen.add(ident)
-        data = store.load(e.job.key)
+        data = store.load(e.job.key, e.job)
         if data is None:
-            _job_rows(store, e.job.key)  # raises SweepError
+            _job_rows(store, e.job)  # raises SweepError
             continue
         rows += job_table_rows(spec.experiment, e.phase, e.label, e.job.config["agent"], e.config, e.job.seed,
                                e.job.config["parameters"], parameter_names, spec.options, option_names,
@@ -361,7 +369,9 @@ def report(summary: dict) -> str:
     """A short plain-text account of a sweep's summary: the choices and the test phase."""
     c = summary["criterion"]
     lines = [f"becca sweep: {summary['experiment']}, criterion {c['mode']} mean {c['metric']} over blocks "
-             f"{c['blocks']}; {summary['jobs']['total']} jobs ({summary['jobs']['run_now']} run now), "
+             f"{c['blocks']}; {summary['jobs']['total']} jobs ({summary['jobs']['run_now']} run now"
+             + (f", {summary['jobs']['bad_files_run_again']} of them because their job files failed the checks"
+                if summary["jobs"].get("bad_files_run_again") else "") + "), "
              f"{summary['wall_seconds']:.1f} s wall on {summary['backend']}"]
     for label, t in summary["tuning"].items():
         chosen = t["chosen"]
