@@ -984,8 +984,8 @@ class Agent:
         self.planner = self._make_planner(planner, planner_params)
         self.engine = Engine(self.n_bits, **engine_params)
 
-        if seed is not None and (not isinstance(seed, (int, np.integer)) or isinstance(seed, bool)):
-            raise ValueError(f"seed: expected an int or None, got {seed!r}")
+        if seed is not None and (not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or seed < 0):
+            raise ValueError(f"seed: expected an int >= 0 or None, got {seed!r}")
         self.seed = seed
         self.rng = np.random.default_rng(seed)
         self._goal = self._as_goal(goal)

@@ -333,6 +333,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Optional[List[str]] = None) -> int:
     """Entry point of the ``becca`` console script; returns the exit status."""
+    program = argv is None  # the becca command itself, not a call from Python
     argv = sys.argv[1:] if argv is None else list(argv)
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -340,6 +341,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     try:
         return args.run(args, argv)
     except KeyboardInterrupt:
+        if program:  # a second Ctrl-C must not cut the clean-up short (exit 130, not by the signal)
+            _ignore_sigint()
         print(f"becca {args.command}: interrupted; worker processes ended, {_left_behind(args.command)}",
               file=sys.stderr)
         return 130
@@ -353,6 +356,17 @@ def main(argv: Optional[List[str]] = None) -> int:
     finally:
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)
+        if program:
+            # The run is over and the process exits with its status: a Ctrl-C from here on
+            # (in the interpreter's exit, which joins the pool's threads) would end it by the
+            # signal instead, with a traceback.
+            _ignore_sigint()
+
+
+def _ignore_sigint() -> None:
+    import threading
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 def _left_behind(command: str) -> str:

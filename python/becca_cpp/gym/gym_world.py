@@ -49,6 +49,21 @@ def _per_dim(value, n: int, name: str, integer: bool) -> np.ndarray:
     return array.astype(np.int64) if integer else array
 
 
+def _checked_seed(seed) -> Optional[int]:
+    """``seed`` if it is None or an int >= 0 (Gymnasium's rule), else ValueError naming it."""
+    if seed is not None and (not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or seed < 0):
+        raise ValueError(f"seed: expected an int >= 0 or None, got {seed!r}")
+    return None if seed is None else int(seed)
+
+
+def _check_shape(value: np.ndarray, space: spaces.Space, name: str) -> None:
+    """ValueError naming the space and the observation's shape unless ``value`` has as many
+    entries as the space (it is read flattened, in C order)."""
+    if value.size != int(np.prod(space.shape)):
+        raise ValueError(f"{name}: the environment returned an observation of shape {value.shape} for "
+                         f"the space {_space_name(space)} (shape {space.shape})")
+
+
 def _check_bits(count: int, name: str) -> None:
     """Refuse an encoding of more than MAX_BITS bits before anything of that size is built
     (a huge ``bins`` or Discrete(n) must raise ValueError, not MemoryError)."""
@@ -114,10 +129,13 @@ class _MultiBinaryEncoder(_Encoder):
     def __init__(self, space: spaces.MultiBinary, name: str):
         n = int(np.prod(space.shape))
         _check_bits(n, f"observation {name!r}")
+        self.space, self.name = space, name
         super().__init__(n, [{"name": name, "start": 0, "stop": n, "kind": "sensor", "encoding": "bits"}])
 
     def encode(self, value, out):
-        out[:] = np.asarray(value).reshape(-1) != 0
+        bits = np.asarray(value)
+        _check_shape(bits, self.space, self.name)
+        out[:] = bits.reshape(-1) != 0
 
 
 class _BoxEncoder(_Encoder):
@@ -129,6 +147,7 @@ class _BoxEncoder(_Encoder):
     def __init__(self, space: spaces.Box, name: str, bins, fine_bins, low, high):
         shape = space.shape
         n = int(np.prod(shape))
+        self.space, self.name = space, name
         self.low = np.asarray(space.low, dtype=float).reshape(-1).copy()
         self.high = np.asarray(space.high, dtype=float).reshape(-1).copy()
         for given, target, label in ((low, self.low, "low"), (high, self.high, "high")):
@@ -186,7 +205,9 @@ class _BoxEncoder(_Encoder):
         return np.clip(np.floor(scaled), 0, bins - 1).astype(np.int64)
 
     def encode(self, value, out):
-        x = np.asarray(value, dtype=float).reshape(-1)
+        x = np.asarray(value, dtype=float)
+        _check_shape(x, self.space, self.name)
+        x = x.reshape(-1)
         bits = [self.coarse_offsets + self._bin(x, self.bins)]
         if self.fine_bins is not None:
             bits.append(self.fine_offsets + self._bin(x, self.fine_bins))
@@ -265,8 +286,9 @@ class GymWorld:
         Seed of the first ``env.reset`` when :meth:`reset` is called without one. Later
         transparent resets continue the environment's own random generator, so a seeded run
         is reproducible.
-    default_action : int, default 0
-        Discrete action space: the action taken for a command with no bit set.
+    default_action : int or None, default None
+        Discrete action space: the action taken for a command with no bit set; None: the
+        space's first action, ``start`` (0 for Discrete(n), 3 for Discrete(2, start=3)).
 
     The state (``n_bits`` bits) holds, in this order (see :meth:`layout`): the observation
     encoding, the reward bits, the episode-end bits ``terminated`` and ``truncated``, and the
@@ -285,19 +307,19 @@ class GymWorld:
 
     def __init__(self, env: Union[gymnasium.Env, str], bins=10, fine_bins=None, low=None, high=None,
                  reward_bits: Sequence[str] = ("positive",), seed: Optional[int] = None,
-                 default_action: int = 0):
+                 default_action: Optional[int] = None):
         if isinstance(env, str):
             env = gymnasium.make(env)
         if not isinstance(env, gymnasium.Env):
             raise ValueError(f"env: expected a gymnasium.Env or an environment id, got {env!r}")
         self.env = env
-        if seed is not None and (not isinstance(seed, (int, np.integer)) or isinstance(seed, bool)):
-            raise ValueError(f"seed: expected an int or None, got {seed!r}")
-        self.seed = seed
+        self.seed = _checked_seed(seed)
 
         action_space = env.action_space
         if isinstance(action_space, spaces.Discrete):
             n_commands = int(action_space.n)
+            if default_action is None:
+                default_action = int(action_space.start)
             if not isinstance(default_action, (int, np.integer)) or isinstance(default_action, bool) \
                     or not action_space.contains(int(default_action)):
                 raise ValueError(f"default_action: expected an action of {_space_name(action_space)}, "
@@ -311,7 +333,7 @@ class GymWorld:
             hint = (" (a Box action space can be discretized with gymnasium.wrappers.DiscretizeAction)"
                     if isinstance(action_space, spaces.Box) else "")
             raise _unsupported("action", action_space, SUPPORTED_ACTION_SPACES, hint)
-        self.default_action = int(default_action)
+        self.default_action = None if default_action is None else int(default_action)
 
         self._encoder = _encoder(env.observation_space, "observation", bins, fine_bins, low, high)
         reward_bits = (reward_bits,) if isinstance(reward_bits, str) else tuple(reward_bits)
@@ -350,6 +372,7 @@ class GymWorld:
         ``seed`` is passed to ``env.reset``; without one, the first reset uses the
         constructor's ``seed`` and later ones continue the environment's random generator.
         """
+        seed = _checked_seed(seed)
         if seed is None and self._reset_count == 0:
             seed = self.seed
         observation, env_info = self.env.reset(seed=None if seed is None else int(seed))

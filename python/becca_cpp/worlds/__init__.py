@@ -28,6 +28,13 @@ __all__ = ["Corridor", "GridWorld", "TwoRooms", "GoalBitWorld", "BitsOnlyArm", "
 _MOVES = ((-1, 0), (1, 0), (0, -1), (0, 1))  # up, down, left, right
 
 
+def _checked_seed(seed) -> Optional[int]:
+    """``seed`` if it is None or an int >= 0, else ValueError naming it."""
+    if seed is not None and (not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or seed < 0):
+        raise ValueError(f"seed: expected an int >= 0 or None, got {seed!r}")
+    return seed
+
+
 class GridWorld:
     """A walled grid (``rows`` x ``cols``) walked with four moves; a 1-row grid is a corridor.
 
@@ -82,7 +89,7 @@ class GridWorld:
         self.command_mask = np.zeros(self.n_bits, dtype=bool)
         self.command_mask[self._command_offset:] = True
         self.command_mask.setflags(write=False)
-        self.rng = np.random.default_rng(seed)
+        self.rng = np.random.default_rng(_checked_seed(seed))
         self._seed = seed
         self.position = self.start
         self.info: Dict = {}
@@ -107,7 +114,7 @@ class GridWorld:
     def reset(self, seed: Optional[int] = None) -> np.ndarray:
         """Back to ``start`` (reseeding the noise, distractors and target if ``seed`` is given)."""
         if seed is not None:
-            self.rng = np.random.default_rng(seed)
+            self.rng = np.random.default_rng(_checked_seed(seed))
         self.position = self.start
         self._pending = -1
         self._restart = False
