@@ -406,7 +406,8 @@ class Planner:
 
         Every field is checked first (nothing is changed on an error): the counters are ints
         from 0 to 2**62, ``chain_final_steps`` at most the longest sequence, ids ints from
-        0 to 2**63 - 1 (the engine's), ``chain_rest`` at most ``max_hops - 1`` ids, ``last_decision`` None or one of :data:`DECISIONS`,
+        0 to 2**63 - 1 (the engine's), ``chain_rest`` at most ``max_hops - 1`` ids, ``follow_steps``,
+        ``skip_searches`` and ``next_search`` no more than the rule can set, ``last_decision`` None or one of :data:`DECISIONS`,
         ``subgoal`` None or a bool array (k >= 1, n_bits). ValueError naming the field. The
         width of ``subgoal`` and the chain against the library are checked by the Agent, which
         knows them (:meth:`becca_cpp.Agent.set_state`).
@@ -421,6 +422,17 @@ class Planner:
         for key in ("follow_steps", "replans", "empty_searches", "skip_searches", "next_search"):
             counters[key] = _state_int(state, key, default=0)
         final_steps = _state_int(state, "chain_final_steps", high=MAX_SEQUENCE_LENGTH)
+        # what the rule can have set: a direct plan's steps, the back-off's cap, the next search
+        # at most chain_interval steps ahead of the clock
+        if counters["follow_steps"] > MAX_SEQUENCE_LENGTH:
+            raise ValueError(f"planner state: 'follow_steps' must be at most {MAX_SEQUENCE_LENGTH} (a plan's "
+                             f"steps to the goal), got {counters['follow_steps']}")
+        if counters["skip_searches"] > self.chain_backoff:
+            raise ValueError(f"planner state: 'skip_searches' must be at most chain_backoff = {self.chain_backoff}, "
+                             f"got {counters['skip_searches']}")
+        if counters["next_search"] > counters["steps"] + self.chain_interval:
+            raise ValueError(f"planner state: 'next_search' must be at most steps + chain_interval = "
+                             f"{counters['steps'] + self.chain_interval}, got {counters['next_search']}")
         last_decision = state.get("last_decision", _MISSING)
         if last_decision is _MISSING:
             raise ValueError("planner state: 'last_decision' is missing")

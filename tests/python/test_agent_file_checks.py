@@ -71,6 +71,17 @@ def test_a_planner_id_or_decision_that_cannot_be_is_refused_naming_it(field, val
         bc.Agent.from_bytes(forged("grid_auto", change))
 
 
+@pytest.mark.parametrize("field,value", [("follow_steps", 17), ("skip_searches", 17), ("next_search", 10 ** 6)])
+def test_a_planner_counter_beyond_what_its_rule_can_set_is_refused(field, value):
+    # follow_steps: a plan's steps (at most 16); skip_searches: at most chain_backoff (16 in the
+    # default preset); next_search: at most chain_interval steps ahead of the clock.
+    def change(state):
+        planner(state)[field] = value
+
+    with pytest.raises(ValueError, match=field):
+        bc.Agent.from_bytes(forged("grid_auto", change))
+
+
 def test_a_chain_whose_final_steps_do_not_fit_its_last_sequence_is_refused():
     # The last sequence of the chain is stored; the engine would refuse to follow it with 0
     # steps (or more steps than it has) when the chain gets there.
