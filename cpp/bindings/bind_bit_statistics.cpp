@@ -458,8 +458,24 @@ class PyPlanNarrowing {
     }
     std::optional<Core::Followed> followed;
     if (!followed_plan.is_none()) {
-      const auto id = followed_plan.cast<std::int64_t>();
-      if (id < 0 || !std::isfinite(followed_weight))
+      // An int from 0 to 2**63 - 1 (a float, a str, a negative or a huge int is a ValueError
+      // naming the argument, not pybind11's cast error).
+      std::int64_t id = -1;
+      PyObject* index = py::isinstance<py::bool_>(followed_plan) ? nullptr : PyNumber_Index(followed_plan.ptr());
+      if (index) {
+        const long long value = PyLong_AsLongLong(index);
+        Py_DECREF(index);
+        if (value == -1 && PyErr_Occurred())
+          PyErr_Clear();
+        else
+          id = value;
+      } else {
+        PyErr_Clear();
+      }
+      if (id < 0)
+        throw py::value_error("PlanNarrowing.set_state: the followed plan needs an id >= 0 (an int from 0 to "
+                              "2**63 - 1), got " + py::repr(followed_plan).cast<std::string>());
+      if (!std::isfinite(followed_weight))
         throw py::value_error("PlanNarrowing.set_state: the followed plan needs an id >= 0 and a finite weight");
       followed = Core::Followed{static_cast<std::uint64_t>(id), followed_weight,
                                 to_bitset<kWidth>(followed_state, n_bits_, "followed state")};

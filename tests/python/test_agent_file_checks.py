@@ -163,3 +163,20 @@ def test_a_part_whose_state_is_of_the_wrong_kind_is_refused_naming_the_part():
 
     with pytest.raises(ValueError, match="goal_replay"):
         bc.Agent.from_bytes(forged("grid_auto", change))
+
+
+@pytest.mark.parametrize("plan", [2 ** 63, 2 ** 64, -1, 1.5, "3", True])
+def test_plan_narrowing_refuses_a_followed_plan_that_is_no_int64_id_with_a_value_error(plan):
+    # bc.PlanNarrowing.set_state called directly (not through an agent file): was a pybind11
+    # cast error (RuntimeError) for an int beyond int64, a float or a str.
+    narrowing = bc.PlanNarrowing(8, 2)
+    with pytest.raises(ValueError, match="followed plan needs an id"):
+        narrowing.set_state(np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros((0, 8), bool), plan, 1.0,
+                            np.zeros(8, bool), 0)
+
+
+def test_plan_narrowing_still_takes_a_numpy_int_as_the_followed_plan():
+    narrowing = bc.PlanNarrowing(8, 2)
+    narrowing.set_state(np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros((0, 8), bool), np.int64(5), 1.0,
+                        np.zeros(8, bool), 0)
+    assert narrowing.get_state()["followed"]["plan"] == 5
