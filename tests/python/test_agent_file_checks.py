@@ -86,7 +86,7 @@ def test_a_chain_whose_final_steps_do_not_fit_its_last_sequence_is_refused():
     # The last sequence of the chain is stored; the engine would refuse to follow it with 0
     # steps (or more steps than it has) when the chain gets there.
     for steps in (0, mutations.bc.MAX_SEQUENCE_LENGTH):
-        def change(state):
+        def change(state, steps=steps):
             assert planner(state)["chain_rest"]
             planner(state)["chain_final_steps"] = steps
 
@@ -98,7 +98,7 @@ def test_a_huge_narrowing_plan_id_is_a_value_error_not_a_cast_error():
     # Was: RuntimeError "Unable to cast Python instance of type <class 'int'> to C++ type '?'".
     n_bits = bc.ArmWorld(seed=0).n_bits
     for plan in (2 ** 63, 2 ** 64, -1):
-        def change(state):
+        def change(state, plan=plan):
             narrowing(state)["followed"] = {"__dict__": {
                 "plan": plan, "weight": 1.0,
                 "state": _agent_file.encode(np.zeros((n_bits + 7) // 8, dtype=np.uint8), "state", None)}}

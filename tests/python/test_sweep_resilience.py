@@ -107,8 +107,8 @@ def test_a_killed_sweep_driver_leaves_no_worker_and_no_resource_tracker_behind(t
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
 def test_a_killed_experiment_driver_leaves_no_worker_behind(tmp_path):
-    # becca reach / goals run their jobs in the pool of experiments/_jobs.py: the same rule.
-    code = ("import time\nfrom becca_cpp.experiments._jobs import run_jobs\n"
+    # becca reach / goals run their jobs in the pool of results/pool.py: the same rule.
+    code = ("import time\nfrom becca_cpp.results.pool import run_jobs\n"
             "run_jobs(time.sleep, [30, 30], workers=2, total=0, desc='x', progress=False)\n")
     process = subprocess.Popen([sys.executable, "-c", code], env=env())
     left = []

@@ -57,10 +57,15 @@ def check_config(config: dict) -> None:
     _agent(config["agent"], BareCorridor(options["cells"]), 0, config["parameters"])
 
 
+def sweep_blocks(options) -> int:
+    """The blocks one sweep job writes (one row each)."""
+    return options["iterations"] // options["block"]
+
+
 KIND = ExperimentKind(
     "corridor", sweep_job, AGENTS, metrics=("goals",),
     # 5 cells: the tests' corridor; 2,000 iterations in blocks of 200: 10 blocks, 0.1-0.2 s
     # per job (measured: sl 0.22 s, qlearning 0.13 s, random 0.07 s on a loaded core)
     options={"cells": (5, cells), "iterations": (2000, positive_int), "block": (200, positive_int)},
-    check=check_config,
+    check=check_config, blocks=sweep_blocks,
     description="a 1-D corridor (goal at the far end), one row per block")

@@ -410,10 +410,15 @@ def check_config(config: dict) -> None:
     make_agent(config["agent"], bc.ArmWorld(seed=0), 0, **dict(config["parameters"]))
 
 
+def sweep_blocks(options) -> int:
+    """The blocks one sweep job writes: one per novel goal."""
+    return len(NOVEL_GOALS)
+
+
 KIND = ExperimentKind(
     "goals", sweep_job, tuple(AGENTS),
     metrics=("goals", "goals_per_1000", "first_reach"),
     # scale 1.0: 5,000 learning iterations and 2,000 per goal, as `becca goals`
     options={"scale": (1.0, positive_number), "learning": ("reach", one_of(*LEARNING))},
-    check=check_config,
+    check=check_config, blocks=sweep_blocks,
     description="novel goals after a learning period, one row per novel goal")

@@ -668,10 +668,15 @@ def check_config(config: dict) -> None:
     make_agent(config["agent"], bc.ArmWorld(seed=0), 0, **dict(config["parameters"]))
 
 
+def sweep_blocks(options) -> int:
+    """The blocks one sweep job writes (one row each): the protocol's."""
+    return Protocol.paper(scale=options["scale"], block=options.get("block")).n_blocks
+
+
 KIND = ExperimentKind(
     "reach", sweep_job, tuple(a for a in AGENTS if a not in RL_AGENTS) + ("sl",),  # "sl": paper
     metrics=("goals", "memory", "explore_fraction"),
     # scale 1.0 and block 1000 * scale: the paper's protocol (Sec. II.D), as `becca reach`
     options={"scale": (1.0, positive_number), "block": (None, positive_int)},
-    check=check_config,
+    check=check_config, blocks=sweep_blocks,
     description="the paper's reaching experiment (A1 / B / A2), one row per block")

@@ -9,6 +9,9 @@ An :class:`ExperimentKind` is everything the sweep needs to know about an experi
 - ``agents``: the agent names it knows; ``metrics``: the numeric row columns a selection
   criterion may use; ``options``: name -> (default, check) for the ``[options]`` table.
 - ``check(config)`` (optional): refuse bad agent parameters before any job runs (cheap).
+- ``blocks(options)`` (optional): how many blocks a job writes under the (resolved) options;
+  a job's rows are then blocks 1..n, one row each, and a job file whose rows are not is run
+  again on resume (:func:`becca_cpp.sweep.jobs.job_file_problem`).
 
 Each experiment defines its own kind beside its protocol and rows (``KIND`` in
 :mod:`becca_cpp.experiments.reach`, :mod:`~becca_cpp.experiments.goals` and
@@ -22,7 +25,7 @@ from __future__ import annotations
 import importlib
 import math
 from dataclasses import dataclass, field
-from typing import Any, Callable, Dict, List, Mapping, Tuple
+from typing import Any, Callable, Dict, List, Mapping, Optional, Tuple
 
 __all__ = ["ExperimentKind", "KINDS", "SpecError", "register_kind", "get_kind", "positive_number", "positive_int",
            "one_of", "agent_options"]
@@ -65,6 +68,7 @@ class ExperimentKind:
     check: Callable[[dict], None] = no_check
     version: str = "1"   # part of every job's key: bump it when the rows of a job change
     description: str = ""
+    blocks: Optional[Callable[[Mapping], int]] = None
 
     def resolve_options(self, given: Mapping) -> dict:
         """The options with their defaults filled in; SpecError names a bad one."""
