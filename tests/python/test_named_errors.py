@@ -54,6 +54,12 @@ def test_a_negative_seed_is_a_value_error_naming_the_seed(make):
         make()
 
 
+@pytest.mark.parametrize("n_cells", [-3, 1, 2.5, True])
+def test_a_corridor_of_fewer_than_two_cells_names_n_cells(n_cells):
+    with pytest.raises(ValueError, match="n_cells"):
+        Corridor(n_cells)
+
+
 def test_the_default_action_of_a_discrete_space_with_a_start_is_its_start():
     env = Env(spaces.Discrete(3), spaces.Discrete(2, start=3))
     world = GymWorld(env)  # was: ValueError, its built-in default action 0 is outside the space

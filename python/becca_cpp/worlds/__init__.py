@@ -187,6 +187,8 @@ class Corridor(GridWorld):
     """A 1-D corridor of ``n_cells`` cells, from cell 0 to the far end (moves: left, right)."""
 
     def __init__(self, n_cells: int = 10, **kwargs):
+        if isinstance(n_cells, bool) or not isinstance(n_cells, (int, np.integer)) or n_cells < 2:
+            raise ValueError(f"Corridor: n_cells must be an int >= 2, got {n_cells!r}")
         super().__init__(rows=1, cols=n_cells, start=(0, 0), target=(0, n_cells - 1), **kwargs)
 
 
