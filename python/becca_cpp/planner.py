@@ -405,12 +405,13 @@ class Planner:
         """Restore what :meth:`get_state` returned (on a Planner made with the same config).
 
         Every field is checked first (nothing is changed on an error): the counters are ints
-        from 0 to 2**62, ``chain_final_steps`` at most the longest sequence, ids ints from
-        0 to 2**63 - 1 (the engine's), ``chain_rest`` at most ``max_hops - 1`` ids, ``follow_steps``,
-        ``skip_searches`` and ``next_search`` no more than the rule can set, ``last_decision`` None or one of :data:`DECISIONS`,
-        ``subgoal`` None or a bool array (k >= 1, n_bits). ValueError naming the field. The
-        width of ``subgoal`` and the chain against the library are checked by the Agent, which
-        knows them (:meth:`becca_cpp.Agent.set_state`).
+        from 0 to 2**62, ``chain_final_steps`` at most the longest sequence, ids ints from 0
+        to 2**63 - 1 (the engine's), ``chain_rest`` at most ``max_hops - 1`` ids,
+        ``follow_steps``, ``skip_searches`` and ``next_search`` no more than the rule can set,
+        ``last_decision`` None or one of :data:`DECISIONS`, ``subgoal`` None or a bool array
+        (k >= 1, n_bits). ValueError naming the field. The width of ``subgoal`` and the chain
+        against the library are checked by the Agent, which knows them
+        (:meth:`becca_cpp.Agent.set_state`).
         """
         if not isinstance(state, dict):
             raise ValueError(f"planner state: expected a dict, got {type(state).__name__}")
