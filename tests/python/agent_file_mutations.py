@@ -97,6 +97,15 @@ def _places(tree, path=()):
     return out
 
 
+def _section(path) -> str:
+    """The section of the description a place belongs to: "config", "state" (the agent's own
+    fields) or "parts.<name>" (a part's state)."""
+    keys = [k for k in path if k != "__dict__"]
+    if keys[0] == "state" and len(keys) >= 3 and keys[1] == "parts":
+        return f"parts.{keys[2]}"
+    return str(keys[0])
+
+
 def _get(tree, path):
     for key in path:
         tree = tree[key]
@@ -145,9 +154,13 @@ def mutate(description: dict, rng, count: int = 0) -> tuple:
     tree = copy.deepcopy(description)
     done = []
     for _ in range(count or int(rng.integers(1, 4))):
-        places = _places(tree)
-        if rng.random() < 0.7:  # mostly the saved state: the config is checked by the constructor
-            places = [p for p in places if p[0][0] == "state"] or places
+        # Each section equally likely (the config, the agent's own state, each part's state),
+        # then a place within it: a part with few fields is hit as often as one with many.
+        sections = {}
+        for place in _places(tree):
+            sections.setdefault(_section(place[0]), []).append(place)
+        names = sorted(sections)
+        places = sections[names[int(rng.integers(len(names)))]]
         path, value = places[int(rng.integers(len(places)))]
         where = "/".join(str(p) for p in path if p not in ("__dict__",))
         parent = _get(tree, path[:-1])

@@ -11,7 +11,7 @@ import pytest
 
 import agent_file_mutations as mutations
 
-CASES = 200  # per seed
+CASES = 400  # per seed; about 6 s each
 
 
 @pytest.mark.parametrize("seed", [0, 1])
