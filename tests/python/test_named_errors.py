@@ -91,6 +91,16 @@ def test_an_observation_of_the_wrong_shape_names_the_space_and_the_shape(space, 
     assert str(space) in str(error.value) and str(observation.shape) in str(error.value)
 
 
+@pytest.mark.parametrize("space,observation", [
+    (spaces.Dict({"a": spaces.Discrete(2), "b": spaces.Discrete(3)}), {"a": 1}),
+    (spaces.Tuple((spaces.Discrete(2), spaces.Discrete(3))), (1,)),
+])
+def test_an_observation_without_a_part_of_its_space_names_the_part(space, observation):
+    world = GymWorld(Env(space, spaces.Discrete(2), observation=observation))
+    with pytest.raises(ValueError, match="without the part"):
+        world.reset()
+
+
 def test_a_flat_observation_of_a_box_of_as_many_entries_is_read_in_c_order():
     world = GymWorld(Env(spaces.Box(0.0, 1.0, (2, 2)), spaces.Discrete(2), observation=np.array([0.0, 0.99, 0.0, 0.0])))
     flat = world.reset()

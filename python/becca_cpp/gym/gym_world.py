@@ -231,7 +231,12 @@ class _CompositeEncoder(_Encoder):
 
     def encode(self, value, out):
         for key, encoder, offset in self.parts:
-            encoder.encode(value[key], out[offset: offset + encoder.n_bits])
+            try:
+                part = value[key]
+            except (KeyError, IndexError, TypeError):
+                raise ValueError(f"observation: the environment returned {type(value).__name__} without the part "
+                                 f"{key!r} its space has ({len(self.parts)} parts)") from None
+            encoder.encode(part, out[offset: offset + encoder.n_bits])
 
 
 def _unsupported(what: str, space: spaces.Space, supported: Sequence[str], hint: str = "") -> ValueError:
