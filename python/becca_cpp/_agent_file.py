@@ -156,15 +156,16 @@ def decode(value, callables: Dict[str, Any], missing: list):
         data = body["data"]
         if not isinstance(data, list) or len(data) != count:
             raise ValueError(f"agent file: an array's data does not match its shape {shape}")
+        types = set(map(type, data))  # (type, min and max run in C: arrays of 60,000 numbers are common)
         if dtype.kind in "iu":  # ints only, each within the dtype (a float would be cut silently)
             info = np.iinfo(dtype)
-            if not all(type(v) is int and info.min <= v <= info.max for v in data):
+            if types - {int} or (data and not info.min <= min(data) <= max(data) <= info.max):
                 raise ValueError(f"agent file: an array of dtype {dtype} holds a value that is not an int "
                                  f"from {info.min} to {info.max}")
         elif dtype.kind == "b":
-            if not all(type(v) is bool for v in data):
+            if types - {bool}:
                 raise ValueError("agent file: a bool array holds a value that is not true or false")
-        elif not all(type(v) in (int, float) for v in data):
+        elif types - {int, float}:
             raise ValueError(f"agent file: an array of dtype {dtype} holds a value that is not a number")
         return np.array(data, dtype=dtype).reshape(shape)
     if tag == "__goal__":
