@@ -35,8 +35,11 @@ rm -rf "$scratch"
 # six agents mutated field by field, packed with valid checksums, then loaded, stepped 50 times
 # and saved and loaded again. Slower per case (each loads and steps an agent): a tenth of CASES
 # unless STRUCTURE_CASES says otherwise.
+# Its findings (crash-*, slow-unit-*: inputs, i.e. lists of mutation choices) go to build/.
 STRUCTURE_CASES=${STRUCTURE_CASES:-$((CASES / 10))}
-"$PYTHON" tests/fuzz/fuzz_agent_structure.py -runs="$STRUCTURE_CASES" -seed="$SEED" -max_len=512 -len_control=0
+mkdir -p build/fuzz-artifacts
+"$PYTHON" tests/fuzz/fuzz_agent_structure.py -runs="$STRUCTURE_CASES" -seed="$SEED" -max_len=512 -len_control=0 \
+  -artifact_prefix=build/fuzz-artifacts/
 
 if command -v clang++ > /dev/null; then
   out=build/fuzz-libfuzzer
