@@ -48,7 +48,7 @@ if(BECCA_INSTALL AND NOT SKBUILD)
   include(GNUInstallDirs)
   include(CMakePackageConfigHelpers)
   install(DIRECTORY cpp/include/becca DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT devel)
-  install(TARGETS becca_core becca_arm EXPORT beccaTargets
+  install(TARGETS becca_core becca_arm becca_agent EXPORT beccaTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT devel
           INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(EXPORT beccaTargets NAMESPACE becca:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/becca COMPONENT devel)

@@ -28,3 +28,16 @@ target_include_directories(becca_arm PUBLIC
 # final link, which is why becca-config.cmake recreates PkgConfig::ODE.
 target_link_libraries(becca_arm PUBLIC becca_core Eigen3::Eigen PRIVATE PkgConfig::ODE)
 set_target_properties(becca_arm PROPERTIES EXPORT_NAME arm POSITION_INDEPENDENT_CODE ON)
+
+# becca::agent - the learner around the Engine (issue 34: the Agent and its Planner, being
+# ported from python/becca_cpp/agent.py and planner.py). So far: numpy's seeding and PCG64
+# generator (random.hpp), so the C++ learner draws the Python Agent's random stream.
+add_library(becca_agent STATIC
+  src/agent/random.cpp
+)
+add_library(becca::agent ALIAS becca_agent)
+target_include_directories(becca_agent PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(becca_agent PUBLIC becca_core)
+set_target_properties(becca_agent PROPERTIES EXPORT_NAME agent POSITION_INDEPENDENT_CODE ON)

@@ -11,6 +11,13 @@ foreach(name IN ITEMS test_sequence_library test_engine test_persistence test_ar
   gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60)
 endforeach()
 
+# becca::agent's tests (the learner's library; needs neither the arm nor ODE).
+foreach(name IN ITEMS test_random)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE becca::agent GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60)
+endforeach()
+
 # The fuzz target of the file parsers (tests/fuzz/fuzz_persistence.cpp), standalone: a bounded
 # run over the corpus with the CRC-recomputing mutator is part of ctest (so CI runs it under
 # ASan/UBSan); tests/fuzz/run.sh runs a longer campaign.
