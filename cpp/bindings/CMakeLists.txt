@@ -12,8 +12,9 @@ pybind11_add_module(_core MODULE
   bind_world.cpp
   bind_arm_batch.cpp
   bind_arm_geometry.cpp
+  bind_random.cpp
 )
-target_link_libraries(_core PRIVATE becca::core becca::arm)
+target_link_libraries(_core PRIVATE becca::core becca::arm becca::agent)
 target_compile_definitions(_core PRIVATE BECCA_VERSION="${PROJECT_VERSION}")
 
 # The wheel holds only this component: the Python package and the compiled module.

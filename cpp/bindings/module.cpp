@@ -1,5 +1,5 @@
 // The compiled module becca_cpp._core. It only translates between numpy/Python and the C++
-// library; all behaviour lives in cpp/include/becca/{core,arm} and cpp/src/{core,arm}.
+// library; all behaviour lives in cpp/include/becca/{core,arm,agent} and cpp/src/{core,arm,agent}.
 // One file per bound concept; the order below registers each type before a signature names it.
 #include <pybind11/pybind11.h>
 
@@ -20,6 +20,7 @@ void bind_bit_statistics(py::module_& m);  // bind_bit_statistics.cpp: BitStatis
 void bind_world(py::module_& m);        // bind_world.cpp: ArmWorld, its parameters and layout
 void bind_arm_batch(py::module_& m);    // bind_arm_batch.cpp: ArmBatch, many arms per call
 void bind_arm_geometry(py::module_& m);  // bind_arm_geometry.cpp: arm kinematics, command increments
+void bind_random(py::module_& m);       // bind_random.cpp: PCG64Random, numpy's generator in C++
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "C++ core of becca_cpp: the S-Learning Engine and the simulated arm world";
@@ -50,4 +51,5 @@ PYBIND11_MODULE(_core, m) {
   bind_world(m);
   bind_arm_batch(m);
   bind_arm_geometry(m);
+  bind_random(m);
 }

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArmBatch', 'ArmParams', 'ArmWorld', 'BitStatistics', 'Chain', 'ChainLimits', 'CoActivation', 'Engine', 'Goal', 'JointRange', 'LearningParams', 'MAX_BITS', 'MAX_SEQUENCE_LENGTH', 'Plan', 'PlanNarrowing', 'RecordingParams', 'SUBTASK_A', 'SUBTASK_B', 'SequenceInfo', 'SequenceLibrary', 'SimulationError', 'arm_command_increments', 'arm_forward_kinematics', 'arm_hand_positions']
+__all__: list[str] = ['ArmBatch', 'ArmParams', 'ArmWorld', 'BitStatistics', 'Chain', 'ChainLimits', 'CoActivation', 'Engine', 'Goal', 'JointRange', 'LearningParams', 'MAX_BITS', 'MAX_SEQUENCE_LENGTH', 'PCG64Random', 'Plan', 'PlanNarrowing', 'RecordingParams', 'SUBTASK_A', 'SUBTASK_B', 'SequenceInfo', 'SequenceLibrary', 'SimulationError', 'arm_command_increments', 'arm_forward_kinematics', 'arm_hand_positions']
 class LearningParams:
     """
     Parameters of the learning rules of a SequenceLibrary or Engine (docs/algorithm.md). The
@@ -1528,6 +1528,58 @@ class ArmBatch:
         """
         (n,) index of the target each arm's next step is judged against.
         """
+class PCG64Random:
+    """
+    numpy's default random generator (np.random.default_rng(seed): SeedSequence seeding, the PCG64
+    bit generator, Generator.random()) written anew in C++ (becca::agent::PCG64): for the same seed
+    or state it draws numpy's numbers bit for bit. It is the generator of the C++ learner (issue 34);
+    its state is numpy's PCG64 state dict, so a numpy Generator's state continues here and back.
+    Not thread-safe on its own (as numpy's); pickles and copies by its state.
+    """
+    @staticmethod
+    def from_state(state: dict[str, typing.Any]) -> PCG64Random:
+        """
+        A generator continuing from numpy's PCG64 state dict (bit_generator.state).
+        """
+    def __getstate__(self) -> dict:
+        ...
+    def __init__(self, seed: typing.SupportsIndex | collections.abc.Sequence[typing.SupportsIndex] | None = None) -> None:
+        """
+        A generator seeded as np.random.default_rng(seed): an int >= 0 (any size), a sequence of
+        them, or None (128 bits from the operating system).
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: dict) -> None:
+        """
+        Pickles as its state dict (so copy.deepcopy and multiprocessing work).
+        """
+    def advance(self, delta: typing.SupportsIndex) -> None:
+        """
+        PCG64.advance(delta): jump delta steps ahead (modulo 2**128); a buffered 32-bit half is dropped.
+        """
+    def jumped(self, jumps: typing.SupportsIndex = 1) -> PCG64Random:
+        """
+        PCG64.jumped(jumps): a new generator jumps * 210306068529402873165736369884012333109 steps
+        ahead (jumps < 2**64).
+        """
+    def random(self, size: typing.SupportsIndex | None = None) -> float | numpy.typing.NDArray[numpy.float64]:
+        """
+        Generator.random(): a float in [0, 1) (53 random bits), or a float64 array of `size` of them.
+        """
+    def random_raw(self, size: typing.SupportsIndex | None = None) -> int | numpy.typing.NDArray[numpy.uint64]:
+        """
+        PCG64.random_raw(): the next 64-bit output as an int, or a uint64 array of `size` of them.
+        """
+    @property
+    def state(self) -> dict:
+        """
+        numpy's PCG64 state dict: {'bit_generator': 'PCG64', 'state': {'state', 'inc'}, 'has_uint32',
+        'uinteger'}. Setting it checks every field (ValueError/TypeError naming it).
+        """
+    @state.setter
+    def state(self, state: dict[str, typing.Any]) -> None:
+        ...
 def _write_file(path: typing.Any, data: bytes) -> None:
     """
     Writes `data` to `path` as SequenceLibrary.save and Engine.save write their files: through

@@ -77,8 +77,13 @@ TEST(SeedSequence, PoolEqualsNumpys) {
   }
 }
 
-TEST(SeedSequence, RefusesEmptyEntropyAndSmallPools) {
-  EXPECT_THROW(SeedSequence(std::vector<std::uint32_t>{}), std::invalid_argument);
+TEST(SeedSequence, EmptyEntropyIsNumpysEmptyListSeedTheSameAsZero) {
+  // numpy: PCG64([]).state == PCG64(0).state (the pool pads missing words with zeros)
+  EXPECT_EQ(SeedSequence(std::vector<std::uint32_t>{}).pool(), SeedSequence(0).pool());
+  EXPECT_EQ(PCG64{SeedSequence(std::vector<std::uint32_t>{})}.state(), PCG64(0).state());
+}
+
+TEST(SeedSequence, RefusesPoolsSmallerThanFourWords) {
   EXPECT_THROW(SeedSequence(std::vector<std::uint32_t>{1}, 3), std::invalid_argument);
 }
 

@@ -36,7 +36,6 @@ std::uint32_t mix(std::uint32_t into, std::uint32_t from) {
 
 SeedSequence::SeedSequence(std::vector<std::uint32_t> entropy, std::size_t pool_size)
     : entropy_(std::move(entropy)), pool_(pool_size, 0U) {
-  if (entropy_.empty()) throw std::invalid_argument("SeedSequence: entropy needs at least one word");
   if (pool_size < kDefaultPoolSize) {
     throw std::invalid_argument("SeedSequence: pool_size must be at least " + std::to_string(kDefaultPoolSize) +
                                 ", got " + std::to_string(pool_size));

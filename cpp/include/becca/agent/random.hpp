@@ -55,7 +55,8 @@ class SeedSequence {
 
   // `entropy`: the seed as 32-bit words, least significant first (entropy_words() cuts a
   // 64-bit seed; a list seed is the concatenation of its elements' words). An empty entropy
-  // is a std::invalid_argument (numpy cuts the seed 0 into one word 0). `pool_size` >= 4.
+  // is numpy's empty list seed (the seed 0 is one word 0). `pool_size` >= 4, else
+  // std::invalid_argument.
   explicit SeedSequence(std::vector<std::uint32_t> entropy, std::size_t pool_size = kDefaultPoolSize);
   explicit SeedSequence(std::uint64_t seed) : SeedSequence(entropy_words(seed)) {}
 
