@@ -2,6 +2,7 @@
 #   cmake --install <build> --prefix <prefix>
 #   cmake -S examples/cpp -B build/consumer -DCMAKE_PREFIX_PATH=<prefix>
 #   cmake --build build/consumer && ./build/consumer/reach_controller --iterations 2000
+#   ./build/consumer/random_stream 10 3   (numpy's default_rng(10).random(3), from C++)
 cmake_minimum_required(VERSION 3.18)
 project(becca_reach_example LANGUAGES CXX)
 
@@ -15,3 +16,7 @@ find_package(becca CONFIG REQUIRED)
 
 add_executable(reach_controller reach_controller.cpp)
 target_link_libraries(reach_controller PRIVATE becca::core becca::arm)
+
+# becca::agent: the learner's library (so far numpy's random generator, becca/agent/random.hpp).
+add_executable(random_stream random_stream.cpp)
+target_link_libraries(random_stream PRIVATE becca::agent)
