@@ -21,6 +21,7 @@ void bind_world(py::module_& m);        // bind_world.cpp: ArmWorld, its paramet
 void bind_arm_batch(py::module_& m);    // bind_arm_batch.cpp: ArmBatch, many arms per call
 void bind_arm_geometry(py::module_& m);  // bind_arm_geometry.cpp: arm kinematics, command increments
 void bind_random(py::module_& m);       // bind_random.cpp: PCG64Random, numpy's generator in C++
+void bind_exploration_schedule(py::module_& m);  // bind_exploration_schedule.cpp: the Planner's schedule
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "C++ core of becca_cpp: the S-Learning Engine and the simulated arm world";
@@ -52,4 +53,5 @@ PYBIND11_MODULE(_core, m) {
   bind_arm_batch(m);
   bind_arm_geometry(m);
   bind_random(m);
+  bind_exploration_schedule(m);
 }

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArmBatch', 'ArmParams', 'ArmWorld', 'BitStatistics', 'Chain', 'ChainLimits', 'CoActivation', 'Engine', 'Goal', 'JointRange', 'LearningParams', 'MAX_BITS', 'MAX_SEQUENCE_LENGTH', 'PCG64Random', 'Plan', 'PlanNarrowing', 'RecordingParams', 'SUBTASK_A', 'SUBTASK_B', 'SequenceInfo', 'SequenceLibrary', 'SimulationError', 'arm_command_increments', 'arm_forward_kinematics', 'arm_hand_positions']
+__all__: list[str] = ['ArmBatch', 'ArmParams', 'ArmWorld', 'BitStatistics', 'Chain', 'ChainLimits', 'CoActivation', 'Engine', 'ExplorationSchedule', 'Goal', 'JointRange', 'LearningParams', 'MAX_BITS', 'MAX_SEQUENCE_LENGTH', 'PCG64Random', 'Plan', 'PlanNarrowing', 'RecordingParams', 'SUBTASK_A', 'SUBTASK_B', 'SequenceInfo', 'SequenceLibrary', 'SimulationError', 'arm_command_increments', 'arm_forward_kinematics', 'arm_hand_positions']
 class LearningParams:
     """
     Parameters of the learning rules of a SequenceLibrary or Engine (docs/algorithm.md). The
@@ -1580,6 +1580,48 @@ class PCG64Random:
     @state.setter
     def state(self, state: dict[str, typing.Any]) -> None:
         ...
+class ExplorationSchedule:
+    """
+    The Planner's exploration schedule in C++ (becca::agent::ExplorationSchedule): the probability
+    of exploring although a good plan exists, end + (start - end) * 0.5 ** (step / half_life).
+    Gives bc.ExplorationSchedule's numbers bit for bit; the Python Planner does not use it yet.
+    """
+    @staticmethod
+    def constant(epsilon: typing.SupportsFloat | typing.SupportsIndex) -> ExplorationSchedule:
+        """
+        A schedule that is `epsilon` at every step.
+        """
+    def __call__(self, step: typing.SupportsInt | typing.SupportsIndex) -> float:
+        """
+        The exploration probability at decision number `step` (0-based, an int >= 0).
+        """
+    def __getstate__(self) -> tuple[float, float, float]:
+        ...
+    def __init__(self, start: typing.SupportsFloat | typing.SupportsIndex = 0.3, end: typing.SupportsFloat | typing.SupportsIndex = 0.05, half_life: typing.SupportsFloat | typing.SupportsIndex = 2000.0) -> None:
+        """
+        start, end: probabilities in [0, 1]; half_life: steps, finite and > 0 (else ValueError).
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: tuple) -> None:
+        """
+        Pickles as (start, end, half_life).
+        """
+    @property
+    def end(self) -> float:
+        """
+        Long-run exploration probability.
+        """
+    @property
+    def half_life(self) -> float:
+        """
+        Steps for the distance to `end` to halve.
+        """
+    @property
+    def start(self) -> float:
+        """
+        Exploration probability at step 0.
+        """
 def _write_file(path: typing.Any, data: bytes) -> None:
     """
     Writes `data` to `path` as SequenceLibrary.save and Engine.save write their files: through
