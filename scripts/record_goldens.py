@@ -11,6 +11,12 @@ ArmWorld's layout). Each run is ``bc.run(world, agent, steps, seed=seed)`` -- th
 experiments -- on a world made with seed ``seed`` and an agent ``Agent.for_world(world,
 seed=seed, preset=preset)``.
 
+One more world, ``arm_goals``, covers what a fixed goal never runs (the goal setter, the goal
+replay, the per-goal counts of the learned projection): the arm as above, but the agent's goal
+becomes the novel goal ``joints_15_125`` of ``becca goals`` (shoulder 15, elbow 125 degrees)
+from step 1,000 and the world's reach goal again from step 5,000 (set between two steps of the
+same bc.run, through its on_step).
+
 A run's hash is the sha256 of, per step, the command (packed bits), the engine's event
 (``agent.last_event``), the Planner's decision (``agent.last_decision``), the plan id it started
 or continued (``agent.planner.last_plan_id``, -1 for none) and whether the goal was reached.
@@ -42,16 +48,22 @@ PREFIX_EVERY = 1000
 VERSION = 1
 
 
+# arm_goals: (step from which the goal applies, goal) -- "novel": becca goals' joints_15_125,
+# "reach": the world's own goal_mask()
+GOAL_SWITCHES = ((1000, "novel"), (5000, "reach"))
+NOVEL_GOAL = ("joints", (15.0, 125.0))
+
+
 def worlds() -> Tuple[str, ...]:
-    """The worlds the goldens run: the suite, the held-out world and the arm."""
+    """The worlds the goldens run: the suite, the held-out world, the arm and the arm with goal changes."""
     from becca_cpp import worlds as suite
-    return tuple(suite.SUITE) + tuple(suite.HELD_OUT) + ("arm",)
+    return tuple(suite.SUITE) + tuple(suite.HELD_OUT) + ("arm", "arm_goals")
 
 
 def presets_for(world_name: str) -> Tuple[str, ...]:
     """The presets of PRESETS that apply to ``world_name`` ("best" needs the arm's layout)."""
     from becca_cpp.agent import PRESETS
-    return tuple(p for p in PRESETS if p != "best" or world_name == "arm")
+    return tuple(p for p in PRESETS if p != "best" or world_name in ("arm", "arm_goals"))
 
 
 def cases(set_name: str) -> Iterator[Tuple[str, str, int, int]]:
@@ -66,7 +78,7 @@ def cases(set_name: str) -> Iterator[Tuple[str, str, int, int]]:
 def make_world(world_name: str, seed: int):
     """The world ``world_name`` of world seed ``seed``."""
     import becca_cpp as bc
-    if world_name == "arm":
+    if world_name in ("arm", "arm_goals"):
         world = bc.ArmWorld(seed=seed)
         world.set_task(bc.SUBTASK_A)
         return world
@@ -89,9 +101,17 @@ def timed_case(world_name: str, preset: str, seed: int, steps: int) -> Tuple[dic
     prefix: List[str] = []
     plan_ids: List[int] = []
 
+    switches = {}
+    if world_name == "arm_goals":
+        from becca_cpp.experiments.goals import goal_masks
+        goals = {"novel": bc.Goal(goal_masks(world, *NOVEL_GOAL)), "reach": bc.Goal(world.goal_mask())}
+        switches = {step: goals[name] for step, name in GOAL_SWITCHES}
+
     def on_step(t, state, command):
         plan = agent.planner.last_plan_id
         plan_ids.append(-1 if plan is None else int(plan))
+        if t + 1 in switches:  # the agent's step t + 1 sees the new goal
+            agent.goal = switches[t + 1]
 
     started = time.perf_counter()
     record = bc.run(world, agent, steps, seed=seed, on_step=on_step)

@@ -1,7 +1,7 @@
 """The agent's behaviour against its golden hashes (scripts/record_goldens.py; issue 34's safety net).
 
-By default the quick set runs (seed 10, 2,000 steps of every world and preset, about 10 s); the
-full set (seeds 10-12, 8,000 steps, about 40 s) runs with
+By default the quick set runs (seed 10, 2,000 steps of every world and preset: 36 runs, about
+5 s); the full set (seeds 10-12, 8,000 steps: 108 runs, about 45 s of CPU) runs with
 
     BECCA_FULL_GOLDENS=1 PYTHONPATH=python python -m pytest -q tests/python/test_goldens.py
 
@@ -36,7 +36,7 @@ def test_the_goldens_cover_every_case():
     for name in ("quick", "full"):
         recorded = sorted(goldens.key(e) for e in DATA[name])
         assert recorded == sorted(goldens.cases(name)), name
-    assert len(DATA["full"]) == 99 and len(DATA["quick"]) == 33
+    assert len(DATA["full"]) == 108 and len(DATA["quick"]) == 36
 
 
 def test_the_hashes_tell_the_runs_apart():
