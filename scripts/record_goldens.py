@@ -177,11 +177,17 @@ def record(out: pathlib.Path) -> None:
               flush=True)
     seconds = time.perf_counter() - started
     import becca_cpp as bc
+    try:
+        import gymnasium
+        gymnasium_version = gymnasium.__version__
+    except ImportError:  # the gym worlds need it: record() stops before here without it
+        gymnasium_version = None
     data = {"version": VERSION,
             "what": "sha256 of the commands, events, decisions, plan ids and reaches of bc.run "
                     "(scripts/record_goldens.py)",
             "recorded_with": {"becca_cpp": bc.__version__, "numpy": np.__version__,
-                              "python": platform.python_version(), "seconds": round(seconds, 1)},
+                              "gymnasium": gymnasium_version, "python": platform.python_version(),
+                              "seconds": round(seconds, 1)},
             "sets": {name: {"seeds": list(SETS[name]["seeds"]), "steps": SETS[name]["steps"]} for name in SETS},
             "quick": entries["quick"], "full": entries["full"]}
     out.parent.mkdir(parents=True, exist_ok=True)
