@@ -1,22 +1,27 @@
-"""Running an experiment's jobs, in this process or in worker processes, with one progress bar.
+"""The one local job runner: jobs in this process or in a pool of worker processes.
 
-Jobs are top-level functions of picklable data (one agent, one seed). With several workers they
-run in a ``spawn`` pool; the workers report progress through a queue to the parent's tqdm bar.
-Whatever stops the parent (an error, Ctrl-C, SIGTERM turned into an exception by the CLI) ends
-the workers at once (``Pool.terminate``): no worker outlives the run, and the queue is closed,
-so multiprocessing's resource tracker exits with the parent too. The workers ignore SIGINT, so
-Ctrl-C in a terminal (which signals the whole process group) is handled once, by the parent.
+Jobs are top-level functions of picklable data (one agent, one seed; one sweep job). With
+several workers they run in a ``spawn`` process pool (:class:`WorkerPool`), which both the
+experiments (:func:`run_jobs`) and the sweep's local backend
+(:class:`becca_cpp.sweep.backends.LocalBackend`) use. The workers report progress through a
+queue to the parent's tqdm bar. Whatever stops the parent (an error, Ctrl-C, SIGTERM turned
+into an exception by the CLI) ends the workers at once (:meth:`WorkerPool.terminate`): no worker
+outlives the run, and the queue is closed, so multiprocessing's resource tracker exits with the
+parent too. The workers ignore SIGINT, so Ctrl-C in a terminal (which signals the whole process
+group) is handled once, by the parent.
 """
 
 from __future__ import annotations
 
+import concurrent.futures as cf
 import multiprocessing
+import os
 import queue
 import signal
 import sys
-from typing import Callable, List, Optional, Sequence
+from typing import Callable, Dict, List, Optional, Sequence
 
-__all__ = ["report_progress", "run_jobs", "progress_bar"]
+__all__ = ["report_progress", "run_jobs", "progress_bar", "WorkerPool"]
 
 # Progress of the jobs in this process: a callable(job_key, iterations_done), or None.
 _progress_sink: Optional[Callable] = None
@@ -34,11 +39,69 @@ def _init_worker(progress_queue, nice: int = 0) -> None:
     global _progress_sink
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     if nice > 0:
-        import os
         current = os.nice(0)
         if current < nice:
             os.nice(nice - current)
     _progress_sink = None if progress_queue is None else (lambda key, n: progress_queue.put((key, n)))
+
+
+class WorkerPool:
+    """A pool of ``workers`` spawned processes that ignore SIGINT (niceness ``nice`` at least).
+
+    With ``progress=True`` the jobs' :func:`report_progress` calls reach :meth:`drain` in this
+    process. :meth:`submit` queues a job; :meth:`terminate` ends the workers at once (queued
+    jobs are dropped), :meth:`close` waits for the running ones."""
+
+    def __init__(self, workers: int, nice: int = 0, progress: bool = False):
+        context = multiprocessing.get_context("spawn")
+        self._queue = context.Queue() if progress else None
+        self.executor: Optional[cf.ProcessPoolExecutor] = cf.ProcessPoolExecutor(
+            max_workers=workers, mp_context=context, initializer=_init_worker, initargs=(self._queue, nice))
+
+    def submit(self, function: Callable, job) -> cf.Future:
+        """Queue ``function(job)``; the future holds its result or its exception."""
+        return self.executor.submit(function, job)
+
+    def drain(self, on_progress: Callable[[int], None]) -> None:
+        """Pass the progress reported since the last call to ``on_progress(n)``."""
+        while self._queue is not None:
+            try:
+                _, n = self._queue.get_nowait()
+            except queue.Empty:
+                return
+            on_progress(n)
+
+    def terminate(self) -> None:
+        """End the worker processes now (a job running in one is lost)."""
+        executor, self.executor = self.executor, None
+        if executor is not None:
+            terminate = getattr(executor, "terminate_workers", None)  # Python 3.14+
+            if terminate is not None:
+                terminate()
+            else:
+                processes = list((getattr(executor, "_processes", None) or {}).values())
+                executor.shutdown(wait=False, cancel_futures=True)
+                for process in processes:
+                    process.terminate()
+                for process in processes:
+                    process.join(5)
+        self._close_queue()
+
+    def close(self, on_progress: Optional[Callable[[int], None]] = None) -> None:
+        """Wait for the submitted jobs, shut the worker processes down, and pass the progress
+        they reported last to ``on_progress(n)``."""
+        executor, self.executor = self.executor, None
+        if executor is not None:
+            executor.shutdown(wait=True)
+        if on_progress is not None:
+            self.drain(on_progress)
+        self._close_queue()
+
+    def _close_queue(self) -> None:
+        if self._queue is not None:
+            self._queue.close()
+            self._queue.cancel_join_thread()
+            self._queue = None
 
 
 class _NoBar:
@@ -88,46 +151,22 @@ def run_jobs(function: Callable, jobs: Sequence, workers: int, total: int, desc:
 
 
 def _run_in_pool(function, jobs, workers, bar, nice=0, on_result=None) -> List:
-    context = multiprocessing.get_context("spawn")
-    progress_queue = context.Queue()
-    pool = context.Pool(min(workers, len(jobs)), initializer=_init_worker, initargs=(progress_queue, nice))
+    pool = WorkerPool(min(workers, len(jobs)), nice, progress=True)
     finished = False
     try:
-        results = [pool.apply_async(function, (job,)) for job in jobs]
-        told = set()
-
-        def tell():
-            for i, other in enumerate(results):
-                if other.ready() and not other.successful():
-                    other.get()  # a failed job anywhere stops the run at once
-                if on_result is not None and i not in told and other.ready():
-                    told.add(i)
-                    on_result(other.get())
-
-        for result in results:
-            while not result.ready():
-                result.wait(0.2)
-                _drain(progress_queue, bar)
-                tell()
-        tell()
-        values = [result.get() for result in results]
-        _drain(progress_queue, bar)
-        pool.close()
-        pool.join()
+        futures: Dict[cf.Future, int] = {pool.submit(function, job): i for i, job in enumerate(jobs)}
+        values: List = [None] * len(jobs)
+        pending = set(futures)
+        while pending:
+            done, pending = cf.wait(pending, timeout=0.2, return_when=cf.FIRST_COMPLETED)
+            pool.drain(bar.update)
+            for future in sorted(done, key=futures.get):
+                values[futures[future]] = future.result()  # a failed job stops the run at once
+                if on_result is not None:
+                    on_result(values[futures[future]])
+        pool.close(on_progress=bar.update)
         finished = True
         return values
     finally:
         if not finished:
             pool.terminate()
-            pool.join()
-        progress_queue.close()
-        progress_queue.cancel_join_thread()
-
-
-def _drain(progress_queue, bar) -> None:
-    while True:
-        try:
-            _, n = progress_queue.get_nowait()
-        except queue.Empty:
-            return
-        bar.update(n)

@@ -10,12 +10,11 @@ propagates; the job files written until then stay, so the sweep resumes.
 from __future__ import annotations
 
 import concurrent.futures as cf
-import multiprocessing
 import os
-import signal
 import sys
 from typing import Callable, List, Optional, Tuple
 
+from ..results.pool import WorkerPool
 from .jobs import SweepJob, execute
 
 __all__ = ["LocalBackend", "RayBackend", "open_backend", "RAY_MAX_RETRIES"]
@@ -27,19 +26,15 @@ RAY_MAX_RETRIES = 3
 Failures = List[Tuple[SweepJob, str]]
 
 
-def _ignore_sigint() -> None:
-    """Pool workers leave Ctrl-C to the driver, which stops them."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-
-
 class LocalBackend:
-    """A pool of ``workers`` spawned processes (``workers == 1``: this process, no pool)."""
+    """A pool of ``workers`` spawned processes (``workers == 1``: this process, no pool); the
+    pool is the experiments' own (:class:`becca_cpp.results.pool.WorkerPool`)."""
 
     name = "local"
 
     def __init__(self, workers: Optional[int] = None):
         self.workers = workers or os.cpu_count() or 1
-        self._pool: Optional[cf.ProcessPoolExecutor] = None
+        self._pool: Optional[WorkerPool] = None
 
     def describe(self) -> str:
         """The backend in a few words (for the log and summary.json)."""
@@ -61,9 +56,7 @@ class LocalBackend:
             # the submissions inside the try: a Ctrl-C while they are queued must stop the
             # workers too, not leave close() waiting for every queued job to run
             if self._pool is None:
-                self._pool = cf.ProcessPoolExecutor(max_workers=self.workers,
-                                                    mp_context=multiprocessing.get_context("spawn"),
-                                                    initializer=_ignore_sigint)
+                self._pool = WorkerPool(self.workers)
             futures = {}
             for job in jobs:
                 futures[self._pool.submit(execute, job)] = job
@@ -84,23 +77,13 @@ class LocalBackend:
 
     def _terminate(self) -> None:
         pool, self._pool = self._pool, None
-        if pool is None:
-            return
-        terminate = getattr(pool, "terminate_workers", None)  # Python 3.14+
-        if terminate is not None:
-            terminate()
-            return
-        processes = list((getattr(pool, "_processes", None) or {}).values())
-        pool.shutdown(wait=False, cancel_futures=True)
-        for process in processes:
-            process.terminate()
-        for process in processes:
-            process.join(5)
+        if pool is not None:
+            pool.terminate()
 
     def close(self) -> None:
         """Shut the worker processes down."""
         if self._pool is not None:
-            self._pool.shutdown(wait=True)
+            self._pool.close()
             self._pool = None
 
 
