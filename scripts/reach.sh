@@ -6,5 +6,5 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 . scripts/python-env.sh
-"$PYTHON" -m pip install --quiet .
+"$PYTHON" -m pip install --quiet ".[lab]"
 "$PYTHON" -m becca_cpp reach "$@"

@@ -15,5 +15,5 @@ ctest --test-dir build/cpp --output-on-failure -j "$JOBS"
 # Python package (compiled module included) and its tests.
 # BECCA_EXTRAS (e.g. "gym,typing") adds optional extras, so the tests that need them run
 # instead of being skipped; CI sets it.
-"$PYTHON" -m pip install --quiet ".[test${BECCA_EXTRAS:+,$BECCA_EXTRAS}]"
+"$PYTHON" -m pip install --quiet ".[test,lab${BECCA_EXTRAS:+,$BECCA_EXTRAS}]"
 "$PYTHON" -m pytest -q "$@"

@@ -347,7 +347,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         print(f"becca {args.command}: terminated (SIGTERM); worker processes ended, {_left_behind(args.command)}",
               file=sys.stderr)
         return 128 + signal.SIGTERM
-    except (ValueError, OSError) as error:
+    except (ValueError, OSError, ImportError) as error:  # ImportError: a missing extra, named with its install
         print(f"becca {args.command}: error: {error}", file=sys.stderr)
         return 1
     finally:

@@ -25,6 +25,7 @@ import numpy as np
 import becca_cpp as bc
 
 from ._files import atomic_path
+from ._optional import lab_import
 from .arm import arm_kinematics, drawing
 from .arm.drawing import draw_arm_outline
 from .experiments.statistics import kaplan_meier_median
@@ -70,7 +71,7 @@ EPOCH_SHADE = {"A": "#eef3fb", "B": "#fbf1e6"}
 
 
 def _pyplot():
-    import matplotlib
+    matplotlib = lab_import("matplotlib", "the figures (without them: figures=False, --no-figures)")
     matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
     return plt

@@ -17,6 +17,7 @@ from typing import Callable, Dict, Optional
 
 import numpy as np
 
+from ._optional import lab_import
 from .world import check_world
 
 __all__ = ["RunRecord", "run", "goals_per_block"]
@@ -111,7 +112,7 @@ def _info_arrays(info, iterations):
 
 def _progress_bar(iterations: int):
     """The tqdm bar of ``run(..., progress=...)`` (stderr, like ``becca reach``'s)."""
-    from tqdm import tqdm
+    tqdm = lab_import("tqdm", "run(..., progress=True)").tqdm
     return tqdm(total=iterations, unit="it", unit_scale=True, desc="becca run", file=sys.stderr,
                 smoothing=0.1, mininterval=0.5)
 

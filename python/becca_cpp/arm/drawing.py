@@ -13,6 +13,7 @@ from typing import Optional, Sequence, Union
 import numpy as np
 
 from .._files import atomic_path
+from .._optional import lab_import
 from .._core import ArmParams, ArmWorld, arm_forward_kinematics
 
 __all__ = ["draw_arm", "save_arm_figure", "draw_arm_outline"]
@@ -55,7 +56,7 @@ def draw_arm(world_or_params: Union[ArmWorld, ArmParams], joint_angles: Optional
     ax : matplotlib Axes, optional
         A new figure is made (without pyplot) when omitted.
     """
-    from matplotlib.figure import Figure
+    Figure = lab_import("matplotlib.figure", "drawing the arm").Figure
     from matplotlib.patches import Circle, Ellipse
 
     params = _params_of(world_or_params)
@@ -131,7 +132,7 @@ def save_arm_figure(path: Union[str, os.PathLike], world_or_params: Union[ArmWor
     The file is written to a temporary name beside it and renamed into place, so a reader never
     sees half a picture. Returns the path.
     """
-    from matplotlib.figure import Figure
+    Figure = lab_import("matplotlib.figure", "drawing the arm").Figure
 
     path = os.fspath(path)
     fmt = os.path.splitext(path)[1].lstrip(".").lower() or "png"

@@ -20,6 +20,7 @@ import numpy as np
 from gymnasium import spaces
 
 from .._core import SUBTASK_A, SUBTASK_B, ArmWorld
+from .._optional import lab_import
 from ..commands import single_bit_commands
 
 __all__ = ["ArmReachEnv", "TASKS"]
@@ -145,7 +146,7 @@ class ArmReachEnv(gymnasium.Env):
             gymnasium.logger.warn("ArmReachEnv.render() called without a render_mode; "
                                   "make the environment with render_mode='rgb_array'")
             return None
-        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        FigureCanvasAgg = lab_import("matplotlib.backends.backend_agg", "ArmReachEnv.render").FigureCanvasAgg
         from matplotlib.figure import Figure
 
         from .drawing import draw_arm

@@ -56,6 +56,7 @@ import becca_cpp as bc
 
 from .. import figures as figs
 from .._files import atomic_write_text
+from .._optional import require_lab
 from ..loop import run
 from ..results.folders import staged_output_folder
 from ..results.kinds import ExperimentKind, agent_options, one_of, positive_number
@@ -294,6 +295,8 @@ def run_goals_experiment(agents: Sequence[str], seeds: Sequence[int], out, proto
             raise ValueError(f"unknown agent {a!r}; choose from {', '.join(AGENTS)}")
     if workers < 1:
         raise ValueError(f"workers must be >= 1, got {workers}")
+    # the sign test (scipy), the figure (matplotlib), the bar (tqdm): the lab extra
+    require_lab("becca goals", ("scipy",) + (("matplotlib",) if figures else ()) + (("tqdm",) if progress else ()))
     final = Path(out)
     with staged_output_folder(final, force=force) as staging:
         return _run_goals_experiment(agents, seeds, staging, final, protocol, workers, figures,

@@ -41,6 +41,7 @@ import becca_cpp as bc
 
 from .. import figures as figs
 from .._files import atomic_write_text
+from .._optional import lab_import, require_lab
 from ..loop import run
 from ..results.folders import staged_output_folder
 from ..results.kinds import ExperimentKind, agent_options, positive_int, positive_number
@@ -437,7 +438,7 @@ def _goals_csv(records: Sequence[dict], protocol: Protocol) -> str:
 
 
 def _versions(agents: Sequence[str] = ()) -> dict:
-    import matplotlib
+    matplotlib = lab_import("matplotlib", "becca reach")
     versions = {"becca_cpp": getattr(bc, "__version__", "unknown"), "numpy": np.__version__,
                 "matplotlib": matplotlib.__version__, "python": platform.python_version(),
                 "platform": platform.platform()}
@@ -516,6 +517,8 @@ def run_experiment(agents: Sequence[str], seeds: Sequence[int], out, protocol: P
     agents = list(dict.fromkeys(registry.get("reach", a).name for a in agents))  # "sl" -> "paper"
     if workers < 1:
         raise ValueError(f"workers must be >= 1, got {workers}")
+    # the claim tests (scipy), the versions and figures (matplotlib), the bar (tqdm): the lab extra
+    require_lab("becca reach", ("matplotlib", "scipy") + (("tqdm",) if progress else ()))
     if any(a in RL_AGENTS for a in agents):
         missing = missing_requirements()
         if missing:

@@ -18,6 +18,8 @@ from typing import Optional, Sequence, Tuple
 
 import numpy as np
 
+from .._optional import lab_import
+
 __all__ = ["ALPHA", "MIN_SEEDS", "one_sided_paired_test", "sign_test", "kaplan_meier",
            "kaplan_meier_median"]
 
@@ -42,7 +44,7 @@ def one_sided_paired_test(differences: Sequence[float], alpha: float = ALPHA,
     Differences with no spread at all (every seed the same) give p = 0 if they are positive,
     else 1: the t statistic is infinite or undefined there, the data are not.
     """
-    from scipy import stats
+    stats = lab_import("scipy.stats", "the experiments' statistics")
 
     x = np.asarray(differences, dtype=float).ravel()
     if x.size == 0:
@@ -85,7 +87,7 @@ def sign_test(wins: int, losses: int, alpha: float = ALPHA, min_pairs: int = MIN
     Valid for censored pairs as long as the order of each pair is known: a value reached
     beats one never reached, two never reached are a tie. ``holds`` as in
     :func:`one_sided_paired_test` (None below ``min_pairs`` untied pairs)."""
-    from scipy import stats
+    stats = lab_import("scipy.stats", "the experiments' statistics")
 
     if wins < 0 or losses < 0:
         raise ValueError("sign_test: wins and losses must be >= 0")

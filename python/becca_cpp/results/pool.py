@@ -21,6 +21,8 @@ import signal
 import sys
 from typing import Callable, Dict, List, Optional, Sequence
 
+from .._optional import lab_import
+
 __all__ = ["report_progress", "run_jobs", "progress_bar", "WorkerPool"]
 
 # Progress of the jobs in this process: a callable(job_key, iterations_done), or None.
@@ -116,7 +118,7 @@ def progress_bar(total: int, desc: str, enabled: bool = True):
     """A tqdm bar on stderr (iterations, with rate and ETA), or a silent stand-in."""
     if not enabled:
         return _NoBar()
-    from tqdm import tqdm
+    tqdm = lab_import("tqdm", "the progress bar (without it: progress=False, --quiet)").tqdm
     return tqdm(total=total, unit="it", unit_scale=True, desc=desc, file=sys.stderr,
                 smoothing=0.1, mininterval=0.5)
 

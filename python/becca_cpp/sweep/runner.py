@@ -23,6 +23,7 @@ from typing import Callable, Dict, List, Optional, Sequence
 import numpy as np
 
 from .._files import atomic_write_text
+from .._optional import lab_import, require_lab
 from ..results.folders import check_target
 from ..results.table import LEADING_COLUMNS, job_table_rows, write_table
 from .backends import open_backend
@@ -66,7 +67,7 @@ def _run_entries(entries: List[_Entry], store: JobStore, backend, progress: bool
         return {"jobs": unique, "ran": 0}
     bar = None
     if progress:
-        from tqdm import tqdm
+        tqdm = lab_import("tqdm", "becca sweep's progress bar (without it: --quiet)").tqdm
         bar = tqdm(total=len(jobs), unit="job", desc=f"becca sweep {what}", file=sys.stderr, mininterval=0.5)
 
     def on_result(job: SweepJob, result: dict) -> None:
@@ -136,6 +137,7 @@ def run_sweep(spec: SweepSpec, out, backend: str = "local", workers: Optional[in
     files are reused. Its summary.json is removed first, so that the folder never shows the
     summary of another run beside this run's spec.toml (an interrupted run leaves none)."""
     out = check_sweep_folder(out)
+    require_lab("becca sweep", (("matplotlib",) if figures else ()) + (("tqdm",) if progress else ()))
     out.mkdir(parents=True, exist_ok=True)
     store = JobStore(out)
     (out / "summary.json").unlink(missing_ok=True)
