@@ -121,6 +121,7 @@ def make_agent(name: str, world, goal_mask: np.ndarray, seed: int):
 def run_case(case: EnvCase, agent_name: str, seed: int, steps: int) -> dict:
     """One agent on one environment for ``steps`` steps from world seed ``seed``."""
     import gymnasium
+
     from becca_cpp.gym import GymWorld
 
     world = GymWorld(gymnasium.make(case.env_id, **case.make_kwargs), seed=seed, **case.world_kwargs)

@@ -22,8 +22,9 @@ import statistics
 import sys
 import time
 
-import becca_cpp as bc
 import numpy as np
+
+import becca_cpp as bc
 
 # Table I of the paper: sizes of the 15 groups of the 246-bit state, in order.
 GROUP_SIZES = [4, 4, 4, 4, 10, 10, 10, 8, 36, 11, 13, 55, 65, 6, 6]

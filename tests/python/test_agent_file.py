@@ -9,10 +9,10 @@ import copy
 import json
 import pickle
 
-import becca_cpp as bc
 import numpy as np
 import pytest
 
+import becca_cpp as bc
 from file_layout import with_crc
 from grid import Grid
 

@@ -7,9 +7,10 @@ import pathlib
 import struct
 import zlib
 
-import becca_cpp as bc
 import numpy as np
 import pytest
+
+import becca_cpp as bc
 
 CORPUS = pathlib.Path(__file__).resolve().parents[1] / "fuzz" / "corpus_agent"
 HEADER = struct.Struct("<8sIQQ")

@@ -7,7 +7,6 @@ import becca_cpp as bc
 from becca_cpp.baselines import OracleAgent, QLearningAgent, RandomAgent, arm_kinematics
 from corridor import LEFT, RIGHT, Corridor
 
-
 # ---------------------------------------------------------------------------------------------
 # RandomAgent
 

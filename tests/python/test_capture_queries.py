@@ -5,7 +5,6 @@ from pathlib import Path
 import numpy as np
 
 import becca_cpp as bc
-
 import benchmark_scripts
 
 

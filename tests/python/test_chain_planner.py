@@ -5,9 +5,10 @@ test lets an agent babble on the grid with continual recording and then gives it
 was never rewarded for, which only chaining recorded sequences can reach quickly.
 """
 
-import becca_cpp as bc
 import numpy as np
 import pytest
+
+import becca_cpp as bc
 from grid import DOWN, RIGHT, Grid
 
 
@@ -116,7 +117,7 @@ def test_a_chain_whose_later_sequence_was_evicted_is_dropped_at_the_junction(wor
     # bounded library evicts) while the first is followed: at the junction the chain no longer
     # exists, and the Planner searches again instead of reading the missing sequence.
     engine = bc.Engine(world.n_bits, max_length=3)
-    first = engine.library.add(np.array([at(world, 0, 0), at(world, 0, 1, RIGHT)]))
+    engine.library.add(np.array([at(world, 0, 0), at(world, 0, 1, RIGHT)]))
     second = engine.library.add(np.array([at(world, 0, 1, RIGHT), at(world, 0, 2, RIGHT)]))
     third = engine.library.add(np.array([at(world, 0, 2, RIGHT), at(world, 1, 2, DOWN), at(world, 2, 2, DOWN)]))
     agent = bc.Agent(world.n_bits, world.command_mask, corner_goal(world), seed=0,

@@ -7,7 +7,6 @@ import pytest
 
 import becca_cpp as bc
 from becca_cpp.agent import CONTEXTS
-
 from corridor import Corridor
 
 # A small hand-made world of 8 bits: 0-1 command bits, 2-4 "context" bits, 5-6 other sensor

@@ -8,9 +8,10 @@ leave the object unchanged; it must never crash the interpreter.
 
 import math
 
-import becca_cpp as bc
 import numpy as np
 import pytest
+
+import becca_cpp as bc
 
 PARAM_NAMES = ("max_length", "initial_weight", "reinforce_amount", "weaken_factor",
                "drop_threshold", "capacity")

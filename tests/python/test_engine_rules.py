@@ -4,8 +4,9 @@ States are small (8 bits) and written as the set of their on bits, so each test 
 story it checks: what was observed, which plan was followed, what the library holds after.
 """
 
-import becca_cpp as bc
 import numpy as np
+
+import becca_cpp as bc
 
 N = 8
 GOAL_BIT = 7

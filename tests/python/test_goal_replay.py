@@ -168,7 +168,7 @@ def test_a_goal_change_replays_the_kept_states_over_the_goal_groups():
 def test_the_replay_is_the_recording_rule_over_the_kept_states():
     world = TwoSensorGrid()
     agent = grid_agent(world, goal_replay={"set_view": False, "history": 300})
-    state = run(agent, world, 200)
+    run(agent, world, 200)
     agent.reset()
     run(agent, world, 200, state=world.reset())
     states, starts = agent.goal_replay.recent()
@@ -323,7 +323,7 @@ def test_scoped_a_new_goal_undoes_the_last_replay_and_a_goal_reached_before_repl
     assert within_view(agent.engine.library) == []       # the novel goal's windows are gone
     assert agent.goal_replay.view is None                 # and the home goal replayed nothing
     np.testing.assert_array_equal(agent.engine.recording_view["first"], coarse_view)
-    assert not agent.co_activation is None and not agent._coarse.held
+    assert agent.co_activation is not None and not agent._coarse.held
     # The state round-trips, the reached goals with it.
     copy = bc.Agent.from_bytes(agent.to_bytes())
     assert copy.goal_replay._was_reached(home) and copy.goal_replay.get_state()["goal_reached"] is True

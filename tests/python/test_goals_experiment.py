@@ -3,9 +3,10 @@
 import csv
 import json
 
-import becca_cpp as bc
 import numpy as np
 import pytest
+
+import becca_cpp as bc
 from becca_cpp.cli import main
 from becca_cpp.experiments import goals
 

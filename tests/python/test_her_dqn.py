@@ -7,7 +7,6 @@ import pytest
 import becca_cpp as bc
 from becca_cpp.experiments.deep_rl import missing_requirements
 
-
 pytestmark = pytest.mark.skipif(missing_requirements() is not None, reason=str(missing_requirements()))
 
 N = 246
@@ -105,7 +104,10 @@ def test_short_seeded_run_records_and_determinism():
     assert first["transitions"] == 150 + 3 * 40 - 4
     assert first["episodes"] >= 4
     assert first["gradient_steps"] > 0  # it trained (learning_starts 50 here)
-    strip = lambda r: {k: v for k, v in r.items() if not k.endswith("seconds")}
+
+    def strip(r):
+        return {k: v for k, v in r.items() if not k.endswith("seconds")}
+
     assert strip(first) == strip(again)
     # seeded by the registry's one rule, as every agent of becca goals
     from becca_cpp.experiments import agents

@@ -12,10 +12,10 @@ import stat
 import threading
 import time
 
-import becca_cpp as bc
 import numpy as np
 import pytest
 
+import becca_cpp as bc
 from file_layout import COUNT, FIRST_RECORD, NEXT_ID, Layout, put_u64, recrc, widen
 
 N = 8

@@ -9,7 +9,6 @@ matches, duplicates, intersections and evictions happen often) and checks after 
 that ids, weights, counters, stored elements, matches, plans, events and the expectation agree.
 """
 
-import becca_cpp as bc
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, event, settings
@@ -21,6 +20,8 @@ from hypothesis.stateful import (
     precondition,
     rule,
 )
+
+import becca_cpp as bc
 
 WEIGHT_TOLERANCE = 1e-12  # weights follow the same float operations in the same order
 

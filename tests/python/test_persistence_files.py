@@ -15,9 +15,10 @@ import struct
 import tempfile
 import zlib
 
-import becca_cpp as bc
 import numpy as np
 import pytest
+
+import becca_cpp as bc
 
 LOAD_ERRORS = (ValueError, OSError)
 

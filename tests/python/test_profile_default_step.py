@@ -2,9 +2,8 @@
 
 import pytest
 
-from becca_cpp.experiments.worlds import run_one
-
 import benchmark_scripts
+from becca_cpp.experiments.worlds import run_one
 
 
 def load_script():

@@ -8,9 +8,8 @@ import numpy as np
 import pytest
 
 import becca_cpp as bc
-from becca_cpp.experiments.deep_rl import missing_requirements
 from becca_cpp.cli import build_parser, main
-
+from becca_cpp.experiments.deep_rl import missing_requirements
 
 needs_rl = pytest.mark.skipif(missing_requirements() is not None, reason=str(missing_requirements()))
 

@@ -5,11 +5,12 @@ The world that shows why: a grid whose states also carry detail bits that never 
 the arm's fine joint angles and velocities), so whole observed states never recur.
 """
 
-import becca_cpp as bc
 import numpy as np
 import pytest
-from grid import RIGHT, Grid
 from test_chain_planner import first_reach
+
+import becca_cpp as bc
+from grid import RIGHT, Grid
 
 
 class NoisyGrid:

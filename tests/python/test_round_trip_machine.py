@@ -12,11 +12,12 @@ import pickle
 import tempfile
 from pathlib import Path
 
-import becca_cpp as bc
 import numpy as np
 from hypothesis import HealthCheck, event, settings
 from hypothesis import strategies as st
 from hypothesis.stateful import RuleBasedStateMachine, initialize, invariant, rule
+
+import becca_cpp as bc
 
 # One n_bits per width (64, 256, 1024) and the edges of the widths.
 N_BITS = st.sampled_from([9, 64, 65, 200, 256, 257, 1000])

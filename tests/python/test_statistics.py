@@ -4,8 +4,13 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from becca_cpp.experiments.statistics import (MIN_SEEDS, kaplan_meier, kaplan_meier_median,
-                                              one_sided_paired_test, sign_test)
+from becca_cpp.experiments.statistics import (
+    MIN_SEEDS,
+    kaplan_meier,
+    kaplan_meier_median,
+    one_sided_paired_test,
+    sign_test,
+)
 
 
 def test_paired_test_p_value_is_scipys_one_sided_t_test():

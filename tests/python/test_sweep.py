@@ -15,11 +15,10 @@ from pathlib import Path
 
 import pytest
 
+import sweep_kinds
 from becca_cpp import sweep
 from becca_cpp.cli import main
 from becca_cpp.sweep.jobs import job_key
-
-import sweep_kinds
 
 HERE = Path(__file__).resolve().parent
 try:

@@ -7,9 +7,9 @@ object's mutex) and end as the same library a serial run builds.
 
 import threading
 
-import becca_cpp as bc
 import numpy as np
 
+import becca_cpp as bc
 from grid import Grid
 
 N_BITS = (8, 100, 300)  # widths 64, 256, 1024

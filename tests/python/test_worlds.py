@@ -3,7 +3,6 @@
 import numpy as np
 import pytest
 
-import becca_cpp as bc
 from becca_cpp import worlds
 
 

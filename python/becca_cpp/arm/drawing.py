@@ -12,9 +12,9 @@ from typing import Optional, Sequence, Union
 
 import numpy as np
 
+from .._core import ArmParams, ArmWorld, arm_forward_kinematics
 from .._files import atomic_path
 from .._optional import lab_import
-from .._core import ArmParams, ArmWorld, arm_forward_kinematics
 
 __all__ = ["draw_arm", "save_arm_figure", "draw_arm_outline"]
 

@@ -24,14 +24,15 @@ Needs the ``rl`` extra: ``pip install ".[rl]"`` in a checkout (stable-baselines3
 from __future__ import annotations
 
 import time
-from typing import Callable, Dict, Optional
+from typing import Callable, Optional
 
 import numpy as np
 
 __all__ = ["RL_AGENTS", "RL_LABELS", "DQN_PARAMS", "PPO_PARAMS", "missing_requirements",
            "INSTALL_HINT", "run_rl_job"]
 
-from .agents import agent_names as _agent_names, agents as _agents
+from .agents import agent_names as _agent_names
+from .agents import agents as _agents
 
 # The deep-RL entries of the agent registry (experiments/agents.py, family "rl").
 RL_AGENTS = _agent_names("reach", family="rl")

@@ -124,7 +124,7 @@ __all__ = ["AGENT", "LABEL", "EPISODE_STEPS", "GOAL_SLOTS", "HER_PARAMS", "RELAB
 # ArmGoalEnv (a gymnasium.Env) and StateAndGoalExtractor (an SB3 extractor) are built on first
 # access, so that this module imports without the rl extra; public when the extra is installed.
 if all(importlib.util.find_spec(m) is not None for m in ("gymnasium", "stable_baselines3", "torch")):
-    __all__ += ["ArmGoalEnv", "StateAndGoalExtractor", "SubsetHerReplayBuffer"]
+    __all__ += ["ArmGoalEnv", "StateAndGoalExtractor", "SubsetHerReplayBuffer"]  # noqa: F822 (module __getattr__)
 
 AGENT = "her_dqn"
 LABEL = "DQN + HER (stable-baselines3), goal-conditioned"

@@ -48,8 +48,8 @@ from ..results.kinds import ExperimentKind, agent_options, positive_int, positiv
 from ..results.pool import report_progress, run_jobs
 from ..results.table import run_table, write_table
 from . import agents as registry
-from .deep_rl import missing_requirements, run_rl_job
 from .agents import COARSE_GROUPS, DEFAULT_REL_CONTEXT, SLC_CONTEXT, SLC_MAX_LENGTH, agent_names  # noqa: F401 (public names)
+from .deep_rl import missing_requirements, run_rl_job
 from .statistics import ALPHA, MIN_SEEDS, one_sided_paired_test
 
 __all__ = ["AGENTS", "AGENT_LABELS", "Epoch", "Protocol", "Job", "run_job", "run_experiment",

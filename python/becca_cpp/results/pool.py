@@ -62,6 +62,8 @@ class WorkerPool:
 
     def submit(self, function: Callable, job) -> cf.Future:
         """Queue ``function(job)``; the future holds its result or its exception."""
+        if self.executor is None:
+            raise RuntimeError("the pool is closed")
         return self.executor.submit(function, job)
 
     def drain(self, on_progress: Callable[[int], None]) -> None:
@@ -137,7 +139,10 @@ def run_jobs(function: Callable, jobs: Sequence, workers: int, total: int, desc:
     bar = progress_bar(total, desc, progress)
     try:
         if workers <= 1 or len(jobs) <= 1:
-            _progress_sink = lambda key, n: bar.update(n)
+            def sink(key, n):
+                bar.update(n)
+
+            _progress_sink = sink
             try:
                 values = []
                 for job in jobs:
@@ -162,7 +167,7 @@ def _run_in_pool(function, jobs, workers, bar, nice=0, on_result=None) -> List:
         while pending:
             done, pending = cf.wait(pending, timeout=0.2, return_when=cf.FIRST_COMPLETED)
             pool.drain(bar.update)
-            for future in sorted(done, key=futures.get):
+            for future in sorted(done, key=lambda f: futures[f]):
                 values[futures[future]] = future.result()  # a failed job stops the run at once
                 if on_result is not None:
                     on_result(values[futures[future]])

@@ -18,7 +18,7 @@ the one world nothing was tuned on; :func:`make` builds one by name.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Callable, Dict, Optional, Tuple
 
 import numpy as np
@@ -336,6 +336,7 @@ def gym_world(env_id: str, seed: Optional[int] = None, make_kwargs=None, world_k
     """A Gymnasium task as a suite world: GymWorld's bits, goal bit ``goal`` ("positive",
     "terminated", or "upright": Pendulum's top cos-angle bin)."""
     import gymnasium
+
     from ..gym import GymWorld
 
     env = gymnasium.make(env_id, **(make_kwargs or {}))

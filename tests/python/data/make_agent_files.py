@@ -1,7 +1,11 @@
 """Wrote tests/python/data/agent_*.bca with the code at main fd435a9 (run from tests/python; kept as the record of how they were made)."""
-import json, sys
+import json
+import sys
+
 import numpy as np
+
 import becca_cpp as bc
+
 sys.path.insert(0, ".")
 from corridor import Corridor
 from grid import Grid
@@ -16,13 +20,17 @@ def make(name, world, agent, n_before, n_after, seed):
     commands, decisions, events = [], [], []
     for _ in range(n_after):
         c = agent.step(state)
-        commands.append(np.flatnonzero(c).tolist()); decisions.append(agent.last_decision); events.append(agent.last_event)
+        commands.append(np.flatnonzero(c).tolist())
+        decisions.append(agent.last_decision)
+        events.append(agent.last_event)
         state = world.step(c)
     out[name] = {"commands": commands, "decisions": decisions, "events": events,
                  "library": len(agent.engine.library)}
 
-w = Corridor(5); make("paper", w, bc.Agent.for_world(w, seed=0, preset="paper"), 400, 200, 0)
-w = Corridor(5); make("learned", w, bc.Agent.for_world(w, seed=1), 400, 200, 0)
+w = Corridor(5)
+make("paper", w, bc.Agent.for_world(w, seed=0, preset="paper"), 400, 200, 0)
+w = Corridor(5)
+make("learned", w, bc.Agent.for_world(w, seed=1), 400, 200, 0)
 w = Grid(size=4)
 make("chains", w, bc.Agent.for_world(w, seed=2, preset="paper", record=True, chains=True, max_length=3,
                                       planner=bc.Planner, exploration=0.1, discount=0.9), 600, 200, 0)
