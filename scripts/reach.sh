@@ -5,6 +5,9 @@
 # into the same folder needs `--force` (or `--out another-folder`).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# An output folder in use is refused first, before anything is installed.
+"${PYTHON:-python3}" scripts/check_output_folder.py "$@"
 . scripts/python-env.sh
-"$PYTHON" -m pip install --quiet ".[lab]"
+. scripts/install-package.sh
+install_becca lab   # skipped when the installed package is up to date
 "$PYTHON" -m becca_cpp reach "$@"

@@ -15,5 +15,6 @@ ctest --test-dir build/cpp --output-on-failure -j "$JOBS"
 # Python package (compiled module included) and its tests.
 # BECCA_EXTRAS (e.g. "gym,typing") adds optional extras, so the tests that need them run
 # instead of being skipped; CI sets it.
-"$PYTHON" -m pip install --quiet ".[test,lab${BECCA_EXTRAS:+,$BECCA_EXTRAS}]"
+. scripts/install-package.sh
+install_becca "test,lab${BECCA_EXTRAS:+,$BECCA_EXTRAS}"   # skipped when the installed package is up to date
 "$PYTHON" -m pytest -q "$@"

@@ -239,8 +239,41 @@ def test_the_random_agent_gets_no_verdict_with_two_seeds_in_the_report(short_run
     _, _, summary = short_run
     text = reach.report(summary)
     assert "holds" not in text.replace("does not hold", "")  # no verdict at all with 2 seeds
-    assert "not tested (n 2)" in text
-    assert "needs at least 5 seeds" in text
+    assert "claims: none tested (2 seed(s))" in text
+    assert "a claim needs at least 5 seeds" in text
+
+
+def test_the_report_of_a_short_run_says_it_is_too_short_and_names_the_claims_in_words(short_run):
+    _, _, summary = short_run
+    text = reach.report(summary)
+    assert "Too short to show learning: this run has 600 iterations, the paper's protocol 20,000" in text
+    for statement, _ in reach.CLAIMS.values():
+        assert statement in text
+
+
+def test_the_report_of_a_full_length_run_gives_each_claim_in_words_with_its_verdict():
+    protocol = Protocol.paper()
+    summary = {"protocol": protocol.to_dict(), "seeds": list(range(5)), "wall_seconds": 1.0, "files": {},
+               "results": {"paper": {"label": "S-Learning", "seconds_per_seed": [1.0], "goals_per_block_mean": [0.0],
+                                     "epoch_mean_goals_per_block": {"A1": 0.0},
+                                     "claims": claim_checks(_curves([5, 20, 35, 50, 60, 66, 68, 70, 71, 72],
+                                                                    [40, 65, 80, 88, 92], [85, 88, 90, 91, 92],
+                                                                    seeds=5, noise=2.0), protocol)}}}
+    text = reach.report(summary)
+    assert "Too short" not in text and "No claim verdicts" not in text
+    claims = summary["results"]["paper"]["claims"]
+    for key, (statement, _) in reach.CLAIMS.items():
+        number = key.split("_")[0]
+        assert f"    {number}. {statement}: {claims[key]['verdict']} (p " in text
+
+
+def test_the_summary_defines_the_claims_in_words(short_run):
+    _, _, summary = short_run
+    definition = summary["claims_definition"]
+    assert set(definition) == {"source", *reach.CLAIMS}
+    for key, (statement, measured) in reach.CLAIMS.items():
+        assert definition[key] == {"statement": statement, "measured": measured}
+        assert summary["results"]["paper"]["claims"][key]["statement"] == statement
 
 
 def test_agent_seeds_differ_between_agents_and_seeds():

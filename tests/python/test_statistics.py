@@ -87,3 +87,12 @@ def test_kaplan_meier_median_agrees_with_lifelines():
     times[censored] = 300.0
     fitter = lifelines.KaplanMeierFitter().fit(times, event_observed=~censored)
     assert kaplan_meier_median(times, censored) == pytest.approx(float(fitter.median_survival_time_))
+
+
+def test_differences_equal_but_for_rounding_give_no_precision_warning():
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # scipy's "Precision loss occurred" would raise here
+        entry = one_sided_paired_test([1 / 3, 1 / 3 + 1e-16, 1 / 3, 1 / 3 + 1e-16, 1 / 3])
+    assert entry["holds"] is True and entry["p"] < 1e-10  # the verdict of equal positive differences

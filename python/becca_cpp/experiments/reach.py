@@ -330,6 +330,27 @@ def _paired(x: np.ndarray) -> dict:
     return entry
 
 
+# The paper's four claims about Fig. 4 (Sec. IV) in words: key -> (the statement, how it is
+# measured); claim_checks computes them, the report and summary.json's claims_definition quote them.
+CLAIMS = {
+    "1_quick_rise_in_A1": (
+        "A1: performance rises quickly over the first 6 blocks, slowing after",
+        "block 6 of A1 above block 1, and the rise per block over blocks 1-6 above that over blocks 6-10"),
+    "2_B_drops_then_learns_faster_and_higher": (
+        "B: initial drop, then faster learning and a higher level than A1",
+        "the first block of B below the last of A1; the rise per block over B's first 3 blocks above that "
+        "over A1's first 3; the last block of B above the last of A1"),
+    "3_A2_starts_above_end_of_A1": (
+        "A2 starts above where A1 ended",
+        "the first block of A2 above the last block of A1"),
+    "4_single_instance_learns_both": (
+        "one unmodified instance learns both tasks",
+        "one agent instance runs all three epochs (by construction), and in each of A1, B and A2 its mean "
+        "goals per block are above the baseline's (random on the same seeds; without one, its own first "
+        "block of A1)"),
+}
+
+
 def claim_checks(goals: np.ndarray, protocol: Protocol, baseline: Optional[np.ndarray] = None) -> dict:
     """The paper's four claims about Fig. 4, evaluated on per-block goal counts.
 
@@ -377,18 +398,18 @@ def claim_checks(goals: np.ndarray, protocol: Protocol, baseline: Optional[np.nd
     a1_rate = (a1[:, m - 1] - a1[:, 0]) / (m - 1)
     claims = {
         "1_quick_rise_in_A1": {
-            "statement": "A1: performance rises quickly over the first 6 blocks, slowing after",
+            "statement": CLAIMS["1_quick_rise_in_A1"][0],
             "rise_blocks_1_to_6": _paired(a1[:, k - 1] - a1[:, 0]),
             "slowing_rate_1_6_minus_rate_6_10": _paired(early_rate - late_rate),
         },
         "2_B_drops_then_learns_faster_and_higher": {
-            "statement": "B: initial drop, then faster learning and a higher level than A1",
+            "statement": CLAIMS["2_B_drops_then_learns_faster_and_higher"][0],
             "drop_last_A1_minus_first_B": _paired(a1[:, -1] - b[:, 0]),
             "faster_rise_first_3_blocks_B_minus_A1": _paired(b_rate - a1_rate),
             "higher_last_B_minus_last_A1": _paired(b[:, -1] - a1[:, -1]),
         },
         "3_A2_starts_above_end_of_A1": {
-            "statement": "A2 starts above where A1 ended",
+            "statement": CLAIMS["3_A2_starts_above_end_of_A1"][0],
             "first_A2_minus_last_A1": _paired(a2[:, 0] - a1[:, -1]),
         },
     }
@@ -399,7 +420,7 @@ def claim_checks(goals: np.ndarray, protocol: Protocol, baseline: Optional[np.nd
     else:
         ref = {n: a1[:, 0] for n in names}
     claims["4_single_instance_learns_both"] = {
-        "statement": "one unmodified instance learns both tasks",
+        "statement": CLAIMS["4_single_instance_learns_both"][0],
         "single_instance": True,  # run_job never resets or replaces the agent between epochs
         "reference": reference,
         **{f"{n}_mean_minus_reference": _paired(goals[:, protocol.epoch_blocks(n)].mean(axis=1) - ref[n])
@@ -558,7 +579,10 @@ def _run_experiment(agents, seeds, out: Path, final: Path, protocol: Protocol, w
         "wall_seconds": round(wall, 2),
         "results": {a: _agent_summary(rs, protocol, baseline if a != "random" else None)
                     for a, rs in by_agent.items()},
-        "claims_definition": "becca_cpp.experiments.reach.claim_checks (docs/results.md)",
+        "claims_definition": {
+            "source": "the paper's four statements about Fig. 4 (Sec. IV); computed by "
+                      "becca_cpp.experiments.reach.claim_checks (docs/results.md)",
+            **{key: {"statement": statement, "measured": measured} for key, (statement, measured) in CLAIMS.items()}},
         "claims_test": {"test": "one-sided paired t-test per claim part (scipy.stats.ttest_1samp, "
                                 "alternative 'greater'); a claim holds when all its parts do",
                         "alpha": ALPHA, "min_seeds": MIN_SEEDS},
@@ -594,10 +618,16 @@ def _longest_first(jobs: List[Job]) -> List[Job]:
 
 
 def _claim_text(key: str, claim: dict) -> str:
+    """One claim of one agent: its number, its statement in words, the verdict."""
     number = key.split("_")[0]
+    statement = claim.get("statement") or CLAIMS.get(key, ("",))[0]
     if claim["holds"] is None:
-        return f"{number} not tested (n {claim['n']})"
-    return f"{number} {claim['verdict']} (p {claim['p']:.3g}, n {claim['n']})"
+        return f"    {number}. {statement}: not tested (n {claim['n']})"
+    return f"    {number}. {statement}: {claim['verdict']} (p {claim['p']:.3g}, n {claim['n']})"
+
+
+# Iterations of the paper's protocol (Sec. II.D: 10,000 + 5,000 + 5,000).
+PAPER_ITERATIONS = sum(iterations for _, _, iterations in PAPER_EPOCHS)
 
 
 def report(summary: dict) -> str:
@@ -612,15 +642,26 @@ def report(summary: dict) -> str:
         lines.append("  goals per block (mean): " + " ".join(f"{m:.3g}" for m in mean))
         lines.append("  epoch means: " + ", ".join(f"{k} {v:.1f}" for k, v in r["epoch_mean_goals_per_block"].items()))
         claims = r["claims"]
-        if claims.get("evaluated"):
-            lines.append("  claims: " + "; ".join(_claim_text(k, v) for k, v in claims.items() if isinstance(v, dict)))
+        parts = {k: v for k, v in claims.items() if isinstance(v, dict)}
+        if claims.get("evaluated") and all(v["holds"] is None for v in parts.values()):
+            n = next(iter(parts.values()))["n"]
+            lines.append(f"  claims: none tested ({n} seed(s))")
+        elif claims.get("evaluated"):
+            lines.append("  claims (the paper's statements about Fig. 4):")
+            lines += [_claim_text(k, v) for k, v in parts.items()]
         else:
             lines.append(f"  claims: not evaluated ({claims.get('reason')})")
     untested = [a for a, r in summary["results"].items()
                 if any(isinstance(v, dict) and v.get("holds") is None for v in r["claims"].values())]
+    if protocol["iterations"] < PAPER_ITERATIONS:
+        lines.append(f"\nToo short to show learning: this run has {protocol['iterations']:,} iterations, the "
+                     f"paper's protocol {PAPER_ITERATIONS:,} (the default, --scale 1). Its numbers check that "
+                     "the program runs; they are not the paper's experiment.")
     if untested:
-        lines.append(f"\nNo claim verdicts for {', '.join(untested)}: a one-sided test needs at least "
-                     f"{MIN_SEEDS} seeds (--seeds {MIN_SEEDS} or more).")
+        lines.append(f"\nNo claim verdicts for {', '.join(untested)}: a claim needs at least {MIN_SEEDS} seeds "
+                     f"(a one-sided test over seeds; --seeds {MIN_SEEDS} or more, the default is 10). The claims, "
+                     "the paper's statements about Fig. 4:")
+        lines += [f"  {key.split('_')[0]}. {statement}" for key, (statement, _) in CLAIMS.items()]
     else:
         lines.append(f"\nClaim verdicts: one-sided paired t-tests over seeds at the {ALPHA:.0%} level "
                      "(p is the largest over a claim's parts; docs/results.md).")

@@ -14,6 +14,7 @@ All levels and bounds are fixed here, before any result, and stored with every v
 from __future__ import annotations
 
 import math
+import warnings
 from typing import Optional, Sequence, Tuple
 
 import numpy as np
@@ -61,7 +62,12 @@ def one_sided_paired_test(differences: Sequence[float], alpha: float = ALPHA,
         if sd == 0.0:
             p = 0.0 if mean > 0 else 1.0
         else:
-            result = stats.ttest_1samp(x, 0.0, alternative="greater")
+            # Differences equal but for rounding (sd tiny next to the mean) make scipy warn of
+            # precision loss; t is then huge and p ~ 0 (mean > 0) or ~ 1 (mean < 0): the verdict
+            # of the no-spread rule above, so the warning says nothing the result does not.
+            with warnings.catch_warnings():
+                warnings.filterwarnings("ignore", message="Precision loss occurred", category=RuntimeWarning)
+                result = stats.ttest_1samp(x, 0.0, alternative="greater")
             t, p = float(result.statistic), float(result.pvalue)
     entry = {"mean": round(mean, 3), "sd": round(sd, 3), "se": round(se, 3), "n": n,
              "seeds_positive": int((x > 0).sum()), "test": T_TEST, "alpha": alpha,
