@@ -5,7 +5,8 @@
 # in a stamp file in the environment ($PREFIX/.becca-cpp-install-stamp): the hash of the
 # sources the wheel is built from (pyproject.toml, CMakeLists.txt, cmake/, cpp/, python/),
 # then the extras installed with it. A build that does run reuses scikit-build-core's build
-# folder (build/{wheel_tag}, pyproject.toml), so only what changed is compiled again.
+# folder (build/{wheel_tag}, pyproject.toml) with the same tools, so only what changed is
+# compiled again.
 becca_source_hash() {
   find pyproject.toml CMakeLists.txt cmake cpp python -type f ! -path '*/__pycache__/*' ! -name '*.pyc' \
     ! -name '*.so' ! -path '*.egg-info/*' -print0 | LC_ALL=C sort -z | xargs -0 sha256sum | sha256sum | cut -d' ' -f1
@@ -27,8 +28,13 @@ install_becca() {
   else
     rm -f "$stamp_file"
   fi
-  echo "Installing becca-cpp from this checkout: pip install \".[$extras]\" (a first build compiles the C++ core, about a minute)"
-  "$PYTHON" -m pip install --quiet ".[$extras]"
+  echo "Installing becca-cpp from this checkout: pip install \".[$extras]\" (the first build compiles the C++ core; a later one what changed)"
+  # The build requirements (pyproject.toml [build-system]) in the environment itself and no
+  # build isolation: the compiler then sees the same pybind11 and ninja paths on every build,
+  # so a rebuild compiles only what changed (an isolated build's fresh temporary paths made
+  # it compile the bindings again each time).
+  "$PYTHON" -m pip install --quiet "scikit-build-core>=0.10" "pybind11>=3.0" ninja
+  "$PYTHON" -m pip install --quiet --no-build-isolation ".[$extras]"
   { if [ -f "$stamp_file" ]; then cat "$stamp_file"; else echo "$hash"; fi; echo "${extras//,/$'\n'}"; } \
     > "$stamp_file.new"
   mv "$stamp_file.new" "$stamp_file"
