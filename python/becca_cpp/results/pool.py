@@ -7,8 +7,10 @@ experiments (:func:`run_jobs`) and the sweep's local backend
 queue to the parent's tqdm bar. Whatever stops the parent (an error, Ctrl-C, SIGTERM turned
 into an exception by the CLI) ends the workers at once (:meth:`WorkerPool.terminate`): no worker
 outlives the run, and the queue is closed, so multiprocessing's resource tracker exits with the
-parent too. The workers ignore SIGINT, so Ctrl-C in a terminal (which signals the whole process
-group) is handled once, by the parent.
+parent too. A parent killed outright (SIGKILL) runs nothing: then the workers end themselves (a
+parent-death signal and a watchdog, :mod:`becca_cpp._worker`), and the tracker with them. The
+workers ignore SIGINT, so Ctrl-C in a terminal (which signals the whole process group) is
+handled once, by the parent.
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ import sys
 from typing import Callable, Dict, List, Optional, Sequence
 
 from .._optional import lab_import
+from .._worker import die_with_parent
 
 __all__ = ["report_progress", "run_jobs", "progress_bar", "WorkerPool"]
 
@@ -35,11 +38,14 @@ def report_progress(key, n: int) -> None:
         _progress_sink(key, n)
 
 
-def _init_worker(progress_queue, nice: int = 0) -> None:
+def _init_worker(progress_queue, nice: int = 0, parent: Optional[int] = None) -> None:
     """Worker-process initializer: progress goes to the parent; Ctrl-C is the parent's; the
-    worker runs at niceness ``nice`` at least (a shared machine), never lower than it was."""
+    worker runs at niceness ``nice`` at least (a shared machine), never lower than it was, and
+    dies with the process ``parent`` if that is killed outright (becca_cpp._worker)."""
     global _progress_sink
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if parent is not None:
+        die_with_parent(parent)
     if nice > 0:
         current = os.nice(0)
         if current < nice:
@@ -48,7 +54,8 @@ def _init_worker(progress_queue, nice: int = 0) -> None:
 
 
 class WorkerPool:
-    """A pool of ``workers`` spawned processes that ignore SIGINT (niceness ``nice`` at least).
+    """A pool of ``workers`` spawned processes that ignore SIGINT (niceness ``nice`` at least)
+    and die with this process if it is killed outright.
 
     With ``progress=True`` the jobs' :func:`report_progress` calls reach :meth:`drain` in this
     process. :meth:`submit` queues a job; :meth:`terminate` ends the workers at once (queued
@@ -58,7 +65,8 @@ class WorkerPool:
         context = multiprocessing.get_context("spawn")
         self._queue = context.Queue() if progress else None
         self.executor: Optional[cf.ProcessPoolExecutor] = cf.ProcessPoolExecutor(
-            max_workers=workers, mp_context=context, initializer=_init_worker, initargs=(self._queue, nice))
+            max_workers=workers, mp_context=context, initializer=_init_worker,
+            initargs=(self._queue, nice, os.getpid()))
 
     def submit(self, function: Callable, job) -> cf.Future:
         """Queue ``function(job)``; the future holds its result or its exception."""

@@ -4,7 +4,9 @@ A backend takes a list of jobs and calls ``on_result(job, result)`` in the drive
 finishes (the runner writes the job file there). Both run the same :func:`.jobs.execute`, so
 the numbers depend only on the jobs, not on the backend. A job that raises is reported in the
 returned failures and the others go on. Ctrl-C (KeyboardInterrupt) stops the workers and
-propagates; the job files written until then stay, so the sweep resumes.
+propagates; the job files written until then stay, so the sweep resumes. The local pool's
+workers also die with the driver when it is killed outright (SIGKILL): a parent-death signal
+and a watchdog (:mod:`becca_cpp._worker`, set up by the pool's worker initializer).
 """
 
 from __future__ import annotations
