@@ -6,7 +6,7 @@
 pybind11-stubgen (pip install ".[typing]") reads the names, types, defaults and docstrings of
 the bindings (py::arg in cpp/bindings/); the only edit made here marks the `__hash__ = None`
 of the classes that define __eq__ (unhashable, as the module makes them) the way typeshed
-does, so mypy accepts the stub. tests/python/test_typing.py fails when the committed stub
+does, so mypy accepts the stub. tests/python/package/test_typing.py fails when the committed stub
 differs from this output.
 """
 

@@ -5,7 +5,7 @@
 Where tests/fuzz/fuzz_agent_file.py mutates the bytes of a file, this target mutates what a
 file means. The base files are six agents (grid, corridor and arm; the default and the paper
 preset; 300 steps in, so the planner, the narrowing and the recording parts hold state),
-made at start-up. atheris's input is read as a list of choices (tests/python/
+made at start-up. atheris's input is read as a list of choices (tests/python/helpers/
 agent_file_mutations.py, :func:`mutate`): which base file, and then which fields of its
 decoded description to change and how (numbers made extreme, negative or huge, values of
 another type, array dtypes, shapes and elements, keys dropped, added or copied, enum strings
@@ -14,7 +14,7 @@ made wrong). The file is packed again with correct lengths and checksum.
 The property: the file is refused with ValueError, or it loads, runs 50 steps and a
 save/load round trip to the same bytes; anything else (another exception, a crash) is a
 finding. tests/fuzz/run.sh runs it in .ci/run's bounded fuzz run;
-tests/python/test_agent_file_structure_fuzz.py is its bounded, seeded test.
+tests/python/agent/test_agent_file_structure_fuzz.py is its bounded, seeded test.
 """
 
 import pathlib
@@ -22,7 +22,7 @@ import sys
 
 import atheris
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "python"))
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "python" / "helpers"))
 
 with atheris.instrument_imports():
     import agent_file_mutations as mutations

@@ -14,7 +14,7 @@ import numpy as np
 
 import becca_cpp as bc
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "python"))
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "python" / "helpers"))
 from file_layout import widen  # noqa: E402
 
 OUT = pathlib.Path(__file__).resolve().parent / "corpus"

@@ -98,7 +98,7 @@ def _make_env(seed: int, first_task: str):
     reach.run_job reports it for the other agents; ``reset_infos_`` holds the hand and joint
     angles after the reset (the start of the first hand path of Fig. 3). One C++ call steps the
     arm (bc.ArmBatch), without Gymnasium's wrappers or SB3's DummyVecEnv in between; the
-    transitions SB3 sees are those of ArmReachEnv (tests/python/test_arm_vector_env.py).
+    transitions SB3 sees are those of ArmReachEnv (tests/python/gym_env/test_arm_vector_env.py).
     """
     from becca_cpp.gym import ArmReachVectorEnv, sb3_vec_env
 

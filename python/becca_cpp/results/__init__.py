@@ -10,5 +10,5 @@
 
 The layers: ``results`` < ``experiments`` (each experiment owns its kind and its rows) <
 ``sweep`` < ``cli``; a module imports only from its own layer or the ones below
-(tests/python/test_import_layers.py checks it).
+(tests/python/package/test_import_layers.py checks it).
 """

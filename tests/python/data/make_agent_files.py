@@ -6,7 +6,7 @@ import numpy as np
 
 import becca_cpp as bc
 
-sys.path.insert(0, ".")
+sys.path.insert(0, "helpers")
 from corridor import Corridor
 from grid import Grid
 

@@ -1,6 +1,6 @@
 """The Agent: observes, lets the engine learn, plans, and returns command bits.
 
-Uses the corridor World of tests/python/corridor.py (cells one-hot, then left/right bits).
+Uses the corridor World of tests/python/helpers/corridor.py (cells one-hot, then left/right bits).
 """
 
 import numpy as np

@@ -71,7 +71,7 @@ def test_the_stub_documents_every_public_function_and_class():
     assert undocumented == []
 
 
-GENERATOR = Path(__file__).resolve().parents[2] / "scripts" / "generate_stub.py"
+GENERATOR = Path(__file__).resolve().parents[3] / "scripts" / "generate_stub.py"
 
 
 @pytest.mark.skipif(__import__("importlib").util.find_spec("pybind11_stubgen") is None,

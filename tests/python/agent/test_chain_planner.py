@@ -1,6 +1,6 @@
 """Chained plans in the Planner and the Agent (docs/agent.md, "Chained plans").
 
-Unit tests build a library by hand on the grid's state layout (tests/python/grid.py); the last
+Unit tests build a library by hand on the grid's state layout (tests/python/helpers/grid.py); the last
 test lets an agent babble on the grid with continual recording and then gives it a goal it
 was never rewarded for, which only chaining recorded sequences can reach quickly.
 """

@@ -1,4 +1,4 @@
-"""A bounded, seeded run of the structure-aware agent-file fuzzer (tests/python/
+"""A bounded, seeded run of the structure-aware agent-file fuzzer (tests/python/helpers/
 agent_file_mutations.py; the atheris target tests/fuzz/fuzz_agent_structure.py runs longer
 campaigns in .ci/run): files of six agents (grid, corridor and arm; default and paper
 presets; 300 steps in) are decoded, their descriptions mutated where they have meaning, and

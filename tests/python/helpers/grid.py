@@ -2,7 +2,7 @@
 
 State bits: ``size * size`` one-hot cell bits (row-major), then four command bits (up, down,
 left, right) holding the command that produced the state. A move into a wall leaves the walker
-where it is. Unlike the corridor (tests/python/corridor.py) nothing is reset when a goal is
+where it is. Unlike the corridor (tests/python/helpers/corridor.py) nothing is reset when a goal is
 reached: any cell can be made a goal, including cells never rewarded before, which is what
 chained plans are for.
 """

@@ -14,7 +14,7 @@ from grid import RIGHT, Grid
 
 
 class NoisyGrid:
-    """The 5x5 grid (tests/python/grid.py) with ``n_detail`` extra bits after its own, a fresh
+    """The 5x5 grid (tests/python/helpers/grid.py) with ``n_detail`` extra bits after its own, a fresh
     random pattern at every step."""
 
     def __init__(self, n_detail=12, seed=0):

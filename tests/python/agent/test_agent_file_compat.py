@@ -17,7 +17,7 @@ import becca_cpp as bc
 from corridor import Corridor
 from grid import Grid
 
-DATA = Path(__file__).parent / "data"
+DATA = Path(__file__).resolve().parents[1] / "data"
 EXPECTED = json.loads((DATA / "agent_files_continuation.json").read_text())
 WORLDS = {"paper": lambda: Corridor(5), "learned": lambda: Corridor(5), "chains": lambda: Grid(size=4),
           "planner_object": lambda: Corridor(5)}

@@ -12,7 +12,7 @@ import pytest
 
 import becca_cpp as bc
 
-CORPUS = pathlib.Path(__file__).resolve().parents[1] / "fuzz" / "corpus_agent"
+CORPUS = pathlib.Path(__file__).resolve().parents[2] / "fuzz" / "corpus_agent"
 HEADER = struct.Struct("<8sIQQ")
 
 

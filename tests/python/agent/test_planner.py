@@ -1,8 +1,8 @@
 """The Planner: how it chooses between following a stored plan and exploring.
 
-Each test builds a small library by hand on the corridor's state layout (tests/python/
-corridor.py: one-hot cells, then the left/right command bits), lets the engine observe one
-state, and checks what Planner.choose does.
+Each test builds a small library by hand on the corridor's state layout
+(tests/python/helpers/corridor.py: one-hot cells, then the left/right command bits), lets the
+engine observe one state, and checks what Planner.choose does.
 """
 
 import numpy as np

@@ -1,4 +1,4 @@
-"""Test-only experiment kinds for tests/python/test_sweep.py (named "sweep_kinds:NAME" in a
+"""Test-only experiment kinds for tests/python/sweep/test_sweep.py (named "sweep_kinds:NAME" in a
 sweep file, so worker processes and Ray workers import this module through PYTHONPATH).
 
 Both are instant and deterministic: goals = (7 * seed + 3 * x + block) % 10 per block, for

@@ -1,5 +1,5 @@
 """Structure-aware mutations of agent files, shared by the bounded test
-(tests/python/test_agent_file_structure_fuzz.py) and the atheris target
+(tests/python/agent/test_agent_file_structure_fuzz.py) and the atheris target
 (tests/fuzz/fuzz_agent_structure.py).
 
 An agent file is decoded into its JSON description (the tagged tree of

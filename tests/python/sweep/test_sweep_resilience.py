@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-HERE = Path(__file__).resolve().parent
+HERE = Path(__file__).resolve().parents[1] / "helpers"  # sweep_kinds, for worker processes
 
 
 def spec(tmp_path, sleep, seeds):

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-PACKAGE = Path(__file__).resolve().parents[2] / "python" / "becca_cpp"
+PACKAGE = Path(__file__).resolve().parents[3] / "python" / "becca_cpp"
 
 # Lower layers must not import upper ones (each a list of module-name prefixes).
 LAYERS = (

@@ -19,7 +19,7 @@ import becca_cpp as bc
 from becca_cpp.gym import GymWorld
 from becca_cpp.worlds import Corridor, GridWorld
 
-HERE = Path(__file__).resolve().parent
+HERE = Path(__file__).resolve().parents[1] / "helpers"  # sweep_kinds, for worker processes
 
 
 class Env(gym.Env):

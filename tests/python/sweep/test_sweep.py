@@ -1,6 +1,6 @@
 """becca sweep: sweep files, tuning and test phases, resuming, backends (docs/sweeps.md).
 
-The fast experiment kinds of tests/python/sweep_kinds.py count their executions; the Ray
+The fast experiment kinds of tests/python/helpers/sweep_kinds.py count their executions; the Ray
 tests share one local Ray session (num_cpus=2) and skip when Ray is not installed.
 """
 
@@ -20,7 +20,7 @@ from becca_cpp import sweep
 from becca_cpp.cli import main
 from becca_cpp.sweep.jobs import _checksum, job_key
 
-HERE = Path(__file__).resolve().parent
+HERE = Path(__file__).resolve().parents[1] / "helpers"  # sweep_kinds, for worker processes
 try:
     import pyarrow.parquet as pq
 except ImportError:  # the sweep writes results.csv instead
@@ -124,7 +124,7 @@ def test_a_file_that_is_not_toml_names_the_file_and_the_line(tmp_path):
 
 
 def test_the_shipped_small_sweep_file_is_valid():
-    spec = sweep.load_spec(HERE.parents[1] / "examples" / "sweeps" / "small.toml")
+    spec = sweep.load_spec(HERE.parents[2] / "examples" / "sweeps" / "small.toml")
     assert spec.experiment == "reach" and spec.tuned and not set(spec.tune_seeds) & set(spec.test_seeds)
 
 
