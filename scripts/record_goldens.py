@@ -22,7 +22,7 @@ A run's hash is the sha256 of, per step, the command (packed bits), the engine's
 or continued (``agent.planner.last_plan_id``, -1 for none) and whether the goal was reached.
 ``prefix`` holds the digest of the first 1000, 2000, ... steps, so a changed run tells where it
 first differs. Two sets are recorded: ``full`` (seeds 10-12, 8,000 steps) and ``quick`` (seed
-10, 2,000 steps; tests/python/test_goldens.py checks it by default, the full set with
+10, 2,000 steps; tests/python/agent/test_goldens.py checks it by default, the full set with
 BECCA_FULL_GOLDENS=1). A quick run is recorded on its own and must equal the 2,000-step prefix
 of the full run of seed 10: two separate runs of one case agree, or the recording stops.
 """

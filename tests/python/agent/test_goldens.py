@@ -3,7 +3,7 @@
 By default the quick set runs (seed 10, 2,000 steps of every world and preset: 36 runs, about
 5 s); the full set (seeds 10-12, 8,000 steps: 108 runs, about 45 s of CPU) runs with
 
-    BECCA_FULL_GOLDENS=1 PYTHONPATH=python python -m pytest -q tests/python/test_goldens.py
+    BECCA_FULL_GOLDENS=1 PYTHONPATH=python python -m pytest -q tests/python/agent/test_goldens.py
 
 A failure names the run, the block of 1,000 steps where it first differs and how the counts
 changed. A change that is meant to change behaviour re-records the goldens
@@ -18,7 +18,7 @@ import pathlib
 
 import pytest
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
+ROOT = pathlib.Path(__file__).resolve().parents[3]
 _spec = importlib.util.spec_from_file_location("record_goldens", ROOT / "scripts" / "record_goldens.py")
 goldens = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(goldens)
