@@ -1,14 +1,14 @@
 """Time the BECCA loop on the paper's protocol and split it into world, engine, Planner and
 Python overhead.
 
-    python3 benchmarks/bench_agent_loop.py                 # one seed per agent, then 10 seeds of sl
-    python3 benchmarks/bench_agent_loop.py --agents sl --parallel-seeds 0
+    python3 benchmarks/bench_agent_loop.py                 # one seed per agent, then 10 seeds of paper
+    python3 benchmarks/bench_agent_loop.py --agents paper --parallel-seeds 0
 
 Prints, per agent: the wall time of one seed of the full protocol (10,000 A + 5,000 B +
 5,000 A), the time inside ``world.step`` and ``agent.step`` as measured by ``bc.run``, and,
 from a second run under cProfile, the split of the agent's time into the C++ engine calls
 (observe, plan_table, sequence, follow) and the Python around them. Then the wall time of
-``becca reach --agent sl --seeds 10`` (parallel worker processes). Targets (issue #4): one
+``becca reach --agent paper --seeds 10`` (parallel worker processes). Targets (issue #4): one
 seed <= 30 s, 10 seeds <= 3 minutes on 2 cores. The per-iteration cost outside the world
 (median, p99; paper agent, oracle vs random) is bench_loop_overhead.py's.
 """
@@ -55,11 +55,11 @@ def engine_share(agent_name: str, seed: int):
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--agents", default="sl,slc,random,qlearning,oracle",
+    parser.add_argument("--agents", default="paper,slc,random,qlearning,oracle",
                         help="comma-separated agent names of `becca reach` (default: %(default)s)")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--parallel-seeds", type=int, default=10,
-                        help="seeds for the parallel `becca reach --agent sl` timing (0 skips it)")
+                        help="seeds for the parallel `becca reach --agent paper` timing (0 skips it)")
     args = parser.parse_args()
 
     print("command:", " ".join([os.path.basename(sys.executable)] + sys.argv))
@@ -84,7 +84,7 @@ def main() -> int:
 
     if args.parallel_seeds > 0:
         with tempfile.TemporaryDirectory() as out:
-            cmd = [sys.executable, "-m", "becca_cpp", "reach", "--agent", "sl", "--seeds",
+            cmd = [sys.executable, "-m", "becca_cpp", "reach", "--agent", "paper", "--seeds",
                    str(args.parallel_seeds), "--out", out, "--no-figures", "--quiet"]
             start = time.perf_counter()
             subprocess.run(cmd, check=True)

@@ -96,7 +96,7 @@ def main(argv=None) -> int:
     tmp = Path(tempfile.mkdtemp(prefix="bench_sweep-"))
     trivial = _jobs(bench_sweep.run_trivial, "bench_trivial", "none", {}, range(args.trivial))
     reach_options = {"scale": args.reach_scale}
-    reach = _jobs(bench_sweep.run_reach_rss, "bench_reach", "sl", reach_options, range(args.reach_jobs))
+    reach = _jobs(bench_sweep.run_reach_rss, "bench_reach", "paper", reach_options, range(args.reach_jobs))
 
     figures = {}
     print("\n1. Scheduler overhead, trivial jobs (wall time / jobs; includes writing each job file)")
@@ -133,7 +133,7 @@ def main(argv=None) -> int:
     rows = []
     for job in reach:
         for r in store.load(job.key)["rows"]:
-            rows.append({"experiment": "reach", "phase": "test", "label": "sl", "agent": "sl", "config": "default",
+            rows.append({"experiment": "reach", "phase": "test", "label": "paper", "agent": "paper", "config": "default",
                          "seed": job.seed, "param_max_length": None, "option_scale": args.reach_scale, **r,
                          "job": job.key})
     (tmp / "table").mkdir()

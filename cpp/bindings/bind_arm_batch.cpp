@@ -1,5 +1,5 @@
 // Python binding of ArmBatch: n independent arm Worlds stepped in one call (numpy in, numpy
-// out), for vectorised learners (python/becca_cpp/gym/arm_reach_vector.py).
+// out), for vectorised learners (python/becca_cpp/arm/gym_vector_env.py).
 #include "becca/arm/arm_batch.hpp"
 
 #include "arm_conversion.hpp"

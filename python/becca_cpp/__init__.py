@@ -47,13 +47,18 @@ __all__ = [
 
 # Submodules imported on first attribute access (PEP 562), so documented names such as
 # bc.baselines.OracleAgent work after a plain `import becca_cpp`.
-_SUBMODULES = ("agent", "arm", "baselines", "cli", "commands", "drawing", "experiments", "figures", "gym",
+_SUBMODULES = ("agent", "arm", "baselines", "cli", "commands", "experiments", "figures", "gym",
                "loop", "planner", "world")
+
+# Submodules that moved before the first release: their old names fail with the new one.
+_MOVED = {"drawing": "becca_cpp.arm.drawing"}
 
 
 def __getattr__(name):
     if name in _SUBMODULES:
         return _importlib.import_module(f"{__name__}.{name}")
+    if name in _MOVED:
+        raise ImportError(f"{__name__}.{name} moved to {_MOVED[name]}", name=f"{__name__}.{name}")
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 

@@ -101,8 +101,8 @@ def _agent_names(all_agents, extra_agents=()):
     """An argparse type: a comma-separated list of agent names (or "all" = ``all_agents``);
     ``extra_agents`` are accepted by name but not part of "all"."""
     known = tuple(all_agents) + tuple(extra_agents)
-    aliases = {alias: spec.name for experiment in ("reach", "goals") for spec in _registry().agents(experiment)
-               for alias in spec.aliases if spec.name in known}
+    renamed = {old: new for experiment in ("reach", "goals")
+               for old, new in _registry().RENAMED.get(experiment, {}).items() if new in known}
 
     def parse(text: str) -> List[str]:
         names = [t.strip() for t in text.split(",") if t.strip()]
@@ -110,8 +110,9 @@ def _agent_names(all_agents, extra_agents=()):
             raise argparse.ArgumentTypeError("expected an agent name")
         if names == ["all"]:
             return list(all_agents)
-        names = [aliases.get(n, n) for n in names]
         bad = [n for n in names if n not in known]
+        if bad and bad[0] in renamed:
+            raise argparse.ArgumentTypeError(f"agent {bad[0]!r} is now named {renamed[bad[0]]!r}")
         if bad:
             raise argparse.ArgumentTypeError(
                 f"unknown agent {bad[0]!r}; choose from {', '.join(known)}, all, or a comma-separated list")

@@ -13,18 +13,25 @@ Each baseline is a controller with ``step(state) -> command`` (like the Agent), 
 
 
 The package holds one module per baseline (random_agent, qlearning, oracle); the arm's
-geometry the oracle plans with is :mod:`becca_cpp.arm` (``ArmKinematics`` is also importable
-from here, where it used to live).
+geometry the oracle plans with is :mod:`becca_cpp.arm`.
 """
 
 from __future__ import annotations
 
-from ..arm.kinematics import ArmKinematics, arm_kinematics
 from ._actions import _command_set  # noqa: F401 (shared by the baselines)
 from .oracle import OracleAgent
 from .qlearning import QLearningAgent, _as_schedule, _goal_test  # noqa: F401
 from .random_agent import RandomAgent
 
-__all__ = ["RandomAgent", "QLearningAgent", "OracleAgent", "ArmKinematics", "arm_kinematics"]
+__all__ = ["RandomAgent", "QLearningAgent", "OracleAgent"]
+
+# Names that moved before the first release: they fail with the new place.
+_MOVED = {"ArmKinematics": "becca_cpp.arm", "arm_kinematics": "becca_cpp.arm"}
+
+
+def __getattr__(name):
+    if name in _MOVED:
+        raise ImportError(f"{__name__}.{name} moved to {_MOVED[name]}.{name}", name=__name__)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 

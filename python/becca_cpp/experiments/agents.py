@@ -5,7 +5,11 @@ runs agents by name. Each name is an :class:`AgentSpec`: its label (tables, figu
 one-line description (the CLI's help), its factory, its seed stream, its family and whether
 it belongs to the experiment's default set. The CLI's choices and help, the experiments'
 agent tables, the sweep kinds' agent lists and the scheduling estimates are all read from
-here, so a new agent is one entry of :data:`EXPERIMENTS`.
+here, so a new agent is one entry of :data:`EXPERIMENTS`. The worlds suite's tuning variants
+(:data:`VARIANTS`) are entries of it too, one each, made from their keyword arguments.
+
+Names renamed before the first release (:data:`RENAMED`, e.g. ``becca reach``'s ``sl``, now
+``paper``) are refused with a ValueError that names the new one.
 
 Seeds (one rule, :func:`derive_seed`): every seed an experiment derives from a world seed
 ``k`` is the first 32-bit word of ``numpy.random.SeedSequence([k, *key])``. An agent's key is
@@ -21,7 +25,7 @@ same ``k``; their own random streams differ.
 from __future__ import annotations
 
 import zlib
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Callable, Dict, List, Optional, Tuple
 
 import numpy as np
@@ -31,9 +35,8 @@ import becca_cpp as bc
 from .. import baselines
 from ..agent import LEARNED_CONTEXT
 from ..planner import ExplorationSchedule
-from .variants import VARIANTS
 
-__all__ = ["AgentSpec", "EXPERIMENTS", "agents", "agent_names", "get", "make_agent", "agent_seed",
+__all__ = ["AgentSpec", "EXPERIMENTS", "VARIANTS", "RENAMED", "agents", "agent_names", "get", "make_agent", "agent_seed",
            "derive_seed", "episode_seed", "name_stream", "describe",
            "SLC_CONTEXT", "SLC_MAX_LENGTH", "COARSE_GROUPS", "COARSE_VIEW"]
 
@@ -84,7 +87,6 @@ class AgentSpec:
     family: str = "baseline"
     default: bool = True
     cost_ms: float = 0.0
-    aliases: Tuple[str, ...] = field(default=())
 
     @property
     def seed_stream(self) -> int:
@@ -237,9 +239,8 @@ _REACH = (
               "engine max_length 16; docs/agent.md)",
               _reach_slc, stream=6, family="sl", cost_ms=0.058),
     AgentSpec("paper", "S-Learning as in the paper",
-              "S-Learning, the BECCA Agent exactly as in the paper (preset=\"paper\"; also accepted as sl, "
-              "its earlier name)",
-              _reach_paper, stream=1, family="sl", cost_ms=0.024, aliases=("sl",)),
+              "S-Learning, the BECCA Agent exactly as in the paper (preset=\"paper\"; named sl before)",
+              _reach_paper, stream=1, family="sl", cost_ms=0.024),
     AgentSpec("oracle", "oracle (ceiling)",
               "shortest command sequence from the world's internals (the ceiling)",
               _oracle, stream=5, cost_ms=0.006),
@@ -355,6 +356,91 @@ def _worlds_random(world, seed, **overrides):
     return baselines.RandomAgent(world.command_mask, seed=seed, commands=_world_commands(world), **overrides), {}
 
 
+# The worlds suite's tuning variants (docs/agent.md, "The default agent"): each is the keyword
+# arguments of ``bc.Agent.for_world(world, preset="paper", **params)`` ("preset" in them overrides
+# the preset), and one entry ``name`` of the registry's "worlds" experiment.
+# The third round's learned projection (LEARNED_CONTEXT before the fourth round added max_frequency).
+_ROUND3_CONTEXT = {"min_frequency": 0.0, "min_recurrence": 0.001, "min_lift": 0.0, "by_lift": True,
+                   "tails_on_success": True, "erase_loops": True}
+
+# A variant with "preset": "learned" is relative to today's preset; the ones of the third and fourth
+# rounds pin what the preset has changed since, so they still run the agents measured then.
+VARIANTS: Dict[str, dict] = {
+    "recchain": {"record": True, "chains": True, "chain_cache": True},
+    "loops_rec001": {"learned_context": {"min_recurrence": 0.001, "erase_loops": True}, "max_length": 16},
+    "loops_all": {"learned_context": {"erase_loops": True}, "max_length": 16},
+    "loops_all_replan": {"learned_context": {"erase_loops": True}, "max_length": 16, "replan": True},
+    "all_replan": {"learned_context": {}, "max_length": 16, "replan": True},
+    # tails also after a followed plan's success (the history then holds the way to the plan)
+    "all_s": {"learned_context": {"tails_on_success": True}, "max_length": 16},
+    "loops_all_s": {"learned_context": {"tails_on_success": True, "erase_loops": True}, "max_length": 16},
+    "loops_all_replan_s": {"learned_context": {"tails_on_success": True, "erase_loops": True}, "max_length": 16,
+                           "replan": True},
+    "all_replan_s": {"learned_context": {"tails_on_success": True}, "max_length": 16, "replan": True},
+    "lift1_rec001_s": {"learned_context": {"min_recurrence": 0.001, "min_lift": 1.0, "tails_on_success": True},
+                       "max_length": 16},
+    "lead_s": {"learned_context": {"min_frequency": 0.1, "tails_on_success": True}, "max_length": 16},
+    "rec001_s_lr": {"learned_context": {"min_recurrence": 0.001, "tails_on_success": True, "erase_loops": True},
+                    "max_length": 16, "replan": True},
+    "lift1_rec001_s_lr": {"learned_context": {"min_recurrence": 0.001, "min_lift": 1.0, "tails_on_success": True,
+                                              "erase_loops": True}, "max_length": 16, "replan": True},
+    "rec01_s_lr": {"learned_context": {"min_recurrence": 0.01, "tails_on_success": True, "erase_loops": True},
+                   "max_length": 16, "replan": True},
+    "liftorder_rec001_s_lr": {"learned_context": {"min_recurrence": 0.001, "by_lift": True, "tails_on_success": True,
+                                                  "erase_loops": True}, "max_length": 16, "replan": True},
+    "liftorder_rec0001_s_lr": {"learned_context": {"min_recurrence": 0.0001, "by_lift": True,
+                                                   "tails_on_success": True, "erase_loops": True},
+                               "max_length": 16, "replan": True},
+    # after the final tables: the default plus continual recording (windows up to 5) and chains
+    "learned_chains": {"preset": "learned", "record": True, "max_window": 5, "chains": True, "chain_cache": True},
+    # the same with the chain search's exponential back-off (Planner chain_backoff)
+    "learned_chains_bo16": {"preset": "learned", "record": True, "max_window": 5, "chains": True, "chain_cache": True,
+                            "chain_backoff": 16},
+    # third round (issue 14's screen, docs/agent.md): the default with a lower long-run exploration
+    **{f"learned_end{name}": {"preset": "learned", "learned_context": _ROUND3_CONTEXT, "weaken_factor": 0.5,
+                              "coarse_record_view": None,
+                              "exploration": {"start": 0.3, "end": end, "half_life": 2000.0}}
+       for name, end in (("0", 0.0), ("002", 0.02), ("001", 0.01))},
+    # fourth round (issue 14's transfer screen, docs/agent.md): the learned projection also leaves out the bits
+    # seen in more than a fraction of the states (learned_context's max_frequency)
+    **{f"learned_maxf{str(f).replace('.', '')}": {"preset": "learned", "weaken_factor": 0.5, "coarse_record_view": None,
+                                                  "learned_context": {**_ROUND3_CONTEXT, "max_frequency": f}}
+       for f in (0.5, 0.6, 0.7, 0.8, 0.85, 0.9)},
+    # ... and a failed plan's weight multiplied by 0.1 instead of 0.5: the default since the fourth round
+    "learned_maxf08_w01": {"preset": "learned", "weaken_factor": 0.1, "coarse_record_view": None,
+                           "learned_context": {**_ROUND3_CONTEXT, "max_frequency": 0.8}},
+    # fifth round (issue 13's arm novel goals, docs/agent.md): continual recording over the coarse view learned
+    # from co-activation counts (coarse_record_view), min_support 30 / 10
+    **{f"learned_coarse{m}": {"preset": "learned", "weaken_factor": 0.1,
+                              "learned_context": {**_ROUND3_CONTEXT, "max_frequency": 0.8},
+                              "coarse_record_view": {"min_support": m, "max_frequency": 0.8, "first_update": 1000,
+                                                     "require_cover": True, "only_if_refined": False}}
+       for m in (10, 30)},
+    # round 5c (speed, docs/agent.md): at most one chain search per k steps (Planner chain_interval)
+    **{f"learned_ci{k}": {"preset": "learned", "chain_interval": k, "coarse_record_view": None} for k in (10, 30, 100)},
+    # round 5e: the view set only when it leaves out a bit; with / without the cover condition (i: the default since)
+    **{f"learned_coarse30{tag}": {"preset": "learned", "weaken_factor": 0.1,
+                                  "learned_context": {**_ROUND3_CONTEXT, "max_frequency": 0.8},
+                                  "coarse_record_view": {"min_support": 30, "max_frequency": 0.8, "first_update": 1000,
+                                                         "require_cover": cover, "only_if_refined": True}}
+       for tag, cover in (("r", True), ("i", False))},
+    # ninth round (speed, docs/agent.md): the chain search's work budget (Planner work_budget; 40k is the
+    # default's since; rounds 9a/9b measured these names with the unit before it counted query reads)
+    **{f"learned_wb{k}k": {"preset": "learned", "work_budget": k * 1000} for k in (20, 40, 80)},
+    "learned_chains_bo64": {"preset": "learned", "record": True, "max_window": 5, "chains": True, "chain_cache": True,
+                            "chain_backoff": 64},
+    "lift1_rec01_s_lr": {"learned_context": {"min_recurrence": 0.01, "min_lift": 1.0, "tails_on_success": True,
+                                             "erase_loops": True}, "max_length": 16, "replan": True},
+    "lead": {"learned_context": {"min_frequency": 0.1}, "max_length": 16},
+    "rec01": {"learned_context": {"min_recurrence": 0.01}, "max_length": 16},
+    "rec001": {"learned_context": {"min_recurrence": 0.001}, "max_length": 16},
+    "lift1_rec01": {"learned_context": {"min_recurrence": 0.01, "min_lift": 1.0}, "max_length": 16},
+    "lift1_rec001": {"learned_context": {"min_recurrence": 0.001, "min_lift": 1.0}, "max_length": 16},
+    "lift15_rec001": {"learned_context": {"min_recurrence": 0.001, "min_lift": 1.5}, "max_length": 16},
+    "all16": {"learned_context": {}, "max_length": 16},
+}
+
+
 def _worlds_variant(params: dict):
     def make(world, seed, **overrides):
         p = {**params, **overrides}
@@ -406,23 +492,21 @@ _CORRIDOR = (
 )
 
 
-class _Registry(dict):
-    """experiment name -> its AgentSpecs in output order (the worlds suite's built on first use,
-    since its variants live in experiments/worlds.py)."""
+EXPERIMENTS: Dict[str, Tuple[AgentSpec, ...]] = {"reach": _REACH, "goals": _GOALS, "corridor": _CORRIDOR,
+                                                 "worlds": _worlds_specs()}
 
-    def __missing__(self, key):
-        if key == "worlds":
-            self[key] = _worlds_specs()
-            return self[key]
-        raise KeyError(f"unknown experiment {key!r}; the registry holds {', '.join(sorted(set(self) | {'worlds'}))}")
-
-
-EXPERIMENTS: Dict[str, Tuple[AgentSpec, ...]] = _Registry(reach=_REACH, goals=_GOALS, corridor=_CORRIDOR)
+# experiment -> {old agent name: its name now}: names changed before the first release, which
+# fail naming the new one (ValueError) instead of running under the old name.
+RENAMED: Dict[str, Dict[str, str]] = {"reach": {"sl": "paper"}}
 
 
 def agents(experiment: str) -> Tuple[AgentSpec, ...]:
-    """The AgentSpecs of ``experiment``, in the order of its outputs."""
-    return EXPERIMENTS[experiment]
+    """The AgentSpecs of ``experiment``, in the order of its outputs (KeyError naming the experiments)."""
+    try:
+        return EXPERIMENTS[experiment]
+    except KeyError:
+        raise KeyError(f"unknown experiment {experiment!r}; the registry holds {', '.join(sorted(EXPERIMENTS))}") \
+            from None
 
 
 def agent_names(experiment: str, *, default_only: bool = False, family: Optional[str] = None) -> Tuple[str, ...]:
@@ -432,10 +516,14 @@ def agent_names(experiment: str, *, default_only: bool = False, family: Optional
 
 
 def get(experiment: str, name: str) -> AgentSpec:
-    """The AgentSpec ``name`` (or an alias of it) of ``experiment``; ValueError naming the choices."""
+    """The AgentSpec ``name`` of ``experiment``; ValueError naming the choices (or, for a name
+    of :data:`RENAMED`, the agent's name now)."""
     for spec in agents(experiment):
-        if name == spec.name or name in spec.aliases:
+        if name == spec.name:
             return spec
+    renamed = RENAMED.get(experiment, {}).get(name)
+    if renamed is not None:
+        raise ValueError(f"agent {name!r} of {experiment} is now named {renamed!r}")
     raise ValueError(f"unknown agent {name!r}; choose from {', '.join(agent_names(experiment))}")
 
 

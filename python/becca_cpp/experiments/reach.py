@@ -10,7 +10,7 @@ Agents (the registry :mod:`.agents`, experiment ``"reach"``): ``default`` (what 
 ``bc.Agent.for_world(ArmWorld(seed))``: the learned default preset), ``default_rel`` (the same
 agent with its contexts restricted to the target-relative bits, a prior named by hand: what the
 default would gain from contexts it does not learn; DEFAULT_REL_CONTEXT), ``paper`` (the S-Learning
-Agent exactly as in the paper; ``sl``, its earlier name, is accepted), ``slc`` (S-Learning with
+Agent exactly as in the paper; named ``sl`` before, which now fails naming it), ``slc`` (S-Learning with
 context projection, an interpretation beyond the paper: see SLC_CONTEXT and docs/agent.md),
 and the baselines of :mod:`becca_cpp.baselines`:
 ``random`` (exploration only), ``qlearning`` (tabular Q-learning) and ``oracle`` (shortest
@@ -189,7 +189,7 @@ def make_agent(name: str, world, seed: int, **overrides):
 
     ``overrides`` are keyword arguments of the agent's constructor that replace its defaults
     here (``becca sweep`` tunes agents through them); none gives the agents described above."""
-    spec = registry.get("reach", name)  # "sl" is accepted for "paper"
+    spec = registry.get("reach", name)
     if spec.make is None:
         raise ValueError(f"unknown agent {name!r}; choose from "
                          f"{', '.join(n for n in AGENTS if n not in RL_AGENTS)}")
@@ -535,7 +535,7 @@ def run_experiment(agents: Sequence[str], seeds: Sequence[int], out, protocol: P
     every file is written; a failed or interrupted run leaves ``out`` as it was
     (:mod:`becca_cpp.results.folders`).
     """
-    agents = list(dict.fromkeys(registry.get("reach", a).name for a in agents))  # "sl" -> "paper"
+    agents = list(dict.fromkeys(registry.get("reach", a).name for a in agents))  # ValueError for unknown names
     if workers < 1:
         raise ValueError(f"workers must be >= 1, got {workers}")
     # the claim tests (scipy), the versions and figures (matplotlib), the bar (tqdm): the lab extra

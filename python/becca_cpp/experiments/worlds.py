@@ -17,7 +17,7 @@ The held-out world (:data:`becca_cpp.worlds.HELD_OUT`) is run and reported apart
 
 Agents (:data:`AGENTS`): ``default`` (``bc.Agent.for_world(world)``, nothing else), ``paper``
 (``preset="paper"``), ``qlearning`` (:class:`becca_cpp.baselines.QLearningAgent` on the same
-bits, goal and action set), ``random``, and the tuning variants of :data:`VARIANTS` (each
+bits, goal and action set), ``random``, and the tuning variants of :data:`.agents.VARIANTS` (each
 ``bc.Agent.for_world(world, preset="paper", **params)``).
 """
 
@@ -38,8 +38,7 @@ from .. import worlds
 from ..results.pool import run_jobs
 from . import agents as registry
 from . import goals as arm_goals
-from .agents import episode_seed
-from .variants import VARIANTS
+from .agents import VARIANTS, episode_seed
 
 __all__ = ["AGENTS", "VARIANTS", "make_agent", "run_one", "run_suite", "criterion", "table", "run_arm",
            "run_arm_protocol", "arm_table", "run_novel", "run_novel_goals", "novel_table", "main"]
@@ -390,6 +389,11 @@ def main(argv: Optional[List[str]] = None) -> int:
         _check_paired(args.paired)
     except ValueError as error:
         parser.error(f"--paired: {error}")
+    for name in (a for a in args.agents.split(",") if a):
+        try:
+            registry.get("worlds", name)
+        except ValueError as error:
+            parser.error(f"--agents: {error}")
     if args.novel:
         agents = [a for a in args.agents.split(",") if a]
         names = [n for n in args.novel.split(",") if n]

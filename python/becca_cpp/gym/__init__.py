@@ -56,3 +56,12 @@ def register_envs() -> None:
 
 
 register_envs()
+
+# Modules that moved before the first release: their old names fail with the new one.
+_MOVED = {"arm_reach": "becca_cpp.arm.gym_env", "arm_reach_vector": "becca_cpp.arm.gym_vector_env"}
+
+
+def __getattr__(name):
+    if name in _MOVED:
+        raise ImportError(f"{__name__}.{name} moved to {_MOVED[name]}", name=f"{__name__}.{name}")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 import becca_cpp as bc
-from becca_cpp.baselines import OracleAgent, QLearningAgent, RandomAgent, arm_kinematics
+from becca_cpp.arm import arm_kinematics
+from becca_cpp.baselines import OracleAgent, QLearningAgent, RandomAgent
 from corridor import LEFT, RIGHT, Corridor
 
 # ---------------------------------------------------------------------------------------------

@@ -1,12 +1,14 @@
 """The experiments' agent registry (becca_cpp.experiments.agents) and the public baseline hooks."""
 
+import argparse
+
 import numpy as np
 import pytest
 
 import becca_cpp as bc
 from becca_cpp import cli
 from becca_cpp.baselines import QLearningAgent
-from becca_cpp.experiments import agents, goals, reach
+from becca_cpp.experiments import agents, goals, reach, worlds
 
 
 def test_every_seed_follows_the_one_rule():
@@ -15,7 +17,7 @@ def test_every_seed_follows_the_one_rule():
             expected = int(np.random.SeedSequence([7, spec.seed_stream]).generate_state(1)[0])
             assert agents.agent_seed(experiment, spec.name, 7) == expected
     # the streams the published numbers were made with
-    assert agents.get("reach", "sl").seed_stream == 1 and agents.get("reach", "ppo").seed_stream == 8
+    assert agents.get("reach", "paper").seed_stream == 1 and agents.get("reach", "ppo").seed_stream == 8
     assert agents.get("goals", "slchain").seed_stream == 101 and agents.get("goals", "sl_view").seed_stream == 108
     assert agents.get("worlds", "default").seed_stream == agents.name_stream("default")
     assert agents.episode_seed(3, 0, 2) == agents.derive_seed(3, 1, 2) % 2 ** 31
@@ -33,11 +35,57 @@ def test_the_cli_and_the_experiments_read_the_registry():
         assert name in help_text
 
 
+def test_every_name_resolves_to_its_own_entry_once():
+    for experiment in ("reach", "goals", "corridor", "worlds"):
+        names = agents.agent_names(experiment)
+        assert len(names) == len(set(names)), experiment  # one entry per name
+        for name in names:
+            spec = agents.get(experiment, name)
+            assert spec.name == name and spec.label and spec.description
+            assert spec.family in ("sl", "baseline", "rl")
+            assert (spec.make is None) == (spec.family == "rl")
+    # the worlds suite's entries: its four base agents, three Q-learning schedules, one per variant
+    worlds_names = agents.agent_names("worlds")
+    assert worlds_names[:4] == ("default", "paper", "qlearning", "random")
+    assert set(agents.VARIANTS) <= set(worlds_names)
+    assert len(worlds_names) == 7 + len(agents.VARIANTS)
+    assert worlds.AGENTS == ("default", "paper", "qlearning", "random") + tuple(agents.VARIANTS)
+    assert worlds.VARIANTS is agents.VARIANTS
+
+
+def test_a_variant_is_the_paper_agent_with_its_parameters():
+    world = bc.ArmWorld(seed=0)
+    agent, parameters = agents.make_agent("worlds", "all16", world, 0)
+    assert parameters == {"learned_context": {}, "max_length": 16}
+    assert dict(agent.engine.library.params)["max_length"] == 16
+
+
 def test_unknown_agent_names_the_choices():
-    with pytest.raises(ValueError, match="choose from"):
-        agents.get("goals", "nope")
-    with pytest.raises(KeyError, match="unknown experiment"):
+    for experiment in ("reach", "goals", "corridor", "worlds"):
+        with pytest.raises(ValueError, match="unknown agent 'nope'; choose from ") as error:
+            agents.get(experiment, "nope")
+        for name in agents.agent_names(experiment):
+            assert name in str(error.value)
+    with pytest.raises(KeyError, match="unknown experiment 'nope'; the registry holds corridor, goals, reach, worlds"):
         agents.agents("nope")
+
+
+def test_a_renamed_agent_names_its_new_name():
+    with pytest.raises(ValueError, match="agent 'sl' of reach is now named 'paper'"):
+        agents.get("reach", "sl")
+    with pytest.raises(ValueError, match="now named 'paper'"):
+        reach.make_agent("sl", bc.ArmWorld(seed=0), 0)
+    parse = cli._agent_names(cli.REACH_AGENTS, cli.REACH_RL_AGENTS)
+    with pytest.raises(argparse.ArgumentTypeError, match="agent 'sl' is now named 'paper'"):
+        parse("sl,random")
+    assert agents.get("goals", "sl").name == "sl"  # becca goals' own sl is another agent, not renamed
+    assert agents.get("corridor", "sl").name == "sl"
+
+
+def test_worlds_cli_refuses_an_unknown_agent(capsys):
+    with pytest.raises(SystemExit):
+        worlds.main(["--agents", "default,nope", "--worlds", "grid", "--seeds", "0"])
+    assert "--agents: unknown agent 'nope'; choose from default, paper" in capsys.readouterr().err
 
 
 def test_qlearning_goal_setter_switches_the_reward():
@@ -74,9 +122,8 @@ def test_default_and_paper_are_the_agents_a_user_gets():
     assert dict(default.engine.library.params) == dict(user.engine.library.params)
     goals_default, _ = goals.make_agent("default", world, 0)
     assert repr(goals_default.planner) == repr(user.planner)
-    # "paper" is the former "sl": the same factory and the same seed stream, and "sl" still names it
-    assert agents.get("reach", "sl").name == "paper"
+    # "paper" is the former "sl": the same factory and the same seed stream
     assert reach.agent_seed(3, "paper") == int(np.random.SeedSequence([3, 1]).generate_state(1)[0])
     assert {"default", "paper", "slc"} <= set(cli.REACH_AGENTS)
     parse = cli._agent_names(cli.REACH_AGENTS, cli.REACH_RL_AGENTS)
-    assert parse("sl,random") == ["paper", "random"]
+    assert parse("paper,random,paper") == ["paper", "random"]

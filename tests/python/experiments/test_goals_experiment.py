@@ -21,7 +21,7 @@ def test_joint_goal_is_one_shoulder_and_one_elbow_bin():
 
 
 def test_hand_region_goal_holds_the_bin_pairs_whose_hand_lies_in_the_disc():
-    from becca_cpp.baselines import arm_kinematics
+    from becca_cpp.arm import arm_kinematics
     world = bc.ArmWorld(seed=0)
     masks = goals.goal_masks(world, "hand", (-0.15, 0.30, 0.05))
     assert masks.shape[0] >= 1

@@ -50,6 +50,19 @@ def test_register_is_idempotent():
     assert gymnasium.spec(ARM_REACH_ID).max_episode_steps == 200
 
 
+def test_registered_id_points_at_the_arm_package():
+    spec = gymnasium.spec(ARM_REACH_ID)
+    assert spec.entry_point == "becca_cpp.arm.gym_env:ArmReachEnv"
+    assert spec.vector_entry_point == "becca_cpp.arm.gym_vector_env:ArmReachVectorEnv"
+
+
+def test_moved_modules_fail_naming_their_new_place():
+    with pytest.raises(ImportError, match=r"becca_cpp\.gym\.arm_reach moved to becca_cpp\.arm\.gym_env"):
+        from becca_cpp.gym import arm_reach  # noqa: F401
+    with pytest.raises(ImportError, match=r"becca_cpp\.gym\.arm_reach_vector moved to becca_cpp\.arm\.gym_vector_env"):
+        from becca_cpp.gym import arm_reach_vector  # noqa: F401
+
+
 def test_make_with_module_prefix_imports_the_package_itself():
     # gymnasium 1.x has no plugin entry points; "module:id" imports the module first.
     code = ("import gymnasium; e = gymnasium.make('becca_cpp.gym:becca_cpp/ArmReach-v0'); "

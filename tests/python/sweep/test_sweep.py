@@ -81,9 +81,9 @@ def numbers(rows):
 
 MALFORMED = {
     "tune_sedes": ('experiment = "corridor"\ntune_sedes = [0]\ntest_seeds = [1]\nbaselines = ["random"]\n', "tune_sedes"),
-    "options.scael": ('experiment = "reach"\ntune_seeds = [0]\ntest_seeds = [1]\nbaselines = ["sl"]\n'
+    "options.scael": ('experiment = "reach"\ntune_seeds = [0]\ntest_seeds = [1]\nbaselines = ["paper"]\n'
                       '[options]\nscael = 0.1\n', "options.scael"),
-    "options.scale": ('experiment = "reach"\ntune_seeds = [0]\ntest_seeds = [1]\nbaselines = ["sl"]\n'
+    "options.scale": ('experiment = "reach"\ntune_seeds = [0]\ntest_seeds = [1]\nbaselines = ["paper"]\n'
                       '[options]\nscale = -1\n', "options.scale"),
     "tune[0].search": ('experiment = "corridor"\ntune_seeds = [0]\ntest_seeds = [1]\n'
                        '[[tune]]\nagent = "sl"\nsearch = "grdi"\nparameters = { max_length = [3] }\n', "tune[0].search"),
@@ -99,7 +99,7 @@ MALFORMED = {
                            "test_seeds"),
     "select.metric": ('experiment = "corridor"\ntune_seeds = [0]\ntest_seeds = [1]\nbaselines = ["random"]\n'
                       '[select]\nmetric = "gaols"\n', "select.metric"),
-    "experiment": ('experiment = "rech"\ntune_seeds = [0]\ntest_seeds = [1]\nbaselines = ["sl"]\n', "experiment"),
+    "experiment": ('experiment = "rech"\ntune_seeds = [0]\ntest_seeds = [1]\nbaselines = ["paper"]\n', "experiment"),
 }
 
 
@@ -204,8 +204,8 @@ def test_reach_rows_are_the_goals_per_block_of_becca_reach_for_the_same_seed():
     from becca_cpp.experiments import reach
 
     protocol = reach.Protocol.paper(scale=0.01)
-    expected = reach.run_job(reach.Job("sl", 4, protocol, record_paths=False))["goals_per_block"]
-    rows = reach.sweep_job({"agent": "sl", "parameters": {}, "options": {"scale": 0.01}}, 4)
+    expected = reach.run_job(reach.Job("paper", 4, protocol, record_paths=False))["goals_per_block"]
+    rows = reach.sweep_job({"agent": "paper", "parameters": {}, "options": {"scale": 0.01}}, 4)
     assert [r["goals"] for r in rows] == expected
     assert [r["block"] for r in rows] == list(range(1, 21))
 
@@ -259,7 +259,7 @@ def test_a_tuned_parameter_reaches_the_reach_agents_engine(monkeypatch):
         return agent, parameters
 
     monkeypatch.setattr(reach, "make_agent", spy)
-    reach.sweep_job({"agent": "sl", "parameters": {"max_length": 3}, "options": {"scale": 0.005}}, 0)
+    reach.sweep_job({"agent": "paper", "parameters": {"max_length": 3}, "options": {"scale": 0.005}}, 0)
     assert seen == [3]
 
 
@@ -475,7 +475,7 @@ baselines = ["random"]
 [options]
 scale = 0.01
 [[tune]]
-agent = "sl"
+agent = "paper"
 [tune.parameters]
 max_length = [3, 5]
 """

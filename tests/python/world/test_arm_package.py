@@ -44,8 +44,14 @@ def test_bad_input_is_a_clear_error():
         arm_command_increments(None)
 
 
-def test_old_import_paths_still_work():
-    from becca_cpp import drawing
-    from becca_cpp.baselines import ArmKinematics, arm_kinematics
-    assert ArmKinematics is arm.ArmKinematics and arm_kinematics is arm.arm_kinematics
-    assert drawing.draw_arm is arm.draw_arm
+def test_moved_names_fail_naming_their_new_place():
+    with pytest.raises(ImportError, match=r"becca_cpp\.drawing moved to becca_cpp\.arm\.drawing"):
+        from becca_cpp import drawing  # noqa: F401
+    with pytest.raises(ImportError, match=r"moved to becca_cpp\.arm\.drawing"):
+        bc.drawing  # noqa: B018
+    for name in ("ArmKinematics", "arm_kinematics"):
+        with pytest.raises(ImportError, match=rf"becca_cpp\.baselines\.{name} moved to becca_cpp\.arm\.{name}"):
+            getattr(bc.baselines, name)
+    with pytest.raises(AttributeError, match="no attribute 'nonesuch'"):
+        bc.nonesuch  # noqa: B018
+    assert "drawing" not in dir(bc)

@@ -276,7 +276,7 @@ def test_blow_up_raises_simulation_error():
 
 
 def test_save_arm_figure_writes_a_png_atomically(tmp_path):
-    drawing = pytest.importorskip("becca_cpp.drawing")
+    drawing = pytest.importorskip("becca_cpp.arm.drawing")
     world = bc.ArmWorld(seed=0)
     hands = [world.info["hand"]] + [info["hand"] for _, _, info in babble(world, 5, seed=1)]
     out = tmp_path / "arm.png"

@@ -1,7 +1,7 @@
 // Many independent arm Worlds stepped in one call: arm i has its own seed, posture, task and
 // target, and a batch step is exactly arm i's ArmWorld::step for every i (the same states and
 // infos as n separate worlds; tests/cpp/test_arm_batch.cpp). For vectorised learners (the
-// Gymnasium vector environment, python/becca_cpp/gym/arm_reach_vector.py), where one call per
+// Gymnasium vector environment, python/becca_cpp/arm/gym_vector_env.py), where one call per
 // batch instead of one per arm is what keeps Python's overhead out of the loop.
 #pragma once
 
