@@ -73,7 +73,8 @@ def encode(value, name: str, callables: Optional[Callables]):
     if isinstance(value, Goal):
         return {"__goal__": encode(np.asarray(value.masks), name, callables)}
     if isinstance(value, ExplorationSchedule):
-        return {"__schedule__": {"start": value.start, "end": value.end, "half_life": value.half_life}}
+        schedule: Any = value  # (its attributes are typed in planner.py, which mypy skips)
+        return {"__schedule__": {"start": schedule.start, "end": schedule.end, "half_life": schedule.half_life}}
     if isinstance(value, type):
         return {"__class__": f"{value.__module__}:{value.__qualname__}"}
     if isinstance(value, tuple):
@@ -110,7 +111,7 @@ def resolve_class(path: str, config: bool = False):
     if module is None:
         raise ValueError(f"the agent file names the class {path}, whose module is not imported; "
                          f"import {module_name} first")
-    obj = module
+    obj: Any = module
     for part in qualname.split("."):
         obj = getattr(obj, part, None)
         if obj is None:

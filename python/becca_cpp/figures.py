@@ -18,7 +18,7 @@ no display is needed.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Dict, Optional, Sequence
+from typing import Any, Dict, List, Optional, Sequence
 
 import numpy as np
 
@@ -34,7 +34,7 @@ __all__ = ["plot_goals_per_block", "plot_hand_paths", "plot_arm", "reach_figures
            "plot_novel_goals"]
 
 # One colour per agent, stable across figures; S-Learning black with a grey band as in Fig. 4.
-AGENT_STYLE = {
+AGENT_STYLE: Dict[str, Dict[str, Any]] = {
     "sl": {"color": "black", "band": "0.6", "label": "S-Learning", "linestyle": "-", "marker": "o"},
     "paper": {"color": "black", "band": "0.6", "label": "S-Learning as in the paper", "linestyle": "-", "marker": "o"},
     "default": {"color": "tab:cyan", "band": "tab:cyan", "label": "S-Learning, the default agent",
@@ -112,7 +112,7 @@ def plot_goals_per_block(goals: Dict[str, np.ndarray], epochs: Sequence[dict], b
         ax.text(start + 0.5 + n / 2, 1.01, f"{e['name']} (subtask {e['task']})", transform=ax.get_xaxis_transform(),
                 ha="center", va="bottom", fontsize=9)
         start += n
-    order = [a for a in ("oracle", "default", "default_rel", "slc", "paper", "sl", "dqn", "ppo", "qcoarse", "qlearning", "random") if a in goals]
+    order: List[str] = [a for a in ("oracle", "default", "default_rel", "slc", "paper", "sl", "dqn", "ppo", "qcoarse", "qlearning", "random") if a in goals]
     order += [a for a in goals if a not in order]  # any other agent, in the default style
     top = 1.0
     for agent in order:

@@ -38,7 +38,7 @@ def _params_of(world_or_params: Union[ArmWorld, ArmParams]) -> ArmParams:
     raise ValueError(f"world_or_params: expected an ArmWorld or ArmParams, got {type(world_or_params).__name__}")
 
 
-def draw_arm(world_or_params: Union[ArmWorld, ArmParams], joint_angles: Optional[Sequence[float]] = None,
+def draw_arm(world_or_params: Union[ArmWorld, ArmParams], joint_angles: Union[Sequence[float], np.ndarray, None] = None,
              target: Optional[Sequence[float]] = None, path: Optional[np.ndarray] = None, ax=None,
              title: Optional[str] = None):
     """Draw the simulated human from above on a matplotlib Axes and return the Axes.
@@ -64,9 +64,9 @@ def draw_arm(world_or_params: Union[ArmWorld, ArmParams], joint_angles: Optional
         if not isinstance(world_or_params, ArmWorld):
             raise ValueError("joint_angles: required when drawing from ArmParams")
         joint_angles = world_or_params.joint_angles
-    joint_angles = np.asarray(joint_angles, dtype=float)
-    if joint_angles.shape != (2,) or not np.all(np.isfinite(joint_angles)):
-        raise ValueError(f"joint_angles: expected 2 finite numbers (rad), got {joint_angles!r}")
+    angles = np.asarray(joint_angles, dtype=float)
+    if angles.shape != (2,) or not np.all(np.isfinite(angles)):
+        raise ValueError(f"joint_angles: expected 2 finite numbers (rad), got {angles!r}")
     if ax is None:
         ax = Figure(figsize=(5.0, 5.5)).add_subplot()
 
@@ -74,7 +74,8 @@ def draw_arm(world_or_params: Union[ArmWorld, ArmParams], joint_angles: Optional
     torso_centre = np.array([0.0, shoulder[1] - 0.03])
 
     # Torso and left shoulder/arm stub first, then the head over them.
-    ax.add_patch(Ellipse(torso_centre, _TORSO_WIDTH + 0.04, _TORSO_DEPTH, facecolor=_SHIRT,
+    # (the stubs of matplotlib type a patch's centre as a tuple; any (x, y) pair works)
+    ax.add_patch(Ellipse(torso_centre, _TORSO_WIDTH + 0.04, _TORSO_DEPTH, facecolor=_SHIRT,  # type: ignore[arg-type]
                          edgecolor=_OUTLINE, lw=1.2, zorder=1))
     for side in (-1.0, 1.0):
         ax.add_patch(Circle((side * shoulder[0], shoulder[1]), 0.045, facecolor=_SHIRT, edgecolor=_OUTLINE,
@@ -88,7 +89,7 @@ def draw_arm(world_or_params: Union[ArmWorld, ArmParams], joint_angles: Optional
                              edgecolor=_OUTLINE, lw=1.0, zorder=3.9))
 
     # The right arm: upper arm and forearm as thick segments, joints as dots, hand as a disc.
-    k = arm_forward_kinematics(params, joint_angles)
+    k = arm_forward_kinematics(params, angles)
     elbow, hand = k["elbow"], k["hand"]
     ax.plot(*np.c_[shoulder, elbow], color=_SHIRT, lw=14, solid_capstyle="round", zorder=5)
     ax.plot(*np.c_[elbow, hand], color=_SKIN, lw=10, solid_capstyle="round", zorder=6)
@@ -98,19 +99,20 @@ def draw_arm(world_or_params: Union[ArmWorld, ArmParams], joint_angles: Optional
     ax.plot(*np.c_[shoulder, elbow, hand], "o", color=_OUTLINE, ms=3.5, zorder=9)
 
     if path is not None:
-        path = np.asarray(path, dtype=float)
-        if path.ndim != 2 or path.shape[1] != 2:
-            raise ValueError(f"path: expected an (n, 2) array of hand positions, got shape {path.shape}")
-        ax.plot(path[:, 0], path[:, 1], "-", color="#c04040", lw=1.2, alpha=0.8, zorder=10, label="hand path")
-        ax.plot(path[:1, 0], path[:1, 1], "o", color="#c04040", ms=4, zorder=10)
+        hands = np.asarray(path, dtype=float)
+        if hands.ndim != 2 or hands.shape[1] != 2:
+            raise ValueError(f"path: expected an (n, 2) array of hand positions, got shape {hands.shape}")
+        ax.plot(hands[:, 0], hands[:, 1], "-", color="#c04040", lw=1.2, alpha=0.8, zorder=10, label="hand path")
+        ax.plot(hands[:1, 0], hands[:1, 1], "o", color="#c04040", ms=4, zorder=10)
 
     if target is not None:
-        target = np.asarray(target, dtype=float)
-        if target.shape != (2,):
-            raise ValueError(f"target: expected (x, y) in m, got {target!r}")
-        ax.add_patch(Circle(target, params.reach_tolerance, facecolor="none", edgecolor="#208040", lw=1.0,
-                            ls="--", zorder=11))
-        ax.plot(*target, "x", color="#208040", ms=9, mew=2.2, zorder=11, label="target")
+        centre = np.asarray(target, dtype=float)
+        if centre.shape != (2,):
+            raise ValueError(f"target: expected (x, y) in m, got {centre!r}")
+        # (the stubs of matplotlib type a patch's centre as a tuple; any (x, y) pair works)
+        ax.add_patch(Circle(centre, params.reach_tolerance, facecolor="none", edgecolor="#208040",  # type: ignore[arg-type]
+                            lw=1.0, ls="--", zorder=11))
+        ax.plot(*centre, "x", color="#208040", ms=9, mew=2.2, zorder=11, label="target")
 
     ax.set_aspect("equal")
     reach = params.upper_arm_length + params.forearm_length

@@ -216,7 +216,7 @@ def _sb3_class():
             self.world_seeds = None if world_seeds is None else [int(s) for s in world_seeds]
             self.world_seconds = 0.0
             self._seed: Optional[int] = None
-            self._actions = None
+            self._actions: Optional[np.ndarray] = None
             self.reset_infos_: Dict[str, Any] = {}  # the infos of the last reset (arrays per arm)
             super().__init__(vector_env.num_envs, vector_env.single_observation_space,
                              vector_env.single_action_space)

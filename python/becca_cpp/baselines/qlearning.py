@@ -149,7 +149,7 @@ class QLearningAgent:
         an epsilon-greedy command for it."""
         key = self.key(state)
         reached = bool(self._satisfied(state))
-        if self._last_key is not None:
+        if self._last_key is not None and self._last_action is not None:  # (set together)
             self.update(self._last_key, self._last_action, 1.0 if reached else 0.0,
                         None if reached else key)
         if self.rng.random() < self.epsilon(self.steps):

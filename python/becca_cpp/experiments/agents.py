@@ -136,7 +136,7 @@ def _context_groups(world, mask) -> List[str]:
 
 def _reach_sl_parameters(agent) -> dict:
     """What an S-Learning agent of becca reach reports (engine and planner parameters)."""
-    out = {}
+    out: Dict[str, object] = {}
     library = getattr(getattr(agent, "engine", None), "library", None)
     if library is not None and hasattr(library, "params"):
         out["engine"] = _engine_parameters(agent)

@@ -24,7 +24,7 @@ Needs the ``rl`` extra: ``pip install ".[rl]"`` in a checkout (stable-baselines3
 from __future__ import annotations
 
 import time
-from typing import Callable, Optional
+from typing import Any, Callable, Dict, Optional
 
 import numpy as np
 
@@ -41,7 +41,7 @@ INSTALL_HINT = 'pip install ".[rl]" in the becca-cpp checkout'
 
 # DQN (Mnih et al. 2015) as in SB3, MlpPolicy (two hidden layers of 64, ReLU: SB3's default).
 # The protocol is 20,000 steps in all, so the values are scaled to that budget:
-DQN_PARAMS = {
+DQN_PARAMS: Dict[str, Any] = {
     "learning_rate": 1e-3,          # Adam step; SB3's DQN default is 1e-4, 1e-3 is its
                                     # classic-control setting (rl-zoo CartPole), for a short run
     "buffer_size": 20_000,          # transitions kept: the whole run (nothing is forgotten)
@@ -62,7 +62,7 @@ DQN_PARAMS = {
 # PPO (Schulman et al. 2017) with SB3's defaults, MlpPolicy (64-64, tanh). n_steps 2048 gives
 # 9 policy updates over the 20,000 steps (the last 1,568 steps are collected but not trained
 # on); nothing is changed for the protocol.
-PPO_PARAMS = {
+PPO_PARAMS: Dict[str, Any] = {
     "learning_rate": 3e-4,
     "n_steps": 2048,
     "batch_size": 64,
@@ -109,6 +109,7 @@ def _model(name: str, env, seed: int):
     import stable_baselines3 as sb3
     from stable_baselines3.common.logger import Logger
 
+    model: Any
     if name == "dqn":
         model = sb3.DQN("MlpPolicy", env, seed=seed, device="cpu", verbose=0, **DQN_PARAMS)
     elif name == "ppo":

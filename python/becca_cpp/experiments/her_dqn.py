@@ -303,7 +303,7 @@ def _make_env_class():
                                                   "desired_goal": spaces.MultiBinary(g)})
             self.action_space = spaces.Discrete(self.commands.shape[0])
             self.set_goal(self.world.goal_mask() if goal is None else goal)
-            self._state = None
+            self._state: Optional[np.ndarray] = None
             self._steps = 0
             self._reset_arm_next = True
 
@@ -510,8 +510,8 @@ class HerDQNAgent:
         self.updates = 0          # gradient steps
         self.episodes = 0         # episodes ended in the buffer
         self.successes = 0        # of them, ended by a reached goal
-        self._previous = None     # (observation dict, action) of the last command issued
-        self._pending = None      # the last transition, not stored yet
+        self._previous: Optional[tuple] = None  # (observation dict, action) of the last command issued
+        self._pending: Optional[tuple] = None  # the last transition, not stored yet
         self._episode_length = 0
 
     # -- the controller interface of becca goals ---------------------------------------------
@@ -572,7 +572,7 @@ class HerDQNAgent:
         previous, action, observation, reward, success = self._pending
         self._pending = None
         done = done or success
-        model = self.model
+        model: Any = self.model  # a DQN with a HerReplayBuffer (SB3's annotations name the general case)
         infos = [{"TimeLimit.truncated": bool(done and not success)}]
         model.replay_buffer.add({k: v[np.newaxis, :] for k, v in previous.items()},
                                 {k: v[np.newaxis, :] for k, v in observation.items()},

@@ -33,7 +33,7 @@ import platform
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Dict, List, Optional, Sequence
+from typing import Any, Dict, List, Optional, Sequence
 
 import numpy as np
 
@@ -216,7 +216,7 @@ def run_job(job: Job) -> dict:
     protocol = job.protocol
     world = bc.ArmWorld(seed=job.seed)
     world.set_task(task_targets(protocol.epochs[0].task))
-    state = world.reset(seed=job.seed)
+    state: Optional[np.ndarray] = world.reset(seed=job.seed)
     agent, parameters = make_agent(job.agent, world, agent_seed(job.seed, job.agent), **dict(job.agent_options))
     initial = {"hand": np.asarray(world.info["hand"], dtype=float),
                "joint_angles": np.asarray(world.info["joint_angles"], dtype=float)}
@@ -293,7 +293,8 @@ def hand_paths(reached: np.ndarray, info: Dict[str, np.ndarray], initial: Dict[s
     def before(s):  # hand and joint angles just before iteration s's movement
         return (initial["hand"], initial["joint_angles"]) if s == 0 else (hand[s - 1], angles[s - 1])
 
-    paths, stats = {}, {}
+    paths: Dict[str, Any] = {}
+    stats: Dict[str, Any] = {}
     for stage, fraction in PATH_STAGES:
         block = min(n_blocks - 1, int(fraction * n_blocks))
         lo, hi = block * protocol.block, (block + 1) * protocol.block
@@ -396,7 +397,7 @@ def claim_checks(goals: np.ndarray, protocol: Protocol, baseline: Optional[np.nd
     m = min(3, b.shape[1])
     b_rate = (b[:, m - 1] - b[:, 0]) / (m - 1)
     a1_rate = (a1[:, m - 1] - a1[:, 0]) / (m - 1)
-    claims = {
+    claims: Dict[str, Any] = {
         "1_quick_rise_in_A1": {
             "statement": CLAIMS["1_quick_rise_in_A1"][0],
             "rise_blocks_1_to_6": _paired(a1[:, k - 1] - a1[:, 0]),

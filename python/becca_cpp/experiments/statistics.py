@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 import warnings
-from typing import Optional, Sequence, Tuple
+from typing import Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -35,7 +35,7 @@ MIN_SEEDS = 5
 T_TEST = "one-sided paired t-test (H1: mean difference > 0), scipy.stats.ttest_1samp"
 
 
-def one_sided_paired_test(differences: Sequence[float], alpha: float = ALPHA,
+def one_sided_paired_test(differences: Union[Sequence[float], np.ndarray], alpha: float = ALPHA,
                           min_seeds: int = MIN_SEEDS) -> dict:
     """Test H1 "the mean per-seed difference is above 0" against H0 "it is 0".
 
@@ -110,7 +110,7 @@ def _round_p(p: float) -> float:
     return float(f"{p:.4g}")
 
 
-def kaplan_meier(times: Sequence[float], censored: Sequence[bool]) -> Tuple[np.ndarray, np.ndarray]:
+def kaplan_meier(times: Union[Sequence[float], np.ndarray], censored: Union[Sequence[bool], np.ndarray]) -> Tuple[np.ndarray, np.ndarray]:
     """The Kaplan-Meier estimate of the survival function S(t) = P(time > t).
 
     ``times`` are event times, or for ``censored`` entries the last time seen without the
@@ -135,7 +135,8 @@ def kaplan_meier(times: Sequence[float], censored: Sequence[bool]) -> Tuple[np.n
     return event_times, survival
 
 
-def kaplan_meier_median(times: Sequence[float], censored: Sequence[bool]) -> Optional[float]:
+def kaplan_meier_median(times: Union[Sequence[float], np.ndarray],
+                        censored: Union[Sequence[bool], np.ndarray]) -> Optional[float]:
     """The median time: the first event time at which the Kaplan-Meier S(t) is <= 0.5.
 
     None when S never falls to 0.5 (half or more of the times censored before the event):

@@ -28,7 +28,7 @@ import json
 import math
 import sys
 import time
-from typing import Dict, List, Optional, Sequence
+from typing import Any, Dict, List, Optional, Sequence
 
 import numpy as np
 
@@ -143,7 +143,9 @@ def run_arm(job) -> dict:
     state = world.reset(seed=seed)
     agent = make_agent(agent_name, world, agent_seed(seed, seeded_as))
     block = max(1, int(round(ARM_BLOCK * scale)))
-    goals, times, cpu = [], [], []
+    goals: List[int] = []
+    times: Any = []  # lists of seconds, then their arrays
+    cpu: Any = []
     clock, cpu_clock = time.perf_counter, time.thread_time
     started = clock()
     for _, task, iterations in ARM_EPOCHS:
@@ -207,6 +209,7 @@ NOVEL_PHASE = 2000
 
 def _novel_setup(world_name: str, seed: int):
     """(world, goal masks by name) for a novel-goals run."""
+    world: Any
     if world_name == "corridor20":
         world = worlds.Corridor(20, seed=seed)
         return world, {f"cell_{c}": world.cell_mask(0, c)[np.newaxis] for c in (7, 13, 17)}

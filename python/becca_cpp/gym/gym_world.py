@@ -7,7 +7,7 @@ baselines run on it unchanged. The encoding is written out in docs/gym.md.
 
 from __future__ import annotations
 
-from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union, cast
 
 import gymnasium
 import numpy as np
@@ -59,7 +59,7 @@ def _checked_seed(seed) -> Optional[int]:
 def _check_shape(value: np.ndarray, space: spaces.Space, name: str) -> None:
     """ValueError naming the space and the observation's shape unless ``value`` has as many
     entries as the space (it is read flattened, in C order)."""
-    if value.size != int(np.prod(space.shape)):
+    if value.size != int(np.prod(cast(Tuple[int, ...], space.shape))):
         raise ValueError(f"{name}: the environment returned an observation of shape {value.shape} for "
                          f"the space {_space_name(space)} (shape {space.shape})")
 
@@ -469,7 +469,8 @@ class GymWorld:
         bits = np.asarray(command, dtype=bool)[self._command_start:]
         if isinstance(self.env.action_space, spaces.Discrete):
             set_bits = np.flatnonzero(bits)
-            index = int(set_bits[0]) if set_bits.size else self.default_action - int(self.env.action_space.start)
+            # (default_action is an int for a Discrete action space)
+            index = int(set_bits[0]) if set_bits.size else cast(int, self.default_action) - int(self.env.action_space.start)
             return int(self.env.action_space.start) + index
         return bits.astype(self.env.action_space.dtype)
 

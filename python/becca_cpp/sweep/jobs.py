@@ -134,7 +134,7 @@ def job_file_problem(data, key: str, job: Optional[SweepJob] = None) -> Optional
     if job is not None and data.get("job") != json.loads(json.dumps(job.inputs())):
         return "its inputs (agent, parameters, options, seed) are not the job's"
     rows = data.get("rows")
-    if not _valid_rows(rows):
+    if not isinstance(rows, list) or not _valid_rows(rows):
         return "its rows are not what a job writes"
     blocks = sorted(r["block"] for r in rows)
     if len(set(blocks)) != len(blocks):  # the table has one row per (job, block)

@@ -18,7 +18,7 @@ import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable, Dict, List, Optional, Sequence
+from typing import Any, Callable, Dict, List, Optional, Sequence
 
 import numpy as np
 
@@ -101,9 +101,9 @@ def _job_rows(store: JobStore, job: SweepJob) -> List[dict]:
 
 def _score(rows: List[dict], criterion) -> float:
     """The criterion's per-seed score: the mean of the metric over the chosen blocks."""
-    values = [r.get(criterion.metric) for r in rows
+    chosen = [r.get(criterion.metric) for r in rows
               if criterion.first <= r["block"] and (criterion.last is None or r["block"] <= criterion.last)]
-    values = [float(v) for v in values if isinstance(v, (int, float)) and not isinstance(v, bool) and not math.isnan(v)]
+    values = [float(v) for v in chosen if isinstance(v, (int, float)) and not isinstance(v, bool) and not math.isnan(v)]
     return float(np.mean(values)) if values else math.nan
 
 
@@ -162,7 +162,7 @@ def run_sweep(spec: SweepSpec, out, backend: str = "local", workers: Optional[in
         tuning, chosen_entries = {}, []
         for t in spec.tuned:
             configurations = []
-            best = None
+            best: Any = None  # (score, parameters) of the best configuration so far
             for parameters, group in zip(t.configurations, tune_entries[t.label]):
                 per_seed = {e.job.seed: _score(_job_rows(store, e.job), spec.criterion) for e in group}
                 stats = _stats(list(per_seed.values()))

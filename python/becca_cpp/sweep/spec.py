@@ -34,7 +34,7 @@ import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, List, Mapping, NoReturn, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -132,7 +132,7 @@ def load_spec(path: Union[str, Path]) -> SweepSpec:
     return SweepSpec(**{**spec.__dict__, "source": text})
 
 
-def _fail(key: str, message: str):
+def _fail(key: str, message: str) -> NoReturn:
     raise SpecError(f"{key}: {message}")
 
 
@@ -150,7 +150,8 @@ def _is_int(value) -> bool:
 def _seeds(value, key: str) -> Tuple[int, ...]:
     if isinstance(value, Mapping):
         _unknown(value, ("first", "count"), key)
-        first, count = value.get("first", 0), value.get("count")
+        first: Any = value.get("first", 0)
+        count: Any = value.get("count")
         if not _is_int(first) or first < 0:
             _fail(f"{key}.first", f"expected an integer >= 0, got {first!r}")
         if not _is_int(count) or not 1 <= count <= MAX_SEEDS:
@@ -219,11 +220,11 @@ def expand_search(search: str, parameters: Mapping, key: str, samples: Optional[
         if size > MAX_CONFIGURATIONS:
             _fail(key, f"the grid has {size:,} combinations, more than {MAX_CONFIGURATIONS:,}; tune fewer "
                        "values, or use search = \"random\"")
-        configurations = [{}]
+        configurations: List[Dict[str, Any]] = [{}]
         for name, vs in zip(names, values):
             configurations = [{**c, name: v} for c in configurations for v in vs]
     else:
-        draws = []
+        draws: List[Tuple[str, Any]] = []
         for name in names:
             v = parameters[name]
             if isinstance(v, list):
@@ -234,7 +235,8 @@ def expand_search(search: str, parameters: Mapping, key: str, samples: Optional[
                 draws.append(("choice", v))
             elif isinstance(v, Mapping):
                 _unknown(v, _RANGE_KEYS, f"{key}.{name}")
-                low, high = v.get("low"), v.get("high")
+                low: Any = v.get("low")
+                high: Any = v.get("high")
                 for bound, b in (("low", low), ("high", high)):
                     if not isinstance(b, (int, float)) or isinstance(b, bool) or not math.isfinite(b):
                         _fail(f"{key}.{name}.{bound}", f"expected a finite number, got {b!r}")
@@ -249,6 +251,8 @@ def expand_search(search: str, parameters: Mapping, key: str, samples: Optional[
                 draws.append(("range", (float(low), float(high), log, integer)))
             else:
                 _fail(f"{key}.{name}", f"expected a list of values or {{ low, high }}, got {v!r}")
+        if not isinstance(samples, int) or isinstance(samples, bool) or samples < 1:
+            _fail(f"{key}.samples", f"a random search needs samples = an integer >= 1, got {samples!r}")
         rng = np.random.default_rng(seed)
         configurations = []
         for _ in range(samples):
@@ -282,7 +286,7 @@ def _tuned(entry, index: int, agents: Sequence[str]) -> TunedAgent:
     if not isinstance(entry, Mapping):
         _fail(key, "expected a table ([[tune]])")
     _unknown(entry, _TUNE_KEYS, key)
-    agent = entry.get("agent")
+    agent: Any = entry.get("agent")
     if agent not in agents:
         _fail(f"{key}.agent", f"unknown agent {agent!r}; this experiment has {', '.join(agents)}")
     label = entry.get("label", agent)
@@ -294,7 +298,8 @@ def _tuned(entry, index: int, agents: Sequence[str]) -> TunedAgent:
     parameters = entry.get("parameters")
     if not isinstance(parameters, Mapping) or not parameters:
         _fail(f"{key}.parameters", "expected a table with at least one parameter to tune")
-    samples, seed = entry.get("samples"), entry.get("seed", 0)
+    samples: Any = entry.get("samples")
+    seed: Any = entry.get("seed", 0)
     if search == "random":
         if not _is_int(samples) or not 1 <= samples <= MAX_CONFIGURATIONS:
             _fail(f"{key}.samples", f"a random search needs samples = an integer from 1 to "

@@ -19,7 +19,7 @@ the one world nothing was tuned on; :func:`make` builds one by name.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable, Dict, Optional, Tuple
+from typing import Any, Callable, Dict, Optional, Tuple, Union
 
 import numpy as np
 
@@ -31,7 +31,7 @@ __all__ = ["BareCorridor", "Corridor", "GridWorld", "TwoRooms", "GoalBitWorld", 
 _MOVES = ((-1, 0), (1, 0), (0, -1), (0, 1))  # up, down, left, right
 
 
-def _checked_seed(seed) -> Optional[int]:
+def _checked_seed(seed) -> Optional[Union[int, np.integer]]:
     """``seed`` if it is None or an int >= 0, else ValueError naming it."""
     if seed is not None and (not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or seed < 0):
         raise ValueError(f"seed: expected an int >= 0 or None, got {seed!r}")
@@ -373,13 +373,13 @@ class BitsOnlyArm:
     ``commands()``. ``set_task`` is for the experiment (the protocol switches targets); the
     agent never calls it."""
 
-    def __init__(self, seed: Optional[int] = None):
+    def __init__(self, seed: int = 0):
         self._world = ArmWorld(seed=seed)
         self.n_bits = int(self._world.n_bits)
         self.command_mask = np.asarray(self._world.command_mask, dtype=bool)
         self._goal = np.asarray(self._world.goal_mask(), dtype=bool)
         self.info: Dict = {}
-        self.state = None
+        self.state: Optional[np.ndarray] = None
 
     def goal_mask(self) -> np.ndarray:
         """The arm's "hand within 4 cm of the target" bit, as a mask."""
@@ -391,15 +391,17 @@ class BitsOnlyArm:
 
     def reset(self, seed: Optional[int] = None) -> np.ndarray:
         """Reset the arm; return its state bits."""
-        self.state = np.asarray(self._world.reset(seed=seed), dtype=bool)
+        state = np.asarray(self._world.reset(seed=seed), dtype=bool)
+        self.state = state
         self.info = {"reached": False}
-        return self.state
+        return state
 
     def step(self, command) -> np.ndarray:
         """One movement of the arm; return its state bits."""
-        self.state = np.asarray(self._world.step(command), dtype=bool)
+        state = np.asarray(self._world.step(command), dtype=bool)
+        self.state = state
         self.info = {"reached": bool(self._world.info["reached"])}
-        return self.state
+        return state
 
 
 @dataclass(frozen=True)
@@ -407,7 +409,7 @@ class WorldCase:
     """One world of the suite: its name, how to make it (seed -> world) and its step budget."""
 
     name: str
-    make: Callable[[Optional[int]], object]
+    make: Callable[[Optional[int]], Any]
     budget: int
     what: str = ""
     kind: str = "grid"     # "grid" (own), "toy_text", "classic_control"
