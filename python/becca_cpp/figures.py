@@ -6,8 +6,8 @@
   learning.
 - :func:`plot_goals_per_block` (Fig. 4): goals reached per block, mean over seeds with a band
   of one standard error (the statistic of the claim tests), per agent, with the epochs A1, B,
-  A2 marked; a log y-axis, so the near-random agents (about 3 per block) and the oracle
-  (about 250) are both readable; the legend outside the plot.
+  A2 marked; a log y-axis, so the near-random agents (about 3 per block) and the ceiling
+  (about 250-334) are both readable; the legend outside the plot.
 - :func:`plot_novel_goals` (``becca goals``): iterations to the first reach of each novel goal,
   one point per seed, the median marked, never-reached runs marked at the cap.
 
@@ -40,7 +40,10 @@ AGENT_STYLE = {
     "qlearning": {"color": "tab:orange", "band": "tab:orange", "label": "Q-learning", "linestyle": "-", "marker": "s"},
     "qcoarse": {"color": "tab:red", "band": "tab:red", "label": "Q-learning, coarse state", "linestyle": "-.", "marker": "^"},
     "random": {"color": "tab:gray", "band": "tab:gray", "label": "random exploration", "linestyle": ":", "marker": "."},
-    "oracle": {"color": "tab:blue", "band": "tab:blue", "label": "oracle (ceiling)", "linestyle": "--", "marker": None},
+    "ceiling": {"color": "black", "band": "0.3", "label": "ceiling (search on the simulation)", "linestyle": "--",
+                "marker": None},
+    "oracle": {"color": "tab:blue", "band": "tab:blue", "label": "oracle (equilibrium planner)", "linestyle": "--",
+               "marker": None},
     # Deep RL (stable-baselines3, `becca reach --agent dqn,ppo`): dashed, so they read as
     # "what one would pick instead" next to S-Learning's solid line.
     "dqn": {"color": "tab:purple", "band": "tab:purple", "label": "DQN (stable-baselines3)", "linestyle": "--",
@@ -106,7 +109,7 @@ def plot_goals_per_block(goals: Dict[str, np.ndarray], epochs: Sequence[dict], b
         ax.text(start + 0.5 + n / 2, 1.01, f"{e['name']} (subtask {e['task']})", transform=ax.get_xaxis_transform(),
                 ha="center", va="bottom", fontsize=9)
         start += n
-    order = [a for a in ("oracle", "default", "default_rel", "slc", "paper", "sl", "dqn", "ppo", "qcoarse", "qlearning", "random") if a in goals]
+    order = [a for a in ("ceiling", "oracle", "default", "default_rel", "slc", "paper", "sl", "dqn", "ppo", "qcoarse", "qlearning", "random") if a in goals]
     order += [a for a in goals if a not in order]  # any other agent, in the default style
     top = 1.0
     for agent in order:

@@ -207,6 +207,14 @@ def _reach_qcoarse(world, seed, **overrides):
                    "state_groups": list(COARSE_GROUPS), "commands": int(len(agent.commands))}
 
 
+def _ceiling(world, seed, **overrides):
+    from becca_cpp.baselines.ceiling import CeilingAgent
+    agent = CeilingAgent(world, **overrides)
+    return agent, {"max_depth": agent.max_depth, "margin_m": agent.margin,
+                   "residual_bound_m": agent.residual_bound, "memo_resolution": agent.memo_resolution,
+                   "commands": int(len(agent.commands))}
+
+
 def _oracle(world, seed, **overrides):
     from becca_cpp import baselines
     agent = baselines.OracleAgent(world, **overrides)
@@ -242,8 +250,13 @@ _REACH = (
               "S-Learning, the BECCA Agent exactly as in the paper (preset=\"paper\"; also accepted as sl, "
               "its earlier name)",
               _reach_paper, stream=1, family="sl", cost_ms=0.024, aliases=("sl",)),
-    AgentSpec("oracle", "oracle (ceiling)",
-              "shortest command sequence from the world's internals (the ceiling)",
+    AgentSpec("ceiling", "ceiling (search on the simulation)",
+              "the ceiling: the fewest movements to each target, found by searching command sequences "
+              "on a copy of the arm from the state it is in (docs/results.md, \"The ceiling\")",
+              _ceiling, cost_ms=0.25),
+    AgentSpec("oracle", "oracle (equilibrium planner)",
+              "equilibrium planner: the fewest commands whose equilibrium puts the hand at the target, "
+              "from the world's internals (not a ceiling: it ignores the movement's transient)",
               _oracle, stream=5, cost_ms=0.006),
     AgentSpec("qlearning", "Q-learning", "tabular Q-learning on the same bit state and commands",
               _reach_qlearning, stream=3, cost_ms=0.036),
