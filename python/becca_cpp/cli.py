@@ -157,6 +157,10 @@ def add_reach_parser(subparsers) -> None:
                         "shrinks with it (1000 * S iterations), keeping 10 + 5 + 5 blocks")
     p.add_argument("--block", type=_positive_int, default=None, metavar="N",
                    help="iterations per block (default 1000 * scale); every epoch must be a multiple of it")
+    from .experiments import protocols
+    p.add_argument("--protocol", choices=protocols.protocol_names(), default="paper", metavar="NAME",
+                   help="which targets in which order: " + protocols.describe() + " (default paper); "
+                        "--scale and --block apply to every epoch")
     p.add_argument("--workers", type=_workers, default=None, metavar="N",
                    help=f"worker processes, at most {MAX_WORKERS} (default: the number of CPUs); "
                         "1 runs in this process")
@@ -169,7 +173,7 @@ def _run_reach(args, argv) -> int:
     from .experiments import reach
 
     try:
-        protocol = reach.Protocol.paper(scale=args.scale, block=args.block)
+        protocol = reach.Protocol.named(args.protocol, scale=args.scale, block=args.block)
     except ValueError as error:
         args.parser.error(str(error))
     _check_common(args)

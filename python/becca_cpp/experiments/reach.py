@@ -31,6 +31,7 @@ import json
 import math
 import platform
 import time
+import warnings
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Dict, List, Optional, Sequence
@@ -42,13 +43,16 @@ from ._jobs import report_progress, run_jobs
 from . import agents as registry
 from ._output import staged_output_folder
 from .agents import COARSE_GROUPS, DEFAULT_REL_CONTEXT, SLC_CONTEXT, SLC_MAX_LENGTH, agent_names  # noqa: F401 (public names)
+from . import protocols as protocol_registry
+from . import vs_ceiling
 from .statistics import ALPHA, MIN_SEEDS, one_sided_paired_test
 
 __all__ = ["AGENTS", "AGENT_LABELS", "Epoch", "Protocol", "Job", "run_job", "run_experiment",
            "claim_checks", "hand_paths"]
 
-# Paper II.D: epochs (name, subtask, iterations) and the 1000-iteration block of Fig. 4.
-PAPER_EPOCHS = (("A1", "A", 10_000), ("B", "B", 5_000), ("A2", "A", 5_000))
+# Paper II.D: epochs (name, subtask, iterations) and the 1000-iteration block of Fig. 4. The
+# other protocols (``becca reach --protocol``) are entries of .protocols.
+PAPER_EPOCHS = protocol_registry.PROTOCOLS["paper"]
 PAPER_BLOCK = 1000
 
 # The agents (their labels, factories and seed streams) are entries of the registry
@@ -78,8 +82,8 @@ PATHS_PER_STAGE = 3  # typical paths kept per stage (those of median length)
 
 @dataclass(frozen=True)
 class Epoch:
-    name: str        # "A1", "B", "A2"
-    task: str        # "A" or "B" (paper II.D subtasks)
+    name: str        # "A1", "B", "A2" (paper); the changes protocol adds "L10", "R20", "N5"
+    task: str        # a task of .protocols.TASKS: "A" or "B" (paper II.D subtasks), "L10", ...
     iterations: int
 
 
@@ -89,6 +93,7 @@ class Protocol:
 
     epochs: tuple
     block: int = PAPER_BLOCK
+    name: str = "paper"   # the .protocols entry it was made from (a label; "paper" by default)
 
     def __post_init__(self):
         if self.block < 1:
@@ -96,8 +101,9 @@ class Protocol:
         if not self.epochs:
             raise ValueError("a protocol needs at least one epoch")
         for epoch in self.epochs:
-            if epoch.task not in ("A", "B"):
-                raise ValueError(f"epoch {epoch.name}: task must be 'A' or 'B', got {epoch.task!r}")
+            if epoch.task not in protocol_registry.TASKS:
+                raise ValueError(f"epoch {epoch.name}: task must be one of "
+                                 f"{', '.join(protocol_registry.TASKS)}, got {epoch.task!r}")
             if epoch.iterations < self.block or epoch.iterations % self.block:
                 raise ValueError(f"epoch {epoch.name} has {epoch.iterations} iterations, which is not a "
                                  f"positive multiple of the block length {self.block}")
@@ -110,14 +116,21 @@ class Protocol:
         so a scaled-down run still has the paper's 10 + 5 + 5 blocks. With ``block`` the epoch
         lengths are 10,000 * scale etc. (rounded) and must be multiples of it.
         """
+        return cls.named("paper", scale, block)
+
+    @classmethod
+    def named(cls, name: str = "paper", scale: float = 1.0, block: Optional[int] = None) -> "Protocol":
+        """Protocol ``name`` of :data:`.protocols.PROTOCOLS` (``paper``, ``changes``), scaled as
+        :meth:`paper` is."""
+        table = protocol_registry.protocol_epochs(name)
         if not (scale > 0 and math.isfinite(scale)):
             raise ValueError(f"scale must be a positive number, got {scale}")
         if block is None:
             block = max(1, round(PAPER_BLOCK * scale))
-            epochs = tuple(Epoch(name, task, block * (n // PAPER_BLOCK)) for name, task, n in PAPER_EPOCHS)
+            epochs = tuple(Epoch(e, task, block * (n // PAPER_BLOCK)) for e, task, n in table)
         else:
-            epochs = tuple(Epoch(name, task, max(1, round(n * scale))) for name, task, n in PAPER_EPOCHS)
-        return cls(epochs, int(block))
+            epochs = tuple(Epoch(e, task, max(1, round(n * scale))) for e, task, n in table)
+        return cls(epochs, int(block), name)
 
     @property
     def iterations(self) -> int:
@@ -144,15 +157,18 @@ class Protocol:
         raise KeyError(name)
 
     def to_dict(self) -> dict:
-        """The protocol as a JSON-ready dict (block, iterations, n_blocks, epochs)."""
-        return {"block": self.block, "iterations": self.iterations, "n_blocks": self.n_blocks,
-                "epochs": [asdict(e) for e in self.epochs]}
+        """The protocol as a JSON-ready dict (name, block, iterations, n_blocks, epochs)."""
+        return {"name": self.name, "block": self.block, "iterations": self.iterations,
+                "n_blocks": self.n_blocks, "epochs": [asdict(e) for e in self.epochs]}
 
 
 def task_targets(task: str):
-    """The targets (m, body frame) of subtask A or B."""
+    """The targets (m, body frame) of a task: subtask A or B (the world's bc.SUBTASK_A/B), or
+    another task of :data:`.protocols.TASKS`."""
     import becca_cpp as bc
-    return {"A": bc.SUBTASK_A, "B": bc.SUBTASK_B}[task]
+    if task in ("A", "B"):
+        return {"A": bc.SUBTASK_A, "B": bc.SUBTASK_B}[task]
+    return protocol_registry.task_targets(task)
 
 
 # --------------------------------------------------------------------------------------------
@@ -449,7 +465,29 @@ def _versions(agents: Sequence[str] = ()) -> dict:
     return versions
 
 
-def _agent_summary(records: List[dict], protocol: Protocol, baseline: Optional[np.ndarray]) -> dict:
+def _vs_ceiling(goals: np.ndarray, protocol: Protocol, baseline: Optional[np.ndarray],
+                ceiling: Optional[np.ndarray]) -> dict:
+    """The claims (and, with more than one epoch, the kept fractions) on the ratios to the
+    ceiling's blocks on the same seeds (:mod:`.vs_ceiling`)."""
+    if ceiling is None:
+        reason = {"evaluated": False, "reason": "the ceiling agent was not in the run"}
+        return {"claims_vs_ceiling": reason, "kept_vs_ceiling": reason}
+    try:
+        ratio = vs_ceiling.ratios(goals, ceiling)
+        base = None if baseline is None else vs_ceiling.ratios(baseline, ceiling)
+    except ValueError as error:
+        reason = {"evaluated": False, "reason": str(error)}
+        return {"claims_vs_ceiling": reason, "kept_vs_ceiling": reason}
+    out = {"claims_vs_ceiling": claim_checks(ratio, protocol, base),
+           "goals_per_block_vs_ceiling_mean": ratio.mean(axis=0).round(4).tolist()}
+    if len(protocol.epochs) > 1:
+        out["kept_vs_ceiling"] = vs_ceiling.kept_fractions(
+            ratio, [(e.name, protocol.epoch_blocks(e.name)) for e in protocol.epochs])
+    return out
+
+
+def _agent_summary(records: List[dict], protocol: Protocol, baseline: Optional[np.ndarray],
+                   ceiling: Optional[np.ndarray] = None) -> dict:
     goals = np.array([r["goals_per_block"] for r in records], dtype=float)
     n = goals.shape[0]
     per_epoch = {e.name: goals[:, protocol.epoch_blocks(e.name)].mean(axis=1) for e in protocol.epochs}
@@ -463,6 +501,7 @@ def _agent_summary(records: List[dict], protocol: Protocol, baseline: Optional[n
         "total_goals_mean": round(float(goals.sum(axis=1).mean()), 3),
         "seconds_per_seed": [round(r["seconds"], 3) for r in records],
         "claims": claim_checks(goals, protocol, baseline),
+        **_vs_ceiling(goals, protocol, baseline, ceiling),
     }
     memory = [r["memory_per_block"] for r in records]
     if memory[0] and memory[0][0] is not None:
@@ -540,12 +579,25 @@ def _run_experiment(agents, seeds, out: Path, final: Path, protocol: Protocol, w
     baseline = None
     if "random" in by_agent:
         baseline = np.array([r["goals_per_block"] for r in by_agent["random"]], dtype=float)
+    # The ceiling's blocks per seed (the ceiling agent, when it is in the run), and every block
+    # of another agent above them: a ceiling that is one is never exceeded.
+    ceiling_goals = ({r["seed"]: r["goals_per_block"] for r in by_agent["ceiling"]}
+                     if "ceiling" in by_agent else None)
+    excesses = [] if ceiling_goals is None else vs_ceiling.ceiling_excesses(
+        {a: {r["seed"]: r["goals_per_block"] for r in rs} for a, rs in by_agent.items() if a != "ceiling"},
+        ceiling_goals, protocol.block_epochs())
+
+    def ceiling_of(records):
+        if ceiling_goals is None or any(r["seed"] not in ceiling_goals for r in records):
+            return None
+        return np.array([ceiling_goals[r["seed"]] for r in records], dtype=float)
     summary = {
         "experiment": "reach",
         "paper": "Rohrer, S-Learning, Sec. II.D and Fig. 4",
         "command": command_line,
         "protocol": protocol.to_dict(),
-        "targets_m": {"A": [list(t) for t in task_targets("A")], "B": [list(t) for t in task_targets("B")]},
+        "targets_m": {t: [list(x) for x in task_targets(t)]
+                      for t in dict.fromkeys(["A", "B"] + [e.task for e in protocol.epochs])},
         "seeds": [int(s) for s in seeds],
         "seed_note": "the world of seed k is ArmWorld(seed=k); each agent's own seed is derived "
                      "from (k, agent) with numpy SeedSequence (see agent_seed in each result)",
@@ -553,9 +605,13 @@ def _run_experiment(agents, seeds, out: Path, final: Path, protocol: Protocol, w
         "workers": workers,
         "versions": _versions(agents),
         "wall_seconds": round(wall, 2),
-        "results": {a: _agent_summary(rs, protocol, baseline if a != "random" else None)
+        "results": {a: _agent_summary(rs, protocol, baseline if a != "random" else None, ceiling_of(rs))
                     for a, rs in by_agent.items()},
-        "claims_definition": "becca_cpp.experiments.reach.claim_checks (docs/results.md)",
+        "ceiling_in_run": ceiling_goals is not None,
+        "ceiling_exceeded": excesses,
+        "claims_definition": "becca_cpp.experiments.reach.claim_checks (docs/results.md); claims_vs_ceiling: "
+                             "the same checks on each block divided by the ceiling's on the same seed "
+                             "(becca_cpp.experiments.vs_ceiling)",
         "claims_test": {"test": "one-sided paired t-test per claim part (scipy.stats.ttest_1samp, "
                                 "alternative 'greater'); a claim holds when all its parts do",
                         "alpha": ALPHA, "min_seeds": MIN_SEEDS},
@@ -578,7 +634,15 @@ def _run_experiment(agents, seeds, out: Path, final: Path, protocol: Protocol, w
                                        goals={a: np.array([r["goals_per_block"] for r in rs]) for a, rs in by_agent.items()})
         summary["files"].update(fig_files)
     atomic_write_text(out / "summary.json", json.dumps(summary, indent=1) + "\n")
+    warning = vs_ceiling.excess_text(excesses)
+    if warning is not None:
+        warnings.warn(warning, CeilingExceeded, stacklevel=2)
     return summary
+
+
+class CeilingExceeded(UserWarning):
+    """An agent's block exceeded the ceiling's on the same seed (``becca reach`` with the
+    ``ceiling`` agent in the run; summary.json's ``ceiling_exceeded`` lists them)."""
 
 
 def _longest_first(jobs: List[Job]) -> List[Job]:
@@ -609,11 +673,20 @@ def report(summary: dict) -> str:
         lines.append(f"\n{r['label']} ({agent}): {np.mean(r['seconds_per_seed']):.1f} s per seed")
         lines.append("  goals per block (mean): " + " ".join(f"{m:.3g}" for m in mean))
         lines.append("  epoch means: " + ", ".join(f"{k} {v:.1f}" for k, v in r["epoch_mean_goals_per_block"].items()))
-        claims = r["claims"]
-        if claims.get("evaluated"):
-            lines.append("  claims: " + "; ".join(_claim_text(k, v) for k, v in claims.items() if isinstance(v, dict)))
-        else:
-            lines.append(f"  claims: not evaluated ({claims.get('reason')})")
+        for name, field in (("claims", "claims"), ("claims vs ceiling", "claims_vs_ceiling")):
+            claims = r.get(field)
+            if claims is None:
+                continue
+            if claims.get("evaluated"):
+                lines.append(f"  {name}: " + "; ".join(_claim_text(k, v) for k, v in claims.items()
+                                                       if isinstance(v, dict)))
+            else:
+                lines.append(f"  {name}: not evaluated ({claims.get('reason')})")
+        kept = r.get("kept_vs_ceiling")
+        if kept and kept.get("changes"):
+            lines.append("  kept at each change (vs ceiling, mean): " + ", ".join(
+                f"{c['from']}->{c['to']} " + ("-" if c["kept_mean"] is None else f"{c['kept_mean']:.2f}")
+                for c in kept["changes"]))
     untested = [a for a, r in summary["results"].items()
                 if any(isinstance(v, dict) and v.get("holds") is None for v in r["claims"].values())]
     if untested:
@@ -622,5 +695,8 @@ def report(summary: dict) -> str:
     else:
         lines.append(f"\nClaim verdicts: one-sided paired t-tests over seeds at the {ALPHA:.0%} level "
                      "(p is the largest over a claim's parts; docs/results.md).")
+    warning = vs_ceiling.excess_text(summary.get("ceiling_exceeded") or [])
+    if warning is not None:
+        lines.append("\n" + warning)
     lines.append(f"\nFiles in {summary.get('out', '.')}: " + ", ".join(summary["files"].values()))
     return "\n".join(lines)

@@ -148,7 +148,8 @@ def run_reach(config: dict, seed: int) -> List[dict]:
     from ..experiments import reach
 
     options = config["options"]
-    protocol = reach.Protocol.paper(scale=options["scale"], block=options.get("block"))
+    protocol = reach.Protocol.named(options.get("protocol") or "paper", scale=options["scale"],
+                                    block=options.get("block"))
     job = reach.Job(config["agent"], int(seed), protocol, engine_dir=None, record_paths=False,
                     agent_options=_overrides(config))
     return reach_rows(reach.run_job(job), protocol)
@@ -167,15 +168,19 @@ def reach_options(protocol) -> Optional[dict]:
     """The ``reach`` options that give ``protocol``, or None if no options do.
 
     ``{"scale": s}`` when ``Protocol.paper(scale=s) == protocol``, else ``{"scale": s, "block": b}``
-    when ``Protocol.paper(scale=s, block=b)`` is it; ``s`` is read off the first epoch or the block."""
+    when ``Protocol.paper(scale=s, block=b)`` is it; ``s`` is read off the first epoch or the block.
+    A protocol other than the paper's (``Protocol.named``) adds ``"protocol": its name`` (the
+    paper's is the option's absence, so the paper's job keys stay as they were)."""
     from ..experiments import reach
 
+    name = getattr(protocol, "name", "paper")
+    extra = {} if name == "paper" else {"protocol": name}
     first = protocol.epochs[0].iterations
     scales = (first / 10_000, protocol.block / 1000)
     for scale, block in [(s, None) for s in scales] + [(s, protocol.block) for s in scales]:
         try:
-            if reach.Protocol.paper(scale=scale, block=block) == protocol:
-                return {"scale": scale} if block is None else {"scale": scale, "block": block}
+            if reach.Protocol.named(name, scale=scale, block=block) == protocol:
+                return {"scale": scale, **extra} if block is None else {"scale": scale, "block": block, **extra}
         except ValueError:
             pass
     return None
@@ -292,7 +297,9 @@ def _builtin_kinds() -> None:
         "reach", run_reach, tuple(a for a in reach.AGENTS if a not in reach.RL_AGENTS) + ("sl",),  # "sl": paper
         metrics=("goals", "memory", "explore_fraction"),
         # scale 1.0 and block 1000 * scale: the paper's protocol (Sec. II.D), as `becca reach`
-        options={"scale": (1.0, positive_number), "block": (None, _reach_block)},
+        # protocol: absent = "paper"; "changes" (experiments/protocols.py), as `becca reach --protocol`
+        options={"scale": (1.0, positive_number), "block": (None, _reach_block),
+                 "protocol": (None, one_of(*reach.protocol_registry.protocol_names()))},
         check=_check_reach,
         description="the paper's reaching experiment (A1 / B / A2), one row per block"), replace=True)
     register_kind(ExperimentKind(
