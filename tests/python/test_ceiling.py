@@ -148,3 +148,14 @@ def test_no_agent_exceeds_the_ceiling_on_a_few_seeds(tmp_path):
         assert "kept_vs_ceiling" in entry
     assert summary["results"]["ceiling"]["goals_per_block_vs_ceiling_mean"] == [1.0] * 20
     assert "claims vs ceiling" in reach.report(summary)
+
+
+def test_sweeps_take_the_protocol_option():
+    from becca_cpp.sweep.kinds import SpecError, get_kind, reach_options
+    kind = get_kind("reach")
+    assert kind.resolve_options({}) == {"scale": 1.0}  # the paper's: no protocol key, keys unchanged
+    assert kind.resolve_options({"protocol": "changes"})["protocol"] == "changes"
+    with pytest.raises(SpecError):
+        kind.resolve_options({"protocol": "nope"})
+    assert reach_options(reach.Protocol.named("changes", 0.1)) == {"scale": 0.1, "protocol": "changes"}
+    assert reach_options(reach.Protocol.paper(0.1)) == {"scale": 0.1}

@@ -7,12 +7,15 @@ Each baseline is a controller with ``step(state) -> command`` (like the Agent), 
 - :class:`QLearningAgent`: tabular Q-learning on the same bit state, same commands, reward 1
   when the goal is reached. The paper's contrast (Sec. IV): a static TD learner has to relearn
   when the task changes, where S-Learning should transfer.
-- :class:`OracleAgent`: a planner that cheats -- it reads the world's joint angles, the
-  equilibrium and the target, and issues the shortest command sequence it can find to the
-  target. The ceiling: how many goals per block the commands and movement times allow at all.
+- :class:`OracleAgent`: the equilibrium planner, a planner that cheats -- it reads the world's
+  equilibrium and the target, and issues the fewest commands whose equilibrium puts the hand at
+  the target. Not a ceiling: it assumes the arm settles at its equilibrium, and learners that use
+  the movement's transient beat it.
+- :class:`CeilingAgent`: the ceiling -- the fewest movements to each target, found by searching
+  command sequences on a copy of the arm from the state it is in (docs/results.md, "The ceiling").
 
 
-The package holds one module per baseline (random_agent, qlearning, oracle); the arm's
+The package holds one module per baseline (random_agent, qlearning, oracle, ceiling); the arm's
 geometry the oracle plans with is :mod:`becca_cpp.arm` (``ArmKinematics`` is also importable
 from here, where it used to live).
 """
@@ -21,10 +24,11 @@ from __future__ import annotations
 
 from ..arm.kinematics import ArmKinematics, arm_kinematics
 from ._actions import _command_set  # noqa: F401 (shared by the baselines)
+from .ceiling import CeilingAgent
 from .oracle import OracleAgent
 from .qlearning import QLearningAgent, _as_schedule, _goal_test  # noqa: F401
 from .random_agent import RandomAgent
 
-__all__ = ["RandomAgent", "QLearningAgent", "OracleAgent", "ArmKinematics", "arm_kinematics"]
+__all__ = ["RandomAgent", "QLearningAgent", "OracleAgent", "CeilingAgent", "ArmKinematics", "arm_kinematics"]
 
 

@@ -1,4 +1,6 @@
-"""The ceiling: the shortest command sequence to the target, planned on the world's internals."""
+"""The equilibrium planner (``oracle``): the fewest commands whose equilibrium puts the hand at the
+target, planned on the world's internals. It was called the ceiling until learners beat it; the
+ceiling is :mod:`.ceiling` (issue 36)."""
 
 from __future__ import annotations
 
@@ -13,7 +15,10 @@ __all__ = ["OracleAgent"]
 
 
 class OracleAgent:
-    """The ceiling: shortest command sequence to the target, planned on the world's internals.
+    """The equilibrium planner: shortest command sequence to the target on a settled-arm model.
+
+    Not a ceiling: the arm does not settle within a movement, and a controller that uses the
+    transient and the whole goal radius needs fewer movements (:class:`.ceiling.CeilingAgent`).
 
     Model: after a command the arm settles near its new equilibrium (the movement is a
     minimum-jerk shift of the equilibrium and the joints are stiff), so the hand ends near the

@@ -1,7 +1,8 @@
 """The paper's reaching experiment (Sec. II.D, III, IV; Figs. 2-4), with baselines.
 
-Protocol (paper II.D): 10,000 iterations of subtask A, then 5,000 of subtask B, then 5,000 of
-subtask A again; one movement per iteration; goals reached counted per 1000-iteration block.
+Protocol (paper II.D; the default of ``--protocol``, the others are in :mod:`.protocols`):
+10,000 iterations of subtask A, then 5,000 of subtask B, then 5,000 of subtask A again; one
+movement per iteration; goals reached counted per 1000-iteration block.
 One agent instance per seed lives through all three epochs: only the world's task changes at
 the epoch boundaries, the agent is neither reset nor told (paper IV: "a single, unmodified
 instance"). Each (agent, seed) pair is one job; jobs run in parallel worker processes.
@@ -13,8 +14,10 @@ default would gain from contexts it does not learn; DEFAULT_REL_CONTEXT), ``pape
 Agent exactly as in the paper; ``sl``, its earlier name, is accepted), ``slc`` (S-Learning with
 context projection, an interpretation beyond the paper: see SLC_CONTEXT and docs/agent.md),
 and the baselines of :mod:`becca_cpp.baselines`:
-``random`` (exploration only), ``qlearning`` (tabular Q-learning) and ``oracle`` (shortest
-command sequence from the world's internals: the ceiling). ``dqn`` and ``ppo`` are deep RL
+``random`` (exploration only), ``qlearning`` (tabular Q-learning), ``ceiling`` (the fewest
+movements to each target, by search on a copy of the arm: the ceiling, :mod:`.vs_ceiling`
+compares every agent with it) and ``oracle`` (the equilibrium planner: the fewest commands on a
+settled-arm model, from the world's internals; not a ceiling). ``dqn`` and ``ppo`` are deep RL
 agents of stable-baselines3 on the same bits and commands (:mod:`.deep_rl`; the ``rl`` extra),
 run on the same protocol and world seeds but not part of the default set.
 

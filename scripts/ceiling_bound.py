@@ -1,0 +1,97 @@
+"""The upper bound of docs/results.md, "The ceiling": no reach of subtask A in 2 movements.
+
+For every state the ceiling and the equilibrium planner start a reach from (the state of each
+reach, seeds 10-19, 3,000 movements of subtask A and of B each; each distinct state once), plus 300 synthetic states inside
+the goal circle of a target (joint angles in it, rates up to +-2 rad/s, equilibrium up to
++-10 deg off), this script simulates all 17 x 17 two-movement sequences toward the task's other
+target and reports: how many reach it, and the largest change of the elbow angle over one and
+over two movements. With the largest two-movement change below the elbow gap of the targets
+(baselines.ceiling.elbow_gap), a reach needs 3 movements (reach_movement_bound).
+
+    PYTHONPATH=python python scripts/ceiling_bound.py
+"""
+
+import math
+import sys
+
+import numpy as np
+
+import becca_cpp as bc
+from becca_cpp.arm.kinematics import arm_kinematics
+from becca_cpp.baselines import OracleAgent
+from becca_cpp.baselines.ceiling import CeilingAgent, elbow_gap, reach_movement_bound
+from becca_cpp.commands import single_bit_commands
+
+
+def reach_states(task, seeds, n):
+    """The distinct (to 1e-6) states the two controllers reach a target in."""
+    out, seen = [], set()
+    for seed in seeds:
+        for make in (CeilingAgent, OracleAgent):
+            world = bc.ArmWorld(seed=seed)
+            world.set_task(task)
+            state = world.reset(seed=seed)
+            agent = make(world)
+            for _ in range(n):
+                state = world.step(agent.step(state)[:16])
+                info = world.info
+                key = tuple(np.round(np.concatenate([info["joint_angles"], info["joint_velocities"],
+                                                     info["equilibrium"]]) * 1e6).astype(int).tolist())
+                if info["reached"] and key not in seen:
+                    seen.add(key)
+                    out.append((info["joint_angles"].copy(), info["joint_velocities"].copy(),
+                                info["equilibrium"].copy(), world.target_index))
+    return out
+
+
+def synthetic_states(world, task, n, rng):
+    k = arm_kinematics(world)
+    out = []
+    while len(out) < n:
+        index = int(rng.integers(2))
+        target = np.asarray(task[index])
+        (q,) = k.inverse(target)[:1]
+        q = np.asarray(q) + rng.uniform(-0.15, 0.15, 2)
+        if np.hypot(*(k.hand(*q) - target)) >= k.goal_radius:
+            continue
+        dq = rng.uniform(-2, 2, 2)
+        eq = q + rng.uniform(-math.radians(10), math.radians(10), 2)
+        out.append((q, dq, eq, (index + 1) % 2))
+    return out
+
+
+def main(n_moves=3000, n_synthetic=300):
+    commands = single_bit_commands(bc.ArmWorld().command_mask)[:, :16]
+    rng = np.random.default_rng(0)
+    for name, task in (("A", bc.SUBTASK_A), ("B", bc.SUBTASK_B)):
+        model = bc.ArmWorld()
+        (s_lo, s_hi), (e_lo, e_hi) = arm_kinematics(model).limits
+        states = reach_states(task, range(10, 20), n_moves) + synthetic_states(model, task, n_synthetic, rng)
+        reaches, change1, change2, used = 0, 0.0, 0.0, 0
+        for q, dq, eq, nxt in states:
+            q = np.clip(q, [s_lo, e_lo], [s_hi, e_hi])
+            eq = np.clip(eq, [s_lo, e_lo], [s_hi, e_hi])
+            model.set_task([task[nxt]])
+            used += 1
+            for c1 in commands:
+                model.set_joint_state(q, dq, eq)
+                model.step(c1)
+                i1 = model.info
+                change1 = max(change1, abs(i1["joint_angles"][1] - q[1]))
+                node = (i1["joint_angles"].copy(), i1["joint_velocities"].copy(), i1["equilibrium"].copy())
+                for c2 in commands:
+                    model.set_joint_state(np.clip(node[0], [s_lo, e_lo], [s_hi, e_hi]), node[1], node[2])
+                    model.step(c2)
+                    i2 = model.info
+                    change2 = max(change2, abs(i2["joint_angles"][1] - q[1]))
+                    reaches += bool(i2["reached"]) or bool(i1["reached"])
+        gap = elbow_gap(model, *task)
+        bound = reach_movement_bound(gap, [change1, change2])
+        print(f"subtask {name}: {used} start states, {used * 289} two-movement sequences, {reaches} reach the "
+              f"other target; largest elbow change over 1 movement {math.degrees(change1):.2f} deg, over 2 "
+              f"{math.degrees(change2):.2f} deg; elbow gap {math.degrees(gap):.2f} deg; bound: {bound}")
+        sys.stdout.flush()
+
+
+if __name__ == "__main__":
+    main()
