@@ -66,9 +66,13 @@ def main(n_moves=3000, n_synthetic=300):
     for name, task in (("A", bc.SUBTASK_A), ("B", bc.SUBTASK_B)):
         model = bc.ArmWorld()
         (s_lo, s_hi), (e_lo, e_hi) = arm_kinematics(model).limits
-        states = reach_states(task, range(10, 20), n_moves) + synthetic_states(model, task, n_synthetic, rng)
+        real = reach_states(task, range(10, 20), n_moves)
+        states = real + synthetic_states(model, task, n_synthetic, rng)
         reaches, change1, change2, used = 0, 0.0, 0.0, 0
-        for q, dq, eq, nxt in states:
+        real_reaches, real_change2 = 0, 0.0
+        for number, (q, dq, eq, nxt) in enumerate(states):
+            if number == len(real):
+                real_reaches, real_change2 = reaches, change2
             q = np.clip(q, [s_lo, e_lo], [s_hi, e_hi])
             eq = np.clip(eq, [s_lo, e_lo], [s_hi, e_hi])
             model.set_task([task[nxt]])
@@ -87,8 +91,11 @@ def main(n_moves=3000, n_synthetic=300):
                     reaches += bool(i2["reached"]) or bool(i1["reached"])
         gap = elbow_gap(model, *task)
         bound = reach_movement_bound(gap, [change1, change2])
-        print(f"subtask {name}: {used} start states, {used * 289} two-movement sequences, {reaches} reach the "
-              f"other target; largest elbow change over 1 movement {math.degrees(change1):.2f} deg, over 2 "
+        print(f"subtask {name}: {len(real)} distinct reach states of the controllers: {len(real) * 289} two-movement "
+              f"sequences, {real_reaches} reach the other target, largest elbow change over 2 movements "
+              f"{math.degrees(real_change2):.2f} deg")
+        print(f"subtask {name}: with {n_synthetic} synthetic states, {used} start states, {used * 289} two-movement "
+              f"sequences, {reaches} reach the other target; largest elbow change over 1 movement {math.degrees(change1):.2f} deg, over 2 "
               f"{math.degrees(change2):.2f} deg; elbow gap {math.degrees(gap):.2f} deg; bound: {bound}")
         sys.stdout.flush()
 

@@ -87,7 +87,16 @@ def missing_requirements() -> Optional[str]:
             f"install them with {INSTALL_HINT}")
 
 
-def _make_env(seed: int, first_task: str):
+def _env_task(task: str):
+    """The task as the Gymnasium environment takes it: the names "A" and "B" as they are, the
+    other tasks of ``becca reach --protocol`` (experiments/protocols.py) as their targets."""
+    if task in ("A", "B"):
+        return task
+    from .protocols import task_targets
+    return [list(t) for t in task_targets(task)]
+
+
+def _make_env(seed: int, first_task):
     """The job's arm as a one-arm ArmReachVectorEnv seen by SB3 (becca_cpp.gym.sb3_vec_env).
 
     SB3 seeds the environment's first reset with the model seed; the other agents of the
@@ -133,7 +142,7 @@ def run_rl_job(job, agent_seed: int, hand_paths: Callable,
     torch.set_num_threads(1)  # 2 shared cores; one job per worker process
     started = time.perf_counter()
     protocol = job.protocol
-    env = _make_env(job.seed, protocol.epochs[0].task)
+    env = _make_env(job.seed, _env_task(protocol.epochs[0].task))
     model = _model(job.agent, env, agent_seed)
 
     # Epoch boundaries in steps: after step boundary[i] the task becomes epochs[i + 1].task.
@@ -158,7 +167,7 @@ def run_rl_job(job, agent_seed: int, hand_paths: Callable,
             epoch = int(np.searchsorted(boundaries, done, side="right"))
             if done in boundaries and epoch < len(protocol.epochs):
                 # Only the world changes; the model is neither reset nor told (paper IV).
-                env.vector_env.set_task(protocol.epochs[epoch].task)
+                env.vector_env.set_task(_env_task(protocol.epochs[epoch].task))
             # Stop at the protocol's end: PPO collects whole rollouts of n_steps and would
             # otherwise run on to the next multiple of 2048 (the last partial rollout is not
             # trained on).
