@@ -106,7 +106,10 @@ def plot_goals_per_block(goals: Dict[str, np.ndarray], epochs: Sequence[dict], b
         ax.axvspan(start + 0.5, start + n + 0.5, color=EPOCH_SHADE.get(e["task"], "white"), zorder=0)
         if start > 0:
             ax.axvline(start + 0.5, color="0.5", linewidth=0.8, zorder=1)
-        ax.text(start + 0.5 + n / 2, 1.01, f"{e['name']} (subtask {e['task']})", transform=ax.get_xaxis_transform(),
+        # The paper's subtasks by name; the other tasks (becca reach --protocol changes) are
+        # named by their epoch alone, which says where the targets moved.
+        text = f"{e['name']} (subtask {e['task']})" if e["task"] in ("A", "B") else e["name"]
+        ax.text(start + 0.5 + n / 2, 1.01, text, transform=ax.get_xaxis_transform(),
                 ha="center", va="bottom", fontsize=9)
         start += n
     order = [a for a in ("ceiling", "oracle", "default", "default_rel", "slc", "paper", "sl", "dqn", "ppo", "qcoarse", "qlearning", "random") if a in goals]
