@@ -151,7 +151,9 @@ def test_no_agent_exceeds_the_ceiling_on_a_few_seeds(tmp_path):
 
 
 def test_sweeps_take_the_protocol_option():
-    from becca_cpp.sweep.kinds import SpecError, get_kind, reach_options
+    from becca_cpp.sweep.kinds import get_kind
+    from becca_cpp.sweep.spec import SpecError
+    reach_options = reach.protocol_options
     kind = get_kind("reach")
     assert kind.resolve_options({}) == {"scale": 1.0}  # the paper's: no protocol key, keys unchanged
     assert kind.resolve_options({"protocol": "changes"})["protocol"] == "changes"
