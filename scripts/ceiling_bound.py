@@ -9,6 +9,9 @@ over two movements. With the largest two-movement change below the elbow gap of 
 (baselines.ceiling.elbow_gap), a reach needs 3 movements (reach_movement_bound).
 
     PYTHONPATH=python python scripts/ceiling_bound.py
+
+It first checks, from a reach state of the ceiling's own cycle, whether any shortest reach
+ends where the next reach could be shorter (cycle_lookahead).
 """
 
 import math
@@ -60,6 +63,45 @@ def synthetic_states(world, task, n, rng):
     return out
 
 
+def cycle_lookahead(seed=10):
+    """From a reach state of the ceiling's cycle (seed ``seed``): every shortest reaching
+    sequence to the current target (3 movements in A, 4 in B), and whether from its end the
+    next target can be reached in one movement fewer (A: 2 movements, exhaustive; B: 3, by the
+    ceiling's pruned search). A 3 + 2 (or 4 + 3) pattern would beat the ceiling's cycle."""
+    for name, task, depth in (("A", bc.SUBTASK_A, 3), ("B", bc.SUBTASK_B, 4)):
+        world = bc.ArmWorld(seed=seed)
+        world.set_task(task)
+        state = world.reset(seed=seed)
+        agent = CeilingAgent(world)
+        for _ in range(80):
+            state = world.step(agent.step(state)[:16])
+        while not world.info["reached"]:
+            state = world.step(agent.step(state)[:16])
+        node = agent._real_state()
+        target, following = agent._targets()
+        agent._model.set_task([target])
+        found = []
+
+        def extend(state_, prefix):
+            for c in range(len(agent.commands)):
+                child, reached, _ = agent._simulate(state_, c)
+                if reached:
+                    if len(prefix) + 1 == depth:
+                        found.append(prefix + (c,))
+                        ends.append(child)
+                elif len(prefix) + 1 < depth and agent._feasible(child[2], depth - len(prefix) - 1, target):
+                    extend(child, prefix + (c,))
+
+        ends = []
+        extend(node, ())
+        shorter = CeilingAgent(world, max_depth=depth - 1,
+                               residual_bound=None if depth - 1 <= 2 else agent.residual_bound)
+        hits = sum(shorter.search(end, following) is not None for end in ends)
+        print(f"subtask {name}, seed {seed}: {len(found)} reaching sequences of {depth} movements from the cycle's "
+              f"reach state; {hits} of their ends allow a reach of the next target in {depth - 1}")
+        sys.stdout.flush()
+
+
 def main(n_moves=3000, n_synthetic=300):
     commands = single_bit_commands(bc.ArmWorld().command_mask)[:, :16]
     rng = np.random.default_rng(0)
@@ -101,4 +143,5 @@ def main(n_moves=3000, n_synthetic=300):
 
 
 if __name__ == "__main__":
+    cycle_lookahead()
     main()
