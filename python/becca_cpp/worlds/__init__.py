@@ -31,6 +31,13 @@ __all__ = ["BareCorridor", "Corridor", "GridWorld", "TwoRooms", "GoalBitWorld", 
 _MOVES = ((-1, 0), (1, 0), (0, -1), (0, 1))  # up, down, left, right
 
 
+def _checked_seed(seed) -> Optional[int]:
+    """``seed`` if it is None or an int >= 0, else ValueError naming it."""
+    if seed is not None and (not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or seed < 0):
+        raise ValueError(f"seed: expected an int >= 0 or None, got {seed!r}")
+    return seed
+
+
 class GridWorld:
     """A walled grid (``rows`` x ``cols``) walked with four moves; a 1-row grid is a corridor.
 
@@ -85,7 +92,7 @@ class GridWorld:
         self.command_mask = np.zeros(self.n_bits, dtype=bool)
         self.command_mask[self._command_offset:] = True
         self.command_mask.setflags(write=False)
-        self.rng = np.random.default_rng(seed)
+        self.rng = np.random.default_rng(_checked_seed(seed))
         self._seed = seed
         self.position = self.start
         self.info: Dict = {}
@@ -110,7 +117,7 @@ class GridWorld:
     def reset(self, seed: Optional[int] = None) -> np.ndarray:
         """Back to ``start`` (reseeding the noise, distractors and target if ``seed`` is given)."""
         if seed is not None:
-            self.rng = np.random.default_rng(seed)
+            self.rng = np.random.default_rng(_checked_seed(seed))
         self.position = self.start
         self._pending = -1
         self._restart = False
@@ -180,6 +187,8 @@ class Corridor(GridWorld):
     """A 1-D corridor of ``n_cells`` cells, from cell 0 to the far end (moves: left, right)."""
 
     def __init__(self, n_cells: int = 10, **kwargs):
+        if isinstance(n_cells, bool) or not isinstance(n_cells, (int, np.integer)) or n_cells < 2:
+            raise ValueError(f"Corridor: n_cells must be an int >= 2, got {n_cells!r}")
         super().__init__(rows=1, cols=n_cells, start=(0, 0), target=(0, n_cells - 1), **kwargs)
 
 
