@@ -161,3 +161,22 @@ def test_sweeps_take_the_protocol_option():
         kind.resolve_options({"protocol": "nope"})
     assert reach_options(reach.Protocol.named("changes", 0.1)) == {"scale": 0.1, "protocol": "changes"}
     assert reach_options(reach.Protocol.paper(0.1)) == {"scale": 0.1}
+
+
+def test_the_model_copy_predicts_the_real_arm_within_the_margin():
+    # The ceiling's model is put at the real arm's angles, rates and equilibrium; the bodies'
+    # micrometre drift is not copied. Over 300 random movements its hand ends well within the
+    # 0.2 mm margin of the real world's (docs/results.md measured 14 um over 5,000).
+    world = bc.ArmWorld(seed=3)
+    world.reset(seed=3)
+    agent = CeilingAgent(world)
+    rng = np.random.default_rng(0)
+    worst = 0.0
+    for _ in range(300):
+        c = int(rng.integers(len(agent.commands)))
+        (q, dq, eq), _, _ = agent._simulate(agent._real_state(), c)
+        predicted = np.asarray(agent._model.info["hand"], dtype=float)
+        world.step(agent._bits[c])
+        worst = max(worst, float(np.abs(predicted - world.info["hand"]).max()))
+        assert np.allclose(q, world.info["joint_angles"], atol=1e-3)
+    assert 0.0 < worst < agent.margin / 2  # not exact (the drift), but far inside the margin
