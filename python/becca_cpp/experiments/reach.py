@@ -45,16 +45,17 @@ import becca_cpp as bc
 
 from .. import figures as figs
 from .._files import atomic_write_text
+from .._optional import lab_import, require_lab
 from ..loop import run
 from ..results.folders import staged_output_folder
 from ..results.kinds import ExperimentKind, agent_options, one_of, positive_int, positive_number
 from ..results.pool import report_progress, run_jobs
 from ..results.table import run_table, write_table
 from . import agents as registry
-from .deep_rl import missing_requirements, run_rl_job
 from .agents import COARSE_GROUPS, DEFAULT_REL_CONTEXT, SLC_CONTEXT, SLC_MAX_LENGTH, agent_names  # noqa: F401 (public names)
 from . import protocols as protocol_registry
 from . import vs_ceiling
+from .deep_rl import missing_requirements, run_rl_job
 from .statistics import ALPHA, MIN_SEEDS, one_sided_paired_test
 
 __all__ = ["AGENTS", "AGENT_LABELS", "Epoch", "Protocol", "Job", "run_job", "run_experiment",
@@ -348,6 +349,27 @@ def _paired(x: np.ndarray) -> dict:
     return entry
 
 
+# The paper's four claims about Fig. 4 (Sec. IV) in words: key -> (the statement, how it is
+# measured); claim_checks computes them, the report and summary.json's claims_definition quote them.
+CLAIMS = {
+    "1_quick_rise_in_A1": (
+        "A1: performance rises quickly over the first 6 blocks, slowing after",
+        "block 6 of A1 above block 1, and the rise per block over blocks 1-6 above that over blocks 6-10"),
+    "2_B_drops_then_learns_faster_and_higher": (
+        "B: initial drop, then faster learning and a higher level than A1",
+        "the first block of B below the last of A1; the rise per block over B's first 3 blocks above that "
+        "over A1's first 3; the last block of B above the last of A1"),
+    "3_A2_starts_above_end_of_A1": (
+        "A2 starts above where A1 ended",
+        "the first block of A2 above the last block of A1"),
+    "4_single_instance_learns_both": (
+        "one unmodified instance learns both tasks",
+        "one agent instance runs all three epochs (by construction), and in each of A1, B and A2 its mean "
+        "goals per block are above the baseline's (random on the same seeds; without one, its own first "
+        "block of A1)"),
+}
+
+
 def claim_checks(goals: np.ndarray, protocol: Protocol, baseline: Optional[np.ndarray] = None) -> dict:
     """The paper's four claims about Fig. 4, evaluated on per-block goal counts.
 
@@ -395,18 +417,18 @@ def claim_checks(goals: np.ndarray, protocol: Protocol, baseline: Optional[np.nd
     a1_rate = (a1[:, m - 1] - a1[:, 0]) / (m - 1)
     claims = {
         "1_quick_rise_in_A1": {
-            "statement": "A1: performance rises quickly over the first 6 blocks, slowing after",
+            "statement": CLAIMS["1_quick_rise_in_A1"][0],
             "rise_blocks_1_to_6": _paired(a1[:, k - 1] - a1[:, 0]),
             "slowing_rate_1_6_minus_rate_6_10": _paired(early_rate - late_rate),
         },
         "2_B_drops_then_learns_faster_and_higher": {
-            "statement": "B: initial drop, then faster learning and a higher level than A1",
+            "statement": CLAIMS["2_B_drops_then_learns_faster_and_higher"][0],
             "drop_last_A1_minus_first_B": _paired(a1[:, -1] - b[:, 0]),
             "faster_rise_first_3_blocks_B_minus_A1": _paired(b_rate - a1_rate),
             "higher_last_B_minus_last_A1": _paired(b[:, -1] - a1[:, -1]),
         },
         "3_A2_starts_above_end_of_A1": {
-            "statement": "A2 starts above where A1 ended",
+            "statement": CLAIMS["3_A2_starts_above_end_of_A1"][0],
             "first_A2_minus_last_A1": _paired(a2[:, 0] - a1[:, -1]),
         },
     }
@@ -417,7 +439,7 @@ def claim_checks(goals: np.ndarray, protocol: Protocol, baseline: Optional[np.nd
     else:
         ref = {n: a1[:, 0] for n in names}
     claims["4_single_instance_learns_both"] = {
-        "statement": "one unmodified instance learns both tasks",
+        "statement": CLAIMS["4_single_instance_learns_both"][0],
         "single_instance": True,  # run_job never resets or replaces the agent between epochs
         "reference": reference,
         **{f"{n}_mean_minus_reference": _paired(goals[:, protocol.epoch_blocks(n)].mean(axis=1) - ref[n])
@@ -456,7 +478,7 @@ def _goals_csv(records: Sequence[dict], protocol: Protocol) -> str:
 
 
 def _versions(agents: Sequence[str] = ()) -> dict:
-    import matplotlib
+    matplotlib = lab_import("matplotlib", "becca reach")
     versions = {"becca_cpp": getattr(bc, "__version__", "unknown"), "numpy": np.__version__,
                 "matplotlib": matplotlib.__version__, "python": platform.python_version(),
                 "platform": platform.platform()}
@@ -558,6 +580,8 @@ def run_experiment(agents: Sequence[str], seeds: Sequence[int], out, protocol: P
     agents = list(dict.fromkeys(registry.get("reach", a).name for a in agents))  # "sl" -> "paper"
     if workers < 1:
         raise ValueError(f"workers must be >= 1, got {workers}")
+    # the claim tests (scipy), the versions and figures (matplotlib), the bar (tqdm): the lab extra
+    require_lab("becca reach", ("matplotlib", "scipy") + (("tqdm",) if progress else ()))
     if any(a in RL_AGENTS for a in agents):
         missing = missing_requirements()
         if missing:
@@ -612,9 +636,12 @@ def _run_experiment(agents, seeds, out: Path, final: Path, protocol: Protocol, w
                     for a, rs in by_agent.items()},
         "ceiling_in_run": ceiling_goals is not None,
         "ceiling_exceeded": excesses,
-        "claims_definition": "becca_cpp.experiments.reach.claim_checks (docs/results.md); claims_vs_ceiling: "
-                             "the same checks on each block divided by the ceiling's on the same seed "
-                             "(becca_cpp.experiments.vs_ceiling)",
+        "claims_definition": {
+            "source": "the paper's four statements about Fig. 4 (Sec. IV); computed by "
+                      "becca_cpp.experiments.reach.claim_checks (docs/results.md)",
+            "vs_ceiling": "claims_vs_ceiling: the same checks on each block divided by the ceiling's on the "
+                          "same seed (becca_cpp.experiments.vs_ceiling)",
+            **{key: {"statement": statement, "measured": measured} for key, (statement, measured) in CLAIMS.items()}},
         "claims_test": {"test": "one-sided paired t-test per claim part (scipy.stats.ttest_1samp, "
                                 "alternative 'greater'); a claim holds when all its parts do",
                         "alpha": ALPHA, "min_seeds": MIN_SEEDS},
@@ -658,10 +685,16 @@ def _longest_first(jobs: List[Job]) -> List[Job]:
 
 
 def _claim_text(key: str, claim: dict) -> str:
+    """One claim of one agent: its number, its statement in words, the verdict."""
     number = key.split("_")[0]
+    statement = claim.get("statement") or CLAIMS.get(key, ("",))[0]
     if claim["holds"] is None:
-        return f"{number} not tested (n {claim['n']})"
-    return f"{number} {claim['verdict']} (p {claim['p']:.3g}, n {claim['n']})"
+        return f"    {number}. {statement}: not tested (n {claim['n']})"
+    return f"    {number}. {statement}: {claim['verdict']} (p {claim['p']:.3g}, n {claim['n']})"
+
+
+# Iterations of the paper's protocol (Sec. II.D: 10,000 + 5,000 + 5,000).
+PAPER_ITERATIONS = sum(iterations for _, _, iterations in PAPER_EPOCHS)
 
 
 def report(summary: dict) -> str:
@@ -679,9 +712,15 @@ def report(summary: dict) -> str:
             claims = r.get(field)
             if claims is None:
                 continue
-            if claims.get("evaluated"):
-                lines.append(f"  {name}: " + "; ".join(_claim_text(k, v) for k, v in claims.items()
-                                                       if isinstance(v, dict)))
+            parts = {k: v for k, v in claims.items() if isinstance(v, dict)}
+            if claims.get("evaluated") and all(v["holds"] is None for v in parts.values()):
+                n = next(iter(parts.values()))["n"]
+                lines.append(f"  {name}: none tested ({n} seed(s))")
+            elif claims.get("evaluated"):
+                what = ("the paper's statements about Fig. 4" if field == "claims" else
+                        "the same, on each block divided by the ceiling's")
+                lines.append(f"  {name} ({what}):")
+                lines += [_claim_text(k, v) for k, v in parts.items()]
             else:
                 lines.append(f"  {name}: not evaluated ({claims.get('reason')})")
         kept = r.get("kept_vs_ceiling")
@@ -691,9 +730,15 @@ def report(summary: dict) -> str:
                 for c in kept["changes"]))
     untested = [a for a, r in summary["results"].items()
                 if any(isinstance(v, dict) and v.get("holds") is None for v in r["claims"].values())]
+    if protocol["iterations"] < PAPER_ITERATIONS:
+        lines.append(f"\nToo short to show learning: this run has {protocol['iterations']:,} iterations, the "
+                     f"paper's protocol {PAPER_ITERATIONS:,} (the default, --scale 1). Its numbers check that "
+                     "the program runs; they are not the paper's experiment.")
     if untested:
-        lines.append(f"\nNo claim verdicts for {', '.join(untested)}: a one-sided test needs at least "
-                     f"{MIN_SEEDS} seeds (--seeds {MIN_SEEDS} or more).")
+        lines.append(f"\nNo claim verdicts for {', '.join(untested)}: a claim needs at least {MIN_SEEDS} seeds "
+                     f"(a one-sided test over seeds; --seeds {MIN_SEEDS} or more, the default is 10). The claims, "
+                     "the paper's statements about Fig. 4:")
+        lines += [f"  {key.split('_')[0]}. {statement}" for key, (statement, _) in CLAIMS.items()]
     else:
         lines.append(f"\nClaim verdicts: one-sided paired t-tests over seeds at the {ALPHA:.0%} level "
                      "(p is the largest over a claim's parts; docs/results.md).")

@@ -14,9 +14,12 @@ All levels and bounds are fixed here, before any result, and stored with every v
 from __future__ import annotations
 
 import math
+import warnings
 from typing import Optional, Sequence, Tuple
 
 import numpy as np
+
+from .._optional import lab_import
 
 __all__ = ["ALPHA", "MIN_SEEDS", "one_sided_paired_test", "sign_test", "kaplan_meier",
            "kaplan_meier_median"]
@@ -42,7 +45,7 @@ def one_sided_paired_test(differences: Sequence[float], alpha: float = ALPHA,
     Differences with no spread at all (every seed the same) give p = 0 if they are positive,
     else 1: the t statistic is infinite or undefined there, the data are not.
     """
-    from scipy import stats
+    stats = lab_import("scipy.stats", "the experiments' statistics")
 
     x = np.asarray(differences, dtype=float).ravel()
     if x.size == 0:
@@ -59,7 +62,12 @@ def one_sided_paired_test(differences: Sequence[float], alpha: float = ALPHA,
         if sd == 0.0:
             p = 0.0 if mean > 0 else 1.0
         else:
-            result = stats.ttest_1samp(x, 0.0, alternative="greater")
+            # Differences equal but for rounding (sd tiny next to the mean) make scipy warn of
+            # precision loss; t is then huge and p ~ 0 (mean > 0) or ~ 1 (mean < 0): the verdict
+            # of the no-spread rule above, so the warning says nothing the result does not.
+            with warnings.catch_warnings():
+                warnings.filterwarnings("ignore", message="Precision loss occurred", category=RuntimeWarning)
+                result = stats.ttest_1samp(x, 0.0, alternative="greater")
             t, p = float(result.statistic), float(result.pvalue)
     entry = {"mean": round(mean, 3), "sd": round(sd, 3), "se": round(se, 3), "n": n,
              "seeds_positive": int((x > 0).sum()), "test": T_TEST, "alpha": alpha,
@@ -85,7 +93,7 @@ def sign_test(wins: int, losses: int, alpha: float = ALPHA, min_pairs: int = MIN
     Valid for censored pairs as long as the order of each pair is known: a value reached
     beats one never reached, two never reached are a tie. ``holds`` as in
     :func:`one_sided_paired_test` (None below ``min_pairs`` untied pairs)."""
-    from scipy import stats
+    stats = lab_import("scipy.stats", "the experiments' statistics")
 
     if wins < 0 or losses < 0:
         raise ValueError("sign_test: wins and losses must be >= 0")
