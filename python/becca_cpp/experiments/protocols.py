@@ -11,7 +11,7 @@ instance per seed lives through all epochs; at an epoch boundary only the world'
   each): five changes of the task, each to a pair the agent has not met (the last: back to A).
   The further pairs are subtask A moved 10 cm to the left (``L10``), 20 cm to the right
   (``R20``) and 5 cm nearer to the body (``N5``); all four targets of each lie inside the joint
-  ranges (tests/python/test_reach_protocols.py). It asks whether a learner carries more over
+  ranges (tests/python/experiments/test_ceiling.py). It asks whether a learner carries more over
   at each change, the paper's transfer claim taken past the one change the paper could test
   (issue 36).
 """
