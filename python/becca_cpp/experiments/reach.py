@@ -639,9 +639,9 @@ def _run_experiment(agents, seeds, out: Path, final: Path, protocol: Protocol, w
         "claims_definition": {
             "source": "the paper's four statements about Fig. 4 (Sec. IV); computed by "
                       "becca_cpp.experiments.reach.claim_checks (docs/results.md)",
-            "vs_ceiling": "claims_vs_ceiling: the same checks on each block divided by the ceiling's on the "
-                          "same seed (becca_cpp.experiments.vs_ceiling)",
             **{key: {"statement": statement, "measured": measured} for key, (statement, measured) in CLAIMS.items()}},
+        "claims_vs_ceiling_definition": "each agent's claims_vs_ceiling: the same checks on each block divided by "
+                                        "the ceiling's on the same seed (becca_cpp.experiments.vs_ceiling)",
         "claims_test": {"test": "one-sided paired t-test per claim part (scipy.stats.ttest_1samp, "
                                 "alternative 'greater'); a claim holds when all its parts do",
                         "alpha": ALPHA, "min_seeds": MIN_SEEDS},
