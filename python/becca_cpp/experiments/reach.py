@@ -805,7 +805,7 @@ def sweep_blocks(options) -> int:
 
 
 KIND = ExperimentKind(
-    "reach", sweep_job, tuple(a for a in AGENTS if a not in RL_AGENTS) + ("sl",),  # "sl": paper
+    "reach", sweep_job, tuple(a for a in AGENTS if a not in RL_AGENTS),
     metrics=("goals", "memory", "explore_fraction"),
     # scale 1.0 and block 1000 * scale: the paper's protocol (Sec. II.D), as `becca reach`
     # protocol: absent = "paper"; "changes" (.protocols), as `becca reach --protocol`

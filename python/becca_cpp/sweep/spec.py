@@ -38,6 +38,7 @@ from typing import Any, Dict, List, Mapping, NoReturn, Optional, Sequence, Tuple
 
 import numpy as np
 
+from ..experiments.agents import RENAMED
 from ..results.kinds import SpecError
 from .kinds import get_kind
 
@@ -281,14 +282,22 @@ def config_id(parameters: Mapping) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:8]
 
 
-def _tuned(entry, index: int, agents: Sequence[str]) -> TunedAgent:
+def _unknown_agent(key: str, name, kind) -> NoReturn:
+    """SpecError for an agent ``name`` the kind does not have (naming its new name if it was renamed)."""
+    renamed = RENAMED.get(kind.name, {}).get(name) if isinstance(name, str) else None
+    if renamed is not None:
+        _fail(key, f"agent {name!r} is now named {renamed!r}")
+    _fail(key, f"unknown agent {name!r}; this experiment has {', '.join(kind.agents)}")
+
+
+def _tuned(entry, index: int, kind) -> TunedAgent:
     key = f"tune[{index}]"
     if not isinstance(entry, Mapping):
         _fail(key, "expected a table ([[tune]])")
     _unknown(entry, _TUNE_KEYS, key)
     agent: Any = entry.get("agent")
-    if agent not in agents:
-        _fail(f"{key}.agent", f"unknown agent {agent!r}; this experiment has {', '.join(agents)}")
+    if agent not in kind.agents:
+        _unknown_agent(f"{key}.agent", agent, kind)
     label = entry.get("label", agent)
     if not isinstance(label, str) or not label or not label.replace("_", "").replace("-", "").isalnum():
         _fail(f"{key}.label", f"expected a name of letters, digits, _ and -, got {label!r}")
@@ -351,13 +360,13 @@ def parse_spec(data: Mapping) -> SweepSpec:
         _fail("baselines", f"expected a list of agent names, got {baselines!r}")
     for i, b in enumerate(baselines):
         if b not in kind.agents:
-            _fail(f"baselines[{i}]", f"unknown agent {b!r}; this experiment has {', '.join(kind.agents)}")
+            _unknown_agent(f"baselines[{i}]", b, kind)
     tune = data.get("tune", [])
     if isinstance(tune, Mapping):
         tune = [tune]
     if not isinstance(tune, list):
         _fail("tune", "expected [[tune]] tables")
-    tuned = tuple(_tuned(entry, i, kind.agents) for i, entry in enumerate(tune))
+    tuned = tuple(_tuned(entry, i, kind) for i, entry in enumerate(tune))
     if not tuned and not baselines:
         _fail("tune", "nothing to run: give [[tune]] entries or baselines")
     labels = [t.label for t in tuned] + list(baselines)

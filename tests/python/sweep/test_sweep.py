@@ -194,6 +194,18 @@ def test_the_figures_are_written(tmp_path):
         assert name in summary["files"].values()
 
 
+def test_a_renamed_agent_in_a_sweep_file_names_its_new_name(tmp_path):
+    text = 'experiment = "reach"\ntune_seeds = [0]\ntest_seeds = [1]\nbaselines = ["sl"]\n'
+    with pytest.raises(sweep.SpecError, match=r": baselines\[0\]: agent 'sl' is now named 'paper'$"):
+        sweep.load_spec(write(tmp_path, text))
+    text = 'experiment = "reach"\ntune_seeds = [0]\ntest_seeds = [1]\n[[tune]]\nagent = "sl"\nparameters = { max_length = [3] }\n'
+    with pytest.raises(sweep.SpecError, match=r": tune\[0\]\.agent: agent 'sl' is now named 'paper'$"):
+        sweep.load_spec(write(tmp_path, text))
+    text = 'experiment = "reach"\ntune_seeds = [0]\ntest_seeds = [1]\nbaselines = ["nope"]\n'
+    with pytest.raises(sweep.SpecError, match=r": baselines\[0\]: unknown agent 'nope'; this experiment has "):
+        sweep.load_spec(write(tmp_path, text))
+
+
 def test_the_table_falls_back_to_csv_with_the_same_columns(tmp_path):
     rows = [{"agent": "a", "seed": 1, "block": 1, "goals": 3, "x": None}, {"agent": "b", "seed": 2, "block": 1, "goals": 4, "x": 0.5}]
     assert sweep.write_table(rows, tmp_path, format="csv") == "results.csv"
