@@ -36,6 +36,7 @@ set_target_properties(becca_arm PROPERTIES EXPORT_NAME arm POSITION_INDEPENDENT_
 add_library(becca_agent STATIC
   src/agent/random.cpp
   src/agent/exploration_schedule.cpp
+  src/agent/planner.cpp
 )
 add_library(becca::agent ALIAS becca_agent)
 target_include_directories(becca_agent PUBLIC

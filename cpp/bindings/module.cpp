@@ -22,6 +22,7 @@ void bind_arm_batch(py::module_& m);    // bind_arm_batch.cpp: ArmBatch, many ar
 void bind_arm_geometry(py::module_& m);  // bind_arm_geometry.cpp: arm kinematics, command increments
 void bind_random(py::module_& m);       // bind_random.cpp: PCG64Random, numpy's generator in C++
 void bind_exploration_schedule(py::module_& m);  // bind_exploration_schedule.cpp: the Planner's schedule
+void bind_planner(py::module_& m);      // bind_planner.cpp: Planner, the built-in Planner's rule
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "C++ core of becca_cpp: the S-Learning Engine and the simulated arm world";
@@ -54,4 +55,5 @@ PYBIND11_MODULE(_core, m) {
   bind_arm_geometry(m);
   bind_random(m);
   bind_exploration_schedule(m);
+  bind_planner(m);
 }
