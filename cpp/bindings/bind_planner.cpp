@@ -283,7 +283,7 @@ void bind_planner(py::module_& m) {
                        bool chains, std::size_t max_hops, std::size_t node_budget, std::size_t max_chains,
                        std::size_t work_budget, bool replan, bool chain_cache, std::uint64_t chain_backoff,
                        std::uint64_t chain_interval, double exploration_start, double exploration_end,
-                       double exploration_half_life) {
+                       double exploration_half_life, const std::optional<std::vector<double>>& discount_power) {
              if (!PyType_Check(decision_type.ptr()) ||
                  !PyType_IsSubtype(reinterpret_cast<PyTypeObject*>(decision_type.ptr()), &PyTuple_Type))
                throw py::type_error("decision_type: expected a tuple subclass (bc.planner.Decision)");
@@ -301,6 +301,7 @@ void bind_planner(py::module_& m) {
              c.chain_cache = chain_cache;
              c.chain_backoff = chain_backoff;
              c.chain_interval = chain_interval;
+             if (discount_power) c.discount_power = *discount_power;
              return std::make_shared<PyPlanner>(c, decision_type);
            }),
            py::arg("decision_type"), py::kw_only(), py::arg("discount") = 0.8, py::arg("failure_weight") = 1.0,
@@ -308,8 +309,9 @@ void bind_planner(py::module_& m) {
            py::arg("node_budget") = 2000, py::arg("max_chains") = 8, py::arg("work_budget") = 0,
            py::arg("replan") = false, py::arg("chain_cache") = false, py::arg("chain_backoff") = 0,
            py::arg("chain_interval") = 0, py::arg("exploration_start") = 0.3, py::arg("exploration_end") = 0.05,
-           py::arg("exploration_half_life") = 2000.0,
-           "A Planner with the given parameters (PlannerConfig; ValueError naming a bad one).")
+           py::arg("exploration_half_life") = 2000.0, py::arg("discount_power") = py::none(),
+           "A Planner with the given parameters (PlannerConfig; ValueError naming a bad one).\n"
+           "discount_power: None (std::pow) or the 17 entries of discount ** (k - 1).")
       .def("choose",
            held([](PyPlanner& p, const py::object& engine, const py::object& state, const py::object& goal,
                    const py::object& commands, const py::object& rng) { return choose(p, engine, state, goal, commands, rng); }), py::arg("engine"), py::arg("state"), py::arg("goal"), py::arg("commands"),

@@ -24,6 +24,7 @@ from typing import Callable, Tuple, Union
 import numpy as np
 
 from . import _core
+from ._core import Engine as _Engine
 from ._planner_py import (CONTINUE, DECISIONS, EXPLORE_EPSILON, EXPLORE_NO_PLAN, EXPLORE_UNFAMILIAR, FOLLOW,
                           FOLLOW_CHAIN, Decision, ExplorationSchedule, PythonPlanner, _as_schedule)
 
@@ -231,17 +232,15 @@ class Planner(PythonPlanner):
                                work_budget=self.work_budget, replan=self.replan, chain_cache=self.chain_cache,
                                chain_backoff=self.chain_backoff, chain_interval=self.chain_interval,
                                exploration_start=schedule.start, exploration_end=schedule.end,
-                               exploration_half_life=schedule.half_life)
+                               exploration_half_life=schedule.half_life,
+                               discount_power=self._discount_power.tolist())  # NumPy's table (planner.hpp)
         values = {key: self.__dict__.pop(name) for name, key in _STATE_ATTRS.items()}
         native.set_state(**values)
         self._native = native
-        if type(self).choose is Planner.choose:
-            self.__dict__["choose"] = native.choose  # the step's call goes straight to C++
 
     def _to_python(self) -> None:
         """Move the state back to the Python rule (an exploration given as a callable)."""
         native = self.__dict__.pop("_native", None)
-        self.__dict__.pop("choose", None)
         self._native = None
         if native is not None:
             values = native.get_state()
@@ -291,8 +290,9 @@ class Planner(PythonPlanner):
         chain state, the caches) is updated.
         """
         native = self._native
-        if native is not None:
+        if native is not None and type(engine) is _Engine:
             return native.choose(engine, state, goal, commands, rng)
+        # An engine-like object (a wrapper, a spy): the Python rule, on the same state.
         return super().choose(engine, state, goal, commands, rng)
 
     def get_state(self) -> dict:

@@ -1,4 +1,6 @@
-"""The Planner's fast path (``engine.plan_choice``, C++) against its reference path (NumPy).
+"""The Planner's paths against each other: the C++ rule (``bc.Planner``, ``becca::agent::Planner``),
+the Python rule's fast path (``_planner_py.PythonPlanner``: ``engine.plan_choice``) and its
+reference path (NumPy).
 
 A Planner whose ``plan_values`` is the base class's asks the Engine for its choice in one
 query; a subclass that overrides ``plan_values`` takes the NumPy path (``plan_table``,
@@ -12,6 +14,7 @@ import numpy as np
 import pytest
 
 import becca_cpp as bc
+from becca_cpp._planner_py import PythonPlanner
 from becca_cpp.planner import Planner
 
 N_BITS = 12
@@ -71,6 +74,12 @@ def assert_same(fast, reference):
 def planners(discount, failure_weight, min_score, **kwargs):
     params = dict(exploration=0.0, discount=discount, failure_weight=failure_weight, min_score=min_score, **kwargs)
     return Planner(**params), ReferencePlanner(**params)
+
+
+def python_planners(discount, failure_weight, min_score, **kwargs):
+    """The Python rule's fast path and its reference path."""
+    params = dict(exploration=0.0, discount=discount, failure_weight=failure_weight, min_score=min_score, **kwargs)
+    return PythonPlanner(**params), ReferencePlanner(**params)
 
 
 PARAMS = [(0.8, 1.0, 0.0), (1.0, 1.0, 0.0), (0.5, 0.0, 0.0), (1.0, 2.0, -0.5), (0.8, 0.5, 0.3)]
@@ -138,15 +147,19 @@ def test_fast_and_reference_paths_decide_the_same_on_random_libraries(discount, 
         else:  # another bit, or three bits (rarely all in one element: failure-only tables)
             mask[rng.choice(STATE_BITS, size=1 if draw < 0.85 else 3, replace=False)] = True
         goal = bc.Goal(mask)
-        fast, reference = planners(discount, failure_weight, min_score)
-        a = decide(fast, engine, goal, commands, trial)
+        native, reference = planners(discount, failure_weight, min_score)
+        fast, _ = python_planners(discount, failure_weight, min_score)
+        assert native._native is not None and fast._fast_query() and not reference._fast_query()
+        a = decide(native, engine, goal, commands, trial)
+        f = decide(fast, engine, goal, commands, trial)
         b = decide(reference, engine, goal, commands, trial)
         assert_same(a, b)
+        assert_same(f, b)
         kinds.add(a.kind)
-        if a.plan is not None:
+        assert not a.command.flags.writeable
+        if f.plan is not None:
             # the command returned is the Planner's registered row for those bits
-            assert a.command is fast._rows[fast._register(a.command)]
-            assert not a.command.flags.writeable
+            assert f.command is fast._rows[fast._register(f.command)]
     assert {"follow", "explore_unfamiliar", "explore_no_plan"} <= kinds
 
 
@@ -236,7 +249,7 @@ def test_replanning_restriction_agrees(discount, failure_weight, min_score):
     for trial in range(150):
         current = random_state(rng, p=0.5, commands=False)
         engine = random_engine(rng, int(rng.integers(1, 60)), current)
-        fast, reference = planners(discount, failure_weight, min_score, replan=True)
+        fast, reference = python_planners(discount, failure_weight, min_score, replan=True)
         for planner in (fast, reference):
             planner._bind(engine, commands)
         remaining = int(rng.integers(0, 7))
@@ -313,10 +326,10 @@ def test_loaded_plans_register_each_elements_command(command_bits):
     mask = np.isin(np.arange(N_BITS), command_bits)
     ids = [engine.library.add(rng.random((int(rng.integers(2, 6)), N_BITS)) < 0.5) for _ in range(40)]
     engine.observe(np.zeros(N_BITS, dtype=bool), None)
-    planner = Planner()
+    planner = PythonPlanner()
     planner._bind(engine, bc.single_bit_commands(mask))
     assert (planner._command_span is not None) == (command_bits == [8, 9, 10, 11])
-    reference = Planner()
+    reference = PythonPlanner()
     reference._bind(engine, bc.single_bit_commands(mask))
     for sequence_id in ids:
         elements = engine.library.sequence(sequence_id)
@@ -343,3 +356,12 @@ def test_plan_choice_refuses_values_that_would_make_every_score_nan(power, failu
     powers[1] = power
     with pytest.raises(ValueError, match=match):
         engine.plan_choice(goal, commands.any(axis=0), powers, failure_weight)
+
+
+@pytest.mark.parametrize("discount", [0.8, 0.5, 0.95, 1.0, 0.3, 0.123456789])
+def test_the_cpp_rule_weighs_with_numpys_discount_table(discount):
+    # NumPy's power may differ from the C library's pow in the last bit (SIMD code): bc.Planner
+    # hands its NumPy table to the C++ rule, which otherwise computes std::pow.
+    planner = Planner(discount=discount)
+    assert planner._native.discount_power == planner._discount_power.tolist()
+    assert bc._core.Planner(bc.Decision, discount=discount).discount_power == [discount ** (k - 1.0) for k in range(17)]

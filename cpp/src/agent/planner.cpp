@@ -30,6 +30,13 @@ void PlannerConfig::validate() const {
   if (!(failure_weight >= 0.0) || std::isinf(failure_weight))
     fail("Planner.failure_weight: expected a finite number >= 0, got " + number(failure_weight));
   if (std::isnan(min_score)) fail("Planner.min_score: expected a number, got nan");
+  if (!discount_power.empty()) {
+    if (discount_power.size() != kMaxSequenceLength + 1)
+      fail("Planner.discount_power: expected " + std::to_string(kMaxSequenceLength + 1) + " entries (or none), got " +
+           std::to_string(discount_power.size()));
+    for (const double power : discount_power)
+      if (!std::isfinite(power)) fail("Planner.discount_power: expected finite values, got " + number(power));
+  }
   try {
     limits().validate();
   } catch (const std::invalid_argument& error) {
@@ -42,9 +49,12 @@ Planner<W>::Planner(PlannerConfig config) : config_(std::move(config)) {
   config_.validate();
   weighing_.failure_weight = config_.failure_weight;
   // discount ** (k - 1) for k = 0..16, as Python's float ** (the C library's pow).
-  weighing_.discount_power.resize(kMaxSequenceLength + 1);
-  for (std::size_t k = 0; k <= kMaxSequenceLength; ++k)
-    weighing_.discount_power[k] = std::pow(config_.discount, static_cast<double>(k) - 1.0);
+  weighing_.discount_power = config_.discount_power;
+  if (weighing_.discount_power.empty()) {
+    weighing_.discount_power.resize(kMaxSequenceLength + 1);
+    for (std::size_t k = 0; k <= kMaxSequenceLength; ++k)
+      weighing_.discount_power[k] = std::pow(config_.discount, static_cast<double>(k) - 1.0);
+  }
 }
 
 template <std::size_t W>

@@ -55,6 +55,13 @@ struct PlannerConfig {
   // Finite, >= 0. A sequence predicting no goal counts -failure_weight * weight against its
   // command. 1.0: one recorded failure outweighs the plan it disproved (paper, II-B).
   double failure_weight = 1.0;
+  // The weighing's table, discount^(k - 1) for k = 0..kMaxSequenceLength. Empty (the default):
+  // std::pow(discount, k - 1.0), the C library's pow, as Python's float ** computes it. Python's
+  // bc.Planner gives NumPy's table instead (discount ** (arange(17) - 1.0)), which NumPy may
+  // compute with SIMD code that differs from pow in the last bit (on AVX-512 machines, at
+  // k = 3 and 9 for 0.8): so the C++ rule decides exactly as the Python rule did. Else 17
+  // finite entries.
+  std::vector<double> discount_power;
   // Not NaN. A command's net score must exceed it for its plan to be followed (0: more
   // evidence for than against).
   double min_score = 0.0;
