@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArmBatch', 'ArmParams', 'ArmWorld', 'BitStatistics', 'Chain', 'ChainLimits', 'CoActivation', 'Engine', 'ExplorationSchedule', 'Goal', 'JointRange', 'LearningParams', 'MAX_BITS', 'MAX_SEQUENCE_LENGTH', 'PCG64Random', 'Plan', 'PlanNarrowing', 'RecordingParams', 'SUBTASK_A', 'SUBTASK_B', 'SequenceInfo', 'SequenceLibrary', 'SimulationError', 'arm_command_increments', 'arm_forward_kinematics', 'arm_hand_positions']
+__all__: list[str] = ['ArmBatch', 'ArmParams', 'ArmWorld', 'BitStatistics', 'Chain', 'ChainLimits', 'CoActivation', 'Engine', 'ExplorationSchedule', 'Goal', 'JointRange', 'LearningParams', 'MAX_BITS', 'MAX_SEQUENCE_LENGTH', 'PCG64Random', 'Plan', 'PlanNarrowing', 'Planner', 'RecordingParams', 'SUBTASK_A', 'SUBTASK_B', 'SequenceInfo', 'SequenceLibrary', 'SimulationError', 'arm_command_increments', 'arm_forward_kinematics', 'arm_hand_positions']
 class LearningParams:
     """
     Parameters of the learning rules of a SequenceLibrary or Engine (docs/algorithm.md). The
@@ -1621,6 +1621,101 @@ class ExplorationSchedule:
     def start(self) -> float:
         """
         Exploration probability at step 0.
+        """
+class Planner:
+    """
+    becca::agent::Planner, the built-in Planner's rule in C++ (bc.Planner uses it; docs/agent.md,
+    "The Planner"). choose() returns a `decision_type` (bc.planner.Decision).
+    """
+    def __init__(self, decision_type: typing.Any, *, discount: typing.SupportsFloat | typing.SupportsIndex = 0.8, failure_weight: typing.SupportsFloat | typing.SupportsIndex = 1.0, min_score: typing.SupportsFloat | typing.SupportsIndex = 0.0, chains: bool = False, max_hops: typing.SupportsInt | typing.SupportsIndex = 3, node_budget: typing.SupportsInt | typing.SupportsIndex = 2000, max_chains: typing.SupportsInt | typing.SupportsIndex = 8, work_budget: typing.SupportsInt | typing.SupportsIndex = 0, replan: bool = False, chain_cache: bool = False, chain_backoff: typing.SupportsInt | typing.SupportsIndex = 0, chain_interval: typing.SupportsInt | typing.SupportsIndex = 0, exploration_start: typing.SupportsFloat | typing.SupportsIndex = 0.3, exploration_end: typing.SupportsFloat | typing.SupportsIndex = 0.05, exploration_half_life: typing.SupportsFloat | typing.SupportsIndex = 2000.0, discount_power: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex] | None = None) -> None:
+        """
+        A Planner with the given parameters (PlannerConfig; ValueError naming a bad one).
+        discount_power: None (std::pow) or the 17 entries of discount ** (k - 1).
+        """
+    def choose(self, engine: typing.Any, state: typing.Any, goal: typing.Any, commands: typing.Any, rng: typing.Any) -> typing.Any:
+        """
+        The decision for now (a decision_type): the Engine has observed `state`; `goal` is the
+        agent's goal, `commands` the action set, `rng` a numpy Generator (or a PCG64Random).
+        """
+    def drop_chain(self) -> None:
+        """
+        Forget the chain being followed, the cached empty searches and the search waits.
+        """
+    def get_state(self) -> dict:
+        """
+        The state as bc.Planner.get_state returns it.
+        """
+    def reset(self) -> None:
+        """
+        Forget the last decision and any chain (caches and the clock are kept).
+        """
+    def set_exploration(self, start: typing.SupportsFloat | typing.SupportsIndex, end: typing.SupportsFloat | typing.SupportsIndex, half_life: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        """
+        Replace the exploration schedule.
+        """
+    def set_state(self, *, steps: typing.SupportsInt | typing.SupportsIndex, last_decision: str | None, last_plan_id: typing.SupportsInt | typing.SupportsIndex | None, subgoal: typing.Any, chain_rest: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], chain_final_steps: typing.SupportsInt | typing.SupportsIndex, chains_started: typing.SupportsInt | typing.SupportsIndex, junctions_reached: typing.SupportsInt | typing.SupportsIndex, follow_steps: typing.SupportsInt | typing.SupportsIndex, replans: typing.SupportsInt | typing.SupportsIndex, empty_searches: typing.SupportsInt | typing.SupportsIndex, skip_searches: typing.SupportsInt | typing.SupportsIndex, next_search: typing.SupportsInt | typing.SupportsIndex) -> None:
+        """
+        Restore a state (fields as get_state's; ValueError naming a field out of bounds).
+        """
+    @property
+    def cached_sequences(self) -> int:
+        """
+        Sequences whose copy the Planner holds.
+        """
+    @property
+    def chain_final_steps(self) -> int:
+        """
+        Steps to the goal of the chain's last sequence.
+        """
+    @property
+    def chain_rest(self) -> tuple:
+        """
+        Ids of the chain's sequences still to come (a tuple).
+        """
+    @property
+    def chains_started(self) -> int:
+        """
+        Chains whose first sequence was followed.
+        """
+    @property
+    def discount_power(self) -> list[float]:
+        """
+        discount ** (k - 1) for k = 0..16, as a list.
+        """
+    @property
+    def follow_steps(self) -> int:
+        """
+        steps_to_goal of the direct plan followed.
+        """
+    @property
+    def junctions_reached(self) -> int:
+        """
+        Sub-goals reached.
+        """
+    @property
+    def last_decision(self) -> typing.Any:
+        """
+        The last decision's kind, or None.
+        """
+    @property
+    def last_plan_id(self) -> typing.Any:
+        """
+        The plan the last decision started or continued, or None.
+        """
+    @property
+    def replans(self) -> int:
+        """
+        Followed plans replaced by a shorter one.
+        """
+    @property
+    def steps(self) -> int:
+        """
+        Decisions made so far.
+        """
+    @property
+    def subgoal(self) -> typing.Any:
+        """
+        The sub-goal of the chain segment followed (a bc.Goal), or None.
         """
 def _write_file(path: typing.Any, data: bytes) -> None:
     """

@@ -25,8 +25,19 @@ import numpy as np
 
 from . import _core
 from ._core import Engine as _Engine
-from ._planner_py import (CONTINUE, DECISIONS, EXPLORE_EPSILON, EXPLORE_NO_PLAN, EXPLORE_UNFAMILIAR, FOLLOW,
-                          FOLLOW_CHAIN, Decision, ExplorationSchedule, PythonPlanner, _as_schedule)
+from ._planner_py import (
+    CONTINUE,
+    DECISIONS,
+    EXPLORE_EPSILON,
+    EXPLORE_NO_PLAN,
+    EXPLORE_UNFAMILIAR,
+    FOLLOW,
+    FOLLOW_CHAIN,
+    Decision,
+    ExplorationSchedule,
+    PythonPlanner,
+    _as_schedule,
+)
 
 __all__ = ["Decision", "ExplorationSchedule", "Planner"]
 # The decision kinds (FOLLOW, CONTINUE, ..., DECISIONS) are this module's constants too.
@@ -43,6 +54,17 @@ _STATE_ATTRS = {"steps": "steps", "last_decision": "last_decision", "last_plan_i
                 "chains_started": "chains_started", "junctions_reached": "junctions_reached",
                 "_follow_steps": "follow_steps", "replans": "replans", "_empty_searches": "empty_searches",
                 "_skip_searches": "skip_searches", "_next_search": "next_search"}
+
+
+_STATE_DOCS = {
+    "steps": "Decisions made so far (the exploration schedule's clock).",
+    "last_decision": "The last decision's kind (one of DECISIONS), or None.",
+    "last_plan_id": "Id of the plan the last decision started or continued, else None.",
+    "subgoal": "The sub-goal of the chain segment being followed (a bc.Goal), or None.",
+    "chains_started": "Chains whose first sequence was followed.",
+    "junctions_reached": "Sub-goals reached (chain segments that ended at their junction).",
+    "replans": "Followed plans replaced by a shorter one (replan).",
+}
 
 
 def _state_property(name: str, key: str) -> property:
@@ -66,6 +88,7 @@ def _state_property(name: str, key: str) -> property:
         values[key] = value
         native.set_state(**values)
 
+    get.__doc__ = _STATE_DOCS.get(name, f"The Planner's state field {key!r} (get_state).")
     return property(get, set_)
 
 
@@ -262,7 +285,7 @@ class Planner(PythonPlanner):
     def exploration(self):
         """The exploration schedule (an ExplorationSchedule or a callable step -> probability).
         Setting it to a schedule or a probability keeps the C++ rule; a callable moves the
-        Planner to the Python rule."""
+        Planner to the Python rule, where it then stays."""
         return self.__dict__["exploration"]
 
     @exploration.setter
