@@ -24,14 +24,15 @@ Needs the ``rl`` extra: ``pip install ".[rl]"`` in a checkout (stable-baselines3
 from __future__ import annotations
 
 import time
-from typing import Callable, Dict, Optional
+from typing import Callable, Optional
 
 import numpy as np
 
 __all__ = ["RL_AGENTS", "RL_LABELS", "DQN_PARAMS", "PPO_PARAMS", "missing_requirements",
            "INSTALL_HINT", "run_rl_job"]
 
-from .agents import agent_names as _agent_names, agents as _agents
+from .agents import agent_names as _agent_names
+from .agents import agents as _agents
 
 # The deep-RL entries of the agent registry (experiments/agents.py, family "rl").
 RL_AGENTS = _agent_names("reach", family="rl")
@@ -97,7 +98,7 @@ def _make_env(seed: int, first_task: str):
     reach.run_job reports it for the other agents; ``reset_infos_`` holds the hand and joint
     angles after the reset (the start of the first hand path of Fig. 3). One C++ call steps the
     arm (bc.ArmBatch), without Gymnasium's wrappers or SB3's DummyVecEnv in between; the
-    transitions SB3 sees are those of ArmReachEnv (tests/python/test_arm_vector_env.py).
+    transitions SB3 sees are those of ArmReachEnv (tests/python/gym_env/test_arm_vector_env.py).
     """
     from becca_cpp.gym import ArmReachVectorEnv, sb3_vec_env
 
