@@ -10,9 +10,10 @@ reference is a subclass whose ``plan_values`` is the base formula, run on random
 failures only, on empty tables, and with the re-planning restriction.
 """
 
-import becca_cpp as bc
 import numpy as np
 import pytest
+
+import becca_cpp as bc
 from becca_cpp._planner_py import PythonPlanner
 from becca_cpp.planner import Planner
 

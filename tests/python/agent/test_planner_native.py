@@ -5,9 +5,10 @@ the same state and the same decisions."""
 import copy
 import pickle
 
-import becca_cpp as bc
 import numpy as np
 import pytest
+
+import becca_cpp as bc
 from becca_cpp import worlds
 from becca_cpp._planner_py import PythonPlanner
 
