@@ -5,7 +5,7 @@
 //
 // The random generator: a numpy Generator is drawn from through its bit generator's C
 // interface (the "BitGenerator" capsule, numpy/random/bitgen.h: next_double is what
-// Generator.random() returns), so the C++ Planner draws from the Agent's own numpy generator
+// Generator.random() returns; drawn under bit_generator.lock, as numpy draws), so the C++ Planner draws from the Agent's own numpy generator
 // and `agent.rng` stays numpy's. A _core.PCG64Random is drawn from directly; any other object
 // with random() is called back.
 //
@@ -46,9 +46,20 @@ struct NumpyBitGen {
   std::uint64_t (*next_raw)(void*);
 };
 
+// A numpy generator's bit generator and its lock (numpy's Generator methods hold
+// bit_generator.lock while they draw; so does this, so a draw never interleaves with another
+// thread's bulk draw from the same generator, which numpy makes with the GIL released).
+struct NumpySource {
+  NumpyBitGen* bitgen = nullptr;
+  py::object lock;
+};
+
 double draw_numpy(void* self) {
-  auto* bitgen = static_cast<NumpyBitGen*>(self);
-  return bitgen->next_double(bitgen->state);
+  auto* source = static_cast<NumpySource*>(self);
+  source->lock.attr("acquire")();
+  const double value = source->bitgen->next_double(source->bitgen->state);
+  source->lock.attr("release")();
+  return value;
 }
 
 double draw_python(void* self) {
@@ -75,7 +86,7 @@ struct PyPlanner {
   py::object subgoal_obj = py::none();  // the current sub-goal as a bc.Goal (same object while it lasts)
   py::object rng_obj;        // the last generator and its bit generator's capsule
   py::object rng_capsule;
-  NumpyBitGen* bitgen = nullptr;
+  NumpySource numpy_source;
   std::mutex mutex;
 
   PyPlanner(const ba::PlannerConfig& c, py::object decision) : config(c), decision_type(std::move(decision)) {
@@ -110,18 +121,20 @@ struct PyPlanner {
       return ba::RandomSource(*rng.cast<std::shared_ptr<ba::PCG64>>());
     }
     if (!rng_obj || rng_obj.ptr() != rng.ptr()) {
-      bitgen = nullptr;
+      numpy_source = NumpySource{};
       rng_capsule = py::object();
       rng_obj = rng;
       if (py::hasattr(rng, "bit_generator")) {
-        py::object capsule = rng.attr("bit_generator").attr("capsule");
-        if (PyCapsule_IsValid(capsule.ptr(), "BitGenerator")) {
-          bitgen = static_cast<NumpyBitGen*>(PyCapsule_GetPointer(capsule.ptr(), "BitGenerator"));
+        py::object bit_generator = rng.attr("bit_generator");
+        py::object capsule = bit_generator.attr("capsule");
+        if (PyCapsule_IsValid(capsule.ptr(), "BitGenerator") && py::hasattr(bit_generator, "lock")) {
+          numpy_source.bitgen = static_cast<NumpyBitGen*>(PyCapsule_GetPointer(capsule.ptr(), "BitGenerator"));
+          numpy_source.lock = bit_generator.attr("lock");
           rng_capsule = capsule;
         }
       }
     }
-    if (bitgen != nullptr) return ba::RandomSource(bitgen, draw_numpy);
+    if (numpy_source.bitgen != nullptr) return ba::RandomSource(&numpy_source, draw_numpy);
     if (!py::hasattr(rng, "random")) throw py::type_error("rng: expected a numpy Generator or an object with random()");
     return ba::RandomSource(rng.ptr(), draw_python);
   }

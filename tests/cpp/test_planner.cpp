@@ -268,3 +268,32 @@ TEST(Planner, TheDiscountTableIsPowOfTheDiscount) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(PlannerConfig, AGivenDiscountTableReplacesPow) {
+  PlannerConfig c;
+  c.discount_power = std::vector<double>(17, 0.5);
+  Planner<64> planner(c);
+  EXPECT_EQ(planner.discount_power(), c.discount_power);
+  c.discount_power.resize(16);
+  EXPECT_NE(invalid_message(c).find("Planner.discount_power"), std::string::npos);
+  c.discount_power = std::vector<double>(17, std::nan(""));
+  EXPECT_NE(invalid_message(c).find("Planner.discount_power"), std::string::npos);
+}
+
+// The width is a template parameter: the same rule at 256 bits (state bits beyond 64).
+TEST(Planner, TheRuleIsTheSameAtAWiderWidth) {
+  Engine<256> engine(LearningParams{}, 200);
+  const auto at = [](std::initializer_list<int> b) { return becca_test::bits<256>(b); };
+  engine.observe(at({100}));
+  const auto id = engine.library().add({at({100}), at({150, 199})}).id;
+  Planner<256> planner(no_exploration());
+  PCG64 rng(9);
+  const auto d = planner.choose(engine, at({100}), Goal<256>(at({150})), {State<256>(), at({198}), at({199})}, rng);
+  EXPECT_EQ(d.kind, DecisionKind::follow);
+  EXPECT_EQ(*d.plan, id);
+  EXPECT_EQ(d.command, at({199}));
+}
+
+}  // namespace
