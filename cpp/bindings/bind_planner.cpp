@@ -10,7 +10,9 @@
 // with random() is called back.
 //
 // Locks and the GIL: the Planner's own mutex, then the engine's, both taken with Locked (never
-// waiting with the GIL held). The GIL is held during choose: the numpy generator is Python's.
+// waiting with the GIL held). The C++ choose runs with the GIL released (a long chain search
+// does not stall other Python threads); a random draw takes the GIL back for its moment, as the
+// numpy generator (or a Python random()) is Python's.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -54,7 +56,9 @@ struct NumpySource {
   py::object lock;
 };
 
+// Both draws are made from choose, which runs with the GIL released: they take it back.
 double draw_numpy(void* self) {
+  py::gil_scoped_acquire gil;
   auto* source = static_cast<NumpySource*>(self);
   source->lock.attr("acquire")();
   const double value = source->bitgen->next_double(source->bitgen->state);
@@ -63,8 +67,15 @@ double draw_numpy(void* self) {
 }
 
 double draw_python(void* self) {
+  py::gil_scoped_acquire gil;
   py::handle rng(static_cast<PyObject*>(self));
   return rng.attr("random")().cast<double>();
+}
+
+// A _core.PCG64Random is C++'s, but Python threads may draw from it too: under the GIL.
+double draw_pcg64(void* self) {
+  py::gil_scoped_acquire gil;
+  return static_cast<ba::PCG64*>(self)->random();
 }
 
 // One width's Planner, with the read-only numpy rows of the commands it has returned.
@@ -118,7 +129,7 @@ struct PyPlanner {
   ba::RandomSource random_source(const py::object& rng) {
     if (py::isinstance<ba::PCG64>(rng)) {
       rng_obj = py::object();
-      return ba::RandomSource(*rng.cast<std::shared_ptr<ba::PCG64>>());
+      return ba::RandomSource(rng.cast<std::shared_ptr<ba::PCG64>>().get(), draw_pcg64);
     }
     if (!rng_obj || rng_obj.ptr() != rng.ptr()) {
       numpy_source = NumpySource{};
@@ -200,7 +211,14 @@ py::object choose(PyPlanner& p, const py::object& engine_obj, const py::handle& 
       p.commands_obj = commands;
       p.n_bits = n_bits;
     }
-    const ba::Decision<W> d = s.planner.choose(es.engine(), st, g, s.commands, source);
+    std::optional<ba::Decision<W>> decided;
+    {
+      // Everything choose reads is C++'s (the planner and the engine under their mutexes, the
+      // goal held by `goal`); only a draw needs Python, and takes the GIL back for it.
+      py::gil_scoped_release release;
+      decided = s.planner.choose(es.engine(), st, g, s.commands, source);
+    }
+    const ba::Decision<W>& d = *decided;
     if (!s.planner.subgoal())
       p.subgoal_obj = py::none();
     else if (d.kind == ba::DecisionKind::follow_chain || p.subgoal_obj.is_none())
