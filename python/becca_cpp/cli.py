@@ -101,8 +101,8 @@ def _agent_names(all_agents, extra_agents=()):
     """An argparse type: a comma-separated list of agent names (or "all" = ``all_agents``);
     ``extra_agents`` are accepted by name but not part of "all"."""
     known = tuple(all_agents) + tuple(extra_agents)
-    aliases = {alias: spec.name for experiment in ("reach", "goals") for spec in _registry().agents(experiment)
-               for alias in spec.aliases if spec.name in known}
+    renamed = {old: new for experiment in ("reach", "goals")
+               for old, new in _registry().RENAMED.get(experiment, {}).items() if new in known}
 
     def parse(text: str) -> List[str]:
         names = [t.strip() for t in text.split(",") if t.strip()]
@@ -110,8 +110,9 @@ def _agent_names(all_agents, extra_agents=()):
             raise argparse.ArgumentTypeError("expected an agent name")
         if names == ["all"]:
             return list(all_agents)
-        names = [aliases.get(n, n) for n in names]
         bad = [n for n in names if n not in known]
+        if bad and bad[0] in renamed:
+            raise argparse.ArgumentTypeError(f"agent {bad[0]!r} is now named {renamed[bad[0]]!r}")
         if bad:
             raise argparse.ArgumentTypeError(
                 f"unknown agent {bad[0]!r}; choose from {', '.join(known)}, all, or a comma-separated list")
@@ -157,6 +158,10 @@ def add_reach_parser(subparsers) -> None:
                         "shrinks with it (1000 * S iterations), keeping 10 + 5 + 5 blocks")
     p.add_argument("--block", type=_positive_int, default=None, metavar="N",
                    help="iterations per block (default 1000 * scale); every epoch must be a multiple of it")
+    from .experiments import protocols
+    p.add_argument("--protocol", choices=protocols.protocol_names(), default="paper", metavar="NAME",
+                   help="which targets in which order: " + protocols.describe() + " (default paper); "
+                        "--scale and --block apply to every epoch")
     p.add_argument("--workers", type=_workers, default=None, metavar="N",
                    help=f"worker processes, at most {MAX_WORKERS} (default: the number of CPUs); "
                         "1 runs in this process")
@@ -169,7 +174,7 @@ def _run_reach(args, argv) -> int:
     from .experiments import reach
 
     try:
-        protocol = reach.Protocol.paper(scale=args.scale, block=args.block)
+        protocol = reach.Protocol.named(args.protocol, scale=args.scale, block=args.block)
     except ValueError as error:
         args.parser.error(str(error))
     _check_common(args)

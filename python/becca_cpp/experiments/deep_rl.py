@@ -24,7 +24,7 @@ Needs the ``rl`` extra: ``pip install ".[rl]"`` in a checkout (stable-baselines3
 from __future__ import annotations
 
 import time
-from typing import Callable, Optional
+from typing import Any, Callable, Dict, Optional
 
 import numpy as np
 
@@ -41,7 +41,7 @@ INSTALL_HINT = 'pip install ".[rl]" in the becca-cpp checkout'
 
 # DQN (Mnih et al. 2015) as in SB3, MlpPolicy (two hidden layers of 64, ReLU: SB3's default).
 # The protocol is 20,000 steps in all, so the values are scaled to that budget:
-DQN_PARAMS = {
+DQN_PARAMS: Dict[str, Any] = {
     "learning_rate": 1e-3,          # Adam step; SB3's DQN default is 1e-4, 1e-3 is its
                                     # classic-control setting (rl-zoo CartPole), for a short run
     "buffer_size": 20_000,          # transitions kept: the whole run (nothing is forgotten)
@@ -62,7 +62,7 @@ DQN_PARAMS = {
 # PPO (Schulman et al. 2017) with SB3's defaults, MlpPolicy (64-64, tanh). n_steps 2048 gives
 # 9 policy updates over the 20,000 steps (the last 1,568 steps are collected but not trained
 # on); nothing is changed for the protocol.
-PPO_PARAMS = {
+PPO_PARAMS: Dict[str, Any] = {
     "learning_rate": 3e-4,
     "n_steps": 2048,
     "batch_size": 64,
@@ -88,7 +88,16 @@ def missing_requirements() -> Optional[str]:
             f"install them with {INSTALL_HINT}")
 
 
-def _make_env(seed: int, first_task: str):
+def _env_task(task: str):
+    """The task as the Gymnasium environment takes it: the names "A" and "B" as they are, the
+    other tasks of ``becca reach --protocol`` (experiments/protocols.py) as their targets."""
+    if task in ("A", "B"):
+        return task
+    from .protocols import task_targets
+    return [list(t) for t in task_targets(task)]
+
+
+def _make_env(seed: int, first_task):
     """The job's arm as a one-arm ArmReachVectorEnv seen by SB3 (becca_cpp.gym.sb3_vec_env).
 
     SB3 seeds the environment's first reset with the model seed; the other agents of the
@@ -109,6 +118,7 @@ def _model(name: str, env, seed: int):
     import stable_baselines3 as sb3
     from stable_baselines3.common.logger import Logger
 
+    model: Any
     if name == "dqn":
         model = sb3.DQN("MlpPolicy", env, seed=seed, device="cpu", verbose=0, **DQN_PARAMS)
     elif name == "ppo":
@@ -134,7 +144,7 @@ def run_rl_job(job, agent_seed: int, hand_paths: Callable,
     torch.set_num_threads(1)  # 2 shared cores; one job per worker process
     started = time.perf_counter()
     protocol = job.protocol
-    env = _make_env(job.seed, protocol.epochs[0].task)
+    env = _make_env(job.seed, _env_task(protocol.epochs[0].task))
     model = _model(job.agent, env, agent_seed)
 
     # Epoch boundaries in steps: after step boundary[i] the task becomes epochs[i + 1].task.
@@ -159,7 +169,7 @@ def run_rl_job(job, agent_seed: int, hand_paths: Callable,
             epoch = int(np.searchsorted(boundaries, done, side="right"))
             if done in boundaries and epoch < len(protocol.epochs):
                 # Only the world changes; the model is neither reset nor told (paper IV).
-                env.vector_env.set_task(protocol.epochs[epoch].task)
+                env.vector_env.set_task(_env_task(protocol.epochs[epoch].task))
             # Stop at the protocol's end: PPO collects whole rollouts of n_steps and would
             # otherwise run on to the next multiple of 2048 (the last partial rollout is not
             # trained on).
