@@ -41,7 +41,7 @@ class ExplorationSchedule:
     start : float in [0, 1], default 0.3
         Exploration probability at step 0. Early plans are few and short-sighted; nearly one
         decision in three off-plan keeps finding other routes to the goal. On the corridor
-        test world (docs/agent.md, "Tuning") 0.3 reached as many goals late in the run as 0.1
+        test world (docs/lab/rounds/round00.md, "Tuning") 0.3 reached as many goals late in the run as 0.1
         and got stuck less often across seeds.
     end : float in [0, 1], default 0.05
         Long-run exploration probability: a little babbling never stops, so a plan that has

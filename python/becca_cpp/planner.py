@@ -155,7 +155,7 @@ class Planner(PythonPlanner):
         0.8**3 = 0.51 of one reaching it next step, so shorter plans win unless the longer one
         is clearly better established (its weight is higher). 0.8 makes a 4-step plan with
         weight 2 (reinforced once) beat a 1-step plan seen once. A reasoned value: on the
-        corridor and the arm 0.5 and 0.95 gave the same results (docs/agent.md, "Tuning").
+        corridor and the arm 0.5 and 0.95 gave the same results (docs/lab/rounds/round00.md, "Tuning").
     failure_weight : float >= 0, default 1.0
         How much a failure prediction counts against a command, relative to a success plan of
         the same weight reaching the goal next step. 1.0 (equal footing) means one recorded
@@ -169,7 +169,7 @@ class Planner(PythonPlanner):
         Look for chained plans when no direct plan is good enough (see above). Off by default,
         which keeps the paper's Planner; ``Agent.for_world``'s "best" preset (the arm's
         default) turns it on, with continual recording over a view of the state that recurs
-        (docs/agent.md, "Defaults and presets"): without such a view it changed nothing on the arm.
+        (docs/agent.md, "Presets"; measurements: docs/lab/rounds/round00.md, "Defaults and presets"): without such a view it changed nothing on the arm.
     max_hops : int >= 1, default 3
         Longest chain, in sequences (the Engine's ``chains`` default; its limits,
         ``bc.ChainLimits``, are the ones checked). 1 finds only direct plans, so chains

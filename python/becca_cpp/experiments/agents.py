@@ -112,7 +112,7 @@ COARSE_GROUPS = ("target_x", "target_y", "shoulder_coarse", "elbow_coarse")
 
 # The "coarse view" of becca goals' *_coarse agents (Agent observation_mask, plus the command
 # bits): Table I without the fine joint angles, the velocities and the fine angular error, so
-# that states recur (5,000 random movements: 461 distinct such states, docs/agent.md "Tuning").
+# that states recur (5,000 random movements: 461 distinct such states, docs/lab/rounds/round00.md, "Tuning").
 COARSE_VIEW = ("target_x", "target_y", "target_radial_error", "target_angular_error",
                "shoulder_coarse", "elbow_coarse")
 
@@ -163,7 +163,7 @@ def _reach_default(world, seed, **overrides):
 # the bits that say where the target is relative to the hand (CONTEXTS[DEFAULT_REL_CONTEXT]), a
 # prior named by hand. It is not the default (which names nothing): it measures what the default
 # would gain from contexts in relative terms, which it does not find in the bits by itself
-# (docs/agent.md, "Sixteenth round"). It shares the default's seed stream, so the two differ only
+# (docs/lab/rounds/round16.md). It shares the default's seed stream, so the two differ only
 # by the prior.
 DEFAULT_REL_CONTEXT = "relative_fine"
 
@@ -239,7 +239,7 @@ _REACH = (
     AgentSpec("default_rel", "S-Learning, the default with a relative context",
               "the default agent with its learned contexts restricted to the bits of where the target is "
               "relative to the hand (learned_context within relative_fine; a prior named by hand, so not "
-              "the default; docs/agent.md, \"Sixteenth round\")",
+              "the default; docs/lab/rounds/round16.md)",
               _reach_default_rel, stream=name_stream("default"), family="sl", cost_ms=0.1),
     AgentSpec("slc", "S-Learning with context projection",
               "S-Learning with context projection (an interpretation beyond the paper: goal-reaching "

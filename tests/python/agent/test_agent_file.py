@@ -1,4 +1,4 @@
-"""The agent file (docs/file-formats.md, "Agent files"): a whole Agent in one file.
+"""The agent file (docs/file-formats.md, "Agent file"): a whole Agent in one file.
 
 A loaded agent must continue exactly where the saved one stopped: the same commands, step for
 step, from the same world state. The same holds for pickle and copy.deepcopy, which go through

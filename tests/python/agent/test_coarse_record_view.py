@@ -1,4 +1,4 @@
-"""The coarse recording view (docs/agent.md, "Coarse recording view"): bc.CoActivation and the
+"""The coarse recording view (docs/algorithm.md, "Coarse recording view"): bc.CoActivation and the
 Agent's ``coarse_record_view`` keyword."""
 import threading
 

@@ -19,7 +19,7 @@ namespace becca::agent {
 
 struct ExplorationSchedule {
   // Exploration probability at step 0, in [0, 1]. 0.3: on the corridor test world nearly one
-  // decision in three off-plan kept finding other routes (docs/agent.md, "Tuning").
+  // decision in three off-plan kept finding other routes (docs/lab/rounds/round00.md, "Tuning").
   double start = 0.3;
   // Long-run exploration probability, in [0, 1] (same measurement; the "learned" preset uses 0).
   double end = 0.05;
