@@ -173,8 +173,8 @@ def test_agent_for_world_uses_the_worlds_commands_and_goal():
 
 def test_s_learning_agent_learns_frozen_lake():
     # Non-slippery 4x4 FrozenLake, 3000 steps. A uniform random policy reaches the goal about
-    # 0-2 times per 500 steps (measured, seeds 0-3); the agent reached it 11-25 times in the
-    # last 500 steps on seeds 0, 2, 3 (7 on seed 1).
+    # 0-2 times per 500 steps (measured, seeds 0-3); the default agent reached it 66-69 times
+    # in the last 500 steps on seeds 0-3 (measured 2026-12-25; the bound below is loose on purpose).
     world = GymWorld(frozen_lake(), seed=0)
     agent = bc.Agent.for_world(world, seed=0)
     record = bc.run(world, agent, 3000)
