@@ -36,6 +36,9 @@ set_target_properties(becca_arm PROPERTIES EXPORT_NAME arm POSITION_INDEPENDENT_
 add_library(becca_agent STATIC
   src/agent/random.cpp
   src/agent/exploration_schedule.cpp
+  src/agent/coarse_record_view.cpp
+  src/agent/learned_projection.cpp
+  src/agent/goal_replay.cpp
 )
 add_library(becca::agent ALIAS becca_agent)
 target_include_directories(becca_agent PUBLIC

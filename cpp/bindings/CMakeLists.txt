@@ -14,6 +14,10 @@ pybind11_add_module(_core MODULE
   bind_arm_geometry.cpp
   bind_random.cpp
   bind_exploration_schedule.cpp
+  bind_context_projection.cpp
+  bind_coarse_record_view.cpp
+  bind_learned_projection.cpp
+  bind_goal_replay.cpp
 )
 target_link_libraries(_core PRIVATE becca::core becca::arm becca::agent)
 target_compile_definitions(_core PRIVATE BECCA_VERSION="${PROJECT_VERSION}")

@@ -18,7 +18,10 @@
 
 #include "becca/core/bit_statistics.hpp"
 #include "becca/core/co_activation.hpp"
+#include "becca/agent/learned_projection.hpp"  // narrowing_step
 #include "becca/core/narrowing.hpp"
+#include "py_bit_statistics.hpp"
+#include "py_co_activation.hpp"
 #include "common.hpp"
 #include "library.hpp"
 #include "state_conversion.hpp"
@@ -26,306 +29,16 @@
 namespace py = pybind11;
 using becca_bindings::to_bitset;
 using becca_bindings::to_numpy;
+using becca_bindings::int_field;
+using becca_bindings::int_array_field;
+using becca_bindings::PyCoActivation;
+using becca_bindings::PyBitStatistics;
 
 namespace {
 
 constexpr std::size_t kWidth = becca_bindings::kMaxBits;
 using Stats = becca::BitStatistics<kWidth>;
 using S = becca::State<kWidth>;
-
-becca::ProjectionRule make_rule(double min_frequency, double min_recurrence, double min_lift, bool by_lift,
-                                double max_frequency) {
-  becca::ProjectionRule rule;
-  rule.by_lift = by_lift;
-  rule.max_frequency = max_frequency;
-  rule.min_frequency = min_frequency;
-  rule.min_recurrence = min_recurrence;
-  rule.min_lift = min_lift;
-  try {
-    rule.validate();
-  } catch (const std::invalid_argument& e) {
-    throw py::value_error(e.what());
-  }
-  return rule;
-}
-
-// An integer field of a set_state dict: an int (or an object with __index__, e.g. a numpy int)
-// that fits in int64; anything else (a float, a string, a huge int) raises ValueError.
-std::int64_t int_field(const py::dict& d, const char* key, const char* owner) {
-  py::object value = d[key];
-  if (py::isinstance<py::bool_>(value))
-    throw py::value_error(std::string(owner) + ".set_state: '" + key + "' must be an int, got a bool");
-  PyObject* index = PyNumber_Index(value.ptr());
-  if (!index) {
-    PyErr_Clear();
-    throw py::value_error(std::string(owner) + ".set_state: '" + key + "' must be an int, got " +
-                          py::repr(value).cast<std::string>());
-  }
-  const long long out = PyLong_AsLongLong(index);
-  Py_DECREF(index);
-  if (out == -1 && PyErr_Occurred()) {
-    PyErr_Clear();
-    throw py::value_error(std::string(owner) + ".set_state: '" + key + "' is out of range");
-  }
-  return out;
-}
-
-// A counts array of a set_state dict, as int64: refused unless its dtype is an integer type (a
-// float array would be cut down to integers without a word).
-py::array_t<std::int64_t> int_array_field(const py::dict& d, const char* key, const char* owner) {
-  py::array a = py::array::ensure(d[key]);
-  if (!a || (a.dtype().kind() != 'i' && a.dtype().kind() != 'u'))
-    throw py::value_error(std::string(owner) + ".set_state: '" + key + "' must be an array of integer counts");
-  return py::array_t<std::int64_t, py::array::forcecast>::ensure(a);
-}
-
-class PyBitStatistics {
- public:
-  explicit PyBitStatistics(std::int64_t n_bits) : stats_(becca_bindings::checked_n_bits(n_bits)) {}
-
-  std::size_t n_bits() const { return stats_.n_bits(); }
-
-  void observe(const py::handle& state) {
-    const S s = to_bitset<kWidth>(state, n_bits(), "state");
-    std::lock_guard<std::mutex> lock(mutex_);
-    stats_.observe(s);
-  }
-
-  void observe_goal_history(const py::handle& states) {
-    const std::vector<S> history = to_states(states, "states");
-    std::lock_guard<std::mutex> lock(mutex_);
-    stats_.observe_goal_history(history.begin(), history.end());
-  }
-
-  std::uint64_t states() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return stats_.states();
-  }
-  std::uint64_t goal_states() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return stats_.goal_states();
-  }
-
-  py::array_t<double> frequencies() const {
-    py::array_t<double> out(static_cast<py::ssize_t>(n_bits()));
-    auto w = out.mutable_unchecked<1>();
-    std::lock_guard<std::mutex> lock(mutex_);
-    for (std::size_t b = 0; b < n_bits(); ++b) w(b) = stats_.frequency(b);
-    return out;
-  }
-  py::array_t<double> lifts() const {
-    py::array_t<double> out(static_cast<py::ssize_t>(n_bits()));
-    auto w = out.mutable_unchecked<1>();
-    std::lock_guard<std::mutex> lock(mutex_);
-    for (std::size_t b = 0; b < n_bits(); ++b) w(b) = stats_.lift(b);
-    return out;
-  }
-
-  py::array_t<bool> project(const py::handle& state, double min_frequency, double min_recurrence, double min_lift,
-                            const py::handle& exclude, bool by_lift, double max_frequency) const {
-    const becca::ProjectionRule rule = make_rule(min_frequency, min_recurrence, min_lift, by_lift, max_frequency);
-    const S s = to_bitset<kWidth>(state, n_bits(), "state");
-    const S x = exclude.is_none() ? S{} : to_bitset<kWidth>(exclude, n_bits(), "exclude");
-    S out;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      out = stats_.project(s, rule, x);
-    }
-    return to_numpy<kWidth>(out, n_bits());
-  }
-
-  py::list projected_tails(const py::handle& history, double min_frequency, double min_recurrence, double min_lift,
-                           const py::handle& exclude, bool by_lift, double max_frequency) const {
-    const becca::ProjectionRule rule = make_rule(min_frequency, min_recurrence, min_lift, by_lift, max_frequency);
-    const std::vector<S> states = to_states(history, "history");
-    const S x = exclude.is_none() ? S{} : to_bitset<kWidth>(exclude, n_bits(), "exclude");
-    std::vector<std::vector<S>> tails;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      tails = becca::projected_tails<kWidth>(states, stats_, rule, x);
-    }
-    py::list out;
-    for (const auto& tail : tails) {
-      py::array_t<bool> a({static_cast<py::ssize_t>(tail.size()), static_cast<py::ssize_t>(n_bits())});
-      auto w = a.mutable_unchecked<2>();
-      for (std::size_t i = 0; i < tail.size(); ++i)
-        for (std::size_t b = 0; b < n_bits(); ++b) w(i, b) = tail[i][b];
-      out.append(a);
-    }
-    return out;
-  }
-
-  py::array_t<bool> erase_loops(const py::handle& history, double min_frequency, double min_recurrence,
-                                double min_lift, const py::handle& exclude, bool by_lift,
-                                double max_frequency) const {
-    const becca::ProjectionRule rule = make_rule(min_frequency, min_recurrence, min_lift, by_lift, max_frequency);
-    const std::vector<S> states = to_states(history, "history");
-    const S x = exclude.is_none() ? S{} : to_bitset<kWidth>(exclude, n_bits(), "exclude");
-    std::vector<S> kept;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      kept = becca::erase_loops<kWidth>(states, stats_, rule, x);
-    }
-    py::array_t<bool> a({static_cast<py::ssize_t>(kept.size()), static_cast<py::ssize_t>(n_bits())});
-    auto w = a.mutable_unchecked<2>();
-    for (std::size_t i = 0; i < kept.size(); ++i)
-      for (std::size_t b = 0; b < n_bits(); ++b) w(i, b) = kept[i][b];
-    return a;
-  }
-
-  // becca::learn_from_goal_history on the engine's history and library. Both mutexes are
-  // taken together (std::scoped_lock: no lock-order deadlock) with the GIL released.
-  std::size_t learn_from_goal_history(const becca_bindings::PyEngine& engine, bool add_tails, bool erase_loops,
-                                      double min_frequency, double min_recurrence, double min_lift,
-                                      const py::handle& exclude, bool by_lift, double max_frequency) {
-    const becca::ProjectionRule rule = make_rule(min_frequency, min_recurrence, min_lift, by_lift, max_frequency);
-    if (engine.n_bits() != n_bits())
-      throw py::value_error("the engine has n_bits = " + std::to_string(engine.n_bits()) +
-                            ", these statistics " + std::to_string(n_bits()));
-    const S x = exclude.is_none() ? S{} : to_bitset<kWidth>(exclude, n_bits(), "exclude");
-    return engine.visit([&](const auto& slot) {
-      py::gil_scoped_release release;
-      std::scoped_lock lock(mutex_, slot.mutex());
-      auto& e = slot.engine();
-      return becca::learn_from_goal_history(e.library(), e.history().begin(), e.history().end(), stats_, rule, x,
-                                            add_tails, erase_loops);
-    });
-  }
-
-  void end_interval() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    stats_.end_interval();
-  }
-
-  std::uint64_t intervals() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return stats_.intervals();
-  }
-
-  py::array_t<bool> slow_bits(std::int64_t min_intervals, double min_share) const {
-    if (min_intervals < 0) throw py::value_error("min_intervals must be an int >= 0, got " + std::to_string(min_intervals));
-    if (!(min_share >= 0.0 && min_share <= 1.0))
-      throw py::value_error("min_share must be in [0, 1], got " + std::to_string(min_share));
-    S out;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      out = stats_.slow_bits(static_cast<std::uint64_t>(min_intervals), min_share);
-    }
-    return to_numpy<kWidth>(out, n_bits());
-  }
-
-  py::dict get_state() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const auto n = static_cast<py::ssize_t>(n_bits());
-    py::dict d;
-    d["n_bits"] = n_bits();
-    d["states"] = stats_.states();
-    d["goal_states"] = stats_.goal_states();
-    d["counts"] = py::array_t<std::uint64_t>(n, stats_.counts().data());
-    d["goal_counts"] = py::array_t<std::uint64_t>(n, stats_.goal_counts().data());
-    d["intervals"] = stats_.intervals();
-    d["interval_counts"] = py::array_t<std::uint64_t>(n, stats_.interval_counts().data());
-    d["throughout_counts"] = py::array_t<std::uint64_t>(n, stats_.throughout_counts().data());
-    d["interval_states"] = stats_.body_states();
-    d["interval_any"] = to_numpy<kWidth>(stats_.body_any(), n_bits());
-    d["interval_all"] = to_numpy<kWidth>(stats_.body_all(), n_bits());
-    return d;
-  }
-
-  void set_state(const py::dict& d) {
-    for (const char* key : {"n_bits", "states", "goal_states", "counts", "goal_counts"})
-      if (!d.contains(key)) throw py::value_error(std::string("BitStatistics.set_state: missing key '") + key + "'");
-    if (int_field(d, "n_bits", "BitStatistics") != static_cast<std::int64_t>(n_bits()))
-      throw py::value_error("BitStatistics.set_state: n_bits " + py::str(d["n_bits"]).cast<std::string>() +
-                            " differs from this object's " + std::to_string(n_bits()));
-    const auto read = [&](const char* key) {
-      auto a = int_array_field(d, key, "BitStatistics");
-      if (!a || a.ndim() != 1 || static_cast<std::size_t>(a.shape(0)) != n_bits())
-        throw py::value_error(std::string("BitStatistics.set_state: '") + key + "' must be " +
-                              std::to_string(n_bits()) + " counts");
-      std::vector<std::uint64_t> out(n_bits());
-      auto r = a.unchecked<1>();
-      for (std::size_t b = 0; b < n_bits(); ++b) {
-        if (r(b) < 0) throw py::value_error(std::string("BitStatistics.set_state: negative count in '") + key + "'");
-        out[b] = static_cast<std::uint64_t>(r(b));
-      }
-      return out;
-    };
-    const std::int64_t states = int_field(d, "states", "BitStatistics"),
-                       goal_states = int_field(d, "goal_states", "BitStatistics");
-    if (states < 0 || goal_states < 0) throw py::value_error("BitStatistics.set_state: negative total");
-    auto counts = read("counts");
-    auto goal_counts = read("goal_counts");
-    // The goal intervals: all six keys, or none (a state written before they were counted:
-    // no interval yet).
-    static constexpr const char* kIntervalKeys[] = {"intervals",       "interval_counts", "throughout_counts",
-                                                    "interval_states", "interval_any",    "interval_all"};
-    std::size_t present = 0;
-    for (const char* key : kIntervalKeys) present += d.contains(key) ? 1 : 0;
-    if (present != 0 && present != std::size(kIntervalKeys))
-      throw py::value_error("BitStatistics.set_state: the goal intervals need all of intervals, interval_counts, "
-                            "throughout_counts, interval_states, interval_any and interval_all");
-    std::int64_t intervals = 0, interval_states = 0;
-    std::vector<std::uint64_t> interval_counts(n_bits(), 0), throughout_counts(n_bits(), 0);
-    S interval_any, interval_all;
-    if (present != 0) {
-      intervals = int_field(d, "intervals", "BitStatistics");
-      interval_states = int_field(d, "interval_states", "BitStatistics");
-      if (intervals < 0 || interval_states < 0) throw py::value_error("BitStatistics.set_state: negative total");
-      interval_counts = read("interval_counts");
-      throughout_counts = read("throughout_counts");
-      const auto bits = [&](const char* key) {
-        py::array a = py::array::ensure(d[key]);
-        if (!a || a.dtype().kind() != 'b' || a.ndim() != 1 || static_cast<std::size_t>(a.shape(0)) != n_bits())
-          throw py::value_error(std::string("BitStatistics.set_state: '") + key + "' must be a bool array of " +
-                                std::to_string(n_bits()));
-        return to_bitset<kWidth>(a, n_bits(), key);
-      };
-      interval_any = bits("interval_any");
-      interval_all = bits("interval_all");
-    }
-    std::lock_guard<std::mutex> lock(mutex_);
-    try {
-      // Both checked before either is applied: a refused state changes nothing.
-      Stats next(n_bits());
-      next.set_counts(static_cast<std::uint64_t>(states), std::move(counts), static_cast<std::uint64_t>(goal_states),
-                      std::move(goal_counts));
-      next.set_intervals(static_cast<std::uint64_t>(intervals), std::move(interval_counts),
-                         std::move(throughout_counts), static_cast<std::uint64_t>(interval_states), interval_any,
-                         interval_all);
-      stats_ = std::move(next);
-    } catch (const std::invalid_argument& e) {
-      throw py::value_error(e.what());
-    }
-  }
-
- private:
-  std::vector<S> to_states(const py::handle& obj, const char* what) const {
-    auto arr = py::array_t<bool, py::array::forcecast>::ensure(obj);
-    if (!arr || arr.ndim() != 2 || static_cast<std::size_t>(arr.shape(1)) != n_bits())
-      throw py::value_error(std::string(what) + ": expected a 2-D array (states, " + std::to_string(n_bits()) +
-                            ") of 0/1");
-    std::vector<S> out;
-    out.reserve(static_cast<std::size_t>(arr.shape(0)));
-    auto r = arr.unchecked<2>();
-    for (py::ssize_t i = 0; i < arr.shape(0); ++i) {
-      S s;
-      for (std::size_t b = 0; b < n_bits(); ++b)
-        if (r(i, b)) s.set(b);
-      out.push_back(s);
-    }
-    return out;
-  }
-
- public:
-  // For PyPlanNarrowing, which reads the slow bits under this mutex.
-  const Stats& stats() const { return stats_; }
-  std::mutex& mutex() const { return mutex_; }
-
- private:
-  Stats stats_;
-  mutable std::mutex mutex_;
-};
 
 // bc.PlanNarrowing: becca::PlanNarrowing at the widest width, fed from an engine's judgements.
 class PyPlanNarrowing {
@@ -379,22 +92,13 @@ class PyPlanNarrowing {
       py::gil_scoped_release release;
       std::mutex dummy;  // when no statistics are given
       std::scoped_lock lock(mutex_, slot.mutex(), stats != nullptr ? stats->mutex() : dummy);
-      auto& e = slot.engine();
-      auto& library = e.library();
-      bool added = false;
-      if (const auto& j = e.last_judgement()) {
-        added = core_.judged(library, j->plan_id, j->success, [&] {
+      try {
+        return becca::agent::narrowing_step(core_, slot.engine(), plan, chain, [&] {
           return slow_ ? (not_command_ & stats->stats().slow_bits(min_intervals_, min_share_)) : not_command_;
         });
+      } catch (const std::out_of_range& e) {
+        throw py::key_error(std::string("after_step: ") + e.what());
       }
-      if (plan) {
-        if (e.history().empty()) throw std::logic_error("after_step: the engine has observed no state");
-        if (!library.contains(*plan)) throw py::key_error("after_step: no plan " + std::to_string(*plan) + " in the library");
-        core_.follow(library, *plan, becca::resize_state<kWidth>(e.history().back()));
-      } else if (chain) {
-        core_.stop();
-      }
-      return added;
     });
   }
 
@@ -496,111 +200,6 @@ class PyPlanNarrowing {
   std::uint64_t min_intervals_;
   double min_share_;
   S not_command_;
-  mutable std::mutex mutex_;
-};
-
-class PyCoActivation {
- public:
-  explicit PyCoActivation(std::int64_t n_bits) : counts_(becca_bindings::checked_n_bits(n_bits)) {}
-
-  std::size_t n_bits() const { return counts_.n_bits(); }
-
-  void observe(const py::handle& state) {
-    const S s = to_bitset<kWidth>(state, n_bits(), "state");
-    std::lock_guard<std::mutex> lock(mutex_);
-    counts_.observe(s);
-  }
-
-  std::uint64_t states() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return counts_.states();
-  }
-
-  py::array_t<std::uint64_t> pairs() const {
-    const auto n = static_cast<py::ssize_t>(n_bits());
-    py::array_t<std::uint64_t> out({n, n});
-    std::lock_guard<std::mutex> lock(mutex_);
-    std::copy(counts_.pairs().begin(), counts_.pairs().end(), out.mutable_data());
-    return out;
-  }
-
-  py::array_t<bool> coarse_view(const py::handle& exclude, std::int64_t min_support, double max_frequency,
-                                bool require_cover) const {
-    if (min_support < 1) throw py::value_error("min_support must be an int >= 1, got " + std::to_string(min_support));
-    const S x = exclude.is_none() ? S{} : to_bitset<kWidth>(exclude, n_bits(), "exclude");
-    S out;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      try {
-        out = counts_.coarse_view(x, static_cast<std::uint64_t>(min_support), max_frequency, require_cover);
-      } catch (const std::invalid_argument& e) {
-        throw py::value_error(e.what());
-      }
-    }
-    return to_numpy<kWidth>(out, n_bits());
-  }
-
-  py::array_t<bool> one_hot_group(std::int64_t bit, const py::handle& exclude, std::int64_t node_budget) const {
-    if (bit < 0 || bit >= static_cast<std::int64_t>(n_bits()))
-      throw py::index_error("bit " + std::to_string(bit) + " out of range for n_bits = " + std::to_string(n_bits()));
-    if (node_budget < 1) throw py::value_error("node_budget must be an int >= 1, got " + std::to_string(node_budget));
-    const S x = exclude.is_none() ? S{} : to_bitset<kWidth>(exclude, n_bits(), "exclude");
-    std::vector<std::size_t> group;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      group = counts_.one_hot_group(static_cast<std::size_t>(bit), x, static_cast<std::size_t>(node_budget));
-    }
-    S out;
-    for (std::size_t b : group) out.set(b);
-    return to_numpy<kWidth>(out, n_bits());
-  }
-
-  py::dict get_state() const {
-    const auto n = static_cast<py::ssize_t>(n_bits());
-    py::array_t<std::uint64_t> pairs({n, n});
-    std::uint64_t states = 0;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);  // one lock: the total and the counters agree
-      states = counts_.states();
-      std::copy(counts_.pairs().begin(), counts_.pairs().end(), pairs.mutable_data());
-    }
-    py::dict d;
-    d["n_bits"] = n_bits();
-    d["states"] = states;
-    d["pairs"] = pairs;
-    return d;
-  }
-
-  void set_state(const py::dict& d) {
-    for (const char* key : {"n_bits", "states", "pairs"})
-      if (!d.contains(key)) throw py::value_error(std::string("CoActivation.set_state: missing key '") + key + "'");
-    if (int_field(d, "n_bits", "CoActivation") != static_cast<std::int64_t>(n_bits()))
-      throw py::value_error("CoActivation.set_state: n_bits " + py::str(d["n_bits"]).cast<std::string>() +
-                            " differs from this object's " + std::to_string(n_bits()));
-    const std::int64_t states = int_field(d, "states", "CoActivation");
-    if (states < 0) throw py::value_error("CoActivation.set_state: negative total");
-    auto a = int_array_field(d, "pairs", "CoActivation");
-    const auto n = static_cast<py::ssize_t>(n_bits());
-    if (!a || a.ndim() != 2 || a.shape(0) != n || a.shape(1) != n)
-      throw py::value_error("CoActivation.set_state: 'pairs' must be a " + std::to_string(n) + " x " +
-                            std::to_string(n) + " array of counts");
-    std::vector<std::uint64_t> pairs(static_cast<std::size_t>(n * n));
-    auto r = a.unchecked<2>();
-    for (py::ssize_t i = 0; i < n; ++i)
-      for (py::ssize_t j = 0; j < n; ++j) {
-        if (r(i, j) < 0) throw py::value_error("CoActivation.set_state: negative count in 'pairs'");
-        pairs[static_cast<std::size_t>(i * n + j)] = static_cast<std::uint64_t>(r(i, j));
-      }
-    std::lock_guard<std::mutex> lock(mutex_);
-    try {
-      counts_.set_counts(static_cast<std::uint64_t>(states), std::move(pairs));
-    } catch (const std::invalid_argument& e) {
-      throw py::value_error(e.what());
-    }
-  }
-
- private:
-  becca::CoActivation<kWidth> counts_;
   mutable std::mutex mutex_;
 };
 

@@ -22,6 +22,10 @@ void bind_arm_batch(py::module_& m);    // bind_arm_batch.cpp: ArmBatch, many ar
 void bind_arm_geometry(py::module_& m);  // bind_arm_geometry.cpp: arm kinematics, command increments
 void bind_random(py::module_& m);       // bind_random.cpp: PCG64Random, numpy's generator in C++
 void bind_exploration_schedule(py::module_& m);  // bind_exploration_schedule.cpp: the Planner's schedule
+void bind_context_projection(py::module_& m);    // bind_context_projection.cpp: the Agent's context_mask
+void bind_coarse_record_view(py::module_& m);    // bind_coarse_record_view.cpp: the Agent's coarse_record_view
+void bind_learned_projection(py::module_& m);    // bind_learned_projection.cpp: the Agent's learned_context
+void bind_goal_replay(py::module_& m);           // bind_goal_replay.cpp: the Agent's goal_replay
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "C++ core of becca_cpp: the S-Learning Engine and the simulated arm world";
@@ -54,4 +58,8 @@ PYBIND11_MODULE(_core, m) {
   bind_arm_geometry(m);
   bind_random(m);
   bind_exploration_schedule(m);
+  bind_context_projection(m);
+  bind_coarse_record_view(m);
+  bind_learned_projection(m);
+  bind_goal_replay(m);
 }

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArmBatch', 'ArmParams', 'ArmWorld', 'BitStatistics', 'Chain', 'ChainLimits', 'CoActivation', 'Engine', 'ExplorationSchedule', 'Goal', 'JointRange', 'LearningParams', 'MAX_BITS', 'MAX_SEQUENCE_LENGTH', 'PCG64Random', 'Plan', 'PlanNarrowing', 'RecordingParams', 'SUBTASK_A', 'SUBTASK_B', 'SequenceInfo', 'SequenceLibrary', 'SimulationError', 'arm_command_increments', 'arm_forward_kinematics', 'arm_hand_positions']
+__all__: list[str] = ['ArmBatch', 'ArmParams', 'ArmWorld', 'BitStatistics', 'Chain', 'ChainLimits', 'CoActivation', 'CoarseRecordingView', 'ContextProjection', 'Engine', 'ExplorationSchedule', 'Goal', 'GoalReplay', 'JointRange', 'LearnedProjection', 'LearningParams', 'MAX_BITS', 'MAX_SEQUENCE_LENGTH', 'PCG64Random', 'Plan', 'PlanNarrowing', 'RecordingParams', 'SUBTASK_A', 'SUBTASK_B', 'SequenceInfo', 'SequenceLibrary', 'SimulationError', 'arm_command_increments', 'arm_forward_kinematics', 'arm_hand_positions']
 class LearningParams:
     """
     Parameters of the learning rules of a SequenceLibrary or Engine (docs/algorithm.md). The
@@ -1621,6 +1621,317 @@ class ExplorationSchedule:
     def start(self) -> float:
         """
         Exploration probability at step 0.
+        """
+class ContextProjection:
+    """
+    The context projection (the Agent's context_mask; docs/agent.md, "Context projection"), in C++
+    (becca::agent::ContextProjection): when the engine stores a goal-reaching history, every tail of it
+    goes to the library with its first element reduced to the mask's bits (an empty one is left out).
+    """
+    def __init__(self, n_bits: typing.SupportsInt | typing.SupportsIndex, mask: typing.Any) -> None:
+        """
+        n_bits: 1..MAX_BITS; mask: a bool array of n_bits with a bit set (else ValueError).
+        """
+    def __repr__(self) -> str:
+        ...
+    def after_observe(self, engine: Engine, event: typing.Any) -> int:
+        """
+        After engine.observe returned `event`: on "stored", adds the projected tails of the engine's
+        history to its library. Returns how many were passed to add (0 for any other event). ValueError if
+        the engine's n_bits differs.
+        """
+    @property
+    def events(self) -> tuple[str]:
+        """
+        The engine events after_observe acts on: ("stored",).
+        """
+    @property
+    def mask(self) -> numpy.typing.NDArray[numpy.bool]:
+        """
+        The context bits (a read-only bool array of n_bits).
+        """
+    @property
+    def n_bits(self) -> int:
+        """
+        Bits per state.
+        """
+class CoarseRecordingView:
+    """
+    The coarse recording view (the Agent's coarse_record_view; docs/algorithm.md, "Coarse recording
+    view"), in C++ (becca::agent::CoarseRecordingView): counts the bit pairs of every state (counts, a
+    CoActivation) and at steps first_update x 2**k sets the engine's recording view to the non-command
+    bits that refine no coarser bit, unless held (by a goal replay with hold_view).
+    """
+    @staticmethod
+    def checked_rule(rule: dict) -> dict:
+        """
+        `rule` over default_rule(), checked (ValueError naming the key), as a new dict.
+        """
+    @staticmethod
+    def default_rule() -> dict:
+        """
+        The rule's keys and defaults (the "learned" preset's rule), as a dict.
+        """
+    def __init__(self, rule: dict, n_bits: typing.SupportsInt | typing.SupportsIndex, command_mask: typing.Any, counts: typing.Any = None) -> None:
+        """
+        rule: a dict of the keys of default_rule() (missing ones take its values; ValueError naming the key
+        otherwise); counts: the CoActivation to count in (None: a new one).
+        """
+    def __repr__(self) -> str:
+        ...
+    def before_observe(self, state: typing.Any, engine: Engine, steps: typing.SupportsInt | typing.SupportsIndex) -> None:
+        """
+        Counts `state`'s bit pairs; at a due step (the agent's step count), unless held, sets the engine's
+        recording view (update).
+        """
+    def due(self, steps: typing.SupportsInt | typing.SupportsIndex) -> bool:
+        """
+        True at the steps where the view is recomputed: first_update x 2**k.
+        """
+    def update(self, engine: Engine) -> None:
+        """
+        Sets the engine's recording view to the coarse view of the counts (first element: the view; the
+        others: the view and the command bits), or with only_if_refined back to whole states when it
+        leaves out no bit. Nothing if the view is empty or already set.
+        """
+    @property
+    def counts(self) -> typing.Any:
+        """
+        The bit-pair counts (a CoActivation).
+        """
+    @property
+    def held(self) -> bool:
+        """
+        True while a goal replay holds the engine's view (updates are skipped).
+        """
+    @held.setter
+    def held(self, held: bool) -> None:
+        ...
+    @property
+    def n_bits(self) -> int:
+        """
+        Bits per state.
+        """
+    @property
+    def rule(self) -> dict:
+        """
+        The rule in effect (a new dict).
+        """
+class LearnedProjection:
+    """
+    The learned projection (the Agent's learned_context; docs/agent.md, "The default agent"), in C++
+    (becca::agent::LearnedProjection): counts every state's bits (statistics, a BitStatistics); on
+    "stored" and "success" counts the judged history as goal-history states and adds its tails with
+    their first element reduced to the bits the projection keeps; with per_goal keeps each goal's
+    goal-history counts apart; with narrow_after narrows plans that fail (PlanNarrowing).
+    """
+    SLOW_MIN_INTERVALS: typing.ClassVar[int] = 20
+    SLOW_MIN_SHARE: typing.ClassVar[float] = 0.95
+    @staticmethod
+    def checked_rule(rule: dict) -> dict:
+        """
+        `rule` over the off defaults, checked (ValueError naming the key), as a new dict: max_frequency
+        only when given, by_lift min_lift > 0 unless given, 'within' as given.
+        """
+    @staticmethod
+    def default_rule() -> dict:
+        """
+        The "learned" preset's rule (LEARNED_CONTEXT), as a dict.
+        """
+    def __init__(self, rule: dict, n_bits: typing.SupportsInt | typing.SupportsIndex, command_mask: typing.Any, statistics: typing.Any = None) -> None:
+        """
+        rule: a dict of the keys of default_rule() and optionally 'within' (a bool mask: the bits a context
+        may keep); missing keys are off (ValueError naming a bad key); statistics: the BitStatistics to
+        count in (None: new ones).
+        """
+    def __repr__(self) -> str:
+        ...
+    def after_decision(self, engine: Engine, decision: typing.Any, kind: typing.Any) -> bool:
+        """
+        narrow_after: learns from the plan the engine has just judged, then notes the plan `decision` starts
+        (kind "follow": decision.plan; "follow_chain": a chain segment). Nothing without narrow_after.
+        """
+    def after_observe(self, engine: Engine, event: typing.Any) -> int:
+        """
+        Learns from the history the engine has just judged (on "stored" and "success"); returns how many
+        tails were passed to library.add.
+        """
+    def before_observe(self, state: typing.Any) -> None:
+        """
+        Counts `state`'s bits.
+        """
+    def get_state(self) -> dict:
+        """
+        The goals set aside (masks packed as numpy.packbits(axis=1), goal_states, goal_counts), oldest first,
+        and with narrow_after the narrowing (plans, successes, starts packed, followed, narrowed).
+        """
+    def on_goal(self, old_masks: typing.Any, new_masks: typing.Any) -> None:
+        """
+        The goal changed (bool masks (k, n_bits)): with per_goal, the goal-history counts switch to the new
+        goal's.
+        """
+    def set_state(self, state: typing.Any) -> None:
+        """
+        Restores what get_state returned; ValueError (and nothing changed) for anything that does not fit.
+        """
+    @property
+    def MAX_GOALS(self) -> int:
+        """
+        The most goals whose counts are set aside (256); beyond, the one left longest ago is forgotten.
+        """
+    @MAX_GOALS.setter
+    def MAX_GOALS(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def command_mask(self) -> numpy.typing.NDArray[numpy.bool]:
+        """
+        The command bits (a bool array).
+        """
+    @property
+    def events(self) -> tuple[str, str]:
+        """
+        The engine events after_observe acts on: ("stored", "success").
+        """
+    @property
+    def exclude(self) -> numpy.typing.NDArray[numpy.bool]:
+        """
+        The bits a context never keeps: the command bits and those outside 'within'.
+        """
+    @property
+    def n_bits(self) -> int:
+        """
+        Bits per state.
+        """
+    @property
+    def narrow_after(self) -> int:
+        """
+        The rule's narrow_after (0: no narrowing).
+        """
+    @property
+    def narrow_slow(self) -> bool:
+        """
+        The rule's narrow_slow.
+        """
+    @property
+    def narrowed(self) -> int:
+        """
+        Narrowed copies added so far.
+        """
+    @property
+    def rule(self) -> dict:
+        """
+        The rule in effect (a dict).
+        """
+    @property
+    def statistics(self) -> typing.Any:
+        """
+        The bit counts (a BitStatistics).
+        """
+class GoalReplay:
+    """
+    The goal-group replay (the Agent's goal_replay; docs/algorithm.md, "Goal-group replay"), in C++
+    (becca::agent::GoalReplay): keeps the last `history` states; when the goal changes, records them
+    again over the union of the goal bits' one-hot groups and (set_view) records over it from then on.
+    """
+    MAX_HISTORY: typing.ClassVar[int] = 1048576
+    MAX_REACHED: typing.ClassVar[int] = 256
+    @staticmethod
+    def checked_rule(rule: dict) -> dict:
+        """
+        `rule` over default_rule(), checked (ValueError naming the key), as a new dict.
+        """
+    @staticmethod
+    def default_rule() -> dict:
+        """
+        The rule's keys and defaults (the "learned" preset's rule, GOAL_REPLAY), as a dict.
+        """
+    def __init__(self, rule: dict, n_bits: typing.SupportsInt | typing.SupportsIndex, command_mask: typing.Any, coarse: typing.Any = None) -> None:
+        """
+        rule: a dict of the keys of default_rule() (missing ones take its values; ValueError naming the key
+        otherwise); coarse: the CoarseRecordingView whose counts it shares and holds (None: own counts).
+        """
+    def __repr__(self) -> str:
+        ...
+    def _was_reached(self, goal: typing.Any) -> bool:
+        """
+        Whether `goal` (a Goal, its masks in order) is among the goals reached.
+        """
+    def after_observe(self, state: typing.Any, goal: typing.Any) -> None:
+        """
+        With scoped: notes `goal` (a Goal) as reached once `state` satisfies it.
+        """
+    def before_observe(self, state: typing.Any) -> None:
+        """
+        Keeps `state` (and counts it, with own counts).
+        """
+    def get_state(self) -> dict:
+        """
+        The kept states (oldest first, packed as numpy.packbits(axis=1)), their flags, seen, next_starts,
+        view, coarse_held, reached, goal_reached and, with own counts, the counts.
+        """
+    def groups(self, masks: typing.Any) -> numpy.typing.NDArray[numpy.bool]:
+        """
+        G: the union of the one-hot groups of the bits set in `masks` (a goal bit whose group is not found
+        counts alone), a bool array.
+        """
+    def on_goal(self, goal: typing.Any, engine: Engine) -> int:
+        """
+        The replay for a new goal (a Goal); returns the number of windows added.
+        """
+    def recent(self) -> tuple:
+        """
+        The kept states, oldest first, and their episode-start flags (two arrays).
+        """
+    def reset(self) -> None:
+        """
+        An episode ends: no replayed window spans this point.
+        """
+    def set_state(self, state: dict) -> None:
+        """
+        Restores what get_state returned; ValueError for shapes or values that do not fit.
+        """
+    @property
+    def base_view(self) -> typing.Any:
+        """
+        The caller's recording view (a RecordingView, or None), restored on leaving a replay's view.
+        """
+    @base_view.setter
+    def base_view(self, view: typing.Any) -> None:
+        ...
+    @property
+    def coarse(self) -> typing.Any:
+        """
+        The coarse recording view it shares counts with, or None.
+        """
+    @property
+    def counts(self) -> typing.Any:
+        """
+        The bit-pair counts (a CoActivation).
+        """
+    @property
+    def n_bits(self) -> int:
+        """
+        Bits per state.
+        """
+    @property
+    def own_counts(self) -> bool:
+        """
+        True when the replay counts the states itself (no coarse recording view).
+        """
+    @property
+    def reached(self) -> list:
+        """
+        With scoped: the goals (bool masks (k, n_bits)) an observed state satisfied, oldest first.
+        """
+    @property
+    def rule(self) -> dict:
+        """
+        The rule in effect (a new dict).
+        """
+    @property
+    def view(self) -> typing.Any:
+        """
+        The last G replayed (a bool array), or None.
         """
 def _write_file(path: typing.Any, data: bytes) -> None:
     """

@@ -18,7 +18,8 @@ from typing import Callable, Dict, Optional
 import numpy as np
 
 from . import _agent_file
-from ._core import MAX_BITS, BitStatistics, CoActivation, Engine, Goal, PlanNarrowing, _write_file
+from ._core import (MAX_BITS, CoActivation, CoarseRecordingView, ContextProjection, Engine, Goal, LearnedProjection,
+                    _write_file)
 from .commands import as_command_mask, as_commands, single_bit_commands
 from .planner import FOLLOW, FOLLOW_CHAIN, Decision, ExplorationSchedule, Planner
 from .world import check_world
@@ -106,7 +107,8 @@ PRESETS = {
                 "coarse_record_view": "default", "goal_replay": "default"},
 }
 
-# The learned projection of the "learned" preset (bc.BitStatistics.project arguments; chosen
+# The learned projection of the "learned" preset (defined once, in C++:
+# becca::agent::LearnedContextConfig::learned(), learned_projection.hpp; chosen
 # on seeds 0-4 by the criterion of docs/results.md, "The worlds suite"; the variants measured
 # are in docs/agent.md). max_frequency 0.8 leaves out the bits set in more than 80% of the
 # states seen so far (on the arm: the target's position while it stays put), so contexts carry
@@ -116,20 +118,18 @@ PRESETS = {
 # with narrow_slow narrows a plan that succeeded 3 times and then fails where a slow bit of
 # its successful starts is missing (on the arm: the target moved), so the plan learned for the
 # old condition waits for it to come back (docs/agent.md, "Fourteenth round").
-LEARNED_CONTEXT = {"min_frequency": 0.0, "min_recurrence": 0.001, "min_lift": 0.0, "by_lift": True,
-                   "tails_on_success": True, "erase_loops": True, "max_frequency": 0.8, "per_goal": True,
-                   "narrow_after": 3, "narrow_slow": True}
+LEARNED_CONTEXT = LearnedProjection.default_rule()
 
 
 # The coarse recording view's rule ("coarse_record_view": "default", the "learned" preset's;
-# bc.CoActivation.coarse_view arguments; chosen in docs/agent.md, "Fifth round"): a bit seen
+# becca::agent::CoarseRecordViewConfig, coarse_record_view.hpp, where each key is defined once;
+# chosen in docs/agent.md, "Fifth round"): a bit seen
 # min_support times that is only ever on with a coarser bit (set in at most max_frequency of the
 # states) is left out of the recorded windows (require_cover False: the finer bits need not
 # partition the coarser one); the view is recomputed at steps first_update, 2 x, 4 x ..., and
 # set only when it leaves out a bit (only_if_refined), so a world without refinements records
 # whole states.
-COARSE_RECORD_VIEW = {"min_support": 30, "max_frequency": 0.8, "first_update": 1000, "require_cover": False,
-                      "only_if_refined": True}
+COARSE_RECORD_VIEW = CoarseRecordingView.default_rule()  # the rule's keys and defaults, from C++
 
 
 # The goal-group replay's rule ("goal_replay": "default", the "learned" preset's; chosen in
@@ -202,7 +202,9 @@ def _route(name: str) -> str:
 # ----------------------------------------------------------------------------------------
 # The state transforms: the named steps of the Agent's pipeline (docs/agent.md, "One
 # iteration"). Each is off (None) unless its constructor keyword is given; all are beyond the
-# paper. Agent.step applies them in this fixed order:
+# paper. ContextProjection, CoarseRecordingView and LearnedProjection are C++
+# (becca::agent, cpp/include/becca/agent/; bound in cpp/bindings/bind_<name>.cpp), the others
+# Python. Agent.step applies them in this fixed order:
 #   1. ObservationMask.view(state)             the state the engine and the Planner see
 #   2. LearnedProjection.before_observe(state)  count the bits of every state
 #      CoarseRecordingView.before_observe(...)  count bit pairs; now and then set the view
@@ -246,52 +248,6 @@ class RecordingView:
     def engine_params(self) -> dict:
         """The bc.Engine keywords that turn this view on (``record_view``, ``record_first_view``)."""
         return {"record_view": self.view | self.command_mask, "record_first_view": self.view}
-
-
-class CoarseRecordingView:
-    """Continual recording over the coarse view, learned from the data (keyword
-    ``coarse_record_view``; docs/algorithm.md, "Coarse recording view"): the agent counts how often
-    each pair of bits is on together (``counts``, a bc.CoActivation); at steps ``first_update``,
-    2 x, 4 x ... it sets the engine's recording view to every non-command bit except those that
-    refine a coarser bit (bc.CoActivation.coarse_view), when that view differs from the
-    engine's. Until the first update windows keep whole states."""
-
-    def __init__(self, rule: dict, n_bits: int, command_mask: np.ndarray):
-        self.rule = rule
-        self.command_mask = command_mask
-        self.counts = CoActivation(n_bits)
-        self.held = False  # set by the goal replay (hold_view): the view is no longer updated
-
-    def due(self, steps: int) -> bool:
-        """True at the steps where the view is recomputed: first_update x 2**k."""
-        first = self.rule["first_update"]
-        if steps < first or steps % first:
-            return False
-        k = steps // first
-        return k & (k - 1) == 0
-
-    def before_observe(self, state, engine, steps: int) -> None:
-        """Count ``state``'s bit pairs; at a due step, set the engine's recording view."""
-        self.counts.observe(state)
-        # steps % first_update first: it rules out all but one step in first_update at once
-        if self.held or steps % self.rule["first_update"] or not self.due(steps):
-            return
-        self.update(engine)
-
-    def update(self, engine) -> None:
-        """Set the engine's recording view to the coarse view of the counts so far (or back to
-        whole states, with only_if_refined, when nothing refines anything)."""
-        rule = self.rule
-        view = self.counts.coarse_view(self.command_mask, rule["min_support"], rule["max_frequency"],
-                                       rule["require_cover"])
-        current = engine.recording_view
-        if rule["only_if_refined"] and view.sum() == (~self.command_mask).sum():
-            # nothing refines anything: record whole states, as without the view
-            if current is not None:
-                engine.clear_recording_view()
-            return
-        if view.any() and (current is None or not np.array_equal(np.asarray(current["first"], dtype=bool), view)):
-            engine.set_recording_view(view | self.command_mask, view)
 
 
 class GoalReplay:
@@ -486,255 +442,6 @@ class GoalReplay:
         if self.coarse is not None:
             self.coarse.held = bool(held)
         self.view = None if view is None else view.copy()
-
-
-class ContextProjection:
-    """Projected tails of every goal-reaching history the engine stores (keyword
-    ``context_mask``; docs/agent.md, "Context projection").
-
-    Every tail (length 2..h, each ending at the goal state) goes to the library with its first
-    element reduced to the context bits. Why: full states of the arm almost never recur, so
-    the stored history's first element never matches again; its context part (e.g. where the
-    target is relative to the hand) does. At most N - 1 adds per stored event, which happens
-    once per goal reached.
-    """
-
-    events = ("stored",)  # the engine events after_observe acts on (Agent.step calls it on these only)
-
-    def __init__(self, mask: np.ndarray):
-        self.mask = mask
-
-    def after_observe(self, engine, event) -> int:
-        """Add the tails if ``event`` is "stored"; return how many were passed to ``add``."""
-        if event != "stored":
-            return 0
-        history = np.array(engine.history(), dtype=bool)  # (h, n_bits), ends at the goal
-        library = engine.library
-        added = 0
-        for start in range(history.shape[0] - 1):
-            tail = history[start:].copy()
-            tail[0] &= self.mask
-            if not tail[0].any():  # an empty first element would match every state
-                continue
-            library.add(tail)      # an exact duplicate is reinforced, not added again
-            added += 1
-        return added
-
-
-class LearnedProjection:
-    """The learned projection (keyword ``learned_context``; docs/agent.md, "The default agent").
-
-    :meth:`before_observe` counts every state's bits (``statistics``, a bc.BitStatistics).
-    :meth:`after_observe`, on "stored" (goal reached without a plan) and "success" (a followed
-    plan reached it): the history's states count as goal-history states, and on "stored" (or
-    on both with ``tails_on_success``) every tail of it goes to the library with its first
-    element reduced to the bits the learned projection keeps (the command bits excluded). At
-    most N - 1 adds per event.
-
-    With the rule's ``per_goal``, the goal-history counts are those of the current goal: when
-    the goal changes (:meth:`on_goal`), the counts so far are set aside under the old goal and
-    the new goal's are taken up again (none, for a goal never set before), so a bit's lift
-    says how much commoner it is before *this* goal. The counts of every state stay shared.
-    The counts of at most :attr:`MAX_GOALS` goals are set aside; beyond that, the goal left
-    longest ago is forgotten.
-
-    With the rule's ``narrow_after`` (k >= 1; 0 = off), failures *narrow* plans: for each direct
-    plan the agent follows, the bits common to every state it succeeded from are kept. When a
-    plan with at least k such successes fails from a state that lacks some of those bits, a copy
-    of the plan is added whose first element also requires them, with the weight the plan had
-    when it was followed (the plan itself is weakened by the engine as usual). Where the missing
-    bits are back, the narrowed copy matches at full weight; where they are missing, it does not.
-    :meth:`after_decision` does this after the Planner's decision (:meth:`Agent.step` calls it on
-    the steps that start a plan or judge the one followed). With ``narrow_slow``, only the
-    missing bits that are *slow* count: set throughout most of the goal intervals they appear in
-    (:data:`SLOW_MIN_INTERVALS`, :data:`SLOW_MIN_SHARE`), i.e. a condition of the world that
-    holds from one goal to the next (on the arm, the target), not a passing detail of the start.
-    """
-
-    events = ("stored", "success")  # the engine events after_observe acts on
-    MAX_GOALS = 256
-    # narrow_slow: a slow bit was set in at least this many goal intervals, and throughout at
-    # least this share of them (bc.BitStatistics.slow_bits; docs/algorithm.md, "Slow bits").
-    SLOW_MIN_INTERVALS, SLOW_MIN_SHARE = 20, 0.95
-
-    def __init__(self, rule: dict, n_bits: int, command_mask: np.ndarray):
-        self.rule = rule
-        self.command_mask = command_mask
-        # The bits a context may never keep: the command bits, and those outside ``within``.
-        within = rule.get("within")
-        self.exclude = command_mask if within is None else (command_mask | ~within)
-        self.statistics = BitStatistics(n_bits)
-        # goal key -> (packed masks, goal-history states, goal-history counts); oldest first
-        self._set_aside: Dict[bytes, tuple] = {}
-        # narrow_after: the bookkeeping, in C++ (bc.PlanNarrowing), or None
-        self.narrow_after = int(rule.get("narrow_after", 0))
-        self.narrow_slow = bool(rule.get("narrow_slow", False))
-        self.narrowing = PlanNarrowing(n_bits, self.narrow_after, command_mask, self.narrow_slow,
-                                       self.SLOW_MIN_INTERVALS, self.SLOW_MIN_SHARE) if self.narrow_after else None
-
-    @property
-    def narrowed(self) -> int:
-        """Narrowed copies added so far (0 without ``narrow_after``)."""
-        return 0 if self.narrowing is None else self.narrowing.narrowed
-
-    def after_decision(self, engine, decision, kind) -> None:
-        """``narrow_after``: learn from the plan the engine has just judged
-        (``engine.last_judgement``), then note the plan ``decision`` starts (``kind``: its kind,
-        None for a bare command). One C++ call (``bc.PlanNarrowing.after_step``). Called by
-        :meth:`Agent.step` after the decision is carried out, so a narrowed copy is first
-        matched at the next step. Nothing without ``narrow_after``."""
-        if self.narrowing is None:
-            return
-        self.narrowing.after_step(engine, self.statistics if self.narrow_slow else None,
-                                  decision.plan if kind == FOLLOW else None, kind == FOLLOW_CHAIN)
-
-    @staticmethod
-    def _goal_key(masks: np.ndarray):
-        """(key, packed masks) of a goal: its masks' packed rows, sorted, so the same set of
-        masks in another order is the same goal."""
-        masks = np.asarray(masks, dtype=bool)
-        packed = np.packbits(masks.reshape(-1, masks.shape[-1]), axis=1)
-        rows = sorted({row.tobytes() for row in packed})  # a few rows: cheaper than np.unique(axis=0)
-        joined = b"".join(rows)
-        return joined + len(rows).to_bytes(4, "little"), np.frombuffer(joined, dtype=np.uint8).reshape(len(rows), -1)
-
-    def on_goal(self, old_masks: np.ndarray, new_masks: np.ndarray) -> None:
-        """The goal changed from ``old_masks`` to ``new_masks`` (bool arrays (k, n_bits)): with
-        ``per_goal``, set the goal-history counts aside under the old goal and take up the new
-        goal's (see the class docstring). Nothing without ``per_goal``."""
-        if not self.rule.get("per_goal", False):
-            return
-        old_key, old_packed = self._goal_key(old_masks)
-        new_key, _ = self._goal_key(new_masks)
-        if old_key == new_key:
-            return
-        state = self.statistics.get_state()
-        aside = self._set_aside
-        aside.pop(old_key, None)
-        aside[old_key] = (old_packed, int(state["goal_states"]), state["goal_counts"])
-        _, goal_states, goal_counts = aside.pop(new_key, (None, 0, np.zeros_like(state["goal_counts"])))
-        while len(aside) > self.MAX_GOALS:
-            del aside[next(iter(aside))]
-        state["goal_states"], state["goal_counts"] = goal_states, goal_counts
-        self.statistics.set_state(state)
-
-    def get_state(self) -> dict:
-        """The goal-history counts set aside (``per_goal``), oldest first: for each goal its
-        masks (packed as by ``np.packbits(axis=1)``), ``goal_states`` and ``goal_counts``. The
-        current counts are ``statistics.get_state()``'s (the agent's ``bit_statistics`` part)."""
-        state = {"goals": [{"masks": packed.copy(), "goal_states": goal_states, "goal_counts": counts.copy()}
-                           for packed, goal_states, counts in self._set_aside.values()]}
-        if self.narrowing is not None:
-            part = self.narrowing.get_state()
-            followed = part["followed"]
-            state["narrowing"] = {
-                "plans": part["plans"], "successes": part["successes"], "starts": np.packbits(part["starts"], axis=1),
-                "followed": None if followed is None else {
-                    "plan": int(followed["plan"]), "weight": float(followed["weight"]),
-                    "state": np.packbits(followed["state"])},
-                "narrowed": int(part["narrowed"])}
-        return state
-
-    def set_state(self, state: dict) -> None:
-        """Restore what :meth:`get_state` returned. ValueError for anything that does not fit
-        this agent (shapes, dtypes, a bit at or above n_bits, a count above its total, more
-        than MAX_GOALS goals)."""
-        goals = state.get("goals") if isinstance(state, dict) else None
-        if not isinstance(goals, list) or len(goals) > self.MAX_GOALS:
-            raise ValueError(f"learned_projection: 'goals' must be a list of at most {self.MAX_GOALS} goals")
-        n_bits = self.command_mask.size
-        row = (n_bits + 7) // 8
-        aside = {}
-        for goal in goals:
-            if not isinstance(goal, dict):
-                raise ValueError("learned_projection: each goal must be a dict")
-            packed, goal_states, counts = goal.get("masks"), goal.get("goal_states"), goal.get("goal_counts")
-            if not (isinstance(packed, np.ndarray) and packed.dtype == np.uint8 and packed.ndim == 2
-                    and packed.shape[0] >= 1 and packed.shape[1] == row):
-                raise ValueError(f"learned_projection: a goal's masks must be a uint8 array (k >= 1, {row})")
-            unpacked = np.unpackbits(packed, axis=1)
-            if unpacked[:, n_bits:].any():
-                raise ValueError(f"learned_projection: a goal mask has a bit at or above n_bits = {n_bits}")
-            if (not isinstance(goal_states, (int, np.integer)) or isinstance(goal_states, bool)
-                    or not 0 <= goal_states <= _MAX_COUNTER):
-                raise ValueError(f"learned_projection: 'goal_states' must be an int from 0 to {_MAX_COUNTER}, "
-                                 f"got {goal_states!r}")
-            if not (isinstance(counts, np.ndarray) and counts.dtype == np.uint64 and counts.shape == (n_bits,)):
-                raise ValueError(f"learned_projection: 'goal_counts' must be a uint64 array ({n_bits},)")
-            if (counts > np.uint64(goal_states)).any():
-                raise ValueError("learned_projection: a goal-history count exceeds its goal_states")
-            key, canonical = self._goal_key(unpacked[:, :n_bits].astype(bool))
-            aside[key] = (canonical, int(goal_states), counts.copy())
-        narrowing = self._narrowing_from(state.get("narrowing"), n_bits, row)
-        if self.narrowing is not None:
-            self.narrowing.set_state(*narrowing)
-        elif narrowing[0].size or narrowing[3] is not None or narrowing[6]:
-            raise ValueError("learned_projection: the state has a narrowing, this agent's rule has no narrow_after")
-        self._set_aside = aside
-
-    @staticmethod
-    def _narrowing_from(part, n_bits: int, row: int):
-        """The narrowing's bc.PlanNarrowing.set_state arguments (plans, successes, starts,
-        followed plan, weight and state, narrowed) from a saved state's "narrowing" (None:
-        nothing yet); ValueError for anything that does not fit."""
-        if part is None:
-            return (np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64), np.zeros((0, n_bits), dtype=bool),
-                    None, 0.0, None, 0)
-        if not isinstance(part, dict):
-            raise ValueError("learned_projection: 'narrowing' must be a dict")
-        plans, successes, packed = part.get("plans"), part.get("successes"), part.get("starts")
-        k = plans.shape[0] if isinstance(plans, np.ndarray) and plans.ndim == 1 else -1
-        if not (k >= 0 and plans.dtype == np.int64 and isinstance(successes, np.ndarray)
-                and successes.dtype == np.int64 and successes.shape == (k,) and isinstance(packed, np.ndarray)
-                and packed.dtype == np.uint8 and packed.shape == (k, row)):
-            raise ValueError(f"learned_projection: 'narrowing' needs plans and successes (int64, k) and starts "
-                             f"(uint8, k x {row})")
-        if k and ((plans < 0).any() or (successes < 1).any() or (successes > _MAX_COUNTER).any()
-                  or len(np.unique(plans)) != k):
-            raise ValueError(f"learned_projection: narrowing plan ids must be distinct and >= 0, successes from 1 "
-                             f"to {_MAX_COUNTER}")
-        bits = np.unpackbits(packed, axis=1)
-        if bits[:, n_bits:].any():
-            raise ValueError(f"learned_projection: a narrowing start state has a bit at or above n_bits = {n_bits}")
-        starts = np.ascontiguousarray(bits[:, :n_bits].astype(bool))
-        followed = part.get("followed")
-        if followed is not None:
-            plan, weight, state = (followed.get("plan"), followed.get("weight"), followed.get("state")) \
-                if isinstance(followed, dict) else (None, None, None)
-            if (not isinstance(plan, (int, np.integer)) or isinstance(plan, bool) or not 0 <= plan <= _MAX_STATE_INT
-                    or not isinstance(weight, (int, float)) or isinstance(weight, bool) or not np.isfinite(weight)
-                    or not isinstance(state, np.ndarray) or state.dtype != np.uint8 or state.shape != (row,)
-                    or np.unpackbits(state)[n_bits:].any()):
-                raise ValueError(f"learned_projection: 'followed' must be None or a plan id (0 to {_MAX_STATE_INT}), "
-                                 f"a finite weight and a packed state of {row} bytes")
-            followed = (int(plan), float(weight), np.unpackbits(state)[:n_bits].astype(bool))
-        else:
-            followed = (None, 0.0, None)
-        narrowed = part.get("narrowed", 0)
-        if not isinstance(narrowed, (int, np.integer)) or isinstance(narrowed, bool) or not 0 <= narrowed <= _MAX_COUNTER:
-            raise ValueError(f"learned_projection: 'narrowed' must be an int from 0 to {_MAX_COUNTER}, got {narrowed!r}")
-        return (plans, successes, starts) + followed + (int(narrowed),)
-
-    def before_observe(self, state) -> None:
-        """Count the bits of ``state`` (as the engine is about to observe it)."""
-        self.statistics.observe(state)
-
-    def after_observe(self, engine, event) -> int:
-        """Learn from the history the engine has just judged (see the class docstring);
-        return how many tails were passed to ``library.add``.
-
-        One C++ call (``BitStatistics.learn_from_goal_history``: count the history, erase its
-        loops, add its projected tails), the same rule in the same order as the three calls it
-        replaced (observe_goal_history, erase_loops, projected_tails and one library.add per
-        tail), without the round trips through NumPy.
-        """
-        if event != "stored" and event != "success":
-            return 0
-        rule = self.rule
-        return self.statistics.learn_from_goal_history(
-            engine, event == "stored" or rule.get("tails_on_success", False), rule["erase_loops"],
-            rule["min_frequency"], rule["min_recurrence"], rule["min_lift"], self.exclude, rule["by_lift"],
-            rule.get("max_frequency", 1.0))
 
 
 class Agent:
@@ -958,7 +665,7 @@ class Agent:
             self._goal_replay.coarse = self._coarse
         self._init_arguments["goal_replay"] = None if rule is None else dict(rule)
         mask = self._as_context_mask(context_mask)
-        self._context = None if mask is None else ContextProjection(mask)
+        self._context = None if mask is None else ContextProjection(self.n_bits, mask)
         self._recording = None
         if record_view is not None:
             view = self._as_context_mask(record_view, "record_view") & ~self.command_mask
@@ -1629,13 +1336,7 @@ class Agent:
         if not isinstance(value, dict):
             raise ValueError("coarse_record_view: expected None, 'default' or a dict of min_support, "
                              f"max_frequency, first_update, got {value!r}")
-        rule = _checked_rule("coarse_record_view", value, COARSE_RECORD_VIEW, ("min_support", "first_update"),
-                             ("require_cover", "only_if_refined"))
-        v = rule["max_frequency"]
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0.0 <= float(v) <= 1.0:
-            raise ValueError(f"coarse_record_view['max_frequency']: expected a number in [0, 1], got {v!r}")
-        rule["max_frequency"] = float(v)
-        return rule
+        return CoarseRecordingView.checked_rule(value)  # checked in C++ (ValueError naming the key)
 
     @staticmethod
     def _as_goal_replay(value):
@@ -1663,34 +1364,7 @@ class Agent:
                              f"min_recurrence, min_lift (, max_frequency, by_lift, tails_on_success, erase_loops, "
                              f"per_goal, narrow_after, narrow_slow, within), "
                              f"got {value!r}")
-        allowed = {"min_frequency", "min_recurrence", "min_lift", "by_lift", "tails_on_success", "erase_loops",
-                   "max_frequency", "per_goal", "narrow_after", "narrow_slow", "within"}
-        _refuse_unknown_keys("learned_context", value, sorted(allowed))
-        rule = {"min_frequency": 0.0, "min_recurrence": 0.0, "min_lift": 0.0, "tails_on_success": False,
-                "erase_loops": False, "per_goal": False, "narrow_after": 0, "narrow_slow": False}
-        rule.update(value)
-        for key in ("min_frequency", "min_recurrence", "min_lift", "max_frequency"):
-            if key not in rule:  # max_frequency is kept only when given (1 = off)
-                continue
-            v = rule[key]
-            try:
-                number = float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else None
-            except OverflowError:  # an int beyond a float's range
-                number = None
-            if number is None or not 0.0 <= number < np.inf or (key != "min_lift" and number > 1.0):
-                raise ValueError(f"learned_context[{key!r}]: expected a number in "
-                                 f"{'[0, inf)' if key == 'min_lift' else '[0, 1]'}, got {v!r}")
-            rule[key] = number
-        # The recurrence order: by lift when asked, or when min_lift filters by it.
-        rule.setdefault("by_lift", rule["min_lift"] > 0.0)
-        _check_switches("learned_context", rule, ("tails_on_success", "erase_loops", "per_goal", "narrow_slow",
-                                                  "by_lift"))
-        v = rule["narrow_after"]
-        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or not 0 <= v <= _MAX_COUNT:
-            raise ValueError(f"learned_context['narrow_after']: expected an int from 0 (off) to {_MAX_COUNT:,}, "
-                             f"got {v!r}")
-        rule["narrow_after"] = int(v)
-        return rule
+        return LearnedProjection.checked_rule(value)  # checked in C++ (ValueError naming the key)
 
     def _as_context_mask(self, mask, what="context_mask"):
         """Validated read-only bool mask of n_bits with a bit set, or None."""

@@ -1,0 +1,385 @@
+// GoalReplay: becca::agent::GoalReplay (goal_replay.hpp) for Python, the Agent's goal_replay
+// step. The binding translates: the rule dict to and from GoalReplayConfig (with the Python
+// Agent's checks and messages, rule.hpp), goals and states from NumPy, and the saved state (the
+// agent file's "goal_replay" part: the kept states packed as numpy.packbits(axis=1), their
+// flags, seen, next_starts, view, coarse_held, reached, goal_reached and, with own counts, the
+// counts) with every check of the Python class it replaces. The bit-pair counts are the coarse
+// recording view's (shared, with its mutex) or its own CoActivation's.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <cstdint>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "becca/agent/goal_replay.hpp"
+#include "common.hpp"
+#include "library.hpp"
+#include "py_co_activation.hpp"
+#include "py_coarse_record_view.hpp"
+#include "rule.hpp"
+#include "state_conversion.hpp"
+
+namespace py = pybind11;
+
+namespace {
+
+using becca::agent::GoalReplayConfig;
+using becca_bindings::kMaxBits;
+using becca_bindings::PyCoActivation;
+using becca_bindings::PyCoarseRecordingView;
+using State = becca::State<kMaxBits>;
+using Core = becca::agent::GoalReplay<kMaxBits>;
+
+constexpr const char* kKeyword = "goal_replay";
+constexpr std::uint64_t kMaxCounter = std::uint64_t{1} << 62;
+
+py::dict to_dict(const GoalReplayConfig& c) {
+  py::dict d;
+  d["history"] = c.history;
+  d["node_budget"] = c.node_budget;
+  d["set_view"] = c.set_view;
+  d["hold_view"] = c.hold_view;
+  d["scoped"] = c.scoped;
+  return d;
+}
+
+GoalReplayConfig from_dict(const py::dict& value) {
+  using namespace becca_bindings;
+  refuse_unknown_keys(kKeyword, value, {"history", "node_budget", "set_view", "hold_view", "scoped"});
+  GoalReplayConfig c;
+  if (value.contains("history"))
+    c.history = rule_int(kKeyword, "history", value["history"], 1, GoalReplayConfig::kMaxHistory);
+  if (value.contains("node_budget")) c.node_budget = rule_int(kKeyword, "node_budget", value["node_budget"], 1, 2147483647);
+  if (value.contains("set_view")) c.set_view = rule_bool(kKeyword, "set_view", value["set_view"]);
+  if (value.contains("hold_view")) c.hold_view = rule_bool(kKeyword, "hold_view", value["hold_view"]);
+  if (value.contains("scoped")) c.scoped = rule_bool(kKeyword, "scoped", value["scoped"]);
+  c.validate();
+  return c;
+}
+
+bool is_bool_flag(const py::handle& v) {
+  static const py::handle bool_ = py::object(py::module_::import("numpy").attr("bool_")).release();
+  return py::isinstance<py::bool_>(v) || py::isinstance(v, bool_);
+}
+
+class PyGoalReplay {
+ public:
+  PyGoalReplay(const py::dict& rule, std::int64_t n_bits, const py::handle& command_mask, const py::object& coarse)
+      : core_(from_dict(rule), becca_bindings::checked_n_bits(n_bits),
+              becca_bindings::to_bitset<kMaxBits>(command_mask, becca_bindings::checked_n_bits(n_bits), "command_mask"),
+              coarse.is_none()) {
+    coarse_object_ = coarse;
+    if (!coarse.is_none()) {
+      coarse_ = &coarse.cast<PyCoarseRecordingView&>();
+      if (coarse_->core().n_bits() != core_.n_bits())
+        throw py::value_error("goal_replay: the coarse recording view has another n_bits");
+      counts_object_ = coarse_->counts();
+    } else {
+      counts_object_ = py::type::of<PyCoActivation>()(n_bits);
+    }
+    counts_ = &counts_object_.cast<PyCoActivation&>();
+  }
+
+  const Core& core() const { return core_; }
+  py::dict rule() const { return to_dict(core_.config()); }
+  py::object counts() const { return counts_object_; }
+  py::object coarse() const { return coarse_object_; }
+  py::object base_view() const { return base_view_object_; }
+  // A RecordingView (an object with engine_params(): record_view, record_first_view) or None.
+  void set_base_view(const py::object& view) {
+    std::optional<becca::RecordingView<kMaxBits>> base;
+    if (!view.is_none()) {
+      const py::dict params = view.attr("engine_params")();
+      const std::size_t n = core_.n_bits();
+      base = becca::RecordingView<kMaxBits>{
+          becca_bindings::to_bitset<kMaxBits>(params["record_first_view"], n, "record_first_view"),
+          becca_bindings::to_bitset<kMaxBits>(params["record_view"], n, "record_view")};
+    }
+    std::lock_guard<std::mutex> lock(counts_->mutex());
+    core_.set_base_view(base);
+    base_view_object_ = view;
+  }
+
+  py::object view() const {
+    std::lock_guard<std::mutex> lock(counts_->mutex());
+    if (!core_.view()) return py::none();
+    return becca_bindings::to_numpy<kMaxBits>(*core_.view(), core_.n_bits());
+  }
+
+  py::list reached() const {
+    std::lock_guard<std::mutex> lock(counts_->mutex());
+    py::list out;
+    for (const auto& masks : core_.reached()) out.append(masks_array(masks));
+    return out;
+  }
+
+  void before_observe(const py::handle& state) {
+    const State s = becca_bindings::to_bitset<kMaxBits>(state, core_.n_bits(), "state");
+    std::lock_guard<std::mutex> lock(counts_->mutex());
+    core_.before_observe(counts_->core(), s);
+  }
+
+  void reset() {
+    std::lock_guard<std::mutex> lock(counts_->mutex());
+    core_.reset();
+  }
+
+  void after_observe(const py::handle& state, const py::handle& goal) {
+    if (!core_.config().scoped) return;
+    {
+      std::lock_guard<std::mutex> lock(counts_->mutex());
+      if (core_.goal_reached().value_or(false)) return;
+    }
+    const State s = becca_bindings::to_bitset<kMaxBits>(state, core_.n_bits(), "state");
+    const auto masks = goal_masks(goal);
+    std::lock_guard<std::mutex> lock(counts_->mutex());
+    core_.after_observe(s, masks);
+  }
+
+  bool was_reached(const py::handle& goal) const {
+    const auto masks = goal_masks(goal);
+    std::lock_guard<std::mutex> lock(counts_->mutex());
+    return core_.was_reached(masks);
+  }
+
+  py::tuple recent() const {
+    std::lock_guard<std::mutex> lock(counts_->mutex());
+    const auto [states, starts] = core_.recent();
+    py::array_t<bool> flags(static_cast<py::ssize_t>(starts.size()));
+    for (std::size_t i = 0; i < starts.size(); ++i) flags.mutable_at(static_cast<py::ssize_t>(i)) = starts[i];
+    return py::make_tuple(becca_bindings::states_to_numpy<kMaxBits>(states, core_.n_bits()), flags);
+  }
+
+  py::array_t<bool> groups(const py::handle& masks) const {
+    const auto m = masks_from(masks, "masks");
+    std::lock_guard<std::mutex> lock(counts_->mutex());
+    return becca_bindings::to_numpy<kMaxBits>(core_.groups(counts_->core(), m), core_.n_bits());
+  }
+
+  std::size_t on_goal(const py::handle& goal, const becca_bindings::PyEngine& engine) {
+    const auto masks = goal_masks(goal);
+    if (engine.n_bits() != core_.n_bits())
+      throw py::value_error("goal_replay: the engine has n_bits = " + std::to_string(engine.n_bits()) +
+                            ", the replay " + std::to_string(core_.n_bits()));
+    return engine.visit([&](const auto& slot) {
+      py::gil_scoped_release release;
+      std::scoped_lock lock(counts_->mutex(), slot.mutex());
+      return core_.on_goal(counts_->core(), masks, slot.engine(), coarse_ ? &coarse_->core_mut() : nullptr);
+    });
+  }
+
+  py::dict get_state() const {
+    py::dict state;
+    {
+      std::lock_guard<std::mutex> lock(counts_->mutex());
+      const auto [states, starts] = core_.recent();
+      const std::size_t n = core_.n_bits(), row = (n + 7) / 8;
+      py::array_t<std::uint8_t> packed({static_cast<py::ssize_t>(states.size()), static_cast<py::ssize_t>(row)});
+      auto w = packed.mutable_unchecked<2>();
+      for (std::size_t i = 0; i < states.size(); ++i)
+        for (std::size_t j = 0; j < row; ++j) {
+          std::uint8_t byte = 0;
+          for (std::size_t k = 0; k < 8 && 8 * j + k < n; ++k)
+            if (states[i][8 * j + k]) byte |= static_cast<std::uint8_t>(0x80u >> k);
+          w(static_cast<py::ssize_t>(i), static_cast<py::ssize_t>(j)) = byte;
+        }
+      py::array_t<bool> flags(static_cast<py::ssize_t>(starts.size()));
+      for (std::size_t i = 0; i < starts.size(); ++i) flags.mutable_at(static_cast<py::ssize_t>(i)) = starts[i];
+      state["states"] = packed;
+      state["starts"] = flags;
+      state["seen"] = core_.seen();
+      state["next_starts"] = core_.next_starts();
+      state["view"] = core_.view() ? py::object(becca_bindings::to_numpy<kMaxBits>(*core_.view(), n)) : py::none();
+      state["coarse_held"] = coarse_ != nullptr && coarse_->core().held();
+      py::list reached;
+      for (const auto& masks : core_.reached()) reached.append(masks_array(masks));
+      state["reached"] = reached;
+      state["goal_reached"] = core_.goal_reached() ? py::object(py::bool_(*core_.goal_reached())) : py::none();
+    }
+    if (core_.own_counts()) state["counts"] = counts_object_.attr("get_state")();
+    return state;
+  }
+
+  void set_state(const py::dict& state) {
+    const std::size_t n_bits = core_.n_bits(), size = static_cast<std::size_t>(core_.config().history);
+    for (const char* key : {"states", "starts", "seen", "view", "next_starts"})
+      if (!state.contains(key)) throw py::key_error(key);  // as the Python class's state[key]
+    const py::object seen_object = state["seen"];
+    std::optional<std::uint64_t> seen;
+    if (becca_bindings::is_python_int(seen_object)) {
+      int overflow = 0;
+      PyObject* index = PyNumber_Index(seen_object.ptr());
+      const long long v = index ? PyLong_AsLongLongAndOverflow(index, &overflow) : -1;
+      Py_XDECREF(index);
+      if (PyErr_Occurred()) PyErr_Clear();
+      if (!overflow && v >= 0 && static_cast<std::uint64_t>(v) <= kMaxCounter) seen = static_cast<std::uint64_t>(v);
+    }
+    if (!seen)
+      throw py::value_error("goal_replay: 'seen' must be an int from 0 to " + std::to_string(kMaxCounter) + ", got " +
+                            becca_bindings::repr_of(seen_object));
+    const std::size_t kept = static_cast<std::size_t>(std::min<std::uint64_t>(*seen, size)), row = (n_bits + 7) / 8;
+    const py::array packed = py::array::ensure(state["states"]), starts = py::array::ensure(state["starts"]);
+    const auto shape = [](const py::array& a) {
+      std::string s = "(";
+      for (py::ssize_t i = 0; i < a.ndim(); ++i) s += std::to_string(a.shape(i)) + (a.ndim() == 1 || i + 1 < a.ndim() ? "," : "");
+      return s + ")";
+    };
+    const bool packed_ok = packed && packed.dtype().kind() == 'u' && packed.itemsize() == 1 && packed.ndim() == 2 &&
+                           static_cast<std::size_t>(packed.shape(0)) == kept &&
+                           static_cast<std::size_t>(packed.shape(1)) == row;
+    const bool starts_ok = starts && starts.dtype().kind() == 'b' && starts.ndim() == 1 &&
+                           static_cast<std::size_t>(starts.shape(0)) == kept;
+    if (!packed_ok || !starts_ok)
+      throw py::value_error("goal_replay: expected " + std::to_string(kept) + " kept states (" + std::to_string(kept) +
+                            " x " + std::to_string(row) + " uint8, bits packed) and " + std::to_string(kept) +
+                            " flags, got arrays of shape " + (packed ? shape(packed) : "?") + " and " +
+                            (starts ? shape(starts) : "?"));
+    std::vector<State> states(kept);
+    {
+      auto p = py::array_t<std::uint8_t, py::array::forcecast>::ensure(packed);
+      auto r = p.unchecked<2>();
+      for (std::size_t i = 0; i < kept; ++i)
+        for (std::size_t j = 0; j < row; ++j)
+          for (std::size_t k = 0; k < 8; ++k)
+            if (r(static_cast<py::ssize_t>(i), static_cast<py::ssize_t>(j)) & (0x80u >> k)) {
+              if (8 * j + k >= n_bits)
+                throw py::value_error("goal_replay: a kept state has a bit set at or above n_bits = " +
+                                      std::to_string(n_bits));
+              states[i].set(8 * j + k);
+            }
+    }
+    std::vector<bool> flags(kept);
+    {
+      auto f = py::array_t<bool, py::array::forcecast>::ensure(starts);
+      for (std::size_t i = 0; i < kept; ++i) flags[i] = f.at(static_cast<py::ssize_t>(i));
+    }
+    std::optional<State> view;
+    const py::object view_object = state["view"];
+    if (!view_object.is_none()) {
+      const py::array a = py::array::ensure(view_object);
+      if (!a || a.dtype().kind() != 'b' || a.ndim() != 1 || static_cast<std::size_t>(a.shape(0)) != n_bits)
+        throw py::value_error("goal_replay: 'view' must be None or a bool array of " + std::to_string(n_bits));
+      view = becca_bindings::to_bitset<kMaxBits>(a, n_bits, "view");
+    }
+    if (!is_bool_flag(state["next_starts"])) throw py::value_error("goal_replay: 'next_starts' must be True or False");
+    const py::object held = state.attr("get")("coarse_held", false);  // absent in files written before hold_view
+    if (!is_bool_flag(held) || (held.cast<bool>() && coarse_ == nullptr))
+      throw py::value_error("goal_replay: 'coarse_held' must be True or False (True only with a coarse recording view)");
+    const py::object reached_object = state.attr("get")("reached", py::list());  // absent before scoped
+    std::vector<std::vector<State>> reached;
+    bool reached_ok = py::isinstance<py::list>(reached_object);
+    if (reached_ok)
+      for (const auto& r : reached_object.cast<py::list>()) {
+        const py::array a = py::array::ensure(r);
+        if (!a || a.dtype().kind() != 'b' || a.ndim() != 2 || static_cast<std::size_t>(a.shape(1)) != n_bits) {
+          reached_ok = false;
+          break;
+        }
+        reached.push_back(masks_from(a, "reached"));
+      }
+    if (!reached_ok)
+      throw py::value_error("goal_replay: 'reached' must be a list of (masks, " + std::to_string(n_bits) +
+                            ") bool arrays");
+    const py::object goal_reached_object = state.attr("get")("goal_reached");
+    if (!goal_reached_object.is_none() && !is_bool_flag(goal_reached_object))
+      throw py::value_error("goal_replay: 'goal_reached' must be None, True or False");
+    if (core_.own_counts()) counts_object_.attr("set_state")(state["counts"]);
+    const std::optional<bool> goal_reached =
+        goal_reached_object.is_none() ? std::nullopt : std::optional<bool>(goal_reached_object.cast<bool>());
+    std::lock_guard<std::mutex> lock(counts_->mutex());
+    try {
+      core_.set_state(states, flags, *seen, state["next_starts"].cast<bool>(), view, std::move(reached), goal_reached);
+    } catch (const std::invalid_argument& e) {
+      throw py::value_error(e.what());
+    }
+    if (coarse_ != nullptr) coarse_->core_mut().set_held(held.cast<bool>());
+  }
+
+ private:
+  py::array_t<bool> masks_array(const std::vector<State>& masks) const {
+    const auto n = core_.n_bits();
+    py::array_t<bool> a({static_cast<py::ssize_t>(masks.size()), static_cast<py::ssize_t>(n)});
+    auto w = a.mutable_unchecked<2>();
+    for (std::size_t i = 0; i < masks.size(); ++i)
+      for (std::size_t b = 0; b < n; ++b) w(static_cast<py::ssize_t>(i), static_cast<py::ssize_t>(b)) = masks[i][b];
+    return a;
+  }
+
+  std::vector<State> masks_from(const py::handle& obj, const char* what) const {
+    auto a = py::array_t<bool, py::array::forcecast>::ensure(obj);
+    const std::size_t n = core_.n_bits();
+    if (!a || (a.ndim() != 1 && a.ndim() != 2) || static_cast<std::size_t>(a.shape(a.ndim() - 1)) != n)
+      throw py::value_error(std::string("goal_replay: ") + what + ": expected bool masks (k, " + std::to_string(n) + ")");
+    const py::ssize_t k = a.ndim() == 1 ? 1 : a.shape(0);
+    const bool* data = a.data();
+    std::vector<State> out(static_cast<std::size_t>(k));
+    for (py::ssize_t i = 0; i < k; ++i)
+      for (std::size_t b = 0; b < n; ++b)
+        if (data[static_cast<std::size_t>(i) * n + b]) out[static_cast<std::size_t>(i)].set(b);
+    return out;
+  }
+
+  std::vector<State> goal_masks(const py::handle& goal) const { return masks_from(goal.attr("masks"), "goal"); }
+
+  Core core_;
+  py::object coarse_object_;
+  PyCoarseRecordingView* coarse_ = nullptr;
+  py::object counts_object_;
+  PyCoActivation* counts_ = nullptr;
+  py::object base_view_object_ = py::none();
+};
+
+}  // namespace
+
+void bind_goal_replay(py::module_& m) {
+  py::class_<PyGoalReplay> c(
+      m, "GoalReplay",
+      "The goal-group replay (the Agent's goal_replay; docs/algorithm.md, \"Goal-group replay\"), in C++\n"
+      "(becca::agent::GoalReplay): keeps the last `history` states; when the goal changes, records them\n"
+      "again over the union of the goal bits' one-hot groups and (set_view) records over it from then on.");
+  c.attr("MAX_REACHED") = Core::kMaxReached;
+  c.attr("MAX_HISTORY") = GoalReplayConfig::kMaxHistory;
+  c.def(py::init<const py::dict&, std::int64_t, const py::handle&, const py::object&>(), py::arg("rule"),
+        py::arg("n_bits"), py::arg("command_mask"), py::arg("coarse") = py::none(),
+        "rule: a dict of the keys of default_rule() (missing ones take its values; ValueError naming the key\n"
+        "otherwise); coarse: the CoarseRecordingView whose counts it shares and holds (None: own counts).")
+      .def_static("default_rule", [] { return to_dict(GoalReplayConfig{}); },
+                  "The rule's keys and defaults (the \"learned\" preset's rule, GOAL_REPLAY), as a dict.")
+      .def_static("checked_rule", [](const py::dict& value) { return to_dict(from_dict(value)); }, py::arg("rule"),
+                  "`rule` over default_rule(), checked (ValueError naming the key), as a new dict.")
+      .def_property_readonly("rule", &PyGoalReplay::rule, "The rule in effect (a new dict).")
+      .def_property_readonly("n_bits", [](const PyGoalReplay& r) { return r.core().n_bits(); }, "Bits per state.")
+      .def_property_readonly("own_counts", [](const PyGoalReplay& r) { return r.core().own_counts(); },
+                             "True when the replay counts the states itself (no coarse recording view).")
+      .def_property_readonly("counts", &PyGoalReplay::counts, "The bit-pair counts (a CoActivation).")
+      .def_property_readonly("coarse", &PyGoalReplay::coarse, "The coarse recording view it shares counts with, or None.")
+      .def_property("base_view", &PyGoalReplay::base_view,
+                    py::cpp_function([](PyGoalReplay& r, const py::object& v) { r.set_base_view(v); },
+                                     py::is_method(c), py::arg("view")),
+                    "The caller's recording view (a RecordingView, or None), restored on leaving a replay's view.")
+      .def_property_readonly("view", &PyGoalReplay::view, "The last G replayed (a bool array), or None.")
+      .def_property_readonly("reached", &PyGoalReplay::reached,
+                             "With scoped: the goals (bool masks (k, n_bits)) an observed state satisfied, oldest first.")
+      .def("before_observe", &PyGoalReplay::before_observe, py::arg("state"),
+           "Keeps `state` (and counts it, with own counts).")
+      .def("reset", &PyGoalReplay::reset, "An episode ends: no replayed window spans this point.")
+      .def("after_observe", &PyGoalReplay::after_observe, py::arg("state"), py::arg("goal"),
+           "With scoped: notes `goal` (a Goal) as reached once `state` satisfies it.")
+      .def("_was_reached", &PyGoalReplay::was_reached, py::arg("goal"),
+           "Whether `goal` (a Goal, its masks in order) is among the goals reached.")
+      .def("recent", &PyGoalReplay::recent, "The kept states, oldest first, and their episode-start flags (two arrays).")
+      .def("groups", &PyGoalReplay::groups, py::arg("masks"),
+           "G: the union of the one-hot groups of the bits set in `masks` (a goal bit whose group is not found\n"
+           "counts alone), a bool array.")
+      .def("on_goal", &PyGoalReplay::on_goal, py::arg("goal"), py::arg("engine"),
+           "The replay for a new goal (a Goal); returns the number of windows added.")
+      .def("get_state", &PyGoalReplay::get_state,
+           "The kept states (oldest first, packed as numpy.packbits(axis=1)), their flags, seen, next_starts,\n"
+           "view, coarse_held, reached, goal_reached and, with own counts, the counts.")
+      .def("set_state", &PyGoalReplay::set_state, py::arg("state"),
+           "Restores what get_state returned; ValueError for shapes or values that do not fit.")
+      .def("__repr__", [](const PyGoalReplay& r) { return "GoalReplay(n_bits=" + std::to_string(r.core().n_bits()) + ")"; });
+}

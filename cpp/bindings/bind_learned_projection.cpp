@@ -1,0 +1,524 @@
+// LearnedProjection: becca::agent::LearnedProjection (learned_projection.hpp) for Python, the
+// Agent's learned_context step. The binding translates: the rule dict to and from
+// LearnedContextConfig (with the Python Agent's checks and messages, rule.hpp), goals and states
+// from NumPy, and the saved state (the agent file's "learned_projection" part: the goals set
+// aside and the narrowing's bookkeeping, bits packed as numpy.packbits) to and from the C++
+// object, with every check of the Python class it replaces. Its bit counts are a
+// bc.BitStatistics (the agent's "bit_statistics" part); the hooks run in C++ with the GIL
+// released, holding the statistics' mutex (which also guards this object) and the engine's.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <cmath>
+#include <cstdint>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <tuple>
+#include <unordered_map>
+#include <unordered_set>
+#include <vector>
+
+#include "becca/agent/learned_projection.hpp"
+#include "common.hpp"
+#include "library.hpp"
+#include "py_bit_statistics.hpp"
+#include "rule.hpp"
+#include "state_conversion.hpp"
+
+namespace py = pybind11;
+
+namespace {
+
+using becca::agent::LearnedContextConfig;
+using becca_bindings::kMaxBits;
+using becca_bindings::PyBitStatistics;
+using State = becca::State<kMaxBits>;
+using Core = becca::agent::LearnedProjection<kMaxBits>;
+using Narrowing = becca::PlanNarrowing<kMaxBits>;
+
+constexpr const char* kKeyword = "learned_context";
+constexpr const char* kOwner = "learned_projection";
+constexpr std::int64_t kMaxCount = 2147483647;                 // 2**31 - 1: a rule's ints
+constexpr std::uint64_t kMaxCounter = std::uint64_t{1} << 62;  // a saved counter
+constexpr std::int64_t kMaxStateInt = INT64_MAX;               // a saved plan id
+
+py::dict to_dict(const LearnedContextConfig& c) {
+  py::dict d;  // LEARNED_CONTEXT's order
+  d["min_frequency"] = c.min_frequency;
+  d["min_recurrence"] = c.min_recurrence;
+  d["min_lift"] = c.min_lift;
+  d["by_lift"] = c.by_lift;
+  d["tails_on_success"] = c.tails_on_success;
+  d["erase_loops"] = c.erase_loops;
+  d["max_frequency"] = c.max_frequency;
+  d["per_goal"] = c.per_goal;
+  d["narrow_after"] = c.narrow_after;
+  d["narrow_slow"] = c.narrow_slow;
+  return d;
+}
+
+// `value` over the off defaults (LearnedContextConfig{}), checked as the Python Agent checked it,
+// as the rule dict the agent keeps and saves: max_frequency only when given (1 = off), by_lift
+// min_lift > 0 unless given, `within` as given (the Agent validates the mask).
+py::dict checked_rule(const py::dict& value) {
+  becca_bindings::refuse_unknown_keys(kKeyword, value,
+                                      {"by_lift", "erase_loops", "max_frequency", "min_frequency", "min_lift",
+                                       "min_recurrence", "narrow_after", "narrow_slow", "per_goal", "tails_on_success",
+                                       "within"});
+  const LearnedContextConfig off;
+  py::dict rule;
+  rule["min_frequency"] = off.min_frequency;
+  rule["min_recurrence"] = off.min_recurrence;
+  rule["min_lift"] = off.min_lift;
+  rule["tails_on_success"] = off.tails_on_success;
+  rule["erase_loops"] = off.erase_loops;
+  rule["per_goal"] = off.per_goal;
+  rule["narrow_after"] = off.narrow_after;
+  rule["narrow_slow"] = off.narrow_slow;
+  for (const auto& item : value) rule[item.first] = item.second;
+  for (const char* key : {"min_frequency", "min_recurrence", "min_lift", "max_frequency"}) {
+    if (!rule.contains(key)) continue;
+    const bool lift = std::string(key) == "min_lift";
+    rule[key] = becca_bindings::rule_number(kKeyword, key, rule[key], 0.0, lift ? INFINITY : 1.0,
+                                            lift ? "[0, inf)" : "[0, 1]");
+    if (lift && std::isinf(rule[key].cast<double>()))
+      throw py::value_error("learned_context['min_lift']: expected a number in [0, inf), got inf");
+  }
+  if (!rule.contains("by_lift")) rule["by_lift"] = rule["min_lift"].cast<double>() > 0.0;
+  for (const char* key : {"tails_on_success", "erase_loops", "per_goal", "narrow_slow", "by_lift"})
+    rule[key] = becca_bindings::rule_bool(kKeyword, key, rule[key]);
+  rule["narrow_after"] = becca_bindings::rule_int(kKeyword, "narrow_after", rule["narrow_after"], 0, kMaxCount,
+                                                  "from 0 (off) to 2,147,483,647");
+  return rule;
+}
+
+LearnedContextConfig config_of(const py::dict& rule) {
+  LearnedContextConfig c;
+  c.min_frequency = rule["min_frequency"].cast<double>();
+  c.min_recurrence = rule["min_recurrence"].cast<double>();
+  c.min_lift = rule["min_lift"].cast<double>();
+  c.by_lift = rule["by_lift"].cast<bool>();
+  c.tails_on_success = rule["tails_on_success"].cast<bool>();
+  c.erase_loops = rule["erase_loops"].cast<bool>();
+  if (rule.contains("max_frequency")) c.max_frequency = rule["max_frequency"].cast<double>();
+  c.per_goal = rule["per_goal"].cast<bool>();
+  c.narrow_after = rule["narrow_after"].cast<std::int64_t>();
+  c.narrow_slow = rule["narrow_slow"].cast<bool>();
+  c.validate();
+  return c;
+}
+
+std::string error(const std::string& what) { return std::string(kOwner) + ": " + what; }
+
+bool is_array_of(const py::handle& obj, char kind, std::size_t itemsize) {
+  if (!py::isinstance<py::array>(obj)) return false;
+  const auto a = py::reinterpret_borrow<py::array>(obj);
+  return a.dtype().kind() == kind && static_cast<std::size_t>(a.itemsize()) == itemsize;
+}
+
+// An int (a Python int or a numpy integer, not a bool) from 0 to `top`, or nullopt.
+std::optional<std::uint64_t> counter(const py::handle& v, std::uint64_t top) {
+  if (!becca_bindings::is_python_int(v)) return std::nullopt;
+  PyObject* index = PyNumber_Index(v.ptr());
+  if (!index) {
+    PyErr_Clear();
+    return std::nullopt;
+  }
+  int overflow = 0;
+  const long long n = PyLong_AsLongLongAndOverflow(index, &overflow);
+  Py_DECREF(index);
+  if (PyErr_Occurred()) PyErr_Clear();
+  if (overflow || n < 0 || static_cast<std::uint64_t>(n) > top) return std::nullopt;
+  return static_cast<std::uint64_t>(n);
+}
+
+py::array_t<std::uint8_t> packed_rows(const Core& core, const std::vector<std::vector<std::uint8_t>>& rows) {
+  const auto row = static_cast<py::ssize_t>((core.n_bits() + 7) / 8);
+  py::array_t<std::uint8_t> out({static_cast<py::ssize_t>(rows.size()), row});
+  auto w = out.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    for (py::ssize_t j = 0; j < row; ++j) w(static_cast<py::ssize_t>(i), j) = rows[i][static_cast<std::size_t>(j)];
+  return out;
+}
+
+class PyLearnedProjection {
+ public:
+  PyLearnedProjection(const py::dict& rule, std::int64_t n_bits, const py::handle& command_mask,
+                      const py::object& statistics)
+      : rule_(checked_rule(rule)), core_(make(rule_, n_bits, command_mask)) {
+    // The rule as the agent keeps it: `within` as the bool mask it is.
+    if (rule_.contains("within") && !rule_["within"].is_none()) rule_["within"] = within_array();
+    statistics_object_ = statistics.is_none() ? py::type::of<PyBitStatistics>()(n_bits) : statistics;
+    statistics_ = &statistics_object_.cast<PyBitStatistics&>();
+    if (statistics_->n_bits() != core_.n_bits())
+      throw py::value_error(error("the statistics have n_bits = " + std::to_string(statistics_->n_bits()) +
+                                  ", the projection " + std::to_string(core_.n_bits())));
+  }
+
+  const Core& core() const { return core_; }
+  py::dict rule() const { return rule_; }
+  py::object statistics() const { return statistics_object_; }
+
+  py::array_t<bool> exclude() const { return becca_bindings::to_numpy<kMaxBits>(core_.exclude(), core_.n_bits()); }
+  py::array_t<bool> command_mask() const {
+    return becca_bindings::to_numpy<kMaxBits>(core_.command_mask(), core_.n_bits());
+  }
+  std::uint64_t narrowed() const {
+    std::lock_guard<std::mutex> lock(statistics_->mutex());
+    return core_.narrowed();
+  }
+  std::size_t max_goals() const {
+    std::lock_guard<std::mutex> lock(statistics_->mutex());
+    return core_.max_goals();
+  }
+  void set_max_goals(std::int64_t n) {
+    if (n < 1) throw py::value_error(error("MAX_GOALS must be an int >= 1"));
+    std::lock_guard<std::mutex> lock(statistics_->mutex());
+    core_.set_max_goals(static_cast<std::size_t>(n));
+  }
+
+  void before_observe(const py::handle& state) {
+    const State s = becca_bindings::to_bitset<kMaxBits>(state, core_.n_bits(), "state");
+    std::lock_guard<std::mutex> lock(statistics_->mutex());
+    core_.before_observe(statistics_->stats_mut(), s);
+  }
+
+  std::size_t after_observe(const becca_bindings::PyEngine& engine, const py::handle& event) {
+    if (!py::isinstance<py::str>(event)) return 0;
+    const std::string name = event.cast<std::string>();
+    const becca::Event e = name == "stored" ? becca::Event::stored : name == "success" ? becca::Event::success
+                                                                                        : becca::Event::none;
+    if (!Core::acts_on(e)) return 0;
+    check_engine(engine);
+    return engine.visit([&](const auto& slot) {
+      py::gil_scoped_release release;
+      std::scoped_lock lock(statistics_->mutex(), slot.mutex());
+      return core_.after_observe(statistics_->stats_mut(), slot.engine(), e);
+    });
+  }
+
+  // `kind`: the decision's kind ("follow": `decision.plan` starts; "follow_chain": a chain
+  // segment starts; anything else, None for a bare command: nothing starts).
+  bool after_decision(const becca_bindings::PyEngine& engine, const py::object& decision, const py::object& kind) {
+    if (core_.narrowing() == nullptr) return false;
+    check_engine(engine);
+    const std::string k = py::isinstance<py::str>(kind) ? kind.cast<std::string>() : std::string();
+    std::optional<std::uint64_t> follow;
+    if (k == "follow") {
+      const auto id = counter(decision.attr("plan"), static_cast<std::uint64_t>(kMaxStateInt));
+      if (!id) throw py::value_error(error("after_decision: the decision's plan must be an id >= 0"));
+      follow = *id;
+    }
+    return engine.visit([&](const auto& slot) {
+      py::gil_scoped_release release;
+      std::scoped_lock lock(statistics_->mutex(), slot.mutex());
+      try {
+        return core_.after_decision(statistics_->stats_mut(), slot.engine(), follow, k == "follow_chain");
+      } catch (const std::out_of_range& e) {
+        throw py::key_error(std::string("after_decision: ") + e.what());
+      }
+    });
+  }
+
+  void on_goal(const py::handle& old_masks, const py::handle& new_masks) {
+    if (!core_.config().per_goal) return;
+    const auto old_states = masks(old_masks, "old_masks"), new_states = masks(new_masks, "new_masks");
+    std::lock_guard<std::mutex> lock(statistics_->mutex());
+    core_.on_goal(statistics_->stats_mut(), old_states, new_states);
+  }
+
+  py::dict get_state() const {
+    std::lock_guard<std::mutex> lock(statistics_->mutex());
+    py::list goals;
+    const auto n = static_cast<py::ssize_t>(core_.n_bits());
+    for (const auto& aside : core_.set_aside()) {
+      py::dict goal;
+      goal["masks"] = packed_rows(core_, aside.masks);
+      goal["goal_states"] = aside.goal_states;
+      goal["goal_counts"] = py::array_t<std::uint64_t>(n, aside.goal_counts.data());
+      goals.append(goal);
+    }
+    py::dict state;
+    state["goals"] = goals;
+    if (const Narrowing* narrowing = core_.narrowing()) {
+      std::vector<std::uint64_t> ids;
+      for (const auto& [id, record] : narrowing->records()) ids.push_back(id);
+      std::sort(ids.begin(), ids.end());
+      const auto k = static_cast<py::ssize_t>(ids.size());
+      py::array_t<std::int64_t> plans(k), successes(k);
+      std::vector<std::vector<std::uint8_t>> starts;
+      for (py::ssize_t i = 0; i < k; ++i) {
+        const auto& record = narrowing->records().at(ids[static_cast<std::size_t>(i)]);
+        plans.mutable_at(i) = static_cast<std::int64_t>(ids[static_cast<std::size_t>(i)]);
+        successes.mutable_at(i) = static_cast<std::int64_t>(record.successes);
+        starts.push_back(core_.pack(record.common));
+      }
+      py::dict part;
+      part["plans"] = plans;
+      part["successes"] = successes;
+      part["starts"] = packed_rows(core_, starts);
+      if (const auto& f = narrowing->followed()) {
+        py::dict followed;
+        followed["plan"] = static_cast<std::int64_t>(f->plan);
+        followed["weight"] = f->weight;
+        const auto bytes = core_.pack(f->start);
+        py::array_t<std::uint8_t> packed(static_cast<py::ssize_t>(bytes.size()));
+        std::copy(bytes.begin(), bytes.end(), packed.mutable_data());
+        followed["state"] = packed;
+        part["followed"] = followed;
+      } else {
+        part["followed"] = py::none();
+      }
+      part["narrowed"] = narrowing->narrowed();
+      state["narrowing"] = part;
+    }
+    return state;
+  }
+
+  void set_state(const py::object& state) {
+    const std::size_t n_bits = core_.n_bits(), row = (n_bits + 7) / 8;
+    const std::size_t max_goals = this->max_goals();
+    py::object goals_object = py::isinstance<py::dict>(state) ? state.cast<py::dict>().attr("get")("goals") : py::none();
+    if (!py::isinstance<py::list>(goals_object) || py::len(goals_object) > max_goals)
+      throw py::value_error(error("'goals' must be a list of at most " + std::to_string(max_goals) + " goals"));
+    std::vector<Core::SetAside> goals;
+    for (const auto& goal_object : goals_object.cast<py::list>()) {
+      if (!py::isinstance<py::dict>(goal_object)) throw py::value_error(error("each goal must be a dict"));
+      const auto goal = goal_object.cast<py::dict>();
+      const py::object packed = goal.attr("get")("masks"), goal_states = goal.attr("get")("goal_states"),
+                       counts = goal.attr("get")("goal_counts");
+      if (!is_array_of(packed, 'u', 1) || py::reinterpret_borrow<py::array>(packed).ndim() != 2 ||
+          py::reinterpret_borrow<py::array>(packed).shape(0) < 1 ||
+          static_cast<std::size_t>(py::reinterpret_borrow<py::array>(packed).shape(1)) != row)
+        throw py::value_error(error("a goal's masks must be a uint8 array (k >= 1, " + std::to_string(row) + ")"));
+      Core::SetAside aside;
+      auto rows = py::array_t<std::uint8_t, py::array::forcecast>::ensure(packed);
+      auto r = rows.unchecked<2>();
+      for (py::ssize_t i = 0; i < rows.shape(0); ++i) {
+        std::vector<std::uint8_t> bytes(row);
+        for (std::size_t j = 0; j < row; ++j) bytes[j] = r(i, static_cast<py::ssize_t>(j));
+        bool outside = false;
+        core_.unpack(bytes, &outside);
+        if (outside) throw py::value_error(error("a goal mask has a bit at or above n_bits = " + std::to_string(n_bits)));
+        aside.masks.push_back(std::move(bytes));
+      }
+      const auto total = counter(goal_states, kMaxCounter);
+      if (!total)
+        throw py::value_error(error("'goal_states' must be an int from 0 to " + std::to_string(kMaxCounter) + ", got " +
+                                    becca_bindings::repr_of(goal_states)));
+      if (!is_array_of(counts, 'u', 8) || py::reinterpret_borrow<py::array>(counts).ndim() != 1 ||
+          static_cast<std::size_t>(py::reinterpret_borrow<py::array>(counts).shape(0)) != n_bits)
+        throw py::value_error(error("'goal_counts' must be a uint64 array (" + std::to_string(n_bits) + ",)"));
+      auto c = py::array_t<std::uint64_t, py::array::forcecast>::ensure(counts);
+      aside.goal_states = *total;
+      aside.goal_counts.assign(c.data(), c.data() + n_bits);
+      for (std::uint64_t v : aside.goal_counts)
+        if (v > *total) throw py::value_error(error("a goal-history count exceeds its goal_states"));
+      // the masks as states, back in the core's key form (sorted, distinct rows)
+      std::vector<State> states;
+      for (const auto& bytes : aside.masks) states.push_back(core_.unpack(bytes));
+      aside.masks.clear();
+      for (const auto& s : states) aside.masks.push_back(core_.pack(s));
+      goals.push_back(std::move(aside));
+    }
+    auto narrowing = narrowing_from(state.cast<py::dict>().attr("get")("narrowing"), n_bits, row);
+    std::lock_guard<std::mutex> lock(statistics_->mutex());
+    try {
+      core_.set_state(std::move(goals), std::move(narrowing));
+    } catch (const std::invalid_argument& e) {
+      throw py::value_error(e.what());
+    }
+  }
+
+ private:
+  static Core make(const py::dict& rule, std::int64_t n_bits, const py::handle& command_mask) {
+    const std::size_t n = becca_bindings::checked_n_bits(n_bits);
+    const State commands = becca_bindings::to_bitset<kMaxBits>(command_mask, n, "command_mask");
+    std::optional<State> within;
+    if (rule.contains("within") && !rule["within"].is_none())
+      within = becca_bindings::to_bitset<kMaxBits>(rule["within"], n, "learned_context['within']");
+    return Core(config_of(rule), n, commands, within);
+  }
+
+  py::array_t<bool> within_array() const {
+    auto a = becca_bindings::to_numpy<kMaxBits>(*core_.within(), core_.n_bits());
+    a.attr("setflags")(py::arg("write") = false);
+    return a;
+  }
+
+  void check_engine(const becca_bindings::PyEngine& engine) const {
+    if (engine.n_bits() != core_.n_bits())
+      throw py::value_error(error("the engine has n_bits = " + std::to_string(engine.n_bits()) + ", the projection " +
+                                  std::to_string(core_.n_bits())));
+  }
+
+  std::vector<State> masks(const py::handle& obj, const char* what) const {
+    auto a = py::array_t<bool, py::array::forcecast>::ensure(obj);
+    if (!a || (a.ndim() != 1 && a.ndim() != 2) || static_cast<std::size_t>(a.shape(a.ndim() - 1)) != core_.n_bits())
+      throw py::value_error(std::string(what) + ": expected bool masks (k, " + std::to_string(core_.n_bits()) + ")");
+    const py::ssize_t k = a.ndim() == 1 ? 1 : a.shape(0);
+    const auto* data = a.data();
+    std::vector<State> out(static_cast<std::size_t>(k));
+    for (py::ssize_t i = 0; i < k; ++i)
+      for (std::size_t b = 0; b < core_.n_bits(); ++b)
+        if (data[static_cast<std::size_t>(i) * core_.n_bits() + b]) out[static_cast<std::size_t>(i)].set(b);
+    return out;
+  }
+
+  using NarrowingState = std::tuple<std::unordered_map<std::uint64_t, Narrowing::Record>,
+                                    std::optional<Narrowing::Followed>, std::uint64_t>;
+
+  // The saved "narrowing" (None: nothing yet), checked as the Python class checked it.
+  std::optional<NarrowingState> narrowing_from(const py::object& part, std::size_t n_bits, std::size_t row) const {
+    if (part.is_none()) return NarrowingState{};
+    if (!py::isinstance<py::dict>(part)) throw py::value_error(error("'narrowing' must be a dict"));
+    const auto d = part.cast<py::dict>();
+    const py::object plans = d.attr("get")("plans"), successes = d.attr("get")("successes"),
+                     packed = d.attr("get")("starts");
+    py::ssize_t k = -1;
+    if (py::isinstance<py::array>(plans) && py::reinterpret_borrow<py::array>(plans).ndim() == 1)
+      k = py::reinterpret_borrow<py::array>(plans).shape(0);
+    const auto shape_is = [](const py::object& o, std::initializer_list<py::ssize_t> shape) {
+      const auto a = py::reinterpret_borrow<py::array>(o);
+      if (a.ndim() != static_cast<py::ssize_t>(shape.size())) return false;
+      py::ssize_t i = 0;
+      for (py::ssize_t s : shape)
+        if (a.shape(i++) != s) return false;
+      return true;
+    };
+    if (!(k >= 0 && is_array_of(plans, 'i', 8) && is_array_of(successes, 'i', 8) && shape_is(successes, {k}) &&
+          is_array_of(packed, 'u', 1) && shape_is(packed, {k, static_cast<py::ssize_t>(row)})))
+      throw py::value_error(error("'narrowing' needs plans and successes (int64, k) and starts (uint8, k x " +
+                                  std::to_string(row) + ")"));
+    auto p = py::array_t<std::int64_t, py::array::forcecast>::ensure(plans);
+    auto c = py::array_t<std::int64_t, py::array::forcecast>::ensure(successes);
+    auto s = py::array_t<std::uint8_t, py::array::forcecast>::ensure(packed);
+    NarrowingState out;
+    auto& [records, followed, narrowed] = out;
+    std::unordered_set<std::int64_t> seen;
+    for (py::ssize_t i = 0; i < k; ++i)
+      if (p.at(i) < 0 || c.at(i) < 1 || static_cast<std::uint64_t>(c.at(i)) > kMaxCounter || !seen.insert(p.at(i)).second)
+        throw py::value_error(error("narrowing plan ids must be distinct and >= 0, successes from 1 to " +
+                                    std::to_string(kMaxCounter)));
+    for (py::ssize_t i = 0; i < k; ++i) {
+      std::vector<std::uint8_t> bytes(row);
+      for (std::size_t j = 0; j < row; ++j) bytes[j] = s.at(i, static_cast<py::ssize_t>(j));
+      bool outside = false;
+      const State start = core_.unpack(bytes, &outside);
+      if (outside)
+        throw py::value_error(error("a narrowing start state has a bit at or above n_bits = " + std::to_string(n_bits)));
+      records.emplace(static_cast<std::uint64_t>(p.at(i)),
+                      Narrowing::Record{static_cast<std::uint64_t>(c.at(i)), start});
+    }
+    const py::object f = d.attr("get")("followed");
+    if (!f.is_none()) {
+      bool ok = py::isinstance<py::dict>(f);
+      std::optional<std::uint64_t> plan;
+      double weight = 0.0;
+      State start;
+      if (ok) {
+        const auto fd = f.cast<py::dict>();
+        const py::object plan_object = fd.attr("get")("plan"), w = fd.attr("get")("weight"),
+                         st = fd.attr("get")("state");
+        plan = counter(plan_object, static_cast<std::uint64_t>(kMaxStateInt));
+        ok = plan.has_value() && !py::isinstance<py::bool_>(w) && (PyLong_Check(w.ptr()) || PyFloat_Check(w.ptr()));
+        if (ok) {
+          weight = PyFloat_AsDouble(w.ptr());
+          if (PyErr_Occurred()) {
+            PyErr_Clear();
+            ok = false;
+          }
+          ok = ok && std::isfinite(weight);
+        }
+        ok = ok && is_array_of(st, 'u', 1) && shape_is(st, {static_cast<py::ssize_t>(row)});
+        if (ok) {
+          auto a = py::array_t<std::uint8_t, py::array::forcecast>::ensure(st);
+          std::vector<std::uint8_t> bytes(a.data(), a.data() + row);
+          bool outside = false;
+          start = core_.unpack(bytes, &outside);
+          ok = !outside;
+        }
+      }
+      if (!ok)
+        throw py::value_error(error("'followed' must be None or a plan id (0 to " + std::to_string(kMaxStateInt) +
+                                    "), a finite weight and a packed state of " + std::to_string(row) + " bytes"));
+      followed = Narrowing::Followed{*plan, weight, start};
+    }
+    const py::object n = d.attr("get")("narrowed", 0);
+    const auto count = counter(n, kMaxCounter);
+    if (!count)
+      throw py::value_error(error("'narrowed' must be an int from 0 to " + std::to_string(kMaxCounter) + ", got " +
+                                  becca_bindings::repr_of(n)));
+    narrowed = *count;
+    return out;
+  }
+
+  py::dict rule_;
+  Core core_;
+  py::object statistics_object_;
+  PyBitStatistics* statistics_ = nullptr;  // statistics_object_'s C++ object
+};
+
+}  // namespace
+
+void bind_learned_projection(py::module_& m) {
+  py::class_<PyLearnedProjection> c(
+      m, "LearnedProjection",
+      "The learned projection (the Agent's learned_context; docs/agent.md, \"The default agent\"), in C++\n"
+      "(becca::agent::LearnedProjection): counts every state's bits (statistics, a BitStatistics); on\n"
+      "\"stored\" and \"success\" counts the judged history as goal-history states and adds its tails with\n"
+      "their first element reduced to the bits the projection keeps; with per_goal keeps each goal's\n"
+      "goal-history counts apart; with narrow_after narrows plans that fail (PlanNarrowing).");
+  // narrow_slow: a slow bit is set in at least this many goal intervals and throughout this share of them
+  c.attr("SLOW_MIN_INTERVALS") = becca::agent::kSlowMinIntervals;
+  c.attr("SLOW_MIN_SHARE") = becca::agent::kSlowMinShare;
+  c.def(py::init<const py::dict&, std::int64_t, const py::handle&, const py::object&>(), py::arg("rule"),
+        py::arg("n_bits"), py::arg("command_mask"), py::arg("statistics") = py::none(),
+        "rule: a dict of the keys of default_rule() and optionally 'within' (a bool mask: the bits a context\n"
+        "may keep); missing keys are off (ValueError naming a bad key); statistics: the BitStatistics to\n"
+        "count in (None: new ones).")
+      .def_static("default_rule", [] { return to_dict(LearnedContextConfig::learned()); },
+                  "The \"learned\" preset's rule (LEARNED_CONTEXT), as a dict.")
+      .def_static("checked_rule", &checked_rule, py::arg("rule"),
+                  "`rule` over the off defaults, checked (ValueError naming the key), as a new dict: max_frequency\n"
+                  "only when given, by_lift min_lift > 0 unless given, 'within' as given.")
+      .def_property("MAX_GOALS", &PyLearnedProjection::max_goals,
+                    py::cpp_function([](PyLearnedProjection& p, std::int64_t n) { p.set_max_goals(n); },
+                                     py::is_method(c), py::arg("value")),
+                    "The most goals whose counts are set aside (256); beyond, the one left longest ago is forgotten.")
+      .def_property_readonly("rule", &PyLearnedProjection::rule, "The rule in effect (a dict).")
+      .def_property_readonly(
+          "events", [](const PyLearnedProjection&) { return py::make_tuple("stored", "success"); },
+          "The engine events after_observe acts on: (\"stored\", \"success\").")
+      .def_property_readonly("statistics", &PyLearnedProjection::statistics, "The bit counts (a BitStatistics).")
+      .def_property_readonly("exclude", &PyLearnedProjection::exclude,
+                             "The bits a context never keeps: the command bits and those outside 'within'.")
+      .def_property_readonly("n_bits", [](const PyLearnedProjection& p) { return p.core().n_bits(); },
+                             "Bits per state.")
+      .def_property_readonly("command_mask", &PyLearnedProjection::command_mask, "The command bits (a bool array).")
+      .def_property_readonly("narrow_after", [](const PyLearnedProjection& p) { return p.core().config().narrow_after; },
+                             "The rule's narrow_after (0: no narrowing).")
+      .def_property_readonly("narrow_slow", [](const PyLearnedProjection& p) { return p.core().config().narrow_slow; },
+                             "The rule's narrow_slow.")
+      .def_property_readonly("narrowed", &PyLearnedProjection::narrowed, "Narrowed copies added so far.")
+      .def("before_observe", &PyLearnedProjection::before_observe, py::arg("state"), "Counts `state`'s bits.")
+      .def("after_observe", &PyLearnedProjection::after_observe, py::arg("engine"), py::arg("event"),
+           "Learns from the history the engine has just judged (on \"stored\" and \"success\"); returns how many\n"
+           "tails were passed to library.add.")
+      .def("after_decision", &PyLearnedProjection::after_decision, py::arg("engine"), py::arg("decision"),
+           py::arg("kind"),
+           "narrow_after: learns from the plan the engine has just judged, then notes the plan `decision` starts\n"
+           "(kind \"follow\": decision.plan; \"follow_chain\": a chain segment). Nothing without narrow_after.")
+      .def("on_goal", &PyLearnedProjection::on_goal, py::arg("old_masks"), py::arg("new_masks"),
+           "The goal changed (bool masks (k, n_bits)): with per_goal, the goal-history counts switch to the new\n"
+           "goal's.")
+      .def("get_state", &PyLearnedProjection::get_state,
+           "The goals set aside (masks packed as numpy.packbits(axis=1), goal_states, goal_counts), oldest first,\n"
+           "and with narrow_after the narrowing (plans, successes, starts packed, followed, narrowed).")
+      .def("set_state", &PyLearnedProjection::set_state, py::arg("state"),
+           "Restores what get_state returned; ValueError (and nothing changed) for anything that does not fit.")
+      .def("__repr__", [](const PyLearnedProjection& p) {
+        return "LearnedProjection(n_bits=" + std::to_string(p.core().n_bits()) + ")";
+      });
+}
