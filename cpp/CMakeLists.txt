@@ -31,8 +31,10 @@ set_target_properties(becca_arm PROPERTIES EXPORT_NAME arm POSITION_INDEPENDENT_
 
 # becca::agent - the learner around the Engine (issue 34: the Agent and its Planner, being
 # ported from python/becca_cpp/agent.py and planner.py). So far: numpy's seeding and PCG64
-# generator (random.hpp), so the C++ learner draws the Python Agent's random stream, and the
-# Planner's exploration schedule (exploration_schedule.hpp).
+# generator (random.hpp), so the C++ learner draws the Python Agent's random stream, the
+# Planner's exploration schedule (exploration_schedule.hpp), and four of the Agent's state
+# transforms (context_projection.hpp, coarse_record_view.hpp, learned_projection.hpp,
+# goal_replay.hpp; header templates, their rule checks in src/agent/).
 add_library(becca_agent STATIC
   src/agent/random.cpp
   src/agent/exploration_schedule.cpp

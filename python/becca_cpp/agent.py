@@ -18,7 +18,7 @@ from typing import Callable, Dict, Optional
 import numpy as np
 
 from . import _agent_file
-from ._core import (MAX_BITS, CoActivation, CoarseRecordingView, ContextProjection, Engine, Goal, LearnedProjection,
+from ._core import (MAX_BITS, CoarseRecordingView, ContextProjection, Engine, Goal, GoalReplay, LearnedProjection,
                     _write_file)
 from .commands import as_command_mask, as_commands, single_bit_commands
 from .planner import FOLLOW, FOLLOW_CHAIN, Decision, ExplorationSchedule, Planner
@@ -141,53 +141,14 @@ COARSE_RECORD_VIEW = CoarseRecordingView.default_rule()  # the rule's keys and d
 # over G from then on, and with `hold_view` the coarse recording view's later updates leave that
 # view in place (docs/agent.md, round 8c); with `scoped` the next goal change undoes it (drops the
 # sequences within G, the coarse view again) and a goal reached before replays nothing (round 8d).
-GOAL_REPLAY = {"history": 8192, "node_budget": 100_000, "set_view": True, "hold_view": True, "scoped": True}
-GOAL_REPLAY_MAX_HISTORY = 1 << 20  # the largest "history" (states kept for the replay)
+GOAL_REPLAY = GoalReplay.default_rule()  # becca::agent::GoalReplayConfig, from C++
+GOAL_REPLAY_MAX_HISTORY = GoalReplay.MAX_HISTORY  # the largest "history" (states kept for the replay)
 
 
 def _names_groups(value) -> bool:
     """Whether ``value`` names groups for :meth:`Agent.context_mask_for` (a CONTEXTS name or a
     list of group names) rather than giving a mask."""
     return isinstance(value, str) or (isinstance(value, (list, tuple)) and bool(value) and isinstance(value[0], str))
-
-
-# The largest count a rule may hold (the C++ side takes it as a signed 32-bit int or wider).
-_MAX_COUNT = 2**31 - 1
-
-
-def _checked_rule(keyword: str, value: dict, defaults: dict, int_keys, bool_keys, int_limits=None) -> dict:
-    """``value`` over ``defaults`` as a new dict, with ``int_keys`` checked as ints from 1 to
-    ``int_limits[key]`` (default 2**31 - 1) and ``bool_keys`` as True / False (ValueError naming
-    ``keyword`` and the key otherwise, and for a key ``defaults`` does not have)."""
-    int_limits = int_limits or {}
-    _refuse_unknown_keys(keyword, value, defaults)
-    rule = {**defaults, **value}
-    for key in int_keys:
-        v = rule[key]
-        top = int_limits.get(key, _MAX_COUNT)
-        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or not 1 <= v <= top:
-            raise ValueError(f"{keyword}[{key!r}]: expected an int from 1 to {top:,}, got {v!r}")
-        rule[key] = int(v)
-    _check_switches(keyword, rule, bool_keys)
-    return rule
-
-
-def _refuse_unknown_keys(keyword: str, value: dict, allowed) -> None:
-    """ValueError naming the keys of ``value`` not in ``allowed`` (of any type: a key that is
-    not a str is named too)."""
-    unknown = sorted(set(value) - set(allowed), key=repr)
-    if unknown:
-        raise ValueError(f"{keyword}: unknown key(s) {', '.join(map(repr, unknown))}; expected "
-                         f"{', '.join(allowed)}")
-
-
-def _check_switches(keyword: str, rule: dict, keys) -> None:
-    """``rule[key]`` as a bool for each key, ValueError unless it is True or False (a str such as
-    "no" is not read as a switch)."""
-    for key in keys:
-        if not isinstance(rule[key], (bool, np.bool_)):
-            raise ValueError(f"{keyword}[{key!r}]: expected True or False, got {rule[key]!r}")
-        rule[key] = bool(rule[key])
 
 
 def _route(name: str) -> str:
@@ -202,8 +163,8 @@ def _route(name: str) -> str:
 # ----------------------------------------------------------------------------------------
 # The state transforms: the named steps of the Agent's pipeline (docs/agent.md, "One
 # iteration"). Each is off (None) unless its constructor keyword is given; all are beyond the
-# paper. ContextProjection, CoarseRecordingView and LearnedProjection are C++
-# (becca::agent, cpp/include/becca/agent/; bound in cpp/bindings/bind_<name>.cpp), the others
+# paper. ContextProjection, CoarseRecordingView, LearnedProjection and GoalReplay are C++
+# (becca::agent, cpp/include/becca/agent/; bound in cpp/bindings/bind_<name>.cpp), the other two
 # Python. Agent.step applies them in this fixed order:
 #   1. ObservationMask.view(state)             the state the engine and the Planner see
 #   2. LearnedProjection.before_observe(state)  count the bits of every state
@@ -248,200 +209,6 @@ class RecordingView:
     def engine_params(self) -> dict:
         """The bc.Engine keywords that turn this view on (``record_view``, ``record_first_view``)."""
         return {"record_view": self.view | self.command_mask, "record_first_view": self.view}
-
-
-class GoalReplay:
-    """When the goal changes, the recent stream is recorded again over the goal's one-hot groups
-    (keyword ``goal_replay``; docs/algorithm.md, "Goal-group replay").
-
-    The bits of a goal mask belong to sensors (one-hot groups of bits: one of them is on in
-    every state). Windows over those groups alone recur far more often than windows over whole
-    states, so chained plans over them reach states never rewarded before. The agent keeps the
-    last ``history`` states and where episodes began (:meth:`reset`); at a goal change it finds
-    each goal bit's group from the bit-pair counts (a bit whose group is not found stays alone),
-    and, if their union G differs from the last one replayed, adds every recurring window of the
-    kept states over G (first element G, the others G plus the command bits) to the library. With
-    ``set_view`` the engine's recording view becomes G too, and with ``hold_view`` the coarse
-    recording view (``coarse``) stops updating it from then on. With ``scoped``, the next goal
-    change first drops the sequences lying within G and gives the recording back to the coarse
-    view, and a goal that an observed state satisfied while it was the goal (:attr:`reached`)
-    replays nothing. ``counts`` are the coarse recording view's (shared) or, without one, this
-    step's own (it then counts every state).
-    """
-
-    def __init__(self, rule: dict, n_bits: int, command_mask: np.ndarray, counts=None):
-        self.rule = rule
-        self.command_mask = command_mask
-        self.own_counts = counts is None
-        self.counts = CoActivation(n_bits) if counts is None else counts
-        self.coarse = None  # the coarse recording view whose counts these are, if any (hold_view)
-        self.base_view = None  # a recording view given by the caller (RecordingView), restored on leaving
-        history = rule["history"]
-        self._states = np.zeros((history, n_bits), dtype=bool)
-        self._starts = np.zeros(history, dtype=bool)
-        self._seen = 0            # states observed so far (the ring holds the last `history`)
-        self._next_starts = True  # the next state begins an episode
-        self.view = None          # the last replayed G, or None
-        self.reached = []         # with scoped: the goals (masks) an observed state satisfied
-        self._goal_reached = None  # whether the current goal is among them (None: not yet known)
-
-    def before_observe(self, state) -> None:
-        """Keep ``state`` (and count it, with own counts)."""
-        i = self._seen % self._states.shape[0]
-        self._states[i] = state
-        self._starts[i] = self._next_starts
-        self._next_starts = False
-        self._seen += 1
-        if self.own_counts:
-            self.counts.observe(state)
-
-    def reset(self) -> None:
-        """An episode ends: no replayed window spans this point."""
-        self._next_starts = True
-
-    MAX_REACHED = 256  # goals remembered as reached (scoped), the most recent
-
-    def after_observe(self, state, goal) -> None:
-        """With ``scoped``: note ``goal`` as reached once ``state`` satisfies it."""
-        if not self.rule["scoped"] or self._goal_reached:
-            return
-        if goal.satisfied(state):
-            self.reached.append(np.asarray(goal.masks, dtype=bool).copy())
-            del self.reached[:-self.MAX_REACHED]
-            self._goal_reached = True
-
-    def _was_reached(self, goal) -> bool:
-        masks = np.asarray(goal.masks, dtype=bool)
-        return any(r.shape == masks.shape and np.array_equal(r, masks) for r in self.reached)
-
-    def _leave(self, engine) -> None:
-        """Scoped: undo the last replay's view: drop the windows lying within it and give the
-        recording back to the coarse view, or to the caller's ``record_view``, or to whole
-        states."""
-        view = self.view
-        self.view = None
-        engine.library.remove_within(view, view | self.command_mask)
-        if self.coarse is not None:
-            self.coarse.held = False
-            self.coarse.update(engine)
-        elif self.base_view is not None:
-            params = self.base_view.engine_params()
-            engine.set_recording_view(params["record_view"], params["record_first_view"])
-        elif engine.recording_view is not None:
-            engine.clear_recording_view()
-
-    def recent(self):
-        """The kept states, oldest first, and their episode-start flags (two arrays)."""
-        size = self._states.shape[0]
-        if self._seen <= size:
-            return self._states[:self._seen], self._starts[:self._seen]
-        order = np.roll(np.arange(size), -(self._seen % size))
-        return self._states[order], self._starts[order]
-
-    def groups(self, masks) -> np.ndarray:
-        """G: the union of the one-hot groups of the bits set in ``masks`` (a goal bit whose group
-        is not found counts alone)."""
-        masks = np.asarray(masks, dtype=bool).reshape(-1, self.command_mask.size)
-        view = np.zeros(self.command_mask.size, dtype=bool)
-        for bit in np.flatnonzero(masks.any(axis=0) & ~self.command_mask):
-            if view[bit]:
-                continue
-            group = self.counts.one_hot_group(int(bit), self.command_mask, self.rule["node_budget"])
-            view |= group
-            view[bit] = True
-        return view
-
-    def on_goal(self, goal, engine) -> int:
-        """The replay for a new goal; returns the number of windows added (0 before two states
-        were kept, or if G is empty or the last one replayed)."""
-        if self.rule["scoped"]:
-            if self.view is not None:
-                self._leave(engine)
-            self._goal_reached = self._was_reached(goal)
-            if self._goal_reached:
-                return 0  # reached before: its own plans are stored; a replay would crowd them
-        if self._seen < 2:
-            return 0  # nothing to replay, and no counts to find groups from
-        view = self.groups(goal.masks)
-        if not view.any() or (self.view is not None and np.array_equal(view, self.view)):
-            return 0
-        self.view = view
-        recording = engine.recording
-        max_window = min(int(recording["max_window"]) or engine.max_length, engine.max_length)
-        states, starts = self.recent()
-        added = 0
-        if max_window >= 2 and len(states):
-            added = engine.library.replay_windows(states, view, view | self.command_mask, max_window,
-                                                  int(recording["recurrence_threshold"]), starts)
-        if self.rule["set_view"]:
-            engine.set_recording_view(view | self.command_mask, view)
-            if self.rule["hold_view"] and self.coarse is not None:
-                self.coarse.held = True  # its updates no longer replace the goal's view
-        return added
-
-    def get_state(self) -> dict:
-        """The kept states (oldest first, bits packed as by ``np.packbits(axis=1)``), their
-        episode-start flags, the states seen, the last G, whether the coarse view is held and,
-        with own counts, the counts (for :meth:`set_state`, in a saved agent)."""
-        states, starts = self.recent()
-        state = {"states": np.packbits(states, axis=1), "starts": starts.copy(), "seen": self._seen,
-                 "next_starts": self._next_starts, "view": None if self.view is None else self.view.copy(),
-                 "coarse_held": bool(self.coarse is not None and self.coarse.held),
-                 "reached": [r.copy() for r in self.reached], "goal_reached": self._goal_reached}
-        if self.own_counts:
-            state["counts"] = self.counts.get_state()
-        return state
-
-    def set_state(self, state: dict) -> None:
-        """Restore what :meth:`get_state` returned. Raises ValueError on shapes or values that
-        do not fit this agent."""
-        n_bits, size = self.command_mask.size, self._states.shape[0]
-        packed = np.asarray(state["states"])
-        starts = np.asarray(state["starts"])
-        seen = state["seen"]
-        if not isinstance(seen, (int, np.integer)) or isinstance(seen, bool) or not 0 <= seen <= _MAX_COUNTER:
-            raise ValueError(f"goal_replay: 'seen' must be an int from 0 to {_MAX_COUNTER}, got {seen!r}")
-        kept = min(int(seen), size)
-        row = (n_bits + 7) // 8
-        if packed.dtype != np.uint8 or packed.shape != (kept, row) or starts.dtype != bool or starts.shape != (kept,):
-            raise ValueError(f"goal_replay: expected {kept} kept states ({kept} x {row} uint8, bits packed) and "
-                             f"{kept} flags, got arrays of shape {packed.shape} and {starts.shape}")
-        states = np.unpackbits(packed, axis=1, count=row * 8).astype(bool)
-        if states[:, n_bits:].any():
-            raise ValueError(f"goal_replay: a kept state has a bit set at or above n_bits = {n_bits}")
-        states = states[:, :n_bits]
-        view = state["view"]
-        if view is not None:
-            view = np.asarray(view)
-            if view.dtype != bool or view.shape != (n_bits,):
-                raise ValueError(f"goal_replay: 'view' must be None or a bool array of {n_bits}")
-        if not isinstance(state["next_starts"], (bool, np.bool_)):
-            raise ValueError("goal_replay: 'next_starts' must be True or False")
-        held = state.get("coarse_held", False)  # absent in files written before hold_view
-        if not isinstance(held, (bool, np.bool_)) or (held and self.coarse is None):
-            raise ValueError("goal_replay: 'coarse_held' must be True or False (True only with a coarse recording view)")
-        reached = state.get("reached", [])  # absent in files written before scoped
-        if not isinstance(reached, list) or any(np.asarray(r).dtype != bool or np.asarray(r).ndim != 2
-                                                or np.asarray(r).shape[1] != n_bits for r in reached):
-            raise ValueError(f"goal_replay: 'reached' must be a list of (masks, {n_bits}) bool arrays")
-        goal_reached = state.get("goal_reached")
-        if goal_reached is not None and not isinstance(goal_reached, (bool, np.bool_)):
-            raise ValueError("goal_replay: 'goal_reached' must be None, True or False")
-        if self.own_counts:
-            self.counts.set_state(state["counts"])
-        self.reached = [np.asarray(r, dtype=bool).copy() for r in reached][-self.MAX_REACHED:]
-        self._goal_reached = None if goal_reached is None else bool(goal_reached)
-        self._states[:] = False
-        self._starts[:] = False
-        # stored oldest first; put them back where the ring would hold them
-        positions = (np.arange(int(seen) - kept, int(seen)) % size) if kept else np.zeros(0, dtype=int)
-        self._states[positions] = states
-        self._starts[positions] = starts
-        self._seen = int(seen)
-        self._next_starts = bool(state["next_starts"])
-        if self.coarse is not None:
-            self.coarse.held = bool(held)
-        self.view = None if view is None else view.copy()
 
 
 class Agent:
@@ -659,10 +426,7 @@ class Agent:
         self._coarse = None if rule is None else CoarseRecordingView(rule, self.n_bits, self.command_mask)
         self._init_arguments["coarse_record_view"] = None if rule is None else dict(rule)
         rule = self._as_goal_replay(goal_replay)
-        self._goal_replay = None if rule is None else GoalReplay(
-            rule, self.n_bits, self.command_mask, None if self._coarse is None else self._coarse.counts)
-        if self._goal_replay is not None:
-            self._goal_replay.coarse = self._coarse
+        self._goal_replay = None if rule is None else GoalReplay(rule, self.n_bits, self.command_mask, self._coarse)
         self._init_arguments["goal_replay"] = None if rule is None else dict(rule)
         mask = self._as_context_mask(context_mask)
         self._context = None if mask is None else ContextProjection(self.n_bits, mask)
@@ -1228,8 +992,8 @@ class Agent:
             # The goal the engine judges this state against: the sub-goal on a chain segment.
             event = engine.observe(state, goal if getattr(planner, "subgoal", None) is None else self._observed_goal(state))
             self.last_event = event
-            if replay is not None and replay.rule["scoped"]:
-                replay.after_observe(state, goal)
+            if replay is not None:
+                replay.after_observe(state, goal)  # nothing unless the rule is scoped
             for transform in self._after_observe:
                 if event in transform.events:
                     self.projections_added += transform.after_observe(engine, event)
@@ -1348,9 +1112,7 @@ class Agent:
         if not isinstance(value, dict):
             raise ValueError(f"goal_replay: expected None, 'default' or a dict of {', '.join(GOAL_REPLAY)}, "
                              f"got {value!r}")
-        # history: the states kept, n_bits bools each, allocated at once
-        return _checked_rule("goal_replay", value, GOAL_REPLAY, ("history", "node_budget"),
-                             ("set_view", "hold_view", "scoped"), {"history": GOAL_REPLAY_MAX_HISTORY})
+        return GoalReplay.checked_rule(value)  # checked in C++ (ValueError naming the key)
 
     @staticmethod
     def _as_learned_context(value):
