@@ -6,8 +6,8 @@
   learning.
 - :func:`plot_goals_per_block` (Fig. 4): goals reached per block, mean over seeds with a band
   of one standard error (the statistic of the claim tests), per agent, with the epochs A1, B,
-  A2 marked; a log y-axis, so the near-random agents (about 3 per block) and the oracle
-  (about 250) are both readable; the legend outside the plot.
+  A2 marked; a log y-axis, so the near-random agents (about 3 per block) and the ceiling
+  (about 250-334) are both readable; the legend outside the plot.
 - :func:`plot_novel_goals` (``becca goals``): iterations to the first reach of each novel goal,
   one point per seed, the median marked, never-reached runs marked at the cap.
 
@@ -25,6 +25,7 @@ import numpy as np
 import becca_cpp as bc
 
 from ._files import atomic_path
+from ._optional import lab_import
 from .arm import arm_kinematics, drawing
 from .arm.drawing import draw_arm_outline
 from .experiments.statistics import kaplan_meier_median
@@ -45,7 +46,10 @@ AGENT_STYLE = {
     "qlearning": {"color": "tab:orange", "band": "tab:orange", "label": "Q-learning", "linestyle": "-", "marker": "s"},
     "qcoarse": {"color": "tab:red", "band": "tab:red", "label": "Q-learning, coarse state", "linestyle": "-.", "marker": "^"},
     "random": {"color": "tab:gray", "band": "tab:gray", "label": "random exploration", "linestyle": ":", "marker": "."},
-    "oracle": {"color": "tab:blue", "band": "tab:blue", "label": "oracle (ceiling)", "linestyle": "--", "marker": None},
+    "ceiling": {"color": "black", "band": "0.3", "label": "ceiling (search on the simulation)", "linestyle": "--",
+                "marker": None},
+    "oracle": {"color": "tab:blue", "band": "tab:blue", "label": "oracle (equilibrium planner)", "linestyle": "--",
+               "marker": None},
     # Deep RL (stable-baselines3, `becca reach --agent dqn,ppo`): dashed, so they read as
     # "what one would pick instead" next to S-Learning's solid line.
     "dqn": {"color": "tab:purple", "band": "tab:purple", "label": "DQN (stable-baselines3)", "linestyle": "--",
@@ -70,7 +74,7 @@ EPOCH_SHADE = {"A": "#eef3fb", "B": "#fbf1e6"}
 
 
 def _pyplot():
-    import matplotlib
+    matplotlib = lab_import("matplotlib", "the figures (without them: figures=False, --no-figures)")
     matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
     return plt
@@ -108,10 +112,13 @@ def plot_goals_per_block(goals: Dict[str, np.ndarray], epochs: Sequence[dict], b
         ax.axvspan(start + 0.5, start + n + 0.5, color=EPOCH_SHADE.get(e["task"], "white"), zorder=0)
         if start > 0:
             ax.axvline(start + 0.5, color="0.5", linewidth=0.8, zorder=1)
-        ax.text(start + 0.5 + n / 2, 1.01, f"{e['name']} (subtask {e['task']})", transform=ax.get_xaxis_transform(),
+        # The paper's subtasks by name; the other tasks (becca reach --protocol changes) are
+        # named by their epoch alone, which says where the targets moved.
+        text = f"{e['name']} (subtask {e['task']})" if e["task"] in ("A", "B") else e["name"]
+        ax.text(start + 0.5 + n / 2, 1.01, text, transform=ax.get_xaxis_transform(),
                 ha="center", va="bottom", fontsize=9)
         start += n
-    order = [a for a in ("oracle", "default", "default_rel", "slc", "paper", "sl", "dqn", "ppo", "qcoarse", "qlearning", "random") if a in goals]
+    order = [a for a in ("ceiling", "oracle", "default", "default_rel", "slc", "paper", "sl", "dqn", "ppo", "qcoarse", "qlearning", "random") if a in goals]
     order += [a for a in goals if a not in order]  # any other agent, in the default style
     top = 1.0
     for agent in order:

@@ -24,14 +24,15 @@ Needs the ``rl`` extra: ``pip install ".[rl]"`` in a checkout (stable-baselines3
 from __future__ import annotations
 
 import time
-from typing import Callable, Dict, Optional
+from typing import Callable, Optional
 
 import numpy as np
 
 __all__ = ["RL_AGENTS", "RL_LABELS", "DQN_PARAMS", "PPO_PARAMS", "missing_requirements",
            "INSTALL_HINT", "run_rl_job"]
 
-from .agents import agent_names as _agent_names, agents as _agents
+from .agents import agent_names as _agent_names
+from .agents import agents as _agents
 
 # The deep-RL entries of the agent registry (experiments/agents.py, family "rl").
 RL_AGENTS = _agent_names("reach", family="rl")
@@ -87,7 +88,16 @@ def missing_requirements() -> Optional[str]:
             f"install them with {INSTALL_HINT}")
 
 
-def _make_env(seed: int, first_task: str):
+def _env_task(task: str):
+    """The task as the Gymnasium environment takes it: the names "A" and "B" as they are, the
+    other tasks of ``becca reach --protocol`` (experiments/protocols.py) as their targets."""
+    if task in ("A", "B"):
+        return task
+    from .protocols import task_targets
+    return [list(t) for t in task_targets(task)]
+
+
+def _make_env(seed: int, first_task):
     """The job's arm as a one-arm ArmReachVectorEnv seen by SB3 (becca_cpp.gym.sb3_vec_env).
 
     SB3 seeds the environment's first reset with the model seed; the other agents of the
@@ -97,7 +107,7 @@ def _make_env(seed: int, first_task: str):
     reach.run_job reports it for the other agents; ``reset_infos_`` holds the hand and joint
     angles after the reset (the start of the first hand path of Fig. 3). One C++ call steps the
     arm (bc.ArmBatch), without Gymnasium's wrappers or SB3's DummyVecEnv in between; the
-    transitions SB3 sees are those of ArmReachEnv (tests/python/test_arm_vector_env.py).
+    transitions SB3 sees are those of ArmReachEnv (tests/python/gym_env/test_arm_vector_env.py).
     """
     from becca_cpp.gym import ArmReachVectorEnv, sb3_vec_env
 
@@ -133,7 +143,7 @@ def run_rl_job(job, agent_seed: int, hand_paths: Callable,
     torch.set_num_threads(1)  # 2 shared cores; one job per worker process
     started = time.perf_counter()
     protocol = job.protocol
-    env = _make_env(job.seed, protocol.epochs[0].task)
+    env = _make_env(job.seed, _env_task(protocol.epochs[0].task))
     model = _model(job.agent, env, agent_seed)
 
     # Epoch boundaries in steps: after step boundary[i] the task becomes epochs[i + 1].task.
@@ -158,7 +168,7 @@ def run_rl_job(job, agent_seed: int, hand_paths: Callable,
             epoch = int(np.searchsorted(boundaries, done, side="right"))
             if done in boundaries and epoch < len(protocol.epochs):
                 # Only the world changes; the model is neither reset nor told (paper IV).
-                env.vector_env.set_task(protocol.epochs[epoch].task)
+                env.vector_env.set_task(_env_task(protocol.epochs[epoch].task))
             # Stop at the protocol's end: PPO collects whole rollouts of n_steps and would
             # otherwise run on to the next multiple of 2048 (the last partial rollout is not
             # trained on).
