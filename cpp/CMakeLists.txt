@@ -32,7 +32,7 @@ set_target_properties(becca_arm PROPERTIES EXPORT_NAME arm POSITION_INDEPENDENT_
 # becca::agent - the learner around the Engine (issue 34: the Agent and its Planner, being
 # ported from python/becca_cpp/agent.py and planner.py). So far: numpy's seeding and PCG64
 # generator (random.hpp), so the C++ learner draws the Python Agent's random stream, the
-# Planner's exploration schedule (exploration_schedule.hpp), and four of the Agent's state
+# Planner's exploration schedule (exploration_schedule.hpp), the Planner (planner.hpp), and four of the Agent's state
 # transforms (context_projection.hpp, coarse_record_view.hpp, learned_projection.hpp,
 # goal_replay.hpp; header templates, their rule checks in src/agent/).
 add_library(becca_agent STATIC
@@ -41,6 +41,7 @@ add_library(becca_agent STATIC
   src/agent/coarse_record_view.cpp
   src/agent/learned_projection.cpp
   src/agent/goal_replay.cpp
+  src/agent/planner.cpp
 )
 add_library(becca::agent ALIAS becca_agent)
 target_include_directories(becca_agent PUBLIC

@@ -13,13 +13,21 @@ import binascii
 import os
 import stat
 import threading
-from typing import Callable, Dict, Optional
+from typing import Callable, Optional
 
 import numpy as np
 
 from . import _agent_file
-from ._core import (MAX_BITS, CoarseRecordingView, ContextProjection, Engine, Goal, GoalReplay, LearnedProjection,
-                    _write_file)
+from ._core import (
+    MAX_BITS,
+    CoarseRecordingView,
+    ContextProjection,
+    Engine,
+    Goal,
+    GoalReplay,
+    LearnedProjection,
+    _write_file,
+)
 from .commands import as_command_mask, as_commands, single_bit_commands
 from .planner import FOLLOW, FOLLOW_CHAIN, Decision, ExplorationSchedule, Planner
 from .world import check_world

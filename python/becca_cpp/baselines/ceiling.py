@@ -159,10 +159,14 @@ class CeilingAgent:
         for n_s in range(remaining + 1):
             n_e = remaining - n_s
             ds, de = n_s * self._max_step[0], n_e * self._max_step[1]
-            lo_s = max(self._s_lo, eq[0] - ds); hi_s = min(self._s_hi, eq[0] + ds)
-            lo_e = max(self._e_lo, eq[1] - de); hi_e = min(self._e_hi, eq[1] + de)
-            i0 = max(0, int(math.floor((lo_s - s0) / step))); i1 = min(n_s_max, int(math.ceil((hi_s - s0) / step)) + 1)
-            j0 = max(0, int(math.floor((lo_e - e0) / step))); j1 = min(n_e_max, int(math.ceil((hi_e - e0) / step)) + 1)
+            lo_s = max(self._s_lo, eq[0] - ds)
+            hi_s = min(self._s_hi, eq[0] + ds)
+            lo_e = max(self._e_lo, eq[1] - de)
+            hi_e = min(self._e_hi, eq[1] + de)
+            i0 = max(0, int(math.floor((lo_s - s0) / step)))
+            i1 = min(n_s_max, int(math.ceil((hi_s - s0) / step)) + 1)
+            j0 = max(0, int(math.floor((lo_e - e0) / step)))
+            j1 = min(n_e_max, int(math.ceil((hi_e - e0) / step)) + 1)
             if i1 > i0 and j1 > j0 and table[i1, j1] - table[i0, j1] - table[i1, j0] + table[i0, j0] > 0:
                 return True
         return False

@@ -11,7 +11,7 @@ Agents (the registry :mod:`.agents`, experiment ``"reach"``): ``default`` (what 
 ``bc.Agent.for_world(ArmWorld(seed))``: the learned default preset), ``default_rel`` (the same
 agent with its contexts restricted to the target-relative bits, a prior named by hand: what the
 default would gain from contexts it does not learn; DEFAULT_REL_CONTEXT), ``paper`` (the S-Learning
-Agent exactly as in the paper; ``sl``, its earlier name, is accepted), ``slc`` (S-Learning with
+Agent exactly as in the paper; named ``sl`` before, which now fails naming it), ``slc`` (S-Learning with
 context projection, an interpretation beyond the paper: see SLC_CONTEXT and docs/agent.md),
 and the baselines of :mod:`becca_cpp.baselines`:
 ``random`` (exploration only), ``qlearning`` (tabular Q-learning), ``ceiling`` (the fewest
@@ -37,7 +37,7 @@ import time
 import warnings
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Dict, List, Optional, Sequence
+from typing import Any, Dict, List, Optional, Sequence
 
 import numpy as np
 
@@ -52,9 +52,9 @@ from ..results.kinds import ExperimentKind, agent_options, one_of, positive_int,
 from ..results.pool import report_progress, run_jobs
 from ..results.table import run_table, write_table
 from . import agents as registry
-from .agents import COARSE_GROUPS, DEFAULT_REL_CONTEXT, SLC_CONTEXT, SLC_MAX_LENGTH, agent_names  # noqa: F401 (public names)
 from . import protocols as protocol_registry
 from . import vs_ceiling
+from .agents import COARSE_GROUPS, DEFAULT_REL_CONTEXT, SLC_CONTEXT, SLC_MAX_LENGTH, agent_names  # noqa: F401 (public names)
 from .deep_rl import missing_requirements, run_rl_job
 from .statistics import ALPHA, MIN_SEEDS, one_sided_paired_test
 
@@ -208,7 +208,7 @@ def make_agent(name: str, world, seed: int, **overrides):
 
     ``overrides`` are keyword arguments of the agent's constructor that replace its defaults
     here (``becca sweep`` tunes agents through them); none gives the agents described above."""
-    spec = registry.get("reach", name)  # "sl" is accepted for "paper"
+    spec = registry.get("reach", name)
     if spec.make is None:
         raise ValueError(f"unknown agent {name!r}; choose from "
                          f"{', '.join(n for n in AGENTS if n not in RL_AGENTS)}")
@@ -235,7 +235,7 @@ def run_job(job: Job) -> dict:
     protocol = job.protocol
     world = bc.ArmWorld(seed=job.seed)
     world.set_task(task_targets(protocol.epochs[0].task))
-    state = world.reset(seed=job.seed)
+    state: Optional[np.ndarray] = world.reset(seed=job.seed)
     agent, parameters = make_agent(job.agent, world, agent_seed(job.seed, job.agent), **dict(job.agent_options))
     initial = {"hand": np.asarray(world.info["hand"], dtype=float),
                "joint_angles": np.asarray(world.info["joint_angles"], dtype=float)}
@@ -312,7 +312,8 @@ def hand_paths(reached: np.ndarray, info: Dict[str, np.ndarray], initial: Dict[s
     def before(s):  # hand and joint angles just before iteration s's movement
         return (initial["hand"], initial["joint_angles"]) if s == 0 else (hand[s - 1], angles[s - 1])
 
-    paths, stats = {}, {}
+    paths: Dict[str, Any] = {}
+    stats: Dict[str, Any] = {}
     for stage, fraction in PATH_STAGES:
         block = min(n_blocks - 1, int(fraction * n_blocks))
         lo, hi = block * protocol.block, (block + 1) * protocol.block
@@ -415,7 +416,7 @@ def claim_checks(goals: np.ndarray, protocol: Protocol, baseline: Optional[np.nd
     m = min(3, b.shape[1])
     b_rate = (b[:, m - 1] - b[:, 0]) / (m - 1)
     a1_rate = (a1[:, m - 1] - a1[:, 0]) / (m - 1)
-    claims = {
+    claims: Dict[str, Any] = {
         "1_quick_rise_in_A1": {
             "statement": CLAIMS["1_quick_rise_in_A1"][0],
             "rise_blocks_1_to_6": _paired(a1[:, k - 1] - a1[:, 0]),
@@ -577,7 +578,7 @@ def run_experiment(agents: Sequence[str], seeds: Sequence[int], out, protocol: P
     every file is written; a failed or interrupted run leaves ``out`` as it was
     (:mod:`becca_cpp.results.folders`).
     """
-    agents = list(dict.fromkeys(registry.get("reach", a).name for a in agents))  # "sl" -> "paper"
+    agents = list(dict.fromkeys(registry.get("reach", a).name for a in agents))  # ValueError for unknown names
     if workers < 1:
         raise ValueError(f"workers must be >= 1, got {workers}")
     # the claim tests (scipy), the versions and figures (matplotlib), the bar (tqdm): the lab extra
@@ -804,7 +805,7 @@ def sweep_blocks(options) -> int:
 
 
 KIND = ExperimentKind(
-    "reach", sweep_job, tuple(a for a in AGENTS if a not in RL_AGENTS) + ("sl",),  # "sl": paper
+    "reach", sweep_job, tuple(a for a in AGENTS if a not in RL_AGENTS),
     metrics=("goals", "memory", "explore_fraction"),
     # scale 1.0 and block 1000 * scale: the paper's protocol (Sec. II.D), as `becca reach`
     # protocol: absent = "paper"; "changes" (.protocols), as `becca reach --protocol`

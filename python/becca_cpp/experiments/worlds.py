@@ -17,7 +17,7 @@ The held-out world (:data:`becca_cpp.worlds.HELD_OUT`) is run and reported apart
 
 Agents (:data:`AGENTS`): ``default`` (``bc.Agent.for_world(world)``, nothing else), ``paper``
 (``preset="paper"``), ``qlearning`` (:class:`becca_cpp.baselines.QLearningAgent` on the same
-bits, goal and action set), ``random``, and the tuning variants of :data:`VARIANTS` (each
+bits, goal and action set), ``random``, and the tuning variants of :data:`.agents.VARIANTS` (each
 ``bc.Agent.for_world(world, preset="paper", **params)``).
 """
 
@@ -28,7 +28,7 @@ import json
 import math
 import sys
 import time
-from typing import Dict, List, Optional, Sequence
+from typing import Any, Dict, List, Optional, Sequence
 
 import numpy as np
 
@@ -38,8 +38,7 @@ from .. import worlds
 from ..results.pool import run_jobs
 from . import agents as registry
 from . import goals as arm_goals
-from .agents import episode_seed
-from .variants import VARIANTS
+from .agents import VARIANTS, episode_seed
 
 __all__ = ["AGENTS", "VARIANTS", "make_agent", "run_one", "run_suite", "criterion", "table", "run_arm",
            "run_arm_protocol", "arm_table", "run_novel", "run_novel_goals", "novel_table", "main"]
@@ -144,7 +143,9 @@ def run_arm(job) -> dict:
     state = world.reset(seed=seed)
     agent = make_agent(agent_name, world, agent_seed(seed, seeded_as))
     block = max(1, int(round(ARM_BLOCK * scale)))
-    goals, times, cpu = [], [], []
+    goals: List[int] = []
+    times: Any = []  # lists of seconds, then their arrays
+    cpu: Any = []
     clock, cpu_clock = time.perf_counter, time.thread_time
     started = clock()
     for _, task, iterations in ARM_EPOCHS:
@@ -208,6 +209,7 @@ NOVEL_PHASE = 2000
 
 def _novel_setup(world_name: str, seed: int):
     """(world, goal masks by name) for a novel-goals run."""
+    world: Any
     if world_name == "corridor20":
         world = worlds.Corridor(20, seed=seed)
         return world, {f"cell_{c}": world.cell_mask(0, c)[np.newaxis] for c in (7, 13, 17)}
@@ -390,6 +392,11 @@ def main(argv: Optional[List[str]] = None) -> int:
         _check_paired(args.paired)
     except ValueError as error:
         parser.error(f"--paired: {error}")
+    for name in (a for a in args.agents.split(",") if a):
+        try:
+            registry.get("worlds", name)
+        except ValueError as error:
+            parser.error(f"--agents: {error}")
     if args.novel:
         agents = [a for a in args.agents.split(",") if a]
         names = [n for n in args.novel.split(",") if n]

@@ -81,9 +81,9 @@ def numbers(rows):
 
 MALFORMED = {
     "tune_sedes": ('experiment = "corridor"\ntune_sedes = [0]\ntest_seeds = [1]\nbaselines = ["random"]\n', "tune_sedes"),
-    "options.scael": ('experiment = "reach"\ntune_seeds = [0]\ntest_seeds = [1]\nbaselines = ["sl"]\n'
+    "options.scael": ('experiment = "reach"\ntune_seeds = [0]\ntest_seeds = [1]\nbaselines = ["paper"]\n'
                       '[options]\nscael = 0.1\n', "options.scael"),
-    "options.scale": ('experiment = "reach"\ntune_seeds = [0]\ntest_seeds = [1]\nbaselines = ["sl"]\n'
+    "options.scale": ('experiment = "reach"\ntune_seeds = [0]\ntest_seeds = [1]\nbaselines = ["paper"]\n'
                       '[options]\nscale = -1\n', "options.scale"),
     "tune[0].search": ('experiment = "corridor"\ntune_seeds = [0]\ntest_seeds = [1]\n'
                        '[[tune]]\nagent = "sl"\nsearch = "grdi"\nparameters = { max_length = [3] }\n', "tune[0].search"),
@@ -99,7 +99,7 @@ MALFORMED = {
                            "test_seeds"),
     "select.metric": ('experiment = "corridor"\ntune_seeds = [0]\ntest_seeds = [1]\nbaselines = ["random"]\n'
                       '[select]\nmetric = "gaols"\n', "select.metric"),
-    "experiment": ('experiment = "rech"\ntune_seeds = [0]\ntest_seeds = [1]\nbaselines = ["sl"]\n', "experiment"),
+    "experiment": ('experiment = "rech"\ntune_seeds = [0]\ntest_seeds = [1]\nbaselines = ["paper"]\n', "experiment"),
 }
 
 
@@ -194,6 +194,18 @@ def test_the_figures_are_written(tmp_path):
         assert name in summary["files"].values()
 
 
+def test_a_renamed_agent_in_a_sweep_file_names_its_new_name(tmp_path):
+    text = 'experiment = "reach"\ntune_seeds = [0]\ntest_seeds = [1]\nbaselines = ["sl"]\n'
+    with pytest.raises(sweep.SpecError, match=r": baselines\[0\]: agent 'sl' is now named 'paper'$"):
+        sweep.load_spec(write(tmp_path, text))
+    text = 'experiment = "reach"\ntune_seeds = [0]\ntest_seeds = [1]\n[[tune]]\nagent = "sl"\nparameters = { max_length = [3] }\n'
+    with pytest.raises(sweep.SpecError, match=r": tune\[0\]\.agent: agent 'sl' is now named 'paper'$"):
+        sweep.load_spec(write(tmp_path, text))
+    text = 'experiment = "reach"\ntune_seeds = [0]\ntest_seeds = [1]\nbaselines = ["nope"]\n'
+    with pytest.raises(sweep.SpecError, match=r": baselines\[0\]: unknown agent 'nope'; this experiment has "):
+        sweep.load_spec(write(tmp_path, text))
+
+
 def test_the_table_falls_back_to_csv_with_the_same_columns(tmp_path):
     rows = [{"agent": "a", "seed": 1, "block": 1, "goals": 3, "x": None}, {"agent": "b", "seed": 2, "block": 1, "goals": 4, "x": 0.5}]
     assert sweep.write_table(rows, tmp_path, format="csv") == "results.csv"
@@ -204,8 +216,8 @@ def test_reach_rows_are_the_goals_per_block_of_becca_reach_for_the_same_seed():
     from becca_cpp.experiments import reach
 
     protocol = reach.Protocol.paper(scale=0.01)
-    expected = reach.run_job(reach.Job("sl", 4, protocol, record_paths=False))["goals_per_block"]
-    rows = reach.sweep_job({"agent": "sl", "parameters": {}, "options": {"scale": 0.01}}, 4)
+    expected = reach.run_job(reach.Job("paper", 4, protocol, record_paths=False))["goals_per_block"]
+    rows = reach.sweep_job({"agent": "paper", "parameters": {}, "options": {"scale": 0.01}}, 4)
     assert [r["goals"] for r in rows] == expected
     assert [r["block"] for r in rows] == list(range(1, 21))
 
@@ -259,7 +271,7 @@ def test_a_tuned_parameter_reaches_the_reach_agents_engine(monkeypatch):
         return agent, parameters
 
     monkeypatch.setattr(reach, "make_agent", spy)
-    reach.sweep_job({"agent": "sl", "parameters": {"max_length": 3}, "options": {"scale": 0.005}}, 0)
+    reach.sweep_job({"agent": "paper", "parameters": {"max_length": 3}, "options": {"scale": 0.005}}, 0)
     assert seen == [3]
 
 
@@ -475,7 +487,7 @@ baselines = ["random"]
 [options]
 scale = 0.01
 [[tune]]
-agent = "sl"
+agent = "paper"
 [tune.parameters]
 max_length = [3, 5]
 """
