@@ -13,12 +13,21 @@ import binascii
 import os
 import stat
 import threading
-from typing import Callable, Dict, Optional
+from typing import Callable, Optional
 
 import numpy as np
 
 from . import _agent_file
-from ._core import MAX_BITS, BitStatistics, CoActivation, Engine, Goal, PlanNarrowing, _write_file
+from ._core import (
+    MAX_BITS,
+    CoarseRecordingView,
+    ContextProjection,
+    Engine,
+    Goal,
+    GoalReplay,
+    LearnedProjection,
+    _write_file,
+)
 from .commands import as_command_mask, as_commands, single_bit_commands
 from .planner import FOLLOW, FOLLOW_CHAIN, Decision, ExplorationSchedule, Planner
 from .world import check_world
@@ -106,7 +115,8 @@ PRESETS = {
                 "coarse_record_view": "default", "goal_replay": "default"},
 }
 
-# The learned projection of the "learned" preset (bc.BitStatistics.project arguments; chosen
+# The learned projection of the "learned" preset (defined once, in C++:
+# becca::agent::LearnedContextConfig::learned(), learned_projection.hpp; chosen
 # on seeds 0-4 by the criterion of docs/results.md, "The worlds suite"; the variants measured
 # are in docs/agent.md). max_frequency 0.8 leaves out the bits set in more than 80% of the
 # states seen so far (on the arm: the target's position while it stays put), so contexts carry
@@ -116,20 +126,18 @@ PRESETS = {
 # with narrow_slow narrows a plan that succeeded 3 times and then fails where a slow bit of
 # its successful starts is missing (on the arm: the target moved), so the plan learned for the
 # old condition waits for it to come back (docs/agent.md, "Fourteenth round").
-LEARNED_CONTEXT = {"min_frequency": 0.0, "min_recurrence": 0.001, "min_lift": 0.0, "by_lift": True,
-                   "tails_on_success": True, "erase_loops": True, "max_frequency": 0.8, "per_goal": True,
-                   "narrow_after": 3, "narrow_slow": True}
+LEARNED_CONTEXT = LearnedProjection.default_rule()
 
 
 # The coarse recording view's rule ("coarse_record_view": "default", the "learned" preset's;
-# bc.CoActivation.coarse_view arguments; chosen in docs/agent.md, "Fifth round"): a bit seen
+# becca::agent::CoarseRecordViewConfig, coarse_record_view.hpp, where each key is defined once;
+# chosen in docs/agent.md, "Fifth round"): a bit seen
 # min_support times that is only ever on with a coarser bit (set in at most max_frequency of the
 # states) is left out of the recorded windows (require_cover False: the finer bits need not
 # partition the coarser one); the view is recomputed at steps first_update, 2 x, 4 x ..., and
 # set only when it leaves out a bit (only_if_refined), so a world without refinements records
 # whole states.
-COARSE_RECORD_VIEW = {"min_support": 30, "max_frequency": 0.8, "first_update": 1000, "require_cover": False,
-                      "only_if_refined": True}
+COARSE_RECORD_VIEW = CoarseRecordingView.default_rule()  # the rule's keys and defaults, from C++
 
 
 # The goal-group replay's rule ("goal_replay": "default", the "learned" preset's; chosen in
@@ -141,53 +149,14 @@ COARSE_RECORD_VIEW = {"min_support": 30, "max_frequency": 0.8, "first_update": 1
 # over G from then on, and with `hold_view` the coarse recording view's later updates leave that
 # view in place (docs/agent.md, round 8c); with `scoped` the next goal change undoes it (drops the
 # sequences within G, the coarse view again) and a goal reached before replays nothing (round 8d).
-GOAL_REPLAY = {"history": 8192, "node_budget": 100_000, "set_view": True, "hold_view": True, "scoped": True}
-GOAL_REPLAY_MAX_HISTORY = 1 << 20  # the largest "history" (states kept for the replay)
+GOAL_REPLAY = GoalReplay.default_rule()  # becca::agent::GoalReplayConfig, from C++
+GOAL_REPLAY_MAX_HISTORY = GoalReplay.MAX_HISTORY  # the largest "history" (states kept for the replay)
 
 
 def _names_groups(value) -> bool:
     """Whether ``value`` names groups for :meth:`Agent.context_mask_for` (a CONTEXTS name or a
     list of group names) rather than giving a mask."""
     return isinstance(value, str) or (isinstance(value, (list, tuple)) and bool(value) and isinstance(value[0], str))
-
-
-# The largest count a rule may hold (the C++ side takes it as a signed 32-bit int or wider).
-_MAX_COUNT = 2**31 - 1
-
-
-def _checked_rule(keyword: str, value: dict, defaults: dict, int_keys, bool_keys, int_limits=None) -> dict:
-    """``value`` over ``defaults`` as a new dict, with ``int_keys`` checked as ints from 1 to
-    ``int_limits[key]`` (default 2**31 - 1) and ``bool_keys`` as True / False (ValueError naming
-    ``keyword`` and the key otherwise, and for a key ``defaults`` does not have)."""
-    int_limits = int_limits or {}
-    _refuse_unknown_keys(keyword, value, defaults)
-    rule = {**defaults, **value}
-    for key in int_keys:
-        v = rule[key]
-        top = int_limits.get(key, _MAX_COUNT)
-        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or not 1 <= v <= top:
-            raise ValueError(f"{keyword}[{key!r}]: expected an int from 1 to {top:,}, got {v!r}")
-        rule[key] = int(v)
-    _check_switches(keyword, rule, bool_keys)
-    return rule
-
-
-def _refuse_unknown_keys(keyword: str, value: dict, allowed) -> None:
-    """ValueError naming the keys of ``value`` not in ``allowed`` (of any type: a key that is
-    not a str is named too)."""
-    unknown = sorted(set(value) - set(allowed), key=repr)
-    if unknown:
-        raise ValueError(f"{keyword}: unknown key(s) {', '.join(map(repr, unknown))}; expected "
-                         f"{', '.join(allowed)}")
-
-
-def _check_switches(keyword: str, rule: dict, keys) -> None:
-    """``rule[key]`` as a bool for each key, ValueError unless it is True or False (a str such as
-    "no" is not read as a switch)."""
-    for key in keys:
-        if not isinstance(rule[key], (bool, np.bool_)):
-            raise ValueError(f"{keyword}[{key!r}]: expected True or False, got {rule[key]!r}")
-        rule[key] = bool(rule[key])
 
 
 def _route(name: str) -> str:
@@ -202,7 +171,9 @@ def _route(name: str) -> str:
 # ----------------------------------------------------------------------------------------
 # The state transforms: the named steps of the Agent's pipeline (docs/agent.md, "One
 # iteration"). Each is off (None) unless its constructor keyword is given; all are beyond the
-# paper. Agent.step applies them in this fixed order:
+# paper. ContextProjection, CoarseRecordingView, LearnedProjection and GoalReplay are C++
+# (becca::agent, cpp/include/becca/agent/; bound in cpp/bindings/bind_<name>.cpp), the other two
+# Python. Agent.step applies them in this fixed order:
 #   1. ObservationMask.view(state)             the state the engine and the Planner see
 #   2. LearnedProjection.before_observe(state)  count the bits of every state
 #      CoarseRecordingView.before_observe(...)  count bit pairs; now and then set the view
@@ -246,495 +217,6 @@ class RecordingView:
     def engine_params(self) -> dict:
         """The bc.Engine keywords that turn this view on (``record_view``, ``record_first_view``)."""
         return {"record_view": self.view | self.command_mask, "record_first_view": self.view}
-
-
-class CoarseRecordingView:
-    """Continual recording over the coarse view, learned from the data (keyword
-    ``coarse_record_view``; docs/algorithm.md, "Coarse recording view"): the agent counts how often
-    each pair of bits is on together (``counts``, a bc.CoActivation); at steps ``first_update``,
-    2 x, 4 x ... it sets the engine's recording view to every non-command bit except those that
-    refine a coarser bit (bc.CoActivation.coarse_view), when that view differs from the
-    engine's. Until the first update windows keep whole states."""
-
-    def __init__(self, rule: dict, n_bits: int, command_mask: np.ndarray):
-        self.rule = rule
-        self.command_mask = command_mask
-        self.counts = CoActivation(n_bits)
-        self.held = False  # set by the goal replay (hold_view): the view is no longer updated
-
-    def due(self, steps: int) -> bool:
-        """True at the steps where the view is recomputed: first_update x 2**k."""
-        first = self.rule["first_update"]
-        if steps < first or steps % first:
-            return False
-        k = steps // first
-        return k & (k - 1) == 0
-
-    def before_observe(self, state, engine, steps: int) -> None:
-        """Count ``state``'s bit pairs; at a due step, set the engine's recording view."""
-        self.counts.observe(state)
-        # steps % first_update first: it rules out all but one step in first_update at once
-        if self.held or steps % self.rule["first_update"] or not self.due(steps):
-            return
-        self.update(engine)
-
-    def update(self, engine) -> None:
-        """Set the engine's recording view to the coarse view of the counts so far (or back to
-        whole states, with only_if_refined, when nothing refines anything)."""
-        rule = self.rule
-        view = self.counts.coarse_view(self.command_mask, rule["min_support"], rule["max_frequency"],
-                                       rule["require_cover"])
-        current = engine.recording_view
-        if rule["only_if_refined"] and view.sum() == (~self.command_mask).sum():
-            # nothing refines anything: record whole states, as without the view
-            if current is not None:
-                engine.clear_recording_view()
-            return
-        if view.any() and (current is None or not np.array_equal(np.asarray(current["first"], dtype=bool), view)):
-            engine.set_recording_view(view | self.command_mask, view)
-
-
-class GoalReplay:
-    """When the goal changes, the recent stream is recorded again over the goal's one-hot groups
-    (keyword ``goal_replay``; docs/algorithm.md, "Goal-group replay").
-
-    The bits of a goal mask belong to sensors (one-hot groups of bits: one of them is on in
-    every state). Windows over those groups alone recur far more often than windows over whole
-    states, so chained plans over them reach states never rewarded before. The agent keeps the
-    last ``history`` states and where episodes began (:meth:`reset`); at a goal change it finds
-    each goal bit's group from the bit-pair counts (a bit whose group is not found stays alone),
-    and, if their union G differs from the last one replayed, adds every recurring window of the
-    kept states over G (first element G, the others G plus the command bits) to the library. With
-    ``set_view`` the engine's recording view becomes G too, and with ``hold_view`` the coarse
-    recording view (``coarse``) stops updating it from then on. With ``scoped``, the next goal
-    change first drops the sequences lying within G and gives the recording back to the coarse
-    view, and a goal that an observed state satisfied while it was the goal (:attr:`reached`)
-    replays nothing. ``counts`` are the coarse recording view's (shared) or, without one, this
-    step's own (it then counts every state).
-    """
-
-    def __init__(self, rule: dict, n_bits: int, command_mask: np.ndarray, counts=None):
-        self.rule = rule
-        self.command_mask = command_mask
-        self.own_counts = counts is None
-        self.counts = CoActivation(n_bits) if counts is None else counts
-        self.coarse = None  # the coarse recording view whose counts these are, if any (hold_view)
-        self.base_view = None  # a recording view given by the caller (RecordingView), restored on leaving
-        history = rule["history"]
-        self._states = np.zeros((history, n_bits), dtype=bool)
-        self._starts = np.zeros(history, dtype=bool)
-        self._seen = 0            # states observed so far (the ring holds the last `history`)
-        self._next_starts = True  # the next state begins an episode
-        self.view = None          # the last replayed G, or None
-        self.reached = []         # with scoped: the goals (masks) an observed state satisfied
-        self._goal_reached = None  # whether the current goal is among them (None: not yet known)
-
-    def before_observe(self, state) -> None:
-        """Keep ``state`` (and count it, with own counts)."""
-        i = self._seen % self._states.shape[0]
-        self._states[i] = state
-        self._starts[i] = self._next_starts
-        self._next_starts = False
-        self._seen += 1
-        if self.own_counts:
-            self.counts.observe(state)
-
-    def reset(self) -> None:
-        """An episode ends: no replayed window spans this point."""
-        self._next_starts = True
-
-    MAX_REACHED = 256  # goals remembered as reached (scoped), the most recent
-
-    def after_observe(self, state, goal) -> None:
-        """With ``scoped``: note ``goal`` as reached once ``state`` satisfies it."""
-        if not self.rule["scoped"] or self._goal_reached:
-            return
-        if goal.satisfied(state):
-            self.reached.append(np.asarray(goal.masks, dtype=bool).copy())
-            del self.reached[:-self.MAX_REACHED]
-            self._goal_reached = True
-
-    def _was_reached(self, goal) -> bool:
-        masks = np.asarray(goal.masks, dtype=bool)
-        return any(r.shape == masks.shape and np.array_equal(r, masks) for r in self.reached)
-
-    def _leave(self, engine) -> None:
-        """Scoped: undo the last replay's view: drop the windows lying within it and give the
-        recording back to the coarse view, or to the caller's ``record_view``, or to whole
-        states."""
-        view = self.view
-        self.view = None
-        engine.library.remove_within(view, view | self.command_mask)
-        if self.coarse is not None:
-            self.coarse.held = False
-            self.coarse.update(engine)
-        elif self.base_view is not None:
-            params = self.base_view.engine_params()
-            engine.set_recording_view(params["record_view"], params["record_first_view"])
-        elif engine.recording_view is not None:
-            engine.clear_recording_view()
-
-    def recent(self):
-        """The kept states, oldest first, and their episode-start flags (two arrays)."""
-        size = self._states.shape[0]
-        if self._seen <= size:
-            return self._states[:self._seen], self._starts[:self._seen]
-        order = np.roll(np.arange(size), -(self._seen % size))
-        return self._states[order], self._starts[order]
-
-    def groups(self, masks) -> np.ndarray:
-        """G: the union of the one-hot groups of the bits set in ``masks`` (a goal bit whose group
-        is not found counts alone)."""
-        masks = np.asarray(masks, dtype=bool).reshape(-1, self.command_mask.size)
-        view = np.zeros(self.command_mask.size, dtype=bool)
-        for bit in np.flatnonzero(masks.any(axis=0) & ~self.command_mask):
-            if view[bit]:
-                continue
-            group = self.counts.one_hot_group(int(bit), self.command_mask, self.rule["node_budget"])
-            view |= group
-            view[bit] = True
-        return view
-
-    def on_goal(self, goal, engine) -> int:
-        """The replay for a new goal; returns the number of windows added (0 before two states
-        were kept, or if G is empty or the last one replayed)."""
-        if self.rule["scoped"]:
-            if self.view is not None:
-                self._leave(engine)
-            self._goal_reached = self._was_reached(goal)
-            if self._goal_reached:
-                return 0  # reached before: its own plans are stored; a replay would crowd them
-        if self._seen < 2:
-            return 0  # nothing to replay, and no counts to find groups from
-        view = self.groups(goal.masks)
-        if not view.any() or (self.view is not None and np.array_equal(view, self.view)):
-            return 0
-        self.view = view
-        recording = engine.recording
-        max_window = min(int(recording["max_window"]) or engine.max_length, engine.max_length)
-        states, starts = self.recent()
-        added = 0
-        if max_window >= 2 and len(states):
-            added = engine.library.replay_windows(states, view, view | self.command_mask, max_window,
-                                                  int(recording["recurrence_threshold"]), starts)
-        if self.rule["set_view"]:
-            engine.set_recording_view(view | self.command_mask, view)
-            if self.rule["hold_view"] and self.coarse is not None:
-                self.coarse.held = True  # its updates no longer replace the goal's view
-        return added
-
-    def get_state(self) -> dict:
-        """The kept states (oldest first, bits packed as by ``np.packbits(axis=1)``), their
-        episode-start flags, the states seen, the last G, whether the coarse view is held and,
-        with own counts, the counts (for :meth:`set_state`, in a saved agent)."""
-        states, starts = self.recent()
-        state = {"states": np.packbits(states, axis=1), "starts": starts.copy(), "seen": self._seen,
-                 "next_starts": self._next_starts, "view": None if self.view is None else self.view.copy(),
-                 "coarse_held": bool(self.coarse is not None and self.coarse.held),
-                 "reached": [r.copy() for r in self.reached], "goal_reached": self._goal_reached}
-        if self.own_counts:
-            state["counts"] = self.counts.get_state()
-        return state
-
-    def set_state(self, state: dict) -> None:
-        """Restore what :meth:`get_state` returned. Raises ValueError on shapes or values that
-        do not fit this agent."""
-        n_bits, size = self.command_mask.size, self._states.shape[0]
-        packed = np.asarray(state["states"])
-        starts = np.asarray(state["starts"])
-        seen = state["seen"]
-        if not isinstance(seen, (int, np.integer)) or isinstance(seen, bool) or not 0 <= seen <= _MAX_COUNTER:
-            raise ValueError(f"goal_replay: 'seen' must be an int from 0 to {_MAX_COUNTER}, got {seen!r}")
-        kept = min(int(seen), size)
-        row = (n_bits + 7) // 8
-        if packed.dtype != np.uint8 or packed.shape != (kept, row) or starts.dtype != bool or starts.shape != (kept,):
-            raise ValueError(f"goal_replay: expected {kept} kept states ({kept} x {row} uint8, bits packed) and "
-                             f"{kept} flags, got arrays of shape {packed.shape} and {starts.shape}")
-        states = np.unpackbits(packed, axis=1, count=row * 8).astype(bool)
-        if states[:, n_bits:].any():
-            raise ValueError(f"goal_replay: a kept state has a bit set at or above n_bits = {n_bits}")
-        states = states[:, :n_bits]
-        view = state["view"]
-        if view is not None:
-            view = np.asarray(view)
-            if view.dtype != bool or view.shape != (n_bits,):
-                raise ValueError(f"goal_replay: 'view' must be None or a bool array of {n_bits}")
-        if not isinstance(state["next_starts"], (bool, np.bool_)):
-            raise ValueError("goal_replay: 'next_starts' must be True or False")
-        held = state.get("coarse_held", False)  # absent in files written before hold_view
-        if not isinstance(held, (bool, np.bool_)) or (held and self.coarse is None):
-            raise ValueError("goal_replay: 'coarse_held' must be True or False (True only with a coarse recording view)")
-        reached = state.get("reached", [])  # absent in files written before scoped
-        if not isinstance(reached, list) or any(np.asarray(r).dtype != bool or np.asarray(r).ndim != 2
-                                                or np.asarray(r).shape[1] != n_bits for r in reached):
-            raise ValueError(f"goal_replay: 'reached' must be a list of (masks, {n_bits}) bool arrays")
-        goal_reached = state.get("goal_reached")
-        if goal_reached is not None and not isinstance(goal_reached, (bool, np.bool_)):
-            raise ValueError("goal_replay: 'goal_reached' must be None, True or False")
-        if self.own_counts:
-            self.counts.set_state(state["counts"])
-        self.reached = [np.asarray(r, dtype=bool).copy() for r in reached][-self.MAX_REACHED:]
-        self._goal_reached = None if goal_reached is None else bool(goal_reached)
-        self._states[:] = False
-        self._starts[:] = False
-        # stored oldest first; put them back where the ring would hold them
-        positions = (np.arange(int(seen) - kept, int(seen)) % size) if kept else np.zeros(0, dtype=int)
-        self._states[positions] = states
-        self._starts[positions] = starts
-        self._seen = int(seen)
-        self._next_starts = bool(state["next_starts"])
-        if self.coarse is not None:
-            self.coarse.held = bool(held)
-        self.view = None if view is None else view.copy()
-
-
-class ContextProjection:
-    """Projected tails of every goal-reaching history the engine stores (keyword
-    ``context_mask``; docs/agent.md, "Context projection").
-
-    Every tail (length 2..h, each ending at the goal state) goes to the library with its first
-    element reduced to the context bits. Why: full states of the arm almost never recur, so
-    the stored history's first element never matches again; its context part (e.g. where the
-    target is relative to the hand) does. At most N - 1 adds per stored event, which happens
-    once per goal reached.
-    """
-
-    events = ("stored",)  # the engine events after_observe acts on (Agent.step calls it on these only)
-
-    def __init__(self, mask: np.ndarray):
-        self.mask = mask
-
-    def after_observe(self, engine, event) -> int:
-        """Add the tails if ``event`` is "stored"; return how many were passed to ``add``."""
-        if event != "stored":
-            return 0
-        history = np.array(engine.history(), dtype=bool)  # (h, n_bits), ends at the goal
-        library = engine.library
-        added = 0
-        for start in range(history.shape[0] - 1):
-            tail = history[start:].copy()
-            tail[0] &= self.mask
-            if not tail[0].any():  # an empty first element would match every state
-                continue
-            library.add(tail)      # an exact duplicate is reinforced, not added again
-            added += 1
-        return added
-
-
-class LearnedProjection:
-    """The learned projection (keyword ``learned_context``; docs/agent.md, "The default agent").
-
-    :meth:`before_observe` counts every state's bits (``statistics``, a bc.BitStatistics).
-    :meth:`after_observe`, on "stored" (goal reached without a plan) and "success" (a followed
-    plan reached it): the history's states count as goal-history states, and on "stored" (or
-    on both with ``tails_on_success``) every tail of it goes to the library with its first
-    element reduced to the bits the learned projection keeps (the command bits excluded). At
-    most N - 1 adds per event.
-
-    With the rule's ``per_goal``, the goal-history counts are those of the current goal: when
-    the goal changes (:meth:`on_goal`), the counts so far are set aside under the old goal and
-    the new goal's are taken up again (none, for a goal never set before), so a bit's lift
-    says how much commoner it is before *this* goal. The counts of every state stay shared.
-    The counts of at most :attr:`MAX_GOALS` goals are set aside; beyond that, the goal left
-    longest ago is forgotten.
-
-    With the rule's ``narrow_after`` (k >= 1; 0 = off), failures *narrow* plans: for each direct
-    plan the agent follows, the bits common to every state it succeeded from are kept. When a
-    plan with at least k such successes fails from a state that lacks some of those bits, a copy
-    of the plan is added whose first element also requires them, with the weight the plan had
-    when it was followed (the plan itself is weakened by the engine as usual). Where the missing
-    bits are back, the narrowed copy matches at full weight; where they are missing, it does not.
-    :meth:`after_decision` does this after the Planner's decision (:meth:`Agent.step` calls it on
-    the steps that start a plan or judge the one followed). With ``narrow_slow``, only the
-    missing bits that are *slow* count: set throughout most of the goal intervals they appear in
-    (:data:`SLOW_MIN_INTERVALS`, :data:`SLOW_MIN_SHARE`), i.e. a condition of the world that
-    holds from one goal to the next (on the arm, the target), not a passing detail of the start.
-    """
-
-    events = ("stored", "success")  # the engine events after_observe acts on
-    MAX_GOALS = 256
-    # narrow_slow: a slow bit was set in at least this many goal intervals, and throughout at
-    # least this share of them (bc.BitStatistics.slow_bits; docs/algorithm.md, "Slow bits").
-    SLOW_MIN_INTERVALS, SLOW_MIN_SHARE = 20, 0.95
-
-    def __init__(self, rule: dict, n_bits: int, command_mask: np.ndarray):
-        self.rule = rule
-        self.command_mask = command_mask
-        # The bits a context may never keep: the command bits, and those outside ``within``.
-        within = rule.get("within")
-        self.exclude = command_mask if within is None else (command_mask | ~within)
-        self.statistics = BitStatistics(n_bits)
-        # goal key -> (packed masks, goal-history states, goal-history counts); oldest first
-        self._set_aside: Dict[bytes, tuple] = {}
-        # narrow_after: the bookkeeping, in C++ (bc.PlanNarrowing), or None
-        self.narrow_after = int(rule.get("narrow_after", 0))
-        self.narrow_slow = bool(rule.get("narrow_slow", False))
-        self.narrowing = PlanNarrowing(n_bits, self.narrow_after, command_mask, self.narrow_slow,
-                                       self.SLOW_MIN_INTERVALS, self.SLOW_MIN_SHARE) if self.narrow_after else None
-
-    @property
-    def narrowed(self) -> int:
-        """Narrowed copies added so far (0 without ``narrow_after``)."""
-        return 0 if self.narrowing is None else self.narrowing.narrowed
-
-    def after_decision(self, engine, decision, kind) -> None:
-        """``narrow_after``: learn from the plan the engine has just judged
-        (``engine.last_judgement``), then note the plan ``decision`` starts (``kind``: its kind,
-        None for a bare command). One C++ call (``bc.PlanNarrowing.after_step``). Called by
-        :meth:`Agent.step` after the decision is carried out, so a narrowed copy is first
-        matched at the next step. Nothing without ``narrow_after``."""
-        if self.narrowing is None:
-            return
-        self.narrowing.after_step(engine, self.statistics if self.narrow_slow else None,
-                                  decision.plan if kind == FOLLOW else None, kind == FOLLOW_CHAIN)
-
-    @staticmethod
-    def _goal_key(masks: np.ndarray):
-        """(key, packed masks) of a goal: its masks' packed rows, sorted, so the same set of
-        masks in another order is the same goal."""
-        masks = np.asarray(masks, dtype=bool)
-        packed = np.packbits(masks.reshape(-1, masks.shape[-1]), axis=1)
-        rows = sorted({row.tobytes() for row in packed})  # a few rows: cheaper than np.unique(axis=0)
-        joined = b"".join(rows)
-        return joined + len(rows).to_bytes(4, "little"), np.frombuffer(joined, dtype=np.uint8).reshape(len(rows), -1)
-
-    def on_goal(self, old_masks: np.ndarray, new_masks: np.ndarray) -> None:
-        """The goal changed from ``old_masks`` to ``new_masks`` (bool arrays (k, n_bits)): with
-        ``per_goal``, set the goal-history counts aside under the old goal and take up the new
-        goal's (see the class docstring). Nothing without ``per_goal``."""
-        if not self.rule.get("per_goal", False):
-            return
-        old_key, old_packed = self._goal_key(old_masks)
-        new_key, _ = self._goal_key(new_masks)
-        if old_key == new_key:
-            return
-        state = self.statistics.get_state()
-        aside = self._set_aside
-        aside.pop(old_key, None)
-        aside[old_key] = (old_packed, int(state["goal_states"]), state["goal_counts"])
-        _, goal_states, goal_counts = aside.pop(new_key, (None, 0, np.zeros_like(state["goal_counts"])))
-        while len(aside) > self.MAX_GOALS:
-            del aside[next(iter(aside))]
-        state["goal_states"], state["goal_counts"] = goal_states, goal_counts
-        self.statistics.set_state(state)
-
-    def get_state(self) -> dict:
-        """The goal-history counts set aside (``per_goal``), oldest first: for each goal its
-        masks (packed as by ``np.packbits(axis=1)``), ``goal_states`` and ``goal_counts``. The
-        current counts are ``statistics.get_state()``'s (the agent's ``bit_statistics`` part)."""
-        state = {"goals": [{"masks": packed.copy(), "goal_states": goal_states, "goal_counts": counts.copy()}
-                           for packed, goal_states, counts in self._set_aside.values()]}
-        if self.narrowing is not None:
-            part = self.narrowing.get_state()
-            followed = part["followed"]
-            state["narrowing"] = {
-                "plans": part["plans"], "successes": part["successes"], "starts": np.packbits(part["starts"], axis=1),
-                "followed": None if followed is None else {
-                    "plan": int(followed["plan"]), "weight": float(followed["weight"]),
-                    "state": np.packbits(followed["state"])},
-                "narrowed": int(part["narrowed"])}
-        return state
-
-    def set_state(self, state: dict) -> None:
-        """Restore what :meth:`get_state` returned. ValueError for anything that does not fit
-        this agent (shapes, dtypes, a bit at or above n_bits, a count above its total, more
-        than MAX_GOALS goals)."""
-        goals = state.get("goals") if isinstance(state, dict) else None
-        if not isinstance(goals, list) or len(goals) > self.MAX_GOALS:
-            raise ValueError(f"learned_projection: 'goals' must be a list of at most {self.MAX_GOALS} goals")
-        n_bits = self.command_mask.size
-        row = (n_bits + 7) // 8
-        aside = {}
-        for goal in goals:
-            if not isinstance(goal, dict):
-                raise ValueError("learned_projection: each goal must be a dict")
-            packed, goal_states, counts = goal.get("masks"), goal.get("goal_states"), goal.get("goal_counts")
-            if not (isinstance(packed, np.ndarray) and packed.dtype == np.uint8 and packed.ndim == 2
-                    and packed.shape[0] >= 1 and packed.shape[1] == row):
-                raise ValueError(f"learned_projection: a goal's masks must be a uint8 array (k >= 1, {row})")
-            unpacked = np.unpackbits(packed, axis=1)
-            if unpacked[:, n_bits:].any():
-                raise ValueError(f"learned_projection: a goal mask has a bit at or above n_bits = {n_bits}")
-            if (not isinstance(goal_states, (int, np.integer)) or isinstance(goal_states, bool)
-                    or not 0 <= goal_states <= _MAX_COUNTER):
-                raise ValueError(f"learned_projection: 'goal_states' must be an int from 0 to {_MAX_COUNTER}, "
-                                 f"got {goal_states!r}")
-            if not (isinstance(counts, np.ndarray) and counts.dtype == np.uint64 and counts.shape == (n_bits,)):
-                raise ValueError(f"learned_projection: 'goal_counts' must be a uint64 array ({n_bits},)")
-            if (counts > np.uint64(goal_states)).any():
-                raise ValueError("learned_projection: a goal-history count exceeds its goal_states")
-            key, canonical = self._goal_key(unpacked[:, :n_bits].astype(bool))
-            aside[key] = (canonical, int(goal_states), counts.copy())
-        narrowing = self._narrowing_from(state.get("narrowing"), n_bits, row)
-        if self.narrowing is not None:
-            self.narrowing.set_state(*narrowing)
-        elif narrowing[0].size or narrowing[3] is not None or narrowing[6]:
-            raise ValueError("learned_projection: the state has a narrowing, this agent's rule has no narrow_after")
-        self._set_aside = aside
-
-    @staticmethod
-    def _narrowing_from(part, n_bits: int, row: int):
-        """The narrowing's bc.PlanNarrowing.set_state arguments (plans, successes, starts,
-        followed plan, weight and state, narrowed) from a saved state's "narrowing" (None:
-        nothing yet); ValueError for anything that does not fit."""
-        if part is None:
-            return (np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64), np.zeros((0, n_bits), dtype=bool),
-                    None, 0.0, None, 0)
-        if not isinstance(part, dict):
-            raise ValueError("learned_projection: 'narrowing' must be a dict")
-        plans, successes, packed = part.get("plans"), part.get("successes"), part.get("starts")
-        k = plans.shape[0] if isinstance(plans, np.ndarray) and plans.ndim == 1 else -1
-        if not (k >= 0 and plans.dtype == np.int64 and isinstance(successes, np.ndarray)
-                and successes.dtype == np.int64 and successes.shape == (k,) and isinstance(packed, np.ndarray)
-                and packed.dtype == np.uint8 and packed.shape == (k, row)):
-            raise ValueError(f"learned_projection: 'narrowing' needs plans and successes (int64, k) and starts "
-                             f"(uint8, k x {row})")
-        if k and ((plans < 0).any() or (successes < 1).any() or (successes > _MAX_COUNTER).any()
-                  or len(np.unique(plans)) != k):
-            raise ValueError(f"learned_projection: narrowing plan ids must be distinct and >= 0, successes from 1 "
-                             f"to {_MAX_COUNTER}")
-        bits = np.unpackbits(packed, axis=1)
-        if bits[:, n_bits:].any():
-            raise ValueError(f"learned_projection: a narrowing start state has a bit at or above n_bits = {n_bits}")
-        starts = np.ascontiguousarray(bits[:, :n_bits].astype(bool))
-        followed = part.get("followed")
-        if followed is not None:
-            plan, weight, state = (followed.get("plan"), followed.get("weight"), followed.get("state")) \
-                if isinstance(followed, dict) else (None, None, None)
-            if (not isinstance(plan, (int, np.integer)) or isinstance(plan, bool) or not 0 <= plan <= _MAX_STATE_INT
-                    or not isinstance(weight, (int, float)) or isinstance(weight, bool) or not np.isfinite(weight)
-                    or not isinstance(state, np.ndarray) or state.dtype != np.uint8 or state.shape != (row,)
-                    or np.unpackbits(state)[n_bits:].any()):
-                raise ValueError(f"learned_projection: 'followed' must be None or a plan id (0 to {_MAX_STATE_INT}), "
-                                 f"a finite weight and a packed state of {row} bytes")
-            followed = (int(plan), float(weight), np.unpackbits(state)[:n_bits].astype(bool))
-        else:
-            followed = (None, 0.0, None)
-        narrowed = part.get("narrowed", 0)
-        if not isinstance(narrowed, (int, np.integer)) or isinstance(narrowed, bool) or not 0 <= narrowed <= _MAX_COUNTER:
-            raise ValueError(f"learned_projection: 'narrowed' must be an int from 0 to {_MAX_COUNTER}, got {narrowed!r}")
-        return (plans, successes, starts) + followed + (int(narrowed),)
-
-    def before_observe(self, state) -> None:
-        """Count the bits of ``state`` (as the engine is about to observe it)."""
-        self.statistics.observe(state)
-
-    def after_observe(self, engine, event) -> int:
-        """Learn from the history the engine has just judged (see the class docstring);
-        return how many tails were passed to ``library.add``.
-
-        One C++ call (``BitStatistics.learn_from_goal_history``: count the history, erase its
-        loops, add its projected tails), the same rule in the same order as the three calls it
-        replaced (observe_goal_history, erase_loops, projected_tails and one library.add per
-        tail), without the round trips through NumPy.
-        """
-        if event != "stored" and event != "success":
-            return 0
-        rule = self.rule
-        return self.statistics.learn_from_goal_history(
-            engine, event == "stored" or rule.get("tails_on_success", False), rule["erase_loops"],
-            rule["min_frequency"], rule["min_recurrence"], rule["min_lift"], self.exclude, rule["by_lift"],
-            rule.get("max_frequency", 1.0))
 
 
 class Agent:
@@ -952,13 +434,10 @@ class Agent:
         self._coarse = None if rule is None else CoarseRecordingView(rule, self.n_bits, self.command_mask)
         self._init_arguments["coarse_record_view"] = None if rule is None else dict(rule)
         rule = self._as_goal_replay(goal_replay)
-        self._goal_replay = None if rule is None else GoalReplay(
-            rule, self.n_bits, self.command_mask, None if self._coarse is None else self._coarse.counts)
-        if self._goal_replay is not None:
-            self._goal_replay.coarse = self._coarse
+        self._goal_replay = None if rule is None else GoalReplay(rule, self.n_bits, self.command_mask, self._coarse)
         self._init_arguments["goal_replay"] = None if rule is None else dict(rule)
         mask = self._as_context_mask(context_mask)
-        self._context = None if mask is None else ContextProjection(mask)
+        self._context = None if mask is None else ContextProjection(self.n_bits, mask)
         self._recording = None
         if record_view is not None:
             view = self._as_context_mask(record_view, "record_view") & ~self.command_mask
@@ -1521,8 +1000,8 @@ class Agent:
             # The goal the engine judges this state against: the sub-goal on a chain segment.
             event = engine.observe(state, goal if getattr(planner, "subgoal", None) is None else self._observed_goal(state))
             self.last_event = event
-            if replay is not None and replay.rule["scoped"]:
-                replay.after_observe(state, goal)
+            if replay is not None:
+                replay.after_observe(state, goal)  # nothing unless the rule is scoped
             for transform in self._after_observe:
                 if event in transform.events:
                     self.projections_added += transform.after_observe(engine, event)
@@ -1629,13 +1108,7 @@ class Agent:
         if not isinstance(value, dict):
             raise ValueError("coarse_record_view: expected None, 'default' or a dict of min_support, "
                              f"max_frequency, first_update, got {value!r}")
-        rule = _checked_rule("coarse_record_view", value, COARSE_RECORD_VIEW, ("min_support", "first_update"),
-                             ("require_cover", "only_if_refined"))
-        v = rule["max_frequency"]
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0.0 <= float(v) <= 1.0:
-            raise ValueError(f"coarse_record_view['max_frequency']: expected a number in [0, 1], got {v!r}")
-        rule["max_frequency"] = float(v)
-        return rule
+        return CoarseRecordingView.checked_rule(value)  # checked in C++ (ValueError naming the key)
 
     @staticmethod
     def _as_goal_replay(value):
@@ -1647,9 +1120,7 @@ class Agent:
         if not isinstance(value, dict):
             raise ValueError(f"goal_replay: expected None, 'default' or a dict of {', '.join(GOAL_REPLAY)}, "
                              f"got {value!r}")
-        # history: the states kept, n_bits bools each, allocated at once
-        return _checked_rule("goal_replay", value, GOAL_REPLAY, ("history", "node_budget"),
-                             ("set_view", "hold_view", "scoped"), {"history": GOAL_REPLAY_MAX_HISTORY})
+        return GoalReplay.checked_rule(value)  # checked in C++ (ValueError naming the key)
 
     @staticmethod
     def _as_learned_context(value):
@@ -1663,34 +1134,7 @@ class Agent:
                              f"min_recurrence, min_lift (, max_frequency, by_lift, tails_on_success, erase_loops, "
                              f"per_goal, narrow_after, narrow_slow, within), "
                              f"got {value!r}")
-        allowed = {"min_frequency", "min_recurrence", "min_lift", "by_lift", "tails_on_success", "erase_loops",
-                   "max_frequency", "per_goal", "narrow_after", "narrow_slow", "within"}
-        _refuse_unknown_keys("learned_context", value, sorted(allowed))
-        rule = {"min_frequency": 0.0, "min_recurrence": 0.0, "min_lift": 0.0, "tails_on_success": False,
-                "erase_loops": False, "per_goal": False, "narrow_after": 0, "narrow_slow": False}
-        rule.update(value)
-        for key in ("min_frequency", "min_recurrence", "min_lift", "max_frequency"):
-            if key not in rule:  # max_frequency is kept only when given (1 = off)
-                continue
-            v = rule[key]
-            try:
-                number = float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else None
-            except OverflowError:  # an int beyond a float's range
-                number = None
-            if number is None or not 0.0 <= number < np.inf or (key != "min_lift" and number > 1.0):
-                raise ValueError(f"learned_context[{key!r}]: expected a number in "
-                                 f"{'[0, inf)' if key == 'min_lift' else '[0, 1]'}, got {v!r}")
-            rule[key] = number
-        # The recurrence order: by lift when asked, or when min_lift filters by it.
-        rule.setdefault("by_lift", rule["min_lift"] > 0.0)
-        _check_switches("learned_context", rule, ("tails_on_success", "erase_loops", "per_goal", "narrow_slow",
-                                                  "by_lift"))
-        v = rule["narrow_after"]
-        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or not 0 <= v <= _MAX_COUNT:
-            raise ValueError(f"learned_context['narrow_after']: expected an int from 0 (off) to {_MAX_COUNT:,}, "
-                             f"got {v!r}")
-        rule["narrow_after"] = int(v)
-        return rule
+        return LearnedProjection.checked_rule(value)  # checked in C++ (ValueError naming the key)
 
     def _as_context_mask(self, mask, what="context_mask"):
         """Validated read-only bool mask of n_bits with a bit set, or None."""
