@@ -71,43 +71,26 @@ CONTEXTS = {
 }
 
 
-# Configurations for Agent.for_world(preset=...) (docs/agent.md, "Defaults").
-#   "paper": the paper's agent: whole states, goal-triggered storage only, direct plans only.
-#   "best":  the best configuration measured on the arm (docs/results.md): the context
-#            projection of `becca reach`'s slc agent (relative_fine, N = 16), continual
-#            recording of windows of up to 5 states over the coarse joint angles, and chained
-#            plans. It needs a world with
-#            the Table I groups these name (ArmWorld's layout()). Its library is bounded at
-#            10,000 sequences (capacity, count; docs/agent.md "Memory bound"): about twice what
-#            it stores in the paper's 20,000-iteration protocol on the arm (4,554, seed 0), so
-#            no documented experiment reaches the bound, while memory and step time stay
-#            bounded on a robot that runs for good. The "paper" preset has no capacity (the
-#            paper names none).
+# Configurations for Agent.for_world(preset=...) (docs/agent.md, "Presets"). Each choice of the
+# "learned" preset has a page of its own under docs/lab/decisions/ (what, why, the numbers).
+#   "paper":   the paper's agent: whole states, goal-triggered storage only, direct plans only;
+#              no capacity (the paper names none).
+#   "best":    the arm's named-view agent: contexts and recording over Table I groups chosen by
+#              name (relative_fine, joints), chained plans; needs ArmWorld's layout(). Capacity
+#              10,000 sequences, about twice what the paper's protocol stores on the arm
+#              (docs/lab/decisions/capacity.md).
+#   "learned": the default: nothing but n_bits, the command mask, the goal and the stream
+#              (docs/agent.md, "The default agent"). Its parts and their pages:
+#              learned_context (learned-projection.md, tails-on-success.md, loop-erasure.md),
+#              max_length 16 (max-length-16.md), replan (replanning.md), record + chains
+#              (recording-and-chains.md), exploration 0.3 -> 0 (exploration-to-zero.md),
+#              weaken_factor 0.1 (weaken-factor.md), coarse_record_view (coarse-record-view.md),
+#              goal_replay (goal-replay.md), work_budget 20,000 (work-budget.md), capacity 50,000
+#              (capacity.md).
 PRESETS = {
     "paper": {},
     "best": {"context": "relative_fine", "max_length": 16, "max_window": 5, "record_view": "joints", "chains": True,
              "capacity": 10_000},
-    # "learned": the data-driven agent (docs/agent.md, "The default agent"): nothing but n_bits,
-    # command_mask, the goal and the state stream. Every tail of a goal-reaching history is
-    # stored with its first element reduced to the bits the learned projection keeps
-    # (LEARNED_CONTEXT, bit statistics counted in C++, bc.BitStatistics), N = 16. Its library
-    # is bounded at 50,000 sequences (docs/agent.md "Memory bound"): above the largest final
-    # library of any seed of the documented runs (39,526, the worlds suite's seeds 10-19), so
-    # none of those results depends on the bound, while a robot that runs for good keeps its
-    # memory and step time bounded. It also records the recurring windows of the stream (up to 5
-    # states) and plans chains over them, for goals never rewarded; the chain cache and a
-    # back-off of 16 bound what empty chain searches cost. Its extra exploration falls from 0.3
-    # to nothing (half-life 2000 steps): once a good plan exists it is followed, and the agent
-    # explores where it knows no plan (docs/agent.md, "Third round"). A plan that fails keeps a tenth
-    # of its weight (the engine's default halves it), so plans that stop working give way quickly
-    # (docs/agent.md, "Fourth round"). Where a bit only ever refines a coarser one (the arm's fine
-    # joint bins), the recorded windows leave it out, found from bit-pair counts
-    # (COARSE_RECORD_VIEW; docs/agent.md, "Fifth round"). When its goal changes, it records the
-    # last 8,192 states again over the goal bits' one-hot groups and records over them from then
-    # on (GOAL_REPLAY; docs/agent.md, "Eighth round"). A chain search stops once it has spent 20,000
-    # work units (about 0.2 ms replayed; in the agent's loop, on a large library whose memory is
-    # cold, up to about 1 ms; docs/agent.md, "Ninth round" and "Tenth round"), so no step waits
-    # on a long search.
     "learned": {"learned_context": "default", "max_length": 16, "replan": True, "capacity": 50_000,
                 "record": True, "max_window": 5, "chains": True, "chain_cache": True, "chain_backoff": 16,
                 "work_budget": 20_000,
@@ -115,41 +98,18 @@ PRESETS = {
                 "coarse_record_view": "default", "goal_replay": "default"},
 }
 
-# The learned projection of the "learned" preset (defined once, in C++:
-# becca::agent::LearnedContextConfig::learned(), learned_projection.hpp; chosen
-# on seeds 0-4 by the criterion of docs/results.md, "The worlds suite"; the variants measured
-# are in docs/agent.md). max_frequency 0.8 leaves out the bits set in more than 80% of the
-# states seen so far (on the arm: the target's position while it stays put), so contexts carry
-# over when such a bit changes (docs/agent.md, "Fourth round"). per_goal counts the
-# goal-reaching histories of each goal apart, so a new goal's contexts are chosen by what
-# precedes that goal, not the goals before it (docs/agent.md, "Thirteenth round"). narrow_after
-# with narrow_slow narrows a plan that succeeded 3 times and then fails where a slow bit of
-# its successful starts is missing (on the arm: the target moved), so the plan learned for the
-# old condition waits for it to come back (docs/agent.md, "Fourteenth round").
+# The rules of the "learned" preset's parts. Each key and default is defined once, in C++
+# (becca::agent::LearnedContextConfig::learned(), CoarseRecordViewConfig, GoalReplayConfig), and
+# read here; what each key does: docs/algorithm.md, "The learned default".
+#   learned projection: max_frequency 0.8 (docs/lab/decisions/max-frequency.md), per_goal
+#     (per-goal-counts.md), narrow_after 3 with narrow_slow (narrowing.md);
+#   coarse recording view: a bit only ever on with a coarser one is left out of the recorded
+#     windows (coarse-record-view.md);
+#   goal replay: on a goal change, the last `history` states recorded again over the goal bits'
+#     one-hot groups (goal-replay.md).
 LEARNED_CONTEXT = LearnedProjection.default_rule()
-
-
-# The coarse recording view's rule ("coarse_record_view": "default", the "learned" preset's;
-# becca::agent::CoarseRecordViewConfig, coarse_record_view.hpp, where each key is defined once;
-# chosen in docs/agent.md, "Fifth round"): a bit seen
-# min_support times that is only ever on with a coarser bit (set in at most max_frequency of the
-# states) is left out of the recorded windows (require_cover False: the finer bits need not
-# partition the coarser one); the view is recomputed at steps first_update, 2 x, 4 x ..., and
-# set only when it leaves out a bit (only_if_refined), so a world without refinements records
-# whole states.
-COARSE_RECORD_VIEW = CoarseRecordingView.default_rule()  # the rule's keys and defaults, from C++
-
-
-# The goal-group replay's rule ("goal_replay": "default", the "learned" preset's; chosen in
-# docs/agent.md, "Eighth round"): the agent keeps the last `history` states it observed; when
-# its goal changes, each goal bit's one-hot group is found from the bit-pair counts
-# (bc.CoActivation.one_hot_group, at most `node_budget` search nodes per bit), and the kept
-# states are recorded again over the union G of those groups (bc.SequenceLibrary.replay_windows,
-# with the engine's window length and recurrence threshold); with `set_view` the engine records
-# over G from then on, and with `hold_view` the coarse recording view's later updates leave that
-# view in place (docs/agent.md, round 8c); with `scoped` the next goal change undoes it (drops the
-# sequences within G, the coarse view again) and a goal reached before replays nothing (round 8d).
-GOAL_REPLAY = GoalReplay.default_rule()  # becca::agent::GoalReplayConfig, from C++
+COARSE_RECORD_VIEW = CoarseRecordingView.default_rule()
+GOAL_REPLAY = GoalReplay.default_rule()
 GOAL_REPLAY_MAX_HISTORY = GoalReplay.MAX_HISTORY  # the largest "history" (states kept for the replay)
 
 
@@ -921,8 +881,8 @@ class Agent:
         judging it against the new one would reinforce or weaken it for the wrong reason. With
         the learned projection's ``per_goal`` (the default agent's), the goal-history counts
         switch to the new goal's (:meth:`LearnedProjection.on_goal`); with the goal replay, a
-        goal not reached before has the kept states replayed over its groups (docs/agent.md,
-        "Eighth round").
+        goal not reached before has the kept states replayed over its groups
+        (docs/lab/decisions/goal-replay.md).
         """
         return self._goal
 

@@ -32,12 +32,14 @@ LearnedContextConfig LearnedContextConfig::learned() {
   c.tails_on_success = true;
   c.erase_loops = true;
   // 0.8: leaves out bits set in more than 80% of the states (on the arm, the target's position
-  // while it stays put), so contexts carry over when such a bit changes ("Fourth round").
+  // while it stays put), so contexts carry over when such a bit changes
+  // (docs/lab/decisions/max-frequency.md).
   c.max_frequency = 0.8;
-  // per_goal: a new goal's contexts are chosen by what precedes that goal ("Thirteenth round").
+  // per_goal: a new goal's contexts are chosen by what precedes that goal
+  // (docs/lab/decisions/per-goal-counts.md).
   c.per_goal = true;
   // narrow a plan that succeeded 3 times and then fails where a slow bit of its successful
-  // starts is missing ("Fourteenth round").
+  // starts is missing (docs/lab/decisions/narrowing.md).
   c.narrow_after = 3;
   c.narrow_slow = true;
   return c;

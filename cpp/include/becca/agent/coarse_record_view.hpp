@@ -23,7 +23,7 @@
 
 namespace becca::agent {
 
-// The rule (the "learned" preset's, chosen in docs/agent.md, "Fifth round"; the Python names
+// The rule (the "learned" preset's, docs/lab/decisions/coarse-record-view.md; the Python names
 // are the fields', keyword coarse_record_view).
 struct CoarseRecordViewConfig {
   // Times a refining bit must have been seen (1 .. 2**31 - 1): a bit seen a few times is on

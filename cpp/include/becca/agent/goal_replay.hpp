@@ -34,7 +34,7 @@
 
 namespace becca::agent {
 
-// The rule (the "learned" preset's, chosen in docs/agent.md, "Eighth round"; keyword goal_replay).
+// The rule (the "learned" preset's, docs/lab/decisions/goal-replay.md; keyword goal_replay).
 struct GoalReplayConfig {
   // States kept for the replay, 1 .. kMaxHistory (n_bits bits each, allocated at once).
   std::int64_t history = 8192;
@@ -42,9 +42,10 @@ struct GoalReplayConfig {
   std::int64_t node_budget = 100000;
   // The engine records over G from the replay on.
   bool set_view = true;
-  // ... and the coarse recording view's updates leave that view in place (round 8c).
+  // ... and the coarse recording view's updates leave that view in place (measured: docs/lab/rounds/round08.md).
   bool hold_view = true;
-  // The next goal change undoes the replay, and a goal reached before replays nothing (round 8d).
+  // The next goal change undoes the replay, and a goal reached before replays nothing
+  // (measured: docs/lab/rounds/round08.md).
   bool scoped = true;
 
   static constexpr std::int64_t kMaxHistory = std::int64_t{1} << 20;
