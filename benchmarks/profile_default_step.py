@@ -46,18 +46,34 @@ def _timed(record, key, function):
     return wrapper
 
 
+class _Timed:
+    """Stands in for one of the agent's parts: the methods named in ``keys`` are timed into
+    ``record``, every other attribute is the part's own (the parts are C++ objects, whose
+    methods cannot be replaced on the object itself)."""
+
+    def __init__(self, part, record, keys):
+        object.__setattr__(self, "_part", part)
+        object.__setattr__(self, "_methods", {name: _timed(record, key, getattr(part, name))
+                                              for name, key in keys.items()})
+
+    def __getattr__(self, name):
+        methods = object.__getattribute__(self, "_methods")
+        return methods[name] if name in methods else getattr(object.__getattribute__(self, "_part"), name)
+
+    def __setattr__(self, name, value):
+        setattr(object.__getattribute__(self, "_part"), name, value)
+
+
 def instrument(agent, record) -> None:
-    """Wrap the agent's Python-level parts (instance attributes: the class is left alone)."""
+    """Wrap the agent's parts (the agent's references to them: the classes are left alone)."""
     agent.set_goal_for = _timed(record, "goal", agent.set_goal_for)
-    for transform in agent._before_observe:
-        transform.before_observe = _timed(record, "counts", transform.before_observe)
-    for transform in agent._after_observe:
-        transform.after_observe = _timed(record, "tails", transform.after_observe)
+    agent._before_observe = tuple(_Timed(t, record, {"before_observe": "counts"}) for t in agent._before_observe)
+    agent._after_observe = tuple(_Timed(t, record, {"after_observe": "tails"}) for t in agent._after_observe)
     if agent._coarse is not None:
-        agent._coarse.before_observe = _timed(record, "coarse", agent._coarse.before_observe)
+        agent._coarse = _Timed(agent._coarse, record, {"before_observe": "coarse"})
     if agent._goal_replay is not None:
-        agent._goal_replay.before_observe = _timed(record, "replay_in", agent._goal_replay.before_observe)
-        agent._goal_replay.after_observe = _timed(record, "replay_out", agent._goal_replay.after_observe)
+        agent._goal_replay = _Timed(agent._goal_replay, record,
+                                    {"before_observe": "replay_in", "after_observe": "replay_out"})
     agent.planner.choose = _timed(record, "planner", agent.planner.choose)
     agent._is_command = _timed(record, "check", agent._is_command)
     agent.carry_out = _timed(record, "carry_out", agent.carry_out)

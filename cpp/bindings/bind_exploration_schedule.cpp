@@ -29,7 +29,7 @@ void bind_exploration_schedule(py::module_& m) {
       m, "ExplorationSchedule",
       "The Planner's exploration schedule in C++ (becca::agent::ExplorationSchedule): the probability\n"
       "of exploring although a good plan exists, end + (start - end) * 0.5 ** (step / half_life).\n"
-      "Gives bc.ExplorationSchedule's numbers bit for bit; the Python Planner does not use it yet.")
+      "Gives bc.ExplorationSchedule's numbers bit for bit; the C++ Planner's schedule.")
       .def(py::init([](double start, double end, double half_life) {
              return validated(ExplorationSchedule{start, end, half_life});
            }),

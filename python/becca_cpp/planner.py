@@ -49,6 +49,9 @@ _RULE_METHODS = ("plan_values", "explore", "_best_plan", "_first_commands", "_re
                  "_load_plan", "_bind", "_register", "_command_row", "_prune_caches", "_fast_query")
 
 # The Planner's state attributes (PythonPlanner's names) and their get_state keys.
+# The rule's parameters, fixed once the C++ rule is made (Planner.__setattr__).
+_CONFIG_ATTRS = frozenset(("discount", "failure_weight", "min_score", "chains", "max_hops", "node_budget", "max_chains",
+                           "replan", "chain_cache", "chain_backoff", "chain_interval", "work_budget"))
 _STATE_ATTRS = {"steps": "steps", "last_decision": "last_decision", "last_plan_id": "last_plan_id",
                 "subgoal": "subgoal", "_chain_rest": "chain_rest", "_chain_final_steps": "chain_final_steps",
                 "chains_started": "chains_started", "junctions_reached": "junctions_reached",
@@ -238,6 +241,14 @@ class Planner(PythonPlanner):
                          max_chains, replan, chain_cache, chain_backoff, chain_interval, work_budget)
         self._native = None
         self._make_native()
+
+    def __setattr__(self, name: str, value) -> None:
+        # The C++ rule takes its parameters when it is made; an assignment afterwards would
+        # change the attribute (and a saved file) but not the rule, so it is refused.
+        if name in _CONFIG_ATTRS and self.__dict__.get("_native") is not None:
+            raise AttributeError(f"Planner.{name} is read when the Planner is made; make a new one, "
+                                 f"e.g. bc.Planner({name}={value!r}, ...) (docs/agent.md, \"Another Planner\")")
+        super().__setattr__(name, value)
 
     @classmethod
     def _runs_native(cls) -> bool:

@@ -130,7 +130,16 @@ Decision<W> Planner<W>::decided(Decision<W> decision) {
 template <std::size_t W>
 Decision<W> Planner<W>::explore(DecisionKind kind, RandomSource& rng, bool cancel) {
   Decision<W> d;
-  const auto index = static_cast<std::size_t>(rng.random() * static_cast<double>(commands_.size()));
+  if (commands_.empty()) throw std::logic_error("Planner: no commands to explore with");
+  // A random source other than PCG64 (a Python object's random()) may give anything: a value
+  // outside [0, 1) (NaN included) would index outside the commands.
+  const double draw = rng.random();
+  if (!(draw >= 0.0 && draw < 1.0)) {
+    throw std::invalid_argument("Planner: the random source's random() gave " + std::to_string(draw) +
+                                ", outside [0, 1)");
+  }
+  const auto index = static_cast<std::size_t>(draw * static_cast<double>(commands_.size()));
+  if (index >= commands_.size()) throw std::invalid_argument("Planner: a random draw indexed past the commands");
   d.command = commands_[index] & command_mask_;
   d.action_index = index;
   d.kind = kind;

@@ -100,3 +100,36 @@ def test_the_cpp_rule_refuses_a_bad_state_and_keeps_its_own():
     assert planner.get_state() == good
     planner.set_state({**good, "steps": 7, "last_decision": "follow", "last_plan_id": 4})
     assert (planner.steps, planner.last_decision, planner.last_plan_id) == (7, "follow", 4)
+
+
+def test_a_parameter_assigned_after_the_cpp_rule_is_made_is_refused():
+    planner = bc.Planner(min_score=0.0)
+    with pytest.raises(AttributeError, match=r"Planner\.min_score is read when the Planner is made"):
+        planner.min_score = 5.0
+    assert planner.min_score == 0.0 and planner.get_config()["min_score"] == 0.0
+    python_rule = PythonRule()  # the Python rule reads its attributes every step: still settable
+    python_rule.min_score = 5.0
+    assert python_rule.min_score == 5.0
+
+
+class FixedDraw:
+    """A stand-in for numpy's Generator whose random() returns one value."""
+
+    def __init__(self, value):
+        self.value = value
+
+    def random(self):
+        return self.value
+
+
+@pytest.mark.parametrize("value", [1.0, 2.0, -0.5, float("nan")])
+def test_a_random_source_outside_the_unit_interval_is_a_value_error_not_a_stray_command(value):
+    n = 8
+    engine = bc.Engine(n)
+    state = np.zeros(n, dtype=bool)
+    engine.observe(state, bc.Goal([np.eye(n, dtype=bool)[7]]))
+    commands = np.eye(n, dtype=bool)[:4]
+    with pytest.raises(ValueError, match=r"outside \[0, 1\)"):
+        bc.Planner().choose(engine, state, bc.Goal([np.eye(n, dtype=bool)[7]]), commands, FixedDraw(value))
+    decision = bc.Planner().choose(engine, state, bc.Goal([np.eye(n, dtype=bool)[7]]), commands, FixedDraw(0.99))
+    assert decision.command.tolist() == commands[3].tolist()  # the last row, as int(0.99 * 4) = 3
