@@ -1584,7 +1584,7 @@ class ExplorationSchedule:
     """
     The Planner's exploration schedule in C++ (becca::agent::ExplorationSchedule): the probability
     of exploring although a good plan exists, end + (start - end) * 0.5 ** (step / half_life).
-    Gives bc.ExplorationSchedule's numbers bit for bit; the Python Planner does not use it yet.
+    Gives bc.ExplorationSchedule's numbers bit for bit; the C++ Planner's schedule.
     """
     @staticmethod
     def constant(epsilon: typing.SupportsFloat | typing.SupportsIndex) -> ExplorationSchedule:
