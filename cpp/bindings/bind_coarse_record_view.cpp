@@ -13,6 +13,7 @@
 #include "becca/agent/coarse_record_view.hpp"
 #include "py_co_activation.hpp"
 #include "py_coarse_record_view.hpp"
+#include "checked.hpp"
 #include "common.hpp"
 #include "library.hpp"
 #include "rule.hpp"
@@ -30,6 +31,8 @@ using becca::agent::CoarseRecordViewConfig;
 }  // namespace
 
 void bind_coarse_record_view(py::module_& m) {
+  using becca_bindings::checked;
+  constexpr const char* kName = "CoarseRecordingView";
   py::class_<PyCoarseRecordingView> c(
       m, "CoarseRecordingView",
       "The coarse recording view (the Agent's coarse_record_view; docs/algorithm.md, \"Coarse recording\n"
@@ -44,26 +47,26 @@ void bind_coarse_record_view(py::module_& m) {
                   "The rule's keys and defaults (the \"learned\" preset's rule), as a dict.")
       .def_static("checked_rule", [](const py::dict& value) { return coarse_rule_dict(coarse_rule_from_dict(value)); }, py::arg("rule"),
                   "`rule` over default_rule(), checked (ValueError naming the key), as a new dict.")
-      .def_property_readonly("rule", [](const PyCoarseRecordingView& v) { return coarse_rule_dict(v.core().config()); },
+      .def_property_readonly("rule", checked(kName, [](const PyCoarseRecordingView& v) { return coarse_rule_dict(v.core().config()); }),
                              "The rule in effect (a new dict).")
-      .def_property_readonly("n_bits", [](const PyCoarseRecordingView& v) { return v.core().n_bits(); },
+      .def_property_readonly("n_bits", checked(kName, [](const PyCoarseRecordingView& v) { return v.core().n_bits(); }),
                              "Bits per state.")
-      .def_property_readonly("counts", &PyCoarseRecordingView::counts, "The bit-pair counts (a CoActivation).")
-      .def_property("held", &PyCoarseRecordingView::held,
-                    py::cpp_function([](PyCoarseRecordingView& v, bool held) { v.set_held(held); }, py::is_method(c),
+      .def_property_readonly("counts", checked(kName, &PyCoarseRecordingView::counts), "The bit-pair counts (a CoActivation).")
+      .def_property("held", checked(kName, &PyCoarseRecordingView::held),
+                    py::cpp_function(checked(kName, [](PyCoarseRecordingView& v, bool held) { v.set_held(held); }), py::is_method(c),
                                      py::arg("held")),
                     "True while a goal replay holds the engine's view (updates are skipped).")
-      .def("due", [](const PyCoarseRecordingView& v, std::uint64_t steps) { return v.core().due(steps); },
+      .def("due", checked(kName, [](const PyCoarseRecordingView& v, std::uint64_t steps) { return v.core().due(steps); }),
            py::arg("steps"), "True at the steps where the view is recomputed: first_update x 2**k.")
-      .def("before_observe", &PyCoarseRecordingView::before_observe, py::arg("state"), py::arg("engine"),
+      .def("before_observe", checked(kName, &PyCoarseRecordingView::before_observe), py::arg("state"), py::arg("engine"),
            py::arg("steps"),
            "Counts `state`'s bit pairs; at a due step (the agent's step count), unless held, sets the engine's\n"
            "recording view (update).")
-      .def("update", &PyCoarseRecordingView::update, py::arg("engine"),
+      .def("update", checked(kName, &PyCoarseRecordingView::update), py::arg("engine"),
            "Sets the engine's recording view to the coarse view of the counts (first element: the view; the\n"
            "others: the view and the command bits), or with only_if_refined back to whole states when it\n"
            "leaves out no bit. Nothing if the view is empty or already set.")
-      .def("__repr__", [](const PyCoarseRecordingView& v) {
+      .def("__repr__", checked(kName, [](const PyCoarseRecordingView& v) {
         return "CoarseRecordingView(n_bits=" + std::to_string(v.core().n_bits()) + ")";
-      });
+      }));
 }

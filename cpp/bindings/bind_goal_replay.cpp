@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "becca/agent/goal_replay.hpp"
+#include "checked.hpp"
 #include "common.hpp"
 #include "library.hpp"
 #include "py_co_activation.hpp"
@@ -73,7 +74,10 @@ class PyGoalReplay {
               coarse.is_none()) {
     coarse_object_ = coarse;
     if (!coarse.is_none()) {
-      coarse_ = &coarse.cast<PyCoarseRecordingView&>();
+      // an uninitialised view (made with __new__): TypeError; another type: the cast's error
+      coarse_ = py::isinstance<PyCoarseRecordingView>(coarse)
+                    ? &becca_bindings::initialised<PyCoarseRecordingView>(coarse, "CoarseRecordingView")
+                    : &coarse.cast<PyCoarseRecordingView&>();
       if (coarse_->core().n_bits() != core_.n_bits())
         throw py::value_error("goal_replay: the coarse recording view has another n_bits");
       counts_object_ = coarse_->counts();
@@ -98,19 +102,19 @@ class PyGoalReplay {
           becca_bindings::to_bitset<kMaxBits>(params["record_first_view"], n, "record_first_view"),
           becca_bindings::to_bitset<kMaxBits>(params["record_view"], n, "record_view")};
     }
-    std::lock_guard<std::mutex> lock(counts_->mutex());
+    becca_bindings::Locked lock(counts_->mutex());
     core_.set_base_view(base);
     base_view_object_ = view;
   }
 
   py::object view() const {
-    std::lock_guard<std::mutex> lock(counts_->mutex());
+    becca_bindings::Locked lock(counts_->mutex());
     if (!core_.view()) return py::none();
     return becca_bindings::to_numpy<kMaxBits>(*core_.view(), core_.n_bits());
   }
 
   py::list reached() const {
-    std::lock_guard<std::mutex> lock(counts_->mutex());
+    becca_bindings::Locked lock(counts_->mutex());
     py::list out;
     for (const auto& masks : core_.reached()) out.append(masks_array(masks));
     return out;
@@ -118,35 +122,35 @@ class PyGoalReplay {
 
   void before_observe(const py::handle& state) {
     const State s = becca_bindings::to_bitset<kMaxBits>(state, core_.n_bits(), "state");
-    std::lock_guard<std::mutex> lock(counts_->mutex());
+    becca_bindings::Locked lock(counts_->mutex());
     core_.before_observe(counts_->core(), s);
   }
 
   void reset() {
-    std::lock_guard<std::mutex> lock(counts_->mutex());
+    becca_bindings::Locked lock(counts_->mutex());
     core_.reset();
   }
 
   void after_observe(const py::handle& state, const py::handle& goal) {
     if (!core_.config().scoped) return;
     {
-      std::lock_guard<std::mutex> lock(counts_->mutex());
+      becca_bindings::Locked lock(counts_->mutex());
       if (core_.goal_reached().value_or(false)) return;
     }
     const State s = becca_bindings::to_bitset<kMaxBits>(state, core_.n_bits(), "state");
     const auto masks = goal_masks(goal);
-    std::lock_guard<std::mutex> lock(counts_->mutex());
+    becca_bindings::Locked lock(counts_->mutex());
     core_.after_observe(s, masks);
   }
 
   bool was_reached(const py::handle& goal) const {
     const auto masks = goal_masks(goal);
-    std::lock_guard<std::mutex> lock(counts_->mutex());
+    becca_bindings::Locked lock(counts_->mutex());
     return core_.was_reached(masks);
   }
 
   py::tuple recent() const {
-    std::lock_guard<std::mutex> lock(counts_->mutex());
+    becca_bindings::Locked lock(counts_->mutex());
     const auto [states, starts] = core_.recent();
     py::array_t<bool> flags(static_cast<py::ssize_t>(starts.size()));
     for (std::size_t i = 0; i < starts.size(); ++i) flags.mutable_at(static_cast<py::ssize_t>(i)) = starts[i];
@@ -155,7 +159,7 @@ class PyGoalReplay {
 
   py::array_t<bool> groups(const py::handle& masks) const {
     const auto m = masks_from(masks, "masks");
-    std::lock_guard<std::mutex> lock(counts_->mutex());
+    becca_bindings::Locked lock(counts_->mutex());
     return becca_bindings::to_numpy<kMaxBits>(core_.groups(counts_->core(), m), core_.n_bits());
   }
 
@@ -174,7 +178,7 @@ class PyGoalReplay {
   py::dict get_state() const {
     py::dict state;
     {
-      std::lock_guard<std::mutex> lock(counts_->mutex());
+      becca_bindings::Locked lock(counts_->mutex());
       const auto [states, starts] = core_.recent();
       const std::size_t n = core_.n_bits(), row = (n + 7) / 8;
       py::array_t<std::uint8_t> packed({static_cast<py::ssize_t>(states.size()), static_cast<py::ssize_t>(row)});
@@ -206,7 +210,7 @@ class PyGoalReplay {
   void set_state(const py::dict& state) {
     const std::size_t n_bits = core_.n_bits(), size = static_cast<std::size_t>(core_.config().history);
     for (const char* key : {"states", "starts", "seen", "view", "next_starts"})
-      if (!state.contains(key)) throw py::key_error(key);  // as the Python class's state[key]
+      if (!state.contains(key)) throw py::value_error(std::string("goal_replay: the state has no '") + key + "'");
     const py::object seen_object = state["seen"];
     std::optional<std::uint64_t> seen;
     if (becca_bindings::is_python_int(seen_object)) {
@@ -286,10 +290,14 @@ class PyGoalReplay {
     const py::object goal_reached_object = state.attr("get")("goal_reached");
     if (!goal_reached_object.is_none() && !is_bool_flag(goal_reached_object))
       throw py::value_error("goal_replay: 'goal_reached' must be None, True or False");
-    if (core_.own_counts()) counts_object_.attr("set_state")(state["counts"]);
+    if (core_.own_counts()) {
+      if (!state.contains("counts") || !py::isinstance<py::dict>(state["counts"]))
+        throw py::value_error("goal_replay: 'counts' must be the dict CoActivation.get_state returned");
+      counts_object_.attr("set_state")(state["counts"]);
+    }
     const std::optional<bool> goal_reached =
         goal_reached_object.is_none() ? std::nullopt : std::optional<bool>(goal_reached_object.cast<bool>());
-    std::lock_guard<std::mutex> lock(counts_->mutex());
+    becca_bindings::Locked lock(counts_->mutex());
     try {
       core_.set_state(states, flags, *seen, state["next_starts"].cast<bool>(), view, std::move(reached), goal_reached);
     } catch (const std::invalid_argument& e) {
@@ -309,7 +317,7 @@ class PyGoalReplay {
   }
 
   std::vector<State> masks_from(const py::handle& obj, const char* what) const {
-    auto a = py::array_t<bool, py::array::forcecast>::ensure(obj);
+    auto a = py::array_t<bool, py::array::c_style | py::array::forcecast>::ensure(obj);  // C order: read by rows
     const std::size_t n = core_.n_bits();
     if (!a || (a.ndim() != 1 && a.ndim() != 2) || static_cast<std::size_t>(a.shape(a.ndim() - 1)) != n)
       throw py::value_error(std::string("goal_replay: ") + what + ": expected bool masks (k, " + std::to_string(n) + ")");
@@ -335,6 +343,8 @@ class PyGoalReplay {
 }  // namespace
 
 void bind_goal_replay(py::module_& m) {
+  using becca_bindings::checked;
+  constexpr const char* kName = "GoalReplay";
   py::class_<PyGoalReplay> c(
       m, "GoalReplay",
       "The goal-group replay (the Agent's goal_replay; docs/algorithm.md, \"Goal-group replay\"), in C++\n"
@@ -350,36 +360,38 @@ void bind_goal_replay(py::module_& m) {
                   "The rule's keys and defaults (the \"learned\" preset's rule, GOAL_REPLAY), as a dict.")
       .def_static("checked_rule", [](const py::dict& value) { return to_dict(from_dict(value)); }, py::arg("rule"),
                   "`rule` over default_rule(), checked (ValueError naming the key), as a new dict.")
-      .def_property_readonly("rule", &PyGoalReplay::rule, "The rule in effect (a new dict).")
-      .def_property_readonly("n_bits", [](const PyGoalReplay& r) { return r.core().n_bits(); }, "Bits per state.")
-      .def_property_readonly("own_counts", [](const PyGoalReplay& r) { return r.core().own_counts(); },
+      .def_property_readonly("rule", checked(kName, &PyGoalReplay::rule), "The rule in effect (a new dict).")
+      .def_property_readonly("n_bits", checked(kName, [](const PyGoalReplay& r) { return r.core().n_bits(); }), "Bits per state.")
+      .def_property_readonly("own_counts", checked(kName, [](const PyGoalReplay& r) { return r.core().own_counts(); }),
                              "True when the replay counts the states itself (no coarse recording view).")
-      .def_property_readonly("counts", &PyGoalReplay::counts, "The bit-pair counts (a CoActivation).")
-      .def_property_readonly("coarse", &PyGoalReplay::coarse, "The coarse recording view it shares counts with, or None.")
-      .def_property("base_view", &PyGoalReplay::base_view,
-                    py::cpp_function([](PyGoalReplay& r, const py::object& v) { r.set_base_view(v); },
+      .def_property_readonly("counts", checked(kName, &PyGoalReplay::counts), "The bit-pair counts (a CoActivation).")
+      .def_property_readonly("coarse", checked(kName, &PyGoalReplay::coarse), "The coarse recording view it shares counts with, or None.")
+      .def_property("base_view", checked(kName, &PyGoalReplay::base_view),
+                    py::cpp_function(checked(kName, [](PyGoalReplay& r, const py::object& v) { r.set_base_view(v); }),
                                      py::is_method(c), py::arg("view")),
                     "The caller's recording view (a RecordingView, or None), restored on leaving a replay's view.")
-      .def_property_readonly("view", &PyGoalReplay::view, "The last G replayed (a bool array), or None.")
-      .def_property_readonly("reached", &PyGoalReplay::reached,
+      .def_property_readonly("view", checked(kName, &PyGoalReplay::view), "The last G replayed (a bool array), or None.")
+      .def_property_readonly("reached", checked(kName, &PyGoalReplay::reached),
                              "With scoped: the goals (bool masks (k, n_bits)) an observed state satisfied, oldest first.")
-      .def("before_observe", &PyGoalReplay::before_observe, py::arg("state"),
+      .def("before_observe", checked(kName, &PyGoalReplay::before_observe), py::arg("state"),
            "Keeps `state` (and counts it, with own counts).")
-      .def("reset", &PyGoalReplay::reset, "An episode ends: no replayed window spans this point.")
-      .def("after_observe", &PyGoalReplay::after_observe, py::arg("state"), py::arg("goal"),
+      .def("reset", checked(kName, &PyGoalReplay::reset), "An episode ends: no replayed window spans this point.")
+      .def("after_observe", checked(kName, &PyGoalReplay::after_observe), py::arg("state"), py::arg("goal"),
            "With scoped: notes `goal` (a Goal) as reached once `state` satisfies it.")
-      .def("_was_reached", &PyGoalReplay::was_reached, py::arg("goal"),
+      .def("_was_reached", checked(kName, &PyGoalReplay::was_reached), py::arg("goal"),
            "Whether `goal` (a Goal, its masks in order) is among the goals reached.")
-      .def("recent", &PyGoalReplay::recent, "The kept states, oldest first, and their episode-start flags (two arrays).")
-      .def("groups", &PyGoalReplay::groups, py::arg("masks"),
+      .def("recent", checked(kName, &PyGoalReplay::recent), "The kept states, oldest first, and their episode-start flags (two arrays).")
+      .def("groups", checked(kName, &PyGoalReplay::groups), py::arg("masks"),
            "G: the union of the one-hot groups of the bits set in `masks` (a goal bit whose group is not found\n"
            "counts alone), a bool array.")
-      .def("on_goal", &PyGoalReplay::on_goal, py::arg("goal"), py::arg("engine"),
+      .def("on_goal", checked(kName, &PyGoalReplay::on_goal), py::arg("goal"), py::arg("engine"),
            "The replay for a new goal (a Goal); returns the number of windows added.")
-      .def("get_state", &PyGoalReplay::get_state,
+      .def("get_state", checked(kName, &PyGoalReplay::get_state),
            "The kept states (oldest first, packed as numpy.packbits(axis=1)), their flags, seen, next_starts,\n"
            "view, coarse_held, reached, goal_reached and, with own counts, the counts.")
-      .def("set_state", &PyGoalReplay::set_state, py::arg("state"),
+      .def("set_state", checked(kName, &PyGoalReplay::set_state), py::arg("state"),
            "Restores what get_state returned; ValueError for shapes or values that do not fit.")
-      .def("__repr__", [](const PyGoalReplay& r) { return "GoalReplay(n_bits=" + std::to_string(r.core().n_bits()) + ")"; });
+      .def("__repr__", checked(kName, [](const PyGoalReplay& r) {
+        return "GoalReplay(n_bits=" + std::to_string(r.core().n_bits()) + ")";
+      }));
 }

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "becca/agent/learned_projection.hpp"
+#include "checked.hpp"
 #include "common.hpp"
 #include "library.hpp"
 #include "py_bit_statistics.hpp"
@@ -150,7 +151,9 @@ class PyLearnedProjection {
     // The rule as the agent keeps it: `within` as the bool mask it is.
     if (rule_.contains("within") && !rule_["within"].is_none()) rule_["within"] = within_array();
     statistics_object_ = statistics.is_none() ? py::type::of<PyBitStatistics>()(n_bits) : statistics;
-    statistics_ = &statistics_object_.cast<PyBitStatistics&>();
+    statistics_ = py::isinstance<PyBitStatistics>(statistics_object_)
+                      ? &becca_bindings::initialised<PyBitStatistics>(statistics_object_, "BitStatistics")
+                      : &statistics_object_.cast<PyBitStatistics&>();
     if (statistics_->n_bits() != core_.n_bits())
       throw py::value_error(error("the statistics have n_bits = " + std::to_string(statistics_->n_bits()) +
                                   ", the projection " + std::to_string(core_.n_bits())));
@@ -165,22 +168,22 @@ class PyLearnedProjection {
     return becca_bindings::to_numpy<kMaxBits>(core_.command_mask(), core_.n_bits());
   }
   std::uint64_t narrowed() const {
-    std::lock_guard<std::mutex> lock(statistics_->mutex());
+    becca_bindings::Locked lock(statistics_->mutex());
     return core_.narrowed();
   }
   std::size_t max_goals() const {
-    std::lock_guard<std::mutex> lock(statistics_->mutex());
+    becca_bindings::Locked lock(statistics_->mutex());
     return core_.max_goals();
   }
   void set_max_goals(std::int64_t n) {
     if (n < 1) throw py::value_error(error("MAX_GOALS must be an int >= 1"));
-    std::lock_guard<std::mutex> lock(statistics_->mutex());
+    becca_bindings::Locked lock(statistics_->mutex());
     core_.set_max_goals(static_cast<std::size_t>(n));
   }
 
   void before_observe(const py::handle& state) {
     const State s = becca_bindings::to_bitset<kMaxBits>(state, core_.n_bits(), "state");
-    std::lock_guard<std::mutex> lock(statistics_->mutex());
+    becca_bindings::Locked lock(statistics_->mutex());
     core_.before_observe(statistics_->stats_mut(), s);
   }
 
@@ -224,12 +227,12 @@ class PyLearnedProjection {
   void on_goal(const py::handle& old_masks, const py::handle& new_masks) {
     if (!core_.config().per_goal) return;
     const auto old_states = masks(old_masks, "old_masks"), new_states = masks(new_masks, "new_masks");
-    std::lock_guard<std::mutex> lock(statistics_->mutex());
+    becca_bindings::Locked lock(statistics_->mutex());
     core_.on_goal(statistics_->stats_mut(), old_states, new_states);
   }
 
   py::dict get_state() const {
-    std::lock_guard<std::mutex> lock(statistics_->mutex());
+    becca_bindings::Locked lock(statistics_->mutex());
     py::list goals;
     const auto n = static_cast<py::ssize_t>(core_.n_bits());
     for (const auto& aside : core_.set_aside()) {
@@ -310,7 +313,7 @@ class PyLearnedProjection {
       if (!is_array_of(counts, 'u', 8) || py::reinterpret_borrow<py::array>(counts).ndim() != 1 ||
           static_cast<std::size_t>(py::reinterpret_borrow<py::array>(counts).shape(0)) != n_bits)
         throw py::value_error(error("'goal_counts' must be a uint64 array (" + std::to_string(n_bits) + ",)"));
-      auto c = py::array_t<std::uint64_t, py::array::forcecast>::ensure(counts);
+      auto c = py::array_t<std::uint64_t, py::array::c_style | py::array::forcecast>::ensure(counts);
       aside.goal_states = *total;
       aside.goal_counts.assign(c.data(), c.data() + n_bits);
       for (std::uint64_t v : aside.goal_counts)
@@ -323,7 +326,7 @@ class PyLearnedProjection {
       goals.push_back(std::move(aside));
     }
     auto narrowing = narrowing_from(state.cast<py::dict>().attr("get")("narrowing"), n_bits, row);
-    std::lock_guard<std::mutex> lock(statistics_->mutex());
+    becca_bindings::Locked lock(statistics_->mutex());
     try {
       core_.set_state(std::move(goals), std::move(narrowing));
     } catch (const std::invalid_argument& e) {
@@ -354,7 +357,7 @@ class PyLearnedProjection {
   }
 
   std::vector<State> masks(const py::handle& obj, const char* what) const {
-    auto a = py::array_t<bool, py::array::forcecast>::ensure(obj);
+    auto a = py::array_t<bool, py::array::c_style | py::array::forcecast>::ensure(obj);  // C order: read by rows
     if (!a || (a.ndim() != 1 && a.ndim() != 2) || static_cast<std::size_t>(a.shape(a.ndim() - 1)) != core_.n_bits())
       throw py::value_error(std::string(what) + ": expected bool masks (k, " + std::to_string(core_.n_bits()) + ")");
     const py::ssize_t k = a.ndim() == 1 ? 1 : a.shape(0);
@@ -433,7 +436,7 @@ class PyLearnedProjection {
         }
         ok = ok && is_array_of(st, 'u', 1) && shape_is(st, {static_cast<py::ssize_t>(row)});
         if (ok) {
-          auto a = py::array_t<std::uint8_t, py::array::forcecast>::ensure(st);
+          auto a = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(st);
           std::vector<std::uint8_t> bytes(a.data(), a.data() + row);
           bool outside = false;
           start = core_.unpack(bytes, &outside);
@@ -463,6 +466,8 @@ class PyLearnedProjection {
 }  // namespace
 
 void bind_learned_projection(py::module_& m) {
+  using becca_bindings::checked;
+  constexpr const char* kName = "LearnedProjection";
   py::class_<PyLearnedProjection> c(
       m, "LearnedProjection",
       "The learned projection (the Agent's learned_context; docs/agent.md, \"The default agent\"), in C++\n"
@@ -483,42 +488,42 @@ void bind_learned_projection(py::module_& m) {
       .def_static("checked_rule", &checked_rule, py::arg("rule"),
                   "`rule` over the off defaults, checked (ValueError naming the key), as a new dict: max_frequency\n"
                   "only when given, by_lift min_lift > 0 unless given, 'within' as given.")
-      .def_property("MAX_GOALS", &PyLearnedProjection::max_goals,
-                    py::cpp_function([](PyLearnedProjection& p, std::int64_t n) { p.set_max_goals(n); },
+      .def_property("MAX_GOALS", checked(kName, &PyLearnedProjection::max_goals),
+                    py::cpp_function(checked(kName, [](PyLearnedProjection& p, std::int64_t n) { p.set_max_goals(n); }),
                                      py::is_method(c), py::arg("value")),
                     "The most goals whose counts are set aside (256); beyond, the one left longest ago is forgotten.")
-      .def_property_readonly("rule", &PyLearnedProjection::rule, "The rule in effect (a dict).")
+      .def_property_readonly("rule", checked(kName, &PyLearnedProjection::rule), "The rule in effect (a dict).")
       .def_property_readonly(
-          "events", [](const PyLearnedProjection&) { return py::make_tuple("stored", "success"); },
+          "events", checked(kName, [](const PyLearnedProjection&) { return py::make_tuple("stored", "success"); }),
           "The engine events after_observe acts on: (\"stored\", \"success\").")
-      .def_property_readonly("statistics", &PyLearnedProjection::statistics, "The bit counts (a BitStatistics).")
-      .def_property_readonly("exclude", &PyLearnedProjection::exclude,
+      .def_property_readonly("statistics", checked(kName, &PyLearnedProjection::statistics), "The bit counts (a BitStatistics).")
+      .def_property_readonly("exclude", checked(kName, &PyLearnedProjection::exclude),
                              "The bits a context never keeps: the command bits and those outside 'within'.")
-      .def_property_readonly("n_bits", [](const PyLearnedProjection& p) { return p.core().n_bits(); },
+      .def_property_readonly("n_bits", checked(kName, [](const PyLearnedProjection& p) { return p.core().n_bits(); }),
                              "Bits per state.")
-      .def_property_readonly("command_mask", &PyLearnedProjection::command_mask, "The command bits (a bool array).")
-      .def_property_readonly("narrow_after", [](const PyLearnedProjection& p) { return p.core().config().narrow_after; },
+      .def_property_readonly("command_mask", checked(kName, &PyLearnedProjection::command_mask), "The command bits (a bool array).")
+      .def_property_readonly("narrow_after", checked(kName, [](const PyLearnedProjection& p) { return p.core().config().narrow_after; }),
                              "The rule's narrow_after (0: no narrowing).")
-      .def_property_readonly("narrow_slow", [](const PyLearnedProjection& p) { return p.core().config().narrow_slow; },
+      .def_property_readonly("narrow_slow", checked(kName, [](const PyLearnedProjection& p) { return p.core().config().narrow_slow; }),
                              "The rule's narrow_slow.")
-      .def_property_readonly("narrowed", &PyLearnedProjection::narrowed, "Narrowed copies added so far.")
-      .def("before_observe", &PyLearnedProjection::before_observe, py::arg("state"), "Counts `state`'s bits.")
-      .def("after_observe", &PyLearnedProjection::after_observe, py::arg("engine"), py::arg("event"),
+      .def_property_readonly("narrowed", checked(kName, &PyLearnedProjection::narrowed), "Narrowed copies added so far.")
+      .def("before_observe", checked(kName, &PyLearnedProjection::before_observe), py::arg("state"), "Counts `state`'s bits.")
+      .def("after_observe", checked(kName, &PyLearnedProjection::after_observe), py::arg("engine"), py::arg("event"),
            "Learns from the history the engine has just judged (on \"stored\" and \"success\"); returns how many\n"
            "tails were passed to library.add.")
-      .def("after_decision", &PyLearnedProjection::after_decision, py::arg("engine"), py::arg("decision"),
+      .def("after_decision", checked(kName, &PyLearnedProjection::after_decision), py::arg("engine"), py::arg("decision"),
            py::arg("kind"),
            "narrow_after: learns from the plan the engine has just judged, then notes the plan `decision` starts\n"
            "(kind \"follow\": decision.plan; \"follow_chain\": a chain segment). Nothing without narrow_after.")
-      .def("on_goal", &PyLearnedProjection::on_goal, py::arg("old_masks"), py::arg("new_masks"),
+      .def("on_goal", checked(kName, &PyLearnedProjection::on_goal), py::arg("old_masks"), py::arg("new_masks"),
            "The goal changed (bool masks (k, n_bits)): with per_goal, the goal-history counts switch to the new\n"
            "goal's.")
-      .def("get_state", &PyLearnedProjection::get_state,
+      .def("get_state", checked(kName, &PyLearnedProjection::get_state),
            "The goals set aside (masks packed as numpy.packbits(axis=1), goal_states, goal_counts), oldest first,\n"
            "and with narrow_after the narrowing (plans, successes, starts packed, followed, narrowed).")
-      .def("set_state", &PyLearnedProjection::set_state, py::arg("state"),
+      .def("set_state", checked(kName, &PyLearnedProjection::set_state), py::arg("state"),
            "Restores what get_state returned; ValueError (and nothing changed) for anything that does not fit.")
-      .def("__repr__", [](const PyLearnedProjection& p) {
+      .def("__repr__", checked(kName, [](const PyLearnedProjection& p) {
         return "LearnedProjection(n_bits=" + std::to_string(p.core().n_bits()) + ")";
-      });
+      }));
 }

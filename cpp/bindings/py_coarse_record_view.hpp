@@ -61,7 +61,9 @@ class PyCoarseRecordingView {
               to_bitset<kMaxBits>(command_mask, checked_n_bits(n_bits),
                                                   "command_mask")) {
     counts_object_ = counts.is_none() ? py::type::of<PyCoActivation>()(n_bits) : counts;
-    counts_ = &counts_object_.cast<PyCoActivation&>();
+    counts_ = py::isinstance<PyCoActivation>(counts_object_)
+                  ? &initialised<PyCoActivation>(counts_object_, "CoActivation")
+                  : &counts_object_.cast<PyCoActivation&>();
     if (counts_->n_bits() != core_.n_bits())
       throw py::value_error("coarse_record_view: the counts have n_bits = " + std::to_string(counts_->n_bits()) +
                             ", the view " + std::to_string(core_.n_bits()));
@@ -71,11 +73,11 @@ class PyCoarseRecordingView {
   py::object counts() const { return counts_object_; }
 
   bool held() const {
-    std::lock_guard<std::mutex> lock(counts_->mutex());
+    Locked lock(counts_->mutex());
     return core_.held();
   }
   void set_held(bool held) {
-    std::lock_guard<std::mutex> lock(counts_->mutex());
+    Locked lock(counts_->mutex());
     core_.set_held(held);
   }
 

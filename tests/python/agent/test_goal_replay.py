@@ -235,6 +235,55 @@ def test_goal_replay_rejects_bad_rules_and_hostile_states():
     np.testing.assert_array_equal(agent.goal_replay.get_state()["states"], good["states"])
 
 
+def test_goal_replay_set_state_missing_fields_and_bad_counts_are_value_errors_naming_them():
+    world = TwoSensorGrid()
+    agent = grid_agent(world)  # own counts
+    run(agent, world, 20)
+    good = agent.goal_replay.get_state()
+    with pytest.raises(ValueError, match="goal_replay: the state has no 'states'"):
+        agent.goal_replay.set_state({})
+    for key in ("starts", "seen", "view", "next_starts"):
+        with pytest.raises(ValueError, match=f"goal_replay: the state has no '{key}'"):
+            agent.goal_replay.set_state({k: v for k, v in good.items() if k != key})
+    for counts in (5, None, [1, 2]):
+        with pytest.raises(ValueError, match="goal_replay: 'counts'"):
+            agent.goal_replay.set_state({**good, "counts": counts})
+    with pytest.raises(ValueError, match="goal_replay: 'counts'"):
+        agent.goal_replay.set_state({k: v for k, v in good.items() if k != "counts"})
+    agent.goal_replay.set_state(good)  # the state itself still loads
+
+
+def strided(a):
+    """`a` as a non-contiguous view (every other column of a wider array)."""
+    wide = np.zeros(a.shape[:-1] + (2 * a.shape[-1],), dtype=a.dtype)
+    wide[..., ::2] = a
+    return wide[..., ::2]
+
+
+def reversed_view(a):
+    """`a` as a view with negative strides."""
+    return np.ascontiguousarray(a[..., ::-1])[..., ::-1]
+
+
+def test_goal_replay_reads_strided_and_reversed_masks_as_their_copies():
+    world = TwoSensorGrid()
+    agent = grid_agent(world, goal_replay={"history": 64, "scoped": True})
+    run(agent, world, 200)
+    replay = agent.goal_replay
+    masks = np.stack([world.cell_mask(1, 2), world.cell_mask(3, 0)])
+    expected = replay.groups(masks)
+    assert expected.any()
+    for view in (strided(masks), reversed_view(masks)):
+        assert not view.flags.c_contiguous
+        np.testing.assert_array_equal(replay.groups(view), expected)
+    np.testing.assert_array_equal(replay.groups(masks[::-1]), replay.groups(masks[::-1].copy()))
+    # the saved reached goals, restored from views
+    good = replay.get_state()
+    replay.set_state({**good, "reached": [strided(masks), reversed_view(masks)]})
+    for got in replay.reached:
+        np.testing.assert_array_equal(got, masks)
+
+
 def test_for_world_defaults():
     world = TwoSensorGrid()
     assert bc.Agent.for_world(world).goal_replay.rule == GOAL_REPLAY

@@ -497,6 +497,43 @@ def test_narrowing_state_round_trips_and_hostile_states_raise():
             bc.Agent(N_BITS, COMMANDS, GOAL, learned_context={"narrow_after": 3, "narrow_slow": value})
 
 
+def test_strided_and_reversed_arrays_are_read_as_their_copies():
+    """Masks, saved goal counts and a saved followed state given as non-contiguous views."""
+    def strided(a):
+        wide = np.zeros(a.shape[:-1] + (2 * a.shape[-1],), dtype=a.dtype)
+        wide[..., ::2] = a
+        return wide[..., ::2]
+
+    def reversed_view(a):
+        return np.ascontiguousarray(a[..., ::-1])[..., ::-1]
+
+    rule = {**bc.agent.LearnedProjection.default_rule(), "per_goal": True, "narrow_after": 3}
+    masks = np.array([bits(2, 3), bits(6)])
+    expected = None
+    for view in (masks, strided(masks), reversed_view(masks), masks[::-1].copy()[::-1]):
+        projection = bc.agent.LearnedProjection(rule, N_BITS, COMMANDS)
+        projection.before_observe(bits(2))
+        projection.on_goal(view, np.array([bits(7)]))
+        goals = projection.get_state()["goals"]
+        if expected is None:
+            expected = goals
+            assert sorted(goals[0]["masks"].tolist()) == sorted(np.packbits(masks, axis=1).tolist())  # key form
+        np.testing.assert_array_equal(goals[0]["masks"], expected[0]["masks"])
+    n = 16  # two bytes a packed state, so that a view of one can be non-contiguous
+    counts, packed = np.arange(n, dtype=np.uint64), np.packbits(bits(2, 9, 15, n=n))
+    for goal_counts, state in ((strided(counts), strided(packed)), (reversed_view(counts), reversed_view(packed))):
+        assert not goal_counts.flags.c_contiguous and not state.flags.c_contiguous
+        projection = bc.agent.LearnedProjection(rule, n, bits(0, 1, n=n))
+        narrowing = {"plans": np.zeros(0, np.int64), "successes": np.zeros(0, np.int64),
+                     "starts": np.zeros((0, 2), np.uint8), "followed": {"plan": 0, "weight": 1.0, "state": state},
+                     "narrowed": 0}
+        projection.set_state({"goals": [{"masks": np.packbits(bits(6, n=n)[None], axis=1), "goal_states": 20,
+                                         "goal_counts": goal_counts}], "narrowing": narrowing})
+        got = projection.get_state()
+        np.testing.assert_array_equal(got["goals"][0]["goal_counts"], counts)
+        np.testing.assert_array_equal(got["narrowing"]["followed"]["state"], packed)
+
+
 def slow_narrowing_setup():
     rule = bc.Agent(N_BITS, COMMANDS, GOAL, learned_context={"narrow_after": 3, "narrow_slow": True}).learned_context
     projection = bc.agent.LearnedProjection(rule, N_BITS, COMMANDS)

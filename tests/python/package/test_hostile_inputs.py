@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 
 import becca_cpp as bc
+from becca_cpp import _core
 from file_layout import COUNT, FIRST_RECORD, NEXT_ID, Layout, put_u64, recrc, widen
 
 N = 8
@@ -42,10 +43,44 @@ def bits(*on, n_bits=N):
     (bc.Goal, lambda x: x.masks),
     (bc.Plan, lambda x: x.next_state),
     (bc.SequenceInfo, lambda x: x.weight),
+    # the Agent's transforms (held by value: checked() in cpp/bindings/checked.hpp)
+    (_core.GoalReplay, lambda x: x.get_state()),
+    (_core.GoalReplay, lambda x: x.n_bits),
+    (_core.GoalReplay, lambda x: x.groups(bits(0)[None])),
+    (_core.GoalReplay, lambda x: x.before_observe(bits(0))),
+    (_core.GoalReplay, lambda x: setattr(x, "base_view", None)),
+    (_core.GoalReplay, lambda x: repr(x)),
+    (_core.LearnedProjection, lambda x: x.get_state()),
+    (_core.LearnedProjection, lambda x: x.MAX_GOALS),
+    (_core.LearnedProjection, lambda x: setattr(x, "MAX_GOALS", 3)),
+    (_core.LearnedProjection, lambda x: x.before_observe(bits(0))),
+    (_core.LearnedProjection, lambda x: x.after_observe(bc.Engine(N), "stored")),
+    (_core.LearnedProjection, lambda x: repr(x)),
+    (_core.CoarseRecordingView, lambda x: x.held),
+    (_core.CoarseRecordingView, lambda x: setattr(x, "held", True)),
+    (_core.CoarseRecordingView, lambda x: x.before_observe(bits(0), bc.Engine(N), 1)),
+    (_core.CoarseRecordingView, lambda x: x.due(1)),
+    (_core.CoarseRecordingView, lambda x: repr(x)),
+    (_core.ContextProjection, lambda x: x.mask),
+    (_core.ContextProjection, lambda x: x.after_observe(bc.Engine(N), "stored")),
+    (_core.ContextProjection, lambda x: repr(x)),
 ])
 def test_an_object_made_with_new_alone_raises_type_error(cls, call):
     with pytest.raises(TypeError, match="never initialised"):
         call(cls.__new__(cls))
+
+
+def test_an_uninitialised_view_counts_or_statistics_is_refused_as_an_argument():
+    commands = bits(N - 1)
+    with pytest.raises(TypeError, match="CoarseRecordingView was never initialised"):
+        _core.GoalReplay(_core.GoalReplay.default_rule(), N, commands,
+                         _core.CoarseRecordingView.__new__(_core.CoarseRecordingView))
+    with pytest.raises(TypeError, match="CoActivation was never initialised"):
+        _core.CoarseRecordingView(_core.CoarseRecordingView.default_rule(), N, commands,
+                                  bc.CoActivation.__new__(bc.CoActivation))
+    with pytest.raises(TypeError, match="BitStatistics was never initialised"):
+        _core.LearnedProjection(_core.LearnedProjection.default_rule(), N, commands,
+                                bc.BitStatistics.__new__(bc.BitStatistics))
 
 
 def test_an_uninitialised_goal_is_refused_as_an_argument():
