@@ -22,6 +22,7 @@
 #include "becca/core/narrowing.hpp"
 #include "py_bit_statistics.hpp"
 #include "py_co_activation.hpp"
+#include "checked.hpp"
 #include "common.hpp"
 #include "library.hpp"
 #include "state_conversion.hpp"
@@ -33,6 +34,7 @@ using becca_bindings::int_field;
 using becca_bindings::int_array_field;
 using becca_bindings::PyCoActivation;
 using becca_bindings::PyBitStatistics;
+using becca_bindings::checked;
 
 namespace {
 
@@ -225,30 +227,30 @@ void bind_bit_statistics(py::module_& m) {
       "histories. Its projections keep the bits of a state that recur (and, with min_lift, that are more\n"
       "common before the goal than elsewhere): the learned projection of docs/algorithm.md.")
       .def(py::init<std::int64_t>(), py::arg("n_bits"), "Empty statistics over n_bits bits (1..MAX_BITS).")
-      .def_property_readonly("n_bits", &PyBitStatistics::n_bits, "Bits per state.")
-      .def_property_readonly("states", &PyBitStatistics::states, "States observed so far.")
-      .def_property_readonly("goal_states", &PyBitStatistics::goal_states,
+      .def_property_readonly("n_bits", checked("BitStatistics", &PyBitStatistics::n_bits), "Bits per state.")
+      .def_property_readonly("states", checked("BitStatistics", &PyBitStatistics::states), "States observed so far.")
+      .def_property_readonly("goal_states", checked("BitStatistics", &PyBitStatistics::goal_states),
                              "States of goal-reaching histories counted so far.")
-      .def("observe", &PyBitStatistics::observe, py::arg("state"), "Counts one state of the stream.")
-      .def("observe_goal_history", &PyBitStatistics::observe_goal_history, py::arg("states"),
+      .def("observe", checked("BitStatistics", &PyBitStatistics::observe), py::arg("state"), "Counts one state of the stream.")
+      .def("observe_goal_history", checked("BitStatistics", &PyBitStatistics::observe_goal_history), py::arg("states"),
            "Counts the states of a goal-reaching history (2-D, oldest first), all but the last (the goal state).")
-      .def("frequencies", &PyBitStatistics::frequencies,
+      .def("frequencies", checked("BitStatistics", &PyBitStatistics::frequencies),
            "Fraction of observed states with each bit set (float array of n_bits; zeros before any state).")
-      .def("lifts", &PyBitStatistics::lifts,
+      .def("lifts", checked("BitStatistics", &PyBitStatistics::lifts),
            "Each bit's frequency among goal-history states over its frequency among all states, with one\n"
            "pseudo-state at the overall frequency (float array; 1 for a bit never seen).")
-      .def("project", &PyBitStatistics::project, py::arg("state"), py::arg("min_frequency") = kRule.min_frequency,
+      .def("project", checked("BitStatistics", &PyBitStatistics::project), py::arg("state"), py::arg("min_frequency") = kRule.min_frequency,
            py::arg("min_recurrence") = kRule.min_recurrence, py::arg("min_lift") = kRule.min_lift, py::arg("exclude") = py::none(),
            py::arg("by_lift") = kRule.by_lift, py::arg("max_frequency") = kRule.max_frequency,
            (std::string("The bits of `state` the rule keeps (bool array; may be empty).\n") + kRuleDoc).c_str())
-      .def("projected_tails", &PyBitStatistics::projected_tails, py::arg("history"), py::arg("min_frequency") = kRule.min_frequency,
+      .def("projected_tails", checked("BitStatistics", &PyBitStatistics::projected_tails), py::arg("history"), py::arg("min_frequency") = kRule.min_frequency,
            py::arg("min_recurrence") = kRule.min_recurrence, py::arg("min_lift") = kRule.min_lift, py::arg("exclude") = py::none(),
            py::arg("by_lift") = kRule.by_lift, py::arg("max_frequency") = kRule.max_frequency,
            (std::string("Every tail (length >= 2) of a goal-reaching history with its first element projected;\n"
                         "tails whose projection is empty are left out. A list of 2-D bool arrays, longest first.\n") +
             kRuleDoc)
                .c_str())
-      .def("erase_loops", &PyBitStatistics::erase_loops, py::arg("history"), py::arg("min_frequency") = kRule.min_frequency,
+      .def("erase_loops", checked("BitStatistics", &PyBitStatistics::erase_loops), py::arg("history"), py::arg("min_frequency") = kRule.min_frequency,
            py::arg("min_recurrence") = kRule.min_recurrence, py::arg("min_lift") = kRule.min_lift, py::arg("exclude") = py::none(),
            py::arg("by_lift") = kRule.by_lift, py::arg("max_frequency") = kRule.max_frequency,
            (std::string("Loop erasure of a goal-reaching history (2-D, oldest first): where it returns to a state\n"
@@ -256,7 +258,7 @@ void bind_bit_statistics(py::module_& m) {
                         "states as a 2-D bool array; the goal state is never cut.\n") +
             kRuleDoc)
                .c_str())
-      .def("learn_from_goal_history", &PyBitStatistics::learn_from_goal_history, py::arg("engine"),
+      .def("learn_from_goal_history", checked("BitStatistics", &PyBitStatistics::learn_from_goal_history), py::arg("engine"),
            py::arg("add_tails") = true, py::arg("erase_loops") = false, py::arg("min_frequency") = kRule.min_frequency,
            py::arg("min_recurrence") = kRule.min_recurrence, py::arg("min_lift") = kRule.min_lift,
            py::arg("exclude") = py::none(), py::arg("by_lift") = kRule.by_lift,
@@ -270,22 +272,22 @@ void bind_bit_statistics(py::module_& m) {
                         "reinforced instead). Raises ValueError if the engine's n_bits differs.\n") +
             kRuleDoc)
                .c_str())
-      .def("end_interval", &PyBitStatistics::end_interval,
+      .def("end_interval", checked("BitStatistics", &PyBitStatistics::end_interval),
            "Ends the current goal interval (the states observed since the last call): each bit set in one of\n"
            "its states counts an interval, each bit set in all of them an interval throughout. An interval\n"
            "with no state is not counted. learn_from_goal_history calls it first, on every goal event.")
-      .def_property_readonly("intervals", &PyBitStatistics::intervals, "Goal intervals ended so far (non-empty).")
-      .def("slow_bits", &PyBitStatistics::slow_bits, py::arg("min_intervals") = 20, py::arg("min_share") = 0.95,
+      .def_property_readonly("intervals", checked("BitStatistics", &PyBitStatistics::intervals), "Goal intervals ended so far (non-empty).")
+      .def("slow_bits", checked("BitStatistics", &PyBitStatistics::slow_bits), py::arg("min_intervals") = 20, py::arg("min_share") = 0.95,
            "The bits set in at least min_intervals goal intervals and set throughout at least min_share of\n"
            "them (bool array): bits that change between goals but not within them (docs/algorithm.md,\n"
            "\"Slow bits\").")
-      .def("get_state", &PyBitStatistics::get_state, "The counts as a dict (for set_state, e.g. in a saved agent).")
-      .def("set_state", &PyBitStatistics::set_state, py::arg("state"),
+      .def("get_state", checked("BitStatistics", &PyBitStatistics::get_state), "The counts as a dict (for set_state, e.g. in a saved agent).")
+      .def("set_state", checked("BitStatistics", &PyBitStatistics::set_state), py::arg("state"),
            "Restores counts written by get_state. Raises ValueError on a mismatch.")
-      .def("__repr__", [](const PyBitStatistics& s) {
+      .def("__repr__", checked("BitStatistics", [](const PyBitStatistics& s) {
         return "BitStatistics(n_bits=" + std::to_string(s.n_bits()) + ", states=" + std::to_string(s.states()) +
                ", goal_states=" + std::to_string(s.goal_states()) + ")";
-      });
+      }));
 
   py::class_<PyPlanNarrowing>(
       m, "PlanNarrowing",
@@ -298,11 +300,11 @@ void bind_bit_statistics(py::module_& m) {
            py::arg("after"), py::arg("command_mask") = py::none(), py::arg("slow") = false,
            py::arg("min_intervals") = 20, py::arg("min_share") = 0.95,
            "Empty bookkeeping over n_bits bits; after >= 1; command_mask: the bits never required (or None).")
-      .def_property_readonly("n_bits", &PyPlanNarrowing::n_bits, "Bits per state.")
-      .def_property_readonly("narrowed", &PyPlanNarrowing::narrowed, "Narrowed copies added so far.")
-      .def_property_readonly("tracking", &PyPlanNarrowing::tracking,
+      .def_property_readonly("n_bits", checked("PlanNarrowing", &PyPlanNarrowing::n_bits), "Bits per state.")
+      .def_property_readonly("narrowed", checked("PlanNarrowing", &PyPlanNarrowing::narrowed), "Narrowed copies added so far.")
+      .def_property_readonly("tracking", checked("PlanNarrowing", &PyPlanNarrowing::tracking),
                              "True while a followed plan waits for its judgement.")
-      .def("after_step", &PyPlanNarrowing::after_step, py::arg("engine"), py::arg("statistics") = py::none(),
+      .def("after_step", checked("PlanNarrowing", &PyPlanNarrowing::after_step), py::arg("engine"), py::arg("statistics") = py::none(),
            py::arg("follow") = py::none(), py::arg("chain") = false,
            "One step, after engine.observe and the agent's decision: the plan the engine just judged\n"
            "(engine.last_judgement) updates its record or is narrowed; then `follow` (a plan id in the\n"
@@ -310,16 +312,16 @@ void bind_bit_statistics(py::module_& m) {
            "followed (a chain segment). `statistics` (a BitStatistics) is needed with slow=True. Returns\n"
            "whether a narrowed copy was added. Raises KeyError if `follow` is not in the library,\n"
            "ValueError for a mismatched engine or statistics.")
-      .def("get_state", &PyPlanNarrowing::get_state,
+      .def("get_state", checked("PlanNarrowing", &PyPlanNarrowing::get_state),
            "The bookkeeping as a dict: plans, successes (int64, k, by plan id), starts (bool, k x n_bits),\n"
            "followed (None or plan, weight, state) and narrowed.")
-      .def("set_state", &PyPlanNarrowing::set_state, py::arg("plans"), py::arg("successes"), py::arg("starts"),
+      .def("set_state", checked("PlanNarrowing", &PyPlanNarrowing::set_state), py::arg("plans"), py::arg("successes"), py::arg("starts"),
            py::arg("followed_plan") = py::none(), py::arg("followed_weight") = 0.0,
            py::arg("followed_state") = py::none(), py::arg("narrowed") = 0,
            "Restores the bookkeeping get_state returned. Raises ValueError on a mismatch.")
-      .def("__repr__", [](const PyPlanNarrowing& n) {
+      .def("__repr__", checked("PlanNarrowing", [](const PyPlanNarrowing& n) {
         return "PlanNarrowing(n_bits=" + std::to_string(n.n_bits()) + ", narrowed=" + std::to_string(n.narrowed()) + ")";
-      });
+      }));
 
   py::class_<PyCoActivation>(
       m, "CoActivation",
@@ -327,13 +329,13 @@ void bind_bit_statistics(py::module_& m) {
       "Its coarse_view leaves out the bits that only refine a coarser bit: the coarse recording view of\n"
       "docs/algorithm.md.")
       .def(py::init<std::int64_t>(), py::arg("n_bits"), "Empty counts over n_bits bits (1..MAX_BITS).")
-      .def_property_readonly("n_bits", &PyCoActivation::n_bits, "Bits per state.")
-      .def_property_readonly("states", &PyCoActivation::states, "States observed so far.")
-      .def("observe", &PyCoActivation::observe, py::arg("state"), "Counts one state of the stream.")
-      .def("pairs", &PyCoActivation::pairs,
+      .def_property_readonly("n_bits", checked("CoActivation", &PyCoActivation::n_bits), "Bits per state.")
+      .def_property_readonly("states", checked("CoActivation", &PyCoActivation::states), "States observed so far.")
+      .def("observe", checked("CoActivation", &PyCoActivation::observe), py::arg("state"), "Counts one state of the stream.")
+      .def("pairs", checked("CoActivation", &PyCoActivation::pairs),
            "The counters as an (n_bits, n_bits) uint64 array: entry [a, b] counts the states with both bits\n"
            "set; the diagonal counts each bit.")
-      .def("coarse_view", &PyCoActivation::coarse_view, py::arg("exclude") = py::none(), py::arg("min_support") = 30,
+      .def("coarse_view", checked("CoActivation", &PyCoActivation::coarse_view), py::arg("exclude") = py::none(), py::arg("min_support") = 30,
            py::arg("max_frequency") = 0.8, py::arg("require_cover") = true,
            "Every bit outside `exclude` (a mask, e.g. the command bits, or None) except the bits that refine a\n"
            "coarser one: bit a, seen at least min_support times, refines bit b when b is on in every state\n"
@@ -341,17 +343,17 @@ void bind_bit_statistics(py::module_& m) {
            "up to b's); b must be outside `exclude` and set in at most max_frequency of the states. With\n"
            "require_cover=False the last condition is dropped: every bit that is only ever on with a coarser\n"
            "bit is left out. A bool array of n_bits.")
-      .def("one_hot_group", &PyCoActivation::one_hot_group, py::arg("bit"), py::arg("exclude") = py::none(),
+      .def("one_hot_group", checked("CoActivation", &PyCoActivation::one_hot_group), py::arg("bit"), py::arg("exclude") = py::none(),
            py::arg("node_budget") = 100000,
            "The one-hot group holding `bit` (a bool array of n_bits; all False if none is found): bits outside\n"
            "`exclude`, `bit` among them, never set together, whose counts add up to the states observed, so\n"
            "that exactly one was set in every state (the bins of one sensor). Found by an exact depth-first\n"
            "search (most counted bits first) of at most node_budget nodes. All False also when `bit` was never\n"
            "seen or is in `exclude`. Raises IndexError for a bit outside 0..n_bits-1.")
-      .def("get_state", &PyCoActivation::get_state, "The counts as a dict (for set_state, e.g. in a saved agent).")
-      .def("set_state", &PyCoActivation::set_state, py::arg("state"),
+      .def("get_state", checked("CoActivation", &PyCoActivation::get_state), "The counts as a dict (for set_state, e.g. in a saved agent).")
+      .def("set_state", checked("CoActivation", &PyCoActivation::set_state), py::arg("state"),
            "Restores counts written by get_state. Raises ValueError on a mismatch or inconsistent counts.")
-      .def("__repr__", [](const PyCoActivation& c) {
+      .def("__repr__", checked("CoActivation", [](const PyCoActivation& c) {
         return "CoActivation(n_bits=" + std::to_string(c.n_bits()) + ", states=" + std::to_string(c.states()) + ")";
-      });
+      }));
 }

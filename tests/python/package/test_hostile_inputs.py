@@ -64,6 +64,18 @@ def bits(*on, n_bits=N):
     (_core.ContextProjection, lambda x: x.mask),
     (_core.ContextProjection, lambda x: x.after_observe(bc.Engine(N), "stored")),
     (_core.ContextProjection, lambda x: repr(x)),
+    # the bit statistics, pair counts and narrowing (held by value too)
+    (bc.BitStatistics, lambda x: x.n_bits),
+    (bc.BitStatistics, lambda x: x.observe(bits(0))),
+    (bc.BitStatistics, lambda x: x.get_state()),
+    (bc.BitStatistics, lambda x: repr(x)),
+    (bc.CoActivation, lambda x: x.n_bits),
+    (bc.CoActivation, lambda x: x.observe(bits(0))),
+    (bc.CoActivation, lambda x: x.pairs()),
+    (bc.CoActivation, lambda x: repr(x)),
+    (bc.PlanNarrowing, lambda x: x.n_bits),
+    (bc.PlanNarrowing, lambda x: x.get_state()),
+    (bc.PlanNarrowing, lambda x: repr(x)),
 ])
 def test_an_object_made_with_new_alone_raises_type_error(cls, call):
     with pytest.raises(TypeError, match="never initialised"):
