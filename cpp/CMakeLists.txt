@@ -34,7 +34,8 @@ set_target_properties(becca_arm PROPERTIES EXPORT_NAME arm POSITION_INDEPENDENT_
 # generator (random.hpp), so the C++ learner draws the Python Agent's random stream, the
 # Planner's exploration schedule (exploration_schedule.hpp), the Planner (planner.hpp), and four of the Agent's state
 # transforms (context_projection.hpp, coarse_record_view.hpp, learned_projection.hpp,
-# goal_replay.hpp; header templates, their rule checks in src/agent/).
+# goal_replay.hpp; header templates, their rule checks in src/agent/), and the Agent itself
+# (agent.hpp: AgentConfig with the presets, Agent<W>'s step, goal and reset).
 add_library(becca_agent STATIC
   src/agent/random.cpp
   src/agent/exploration_schedule.cpp
@@ -42,6 +43,7 @@ add_library(becca_agent STATIC
   src/agent/learned_projection.cpp
   src/agent/goal_replay.cpp
   src/agent/planner.cpp
+  src/agent/agent.cpp
 )
 add_library(becca::agent ALIAS becca_agent)
 target_include_directories(becca_agent PUBLIC
