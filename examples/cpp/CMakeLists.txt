@@ -3,6 +3,7 @@
 #   cmake -S examples/cpp -B build/consumer -DCMAKE_PREFIX_PATH=<prefix>
 #   cmake --build build/consumer && ./build/consumer/reach_controller --iterations 2000
 #   ./build/consumer/random_stream 10 3   (numpy's default_rng(10).random(3), from C++)
+#   ./build/consumer/reach_default --seed 10 --scale 0.2   (= becca reach --agent default --seeds 1 --first-seed 10 --scale 0.2)
 cmake_minimum_required(VERSION 3.18)
 project(becca_reach_example LANGUAGES CXX)
 
@@ -17,6 +18,11 @@ find_package(becca CONFIG REQUIRED)
 add_executable(reach_controller reach_controller.cpp)
 target_link_libraries(reach_controller PRIVATE becca::core becca::arm)
 
-# becca::agent: the learner's library (so far numpy's random generator, becca/agent/random.hpp).
+# becca::agent: the learner's library (numpy's random generator, becca/agent/random.hpp; the Agent,
+# becca/agent/agent.hpp).
 add_executable(random_stream random_stream.cpp)
 target_link_libraries(random_stream PRIVATE becca::agent)
+
+# The paper's reaching protocol with the default agent, in C++ (becca reach --agent default).
+add_executable(reach_default reach_default.cpp)
+target_link_libraries(reach_default PRIVATE becca::agent becca::arm)
