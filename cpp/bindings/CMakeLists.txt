@@ -19,6 +19,7 @@ pybind11_add_module(_core MODULE
   bind_learned_projection.cpp
   bind_goal_replay.cpp
   bind_planner.cpp
+  bind_agent.cpp
 )
 target_link_libraries(_core PRIVATE becca::core becca::arm becca::agent)
 target_compile_definitions(_core PRIVATE BECCA_VERSION="${PROJECT_VERSION}")

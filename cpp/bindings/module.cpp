@@ -27,6 +27,7 @@ void bind_coarse_record_view(py::module_& m);    // bind_coarse_record_view.cpp:
 void bind_learned_projection(py::module_& m);    // bind_learned_projection.cpp: the Agent's learned_context
 void bind_goal_replay(py::module_& m);           // bind_goal_replay.cpp: the Agent's goal_replay
 void bind_planner(py::module_& m);      // bind_planner.cpp: Planner, the built-in Planner's rule
+void bind_agent(py::module_& m);        // bind_agent.cpp: NativeAgent, the Agent in C++
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "C++ core of becca_cpp: the S-Learning Engine and the simulated arm world";
@@ -64,4 +65,5 @@ PYBIND11_MODULE(_core, m) {
   bind_learned_projection(m);
   bind_goal_replay(m);
   bind_planner(m);
+  bind_agent(m);
 }

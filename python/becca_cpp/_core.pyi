@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArmBatch', 'ArmParams', 'ArmWorld', 'BitStatistics', 'Chain', 'ChainLimits', 'CoActivation', 'CoarseRecordingView', 'ContextProjection', 'Engine', 'ExplorationSchedule', 'Goal', 'GoalReplay', 'JointRange', 'LearnedProjection', 'LearningParams', 'MAX_BITS', 'MAX_SEQUENCE_LENGTH', 'PCG64Random', 'Plan', 'PlanNarrowing', 'Planner', 'RecordingParams', 'SUBTASK_A', 'SUBTASK_B', 'SequenceInfo', 'SequenceLibrary', 'SimulationError', 'arm_command_increments', 'arm_forward_kinematics', 'arm_hand_positions']
+__all__: list[str] = ['ArmBatch', 'ArmParams', 'ArmWorld', 'BitStatistics', 'Chain', 'ChainLimits', 'CoActivation', 'CoarseRecordingView', 'ContextProjection', 'Engine', 'ExplorationSchedule', 'Goal', 'GoalReplay', 'JointRange', 'LearnedProjection', 'LearningParams', 'MAX_BITS', 'MAX_SEQUENCE_LENGTH', 'NativeAgent', 'PCG64Random', 'Plan', 'PlanNarrowing', 'Planner', 'RecordingParams', 'SUBTASK_A', 'SUBTASK_B', 'SequenceInfo', 'SequenceLibrary', 'SimulationError', 'arm_command_increments', 'arm_forward_kinematics', 'arm_hand_positions']
 class LearningParams:
     """
     Parameters of the learning rules of a SequenceLibrary or Engine (docs/algorithm.md). The
@@ -2027,6 +2027,84 @@ class Planner:
     def subgoal(self) -> typing.Any:
         """
         The sub-goal of the chain segment followed (a bc.Goal), or None.
+        """
+class NativeAgent:
+    """
+    The S-Learning Agent in C++ (becca::agent::Agent, cpp/include/becca/agent/agent.hpp): the step, the goal
+    and the reset of bc.Agent with its built-in Planner, for a preset ("learned", the default, or "paper").
+    For the same seed and states it returns the commands bc.Agent.for_world(world, seed=seed, preset=preset)
+    returns (tests/python/agent/test_native_agent.py). Saving, pickling and other Planners are bc.Agent's.
+    """
+    @staticmethod
+    def preset_config(name: str) -> dict:
+        """
+        A preset's configuration (AgentConfig::paper() / learned()), as the config dict.
+        """
+    def __init__(self, n_bits: typing.SupportsInt | typing.SupportsIndex, command_mask: typing.Any, goal: typing.Any, seed: typing.Any = None, preset: str = 'learned', commands: typing.Any = None, discount_power: typing.Any = None) -> None:
+        """
+        n_bits: 1..MAX_BITS; command_mask: bool (n_bits,); goal: a bc.Goal or masks; seed: int >= 0 (numpy's
+        default_rng(seed) stream) or None; preset: "learned" (also "default", "auto") or "paper";
+        commands: the action set (n_commands, n_bits) or None (the no-op and each command bit);
+        discount_power: 17 floats replacing the preset's discount table (AgentConfig's planner.discount_power),
+        or None. ValueError naming the parameter for bad input.
+        """
+    def reset(self) -> None:
+        """
+        A new episode (as bc.Agent.reset).
+        """
+    def step(self, state: typing.Any) -> numpy.typing.NDArray[numpy.bool]:
+        """
+        One step: observe state (bool, n_bits), learn, plan; returns the command (a new bool array).
+        """
+    @property
+    def config(self) -> dict:
+        """
+        The configuration in effect (engine, recording, planner, learned_context,
+        coarse_record_view, goal_replay), as a dict.
+        """
+    @property
+    def goal(self) -> typing.Any:
+        """
+        The goal (a new bc.Goal); setting masks that differ cancels the plan, drops the chain,
+        switches the per-goal counts and runs the goal replay, as bc.Agent's setter.
+        """
+    @goal.setter
+    def goal(self, goal: typing.Any) -> None:
+        ...
+    @property
+    def last_decision(self) -> typing.Any:
+        """
+        The Planner's last decision ("follow", "continue", ...), or None.
+        """
+    @property
+    def last_event(self) -> typing.Any:
+        """
+        The engine's event for the last state ("none", "stored", ...), or None.
+        """
+    @property
+    def last_plan_id(self) -> typing.Any:
+        """
+        Id of the plan the last decision started or continued, or None.
+        """
+    @property
+    def library_size(self) -> int:
+        """
+        Sequences in the engine's library.
+        """
+    @property
+    def n_bits(self) -> int:
+        """
+        Bits per state.
+        """
+    @property
+    def projections_added(self) -> int:
+        """
+        Projected tails passed to the library (as bc.Agent.projections_added).
+        """
+    @property
+    def steps(self) -> int:
+        """
+        Number of step calls.
         """
 def _write_file(path: typing.Any, data: bytes) -> None:
     """

@@ -1,0 +1,299 @@
+// NativeAgent: becca::agent::Agent (agent.hpp) for Python, the whole learner in C++. The
+// binding translates only: the masks, goals and states from NumPy, the preset by name, the
+// results back (the command as a bool array, the event and the decision by Python's names);
+// the step runs in C++ with the GIL released (a mutex of the binding serialises the calls, the
+// Agent's own mutex the C++ ones). The width
+// is the smallest of 64, 256, 1024 that holds n_bits, as the Engine's binding chooses it.
+// bc.Agent is still the Python class (agent.py); this is the C++ Agent beside it, so a test can
+// run the two side by side (tests/python/agent/test_native_agent.py).
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "becca/agent/agent.hpp"
+#include "checked.hpp"
+#include "common.hpp"
+#include "goal.hpp"
+#include "rule.hpp"
+#include "state_conversion.hpp"
+
+namespace py = pybind11;
+namespace ba = becca::agent;
+using becca_bindings::kMaxBits;
+
+namespace {
+
+using AnyAgent = std::variant<std::unique_ptr<ba::Agent<64>>, std::unique_ptr<ba::Agent<256>>,
+                              std::unique_ptr<ba::Agent<1024>>>;
+
+py::dict config_dict(const ba::AgentConfig& c) {
+  py::dict engine;
+  engine["max_length"] = c.engine.max_length;
+  engine["initial_weight"] = c.engine.initial_weight;
+  engine["reinforce_amount"] = c.engine.reinforce_amount;
+  engine["weaken_factor"] = c.engine.weaken_factor;
+  engine["drop_threshold"] = c.engine.drop_threshold;
+  engine["capacity"] = c.engine.capacity;
+  py::dict recording;
+  recording["record"] = c.recording.enabled;
+  recording["recurrence_threshold"] = c.recording.recurrence_threshold;
+  recording["candidate_capacity"] = c.recording.candidate_capacity;
+  recording["forget_after"] = c.recording.forget_after;
+  recording["max_window"] = c.recording.max_window;
+  py::dict planner;
+  planner["exploration"] = py::make_tuple(c.planner.exploration.start, c.planner.exploration.end,
+                                          c.planner.exploration.half_life);
+  planner["discount"] = c.planner.discount;
+  planner["failure_weight"] = c.planner.failure_weight;
+  planner["min_score"] = c.planner.min_score;
+  planner["chains"] = c.planner.chains;
+  planner["max_hops"] = c.planner.max_hops;
+  planner["node_budget"] = c.planner.node_budget;
+  planner["max_chains"] = c.planner.max_chains;
+  planner["replan"] = c.planner.replan;
+  planner["chain_cache"] = c.planner.chain_cache;
+  planner["chain_backoff"] = c.planner.chain_backoff;
+  planner["chain_interval"] = c.planner.chain_interval;
+  planner["work_budget"] = c.planner.work_budget;
+  planner["discount_power"] = c.planner.discount_power;
+  py::dict out;
+  out["engine"] = engine;
+  out["recording"] = recording;
+  out["planner"] = planner;
+  if (c.learned_context) {
+    const auto& l = *c.learned_context;
+    py::dict d;
+    d["min_frequency"] = l.min_frequency;
+    d["min_recurrence"] = l.min_recurrence;
+    d["min_lift"] = l.min_lift;
+    d["by_lift"] = l.by_lift;
+    d["tails_on_success"] = l.tails_on_success;
+    d["erase_loops"] = l.erase_loops;
+    d["max_frequency"] = l.max_frequency;
+    d["per_goal"] = l.per_goal;
+    d["narrow_after"] = l.narrow_after;
+    d["narrow_slow"] = l.narrow_slow;
+    out["learned_context"] = d;
+  } else {
+    out["learned_context"] = py::none();
+  }
+  if (c.coarse_record_view) {
+    const auto& v = *c.coarse_record_view;
+    py::dict d;
+    d["min_support"] = v.min_support;
+    d["max_frequency"] = v.max_frequency;
+    d["first_update"] = v.first_update;
+    d["require_cover"] = v.require_cover;
+    d["only_if_refined"] = v.only_if_refined;
+    out["coarse_record_view"] = d;
+  } else {
+    out["coarse_record_view"] = py::none();
+  }
+  if (c.goal_replay) {
+    const auto& g = *c.goal_replay;
+    py::dict d;
+    d["history"] = g.history;
+    d["node_budget"] = g.node_budget;
+    d["set_view"] = g.set_view;
+    d["hold_view"] = g.hold_view;
+    d["scoped"] = g.scoped;
+    out["goal_replay"] = d;
+  } else {
+    out["goal_replay"] = py::none();
+  }
+  return out;
+}
+
+ba::AgentConfig preset_or_error(const std::string& name) {
+  try {
+    return ba::AgentConfig::preset(name);
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(e.what());
+  }
+}
+
+py::object optional_name(const char* name, bool has) { return has ? py::object(py::str(name)) : py::object(py::none()); }
+
+class PyNativeAgent {
+ public:
+  PyNativeAgent(std::int64_t n_bits, const py::handle& command_mask, const py::handle& goal,
+                const py::object& seed, const std::string& preset, const py::object& commands,
+                const py::object& discount_power)
+      : n_bits_(becca_bindings::checked_n_bits(n_bits)) {
+    std::optional<std::uint64_t> s;
+    if (!seed.is_none()) {
+      if (!becca_bindings::is_python_int(seed) || seed.cast<py::int_>() < py::int_(0))
+        throw py::value_error("seed: expected an int >= 0 or None, got " + becca_bindings::repr_of(seed));
+      s = seed.cast<std::uint64_t>();
+    }
+    ba::AgentConfig config = preset_or_error(preset);
+    if (!commands.is_none()) {
+      auto rows = py::array_t<bool, py::array::c_style | py::array::forcecast>::ensure(commands);
+      if (!rows || rows.ndim() != 2 || static_cast<std::size_t>(rows.shape(1)) != n_bits_ || rows.shape(0) < 1)
+        throw py::value_error("commands: expected a bool array (n_commands >= 1, " + std::to_string(n_bits_) + ")");
+      for (py::ssize_t i = 0; i < rows.shape(0); ++i) {
+        ba::Bits row(n_bits_);
+        for (std::size_t b = 0; b < n_bits_; ++b) row[b] = rows.at(i, static_cast<py::ssize_t>(b));
+        config.commands.push_back(std::move(row));
+      }
+    }
+    if (!discount_power.is_none()) config.planner.discount_power = discount_power.cast<std::vector<double>>();
+    const auto g = becca_bindings::as_goal(goal);
+    becca_bindings::at_width(n_bits_, [&](auto width) {
+      constexpr std::size_t W = decltype(width)::value;
+      const auto mask = becca_bindings::to_bitset<W>(command_mask, n_bits_, "command_mask");
+      try {
+        agent_ = std::make_unique<ba::Agent<W>>(n_bits_, mask, g->template get<W>(n_bits_), s, std::move(config));
+      } catch (const std::invalid_argument& e) {
+        throw py::value_error(e.what());
+      }
+    });
+  }
+
+  template <class F>
+  decltype(auto) visit(F&& f) const {
+    return std::visit([&](const auto& a) -> decltype(auto) { return f(*a); }, agent_);
+  }
+
+  py::array_t<bool> step(const py::handle& state) {
+    becca_bindings::Locked lock(mutex_);
+    return std::visit(
+        [&](auto& a) {
+          constexpr std::size_t W = std::decay_t<decltype(*a)>::width;
+          const auto s = becca_bindings::to_bitset<W>(state, n_bits_, "state");
+          becca::State<W> command;
+          {
+            py::gil_scoped_release release;
+            command = a->step(s);
+          }
+          return becca_bindings::to_numpy<W>(command, n_bits_);
+        },
+        agent_);
+  }
+
+  py::object goal() const {
+    becca_bindings::Locked lock(mutex_);
+    return visit([&](const auto& a) {
+      const auto& masks = a.goal().masks();
+      return py::module_::import("becca_cpp._core").attr("Goal")(becca_bindings::states_to_numpy(masks, n_bits_));
+    });
+  }
+
+  void set_goal(const py::handle& goal) {
+    const auto g = becca_bindings::as_goal(goal);
+    becca_bindings::Locked lock(mutex_);
+    std::visit(
+        [&](auto& a) {
+          constexpr std::size_t W = std::decay_t<decltype(*a)>::width;
+          becca::Goal<W> copy = g->template get<W>(n_bits_);
+          py::gil_scoped_release release;
+          a->set_goal(std::move(copy));
+        },
+        agent_);
+  }
+
+  void reset() {
+    becca_bindings::Locked lock(mutex_);
+    std::visit([](auto& a) { a->reset(); }, agent_);
+  }
+
+  std::size_t n_bits() const { return n_bits_; }
+  std::uint64_t steps() const {
+    becca_bindings::Locked lock(mutex_);
+    return visit([](const auto& a) { return a.steps(); });
+  }
+  py::object last_event() const {
+    becca_bindings::Locked lock(mutex_);
+    return visit([](const auto& a) {
+      const auto e = a.last_event();
+      return e ? py::object(py::str(becca::event_name(*e))) : py::object(py::none());
+    });
+  }
+  py::object last_decision() const {
+    becca_bindings::Locked lock(mutex_);
+    return visit([](const auto& a) {
+      const auto k = a.last_decision();
+      return k ? py::object(py::str(ba::decision_name(*k))) : py::object(py::none());
+    });
+  }
+  py::object last_plan_id() const {
+    becca_bindings::Locked lock(mutex_);
+    return visit([](const auto& a) {
+      const auto& id = a.planner().state().last_plan_id;
+      return id ? py::object(py::int_(*id)) : py::object(py::none());
+    });
+  }
+  std::uint64_t projections_added() const {
+    becca_bindings::Locked lock(mutex_);
+    return visit([](const auto& a) { return a.projections_added(); });
+  }
+  std::size_t library_size() const {
+    becca_bindings::Locked lock(mutex_);
+    return visit([](const auto& a) { return a.engine().library().size(); });
+  }
+  py::dict config() const {
+    becca_bindings::Locked lock(mutex_);
+    return visit([](const auto& a) { return config_dict(a.config()); });
+  }
+
+ private:
+  std::size_t n_bits_;
+  AnyAgent agent_;
+  // Serialises the calls from Python threads (a step runs with the GIL released); Locked waits
+  // for it with the GIL released.
+  mutable std::mutex mutex_;
+};
+
+}  // namespace
+
+void bind_agent(py::module_& m) {
+  using becca_bindings::checked;
+  constexpr const char* kName = "NativeAgent";
+  py::class_<PyNativeAgent> c(
+      m, "NativeAgent",
+      "The S-Learning Agent in C++ (becca::agent::Agent, cpp/include/becca/agent/agent.hpp): the step, the goal\n"
+      "and the reset of bc.Agent with its built-in Planner, for a preset (\"learned\", the default, or \"paper\").\n"
+      "For the same seed and states it returns the commands bc.Agent.for_world(world, seed=seed, preset=preset)\n"
+      "returns (tests/python/agent/test_native_agent.py). Saving, pickling and other Planners are bc.Agent's.");
+  c.def(py::init<std::int64_t, const py::handle&, const py::handle&, const py::object&, const std::string&,
+                    const py::object&, const py::object&>(),
+           py::arg("n_bits"), py::arg("command_mask"), py::arg("goal"), py::arg("seed") = py::none(),
+           py::arg("preset") = "learned", py::arg("commands") = py::none(), py::arg("discount_power") = py::none(),
+           "n_bits: 1..MAX_BITS; command_mask: bool (n_bits,); goal: a bc.Goal or masks; seed: int >= 0 (numpy's\n"
+           "default_rng(seed) stream) or None; preset: \"learned\" (also \"default\", \"auto\") or \"paper\";\n"
+           "commands: the action set (n_commands, n_bits) or None (the no-op and each command bit);\n"
+           "discount_power: 17 floats replacing the preset's discount table (AgentConfig's planner.discount_power),\n"
+           "or None. ValueError naming the parameter for bad input.")
+      .def("step", checked(kName, &PyNativeAgent::step), py::arg("state"),
+           "One step: observe state (bool, n_bits), learn, plan; returns the command (a new bool array).")
+      .def_property("goal", checked(kName, &PyNativeAgent::goal),
+                    py::cpp_function(checked(kName, &PyNativeAgent::set_goal), py::is_method(c), py::arg("goal")),
+                    "The goal (a new bc.Goal); setting masks that differ cancels the plan, drops the chain,\n"
+                    "switches the per-goal counts and runs the goal replay, as bc.Agent's setter.")
+      .def("reset", checked(kName, &PyNativeAgent::reset), "A new episode (as bc.Agent.reset).")
+      .def_property_readonly("n_bits", checked(kName, &PyNativeAgent::n_bits), "Bits per state.")
+      .def_property_readonly("steps", checked(kName, &PyNativeAgent::steps), "Number of step calls.")
+      .def_property_readonly("last_event", checked(kName, &PyNativeAgent::last_event),
+                             "The engine's event for the last state (\"none\", \"stored\", ...), or None.")
+      .def_property_readonly("last_decision", checked(kName, &PyNativeAgent::last_decision),
+                             "The Planner's last decision (\"follow\", \"continue\", ...), or None.")
+      .def_property_readonly("last_plan_id", checked(kName, &PyNativeAgent::last_plan_id),
+                             "Id of the plan the last decision started or continued, or None.")
+      .def_property_readonly("projections_added", checked(kName, &PyNativeAgent::projections_added),
+                             "Projected tails passed to the library (as bc.Agent.projections_added).")
+      .def_property_readonly("library_size", checked(kName, &PyNativeAgent::library_size), "Sequences in the engine's library.")
+      .def_property_readonly("config", checked(kName, &PyNativeAgent::config),
+                             "The configuration in effect (engine, recording, planner, learned_context,\n"
+                             "coarse_record_view, goal_replay), as a dict.")
+      .def_static(
+          "preset_config", [](const std::string& name) { return config_dict(preset_or_error(name)); },
+          py::arg("name"), "A preset's configuration (AgentConfig::paper() / learned()), as the config dict.");
+}

@@ -1,0 +1,182 @@
+"""The C++ Agent (``_core.NativeAgent``, becca::agent::Agent) beside the Python Agent: the proof
+that the port is exact (issue 34).
+
+Both agents get the same states of one world (the world steps with the Python agent's command);
+every step, the C++ agent's command, engine event, decision and plan id must equal the Python
+agent's. Worlds: several of the suite (tests/python/goldens: ``becca_cpp.worlds.make``), and the
+arm (subtask A), also with its goal changed twice (the goal setter, the per-goal counts and the
+goal replay), for the default preset ("learned", ``Agent.for_world``'s) and "paper".
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import becca_cpp as bc
+from becca_cpp import _core
+
+# (world, steps, planning): suite worlds of the goldens of each kind, and the arm. "planning": the
+# presets under which the world's run follows plans (the goldens' decision counts say so), for
+# which the test also asserts that the run is not all exploration; on the others the two agents
+# agree on the exploration draws and on what the engine learns.
+BOTH, LEARNED, NONE = ("learned", "paper"), ("learned",), ()
+CASES = [("corridor", 3000, BOTH), ("grid_noisy", 3000, BOTH), ("grid_delayed", 3000, BOTH),
+         ("grid_moving", 3000, BOTH), ("frozenlake", 3000, BOTH), ("frozenlake_slippery", 2000, NONE),
+         ("cliffwalking", 3000, LEARNED), ("taxi", 2000, NONE), ("mountaincar", 2000, NONE),
+         ("pendulum", 3000, BOTH), ("two_rooms", 3000, BOTH), ("arm", 4000, LEARNED)]
+
+def _world(name: str, seed: int):
+    if name in ("arm", "arm_goals"):
+        world = bc.ArmWorld(seed=seed)
+        world.set_task(bc.SUBTASK_A)
+        return world
+    from becca_cpp import worlds as suite
+    return suite.make(name, seed)
+
+
+def _pair(world, seed: int, preset: str):
+    python = bc.Agent.for_world(world, seed=seed, preset=preset)
+    native = _core.NativeAgent(int(world.n_bits), world.command_mask, python.goal, seed=seed, preset=preset,
+                               commands=python.commands)
+    return python, native
+
+
+def _run_side_by_side(world, python, native, steps: int, seed: int, switches=None):
+    """Steps both agents on the same states; returns the Python agent's decisions."""
+    switches = switches or {}
+    state = world.reset(seed=seed)
+    python.reset()
+    native.reset()
+    decisions = []
+    for t in range(steps):
+        if t in switches:
+            python.goal = switches[t]
+            native.goal = switches[t]
+        command = python.step(state)
+        got = native.step(state)
+        where = f"step {t}: python {python.last_decision}/{python.last_event}, C++ {native.last_decision}/" \
+                f"{native.last_event}"
+        assert np.array_equal(got, command), "commands differ at " + where
+        assert native.last_decision == python.last_decision, "decisions differ at " + where
+        assert native.last_event == python.last_event, "events differ at " + where
+        assert native.last_plan_id == python.planner.last_plan_id, "plan ids differ at " + where
+        decisions.append(python.last_decision)
+        state = world.step(command)
+    assert native.steps == python.steps == steps
+    assert native.library_size == len(python.engine.library)
+    assert native.projections_added == python.projections_added
+    close = getattr(world, "close", None)
+    if callable(close):
+        close()
+    return decisions
+
+
+@pytest.mark.parametrize("preset", ["learned", "paper"])
+@pytest.mark.parametrize("name,steps,planning", CASES)
+def test_same_commands_and_decisions(name, steps, planning, preset):
+    seed = 10
+    world = _world(name, seed)
+    python, native = _pair(world, seed, preset)
+    decisions = _run_side_by_side(world, python, native, steps, seed)
+    # the runs exercise the Planner's rules, not only exploration
+    kinds = set(decisions)
+    if preset in planning:
+        assert "follow" in kinds or "follow_chain" in kinds, kinds
+
+
+@pytest.mark.parametrize("seed", [11, 12])
+def test_arm_default_other_seeds(seed):
+    world = _world("arm", seed)
+    python, native = _pair(world, seed, "learned")
+    _run_side_by_side(world, python, native, 3000, seed)
+
+
+@pytest.mark.parametrize("preset", ["learned", "paper"])
+def test_arm_with_goal_changes(preset):
+    # the goldens' arm_goals: the novel goal joints_15_125 of becca goals, then the reach goal again
+    from becca_cpp.experiments.goals import goal_masks
+    seed = 10
+    world = _world("arm_goals", seed)
+    python, native = _pair(world, seed, preset)
+    novel, reach = bc.Goal(goal_masks(world, "joints", (15.0, 125.0))), bc.Goal(world.goal_mask())
+    decisions = _run_side_by_side(world, python, native, 4000, seed, switches={1000: novel, 2500: reach})
+    assert "follow_chain" in decisions or preset == "paper"
+    assert np.array_equal(np.asarray(native.goal.masks), np.asarray(reach.masks))
+
+
+def test_presets_are_pythons():
+    """AgentConfig::learned() / paper() hold what bc.Agent.for_world's presets configure."""
+    world = _world("arm", 0)
+    for preset in ("learned", "paper"):
+        python = bc.Agent.for_world(world, seed=0, preset=preset)
+        config = _core.NativeAgent.preset_config(preset)
+        assert config["engine"] == python.engine.params, preset
+        assert config["recording"] == python.engine.recording, preset
+        planner = dict(python.planner.get_config())
+        schedule = planner.pop("exploration")
+        native_planner = dict(config["planner"])
+        table = native_planner.pop("discount_power")
+        assert native_planner.pop("exploration") == (schedule.start, schedule.end, schedule.half_life), preset
+        assert native_planner == planner, preset
+        # the Python Planner's table is NumPy's, which the presets carry (agent.hpp)
+        assert table == python.planner._discount_power.tolist(), (
+            "numpy's discount table on this machine differs from the one AgentConfig's presets carry "
+            "(numpy_discount_power_0_8, recorded on an AVX-512 machine): pass discount_power=")
+        assert config["learned_context"] == python.learned_context, preset
+        assert config["coarse_record_view"] == python.coarse_record_view, preset
+        assert config["goal_replay"] == (None if python.goal_replay is None else python.goal_replay.rule), preset
+
+
+def test_bad_input_is_a_value_error():
+    world = _world("corridor", 0)
+    mask, goal = world.command_mask, world.goal_mask()
+    with pytest.raises(ValueError, match="preset"):
+        _core.NativeAgent(int(world.n_bits), mask, goal, seed=1, preset="best")
+    with pytest.raises(ValueError, match="seed"):
+        _core.NativeAgent(int(world.n_bits), mask, goal, seed=-1)
+    with pytest.raises(ValueError, match="commands"):
+        _core.NativeAgent(int(world.n_bits), mask, goal, seed=1, commands=np.ones((2, 3), dtype=bool))
+    with pytest.raises(ValueError, match="commands"):
+        _core.NativeAgent(int(world.n_bits), mask, goal, seed=1, commands=np.ones((2, int(world.n_bits)), dtype=bool))
+    with pytest.raises(ValueError, match="n_bits"):
+        _core.NativeAgent(0, mask, goal, seed=1)
+    with pytest.raises(ValueError, match="discount_power"):
+        _core.NativeAgent(int(world.n_bits), mask, goal, seed=1, discount_power=[1.0] * 3)
+    agent = _core.NativeAgent(int(world.n_bits), mask, goal, seed=1)
+    with pytest.raises(ValueError):
+        agent.step(np.zeros(int(world.n_bits) + 1, dtype=bool))
+    assert agent.steps == 0 and agent.last_decision is None and agent.last_event is None
+
+
+def test_long_run_where_the_discount_table_matters():
+    # grid_delayed, seed 10, default preset: with std::pow's discount table instead of NumPy's the
+    # C++ agent first decides otherwise at step 4972 (measured; docs/cpp.md, "The discount
+    # table"); with the preset's table the two agents agree throughout.
+    seed = 10
+    world = _world("grid_delayed", seed)
+    python, native = _pair(world, seed, "learned")
+    _run_side_by_side(world, python, native, 6000, seed)
+
+
+def test_uninitialised_object_and_threads():
+    world = _world("corridor", 0)
+    blank = _core.NativeAgent.__new__(_core.NativeAgent)
+    with pytest.raises(TypeError, match="NativeAgent"):
+        blank.step(world.reset(seed=0))
+    # two threads stepping one agent: the calls are serialised (no crash, every step counted)
+    import threading
+    agent = _core.NativeAgent(int(world.n_bits), world.command_mask, world.goal_mask(), seed=1)
+    state = world.reset(seed=0)
+
+    def work():
+        for _ in range(500):
+            agent.step(state)
+            assert agent.steps >= 1
+
+    threads = [threading.Thread(target=work) for _ in range(2)]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join()
+    assert agent.steps == 1000
