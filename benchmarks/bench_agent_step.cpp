@@ -4,8 +4,8 @@
 // seed the experiments derive for "default": derive_seed(S, crc32("default"))), so the run is
 // the one that benchmark times from Python, with the same goals and library. Every agent.step is
 // timed twice, by the steady clock (wall) and by the thread's CPU clock (what the step costs on
-// a shared machine); printed: median, p90, p99 and maximum of both, over all steps and over the
-// last half (a grown library). Issue 34's target: median <= 3 us. See docs/benchmarks.md.
+// a shared machine); printed: median, p90, p99 and maximum of both, over all steps, the first half
+// and the last half (a grown library). Issue 34's target: median <= 3 us. See docs/benchmarks.md.
 //
 //   bench_agent_step [--seed S] [--scale X] [--preset learned|paper]
 #include "becca/agent/agent.hpp"
@@ -107,6 +107,7 @@ int main(int argc, char** argv) {
               preset.c_str(), static_cast<unsigned long long>(seed), n, reached, agent.engine().library().size());
   report("wall, all steps", wall);
   report("cpu, all steps", cpu);
+  report("wall, first half", std::vector<double>(wall.begin(), wall.begin() + static_cast<long>(n / 2)));
   report("wall, last half", std::vector<double>(wall.begin() + static_cast<long>(n / 2), wall.end()));
   report("cpu, last half", std::vector<double>(cpu.begin() + static_cast<long>(n / 2), cpu.end()));
   return 0;
