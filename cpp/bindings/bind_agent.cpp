@@ -10,7 +10,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <cstdint>
+#include <utility>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -120,13 +122,83 @@ ba::AgentConfig preset_or_error(const std::string& name) {
   }
 }
 
+
+// The engine and planner groups as dicts of Python's names (bc.Agent's engine= / planner=
+// keywords), over the preset's values: only the types are checked here, the ranges by
+// AgentConfig::validate (ValueError naming the parameter).
+void apply_engine(ba::AgentConfig& c, const py::dict& d) {
+  becca_bindings::refuse_unknown_keys("engine", d,
+                                      {"max_length", "initial_weight", "reinforce_amount", "weaken_factor",
+                                       "drop_threshold", "capacity", "record", "recurrence_threshold",
+                                       "candidate_capacity", "forget_after", "max_window"});
+  constexpr std::int64_t kBig = INT64_MAX;
+  const auto size = [&](const char* key) {
+    return static_cast<std::size_t>(becca_bindings::rule_int("engine", key, d[key], 0, kBig));
+  };
+  const auto number = [&](const char* key) {
+    return becca_bindings::rule_number("engine", key, d[key], -INFINITY, INFINITY, "(-inf, inf)");
+  };
+  if (d.contains("max_length")) c.engine.max_length = size("max_length");
+  if (d.contains("initial_weight")) c.engine.initial_weight = number("initial_weight");
+  if (d.contains("reinforce_amount")) c.engine.reinforce_amount = number("reinforce_amount");
+  if (d.contains("weaken_factor")) c.engine.weaken_factor = number("weaken_factor");
+  if (d.contains("drop_threshold")) c.engine.drop_threshold = number("drop_threshold");
+  if (d.contains("capacity")) c.engine.capacity = size("capacity");
+  if (d.contains("record")) c.recording.enabled = becca_bindings::rule_bool("engine", "record", d["record"]);
+  if (d.contains("recurrence_threshold")) c.recording.recurrence_threshold = size("recurrence_threshold");
+  if (d.contains("candidate_capacity")) c.recording.candidate_capacity = size("candidate_capacity");
+  if (d.contains("forget_after")) c.recording.forget_after = size("forget_after");
+  if (d.contains("max_window")) c.recording.max_window = size("max_window");
+}
+
+void apply_planner(ba::AgentConfig& c, const py::dict& d) {
+  becca_bindings::refuse_unknown_keys("planner", d,
+                                      {"exploration", "discount", "failure_weight", "min_score", "chains", "max_hops",
+                                       "node_budget", "max_chains", "replan", "chain_cache", "chain_backoff",
+                                       "chain_interval", "work_budget"});
+  constexpr std::int64_t kBig = INT64_MAX;
+  const auto size = [&](const char* key) {
+    return static_cast<std::size_t>(becca_bindings::rule_int("planner", key, d[key], 0, kBig));
+  };
+  const auto number = [&](const char* key) {
+    return becca_bindings::rule_number("planner", key, d[key], -INFINITY, INFINITY, "(-inf, inf)");
+  };
+  const auto flag = [&](const char* key) { return becca_bindings::rule_bool("planner", key, d[key]); };
+  if (d.contains("exploration")) {
+    const auto t = d["exploration"].cast<std::vector<double>>();
+    if (t.size() != 3) throw py::value_error("planner['exploration']: expected (start, end, half_life)");
+    c.planner.exploration = ba::ExplorationSchedule{t[0], t[1], t[2]};
+  }
+  if (d.contains("discount")) {
+    c.planner.discount = number("discount");
+    c.planner.discount_power.clear();  // std::pow's table for another discount (see discount_power=)
+  }
+  if (d.contains("failure_weight")) c.planner.failure_weight = number("failure_weight");
+  if (d.contains("min_score")) c.planner.min_score = number("min_score");
+  if (d.contains("chains")) c.planner.chains = flag("chains");
+  if (d.contains("max_hops")) c.planner.max_hops = size("max_hops");
+  if (d.contains("node_budget")) c.planner.node_budget = size("node_budget");
+  if (d.contains("max_chains")) c.planner.max_chains = size("max_chains");
+  if (d.contains("replan")) c.planner.replan = flag("replan");
+  if (d.contains("chain_cache")) c.planner.chain_cache = flag("chain_cache");
+  if (d.contains("chain_backoff")) c.planner.chain_backoff = size("chain_backoff");
+  if (d.contains("chain_interval")) c.planner.chain_interval = size("chain_interval");
+  if (d.contains("work_budget")) c.planner.work_budget = size("work_budget");
+}
+
+std::optional<ba::Bits> mask_or_none(const py::object& mask, std::size_t n_bits, const char* what) {
+  if (mask.is_none()) return std::nullopt;
+  return becca_bindings::to_bools(mask, n_bits, what);
+}
+
 py::object optional_name(const char* name, bool has) { return has ? py::object(py::str(name)) : py::object(py::none()); }
 
 class PyNativeAgent {
  public:
   PyNativeAgent(std::int64_t n_bits, const py::handle& command_mask, const py::handle& goal,
                 const py::object& seed, const std::string& preset, const py::object& commands,
-                const py::object& discount_power)
+                const py::object& discount_power, const py::object& engine, const py::object& planner,
+                const py::object& context_mask, const py::object& record_view, const py::object& observation_mask)
       : n_bits_(becca_bindings::checked_n_bits(n_bits)) {
     std::optional<std::uint64_t> s;
     if (!seed.is_none()) {
@@ -145,7 +217,16 @@ class PyNativeAgent {
         config.commands.push_back(std::move(row));
       }
     }
+    for (const auto& [group, what] : {std::pair<const py::object*, const char*>{&engine, "engine"}, {&planner, "planner"}}) {
+      if (group->is_none()) continue;
+      if (!py::isinstance<py::dict>(*group)) throw py::value_error(std::string(what) + ": expected a dict or None");
+      if (group == &engine) apply_engine(config, group->cast<py::dict>());
+      else apply_planner(config, group->cast<py::dict>());
+    }
     if (!discount_power.is_none()) config.planner.discount_power = discount_power.cast<std::vector<double>>();
+    config.context_mask = mask_or_none(context_mask, n_bits_, "context_mask");
+    config.record_view = mask_or_none(record_view, n_bits_, "record_view");
+    config.observation_mask = mask_or_none(observation_mask, n_bits_, "observation_mask");
     const auto g = becca_bindings::as_goal(goal);
     becca_bindings::at_width(n_bits_, [&](auto width) {
       constexpr std::size_t W = decltype(width)::value;
@@ -264,14 +345,21 @@ void bind_agent(py::module_& m) {
       "For the same seed and states it returns the commands bc.Agent.for_world(world, seed=seed, preset=preset)\n"
       "returns (tests/python/agent/test_native_agent.py). Saving, pickling and other Planners are bc.Agent's.");
   c.def(py::init<std::int64_t, const py::handle&, const py::handle&, const py::object&, const std::string&,
+                    const py::object&, const py::object&, const py::object&, const py::object&, const py::object&,
                     const py::object&, const py::object&>(),
            py::arg("n_bits"), py::arg("command_mask"), py::arg("goal"), py::arg("seed") = py::none(),
            py::arg("preset") = "learned", py::arg("commands") = py::none(), py::arg("discount_power") = py::none(),
+           py::kw_only(), py::arg("engine") = py::none(), py::arg("planner") = py::none(),
+           py::arg("context_mask") = py::none(), py::arg("record_view") = py::none(),
+           py::arg("observation_mask") = py::none(),
            "n_bits: 1..MAX_BITS; command_mask: bool (n_bits,); goal: a bc.Goal or masks; seed: int >= 0 (numpy's\n"
            "default_rng(seed) stream) or None; preset: \"learned\" (also \"default\", \"auto\") or \"paper\";\n"
            "commands: the action set (n_commands, n_bits) or None (the no-op and each command bit);\n"
            "discount_power: 17 floats replacing the preset's discount table (AgentConfig's planner.discount_power),\n"
-           "or None. ValueError naming the parameter for bad input.")
+           "or None. Keywords over the preset: engine, planner (dicts of bc.Agent's engine and Planner parameters;\n"
+           "record_view needs engine={'record': True}; a planner discount drops the preset's NumPy table),\n"
+           "context_mask, record_view, observation_mask (bool masks of n_bits, or None). ValueError naming the\n"
+           "parameter for bad input.")
       .def("step", checked(kName, &PyNativeAgent::step), py::arg("state"),
            "One step: observe state (bool, n_bits), learn, plan; returns the command (a new bool array).")
       .def_property("goal", checked(kName, &PyNativeAgent::goal),

@@ -2040,13 +2040,16 @@ class NativeAgent:
         """
         A preset's configuration (AgentConfig::paper() / learned()), as the config dict.
         """
-    def __init__(self, n_bits: typing.SupportsInt | typing.SupportsIndex, command_mask: typing.Any, goal: typing.Any, seed: typing.Any = None, preset: str = 'learned', commands: typing.Any = None, discount_power: typing.Any = None) -> None:
+    def __init__(self, n_bits: typing.SupportsInt | typing.SupportsIndex, command_mask: typing.Any, goal: typing.Any, seed: typing.Any = None, preset: str = 'learned', commands: typing.Any = None, discount_power: typing.Any = None, *, engine: typing.Any = None, planner: typing.Any = None, context_mask: typing.Any = None, record_view: typing.Any = None, observation_mask: typing.Any = None) -> None:
         """
         n_bits: 1..MAX_BITS; command_mask: bool (n_bits,); goal: a bc.Goal or masks; seed: int >= 0 (numpy's
         default_rng(seed) stream) or None; preset: "learned" (also "default", "auto") or "paper";
         commands: the action set (n_commands, n_bits) or None (the no-op and each command bit);
         discount_power: 17 floats replacing the preset's discount table (AgentConfig's planner.discount_power),
-        or None. ValueError naming the parameter for bad input.
+        or None. Keywords over the preset: engine, planner (dicts of bc.Agent's engine and Planner parameters;
+        record_view needs engine={'record': True}; a planner discount drops the preset's NumPy table),
+        context_mask, record_view, observation_mask (bool masks of n_bits, or None). ValueError naming the
+        parameter for bad input.
         """
     def reset(self) -> None:
         """

@@ -180,3 +180,56 @@ def test_uninitialised_object_and_threads():
     for thread in threads:
         thread.join()
     assert agent.steps == 1000
+
+
+def test_arm_best_preset_through_the_config():
+    # Python's "best" preset (context projection over relative_fine, recording over the joints'
+    # view, chains) has no C++ preset; its parts are AgentConfig fields, given here over "paper".
+    seed = 10
+    world = _world("arm", seed)
+    python = bc.Agent.for_world(world, seed=seed, preset="best")
+    native = _core.NativeAgent(int(world.n_bits), world.command_mask, python.goal, seed=seed, preset="paper",
+                               commands=python.commands, context_mask=python.context_mask,
+                               record_view=python.record_view,
+                               engine={"max_length": 16, "max_window": 5, "capacity": 10_000, "record": True},
+                               planner={"chains": True})
+    assert native.config["engine"] == python.engine.params
+    assert native.config["recording"] == python.engine.recording
+    decisions = _run_side_by_side(world, python, native, 3000, seed)
+    assert "follow_chain" in decisions or "follow" in decisions
+
+
+@pytest.mark.parametrize("name", ["grid_noisy", "two_rooms"])
+def test_observation_and_context_masks(name):
+    # the default agent with an observation mask (every third non-goal, non-command bit left out)
+    # and a context mask (the observed bits): both transforms beside the learned ones
+    seed = 11
+    world = _world(name, seed)
+    goal_bits = np.asarray(world.goal_mask(), dtype=bool).reshape(-1, int(world.n_bits)).any(axis=0)
+    sensors = np.flatnonzero(~np.asarray(world.command_mask, dtype=bool) & ~goal_bits)
+    observed = ~np.asarray(world.command_mask, dtype=bool)
+    observed[sensors[::3]] = False
+    python = bc.Agent.for_world(world, seed=seed, observation_mask=observed, context_mask=observed)
+    native = _core.NativeAgent(int(world.n_bits), world.command_mask, python.goal, seed=seed,
+                               commands=python.commands, observation_mask=observed, context_mask=observed)
+    _run_side_by_side(world, python, native, 3000, seed)
+    assert native.projections_added > 0
+
+
+def test_group_overrides_are_checked():
+    world = _world("corridor", 0)
+    n, mask, goal = int(world.n_bits), world.command_mask, world.goal_mask()
+    with pytest.raises(ValueError, match="engine: unknown key"):
+        _core.NativeAgent(n, mask, goal, seed=1, engine={"max_lenght": 8})
+    with pytest.raises(ValueError, match="max_length"):
+        _core.NativeAgent(n, mask, goal, seed=1, engine={"max_length": 1})
+    with pytest.raises(ValueError, match="planner\\['chains'\\]"):
+        _core.NativeAgent(n, mask, goal, seed=1, planner={"chains": "yes"})
+    with pytest.raises(ValueError, match="Planner.discount"):
+        _core.NativeAgent(n, mask, goal, seed=1, planner={"discount": 1.5})
+    with pytest.raises(ValueError, match="record_view"):
+        _core.NativeAgent(n, mask, goal, seed=1, preset="paper", record_view=~np.asarray(mask, dtype=bool))
+    with pytest.raises(ValueError, match="context_mask"):
+        _core.NativeAgent(n, mask, goal, seed=1, context_mask=np.zeros(n + 1, dtype=bool))
+    agent = _core.NativeAgent(n, mask, goal, seed=1, planner={"discount": 0.5})
+    assert agent.config["planner"]["discount"] == 0.5 and agent.config["planner"]["discount_power"] == []
