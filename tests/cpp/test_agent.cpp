@@ -353,4 +353,41 @@ TEST(Agent, DecisionRuleAndGoalCallbackHooks) {
   EXPECT_THROW(agent.step(state), std::invalid_argument);
 }
 
+TEST(Agent, LearnedGoalChangeReplaysAndSwitchesCounts) {
+  Agent<64> agent(kBits, kCommandMask, kGoal, 6, AgentConfig::learned());
+  Corridor world;
+  S state = world.state();
+  for (int t = 0; t < 1500; ++t) state = world.step(agent.step(state));
+  ASSERT_FALSE(agent.goal_replay()->view().has_value());
+  const std::size_t before = agent.engine().library().size();
+  agent.set_goal(kOtherGoal);  // never reached before: the kept states are replayed over its group
+  ASSERT_TRUE(agent.goal_replay()->view().has_value());
+  EXPECT_EQ(*agent.goal_replay()->view(), bits({2, 3, 4, 5, 6}));  // the position's one-hot group
+  EXPECT_GE(agent.engine().library().size(), before);
+  EXPECT_EQ(agent.learned_projection()->set_aside().size(), 1u);  // the old goal's counts set aside
+  EXPECT_EQ(agent.bit_statistics()->goal_states(), 0u);          // the new goal's: none yet
+  for (int t = 0; t < 500; ++t) state = world.step(agent.step(state));
+  agent.set_goal(kGoal);  // back: its counts are taken up again
+  EXPECT_GT(agent.bit_statistics()->goal_states(), 0u);
+  for (int t = 0; t < 200; ++t) state = world.step(agent.step(state));
+  EXPECT_EQ(agent.steps(), 2200u);
+}
+
+TEST(Agent, TheStateWidthDoesNotChangeTheRun) {
+  // The same corridor at widths 64 and 256: the same commands (nothing depends on the width).
+  Agent<64> narrow(kBits, kCommandMask, kGoal, 8, AgentConfig::learned());
+  Agent<256> wide(kBits, becca::resize_state<256>(kCommandMask), Goal<256>(becca::resize_state<256>(bits({5}))), 8,
+                  AgentConfig::learned());
+  Corridor wn, ww;
+  S sn = wn.state(), sw = ww.state();
+  for (int t = 0; t < 2500; ++t) {
+    const S cn = narrow.step(sn);
+    const State<256> cw = wide.step(becca::resize_state<256>(sw));
+    ASSERT_EQ(becca::resize_state<256>(cn), cw) << "step " << t;
+    sn = wn.step(cn);
+    sw = ww.step(becca::resize_state<64>(cw));
+  }
+  EXPECT_EQ(narrow.engine().library().size(), wide.engine().library().size());
+}
+
 }  // namespace
