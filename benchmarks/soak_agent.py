@@ -9,9 +9,9 @@ whose states also carry 12 noise bits drawn afresh at every step, so whole state
 (as on the arm, where 5,000 random movements give 4,759 distinct states, docs/agent.md) and
 the library keeps meeting new sequences. The goal moves to the next corner every 500
 iterations (the novel-goals setting of ``becca goals``). The agent has the configuration of
-``Agent.for_world``'s "best" preset, translated to this world: the cell bits as context and
+``Agent.for_world``'s "named_views" preset, translated to this world: the cell bits as context and
 recording view, max_length 16, max_window 5, chains, and the preset's library capacity
-(``PRESETS["best"]["capacity"]``; docs/agent.md, "Memory bound"). ``--preset learned`` runs
+(``PRESETS["named_views"]["capacity"]``; docs/agent.md, "Memory bound"). ``--preset learned`` runs
 the learned default instead (``Agent.for_world(world)``: it reads only the bits, the command
 mask and the goal) with its own bound (``PRESETS["learned"]["capacity"]``).
 
@@ -91,8 +91,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--iterations", type=int, default=1_000_000)
     parser.add_argument("--sample-every", type=int, default=50_000)
-    parser.add_argument("--preset", choices=("best", "learned"), default="best",
-                        help="the agent: 'best' translated to this world (default), or the learned default")
+    parser.add_argument("--preset", choices=("named_views", "learned"), default="named_views",
+                        help="the agent: 'named_views' translated to this world (default), or the learned default")
     parser.add_argument("--capacity", type=int, default=None,
                         help="library capacity (default: the preset's; 0 = unbounded)")
     parser.add_argument("--seed", type=int, default=0)

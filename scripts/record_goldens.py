@@ -6,7 +6,7 @@
 
 Every preset of ``bc.agent.PRESETS`` that applies to a world runs on that world: ``paper`` and
 ``learned`` on the 14 suite worlds (``becca_cpp.worlds.SUITE``), ``two_rooms`` and the arm
-(``bc.ArmWorld``, subtask A); ``best`` only on the arm (it needs the Table I groups of
+(``bc.ArmWorld``, subtask A); ``named_views`` only on the arm (it needs the Table I groups of
 ArmWorld's layout). Each run is ``bc.run(world, agent, steps, seed=seed)`` -- the loop of the
 experiments -- on a world made with seed ``seed`` and an agent ``Agent.for_world(world,
 seed=seed, preset=preset)``.
@@ -61,9 +61,9 @@ def worlds() -> Tuple[str, ...]:
 
 
 def presets_for(world_name: str) -> Tuple[str, ...]:
-    """The presets of PRESETS that apply to ``world_name`` ("best" needs the arm's layout)."""
+    """The presets of PRESETS that apply to ``world_name`` ("named_views" needs the arm's layout)."""
     from becca_cpp.agent import PRESETS
-    return tuple(p for p in PRESETS if p != "best" or world_name in ("arm", "arm_goals"))
+    return tuple(p for p in PRESETS if p != "named_views" or world_name in ("arm", "arm_goals"))
 
 
 def cases(set_name: str) -> Iterator[Tuple[str, str, int, int]]:

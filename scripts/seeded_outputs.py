@@ -5,7 +5,7 @@
     python3 scripts/seeded_outputs.py compare before.npz after.npz
 
 ``save`` runs bc.run on ArmWorld seeds 0 and 1 (half the iterations on subtask A, half on B)
-with the paper agent, the context-projection agent of ``becca reach`` (slc), the "best"
+with the paper agent, the context-projection agent of ``becca reach`` (slc), the "named_views"
 preset (half as many iterations), the oracle and the random agent, and stores every command,
 goal reached, engine event, Planner decision and hand position, and the library sizes.
 ``compare`` exits with status 1 unless both files hold the same arrays, bit for bit.
@@ -27,8 +27,8 @@ def _agent(name: str, world, seed: int):
         return bc.Agent.for_world(world, seed=seed, preset="paper")
     if name == "slc":
         return bc.Agent.for_world(world, seed=seed, preset="paper", context="relative_fine", max_length=16)
-    if name == "best":
-        return bc.Agent.for_world(world, seed=seed, preset="best")
+    if name == "named_views":
+        return bc.Agent.for_world(world, seed=seed, preset="named_views")
     if name == "oracle":
         return baselines.OracleAgent(world)
     return baselines.RandomAgent(world.command_mask, seed=seed)
@@ -38,12 +38,12 @@ def save(path: str, iterations: int) -> None:
     import becca_cpp as bc
 
     arrays = {}
-    for name in ("paper", "slc", "best", "oracle", "random"):
+    for name in ("paper", "slc", "named_views", "oracle", "random"):
         for seed in (0, 1):
             world = bc.ArmWorld(seed=seed)
             world.set_task(bc.SUBTASK_A)
             agent = _agent(name, world, 100 + seed)
-            n = iterations // 2 if name == "best" else iterations
+            n = iterations // 2 if name == "named_views" else iterations
             first = bc.run(world, agent, n // 2, seed=seed)
             world.set_task(bc.SUBTASK_B)
             second = bc.run(world, agent, n - n // 2, reset=False, state=first.final_state)

@@ -75,7 +75,7 @@ CONTEXTS = {
 # "learned" preset has a page of its own under docs/lab/decisions/ (what, why, the numbers).
 #   "paper":   the paper's agent: whole states, goal-triggered storage only, direct plans only;
 #              no capacity (the paper names none).
-#   "best":    the arm's named-view agent: contexts and recording over Table I groups chosen by
+#   "named_views": the arm's named-view agent: contexts and recording over Table I groups chosen by
 #              name (relative_fine, joints), chained plans; needs ArmWorld's layout(). Capacity
 #              10,000 sequences, about twice what the paper's protocol stores on the arm
 #              (docs/lab/decisions/capacity.md).
@@ -89,7 +89,7 @@ CONTEXTS = {
 #              (capacity.md).
 PRESETS = {
     "paper": {},
-    "best": {"context": "relative_fine", "max_length": 16, "max_window": 5, "record_view": "joints", "chains": True,
+    "named_views": {"context": "relative_fine", "max_length": 16, "max_window": 5, "record_view": "joints", "chains": True,
              "capacity": 10_000},
     "learned": {"learned_context": "default", "max_length": 16, "replan": True, "capacity": 50_000,
                 "record": True, "max_window": 5, "chains": True, "chain_cache": True, "chain_backoff": 16,
@@ -97,6 +97,9 @@ PRESETS = {
                 "exploration": ExplorationSchedule(start=0.3, end=0.0, half_life=2000.0), "weaken_factor": 0.1,
                 "coarse_record_view": "default", "goal_replay": "default"},
 }
+
+# Former preset names: for_world names the new one; agent files that hold an old one load.
+RENAMED_PRESETS = {"best": "named_views"}
 
 # The rules of the "learned" preset's parts. Each key and default is defined once, in C++
 # (becca::agent::LearnedContextConfig::learned(), CoarseRecordViewConfig, GoalReplayConfig), and
@@ -290,7 +293,7 @@ class Agent:
         ``chain_cache``). Unknown names raise ValueError, and so does a name given both flat
         and in its group. Chains and recording are off in this constructor (the paper's agent); with
         whole states they did not help on the arm, with a ``record_view`` they do, and
-        :meth:`for_world`'s "best" preset turns them on for the arm (docs/agent.md,
+        :meth:`for_world`'s "named_views" preset turns them on for the arm (docs/agent.md,
         "Defaults and presets"); on small worlds whose states recur they help as they are.
         :meth:`for_world`'s default ("learned") turns both on over whole states, beside
         ``learned_context`` and the Planner's ``replan``, with the Planner's ``chain_cache`` and
@@ -555,7 +558,7 @@ class Agent:
         override its entries. "auto" (the default) is "learned" on every world: the agent that
         learns from the bits alone (n_bits, command_mask, the goal and the state stream; no
         ``layout()``, no group names; docs/agent.md, "The default agent"). "paper" is the
-        paper's agent; "best" (the arm's named masks, the former arm default) needs a world
+        paper's agent; "named_views" (the arm's named masks, the former arm default) needs a world
         with ArmWorld's groups (else ValueError). The chosen name is kept as ``agent.preset``.
 
         ``params`` are the constructor's keywords, flat or grouped (``engine={...}``,
@@ -612,12 +615,14 @@ class Agent:
     @staticmethod
     def _resolve_preset(world, preset) -> str:
         """The preset name for_world applies: "auto" becomes "learned" (the data-driven default)."""
+        if preset in RENAMED_PRESETS:
+            raise ValueError(f"preset: {preset!r} is now called {RENAMED_PRESETS[preset]!r}")
         if preset not in PRESETS and preset != "auto":
             raise ValueError(f"preset: unknown name {preset!r}; choose from auto, {', '.join(PRESETS)}")
-        if preset == "best":
+        if preset == "named_views":
             layout = getattr(world, "layout", None)
             if not callable(layout) or not callable(getattr(world, "group", None)):
-                raise ValueError(f"preset 'best': {type(world).__name__} has no layout()/group() with the arm's "
+                raise ValueError(f"preset 'named_views': {type(world).__name__} has no layout()/group() with the arm's "
                                  "groups; use preset='auto' (the learned default) on other worlds")
         # "auto" is the data-driven agent on every world: it reads no layout and no group name.
         return "learned" if preset == "auto" else preset
@@ -800,6 +805,7 @@ class Agent:
                 raise ValueError(f"agent state: 'last_event' must be None or one of {', '.join(ENGINE_EVENTS)}, "
                                  f"got {last_event!r}")
             preset = state["preset"]
+            preset = RENAMED_PRESETS.get(preset, preset) if isinstance(preset, str) else preset  # older files
             if preset is not None and (not isinstance(preset, str) or preset not in PRESETS):
                 raise ValueError(f"agent state: 'preset' must be None or one of {', '.join(PRESETS)}, got {preset!r}")
             parts = state["parts"]

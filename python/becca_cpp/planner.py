@@ -170,7 +170,7 @@ class Planner(PythonPlanner):
         evidence for than against".
     chains : bool, default False
         Look for chained plans when no direct plan is good enough (see above). Off by default,
-        which keeps the paper's Planner; ``Agent.for_world``'s "best" preset (the arm's
+        which keeps the paper's Planner; ``Agent.for_world``'s "named_views" preset (the arm's
         default) turns it on, with continual recording over a view of the state that recurs
         (docs/agent.md, "Presets"; measurements: docs/lab/rounds/round00.md, "Defaults and presets"): without such a view it changed nothing on the arm.
     max_hops : int >= 1, default 3

@@ -271,10 +271,10 @@ _REACH = (
 
 def _goals_view(chains: bool):
     def make(world, seed, **overrides):
-        agent = bc.Agent.for_world(world, seed=seed, preset="best", **{"chains": chains, **overrides})
-        return agent, {"preset": "best", "chains": chains, "record": True,
-                       "record_view": bc.agent.PRESETS["best"]["record_view"],
-                       "context": bc.agent.PRESETS["best"]["context"], "planner": repr(agent.planner),
+        agent = bc.Agent.for_world(world, seed=seed, preset="named_views", **{"chains": chains, **overrides})
+        return agent, {"preset": "named_views", "chains": chains, "record": True,
+                       "record_view": bc.agent.PRESETS["named_views"]["record_view"],
+                       "context": bc.agent.PRESETS["named_views"]["context"], "planner": repr(agent.planner),
                        "observation": "whole state", "recording": dict(agent.engine.recording),
                        "engine": _engine_parameters(agent)}
     return make
@@ -326,7 +326,7 @@ _GOALS = (
               "the same coarse view, with recording, without chains", _goals_sl(False, True),
               stream=106, family="sl", cost_ms=0.065),
     AgentSpec("slchain_view", "S-Learning, joints recording view, chains",
-              "S-Learning preset \"best\": recording windows over the coarse joint angles (record_view "
+              "S-Learning preset \"named_views\": recording windows over the coarse joint angles (record_view "
               "joints) with the reach experiment's context projection, with chained plans (beyond the "
               "paper; the best measured)", _goals_view(True), stream=107, family="sl", cost_ms=0.78),
     AgentSpec("sl_view", "S-Learning, joints recording view, no chains",

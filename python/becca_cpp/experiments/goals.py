@@ -34,7 +34,7 @@ same agent as ``becca reach``'s ``default``), ``slchain`` (S-Learning with chain
 ``qlearning`` (tabular Q-learning, the table learned in the learning period kept, its reward
 switched to the new goal), and ``slchain_coarse`` / ``sl_coarse``: S-Learning that sees only a
 coarse view of the state (:data:`COARSE_VIEW`, Agent ``observation_mask``; beyond the paper),
-with recording, with and without chains; ``slchain_view`` / ``sl_view``: ``preset="best"``,
+with recording, with and without chains; ``slchain_view`` / ``sl_view``: ``preset="named_views"``,
 recording windows over the coarse joint angles (``record_view="joints"``) with ``becca reach``'s
 context projection, with and without chains (beyond the paper; the best measured). The agents
 are entries of the registry :mod:`.agents` (experiment ``"goals"``).
@@ -73,7 +73,7 @@ __all__ = ["AGENTS", "AGENT_LABELS", "NOVEL_GOALS", "GoalsProtocol", "GoalsJob",
 
 # The agents (labels, factories, seed streams) are entries of the registry (.agents,
 # experiment "goals"); the names below are views of it. The *_view agents (beyond the paper)
-# are Agent.for_world(preset="best"): they see the whole state, record windows of up to 5
+# are Agent.for_world(preset="named_views"): they see the whole state, record windows of up to 5
 # states over the coarse joint angles (record_view "joints") and use the context projection
 # of `becca reach`'s slc agent; sl_view has chains turned off.
 AGENTS = agent_names("goals")

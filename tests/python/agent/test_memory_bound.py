@@ -11,10 +11,10 @@ def test_the_default_agent_bounds_its_library_on_every_world():
     assert agent.engine.params["capacity"] == PRESETS["learned"]["capacity"] == 50_000
 
 
-def test_the_best_preset_bounds_its_library():
+def test_the_named_views_preset_bounds_its_library():
     world = bc.ArmWorld(seed=0)
-    agent = bc.Agent.for_world(world, seed=0, preset="best")
-    assert agent.engine.params["capacity"] == PRESETS["best"]["capacity"] == 10_000
+    agent = bc.Agent.for_world(world, seed=0, preset="named_views")
+    assert agent.engine.params["capacity"] == PRESETS["named_views"]["capacity"] == 10_000
 
 
 def test_the_papers_agent_keeps_an_unlimited_library():

@@ -192,10 +192,10 @@ def test_with_never_repeating_detail_bits_only_a_view_lets_recording_and_chains_
 
 # --- Presets --------------------------------------------------------------------------------
 
-def test_for_world_best_preset_on_the_arm_is_the_named_mask_configuration():
+def test_for_world_named_views_preset_on_the_arm_is_the_named_mask_configuration():
     arm = bc.ArmWorld(seed=0)
-    agent = bc.Agent.for_world(arm, seed=0, preset="best")
-    assert agent.preset == "best"
+    agent = bc.Agent.for_world(arm, seed=0, preset="named_views")
+    assert agent.preset == "named_views"
     assert agent.planner.chains is True
     assert agent.engine.library.max_length == 16
     assert agent.context_mask is not None and agent.context_mask.sum() > 0
@@ -204,7 +204,7 @@ def test_for_world_best_preset_on_the_arm_is_the_named_mask_configuration():
     paper = bc.Agent.for_world(arm, seed=0, preset="paper")
     assert paper.preset == "paper" and paper.planner.chains is False and paper.context_mask is None
     assert paper.record_view is None and paper.engine.recording["record"] is False
-    override = bc.Agent.for_world(arm, seed=0, preset="best", chains=False, max_length=5)
+    override = bc.Agent.for_world(arm, seed=0, preset="named_views", chains=False, max_length=5)
     assert override.planner.chains is False and override.engine.library.max_length == 5
     assert override.record_view is not None
 
@@ -213,7 +213,7 @@ def test_presets_on_a_world_without_the_arm_groups():
     grid = Grid()
     assert bc.Agent.for_world(grid, seed=0).preset == "learned"
     with pytest.raises(ValueError, match="layout"):
-        bc.Agent.for_world(grid, preset="best")
+        bc.Agent.for_world(grid, preset="named_views")
     with pytest.raises(ValueError, match="preset"):
         bc.Agent.for_world(grid, preset="fastest")
     assert bc.Agent(grid.n_bits, grid.command_mask, grid.goal_mask()).preset is None

@@ -104,7 +104,7 @@ def test_cli_rejects_an_out_path_that_is_a_file(tmp_path, capsys):
 
 def test_the_default_agent_reaches_novel_goals_sooner_and_more_often_than_random():
     """A short seeded version of `becca goals` (scale 0.2: 1,000 learning iterations, 400 per
-    goal, world seed 0): the Agent's default on the arm (preset "best", agent slchain_view)
+    goal, world seed 0): the Agent's default on the arm (preset "named_views", agent slchain_view)
     against random exploration on the same worlds and start postures. The full run's
     difference (docs/results.md) must show already: a lower median first reach and several
     times more reaches."""
