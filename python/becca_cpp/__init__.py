@@ -54,7 +54,13 @@ _SUBMODULES = ("agent", "arm", "baselines", "cli", "commands", "experiments", "f
 _MOVED = {"drawing": "becca_cpp.arm.drawing"}
 
 
+# Names of optional submodules, reachable from the top (bc.SLearner needs gymnasium).
+_LAZY = {"SLearner": "gym"}
+
+
 def __getattr__(name):
+    if name in _LAZY:
+        return getattr(_importlib.import_module(f"{__name__}.{_LAZY[name]}"), name)
     if name in _SUBMODULES:
         return _importlib.import_module(f"{__name__}.{name}")
     if name in _MOVED:
@@ -63,4 +69,4 @@ def __getattr__(name):
 
 
 def __dir__():
-    return sorted(set(globals()) | set(_SUBMODULES))
+    return sorted(set(globals()) | set(_SUBMODULES) | set(_LAZY))

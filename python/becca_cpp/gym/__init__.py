@@ -9,6 +9,8 @@ environment as a World for the S-Learning Agent (docs/gym.md).
 - :class:`GymWorld`: wraps a Gymnasium environment as a :class:`becca_cpp.World` (the protocol
   :func:`becca_cpp.run` and :class:`becca_cpp.Agent` use): observations, reward and episode
   end encoded as bits, actions as command bits.
+- :class:`SLearner`: the default agent on a Gymnasium environment behind stable-baselines3's
+  calls (``learn``, ``predict``, ``save``, ``load``).
 
 Needs the optional dependency gymnasium (``pip install ".[gym]"`` in a checkout). Importing this
 module registers the environment id; ``gymnasium.make("becca_cpp.gym:becca_cpp/ArmReach-v0")``
@@ -29,8 +31,9 @@ except ImportError as error:  # pragma: no cover - exercised only without gymnas
 from ..arm.gym_env import ArmReachEnv
 from ..arm.gym_vector_env import ArmReachVectorEnv, sb3_vec_env
 from .gym_world import GymWorld
+from .slearner import SLearner
 
-__all__ = ["ArmReachEnv", "ArmReachVectorEnv", "sb3_vec_env", "GymWorld", "register_envs", "ARM_REACH_ID"]
+__all__ = ["ArmReachEnv", "ArmReachVectorEnv", "sb3_vec_env", "GymWorld", "SLearner", "register_envs", "ARM_REACH_ID"]
 
 #: The registered id of :class:`ArmReachEnv` (with a 200-step TimeLimit).
 ARM_REACH_ID = "becca_cpp/ArmReach-v0"
