@@ -8,6 +8,8 @@ Subcommands:
   after a learning period on the arm; see :mod:`becca_cpp.experiments.goals`.
 - ``becca sweep``: seeds x agents x parameters from a sweep file, tuned on tuning seeds and
   tested on held-out ones, on a process pool or Ray; see :mod:`becca_cpp.sweep`.
+- ``becca bench-gym``: the standard Gymnasium tasks at 10^5 steps against tabular Q-learning,
+  DQN and PPO; see :mod:`becca_cpp.experiments.bench_gym`.
 
 Each subcommand is an ``add_<name>_parser(subparsers)`` function that registers its options
 and a ``run`` callable; adding a command means adding one such function to ``SUBCOMMANDS``
@@ -319,7 +321,79 @@ def _run_sweep(args, argv) -> int:
     return 0
 
 
-SUBCOMMANDS = (add_reach_parser, add_goals_parser, add_sweep_parser)
+def _names_from(known, what: str):
+    """An argparse type: a comma-separated list of names from ``known`` (or "all")."""
+    def parse(text: str) -> List[str]:
+        names = [t.strip() for t in text.split(",") if t.strip()]
+        if names == ["all"]:
+            return list(known)
+        bad = [n for n in names if n not in known]
+        if not names or bad:
+            raise argparse.ArgumentTypeError(f"unknown {what} {bad[0] if bad else text!r}; choose from "
+                                             f"{', '.join(known)}, all, or a comma-separated list")
+        return list(dict.fromkeys(names))
+    return parse
+
+
+def add_bench_gym_parser(subparsers) -> None:
+    from .experiments import bench_gym
+
+    p = add_command(
+        subparsers, "bench-gym", help="the standard Gymnasium tasks at 10^5 steps against Q-learning, DQN, PPO",
+        description="Run the default S-Learning agent, tabular Q-learning on the signed reward, random actions "
+                    "and (with --agents) stable-baselines3 DQN and PPO on the standard Gymnasium tasks, each "
+                    "for the same budget of environment steps; report the return per episode over the last 10%% "
+                    "of the budget and the steps to the task's threshold (docs/results.md, \"Standard tasks\").",
+        epilog="Example: becca bench-gym --tasks cartpole,frozenlake --seeds 2 --budget 20000")
+    p.add_argument("--tasks", type=_names_from(tuple(bench_gym.TASKS), "task"), default=list(bench_gym.TASKS),
+                   metavar="LIST", help=f"comma-separated tasks or all (default all: {', '.join(bench_gym.TASKS)})")
+    p.add_argument("--agents", type=_names_from(bench_gym.AGENTS, "agent"), default=["default", "qlearning", "random"],
+                   metavar="LIST", help=f"comma-separated agents or all ({', '.join(bench_gym.AGENTS)}; default "
+                                        "default,qlearning,random; dqn and ppo need the rl extra)")
+    p.add_argument("--seeds", type=_seed_count, default=10, metavar="N", help="seeds per agent (default 10)")
+    p.add_argument("--deep-seeds", type=_seed_count, default=5, metavar="N",
+                   help="seeds for dqn and ppo, the first N of the seeds (default 5)")
+    p.add_argument("--first-seed", type=_first_seed, default=10, metavar="S",
+                   help="first seed (default 10: the seeds no tuning saw)")
+    p.add_argument("--budget", type=_positive_int, default=bench_gym.BUDGET, metavar="STEPS",
+                   help=f"environment steps per run (default {bench_gym.BUDGET:,})")
+    p.add_argument("--workers", type=_workers, default=2, metavar="N", help="worker processes (default 2)")
+    _add_output_options(p, "bench-gym-results")
+    p.set_defaults(run=_run_bench_gym, parser=p)
+
+
+def _run_bench_gym(args, argv) -> int:
+    import json
+
+    from .experiments import bench_gym
+    from .results.folders import staged_output_folder
+    from .results.pool import run_jobs
+
+    if any(a in bench_gym.DEEP_AGENTS for a in args.agents):
+        from .experiments.deep_rl import missing_requirements
+        missing = missing_requirements()
+        if missing:
+            raise ImportError(missing)
+    seeds = [args.first_seed + i for i in range(args.seeds)]
+    jobs = [(t, a, s, args.budget) for t in args.tasks for a in args.agents
+            for s in (seeds[:args.deep_seeds] if a in bench_gym.DEEP_AGENTS else seeds)]
+    with staged_output_folder(args.out, args.force) as folder:
+        records = run_jobs(bench_gym.run_job, jobs, args.workers, 0, "bench-gym", progress=False, nice=10,
+                           on_result=lambda r: print(f"  {r['task']} {r['agent']} {r['seed']}: "
+                                                     f"{r['seconds']:.1f} s", file=sys.stderr))
+        summary = bench_gym.summarize(records)
+        text = bench_gym.table(summary, args.agents)
+        (folder / "records.json").write_text(json.dumps(records))
+        (folder / "summary.json").write_text(json.dumps(
+            {"experiment": "bench-gym", "command": "becca " + " ".join(argv), "budget": args.budget,
+             "seeds": seeds, "deep_seeds": seeds[:args.deep_seeds], "summary": summary}, indent=1))
+        (folder / "table.md").write_text(text + "\n")
+    print(text)
+    print(f"command: becca {' '.join(argv)}")
+    return 0
+
+
+SUBCOMMANDS = (add_reach_parser, add_goals_parser, add_sweep_parser, add_bench_gym_parser)
 
 
 def build_parser() -> argparse.ArgumentParser:
