@@ -349,7 +349,8 @@ def add_bench_gym_parser(subparsers) -> None:
                    metavar="LIST", help=f"comma-separated tasks or all (default all: {', '.join(bench_gym.TASKS)})")
     p.add_argument("--agents", type=_names_from(bench_gym.AGENTS, "agent"), default=["default", "qlearning", "random"],
                    metavar="LIST", help=f"comma-separated agents or all ({', '.join(bench_gym.AGENTS)}; default "
-                                        "default,qlearning,random; dqn and ppo need the rl extra)")
+                                        "default,qlearning,random; the deep-RL agents need the rl extra and run "
+                                        "on the tasks they are peers for: dqn and ppo, sac and td3 on reacher)")
     p.add_argument("--seeds", type=_seed_count, default=10, metavar="N", help="seeds per agent (default 10)")
     p.add_argument("--deep-seeds", type=_seed_count, default=5, metavar="N",
                    help="seeds for dqn and ppo, the first N of the seeds (default 5)")
@@ -375,7 +376,9 @@ def _run_bench_gym(args, argv) -> int:
         if missing:
             raise ImportError(missing)
     seeds = [args.first_seed + i for i in range(args.seeds)]
+    # A deep-RL agent runs on the tasks it is a peer for (DQN and PPO; SAC and TD3 on Reacher).
     jobs = [(t, a, s, args.budget) for t in args.tasks for a in args.agents
+            if a not in bench_gym.DEEP_AGENTS or a in bench_gym.TASKS[t].peers
             for s in (seeds[:args.deep_seeds] if a in bench_gym.DEEP_AGENTS else seeds)]
     with staged_output_folder(args.out, args.force) as folder:
         records = run_jobs(bench_gym.run_job, jobs, args.workers, 0, "bench-gym", progress=False, nice=10,

@@ -25,6 +25,8 @@ Agents:
 - ``dqn``, ``ppo``: stable-baselines3 on the environment's own observations (one-hot for a
   Discrete one) and the same discrete actions, with the RL Zoo's hyper-parameters for the task
   where the Zoo has them (:data:`ZOO`), else SB3's defaults. They need the ``rl`` extra.
+- ``sac``, ``td3``: the same for Reacher, on its continuous torques (its peers instead of DQN
+  and PPO; ``GymTask.peers``). Reacher needs ``mujoco`` (and Gymnasium's ``imageio``).
 
 The metric and the rule were fixed before any run (docs/results.md, "Standard tasks").
 """
@@ -54,8 +56,14 @@ class GymTask:
     env_id: str
     make_kwargs: Dict[str, Any] = field(default_factory=dict)
     world_options: Dict[str, Any] = field(default_factory=dict)  # GymWorld keywords (bins, goal, hazards, ...)
-    torques: Optional[Tuple[float, ...]] = None   # a Box action as these discrete values (Pendulum)
-    upright_goal: bool = False                     # Pendulum: the goal is the top cos bin
+    # A Box action as these values on each of its dimensions, every combination one discrete
+    # action (Pendulum: 3 torques; Reacher: each joint's torque -1, 0 or +1, 9 actions). The
+    # deep peers of a continuous task (SAC, TD3) act on the Box itself.
+    actions: Optional[Tuple[float, ...]] = None
+    # The goal is the top bin of this observation group (None: the world's goal_mask()).
+    goal_group: Optional[str] = None
+    reach_within: Optional[float] = None           # Reacher: append "fingertip within this of the target"
+    peers: Tuple[str, ...] = ("dqn", "ppo")        # the deep-RL agents this task is run with
     what: str = ""
 
 
@@ -65,8 +73,8 @@ CARTPOLE_BOUNDS = {"bins": 10, "low": [-2.4, -3.0, -0.21, -3.0], "high": [2.4, 3
 TASKS: Dict[str, GymTask] = {t.name: t for t in (
     GymTask("cartpole", "CartPole-v1", {}, {**CARTPOLE_BOUNDS, "goal": None, "hazards": ("terminated",)},
             what="balance; hazard: the fall (an episode end by termination)"),
-    GymTask("pendulum", "Pendulum-v1", {}, {}, torques=(-2.0, 0.0, 2.0), upright_goal=True,
-            what="swing up and hold; goal: cos(angle) in the top bin; torques -2, 0, +2"),
+    GymTask("pendulum", "Pendulum-v1", {}, {}, actions=(-2.0, 0.0, 2.0), goal_group="observation[0]",
+            what="swing up and hold; goal: cos(angle) in the top bin (> 0.8); torques -2, 0, +2"),
     GymTask("mountaincar", "MountainCar-v0", {}, {"goal": ("terminated",)}, what="goal: the flag"),
     GymTask("acrobot", "Acrobot-v1", {}, {"goal": ("terminated",)}, what="goal: the tip above the line"),
     GymTask("taxi", "Taxi-v4", {}, {"hazards": (("below", -1.0),)},
@@ -77,10 +85,19 @@ TASKS: Dict[str, GymTask] = {t.name: t for t in (
             what="4x4, slippery; goal: the goal tile; hazard: a hole"),
     GymTask("frozenlake8", "FrozenLake-v1", {"map_name": "8x8", "is_slippery": True}, {"hazards": ("terminated",)},
             what="8x8, slippery; goal: the goal tile; hazard: a hole"),
+    # Observation: cos and sin of both joints (within +-1), the target (+-0.2 m), the joint
+    # velocities (unbounded: +-10 rad/s, faster falls in the end bins), fingertip minus target
+    # (+-0.4 m), then the appended flag "within 2 cm" (2 bins; its top bin is the goal).
+    GymTask("reacher", "Reacher-v5", {},
+            {"bins": (10,) * 10 + (2,), "low": [-1, -1, -1, -1, -0.2, -0.2, -10, -10, -0.4, -0.4, 0],
+             "high": [1, 1, 1, 1, 0.2, 0.2, 10, 10, 0.4, 0.4, 1]},
+            actions=(-1.0, 0.0, 1.0), goal_group="observation[10]", reach_within=0.02, peers=("sac", "td3"),
+            what="the paper's task on MuJoCo: a two-link arm reaching a target; goal: the fingertip within "
+                 "2 cm; each joint's torque -1, 0 or +1"),
 )}
 
-AGENTS = ("default", "qlearning", "random", "dqn", "ppo")
-DEEP_AGENTS = ("dqn", "ppo")
+AGENTS = ("default", "qlearning", "random", "dqn", "ppo", "sac", "td3")
+DEEP_AGENTS = ("dqn", "ppo", "sac", "td3")
 
 # The RL Zoo's hyper-parameters (DLR-RM/rl-baselines3-zoo, hyperparams/dqn.yml and ppo.yml) for
 # the tasks it has. "lin_X" there is a schedule falling linearly from X to 0; n_envs and
@@ -106,6 +123,10 @@ ZOO: Dict[Tuple[str, str], Dict[str, Any]] = {
     # three torques every agent has, so gSDE (use_sde, sde_sample_freq) does not apply.
     ("ppo", "Pendulum-v1"): dict(n_envs=4, n_steps=1024, gae_lambda=0.95, gamma=0.9, n_epochs=10, ent_coef=0.0,
                                  learning_rate=1e-3, clip_range=0.2),
+    # The Zoo's MuJoCo defaults (its sac.yml / td3.yml "mujoco-defaults"): 10,000 random steps
+    # first; TD3 with Gaussian action noise of SD 0.1.
+    ("sac", "Reacher-v5"): dict(learning_starts=10_000),
+    ("td3", "Reacher-v5"): dict(learning_starts=10_000, action_noise_std=0.1),
 }
 
 
@@ -149,26 +170,60 @@ class _Recorder:
         return Recorder(env)
 
 
-def _discrete_torques(env, torques):
+def _discrete_actions(env, values):
+    """A Box action space as Discrete(len(values) ** dims): action i sets dimension d to
+    ``values[(i // len(values) ** (dims - 1 - d)) % len(values)]``."""
     gymnasium = _gymnasium()
+    dims = int(np.prod(env.action_space.shape))
+    table = np.array(np.meshgrid(*[values] * dims, indexing="ij"), dtype=np.float32).reshape(dims, -1).T
 
-    class Torques(gymnasium.ActionWrapper):
+    class Discretized(gymnasium.ActionWrapper):
         def __init__(self, inner):
             super().__init__(inner)
-            self.action_space = gymnasium.spaces.Discrete(len(torques))
+            self.action_space = gymnasium.spaces.Discrete(len(table))
 
         def action(self, action):
-            return np.array([torques[int(action)]], dtype=np.float32)
+            return table[int(action)].reshape(env.action_space.shape)
 
-    return Torques(env)
+    return Discretized(env)
 
 
-def make_env(task: GymTask):
-    """The task's environment, with its discrete torques, under a recorder."""
-    env = _gymnasium().make(task.env_id, **task.make_kwargs)
-    if task.torques is not None:
-        env = _discrete_torques(env, task.torques)
-    return _Recorder(env)
+def _within_flag(env, radius: float):
+    """Appends 1.0 to the observation when its last two entries (fingertip minus target) are
+    within ``radius``, else 0.0 (Reacher: the goal as a sensor)."""
+    gymnasium = _gymnasium()
+    space = env.observation_space
+    low = np.append(space.low, 0.0).astype(space.dtype)
+    high = np.append(space.high, 1.0).astype(space.dtype)
+
+    class WithinFlag(gymnasium.ObservationWrapper):
+        def __init__(self, inner):
+            super().__init__(inner)
+            self.observation_space = gymnasium.spaces.Box(low, high, dtype=space.dtype)
+
+        def observation(self, observation):
+            within = float(np.hypot(observation[-2], observation[-1]) < radius)
+            return np.append(observation, within).astype(space.dtype)
+
+    return WithinFlag(env)
+
+
+def make_env(task: GymTask, continuous: bool = False):
+    """The task's environment under a recorder, with its discrete actions unless
+    ``continuous`` (the deep peers of a continuous task), and its goal flag."""
+    env = _Recorder(_gymnasium().make(task.env_id, **task.make_kwargs))
+    if task.actions is not None and not continuous:
+        env = _discrete_actions(env, task.actions)
+    if task.reach_within is not None:
+        env = _within_flag(env, task.reach_within)
+    return env
+
+
+def _recorder(env):
+    """The recorder under ``env``'s wrappers."""
+    while not hasattr(env, "episode_ends"):
+        env = env.env
+    return env
 
 
 def make_world(task: GymTask, env, seed: int):
@@ -177,10 +232,10 @@ def make_world(task: GymTask, env, seed: int):
 
     world = GymWorld(env, seed=seed, **task.world_options)
     goal = None
-    if task.upright_goal:
-        # Observation (cos, sin, angular velocity) in 10 bins each: bin 9 of cos is cos > 0.8.
+    if task.goal_group is not None:
+        group = world.group(task.goal_group)
         goal = np.zeros(world.n_bits, dtype=bool)
-        goal[9] = True
+        goal[group.stop - 1] = True
     return world, goal
 
 
@@ -246,18 +301,20 @@ def _schedule(value):
 
 def _deep_model(name: str, task: GymTask, seed: int, budget: int):
     """The SB3 model and the recorder of its (first) environment."""
-    from stable_baselines3 import DQN, PPO
+    import stable_baselines3 as sb3
+    from stable_baselines3.common.noise import NormalActionNoise
     from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
     params = dict(ZOO.get((name, task.env_id), {}))
     n_envs = int(params.pop("n_envs", 1))
     normalize = bool(params.pop("normalize", False))
+    noise = params.pop("action_noise_std", None)
     recorders = []
 
     def factory(i):
         def make():
-            env = make_env(task)
-            recorders.append(env)
+            env = make_env(task, continuous=name in ("sac", "td3"))
+            recorders.append(_recorder(env))
             return env
         return make
 
@@ -265,7 +322,10 @@ def _deep_model(name: str, task: GymTask, seed: int, budget: int):
     vec_env.seed(seed)
     env = VecNormalize(vec_env) if normalize else vec_env
     params = {k: _schedule(v) for k, v in params.items()}
-    cls = DQN if name == "dqn" else PPO
+    if noise is not None:
+        dims = int(np.prod(env.action_space.shape))
+        params["action_noise"] = NormalActionNoise(np.zeros(dims), float(noise) * np.ones(dims))
+    cls = {"dqn": sb3.DQN, "ppo": sb3.PPO, "sac": sb3.SAC, "td3": sb3.TD3}[name]
     model = cls("MlpPolicy", env, seed=seed, verbose=0, device="cpu", **params)
     return model, recorders
 
@@ -292,14 +352,16 @@ def run_job(job) -> dict:
         steps = sum(len(r.rewards) for r in recorders)
     else:
         env = make_env(task)
+        recorder = _recorder(env)
         world, goal = make_world(task, env, seed)
         from .agents import derive_seed, name_stream
 
         controller = _sl_agent(agent, world, goal, derive_seed(seed, name_stream(agent)))
         state = world.reset(seed=seed)
-        while len(env.rewards) < budget:
+        while len(recorder.rewards) < budget:
             state = world.step(controller.step(state))
-        returns, ends, upright, steps = env.episode_returns, env.episode_ends, env.upright, len(env.rewards)
+        returns, ends, upright = recorder.episode_returns, recorder.episode_ends, recorder.upright
+        steps = len(recorder.rewards)
     record = {"task": task_name, "agent": agent, "seed": int(seed), "budget": int(budget), "steps": int(steps),
               "episode_returns": [float(r) for r in returns], "episode_ends": [int(e) for e in ends],
               "seconds": time.perf_counter() - started}

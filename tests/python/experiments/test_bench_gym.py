@@ -83,4 +83,23 @@ def test_cli_refuses_unknown_names():
     with pytest.raises(SystemExit):
         cli.main(["bench-gym", "--tasks", "nope"])
     with pytest.raises(SystemExit):
-        cli.main(["bench-gym", "--agents", "sac"])
+        cli.main(["bench-gym", "--agents", "a2c"])
+
+
+def test_discrete_actions_cover_every_combination():
+    gymnasium = pytest.importorskip("gymnasium")
+    env = bench_gym._discrete_actions(gymnasium.make("Pendulum-v1"), (-2.0, 0.0, 2.0))
+    assert env.action_space.n == 3
+    assert [float(env.action(i)[0]) for i in range(3)] == [-2.0, 0.0, 2.0]
+
+
+def test_reacher_runs_when_mujoco_is_there():
+    pytest.importorskip("mujoco")
+    pytest.importorskip("imageio")
+    task = bench_gym.TASKS["reacher"]
+    env = bench_gym.make_env(task)
+    assert env.action_space.n == 9 and env.observation_space.shape == (11,)
+    world, goal = bench_gym.make_world(task, env, 0)
+    assert goal.sum() == 1 and goal[world.group("observation[10]").stop - 1]
+    record = bench_gym.run_job(("reacher", "random", 10, 300))
+    assert record["steps"] == 300 and record["episode_ends"] == [50, 100, 150, 200, 250, 300]
