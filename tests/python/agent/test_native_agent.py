@@ -132,7 +132,7 @@ def test_bad_input_is_a_value_error():
     world = _world("corridor", 0)
     mask, goal = world.command_mask, world.goal_mask()
     with pytest.raises(ValueError, match="preset"):
-        _core.NativeAgent(int(world.n_bits), mask, goal, seed=1, preset="best")
+        _core.NativeAgent(int(world.n_bits), mask, goal, seed=1, preset="named_views")
     with pytest.raises(ValueError, match="seed"):
         _core.NativeAgent(int(world.n_bits), mask, goal, seed=-1)
     with pytest.raises(ValueError, match="commands"):
@@ -182,12 +182,12 @@ def test_uninitialised_object_and_threads():
     assert agent.steps == 1000
 
 
-def test_arm_best_preset_through_the_config():
-    # Python's "best" preset (context projection over relative_fine, recording over the joints'
+def test_arm_named_views_preset_through_the_config():
+    # Python's "named_views" preset (context projection over relative_fine, recording over the joints'
     # view, chains) has no C++ preset; its parts are AgentConfig fields, given here over "paper".
     seed = 10
     world = _world("arm", seed)
-    python = bc.Agent.for_world(world, seed=seed, preset="best")
+    python = bc.Agent.for_world(world, seed=seed, preset="named_views")
     native = _core.NativeAgent(int(world.n_bits), world.command_mask, python.goal, seed=seed, preset="paper",
                                commands=python.commands, context_mask=python.context_mask,
                                record_view=python.record_view,
