@@ -52,7 +52,9 @@ class CeilingAgent:
     plan ended without the reach it predicted. Plans are kept under the arm's state rounded to
     ``memo_resolution`` (rad, rad/s) and the target: once the arm is in a cycle the states
     recur to 1e-14, and a repeat costs a look-up. If the deepest search finds no reaching
-    sequence, the agent issues the equilibrium planner's command (counted in ``fallbacks``).
+    sequence, the agent issues the equilibrium planner's command (counted in ``fallbacks``);
+    that outcome is kept in the memo too, so a cycle with a reach longer than ``max_depth``
+    (the `changes` protocol's R20 takes 5 movements) does not repeat the failed search.
 
     Counters (``stats``): ``searches``, ``memo_hits``, ``simulated`` (movements simulated by
     the searches), ``mispredicted`` (plans that ended without their reach), ``fallbacks``,
@@ -231,18 +233,18 @@ class CeilingAgent:
             self.stats["mispredicted"] += 1  # the plan ran out without its reach
         node = self._real_state()
         key = self._key(node, target)
-        plan = self._memo.get(key)
-        if plan is None:
+        if key in self._memo:
+            plan = self._memo[key]
+            self.stats["memo_hits"] += 1
+        else:
             plan = self.search(node, target, next_target)
-            if plan is None:
-                self.stats["fallbacks"] += 1
-                self._plan, self._plan_target, self._planned = [], target, False
-                return self._planner.step(state)
             if len(self._memo) >= self.memo_size:
                 self._memo.clear()
-            self._memo[key] = plan
-        else:
-            self.stats["memo_hits"] += 1
+            self._memo[key] = plan  # None too: a search that found nothing is not repeated
+        if plan is None:
+            self.stats["fallbacks"] += 1
+            self._plan, self._plan_target, self._planned = [], target, False
+            return self._planner.step(state)
         self._plan, self._plan_target, self._planned = list(plan[1:]), target, True
         return self.commands[plan[0]].copy()
 

@@ -70,6 +70,20 @@ def test_ceiling_reaches_every_third_movement_in_A_and_replans_rarely():
     assert agent.stats["searches"] < 20 and agent.stats["memo_hits"] > 150
 
 
+def test_a_failed_search_is_kept_in_the_memo():
+    # max_depth 1 cannot reach A's first target from the start posture: the first step searches
+    # and falls back to the equilibrium planner; asked again from the same state, the agent looks
+    # the failure up instead of searching again, and issues the same command.
+    world = bc.ArmWorld(seed=10)
+    world.reset(seed=10)
+    agent = CeilingAgent(world, max_depth=1)
+    first = agent.step(world.state)
+    assert agent.stats == {**agent.stats, "searches": 1, "fallbacks": 1, "memo_hits": 0}
+    second = agent.step(world.state)
+    assert agent.stats["searches"] == 1 and agent.stats["fallbacks"] == 2 and agent.stats["memo_hits"] == 1
+    np.testing.assert_array_equal(first, second)
+
+
 def test_elbow_gap_and_the_bound():
     world = bc.ArmWorld()
     gap_a = math.degrees(elbow_gap(world, *bc.SUBTASK_A))
