@@ -37,6 +37,9 @@ VARIANTS = {
     "maxf09": {"learned_context": {**LEARNED_CONTEXT, "max_frequency": 0.9}},
     "narrow0": {"learned_context": {**LEARNED_CONTEXT, "narrow_after": 0}},
     "replay2k": {"goal_replay": {**GOAL_REPLAY, "history": 2048}},
+    # addendum 1 (README.md): the rule's second stage, and one combination for information only
+    "hops4_hl1000": {"max_hops": 4, "exploration": {"start": 0.3, "end": 0.0, "half_life": 1000.0}},
+    "win8_hops4": {"max_window": 8, "max_hops": 4},
 }
 
 
