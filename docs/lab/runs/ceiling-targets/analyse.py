@@ -71,6 +71,37 @@ def candidate(row, base):
                 and row["M"] >= base["M"] - 0.02)
 
 
+def _verdicts(claims):
+    return {k.split("_")[0]: v["verdict"] for k, v in claims.items() if isinstance(v, dict) and "verdict" in v}
+
+
+def adoption(rows, base):
+    """The rule's adoption check of every variant against the default (README.md)."""
+    lines = []
+    keys = ("A1", "B", "A2", "A1last", "A2last")
+    held = {k for k, v in _verdicts(base["claims"]).items() if v == "holds"}
+    for v, row in rows.items():
+        if v == "default" or "L" not in row:
+            continue
+        worse = [f"{k} {row[k] - base[k]:+.3f}" for k in keys if row[k] < base[k] - 0.01]
+        lost = sorted(held - {k for k, x in _verdicts(row["claims"]).items() if x == "holds"})
+        speed = row["agent_s"] / base["agent_s"]
+        ok = not worse and row["L"] > base["L"] and not lost and speed <= 1.5
+        lines.append(f"{v}: L {row['L']:.3f} vs {base['L']:.3f}; " +
+                     ", ".join(f"{k} {row[k] - base[k]:+.3f}" for k in keys) +
+                     f"; claims {_verdicts(row['claims'])} (default {_verdicts(base['claims'])}); "
+                     f"vs ceiling {_verdicts(row['claims_vs_ceiling'])}; agent time x{speed:.2f}; "
+                     f"worse: {worse or 'none'}; claims lost: {lost or 'none'} -> "
+                     f"{'ADOPT' if ok else 'not adopted'}")
+    lines.append(f"default: claims {_verdicts(base['claims'])}; vs ceiling {_verdicts(base['claims_vs_ceiling'])}")
+    for v, row in rows.items():
+        if "rising" in row and row["rising"]:
+            lines.append(f"{v} changes: kept {row['kept']}; rising last-first {row['rising'].get('mean')} "
+                         f"p {row['rising'].get('p')}; change 3 - 0.75: {row['k3_test'].get('mean')} "
+                         f"p {row['k3_test'].get('p')}")
+    return "\n".join(lines)
+
+
 def main(argv):
     seed_list = seeds(argv[0] if argv else "0-4")
     rows = table(seed_list)
@@ -82,6 +113,8 @@ def main(argv):
         cells = [v] + [("%.3f" % row[k]) if isinstance(row.get(k), float) else "-" for k in head[1:]]
         kept = ", ".join("%.2f" % k for k in row["kept"]) if "kept" in row else "-"
         print(" | ".join(cells) + f" | {kept} | {candidate(row, base) if v != 'default' else 'base'}")
+    if "--adopt" in argv:
+        print(adoption(rows, base))
     if "--json" in argv:
         print(json.dumps(rows, default=str))
 
