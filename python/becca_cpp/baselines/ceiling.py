@@ -93,7 +93,7 @@ class CeilingAgent:
         from .oracle import OracleAgent
         self._planner = OracleAgent(world, commands=self.commands)  # fallback and tie-break
         self._fields: Dict[Tuple[float, float], tuple] = {}
-        self._memo: Dict[tuple, Tuple[int, ...]] = {}
+        self._memo: Dict[tuple, Optional[Tuple[int, ...]]] = {}  # None: the search found nothing
         self._plan: List[int] = []
         self._plan_target: Optional[tuple] = None
         self.stats = {"searches": 0, "memo_hits": 0, "simulated": 0, "mispredicted": 0,
