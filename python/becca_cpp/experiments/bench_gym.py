@@ -257,6 +257,8 @@ class RewardQLearning:
         self._world = world
 
     def step(self, state: np.ndarray) -> np.ndarray:
+        """Learn from the transition into ``state`` with the reward the world reports for it
+        (nothing into the first state of an episode); return an epsilon-greedy command."""
         q, info = self._q, self._world.info
         key = q.key(state)
         if info.get("reset"):
