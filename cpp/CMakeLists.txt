@@ -15,6 +15,7 @@ set_target_properties(becca_core PROPERTIES EXPORT_NAME core POSITION_INDEPENDEN
 # becca::arm - the World: a two-link human arm on ODE, sensed as the paper's 246-bit state.
 add_library(becca_arm STATIC
   src/arm/arm_world.cpp
+  src/arm/arm_world_state.cpp
   src/arm/arm_dynamics.cpp
   src/arm/arm_batch.cpp
   src/arm/sensor_layout.cpp

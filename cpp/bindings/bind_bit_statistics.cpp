@@ -18,8 +18,7 @@
 
 #include "becca/core/bit_statistics.hpp"
 #include "becca/core/co_activation.hpp"
-#include "becca/agent/learned_projection.hpp"  // narrowing_step
-#include "becca/core/narrowing.hpp"
+#include "becca/agent/narrowing_trigger.hpp"
 #include "py_bit_statistics.hpp"
 #include "py_co_activation.hpp"
 #include "checked.hpp"
@@ -42,166 +41,105 @@ constexpr std::size_t kWidth = becca_bindings::kMaxBits;
 using Stats = becca::BitStatistics<kWidth>;
 using S = becca::State<kWidth>;
 
-// bc.PlanNarrowing: becca::PlanNarrowing at the widest width, fed from an engine's judgements.
+// bc.PlanNarrowing: becca::agent::NarrowingTrigger at the widest width (narrowing_trigger.hpp,
+// which checks the arguments and the saved state and runs the step), with its mutex.
 class PyPlanNarrowing {
  public:
-  using Core = becca::PlanNarrowing<kWidth>;
+  using Core = becca::agent::NarrowingTrigger<kWidth>;
 
   PyPlanNarrowing(std::int64_t n_bits, std::int64_t after, const py::handle& command_mask, bool slow,
                   std::int64_t min_intervals, double min_share)
-      : n_bits_(becca_bindings::checked_n_bits(n_bits)),
-        core_(checked_after(after)),
-        slow_(slow),
-        min_intervals_(static_cast<std::uint64_t>(min_intervals)),
-        min_share_(min_share) {
-    if (min_intervals < 0) throw py::value_error("min_intervals must be an int >= 0, got " + std::to_string(min_intervals));
-    if (!(min_share >= 0.0 && min_share <= 1.0))
-      throw py::value_error("min_share must be in [0, 1], got " + std::to_string(min_share));
-    const S commands = command_mask.is_none() ? S{} : to_bitset<kWidth>(command_mask, n_bits_, "command_mask");
-    not_command_ = ~commands & becca::low_bits_mask<kWidth>(n_bits_);
-  }
+      : core_(becca_bindings::checked_n_bits(n_bits), config(after, slow, min_intervals, min_share),
+              command_mask.is_none() ? S{}
+                                     : to_bitset<kWidth>(command_mask, becca_bindings::checked_n_bits(n_bits),
+                                                         "command_mask")) {}
 
-  std::size_t n_bits() const { return n_bits_; }
+  std::size_t n_bits() const { return core_.n_bits(); }
   std::uint64_t narrowed() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return core_.narrowed();
   }
   bool tracking() const {
     std::lock_guard<std::mutex> lock(mutex_);
-    return core_.followed().has_value();
+    return core_.tracking();
   }
 
-  // After the engine observed a state and the agent carried out its decision: the plan the
-  // engine judged (engine.last_judgement) is passed on, then `follow` (a plan id) starts being
-  // followed from the engine's current state, or with `chain` the narrowing stops following.
   bool after_step(const becca_bindings::PyEngine& engine, const py::object& statistics, const py::object& follow,
                   bool chain) {
-    if (engine.n_bits() != n_bits_)
-      throw py::value_error("the engine has n_bits = " + std::to_string(engine.n_bits()) + ", this narrowing " +
-                            std::to_string(n_bits_));
+    core_.check_engine(engine.n_bits());
     const PyBitStatistics* stats = statistics.is_none() ? nullptr : &statistics.cast<const PyBitStatistics&>();
-    if (slow_ && stats == nullptr) throw py::value_error("after_step: a slow-bit narrowing needs the bit statistics");
-    if (stats != nullptr && stats->n_bits() != n_bits_)
-      throw py::value_error("the bit statistics have n_bits = " + std::to_string(stats->n_bits()) +
-                            ", this narrowing " + std::to_string(n_bits_));
-    std::optional<std::uint64_t> plan;
-    if (!follow.is_none()) {
-      const auto id = follow.cast<std::int64_t>();
-      if (id < 0) throw py::value_error("after_step: follow must be a plan id >= 0, got " + std::to_string(id));
-      plan = static_cast<std::uint64_t>(id);
-    }
+    core_.check_statistics(stats != nullptr ? &stats->stats() : nullptr);
+    const std::optional<std::int64_t> plan =
+        follow.is_none() ? std::nullopt : std::optional<std::int64_t>(follow.cast<std::int64_t>());
     return engine.visit([&](const auto& slot) {
       py::gil_scoped_release release;
       std::mutex dummy;  // when no statistics are given
       std::scoped_lock lock(mutex_, slot.mutex(), stats != nullptr ? stats->mutex() : dummy);
       try {
-        return becca::agent::narrowing_step(core_, slot.engine(), plan, chain, [&] {
-          return slow_ ? (not_command_ & stats->stats().slow_bits(min_intervals_, min_share_)) : not_command_;
-        });
+        return core_.after_step(slot.engine(), stats != nullptr ? &stats->stats() : nullptr, plan, chain);
       } catch (const std::out_of_range& e) {
-        throw py::key_error(std::string("after_step: ") + e.what());
+        throw py::key_error(e.what());
       }
     });
   }
 
   py::dict get_state() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    std::vector<std::uint64_t> ids;
-    for (const auto& [id, record] : core_.records()) ids.push_back(id);
-    std::sort(ids.begin(), ids.end());
-    const auto k = static_cast<py::ssize_t>(ids.size()), n = static_cast<py::ssize_t>(n_bits_);
-    py::array_t<std::int64_t> plans(k), successes(k);
-    py::array_t<bool> starts({k, n});
-    auto p = plans.mutable_unchecked<1>();
-    auto c = successes.mutable_unchecked<1>();
-    auto w = starts.mutable_unchecked<2>();
-    for (py::ssize_t i = 0; i < k; ++i) {
-      const auto& record = core_.records().at(ids[static_cast<std::size_t>(i)]);
-      p(i) = static_cast<std::int64_t>(ids[static_cast<std::size_t>(i)]);
-      c(i) = static_cast<std::int64_t>(record.successes);
-      for (py::ssize_t b = 0; b < n; ++b) w(i, b) = record.common[static_cast<std::size_t>(b)];
+    Core::Saved saved;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      saved = core_.saved();
     }
     py::dict d;
-    d["plans"] = plans;
-    d["successes"] = successes;
-    d["starts"] = starts;
-    if (const auto& f = core_.followed()) {
+    d["plans"] = becca_bindings::saved_to_numpy(saved.plans);
+    d["successes"] = becca_bindings::saved_to_numpy(saved.successes);
+    d["starts"] = becca_bindings::saved_to_numpy(saved.starts);
+    if (saved.followed) {
       py::dict followed;
-      followed["plan"] = static_cast<std::int64_t>(f->plan);
-      followed["weight"] = f->weight;
-      followed["state"] = to_numpy<kWidth>(f->start, n_bits_);
+      followed["plan"] = saved.followed->plan;
+      followed["weight"] = saved.followed->weight;
+      followed["state"] = to_numpy<kWidth>(saved.followed->state, n_bits());
       d["followed"] = followed;
     } else {
       d["followed"] = py::none();
     }
-    d["narrowed"] = core_.narrowed();
+    d["narrowed"] = static_cast<std::uint64_t>(saved.narrowed);
     return d;
   }
 
-  // Restores what get_state returned (the caller has checked the dict's layout; the arrays are
-  // checked again here).
   void set_state(const py::array_t<std::int64_t, py::array::forcecast>& plans,
                  const py::array_t<std::int64_t, py::array::forcecast>& successes,
                  const py::array_t<bool, py::array::forcecast>& starts, const py::object& followed_plan,
                  double followed_weight, const py::object& followed_state, std::int64_t narrowed) {
-    const auto n = static_cast<py::ssize_t>(n_bits_);
-    if (plans.ndim() != 1 || successes.ndim() != 1 || starts.ndim() != 2 || successes.shape(0) != plans.shape(0) ||
-        starts.shape(0) != plans.shape(0) || starts.shape(1) != n)
-      throw py::value_error("PlanNarrowing.set_state: plans, successes (k) and starts (k x n_bits) do not fit");
-    if (narrowed < 0) throw py::value_error("PlanNarrowing.set_state: narrowed must be >= 0");
-    std::unordered_map<std::uint64_t, Core::Record> records;
-    auto p = plans.unchecked<1>();
-    auto c = successes.unchecked<1>();
-    auto r = starts.unchecked<2>();
-    for (py::ssize_t i = 0; i < plans.shape(0); ++i) {
-      if (p(i) < 0 || c(i) < 1)
-        throw py::value_error("PlanNarrowing.set_state: plan ids must be >= 0 and successes >= 1");
-      Core::Record record{static_cast<std::uint64_t>(c(i)), S{}};
-      for (py::ssize_t b = 0; b < n; ++b)
-        if (r(i, b)) record.common.set(static_cast<std::size_t>(b));
-      if (!records.emplace(static_cast<std::uint64_t>(p(i)), record).second)
-        throw py::value_error("PlanNarrowing.set_state: plan ids must be distinct");
-    }
-    std::optional<Core::Followed> followed;
+    Core::Saved saved;
+    saved.plans = becca_bindings::saved_from_numpy(plans);
+    saved.successes = becca_bindings::saved_from_numpy(successes);
+    saved.starts = becca_bindings::saved_from_numpy(starts);
+    saved.narrowed = narrowed;
     if (!followed_plan.is_none()) {
-      // An int from 0 to 2**63 - 1 (a float, a str, a negative or a huge int is a ValueError
-      // naming the argument, not pybind11's cast error).
-      std::int64_t id = -1;
-      PyObject* index = py::isinstance<py::bool_>(followed_plan) ? nullptr : PyNumber_Index(followed_plan.ptr());
-      if (index) {
-        const long long value = PyLong_AsLongLong(index);
-        Py_DECREF(index);
-        if (value == -1 && PyErr_Occurred())
-          PyErr_Clear();
-        else
-          id = value;
-      } else {
-        PyErr_Clear();
-      }
-      if (id < 0)
+      // An int that fits in int64 (a float, a str, a bool or a huge int is a ValueError naming
+      // the argument, not pybind11's cast error); the range is checked in C++.
+      const std::optional<std::int64_t> id = becca_bindings::int64_of(followed_plan);
+      if (!id)
         throw py::value_error("PlanNarrowing.set_state: the followed plan needs an id >= 0 (an int from 0 to "
                               "2**63 - 1), got " + py::repr(followed_plan).cast<std::string>());
-      if (!std::isfinite(followed_weight))
-        throw py::value_error("PlanNarrowing.set_state: the followed plan needs an id >= 0 and a finite weight");
-      followed = Core::Followed{static_cast<std::uint64_t>(id), followed_weight,
-                                to_bitset<kWidth>(followed_state, n_bits_, "followed state")};
+      saved.followed = Core::Saved::Followed{*id, followed_weight, to_bitset<kWidth>(followed_state, n_bits(), "followed state")};
     }
     std::lock_guard<std::mutex> lock(mutex_);
-    core_.set_state(std::move(records), std::move(followed), static_cast<std::uint64_t>(narrowed));
+    core_.restore(saved);
   }
 
  private:
-  static std::uint64_t checked_after(std::int64_t after) {
-    if (after < 1) throw py::value_error("after must be an int >= 1, got " + std::to_string(after));
-    return static_cast<std::uint64_t>(after);
+  static becca::agent::NarrowingTriggerConfig config(std::int64_t after, bool slow, std::int64_t min_intervals,
+                                                     double min_share) {
+    becca::agent::NarrowingTriggerConfig c;
+    c.after = after;
+    c.slow = slow;
+    c.min_intervals = min_intervals;
+    c.min_share = min_share;
+    return c;
   }
 
-  std::size_t n_bits_;
   Core core_;
-  bool slow_;
-  std::uint64_t min_intervals_;
-  double min_share_;
-  S not_command_;
   mutable std::mutex mutex_;
 };
 

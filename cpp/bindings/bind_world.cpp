@@ -2,9 +2,11 @@
 // Translation only: every parameter is validated by ArmParams::validate() in C++; here we only
 // turn Python values into C++ ones (raising ValueError for a wrong shape or type).
 #include "becca/arm/arm_world.hpp"
+#include "becca/arm/arm_world_state.hpp"
 
 #include "arm_conversion.hpp"
 #include "fields.hpp"
+#include "saved_conversion.hpp"
 #include "state_conversion.hpp"
 
 #include <pybind11/numpy.h>
@@ -334,70 +336,54 @@ using becca_bindings::to_seed;
 using GuardedWorld = becca_bindings::Guarded<ArmWorld>;
 
 // --- Copies and pickles: replay of the history since the last reset (docs/world.md) ---------
-// Pickled state: (1, params as plain values, seed, commands as little-endian uint16 bytes,
-// events as (kind, at, payload) tuples).
-constexpr int kWorldStateVersion = 1;
+// The layout and its checks are C++'s (becca/arm/arm_world_state.hpp): here the tuple
+// (version, params as plain values, seed, commands as bytes, events as (kind, at, payload)) is
+// converted to and from ArmWorldState.
 
-const char* event_name(ArmEvent::Kind k) {
-  switch (k) {
-    case ArmEvent::Kind::set_task:
-      return "set_task";
-    case ArmEvent::Kind::set_joint_state:
-      return "set_joint_state";
-    case ArmEvent::Kind::simulate_steps:
-      return "simulate_steps";
-  }
-  return "?";
-}
-
-// The world's params and history, taken under its lock (Locked: no wait with the GIL held).
-std::pair<ArmParams, ArmHistory> snapshot(GuardedWorld& g) {
+// The world's saved state, taken under its lock (Locked: no wait with the GIL held).
+ArmWorldState snapshot(GuardedWorld& g) {
   Locked lock(g.mutex);
-  return {g.value.params(), g.value.history()};  // history(): SimulationError if it failed
+  return save_state(g.value);  // history(): SimulationError if it failed
 }
 
-py::tuple world_state(const ArmParams& params, const ArmHistory& h) {
-  std::string bytes(2 * h.commands.size(), '\0');
-  for (std::size_t i = 0; i < h.commands.size(); ++i) {
-    bytes[2 * i] = static_cast<char>(h.commands[i] & 0xFFu);
-    bytes[2 * i + 1] = static_cast<char>(h.commands[i] >> 8);
-  }
+py::tuple world_state(const ArmWorldState& state) {
+  const ArmHistory& h = state.history;
   py::list events;
   for (const ArmEvent& e : h.events) {
     py::object payload;
-    if (e.kind == ArmEvent::Kind::set_task)
+    if (e.kind == ArmEvent::Kind::set_task) {
       payload = targets_tuple(e.targets);
-    else if (e.kind == ArmEvent::Kind::set_joint_state)
-      payload = py::make_tuple(e.angles.x(), e.angles.y(), e.velocities.x(), e.velocities.y(), e.equilibrium.x(),
-                               e.equilibrium.y());
-    else
+    } else if (e.kind == ArmEvent::Kind::set_joint_state) {
+      const auto v = joint_state_values(e);
+      payload = py::make_tuple(v[0], v[1], v[2], v[3], v[4], v[5]);
+    } else {
       payload = py::int_(e.steps);
-    events.append(py::make_tuple(event_name(e.kind), e.at, payload));
+    }
+    events.append(py::make_tuple(event_kind_name(e.kind), e.at, payload));
   }
-  return py::make_tuple(kWorldStateVersion, params_plain(params), h.seed, py::bytes(bytes), events);
+  return py::make_tuple(state.version, params_plain(state.params), h.seed, py::bytes(encode_commands(h.commands)),
+                        events);
 }
 
 std::string type_name(const py::handle& v) { return py::str(py::type::of(v).attr("__name__")).cast<std::string>(); }
 
-std::pair<ArmParams, ArmHistory> parse_world_state(const py::handle& state) {
+ArmWorldState parse_world_state(const py::handle& state) {
   if (!py::isinstance<py::tuple>(state))
     throw py::type_error("ArmWorld state: expected a tuple, got " + type_name(state));
   const auto t = py::reinterpret_borrow<py::tuple>(state);
   if (t.size() != 5) throw py::value_error("ArmWorld state: expected 5 items, got " + std::to_string(t.size()));
-  if (py::isinstance<py::bool_>(t[0]) || !py::isinstance<py::int_>(t[0]) || t[0].cast<py::int_>() != py::int_(kWorldStateVersion))
-    throw py::value_error("ArmWorld state: unknown version " + py::repr(t[0]).cast<std::string>());
-  ArmParams params = params_from_plain(t[1]);
-  params.validate();
-  ArmHistory h;
+  ArmWorldState out;
+  const std::optional<std::int64_t> version =
+      py::isinstance<py::int_>(t[0]) ? becca_bindings::int64_of(t[0]) : std::nullopt;
+  if (!version) throw py::value_error("ArmWorld state: unknown version " + py::repr(t[0]).cast<std::string>());
+  check_version(out.version = *version);
+  out.params = params_from_plain(t[1]);
+  out.params.validate();
+  ArmHistory& h = out.history;
   h.seed = to_seed(t[2], "ArmWorld state seed");
   if (!py::isinstance<py::bytes>(t[3]))
     throw py::type_error("ArmWorld state commands: expected bytes, got " + type_name(t[3]));
-  const std::string bytes = t[3].cast<std::string>();
-  if (bytes.size() % 2 != 0) throw py::value_error("ArmWorld state commands: odd number of bytes (2 per step)");
-  h.commands.resize(bytes.size() / 2);
-  for (std::size_t i = 0; i < h.commands.size(); ++i)
-    h.commands[i] = static_cast<std::uint16_t>(static_cast<unsigned char>(bytes[2 * i]) |
-                                               (static_cast<unsigned char>(bytes[2 * i + 1]) << 8));
+  h.commands = decode_commands(t[3].cast<std::string>());
   if (!py::isinstance<py::list>(t[4]) && !py::isinstance<py::tuple>(t[4]))
     throw py::type_error("ArmWorld state events: expected a list, got " + type_name(t[4]));
   for (const py::handle item : t[4]) {
@@ -405,44 +391,26 @@ std::pair<ArmParams, ArmHistory> parse_world_state(const py::handle& state) {
       throw py::type_error("ArmWorld state events: each event must be a (kind, at, payload) tuple");
     const auto ev = py::reinterpret_borrow<py::tuple>(item);
     if (!py::isinstance<py::str>(ev[0])) throw py::type_error("ArmWorld state events: kind must be a str");
-    const std::string kind = ev[0].cast<std::string>();
     ArmEvent e;
+    e.kind = event_kind(ev[0].cast<std::string>());
     e.at = static_cast<std::size_t>(to_seed(ev[1], "ArmWorld state event position"));
-    if (kind == "set_task") {
-      e.kind = ArmEvent::Kind::set_task;
+    if (e.kind == ArmEvent::Kind::set_task) {
       e.targets = to_targets(ev[2]);
-    } else if (kind == "set_joint_state") {
-      e.kind = ArmEvent::Kind::set_joint_state;
-      const auto d = to_doubles(ev[2], 6, "ArmWorld state set_joint_state");
-      e.angles = {d[0], d[1]};
-      e.velocities = {d[2], d[3]};
-      e.equilibrium = {d[4], d[5]};
-    } else if (kind == "simulate_steps") {
-      e.kind = ArmEvent::Kind::simulate_steps;
-      e.steps = static_cast<std::size_t>(to_seed(ev[2], "ArmWorld state simulate_steps"));
-      if (e.steps > ArmWorld::kMaxSimulateSteps)
-        throw py::value_error("ArmWorld state simulate_steps: " + std::to_string(e.steps) + " steps, above the limit of " +
-                              std::to_string(ArmWorld::kMaxSimulateSteps));
+    } else if (e.kind == ArmEvent::Kind::set_joint_state) {
+      set_joint_state_values(e, to_array<6>(ev[2], "ArmWorld state set_joint_state"));
     } else {
-      throw py::value_error("ArmWorld state events: unknown kind '" + kind + "'");
+      e.steps = static_cast<std::size_t>(to_seed(ev[2], "ArmWorld state simulate_steps"));
     }
     h.events.push_back(std::move(e));
   }
-  return {std::move(params), std::move(h)};
+  return out;
 }
 
-// Rebuilds a world by replay, with the GIL released (an ODE replay takes ~0.5 ms per step).
-std::unique_ptr<GuardedWorld> replayed(const ArmParams& params, const ArmHistory& history) {
-  std::string failure;
-  {
-    py::gil_scoped_release release;
-    try {
-      return std::make_unique<GuardedWorld>(ArmWorld::replay(params, history));
-    } catch (const SimulationError& e) {
-      failure = e.what();
-    }
-  }
-  throw py::value_error("ArmWorld state does not replay: " + failure);
+// Rebuilds a world by replay (load_state), with the GIL released (an ODE replay takes ~0.5 ms
+// per step).
+std::unique_ptr<GuardedWorld> replayed(const ArmWorldState& state) {
+  py::gil_scoped_release release;
+  return std::make_unique<GuardedWorld>(load_state(state));
 }
 
 // `self` of a method; an instance made by ArmWorld.__new__ without __init__ holds no world.
@@ -689,26 +657,22 @@ step() releases the GIL). See docs/world.md.)doc")
           "Kinetic energy of the two links, J (from ODE's bodies, or 1/2 q'^T M q' with eigen).")
       .def(py::pickle(
           [](py::handle w) {
-            const auto [params, history] = snapshot(get(w));
-            return world_state(params, history);
+            return world_state(snapshot(get(w)));
           },
           [](const py::object& state) {
-            const auto [params, history] = parse_world_state(state);
-            return replayed(params, history);
+            return replayed(parse_world_state(state));
           }),
           py::arg("state"))
       .def(
           "__copy__",
           [](py::handle w) {
-            const auto [params, history] = snapshot(get(w));
-            return replayed(params, history);
+            return replayed(snapshot(get(w)));
           },
           "An independent world that continues exactly like this one (replay of the calls since reset).")
       .def(
           "__deepcopy__",
           [](py::handle w, const py::handle&) {
-            const auto [params, history] = snapshot(get(w));
-            return replayed(params, history);
+            return replayed(snapshot(get(w)));
           },
           py::arg("memo"), "Same as __copy__: a world owns no Python objects.")
       .def("__repr__", becca_bindings::locked<ArmWorld>("ArmWorld", [](ArmWorld& world) { return "<ArmWorld n_bits=246 physics=" + std::string(physics_name(world.params().physics)) +

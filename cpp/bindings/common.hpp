@@ -14,6 +14,8 @@
 #include <utility>
 #include <variant>
 
+#include "becca/core/width.hpp"
+
 namespace becca_bindings {
 
 namespace py = pybind11;
@@ -97,17 +99,15 @@ inline constexpr const char* kUninitialisedMessage =
 
 // --- State widths --------------------------------------------------------------------------
 
-// The engine's objects are templates over the state width W; the module carries three, and a
-// Python object holds the smallest that carries its n_bits. This is the only place that
-// lists them: an object is a ByWidth<T> (std::variant of T<64>, T<256>, T<1024>), a method is
-// written once as a generic lambda given to std::visit, and at_width() builds the right one.
-inline constexpr std::size_t kMaxBits = 1024;  // the widest width: bc.MAX_BITS
+// The engine's objects are templates over the state width W; which width carries n_bits is
+// decided in C++ (becca/core/width.hpp: width_for, at_width, ByWidth). An object is a
+// ByWidth<T> (std::variant of T<64>, T<256>, T<1024>), a method is written once as a generic
+// lambda given to std::visit, and at_width() builds the right one.
+inline constexpr std::size_t kMaxBits = becca::kMaxBits;  // the widest width: bc.MAX_BITS
 
-template <template <std::size_t> class T>
-using ByWidth = std::variant<T<64>, T<256>, T<1024>>;
-
-template <std::size_t W>
-using Width = std::integral_constant<std::size_t, W>;
+using becca::at_width;
+using becca::ByWidth;
+using becca::Width;
 
 // The width W of a T<W> (a state-width template: Goal, SequenceLibrary, the binding's views).
 template <class T>
@@ -117,21 +117,9 @@ struct width_of<T<W>> : std::integral_constant<std::size_t, W> {};
 template <class T>
 inline constexpr std::size_t width_of_v = width_of<std::decay_t<T>>::value;
 
-// Calls f(Width<W>{}) for the smallest width W >= n_bits (n_bits already checked).
-template <class F>
-decltype(auto) at_width(std::size_t n_bits, F&& f) {
-  if (n_bits <= 64) return f(Width<64>{});
-  if (n_bits <= 256) return f(Width<256>{});
-  return f(Width<1024>{});
-}
-
-// n_bits from Python: ValueError unless 1..kMaxBits.
-inline std::size_t checked_n_bits(std::int64_t n_bits) {
-  if (n_bits < 1 || n_bits > static_cast<std::int64_t>(kMaxBits))
-    throw py::value_error("n_bits must be between 1 and " + std::to_string(kMaxBits) + ", got " +
-                          std::to_string(n_bits));
-  return static_cast<std::size_t>(n_bits);
-}
+// n_bits from Python: ValueError (becca::checked_n_bits' std::invalid_argument) unless
+// 1..kMaxBits.
+inline std::size_t checked_n_bits(std::int64_t n_bits) { return becca::checked_n_bits(n_bits); }
 
 // --- Arguments converted by the binding, with a Python type in the signature -----------------
 

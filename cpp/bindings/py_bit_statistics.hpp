@@ -15,6 +15,7 @@
 #include "common.hpp"
 #include "library.hpp"
 #include "py_co_activation.hpp"  // int_field, int_array_field
+#include "saved_conversion.hpp"
 #include "state_conversion.hpp"
 
 namespace becca_bindings {
@@ -175,89 +176,60 @@ class PyBitStatistics {
     return to_numpy<kMaxBits>(out, n_bits());
   }
 
+  // The saved state (becca::BitStatisticsState) as a dict, one entry per field.
   py::dict get_state() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const auto n = static_cast<py::ssize_t>(n_bits());
+    becca::BitStatisticsState saved;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      saved = stats_.saved();
+    }
+    const auto bits = [](const std::vector<bool>& v) {
+      return saved_to_numpy(becca::SavedArray<bool>(std::vector<bool>(v)));
+    };
     py::dict d;
     d["n_bits"] = n_bits();
-    d["states"] = stats_.states();
-    d["goal_states"] = stats_.goal_states();
-    d["counts"] = py::array_t<std::uint64_t>(n, stats_.counts().data());
-    d["goal_counts"] = py::array_t<std::uint64_t>(n, stats_.goal_counts().data());
-    d["intervals"] = stats_.intervals();
-    d["interval_counts"] = py::array_t<std::uint64_t>(n, stats_.interval_counts().data());
-    d["throughout_counts"] = py::array_t<std::uint64_t>(n, stats_.throughout_counts().data());
-    d["interval_states"] = stats_.body_states();
-    d["interval_any"] = to_numpy<kMaxBits>(stats_.body_any(), n_bits());
-    d["interval_all"] = to_numpy<kMaxBits>(stats_.body_all(), n_bits());
+    d["states"] = static_cast<std::uint64_t>(saved.states);
+    d["goal_states"] = static_cast<std::uint64_t>(saved.goal_states);
+    d["counts"] = saved_to_numpy<std::uint64_t>(saved.counts);
+    d["goal_counts"] = saved_to_numpy<std::uint64_t>(saved.goal_counts);
+    d["intervals"] = static_cast<std::uint64_t>(*saved.intervals);
+    d["interval_counts"] = saved_to_numpy<std::uint64_t>(*saved.interval_counts);
+    d["throughout_counts"] = saved_to_numpy<std::uint64_t>(*saved.throughout_counts);
+    d["interval_states"] = static_cast<std::uint64_t>(*saved.interval_states);
+    d["interval_any"] = bits(*saved.interval_any);
+    d["interval_all"] = bits(*saved.interval_all);
     return d;
   }
 
+  // The dict back into a becca::BitStatisticsState (types only: ints, integer and bool
+  // arrays); BitStatistics::restore() checks the values.
   void set_state(const py::dict& d) {
     for (const char* key : {"n_bits", "states", "goal_states", "counts", "goal_counts"})
       if (!d.contains(key)) throw py::value_error(std::string("BitStatistics.set_state: missing key '") + key + "'");
-    if (int_field(d, "n_bits", "BitStatistics") != static_cast<std::int64_t>(n_bits()))
-      throw py::value_error("BitStatistics.set_state: n_bits " + py::str(d["n_bits"]).cast<std::string>() +
-                            " differs from this object's " + std::to_string(n_bits()));
-    const auto read = [&](const char* key) {
-      auto a = int_array_field(d, key, "BitStatistics");
-      if (!a || a.ndim() != 1 || static_cast<std::size_t>(a.shape(0)) != n_bits())
-        throw py::value_error(std::string("BitStatistics.set_state: '") + key + "' must be " +
-                              std::to_string(n_bits()) + " counts");
-      std::vector<std::uint64_t> out(n_bits());
-      auto r = a.unchecked<1>();
-      for (std::size_t b = 0; b < n_bits(); ++b) {
-        if (r(b) < 0) throw py::value_error(std::string("BitStatistics.set_state: negative count in '") + key + "'");
-        out[b] = static_cast<std::uint64_t>(r(b));
-      }
-      return out;
+    const auto counts = [&](const char* key) {
+      return saved_from_numpy<std::int64_t>(int_array_field(d, key, "BitStatistics"));
     };
-    const std::int64_t states = int_field(d, "states", "BitStatistics"),
-                       goal_states = int_field(d, "goal_states", "BitStatistics");
-    if (states < 0 || goal_states < 0) throw py::value_error("BitStatistics.set_state: negative total");
-    auto counts = read("counts");
-    auto goal_counts = read("goal_counts");
-    // The goal intervals: all six keys, or none (a state written before they were counted:
-    // no interval yet).
-    static constexpr const char* kIntervalKeys[] = {"intervals",       "interval_counts", "throughout_counts",
-                                                    "interval_states", "interval_any",    "interval_all"};
-    std::size_t present = 0;
-    for (const char* key : kIntervalKeys) present += d.contains(key) ? 1 : 0;
-    if (present != 0 && present != std::size(kIntervalKeys))
-      throw py::value_error("BitStatistics.set_state: the goal intervals need all of intervals, interval_counts, "
-                            "throughout_counts, interval_states, interval_any and interval_all");
-    std::int64_t intervals = 0, interval_states = 0;
-    std::vector<std::uint64_t> interval_counts(n_bits(), 0), throughout_counts(n_bits(), 0);
-    S interval_any, interval_all;
-    if (present != 0) {
-      intervals = int_field(d, "intervals", "BitStatistics");
-      interval_states = int_field(d, "interval_states", "BitStatistics");
-      if (intervals < 0 || interval_states < 0) throw py::value_error("BitStatistics.set_state: negative total");
-      interval_counts = read("interval_counts");
-      throughout_counts = read("throughout_counts");
-      const auto bits = [&](const char* key) {
-        py::array a = py::array::ensure(d[key]);
-        if (!a || a.dtype().kind() != 'b' || a.ndim() != 1 || static_cast<std::size_t>(a.shape(0)) != n_bits())
-          throw py::value_error(std::string("BitStatistics.set_state: '") + key + "' must be a bool array of " +
-                                std::to_string(n_bits()));
-        return to_bitset<kMaxBits>(a, n_bits(), key);
-      };
-      interval_any = bits("interval_any");
-      interval_all = bits("interval_all");
-    }
+    const auto bits = [&](const char* key) {
+      py::array a = py::array::ensure(d[key]);
+      if (!a || a.dtype().kind() != 'b' || a.ndim() != 1)
+        throw py::value_error(std::string("BitStatistics.set_state: '") + key + "' must be a bool array of " +
+                              std::to_string(n_bits()));
+      return saved_from_numpy<bool>(py::array_t<bool, py::array::forcecast>::ensure(a)).values;
+    };
+    becca::BitStatisticsState saved;
+    saved.n_bits = int_field(d, "n_bits", "BitStatistics");
+    saved.states = int_field(d, "states", "BitStatistics");
+    saved.goal_states = int_field(d, "goal_states", "BitStatistics");
+    saved.counts = counts("counts");
+    saved.goal_counts = counts("goal_counts");
+    if (d.contains("intervals")) saved.intervals = int_field(d, "intervals", "BitStatistics");
+    if (d.contains("interval_states")) saved.interval_states = int_field(d, "interval_states", "BitStatistics");
+    if (d.contains("interval_counts")) saved.interval_counts = counts("interval_counts");
+    if (d.contains("throughout_counts")) saved.throughout_counts = counts("throughout_counts");
+    if (d.contains("interval_any")) saved.interval_any = bits("interval_any");
+    if (d.contains("interval_all")) saved.interval_all = bits("interval_all");
     std::lock_guard<std::mutex> lock(mutex_);
-    try {
-      // Both checked before either is applied: a refused state changes nothing.
-      Stats next(n_bits());
-      next.set_counts(static_cast<std::uint64_t>(states), std::move(counts), static_cast<std::uint64_t>(goal_states),
-                      std::move(goal_counts));
-      next.set_intervals(static_cast<std::uint64_t>(intervals), std::move(interval_counts),
-                         std::move(throughout_counts), static_cast<std::uint64_t>(interval_states), interval_any,
-                         interval_all);
-      stats_ = std::move(next);
-    } catch (const std::invalid_argument& e) {
-      throw py::value_error(e.what());
-    }
+    stats_.restore(saved);
   }
 
  private:

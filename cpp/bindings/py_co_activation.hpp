@@ -14,6 +14,7 @@
 
 #include "becca/core/co_activation.hpp"
 #include "common.hpp"
+#include "saved_conversion.hpp"
 #include "state_conversion.hpp"
 
 namespace becca_bindings {
@@ -108,48 +109,31 @@ class PyCoActivation {
     return to_numpy<kMaxBits>(out, n_bits());
   }
 
+  // The saved state (becca::CoActivationState) as a dict, one entry per field.
   py::dict get_state() const {
-    const auto n = static_cast<py::ssize_t>(n_bits());
-    py::array_t<std::uint64_t> pairs({n, n});
-    std::uint64_t states = 0;
+    becca::CoActivationState saved;
     {
       std::lock_guard<std::mutex> lock(mutex_);  // one lock: the total and the counters agree
-      states = counts_.states();
-      std::copy(counts_.pairs().begin(), counts_.pairs().end(), pairs.mutable_data());
+      saved = counts_.saved();
     }
     py::dict d;
     d["n_bits"] = n_bits();
-    d["states"] = states;
-    d["pairs"] = pairs;
+    d["states"] = static_cast<std::uint64_t>(saved.states);
+    d["pairs"] = saved_to_numpy<std::uint64_t>(saved.pairs);
     return d;
   }
 
+  // The dict back into a becca::CoActivationState (types only); CoActivation::restore()
+  // checks the values.
   void set_state(const py::dict& d) {
     for (const char* key : {"n_bits", "states", "pairs"})
       if (!d.contains(key)) throw py::value_error(std::string("CoActivation.set_state: missing key '") + key + "'");
-    if (int_field(d, "n_bits", "CoActivation") != static_cast<std::int64_t>(n_bits()))
-      throw py::value_error("CoActivation.set_state: n_bits " + py::str(d["n_bits"]).cast<std::string>() +
-                            " differs from this object's " + std::to_string(n_bits()));
-    const std::int64_t states = int_field(d, "states", "CoActivation");
-    if (states < 0) throw py::value_error("CoActivation.set_state: negative total");
-    auto a = int_array_field(d, "pairs", "CoActivation");
-    const auto n = static_cast<py::ssize_t>(n_bits());
-    if (!a || a.ndim() != 2 || a.shape(0) != n || a.shape(1) != n)
-      throw py::value_error("CoActivation.set_state: 'pairs' must be a " + std::to_string(n) + " x " +
-                            std::to_string(n) + " array of counts");
-    std::vector<std::uint64_t> pairs(static_cast<std::size_t>(n * n));
-    auto r = a.unchecked<2>();
-    for (py::ssize_t i = 0; i < n; ++i)
-      for (py::ssize_t j = 0; j < n; ++j) {
-        if (r(i, j) < 0) throw py::value_error("CoActivation.set_state: negative count in 'pairs'");
-        pairs[static_cast<std::size_t>(i * n + j)] = static_cast<std::uint64_t>(r(i, j));
-      }
+    becca::CoActivationState saved;
+    saved.n_bits = int_field(d, "n_bits", "CoActivation");
+    saved.states = int_field(d, "states", "CoActivation");
+    saved.pairs = saved_from_numpy<std::int64_t>(int_array_field(d, "pairs", "CoActivation"));
     std::lock_guard<std::mutex> lock(mutex_);
-    try {
-      counts_.set_counts(static_cast<std::uint64_t>(states), std::move(pairs));
-    } catch (const std::invalid_argument& e) {
-      throw py::value_error(e.what());
-    }
+    counts_.restore(saved);
   }
 
  public:

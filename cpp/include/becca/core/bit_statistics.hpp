@@ -21,11 +21,13 @@
 #include <cstddef>
 #include <cstdint>
 #include <iterator>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "becca/core/saved_array.hpp"
 #include "becca/core/sequence_library.hpp"
 #include "becca/core/state.hpp"
 
@@ -63,6 +65,22 @@ struct ProjectionRule {
     if (!(max_frequency >= 0.0 && max_frequency <= 1.0))
       throw std::invalid_argument("max_frequency must be in [0, 1], got " + std::to_string(max_frequency));
   }
+};
+
+// The saved form of BitStatistics: the agent file's "bit_statistics" part (Python's
+// BitStatistics.get_state() dict, one entry per field, under the field's name). Signed, and
+// arrays as read, because a file is hostile input: BitStatistics::restore() checks every
+// field. The six goal-interval fields are all present or all absent (absent: a state written
+// before the intervals were counted, restored as no interval yet); saved() fills them all.
+struct BitStatisticsState {
+  std::int64_t n_bits = 0;
+  std::int64_t states = 0;       // states observed
+  std::int64_t goal_states = 0;  // states of goal-reaching histories counted
+  SavedArray<std::int64_t> counts, goal_counts;  // n_bits each
+  std::optional<std::int64_t> intervals;                                // goal intervals ended
+  std::optional<SavedArray<std::int64_t>> interval_counts, throughout_counts;  // n_bits each
+  std::optional<std::int64_t> interval_states;  // states of the current interval
+  std::optional<std::vector<bool>> interval_any, interval_all;  // n_bits each: its bits set in any / all
 };
 
 template <std::size_t W>
@@ -261,6 +279,88 @@ class BitStatistics {
   }
   const std::vector<std::uint64_t>& interval_counts() const { return interval_counts_; }
   const std::vector<std::uint64_t>& throughout_counts() const { return throughout_counts_; }
+
+  // The whole state, for restore() (e.g. in a saved agent).
+  BitStatisticsState saved() const {
+    const auto as_signed = [](const std::vector<std::uint64_t>& v) {
+      return SavedArray<std::int64_t>(std::vector<std::int64_t>(v.begin(), v.end()));
+    };
+    const auto bits = [&](const State<W>& s) {
+      std::vector<bool> out(n_bits_);
+      for (std::size_t b = 0; b < n_bits_; ++b) out[b] = s[b];
+      return out;
+    };
+    BitStatisticsState s;
+    s.n_bits = static_cast<std::int64_t>(n_bits_);
+    s.states = static_cast<std::int64_t>(states_);
+    s.goal_states = static_cast<std::int64_t>(goal_states_);
+    s.counts = as_signed(counts_);
+    s.goal_counts = as_signed(goal_counts_);
+    s.intervals = static_cast<std::int64_t>(intervals_);
+    s.interval_counts = as_signed(interval_counts_);
+    s.throughout_counts = as_signed(throughout_counts_);
+    s.interval_states = static_cast<std::int64_t>(body_states_);
+    s.interval_any = bits(body_any_);
+    s.interval_all = bits(body_all_);
+    return s;
+  }
+
+  // Restores what saved() returned (e.g. read from a saved agent). Throws
+  // std::invalid_argument naming the field ("BitStatistics.set_state: ...") for an n_bits other
+  // than this object's, a negative total or count, an array of the wrong size, some but not all
+  // of the interval fields, or counts that counting could not have produced (set_counts,
+  // set_intervals). A refused state changes nothing.
+  void restore(const BitStatisticsState& s) {
+    const std::string where = "BitStatistics.set_state: ";
+    if (s.n_bits != static_cast<std::int64_t>(n_bits_))
+      throw std::invalid_argument(where + "n_bits " + std::to_string(s.n_bits) + " differs from this object's " +
+                                  std::to_string(n_bits_));
+    if (s.states < 0 || s.goal_states < 0) throw std::invalid_argument(where + "negative total");
+    const auto read = [&](const SavedArray<std::int64_t>& a, const char* key) {
+      if (!a.is_vector(n_bits_))
+        throw std::invalid_argument(where + "'" + key + "' must be " + std::to_string(n_bits_) + " counts");
+      std::vector<std::uint64_t> out(n_bits_);
+      for (std::size_t b = 0; b < n_bits_; ++b) {
+        if (a.values[b] < 0) throw std::invalid_argument(where + "negative count in '" + key + "'");
+        out[b] = static_cast<std::uint64_t>(a.values[b]);
+      }
+      return out;
+    };
+    auto counts = read(s.counts, "counts");
+    auto goal_counts = read(s.goal_counts, "goal_counts");
+    const int present = int{s.intervals.has_value()} + int{s.interval_counts.has_value()} +
+                        int{s.throughout_counts.has_value()} + int{s.interval_states.has_value()} +
+                        int{s.interval_any.has_value()} + int{s.interval_all.has_value()};
+    if (present != 0 && present != 6)
+      throw std::invalid_argument(where + "the goal intervals need all of intervals, interval_counts, "
+                                  "throughout_counts, interval_states, interval_any and interval_all");
+    std::int64_t intervals = 0, interval_states = 0;
+    std::vector<std::uint64_t> interval_counts(n_bits_, 0), throughout_counts(n_bits_, 0);
+    State<W> interval_any, interval_all;
+    if (present != 0) {
+      intervals = *s.intervals;
+      interval_states = *s.interval_states;
+      if (intervals < 0 || interval_states < 0) throw std::invalid_argument(where + "negative total");
+      interval_counts = read(*s.interval_counts, "interval_counts");
+      throughout_counts = read(*s.throughout_counts, "throughout_counts");
+      const auto bits = [&](const std::vector<bool>& v, const char* key) {
+        if (v.size() != n_bits_)
+          throw std::invalid_argument(where + "'" + key + "' must be a bool array of " + std::to_string(n_bits_));
+        State<W> out;
+        for (std::size_t b = 0; b < n_bits_; ++b)
+          if (v[b]) out.set(b);
+        return out;
+      };
+      interval_any = bits(*s.interval_any, "interval_any");
+      interval_all = bits(*s.interval_all, "interval_all");
+    }
+    BitStatistics next(n_bits_);  // both parts checked before either is applied
+    next.set_counts(static_cast<std::uint64_t>(s.states), std::move(counts), static_cast<std::uint64_t>(s.goal_states),
+                    std::move(goal_counts));
+    next.set_intervals(static_cast<std::uint64_t>(intervals), std::move(interval_counts), std::move(throughout_counts),
+                       static_cast<std::uint64_t>(interval_states), interval_any, interval_all);
+    *this = std::move(next);
+  }
 
  private:
   void check(const State<W>& state) const {

@@ -24,9 +24,18 @@
 #include <vector>
 
 #include "becca/core/sequence_library.hpp"  // detail::lowest_set_bit
+#include "becca/core/saved_array.hpp"
 #include "becca/core/state.hpp"
 
 namespace becca {
+
+// The saved form of CoActivation: the agent file's "co_activation" part (Python's
+// CoActivation.get_state() dict, one entry per field). Signed and as read: restore() checks it.
+struct CoActivationState {
+  std::int64_t n_bits = 0;
+  std::int64_t states = 0;          // states observed
+  SavedArray<std::int64_t> pairs;   // n_bits x n_bits: entry [a, b] counts states with both set
+};
 
 template <std::size_t W>
 class CoActivation {
@@ -174,6 +183,37 @@ class CoActivation {
     }
     states_ = states;
     pairs_ = std::move(pairs);
+  }
+
+  // The whole state, for restore().
+  CoActivationState saved() const {
+    CoActivationState s;
+    s.n_bits = static_cast<std::int64_t>(n_bits_);
+    s.states = static_cast<std::int64_t>(states_);
+    s.pairs = SavedArray<std::int64_t>({n_bits_, n_bits_}, std::vector<std::int64_t>(pairs_.begin(), pairs_.end()));
+    return s;
+  }
+
+  // Restores what saved() returned (e.g. read from a saved agent). Throws
+  // std::invalid_argument naming the field ("CoActivation.set_state: ...") for an n_bits other
+  // than this object's, a negative total or count, a `pairs` not n_bits x n_bits, or counters
+  // that counting could not have produced (set_counts). A refused state changes nothing.
+  void restore(const CoActivationState& s) {
+    const std::string where = "CoActivation.set_state: ";
+    if (s.n_bits != static_cast<std::int64_t>(n_bits_))
+      throw std::invalid_argument(where + "n_bits " + std::to_string(s.n_bits) + " differs from this object's " +
+                                  std::to_string(n_bits_));
+    if (s.states < 0) throw std::invalid_argument(where + "negative total");
+    const std::size_t n = n_bits_;
+    if (!s.pairs.is_matrix(n, n))
+      throw std::invalid_argument(where + "'pairs' must be a " + std::to_string(n) + " x " + std::to_string(n) +
+                                  " array of counts");
+    std::vector<std::uint64_t> pairs(n * n);
+    for (std::size_t i = 0; i < n * n; ++i) {
+      if (s.pairs.values[i] < 0) throw std::invalid_argument(where + "negative count in 'pairs'");
+      pairs[i] = static_cast<std::uint64_t>(s.pairs.values[i]);
+    }
+    set_counts(static_cast<std::uint64_t>(s.states), std::move(pairs));
   }
 
  private:
