@@ -19,6 +19,11 @@ foreach(name IN ITEMS test_random test_exploration_schedule test_planner test_co
   gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60)
 endforeach()
 
+# The saved states and the width choice, across the three libraries.
+add_executable(test_saved_states test_saved_states.cpp)
+target_link_libraries(test_saved_states PRIVATE becca::agent becca::arm GTest::gtest GTest::gtest_main)
+gtest_discover_tests(test_saved_states TEST_PREFIX "test_saved_states." DISCOVERY_TIMEOUT 60)
+
 # The fuzz target of the file parsers (tests/fuzz/fuzz_persistence.cpp), standalone: a bounded
 # run over the corpus with the CRC-recomputing mutator is part of ctest (so CI runs it under
 # ASan/UBSan); tests/fuzz/run.sh runs a longer campaign.
