@@ -16,7 +16,6 @@
 #include <string>
 #include <tuple>
 #include <unordered_map>
-#include <unordered_set>
 #include <vector>
 
 #include "becca/agent/learned_projection.hpp"
@@ -25,6 +24,7 @@
 #include "library.hpp"
 #include "py_bit_statistics.hpp"
 #include "rule.hpp"
+#include "saved_conversion.hpp"
 #include "state_conversion.hpp"
 
 namespace py = pybind11;
@@ -36,12 +36,10 @@ using becca_bindings::kMaxBits;
 using becca_bindings::PyBitStatistics;
 using State = becca::State<kMaxBits>;
 using Core = becca::agent::LearnedProjection<kMaxBits>;
-using Narrowing = becca::PlanNarrowing<kMaxBits>;
 
 constexpr const char* kKeyword = "learned_context";
 constexpr const char* kOwner = "learned_projection";
 constexpr std::int64_t kMaxCount = 2147483647;                 // 2**31 - 1: a rule's ints
-constexpr std::uint64_t kMaxCounter = std::uint64_t{1} << 62;  // a saved counter
 constexpr std::int64_t kMaxStateInt = INT64_MAX;               // a saved plan id
 
 py::dict to_dict(const LearnedContextConfig& c) {
@@ -134,13 +132,11 @@ std::optional<std::uint64_t> counter(const py::handle& v, std::uint64_t top) {
   return static_cast<std::uint64_t>(n);
 }
 
-py::array_t<std::uint8_t> packed_rows(const Core& core, const std::vector<std::vector<std::uint8_t>>& rows) {
-  const auto row = static_cast<py::ssize_t>((core.n_bits() + 7) / 8);
-  py::array_t<std::uint8_t> out({static_cast<py::ssize_t>(rows.size()), row});
-  auto w = out.mutable_unchecked<2>();
-  for (std::size_t i = 0; i < rows.size(); ++i)
-    for (py::ssize_t j = 0; j < row; ++j) w(static_cast<py::ssize_t>(i), j) = rows[i][static_cast<std::size_t>(j)];
-  return out;
+// An int of a saved state (a Python int or a numpy integer, not a bool) that fits in int64, or
+// nullopt; its range is checked in C++.
+std::optional<std::int64_t> saved_int(const py::handle& v) {
+  if (!becca_bindings::is_python_int(v)) return std::nullopt;
+  return becca_bindings::int64_of(v);
 }
 
 class PyLearnedProjection {
@@ -231,107 +227,71 @@ class PyLearnedProjection {
     core_.on_goal(statistics_->stats_mut(), old_states, new_states);
   }
 
+  // The saved state (becca::agent::LearnedProjectionState) as the dict the agent file holds.
   py::dict get_state() const {
-    becca_bindings::Locked lock(statistics_->mutex());
+    becca::agent::LearnedProjectionState saved;
+    {
+      becca_bindings::Locked lock(statistics_->mutex());
+      saved = core_.saved();
+    }
     py::list goals;
-    const auto n = static_cast<py::ssize_t>(core_.n_bits());
-    for (const auto& aside : core_.set_aside()) {
+    for (const auto& aside : saved.goals) {
       py::dict goal;
-      goal["masks"] = packed_rows(core_, aside.masks);
-      goal["goal_states"] = aside.goal_states;
-      goal["goal_counts"] = py::array_t<std::uint64_t>(n, aside.goal_counts.data());
+      goal["masks"] = becca_bindings::saved_to_numpy(aside.masks);
+      goal["goal_states"] = static_cast<std::uint64_t>(aside.goal_states);
+      goal["goal_counts"] = becca_bindings::saved_to_numpy(aside.goal_counts);
       goals.append(goal);
     }
     py::dict state;
     state["goals"] = goals;
-    if (const Narrowing* narrowing = core_.narrowing()) {
-      std::vector<std::uint64_t> ids;
-      for (const auto& [id, record] : narrowing->records()) ids.push_back(id);
-      std::sort(ids.begin(), ids.end());
-      const auto k = static_cast<py::ssize_t>(ids.size());
-      py::array_t<std::int64_t> plans(k), successes(k);
-      std::vector<std::vector<std::uint8_t>> starts;
-      for (py::ssize_t i = 0; i < k; ++i) {
-        const auto& record = narrowing->records().at(ids[static_cast<std::size_t>(i)]);
-        plans.mutable_at(i) = static_cast<std::int64_t>(ids[static_cast<std::size_t>(i)]);
-        successes.mutable_at(i) = static_cast<std::int64_t>(record.successes);
-        starts.push_back(core_.pack(record.common));
-      }
+    if (const auto& n = saved.narrowing) {
       py::dict part;
-      part["plans"] = plans;
-      part["successes"] = successes;
-      part["starts"] = packed_rows(core_, starts);
-      if (const auto& f = narrowing->followed()) {
+      part["plans"] = becca_bindings::saved_to_numpy(n->plans);
+      part["successes"] = becca_bindings::saved_to_numpy(n->successes);
+      part["starts"] = becca_bindings::saved_to_numpy(n->starts);
+      if (n->followed) {
         py::dict followed;
-        followed["plan"] = static_cast<std::int64_t>(f->plan);
-        followed["weight"] = f->weight;
-        const auto bytes = core_.pack(f->start);
-        py::array_t<std::uint8_t> packed(static_cast<py::ssize_t>(bytes.size()));
-        std::copy(bytes.begin(), bytes.end(), packed.mutable_data());
-        followed["state"] = packed;
+        followed["plan"] = n->followed->plan;
+        followed["weight"] = n->followed->weight;
+        followed["state"] = becca_bindings::saved_to_numpy(n->followed->state);
         part["followed"] = followed;
       } else {
         part["followed"] = py::none();
       }
-      part["narrowed"] = narrowing->narrowed();
+      part["narrowed"] = static_cast<std::uint64_t>(n->narrowed);
       state["narrowing"] = part;
     }
     return state;
   }
 
+  // The dict back into a becca::agent::LearnedProjectionState (types only: dicts, lists, ints,
+  // arrays of the saved dtypes); LearnedProjection::restore() checks the values.
   void set_state(const py::object& state) {
-    const std::size_t n_bits = core_.n_bits(), row = (n_bits + 7) / 8;
-    const std::size_t max_goals = this->max_goals();
+    const std::size_t n_bits = core_.n_bits(), row = core_.row_bytes();
     py::object goals_object = py::isinstance<py::dict>(state) ? state.cast<py::dict>().attr("get")("goals") : py::none();
-    if (!py::isinstance<py::list>(goals_object) || py::len(goals_object) > max_goals)
-      throw py::value_error(error("'goals' must be a list of at most " + std::to_string(max_goals) + " goals"));
-    std::vector<Core::SetAside> goals;
+    if (!py::isinstance<py::list>(goals_object))
+      throw py::value_error(error("'goals' must be a list of at most " + std::to_string(max_goals()) + " goals"));
+    becca::agent::LearnedProjectionState saved;
     for (const auto& goal_object : goals_object.cast<py::list>()) {
       if (!py::isinstance<py::dict>(goal_object)) throw py::value_error(error("each goal must be a dict"));
       const auto goal = goal_object.cast<py::dict>();
       const py::object packed = goal.attr("get")("masks"), goal_states = goal.attr("get")("goal_states"),
                        counts = goal.attr("get")("goal_counts");
-      if (!is_array_of(packed, 'u', 1) || py::reinterpret_borrow<py::array>(packed).ndim() != 2 ||
-          py::reinterpret_borrow<py::array>(packed).shape(0) < 1 ||
-          static_cast<std::size_t>(py::reinterpret_borrow<py::array>(packed).shape(1)) != row)
+      if (!is_array_of(packed, 'u', 1))
         throw py::value_error(error("a goal's masks must be a uint8 array (k >= 1, " + std::to_string(row) + ")"));
-      Core::SetAside aside;
-      auto rows = py::array_t<std::uint8_t, py::array::forcecast>::ensure(packed);
-      auto r = rows.unchecked<2>();
-      for (py::ssize_t i = 0; i < rows.shape(0); ++i) {
-        std::vector<std::uint8_t> bytes(row);
-        for (std::size_t j = 0; j < row; ++j) bytes[j] = r(i, static_cast<py::ssize_t>(j));
-        bool outside = false;
-        core_.unpack(bytes, &outside);
-        if (outside) throw py::value_error(error("a goal mask has a bit at or above n_bits = " + std::to_string(n_bits)));
-        aside.masks.push_back(std::move(bytes));
-      }
-      const auto total = counter(goal_states, kMaxCounter);
+      const auto total = saved_int(goal_states);
       if (!total)
-        throw py::value_error(error("'goal_states' must be an int from 0 to " + std::to_string(kMaxCounter) + ", got " +
-                                    becca_bindings::repr_of(goal_states)));
-      if (!is_array_of(counts, 'u', 8) || py::reinterpret_borrow<py::array>(counts).ndim() != 1 ||
-          static_cast<std::size_t>(py::reinterpret_borrow<py::array>(counts).shape(0)) != n_bits)
+        throw py::value_error(error("'goal_states' must be an int from 0 to " + std::to_string(Core::kMaxSavedCount) +
+                                    ", got " + becca_bindings::repr_of(goal_states)));
+      if (!is_array_of(counts, 'u', 8))
         throw py::value_error(error("'goal_counts' must be a uint64 array (" + std::to_string(n_bits) + ",)"));
-      auto c = py::array_t<std::uint64_t, py::array::c_style | py::array::forcecast>::ensure(counts);
-      aside.goal_states = *total;
-      aside.goal_counts.assign(c.data(), c.data() + n_bits);
-      for (std::uint64_t v : aside.goal_counts)
-        if (v > *total) throw py::value_error(error("a goal-history count exceeds its goal_states"));
-      // the masks as states, back in the core's key form (sorted, distinct rows)
-      std::vector<State> states;
-      for (const auto& bytes : aside.masks) states.push_back(core_.unpack(bytes));
-      aside.masks.clear();
-      for (const auto& s : states) aside.masks.push_back(core_.pack(s));
-      goals.push_back(std::move(aside));
+      saved.goals.push_back({becca_bindings::saved_from_numpy<std::uint8_t>(packed), *total,
+                             becca_bindings::saved_from_numpy<std::uint64_t>(counts)});
     }
-    auto narrowing = narrowing_from(state.cast<py::dict>().attr("get")("narrowing"), n_bits, row);
+    const py::object part = state.cast<py::dict>().attr("get")("narrowing");
+    if (!part.is_none()) saved.narrowing = narrowing_from(part, row);
     becca_bindings::Locked lock(statistics_->mutex());
-    try {
-      core_.set_state(std::move(goals), std::move(narrowing));
-    } catch (const std::invalid_argument& e) {
-      throw py::value_error(e.what());
-    }
+    core_.restore(saved);
   }
 
  private:
@@ -369,91 +329,47 @@ class PyLearnedProjection {
     return out;
   }
 
-  using NarrowingState = std::tuple<std::unordered_map<std::uint64_t, Narrowing::Record>,
-                                    std::optional<Narrowing::Followed>, std::uint64_t>;
-
-  // The saved "narrowing" (None: nothing yet), checked as the Python class checked it.
-  std::optional<NarrowingState> narrowing_from(const py::object& part, std::size_t n_bits, std::size_t row) const {
-    if (part.is_none()) return NarrowingState{};
+  // The saved "narrowing" dict as a LearnedProjectionState::Narrowing (types only).
+  becca::agent::LearnedProjectionState::Narrowing narrowing_from(const py::object& part, std::size_t row) const {
     if (!py::isinstance<py::dict>(part)) throw py::value_error(error("'narrowing' must be a dict"));
     const auto d = part.cast<py::dict>();
     const py::object plans = d.attr("get")("plans"), successes = d.attr("get")("successes"),
                      packed = d.attr("get")("starts");
-    py::ssize_t k = -1;
-    if (py::isinstance<py::array>(plans) && py::reinterpret_borrow<py::array>(plans).ndim() == 1)
-      k = py::reinterpret_borrow<py::array>(plans).shape(0);
-    const auto shape_is = [](const py::object& o, std::initializer_list<py::ssize_t> shape) {
-      const auto a = py::reinterpret_borrow<py::array>(o);
-      if (a.ndim() != static_cast<py::ssize_t>(shape.size())) return false;
-      py::ssize_t i = 0;
-      for (py::ssize_t s : shape)
-        if (a.shape(i++) != s) return false;
-      return true;
-    };
-    if (!(k >= 0 && is_array_of(plans, 'i', 8) && is_array_of(successes, 'i', 8) && shape_is(successes, {k}) &&
-          is_array_of(packed, 'u', 1) && shape_is(packed, {k, static_cast<py::ssize_t>(row)})))
+    if (!(is_array_of(plans, 'i', 8) && is_array_of(successes, 'i', 8) && is_array_of(packed, 'u', 1)))
       throw py::value_error(error("'narrowing' needs plans and successes (int64, k) and starts (uint8, k x " +
                                   std::to_string(row) + ")"));
-    auto p = py::array_t<std::int64_t, py::array::forcecast>::ensure(plans);
-    auto c = py::array_t<std::int64_t, py::array::forcecast>::ensure(successes);
-    auto s = py::array_t<std::uint8_t, py::array::forcecast>::ensure(packed);
-    NarrowingState out;
-    auto& [records, followed, narrowed] = out;
-    std::unordered_set<std::int64_t> seen;
-    for (py::ssize_t i = 0; i < k; ++i)
-      if (p.at(i) < 0 || c.at(i) < 1 || static_cast<std::uint64_t>(c.at(i)) > kMaxCounter || !seen.insert(p.at(i)).second)
-        throw py::value_error(error("narrowing plan ids must be distinct and >= 0, successes from 1 to " +
-                                    std::to_string(kMaxCounter)));
-    for (py::ssize_t i = 0; i < k; ++i) {
-      std::vector<std::uint8_t> bytes(row);
-      for (std::size_t j = 0; j < row; ++j) bytes[j] = s.at(i, static_cast<py::ssize_t>(j));
-      bool outside = false;
-      const State start = core_.unpack(bytes, &outside);
-      if (outside)
-        throw py::value_error(error("a narrowing start state has a bit at or above n_bits = " + std::to_string(n_bits)));
-      records.emplace(static_cast<std::uint64_t>(p.at(i)),
-                      Narrowing::Record{static_cast<std::uint64_t>(c.at(i)), start});
-    }
+    becca::agent::LearnedProjectionState::Narrowing out;
+    out.plans = becca_bindings::saved_from_numpy<std::int64_t>(plans);
+    out.successes = becca_bindings::saved_from_numpy<std::int64_t>(successes);
+    out.starts = becca_bindings::saved_from_numpy<std::uint8_t>(packed);
     const py::object f = d.attr("get")("followed");
     if (!f.is_none()) {
-      bool ok = py::isinstance<py::dict>(f);
-      std::optional<std::uint64_t> plan;
-      double weight = 0.0;
-      State start;
-      if (ok) {
+      std::optional<becca::agent::LearnedProjectionState::Followed> followed;
+      if (py::isinstance<py::dict>(f)) {
         const auto fd = f.cast<py::dict>();
-        const py::object plan_object = fd.attr("get")("plan"), w = fd.attr("get")("weight"),
-                         st = fd.attr("get")("state");
-        plan = counter(plan_object, static_cast<std::uint64_t>(kMaxStateInt));
-        ok = plan.has_value() && !py::isinstance<py::bool_>(w) && (PyLong_Check(w.ptr()) || PyFloat_Check(w.ptr()));
-        if (ok) {
-          weight = PyFloat_AsDouble(w.ptr());
-          if (PyErr_Occurred()) {
+        const py::object plan = fd.attr("get")("plan"), w = fd.attr("get")("weight"), st = fd.attr("get")("state");
+        const auto id = saved_int(plan);
+        if (id && !py::isinstance<py::bool_>(w) && (PyLong_Check(w.ptr()) || PyFloat_Check(w.ptr())) &&
+            is_array_of(st, 'u', 1)) {
+          const double weight = PyFloat_AsDouble(w.ptr());
+          if (PyErr_Occurred())
             PyErr_Clear();
-            ok = false;
-          }
-          ok = ok && std::isfinite(weight);
-        }
-        ok = ok && is_array_of(st, 'u', 1) && shape_is(st, {static_cast<py::ssize_t>(row)});
-        if (ok) {
-          auto a = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(st);
-          std::vector<std::uint8_t> bytes(a.data(), a.data() + row);
-          bool outside = false;
-          start = core_.unpack(bytes, &outside);
-          ok = !outside;
+          else
+            followed = becca::agent::LearnedProjectionState::Followed{
+                *id, weight, becca_bindings::saved_from_numpy<std::uint8_t>(st)};
         }
       }
-      if (!ok)
+      if (!followed)
         throw py::value_error(error("'followed' must be None or a plan id (0 to " + std::to_string(kMaxStateInt) +
                                     "), a finite weight and a packed state of " + std::to_string(row) + " bytes"));
-      followed = Narrowing::Followed{*plan, weight, start};
+      out.followed = std::move(followed);
     }
     const py::object n = d.attr("get")("narrowed", 0);
-    const auto count = counter(n, kMaxCounter);
+    const auto count = saved_int(n);
     if (!count)
-      throw py::value_error(error("'narrowed' must be an int from 0 to " + std::to_string(kMaxCounter) + ", got " +
-                                  becca_bindings::repr_of(n)));
-    narrowed = *count;
+      throw py::value_error(error("'narrowed' must be an int from 0 to " + std::to_string(Core::kMaxSavedCount) +
+                                  ", got " + becca_bindings::repr_of(n)));
+    out.narrowed = *count;
     return out;
   }
 

@@ -24,8 +24,10 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -37,6 +39,7 @@
 #include "becca/core/bit_statistics.hpp"
 #include "becca/core/engine.hpp"
 #include "becca/core/narrowing.hpp"
+#include "becca/core/saved_array.hpp"
 #include "becca/core/state.hpp"
 
 namespace becca::agent {
@@ -102,6 +105,34 @@ bool narrowing_step(PlanNarrowing<SW>& narrowing, Engine<EW>& engine, std::optio
   }
   return added;
 }
+
+// The saved form of a LearnedProjection: the agent file's "learned_projection" part (Python's
+// LearnedProjection.get_state() dict: "goals", a list of dicts with "masks", "goal_states"
+// and "goal_counts", and with narrow_after "narrowing", a dict with "plans", "successes",
+// "starts", "followed" (None or "plan", "weight", "state") and "narrowed"). States are packed
+// as numpy.packbits does (LearnedProjection::pack): rows of (n_bits + 7) / 8 bytes. Signed and
+// as read, because a file is hostile input: LearnedProjection::restore() checks every field.
+struct LearnedProjectionState {
+  struct Goal {
+    SavedArray<std::uint8_t> masks;          // k >= 1 packed masks (k x row bytes)
+    std::int64_t goal_states = 0;            // 0 .. 2**62
+    SavedArray<std::uint64_t> goal_counts;   // n_bits counts, each <= goal_states
+  };
+  struct Followed {
+    std::int64_t plan = 0;              // >= 0
+    double weight = 0.0;                // finite
+    SavedArray<std::uint8_t> state;     // one packed state (row bytes)
+  };
+  struct Narrowing {
+    SavedArray<std::int64_t> plans;      // k distinct ids >= 0
+    SavedArray<std::int64_t> successes;  // k counts, 1 .. 2**62
+    SavedArray<std::uint8_t> starts;     // k packed states (k x row bytes)
+    std::optional<Followed> followed;
+    std::int64_t narrowed = 0;           // 0 .. 2**62
+  };
+  std::vector<Goal> goals;              // the goals set aside, oldest first; at most max_goals()
+  std::optional<Narrowing> narrowing;   // none: nothing to restore (no narrowing is kept)
+};
 
 template <std::size_t W>
 class LearnedProjection {
@@ -218,6 +249,8 @@ class LearnedProjection {
   // nothing) for more than max_goals goals, a goal with no mask or a mask row of the wrong
   // size or with a bit at or above n_bits, counts of the wrong size or above their goal_states,
   // a count above 2**62, or a narrowing when this rule has no narrow_after.
+  using NarrowingParts = std::tuple<std::unordered_map<std::uint64_t, typename PlanNarrowing<W>::Record>,
+                                    std::optional<typename PlanNarrowing<W>::Followed>, std::uint64_t>;
   void set_state(std::vector<SetAside> goals,
                  std::optional<std::tuple<std::unordered_map<std::uint64_t, typename PlanNarrowing<W>::Record>,
                                           std::optional<typename PlanNarrowing<W>::Followed>, std::uint64_t>>
@@ -282,6 +315,130 @@ class LearnedProjection {
       }
     }
     set_aside_ = std::move(aside);
+  }
+
+  // The largest count a saved state may hold (2**62).
+  static constexpr std::uint64_t kMaxSavedCount = std::uint64_t{1} << 62;
+  // Bytes of one packed state.
+  std::size_t row_bytes() const { return (n_bits_ + 7) / 8; }
+
+  // The whole state, for restore(): the goals set aside and, with narrow_after, the narrowing's
+  // bookkeeping (records by plan id, ascending).
+  LearnedProjectionState saved() const {
+    const std::size_t row = row_bytes();
+    const auto packed_rows = [&](const std::vector<std::vector<std::uint8_t>>& rows) {
+      SavedArray<std::uint8_t> out({rows.size(), row}, {});
+      for (const auto& r : rows) out.values.insert(out.values.end(), r.begin(), r.end());
+      return out;
+    };
+    LearnedProjectionState s;
+    for (const auto& aside : set_aside_)
+      s.goals.push_back({packed_rows(aside.masks), static_cast<std::int64_t>(aside.goal_states),
+                         SavedArray<std::uint64_t>(aside.goal_counts)});
+    if (narrowing_) {
+      std::vector<std::uint64_t> ids;
+      for (const auto& [id, record] : narrowing_->records()) ids.push_back(id);
+      std::sort(ids.begin(), ids.end());
+      LearnedProjectionState::Narrowing n;
+      std::vector<std::vector<std::uint8_t>> starts;
+      for (std::uint64_t id : ids) {
+        const auto& record = narrowing_->records().at(id);
+        n.plans.values.push_back(static_cast<std::int64_t>(id));
+        n.successes.values.push_back(static_cast<std::int64_t>(record.successes));
+        starts.push_back(pack(record.common));
+      }
+      n.plans.shape = n.successes.shape = {ids.size()};
+      n.starts = packed_rows(starts);
+      if (const auto& f = narrowing_->followed())
+        n.followed = LearnedProjectionState::Followed{static_cast<std::int64_t>(f->plan), f->weight,
+                                                      SavedArray<std::uint8_t>(pack(f->start))};
+      n.narrowed = static_cast<std::int64_t>(narrowing_->narrowed());
+      s.narrowing = std::move(n);
+    }
+    return s;
+  }
+
+  // Restores what saved() returned (e.g. read from a saved agent). Throws
+  // std::invalid_argument naming the field ("learned_projection: ...") and changes nothing for
+  // more than max_goals() goals, a goal's masks not k >= 1 packed rows or with a bit at or above
+  // n_bits, a goal_states outside 0 .. 2**62, goal_counts not n_bits counts or above their
+  // goal_states, a narrowing whose arrays do not fit, whose ids repeat or are negative, whose
+  // successes are outside 1 .. 2**62, whose states have a bit at or above n_bits, whose followed
+  // plan has a negative id, a weight that is not finite or a state not one packed row, whose
+  // narrowed is outside 0 .. 2**62, or a narrowing when this rule has no narrow_after
+  // (set_state).
+  void restore(const LearnedProjectionState& s) {
+    const std::string where = "learned_projection: ";
+    const std::size_t row = row_bytes();
+    if (s.goals.size() > max_goals_)
+      throw std::invalid_argument(where + "'goals' must be a list of at most " + std::to_string(max_goals_) + " goals");
+    const auto unpacked = [&](const std::uint8_t* bytes, bool* outside) {
+      return unpack(std::vector<std::uint8_t>(bytes, bytes + row), outside);
+    };
+    std::vector<SetAside> goals;
+    for (const auto& goal : s.goals) {
+      const auto& m = goal.masks;
+      if (m.shape.size() != 2 || m.shape[0] < 1 || !m.is_matrix(m.shape[0], row))
+        throw std::invalid_argument(where + "a goal's masks must be a uint8 array (k >= 1, " + std::to_string(row) + ")");
+      SetAside aside;
+      for (std::size_t i = 0; i < m.shape[0]; ++i) {
+        bool outside = false;
+        aside.masks.push_back(pack(unpacked(m.values.data() + i * row, &outside)));
+        if (outside)
+          throw std::invalid_argument(where + "a goal mask has a bit at or above n_bits = " + std::to_string(n_bits_));
+      }
+      if (goal.goal_states < 0 || static_cast<std::uint64_t>(goal.goal_states) > kMaxSavedCount)
+        throw std::invalid_argument(where + "'goal_states' must be an int from 0 to " + std::to_string(kMaxSavedCount) +
+                                    ", got " + std::to_string(goal.goal_states));
+      if (!goal.goal_counts.is_vector(n_bits_))
+        throw std::invalid_argument(where + "'goal_counts' must be a uint64 array (" + std::to_string(n_bits_) + ",)");
+      aside.goal_states = static_cast<std::uint64_t>(goal.goal_states);
+      aside.goal_counts = goal.goal_counts.values;
+      goals.push_back(std::move(aside));
+    }
+    NarrowingParts narrowing;
+    if (s.narrowing) {
+      const auto& n = *s.narrowing;
+      const std::size_t k = n.plans.shape.size() == 1 ? n.plans.shape[0] : 0;
+      if (!(n.plans.is_vector(k) && n.successes.is_vector(k) && n.starts.is_matrix(k, row)))
+        throw std::invalid_argument(where + "'narrowing' needs plans and successes (int64, k) and starts (uint8, k x " +
+                                    std::to_string(row) + ")");
+      auto& [records, followed, narrowed] = narrowing;
+      for (std::size_t i = 0; i < k; ++i) {
+        const std::int64_t plan = n.plans.values[i], successes = n.successes.values[i];
+        if (plan < 0 || successes < 1 || static_cast<std::uint64_t>(successes) > kMaxSavedCount ||
+            records.count(static_cast<std::uint64_t>(plan)) != 0)
+          throw std::invalid_argument(where + "narrowing plan ids must be distinct and >= 0, successes from 1 to " +
+                                      std::to_string(kMaxSavedCount));
+        records.emplace(static_cast<std::uint64_t>(plan), typename PlanNarrowing<W>::Record{});
+      }
+      for (std::size_t i = 0; i < k; ++i) {
+        bool outside = false;
+        const State<W> start = unpacked(n.starts.values.data() + i * row, &outside);
+        if (outside)
+          throw std::invalid_argument(where + "a narrowing start state has a bit at or above n_bits = " +
+                                      std::to_string(n_bits_));
+        records[static_cast<std::uint64_t>(n.plans.values[i])] =
+            typename PlanNarrowing<W>::Record{static_cast<std::uint64_t>(n.successes.values[i]), start};
+      }
+      if (n.followed) {
+        const auto& f = *n.followed;
+        bool outside = false;
+        const bool ok = f.plan >= 0 && std::isfinite(f.weight) && f.state.is_vector(row) &&
+                        (unpacked(f.state.values.data(), &outside), !outside);
+        if (!ok)
+          throw std::invalid_argument(where + "'followed' must be None or a plan id (0 to " +
+                                      std::to_string(std::numeric_limits<std::int64_t>::max()) +
+                                      "), a finite weight and a packed state of " + std::to_string(row) + " bytes");
+        followed = typename PlanNarrowing<W>::Followed{static_cast<std::uint64_t>(f.plan), f.weight,
+                                                       unpacked(f.state.values.data(), nullptr)};
+      }
+      if (n.narrowed < 0 || static_cast<std::uint64_t>(n.narrowed) > kMaxSavedCount)
+        throw std::invalid_argument(where + "'narrowed' must be an int from 0 to " + std::to_string(kMaxSavedCount) +
+                                    ", got " + std::to_string(n.narrowed));
+      narrowed = static_cast<std::uint64_t>(n.narrowed);
+    }
+    set_state(std::move(goals), std::move(narrowing));
   }
 
   // numpy's packbits of a state's n_bits (see SetAside), and back (`outside`: a padding bit
