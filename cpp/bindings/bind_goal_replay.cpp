@@ -21,6 +21,7 @@
 #include "py_co_activation.hpp"
 #include "py_coarse_record_view.hpp"
 #include "rule.hpp"
+#include "saved_conversion.hpp"
 #include "state_conversion.hpp"
 
 namespace py = pybind11;
@@ -175,135 +176,98 @@ class PyGoalReplay {
     });
   }
 
+  // The saved state (becca::agent::GoalReplayState) as the dict the agent file holds.
   py::dict get_state() const {
-    py::dict state;
+    becca::agent::GoalReplayState saved;
     {
       becca_bindings::Locked lock(counts_->mutex());
-      const auto [states, starts] = core_.recent();
-      const std::size_t n = core_.n_bits(), row = (n + 7) / 8;
-      py::array_t<std::uint8_t> packed({static_cast<py::ssize_t>(states.size()), static_cast<py::ssize_t>(row)});
-      auto w = packed.mutable_unchecked<2>();
-      for (std::size_t i = 0; i < states.size(); ++i)
-        for (std::size_t j = 0; j < row; ++j) {
-          std::uint8_t byte = 0;
-          for (std::size_t k = 0; k < 8 && 8 * j + k < n; ++k)
-            if (states[i][8 * j + k]) byte |= static_cast<std::uint8_t>(0x80u >> k);
-          w(static_cast<py::ssize_t>(i), static_cast<py::ssize_t>(j)) = byte;
-        }
-      py::array_t<bool> flags(static_cast<py::ssize_t>(starts.size()));
-      for (std::size_t i = 0; i < starts.size(); ++i) flags.mutable_at(static_cast<py::ssize_t>(i)) = starts[i];
-      state["states"] = packed;
-      state["starts"] = flags;
-      state["seen"] = core_.seen();
-      state["next_starts"] = core_.next_starts();
-      state["view"] = core_.view() ? py::object(becca_bindings::to_numpy<kMaxBits>(*core_.view(), n)) : py::none();
-      state["coarse_held"] = coarse_ != nullptr && coarse_->core().held();
-      py::list reached;
-      for (const auto& masks : core_.reached()) reached.append(masks_array(masks));
-      state["reached"] = reached;
-      state["goal_reached"] = core_.goal_reached() ? py::object(py::bool_(*core_.goal_reached())) : py::none();
+      saved = core_.saved(coarse_ != nullptr && coarse_->core().held());
     }
+    py::dict state;
+    state["states"] = becca_bindings::saved_to_numpy(saved.states);
+    state["starts"] = becca_bindings::saved_to_numpy(saved.starts);
+    state["seen"] = static_cast<std::uint64_t>(saved.seen);
+    state["next_starts"] = saved.next_starts;
+    state["view"] = saved.view ? py::object(becca_bindings::saved_to_numpy(becca::SavedArray<bool>(*saved.view)))
+                               : py::object(py::none());
+    state["coarse_held"] = saved.coarse_held;
+    py::list reached;
+    for (const auto& masks : saved.reached) reached.append(becca_bindings::saved_to_numpy(masks));
+    state["reached"] = reached;
+    state["goal_reached"] = saved.goal_reached ? py::object(py::bool_(*saved.goal_reached)) : py::object(py::none());
     if (core_.own_counts()) state["counts"] = counts_object_.attr("get_state")();
     return state;
   }
 
+  // The dict back into a becca::agent::GoalReplayState (types only); GoalReplay::check() and
+  // restore() check the values. With own counts, "counts" goes to the CoActivation's set_state
+  // once the rest has passed the checks.
   void set_state(const py::dict& state) {
-    const std::size_t n_bits = core_.n_bits(), size = static_cast<std::size_t>(core_.config().history);
     for (const char* key : {"states", "starts", "seen", "view", "next_starts"})
       if (!state.contains(key)) throw py::value_error(std::string("goal_replay: the state has no '") + key + "'");
+    becca::agent::GoalReplayState saved;
     const py::object seen_object = state["seen"];
-    std::optional<std::uint64_t> seen;
-    if (becca_bindings::is_python_int(seen_object)) {
-      int overflow = 0;
-      PyObject* index = PyNumber_Index(seen_object.ptr());
-      const long long v = index ? PyLong_AsLongLongAndOverflow(index, &overflow) : -1;
-      Py_XDECREF(index);
-      if (PyErr_Occurred()) PyErr_Clear();
-      if (!overflow && v >= 0 && static_cast<std::uint64_t>(v) <= kMaxCounter) seen = static_cast<std::uint64_t>(v);
-    }
+    const std::optional<std::int64_t> seen =
+        becca_bindings::is_python_int(seen_object) ? becca_bindings::int64_of(seen_object) : std::nullopt;
     if (!seen)
       throw py::value_error("goal_replay: 'seen' must be an int from 0 to " + std::to_string(kMaxCounter) + ", got " +
                             becca_bindings::repr_of(seen_object));
-    const std::size_t kept = static_cast<std::size_t>(std::min<std::uint64_t>(*seen, size)), row = (n_bits + 7) / 8;
+    saved.seen = *seen;
     const py::array packed = py::array::ensure(state["states"]), starts = py::array::ensure(state["starts"]);
-    const auto shape = [](const py::array& a) {
-      std::string s = "(";
-      for (py::ssize_t i = 0; i < a.ndim(); ++i) s += std::to_string(a.shape(i)) + (a.ndim() == 1 || i + 1 < a.ndim() ? "," : "");
-      return s + ")";
-    };
-    const bool packed_ok = packed && packed.dtype().kind() == 'u' && packed.itemsize() == 1 && packed.ndim() == 2 &&
-                           static_cast<std::size_t>(packed.shape(0)) == kept &&
-                           static_cast<std::size_t>(packed.shape(1)) == row;
-    const bool starts_ok = starts && starts.dtype().kind() == 'b' && starts.ndim() == 1 &&
-                           static_cast<std::size_t>(starts.shape(0)) == kept;
-    if (!packed_ok || !starts_ok)
-      throw py::value_error("goal_replay: expected " + std::to_string(kept) + " kept states (" + std::to_string(kept) +
-                            " x " + std::to_string(row) + " uint8, bits packed) and " + std::to_string(kept) +
-                            " flags, got arrays of shape " + (packed ? shape(packed) : "?") + " and " +
-                            (starts ? shape(starts) : "?"));
-    std::vector<State> states(kept);
-    {
-      auto p = py::array_t<std::uint8_t, py::array::forcecast>::ensure(packed);
-      auto r = p.unchecked<2>();
-      for (std::size_t i = 0; i < kept; ++i)
-        for (std::size_t j = 0; j < row; ++j)
-          for (std::size_t k = 0; k < 8; ++k)
-            if (r(static_cast<py::ssize_t>(i), static_cast<py::ssize_t>(j)) & (0x80u >> k)) {
-              if (8 * j + k >= n_bits)
-                throw py::value_error("goal_replay: a kept state has a bit set at or above n_bits = " +
-                                      std::to_string(n_bits));
-              states[i].set(8 * j + k);
-            }
+    // a saved array of the wrong dtype keeps its shape for the message; one that is no array at
+    // all gets a shape that fits nothing
+    saved.states_typed = packed && packed.dtype().kind() == 'u' && packed.itemsize() == 1;
+    saved.states = saved.states_typed ? becca_bindings::saved_from_numpy<std::uint8_t>(packed) : shape_only(packed);
+    saved.starts_typed = starts && starts.dtype().kind() == 'b';
+    if (saved.starts_typed) {
+      saved.starts = becca_bindings::saved_from_numpy<bool>(starts);
+    } else {
+      const auto s = shape_only(starts);
+      saved.starts.shape = s.shape;
     }
-    std::vector<bool> flags(kept);
-    {
-      auto f = py::array_t<bool, py::array::forcecast>::ensure(starts);
-      for (std::size_t i = 0; i < kept; ++i) flags[i] = f.at(static_cast<py::ssize_t>(i));
-    }
-    std::optional<State> view;
     const py::object view_object = state["view"];
     if (!view_object.is_none()) {
       const py::array a = py::array::ensure(view_object);
-      if (!a || a.dtype().kind() != 'b' || a.ndim() != 1 || static_cast<std::size_t>(a.shape(0)) != n_bits)
-        throw py::value_error("goal_replay: 'view' must be None or a bool array of " + std::to_string(n_bits));
-      view = becca_bindings::to_bitset<kMaxBits>(a, n_bits, "view");
+      if (!a || a.dtype().kind() != 'b' || a.ndim() != 1)
+        throw py::value_error("goal_replay: 'view' must be None or a bool array of " + std::to_string(core_.n_bits()));
+      saved.view = becca_bindings::saved_from_numpy<bool>(a).values;
     }
     if (!is_bool_flag(state["next_starts"])) throw py::value_error("goal_replay: 'next_starts' must be True or False");
+    saved.next_starts = state["next_starts"].cast<bool>();
     const py::object held = state.attr("get")("coarse_held", false);  // absent in files written before hold_view
-    if (!is_bool_flag(held) || (held.cast<bool>() && coarse_ == nullptr))
+    if (!is_bool_flag(held))
       throw py::value_error("goal_replay: 'coarse_held' must be True or False (True only with a coarse recording view)");
+    saved.coarse_held = held.cast<bool>();
     const py::object reached_object = state.attr("get")("reached", py::list());  // absent before scoped
-    std::vector<std::vector<State>> reached;
     bool reached_ok = py::isinstance<py::list>(reached_object);
     if (reached_ok)
       for (const auto& r : reached_object.cast<py::list>()) {
         const py::array a = py::array::ensure(r);
-        if (!a || a.dtype().kind() != 'b' || a.ndim() != 2 || static_cast<std::size_t>(a.shape(1)) != n_bits) {
+        if (!a || a.dtype().kind() != 'b') {
           reached_ok = false;
           break;
         }
-        reached.push_back(masks_from(a, "reached"));
+        saved.reached.push_back(becca_bindings::saved_from_numpy<bool>(a));
       }
     if (!reached_ok)
-      throw py::value_error("goal_replay: 'reached' must be a list of (masks, " + std::to_string(n_bits) +
+      throw py::value_error("goal_replay: 'reached' must be a list of (masks, " + std::to_string(core_.n_bits()) +
                             ") bool arrays");
     const py::object goal_reached_object = state.attr("get")("goal_reached");
     if (!goal_reached_object.is_none() && !is_bool_flag(goal_reached_object))
       throw py::value_error("goal_replay: 'goal_reached' must be None, True or False");
+    if (!goal_reached_object.is_none()) saved.goal_reached = goal_reached_object.cast<bool>();
+    {
+      becca_bindings::Locked lock(counts_->mutex());
+      core_.check(saved, coarse_ != nullptr);
+    }
     if (core_.own_counts()) {
       if (!state.contains("counts") || !py::isinstance<py::dict>(state["counts"]))
         throw py::value_error("goal_replay: 'counts' must be the dict CoActivation.get_state returned");
       counts_object_.attr("set_state")(state["counts"]);
     }
-    const std::optional<bool> goal_reached =
-        goal_reached_object.is_none() ? std::nullopt : std::optional<bool>(goal_reached_object.cast<bool>());
     becca_bindings::Locked lock(counts_->mutex());
-    try {
-      core_.set_state(states, flags, *seen, state["next_starts"].cast<bool>(), view, std::move(reached), goal_reached);
-    } catch (const std::invalid_argument& e) {
-      throw py::value_error(e.what());
-    }
-    if (coarse_ != nullptr) coarse_->core_mut().set_held(held.cast<bool>());
+    core_.restore(saved, coarse_ != nullptr);
+    if (coarse_ != nullptr) coarse_->core_mut().set_held(saved.coarse_held);
   }
 
  private:
@@ -327,6 +291,17 @@ class PyGoalReplay {
     for (py::ssize_t i = 0; i < k; ++i)
       for (std::size_t b = 0; b < n; ++b)
         if (data[static_cast<std::size_t>(i) * n + b]) out[static_cast<std::size_t>(i)].set(b);
+    return out;
+  }
+
+  // An array's shape without its values ({kNoArray} for none).
+  static becca::SavedArray<std::uint8_t> shape_only(const py::array& a) {
+    becca::SavedArray<std::uint8_t> out;
+    if (!a) {
+      out.shape = {becca::agent::GoalReplayState::kNoArray};
+      return out;
+    }
+    for (py::ssize_t d = 0; d < a.ndim(); ++d) out.shape.push_back(static_cast<std::size_t>(a.shape(d)));
     return out;
   }
 

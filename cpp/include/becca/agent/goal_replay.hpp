@@ -30,6 +30,7 @@
 #include "becca/core/co_activation.hpp"
 #include "becca/core/engine.hpp"
 #include "becca/core/recorder.hpp"
+#include "becca/core/saved_array.hpp"
 #include "becca/core/state.hpp"
 
 namespace becca::agent {
@@ -52,6 +53,27 @@ struct GoalReplayConfig {
 
   // std::invalid_argument naming the field ("goal_replay['history']: ...") unless valid.
   void validate() const;
+};
+
+// The saved form of a GoalReplay: the agent file's "goal_replay" part (Python's
+// GoalReplay.get_state() dict, one entry per field; with own counts also "counts", the
+// CoActivation's state). The kept states are packed as numpy.packbits does (rows of
+// (n_bits + 7) / 8 bytes). As read, because a file is hostile input: GoalReplay::check()
+// and restore() check every field. `typed` false: the saved array had another dtype (its
+// shape is kept for the message; the shape {kNoArray}: it was no array at all).
+struct GoalReplayState {
+  static constexpr std::size_t kNoArray = static_cast<std::size_t>(-1);
+
+  std::int64_t seen = 0;                 // states observed, 0 .. 2**62
+  SavedArray<std::uint8_t> states;       // the kept states, oldest first: min(seen, history) x row
+  bool states_typed = true;              // uint8
+  SavedArray<bool> starts;               // their episode-start flags: min(seen, history)
+  bool starts_typed = true;              // bool
+  bool next_starts = true;               // the next state begins an episode
+  std::optional<std::vector<bool>> view;  // the last G replayed (n_bits), or none
+  bool coarse_held = false;              // the coarse recording view is held (only with one)
+  std::vector<SavedArray<bool>> reached;  // scoped: the goals reached, each (k, n_bits) masks
+  std::optional<bool> goal_reached;      // the current goal is among them (none: unknown)
 };
 
 template <std::size_t W>
@@ -191,6 +213,50 @@ class GoalReplay {
     return added;
   }
 
+  // The whole state, for restore() (`coarse_held`: the coarse view's flag, which it holds).
+  GoalReplayState saved(bool coarse_held) const {
+    GoalReplayState s;
+    const auto [states, starts] = recent();
+    const std::size_t row = (n_bits_ + 7) / 8;
+    s.seen = static_cast<std::int64_t>(seen_);
+    s.states.shape = {states.size(), row};
+    for (const auto& state : states)
+      for (std::size_t j = 0; j < row; ++j) {
+        std::uint8_t byte = 0;
+        for (std::size_t k = 0; k < 8 && 8 * j + k < n_bits_; ++k)
+          if (state[8 * j + k]) byte |= static_cast<std::uint8_t>(0x80u >> k);
+        s.states.values.push_back(byte);
+      }
+    s.starts = SavedArray<bool>(starts);
+    s.next_starts = next_starts_;
+    if (view_) s.view = bits_of(*view_);
+    s.coarse_held = coarse_held;
+    for (const auto& masks : reached_) {
+      SavedArray<bool> a({masks.size(), n_bits_}, {});
+      for (const auto& m : masks) {
+        const auto b = bits_of(m);
+        a.values.insert(a.values.end(), b.begin(), b.end());
+      }
+      s.reached.push_back(std::move(a));
+    }
+    s.goal_reached = goal_reached_;
+    return s;
+  }
+
+  // The checks of restore(), without restoring (for a caller that restores the counts between
+  // the two). `has_coarse`: a coarse recording view is attached (coarse_held needs one).
+  // Throws std::invalid_argument naming the field ("goal_replay: ...") for a seen outside
+  // 0 .. 2**62, kept states or flags not min(seen, history) (packed uint8 rows, bool flags), a
+  // state or view with a bit at or above n_bits, a view not n_bits long, coarse_held without a
+  // coarse view, or a reached goal not (k, n_bits) masks.
+  void check(const GoalReplayState& s, bool has_coarse) const { (void)restored(s, has_coarse); }
+
+  // Restores what saved() returned, after the checks of check(). Changes nothing when it throws.
+  void restore(const GoalReplayState& s, bool has_coarse) {
+    auto r = restored(s, has_coarse);
+    set_state(r.states, r.starts, r.seen, s.next_starts, r.view, std::move(r.reached), s.goal_reached);
+  }
+
   // Restores a saved state (see the binding for its checks): the kept states, oldest first, and
   // their flags (at most `history`, and exactly min(seen, history)), the states seen, the flag
   // of the next state, the last G, the goals reached (the last kMaxReached kept) and whether
@@ -225,6 +291,76 @@ class GoalReplay {
   }
 
  private:
+  struct Restored {
+    std::uint64_t seen = 0;
+    std::vector<State<W>> states;
+    std::vector<bool> starts;
+    std::optional<State<W>> view;
+    std::vector<std::vector<State<W>>> reached;
+  };
+
+  std::vector<bool> bits_of(const State<W>& s) const {
+    std::vector<bool> out(n_bits_);
+    for (std::size_t b = 0; b < n_bits_; ++b) out[b] = s[b];
+    return out;
+  }
+
+  Restored restored(const GoalReplayState& s, bool has_coarse) const {
+    constexpr std::uint64_t kMaxCounter = std::uint64_t{1} << 62;
+    const std::string where = "goal_replay: ";
+    if (s.seen < 0 || static_cast<std::uint64_t>(s.seen) > kMaxCounter)
+      throw std::invalid_argument(where + "'seen' must be an int from 0 to " + std::to_string(kMaxCounter) + ", got " +
+                                  std::to_string(s.seen));
+    Restored r;
+    r.seen = static_cast<std::uint64_t>(s.seen);
+    const std::size_t kept = static_cast<std::size_t>(std::min<std::uint64_t>(r.seen, states_.size()));
+    const std::size_t row = (n_bits_ + 7) / 8;
+    const auto shape = [](const std::vector<std::size_t>& sh) {
+      if (sh == std::vector<std::size_t>{GoalReplayState::kNoArray}) return std::string("?");
+      std::string out = "(";
+      for (std::size_t i = 0; i < sh.size(); ++i) out += std::to_string(sh[i]) + (sh.size() == 1 || i + 1 < sh.size() ? "," : "");
+      return out + ")";
+    };
+    if (!(s.states_typed && s.states.is_matrix(kept, row) && s.starts_typed && s.starts.is_vector(kept)))
+      throw std::invalid_argument(where + "expected " + std::to_string(kept) + " kept states (" + std::to_string(kept) +
+                                  " x " + std::to_string(row) + " uint8, bits packed) and " + std::to_string(kept) +
+                                  " flags, got arrays of shape " + shape(s.states.shape) + " and " +
+                                  shape(s.starts.shape));
+    r.states.assign(kept, State<W>{});
+    for (std::size_t i = 0; i < kept; ++i)
+      for (std::size_t j = 0; j < row; ++j)
+        for (std::size_t k = 0; k < 8; ++k)
+          if (s.states.values[i * row + j] & (0x80u >> k)) {
+            if (8 * j + k >= n_bits_)
+              throw std::invalid_argument(where + "a kept state has a bit set at or above n_bits = " +
+                                          std::to_string(n_bits_));
+            r.states[i].set(8 * j + k);
+          }
+    r.starts = s.starts.values;
+    if (s.view) {
+      if (s.view->size() != n_bits_)
+        throw std::invalid_argument(where + "'view' must be None or a bool array of " + std::to_string(n_bits_));
+      State<W> v;
+      for (std::size_t b = 0; b < n_bits_; ++b)
+        if ((*s.view)[b]) v.set(b);
+      r.view = v;
+    }
+    if (s.coarse_held && !has_coarse)
+      throw std::invalid_argument(where +
+                                  "'coarse_held' must be True or False (True only with a coarse recording view)");
+    for (const auto& a : s.reached) {
+      if (a.shape.size() != 2 || !a.is_matrix(a.shape[0], n_bits_))
+        throw std::invalid_argument(where + "'reached' must be a list of (masks, " + std::to_string(n_bits_) +
+                                    ") bool arrays");
+      std::vector<State<W>> masks(a.shape[0]);
+      for (std::size_t i = 0; i < a.shape[0]; ++i)
+        for (std::size_t b = 0; b < n_bits_; ++b)
+          if (a.values[i * n_bits_ + b]) masks[i].set(b);
+      r.reached.push_back(std::move(masks));
+    }
+    return r;
+  }
+
   template <std::size_t EW>
   void set_view(Engine<EW>& engine, const State<EW>& first, const State<EW>& rest) const {
     if (!engine.recording_params().enabled)
