@@ -11,10 +11,12 @@
 #include <bitset>
 #include <cstdint>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "becca/core/engine_setup.hpp"
 #include "common.hpp"
 #include "goal.hpp"
 #include "library.hpp"
@@ -61,33 +63,25 @@ void follow(const PyEngine& engine, std::uint64_t id, std::int64_t steps_to_goal
   });
 }
 
-// A recording view's masks (first element, other elements) from Python objects: the first
-// element's mask defaults to record_view and needs a bit set.
-template <std::size_t W>
-std::pair<std::bitset<W>, std::bitset<W>> view_masks(const py::object& record_view,
-                                                     const py::object& record_first_view, std::size_t bits) {
-  const auto rest = to_bitset<W>(record_view, bits, "record_view");
-  const auto first = record_first_view.is_none() ? rest : to_bitset<W>(record_first_view, bits, "record_first_view");
-  if (first.none()) throw py::value_error("record_first_view: no bit set (no window could be recorded)");
-  return {first, rest};
-}
-
+// The engine and its recording view: becca::make_engine (engine_setup.hpp) checks the options.
+// A mask is converted only where make_engine would read it (given, with record on and, for
+// record_first_view, with record_view); elsewhere an empty one marks it as given, so the
+// options' rules are reported before a mask's conversion error, as make_engine orders them.
 std::shared_ptr<PyEngine> make_engine(std::int64_t n_bits, const becca::LearningParams& p,
                                       const becca::RecordingParams& r, const py::object& record_view,
                                       const py::object& record_first_view) {
   const std::size_t bits = checked_n_bits(n_bits);
-  if (!record_view.is_none() && !r.enabled)
-    throw py::value_error("record_view is given but record is False (the view is for continual recording)");
-  if (record_view.is_none() && !record_first_view.is_none())
-    throw py::value_error("record_first_view needs record_view (the mask of the other elements)");
   return at_width(bits, [&](auto width) {
     constexpr std::size_t W = decltype(width)::value;
-    auto engine = wrap_engine(becca::Engine<W>(p, bits, r));
-    if (!record_view.is_none()) {
-      const auto [first, rest] = view_masks<W>(record_view, record_first_view, bits);
-      std::get<EngineSlot<W>>(engine->slot).engine().set_recording_view(first, rest);
-    }
-    return engine;
+    using Mask = std::optional<becca::State<W>>;
+    const bool read = !record_view.is_none() && r.enabled;
+    const auto mask = [&](const py::object& m, const char* what) {
+      if (m.is_none()) return Mask{};
+      return read ? Mask(to_bitset<W>(m, bits, what)) : Mask(becca::State<W>{});
+    };
+    const Mask rest = mask(record_view, "record_view");
+    const Mask first = mask(record_first_view, "record_first_view");
+    return wrap_engine(becca::make_engine<W>(p, bits, r, rest, first));
   });
 }
 
@@ -298,11 +292,13 @@ void bind_engine(py::module_& m) {
              e.visit([&](const auto& s) {
                constexpr std::size_t W = width_of_v<decltype(s)>;
                // The masks are read from Python objects before the lock is taken.
-               const auto [first, rest] = view_masks<W>(record_view, record_first_view, s.engine().n_bits());
+               const std::size_t bits = s.engine().n_bits();
+               const auto rest = to_bitset<W>(record_view, bits, "record_view");
+               const auto first = record_first_view.is_none()
+                                      ? std::nullopt
+                                      : std::optional<becca::State<W>>(to_bitset<W>(record_first_view, bits, "record_first_view"));
                Locked lock(s.mutex());
-               if (!s.engine().recording_params().enabled)
-                 throw py::value_error("set_recording_view: recording is off (record=False)");
-               s.engine().set_recording_view(first, rest);
+               becca::set_recording_view(s.engine(), rest, first);
              });
            }),
            py::arg("record_view"), py::arg("record_first_view") = py::none(),
