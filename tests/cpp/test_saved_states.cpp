@@ -12,11 +12,14 @@
 #include <string>
 #include <vector>
 
+#include "becca/agent/goal_replay.hpp"
+#include "becca/agent/learned_projection.hpp"
 #include "becca/agent/narrowing_trigger.hpp"
 #include "becca/arm/arm_world_state.hpp"
 #include "becca/core/bit_statistics.hpp"
 #include "becca/core/co_activation.hpp"
 #include "becca/core/engine.hpp"
+#include "becca/core/engine_setup.hpp"
 #include "becca/core/width.hpp"
 
 #include "test_states.hpp"
@@ -336,6 +339,145 @@ TEST(ArmWorldState, AHostileStateIsRefused) {
   e.at = 0;
   s.history.events = {blow, e};
   EXPECT_TRUE(contains(refusal([&] { load_state(s); }), "does not replay"));
+}
+
+using becca::agent::LearnedProjection;
+using becca::agent::LearnedProjectionState;
+
+LearnedProjection<64> projection(std::int64_t narrow_after) {
+  becca::agent::LearnedContextConfig c;
+  c.per_goal = true;
+  c.narrow_after = narrow_after;
+  return LearnedProjection<64>(c, 10, S{});
+}
+
+// A state with one goal set aside (masks {3} and {5, 9}: packed 0x10 0x00 and 0x04 0x40) and a
+// narrowing record.
+LearnedProjectionState some_projection_state() {
+  LearnedProjectionState s;
+  LearnedProjectionState::Goal goal;
+  goal.masks = SavedArray<std::uint8_t>({2, 2}, {0x10, 0x00, 0x04, 0x40});
+  goal.goal_states = 3;
+  goal.goal_counts = SavedArray<std::uint64_t>(std::vector<std::uint64_t>{0, 0, 0, 3, 1, 0, 0, 0, 0, 2});
+  s.goals.push_back(goal);
+  LearnedProjectionState::Narrowing n;
+  n.plans = SavedArray<std::int64_t>({3, 5});
+  n.successes = SavedArray<std::int64_t>({1, 4});
+  n.starts = SavedArray<std::uint8_t>({2, 2}, {0x90, 0x00, 0x40, 0x40});
+  n.followed = LearnedProjectionState::Followed{5, 2.5, SavedArray<std::uint8_t>({0x10, 0x00})};
+  n.narrowed = 2;
+  s.narrowing = n;
+  return s;
+}
+
+TEST(LearnedProjectionState, RestoreGivesBackWhatSavedHeld) {
+  LearnedProjection<64> p = projection(2);
+  p.restore(some_projection_state());
+  const LearnedProjectionState s = p.saved();
+  ASSERT_EQ(s.goals.size(), 1u);
+  EXPECT_EQ(s.goals[0].masks.values, (std::vector<std::uint8_t>{0x04, 0x40, 0x10, 0x00}));  // sorted rows
+  EXPECT_EQ(s.goals[0].goal_states, 3);
+  ASSERT_TRUE(s.narrowing.has_value());
+  EXPECT_EQ(s.narrowing->plans.values, (std::vector<std::int64_t>{3, 5}));
+  EXPECT_EQ(s.narrowing->starts.values, (std::vector<std::uint8_t>{0x90, 0x00, 0x40, 0x40}));
+  ASSERT_TRUE(s.narrowing->followed.has_value());
+  EXPECT_EQ(s.narrowing->followed->plan, 5);
+  EXPECT_EQ(p.narrowed(), 2u);
+  LearnedProjection<64> copy = projection(2);
+  copy.restore(s);
+  EXPECT_EQ(copy.saved().goals[0].masks.values, s.goals[0].masks.values);
+}
+
+TEST(LearnedProjectionState, AHostileStateIsRefusedNamingTheFieldAndChangesNothing) {
+  const LearnedProjectionState good = some_projection_state();
+  const auto refused = [&](auto change, std::int64_t narrow_after = 2) {
+    LearnedProjectionState s = good;
+    change(s);
+    LearnedProjection<64> target = projection(narrow_after);
+    const std::string message = refusal([&] { target.restore(s); });
+    EXPECT_TRUE(target.set_aside().empty()) << message;
+    EXPECT_EQ(target.narrowed(), 0u) << message;
+    return message;
+  };
+  using St = LearnedProjectionState;
+  EXPECT_TRUE(contains(refused([](St& s) { s.goals.assign(300, s.goals[0]); }), "at most 256 goals"));
+  EXPECT_TRUE(contains(refused([](St& s) { s.goals[0].masks.shape = {1, 4}; }), "masks must be a uint8 array (k >= 1, 2)"));
+  EXPECT_TRUE(contains(refused([](St& s) { s.goals[0].masks = SavedArray<std::uint8_t>({0, 2}, {}); }), "k >= 1"));
+  EXPECT_TRUE(contains(refused([](St& s) { s.goals[0].masks.values[1] = 0x01; }), "a goal mask has a bit at or above"));
+  EXPECT_TRUE(contains(refused([](St& s) { s.goals[0].goal_states = -1; }), "'goal_states' must be an int from 0 to"));
+  EXPECT_TRUE(contains(refused([](St& s) { s.goals[0].goal_counts.values.pop_back(); }), "'goal_counts' must be"));
+  EXPECT_TRUE(contains(refused([](St& s) { s.goals[0].goal_counts.values[3] = 4; }), "exceeds its goal_states"));
+  EXPECT_TRUE(contains(refused([](St& s) { s.narrowing->starts.shape = {1, 4}; }), "'narrowing' needs plans"));
+  EXPECT_TRUE(contains(refused([](St& s) { s.narrowing->plans.values[1] = 3; }), "distinct"));
+  EXPECT_TRUE(contains(refused([](St& s) { s.narrowing->successes.values[0] = 0; }), "successes from 1"));
+  EXPECT_TRUE(contains(refused([](St& s) { s.narrowing->starts.values[3] = 0x01; }), "start state has a bit"));
+  EXPECT_TRUE(contains(refused([](St& s) { s.narrowing->followed->plan = -1; }), "'followed' must be None"));
+  EXPECT_TRUE(contains(refused([](St& s) { s.narrowing->followed->weight = INFINITY; }), "'followed' must be None"));
+  EXPECT_TRUE(contains(refused([](St& s) { s.narrowing->followed->state.values = {0x10}; }), "'followed' must be None"));
+  EXPECT_TRUE(contains(refused([](St& s) { s.narrowing->narrowed = -1; }), "'narrowed' must be an int"));
+  EXPECT_TRUE(contains(refused([](St&) {}, 0), "this agent's rule has no narrow_after"));
+  EXPECT_EQ(refused([](St& s) { s.narrowing.reset(); s.goals.clear(); }, 0), "");
+}
+
+using becca::agent::GoalReplay;
+using becca::agent::GoalReplayState;
+
+GoalReplay<64> replay() {
+  becca::agent::GoalReplayConfig c;
+  c.history = 4;
+  return GoalReplay<64>(c, 10, S{}, true);
+}
+
+TEST(GoalReplayState, RestoreGivesBackWhatSavedHeldAndRefusesAHostileState) {
+  GoalReplay<64> r = replay();
+  CoActivation<64> counts(10);
+  for (const S& s : {bits({0, 3}), bits({3, 4}), bits({9})}) r.before_observe(counts, s);
+  r.reset();
+  for (const S& s : {bits({1}), bits({2, 5}), bits({7})}) r.before_observe(counts, s);
+  const GoalReplayState good = r.saved(false);
+  EXPECT_EQ(good.seen, 6);
+  EXPECT_EQ(good.states.shape, (std::vector<std::size_t>{4, 2}));
+  GoalReplay<64> copy = replay();
+  copy.restore(good, false);
+  EXPECT_EQ(copy.recent(), r.recent());
+  EXPECT_EQ(copy.seen(), 6u);
+
+  const auto refused = [&](auto change, bool has_coarse = false) {
+    GoalReplayState s = good;
+    change(s);
+    GoalReplay<64> target = replay();
+    const std::string message = refusal([&] { target.check(s, has_coarse); });
+    EXPECT_EQ(refusal([&] { target.restore(s, has_coarse); }), message);
+    if (!message.empty()) EXPECT_EQ(target.seen(), 0u) << message;
+    return message;
+  };
+  EXPECT_TRUE(contains(refused([](auto& s) { s.seen = -1; }), "'seen' must be an int from 0 to"));
+  EXPECT_TRUE(contains(refused([](auto& s) { s.seen = 3; }),
+                       "expected 3 kept states (3 x 2 uint8, bits packed) and 3 flags, got arrays of shape (4,2) and (4,)"));
+  EXPECT_TRUE(contains(refused([](auto& s) { s.states_typed = false; }), "got arrays of shape (4,2)"));
+  EXPECT_TRUE(contains(refused([](auto& s) { s.starts.shape = {GoalReplayState::kNoArray}; }), "and ?"));
+  EXPECT_TRUE(contains(refused([](auto& s) { s.states.values[1] = 0x01; }), "a kept state has a bit set at or above"));
+  EXPECT_TRUE(contains(refused([](auto& s) { s.view = std::vector<bool>(9); }), "'view' must be None or a bool array of 10"));
+  EXPECT_TRUE(contains(refused([](auto& s) { s.coarse_held = true; }), "True only with a coarse recording view"));
+  EXPECT_EQ(refused([](auto& s) { s.coarse_held = true; }, true), "");
+  EXPECT_TRUE(contains(refused([](auto& s) { s.reached.push_back(SavedArray<bool>({1, 9}, std::vector<bool>(9))); }),
+                       "'reached' must be a list of (masks, 10) bool arrays"));
+}
+
+TEST(EngineSetup, TheRecordingViewOptionsAreChecked) {
+  becca::RecordingParams on;
+  on.enabled = true;
+  const std::optional<S> view = bits({0, 2}), none = S{};
+  EXPECT_TRUE(contains(refusal([&] { becca::make_engine<64>({}, 8, {}, view); }), "record_view is given but record is False"));
+  EXPECT_TRUE(contains(refusal([&] { becca::make_engine<64>({}, 8, on, std::nullopt, view); }), "needs record_view"));
+  EXPECT_TRUE(contains(refusal([&] { becca::make_engine<64>({}, 8, on, none); }), "no bit set"));
+  EXPECT_TRUE(contains(refusal([&] { becca::make_engine<64>({}, 8, on, view, none); }), "no bit set"));
+  const becca::Engine<64> e = becca::make_engine<64>({}, 8, on, none, view);
+  ASSERT_NE(e.recording_view(), nullptr);
+  EXPECT_EQ(e.recording_view()->first, *view);
+  EXPECT_EQ(e.recording_view()->rest, S{});
+  becca::Engine<64> off({}, 8);
+  EXPECT_TRUE(contains(refusal([&] { becca::set_recording_view(off, *view); }), "recording is off"));
 }
 
 }  // namespace
