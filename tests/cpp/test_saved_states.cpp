@@ -113,7 +113,9 @@ TEST(BitStatisticsState, AHostileStateIsRefusedNamingTheFieldAndChangesNothing) 
     target.observe(bits({5}));
     const auto before = target.saved().counts.values;
     const std::string message = refusal([&] { target.restore(s); });
-    if (!message.empty()) EXPECT_EQ(target.saved().counts.values, before) << message;
+    if (!message.empty()) {
+      EXPECT_EQ(target.saved().counts.values, before) << message;
+    }
     return message;
   };
   EXPECT_TRUE(contains(refused([](auto& s) { s.n_bits = 11; }), "n_bits 11 differs from this object's 10"));
@@ -448,7 +450,9 @@ TEST(GoalReplayState, RestoreGivesBackWhatSavedHeldAndRefusesAHostileState) {
     GoalReplay<64> target = replay();
     const std::string message = refusal([&] { target.check(s, has_coarse); });
     EXPECT_EQ(refusal([&] { target.restore(s, has_coarse); }), message);
-    if (!message.empty()) EXPECT_EQ(target.seen(), 0u) << message;
+    if (!message.empty()) {
+      EXPECT_EQ(target.seen(), 0u) << message;
+    }
     return message;
   };
   EXPECT_TRUE(contains(refused([](auto& s) { s.seen = -1; }), "'seen' must be an int from 0 to"));
