@@ -1,7 +1,10 @@
-// Python bindings of the bit statistics and the learned projection (bit_statistics.hpp):
-// bc.BitStatistics; and of the co-activation counts (co_activation.hpp): bc.CoActivation. One width (the widest, kMaxBits: the engine's limit) serves every n_bits;
-// the counts are per bit, so the width costs only in the state conversions. The projection
-// rule's arguments default to ProjectionRule's defaults and are checked by its validate().
+// Python bindings of the bit statistics (bit_statistics.hpp): bc.BitStatistics; of the
+// co-activation counts (co_activation.hpp): bc.CoActivation; and of the narrowing
+// (becca/agent/narrowing_trigger.hpp): bc.PlanNarrowing. One width (the widest, kMaxBits: the
+// engine's limit) serves every n_bits; the counts are per bit, so the width costs only in the
+// state conversions. The projection rule's arguments default to ProjectionRule's defaults and
+// are checked by its validate(). The saved states (get_state / set_state) and the narrowing's
+// step are C++'s; here they are converted to and from Python values.
 //
 // Threads: each object has a mutex held for every access; no call waits for the GIL while
 // holding it.
@@ -29,8 +32,6 @@
 namespace py = pybind11;
 using becca_bindings::to_bitset;
 using becca_bindings::to_numpy;
-using becca_bindings::int_field;
-using becca_bindings::int_array_field;
 using becca_bindings::PyCoActivation;
 using becca_bindings::PyBitStatistics;
 using becca_bindings::checked;
@@ -38,7 +39,6 @@ using becca_bindings::checked;
 namespace {
 
 constexpr std::size_t kWidth = becca_bindings::kMaxBits;
-using Stats = becca::BitStatistics<kWidth>;
 using S = becca::State<kWidth>;
 
 // bc.PlanNarrowing: becca::agent::NarrowingTrigger at the widest width (narrowing_trigger.hpp,

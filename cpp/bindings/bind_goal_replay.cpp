@@ -3,7 +3,8 @@
 // Agent's checks and messages, rule.hpp), goals and states from NumPy, and the saved state (the
 // agent file's "goal_replay" part: the kept states packed as numpy.packbits(axis=1), their
 // flags, seen, next_starts, view, coarse_held, reached, goal_reached and, with own counts, the
-// counts) with every check of the Python class it replaces. The bit-pair counts are the coarse
+// counts) to and from becca::agent::GoalReplayState, whose checks are C++'s (GoalReplay::check,
+// restore); only the Python types are checked here. The bit-pair counts are the coarse
 // recording view's (shared, with its mutex) or its own CoActivation's.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>

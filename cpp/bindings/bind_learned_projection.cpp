@@ -2,8 +2,9 @@
 // Agent's learned_context step. The binding translates: the rule dict to and from
 // LearnedContextConfig (with the Python Agent's checks and messages, rule.hpp), goals and states
 // from NumPy, and the saved state (the agent file's "learned_projection" part: the goals set
-// aside and the narrowing's bookkeeping, bits packed as numpy.packbits) to and from the C++
-// object, with every check of the Python class it replaces. Its bit counts are a
+// aside and the narrowing's bookkeeping, bits packed as numpy.packbits) to and from
+// becca::agent::LearnedProjectionState, whose checks are C++'s (LearnedProjection::restore);
+// only the Python types are checked here. Its bit counts are a
 // bc.BitStatistics (the agent's "bit_statistics" part); the hooks run in C++ with the GIL
 // released, holding the statistics' mutex (which also guards this object) and the engine's.
 #include <pybind11/numpy.h>
