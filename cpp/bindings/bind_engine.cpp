@@ -155,6 +155,55 @@ void bind_engine(py::module_& m) {
            "Takes in the newest state and the current goal (a Goal, its masks, or None for no goal)\n"
            "and applies the learning rules. Returns the event: 'none', 'stored', 'following',\n"
            "'success' or 'failure'. A bad argument raises ValueError and changes nothing.")
+      .def("observe_with_hazard",
+           held([](P& e, const py::handle& state, const py::handle& goal_obj, const py::handle& hazard_obj,
+                   const py::handle& first_view) {
+             std::shared_ptr<PyGoal> goal;
+             if (!goal_obj.is_none()) goal = as_goal(goal_obj);
+             if (hazard_obj.is_none()) throw py::value_error("hazard: expected a Goal or its masks, got None");
+             const std::shared_ptr<PyGoal> hazard = as_goal(hazard_obj);
+             return e.visit([&](const auto& s) {
+               constexpr std::size_t W = width_of_v<decltype(s)>;
+               const std::size_t n_bits = s.engine().n_bits();
+               const becca::Goal<W>* g = goal ? &goal->get<W>(n_bits) : nullptr;
+               const becca::Hazard<W> h{hazard->get<W>(n_bits), to_bitset<W>(first_view, n_bits, "first_view")};
+               const auto st = to_bitset<W>(state, n_bits, "state");
+               Locked lock(s.mutex());
+               return std::string(becca::event_name(s.engine().observe(st, g, h)));
+             });
+           }),
+           py::arg("state"), py::arg("goal"), py::arg("hazard"), py::arg("first_view"),
+           "observe() with a hazard (beyond the paper; docs/algorithm.md, \"Hazards\"): `hazard` is a Goal\n"
+           "(or its masks) naming the states to avoid, `goal` a Goal or None, `first_view` a bool mask\n"
+           "of n_bits (the bits a hazard tail's first element keeps). A state satisfying the goal is\n"
+           "judged as by observe(); one satisfying the hazard fails the followed plan at once (event\n"
+           "'failure') or, with no plan, gives the event 'hazard'; either way every tail of the\n"
+           "history is stored with its first element reduced to first_view.")
+      .def("hazard_danger",
+           held([](const P& e, const py::object& hazard_obj, const py::handle& command_mask,
+                   const py::handle& discount_power) {
+             const auto hazard = as_goal(hazard_obj);
+             const auto powers = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(discount_power);
+             if (!powers || powers.ndim() != 1) throw py::value_error("discount_power: expected a 1-D array of floats");
+             const std::vector<double> table(powers.data(), powers.data() + powers.size());
+             return e.visit([&](const auto& s) -> py::list {
+               constexpr std::size_t W = width_of_v<decltype(s)>;
+               const std::size_t n_bits = s.engine().n_bits();
+               const auto mask = to_bitset<W>(command_mask, n_bits, "command_mask");
+               const auto& hw = hazard->get<W>(n_bits);
+               const becca::HazardDanger<W> d =
+                   released(s, [&](const auto& en) { return en.hazard_danger(hw, mask, table); });
+               py::list out;
+               for (std::size_t i = 0; i < d.commands.size(); ++i)
+                 out.append(py::make_tuple(to_numpy<W>(d.commands[i], n_bits), d.danger[i]));
+               return out;
+             });
+           }),
+           py::arg("hazard"), py::arg("command_mask"), py::arg("discount_power"),
+           "The known danger of each command from the last observed state: a list of (command,\n"
+           "danger), commands in the order first met; danger = the sum, in ascending id order, of\n"
+           "weight * discount_power[k] over the matching sequences that reach the hazard in k steps\n"
+           "and whose element 1 holds that command (under command_mask).")
       .def("plans",
            held([](const P& e, const py::object& goal, bool include_failures) {
              const auto g = as_goal(goal);

@@ -181,16 +181,21 @@ py::object make_goal_object(const becca::Goal<W>& goal, std::size_t n_bits) {
 }
 
 py::object choose(PyPlanner& p, const py::object& engine_obj, const py::handle& state, const py::object& goal_obj,
-                  const py::object& commands, const py::object& rng) {
+                  const py::object& commands, const py::object& rng, const py::object& hazard_obj = py::object()) {
   Locked planner_lock(p.mutex);
   if (!py::isinstance<PyEngine>(engine_obj)) throw py::type_error("engine: expected a bc.Engine");
   const auto engine = engine_obj.cast<std::shared_ptr<PyEngine>>();
-  const auto goal = as_goal(goal_obj);
+  const bool with_hazard = static_cast<bool>(hazard_obj) && !hazard_obj.is_none();
+  if (static_cast<bool>(hazard_obj) && goal_obj.is_none() && !with_hazard)
+    throw py::value_error("choose_with_hazard: needs a goal, a hazard or both");
+  const std::shared_ptr<PyGoal> goal = goal_obj.is_none() && static_cast<bool>(hazard_obj) ? nullptr : as_goal(goal_obj);
+  const std::shared_ptr<PyGoal> hazard = with_hazard ? as_goal(hazard_obj) : nullptr;
   return engine->visit([&](const auto& es) -> py::object {
     constexpr std::size_t W = width_of_v<decltype(es)>;
     const std::size_t n_bits = es.engine().n_bits();
     PlannerSlot<W>& s = p.template at<W>();
-    const becca::Goal<W>& g = goal->template get<W>(n_bits);
+    const becca::Goal<W>* g = goal ? &goal->template get<W>(n_bits) : nullptr;
+    const becca::Goal<W>* h = hazard ? &hazard->template get<W>(n_bits) : nullptr;
     const becca::State<W> st = to_bitset<W>(state, n_bits, "state");
     bool rebind = !p.engine_obj || p.engine_obj.ptr() != engine_obj.ptr() || !p.commands_obj ||
                   p.commands_obj.ptr() != commands.ptr() || p.n_bits != n_bits;
@@ -216,7 +221,8 @@ py::object choose(PyPlanner& p, const py::object& engine_obj, const py::handle& 
       // Everything choose reads is C++'s (the planner and the engine under their mutexes, the
       // goal held by `goal`); only a draw needs Python, and takes the GIL back for it.
       py::gil_scoped_release release;
-      decided = s.planner.choose(es.engine(), st, g, s.commands, source);
+      decided = h == nullptr ? s.planner.choose(es.engine(), st, *g, s.commands, source)
+                             : s.planner.choose(es.engine(), st, g, h, s.commands, source);
     }
     const ba::Decision<W>& d = *decided;
     if (!s.planner.subgoal())
@@ -314,7 +320,8 @@ void bind_planner(py::module_& m) {
                        bool chains, std::size_t max_hops, std::size_t node_budget, std::size_t max_chains,
                        std::size_t work_budget, bool replan, bool chain_cache, std::uint64_t chain_backoff,
                        std::uint64_t chain_interval, double exploration_start, double exploration_end,
-                       double exploration_half_life, const std::optional<std::vector<double>>& discount_power) {
+                       double exploration_half_life, const std::optional<std::vector<double>>& discount_power,
+                       double hazard_weight) {
              if (!PyType_Check(decision_type.ptr()) ||
                  !PyType_IsSubtype(reinterpret_cast<PyTypeObject*>(decision_type.ptr()), &PyTuple_Type))
                throw py::type_error("decision_type: expected a tuple subclass (bc.planner.Decision)");
@@ -333,6 +340,7 @@ void bind_planner(py::module_& m) {
              c.chain_backoff = chain_backoff;
              c.chain_interval = chain_interval;
              if (discount_power) c.discount_power = *discount_power;
+             c.hazard_weight = hazard_weight;
              return std::make_shared<PyPlanner>(c, decision_type);
            }),
            py::arg("decision_type"), py::kw_only(), py::arg("discount") = 0.8, py::arg("failure_weight") = 1.0,
@@ -341,6 +349,7 @@ void bind_planner(py::module_& m) {
            py::arg("replan") = false, py::arg("chain_cache") = false, py::arg("chain_backoff") = 0,
            py::arg("chain_interval") = 0, py::arg("exploration_start") = 0.3, py::arg("exploration_end") = 0.05,
            py::arg("exploration_half_life") = 2000.0, py::arg("discount_power") = py::none(),
+           py::arg("hazard_weight") = 1.0,
            "A Planner with the given parameters (PlannerConfig; ValueError naming a bad one).\n"
            "discount_power: None (std::pow) or the 17 entries of discount ** (k - 1).")
       .def("choose",
@@ -349,6 +358,14 @@ void bind_planner(py::module_& m) {
            py::arg("rng"),
            "The decision for now (a decision_type): the Engine has observed `state`; `goal` is the\n"
            "agent's goal, `commands` the action set, `rng` a numpy Generator (or a PCG64Random).")
+      .def("choose_with_hazard",
+           held([](PyPlanner& p, const py::object& engine, const py::object& state, const py::object& goal,
+                   const py::object& commands, const py::object& rng, const py::object& hazard) {
+             return choose(p, engine, state, goal, commands, rng, hazard);
+           }),
+           py::arg("engine"), py::arg("state"), py::arg("goal"), py::arg("commands"), py::arg("rng"), py::arg("hazard"),
+           "choose() with a hazard (beyond the paper; docs/algorithm.md, \"Hazards\"): `goal` may be None,\n"
+           "`hazard` is a Goal or its masks (None: choose() itself, which then needs a goal).")
       .def("set_exploration",
            held([](PyPlanner& p, double start, double end, double half_life) {
              Locked lock(p.mutex);

@@ -30,6 +30,8 @@ void PlannerConfig::validate() const {
   if (!(failure_weight >= 0.0) || std::isinf(failure_weight))
     fail("Planner.failure_weight: expected a finite number >= 0, got " + number(failure_weight));
   if (std::isnan(min_score)) fail("Planner.min_score: expected a number, got nan");
+  if (!(hazard_weight >= 0.0) || std::isinf(hazard_weight))
+    fail("Planner.hazard_weight: expected a finite number >= 0, got " + number(hazard_weight));
   if (!discount_power.empty()) {
     if (discount_power.size() != kMaxSequenceLength + 1)
       fail("Planner.discount_power: expected " + std::to_string(kMaxSequenceLength + 1) + " entries (or none), got " +
@@ -138,7 +140,26 @@ Decision<W> Planner<W>::explore(DecisionKind kind, RandomSource& rng, bool cance
     throw std::invalid_argument("Planner: the random source's random() gave " + std::to_string(draw) +
                                 ", outside [0, 1)");
   }
-  const auto index = static_cast<std::size_t>(draw * static_cast<double>(commands_.size()));
+  std::size_t index;
+  const HazardDanger<W>* known = danger();
+  if (known == nullptr || known->empty()) {
+    index = static_cast<std::size_t>(draw * static_cast<double>(commands_.size()));
+  } else {
+    // Hazards: uniformly among the rows of least known danger.
+    std::vector<std::size_t> safest;
+    double least = 0.0;
+    for (std::size_t i = 0; i < commands_.size(); ++i) {
+      const double d = known->of(commands_[i] & command_mask_);
+      if (safest.empty() || d < least) {
+        safest.assign(1, i);
+        least = d;
+      } else if (d == least) {
+        safest.push_back(i);
+      }
+    }
+    const auto pick = static_cast<std::size_t>(draw * static_cast<double>(safest.size()));
+    index = pick < safest.size() ? safest[pick] : commands_.size();
+  }
   if (index >= commands_.size()) throw std::invalid_argument("Planner: a random draw indexed past the commands");
   d.command = commands_[index] & command_mask_;
   d.action_index = index;
@@ -148,9 +169,32 @@ Decision<W> Planner<W>::explore(DecisionKind kind, RandomSource& rng, bool cance
 }
 
 template <std::size_t W>
+const HazardDanger<W>* Planner<W>::danger() {
+  if (hazard_ == nullptr) return nullptr;
+  if (!danger_) danger_ = engine_->hazard_danger(*hazard_, command_mask_, weighing_.discount_power);
+  return &*danger_;
+}
+
+template <std::size_t W>
 Decision<W> Planner<W>::choose(const Engine<W>& engine, const State<W>& state, const Goal<W>& goal,
                                const std::vector<State<W>>& commands, RandomSource rng) {
+  return choose(engine, state, &goal, nullptr, commands, rng);
+}
+
+template <std::size_t W>
+Decision<W> Planner<W>::choose(const Engine<W>& engine, const State<W>& state, const Goal<W>* goal_ptr,
+                               const Goal<W>* hazard, const std::vector<State<W>>& commands, RandomSource rng) {
+  if (goal_ptr == nullptr && hazard == nullptr) fail("Planner.choose: needs a goal, a hazard or both");
   if (&engine != engine_ || commands != commands_) bind(engine, commands);
+  hazard_ = hazard;
+  danger_.reset();
+  struct Clear {  // the hazard is this call's only
+    Planner* self;
+    ~Clear() {
+      self->hazard_ = nullptr;
+      self->danger_.reset();
+    }
+  } clear{this};
   const std::uint64_t step = state_.steps;
   state_.steps = step + 1;
 
@@ -160,8 +204,8 @@ Decision<W> Planner<W>::choose(const Engine<W>& engine, const State<W>& state, c
     const Sequence* plan = cached(*following);
     if (plan == nullptr) plan = load_plan(*following);
     if (plan != nullptr) {
-      if (config_.replan && !subgoal_) {
-        if (auto decision = replan(engine, goal)) return std::move(*decision);
+      if (config_.replan && !subgoal_ && goal_ptr != nullptr) {
+        if (auto decision = replan(engine, *goal_ptr)) return std::move(*decision);
       }
       const std::size_t next = engine.steps_followed() + 1;
       if (next >= plan->size()) throw std::logic_error("Planner: the followed plan has no element " + std::to_string(next));
@@ -186,7 +230,16 @@ Decision<W> Planner<W>::choose(const Engine<W>& engine, const State<W>& state, c
   }
 
   // 3. Weigh the plans from here (one Engine query).
-  const PlanChoice<W> choice = engine.plan_choice(goal, command_mask_, weighing_);
+  if (goal_ptr == nullptr) {  // hazards alone: nothing to weigh, explore away from them
+    state_.last_plan_id.reset();
+    state_.chain_rest.clear();
+    const bool unfamiliar = engine.library().count_matching(state) == 0;
+    return explore(unfamiliar ? DecisionKind::explore_unfamiliar : DecisionKind::explore_no_plan, rng, cancel);
+  }
+  const Goal<W>& goal = *goal_ptr;
+  const PlanChoice<W> choice = hazard == nullptr ? engine.plan_choice(goal, command_mask_, weighing_)
+                                                 : engine.plan_choice(goal, command_mask_, weighing_, *danger(),
+                                                                      config_.hazard_weight);
   state_.last_plan_id.reset();
   if (choice.matches == 0) {
     state_.chain_rest.clear();
@@ -214,7 +267,9 @@ std::optional<Decision<W>> Planner<W>::replan(const Engine<W>& engine, const Goa
   PlanWeighing weighing = weighing_;
   weighing.max_steps = static_cast<std::size_t>(remaining);
   weighing.counts = false;  // only the choice is used
-  const PlanChoice<W> choice = engine.plan_choice(goal, command_mask_, weighing);
+  const PlanChoice<W> choice = hazard_ == nullptr ? engine.plan_choice(goal, command_mask_, weighing)
+                                                  : engine.plan_choice(goal, command_mask_, weighing, *danger(),
+                                                                       config_.hazard_weight);
   if (!choice.chosen || !(choice.score > config_.min_score)) return std::nullopt;
   state_.follow_steps = choice.steps_to_goal;
   ++state_.replans;

@@ -83,6 +83,11 @@ struct PlannerConfig {
   std::uint64_t chain_backoff = 0;
   // >= 0, 0 = off. At most one chain search per chain_interval steps.
   std::uint64_t chain_interval = 0;
+  // Finite, >= 0. With a hazard (choose's hazard argument; beyond the paper, docs/algorithm.md
+  // "Hazards"), a command's score is lowered by hazard_weight * its known danger. 1.0: a
+  // sequence reaching the hazard in k steps counts as much against its command as one reaching
+  // the goal in k steps counts for it. Unused without a hazard.
+  double hazard_weight = 1.0;
 
   // std::invalid_argument naming the parameter ("Planner.discount: ...") unless valid.
   void validate() const;
@@ -141,6 +146,16 @@ class Planner {
   // std::invalid_argument for an empty action set; the Engine's exceptions pass through.
   Decision<W> choose(const Engine<W>& engine, const State<W>& state, const Goal<W>& goal,
                      const std::vector<State<W>>& commands, RandomSource rng);
+  // The same with an optional goal and an optional hazard (beyond the paper; docs/algorithm.md,
+  // "Hazards"). With both null pointers but a goal this is choose() above, bit for bit. With a
+  // hazard: every command's known danger (Engine::hazard_danger: the discounted weights of the
+  // matching sequences that reach the hazard, by their first command) lowers its score by
+  // hazard_weight * danger before the choice (direct plans and re-planning), and an exploratory
+  // command is drawn uniformly among the action set's rows of least danger (one draw, as
+  // before). With no goal (goal null): no plan is weighed and no chain searched; the decision
+  // is "explore_unfamiliar" (no sequence matches) or "explore_no_plan", drawn as above.
+  Decision<W> choose(const Engine<W>& engine, const State<W>& state, const Goal<W>* goal, const Goal<W>* hazard,
+                     const std::vector<State<W>>& commands, RandomSource rng);
 
   // Restart the caches for `engine` and `commands` (choose does it when they change).
   void bind(const Engine<W>& engine, const std::vector<State<W>>& commands);
@@ -181,6 +196,8 @@ class Planner {
   Decision<W> follow_segment(std::vector<std::uint64_t> rest, std::size_t final_steps, bool cancel);
   Decision<W> explore(DecisionKind kind, RandomSource& rng, bool cancel);
   Decision<W> decided(Decision<W> decision);
+  // The danger of the commands from the current state, for this choose (null: no hazard).
+  const HazardDanger<W>* danger();
 
   PlannerConfig config_;
   PlanWeighing weighing_;  // discount_power and failure_weight for plan_choice
@@ -194,6 +211,8 @@ class Planner {
   std::unordered_map<std::uint64_t, Sequence> cache_;  // sequence id -> its elements
   std::size_t cache_limit_ = kMinCacheLimit;
   std::unordered_map<State<W>, std::size_t> no_chain_;  // state -> library size of an empty search
+  const Goal<W>* hazard_ = nullptr;                     // the hazard of the choose in progress
+  std::optional<HazardDanger<W>> danger_;               // its danger, once computed
 
   static constexpr std::size_t kMinCacheLimit = 256;
   static constexpr std::size_t kMaxNoChain = 65536;

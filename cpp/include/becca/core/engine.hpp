@@ -35,7 +35,8 @@ enum class Event {
   stored,     // a goal was reached without a plan: the history was added to the library
   following,  // a plan is being followed and has not yet succeeded or failed
   success,    // the followed plan reached the goal in time: reinforced, intersection stored
-  failure,    // the followed plan did not: weakened, the observed sequence stored
+  failure,    // the followed plan did not (or a hazard came first): weakened, the observed sequence stored
+  hazard,     // a hazard was reached with no plan followed: the history's tails were stored (beyond the paper)
 };
 
 inline const char* event_name(Event event) {
@@ -45,9 +46,21 @@ inline const char* event_name(Event event) {
     case Event::following: return "following";
     case Event::success: return "success";
     case Event::failure: return "failure";
+    case Event::hazard: return "hazard";
   }
   return "none";
 }
+
+// States to avoid (beyond the paper; docs/algorithm.md, "Hazards"): `states` is satisfied by a
+// hazard state, as a goal is by a goal state. When one is reached, every tail of the history
+// (each ends at the hazard) is stored with its first element reduced to `first_view` (the
+// agent passes every bit but the command bits: the command that led to a state says how it
+// was reached, not what follows), and a followed plan fails at once.
+template <std::size_t W>
+struct Hazard {
+  Goal<W> states;
+  State<W> first_view;
+};
 
 // A plan judged by an observe(): its id and whether it succeeded.
 struct Judgement {
@@ -109,6 +122,20 @@ class Engine {
   // The same with no goal active (nothing can be reached, so nothing is stored except on the
   // failure of a followed plan).
   Event observe(const State<W>& state) { return observe_impl(state, nullptr); }
+  // The same with a hazard (beyond the paper; docs/algorithm.md, "Hazards"); `goal` may be
+  // null (no goal: the task is to avoid the hazard). A state that satisfies the goal is judged
+  // by the goal's rules only. Otherwise, a state that satisfies the hazard:
+  //   - while a plan is followed: the plan fails at once (weakened, the observed sequence
+  //     stored, which ends in the hazard), event failure;
+  //   - else, event hazard;
+  // and in both cases every tail history[i..] (i = 0 .. size - 2) is added to the library with
+  // its first element ANDed with hazard.first_view (skipped when that leaves no bit).
+  // Throws std::invalid_argument if `state` or the hazard's view has a bit at or above n_bits.
+  Event observe(const State<W>& state, const Goal<W>* goal, const Hazard<W>& hazard) {
+    if (!fits_in<W>(hazard.first_view, n_bits()))
+      throw std::invalid_argument("hazard first_view has a bit set at or above n_bits = " + std::to_string(n_bits()));
+    return observe_impl(state, goal, &hazard);
+  }
 
   // The library's plans from the last observed state. Throws std::logic_error if nothing has
   // been observed since construction or reset_history().
@@ -122,6 +149,18 @@ class Engine {
   // weighing.discount_power is too short.
   PlanChoice<W> plan_choice(const Goal<W>& goal, const State<W>& command_mask, const PlanWeighing& weighing) const {
     return choose_plan(library_, current_state("plan_choice"), goal, command_mask, weighing);
+  }
+
+  // The same with each command's score lowered by hazard_weight * its danger (hazards).
+  PlanChoice<W> plan_choice(const Goal<W>& goal, const State<W>& command_mask, const PlanWeighing& weighing,
+                            const HazardDanger<W>& danger, double hazard_weight) const {
+    return choose_plan(library_, current_state("plan_choice"), goal, command_mask, weighing, &danger, hazard_weight);
+  }
+  // The known danger of each command from the last observed state (plan_choice.hpp,
+  // hazard_danger). Throws std::logic_error if nothing has been observed.
+  HazardDanger<W> hazard_danger(const Goal<W>& hazard, const State<W>& command_mask,
+                                const std::vector<double>& discount_power) const {
+    return becca::hazard_danger(library_, current_state("hazard_danger"), hazard, command_mask, discount_power);
   }
 
   // Chained plans from the last observed state (SequenceLibrary::chains). Throws
@@ -188,12 +227,13 @@ class Engine {
     return history_.back();
   }
 
-  Event observe_impl(const State<W>& state, const Goal<W>* goal) {
+  Event observe_impl(const State<W>& state, const Goal<W>* goal, const Hazard<W>* hazard = nullptr) {
     if (!fits_in<W>(state, n_bits()))
       throw std::invalid_argument("state has a bit set at or above n_bits = " + std::to_string(n_bits()));
     history_.push_back(state);
     while (history_.size() > params().max_length) history_.pop_front();
-    const Event event = learn(state, goal);
+    const bool hit = hazard != nullptr && hazard->states.satisfied(state) && !(goal != nullptr && goal->satisfied(state));
+    const Event event = hit ? learn_hazard(*hazard) : learn(state, goal);
     // After the goal-triggered rules, so their outcome (the event) is the same with or
     // without recording; a no-op when recording is off.
     recorder_.observe(history_, library_);
@@ -232,6 +272,29 @@ class Engine {
       return Event::stored;
     }
     return Event::none;
+  }
+
+  // A hazard state was just pushed (and it does not satisfy the goal): see observe() above.
+  Event learn_hazard(const Hazard<W>& hazard) {
+    last_judgement_.reset();
+    Event event = Event::hazard;
+    if (expectation_) {
+      Expectation<W>& e = *expectation_;
+      e.observed.push_back(history_.back());
+      if (library_.contains(e.plan_id)) library_.weaken(e.plan_id);
+      library_.add(e.observed);  // ends in the hazard: predicts this failure next time
+      last_judgement_ = Judgement{e.plan_id, false};
+      expectation_.reset();
+      event = Event::failure;
+    }
+    const std::size_t n = history_.size();
+    for (std::size_t i = 0; i + 1 < n; ++i) {
+      std::vector<State<W>> tail(history_.begin() + static_cast<std::ptrdiff_t>(i), history_.end());
+      tail.front() &= hazard.first_view;
+      if (tail.front().none()) continue;  // would match every state
+      library_.add(tail);
+    }
+    return event;
   }
 
   // Paper II.B: "the successful sequence is compared against the sequence used in prediction,

@@ -161,6 +161,56 @@ PlanChoice<W> choose_plan(const std::vector<Plan<W>>& plans, const State<W>& com
   return out;
 }
 
+// Known danger of each command from a state (beyond the paper; docs/algorithm.md, "Hazards"):
+// for every matching sequence that reaches the hazard in k steps (an element after the first
+// satisfies it), weight * discount_power[k] is added to the danger of the command its element 1
+// holds, in ascending id order from +0.0. Commands in the order first met; a command with no
+// such sequence is not listed (danger 0).
+template <std::size_t W>
+struct HazardDanger {
+  std::vector<State<W>> commands;
+  std::vector<double> danger;
+  // The danger of `command` (0.0 when it is not listed).
+  double of(const State<W>& command) const {
+    for (std::size_t i = 0; i < commands.size(); ++i)
+      if (commands[i] == command) return danger[i];
+    return 0.0;
+  }
+  bool empty() const { return commands.empty(); }
+};
+
+// Throws std::invalid_argument when a steps_to_goal has no entry in discount_power.
+template <std::size_t W>
+HazardDanger<W> hazard_danger(const SequenceLibrary<W>& library, const State<W>& state, const Goal<W>& hazard,
+                              const State<W>& command_mask, const std::vector<double>& discount_power) {
+  HazardDanger<W> out;
+  if (!library.may_reach(hazard)) return out;
+  std::vector<std::size_t> slots;
+  detail::PlanQuery<W>::matches(library, state, slots);
+  const auto mask = to_words<W>(command_mask);
+  constexpr std::size_t kWords = kWordsPerState<W>;
+  detail::PlanQuery<W>::visit_plans(library, slots, hazard, [&](std::uint64_t, bool reaches, std::size_t steps,
+                                                                 double weight, const std::uint64_t* next_state) {
+    if (!reaches) return;
+    if (steps >= discount_power.size())
+      throw std::invalid_argument("discount_power has " + std::to_string(discount_power.size()) +
+                                  " entries, a plan needs index " + std::to_string(steps));
+    StateWords<W> words;
+    for (std::size_t j = 0; j < kWords; ++j) words[j] = next_state[j] & mask[j];
+    const State<W> command = from_words<W>(words.data());
+    std::size_t g = 0;
+    while (g < out.commands.size() && out.commands[g] != command) ++g;
+    if (g == out.commands.size()) {
+      out.commands.push_back(command);
+      out.danger.push_back(0.0);
+    }
+    const double value = weight * discount_power[steps];
+    const double sum = out.danger[g] + value;
+    out.danger[g] = sum;
+  });
+  return out;
+}
+
 // choose_plan(library.plans(state, goal, true), command_mask, weighing) in one pass over the
 // matching sequences, without building the Plan list: the same values, scores, order and
 // exceptions (tests/cpp/test_plan_choice_one_pass.cpp compares the two). One shortcut: when no
@@ -168,9 +218,13 @@ PlanChoice<W> choose_plan(const std::vector<Plan<W>>& plans, const State<W>& com
 // (SequenceLibrary::may_reach), no match can reach the goal and nothing can be chosen, so the
 // matches are only counted; nothing is weighed and `commands` is 0. (Only when discount_power
 // covers every length the library holds, so that the full pass could not have thrown.)
+//
+// With `danger` (hazards, beyond the paper): each command's score is lowered by hazard_weight *
+// its danger (HazardDanger::of) after the sum, before the choice.
 template <std::size_t W>
 PlanChoice<W> choose_plan(const SequenceLibrary<W>& library, const State<W>& state, const Goal<W>& goal,
-                          const State<W>& command_mask, const PlanWeighing& weighing) {
+                          const State<W>& command_mask, const PlanWeighing& weighing,
+                          const HazardDanger<W>* danger = nullptr, double hazard_weight = 1.0) {
   if (weighing.discount_power.size() >= library.max_length() && !library.may_reach(goal)) {
     PlanChoice<W> out;
     out.matches = library.count_matching(state);
@@ -239,6 +293,13 @@ PlanChoice<W> choose_plan(const SequenceLibrary<W>& library, const State<W>& sta
   const std::size_t n = rows.size();
   out.matches = n;
   out.commands = bits.size();
+  if (danger != nullptr && !danger->empty()) {
+    for (std::size_t g = 0; g < bits.size(); ++g) {
+      const double penalty = hazard_weight * danger->of(from_words<W>(bits[g].data()));
+      const double lowered = scores[g] - penalty;
+      scores[g] = lowered;
+    }
+  }
 
   // The command: first maximum of the scores, over the eligible plans in order.
   bool found = false;
