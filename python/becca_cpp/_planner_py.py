@@ -185,7 +185,10 @@ class PythonPlanner:
                  discount: float = 0.8, failure_weight: float = 1.0, min_score: float = 0.0,
                  chains: bool = False, max_hops: int = 3, node_budget: int = 2000, max_chains: int = 8,
                  replan: bool = False, chain_cache: bool = False, chain_backoff: int = 0,
-                 chain_interval: int = 0, work_budget: int = 0):
+                 chain_interval: int = 0, work_budget: int = 0, hazard_weight: float = 1.0):
+        if (not isinstance(hazard_weight, numbers.Real) or isinstance(hazard_weight, bool)
+                or not float(hazard_weight) >= 0.0 or math.isinf(hazard_weight)):
+            raise ValueError(f"Planner.hazard_weight: expected a finite number >= 0, got {hazard_weight!r}")
         if not isinstance(discount, numbers.Real) or not 0.0 < float(discount) <= 1.0:
             raise ValueError(f"Planner.discount: expected a number in (0, 1], got {discount!r}")
         if (not isinstance(failure_weight, numbers.Real) or not float(failure_weight) >= 0.0
@@ -230,6 +233,9 @@ class PythonPlanner:
         self.discount = float(discount)
         self.failure_weight = float(failure_weight)
         self.min_score = float(min_score)
+        self.hazard_weight = float(hazard_weight)
+        self._hazard = None               # the hazard of the choose in progress (docs/algorithm.md, "Hazards")
+        self._danger = None               # its danger per command index, once computed
         # discount ** (k - 1) for k = 0..16, looked up by steps_to_goal (k >= 1 for plans).
         self._discount_power = self.discount ** (np.arange(_MAX_LENGTH_LIMIT + 1, dtype=float) - 1.0)
         self.steps = 0                    # decisions made so far (the schedule's clock)
@@ -256,12 +262,15 @@ class PythonPlanner:
 
         A subclass with constructor parameters of its own extends the dict.
         """
-        return {"exploration": self.exploration, "discount": self.discount,
+        config = {"exploration": self.exploration, "discount": self.discount,
                 "failure_weight": self.failure_weight, "min_score": self.min_score,
                 "chains": self.chains, "max_hops": self.max_hops, "node_budget": self.node_budget,
                 "max_chains": self.max_chains, "replan": self.replan, "chain_cache": self.chain_cache,
                 "chain_backoff": self.chain_backoff, "chain_interval": self.chain_interval,
                 "work_budget": self.work_budget}
+        if self.hazard_weight != 1.0:  # (only when set: the config of every other Planner stays as it was)
+            config["hazard_weight"] = self.hazard_weight
+        return config
 
     def get_state(self) -> dict:
         """What the Planner has changed since it was made: the schedule's clock, the last
@@ -374,7 +383,7 @@ class PythonPlanner:
     # The rule
     # ------------------------------------------------------------------------------------
 
-    def choose(self, engine, state, goal, commands, rng) -> Decision:
+    def choose(self, engine, state, goal, commands, rng, hazard=None) -> Decision:
         """Decide what to do now; return a :class:`Decision` (its ``command`` is a read-only
         bool array of n_bits).
 
@@ -384,7 +393,22 @@ class PythonPlanner:
         docstring for the rule. The Engine is only read: starting or cancelling the plan the
         decision names is the caller's (the Agent's, :meth:`becca_cpp.Agent.carry_out`). The
         Planner's own state (the schedule's clock, the chain state, the caches) is updated.
+
+        ``hazard`` (a bc.Goal, or None; beyond the paper, docs/algorithm.md "Hazards"): each
+        command's score is lowered by ``hazard_weight`` times its known danger, and exploration
+        draws among the commands of least danger; ``goal`` may then be None (explore only).
         """
+        if hazard is None and goal is None:
+            raise ValueError("Planner.choose: needs a goal, a hazard or both")
+        self._hazard = hazard
+        self._danger = None
+        try:
+            return self._choose(engine, state, goal, commands, rng)
+        finally:
+            self._hazard = None
+            self._danger = None
+
+    def _choose(self, engine, state, goal, commands, rng) -> Decision:
         if engine is not self._engine or commands is not self._commands:
             self._bind(engine, commands)
         step = self.steps
@@ -398,7 +422,7 @@ class PythonPlanner:
             if plan_commands is None:
                 plan_commands = self._load_plan(following)
             if plan_commands is not None:
-                if self.replan and self.subgoal is None:
+                if self.replan and self.subgoal is None and goal is not None:
                     decision = self._replan(engine, goal)
                     if decision is not None:
                         return decision
@@ -417,7 +441,13 @@ class PythonPlanner:
                 self._chain_rest = ()
             self.subgoal = None
 
-        if self._fast:
+        if goal is None:  # hazards alone: nothing to weigh, explore away from them
+            self.last_plan_id = None
+            self._chain_rest = ()
+            unfamiliar = len(engine.library.matching(state)) == 0
+            return self._explore(EXPLORE_UNFAMILIAR if unfamiliar else EXPLORE_NO_PLAN, commands, rng, cancel)
+
+        if self._fast and self._hazard is None:
             return self._choose_fast(engine, state, goal, commands, rng, step, cancel)
 
         # 2. Every stored sequence that starts with the current state.
@@ -488,6 +518,9 @@ class PythonPlanner:
         most valuable eligible sequence (ties: the first row, the lowest id), else None.
         """
         scores = np.bincount(first_command, weights=values, minlength=len(self._rows))
+        if self._hazard is not None:
+            danger = self._command_danger()
+            scores = scores - self.hazard_weight * danger[:scores.size]
         candidates = first_command[eligible]
         best_command = candidates[np.argmax(scores[candidates])]
         if not scores[best_command] > self.min_score:
@@ -500,7 +533,7 @@ class PythonPlanner:
         remaining = self._follow_steps - engine.steps_followed
         if remaining <= 1:
             return None
-        if self._fast:  # the same choice in one Engine query
+        if self._fast and self._hazard is None:  # the same choice in one Engine query
             # counts=False: only the choice is used, so the engine may skip weighing when no
             # plan is short enough (most re-planning queries; the same choice either way).
             _, _, chosen = engine.plan_choice(goal, self._command_mask, self._discount_power,
@@ -673,7 +706,33 @@ class PythonPlanner:
     # ------------------------------------------------------------------------------------
 
     def _explore(self, kind, commands, rng, cancel=False):
+        if self._hazard is not None:
+            # Hazards: uniformly among the action set's rows of least known danger (one draw;
+            # with no danger known, the same draw as explore() makes). explore() is not called.
+            danger = self._command_danger()
+            action = np.fromiter((self._register(row) for row in self._action_rows), dtype=np.intp,
+                                 count=len(self._action_rows))
+            row_danger = danger[action]
+            safest = np.flatnonzero(row_danger == row_danger.min())
+            draw = rng.random()
+            command = self._action_rows[int(safest[int(draw * safest.size)])]
+            return self._decided(Decision(command, kind, None, None, None, (), cancel))
         return self._decided(Decision(self.explore(commands, rng), kind, None, None, None, (), cancel))
+
+    def _command_danger(self) -> np.ndarray:
+        """The known danger of each registered command from the current state (docs/algorithm.md,
+        "Hazards"): the sum, in ascending id order, of ``weight * discount ** (k - 1)`` over the
+        matching sequences that reach the hazard in ``k`` steps, by the command they start with.
+        A float array over the command indices (computed once per :meth:`choose`)."""
+        if self._danger is None:
+            table = self._engine.plan_table(self._hazard, include_failures=False)
+            ids = table["id"]
+            first = self._first_commands(self._engine, ids) if ids.size else np.zeros(0, dtype=np.intp)
+            values = table["weight"] * self._discount_power[table["steps_to_goal"]]
+            self._danger = np.bincount(first, weights=values, minlength=len(self._rows))
+        if self._danger.size < len(self._rows):  # commands registered since
+            self._danger = np.concatenate([self._danger, np.zeros(len(self._rows) - self._danger.size)])
+        return self._danger
 
     def _decided(self, decision: Decision) -> Decision:
         """Record ``decision`` as the last one (:attr:`last_decision`, :attr:`last_plan_id`)."""

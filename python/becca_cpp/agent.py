@@ -149,7 +149,7 @@ def _route(name: str) -> str:
 # events Engine.observe returns.
 _MAX_STATE_INT = 2 ** 63 - 1
 _MAX_COUNTER = 2 ** 62
-ENGINE_EVENTS = ("none", "stored", "following", "success", "failure")
+ENGINE_EVENTS = ("none", "stored", "following", "success", "failure", "hazard")
 
 
 class ObservationMask:
@@ -188,8 +188,13 @@ class Agent:
         Length of the world's states (1..MAX_BITS, 1024).
     command_mask : bool array (n_bits,)
         True on the command bits (the world's ``command_mask``).
-    goal : bc.Goal, or a bool mask (n_bits,), or a 2-D array / list of masks
-        What counts as success: satisfied when any mask's bits are all set in a state.
+    goal : bc.Goal, or a bool mask (n_bits,), or a 2-D array / list of masks, or None
+        What counts as success: satisfied when any mask's bits are all set in a state. None
+        (only with a ``hazard``): no goal, the task is to avoid the hazard.
+    hazard : bc.Goal, a mask or masks (as ``goal``), or None, default None (keyword)
+        States to avoid, beyond the paper (docs/algorithm.md, "Hazards"): a state satisfying
+        it (and not the goal) is a failure. None (the default) is the agent without hazards,
+        bit for bit. Settable (:attr:`hazard`); saved in agent files.
     seed : int or None, default None
         Seed of the agent's random generator (exploration). None draws fresh entropy.
     planner : Planner class, Planner instance, or dict, default Planner
@@ -341,7 +346,7 @@ class Agent:
     def __init__(self, n_bits: int, command_mask, goal, seed: Optional[int] = None, planner=None,
                  commands=None, goal_callback: Optional[Callable] = None, context_mask=None,
                  observation_mask=None, record_view=None, learned_context=None, coarse_record_view=None,
-                 goal_replay=None, engine=None, **params):
+                 goal_replay=None, engine=None, hazard=None, **params):
         # The constructor's arguments, every one of them (a parameter added to the signature is
         # included without further ado): the agent file stores them to rebuild the agent.
         self._init_arguments = {k: v for k, v in locals().items() if k not in ("self", "params", "__class__")}
@@ -352,6 +357,8 @@ class Agent:
         self._lock = threading.RLock()
         if engine is None:  # not stored when not given: the file of an agent made without it stays the same
             del self._init_arguments["engine"]
+        if hazard is None:  # (the same)
+            del self._init_arguments["hazard"]
         if not isinstance(n_bits, (int, np.integer)) or isinstance(n_bits, bool) or not 1 <= n_bits <= MAX_BITS:
             raise ValueError(f"n_bits: expected an int in 1..{MAX_BITS}, got {n_bits!r}")
         self.n_bits = int(n_bits)
@@ -427,7 +434,13 @@ class Agent:
             raise ValueError(f"seed: expected an int >= 0 or None, got {seed!r}")
         self.seed = seed
         self.rng = np.random.default_rng(seed)
-        self._goal = self._as_goal(goal)
+        self._hazard = None if hazard is None else self._as_goal(hazard, "hazard")
+        # The bits a hazard tail's first element keeps: all but the command bits.
+        self._hazard_view = ~self.command_mask
+        self._hazard_view.setflags(write=False)
+        if goal is None and self._hazard is None:
+            self._as_goal(goal)  # ValueError: an agent needs a goal, a hazard or both
+        self._goal = None if goal is None else self._as_goal(goal)
         self.last_event = None
         self.steps = 0
 
@@ -599,10 +612,17 @@ class Agent:
         within = learned.get("within") if isinstance(learned, dict) else None
         if _names_groups(within):
             params["learned_context"] = {**learned, "within": cls.context_mask_for(world, within)}
+        if "hazard" not in params and callable(getattr(world, "hazard_mask", None)):
+            hazard = world.hazard_mask()  # None: the world names no hazard
+            if hazard is not None:
+                params["hazard"] = hazard
         if goal is None:
-            if not callable(getattr(world, "goal_mask", None)):
+            if callable(getattr(world, "goal_mask", None)):
+                goal = world.goal_mask()  # None: the world names no goal (GymWorld(goal=None))
+            elif params.get("hazard") is None:
                 raise ValueError(f"goal: {type(world).__name__} has no goal_mask(); pass goal=")
-            goal = world.goal_mask()
+            if goal is None and params.get("hazard") is None:
+                raise ValueError(f"goal: {type(world).__name__} gives no goal and no hazard; pass goal= or hazard=")
         if "commands" not in params and callable(getattr(world, "commands", None)):
             params["commands"] = world.commands()
         agent = cls(int(world.n_bits), world.command_mask, goal, seed=seed, **params)
@@ -772,9 +792,13 @@ class Agent:
                     raise ValueError(f"{name}: {type(part).__name__} has no get_state()/set_state(); "
                                      "the agent cannot be saved without its state")
                 parts[name] = get_state()
-            return {"goal": np.asarray(self._goal.masks, dtype=bool), "steps": self.steps,
-                    "projections_added": self.projections_added, "last_event": self.last_event,
-                    "preset": self.preset, "rng": self.rng.bit_generator.state, "parts": parts}
+            saved = {"goal": None if self._goal is None else np.asarray(self._goal.masks, dtype=bool),
+                     "steps": self.steps,
+                     "projections_added": self.projections_added, "last_event": self.last_event,
+                     "preset": self.preset, "rng": self.rng.bit_generator.state, "parts": parts}
+            if self._hazard is not None or "hazard" in self._init_arguments:  # (else the state is as before hazards)
+                saved["hazard"] = None if self._hazard is None else np.asarray(self._hazard.masks, dtype=bool)
+            return saved
 
     def set_state(self, state: dict) -> None:
         """Restore what :meth:`get_state` returned (on an agent made with the same config).
@@ -787,7 +811,13 @@ class Agent:
         with self._lock:
             if not isinstance(state, dict):
                 raise ValueError(f"agent state: expected a dict, got {type(state).__name__}")
-            goal = self._as_goal(state["goal"])
+            hazard = self._hazard
+            if "hazard" in state:
+                hazard = None if state["hazard"] is None else self._as_goal(state["hazard"], "hazard")
+            if state["goal"] is None and hazard is None:
+                raise ValueError("agent state: 'goal' is None and the agent has no hazard (an agent needs a goal, "
+                                 "a hazard or both)")
+            goal = None if state["goal"] is None else self._as_goal(state["goal"])
             counters = {}
             for key in ("steps", "projections_added"):
                 value = state[key]
@@ -831,6 +861,7 @@ class Agent:
             except (TypeError, ValueError, OverflowError) as error:
                 raise ValueError(f"agent state: 'rng' is not a valid {rng_state['bit_generator']} state ({error})") from None
             self._goal = goal
+            self._hazard = hazard
             self.steps = counters["steps"]
             self.projections_added = counters["projections_added"]
             self.last_event = last_event
@@ -889,20 +920,45 @@ class Agent:
     @goal.setter
     def goal(self, goal) -> None:
         with self._lock:
-            goal = self._as_goal(goal)
+            if goal is None and self._hazard is None:
+                self._as_goal(goal)  # ValueError: an agent needs a goal, a hazard or both
+            goal = None if goal is None else self._as_goal(goal)
             if goal is self._goal:
                 return
-            changed = not np.array_equal(np.asarray(goal.masks), np.asarray(self._goal.masks))
+            if goal is None or self._goal is None:
+                changed = True
+            else:
+                changed = not np.array_equal(np.asarray(goal.masks), np.asarray(self._goal.masks))
             old, self._goal = self._goal, goal
             if changed:
                 if self.engine.following is not None:
                     self.engine.cancel()
                 if self._decides:
                     self.planner.drop_chain()
-                if self._learned is not None:
+                # (no goal, or none before: the per-goal counts and the replay wait for a goal)
+                if self._learned is not None and old is not None and goal is not None:
                     self._learned.on_goal(np.asarray(old.masks), np.asarray(goal.masks))
-                if self._goal_replay is not None:
+                if self._goal_replay is not None and goal is not None:
                     self._goal_replay.on_goal(goal, self.engine)
+
+    @property
+    def hazard(self):
+        """The states to avoid (a bc.Goal), or None (beyond the paper; docs/algorithm.md, "Hazards").
+
+        Set it to a bc.Goal, a mask or masks (validated as the goal is), or None; an agent needs
+        a goal, a hazard or both. A state that satisfies the hazard (and not the goal) fails the
+        followed plan at once and stores the history's tails as knowledge of failure; the Planner
+        lowers each command's score by its known danger and explores among the least dangerous
+        commands. Changing it cancels nothing: the library's sequences do not depend on it.
+        """
+        return self._hazard
+
+    @hazard.setter
+    def hazard(self, hazard) -> None:
+        with self._lock:
+            if hazard is None and self._goal is None:
+                raise ValueError("hazard: the agent has no goal; an agent needs a goal, a hazard or both")
+            self._hazard = None if hazard is None else self._as_goal(hazard, "hazard")
 
     @property
     def last_decision(self) -> Optional[str]:
@@ -956,17 +1012,25 @@ class Agent:
             if replay is not None:
                 replay.before_observe(state)
             goal = self._goal
+            hazard = self._hazard
             narrowing = self._narrowing
             # The goal the engine judges this state against: the sub-goal on a chain segment.
-            event = engine.observe(state, goal if getattr(planner, "subgoal", None) is None else self._observed_goal(state))
+            observed = goal if getattr(planner, "subgoal", None) is None else self._observed_goal(state)
+            if hazard is None:
+                event = engine.observe(state, observed)
+            else:
+                event = engine.observe_with_hazard(state, observed, hazard, self._hazard_view)
             self.last_event = event
-            if replay is not None:
+            if replay is not None and goal is not None:
                 replay.after_observe(state, goal)  # nothing unless the rule is scoped
             for transform in self._after_observe:
                 if event in transform.events:
                     self.projections_added += transform.after_observe(engine, event)
             commands = self.commands
-            decision = planner.choose(engine, state, goal, commands, self.rng)
+            if hazard is None or not self._decides:
+                decision = planner.choose(engine, state, goal, commands, self.rng)
+            else:
+                decision = planner.choose(engine, state, goal, commands, self.rng, hazard=hazard)
             if type(decision) is Decision and type(planner) is Planner and commands is self._valid_commands:
                 # bc.Planner's own commands: rows of the validated action set, or plan commands
                 # masked to its command bits; nothing to check.
@@ -1114,20 +1178,27 @@ class Agent:
         array.setflags(write=False)
         return array
 
-    def _as_goal(self, goal):
-        """A bc.Goal of n_bits from a Goal, a mask, or a list / 2-D array of masks."""
+    def _as_goal(self, goal, what: str = "goal"):
+        """A bc.Goal of n_bits from a Goal, a mask, or a list / 2-D array of masks (the goal's
+        and the hazard's check; ``what`` names the parameter in errors)."""
         if goal is None:
-            raise ValueError("goal: expected a bc.Goal or a bool mask of n_bits, got None")
+            raise ValueError(f"{what}: expected a bc.Goal or a bool mask of n_bits, got None "
+                             "(an agent needs a goal, a hazard or both)")
         if not isinstance(goal, Goal):
             masks = np.asarray(goal)
             if masks.ndim == 1:
                 masks = masks[np.newaxis, :]
             if masks.ndim != 2 or masks.shape[1] != self.n_bits:
-                raise ValueError(f"goal: expected a mask of {self.n_bits} bits or a list of such masks, "
+                raise ValueError(f"{what}: expected a mask of {self.n_bits} bits or a list of such masks, "
                                  f"got shape {masks.shape}")
-            goal = Goal(masks)
+            try:
+                goal = Goal(masks)
+            except ValueError as error:
+                if what == "goal":
+                    raise
+                raise ValueError(f"{what}: {error}") from None
         if goal.n_bits != self.n_bits:
-            raise ValueError(f"goal: has {goal.n_bits} bits, the agent has {self.n_bits}")
+            raise ValueError(f"{what}: has {goal.n_bits} bits, the agent has {self.n_bits}")
         return goal
 
     def __repr__(self) -> str:

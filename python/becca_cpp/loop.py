@@ -168,7 +168,9 @@ def run(world, agent, iterations: int, *, seed: Optional[int] = None, reset: boo
         raise ValueError(f"on_step: expected a callable (t, state, command), got {on_step!r}")
     # reached falls back to a goal: the fixed goal= if given, else the agent's current goal
     # (read every iteration, since the agent may change it).
-    agent_has_goal = goal is None and getattr(agent, "goal", None) is not None
+    # (an agent with a hazard and no goal counts as having one: it reaches nothing until it has a goal)
+    agent_has_goal = goal is None and (getattr(agent, "goal", None) is not None
+                                       or getattr(agent, "hazard", None) is not None)
     if goal is not None and not callable(getattr(goal, "satisfied", None)):
         raise ValueError(f"goal: expected a bc.Goal (with satisfied(state)), got {goal!r}")
     if goal is None and not agent_has_goal and not hasattr(world, "info"):
@@ -252,7 +254,8 @@ def run(world, agent, iterations: int, *, seed: Optional[int] = None, reset: boo
             if reached_from_info:
                 reached[t] = bool(info["reached"])
             else:
-                reached[t] = (agent.goal if agent_has_goal else goal).satisfied(state)
+                target = agent.goal if agent_has_goal else goal
+                reached[t] = target is not None and target.satisfied(state)
 
             if bar is not None and (t + 1) % progress_every == 0:
                 recent = int(reached[t + 1 - progress_every: t + 1].sum())

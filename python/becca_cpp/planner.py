@@ -46,12 +46,14 @@ _KINDS = (CONTINUE, DECISIONS, EXPLORE_EPSILON, EXPLORE_NO_PLAN, EXPLORE_UNFAMIL
 # The rule's methods: a class overriding one of them runs the Python rule (PythonPlanner).
 _RULE_METHODS = ("plan_values", "explore", "_best_plan", "_first_commands", "_replan", "_choose_fast",
                  "_chain_or_explore", "_follow_segment", "_explore", "_decided", "_starts_in", "_first_of",
-                 "_load_plan", "_bind", "_register", "_command_row", "_prune_caches", "_fast_query")
+                 "_load_plan", "_bind", "_register", "_command_row", "_prune_caches", "_fast_query", "_choose",
+                 "_command_danger")
 
 # The Planner's state attributes (PythonPlanner's names) and their get_state keys.
 # The rule's parameters, fixed once the C++ rule is made (Planner.__setattr__).
 _CONFIG_ATTRS = frozenset(("discount", "failure_weight", "min_score", "chains", "max_hops", "node_budget", "max_chains",
-                           "replan", "chain_cache", "chain_backoff", "chain_interval", "work_budget"))
+                           "replan", "chain_cache", "chain_backoff", "chain_interval", "work_budget",
+                           "hazard_weight"))
 _STATE_ATTRS = {"steps": "steps", "last_decision": "last_decision", "last_plan_id": "last_plan_id",
                 "subgoal": "subgoal", "_chain_rest": "chain_rest", "_chain_final_steps": "chain_final_steps",
                 "chains_started": "chains_started", "junctions_reached": "junctions_reached",
@@ -215,6 +217,14 @@ class Planner(PythonPlanner):
         world) the back-off never applies; this bounds the share of steps that pay for a search
         to about ``1 / chain_interval`` in every case.
 
+    hazard_weight : float >= 0, default 1.0
+        Used only with a hazard (``choose(..., hazard=...)``, which the Agent passes when it has
+        one; beyond the paper, docs/algorithm.md "Hazards"): a command's score is lowered by
+        ``hazard_weight`` times its known danger, the discounted weights of the matching
+        sequences that reach the hazard (``weight * discount ** (k - 1)`` for one reaching it in
+        ``k`` steps). 1.0: a way to the hazard counts against a command as much as a way to the
+        goal of the same weight and length counts for it.
+
     Subclassing
     -----------
     The rule runs in C++ (``becca::agent::Planner``, bound as ``_core.Planner``), bit for bit
@@ -235,10 +245,10 @@ class Planner(PythonPlanner):
                  discount: float = 0.8, failure_weight: float = 1.0, min_score: float = 0.0,
                  chains: bool = False, max_hops: int = 3, node_budget: int = 2000, max_chains: int = 8,
                  replan: bool = False, chain_cache: bool = False, chain_backoff: int = 0,
-                 chain_interval: int = 0, work_budget: int = 0):
+                 chain_interval: int = 0, work_budget: int = 0, hazard_weight: float = 1.0):
         # validates the parameters and sets the Python state
         super().__init__(exploration, discount, failure_weight, min_score, chains, max_hops, node_budget,
-                         max_chains, replan, chain_cache, chain_backoff, chain_interval, work_budget)
+                         max_chains, replan, chain_cache, chain_backoff, chain_interval, work_budget, hazard_weight)
         self._native = None
         self._make_native()
 
@@ -267,7 +277,8 @@ class Planner(PythonPlanner):
                                chain_backoff=self.chain_backoff, chain_interval=self.chain_interval,
                                exploration_start=schedule.start, exploration_end=schedule.end,
                                exploration_half_life=schedule.half_life,
-                               discount_power=self._discount_power.tolist())  # NumPy's table (planner.hpp)
+                               discount_power=self._discount_power.tolist(),  # NumPy's table (planner.hpp)
+                               hazard_weight=self.hazard_weight)
         values = {key: self.__dict__.pop(name) for name, key in _STATE_ATTRS.items()}
         native.set_state(**values)
         self._native = native
@@ -310,7 +321,7 @@ class Planner(PythonPlanner):
             else:
                 self._to_python()
 
-    def choose(self, engine, state, goal, commands, rng) -> Decision:
+    def choose(self, engine, state, goal, commands, rng, hazard=None) -> Decision:
         """Decide what to do now; return a :class:`Decision` (its ``command`` is a read-only
         bool array of n_bits).
 
@@ -325,9 +336,11 @@ class Planner(PythonPlanner):
         """
         native = self._native
         if native is not None and type(engine) is _Engine:
-            return native.choose(engine, state, goal, commands, rng)
+            if hazard is None:
+                return native.choose(engine, state, goal, commands, rng)
+            return native.choose_with_hazard(engine, state, goal, commands, rng, hazard)
         # An engine-like object (a wrapper, a spy): the Python rule, on the same state.
-        return super().choose(engine, state, goal, commands, rng)
+        return super().choose(engine, state, goal, commands, rng, hazard)
 
     def get_state(self) -> dict:
         if self._native is not None:

@@ -17,7 +17,7 @@ from gymnasium import spaces
 from .._core import MAX_BITS
 from ..commands import as_command_mask, single_bit_commands
 
-__all__ = ["GymWorld", "SUPPORTED_OBSERVATION_SPACES", "SUPPORTED_ACTION_SPACES", "REWARD_BITS"]
+__all__ = ["GymWorld", "SUPPORTED_OBSERVATION_SPACES", "SUPPORTED_ACTION_SPACES", "REWARD_BITS", "HAZARDS"]
 
 SUPPORTED_OBSERVATION_SPACES = ("Discrete", "MultiBinary", "MultiDiscrete", "Box", "Tuple", "Dict")
 SUPPORTED_ACTION_SPACES = ("Discrete", "MultiBinary")
@@ -28,6 +28,67 @@ REWARD_BITS = {
     "negative": lambda r: r < 0,
     "zero": lambda r: r == 0,
 }
+
+#: Hazard conditions GymWorld can set its ``hazard`` bit on, by name (besides the threshold form
+#: ``("below", t)`` or a number ``t``: reward < t): the test applied to (reward, terminated).
+HAZARDS = {
+    "terminated": lambda reward, terminated: terminated,
+    "negative": lambda reward, terminated: reward < 0,
+}
+_DEFAULT_GOAL = ("positive",)  # (the default goal, told apart from the same tuple given explicitly)
+_END_BITS = ("terminated", "truncated")
+
+
+def _checked_goal(goal, reward_bits) -> Optional[Tuple[str, ...]]:
+    """The goal option as a tuple of bit names, or None; ValueError naming ``goal``."""
+    if goal is None:
+        return None
+    if goal is _DEFAULT_GOAL and "positive" not in reward_bits:
+        return None  # the default goal needs the "positive" reward bit; without it, no goal (goal_mask raises)
+    names = (goal,) if isinstance(goal, str) else goal
+    try:
+        names = tuple(names)
+    except TypeError:
+        raise ValueError(f"goal: expected None, a bit name or a sequence of them, got {goal!r}") from None
+    known = tuple(reward_bits) + _END_BITS
+    bad = [n for n in names if not isinstance(n, str) or n not in known]
+    if not names or bad or len(set(names)) != len(names):
+        raise ValueError(f"goal: expected None or distinct names of this world's bits ({', '.join(known)}; a reward "
+                         f"bit must also be in reward_bits), got {goal!r}")
+    return names
+
+
+def _checked_hazards(hazards) -> Tuple[Any, ...]:
+    """The hazards option as a tuple of names and ("below", t) pairs; ValueError naming ``hazards``."""
+    if hazards is None:
+        return ()
+    if isinstance(hazards, str) or isinstance(hazards, (int, float, np.integer, np.floating)):
+        hazards = (hazards,)
+    if isinstance(hazards, tuple) and len(hazards) == 2 and hazards[0] == "below":
+        hazards = (hazards,)  # hazards=("below", -50): one threshold
+    try:
+        entries = tuple(hazards)
+    except TypeError:
+        raise ValueError(f"hazards: expected a sequence of {', '.join(HAZARDS)}, (\"below\", t) or numbers t, "
+                         f"got {hazards!r}") from None
+    out: List[Any] = []
+    for entry in entries:
+        if isinstance(entry, str) and entry in HAZARDS:
+            out.append(entry)
+            continue
+        threshold = None
+        if isinstance(entry, (int, float, np.integer, np.floating)) and not isinstance(entry, (bool, np.bool_)):
+            threshold = float(entry)
+        elif (isinstance(entry, (tuple, list)) and len(entry) == 2 and entry[0] == "below"
+              and isinstance(entry[1], (int, float, np.integer, np.floating)) and not isinstance(entry[1], (bool, np.bool_))):
+            threshold = float(entry[1])
+        if threshold is None or np.isnan(threshold):
+            raise ValueError(f"hazards: {entry!r} is not a hazard; expected {', '.join(HAZARDS)}, (\"below\", t) or a "
+                             "number t (a step whose reward is below t), t not NaN")
+        out.append(("below", threshold))
+    if len(set(out)) != len(out):
+        raise ValueError(f"hazards: an entry is given twice in {hazards!r}")
+    return tuple(out)
 
 
 
@@ -294,6 +355,16 @@ class GymWorld:
     default_action : int or None, default None
         Discrete action space: the action taken for a command with no bit set; None: the
         space's first action, ``start`` (0 for Discrete(n), 3 for Discrete(2, start=3)).
+    goal : None, a bit name or a sequence of them, default ("positive",)
+        The world's goal, what :meth:`goal_mask` returns with no argument (and so
+        ``Agent.for_world``'s goal): the names of state bits, a reward bit (it must be in
+        ``reward_bits``) or "terminated" / "truncated"; several names: any of them. None: no goal.
+    hazards : sequence, default ()
+        What sets the state's ``hazard`` bit (present only when ``hazards`` is not empty; what
+        :meth:`hazard_mask` returns, and so ``Agent.for_world``'s hazard): "terminated" (the
+        episode ended by termination), "negative" (reward < 0), ``("below", t)`` or a number
+        ``t`` (reward < t, e.g. CliffWalking's -100 at the cliff with ``("below", -50)``). Any of
+        them. A step whose state satisfies the goal is never a hazard.
 
     The state (``n_bits`` bits) holds, in this order (see :meth:`layout`): the observation
     encoding, the reward bits, the episode-end bits ``terminated`` and ``truncated``, and the
@@ -312,7 +383,7 @@ class GymWorld:
 
     def __init__(self, env: Union[gymnasium.Env, str], bins=10, fine_bins=None, low=None, high=None,
                  reward_bits: Sequence[str] = ("positive",), seed: Optional[int] = None,
-                 default_action: Optional[int] = None):
+                 default_action: Optional[int] = None, goal=_DEFAULT_GOAL, hazards=()):
         if isinstance(env, str):
             env = gymnasium.make(env)
         if not isinstance(env, gymnasium.Env):
@@ -347,11 +418,15 @@ class GymWorld:
             raise ValueError(f"reward_bits: expected distinct names from {', '.join(REWARD_BITS)}, "
                              f"got {reward_bits!r}")
         self.reward_bits = reward_bits
+        self.goal = _checked_goal(goal, reward_bits)
+        self._default_goal_missing = goal is _DEFAULT_GOAL and self.goal is None
+        self.hazards = _checked_hazards(hazards)
 
-        # Bit layout: observation | reward | terminated, truncated | commands.
+        # Bit layout: observation | reward | terminated, truncated | hazard (with hazards) | commands.
         self._reward_start = self._encoder.n_bits
         self._end_start = self._reward_start + len(reward_bits)
-        self._command_start = self._end_start + 2
+        self._hazard_bit = self._end_start + 2 if self.hazards else None
+        self._command_start = self._end_start + 2 + (1 if self.hazards else 0)
         self.n_bits = self._command_start + n_commands
         if self.n_bits > MAX_BITS:
             raise ValueError(f"GymWorld: the encoding needs {self.n_bits} bits ({self._encoder.n_bits} for the "
@@ -433,9 +508,20 @@ class GymWorld:
             return single_bit_commands(self.command_mask)[1:]
         return single_bit_commands(self.command_mask)
 
-    def goal_mask(self, bit: str = "positive") -> np.ndarray:
-        """A bool mask (n_bits,) of one bit: a reward bit ("positive" by default: reward > 0)
-        or an episode-end bit ("terminated", "truncated")."""
+    def goal_mask(self, bit: Optional[str] = None) -> Optional[np.ndarray]:
+        """The world's goal (``bit`` None): a bool mask (n_bits,) of its one bit, or a (k, n_bits)
+        array of masks for a goal of k bits, or None with ``goal=None``. With ``bit``: the mask
+        of that one bit, a reward bit ("positive": reward > 0, ...) or an episode-end bit
+        ("terminated", "truncated")."""
+        if bit is None:
+            if self._default_goal_missing:
+                bit = "positive"  # ValueError below, as before the goal option
+            elif self.goal is None:
+                return None
+            elif len(self.goal) > 1:
+                return np.stack([self.goal_mask(name) for name in self.goal])
+            else:
+                bit = self.goal[0]
         mask = np.zeros(self.n_bits, dtype=bool)
         if bit in self.reward_bits:
             mask[self._reward_start + self.reward_bits.index(bit)] = True
@@ -446,14 +532,25 @@ class GymWorld:
                              f"{', '.join(self.reward_bits) or 'none'} and terminated, truncated")
         return mask
 
+    def hazard_mask(self) -> Optional[np.ndarray]:
+        """The mask (n_bits,) of the ``hazard`` bit, or None when the world has no hazards."""
+        if self._hazard_bit is None:
+            return None
+        mask = np.zeros(self.n_bits, dtype=bool)
+        mask[self._hazard_bit] = True
+        return mask
+
     def layout(self) -> List[Dict[str, Any]]:
         """The state's groups in bit order: dicts with name, start, stop, kind and, for
         observation groups, encoding ("one-hot" or "bits") and edges (Box) or values."""
         groups = [dict(g) for g in self._encoder.groups]
         groups.append({"name": "reward", "start": self._reward_start, "stop": self._end_start,
                        "kind": "reward", "bits": list(self.reward_bits)})
-        groups.append({"name": "episode_end", "start": self._end_start, "stop": self._command_start,
+        groups.append({"name": "episode_end", "start": self._end_start, "stop": self._end_start + 2,
                        "kind": "episode_end", "bits": ["terminated", "truncated"]})
+        if self._hazard_bit is not None:
+            groups.append({"name": "hazard", "start": self._hazard_bit, "stop": self._hazard_bit + 1,
+                           "kind": "hazard", "bits": [repr(h) if not isinstance(h, str) else h for h in self.hazards]})
         groups.append({"name": "command", "start": self._command_start, "stop": self.n_bits, "kind": "command"})
         return groups
 
@@ -493,12 +590,37 @@ class GymWorld:
             state[self._reward_start + i] = bool(REWARD_BITS[name](reward))
         state[self._end_start] = terminated
         state[self._end_start + 1] = truncated
+        if self._hazard_bit is not None and action is not None:
+            state[self._hazard_bit] = self._is_hazard(state, reward, terminated)
         if action is not None:
             if isinstance(self.env.action_space, spaces.Discrete):
                 state[self._command_start + int(action) - int(self.env.action_space.start)] = True
             else:
                 state[self._command_start:] = np.asarray(action) != 0
         return state
+
+    def _is_hazard(self, state: np.ndarray, reward: float, terminated: bool) -> bool:
+        """Whether a step's state is a hazard: a hazard condition holds and the goal is not reached."""
+        hit = False
+        for h in self.hazards:
+            if isinstance(h, str):
+                hit = HAZARDS[h](reward, terminated)
+            else:
+                hit = reward < h[1]
+            if hit:
+                break
+        if not hit:
+            return False
+        if self.goal is not None:
+            for name in self.goal:
+                if state[self._goal_bit(name)]:
+                    return False  # a state that reaches the goal is never a hazard
+        return True
+
+    def _goal_bit(self, name: str) -> int:
+        if name in self.reward_bits:
+            return self._reward_start + self.reward_bits.index(name)
+        return self._end_start + _END_BITS.index(name)
 
     def _info(self, observation, reward, terminated, truncated, action, env_info, reset) -> Dict[str, Any]:
         return {"reward": reward, "terminated": terminated, "truncated": truncated,
