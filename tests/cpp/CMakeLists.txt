@@ -13,7 +13,7 @@ endforeach()
 
 # becca::agent's tests (the learner's library; needs neither the arm nor ODE).
 foreach(name IN ITEMS test_random test_exploration_schedule test_planner test_context_projection
-                    test_coarse_record_view test_learned_projection test_goal_replay)
+                    test_coarse_record_view test_learned_projection test_goal_replay test_hazard)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE becca::agent GTest::gtest GTest::gtest_main)
   gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60)
