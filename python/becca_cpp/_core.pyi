@@ -662,6 +662,13 @@ class Engine:
         Starts following sequence `plan_id`, expecting the goal within `steps_to_goal`
         (1..length-1) more states. Errors as for follow(plan); ValueError for bad steps_to_goal.
         """
+    def hazard_danger(self, hazard: typing.Any, command_mask: typing.Any, discount_power: typing.Any) -> list:
+        """
+        The known danger of each command from the last observed state: a list of (command,
+        danger), commands in the order first met; danger = the sum, in ascending id order, of
+        weight * discount_power[k] over the matching sequences that reach the hazard in k steps
+        and whose element 1 holds that command (under command_mask).
+        """
     def history(self) -> numpy.typing.NDArray[numpy.bool]:
         """
         The last max_length observed states, oldest first, as an (h, n_bits) bool array.
@@ -671,6 +678,15 @@ class Engine:
         Takes in the newest state and the current goal (a Goal, its masks, or None for no goal)
         and applies the learning rules. Returns the event: 'none', 'stored', 'following',
         'success' or 'failure'. A bad argument raises ValueError and changes nothing.
+        """
+    def observe_with_hazard(self, state: typing.Any, goal: typing.Any, hazard: typing.Any, first_view: typing.Any) -> str:
+        """
+        observe() with a hazard (beyond the paper; docs/algorithm.md, "Hazards"): `hazard` is a Goal
+        (or its masks) naming the states to avoid, `goal` a Goal or None, `first_view` a bool mask
+        of n_bits (the bits a hazard tail's first element keeps). A state satisfying the goal is
+        judged as by observe(); one satisfying the hazard fails the followed plan at once (event
+        'failure') or, with no plan, gives the event 'hazard'; either way every tail of the
+        history is stored with its first element reduced to first_view.
         """
     def plan_choice(self, goal: typing.Any, command_mask: typing.Any, discount_power: typing.Any, failure_weight: typing.SupportsFloat | typing.SupportsIndex = 1.0, max_steps: typing.Any = None, counts: bool = True) -> tuple:
         """
@@ -1938,7 +1954,7 @@ class Planner:
     becca::agent::Planner, the built-in Planner's rule in C++ (bc.Planner uses it; docs/agent.md,
     "The Planner"). choose() returns a `decision_type` (bc.planner.Decision).
     """
-    def __init__(self, decision_type: typing.Any, *, discount: typing.SupportsFloat | typing.SupportsIndex = 0.8, failure_weight: typing.SupportsFloat | typing.SupportsIndex = 1.0, min_score: typing.SupportsFloat | typing.SupportsIndex = 0.0, chains: bool = False, max_hops: typing.SupportsInt | typing.SupportsIndex = 3, node_budget: typing.SupportsInt | typing.SupportsIndex = 2000, max_chains: typing.SupportsInt | typing.SupportsIndex = 8, work_budget: typing.SupportsInt | typing.SupportsIndex = 0, replan: bool = False, chain_cache: bool = False, chain_backoff: typing.SupportsInt | typing.SupportsIndex = 0, chain_interval: typing.SupportsInt | typing.SupportsIndex = 0, exploration_start: typing.SupportsFloat | typing.SupportsIndex = 0.3, exploration_end: typing.SupportsFloat | typing.SupportsIndex = 0.05, exploration_half_life: typing.SupportsFloat | typing.SupportsIndex = 2000.0, discount_power: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex] | None = None) -> None:
+    def __init__(self, decision_type: typing.Any, *, discount: typing.SupportsFloat | typing.SupportsIndex = 0.8, failure_weight: typing.SupportsFloat | typing.SupportsIndex = 1.0, min_score: typing.SupportsFloat | typing.SupportsIndex = 0.0, chains: bool = False, max_hops: typing.SupportsInt | typing.SupportsIndex = 3, node_budget: typing.SupportsInt | typing.SupportsIndex = 2000, max_chains: typing.SupportsInt | typing.SupportsIndex = 8, work_budget: typing.SupportsInt | typing.SupportsIndex = 0, replan: bool = False, chain_cache: bool = False, chain_backoff: typing.SupportsInt | typing.SupportsIndex = 0, chain_interval: typing.SupportsInt | typing.SupportsIndex = 0, exploration_start: typing.SupportsFloat | typing.SupportsIndex = 0.3, exploration_end: typing.SupportsFloat | typing.SupportsIndex = 0.05, exploration_half_life: typing.SupportsFloat | typing.SupportsIndex = 2000.0, discount_power: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex] | None = None, hazard_weight: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> None:
         """
         A Planner with the given parameters (PlannerConfig; ValueError naming a bad one).
         discount_power: None (std::pow) or the 17 entries of discount ** (k - 1).
@@ -1947,6 +1963,11 @@ class Planner:
         """
         The decision for now (a decision_type): the Engine has observed `state`; `goal` is the
         agent's goal, `commands` the action set, `rng` a numpy Generator (or a PCG64Random).
+        """
+    def choose_with_hazard(self, engine: typing.Any, state: typing.Any, goal: typing.Any, commands: typing.Any, rng: typing.Any, hazard: typing.Any) -> typing.Any:
+        """
+        choose() with a hazard (beyond the paper; docs/algorithm.md, "Hazards"): `goal` may be None,
+        `hazard` is a Goal or its masks (None: choose() itself, which then needs a goal).
         """
     def drop_chain(self) -> None:
         """
