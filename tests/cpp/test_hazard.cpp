@@ -60,7 +60,10 @@ TEST(EngineHazard, ReachingAHazardStoresEveryTailWithoutTheFirstCommand) {
     EXPECT_FALSE((seq.front() & kCommandMask).any());
     EXPECT_EQ(seq.back(), bits({5, 7}));
   }
-  // From {2}: command 7 reaches the hazard in 1 step; danger 1 * 0.8^0 = 1.
+  // From {2} (reached by another command): command 7 reaches the hazard in 1 step; danger
+  // 1 * 0.8^0 = 1.
+  engine.reset_history();
+  EXPECT_EQ(engine.observe(bits({2, 7}), nullptr, kHazard), Event::none);
   const auto danger = engine.hazard_danger(kHazard.states, kCommandMask, powers(0.8));
   ASSERT_EQ(danger.commands.size(), 1u);
   EXPECT_EQ(danger.commands[0], bits({7}));
