@@ -99,7 +99,9 @@ def main(argv=None):
             agent = bc.Agent.for_world(world, seed=seed, **kw, **extra)
             record = bc.run(world, agent, args.steps)
         out = {"task": args.task, "variant": extra, "seed": seed, "steps": args.steps,
-               "seconds": round(time.time() - t0, 1), **metrics(record.info, args.steps)}
+               "seconds": round(time.time() - t0, 1),
+               "agent_us_per_step": round(1e6 * float(record.agent_seconds) / args.steps, 1),
+               **metrics(record.info, args.steps)}
         print(json.dumps(out), flush=True)
 
 
