@@ -675,13 +675,13 @@ class Agent:
     STATE_PARTS = ("planner", "bit_statistics", "learned_projection", "co_activation", "goal_replay")
 
     @classmethod
-    def load(cls, path, command_mask=None, goal=None, seed: Optional[int] = None, **params) -> "Agent":
+    def load(cls, path, command_mask=None, goal=None, seed: Optional[int] = None, hazard=None, **params) -> "Agent":
         """The Agent saved at ``path`` by :meth:`save`, continuing exactly where it stopped.
 
         An agent file (docs/file-formats.md) needs nothing else: the configuration, the
         engine, the Planner's state, the step counters and the random generator's state all
         come from it. Arguments given anyway must agree with the file (``command_mask``,
-        ``seed``), replace the goal (``goal``), or replace a constructor argument that a file
+        ``seed``), replace the goal (``goal``) or the hazard (``hazard``), or replace a constructor argument that a file
         cannot hold (``goal_callback``, a ``planner`` class or instance, a custom
         ``exploration`` callable; loading raises ValueError naming it when it is missing).
         Engine parameters come from the file and may not be given.
@@ -709,10 +709,14 @@ class Agent:
                                  "generator's state comes from the file")
             if goal is not None:
                 agent.goal = goal
+            if hazard is not None:
+                agent.hazard = hazard
             return agent
         if command_mask is None or goal is None:
             raise ValueError(f"'{path}' is not an agent file (an engine file?): pass command_mask and goal")
         engine = Engine.load(path)
+        if hazard is not None:
+            params["hazard"] = hazard
         agent = cls(int(engine.library.n_bits), command_mask, goal, seed=seed, **params)
         agent.engine = engine
         view = engine.recording_view

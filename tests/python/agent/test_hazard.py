@@ -165,6 +165,15 @@ def test_a_hazard_set_after_construction_is_saved(tmp_path):
     assert bc.Agent.from_bytes(agent2.to_bytes()).hazard is None
 
 
+def test_load_replaces_the_hazard_as_it_replaces_the_goal(tmp_path):
+    agent = bc.Agent(N, COMMAND, GOAL, seed=0, hazard=HAZARD)
+    agent.save(tmp_path / "a.bca")
+    other = np.zeros(N, dtype=bool)
+    other[2] = True
+    loaded = bc.Agent.load(tmp_path / "a.bca", hazard=other)
+    assert np.array_equal(loaded.hazard.masks[0], other)
+
+
 def _copy_world(world):
     clone = type(world)()
     clone.position = world.position
