@@ -185,7 +185,8 @@ class PythonPlanner:
                  discount: float = 0.8, failure_weight: float = 1.0, min_score: float = 0.0,
                  chains: bool = False, max_hops: int = 3, node_budget: int = 2000, max_chains: int = 8,
                  replan: bool = False, chain_cache: bool = False, chain_backoff: int = 0,
-                 chain_interval: int = 0, work_budget: int = 0, hazard_weight: float = 1.0):
+                 chain_interval: int = 0, work_budget: int = 0, hazard_weight: float = 1.0,
+                 hazard_explore_with_goal: bool = True):
         if (not isinstance(hazard_weight, numbers.Real) or isinstance(hazard_weight, bool)
                 or not float(hazard_weight) >= 0.0 or math.isinf(hazard_weight)):
             raise ValueError(f"Planner.hazard_weight: expected a finite number >= 0, got {hazard_weight!r}")
@@ -211,7 +212,8 @@ class PythonPlanner:
             raise ValueError(f"Planner.chain_backoff: expected an int >= 0, got {chain_backoff!r}")
         if not isinstance(chain_interval, numbers.Integral) or isinstance(chain_interval, bool) or chain_interval < 0:
             raise ValueError(f"Planner.chain_interval: expected an int >= 0, got {chain_interval!r}")
-        for name, value in (("chains", chains), ("replan", replan), ("chain_cache", chain_cache)):
+        for name, value in (("chains", chains), ("replan", replan), ("chain_cache", chain_cache),
+                            ("hazard_explore_with_goal", hazard_explore_with_goal)):
             if not isinstance(value, (bool, np.bool_)):
                 raise ValueError(f"Planner.{name}: expected True or False, got {value!r}")
         self.replan = bool(replan)
@@ -234,6 +236,8 @@ class PythonPlanner:
         self.failure_weight = float(failure_weight)
         self.min_score = float(min_score)
         self.hazard_weight = float(hazard_weight)
+        self.hazard_explore_with_goal = bool(hazard_explore_with_goal)
+        self._has_goal = True             # whether the choose in progress has a goal
         self._hazard = None               # the hazard of the choose in progress (docs/algorithm.md, "Hazards")
         self._danger = None               # its danger per command index, once computed
         # discount ** (k - 1) for k = 0..16, looked up by steps_to_goal (k >= 1 for plans).
@@ -270,6 +274,8 @@ class PythonPlanner:
                 "work_budget": self.work_budget}
         if self.hazard_weight != 1.0:  # (only when set: the config of every other Planner stays as it was)
             config["hazard_weight"] = self.hazard_weight
+        if not self.hazard_explore_with_goal:
+            config["hazard_explore_with_goal"] = False
         return config
 
     def get_state(self) -> dict:
@@ -401,6 +407,7 @@ class PythonPlanner:
         if hazard is None and goal is None:
             raise ValueError("Planner.choose: needs a goal, a hazard or both")
         self._hazard = hazard
+        self._has_goal = goal is not None
         self._danger = None
         try:
             return self._choose(engine, state, goal, commands, rng)
@@ -706,7 +713,7 @@ class PythonPlanner:
     # ------------------------------------------------------------------------------------
 
     def _explore(self, kind, commands, rng, cancel=False):
-        if self._hazard is not None:
+        if self._hazard is not None and (self.hazard_explore_with_goal or not self._has_goal):
             # Hazards: uniformly among the action set's rows of least known danger (one draw;
             # with no danger known, the same draw as explore() makes). explore() is not called.
             danger = self._command_danger()

@@ -53,7 +53,7 @@ _RULE_METHODS = ("plan_values", "explore", "_best_plan", "_first_commands", "_re
 # The rule's parameters, fixed once the C++ rule is made (Planner.__setattr__).
 _CONFIG_ATTRS = frozenset(("discount", "failure_weight", "min_score", "chains", "max_hops", "node_budget", "max_chains",
                            "replan", "chain_cache", "chain_backoff", "chain_interval", "work_budget",
-                           "hazard_weight"))
+                           "hazard_weight", "hazard_explore_with_goal"))
 _STATE_ATTRS = {"steps": "steps", "last_decision": "last_decision", "last_plan_id": "last_plan_id",
                 "subgoal": "subgoal", "_chain_rest": "chain_rest", "_chain_final_steps": "chain_final_steps",
                 "chains_started": "chains_started", "junctions_reached": "junctions_reached",
@@ -224,6 +224,10 @@ class Planner(PythonPlanner):
         sequences that reach the hazard (``weight * discount ** (k - 1)`` for one reaching it in
         ``k`` steps). 1.0: a way to the hazard counts against a command as much as a way to the
         goal of the same weight and length counts for it.
+    hazard_explore_with_goal : bool, default True
+        Used only with a hazard: whether an exploration *with a goal* draws among the commands
+        of least known danger (True) or uniformly, as without a hazard (False). With no goal
+        the exploration always avoids the danger (it is then the whole policy).
 
     Subclassing
     -----------
@@ -245,10 +249,12 @@ class Planner(PythonPlanner):
                  discount: float = 0.8, failure_weight: float = 1.0, min_score: float = 0.0,
                  chains: bool = False, max_hops: int = 3, node_budget: int = 2000, max_chains: int = 8,
                  replan: bool = False, chain_cache: bool = False, chain_backoff: int = 0,
-                 chain_interval: int = 0, work_budget: int = 0, hazard_weight: float = 1.0):
+                 chain_interval: int = 0, work_budget: int = 0, hazard_weight: float = 1.0,
+                 hazard_explore_with_goal: bool = True):
         # validates the parameters and sets the Python state
         super().__init__(exploration, discount, failure_weight, min_score, chains, max_hops, node_budget,
-                         max_chains, replan, chain_cache, chain_backoff, chain_interval, work_budget, hazard_weight)
+                         max_chains, replan, chain_cache, chain_backoff, chain_interval, work_budget, hazard_weight,
+                         hazard_explore_with_goal)
         self._native = None
         self._make_native()
 
@@ -278,7 +284,8 @@ class Planner(PythonPlanner):
                                exploration_start=schedule.start, exploration_end=schedule.end,
                                exploration_half_life=schedule.half_life,
                                discount_power=self._discount_power.tolist(),  # NumPy's table (planner.hpp)
-                               hazard_weight=self.hazard_weight)
+                               hazard_weight=self.hazard_weight,
+                               hazard_explore_with_goal=self.hazard_explore_with_goal)
         values = {key: self.__dict__.pop(name) for name, key in _STATE_ATTRS.items()}
         native.set_state(**values)
         self._native = native

@@ -147,6 +147,24 @@ TEST(PlannerHazard, ExplorationAvoidsTheKnownPrecursorOfAHazard) {
   EXPECT_TRUE(six && seven);
 }
 
+TEST(PlannerHazard, WithAGoalExplorationMayStayUniform) {
+  Engine<64> engine = dangerous_engine();
+  PlannerConfig c = no_exploration();
+  c.hazard_explore_with_goal = false;
+  Planner<64> planner(c);
+  bool six = false, seven = false;
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    PCG64 rng(seed);
+    const auto d = planner.choose(engine, bits({0}), &kGoal, &kHazard.states, kCommands, rng);
+    six = six || d.command == bits({6});
+    seven = seven || d.command == bits({7});
+    // with no goal the danger is still avoided
+    PCG64 again(seed);
+    EXPECT_EQ(planner.choose(engine, bits({0}), nullptr, &kHazard.states, kCommands, again).command, bits({7}));
+  }
+  EXPECT_TRUE(six && seven);
+}
+
 TEST(PlannerHazard, NoGoalAndNoHazardIsRefused) {
   Engine<64> engine = dangerous_engine();
   Planner<64> planner(no_exploration());

@@ -141,7 +141,7 @@ Decision<W> Planner<W>::explore(DecisionKind kind, RandomSource& rng, bool cance
                                 ", outside [0, 1)");
   }
   std::size_t index;
-  const HazardDanger<W>* known = danger();
+  const HazardDanger<W>* known = has_goal_ && !config_.hazard_explore_with_goal ? nullptr : danger();
   if (known == nullptr || known->empty()) {
     index = static_cast<std::size_t>(draw * static_cast<double>(commands_.size()));
   } else {
@@ -187,6 +187,7 @@ Decision<W> Planner<W>::choose(const Engine<W>& engine, const State<W>& state, c
   if (goal_ptr == nullptr && hazard == nullptr) fail("Planner.choose: needs a goal, a hazard or both");
   if (&engine != engine_ || commands != commands_) bind(engine, commands);
   hazard_ = hazard;
+  has_goal_ = goal_ptr != nullptr;
   danger_.reset();
   struct Clear {  // the hazard is this call's only
     Planner* self;

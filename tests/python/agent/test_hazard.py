@@ -222,8 +222,43 @@ def test_engine_observe_with_hazard_and_hazard_danger():
         engine.observe_with_hazard(a, GOAL, None, view)
 
 
+@pytest.mark.parametrize("explore_with_goal", [True, False])
+def test_the_rules_agree_with_either_exploration_with_a_goal(explore_with_goal):
+    runs = []
+    for planner in (bc.Planner, PythonRule):
+        world = Corridor()
+        agent = bc.Agent.for_world(world, seed=7, preset="paper", planner=planner,
+                                   hazard_explore_with_goal=explore_with_goal)
+        runs.append(run_commands(agent, world, 1500))
+    assert runs[0] == runs[1]
+
+
+def test_uniform_exploration_with_a_goal_draws_the_dangerous_command_too():
+    # Position 3 moving left leads to the hazard. With the goal and hazard_explore_with_goal
+    # False, exploring there still draws both commands; with True (the default) only right.
+    left = {}
+    for explore_with_goal in (True, False):
+        world = Corridor()
+        agent = bc.Agent.for_world(world, seed=2, preset="paper", exploration=1.0,
+                                   hazard_explore_with_goal=explore_with_goal)
+        state = world.reset()
+        moves = []
+        for _ in range(3000):
+            command = agent.step(state)
+            if state[3] and agent.last_decision.startswith("explore") and agent.steps > 1000:
+                moves.append(bool(command[8]))
+            state = world.step(command)
+        left[explore_with_goal] = np.mean(moves)
+    assert left[False] > 0.35  # uniform: about half
+    assert left[True] < 0.5 * left[False]
+
+
 def test_planner_hazard_weight_is_validated_and_kept():
     with pytest.raises(ValueError, match="hazard_weight"):
         bc.Planner(hazard_weight=-1.0)
     assert "hazard_weight" not in bc.Planner().get_config()
     assert bc.Planner(hazard_weight=2.0).get_config()["hazard_weight"] == 2.0
+    with pytest.raises(ValueError, match="hazard_explore_with_goal"):
+        bc.Planner(hazard_explore_with_goal=1)
+    assert "hazard_explore_with_goal" not in bc.Planner().get_config()
+    assert bc.Planner(hazard_explore_with_goal=False).get_config()["hazard_explore_with_goal"] is False

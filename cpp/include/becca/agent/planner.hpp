@@ -88,6 +88,9 @@ struct PlannerConfig {
   // sequence reaching the hazard in k steps counts as much against its command as one reaching
   // the goal in k steps counts for it. Unused without a hazard.
   double hazard_weight = 1.0;
+  // With a hazard: whether an exploration with a goal also draws among the least dangerous
+  // commands (true) or uniformly, as without a hazard (false); with no goal it always does.
+  bool hazard_explore_with_goal = true;
 
   // std::invalid_argument naming the parameter ("Planner.discount: ...") unless valid.
   void validate() const;
@@ -212,6 +215,7 @@ class Planner {
   std::size_t cache_limit_ = kMinCacheLimit;
   std::unordered_map<State<W>, std::size_t> no_chain_;  // state -> library size of an empty search
   const Goal<W>* hazard_ = nullptr;                     // the hazard of the choose in progress
+  bool has_goal_ = true;                                // whether that choose has a goal
   std::optional<HazardDanger<W>> danger_;               // its danger, once computed
 
   static constexpr std::size_t kMinCacheLimit = 256;
