@@ -196,7 +196,9 @@ def _within_flag(env, radius: float):
     low = np.append(space.low, 0.0).astype(space.dtype)
     high = np.append(space.high, 1.0).astype(space.dtype)
 
-    class WithinFlag(gymnasium.ObservationWrapper):
+    from gymnasium import ObservationWrapper
+
+    class WithinFlag(ObservationWrapper):
         def __init__(self, inner):
             super().__init__(inner)
             self.observation_space = gymnasium.spaces.Box(low, high, dtype=space.dtype)
@@ -325,7 +327,7 @@ def _deep_model(name: str, task: GymTask, seed: int, budget: int):
     env = VecNormalize(vec_env) if normalize else vec_env
     params = {k: _schedule(v) for k, v in params.items()}
     if noise is not None:
-        dims = int(np.prod(env.action_space.shape))
+        dims = int(np.prod(env.action_space.shape or (1,)))
         params["action_noise"] = NormalActionNoise(np.zeros(dims), float(noise) * np.ones(dims))
     cls = {"dqn": sb3.DQN, "ppo": sb3.PPO, "sac": sb3.SAC, "td3": sb3.TD3}[name]
     model = cls("MlpPolicy", env, seed=seed, verbose=0, device="cpu", **params)

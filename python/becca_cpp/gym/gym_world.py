@@ -519,7 +519,7 @@ class GymWorld:
             elif self.goal is None:
                 return None
             elif len(self.goal) > 1:
-                return np.stack([self.goal_mask(name) for name in self.goal])
+                return np.stack([cast(np.ndarray, self.goal_mask(name)) for name in self.goal])
             else:
                 bit = self.goal[0]
         mask = np.zeros(self.n_bits, dtype=bool)

@@ -19,7 +19,7 @@ the one world nothing was tuned on; :func:`make` builds one by name.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Callable, Dict, Optional, Tuple, Union
+from typing import Any, Callable, Dict, Optional, Tuple, Union, cast
 
 import numpy as np
 
@@ -359,7 +359,7 @@ def gym_world(env_id: str, seed: Optional[int] = None, make_kwargs=None, world_k
         mask[9] = True
         success = lambda info: (not info["reset"]) and float(info["observation"][0]) > 0.8  # noqa: E731
     else:
-        mask = world.goal_mask(goal)
+        mask = cast(np.ndarray, world.goal_mask(goal))  # a bit name: a mask, never None
         if goal == "terminated":
             success = lambda info: bool(info["terminated"])  # noqa: E731
         else:
