@@ -29,6 +29,30 @@ void bind_goal_replay(py::module_& m);           // bind_goal_replay.cpp: the Ag
 void bind_planner(py::module_& m);      // bind_planner.cpp: Planner, the built-in Planner's rule
 void bind_agent(py::module_& m);        // bind_agent.cpp: NativeAgent, the Agent in C++
 
+namespace {
+
+// pickle protocols 0 and 1 reduce an object through copyreg, which makes a bare instance of its
+// base class; for a pybind11 class that throws inside the interpreter's allocation and ends the
+// process. Every class of the module therefore reduces as protocol 2 does: the pickle that
+// protocol 2 writes (or its TypeError for a class that cannot be pickled).
+void guard_old_pickle_protocols(py::module_& m) {
+  const py::object object_reduce_ex = py::module_::import("builtins").attr("object").attr("__reduce_ex__");
+  const std::string module_name = py::str(m.attr("__name__"));
+  for (const auto& item : m.attr("__dict__").cast<py::dict>()) {
+    const py::handle value = item.second;
+    if (!py::isinstance<py::type>(value) || !py::hasattr(value, "__module__")) continue;
+    if (py::str(value.attr("__module__")).cast<std::string>() != module_name) continue;
+    if (!PyObject_IsSubclass(value.ptr(), reinterpret_cast<PyObject*>(py::detail::get_internals().instance_base)))
+      continue;  // not a pybind11 class (an exception type)
+    py::setattr(value, "__reduce_ex__", py::cpp_function(
+        [object_reduce_ex](py::handle self, int protocol) { return object_reduce_ex(self, protocol < 2 ? 2 : protocol); },
+        py::is_method(value), py::arg("protocol"),
+        "Reduce for pickle as protocol 2 does, whatever the protocol (0 and 1 would abort)."));
+  }
+}
+
+}  // namespace
+
 PYBIND11_MODULE(_core, m) {
   m.doc() = "C++ core of becca_cpp: the S-Learning Engine and the simulated arm world";
   m.attr("__version__") = BECCA_VERSION;
@@ -66,4 +90,5 @@ PYBIND11_MODULE(_core, m) {
   bind_goal_replay(m);
   bind_planner(m);
   bind_agent(m);
+  guard_old_pickle_protocols(m);
 }

@@ -23,6 +23,13 @@ class LearningParams:
     """
     __hash__: typing.ClassVar[None] = None  # type: ignore[assignment]
     @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        
+        Reduce for pickle as protocol 2 does, whatever the protocol (0 and 1 would abort).
+        """
+    @staticmethod
     def field_names() -> list[str]:
         """
         The names of the fields, in order.
@@ -111,6 +118,13 @@ class RecordingParams:
     """
     __hash__: typing.ClassVar[None] = None  # type: ignore[assignment]
     @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        
+        Reduce for pickle as protocol 2 does, whatever the protocol (0 and 1 would abort).
+        """
+    @staticmethod
     def field_names() -> list[str]:
         """
         The names of the fields, in order.
@@ -189,6 +203,13 @@ class ChainLimits:
     """
     __hash__: typing.ClassVar[None] = None  # type: ignore[assignment]
     @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        
+        Reduce for pickle as protocol 2 does, whatever the protocol (0 and 1 would abort).
+        """
+    @staticmethod
     def field_names() -> list[str]:
         """
         The names of the fields, in order.
@@ -250,6 +271,13 @@ class Goal:
     A goal: one or more masks over the state bits; a state satisfies it when any mask is a
     subset of the state (every bit of that mask is set).
     """
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        
+        Reduce for pickle as protocol 2 does, whatever the protocol (0 and 1 would abort).
+        """
     def __getstate__(self) -> numpy.typing.NDArray[numpy.bool]:
         ...
     def __init__(self, masks: typing.Any) -> None:
@@ -285,6 +313,13 @@ class SequenceInfo:
     """
     Weight and counters of one stored sequence (a snapshot).
     """
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        
+        Reduce for pickle as protocol 2 does, whatever the protocol (0 and 1 would abort).
+        """
     def __repr__(self) -> str:
         ...
     @property
@@ -325,6 +360,13 @@ class Plan:
     sequence that does not reach it (reaches_goal False, include_failures=True) it is
     length - 1, the horizon over which the sequence predicts no goal.
     """
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        
+        Reduce for pickle as protocol 2 does, whatever the protocol (0 and 1 would abort).
+        """
     def __repr__(self) -> str:
         ...
     @property
@@ -378,6 +420,13 @@ class Chain:
     the current state to a goal state. junctions are the last elements of every
     sequence but the final one: the sub-goals the route passes through.
     """
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        
+        Reduce for pickle as protocol 2 does, whatever the protocol (0 and 1 would abort).
+        """
     def __repr__(self) -> str:
         ...
     @property
@@ -422,6 +471,13 @@ class SequenceLibrary:
     Sequences have 2..max_length states and get ids 0, 1, ... that are never reused.
     The rules are in docs/algorithm.md.
     """
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        
+        Reduce for pickle as protocol 2 does, whatever the protocol (0 and 1 would abort).
+        """
     @staticmethod
     def from_bytes(data: bytes) -> SequenceLibrary:
         """
@@ -577,6 +633,13 @@ class Engine:
     The S-Learning Engine: watches one state per observe(), stores the sequences that reach
     the goal and learns from the plans the Planner follows (docs/algorithm.md).
     """
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        
+        Reduce for pickle as protocol 2 does, whatever the protocol (0 and 1 would abort).
+        """
     @staticmethod
     def from_bytes(data: bytes) -> Engine:
         """
@@ -803,6 +866,13 @@ class BitStatistics:
     histories. Its projections keep the bits of a state that recur (and, with min_lift, that are more
     common before the goal than elsewhere): the learned projection of docs/algorithm.md.
     """
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        
+        Reduce for pickle as protocol 2 does, whatever the protocol (0 and 1 would abort).
+        """
     def __init__(self, n_bits: typing.SupportsInt | typing.SupportsIndex) -> None:
         """
         Empty statistics over n_bits bits (1..MAX_BITS).
@@ -939,6 +1009,13 @@ class PlanNarrowing:
     statistics, BitStatistics.slow_bits(min_intervals, min_share)), a copy whose first element also
     requires them is added to the engine's library with the weight the plan had when followed.
     """
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        
+        Reduce for pickle as protocol 2 does, whatever the protocol (0 and 1 would abort).
+        """
     def __init__(self, n_bits: typing.SupportsInt | typing.SupportsIndex, after: typing.SupportsInt | typing.SupportsIndex, command_mask: typing.Any = None, slow: bool = False, min_intervals: typing.SupportsInt | typing.SupportsIndex = 20, min_share: typing.SupportsFloat | typing.SupportsIndex = 0.95) -> None:
         """
         Empty bookkeeping over n_bits bits; after >= 1; command_mask: the bits never required (or None).
@@ -984,6 +1061,13 @@ class CoActivation:
     Its coarse_view leaves out the bits that only refine a coarser bit: the coarse recording view of
     docs/algorithm.md.
     """
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        
+        Reduce for pickle as protocol 2 does, whatever the protocol (0 and 1 would abort).
+        """
     def __init__(self, n_bits: typing.SupportsInt | typing.SupportsIndex) -> None:
         """
         Empty counts over n_bits bits (1..MAX_BITS).
@@ -1043,6 +1127,13 @@ class JointRange:
     A joint range [lower, upper] in rad.
     """
     __hash__: typing.ClassVar[None] = None  # type: ignore[assignment]
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        
+        Reduce for pickle as protocol 2 does, whatever the protocol (0 and 1 would abort).
+        """
     def __eq__(self, other: typing.Any) -> bool:
         ...
     def __getitem__(self, index: typing.SupportsInt | typing.SupportsIndex) -> float:
@@ -1077,6 +1168,13 @@ class ArmParams:
     ArmParams(**fields) starts from the defaults. Values are checked when a world is built (or by
     validate()): a bad one raises ValueError naming it.
     """
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        
+        Reduce for pickle as protocol 2 does, whatever the protocol (0 and 1 would abort).
+        """
     @staticmethod
     def field_names() -> list[str]:
         """
@@ -1362,6 +1460,13 @@ class ArmWorld:
     integration. One step() is one movement. Safe to call from any thread (one lock per world;
     step() releases the GIL). See docs/world.md.
     """
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        
+        Reduce for pickle as protocol 2 does, whatever the protocol (0 and 1 would abort).
+        """
     def __copy__(self) -> ArmWorld:
         """
         An independent world that continues exactly like this one (replay of the calls since reset).
@@ -1481,6 +1586,13 @@ class ArmBatch:
     takes an (n, 16) array of command bits and returns the (n, 246) states; arm i's row is exactly
     what ArmWorld(seeds[i]).step would return. Safe to call from any thread. docs/world.md.
     """
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        
+        Reduce for pickle as protocol 2 does, whatever the protocol (0 and 1 would abort).
+        """
     def __init__(self, seeds: typing.Any, params: typing.Any = None, **kwargs) -> None:
         ...
     def __len__(self) -> int:
@@ -1553,6 +1665,13 @@ class PCG64Random:
     Not thread-safe on its own (as numpy's); pickles and copies by its state.
     """
     @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        
+        Reduce for pickle as protocol 2 does, whatever the protocol (0 and 1 would abort).
+        """
+    @staticmethod
     def from_state(state: dict[str, typing.Any]) -> PCG64Random:
         """
         A generator continuing from numpy's PCG64 state dict (bit_generator.state).
@@ -1603,6 +1722,13 @@ class ExplorationSchedule:
     Gives bc.ExplorationSchedule's numbers bit for bit; the C++ Planner's schedule.
     """
     @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        
+        Reduce for pickle as protocol 2 does, whatever the protocol (0 and 1 would abort).
+        """
+    @staticmethod
     def constant(epsilon: typing.SupportsFloat | typing.SupportsIndex) -> ExplorationSchedule:
         """
         A schedule that is `epsilon` at every step.
@@ -1644,6 +1770,13 @@ class ContextProjection:
     (becca::agent::ContextProjection): when the engine stores a goal-reaching history, every tail of it
     goes to the library with its first element reduced to the mask's bits (an empty one is left out).
     """
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        
+        Reduce for pickle as protocol 2 does, whatever the protocol (0 and 1 would abort).
+        """
     def __init__(self, n_bits: typing.SupportsInt | typing.SupportsIndex, mask: typing.Any) -> None:
         """
         n_bits: 1..MAX_BITS; mask: a bool array of n_bits with a bit set (else ValueError).
@@ -1678,6 +1811,13 @@ class CoarseRecordingView:
     CoActivation) and at steps first_update x 2**k sets the engine's recording view to the non-command
     bits that refine no coarser bit, unless held (by a goal replay with hold_view).
     """
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        
+        Reduce for pickle as protocol 2 does, whatever the protocol (0 and 1 would abort).
+        """
     @staticmethod
     def checked_rule(rule: dict) -> dict:
         """
@@ -1743,6 +1883,13 @@ class LearnedProjection:
     """
     SLOW_MIN_INTERVALS: typing.ClassVar[int] = 20
     SLOW_MIN_SHARE: typing.ClassVar[float] = 0.95
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        
+        Reduce for pickle as protocol 2 does, whatever the protocol (0 and 1 would abort).
+        """
     @staticmethod
     def checked_rule(rule: dict) -> dict:
         """
@@ -1852,6 +1999,13 @@ class GoalReplay:
     MAX_HISTORY: typing.ClassVar[int] = 1048576
     MAX_REACHED: typing.ClassVar[int] = 256
     @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        
+        Reduce for pickle as protocol 2 does, whatever the protocol (0 and 1 would abort).
+        """
+    @staticmethod
     def checked_rule(rule: dict) -> dict:
         """
         `rule` over default_rule(), checked (ValueError naming the key), as a new dict.
@@ -1954,6 +2108,13 @@ class Planner:
     becca::agent::Planner, the built-in Planner's rule in C++ (bc.Planner uses it; docs/agent.md,
     "The Planner"). choose() returns a `decision_type` (bc.planner.Decision).
     """
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        
+        Reduce for pickle as protocol 2 does, whatever the protocol (0 and 1 would abort).
+        """
     def __init__(self, decision_type: typing.Any, *, discount: typing.SupportsFloat | typing.SupportsIndex = 0.8, failure_weight: typing.SupportsFloat | typing.SupportsIndex = 1.0, min_score: typing.SupportsFloat | typing.SupportsIndex = 0.0, chains: bool = False, max_hops: typing.SupportsInt | typing.SupportsIndex = 3, node_budget: typing.SupportsInt | typing.SupportsIndex = 2000, max_chains: typing.SupportsInt | typing.SupportsIndex = 8, work_budget: typing.SupportsInt | typing.SupportsIndex = 0, replan: bool = False, chain_cache: bool = False, chain_backoff: typing.SupportsInt | typing.SupportsIndex = 0, chain_interval: typing.SupportsInt | typing.SupportsIndex = 0, exploration_start: typing.SupportsFloat | typing.SupportsIndex = 0.3, exploration_end: typing.SupportsFloat | typing.SupportsIndex = 0.05, exploration_half_life: typing.SupportsFloat | typing.SupportsIndex = 2000.0, discount_power: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex] | None = None, hazard_weight: typing.SupportsFloat | typing.SupportsIndex = 1.0, hazard_explore_with_goal: bool = True) -> None:
         """
         A Planner with the given parameters (PlannerConfig; ValueError naming a bad one).
@@ -2056,6 +2217,13 @@ class NativeAgent:
     For the same seed and states it returns the commands bc.Agent.for_world(world, seed=seed, preset=preset)
     returns (tests/python/agent/test_native_agent.py). Saving, pickling and other Planners are bc.Agent's.
     """
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        
+        Reduce for pickle as protocol 2 does, whatever the protocol (0 and 1 would abort).
+        """
     @staticmethod
     def preset_config(name: str) -> dict:
         """

@@ -29,6 +29,9 @@
 
 namespace becca {
 
+// The most reinforcements a narrowed copy gets to take its plan's weight (PlanNarrowing).
+inline constexpr double kMaxNarrowReinforcements = 1 << 20;
+
 template <std::size_t SW>
 class PlanNarrowing {
  public:
@@ -95,8 +98,9 @@ class PlanNarrowing {
     sequence.front() |= resize_state<W>(missing);
     const std::uint64_t copy = library.add(sequence).id;
     // The copy gets the plan's weight when followed, in whole reinforcements (rounded half to
-    // even).
-    const double extra = std::nearbyint(f.weight - library.weight(copy));
+    // even), at most kMaxNarrowReinforcements of them: a run reaches a handful, and a weight
+    // restored from a crafted file must not make this loop run for ever.
+    const double extra = std::min(std::nearbyint(f.weight - library.weight(copy)), kMaxNarrowReinforcements);
     for (double i = 0; i < extra; ++i) library.reinforce(copy);
     ++narrowed_;
     return true;
