@@ -191,6 +191,19 @@ std::optional<ba::Bits> mask_or_none(const py::object& mask, std::size_t n_bits,
   return becca_bindings::to_bools(mask, n_bits, what);
 }
 
+// A goal-like value at width W, or none; a mask-size error names `what` ("goal", "hazard").
+template <std::size_t W>
+std::optional<becca::Goal<W>> goal_at(const std::shared_ptr<becca_bindings::PyGoal>& g, std::size_t n_bits,
+                                      const char* what) {
+  if (!g) return std::nullopt;
+  try {
+    return g->template get<W>(n_bits);
+  } catch (const py::value_error& e) {
+    if (std::string(what) == "goal") throw;
+    throw py::value_error(std::string(what) + ": " + e.what());
+  }
+}
+
 py::object optional_name(const char* name, bool has) { return has ? py::object(py::str(name)) : py::object(py::none()); }
 
 class PyNativeAgent {
@@ -198,7 +211,8 @@ class PyNativeAgent {
   PyNativeAgent(std::int64_t n_bits, const py::handle& command_mask, const py::handle& goal,
                 const py::object& seed, const std::string& preset, const py::object& commands,
                 const py::object& discount_power, const py::object& engine, const py::object& planner,
-                const py::object& context_mask, const py::object& record_view, const py::object& observation_mask)
+                const py::object& context_mask, const py::object& record_view, const py::object& observation_mask,
+                const py::object& hazard)
       : n_bits_(becca_bindings::checked_n_bits(n_bits)) {
     std::optional<std::uint64_t> s;
     if (!seed.is_none()) {
@@ -227,12 +241,17 @@ class PyNativeAgent {
     config.context_mask = mask_or_none(context_mask, n_bits_, "context_mask");
     config.record_view = mask_or_none(record_view, n_bits_, "record_view");
     config.observation_mask = mask_or_none(observation_mask, n_bits_, "observation_mask");
-    const auto g = becca_bindings::as_goal(goal);
+    const auto g = goal.is_none() ? nullptr : becca_bindings::as_goal(goal);
+    const auto h = hazard.is_none() ? nullptr : becca_bindings::as_goal(hazard);
+    if (!g && !h) throw py::value_error("goal: None and no hazard (an agent needs a goal, a hazard or both)");
     becca_bindings::at_width(n_bits_, [&](auto width) {
       constexpr std::size_t W = decltype(width)::value;
       const auto mask = becca_bindings::to_bitset<W>(command_mask, n_bits_, "command_mask");
+      std::optional<becca::Goal<W>> goal_w = goal_at<W>(g, n_bits_, "goal");
+      std::optional<becca::Goal<W>> hazard_w = goal_at<W>(h, n_bits_, "hazard");
       try {
-        agent_ = std::make_unique<ba::Agent<W>>(n_bits_, mask, g->template get<W>(n_bits_), s, std::move(config));
+        agent_ = std::make_unique<ba::Agent<W>>(n_bits_, mask, std::move(goal_w), std::move(hazard_w), s,
+                                                std::move(config));
       } catch (const std::invalid_argument& e) {
         throw py::value_error(e.what());
       }
@@ -260,23 +279,40 @@ class PyNativeAgent {
         agent_);
   }
 
-  py::object goal() const {
-    becca_bindings::Locked lock(mutex_);
-    return visit([&](const auto& a) {
-      const auto& masks = a.goal().masks();
-      return py::module_::import("becca_cpp._core").attr("Goal")(becca_bindings::states_to_numpy(masks, n_bits_));
-    });
+  // A goal-like value (goal or hazard) as a new bc.Goal, or None.
+  template <std::size_t W>
+  py::object goal_object(const std::optional<becca::Goal<W>>& goal) const {
+    if (!goal) return py::none();
+    return py::module_::import("becca_cpp._core").attr("Goal")(becca_bindings::states_to_numpy(goal->masks(), n_bits_));
   }
 
-  void set_goal(const py::handle& goal) {
-    const auto g = becca_bindings::as_goal(goal);
+  py::object goal() const {
+    becca_bindings::Locked lock(mutex_);
+    return visit([&](const auto& a) { return goal_object(a.goal()); });
+  }
+
+  py::object hazard() const {
+    becca_bindings::Locked lock(mutex_);
+    return visit([&](const auto& a) { return goal_object(a.hazard()); });
+  }
+
+  void set_goal(const py::handle& goal) { set_goal_like(goal, false); }
+  void set_hazard(const py::handle& hazard) { set_goal_like(hazard, true); }
+
+  void set_goal_like(const py::handle& value, bool is_hazard) {
+    const auto g = value.is_none() ? nullptr : becca_bindings::as_goal(value);
     becca_bindings::Locked lock(mutex_);
     std::visit(
         [&](auto& a) {
           constexpr std::size_t W = std::decay_t<decltype(*a)>::width;
-          becca::Goal<W> copy = g->template get<W>(n_bits_);
-          py::gil_scoped_release release;
-          a->set_goal(std::move(copy));
+          std::optional<becca::Goal<W>> copy = goal_at<W>(g, n_bits_, is_hazard ? "hazard" : "goal");
+          try {
+            py::gil_scoped_release release;
+            if (is_hazard) a->set_hazard(std::move(copy));
+            else a->set_goal(std::move(copy));
+          } catch (const std::invalid_argument& e) {
+            throw py::value_error(e.what());
+          }
         },
         agent_);
   }
@@ -346,26 +382,32 @@ void bind_agent(py::module_& m) {
       "returns (tests/python/agent/test_native_agent.py). Saving, pickling and other Planners are bc.Agent's.");
   c.def(py::init<std::int64_t, const py::handle&, const py::handle&, const py::object&, const std::string&,
                     const py::object&, const py::object&, const py::object&, const py::object&, const py::object&,
-                    const py::object&, const py::object&>(),
+                    const py::object&, const py::object&, const py::object&>(),
            py::arg("n_bits"), py::arg("command_mask"), py::arg("goal"), py::arg("seed") = py::none(),
            py::arg("preset") = "learned", py::arg("commands") = py::none(), py::arg("discount_power") = py::none(),
            py::kw_only(), py::arg("engine") = py::none(), py::arg("planner") = py::none(),
            py::arg("context_mask") = py::none(), py::arg("record_view") = py::none(),
-           py::arg("observation_mask") = py::none(),
+           py::arg("observation_mask") = py::none(), py::arg("hazard") = py::none(),
            "n_bits: 1..MAX_BITS; command_mask: bool (n_bits,); goal: a bc.Goal or masks; seed: int >= 0 (numpy's\n"
            "default_rng(seed) stream) or None; preset: \"learned\" (also \"default\", \"auto\") or \"paper\";\n"
            "commands: the action set (n_commands, n_bits) or None (the no-op and each command bit);\n"
            "discount_power: 17 floats replacing the preset's discount table (AgentConfig's planner.discount_power),\n"
            "or None. Keywords over the preset: engine, planner (dicts of bc.Agent's engine and Planner parameters;\n"
            "record_view needs engine={'record': True}; a planner discount drops the preset's NumPy table),\n"
-           "context_mask, record_view, observation_mask (bool masks of n_bits, or None). ValueError naming the\n"
-           "parameter for bad input.")
+           "context_mask, record_view, observation_mask (bool masks of n_bits, or None); hazard: the states to\n"
+           "avoid (a bc.Goal or masks, or None; goal may then be None). ValueError naming the parameter for bad\n"
+           "input.")
       .def("step", checked(kName, &PyNativeAgent::step), py::arg("state"),
            "One step: observe state (bool, n_bits), learn, plan; returns the command (a new bool array).")
       .def_property("goal", checked(kName, &PyNativeAgent::goal),
                     py::cpp_function(checked(kName, &PyNativeAgent::set_goal), py::is_method(c), py::arg("goal")),
                     "The goal (a new bc.Goal); setting masks that differ cancels the plan, drops the chain,\n"
-                    "switches the per-goal counts and runs the goal replay, as bc.Agent's setter.")
+                    "switches the per-goal counts and runs the goal replay, as bc.Agent's setter. None: no goal\n"
+                    "(only with a hazard).")
+      .def_property("hazard", checked(kName, &PyNativeAgent::hazard),
+                    py::cpp_function(checked(kName, &PyNativeAgent::set_hazard), py::is_method(c), py::arg("hazard")),
+                    "The states to avoid (a new bc.Goal), or None; as bc.Agent.hazard (changing it cancels\n"
+                    "nothing; None only with a goal).")
       .def("reset", checked(kName, &PyNativeAgent::reset), "A new episode (as bc.Agent.reset).")
       .def_property_readonly("n_bits", checked(kName, &PyNativeAgent::n_bits), "Bits per state.")
       .def_property_readonly("steps", checked(kName, &PyNativeAgent::steps), "Number of step calls.")

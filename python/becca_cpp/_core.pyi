@@ -2061,7 +2061,7 @@ class NativeAgent:
         """
         A preset's configuration (AgentConfig::paper() / learned()), as the config dict.
         """
-    def __init__(self, n_bits: typing.SupportsInt | typing.SupportsIndex, command_mask: typing.Any, goal: typing.Any, seed: typing.Any = None, preset: str = 'learned', commands: typing.Any = None, discount_power: typing.Any = None, *, engine: typing.Any = None, planner: typing.Any = None, context_mask: typing.Any = None, record_view: typing.Any = None, observation_mask: typing.Any = None) -> None:
+    def __init__(self, n_bits: typing.SupportsInt | typing.SupportsIndex, command_mask: typing.Any, goal: typing.Any, seed: typing.Any = None, preset: str = 'learned', commands: typing.Any = None, discount_power: typing.Any = None, *, engine: typing.Any = None, planner: typing.Any = None, context_mask: typing.Any = None, record_view: typing.Any = None, observation_mask: typing.Any = None, hazard: typing.Any = None) -> None:
         """
         n_bits: 1..MAX_BITS; command_mask: bool (n_bits,); goal: a bc.Goal or masks; seed: int >= 0 (numpy's
         default_rng(seed) stream) or None; preset: "learned" (also "default", "auto") or "paper";
@@ -2069,8 +2069,9 @@ class NativeAgent:
         discount_power: 17 floats replacing the preset's discount table (AgentConfig's planner.discount_power),
         or None. Keywords over the preset: engine, planner (dicts of bc.Agent's engine and Planner parameters;
         record_view needs engine={'record': True}; a planner discount drops the preset's NumPy table),
-        context_mask, record_view, observation_mask (bool masks of n_bits, or None). ValueError naming the
-        parameter for bad input.
+        context_mask, record_view, observation_mask (bool masks of n_bits, or None); hazard: the states to
+        avoid (a bc.Goal or masks, or None; goal may then be None). ValueError naming the parameter for bad
+        input.
         """
     def reset(self) -> None:
         """
@@ -2090,10 +2091,20 @@ class NativeAgent:
     def goal(self) -> typing.Any:
         """
         The goal (a new bc.Goal); setting masks that differ cancels the plan, drops the chain,
-        switches the per-goal counts and runs the goal replay, as bc.Agent's setter.
+        switches the per-goal counts and runs the goal replay, as bc.Agent's setter. None: no goal
+        (only with a hazard).
         """
     @goal.setter
     def goal(self, goal: typing.Any) -> None:
+        ...
+    @property
+    def hazard(self) -> typing.Any:
+        """
+        The states to avoid (a new bc.Goal), or None; as bc.Agent.hazard (changing it cancels
+        nothing; None only with a goal).
+        """
+    @hazard.setter
+    def hazard(self, hazard: typing.Any) -> None:
         ...
     @property
     def last_decision(self) -> typing.Any:

@@ -299,8 +299,48 @@ TEST(Agent, NewGoalCancelsThePlanAndAKeptGoalDoesNot) {
   agent.set_goal(kOtherGoal);
   EXPECT_FALSE(agent.engine().following().has_value());
   EXPECT_FALSE(agent.planner().subgoal().has_value());
-  EXPECT_EQ(agent.goal().masks(), kOtherGoal.masks());
+  EXPECT_EQ(agent.goal()->masks(), kOtherGoal.masks());
   EXPECT_THROW(agent.set_goal(Goal<64>(bits({9}))), std::invalid_argument);
+}
+
+TEST(Agent, HazardAloneOrBesideTheGoal) {
+  const Goal<64> hazard(bits({2}));  // position 0
+  // an agent needs a goal, a hazard or both; masks within n_bits
+  EXPECT_THROW(Agent<64>(kBits, kCommandMask, std::nullopt, std::nullopt, 1, AgentConfig::paper()),
+               std::invalid_argument);
+  EXPECT_THROW(Agent<64>(kBits, kCommandMask, std::nullopt, Goal<64>(bits({9})), 1, AgentConfig::paper()),
+               std::invalid_argument);
+  for (const AgentConfig& config : {AgentConfig::paper(), AgentConfig::learned()}) {
+    Agent<64> agent(kBits, kCommandMask, std::nullopt, hazard, 3, config);
+    EXPECT_FALSE(agent.goal().has_value());
+    Corridor world;
+    S state = world.state();
+    int hazards = 0;
+    for (int t = 0; t < 2000; ++t) {
+      const S command = agent.step(state);
+      EXPECT_FALSE((command & ~kCommandMask).any());
+      hazards += agent.last_event() == Event::hazard;
+      // no goal: no plan is weighed, every decision explores
+      EXPECT_TRUE(agent.last_decision() == DecisionKind::explore_unfamiliar ||
+                  agent.last_decision() == DecisionKind::explore_no_plan);
+      state = world.step(command);
+    }
+    EXPECT_GT(hazards, 0);
+    EXPECT_GT(agent.engine().library().size(), 0u);  // the tails ending in the hazard
+    EXPECT_THROW(agent.set_hazard(std::nullopt), std::invalid_argument);  // neither goal nor hazard
+    EXPECT_THROW(agent.set_goal(std::nullopt), std::invalid_argument);
+    agent.set_goal(kGoal);
+    agent.set_hazard(std::nullopt);  // the goal alone now
+    EXPECT_FALSE(agent.hazard().has_value());
+    EXPECT_THROW(agent.set_goal(std::nullopt), std::invalid_argument);
+    for (int t = 0; t < 200; ++t) {
+      state = world.step(agent.step(state));
+      EXPECT_NE(agent.last_event(), Event::hazard);
+    }
+    agent.set_hazard(Goal<64>(bits({6})));
+    EXPECT_THROW(agent.set_hazard(Goal<64>(bits({9}))), std::invalid_argument);
+    EXPECT_EQ(agent.hazard()->masks(), Goal<64>(bits({6})).masks());
+  }
 }
 
 TEST(Agent, ResetForgetsTheEpisodeAndKeepsTheLibrary) {
@@ -324,7 +364,7 @@ TEST(Agent, ResetForgetsTheEpisodeAndKeepsTheLibrary) {
 TEST(Agent, DecisionRuleAndGoalCallbackHooks) {
   Agent<64> agent(kBits, kCommandMask, kGoal, 1, AgentConfig::paper());
   int calls = 0;
-  agent.set_decision_rule([&](const Engine<64>&, const S&, const Goal<64>&, const std::vector<S>& commands, PCG64&) {
+  agent.set_decision_rule([&](const Engine<64>&, const S&, const Goal<64>*, const std::vector<S>& commands, PCG64&) {
     ++calls;
     Decision<64> d;
     d.command = commands[2];
@@ -344,8 +384,8 @@ TEST(Agent, DecisionRuleAndGoalCallbackHooks) {
     state = world.step(command);
   }
   EXPECT_EQ(calls, 6);
-  EXPECT_EQ(agent.goal().masks(), kOtherGoal.masks());  // position 4 seen at step 5
-  agent.set_decision_rule([](const Engine<64>&, const S&, const Goal<64>&, const std::vector<S>&, PCG64&) {
+  EXPECT_EQ(agent.goal()->masks(), kOtherGoal.masks());  // position 4 seen at step 5
+  agent.set_decision_rule([](const Engine<64>&, const S&, const Goal<64>*, const std::vector<S>&, PCG64&) {
     Decision<64> d;
     d.command = bits({4});  // not a command bit
     return d;

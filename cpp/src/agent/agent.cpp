@@ -112,19 +112,35 @@ State<W> Agent<W>::mask_of(const Bits& bits, const char* name) const {
 template <std::size_t W>
 Agent<W>::Agent(std::size_t n_bits, const State<W>& command_mask, Goal<W> goal, std::optional<std::uint64_t> seed,
                 AgentConfig config)
+    : Agent(n_bits, command_mask, std::optional<Goal<W>>(std::move(goal)), std::nullopt, seed, std::move(config)) {}
+
+template <std::size_t W>
+void Agent<W>::check_masks(const Goal<W>& goal, const char* what) const {
+  for (const auto& mask : goal.masks())
+    if (!fits_in<W>(mask, n_bits_))
+      fail(std::string(what) + ": a mask has a bit set at or above n_bits = " + std::to_string(n_bits_));
+}
+
+template <std::size_t W>
+Agent<W>::Agent(std::size_t n_bits, const State<W>& command_mask, std::optional<Goal<W>> goal,
+                std::optional<Goal<W>> hazard, std::optional<std::uint64_t> seed, AgentConfig config)
     : config_(std::move(config)),
       n_bits_(n_bits),
       command_mask_(command_mask),
       seed_(seed),
       rng_(seed ? PCG64(*seed) : PCG64::from_fresh_entropy()),
-      goal_(std::move(goal)) {
+      goal_(std::move(goal)),
+      hazard_(std::move(hazard)) {
   if (n_bits < 1 || n_bits > W)
     fail("n_bits: expected 1.." + std::to_string(W) + " for this state width, got " + std::to_string(n_bits));
   if (!fits_in<W>(command_mask, n_bits))
     fail("command_mask: a bit is set at or above n_bits = " + std::to_string(n_bits));
   if (command_mask.none()) fail("command_mask: no bit set (the agent has no command to issue)");
-  for (const auto& mask : goal_.masks())
-    if (!fits_in<W>(mask, n_bits)) fail("goal: a mask has a bit set at or above n_bits = " + std::to_string(n_bits));
+  if (goal_) check_masks(*goal_, "goal");
+  if (hazard_) check_masks(*hazard_, "hazard");
+  if (!goal_ && !hazard_) fail("goal: none given and no hazard (an agent needs a goal, a hazard or both)");
+  for (std::size_t b = 0; b < n_bits_; ++b)
+    if (!command_mask_[b]) hazard_view_.set(b);
   config_.validate();
 
   // The action set (Python: as_commands / single_bit_commands).
@@ -193,23 +209,32 @@ void Agent<W>::set_goal_callback(GoalCallback callback) {
 }
 
 template <std::size_t W>
-void Agent<W>::set_goal(Goal<W> goal) {
+void Agent<W>::set_goal(std::optional<Goal<W>> goal) {
   std::lock_guard<std::mutex> lock(mutex_);
   change_goal(std::move(goal));
 }
 
 template <std::size_t W>
-void Agent<W>::change_goal(Goal<W> goal) {
-  for (const auto& mask : goal.masks())
-    if (!fits_in<W>(mask, n_bits_)) fail("goal: a mask has a bit set at or above n_bits = " + std::to_string(n_bits_));
-  const bool changed = goal.masks() != goal_.masks();
-  Goal<W> old = std::move(goal_);
+void Agent<W>::set_hazard(std::optional<Goal<W>> hazard) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!hazard && !goal_) fail("hazard: the agent has no goal; an agent needs a goal, a hazard or both");
+  if (hazard) check_masks(*hazard, "hazard");
+  hazard_ = std::move(hazard);
+}
+
+template <std::size_t W>
+void Agent<W>::change_goal(std::optional<Goal<W>> goal) {
+  if (!goal && !hazard_) fail("goal: none given and no hazard (an agent needs a goal, a hazard or both)");
+  if (goal) check_masks(*goal, "goal");
+  const bool changed = !goal || !goal_ || goal->masks() != goal_->masks();
+  std::optional<Goal<W>> old = std::move(goal_);
   goal_ = std::move(goal);
   if (!changed) return;
   if (engine_.following()) engine_.cancel();
   if (!rule_) planner_.drop_chain();
-  if (learned_) learned_->on_goal(*statistics_, old.masks(), goal_.masks());
-  if (replay_) replay_->on_goal(*counts_, goal_.masks(), engine_, coarse_ ? &*coarse_ : nullptr);
+  // (no goal, or none before: the per-goal counts wait for a goal; the replay runs for a goal)
+  if (learned_ && old && goal_) learned_->on_goal(*statistics_, old->masks(), goal_->masks());
+  if (replay_ && goal_) replay_->on_goal(*counts_, goal_->masks(), engine_, coarse_ ? &*coarse_ : nullptr);
 }
 
 template <std::size_t W>
@@ -237,10 +262,10 @@ template <std::size_t W>
 const Goal<W>& Agent<W>::observed_goal(const State<W>& state) {
   // The goal reached on the way to a junction: the segment is abandoned (neither reinforced nor
   // weakened) and the chain dropped, so the engine stores the history as usual.
-  if (goal_.satisfied(state)) {
+  if (goal_->satisfied(state)) {  // (a sub-goal exists only with a goal)
     engine_.cancel();
     planner_.drop_chain();
-    return goal_;
+    return *goal_;
   }
   return *planner_.subgoal();
 }
@@ -259,13 +284,17 @@ State<W> Agent<W>::step(const State<W>& observed) {
   if (replay_) replay_->before_observe(*counts_, state);
   // The goal the engine judges this state against: the sub-goal on a chain segment.
   const bool on_segment = !rule_ && planner_.subgoal().has_value();
-  const Event event = engine_.observe(state, on_segment ? observed_goal(state) : goal_);
+  const Goal<W>* observed_against = on_segment ? &observed_goal(state) : (goal_ ? &*goal_ : nullptr);
+  const Event event = hazard_ ? engine_.observe(state, observed_against, Hazard<W>{*hazard_, hazard_view_})
+                              : engine_.observe(state, *observed_against);
   last_event_ = event;
-  if (replay_) replay_->after_observe(state, goal_.masks());  // nothing unless the rule is scoped
+  if (replay_ && goal_) replay_->after_observe(state, goal_->masks());  // nothing unless the rule is scoped
   if (context_) projections_added_ += context_->after_observe(engine_, event);
   if (learned_) projections_added_ += learned_->after_observe(*statistics_, engine_, event);
-  Decision<W> decision = rule_ ? rule_(engine_, state, goal_, commands_, rng_)
-                               : planner_.choose(engine_, state, goal_, commands_, RandomSource(rng_));
+  const Goal<W>* goal = goal_ ? &*goal_ : nullptr;
+  Decision<W> decision = rule_     ? rule_(engine_, state, goal, commands_, rng_)
+                         : hazard_ ? planner_.choose(engine_, state, goal, &*hazard_, commands_, RandomSource(rng_))
+                                   : planner_.choose(engine_, state, *goal, commands_, RandomSource(rng_));
   if (rule_ && (decision.command & ~command_mask_).any())
     fail("decision rule: returned a command with bits outside the command mask");
   carry_out(engine_, decision);

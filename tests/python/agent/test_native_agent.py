@@ -5,7 +5,9 @@ Both agents get the same states of one world (the world steps with the Python ag
 every step, the C++ agent's command, engine event, decision and plan id must equal the Python
 agent's. Worlds: several of the suite (tests/python/goldens: ``becca_cpp.worlds.make``), and the
 arm (subtask A), also with its goal changed twice (the goal setter, the per-goal counts and the
-goal replay), for the default preset ("learned", ``Agent.for_world``'s) and "paper".
+goal replay), for the default preset ("learned", ``Agent.for_world``'s) and "paper". With hazards
+(issue 37): CartPole with the fall as the hazard and no goal, with a goal region and the fall,
+FrozenLake's holes beside its goal, and the goal and the hazard changed during a run.
 """
 
 from __future__ import annotations
@@ -35,24 +37,28 @@ def _world(name: str, seed: int):
     return suite.make(name, seed)
 
 
-def _pair(world, seed: int, preset: str):
-    python = bc.Agent.for_world(world, seed=seed, preset=preset)
+def _pair(world, seed: int, preset: str, **params):
+    python = bc.Agent.for_world(world, seed=seed, preset=preset, **params)
     native = _core.NativeAgent(int(world.n_bits), world.command_mask, python.goal, seed=seed, preset=preset,
-                               commands=python.commands)
+                               commands=python.commands, hazard=python.hazard)
     return python, native
 
 
-def _run_side_by_side(world, python, native, steps: int, seed: int, switches=None):
-    """Steps both agents on the same states; returns the Python agent's decisions."""
+def _run_side_by_side(world, python, native, steps: int, seed: int, switches=None, return_events=False):
+    """Steps both agents on the same states; returns the Python agent's decisions (and, with
+    ``events=True``, also its engine events). ``switches``: step -> a new goal, or a dict of
+    attribute ("goal", "hazard") -> value set in that order."""
     switches = switches or {}
     state = world.reset(seed=seed)
     python.reset()
     native.reset()
-    decisions = []
+    decisions, events = [], []
     for t in range(steps):
         if t in switches:
-            python.goal = switches[t]
-            native.goal = switches[t]
+            change = switches[t] if isinstance(switches[t], dict) else {"goal": switches[t]}
+            for attribute, value in change.items():
+                setattr(python, attribute, value)
+                setattr(native, attribute, value)
         command = python.step(state)
         got = native.step(state)
         where = f"step {t}: python {python.last_decision}/{python.last_event}, C++ {native.last_decision}/" \
@@ -62,6 +68,7 @@ def _run_side_by_side(world, python, native, steps: int, seed: int, switches=Non
         assert native.last_event == python.last_event, "events differ at " + where
         assert native.last_plan_id == python.planner.last_plan_id, "plan ids differ at " + where
         decisions.append(python.last_decision)
+        events.append(python.last_event)
         state = world.step(command)
     assert native.steps == python.steps == steps
     assert native.library_size == len(python.engine.library)
@@ -69,7 +76,7 @@ def _run_side_by_side(world, python, native, steps: int, seed: int, switches=Non
     close = getattr(world, "close", None)
     if callable(close):
         close()
-    return decisions
+    return (decisions, events) if return_events else decisions
 
 
 @pytest.mark.parametrize("preset", ["learned", "paper"])
@@ -233,3 +240,80 @@ def test_group_overrides_are_checked():
         _core.NativeAgent(n, mask, goal, seed=1, context_mask=np.zeros(n + 1, dtype=bool))
     agent = _core.NativeAgent(n, mask, goal, seed=1, planner={"discount": 0.5})
     assert agent.config["planner"]["discount"] == 0.5 and agent.config["planner"]["discount_power"] == []
+
+
+# Hazards (issue 37). GymWorld's CartPole as scripts/hazard_runs.py poses it: the fall as the hazard
+# with no goal, or with the goal region "upright and still" (the two central angle bins and the two
+# central angular-velocity bins); FrozenLake (slippery) with its holes as the hazard.
+CARTPOLE = dict(bins=10, low=[-2.4, -3.0, -0.21, -3.0], high=[2.4, 3.0, 0.21, 3.0])
+
+
+def _upright(world):
+    angle, velocity = world.group("observation[2]"), world.group("observation[3]")
+    masks = []
+    for i in (4, 5):
+        for j in (4, 5):
+            mask = np.zeros(int(world.n_bits), dtype=bool)
+            mask[angle.start + i] = mask[velocity.start + j] = True
+            masks.append(mask)
+    return bc.Goal(np.array(masks))
+
+
+def _hazard_world(name: str, seed: int):
+    gymnasium = pytest.importorskip("gymnasium")
+    from becca_cpp.gym import GymWorld
+    if name == "frozenlake_holes":
+        return GymWorld(gymnasium.make("FrozenLake-v1", is_slippery=True), hazards=("terminated",), seed=seed)
+    return GymWorld("CartPole-v1", **CARTPOLE, goal=None, hazards=("terminated",), seed=seed)
+
+
+@pytest.mark.parametrize("preset", ["learned", "paper"])
+@pytest.mark.parametrize("name", ["cartpole", "cartpole_upright", "frozenlake_holes"])
+def test_hazards_same_commands_and_decisions(name, preset):
+    seed = 10
+    world = _hazard_world(name, seed)
+    params = {"goal": _upright(world)} if name == "cartpole_upright" else {}
+    python, native = _pair(world, seed, preset, **params)
+    assert python.hazard is not None and native.hazard is not None
+    assert (python.goal is None) == (native.goal is None) == (name == "cartpole")
+    decisions, events = _run_side_by_side(world, python, native, 3000, seed, return_events=True)
+    # the runs reach the hazard (hazard events with no plan followed, failures of followed plans)
+    assert "hazard" in events, set(events)
+    if name == "cartpole_upright" or (name == "frozenlake_holes" and preset == "learned"):
+        # (the paper's agent reaches no plan on the slippery lake in this budget)
+        assert "follow" in decisions or "follow_chain" in decisions, set(decisions)
+
+
+@pytest.mark.parametrize("preset", ["learned", "paper"])
+def test_hazard_and_goal_changes(preset):
+    # CartPole with the fall as the hazard: a goal region comes (per-goal counts, replay), goes
+    # (no goal), comes again; then the hazard is dropped (the goal alone) and given back.
+    seed = 11
+    world = _hazard_world("cartpole", seed)
+    python, native = _pair(world, seed, preset)
+    upright, hazard = _upright(world), python.hazard
+    switches = {500: upright, 1200: {"goal": None}, 1700: upright, 2200: {"hazard": None}, 2600: {"hazard": hazard}}
+    decisions, events = _run_side_by_side(world, python, native, 3000, seed, switches=switches, return_events=True)
+    assert "hazard" in events[:500] and "hazard" not in events[2200:2600]
+    assert np.array_equal(np.asarray(native.hazard.masks), np.asarray(hazard.masks))
+
+
+def test_hazard_bad_input():
+    world = _hazard_world("cartpole", 0)
+    n, mask, hazard = int(world.n_bits), world.command_mask, world.hazard_mask()
+    with pytest.raises(ValueError, match="goal"):
+        _core.NativeAgent(n, mask, None, seed=1)
+    with pytest.raises(ValueError, match="hazard"):
+        _core.NativeAgent(n, mask, None, seed=1, hazard=np.ones((1, n + 1), dtype=bool))
+    agent = _core.NativeAgent(n, mask, None, seed=1, hazard=hazard)
+    assert agent.goal is None
+    with pytest.raises(ValueError, match="hazard"):
+        agent.hazard = None  # no goal: the agent would have neither
+    with pytest.raises(ValueError, match="hazard"):
+        agent.hazard = np.ones((1, n + 1), dtype=bool)
+    agent.goal = _upright(world)
+    agent.hazard = None
+    assert agent.hazard is None
+    with pytest.raises(ValueError, match="goal"):
+        agent.goal = None  # no hazard any more
+    assert agent.goal is not None

@@ -6,6 +6,9 @@
 // states, Agent<W>::step returns the commands the Python Agent returns
 // (tests/python/agent/test_native_agent.py runs the two side by side).
 //
+// With a hazard (set_hazard; beyond the paper), step 4 observes with it and step 6 chooses
+// with it; the goal may then be none (the task is to avoid the hazard).
+//
 // One step (step()), in this fixed order (docs/agent.md, "One iteration"):
 //   1. the goal callback, if one is set (a non-empty result becomes the goal: set_goal);
 //   2. the observation mask (state & (mask | command bits));
@@ -135,7 +138,8 @@ class Agent {
   // A decision rule in place of the built-in Planner's choose (an extension point: a Planner
   // not written in C++). Called as choose is; the Agent carries its decision out. The built-in
   // Planner's chain state is then not used (no sub-goal): engine.observe judges against the goal.
-  using DecisionRule = std::function<Decision<W>(const Engine<W>&, const State<W>&, const Goal<W>&,
+  // `goal` is null when the agent has no goal (a hazard alone, see set_hazard).
+  using DecisionRule = std::function<Decision<W>(const Engine<W>&, const State<W>&, const Goal<W>*,
                                                  const std::vector<State<W>>&, PCG64&)>;
   // Called at the start of each step with the state; a goal it returns becomes the goal.
   using GoalCallback = std::function<std::optional<Goal<W>>(const State<W>&)>;
@@ -145,6 +149,12 @@ class Agent {
   // std::invalid_argument naming the parameter for anything invalid.
   Agent(std::size_t n_bits, const State<W>& command_mask, Goal<W> goal, std::optional<std::uint64_t> seed,
         AgentConfig config = AgentConfig::learned());
+  // The same with an optional goal and an optional hazard, the states to avoid (beyond the
+  // paper; docs/algorithm.md, "Hazards"; Python's Agent(goal=..., hazard=...)). An agent needs a
+  // goal, a hazard or both: std::invalid_argument ("goal: ...") if both are none, or a hazard
+  // mask with a bit at or above n_bits ("hazard: ...").
+  Agent(std::size_t n_bits, const State<W>& command_mask, std::optional<Goal<W>> goal,
+        std::optional<Goal<W>> hazard, std::optional<std::uint64_t> seed, AgentConfig config = AgentConfig::learned());
 
   Agent(const Agent&) = delete;
   Agent& operator=(const Agent&) = delete;
@@ -153,11 +163,24 @@ class Agent {
   // it), learn, plan; returns the command to issue (only command bits set).
   State<W> step(const State<W>& state);
 
-  const Goal<W>& goal() const { return goal_; }
-  // A goal whose masks differ from the current goal's (in order) cancels the plan being
-  // followed, drops the Planner's chain, switches the learned projection's per-goal counts and
-  // runs the goal replay. std::invalid_argument for a goal with a bit at or above n_bits.
-  void set_goal(Goal<W> goal);
+  // The goal; none when the agent has only a hazard.
+  const std::optional<Goal<W>>& goal() const { return goal_; }
+  // A goal whose masks differ from the current goal's (in order), or a change between a goal
+  // and none, cancels the plan being followed and drops the Planner's chain; when both the old
+  // and the new goal exist it switches the learned projection's per-goal counts, and when the
+  // new one exists the goal replay runs (Python's goal setter, statement for statement).
+  // std::invalid_argument for a goal with a bit at or above n_bits, or for none when the agent
+  // has no hazard.
+  void set_goal(std::optional<Goal<W>> goal);
+  void set_goal(Goal<W> goal) { set_goal(std::optional<Goal<W>>(std::move(goal))); }
+
+  // The hazard (none: the agent without hazards, bit for bit). When set, a state that satisfies
+  // it (and not the goal) is observed with Engine::observe(state, goal, Hazard{hazard, every
+  // bit but the command bits}), and the Planner chooses with it (Planner::choose's hazard).
+  // Changing it cancels nothing. std::invalid_argument for a mask with a bit at or above
+  // n_bits, or for none when the agent has no goal.
+  const std::optional<Goal<W>>& hazard() const { return hazard_; }
+  void set_hazard(std::optional<Goal<W>> hazard);
 
   // A new episode: forget the engine's history and expectation (the library stays), mark the
   // goal replay's episode start, forget the Planner's last decision and chain.
@@ -195,7 +218,8 @@ class Agent {
  private:
   State<W> mask_of(const Bits& bits, const char* name) const;
   Engine<W> make_engine() const;
-  void change_goal(Goal<W> goal);
+  void change_goal(std::optional<Goal<W>> goal);
+  void check_masks(const Goal<W>& goal, const char* what) const;
   const Goal<W>& observed_goal(const State<W>& state);
 
   AgentConfig config_;
@@ -214,7 +238,9 @@ class Agent {
   Planner<W> planner_;
   std::optional<std::uint64_t> seed_;
   PCG64 rng_;
-  Goal<W> goal_;
+  std::optional<Goal<W>> goal_;
+  std::optional<Goal<W>> hazard_;
+  State<W> hazard_view_;  // a hazard tail's first element keeps these bits: all but the command bits
   std::optional<Event> last_event_;
   std::optional<Decision<W>> decision_;
   std::uint64_t steps_ = 0;
