@@ -17,6 +17,10 @@ what a smaller budget buys; the table then also gives the goals reached per 1000
 ``--work-budget N`` does the same for the chain search's work budget (the default's 20,000 units;
 0 = no bound, the default before the ninth round: docs/benchmarks.md, "The chain search's work
 budget").
+``--native`` times the C++ Agent instead (``_core.NativeAgent``, becca::agent::Agent: the whole
+step in one call, the GIL released) built with the default agent's preset, action set, goal,
+hazard and seed, so that it decides as ``bc.Agent`` does (tests/python/agent/test_native_agent.py):
+what a ``bc.Agent`` running on it would cost per step from Python (issue 34's speed target).
 """
 
 from __future__ import annotations
@@ -37,6 +41,42 @@ def goals(record) -> str:
     return "-"
 
 
+class _NativeDefault:
+    """The C++ Agent in the place of the default agent: step, reset, the goal and ``engine.library``'s
+    size (the table's library column)."""
+
+    def __init__(self, python):
+        from becca_cpp import _core
+        world_bits = int(python.n_bits)
+        self._native = _core.NativeAgent(world_bits, python.command_mask, python.goal, seed=python.seed,
+                                         preset="learned", commands=python.commands, hazard=python.hazard)
+        self.step = self._native.step
+        self.reset = self._native.reset
+
+    @property
+    def goal(self):
+        return self._native.goal
+
+    @goal.setter
+    def goal(self, goal):
+        self._native.goal = goal
+
+    @property
+    def engine(self):
+        return self  # only ``engine.library`` (its len) is read
+
+    @property
+    def library(self):
+        return range(self._native.library_size)
+
+
+def _use_native_agent() -> None:
+    """Make the experiments build the C++ Agent where they build the default agent."""
+    from becca_cpp.experiments import worlds as experiments_worlds
+    build = experiments_worlds.make_agent
+    experiments_worlds.make_agent = lambda name, world, seed: _NativeDefault(build(name, world, seed))
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--worlds", default="suite", help="comma-separated names, or 'suite'")
@@ -50,7 +90,13 @@ def main(argv=None) -> int:
     parser.add_argument("--work-budget", type=int, default=None,
                         help="the Planner's work_budget (default: the default agent's, 20000; 0 = no bound, the "
                              "default before the ninth round); changes the agent")
+    parser.add_argument("--native", action="store_true",
+                        help="time the C++ Agent (_core.NativeAgent) built as the default agent (preset learned)")
     args = parser.parse_args(argv)
+    if args.native:
+        if args.agent != "default":
+            parser.error("--native times the default agent only (--agent default)")
+        _use_native_agent()
     planner = {}
     if args.node_budget is not None:
         if args.node_budget < 1:
@@ -60,6 +106,8 @@ def main(argv=None) -> int:
         if args.work_budget < 0:
             parser.error("--work-budget must be >= 0")
         planner["work_budget"] = args.work_budget
+    if planner and args.native:
+        parser.error("--native takes no --node-budget / --work-budget")
     if planner:
         from becca_cpp.experiments import agents as registry
         from becca_cpp.experiments import worlds as experiments_worlds

@@ -328,7 +328,7 @@ TEST(Agent, HazardAloneOrBesideTheGoal) {
     EXPECT_GT(hazards, 0);
     EXPECT_GT(agent.engine().library().size(), 0u);  // the tails ending in the hazard
     EXPECT_THROW(agent.set_hazard(std::nullopt), std::invalid_argument);  // neither goal nor hazard
-    EXPECT_THROW(agent.set_goal(std::nullopt), std::invalid_argument);
+    EXPECT_NO_THROW(agent.set_goal(std::nullopt));  // no goal still: the hazard alone
     agent.set_goal(kGoal);
     agent.set_hazard(std::nullopt);  // the goal alone now
     EXPECT_FALSE(agent.hazard().has_value());
