@@ -24,6 +24,7 @@
 #include "checked.hpp"
 #include "common.hpp"
 #include "goal.hpp"
+#include "random_state.hpp"
 #include "rule.hpp"
 #include "state_conversion.hpp"
 
@@ -317,6 +318,17 @@ class PyNativeAgent {
         agent_);
   }
 
+  py::dict rng_state() const {
+    becca_bindings::Locked lock(mutex_);
+    return std::visit([](const auto& a) { return becca_bindings::pcg64_state_dict(a->rng()); }, agent_);
+  }
+
+  void set_rng_state(const py::handle& state) {
+    const ba::PCG64State s = becca_bindings::pcg64_state_from_dict(state);
+    becca_bindings::Locked lock(mutex_);
+    std::visit([&](auto& a) { a->rng().set_state(s); }, agent_);
+  }
+
   void reset() {
     becca_bindings::Locked lock(mutex_);
     std::visit([](auto& a) { a->reset(); }, agent_);
@@ -409,6 +421,11 @@ void bind_agent(py::module_& m) {
                     "The states to avoid (a new bc.Goal), or None; as bc.Agent.hazard (changing it cancels\n"
                     "nothing; None only with a goal).")
       .def("reset", checked(kName, &PyNativeAgent::reset), "A new episode (as bc.Agent.reset).")
+      .def_property("rng_state", checked(kName, &PyNativeAgent::rng_state),
+                    py::cpp_function(checked(kName, &PyNativeAgent::set_rng_state), py::is_method(c),
+                                     py::arg("state")),
+                    "The Agent's PCG64 state as numpy's dict (bc.Agent.rng.bit_generator.state's form; the\n"
+                    "same stream: after the same steps it equals the Python Agent's). Settable from such a dict.")
       .def_property_readonly("n_bits", checked(kName, &PyNativeAgent::n_bits), "Bits per state.")
       .def_property_readonly("steps", checked(kName, &PyNativeAgent::steps), "Number of step calls.")
       .def_property_readonly("last_event", checked(kName, &PyNativeAgent::last_event),

@@ -1,6 +1,7 @@
 // PCG64Random: becca::agent::PCG64 (numpy's seeding and PCG64, random.hpp) for Python. The
 // binding translates Python ints (of any size) to 32-bit seed words and 128-bit halves, and
 // numpy's state dict to PCG64State; the algorithms are the C++ library's.
+#include "random_state.hpp"
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
@@ -207,6 +208,11 @@ std::shared_ptr<PCG64> jumped(const PCG64& generator, py::handle jumps) {
 }
 
 }  // namespace
+
+namespace becca_bindings {
+py::dict pcg64_state_dict(const PCG64& generator) { return state_dict(generator); }
+PCG64State pcg64_state_from_dict(py::handle value) { return from_state_dict(value); }
+}  // namespace becca_bindings
 
 void bind_random(py::module_& m) {
   py::class_<PCG64, std::shared_ptr<PCG64>> generator(

@@ -2137,6 +2137,15 @@ class NativeAgent:
         Projected tails passed to the library (as bc.Agent.projections_added).
         """
     @property
+    def rng_state(self) -> dict:
+        """
+        The Agent's PCG64 state as numpy's dict (bc.Agent.rng.bit_generator.state's form; the
+        same stream: after the same steps it equals the Python Agent's). Settable from such a dict.
+        """
+    @rng_state.setter
+    def rng_state(self, state: typing.Any) -> None:
+        ...
+    @property
     def steps(self) -> int:
         """
         Number of step calls.

@@ -317,3 +317,31 @@ def test_hazard_bad_input():
     with pytest.raises(ValueError, match="goal"):
         agent.goal = None  # no hazard any more
     assert agent.goal is not None
+
+
+def test_rng_state_is_numpys_both_ways():
+    # The C++ Agent's PCG64 state in numpy's terms: after the same steps it equals the Python
+    # Agent's rng state; a C++ Agent of another seed given the Python Agent's state at the start
+    # then makes the same run; bad dicts are refused naming the key.
+    seed = 12
+    world = _world("grid_noisy", seed)
+    python, native = _pair(world, seed, "learned")
+    assert native.rng_state == python.rng.bit_generator.state
+    _run_side_by_side(world, python, native, 1500, seed)
+    assert native.rng_state == python.rng.bit_generator.state
+    world = _world("grid_noisy", seed)
+    python = bc.Agent.for_world(world, seed=seed)
+    other = _core.NativeAgent(int(world.n_bits), world.command_mask, python.goal, seed=seed + 1,
+                              commands=python.commands)
+    assert other.rng_state != python.rng.bit_generator.state
+    other.rng_state = python.rng.bit_generator.state
+    _run_side_by_side(world, python, other, 1500, seed)
+    assert other.rng_state == python.rng.bit_generator.state
+    state = dict(python.rng.bit_generator.state)
+    with pytest.raises(ValueError, match="bit_generator"):
+        other.rng_state = {**state, "bit_generator": "MT19937"}
+    with pytest.raises(ValueError, match="uinteger"):
+        other.rng_state = {**state, "uinteger": -1}
+    with pytest.raises(TypeError, match="state"):
+        other.rng_state = 5
+    assert other.rng_state == python.rng.bit_generator.state  # unchanged by the refused ones

@@ -200,6 +200,7 @@ class Agent {
   const Engine<W>& engine() const { return engine_; }
   const Planner<W>& planner() const { return planner_; }
   PCG64& rng() { return rng_; }
+  const PCG64& rng() const { return rng_; }
   std::optional<std::uint64_t> seed() const { return seed_; }
   std::uint64_t steps() const { return steps_; }
   std::optional<Event> last_event() const { return last_event_; }
