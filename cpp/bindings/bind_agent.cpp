@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "becca/agent/agent.hpp"
+#include "becca/core/persistence.hpp"
 #include "checked.hpp"
 #include "common.hpp"
 #include "goal.hpp"
@@ -318,6 +319,16 @@ class PyNativeAgent {
         agent_);
   }
 
+  py::bytes engine_bytes() const {
+    becca_bindings::Locked lock(mutex_);
+    std::vector<std::uint8_t> bytes;
+    {
+      py::gil_scoped_release release;
+      bytes = std::visit([](const auto& a) { return becca::serialize(a->engine()); }, agent_);
+    }
+    return py::bytes(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  }
+
   py::dict rng_state() const {
     becca_bindings::Locked lock(mutex_);
     return std::visit([](const auto& a) { return becca_bindings::pcg64_state_dict(a->rng()); }, agent_);
@@ -421,6 +432,9 @@ void bind_agent(py::module_& m) {
                     "The states to avoid (a new bc.Goal), or None; as bc.Agent.hazard (changing it cancels\n"
                     "nothing; None only with a goal).")
       .def("reset", checked(kName, &PyNativeAgent::reset), "A new episode (as bc.Agent.reset).")
+      .def("engine_bytes", checked(kName, &PyNativeAgent::engine_bytes),
+           "The Agent's engine as the bytes _core.Engine.to_bytes() writes (the engine part of an agent\n"
+           "file; Engine.from_bytes reads them).")
       .def_property("rng_state", checked(kName, &PyNativeAgent::rng_state),
                     py::cpp_function(checked(kName, &PyNativeAgent::set_rng_state), py::is_method(c),
                                      py::arg("state")),

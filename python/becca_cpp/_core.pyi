@@ -2073,6 +2073,11 @@ class NativeAgent:
         avoid (a bc.Goal or masks, or None; goal may then be None). ValueError naming the parameter for bad
         input.
         """
+    def engine_bytes(self) -> bytes:
+        """
+        The Agent's engine as the bytes _core.Engine.to_bytes() writes (the engine part of an agent
+        file; Engine.from_bytes reads them).
+        """
     def reset(self) -> None:
         """
         A new episode (as bc.Agent.reset).

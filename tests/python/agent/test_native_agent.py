@@ -345,3 +345,18 @@ def test_rng_state_is_numpys_both_ways():
     with pytest.raises(TypeError, match="state"):
         other.rng_state = 5
     assert other.rng_state == python.rng.bit_generator.state  # unchanged by the refused ones
+
+
+@pytest.mark.parametrize("name,preset", [("two_rooms", "learned"), ("corridor", "paper"), ("cartpole_upright", "learned")])
+def test_engine_bytes_equal_the_python_agents(name, preset):
+    # After the same run the C++ Agent's engine is the Python Agent's byte for byte (the engine
+    # part of the agent file), and Engine.from_bytes reads it.
+    seed = 10
+    world = _hazard_world("cartpole", seed) if name == "cartpole_upright" else _world(name, seed)
+    params = {"goal": _upright(world)} if name == "cartpole_upright" else {}
+    python, native = _pair(world, seed, preset, **params)
+    _run_side_by_side(world, python, native, 2000, seed)
+    data = native.engine_bytes()
+    assert data == python.engine.to_bytes()
+    engine = _core.Engine.from_bytes(data)
+    assert engine.n_bits == python.n_bits and len(engine.library) == native.library_size > 0
