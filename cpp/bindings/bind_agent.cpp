@@ -68,6 +68,9 @@ py::dict config_dict(const ba::AgentConfig& c) {
   planner["chain_interval"] = c.planner.chain_interval;
   planner["work_budget"] = c.planner.work_budget;
   planner["discount_power"] = c.planner.discount_power;
+  // (the hazard keys only when set, as bc.Planner.get_config gives them)
+  if (c.planner.hazard_weight != 1.0) planner["hazard_weight"] = c.planner.hazard_weight;
+  if (!c.planner.hazard_explore_with_goal) planner["hazard_explore_with_goal"] = false;
   py::dict out;
   out["engine"] = engine;
   out["recording"] = recording;
@@ -157,7 +160,7 @@ void apply_planner(ba::AgentConfig& c, const py::dict& d) {
   becca_bindings::refuse_unknown_keys("planner", d,
                                       {"exploration", "discount", "failure_weight", "min_score", "chains", "max_hops",
                                        "node_budget", "max_chains", "replan", "chain_cache", "chain_backoff",
-                                       "chain_interval", "work_budget"});
+                                       "chain_interval", "work_budget", "hazard_weight", "hazard_explore_with_goal"});
   constexpr std::int64_t kBig = INT64_MAX;
   const auto size = [&](const char* key) {
     return static_cast<std::size_t>(becca_bindings::rule_int("planner", key, d[key], 0, kBig));
@@ -186,6 +189,9 @@ void apply_planner(ba::AgentConfig& c, const py::dict& d) {
   if (d.contains("chain_backoff")) c.planner.chain_backoff = size("chain_backoff");
   if (d.contains("chain_interval")) c.planner.chain_interval = size("chain_interval");
   if (d.contains("work_budget")) c.planner.work_budget = size("work_budget");
+  if (d.contains("hazard_weight")) c.planner.hazard_weight = number("hazard_weight");
+  if (d.contains("hazard_explore_with_goal"))
+    c.planner.hazard_explore_with_goal = flag("hazard_explore_with_goal");
 }
 
 std::optional<ba::Bits> mask_or_none(const py::object& mask, std::size_t n_bits, const char* what) {

@@ -360,3 +360,19 @@ def test_engine_bytes_equal_the_python_agents(name, preset):
     assert data == python.engine.to_bytes()
     engine = _core.Engine.from_bytes(data)
     assert engine.n_bits == python.n_bits and len(engine.library) == native.library_size > 0
+
+
+@pytest.mark.parametrize("planner", [{"hazard_weight": 3.0}, {"hazard_explore_with_goal": False}])
+def test_hazard_planner_keys(planner):
+    # the Planner's hazard parameters through the planner group, beside the default's: the same run
+    seed = 10
+    world = _hazard_world("frozenlake_holes", seed)
+    python = bc.Agent.for_world(world, seed=seed, planner=dict(planner))
+    assert {k: python.planner.get_config()[k] for k in planner} == planner
+    native = _core.NativeAgent(int(world.n_bits), world.command_mask, python.goal, seed=seed,
+                               commands=python.commands, hazard=python.hazard, planner=dict(planner))
+    assert {k: native.config["planner"][k] for k in planner} == planner
+    decisions, events = _run_side_by_side(world, python, native, 3000, seed, return_events=True)
+    assert "hazard" in events or "failure" in events
+    with pytest.raises(ValueError, match="hazard_weight"):
+        _core.NativeAgent(int(world.n_bits), world.command_mask, python.goal, seed=seed, planner={"hazard_weight": -1.0})
