@@ -343,7 +343,7 @@ def add_bench_gym_parser(subparsers) -> None:
         description="Run the default S-Learning agent, tabular Q-learning on the signed reward, random actions "
                     "and (with --agents) stable-baselines3 DQN and PPO on the standard Gymnasium tasks, each "
                     "for the same budget of environment steps; report the return per episode over the last 10%% "
-                    "of the budget and the steps to the task's threshold (docs/results.md, \"Standard tasks\").",
+                    "of the budget and the steps to the task's threshold (docs/lab/runs/bench-gym/README.md).",
         epilog="Example: becca bench-gym --tasks cartpole,frozenlake --seeds 2 --budget 20000")
     p.add_argument("--tasks", type=_names_from(tuple(bench_gym.TASKS), "task"), default=list(bench_gym.TASKS),
                    metavar="LIST", help=f"comma-separated tasks or all (default all: {', '.join(bench_gym.TASKS)})")

@@ -28,7 +28,7 @@ Agents:
 - ``sac``, ``td3``: the same for Reacher, on its continuous torques (its peers instead of DQN
   and PPO; ``GymTask.peers``). Reacher needs ``mujoco`` (and Gymnasium's ``imageio``).
 
-The metric and the rule were fixed before any run (docs/results.md, "Standard tasks").
+The metric and the rule were fixed before any run (docs/lab/runs/bench-gym/README.md).
 """
 
 from __future__ import annotations
@@ -344,16 +344,20 @@ def run_job(job) -> dict:
         model.learn(total_timesteps=budget)
         # With n_envs copies the budget is shared; the steps of all copies count, in order of
         # the copies' own clocks (each copy's episodes are placed at n_envs x its step count).
+        # SB3's on-policy agents collect whole rollouts, so a run may go past the budget; only
+        # what happened within it counts (below), as for every other agent.
         returns, ends, upright = [], [], []
         n = len(recorders)
         for recorder in recorders:
             returns += recorder.episode_returns
             ends += [e * n for e in recorder.episode_ends]
-            upright += recorder.upright
-        order = np.argsort(ends, kind="stable")
+            within = max(0, min(len(recorder.upright), budget // n))
+            tail = max(1, int(LAST * within)) if within else 0
+            upright += recorder.upright[within - tail:within]  # each copy's last 10% of its share
+        order = [i for i in np.argsort(ends, kind="stable") if ends[i] <= budget]
         returns = [returns[i] for i in order]
         ends = [ends[i] for i in order]
-        steps = sum(len(r.rewards) for r in recorders)
+        steps = min(budget, sum(len(r.rewards) for r in recorders))
     else:
         env = make_env(task)
         recorder = _recorder(env)
@@ -370,7 +374,7 @@ def run_job(job) -> dict:
               "episode_returns": [float(r) for r in returns], "episode_ends": [int(e) for e in ends],
               "seconds": time.perf_counter() - started}
     if upright:
-        tail = upright[-max(1, int(LAST * len(upright))):]
+        tail = upright if agent in DEEP_AGENTS else upright[-max(1, int(LAST * len(upright))):]
         record["upright_last10"] = float(np.mean(tail))
     return record
 
@@ -403,6 +407,8 @@ def summarize(records: Sequence[dict]) -> Dict[str, Dict[str, dict]]:
         entry = out.setdefault(r["task"], {}).setdefault(r["agent"], {"seeds": [], "returns": [], "upright": []})
         entry["seeds"].append(r["seed"])
         entry["returns"].append(return_last10(r))
+        # seeds where no episode ended in the last 10% (an agent that never ends one: no return)
+        entry["no_episode"] = entry.get("no_episode", 0) + (return_last10(r) is None)
         entry["upright"].append(r.get("upright_last10"))
     for task, agents in out.items():
         spec_threshold = _threshold(task)
@@ -442,7 +448,8 @@ def _fmt(value, digits: int = 1) -> str:
 
 
 def table(summary: Dict[str, Dict[str, dict]], agents: Sequence[str]) -> str:
-    """A Markdown table: return over the last 10% (mean, seeds) and steps to the threshold."""
+    """A Markdown table: return over the last 10% (mean; "n k/m": k of the m seeds ended an
+    episode there), and on how many seeds the threshold was reached, at the median step."""
     head = "| task | threshold | " + " | ".join(agents) + " |"
     lines = [head, "|" + "---|" * (len(agents) + 2)]
     for task, entries in summary.items():
@@ -457,6 +464,7 @@ def table(summary: Dict[str, Dict[str, dict]], agents: Sequence[str]) -> str:
             reached = f"{e['reached_threshold']}/{len(e['seeds'])}"
             steps = _fmt(e["steps_to_threshold_median"], 0)
             upright = "" if e["upright_last10"] is None else f", upright {e['upright_last10']:.2f}"
-            cells.append(f"{_fmt(e['return_last10'])} (n {len(e['seeds'])}{upright}); {reached} at {steps}")
+            counted = len(e["seeds"]) - e["no_episode"]
+            cells.append(f"{_fmt(e['return_last10'])} (n {counted}/{len(e['seeds'])}{upright}); {reached} at {steps}")
         lines.append(f"| {task} | {threshold} | " + " | ".join(cells) + " |")
     return "\n".join(lines)

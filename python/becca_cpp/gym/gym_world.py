@@ -64,7 +64,7 @@ def _checked_hazards(hazards) -> Tuple[Any, ...]:
         return ()
     if isinstance(hazards, str) or isinstance(hazards, (int, float, np.integer, np.floating)):
         hazards = (hazards,)
-    if isinstance(hazards, tuple) and len(hazards) == 2 and hazards[0] == "below":
+    if isinstance(hazards, (tuple, list)) and len(hazards) == 2 and hazards[0] == "below":
         hazards = (hazards,)  # hazards=("below", -50): one threshold
     try:
         entries = tuple(hazards)

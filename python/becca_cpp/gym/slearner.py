@@ -119,6 +119,8 @@ class SLearner:
             raise ValueError("env: pass the Gymnasium environment (or its id) and GymWorld's options as "
                              "keywords, not a GymWorld: the learner's file records the options to rebuild it")
         world = GymWorld(env, seed=seed, **world_options)
+        if "hazards" in world_options:  # as the world read them: a list of names and ("below", t) pairs
+            world_options = {**world_options, "hazards": list(world.hazards)}
         self._world_options = {k: _json_value(k, v) for k, v in world_options.items()}
         self.world = world
         self.seed = None if seed is None else int(seed)
@@ -232,6 +234,8 @@ class SLearner:
         archive; docs/file-formats.md). The environment itself is not saved: pass one to
         :meth:`load` unless it was made from an id."""
         with self._lock:
+            if not all(math.isfinite(r) for r in self.episode_returns):
+                raise ValueError("SLearner.save: an episode's return is not finite; the file could not be loaded")
             spec = getattr(self.world.env, "spec", None)
             meta = {"format": _FORMAT, "version": _VERSION, "env_id": getattr(spec, "id", None),
                     "world_options": self._world_options, "num_timesteps": self.num_timesteps,
@@ -239,15 +243,20 @@ class SLearner:
                     "episode_returns": self.episode_returns, "episode_lengths": self.episode_lengths}
             buffer = io.BytesIO()
             with zipfile.ZipFile(buffer, "w", compression=zipfile.ZIP_STORED) as archive:
-                archive.writestr(_META_MEMBER, json.dumps(meta, allow_nan=True))
+                archive.writestr(_META_MEMBER, json.dumps(meta, allow_nan=False))
                 archive.writestr(_AGENT_MEMBER, self.agent.to_bytes())
             _write_file(path, buffer.getvalue())
 
     @classmethod
     def load(cls, path, env: Union[gymnasium.Env, str, None] = None) -> "SLearner":
         """The learner saved at ``path`` by :meth:`save`. ``env`` (an Env or an id) replaces the
-        saved environment id; needed when the saved environment had none. ValueError for a file
-        that is not a learner file, or whose parts disagree; OSError for one that cannot be read."""
+        saved environment id; needed when the saved environment had none, or when its id has a
+        module part ("module:id", which loading would import). ValueError for a file that is not
+        a learner file, or whose parts disagree; OSError for one that cannot be read.
+
+        The environment's state is not in the file: the first ``learn`` after loading resets it
+        with the saved seed, so a loaded learner meets the episodes it met first again (its
+        agent remembers them). ``agent_options`` are not saved: the agent file holds the agent."""
         mode = os.stat(path).st_mode
         if not stat.S_ISREG(mode):
             raise OSError(f"cannot load '{os.fspath(path)}': it is not a regular file")
@@ -258,10 +267,15 @@ class SLearner:
             env = meta["env_id"]
             if env is None:
                 raise ValueError("the saved environment had no id: pass env= to SLearner.load")
+            if ":" in env:  # "module:id" would import a module the file names
+                raise ValueError(f"SLearner file: its environment id {env!r} names a module to import; "
+                                 "make the environment yourself and pass env=")
         try:
             world = GymWorld(env, seed=meta["seed"], **meta["world_options"])
         except TypeError as error:  # an option this GymWorld does not take
             raise ValueError(f"SLearner file: its world options do not fit GymWorld ({error})") from None
+        except gymnasium.error.Error as error:  # an id Gymnasium does not know
+            raise ValueError(f"SLearner file: cannot make its environment ({error}); pass env=") from None
         agent = Agent.from_bytes(agent_bytes)
         if agent.n_bits != world.n_bits or not np.array_equal(agent.command_mask, world.command_mask):
             raise ValueError(f"SLearner file: its agent has {agent.n_bits} bits, the environment's world "

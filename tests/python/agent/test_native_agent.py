@@ -176,16 +176,22 @@ def test_uninitialised_object_and_threads():
     agent = _core.NativeAgent(int(world.n_bits), world.command_mask, world.goal_mask(), seed=1)
     state = world.reset(seed=0)
 
+    errors = []
+
     def work():
-        for _ in range(500):
-            agent.step(state)
-            assert agent.steps >= 1
+        try:
+            for _ in range(500):
+                command = agent.step(state)
+                assert command.shape == (world.n_bits,) and not (command & ~world.command_mask).any()
+        except Exception as error:  # raised in the test's thread below, not only printed
+            errors.append(error)
 
     threads = [threading.Thread(target=work) for _ in range(2)]
     for thread in threads:
         thread.start()
     for thread in threads:
         thread.join()
+    assert not errors, errors
     assert agent.steps == 1000
 
 

@@ -1,6 +1,7 @@
 """bc.SLearner: stable-baselines3's calls on the default agent (learn, predict, save, load)."""
 import zipfile
 
+import numpy as np
 import pytest
 
 gymnasium = pytest.importorskip("gymnasium")
@@ -88,8 +89,9 @@ def test_save_and_load_predict_the_same(tmp_path):
     loaded = SLearner.load(path, env=frozen_lake())
     assert loaded.num_timesteps == 3000
     assert loaded.episode_returns == learner.episode_returns
-    assert actions(loaded) == actions(SLearner.load(path, env=frozen_lake()))
-    assert actions(loaded) != [] and loaded.agent.n_bits == learner.agent.n_bits
+    # The loaded learner acts as the one that was saved (a lost or untrained agent would not).
+    assert actions(loaded) == actions(learner)
+    assert loaded.agent.n_bits == learner.agent.n_bits
     # Made from an id, the environment comes back from the file alone.
     by_id = SLearner("CartPole-v1", seed=0, **CARTPOLE).learn(200)
     by_id.save(tmp_path / "pole.zip")
@@ -148,3 +150,26 @@ def test_hostile_files_are_refused(tmp_path):
     # The agent of another environment is refused.
     with pytest.raises(ValueError, match="not the environment it learned"):
         SLearner.load(good, env=gymnasium.make("CliffWalking-v1"))
+
+
+@pytest.mark.parametrize("hazards", ["terminated", ("below", -50), [("below", -50.0), "negative"]])
+def test_every_form_of_hazards_saves_and_loads(tmp_path, hazards):
+    learner = SLearner("CliffWalking-v1", seed=0, hazards=hazards).learn(300)
+    learner.save(tmp_path / "cliff.zip")
+    loaded = SLearner.load(tmp_path / "cliff.zip")
+    assert loaded.world.hazards == learner.world.hazards
+    assert np.array_equal(loaded.world.hazard_mask(), learner.world.hazard_mask())
+
+
+def test_a_saved_id_naming_a_module_is_refused(tmp_path):
+    learner = SLearner(frozen_lake(), seed=0).learn(10)
+    learner.save(tmp_path / "a.zip")
+    with zipfile.ZipFile(tmp_path / "a.zip") as archive:
+        meta, agent = archive.read("slearner.json"), archive.read("agent.becca")
+    for env_id, match in (("json:Nope-v0", "names a module"), ("Nope-v0", "cannot make its environment")):
+        path = tmp_path / f"{match[:5]}.zip"
+        with zipfile.ZipFile(path, "w") as archive:
+            archive.writestr("slearner.json", meta.replace(b'"FrozenLake-v1"', f'"{env_id}"'.encode()))
+            archive.writestr("agent.becca", agent)
+        with pytest.raises(ValueError, match=match):
+            SLearner.load(path)
