@@ -352,8 +352,8 @@ def run_job(job) -> dict:
             returns += recorder.episode_returns
             ends += [e * n for e in recorder.episode_ends]
             within = max(0, min(len(recorder.upright), budget // n))
-            tail = max(1, int(LAST * within)) if within else 0
-            upright += recorder.upright[within - tail:within]  # each copy's last 10% of its share
+            last = max(1, int(LAST * within)) if within else 0
+            upright += recorder.upright[within - last:within]  # each copy's last 10% of its share
         order = [i for i in np.argsort(ends, kind="stable") if ends[i] <= budget]
         returns = [returns[i] for i in order]
         ends = [ends[i] for i in order]

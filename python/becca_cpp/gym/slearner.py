@@ -264,12 +264,13 @@ class SLearner:
             raise ValueError(f"'{os.fspath(path)}': larger than an SLearner file may be")
         meta, agent_bytes = cls._read_archive(path)
         if env is None:
-            env = meta["env_id"]
-            if env is None:
+            saved_id: Optional[str] = meta["env_id"]
+            if saved_id is None:
                 raise ValueError("the saved environment had no id: pass env= to SLearner.load")
-            if ":" in env:  # "module:id" would import a module the file names
-                raise ValueError(f"SLearner file: its environment id {env!r} names a module to import; "
+            if ":" in saved_id:  # "module:id" would import a module the file names
+                raise ValueError(f"SLearner file: its environment id {saved_id!r} names a module to import; "
                                  "make the environment yourself and pass env=")
+            env = saved_id
         try:
             world = GymWorld(env, seed=meta["seed"], **meta["world_options"])
         except TypeError as error:  # an option this GymWorld does not take
