@@ -139,6 +139,11 @@ class SLearner:
         self._episode_length = 0
         self._policy: Optional[Agent] = None      # predict()'s copy of the agent
         self._last_command: Optional[np.ndarray] = None
+        # How often each reward bit was set in the states learn() saw (steps that acted):
+        # predict() sets the bits that were set in most of them (see its docstring).
+        self._reward_slice = self.world.group("reward")
+        self.reward_bit_counts = np.zeros(self._reward_slice.stop - self._reward_slice.start, dtype=np.int64)
+        self.reward_bit_steps = 0
 
     # -- stable-baselines3's calls -----------------------------------------------------------
 
@@ -180,6 +185,9 @@ class SLearner:
                     self._state = state
                     self.num_timesteps += 1
                     self._count_episode(world.info)
+                    if not world.info.get("reset"):
+                        self.reward_bit_counts += state[self._reward_slice]
+                        self.reward_bit_steps += 1
                     if bar is not None:
                         bar.update(1)
                     if callback is not None and callback(self) is False:
@@ -205,6 +213,12 @@ class SLearner:
 
         ``episode_start`` True (or a one-element array holding True) starts a new episode:
         the copy forgets its history. See the class docstring for what the copy is.
+
+        The state given to the copy is the observation's bits, the last predicted action in the
+        command bits, and the reward bits as they were in most of the states ``learn`` saw
+        (SB3's ``predict`` is not given the reward). On CartPole, which pays 1 at every step,
+        the "positive" bit is then set, as in every state the agent learned from; without it no
+        learned sequence would match.
         """
         with self._lock:
             if self._policy is None:
@@ -221,6 +235,8 @@ class SLearner:
             bits = np.zeros(self.world.n_bits, dtype=bool)
             observed = self.world.encode_observation(observation)
             bits[: observed.size] = observed
+            if self.reward_bit_steps:
+                bits[self._reward_slice] = 2 * self.reward_bit_counts > self.reward_bit_steps
             if self._last_command is not None:
                 bits |= self._last_command
             command = np.array(policy.step(bits), dtype=bool)
@@ -240,7 +256,9 @@ class SLearner:
             meta = {"format": _FORMAT, "version": _VERSION, "env_id": getattr(spec, "id", None),
                     "world_options": self._world_options, "num_timesteps": self.num_timesteps,
                     "seed": self.seed, "preset": self.preset,
-                    "episode_returns": self.episode_returns, "episode_lengths": self.episode_lengths}
+                    "episode_returns": self.episode_returns, "episode_lengths": self.episode_lengths,
+                    "reward_bit_counts": [int(c) for c in self.reward_bit_counts],
+                    "reward_bit_steps": self.reward_bit_steps}
             buffer = io.BytesIO()
             with zipfile.ZipFile(buffer, "w", compression=zipfile.ZIP_STORED) as archive:
                 archive.writestr(_META_MEMBER, json.dumps(meta, allow_nan=False))
@@ -289,6 +307,12 @@ class SLearner:
         learner.num_timesteps = meta["num_timesteps"]
         learner.episode_returns = meta["episode_returns"]
         learner.episode_lengths = meta["episode_lengths"]
+        counts = meta["reward_bit_counts"]
+        if len(counts) != learner.reward_bit_counts.size or any(c > meta["reward_bit_steps"] for c in counts):
+            raise ValueError("SLearner file: 'reward_bit_counts' does not fit its world's reward bits or "
+                             "'reward_bit_steps'")
+        learner.reward_bit_counts = np.array(counts, dtype=np.int64)
+        learner.reward_bit_steps = meta["reward_bit_steps"]
         return learner
 
     @staticmethod
@@ -334,6 +358,8 @@ class SLearner:
             "episode_returns": lambda v: isinstance(v, list) and all(
                 isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in v),
             "episode_lengths": lambda v: isinstance(v, list) and all(integer(x, 0) for x in v),
+            "reward_bit_counts": lambda v: isinstance(v, list) and all(integer(x, 0) for x in v),
+            "reward_bit_steps": lambda v: integer(v, 0),
         }
         for name, ok in checks.items():
             if name not in meta or not ok(meta[name]):

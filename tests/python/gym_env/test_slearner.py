@@ -9,7 +9,7 @@ gymnasium = pytest.importorskip("gymnasium")
 import becca_cpp as bc  # noqa: E402
 from becca_cpp.gym import GymWorld, SLearner  # noqa: E402
 
-CARTPOLE = dict(bins=6, low=[-2.4, -3, -0.21, -3], high=[2.4, 3, 0.21, 3])
+CARTPOLE = dict(bins=10, low=[-2.4, -3, -0.21, -3], high=[2.4, 3, 0.21, 3])
 
 
 def frozen_lake():
@@ -173,3 +173,24 @@ def test_a_saved_id_naming_a_module_is_refused(tmp_path):
             archive.writestr("agent.becca", agent)
         with pytest.raises(ValueError, match=match):
             SLearner.load(path)
+
+
+def test_predict_balances_cartpole_after_learning_it():
+    # CartPole pays 1 every step, so every learned state has the "positive" reward bit; predict
+    # sets it (it was set in most learned states), and the learned sequences match. Without it
+    # predict acted at random (17 steps on seed 10 before the mend; random: about 22).
+    learner = SLearner("CartPole-v1", seed=10, goal=None, hazards=("terminated",), **CARTPOLE).learn(20_000)
+    assert learner.reward_bit_steps > 19_000 and learner.reward_bit_counts.tolist() == [learner.reward_bit_steps]
+    env = gymnasium.make("CartPole-v1")
+    lengths = []
+    for episode in range(3):
+        obs, _ = env.reset(seed=episode)
+        start, n = True, 0
+        while True:
+            action, _ = learner.predict(obs, episode_start=start)
+            obs, _, terminated, truncated, _ = env.step(action)
+            start, n = False, n + 1
+            if terminated or truncated:
+                break
+        lengths.append(n)
+    assert np.mean(lengths) > 60, lengths
