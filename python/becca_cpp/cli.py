@@ -99,27 +99,35 @@ GOALS_AGENTS = _registry().agent_names("goals", default_only=True)
 GOALS_RL_AGENTS = _registry().agent_names("goals", family="rl")
 
 
+def _names_from(known, what: str, all_names=None, renamed=None):
+    """An argparse type: a comma-separated list of names from ``known``, or "all" (= ``all_names``,
+    default ``known``). A former name in ``renamed`` (old -> new) is refused naming the new one."""
+    all_names = tuple(known if all_names is None else all_names)
+    renamed = renamed or {}
+
+    def parse(text: str) -> List[str]:
+        names = [t.strip() for t in text.split(",") if t.strip()]
+        if not names:
+            raise argparse.ArgumentTypeError(f"expected at least one {what} name")
+        if names == ["all"]:
+            return list(all_names)
+        bad = [n for n in names if n not in known]
+        if bad and bad[0] in renamed:
+            raise argparse.ArgumentTypeError(f"{what} {bad[0]!r} is now named {renamed[bad[0]]!r}")
+        if bad:
+            raise argparse.ArgumentTypeError(
+                f"unknown {what} {bad[0]!r}; choose from {', '.join(known)}, all, or a comma-separated list")
+        return list(dict.fromkeys(names))
+    return parse
+
+
 def _agent_names(all_agents, extra_agents=()):
     """An argparse type: a comma-separated list of agent names (or "all" = ``all_agents``);
     ``extra_agents`` are accepted by name but not part of "all"."""
     known = tuple(all_agents) + tuple(extra_agents)
     renamed = {old: new for experiment in ("reach", "goals")
                for old, new in _registry().RENAMED.get(experiment, {}).items() if new in known}
-
-    def parse(text: str) -> List[str]:
-        names = [t.strip() for t in text.split(",") if t.strip()]
-        if not names:
-            raise argparse.ArgumentTypeError("expected an agent name")
-        if names == ["all"]:
-            return list(all_agents)
-        bad = [n for n in names if n not in known]
-        if bad and bad[0] in renamed:
-            raise argparse.ArgumentTypeError(f"agent {bad[0]!r} is now named {renamed[bad[0]]!r}")
-        if bad:
-            raise argparse.ArgumentTypeError(
-                f"unknown agent {bad[0]!r}; choose from {', '.join(known)}, all, or a comma-separated list")
-        return list(dict.fromkeys(names))
-    return parse
+    return _names_from(known, "agent", all_agents, renamed)
 
 
 _agent_list = _agent_names(REACH_AGENTS, REACH_RL_AGENTS)
@@ -319,20 +327,6 @@ def _run_sweep(args, argv) -> int:
     if not args.quiet:
         print(sweep.report(summary))
     return 0
-
-
-def _names_from(known, what: str):
-    """An argparse type: a comma-separated list of names from ``known`` (or "all")."""
-    def parse(text: str) -> List[str]:
-        names = [t.strip() for t in text.split(",") if t.strip()]
-        if names == ["all"]:
-            return list(known)
-        bad = [n for n in names if n not in known]
-        if not names or bad:
-            raise argparse.ArgumentTypeError(f"unknown {what} {bad[0] if bad else text!r}; choose from "
-                                             f"{', '.join(known)}, all, or a comma-separated list")
-        return list(dict.fromkeys(names))
-    return parse
 
 
 def add_bench_gym_parser(subparsers) -> None:
