@@ -36,7 +36,8 @@ set_target_properties(becca_arm PROPERTIES EXPORT_NAME arm POSITION_INDEPENDENT_
 # Planner's exploration schedule (exploration_schedule.hpp), the Planner (planner.hpp), and four of the Agent's state
 # transforms (context_projection.hpp, coarse_record_view.hpp, learned_projection.hpp,
 # goal_replay.hpp; header templates, their rule checks in src/agent/), and the Agent itself
-# (agent.hpp: AgentConfig with the presets, Agent<W>'s step, goal and reset).
+# (agent.hpp: AgentConfig with the presets, Agent<W>'s step, goal and reset), and the agent file
+# (agent_file.hpp: save / load of a whole Agent, format version 2).
 add_library(becca_agent STATIC
   src/agent/random.cpp
   src/agent/exploration_schedule.cpp
@@ -45,6 +46,7 @@ add_library(becca_agent STATIC
   src/agent/goal_replay.cpp
   src/agent/planner.cpp
   src/agent/agent.cpp
+  src/agent/agent_file.cpp
 )
 add_library(becca::agent ALIAS becca_agent)
 target_include_directories(becca_agent PUBLIC

@@ -24,6 +24,11 @@ add_executable(test_saved_states test_saved_states.cpp)
 target_link_libraries(test_saved_states PRIVATE becca::agent becca::arm GTest::gtest GTest::gtest_main)
 gtest_discover_tests(test_saved_states TEST_PREFIX "test_saved_states." DISCOVERY_TIMEOUT 60)
 
+# The agent file (agent_file.hpp): save mid-run and continue, on a grid and on the arm.
+add_executable(test_agent_file test_agent_file.cpp)
+target_link_libraries(test_agent_file PRIVATE becca::agent becca::arm GTest::gtest GTest::gtest_main)
+gtest_discover_tests(test_agent_file TEST_PREFIX "test_agent_file." DISCOVERY_TIMEOUT 60)
+
 # The fuzz target of the file parsers (tests/fuzz/fuzz_persistence.cpp), standalone: a bounded
 # run over the corpus with the CRC-recomputing mutator is part of ctest (so CI runs it under
 # ASan/UBSan); tests/fuzz/run.sh runs a longer campaign.

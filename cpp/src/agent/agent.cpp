@@ -3,6 +3,8 @@
 // the order matters).
 #include "becca/agent/agent.hpp"
 
+#include "becca/core/persistence.hpp"
+
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -311,6 +313,96 @@ State<W> Agent<W>::step(const State<W>& observed) {
   ++steps_;
   decision_ = std::move(decision);
   return decision_->command;
+}
+
+template <std::size_t W>
+AgentSaved<W> Agent<W>::saved() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  AgentSaved<W> s;
+  s.steps = steps_;
+  s.projections_added = projections_added_;
+  s.last_event = last_event_;
+  s.decision = decision_;
+  s.rng = rng_.state();
+  s.planner = planner_.state();
+  s.subgoal = planner_.subgoal();
+  s.planner_caches = planner_.caches();
+  if (statistics_) s.bit_statistics = statistics_->saved();
+  if (learned_) s.learned_projection = learned_->saved();
+  if (counts_) s.co_activation = counts_->saved();
+  if (coarse_) s.coarse_held = coarse_->held();
+  if (replay_) s.goal_replay = replay_->saved(s.coarse_held);
+  s.engine = serialize<W>(engine_);
+  return s;
+}
+
+template <std::size_t W>
+void Agent<W>::restore(const AgentSaved<W>& s) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto part = [](bool has, bool saved, const char* name) {
+    if (has != saved)
+      fail(std::string(name) + ": the saved state " + (saved ? "has" : "lacks") + " this part, the agent " +
+           (has ? "has" : "does not have") + " it");
+  };
+  part(statistics_.has_value(), s.bit_statistics.has_value(), "bit_statistics");
+  part(learned_.has_value(), s.learned_projection.has_value(), "learned_projection");
+  part(counts_.has_value(), s.co_activation.has_value(), "co_activation");
+  part(replay_.has_value(), s.goal_replay.has_value(), "goal_replay");
+  if (s.coarse_held && !coarse_) fail("coarse_held: set, but the agent has no coarse recording view");
+  if (s.steps > kMaxSavedAgentCounter) fail("steps: above 2^62");
+  if (s.projections_added > kMaxSavedAgentCounter) fail("projections_added: above 2^62");
+  if ((s.rng.inc & 1) == 0) fail("rng: the PCG64 increment must be odd (numpy's seeding makes it odd)");
+
+  // The engine: its reader checks the file; it must be this agent's engine.
+  Engine<W> engine;
+  try {
+    engine = deserialize_engine<W>(s.engine.data(), s.engine.size());
+  } catch (const FormatError& e) {
+    fail(std::string("engine: ") + e.what());
+  }
+  if (engine.n_bits() != n_bits_)
+    fail("engine: n_bits = " + std::to_string(engine.n_bits()) + ", the agent's is " + std::to_string(n_bits_));
+  if (engine.params() != config_.engine) fail("engine: its learning parameters differ from AgentConfig.engine");
+  if (engine.recording_params() != config_.recording)
+    fail("engine: its recording parameters differ from AgentConfig.recording");
+
+  // The last decision.
+  if (s.decision) {
+    const Decision<W>& d = *s.decision;
+    if ((d.command & ~command_mask_).any()) fail("decision: the command has a bit outside the command mask");
+    if (d.plan && *d.plan > kMaxPlannerId) fail("decision: a plan id above 2^63 - 1");
+    if (d.steps_to_goal && (*d.steps_to_goal < 1 || *d.steps_to_goal > kMaxSequenceLength))
+      fail("decision: steps_to_goal outside 1.." + std::to_string(kMaxSequenceLength));
+    if (d.chain.size() > config_.planner.max_hops) fail("decision: a chain longer than max_hops");
+    for (const std::uint64_t id : d.chain)
+      if (id > kMaxPlannerId) fail("decision: a chain id above 2^63 - 1");
+    if (d.action_index && *d.action_index >= commands_.size())
+      fail("decision: action_index " + std::to_string(*d.action_index) + " outside the action set of " +
+           std::to_string(commands_.size()) + " rows");
+    if (d.subgoal) check_masks(*d.subgoal, "decision: subgoal");
+  }
+  // The Planner: a sub-goal is judged in the goal's place, so it needs a goal.
+  if (s.subgoal) {
+    if (!goal_) fail("planner: a sub-goal, but the agent has no goal");
+    if (rule_) fail("planner: a sub-goal, but the agent uses a decision rule");
+    check_masks(*s.subgoal, "planner: subgoal");
+  }
+  planner_.set_state(s.planner, s.subgoal);
+
+  // The parts (each restore checks its state).
+  if (statistics_) statistics_->restore(*s.bit_statistics);
+  if (learned_) learned_->restore(*s.learned_projection);
+  if (counts_) counts_->restore(*s.co_activation);
+  if (replay_) replay_->restore(*s.goal_replay, coarse_.has_value());
+  if (coarse_) coarse_->set_held(s.coarse_held);
+
+  engine_ = std::move(engine);
+  planner_.restore_caches(engine_, commands_, s.planner_caches);
+  rng_.set_state(s.rng);
+  steps_ = s.steps;
+  projections_added_ = s.projections_added;
+  last_event_ = s.last_event;
+  decision_ = s.decision;
 }
 
 template class Agent<64>;

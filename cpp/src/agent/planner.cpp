@@ -432,6 +432,69 @@ void Planner<W>::set_state(const PlannerState& s, std::optional<Goal<W>> subgoal
   subgoal_ = std::move(subgoal);
 }
 
+template <std::size_t W>
+PlannerCaches<W> Planner<W>::caches() const {
+  PlannerCaches<W> c;
+  c.bound = engine_ != nullptr;
+  c.cache_limit = cache_limit_;
+  for (const auto& [id, sequence] : cache_) c.sequences.emplace_back(id, sequence);
+  std::sort(c.sequences.begin(), c.sequences.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [state, size] : no_chain_) c.no_chain.emplace_back(state, size);
+  std::sort(c.no_chain.begin(), c.no_chain.end(),
+            [](const auto& a, const auto& b) { return to_words<W>(a.first) < to_words<W>(b.first); });
+  return c;
+}
+
+template <std::size_t W>
+void Planner<W>::restore_caches(const Engine<W>& engine, const std::vector<State<W>>& commands, PlannerCaches<W> c) {
+  const std::string where = "planner caches: ";
+  if (!c.bound) {
+    if (!c.sequences.empty() || !c.no_chain.empty())
+      fail(where + "caches of a Planner that has not chosen yet must be empty");
+    return;
+  }
+  constexpr std::size_t kMaxCacheLimit = std::size_t{1} << 40;
+  if (c.cache_limit < kMinCacheLimit || c.cache_limit > kMaxCacheLimit)
+    fail(where + "'cache_limit' must be from " + std::to_string(kMinCacheLimit) + " to 2^40, got " +
+         std::to_string(c.cache_limit));
+  if (c.sequences.size() > c.cache_limit)
+    fail(where + std::to_string(c.sequences.size()) + " cached sequences exceed 'cache_limit' = " +
+         std::to_string(c.cache_limit));
+  const auto following = engine.following();
+  std::unordered_set<std::uint64_t> seen;
+  for (const auto& [id, sequence] : c.sequences) {
+    const std::string what = where + "sequence " + std::to_string(id) + ": ";
+    if (id > kMaxPlannerId) fail(where + "a sequence id above 2^63 - 1");
+    if (!seen.insert(id).second) fail(what + "cached twice");
+    if (sequence.size() < 2 || sequence.size() > kMaxSequenceLength)
+      fail(what + "expected 2.." + std::to_string(kMaxSequenceLength) + " states, got " +
+           std::to_string(sequence.size()));
+    for (const State<W>& s : sequence)
+      if (!fits_in<W>(s, engine.n_bits()))
+        fail(what + "a state has a bit set at or above n_bits = " + std::to_string(engine.n_bits()));
+    if (engine.library().contains(id) && engine.library().sequence(id) != sequence)
+      fail(what + "the copy differs from the library's sequence of that id");
+    if (following && *following == id && engine.expectation()->plan != sequence)
+      fail(what + "the copy differs from the plan the engine follows");
+  }
+  if (c.no_chain.size() > kMaxNoChain)
+    fail(where + "at most " + std::to_string(kMaxNoChain) + " cached empty searches, got " +
+         std::to_string(c.no_chain.size()));
+  std::unordered_map<State<W>, std::size_t> no_chain;
+  for (const auto& [state, size] : c.no_chain) {
+    if (!fits_in<W>(state, engine.n_bits()))
+      fail(where + "a cached empty search's state has a bit set at or above n_bits = " +
+           std::to_string(engine.n_bits()));
+    if (size > kMaxPlannerCounter) fail(where + "a cached empty search's library size above 2^62");
+    if (!no_chain.emplace(state, size).second) fail(where + "a cached empty search's state appears twice");
+  }
+  bind(engine, commands);
+  for (auto& [id, sequence] : c.sequences) cache_.emplace(id, std::move(sequence));
+  cache_limit_ = c.cache_limit;
+  no_chain_ = std::move(no_chain);
+}
+
 template class Planner<64>;
 template class Planner<256>;
 template class Planner<1024>;

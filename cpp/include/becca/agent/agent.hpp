@@ -131,6 +131,31 @@ std::vector<State<W>> single_bit_commands(const State<W>& command_mask, std::siz
   return commands;
 }
 
+// What an Agent has changed since it was made (its constructor's arguments aside): the state
+// an agent file holds (agent_file.hpp) beside the constructor's arguments. Agent::saved()
+// fills it; Agent::restore() checks and restores it on an agent made with the same arguments.
+// Each part's state is present exactly when the agent has the part.
+template <std::size_t W>
+struct AgentSaved {
+  std::uint64_t steps = 0;
+  std::uint64_t projections_added = 0;
+  std::optional<Event> last_event;
+  std::optional<Decision<W>> decision;  // the last decision in full
+  PCG64State rng;
+  PlannerState planner;
+  std::optional<Goal<W>> subgoal;  // the Planner's, on a chain segment
+  PlannerCaches<W> planner_caches;
+  std::optional<BitStatisticsState> bit_statistics;        // with learned_context
+  std::optional<LearnedProjectionState> learned_projection;  // with learned_context
+  std::optional<CoActivationState> co_activation;          // with coarse_record_view or goal_replay
+  std::optional<GoalReplayState> goal_replay;              // with goal_replay
+  bool coarse_held = false;                                // the coarse view's flag (with coarse_record_view)
+  std::vector<std::uint8_t> engine;                        // the engine file (persistence.hpp)
+};
+
+// Bound of the counters of a saved agent (steps, projections_added): 2^62.
+inline constexpr std::uint64_t kMaxSavedAgentCounter = std::uint64_t{1} << 62;
+
 template <std::size_t W>
 class Agent {
  public:
@@ -216,6 +241,18 @@ class Agent {
   const CoarseRecordingView<W>* coarse_record_view() const { return coarse_ ? &*coarse_ : nullptr; }
   const GoalReplay<W>* goal_replay() const { return replay_ ? &*replay_ : nullptr; }
 
+  // Everything the agent has changed since it was made (AgentSaved), between steps (takes the
+  // lock).
+  AgentSaved<W> saved() const;
+  // Restores saved() on an agent made with the same constructor arguments (agent_file.hpp's
+  // load does this). A saved state is hostile input: everything is checked (the engine file by
+  // its reader; its n_bits and parameters must be the config's; counters <= 2^62; a PCG64
+  // increment that is odd; the decision's command within the command bits and its indices
+  // within the action set; a sub-goal only with a goal; the parts' states by their restore();
+  // the Planner's by set_state and restore_caches). std::invalid_argument naming the field;
+  // after an error the agent is half restored and must be discarded.
+  void restore(const AgentSaved<W>& saved);
+
  private:
   State<W> mask_of(const Bits& bits, const char* name) const;
   Engine<W> make_engine() const;
@@ -248,7 +285,7 @@ class Agent {
   std::uint64_t projections_added_ = 0;
   DecisionRule rule_;
   GoalCallback goal_callback_;
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
 };
 
 extern template class Agent<64>;

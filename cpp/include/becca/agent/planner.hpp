@@ -31,6 +31,7 @@
 #include <cstdint>
 #include <optional>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "becca/agent/decision.hpp"
@@ -118,6 +119,20 @@ struct PlannerState {
 inline constexpr std::uint64_t kMaxPlannerCounter = std::uint64_t{1} << 62;
 inline constexpr std::uint64_t kMaxPlannerId = (std::uint64_t{1} << 63) - 1;
 
+// The Planner's caches (planner.hpp's file comment): the copies of the sequences it looked at,
+// the size that triggers their sweep, and the states where a chain search found nothing (with
+// the library's size then). Saved in an agent file so a loaded agent continues exactly: a
+// followed plan that the library has evicted is continued from its copy, and the sweeps and
+// skipped searches happen at the same steps. `bound`: the Planner has chosen at least once (its
+// caches belong to the Agent's engine and action set); unbound caches are empty.
+template <std::size_t W>
+struct PlannerCaches {
+  bool bound = false;
+  std::vector<std::pair<std::uint64_t, std::vector<State<W>>>> sequences;  // by id, ascending
+  std::size_t cache_limit = 256;
+  std::vector<std::pair<State<W>, std::size_t>> no_chain;  // state -> library size at the empty search
+};
+
 // A source of doubles in [0, 1) with a random() method (PCG64, or the binding's numpy
 // generator), passed by reference without a copy.
 class RandomSource {
@@ -176,6 +191,17 @@ class Planner {
   // longest sequence, chain_rest at most max_hops - 1 ids, skip_searches <= chain_backoff,
   // next_search <= steps + chain_interval. std::invalid_argument naming the field.
   void set_state(const PlannerState& state, std::optional<Goal<W>> subgoal);
+
+  // The caches, for an agent file (PlannerCaches).
+  PlannerCaches<W> caches() const;
+  // Restores caches() on a Planner about to choose for `engine` and `commands` (it binds them,
+  // as choose would). Checks first, changes nothing on an error: unbound caches empty; a
+  // cache_limit from 256 to 2^40 and at most that many sequences; ids <= 2^63 - 1, distinct;
+  // each copy 2..kMaxSequenceLength states within the engine's n_bits, equal to the library's
+  // sequence of that id if the library holds it and to the engine's followed plan if it is that
+  // plan; at most 65,536 cached empty searches with library sizes <= 2^62.
+  // std::invalid_argument ("planner caches: ...") naming the field.
+  void restore_caches(const Engine<W>& engine, const std::vector<State<W>>& commands, PlannerCaches<W> caches);
 
   // Sequences whose copy the Planner holds (at most about twice the library's size).
   std::size_t cached_sequences() const { return cache_.size(); }

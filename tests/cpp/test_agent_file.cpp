@@ -1,0 +1,353 @@
+// The agent file (becca/agent/agent_file.hpp, version 2): an agent saved mid-run and loaded
+// continues exactly as the agent that was not saved (the same commands, events and decisions
+// for hundreds of steps, and at the end the same file), for the paper and the learned presets,
+// with a hazard, on a grid world with goal changes and episode resets and on the arm; and a
+// damaged or foreign file is refused with AgentFileError naming the problem, never a crash
+// (this test runs under ASan/UBSan in CI).
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "becca/agent/agent_file.hpp"
+#include "becca/arm/arm_world.hpp"
+#include "becca/arm/reaching_task.hpp"
+#include "becca/core/checksum.hpp"
+#include "becca/core/persistence.hpp"
+
+namespace {
+
+using becca::Goal;
+using becca::State;
+using becca::agent::Agent;
+using becca::agent::AgentConfig;
+using becca::agent::AgentFileError;
+using becca::agent::AgentFileExtras;
+using Bytes = std::vector<std::uint8_t>;
+
+// A 5 x 5 grid: bits 0-3 the commands (up, down, left, right), 4-28 the cell one-hot. A goal
+// is a cell; the hazard (if any) is the centre cell.
+constexpr std::size_t kGridBits = 29;
+constexpr std::size_t W = 64;
+using S = State<W>;
+
+S cell(int row, int col) {
+  S s;
+  s.set(static_cast<std::size_t>(4 + 5 * row + col));
+  return s;
+}
+
+S grid_command_mask() {
+  S m;
+  for (std::size_t b = 0; b < 4; ++b) m.set(b);
+  return m;
+}
+
+struct Grid {
+  int row = 0, col = 0;
+  S state(const S& command = {}) const { return cell(row, col) | (command & grid_command_mask()); }
+  S step(const S& c) {
+    if (c.count() == 1) {
+      if (c[0] && row > 0) --row;
+      if (c[1] && row < 4) ++row;
+      if (c[2] && col > 0) --col;
+      if (c[3] && col < 4) ++col;
+    }
+    return state(c);
+  }
+};
+
+Goal<W> corner(int k) { return Goal<W>(cell(k % 2 ? 4 : 0, k / 2 % 2 ? 4 : 0)); }
+
+std::unique_ptr<Agent<W>> grid_agent(const AgentConfig& config, bool hazard) {
+  std::optional<Goal<W>> h;
+  if (hazard) h = Goal<W>(cell(2, 2));
+  return std::make_unique<Agent<W>>(kGridBits, grid_command_mask(), std::optional<Goal<W>>(corner(3)), h, 7, config);
+}
+
+template <std::size_t AW>
+std::unique_ptr<Agent<AW>> reload(const Agent<AW>& agent, const AgentFileExtras& extras = {}) {
+  const Bytes bytes = becca::agent::to_bytes(agent, extras);
+  auto loaded = becca::agent::from_bytes(bytes);
+  auto* typed = std::get_if<std::unique_ptr<Agent<AW>>>(&loaded.agent);
+  if (typed == nullptr) throw std::logic_error("loaded at another width");
+  EXPECT_EQ(loaded.extras, extras);
+  EXPECT_EQ(becca::agent::to_bytes(**typed, extras), bytes) << "a loaded agent saves other bytes";
+  return std::move(*typed);
+}
+
+// Two agents on two grids in lockstep from the start; at each save step the second is replaced
+// by its reloaded copy. Goal changes every 450 steps, an episode reset every 700. Returns how
+// many decisions followed a plan (so a test can say the run is not all exploration).
+int run_grid_pair(const AgentConfig& config, bool hazard, int steps, std::vector<int> saves) {
+  auto reference = grid_agent(config, hazard);
+  auto saved = grid_agent(config, hazard);
+  Grid a, b;
+  S sa = a.state(), sb = b.state();
+  int follows = 0;
+  for (int t = 0; t < steps; ++t) {
+    if (t > 0 && t % 450 == 0) {
+      reference->set_goal(corner(t / 450));
+      saved->set_goal(corner(t / 450));
+    }
+    if (t > 0 && t % 700 == 0) {
+      reference->reset();
+      saved->reset();
+      a = Grid{};
+      b = Grid{};
+      sa = a.state();
+      sb = b.state();
+    }
+    for (const int k : saves)
+      if (t == k) saved = reload(*saved);
+    const S ca = reference->step(sa);
+    const S cb = saved->step(sb);
+    EXPECT_EQ(ca, cb) << "commands differ at step " << t;
+    EXPECT_EQ(reference->last_event(), saved->last_event()) << "events differ at step " << t;
+    EXPECT_EQ(reference->last_decision(), saved->last_decision()) << "decisions differ at step " << t;
+    if (ca != cb) return follows;
+    if (reference->last_decision() == becca::agent::DecisionKind::follow ||
+        reference->last_decision() == becca::agent::DecisionKind::continue_plan)
+      ++follows;
+    sa = a.step(ca);
+    sb = b.step(cb);
+  }
+  EXPECT_EQ(becca::agent::to_bytes(*reference), becca::agent::to_bytes(*saved)) << "the two agents ended apart";
+  return follows;
+}
+
+TEST(AgentFile, PaperAgentContinuesExactly) {
+  EXPECT_GT(run_grid_pair(AgentConfig::paper(), false, 3000, {1, 333, 1200, 2100}), 100);
+}
+
+TEST(AgentFile, LearnedAgentContinuesExactly) {
+  // 2,000+ steps: the coarse view's updates at 1000 and 2000, the goal replay at each goal change.
+  EXPECT_GT(run_grid_pair(AgentConfig::learned(), false, 3000, {0, 10, 999, 1000, 1451, 2222}), 100);
+}
+
+TEST(AgentFile, HazardAgentContinuesExactly) {
+  EXPECT_GT(run_grid_pair(AgentConfig::learned(), true, 2500, {500, 1501}), 50);
+  run_grid_pair(AgentConfig::paper(), true, 1500, {700});
+}
+
+TEST(AgentFile, LearnedAgentWithEveryPartContinuesExactly) {
+  AgentConfig config = AgentConfig::learned();
+  config.learned_context->narrow_after = 3;  // the narrowing's bookkeeping too
+  config.learned_context->per_goal = true;
+  config.planner.chain_interval = 5;
+  run_grid_pair(config, false, 2500, {300, 1800});
+}
+
+TEST(AgentFile, TheArmWithTheLearnedAgentContinuesExactly) {
+  constexpr std::size_t AW = becca::arm::kStateWidth;
+  becca::arm::ArmWorld wa(10), wb(10);
+  wa.set_task(becca::arm::subtask_a());
+  wb.set_task(becca::arm::subtask_a());
+  auto sa = wa.reset(10), sb = wb.reset(10);
+  const auto make = [&] {
+    return std::make_unique<Agent<AW>>(wa.n_bits(), wa.command_mask(), Goal<AW>(wa.goal_mask()), 10,
+                                       AgentConfig::learned());
+  };
+  auto reference = make(), saved = make();
+  for (int t = 0; t < 2600; ++t) {
+    if (t == 1200 || t == 2000) saved = reload(*saved, {{"python", {1, 2, 3}}});
+    const auto ca = reference->step(sa);
+    const auto cb = saved->step(sb);
+    ASSERT_EQ(ca, cb) << "commands differ at step " << t;
+    sa = wa.step(ca);
+    sb = wb.step(cb);
+  }
+  EXPECT_GT(reference->engine().library().size(), 0U);
+  EXPECT_EQ(becca::agent::to_bytes(*reference), becca::agent::to_bytes(*saved));
+}
+
+// --- Refusals ---------------------------------------------------------------------------
+
+Bytes small_file() {
+  auto agent = grid_agent(AgentConfig::learned(), true);
+  Grid g;
+  S s = g.state();
+  for (int t = 0; t < 300; ++t) s = g.step(agent->step(s));
+  return becca::agent::to_bytes(*agent, {{"k", {9}}});
+}
+
+std::string refusal(const Bytes& bytes) {
+  try {
+    becca::agent::from_bytes(bytes);
+  } catch (const AgentFileError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+void fix_crc(Bytes& b) {
+  const std::uint32_t crc = becca::crc32(b.data(), b.size() - 4);
+  for (int i = 0; i < 4; ++i) b[b.size() - 4 + i] = static_cast<std::uint8_t>(crc >> (8 * i));
+}
+
+// Positions spread over the whole file, about `n` of them (the file is ~40 kB: every byte would
+// take minutes under the sanitizers).
+std::vector<std::size_t> positions(std::size_t size, std::size_t n) {
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < 64 && i < size; ++i) out.push_back(i);  // the header and the first fields
+  for (std::size_t k = 0; k < n; ++k) out.push_back(64 + (size - 64) * k / n);
+  return out;
+}
+
+TEST(AgentFile, TruncationsAreRefused) {
+  const Bytes file = small_file();
+  for (const std::size_t n : positions(file.size(), 300)) {
+    const std::string message = refusal(Bytes(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(n)));
+    EXPECT_NE(message.find("agent file: "), std::string::npos) << "a file cut at " << n << " bytes was not refused";
+  }
+}
+
+TEST(AgentFile, ByteFlipsAreRefusedByTheChecksum) {
+  const Bytes file = small_file();
+  for (const std::size_t i : positions(file.size(), 400)) {
+    Bytes b = file;
+    b[i] ^= 0x5A;
+    EXPECT_NE(refusal(b), "") << "a flip at " << i << " was not refused";
+  }
+}
+
+// With the checksum fixed the parser and the checks behind it are reached: each flip is
+// refused or loads an agent that steps (the property the fuzz target checks at random).
+TEST(AgentFile, ByteFlipsBehindAValidChecksumLoadOnlyAgentsThatRun) {
+  const Bytes file = small_file();
+  int refused = 0, loaded = 0;
+  for (const std::size_t i : positions(file.size() - 4, 600)) {
+    if (i < becca::agent::kAgentFileHeaderSize) continue;
+    for (const std::uint8_t mask : {std::uint8_t{0x01}, std::uint8_t{0x80}, std::uint8_t{0xFF}}) {
+      Bytes b = file;
+      b[i] ^= mask;
+      fix_crc(b);
+      try {
+        auto agent = becca::agent::from_bytes(b);
+        ++loaded;
+        auto& a = *std::get<std::unique_ptr<Agent<W>>>(agent.agent);
+        Grid g;
+        S s = g.state();
+        for (int t = 0; t < 30; ++t) s = g.step(a.step(s));
+      } catch (const AgentFileError& e) {
+        ++refused;
+        EXPECT_EQ(std::string(e.what()).rfind("agent file: ", 0), 0U) << e.what();
+      }
+    }
+  }
+  EXPECT_GT(refused, 0);
+  EXPECT_GT(loaded, 0);  // (flips in a count's value, a weight, a seed: still a valid file)
+}
+
+Bytes header_with(std::uint32_t version) {
+  Bytes b = small_file();
+  for (int i = 0; i < 4; ++i) b[8 + i] = static_cast<std::uint8_t>(version >> (8 * i));
+  fix_crc(b);
+  return b;
+}
+
+TEST(AgentFile, VersionOneIsRefusedNamingItAndWhatToDo) {
+  // Python's JSON agent file: magic, u32 version 1, u64 JSON length, u64 engine length, ...
+  const std::string message = refusal(header_with(1));
+  EXPECT_NE(message.find("version 1"), std::string::npos) << message;
+  EXPECT_NE(message.find("save it again"), std::string::npos) << message;
+}
+
+TEST(AgentFile, AFutureVersionIsRefusedNamingIt) {
+  const std::string message = refusal(header_with(3));
+  EXPECT_NE(message.find("version 3"), std::string::npos) << message;
+  EXPECT_NE(message.find("newer"), std::string::npos) << message;
+}
+
+TEST(AgentFile, ForeignFilesAreRefused) {
+  becca::Engine<64> engine({}, 8);
+  EXPECT_NE(refusal(becca::serialize(engine)).find("engine file"), std::string::npos);
+  EXPECT_NE(refusal(Bytes(100, 0x41)).find("not a becca agent file"), std::string::npos);
+  Bytes b = small_file();
+  b[12] = 65;  // width 65
+  fix_crc(b);
+  EXPECT_NE(refusal(b).find("width"), std::string::npos);
+  b = small_file();
+  b.push_back(0);
+  EXPECT_NE(refusal(b).find("truncated or damaged"), std::string::npos);
+}
+
+// Agent::restore's own checks (the file's reader passes what it read to them).
+TEST(AgentFile, RestoreChecksNameTheField) {
+  auto agent = grid_agent(AgentConfig::paper(), false);
+  auto saved = agent->saved();
+  saved.rng.inc = 2;
+  EXPECT_THROW(agent->restore(saved), std::invalid_argument);
+  saved = agent->saved();
+  saved.steps = ~std::uint64_t{0};
+  try {
+    agent->restore(saved);
+    ADD_FAILURE() << "steps above 2^62 restored";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("steps"), std::string::npos);
+  }
+  saved = agent->saved();
+  saved.engine.clear();
+  try {
+    agent->restore(saved);
+    ADD_FAILURE() << "no engine restored";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("engine"), std::string::npos);
+  }
+  saved = agent->saved();
+  saved.subgoal = Goal<W>(cell(1, 1));
+  saved.planner_caches.bound = false;
+  auto hazard_only = std::make_unique<Agent<W>>(kGridBits, grid_command_mask(), std::nullopt,
+                                                std::optional<Goal<W>>(Goal<W>(cell(2, 2))), 7, AgentConfig::paper());
+  saved.engine = becca::serialize(hazard_only->engine());
+  EXPECT_THROW(hazard_only->restore(saved), std::invalid_argument);  // a sub-goal needs a goal
+}
+
+TEST(AgentFile, ExtrasAreKeptAndChecked) {
+  auto agent = grid_agent(AgentConfig::paper(), false);
+  const AgentFileExtras extras{{"callables", {'g', 'o', 'a', 'l'}}, {"planner", {}}};
+  reload(*agent, extras);
+  EXPECT_THROW(becca::agent::to_bytes(*agent, {{"", {1}}}), std::invalid_argument);
+  EXPECT_THROW(becca::agent::to_bytes(*agent, {{std::string(300, 'k'), {1}}}), std::invalid_argument);
+}
+
+TEST(AgentFile, SaveAndLoadAPath) {
+  const std::string dir = (std::filesystem::temp_directory_path() / ("becca-agent-file-" + std::to_string(::getpid())))
+                              .string();
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/agent.becca";
+  auto agent = grid_agent(AgentConfig::learned(), false);
+  Grid g;
+  S s = g.state();
+  for (int t = 0; t < 200; ++t) s = g.step(agent->step(s));
+  becca::agent::save(*agent, path, {{"x", {1}}});
+  AgentFileExtras extras;
+  auto loaded = becca::agent::load_as<W>(path, &extras);
+  EXPECT_EQ(extras.at("x"), Bytes{1});
+  EXPECT_EQ(becca::agent::to_bytes(*loaded), becca::agent::to_bytes(*agent));
+  EXPECT_THROW(becca::agent::load_as<256>(path), AgentFileError);
+  // only the file is left beside it (the temporary one was renamed)
+  int entries = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) entries += e.is_regular_file() ? 1 : 0;
+  EXPECT_EQ(entries, 1);
+  // a truncated file on disk is refused by its header before it is read
+  {
+    Bytes b = becca::agent::to_bytes(*agent);
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    std::fwrite(b.data(), 1, b.size() / 2, f);
+    std::fclose(f);
+  }
+  EXPECT_THROW(becca::agent::load(path), AgentFileError);
+  EXPECT_THROW(becca::agent::load(dir), becca::IoError);
+  EXPECT_THROW(becca::agent::load(dir + "/missing"), becca::IoError);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
