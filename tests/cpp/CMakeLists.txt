@@ -36,3 +36,10 @@ add_executable(fuzz_persistence ../fuzz/fuzz_persistence.cpp)
 target_link_libraries(fuzz_persistence PRIVATE becca::core)
 add_test(NAME fuzz_persistence.bounded
          COMMAND fuzz_persistence ${CMAKE_CURRENT_SOURCE_DIR}/../fuzz/corpus 1500 1)
+
+# The fuzz target of the C++ agent file reader (tests/fuzz/fuzz_native_agent_file.cpp), the same
+# way: a bounded run over tests/fuzz/corpus_native_agent in ctest, a longer one in run.sh.
+add_executable(fuzz_native_agent_file ../fuzz/fuzz_native_agent_file.cpp)
+target_link_libraries(fuzz_native_agent_file PRIVATE becca::agent)
+add_test(NAME fuzz_native_agent_file.bounded
+         COMMAND fuzz_native_agent_file ${CMAKE_CURRENT_SOURCE_DIR}/../fuzz/corpus_native_agent 600 1)

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Fuzzes the library and engine file parsers (tests/fuzz/fuzz_persistence.cpp) under
+# Fuzzes the library and engine file parsers (tests/fuzz/fuzz_persistence.cpp) and the C++
+# agent file reader (tests/fuzz/fuzz_native_agent_file.cpp) under
 # AddressSanitizer + UndefinedBehaviorSanitizer, and the agent file's Python parser
 # (tests/fuzz/fuzz_agent_file.py, atheris, on bytes; tests/fuzz/fuzz_agent_structure.py,
 # atheris, on the decoded description; PYTHON names the interpreter with becca_cpp
@@ -19,9 +20,14 @@ JOBS=${JOBS:-$(nproc)}
 BUILD_DIR=${BUILD_DIR:-build/fuzz}
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBECCA_SANITIZERS="address;undefined" \
   -DBECCA_BUILD_TESTS=ON -DBECCA_BUILD_BENCHMARKS=OFF -DBECCA_INSTALL=OFF > /dev/null
-cmake --build "$BUILD_DIR" -j "$JOBS" --target fuzz_persistence
+cmake --build "$BUILD_DIR" -j "$JOBS" --target fuzz_persistence fuzz_native_agent_file
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   "./$BUILD_DIR/tests/cpp/fuzz_persistence" tests/fuzz/corpus "$CASES" "$SEED"
+# The C++ agent file reader (agent_file.hpp, version 2), on tests/fuzz/corpus_native_agent/
+# (written by `fuzz_native_agent_file --make-corpus DIR`). Each loaded case also steps the agent,
+# so a tenth of CASES.
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  "./$BUILD_DIR/tests/cpp/fuzz_native_agent_file" tests/fuzz/corpus_native_agent "$((CASES / 10))" "$SEED"
 
 # The agent file (Python: the container, its JSON description, the engine inside) with atheris,
 # on a scratch copy of its corpus (libFuzzer adds what it finds to the corpus directory).

@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "becca/agent/agent.hpp"
+#include "becca/core/persistence.hpp"  // becca::IoError
 
 namespace becca::agent {
 
