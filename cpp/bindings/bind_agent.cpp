@@ -17,10 +17,12 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <variant>
 #include <vector>
 
 #include "becca/agent/agent.hpp"
+#include "becca/agent/agent_file.hpp"
 #include "becca/core/persistence.hpp"
 #include "checked.hpp"
 #include "common.hpp"
@@ -390,9 +392,67 @@ class PyNativeAgent {
     return visit([](const auto& a) { return config_dict(a.config()); });
   }
 
+  // --- The agent file (becca/agent/agent_file.hpp, version 2) ---------------------------
+  explicit PyNativeAgent(ba::LoadedAgent loaded)
+      : n_bits_(std::visit([](const auto& a) { return a->n_bits(); }, loaded.agent)),
+        agent_(std::move(loaded.agent)),
+        file_extras_(std::move(loaded.extras)) {}
+
+  static ba::AgentFileExtras extras_from(const py::object& extras) {
+    ba::AgentFileExtras out;
+    if (extras.is_none()) return out;
+    if (!py::isinstance<py::dict>(extras)) throw py::value_error("extras: expected a dict of str -> bytes, or None");
+    for (const auto& [key, value] : extras.cast<py::dict>()) {
+      if (!py::isinstance<py::str>(key)) throw py::value_error("extras: the keys must be str");
+      if (!py::isinstance<py::bytes>(value))
+        throw py::value_error("extras['" + key.cast<std::string>() + "']: expected bytes");
+      const std::string v = value.cast<std::string>();
+      out[key.cast<std::string>()] = std::vector<std::uint8_t>(v.begin(), v.end());
+    }
+    return out;
+  }
+
+  py::bytes to_bytes(const py::object& extras) const {
+    const ba::AgentFileExtras e = extras_from(extras);
+    becca_bindings::Locked lock(mutex_);
+    std::vector<std::uint8_t> bytes;
+    {
+      py::gil_scoped_release release;
+      bytes = std::visit([&](const auto& a) { return ba::to_bytes(*a, e); }, agent_);
+    }
+    return py::bytes(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  }
+
+  void save(const std::string& path, const py::object& extras) const {
+    const ba::AgentFileExtras e = extras_from(extras);
+    becca_bindings::Locked lock(mutex_);
+    py::gil_scoped_release release;
+    std::visit([&](const auto& a) { ba::save(*a, path, e); }, agent_);
+  }
+
+  static std::unique_ptr<PyNativeAgent> from_bytes(const py::bytes& data) {
+    const std::string_view view(data);
+    py::gil_scoped_release release;
+    return std::make_unique<PyNativeAgent>(
+        ba::from_bytes(reinterpret_cast<const std::uint8_t*>(view.data()), view.size()));
+  }
+
+  static std::unique_ptr<PyNativeAgent> load(const std::string& path) {
+    py::gil_scoped_release release;
+    return std::make_unique<PyNativeAgent>(ba::load(path));
+  }
+
+  py::dict file_extras() const {
+    py::dict out;
+    for (const auto& [key, value] : file_extras_)
+      out[py::str(key)] = py::bytes(reinterpret_cast<const char*>(value.data()), value.size());
+    return out;
+  }
+
  private:
   std::size_t n_bits_;
   AnyAgent agent_;
+  ba::AgentFileExtras file_extras_;  // those of the file it was loaded from (none if constructed)
   // Serialises the calls from Python threads (a step runs with the GIL released); Locked waits
   // for it with the GIL released.
   mutable std::mutex mutex_;
@@ -463,4 +523,19 @@ void bind_agent(py::module_& m) {
       .def_static(
           "preset_config", [](const std::string& name) { return config_dict(preset_or_error(name)); },
           py::arg("name"), "A preset's configuration (AgentConfig::paper() / learned()), as the config dict.");
+  // The agent file (becca/agent/agent_file.hpp, version 2; docs/file-formats.md, "Agent files").
+  c.def("to_bytes", checked(kName, &PyNativeAgent::to_bytes), py::arg("extras") = py::none(),
+        "The agent file (version 2) of this agent: everything to continue exactly (the arguments, the\n"
+        "state, the engine). extras: a dict of str -> bytes kept in the file and given back unread by\n"
+        "from_bytes / load (file_extras), or None. ValueError for extras beyond the limits.")
+      .def("save", checked(kName, &PyNativeAgent::save), py::arg("path"), py::arg("extras") = py::none(),
+           "Writes to_bytes(extras) to path through a temporary file and a rename (OSError if it cannot).")
+      .def_static("from_bytes", &PyNativeAgent::from_bytes, py::arg("data"),
+                  "The agent of an agent file (version 2) given as bytes; ValueError naming what is wrong for\n"
+                  "anything else (a damaged file, version 1 or a newer version, another kind of file).")
+      .def_static("load", &PyNativeAgent::load, py::arg("path"),
+                  "The agent of the agent file at path (as from_bytes; OSError if it cannot be read).")
+      .def_property_readonly("file_extras", checked(kName, &PyNativeAgent::file_extras),
+                             "The extras of the file this agent was loaded from (a dict of str -> bytes;\n"
+                             "empty for an agent made by the constructor).");
 }

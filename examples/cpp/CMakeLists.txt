@@ -4,6 +4,7 @@
 #   cmake --build build/consumer && ./build/consumer/reach_controller --iterations 2000
 #   ./build/consumer/random_stream 10 3   (numpy's default_rng(10).random(3), from C++)
 #   ./build/consumer/reach_default --seed 10 --scale 0.2   (= becca reach --agent default --seeds 1 --first-seed 10 --scale 0.2)
+#   ./build/consumer/agent_file_arm --seed 10 --steps 500 --then 5 --save agent.becca   (the agent file)
 cmake_minimum_required(VERSION 3.18)
 project(becca_reach_example LANGUAGES CXX)
 
@@ -26,3 +27,8 @@ target_link_libraries(random_stream PRIVATE becca::agent)
 # The paper's reaching protocol with the default agent, in C++ (becca reach --agent default).
 add_executable(reach_default reach_default.cpp)
 target_link_libraries(reach_default PRIVATE becca::agent becca::arm)
+
+# Saving and loading the Agent (becca/agent/agent_file.hpp): the default agent on the arm, saved
+# or loaded mid-run (tests/python/agent/test_agent_file_cross.py compares it with Python).
+add_executable(agent_file_arm agent_file_arm.cpp)
+target_link_libraries(agent_file_arm PRIVATE becca::agent becca::arm)
