@@ -2225,6 +2225,17 @@ class NativeAgent:
         Reduce for pickle as protocol 2 does, whatever the protocol (0 and 1 would abort).
         """
     @staticmethod
+    def from_bytes(data: bytes) -> NativeAgent:
+        """
+        The agent of an agent file (version 2) given as bytes; ValueError naming what is wrong for
+        anything else (a damaged file, version 1 or a newer version, another kind of file).
+        """
+    @staticmethod
+    def load(path: str) -> NativeAgent:
+        """
+        The agent of the agent file at path (as from_bytes; OSError if it cannot be read).
+        """
+    @staticmethod
     def preset_config(name: str) -> dict:
         """
         A preset's configuration (AgentConfig::paper() / learned()), as the config dict.
@@ -2250,15 +2261,31 @@ class NativeAgent:
         """
         A new episode (as bc.Agent.reset).
         """
+    def save(self, path: str, extras: typing.Any = None) -> None:
+        """
+        Writes to_bytes(extras) to path through a temporary file and a rename (OSError if it cannot).
+        """
     def step(self, state: typing.Any) -> numpy.typing.NDArray[numpy.bool]:
         """
         One step: observe state (bool, n_bits), learn, plan; returns the command (a new bool array).
+        """
+    def to_bytes(self, extras: typing.Any = None) -> bytes:
+        """
+        The agent file (version 2) of this agent: everything to continue exactly (the arguments, the
+        state, the engine). extras: a dict of str -> bytes kept in the file and given back unread by
+        from_bytes / load (file_extras), or None. ValueError for extras beyond the limits.
         """
     @property
     def config(self) -> dict:
         """
         The configuration in effect (engine, recording, planner, learned_context,
         coarse_record_view, goal_replay), as a dict.
+        """
+    @property
+    def file_extras(self) -> dict:
+        """
+        The extras of the file this agent was loaded from (a dict of str -> bytes;
+        empty for an agent made by the constructor).
         """
     @property
     def goal(self) -> typing.Any:

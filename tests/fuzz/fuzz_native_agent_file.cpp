@@ -177,11 +177,15 @@ Bytes corpus_file(ba::AgentConfig config, std::size_t n_bits, bool hazard, bool 
   ba::Agent<W> agent(n_bits, commands, g, h, 3, std::move(config));
   std::size_t position = 3;
   becca::State<W> state;
+  state.set(position);
   for (int t = 0; t < steps; ++t) {
     const becca::State<W> command = agent.step(state);
-    if (command[0] && !command[1] && position > 2) --position;
-    if (command[1] && !command[0] && position + 1 < n_bits) ++position;
-    if (position == n_bits - 1 || position == 2) position = 3 + static_cast<std::size_t>(t) % (n_bits - 4);
+    if (position == n_bits - 1 || position == 2)  // the goal or the hazard was observed: start again
+      position = 3 + static_cast<std::size_t>(t) % (n_bits - 4);
+    else if (command[0] && !command[1])
+      --position;
+    else if (command[1] && !command[0])
+      ++position;
     state = command;
     state.set(position);
   }
@@ -202,7 +206,12 @@ int make_corpus(const std::string& dir) {
       {"hazard_only_9_200.agent", corpus_file<64>(ba::AgentConfig::paper(), 9, true, false, 200, {})},
       {"learned_70_150.agent", corpus_file<256>(small, 70, false, true, 150, {{"a", {}}, {"b", {7}}})},
   };
-  for (const auto& [name, bytes] : files) write_file(dir + "/" + name, bytes);
+  for (const auto& [name, bytes] : files) {
+    write_file(dir + "/" + name, bytes);
+    const auto loaded = ba::from_bytes(bytes);
+    std::visit([&](const auto& a) { std::cout << name << ": library " << a->engine().library().size() << "\n"; },
+               loaded.agent);
+  }
   std::cout << "fuzz_native_agent_file: wrote " << files.size() << " files to " << dir << "\n";
   return 0;
 }

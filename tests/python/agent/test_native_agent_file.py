@@ -65,12 +65,12 @@ def _corridor_run(agent, steps: int, position: int = 4):
         state[position] = True
         command = agent.step(state)
         commands.append(command.tobytes())
-        if command[0] and not command[1]:
-            position = max(2, position - 1)
-        elif command[1] and not command[0]:
-            position = min(8, position + 1)
-        if position in (2, 8):
+        if position in (2, 8):  # the goal (8) or the far end (2, the hazard) was observed: start again
             position = 3 + t % 5
+        elif command[0] and not command[1]:
+            position -= 1
+        elif command[1] and not command[0]:
+            position += 1
     return commands, position
 
 
