@@ -12,7 +12,9 @@ from __future__ import annotations
 
 import os
 import pathlib
+import struct
 import subprocess
+import zlib
 
 import numpy as np
 import pytest
@@ -119,7 +121,11 @@ def test_bad_files_are_value_errors(tmp_path):
     newer[8] = 9
     with pytest.raises(ValueError, match="version 9"):
         _core.NativeAgent.from_bytes(bytes(newer))
-    # A version 1 file: Python's JSON agent file (bc.Agent.save as of this commit).
+    # A version 1 file: Python's JSON agent file (magic, u32 version 1, u64 JSON and engine
+    # lengths, ...), as a header alone and as bc.Agent.save writes it while it writes version 1.
+    header = b"BECCAAGT" + struct.pack("<IQQ", 1, 2, 0) + b"{}" + zlib.crc32(b"").to_bytes(4, "little")
+    with pytest.raises(ValueError, match="version 1.*save it again"):
+        _core.NativeAgent.from_bytes(header)
     world, _ = _arm()
     old = tmp_path / "v1.becca"
     bc.Agent.for_world(world, seed=1, preset="paper").save(old)
