@@ -34,7 +34,9 @@ class Writer {
   void i64(std::int64_t v) { out_.u64(static_cast<std::uint64_t>(v)); }
   void f64(double v) { out_.f64(v); }
   void count(std::size_t n) { out_.u64(n); }
-  void raw(const std::uint8_t* p, std::size_t n) { out_.raw(reinterpret_cast<const char*>(p), n); }
+  void raw(const std::uint8_t* p, std::size_t n) {
+    if (n > 0) out_.raw(reinterpret_cast<const char*>(p), n);
+  }
   void opt_u64(const std::optional<std::uint64_t>& v) {
     flag(v.has_value());
     if (v) u64(*v);
@@ -322,7 +324,9 @@ class Reader {
     if (!flag(what)) return std::nullopt;
     return u64(what);
   }
-  void raw(std::uint8_t* out, std::size_t n, const char* what) { in_.bytes(out, n, what); }
+  void raw(std::uint8_t* out, std::size_t n, const char* what) {
+    if (n > 0) in_.bytes(out, n, what);  // (an empty vector's data() may be null: no memcpy then)
+  }
 
   std::size_t row_bytes() const { return (n_bits_ + 7) / 8; }
 
