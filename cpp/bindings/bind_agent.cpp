@@ -4,8 +4,11 @@
 // the step runs in C++ with the GIL released (a mutex of the binding serialises the calls, the
 // Agent's own mutex the C++ ones). The width
 // is the smallest of 64, 256, 1024 that holds n_bits, as the Engine's binding chooses it.
-// bc.Agent is still the Python class (agent.py); this is the C++ Agent beside it, so a test can
-// run the two side by side (tests/python/agent/test_native_agent.py).
+// bc.Agent (agent.py) runs on it when its Planner is the built-in one: the Agent's engine is
+// then a view of this Agent's (a bc.Engine sharing its lock and keeping it alive), its Planner's
+// state is this Agent's Planner's, and the parts' saved states pass as opaque C++ values
+// (_saved / _restore) to the Python part objects, whose get_state / set_state give the agent
+// file's dicts (tests/python/agent/test_native_agent.py compares it with the Python reference).
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -24,7 +27,11 @@
 #include "becca/core/persistence.hpp"
 #include "checked.hpp"
 #include "common.hpp"
+#include "agent_rules.hpp"
 #include "goal.hpp"
+#include "library.hpp"
+#include "planner_state.hpp"
+#include "py_coarse_record_view.hpp"
 #include "random_state.hpp"
 #include "rule.hpp"
 #include "state_conversion.hpp"
@@ -170,8 +177,15 @@ void apply_planner(ba::AgentConfig& c, const py::dict& d) {
   };
   const auto flag = [&](const char* key) { return becca_bindings::rule_bool("planner", key, d[key]); };
   if (d.contains("exploration")) {
-    const auto t = d["exploration"].cast<std::vector<double>>();
-    if (t.size() != 3) throw py::value_error("planner['exploration']: expected (start, end, half_life)");
+    std::vector<double> t;
+    try {
+      t = d["exploration"].cast<std::vector<double>>();
+    } catch (const py::cast_error&) {
+      t.clear();
+    }
+    if (t.size() != 3)
+      throw py::value_error("planner['exploration']: expected (start, end, half_life), three numbers, got " +
+                            becca_bindings::repr_of(d["exploration"]));
     c.planner.exploration = ba::ExplorationSchedule{t[0], t[1], t[2]};
   }
   if (d.contains("discount")) {
@@ -214,18 +228,21 @@ std::optional<becca::Goal<W>> goal_at(const std::shared_ptr<becca_bindings::PyGo
 
 py::object optional_name(const char* name, bool has) { return has ? py::object(py::str(name)) : py::object(py::none()); }
 
-class PyNativeAgent {
+class PyNativeAgent : public std::enable_shared_from_this<PyNativeAgent> {
  public:
   PyNativeAgent(std::int64_t n_bits, const py::handle& command_mask, const py::handle& goal,
                 const py::object& seed, const std::string& preset, const py::object& commands,
                 const py::object& discount_power, const py::object& engine, const py::object& planner,
                 const py::object& context_mask, const py::object& record_view, const py::object& observation_mask,
-                const py::object& hazard)
+                const py::object& hazard, const py::object& learned_context, const py::object& learned_within,
+                const py::object& coarse_record_view, const py::object& goal_replay)
       : n_bits_(becca_bindings::checked_n_bits(n_bits)) {
     std::optional<std::uint64_t> s;
     if (!seed.is_none()) {
       if (!becca_bindings::is_python_int(seed) || seed.cast<py::int_>() < py::int_(0))
         throw py::value_error("seed: expected an int >= 0 or None, got " + becca_bindings::repr_of(seed));
+      if (seed.cast<py::int_>() >= py::int_(py::module_::import("builtins").attr("pow")(2, 64)))
+        throw py::value_error("seed: expected an int from 0 to 2**64 - 1 or None, got " + becca_bindings::repr_of(seed));
       s = seed.cast<std::uint64_t>();
     }
     ba::AgentConfig config = preset_or_error(preset);
@@ -245,7 +262,37 @@ class PyNativeAgent {
       if (group == &engine) apply_engine(config, group->cast<py::dict>());
       else apply_planner(config, group->cast<py::dict>());
     }
-    if (!discount_power.is_none()) config.planner.discount_power = discount_power.cast<std::vector<double>>();
+    if (!discount_power.is_none()) {
+      try {
+        config.planner.discount_power = discount_power.cast<std::vector<double>>();
+      } catch (const py::cast_error&) {
+        throw py::type_error("discount_power: expected a list of 17 floats or None, got " +
+                             becca_bindings::repr_of(discount_power));
+      }
+    }
+    // The learned parts' rules over the preset's (None keeps the preset's, False turns it off).
+    const auto rule = [](const py::object& value, const char* what) -> std::optional<py::dict> {
+      if (py::isinstance<py::bool_>(value) && !value.cast<bool>()) return std::nullopt;
+      if (!py::isinstance<py::dict>(value))
+        throw py::value_error(std::string(what) + ": expected a dict, False or None, got " + becca_bindings::repr_of(value));
+      return value.cast<py::dict>();
+    };
+    if (!learned_context.is_none()) {
+      const auto d = rule(learned_context, "learned_context");
+      config.learned_context.reset();
+      if (d) config.learned_context = becca_bindings::learned_config_of(*d);
+    }
+    config.learned_within = mask_or_none(learned_within, n_bits_, "learned_context['within']");
+    if (!coarse_record_view.is_none()) {
+      const auto d = rule(coarse_record_view, "coarse_record_view");
+      config.coarse_record_view.reset();
+      if (d) config.coarse_record_view = becca_bindings::coarse_rule_from_dict(*d);
+    }
+    if (!goal_replay.is_none()) {
+      const auto d = rule(goal_replay, "goal_replay");
+      config.goal_replay.reset();
+      if (d) config.goal_replay = becca_bindings::goal_replay_config_of(*d);
+    }
     config.context_mask = mask_or_none(context_mask, n_bits_, "context_mask");
     config.record_view = mask_or_none(record_view, n_bits_, "record_view");
     config.observation_mask = mask_or_none(observation_mask, n_bits_, "observation_mask");
@@ -390,6 +437,214 @@ class PyNativeAgent {
     return visit([](const auto& a) { return config_dict(a.config()); });
   }
 
+  // The Agent's engine as a bc.Engine: a view that keeps this Agent alive and shares its lock.
+  std::shared_ptr<becca_bindings::PyEngine> engine() {
+    return std::visit(
+        [&](auto& a) {
+          constexpr std::size_t W = std::decay_t<decltype(*a)>::width;
+          becca_bindings::EngineSlot<W> slot{shared_from_this(), &a->engine(), &mutex_};
+          return std::make_shared<becca_bindings::PyEngine>(becca_bindings::PyEngine{std::move(slot)});
+        },
+        agent_);
+  }
+
+  // Replace the engine by `engine`'s (of this Agent's n_bits; an engine read from a file, or one
+  // a test built): its content is copied in, and `engine` itself becomes a view of the Agent's
+  // engine, so whoever holds it sees and changes the engine the Agent learns with (as with the
+  // Python Agent, whose engine it would have become).
+  void set_engine(becca_bindings::PyEngine& engine) {
+    if (engine.n_bits() != n_bits_)
+      throw py::value_error("engine: has " + std::to_string(engine.n_bits()) + " bits per state, the agent " +
+                            std::to_string(n_bits_));
+    std::visit(
+        [&](auto& a) {
+          using E = std::decay_t<decltype(a->engine())>;
+          std::optional<E> copy;
+          engine.visit([&](const auto& slot) {
+            if constexpr (std::is_same_v<std::decay_t<decltype(slot.engine())>, E>) {
+              becca_bindings::Locked lock(slot.mutex());
+              copy.emplace(slot.engine());
+            }
+          });
+          if (!copy) throw py::value_error("engine: a state width other than the agent's");
+          constexpr std::size_t W = std::decay_t<decltype(*a)>::width;
+          {
+            becca_bindings::Locked lock(mutex_);
+            a->set_engine(std::move(*copy));
+          }
+          engine.slot = becca_bindings::EngineSlot<W>{shared_from_this(), &a->engine(), &mutex_};
+        },
+        agent_);
+  }
+
+  // The goal, the hazard and the counters as saved (bc.Agent.set_state): no goal change's effects.
+  void restore(const py::handle& goal, const py::handle& hazard, std::uint64_t steps, std::uint64_t projections_added,
+               const py::object& last_event) {
+    const auto g = goal.is_none() ? nullptr : becca_bindings::as_goal(goal);
+    const auto h = hazard.is_none() ? nullptr : becca_bindings::as_goal(hazard);
+    std::optional<becca::Event> event;
+    if (!last_event.is_none()) {
+      const std::string name = last_event.cast<std::string>();
+      for (const becca::Event e : {becca::Event::none, becca::Event::stored, becca::Event::following,
+                                   becca::Event::success, becca::Event::failure, becca::Event::hazard})
+        if (name == becca::event_name(e)) event = e;
+      if (!event) throw py::value_error("last_event: not an engine event: " + name);
+    }
+    becca_bindings::Locked lock(mutex_);
+    std::visit(
+        [&](auto& a) {
+          constexpr std::size_t W = std::decay_t<decltype(*a)>::width;
+          a->restore(goal_at<W>(g, n_bits_, "goal"), goal_at<W>(h, n_bits_, "hazard"), steps, projections_added, event);
+        },
+        agent_);
+  }
+
+  // The Planner's state, as bc.Planner.get_state returns it, and its set_state.
+  py::dict planner_state() const {
+    becca_bindings::Locked lock(mutex_);
+    return visit([&](const auto& a) {
+      const auto& subgoal = a.planner().subgoal();
+      py::object masks = py::none();
+      if (subgoal) masks = becca_bindings::states_to_numpy(subgoal->masks(), n_bits_);
+      return becca_bindings::planner_state_dict(a.planner().state(), masks);
+    });
+  }
+
+  void set_planner_state(std::uint64_t steps, const std::optional<std::string>& last_decision,
+                         const std::optional<std::uint64_t>& last_plan_id, const py::object& subgoal,
+                         const std::vector<std::uint64_t>& chain_rest, std::uint64_t chain_final_steps,
+                         std::uint64_t chains_started, std::uint64_t junctions_reached, std::uint64_t follow_steps,
+                         std::uint64_t replans, std::uint64_t empty_searches, std::uint64_t skip_searches,
+                         std::uint64_t next_search) {
+    const ba::PlannerState st = becca_bindings::planner_state_of(
+        steps, last_decision, last_plan_id, chain_rest, chain_final_steps, chains_started, junctions_reached,
+        follow_steps, replans, empty_searches, skip_searches, next_search);
+    const auto g = subgoal.is_none() ? nullptr : becca_bindings::as_goal(subgoal);
+    becca_bindings::Locked lock(mutex_);
+    std::visit(
+        [&](auto& a) {
+          constexpr std::size_t W = std::decay_t<decltype(*a)>::width;
+          a->mutable_planner().set_state(st, goal_at<W>(g, n_bits_, "subgoal"));
+        },
+        agent_);
+  }
+
+  py::object subgoal() const {
+    becca_bindings::Locked lock(mutex_);
+    return visit([&](const auto& a) { return goal_object(a.planner().subgoal()); });
+  }
+  py::tuple chain_rest() const {
+    becca_bindings::Locked lock(mutex_);
+    return visit([&](const auto& a) { return becca_bindings::ids_tuple(a.planner().state().chain_rest); });
+  }
+  void drop_chain() {
+    becca_bindings::Locked lock(mutex_);
+    std::visit([](auto& a) { a->mutable_planner().drop_chain(); }, agent_);
+  }
+  void reset_planner() {
+    becca_bindings::Locked lock(mutex_);
+    std::visit([](auto& a) { a->mutable_planner().reset(); }, agent_);
+  }
+  void set_exploration(double start, double end, double half_life) {
+    becca_bindings::Locked lock(mutex_);
+    std::visit([&](auto& a) { a->mutable_planner().set_exploration(ba::ExplorationSchedule{start, end, half_life}); },
+               agent_);
+  }
+  std::size_t cached_sequences() const {
+    becca_bindings::Locked lock(mutex_);
+    return visit([](const auto& a) { return a.planner().cached_sequences(); });
+  }
+  std::vector<double> discount_power() const {
+    becca_bindings::Locked lock(mutex_);
+    return visit([](const auto& a) { return a.planner().discount_power(); });
+  }
+
+  // A part's saved state as an opaque C++ value (for the Python part object's _restore), by the
+  // agent file's part name; "coarse_record_view" gives the coarse view's held flag. None: off.
+  py::object saved(const std::string& name) const {
+    becca_bindings::Locked lock(mutex_);
+    return visit([&](const auto& a) -> py::object {
+      if (name == "bit_statistics") return a.bit_statistics() ? py::cast(a.bit_statistics()->saved()) : py::none();
+      if (name == "co_activation") return a.co_activation() ? py::cast(a.co_activation()->saved()) : py::none();
+      if (name == "learned_projection")
+        return a.learned_projection() ? py::cast(a.learned_projection()->saved()) : py::none();
+      if (name == "goal_replay") {
+        if (!a.goal_replay()) return py::none();
+        const bool held = a.coarse_record_view() != nullptr && a.coarse_record_view()->held();
+        return py::cast(a.goal_replay()->saved(held));
+      }
+      if (name == "coarse_record_view")
+        return a.coarse_record_view() ? py::object(py::bool_(a.coarse_record_view()->held())) : py::none();
+      throw py::value_error("part: unknown name '" + name + "'");
+    });
+  }
+
+  // Restore a part from an opaque saved state (a Python part object's _saved, which checked it).
+  void restore_part(const std::string& name, const py::object& value) {
+    becca_bindings::Locked lock(mutex_);
+    std::visit(
+        [&](auto& a) {
+          const auto missing = [&]() { throw py::value_error("part '" + name + "': this agent has none"); };
+          if (name == "bit_statistics") {
+            auto* p = a->mutable_bit_statistics();
+            if (!p) missing();
+            p->restore(value.cast<const becca::BitStatisticsState&>());
+          } else if (name == "co_activation") {
+            auto* p = a->mutable_co_activation();
+            if (!p) missing();
+            p->restore(value.cast<const becca::CoActivationState&>());
+          } else if (name == "learned_projection") {
+            auto* p = a->mutable_learned_projection();
+            if (!p) missing();
+            p->restore(value.cast<const ba::LearnedProjectionState&>());
+          } else if (name == "goal_replay") {
+            auto* p = a->mutable_goal_replay();
+            if (!p) missing();
+            const auto& saved = value.cast<const ba::GoalReplayState&>();
+            auto* coarse = a->mutable_coarse_record_view();
+            p->restore(saved, coarse != nullptr);
+            if (coarse != nullptr) coarse->set_held(saved.coarse_held);
+          } else if (name == "coarse_record_view") {
+            auto* p = a->mutable_coarse_record_view();
+            if (!p) missing();
+            p->set_held(value.cast<bool>());
+          } else {
+            throw py::value_error("part: unknown name '" + name + "'");
+          }
+        },
+        agent_);
+  }
+
+  // Replace the action set (rows of n_bits with only command bits set; bc.Agent.commands's setter).
+  void set_commands(const py::handle& commands) {
+    auto rows = py::array_t<bool, py::array::c_style | py::array::forcecast>::ensure(commands);
+    if (!rows || rows.ndim() != 2 || static_cast<std::size_t>(rows.shape(1)) != n_bits_ || rows.shape(0) < 1)
+      throw py::value_error("commands: expected a bool array (n_commands >= 1, " + std::to_string(n_bits_) + ")");
+    becca_bindings::Locked lock(mutex_);
+    std::visit(
+        [&](auto& a) {
+          constexpr std::size_t W = std::decay_t<decltype(*a)>::width;
+          std::vector<becca::State<W>> out(static_cast<std::size_t>(rows.shape(0)));
+          for (py::ssize_t i = 0; i < rows.shape(0); ++i)
+            for (std::size_t b = 0; b < n_bits_; ++b)
+              if (rows.at(i, static_cast<py::ssize_t>(b))) out[static_cast<std::size_t>(i)].set(b);
+          a->set_commands(std::move(out));
+        },
+        agent_);
+  }
+
+  void set_max_goals(std::int64_t n) {
+    if (n < 1) throw py::value_error("learned_projection: MAX_GOALS must be an int >= 1");
+    becca_bindings::Locked lock(mutex_);
+    std::visit(
+        [&](auto& a) {
+          auto* p = a->mutable_learned_projection();
+          if (!p) throw py::value_error("learned_projection: this agent has none");
+          p->set_max_goals(static_cast<std::size_t>(n));
+        },
+        agent_);
+  }
+
  private:
   std::size_t n_bits_;
   AnyAgent agent_;
@@ -400,10 +655,20 @@ class PyNativeAgent {
 
 }  // namespace
 
+// The parts' saved states, opaque to Python: they pass between the C++ Agent and the Python part
+// objects (_saved / _restore), whose get_state / set_state give and check the dicts. Registered
+// before the parts' classes, whose signatures name them.
+void bind_saved_states(py::module_& m) {
+  py::class_<becca::BitStatisticsState>(m, "_SavedBitStatistics", "A BitStatistics' saved state (opaque).");
+  py::class_<becca::CoActivationState>(m, "_SavedCoActivation", "A CoActivation's saved state (opaque).");
+  py::class_<ba::LearnedProjectionState>(m, "_SavedLearnedProjection", "A LearnedProjection's saved state (opaque).");
+  py::class_<ba::GoalReplayState>(m, "_SavedGoalReplay", "A GoalReplay's saved state (opaque).");
+}
+
 void bind_agent(py::module_& m) {
   using becca_bindings::checked;
   constexpr const char* kName = "NativeAgent";
-  py::class_<PyNativeAgent> c(
+  py::class_<PyNativeAgent, std::shared_ptr<PyNativeAgent>> c(
       m, "NativeAgent",
       "The S-Learning Agent in C++ (becca::agent::Agent, cpp/include/becca/agent/agent.hpp): the step, the goal\n"
       "and the reset of bc.Agent with its built-in Planner, for a preset (\"learned\", the default, or \"paper\").\n"
@@ -411,12 +676,15 @@ void bind_agent(py::module_& m) {
       "returns (tests/python/agent/test_native_agent.py). Saving, pickling and other Planners are bc.Agent's.");
   c.def(py::init<std::int64_t, const py::handle&, const py::handle&, const py::object&, const std::string&,
                     const py::object&, const py::object&, const py::object&, const py::object&, const py::object&,
-                    const py::object&, const py::object&, const py::object&>(),
+                    const py::object&, const py::object&, const py::object&, const py::object&, const py::object&,
+                    const py::object&, const py::object&>(),
            py::arg("n_bits"), py::arg("command_mask"), py::arg("goal"), py::arg("seed") = py::none(),
            py::arg("preset") = "learned", py::arg("commands") = py::none(), py::arg("discount_power") = py::none(),
            py::kw_only(), py::arg("engine") = py::none(), py::arg("planner") = py::none(),
            py::arg("context_mask") = py::none(), py::arg("record_view") = py::none(),
            py::arg("observation_mask") = py::none(), py::arg("hazard") = py::none(),
+           py::arg("learned_context") = py::none(), py::arg("learned_within") = py::none(),
+           py::arg("coarse_record_view") = py::none(), py::arg("goal_replay") = py::none(),
            "n_bits: 1..MAX_BITS; command_mask: bool (n_bits,); goal: a bc.Goal or masks; seed: int >= 0 (numpy's\n"
            "default_rng(seed) stream) or None; preset: \"learned\" (also \"default\", \"auto\") or \"paper\";\n"
            "commands: the action set (n_commands, n_bits) or None (the no-op and each command bit);\n"
@@ -424,8 +692,9 @@ void bind_agent(py::module_& m) {
            "or None. Keywords over the preset: engine, planner (dicts of bc.Agent's engine and Planner parameters;\n"
            "record_view needs engine={'record': True}; a planner discount drops the preset's NumPy table),\n"
            "context_mask, record_view, observation_mask (bool masks of n_bits, or None); hazard: the states to\n"
-           "avoid (a bc.Goal or masks, or None; goal may then be None). ValueError naming the parameter for bad\n"
-           "input.")
+           "avoid (a bc.Goal or masks, or None; goal may then be None); learned_context, coarse_record_view,\n"
+           "goal_replay: the parts' rules (dicts as bc.Agent checks them), False (off) or None (the preset's);\n"
+           "learned_within: learned_context's within mask or None. ValueError naming the parameter for bad input.")
       .def("step", checked(kName, &PyNativeAgent::step), py::arg("state"),
            "One step: observe state (bool, n_bits), learn, plan; returns the command (a new bool array).")
       .def_property("goal", checked(kName, &PyNativeAgent::goal),
@@ -460,6 +729,42 @@ void bind_agent(py::module_& m) {
       .def_property_readonly("config", checked(kName, &PyNativeAgent::config),
                              "The configuration in effect (engine, recording, planner, learned_context,\n"
                              "coarse_record_view, goal_replay), as a dict.")
+      .def_property("engine", checked(kName, &PyNativeAgent::engine),
+                    py::cpp_function(checked(kName, &PyNativeAgent::set_engine), py::is_method(c), py::arg("engine")),
+                    "The Agent's engine: a bc.Engine that is a view of it (live; it keeps the Agent alive and\n"
+                    "shares its lock). Setting a bc.Engine of the same n_bits copies it in (the Planner's caches\n"
+                    "restart).")
+      .def("restore", checked(kName, &PyNativeAgent::restore), py::arg("goal"), py::arg("hazard"), py::arg("steps"),
+           py::arg("projections_added"), py::arg("last_event"),
+           "Put back the goal, the hazard and the counters as saved (bc.Agent.set_state): nothing is cancelled.")
+      .def("planner_state", checked(kName, &PyNativeAgent::planner_state),
+           "The Planner's state as bc.Planner.get_state returns it.")
+      .def("set_planner_state", checked(kName, &PyNativeAgent::set_planner_state), py::kw_only(), py::arg("steps"),
+           py::arg("last_decision"), py::arg("last_plan_id"), py::arg("subgoal"), py::arg("chain_rest"),
+           py::arg("chain_final_steps"), py::arg("chains_started"), py::arg("junctions_reached"),
+           py::arg("follow_steps"), py::arg("replans"), py::arg("empty_searches"), py::arg("skip_searches"),
+           py::arg("next_search"), "Restore the Planner's state (bc.Planner.set_state's fields).")
+      .def_property_readonly("subgoal", checked(kName, &PyNativeAgent::subgoal),
+                             "The Planner's sub-goal on a chain segment (a new bc.Goal), or None.")
+      .def_property_readonly("chain_rest", checked(kName, &PyNativeAgent::chain_rest),
+                             "Ids of the chain's sequences still to come (a tuple).")
+      .def("drop_chain", checked(kName, &PyNativeAgent::drop_chain), "The Planner's drop_chain.")
+      .def("reset_planner", checked(kName, &PyNativeAgent::reset_planner), "The Planner's reset alone.")
+      .def("set_exploration", checked(kName, &PyNativeAgent::set_exploration), py::arg("start"), py::arg("end"),
+           py::arg("half_life"), "Replace the Planner's exploration schedule (the clock is kept).")
+      .def_property_readonly("cached_sequences", checked(kName, &PyNativeAgent::cached_sequences),
+                             "Sequences whose copy the Planner holds.")
+      .def_property_readonly("discount_power", checked(kName, &PyNativeAgent::discount_power),
+                             "The Planner's discount table, discount ** (k - 1) for k = 0..16.")
+      .def("_saved", checked(kName, &PyNativeAgent::saved), py::arg("name"),
+           "A part's saved state, opaque (bit_statistics, co_activation, learned_projection, goal_replay;\n"
+           "coarse_record_view: its held flag), or None when the part is off.")
+      .def("_restore", checked(kName, &PyNativeAgent::restore_part), py::arg("name"), py::arg("saved"),
+           "Restore a part from an opaque saved state (a Python part object's _saved).")
+      .def("set_commands", checked(kName, &PyNativeAgent::set_commands), py::arg("commands"),
+           "Replace the action set (bool (n_commands >= 1, n_bits), only command bits; ValueError otherwise).")
+      .def("_set_max_goals", checked(kName, &PyNativeAgent::set_max_goals), py::arg("n"),
+           "The learned projection's MAX_GOALS.")
       .def_static(
           "preset_config", [](const std::string& name) { return config_dict(preset_or_error(name)); },
           py::arg("name"), "A preset's configuration (AgentConfig::paper() / learned()), as the config dict.");

@@ -219,6 +219,9 @@ void bind_bit_statistics(py::module_& m) {
            "The bits set in at least min_intervals goal intervals and set throughout at least min_share of\n"
            "them (bool array): bits that change between goals but not within them (docs/algorithm.md,\n"
            "\"Slow bits\").")
+      .def("_saved", checked("BitStatistics", &PyBitStatistics::saved), "The saved state (an opaque C++ value).")
+      .def("_restore", checked("BitStatistics", &PyBitStatistics::restore), py::arg("saved"),
+           "Restores an opaque saved state (from _saved or bc.NativeAgent._saved).")
       .def("get_state", checked("BitStatistics", &PyBitStatistics::get_state), "The counts as a dict (for set_state, e.g. in a saved agent).")
       .def("set_state", checked("BitStatistics", &PyBitStatistics::set_state), py::arg("state"),
            "Restores counts written by get_state. Raises ValueError on a mismatch.")
@@ -288,6 +291,9 @@ void bind_bit_statistics(py::module_& m) {
            "that exactly one was set in every state (the bins of one sensor). Found by an exact depth-first\n"
            "search (most counted bits first) of at most node_budget nodes. All False also when `bit` was never\n"
            "seen or is in `exclude`. Raises IndexError for a bit outside 0..n_bits-1.")
+      .def("_saved", checked("CoActivation", &PyCoActivation::saved), "The saved state (an opaque C++ value).")
+      .def("_restore", checked("CoActivation", &PyCoActivation::restore), py::arg("saved"),
+           "Restores an opaque saved state (from _saved or bc.NativeAgent._saved).")
       .def("get_state", checked("CoActivation", &PyCoActivation::get_state), "The counts as a dict (for set_state, e.g. in a saved agent).")
       .def("set_state", checked("CoActivation", &PyCoActivation::set_state), py::arg("state"),
            "Restores counts written by get_state. Raises ValueError on a mismatch or inconsistent counts.")

@@ -437,7 +437,7 @@ void bind_engine(py::module_& m) {
       .def_property_readonly("library", held([](P& e) {
                                return e.visit([](const auto& s) {
                                  constexpr std::size_t W = width_of_v<decltype(s)>;
-                                 LibraryView<W> view{s.guarded, &s.guarded->value.library(), &s.guarded->mutex};
+                                 LibraryView<W> view{s.owner, &s.engine().library(), &s.mutex()};
                                  return std::make_shared<PyLibrary>(PyLibrary{std::move(view)});
                                });
                              }),

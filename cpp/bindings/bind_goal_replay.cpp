@@ -22,6 +22,7 @@
 #include "py_co_activation.hpp"
 #include "py_coarse_record_view.hpp"
 #include "rule.hpp"
+#include "agent_rules.hpp"
 #include "saved_conversion.hpp"
 #include "state_conversion.hpp"
 
@@ -49,20 +50,6 @@ py::dict to_dict(const GoalReplayConfig& c) {
   return d;
 }
 
-GoalReplayConfig from_dict(const py::dict& value) {
-  using namespace becca_bindings;
-  refuse_unknown_keys(kKeyword, value, {"history", "node_budget", "set_view", "hold_view", "scoped"});
-  GoalReplayConfig c;
-  if (value.contains("history"))
-    c.history = rule_int(kKeyword, "history", value["history"], 1, GoalReplayConfig::kMaxHistory);
-  if (value.contains("node_budget")) c.node_budget = rule_int(kKeyword, "node_budget", value["node_budget"], 1, 2147483647);
-  if (value.contains("set_view")) c.set_view = rule_bool(kKeyword, "set_view", value["set_view"]);
-  if (value.contains("hold_view")) c.hold_view = rule_bool(kKeyword, "hold_view", value["hold_view"]);
-  if (value.contains("scoped")) c.scoped = rule_bool(kKeyword, "scoped", value["scoped"]);
-  c.validate();
-  return c;
-}
-
 bool is_bool_flag(const py::handle& v) {
   static const py::handle bool_ = py::object(py::module_::import("numpy").attr("bool_")).release();
   return py::isinstance<py::bool_>(v) || py::isinstance(v, bool_);
@@ -71,7 +58,7 @@ bool is_bool_flag(const py::handle& v) {
 class PyGoalReplay {
  public:
   PyGoalReplay(const py::dict& rule, std::int64_t n_bits, const py::handle& command_mask, const py::object& coarse)
-      : core_(from_dict(rule), becca_bindings::checked_n_bits(n_bits),
+      : core_(becca_bindings::goal_replay_config_of(rule), becca_bindings::checked_n_bits(n_bits),
               becca_bindings::to_bitset<kMaxBits>(command_mask, becca_bindings::checked_n_bits(n_bits), "command_mask"),
               coarse.is_none()) {
     coarse_object_ = coarse;
@@ -175,6 +162,18 @@ class PyGoalReplay {
       std::scoped_lock lock(counts_->mutex(), slot.mutex());
       return core_.on_goal(counts_->core(), masks, slot.engine(), coarse_ ? &coarse_->core_mut() : nullptr);
     });
+  }
+
+  // The saved state itself (its own counts apart), to and from the C++ Agent's replay (bc.Agent's
+  // native path); restore() also sets the coarse view's held flag, as set_state does.
+  becca::agent::GoalReplayState saved() const {
+    becca_bindings::Locked lock(counts_->mutex());
+    return core_.saved(coarse_ != nullptr && coarse_->core().held());
+  }
+  void restore(const becca::agent::GoalReplayState& saved) {
+    becca_bindings::Locked lock(counts_->mutex());
+    core_.restore(saved, coarse_ != nullptr);
+    if (coarse_ != nullptr) coarse_->core_mut().set_held(saved.coarse_held);
   }
 
   // The saved state (becca::agent::GoalReplayState) as the dict the agent file holds.
@@ -334,7 +333,7 @@ void bind_goal_replay(py::module_& m) {
         "otherwise); coarse: the CoarseRecordingView whose counts it shares and holds (None: own counts).")
       .def_static("default_rule", [] { return to_dict(GoalReplayConfig{}); },
                   "The rule's keys and defaults (the \"learned\" preset's rule, GOAL_REPLAY), as a dict.")
-      .def_static("checked_rule", [](const py::dict& value) { return to_dict(from_dict(value)); }, py::arg("rule"),
+      .def_static("checked_rule", [](const py::dict& value) { return to_dict(becca_bindings::goal_replay_config_of(value)); }, py::arg("rule"),
                   "`rule` over default_rule(), checked (ValueError naming the key), as a new dict.")
       .def_property_readonly("rule", checked(kName, &PyGoalReplay::rule), "The rule in effect (a new dict).")
       .def_property_readonly("n_bits", checked(kName, [](const PyGoalReplay& r) { return r.core().n_bits(); }), "Bits per state.")
@@ -362,6 +361,9 @@ void bind_goal_replay(py::module_& m) {
            "counts alone), a bool array.")
       .def("on_goal", checked(kName, &PyGoalReplay::on_goal), py::arg("goal"), py::arg("engine"),
            "The replay for a new goal (a Goal); returns the number of windows added.")
+      .def("_saved", checked(kName, &PyGoalReplay::saved), "The saved state (an opaque C++ value; its own counts apart).")
+      .def("_restore", checked(kName, &PyGoalReplay::restore), py::arg("saved"),
+           "Restores an opaque saved state (from _saved or bc.NativeAgent._saved).")
       .def("get_state", checked(kName, &PyGoalReplay::get_state),
            "The kept states (oldest first, packed as numpy.packbits(axis=1)), their flags, seen, next_starts,\n"
            "view, coarse_held, reached, goal_reached and, with own counts, the counts.")

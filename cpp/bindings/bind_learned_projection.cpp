@@ -24,6 +24,7 @@
 #include "common.hpp"
 #include "library.hpp"
 #include "py_bit_statistics.hpp"
+#include "agent_rules.hpp"
 #include "rule.hpp"
 #include "saved_conversion.hpp"
 #include "state_conversion.hpp"
@@ -91,22 +92,6 @@ py::dict checked_rule(const py::dict& value) {
   rule["narrow_after"] = becca_bindings::rule_int(kKeyword, "narrow_after", rule["narrow_after"], 0, kMaxCount,
                                                   "from 0 (off) to 2,147,483,647");
   return rule;
-}
-
-LearnedContextConfig config_of(const py::dict& rule) {
-  LearnedContextConfig c;
-  c.min_frequency = rule["min_frequency"].cast<double>();
-  c.min_recurrence = rule["min_recurrence"].cast<double>();
-  c.min_lift = rule["min_lift"].cast<double>();
-  c.by_lift = rule["by_lift"].cast<bool>();
-  c.tails_on_success = rule["tails_on_success"].cast<bool>();
-  c.erase_loops = rule["erase_loops"].cast<bool>();
-  if (rule.contains("max_frequency")) c.max_frequency = rule["max_frequency"].cast<double>();
-  c.per_goal = rule["per_goal"].cast<bool>();
-  c.narrow_after = rule["narrow_after"].cast<std::int64_t>();
-  c.narrow_slow = rule["narrow_slow"].cast<bool>();
-  c.validate();
-  return c;
 }
 
 std::string error(const std::string& what) { return std::string(kOwner) + ": " + what; }
@@ -228,6 +213,16 @@ class PyLearnedProjection {
     core_.on_goal(statistics_->stats_mut(), old_states, new_states);
   }
 
+  // The saved state itself, to and from the C++ Agent's projection (bc.Agent's native path).
+  becca::agent::LearnedProjectionState saved() const {
+    becca_bindings::Locked lock(statistics_->mutex());
+    return core_.saved();
+  }
+  void restore(const becca::agent::LearnedProjectionState& saved) {
+    becca_bindings::Locked lock(statistics_->mutex());
+    core_.restore(saved);
+  }
+
   // The saved state (becca::agent::LearnedProjectionState) as the dict the agent file holds.
   py::dict get_state() const {
     becca::agent::LearnedProjectionState saved;
@@ -302,7 +297,7 @@ class PyLearnedProjection {
     std::optional<State> within;
     if (rule.contains("within") && !rule["within"].is_none())
       within = becca_bindings::to_bitset<kMaxBits>(rule["within"], n, "learned_context['within']");
-    return Core(config_of(rule), n, commands, within);
+    return Core(becca_bindings::learned_config_of(rule), n, commands, within);
   }
 
   py::array_t<bool> within_array() const {
@@ -435,6 +430,9 @@ void bind_learned_projection(py::module_& m) {
       .def("on_goal", checked(kName, &PyLearnedProjection::on_goal), py::arg("old_masks"), py::arg("new_masks"),
            "The goal changed (bool masks (k, n_bits)): with per_goal, the goal-history counts switch to the new\n"
            "goal's.")
+      .def("_saved", checked(kName, &PyLearnedProjection::saved), "The saved state (an opaque C++ value).")
+      .def("_restore", checked(kName, &PyLearnedProjection::restore), py::arg("saved"),
+           "Restores an opaque saved state (from _saved or bc.NativeAgent._saved).")
       .def("get_state", checked(kName, &PyLearnedProjection::get_state),
            "The goals set aside (masks packed as numpy.packbits(axis=1), goal_states, goal_counts), oldest first,\n"
            "and with narrow_after the narrowing (plans, successes, starts packed, followed, narrowed).")

@@ -31,6 +31,7 @@
 #include "common.hpp"
 #include "goal.hpp"
 #include "library.hpp"
+#include "planner_state.hpp"
 #include "state_conversion.hpp"
 
 namespace py = pybind11;
@@ -161,20 +162,6 @@ py::object row_object(PlannerSlot<W>& s, const becca::State<W>& command, std::si
   return s.rows.emplace(command, std::move(row)).first->second;
 }
 
-py::object optional_int(const std::optional<std::uint64_t>& v) {
-  return v ? py::object(py::int_(*v)) : py::object(py::none());
-}
-
-py::object kind_object(const std::optional<ba::DecisionKind>& kind) {
-  return kind ? py::object(py::str(ba::decision_name(*kind))) : py::object(py::none());
-}
-
-py::tuple ids_tuple(const std::vector<std::uint64_t>& ids) {
-  py::tuple out(ids.size());
-  for (std::size_t i = 0; i < ids.size(); ++i) out[i] = py::int_(ids[i]);
-  return out;
-}
-
 template <std::size_t W>
 py::object make_goal_object(const becca::Goal<W>& goal, std::size_t n_bits) {
   return py::cast(std::make_shared<PyGoal>(states_to_numpy<W>(goal.masks(), n_bits)));
@@ -246,24 +233,8 @@ py::object choose(PyPlanner& p, const py::object& engine_obj, const py::handle& 
 py::dict get_state(PyPlanner& p) {
   Locked lock(p.mutex);
   return p.visit([&](auto& s) {
-    const ba::PlannerState& st = s.planner.state();
-    py::dict d;
-    d["steps"] = py::int_(st.steps);
-    d["last_decision"] = kind_object(st.last_decision);
-    d["last_plan_id"] = optional_int(st.last_plan_id);
-    d["subgoal"] = p.subgoal_obj.is_none() ? py::object(py::none()) : p.subgoal_obj.attr("masks");
-    py::list rest;
-    for (const auto id : st.chain_rest) rest.append(py::int_(id));
-    d["chain_rest"] = rest;
-    d["chain_final_steps"] = py::int_(st.chain_final_steps);
-    d["chains_started"] = py::int_(st.chains_started);
-    d["junctions_reached"] = py::int_(st.junctions_reached);
-    d["follow_steps"] = py::int_(st.follow_steps);
-    d["replans"] = py::int_(st.replans);
-    d["empty_searches"] = py::int_(st.empty_searches);
-    d["skip_searches"] = py::int_(st.skip_searches);
-    d["next_search"] = py::int_(st.next_search);
-    return d;
+    return planner_state_dict(s.planner.state(),
+                              p.subgoal_obj.is_none() ? py::object(py::none()) : p.subgoal_obj.attr("masks"));
   });
 }
 
@@ -274,19 +245,9 @@ void set_state(PyPlanner& p, std::uint64_t steps, const std::optional<std::strin
                std::uint64_t replans, std::uint64_t empty_searches, std::uint64_t skip_searches,
                std::uint64_t next_search) {
   Locked lock(p.mutex);
-  ba::PlannerState st;
-  st.steps = steps;
-  if (last_decision) st.last_decision = ba::decision_kind(*last_decision);
-  st.last_plan_id = last_plan_id;
-  st.chain_rest = chain_rest;
-  st.chain_final_steps = chain_final_steps;
-  st.chains_started = chains_started;
-  st.junctions_reached = junctions_reached;
-  st.follow_steps = follow_steps;
-  st.replans = replans;
-  st.empty_searches = empty_searches;
-  st.skip_searches = skip_searches;
-  st.next_search = next_search;
+  const ba::PlannerState st =
+      planner_state_of(steps, last_decision, last_plan_id, chain_rest, chain_final_steps, chains_started,
+                       junctions_reached, follow_steps, replans, empty_searches, skip_searches, next_search);
   if (subgoal.is_none()) {
     p.visit([&](auto& s) { s.planner.set_state(st, std::nullopt); });
     p.subgoal_obj = py::none();

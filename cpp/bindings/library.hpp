@@ -53,12 +53,16 @@ std::shared_ptr<PyLibrary> wrap_library(becca::SequenceLibrary<W> library) {
   return std::make_shared<PyLibrary>(PyLibrary{std::move(view)});
 }
 
-// An engine and its mutex, shared with the library views it hands out.
+// An engine owned by `owner` (a Guarded engine, or the C++ Agent holding one), sharing its
+// mutex: a bc.Engine made by Python owns its engine; bc.Agent's engine is a view of the C++
+// Agent's, which it keeps alive and whose lock it shares (bind_agent.cpp).
 template <std::size_t W>
 struct EngineSlot {
-  std::shared_ptr<Guarded<becca::Engine<W>>> guarded;
-  becca::Engine<W>& engine() const { return guarded->value; }
-  std::mutex& mutex() const { return guarded->mutex; }
+  std::shared_ptr<void> owner;
+  becca::Engine<W>* engine_ptr;
+  std::mutex* mutex_ptr;
+  becca::Engine<W>& engine() const { return *engine_ptr; }
+  std::mutex& mutex() const { return *mutex_ptr; }
 };
 
 struct PyEngine {
@@ -75,7 +79,9 @@ struct PyEngine {
 
 template <std::size_t W>
 std::shared_ptr<PyEngine> wrap_engine(becca::Engine<W> engine) {
-  return std::make_shared<PyEngine>(PyEngine{EngineSlot<W>{std::make_shared<Guarded<becca::Engine<W>>>(std::move(engine))}});
+  auto owner = std::make_shared<Guarded<becca::Engine<W>>>(std::move(engine));
+  EngineSlot<W> slot{owner, &owner->value, &owner->mutex};
+  return std::make_shared<PyEngine>(PyEngine{std::move(slot)});
 }
 
 }  // namespace becca_bindings

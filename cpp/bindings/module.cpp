@@ -28,6 +28,7 @@ void bind_learned_projection(py::module_& m);    // bind_learned_projection.cpp:
 void bind_goal_replay(py::module_& m);           // bind_goal_replay.cpp: the Agent's goal_replay
 void bind_planner(py::module_& m);      // bind_planner.cpp: Planner, the built-in Planner's rule
 void bind_agent(py::module_& m);        // bind_agent.cpp: NativeAgent, the Agent in C++
+void bind_saved_states(py::module_& m);  // bind_agent.cpp: the parts' saved states, opaque (first: signatures name them)
 
 namespace {
 
@@ -73,6 +74,7 @@ PYBIND11_MODULE(_core, m) {
         PyErr_SetString(PyExc_RuntimeError, e.what());
     }
   });
+  bind_saved_states(m);
   bind_params(m);
   bind_goal(m);
   bind_library(m);

@@ -201,6 +201,16 @@ class PyBitStatistics {
     return d;
   }
 
+  // The saved state itself, to and from the C++ Agent's counts (bc.Agent's native path).
+  becca::BitStatisticsState saved() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return stats_.saved();
+  }
+  void restore(const becca::BitStatisticsState& saved) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stats_.restore(saved);
+  }
+
   // The dict back into a becca::BitStatisticsState (types only: ints, integer and bool
   // arrays); BitStatistics::restore() checks the values.
   void set_state(const py::dict& d) {

@@ -123,6 +123,16 @@ class PyCoActivation {
     return d;
   }
 
+  // The saved state itself, to and from the C++ Agent's counts (bc.Agent's native path).
+  becca::CoActivationState saved() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return counts_.saved();
+  }
+  void restore(const becca::CoActivationState& saved) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    counts_.restore(saved);
+  }
+
   // The dict back into a becca::CoActivationState (types only); CoActivation::restore()
   // checks the values.
   void set_state(const py::dict& d) {

@@ -7,6 +7,50 @@ import numpy
 import numpy.typing
 import typing
 __all__: list[str] = ['ArmBatch', 'ArmParams', 'ArmWorld', 'BitStatistics', 'Chain', 'ChainLimits', 'CoActivation', 'CoarseRecordingView', 'ContextProjection', 'Engine', 'ExplorationSchedule', 'Goal', 'GoalReplay', 'JointRange', 'LearnedProjection', 'LearningParams', 'MAX_BITS', 'MAX_SEQUENCE_LENGTH', 'NativeAgent', 'PCG64Random', 'Plan', 'PlanNarrowing', 'Planner', 'RecordingParams', 'SUBTASK_A', 'SUBTASK_B', 'SequenceInfo', 'SequenceLibrary', 'SimulationError', 'arm_command_increments', 'arm_forward_kinematics', 'arm_hand_positions']
+class _SavedBitStatistics:
+    """
+    A BitStatistics' saved state (opaque).
+    """
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        
+        Reduce for pickle as protocol 2 does, whatever the protocol (0 and 1 would abort).
+        """
+class _SavedCoActivation:
+    """
+    A CoActivation's saved state (opaque).
+    """
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        
+        Reduce for pickle as protocol 2 does, whatever the protocol (0 and 1 would abort).
+        """
+class _SavedLearnedProjection:
+    """
+    A LearnedProjection's saved state (opaque).
+    """
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        
+        Reduce for pickle as protocol 2 does, whatever the protocol (0 and 1 would abort).
+        """
+class _SavedGoalReplay:
+    """
+    A GoalReplay's saved state (opaque).
+    """
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        
+        Reduce for pickle as protocol 2 does, whatever the protocol (0 and 1 would abort).
+        """
 class LearningParams:
     """
     Parameters of the learning rules of a SequenceLibrary or Engine (docs/algorithm.md). The
@@ -879,6 +923,14 @@ class BitStatistics:
         """
     def __repr__(self) -> str:
         ...
+    def _restore(self, saved: _SavedBitStatistics) -> None:
+        """
+        Restores an opaque saved state (from _saved or bc.NativeAgent._saved).
+        """
+    def _saved(self) -> _SavedBitStatistics:
+        """
+        The saved state (an opaque C++ value).
+        """
     def end_interval(self) -> None:
         """
         Ends the current goal interval (the states observed since the last call): each bit set in one of
@@ -1074,6 +1126,14 @@ class CoActivation:
         """
     def __repr__(self) -> str:
         ...
+    def _restore(self, saved: _SavedCoActivation) -> None:
+        """
+        Restores an opaque saved state (from _saved or bc.NativeAgent._saved).
+        """
+    def _saved(self) -> _SavedCoActivation:
+        """
+        The saved state (an opaque C++ value).
+        """
     def coarse_view(self, exclude: typing.Any = None, min_support: typing.SupportsInt | typing.SupportsIndex = 30, max_frequency: typing.SupportsFloat | typing.SupportsIndex = 0.8, require_cover: bool = True) -> numpy.typing.NDArray[numpy.bool]:
         """
         Every bit outside `exclude` (a mask, e.g. the command bits, or None) except the bits that refine a
@@ -1909,6 +1969,14 @@ class LearnedProjection:
         """
     def __repr__(self) -> str:
         ...
+    def _restore(self, saved: _SavedLearnedProjection) -> None:
+        """
+        Restores an opaque saved state (from _saved or bc.NativeAgent._saved).
+        """
+    def _saved(self) -> _SavedLearnedProjection:
+        """
+        The saved state (an opaque C++ value).
+        """
     def after_decision(self, engine: Engine, decision: typing.Any, kind: typing.Any) -> bool:
         """
         narrow_after: learns from the plan the engine has just judged, then notes the plan `decision` starts
@@ -2022,6 +2090,14 @@ class GoalReplay:
         """
     def __repr__(self) -> str:
         ...
+    def _restore(self, saved: _SavedGoalReplay) -> None:
+        """
+        Restores an opaque saved state (from _saved or bc.NativeAgent._saved).
+        """
+    def _saved(self) -> _SavedGoalReplay:
+        """
+        The saved state (an opaque C++ value; its own counts apart).
+        """
     def _was_reached(self, goal: typing.Any) -> bool:
         """
         Whether `goal` (a Goal, its masks in order) is among the goals reached.
@@ -2229,7 +2305,7 @@ class NativeAgent:
         """
         A preset's configuration (AgentConfig::paper() / learned()), as the config dict.
         """
-    def __init__(self, n_bits: typing.SupportsInt | typing.SupportsIndex, command_mask: typing.Any, goal: typing.Any, seed: typing.Any = None, preset: str = 'learned', commands: typing.Any = None, discount_power: typing.Any = None, *, engine: typing.Any = None, planner: typing.Any = None, context_mask: typing.Any = None, record_view: typing.Any = None, observation_mask: typing.Any = None, hazard: typing.Any = None) -> None:
+    def __init__(self, n_bits: typing.SupportsInt | typing.SupportsIndex, command_mask: typing.Any, goal: typing.Any, seed: typing.Any = None, preset: str = 'learned', commands: typing.Any = None, discount_power: typing.Any = None, *, engine: typing.Any = None, planner: typing.Any = None, context_mask: typing.Any = None, record_view: typing.Any = None, observation_mask: typing.Any = None, hazard: typing.Any = None, learned_context: typing.Any = None, learned_within: typing.Any = None, coarse_record_view: typing.Any = None, goal_replay: typing.Any = None) -> None:
         """
         n_bits: 1..MAX_BITS; command_mask: bool (n_bits,); goal: a bc.Goal or masks; seed: int >= 0 (numpy's
         default_rng(seed) stream) or None; preset: "learned" (also "default", "auto") or "paper";
@@ -2238,21 +2314,73 @@ class NativeAgent:
         or None. Keywords over the preset: engine, planner (dicts of bc.Agent's engine and Planner parameters;
         record_view needs engine={'record': True}; a planner discount drops the preset's NumPy table),
         context_mask, record_view, observation_mask (bool masks of n_bits, or None); hazard: the states to
-        avoid (a bc.Goal or masks, or None; goal may then be None). ValueError naming the parameter for bad
-        input.
+        avoid (a bc.Goal or masks, or None; goal may then be None); learned_context, coarse_record_view,
+        goal_replay: the parts' rules (dicts as bc.Agent checks them), False (off) or None (the preset's);
+        learned_within: learned_context's within mask or None. ValueError naming the parameter for bad input.
+        """
+    def _restore(self, name: str, saved: typing.Any) -> None:
+        """
+        Restore a part from an opaque saved state (a Python part object's _saved).
+        """
+    def _saved(self, name: str) -> typing.Any:
+        """
+        A part's saved state, opaque (bit_statistics, co_activation, learned_projection, goal_replay;
+        coarse_record_view: its held flag), or None when the part is off.
+        """
+    def _set_max_goals(self, n: typing.SupportsInt | typing.SupportsIndex) -> None:
+        """
+        The learned projection's MAX_GOALS.
+        """
+    def drop_chain(self) -> None:
+        """
+        The Planner's drop_chain.
         """
     def engine_bytes(self) -> bytes:
         """
         The Agent's engine as the bytes _core.Engine.to_bytes() writes (the engine part of an agent
         file; Engine.from_bytes reads them).
         """
+    def planner_state(self) -> dict:
+        """
+        The Planner's state as bc.Planner.get_state returns it.
+        """
     def reset(self) -> None:
         """
         A new episode (as bc.Agent.reset).
         """
+    def reset_planner(self) -> None:
+        """
+        The Planner's reset alone.
+        """
+    def restore(self, goal: typing.Any, hazard: typing.Any, steps: typing.SupportsInt | typing.SupportsIndex, projections_added: typing.SupportsInt | typing.SupportsIndex, last_event: typing.Any) -> None:
+        """
+        Put back the goal, the hazard and the counters as saved (bc.Agent.set_state): nothing is cancelled.
+        """
+    def set_commands(self, commands: typing.Any) -> None:
+        """
+        Replace the action set (bool (n_commands >= 1, n_bits), only command bits; ValueError otherwise).
+        """
+    def set_exploration(self, start: typing.SupportsFloat | typing.SupportsIndex, end: typing.SupportsFloat | typing.SupportsIndex, half_life: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        """
+        Replace the Planner's exploration schedule (the clock is kept).
+        """
+    def set_planner_state(self, *, steps: typing.SupportsInt | typing.SupportsIndex, last_decision: str | None, last_plan_id: typing.SupportsInt | typing.SupportsIndex | None, subgoal: typing.Any, chain_rest: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], chain_final_steps: typing.SupportsInt | typing.SupportsIndex, chains_started: typing.SupportsInt | typing.SupportsIndex, junctions_reached: typing.SupportsInt | typing.SupportsIndex, follow_steps: typing.SupportsInt | typing.SupportsIndex, replans: typing.SupportsInt | typing.SupportsIndex, empty_searches: typing.SupportsInt | typing.SupportsIndex, skip_searches: typing.SupportsInt | typing.SupportsIndex, next_search: typing.SupportsInt | typing.SupportsIndex) -> None:
+        """
+        Restore the Planner's state (bc.Planner.set_state's fields).
+        """
     def step(self, state: typing.Any) -> numpy.typing.NDArray[numpy.bool]:
         """
         One step: observe state (bool, n_bits), learn, plan; returns the command (a new bool array).
+        """
+    @property
+    def cached_sequences(self) -> int:
+        """
+        Sequences whose copy the Planner holds.
+        """
+    @property
+    def chain_rest(self) -> tuple:
+        """
+        Ids of the chain's sequences still to come (a tuple).
         """
     @property
     def config(self) -> dict:
@@ -2260,6 +2388,21 @@ class NativeAgent:
         The configuration in effect (engine, recording, planner, learned_context,
         coarse_record_view, goal_replay), as a dict.
         """
+    @property
+    def discount_power(self) -> list[float]:
+        """
+        The Planner's discount table, discount ** (k - 1) for k = 0..16.
+        """
+    @property
+    def engine(self) -> Engine:
+        """
+        The Agent's engine: a bc.Engine that is a view of it (live; it keeps the Agent alive and
+        shares its lock). Setting a bc.Engine of the same n_bits copies it in (the Planner's caches
+        restart).
+        """
+    @engine.setter
+    def engine(self, engine: Engine) -> None:
+        ...
     @property
     def goal(self) -> typing.Any:
         """
@@ -2322,6 +2465,11 @@ class NativeAgent:
     def steps(self) -> int:
         """
         Number of step calls.
+        """
+    @property
+    def subgoal(self) -> typing.Any:
+        """
+        The Planner's sub-goal on a chain segment (a new bc.Goal), or None.
         """
 def _write_file(path: typing.Any, data: bytes) -> None:
     """

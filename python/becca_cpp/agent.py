@@ -17,7 +17,7 @@ from typing import Callable, Optional
 
 import numpy as np
 
-from . import _agent_file
+from . import _agent_file, _agent_native
 from ._core import (
     MAX_BITS,
     CoarseRecordingView,
@@ -354,6 +354,8 @@ class Agent:
         # included without further ado): the agent file stores them to rebuild the agent.
         self._init_arguments = {k: v for k, v in locals().items() if k not in ("self", "params", "__class__")}
         self._init_arguments.update(params)
+        self._native = None  # the C++ agent, on the native path (module _agent_native)
+        self._rng_out = None  # the Generator agent.rng handed out on the native path (see rng)
         # One lock serializes the methods that change or read the whole agent (step, the goal,
         # reset, get_state / set_state, to_bytes and so save and pickle), so an agent used from
         # several threads is never saved half-way through a step. Re-entrant: step sets the goal.
@@ -371,13 +373,13 @@ class Agent:
         self._checked_commands = set()  # bytes of bool commands step() has checked (see _is_command)
         if commands is None:
             commands = single_bit_commands(self.command_mask)
-        self.commands = as_commands(commands, self.command_mask)
-        self._valid_commands = self.commands  # validated: a bc.Planner's commands come from these rows
+        self._commands = as_commands(commands, self.command_mask)
+        self._valid_commands = self._commands  # validated: a bc.Planner's commands come from these rows
         if goal_callback is not None and not callable(goal_callback):
             raise ValueError("goal_callback: expected a callable (agent, state) -> goal or None, "
                              f"got {goal_callback!r}")
         self.goal_callback = goal_callback
-        self.projections_added = 0
+        self._projections_added = 0
         self.preset = None  # the for_world preset this agent was made with, if any
 
         # The state transforms (module comment above "class ObservationMask"), each None when off.
@@ -431,12 +433,12 @@ class Agent:
             if not engine_params.setdefault("record", True):
                 raise ValueError("goal_replay: needs continual recording (record=True)")
         self.planner = self._make_planner(planner, planner_params)
-        self.engine = Engine(self.n_bits, **engine_params)
+        self._engine = Engine(self.n_bits, **engine_params)
 
         if seed is not None and (not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or seed < 0):
             raise ValueError(f"seed: expected an int >= 0 or None, got {seed!r}")
         self.seed = seed
-        self.rng = np.random.default_rng(seed)
+        self._rng = np.random.default_rng(seed)
         self._hazard = None if hazard is None else self._as_goal(hazard, "hazard")
         # The bits a hazard tail's first element keeps: all but the command bits.
         self._hazard_view = ~self.command_mask
@@ -444,8 +446,19 @@ class Agent:
         if goal is None and self._hazard is None:
             self._as_goal(goal)  # ValueError: an agent needs a goal, a hazard or both
         self._goal = None if goal is None else self._as_goal(goal)
-        self.last_event = None
-        self.steps = 0
+        self._last_event = None
+        self._steps = 0
+        if self._native_path and _agent_native.runs_native(self.planner, Planner):
+            self._native = _agent_native.make_native(self, engine_params, ENGINE_PARAMS)
+            self._engine = self._native.engine
+            self._views = {name: _agent_native.PartView(self, name, part) for name, part in (
+                ("bit_statistics", None if self._learned is None else self._learned.statistics),
+                ("learned_projection", self._learned), ("co_activation", self._counts()),
+                ("goal_replay", self._goal_replay)) if part is not None}
+
+    # Whether an Agent whose Planner is the built-in one runs in C++ (module _agent_native);
+    # ReferenceAgent sets it False: the Python reference path, whatever the Planner.
+    _native_path = True
 
     def _set_pipeline(self) -> None:
         """The steps step() applies around engine.observe, in the documented order."""
@@ -500,6 +513,138 @@ class Agent:
         (``subgoal``, ``drop_chain``, ``reset``, ``last_decision``); else a bare controller."""
         return isinstance(self.planner, Planner)
 
+    # ------------------------------------------------------------------------------------
+    # The native path (module _agent_native): the C++ agent holds the engine, the Planner's
+    # state, the parts, the random stream and the counters; these read it.
+
+    @property
+    def engine(self):
+        """The S-Learning Engine (a bc.Engine; on the native path a live view of the C++ agent's
+        engine). Setting it to a bc.Engine of n_bits makes that the agent's engine (on the native
+        path its content is copied into the C++ agent and the object becomes a view of it)."""
+        return self._engine
+
+    @engine.setter
+    def engine(self, engine) -> None:
+        with self._lock:
+            if self._native is not None:
+                self._native.engine = engine
+            self._engine = engine
+
+    @property
+    def rng(self) -> np.random.Generator:
+        """The agent's random generator (numpy's, PCG64 unless set otherwise). On the native path
+        the stream is the C++ agent's (the same PCG64 stream): ``agent.rng`` is a Generator on it
+        that stays the agent's until the next :meth:`step`, which takes its draws into account;
+        take ``agent.rng`` again after a step. Settable (native path: a PCG64 Generator)."""
+        native = self._native
+        if native is None:
+            return self._rng
+        if self._rng_out is None:
+            rng = np.random.Generator(np.random.PCG64())
+            rng.bit_generator.state = native.rng_state
+            self._rng_out = rng
+        return self._rng_out
+
+    @rng.setter
+    def rng(self, rng) -> None:
+        native = self._native
+        if native is None:
+            self._rng = rng
+            return
+        if not isinstance(rng, np.random.Generator) or type(rng.bit_generator) is not np.random.PCG64:
+            raise ValueError(f"rng: the agent's built-in Planner draws from a PCG64 stream in C++; expected a "
+                             f"numpy Generator on PCG64, got {rng!r}")
+        native.rng_state = rng.bit_generator.state
+        self._rng_out = rng
+
+    @property
+    def commands(self) -> np.ndarray:
+        """The action set for exploration (read-only (n_commands, n_bits) bool array). Settable; on
+        the native path the new rows are checked at once (ValueError naming ``commands``), on the
+        Python path the commands the Planner draws from them are checked at each step."""
+        return self._commands
+
+    @commands.setter
+    def commands(self, commands) -> None:
+        with self._lock:
+            if self._native is not None:
+                commands = as_commands(commands, self.command_mask)
+                self._native.set_commands(commands)
+                self._valid_commands = commands
+            self._commands = commands
+
+    def _rng_state(self) -> dict:
+        if self._native is None or self._rng_out is not None:
+            return self.rng.bit_generator.state
+        return self._native.rng_state
+
+    @property
+    def steps(self) -> int:
+        """Number of :meth:`step` calls."""
+        return self._steps if self._native is None else self._native.steps
+
+    @property
+    def last_event(self):
+        """The engine's event for the last observed state ("none", "stored", "following",
+        "success", "failure", "hazard"), or None (before the first step, after :meth:`reset`)."""
+        return self._last_event if self._native is None else self._native.last_event
+
+    @property
+    def projections_added(self) -> int:
+        """Number of projected tails passed to ``library.add`` (new ones and reinforced duplicates)."""
+        return self._projections_added if self._native is None else self._native.projections_added
+
+    def _counts(self):
+        """The bit-pair counts (the coarse view's, else the goal replay's own), or None."""
+        if self._coarse is not None:
+            return self._coarse.counts
+        return None if self._goal_replay is None else self._goal_replay.counts
+
+    def _pull_parts(self) -> None:
+        """Bring the Python part objects up to date with the C++ agent's parts (native path)."""
+        native = self._native
+        if native is None:
+            return
+        if self._learned is not None:
+            self._learned.statistics._restore(native._saved("bit_statistics"))
+            self._learned._restore(native._saved("learned_projection"))
+        counts = self._counts()
+        if counts is not None:
+            counts._restore(native._saved("co_activation"))
+        if self._goal_replay is not None:
+            self._goal_replay._restore(native._saved("goal_replay"))  # (and the coarse view's held flag)
+        elif self._coarse is not None:
+            self._coarse.held = native._saved("coarse_record_view")
+
+    def _push_part(self, name: str) -> None:
+        """Give the C++ agent the Python part object's state (after its set_state checked it)."""
+        native = self._native
+        if name == "bit_statistics":
+            native._restore(name, self._learned.statistics._saved())
+        elif name == "learned_projection":
+            native._restore(name, self._learned._saved())
+        elif name == "co_activation":
+            native._restore(name, self._counts()._saved())
+        else:
+            if self._goal_replay.own_counts:
+                native._restore("co_activation", self._goal_replay.counts._saved())
+            native._restore(name, self._goal_replay._saved())
+
+    def _leave_native(self) -> None:
+        """Move to the Python path (the Planner leaves the C++ rule: a callable exploration). The
+        engine stays the view of the C++ agent's; the parts, the stream and the counters become
+        the Python objects'."""
+        with self._lock:
+            native = self._native
+            if native is None:
+                return
+            self._pull_parts()
+            self._rng = self.rng
+            self._steps, self._last_event = native.steps, native.last_event
+            self._projections_added = native.projections_added
+            self._native = self._rng_out = None
+
     # The state transforms' settings, read-only (None when the transform is off).
 
     @property
@@ -526,13 +671,15 @@ class Agent:
     @property
     def bit_statistics(self):
         """The learned projection's bit counts (bc.BitStatistics), or None."""
-        return None if self._learned is None else self._learned.statistics
+        if self._learned is None:
+            return None
+        return self._learned.statistics if self._native is None else self._views["bit_statistics"]
 
     @property
     def learned_projection(self):
         """The learned projection (:class:`LearnedProjection`: its rule, its ``statistics`` and,
         with ``per_goal``, the goal-history counts of other goals), or None."""
-        return self._learned
+        return self._learned if self._native is None or self._learned is None else self._views["learned_projection"]
 
     @property
     def coarse_record_view(self):
@@ -542,13 +689,17 @@ class Agent:
     @property
     def co_activation(self):
         """The coarse recording view's bit-pair counts (bc.CoActivation), or None."""
-        return None if self._coarse is None else self._coarse.counts
+        if self._coarse is None:
+            return None
+        return self._coarse.counts if self._native is None else self._views["co_activation"]
 
     @property
     def goal_replay(self):
         """The goal-group replay (:class:`GoalReplay`: its ``rule``, the last replayed groups
         ``view``, the kept states ``recent()``), or None."""
-        return self._goal_replay
+        if self._native is None or self._goal_replay is None:
+            return self._goal_replay
+        return self._views["goal_replay"]
 
     # ------------------------------------------------------------------------------------
 
@@ -804,7 +955,7 @@ class Agent:
             saved = {"goal": None if self._goal is None else np.asarray(self._goal.masks, dtype=bool),
                      "steps": self.steps,
                      "projections_added": self.projections_added, "last_event": self.last_event,
-                     "preset": self.preset, "rng": self.rng.bit_generator.state, "parts": parts}
+                     "preset": self.preset, "rng": self._rng_state(), "parts": parts}
             if self._hazard is not None or "hazard" in self._init_arguments:  # (else the state is as before hazards)
                 saved["hazard"] = None if self._hazard is None else np.asarray(self._hazard.masks, dtype=bool)
             return saved
@@ -861,6 +1012,9 @@ class Agent:
             if not isinstance(rng_state, dict) or not isinstance(rng_state.get("bit_generator"), str):
                 raise ValueError("agent state: 'rng' must be a bit generator's state (a dict naming its bit_generator)")
             rng = self.rng
+            if self._native is not None and rng_state["bit_generator"] != "PCG64":
+                raise ValueError(f"rng: the saved stream is {rng_state['bit_generator']}; this agent's built-in "
+                                 "Planner draws from PCG64 in C++")
             if rng_state["bit_generator"] != type(rng.bit_generator).__name__:
                 generator = getattr(np.random, rng_state["bit_generator"], None)
                 if not isinstance(generator, type) or not issubclass(generator, np.random.BitGenerator):
@@ -872,9 +1026,11 @@ class Agent:
                 raise ValueError(f"agent state: 'rng' is not a valid {rng_state['bit_generator']} state ({error})") from None
             self._goal = goal
             self._hazard = hazard
-            self.steps = counters["steps"]
-            self.projections_added = counters["projections_added"]
-            self.last_event = last_event
+            if self._native is not None:
+                self._native.restore(goal, hazard, counters["steps"], counters["projections_added"], last_event)
+            self._steps = counters["steps"]
+            self._projections_added = counters["projections_added"]
+            self._last_event = last_event
             self.preset = preset
             self.rng = rng
             for name, part_state in parts.items():
@@ -935,6 +1091,10 @@ class Agent:
             goal = None if goal is None else self._as_goal(goal)
             if goal is self._goal:
                 return
+            if self._native is not None:  # the C++ agent's setter does what the lines below do
+                self._native.goal = goal
+                self._goal = goal
+                return
             if goal is None or self._goal is None:
                 changed = True
             else:
@@ -968,7 +1128,10 @@ class Agent:
         with self._lock:
             if hazard is None and self._goal is None:
                 raise ValueError("hazard: the agent has no goal; an agent needs a goal, a hazard or both")
-            self._hazard = None if hazard is None else self._as_goal(hazard, "hazard")
+            hazard = None if hazard is None else self._as_goal(hazard, "hazard")
+            if self._native is not None:
+                self._native.hazard = hazard
+            self._hazard = hazard
 
     @property
     def last_decision(self) -> Optional[str]:
@@ -976,6 +1139,8 @@ class Agent:
         "continue", "follow_chain", "explore_unfamiliar", "explore_no_plan",
         "explore_epsilon"), or None (before the first step, after :meth:`reset`, or with a
         bare controller that does not report one)."""
+        if self._native is not None:
+            return self._native.last_decision
         if self._decides:
             return self.planner.last_decision
         return getattr(self.planner, "last_decision", None)
@@ -1011,11 +1176,17 @@ class Agent:
             new_goal = self.set_goal_for(state)
             if new_goal is not None:
                 self.goal = new_goal
+            native = self._native
+            if native is not None:  # the native path: steps 2-8 in C++ (agent.hpp)
+                if self._rng_out is not None:  # the user drew from agent.rng since the last step
+                    native.rng_state = self._rng_out.bit_generator.state
+                    self._rng_out = None
+                return native.step(state)
             if self._observation is not None:
                 state = self._observation.view(state)
             for transform in self._before_observe:
                 transform.before_observe(state)
-            engine, planner = self.engine, self.planner
+            engine, planner = self._engine, self.planner
             if self._coarse is not None:
                 self._coarse.before_observe(state, engine, self.steps)
             replay = self._goal_replay
@@ -1030,17 +1201,17 @@ class Agent:
                 event = engine.observe(state, observed)
             else:
                 event = engine.observe_with_hazard(state, observed, hazard, self._hazard_view)
-            self.last_event = event
+            self._last_event = event
             if replay is not None and goal is not None:
                 replay.after_observe(state, goal)  # nothing unless the rule is scoped
             for transform in self._after_observe:
                 if event in transform.events:
-                    self.projections_added += transform.after_observe(engine, event)
-            commands = self.commands
+                    self._projections_added += transform.after_observe(engine, event)
+            commands = self._commands
             if hazard is None or not self._decides:
-                decision = planner.choose(engine, state, goal, commands, self.rng)
+                decision = planner.choose(engine, state, goal, commands, self._rng)
             else:
-                decision = planner.choose(engine, state, goal, commands, self.rng, hazard=hazard)
+                decision = planner.choose(engine, state, goal, commands, self._rng, hazard=hazard)
             if type(decision) is Decision and type(planner) is Planner and commands is self._valid_commands:
                 # bc.Planner's own commands: rows of the validated action set, or plan commands
                 # masked to its command bits; nothing to check.
@@ -1060,7 +1231,7 @@ class Agent:
                 kind = decision.kind if type(decision) is Decision else None
                 if kind == FOLLOW or kind == FOLLOW_CHAIN or event == "success" or event == "failure":
                     narrowing.after_decision(engine, decision, kind)
-            self.steps += 1
+            self._steps += 1
             return command
 
     @staticmethod
@@ -1083,6 +1254,9 @@ class Agent:
     def reset(self) -> None:
         """Start a new episode: forget the engine's history and expectation, keep the library."""
         with self._lock:
+            if self._native is not None:
+                self._native.reset()
+                return
             self.engine.reset_history()
             if self._goal_replay is not None:
                 self._goal_replay.reset()
@@ -1092,7 +1266,7 @@ class Agent:
                 reset = getattr(self.planner, "reset", None)  # a bare controller may have one
                 if callable(reset):
                     reset()
-            self.last_event = None
+            self._last_event = None
 
     # ------------------------------------------------------------------------------------
 
@@ -1214,6 +1388,15 @@ class Agent:
     def __repr__(self) -> str:
         return (f"Agent(n_bits={self.n_bits}, commands={len(self.commands)}, "
                 f"library={len(self.engine.library)} sequences, steps={self.steps})")
+
+
+class ReferenceAgent(Agent):
+    """bc.Agent on its Python reference path whatever the Planner: the orchestration written in
+    Python (the step, the goal, the parts' hooks), the Planner's rule in C++ drawing from a numpy
+    Generator. The same decisions as bc.Agent's native path (tests/python/agent/test_native_agent.py
+    compares the two step by step); for tests and for reading, at Python's speed."""
+
+    _native_path = False
 
 
 def _agent_from_bytes(cls, data, callables):

@@ -295,6 +295,8 @@ class Planner(PythonPlanner):
         native = self.__dict__.pop("_native", None)
         self._native = None
         if native is not None:
+            if callable(getattr(native, "detach", None)):
+                native.detach()  # an Agent's Planner (inside the C++ Agent): the Agent moves to Python too
             values = native.get_state()
             values["subgoal"] = native.subgoal
             values["chain_rest"] = tuple(values["chain_rest"])

@@ -313,6 +313,38 @@ State<W> Agent<W>::step(const State<W>& observed) {
   return decision_->command;
 }
 
+template <std::size_t W>
+void Agent<W>::restore(std::optional<Goal<W>> goal, std::optional<Goal<W>> hazard, std::uint64_t steps,
+                       std::uint64_t projections_added, std::optional<Event> last_event) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!goal && !hazard) fail("goal: none given and no hazard (an agent needs a goal, a hazard or both)");
+  if (goal) check_masks(*goal, "goal");
+  if (hazard) check_masks(*hazard, "hazard");
+  goal_ = std::move(goal);
+  hazard_ = std::move(hazard);
+  steps_ = steps;
+  projections_added_ = projections_added;
+  last_event_ = last_event;
+}
+
+template <std::size_t W>
+void Agent<W>::set_engine(Engine<W> engine) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (engine.n_bits() != n_bits_)
+    fail("engine: has " + std::to_string(engine.n_bits()) + " bits per state, the agent " + std::to_string(n_bits_));
+  engine_ = std::move(engine);
+  planner_.bind(engine_, commands_);
+}
+
+template <std::size_t W>
+void Agent<W>::set_commands(std::vector<State<W>> commands) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (commands.empty()) fail("commands: expected at least one command");
+  for (const auto& command : commands)
+    if ((command & ~command_mask_).any()) fail("commands: a row has a bit set outside the command mask");
+  commands_ = std::move(commands);
+}
+
 template class Agent<64>;
 template class Agent<256>;
 template class Agent<1024>;

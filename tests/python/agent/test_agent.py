@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 import becca_cpp as bc
+from becca_cpp.agent import ReferenceAgent
 from corridor import LEFT, RIGHT, Corridor, UniformRandomController
 
 
@@ -200,9 +201,14 @@ def test_the_command_check_is_skipped_only_for_the_planners_own_commands(world):
     agent = bc.Agent.for_world(world, seed=0, planner=Exploring())
     with pytest.raises(ValueError, match="outside the command mask"):
         agent.step(world.reset())  # nothing stored yet: the first step explores
+    # the native path (bc.Agent with its built-in Planner) checks a new action set when it is set
     agent = bc.Agent.for_world(world, seed=0)
     bad = np.array(agent.commands)
     bad[:, 0] = True
+    with pytest.raises(ValueError, match="commands: row 0 sets bit 0, which is not a command bit"):
+        agent.commands = bad
+    # the Python reference path checks the commands drawn from it at each step
+    agent = ReferenceAgent.for_world(world, seed=0)
     agent.commands = bad
     with pytest.raises(ValueError, match="outside the command mask"):
         agent.step(world.reset())

@@ -1,5 +1,7 @@
 """The C++ Agent (``_core.NativeAgent``, becca::agent::Agent) beside the Python Agent: the proof
-that the port is exact (issue 34).
+that the port is exact (issue 34). The Python side is bc.Agent's reference path (``ReferenceAgent``:
+the orchestration in Python); bc.Agent itself runs on the C++ Agent (its native path), and the
+tests at the end compare the two paths of bc.Agent, its files and its views.
 
 Both agents get the same states of one world (the world steps with the Python agent's command);
 every step, the C++ agent's command, engine event, decision and plan id must equal the Python
@@ -12,11 +14,14 @@ FrozenLake's holes beside its goal, and the goal and the hazard changed during a
 
 from __future__ import annotations
 
+import pickle
+
 import numpy as np
 import pytest
 
 import becca_cpp as bc
 from becca_cpp import _core
+from becca_cpp.agent import ReferenceAgent
 
 # (world, steps, planning): suite worlds of the goldens of each kind, and the arm. "planning": the
 # presets under which the world's run follows plans (the goldens' decision counts say so), for
@@ -38,7 +43,7 @@ def _world(name: str, seed: int):
 
 
 def _pair(world, seed: int, preset: str, **params):
-    python = bc.Agent.for_world(world, seed=seed, preset=preset, **params)
+    python = ReferenceAgent.for_world(world, seed=seed, preset=preset, **params)
     native = _core.NativeAgent(int(world.n_bits), world.command_mask, python.goal, seed=seed, preset=preset,
                                commands=python.commands, hazard=python.hazard)
     return python, native
@@ -116,7 +121,7 @@ def test_presets_are_pythons():
     """AgentConfig::learned() / paper() hold what bc.Agent.for_world's presets configure."""
     world = _world("arm", 0)
     for preset in ("learned", "paper"):
-        python = bc.Agent.for_world(world, seed=0, preset=preset)
+        python = ReferenceAgent.for_world(world, seed=0, preset=preset)
         config = _core.NativeAgent.preset_config(preset)
         assert config["engine"] == python.engine.params, preset
         assert config["recording"] == python.engine.recording, preset
@@ -200,7 +205,7 @@ def test_arm_named_views_preset_through_the_config():
     # view, chains) has no C++ preset; its parts are AgentConfig fields, given here over "paper".
     seed = 10
     world = _world("arm", seed)
-    python = bc.Agent.for_world(world, seed=seed, preset="named_views")
+    python = ReferenceAgent.for_world(world, seed=seed, preset="named_views")
     native = _core.NativeAgent(int(world.n_bits), world.command_mask, python.goal, seed=seed, preset="paper",
                                commands=python.commands, context_mask=python.context_mask,
                                record_view=python.record_view,
@@ -222,7 +227,7 @@ def test_observation_and_context_masks(name):
     sensors = np.flatnonzero(~np.asarray(world.command_mask, dtype=bool) & ~goal_bits)
     observed = ~np.asarray(world.command_mask, dtype=bool)
     observed[sensors[::3]] = False
-    python = bc.Agent.for_world(world, seed=seed, observation_mask=observed, context_mask=observed)
+    python = ReferenceAgent.for_world(world, seed=seed, observation_mask=observed, context_mask=observed)
     native = _core.NativeAgent(int(world.n_bits), world.command_mask, python.goal, seed=seed,
                                commands=python.commands, observation_mask=observed, context_mask=observed)
     _run_side_by_side(world, python, native, 3000, seed)
@@ -336,7 +341,7 @@ def test_rng_state_is_numpys_both_ways():
     _run_side_by_side(world, python, native, 1500, seed)
     assert native.rng_state == python.rng.bit_generator.state
     world = _world("grid_noisy", seed)
-    python = bc.Agent.for_world(world, seed=seed)
+    python = ReferenceAgent.for_world(world, seed=seed)
     other = _core.NativeAgent(int(world.n_bits), world.command_mask, python.goal, seed=seed + 1,
                               commands=python.commands)
     assert other.rng_state != python.rng.bit_generator.state
@@ -373,7 +378,7 @@ def test_hazard_planner_keys(planner):
     # the Planner's hazard parameters through the planner group, beside the default's: the same run
     seed = 10
     world = _hazard_world("frozenlake_holes", seed)
-    python = bc.Agent.for_world(world, seed=seed, planner=dict(planner))
+    python = ReferenceAgent.for_world(world, seed=seed, planner=dict(planner))
     assert {k: python.planner.get_config()[k] for k in planner} == planner
     native = _core.NativeAgent(int(world.n_bits), world.command_mask, python.goal, seed=seed,
                                commands=python.commands, hazard=python.hazard, planner=dict(planner))
@@ -382,3 +387,129 @@ def test_hazard_planner_keys(planner):
     assert "hazard" in events or "failure" in events
     with pytest.raises(ValueError, match="hazard_weight"):
         _core.NativeAgent(int(world.n_bits), world.command_mask, python.goal, seed=seed, planner={"hazard_weight": -1.0})
+
+
+# ---- bc.Agent's two paths: the native one (the C++ Agent) against the Python reference ----
+
+def _lockstep(world, reference, agent, steps: int, seed: int, switches=None):
+    """Steps bc.Agent's native path and the reference path on the same states; everything the
+    agent reports must agree every step."""
+    switches = switches or {}
+    state = world.reset(seed=seed)
+    for t in range(steps):
+        for attribute, value in switches.get(t, {}).items():
+            setattr(reference, attribute, value)
+            setattr(agent, attribute, value)
+        command = reference.step(state)
+        got = agent.step(state)
+        where = f"step {t}: reference {reference.last_decision}/{reference.last_event}"
+        assert np.array_equal(got, command), "commands differ at " + where
+        assert (agent.last_decision, agent.last_event) == (reference.last_decision, reference.last_event), where
+        assert agent.planner.last_plan_id == reference.planner.last_plan_id, where
+        state = world.step(command)
+    return state
+
+
+@pytest.mark.parametrize("name,preset", [("grid_delayed", "learned"), ("two_rooms", "learned"), ("corridor", "paper"),
+                                         ("arm", "learned"), ("arm", "named_views")])
+def test_the_native_path_is_the_reference_path_and_writes_the_same_file(name, preset):
+    seed = 10
+    world = _world(name, seed)
+    reference = ReferenceAgent.for_world(world, seed=seed, preset=preset)
+    agent = bc.Agent.for_world(world, seed=seed, preset=preset)
+    assert agent._native is not None and reference._native is None
+    state = _lockstep(world, reference, agent, 2500, seed)
+    assert agent.steps == reference.steps and agent.projections_added == reference.projections_added
+    assert agent.engine.to_bytes() == reference.engine.to_bytes()
+    # the same agent file, but for the class named in it
+    data, reference_data = agent.to_bytes(), reference.to_bytes()
+    assert data == bc.Agent.from_bytes(reference_data).to_bytes()
+    # a copy (through the file) continues as the original does
+    copy = pickle.loads(pickle.dumps(agent))
+    assert copy._native is not None and copy.to_bytes() == data
+    for _ in range(300):
+        command = agent.step(state)
+        assert np.array_equal(copy.step(state), command)
+        assert np.array_equal(reference.step(state), command)
+        state = world.step(command)
+    assert copy.to_bytes() == agent.to_bytes()
+
+
+def test_the_native_path_with_goal_and_hazard_changes():
+    from becca_cpp.experiments.goals import goal_masks
+    seed = 11
+    world = _world("arm_goals", seed)
+    reference = ReferenceAgent.for_world(world, seed=seed)
+    agent = bc.Agent.for_world(world, seed=seed)
+    novel, reach = bc.Goal(goal_masks(world, "joints", (15.0, 125.0))), bc.Goal(world.goal_mask())
+    _lockstep(world, reference, agent, 3000, seed, switches={800: {"goal": novel}, 2000: {"goal": reach}})
+    assert agent.goal is reach
+    assert bc.Agent.from_bytes(reference.to_bytes()).to_bytes() == agent.to_bytes()
+    world = _hazard_world("frozenlake_holes", seed)
+    reference = ReferenceAgent.for_world(world, seed=seed)
+    agent = bc.Agent.for_world(world, seed=seed)
+    hazard = reference.hazard
+    _lockstep(world, reference, agent, 2000, seed, switches={700: {"hazard": None}, 1400: {"hazard": hazard}})
+    assert bc.Agent.from_bytes(reference.to_bytes()).to_bytes() == agent.to_bytes()
+
+
+def test_the_native_paths_views_are_live():
+    seed = 10
+    world = _world("two_rooms", seed)
+    agent = bc.Agent.for_world(world, seed=seed)
+    reference = ReferenceAgent.for_world(world, seed=seed)
+    engine = agent.engine
+    _lockstep(world, reference, agent, 1500, seed)
+    # the engine is the C++ agent's (live), and so are the Planner's state and the parts
+    assert len(engine.library) == len(reference.engine.library) > 0
+    assert agent.planner.get_state() == reference.planner.get_state() or \
+        agent.planner.get_state()["subgoal"] is not None
+    for name in ("bit_statistics", "learned_projection", "co_activation", "goal_replay"):
+        got, want = getattr(agent, name).get_state(), getattr(reference, name).get_state()
+        assert pickle.dumps(got) == pickle.dumps(want), name
+    assert agent.bit_statistics.states == reference.bit_statistics.states == 1500
+    # the rng: a Generator on the agent's stream until the next step, whose draws it counts
+    assert agent.rng.bit_generator.state == reference.rng.bit_generator.state
+    assert agent.rng.random() == reference.rng.random()
+    state = world.reset(seed=seed)
+    assert np.array_equal(agent.step(state), reference.step(state))
+    assert agent.rng.bit_generator.state == reference.rng.bit_generator.state
+    # set_state of a part goes to the C++ agent's part
+    fresh = bc.Agent.for_world(world, seed=seed)
+    fresh.bit_statistics.set_state(agent.bit_statistics.get_state())
+    assert fresh.bit_statistics.states == 1501
+    with pytest.raises(ValueError):
+        fresh.bit_statistics.set_state({**agent.bit_statistics.get_state(), "n_bits": 3})
+    # an engine given to the agent becomes its engine
+    other = bc.Engine(int(world.n_bits))
+    fresh.engine = other
+    assert fresh.engine is other and len(other.library) == 0
+    other.library.add(np.array([state, world.step(fresh.step(state))]))
+    assert fresh._native.library_size == 1  # the C++ agent's engine is the one the test changed
+
+
+def test_a_python_planner_runs_the_reference_path():
+    class Weighing(bc.Planner):
+        def plan_values(self, *args, **kwargs):
+            return super().plan_values(*args, **kwargs)
+
+    world = _world("grid_delayed", 10)
+    agent = bc.Agent.for_world(world, seed=10, planner=Weighing)
+    assert agent._native is None
+    reference = ReferenceAgent.for_world(world, seed=10)
+    _lockstep(world, reference, agent, 800, 10)
+
+
+def test_native_agent_wrong_types_name_the_parameter():
+    world = _world("corridor", 0)
+    make = _core.NativeAgent
+    args = (int(world.n_bits), world.command_mask, world.goal_mask())
+    with pytest.raises(TypeError, match="discount_power"):
+        make(*args, seed=0, discount_power="fast")
+    with pytest.raises(ValueError, match=r"planner\['exploration'\]"):
+        make(*args, seed=0, planner={"exploration": "high"})
+    with pytest.raises(ValueError, match="seed"):
+        make(*args, seed=2 ** 64)
+    agent = bc.Agent.for_world(world, seed=2 ** 70)  # beyond C++'s uint64: numpy's stream all the same
+    reference = ReferenceAgent.for_world(world, seed=2 ** 70)
+    assert agent.rng.bit_generator.state == reference.rng.bit_generator.state

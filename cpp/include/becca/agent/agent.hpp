@@ -216,6 +216,25 @@ class Agent {
   const CoarseRecordingView<W>* coarse_record_view() const { return coarse_ ? &*coarse_ : nullptr; }
   const GoalReplay<W>* goal_replay() const { return replay_ ? &*replay_ : nullptr; }
 
+  // For restoring a saved agent (Python's bc.Agent.set_state and from_bytes; call them between
+  // steps). The parts, writable (none: the part is off). restore() puts back the goal, the
+  // hazard and the counters as they were saved, without a goal change's effects (nothing is
+  // cancelled, the chain and the counts stay); std::invalid_argument ("goal: ...", "hazard:
+  // ...") for a mask with a bit at or above n_bits or for neither a goal nor a hazard.
+  // set_engine() replaces the engine (one read from a file, of this agent's n_bits) and
+  // restarts the Planner's caches for it.
+  Planner<W>& mutable_planner() { return planner_; }
+  BitStatistics<W>* mutable_bit_statistics() { return statistics_ ? &*statistics_ : nullptr; }
+  CoActivation<W>* mutable_co_activation() { return counts_ ? &*counts_ : nullptr; }
+  LearnedProjection<W>* mutable_learned_projection() { return learned_ ? &*learned_ : nullptr; }
+  CoarseRecordingView<W>* mutable_coarse_record_view() { return coarse_ ? &*coarse_ : nullptr; }
+  GoalReplay<W>* mutable_goal_replay() { return replay_ ? &*replay_ : nullptr; }
+  void restore(std::optional<Goal<W>> goal, std::optional<Goal<W>> hazard, std::uint64_t steps,
+               std::uint64_t projections_added, std::optional<Event> last_event);
+  void set_engine(Engine<W> engine);
+  // Replace the action set (>= 1 row, only command bits set; std::invalid_argument "commands: ...").
+  void set_commands(std::vector<State<W>> commands);
+
  private:
   State<W> mask_of(const Bits& bits, const char* name) const;
   Engine<W> make_engine() const;
