@@ -18,7 +18,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from ._agent_config import ENGINE_PARAMS
 from ._core import NativeAgent
+from .commands import as_commands
 
 # The parts the C++ agent holds, by the agent file's names, in the order the mirrors are set.
 PART_NAMES = ("bit_statistics", "learned_projection", "co_activation", "goal_replay")
@@ -133,7 +135,7 @@ def planner_config(planner) -> dict:
             "hazard_weight": planner.hazard_weight, "hazard_explore_with_goal": planner.hazard_explore_with_goal}
 
 
-def make_native(agent, engine_params: dict, engine_names) -> NativeAgent:
+def make_native(agent, engine_params: dict, engine_names=ENGINE_PARAMS) -> NativeAgent:
     """The C++ agent for a bc.Agent whose constructor has validated everything (the parts'
     rules, the masks, the goal, the Planner): the same configuration, and the Planner's state
     moved into it (its ``_native`` becomes the C++ agent's Planner)."""
@@ -162,3 +164,179 @@ def make_native(agent, engine_params: dict, engine_names) -> NativeAgent:
     adapter.set_state(**state)
     planner.__dict__["_native"] = adapter
     return native
+
+
+def start(agent, engine_params: dict) -> None:
+    """Put ``agent`` (made and validated by bc.Agent's constructor) on the native path."""
+    agent._native = make_native(agent, engine_params, ENGINE_PARAMS)
+    agent._engine = agent._native.engine
+    agent._views = {name: PartView(agent, name, part) for name, part in (
+        ("bit_statistics", None if agent._learned is None else agent._learned.statistics),
+        ("learned_projection", agent._learned), ("co_activation", agent._counts()),
+        ("goal_replay", agent._goal_replay)) if part is not None}
+
+
+class NativePath:
+    """bc.Agent's attributes that the C++ agent holds on the native path (mixed into
+    :class:`becca_cpp.Agent`; on the Python path they are the Agent's own)."""
+
+    @property
+    def engine(self):
+        """The S-Learning Engine (a bc.Engine; on the native path a live view of the C++ agent's
+        engine). Setting it to a bc.Engine of n_bits makes that the agent's engine (on the native
+        path its content is copied into the C++ agent and the object becomes a view of it)."""
+        return self._engine
+
+    @engine.setter
+    def engine(self, engine) -> None:
+        with self._lock:
+            if self._native is not None:
+                self._native.engine = engine
+            self._engine = engine
+
+    @property
+    def rng(self) -> np.random.Generator:
+        """The agent's random generator (numpy's, PCG64 unless set otherwise). On the native path
+        the stream is the C++ agent's (the same PCG64 stream): ``agent.rng`` is a Generator on it
+        that stays the agent's until the next :meth:`step`, which takes its draws into account;
+        take ``agent.rng`` again after a step. Settable (native path: a PCG64 Generator)."""
+        native = self._native
+        if native is None:
+            return self._rng
+        if self._rng_out is None:
+            rng = np.random.Generator(np.random.PCG64())
+            rng.bit_generator.state = native.rng_state
+            self._rng_out = rng
+        return self._rng_out
+
+    @rng.setter
+    def rng(self, rng) -> None:
+        native = self._native
+        if native is None:
+            self._rng = rng
+            return
+        if not isinstance(rng, np.random.Generator) or type(rng.bit_generator) is not np.random.PCG64:
+            raise ValueError(f"rng: the agent's built-in Planner draws from a PCG64 stream in C++; expected a "
+                             f"numpy Generator on PCG64, got {rng!r}")
+        native.rng_state = rng.bit_generator.state
+        self._rng_out = rng
+
+    @property
+    def commands(self) -> np.ndarray:
+        """The action set for exploration (read-only (n_commands, n_bits) bool array). Settable; on
+        the native path the new rows are checked at once (ValueError naming ``commands``), on the
+        Python path the commands the Planner draws from them are checked at each step."""
+        return self._commands
+
+    @commands.setter
+    def commands(self, commands) -> None:
+        with self._lock:
+            if self._native is not None:
+                commands = as_commands(commands, self.command_mask)
+                self._native.set_commands(commands)
+                self._valid_commands = commands
+            self._commands = commands
+
+    def _rng_state(self) -> dict:
+        if self._native is None or self._rng_out is not None:
+            return self.rng.bit_generator.state
+        return self._native.rng_state
+
+    @property
+    def steps(self) -> int:
+        """Number of :meth:`step` calls."""
+        return self._steps if self._native is None else self._native.steps
+
+    @property
+    def last_event(self):
+        """The engine's event for the last observed state ("none", "stored", "following",
+        "success", "failure", "hazard"), or None (before the first step, after :meth:`reset`)."""
+        return self._last_event if self._native is None else self._native.last_event
+
+    @property
+    def projections_added(self) -> int:
+        """Number of projected tails passed to ``library.add`` (new ones and reinforced duplicates)."""
+        return self._projections_added if self._native is None else self._native.projections_added
+
+    def _counts(self):
+        """The bit-pair counts (the coarse view's, else the goal replay's own), or None."""
+        if self._coarse is not None:
+            return self._coarse.counts
+        return None if self._goal_replay is None else self._goal_replay.counts
+
+    def _pull_parts(self) -> None:
+        """Bring the Python part objects up to date with the C++ agent's parts (native path)."""
+        native = self._native
+        if native is None:
+            return
+        if self._learned is not None:
+            self._learned.statistics._restore(native._saved("bit_statistics"))
+            self._learned._restore(native._saved("learned_projection"))
+        counts = self._counts()
+        if counts is not None:
+            counts._restore(native._saved("co_activation"))
+        if self._goal_replay is not None:
+            self._goal_replay._restore(native._saved("goal_replay"))  # (and the coarse view's held flag)
+        elif self._coarse is not None:
+            self._coarse.held = native._saved("coarse_record_view")
+
+    def _push_part(self, name: str) -> None:
+        """Give the C++ agent the Python part object's state (after its set_state checked it)."""
+        native = self._native
+        if name == "bit_statistics":
+            native._restore(name, self._learned.statistics._saved())
+        elif name == "learned_projection":
+            native._restore(name, self._learned._saved())
+        elif name == "co_activation":
+            native._restore(name, self._counts()._saved())
+        else:
+            if self._goal_replay.own_counts:
+                native._restore("co_activation", self._goal_replay.counts._saved())
+            native._restore(name, self._goal_replay._saved())
+
+    def _leave_native(self) -> None:
+        """Move to the Python path (the Planner leaves the C++ rule: a callable exploration). The
+        engine stays the view of the C++ agent's; the parts, the stream and the counters become
+        the Python objects'."""
+        with self._lock:
+            native = self._native
+            if native is None:
+                return
+            self._pull_parts()
+            self._rng = self.rng
+            self._steps, self._last_event = native.steps, native.last_event
+            self._projections_added = native.projections_added
+            self._native = self._rng_out = None
+
+    @property
+    def bit_statistics(self):
+        """The learned projection's bit counts (bc.BitStatistics), or None."""
+        if self._learned is None:
+            return None
+        return self._learned.statistics if self._native is None else self._views["bit_statistics"]
+
+    @property
+    def learned_projection(self):
+        """The learned projection (:class:`LearnedProjection`: its rule, its ``statistics`` and,
+        with ``per_goal``, the goal-history counts of other goals), or None."""
+        return self._learned if self._native is None or self._learned is None else self._views["learned_projection"]
+
+    @property
+    def coarse_record_view(self):
+        """The coarse recording view's rule (a dict), or None."""
+        return None if self._coarse is None else self._coarse.rule
+
+    @property
+    def co_activation(self):
+        """The coarse recording view's bit-pair counts (bc.CoActivation), or None."""
+        if self._coarse is None:
+            return None
+        return self._coarse.counts if self._native is None else self._views["co_activation"]
+
+    @property
+    def goal_replay(self):
+        """The goal-group replay (:class:`GoalReplay`: its ``rule``, the last replayed groups
+        ``view``, the kept states ``recent()``), or None."""
+        if self._native is None or self._goal_replay is None:
+            return self._goal_replay
+        return self._views["goal_replay"]

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 import becca_cpp as bc
+from becca_cpp import _agent_config
 from file_layout import with_crc
 from grid import Grid
 
@@ -75,8 +76,9 @@ def test_the_agent_file_holds_the_learned_rules_themselves_not_their_name(tmp_pa
     agent = bc.Agent.for_world(world, seed=3)
     saved_view, saved_context = dict(agent.coarse_record_view), dict(agent.learned_context)
     agent.save(tmp_path / "agent.becca")
-    monkeypatch.setattr(bc.agent, "COARSE_RECORD_VIEW", {**bc.agent.COARSE_RECORD_VIEW, "min_support": 7})
-    monkeypatch.setattr(bc.agent, "LEARNED_CONTEXT", {**bc.agent.LEARNED_CONTEXT, "min_frequency": 0.5})
+    # (the defaults are read where the keywords are checked, becca_cpp._agent_config)
+    monkeypatch.setattr(_agent_config, "COARSE_RECORD_VIEW", {**bc.agent.COARSE_RECORD_VIEW, "min_support": 7})
+    monkeypatch.setattr(_agent_config, "LEARNED_CONTEXT", {**bc.agent.LEARNED_CONTEXT, "min_frequency": 0.5})
     loaded = bc.Agent.load(tmp_path / "agent.becca")
     assert loaded.coarse_record_view == saved_view and loaded.learned_context == saved_context
     assert bc.Agent.for_world(world, seed=3).coarse_record_view["min_support"] == 7  # the patch is in effect
