@@ -434,3 +434,40 @@ def as_goal(goal, n_bits: int, what: str = "goal"):
     if goal.n_bits != n_bits:
         raise ValueError(f"{what}: has {goal.n_bits} bits, the agent has {n_bits}")
     return goal
+
+
+class TransformSettings:
+    """bc.Agent's pipeline and its transforms' settings, read-only (None when a transform is
+    off; mixed into :class:`becca_cpp.Agent`)."""
+
+    def _set_pipeline(self) -> None:
+        """The steps step() applies around engine.observe, in the documented order."""
+        self._before_observe = tuple(t for t in (self._learned,) if t is not None)
+        self._after_observe = tuple(t for t in (self._context, self._learned) if t is not None)
+
+    @property
+    def _decides(self) -> bool:
+        """The planner is a bc.Planner: it returns Decisions and has the chain state and hooks
+        (``subgoal``, ``drop_chain``, ``reset``, ``last_decision``); else a bare controller."""
+        return isinstance(self.planner, Planner)
+
+    @property
+    def observation_mask(self):
+        """The bits of each state the engine and the Planner see (the given mask plus the
+        command bits), or None (the whole state, as in the paper)."""
+        return None if self._observation is None else self._observation.mask
+
+    @property
+    def context_mask(self):
+        """The context projection's mask, or None."""
+        return None if self._context is None else self._context.mask
+
+    @property
+    def record_view(self):
+        """The recording view as given (without the command bits), or None."""
+        return None if self._recording is None else self._recording.view
+
+    @property
+    def learned_context(self):
+        """The learned projection's rule (a dict), or None."""
+        return None if self._learned is None else self._learned.rule

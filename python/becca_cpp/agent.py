@@ -30,6 +30,7 @@ from ._agent_config import (  # noqa: F401  (the names of becca_cpp.agent, re-ex
     TRANSFORM_KEYWORDS,
     ObservationMask,
     RecordingView,
+    TransformSettings,
     _names_groups,
     _route,
     as_coarse_record_view,
@@ -62,7 +63,7 @@ from .planner import FOLLOW, FOLLOW_CHAIN, Decision, ExplorationSchedule, Planne
 __all__ = ["Agent", "CONTEXTS", "PRESETS", "LEARNED_CONTEXT", "COARSE_RECORD_VIEW", "ENGINE_PARAMS", "TRANSFORM_KEYWORDS",
            "ObservationMask", "RecordingView", "ContextProjection", "LearnedProjection"]
 
-class Agent(AgentFiles, NativePath, PythonPath):
+class Agent(AgentFiles, NativePath, PythonPath, TransformSettings):
     """An S-Learning agent: observe a state, learn, plan, return the command to issue.
 
     Parameters (docs/agent.md, "Parameters", and a section for each transform)
@@ -172,42 +173,6 @@ class Agent(AgentFiles, NativePath, PythonPath):
     # ReferenceAgent sets it False: the Python reference path, whatever the Planner.
     _native_path = True
 
-    def _set_pipeline(self) -> None:
-        """The steps step() applies around engine.observe, in the documented order."""
-        self._before_observe = tuple(t for t in (self._learned,) if t is not None)
-        self._after_observe = tuple(t for t in (self._context, self._learned) if t is not None)
-
-
-
-    @property
-    def _decides(self) -> bool:
-        """The planner is a bc.Planner: it returns Decisions and has the chain state and hooks
-        (``subgoal``, ``drop_chain``, ``reset``, ``last_decision``); else a bare controller."""
-        return isinstance(self.planner, Planner)
-
-    # The state transforms' settings, read-only (None when the transform is off).
-
-    @property
-    def observation_mask(self):
-        """The bits of each state the engine and the Planner see (the given mask plus the
-        command bits), or None (the whole state, as in the paper)."""
-        return None if self._observation is None else self._observation.mask
-
-    @property
-    def context_mask(self):
-        """The context projection's mask, or None."""
-        return None if self._context is None else self._context.mask
-
-    @property
-    def record_view(self):
-        """The recording view as given (without the command bits), or None."""
-        return None if self._recording is None else self._recording.view
-
-    @property
-    def learned_context(self):
-        """The learned projection's rule (a dict), or None."""
-        return None if self._learned is None else self._learned.rule
-
     # ------------------------------------------------------------------------------------
 
     @classmethod
@@ -240,7 +205,6 @@ class Agent(AgentFiles, NativePath, PythonPath):
         agent = cls(int(world.n_bits), world.command_mask, goal, seed=seed, **params)
         agent.preset = preset
         return agent
-
 
     context_mask_for = staticmethod(context_mask_for)
 

@@ -25,7 +25,8 @@ import numpy as np
 
 from . import _core
 from ._core import Engine as _Engine
-from ._planner_py import (
+from ._planner_py import PythonPlanner
+from ._planner_types import (
     CONTINUE,
     DECISIONS,
     EXPLORE_EPSILON,
@@ -35,7 +36,6 @@ from ._planner_py import (
     FOLLOW_CHAIN,
     Decision,
     ExplorationSchedule,
-    PythonPlanner,
     _as_schedule,
 )
 
