@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._core import CoarseRecordingView, ContextProjection, Goal, GoalReplay, LearnedProjection
+from ._core import CoarseRecordingView, ContextProjection, Goal, GoalReplay, LearnedProjection, NativeAgent
 from .planner import ExplorationSchedule, Planner
 from .world import check_world
 
@@ -67,12 +67,26 @@ PRESETS = {
     "paper": {},
     "named_views": {"context": "relative_fine", "max_length": 16, "max_window": 5, "record_view": "joints", "chains": True,
              "capacity": 10_000},
-    "learned": {"learned_context": "default", "max_length": 16, "replan": True, "capacity": 50_000,
-                "record": True, "max_window": 5, "chains": True, "chain_cache": True, "chain_backoff": 16,
-                "work_budget": 20_000,
-                "exploration": ExplorationSchedule(start=0.3, end=0.0, half_life=2000.0), "weaken_factor": 0.1,
-                "coarse_record_view": "default", "goal_replay": "default"},
+    "learned": None,  # below: read from C++
 }
+
+
+def _learned_preset() -> dict:
+    """PRESETS["learned"]: the keywords it sets (in the order an agent file records them), with the
+    values of becca::agent::AgentConfig::learned(), where each is defined (agent.cpp); the parts'
+    rules are "default", C++'s default rules too (LEARNED_CONTEXT, ... below)."""
+    config = NativeAgent.preset_config("learned")
+    engine, recording, planner = config["engine"], config["recording"], config["planner"]
+    start, end, half_life = planner["exploration"]
+    return {"learned_context": "default", "max_length": engine["max_length"], "replan": planner["replan"],
+            "capacity": engine["capacity"], "record": recording["record"], "max_window": recording["max_window"],
+            "chains": planner["chains"], "chain_cache": planner["chain_cache"], "chain_backoff": planner["chain_backoff"],
+            "work_budget": planner["work_budget"],
+            "exploration": ExplorationSchedule(start=start, end=end, half_life=half_life),
+            "weaken_factor": engine["weaken_factor"], "coarse_record_view": "default", "goal_replay": "default"}
+
+
+PRESETS["learned"] = _learned_preset()
 
 # Former preset names: for_world names the new one; agent files that hold an old one load.
 RENAMED_PRESETS = {"best": "named_views"}
