@@ -22,6 +22,7 @@ import sys
 import numpy as np
 
 from becca_cpp import worlds
+from becca_cpp.agent import ReferenceAgent
 from becca_cpp.experiments.worlds import agent_seed, make_agent
 
 
@@ -65,6 +66,9 @@ def main(argv=None) -> int:
         parser.error("--skip must be >= 0 and --steps >= 1")
     world = worlds.CASES[args.world].make(args.seed)
     agent = make_agent(args.agent, world, agent_seed(args.seed, args.agent))
+    # The queries are captured on bc.Agent's Python reference path, which calls planner.choose
+    # with the engine (the native path's step is one C++ call): the same agent, as a ReferenceAgent.
+    agent = ReferenceAgent.from_bytes(agent.to_bytes())
     state = world.reset(seed=args.seed)
     for _ in range(args.skip):
         state = world.step(agent.step(state))

@@ -89,6 +89,7 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     import becca_cpp as bc
     from becca_cpp import worlds
+    from becca_cpp.agent import ReferenceAgent
     from becca_cpp.experiments import agents as registry
     from becca_cpp.experiments.worlds import agent_seed
 
@@ -107,6 +108,9 @@ def main(argv=None) -> int:
         parser.error("--steps must be >= 1")
     overrides = {} if args.work_budget is None else {"planner": {"work_budget": args.work_budget}}
     agent = registry.make_agent("worlds", "default", world, agent_seed(args.seed, "default"), **overrides)[0]
+    # The parts are timed on bc.Agent's Python reference path (the native path's step is one C++
+    # call): the same agent, rebuilt from its bytes as a ReferenceAgent.
+    agent = ReferenceAgent.from_bytes(agent.to_bytes())
     record: dict = {}
     instrument(agent, record)
     state = world.reset(seed=args.seed)
