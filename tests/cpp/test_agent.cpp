@@ -431,3 +431,47 @@ TEST(Agent, TheStateWidthDoesNotChangeTheRun) {
 }
 
 }  // namespace
+
+namespace {
+
+// What bc.Agent.from_bytes does with a saved agent (agent.hpp's restore, set_engine and the
+// writable parts): an Agent made with the same config continues another one's run exactly.
+TEST(Agent, RestoredFromAnotherAgentsPartsItContinuesTheRun) {
+  Agent<64> a(kBits, kCommandMask, kGoal, 4, AgentConfig::learned());
+  Corridor world;
+  S state = world.state();
+  for (int t = 0; t < 1500; ++t) state = world.step(a.step(state));
+  Agent<64> b(kBits, kCommandMask, kGoal, 99, AgentConfig::learned());
+  b.set_engine(a.engine());
+  b.restore(a.goal(), a.hazard(), a.steps(), a.projections_added(), a.last_event());
+  b.mutable_planner().set_state(a.planner().state(), a.planner().subgoal());
+  b.mutable_bit_statistics()->restore(a.bit_statistics()->saved());
+  b.mutable_learned_projection()->restore(a.learned_projection()->saved());
+  b.mutable_co_activation()->restore(a.co_activation()->saved());
+  b.mutable_goal_replay()->restore(a.goal_replay()->saved(a.coarse_record_view()->held()), true);
+  b.mutable_coarse_record_view()->set_held(a.coarse_record_view()->held());
+  b.rng().set_state(a.rng().state());
+  EXPECT_EQ(b.steps(), 1500u);
+  EXPECT_EQ(b.last_event(), a.last_event());
+  for (int t = 0; t < 1000; ++t) {
+    const S ca = a.step(state), cb = b.step(state);
+    ASSERT_EQ(ca, cb) << "step " << t;
+    ASSERT_EQ(a.last_decision(), b.last_decision()) << "step " << t;
+    state = world.step(ca);
+  }
+  EXPECT_EQ(a.engine().library().size(), b.engine().library().size());
+  EXPECT_THROW(b.restore(std::nullopt, std::nullopt, 0, 0, std::nullopt), std::invalid_argument);
+  EXPECT_THROW(b.set_engine(Engine<64>(becca::LearningParams{}, kBits + 1)), std::invalid_argument);
+}
+
+TEST(Agent, SetCommandsChecksTheRowsAndExploresWithThem) {
+  Agent<64> agent(kBits, kCommandMask, kGoal, 1, AgentConfig::paper());
+  EXPECT_THROW(agent.set_commands({bits({0, 3})}), std::invalid_argument);  // bit 3 is no command bit
+  EXPECT_THROW(agent.set_commands({}), std::invalid_argument);
+  agent.set_commands({bits({1})});  // only "right": every exploration goes right
+  Corridor world;
+  S state = world.state();
+  for (int t = 0; t < 3; ++t) EXPECT_EQ(agent.step(state), bits({1})) << t;
+}
+
+}  // namespace
