@@ -42,7 +42,9 @@ def test_recording_leaves_the_run_unchanged(tmp_path):
         world = worlds.CASES["corridor"].make(10)
         agent = make_agent("default", world, agent_seed(10, "default"))
         lines = []
-        if record:
+        if record:  # on bc.Agent's Python reference path, as capture_queries.py records
+            from becca_cpp.agent import ReferenceAgent
+            agent = ReferenceAgent.from_bytes(agent.to_bytes())
             choose = agent.planner.choose
             recording = load_script().RecordingEngine(agent.engine, lines)
             agent.planner.choose = lambda engine, *rest: choose(recording, *rest)
