@@ -100,7 +100,7 @@ class PartView:
         object.__setattr__(self, "_mirror", mirror)
 
     def __getattr__(self, attribute):
-        self._agent._pull_parts()
+        self._agent._pull_parts(self._name)
         return getattr(self._mirror, attribute)
 
     def __setattr__(self, attribute, value) -> None:
@@ -111,16 +111,16 @@ class PartView:
         raise AttributeError(f"agent.{self._name} is a view of the C++ agent's part: {attribute} cannot be set")
 
     def get_state(self) -> dict:
-        self._agent._pull_parts()
+        self._agent._pull_parts(self._name)
         return self._mirror.get_state()
 
     def set_state(self, state) -> None:
-        self._agent._pull_parts()
+        self._agent._pull_parts(self._name)
         self._mirror.set_state(state)
         self._agent._push_part(self._name)
 
     def __repr__(self) -> str:
-        self._agent._pull_parts()
+        self._agent._pull_parts(self._name)
         return repr(self._mirror)
 
 
@@ -264,21 +264,25 @@ class NativePath:
             return self._coarse.counts
         return None if self._goal_replay is None else self._goal_replay.counts
 
-    def _pull_parts(self) -> None:
-        """Bring the Python part objects up to date with the C++ agent's parts (native path)."""
+    def _pull_parts(self, name=None) -> None:
+        """Bring the Python part objects up to date with the C++ agent's parts (native path): the
+        part ``name`` and those it reads (the learned projection its bit counts, the goal replay
+        its bit-pair counts), or all of them."""
         native = self._native
         if native is None:
             return
-        if self._learned is not None:
+        if self._learned is not None and name in (None, "bit_statistics", "learned_projection"):
             self._learned.statistics._restore(native._saved("bit_statistics"))
-            self._learned._restore(native._saved("learned_projection"))
+            if name != "bit_statistics":
+                self._learned._restore(native._saved("learned_projection"))
         counts = self._counts()
-        if counts is not None:
+        if counts is not None and name in (None, "co_activation", "goal_replay"):
             counts._restore(native._saved("co_activation"))
-        if self._goal_replay is not None:
-            self._goal_replay._restore(native._saved("goal_replay"))  # (and the coarse view's held flag)
-        elif self._coarse is not None:
-            self._coarse.held = native._saved("coarse_record_view")
+        if name in (None, "goal_replay", "co_activation"):
+            if self._goal_replay is not None:
+                self._goal_replay._restore(native._saved("goal_replay"))  # (and the coarse view's held flag)
+            elif self._coarse is not None:
+                self._coarse.held = native._saved("coarse_record_view")
 
     def _push_part(self, name: str) -> None:
         """Give the C++ agent the Python part object's state (after its set_state checked it)."""
