@@ -299,13 +299,20 @@ class NativePath:
             native._restore(name, self._goal_replay._saved())
 
     def _leave_native(self) -> None:
-        """Move to the Python path (the Planner leaves the C++ rule: a callable exploration). The
-        engine stays the view of the C++ agent's; the parts, the stream and the counters become
-        the Python objects'."""
+        """Move to the Python path for good (the Planner leaves the C++ rule for a callable
+        exploration, or a saved stream is not PCG64). The engine stays the view of the C++
+        agent's; the parts, the stream, the counters and the Planner's state become the Python
+        objects' (the Planner's a C++ rule of its own, unless it is leaving for the Python rule)."""
         with self._lock:
             native = self._native
             if native is None:
                 return
+            adapter = self.planner.__dict__.get("_native")
+            if isinstance(adapter, AgentPlanner):
+                values = adapter.get_state()
+                values["subgoal"] = adapter.subgoal
+                self.planner.__dict__["_native"] = None
+                self.planner._make_native(values)
             self._pull_parts()
             self._rng = self.rng
             self._steps, self._last_event = native.steps, native.last_event

@@ -223,8 +223,7 @@ class AgentFiles:
                 raise ValueError("agent state: 'rng' must be a bit generator's state (a dict naming its bit_generator)")
             rng = self.rng
             if self._native is not None and rng_state["bit_generator"] != "PCG64":
-                raise ValueError(f"rng: the saved stream is {rng_state['bit_generator']}; this agent's built-in "
-                                 "Planner draws from PCG64 in C++")
+                self._leave_native()  # the C++ agent draws from PCG64: another stream runs on the Python path
             if rng_state["bit_generator"] != type(rng.bit_generator).__name__:
                 generator = getattr(np.random, rng_state["bit_generator"], None)
                 if not isinstance(generator, type) or not issubclass(generator, np.random.BitGenerator):

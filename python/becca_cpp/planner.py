@@ -271,8 +271,8 @@ class Planner(PythonPlanner):
         """No method of the rule is overridden (a subclass that overrides one runs Python's)."""
         return all(getattr(cls, name) is getattr(Planner, name) for name in _RULE_METHODS)
 
-    def _make_native(self) -> None:
-        """Move the state into a C++ Planner if this one can run in C++."""
+    def _make_native(self, values=None) -> None:
+        """Move the state (``values``, else the Python rule's) into a C++ Planner if this one can run in C++."""
         if not (self._runs_native() and isinstance(self.exploration, ExplorationSchedule)):
             return
         schedule = self.exploration
@@ -286,7 +286,8 @@ class Planner(PythonPlanner):
                                discount_power=self._discount_power.tolist(),  # NumPy's table (planner.hpp)
                                hazard_weight=self.hazard_weight,
                                hazard_explore_with_goal=self.hazard_explore_with_goal)
-        values = {key: self.__dict__.pop(name) for name, key in _STATE_ATTRS.items()}
+        if values is None:
+            values = {key: self.__dict__.pop(name) for name, key in _STATE_ATTRS.items()}
         native.set_state(**values)
         self._native = native
 

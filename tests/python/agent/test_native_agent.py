@@ -513,3 +513,26 @@ def test_native_agent_wrong_types_name_the_parameter():
     agent = bc.Agent.for_world(world, seed=2 ** 70)  # beyond C++'s uint64: numpy's stream all the same
     reference = ReferenceAgent.for_world(world, seed=2 ** 70)
     assert agent.rng.bit_generator.state == reference.rng.bit_generator.state
+
+
+def test_a_saved_stream_other_than_pcg64_moves_the_agent_to_the_python_path():
+    # A bc.Agent's stream may be any numpy bit generator (agent.rng is settable on the Python
+    # path); the C++ agent draws from PCG64, so such a saved agent continues on the Python path.
+    seed = 10
+    world = _world("grid_delayed", seed)
+    reference = ReferenceAgent.for_world(world, seed=seed)
+    reference.rng = np.random.Generator(np.random.MT19937(5))
+    state = world.reset(seed=seed)
+    for _ in range(600):
+        state = world.step(reference.step(state))
+    agent = bc.Agent.from_bytes(reference.to_bytes())
+    assert agent._native is None and type(agent.rng.bit_generator).__name__ == "MT19937"
+    assert agent.planner._native is not None  # the Planner keeps the C++ rule, a rule of its own
+    for _ in range(600):
+        command = reference.step(state)
+        assert np.array_equal(agent.step(state), command)
+        assert agent.last_decision == reference.last_decision
+        state = world.step(command)
+    assert bc.Agent.from_bytes(reference.to_bytes()).to_bytes() == agent.to_bytes()
+    with pytest.raises(ValueError, match="PCG64"):
+        bc.Agent.for_world(world, seed=seed).rng = np.random.Generator(np.random.MT19937(5))
