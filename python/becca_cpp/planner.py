@@ -25,7 +25,8 @@ import numpy as np
 
 from . import _core
 from ._core import Engine as _Engine
-from ._planner_py import (
+from ._planner_py import PythonPlanner
+from ._planner_types import (
     CONTINUE,
     DECISIONS,
     EXPLORE_EPSILON,
@@ -35,7 +36,6 @@ from ._planner_py import (
     FOLLOW_CHAIN,
     Decision,
     ExplorationSchedule,
-    PythonPlanner,
     _as_schedule,
 )
 
@@ -271,8 +271,8 @@ class Planner(PythonPlanner):
         """No method of the rule is overridden (a subclass that overrides one runs Python's)."""
         return all(getattr(cls, name) is getattr(Planner, name) for name in _RULE_METHODS)
 
-    def _make_native(self) -> None:
-        """Move the state into a C++ Planner if this one can run in C++."""
+    def _make_native(self, values=None) -> None:
+        """Move the state (``values``, else the Python rule's) into a C++ Planner if this one can run in C++."""
         if not (self._runs_native() and isinstance(self.exploration, ExplorationSchedule)):
             return
         schedule = self.exploration
@@ -286,7 +286,8 @@ class Planner(PythonPlanner):
                                discount_power=self._discount_power.tolist(),  # NumPy's table (planner.hpp)
                                hazard_weight=self.hazard_weight,
                                hazard_explore_with_goal=self.hazard_explore_with_goal)
-        values = {key: self.__dict__.pop(name) for name, key in _STATE_ATTRS.items()}
+        if values is None:
+            values = {key: self.__dict__.pop(name) for name, key in _STATE_ATTRS.items()}
         native.set_state(**values)
         self._native = native
 
@@ -295,6 +296,8 @@ class Planner(PythonPlanner):
         native = self.__dict__.pop("_native", None)
         self._native = None
         if native is not None:
+            if callable(getattr(native, "detach", None)):
+                native.detach()  # an Agent's Planner (inside the C++ Agent): the Agent moves to Python too
             values = native.get_state()
             values["subgoal"] = native.subgoal
             values["chain_rest"] = tuple(values["chain_rest"])
