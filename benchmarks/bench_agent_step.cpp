@@ -5,7 +5,7 @@
 // the one that benchmark times from Python, with the same goals and library. Every agent.step is
 // timed twice, by the steady clock (wall) and by the thread's CPU clock (what the step costs on
 // a shared machine); printed: median, p90, p99 and maximum of both, over all steps, the first half
-// and the last half (a grown library). Issue 34's target: median <= 3 us. See docs/benchmarks.md.
+// and the last half (a grown library), and the CPU time per decision of the step (Agent::last_decision). Issue 34's target: median <= 3 us. See docs/benchmarks.md.
 //
 //   bench_agent_step [--seed S] [--scale X] [--preset learned|paper]
 #include "becca/agent/agent.hpp"
@@ -88,6 +88,7 @@ int main(int argc, char** argv) {
     long blocks;
   } epochs[] = {{&becca::arm::subtask_a(), 10}, {&becca::arm::subtask_b(), 5}, {&becca::arm::subtask_a(), 5}};
   std::vector<double> wall, cpu;
+  std::vector<double> by_kind[becca::agent::kDecisionKinds];  // cpu time, per decision of the step
   long reached = 0;
   for (const auto& epoch : epochs) {
     world.set_task(*epoch.targets);
@@ -98,6 +99,7 @@ int main(int argc, char** argv) {
       const auto t1 = Clock::now();
       cpu.push_back(thread_cpu_us() - c0);
       wall.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+      if (const auto kind = agent.last_decision()) by_kind[static_cast<std::size_t>(*kind)].push_back(cpu.back());
       state = world.step(command);
       reached += world.info().reached;
     }
@@ -110,5 +112,10 @@ int main(int argc, char** argv) {
   report("wall, first half", std::vector<double>(wall.begin(), wall.begin() + static_cast<long>(n / 2)));
   report("wall, last half", std::vector<double>(wall.begin() + static_cast<long>(n / 2), wall.end()));
   report("cpu, last half", std::vector<double>(cpu.begin() + static_cast<long>(n / 2), cpu.end()));
+  for (std::size_t k = 0; k < becca::agent::kDecisionKinds; ++k) {
+    if (by_kind[k].empty()) continue;
+    const std::string what = std::string("cpu, ") + becca::agent::decision_name(static_cast<becca::agent::DecisionKind>(k));
+    report(what.c_str(), by_kind[k]);
+  }
   return 0;
 }

@@ -251,6 +251,12 @@ Decision<W> Planner<W>::choose(const Engine<W>& engine, const State<W>& state, c
   state_.chain_rest.clear();  // a direct plan to the real goal beats the rest of a chain
   const double epsilon = config_.exploration(step);
   if (epsilon > 0.0 && rng.random() < epsilon) return explore(DecisionKind::explore_epsilon, rng, cancel);
+  return follow(choice, cancel);
+}
+
+// Starts following the direct plan `choice` chose (the first choice of a step, or a replan).
+template <std::size_t W>
+Decision<W> Planner<W>::follow(const PlanChoice<W>& choice, bool cancel) {
   state_.follow_steps = choice.steps_to_goal;
   Decision<W> d;
   d.command = choice.command;
@@ -272,15 +278,8 @@ std::optional<Decision<W>> Planner<W>::replan(const Engine<W>& engine, const Goa
                                                   : engine.plan_choice(goal, command_mask_, weighing, *danger(),
                                                                        config_.hazard_weight);
   if (!choice.chosen || !(choice.score > config_.min_score)) return std::nullopt;
-  state_.follow_steps = choice.steps_to_goal;
   ++state_.replans;
-  Decision<W> d;
-  d.command = choice.command;
-  d.kind = DecisionKind::follow;
-  d.plan = choice.id;
-  d.steps_to_goal = choice.steps_to_goal;
-  d.cancel = true;
-  return decided(std::move(d));
+  return follow(choice, true);  // the plan followed until now is dropped
 }
 
 template <std::size_t W>

@@ -198,6 +198,7 @@ class Planner {
                                RandomSource& rng, std::uint64_t step, bool cancel);
   Decision<W> follow_segment(std::vector<std::uint64_t> rest, std::size_t final_steps, bool cancel);
   Decision<W> explore(DecisionKind kind, RandomSource& rng, bool cancel);
+  Decision<W> follow(const PlanChoice<W>& choice, bool cancel);
   Decision<W> decided(Decision<W> decision);
   // The danger of the commands from the current state, for this choose (null: no hazard).
   const HazardDanger<W>* danger();
