@@ -392,7 +392,7 @@ class SequenceLibrary {
     Id id;
     double weight;
     std::size_t length;       // states
-    std::size_t rest_offset;  // where elements 1.. start in rest_
+    std::size_t rest_offset;  // where the sequence's block starts in rest_ (see rest_)
   };
 
   struct IndexEntry {
@@ -414,15 +414,20 @@ class SequenceLibrary {
 
   static constexpr std::size_t kPrefetchFields = 16, kPrefetchElements = 8;
   void prefetch_record(std::size_t slot) const { detail::prefetch(records_.data() + slot); }
-  void prefetch_fields(std::size_t slot) const {
-    prefetch_record(slot);
-    detail::prefetch(later_.data() + slot);
+  void prefetch_fields(std::size_t slot) const { prefetch_record(slot); }
+  // The union of the later elements and element 1: what every match reads there.
+  void prefetch_elements(std::size_t slot) const {
+    const std::uint64_t* block = rest_.data() + records_[slot].rest_offset;
+    detail::prefetch(block);
+    if constexpr (2 * kWords > 8) detail::prefetch(block + 2 * kWords - 1);  // past one cache line
   }
-  void prefetch_elements(std::size_t slot) const { detail::prefetch(rest_.data() + records_[slot].rest_offset); }
 
+  // Element i (1 <= i < length) of the sequence in `slot`, as kWords words.
   const std::uint64_t* rest_element(std::size_t slot, std::size_t i) const {
-    return rest_.data() + records_[slot].rest_offset + (i - 1) * kWords;
+    return rest_.data() + records_[slot].rest_offset + i * kWords;
   }
+  // The union of elements 1.. of the sequence in `slot` (slot_may_reach, count_later_bits).
+  const std::uint64_t* later_union(std::size_t slot) const { return rest_.data() + records_[slot].rest_offset; }
   // What plans(state, goal, true) gives over `slots` (matching_slots_of's list, sorted here in
   // place), field by field, without building the Plan objects: visit(id, reaches_goal,
   // steps_to_goal, weight, element 1 as kWordsPerState<W> words) for every slot, ascending id
@@ -523,7 +528,7 @@ class SequenceLibrary {
     StateWords<W> later{};
     for (std::size_t j = 0; j < kWords; ++j)
       for (std::size_t i = 1; i < length; ++i) later[j] |= words[i * kWords + j];
-    later_.push_back(later);
+    rest_.insert(rest_.end(), later.begin(), later.end());
     rest_.insert(rest_.end(), words + kWords, words + length * kWords);
     count_later_bits(slot, true);
     slot_by_id_.insert(id, slot);
@@ -550,7 +555,8 @@ class SequenceLibrary {
     for (std::size_t m = 0; m < goal.size(); ++m) {
       const std::uint64_t* mask = goal.mask_words(m);
       bool contained = true;
-      for (std::size_t j = 0; j < kWords && contained; ++j) contained = (mask[j] & ~later_[slot][j]) == 0;
+      const std::uint64_t* later = later_union(slot);
+      for (std::size_t j = 0; j < kWords && contained; ++j) contained = (mask[j] & ~later[j]) == 0;
       if (contained) return true;
     }
     return false;
@@ -563,7 +569,7 @@ class SequenceLibrary {
     by_hash_.erase(hashes_[slot], slot);
     index_erase(slot);
     count_later_bits(slot, false);
-    rest_garbage_ += (records_[slot].length - 1) * kWords;
+    rest_garbage_ += records_[slot].length * kWords;
 
     const std::size_t last = size() - 1;
     if (slot != last) {  // move the last slot into the hole
@@ -586,7 +592,7 @@ class SequenceLibrary {
     for (std::size_t slot = 0; slot < size(); ++slot) {
       const std::size_t begin = records_[slot].rest_offset;
       records_[slot].rest_offset = packed.size();
-      packed.insert(packed.end(), rest_.begin() + begin, rest_.begin() + begin + (records_[slot].length - 1) * kWords);
+      packed.insert(packed.end(), rest_.begin() + begin, rest_.begin() + begin + records_[slot].length * kWords);
     }
     rest_.swap(packed);
     rest_garbage_ = 0;
@@ -631,8 +637,9 @@ class SequenceLibrary {
   // Counts (add) or uncounts the bits set in some element after the first of `slot` in
   // later_bit_count_.
   void count_later_bits(std::size_t slot, bool add) {
+    const std::uint64_t* later = later_union(slot);
     for (std::size_t j = 0; j < kWords; ++j) {
-      for (std::uint64_t any = later_[slot][j]; any; any &= any - 1) {
+      for (std::uint64_t any = later[j]; any; any &= any - 1) {
         std::uint32_t& count = later_bit_count_[64 * j + detail::lowest_set_bit(any)];
         count = add ? count + 1 : count - 1;
       }
@@ -646,11 +653,11 @@ class SequenceLibrary {
     thread_local std::pair<Keyed, Keyed> buffers;
     Keyed& keyed = buffers.first;
     Keyed& scratch = buffers.second;
-    keyed.clear();
     const std::size_t n = slots.size();
+    keyed.resize(n);
     for (std::size_t k = 0; k < n; ++k) {
       if (k + kPrefetchFields < n) prefetch_record(slots[k + kPrefetchFields]);  // the sort reads only the id
-      keyed.emplace_back(records_[slots[k]].id, slots[k]);
+      keyed[k] = {records_[slots[k]].id, slots[k]};
     }
     detail::sort_runs_by_key(keyed, scratch, [](const std::pair<Id, std::size_t>& p) { return p.first; });
     for (std::size_t i = 0; i < keyed.size(); ++i) slots[i] = keyed[i].second;
@@ -746,8 +753,23 @@ class SequenceLibrary {
 
   static void verify_bucket(const std::vector<IndexEntry>& bucket, const std::uint64_t* state,
                             std::vector<std::size_t>& out) {
-    for (const IndexEntry& entry : bucket)
-      if (words_subset(entry.first, state, kWords)) out.push_back(entry.slot);
+    if constexpr (kWords > 4) {  // wide states: most entries fail on their first words
+      for (const IndexEntry& entry : bucket)
+        if (words_subset(entry.first, state, kWords)) out.push_back(entry.slot);
+      return;
+    }
+    // Without a branch per entry (about one candidate in ten matches, at random): every slot is
+    // written, and the end of the list moves past it only when the entry matches.
+    const std::size_t base = out.size();
+    out.resize(base + bucket.size());
+    std::size_t* end = out.data() + base;
+    for (const IndexEntry& entry : bucket) {
+      std::uint64_t outside = 0;
+      for (std::size_t j = 0; j < kWords; ++j) outside |= entry.first[j] & ~state[j];
+      *end = entry.slot;
+      end += outside == 0;
+    }
+    out.resize(static_cast<std::size_t>(end - out.data()));
   }
 
   // How many index-entry words cost as much as one scanned sequence. A rough figure from
@@ -760,18 +782,18 @@ class SequenceLibrary {
   std::size_t n_bits_;
   Id next_id_ = 0;
 
-  // Per slot: every array below up to later_, and bucket_of_ and
+  // Per slot: every array below up to first_, and bucket_of_ and
   // pos_in_bucket_, has one entry per slot. for_each_slot_array lists them, for the
   // operations that treat them all alike (clear, swap-remove); insert() gives each its value.
-  std::vector<SlotRecord> records_;  // id, weight, length, where elements 1.. start in rest_
+  std::vector<SlotRecord> records_;  // id, weight, length, where its block starts in rest_
   std::vector<std::uint64_t> uses_, successes_, failures_;
   std::vector<std::uint64_t> hashes_;
   std::array<std::vector<std::uint64_t>, kWords> first_;  // first_[j][slot] = word j of the first element
-  // later_[slot] = the union of elements 1.., as words (slot_may_reach, count_later_bits); one
-  // slot's words together, as they are read
-  std::vector<StateWords<W>> later_;
 
-  std::vector<std::uint64_t> rest_;  // elements 1.. of every sequence
+  // One block per sequence, at its rest_offset: the union of its elements 1.. (kWords words),
+  // then elements 1..length-1. A match reads the union (slot_may_reach) and element 1 (its
+  // command) together, one cache line where a separate array of unions cost one more.
+  std::vector<std::uint64_t> rest_;
   std::size_t rest_garbage_ = 0;     // words of rest_ no sequence uses any more
 
   detail::U64Map slot_by_id_;  // id -> slot
@@ -795,7 +817,6 @@ class SequenceLibrary {
     f(failures_);
     f(hashes_);
     for (auto& column : first_) f(column);
-    f(later_);
     f(bucket_of_);
     f(pos_in_bucket_);
   }

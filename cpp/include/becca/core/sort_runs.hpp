@@ -16,7 +16,11 @@ template <class T, class Key>
 void sort_runs_by_key(std::vector<T>& items, std::vector<T>& scratch, Key key) {
   const std::size_t n = items.size();
   auto by_key = [&key](const T& a, const T& b) { return key(a) < key(b); };
-  std::vector<std::size_t> bounds{0};
+  // The run boundaries, kept between calls on a thread (a query sorts at every step; only
+  // speed depends on it), reached through one reference.
+  thread_local std::vector<std::size_t> thread_bounds;
+  std::vector<std::size_t>& bounds = thread_bounds;
+  bounds.assign(1, 0);
   for (std::size_t i = 1; i < n; ++i)
     if (by_key(items[i], items[i - 1])) bounds.push_back(i);
   if (bounds.size() == 1) return;
@@ -27,19 +31,21 @@ void sort_runs_by_key(std::vector<T>& items, std::vector<T>& scratch, Key key) {
   bounds.push_back(n);
   scratch.resize(n);
   while (bounds.size() > 2) {
-    std::vector<std::size_t> merged{0};
+    // Merge runs r and r + 1 into scratch; the merged boundaries are written over the ones
+    // already read (position w <= r / 2 + 1, before the next pair's first boundary r + 2).
+    std::size_t w = 1;
     std::size_t r = 0;
     for (; r + 2 < bounds.size(); r += 2) {
       std::merge(items.begin() + bounds[r], items.begin() + bounds[r + 1], items.begin() + bounds[r + 1],
                  items.begin() + bounds[r + 2], scratch.begin() + bounds[r], by_key);
-      merged.push_back(bounds[r + 2]);
+      bounds[w++] = bounds[r + 2];
     }
     if (r + 1 < bounds.size()) {  // an odd run left: copied as it is
       std::copy(items.begin() + bounds[r], items.begin() + bounds[r + 1], scratch.begin() + bounds[r]);
-      merged.push_back(bounds[r + 1]);
+      bounds[w++] = bounds[r + 1];
     }
+    bounds.resize(w);
     items.swap(scratch);
-    bounds.swap(merged);
   }
 }
 }  // namespace detail
