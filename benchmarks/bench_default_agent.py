@@ -21,6 +21,8 @@ budget").
 step in one call, the GIL released) built with the default agent's preset, action set, goal,
 hazard and seed, so that it decides as ``bc.Agent`` does (tests/python/agent/test_native_agent.py):
 what a ``bc.Agent`` running on it would cost per step from Python (issue 34's speed target).
+``bench_compare_builds.py`` runs this C++ Agent beside an older checkout's ``bc.Agent`` in one
+sitting and prints the ratios.
 """
 
 from __future__ import annotations
