@@ -271,11 +271,21 @@ template <std::size_t W>
 std::optional<Decision<W>> Planner<W>::replan(const Engine<W>& engine, const Goal<W>& goal) {
   const auto remaining = static_cast<std::int64_t>(state_.follow_steps) - static_cast<std::int64_t>(engine.steps_followed());
   if (remaining <= 1) return std::nullopt;
-  PlanWeighing weighing = weighing_;
-  weighing.max_steps = static_cast<std::size_t>(remaining);
-  weighing.counts = false;  // only the choice is used
-  const PlanChoice<W> choice = hazard_ == nullptr ? engine.plan_choice(goal, command_mask_, weighing)
-                                                  : engine.plan_choice(goal, command_mask_, weighing, *danger(),
+  // The weighing with this query's bound, set on the member for the query and put back after it
+  // (a copy would allocate its discount table at every followed step).
+  struct Bound {
+    PlanWeighing& weighing;
+    std::size_t max_steps;
+    bool counts;
+    ~Bound() {
+      weighing.max_steps = max_steps;
+      weighing.counts = counts;
+    }
+  } bound{weighing_, weighing_.max_steps, weighing_.counts};
+  weighing_.max_steps = static_cast<std::size_t>(remaining);
+  weighing_.counts = false;  // only the choice is used
+  const PlanChoice<W> choice = hazard_ == nullptr ? engine.plan_choice(goal, command_mask_, weighing_)
+                                                  : engine.plan_choice(goal, command_mask_, weighing_, *danger(),
                                                                        config_.hazard_weight);
   if (!choice.chosen || !(choice.score > config_.min_score)) return std::nullopt;
   ++state_.replans;
