@@ -15,7 +15,9 @@ repeat to the next, so neither build always runs first on a machine whose load d
   ``bench_default_agent.py --native`` times: preset learned, the default agent's action set,
   goal, hazard and seed; the agent ``bc.Agent`` hands its step to), timed by this checkout's
   harness. The two harnesses are the same code (time.thread_time and time.perf_counter around
-  each ``agent.step`` call, the world's step outside).
+  each ``agent.step`` call, the world's step outside). With ``--new bc`` the new side is this
+  checkout's ``bc.Agent.for_world(world)`` instead (once ``bc.Agent`` runs on the C++ Agent, the
+  step a user calls).
 
 Printed per world: the median and p99 of the step's CPU time (time.thread_time) for each build,
 the ratio old / new of the medians and of the p99s, the new build's wall-clock median and p99,
@@ -43,7 +45,7 @@ ROOT = HERE.parent
 _CHILD = r"""
 import json, sys
 which, world, seed, arm_scale, bench_dir = sys.argv[1], sys.argv[2], int(sys.argv[3]), float(sys.argv[4]), sys.argv[5]
-if which == "new":
+if which == "new-native":
     sys.path.insert(0, bench_dir)
     import bench_default_agent
     bench_default_agent._use_native_agent()
@@ -59,6 +61,7 @@ print(json.dumps({k: record[k] for k in keep if k in record}))
 
 
 def run(tree: Path, which: str, world: str, seed: int, arm_scale: float, python: str) -> dict:
+    """One world in a fresh process: ``which`` is "old", "new-native" or "new-bc"."""
     env = dict(os.environ, PYTHONPATH=str(tree / "python"))
     out = subprocess.run([python, "-c", _CHILD, which, world, str(seed), str(arm_scale), str(HERE)], env=env,
                          cwd=str(tree), check=True, capture_output=True, text=True)
@@ -81,6 +84,8 @@ def main(argv=None) -> int:
     parser.add_argument("--no-arm", action="store_true")
     parser.add_argument("--repeat", type=int, default=1, help="runs per world and build (medians of them printed)")
     parser.add_argument("--python", default=sys.executable, help="interpreter for both builds")
+    parser.add_argument("--new", choices=("native", "bc"), default="native",
+                        help="the new side: _core.NativeAgent (default) or this checkout's bc.Agent")
     args = parser.parse_args(argv)
     old = Path(args.old).resolve()
     if not list((old / "python" / "becca_cpp").glob("_core*.so")):
@@ -93,7 +98,8 @@ def main(argv=None) -> int:
     names = list(worlds.SUITE) if args.worlds == "suite" else [n for n in args.worlds.split(",") if n]
     if not args.no_arm:
         names.append("arm")
-    print(f"old: {old} ({_head(old)}), its bc.Agent; new: {ROOT} ({_head(ROOT)}), _core.NativeAgent")
+    new_agent = "_core.NativeAgent" if args.new == "native" else "bc.Agent"
+    print(f"old: {old} ({_head(old)}), its bc.Agent; new: {ROOT} ({_head(ROOT)}), {new_agent}")
     print("| world | old median CPU (us) | new median CPU (us) | ratio | old p99 CPU (us) | new p99 CPU (us) | ratio p99 "
           "| new median wall (us) | new p99 wall (us) | goals / 1000 old, new |")
     print("|---|---|---|---|---|---|---|---|---|---|")
@@ -105,7 +111,8 @@ def main(argv=None) -> int:
             turn += 1
             for which in order:
                 tree = old if which == "old" else ROOT
-                runs[which].append(run(tree, which, name, args.seed, args.arm_scale, args.python))
+                mode = "old" if which == "old" else "new-" + args.new
+                runs[which].append(run(tree, mode, name, args.seed, args.arm_scale, args.python))
 
         def med(which, key):
             return statistics.median(r[key] for r in runs[which])
