@@ -5,7 +5,8 @@
 // the one that benchmark times from Python, with the same goals and library. Every agent.step is
 // timed twice, by the steady clock (wall) and by the thread's CPU clock (what the step costs on
 // a shared machine); printed: median, p90, p99 and maximum of both, over all steps, the first half
-// and the last half (a grown library), and the CPU time per decision of the step (Agent::last_decision). Issue 34's target: median <= 3 us. See docs/benchmarks.md.
+// and the last half (a grown library), and the CPU time by the step's decision
+// (Agent::last_decision). Issue 34's target: median <= 3 us. See docs/benchmarks.md.
 //
 //   bench_agent_step [--seed S] [--scale X] [--preset learned|paper]
 #include "becca/agent/agent.hpp"
@@ -114,7 +115,8 @@ int main(int argc, char** argv) {
   report("cpu, last half", std::vector<double>(cpu.begin() + static_cast<long>(n / 2), cpu.end()));
   for (std::size_t k = 0; k < becca::agent::kDecisionKinds; ++k) {
     if (by_kind[k].empty()) continue;
-    const std::string what = std::string("cpu, ") + becca::agent::decision_name(static_cast<becca::agent::DecisionKind>(k));
+    const auto kind = static_cast<becca::agent::DecisionKind>(k);
+    const std::string what = std::string("cpu, ") + becca::agent::decision_name(kind);
     report(what.c_str(), by_kind[k]);
   }
   return 0;

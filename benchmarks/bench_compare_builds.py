@@ -100,8 +100,8 @@ def main(argv=None) -> int:
         names.append("arm")
     new_agent = "_core.NativeAgent" if args.new == "native" else "bc.Agent"
     print(f"old: {old} ({_head(old)}), its bc.Agent; new: {ROOT} ({_head(ROOT)}), {new_agent}")
-    print("| world | old median CPU (us) | new median CPU (us) | ratio | old p99 CPU (us) | new p99 CPU (us) | ratio p99 "
-          "| new median wall (us) | new p99 wall (us) | goals / 1000 old, new |")
+    print("| world | old median CPU (us) | new median CPU (us) | ratio | old p99 CPU (us) | new p99 CPU (us) "
+          "| ratio p99 | new median wall (us) | new p99 wall (us) | goals / 1000 old, new |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     turn = 0
     for name in names:
