@@ -251,6 +251,12 @@ Decision<W> Planner<W>::choose(const Engine<W>& engine, const State<W>& state, c
   state_.chain_rest.clear();  // a direct plan to the real goal beats the rest of a chain
   const double epsilon = config_.exploration(step);
   if (epsilon > 0.0 && rng.random() < epsilon) return explore(DecisionKind::explore_epsilon, rng, cancel);
+  return follow(choice, cancel);
+}
+
+// Starts following the direct plan `choice` chose (the first choice of a step, or a replan).
+template <std::size_t W>
+Decision<W> Planner<W>::follow(const PlanChoice<W>& choice, bool cancel) {
   state_.follow_steps = choice.steps_to_goal;
   Decision<W> d;
   d.command = choice.command;
@@ -265,22 +271,25 @@ template <std::size_t W>
 std::optional<Decision<W>> Planner<W>::replan(const Engine<W>& engine, const Goal<W>& goal) {
   const auto remaining = static_cast<std::int64_t>(state_.follow_steps) - static_cast<std::int64_t>(engine.steps_followed());
   if (remaining <= 1) return std::nullopt;
-  PlanWeighing weighing = weighing_;
-  weighing.max_steps = static_cast<std::size_t>(remaining);
-  weighing.counts = false;  // only the choice is used
-  const PlanChoice<W> choice = hazard_ == nullptr ? engine.plan_choice(goal, command_mask_, weighing)
-                                                  : engine.plan_choice(goal, command_mask_, weighing, *danger(),
+  // The weighing with this query's bound, set on the member for the query and put back after it
+  // (a copy would allocate its discount table at every followed step).
+  struct Bound {
+    PlanWeighing& weighing;
+    std::size_t max_steps;
+    bool counts;
+    ~Bound() {
+      weighing.max_steps = max_steps;
+      weighing.counts = counts;
+    }
+  } bound{weighing_, weighing_.max_steps, weighing_.counts};
+  weighing_.max_steps = static_cast<std::size_t>(remaining);
+  weighing_.counts = false;  // only the choice is used
+  const PlanChoice<W> choice = hazard_ == nullptr ? engine.plan_choice(goal, command_mask_, weighing_)
+                                                  : engine.plan_choice(goal, command_mask_, weighing_, *danger(),
                                                                        config_.hazard_weight);
   if (!choice.chosen || !(choice.score > config_.min_score)) return std::nullopt;
-  state_.follow_steps = choice.steps_to_goal;
   ++state_.replans;
-  Decision<W> d;
-  d.command = choice.command;
-  d.kind = DecisionKind::follow;
-  d.plan = choice.id;
-  d.steps_to_goal = choice.steps_to_goal;
-  d.cancel = true;
-  return decided(std::move(d));
+  return follow(choice, true);  // the plan followed until now is dropped
 }
 
 template <std::size_t W>
