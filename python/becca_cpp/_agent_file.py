@@ -240,10 +240,18 @@ def unpack(data: bytes) -> Tuple[dict, bytes]:
 
 
 def read(path) -> bytes:
-    """The bytes of the agent file at ``path``, its size checked against its header first."""
+    """The bytes of the agent file at ``path`` (version 1 or 2), its size checked against its
+    header first."""
+    from . import _agent_file2
+
     with open(path, "rb") as f:
-        head = f.read(_HEADER.size)
+        head = f.read(max(_HEADER.size, _agent_file2.HEADER_SIZE))
         size = f.seek(0, 2)
-        check_header(head, size)
+        if len(head) >= 12 and head[:8] == AGENT_FILE_MAGIC and _agent_file2.version_of(head) == _agent_file2.VERSION:
+            expected = _agent_file2.expected_size(head)
+            if expected != size:
+                raise ValueError(f"agent file has {size} bytes, its header says {expected}: truncated or damaged")
+        else:
+            check_header(head, size)
         f.seek(0)
         return f.read()

@@ -13,7 +13,7 @@ from typing import Optional, TypeVar
 
 import numpy as np
 
-from . import _agent_file
+from . import _agent_file, _agent_file2
 from ._agent_config import (
     _MAX_COUNTER,
     _MAX_STATE_INT,
@@ -23,8 +23,8 @@ from ._agent_config import (
     RENAMED_PRESETS,
     RecordingView,
 )
-from ._core import Engine, _write_file
-from .commands import as_command_mask
+from ._core import Engine, NativeAgent, _write_file
+from .commands import as_command_mask, as_commands
 from .planner import Planner
 
 _A = TypeVar("_A", bound="AgentFiles")
@@ -108,6 +108,15 @@ class AgentFiles:
         are recorded by name and, if ``callables`` is a dict, put into it under that name."""
         with self._lock:
             collector = _agent_file.Callables()
+            if self._native is not None:  # version 2: the C++ agent's file, Python's part in its extras
+                config = _agent_file.encode(self._init_arguments, "config", collector)
+                if callables is not None:
+                    callables.update(collector)
+                if self._rng_out is not None:  # the user drew from agent.rng since the last step
+                    self._native.rng_state = self._rng_out.bit_generator.state
+                extra = _agent_file2.python_extra(f"{type(self).__module__}:{type(self).__qualname__}",
+                                                  self.preset, config)
+                return self._native.to_bytes({_agent_file2.PYTHON_EXTRA: extra})
             description = {
                 "agent_class": f"{type(self).__module__}:{type(self).__qualname__}",
                 "config": _agent_file.encode(self._init_arguments, "config", collector),
@@ -120,7 +129,18 @@ class AgentFiles:
     @classmethod
     def from_bytes(cls: type[_A], data: bytes, callables: Optional[dict] = None, **overrides) -> _A:
         """The Agent whose agent-file bytes are ``data`` (see :meth:`load`); ``overrides``
-        replace constructor arguments, ``callables`` supplies values recorded by name."""
+        replace constructor arguments, ``callables`` supplies values recorded by name.
+
+        Reads both versions: 2 (what the native path writes, and C++) and 1 (the JSON file of
+        earlier builds, and what the reference path still writes); another version is refused
+        with a ValueError naming it."""
+        version = _agent_file2.version_of(data)
+        if version == _agent_file2.VERSION:
+            return cls._from_version_2(data, callables, overrides)
+        if version != _agent_file.AGENT_FILE_VERSION:
+            if data[:8] != _agent_file.AGENT_FILE_MAGIC:
+                raise ValueError("not a becca agent file (bad magic bytes)")
+            raise ValueError(f"unsupported agent file version {version} (this build reads versions 1 and 2)")
         description, engine_bytes = _agent_file.unpack(data)
         callables = dict(callables or {})
         for name, value in overrides.items():
@@ -147,6 +167,64 @@ class AgentFiles:
             # whose fields are missing or of the wrong kind.
             raise ValueError(f"agent file: malformed description ({type(error).__name__}: {error})") from None
         return agent
+
+    @classmethod
+    def _from_version_2(cls: type[_A], data: bytes, callables: Optional[dict], overrides: dict) -> _A:
+        """from_bytes of a version 2 file: the C++ agent read by C++ (NativeAgent.from_bytes), and
+        the bc.Agent made around it from extras['python'] (or, for a file a C++ program wrote,
+        from its C++ configuration; module _agent_file2)."""
+        native = NativeAgent.from_bytes(data)  # checks the whole file (ValueError naming what is wrong)
+        extras = native.file_extras
+        preset = None
+        try:
+            if _agent_file2.PYTHON_EXTRA in extras:
+                python = _agent_file2.parse_python_extra(extras[_agent_file2.PYTHON_EXTRA])
+                preset = python["preset"]
+                callables = dict(callables or {})
+                for name, value in overrides.items():
+                    callables[f"config.{name}"] = value
+                missing: list = []
+                config = _agent_file.decode(python["config"], callables, missing)
+                missing = [m for m in missing if m.split(".")[1] not in overrides]
+                if missing:
+                    raise ValueError(f"the saved agent had {', '.join(missing)} (a callable, not storable in a "
+                                     "file): pass it again, e.g. Agent.load(path, goal_callback=...)")
+                if not isinstance(config, dict):
+                    raise ValueError("agent file: extras['python']['config'] must decode to a dict")
+            else:
+                config = _agent_file2.arguments_from_native(native, data)
+            config.update(overrides)
+            if preset is not None and preset not in PRESETS:
+                raise ValueError(f"agent file: extras['python']['preset'] must be null or one of "
+                                 f"{', '.join(PRESETS)}, got {preset!r}")
+            agent = cls(**config)
+        except (KeyError, TypeError, AttributeError, IndexError, OverflowError, RecursionError,
+                binascii.Error) as error:
+            raise ValueError(f"agent file: malformed extras['python'] ({type(error).__name__}: {error})") from None
+        if agent._native is None:
+            raise ValueError("agent file: a version 2 file holds the C++ agent (the built-in Planner); "
+                             f"{type(agent).__name__} with this planner runs on the Python path and cannot take it")
+        if agent.n_bits != native.n_bits or agent._native.config != native.config:
+            raise ValueError("agent file: extras['python']['config'] disagrees with the C++ agent's configuration "
+                             "in the same file")
+        agent._adopt_native(native, data)
+        agent.preset = preset
+        return agent
+
+    def _adopt_native(self, native, data: bytes) -> None:
+        """Make the loaded C++ agent this agent's (its views, its Planner's state and the goal
+        objects now read it)."""
+        from ._agent_native import AgentPlanner
+
+        head = _agent_file2.masks(data, native.n_bits)  # (the action set the C++ agent holds)
+        self._native = native
+        self._engine = native.engine
+        self._rng_out = None
+        self.planner.__dict__["_native"] = AgentPlanner(native, self._leave_native)
+        self._goal = native.goal
+        self._hazard = native.hazard
+        if head["commands"] is not None:
+            self._commands = self._valid_commands = as_commands(head["commands"], self.command_mask)
 
     def get_state(self) -> dict:
         """What the agent has changed since it was made (the engine aside): the goal, the
