@@ -5,7 +5,8 @@ C++ writes and reads version 2 (becca/agent/agent_file.hpp, bound as ``NativeAge
 holds into the file's extras, under ``"python"``: a small JSON object ::
 
     {"format": 1, "agent_class": "module:qualname", "preset": null or a preset name,
-     "config": the constructor's arguments, encoded as in version 1 (_agent_file.encode)}
+     "config": the constructor's arguments, encoded as in version 1 (_agent_file.encode),
+     "parts": the get_state() of the stateful parts only Python holds (a subclass's own)}
 
 A file without that entry (written by a C++ program) loads too: the constructor's arguments are
 then rebuilt from the C++ configuration (``NativeAgent.config``) and from the masks at the head of
@@ -40,10 +41,10 @@ def expected_size(head: bytes) -> int:
     return HEADER_SIZE + struct.unpack_from("<Q", head, 20)[0] + 4
 
 
-def python_extra(agent_class: str, preset: Optional[str], config: Any) -> bytes:
+def python_extra(agent_class: str, preset: Optional[str], config: Any, parts: Any) -> bytes:
     """The bytes of extras["python"]."""
-    return json.dumps({"format": EXTRAS_FORMAT, "agent_class": agent_class, "preset": preset, "config": config},
-                      separators=(",", ":")).encode("utf-8")
+    return json.dumps({"format": EXTRAS_FORMAT, "agent_class": agent_class, "preset": preset, "config": config,
+                       "parts": parts}, separators=(",", ":")).encode("utf-8")
 
 
 def parse_python_extra(raw: bytes) -> Dict[str, Any]:
@@ -65,6 +66,9 @@ def parse_python_extra(raw: bytes) -> Dict[str, Any]:
         raise ValueError(f"agent file: extras['python']['preset'] must be null or a str, got {preset!r}")
     if not isinstance(value.get("config"), dict) or "__dict__" not in value["config"]:
         raise ValueError("agent file: extras['python']['config'] must be the encoded constructor arguments "
+                         "(an object tagged __dict__)")
+    if not isinstance(value.get("parts"), dict) or "__dict__" not in value["parts"]:
+        raise ValueError("agent file: extras['python']['parts'] must be the encoded states of Python's own parts "
                          "(an object tagged __dict__)")
     return value
 

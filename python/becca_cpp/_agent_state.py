@@ -28,6 +28,8 @@ from .commands import as_command_mask, as_commands
 from .planner import Planner
 
 _A = TypeVar("_A", bound="AgentFiles")
+# The parts whose state the C++ agent holds on the native path (and so its file, version 2).
+_NATIVE_PARTS = ("planner", "bit_statistics", "learned_projection", "co_activation", "goal_replay")
 
 
 class AgentFiles:
@@ -114,8 +116,9 @@ class AgentFiles:
                     callables.update(collector)
                 if self._rng_out is not None:  # the user drew from agent.rng since the last step
                     self._native.rng_state = self._rng_out.bit_generator.state
+                parts = _agent_file.encode(self._python_parts_state(), "state.parts", collector)
                 extra = _agent_file2.python_extra(f"{type(self).__module__}:{type(self).__qualname__}",
-                                                  self.preset, config)
+                                                  self.preset, config, parts)
                 return self._native.to_bytes({_agent_file2.PYTHON_EXTRA: extra})
             description = {
                 "agent_class": f"{type(self).__module__}:{type(self).__qualname__}",
@@ -185,6 +188,7 @@ class AgentFiles:
                     callables[f"config.{name}"] = value
                 missing: list = []
                 config = _agent_file.decode(python["config"], callables, missing)
+                parts = _agent_file.decode(python["parts"], callables, missing)
                 missing = [m for m in missing if m.split(".")[1] not in overrides]
                 if missing:
                     raise ValueError(f"the saved agent had {', '.join(missing)} (a callable, not storable in a "
@@ -192,7 +196,7 @@ class AgentFiles:
                 if not isinstance(config, dict):
                     raise ValueError("agent file: extras['python']['config'] must decode to a dict")
             else:
-                config = _agent_file2.arguments_from_native(native, data)
+                config, parts = _agent_file2.arguments_from_native(native, data), {}
             config.update(overrides)
             if preset is not None and preset not in PRESETS:
                 raise ValueError(f"agent file: extras['python']['preset'] must be null or one of "
@@ -209,7 +213,33 @@ class AgentFiles:
                              "in the same file")
         agent._adopt_native(native, data)
         agent.preset = preset
+        if not isinstance(parts, dict):
+            raise ValueError("agent file: extras['python']['parts'] must be a dict of part states")
+        for name, part_state in parts.items():
+            part = getattr(agent, name, None) if name in agent.STATE_PARTS else None
+            if name in _NATIVE_PARTS or part is None or not callable(getattr(part, "set_state", None)):
+                raise ValueError(f"agent file: extras['python']['parts'] has state for a part {name!r} this agent "
+                                 "lacks (or one the C++ agent holds)")
+            try:
+                part.set_state(part_state)
+            except (KeyError, TypeError, AttributeError, IndexError) as error:
+                raise ValueError(f"{name}: malformed saved state ({type(error).__name__}: {error})") from None
         return agent
+
+    def _python_parts_state(self) -> dict:
+        """get_state() of the stateful parts that only Python holds (STATE_PARTS beyond the C++
+        agent's; a subclass's own parts), for a version 2 file's extras."""
+        parts = {}
+        for name in self.STATE_PARTS:
+            part = getattr(self, name, None)
+            if name in _NATIVE_PARTS or part is None:
+                continue
+            get_state = getattr(part, "get_state", None)
+            if not callable(get_state) or not callable(getattr(part, "set_state", None)):
+                raise ValueError(f"{name}: {type(part).__name__} has no get_state()/set_state(); "
+                                 "the agent cannot be saved without its state")
+            parts[name] = get_state()
+        return parts
 
     def _adopt_native(self, native, data: bytes) -> None:
         """Make the loaded C++ agent this agent's (its views, its Planner's state and the goal

@@ -14,6 +14,7 @@ import pytest
 
 import becca_cpp as bc
 from becca_cpp import _agent_config
+from becca_cpp.agent import ReferenceAgent
 from file_layout import with_crc
 from grid import Grid
 
@@ -216,11 +217,12 @@ def test_an_agent_is_not_loaded_from_a_pipe_or_saved_over_a_symlink(tmp_path):
         agent.save(tmp_path / "link.becca")
 
 
-def test_engine_load_reads_the_engine_of_an_agent_file(tmp_path):
+def test_engine_load_reads_the_engine_of_an_agent_file_of_version_1(tmp_path):
     # Files written by Agent.save before agent files existed were engine files; readers that
-    # load them with bc.Engine.load keep working on agent files.
+    # load them with bc.Engine.load keep working on agent files of version 1 (what the reference
+    # path writes, and earlier builds).
     world = Grid(size=3)
-    agent = bc.Agent.for_world(world, seed=0)
+    agent = ReferenceAgent.for_world(world, seed=0)
     drive(world, agent, world.reset(), 200)
     agent.save(tmp_path / "agent.becca")
     assert bc.Engine.load(tmp_path / "agent.becca").to_bytes() == agent.engine.to_bytes()
@@ -230,11 +232,23 @@ def test_engine_load_reads_the_engine_of_an_agent_file(tmp_path):
         bc.Engine.load(tmp_path / "cut.becca")
 
 
+def test_engine_load_refuses_an_agent_file_of_version_2_naming_it(tmp_path):
+    # The native path's file (version 2, the C++ agent's): bc.Engine.load does not read it yet
+    # (docs/file-formats.md); the engine is bc.Agent.load(path).engine.
+    world = Grid(size=3)
+    agent = bc.Agent.for_world(world, seed=0)
+    drive(world, agent, world.reset(), 200)
+    agent.save(tmp_path / "agent.becca")
+    with pytest.raises(ValueError, match="version 2"):
+        bc.Engine.load(tmp_path / "agent.becca")
+    assert bc.Agent.load(tmp_path / "agent.becca").engine.to_bytes() == agent.engine.to_bytes()
+
+
 def test_a_random_generator_state_out_of_range_is_a_value_error():
     # Found by the agent-file fuzzer: numpy raises OverflowError for a PCG64 state above 2**128.
     from becca_cpp import _agent_file
 
-    agent = bc.Agent.for_world(Grid(size=2), seed=0, preset="paper")
+    agent = ReferenceAgent.for_world(Grid(size=2), seed=0, preset="paper")
     description, engine = _agent_file.unpack(agent.to_bytes())
     description["state"]["__dict__"]["rng"]["__dict__"]["state"]["__dict__"]["state"] = 2 ** 200
     with pytest.raises(ValueError, match="not a valid PCG64 state"):
@@ -257,7 +271,7 @@ def test_an_agent_file_makes_no_object_but_a_planner(tmp_path, tag, name):
     # arguments of its choosing (io.FileIO would empty a file) before the load failed.
     victim = tmp_path / "precious.txt"
     victim.write_bytes(b"precious data\n")
-    agent = bc.Agent.for_world(Grid(size=2), seed=0)
+    agent = ReferenceAgent.for_world(Grid(size=2), seed=0)
 
     def to_file_io(description):
         body = {"class": name, "config": {"__dict__": {"file": str(victim), "mode": "w"}}}
@@ -279,7 +293,7 @@ def test_a_planner_object_or_class_still_loads_from_its_file():
 def test_a_description_nested_too_deeply_is_a_value_error():
     from becca_cpp import _agent_file
 
-    data = bc.Agent.for_world(Grid(size=2), seed=0).to_bytes()
+    data = ReferenceAgent.for_world(Grid(size=2), seed=0).to_bytes()
     description, engine = _agent_file.unpack(data)
     text = json.dumps(description).replace('"steps":', '"deep": ' + "[" * 100_000 + "]" * 100_000 + ', "steps":', 1)
     raw = text.encode()
@@ -292,7 +306,7 @@ def test_a_description_nested_too_deeply_is_a_value_error():
 def test_an_agent_file_whose_engine_has_other_bits_is_refused():
     from becca_cpp import _agent_file
 
-    agent = bc.Agent.for_world(Grid(size=2), seed=0)
+    agent = ReferenceAgent.for_world(Grid(size=2), seed=0)
     description, _ = _agent_file.unpack(agent.to_bytes())
     other = bc.Engine(agent.n_bits + 3).to_bytes()
     with pytest.raises(ValueError, match="bits per state"):

@@ -54,12 +54,19 @@ def _world(name: str):
 def base_files(steps: int = 300) -> dict:
     """{"<world>_<preset>": agent-file bytes}: agents on the grid, the corridor and the arm,
     with the default ("auto") and the "paper" preset, after ``steps`` steps, so that the
-    planner, the narrowing and the recording parts hold non-trivial state."""
+    planner, the narrowing and the recording parts hold non-trivial state.
+
+    The files are version 1 (the JSON description these mutations change): written by the
+    reference path (ReferenceAgent), which still writes it; bc.Agent reads them as a file of an
+    earlier build. (bc.Agent's native path writes version 2, the C++ agent's binary file, whose
+    hostile input the C++ reader checks: tests/cpp/test_agent_file.cpp.)"""
+    from becca_cpp.agent import ReferenceAgent
+
     files = {}
     for world_name in ("grid", "corridor", "arm"):
         for preset in ("auto", "paper"):
             world = _world(world_name)
-            agent = bc.Agent.for_world(world, seed=0, preset=preset)
+            agent = ReferenceAgent.for_world(world, seed=0, preset=preset)
             state = world.reset(seed=0)
             for _ in range(steps):
                 state = world.step(agent.step(state))
