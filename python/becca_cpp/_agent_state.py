@@ -119,7 +119,9 @@ class AgentFiles:
                 parts = _agent_file.encode(self._python_parts_state(), "state.parts", collector)
                 extra = _agent_file2.python_extra(f"{type(self).__module__}:{type(self).__qualname__}",
                                                   self.preset, config, parts)
-                return self._native.to_bytes({_agent_file2.PYTHON_EXTRA: extra})
+                extras = dict(getattr(self, "_foreign_extras", {}))  # (a loaded file's other entries, kept)
+                extras[_agent_file2.PYTHON_EXTRA] = extra
+                return self._native.to_bytes(extras)
             description = {
                 "agent_class": f"{type(self).__module__}:{type(self).__qualname__}",
                 "config": _agent_file.encode(self._init_arguments, "config", collector),
@@ -253,6 +255,7 @@ class AgentFiles:
         self.planner.__dict__["_native"] = AgentPlanner(native, self._leave_native)
         self._goal = native.goal
         self._hazard = native.hazard
+        self._foreign_extras = {k: v for k, v in native.file_extras.items() if k != _agent_file2.PYTHON_EXTRA}
         if head["commands"] is not None:
             self._commands = self._valid_commands = as_commands(head["commands"], self.command_mask)
 
