@@ -5,7 +5,9 @@ in C++, and the other way round, with identical commands").
 The cross-language tests run the C++ example ``agent_file_arm`` (examples/cpp) when
 ``BECCA_EXAMPLES_DIR`` names the folder it was built in (.ci/run sets it to its consumer build);
 without it they are skipped. Both sides run the arm (``bc.ArmWorld`` is becca::arm::ArmWorld) from
-the same seed with the default agent, so the run up to the save is the same on both sides.
+the same seed with the default agent, so the run up to the save is the same on both sides. The
+Python side is the NativeAgent itself and bc.Agent (whose native path writes and reads the same
+version 2 file, its own configuration in the extras).
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ import pytest
 
 import becca_cpp as bc
 from becca_cpp import _core
+from becca_cpp.agent import ReferenceAgent
 
 SEED, K, N = 10, 700, 300  # seed, steps before the save, steps after
 
@@ -128,10 +131,10 @@ def test_bad_files_are_value_errors(tmp_path):
         _core.NativeAgent.from_bytes(header)
     world, _ = _arm()
     old = tmp_path / "v1.becca"
-    bc.Agent.for_world(world, seed=1, preset="paper").save(old)
-    if old.read_bytes()[8] == 1:
-        with pytest.raises(ValueError, match="version 1"):
-            _core.NativeAgent.load(str(old))
+    ReferenceAgent.for_world(world, seed=1, preset="paper").save(old)  # (the reference path writes version 1)
+    assert old.read_bytes()[8] == 1
+    with pytest.raises(ValueError, match="version 1"):
+        _core.NativeAgent.load(str(old))
     with pytest.raises(ValueError, match="engine file"):
         _core.NativeAgent.from_bytes(_corridor_agent("paper").engine_bytes())
 
@@ -178,3 +181,40 @@ def test_saved_in_python_continues_in_cpp(tmp_path):
     python_after, _ = _steps(agent, world, state, N)
     assert _cpp("--load", str(path)) == python_after
     assert _cpp() == python_after  # and the C++ agent that was never saved
+
+
+def _bc_agent(world, seed: int = SEED):
+    # bc.Agent's default ("auto", i.e. "learned") agent: the configuration agent_file_arm's
+    # NativeAgent(preset="learned") has (the C++ reader compares nothing; the commands must agree).
+    return bc.Agent.for_world(world, seed=seed)
+
+
+def test_bc_agent_and_native_agent_agree_before_any_save():
+    world, state = _arm()
+    twin, twin_state = _arm()
+    assert _steps(_bc_agent(world), world, state, 200)[0] == _steps(_arm_agent(twin), twin, twin_state, 200)[0]
+
+
+def test_saved_in_cpp_continues_in_bc_agent(tmp_path):
+    path = tmp_path / "from_cpp.becca"
+    cpp_after = _cpp("--save", str(path))
+    world, state = _arm()
+    _, state = _steps(_arm_agent(world), world, state, K)  # the world as it was at the save
+    loaded = bc.Agent.load(path)
+    assert type(loaded) is bc.Agent and loaded.steps == K and loaded.seed == SEED
+    python_after, _ = _steps(loaded, world, state, N)
+    assert python_after == cpp_after
+    assert _core.NativeAgent.from_bytes(loaded.to_bytes()).file_extras["written_by"] == b"agent_file_arm"
+
+
+def test_bc_agent_saved_continues_in_cpp(tmp_path):
+    path = tmp_path / "from_bc_agent.becca"
+    world, state = _arm()
+    agent = _bc_agent(world)
+    _, state = _steps(agent, world, state, K)
+    agent.save(path)
+    assert path.read_bytes()[8] == 2
+    python_after, _ = _steps(agent, world, state, N)
+    assert _cpp("--load", str(path)) == python_after
+    again = bc.Agent.load(path)  # and back in Python: the same bc.Agent
+    assert again.preset == agent.preset == "learned" and again.steps == K
