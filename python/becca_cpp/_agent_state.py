@@ -164,6 +164,11 @@ class AgentFiles:
             if engine.n_bits != agent.n_bits:
                 raise ValueError(f"agent file: its engine has {engine.n_bits} bits per state, its agent "
                                  f"{agent.n_bits}")
+            if agent._native is not None and engine.params != agent._native.config["engine"]:
+                # (the C++ agent learns by its config's parameters, and its file, which this agent
+                # writes from now on, holds them beside the engine: they must agree, as C++ checks)
+                raise ValueError(f"agent file: its engine's learning parameters {engine.params} differ from its "
+                                 f"configuration's {agent._native.config['engine']}")
             agent.engine = engine
             agent.set_state(state)
         except (KeyError, TypeError, AttributeError, IndexError, OverflowError, RecursionError,
@@ -344,6 +349,10 @@ class AgentFiles:
                 rng.bit_generator.state = rng_state
             except (TypeError, ValueError, OverflowError) as error:
                 raise ValueError(f"agent state: 'rng' is not a valid {rng_state['bit_generator']} state ({error})") from None
+            if type(rng.bit_generator).__name__ == "PCG64" and rng.bit_generator.state["state"]["inc"] % 2 == 0:
+                # (numpy takes an even increment, and a float; the C++ agent's file, which the native
+                # path writes, holds an odd one, as numpy's seeding makes it)
+                raise ValueError("agent state: 'rng' is not a valid PCG64 state (its increment must be odd)")
             self._goal = goal
             self._hazard = hazard
             if self._native is not None:
