@@ -85,6 +85,9 @@ class AgentFiles:
         engine = Engine.load(path)
         if hazard is not None:
             params["hazard"] = hazard
+        # The agent is made with the engine's parameters: the C++ agent's file holds its config's
+        # beside the engine, and its reader requires that they agree.
+        params["engine"] = {**engine.params, **engine.recording}
         agent = cls(int(engine.library.n_bits), command_mask, goal, seed=seed, **params)
         agent.engine = engine
         view = engine.recording_view
@@ -111,6 +114,12 @@ class AgentFiles:
         with self._lock:
             collector = _agent_file.Callables()
             if self._native is not None:  # version 2: the C++ agent's file, Python's part in its extras
+                config = self._native.config
+                if self._engine.params != config["engine"] or self._engine.recording != config["recording"]:
+                    raise ValueError(f"engine: the agent's engine has the parameters {self._engine.params}, "
+                                     f"{self._engine.recording}, its configuration {config['engine']}, "
+                                     f"{config['recording']} (an engine set with other parameters): the agent "
+                                     "file holds both and a reader refuses them when they differ")
                 config = _agent_file.encode(self._init_arguments, "config", collector)
                 if callables is not None:
                     callables.update(collector)

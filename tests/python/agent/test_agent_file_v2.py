@@ -206,3 +206,27 @@ def test_hostile_python_extras_of_the_right_shape_are_value_errors_naming_the_fi
     for field, raw in cases.items():
         with pytest.raises(ValueError, match=field):
             bc.Agent.from_bytes(native.to_bytes(extras={"python": raw}))
+
+
+def test_an_agent_loaded_from_an_engine_file_saves_a_file_that_loads(tmp_path):
+    # Agent.load of an engine file (bc.Engine.save, or Agent.save before agent files existed)
+    # makes the agent with the engine's parameters, which its version 2 file holds beside it.
+    world = Grid(size=3)
+    engine = bc.Engine(world.n_bits, capacity=300, max_length=8, record=True, max_window=4)
+    engine.save(tmp_path / "engine.becca")
+    agent = bc.Agent.load(tmp_path / "engine.becca", command_mask=world.command_mask, goal=world.goal_mask(), seed=0)
+    state, _ = drive(world, agent, world.reset(), 200)
+    loaded = bc.Agent.from_bytes(agent.to_bytes())
+    assert loaded.engine.params == agent.engine.params and loaded.engine.params["capacity"] == 300
+    twin = copy.deepcopy(world)
+    np.testing.assert_array_equal(drive(world, agent, state, 200)[1], drive(twin, loaded, state, 200)[1])
+
+
+def test_an_engine_set_with_other_parameters_is_refused_on_save_naming_it():
+    # The file holds the configuration's parameters beside the engine, and C++ refuses a file in
+    # which they differ: the save says so instead of writing a file that would not load.
+    world = Grid(size=3)
+    agent = bc.Agent.for_world(world, seed=0, preset="paper")
+    agent.engine = bc.Engine(world.n_bits, capacity=300)
+    with pytest.raises(ValueError, match="engine"):
+        agent.to_bytes()
