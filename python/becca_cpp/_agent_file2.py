@@ -97,7 +97,7 @@ class _Reader:
         self.at += self.mask_bytes
         return np.unpackbits(raw, bitorder="little")[:self.n_bits].astype(bool)
 
-    def rows(self, minimum: int) -> Optional[np.ndarray]:
+    def rows(self, minimum: int) -> np.ndarray:
         n = self.count()
         if n < minimum or n * self.mask_bytes > len(self.data) - self.at:
             raise ValueError("agent file: a list of masks does not fit the file")

@@ -222,8 +222,19 @@ class AgentFiles:
                 binascii.Error) as error:
             raise ValueError(f"agent file: malformed extras['python'] ({type(error).__name__}: {error})") from None
         if agent._native is None:
-            raise ValueError("agent file: a version 2 file holds the C++ agent (the built-in Planner); "
-                             f"{type(agent).__name__} with this planner runs on the Python path and cannot take it")
+            # The reference path (ReferenceAgent) with the built-in Planner takes the state through
+            # the parts' dicts, as from a version 1 file; any other Planner cannot take it.
+            from ._agent_native import runs_native
+            from .agent import Agent
+
+            if getattr(cls, "_native_path", True) or not runs_native(agent.planner, Planner):
+                raise ValueError("agent file: a version 2 file holds the C++ agent (the built-in Planner); "
+                                 f"{type(agent).__name__} with this planner cannot take it")
+            native_agent = Agent._from_version_2(data, callables, overrides)
+            agent.engine = Engine.from_bytes(native_agent.engine.to_bytes())
+            agent.set_state(native_agent.get_state())
+            agent.preset = preset
+            return agent
         if agent.n_bits != native.n_bits or agent._native.config != native.config:
             raise ValueError("agent file: extras['python']['config'] disagrees with the C++ agent's configuration "
                              "in the same file")

@@ -230,3 +230,15 @@ def test_an_engine_set_with_other_parameters_is_refused_on_save_naming_it():
     agent.engine = bc.Engine(world.n_bits, capacity=300)
     with pytest.raises(ValueError, match="engine"):
         agent.to_bytes()
+
+
+def test_the_reference_path_reads_a_version_2_file_and_a_python_planner_cannot():
+    world = Grid(size=4)
+    agent = bc.Agent.for_world(world, seed=4)
+    state, _ = drive(world, agent, world.reset(), 700)
+    reference = ReferenceAgent.from_bytes(agent.to_bytes())
+    assert type(reference) is ReferenceAgent and reference._native is None and reference.steps == 700
+    twin = copy.deepcopy(world)
+    np.testing.assert_array_equal(drive(world, agent, state, 400)[1], drive(twin, reference, state, 400)[1])
+    with pytest.raises(ValueError, match="version 2 file holds the C\\+\\+ agent"):
+        bc.Agent.from_bytes(agent.to_bytes(), planner=Eager)

@@ -14,6 +14,7 @@ FrozenLake's holes beside its goal, and the goal and the hazard changed during a
 
 from __future__ import annotations
 
+import json
 import pickle
 
 import numpy as np
@@ -421,18 +422,33 @@ def test_the_native_path_is_the_reference_path_and_writes_the_same_file(name, pr
     state = _lockstep(world, reference, agent, 2500, seed)
     assert agent.steps == reference.steps and agent.projections_added == reference.projections_added
     assert agent.engine.to_bytes() == reference.engine.to_bytes()
-    # the same agent file, but for the class named in it
+    # the same configuration and state: what the reference path's file (version 1) holds
     data, reference_data = agent.to_bytes(), reference.to_bytes()
-    assert data == bc.Agent.from_bytes(reference_data).to_bytes()
-    # a copy (through the file) continues as the original does
+    assert data[8] == 2 and reference_data[8] == 1
+    assert _description(agent) == _description(reference)
+    # a copy (through the native path's file, version 2) continues as the original does, and so
+    # does the reference path's file loaded on the native path
     copy = pickle.loads(pickle.dumps(agent))
     assert copy._native is not None and copy.to_bytes() == data
+    from_v1 = bc.Agent.from_bytes(reference_data)
+    assert from_v1._native is not None and _description(from_v1) == _description(agent)
     for _ in range(300):
         command = agent.step(state)
         assert np.array_equal(copy.step(state), command)
         assert np.array_equal(reference.step(state), command)
+        assert np.array_equal(from_v1.step(state), command)
         state = world.step(command)
     assert copy.to_bytes() == agent.to_bytes()
+    assert _description(from_v1) == _description(agent) == _description(reference)
+
+
+def _description(agent) -> str:
+    """An agent's configuration and state as the version 1 file describes them (the JSON text)."""
+    from becca_cpp import _agent_file
+
+    collector = _agent_file.Callables()
+    return json.dumps({"config": _agent_file.encode(agent._init_arguments, "config", collector),
+                       "state": _agent_file.encode(agent.get_state(), "state", collector)})
 
 
 def test_the_native_path_with_goal_and_hazard_changes():
@@ -444,13 +460,15 @@ def test_the_native_path_with_goal_and_hazard_changes():
     novel, reach = bc.Goal(goal_masks(world, "joints", (15.0, 125.0))), bc.Goal(world.goal_mask())
     _lockstep(world, reference, agent, 3000, seed, switches={800: {"goal": novel}, 2000: {"goal": reach}})
     assert agent.goal is reach
-    assert bc.Agent.from_bytes(reference.to_bytes()).to_bytes() == agent.to_bytes()
+    assert _description(bc.Agent.from_bytes(reference.to_bytes())) == _description(agent)
+    assert _description(bc.Agent.from_bytes(agent.to_bytes())) == _description(agent)
     world = _hazard_world("frozenlake_holes", seed)
     reference = ReferenceAgent.for_world(world, seed=seed)
     agent = bc.Agent.for_world(world, seed=seed)
     hazard = reference.hazard
     _lockstep(world, reference, agent, 2000, seed, switches={700: {"hazard": None}, 1400: {"hazard": hazard}})
-    assert bc.Agent.from_bytes(reference.to_bytes()).to_bytes() == agent.to_bytes()
+    assert _description(bc.Agent.from_bytes(reference.to_bytes())) == _description(agent)
+    assert _description(bc.Agent.from_bytes(agent.to_bytes())) == _description(agent)
 
 
 def test_the_native_paths_views_are_live():

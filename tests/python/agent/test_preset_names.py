@@ -4,7 +4,7 @@ import pytest
 
 import becca_cpp as bc
 from becca_cpp import _agent_file
-from becca_cpp.agent import PRESETS, RENAMED_PRESETS
+from becca_cpp.agent import PRESETS, RENAMED_PRESETS, ReferenceAgent
 
 
 def test_old_preset_name_is_refused_with_the_new_one():
@@ -21,8 +21,10 @@ def test_agent_file_with_the_old_preset_name_loads(tmp_path):
     state = arm.reset(seed=0)
     for _ in range(50):
         state = arm.step(agent.step(state))
-    # An agent file written before the rename: the same file with the old name in its state.
-    description, engine_bytes = _agent_file.unpack(agent.to_bytes())
+    # An agent file written before the rename (version 1; the reference path still writes that
+    # version): the same agent's file with the old name in its state.
+    reference = ReferenceAgent.from_bytes(agent.to_bytes())
+    description, engine_bytes = _agent_file.unpack(reference.to_bytes())
     assert description["state"]["__dict__"]["preset"] == "named_views"
     description["state"]["__dict__"]["preset"] = "best"
     old = tmp_path / "old.becca"
