@@ -58,7 +58,11 @@ def main():
     for name, data in files.items():
         (OUT / name).write_bytes(data)
         print(f"{name}: {len(data)} bytes")
-    # The agent file target's corpus (tests/fuzz/fuzz_agent_file.py): a few small agents.
+    # The agent file target's corpus (tests/fuzz/fuzz_agent_file.py): a few small agents, as
+    # version 1 files (the target's mutator splits that layout; the reference path writes it;
+    # version 2, the native path's, is fuzzed by fuzz_native_agent_file.cpp and corpus_native_agent).
+    from becca_cpp.agent import ReferenceAgent
+
     agents = OUT.parent / "corpus_agent"
     agents.mkdir(exist_ok=True)
     for name, params in {"paper": {}, "chains": {"record": True, "chains": True, "capacity": 30}}.items():
@@ -66,7 +70,7 @@ def main():
         command_mask[8:] = True
         goal = np.zeros(12, dtype=bool)
         goal[3] = True
-        agent = bc.Agent(12, command_mask, goal, seed=0, **params)
+        agent = ReferenceAgent(12, command_mask, goal, seed=0, **params)
         rng = np.random.default_rng(0)
         state = np.zeros(12, dtype=bool)
         for _ in range(60):
