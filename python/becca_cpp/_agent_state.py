@@ -121,11 +121,11 @@ class AgentFiles:
                                      f"{config['recording']} (an engine set with other parameters): the agent "
                                      "file holds both and a reader refuses them when they differ")
                 config = _agent_file.encode(self._init_arguments, "config", collector)
+                parts = _agent_file.encode(self._python_parts_state(), "state.parts", collector)
                 if callables is not None:
                     callables.update(collector)
                 if self._rng_out is not None:  # the user drew from agent.rng since the last step
                     self._native.rng_state = self._rng_out.bit_generator.state
-                parts = _agent_file.encode(self._python_parts_state(), "state.parts", collector)
                 extra = _agent_file2.python_extra(f"{type(self).__module__}:{type(self).__qualname__}",
                                                   self.preset, config, parts)
                 extras = dict(getattr(self, "_foreign_extras", {}))  # (a loaded file's other entries, kept)
