@@ -225,12 +225,13 @@ class AgentFiles:
             # The reference path (ReferenceAgent) with the built-in Planner takes the state through
             # the parts' dicts, as from a version 1 file; any other Planner cannot take it.
             from ._agent_native import runs_native
-            from .agent import Agent
 
             if getattr(cls, "_native_path", True) or not runs_native(agent.planner, Planner):
                 raise ValueError("agent file: a version 2 file holds the C++ agent (the built-in Planner); "
                                  f"{type(agent).__name__} with this planner cannot take it")
-            native_agent = Agent._from_version_2(data, callables, overrides)
+            # (the nearest base class on the native path: bc.Agent)
+            native_class = next(c for c in cls.__mro__ if c.__dict__.get("_native_path") is True)
+            native_agent = native_class._from_version_2(data, callables, overrides)
             agent.engine = Engine.from_bytes(native_agent.engine.to_bytes())
             agent.set_state(native_agent.get_state())
             agent.preset = preset
