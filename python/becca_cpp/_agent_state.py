@@ -13,7 +13,7 @@ from typing import Optional, TypeVar
 
 import numpy as np
 
-from . import _agent_file
+from . import _agent_file, _agent_file2
 from ._agent_config import (
     _MAX_COUNTER,
     _MAX_STATE_INT,
@@ -23,11 +23,13 @@ from ._agent_config import (
     RENAMED_PRESETS,
     RecordingView,
 )
-from ._core import Engine, _write_file
-from .commands import as_command_mask
+from ._core import Engine, NativeAgent, _write_file
+from .commands import as_command_mask, as_commands
 from .planner import Planner
 
 _A = TypeVar("_A", bound="AgentFiles")
+# The parts whose state the C++ agent holds on the native path (and so its file, version 2).
+_NATIVE_PARTS = ("planner", "bit_statistics", "learned_projection", "co_activation", "goal_replay")
 
 
 class AgentFiles:
@@ -83,6 +85,9 @@ class AgentFiles:
         engine = Engine.load(path)
         if hazard is not None:
             params["hazard"] = hazard
+        # The agent is made with the engine's parameters: the C++ agent's file holds its config's
+        # beside the engine, and its reader requires that they agree.
+        params["engine"] = {**engine.params, **engine.recording}
         agent = cls(int(engine.library.n_bits), command_mask, goal, seed=seed, **params)
         agent.engine = engine
         view = engine.recording_view
@@ -108,6 +113,24 @@ class AgentFiles:
         are recorded by name and, if ``callables`` is a dict, put into it under that name."""
         with self._lock:
             collector = _agent_file.Callables()
+            if self._native is not None:  # version 2: the C++ agent's file, Python's part in its extras
+                config = self._native.config
+                if self._engine.params != config["engine"] or self._engine.recording != config["recording"]:
+                    raise ValueError(f"engine: the agent's engine has the parameters {self._engine.params}, "
+                                     f"{self._engine.recording}, its configuration {config['engine']}, "
+                                     f"{config['recording']} (an engine set with other parameters): the agent "
+                                     "file holds both and a reader refuses them when they differ")
+                config = _agent_file.encode(self._init_arguments, "config", collector)
+                parts = _agent_file.encode(self._python_parts_state(), "state.parts", collector)
+                if callables is not None:
+                    callables.update(collector)
+                if self._rng_out is not None:  # the user drew from agent.rng since the last step
+                    self._native.rng_state = self._rng_out.bit_generator.state
+                extra = _agent_file2.python_extra(f"{type(self).__module__}:{type(self).__qualname__}",
+                                                  self.preset, config, parts)
+                extras = dict(getattr(self, "_foreign_extras", {}))  # (a loaded file's other entries, kept)
+                extras[_agent_file2.PYTHON_EXTRA] = extra
+                return self._native.to_bytes(extras)
             description = {
                 "agent_class": f"{type(self).__module__}:{type(self).__qualname__}",
                 "config": _agent_file.encode(self._init_arguments, "config", collector),
@@ -120,7 +143,18 @@ class AgentFiles:
     @classmethod
     def from_bytes(cls: type[_A], data: bytes, callables: Optional[dict] = None, **overrides) -> _A:
         """The Agent whose agent-file bytes are ``data`` (see :meth:`load`); ``overrides``
-        replace constructor arguments, ``callables`` supplies values recorded by name."""
+        replace constructor arguments, ``callables`` supplies values recorded by name.
+
+        Reads both versions: 2 (what the native path writes, and C++) and 1 (the JSON file of
+        earlier builds, and what the reference path still writes); another version is refused
+        with a ValueError naming it."""
+        version = _agent_file2.version_of(data)
+        if version == _agent_file2.VERSION:
+            return cls._from_version_2(data, callables, overrides)
+        if version != _agent_file.AGENT_FILE_VERSION:
+            if data[:8] != _agent_file.AGENT_FILE_MAGIC:
+                raise ValueError("not a becca agent file (bad magic bytes)")
+            raise ValueError(f"unsupported agent file version {version} (this build reads versions 1 and 2)")
         description, engine_bytes = _agent_file.unpack(data)
         callables = dict(callables or {})
         for name, value in overrides.items():
@@ -139,6 +173,11 @@ class AgentFiles:
             if engine.n_bits != agent.n_bits:
                 raise ValueError(f"agent file: its engine has {engine.n_bits} bits per state, its agent "
                                  f"{agent.n_bits}")
+            if agent._native is not None and engine.params != agent._native.config["engine"]:
+                # (the C++ agent learns by its config's parameters, and its file, which this agent
+                # writes from now on, holds them beside the engine: they must agree, as C++ checks)
+                raise ValueError(f"agent file: its engine's learning parameters {engine.params} differ from its "
+                                 f"configuration's {agent._native.config['engine']}")
             agent.engine = engine
             agent.set_state(state)
         except (KeyError, TypeError, AttributeError, IndexError, OverflowError, RecursionError,
@@ -147,6 +186,104 @@ class AgentFiles:
             # whose fields are missing or of the wrong kind.
             raise ValueError(f"agent file: malformed description ({type(error).__name__}: {error})") from None
         return agent
+
+    @classmethod
+    def _from_version_2(cls: type[_A], data: bytes, callables: Optional[dict], overrides: dict) -> _A:
+        """from_bytes of a version 2 file: the C++ agent read by C++ (NativeAgent.from_bytes), and
+        the bc.Agent made around it from extras['python'] (or, for a file a C++ program wrote,
+        from its C++ configuration; module _agent_file2)."""
+        native = NativeAgent.from_bytes(data)  # checks the whole file (ValueError naming what is wrong)
+        extras = native.file_extras
+        preset = None
+        try:
+            if _agent_file2.PYTHON_EXTRA in extras:
+                python = _agent_file2.parse_python_extra(extras[_agent_file2.PYTHON_EXTRA])
+                preset = python["preset"]
+                callables = dict(callables or {})
+                for name, value in overrides.items():
+                    callables[f"config.{name}"] = value
+                missing: list = []
+                config = _agent_file.decode(python["config"], callables, missing)
+                parts = _agent_file.decode(python["parts"], callables, missing)
+                missing = [m for m in missing if m.split(".")[1] not in overrides]
+                if missing:
+                    raise ValueError(f"the saved agent had {', '.join(missing)} (a callable, not storable in a "
+                                     "file): pass it again, e.g. Agent.load(path, goal_callback=...)")
+                if not isinstance(config, dict):
+                    raise ValueError("agent file: extras['python']['config'] must decode to a dict")
+            else:
+                config, parts = _agent_file2.arguments_from_native(native, data), {}
+            config.update(overrides)
+            if preset is not None and preset not in PRESETS:
+                raise ValueError(f"agent file: extras['python']['preset'] must be null or one of "
+                                 f"{', '.join(PRESETS)}, got {preset!r}")
+            agent = cls(**config)
+        except (KeyError, TypeError, AttributeError, IndexError, OverflowError, RecursionError,
+                binascii.Error) as error:
+            raise ValueError(f"agent file: malformed extras['python'] ({type(error).__name__}: {error})") from None
+        if agent._native is None:
+            # The reference path (ReferenceAgent) with the built-in Planner takes the state through
+            # the parts' dicts, as from a version 1 file; any other Planner cannot take it.
+            from ._agent_native import runs_native
+
+            if getattr(cls, "_native_path", True) or not runs_native(agent.planner, Planner):
+                raise ValueError("agent file: a version 2 file holds the C++ agent (the built-in Planner); "
+                                 f"{type(agent).__name__} with this planner cannot take it")
+            # (the nearest base class on the native path: bc.Agent)
+            native_class = next(c for c in cls.__mro__ if c.__dict__.get("_native_path") is True)
+            native_agent = native_class._from_version_2(data, callables, overrides)
+            agent.engine = Engine.from_bytes(native_agent.engine.to_bytes())
+            agent.set_state(native_agent.get_state())
+            agent.preset = preset
+            return agent
+        if agent.n_bits != native.n_bits or agent._native.config != native.config:
+            raise ValueError("agent file: extras['python']['config'] disagrees with the C++ agent's configuration "
+                             "in the same file")
+        agent._adopt_native(native, data)
+        agent.preset = preset
+        if not isinstance(parts, dict):
+            raise ValueError("agent file: extras['python']['parts'] must be a dict of part states")
+        for name, part_state in parts.items():
+            part = getattr(agent, name, None) if name in agent.STATE_PARTS else None
+            if name in _NATIVE_PARTS or part is None or not callable(getattr(part, "set_state", None)):
+                raise ValueError(f"agent file: extras['python']['parts'] has state for a part {name!r} this agent "
+                                 "lacks (or one the C++ agent holds)")
+            try:
+                part.set_state(part_state)
+            except (KeyError, TypeError, AttributeError, IndexError) as error:
+                raise ValueError(f"{name}: malformed saved state ({type(error).__name__}: {error})") from None
+        return agent
+
+    def _python_parts_state(self) -> dict:
+        """get_state() of the stateful parts that only Python holds (STATE_PARTS beyond the C++
+        agent's; a subclass's own parts), for a version 2 file's extras."""
+        parts = {}
+        for name in self.STATE_PARTS:
+            part = getattr(self, name, None)
+            if name in _NATIVE_PARTS or part is None:
+                continue
+            get_state = getattr(part, "get_state", None)
+            if not callable(get_state) or not callable(getattr(part, "set_state", None)):
+                raise ValueError(f"{name}: {type(part).__name__} has no get_state()/set_state(); "
+                                 "the agent cannot be saved without its state")
+            parts[name] = get_state()
+        return parts
+
+    def _adopt_native(self, native, data: bytes) -> None:
+        """Make the loaded C++ agent this agent's (its views, its Planner's state and the goal
+        objects now read it)."""
+        from ._agent_native import AgentPlanner
+
+        head = _agent_file2.masks(data, native.n_bits)  # (the action set the C++ agent holds)
+        self._native = native
+        self._engine = native.engine
+        self._rng_out = None
+        self.planner.__dict__["_native"] = AgentPlanner(native, self._leave_native)
+        self._goal = native.goal
+        self._hazard = native.hazard
+        self._foreign_extras = {k: v for k, v in native.file_extras.items() if k != _agent_file2.PYTHON_EXTRA}
+        if head["commands"] is not None:
+            self._commands = self._valid_commands = as_commands(head["commands"], self.command_mask)
 
     def get_state(self) -> dict:
         """What the agent has changed since it was made (the engine aside): the goal, the
@@ -233,6 +370,10 @@ class AgentFiles:
                 rng.bit_generator.state = rng_state
             except (TypeError, ValueError, OverflowError) as error:
                 raise ValueError(f"agent state: 'rng' is not a valid {rng_state['bit_generator']} state ({error})") from None
+            if type(rng.bit_generator).__name__ == "PCG64" and rng.bit_generator.state["state"]["inc"] % 2 == 0:
+                # (numpy takes an even increment, and a float; the C++ agent's file, which the native
+                # path writes, holds an odd one, as numpy's seeding makes it)
+                raise ValueError("agent state: 'rng' is not a valid PCG64 state (its increment must be odd)")
             self._goal = goal
             self._hazard = hazard
             if self._native is not None:
