@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "becca/agent/agent_file.hpp"
 #include "becca/core/persistence.hpp"
 #include "common.hpp"
 #include "library.hpp"
@@ -105,8 +106,8 @@ std::shared_ptr<PyEngine> engine_from_bytes(const py::bytes& data_obj) {
   });
 }
 
-// The engine inside an agent file (docs/file-formats.md, "Agent file"; written by Agent.save),
-// or null if `path` is not one. The container's lengths are checked against the file's size
+// The engine inside an agent file (docs/file-formats.md, "Agent file"; written by Agent.save:
+// version 1 or 2), or null if `path` is not one. The container's lengths are checked against the file's size
 // before the engine (checksummed on its own) is read.
 std::shared_ptr<PyEngine> engine_of_agent_file(const std::string& path) {
   becca::detail::InputFile file;
@@ -121,6 +122,13 @@ std::shared_ptr<PyEngine> engine_of_agent_file(const std::string& path) {
     return v;
   };
   const std::uint32_t version = static_cast<std::uint32_t>(u64_at(8) & 0xFFFFFFFFu);
+  if (version == 2) {
+    // The C++ agent's file (agent_file.hpp): read and checked whole, then its engine taken out.
+    file.stream.close();
+    py::gil_scoped_release release;
+    becca::agent::LoadedAgent loaded = becca::agent::load(path);
+    return std::visit([](auto& agent) { return wrap_engine(std::move(agent->engine())); }, loaded.agent);
+  }
   if (version != 1) throw becca::FormatError("unsupported agent file version " + std::to_string(version));
   const std::uint64_t json_length = u64_at(12), engine_length = u64_at(20);
   if (json_length > file.size || engine_length > file.size || 28 + json_length + engine_length + 4 != file.size)

@@ -232,16 +232,19 @@ def test_engine_load_reads_the_engine_of_an_agent_file_of_version_1(tmp_path):
         bc.Engine.load(tmp_path / "cut.becca")
 
 
-def test_engine_load_refuses_an_agent_file_of_version_2_naming_it(tmp_path):
-    # The native path's file (version 2, the C++ agent's): bc.Engine.load does not read it yet
-    # (docs/file-formats.md); the engine is bc.Agent.load(path).engine.
+def test_engine_load_reads_the_engine_of_an_agent_file_of_version_2(tmp_path):
+    # The native path's file (version 2, the C++ agent's): bc.Engine.load reads the whole file
+    # (checked as Agent.load checks it) and gives its engine.
     world = Grid(size=3)
     agent = bc.Agent.for_world(world, seed=0)
     drive(world, agent, world.reset(), 200)
     agent.save(tmp_path / "agent.becca")
-    with pytest.raises(ValueError, match="version 2"):
-        bc.Engine.load(tmp_path / "agent.becca")
-    assert bc.Agent.load(tmp_path / "agent.becca").engine.to_bytes() == agent.engine.to_bytes()
+    assert (tmp_path / "agent.becca").read_bytes()[8] == 2
+    assert bc.Engine.load(tmp_path / "agent.becca").to_bytes() == agent.engine.to_bytes()
+    data = (tmp_path / "agent.becca").read_bytes()
+    (tmp_path / "cut.becca").write_bytes(data[:-1])
+    with pytest.raises(ValueError):
+        bc.Engine.load(tmp_path / "cut.becca")
 
 
 def test_a_random_generator_state_out_of_range_is_a_value_error():
