@@ -73,6 +73,8 @@ py::dict config_dict(const ba::AgentConfig& c) {
   // (the hazard keys only when set, as bc.Planner.get_config gives them)
   if (c.planner.hazard_weight != 1.0) planner["hazard_weight"] = c.planner.hazard_weight;
   if (!c.planner.hazard_explore_with_goal) planner["hazard_explore_with_goal"] = false;
+  if (c.planner.hazard_goal_explore_horizon != 0)
+    planner["hazard_goal_explore_horizon"] = c.planner.hazard_goal_explore_horizon;
   py::dict out;
   out["engine"] = engine;
   out["recording"] = recording;
@@ -162,7 +164,8 @@ void apply_planner(ba::AgentConfig& c, const py::dict& d) {
   becca_bindings::refuse_unknown_keys("planner", d,
                                       {"exploration", "discount", "failure_weight", "min_score", "chains", "max_hops",
                                        "node_budget", "max_chains", "replan", "chain_cache", "chain_backoff",
-                                       "chain_interval", "work_budget", "hazard_weight", "hazard_explore_with_goal"});
+                                       "chain_interval", "work_budget", "hazard_weight", "hazard_explore_with_goal",
+                                       "hazard_goal_explore_horizon"});
   constexpr std::int64_t kBig = INT64_MAX;
   const auto size = [&](const char* key) {
     return static_cast<std::size_t>(becca_bindings::rule_int("planner", key, d[key], 0, kBig));
@@ -194,6 +197,10 @@ void apply_planner(ba::AgentConfig& c, const py::dict& d) {
   if (d.contains("hazard_weight")) c.planner.hazard_weight = number("hazard_weight");
   if (d.contains("hazard_explore_with_goal"))
     c.planner.hazard_explore_with_goal = flag("hazard_explore_with_goal");
+  if (d.contains("hazard_goal_explore_horizon"))
+    c.planner.hazard_goal_explore_horizon = static_cast<std::size_t>(becca_bindings::rule_int(
+        "planner", "hazard_goal_explore_horizon", d["hazard_goal_explore_horizon"], 0,
+        static_cast<std::int64_t>(becca::kMaxSequenceLength)));
 }
 
 std::optional<ba::Bits> mask_or_none(const py::object& mask, std::size_t n_bits, const char* what) {

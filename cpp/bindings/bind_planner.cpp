@@ -321,7 +321,8 @@ void bind_planner(py::module_& m) {
                        std::size_t work_budget, bool replan, bool chain_cache, std::uint64_t chain_backoff,
                        std::uint64_t chain_interval, double exploration_start, double exploration_end,
                        double exploration_half_life, const std::optional<std::vector<double>>& discount_power,
-                       double hazard_weight, bool hazard_explore_with_goal) {
+                       double hazard_weight, bool hazard_explore_with_goal,
+                       std::size_t hazard_goal_explore_horizon) {
              if (!PyType_Check(decision_type.ptr()) ||
                  !PyType_IsSubtype(reinterpret_cast<PyTypeObject*>(decision_type.ptr()), &PyTuple_Type))
                throw py::type_error("decision_type: expected a tuple subclass (bc.planner.Decision)");
@@ -342,6 +343,7 @@ void bind_planner(py::module_& m) {
              if (discount_power) c.discount_power = *discount_power;
              c.hazard_weight = hazard_weight;
              c.hazard_explore_with_goal = hazard_explore_with_goal;
+             c.hazard_goal_explore_horizon = hazard_goal_explore_horizon;
              return std::make_shared<PyPlanner>(c, decision_type);
            }),
            py::arg("decision_type"), py::kw_only(), py::arg("discount") = 0.8, py::arg("failure_weight") = 1.0,
@@ -351,6 +353,7 @@ void bind_planner(py::module_& m) {
            py::arg("chain_interval") = 0, py::arg("exploration_start") = 0.3, py::arg("exploration_end") = 0.05,
            py::arg("exploration_half_life") = 2000.0, py::arg("discount_power") = py::none(),
            py::arg("hazard_weight") = 1.0, py::arg("hazard_explore_with_goal") = true,
+           py::arg("hazard_goal_explore_horizon") = 0,
            "A Planner with the given parameters (PlannerConfig; ValueError naming a bad one).\n"
            "discount_power: None (std::pow) or the 17 entries of discount ** (k - 1).")
       .def("choose",

@@ -186,7 +186,11 @@ class PythonPlanner:
                  chains: bool = False, max_hops: int = 3, node_budget: int = 2000, max_chains: int = 8,
                  replan: bool = False, chain_cache: bool = False, chain_backoff: int = 0,
                  chain_interval: int = 0, work_budget: int = 0, hazard_weight: float = 1.0,
-                 hazard_explore_with_goal: bool = True):
+                 hazard_explore_with_goal: bool = True, hazard_goal_explore_horizon: int = 0):
+        if (not isinstance(hazard_goal_explore_horizon, numbers.Integral) or isinstance(hazard_goal_explore_horizon, bool)
+                or not 0 <= hazard_goal_explore_horizon <= _MAX_LENGTH_LIMIT):
+            raise ValueError(f"Planner.hazard_goal_explore_horizon: expected an int in [0, {_MAX_LENGTH_LIMIT}], "
+                             f"got {hazard_goal_explore_horizon!r}")
         if (not isinstance(hazard_weight, numbers.Real) or isinstance(hazard_weight, bool)
                 or not float(hazard_weight) >= 0.0 or math.isinf(hazard_weight)):
             raise ValueError(f"Planner.hazard_weight: expected a finite number >= 0, got {hazard_weight!r}")
@@ -237,9 +241,11 @@ class PythonPlanner:
         self.min_score = float(min_score)
         self.hazard_weight = float(hazard_weight)
         self.hazard_explore_with_goal = bool(hazard_explore_with_goal)
+        self.hazard_goal_explore_horizon = int(hazard_goal_explore_horizon)
         self._has_goal = True             # whether the choose in progress has a goal
         self._hazard = None               # the hazard of the choose in progress (docs/algorithm.md, "Hazards")
         self._danger = None               # its danger per command index, once computed
+        self._near_danger = None          # the same within hazard_goal_explore_horizon steps
         # discount ** (k - 1) for k = 0..16, looked up by steps_to_goal (k >= 1 for plans).
         self._discount_power = self.discount ** (np.arange(_MAX_LENGTH_LIMIT + 1, dtype=float) - 1.0)
         self.steps = 0                    # decisions made so far (the schedule's clock)
@@ -276,6 +282,8 @@ class PythonPlanner:
             config["hazard_weight"] = self.hazard_weight
         if not self.hazard_explore_with_goal:
             config["hazard_explore_with_goal"] = False
+        if self.hazard_goal_explore_horizon:
+            config["hazard_goal_explore_horizon"] = self.hazard_goal_explore_horizon
         return config
 
     def get_state(self) -> dict:
@@ -408,12 +416,12 @@ class PythonPlanner:
             raise ValueError("Planner.choose: needs a goal, a hazard or both")
         self._hazard = hazard
         self._has_goal = goal is not None
-        self._danger = None
+        self._danger = self._near_danger = None
         try:
             return self._choose(engine, state, goal, commands, rng)
         finally:
             self._hazard = None
-            self._danger = None
+            self._danger = self._near_danger = None
 
     def _choose(self, engine, state, goal, commands, rng) -> Decision:
         if engine is not self._engine or commands is not self._commands:
@@ -716,7 +724,8 @@ class PythonPlanner:
         if self._hazard is not None and (self.hazard_explore_with_goal or not self._has_goal):
             # Hazards: uniformly among the action set's rows of least known danger (one draw;
             # with no danger known, the same draw as explore() makes). explore() is not called.
-            danger = self._command_danger()
+            near = self._has_goal and self.hazard_goal_explore_horizon > 0
+            danger = self._command_danger(near)
             action = np.fromiter((self._register(row) for row in self._action_rows), dtype=np.intp,
                                  count=len(self._action_rows))
             row_danger = danger[action]
@@ -726,20 +735,30 @@ class PythonPlanner:
             return self._decided(Decision(command, kind, None, None, None, (), cancel))
         return self._decided(Decision(self.explore(commands, rng), kind, None, None, None, (), cancel))
 
-    def _command_danger(self) -> np.ndarray:
+    def _command_danger(self, near: bool = False) -> np.ndarray:
         """The known danger of each registered command from the current state (docs/algorithm.md,
         "Hazards"): the sum, in ascending id order, of ``weight * discount ** (k - 1)`` over the
         matching sequences that reach the hazard in ``k`` steps, by the command they start with.
-        A float array over the command indices (computed once per :meth:`choose`)."""
-        if self._danger is None:
+        ``near``: only those with ``k <= hazard_goal_explore_horizon`` (the others add 0.0).
+        A float array over the command indices (computed once per :meth:`choose` and kind)."""
+        danger = self._near_danger if near else self._danger
+        if danger is None:
+            power = self._discount_power
+            if near:
+                power = power.copy()
+                power[self.hazard_goal_explore_horizon + 1:] = 0.0
             table = self._engine.plan_table(self._hazard, include_failures=False)
             ids = table["id"]
             first = self._first_commands(self._engine, ids) if ids.size else np.zeros(0, dtype=np.intp)
-            values = table["weight"] * self._discount_power[table["steps_to_goal"]]
-            self._danger = np.bincount(first, weights=values, minlength=len(self._rows))
-        if self._danger.size < len(self._rows):  # commands registered since
-            self._danger = np.concatenate([self._danger, np.zeros(len(self._rows) - self._danger.size)])
-        return self._danger
+            values = table["weight"] * power[table["steps_to_goal"]]
+            danger = np.bincount(first, weights=values, minlength=len(self._rows))
+        if danger.size < len(self._rows):  # commands registered since
+            danger = np.concatenate([danger, np.zeros(len(self._rows) - danger.size)])
+        if near:
+            self._near_danger = danger
+        else:
+            self._danger = danger
+        return danger
 
     def _decided(self, decision: Decision) -> Decision:
         """Record ``decision`` as the last one (:attr:`last_decision`, :attr:`last_plan_id`)."""

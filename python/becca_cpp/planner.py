@@ -53,7 +53,8 @@ _RULE_METHODS = ("plan_values", "explore", "_best_plan", "_first_commands", "_re
 # The rule's parameters, fixed once the C++ rule is made (Planner.__setattr__).
 _CONFIG_ATTRS = frozenset(("discount", "failure_weight", "min_score", "chains", "max_hops", "node_budget", "max_chains",
                            "replan", "chain_cache", "chain_backoff", "chain_interval", "work_budget",
-                           "hazard_weight", "hazard_explore_with_goal"))
+                           "hazard_weight", "hazard_explore_with_goal",
+                           "hazard_goal_explore_horizon"))
 _STATE_ATTRS = {"steps": "steps", "last_decision": "last_decision", "last_plan_id": "last_plan_id",
                 "subgoal": "subgoal", "_chain_rest": "chain_rest", "_chain_final_steps": "chain_final_steps",
                 "chains_started": "chains_started", "junctions_reached": "junctions_reached",
@@ -228,6 +229,12 @@ class Planner(PythonPlanner):
         Used only with a hazard: whether an exploration *with a goal* draws among the commands
         of least known danger (True) or uniformly, as without a hazard (False). With no goal
         the exploration always avoids the danger (it is then the whole policy).
+    hazard_goal_explore_horizon : int in [0, 16], default 0
+        Used only with a hazard and a goal, when explorations avoid the danger: 0 counts every
+        matching sequence that reaches the hazard (the rule as first fixed); ``h > 0`` counts,
+        for the exploration's draw, only those that reach it within ``h`` steps (1: the commands
+        whose known continuation reaches the hazard at the next step). The plans' scores still
+        pay the full danger; with no goal it is unused.
 
     Subclassing
     -----------
@@ -250,11 +257,11 @@ class Planner(PythonPlanner):
                  chains: bool = False, max_hops: int = 3, node_budget: int = 2000, max_chains: int = 8,
                  replan: bool = False, chain_cache: bool = False, chain_backoff: int = 0,
                  chain_interval: int = 0, work_budget: int = 0, hazard_weight: float = 1.0,
-                 hazard_explore_with_goal: bool = True):
+                 hazard_explore_with_goal: bool = True, hazard_goal_explore_horizon: int = 0):
         # validates the parameters and sets the Python state
         super().__init__(exploration, discount, failure_weight, min_score, chains, max_hops, node_budget,
                          max_chains, replan, chain_cache, chain_backoff, chain_interval, work_budget, hazard_weight,
-                         hazard_explore_with_goal)
+                         hazard_explore_with_goal, hazard_goal_explore_horizon)
         self._native = None
         self._make_native()
 
@@ -285,7 +292,8 @@ class Planner(PythonPlanner):
                                exploration_half_life=schedule.half_life,
                                discount_power=self._discount_power.tolist(),  # NumPy's table (planner.hpp)
                                hazard_weight=self.hazard_weight,
-                               hazard_explore_with_goal=self.hazard_explore_with_goal)
+                               hazard_explore_with_goal=self.hazard_explore_with_goal,
+                               hazard_goal_explore_horizon=self.hazard_goal_explore_horizon)
         values = {key: self.__dict__.pop(name) for name, key in _STATE_ATTRS.items()}
         native.set_state(**values)
         self._native = native

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "becca/agent/planner.hpp"
@@ -204,6 +205,58 @@ TEST(PlannerHazard, HazardWeightIsValidated) {
   EXPECT_THROW(c.validate(), std::invalid_argument);
   c.hazard_weight = std::numeric_limits<double>::infinity();
   EXPECT_THROW(c.validate(), std::invalid_argument);
+}
+
+// From {0}: command 6 reached the hazard in 2 steps three times (danger 3 * 0.8 = 2.4), command
+// 7 in 1 step once (danger 1); nothing reaches the goal.
+Engine<64> near_and_far_engine() {
+  Engine<64> engine({}, 8);
+  auto& lib = engine.library();
+  for (int i = 0; i < 3; ++i) lib.add({bits({0}), bits({1, 6}), bits({5, 7})});
+  lib.add({bits({0}), bits({5, 7})});
+  engine.observe(bits({0}), nullptr, kHazard);
+  return engine;
+}
+
+TEST(PlannerHazard, AHorizonLimitsTheDangerAnExplorationWithAGoalDrawsBy) {
+  Engine<64> engine = near_and_far_engine();
+  PlannerConfig c = no_exploration();
+  Planner<64> full(c);
+  c.hazard_goal_explore_horizon = 1;
+  Planner<64> near(c);
+  c.hazard_goal_explore_horizon = 2;
+  Planner<64> two(c);
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    PCG64 a(seed), b(seed), d(seed), e(seed), replay(seed);
+    // every known danger: 6 (2.4) is avoided for 7 (1.0)
+    const auto all = full.choose(engine, bits({0}), &kGoal, &kHazard.states, kCommands, a);
+    EXPECT_EQ(all.kind, DecisionKind::explore_no_plan);
+    EXPECT_EQ(all.command, bits({7}));
+    // within 1 step only 7 is dangerous
+    const auto one = near.choose(engine, bits({0}), &kGoal, &kHazard.states, kCommands, b);
+    EXPECT_EQ(one.kind, DecisionKind::explore_no_plan);
+    EXPECT_EQ(one.command, bits({6}));
+    replay.random();
+    EXPECT_EQ(b.state(), replay.state());  // still the one draw
+    // within 2 steps both count, as with no limit
+    EXPECT_EQ(two.choose(engine, bits({0}), &kGoal, &kHazard.states, kCommands, d).command, bits({7}));
+    // with no goal the horizon is not used
+    EXPECT_EQ(near.choose(engine, bits({0}), nullptr, &kHazard.states, kCommands, e).command, bits({7}));
+  }
+}
+
+TEST(PlannerHazard, HazardGoalExploreHorizonIsValidated) {
+  PlannerConfig c;
+  c.hazard_goal_explore_horizon = becca::kMaxSequenceLength;
+  EXPECT_NO_THROW(c.validate());
+  c.hazard_goal_explore_horizon = becca::kMaxSequenceLength + 1;
+  try {
+    c.validate();
+    ADD_FAILURE() << "no exception";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("hazard_goal_explore_horizon"), std::string::npos);
+  }
+  EXPECT_THROW(Planner<64>{c}, std::invalid_argument);
 }
 
 }  // namespace

@@ -107,6 +107,10 @@ void write_config(Writer& w, const AgentConfig& c) {
   w.u64(r.forget_after);
   w.count(r.max_window);
   const PlannerConfig& p = c.planner;
+  // (not in the layout of version 2: an agent with it set is refused rather than saved without it)
+  if (p.hazard_goal_explore_horizon != 0)
+    throw std::invalid_argument("planner.hazard_goal_explore_horizon: not stored by agent file version 2; "
+                                "only agents with the default 0 can be saved");
   w.f64(p.exploration.start);
   w.f64(p.exploration.end);
   w.f64(p.exploration.half_life);

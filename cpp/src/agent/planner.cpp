@@ -32,6 +32,9 @@ void PlannerConfig::validate() const {
   if (std::isnan(min_score)) fail("Planner.min_score: expected a number, got nan");
   if (!(hazard_weight >= 0.0) || std::isinf(hazard_weight))
     fail("Planner.hazard_weight: expected a finite number >= 0, got " + number(hazard_weight));
+  if (hazard_goal_explore_horizon > kMaxSequenceLength)
+    fail("Planner.hazard_goal_explore_horizon: expected an int in [0, " + std::to_string(kMaxSequenceLength) +
+         "], got " + std::to_string(hazard_goal_explore_horizon));
   if (!discount_power.empty()) {
     if (discount_power.size() != kMaxSequenceLength + 1)
       fail("Planner.discount_power: expected " + std::to_string(kMaxSequenceLength + 1) + " entries (or none), got " +
@@ -56,6 +59,11 @@ Planner<W>::Planner(PlannerConfig config) : config_(std::move(config)) {
     weighing_.discount_power.resize(kMaxSequenceLength + 1);
     for (std::size_t k = 0; k <= kMaxSequenceLength; ++k)
       weighing_.discount_power[k] = std::pow(config_.discount, static_cast<double>(k) - 1.0);
+  }
+  if (config_.hazard_goal_explore_horizon > 0) {
+    horizon_power_ = weighing_.discount_power;
+    for (std::size_t k = config_.hazard_goal_explore_horizon + 1; k < horizon_power_.size(); ++k)
+      horizon_power_[k] = 0.0;
   }
 }
 
@@ -141,7 +149,9 @@ Decision<W> Planner<W>::explore(DecisionKind kind, RandomSource& rng, bool cance
                                 ", outside [0, 1)");
   }
   std::size_t index;
-  const HazardDanger<W>* known = has_goal_ && !config_.hazard_explore_with_goal ? nullptr : danger();
+  const HazardDanger<W>* known = has_goal_ && !config_.hazard_explore_with_goal ? nullptr
+                                 : has_goal_ && config_.hazard_goal_explore_horizon > 0 ? explore_danger()
+                                                                                        : danger();
   if (known == nullptr || known->empty()) {
     index = static_cast<std::size_t>(draw * static_cast<double>(commands_.size()));
   } else {
@@ -176,6 +186,13 @@ const HazardDanger<W>* Planner<W>::danger() {
 }
 
 template <std::size_t W>
+const HazardDanger<W>* Planner<W>::explore_danger() {
+  if (hazard_ == nullptr) return nullptr;
+  if (!near_danger_) near_danger_ = engine_->hazard_danger(*hazard_, command_mask_, horizon_power_);
+  return &*near_danger_;
+}
+
+template <std::size_t W>
 Decision<W> Planner<W>::choose(const Engine<W>& engine, const State<W>& state, const Goal<W>& goal,
                                const std::vector<State<W>>& commands, RandomSource rng) {
   return choose(engine, state, &goal, nullptr, commands, rng);
@@ -189,11 +206,13 @@ Decision<W> Planner<W>::choose(const Engine<W>& engine, const State<W>& state, c
   hazard_ = hazard;
   has_goal_ = goal_ptr != nullptr;
   danger_.reset();
+  near_danger_.reset();
   struct Clear {  // the hazard is this call's only
     Planner* self;
     ~Clear() {
       self->hazard_ = nullptr;
       self->danger_.reset();
+      self->near_danger_.reset();
     }
   } clear{this};
   const std::uint64_t step = state_.steps;

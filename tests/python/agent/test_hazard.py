@@ -233,6 +233,72 @@ def test_the_rules_agree_with_either_exploration_with_a_goal(explore_with_goal):
     assert runs[0] == runs[1]
 
 
+@pytest.mark.parametrize("horizon", [1, 3])
+def test_the_rules_agree_with_a_horizon(horizon):
+    runs = []
+    for planner in (bc.Planner, PythonRule):
+        world = Corridor()
+        agent = bc.Agent.for_world(world, seed=7, preset="paper", planner=planner,
+                                   hazard_goal_explore_horizon=horizon)
+        runs.append(run_commands(agent, world, 1500))
+    assert runs[0] == runs[1]
+
+
+def _left_share(horizon, position, planner=bc.Planner):
+    """Share of explorations at ``position`` (after step 1000) that move left."""
+    world = Corridor()
+    agent = bc.Agent.for_world(world, seed=2, preset="paper", exploration=1.0, planner=planner,
+                               hazard_goal_explore_horizon=horizon)
+    state = world.reset()
+    moves = []
+    for _ in range(3000):
+        command = agent.step(state)
+        if state[position] and agent.last_decision.startswith("explore") and agent.steps > 1000:
+            moves.append(bool(command[8]))
+        state = world.step(command)
+    return np.mean(moves)
+
+
+@pytest.mark.parametrize("planner", [bc.Planner, PythonRule])
+def test_a_horizon_of_one_avoids_only_the_commands_one_step_before_the_hazard(planner):
+    # From position 4 moving left reaches the hazard (position 2) in 2 steps: with no horizon
+    # (the first rule) exploring there avoids left; with a horizon of 1 both are drawn. From
+    # position 3 left reaches it in 1 step: avoided with either.
+    assert _left_share(0, 4, planner) < 0.2
+    assert _left_share(1, 4, planner) > 0.35
+    assert _left_share(1, 3, planner) < 0.2
+
+
+def test_planner_hazard_goal_explore_horizon_is_validated_and_kept():
+    for bad in (-1, 17, 1.0, True, None):
+        with pytest.raises(ValueError, match="hazard_goal_explore_horizon"):
+            bc.Planner(hazard_goal_explore_horizon=bad)
+        with pytest.raises(ValueError, match="hazard_goal_explore_horizon"):
+            PythonPlanner(hazard_goal_explore_horizon=bad)
+    assert "hazard_goal_explore_horizon" not in bc.Planner().get_config()
+    assert bc.Planner(hazard_goal_explore_horizon=2).get_config()["hazard_goal_explore_horizon"] == 2
+    # through the agent and its file (the Python agent's file keeps the config)
+    world = Corridor()
+    agent = bc.Agent.for_world(world, seed=1, hazard_goal_explore_horizon=1)
+    again = bc.Agent.from_bytes(agent.to_bytes())
+    assert again.planner.get_config()["hazard_goal_explore_horizon"] == 1
+
+
+def test_native_agent_hazard_goal_explore_horizon_bounds_and_file():
+    from becca_cpp import _core
+    world = Corridor()
+    for bad in (-1, 17, 1.5):
+        with pytest.raises(ValueError, match="hazard_goal_explore_horizon"):
+            _core.NativeAgent(N, COMMAND, bc.Goal(GOAL), seed=0, hazard=bc.Goal(HAZARD),
+                              planner={"hazard_goal_explore_horizon": bad})
+    native = _core.NativeAgent(N, COMMAND, bc.Goal(GOAL), seed=0, commands=world.commands(),
+                               hazard=bc.Goal(HAZARD), planner={"hazard_goal_explore_horizon": 1})
+    assert native.config["planner"]["hazard_goal_explore_horizon"] == 1
+    # version 2 of the agent file has no field for it: refused, not saved without it
+    with pytest.raises(ValueError, match="hazard_goal_explore_horizon"):
+        native.to_bytes()
+
+
 def test_uniform_exploration_with_a_goal_draws_the_dangerous_command_too():
     # Position 3 moving left leads to the hazard. With the goal and hazard_explore_with_goal
     # False, exploring there still draws both commands; with True (the default) only right.

@@ -368,7 +368,8 @@ def test_engine_bytes_equal_the_python_agents(name, preset):
     assert engine.n_bits == python.n_bits and len(engine.library) == native.library_size > 0
 
 
-@pytest.mark.parametrize("planner", [{"hazard_weight": 3.0}, {"hazard_explore_with_goal": False}])
+@pytest.mark.parametrize("planner", [{"hazard_weight": 3.0}, {"hazard_explore_with_goal": False},
+                                     {"hazard_goal_explore_horizon": 1}])
 def test_hazard_planner_keys(planner):
     # the Planner's hazard parameters through the planner group, beside the default's: the same run
     seed = 10

@@ -92,6 +92,11 @@ struct PlannerConfig {
   // With a hazard: whether an exploration with a goal also draws among the least dangerous
   // commands (true) or uniformly, as without a hazard (false); with no goal it always does.
   bool hazard_explore_with_goal = true;
+  // 0..kMaxSequenceLength, 0 = no limit (the rule as first fixed). With a hazard and a goal,
+  // the danger an exploration draws by counts only the matching sequences that reach the
+  // hazard within this many steps (1: the commands whose known continuation reaches it at the
+  // next step); the plans' scores still pay the full danger, and with no goal it is unused.
+  std::size_t hazard_goal_explore_horizon = 0;
 
   // std::invalid_argument naming the parameter ("Planner.discount: ...") unless valid.
   void validate() const;
@@ -227,6 +232,8 @@ class Planner {
   Decision<W> decided(Decision<W> decision);
   // The danger of the commands from the current state, for this choose (null: no hazard).
   const HazardDanger<W>* danger();
+  // The danger an exploration draws by (hazard_goal_explore_horizon), for this choose.
+  const HazardDanger<W>* explore_danger();
 
   PlannerConfig config_;
   PlanWeighing weighing_;  // discount_power and failure_weight for plan_choice
@@ -243,6 +250,8 @@ class Planner {
   const Goal<W>* hazard_ = nullptr;                     // the hazard of the choose in progress
   bool has_goal_ = true;                                // whether that choose has a goal
   std::optional<HazardDanger<W>> danger_;               // its danger, once computed
+  std::optional<HazardDanger<W>> near_danger_;          // within the horizon (explore_danger)
+  std::vector<double> horizon_power_;                   // discount_power, 0 past the horizon
 
   static constexpr std::size_t kMinCacheLimit = 256;
   static constexpr std::size_t kMaxNoChain = 65536;
