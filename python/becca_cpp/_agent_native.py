@@ -30,8 +30,13 @@ _SEED_LIMIT = 2 ** 64
 def runs_native(planner, planner_class) -> bool:
     """Whether an Agent with ``planner`` runs in C++: a bc.Planner whose rule is the built-in
     one (``Planner._runs_native``: no rule method overridden; an ExplorationSchedule, not a
-    callable) and whose ``choose``, ``reset`` and ``drop_chain`` are bc.Planner's."""
+    callable; ``hazard_goal_explore_horizon`` 0) and whose ``choose``, ``reset`` and
+    ``drop_chain`` are bc.Planner's."""
     if not isinstance(planner, planner_class) or planner.__dict__.get("_native") is None:
+        return False
+    if planner.hazard_goal_explore_horizon:
+        # a lab variant (docs/lab/runs/hazard-rule-2) that agent file version 2 does not hold:
+        # such an agent takes the reference path, whose files (version 1) keep it
         return False
     cls = type(planner)
     return cls._runs_native() and all(getattr(cls, name) is getattr(planner_class, name)

@@ -45,7 +45,7 @@ class PythonPlanner(ChainRule):
                  chains: bool = False, max_hops: int = 3, node_budget: int = 2000, max_chains: int = 8,
                  replan: bool = False, chain_cache: bool = False, chain_backoff: int = 0,
                  chain_interval: int = 0, work_budget: int = 0, hazard_weight: float = 1.0,
-                 hazard_explore_with_goal: bool = True):
+                 hazard_explore_with_goal: bool = True, hazard_goal_explore_horizon: int = 0):
         if (not isinstance(hazard_weight, numbers.Real) or isinstance(hazard_weight, bool)
                 or not float(hazard_weight) >= 0.0 or math.isinf(hazard_weight)):
             raise ValueError(f"Planner.hazard_weight: expected a finite number >= 0, got {hazard_weight!r}")
@@ -67,10 +67,11 @@ class PythonPlanner(ChainRule):
                         work_budget=int(work_budget))
         except ValueError as error:
             raise ValueError(f"Planner.{error}") from None
-        if not isinstance(chain_backoff, numbers.Integral) or isinstance(chain_backoff, bool) or chain_backoff < 0:
-            raise ValueError(f"Planner.chain_backoff: expected an int >= 0, got {chain_backoff!r}")
-        if not isinstance(chain_interval, numbers.Integral) or isinstance(chain_interval, bool) or chain_interval < 0:
-            raise ValueError(f"Planner.chain_interval: expected an int >= 0, got {chain_interval!r}")
+        for name, value, high in (("chain_backoff", chain_backoff, math.inf), ("chain_interval", chain_interval, math.inf),
+                                  ("hazard_goal_explore_horizon", hazard_goal_explore_horizon, _MAX_LENGTH_LIMIT)):
+            if not isinstance(value, numbers.Integral) or isinstance(value, bool) or not 0 <= value <= high:
+                raise ValueError(f"Planner.{name}: expected an int >= 0{'' if high == math.inf else f' and <= {high}'}, "
+                                 f"got {value!r}")
         for name, value in (("chains", chains), ("replan", replan), ("chain_cache", chain_cache),
                             ("hazard_explore_with_goal", hazard_explore_with_goal)):
             if not isinstance(value, (bool, np.bool_)):
@@ -96,9 +97,11 @@ class PythonPlanner(ChainRule):
         self.min_score = float(min_score)
         self.hazard_weight = float(hazard_weight)
         self.hazard_explore_with_goal = bool(hazard_explore_with_goal)
+        self.hazard_goal_explore_horizon = int(hazard_goal_explore_horizon)
         self._has_goal = True             # whether the choose in progress has a goal
         self._hazard = None               # the hazard of the choose in progress (docs/algorithm.md, "Hazards")
         self._danger = None               # its danger per command index, once computed
+        self._near_danger = None          # the same within hazard_goal_explore_horizon steps
         # discount ** (k - 1) for k = 0..16, looked up by steps_to_goal (k >= 1 for plans).
         self._discount_power = self.discount ** (np.arange(_MAX_LENGTH_LIMIT + 1, dtype=float) - 1.0)
         self.steps = 0                    # decisions made so far (the schedule's clock)
@@ -107,24 +110,19 @@ class PythonPlanner(ChainRule):
         self._engine = None
         self._library = None
         self._commands = None
-        # The chain being followed: the sub-goal of the sequence now followed (a bc.Goal, or
-        # None when no chain segment is followed) and the ids / final steps_to_goal of the
-        # sequences still to come after it.
+        # The chain followed: the sub-goal of the sequence now followed (a bc.Goal; None off a chain
+        # segment) and the ids / final steps_to_goal of the sequences still to come.
         self.subgoal = None
         self._chain_rest = ()
         self._chain_final_steps = 0
         self.chains_started = 0           # chains whose first sequence was followed
         self.junctions_reached = 0        # sub-goals reached (segments that ended at their junction)
 
-    # ------------------------------------------------------------------------------------
-    # Persistence hook (the agent file, pickle; docs/agent.md "Saving an agent")
-    # ------------------------------------------------------------------------------------
+    # --- Persistence hook (the agent file, pickle; docs/agent.md "Saving an agent") ---
 
     def get_config(self) -> dict:
-        """The constructor arguments that rebuild this Planner (``type(self)(**config)``).
-
-        A subclass with constructor parameters of its own extends the dict.
-        """
+        """The constructor arguments that rebuild this Planner (``type(self)(**config)``); a
+        subclass with constructor parameters of its own extends the dict."""
         config = {"exploration": self.exploration, "discount": self.discount,
                 "failure_weight": self.failure_weight, "min_score": self.min_score,
                 "chains": self.chains, "max_hops": self.max_hops, "node_budget": self.node_budget,
@@ -135,6 +133,8 @@ class PythonPlanner(ChainRule):
             config["hazard_weight"] = self.hazard_weight
         if not self.hazard_explore_with_goal:
             config["hazard_explore_with_goal"] = False
+        if self.hazard_goal_explore_horizon:
+            config["hazard_goal_explore_horizon"] = self.hazard_goal_explore_horizon
         return config
 
     def get_state(self) -> dict:
@@ -267,12 +267,12 @@ class PythonPlanner(ChainRule):
             raise ValueError("Planner.choose: needs a goal, a hazard or both")
         self._hazard = hazard
         self._has_goal = goal is not None
-        self._danger = None
+        self._danger = self._near_danger = None
         try:
             return self._choose(engine, state, goal, commands, rng)
         finally:
             self._hazard = None
-            self._danger = None
+            self._danger = self._near_danger = None
 
     def _choose(self, engine, state, goal, commands, rng) -> Decision:
         if engine is not self._engine or commands is not self._commands:
@@ -447,10 +447,7 @@ class PythonPlanner(ChainRule):
         return self._action_rows[int(rng.random() * len(self._action_rows))]
 
     def reset(self) -> None:
-        """Forget the last decision and any chain (the Agent calls this between episodes).
-
-        Caches and the schedule's clock are kept: the library they describe is kept too.
-        """
+        """Forget the last decision and any chain (between episodes); keep the caches and the clock."""
         self.last_decision = None
         self.last_plan_id = None
         self.drop_chain()
@@ -459,7 +456,8 @@ class PythonPlanner(ChainRule):
         if self._hazard is not None and (self.hazard_explore_with_goal or not self._has_goal):
             # Hazards: uniformly among the action set's rows of least known danger (one draw;
             # with no danger known, the same draw as explore() makes). explore() is not called.
-            danger = self._command_danger()
+            near = self._has_goal and self.hazard_goal_explore_horizon > 0
+            danger = self._command_danger(near)
             action = np.fromiter((self._register(row) for row in self._action_rows), dtype=np.intp,
                                  count=len(self._action_rows))
             row_danger = danger[action]
@@ -469,20 +467,30 @@ class PythonPlanner(ChainRule):
             return self._decided(Decision(command, kind, None, None, None, (), cancel))
         return self._decided(Decision(self.explore(commands, rng), kind, None, None, None, (), cancel))
 
-    def _command_danger(self) -> np.ndarray:
+    def _command_danger(self, near: bool = False) -> np.ndarray:
         """The known danger of each registered command from the current state (docs/algorithm.md,
         "Hazards"): the sum, in ascending id order, of ``weight * discount ** (k - 1)`` over the
         matching sequences that reach the hazard in ``k`` steps, by the command they start with.
-        A float array over the command indices (computed once per :meth:`choose`)."""
-        if self._danger is None:
+        ``near``: only those with ``k <= hazard_goal_explore_horizon`` (the others add 0.0).
+        A float array over the command indices (computed once per :meth:`choose` and kind)."""
+        danger = self._near_danger if near else self._danger
+        if danger is None:
+            power = self._discount_power
+            if near:
+                power = power.copy()
+                power[self.hazard_goal_explore_horizon + 1:] = 0.0
             table = self._engine.plan_table(self._hazard, include_failures=False)
             ids = table["id"]
             first = self._first_commands(self._engine, ids) if ids.size else np.zeros(0, dtype=np.intp)
-            values = table["weight"] * self._discount_power[table["steps_to_goal"]]
-            self._danger = np.bincount(first, weights=values, minlength=len(self._rows))
-        if self._danger.size < len(self._rows):  # commands registered since
-            self._danger = np.concatenate([self._danger, np.zeros(len(self._rows) - self._danger.size)])
-        return self._danger
+            values = table["weight"] * power[table["steps_to_goal"]]
+            danger = np.bincount(first, weights=values, minlength=len(self._rows))
+        if danger.size < len(self._rows):  # commands registered since
+            danger = np.concatenate([danger, np.zeros(len(self._rows) - danger.size)])
+        if near:
+            self._near_danger = danger
+        else:
+            self._danger = danger
+        return danger
 
     def _decided(self, decision: Decision) -> Decision:
         """Record ``decision`` as the last one (:attr:`last_decision`, :attr:`last_plan_id`)."""
