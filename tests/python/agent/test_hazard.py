@@ -280,8 +280,13 @@ def test_planner_hazard_goal_explore_horizon_is_validated_and_kept():
     # through the agent and its file (the Python agent's file keeps the config)
     world = Corridor()
     agent = bc.Agent.for_world(world, seed=1, hazard_goal_explore_horizon=1)
-    again = bc.Agent.from_bytes(agent.to_bytes())
+    data = agent.to_bytes()
+    # version 2 (the C++ agent's file) has no field for it: such an agent takes the reference
+    # path, whose file (version 1) keeps it
+    assert data[8] == 1
+    again = bc.Agent.from_bytes(data)
     assert again.planner.get_config()["hazard_goal_explore_horizon"] == 1
+    assert run_commands(again, Corridor(), 300) == run_commands(agent, Corridor(), 300)
 
 
 def test_native_agent_hazard_goal_explore_horizon_bounds_and_file():
