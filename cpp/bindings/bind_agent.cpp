@@ -470,7 +470,15 @@ class PyNativeAgent : public std::enable_shared_from_this<PyNativeAgent> {
     return py::bytes(reinterpret_cast<const char*>(bytes.data()), bytes.size());
   }
 
-  void save(const std::string& path, const py::object& extras) const {
+  // A str or os.PathLike path (TypeError otherwise, as open() raises).
+  static std::string path_from(const py::object& path) {
+    const py::object p = py::module_::import("os").attr("fspath")(path);
+    if (!py::isinstance<py::str>(p)) throw py::type_error("path: expected a str or os.PathLike of str");
+    return p.cast<std::string>();
+  }
+
+  void save(const py::object& path_object, const py::object& extras) const {
+    const std::string path = path_from(path_object);
     const ba::AgentFileExtras e = extras_from(extras);
     becca_bindings::Locked lock(mutex_);
     py::gil_scoped_release release;
@@ -484,7 +492,8 @@ class PyNativeAgent : public std::enable_shared_from_this<PyNativeAgent> {
         ba::from_bytes(reinterpret_cast<const std::uint8_t*>(view.data()), view.size()));
   }
 
-  static std::shared_ptr<PyNativeAgent> load(const std::string& path) {
+  static std::shared_ptr<PyNativeAgent> load(const py::object& path_object) {
+    const std::string path = path_from(path_object);
     py::gil_scoped_release release;
     return std::make_shared<PyNativeAgent>(ba::load(path));
   }

@@ -29,6 +29,6 @@ add_executable(reach_default reach_default.cpp)
 target_link_libraries(reach_default PRIVATE becca::agent becca::arm)
 
 # Saving and loading the Agent (becca/agent/agent_file.hpp): the default agent on the arm, saved
-# or loaded mid-run (tests/python/agent/test_agent_file_cross.py compares it with Python).
+# or loaded mid-run (tests/python/agent/test_native_agent_file.py compares it with Python).
 add_executable(agent_file_arm agent_file_arm.cpp)
 target_link_libraries(agent_file_arm PRIVATE becca::agent becca::arm)

@@ -9,11 +9,12 @@
 // PATH (a file saved at step K of the same run, by this program or by Python's
 // NativeAgent.save); then N more steps, each printing the command as a line of n_bits 0s and 1s.
 // An agent that was saved and loaded prints what the agent that was not would have printed:
-// tests/python/agent/test_agent_file_cross.py checks it both ways between C++ and Python.
+// tests/python/agent/test_native_agent_file.py checks it both ways between C++ and Python.
 #include "becca/agent/agent_file.hpp"
 #include "becca/arm/arm_world.hpp"
 #include "becca/arm/reaching_task.hpp"
 
+#include <cerrno>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -27,7 +28,9 @@ namespace {
 std::uint64_t count_of(const std::string& name, const std::string& v) {
   char* end = nullptr;
   if (v.empty() || v[0] == '-') throw std::invalid_argument(name + ": expected an int >= 0, got " + v);
+  errno = 0;
   const std::uint64_t n = std::strtoull(v.c_str(), &end, 10);
+  if (errno == ERANGE) throw std::invalid_argument(name + ": above 2^64 - 1, got " + v);
   if (*end != '\0') throw std::invalid_argument(name + ": expected an int >= 0, got " + v);
   return n;
 }

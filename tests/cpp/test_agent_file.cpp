@@ -280,34 +280,221 @@ TEST(AgentFile, ForeignFilesAreRefused) {
 }
 
 // Agent::restore's own checks (the file's reader passes what it read to them).
+std::string restore_refusal(Agent<W>& agent, const becca::agent::AgentSaved<W>& saved) {
+  try {
+    agent.restore(saved);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
 TEST(AgentFile, RestoreChecksNameTheField) {
   auto agent = grid_agent(AgentConfig::paper(), false);
   auto saved = agent->saved();
-  saved.rng.inc = 2;
-  EXPECT_THROW(agent->restore(saved), std::invalid_argument);
-  saved = agent->saved();
   saved.steps = ~std::uint64_t{0};
-  try {
-    agent->restore(saved);
-    ADD_FAILURE() << "steps above 2^62 restored";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("steps"), std::string::npos);
-  }
+  EXPECT_NE(restore_refusal(*agent, saved).find("steps: above 2^62"), std::string::npos);
   saved = agent->saved();
   saved.engine.clear();
-  try {
-    agent->restore(saved);
-    ADD_FAILURE() << "no engine restored";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("engine"), std::string::npos);
-  }
+  EXPECT_NE(restore_refusal(*agent, saved).find("engine"), std::string::npos);
   saved = agent->saved();
   saved.subgoal = Goal<W>(cell(1, 1));
   saved.planner_caches.bound = false;
   auto hazard_only = std::make_unique<Agent<W>>(kGridBits, grid_command_mask(), std::nullopt,
                                                 std::optional<Goal<W>>(Goal<W>(cell(2, 2))), 7, AgentConfig::paper());
   saved.engine = becca::serialize(hazard_only->engine());
-  EXPECT_THROW(hazard_only->restore(saved), std::invalid_argument);  // a sub-goal needs a goal
+  EXPECT_NE(restore_refusal(*hazard_only, saved).find("a sub-goal, but the agent has no goal"), std::string::npos);
+}
+
+// numpy's PCG64 takes an even increment (and so do PCG64::set_state and NativeAgent.rng_state):
+// a file holding one loads and runs.
+TEST(AgentFile, AnEvenPcg64IncrementIsKept) {
+  auto agent = grid_agent(AgentConfig::paper(), false);
+  auto saved = agent->saved();
+  saved.rng.inc = 2;
+  agent->restore(saved);
+  EXPECT_TRUE(agent->saved().rng.inc == 2);
+  auto loaded = reload(*agent);
+  Grid g;
+  S s = g.state();
+  for (int t = 0; t < 50; ++t) s = g.step(loaded->step(s));
+}
+
+// A chain in progress follows its last sequence with chain_final_steps as steps_to_goal: it must
+// be in 1..length - 1 of that sequence, or the next step would throw.
+TEST(AgentFile, AChainInProgressNeedsItsFinalStepsInRange) {
+  auto agent = grid_agent(AgentConfig::learned(), false);
+  Grid g;
+  S s = g.state();
+  for (int t = 0; t < 400; ++t) s = g.step(agent->step(s));
+  const auto ids = agent->engine().library().ids();
+  ASSERT_FALSE(ids.empty());
+  const std::uint64_t id = ids.front();
+  const std::size_t length = agent->engine().library().sequence(id).size();
+  auto saved = agent->saved();
+  saved.planner.chain_rest = {id};
+  saved.planner.chain_final_steps = 0;
+  EXPECT_NE(restore_refusal(*agent, saved).find("chain_final_steps"), std::string::npos);
+  saved.planner.chain_final_steps = length;
+  EXPECT_NE(restore_refusal(*agent, saved).find("chain_final_steps"), std::string::npos);
+  saved.planner.chain_final_steps = length - 1;
+  EXPECT_EQ(restore_refusal(*agent, saved), "");
+  for (int t = 0; t < 50; ++t) s = g.step(agent->step(s));  // runs
+}
+
+// Saved mid-chain (a sub-goal set, the last decision a follow_chain): continues exactly.
+TEST(AgentFile, AnAgentSavedMidChainContinuesExactly) {
+  auto reference = grid_agent(AgentConfig::learned(), false);
+  Grid a;
+  S sa = a.state();
+  int t = 0;
+  for (; t < 20000; ++t) {
+    if (t > 0 && t % 450 == 0) reference->set_goal(corner(t / 450));
+    sa = a.step(reference->step(sa));
+    if (reference->last_decision() == becca::agent::DecisionKind::follow_chain &&
+        !reference->saved().planner.chain_rest.empty())
+      break;
+  }
+  ASSERT_LT(t, 20000) << "no chain in progress in 20,000 steps";
+  ASSERT_TRUE(reference->saved().subgoal.has_value());
+  auto saved = reload(*reference);
+  Grid b = a;
+  S sb = sa;
+  for (int k = 0; k < 300; ++k) {
+    const S ca = reference->step(sa), cb = saved->step(sb);
+    ASSERT_EQ(ca, cb) << "commands differ " << k << " steps after the reload";
+    ASSERT_EQ(reference->last_decision(), saved->last_decision());
+    sa = a.step(ca);
+    sb = b.step(cb);
+  }
+  EXPECT_EQ(becca::agent::to_bytes(*reference), becca::agent::to_bytes(*saved));
+}
+
+// chain_interval and chain_backoff are bounded (2^62), so next_search = step + chain_interval
+// cannot overflow and a file saved with the largest interval loads.
+TEST(AgentFile, TheLargestChainIntervalSavesAFileThatLoads) {
+  AgentConfig config = AgentConfig::learned();
+  config.planner.chain_interval = (std::uint64_t{1} << 62) + 1;
+  EXPECT_THROW(config.validate(), std::invalid_argument);
+  config.planner.chain_interval = 1;
+  config.planner.chain_backoff = (std::uint64_t{1} << 62) + 1;
+  EXPECT_THROW(config.validate(), std::invalid_argument);
+  config.planner.chain_backoff = 16;
+  config.planner.chain_interval = std::uint64_t{1} << 62;
+  auto agent = grid_agent(config, false);
+  Grid g;
+  S s = g.state();
+  for (int t = 0; t < 300; ++t) s = g.step(agent->step(s));
+  EXPECT_GT(agent->saved().planner.next_search, std::uint64_t{1} << 62);  // a search set it past 2^62
+  auto loaded = reload(*agent);
+  for (int t = 0; t < 20; ++t) s = g.step(loaded->step(s));
+}
+
+// Restoring the state of an agent that never chose (unbound caches) on one that did drops the
+// old binding and caches, so the two save the same file.
+TEST(AgentFile, RestoringUnboundCachesOnASteppedAgentDropsItsCaches) {
+  auto stepped = grid_agent(AgentConfig::learned(), false);
+  Grid g;
+  S s = g.state();
+  for (int t = 0; t < 400; ++t) s = g.step(stepped->step(s));
+  ASSERT_GT(stepped->planner().cached_sequences(), 0U);
+  auto fresh = grid_agent(AgentConfig::learned(), false);
+  stepped->restore(fresh->saved());
+  EXPECT_EQ(stepped->planner().cached_sequences(), 0U);
+  EXPECT_EQ(becca::agent::to_bytes(*stepped), becca::agent::to_bytes(*fresh));
+}
+
+// A refused restore changes nothing the file holds (the caches are checked before anything).
+TEST(AgentFile, ARefusedRestoreLeavesTheAgentAsItWas) {
+  auto agent = grid_agent(AgentConfig::learned(), false);
+  auto other = grid_agent(AgentConfig::learned(), false);
+  Grid g, h;
+  S s = g.state(), r = h.state();
+  for (int t = 0; t < 400; ++t) s = g.step(agent->step(s));
+  for (int t = 0; t < 200; ++t) r = h.step(other->step(r));
+  auto saved = other->saved();
+  ASSERT_FALSE(saved.planner_caches.sequences.empty());
+  saved.planner_caches.sequences.push_back(saved.planner_caches.sequences.front());  // cached twice
+  const Bytes before = becca::agent::to_bytes(*agent);
+  EXPECT_NE(restore_refusal(*agent, saved).find("cached twice"), std::string::npos);
+  EXPECT_EQ(becca::agent::to_bytes(*agent), before);
+}
+
+// With a capacity, the Planner's cache limit never passes max(256, 2 x capacity).
+TEST(AgentFile, ACacheLimitBeyondTwiceTheCapacityIsRefused) {
+  auto agent = grid_agent(AgentConfig::learned(), false);  // capacity 50,000
+  Grid g;
+  S s = g.state();
+  for (int t = 0; t < 300; ++t) s = g.step(agent->step(s));
+  auto saved = agent->saved();
+  ASSERT_TRUE(saved.planner_caches.bound);
+  saved.planner_caches.cache_limit = 100001;
+  EXPECT_NE(restore_refusal(*agent, saved).find("exceeds max(256, 2 x capacity) = 100000"), std::string::npos);
+  saved.planner_caches.cache_limit = 100000;
+  EXPECT_EQ(restore_refusal(*agent, saved), "");
+}
+
+// --- Hostile counts: caps and the allocation budget ----------------------------------------
+
+// A W = 1024 agent of 8 bits: each 1-byte row of the file is a 128-byte State in memory.
+Bytes wide_file(std::size_t goal_masks, std::size_t hazard_masks) {
+  constexpr std::size_t WW = 1024;
+  State<WW> command;
+  command.set(0);
+  State<WW> bit7;
+  bit7.set(7);
+  std::optional<Goal<WW>> goal(Goal<WW>(std::vector<State<WW>>(goal_masks, bit7)));
+  std::optional<Goal<WW>> hazard;
+  if (hazard_masks > 0) hazard = Goal<WW>(std::vector<State<WW>>(hazard_masks, bit7 | command));
+  Agent<WW> agent(8, command, std::move(goal), std::move(hazard), 1, AgentConfig::paper());
+  return becca::agent::to_bytes(agent);
+}
+
+TEST(AgentFile, CountsAboveTheirCapsAreRefused) {
+  const std::string what = refusal(wide_file(70000, 0));
+  EXPECT_NE(what.find("goal: a count of 70000 (at most 65536)"), std::string::npos) << what;
+}
+
+TEST(AgentFile, AFileNeedingMoreMemoryThanItsBudgetIsRefused) {
+  // 2 x 65,000 masks: a 130 kB file, 16.6 MB of States; the budget is 8 x 130 kB + 16 MiB.
+  const Bytes bytes = wide_file(65000, 65000);
+  ASSERT_LT(bytes.size(), 140000U);
+  const std::string what = refusal(bytes);
+  EXPECT_NE(what.find("allocation budget"), std::string::npos) << what;
+  EXPECT_NE(what.find("hazard"), std::string::npos) << what;  // the goal fits, the hazard does not
+  EXPECT_EQ(refusal(wide_file(1000, 1000)), "");
+}
+
+// --- Extras --------------------------------------------------------------------------------
+
+// The encoding of extras (the file's last field): count, then key length, key, value length, value.
+Bytes extras_field(const std::vector<std::pair<std::string, Bytes>>& entries) {
+  Bytes out;
+  const auto u64 = [&](std::uint64_t v) {
+    for (int i = 0; i < 8; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+  };
+  u64(entries.size());
+  for (const auto& [key, value] : entries) {
+    u64(key.size());
+    out.insert(out.end(), key.begin(), key.end());
+    u64(value.size());
+    out.insert(out.end(), value.begin(), value.end());
+  }
+  return out;
+}
+
+// A file of `agent` whose extras field is `entries`, written as is (no check), header and CRC fixed.
+Bytes with_extras(const Agent<W>& agent, const std::vector<std::pair<std::string, Bytes>>& entries) {
+  Bytes b = becca::agent::to_bytes(agent);
+  const std::size_t none = extras_field({}).size();
+  b.resize(b.size() - 4 - none);
+  const Bytes tail = extras_field(entries);
+  b.insert(b.end(), tail.begin(), tail.end());
+  const std::uint64_t body = b.size() - becca::agent::kAgentFileHeaderSize;
+  for (int i = 0; i < 8; ++i) b[20 + i] = static_cast<std::uint8_t>(body >> (8 * i));
+  b.resize(b.size() + 4);
+  fix_crc(b);
+  return b;
 }
 
 TEST(AgentFile, ExtrasAreKeptAndChecked) {
@@ -316,6 +503,25 @@ TEST(AgentFile, ExtrasAreKeptAndChecked) {
   reload(*agent, extras);
   EXPECT_THROW(becca::agent::to_bytes(*agent, {{"", {1}}}), std::invalid_argument);
   EXPECT_THROW(becca::agent::to_bytes(*agent, {{std::string(300, 'k'), {1}}}), std::invalid_argument);
+  EXPECT_THROW(becca::agent::to_bytes(*agent, {{"\xff", {1}}}), std::invalid_argument);
+  EXPECT_THROW(becca::agent::to_bytes(*agent, {{"a\xc0\x80", {1}}}), std::invalid_argument);  // overlong
+  EXPECT_NO_THROW(becca::agent::to_bytes(*agent, {{"gr\xc3\xbc\xc3\x9f" "e \xe2\x82\xac \xf0\x9f\x98\x80", {1}}}));
+}
+
+TEST(AgentFile, ExtrasBeyondTheLimitsAreRefusedOnRead) {
+  auto agent = grid_agent(AgentConfig::paper(), false);
+  EXPECT_EQ(refusal(with_extras(*agent, {{"a", {1}}, {"b", {}}})), "");  // (the helper writes a valid file)
+  EXPECT_NE(refusal(with_extras(*agent, {{"a", {1}}, {"a", {2}}})).find("a key appears twice"), std::string::npos);
+  EXPECT_NE(refusal(with_extras(*agent, {{"", {1}}})).find("a key of 0 bytes"), std::string::npos);
+  EXPECT_NE(refusal(with_extras(*agent, {{std::string(257, 'k'), {1}}})).find("a key of 257 bytes"),
+            std::string::npos);
+  EXPECT_NE(refusal(with_extras(*agent, {{"\xff\xfe", {1}}})).find("not valid UTF-8"), std::string::npos);
+  EXPECT_NE(refusal(with_extras(*agent, {{"\xed\xa0\x80", {1}}})).find("not valid UTF-8"), std::string::npos);
+  std::vector<std::pair<std::string, Bytes>> many;
+  for (int i = 0; i < 1025; ++i) many.emplace_back("k" + std::to_string(i), Bytes{});
+  EXPECT_NE(refusal(with_extras(*agent, many)).find("1025 entries (at most 1024)"), std::string::npos);
+  many.pop_back();
+  EXPECT_EQ(refusal(with_extras(*agent, many)), "");
 }
 
 TEST(AgentFile, SaveAndLoadAPath) {

@@ -15,7 +15,8 @@
 // mutates the corpus with a CRC-fixing mutator, deterministically from SEED.
 //   fuzz_native_agent_file --make-corpus DIR
 // writes the corpus (tests/fuzz/corpus_native_agent/): small agents of each preset, with a
-// hazard and with extras, saved mid-run.
+// hazard and with extras, at widths 64, 256 and 1024, saved mid-run (one in the middle of a
+// chain: a sub-goal set, the last decision a follow_chain).
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -71,6 +72,19 @@ void exercise(ba::Agent<W>& agent) {
   if (agent.goal()) agent.set_goal(*agent.goal());
 }
 
+// Whether `what` refuses one of the counters that steps increment for passing 2^62.
+bool step_counter_past_bound(const std::string& what) {
+  static const char* const kCounters[] = {
+      "agent file: steps: above 2^62", "agent file: projections_added: above 2^62",
+      "planner state: 'steps' must be", "planner state: 'chains_started' must be",
+      "planner state: 'junctions_reached' must be", "planner state: 'replans' must be",
+      "planner state: 'empty_searches' must be", "goal_replay: 'seen' must be"};
+  if (what.find("4611686018427387904") == std::string::npos && what.find("2^62") == std::string::npos) return false;
+  for (const char* counter : kCounters)
+    if (what.find(counter) != std::string::npos) return true;
+  return false;
+}
+
 void try_input(const std::uint8_t* data, std::size_t size) {
   const Bytes input(data, data + size);
   bool memory_ok = false, file_ok = false;
@@ -98,11 +112,10 @@ void try_input(const std::uint8_t* data, std::size_t size) {
     if (bytes_of(ba::from_bytes(after)) != after) fail("an exercised agent does not round-trip");
   } catch (const ba::AgentFileError& e) {
     // A file may hold a counter at its bound (2^62); the 40 steps then pass it. (No run reaches
-    // 2^62 steps.) Any other refusal is a violation.
+    // 2^62 steps.) Only the counters a step increments may be refused so; any other refusal is a
+    // violation.
     const std::string what = e.what();
-    if (what.find("4611686018427387904") == std::string::npos && what.find("2^62") == std::string::npos &&
-        what.find("2**62") == std::string::npos)
-      fail("an exercised agent saves a file that does not load: " + what);
+    if (!step_counter_past_bound(what)) fail("an exercised agent saves a file that does not load: " + what);
   }
 }
 
@@ -163,9 +176,11 @@ Bytes mutate(Bytes bytes, std::mt19937_64& rng) {
 }
 
 // A corridor agent of n_bits bits: bits 0-1 the commands, the rest the position one-hot.
+// With `until_chain`: stops early, once the agent follows a chain with more to come (a sub-goal
+// set, the last decision a follow_chain); `steps` is then the most it runs.
 template <std::size_t W>
 Bytes corpus_file(ba::AgentConfig config, std::size_t n_bits, bool hazard, bool goal, int steps,
-                  const ba::AgentFileExtras& extras) {
+                  const ba::AgentFileExtras& extras, bool until_chain = false) {
   becca::State<W> commands, target, danger;
   commands.set(0);
   commands.set(1);
@@ -188,7 +203,11 @@ Bytes corpus_file(ba::AgentConfig config, std::size_t n_bits, bool hazard, bool 
       ++position;
     state = command;
     state.set(position);
+    if (until_chain && agent.last_decision() == ba::DecisionKind::follow_chain &&
+        !agent.saved().planner.chain_rest.empty())
+      return ba::to_bytes(agent, extras);
   }
+  if (until_chain) fail("no chain in progress within the steps given");
   return ba::to_bytes(agent, extras);
 }
 
@@ -205,6 +224,8 @@ int make_corpus(const std::string& dir) {
       {"learned_hazard_12_300.agent", corpus_file<64>(small, 12, true, true, 300, {})},
       {"hazard_only_9_200.agent", corpus_file<64>(ba::AgentConfig::paper(), 9, true, false, 200, {})},
       {"learned_70_150.agent", corpus_file<256>(small, 70, false, true, 150, {{"a", {}}, {"b", {7}}})},
+      {"learned_w1024_8_300.agent", corpus_file<1024>(small, 8, false, true, 300, {})},
+      {"learned_chain_12.agent", corpus_file<64>(small, 12, false, true, 20000, {}, true)},
   };
   for (const auto& [name, bytes] : files) {
     write_file(dir + "/" + name, bytes);

@@ -333,6 +333,8 @@ AgentSaved<W> Agent<W>::saved() const {
   if (coarse_) s.coarse_held = coarse_->held();
   if (replay_) s.goal_replay = replay_->saved(s.coarse_held);
   s.engine = serialize<W>(engine_);
+  s.goal = goal_;
+  s.hazard = hazard_;
   return s;
 }
 
@@ -351,7 +353,7 @@ void Agent<W>::restore(const AgentSaved<W>& s) {
   if (s.coarse_held && !coarse_) fail("coarse_held: set, but the agent has no coarse recording view");
   if (s.steps > kMaxSavedAgentCounter) fail("steps: above 2^62");
   if (s.projections_added > kMaxSavedAgentCounter) fail("projections_added: above 2^62");
-  if ((s.rng.inc & 1) == 0) fail("rng: the PCG64 increment must be odd (numpy's seeding makes it odd)");
+  // (Any PCG64 increment is accepted, an even one too: numpy's PCG64 and PCG64::set_state take it.)
 
   // The engine: its reader checks the file; it must be this agent's engine.
   Engine<W> engine;
@@ -365,6 +367,22 @@ void Agent<W>::restore(const AgentSaved<W>& s) {
   if (engine.params() != config_.engine) fail("engine: its learning parameters differ from AgentConfig.engine");
   if (engine.recording_params() != config_.recording)
     fail("engine: its recording parameters differ from AgentConfig.recording");
+  // The Planner's caches, against this engine, before anything is changed.
+  planner_.check_caches(engine, s.planner_caches);
+  // A chain in progress: its last sequence is followed with chain_final_steps as steps_to_goal,
+  // which the engine requires in 1..length - 1 (of the library's sequence, or the cached copy).
+  if (!s.planner.chain_rest.empty()) {
+    const std::size_t final_steps = s.planner.chain_final_steps;
+    if (final_steps < 1) fail("planner state: 'chain_final_steps' must be at least 1 with a chain in progress");
+    const std::uint64_t last = s.planner.chain_rest.back();
+    std::optional<std::size_t> length;
+    if (engine.library().contains(last)) length = engine.library().sequence(last).size();
+    for (const auto& [id, sequence] : s.planner_caches.sequences)
+      if (id == last) length = sequence.size();
+    if (length && final_steps > *length - 1)
+      fail("planner state: 'chain_final_steps' = " + std::to_string(final_steps) + " exceeds the length - 1 = " +
+           std::to_string(*length - 1) + " of the chain's last sequence " + std::to_string(last));
+  }
 
   // The last decision.
   if (s.decision) {

@@ -1,12 +1,15 @@
 // The agent file, version 2 (agent_file.hpp; the layout: docs/file-formats.md, "Agent files").
 // Fields are written in one fixed order by Writer and read back in the same order by Reader;
-// each count is bounded by the bytes left before anything is allocated for it.
+// each count is bounded by the bytes left and by a cap of its own before anything is allocated
+// for it, and what is allocated is charged to a budget proportional to the file's size.
 #include "becca/agent/agent_file.hpp"
 
 #include <algorithm>
 #include <cstring>
 #include <limits>
+#include <new>
 #include <set>
+#include <system_error>
 #include <string>
 #include <utility>
 
@@ -20,6 +23,48 @@ namespace {
 [[noreturn]] void bad(const std::string& message) { throw AgentFileError("agent file: " + message); }
 
 constexpr std::uint8_t kNone = 0xFF;  // an absent optional enum (event, decision kind, flag)
+
+// Caps of the counts read (each also bounded by the bytes left and charged to the budget).
+constexpr std::size_t kMaxGoalMasks = 65536;       // masks of a goal, a hazard or a sub-goal
+constexpr std::size_t kMaxCommandRows = 65536;     // rows of the action set
+constexpr std::size_t kMaxChainIds = 65536;        // ids of a chain (restore bounds them by max_hops)
+constexpr std::size_t kMaxNoChainEntries = 65536;  // the Planner's cached empty searches
+constexpr std::size_t kMaxLearnedGoals = 256;      // the learned projection's goals
+// The allocation budget of a read: 8 times the file's size plus 16 MiB.
+constexpr std::size_t kBudgetFactor = 8;
+constexpr std::size_t kBudgetBase = std::size_t{16} << 20;
+
+// Whether `s` is well-formed UTF-8 (no overlong forms, no surrogates, nothing above U+10FFFF).
+bool valid_utf8(const std::string& s) {
+  std::size_t i = 0;
+  const std::size_t n = s.size();
+  while (i < n) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    std::size_t extra = 0;
+    std::uint32_t cp = 0, min = 0;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if ((c & 0xE0) == 0xC0) {
+      extra = 1, cp = c & 0x1F, min = 0x80;
+    } else if ((c & 0xF0) == 0xE0) {
+      extra = 2, cp = c & 0x0F, min = 0x800;
+    } else if ((c & 0xF8) == 0xF0) {
+      extra = 3, cp = c & 0x07, min = 0x10000;
+    } else {
+      return false;
+    }
+    if (n - i - 1 < extra) return false;
+    for (std::size_t k = 1; k <= extra; ++k) {
+      const auto d = static_cast<unsigned char>(s[i + k]);
+      if ((d & 0xC0) != 0x80) return false;
+      cp = (cp << 6) | (d & 0x3F);
+    }
+    if (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
+    i += extra + 1;
+  }
+  return true;
+}
 
 // --- Writing -----------------------------------------------------------------------------
 
@@ -292,7 +337,25 @@ void write_saved(Writer& w, const AgentSaved<W>& s) {
 
 class Reader {
  public:
-  Reader(const std::uint8_t* data, std::size_t size, std::size_t n_bits) : in_(data, size), n_bits_(n_bits) {}
+  // `budget`: the bytes the whole read may allocate (in the structures it fills).
+  Reader(const std::uint8_t* data, std::size_t size, std::size_t n_bits, std::size_t budget)
+      : in_(data, size), n_bits_(n_bits), budget_(budget) {}
+
+  // Charges `items` allocations of `item_bytes` each to the budget (before they are made).
+  void charge(const char* what, std::size_t items, std::size_t item_bytes) {
+    if (item_bytes == 0) item_bytes = 1;
+    if (items > budget_ / item_bytes)
+      bad(std::string(what) + ": the file needs more memory than its size allows (an allocation budget of " +
+          std::to_string(initial_budget_) + " bytes, 8 times the file's size plus 16 MiB)");
+    budget_ -= items * item_bytes;
+  }
+  // A count as count(), at most `cap` (named in the message), charged at `item_alloc` bytes each.
+  std::size_t capped(const char* what, std::size_t item_bytes, std::size_t cap, std::size_t item_alloc) {
+    const std::size_t n = count(what, item_bytes);
+    if (n > cap) bad(std::string(what) + ": a count of " + std::to_string(n) + " (at most " + std::to_string(cap) + ")");
+    charge(what, n, item_alloc);
+    return n;
+  }
 
   std::size_t remaining() const { return in_.remaining(); }
   std::uint8_t u8(const char* what) { return in_.u8(what); }
@@ -356,7 +419,7 @@ class Reader {
   template <std::size_t W>
   std::optional<Goal<W>> goal(const char* what) {
     if (!flag(what)) return std::nullopt;
-    const std::size_t n = count(what, row_bytes());
+    const std::size_t n = capped(what, row_bytes(), kMaxGoalMasks, sizeof(State<W>));
     if (n == 0) bad(std::string(what) + ": a goal needs at least one mask");
     std::vector<State<W>> masks;
     masks.reserve(n);
@@ -368,6 +431,7 @@ class Reader {
   }
   std::vector<bool> bool_vector(const char* what) {
     const std::size_t n = count(what, 1);
+    charge(what, n / 8 + 1, 1);
     std::vector<bool> v(n);
     for (std::size_t i = 0; i < n; ++i) v[i] = flag(what);
     return v;
@@ -386,6 +450,7 @@ class Reader {
     }
     const std::size_t n = count(what, value_bytes<T>());
     if (n != product) bad(std::string(what) + ": an array's values do not match its shape");
+    charge(what, n, sizeof(T));
     a.values.reserve(n);
     for (std::size_t i = 0; i < n; ++i) a.values.push_back(value<T>(what));
     return a;
@@ -410,6 +475,8 @@ class Reader {
 
   becca::detail::ByteReader in_;
   std::size_t n_bits_;
+  std::size_t budget_;
+  std::size_t initial_budget_ = budget_;
 };
 
 AgentConfig read_config(Reader& r) {
@@ -433,7 +500,7 @@ AgentConfig read_config(Reader& r) {
   p.exploration.half_life = r.f64("planner.exploration.half_life");
   p.discount = r.f64("planner.discount");
   p.failure_weight = r.f64("planner.failure_weight");
-  const std::size_t powers = r.count("planner.discount_power", 8);
+  const std::size_t powers = r.capped("planner.discount_power", 8, kMaxSequenceLength + 1, 8);
   if (powers != 0 && powers != kMaxSequenceLength + 1)
     bad("planner.discount_power: expected 0 or " + std::to_string(kMaxSequenceLength + 1) + " entries, got " +
         std::to_string(powers));
@@ -486,7 +553,7 @@ AgentConfig read_config(Reader& r) {
   c.context_mask = r.opt_bits("context_mask");
   c.record_view = r.opt_bits("record_view");
   c.observation_mask = r.opt_bits("observation_mask");
-  const std::size_t rows = r.count("commands", r.row_bytes());
+  const std::size_t rows = r.capped("commands", r.row_bytes(), kMaxCommandRows, sizeof(Bits) + (r.row_bytes() + 7) / 8 * 8);
   for (std::size_t i = 0; i < rows; ++i) c.commands.push_back(r.bit_list("commands"));
   return c;
 }
@@ -521,7 +588,7 @@ AgentSaved<W> read_saved(Reader& r) {
       d.steps_to_goal = static_cast<std::size_t>(*k);
     }
     d.subgoal = r.goal<W>("decision.subgoal");
-    const std::size_t n = r.count("decision.chain", 8);
+    const std::size_t n = r.capped("decision.chain", 8, kMaxChainIds, 8);
     for (std::size_t i = 0; i < n; ++i) d.chain.push_back(r.u64("decision.chain"));
     d.cancel = r.flag("decision.cancel");
     if (const auto a = r.opt_u64("decision.action_index")) {
@@ -540,7 +607,7 @@ AgentSaved<W> read_saved(Reader& r) {
   p.steps = r.u64("planner.steps");
   p.last_decision = read_kind(r, "planner.last_decision", true);
   p.last_plan_id = r.opt_u64("planner.last_plan_id");
-  const std::size_t rest = r.count("planner.chain_rest", 8);
+  const std::size_t rest = r.capped("planner.chain_rest", 8, kMaxChainIds, 8);
   for (std::size_t i = 0; i < rest; ++i) p.chain_rest.push_back(r.u64("planner.chain_rest"));
   p.chain_final_steps = r.size("planner.chain_final_steps");
   p.chains_started = r.u64("planner.chains_started");
@@ -554,7 +621,9 @@ AgentSaved<W> read_saved(Reader& r) {
   PlannerCaches<W>& c = s.planner_caches;
   c.bound = r.flag("planner_caches.bound");
   c.cache_limit = r.size("planner_caches.cache_limit");
-  const std::size_t sequences = r.count("planner_caches.sequences", 16);
+  // At most cache_limit sequences (restore_caches refuses more), at most kMaxSequenceLength states each.
+  const std::size_t sequences = r.capped("planner_caches.sequences", 16, c.cache_limit,
+                                         sizeof(std::pair<std::uint64_t, std::vector<State<W>>>));
   c.sequences.reserve(sequences);
   for (std::size_t i = 0; i < sequences; ++i) {
     const std::uint64_t id = r.u64("planner_caches.sequences");
@@ -562,11 +631,13 @@ AgentSaved<W> read_saved(Reader& r) {
     if (length > kMaxSequenceLength)
       bad("planner_caches.sequences: a sequence of " + std::to_string(length) + " states (at most " +
           std::to_string(kMaxSequenceLength) + ")");
+    r.charge("planner_caches.sequences", length, sizeof(State<W>));
     std::vector<State<W>> sequence;
     for (std::size_t k = 0; k < length; ++k) sequence.push_back(r.bits<W>("planner_caches.sequences"));
     c.sequences.emplace_back(id, std::move(sequence));
   }
-  const std::size_t no_chain = r.count("planner_caches.no_chain", r.row_bytes() + 8);
+  const std::size_t no_chain = r.capped("planner_caches.no_chain", r.row_bytes() + 8, kMaxNoChainEntries,
+                                        sizeof(std::pair<State<W>, std::size_t>) + 2 * sizeof(void*));
   c.no_chain.reserve(no_chain);
   for (std::size_t i = 0; i < no_chain; ++i) {
     State<W> state = r.bits<W>("planner_caches.no_chain");
@@ -591,7 +662,8 @@ AgentSaved<W> read_saved(Reader& r) {
   }
   if (r.flag("learned_projection")) {
     LearnedProjectionState l;
-    const std::size_t goals = r.count("learned_projection.goals", 3 * 9);
+    const std::size_t goals =
+        r.capped("learned_projection.goals", 3 * 9, kMaxLearnedGoals, sizeof(LearnedProjectionState::Goal));
     for (std::size_t i = 0; i < goals; ++i) {
       LearnedProjectionState::Goal g;
       g.masks = r.array<std::uint8_t>("learned_projection.goals.masks");
@@ -632,6 +704,7 @@ AgentSaved<W> read_saved(Reader& r) {
     if (r.flag("goal_replay.view")) g.view = r.bool_vector("goal_replay.view");
     g.coarse_held = r.flag("goal_replay.coarse_held");
     const std::size_t reached = r.count("goal_replay.reached", 9);
+    r.charge("goal_replay.reached", reached, sizeof(SavedArray<bool>));
     for (std::size_t i = 0; i < reached; ++i) g.reached.push_back(r.array<bool>("goal_replay.reached"));
     const std::uint8_t goal_reached = r.u8("goal_replay.goal_reached");
     if (goal_reached != kNone) {
@@ -642,6 +715,7 @@ AgentSaved<W> read_saved(Reader& r) {
   }
   s.coarse_held = r.flag("coarse_held");
   const std::size_t engine = r.count("engine", 1);
+  r.charge("engine", engine, 1);
   s.engine.resize(engine);
   r.raw(s.engine.data(), engine, "engine");
   return s;
@@ -667,7 +741,9 @@ AgentFileExtras read_extras(Reader& r) {
       bad("extras: a key of " + std::to_string(key_length) + " bytes (1 to " + std::to_string(kMaxExtraKey) + ")");
     std::string key(key_length, '\0');
     r.raw(reinterpret_cast<std::uint8_t*>(key.data()), key_length, "extras key");
+    if (!valid_utf8(key)) bad("extras: a key that is not valid UTF-8");
     const std::size_t value_length = r.count("extras value", 1);
+    r.charge("extras value", value_length, 1);
     std::vector<std::uint8_t> value(value_length);
     r.raw(value.data(), value_length, "extras value");
     if (!extras.emplace(std::move(key), std::move(value)).second) bad("extras: a key appears twice");
@@ -679,10 +755,12 @@ void check_extras(const AgentFileExtras& extras) {
   if (extras.size() > kMaxExtras)
     throw std::invalid_argument("extras: at most " + std::to_string(kMaxExtras) + " entries, got " +
                                 std::to_string(extras.size()));
-  for (const auto& [key, value] : extras)
+  for (const auto& [key, value] : extras) {
     if (key.empty() || key.size() > kMaxExtraKey)
       throw std::invalid_argument("extras: a key must have 1 to " + std::to_string(kMaxExtraKey) + " bytes, got " +
                                   std::to_string(key.size()));
+    if (!valid_utf8(key)) throw std::invalid_argument("extras: a key must be valid UTF-8");
+  }
 }
 
 std::uint32_t read_u32(const std::uint8_t* p) {
@@ -699,7 +777,10 @@ std::uint64_t read_u64(const std::uint8_t* p) {
 template <std::size_t W>
 std::unique_ptr<Agent<W>> parse(const std::uint8_t* body, std::size_t size, std::size_t n_bits,
                                 AgentFileExtras& extras) {
-  Reader r(body, size, n_bits);
+  const std::size_t budget = size > (std::numeric_limits<std::size_t>::max() - kBudgetBase) / kBudgetFactor
+                                 ? std::numeric_limits<std::size_t>::max()
+                                 : kBudgetFactor * size + kBudgetBase;
+  Reader r(body, size, n_bits, budget);
   try {
     const State<W> command_mask = r.bits<W>("command_mask");
     std::optional<std::uint64_t> seed = r.opt_u64("seed");
@@ -723,6 +804,12 @@ std::unique_ptr<Agent<W>> parse(const std::uint8_t* body, std::size_t size, std:
     bad(e.what());
   } catch (const std::logic_error& e) {
     bad(e.what());
+  } catch (const std::bad_alloc&) {
+    bad("out of memory while loading");
+  } catch (const std::system_error& e) {
+    bad(std::string("while making the agent: ") + e.what());
+  } catch (const std::runtime_error& e) {
+    bad(e.what());
   }
 }
 
@@ -735,8 +822,8 @@ std::vector<std::uint8_t> to_bytes(const Agent<W>& agent, const AgentFileExtras&
   Writer w(agent.n_bits());
   w.bits<W>(agent.command_mask());
   w.opt_u64(agent.seed());
-  w.goal<W>(agent.goal());
-  w.goal<W>(agent.hazard());
+  w.goal<W>(saved.goal);  // (taken with the rest under the agent's lock: one snapshot)
+  w.goal<W>(saved.hazard);
   write_config(w, agent.config());
   write_saved<W>(w, saved);
   write_extras(w, extras);

@@ -39,6 +39,11 @@ void PlannerConfig::validate() const {
     for (const double power : discount_power)
       if (!std::isfinite(power)) fail("Planner.discount_power: expected finite values, got " + number(power));
   }
+  // Bounded so step + chain_interval (steps <= 2^62) cannot overflow, and a saved state stays loadable.
+  if (chain_interval > kMaxPlannerCounter)
+    fail("Planner.chain_interval: expected at most 2^62, got " + std::to_string(chain_interval));
+  if (chain_backoff > kMaxPlannerCounter)
+    fail("Planner.chain_backoff: expected at most 2^62, got " + std::to_string(chain_backoff));
   try {
     limits().validate();
   } catch (const std::invalid_argument& error) {
@@ -418,7 +423,8 @@ void Planner<W>::set_state(const PlannerState& s, std::optional<Goal<W>> subgoal
   if (s.skip_searches > config_.chain_backoff)
     fail("planner state: 'skip_searches' must be at most chain_backoff = " + std::to_string(config_.chain_backoff) +
          ", got " + std::to_string(s.skip_searches));
-  counter("next_search", s.next_search, kMaxPlannerCounter);
+  // steps <= 2^62 and chain_interval <= 2^62 (validate): the sum does not overflow. (choose sets
+  // next_search to a step + chain_interval, which may pass 2^62: no bound of its own.)
   if (s.next_search > s.steps + config_.chain_interval)
     fail("planner state: 'next_search' must be at most steps + chain_interval = " +
          std::to_string(s.steps + config_.chain_interval) + ", got " + std::to_string(s.next_search));
@@ -447,7 +453,7 @@ PlannerCaches<W> Planner<W>::caches() const {
 }
 
 template <std::size_t W>
-void Planner<W>::restore_caches(const Engine<W>& engine, const std::vector<State<W>>& commands, PlannerCaches<W> c) {
+void Planner<W>::check_caches(const Engine<W>& engine, const PlannerCaches<W>& c) const {
   const std::string where = "planner caches: ";
   if (!c.bound) {
     if (!c.sequences.empty() || !c.no_chain.empty())
@@ -458,6 +464,12 @@ void Planner<W>::restore_caches(const Engine<W>& engine, const std::vector<State
   if (c.cache_limit < kMinCacheLimit || c.cache_limit > kMaxCacheLimit)
     fail(where + "'cache_limit' must be from " + std::to_string(kMinCacheLimit) + " to 2^40, got " +
          std::to_string(c.cache_limit));
+  // The cache grows to twice what it holds of the library (prune_cache), so with a capacity
+  // its limit is at most max(256, 2 x capacity).
+  const std::size_t capacity = engine.params().capacity;
+  if (capacity > 0 && capacity < kMaxCacheLimit / 2 && c.cache_limit > std::max(kMinCacheLimit, 2 * capacity))
+    fail(where + "'cache_limit' = " + std::to_string(c.cache_limit) + " exceeds max(256, 2 x capacity) = " +
+         std::to_string(std::max(kMinCacheLimit, 2 * capacity)));
   if (c.sequences.size() > c.cache_limit)
     fail(where + std::to_string(c.sequences.size()) + " cached sequences exceed 'cache_limit' = " +
          std::to_string(c.cache_limit));
@@ -481,14 +493,33 @@ void Planner<W>::restore_caches(const Engine<W>& engine, const std::vector<State
   if (c.no_chain.size() > kMaxNoChain)
     fail(where + "at most " + std::to_string(kMaxNoChain) + " cached empty searches, got " +
          std::to_string(c.no_chain.size()));
-  std::unordered_map<State<W>, std::size_t> no_chain;
+  std::unordered_set<State<W>> states;
   for (const auto& [state, size] : c.no_chain) {
     if (!fits_in<W>(state, engine.n_bits()))
       fail(where + "a cached empty search's state has a bit set at or above n_bits = " +
            std::to_string(engine.n_bits()));
     if (size > kMaxPlannerCounter) fail(where + "a cached empty search's library size above 2^62");
-    if (!no_chain.emplace(state, size).second) fail(where + "a cached empty search's state appears twice");
+    if (!states.insert(state).second) fail(where + "a cached empty search's state appears twice");
   }
+}
+
+template <std::size_t W>
+void Planner<W>::restore_caches(const Engine<W>& engine, const std::vector<State<W>>& commands, PlannerCaches<W> c) {
+  check_caches(engine, c);
+  if (!c.bound) {
+    // A Planner that had not chosen: unbind this one too, dropping whatever it held (a Planner
+    // that stepped before would otherwise keep its old binding and caches; the next choose binds).
+    engine_ = nullptr;
+    library_ = nullptr;
+    commands_.clear();
+    command_mask_.reset();
+    cache_.clear();
+    cache_limit_ = kMinCacheLimit;
+    no_chain_.clear();
+    return;
+  }
+  std::unordered_map<State<W>, std::size_t> no_chain;
+  for (const auto& [state, size] : c.no_chain) no_chain.emplace(state, size);
   bind(engine, commands);
   for (auto& [id, sequence] : c.sequences) cache_.emplace(id, std::move(sequence));
   cache_limit_ = c.cache_limit;

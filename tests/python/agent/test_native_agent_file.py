@@ -106,6 +106,28 @@ def test_extras_and_paths(tmp_path):
         agent.to_bytes(extras={"": b""})
     with pytest.raises(OSError):
         _core.NativeAgent.load(str(tmp_path / "missing"))
+    # os.PathLike paths, as open() takes
+    agent.save(path, extras={"x": b"1"})
+    assert _core.NativeAgent.load(path).file_extras == {"x": b"1"}
+    with pytest.raises(TypeError, match="path"):
+        agent.save(b"bytes-path")
+
+
+def _with_key(data: bytes, old: bytes, new: bytes) -> bytes:
+    """The file `data` with the extras key `old` replaced by `new` (same length), its CRC fixed."""
+    assert len(old) == len(new) and data.count(old) == 1
+    body = data[:-4].replace(old, new)
+    return body + zlib.crc32(body).to_bytes(4, "little")
+
+
+def test_extras_keys_read_must_be_utf8_and_distinct():
+    data = _corridor_agent("paper").to_bytes(extras={"extras-key-Q": b"1", "extras-key-Z": b"2"})
+    renamed = _core.NativeAgent.from_bytes(_with_key(data, b"extras-key-Q", b"extras-key-Y"))
+    assert renamed.file_extras == {"extras-key-Y": b"1", "extras-key-Z": b"2"}
+    with pytest.raises(ValueError, match="UTF-8"):
+        _core.NativeAgent.from_bytes(_with_key(data, b"extras-key-Q", b"extras-key\xff\xfe"))
+    with pytest.raises(ValueError, match="a key appears twice"):
+        _core.NativeAgent.from_bytes(_with_key(data, b"extras-key-Q", b"extras-key-Z"))
 
 
 def test_bad_files_are_value_errors(tmp_path):
@@ -129,9 +151,13 @@ def test_bad_files_are_value_errors(tmp_path):
     world, _ = _arm()
     old = tmp_path / "v1.becca"
     bc.Agent.for_world(world, seed=1, preset="paper").save(old)
-    if old.read_bytes()[8] == 1:
+    version = old.read_bytes()[8]
+    if version == 1:
         with pytest.raises(ValueError, match="version 1"):
             _core.NativeAgent.load(str(old))
+    else:  # bc.Agent.save writes version 2: C++ loads it
+        assert version == 2
+        _core.NativeAgent.load(old)
     with pytest.raises(ValueError, match="engine file"):
         _core.NativeAgent.from_bytes(_corridor_agent("paper").engine_bytes())
 

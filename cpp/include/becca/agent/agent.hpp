@@ -151,6 +151,10 @@ struct AgentSaved {
   std::optional<GoalReplayState> goal_replay;              // with goal_replay
   bool coarse_held = false;                                // the coarse view's flag (with coarse_record_view)
   std::vector<std::uint8_t> engine;                        // the engine file (persistence.hpp)
+  // The goal and the hazard when saved() was taken (so a file is one snapshot); restore does not
+  // read them (the Agent's constructor is given them).
+  std::optional<Goal<W>> goal;
+  std::optional<Goal<W>> hazard;
 };
 
 // Bound of the counters of a saved agent (steps, projections_added): 2^62.

@@ -79,10 +79,10 @@ struct PlannerConfig {
   bool replan = false;
   // Skip the chain search in a state where it found nothing until the library's size changes.
   bool chain_cache = false;
-  // >= 0, 0 = off. After the n-th empty chain search in a row, skip the next
+  // 0..2^62, 0 = off. After the n-th empty chain search in a row, skip the next
   // min(2^(n-1), chain_backoff) occasions to search.
   std::uint64_t chain_backoff = 0;
-  // >= 0, 0 = off. At most one chain search per chain_interval steps.
+  // 0..2^62, 0 = off. At most one chain search per chain_interval steps.
   std::uint64_t chain_interval = 0;
   // Finite, >= 0. With a hazard (choose's hazard argument; beyond the paper, docs/algorithm.md
   // "Hazards"), a command's score is lowered by hazard_weight * its known danger. 1.0: a
@@ -199,9 +199,12 @@ class Planner {
   // cache_limit from 256 to 2^40 and at most that many sequences; ids <= 2^63 - 1, distinct;
   // each copy 2..kMaxSequenceLength states within the engine's n_bits, equal to the library's
   // sequence of that id if the library holds it and to the engine's followed plan if it is that
-  // plan; at most 65,536 cached empty searches with library sizes <= 2^62.
+  // plan; at most 65,536 cached empty searches with library sizes <= 2^62. Unbound caches
+  // unbind the Planner (a Planner that chose before drops its binding and caches).
   // std::invalid_argument ("planner caches: ...") naming the field.
   void restore_caches(const Engine<W>& engine, const std::vector<State<W>>& commands, PlannerCaches<W> caches);
+  // restore_caches's checks alone (it changes nothing): the same errors.
+  void check_caches(const Engine<W>& engine, const PlannerCaches<W>& caches) const;
 
   // Sequences whose copy the Planner holds (at most about twice the library's size).
   std::size_t cached_sequences() const { return cache_.size(); }
