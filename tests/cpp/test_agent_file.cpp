@@ -434,6 +434,29 @@ TEST(AgentFile, ACacheLimitBeyondTwiceTheCapacityIsRefused) {
   EXPECT_EQ(restore_refusal(*agent, saved), "");
 }
 
+// A decision rule's decision is checked as restore checks a saved one, so an agent with a rule
+// cannot save a file it cannot load.
+TEST(AgentFile, ADecisionRuleCannotMakeAnUnloadableFile) {
+  auto agent = grid_agent(AgentConfig::paper(), false);
+  agent->set_decision_rule([](const becca::Engine<W>&, const S&, const Goal<W>*, const std::vector<S>& commands,
+                              becca::agent::PCG64&) {
+    becca::agent::Decision<W> d;
+    d.command = commands[1];
+    d.kind = becca::agent::DecisionKind::explore_epsilon;
+    d.action_index = commands.size();  // outside the action set
+    return d;
+  });
+  Grid g;
+  try {
+    agent->step(g.state());
+    ADD_FAILURE() << "a decision with an action index outside the action set was taken";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("decision rule: returned a decision: action_index"), std::string::npos)
+        << e.what();
+  }
+  reload(*agent);  // (what it holds still saves and loads)
+}
+
 // --- Hostile counts: caps and the allocation budget ----------------------------------------
 
 // A W = 1024 agent of 8 bits: each 1-byte row of the file is a 128-byte State in memory.
@@ -456,13 +479,13 @@ TEST(AgentFile, CountsAboveTheirCapsAreRefused) {
 }
 
 TEST(AgentFile, AFileNeedingMoreMemoryThanItsBudgetIsRefused) {
-  // 2 x 65,000 masks: a 130 kB file, 16.6 MB of States; the budget is 8 x 130 kB + 16 MiB.
-  const Bytes bytes = wide_file(65000, 65000);
-  ASSERT_LT(bytes.size(), 140000U);
+  // 2 x 30,000 masks: a 60 kB file, 7.7 MB of States; the budget is 8 x 60 kB + 4 MiB = 4.7 MB.
+  const Bytes bytes = wide_file(30000, 30000);
+  ASSERT_LT(bytes.size(), 70000U);
   const std::string what = refusal(bytes);
   EXPECT_NE(what.find("allocation budget"), std::string::npos) << what;
-  EXPECT_NE(what.find("hazard"), std::string::npos) << what;  // the goal fits, the hazard does not
-  EXPECT_EQ(refusal(wide_file(1000, 1000)), "");
+  EXPECT_NE(what.find("hazard"), std::string::npos) << what;  // the goal fits (3.8 MB), the hazard does not
+  EXPECT_EQ(refusal(wide_file(30000, 0)), "");
 }
 
 // --- Extras --------------------------------------------------------------------------------

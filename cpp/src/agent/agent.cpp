@@ -299,6 +299,7 @@ State<W> Agent<W>::step(const State<W>& observed) {
                                    : planner_.choose(engine_, state, *goal, commands_, RandomSource(rng_));
   if (rule_ && (decision.command & ~command_mask_).any())
     fail("decision rule: returned a command with bits outside the command mask");
+  if (rule_) check_decision(decision, "decision rule: returned a decision");
   carry_out(engine_, decision);
   if (learned_ && learned_->narrowing() != nullptr) {
     // Only the start of a plan or a judgement of the followed one concerns the narrowing.
@@ -313,6 +314,21 @@ State<W> Agent<W>::step(const State<W>& observed) {
   ++steps_;
   decision_ = std::move(decision);
   return decision_->command;
+}
+
+template <std::size_t W>
+void Agent<W>::check_decision(const Decision<W>& d, const std::string& where) const {
+  if ((d.command & ~command_mask_).any()) fail(where + ": the command has a bit outside the command mask");
+  if (d.plan && *d.plan > kMaxPlannerId) fail(where + ": a plan id above 2^63 - 1");
+  if (d.steps_to_goal && (*d.steps_to_goal < 1 || *d.steps_to_goal > kMaxSequenceLength))
+    fail(where + ": steps_to_goal outside 1.." + std::to_string(kMaxSequenceLength));
+  if (d.chain.size() > config_.planner.max_hops) fail(where + ": a chain longer than max_hops");
+  for (const std::uint64_t id : d.chain)
+    if (id > kMaxPlannerId) fail(where + ": a chain id above 2^63 - 1");
+  if (d.action_index && *d.action_index >= commands_.size())
+    fail(where + ": action_index " + std::to_string(*d.action_index) + " outside the action set of " +
+         std::to_string(commands_.size()) + " rows");
+  if (d.subgoal) check_masks(*d.subgoal, (where + ": subgoal").c_str());
 }
 
 template <std::size_t W>
@@ -385,20 +401,7 @@ void Agent<W>::restore(const AgentSaved<W>& s) {
   }
 
   // The last decision.
-  if (s.decision) {
-    const Decision<W>& d = *s.decision;
-    if ((d.command & ~command_mask_).any()) fail("decision: the command has a bit outside the command mask");
-    if (d.plan && *d.plan > kMaxPlannerId) fail("decision: a plan id above 2^63 - 1");
-    if (d.steps_to_goal && (*d.steps_to_goal < 1 || *d.steps_to_goal > kMaxSequenceLength))
-      fail("decision: steps_to_goal outside 1.." + std::to_string(kMaxSequenceLength));
-    if (d.chain.size() > config_.planner.max_hops) fail("decision: a chain longer than max_hops");
-    for (const std::uint64_t id : d.chain)
-      if (id > kMaxPlannerId) fail("decision: a chain id above 2^63 - 1");
-    if (d.action_index && *d.action_index >= commands_.size())
-      fail("decision: action_index " + std::to_string(*d.action_index) + " outside the action set of " +
-           std::to_string(commands_.size()) + " rows");
-    if (d.subgoal) check_masks(*d.subgoal, "decision: subgoal");
-  }
+  if (s.decision) check_decision(*s.decision, "decision");
   // The Planner: a sub-goal is judged in the goal's place, so it needs a goal.
   if (s.subgoal) {
     if (!goal_) fail("planner: a sub-goal, but the agent has no goal");

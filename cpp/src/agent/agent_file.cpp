@@ -30,9 +30,12 @@ constexpr std::size_t kMaxCommandRows = 65536;     // rows of the action set
 constexpr std::size_t kMaxChainIds = 65536;        // ids of a chain (restore bounds them by max_hops)
 constexpr std::size_t kMaxNoChainEntries = 65536;  // the Planner's cached empty searches
 constexpr std::size_t kMaxLearnedGoals = 256;      // the learned projection's goals
-// The allocation budget of a read: 8 times the file's size plus 16 MiB.
+// The allocation budget of a read: 8 times the file's size plus 4 MiB. (A State<W> is 8 bytes a
+// row at W = 64 for up to 8 bytes in the file; W = 256 and 1024 hold more than 64 and 256 bits
+// when chosen by n_bits, so fewer bytes a bit. A W = 1024 agent of a few bits with a large
+// Planner cache can exceed it.)
 constexpr std::size_t kBudgetFactor = 8;
-constexpr std::size_t kBudgetBase = std::size_t{16} << 20;
+constexpr std::size_t kBudgetBase = std::size_t{4} << 20;
 
 // Whether `s` is well-formed UTF-8 (no overlong forms, no surrogates, nothing above U+10FFFF).
 bool valid_utf8(const std::string& s) {
@@ -346,7 +349,7 @@ class Reader {
     if (item_bytes == 0) item_bytes = 1;
     if (items > budget_ / item_bytes)
       bad(std::string(what) + ": the file needs more memory than its size allows (an allocation budget of " +
-          std::to_string(initial_budget_) + " bytes, 8 times the file's size plus 16 MiB)");
+          std::to_string(initial_budget_) + " bytes, 8 times the file's size plus 4 MiB)");
     budget_ -= items * item_bytes;
   }
   // A count as count(), at most `cap` (named in the message), charged at `item_alloc` bytes each.

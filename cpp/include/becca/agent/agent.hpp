@@ -281,6 +281,9 @@ class Agent {
   Engine<W> make_engine() const;
   void change_goal(std::optional<Goal<W>> goal);
   void check_masks(const Goal<W>& goal, const char* what) const;
+  // A decision as restore takes it (`where` begins each message): a decision rule's, in step, so
+  // that what an agent saves it can load.
+  void check_decision(const Decision<W>& d, const std::string& where) const;
   const Goal<W>& observed_goal(const State<W>& state);
 
   AgentConfig config_;

@@ -17,7 +17,9 @@
 //
 // A file is hostile input. Loading checks the magic, the version, the width, n_bits and the
 // size the header promises before anything else, then the checksum, then reads each field with
-// every count bounded by the bytes that are left (no allocation larger than the file), then
+// every count bounded by the bytes that are left and by a cap of its own, and what it allocates
+// charged to a budget of 8 times the file's size plus 4 MiB (a std::bad_alloc anyway is an
+// AgentFileError too), then
 // makes the Agent with the file's arguments (AgentConfig::validate and the Agent's checks of the
 // masks) and restores the state (Agent::restore checks it). Any problem: AgentFileError (a
 // std::invalid_argument, so Python's ValueError) with a message naming what is wrong. Version 1
