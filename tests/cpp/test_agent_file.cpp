@@ -457,6 +457,26 @@ TEST(AgentFile, ADecisionRuleCannotMakeAnUnloadableFile) {
   reload(*agent);  // (what it holds still saves and loads)
 }
 
+// The engine's recording view must be the config's record_view (or none without one).
+TEST(AgentFile, TheEnginesRecordingViewMustBeTheConfigs) {
+  AgentConfig plain = AgentConfig::paper();
+  plain.recording.enabled = true;
+  AgentConfig viewed = plain;
+  becca::agent::Bits view(kGridBits, false);
+  for (std::size_t b = 4; b < kGridBits; ++b) view[b] = true;
+  viewed.record_view = view;
+  auto a = grid_agent(plain, false), b = grid_agent(viewed, false);
+  ASSERT_NE(b->engine().recording_view(), nullptr);
+  auto saved = a->saved();
+  saved.engine = becca::serialize(b->engine());
+  EXPECT_NE(restore_refusal(*a, saved).find("engine: a recording view, but the config has no record_view"),
+            std::string::npos);
+  saved = b->saved();
+  saved.engine = becca::serialize(a->engine());
+  EXPECT_NE(restore_refusal(*b, saved).find("engine: its recording view differs"), std::string::npos);
+  EXPECT_EQ(restore_refusal(*b, b->saved()), "");
+}
+
 // --- Hostile counts: caps and the allocation budget ----------------------------------------
 
 // A W = 1024 agent of 8 bits: each 1-byte row of the file is a 128-byte State in memory.

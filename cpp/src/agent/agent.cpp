@@ -383,6 +383,15 @@ void Agent<W>::restore(const AgentSaved<W>& s) {
   if (engine.params() != config_.engine) fail("engine: its learning parameters differ from AgentConfig.engine");
   if (engine.recording_params() != config_.recording)
     fail("engine: its recording parameters differ from AgentConfig.recording");
+  // Its recording view: the config's record_view, or none without one (the coarse view and the
+  // goal replay set views of their own as they run: not checked then).
+  if (!coarse_ && !replay_) {
+    const RecordingView<W>* view = engine.recording_view();
+    if (!record_view_ && view != nullptr)
+      fail("engine: a recording view, but the config has no record_view, coarse_record_view or goal_replay");
+    if (record_view_ && (view == nullptr || *view != *record_view_))
+      fail("engine: its recording view differs from the config's record_view");
+  }
   // The Planner's caches, against this engine, before anything is changed.
   planner_.check_caches(engine, s.planner_caches);
   // A chain in progress: its last sequence is followed with chain_final_steps as steps_to_goal,
