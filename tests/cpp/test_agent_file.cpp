@@ -457,6 +457,15 @@ TEST(AgentFile, ADecisionRuleCannotMakeAnUnloadableFile) {
   reload(*agent);  // (what it holds still saves and loads)
 }
 
+// The coarse view's flag is held twice (the agent's and the goal replay's copy): they must agree.
+TEST(AgentFile, TheTwoCopiesOfCoarseHeldMustAgree) {
+  auto agent = grid_agent(AgentConfig::learned(), false);  // a coarse view and a goal replay
+  auto saved = agent->saved();
+  ASSERT_TRUE(saved.goal_replay.has_value());
+  saved.goal_replay->coarse_held = !saved.coarse_held;
+  EXPECT_NE(restore_refusal(*agent, saved).find("coarse_held differs"), std::string::npos);
+}
+
 // The engine's recording view must be the config's record_view (or none without one).
 TEST(AgentFile, TheEnginesRecordingViewMustBeTheConfigs) {
   AgentConfig plain = AgentConfig::paper();

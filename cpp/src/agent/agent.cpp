@@ -367,6 +367,8 @@ void Agent<W>::restore(const AgentSaved<W>& s) {
   part(counts_.has_value(), s.co_activation.has_value(), "co_activation");
   part(replay_.has_value(), s.goal_replay.has_value(), "goal_replay");
   if (s.coarse_held && !coarse_) fail("coarse_held: set, but the agent has no coarse recording view");
+  if (s.goal_replay && s.goal_replay->coarse_held != s.coarse_held)
+    fail("goal_replay: its coarse_held differs from the agent's coarse_held (the file holds the flag twice)");
   if (s.steps > kMaxSavedAgentCounter) fail("steps: above 2^62");
   if (s.projections_added > kMaxSavedAgentCounter) fail("projections_added: above 2^62");
   // (Any PCG64 increment is accepted, an even one too: numpy's PCG64 and PCG64::set_state take it.)
