@@ -2307,7 +2307,7 @@ class NativeAgent:
         anything else (a damaged file, version 1 or a newer version, another kind of file).
         """
     @staticmethod
-    def load(path: str) -> NativeAgent:
+    def load(path: typing.Any) -> NativeAgent:
         """
         The agent of the agent file at path (as from_bytes; OSError if it cannot be read).
         """
@@ -2367,7 +2367,7 @@ class NativeAgent:
         """
         Put back the goal, the hazard and the counters as saved (bc.Agent.set_state): nothing is cancelled.
         """
-    def save(self, path: str, extras: typing.Any = None) -> None:
+    def save(self, path: typing.Any, extras: typing.Any = None) -> None:
         """
         Writes to_bytes(extras) to path through a temporary file and a rename (OSError if it cannot).
         """
