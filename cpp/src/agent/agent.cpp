@@ -299,6 +299,7 @@ State<W> Agent<W>::step(const State<W>& observed) {
                                    : planner_.choose(engine_, state, *goal, commands_, RandomSource(rng_));
   if (rule_ && (decision.command & ~command_mask_).any())
     fail("decision rule: returned a command with bits outside the command mask");
+  if (rule_) check_decision(decision, "decision rule: returned a decision");
   carry_out(engine_, decision);
   if (learned_ && learned_->narrowing() != nullptr) {
     // Only the start of a plan or a judgement of the followed one concerns the narrowing.
@@ -313,6 +314,21 @@ State<W> Agent<W>::step(const State<W>& observed) {
   ++steps_;
   decision_ = std::move(decision);
   return decision_->command;
+}
+
+template <std::size_t W>
+void Agent<W>::check_decision(const Decision<W>& d, const std::string& where) const {
+  if ((d.command & ~command_mask_).any()) fail(where + ": the command has a bit outside the command mask");
+  if (d.plan && *d.plan > kMaxPlannerId) fail(where + ": a plan id above 2^63 - 1");
+  if (d.steps_to_goal && (*d.steps_to_goal < 1 || *d.steps_to_goal > kMaxSequenceLength))
+    fail(where + ": steps_to_goal outside 1.." + std::to_string(kMaxSequenceLength));
+  if (d.chain.size() > config_.planner.max_hops) fail(where + ": a chain longer than max_hops");
+  for (const std::uint64_t id : d.chain)
+    if (id > kMaxPlannerId) fail(where + ": a chain id above 2^63 - 1");
+  if (d.action_index && *d.action_index >= commands_.size())
+    fail(where + ": action_index " + std::to_string(*d.action_index) + " outside the action set of " +
+         std::to_string(commands_.size()) + " rows");
+  if (d.subgoal) check_masks(*d.subgoal, (where + ": subgoal").c_str());
 }
 
 template <std::size_t W>
@@ -333,6 +349,8 @@ AgentSaved<W> Agent<W>::saved() const {
   if (coarse_) s.coarse_held = coarse_->held();
   if (replay_) s.goal_replay = replay_->saved(s.coarse_held);
   s.engine = serialize<W>(engine_);
+  s.goal = goal_;
+  s.hazard = hazard_;
   return s;
 }
 
@@ -349,9 +367,11 @@ void Agent<W>::restore(const AgentSaved<W>& s) {
   part(counts_.has_value(), s.co_activation.has_value(), "co_activation");
   part(replay_.has_value(), s.goal_replay.has_value(), "goal_replay");
   if (s.coarse_held && !coarse_) fail("coarse_held: set, but the agent has no coarse recording view");
+  if (s.goal_replay && s.goal_replay->coarse_held != s.coarse_held)
+    fail("goal_replay: its coarse_held differs from the agent's coarse_held (the file holds the flag twice)");
   if (s.steps > kMaxSavedAgentCounter) fail("steps: above 2^62");
   if (s.projections_added > kMaxSavedAgentCounter) fail("projections_added: above 2^62");
-  if ((s.rng.inc & 1) == 0) fail("rng: the PCG64 increment must be odd (numpy's seeding makes it odd)");
+  // (Any PCG64 increment is accepted, an even one too: numpy's PCG64 and PCG64::set_state take it.)
 
   // The engine: its reader checks the file; it must be this agent's engine.
   Engine<W> engine;
@@ -365,22 +385,34 @@ void Agent<W>::restore(const AgentSaved<W>& s) {
   if (engine.params() != config_.engine) fail("engine: its learning parameters differ from AgentConfig.engine");
   if (engine.recording_params() != config_.recording)
     fail("engine: its recording parameters differ from AgentConfig.recording");
+  // Its recording view: the config's record_view, or none without one (the coarse view and the
+  // goal replay set views of their own as they run: not checked then).
+  if (!coarse_ && !replay_) {
+    const RecordingView<W>* view = engine.recording_view();
+    if (!record_view_ && view != nullptr)
+      fail("engine: a recording view, but the config has no record_view, coarse_record_view or goal_replay");
+    if (record_view_ && (view == nullptr || *view != *record_view_))
+      fail("engine: its recording view differs from the config's record_view");
+  }
+  // The Planner's caches, against this engine, before anything is changed.
+  planner_.check_caches(engine, s.planner_caches);
+  // A chain in progress: its last sequence is followed with chain_final_steps as steps_to_goal,
+  // which the engine requires in 1..length - 1 (of the library's sequence, or the cached copy).
+  if (!s.planner.chain_rest.empty()) {
+    const std::size_t final_steps = s.planner.chain_final_steps;
+    if (final_steps < 1) fail("planner state: 'chain_final_steps' must be at least 1 with a chain in progress");
+    const std::uint64_t last = s.planner.chain_rest.back();
+    std::optional<std::size_t> length;
+    if (engine.library().contains(last)) length = engine.library().sequence(last).size();
+    for (const auto& [id, sequence] : s.planner_caches.sequences)
+      if (id == last) length = sequence.size();
+    if (length && final_steps > *length - 1)
+      fail("planner state: 'chain_final_steps' = " + std::to_string(final_steps) + " exceeds the length - 1 = " +
+           std::to_string(*length - 1) + " of the chain's last sequence " + std::to_string(last));
+  }
 
   // The last decision.
-  if (s.decision) {
-    const Decision<W>& d = *s.decision;
-    if ((d.command & ~command_mask_).any()) fail("decision: the command has a bit outside the command mask");
-    if (d.plan && *d.plan > kMaxPlannerId) fail("decision: a plan id above 2^63 - 1");
-    if (d.steps_to_goal && (*d.steps_to_goal < 1 || *d.steps_to_goal > kMaxSequenceLength))
-      fail("decision: steps_to_goal outside 1.." + std::to_string(kMaxSequenceLength));
-    if (d.chain.size() > config_.planner.max_hops) fail("decision: a chain longer than max_hops");
-    for (const std::uint64_t id : d.chain)
-      if (id > kMaxPlannerId) fail("decision: a chain id above 2^63 - 1");
-    if (d.action_index && *d.action_index >= commands_.size())
-      fail("decision: action_index " + std::to_string(*d.action_index) + " outside the action set of " +
-           std::to_string(commands_.size()) + " rows");
-    if (d.subgoal) check_masks(*d.subgoal, "decision: subgoal");
-  }
+  if (s.decision) check_decision(*s.decision, "decision");
   // The Planner: a sub-goal is judged in the goal's place, so it needs a goal.
   if (s.subgoal) {
     if (!goal_) fail("planner: a sub-goal, but the agent has no goal");
