@@ -241,6 +241,10 @@ class NativePath:
                 self._native.set_commands(commands)
                 self._valid_commands = commands
             self._commands = commands
+            try:  # the agent file keeps the action set in effect (when it is a valid one)
+                self._init_arguments["commands"] = as_commands(commands, self.command_mask)
+            except ValueError:
+                pass
 
     def _rng_state(self) -> dict:
         if self._native is None or self._rng_out is not None:

@@ -166,12 +166,16 @@ class Agent(AgentFiles, NativePath, PythonPath, TransformSettings):
         self._goal = None if goal is None else self._as_goal(goal)
         self._last_event = None
         self._steps = 0
-        if self._native_path and _agent_native.runs_native(self.planner, Planner):
+        if (self._native_path and _agent_native.runs_native(self.planner, Planner)
+                and all(getattr(type(self), name) is getattr(Agent, name) for name in self._PYTHON_STEP_HOOKS)):
             _agent_native.start(self, engine_params)
 
     # Whether an Agent whose Planner is the built-in one runs in C++ (module _agent_native);
-    # ReferenceAgent sets it False: the Python reference path, whatever the Planner.
+    # ReferenceAgent sets it False: the Python reference path, whatever the Planner. A subclass
+    # that overrides one of the step's Python hooks below takes the reference path too (the C++
+    # step would not call it).
     _native_path = True
+    _PYTHON_STEP_HOOKS = ("carry_out", "_observed_goal", "_python_step", "_is_command")
 
     # ------------------------------------------------------------------------------------
 

@@ -466,6 +466,13 @@ void Agent<W>::set_commands(std::vector<State<W>> commands) {
   if (commands.empty()) fail("commands: expected at least one command");
   for (const auto& command : commands)
     if ((command & ~command_mask_).any()) fail("commands: a row has a bit set outside the command mask");
+  // The config holds the action set in effect, so that an agent file keeps it (agent_file.hpp).
+  config_.commands.clear();
+  for (const auto& command : commands) {
+    Bits row(n_bits_);
+    for (std::size_t b = 0; b < n_bits_; ++b) row[b] = command[b];
+    config_.commands.push_back(std::move(row));
+  }
   commands_ = std::move(commands);
 }
 

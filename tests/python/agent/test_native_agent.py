@@ -555,3 +555,40 @@ def test_a_saved_stream_other_than_pcg64_moves_the_agent_to_the_python_path():
     assert bc.Agent.from_bytes(reference.to_bytes()).to_bytes() == agent.to_bytes()
     with pytest.raises(ValueError, match="PCG64"):
         bc.Agent.for_world(world, seed=seed).rng = np.random.Generator(np.random.MT19937(5))
+
+
+
+def _commands_of(agent, world, steps: int):
+    state, out = world.reset(), []
+    for _ in range(steps):
+        command = agent.step(state)
+        out.append((command.tobytes(), agent.last_decision))
+        state = world.step(command)
+    return out
+
+
+@pytest.mark.parametrize("agent_class", [bc.Agent, ReferenceAgent])
+def test_an_action_set_changed_after_construction_survives_the_file(agent_class):
+    # Found by review: the file held the constructor's action set, so a copy explored with
+    # commands the original no longer had.
+    agent = agent_class.for_world(_world("corridor", 2), seed=2)
+    agent.commands = agent.commands[:2]
+    again = agent_class.from_bytes(agent.to_bytes())
+    assert np.array_equal(again.commands, agent.commands)
+    assert _commands_of(again, _world("corridor", 2), 400) == _commands_of(agent, _world("corridor", 2), 400)
+
+
+def test_a_subclass_overriding_carry_out_takes_the_reference_path():
+    # The C++ step would not call a Python override: such an agent runs the Python step.
+    calls = []
+
+    class Counting(bc.Agent):
+        @staticmethod
+        def carry_out(engine, decision):
+            calls.append(decision.kind)
+            return bc.Agent.carry_out(engine, decision)
+
+    counting = Counting.for_world(_world("corridor", 0), seed=0)
+    plain = bc.Agent.for_world(_world("corridor", 0), seed=0)
+    assert _commands_of(counting, _world("corridor", 0), 50) == _commands_of(plain, _world("corridor", 0), 50)
+    assert len(calls) == 50
