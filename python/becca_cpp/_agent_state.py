@@ -24,7 +24,7 @@ from ._agent_config import (
     RecordingView,
 )
 from ._core import Engine, NativeAgent, _write_file
-from .commands import as_command_mask, as_commands
+from .commands import as_command_mask, as_commands, single_bit_commands
 from .planner import Planner
 
 _A = TypeVar("_A", bound="AgentFiles")
@@ -239,6 +239,18 @@ class AgentFiles:
         if agent.n_bits != native.n_bits or agent._native.config != native.config:
             raise ValueError("agent file: extras['python']['config'] disagrees with the C++ agent's configuration "
                              "in the same file")
+        # ... and with the arguments the C++ configuration does not list (the masks, the seed,
+        # the action set): those of the agent the extras make against those in the file
+        made, saved = (_agent_file2.masks(d, native.n_bits) for d in (agent._native.to_bytes(), data))
+        for head in (made, saved):  # (no rows: the default action set)
+            if head["commands"] is None:
+                head["commands"] = single_bit_commands(head["command_mask"])
+        for key in ("command_mask", "seed", "learned_within", "context_mask", "record_view", "observation_mask",
+                    "commands"):
+            if (made[key] is None) != (saved[key] is None) or (
+                    made[key] is not None and not np.array_equal(made[key], saved[key])):
+                raise ValueError(f"agent file: extras['python']['config'] disagrees with the C++ agent's {key} in "
+                                 "the same file")
         agent._adopt_native(native, data)
         agent.preset = preset
         if not isinstance(parts, dict):

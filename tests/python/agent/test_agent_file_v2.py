@@ -208,6 +208,23 @@ def test_hostile_python_extras_of_the_right_shape_are_value_errors_naming_the_fi
             bc.Agent.from_bytes(native.to_bytes(extras={"python": raw}))
 
 
+def test_python_extras_whose_masks_or_seed_differ_from_the_cpp_agent_are_refused():
+    # Found by review: only NativeAgent.config was compared, so extras with another seed or
+    # context mask loaded and the agent reported values the C++ agent did not use.
+    world = Grid(size=2)
+    agent = bc.Agent.for_world(world, seed=3)
+    native = agent._native
+    config = json.loads(_extra(agent))["config"]
+    mask = np.zeros(world.n_bits, dtype=bool)
+    mask[0] = True
+    other_mask = json.loads(_extra(bc.Agent.for_world(world, seed=3, context_mask=mask)))
+    for key, value in (("seed", 99), ("context_mask", other_mask["config"]["__dict__"]["context_mask"])):
+        raw = _extra(agent, config={"__dict__": {**config["__dict__"], key: value}})
+        with pytest.raises(ValueError, match=f"disagrees with the C\\+\\+ agent's {key}"):
+            bc.Agent.from_bytes(native.to_bytes(extras={"python": raw}))
+    assert bc.Agent.from_bytes(native.to_bytes(extras={"python": _extra(agent)})).seed == 3
+
+
 def test_an_agent_loaded_from_an_engine_file_saves_a_file_that_loads(tmp_path):
     # Agent.load of an engine file (bc.Engine.save, or Agent.save before agent files existed)
     # makes the agent with the engine's parameters, which its version 2 file holds beside it.
