@@ -68,9 +68,13 @@ struct EngineSlot {
 struct PyEngine {
   ByWidth<EngineSlot> slot;
 
+  // `f` gets a copy of the slot, taken with the GIL held: a call that releases the GIL keeps
+  // the engine and its mutex alive even if the slot is repointed meanwhile (NativeAgent's
+  // engine setter makes the engine it is given a view of the agent's).
   template <class F>
   decltype(auto) visit(F&& f) const {
-    return std::visit(std::forward<F>(f), slot);
+    ByWidth<EngineSlot> held = slot;
+    return std::visit(std::forward<F>(f), held);
   }
   std::size_t n_bits() const {
     return visit([](const auto& s) { return s.engine().n_bits(); });

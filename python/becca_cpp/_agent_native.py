@@ -205,26 +205,29 @@ class NativePath:
         the stream is the C++ agent's (the same PCG64 stream): ``agent.rng`` is a Generator on it
         that stays the agent's until the next :meth:`step`, which takes its draws into account;
         take ``agent.rng`` again after a step. Settable (native path: a PCG64 Generator)."""
-        native = self._native
-        if native is None:
-            return self._rng
-        if self._rng_out is None:
-            rng = np.random.Generator(np.random.PCG64())
-            rng.bit_generator.state = native.rng_state
-            self._rng_out = rng
-        return self._rng_out
+        with self._lock:  # (a step from another thread resets _rng_out)
+            native = self._native
+            if native is None:
+                return self._rng
+            rng = self._rng_out
+            if rng is None:
+                rng = np.random.Generator(np.random.PCG64())
+                rng.bit_generator.state = native.rng_state
+                self._rng_out = rng
+            return rng
 
     @rng.setter
     def rng(self, rng) -> None:
-        native = self._native
-        if native is None:
-            self._rng = rng
-            return
-        if not isinstance(rng, np.random.Generator) or type(rng.bit_generator) is not np.random.PCG64:
-            raise ValueError(f"rng: the agent's built-in Planner draws from a PCG64 stream in C++; expected a "
-                             f"numpy Generator on PCG64, got {rng!r}")
-        native.rng_state = rng.bit_generator.state
-        self._rng_out = rng
+        with self._lock:
+            native = self._native
+            if native is None:
+                self._rng = rng
+                return
+            if not isinstance(rng, np.random.Generator) or type(rng.bit_generator) is not np.random.PCG64:
+                raise ValueError(f"rng: the agent's built-in Planner draws from a PCG64 stream in C++; expected a "
+                                 f"numpy Generator on PCG64, got {rng!r}")
+            native.rng_state = rng.bit_generator.state
+            self._rng_out = rng
 
     @property
     def commands(self) -> np.ndarray:

@@ -462,6 +462,14 @@ TEST(Agent, RestoredFromAnotherAgentsPartsItContinuesTheRun) {
   EXPECT_EQ(a.engine().library().size(), b.engine().library().size());
   EXPECT_THROW(b.restore(std::nullopt, std::nullopt, 0, 0, std::nullopt), std::invalid_argument);
   EXPECT_THROW(b.set_engine(Engine<64>(becca::LearningParams{}, kBits + 1)), std::invalid_argument);
+  // an engine of other learning parameters than the config's: an agent file could not hold both
+  try {
+    b.set_engine(Engine<64>(becca::LearningParams{}, kBits));
+    ADD_FAILURE() << "set_engine took an engine of other learning parameters";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("learning parameters"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(b.engine().library().size(), a.engine().library().size());  // (left as it was)
 }
 
 TEST(Agent, SetCommandsChecksTheRowsAndExploresWithThem) {

@@ -456,6 +456,10 @@ void Agent<W>::set_engine(Engine<W> engine) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (engine.n_bits() != n_bits_)
     fail("engine: has " + std::to_string(engine.n_bits()) + " bits per state, the agent " + std::to_string(n_bits_));
+  // (an agent file holds the config beside the engine, and its reader refuses the two differing)
+  if (engine.params() != config_.engine) fail("engine: its learning parameters differ from AgentConfig.engine");
+  if (engine.recording_params() != config_.recording)
+    fail("engine: its recording parameters differ from AgentConfig.recording");
   engine_ = std::move(engine);
   planner_.bind(engine_, commands_);
 }

@@ -239,14 +239,20 @@ def test_an_agent_loaded_from_an_engine_file_saves_a_file_that_loads(tmp_path):
     np.testing.assert_array_equal(drive(world, agent, state, 200)[1], drive(twin, loaded, state, 200)[1])
 
 
-def test_an_engine_set_with_other_parameters_is_refused_on_save_naming_it():
+def test_an_engine_with_other_parameters_is_refused_naming_it():
     # The file holds the configuration's parameters beside the engine, and C++ refuses a file in
-    # which they differ: the save says so instead of writing a file that would not load.
+    # which they differ: the C++ agent refuses such an engine when it is given (found by review:
+    # NativeAgent took it and then wrote a file its own reader refused).
     world = Grid(size=3)
     agent = bc.Agent.for_world(world, seed=0, preset="paper")
-    agent.engine = bc.Engine(world.n_bits, capacity=300)
-    with pytest.raises(ValueError, match="engine"):
-        agent.to_bytes()
+    with pytest.raises(ValueError, match="engine: its learning parameters"):
+        agent.engine = bc.Engine(world.n_bits, capacity=300)
+    native = _core.NativeAgent(world.n_bits, world.command_mask, bc.Goal(world.goal_mask()), seed=0, preset="paper")
+    with pytest.raises(ValueError, match="engine: its recording parameters"):
+        native.engine = bc.Engine(world.n_bits, record=True)
+    native.engine = bc.Engine(world.n_bits)  # (the same parameters: taken)
+    _core.NativeAgent.from_bytes(native.to_bytes())
+    agent.to_bytes()  # (the refused engine left the agent as it was)
 
 
 def test_the_reference_path_reads_a_version_2_file_and_a_python_planner_cannot():

@@ -500,7 +500,7 @@ def test_the_native_paths_views_are_live():
     with pytest.raises(ValueError):
         fresh.bit_statistics.set_state({**agent.bit_statistics.get_state(), "n_bits": 3})
     # an engine given to the agent becomes its engine
-    other = bc.Engine(int(world.n_bits))
+    other = bc.Engine.from_bytes(fresh.engine.to_bytes())  # (an engine of the agent's parameters)
     fresh.engine = other
     assert fresh.engine is other and len(other.library) == 0
     other.library.add(np.array([state, world.step(fresh.step(state))]))

@@ -262,7 +262,8 @@ class Agent {
   // hazard and the counters as they were saved, without a goal change's effects (nothing is
   // cancelled, the chain and the counts stay); std::invalid_argument ("goal: ...", "hazard:
   // ...") for a mask with a bit at or above n_bits or for neither a goal nor a hazard.
-  // set_engine() replaces the engine (one read from a file, of this agent's n_bits) and
+  // set_engine() replaces the engine (one read from a file, of this agent's n_bits and of the
+  // config's learning and recording parameters, else std::invalid_argument "engine: ...") and
   // restarts the Planner's caches for it.
   Planner<W>& mutable_planner() { return planner_; }
   BitStatistics<W>* mutable_bit_statistics() { return statistics_ ? &*statistics_ : nullptr; }
